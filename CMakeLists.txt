@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.25)
+project(hormodular VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(HORMODULAR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HORMODULAR_BUILD_TESTS "Build the test suite" ON)
+option(HORMODULAR_BUILD_BENCH "Build the benchmarks" ON)
+
+if(HORMODULAR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(tinyxml2 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# Our own code is warning-free; third-party headers are included as SYSTEM by their imported targets.
+# -Wno-restrict: GCC 12 reports false positives on std::string concatenation at -O3 (GCC bug 105329).
+set(HORMODULAR_WARNINGS -Wall -Wextra -Werror -Wno-restrict)
+
+add_library(hormodular_core STATIC
+  src/error.cpp
+  src/topology/connector.cpp
+  src/topology/orientation.cpp
+  src/topology/local_id.cpp
+  src/topology/robot_description.cpp
+  src/topology/robot_file.cpp
+  src/gait/oscillator.cpp
+  src/gait/tables.cpp
+  src/gait/text_matrix.cpp
+  src/util/files.cpp
+)
+target_include_directories(hormodular_core PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(hormodular_core PRIVATE ${HORMODULAR_WARNINGS})
+target_link_libraries(hormodular_core PRIVATE tinyxml2::tinyxml2)
+
+add_executable(hormodular
+  src/cli/main.cpp
+  src/cli/cmd_id.cpp
+  src/cli/cmd_inspect.cpp
+)
+target_include_directories(hormodular PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(hormodular PRIVATE ${HORMODULAR_WARNINGS})
+target_compile_definitions(hormodular PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
+target_link_libraries(hormodular PRIVATE hormodular_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+set_target_properties(hormodular PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+if(HORMODULAR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

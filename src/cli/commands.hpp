@@ -1,0 +1,17 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Each subcommand lives in its own file and registers itself on the CLI11 app.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include "hormodular/error.hpp"
+
+namespace hormodular::cli {
+
+void registerIdCommand(CLI::App& app);
+void registerInspectCommand(CLI::App& app);
+
+// Notes and warnings go to stderr so that stdout stays machine-readable.
+void printDiagnostics(const Diagnostics& diagnostics);
+
+}  // namespace hormodular::cli

@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <iostream>
+
+#include "cli/commands.hpp"
+
+namespace hormodular::cli {
+
+void printDiagnostics(const Diagnostics& diagnostics) {
+  for (const auto& d : diagnostics) std::cerr << d.format() << "\n";
+}
+
+}  // namespace hormodular::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{"hormodular: evolve, discover and drive gaits of modular robots"};
+  app.set_version_flag("--version", std::string("hormodular ") + HORMODULAR_VERSION);
+  app.require_subcommand(1);
+  hormodular::cli::registerIdCommand(app);
+  hormodular::cli::registerInspectCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const hormodular::Error& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

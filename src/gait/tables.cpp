@@ -1,0 +1,119 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hormodular/gait/tables.hpp"
+
+#include <cmath>
+
+#include "gait/text_matrix.hpp"
+#include "hormodular/files.hpp"
+#include "hormodular/topology/local_id.hpp"
+
+namespace hormodular {
+
+namespace {
+constexpr const char* kGaitColumns = "ID A O Phi";
+constexpr const char* kFrequencyColumns = "configurationID f";
+// Local IDs, then the leg keys 17^4 + discriminator.
+constexpr double kMaxKey = kLocalIdCount + kConnectorCount - 1;
+
+bool isWhole(double v) { return v == std::floor(v); }
+}  // namespace
+
+void GaitTable::set(Key key, OscillatorParams params) { rows_[key] = params; }
+
+std::optional<OscillatorParams> GaitTable::find(Key key) const {
+  const auto it = rows_.find(key);
+  if (it == rows_.end()) return std::nullopt;
+  return it->second;
+}
+
+void FrequencyTable::set(int configurationId, double frequencyHz) { rows_[configurationId] = frequencyHz; }
+
+std::optional<double> FrequencyTable::find(int configurationId) const {
+  const auto it = rows_.find(configurationId);
+  if (it == rows_.end()) return std::nullopt;
+  return it->second;
+}
+
+GaitTable parseGaitTable(const std::string& text, const std::string& fileName, Diagnostics* notes) {
+  GaitTable table;
+  std::map<GaitTable::Key, int> firstLine;
+  for (const auto& row : parseTextMatrix(text, fileName, 4, kGaitColumns)) {
+    const double id = row.values[0];
+    if (!isWhole(id) || id < 0 || id > kMaxKey)
+      throw Error({fileName, row.line}, "ID " + formatNumber(id) + " is not a local ID or leg key (a whole number in 0.." +
+                                            formatNumber(kMaxKey) + ")");
+    const auto key = static_cast<GaitTable::Key>(id);
+    if (const auto it = firstLine.find(key); it != firstLine.end())
+      throw Error({fileName, row.line}, "duplicate ID " + std::to_string(key) + " (first at line " +
+                                            std::to_string(it->second) + ")");
+    firstLine[key] = row.line;
+    const OscillatorParams params{row.values[1], row.values[2], row.values[3]};
+    if (params.amplitude < 0)
+      throw Error({fileName, row.line}, "amplitude " + formatNumber(params.amplitude) + " of ID " +
+                                            std::to_string(key) + " is negative");
+    if (!params.withinJointRange() && notes)
+      notes->push_back({Diagnostic::Severity::Warning,
+                        {fileName, row.line},
+                        "ID " + std::to_string(key) + ": |O| + A = " +
+                            formatNumber(std::abs(params.offset) + params.amplitude) +
+                            " exceeds 90; the joint will be clamped to +-90 degrees"});
+    table.set(key, params);
+  }
+  return table;
+}
+
+GaitTable readGaitTable(const std::filesystem::path& file, Diagnostics* notes) {
+  return parseGaitTable(readTextFile(file), file.string(), notes);
+}
+
+FrequencyTable parseFrequencyTable(const std::string& text, const std::string& fileName) {
+  FrequencyTable table;
+  std::map<int, int> firstLine;
+  for (const auto& row : parseTextMatrix(text, fileName, 2, kFrequencyColumns)) {
+    const double id = row.values[0];
+    if (!isWhole(id) || id < 0 || id > 1000000)
+      throw Error({fileName, row.line}, "configuration ID " + formatNumber(id) + " is not a whole number >= 0");
+    const int config = static_cast<int>(id);
+    if (const auto it = firstLine.find(config); it != firstLine.end())
+      throw Error({fileName, row.line}, "duplicate configuration ID " + std::to_string(config) +
+                                            " (first at line " + std::to_string(it->second) + ")");
+    firstLine[config] = row.line;
+    if (row.values[1] < 0)
+      throw Error({fileName, row.line}, "frequency " + formatNumber(row.values[1]) + " Hz is negative");
+    table.set(config, row.values[1]);
+  }
+  return table;
+}
+
+FrequencyTable readFrequencyTable(const std::filesystem::path& file) {
+  return parseFrequencyTable(readTextFile(file), file.string());
+}
+
+std::string formatGaitTable(const GaitTable& table, const std::string& name) {
+  std::vector<std::vector<double>> rows;
+  for (const auto& [key, p] : table.rows())
+    rows.push_back({static_cast<double>(key), p.amplitude, p.offset, p.phase});
+  return formatTextMatrix(name, rows, 4, kGaitColumns);
+}
+
+std::string formatFrequencyTable(const FrequencyTable& table, const std::string& name) {
+  std::vector<std::vector<double>> rows;
+  for (const auto& [config, f] : table.rows()) rows.push_back({static_cast<double>(config), f});
+  return formatTextMatrix(name, rows, 2, kFrequencyColumns);
+}
+
+void writeGaitTable(const GaitTable& table, const std::filesystem::path& file) {
+  writeFileAtomically(file, formatGaitTable(table, file.stem().string()));
+}
+
+void writeFrequencyTable(const FrequencyTable& table, const std::filesystem::path& file) {
+  writeFileAtomically(file, formatFrequencyTable(table, file.stem().string()));
+}
+
+std::filesystem::path gaitTablePath(const std::filesystem::path& folder, int configurationId) {
+  return folder / ("T" + std::to_string(configurationId) + ".txt");
+}
+
+std::filesystem::path frequencyTablePath(const std::filesystem::path& folder) { return folder / "frequencies.txt"; }
+
+}  // namespace hormodular

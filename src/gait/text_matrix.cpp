@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "gait/text_matrix.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+#include "hormodular/error.hpp"
+#include "hormodular/files.hpp"
+
+namespace hormodular {
+
+std::vector<TextMatrixRow> parseTextMatrix(const std::string& text, const std::string& fileName,
+                                           size_t columns, const std::string& columnNames) {
+  std::vector<TextMatrixRow> rows;
+  std::istringstream in(text);
+  std::string line;
+  int lineNumber = 0;
+  long declaredRows = -1;
+  int declaredRowsLine = 0;
+  while (std::getline(in, line)) {
+    ++lineNumber;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const size_t first = line.find_first_not_of(" \t");
+    if (first == std::string::npos) continue;
+    if (line[first] == '#' || line[first] == '%') {
+      std::istringstream header(line.substr(first + 1));
+      std::string key;
+      long value = 0;
+      if (header >> key && (header >> value)) {
+        if (key == "columns:" && value != static_cast<long>(columns))
+          throw Error({fileName, lineNumber}, "the header declares " + std::to_string(value) +
+                                                  " columns; this table has " + std::to_string(columns) +
+                                                  " (" + columnNames + ")");
+        if (key == "rows:") {
+          declaredRows = value;
+          declaredRowsLine = lineNumber;
+        }
+      }
+      continue;
+    }
+    TextMatrixRow row;
+    row.line = lineNumber;
+    std::istringstream fields(line);
+    std::string token;
+    while (fields >> token) {
+      char* end = nullptr;
+      const double value = std::strtod(token.c_str(), &end);
+      if (end != token.c_str() + token.size() || !std::isfinite(value))
+        throw Error({fileName, lineNumber}, "\"" + token + "\" is not a number (column " +
+                                                std::to_string(row.values.size() + 1) + ")");
+      row.values.push_back(value);
+    }
+    if (row.values.size() != columns)
+      throw Error({fileName, lineNumber}, "expected " + std::to_string(columns) + " columns (" + columnNames +
+                                              "), found " + std::to_string(row.values.size()));
+    rows.push_back(std::move(row));
+  }
+  if (declaredRows >= 0 && declaredRows != static_cast<long>(rows.size()))
+    throw Error({fileName, declaredRowsLine}, "the header declares " + std::to_string(declaredRows) +
+                                                  " rows but the table has " + std::to_string(rows.size()));
+  return rows;
+}
+
+std::string formatTextMatrix(const std::string& name, const std::vector<std::vector<double>>& rows,
+                             size_t columns, const std::string& columnNames) {
+  std::ostringstream out;
+  out << "# Created by hormodular. Columns: " << columnNames << "\n"
+      << "# name: " << name << "\n# type: matrix\n# rows: " << rows.size() << "\n# columns: " << columns << "\n";
+  for (const auto& row : rows) {
+    for (double v : row) out << ' ' << formatNumber(v);
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace hormodular

@@ -1,0 +1,171 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hormodular/topology/robot_description.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <sstream>
+
+namespace hormodular {
+
+namespace {
+
+std::string moduleConnector(int module, Connector c) {
+  return "module " + std::to_string(module) + "'s " + std::string(hormodular::name(c));
+}
+
+class DisjointSets {
+ public:
+  explicit DisjointSets(size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
+  size_t find(size_t x) {
+    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
+    return x;
+  }
+  bool unite(size_t a, size_t b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return false;
+    parent_[b] = a;
+    return true;
+  }
+
+ private:
+  std::vector<size_t> parent_;
+};
+
+}  // namespace
+
+int ModuleDescription::usedConnectors() const {
+  return static_cast<int>(std::count_if(connections.begin(), connections.end(),
+                                        [](const auto& c) { return c.has_value(); }));
+}
+
+RobotPtr RobotDescription::validate(const RobotDraft& draft) {
+  const std::string& file = draft.sourceFile;
+  auto fail = [&](int line, const std::string& message) -> Error {
+    return Error(SourceLocation{file, line}, message);
+  };
+
+  if (draft.modules.empty()) throw fail(draft.line, "the robot has no <Module>");
+  const int n = static_cast<int>(draft.modules.size());
+
+  // Joint indices: unique and exactly 0..n-1.
+  std::vector<const RobotDraft::DraftModule*> byIndex(static_cast<size_t>(n), nullptr);
+  for (const auto& m : draft.modules) {
+    if (m.index < 0 || m.index >= n) {
+      std::vector<bool> present(static_cast<size_t>(n), false);
+      for (const auto& other : draft.modules)
+        if (other.index >= 0 && other.index < n) present[static_cast<size_t>(other.index)] = true;
+      const auto missing = std::find(present.begin(), present.end(), false) - present.begin();
+      throw fail(m.line, "joint index " + std::to_string(m.index) + " is out of range: a robot of " +
+                             std::to_string(n) + " modules uses joints 0.." + std::to_string(n - 1) +
+                             " (joint " + std::to_string(missing) + " is missing)");
+    }
+    auto& slot = byIndex[static_cast<size_t>(m.index)];
+    if (slot)
+      throw fail(m.line, "duplicate joint index " + std::to_string(m.index) + " (first used at line " +
+                             std::to_string(slot->line) + ")");
+    slot = &m;
+  }
+
+  auto description = std::shared_ptr<RobotDescription>(new RobotDescription());
+  description->name_ = draft.name;
+  description->sourceFile_ = draft.sourceFile;
+  description->gaitTableFolder_ = draft.gaitTableFolder;
+  description->frequencyTable_ = draft.frequencyTable;
+  description->serialPort_ = draft.serialPort;
+  description->modules_.resize(static_cast<size_t>(n));
+
+  // Each connector holds at most one connection, to an existing other module.
+  for (int i = 0; i < n; ++i) {
+    const auto& draftModule = *byIndex[static_cast<size_t>(i)];
+    auto& module = description->modules_[static_cast<size_t>(i)];
+    module.index = i;
+    module.orientation = draftModule.orientation;
+    module.line = draftModule.line;
+    std::array<int, kConnectorCount> firstLine{};
+    for (const auto& c : draftModule.connections) {
+      if (firstLine[code(c.local)])
+        throw fail(c.line, "two modules on one connector: " + moduleConnector(i, c.local) +
+                               " connector is already used at line " +
+                               std::to_string(firstLine[code(c.local)]));
+      firstLine[code(c.local)] = c.line;
+      if (c.module < 0 || c.module >= n)
+        throw fail(c.line, moduleConnector(i, c.local) + " connector is connected to module " +
+                               std::to_string(c.module) + ", which does not exist (modules are 0.." +
+                               std::to_string(n - 1) + ")");
+      if (c.module == i) throw fail(c.line, moduleConnector(i, c.local) + " connector is connected to its own module");
+      if (c.declaredRotation && (*c.declaredRotation < 0 || *c.declaredRotation >= kRotationCount))
+        throw fail(c.line, "orientation=\"" + std::to_string(*c.declaredRotation) +
+                               "\" must be 0, 1, 2 or 3 (quarter turns)");
+      module.connections[code(c.local)] = Connection{c.local, c.module, c.remote, 0, c.line};
+    }
+  }
+
+  // Structure first: every connection reciprocated, no loop, one connected tree.
+  DisjointSets components(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    for (const auto& c : byIndex[static_cast<size_t>(i)]->connections) {
+      const auto& back = description->modules_[static_cast<size_t>(c.module)].at(c.remote);
+      const std::string here = moduleConnector(i, c.local);
+      const std::string there = moduleConnector(c.module, c.remote);
+      if (!back)
+        throw fail(c.line, here + " connector is bolted to " + there + " connector, but module " +
+                               std::to_string(c.module) + " does not list that connection (its " +
+                               std::string(hormodular::name(c.remote)) + " connector is free)");
+      if (back->module != i)
+        throw fail(c.line, "two modules on one connector: " + here + " connector and " +
+                               moduleConnector(back->module, back->local) + " connector both claim " +
+                               there + " connector (line " + std::to_string(back->line) + ")");
+      if (back->remote != c.local)
+        throw fail(c.line, here + " connector is bolted to " + there + " connector, but module " +
+                               std::to_string(c.module) + " says its " + std::string(hormodular::name(c.remote)) +
+                               " connector is bolted to module " + std::to_string(i) + "'s " +
+                               std::string(hormodular::name(back->remote)) + " connector (line " +
+                               std::to_string(back->line) + ")");
+      if (i < c.module && !components.unite(static_cast<size_t>(i), static_cast<size_t>(c.module)))
+        throw fail(c.line, "the connection " + here + " -> " + there +
+                               " closes a loop: robots must be trees of modules");
+    }
+  }
+  std::vector<int> unreachable;
+  for (int i = 1; i < n; ++i)
+    if (components.find(static_cast<size_t>(i)) != components.find(0)) unreachable.push_back(i);
+  if (!unreachable.empty()) {
+    std::ostringstream list;
+    for (size_t k = 0; k < unreachable.size(); ++k) list << (k ? ", " : "") << unreachable[k];
+    throw fail(description->modules_[static_cast<size_t>(unreachable.front())].line,
+               "the robot is not connected: module(s) " + list.str() + " cannot be reached from module 0");
+  }
+
+  // Geometry: the orientations must allow the declared faces to be bolted, with the declared rotation.
+  for (int i = 0; i < n; ++i) {
+    auto& module = description->modules_[static_cast<size_t>(i)];
+    for (const auto& c : byIndex[static_cast<size_t>(i)]->connections) {
+      const auto& remote = description->modules_[static_cast<size_t>(c.module)];
+      const std::string here = moduleConnector(i, c.local);
+      const std::string there = moduleConnector(c.module, c.remote);
+      const auto rotation = relativeRotation(c.local, module.orientation, remote.orientation);
+      const Rotation relative = module.orientation.rotation().transposed() * remote.orientation.rotation();
+      if (!rotation || relative != matingRotation(c.local, c.remote, *rotation))
+        throw fail(c.line, "orientations contradict the connection: module " + std::to_string(i) + " (" +
+                               module.orientation.toString() + ") and module " + std::to_string(c.module) +
+                               " (" + remote.orientation.toString() + ") cannot have " + here +
+                               " and " + there + " faces bolted together");
+      if (c.declaredRotation && *c.declaredRotation != *rotation)
+        throw fail(c.line, "orientation=\"" + std::to_string(*c.declaredRotation) + "\" on " + here +
+                               " connector contradicts the module orientations, which give rotation " +
+                               std::to_string(*rotation));
+      module.connections[code(c.local)]->rotation = *rotation;
+    }
+  }
+
+  for (auto& module : description->modules_) {
+    ConnectorLinks links;
+    for (const auto& c : module.connections)
+      if (c) links[code(c->local)] = ConnectorLink{c->remote, c->rotation};
+    module.localId = LocalId::fromLinks(links);
+  }
+  return description;
+}
+
+}  // namespace hormodular

@@ -1,0 +1,205 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The XML reader for robot files (SPEC §3.1). It only turns text into a RobotDraft, with line
+// numbers; RobotDescription::validate() decides whether the robot makes sense.
+#include <tinyxml2.h>
+
+#include <cctype>
+#include <cmath>
+#include <string_view>
+
+#include "hormodular/files.hpp"
+#include "hormodular/topology/robot_description.hpp"
+
+namespace hormodular {
+
+namespace {
+
+bool sameName(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i])))
+      return false;
+  return true;
+}
+
+std::string trimmed(const char* text) {
+  std::string s = text ? text : "";
+  size_t b = 0, e = s.size();
+  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
+  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
+  return s.substr(b, e - b);
+}
+
+std::string describeXmlError(const tinyxml2::XMLDocument& doc) {
+  std::string detail = doc.ErrorStr();
+  // tinyxml2 writes "Error=... ErrorID=... Line number=N: <detail>"; keep the detail.
+  if (const size_t colon = detail.find(": "); colon != std::string::npos) detail = detail.substr(colon + 2);
+  switch (doc.ErrorID()) {
+    case tinyxml2::XML_ERROR_MISMATCHED_ELEMENT: return "element not closed, or closed by the wrong end tag (" + detail + ")";
+    case tinyxml2::XML_ERROR_PARSING_ELEMENT: return "cannot parse an element (" + detail + ")";
+    case tinyxml2::XML_ERROR_PARSING_ATTRIBUTE: return "cannot parse an attribute (" + detail + ")";
+    case tinyxml2::XML_ERROR_EMPTY_DOCUMENT: return "the file is empty";
+    default: return std::string(doc.ErrorName()) + " (" + detail + ")";
+  }
+}
+
+class Reader {
+ public:
+  Reader(std::string file, std::filesystem::path baseDir) : file_(std::move(file)), baseDir_(std::move(baseDir)) {}
+
+  LoadedRobot read(const std::string& xml) {
+    tinyxml2::XMLDocument doc;
+    if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS)
+      throw Error({file_, doc.ErrorLineNum()}, "malformed XML: " + describeXmlError(doc));
+    const tinyxml2::XMLElement* root = doc.RootElement();
+    if (!root || !sameName(root->Name(), "ModularRobot"))
+      throw Error({file_, root ? root->GetLineNum() : 1}, "the root element must be <ModularRobot>");
+
+    RobotDraft draft;
+    draft.sourceFile = file_;
+    draft.line = root->GetLineNum();
+    draft.name = root->Attribute("name") ? root->Attribute("name") : "";
+    if (draft.name.empty()) note(root, "<ModularRobot> has no name attribute");
+
+    for (const auto* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) {
+      const std::string tag = e->Name();
+      if (sameName(tag, "Module")) {
+        draft.modules.push_back(readModule(e));
+      } else if (sameName(tag, "gaitTableFolder")) {
+        draft.gaitTableFolder = path(e);
+      } else if (sameName(tag, "frequencyTable")) {
+        draft.frequencyTable = path(e);
+      } else if (sameName(tag, "serialPort")) {
+        draft.serialPort = text(e);
+      } else if (sameName(tag, "simulationFile")) {
+        note(e, "ignoring <simulationFile> (the seed's OpenRAVE model): the MuJoCo model is generated from the modules");
+      } else if (sameName(tag, "IDs")) {
+        note(e, "ignoring <IDs>: local IDs are computed from the connections");
+      } else {
+        note(e, "ignoring unknown element <" + tag + ">");
+      }
+    }
+    LoadedRobot loaded;
+    loaded.robot = RobotDescription::validate(draft);
+    loaded.notes = std::move(notes_);
+    return loaded;
+  }
+
+ private:
+  Error error(const tinyxml2::XMLElement* e, const std::string& message) const {
+    return Error({file_, e->GetLineNum()}, message);
+  }
+  void note(const tinyxml2::XMLElement* e, const std::string& message) {
+    notes_.push_back({Diagnostic::Severity::Note, {file_, e->GetLineNum()}, message});
+  }
+
+  std::string text(const tinyxml2::XMLElement* e) const {
+    std::string value = trimmed(e->GetText());
+    if (value.empty()) throw error(e, "<" + std::string(e->Name()) + "> is empty");
+    return value;
+  }
+
+  std::filesystem::path path(const tinyxml2::XMLElement* e) const {
+    std::filesystem::path p = text(e);
+    return p.is_absolute() ? p : (baseDir_ / p).lexically_normal();
+  }
+
+  static const tinyxml2::XMLElement* child(const tinyxml2::XMLElement* parent, std::string_view tag) {
+    for (const auto* e = parent->FirstChildElement(); e; e = e->NextSiblingElement())
+      if (sameName(e->Name(), tag)) return e;
+    return nullptr;
+  }
+
+  int integer(const tinyxml2::XMLElement* where, const std::string& value, const std::string& what) const {
+    size_t used = 0;
+    long long parsed = 0;
+    try {
+      parsed = std::stoll(value, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (value.empty() || used != value.size() || parsed < -1000000 || parsed > 1000000)
+      throw error(where, what + " \"" + value + "\" is not a whole number");
+    return static_cast<int>(parsed);
+  }
+
+  int rightAngle(const tinyxml2::XMLElement* parent, std::string_view tag) const {
+    const auto* e = child(parent, tag);
+    if (!e) throw error(parent, "<Orientation> has no <" + std::string(tag) + ">");
+    const std::string value = text(e);
+    char* end = nullptr;
+    const double degrees = std::strtod(value.c_str(), &end);
+    if (end != value.c_str() + value.size() || !std::isfinite(degrees))
+      throw error(e, "<" + std::string(tag) + "> \"" + value + "\" is not a number");
+    const double quarter = degrees / 90.0;
+    if (quarter != std::round(quarter) || std::abs(quarter) > 1000)
+      throw error(e, "<" + std::string(tag) + "> " + value + " is not a multiple of 90 degrees");
+    return static_cast<int>(std::lround(quarter)) * 90;
+  }
+
+  RobotDraft::DraftModule readModule(const tinyxml2::XMLElement* m) {
+    RobotDraft::DraftModule module;
+    module.line = m->GetLineNum();
+    const auto* joint = child(m, "Joint");
+    if (!joint) throw error(m, "<Module> has no <Joint> index");
+    module.index = integer(joint, text(joint), "<Joint>");
+
+    const auto* orientation = child(m, "Orientation");
+    if (!orientation) throw error(m, "module " + std::to_string(module.index) + " has no <Orientation>");
+    module.orientation = Orientation{rightAngle(orientation, "Roll"), rightAngle(orientation, "Pitch"),
+                                     rightAngle(orientation, "Yaw")};
+
+    for (const auto* e = m->FirstChildElement(); e; e = e->NextSiblingElement()) {
+      const std::string tag = e->Name();
+      if (sameName(tag, "Joint") || sameName(tag, "Orientation")) continue;
+      if (sameName(tag, "Connections")) {
+        for (const auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement())
+          module.connections.push_back(readConnection(c));
+      } else {
+        note(e, "ignoring unknown element <" + tag + "> in module " + std::to_string(module.index));
+      }
+    }
+    return module;
+  }
+
+  RobotDraft::DraftConnection readConnection(const tinyxml2::XMLElement* c) const {
+    RobotDraft::DraftConnection connection;
+    connection.line = c->GetLineNum();
+    const auto local = parseConnector(c->Name());
+    if (!local)
+      throw error(c, "<" + std::string(c->Name()) + "> is not a connector (use front, right, back or left)");
+    connection.local = *local;
+    const char* to = c->Attribute("connectedTo");
+    if (!to) throw error(c, "<" + std::string(c->Name()) + "> has no connectedTo attribute");
+    connection.module = integer(c, trimmed(to), "connectedTo");
+    const char* remote = c->Attribute("connector");
+    if (!remote) throw error(c, "<" + std::string(c->Name()) + "> has no connector attribute");
+    const std::string remoteText = trimmed(remote);
+    auto remoteConnector = parseConnector(remoteText);
+    if (!remoteConnector && remoteText.size() == 1 && std::isdigit(static_cast<unsigned char>(remoteText[0])))
+      remoteConnector = connectorFromCode(remoteText[0] - '0');  // the seed also wrote codes 0..3
+    if (!remoteConnector)
+      throw error(c, "connector=\"" + remoteText + "\" is not a connector (use front, right, back or left)");
+    connection.remote = *remoteConnector;
+    if (const char* rotation = c->Attribute("orientation"))
+      connection.declaredRotation = integer(c, trimmed(rotation), "orientation");
+    return connection;
+  }
+
+  std::string file_;
+  std::filesystem::path baseDir_;
+  Diagnostics notes_;
+};
+
+}  // namespace
+
+LoadedRobot parseRobotXml(const std::string& xml, const std::string& fileName,
+                          const std::filesystem::path& baseDir) {
+  return Reader(fileName, baseDir).read(xml);
+}
+
+LoadedRobot loadRobotFile(const std::filesystem::path& file) {
+  return parseRobotXml(readTextFile(file), file.string(), file.parent_path());
+}
+
+}  // namespace hormodular

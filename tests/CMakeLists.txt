@@ -1,0 +1,18 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(hormodular_test name)
+  add_executable(${name} ${ARGN})
+  target_compile_options(${name} PRIVATE ${HORMODULAR_WARNINGS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(${name} PRIVATE
+    HORMODULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    HORMODULAR_BINARY="$<TARGET_FILE:hormodular>")
+  target_link_libraries(${name} PRIVATE hormodular_core GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+hormodular_test(topology_tests topology/local_id_test.cpp topology/orientation_test.cpp topology/robot_file_test.cpp)
+hormodular_test(gait_tests gait/oscillator_test.cpp gait/tables_test.cpp)
+hormodular_test(cli_tests cli/cli_test.cpp)
+add_dependencies(cli_tests hormodular)
