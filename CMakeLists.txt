@@ -18,6 +18,7 @@ endif()
 find_package(tinyxml2 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(mujoco 2.2.2 REQUIRED)
 
 # Our own code is warning-free; third-party headers are included as SYSTEM by their imported targets.
 # -Wno-restrict: GCC 12 reports false positives on std::string concatenation at -O3 (GCC bug 105329).
@@ -34,15 +35,23 @@ add_library(hormodular_core STATIC
   src/gait/tables.cpp
   src/gait/text_matrix.cpp
   src/util/files.cpp
+  src/gait/genotype.cpp
+  src/robot/runner.cpp
+  src/sim/settings.cpp
+  src/sim/mjcf.cpp
+  src/sim/mujoco_backend.cpp
 )
 target_include_directories(hormodular_core PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(hormodular_core PRIVATE ${HORMODULAR_WARNINGS})
-target_link_libraries(hormodular_core PRIVATE tinyxml2::tinyxml2)
+target_link_libraries(hormodular_core PRIVATE tinyxml2::tinyxml2 PUBLIC mujoco::mujoco nlohmann_json::nlohmann_json)
 
 add_executable(hormodular
   src/cli/main.cpp
   src/cli/cmd_id.cpp
   src/cli/cmd_inspect.cpp
+  src/cli/cmd_simulate.cpp
+  src/cli/cmd_export_mjcf.cpp
+  src/cli/sim_options.cpp
 )
 target_include_directories(hormodular PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(hormodular PRIVATE ${HORMODULAR_WARNINGS})

@@ -16,3 +16,4 @@ hormodular_test(topology_tests topology/local_id_test.cpp topology/orientation_t
 hormodular_test(gait_tests gait/oscillator_test.cpp gait/tables_test.cpp)
 hormodular_test(cli_tests cli/cli_test.cpp)
 add_dependencies(cli_tests hormodular)
+hormodular_test(sim_tests sim/simulation_test.cpp)

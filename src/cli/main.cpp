@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   hormodular::cli::registerIdCommand(app);
   hormodular::cli::registerInspectCommand(app);
+  hormodular::cli::registerSimulateCommand(app);
+  hormodular::cli::registerExportMjcfCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

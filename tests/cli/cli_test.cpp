@@ -84,3 +84,100 @@ TEST(Cli, HelpAndVersion) {
 }
 
 }  // namespace
+
+namespace {
+
+const std::string kSourceDir = HORMODULAR_SOURCE_DIR;
+
+std::string tempFile(const std::string& name, const std::string& content) {
+  const std::string path = "/tmp/hormodular-cli-" + std::to_string(::getpid()) + "-" + name;
+  FILE* f = std::fopen(path.c_str(), "w");
+  std::fputs(content.c_str(), f);
+  std::fclose(f);
+  return path;
+}
+
+TEST(CliSimulate, SameCommandTwiceGivesBitIdenticalNumbers) {
+  const std::string cmd = "simulate " + kRobots + "multidof-7-tripod.xml --open-loop --params " + kSourceDir +
+                          "/gaits/thesis/multidof-7-tripod.genotype --time 2 --json";
+  const auto a = run(cmd), b = run(cmd);
+  ASSERT_EQ(a.exitCode, 0) << a.out;
+  const auto ja = nlohmann::json::parse(a.out.substr(a.out.find('{')));
+  const auto jb = nlohmann::json::parse(b.out.substr(b.out.find('{')));
+  for (const char* key : {"distance_m", "speed_cm_s", "sim_time_s", "steps", "dt_s"}) {
+    ASSERT_TRUE(ja.contains(key)) << key;
+    EXPECT_EQ(ja[key], jb[key]) << key;
+  }
+  EXPECT_EQ(ja["controller"], "open-loop");
+  EXPECT_EQ(ja["steps"], 1000);
+  EXPECT_TRUE(ja.contains("wall_time_s"));
+  EXPECT_TRUE(ja.contains("cpu_time_s"));
+}
+
+TEST(CliSimulate, TrajectoryHasTimeCentreAndEveryJoint) {
+  const std::string csv = "/tmp/hormodular-cli-" + std::to_string(::getpid()) + "-trajectory.csv";
+  const auto r = run("simulate " + kRobots + "kusanagi-2.xml --open-loop --params " + kSourceDir +
+                     "/gaits/kusanagi-2.genotype --time 1 --trajectory " + csv + " --sample-period 0.1");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  FILE* f = std::fopen(csv.c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  char line[512];
+  ASSERT_NE(std::fgets(line, sizeof line, f), nullptr);
+  EXPECT_STREQ(line, "time_s,x_m,y_m,z_m,joint0_deg,joint1_deg\n");
+  int rows = 0;
+  while (std::fgets(line, sizeof line, f)) ++rows;
+  std::fclose(f);
+  EXPECT_EQ(rows, 11);  // t = 0, 0.1, …, 1.0
+  std::remove(csv.c_str());
+}
+
+TEST(CliSimulate, BadInputIsAClearError) {
+  const std::string robot = kRobots + "kusanagi-2.xml";
+  const auto wrongRows = tempFile("rows.txt", "60 0 0\n1\n");
+  auto r = run("simulate " + robot + " --open-loop --params " + wrongRows);
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find("1 module rows but the robot has 2 modules"), std::string::npos) << r.out;
+
+  const auto negative = tempFile("neg.txt", "60 0 0\n-5 0 0\n1\n");
+  r = run("simulate " + robot + " --open-loop --params " + negative);
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find(negative + ":2: module 1: amplitude -5 is negative"), std::string::npos) << r.out;
+
+  const auto good = kSourceDir + "/gaits/kusanagi-2.genotype";
+  r = run("simulate " + robot + " --open-loop --params " + good + " --time 0");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find("--time must be positive"), std::string::npos) << r.out;
+
+  r = run("simulate " + robot + " --open-loop --params " + good + " --dt 0.5");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find("timestep 0.5 s is out of range"), std::string::npos) << r.out;
+
+  const auto settings = tempFile("settings.json", "{\"frictoin\": 0.5}");
+  r = run("simulate " + robot + " --open-loop --params " + good + " --settings " + settings);
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find("unknown setting \"frictoin\""), std::string::npos) << r.out;
+}
+
+TEST(CliSimulate, SettingsFileAndFlagsChangeThePhysics) {
+  const std::string base = "simulate " + kRobots + "kusanagi-2.xml --open-loop --params " + kSourceDir +
+                           "/gaits/kusanagi-2.genotype --time 2 --json";
+  const auto settings = tempFile("low-friction.json", "{\"friction\": 0.2, \"timestep_s\": 0.001}");
+  const auto a = nlohmann::json::parse(run(base).out);
+  const auto b = nlohmann::json::parse(run(base + " --settings " + settings).out);
+  EXPECT_EQ(b["dt_s"], 0.001);
+  EXPECT_NE(a["distance_m"], b["distance_m"]);
+  const auto c = nlohmann::json::parse(run(base + " --settings " + settings + " --dt 0.0005").out);
+  EXPECT_EQ(c["dt_s"], 0.0005);
+}
+
+TEST(CliExportMjcf, WritesAModelMujocoLoads) {
+  const std::string out = "/tmp/hormodular-cli-" + std::to_string(::getpid()) + "-model.xml";
+  const auto r = run("export-mjcf " + kRobots + "multidof-11-2.xml -o " + out);
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  FILE* f = std::fopen(out.c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  std::fclose(f);
+  std::remove(out.c_str());
+}
+
+}  // namespace

@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// A genotype: the oscillator parameters of every module, by module index, plus the shared
+// frequency (SPEC §7). The file has one "A O Φ" line per module, then one line with f.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "hormodular/error.hpp"
+#include "hormodular/gait/oscillator.hpp"
+
+namespace hormodular {
+
+struct Genotype {
+  std::vector<OscillatorParams> modules;
+  double frequency = 0;  // Hz
+  bool operator==(const Genotype&) const = default;
+};
+
+// Throws Error (file:line) on a malformed genotype or one whose module count differs from
+// `expectedModules` (when >= 0). Rows with |O| + A > 90 add a warning to notes.
+Genotype parseGenotype(const std::string& text, const std::string& fileName, int expectedModules, Diagnostics* notes);
+Genotype readGenotype(const std::filesystem::path& file, int expectedModules, Diagnostics* notes);
+std::string formatGenotype(const Genotype& genotype);
+void writeGenotype(const Genotype& genotype, const std::filesystem::path& file);
+
+}  // namespace hormodular

@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The one interface every robot backend implements: the MuJoCo simulation, the serial link to the
+// real board. Controllers and runners only talk to this.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace hormodular {
+
+struct ModulePose {
+  std::array<double, 3> position{};       // m, world frame (centre of the module's body half frame)
+  std::array<double, 4> quaternion{1, 0, 0, 0};  // w x y z
+};
+
+class RobotBackend {
+ public:
+  virtual ~RobotBackend() = default;
+
+  virtual int jointCount() const = 0;
+  // Joint targets in degrees, one per module index, in [-90, 90].
+  virtual void setJointTargets(std::span<const double> degrees) = 0;
+  // Runs for `seconds` with the current targets.
+  virtual void advance(double seconds) = 0;
+  // Time since start, seconds.
+  virtual double time() const = 0;
+  // Joint angles in degrees: measured in simulation, last commanded on the real robot.
+  virtual std::vector<double> jointAngles() const = 0;
+  // Module poses; empty when the backend cannot know them.
+  virtual std::vector<ModulePose> modulePoses() const = 0;
+  // Horizontal straight-line distance of the robot's centre from where it started, in metres;
+  // nullopt when the backend cannot measure it (the real robot).
+  virtual std::optional<double> distanceTravelled() const = 0;
+  // Why distanceTravelled() is nullopt, for people.
+  virtual std::string distanceUnavailableReason() const { return {}; }
+};
+
+}  // namespace hormodular

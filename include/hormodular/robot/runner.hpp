@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The thesis' control loop (thesis Fig. 3.4) over any robot backend.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "hormodular/gait/genotype.hpp"
+#include "hormodular/robot/backend.hpp"
+
+namespace hormodular {
+
+// What the runner drives: all module controllers of a robot, run phase by phase.
+class RobotController {
+ public:
+  virtual ~RobotController() = default;
+  // Every communication period (step = 0, 1, 2, …): process hormones and set parameters.
+  virtual void communicate(long step) { (void)step; }
+  // Every control period: the joint targets (degrees, by module index) at time t.
+  virtual void jointTargets(double t, std::span<double> degrees) = 0;
+  // After the joints are updated in a communication step: deliver the hormones.
+  virtual void deliver(long step) { (void)step; }
+};
+
+// One sinusoidal oscillator per module with parameters given by module index.
+class OpenLoopController final : public RobotController {
+ public:
+  explicit OpenLoopController(const Genotype& genotype);
+  void jointTargets(double t, std::span<double> degrees) override;
+
+ private:
+  std::vector<SinusoidalOscillator> oscillators_;
+};
+
+struct RunOptions {
+  double duration = 30.0;             // s
+  double controlPeriod = 0.002;       // s, t_step: oscillators update and targets go to the backend
+  double communicationPeriod = 0.1;   // s, t_comm; a whole multiple of controlPeriod
+  double samplePeriod = 0;            // s, > 0: call `sample` this often (and at the start and end)
+  std::function<void(double time, const RobotBackend&)> sample;
+};
+
+struct RunResult {
+  double simulatedTime = 0;
+  long controlSteps = 0;
+  long communicationSteps = 0;
+  std::optional<double> distance;  // m
+  std::optional<double> speed;     // m/s: distance / simulated time (SPEC §6 fitness)
+};
+
+// Throws Error for a duration <= 0 or periods that do not fit together.
+RunResult runController(RobotBackend& robot, RobotController& controller, const RunOptions& options);
+
+}  // namespace hormodular

@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace hormodular {
+
+// Physics and servo settings with documented defaults (README "Simulation settings").
+struct SimulationSettings {
+  double timestep = 0.002;           // s, MuJoCo timestep (chosen from measurements, see README)
+  double friction = 1.0;             // sliding friction coefficient of every contact
+  double torqueLimit = 0.4;          // N·m, servo stall torque (Futaba S3003)
+  double speedLimit = 4.5;           // rad/s, servo top speed
+  double positionGain = 20.0;        // 1/s: commanded speed = gain × angle error, clamped to the top speed
+  double velocityGain = 0.2;         // N·m·s/rad: torque = gain × speed error, clamped to the torque limit
+  double armature = 0.002;           // kg·m², reflected rotor inertia of the servo gearbox
+  double contactTimeConstant = 0.02; // s, MuJoCo solref[0]: contact softness
+  double contactDampingRatio = 1.0;  // MuJoCo solref[1]
+  int solverIterations = 50;         // MuJoCo solver iterations per step
+
+  // Throws Error naming the setting when a value is out of range.
+  void validate() const;
+  bool operator==(const SimulationSettings&) const = default;
+};
+
+// JSON object with any of the keys: timestep_s, friction, torque_limit_nm, speed_limit_rad_s,
+// position_gain, velocity_gain, armature_kg_m2, contact_time_constant_s, contact_damping_ratio,
+// solver_iterations. Missing keys keep the values of `base`; unknown keys are an error.
+SimulationSettings readSettingsFile(const std::filesystem::path& file, SimulationSettings base = {});
+std::string settingsToJson(const SimulationSettings& settings);
+
+}  // namespace hormodular

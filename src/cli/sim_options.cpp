@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "cli/sim_options.hpp"
+
+#include <chrono>
+#include <ctime>
+
+namespace hormodular::cli {
+
+void SimulationCli::addTo(CLI::App* app) {
+  const SimulationSettings d;
+  auto def = [](double v) { return " (default " + CLI::detail::to_string(v) + ")"; };
+  app->add_option("--settings", settingsFile, "JSON file with simulation settings (flags override it)")
+      ->check(CLI::ExistingFile);
+  app->add_option("--dt", timestep, "Physics timestep in seconds" + def(d.timestep));
+  app->add_option("--friction", friction, "Sliding friction coefficient" + def(d.friction));
+  app->add_option("--torque-limit", torqueLimit, "Servo stall torque, N·m" + def(d.torqueLimit));
+  app->add_option("--speed-limit", speedLimit, "Servo top speed, rad/s" + def(d.speedLimit));
+  app->add_option("--position-gain", positionGain, "Servo position gain, 1/s" + def(d.positionGain));
+  app->add_option("--velocity-gain", velocityGain, "Servo velocity gain, N·m·s/rad" + def(d.velocityGain));
+  app->add_option("--armature", armature, "Servo reflected inertia, kg·m²" + def(d.armature));
+  app->add_option("--contact-time-constant", contactTimeConstant,
+                  "Contact softness (MuJoCo solref time constant), s" + def(d.contactTimeConstant));
+  app->add_option("--solver-iterations", solverIterations,
+                  "MuJoCo solver iterations (default " + std::to_string(d.solverIterations) + ")");
+}
+
+SimulationSettings SimulationCli::resolve() const {
+  SimulationSettings s = settingsFile.empty() ? SimulationSettings{} : readSettingsFile(settingsFile);
+  if (timestep) s.timestep = *timestep;
+  if (friction) s.friction = *friction;
+  if (torqueLimit) s.torqueLimit = *torqueLimit;
+  if (speedLimit) s.speedLimit = *speedLimit;
+  if (positionGain) s.positionGain = *positionGain;
+  if (velocityGain) s.velocityGain = *velocityGain;
+  if (armature) s.armature = *armature;
+  if (contactTimeConstant) s.contactTimeConstant = *contactTimeConstant;
+  if (solverIterations) s.solverIterations = *solverIterations;
+  s.validate();
+  return s;
+}
+
+namespace {
+double now(clockid_t clock) {
+  timespec ts{};
+  clock_gettime(clock, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
+
+Stopwatch::Stopwatch() : wallStart_(now(CLOCK_MONOTONIC)), cpuStart_(now(CLOCK_PROCESS_CPUTIME_ID)) {}
+double Stopwatch::wallSeconds() const { return now(CLOCK_MONOTONIC) - wallStart_; }
+double Stopwatch::cpuSeconds() const { return now(CLOCK_PROCESS_CPUTIME_ID) - cpuStart_; }
+
+}  // namespace hormodular::cli

@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hormodular/gait/genotype.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "hormodular/files.hpp"
+
+namespace hormodular {
+
+Genotype parseGenotype(const std::string& text, const std::string& fileName, int expectedModules, Diagnostics* notes) {
+  struct Row {
+    int line;
+    std::vector<double> values;
+  };
+  std::vector<Row> rows;
+  std::istringstream in(text);
+  std::string line;
+  int lineNumber = 0;
+  while (std::getline(in, line)) {
+    ++lineNumber;
+    const size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#' || line[first] == '%') continue;
+    Row row{lineNumber, {}};
+    std::istringstream fields(line);
+    std::string token;
+    while (fields >> token) {
+      char* end = nullptr;
+      const double value = std::strtod(token.c_str(), &end);
+      if (end != token.c_str() + token.size() || !std::isfinite(value))
+        throw Error({fileName, lineNumber}, "\"" + token + "\" is not a number");
+      row.values.push_back(value);
+    }
+    rows.push_back(std::move(row));
+  }
+  if (rows.empty()) throw Error({fileName, 0}, "the genotype is empty (expected one \"A O Phi\" line per module, then f)");
+  Genotype genotype;
+  const Row& last = rows.back();
+  if (last.values.size() != 1)
+    throw Error({fileName, last.line}, "the last line must hold the frequency f alone, found " +
+                                           std::to_string(last.values.size()) + " numbers");
+  genotype.frequency = last.values[0];
+  if (genotype.frequency < 0)
+    throw Error({fileName, last.line}, "frequency " + formatNumber(genotype.frequency) + " Hz is negative");
+  for (size_t i = 0; i + 1 < rows.size(); ++i) {
+    const Row& row = rows[i];
+    if (row.values.size() != 3)
+      throw Error({fileName, row.line}, "module " + std::to_string(i) + ": expected 3 numbers (A O Phi), found " +
+                                            std::to_string(row.values.size()));
+    const OscillatorParams p{row.values[0], row.values[1], row.values[2]};
+    if (p.amplitude < 0)
+      throw Error({fileName, row.line}, "module " + std::to_string(i) + ": amplitude " + formatNumber(p.amplitude) +
+                                            " is negative");
+    if (!p.withinJointRange() && notes)
+      notes->push_back({Diagnostic::Severity::Warning, {fileName, row.line},
+                        "module " + std::to_string(i) + ": |O| + A exceeds 90; the joint will be clamped to +-90 degrees"});
+    genotype.modules.push_back(p);
+  }
+  if (expectedModules >= 0 && static_cast<int>(genotype.modules.size()) != expectedModules)
+    throw Error({fileName, 0}, "the genotype has " + std::to_string(genotype.modules.size()) +
+                                   " module rows but the robot has " + std::to_string(expectedModules) + " modules");
+  return genotype;
+}
+
+Genotype readGenotype(const std::filesystem::path& file, int expectedModules, Diagnostics* notes) {
+  return parseGenotype(readTextFile(file), file.string(), expectedModules, notes);
+}
+
+std::string formatGenotype(const Genotype& genotype) {
+  std::ostringstream out;
+  out << "# hormodular genotype: one line per module (A O Phi, degrees), then the frequency f (Hz)\n";
+  for (const auto& p : genotype.modules)
+    out << formatNumber(p.amplitude) << ' ' << formatNumber(p.offset) << ' ' << formatNumber(p.phase) << "\n";
+  out << formatNumber(genotype.frequency) << "\n";
+  return out.str();
+}
+
+void writeGenotype(const Genotype& genotype, const std::filesystem::path& file) {
+  writeFileAtomically(file, formatGenotype(genotype));
+}
+
+}  // namespace hormodular

@@ -1,0 +1,189 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hormodular/sim/mujoco_backend.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <mutex>
+#include <numbers>
+
+#include "hormodular/sim/mjcf.hpp"
+
+namespace hormodular {
+
+namespace {
+
+thread_local std::string lastMujocoWarning;
+
+[[noreturn]] void onMujocoError(const char* message) { throw Error(std::string("MuJoCo: ") + message); }
+void onMujocoWarning(const char* message) { lastMujocoWarning = message; }
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+struct VfsDeleter {
+  void operator()(mjVFS* vfs) const {
+    mj_deleteVFS(vfs);
+    delete vfs;
+  }
+};
+
+}  // namespace
+
+mjModel* compileMjcf(const std::string& mjcf, const std::string& robotFile) {
+  installMujocoHandlers();
+  std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
+  mj_defaultVFS(vfs.get());
+  const char* name = "hormodular-robot.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(mjcf.size())) != 0)
+    throw Error("MuJoCo: cannot hold the generated model in memory");
+  const int slot = mj_findFileVFS(vfs.get(), name);
+  std::memcpy(vfs->filedata[slot], mjcf.data(), mjcf.size());
+  char error[1024] = "";
+  mjModel* model = mj_loadXML(name, vfs.get(), error, sizeof error);
+  if (!model) throw Error({robotFile, 0}, std::string("MuJoCo rejected the generated model: ") + error);
+  return model;
+}
+
+void installMujocoHandlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mju_user_error = onMujocoError;
+    mju_user_warning = onMujocoWarning;
+  });
+}
+
+std::shared_ptr<const MujocoModel> MujocoModel::build(RobotPtr robot, const SimulationSettings& settings) {
+  installMujocoHandlers();
+  auto built = std::shared_ptr<MujocoModel>(new MujocoModel());
+  built->robot_ = std::move(robot);
+  built->settings_ = settings;
+  built->mjcf_ = generateMjcf(*built->robot_, settings);
+  built->model_ = compileMjcf(built->mjcf_, built->robot_->sourceFile());
+  const mjModel* m = built->model_;
+  for (const auto& module : built->robot_->modules()) {
+    const int joint = mj_name2id(m, mjOBJ_JOINT, jointName(module.index).c_str());
+    const int actuator = mj_name2id(m, mjOBJ_ACTUATOR, ("servo" + std::to_string(module.index)).c_str());
+    const int body = mj_name2id(m, mjOBJ_BODY, moduleBodyName(module.index).c_str());
+    if (joint < 0 || actuator < 0 || body < 0) throw Error("generated model lacks module " + std::to_string(module.index));
+    built->joints_.push_back({m->jnt_qposadr[joint], m->jnt_dofadr[joint], actuator});
+    built->moduleBodies_.push_back(body);
+  }
+  built->rootBody_ = built->moduleBodies_.at(0);
+  return built;
+}
+
+MujocoModel::~MujocoModel() {
+  if (model_) mj_deleteModel(model_);
+}
+
+MujocoSimulation::MujocoSimulation(MujocoModelPtr model) : model_(std::move(model)) {
+  data_ = mj_makeData(model_->model());
+  if (!data_) throw Error("MuJoCo: cannot allocate simulation data");
+  reset();
+}
+
+MujocoSimulation::~MujocoSimulation() {
+  if (data_) mj_deleteData(data_);
+}
+
+void MujocoSimulation::reset() {
+  mj_resetData(model_->model(), data_);
+  mj_forward(model_->model(), data_);
+  targets_.assign(static_cast<size_t>(jointCount()), 0.0);
+  steps_ = 0;
+  const auto c = centre();
+  start_ = c;
+}
+
+int MujocoSimulation::jointCount() const { return static_cast<int>(model_->joints().size()); }
+
+void MujocoSimulation::setJointTargets(std::span<const double> degrees) {
+  if (static_cast<int>(degrees.size()) != jointCount())
+    throw Error("expected " + std::to_string(jointCount()) + " joint targets, got " + std::to_string(degrees.size()));
+  for (size_t i = 0; i < degrees.size(); ++i) targets_[i] = std::clamp(degrees[i], -90.0, 90.0) * kDegToRad;
+}
+
+// The servo: it runs towards the target at up to its top speed and pushes with up to its stall
+// torque. commanded speed = clamp(kp·error, ±v_max); torque = clamp(kv·(commanded − actual), ±τ_max).
+void MujocoSimulation::applyServos() {
+  const SimulationSettings& s = model_->settings();
+  const auto& joints = model_->joints();
+  for (size_t i = 0; i < joints.size(); ++i) {
+    const double error = targets_[i] - data_->qpos[joints[i].qpos];
+    const double speed = std::clamp(s.positionGain * error, -s.speedLimit, s.speedLimit);
+    const double torque = s.velocityGain * (speed - data_->qvel[joints[i].dof]);
+    data_->ctrl[joints[i].actuator] = std::clamp(torque, -s.torqueLimit, s.torqueLimit);
+  }
+}
+
+void MujocoSimulation::step(long steps) {
+  const mjModel* m = model_->model();
+  for (long k = 0; k < steps; ++k) {
+    applyServos();
+    mj_step(m, data_);
+  }
+  steps_ += steps;
+  checkWarnings();
+}
+
+void MujocoSimulation::checkWarnings() {
+  const auto raised = [this](mjtWarning w) { return data_->warning[w].number > 0; };
+  if (raised(mjWARN_BADQACC) || raised(mjWARN_BADQVEL) || raised(mjWARN_BADQPOS))
+    throw Error("the simulation became unstable near t = " + std::to_string(time()) +
+                " s (MuJoCo: " + lastMujocoWarning + "); use a smaller timestep");
+  if (raised(mjWARN_CONTACTFULL) || raised(mjWARN_CNSTRFULL))
+    throw Error("the simulation ran out of contact slots near t = " + std::to_string(time()) +
+                " s (MuJoCo: " + lastMujocoWarning + ")");
+}
+
+void MujocoSimulation::advance(double seconds) {
+  const double steps = std::round(seconds / model_->settings().timestep);
+  if (seconds < 0 || !std::isfinite(steps)) throw Error("cannot advance by " + std::to_string(seconds) + " s");
+  step(static_cast<long>(steps));
+}
+
+double MujocoSimulation::time() const { return static_cast<double>(steps_) * model_->settings().timestep; }
+
+std::vector<double> MujocoSimulation::jointAngles() const {
+  std::vector<double> angles;
+  for (const auto& j : model_->joints()) angles.push_back(data_->qpos[j.qpos] / kDegToRad);
+  return angles;
+}
+
+std::vector<double> MujocoSimulation::jointSpeeds() const {
+  std::vector<double> speeds;
+  for (const auto& j : model_->joints()) speeds.push_back(data_->qvel[j.dof]);
+  return speeds;
+}
+
+std::vector<double> MujocoSimulation::jointTorques() const {
+  std::vector<double> torques;
+  for (const auto& j : model_->joints()) torques.push_back(data_->actuator_force[j.actuator]);
+  return torques;
+}
+
+std::vector<ModulePose> MujocoSimulation::modulePoses() const {
+  std::vector<ModulePose> poses;
+  for (int body : model_->moduleBodies()) {
+    ModulePose pose;
+    for (int k = 0; k < 3; ++k) pose.position[static_cast<size_t>(k)] = data_->xpos[3 * body + k];
+    for (int k = 0; k < 4; ++k) pose.quaternion[static_cast<size_t>(k)] = data_->xquat[4 * body + k];
+    poses.push_back(pose);
+  }
+  return poses;
+}
+
+std::array<double, 3> MujocoSimulation::centre() const {
+  const int root = model_->rootBody();
+  return {data_->subtree_com[3 * root], data_->subtree_com[3 * root + 1], data_->subtree_com[3 * root + 2]};
+}
+
+std::optional<double> MujocoSimulation::distanceTravelled() const {
+  const auto c = centre();
+  return std::hypot(c[0] - start_[0], c[1] - start_[1]);
+}
+
+}  // namespace hormodular

@@ -1,0 +1,105 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hormodular/sim/settings.hpp"
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "hormodular/error.hpp"
+#include "hormodular/files.hpp"
+
+namespace hormodular {
+
+namespace {
+
+struct Field {
+  const char* key;
+  std::function<double&(SimulationSettings&)> number;
+};
+
+const std::vector<Field>& fields() {
+  static const std::vector<Field> list = {
+      {"timestep_s", [](SimulationSettings& s) -> double& { return s.timestep; }},
+      {"friction", [](SimulationSettings& s) -> double& { return s.friction; }},
+      {"torque_limit_nm", [](SimulationSettings& s) -> double& { return s.torqueLimit; }},
+      {"speed_limit_rad_s", [](SimulationSettings& s) -> double& { return s.speedLimit; }},
+      {"position_gain", [](SimulationSettings& s) -> double& { return s.positionGain; }},
+      {"velocity_gain", [](SimulationSettings& s) -> double& { return s.velocityGain; }},
+      {"armature_kg_m2", [](SimulationSettings& s) -> double& { return s.armature; }},
+      {"contact_time_constant_s", [](SimulationSettings& s) -> double& { return s.contactTimeConstant; }},
+      {"contact_damping_ratio", [](SimulationSettings& s) -> double& { return s.contactDampingRatio; }},
+  };
+  return list;
+}
+
+void requireRange(const char* what, double value, double low, double high, const char* unit) {
+  if (!std::isfinite(value) || value < low || value > high)
+    throw Error(std::string(what) + " " + formatNumber(value) + unit + " is out of range [" + formatNumber(low) +
+                ", " + formatNumber(high) + "]" + unit);
+}
+
+}  // namespace
+
+void SimulationSettings::validate() const {
+  requireRange("timestep", timestep, 1e-5, 0.01, " s");
+  requireRange("friction", friction, 0.0, 10.0, "");
+  requireRange("torque limit", torqueLimit, 1e-3, 100.0, " N·m");
+  requireRange("speed limit", speedLimit, 1e-2, 100.0, " rad/s");
+  requireRange("servo position gain", positionGain, 1e-2, 1e4, " 1/s");
+  requireRange("servo velocity gain", velocityGain, 1e-4, 100.0, " N·m·s/rad");
+  requireRange("armature", armature, 0.0, 1.0, " kg·m²");
+  requireRange("contact time constant", contactTimeConstant, 1e-4, 1.0, " s");
+  requireRange("contact damping ratio", contactDampingRatio, 0.01, 100.0, "");
+  if (contactTimeConstant < 2 * timestep)
+    throw Error("contact time constant " + formatNumber(contactTimeConstant) + " s must be at least twice the timestep (" +
+                formatNumber(timestep) + " s), or contacts become unstable");
+  if (solverIterations < 1 || solverIterations > 10000)
+    throw Error("solver iterations " + std::to_string(solverIterations) + " is out of range [1, 10000]");
+}
+
+SimulationSettings readSettingsFile(const std::filesystem::path& file, SimulationSettings base) {
+  const std::string text = readTextFile(file);
+  nlohmann::json json;
+  try {
+    json = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error({file.string(), 0}, std::string("not valid JSON: ") + e.what());
+  }
+  if (!json.is_object()) throw Error({file.string(), 0}, "a settings file holds one JSON object");
+  for (const auto& [key, value] : json.items()) {
+    if (key == "solver_iterations") {
+      if (!value.is_number_integer()) throw Error({file.string(), 0}, "\"solver_iterations\" must be a whole number");
+      base.solverIterations = value.get<int>();
+      continue;
+    }
+    bool known = false;
+    for (const auto& f : fields()) {
+      if (key != f.key) continue;
+      if (!value.is_number()) throw Error({file.string(), 0}, "\"" + key + "\" must be a number");
+      f.number(base) = value.get<double>();
+      known = true;
+    }
+    if (!known) {
+      std::string list;
+      for (const auto& f : fields()) list += std::string(list.empty() ? "" : ", ") + f.key;
+      throw Error({file.string(), 0}, "unknown setting \"" + key + "\" (known: " + list + ", solver_iterations)");
+    }
+  }
+  try {
+    base.validate();
+  } catch (const Error& e) {
+    throw Error({file.string(), 0}, e.message());
+  }
+  return base;
+}
+
+std::string settingsToJson(const SimulationSettings& settings) {
+  nlohmann::ordered_json json;
+  SimulationSettings copy = settings;
+  for (const auto& f : fields()) json[f.key] = f.number(copy);
+  json["solver_iterations"] = settings.solverIterations;
+  return json.dump(2) + "\n";
+}
+
+}  // namespace hormodular

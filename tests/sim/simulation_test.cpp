@@ -1,0 +1,194 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "hormodular/robot/runner.hpp"
+#include "hormodular/sim/mjcf.hpp"
+#include "hormodular/sim/mujoco_backend.hpp"
+
+namespace hormodular {
+namespace {
+
+const std::filesystem::path kSource = HORMODULAR_SOURCE_DIR;
+const char* kRobots[] = {"kusanagi-2.xml", "multidof-7-tripod.xml", "multidof-9-quad.xml", "multidof-11-2.xml"};
+
+RobotPtr robot(const std::string& file) { return loadRobotFile(kSource / "robots" / file).robot; }
+
+Genotype still(int modules) {
+  Genotype g;
+  g.modules.assign(static_cast<size_t>(modules), OscillatorParams{0, 0, 0});
+  g.frequency = 1.0;
+  return g;
+}
+
+RunResult runOpenLoop(const RobotPtr& r, const Genotype& g, double seconds, const SimulationSettings& s = {}) {
+  MujocoSimulation sim(MujocoModel::build(r, s));
+  OpenLoopController controller(g);
+  RunOptions options;
+  options.duration = seconds;
+  options.controlPeriod = s.timestep;
+  return runController(sim, controller, options);
+}
+
+TEST(Simulation, ThesisTwoModuleTestMovesMoreThanTenCentimetres) {
+  // Kusanagi-2, A = 60°, O = 0°, phases 0° and 120°, T = 1 s, 10 s (the thesis' first test).
+  Genotype g;
+  g.modules = {{60, 0, 0}, {60, 0, 120}};
+  g.frequency = 1.0;
+  const RunResult r = runOpenLoop(robot("kusanagi-2.xml"), g, 10.0);
+  EXPECT_GT(*r.distance, 0.10);
+  EXPECT_NEAR(*r.speed, *r.distance / 10.0, 1e-15);
+}
+
+TEST(Simulation, ServosHoldingZeroStayPut) {
+  for (const char* file : kRobots) {
+    const auto r = robot(file);
+    const RunResult result = runOpenLoop(r, still(r->moduleCount()), 5.0);
+    EXPECT_LT(*result.distance, 0.002) << file;
+  }
+}
+
+TEST(Simulation, IsDeterministic) {
+  const auto r = robot("multidof-9-quad.xml");
+  Diagnostics notes;
+  const Genotype g = readGenotype(kSource / "gaits/thesis/multidof-9-quad.genotype", r->moduleCount(), &notes);
+  const RunResult a = runOpenLoop(r, g, 3.0);
+  const RunResult b = runOpenLoop(r, g, 3.0);
+  EXPECT_EQ(*a.distance, *b.distance);  // bit for bit
+  EXPECT_GT(*a.distance, 0.0);
+}
+
+TEST(Simulation, StartsAtRestOnTheFloorWithoutOverlaps) {
+  for (const char* file : kRobots) {
+    const auto model = MujocoModel::build(robot(file), {});
+    MujocoSimulation sim(model);
+    const mjModel* m = model->model();
+    const mjData* d = sim.data();
+    const int floor = mj_name2id(m, mjOBJ_GEOM, "floor");
+    ASSERT_GT(d->ncon, 0) << file;
+    for (int i = 0; i < d->ncon; ++i) {
+      const auto& c = d->contact[i];
+      EXPECT_TRUE(c.geom1 == floor || c.geom2 == floor)
+          << file << ": modules overlap at the start: " << mj_id2name(m, mjOBJ_GEOM, c.geom1) << " / "
+          << mj_id2name(m, mjOBJ_GEOM, c.geom2);
+      EXPECT_GT(c.dist, -1e-9) << file;
+    }
+  }
+}
+
+TEST(Simulation, ExportedModelLoadsAndModuleOrientationsMatchTheFile) {
+  for (const char* file : kRobots) {
+    const auto r = robot(file);
+    const std::string mjcf = generateMjcf(*r, {});
+    mjModel* m = compileMjcf(mjcf, file);
+    mjData* d = mj_makeData(m);
+    mj_forward(m, d);
+    for (const auto& module : r->modules()) {
+      const int body = mj_name2id(m, mjOBJ_BODY, moduleBodyName(module.index).c_str());
+      ASSERT_GE(body, 0);
+      const Rotation expected = module.orientation.rotation();
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          EXPECT_NEAR(d->xmat[9 * body + 3 * i + j], expected.m[i][j], 1e-9) << file << " module " << module.index;
+    }
+    mj_deleteData(d);
+    mj_deleteModel(m);
+  }
+}
+
+TEST(Simulation, BoltedModulesArePlacedOneModuleApart) {
+  const auto model = MujocoModel::build(robot("kusanagi-2.xml"), {});
+  MujocoSimulation sim(model);
+  const auto poses = sim.modulePoses();
+  ASSERT_EQ(poses.size(), 2u);
+  EXPECT_NEAR(poses[1].position[1] - poses[0].position[1], 0.0826, 1e-12);
+}
+
+TEST(Simulation, ServoSpeedLimitBinds) {
+  SimulationSettings s;
+  const auto model = MujocoModel::build(robot("kusanagi-2.xml"), s);
+  MujocoSimulation sim(model);
+  const std::vector<double> targets = {0.0, 80.0};
+  sim.setJointTargets(targets);
+  double peak = 0;
+  double reached = -1;
+  const long steps = static_cast<long>(1.0 / s.timestep);
+  for (long k = 0; k < steps; ++k) {
+    sim.step(1);
+    peak = std::max(peak, std::abs(sim.jointSpeeds()[1]));
+    if (reached < 0 && sim.jointAngles()[1] > 75.0) reached = sim.time();
+  }
+  EXPECT_LE(peak, s.speedLimit * 1.01);
+  EXPECT_GE(peak, s.speedLimit * 0.9);  // it really runs at its top speed
+  // 75° at 4.5 rad/s cannot take less than 0.29 s.
+  EXPECT_GE(reached, 75.0 * std::numbers::pi / 180.0 / s.speedLimit);
+  EXPECT_NEAR(sim.jointAngles()[1], 80.0, 2.0);
+}
+
+TEST(Simulation, ServoTorqueLimitBinds) {
+  SimulationSettings s;
+  s.torqueLimit = 0.05;  // too weak to lift the other module quickly
+  const auto model = MujocoModel::build(robot("kusanagi-2.xml"), s);
+  MujocoSimulation sim(model);
+  const std::vector<double> targets = {0.0, 60.0};
+  sim.setJointTargets(targets);
+  double peakTorque = 0;
+  for (int k = 0; k < 200; ++k) {
+    sim.step(1);
+    peakTorque = std::max(peakTorque, std::abs(sim.jointTorques()[1]));
+  }
+  EXPECT_DOUBLE_EQ(peakTorque, 0.05);
+}
+
+TEST(Simulation, MujocoRejectionsBecomeOurErrors) {
+  const auto cwd = std::filesystem::current_path();
+  EXPECT_THROW(compileMjcf("<mujoco><worldbody><body><geom type='box'/></body></worldbody></mujoco>", "bad"), Error);
+  try {
+    compileMjcf("<mujoco><worldbody><geom type='nonsense'/></worldbody></mujoco>", "bad.xml");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("MuJoCo rejected"), std::string::npos);
+  }
+  EXPECT_FALSE(std::filesystem::exists(cwd / "MUJOCO_LOG.TXT"));
+}
+
+TEST(Simulation, UnstableSettingsAreAnError) {
+  SimulationSettings s;
+  s.timestep = 0.01;
+  s.contactTimeConstant = 0.02;
+  s.positionGain = 10000;
+  s.velocityGain = 100;
+  s.armature = 0;
+  const auto r = robot("kusanagi-2.xml");
+  Genotype g;
+  g.modules = {{60, 0, 0}, {60, 0, 120}};
+  g.frequency = 1.0;
+  EXPECT_THROW(runOpenLoop(r, g, 2.0, s), Error);
+}
+
+TEST(Settings, RangesAreChecked) {
+  SimulationSettings s;
+  s.timestep = 0.1;
+  EXPECT_THROW(s.validate(), Error);
+  s = {};
+  s.friction = -1;
+  EXPECT_THROW(s.validate(), Error);
+  s = {};
+  s.timestep = 0.004;
+  s.contactTimeConstant = 0.005;
+  EXPECT_THROW(s.validate(), Error);
+  EXPECT_NO_THROW(SimulationSettings{}.validate());
+}
+
+TEST(Runner, RejectsBadTimes) {
+  const auto r = robot("kusanagi-2.xml");
+  EXPECT_THROW(runOpenLoop(r, still(2), 0.0), Error);
+  EXPECT_THROW(runOpenLoop(r, still(2), -1.0), Error);
+}
+
+}  // namespace
+}  // namespace hormodular
