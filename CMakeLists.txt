@@ -63,3 +63,7 @@ if(HORMODULAR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+if(HORMODULAR_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -89,6 +89,7 @@ void simulate(const SimulateArgs& args) {
     j["wall_time_s"] = wall;
     j["cpu_time_s"] = cpu;
     j["sim_seconds_per_cpu_second"] = cpu > 0 ? result.simulatedTime / cpu : 0.0;
+    j["peak_memory_mib"] = peakMemoryMiB();
     std::cout << j.dump(2) << "\n";
     return;
   }

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <ctime>
+#include <fstream>
 
 namespace hormodular::cli {
 
@@ -50,5 +51,19 @@ double now(clockid_t clock) {
 Stopwatch::Stopwatch() : wallStart_(now(CLOCK_MONOTONIC)), cpuStart_(now(CLOCK_PROCESS_CPUTIME_ID)) {}
 double Stopwatch::wallSeconds() const { return now(CLOCK_MONOTONIC) - wallStart_; }
 double Stopwatch::cpuSeconds() const { return now(CLOCK_PROCESS_CPUTIME_ID) - cpuStart_; }
+
+double peakMemoryMiB() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key) {
+    if (key == "VmHWM:") {
+      double kib = 0;
+      status >> kib;
+      return kib / 1024.0;
+    }
+    status.ignore(1 << 12, '\n');
+  }
+  return 0;
+}
 
 }  // namespace hormodular::cli

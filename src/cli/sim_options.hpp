@@ -33,4 +33,7 @@ class Stopwatch {
   double cpuStart_;
 };
 
+// This process's peak resident memory (VmHWM), MiB; 0 when unknown.
+double peakMemoryMiB();
+
 }  // namespace hormodular::cli
