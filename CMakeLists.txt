@@ -40,6 +40,12 @@ add_library(hormodular_core STATIC
   src/sim/settings.cpp
   src/sim/mjcf.cpp
   src/sim/mujoco_backend.cpp
+  src/hormones/hormone.cpp
+  src/hormones/protocol.cpp
+  src/hormones/gait_library.cpp
+  src/hormones/module_controller.cpp
+  src/hormones/hormone_controller.cpp
+  src/hormones/keyed_gait.cpp
 )
 target_include_directories(hormodular_core PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(hormodular_core PRIVATE ${HORMODULAR_WARNINGS})
@@ -51,6 +57,7 @@ add_executable(hormodular
   src/cli/cmd_inspect.cpp
   src/cli/cmd_simulate.cpp
   src/cli/cmd_export_mjcf.cpp
+  src/cli/cmd_genotype_to_table.cpp
   src/cli/sim_options.cpp
 )
 target_include_directories(hormodular PRIVATE ${PROJECT_SOURCE_DIR}/src)

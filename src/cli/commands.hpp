@@ -12,6 +12,7 @@ void registerIdCommand(CLI::App& app);
 void registerInspectCommand(CLI::App& app);
 void registerSimulateCommand(CLI::App& app);
 void registerExportMjcfCommand(CLI::App& app);
+void registerGenotypeToTableCommand(CLI::App& app);
 
 // Notes and warnings go to stderr so that stdout stays machine-readable.
 void printDiagnostics(const Diagnostics& diagnostics);

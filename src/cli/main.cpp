@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   hormodular::cli::registerInspectCommand(app);
   hormodular::cli::registerSimulateCommand(app);
   hormodular::cli::registerExportMjcfCommand(app);
+  hormodular::cli::registerGenotypeToTableCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <filesystem>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -178,6 +179,88 @@ TEST(CliExportMjcf, WritesAModelMujocoLoads) {
   ASSERT_NE(f, nullptr);
   std::fclose(f);
   std::remove(out.c_str());
+}
+
+}  // namespace
+
+namespace {
+
+TEST(CliHormones, TripodDiscoversItselfAndWalks) {
+  const auto r = run("simulate " + kRobots + "multidof-7-tripod.xml --time 2 --json");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+  EXPECT_EQ(j["controller"], "hormones");
+  EXPECT_EQ(j["configuration_id"], 1);
+  EXPECT_EQ(j["discovery_steps"], 4);
+  EXPECT_DOUBLE_EQ(j["discovery_time_s"].get<double>(), 0.5);
+  ASSERT_EQ(j["modules"].size(), 7u);
+  EXPECT_EQ(j["modules"][0]["role"], "head");
+  EXPECT_EQ(j["modules"][0]["local_id"], 31466);
+  EXPECT_EQ(j["modules"][4]["key"], 83523);
+  EXPECT_EQ(j["modules"][4]["discovered_step"], 5);
+  for (const char* key : {"index", "local_id", "role", "key", "discovered_step"})
+    EXPECT_TRUE(j["modules"][6].contains(key)) << key;
+}
+
+TEST(CliHormones, TableAndTrace) {
+  const std::string trace = "/tmp/hormodular-cli-" + std::to_string(::getpid()) + "-trace.csv";
+  const auto r = run("simulate " + kRobots + "multidof-11-2.xml --time 1 --trace-hormones " + trace);
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_NE(r.out.find("discovery    6 communication steps (600 ms)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("shoulder"), std::string::npos);
+  FILE* f = std::fopen(trace.c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  char line[256];
+  ASSERT_NE(std::fgets(line, sizeof line, f), nullptr);
+  EXPECT_STREQ(line, "step,from_module,from_connector,to_module,to_connector,type,payload\n");
+  ASSERT_NE(std::fgets(line, sizeof line, f), nullptr);
+  EXPECT_STREQ(line, "0,0,right,2,back,ping,0 0 180\n");
+  std::string all;
+  while (std::fgets(line, sizeof line, f)) all += line;
+  std::fclose(f);
+  EXPECT_NE(all.find(",head,config=0 discriminator=2"), std::string::npos);
+  std::remove(trace.c_str());
+}
+
+TEST(CliHormones, UnrecognisedConfigurationIsReportedNotACrash) {
+  const auto r = run("simulate " + kRobots + "kusanagi-2.xml --time 1");
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_NE(r.out.find("configuration not recognised: the head (module 0) heard Leg hormones from 1 limb(s)"),
+            std::string::npos)
+      << r.out;
+  const auto j = nlohmann::json::parse(run("simulate " + kRobots + "kusanagi-2.xml --time 1 --json").out);
+  EXPECT_EQ(j["configuration_recognised"], false);
+  EXPECT_EQ(j["head_heard_limbs"], 1);
+  EXPECT_LT(j["distance_m"].get<double>(), 1e-3);
+}
+
+TEST(CliHormones, GaitFolderProblemsAreClearErrors) {
+  const std::string empty = "/tmp/hormodular-cli-" + std::to_string(::getpid()) + "-empty";
+  std::filesystem::create_directories(empty);
+  auto r = run("simulate " + kRobots + "multidof-7-tripod.xml --time 1 --gaits " + empty);
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find("no gait tables here"), std::string::npos) << r.out;
+  // A folder with only the tripod's table cannot drive the quad.
+  const std::string tripodOnly = empty + "/tripod";
+  std::filesystem::create_directories(tripodOnly);
+  std::filesystem::copy_file(kSourceDir + "/gaits/thesis/T1.txt", tripodOnly + "/T1.txt");
+  std::filesystem::copy_file(kSourceDir + "/gaits/thesis/frequencies.txt", tripodOnly + "/frequencies.txt");
+  r = run("simulate " + kRobots + "multidof-9-quad.xml --time 1 --gaits " + tripodOnly);
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find("no gait table for configuration 2 (MultiDof-9-quad): expected T2.txt"), std::string::npos)
+      << r.out;
+  std::filesystem::remove_all(empty);
+}
+
+TEST(CliGenotypeToTable, WritesTablesTheControllerRuns) {
+  const std::string dir = "/tmp/hormodular-cli-" + std::to_string(::getpid()) + "-keyed";
+  auto r = run("genotype-to-table " + kSourceDir + "/gaits/thesis/multidof-9-quad.genotype " + kRobots +
+               "multidof-9-quad.xml -o " + dir);
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  r = run("simulate " + kRobots + "multidof-9-quad.xml --time 1 --gaits " + dir + " --json");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["configuration_id"], 2);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

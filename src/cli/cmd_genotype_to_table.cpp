@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <iostream>
+
+#include "cli/commands.hpp"
+#include "hormodular/hormones/keyed_gait.hpp"
+#include "hormodular/hormones/protocol.hpp"
+
+namespace hormodular::cli {
+
+void registerGenotypeToTableCommand(CLI::App& app) {
+  auto* sub = app.add_subcommand(
+      "genotype-to-table", "Write a genotype as a gait table keyed for the hormone controller (the seed's vectorToTable.m)");
+  struct Args {
+    std::string genotype, robot, output;
+  };
+  auto args = std::make_shared<Args>();
+  sub->add_option("genotype", args->genotype, "Genotype file (one \"A O Phi\" line per module, then f)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("robot", args->robot, "Robot file (XML)")->required();
+  sub->add_option("-o,--output", args->output, "Gait folder to write T<id>.txt and frequencies.txt into")->required();
+  sub->callback([args] {
+    const LoadedRobot loaded = loadRobotFile(args->robot);
+    printDiagnostics(loaded.notes);
+    Diagnostics notes;
+    const Genotype genotype = readGenotype(args->genotype, loaded.robot->moduleCount(), &notes);
+    printDiagnostics(notes);
+    const KeyedGait gait = keyGenotype(loaded.robot, genotype);
+    writeKeyedGait(gait, args->output);
+    std::cout << "wrote " << args->output << "/T" << gait.configurationId << ".txt ("
+              << protocol::configurationName(gait.configurationId) << ", " << gait.table.rows().size()
+              << " keys) and frequencies.txt (f = " << gait.frequency << " Hz)\n";
+  });
+}
+
+}  // namespace hormodular::cli

@@ -1,0 +1,139 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hormodular/hormones/module_controller.hpp"
+
+#include "hormodular/hormones/protocol.hpp"
+
+namespace hormodular {
+
+std::string roleName(ModuleRole role) {
+  switch (role) {
+    case ModuleRole::Unknown: return "unknown";
+    case ModuleRole::Head: return "head";
+    case ModuleRole::Shoulder: return "shoulder";
+    case ModuleRole::Limb: return "limb";
+    case ModuleRole::Leg: return "leg";
+  }
+  return "unknown";
+}
+
+ModuleController::ModuleController(Orientation imu, std::shared_ptr<const GaitLibrary> gaits)
+    : imu_(imu), gaits_(std::move(gaits)) {}
+
+ModuleRole ModuleController::role() const {
+  if (!localId_) return ModuleRole::Unknown;
+  if (head_) return ModuleRole::Head;
+  if (usedCount_ == 1) return ModuleRole::Leg;
+  if (usedCount_ >= 3) return ModuleRole::Shoulder;
+  return ModuleRole::Limb;
+}
+
+void ModuleController::communicate(ModulePorts& ports, long step) {
+  readPings(ports, step);
+  handleLegs(ports);
+  handleHead(ports);
+  sendPings(ports);
+  for (auto& port : ports) port.input.clear();
+  setParameters(step);
+}
+
+// A ping tells which connector it came in on, which connector sent it and the sender's
+// orientation: the connector is used, and the mating rotation follows (SPEC §3.3).
+void ModuleController::readPings(const ModulePorts& ports, long step) {
+  if (step < 1) return;  // the first pings are sent in step 0 and arrive for step 1
+  ConnectorLinks links;
+  usedCount_ = 0;
+  for (Connector c : kAllConnectors) {
+    used_[code(c)] = false;
+    for (const Hormone& h : ports[code(c)].input) {
+      const auto* ping = std::get_if<PingHormone>(&h.payload);
+      if (!ping) continue;
+      const auto rotation = relativeRotation(c, imu_, ping->senderOrientation);
+      if (!rotation) continue;  // no bolted module can send this: not trusted
+      links[code(c)] = ConnectorLink{h.source, *rotation};
+      used_[code(c)] = true;
+    }
+    usedCount_ += used_[code(c)];
+  }
+  localId_ = LocalId::fromLinks(links);
+}
+
+// Legs emit every step; others relay out of the connectors that heard none; the module that hears
+// legs on every used connector is the head and names the configuration from their number.
+void ModuleController::handleLegs(ModulePorts& ports) {
+  if (!localId_) return;
+  std::array<bool, kConnectorCount> heard{};
+  int heardCount = 0;
+  for (Connector c : kAllConnectors) {
+    for (const Hormone& h : ports[code(c)].input)
+      if (std::holds_alternative<LegHormone>(h.payload)) heard[code(c)] = used_[code(c)];
+    heardCount += heard[code(c)];
+  }
+  head_ = usedCount_ >= 1 && heardCount == usedCount_;
+  if (head_) {
+    configuration_ = protocol::configurationForLegCount(heardCount);
+    discriminator_.reset();
+    if (configuration_)
+      unrecognisedLegs_.reset();
+    else
+      unrecognisedLegs_ = heardCount;
+  }
+  if (usedCount_ == 1) {
+    for (Connector c : kAllConnectors)
+      if (used_[code(c)]) ports[code(c)].output.push_back({c, LegHormone{}});
+  } else if (!head_ && heardCount > 0) {
+    for (Connector c : kAllConnectors)
+      if (used_[code(c)] && !heard[code(c)]) ports[code(c)].output.push_back({c, LegHormone{}});
+  }
+}
+
+void ModuleController::handleHead(ModulePorts& ports) {
+  if (!localId_) return;
+  if (head_) {
+    if (!configuration_) return;
+    for (Connector c : kAllConnectors)
+      if (used_[code(c)]) ports[code(c)].output.push_back({c, HeadHormone{*configuration_, code(c)}});
+    return;
+  }
+  for (Connector in : kAllConnectors) {
+    for (const Hormone& h : ports[code(in)].input) {
+      const auto* head = std::get_if<HeadHormone>(&h.payload);
+      if (!head) continue;
+      configuration_ = head->configurationId;
+      discriminator_ = head->discriminator;
+      for (Connector out : kAllConnectors) {
+        if (out == in || !used_[code(out)]) continue;
+        const int discriminator =
+            protocol::shoulderDiscriminator(head->configurationId, *localId_, out).value_or(head->discriminator);
+        ports[code(out)].output.push_back({out, HeadHormone{head->configurationId, discriminator}});
+      }
+      return;  // one Head hormone per step is enough
+    }
+  }
+}
+
+void ModuleController::sendPings(ModulePorts& ports) const {
+  for (Connector c : kAllConnectors) ports[code(c)].output.push_back({c, PingHormone{imu_}});
+}
+
+void ModuleController::setParameters(long step) {
+  if (!localId_ || !configuration_) return;
+  std::optional<GaitTable::Key> key;
+  if (usedCount_ == 1) {
+    if (discriminator_) key = protocol::legKey(*discriminator_);
+  } else {
+    key = localId_->value();
+  }
+  key_ = key;
+  if (!key) return;
+  const auto entry = gaits_ ? gaits_->find(*configuration_, *key) : std::nullopt;
+  if (!entry) return;  // keep the last parameters (or keep still)
+  if (!oscillator_ || oscillator_->params() != entry->params || oscillator_->frequency() != entry->frequency)
+    oscillator_.emplace(entry->params, entry->frequency);
+  if (!discoveredStep_) discoveredStep_ = step;
+}
+
+double ModuleController::jointAngle(double timeSeconds) const {
+  return oscillator_ ? oscillator_->angleAt(timeSeconds) : 0.0;
+}
+
+}  // namespace hormodular
