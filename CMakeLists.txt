@@ -19,6 +19,9 @@ find_package(tinyxml2 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(mujoco 2.2.2 REQUIRED)
+find_package(Pagmo 2.18 REQUIRED)
+find_package(Boost REQUIRED COMPONENTS serialization)
+find_package(MPI COMPONENTS CXX)
 
 # Our own code is warning-free; third-party headers are included as SYSTEM by their imported targets.
 # -Wno-restrict: GCC 12 reports false positives on std::string concatenation at -O3 (GCC bug 105329).
@@ -46,10 +49,19 @@ add_library(hormodular_core STATIC
   src/hormones/module_controller.cpp
   src/hormones/hormone_controller.cpp
   src/hormones/keyed_gait.cpp
+  src/evolve/gait_problem.cpp
+  src/evolve/batch_de.cpp
+  src/evolve/evaluators.cpp
+  src/evolve/evolution.cpp
 )
 target_include_directories(hormodular_core PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(hormodular_core PRIVATE ${HORMODULAR_WARNINGS})
-target_link_libraries(hormodular_core PRIVATE tinyxml2::tinyxml2 PUBLIC mujoco::mujoco nlohmann_json::nlohmann_json)
+target_link_libraries(hormodular_core PRIVATE tinyxml2::tinyxml2
+  PUBLIC mujoco::mujoco nlohmann_json::nlohmann_json Pagmo::pagmo Boost::serialization)
+if(MPI_CXX_FOUND)
+  target_compile_definitions(hormodular_core PUBLIC HORMODULAR_HAVE_MPI)
+  target_link_libraries(hormodular_core PUBLIC MPI::MPI_CXX)
+endif()
 
 add_executable(hormodular
   src/cli/main.cpp
@@ -58,6 +70,7 @@ add_executable(hormodular
   src/cli/cmd_simulate.cpp
   src/cli/cmd_export_mjcf.cpp
   src/cli/cmd_genotype_to_table.cpp
+  src/cli/cmd_evolve.cpp
   src/cli/sim_options.cpp
 )
 target_include_directories(hormodular PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -13,6 +13,7 @@ void registerInspectCommand(CLI::App& app);
 void registerSimulateCommand(CLI::App& app);
 void registerExportMjcfCommand(CLI::App& app);
 void registerGenotypeToTableCommand(CLI::App& app);
+void registerEvolveCommand(CLI::App& app);
 
 // Notes and warnings go to stderr so that stdout stays machine-readable.
 void printDiagnostics(const Diagnostics& diagnostics);

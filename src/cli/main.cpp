@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   hormodular::cli::registerSimulateCommand(app);
   hormodular::cli::registerExportMjcfCommand(app);
   hormodular::cli::registerGenotypeToTableCommand(app);
+  hormodular::cli::registerEvolveCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

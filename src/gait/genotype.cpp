@@ -8,7 +8,8 @@
 
 namespace hormodular {
 
-Genotype parseGenotype(const std::string& text, const std::string& fileName, int expectedModules, Diagnostics* notes) {
+Genotype parseGenotype(const std::string& text, const std::string& fileName, int expectedModules, Diagnostics* notes,
+                       bool checkRanges) {
   struct Row {
     int line;
     std::vector<double> values;
@@ -40,7 +41,7 @@ Genotype parseGenotype(const std::string& text, const std::string& fileName, int
     throw Error({fileName, last.line}, "the last line must hold the frequency f alone, found " +
                                            std::to_string(last.values.size()) + " numbers");
   genotype.frequency = last.values[0];
-  if (genotype.frequency < 0)
+  if (checkRanges && genotype.frequency < 0)
     throw Error({fileName, last.line}, "frequency " + formatNumber(genotype.frequency) + " Hz is negative");
   for (size_t i = 0; i + 1 < rows.size(); ++i) {
     const Row& row = rows[i];
@@ -48,10 +49,10 @@ Genotype parseGenotype(const std::string& text, const std::string& fileName, int
       throw Error({fileName, row.line}, "module " + std::to_string(i) + ": expected 3 numbers (A O Phi), found " +
                                             std::to_string(row.values.size()));
     const OscillatorParams p{row.values[0], row.values[1], row.values[2]};
-    if (p.amplitude < 0)
+    if (checkRanges && p.amplitude < 0)
       throw Error({fileName, row.line}, "module " + std::to_string(i) + ": amplitude " + formatNumber(p.amplitude) +
                                             " is negative");
-    if (!p.withinJointRange() && notes)
+    if (checkRanges && !p.withinJointRange() && notes)
       notes->push_back({Diagnostic::Severity::Warning, {fileName, row.line},
                         "module " + std::to_string(i) + ": |O| + A exceeds 90; the joint will be clamped to +-90 degrees"});
     genotype.modules.push_back(p);
@@ -62,8 +63,8 @@ Genotype parseGenotype(const std::string& text, const std::string& fileName, int
   return genotype;
 }
 
-Genotype readGenotype(const std::filesystem::path& file, int expectedModules, Diagnostics* notes) {
-  return parseGenotype(readTextFile(file), file.string(), expectedModules, notes);
+Genotype readGenotype(const std::filesystem::path& file, int expectedModules, Diagnostics* notes, bool checkRanges) {
+  return parseGenotype(readTextFile(file), file.string(), expectedModules, notes, checkRanges);
 }
 
 std::string formatGenotype(const Genotype& genotype) {

@@ -4,7 +4,11 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <fcntl.h>
+
+#include <algorithm>
 #include <filesystem>
+#include <sstream>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -16,8 +20,8 @@ struct Result {
   std::string out;  // stdout and stderr
 };
 
-Result run(const std::string& args) {
-  const std::string command = std::string(HORMODULAR_BINARY) + " " + args + " 2>&1";
+Result runShell(const std::string& shellCommand) {
+  const std::string command = shellCommand + " 2>&1";
   Result r;
   FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) return r;
@@ -28,6 +32,8 @@ Result run(const std::string& args) {
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
+
+Result run(const std::string& args) { return runShell(std::string(HORMODULAR_BINARY) + " " + args); }
 
 const std::string kRobots = std::string(HORMODULAR_SOURCE_DIR) + "/robots/";
 
@@ -260,6 +266,127 @@ TEST(CliGenotypeToTable, WritesTablesTheControllerRuns) {
   r = run("simulate " + kRobots + "multidof-9-quad.xml --time 1 --gaits " + dir + " --json");
   ASSERT_EQ(r.exitCode, 0) << r.out;
   EXPECT_EQ(nlohmann::json::parse(r.out)["configuration_id"], 2);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+
+#include <signal.h>
+#include <unistd.h>
+
+namespace {
+
+std::string readAll(const std::string& path) {
+  std::string out;
+  FILE* f = std::fopen(path.c_str(), "r");
+  if (!f) return out;
+  char buffer[4096];
+  size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) out.append(buffer, n);
+  std::fclose(f);
+  return out;
+}
+
+// log.csv without the elapsed-time column, which is the only thing allowed to differ.
+std::string logWithoutTimes(const std::string& folder) {
+  std::string out, line;
+  std::istringstream in(readAll(folder + "/log.csv"));
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+int countLines(const std::string& path) {
+  const std::string text = readAll(path);
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+const std::string kEvolveArgs = " --population 8 --generations 8 --eval-time 3 --seed 9 --workers 1";
+
+TEST(CliEvolve, ResumesBitIdenticallyAfterKillMinus9) {
+  const std::string base = "/tmp/hormodular-cli-" + std::to_string(::getpid());
+  const std::string reference = base + "-ref", killed = base + "-killed";
+  std::filesystem::remove_all(reference);
+  std::filesystem::remove_all(killed);
+  const std::string robot = kRobots + "multidof-11-2.xml";
+  ASSERT_EQ(run("evolve " + robot + " --out " + reference + kEvolveArgs).exitCode, 0);
+
+  const pid_t child = ::fork();
+  if (child == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1);
+    ::dup2(devnull, 2);
+    ::execl(HORMODULAR_BINARY, HORMODULAR_BINARY, "evolve", robot.c_str(), "--out", killed.c_str(), "--population", "8",
+            "--generations", "8", "--eval-time", "3", "--seed", "9", "--workers", "1", nullptr);
+    ::_exit(127);
+  }
+  // Wait for the checkpoint of generation 1, then pull the plug.
+  bool running = true;
+  while (countLines(killed + "/log.csv") < 3) {
+    int status = 0;
+    if (::waitpid(child, &status, WNOHANG) == child) {
+      running = false;
+      break;
+    }
+    ::usleep(5000);
+  }
+  ASSERT_TRUE(running) << "the run finished before it could be killed";
+  ::kill(child, SIGKILL);
+  ::waitpid(child, nullptr, 0);
+  EXPECT_LT(countLines(killed + "/log.csv"), 10);
+
+  const auto resumed = run("evolve --resume " + killed + " --workers 2");
+  ASSERT_EQ(resumed.exitCode, 0) << resumed.out;
+  EXPECT_NE(resumed.out.find("resuming"), std::string::npos);
+  EXPECT_EQ(readAll(killed + "/best.genotype"), readAll(reference + "/best.genotype"));
+  EXPECT_EQ(logWithoutTimes(killed), logWithoutTimes(reference));
+  EXPECT_EQ(readAll(killed + "/T0.txt"), readAll(reference + "/T0.txt"));
+  std::filesystem::remove_all(reference);
+  std::filesystem::remove_all(killed);
+}
+
+TEST(CliEvolve, MpiWithThreeRanksGivesTheSameResult) {
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun is not installed";
+  const std::string base = "/tmp/hormodular-cli-mpi-" + std::to_string(::getpid());
+  std::filesystem::remove_all(base + "-threads");
+  std::filesystem::remove_all(base + "-mpi");
+  const std::string robot = kRobots + "multidof-7-tripod.xml";
+  const std::string args = " --population 8 --generations 2 --eval-time 2 --seed 4";
+  ASSERT_EQ(run("evolve " + robot + " --out " + base + "-threads" + args + " --workers 2").exitCode, 0);
+  // LeakSanitizer (in the sanitizer build) objects to Open MPI's own allocations.
+  const auto r = runShell("env ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -x ASAN_OPTIONS -n 3 " +
+                     std::string(HORMODULAR_BINARY) + " evolve " + robot + " --out " + base + "-mpi" + args + " --mpi");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_EQ(readAll(base + "-mpi/best.genotype"), readAll(base + "-threads/best.genotype"));
+  EXPECT_EQ(logWithoutTimes(base + "-mpi"), logWithoutTimes(base + "-threads"));
+  std::filesystem::remove_all(base + "-threads");
+  std::filesystem::remove_all(base + "-mpi");
+}
+
+TEST(CliEvolve, BadInputIsAClearError) {
+  const std::string robot = kRobots + "multidof-7-tripod.xml";
+  const std::string out = "/tmp/hormodular-cli-bad-" + std::to_string(::getpid());
+  auto r = run("evolve " + robot + " --out " + out + " --bounds A=60:10");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find("bounds: A min 60 is greater than max 10"), std::string::npos) << r.out;
+  r = run("evolve " + robot + " --out " + out + " --algorithm nelder-mead");
+  EXPECT_NE(r.out.find("unknown algorithm"), std::string::npos) << r.out;
+  r = run("evolve " + robot + " --out " + out + " --population 3");
+  EXPECT_NE(r.out.find("too small for de"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  r = run("evolve --resume /tmp");
+  EXPECT_NE(r.out.find("not an evolution run folder"), std::string::npos) << r.out;
+}
+
+TEST(CliGenotypeToTable, NormalisedGenotypes) {
+  const std::string dir = "/tmp/hormodular-cli-norm-" + std::to_string(::getpid());
+  const auto genotype = tempFile("norm.txt", "-1 0 1\n1 -1 0\n0.5 0.5 -0.5\n1 1 1\n1 0 0\n1 0 0\n1 0 0\n1\n");
+  const auto r = run("genotype-to-table " + genotype + " " + kRobots + "multidof-7-tripod.xml -o " + dir +
+                     " --normalized --bounds A=0:80,O=-45:45");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  const std::string table = readAll(dir + "/T1.txt");
+  EXPECT_NE(table.find(" 31466 0 0 360\n"), std::string::npos) << table;   // module 0: A=-1→0, O=0→0, PHI=1→360
+  EXPECT_NE(table.find(" 80628 80 -45 180\n"), std::string::npos) << table; // module 1
+  EXPECT_NE(readAll(dir + "/frequencies.txt").find(" 1 1.5\n"), std::string::npos);
   std::filesystem::remove_all(dir);
 }
 

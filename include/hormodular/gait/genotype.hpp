@@ -20,8 +20,10 @@ struct Genotype {
 
 // Throws Error (file:line) on a malformed genotype or one whose module count differs from
 // `expectedModules` (when >= 0). Rows with |O| + A > 90 add a warning to notes.
-Genotype parseGenotype(const std::string& text, const std::string& fileName, int expectedModules, Diagnostics* notes);
-Genotype readGenotype(const std::filesystem::path& file, int expectedModules, Diagnostics* notes);
+// `checkRanges = false` reads raw numbers (the seed's normalised genotypes, genes in [-1, 1]).
+Genotype parseGenotype(const std::string& text, const std::string& fileName, int expectedModules, Diagnostics* notes,
+                       bool checkRanges = true);
+Genotype readGenotype(const std::filesystem::path& file, int expectedModules, Diagnostics* notes, bool checkRanges = true);
 std::string formatGenotype(const Genotype& genotype);
 void writeGenotype(const Genotype& genotype, const std::filesystem::path& file);
 

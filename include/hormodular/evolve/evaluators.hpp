@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Batch evaluators: a batch of decision vectors in, their fitnesses out, in the same order
+// whatever the number of workers — which is what keeps evolution reproducible.
+#pragma once
+
+#include <pagmo/bfe.hpp>
+#include <pagmo/problem.hpp>
+
+namespace hormodular {
+
+// N threads, each simulating with its own MuJoCo data; dynamic scheduling.
+struct ThreadEvaluator {
+  unsigned workers = 1;
+  pagmo::vector_double operator()(const pagmo::problem& problem, const pagmo::vector_double& dvs) const;
+  std::string get_name() const { return "hormodular threads"; }
+  template <class Archive>
+  void serialize(Archive& ar, unsigned) {
+    ar & workers;
+  }
+};
+
+// Rank 0 hands out one vector per message to the worker ranks (dynamic scheduling) and collects
+// the results by index. Needs MPI initialised and runMpiWorker() running on ranks 1..K-1.
+struct MpiEvaluator {
+  pagmo::vector_double operator()(const pagmo::problem& problem, const pagmo::vector_double& dvs) const;
+  std::string get_name() const { return "hormodular MPI"; }
+  template <class Archive>
+  void serialize(Archive&, unsigned) {}
+};
+
+bool mpiAvailable();
+// MPI_Init_thread; returns this rank and the number of ranks.
+std::pair<int, int> mpiStart(int* argc, char*** argv);
+void mpiStop();  // tells the workers to stop (rank 0) and finalises
+// The loop of ranks 1..K-1: evaluate what rank 0 sends, until told to stop.
+void runMpiWorker(const pagmo::problem& problem);
+
+}  // namespace hormodular
+
+PAGMO_S11N_BFE_EXPORT_KEY(hormodular::ThreadEvaluator)
+PAGMO_S11N_BFE_EXPORT_KEY(hormodular::MpiEvaluator)

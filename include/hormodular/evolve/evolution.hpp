@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// An evolution run in a folder: configuration, log, checkpoints after every generation, results.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <pagmo/bfe.hpp>
+#include <string>
+#include <vector>
+
+#include "hormodular/evolve/gait_problem.hpp"
+
+namespace hormodular {
+
+struct EvolutionConfig {
+  std::string algorithm = "de";  // de | sade | cmaes | pso_gen | bee_colony
+  unsigned population = 40;
+  unsigned generations = 16;
+  double evaluationTime = 30;
+  unsigned seed = 1;
+  GenotypeBounds bounds;
+  SimulationSettings settings;
+};
+
+struct GenerationRecord {
+  unsigned generation = 0;
+  unsigned long evaluations = 0;
+  double best = 0, mean = 0, worst = 0;  // speeds, cm/s
+  double elapsed = 0;                     // s of wall time since the run started (over resumes)
+};
+
+// Throws Error for an unknown algorithm or a population too small for it.
+void validateEvolutionConfig(const EvolutionConfig& config);
+std::vector<std::string> knownAlgorithms();
+
+class EvolutionRun {
+ public:
+  // A new run in `folder`. Refuses a folder that already holds a run unless `force`.
+  static EvolutionRun create(const std::filesystem::path& folder, const std::filesystem::path& robotFile,
+                             const EvolutionConfig& config, bool force, const pagmo::bfe& evaluator);
+  // Continues the run in `folder` from its last checkpoint. `robotFile`, when given, must be the
+  // robot the run was made for.
+  static EvolutionRun resume(const std::filesystem::path& folder, const pagmo::bfe& evaluator,
+                             const std::optional<std::filesystem::path>& robotFile = std::nullopt);
+  // The problem a run folder describes (for MPI workers).
+  static GaitProblem problemOf(const std::filesystem::path& folder);
+
+  EvolutionRun(EvolutionRun&&) noexcept;
+  ~EvolutionRun();
+
+  // Runs the remaining generations, checkpointing after each; `onGeneration` sees each record.
+  void run(const std::function<void(const GenerationRecord&)>& onGeneration = {});
+
+  const EvolutionConfig& config() const;
+  const std::vector<GenerationRecord>& log() const;
+  unsigned generation() const;
+  Genotype best() const;
+  double bestSpeed() const;  // m/s
+  const std::filesystem::path& folder() const;
+
+ private:
+  struct State;
+  explicit EvolutionRun(std::unique_ptr<State> state);
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace hormodular

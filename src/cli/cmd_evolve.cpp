@@ -1,0 +1,168 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <unistd.h>
+
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "cli/commands.hpp"
+#include "cli/sim_options.hpp"
+#include "hormodular/evolve/evaluators.hpp"
+#include "hormodular/evolve/evolution.hpp"
+#include "hormodular/files.hpp"
+
+namespace hormodular::cli {
+
+namespace {
+
+struct EvolveArgs {
+  std::string robot;
+  std::string out;
+  std::string resume;
+  EvolutionConfig config;
+  std::optional<unsigned> seed;
+  std::string bounds;
+  unsigned workers = std::max(1u, std::thread::hardware_concurrency());
+  bool mpi = false;
+  bool force = false;
+  SimulationCli sim;
+};
+
+std::string duration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long s = std::lround(seconds);
+  std::ostringstream out;
+  if (s >= 3600) out << s / 3600 << "h";
+  if (s >= 60) out << (s % 3600) / 60 << "m";
+  out << s % 60 << "s";
+  return out.str();
+}
+
+class Progress {
+ public:
+  explicit Progress(unsigned generations) : generations_(generations), tty_(::isatty(2)) {}
+  void operator()(const GenerationRecord& r) {
+    const double rate = r.elapsed > 0 ? static_cast<double>(r.evaluations) / r.elapsed : 0;
+    const double perGeneration = r.generation > 0 ? r.elapsed / r.generation : r.elapsed;
+    std::ostringstream line;
+    line << std::fixed << "generation " << r.generation << "/" << generations_ << "  best " << std::setprecision(2)
+         << r.best << " cm/s  mean " << r.mean << " cm/s  " << std::setprecision(1) << rate << " evaluations/s  ETA "
+         << duration(perGeneration * (generations_ - r.generation));
+    if (tty_)
+      std::cerr << "\r\033[K" << line.str() << std::flush;
+    else
+      std::cerr << line.str() << "\n";
+    if (tty_ && r.generation == generations_) std::cerr << "\n";
+  }
+
+ private:
+  unsigned generations_;
+  bool tty_;
+};
+
+pagmo::bfe makeEvaluator(const EvolveArgs& args) {
+  if (args.mpi) return pagmo::bfe(MpiEvaluator{});
+  if (args.workers < 1) throw Error("--workers must be at least 1");
+  return pagmo::bfe(ThreadEvaluator{args.workers});
+}
+
+void report(const EvolutionRun& run) {
+  const auto& log = run.log();
+  std::cout << std::fixed << std::setprecision(2) << "\nbest speed " << 100 * run.bestSpeed() << " cm/s after "
+            << run.generation() << " generations (generation 0 best: " << log.front().best << " cm/s), "
+            << log.back().evaluations << " evaluations, wall time " << duration(log.back().elapsed) << "\n"
+            << "run folder " << run.folder().string() << ": log.csv, best.genotype, gait tables, summary.json, checkpoint\n";
+}
+
+void evolve(EvolveArgs& args) {
+  const bool resuming = !args.resume.empty();
+  if (!resuming && (args.robot.empty() || args.out.empty()))
+    throw Error("give ROBOT.xml --out DIR for a new run, or --resume DIR");
+  if (resuming && !args.out.empty()) throw Error("--resume DIR continues a run in DIR; drop --out");
+
+  int rank = 0;
+  if (args.mpi) {
+    if (!mpiAvailable()) throw Error("--mpi: this build has no MPI");
+    rank = mpiStart(nullptr, nullptr).first;
+  }
+  if (rank != 0) {
+    // Worker ranks evaluate whatever rank 0 sends; they write nothing.
+    try {
+      GaitProblem problem;
+      if (resuming) {
+        problem = EvolutionRun::problemOf(args.resume);
+      } else {
+        EvolutionConfig c = args.config;
+        c.settings = args.sim.resolve();
+        if (!args.bounds.empty()) c.bounds = GenotypeBounds::parse(args.bounds, c.bounds);
+        problem = GaitProblem(readTextFile(args.robot), args.robot, c.settings, c.bounds, c.evaluationTime);
+      }
+      runMpiWorker(pagmo::problem(problem));
+    } catch (const std::exception& e) {
+      std::cerr << "error: rank " << rank << ": " << e.what() << "\n";
+      std::abort();
+    }
+    return;
+  }
+
+  try {
+    const pagmo::bfe evaluator = makeEvaluator(args);
+    std::optional<EvolutionRun> run;
+    if (resuming) {
+      run.emplace(EvolutionRun::resume(args.resume, evaluator,
+                                       args.robot.empty() ? std::nullopt : std::optional<std::filesystem::path>(args.robot)));
+      std::cerr << "resuming " << args.resume << " at generation " << run->generation() << " of "
+                << run->config().generations << "\n";
+    } else {
+      EvolutionConfig c = args.config;
+      c.settings = args.sim.resolve();
+      if (!args.bounds.empty()) c.bounds = GenotypeBounds::parse(args.bounds, c.bounds);
+      c.seed = args.seed.value_or(std::random_device{}());
+      validateEvolutionConfig(c);
+      std::cerr << "evolving " << args.robot << " with " << c.algorithm << ", population " << c.population << ", "
+                << c.generations << " generations of " << c.evaluationTime << " s evaluations, seed " << c.seed << ", "
+                << (args.mpi ? std::string("MPI ranks") : std::to_string(args.workers) + " worker thread(s)") << "\n";
+      Progress progress(c.generations);
+      run.emplace(EvolutionRun::create(args.out, args.robot, c, args.force, evaluator));
+      progress(run->log().back());
+    }
+    Progress progress(run->config().generations);
+    run->run([&](const GenerationRecord& r) { progress(r); });
+    report(*run);
+  } catch (...) {
+    if (args.mpi) mpiStop();
+    throw;
+  }
+  if (args.mpi) mpiStop();
+}
+
+}  // namespace
+
+void registerEvolveCommand(CLI::App& app) {
+  auto* sub = app.add_subcommand("evolve", "Evolve a gait in simulation (pagmo2): all cores, or many machines over MPI");
+  sub->footer(
+      "New run:  hormodular evolve ROBOT.xml --out DIR [options]\n"
+      "Resume:   hormodular evolve --resume DIR   (after an interruption, even kill -9)\n"
+      "Cluster:  mpirun -n K hormodular evolve ROBOT.xml --out DIR --mpi   (rank 0 runs the algorithm)\n"
+      "The result is the same for a given seed whatever the number of workers or ranks.");
+  auto args = std::make_shared<EvolveArgs>();
+  sub->add_option("robot", args->robot, "Robot file (XML)");
+  sub->add_option("--out", args->out, "Run folder to create");
+  sub->add_option("--resume", args->resume, "Continue the run in this folder")->check(CLI::ExistingDirectory);
+  sub->add_option("--algorithm", args->config.algorithm, "de (default; rand/1/bin, F=1, CR=0.9), sade, cmaes, pso_gen, bee_colony");
+  sub->add_option("--population", args->config.population, "Population size (default 40)");
+  sub->add_option("--generations", args->config.generations, "Generations after the initial one (default 16)");
+  sub->add_option("--eval-time", args->config.evaluationTime, "Simulated seconds per evaluation (default 30)");
+  sub->add_option("--seed", args->seed, "Random seed (default: drawn and recorded in run.json)");
+  sub->add_option("--bounds", args->bounds, "Gene bounds, e.g. A=0:80,O=-45:45,PHI=0:360,F=0:1.5 (defaults A=0:60,O=-15:15)");
+  sub->add_option("--workers", args->workers, "Evaluation threads (default: all cores)");
+  sub->add_flag("--mpi", args->mpi, "Spread evaluations over MPI ranks (run under mpirun)");
+  sub->add_flag("--force", args->force, "Start over in a folder that already holds a run");
+  args->sim.addTo(sub);
+  sub->callback([args] { evolve(*args); });
+}
+
+}  // namespace hormodular::cli

@@ -1,0 +1,338 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hormodular/evolve/evolution.hpp"
+
+#include <boost/archive/text_iarchive.hpp>
+#include <boost/archive/text_oarchive.hpp>
+#include <boost/serialization/vector.hpp>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <pagmo/algorithm.hpp>
+#include <pagmo/algorithms/bee_colony.hpp>
+#include <pagmo/algorithms/cmaes.hpp>
+#include <pagmo/algorithms/pso_gen.hpp>
+#include <pagmo/algorithms/sade.hpp>
+#include <pagmo/population.hpp>
+#include <sstream>
+
+#include "hormodular/evolve/batch_de.hpp"
+#include "hormodular/files.hpp"
+#include "hormodular/hormones/keyed_gait.hpp"
+
+namespace hormodular {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kRunFile = "run.json";
+constexpr const char* kCheckpointFile = "checkpoint.txt";
+constexpr const char* kCheckpointMagic = "hormodular-checkpoint-1";
+
+struct AlgorithmInfo {
+  const char* name;
+  unsigned minimumPopulation;
+};
+constexpr AlgorithmInfo kAlgorithms[] = {{"de", 5}, {"sade", 7}, {"cmaes", 5}, {"pso_gen", 2}, {"bee_colony", 2}};
+
+pagmo::algorithm makeAlgorithm(const EvolutionConfig& c, const pagmo::bfe& evaluator) {
+  const unsigned seed = c.seed + 1;  // the population is drawn with `seed`, the algorithm with seed + 1
+  if (c.algorithm == "de") {
+    BatchDe de(1, 1.0, 0.9, seed);
+    de.set_bfe(evaluator);
+    return pagmo::algorithm(de);
+  }
+  if (c.algorithm == "sade") return pagmo::algorithm(pagmo::sade(1, 7, 1, 0, 0, true, seed));
+  if (c.algorithm == "cmaes") return pagmo::algorithm(pagmo::cmaes(1, -1, -1, -1, -1, 0.5, 0, 0, true, true, seed));
+  if (c.algorithm == "pso_gen") {
+    pagmo::pso_gen pso(1, 0.7298, 2.05, 2.05, 0.5, 5, 2, 4, true, seed);
+    pso.set_bfe(evaluator);
+    return pagmo::algorithm(pso);
+  }
+  if (c.algorithm == "bee_colony") return pagmo::algorithm(pagmo::bee_colony(1, 20, seed));
+  throw Error("unknown algorithm \"" + c.algorithm + "\"");
+}
+
+void attachEvaluator(pagmo::algorithm& algorithm, const pagmo::bfe& evaluator) {
+  if (auto* de = algorithm.extract<BatchDe>()) de->set_bfe(evaluator);
+  if (auto* pso = algorithm.extract<pagmo::pso_gen>()) pso->set_bfe(evaluator);
+}
+
+std::string fnv1a(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  std::ostringstream out;
+  out << std::hex << std::setw(16) << std::setfill('0') << h;
+  return out.str();
+}
+
+nlohmann::json configToJson(const EvolutionConfig& c, const RobotDescription& robot) {
+  return {{"format", "hormodular-evolution-1"},
+          {"robot", robot.name()},
+          {"modules", robot.moduleCount()},
+          {"algorithm", c.algorithm},
+          {"population", c.population},
+          {"generations", c.generations},
+          {"eval_time_s", c.evaluationTime},
+          {"seed", c.seed},
+          {"bounds", c.bounds.toString()}};
+}
+
+std::string robotFingerprint(const RobotDescription& robot) {
+  std::ostringstream out;
+  out << robot.moduleCount();
+  for (const auto& m : robot.modules()) out << ';' << m.orientation.toString() << ':' << m.localId.value();
+  return out.str();
+}
+
+}  // namespace
+
+std::vector<std::string> knownAlgorithms() {
+  std::vector<std::string> names;
+  for (const auto& a : kAlgorithms) names.push_back(a.name);
+  return names;
+}
+
+void validateEvolutionConfig(const EvolutionConfig& c) {
+  const AlgorithmInfo* info = nullptr;
+  for (const auto& a : kAlgorithms)
+    if (c.algorithm == a.name) info = &a;
+  if (!info) {
+    std::string list;
+    for (const auto& a : kAlgorithms) list += std::string(list.empty() ? "" : ", ") + a.name;
+    throw Error("unknown algorithm \"" + c.algorithm + "\" (known: " + list + ")");
+  }
+  if (c.population < info->minimumPopulation)
+    throw Error("a population of " + std::to_string(c.population) + " is too small for " + c.algorithm + " (needs at least " +
+                std::to_string(info->minimumPopulation) + ")");
+  if (c.generations < 1) throw Error("at least one generation is needed");
+  if (!(c.evaluationTime > 0)) throw Error("the evaluation time must be positive");
+  c.bounds.validate();
+  c.settings.validate();
+}
+
+struct EvolutionRun::State {
+  fs::path folder;
+  EvolutionConfig config;
+  pagmo::algorithm algorithm;
+  pagmo::population population;
+  unsigned generation = 0;
+  std::vector<GenerationRecord> log;
+  double elapsedBefore = 0;
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+
+  double elapsed() const {
+    return elapsedBefore + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+
+  const GaitProblem& problem() const { return *population.get_problem().extract<GaitProblem>(); }
+
+  GenerationRecord record() const {
+    GenerationRecord r;
+    r.generation = generation;
+    r.evaluations = population.get_problem().get_fevals();
+    const auto f = population.get_f();
+    double sum = 0;
+    r.best = -1e300;
+    r.worst = 1e300;
+    for (const auto& v : f) {
+      const double speed = -100.0 * v[0];
+      r.best = std::max(r.best, speed);
+      r.worst = std::min(r.worst, speed);
+      sum += speed;
+    }
+    r.mean = sum / static_cast<double>(f.size());
+    r.elapsed = elapsed();
+    return r;
+  }
+
+  void saveCheckpoint() const {
+    std::ostringstream payload;
+    {
+      boost::archive::text_oarchive archive(payload);
+      std::vector<double> rows;
+      for (const auto& r : log)
+        rows.insert(rows.end(), {static_cast<double>(r.generation), static_cast<double>(r.evaluations), r.best, r.mean,
+                                 r.worst, r.elapsed});
+      const double elapsedNow = log.empty() ? elapsedBefore : log.back().elapsed;
+      archive << generation << elapsedNow << rows << algorithm << population;
+    }
+    const std::string body = payload.str();
+    writeFileAtomically(folder / kCheckpointFile,
+                        std::string(kCheckpointMagic) + " " + std::to_string(body.size()) + " " + fnv1a(body) + "\n" + body);
+  }
+
+  void loadCheckpoint() {
+    const fs::path file = folder / kCheckpointFile;
+    if (!fs::exists(file))
+      throw Error({file.string(), 0}, "no checkpoint: the run stopped before its first generation was evaluated "
+                                      "(start again with --force)");
+    const std::string text = readTextFile(file);
+    const size_t newline = text.find('\n');
+    std::istringstream header(text.substr(0, newline == std::string::npos ? 0 : newline));
+    std::string magic, hash;
+    size_t size = 0;
+    header >> magic >> size >> hash;
+    const std::string body = newline == std::string::npos ? "" : text.substr(newline + 1);
+    if (magic != kCheckpointMagic) throw Error({file.string(), 1}, "not a hormodular checkpoint");
+    if (body.size() != size || fnv1a(body) != hash)
+      throw Error({file.string(), 0}, "the checkpoint is torn or corrupt (size or checksum does not match)");
+    try {
+      std::istringstream in(body);
+      boost::archive::text_iarchive archive(in);
+      std::vector<double> rows;
+      archive >> generation >> elapsedBefore >> rows >> algorithm >> population;
+      log.clear();
+      for (size_t i = 0; i + 5 < rows.size(); i += 6)
+        log.push_back({static_cast<unsigned>(rows[i]), static_cast<unsigned long>(rows[i + 1]), rows[i + 2], rows[i + 3],
+                       rows[i + 4], rows[i + 5]});
+    } catch (const Error&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw Error({file.string(), 0}, std::string("cannot read the checkpoint: ") + e.what());
+    }
+  }
+
+  void writeOutputs() const {
+    std::ostringstream csv;
+    csv << "generation,evaluations,best_cm_s,mean_cm_s,worst_cm_s,elapsed_s\n";
+    for (const auto& r : log)
+      csv << r.generation << ',' << r.evaluations << ',' << formatNumber(r.best) << ',' << formatNumber(r.mean) << ','
+          << formatNumber(r.worst) << ',' << formatNumber(r.elapsed) << "\n";
+    writeFileAtomically(folder / "log.csv", csv.str());
+
+    const Genotype best = decodeGenotype(population.champion_x());
+    writeGenotype(best, folder / "best.genotype");
+    nlohmann::ordered_json summary;
+    summary["robot"] = problem().robot()->name();
+    summary["algorithm"] = config.algorithm;
+    summary["seed"] = config.seed;
+    summary["population"] = config.population;
+    summary["generations"] = generation;
+    summary["generations_planned"] = config.generations;
+    summary["evaluations"] = population.get_problem().get_fevals();
+    summary["eval_time_s"] = config.evaluationTime;
+    summary["bounds"] = config.bounds.toString();
+    summary["best_speed_cm_s"] = -100.0 * population.champion_f()[0];
+    summary["generation0_best_cm_s"] = log.empty() ? 0.0 : log.front().best;
+    summary["wall_time_s"] = log.empty() ? 0.0 : log.back().elapsed;
+    summary["best_genotype"] = "best.genotype";
+    try {
+      const KeyedGait keyed = keyGenotype(problem().robot(), best);
+      writeKeyedGait(keyed, folder);
+      summary["configuration_id"] = keyed.configurationId;
+      summary["gait_table"] = gaitTablePath(".", keyed.configurationId).filename().string();
+    } catch (const Error& e) {
+      summary["gait_table"] = nullptr;
+      summary["gait_table_note"] = e.message();
+    }
+    writeFileAtomically(folder / "summary.json", summary.dump(2) + "\n");
+  }
+
+  void finishGeneration() {
+    log.push_back(record());
+    writeOutputs();
+    saveCheckpoint();
+  }
+};
+
+EvolutionRun::EvolutionRun(std::unique_ptr<State> state) : state_(std::move(state)) {}
+EvolutionRun::EvolutionRun(EvolutionRun&&) noexcept = default;
+EvolutionRun::~EvolutionRun() = default;
+
+EvolutionRun EvolutionRun::create(const fs::path& folder, const fs::path& robotFile, const EvolutionConfig& config,
+                                  bool force, const pagmo::bfe& evaluator) {
+  validateEvolutionConfig(config);
+  const std::string robotXml = readTextFile(robotFile);
+  const LoadedRobot loaded = parseRobotXml(robotXml, robotFile.string(), robotFile.parent_path());
+  if (fs::exists(folder / kRunFile) || fs::exists(folder / kCheckpointFile)) {
+    if (!force)
+      throw Error({folder.string(), 0}, "this folder already holds an evolution run: continue it with --resume " +
+                                            folder.string() + ", or start over with --force");
+    for (const char* f : {kRunFile, kCheckpointFile, "log.csv", "best.genotype", "summary.json", "robot.xml",
+                          "settings.json", "frequencies.txt"})
+      fs::remove(folder / f);
+    for (const auto& entry : fs::directory_iterator(folder))
+      if (entry.path().filename().string().starts_with("T") && entry.path().extension() == ".txt") fs::remove(entry.path());
+  }
+  fs::create_directories(folder);
+  writeFileAtomically(folder / "robot.xml", robotXml);
+  writeFileAtomically(folder / "settings.json", settingsToJson(config.settings));
+  writeFileAtomically(folder / kRunFile, configToJson(config, *loaded.robot).dump(2) + "\n");
+
+  auto state = std::make_unique<State>();
+  state->folder = folder;
+  state->config = config;
+  const GaitProblem problem(robotXml, (folder / "robot.xml").string(), config.settings, config.bounds, config.evaluationTime);
+  state->algorithm = makeAlgorithm(config, evaluator);
+  state->population = pagmo::population(pagmo::problem(problem), evaluator, config.population, config.seed);
+  state->generation = 0;
+  state->finishGeneration();
+  return EvolutionRun(std::move(state));
+}
+
+namespace {
+EvolutionConfig readRunConfig(const fs::path& folder) {
+  const fs::path file = folder / kRunFile;
+  if (!fs::exists(file)) throw Error({folder.string(), 0}, "not an evolution run folder (no run.json)");
+  EvolutionConfig c;
+  try {
+    const auto j = nlohmann::json::parse(readTextFile(file));
+    if (j.at("format") != "hormodular-evolution-1") throw Error({file.string(), 0}, "unknown run format");
+    c.algorithm = j.at("algorithm").get<std::string>();
+    c.population = j.at("population").get<unsigned>();
+    c.generations = j.at("generations").get<unsigned>();
+    c.evaluationTime = j.at("eval_time_s").get<double>();
+    c.seed = j.at("seed").get<unsigned>();
+    c.bounds = GenotypeBounds::parse(j.at("bounds").get<std::string>());
+  } catch (const nlohmann::json::exception& e) {
+    throw Error({file.string(), 0}, std::string("cannot read the run description: ") + e.what());
+  }
+  c.settings = readSettingsFile(folder / "settings.json");
+  return c;
+}
+}  // namespace
+
+GaitProblem EvolutionRun::problemOf(const fs::path& folder) {
+  const EvolutionConfig c = readRunConfig(folder);
+  return GaitProblem(readTextFile(folder / "robot.xml"), (folder / "robot.xml").string(), c.settings, c.bounds,
+                     c.evaluationTime);
+}
+
+EvolutionRun EvolutionRun::resume(const fs::path& folder, const pagmo::bfe& evaluator,
+                                  const std::optional<fs::path>& robotFile) {
+  auto state = std::make_unique<State>();
+  state->folder = folder;
+  state->config = readRunConfig(folder);
+  validateEvolutionConfig(state->config);
+  if (robotFile) {
+    const auto given = loadRobotFile(*robotFile).robot;
+    const auto original = parseRobotXml(readTextFile(folder / "robot.xml"), (folder / "robot.xml").string(), folder).robot;
+    if (robotFingerprint(*given) != robotFingerprint(*original))
+      throw Error({robotFile->string(), 0}, "this run in " + folder.string() + " was made for another robot (" +
+                                                original->name() + ")");
+  }
+  state->loadCheckpoint();
+  attachEvaluator(state->algorithm, evaluator);
+  return EvolutionRun(std::move(state));
+}
+
+void EvolutionRun::run(const std::function<void(const GenerationRecord&)>& onGeneration) {
+  State& s = *state_;
+  while (s.generation < s.config.generations) {
+    s.population = s.algorithm.evolve(s.population);
+    ++s.generation;
+    s.finishGeneration();
+    if (onGeneration) onGeneration(s.log.back());
+  }
+}
+
+const EvolutionConfig& EvolutionRun::config() const { return state_->config; }
+const std::vector<GenerationRecord>& EvolutionRun::log() const { return state_->log; }
+unsigned EvolutionRun::generation() const { return state_->generation; }
+Genotype EvolutionRun::best() const { return decodeGenotype(state_->population.champion_x()); }
+double EvolutionRun::bestSpeed() const { return -state_->population.champion_f()[0]; }
+const fs::path& EvolutionRun::folder() const { return state_->folder; }
+
+}  // namespace hormodular

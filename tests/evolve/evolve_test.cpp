@@ -1,0 +1,192 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <pagmo/algorithms/de.hpp>
+#include <pagmo/problems/rosenbrock.hpp>
+
+#include "hormodular/evolve/batch_de.hpp"
+#include "hormodular/evolve/evaluators.hpp"
+#include "hormodular/evolve/evolution.hpp"
+#include "hormodular/files.hpp"
+
+namespace hormodular {
+namespace {
+
+const std::filesystem::path kSource = HORMODULAR_SOURCE_DIR;
+
+std::filesystem::path scratch(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("hormodular-evolve-" + std::to_string(::getpid()) + "-" + name);
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+TEST(BatchDe, BitIdenticalToPagmoDeVariant7) {
+  const pagmo::problem problem{pagmo::rosenbrock(6)};
+  for (unsigned workers : {1u, 2u}) {
+    const pagmo::population start(problem, 20, 42);
+    pagmo::algorithm reference(pagmo::de(25, 1.0, 0.9, 7, 0, 0, 7));
+    const auto expected = reference.evolve(start);
+
+    BatchDe ours(1, 1.0, 0.9, 7);
+    ours.set_bfe(pagmo::bfe(ThreadEvaluator{workers}));
+    pagmo::algorithm algorithm(ours);
+    auto population = start;
+    for (int g = 0; g < 25; ++g) population = algorithm.evolve(population);  // one generation at a time
+    EXPECT_EQ(population.get_x(), expected.get_x()) << workers << " workers";
+    EXPECT_EQ(population.get_f(), expected.get_f());
+    EXPECT_EQ(population.champion_x(), expected.champion_x());
+  }
+}
+
+TEST(Bounds, ParseAndValidate) {
+  const auto b = GenotypeBounds::parse("A=0:80,O=-45:45");
+  EXPECT_EQ(b.amplitudeMax, 80);
+  EXPECT_EQ(b.offsetMin, -45);
+  EXPECT_EQ(b.frequencyMax, 1.5);
+  EXPECT_EQ(GenotypeBounds::parse(b.toString()), b);
+  EXPECT_THROW(GenotypeBounds::parse("A=60:10"), Error);
+  EXPECT_THROW(GenotypeBounds::parse("A=0:100"), Error);
+  EXPECT_THROW(GenotypeBounds::parse("Q=0:1"), Error);
+  EXPECT_THROW(GenotypeBounds::parse("A=x:1"), Error);
+}
+
+TEST(Genotype, OutOfRangeCandidatesAreRepaired) {
+  const Genotype g = decodeGenotype({80, -30, 10, 1.2});
+  EXPECT_EQ(g.modules[0].amplitude, 60);  // 90 - |O|
+  EXPECT_EQ(g.frequency, 1.2);
+  EXPECT_EQ(encodeGenotype(decodeGenotype({10, 5, 20, 30, -2, 40, 0.5})), (pagmo::vector_double{10, 5, 20, 30, -2, 40, 0.5}));
+  GenotypeBounds b;
+  const Genotype n = denormalizeGenotype(Genotype{{{-1, 0, 1}}, 1}, b);
+  EXPECT_EQ(n.modules[0], (OscillatorParams{0, 0, 360}));
+  EXPECT_EQ(n.frequency, 1.5);
+  EXPECT_THROW(denormalizeGenotype(Genotype{{{2, 0, 0}}, 0}, b), Error);
+}
+
+EvolutionConfig small() {
+  EvolutionConfig c;
+  c.population = 8;
+  c.generations = 3;
+  c.evaluationTime = 2;
+  c.seed = 5;
+  return c;
+}
+
+TEST(Evolution, ImprovesOnGenerationZeroAndIsReproducibleWhateverTheWorkers) {
+  const auto a = scratch("a"), b = scratch("b");
+  auto runA = EvolutionRun::create(a, kSource / "robots/multidof-7-tripod.xml", small(), false, pagmo::bfe(ThreadEvaluator{1}));
+  runA.run();
+  auto runB = EvolutionRun::create(b, kSource / "robots/multidof-7-tripod.xml", small(), false, pagmo::bfe(ThreadEvaluator{2}));
+  runB.run();
+  ASSERT_EQ(runA.log().size(), 4u);
+  EXPECT_GT(runA.log().back().best, runA.log().front().best);
+  EXPECT_EQ(runA.best(), runB.best());
+  for (size_t g = 0; g < runA.log().size(); ++g) {
+    EXPECT_EQ(runA.log()[g].best, runB.log()[g].best);
+    EXPECT_EQ(runA.log()[g].mean, runB.log()[g].mean);
+    EXPECT_EQ(runA.log()[g].evaluations, runB.log()[g].evaluations);
+  }
+  EXPECT_EQ(runA.log().back().evaluations, 8u * 4u);
+  // The run folder has everything a user needs.
+  for (const char* f : {"robot.xml", "settings.json", "run.json", "log.csv", "best.genotype", "T1.txt", "frequencies.txt",
+                        "summary.json", "checkpoint.txt"})
+    EXPECT_TRUE(std::filesystem::exists(a / f)) << f;
+  EXPECT_EQ(readGenotype(a / "best.genotype", 7, nullptr), runA.best());
+  std::filesystem::remove_all(a);
+  std::filesystem::remove_all(b);
+}
+
+TEST(Evolution, ResumesBitIdentically) {
+  const auto whole = scratch("whole"), parts = scratch("parts");
+  auto reference = EvolutionRun::create(whole, kSource / "robots/multidof-9-quad.xml", small(), false, pagmo::bfe(ThreadEvaluator{1}));
+  reference.run();
+
+  EvolutionConfig shorter = small();
+  shorter.generations = 1;
+  {
+    auto first = EvolutionRun::create(parts, kSource / "robots/multidof-9-quad.xml", shorter, false, pagmo::bfe(ThreadEvaluator{2}));
+    first.run();
+  }
+  // Pretend the planned run was longer: rewrite run.json's generations, then resume.
+  std::string runJson = readTextFile(parts / "run.json");
+  runJson.replace(runJson.find("\"generations\": 1"), 16, "\"generations\": 3");
+  writeFileAtomically(parts / "run.json", runJson);
+  auto resumed = EvolutionRun::resume(parts, pagmo::bfe(ThreadEvaluator{1}));
+  EXPECT_EQ(resumed.generation(), 1u);
+  resumed.run();
+  EXPECT_EQ(resumed.best(), reference.best());
+  ASSERT_EQ(resumed.log().size(), reference.log().size());
+  for (size_t g = 0; g < reference.log().size(); ++g) EXPECT_EQ(resumed.log()[g].best, reference.log()[g].best);
+  std::filesystem::remove_all(whole);
+  std::filesystem::remove_all(parts);
+}
+
+TEST(Evolution, OtherAlgorithmsRunAndResume) {
+  for (const char* algorithm : {"sade", "cmaes", "pso_gen", "bee_colony"}) {
+    const auto dir = scratch(algorithm);
+    EvolutionConfig c = small();
+    c.algorithm = algorithm;
+    c.evaluationTime = 1;
+    c.generations = 1;
+    {
+      auto run = EvolutionRun::create(dir, kSource / "robots/multidof-7-tripod.xml", c, false, pagmo::bfe(ThreadEvaluator{2}));
+      run.run();
+      EXPECT_GE(run.log().back().best, run.log().front().best) << algorithm;
+    }
+    auto resumed = EvolutionRun::resume(dir, pagmo::bfe(ThreadEvaluator{1}));
+    EXPECT_EQ(resumed.generation(), 1u) << algorithm;
+    std::filesystem::remove_all(dir);
+  }
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Evolution, BadInputIsRefusedAndNothingIsOverwritten) {
+  const auto robot = kSource / "robots/multidof-7-tripod.xml";
+  const pagmo::bfe one(ThreadEvaluator{1});
+  EvolutionConfig c = small();
+  c.algorithm = "simplex";
+  EXPECT_NE(errorOf([&] { EvolutionRun::create(scratch("x"), robot, c, false, one); }).find("unknown algorithm \"simplex\""),
+            std::string::npos);
+  c = small();
+  c.algorithm = "sade";
+  c.population = 5;
+  EXPECT_NE(errorOf([&] { EvolutionRun::create(scratch("x"), robot, c, false, one); }).find("too small for sade"),
+            std::string::npos);
+
+  const auto dir = scratch("existing");
+  c = small();
+  c.generations = 1;
+  EvolutionRun::create(dir, robot, c, false, one).run();
+  const std::string log = readTextFile(dir / "log.csv");
+  EXPECT_NE(errorOf([&] { EvolutionRun::create(dir, robot, c, false, one); }).find("already holds an evolution run"),
+            std::string::npos);
+  EXPECT_EQ(readTextFile(dir / "log.csv"), log);
+  EXPECT_NE(errorOf([&] { EvolutionRun::resume(dir, one, kSource / "robots/multidof-9-quad.xml"); })
+                .find("was made for another robot (MultiDof-7-tripod)"),
+            std::string::npos);
+
+  // A torn checkpoint (cut short) and a corrupt one (a flipped byte) are refused.
+  const std::string checkpoint = readTextFile(dir / "checkpoint.txt");
+  writeFileAtomically(dir / "checkpoint.txt", checkpoint.substr(0, checkpoint.size() / 2));
+  EXPECT_NE(errorOf([&] { EvolutionRun::resume(dir, one); }).find("torn or corrupt"), std::string::npos);
+  std::string flipped = checkpoint;
+  flipped[flipped.size() - 10] ^= 1;
+  writeFileAtomically(dir / "checkpoint.txt", flipped);
+  EXPECT_NE(errorOf([&] { EvolutionRun::resume(dir, one); }).find("torn or corrupt"), std::string::npos);
+  writeFileAtomically(dir / "checkpoint.txt", checkpoint);
+  EXPECT_NO_THROW(EvolutionRun::resume(dir, one));
+  // --force starts over.
+  EXPECT_NO_THROW(EvolutionRun::create(dir, robot, c, true, one));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace hormodular
