@@ -22,6 +22,9 @@ find_package(mujoco 2.2.2 REQUIRED)
 find_package(Pagmo 2.18 REQUIRED)
 find_package(Boost REQUIRED COMPONENTS serialization)
 find_package(MPI COMPONENTS CXX)
+find_library(EGL_LIBRARY EGL REQUIRED)
+find_library(OSMESA_LIBRARY OSMesa REQUIRED)
+find_package(glfw3 3.3 REQUIRED)
 
 # Our own code is warning-free; third-party headers are included as SYSTEM by their imported targets.
 # -Wno-restrict: GCC 12 reports false positives on std::string concatenation at -O3 (GCC bug 105329).
@@ -43,6 +46,7 @@ add_library(hormodular_core STATIC
   src/sim/settings.cpp
   src/sim/mjcf.cpp
   src/sim/mujoco_backend.cpp
+  src/sim/render.cpp
   src/hormones/hormone.cpp
   src/hormones/protocol.cpp
   src/hormones/gait_library.cpp
@@ -57,7 +61,7 @@ add_library(hormodular_core STATIC
 target_include_directories(hormodular_core PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(hormodular_core PRIVATE ${HORMODULAR_WARNINGS})
 target_link_libraries(hormodular_core PRIVATE tinyxml2::tinyxml2
-  PUBLIC mujoco::mujoco nlohmann_json::nlohmann_json Pagmo::pagmo Boost::serialization)
+  PUBLIC mujoco::mujoco nlohmann_json::nlohmann_json Pagmo::pagmo Boost::serialization ${EGL_LIBRARY} ${OSMESA_LIBRARY})
 if(MPI_CXX_FOUND)
   target_compile_definitions(hormodular_core PUBLIC HORMODULAR_HAVE_MPI)
   target_link_libraries(hormodular_core PUBLIC MPI::MPI_CXX)
@@ -72,6 +76,7 @@ add_executable(hormodular
   src/cli/cmd_genotype_to_table.cpp
   src/cli/cmd_evolve.cpp
   src/cli/sim_options.cpp
+  src/cli/run_setup.cpp
 )
 target_include_directories(hormodular PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(hormodular PRIVATE ${HORMODULAR_WARNINGS})

@@ -1,8 +1,8 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- MultiDof-11-2 (configuration ID 0): spine 0-1-4, limbs 0-2-7, 0-3-8, 4-5-9, 4-6-10. SPEC 3.2. -->
 <ModularRobot name="MultiDof-11-2">
-  <gaitTableFolder>../gaits/thesis</gaitTableFolder>
-  <frequencyTable>../gaits/thesis/frequencies.txt</frequencyTable>
+  <gaitTableFolder>../gaits/evolved</gaitTableFolder>
+  <frequencyTable>../gaits/evolved/frequencies.txt</frequencyTable>
   <Module>
     <Joint>0</Joint>
     <Orientation><Roll>0</Roll><Pitch>0</Pitch><Yaw>180</Yaw></Orientation>

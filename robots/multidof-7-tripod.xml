@@ -1,8 +1,8 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- MultiDof-7-tripod (configuration ID 1): centre module 0, limbs 0-1-4 (tail), 0-2-5, 0-3-6. SPEC 3.2. -->
 <ModularRobot name="MultiDof-7-tripod">
-  <gaitTableFolder>../gaits/thesis</gaitTableFolder>
-  <frequencyTable>../gaits/thesis/frequencies.txt</frequencyTable>
+  <gaitTableFolder>../gaits/evolved</gaitTableFolder>
+  <frequencyTable>../gaits/evolved/frequencies.txt</frequencyTable>
   <Module>
     <Joint>0</Joint>
     <Orientation><Roll>0</Roll><Pitch>0</Pitch><Yaw>180</Yaw></Orientation>

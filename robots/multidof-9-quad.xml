@@ -1,8 +1,8 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- MultiDof-9-quad (configuration ID 2): the tripod plus the limb 0-7-8 on the front of module 0. SPEC 3.2. -->
 <ModularRobot name="MultiDof-9-quad">
-  <gaitTableFolder>../gaits/thesis</gaitTableFolder>
-  <frequencyTable>../gaits/thesis/frequencies.txt</frequencyTable>
+  <gaitTableFolder>../gaits/evolved</gaitTableFolder>
+  <frequencyTable>../gaits/evolved/frequencies.txt</frequencyTable>
   <Module>
     <Joint>0</Joint>
     <Orientation><Roll>0</Roll><Pitch>0</Pitch><Yaw>180</Yaw></Orientation>

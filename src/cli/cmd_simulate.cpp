@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
-#include "cli/sim_options.hpp"
+#include "cli/run_setup.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/protocol.hpp"
@@ -17,18 +17,11 @@ namespace hormodular::cli {
 namespace {
 
 struct SimulateArgs {
-  std::string robot;
-  bool openLoop = false;
-  std::string params;
-  std::string gaits;
-  double time = 30.0;
-  std::optional<double> controlPeriod;
-  double commPeriod = 0.1;
+  RunCli run;
   std::string trajectory;
   std::string traceHormones;
   double samplePeriod = 0.01;
   bool json = false;
-  SimulationCli sim;
 };
 
 class TrajectoryCsv {
@@ -52,24 +45,6 @@ class TrajectoryCsv {
 
 std::string formatOptional(const std::optional<long>& v) { return v ? std::to_string(*v) : "-"; }
 
-// Where the gait tables come from: --gaits DIR, else the robot file's <gaitTableFolder>/<frequencyTable>.
-GaitLibrary loadGaits(const SimulateArgs& args, const RobotDescription& robot, std::string* source) {
-  Diagnostics notes;
-  GaitLibrary library;
-  if (!args.gaits.empty()) {
-    *source = args.gaits;
-    library = readGaitLibrary(args.gaits, std::nullopt, &notes);
-  } else if (robot.gaitTableFolder()) {
-    *source = robot.gaitTableFolder()->string();
-    library = readGaitLibrary(*robot.gaitTableFolder(), robot.frequencyTable(), &notes);
-  } else {
-    throw Error({robot.sourceFile(), 0},
-                "no gait tables: give --gaits DIR, or <gaitTableFolder> in the robot file (or use --open-loop --params)");
-  }
-  printDiagnostics(notes);
-  return library;
-}
-
 void printModuleTable(const HormoneController& controller) {
   std::cout << std::left << std::setw(8) << "module" << std::setw(10) << "local ID" << std::setw(10) << "role"
             << std::setw(20) << "configuration" << std::setw(8) << "key" << "parameters at step\n";
@@ -84,45 +59,21 @@ void printModuleTable(const HormoneController& controller) {
 }
 
 void simulate(const SimulateArgs& args) {
-  const LoadedRobot loaded = loadRobotFile(args.robot);
-  printDiagnostics(loaded.notes);
+  PreparedRun prepared = prepareRun(args.run);
+  const LoadedRobot& loaded = prepared.loaded;
   const RobotDescription& robot = *loaded.robot;
-  const SimulationSettings settings = args.sim.resolve();
-  if (!(args.time > 0)) throw Error("--time must be positive, got " + formatNumber(args.time));
-  if (!args.openLoop && !args.params.empty()) throw Error("--params needs --open-loop");
-
-  RunOptions options;
-  options.duration = args.time;
-  options.controlPeriod = args.controlPeriod.value_or(settings.timestep);
-  options.communicationPeriod = args.commPeriod;
-
-  std::unique_ptr<RobotController> controller;
-  HormoneController* hormones = nullptr;
-  std::optional<ProtocolOutcome> outcome;
+  const SimulationSettings& settings = prepared.settings;
+  RunOptions& options = prepared.options;
+  RobotController* controller = prepared.controller.get();
+  HormoneController* hormones = prepared.hormones;
+  const auto& outcome = prepared.outcome;
   std::ostringstream trace;
-  if (args.openLoop) {
-    if (args.params.empty()) throw Error("--open-loop needs --params GENOTYPE (one \"A O Phi\" line per module, then f)");
-    Diagnostics notes;
-    controller = std::make_unique<OpenLoopController>(readGenotype(args.params, robot.moduleCount(), &notes));
-    printDiagnostics(notes);
-  } else {
-    outcome = runProtocolDry(loaded.robot);
-    auto gaits = std::make_shared<GaitLibrary>();
-    if (outcome->configurationId) {
-      std::string source;
-      *gaits = loadGaits(args, robot, &source);
-      checkGaitLibraryCovers(*outcome, *gaits, source);
-    }
-    auto hormoneController = std::make_unique<HormoneController>(loaded.robot, gaits);
-    hormones = hormoneController.get();
-    if (!args.traceHormones.empty()) {
-      trace << "step,from_module,from_connector,to_module,to_connector,type,payload\n";
-      hormones->onDelivery([&trace](const DeliveredHormone& d) {
-        trace << d.step << ',' << d.fromModule << ',' << name(d.fromConnector) << ',' << d.toModule << ','
-              << name(d.toConnector) << ',' << typeName(d.hormone) << ',' << payloadText(d.hormone) << "\n";
-      });
-    }
-    controller = std::move(hormoneController);
+  if (hormones && !args.traceHormones.empty()) {
+    trace << "step,from_module,from_connector,to_module,to_connector,type,payload\n";
+    hormones->onDelivery([&trace](const DeliveredHormone& d) {
+      trace << d.step << ',' << d.fromModule << ',' << name(d.fromConnector) << ',' << d.toModule << ','
+            << name(d.toConnector) << ',' << typeName(d.hormone) << ',' << payloadText(d.hormone) << "\n";
+    });
   }
 
   const auto model = MujocoModel::build(loaded.robot, settings);
@@ -142,17 +93,12 @@ void simulate(const SimulateArgs& args) {
   const double distance = result.distance.value_or(0);
   const double speedCm = 100.0 * result.speed.value_or(0);
   const bool recognised = !outcome || outcome->configurationId.has_value();
-  std::string unrecognised;
-  if (!recognised)
-    unrecognised = "configuration not recognised: the head (module " + std::to_string(outcome->headModule.value_or(-1)) +
-                   ") heard Leg hormones from " + std::to_string(outcome->unrecognisedLegCount.value_or(0)) +
-                   " limb(s); the protocol knows 2 (MultiDof-11-2), 3 (MultiDof-7-tripod) and 4 (MultiDof-9-quad). "
-                   "The modules held still.";
+  const std::string unrecognised = prepared.unrecognisedMessage();
 
   if (args.json) {
     nlohmann::ordered_json j;
     j["robot"] = robot.name();
-    j["controller"] = args.openLoop ? "open-loop" : "hormones";
+    j["controller"] = hormones ? "hormones" : "open-loop";
     if (hormones) {
       j["configuration_recognised"] = recognised;
       j["configuration_id"] = outcome->configurationId ? nlohmann::json(*outcome->configurationId) : nlohmann::json();
@@ -164,8 +110,8 @@ void simulate(const SimulateArgs& args) {
       const auto steps = hormones->discoverySteps();
       const auto complete = hormones->discoveryCompleteStep();
       j["discovery_steps"] = steps ? nlohmann::json(*steps) : nlohmann::json();
-      j["discovery_time_s"] = complete ? nlohmann::json(static_cast<double>(*complete) * args.commPeriod) : nlohmann::json();
-      j["comm_period_s"] = args.commPeriod;
+      j["discovery_time_s"] = complete ? nlohmann::json(static_cast<double>(*complete) * options.communicationPeriod) : nlohmann::json();
+      j["comm_period_s"] = options.communicationPeriod;
       nlohmann::json modules = nlohmann::json::array();
       for (size_t i = 0; i < hormones->modules().size(); ++i) {
         const auto& m = hormones->modules()[i];
@@ -193,18 +139,19 @@ void simulate(const SimulateArgs& args) {
   }
   std::cout << std::fixed;
   if (hormones) {
-    std::cout << robot.name() << ", hormone controller (t_comm = " << std::setprecision(0) << args.commPeriod * 1000
+    std::cout << robot.name() << ", hormone controller (t_comm = " << std::setprecision(0) << options.communicationPeriod * 1000
               << " ms)\n\n";
     printModuleTable(*hormones);
     std::cout << "\n";
     if (!recognised) std::cout << unrecognised << "\n";
     if (const auto steps = hormones->discoverySteps())
       std::cout << "  discovery    " << *steps << " communication steps (" << std::setprecision(0)
-                << static_cast<double>(*steps) * args.commPeriod * 1000 << " ms) after the local IDs; parameters complete at "
-                << std::setprecision(3) << static_cast<double>(*hormones->discoveryCompleteStep()) * args.commPeriod
+                << static_cast<double>(*steps) * options.communicationPeriod * 1000
+                << " ms) after the local IDs; parameters complete at " << std::setprecision(3)
+                << static_cast<double>(*hormones->discoveryCompleteStep()) * options.communicationPeriod
                 << " s\n";
   } else {
-    std::cout << robot.name() << ", open-loop gait from " << args.params << "\n";
+    std::cout << robot.name() << ", " << prepared.description << "\n";
   }
   std::cout << "  distance     " << std::setprecision(4) << distance << " m\n"
             << "  speed        " << std::setprecision(3) << speedCm << " cm/s\n"
@@ -225,21 +172,12 @@ void registerSimulateCommand(CLI::App& app) {
       "configuration from its neighbours and picks its parameters from the gait tables (--gaits DIR or\n"
       "the robot file's <gaitTableFolder>). --open-loop --params GENOTYPE sets them by module index.");
   auto args = std::make_shared<SimulateArgs>();
-  sub->add_option("robot", args->robot, "Robot file (XML)")->required();
-  sub->add_flag("--open-loop", args->openLoop, "Drive each module's oscillator from --params by module index");
-  sub->add_option("--params", args->params, "Genotype file: one \"A O Phi\" line per module, then f")
-      ->check(CLI::ExistingFile);
-  sub->add_option("--gaits", args->gaits, "Gait table folder (T<configuration>.txt, frequencies.txt)")
-      ->check(CLI::ExistingDirectory);
-  sub->add_option("--time", args->time, "Simulated seconds (default 30)");
-  sub->add_option("--comm-period", args->commPeriod, "t_comm: hormone communication period, s (default 0.1)");
-  sub->add_option("--control-period", args->controlPeriod, "t_step: oscillator update period, s (default: --dt)");
+  args->run.addTo(sub);
   sub->add_option("--trajectory", args->trajectory, "Write a CSV: time, centre x y z, every joint angle");
   sub->add_option("--sample-period", args->samplePeriod, "Trajectory sample period, s (default 0.01)");
   sub->add_option("--trace-hormones", args->traceHormones,
                   "Write every delivered hormone as CSV (step, from, to, type, payload)");
   sub->add_flag("--json", args->json, "Print one JSON object");
-  args->sim.addTo(sub);
   sub->callback([args] { simulate(*args); });
 }
 

@@ -26,38 +26,51 @@ long wholeMultiple(double value, double unit, const char* what) {
 }
 }  // namespace
 
-RunResult runController(RobotBackend& robot, RobotController& controller, const RunOptions& options) {
+ControlLoop::ControlLoop(RobotBackend& robot, RobotController& controller, const RunOptions& options)
+    : robot_(robot), controller_(controller), options_(options) {
   if (!(options.duration > 0) || !std::isfinite(options.duration))
     throw Error("the run time must be positive, got " + formatNumber(options.duration) + " s");
   if (!(options.controlPeriod > 0)) throw Error("the control period must be positive");
-  const long totalSteps = wholeMultiple(options.duration, options.controlPeriod, "the run time");
-  const long stepsPerComm = wholeMultiple(options.communicationPeriod, options.controlPeriod, "the communication period");
-  const long stepsPerSample =
+  totalSteps_ = wholeMultiple(options.duration, options.controlPeriod, "the run time");
+  stepsPerComm_ = wholeMultiple(options.communicationPeriod, options.controlPeriod, "the communication period");
+  stepsPerSample_ =
       options.samplePeriod > 0 ? wholeMultiple(options.samplePeriod, options.controlPeriod, "the sample period") : 0;
+  targets_.assign(static_cast<size_t>(robot.jointCount()), 0.0);
+  start_ = robot.time();
+  if (stepsPerSample_ && options_.sample) options_.sample(0.0, robot_);
+}
 
-  std::vector<double> targets(static_cast<size_t>(robot.jointCount()), 0.0);
-  const double start = robot.time();
-  RunResult result;
-  if (stepsPerSample && options.sample) options.sample(0.0, robot);
-  for (long k = 0; k < totalSteps; ++k) {
-    const double t = static_cast<double>(k) * options.controlPeriod;  // integer ticks: no drift
-    const bool communicationStep = k % stepsPerComm == 0;
-    const long commIndex = k / stepsPerComm;
-    if (communicationStep) controller.communicate(commIndex);
-    controller.jointTargets(t, targets);
-    robot.setJointTargets(targets);
-    if (communicationStep) {
-      controller.deliver(commIndex);
-      ++result.communicationSteps;
-    }
-    robot.advance(options.controlPeriod);
-    if (stepsPerSample && options.sample && (k + 1) % stepsPerSample == 0) options.sample(robot.time() - start, robot);
+void ControlLoop::step() {
+  const long k = step_;
+  const double t = static_cast<double>(k) * options_.controlPeriod;  // integer ticks: no drift
+  const bool communicationStep = k % stepsPerComm_ == 0;
+  const long commIndex = k / stepsPerComm_;
+  if (communicationStep) controller_.communicate(commIndex);
+  controller_.jointTargets(t, targets_);
+  robot_.setJointTargets(targets_);
+  if (communicationStep) {
+    controller_.deliver(commIndex);
+    ++communicationSteps_;
   }
-  result.controlSteps = totalSteps;
-  result.simulatedTime = static_cast<double>(totalSteps) * options.controlPeriod;
-  result.distance = robot.distanceTravelled();
-  if (result.distance) result.speed = *result.distance / result.simulatedTime;
+  robot_.advance(options_.controlPeriod);
+  ++step_;
+  if (stepsPerSample_ && options_.sample && step_ % stepsPerSample_ == 0) options_.sample(robot_.time() - start_, robot_);
+}
+
+RunResult ControlLoop::result() const {
+  RunResult result;
+  result.controlSteps = step_;
+  result.communicationSteps = communicationSteps_;
+  result.simulatedTime = time();
+  result.distance = robot_.distanceTravelled();
+  if (result.distance && result.simulatedTime > 0) result.speed = *result.distance / result.simulatedTime;
   return result;
+}
+
+RunResult runController(RobotBackend& robot, RobotController& controller, const RunOptions& options) {
+  ControlLoop loop(robot, controller, options);
+  while (!loop.done()) loop.step();
+  return loop.result();
 }
 
 }  // namespace hormodular

@@ -50,7 +50,26 @@ struct RunResult {
   std::optional<double> speed;     // m/s: distance / simulated time (SPEC §6 fitness)
 };
 
-// Throws Error for a duration <= 0 or periods that do not fit together.
+// The loop one control step at a time (for viewers); runController() runs it to the end.
+class ControlLoop {
+ public:
+  // Throws Error for a duration <= 0 or periods that do not fit together.
+  ControlLoop(RobotBackend& robot, RobotController& controller, const RunOptions& options);
+  bool done() const { return step_ >= totalSteps_; }
+  void step();
+  double time() const { return static_cast<double>(step_) * options_.controlPeriod; }
+  RunResult result() const;
+
+ private:
+  RobotBackend& robot_;
+  RobotController& controller_;
+  RunOptions options_;
+  long totalSteps_ = 0, stepsPerComm_ = 0, stepsPerSample_ = 0;
+  long step_ = 0, communicationSteps_ = 0;
+  double start_ = 0;
+  std::vector<double> targets_;
+};
+
 RunResult runController(RobotBackend& robot, RobotController& controller, const RunOptions& options);
 
 }  // namespace hormodular

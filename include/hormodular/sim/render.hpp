@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Offscreen rendering of a running simulation: EGL surfaceless by default, OSMesa as fallback.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hormodular/sim/mujoco_backend.hpp"
+
+namespace hormodular {
+
+using Rgba = std::array<float, 4>;
+
+// Colours for renders and the viewer: by role with the hormone controller (grey before discovery).
+Rgba roleColour(const std::string& role);
+
+struct RenderOptions {
+  int width = 640;
+  int height = 480;
+  double cameraDistance = 0.9;   // m from the robot's centre
+  double cameraAzimuth = 135;    // degrees
+  double cameraElevation = -25;  // degrees
+  bool shadows = false;          // ~3x slower in software GL
+};
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb;  // rows top to bottom
+};
+
+// An offscreen GL context with MuJoCo's renderer. Throws Error when neither EGL nor OSMesa can
+// make a context (the message says what was tried).
+class OffscreenRenderer {
+ public:
+  OffscreenRenderer(const MujocoModel& model, RenderOptions options);
+  ~OffscreenRenderer();
+  OffscreenRenderer(const OffscreenRenderer&) = delete;
+  OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
+
+  // One frame of the simulation, the camera tracking the robot; `moduleColours` (by module index,
+  // may be empty) recolours the modules.
+  Image render(const MujocoSimulation& simulation, const std::vector<Rgba>& moduleColours = {});
+  const std::string& backend() const { return backend_; }  // "EGL" or "OSMesa"
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::string backend_;
+};
+
+// Frames piped into ffmpeg: .mp4, .gif, or a folder (PNG frames). The output appears only when
+// complete (written under a temporary name, then renamed).
+class VideoWriter {
+ public:
+  VideoWriter(const std::string& output, int width, int height, double fps);
+  ~VideoWriter();
+  void add(const Image& frame);
+  void finish();  // throws Error when ffmpeg failed
+
+ private:
+  std::string output_, temporary_;
+  bool folder_ = false;
+  int width_, height_;
+  FILE* pipe_ = nullptr;
+};
+
+// Writes images side by side as one PNG (through ffmpeg).
+void writeStrip(const std::vector<Image>& frames, const std::string& output);
+bool commandAvailable(const std::string& command);
+
+}  // namespace hormodular

@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "cli/run_setup.hpp"
+
+#include "cli/commands.hpp"
+#include "hormodular/files.hpp"
+#include "hormodular/sim/render.hpp"
+
+namespace hormodular::cli {
+
+void RunCli::addTo(CLI::App* app, double defaultTime) {
+  time = defaultTime;
+  app->add_option("robot", robot, "Robot file (XML)")->required();
+  app->add_flag("--open-loop", openLoop, "Drive each module's oscillator from --params by module index");
+  app->add_option("--params", params, "Genotype file: one \"A O Phi\" line per module, then f")->check(CLI::ExistingFile);
+  app->add_option("--gaits", gaits, "Gait table folder (T<configuration>.txt, frequencies.txt)")->check(CLI::ExistingDirectory);
+  app->add_option("--time", time, "Simulated seconds (default " + CLI::detail::to_string(defaultTime) + ")");
+  app->add_option("--comm-period", commPeriod, "t_comm: hormone communication period, s (default 0.1)");
+  app->add_option("--control-period", controlPeriod, "t_step: oscillator update period, s (default: --dt)");
+  sim.addTo(app);
+}
+
+namespace {
+
+// Where the gait tables come from: --gaits DIR, else the robot file's <gaitTableFolder>/<frequencyTable>.
+GaitLibrary loadGaits(const RunCli& args, const RobotDescription& robot, std::string* source) {
+  Diagnostics notes;
+  GaitLibrary library;
+  if (!args.gaits.empty()) {
+    *source = args.gaits;
+    library = readGaitLibrary(args.gaits, std::nullopt, &notes);
+  } else if (robot.gaitTableFolder()) {
+    *source = robot.gaitTableFolder()->string();
+    library = readGaitLibrary(*robot.gaitTableFolder(), robot.frequencyTable(), &notes);
+  } else {
+    throw Error({robot.sourceFile(), 0},
+                "no gait tables: give --gaits DIR, or <gaitTableFolder> in the robot file (or use --open-loop --params)");
+  }
+  printDiagnostics(notes);
+  return library;
+}
+
+}  // namespace
+
+PreparedRun prepareRun(const RunCli& args) {
+  PreparedRun run;
+  run.loaded = loadRobotFile(args.robot);
+  printDiagnostics(run.loaded.notes);
+  run.settings = args.sim.resolve();
+  if (!(args.time > 0)) throw Error("--time must be positive, got " + formatNumber(args.time));
+  if (!args.openLoop && !args.params.empty()) throw Error("--params needs --open-loop");
+  run.options.duration = args.time;
+  run.options.controlPeriod = args.controlPeriod.value_or(run.settings.timestep);
+  run.options.communicationPeriod = args.commPeriod;
+
+  if (args.openLoop) {
+    if (args.params.empty()) throw Error("--open-loop needs --params GENOTYPE (one \"A O Phi\" line per module, then f)");
+    Diagnostics notes;
+    const Genotype genotype = readGenotype(args.params, run.loaded.robot->moduleCount(), &notes);
+    printDiagnostics(notes);
+    run.gaitFrequency = genotype.frequency;
+    run.description = "open-loop gait from " + args.params;
+    run.makeController = [genotype] { return std::make_unique<OpenLoopController>(genotype); };
+  } else {
+    run.outcome = runProtocolDry(run.loaded.robot);
+    auto gaits = std::make_shared<GaitLibrary>();
+    if (run.outcome->configurationId) {
+      std::string source;
+      *gaits = loadGaits(args, *run.loaded.robot, &source);
+      checkGaitLibraryCovers(*run.outcome, *gaits, source);
+      run.gaitFrequency = gaits->frequencies.find(*run.outcome->configurationId).value_or(0);
+    }
+    run.description = "hormone controller";
+    const RobotPtr robot = run.loaded.robot;
+    run.makeController = [robot, gaits] { return std::make_unique<HormoneController>(robot, gaits); };
+  }
+  run.controller = run.makeController();
+  run.hormones = dynamic_cast<HormoneController*>(run.controller.get());
+  return run;
+}
+
+std::string PreparedRun::unrecognisedMessage() const {
+  if (!outcome || outcome->configurationId) return {};
+  return "configuration not recognised: the head (module " + std::to_string(outcome->headModule.value_or(-1)) +
+         ") heard Leg hormones from " + std::to_string(outcome->unrecognisedLegCount.value_or(0)) +
+         " limb(s); the protocol knows 2 (MultiDof-11-2), 3 (MultiDof-7-tripod) and 4 (MultiDof-9-quad). "
+         "The modules held still.";
+}
+
+std::vector<std::array<float, 4>> PreparedRun::moduleColours() const {
+  std::vector<std::array<float, 4>> colours;
+  if (!hormones) return colours;
+  for (const auto& m : hormones->modules())
+    colours.push_back(roleColour(m.discoveredStep() ? roleName(m.role()) : "unknown"));
+  return colours;
+}
+
+}  // namespace hormodular::cli

@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// What `simulate`, `render` and `view` share: the robot, the controller (hormones or open-loop),
+// the physics settings and the run timing, from the same options.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "cli/sim_options.hpp"
+#include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/robot/runner.hpp"
+#include "hormodular/topology/robot_description.hpp"
+
+namespace hormodular::cli {
+
+struct RunCli {
+  std::string robot;
+  bool openLoop = false;
+  std::string params;
+  std::string gaits;
+  double time = 30.0;
+  std::optional<double> controlPeriod;
+  double commPeriod = 0.1;
+  SimulationCli sim;
+
+  void addTo(CLI::App* app, double defaultTime = 30.0);
+};
+
+struct PreparedRun {
+  LoadedRobot loaded;
+  SimulationSettings settings;
+  std::unique_ptr<RobotController> controller;
+  HormoneController* hormones = nullptr;  // when the controller is the hormone controller
+  std::optional<ProtocolOutcome> outcome;
+  RunOptions options;
+  double gaitFrequency = 0;  // Hz; 0 when no gait will run
+  std::string description;   // "hormone controller" / "open-loop gait from FILE"
+
+  // A fresh controller with the same inputs (for restarting a viewer).
+  std::function<std::unique_ptr<RobotController>()> makeController;
+  // What the head saw when the protocol did not recognise the robot; empty otherwise.
+  std::string unrecognisedMessage() const;
+  // Per-module colours by discovered role (grey until a module has its parameters); empty for open-loop.
+  std::vector<std::array<float, 4>> moduleColours() const;
+};
+
+// Loads everything and checks it (gait tables cover the protocol's keys, genotype rows…).
+PreparedRun prepareRun(const RunCli& args);
+
+}  // namespace hormodular::cli

@@ -1,0 +1,259 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hormodular/sim/render.hpp"
+
+#include "hormodular/sim/mjcf.hpp"
+
+#include <EGL/egl.h>
+#include <EGL/eglext.h>
+#include <GL/osmesa.h>
+#include <mujoco/mujoco.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+namespace hormodular {
+
+Rgba roleColour(const std::string& role) {
+  if (role == "head") return {0.85f, 0.15f, 0.15f, 1};
+  if (role == "shoulder") return {0.55f, 0.25f, 0.75f, 1};
+  if (role == "limb") return {0.15f, 0.45f, 0.85f, 1};
+  if (role == "leg") return {0.2f, 0.7f, 0.3f, 1};
+  return {0.55f, 0.55f, 0.55f, 1};
+}
+
+bool commandAvailable(const std::string& command) {
+  return std::system(("command -v " + command + " > /dev/null 2>&1").c_str()) == 0;
+}
+
+struct OffscreenRenderer::Impl {
+  EGLDisplay display = EGL_NO_DISPLAY;
+  EGLContext context = EGL_NO_CONTEXT;
+  OSMesaContext osmesa = nullptr;
+  std::vector<unsigned char> osmesaBuffer;
+  mjModel* model = nullptr;  // our own copy: its offscreen size is set to the frame size
+  mjvScene scene{};
+  mjvCamera camera{};
+  mjvOption option{};
+  mjrContext gl{};
+  RenderOptions options;
+  std::vector<int> geomModule;  // geom id -> module index (-1: not a module)
+
+  bool makeEgl(std::string* why) {
+    auto getPlatformDisplay =
+        reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+    if (!getPlatformDisplay) {
+      *why = "EGL: no eglGetPlatformDisplayEXT";
+      return false;
+    }
+    display = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    if (display == EGL_NO_DISPLAY || !eglInitialize(display, nullptr, nullptr)) {
+      *why = "EGL: cannot open a surfaceless display";
+      return false;
+    }
+    const EGLint attributes[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+    EGLConfig config;
+    EGLint count = 0;
+    if (!eglChooseConfig(display, attributes, &config, 1, &count) || count < 1 || !eglBindAPI(EGL_OPENGL_API)) {
+      *why = "EGL: no OpenGL config";
+      return false;
+    }
+    context = eglCreateContext(display, config, EGL_NO_CONTEXT, nullptr);
+    if (context == EGL_NO_CONTEXT || !eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
+      *why = "EGL: cannot make a context current";
+      return false;
+    }
+    return true;
+  }
+
+  bool makeOsmesa(std::string* why) {
+    osmesa = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 8, nullptr);
+    if (!osmesa) {
+      *why += "; OSMesa: cannot create a context";
+      return false;
+    }
+    osmesaBuffer.resize(static_cast<size_t>(options.width) * options.height * 4 + 64);
+    if (!OSMesaMakeCurrent(osmesa, osmesaBuffer.data(), GL_UNSIGNED_BYTE, options.width, options.height)) {
+      *why += "; OSMesa: cannot make the context current";
+      return false;
+    }
+    return true;
+  }
+
+  ~Impl() {
+    mjr_freeContext(&gl);
+    mjv_freeScene(&scene);
+    if (model) mj_deleteModel(model);
+    if (context != EGL_NO_CONTEXT) eglDestroyContext(display, context);
+    if (display != EGL_NO_DISPLAY) eglTerminate(display);
+    if (osmesa) OSMesaDestroyContext(osmesa);
+  }
+};
+
+OffscreenRenderer::OffscreenRenderer(const MujocoModel& model, RenderOptions options) : impl_(std::make_unique<Impl>()) {
+  if (options.width < 16 || options.height < 16 || options.width > 8192 || options.height > 8192)
+    throw Error("frame size " + std::to_string(options.width) + "x" + std::to_string(options.height) +
+                " is out of range (16..8192)");
+  impl_->options = options;
+  std::string why;
+  if (impl_->makeEgl(&why))
+    backend_ = "EGL";
+  else if (impl_->makeOsmesa(&why))
+    backend_ = "OSMesa";
+  else
+    throw Error("no offscreen OpenGL: " + why + " (install libegl-mesa0 libgl1-mesa-dri, or libosmesa6)");
+
+  impl_->model = mj_copyModel(nullptr, model.model());
+  impl_->model->vis.global.offwidth = options.width;
+  impl_->model->vis.global.offheight = options.height;
+  if (!options.shadows) impl_->model->vis.quality.shadowsize = 0;
+  mjv_defaultCamera(&impl_->camera);
+  mjv_defaultOption(&impl_->option);
+  mjv_defaultScene(&impl_->scene);
+  mjr_defaultContext(&impl_->gl);
+  mjv_makeScene(impl_->model, &impl_->scene, 2000);
+  mjr_makeContext(impl_->model, &impl_->gl, mjFONTSCALE_100);
+  mjr_setBuffer(mjFB_OFFSCREEN, &impl_->gl);
+  if (impl_->gl.currentBuffer != mjFB_OFFSCREEN) throw Error("the OpenGL context has no offscreen buffer");
+  if (!options.shadows) impl_->scene.flags[mjRND_SHADOW] = 0;
+  impl_->scene.flags[mjRND_REFLECTION] = 0;
+  impl_->camera.type = mjCAMERA_TRACKING;
+  impl_->camera.trackbodyid = model.rootBody();
+  impl_->camera.distance = options.cameraDistance;
+  impl_->camera.azimuth = options.cameraAzimuth;
+  impl_->camera.elevation = options.cameraElevation;
+  impl_->geomModule.assign(static_cast<size_t>(impl_->model->ngeom), -1);
+  for (int i = 0; i < model.robot().moduleCount(); ++i)
+    for (const auto& name : {moduleBodyName(i), moduleHeadName(i)}) {
+      const int geom = mj_name2id(impl_->model, mjOBJ_GEOM, name.c_str());
+      if (geom >= 0) impl_->geomModule[static_cast<size_t>(geom)] = i;
+    }
+}
+
+OffscreenRenderer::~OffscreenRenderer() = default;
+
+Image OffscreenRenderer::render(const MujocoSimulation& simulation, const std::vector<Rgba>& moduleColours) {
+  Impl& r = *impl_;
+  mjv_updateScene(r.model, const_cast<mjData*>(simulation.data()), &r.option, nullptr, &r.camera, mjCAT_ALL, &r.scene);
+  if (!moduleColours.empty())
+    for (int g = 0; g < r.scene.ngeom; ++g) {
+      mjvGeom& geom = r.scene.geoms[g];
+      if (geom.objtype != mjOBJ_GEOM || geom.objid < 0) continue;
+      const int module = r.geomModule[static_cast<size_t>(geom.objid)];
+      if (module < 0 || module >= static_cast<int>(moduleColours.size())) continue;
+      const Rgba& c = moduleColours[static_cast<size_t>(module)];
+      // The body half a shade darker than the head half, so the hinge stays visible.
+      const float shade = std::string(mj_id2name(r.model, mjOBJ_GEOM, geom.objid)).ends_with("_body") ? 0.7f : 1.0f;
+      for (int k = 0; k < 3; ++k) geom.rgba[k] = c[static_cast<size_t>(k)] * shade;
+      geom.rgba[3] = c[3];
+    }
+  const mjrRect viewport{0, 0, r.options.width, r.options.height};
+  mjr_render(viewport, &r.scene, &r.gl);
+  Image image;
+  image.width = r.options.width;
+  image.height = r.options.height;
+  std::vector<std::uint8_t> bottomUp(static_cast<size_t>(image.width) * image.height * 3);
+  mjr_readPixels(bottomUp.data(), nullptr, viewport, &r.gl);
+  image.rgb.resize(bottomUp.size());
+  const size_t row = static_cast<size_t>(image.width) * 3;
+  for (int y = 0; y < image.height; ++y)
+    std::memcpy(image.rgb.data() + static_cast<size_t>(y) * row,
+                bottomUp.data() + static_cast<size_t>(image.height - 1 - y) * row, row);
+  return image;
+}
+
+namespace {
+std::string quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+}  // namespace
+
+VideoWriter::VideoWriter(const std::string& output, int width, int height, double fps)
+    : output_(output), width_(width), height_(height) {
+  if (!commandAvailable("ffmpeg")) throw Error("ffmpeg is not installed (apt-get install ffmpeg)");
+  if (!(fps > 0 && fps <= 240)) throw Error("--fps must be in (0, 240]");
+  namespace fs = std::filesystem;
+  const fs::path out(output);
+  const std::string ext = out.extension().string();
+  folder_ = ext.empty();
+  if (!folder_ && ext != ".mp4" && ext != ".gif")
+    throw Error("the output must end in .mp4 or .gif, or be a folder for PNG frames: " + output);
+  temporary_ = out.parent_path().empty() ? ".hormodular-" + out.filename().string() + ".part" + ext
+                                         : (out.parent_path() / (".hormodular-" + out.filename().string() + ".part" + ext)).string();
+  std::string target;
+  std::string filters;  // frames arrive top row first: no vflip needed
+  if (folder_) {
+    fs::remove_all(temporary_);
+    fs::create_directories(temporary_);
+    target = quote((fs::path(temporary_) / "frame-%05d.png").string());
+  } else if (ext == ".gif") {
+    filters = "-vf 'split[a][b];[a]palettegen[p];[b][p]paletteuse'";
+    target = quote(temporary_);
+  } else {
+    filters = "-pix_fmt yuv420p -c:v libx264 -preset veryfast -crf 23";
+    target = "-f mp4 " + quote(temporary_);
+  }
+  const std::string command = "ffmpeg -y -loglevel error -f rawvideo -pixel_format rgb24 -video_size " + std::to_string(width) +
+                              "x" + std::to_string(height) + " -framerate " + std::to_string(fps) + " -i - " + filters + " " +
+                              target;
+  pipe_ = ::popen(command.c_str(), "w");
+  if (!pipe_) throw Error("cannot start ffmpeg");
+}
+
+void VideoWriter::add(const Image& frame) {
+  if (!pipe_) throw Error("the video is already finished");
+  if (frame.width != width_ || frame.height != height_) throw Error("frame size changed");
+  if (std::fwrite(frame.rgb.data(), 1, frame.rgb.size(), pipe_) != frame.rgb.size()) throw Error("ffmpeg stopped taking frames");
+}
+
+void VideoWriter::finish() {
+  if (!pipe_) return;
+  const int status = ::pclose(pipe_);
+  pipe_ = nullptr;
+  namespace fs = std::filesystem;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    fs::remove_all(temporary_);
+    throw Error("ffmpeg failed to write " + output_);
+  }
+  if (folder_) fs::remove_all(output_);
+  fs::rename(temporary_, output_);
+}
+
+VideoWriter::~VideoWriter() {
+  if (pipe_) {
+    ::pclose(pipe_);
+    std::filesystem::remove_all(temporary_);
+  }
+}
+
+void writeStrip(const std::vector<Image>& frames, const std::string& output) {
+  if (frames.empty()) throw Error("a strip needs at least one frame");
+  const int w = frames[0].width, h = frames[0].height;
+  const int n = static_cast<int>(frames.size());
+  Image strip;
+  strip.width = w * n;
+  strip.height = h;
+  strip.rgb.resize(static_cast<size_t>(strip.width) * h * 3);
+  for (int k = 0; k < n; ++k)
+    for (int y = 0; y < h; ++y)
+      std::memcpy(strip.rgb.data() + (static_cast<size_t>(y) * strip.width + static_cast<size_t>(k) * w) * 3,
+                  frames[static_cast<size_t>(k)].rgb.data() + static_cast<size_t>(y) * w * 3, static_cast<size_t>(w) * 3);
+  if (!commandAvailable("ffmpeg")) throw Error("ffmpeg is not installed (apt-get install ffmpeg)");
+  const std::string temporary = output + ".part.png";
+  const std::string command = "ffmpeg -y -loglevel error -f rawvideo -pixel_format rgb24 -video_size " +
+                              std::to_string(strip.width) + "x" + std::to_string(h) + " -i - -frames:v 1 " + quote(temporary);
+  FILE* pipe = ::popen(command.c_str(), "w");
+  if (!pipe) throw Error("cannot start ffmpeg");
+  std::fwrite(strip.rgb.data(), 1, strip.rgb.size(), pipe);
+  const int status = ::pclose(pipe);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::filesystem::remove(temporary);
+    throw Error("ffmpeg failed to write " + output);
+  }
+  std::filesystem::rename(temporary, output);
+}
+
+}  // namespace hormodular

@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The shipped evolved gaits walk with the hormone controller at the speeds the README states
+// (gaits/evolved/speeds.json holds them), within 5 %, and keep >= 95 % of their open-loop speed.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "hormodular/files.hpp"
+#include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/sim/mujoco_backend.hpp"
+
+namespace hormodular {
+namespace {
+
+const std::filesystem::path kSource = HORMODULAR_SOURCE_DIR;
+
+class EvolvedGait : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(EvolvedGait, WalksAtTheStatedSpeedWithTheHormoneController) {
+  const std::string robotName = GetParam();
+  const auto stated = nlohmann::json::parse(readTextFile(kSource / "gaits/evolved/speeds.json")).at(robotName);
+  const auto robot = loadRobotFile(kSource / "robots" / (robotName + ".xml")).robot;
+  ASSERT_EQ(robot->gaitTableFolder()->filename(), "evolved");  // the robot files use them by default
+  const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/evolved", std::nullopt, nullptr));
+  checkGaitLibraryCovers(runProtocolDry(robot), *gaits, "gaits/evolved");
+  const auto model = MujocoModel::build(robot, {});
+  RunOptions options;
+  options.duration = stated.at("time_s").get<double>();
+
+  MujocoSimulation hormoneSim(model);
+  HormoneController hormones(robot, gaits);
+  const double hormoneSpeed = 100 * *runController(hormoneSim, hormones, options).speed;
+  EXPECT_NEAR(hormoneSpeed, stated.at("hormones_cm_s").get<double>(), 0.05 * stated.at("hormones_cm_s").get<double>());
+
+  MujocoSimulation openLoopSim(model);
+  OpenLoopController openLoop(readGenotype(kSource / "gaits/evolved" / (robotName + ".genotype"), robot->moduleCount(), nullptr));
+  const double openLoopSpeed = 100 * *runController(openLoopSim, openLoop, options).speed;
+  EXPECT_NEAR(openLoopSpeed, stated.at("open_loop_cm_s").get<double>(), 0.05 * stated.at("open_loop_cm_s").get<double>());
+  EXPECT_GE(hormoneSpeed, 0.95 * openLoopSpeed);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shipped, EvolvedGait, ::testing::Values("multidof-7-tripod", "multidof-9-quad", "multidof-11-2"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (char& c : n)
+                             if (c == '-') c = '_';
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace hormodular
