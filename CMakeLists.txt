@@ -22,8 +22,6 @@ find_package(mujoco 2.2.2 REQUIRED)
 find_package(Pagmo 2.18 REQUIRED)
 find_package(Boost REQUIRED COMPONENTS serialization)
 find_package(MPI COMPONENTS CXX)
-find_library(EGL_LIBRARY EGL REQUIRED)
-find_library(OSMESA_LIBRARY OSMesa REQUIRED)
 find_package(glfw3 3.3 REQUIRED)
 
 # Our own code is warning-free; third-party headers are included as SYSTEM by their imported targets.
@@ -41,6 +39,7 @@ add_library(hormodular_core STATIC
   src/gait/tables.cpp
   src/gait/text_matrix.cpp
   src/util/files.cpp
+  src/util/plots.cpp
   src/gait/genotype.cpp
   src/robot/runner.cpp
   src/sim/settings.cpp
@@ -61,7 +60,7 @@ add_library(hormodular_core STATIC
 target_include_directories(hormodular_core PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(hormodular_core PRIVATE ${HORMODULAR_WARNINGS})
 target_link_libraries(hormodular_core PRIVATE tinyxml2::tinyxml2
-  PUBLIC mujoco::mujoco nlohmann_json::nlohmann_json Pagmo::pagmo Boost::serialization ${EGL_LIBRARY} ${OSMESA_LIBRARY})
+  PUBLIC mujoco::mujoco nlohmann_json::nlohmann_json Pagmo::pagmo Boost::serialization ${CMAKE_DL_LIBS})
 if(MPI_CXX_FOUND)
   target_compile_definitions(hormodular_core PUBLIC HORMODULAR_HAVE_MPI)
   target_link_libraries(hormodular_core PUBLIC MPI::MPI_CXX)
@@ -75,13 +74,16 @@ add_executable(hormodular
   src/cli/cmd_export_mjcf.cpp
   src/cli/cmd_genotype_to_table.cpp
   src/cli/cmd_evolve.cpp
+  src/cli/cmd_render.cpp
+  src/cli/cmd_plot.cpp
+  src/cli/cmd_view.cpp
   src/cli/sim_options.cpp
   src/cli/run_setup.cpp
 )
 target_include_directories(hormodular PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(hormodular PRIVATE ${HORMODULAR_WARNINGS})
 target_compile_definitions(hormodular PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
-target_link_libraries(hormodular PRIVATE hormodular_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(hormodular PRIVATE hormodular_core CLI11::CLI11 nlohmann_json::nlohmann_json glfw)
 set_target_properties(hormodular PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 if(HORMODULAR_BUILD_TESTS)

@@ -13,6 +13,8 @@
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/evolve/evolution.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/plots.hpp"
+#include "hormodular/sim/render.hpp"
 
 namespace hormodular::cli {
 
@@ -28,6 +30,7 @@ struct EvolveArgs {
   unsigned workers = std::max(1u, std::thread::hardware_concurrency());
   bool mpi = false;
   bool force = false;
+  bool noVideo = false;
   SimulationCli sim;
 };
 
@@ -74,7 +77,30 @@ void report(const EvolutionRun& run) {
   std::cout << std::fixed << std::setprecision(2) << "\nbest speed " << 100 * run.bestSpeed() << " cm/s after "
             << run.generation() << " generations (generation 0 best: " << log.front().best << " cm/s), "
             << log.back().evaluations << " evaluations, wall time " << duration(log.back().elapsed) << "\n"
-            << "run folder " << run.folder().string() << ": log.csv, best.genotype, gait tables, summary.json, checkpoint\n";
+            << "run folder " << run.folder().string()
+            << ": log.csv, best.genotype, gait tables, summary.json, checkpoint, fitness.png, best.mp4\n";
+}
+
+// What a person looks at first: the fitness curve and a video of the best gait. Skipped with a note
+// when gnuplot or offscreen rendering is not available.
+void writePictures(const EvolutionRun& run, bool video) {
+  try {
+    plotFitness(run.folder(), run.folder(), PlotFormat::Png);
+  } catch (const Error& e) {
+    std::cerr << "note: no fitness.png: " << e.what() << "\n";
+  }
+  if (!video) return;
+  try {
+    const GaitProblem problem = EvolutionRun::problemOf(run.folder());
+    const auto model = MujocoModel::build(problem.robot(), problem.settings());
+    OpenLoopController controller(run.best());
+    RunOptions options;
+    options.duration = problem.evaluationTime();
+    options.controlPeriod = problem.settings().timestep;
+    renderRun(model, controller, options, RenderJob{}, (run.folder() / "best.mp4").string());
+  } catch (const Error& e) {
+    std::cerr << "note: no best.mp4: " << e.what() << "\n";
+  }
 }
 
 void evolve(EvolveArgs& args) {
@@ -131,6 +157,7 @@ void evolve(EvolveArgs& args) {
     }
     Progress progress(run->config().generations);
     run->run([&](const GenerationRecord& r) { progress(r); });
+    writePictures(*run, !args.noVideo);
     report(*run);
   } catch (...) {
     if (args.mpi) mpiStop();
@@ -161,6 +188,7 @@ void registerEvolveCommand(CLI::App& app) {
   sub->add_option("--workers", args->workers, "Evaluation threads (default: all cores)");
   sub->add_flag("--mpi", args->mpi, "Spread evaluations over MPI ranks (run under mpirun)");
   sub->add_flag("--force", args->force, "Start over in a folder that already holds a run");
+  sub->add_flag("--no-video", args->noVideo, "Do not render best.mp4 at the end (fitness.png is still drawn)");
   args->sim.addTo(sub);
   sub->callback([args] { evolve(*args); });
 }

@@ -14,6 +14,9 @@ void registerSimulateCommand(CLI::App& app);
 void registerExportMjcfCommand(CLI::App& app);
 void registerGenotypeToTableCommand(CLI::App& app);
 void registerEvolveCommand(CLI::App& app);
+void registerRenderCommand(CLI::App& app);
+void registerPlotCommand(CLI::App& app);
+void registerViewCommand(CLI::App& app);
 
 // Notes and warnings go to stderr so that stdout stays machine-readable.
 void printDiagnostics(const Diagnostics& diagnostics);

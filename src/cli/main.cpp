@@ -21,6 +21,9 @@ int main(int argc, char** argv) {
   hormodular::cli::registerExportMjcfCommand(app);
   hormodular::cli::registerGenotypeToTableCommand(app);
   hormodular::cli::registerEvolveCommand(app);
+  hormodular::cli::registerRenderCommand(app);
+  hormodular::cli::registerPlotCommand(app);
+  hormodular::cli::registerViewCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -7,11 +7,14 @@
 #include <EGL/eglext.h>
 #include <GL/osmesa.h>
 #include <mujoco/mujoco.h>
+#include <dlfcn.h>
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 
 namespace hormodular {
 
@@ -27,7 +30,32 @@ bool commandAvailable(const std::string& command) {
   return std::system(("command -v " + command + " > /dev/null 2>&1").c_str()) == 0;
 }
 
+namespace {
+
+// EGL and OSMesa are loaded at run time, not linked: MuJoCo's GL loader picks the first GL library
+// it finds in the process, so only the one we use may be loaded.
+class Library {
+ public:
+  explicit Library(const char* name) : handle_(::dlopen(name, RTLD_NOW | RTLD_GLOBAL)) {}
+  ~Library() {
+    if (handle_) ::dlclose(handle_);
+  }
+  Library(const Library&) = delete;
+  Library& operator=(const Library&) = delete;
+  explicit operator bool() const { return handle_ != nullptr; }
+  template <class F>
+  F get(const char* symbol) const {
+    return handle_ ? reinterpret_cast<F>(::dlsym(handle_, symbol)) : nullptr;
+  }
+
+ private:
+  void* handle_;
+};
+
+}  // namespace
+
 struct OffscreenRenderer::Impl {
+  std::unique_ptr<Library> egl, osmesaLib;
   EGLDisplay display = EGL_NO_DISPLAY;
   EGLContext context = EGL_NO_CONTEXT;
   OSMesaContext osmesa = nullptr;
@@ -41,41 +69,71 @@ struct OffscreenRenderer::Impl {
   std::vector<int> geomModule;  // geom id -> module index (-1: not a module)
 
   bool makeEgl(std::string* why) {
+    egl = std::make_unique<Library>("libEGL.so.1");
+    if (!*egl) {
+      *why = "EGL: libEGL.so.1 not found";
+      egl.reset();
+      return false;
+    }
+    auto getProc = egl->get<PFNEGLGETPROCADDRESSPROC>("eglGetProcAddress");
+    auto initialize = egl->get<PFNEGLINITIALIZEPROC>("eglInitialize");
+    auto chooseConfig = egl->get<PFNEGLCHOOSECONFIGPROC>("eglChooseConfig");
+    auto bindApi = egl->get<PFNEGLBINDAPIPROC>("eglBindAPI");
+    auto createContext = egl->get<PFNEGLCREATECONTEXTPROC>("eglCreateContext");
+    auto makeCurrent = egl->get<PFNEGLMAKECURRENTPROC>("eglMakeCurrent");
     auto getPlatformDisplay =
-        reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
-    if (!getPlatformDisplay) {
-      *why = "EGL: no eglGetPlatformDisplayEXT";
+        getProc ? reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(getProc("eglGetPlatformDisplayEXT")) : nullptr;
+    if (!initialize || !chooseConfig || !bindApi || !createContext || !makeCurrent || !getPlatformDisplay) {
+      *why = "EGL: no EGL_EXT_platform_base";
+      egl.reset();
       return false;
     }
     display = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-    if (display == EGL_NO_DISPLAY || !eglInitialize(display, nullptr, nullptr)) {
+    if (display == EGL_NO_DISPLAY || !initialize(display, nullptr, nullptr)) {
       *why = "EGL: cannot open a surfaceless display";
+      display = EGL_NO_DISPLAY;
+      egl.reset();
       return false;
     }
-    const EGLint attributes[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
-    EGLConfig config;
+    // Surfaceless Mesa may offer no config at all; then EGL_KHR_no_config_context applies.
+    const EGLint attributes[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+    EGLConfig config = EGL_NO_CONFIG_KHR;
     EGLint count = 0;
-    if (!eglChooseConfig(display, attributes, &config, 1, &count) || count < 1 || !eglBindAPI(EGL_OPENGL_API)) {
-      *why = "EGL: no OpenGL config";
-      return false;
-    }
-    context = eglCreateContext(display, config, EGL_NO_CONTEXT, nullptr);
-    if (context == EGL_NO_CONTEXT || !eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
-      *why = "EGL: cannot make a context current";
+    if (!chooseConfig(display, attributes, &config, 1, &count) || count < 1) config = EGL_NO_CONFIG_KHR;
+    if (bindApi(EGL_OPENGL_API)) context = createContext(display, config, EGL_NO_CONTEXT, nullptr);
+    if (context == EGL_NO_CONTEXT || !makeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
+      *why = "EGL: cannot make an OpenGL context current";
+      releaseEgl();
       return false;
     }
     return true;
   }
 
+  void releaseEgl() {
+    if (!egl) return;
+    auto destroyContext = egl->get<PFNEGLDESTROYCONTEXTPROC>("eglDestroyContext");
+    auto terminate = egl->get<PFNEGLTERMINATEPROC>("eglTerminate");
+    if (context != EGL_NO_CONTEXT && destroyContext) destroyContext(display, context);
+    if (display != EGL_NO_DISPLAY && terminate) terminate(display);
+    context = EGL_NO_CONTEXT;
+    display = EGL_NO_DISPLAY;
+    egl.reset();
+  }
+
   bool makeOsmesa(std::string* why) {
-    osmesa = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 8, nullptr);
-    if (!osmesa) {
-      *why += "; OSMesa: cannot create a context";
+    osmesaLib = std::make_unique<Library>("libOSMesa.so.8");
+    if (!*osmesaLib) osmesaLib = std::make_unique<Library>("libOSMesa.so.6");
+    auto create = osmesaLib->get<OSMesaContext (*)(GLenum, GLint, GLint, GLint, OSMesaContext)>("OSMesaCreateContextExt");
+    auto makeCurrent = osmesaLib->get<GLboolean (*)(OSMesaContext, void*, GLenum, GLsizei, GLsizei)>("OSMesaMakeCurrent");
+    if (!create || !makeCurrent) {
+      *why += "; OSMesa: libOSMesa not found";
+      osmesaLib.reset();
       return false;
     }
+    osmesa = create(OSMESA_RGBA, 24, 8, 8, nullptr);
     osmesaBuffer.resize(static_cast<size_t>(options.width) * options.height * 4 + 64);
-    if (!OSMesaMakeCurrent(osmesa, osmesaBuffer.data(), GL_UNSIGNED_BYTE, options.width, options.height)) {
-      *why += "; OSMesa: cannot make the context current";
+    if (!osmesa || !makeCurrent(osmesa, osmesaBuffer.data(), GL_UNSIGNED_BYTE, options.width, options.height)) {
+      *why += "; OSMesa: cannot make a context current";
       return false;
     }
     return true;
@@ -85,9 +143,9 @@ struct OffscreenRenderer::Impl {
     mjr_freeContext(&gl);
     mjv_freeScene(&scene);
     if (model) mj_deleteModel(model);
-    if (context != EGL_NO_CONTEXT) eglDestroyContext(display, context);
-    if (display != EGL_NO_DISPLAY) eglTerminate(display);
-    if (osmesa) OSMesaDestroyContext(osmesa);
+    releaseEgl();
+    if (osmesa && osmesaLib)
+      if (auto destroy = osmesaLib->get<void (*)(OSMesaContext)>("OSMesaDestroyContext")) destroy(osmesa);
   }
 };
 
@@ -97,9 +155,13 @@ OffscreenRenderer::OffscreenRenderer(const MujocoModel& model, RenderOptions opt
                 " is out of range (16..8192)");
   impl_->options = options;
   std::string why;
-  if (impl_->makeEgl(&why))
+  const char* forced = std::getenv("HORMODULAR_GL");  // "egl" or "osmesa": try only that one
+  const bool tryEgl = !forced || std::string(forced) == "egl";
+  const bool tryOsmesa = !forced || std::string(forced) == "osmesa";
+  if (!tryEgl) why = "EGL: not tried (HORMODULAR_GL)";
+  if (tryEgl && impl_->makeEgl(&why))
     backend_ = "EGL";
-  else if (impl_->makeOsmesa(&why))
+  else if (tryOsmesa && impl_->makeOsmesa(&why))
     backend_ = "OSMesa";
   else
     throw Error("no offscreen OpenGL: " + why + " (install libegl-mesa0 libgl1-mesa-dri, or libosmesa6)");
@@ -118,8 +180,7 @@ OffscreenRenderer::OffscreenRenderer(const MujocoModel& model, RenderOptions opt
   if (impl_->gl.currentBuffer != mjFB_OFFSCREEN) throw Error("the OpenGL context has no offscreen buffer");
   if (!options.shadows) impl_->scene.flags[mjRND_SHADOW] = 0;
   impl_->scene.flags[mjRND_REFLECTION] = 0;
-  impl_->camera.type = mjCAMERA_TRACKING;
-  impl_->camera.trackbodyid = model.rootBody();
+  impl_->camera.type = mjCAMERA_FREE;  // its look-at point is put on the robot's centre each frame
   impl_->camera.distance = options.cameraDistance;
   impl_->camera.azimuth = options.cameraAzimuth;
   impl_->camera.elevation = options.cameraElevation;
@@ -135,6 +196,8 @@ OffscreenRenderer::~OffscreenRenderer() = default;
 
 Image OffscreenRenderer::render(const MujocoSimulation& simulation, const std::vector<Rgba>& moduleColours) {
   Impl& r = *impl_;
+  const auto centre = simulation.centre();
+  for (int k = 0; k < 3; ++k) r.camera.lookat[k] = centre[static_cast<size_t>(k)];
   mjv_updateScene(r.model, const_cast<mjData*>(simulation.data()), &r.option, nullptr, &r.camera, mjCAT_ALL, &r.scene);
   if (!moduleColours.empty())
     for (int g = 0; g < r.scene.ngeom; ++g) {
@@ -254,6 +317,47 @@ void writeStrip(const std::vector<Image>& frames, const std::string& output) {
     throw Error("ffmpeg failed to write " + output);
   }
   std::filesystem::rename(temporary, output);
+}
+
+RenderResult renderRun(const MujocoModelPtr& model, RobotController& controller, RunOptions run, const RenderJob& job,
+                       const std::string& output) {
+  if (job.strip < 0 || job.strip > 64) throw Error("a strip takes 1..64 frames");
+  std::vector<double> times;
+  if (job.strip > 0) {
+    if (!(job.gaitFrequency > 0)) throw Error("a strip needs a gait with a frequency above 0");
+    const double period = 1.0 / job.gaitFrequency;
+    if (period > run.duration)
+      throw Error("the run time must cover at least one gait period (" + std::to_string(period) + " s)");
+    for (int k = 0; k < job.strip; ++k) times.push_back(run.duration - period + period * k / job.strip);
+  } else {
+    if (!(job.fps > 0 && job.fps <= 240)) throw Error("the frame rate must be in (0, 240] fps");
+    for (long k = 0; static_cast<double>(k) / job.fps <= run.duration + 1e-9; ++k) times.push_back(static_cast<double>(k) / job.fps);
+  }
+  MujocoSimulation simulation(model);
+  OffscreenRenderer renderer(*model, job.view);
+  std::optional<VideoWriter> video;
+  if (job.strip == 0) video.emplace(output, job.view.width, job.view.height, job.fps);
+  std::vector<Image> stripFrames;
+  size_t next = 0;
+  const double tolerance = 0.5 * run.controlPeriod;
+  run.samplePeriod = run.controlPeriod;
+  run.sample = [&](double t, const RobotBackend&) {
+    while (next < times.size() && t + tolerance >= times[next]) {
+      const Image frame = renderer.render(simulation, job.colours ? job.colours() : std::vector<Rgba>{});
+      if (video)
+        video->add(frame);
+      else
+        stripFrames.push_back(frame);
+      ++next;
+      if (job.progress) job.progress(next, times.size());
+    }
+  };
+  runController(simulation, controller, run);
+  if (video)
+    video->finish();
+  else
+    writeStrip(stripFrames, output);
+  return {next, renderer.backend()};
 }
 
 }  // namespace hormodular

@@ -300,7 +300,7 @@ int countLines(const std::string& path) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
 }
 
-const std::string kEvolveArgs = " --population 8 --generations 8 --eval-time 3 --seed 9 --workers 1";
+const std::string kEvolveArgs = " --population 8 --generations 8 --eval-time 3 --seed 9 --workers 1 --no-video";
 
 TEST(CliEvolve, ResumesBitIdenticallyAfterKillMinus9) {
   const std::string base = "/tmp/hormodular-cli-" + std::to_string(::getpid());
@@ -316,7 +316,7 @@ TEST(CliEvolve, ResumesBitIdenticallyAfterKillMinus9) {
     ::dup2(devnull, 1);
     ::dup2(devnull, 2);
     ::execl(HORMODULAR_BINARY, HORMODULAR_BINARY, "evolve", robot.c_str(), "--out", killed.c_str(), "--population", "8",
-            "--generations", "8", "--eval-time", "3", "--seed", "9", "--workers", "1", nullptr);
+            "--generations", "8", "--eval-time", "3", "--seed", "9", "--workers", "1", "--no-video", nullptr);
     ::_exit(127);
   }
   // Wait for the checkpoint of generation 1, then pull the plug.
@@ -350,7 +350,7 @@ TEST(CliEvolve, MpiWithThreeRanksGivesTheSameResult) {
   std::filesystem::remove_all(base + "-threads");
   std::filesystem::remove_all(base + "-mpi");
   const std::string robot = kRobots + "multidof-7-tripod.xml";
-  const std::string args = " --population 8 --generations 2 --eval-time 2 --seed 4";
+  const std::string args = " --population 8 --generations 2 --eval-time 2 --seed 4 --no-video";
   ASSERT_EQ(run("evolve " + robot + " --out " + base + "-threads" + args + " --workers 2").exitCode, 0);
   // LeakSanitizer (in the sanitizer build) objects to Open MPI's own allocations.
   const auto r = runShell("env ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -x ASAN_OPTIONS -n 3 " +
@@ -387,6 +387,114 @@ TEST(CliGenotypeToTable, NormalisedGenotypes) {
   EXPECT_NE(table.find(" 31466 0 0 360\n"), std::string::npos) << table;   // module 0: A=-1→0, O=0→0, PHI=1→360
   EXPECT_NE(table.find(" 80628 80 -45 180\n"), std::string::npos) << table; // module 1
   EXPECT_NE(readAll(dir + "/frequencies.txt").find(" 1 1.5\n"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+
+namespace {
+
+std::string probe(const std::string& file, const std::string& entries) {
+  return runShell("ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=" + entries + " -of csv=p=0 " + file).out;
+}
+
+TEST(CliRender, VideoHasTheExpectedFramesAndThemAreNotBlank) {
+  const std::string base = "/tmp/hormodular-cli-render-" + std::to_string(::getpid());
+  auto r = run("render " + kRobots + "multidof-7-tripod.xml --time 2 --fps 10 --size 160x120 -o " + base + ".mp4");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_EQ(probe(base + ".mp4", "nb_read_frames,width,height"), "160,120,21\n");  // t = 0, 0.1, …, 2.0
+  // The same as PNG frames: count them and check one is not blank (its pixel values vary).
+  r = run("render " + kRobots + "multidof-7-tripod.xml --time 1 --fps 5 --size 160x120 -o " + base + "-frames");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  int frames = 0;
+  for (const auto& e : std::filesystem::directory_iterator(base + "-frames")) frames += e.path().extension() == ".png";
+  EXPECT_EQ(frames, 6);
+  const auto stats = runShell("ffmpeg -v error -i " + base + "-frames/frame-00003.png -vf signalstats -f null - ; ffprobe -v error -f lavfi -i 'movie=" + base +
+                              "-frames/frame-00003.png,signalstats' -show_entries frame_tags=lavfi.signalstats.YMIN,lavfi.signalstats.YMAX -of csv=p=0");
+  int ymin = 255, ymax = 0;
+  std::sscanf(stats.out.substr(stats.out.rfind('\n', stats.out.size() - 2) + 1).c_str(), "%d,%d", &ymax, &ymin);
+  EXPECT_GT(std::abs(ymax - ymin), 50) << stats.out;
+  r = run("render " + kRobots + "kusanagi-2.xml --time 1 --fps 10 --size 64x48 -o " + base + ".gif --open-loop --params " +
+          kSourceDir + "/gaits/kusanagi-2.genotype");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_EQ(probe(base + ".gif", "nb_read_frames"), "11\n");
+  std::filesystem::remove(base + ".mp4");
+  std::filesystem::remove(base + ".gif");
+  std::filesystem::remove_all(base + "-frames");
+}
+
+TEST(CliRender, StripHasNFramesSideBySide) {
+  const std::string file = "/tmp/hormodular-cli-strip-" + std::to_string(::getpid()) + ".png";
+  const auto r = run("render " + kRobots + "multidof-9-quad.xml --time 3 --strip 4 --size 120x90 -o " + file);
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_EQ(probe(file, "width,height"), "480,90\n");
+  EXPECT_GT(std::filesystem::file_size(file), 1000u);
+  std::filesystem::remove(file);
+  EXPECT_NE(run("render " + kRobots + "multidof-9-quad.xml --time 0.2 --strip 4 -o " + file).out.find("at least one gait period"),
+            std::string::npos);
+  EXPECT_NE(run("render " + kRobots + "multidof-9-quad.xml --time 1 -o x.avi").out.find("must end in .mp4 or .gif"),
+            std::string::npos);
+  EXPECT_NE(run("render " + kRobots + "multidof-9-quad.xml --time 1 --size big -o x.mp4").out.find("--size must look like"),
+            std::string::npos);
+}
+
+TEST(CliRender, MissingRendererIsAClearError) {
+  const auto r = runShell("HORMODULAR_GL=none " + std::string(HORMODULAR_BINARY) + " render " + kRobots +
+                          "kusanagi-2.xml --time 1 -o /tmp/never.mp4 --open-loop --params " + kSourceDir + "/gaits/kusanagi-2.genotype");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find("error: no offscreen OpenGL"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists("/tmp/never.mp4"));
+}
+
+TEST(CliRender, OsmesaFallbackRenders) {
+  const std::string file = "/tmp/hormodular-cli-osmesa-" + std::to_string(::getpid()) + ".gif";
+  const auto r = runShell("HORMODULAR_GL=osmesa " + std::string(HORMODULAR_BINARY) + " render " + kRobots +
+                          "kusanagi-2.xml --time 0.5 --fps 10 --size 64x48 -o " + file + " --open-loop --params " + kSourceDir +
+                          "/gaits/kusanagi-2.genotype");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_NE(r.out.find("OSMesa"), std::string::npos) << r.out;
+  EXPECT_EQ(probe(file, "nb_read_frames"), "6\n");
+  std::filesystem::remove(file);
+}
+
+TEST(CliView, WithoutADisplayItSaysSoAndSuggestsRender) {
+  const auto r = runShell("env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(HORMODULAR_BINARY) + " view " + kRobots +
+                          "multidof-7-tripod.xml");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find("no display"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("hormodular render"), std::string::npos) << r.out;
+}
+
+TEST(CliPlot, TrajectoryAndFitnessPlots) {
+  const std::string base = "/tmp/hormodular-cli-plot-" + std::to_string(::getpid());
+  ASSERT_EQ(run("simulate " + kRobots + "multidof-7-tripod.xml --time 3 --trajectory " + base + ".csv").exitCode, 0);
+  auto r = run("plot " + base + ".csv -o " + base);
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  r = run("plot " + base + ".csv -o " + base + " --format svg");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  r = run("plot " + kSourceDir + "/tests/data/evolution-run -o " + base);
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  for (const char* f : {"/path.png", "/joints.png", "/path.svg", "/joints.svg", "/fitness.png"}) {
+    ASSERT_TRUE(std::filesystem::exists(base + f)) << f;
+    EXPECT_GT(std::filesystem::file_size(base + f), 2000u) << f;
+  }
+  EXPECT_EQ(probe(base + "/path.png", "width,height"), "900,700\n");
+  EXPECT_NE(readAll(base + "/path.svg").find("<svg"), std::string::npos);
+  r = run("plot " + kSourceDir + "/tests/data/bad-loop.xml -o " + base);
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find("not a trajectory CSV"), std::string::npos) << r.out;
+  std::filesystem::remove_all(base);
+  std::filesystem::remove(base + ".csv");
+}
+
+TEST(CliEvolve, WritesFitnessPlotAndBestVideo) {
+  const std::string dir = "/tmp/hormodular-cli-evpics-" + std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
+  const auto r = run("evolve " + kRobots + "multidof-7-tripod.xml --out " + dir +
+                     " --population 5 --generations 1 --eval-time 1 --seed 3 --workers 1");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_GT(std::filesystem::file_size(dir + "/fitness.png"), 2000u);
+  EXPECT_EQ(probe(dir + "/best.mp4", "nb_read_frames"), "31\n");
   std::filesystem::remove_all(dir);
 }
 

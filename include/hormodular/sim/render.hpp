@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "hormodular/robot/runner.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
 
 namespace hormodular {
@@ -21,9 +22,9 @@ Rgba roleColour(const std::string& role);
 struct RenderOptions {
   int width = 640;
   int height = 480;
-  double cameraDistance = 0.9;   // m from the robot's centre
+  double cameraDistance = 0.6;   // m from the robot's centre
   double cameraAzimuth = 135;    // degrees
-  double cameraElevation = -25;  // degrees
+  double cameraElevation = -30;  // degrees
   bool shadows = false;          // ~3x slower in software GL
 };
 
@@ -67,6 +68,24 @@ class VideoWriter {
   int width_, height_;
   FILE* pipe_ = nullptr;
 };
+
+// Runs `controller` on a fresh simulation of `model` and renders it: a video of the whole run at
+// `fps` (output .mp4, .gif or a folder), or with strip > 0 a PNG of `strip` frames spread over the
+// last gait period (1 / gaitFrequency). `colours` gives module colours per frame (may be empty).
+struct RenderJob {
+  RenderOptions view;
+  double fps = 30;
+  int strip = 0;
+  double gaitFrequency = 0;
+  std::function<std::vector<Rgba>()> colours;
+  std::function<void(size_t done, size_t total)> progress;
+};
+struct RenderResult {
+  size_t frames = 0;
+  std::string backend;
+};
+RenderResult renderRun(const MujocoModelPtr& model, RobotController& controller, RunOptions run, const RenderJob& job,
+                       const std::string& output);
 
 // Writes images side by side as one PNG (through ffmpeg).
 void writeStrip(const std::vector<Image>& frames, const std::string& output);

@@ -1,0 +1,21 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Plots through gnuplot (PNG and SVG): the robot's path (thesis Fig. 7.3), joint angles over time,
+// and the evolution curve (thesis Fig. 7.1).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace hormodular {
+
+enum class PlotFormat { Png, Svg };
+
+// From a trajectory CSV (`simulate --trajectory`): path.<ext> and joints.<ext>. Returns the files.
+std::vector<std::filesystem::path> plotTrajectory(const std::filesystem::path& csv, const std::filesystem::path& outDir,
+                                                  PlotFormat format);
+// From an evolution run folder (its log.csv): fitness.<ext>.
+std::filesystem::path plotFitness(const std::filesystem::path& runFolder, const std::filesystem::path& outDir,
+                                  PlotFormat format);
+
+}  // namespace hormodular

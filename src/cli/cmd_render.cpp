@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <unistd.h>
+
+#include <cmath>
+#include <iostream>
+#include <regex>
+
+#include "cli/commands.hpp"
+#include "cli/run_setup.hpp"
+#include "hormodular/sim/render.hpp"
+
+namespace hormodular::cli {
+
+namespace {
+
+struct RenderArgs {
+  RunCli run;
+  std::string output;
+  std::string size = "640x480";
+  double fps = 30;
+  int strip = 0;
+  bool shadows = false;
+};
+
+std::pair<int, int> parseSize(const std::string& text) {
+  std::smatch m;
+  if (!std::regex_match(text, m, std::regex("([0-9]{1,5})x([0-9]{1,5})")))
+    throw Error("--size must look like 640x480, got \"" + text + "\"");
+  return {std::stoi(m[1]), std::stoi(m[2])};
+}
+
+void render(const RenderArgs& args) {
+  const auto [width, height] = parseSize(args.size);
+  PreparedRun prepared = prepareRun(args.run);
+  if (!prepared.unrecognisedMessage().empty()) std::cerr << "note: " << prepared.unrecognisedMessage() << "\n";
+  const auto model = MujocoModel::build(prepared.loaded.robot, prepared.settings);
+  RenderJob job;
+  job.view.width = width;
+  job.view.height = height;
+  job.view.shadows = args.shadows;
+  job.fps = args.fps;
+  job.strip = args.strip;
+  job.gaitFrequency = prepared.gaitFrequency;
+  job.colours = [&prepared] { return prepared.moduleColours(); };
+  const bool tty = ::isatty(2);
+  job.progress = [tty](size_t done, size_t total) {
+    if (tty && (done % 10 == 0 || done == total)) std::cerr << "\r\033[Krendering frame " << done << "/" << total << std::flush;
+  };
+  const RenderResult result = renderRun(model, *prepared.controller, prepared.options, job, args.output);
+  if (tty) std::cerr << "\n";
+  std::cout << "wrote " << args.output << " (" << result.frames << (args.strip ? " frames side by side, " : " frames, ")
+            << width << "x" << height << ", " << result.backend << ")\n";
+}
+
+}  // namespace
+
+void registerRenderCommand(CLI::App& app) {
+  auto* sub = app.add_subcommand("render", "Render a simulation offscreen to a video (.mp4, .gif, PNG folder) or a gait strip");
+  sub->footer(
+      "Works without a display (EGL surfaceless, OSMesa as fallback); frames are piped to ffmpeg.\n"
+      "With the hormone controller modules are coloured by role: head red, shoulder purple, limb blue,\n"
+      "leg green, grey until a module has its parameters.\n"
+      "  hormodular render robots/multidof-7-tripod.xml --time 10 -o tripod.mp4\n"
+      "  hormodular render robots/multidof-7-tripod.xml --strip 6 -o strip.png");
+  auto args = std::make_shared<RenderArgs>();
+  args->run.addTo(sub, 10.0);
+  sub->add_option("-o,--output", args->output, "Output: FILE.mp4, FILE.gif, a folder (PNG frames), or FILE.png with --strip")
+      ->required();
+  sub->add_option("--size", args->size, "Frame size WxH (default 640x480)");
+  sub->add_option("--fps", args->fps, "Frames per second (default 30)");
+  sub->add_option("--strip", args->strip, "Instead of a video: N frames of the last gait period side by side");
+  sub->add_flag("--shadows", args->shadows, "Render shadows (slower in software OpenGL)");
+  sub->callback([args] { render(*args); });
+}
+
+}  // namespace hormodular::cli

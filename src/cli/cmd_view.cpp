@@ -1,0 +1,167 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The interactive viewer: the simulation live in a GLFW window, with MuJoCo's camera controls.
+#include <GLFW/glfw3.h>
+#include <mujoco/mujoco.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <iostream>
+
+#include "cli/commands.hpp"
+#include "cli/run_setup.hpp"
+#include "hormodular/sim/render.hpp"
+
+namespace hormodular::cli {
+
+namespace {
+
+struct ViewState {
+  mjvCamera camera{};
+  mjvOption option{};
+  mjvScene scene{};
+  mjrContext gl{};
+  bool paused = false;
+  bool restart = false;
+  double slowdown = 1.0;
+  bool left = false, right = false, middle = false;
+  double lastX = 0, lastY = 0;
+  const mjModel* model = nullptr;
+};
+
+ViewState* stateOf(GLFWwindow* w) { return static_cast<ViewState*>(glfwGetWindowUserPointer(w)); }
+
+void onKey(GLFWwindow* w, int key, int, int action, int) {
+  if (action != GLFW_PRESS) return;
+  ViewState& s = *stateOf(w);
+  if (key == GLFW_KEY_SPACE) s.paused = !s.paused;
+  if (key == GLFW_KEY_BACKSPACE) s.restart = true;
+  if (key == GLFW_KEY_S) s.slowdown = s.slowdown == 1.0 ? 4.0 : (s.slowdown == 4.0 ? 16.0 : 1.0);
+  if (key == GLFW_KEY_ESCAPE || key == GLFW_KEY_Q) glfwSetWindowShouldClose(w, 1);
+}
+
+void onButton(GLFWwindow* w, int, int, int) {
+  ViewState& s = *stateOf(w);
+  s.left = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+  s.right = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
+  s.middle = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS;
+  glfwGetCursorPos(w, &s.lastX, &s.lastY);
+}
+
+void onMove(GLFWwindow* w, double x, double y) {
+  ViewState& s = *stateOf(w);
+  if (!s.left && !s.right && !s.middle) return;
+  const double dx = x - s.lastX, dy = y - s.lastY;
+  s.lastX = x;
+  s.lastY = y;
+  int width = 1, height = 1;
+  glfwGetWindowSize(w, &width, &height);
+  const bool shift = glfwGetKey(w, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
+  mjtMouse action = s.right ? (shift ? mjMOUSE_MOVE_H : mjMOUSE_MOVE_V)
+                            : (s.left ? (shift ? mjMOUSE_ROTATE_H : mjMOUSE_ROTATE_V) : mjMOUSE_ZOOM);
+  mjv_moveCamera(s.model, action, dx / height, dy / height, &s.scene, &s.camera);
+}
+
+void onScroll(GLFWwindow* w, double, double dy) {
+  ViewState& s = *stateOf(w);
+  mjv_moveCamera(s.model, mjMOUSE_ZOOM, 0, -0.05 * dy, &s.scene, &s.camera);
+}
+
+void view(const RunCli& args) {
+  const char* display = std::getenv("DISPLAY");
+  const char* wayland = std::getenv("WAYLAND_DISPLAY");
+  if ((!display || !*display) && (!wayland || !*wayland))
+    throw Error("no display: `hormodular view` needs a window (DISPLAY is not set). For a video without a display use "
+                "`hormodular render ROBOT.xml -o gait.mp4`");
+  PreparedRun prepared = prepareRun(args);
+  const auto model = MujocoModel::build(prepared.loaded.robot, prepared.settings);
+  if (!glfwInit()) throw Error("cannot open a window on this display; use `hormodular render` instead");
+  GLFWwindow* window = glfwCreateWindow(1200, 900, ("hormodular — " + prepared.loaded.robot->name()).c_str(), nullptr, nullptr);
+  if (!window) {
+    glfwTerminate();
+    throw Error("cannot create an OpenGL window; use `hormodular render` instead");
+  }
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(1);
+
+  ViewState s;
+  s.model = model->model();
+  mjv_defaultCamera(&s.camera);
+  mjv_defaultOption(&s.option);
+  mjv_defaultScene(&s.scene);
+  mjr_defaultContext(&s.gl);
+  mjv_makeScene(s.model, &s.scene, 2000);
+  mjr_makeContext(s.model, &s.gl, mjFONTSCALE_150);
+  s.camera.type = mjCAMERA_TRACKING;
+  s.camera.trackbodyid = model->rootBody();
+  s.camera.distance = 0.9;
+  s.camera.azimuth = 135;
+  s.camera.elevation = -25;
+  glfwSetWindowUserPointer(window, &s);
+  glfwSetKeyCallback(window, onKey);
+  glfwSetMouseButtonCallback(window, onButton);
+  glfwSetCursorPosCallback(window, onMove);
+  glfwSetScrollCallback(window, onScroll);
+  std::cerr << "space: pause   backspace: restart   S: slow motion (1x, 1/4, 1/16)   mouse: rotate (left), move "
+               "(right), zoom (scroll)   Q/Esc: quit\n";
+
+  auto simulation = std::make_unique<MujocoSimulation>(model);
+  auto controller = prepared.makeController();
+  auto* hormones = dynamic_cast<HormoneController*>(controller.get());
+  auto loop = std::make_unique<ControlLoop>(*simulation, *controller, prepared.options);
+  auto wall = std::chrono::steady_clock::now();
+  while (!glfwWindowShouldClose(window)) {
+    if (s.restart) {
+      s.restart = false;
+      loop.reset();
+      simulation = std::make_unique<MujocoSimulation>(model);
+      controller = prepared.makeController();
+      hormones = dynamic_cast<HormoneController*>(controller.get());
+      loop = std::make_unique<ControlLoop>(*simulation, *controller, prepared.options);
+    }
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - wall).count();
+    wall = now;
+    if (!s.paused && !loop->done()) {
+      const double target = loop->time() + std::min(elapsed, 0.1) / s.slowdown;
+      while (!loop->done() && loop->time() < target) loop->step();
+    }
+    int width = 0, height = 0;
+    glfwGetFramebufferSize(window, &width, &height);
+    mjv_updateScene(s.model, const_cast<mjData*>(simulation->data()), &s.option, nullptr, &s.camera, mjCAT_ALL, &s.scene);
+    if (hormones)
+      for (int g = 0; g < s.scene.ngeom; ++g) {
+        mjvGeom& geom = s.scene.geoms[g];
+        if (geom.objtype != mjOBJ_GEOM) continue;
+        const std::string name = mj_id2name(s.model, mjOBJ_GEOM, geom.objid) ? mj_id2name(s.model, mjOBJ_GEOM, geom.objid) : "";
+        if (name.size() < 3 || name[0] != 'm') continue;
+        const size_t module = std::stoul(name.substr(1, name.find('_') - 1));
+        const auto& m = hormones->modules().at(module);
+        const Rgba c = roleColour(m.discoveredStep() ? roleName(m.role()) : "unknown");
+        const float shade = name.ends_with("_body") ? 0.7f : 1.0f;
+        for (int k = 0; k < 3; ++k) geom.rgba[k] = c[static_cast<size_t>(k)] * shade;
+      }
+    const mjrRect viewport{0, 0, width, height};
+    mjr_render(viewport, &s.scene, &s.gl);
+    const std::string status = "t = " + std::to_string(loop->time()).substr(0, 6) + " s" + (s.paused ? "  paused" : "") +
+                               (s.slowdown > 1 ? "  slow x1/" + std::to_string(static_cast<int>(s.slowdown)) : "") +
+                               "  distance " + std::to_string(simulation->distanceTravelled().value_or(0)).substr(0, 5) + " m";
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, status.c_str(), nullptr, &s.gl);
+    glfwSwapBuffers(window);
+    glfwPollEvents();
+  }
+  mjr_freeContext(&s.gl);
+  mjv_freeScene(&s.scene);
+  glfwDestroyWindow(window);
+  glfwTerminate();
+}
+
+}  // namespace
+
+void registerViewCommand(CLI::App& app) {
+  auto* sub = app.add_subcommand("view", "Watch the simulation live in a window (pause, restart, slow motion, camera)");
+  auto args = std::make_shared<RunCli>();
+  args->addTo(sub, 60.0);
+  sub->callback([args] { view(*args); });
+}
+
+}  // namespace hormodular::cli

@@ -1,0 +1,99 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hormodular/plots.hpp"
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <sstream>
+
+#include "hormodular/error.hpp"
+#include "hormodular/files.hpp"
+
+namespace hormodular {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string quoted(const fs::path& p) {
+  std::string out = "'";
+  for (char c : p.string()) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string terminal(PlotFormat format) {
+  return format == PlotFormat::Png ? "set terminal pngcairo size 900,700 enhanced font 'sans,11'\n"
+                                   : "set terminal svg size 900,700 enhanced font 'sans,11'\n";
+}
+std::string extension(PlotFormat format) { return format == PlotFormat::Png ? ".png" : ".svg"; }
+
+// Runs a gnuplot script; the plot appears under its name only when gnuplot succeeded.
+void gnuplot(const std::string& script, const fs::path& output) {
+  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0)
+    throw Error("gnuplot is not installed (apt-get install gnuplot-nox)");
+  const fs::path temporary = output.string() + ".part";
+  FILE* pipe = ::popen("gnuplot 2>&1", "w");
+  if (!pipe) throw Error("cannot start gnuplot");
+  const std::string full = "set output " + quoted(temporary) + "\n" + script + "unset output\n";
+  std::fputs(full.c_str(), pipe);
+  const int status = ::pclose(pipe);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !fs::exists(temporary) || fs::file_size(temporary) == 0) {
+    fs::remove(temporary);
+    throw Error({output.string(), 0}, "gnuplot could not draw this plot");
+  }
+  fs::rename(temporary, output);
+}
+
+std::vector<std::string> csvHeader(const fs::path& csv) {
+  std::istringstream in(readTextFile(csv));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> columns;
+  std::istringstream fields(line);
+  std::string f;
+  while (std::getline(fields, f, ',')) columns.push_back(f);
+  return columns;
+}
+
+}  // namespace
+
+std::vector<fs::path> plotTrajectory(const fs::path& csv, const fs::path& outDir, PlotFormat format) {
+  const auto columns = csvHeader(csv);
+  if (columns.size() < 5 || columns[0] != "time_s" || columns[1] != "x_m" || columns[2] != "y_m")
+    throw Error({csv.string(), 1}, "not a trajectory CSV (expected time_s,x_m,y_m,z_m,joint…; see simulate --trajectory)");
+  fs::create_directories(outDir);
+  const std::string common = terminal(format) + "set datafile separator ','\nset key autotitle columnhead\nset grid\n";
+  const fs::path path = outDir / ("path" + extension(format));
+  gnuplot(common +
+              "set title 'Path of the robot''s centre on the floor'\nset xlabel 'x (m)'\nset ylabel 'y (m)'\n"
+              "set size ratio -1\nunset key\n"
+              "plot " + quoted(csv) + " using 2:3 with lines lw 2 lc rgb '#1f77b4', '' every ::1::1 using 2:3 with points pt 7 ps 1.5 lc rgb '#2ca02c'\n",
+          path);
+  std::ostringstream joints;
+  joints << common << "set title 'Joint angles'\nset xlabel 'time (s)'\nset ylabel 'angle (degrees)'\nset yrange [-95:95]\n"
+         << "set key outside right\nplot ";
+  for (size_t c = 4; c < columns.size(); ++c)
+    joints << (c > 4 ? ", " : "") << (c == 4 ? quoted(csv) : "''") << " using 1:" << c + 1 << " with lines title '"
+           << columns[c].substr(0, columns[c].find('_')) << "'";
+  joints << "\n";
+  const fs::path jointsFile = outDir / ("joints" + extension(format));
+  gnuplot(joints.str(), jointsFile);
+  return {path, jointsFile};
+}
+
+fs::path plotFitness(const fs::path& runFolder, const fs::path& outDir, PlotFormat format) {
+  const fs::path log = runFolder / "log.csv";
+  if (!fs::exists(log)) throw Error({runFolder.string(), 0}, "not an evolution run folder (no log.csv)");
+  const auto columns = csvHeader(log);
+  if (columns.size() < 4 || columns[2] != "best_cm_s") throw Error({log.string(), 1}, "not an evolution log");
+  fs::create_directories(outDir);
+  const fs::path out = outDir / ("fitness" + extension(format));
+  gnuplot(terminal(format) +
+              "set datafile separator ','\nset grid\nset title 'Evolution: speed per generation'\n"
+              "set xlabel 'generation'\nset ylabel 'speed (cm/s)'\nset key top left\n"
+              "plot " + quoted(log) + " using 1:3 with linespoints lw 2 pt 7 title 'best', '' using 1:4 with linespoints lw 2 pt 5 title 'mean'\n",
+          out);
+  return out;
+}
+
+}  // namespace hormodular
