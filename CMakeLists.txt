@@ -27,6 +27,10 @@ find_package(glfw3 3.3 REQUIRED)
 # Our own code is warning-free; third-party headers are included as SYSTEM by their imported targets.
 # -Wno-restrict: GCC 12 reports false positives on std::string concatenation at -O3 (GCC bug 105329).
 set(HORMODULAR_WARNINGS -Wall -Wextra -Werror -Wno-restrict)
+if(HORMODULAR_SANITIZE)
+  # GCC 12 reports false "maybe uninitialized" in libstdc++ (std::regex, std::function) under -fsanitize.
+  list(APPEND HORMODULAR_WARNINGS -Wno-maybe-uninitialized)
+endif()
 
 add_library(hormodular_core STATIC
   src/error.cpp
@@ -56,6 +60,8 @@ add_library(hormodular_core STATIC
   src/evolve/batch_de.cpp
   src/evolve/evaluators.cpp
   src/evolve/evolution.cpp
+  src/serial/wire.cpp
+  src/serial/serial_backend.cpp
 )
 target_include_directories(hormodular_core PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(hormodular_core PRIVATE ${HORMODULAR_WARNINGS})
@@ -77,6 +83,7 @@ add_executable(hormodular
   src/cli/cmd_render.cpp
   src/cli/cmd_plot.cpp
   src/cli/cmd_view.cpp
+  src/cli/cmd_drive.cpp
   src/cli/sim_options.cpp
   src/cli/run_setup.cpp
 )
@@ -85,6 +92,8 @@ target_compile_options(hormodular PRIVATE ${HORMODULAR_WARNINGS})
 target_compile_definitions(hormodular PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hormodular PRIVATE hormodular_core CLI11::CLI11 nlohmann_json::nlohmann_json glfw)
 set_target_properties(hormodular PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+add_subdirectory(firmware)
 
 if(HORMODULAR_BUILD_TESTS)
   enable_testing()

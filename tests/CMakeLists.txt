@@ -20,3 +20,18 @@ hormodular_test(sim_tests sim/simulation_test.cpp)
 hormodular_test(hormone_tests hormones/protocol_test.cpp hormones/isolation_test.cpp hormones/evolved_gaits_test.cpp)
 hormodular_test(evolve_tests evolve/evolve_test.cpp)
 hormodular_test(viz_tests viz/render_test.cpp)
+
+# The firmware's command parser, built for the host.
+add_library(hormodular_firmware_parser STATIC ${PROJECT_SOURCE_DIR}/firmware/common/parser.c)
+target_include_directories(hormodular_firmware_parser PUBLIC ${PROJECT_SOURCE_DIR}/firmware/common)
+target_compile_options(hormodular_firmware_parser PRIVATE -Wall -Wextra -Werror)
+hormodular_test(firmware_tests firmware/parser_test.cpp serial/wire_test.cpp)
+target_link_libraries(firmware_tests PRIVATE hormodular_firmware_parser)
+
+# A short libFuzzer run of the same parser (the long one is bench/fuzz-firmware.sh).
+find_program(CLANG_FOR_FUZZING NAMES clang-14 clang)
+if(CLANG_FOR_FUZZING)
+  add_test(NAME firmware_parser_fuzz_short
+           COMMAND ${PROJECT_SOURCE_DIR}/bench/fuzz-firmware.sh 20000)
+  set_tests_properties(firmware_parser_fuzz_short PROPERTIES TIMEOUT 300)
+endif()

@@ -43,21 +43,6 @@ class TrajectoryCsv {
   std::ostringstream out_;
 };
 
-std::string formatOptional(const std::optional<long>& v) { return v ? std::to_string(*v) : "-"; }
-
-void printModuleTable(const HormoneController& controller) {
-  std::cout << std::left << std::setw(8) << "module" << std::setw(10) << "local ID" << std::setw(10) << "role"
-            << std::setw(20) << "configuration" << std::setw(8) << "key" << "parameters at step\n";
-  for (size_t i = 0; i < controller.modules().size(); ++i) {
-    const auto& m = controller.modules()[i];
-    std::cout << std::left << std::setw(8) << i << std::setw(10)
-              << (m.localId() ? std::to_string(m.localId()->value()) : "-") << std::setw(10) << roleName(m.role())
-              << std::setw(20) << (m.configurationId() ? protocol::configurationName(*m.configurationId()) : "-")
-              << std::setw(8) << (m.key() ? std::to_string(*m.key()) : "-") << formatOptional(m.discoveredStep())
-              << "\n";
-  }
-}
-
 void simulate(const SimulateArgs& args) {
   PreparedRun prepared = prepareRun(args.run);
   const LoadedRobot& loaded = prepared.loaded;

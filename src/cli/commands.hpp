@@ -17,6 +17,7 @@ void registerEvolveCommand(CLI::App& app);
 void registerRenderCommand(CLI::App& app);
 void registerPlotCommand(CLI::App& app);
 void registerViewCommand(CLI::App& app);
+void registerDriveCommand(CLI::App& app);
 
 // Notes and warnings go to stderr so that stdout stays machine-readable.
 void printDiagnostics(const Diagnostics& diagnostics);

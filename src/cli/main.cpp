@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   hormodular::cli::registerRenderCommand(app);
   hormodular::cli::registerPlotCommand(app);
   hormodular::cli::registerViewCommand(app);
+  hormodular::cli::registerDriveCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -3,13 +3,18 @@
 
 #include "cli/commands.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/hormones/protocol.hpp"
 #include "hormodular/sim/render.hpp"
+
+#include <iomanip>
+#include <iostream>
 
 namespace hormodular::cli {
 
-void RunCli::addTo(CLI::App* app, double defaultTime) {
+void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
   time = defaultTime;
-  app->add_option("robot", robot, "Robot file (XML)")->required();
+  auto* robotOption = app->add_option("robot", robot, "Robot file (XML)");
+  if (robotRequired) robotOption->required();
   app->add_flag("--open-loop", openLoop, "Drive each module's oscillator from --params by module index");
   app->add_option("--params", params, "Genotype file: one \"A O Phi\" line per module, then f")->check(CLI::ExistingFile);
   app->add_option("--gaits", gaits, "Gait table folder (T<configuration>.txt, frequencies.txt)")->check(CLI::ExistingDirectory);
@@ -92,6 +97,24 @@ std::vector<std::array<float, 4>> PreparedRun::moduleColours() const {
   for (const auto& m : hormones->modules())
     colours.push_back(roleColour(m.discoveredStep() ? roleName(m.role()) : "unknown"));
   return colours;
+}
+
+namespace {
+std::string formatOptional(const std::optional<long>& v) { return v ? std::to_string(*v) : "-"; }
+
+}  // namespace
+
+void printModuleTable(const HormoneController& controller) {
+  std::cout << std::left << std::setw(8) << "module" << std::setw(10) << "local ID" << std::setw(10) << "role"
+            << std::setw(20) << "configuration" << std::setw(8) << "key" << "parameters at step\n";
+  for (size_t i = 0; i < controller.modules().size(); ++i) {
+    const auto& m = controller.modules()[i];
+    std::cout << std::left << std::setw(8) << i << std::setw(10)
+              << (m.localId() ? std::to_string(m.localId()->value()) : "-") << std::setw(10) << roleName(m.role())
+              << std::setw(20) << (m.configurationId() ? protocol::configurationName(*m.configurationId()) : "-")
+              << std::setw(8) << (m.key() ? std::to_string(*m.key()) : "-") << formatOptional(m.discoveredStep())
+              << "\n";
+  }
 }
 
 }  // namespace hormodular::cli

@@ -25,7 +25,7 @@ struct RunCli {
   double commPeriod = 0.1;
   SimulationCli sim;
 
-  void addTo(CLI::App* app, double defaultTime = 30.0);
+  void addTo(CLI::App* app, double defaultTime = 30.0, bool robotRequired = true);
 };
 
 struct PreparedRun {
@@ -48,5 +48,8 @@ struct PreparedRun {
 
 // Loads everything and checks it (gait tables cover the protocol's keys, genotype rows…).
 PreparedRun prepareRun(const RunCli& args);
+
+// index, local ID, role, configuration, key, the communication step it got its parameters.
+void printModuleTable(const HormoneController& controller);
 
 }  // namespace hormodular::cli

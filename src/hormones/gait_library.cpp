@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hormodular/hormones/gait_library.hpp"
 
-#include <regex>
+#include <algorithm>
+
+#include <cctype>
 
 namespace hormodular {
 
@@ -18,12 +20,13 @@ GaitLibrary readGaitLibrary(const std::filesystem::path& folder, const std::opti
                             Diagnostics* notes) {
   if (!std::filesystem::is_directory(folder)) throw Error({folder.string(), 0}, "the gait table folder does not exist");
   GaitLibrary library;
-  const std::regex tableName("T([0-9]+)\\.txt");
   for (const auto& entry : std::filesystem::directory_iterator(folder)) {
-    std::smatch match;
-    const std::string file = entry.path().filename().string();
-    if (entry.is_regular_file() && std::regex_match(file, match, tableName))
-      library.tables[std::stoi(match[1])] = readGaitTable(entry.path(), notes);
+    const std::string file = entry.path().filename().string();  // T<digits>.txt
+    if (!entry.is_regular_file() || file.size() < 6 || file[0] != 'T' || !file.ends_with(".txt")) continue;
+    const std::string digits = file.substr(1, file.size() - 5);
+    if (digits.size() > 6 || !std::all_of(digits.begin(), digits.end(), [](unsigned char c) { return std::isdigit(c); }))
+      continue;
+    library.tables[std::stoi(digits)] = readGaitTable(entry.path(), notes);
   }
   if (library.tables.empty())
     throw Error({folder.string(), 0}, "no gait tables here (expected T<configurationID>.txt, e.g. T1.txt)");

@@ -1,0 +1,31 @@
+# The AVR firmware (ATmega328P, 16 MHz), built with avr-gcc when it is installed.
+find_program(AVR_GCC avr-gcc)
+find_program(AVR_OBJCOPY avr-objcopy)
+find_program(AVR_SIZE avr-size)
+if(NOT AVR_GCC OR NOT AVR_OBJCOPY)
+  message(STATUS "avr-gcc not found: the firmware is not built (./run deps installs gcc-avr avr-libc)")
+  return()
+endif()
+
+set(HORMODULAR_FIRMWARE_DIR ${PROJECT_BINARY_DIR}/firmware CACHE INTERNAL "")
+set(AVR_FLAGS -mmcu=atmega328p -DF_CPU=16000000UL -Os -std=gnu11 -Wall -Wextra -Werror -ffunction-sections
+              -fdata-sections -Wl,--gc-sections -I${CMAKE_CURRENT_SOURCE_DIR}/common)
+set(COMMON ${CMAKE_CURRENT_SOURCE_DIR}/common/parser.c ${CMAKE_CURRENT_SOURCE_DIR}/common/board.c)
+file(GLOB FIRMWARE_HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.h)
+
+foreach(board master slave)
+  set(sources ${CMAKE_CURRENT_SOURCE_DIR}/${board}/main.c ${COMMON})
+  if(board STREQUAL "master")
+    list(APPEND sources ${CMAKE_CURRENT_SOURCE_DIR}/common/uart.c)
+  endif()
+  set(elf ${HORMODULAR_FIRMWARE_DIR}/hormodular-${board}.elf)
+  set(hex ${HORMODULAR_FIRMWARE_DIR}/hormodular-${board}.hex)
+  add_custom_command(OUTPUT ${elf} ${hex}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${HORMODULAR_FIRMWARE_DIR}
+    COMMAND ${AVR_GCC} ${AVR_FLAGS} -o ${elf} ${sources}
+    COMMAND ${AVR_OBJCOPY} -O ihex -R .eeprom ${elf} ${hex}
+    DEPENDS ${sources} ${FIRMWARE_HEADERS}
+    COMMENT "avr-gcc: firmware ${board}"
+    VERBATIM)
+  add_custom_target(firmware-${board} ALL DEPENDS ${elf} ${hex})
+endforeach()

@@ -1,0 +1,19 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Hardware of the SkyMega / Arduino-compatible ATmega328P board at 16 MHz, shared by the master
+ * and slave firmware: servos on Timer1, a millisecond clock on Timer0, the LED on pin 13. */
+#ifndef HORMODULAR_FIRMWARE_BOARD_H
+#define HORMODULAR_FIRMWARE_BOARD_H
+
+#include <stdint.h>
+
+#include "protocol.h"
+
+void board_init(void);                       /* servos at 90 deg, LED off, clocks running */
+void servo_set(uint8_t channel, uint8_t angle); /* channel 0..7, angle 0..180 (checked by the caller) */
+uint8_t servo_angle(uint8_t channel);
+void led_toggle(void);
+uint8_t led_state(void);
+uint16_t millis16(void);
+void idle_until_interrupt(void);             /* call with interrupts off: enables them and sleeps (idle) */
+
+#endif

@@ -1,0 +1,123 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The master board: the serial protocol of SPEC section 8 from the PC, servos 0..7 on its own pins,
+ * 0x52 relays to the second board over I2C (address 2). */
+#include <avr/interrupt.h>
+#include <avr/io.h>
+
+#include "board.h"
+#include "parser.h"
+#include "uart.h"
+
+#define TWI_TIMEOUT 20000 /* polls of TWINT before giving up on a missing slave */
+
+static hm_parser parser;
+static uint8_t relayFailures;
+
+static uint8_t twi_wait(void) {
+  for (uint16_t n = 0; n < TWI_TIMEOUT; ++n)
+    if (TWCR & (1u << TWINT)) return 1;
+  return 0;
+}
+
+static void twi_stop(void) { TWCR = (1u << TWINT) | (1u << TWEN) | (1u << TWSTO); }
+
+/* START, SLA+W, the bytes, STOP. Returns 0 when the slave does not answer (the board keeps going). */
+static uint8_t twi_write(uint8_t address, const uint8_t* bytes, uint8_t count) {
+  TWCR = (1u << TWINT) | (1u << TWSTA) | (1u << TWEN);
+  if (!twi_wait()) goto fail;
+  TWDR = (uint8_t)(address << 1);
+  TWCR = (1u << TWINT) | (1u << TWEN);
+  if (!twi_wait() || (TWSR & 0xF8) != 0x18) goto fail;
+  for (uint8_t i = 0; i < count; ++i) {
+    TWDR = bytes[i];
+    TWCR = (1u << TWINT) | (1u << TWEN);
+    if (!twi_wait() || (TWSR & 0xF8) != 0x28) goto fail;
+  }
+  twi_stop();
+  return 1;
+fail:
+  twi_stop();
+  ++relayFailures;
+  return 0;
+}
+
+/* START, SLA+R, count bytes (ACK all but the last), STOP. */
+static uint8_t twi_read(uint8_t address, uint8_t* bytes, uint8_t count) {
+  TWCR = (1u << TWINT) | (1u << TWSTA) | (1u << TWEN);
+  if (!twi_wait()) goto fail;
+  TWDR = (uint8_t)((address << 1) | 1);
+  TWCR = (1u << TWINT) | (1u << TWEN);
+  if (!twi_wait() || (TWSR & 0xF8) != 0x40) goto fail;
+  for (uint8_t i = 0; i < count; ++i) {
+    TWCR = (uint8_t)((1u << TWINT) | (1u << TWEN) | (i + 1 < count ? (1u << TWEA) : 0));
+    if (!twi_wait()) goto fail;
+    bytes[i] = TWDR;
+  }
+  twi_stop();
+  return 1;
+fail:
+  twi_stop();
+  ++relayFailures;
+  return 0;
+}
+
+static void on_set_all(void* ctx, const uint8_t angles[HM_SERVOS]) {
+  (void)ctx;
+  for (uint8_t c = 0; c < HM_SERVOS; ++c) servo_set(c, angles[c]);
+}
+
+static void on_set_joint(void* ctx, uint8_t joint, uint8_t angle) {
+  (void)ctx;
+  servo_set(joint, angle);
+}
+
+static void on_toggle_led(void* ctx) {
+  (void)ctx;
+  led_toggle();
+}
+
+static void on_status(void* ctx) {
+  (void)ctx;
+  uint8_t status[HM_STATUS_LENGTH];
+  status[0] = HM_CMD_STATUS;
+  for (uint8_t c = 0; c < HM_SERVOS; ++c) status[1 + c] = servo_angle(c);
+  status[9] = led_state();
+  status[10] = parser.rejected;
+  status[11] = parser.timeouts;
+  uart_write_all(status, HM_STATUS_LENGTH);
+}
+
+/* A relayed status query reads the slave's answer back and passes it on. */
+static void on_relay(void* ctx, const uint8_t* bytes, uint8_t count) {
+  (void)ctx;
+  const uint8_t ok = twi_write(HM_SLAVE_ADDRESS, bytes, count);
+  if (count == 1 && bytes[0] == HM_CMD_STATUS) {
+    uint8_t status[HM_STATUS_LENGTH] = {0};
+    if (!ok || !twi_read(HM_SLAVE_ADDRESS, status, HM_STATUS_LENGTH)) status[0] = 0; /* 0: no slave */
+    uart_write(HM_CMD_RELAY);
+    uart_write_all(status, HM_STATUS_LENGTH);
+  }
+}
+
+static const hm_actions actions = {on_set_all, on_set_joint, on_relay, on_toggle_led, on_status, 0};
+
+int main(void) {
+  board_init();
+  uart_init();
+  TWSR = 0;
+  TWBR = (uint8_t)((F_CPU / 400000UL - 16) / 2); /* 400 kHz */
+  hm_parser_init(&parser);
+  sei();
+  uart_write_all((const uint8_t*)HM_BANNER, sizeof HM_BANNER - 1);
+  for (;;) {
+    int byte;
+    while ((byte = uart_read()) >= 0) hm_parser_feed(&parser, (uint8_t)byte, millis16(), &actions);
+    hm_parser_poll(&parser, millis16());
+    cli();
+    if (uart_read_pending()) {
+      sei();
+      continue;
+    }
+    idle_until_interrupt(); /* sei + sleep: wakes on a byte or the millisecond tick */
+  }
+}
