@@ -12,6 +12,9 @@ option(HORMODULAR_BUILD_BENCH "Build the benchmarks" ON)
 
 if(HORMODULAR_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # Under ASan Eigen switches to its own aligned allocator, which does not match the one libpagmo
+  # (built without ASan) used for the same objects; malloc is 16-byte aligned either way.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -448,7 +448,8 @@ TEST(CliRender, MissingRendererIsAClearError) {
 
 TEST(CliRender, OsmesaFallbackRenders) {
   const std::string file = "/tmp/hormodular-cli-osmesa-" + std::to_string(::getpid()) + ".gif";
-  const auto r = runShell("HORMODULAR_GL=osmesa " + std::string(HORMODULAR_BINARY) + " render " + kRobots +
+  // LeakSanitizer (in the sanitizer build) objects to Mesa's own allocations.
+  const auto r = runShell("HORMODULAR_GL=osmesa ASAN_OPTIONS=detect_leaks=0 " + std::string(HORMODULAR_BINARY) + " render " + kRobots +
                           "kusanagi-2.xml --time 0.5 --fps 10 --size 64x48 -o " + file + " --open-loop --params " + kSourceDir +
                           "/gaits/kusanagi-2.genotype");
   ASSERT_EQ(r.exitCode, 0) << r.out;
