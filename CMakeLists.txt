@@ -28,8 +28,8 @@ find_package(MPI COMPONENTS CXX)
 find_package(glfw3 3.3 REQUIRED)
 
 # Our own code is warning-free; third-party headers are included as SYSTEM by their imported targets.
-# -Wno-restrict: GCC 12 reports false positives on std::string concatenation at -O3 (GCC bug 105329).
-set(HORMODULAR_WARNINGS -Wall -Wextra -Werror -Wno-restrict)
+# -Wno-restrict, -Wno-stringop-overflow: GCC 12 false positives in libstdc++ at -O3 (GCC bugs 105329, 106199).
+set(HORMODULAR_WARNINGS -Wall -Wextra -Werror -Wno-restrict -Wno-stringop-overflow)
 if(HORMODULAR_SANITIZE)
   # GCC 12 reports false "maybe uninitialized" in libstdc++ (std::regex, std::function) under -fsanitize.
   list(APPEND HORMODULAR_WARNINGS -Wno-maybe-uninitialized)
@@ -87,6 +87,7 @@ add_executable(hormodular
   src/cli/cmd_plot.cpp
   src/cli/cmd_view.cpp
   src/cli/cmd_drive.cpp
+  src/cli/cmd_board.cpp
   src/cli/sim_options.cpp
   src/cli/run_setup.cpp
 )
@@ -96,10 +97,17 @@ target_compile_definitions(hormodular PRIVATE HORMODULAR_VERSION="${PROJECT_VERS
 target_link_libraries(hormodular PRIVATE hormodular_core CLI11::CLI11 nlohmann_json::nlohmann_json glfw)
 set_target_properties(hormodular PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-add_subdirectory(firmware)
-
 if(HORMODULAR_BUILD_TESTS)
   enable_testing()
+endif()
+add_subdirectory(firmware)
+add_subdirectory(tools/board)
+if(TARGET hormodular_board)
+  target_link_libraries(hormodular PRIVATE hormodular_board)
+  target_compile_definitions(hormodular PRIVATE HORMODULAR_HAVE_BOARD)
+endif()
+
+if(HORMODULAR_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 

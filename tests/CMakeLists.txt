@@ -35,3 +35,13 @@ if(CLANG_FOR_FUZZING)
            COMMAND ${PROJECT_SOURCE_DIR}/bench/fuzz-firmware.sh 20000)
   set_tests_properties(firmware_parser_fuzz_short PROPERTIES TIMEOUT 300)
 endif()
+
+# Driving the real firmware in emulated boards through the serial backend.
+if(TARGET hormodular_board AND HORMODULAR_FIRMWARE_DIR)
+  hormodular_test(drive_tests serial/drive_test.cpp)
+  target_link_libraries(drive_tests PRIVATE hormodular_board util)
+  target_compile_definitions(drive_tests PRIVATE
+    HORMODULAR_MASTER_ELF="${HORMODULAR_FIRMWARE_DIR}/hormodular-master.elf"
+    HORMODULAR_SLAVE_ELF="${HORMODULAR_FIRMWARE_DIR}/hormodular-slave.elf")
+  add_dependencies(drive_tests firmware-master firmware-slave)
+endif()

@@ -34,18 +34,21 @@ uint8_t servo_angle(uint8_t c) { return c < HM_SERVOS ? angles[c] : 0; }
 static volatile uint16_t used; /* ticks of the current frame spent on pulses */
 
 ISR(TIMER1_COMPA_vect) {
-  if (channel >= 0) *kPort[channel] &= (uint8_t)~(1u << kBit[channel]);
-  ++channel;
-  if (channel < HM_SERVOS) {
-    *kPort[channel] |= (uint8_t)(1u << kBit[channel]);
-    const uint16_t t = ticks[channel];
+  const int8_t previous = channel;
+  const int8_t next = (int8_t)(previous + 1);
+  if (next < HM_SERVOS) {
+    const uint16_t t = ticks[next];
     OCR1A = t - 1;
     used += t;
   } else {
     OCR1A = (uint16_t)(HM_FRAME_US * TICKS_PER_US - used - 1);
     used = 0;
-    channel = -1;
   }
+  /* Both edges as close together as possible, at the same point of every interrupt: the widths
+   * stay what the timer counted. */
+  if (previous >= 0) *kPort[previous] &= (uint8_t)~(1u << kBit[previous]);
+  if (next < HM_SERVOS) *kPort[next] |= (uint8_t)(1u << kBit[next]);
+  channel = next < HM_SERVOS ? next : -1;
 }
 
 ISR(TIMER0_COMPA_vect) { ++ms; }

@@ -18,6 +18,7 @@ void registerRenderCommand(CLI::App& app);
 void registerPlotCommand(CLI::App& app);
 void registerViewCommand(CLI::App& app);
 void registerDriveCommand(CLI::App& app);
+void registerBoardCommand(CLI::App& app);
 
 // Notes and warnings go to stderr so that stdout stays machine-readable.
 void printDiagnostics(const Diagnostics& diagnostics);

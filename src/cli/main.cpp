@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   hormodular::cli::registerPlotCommand(app);
   hormodular::cli::registerViewCommand(app);
   hormodular::cli::registerDriveCommand(app);
+  hormodular::cli::registerBoardCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -418,7 +418,11 @@ TEST(TwoBoards, LongestRelayArrivesWhole) {
   expectBanner(host);
   // 16 bytes, the most one relay carries: five set-joints and a LED toggle.
   Bytes command = {HM_CMD_RELAY, HM_RELAY_MAX};
-  for (int j = 0; j < 5; ++j) command.insert(command.end(), {HM_CMD_SET_JOINT, static_cast<uint8_t>(j), static_cast<uint8_t>(10 * j + 5)});
+  for (int j = 0; j < 5; ++j) {
+    command.push_back(HM_CMD_SET_JOINT);
+    command.push_back(static_cast<uint8_t>(j));
+    command.push_back(static_cast<uint8_t>(10 * j + 5));
+  }
   command.push_back(HM_CMD_TOGGLE_LED);
   host.send(command);
   settleSlave(host, boards);

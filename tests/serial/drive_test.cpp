@@ -1,0 +1,130 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The real firmware in emulated boards, driven through the serial backend exactly as `drive` does.
+#include <gtest/gtest.h>
+
+#include <pty.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "../../firmware/common/protocol.h"
+#include "emulated_board.hpp"
+#include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/serial/serial_backend.hpp"
+#include "hormodular/serial/wire.hpp"
+
+namespace hormodular {
+namespace {
+
+const std::filesystem::path kSource = HORMODULAR_SOURCE_DIR;
+
+std::vector<std::string> firmware(int boards) {
+  std::vector<std::string> elfs = {HORMODULAR_MASTER_ELF};
+  if (boards == 2) elfs.push_back(HORMODULAR_SLAVE_ELF);
+  return elfs;
+}
+
+struct DriveCase {
+  const char* robot;
+  int boards;
+};
+
+class Drive : public ::testing::TestWithParam<DriveCase> {};
+
+// After driving the robot with the hormone controller for a few seconds, every servo's last pulse
+// width is the last commanded angle's (within 5 us).
+TEST_P(Drive, LastPulseWidthsMatchTheLastCommandedAngles) {
+  const auto [robotFile, boards] = GetParam();
+  EmulatedBoards emulated(firmware(boards));
+  const auto robot = loadRobotFile(kSource / "robots" / robotFile).robot;
+  const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/evolved", std::nullopt, nullptr));
+  HormoneController controller(robot, gaits);
+  RunOptions options;
+  options.duration = 2.0;
+  options.controlPeriod = chooseUpdatePeriod(0.002, robot->moduleCount(), options.communicationPeriod, nullptr);
+  SerialBackend board(emulated.ptyPath(), robot->moduleCount(), SerialOptions{options.controlPeriod});
+  runController(board, controller, options);
+  ASSERT_TRUE(controller.discoveryCompleteStep().has_value());
+  // Let the last frame arrive and two full servo frames (20 ms each) go out.
+  emulated.waitForSimulatedTime(emulated.simulatedSeconds() + 0.05);
+  const auto commanded = board.jointAngles();
+  for (int j = 0; j < wire::kMaxJoints && j < 8 * boards; ++j) {
+    const double angle = j < robot->moduleCount() ? wire::servoAngle(commanded[static_cast<size_t>(j)]) : HM_ANGLE_START;
+    const double expected = hm_pulse_us(static_cast<unsigned char>(angle));
+    EXPECT_NEAR(emulated.pulseWidthsUs(j / 8)[static_cast<size_t>(j % 8)], expected, 5.0) << "joint " << j;
+  }
+  EXPECT_EQ(board.unexpectedBytes(), 0);
+  const auto status = board.status();
+  EXPECT_EQ(status.rejected, 0);
+  if (boards == 2) {
+    EXPECT_EQ(board.status(true).rejected, 0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, Drive,
+                         ::testing::Values(DriveCase{"multidof-7-tripod.xml", 1}, DriveCase{"multidof-9-quad.xml", 2},
+                                           DriveCase{"multidof-11-2.xml", 2}),
+                         [](const auto& info) {
+                           std::string n = info.param.robot;
+                           n = n.substr(0, n.find('.'));
+                           for (char& c : n)
+                             if (c == '-') c = '_';
+                           return n;
+                         });
+
+TEST(Drive, PulledCableEndsTheRunWithinOneSecond) {
+  EmulatedBoards emulated(firmware(1));
+  const auto robot = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
+  const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/evolved", std::nullopt, nullptr));
+  HormoneController controller(robot, gaits);
+  SerialBackend board(emulated.ptyPath(), robot->moduleCount());
+  std::thread puller([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    emulated.unplug();
+  });
+  RunOptions options;
+  options.duration = 10.0;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    runController(board, controller, options);
+    ADD_FAILURE() << "the run went on without its board";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("went away"), std::string::npos) << e.what();
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  puller.join();
+  EXPECT_LT(seconds, 0.5 + 1.0);
+}
+
+TEST(Drive, NoBannerIsAClearError) {
+  // A port with something silent behind it: no "Ok!" within the boot timeout.
+  int master = -1, slave = -1;
+  char name[256] = "";
+  ASSERT_EQ(::openpty(&master, &slave, name, nullptr, nullptr), 0);
+  ::close(slave);
+  try {
+    SerialBackend board(name, 7, SerialOptions{0.002, std::chrono::milliseconds(300)});
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no \"Ok!\" from the board within 300 ms"), std::string::npos) << e.what();
+  }
+  ::close(master);
+  // No port at all.
+  EmulatedBoards emulated(firmware(1));
+  emulated.unplug();
+  EXPECT_THROW(SerialBackend(emulated.ptyPath(), 7, SerialOptions{0.002, std::chrono::milliseconds(300)}), Error);
+}
+
+TEST(Drive, LedAndStatus) {
+  EmulatedBoards emulated(firmware(1));
+  SerialBackend board(emulated.ptyPath(), 1);
+  EXPECT_FALSE(board.status().led);
+  board.toggleLed();
+  EXPECT_TRUE(board.status().led);
+  EXPECT_TRUE(emulated.led(0));
+}
+
+}  // namespace
+}  // namespace hormodular
