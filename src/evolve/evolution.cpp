@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hormodular/evolve/evolution.hpp"
 
-#include <boost/archive/text_iarchive.hpp>
-#include <boost/archive/text_oarchive.hpp>
+#include <boost/archive/binary_iarchive.hpp>
+#include <boost/archive/binary_oarchive.hpp>
 #include <boost/serialization/vector.hpp>
 #include <chrono>
 #include <cmath>
@@ -27,8 +27,10 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kRunFile = "run.json";
-constexpr const char* kCheckpointFile = "checkpoint.txt";
-constexpr const char* kCheckpointMagic = "hormodular-checkpoint-1";
+constexpr const char* kCheckpointFile = "checkpoint.bin";
+// A text header (magic, payload size, checksum) and a Boost binary archive: binary because some
+// algorithms' state (pagmo's cmaes) holds values, NaN among them, that a text archive cannot read back.
+constexpr const char* kCheckpointMagic = "hormodular-checkpoint-2";
 
 struct AlgorithmInfo {
   const char* name;
@@ -148,9 +150,9 @@ struct EvolutionRun::State {
   }
 
   void saveCheckpoint() const {
-    std::ostringstream payload;
+    std::ostringstream payload(std::ios::binary);
     {
-      boost::archive::text_oarchive archive(payload);
+      boost::archive::binary_oarchive archive(payload);
       std::vector<double> rows;
       for (const auto& r : log)
         rows.insert(rows.end(), {static_cast<double>(r.generation), static_cast<double>(r.evaluations), r.best, r.mean,
@@ -179,8 +181,8 @@ struct EvolutionRun::State {
     if (body.size() != size || fnv1a(body) != hash)
       throw Error({file.string(), 0}, "the checkpoint is torn or corrupt (size or checksum does not match)");
     try {
-      std::istringstream in(body);
-      boost::archive::text_iarchive archive(in);
+      std::istringstream in(body, std::ios::binary);
+      boost::archive::binary_iarchive archive(in);
       std::vector<double> rows;
       archive >> generation >> elapsedBefore >> rows >> algorithm >> population;
       log.clear();

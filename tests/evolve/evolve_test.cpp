@@ -89,7 +89,7 @@ TEST(Evolution, ImprovesOnGenerationZeroAndIsReproducibleWhateverTheWorkers) {
   EXPECT_EQ(runA.log().back().evaluations, 8u * 4u);
   // The run folder has everything a user needs.
   for (const char* f : {"robot.xml", "settings.json", "run.json", "log.csv", "best.genotype", "T1.txt", "frequencies.txt",
-                        "summary.json", "checkpoint.txt"})
+                        "summary.json", "checkpoint.bin"})
     EXPECT_TRUE(std::filesystem::exists(a / f)) << f;
   EXPECT_EQ(readGenotype(a / "best.genotype", 7, nullptr), runA.best());
   std::filesystem::remove_all(a);
@@ -148,6 +148,22 @@ std::string errorOf(const std::function<void()>& f) {
   return "no error";
 }
 
+// Regression: pagmo's cmaes state can hold NaN (and stale memory) that a text archive wrote but
+// could not read back ("input stream error" on resume, depending on what the heap held).
+TEST(Evolution, CmaesCheckpointsAlwaysReadBack) {
+  for (unsigned seed : {1u, 2u, 3u, 4u}) {
+    const auto dir = scratch("cmaes-" + std::to_string(seed));
+    EvolutionConfig c = small();
+    c.algorithm = "cmaes";
+    c.evaluationTime = 0.5;
+    c.generations = 2;
+    c.seed = seed;
+    EvolutionRun::create(dir, kSource / "robots/multidof-9-quad.xml", c, false, pagmo::bfe(ThreadEvaluator{1})).run();
+    EXPECT_NO_THROW(EvolutionRun::resume(dir, pagmo::bfe(ThreadEvaluator{1}))) << "seed " << seed;
+    std::filesystem::remove_all(dir);
+  }
+}
+
 TEST(Evolution, BadInputIsRefusedAndNothingIsOverwritten) {
   const auto robot = kSource / "robots/multidof-7-tripod.xml";
   const pagmo::bfe one(ThreadEvaluator{1});
@@ -174,14 +190,14 @@ TEST(Evolution, BadInputIsRefusedAndNothingIsOverwritten) {
             std::string::npos);
 
   // A torn checkpoint (cut short) and a corrupt one (a flipped byte) are refused.
-  const std::string checkpoint = readTextFile(dir / "checkpoint.txt");
-  writeFileAtomically(dir / "checkpoint.txt", checkpoint.substr(0, checkpoint.size() / 2));
+  const std::string checkpoint = readTextFile(dir / "checkpoint.bin");
+  writeFileAtomically(dir / "checkpoint.bin", checkpoint.substr(0, checkpoint.size() / 2));
   EXPECT_NE(errorOf([&] { EvolutionRun::resume(dir, one); }).find("torn or corrupt"), std::string::npos);
   std::string flipped = checkpoint;
   flipped[flipped.size() - 10] ^= 1;
-  writeFileAtomically(dir / "checkpoint.txt", flipped);
+  writeFileAtomically(dir / "checkpoint.bin", flipped);
   EXPECT_NE(errorOf([&] { EvolutionRun::resume(dir, one); }).find("torn or corrupt"), std::string::npos);
-  writeFileAtomically(dir / "checkpoint.txt", checkpoint);
+  writeFileAtomically(dir / "checkpoint.bin", checkpoint);
   EXPECT_NO_THROW(EvolutionRun::resume(dir, one));
   // --force starts over.
   EXPECT_NO_THROW(EvolutionRun::create(dir, robot, c, true, one));
