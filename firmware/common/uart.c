@@ -23,7 +23,8 @@ ISR(USART_RX_vect) {
 }
 
 void uart_init(void) {
-  const uint16_t ubrr = (uint16_t)((F_CPU / (8UL * HM_BAUD)) - 1); /* double speed: 34 -> 57143 baud, -0.8 % */
+  /* Double speed, rounded: UBRR 34 -> 57143 baud, -0.8 % (truncating would give 33, +2.1 %). */
+  const uint16_t ubrr = (uint16_t)((F_CPU + 4UL * HM_BAUD) / (8UL * HM_BAUD) - 1);
   UBRR0H = (uint8_t)(ubrr >> 8);
   UBRR0L = (uint8_t)ubrr;
   UCSR0A = (1u << U2X0);

@@ -19,7 +19,12 @@ static uint8_t twi_wait(void) {
   return 0;
 }
 
-static void twi_stop(void) { TWCR = (1u << TWINT) | (1u << TWEN) | (1u << TWSTO); }
+/* STOP, and wait until it is on the bus: a START written before TWSTO clears can be lost. */
+static void twi_stop(void) {
+  TWCR = (1u << TWINT) | (1u << TWEN) | (1u << TWSTO);
+  for (uint16_t n = 0; n < TWI_TIMEOUT && (TWCR & (1u << TWSTO)); ++n) {
+  }
+}
 
 /* START, SLA+W, the bytes, STOP. Returns 0 when the slave does not answer (the board keeps going). */
 static uint8_t twi_write(uint8_t address, const uint8_t* bytes, uint8_t count) {

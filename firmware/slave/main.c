@@ -13,6 +13,7 @@ static volatile uint8_t ring[RING];
 static volatile uint8_t head, tail, overruns;
 static volatile uint8_t status[HM_STATUS_LENGTH];
 static volatile uint8_t statusIndex;
+static volatile uint8_t statusRequested;
 static hm_parser parser;
 
 #define ACK ((1u << TWINT) | (1u << TWEA) | (1u << TWEN) | (1u << TWIE))
@@ -32,11 +33,11 @@ ISR(TWI_vect) {
       }
       break;
     }
-    case 0xA8: /* own SLA+R: send the status */
-    case 0xB0:
-      statusIndex = 0;
-      TWDR = status[statusIndex++];
-      break;
+    case 0xA8: /* own SLA+R: hold the clock (TWINT stays set) until the main loop has run every */
+    case 0xB0: /* command received before it, so the status answered is current */
+      statusRequested = 1;
+      TWCR = (1u << TWEA) | (1u << TWEN);
+      return;
     case 0xB8: /* data sent, ACK received: next byte */
       TWDR = statusIndex < HM_STATUS_LENGTH ? status[statusIndex++] : 0;
       break;
@@ -107,6 +108,14 @@ int main(void) {
     hm_parser_poll(&parser, millis16());
     cli();
     if (head != tail) {
+      sei();
+      continue;
+    }
+    if (statusRequested) { /* every earlier command is done: answer the read */
+      statusRequested = 0;
+      statusIndex = 0;
+      TWDR = status[statusIndex++];
+      TWCR = ACK;
       sei();
       continue;
     }

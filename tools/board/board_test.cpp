@@ -142,7 +142,7 @@ Status querySlaveStatus(Host& host) {
 
 // The master's answer to a status query comes after it executed (and relayed) everything sent
 // before; a few more milliseconds let the slave's main loop run the relayed commands (a set-all
-// takes it ~0.45 ms). See DISABLED_RelayedStatusRightAfterARelayedCommandIsCurrent for why.
+// takes it ~0.45 ms). See RelayedStatusRightAfterARelayedCommandIsCurrent for why.
 void settleSlave(Host& host, const EmulatedBoards& boards) {
   EXPECT_EQ(queryStatus(host).tag, HM_CMD_STATUS);
   boards.waitForSimulatedTime(boards.simulatedSeconds() + 0.005);
@@ -461,14 +461,11 @@ TEST(TwoBoards, StreamOfFramesForSixteenJoints) {
   expectPulses(boards, 1, second);
 }
 
-// Firmware race (slave/main.c): the slave snapshots its status in its main loop when it parses the
-// relayed 0x53, but the master starts the I2C read (SLA+R, then 12 bytes at 400 kHz) right after
-// relaying it, and the slave's TWI interrupt hands out whatever `status` holds at that moment. After
-// a relayed set-all the slave needs ~7000 cycles (8 servo_set() with a 32-bit division each) before
-// it gets to the 0x53, the master reads ~3500 cycles after the last set-all byte: the answer is the
-// previous snapshot, or a mix of it and the new one. Fix: the slave holds SCL (leaves TWINT set,
-// TWIE off) at SLA+R until its main loop has run every received command, then loads TWDR.
-TEST(TwoBoards, DISABLED_RelayedStatusRightAfterARelayedCommandIsCurrent) {
+// Regression (a race found with this emulator, fixed in slave/main.c): the slave used to snapshot its
+// status in its main loop when it parsed the relayed 0x53, while the master starts the I2C read right
+// after relaying it, so the answer could be the previous snapshot or a mix. The slave now holds SCL
+// at SLA+R until its main loop has run every received command.
+TEST(TwoBoards, RelayedStatusRightAfterARelayedCommandIsCurrent) {
   EmulatedBoards boards({kMaster, kSlave}, fast());
   Host host(boards.ptyPath());
   expectBanner(host);

@@ -8,7 +8,8 @@
 //    by writing one, slave address format, no clock stretching): both boards' TWCR write handlers are
 //    replaced by a small I2C bus model (master and slave state machines, SCL stretching while the
 //    slave's TWINT is set), see the "I2C bus" section;
-//  - the UART usleep()s on status polls (flag cleared) and drops bytes raised before RXEN (held back);
+//  - the UART usleep()s on status polls (flag cleared), drops bytes raised before RXEN (held back),
+//    and paces bytes at twice their real time (ignores U2X, counts 11 bits): cycles_per_byte fixed;
 //  - a sleeping core usleep()s by default: replaced, pacing to the wall clock is done here;
 //  - strict level-triggered INT0/INT1 slow the core ~50x (bug 465): switched off.
 #include "emulated_board.hpp"
@@ -21,10 +22,10 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cmath>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdarg>
 #include <cstdio>
@@ -81,7 +82,7 @@ constexpr ServoPin kServoPins[8] = {{'B', 0}, {'B', 1}, {'B', 2}, {'B', 3}, {'C'
 constexpr ServoPin kLedPin = {'B', 5};
 constexpr int kLedHook = 8;
 
-void noSleep(avr_t*, avr_cycle_count_t) {}
+void noSleep(avr_t*, avr_cycle_count_t) {}  // replaces simavr's usleep() while the core sleeps
 
 // simavr's ELF loader chats on stdout ("Loaded 2178 .text ..."): keep its errors and warnings only.
 void quietLogger(avr_t* avr, const int level, const char* format, va_list ap) {
@@ -92,7 +93,7 @@ void quietLogger(avr_t* avr, const int level, const char* format, va_list ap) {
 void installLogger() {
   static std::once_flag once;
   std::call_once(once, [] { avr_global_logger_set(quietLogger); });
-}  // replaces simavr's usleep() while the core sleeps
+}
 
 avr_cycle_count_t lockstepTick(avr_t*, avr_cycle_count_t when, void*) {
   return when + kLockstepCycles;  // bounds how far a sleeping core jumps ahead in one avr_run()
@@ -103,8 +104,6 @@ std::string errnoText() { return std::strerror(errno); }
 // simavr's header declares the FIFO but not its accessors.
 bool fifoFull(const uart_fifo_t& f) { return ((f.write + 1u) & (uart_fifo_fifo_size - 1u)) == f.read; }
 
-}  // namespace
-
 struct Board;
 struct PinHook {
   Board* board = nullptr;
@@ -112,7 +111,6 @@ struct PinHook {
 };
 
 struct Board {
-  EmulatedBoards::Impl* impl = nullptr;
   int index = 0;
   avr_t* avr = nullptr;
   avr_twi_t* twi = nullptr;
@@ -128,6 +126,8 @@ struct Board {
   bool addressed = false;
   bool transmitter = false;
 };
+
+}  // namespace
 
 class EmulatedBoards::Impl {
  public:
@@ -396,7 +396,6 @@ void EmulatedBoards::Impl::createBoards(const std::vector<std::string>& elfs) {
   for (std::size_t i = 0; i < elfs.size(); ++i) {
     const std::string& path = elfs[i];
     auto board = std::make_unique<Board>();
-    board->impl = this;
     board->index = static_cast<int>(i);
     elf_firmware_t fw;
     std::memset(&fw, 0, sizeof fw);
@@ -420,7 +419,7 @@ void EmulatedBoards::Impl::createBoards(const std::vector<std::string>& elfs) {
     }
     Board& b = *board;
     boards.push_back(std::move(board));  // freed by freeBoards() from here on
-    b.avr->log = LOG_NONE;  // quiet while loading ("Loaded N .text ...")
+    b.avr->log = LOG_ERROR;
     if (avr_init(b.avr) != 0) {
       freeFirmware(fw);
       throw std::runtime_error("emulated board: avr_init failed");
@@ -431,7 +430,6 @@ void EmulatedBoards::Impl::createBoards(const std::vector<std::string>& elfs) {
     avr_load_firmware(b.avr, &fw);
     freeFirmware(fw);
     b.avr->frequency = kFrequency;
-    b.avr->log = LOG_ERROR;
     if (b.avr->flashend < 0x7FFF || b.avr->ramend < 0x8FF)
       throw std::runtime_error("emulated board: unexpected ATmega328P memory map in libsimavr");
 
