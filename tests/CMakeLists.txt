@@ -4,7 +4,7 @@ include(GoogleTest)
 function(hormodular_test name)
   add_executable(${name} ${ARGN})
   target_compile_options(${name} PRIVATE ${HORMODULAR_WARNINGS})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     HORMODULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HORMODULAR_BINARY="$<TARGET_FILE:hormodular>")

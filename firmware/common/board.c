@@ -91,3 +91,26 @@ void idle_until_interrupt(void) {
   sleep_cpu();
   sleep_disable();
 }
+
+void board_set_all(void* ctx, const uint8_t a[HM_SERVOS]) {
+  (void)ctx;
+  for (uint8_t c = 0; c < HM_SERVOS; ++c) servo_set(c, a[c]);
+}
+
+void board_set_joint(void* ctx, uint8_t joint, uint8_t angle) {
+  (void)ctx;
+  servo_set(joint, angle);
+}
+
+void board_toggle_led(void* ctx) {
+  (void)ctx;
+  led_toggle();
+}
+
+void board_status(uint8_t out[HM_STATUS_LENGTH], uint8_t rejected, uint8_t timeouts) {
+  out[0] = HM_CMD_STATUS;
+  for (uint8_t c = 0; c < HM_SERVOS; ++c) out[1 + c] = angles[c];
+  out[9] = led;
+  out[10] = rejected;
+  out[11] = timeouts;
+}

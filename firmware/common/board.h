@@ -14,6 +14,13 @@ uint8_t servo_angle(uint8_t channel);
 void led_toggle(void);
 uint8_t led_state(void);
 uint16_t millis16(void);
-void idle_until_interrupt(void);             /* call with interrupts off: enables them and sleeps (idle) */
+void idle_until_interrupt(void);
+
+/* The parser actions both boards share (ctx unused). */
+void board_set_all(void* ctx, const uint8_t angles[HM_SERVOS]);
+void board_set_joint(void* ctx, uint8_t joint, uint8_t angle);
+void board_toggle_led(void* ctx);
+/* The status answer (protocol.h): 0x53, the angles, the LED, then the parser's counters. */
+void board_status(uint8_t out[HM_STATUS_LENGTH], uint8_t rejected, uint8_t timeouts);             /* call with interrupts off: enables them and sleeps (idle) */
 
 #endif

@@ -11,7 +11,6 @@
 #define TWI_TIMEOUT 20000 /* polls of TWINT before giving up on a missing slave */
 
 static hm_parser parser;
-static uint8_t relayFailures;
 
 static uint8_t twi_wait(void) {
   for (uint16_t n = 0; n < TWI_TIMEOUT; ++n)
@@ -26,13 +25,18 @@ static void twi_stop(void) {
   }
 }
 
+/* START and the address byte; 1 when the slave acknowledged with `expected` (0x18 SLA+W, 0x40 SLA+R). */
+static uint8_t twi_start(uint8_t addressByte, uint8_t expected) {
+  TWCR = (1u << TWINT) | (1u << TWSTA) | (1u << TWEN);
+  if (!twi_wait()) return 0;
+  TWDR = addressByte;
+  TWCR = (1u << TWINT) | (1u << TWEN);
+  return twi_wait() && (TWSR & 0xF8) == expected;
+}
+
 /* START, SLA+W, the bytes, STOP. Returns 0 when the slave does not answer (the board keeps going). */
 static uint8_t twi_write(uint8_t address, const uint8_t* bytes, uint8_t count) {
-  TWCR = (1u << TWINT) | (1u << TWSTA) | (1u << TWEN);
-  if (!twi_wait()) goto fail;
-  TWDR = (uint8_t)(address << 1);
-  TWCR = (1u << TWINT) | (1u << TWEN);
-  if (!twi_wait() || (TWSR & 0xF8) != 0x18) goto fail;
+  if (!twi_start((uint8_t)(address << 1), 0x18)) goto fail;
   for (uint8_t i = 0; i < count; ++i) {
     TWDR = bytes[i];
     TWCR = (1u << TWINT) | (1u << TWEN);
@@ -42,17 +46,12 @@ static uint8_t twi_write(uint8_t address, const uint8_t* bytes, uint8_t count) {
   return 1;
 fail:
   twi_stop();
-  ++relayFailures;
   return 0;
 }
 
 /* START, SLA+R, count bytes (ACK all but the last), STOP. */
 static uint8_t twi_read(uint8_t address, uint8_t* bytes, uint8_t count) {
-  TWCR = (1u << TWINT) | (1u << TWSTA) | (1u << TWEN);
-  if (!twi_wait()) goto fail;
-  TWDR = (uint8_t)((address << 1) | 1);
-  TWCR = (1u << TWINT) | (1u << TWEN);
-  if (!twi_wait() || (TWSR & 0xF8) != 0x40) goto fail;
+  if (!twi_start((uint8_t)((address << 1) | 1), 0x40)) goto fail;
   for (uint8_t i = 0; i < count; ++i) {
     TWCR = (uint8_t)((1u << TWINT) | (1u << TWEN) | (i + 1 < count ? (1u << TWEA) : 0));
     if (!twi_wait()) goto fail;
@@ -62,33 +61,13 @@ static uint8_t twi_read(uint8_t address, uint8_t* bytes, uint8_t count) {
   return 1;
 fail:
   twi_stop();
-  ++relayFailures;
   return 0;
-}
-
-static void on_set_all(void* ctx, const uint8_t angles[HM_SERVOS]) {
-  (void)ctx;
-  for (uint8_t c = 0; c < HM_SERVOS; ++c) servo_set(c, angles[c]);
-}
-
-static void on_set_joint(void* ctx, uint8_t joint, uint8_t angle) {
-  (void)ctx;
-  servo_set(joint, angle);
-}
-
-static void on_toggle_led(void* ctx) {
-  (void)ctx;
-  led_toggle();
 }
 
 static void on_status(void* ctx) {
   (void)ctx;
   uint8_t status[HM_STATUS_LENGTH];
-  status[0] = HM_CMD_STATUS;
-  for (uint8_t c = 0; c < HM_SERVOS; ++c) status[1 + c] = servo_angle(c);
-  status[9] = led_state();
-  status[10] = parser.rejected;
-  status[11] = parser.timeouts;
+  board_status(status, parser.rejected, parser.timeouts);
   uart_write_all(status, HM_STATUS_LENGTH);
 }
 
@@ -104,7 +83,7 @@ static void on_relay(void* ctx, const uint8_t* bytes, uint8_t count) {
   }
 }
 
-static const hm_actions actions = {on_set_all, on_set_joint, on_relay, on_toggle_led, on_status, 0};
+static const hm_actions actions = {board_set_all, board_set_joint, on_relay, board_toggle_led, on_status, 0};
 
 int main(void) {
   board_init();

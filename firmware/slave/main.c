@@ -58,29 +58,10 @@ static int ring_read(void) {
   return byte;
 }
 
-static void on_set_all(void* ctx, const uint8_t angles[HM_SERVOS]) {
-  (void)ctx;
-  for (uint8_t c = 0; c < HM_SERVOS; ++c) servo_set(c, angles[c]);
-}
-
-static void on_set_joint(void* ctx, uint8_t joint, uint8_t angle) {
-  (void)ctx;
-  servo_set(joint, angle);
-}
-
-static void on_toggle_led(void* ctx) {
-  (void)ctx;
-  led_toggle();
-}
-
 static void on_status(void* ctx) {
   (void)ctx;
   uint8_t next[HM_STATUS_LENGTH];
-  next[0] = HM_CMD_STATUS;
-  for (uint8_t c = 0; c < HM_SERVOS; ++c) next[1 + c] = servo_angle(c);
-  next[9] = led_state();
-  next[10] = parser.rejected;
-  next[11] = parser.timeouts;
+  board_status(next, parser.rejected, parser.timeouts);
   cli();
   for (uint8_t i = 0; i < HM_STATUS_LENGTH; ++i) status[i] = next[i];
   sei();
@@ -93,7 +74,7 @@ static void on_relay(void* ctx, const uint8_t* bytes, uint8_t count) {
   ++parser.rejected; /* nothing behind the second board */
 }
 
-static const hm_actions actions = {on_set_all, on_set_joint, on_relay, on_toggle_led, on_status, 0};
+static const hm_actions actions = {board_set_all, board_set_joint, on_relay, board_toggle_led, on_status, 0};
 
 int main(void) {
   board_init();

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace hormodular {
@@ -13,5 +14,7 @@ std::string readTextFile(const std::filesystem::path& file);
 void writeFileAtomically(const std::filesystem::path& file, const std::string& content);
 // Shortest text that reads back as the same double.
 std::string formatNumber(double value);
+// The whole token as a finite number; nullopt for anything else ("1.5x", "nan", "").
+std::optional<double> parseNumber(const std::string& token);
 
 }  // namespace hormodular

@@ -14,11 +14,9 @@ void setRange(const std::string& text, double& low, double& high) {
   const size_t colon = text.find(':');
   if (colon == std::string::npos) throw Error("bounds: expected min:max, got \"" + text + "\"");
   auto number = [&](const std::string& s) {
-    char* end = nullptr;
-    const double v = std::strtod(s.c_str(), &end);
-    if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v))
-      throw Error("bounds: \"" + s + "\" is not a number");
-    return v;
+    const auto v = parseNumber(s);
+    if (!v) throw Error("bounds: \"" + s + "\" is not a number");
+    return *v;
   };
   low = number(text.substr(0, colon));
   high = number(text.substr(colon + 1));

@@ -26,11 +26,9 @@ Genotype parseGenotype(const std::string& text, const std::string& fileName, int
     std::istringstream fields(line);
     std::string token;
     while (fields >> token) {
-      char* end = nullptr;
-      const double value = std::strtod(token.c_str(), &end);
-      if (end != token.c_str() + token.size() || !std::isfinite(value))
-        throw Error({fileName, lineNumber}, "\"" + token + "\" is not a number");
-      row.values.push_back(value);
+      const auto value = parseNumber(token);
+      if (!value) throw Error({fileName, lineNumber}, "\"" + token + "\" is not a number");
+      row.values.push_back(*value);
     }
     rows.push_back(std::move(row));
   }

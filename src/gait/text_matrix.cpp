@@ -44,12 +44,11 @@ std::vector<TextMatrixRow> parseTextMatrix(const std::string& text, const std::s
     std::istringstream fields(line);
     std::string token;
     while (fields >> token) {
-      char* end = nullptr;
-      const double value = std::strtod(token.c_str(), &end);
-      if (end != token.c_str() + token.size() || !std::isfinite(value))
+      const auto value = parseNumber(token);
+      if (!value)
         throw Error({fileName, lineNumber}, "\"" + token + "\" is not a number (column " +
                                                 std::to_string(row.values.size() + 1) + ")");
-      row.values.push_back(value);
+      row.values.push_back(*value);
     }
     if (row.values.size() != columns)
       throw Error({fileName, lineNumber}, "expected " + std::to_string(columns) + " columns (" + columnNames +

@@ -127,11 +127,9 @@ class Reader {
     const auto* e = child(parent, tag);
     if (!e) throw error(parent, "<Orientation> has no <" + std::string(tag) + ">");
     const std::string value = text(e);
-    char* end = nullptr;
-    const double degrees = std::strtod(value.c_str(), &end);
-    if (end != value.c_str() + value.size() || !std::isfinite(degrees))
-      throw error(e, "<" + std::string(tag) + "> \"" + value + "\" is not a number");
-    const double quarter = degrees / 90.0;
+    const auto degrees = parseNumber(value);
+    if (!degrees) throw error(e, "<" + std::string(tag) + "> \"" + value + "\" is not a number");
+    const double quarter = *degrees / 90.0;
     if (quarter != std::round(quarter) || std::abs(quarter) > 1000)
       throw error(e, "<" + std::string(tag) + "> " + value + " is not a multiple of 90 degrees");
     return static_cast<int>(std::lround(quarter)) * 90;

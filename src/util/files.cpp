@@ -6,6 +6,8 @@
 
 #include <cerrno>
 #include <charconv>
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -48,6 +50,14 @@ void writeFileAtomically(const std::filesystem::path& file, const std::string& c
     ::unlink(temporary.c_str());
     throw Error({file.string(), 0}, std::string("cannot replace: ") + std::strerror(saved));
   }
+}
+
+std::optional<double> parseNumber(const std::string& token) {
+  if (token.empty()) return std::nullopt;
+  char* end = nullptr;
+  const double value = std::strtod(token.c_str(), &end);
+  if (end != token.c_str() + token.size() || !std::isfinite(value)) return std::nullopt;
+  return value;
 }
 
 std::string formatNumber(double value) {

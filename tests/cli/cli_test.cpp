@@ -500,3 +500,49 @@ TEST(CliEvolve, WritesFitnessPlotAndBestVideo) {
 }
 
 }  // namespace
+
+namespace {
+
+// `hormodular board` in the background, `hormodular drive` against the pty it prints.
+TEST(CliBoard, DriveAnEmulatedBoard) {
+  if (!std::filesystem::exists(std::string(HORMODULAR_SOURCE_DIR) + "/build/firmware") &&
+      runShell(std::string(HORMODULAR_BINARY) + " board --help").out.find("--boards") == std::string::npos)
+    GTEST_SKIP();
+  const std::string out = "/tmp/hormodular-cli-board-" + std::to_string(::getpid());
+  const pid_t child = ::fork();
+  if (child == 0) {
+    const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 1);
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 2);
+    ::execl(HORMODULAR_BINARY, HORMODULAR_BINARY, "board", "--seconds", "30", nullptr);
+    ::_exit(127);
+  }
+  std::string pty;
+  for (int i = 0; i < 400 && pty.empty(); ++i) {
+    ::usleep(10000);
+    const std::string text = readAll(out);
+    if (text.find('\n') != std::string::npos) pty = text.substr(0, text.find('\n'));
+  }
+  ASSERT_FALSE(pty.empty()) << "the board printed no pty";
+  auto r = run("drive --port " + pty + " --led");
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_NE(r.out.find("LED toggled on " + pty + ": now on"), std::string::npos) << r.out;
+  r = run("drive " + kRobots + "multidof-7-tripod.xml --port " + pty + " --time 1");
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_NE(r.out.find("sent         500 frames, 4500 bytes"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("distance     not measured"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("83524"), std::string::npos) << r.out;  // the hormone controller found the legs' keys
+  ::kill(child, SIGINT);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  EXPECT_NE(readAll(out).find("servo pulse widths when stopped"), std::string::npos);
+  std::remove(out.c_str());
+  // Nothing on the other end: a clear error, no hang.
+  r = run("drive " + kRobots + "multidof-7-tripod.xml --port /dev/null --time 1");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find("/dev/null: not a serial port"), std::string::npos) << r.out;
+}
+
+}  // namespace

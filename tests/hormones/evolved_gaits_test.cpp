@@ -3,6 +3,8 @@
 // (gaits/evolved/speeds.json holds them), within 5 %, and keep >= 95 % of their open-loop speed.
 #include <gtest/gtest.h>
 
+#include "test_names.hpp"
+
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -41,12 +43,7 @@ TEST_P(EvolvedGait, WalksAtTheStatedSpeedWithTheHormoneController) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shipped, EvolvedGait, ::testing::Values("multidof-7-tripod", "multidof-9-quad", "multidof-11-2"),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           for (char& c : n)
-                             if (c == '-') c = '_';
-                           return n;
-                         });
+                         [](const auto& info) { return hormodular::testing::testName(info.param); });
 
 }  // namespace
 }  // namespace hormodular

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <gtest/gtest.h>
 
+#include "test_names.hpp"
+
 #include <filesystem>
 #include <set>
 
@@ -85,13 +87,8 @@ TEST_P(EachRobot, HormonesTravelOnlyBetweenBoltedConnectors) {
   EXPECT_GT(delivered, 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Thesis, EachRobot, ::testing::ValuesIn(kRobots), [](const auto& info) {
-  std::string n = info.param.file;
-  n = n.substr(0, n.find('.'));
-  for (char& c : n)
-    if (c == '-') c = '_';
-  return n;
-});
+INSTANTIATE_TEST_SUITE_P(Thesis, EachRobot, ::testing::ValuesIn(kRobots),
+                         [](const auto& info) { return hormodular::testing::testName(info.param.file); });
 
 TEST(Protocol, DryRunGivesTheSameKeysAsTheController) {
   const auto outcome = runProtocolDry(robot("multidof-11-2.xml"));

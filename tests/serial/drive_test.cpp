@@ -2,6 +2,8 @@
 // The real firmware in emulated boards, driven through the serial backend exactly as `drive` does.
 #include <gtest/gtest.h>
 
+#include "test_names.hpp"
+
 #include <pty.h>
 #include <unistd.h>
 
@@ -66,13 +68,7 @@ TEST_P(Drive, LastPulseWidthsMatchTheLastCommandedAngles) {
 INSTANTIATE_TEST_SUITE_P(Robots, Drive,
                          ::testing::Values(DriveCase{"multidof-7-tripod.xml", 1}, DriveCase{"multidof-9-quad.xml", 2},
                                            DriveCase{"multidof-11-2.xml", 2}),
-                         [](const auto& info) {
-                           std::string n = info.param.robot;
-                           n = n.substr(0, n.find('.'));
-                           for (char& c : n)
-                             if (c == '-') c = '_';
-                           return n;
-                         });
+                         [](const auto& info) { return hormodular::testing::testName(info.param.robot); });
 
 TEST(Drive, PulledCableEndsTheRunWithinOneSecond) {
   EmulatedBoards emulated(firmware(1));

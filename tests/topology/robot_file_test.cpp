@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <gtest/gtest.h>
 
+#include "test_names.hpp"
+
 #include <filesystem>
 
 #include "hormodular/topology/robot_description.hpp"
@@ -125,12 +127,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"no-orientation", 3, "has no <Orientation>"},
         BadFile{"wrong-root", 2, "root element must be <ModularRobot>"},
         BadFile{"no-modules", 2, "has no <Module>"}, BadFile{"missing-connected-to", 7, "no connectedTo"}),
-    [](const auto& info) {
-      std::string n = info.param.name;
-      for (char& ch : n)
-        if (ch == '-') ch = '_';
-      return n;
-    });
+    [](const auto& info) { return hormodular::testing::testName(info.param.name); });
 
 TEST(RobotFile, MissingFileIsAnError) {
   EXPECT_THROW(loadRobotFile(kSource / "tests/data/does-not-exist.xml"), Error);
