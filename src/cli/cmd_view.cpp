@@ -104,6 +104,7 @@ void view(const RunCli& args) {
   std::cerr << "space: pause   backspace: restart   S: slow motion (1x, 1/4, 1/16)   mouse: rotate (left), move "
                "(right), zoom (scroll)   Q/Esc: quit\n";
 
+  const ModuleColouring colouring(*model);
   auto simulation = std::make_unique<MujocoSimulation>(model);
   auto controller = prepared.makeController();
   auto* hormones = dynamic_cast<HormoneController*>(controller.get());
@@ -128,18 +129,7 @@ void view(const RunCli& args) {
     int width = 0, height = 0;
     glfwGetFramebufferSize(window, &width, &height);
     mjv_updateScene(s.model, const_cast<mjData*>(simulation->data()), &s.option, nullptr, &s.camera, mjCAT_ALL, &s.scene);
-    if (hormones)
-      for (int g = 0; g < s.scene.ngeom; ++g) {
-        mjvGeom& geom = s.scene.geoms[g];
-        if (geom.objtype != mjOBJ_GEOM) continue;
-        const std::string name = mj_id2name(s.model, mjOBJ_GEOM, geom.objid) ? mj_id2name(s.model, mjOBJ_GEOM, geom.objid) : "";
-        if (name.size() < 3 || name[0] != 'm') continue;
-        const size_t module = std::stoul(name.substr(1, name.find('_') - 1));
-        const auto& m = hormones->modules().at(module);
-        const Rgba c = roleColour(m.discoveredStep() ? roleName(m.role()) : "unknown");
-        const float shade = name.ends_with("_body") ? 0.7f : 1.0f;
-        for (int k = 0; k < 3; ++k) geom.rgba[k] = c[static_cast<size_t>(k)] * shade;
-      }
+    if (hormones) colouring.apply(&s.scene, roleColours(*hormones));
     const mjrRect viewport{0, 0, width, height};
     mjr_render(viewport, &s.scene, &s.gl);
     const std::string status = "t = " + std::to_string(loop->time()).substr(0, 6) + " s" + (s.paused ? "  paused" : "") +

@@ -91,12 +91,15 @@ std::string PreparedRun::unrecognisedMessage() const {
          "The modules held still.";
 }
 
-std::vector<std::array<float, 4>> PreparedRun::moduleColours() const {
+std::vector<std::array<float, 4>> roleColours(const HormoneController& controller) {
   std::vector<std::array<float, 4>> colours;
-  if (!hormones) return colours;
-  for (const auto& m : hormones->modules())
+  for (const auto& m : controller.modules())
     colours.push_back(roleColour(m.discoveredStep() ? roleName(m.role()) : "unknown"));
   return colours;
+}
+
+std::vector<std::array<float, 4>> PreparedRun::moduleColours() const {
+  return hormones ? roleColours(*hormones) : std::vector<std::array<float, 4>>{};
 }
 
 namespace {

@@ -46,6 +46,9 @@ struct PreparedRun {
   std::vector<std::array<float, 4>> moduleColours() const;
 };
 
+// Colours by discovered role (grey until a module has its parameters), by module index.
+std::vector<std::array<float, 4>> roleColours(const HormoneController& controller);
+
 // Loads everything and checks it (gait tables cover the protocol's keys, genotype rows…).
 PreparedRun prepareRun(const RunCli& args);
 

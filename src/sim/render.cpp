@@ -66,7 +66,7 @@ struct OffscreenRenderer::Impl {
   mjvOption option{};
   mjrContext gl{};
   RenderOptions options;
-  std::vector<int> geomModule;  // geom id -> module index (-1: not a module)
+  std::optional<ModuleColouring> colouring;
 
   bool makeEgl(std::string* why) {
     egl = std::make_unique<Library>("libEGL.so.1");
@@ -184,12 +184,32 @@ OffscreenRenderer::OffscreenRenderer(const MujocoModel& model, RenderOptions opt
   impl_->camera.distance = options.cameraDistance;
   impl_->camera.azimuth = options.cameraAzimuth;
   impl_->camera.elevation = options.cameraElevation;
-  impl_->geomModule.assign(static_cast<size_t>(impl_->model->ngeom), -1);
-  for (int i = 0; i < model.robot().moduleCount(); ++i)
-    for (const auto& name : {moduleBodyName(i), moduleHeadName(i)}) {
-      const int geom = mj_name2id(impl_->model, mjOBJ_GEOM, name.c_str());
-      if (geom >= 0) impl_->geomModule[static_cast<size_t>(geom)] = i;
-    }
+  impl_->colouring.emplace(model);
+}
+
+ModuleColouring::ModuleColouring(const MujocoModel& model) {
+  const mjModel* m = model.model();
+  owners_.assign(static_cast<size_t>(m->ngeom), GeomOwner{});
+  for (int i = 0; i < model.robot().moduleCount(); ++i) {
+    const int body = mj_name2id(m, mjOBJ_GEOM, moduleBodyName(i).c_str());
+    const int head = mj_name2id(m, mjOBJ_GEOM, moduleHeadName(i).c_str());
+    if (body >= 0) owners_[static_cast<size_t>(body)] = {i, true};
+    if (head >= 0) owners_[static_cast<size_t>(head)] = {i, false};
+  }
+}
+
+void ModuleColouring::apply(mjvScene* scene, const std::vector<Rgba>& colours) const {
+  if (colours.empty()) return;
+  for (int g = 0; g < scene->ngeom; ++g) {
+    mjvGeom& geom = scene->geoms[g];
+    if (geom.objtype != mjOBJ_GEOM || geom.objid < 0 || geom.objid >= static_cast<int>(owners_.size())) continue;
+    const GeomOwner& owner = owners_[static_cast<size_t>(geom.objid)];
+    if (owner.module < 0 || owner.module >= static_cast<int>(colours.size())) continue;
+    const Rgba& c = colours[static_cast<size_t>(owner.module)];
+    const float shade = owner.bodyHalf ? 0.7f : 1.0f;
+    for (int k = 0; k < 3; ++k) geom.rgba[k] = c[static_cast<size_t>(k)] * shade;
+    geom.rgba[3] = c[3];
+  }
 }
 
 OffscreenRenderer::~OffscreenRenderer() = default;
@@ -199,18 +219,7 @@ Image OffscreenRenderer::render(const MujocoSimulation& simulation, const std::v
   const auto centre = simulation.centre();
   for (int k = 0; k < 3; ++k) r.camera.lookat[k] = centre[static_cast<size_t>(k)];
   mjv_updateScene(r.model, const_cast<mjData*>(simulation.data()), &r.option, nullptr, &r.camera, mjCAT_ALL, &r.scene);
-  if (!moduleColours.empty())
-    for (int g = 0; g < r.scene.ngeom; ++g) {
-      mjvGeom& geom = r.scene.geoms[g];
-      if (geom.objtype != mjOBJ_GEOM || geom.objid < 0) continue;
-      const int module = r.geomModule[static_cast<size_t>(geom.objid)];
-      if (module < 0 || module >= static_cast<int>(moduleColours.size())) continue;
-      const Rgba& c = moduleColours[static_cast<size_t>(module)];
-      // The body half a shade darker than the head half, so the hinge stays visible.
-      const float shade = std::string(mj_id2name(r.model, mjOBJ_GEOM, geom.objid)).ends_with("_body") ? 0.7f : 1.0f;
-      for (int k = 0; k < 3; ++k) geom.rgba[k] = c[static_cast<size_t>(k)] * shade;
-      geom.rgba[3] = c[3];
-    }
+  r.colouring->apply(&r.scene, moduleColours);
   const mjrRect viewport{0, 0, r.options.width, r.options.height};
   mjr_render(viewport, &r.scene, &r.gl);
   Image image;

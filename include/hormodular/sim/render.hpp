@@ -12,12 +12,29 @@
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
 
+struct mjvScene_;
+
 namespace hormodular {
 
 using Rgba = std::array<float, 4>;
 
 // Colours for renders and the viewer: by role with the hormone controller (grey before discovery).
 Rgba roleColour(const std::string& role);
+
+// Recolours the modules of a MuJoCo scene (after mjv_updateScene), by module index; the body half a
+// shade darker than the head half so the hinge stays visible. Used by renders and the viewer.
+class ModuleColouring {
+ public:
+  explicit ModuleColouring(const MujocoModel& model);
+  void apply(mjvScene_* scene, const std::vector<Rgba>& moduleColours) const;
+
+ private:
+  struct GeomOwner {
+    int module = -1;
+    bool bodyHalf = false;
+  };
+  std::vector<GeomOwner> owners_;  // by geom id
+};
 
 struct RenderOptions {
   int width = 640;
