@@ -26,8 +26,6 @@ void servo_set(uint8_t c, uint8_t angle) {
   ATOMIC_BLOCK(ATOMIC_RESTORESTATE) { ticks[c] = t; }
 }
 
-uint8_t servo_angle(uint8_t c) { return c < HM_SERVOS ? angles[c] : 0; }
-
 /* One pulse after the other, as the Arduino Servo library does, then wait out the 20 ms frame.
  * Timer1 runs in CTC mode, so each compare match ends one segment exactly OCR1A + 1 ticks after
  * the previous one: the pins change at the same latency on both edges and the widths are exact. */
@@ -66,8 +64,6 @@ void led_toggle(void) {
   else
     PORTB &= (uint8_t)~(1u << LED_BIT);
 }
-
-uint8_t led_state(void) { return led; }
 
 void board_init(void) {
   DDRB |= 0x0F | (1u << LED_BIT);

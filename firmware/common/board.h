@@ -10,9 +10,7 @@
 
 void board_init(void);                       /* servos at 90 deg, LED off, clocks running */
 void servo_set(uint8_t channel, uint8_t angle); /* channel 0..7, angle 0..180 (checked by the caller) */
-uint8_t servo_angle(uint8_t channel);
 void led_toggle(void);
-uint8_t led_state(void);
 uint16_t millis16(void);
 void idle_until_interrupt(void);
 

@@ -9,15 +9,12 @@
 
 #define RING 64 /* a power of two */
 static volatile uint8_t ring[RING];
-static volatile uint8_t head, tail, overruns;
+static volatile uint8_t head, tail;
 
 ISR(USART_RX_vect) {
   const uint8_t byte = UDR0;
   const uint8_t next = (uint8_t)((head + 1) & (RING - 1));
-  if (next == tail) {
-    ++overruns;
-    return;
-  }
+  if (next == tail) return; /* full: the byte is lost, the parser's timeout resynchronises */
   ring[head] = byte;
   head = next;
 }
@@ -53,6 +50,5 @@ void uart_write_all(const uint8_t* bytes, uint8_t count) {
   for (uint8_t i = 0; i < count; ++i) uart_write(bytes[i]);
 }
 
-uint8_t uart_overruns(void) { return overruns; }
 
 uint8_t uart_read_pending(void) { return head != tail; }

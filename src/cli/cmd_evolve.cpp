@@ -91,7 +91,7 @@ void writePictures(const EvolutionRun& run, bool video) {
   }
   if (!video) return;
   try {
-    const GaitProblem problem = EvolutionRun::problemOf(run.folder());
+    const GaitProblem& problem = run.problem();
     const auto model = MujocoModel::build(problem.robot(), problem.settings());
     OpenLoopController controller(run.best());
     RunOptions options;
@@ -101,6 +101,14 @@ void writePictures(const EvolutionRun& run, bool video) {
   } catch (const Error& e) {
     std::cerr << "note: no best.mp4: " << e.what() << "\n";
   }
+}
+
+// A new run's configuration from the flags (the seed is drawn here when not given).
+EvolutionConfig newRunConfig(const EvolveArgs& args) {
+  EvolutionConfig c = args.config;
+  c.settings = args.sim.resolve();
+  if (!args.bounds.empty()) c.bounds = GenotypeBounds::parse(args.bounds, c.bounds);
+  return c;
 }
 
 void evolve(EvolveArgs& args) {
@@ -121,9 +129,7 @@ void evolve(EvolveArgs& args) {
       if (resuming) {
         problem = EvolutionRun::problemOf(args.resume);
       } else {
-        EvolutionConfig c = args.config;
-        c.settings = args.sim.resolve();
-        if (!args.bounds.empty()) c.bounds = GenotypeBounds::parse(args.bounds, c.bounds);
+        const EvolutionConfig c = newRunConfig(args);
         problem = GaitProblem(readTextFile(args.robot), args.robot, c.settings, c.bounds, c.evaluationTime);
       }
       runMpiWorker(pagmo::problem(problem));
@@ -143,19 +149,16 @@ void evolve(EvolveArgs& args) {
       std::cerr << "resuming " << args.resume << " at generation " << run->generation() << " of "
                 << run->config().generations << "\n";
     } else {
-      EvolutionConfig c = args.config;
-      c.settings = args.sim.resolve();
-      if (!args.bounds.empty()) c.bounds = GenotypeBounds::parse(args.bounds, c.bounds);
+      EvolutionConfig c = newRunConfig(args);
       c.seed = args.seed.value_or(std::random_device{}());
       validateEvolutionConfig(c);
       std::cerr << "evolving " << args.robot << " with " << c.algorithm << ", population " << c.population << ", "
                 << c.generations << " generations of " << c.evaluationTime << " s evaluations, seed " << c.seed << ", "
                 << (args.mpi ? std::string("MPI ranks") : std::to_string(args.workers) + " worker thread(s)") << "\n";
-      Progress progress(c.generations);
       run.emplace(EvolutionRun::create(args.out, args.robot, c, args.force, evaluator));
-      progress(run->log().back());
     }
     Progress progress(run->config().generations);
+    if (!resuming) progress(run->log().back());  // generation 0
     run->run([&](const GenerationRecord& r) { progress(r); });
     writePictures(*run, !args.noVideo);
     report(*run);

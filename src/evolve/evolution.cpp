@@ -333,6 +333,7 @@ void EvolutionRun::run(const std::function<void(const GenerationRecord&)>& onGen
 const EvolutionConfig& EvolutionRun::config() const { return state_->config; }
 const std::vector<GenerationRecord>& EvolutionRun::log() const { return state_->log; }
 unsigned EvolutionRun::generation() const { return state_->generation; }
+const GaitProblem& EvolutionRun::problem() const { return state_->problem(); }
 Genotype EvolutionRun::best() const { return decodeGenotype(state_->population.champion_x()); }
 double EvolutionRun::bestSpeed() const { return -state_->population.champion_f()[0]; }
 const fs::path& EvolutionRun::folder() const { return state_->folder; }

@@ -57,6 +57,7 @@ class EvolutionRun {
   const std::vector<GenerationRecord>& log() const;
   unsigned generation() const;
   Genotype best() const;
+  const GaitProblem& problem() const;
   double bestSpeed() const;  // m/s
   const std::filesystem::path& folder() const;
 
