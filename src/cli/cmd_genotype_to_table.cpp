@@ -3,6 +3,7 @@
 
 #include "cli/commands.hpp"
 #include "hormodular/evolve/gait_problem.hpp"
+#include "hormodular/files.hpp"
 #include "hormodular/hormones/keyed_gait.hpp"
 #include "hormodular/hormones/protocol.hpp"
 
@@ -21,7 +22,7 @@ void registerGenotypeToTableCommand(CLI::App& app) {
       ->check(CLI::ExistingFile);
   sub->add_option("robot", args->robot, "Robot file (XML)")->required();
   sub->add_option("-o,--output", args->output, "Gait folder to write T<id>.txt and frequencies.txt into")->required();
-  sub->add_flag("--normalized", args->normalized, "The genotype holds the seed's normalised genes in [-1, 1]");
+  sub->add_flag("--normalized", args->normalized, "The genotype holds the seed's normalised genes in [-1, 1], as one vector (spaces, commas or lines)");
   sub->add_option("--bounds", args->bounds,
                   "Bounds the normalised genes map onto, e.g. A=0:80,O=-45:45,PHI=0:360,F=0:1.5 (defaults A=0:60,O=-15:15)");
   sub->callback([args] {
@@ -29,8 +30,11 @@ void registerGenotypeToTableCommand(CLI::App& app) {
     printDiagnostics(loaded.notes);
     Diagnostics notes;
     if (!args->bounds.empty() && !args->normalized) throw Error("--bounds only applies to --normalized genotypes");
-    Genotype genotype = readGenotype(args->genotype, loaded.robot->moduleCount(), &notes, !args->normalized);
-    if (args->normalized) genotype = denormalizeGenotype(genotype, GenotypeBounds::parse(args->bounds));
+    const Genotype genotype =
+        args->normalized ? denormalizeGenotype(parseGeneVector(readTextFile(args->genotype), args->genotype,
+                                                               loaded.robot->moduleCount()),
+                                               GenotypeBounds::parse(args->bounds))
+                         : readGenotype(args->genotype, loaded.robot->moduleCount(), &notes);
     printDiagnostics(notes);
     const KeyedGait gait = keyGenotype(loaded.robot, genotype);
     writeKeyedGait(gait, args->output);

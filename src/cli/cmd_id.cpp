@@ -10,8 +10,9 @@ void registerIdCommand(CLI::App& app) {
   auto* sub = app.add_subcommand("id", "Compute a module's local ID from its connectors (the seed's IDcalculator)");
   sub->footer(
       "DESCRIPTION lists the four local connectors in the order front, right, back, left; each is X\n"
-      "(free) or (C,angle): the remote connector C (F, R, B or L) and the mating rotation in degrees.\n"
-      "Example: hormodular id \"(L,90), X, (R,270), X\"   prints 82644");
+      "(free) or (C,rotation): the remote connector C (F, R, B or L) and the mating rotation in degrees\n"
+      "(0, 90, 180, 270) or as a code (0..3). Outer brackets and spaces are allowed, as in the seed's\n"
+      "IDcalculator.py. Example: hormodular id \"(L,90), X, (R,270), X\"   prints 82644");
   auto description = std::make_shared<std::string>();
   auto decode = std::make_shared<long long>(-1);
   sub->add_option("description", *description, "Connector description, e.g. \"(L,90), X, (R,270), X\"");

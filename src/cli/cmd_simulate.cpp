@@ -88,8 +88,8 @@ void simulate(const SimulateArgs& args) {
       j["configuration_recognised"] = recognised;
       j["configuration_id"] = outcome->configurationId ? nlohmann::json(*outcome->configurationId) : nlohmann::json();
       if (!recognised) {
-        j["head_module"] = outcome->headModule.value_or(-1);
-        j["head_heard_limbs"] = outcome->unrecognisedLegCount.value_or(0);
+        j["head_module"] = outcome->headModule ? nlohmann::json(*outcome->headModule) : nlohmann::json();
+        j["head_heard_limbs"] = outcome->unrecognisedLegCount ? nlohmann::json(*outcome->unrecognisedLegCount) : nlohmann::json();
         j["message"] = unrecognised;
       }
       const auto steps = hormones->discoverySteps();

@@ -6,6 +6,7 @@
 #include "hormodular/hormones/protocol.hpp"
 #include "hormodular/sim/render.hpp"
 
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 
@@ -16,7 +17,10 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
   auto* robotOption = app->add_option("robot", robot, "Robot file (XML)");
   if (robotRequired) robotOption->required();
   app->add_flag("--open-loop", openLoop, "Drive each module's oscillator from --params by module index");
-  app->add_option("--params", params, "Genotype file: one \"A O Phi\" line per module, then f")->check(CLI::ExistingFile);
+  app->add_option("--params", params, "Genotype file: one \"A O Phi\" line per module, then f (optional with --frequency)")
+      ->check(CLI::ExistingFile);
+  app->add_option("--frequency", frequency,
+                  "Gait frequency for --params, Hz: for the seed's files of \"A O Phi\" rows only, or to override f");
   app->add_option("--gaits", gaits, "Gait table folder (T<configuration>.txt, frequencies.txt)")->check(CLI::ExistingDirectory);
   app->add_option("--time", time, "Simulated seconds (default " + CLI::detail::to_string(defaultTime) + ")");
   app->add_option("--comm-period", commPeriod, "t_comm: hormone communication period, s (default 0.1)");
@@ -26,16 +30,20 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
 
 namespace {
 
-// Where the gait tables come from: --gaits DIR, else the robot file's <gaitTableFolder>/<frequencyTable>.
+// Where the gait tables come from: --gaits DIR, else the robot file's <gaitTableFolder>. The
+// frequencies: DIR/frequencies.txt, else the robot file's <frequencyTable> (which names it, any name).
 GaitLibrary loadGaits(const RunCli& args, const RobotDescription& robot, std::string* source) {
   Diagnostics notes;
   GaitLibrary library;
   if (!args.gaits.empty()) {
     *source = args.gaits;
-    library = readGaitLibrary(args.gaits, std::nullopt, &notes);
+    std::vector<std::filesystem::path> frequencies{frequencyTablePath(args.gaits)};
+    if (robot.frequencyTable()) frequencies.push_back(*robot.frequencyTable());
+    library = readGaitLibrary(args.gaits, frequencies, &notes);
   } else if (robot.gaitTableFolder()) {
     *source = robot.gaitTableFolder()->string();
-    library = readGaitLibrary(*robot.gaitTableFolder(), robot.frequencyTable(), &notes);
+    library = readGaitLibrary(*robot.gaitTableFolder(),
+                              {robot.frequencyTable().value_or(frequencyTablePath(*robot.gaitTableFolder()))}, &notes);
   } else {
     throw Error({robot.sourceFile(), 0},
                 "no gait tables: give --gaits DIR, or <gaitTableFolder> in the robot file (or use --open-loop --params)");
@@ -53,6 +61,10 @@ PreparedRun prepareRun(const RunCli& args) {
   run.settings = args.sim.resolve();
   if (!(args.time > 0)) throw Error("--time must be positive, got " + formatNumber(args.time));
   if (!args.openLoop && !args.params.empty()) throw Error("--params needs --open-loop");
+  if (args.frequency && args.params.empty()) throw Error("--frequency applies to --open-loop --params files");
+  if (args.frequency && !(std::isfinite(*args.frequency) && *args.frequency >= 0 && *args.frequency <= kMaxGaitFrequencyHz))
+    throw Error("--frequency must be a number of Hz in [0, " + formatNumber(kMaxGaitFrequencyHz) + "], got " +
+                formatNumber(*args.frequency));
   run.options.duration = args.time;
   run.options.controlPeriod = args.controlPeriod.value_or(run.settings.timestep);
   run.options.communicationPeriod = args.commPeriod;
@@ -60,7 +72,7 @@ PreparedRun prepareRun(const RunCli& args) {
   if (args.openLoop) {
     if (args.params.empty()) throw Error("--open-loop needs --params GENOTYPE (one \"A O Phi\" line per module, then f)");
     Diagnostics notes;
-    const Genotype genotype = readGenotype(args.params, run.loaded.robot->moduleCount(), &notes);
+    const Genotype genotype = readGenotype(args.params, run.loaded.robot->moduleCount(), &notes, true, args.frequency);
     printDiagnostics(notes);
     run.gaitFrequency = genotype.frequency;
     run.description = "open-loop gait from " + args.params;
@@ -85,6 +97,9 @@ PreparedRun prepareRun(const RunCli& args) {
 
 std::string PreparedRun::unrecognisedMessage() const {
   if (!outcome || outcome->configurationId) return {};
+  if (!outcome->headModule)
+    return "configuration not recognised: no module heard Leg hormones on all of its connectors (every module of a "
+           "two-module robot is a leg), so no head named the configuration. The modules held still.";
   return "configuration not recognised: the head (module " + std::to_string(outcome->headModule.value_or(-1)) +
          ") heard Leg hormones from " + std::to_string(outcome->unrecognisedLegCount.value_or(0)) +
          " limb(s); the protocol knows 2 (MultiDof-11-2), 3 (MultiDof-7-tripod) and 4 (MultiDof-9-quad). "

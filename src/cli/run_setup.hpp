@@ -19,6 +19,7 @@ struct RunCli {
   std::string robot;
   bool openLoop = false;
   std::string params;
+  std::optional<double> frequency;  // Hz: for --params files without a frequency row, or to override it
   std::string gaits;
   double time = 30.0;
   std::optional<double> controlPeriod;

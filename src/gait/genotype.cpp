@@ -9,7 +9,7 @@
 namespace hormodular {
 
 Genotype parseGenotype(const std::string& text, const std::string& fileName, int expectedModules, Diagnostics* notes,
-                       bool checkRanges) {
+                       bool checkRanges, std::optional<double> frequency) {
   struct Row {
     int line;
     std::vector<double> values;
@@ -35,13 +35,19 @@ Genotype parseGenotype(const std::string& text, const std::string& fileName, int
   if (rows.empty()) throw Error({fileName, 0}, "the genotype is empty (expected one \"A O Phi\" line per module, then f)");
   Genotype genotype;
   const Row& last = rows.back();
-  if (last.values.size() != 1)
+  const bool hasFrequencyRow = last.values.size() == 1;
+  if (!hasFrequencyRow && !frequency)
     throw Error({fileName, last.line}, "the last line must hold the frequency f alone, found " +
-                                           std::to_string(last.values.size()) + " numbers");
-  genotype.frequency = last.values[0];
-  if (checkRanges && genotype.frequency < 0)
-    throw Error({fileName, last.line}, "frequency " + formatNumber(genotype.frequency) + " Hz is negative");
-  for (size_t i = 0; i + 1 < rows.size(); ++i) {
+                                           std::to_string(last.values.size()) +
+                                           " numbers (a file of \"A O Phi\" rows only needs --frequency F)");
+  if (hasFrequencyRow) {
+    genotype.frequency = last.values[0];
+    if (checkRanges && genotype.frequency < 0)
+      throw Error({fileName, last.line}, "frequency " + formatNumber(genotype.frequency) + " Hz is negative");
+  }
+  if (frequency) genotype.frequency = *frequency;
+  const size_t moduleRows = hasFrequencyRow ? rows.size() - 1 : rows.size();
+  for (size_t i = 0; i < moduleRows; ++i) {
     const Row& row = rows[i];
     if (row.values.size() != 3)
       throw Error({fileName, row.line}, "module " + std::to_string(i) + ": expected 3 numbers (A O Phi), found " +
@@ -61,8 +67,42 @@ Genotype parseGenotype(const std::string& text, const std::string& fileName, int
   return genotype;
 }
 
-Genotype readGenotype(const std::filesystem::path& file, int expectedModules, Diagnostics* notes, bool checkRanges) {
-  return parseGenotype(readTextFile(file), file.string(), expectedModules, notes, checkRanges);
+Genotype readGenotype(const std::filesystem::path& file, int expectedModules, Diagnostics* notes, bool checkRanges,
+                      std::optional<double> frequency) {
+  return parseGenotype(readTextFile(file), file.string(), expectedModules, notes, checkRanges, frequency);
+}
+
+Genotype parseGeneVector(const std::string& text, const std::string& fileName, int modules) {
+  std::vector<double> genes;
+  std::istringstream in(text);
+  std::string line;
+  int lineNumber = 0;
+  int firstLine = 0;
+  while (std::getline(in, line)) {
+    ++lineNumber;
+    const size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#' || line[first] == '%') continue;
+    if (const size_t open = line.find('['); open != std::string::npos) line = line.substr(open + 1);  // "v = [ ..."
+    for (char& ch : line)
+      if (ch == ',' || ch == ';' || ch == ']' || ch == '\r') ch = ' ';
+    std::istringstream fields(line);
+    std::string token;
+    while (fields >> token) {
+      const auto value = parseNumber(token);
+      if (!value) throw Error({fileName, lineNumber}, "\"" + token + "\" is not a number");
+      if (!firstLine) firstLine = lineNumber;
+      genes.push_back(*value);
+    }
+  }
+  const size_t expected = 3 * static_cast<size_t>(modules) + 1;
+  if (genes.size() != expected)
+    throw Error({fileName, firstLine}, "expected " + std::to_string(expected) + " genes for " + std::to_string(modules) +
+                                           " modules (A O Phi per module, then f), found " +
+                                           std::to_string(genes.size()));
+  Genotype genotype;
+  for (size_t i = 0; i + 1 < genes.size(); i += 3) genotype.modules.push_back({genes[i], genes[i + 1], genes[i + 2]});
+  genotype.frequency = genes.back();
+  return genotype;
 }
 
 std::string formatGenotype(const Genotype& genotype) {

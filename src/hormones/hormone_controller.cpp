@@ -85,11 +85,14 @@ void checkGaitLibraryCovers(const ProtocolOutcome& outcome, const GaitLibrary& g
   if (!gaits.frequencies.find(config))
     throw Error({source, 0}, "the frequency table has no row for configuration " + std::to_string(config) + " (" +
                                  protocol::configurationName(config) + ")");
+  const auto file = gaits.tableSources.find(config);
+  const std::string tableName =
+      file != gaits.tableSources.end() ? file->second.filename().string() : "T" + std::to_string(config) + ".txt";
   for (size_t i = 0; i < outcome.modules.size(); ++i) {
     const auto& m = outcome.modules[i];
     if (m.key && !table->second.contains(*m.key))
       throw Error({source, 0}, "module " + std::to_string(i) + " (" + roleName(m.role) + ") will look up key " +
-                                   std::to_string(*m.key) + ", which T" + std::to_string(config) + ".txt lacks");
+                                   std::to_string(*m.key) + ", which " + tableName + " lacks");
   }
 }
 

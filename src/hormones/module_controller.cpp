@@ -58,7 +58,7 @@ void ModuleController::readPings(const ModulePorts& ports, long step) {
 }
 
 // Legs emit every step; others relay out of the connectors that heard none; the module that hears
-// legs on every used connector is the head and names the configuration from their number.
+// legs on every used connector (and is no leg itself) is the head and names the configuration from their number.
 void ModuleController::handleLegs(ModulePorts& ports) {
   if (!localId_) return;
   std::array<bool, kConnectorCount> heard{};
@@ -68,7 +68,8 @@ void ModuleController::handleLegs(ModulePorts& ports) {
       if (std::holds_alternative<LegHormone>(h.payload)) heard[code(c)] = used_[code(c)];
     heardCount += heard[code(c)];
   }
-  head_ = usedCount_ >= 1 && heardCount == usedCount_;
+  // A leg is never the head: in a two-module robot both modules are legs, as in the seed.
+  head_ = usedCount_ >= 2 && heardCount == usedCount_;
   if (head_) {
     configuration_ = protocol::configurationForLegCount(heardCount);
     discriminator_.reset();

@@ -25,8 +25,8 @@ std::optional<int> shoulderDiscriminator(int configurationId, LocalId shoulder, 
   if (configurationId != kMultiDof11) return std::nullopt;
   if (outgoing != Connector::Right && outgoing != Connector::Left) return std::nullopt;
   const int side = outgoing == Connector::Right ? 0 : 1;
-  if (shoulder.value() == 31466) return 0 + side;
-  if (shoulder.value() == 70056) return 2 + side;
+  if (shoulder.value() == 31466) return 2 + side;
+  if (shoulder.value() == 70056) return 0 + side;
   return std::nullopt;
 }
 

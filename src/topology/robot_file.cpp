@@ -99,9 +99,19 @@ class Reader {
     return value;
   }
 
-  std::filesystem::path path(const tinyxml2::XMLElement* e) const {
-    std::filesystem::path p = text(e);
-    return p.is_absolute() ? p : (baseDir_ / p).lexically_normal();
+  // Relative to the robot file's folder; when nothing is there, to the working directory, as the
+  // seed resolved them (it ran from its build folder). The fallback is noted.
+  std::filesystem::path path(const tinyxml2::XMLElement* e) {
+    const std::filesystem::path p = text(e);
+    if (p.is_absolute()) return p;
+    const std::filesystem::path fromFile = (baseDir_ / p).lexically_normal();
+    std::error_code ignored;
+    if (std::filesystem::exists(fromFile, ignored)) return fromFile;
+    const std::filesystem::path fromWorkingDirectory = (std::filesystem::current_path() / p).lexically_normal();
+    if (!std::filesystem::exists(fromWorkingDirectory, ignored)) return fromFile;
+    note(e, "<" + std::string(e->Name()) + "> \"" + p.string() + "\" resolved from the working directory (" +
+                fromWorkingDirectory.string() + "): nothing at " + fromFile.string());
+    return fromWorkingDirectory;
   }
 
   static const tinyxml2::XMLElement* child(const tinyxml2::XMLElement* parent, std::string_view tag) {

@@ -231,12 +231,15 @@ TEST(CliHormones, TableAndTrace) {
 TEST(CliHormones, UnrecognisedConfigurationIsReportedNotACrash) {
   const auto r = run("simulate " + kRobots + "kusanagi-2.xml --time 1");
   EXPECT_EQ(r.exitCode, 0) << r.out;
-  EXPECT_NE(r.out.find("configuration not recognised: the head (module 0) heard Leg hormones from 1 limb(s)"),
+  EXPECT_NE(r.out.find("configuration not recognised: no module heard Leg hormones on all of its connectors"),
             std::string::npos)
       << r.out;
+  EXPECT_EQ(r.out.find("head      "), std::string::npos) << r.out;  // no head in the role column: both are legs
   const auto j = nlohmann::json::parse(run("simulate " + kRobots + "kusanagi-2.xml --time 1 --json").out);
   EXPECT_EQ(j["configuration_recognised"], false);
-  EXPECT_EQ(j["head_heard_limbs"], 1);
+  EXPECT_TRUE(j["head_module"].is_null());
+  EXPECT_EQ(j["modules"][0]["role"], "leg");
+  EXPECT_EQ(j["modules"][1]["role"], "leg");
   EXPECT_LT(j["distance_m"].get<double>(), 1e-3);
 }
 

@@ -24,7 +24,7 @@ TEST_P(EvolvedGait, WalksAtTheStatedSpeedWithTheHormoneController) {
   const auto stated = nlohmann::json::parse(readTextFile(kSource / "gaits/evolved/speeds.json")).at(robotName);
   const auto robot = loadRobotFile(kSource / "robots" / (robotName + ".xml")).robot;
   ASSERT_EQ(robot->gaitTableFolder()->filename(), "evolved");  // the robot files use them by default
-  const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/evolved", std::nullopt, nullptr));
+  const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/evolved", {}, nullptr));
   checkGaitLibraryCovers(runProtocolDry(robot), *gaits, "gaits/evolved");
   const auto model = MujocoModel::build(robot, {});
   RunOptions options;

@@ -19,7 +19,7 @@ const std::filesystem::path kSource = HORMODULAR_SOURCE_DIR;
 RobotPtr robot(const std::string& file) { return loadRobotFile(kSource / "robots" / file).robot; }
 
 std::shared_ptr<const GaitLibrary> thesisGaits() {
-  return std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/thesis", std::nullopt, nullptr));
+  return std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/thesis", {}, nullptr));
 }
 
 struct Expected {
@@ -32,14 +32,15 @@ struct Expected {
 
 // Keys derived by hand: non-legs use their local ID (see tests/topology/robot_file_test.cpp);
 // legs use 17^4 + discriminator, the discriminator being the head connector the limb hangs from
-// (tripod, quad) or the shoulder's (0/1 right/left of 31466, 2/3 of 70056) in MultiDof-11-2.
+// (tripod, quad) or the shoulder's (2/3 right/left of 31466, 0/1 of 70056) in MultiDof-11-2: the
+// order of the seed's vectorToTable.m and gait table, SPEC §5.
 constexpr std::uint32_t kLegBase = 83521;
 const Expected kRobots[] = {
     {"multidof-7-tripod.xml", 1, 0, 4, {31466, 80628, 80339, 80917, kLegBase + 2, kLegBase + 1, kLegBase + 3}},
     {"multidof-9-quad.xml", 2, 0, 4,
      {31464, 80628, 80339, 80917, kLegBase + 2, kLegBase + 1, kLegBase + 3, 80050, kLegBase + 0}},
     {"multidof-11-2.xml", 0, 1, 6,
-     {31466, 80628, 80339, 80917, 70056, 82651, 83229, kLegBase + 0, kLegBase + 1, kLegBase + 2, kLegBase + 3}},
+     {31466, 80628, 80339, 80917, 70056, 82651, 83229, kLegBase + 2, kLegBase + 3, kLegBase + 0, kLegBase + 1}},
 };
 
 class EachRobot : public ::testing::TestWithParam<Expected> {};
@@ -94,7 +95,8 @@ TEST(Protocol, DryRunGivesTheSameKeysAsTheController) {
   const auto outcome = runProtocolDry(robot("multidof-11-2.xml"));
   EXPECT_EQ(outcome.configurationId, protocol::kMultiDof11);
   EXPECT_EQ(outcome.headModule, 1);
-  EXPECT_EQ(outcome.modules[9].key, kLegBase + 2);
+  EXPECT_EQ(outcome.modules[9].key, kLegBase + 0);
+  EXPECT_EQ(outcome.modules[7].key, 83523u);  // leg 7 hangs on the right of the shoulder 31466
   EXPECT_EQ(outcome.modules[4].role, ModuleRole::Shoulder);
   EXPECT_EQ(outcome.modules[2].role, ModuleRole::Limb);
   EXPECT_EQ(outcome.modules[9].role, ModuleRole::Leg);
@@ -119,7 +121,8 @@ TEST(Protocol, UnrecognisedRobotHoldsStill) {
   const auto r = robot("kusanagi-2.xml");
   const auto outcome = runProtocolDry(r);
   EXPECT_FALSE(outcome.configurationId.has_value());
-  EXPECT_EQ(outcome.unrecognisedLegCount, 1);
+  EXPECT_FALSE(outcome.headModule.has_value());  // both modules are legs, as in the seed: no head
+  for (const auto& m : outcome.modules) EXPECT_EQ(m.role, ModuleRole::Leg);
   HormoneController controller(r, thesisGaits());
   MujocoSimulation sim(MujocoModel::build(r, {}));
   RunOptions options;
@@ -149,7 +152,7 @@ TEST(Protocol, DiscoveryTimeScalesWithTheCommunicationPeriod) {
 }
 
 TEST(Protocol, MissingKeyIsNamedBeforeRunning) {
-  auto gaits = readGaitLibrary(kSource / "gaits/thesis", std::nullopt, nullptr);
+  auto gaits = readGaitLibrary(kSource / "gaits/thesis", {}, nullptr);
   GaitTable withoutLeg;
   for (const auto& [key, params] : gaits.tables.at(1).rows())
     if (key != kLegBase + 3) withoutLeg.set(key, params);
@@ -176,6 +179,43 @@ TEST(KeyedGait, GenotypeRowsGoToTheProtocolsKeys) {
   EXPECT_EQ(keyed.table.find(kLegBase + 2)->amplitude, 4.0);  // module 4 hangs from the head's back
   EXPECT_EQ(keyed.table.find(31466)->amplitude, 0.0);
   EXPECT_THROW(keyGenotype(robot("kusanagi-2.xml"), Genotype{{{1, 0, 0}, {1, 0, 0}}, 1.0}), Error);
+}
+
+TEST(KeyedGait, MultiDof11LegsAreKeyedAsTheSeedsVectorToTable) {
+  Genotype g;
+  for (int i = 0; i < 11; ++i) g.modules.push_back({static_cast<double>(i), 0, 0});
+  g.frequency = 0.8;
+  const KeyedGait keyed = keyGenotype(robot("multidof-11-2.xml"), g);
+  EXPECT_EQ(keyed.table.find(83523)->amplitude, 7.0);
+  EXPECT_EQ(keyed.table.find(83524)->amplitude, 8.0);
+  EXPECT_EQ(keyed.table.find(83521)->amplitude, 9.0);
+  EXPECT_EQ(keyed.table.find(83522)->amplitude, 10.0);
+}
+
+// The seed's gait folder as it shipped (SPEC §4), under its own folder name with a space.
+TEST(GaitLibrary, ReadsTheSeedsFolderAsItIs) {
+  Diagnostics notes;
+  const auto gaits = readGaitLibrary(kSource / "tests/data/seed/data/gait tables", {}, &notes);
+  EXPECT_EQ(gaits.tables.size(), 3u);
+  EXPECT_EQ(gaits.tables.at(0).find(83523)->amplitude, 43.5659);
+  EXPECT_EQ(gaits.tables.at(1).find(31466)->amplitude, 15.0855);
+  EXPECT_EQ(gaits.tables.at(2).find(80050)->amplitude, 21.7126);
+  EXPECT_EQ(gaits.frequencies.find(0), 0.841015);
+  EXPECT_EQ(gaits.frequencies.find(1), 1.26509);
+  EXPECT_EQ(gaits.frequencies.find(2), 1.30367);
+  EXPECT_EQ(gaits.tableSources.at(1).filename(), "multidof-7-tripod-gaittable.txt");
+  for (const char* file : {"multidof-7-tripod.xml", "multidof-9-quad.xml", "multidof-11-2.xml"})
+    EXPECT_NO_THROW(checkGaitLibraryCovers(runProtocolDry(robot(file)), gaits, "seed")) << file;
+}
+
+TEST(GaitLibrary, TableFileNames) {
+  EXPECT_EQ(configurationOfTableFile("T1.txt"), 1);
+  EXPECT_EQ(configurationOfTableFile("T12.txt"), 12);
+  EXPECT_EQ(configurationOfTableFile("multidof-11-2-gaittable.txt"), 0);
+  EXPECT_EQ(configurationOfTableFile("multidof-9-quad-gaittable.txt"), 2);
+  EXPECT_EQ(configurationOfTableFile("Todo.txt"), std::nullopt);
+  EXPECT_EQ(configurationOfTableFile("T1.txt.bak"), std::nullopt);
+  EXPECT_EQ(configurationOfTableFile("frequencies.txt"), std::nullopt);
 }
 
 }  // namespace

@@ -41,7 +41,7 @@ TEST_P(Drive, LastPulseWidthsMatchTheLastCommandedAngles) {
   const auto [robotFile, boards] = GetParam();
   EmulatedBoards emulated(firmware(boards));
   const auto robot = loadRobotFile(kSource / "robots" / robotFile).robot;
-  const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/evolved", std::nullopt, nullptr));
+  const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/evolved", {}, nullptr));
   HormoneController controller(robot, gaits);
   RunOptions options;
   options.duration = 2.0;
@@ -73,7 +73,7 @@ INSTANTIATE_TEST_SUITE_P(Robots, Drive,
 TEST(Drive, PulledCableEndsTheRunWithinOneSecond) {
   EmulatedBoards emulated(firmware(1));
   const auto robot = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
-  const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/evolved", std::nullopt, nullptr));
+  const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/evolved", {}, nullptr));
   HormoneController controller(robot, gaits);
   SerialBackend board(emulated.ptyPath(), robot->moduleCount());
   std::thread puller([&] {

@@ -37,6 +37,30 @@ TEST(LocalId, SeedCalculatorNotation) {
   EXPECT_EQ(LocalId::parse("(B,0), X, X, X").value(), 83506u);
 }
 
+// What the seed's IDcalculator.py accepted (SPEC §4): outer brackets, spaces anywhere, rotation codes.
+TEST(LocalId, SeedCalculatorInputsAsItAcceptedThem) {
+  EXPECT_EQ(LocalId::parse("((L,90), X, (R, 270), X)").value(), 82644u);
+  EXPECT_EQ(LocalId::parse(" ( ( L , 90 ) ,X,( R ,270) , X ) ").value(), 82644u);
+  EXPECT_EQ(LocalId::parse("(B,1), X, X, X").value(), 83510u);
+  EXPECT_EQ(LocalId::parse("(L,1), X, (R,3), X").value(), 82644u);
+  EXPECT_EQ(LocalId::parse("(X,X,X,X)").value(), 83520u);
+}
+
+TEST(LocalId, MixedRotationCodesAndAnglesAreAmbiguous) {
+  try {
+    LocalId::parse("(L,1), X, (R,270), X");
+    FAIL() << "accepted a code beside an angle";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("ambiguous rotations"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("entry 1 writes 1 (a code, 90 degrees?) and entry 3 writes 270"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(LocalId::parse("(L,45), X, X, X"), Error);
+  EXPECT_THROW(LocalId::parse("(L,4), X, X, X"), Error);
+  EXPECT_THROW(LocalId::parse("((L,90), X, X)"), Error);
+}
+
 TEST(LocalId, DecodeIsTheInverseOfParse) {
   EXPECT_EQ(LocalId::fromValue(82644).describe(), "(L,90), X, (R,270), X");
   EXPECT_EQ(LocalId::fromValue(31466).describe(), "X, (B,270), (B,90), (B,90)");
@@ -63,7 +87,7 @@ TEST(LocalId, BadDescriptionsAreRejectedWithTheEntry) {
   };
   EXPECT_NE(message("X, X, X").find("expected 4 entries"), std::string::npos);
   EXPECT_NE(message("(Q,90), X, X, X").find("unknown connector"), std::string::npos);
-  EXPECT_NE(message("(L,45), X, X, X").find("must be 0, 90, 180 or 270"), std::string::npos);
+  EXPECT_NE(message("(L,45), X, X, X").find("neither an angle (0, 90, 180, 270) nor a code (0..3)"), std::string::npos);
   EXPECT_NE(message("(L,ninety), X, X, X").find("not a whole number"), std::string::npos);
   EXPECT_NE(message("(L,90, X, X, X").find("unbalanced"), std::string::npos);
   EXPECT_NE(message("X, Y, X, X").find("entry 2 (right)"), std::string::npos);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,9 +22,16 @@ struct Genotype {
 // Throws Error (file:line) on a malformed genotype or one whose module count differs from
 // `expectedModules` (when >= 0). Rows with |O| + A > 90 add a warning to notes.
 // `checkRanges = false` reads raw numbers (the seed's normalised genotypes, genes in [-1, 1]).
+// `frequency`, when given, replaces the file's frequency row, and the file may have none (the
+// seed's open-loop gait files: one "A O Phi" row per module, the frequency on the command line).
 Genotype parseGenotype(const std::string& text, const std::string& fileName, int expectedModules, Diagnostics* notes,
-                       bool checkRanges = true);
-Genotype readGenotype(const std::filesystem::path& file, int expectedModules, Diagnostics* notes, bool checkRanges = true);
+                       bool checkRanges = true, std::optional<double> frequency = std::nullopt);
+Genotype readGenotype(const std::filesystem::path& file, int expectedModules, Diagnostics* notes, bool checkRanges = true,
+                      std::optional<double> frequency = std::nullopt);
+// A genotype written as one vector of 3·modules + 1 numbers (A O Phi per module, then f) on one line
+// or many, separated by spaces, commas, semicolons or newlines — as the thesis printed its
+// normalised vectors ("v = [ 0.434181, 0.845216, … ];"). No range checks: the genes are raw.
+Genotype parseGeneVector(const std::string& text, const std::string& fileName, int modules);
 std::string formatGenotype(const Genotype& genotype);
 void writeGenotype(const Genotype& genotype, const std::filesystem::path& file);
 

@@ -6,6 +6,8 @@
 namespace hormodular {
 
 inline constexpr double kJointLimitDeg = 90.0;
+// No servo of SPEC §2 follows a faster gait; a larger frequency is a typo, not a gait.
+inline constexpr double kMaxGaitFrequencyHz = 20.0;
 
 // A, O, Φ of one oscillator, in degrees (SPEC §4).
 struct OscillatorParams {

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "hormodular/gait/tables.hpp"
 
@@ -13,6 +15,8 @@ namespace hormodular {
 struct GaitLibrary {
   std::map<int, GaitTable> tables;  // configuration ID -> table
   FrequencyTable frequencies;
+  std::map<int, std::filesystem::path> tableSources;  // configuration ID -> the file its table came from
+  std::filesystem::path frequencySource;             // the file the frequencies were read from
 
   // The parameters and frequency for a key of a configuration, if both are there.
   struct Entry {
@@ -22,9 +26,15 @@ struct GaitLibrary {
   std::optional<Entry> find(int configurationId, GaitTable::Key key) const;
 };
 
-// Reads every T<id>.txt in `folder` and the frequency table (`frequencyFile`, or
-// folder/frequencies.txt). Throws Error when the folder has no table or the frequencies are missing.
-GaitLibrary readGaitLibrary(const std::filesystem::path& folder, const std::optional<std::filesystem::path>& frequencyFile,
+// Which configuration a gait table file in a gait folder belongs to: T<configurationID>.txt, or
+// the seed's names for the thesis robots (multidof-7-tripod-gaittable.txt, …; SPEC §4).
+std::optional<int> configurationOfTableFile(const std::string& fileName);
+std::string seedTableFileName(int configurationId);  // "multidof-7-tripod-gaittable.txt"
+
+// Reads every gait table in `folder` and the frequency table: the first of `frequencyTables` that
+// exists (folder/frequencies.txt when the list is empty). Throws Error when the folder has no
+// table, two files hold the same configuration, or no frequency table is found.
+GaitLibrary readGaitLibrary(const std::filesystem::path& folder, const std::vector<std::filesystem::path>& frequencyTables,
                             Diagnostics* notes);
 
 }  // namespace hormodular

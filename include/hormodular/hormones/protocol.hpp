@@ -22,7 +22,8 @@ inline constexpr std::uint32_t kLegKeyBase = kLocalIdCount;
 constexpr std::uint32_t legKey(int discriminator) { return kLegKeyBase + static_cast<std::uint32_t>(discriminator); }
 
 // In MultiDof-11-2 the two shoulders fill in the discriminator of the Head hormones they relay to
-// their side limbs: 0/1 (right/left) for the shoulder whose ID is 31466, 2/3 for 70056.
+// their side limbs: 2/3 (right/left) for the shoulder whose ID is 31466, 0/1 for 70056 — the order
+// of the seed's vectorToTable.m and its MultiDof-11-2 gait table (SPEC §5).
 // nullopt: relay the discriminator unchanged.
 std::optional<int> shoulderDiscriminator(int configurationId, LocalId shoulder, Connector outgoing);
 

@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Runs the real binary, as a user would: exit code and everything it printed.
+#pragma once
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+namespace hormodular::testing {
+
+struct CliResult {
+  int exitCode = -1;
+  std::string out;  // stdout and stderr
+};
+
+inline CliResult runShell(const std::string& shellCommand) {
+  const std::string command = shellCommand + " 2>&1";
+  CliResult r;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buffer{};
+  size_t n;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+inline std::string quoted(const std::string& path) { return "'" + path + "'"; }
+
+inline CliResult runCli(const std::string& args) { return runShell(quoted(HORMODULAR_BINARY) + " " + args); }
+
+}  // namespace hormodular::testing

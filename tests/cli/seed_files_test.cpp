@@ -1,0 +1,221 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The seed's own files and tools, used as a user coming from the seed would (SPEC §4, issue 11).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli/cli_runner.hpp"
+
+namespace hormodular::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kSource = HORMODULAR_SOURCE_DIR;
+const fs::path kRobots = kSource / "robots";
+// The seed's gait folder, byte for byte, under the seed's own folder name (with a space).
+const fs::path kSeedGaits = kSource / "tests/data/seed/data/gait tables";
+
+nlohmann::json jsonOf(const CliResult& r) {
+  const size_t start = r.out.find('{');
+  if (start == std::string::npos) return {};
+  return nlohmann::json::parse(r.out.substr(start));
+}
+
+class TempDir {
+ public:
+  TempDir() : path_(fs::temp_directory_path() / ("hormodular-seed-" + std::to_string(::getpid()) + "-" +
+                                                  std::to_string(counter_++))) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  const fs::path& path() const { return path_; }
+
+ private:
+  static inline int counter_ = 0;
+  fs::path path_;
+};
+
+void copyInto(const fs::path& from, const fs::path& to) {
+  fs::create_directories(to.parent_path());
+  fs::copy(from, to, fs::copy_options::recursive);
+}
+
+void write(const fs::path& file, const std::string& text) {
+  fs::create_directories(file.parent_path());
+  std::ofstream(file) << text;
+}
+
+std::string read(const fs::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// The robot file with its gait paths replaced.
+std::string robotWithPaths(const std::string& robot, const std::string& folder, const std::string& frequencies) {
+  std::string xml = read(kRobots / robot);
+  const auto replace = [&xml](const std::string& tag, const std::string& value) {
+    const size_t open = xml.find("<" + tag + ">");
+    const size_t close = xml.find("</" + tag + ">");
+    xml.replace(open + tag.size() + 2, close - open - tag.size() - 2, value);
+  };
+  replace("gaitTableFolder", folder);
+  replace("frequencyTable", frequencies);
+  return xml;
+}
+
+TEST(SeedFiles, TheSeedsGaitFolderDrivesEveryThesisRobot) {
+  for (const auto& [robot, configuration] :
+       {std::pair{"multidof-7-tripod.xml", 1}, {"multidof-9-quad.xml", 2}, {"multidof-11-2.xml", 0}}) {
+    const auto r = runCli("simulate " + quoted((kRobots / robot).string()) + " --gaits " + quoted(kSeedGaits.string()) +
+                          " --time 1.5 --json");
+    ASSERT_EQ(r.exitCode, 0) << robot << ": " << r.out;
+    const auto j = jsonOf(r);
+    EXPECT_EQ(j["configuration_id"], configuration) << robot;
+    EXPECT_EQ(j["discovery_steps"], configuration == 0 ? 6 : 4) << robot;
+  }
+}
+
+// SPEC §5: on MultiDof-11-2 the legs on the shoulder 31466 (7, 8) take the rows 83523/83524 of the
+// seed's table, those on 70056 (9, 10) the rows 83521/83522.
+TEST(SeedFiles, MultiDof11LegsTakeTheSeedsRows) {
+  const auto r = runCli("simulate " + quoted((kRobots / "multidof-11-2.xml").string()) + " --gaits " +
+                        quoted(kSeedGaits.string()) + " --time 1 --json");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  const auto modules = jsonOf(r)["modules"];
+  EXPECT_EQ(modules[7]["key"], 83523);
+  EXPECT_EQ(modules[8]["key"], 83524);
+  EXPECT_EQ(modules[9]["key"], 83521);
+  EXPECT_EQ(modules[10]["key"], 83522);
+}
+
+TEST(SeedFiles, RobotFilePathsResolveFromTheWorkingDirectoryWhenNothingIsBesideTheFile) {
+  TempDir dir;
+  copyInto(kSeedGaits, dir.path() / "data/gait tables");
+  write(dir.path() / "robots/tripod.xml",
+        robotWithPaths("multidof-7-tripod.xml", "data/gait tables/", "data/gait tables/frequencies.txt"));
+  const auto r = runShell("cd " + quoted(dir.path().string()) + " && " + quoted(HORMODULAR_BINARY) +
+                          " simulate robots/tripod.xml --time 1.5");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_NE(r.out.find("<gaitTableFolder> \"data/gait tables/\" resolved from the working directory"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("discovery    4 communication steps"), std::string::npos) << r.out;
+
+  // Beside the robot file wins, without a note.
+  copyInto(kSeedGaits, dir.path() / "robots/data/gait tables");
+  const auto beside = runShell("cd " + quoted(dir.path().string()) + " && " + quoted(HORMODULAR_BINARY) +
+                               " simulate robots/tripod.xml --time 1.5");
+  ASSERT_EQ(beside.exitCode, 0) << beside.out;
+  EXPECT_EQ(beside.out.find("resolved from the working directory"), std::string::npos) << beside.out;
+}
+
+TEST(SeedFiles, GaitsDirWithoutFrequenciesUsesTheRobotFilesFrequencyTable) {
+  TempDir dir;
+  copyInto(kSeedGaits / "multidof-7-tripod-gaittable.txt", dir.path() / "tables/multidof-7-tripod-gaittable.txt");
+  copyInto(kSeedGaits / "frequencies.txt", dir.path() / "elsewhere/seed frequencies.txt");
+  write(dir.path() / "tripod.xml", robotWithPaths("multidof-7-tripod.xml", "tables", "elsewhere/seed frequencies.txt"));
+  const std::string simulate = "simulate " + quoted((dir.path() / "tripod.xml").string()) + " --gaits " +
+                               quoted((dir.path() / "tables").string()) + " --time 1 --json";
+  const auto r = runCli(simulate);
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_EQ(jsonOf(r)["configuration_id"], 1);
+
+  fs::remove(dir.path() / "elsewhere/seed frequencies.txt");
+  const auto missing = runCli(simulate);
+  EXPECT_NE(missing.exitCode, 0);
+  EXPECT_NE(missing.out.find("no frequency table (looked for"), std::string::npos) << missing.out;
+  EXPECT_NE(missing.out.find("seed frequencies.txt"), std::string::npos) << missing.out;
+}
+
+TEST(SeedFiles, TwoTablesForOneConfigurationAreAnError) {
+  TempDir dir;
+  fs::copy(kSeedGaits, dir.path(), fs::copy_options::recursive);
+  fs::copy(kSeedGaits / "multidof-7-tripod-gaittable.txt", dir.path() / "T1.txt");
+  const auto r = runCli("simulate " + quoted((kRobots / "multidof-7-tripod.xml").string()) + " --gaits " +
+                        quoted(dir.path().string()) + " --time 1");
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.out.find("a second gait table for configuration 1"), std::string::npos) << r.out;
+}
+
+// The seed's open-loop files: one "A O Phi" row per module, the frequency on the command line.
+TEST(SeedFiles, OpenLoopFileWithoutAFrequencyRowTakesFrequency) {
+  TempDir dir;
+  write(dir.path() / "gait_table_straight_2_modules_pp.txt", "60 0 0\n60 0 120\n");
+  write(dir.path() / "with-row.genotype", "60 0 0\n60 0 120\n0.5\n");
+  const std::string robot = quoted((kRobots / "kusanagi-2.xml").string());
+  const auto seed = runCli("simulate " + robot + " --open-loop --params " +
+                           quoted((dir.path() / "gait_table_straight_2_modules_pp.txt").string()) +
+                           " --frequency 1 --time 4 --json");
+  ASSERT_EQ(seed.exitCode, 0) << seed.out;
+  const double distance = jsonOf(seed)["distance_m"].get<double>();
+  EXPECT_GT(distance, 0.08);  // the thesis' TestMovement: more than 10 cm in 10 s; here 4 s
+
+  // --frequency overrides a genotype's frequency row: the same run, bit for bit.
+  const auto overridden = runCli("simulate " + robot + " --open-loop --params " +
+                                 quoted((dir.path() / "with-row.genotype").string()) + " --frequency 1 --time 4 --json");
+  ASSERT_EQ(overridden.exitCode, 0) << overridden.out;
+  EXPECT_EQ(jsonOf(overridden)["distance_m"].get<double>(), distance);
+  // Its own row (0.5 Hz) otherwise: another gait.
+  const auto ownRow = runCli("simulate " + robot + " --open-loop --params " +
+                             quoted((dir.path() / "with-row.genotype").string()) + " --time 4 --json");
+  ASSERT_EQ(ownRow.exitCode, 0) << ownRow.out;
+  EXPECT_NE(jsonOf(ownRow)["distance_m"].get<double>(), distance);
+
+  const auto noFrequency = runCli("simulate " + robot + " --open-loop --params " +
+                                  quoted((dir.path() / "gait_table_straight_2_modules_pp.txt").string()) + " --time 1");
+  EXPECT_NE(noFrequency.exitCode, 0);
+  EXPECT_NE(noFrequency.out.find("gait_table_straight_2_modules_pp.txt:2: the last line must hold the frequency"),
+            std::string::npos)
+      << noFrequency.out;
+  EXPECT_NE(noFrequency.out.find("--frequency F"), std::string::npos) << noFrequency.out;
+  for (const char* bad : {"nan", "inf", "-1", "1e300"}) {
+    const auto r = runCli("simulate " + robot + " --open-loop --params " +
+                          quoted((dir.path() / "with-row.genotype").string()) + " --frequency " + bad + " --time 1");
+    EXPECT_NE(r.exitCode, 0) << bad;
+    EXPECT_NE(r.out.find("--frequency must be a number of Hz in [0, 20]"), std::string::npos) << bad << ": " << r.out;
+  }
+}
+
+TEST(SeedFiles, IdTakesWhatIDcalculatorTook) {
+  EXPECT_EQ(runCli("id \"((L,90), X, (R, 270), X)\"").out, "82644\n");
+  EXPECT_EQ(runCli("id \"(B,1), X, X, X\"").out, "83510\n");
+  const auto ambiguous = runCli("id \"(B,1), X, (R,270), X\"");
+  EXPECT_NE(ambiguous.exitCode, 0);
+  EXPECT_NE(ambiguous.out.find("ambiguous rotations"), std::string::npos) << ambiguous.out;
+}
+
+// The thesis' listing (software.tex): vectorToTable(v, 7, 80, 45, 360, 1.5, 1).
+constexpr const char* kThesisTripodVector =
+    "v = [ 0.434181, 0.845216, 0.470191, -0.846046, 0.790331, -0.264226, 0.857843, -0.527548, -0.67852,\n"
+    "0.917075, -0.306737, 0.164061, 0.190244, -0.522919, -0.411536, -0.44878, -0.689907, 0.402322, 0.159478,\n"
+    "-0.348137, 0.579257, 0.0460117];\n";
+
+TEST(SeedFiles, NormalisedVectorsAsTheThesisPrintedThem) {
+  TempDir dir;
+  write(dir.path() / "v.txt", kThesisTripodVector);
+  write(dir.path() / "short.txt", "0.1, 0.2, 0.3\n");
+  const std::string robot = quoted((kRobots / "multidof-7-tripod.xml").string());
+  const auto r = runCli("genotype-to-table --normalized --bounds A=0:80,O=-45:45,PHI=0:360,F=0:1.5 " +
+                        quoted((dir.path() / "v.txt").string()) + " " + robot + " -o " +
+                        quoted((dir.path() / "out").string()));
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  // Module 0 (the head, key 31466): A = (0.434181 + 1) / 2 * 80.
+  const std::string table = read(dir.path() / "out/T1.txt");
+  EXPECT_NE(table.find(" 31466 57.367"), std::string::npos) << table;
+  EXPECT_EQ(table.find("nan"), std::string::npos) << table;
+
+  const auto wrongCount = runCli("genotype-to-table --normalized " + quoted((dir.path() / "short.txt").string()) + " " +
+                                 robot + " -o " + quoted((dir.path() / "out2").string()));
+  EXPECT_NE(wrongCount.exitCode, 0);
+  EXPECT_NE(wrongCount.out.find("short.txt:1: expected 22 genes for 7 modules (A O Phi per module, then f), found 3"),
+            std::string::npos)
+      << wrongCount.out;
+  EXPECT_FALSE(fs::exists(dir.path() / "out2"));
+}
+
+}  // namespace
+}  // namespace hormodular::testing
