@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hormodular/topology/orientation.hpp"
 
+#include <cstdlib>
+#include <stdexcept>
+
 namespace hormodular {
 
 namespace {
@@ -52,6 +55,21 @@ Rotation Rotation::transposed() const {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) r.m[i][j] = m[j][i];
   return r;
+}
+
+Orientation orientationOf(const Rotation& rotation) {
+  constexpr int kAngles[] = {0, 90, -90, 180};  // the order breaks ties between equal sums
+  std::optional<Orientation> best;
+  for (int yaw : kAngles)
+    for (int pitch : kAngles)
+      for (int roll : kAngles) {
+        const Orientation candidate{roll, pitch, yaw};
+        if (candidate.rotation() != rotation) continue;
+        const auto size = [](const Orientation& o) { return std::abs(o.roll) + std::abs(o.pitch) + std::abs(o.yaw); };
+        if (!best || size(candidate) < size(*best)) best = candidate;
+      }
+  if (!best) throw std::invalid_argument("orientationOf: not a rotation by quarter turns");
+  return *best;
 }
 
 Rotation Orientation::rotation() const {

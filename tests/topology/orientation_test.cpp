@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "hormodular/topology/orientation.hpp"
 
 namespace hormodular {
@@ -20,6 +23,25 @@ TEST(Orientation, RelativeRotationOfTheTripodCentre) {
   EXPECT_EQ(relativeRotation(Connector::Right, centre, Orientation{-90, 0, 90}), 3);
   EXPECT_EQ(relativeRotation(Connector::Back, centre, Orientation{0, 90, 0}), 1);
   EXPECT_EQ(relativeRotation(Connector::Left, centre, Orientation{90, 0, -90}), 1);
+}
+
+TEST(Orientation, AnglesOfARotationReadAsTheShippedRobotsWriteThem) {
+  const Orientation shipped[] = {{0, 0, 180}, {0, 90, 0}, {-90, 0, 90}, {90, 0, -90}, {0, 0, 0},
+                                 {-90, 0, 0}, {90, 0, 0},  {180, -90, 0}, {180, 0, 0}};
+  for (const auto& o : shipped) EXPECT_EQ(orientationOf(o.rotation()), o) << o.toString();
+  int distinct = 0;
+  std::vector<Rotation> seen;
+  for (int r = 0; r < 4; ++r)
+    for (int p = 0; p < 4; ++p)
+      for (int y = 0; y < 4; ++y) {
+        const Rotation rot = Orientation{90 * r, 90 * p, 90 * y}.rotation();
+        EXPECT_EQ(orientationOf(rot).rotation(), rot);
+        if (std::find(seen.begin(), seen.end(), rot) == seen.end()) {
+          seen.push_back(rot);
+          ++distinct;
+        }
+      }
+  EXPECT_EQ(distinct, 24);  // every rotation of the cube
 }
 
 TEST(Orientation, SameOrientationIsRotationZero) {

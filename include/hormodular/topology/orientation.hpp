@@ -40,6 +40,10 @@ struct Orientation {
   bool operator==(const Orientation&) const = default;
 };
 
+// The Tait-Bryan angles of a quarter-turn rotation: the smallest |roll| + |pitch| + |yaw| that gives
+// it, ties broken in a fixed order (so the same rotation always reads the same).
+Orientation orientationOf(const Rotation& rotation);
+
 // Outward normal of a connector face in the module frame (front +Y, right +X, back -Y, left -X).
 Vector3i connectorNormal(Connector c);
 // The axis the mating rotation is counted about: Y for front/back, X for right/left.
