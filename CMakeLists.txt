@@ -43,12 +43,14 @@ add_library(hormodular_core STATIC
   src/topology/robot_description.cpp
   src/topology/robot_file.cpp
   src/gait/oscillator.cpp
+  src/gait/gait_model.cpp
   src/gait/tables.cpp
   src/gait/text_matrix.cpp
   src/util/files.cpp
   src/util/plots.cpp
   src/gait/genotype.cpp
   src/robot/runner.cpp
+  src/robot/imu.cpp
   src/sim/settings.cpp
   src/sim/mjcf.cpp
   src/sim/mujoco_backend.cpp
@@ -56,7 +58,9 @@ add_library(hormodular_core STATIC
   src/hormones/hormone.cpp
   src/hormones/protocol.cpp
   src/hormones/gait_library.cpp
-  src/hormones/module_controller.cpp
+  src/hormones/module_program.cpp
+  src/hormones/thesis_program.cpp
+  src/hormones/tree_program.cpp
   src/hormones/hormone_controller.cpp
   src/hormones/keyed_gait.cpp
   src/evolve/gait_problem.cpp

@@ -63,7 +63,8 @@ int main(int argc, char** argv) {
       std::vector<double> targets(static_cast<size_t>(robot->moduleCount()));
       const int nu = model->model()->nu;
       for (long k = 0; k < steps; ++k) {
-        controller.jointTargets(static_cast<double>(k) * settings.timestep, targets);
+        controller.jointTargets(ControlTick{k, static_cast<double>(k) * settings.timestep, settings.timestep}, RobotSensors{},
+                                targets);
         sim.setJointTargets(targets);
         sim.step(1);
         controls.insert(controls.end(), sim.data()->ctrl, sim.data()->ctrl + nu);

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "cli/commands.hpp"
+#include "cli/run_setup.hpp"
 #include "cli/sim_options.hpp"
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/evolve/evolution.hpp"
@@ -27,6 +28,7 @@ struct EvolveArgs {
   EvolutionConfig config;
   std::optional<unsigned> seed;
   std::string bounds;
+  std::string protocol;
   unsigned workers = std::max(1u, std::thread::hardware_concurrency());
   bool mpi = false;
   bool force = false;
@@ -108,6 +110,7 @@ EvolutionConfig newRunConfig(const EvolveArgs& args) {
   EvolutionConfig c = args.config;
   c.settings = args.sim.resolve();
   if (!args.bounds.empty()) c.bounds = GenotypeBounds::parse(args.bounds, c.bounds);
+  c.protocol = chooseProtocol(args.protocol, std::nullopt);
   return c;
 }
 
@@ -130,7 +133,7 @@ void evolve(EvolveArgs& args) {
         problem = EvolutionRun::problemOf(args.resume);
       } else {
         const EvolutionConfig c = newRunConfig(args);
-        problem = GaitProblem(readTextFile(args.robot), args.robot, c.settings, c.bounds, c.evaluationTime);
+        problem = GaitProblem(readTextFile(args.robot), args.robot, c.settings, c.bounds, c.evaluationTime, c.protocol);
       }
       runMpiWorker(pagmo::problem(problem));
     } catch (const std::exception& e) {
@@ -153,7 +156,8 @@ void evolve(EvolveArgs& args) {
       c.seed = args.seed.value_or(std::random_device{}());
       validateEvolutionConfig(c);
       std::cerr << "evolving " << args.robot << " with " << c.algorithm << ", population " << c.population << ", "
-                << c.generations << " generations of " << c.evaluationTime << " s evaluations, seed " << c.seed << ", "
+                << c.generations << " generations of " << c.evaluationTime << " s evaluations, "
+                << protocolName(c.protocol) << " protocol, seed " << c.seed << ", "
                 << (args.mpi ? std::string("MPI ranks") : std::to_string(args.workers) + " worker thread(s)") << "\n";
       run.emplace(EvolutionRun::create(args.out, args.robot, c, args.force, evaluator));
     }
@@ -188,6 +192,9 @@ void registerEvolveCommand(CLI::App& app) {
   sub->add_option("--eval-time", args->config.evaluationTime, "Simulated seconds per evaluation (default 30)");
   sub->add_option("--seed", args->seed, "Random seed (default: drawn and recorded in run.json)");
   sub->add_option("--bounds", args->bounds, "Gene bounds, e.g. A=0:80,O=-45:45,PHI=0:360,F=0:1.5 (defaults A=0:60,O=-15:15)");
+  sub->add_option("--protocol", args->protocol,
+                  "Evolve one parameter set per key of this protocol: tree (default) or thesis; the run's gait table is "
+                  "keyed for it");
   sub->add_option("--workers", args->workers, "Evaluation threads (default: all cores)");
   sub->add_flag("--mpi", args->mpi, "Spread evaluations over MPI ranks (run under mpirun)");
   sub->add_flag("--force", args->force, "Start over in a folder that already holds a run");

@@ -2,8 +2,10 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "cli/run_setup.hpp"
 #include "hormodular/evolve/gait_problem.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/keyed_gait.hpp"
 #include "hormodular/hormones/protocol.hpp"
 
@@ -13,7 +15,7 @@ void registerGenotypeToTableCommand(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "genotype-to-table", "Write a genotype as a gait table keyed for the hormone controller (the seed's vectorToTable.m)");
   struct Args {
-    std::string genotype, robot, output, bounds;
+    std::string genotype, robot, output, bounds, protocol;
     bool normalized = false;
   };
   auto args = std::make_shared<Args>();
@@ -22,6 +24,8 @@ void registerGenotypeToTableCommand(CLI::App& app) {
       ->check(CLI::ExistingFile);
   sub->add_option("robot", args->robot, "Robot file (XML)")->required();
   sub->add_option("-o,--output", args->output, "Gait folder to write T<id>.txt and frequencies.txt into")->required();
+  sub->add_option("--protocol", args->protocol,
+                  "Key the table for this protocol: thesis or tree (default: what the folder holds; tree for a new one)");
   sub->add_flag("--normalized", args->normalized, "The genotype holds the seed's normalised genes in [-1, 1], as one vector (spaces, commas or lines)");
   sub->add_option("--bounds", args->bounds,
                   "Bounds the normalised genes map onto, e.g. A=0:80,O=-45:45,PHI=0:360,F=0:1.5 (defaults A=0:60,O=-15:15)");
@@ -36,11 +40,17 @@ void registerGenotypeToTableCommand(CLI::App& app) {
                                                GenotypeBounds::parse(args->bounds))
                          : readGenotype(args->genotype, loaded.robot->moduleCount(), &notes);
     printDiagnostics(notes);
-    const KeyedGait gait = keyGenotype(loaded.robot, genotype);
+    const Protocol protocol = chooseProtocol(args->protocol, std::filesystem::path(args->output));
+    const KeyedGait gait = keyGenotype(loaded.robot, genotype, protocol);
     writeKeyedGait(gait, args->output);
-    std::cout << "wrote " << args->output << "/T" << gait.configurationId << ".txt ("
-              << protocol::configurationName(gait.configurationId) << ", " << gait.table.rows().size()
-              << " keys) and frequencies.txt (f = " << gait.frequency << " Hz)\n";
+    if (protocol == Protocol::Thesis)
+      std::cout << "wrote " << args->output << "/T" << gait.configuration << ".txt ("
+                << configurationText(protocol, gait.configuration) << ", " << gait.table.rows().size()
+                << " keys) and frequencies.txt (f = " << gait.frequency << " Hz)\n";
+    else
+      std::cout << "wrote " << args->output << "/" << kTreeIndexFile << " (configuration "
+                << signatureText(gait.configuration) << ", " << loaded.robot->name() << ", "
+                << gait.table.rows().size() << " keys, f = " << gait.frequency << " Hz) and its table\n";
   });
 }
 

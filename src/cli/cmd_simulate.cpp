@@ -77,7 +77,7 @@ void simulate(const SimulateArgs& args) {
 
   const double distance = result.distance.value_or(0);
   const double speedCm = 100.0 * result.speed.value_or(0);
-  const bool recognised = !outcome || outcome->configurationId.has_value();
+  const bool recognised = !outcome || outcome->configuration.has_value();
   const std::string unrecognised = prepared.unrecognisedMessage();
 
   if (args.json) {
@@ -85,11 +85,19 @@ void simulate(const SimulateArgs& args) {
     j["robot"] = robot.name();
     j["controller"] = hormones ? "hormones" : "open-loop";
     if (hormones) {
+      const bool thesis = hormones->protocol() == Protocol::Thesis;
+      j["protocol"] = protocolName(hormones->protocol());
       j["configuration_recognised"] = recognised;
-      j["configuration_id"] = outcome->configurationId ? nlohmann::json(*outcome->configurationId) : nlohmann::json();
-      if (!recognised) {
+      j["configuration"] =
+          outcome->configuration ? nlohmann::json(configurationText(hormones->protocol(), *outcome->configuration)) : nlohmann::json();
+      if (thesis)
+        j["configuration_id"] = outcome->configuration ? nlohmann::json(*outcome->configuration) : nlohmann::json();
+      j["configuration_has_gait"] = prepared.configurationHasGait();
+      if (!unrecognised.empty()) {
         j["head_module"] = outcome->headModule ? nlohmann::json(*outcome->headModule) : nlohmann::json();
-        j["head_heard_limbs"] = outcome->unrecognisedLegCount ? nlohmann::json(*outcome->unrecognisedLegCount) : nlohmann::json();
+        if (thesis)
+          j["head_heard_limbs"] =
+              outcome->unrecognisedLegCount ? nlohmann::json(*outcome->unrecognisedLegCount) : nlohmann::json();
         j["message"] = unrecognised;
       }
       const auto steps = hormones->discoverySteps();
@@ -97,15 +105,19 @@ void simulate(const SimulateArgs& args) {
       j["discovery_steps"] = steps ? nlohmann::json(*steps) : nlohmann::json();
       j["discovery_time_s"] = complete ? nlohmann::json(static_cast<double>(*complete) * options.communicationPeriod) : nlohmann::json();
       j["comm_period_s"] = options.communicationPeriod;
-      nlohmann::json modules = nlohmann::json::array();
-      for (size_t i = 0; i < hormones->modules().size(); ++i) {
-        const auto& m = hormones->modules()[i];
-        modules.push_back({{"index", i},
-                           {"local_id", m.localId() ? nlohmann::json(m.localId()->value()) : nlohmann::json()},
-                           {"role", roleName(m.role())},
-                           {"configuration_id", m.configurationId() ? nlohmann::json(*m.configurationId()) : nlohmann::json()},
-                           {"key", m.key() ? nlohmann::json(*m.key()) : nlohmann::json()},
-                           {"discovered_step", m.discoveredStep() ? nlohmann::json(*m.discoveredStep()) : nlohmann::json()}});
+      j["max_payload_bytes"] = hormones->maxPayloadBytes();
+      nlohmann::ordered_json modules = nlohmann::ordered_json::array();
+      for (size_t i = 0; i < hormones->moduleCount(); ++i) {
+        const ModuleStatus m = hormones->status(i);
+        nlohmann::ordered_json module;
+        module["index"] = i;
+        module["local_id"] = m.localId ? nlohmann::json(m.localId->value()) : nlohmann::json();
+        module["role"] = roleName(m.role);
+        if (thesis) module["configuration_id"] = m.configuration ? nlohmann::json(*m.configuration) : nlohmann::json();
+        module["key"] = m.key ? nlohmann::json(*m.key) : nlohmann::json();
+        module["discovered_step"] = m.discoveredStep ? nlohmann::json(*m.discoveredStep) : nlohmann::json();
+        if (!m.orientationTrusted) module["orientation_trusted"] = false;
+        modules.push_back(module);
       }
       j["modules"] = modules;
     }
@@ -124,11 +136,15 @@ void simulate(const SimulateArgs& args) {
   }
   std::cout << std::fixed;
   if (hormones) {
-    std::cout << robot.name() << ", hormone controller (t_comm = " << std::setprecision(0) << options.communicationPeriod * 1000
-              << " ms)\n\n";
+    std::cout << robot.name() << ", hormone controller (" << protocolName(hormones->protocol())
+              << " protocol, t_comm = " << std::setprecision(0) << options.communicationPeriod * 1000 << " ms)\n\n";
     printModuleTable(*hormones);
     std::cout << "\n";
-    if (!recognised) std::cout << unrecognised << "\n";
+    if (!unrecognised.empty()) std::cout << unrecognised << "\n";
+    for (size_t i = 0; i < hormones->moduleCount(); ++i)
+      if (!hormones->status(i).orientationTrusted)
+        std::cout << "  module " << i << " cannot trust its IMU: its reading is more than " << kImuTrustLimitDeg
+                  << " degrees from any quarter turn\n";
     if (const auto steps = hormones->discoverySteps())
       std::cout << "  discovery    " << *steps << " communication steps (" << std::setprecision(0)
                 << static_cast<double>(*steps) * options.communicationPeriod * 1000

@@ -21,7 +21,11 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
       ->check(CLI::ExistingFile);
   app->add_option("--frequency", frequency,
                   "Gait frequency for --params, Hz: for the seed's files of \"A O Phi\" rows only, or to override f");
-  app->add_option("--gaits", gaits, "Gait table folder (T<configuration>.txt, frequencies.txt)")->check(CLI::ExistingDirectory);
+  app->add_option("--gaits", gaits, "Gait folder: T<configuration>.txt + frequencies.txt (thesis), or index.txt (tree)")
+      ->check(CLI::ExistingDirectory);
+  app->add_option("--protocol", protocol, "Hormone protocol: thesis or tree (default: what the gait folder was made for)");
+  app->add_option("--imu-noise", imuNoise, "Simulated IMU error, degrees (each reading turned by up to this much; default 0)");
+  app->add_option("--seed", seed, "Seed of the simulated IMU noise (default 1)");
   app->add_option("--time", time, "Simulated seconds (default " + CLI::detail::to_string(defaultTime) + ")");
   app->add_option("--comm-period", commPeriod, "t_comm: hormone communication period, s (default 0.1)");
   app->add_option("--control-period", controlPeriod, "t_step: oscillator update period, s (default: --dt)");
@@ -30,29 +34,35 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
 
 namespace {
 
+struct GaitSource {
+  std::filesystem::path folder;
+  std::vector<std::filesystem::path> frequencyTables;
+};
+
 // Where the gait tables come from: --gaits DIR, else the robot file's <gaitTableFolder>. The
 // frequencies: DIR/frequencies.txt, else the robot file's <frequencyTable> (which names it, any name).
-GaitLibrary loadGaits(const RunCli& args, const RobotDescription& robot, std::string* source) {
-  Diagnostics notes;
-  GaitLibrary library;
+std::optional<GaitSource> gaitSource(const RunCli& args, const RobotDescription& robot) {
   if (!args.gaits.empty()) {
-    *source = args.gaits;
-    std::vector<std::filesystem::path> frequencies{frequencyTablePath(args.gaits)};
-    if (robot.frequencyTable()) frequencies.push_back(*robot.frequencyTable());
-    library = readGaitLibrary(args.gaits, frequencies, &notes);
-  } else if (robot.gaitTableFolder()) {
-    *source = robot.gaitTableFolder()->string();
-    library = readGaitLibrary(*robot.gaitTableFolder(),
-                              {robot.frequencyTable().value_or(frequencyTablePath(*robot.gaitTableFolder()))}, &notes);
-  } else {
-    throw Error({robot.sourceFile(), 0},
-                "no gait tables: give --gaits DIR, or <gaitTableFolder> in the robot file (or use --open-loop --params)");
+    GaitSource source{args.gaits, {frequencyTablePath(args.gaits)}};
+    if (robot.frequencyTable()) source.frequencyTables.push_back(*robot.frequencyTable());
+    return source;
   }
-  printDiagnostics(notes);
-  return library;
+  if (robot.gaitTableFolder())
+    return GaitSource{*robot.gaitTableFolder(),
+                      {robot.frequencyTable().value_or(frequencyTablePath(*robot.gaitTableFolder()))}};
+  return std::nullopt;
 }
 
 }  // namespace
+
+Protocol chooseProtocol(const std::string& option, const std::optional<std::filesystem::path>& gaitFolder) {
+  if (!option.empty()) {
+    const auto protocol = parseProtocol(option);
+    if (!protocol) throw Error("--protocol: \"" + option + "\" is not a protocol (thesis or tree)");
+    return *protocol;
+  }
+  return gaitFolder && std::filesystem::is_directory(*gaitFolder) ? gaitFolderProtocol(*gaitFolder) : Protocol::Tree;
+}
 
 PreparedRun prepareRun(const RunCli& args) {
   PreparedRun run;
@@ -65,12 +75,16 @@ PreparedRun prepareRun(const RunCli& args) {
   if (args.frequency && !(std::isfinite(*args.frequency) && *args.frequency >= 0 && *args.frequency <= kMaxGaitFrequencyHz))
     throw Error("--frequency must be a number of Hz in [0, " + formatNumber(kMaxGaitFrequencyHz) + "], got " +
                 formatNumber(*args.frequency));
+  if (!(std::isfinite(args.imuNoise) && args.imuNoise >= 0 && args.imuNoise <= 180))
+    throw Error("--imu-noise must be a number of degrees in [0, 180], got " + formatNumber(args.imuNoise));
   run.options.duration = args.time;
   run.options.controlPeriod = args.controlPeriod.value_or(run.settings.timestep);
   run.options.communicationPeriod = args.commPeriod;
+  run.options.imu = ImuSettings{args.imuNoise, args.seed};
 
   if (args.openLoop) {
     if (args.params.empty()) throw Error("--open-loop needs --params GENOTYPE (one \"A O Phi\" line per module, then f)");
+    if (!args.protocol.empty()) throw Error("--protocol applies to the hormone controller, not to --open-loop");
     Diagnostics notes;
     const Genotype genotype = readGenotype(args.params, run.loaded.robot->moduleCount(), &notes, true, args.frequency);
     printDiagnostics(notes);
@@ -78,25 +92,50 @@ PreparedRun prepareRun(const RunCli& args) {
     run.description = "open-loop gait from " + args.params;
     run.makeController = [genotype] { return std::make_unique<OpenLoopController>(genotype); };
   } else {
-    run.outcome = runProtocolDry(run.loaded.robot);
+    const RobotDescription& robot = *run.loaded.robot;
+    const auto source = gaitSource(args, robot);
+    const Protocol protocol = chooseProtocol(args.protocol, source ? std::optional(source->folder) : std::nullopt);
+    run.outcome = runProtocolDry(run.loaded.robot, ModuleProgramSetup{protocol, nullptr});
     auto gaits = std::make_shared<GaitLibrary>();
-    if (run.outcome->configurationId) {
-      std::string source;
-      *gaits = loadGaits(args, *run.loaded.robot, &source);
-      checkGaitLibraryCovers(*run.outcome, *gaits, source);
-      run.gaitFrequency = gaits->frequencies.find(*run.outcome->configurationId).value_or(0);
+    gaits->protocol = protocol;
+    if (!source && protocol == Protocol::Tree) {
+      run.gaitSource = "no gait folder (--gaits DIR or <gaitTableFolder>)";
+    } else if (run.outcome->configuration) {
+      if (!source)
+        throw Error({robot.sourceFile(), 0},
+                    "no gait tables: give --gaits DIR, or <gaitTableFolder> in the robot file (or use --open-loop --params)");
+      Diagnostics notes;
+      *gaits = readGaitLibrary(source->folder, source->frequencyTables, &notes);
+      printDiagnostics(notes);
+      run.gaitSource = source->folder.string();
+      checkGaitLibraryCovers(*run.outcome, *gaits, run.gaitSource);
+      run.gaitFrequency = gaits->frequencies.find(*run.outcome->configuration).value_or(0);
     }
+    run.gaits = gaits;
     run.description = "hormone controller";
-    const RobotPtr robot = run.loaded.robot;
-    run.makeController = [robot, gaits] { return std::make_unique<HormoneController>(robot, gaits); };
+    const RobotPtr robotPtr = run.loaded.robot;
+    run.makeController = [robotPtr, gaits, protocol] {
+      return std::make_unique<HormoneController>(robotPtr, ModuleProgramSetup{protocol, gaits});
+    };
   }
   run.controller = run.makeController();
   run.hormones = dynamic_cast<HormoneController*>(run.controller.get());
   return run;
 }
 
+bool PreparedRun::configurationHasGait() const {
+  return !outcome || (outcome->configuration && gaits && gaits->tables.count(*outcome->configuration));
+}
+
 std::string PreparedRun::unrecognisedMessage() const {
-  if (!outcome || outcome->configurationId) return {};
+  if (!outcome) return {};
+  if (outcome->configuration) {
+    if (configurationHasGait()) return {};
+    return "configuration " + signatureText(*outcome->configuration) + " (" + loaded.robot->name() + ", " +
+           std::to_string(loaded.robot->moduleCount()) + " modules) has no gait table (" + gaitSource + ")" +
+           ": the modules held still. Evolve one with `hormodular evolve " + loaded.robot->sourceFile() +
+           " --protocol tree --out DIR`, then run with --gaits DIR.";
+  }
   if (!outcome->headModule)
     return "configuration not recognised: no module heard Leg hormones on all of its connectors (every module of a "
            "two-module robot is a leg), so no head named the configuration. The modules held still.";
@@ -108,8 +147,7 @@ std::string PreparedRun::unrecognisedMessage() const {
 
 std::vector<std::array<float, 4>> roleColours(const HormoneController& controller) {
   std::vector<std::array<float, 4>> colours;
-  for (const auto& m : controller.modules())
-    colours.push_back(roleColour(m.discoveredStep() ? roleName(m.role()) : "unknown"));
+  for (const auto& m : controller.statuses()) colours.push_back(roleColour(m.discoveredStep ? roleName(m.role) : "unknown"));
   return colours;
 }
 
@@ -123,15 +161,16 @@ std::string formatOptional(const std::optional<long>& v) { return v ? std::to_st
 }  // namespace
 
 void printModuleTable(const HormoneController& controller) {
+  const bool tree = controller.protocol() == Protocol::Tree;
+  const int keyWidth = tree ? 17 : 8;
   std::cout << std::left << std::setw(8) << "module" << std::setw(10) << "local ID" << std::setw(10) << "role"
-            << std::setw(20) << "configuration" << std::setw(8) << "key" << "parameters at step\n";
-  for (size_t i = 0; i < controller.modules().size(); ++i) {
-    const auto& m = controller.modules()[i];
-    std::cout << std::left << std::setw(8) << i << std::setw(10)
-              << (m.localId() ? std::to_string(m.localId()->value()) : "-") << std::setw(10) << roleName(m.role())
-              << std::setw(20) << (m.configurationId() ? protocol::configurationName(*m.configurationId()) : "-")
-              << std::setw(8) << (m.key() ? std::to_string(*m.key()) : "-") << formatOptional(m.discoveredStep())
-              << "\n";
+            << std::setw(20) << "configuration" << std::setw(keyWidth) << "key" << "parameters at step\n";
+  for (size_t i = 0; i < controller.moduleCount(); ++i) {
+    const ModuleStatus m = controller.status(i);
+    std::cout << std::left << std::setw(8) << i << std::setw(10) << (m.localId ? std::to_string(m.localId->value()) : "-")
+              << std::setw(10) << roleName(m.role) << std::setw(20)
+              << (m.configuration ? configurationText(controller.protocol(), *m.configuration) : "-") << std::setw(keyWidth)
+              << (m.key ? std::to_string(*m.key) : "-") << formatOptional(m.discoveredStep) << "\n";
   }
 }
 

@@ -24,6 +24,9 @@ struct RunCli {
   double time = 30.0;
   std::optional<double> controlPeriod;
   double commPeriod = 0.1;
+  std::string protocol;  // empty: the one the gait folder was made for
+  double imuNoise = 0;   // degrees
+  std::uint64_t seed = 1;
   SimulationCli sim;
 
   void addTo(CLI::App* app, double defaultTime = 30.0, bool robotRequired = true);
@@ -35,13 +38,18 @@ struct PreparedRun {
   std::unique_ptr<RobotController> controller;
   HormoneController* hormones = nullptr;  // when the controller is the hormone controller
   std::optional<ProtocolOutcome> outcome;
+  std::shared_ptr<const GaitLibrary> gaits;  // the hormone controller's gait tables
+  std::string gaitSource;                    // where they came from
   RunOptions options;
   double gaitFrequency = 0;  // Hz; 0 when no gait will run
   std::string description;   // "hormone controller" / "open-loop gait from FILE"
 
   // A fresh controller with the same inputs (for restarting a viewer).
   std::function<std::unique_ptr<RobotController>()> makeController;
-  // What the head saw when the protocol did not recognise the robot; empty otherwise.
+  // False when the protocol found a configuration the gait folder has no table for (tree).
+  bool configurationHasGait() const;
+  // What the head saw when the protocol did not recognise the robot, or which configuration has no
+  // gait; empty otherwise.
   std::string unrecognisedMessage() const;
   // Per-module colours by discovered role (grey until a module has its parameters); empty for open-loop.
   std::vector<std::array<float, 4>> moduleColours() const;
@@ -49,6 +57,9 @@ struct PreparedRun {
 
 // Colours by discovered role (grey until a module has its parameters), by module index.
 std::vector<std::array<float, 4>> roleColours(const HormoneController& controller);
+
+// What `--protocol` says, else the protocol `gaitFolder` was made for (the tree protocol without one).
+Protocol chooseProtocol(const std::string& option, const std::optional<std::filesystem::path>& gaitFolder);
 
 // Loads everything and checks it (gait tables cover the protocol's keys, genotype rows…).
 PreparedRun prepareRun(const RunCli& args);

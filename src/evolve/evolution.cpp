@@ -78,7 +78,8 @@ nlohmann::json configToJson(const EvolutionConfig& c, const RobotDescription& ro
           {"generations", c.generations},
           {"eval_time_s", c.evaluationTime},
           {"seed", c.seed},
-          {"bounds", c.bounds.toString()}};
+          {"bounds", c.bounds.toString()},
+          {"protocol", protocolName(c.protocol)}};
 }
 
 std::string robotFingerprint(const RobotDescription& robot) {
@@ -204,7 +205,7 @@ struct EvolutionRun::State {
           << formatNumber(r.worst) << ',' << formatNumber(r.elapsed) << "\n";
     writeFileAtomically(folder / "log.csv", csv.str());
 
-    const Genotype best = decodeGenotype(population.champion_x());
+    const Genotype best = problem().moduleGenotype(population.champion_x());
     writeGenotype(best, folder / "best.genotype");
     nlohmann::ordered_json summary;
     summary["robot"] = problem().robot()->name();
@@ -220,11 +221,17 @@ struct EvolutionRun::State {
     summary["generation0_best_cm_s"] = log.empty() ? 0.0 : log.front().best;
     summary["wall_time_s"] = log.empty() ? 0.0 : log.back().elapsed;
     summary["best_genotype"] = "best.genotype";
+    summary["protocol"] = protocolName(config.protocol);
     try {
-      const KeyedGait keyed = keyGenotype(problem().robot(), best);
+      const KeyedGait keyed = keyGenotype(problem().robot(), best, config.protocol);
       writeKeyedGait(keyed, folder);
-      summary["configuration_id"] = keyed.configurationId;
-      summary["gait_table"] = gaitTablePath(".", keyed.configurationId).filename().string();
+      if (keyed.protocol == Protocol::Thesis) {
+        summary["configuration_id"] = keyed.configuration;
+        summary["gait_table"] = gaitTablePath(".", static_cast<int>(keyed.configuration)).filename().string();
+      } else {
+        summary["configuration"] = signatureText(keyed.configuration);
+        summary["gait_table"] = kTreeIndexFile;
+      }
     } catch (const Error& e) {
       summary["gait_table"] = nullptr;
       summary["gait_table_note"] = e.message();
@@ -253,7 +260,7 @@ EvolutionRun EvolutionRun::create(const fs::path& folder, const fs::path& robotF
       throw Error({folder.string(), 0}, "this folder already holds an evolution run: continue it with --resume " +
                                             folder.string() + ", or start over with --force");
     for (const char* f : {kRunFile, kCheckpointFile, "log.csv", "best.genotype", "summary.json", "robot.xml",
-                          "settings.json", "frequencies.txt"})
+                          "settings.json", "frequencies.txt", kTreeIndexFile})
       fs::remove(folder / f);
     for (const auto& entry : fs::directory_iterator(folder))
       if (entry.path().filename().string().starts_with("T") && entry.path().extension() == ".txt") fs::remove(entry.path());
@@ -266,7 +273,8 @@ EvolutionRun EvolutionRun::create(const fs::path& folder, const fs::path& robotF
   auto state = std::make_unique<State>();
   state->folder = folder;
   state->config = config;
-  const GaitProblem problem(robotXml, (folder / "robot.xml").string(), config.settings, config.bounds, config.evaluationTime);
+  const GaitProblem problem(robotXml, (folder / "robot.xml").string(), config.settings, config.bounds, config.evaluationTime,
+                            config.protocol);
   state->algorithm = makeAlgorithm(config, evaluator);
   state->population = pagmo::population(pagmo::problem(problem), evaluator, config.population, config.seed);
   state->generation = 0;
@@ -288,6 +296,11 @@ EvolutionConfig readRunConfig(const fs::path& folder) {
     c.evaluationTime = j.at("eval_time_s").get<double>();
     c.seed = j.at("seed").get<unsigned>();
     c.bounds = GenotypeBounds::parse(j.at("bounds").get<std::string>());
+    // Round 1 runs have no protocol: they were made for the thesis protocol.
+    const std::string protocol = j.value("protocol", std::string("thesis"));
+    const auto parsed = parseProtocol(protocol);
+    if (!parsed) throw Error({file.string(), 0}, "unknown protocol \"" + protocol + "\" (thesis or tree)");
+    c.protocol = *parsed;
   } catch (const nlohmann::json::exception& e) {
     throw Error({file.string(), 0}, std::string("cannot read the run description: ") + e.what());
   }
@@ -299,7 +312,7 @@ EvolutionConfig readRunConfig(const fs::path& folder) {
 GaitProblem EvolutionRun::problemOf(const fs::path& folder) {
   const EvolutionConfig c = readRunConfig(folder);
   return GaitProblem(readTextFile(folder / "robot.xml"), (folder / "robot.xml").string(), c.settings, c.bounds,
-                     c.evaluationTime);
+                     c.evaluationTime, c.protocol);
 }
 
 EvolutionRun EvolutionRun::resume(const fs::path& folder, const pagmo::bfe& evaluator,
@@ -334,7 +347,7 @@ const EvolutionConfig& EvolutionRun::config() const { return state_->config; }
 const std::vector<GenerationRecord>& EvolutionRun::log() const { return state_->log; }
 unsigned EvolutionRun::generation() const { return state_->generation; }
 const GaitProblem& EvolutionRun::problem() const { return state_->problem(); }
-Genotype EvolutionRun::best() const { return decodeGenotype(state_->population.champion_x()); }
+Genotype EvolutionRun::best() const { return problem().moduleGenotype(state_->population.champion_x()); }
 double EvolutionRun::bestSpeed() const { return -state_->population.champion_f()[0]; }
 const fs::path& EvolutionRun::folder() const { return state_->folder; }
 

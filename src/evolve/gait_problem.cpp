@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hormodular/evolve/gait_problem.hpp"
 
+#include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/hormones/keyed_gait.hpp"
+
 #include <cmath>
 #include <sstream>
 
@@ -69,7 +72,7 @@ void GenotypeBounds::validate() const {
   check("F", frequencyMin, frequencyMax, 0, 10);
 }
 
-std::size_t genotypeDimension(int modules) { return 3 * static_cast<std::size_t>(modules) + 1; }
+std::size_t genotypeDimension(int parameterSets) { return 3 * static_cast<std::size_t>(parameterSets) + 1; }
 
 Genotype decodeGenotype(const pagmo::vector_double& x) {
   Genotype g;
@@ -105,12 +108,13 @@ Genotype denormalizeGenotype(const Genotype& normalized, const GenotypeBounds& b
 }
 
 GaitProblem::GaitProblem(std::string robotXml, std::string robotFile, SimulationSettings settings, GenotypeBounds bounds,
-                         double evaluationTime)
+                         double evaluationTime, Protocol protocol)
     : robotXml_(std::move(robotXml)),
       robotFile_(std::move(robotFile)),
       settings_(settings),
       bounds_(bounds),
-      evaluationTime_(evaluationTime) {
+      evaluationTime_(evaluationTime),
+      protocol_(protocol) {
   bounds_.validate();
   if (!(evaluationTime_ > 0)) throw Error("the evaluation time must be positive");
   build();
@@ -118,13 +122,25 @@ GaitProblem::GaitProblem(std::string robotXml, std::string robotFile, Simulation
 
 void GaitProblem::build() {
   robot_ = parseRobotXml(robotXml_, robotFile_, std::filesystem::path(robotFile_).parent_path()).robot;
+  const KeySets sets =
+      keySets(protocolKeys(runProtocolDry(robot_, ModuleProgramSetup{protocol_, nullptr}), *robot_));
+  setOfModule_ = sets.setOfModule;
+  parameterSets_ = sets.count();
   model_ = MujocoModel::build(robot_, settings_);
+}
+
+Genotype GaitProblem::moduleGenotype(const pagmo::vector_double& x) const {
+  const Genotype sets = decodeGenotype(x);
+  Genotype modules;
+  modules.frequency = sets.frequency;
+  for (int set : setOfModule_) modules.modules.push_back(sets.modules.at(static_cast<size_t>(set)));
+  return modules;
 }
 
 std::pair<pagmo::vector_double, pagmo::vector_double> GaitProblem::get_bounds() const {
   if (!robot_) return {{0.0}, {1.0}};
   pagmo::vector_double low, high;
-  for (int i = 0; i < robot_->moduleCount(); ++i) {
+  for (int i = 0; i < parameterSets_; ++i) {
     low.insert(low.end(), {bounds_.amplitudeMin, bounds_.offsetMin, bounds_.phaseMin});
     high.insert(high.end(), {bounds_.amplitudeMax, bounds_.offsetMax, bounds_.phaseMax});
   }
@@ -146,7 +162,7 @@ double GaitProblem::speed(const pagmo::vector_double& x) const {
     cached->reset();
   }
   MujocoSimulation& simulation = *cached;
-  OpenLoopController controller(decodeGenotype(x));
+  OpenLoopController controller(moduleGenotype(x));
   RunOptions options;
   options.duration = evaluationTime_;
   options.controlPeriod = settings_.timestep;

@@ -13,7 +13,7 @@ namespace {
 constexpr const char* kGaitColumns = "ID A O Phi";
 constexpr const char* kFrequencyColumns = "configurationID f";
 // Local IDs, then the leg keys 17^4 + discriminator.
-constexpr double kMaxKey = kLocalIdCount + kConnectorCount - 1;
+constexpr double kMaxThesisKey = kLocalIdCount + kConnectorCount - 1;
 
 bool isWhole(double v) { return v == std::floor(v); }
 }  // namespace
@@ -26,22 +26,24 @@ std::optional<OscillatorParams> GaitTable::find(Key key) const {
   return it->second;
 }
 
-void FrequencyTable::set(int configurationId, double frequencyHz) { rows_[configurationId] = frequencyHz; }
+void FrequencyTable::set(Configuration configuration, double frequencyHz) { rows_[configuration] = frequencyHz; }
 
-std::optional<double> FrequencyTable::find(int configurationId) const {
-  const auto it = rows_.find(configurationId);
+std::optional<double> FrequencyTable::find(Configuration configuration) const {
+  const auto it = rows_.find(configuration);
   if (it == rows_.end()) return std::nullopt;
   return it->second;
 }
 
-GaitTable parseGaitTable(const std::string& text, const std::string& fileName, Diagnostics* notes) {
+GaitTable parseGaitTable(const std::string& text, const std::string& fileName, Diagnostics* notes, KeySpace keys) {
+  const double maxKey = keys == KeySpace::Thesis ? kMaxThesisKey : static_cast<double>(kMaxTreeKey);
+  const char* keyKind = keys == KeySpace::Thesis ? "a local ID or leg key" : "a tree-protocol key";
   GaitTable table;
   std::map<GaitTable::Key, int> firstLine;
   for (const auto& row : parseTextMatrix(text, fileName, 4, kGaitColumns)) {
     const double id = row.values[0];
-    if (!isWhole(id) || id < 0 || id > kMaxKey)
-      throw Error({fileName, row.line}, "ID " + formatNumber(id) + " is not a local ID or leg key (a whole number in 0.." +
-                                            formatNumber(kMaxKey) + ")");
+    if (!isWhole(id) || id < 0 || id > maxKey)
+      throw Error({fileName, row.line}, "ID " + formatNumber(id) + " is not " + keyKind + " (a whole number in 0.." +
+                                            formatNumber(maxKey) + ")");
     const auto key = static_cast<GaitTable::Key>(id);
     if (const auto it = firstLine.find(key); it != firstLine.end())
       throw Error({fileName, row.line}, "duplicate ID " + std::to_string(key) + " (first at line " +
@@ -62,18 +64,18 @@ GaitTable parseGaitTable(const std::string& text, const std::string& fileName, D
   return table;
 }
 
-GaitTable readGaitTable(const std::filesystem::path& file, Diagnostics* notes) {
-  return parseGaitTable(readTextFile(file), file.string(), notes);
+GaitTable readGaitTable(const std::filesystem::path& file, Diagnostics* notes, KeySpace keys) {
+  return parseGaitTable(readTextFile(file), file.string(), notes, keys);
 }
 
 FrequencyTable parseFrequencyTable(const std::string& text, const std::string& fileName) {
   FrequencyTable table;
-  std::map<int, int> firstLine;
+  std::map<FrequencyTable::Configuration, int> firstLine;
   for (const auto& row : parseTextMatrix(text, fileName, 2, kFrequencyColumns)) {
     const double id = row.values[0];
     if (!isWhole(id) || id < 0 || id > 1000000)
       throw Error({fileName, row.line}, "configuration ID " + formatNumber(id) + " is not a whole number >= 0");
-    const int config = static_cast<int>(id);
+    const auto config = static_cast<FrequencyTable::Configuration>(id);
     if (const auto it = firstLine.find(config); it != firstLine.end())
       throw Error({fileName, row.line}, "duplicate configuration ID " + std::to_string(config) +
                                             " (first at line " + std::to_string(it->second) + ")");

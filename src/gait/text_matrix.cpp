@@ -67,7 +67,11 @@ std::string formatTextMatrix(const std::string& name, const std::vector<std::vec
   out << "# Created by hormodular. Columns: " << columnNames << "\n"
       << "# name: " << name << "\n# type: matrix\n# rows: " << rows.size() << "\n# columns: " << columns << "\n";
   for (const auto& row : rows) {
-    for (double v : row) out << ' ' << formatNumber(v);
+    for (double v : row) {
+      // Keys are whole numbers up to 2^48: print them as such, never as "1e+14".
+      const bool whole = v == std::floor(v) && std::abs(v) < 0x1p53 && !(v == 0 && std::signbit(v));
+      out << ' ' << (whole ? std::to_string(static_cast<long long>(v)) : formatNumber(v));
+    }
     out << "\n";
   }
   return out.str();

@@ -2,18 +2,41 @@
 #include "hormodular/hormones/gait_library.hpp"
 
 #include <algorithm>
-
 #include <cctype>
+#include <cstdio>
+#include <set>
+#include <sstream>
 
+#include "hormodular/files.hpp"
 #include "hormodular/hormones/protocol.hpp"
 
 namespace hormodular {
 
-std::optional<GaitLibrary::Entry> GaitLibrary::find(int configurationId, GaitTable::Key key) const {
-  const auto table = tables.find(configurationId);
+std::string protocolName(Protocol protocol) { return protocol == Protocol::Thesis ? "thesis" : "tree"; }
+
+std::optional<Protocol> parseProtocol(const std::string& name) {
+  if (name == "thesis") return Protocol::Thesis;
+  if (name == "tree") return Protocol::Tree;
+  return std::nullopt;
+}
+
+std::string signatureText(std::uint64_t signature) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(signature));
+  return text;
+}
+
+std::optional<std::uint64_t> parseSignature(const std::string& text) {
+  if (text.size() != 16 || !std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isxdigit(c); }))
+    return std::nullopt;
+  return std::stoull(text, nullptr, 16);
+}
+
+std::optional<GaitLibrary::Entry> GaitLibrary::find(Configuration configuration, GaitTable::Key key) const {
+  const auto table = tables.find(configuration);
   if (table == tables.end()) return std::nullopt;
   const auto params = table->second.find(key);
-  const auto frequency = frequencies.find(configurationId);
+  const auto frequency = frequencies.find(configuration);
   if (!params || !frequency) return std::nullopt;
   return Entry{*params, *frequency};
 }
@@ -35,9 +58,94 @@ std::string seedTableFileName(int configurationId) {
   return name + "-gaittable.txt";
 }
 
-GaitLibrary readGaitLibrary(const std::filesystem::path& folder, const std::vector<std::filesystem::path>& frequencyTables,
-                            Diagnostics* notes) {
-  if (!std::filesystem::is_directory(folder)) throw Error({folder.string(), 0}, "the gait table folder does not exist");
+Protocol gaitFolderProtocol(const std::filesystem::path& folder) {
+  return std::filesystem::exists(folder / kTreeIndexFile) ? Protocol::Tree : Protocol::Thesis;
+}
+
+namespace {
+
+struct IndexLine {
+  std::uint64_t signature = 0;
+  double frequency = 0;
+  std::string table;
+  std::string robot;
+  int line = 0;
+};
+
+std::vector<IndexLine> parseIndex(const std::string& text, const std::string& fileName) {
+  std::vector<IndexLine> lines;
+  std::set<std::uint64_t> seen;
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const size_t first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::istringstream fields(line);
+    std::string signature, frequency, table;
+    fields >> signature >> frequency >> table;
+    IndexLine entry;
+    entry.line = number;
+    const auto parsed = parseSignature(signature);
+    if (!parsed)
+      throw Error({fileName, number}, "\"" + signature + "\" is not a configuration signature (16 hex digits)");
+    entry.signature = *parsed;
+    const auto f = parseNumber(frequency);
+    if (!f || !(*f >= 0) || *f > kMaxGaitFrequencyHz)
+      throw Error({fileName, number}, "frequency \"" + frequency + "\" is not a number of Hz in [0, " +
+                                          formatNumber(kMaxGaitFrequencyHz) + "]");
+    entry.frequency = *f;
+    if (table.empty()) throw Error({fileName, number}, "no table file (signature frequency_hz table robot)");
+    if (table.find('/') != std::string::npos || table == "." || table == "..")
+      throw Error({fileName, number}, "the table \"" + table + "\" must be a file name in this folder");
+    entry.table = table;
+    std::getline(fields, entry.robot);
+    const size_t nameStart = entry.robot.find_first_not_of(" \t");
+    entry.robot = nameStart == std::string::npos ? "" : entry.robot.substr(nameStart);
+    if (!seen.insert(entry.signature).second)
+      throw Error({fileName, number}, "signature " + signature + " is listed twice");
+    lines.push_back(entry);
+  }
+  return lines;
+}
+
+std::string formatIndex(const std::vector<IndexLine>& lines) {
+  std::ostringstream out;
+  out << "# hormodular gait folder for the tree protocol: one configuration per line\n"
+      << "# signature       frequency_hz           table                          robot\n";
+  for (const auto& l : lines) {
+    char row[160];
+    std::snprintf(row, sizeof row, "%s  %-22s %-30s ", signatureText(l.signature).c_str(), formatNumber(l.frequency).c_str(),
+                  l.table.c_str());
+    std::string text = row + l.robot;
+    while (!text.empty() && text.back() == ' ') text.pop_back();
+    out << text << "\n";
+  }
+  return out.str();
+}
+
+GaitLibrary readTreeLibrary(const std::filesystem::path& folder, Diagnostics* notes) {
+  GaitLibrary library;
+  library.protocol = Protocol::Tree;
+  const auto indexFile = folder / kTreeIndexFile;
+  for (const auto& entry : parseIndex(readTextFile(indexFile), indexFile.string())) {
+    const auto file = folder / entry.table;
+    if (!std::filesystem::is_regular_file(file))
+      throw Error({indexFile.string(), entry.line}, "the table " + entry.table + " does not exist in " + folder.string());
+    library.tables[entry.signature] = readGaitTable(file, notes, KeySpace::Tree);
+    library.tableSources[entry.signature] = file;
+    library.frequencies.set(entry.signature, entry.frequency);
+    library.robotNames[entry.signature] = entry.robot;
+  }
+  if (library.tables.empty()) throw Error({indexFile.string(), 0}, "the index lists no configuration");
+  library.frequencySource = indexFile;
+  return library;
+}
+
+GaitLibrary readThesisLibrary(const std::filesystem::path& folder, const std::vector<std::filesystem::path>& frequencyTables,
+                              Diagnostics* notes) {
   GaitLibrary library;
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(folder)) files.push_back(entry.path());
@@ -45,16 +153,18 @@ GaitLibrary readGaitLibrary(const std::filesystem::path& folder, const std::vect
   for (const auto& file : files) {
     const auto id = configurationOfTableFile(file.filename().string());
     if (!id || !std::filesystem::is_regular_file(file)) continue;
-    if (const auto other = library.tableSources.find(*id); other != library.tableSources.end())
+    const auto configuration = static_cast<GaitLibrary::Configuration>(*id);
+    if (const auto other = library.tableSources.find(configuration); other != library.tableSources.end())
       throw Error({file.string(), 0}, "a second gait table for configuration " + std::to_string(*id) + " (" +
                                           protocol::configurationName(*id) + "; the first is " +
                                           other->second.filename().string() + "): keep one");
-    library.tableSources[*id] = file;
-    library.tables[*id] = readGaitTable(file, notes);
+    library.tableSources[configuration] = file;
+    library.tables[configuration] = readGaitTable(file, notes);
   }
   if (library.tables.empty())
-    throw Error({folder.string(), 0}, "no gait tables here (expected T<configurationID>.txt, e.g. T1.txt, or the seed's " +
-                                          seedTableFileName(protocol::kTripod) + ")");
+    throw Error({folder.string(), 0}, "no gait tables here (expected T<configurationID>.txt, e.g. T1.txt, the seed's " +
+                                          seedTableFileName(protocol::kTripod) + ", or a tree-protocol " +
+                                          kTreeIndexFile + ")");
   const std::vector<std::filesystem::path> candidates =
       frequencyTables.empty() ? std::vector{frequencyTablePath(folder)} : frequencyTables;
   const auto found = std::find_if(candidates.begin(), candidates.end(),
@@ -67,6 +177,47 @@ GaitLibrary readGaitLibrary(const std::filesystem::path& folder, const std::vect
   library.frequencies = readFrequencyTable(*found);
   library.frequencySource = *found;
   return library;
+}
+
+// "MultiDof-11-2" -> "multidof-11-2"; other characters become '-'.
+std::string fileStem(const std::string& robotName) {
+  std::string stem;
+  for (unsigned char c : robotName) stem += std::isalnum(c) ? static_cast<char>(std::tolower(c)) : '-';
+  return stem.empty() ? "robot" : stem;
+}
+
+}  // namespace
+
+GaitLibrary readGaitLibrary(const std::filesystem::path& folder, const std::vector<std::filesystem::path>& frequencyTables,
+                            Diagnostics* notes) {
+  if (!std::filesystem::is_directory(folder)) throw Error({folder.string(), 0}, "the gait table folder does not exist");
+  return gaitFolderProtocol(folder) == Protocol::Tree ? readTreeLibrary(folder, notes)
+                                                      : readThesisLibrary(folder, frequencyTables, notes);
+}
+
+void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature, const std::string& robotName,
+                   const GaitTable& table, double frequencyHz) {
+  std::filesystem::create_directories(folder);
+  const auto indexFile = folder / kTreeIndexFile;
+  std::vector<IndexLine> lines;
+  if (std::filesystem::exists(indexFile)) lines = parseIndex(readTextFile(indexFile), indexFile.string());
+  auto existing = std::find_if(lines.begin(), lines.end(), [&](const IndexLine& l) { return l.signature == signature; });
+  std::string tableName;
+  if (existing != lines.end()) {
+    tableName = existing->table;
+  } else {
+    // One file per configuration, named after the robot; the signature tells two shapes of one name apart.
+    tableName = fileStem(robotName) + ".txt";
+    const bool taken = std::any_of(lines.begin(), lines.end(), [&](const IndexLine& l) { return l.table == tableName; });
+    if (taken || std::filesystem::exists(folder / tableName))
+      tableName = fileStem(robotName) + "-" + signatureText(signature).substr(0, 8) + ".txt";
+    lines.push_back({signature, 0, tableName, "", 0});
+    existing = std::prev(lines.end());
+  }
+  existing->frequency = frequencyHz;
+  existing->robot = robotName;
+  writeGaitTable(table, folder / tableName);
+  writeFileAtomically(indexFile, formatIndex(lines));
 }
 
 }  // namespace hormodular

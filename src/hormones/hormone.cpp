@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hormodular/hormones/hormone.hpp"
 
+#include <cstdio>
+
 namespace hormodular {
 
 namespace {
@@ -10,12 +12,19 @@ struct Overloaded : Ts... {
 };
 template <class... Ts>
 Overloaded(Ts...) -> Overloaded<Ts...>;
+std::string hex(std::uint64_t v) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(v));
+  return text;
+}
 }  // namespace
 
 std::string typeName(const Hormone& hormone) {
   return std::visit(Overloaded{[](const PingHormone&) { return std::string("ping"); },
                                [](const LegHormone&) { return std::string("leg"); },
-                               [](const HeadHormone&) { return std::string("head"); }},
+                               [](const HeadHormone&) { return std::string("head"); },
+                               [](const SubtreeHormone&) { return std::string("subtree"); },
+                               [](const TreeHeadHormone&) { return std::string("tree-head"); }},
                     hormone.payload);
 }
 
@@ -25,7 +34,24 @@ std::string payloadText(const Hormone& hormone) {
                                [](const HeadHormone& h) {
                                  return "config=" + std::to_string(h.configurationId) +
                                         " discriminator=" + std::to_string(h.discriminator);
+                               },
+                               [](const SubtreeHormone& h) {
+                                 return "hash=" + hex(h.hash) + " height=" + std::to_string(h.height);
+                               },
+                               [](const TreeHeadHormone& h) {
+                                 return "signature=" + hex(h.signature) + " key=" + std::to_string(h.senderKey);
                                }},
+                    hormone.payload);
+}
+
+// Ping: three angles as quarter-turn codes (1 byte each); Head: configuration and discriminator;
+// Subtree: 8-byte hash + 2-byte height; TreeHead: 8-byte signature + 6-byte key.
+std::size_t payloadBytes(const Hormone& hormone) {
+  return std::visit(Overloaded{[](const PingHormone&) -> std::size_t { return 3; },
+                               [](const LegHormone&) -> std::size_t { return 0; },
+                               [](const HeadHormone&) -> std::size_t { return 2; },
+                               [](const SubtreeHormone&) -> std::size_t { return 10; },
+                               [](const TreeHeadHormone&) -> std::size_t { return 14; }},
                     hormone.payload);
 }
 

@@ -1,44 +1,67 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hormodular/hormones/keyed_gait.hpp"
 
+#include <map>
+
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/protocol.hpp"
 
 namespace hormodular {
 
-KeyedGait keyGenotype(const RobotPtr& robot, const Genotype& genotype) {
+KeyedGait keyGenotype(const RobotPtr& robot, const Genotype& genotype, Protocol protocol) {
   if (static_cast<int>(genotype.modules.size()) != robot->moduleCount())
     throw Error("the genotype has " + std::to_string(genotype.modules.size()) + " modules, the robot " +
                 std::to_string(robot->moduleCount()));
-  const ProtocolOutcome outcome = runProtocolDry(robot);
-  if (!outcome.configurationId)
-    throw Error({robot->sourceFile(), 0}, "the hormone protocol does not recognise this robot (the head heard " +
-                                              std::to_string(outcome.unrecognisedLegCount.value_or(0)) +
-                                              " limbs), so its gait cannot be keyed");
+  const ProtocolOutcome outcome = runProtocolDry(robot, ModuleProgramSetup{protocol, nullptr});
+  const auto keys = protocolKeys(outcome, *robot);
   KeyedGait gait;
-  gait.configurationId = *outcome.configurationId;
+  gait.protocol = protocol;
+  gait.configuration = *outcome.configuration;
+  gait.robotName = robot->name();
   gait.frequency = genotype.frequency;
-  for (size_t i = 0; i < outcome.modules.size(); ++i) {
-    const auto& key = outcome.modules[i].key;
-    if (!key) throw Error("module " + std::to_string(i) + " gets no gait-table key from the protocol");
+  for (size_t i = 0; i < keys.size(); ++i) {
     const OscillatorParams& params = genotype.modules[i];
-    if (const auto existing = gait.table.find(*key); existing && *existing != params)
-      throw Error("modules share the key " + std::to_string(*key) + " but have different parameters (module " +
+    if (const auto existing = gait.table.find(keys[i]); existing && *existing != params)
+      throw Error("modules share the key " + std::to_string(keys[i]) + " but have different parameters (module " +
                   std::to_string(i) + ")");
-    gait.table.set(*key, params);
+    gait.table.set(keys[i], params);
   }
   return gait;
 }
 
 void writeKeyedGait(const KeyedGait& gait, const std::filesystem::path& folder) {
+  const bool exists = std::filesystem::is_directory(folder);
+  if (gait.protocol == Protocol::Tree) {
+    if (exists && gaitFolderProtocol(folder) == Protocol::Thesis) {
+      for (const auto& entry : std::filesystem::directory_iterator(folder))
+        if (configurationOfTableFile(entry.path().filename().string()))
+          throw Error({folder.string(), 0}, "holds thesis-protocol gait tables (" + entry.path().filename().string() +
+                                                "): write tree-protocol gaits into another folder");
+    }
+    writeTreeGait(folder, gait.configuration, gait.robotName, gait.table, gait.frequency);
+    return;
+  }
+  if (exists && gaitFolderProtocol(folder) == Protocol::Tree)
+    throw Error({folder.string(), 0}, "is a tree-protocol gait folder (index.txt): write thesis gaits into another folder");
   std::filesystem::create_directories(folder);
   FrequencyTable frequencies;
   const auto frequencyFile = frequencyTablePath(folder);
   if (std::filesystem::exists(frequencyFile)) frequencies = readFrequencyTable(frequencyFile);
-  frequencies.set(gait.configurationId, gait.frequency);
-  writeGaitTable(gait.table, gaitTablePath(folder, gait.configurationId));
+  frequencies.set(gait.configuration, gait.frequency);
+  writeGaitTable(gait.table, gaitTablePath(folder, static_cast<int>(gait.configuration)));
   writeFrequencyTable(frequencies, frequencyFile);
+}
+
+KeySets keySets(const std::vector<GaitTable::Key>& keyOfModule) {
+  KeySets sets;
+  std::map<GaitTable::Key, int> setOfKey;
+  for (const auto key : keyOfModule) {
+    const auto [it, inserted] = setOfKey.emplace(key, sets.count());
+    if (inserted) sets.keys.push_back(key);
+    sets.setOfModule.push_back(it->second);
+  }
+  return sets;
 }
 
 }  // namespace hormodular

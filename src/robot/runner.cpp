@@ -7,12 +7,12 @@
 
 namespace hormodular {
 
-OpenLoopController::OpenLoopController(const Genotype& genotype) {
-  for (const auto& p : genotype.modules) oscillators_.emplace_back(p, genotype.frequency);
+OpenLoopController::OpenLoopController(const Genotype& genotype, const GaitModelPtr& model) {
+  for (const auto& p : genotype.modules) oscillators_.push_back(model->make(p, genotype.frequency));
 }
 
-void OpenLoopController::jointTargets(double t, std::span<double> degrees) {
-  for (size_t i = 0; i < oscillators_.size(); ++i) degrees[i] = oscillators_[i].angleAt(t);
+void OpenLoopController::jointTargets(const ControlTick& tick, const RobotSensors&, std::span<double> degrees) {
+  for (size_t i = 0; i < oscillators_.size(); ++i) degrees[i] = oscillators_[i]->angleAt(tick.time);
 }
 
 namespace {
@@ -36,6 +36,8 @@ ControlLoop::ControlLoop(RobotBackend& robot, RobotController& controller, const
   stepsPerSample_ =
       options.samplePeriod > 0 ? wholeMultiple(options.samplePeriod, options.controlPeriod, "the sample period") : 0;
   targets_.assign(static_cast<size_t>(robot.jointCount()), 0.0);
+  jointAngles_.assign(static_cast<size_t>(robot.jointCount()), 0.0);
+  imu_ = readImu(robot.modulePoses(), {}, options.imu);  // the real robot has none: controllers use the file's
   start_ = robot.time();
   if (stepsPerSample_ && options_.sample) options_.sample(0.0, robot_);
 }
@@ -45,8 +47,11 @@ void ControlLoop::step() {
   const double t = static_cast<double>(k) * options_.controlPeriod;  // integer ticks: no drift
   const bool communicationStep = k % stepsPerComm_ == 0;
   const long commIndex = k / stepsPerComm_;
-  if (communicationStep) controller_.communicate(commIndex);
-  controller_.jointTargets(t, targets_);
+  robot_.readJointAngles(jointAngles_);
+  const RobotSensors sensors{jointAngles_, imu_};
+  const ControlTick tick{k, t, options_.controlPeriod};
+  if (communicationStep) controller_.communicate(commIndex, tick, sensors);
+  controller_.jointTargets(tick, sensors, targets_);
   robot_.setJointTargets(targets_);
   if (communicationStep) {
     controller_.deliver(commIndex);

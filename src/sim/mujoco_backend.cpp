@@ -153,6 +153,11 @@ std::vector<double> MujocoSimulation::jointAngles() const {
   return angles;
 }
 
+void MujocoSimulation::readJointAngles(std::span<double> degrees) const {
+  size_t i = 0;
+  for (const auto& j : model_->joints()) degrees[i++] = data_->qpos[j.qpos] / kDegToRad;
+}
+
 std::vector<double> MujocoSimulation::jointSpeeds() const {
   std::vector<double> speeds;
   for (const auto& j : model_->joints()) speeds.push_back(data_->qvel[j.dof]);

@@ -229,13 +229,13 @@ TEST(CliHormones, TableAndTrace) {
 }
 
 TEST(CliHormones, UnrecognisedConfigurationIsReportedNotACrash) {
-  const auto r = run("simulate " + kRobots + "kusanagi-2.xml --time 1");
+  const auto r = run("simulate " + kRobots + "kusanagi-2.xml --time 1 --protocol thesis");
   EXPECT_EQ(r.exitCode, 0) << r.out;
   EXPECT_NE(r.out.find("configuration not recognised: no module heard Leg hormones on all of its connectors"),
             std::string::npos)
       << r.out;
   EXPECT_EQ(r.out.find("head      "), std::string::npos) << r.out;  // no head in the role column: both are legs
-  const auto j = nlohmann::json::parse(run("simulate " + kRobots + "kusanagi-2.xml --time 1 --json").out);
+  const auto j = nlohmann::json::parse(run("simulate " + kRobots + "kusanagi-2.xml --time 1 --json --protocol thesis").out);
   EXPECT_EQ(j["configuration_recognised"], false);
   EXPECT_TRUE(j["head_module"].is_null());
   EXPECT_EQ(j["modules"][0]["role"], "leg");
@@ -264,7 +264,7 @@ TEST(CliHormones, GaitFolderProblemsAreClearErrors) {
 TEST(CliGenotypeToTable, WritesTablesTheControllerRuns) {
   const std::string dir = "/tmp/hormodular-cli-" + std::to_string(::getpid()) + "-keyed";
   auto r = run("genotype-to-table " + kSourceDir + "/gaits/thesis/multidof-9-quad.genotype " + kRobots +
-               "multidof-9-quad.xml -o " + dir);
+               "multidof-9-quad.xml -o " + dir + " --protocol thesis");
   ASSERT_EQ(r.exitCode, 0) << r.out;
   r = run("simulate " + kRobots + "multidof-9-quad.xml --time 1 --gaits " + dir + " --json");
   ASSERT_EQ(r.exitCode, 0) << r.out;
@@ -384,7 +384,7 @@ TEST(CliGenotypeToTable, NormalisedGenotypes) {
   const std::string dir = "/tmp/hormodular-cli-norm-" + std::to_string(::getpid());
   const auto genotype = tempFile("norm.txt", "-1 0 1\n1 -1 0\n0.5 0.5 -0.5\n1 1 1\n1 0 0\n1 0 0\n1 0 0\n1\n");
   const auto r = run("genotype-to-table " + genotype + " " + kRobots + "multidof-7-tripod.xml -o " + dir +
-                     " --normalized --bounds A=0:80,O=-45:45");
+                     " --normalized --bounds A=0:80,O=-45:45 --protocol thesis");
   ASSERT_EQ(r.exitCode, 0) << r.out;
   const std::string table = readAll(dir + "/T1.txt");
   EXPECT_NE(table.find(" 31466 0 0 360\n"), std::string::npos) << table;   // module 0: A=-1→0, O=0→0, PHI=1→360

@@ -199,7 +199,7 @@ TEST(SeedFiles, NormalisedVectorsAsTheThesisPrintedThem) {
   write(dir.path() / "v.txt", kThesisTripodVector);
   write(dir.path() / "short.txt", "0.1, 0.2, 0.3\n");
   const std::string robot = quoted((kRobots / "multidof-7-tripod.xml").string());
-  const auto r = runCli("genotype-to-table --normalized --bounds A=0:80,O=-45:45,PHI=0:360,F=0:1.5 " +
+  const auto r = runCli("genotype-to-table --protocol thesis --normalized --bounds A=0:80,O=-45:45,PHI=0:360,F=0:1.5 " +
                         quoted((dir.path() / "v.txt").string()) + " " + robot + " -o " +
                         quoted((dir.path() / "out").string()));
   ASSERT_EQ(r.exitCode, 0) << r.out;

@@ -69,6 +69,7 @@ EvolutionConfig small() {
   c.generations = 3;
   c.evaluationTime = 2;
   c.seed = 5;
+  c.protocol = Protocol::Thesis;
   return c;
 }
 

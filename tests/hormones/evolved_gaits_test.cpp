@@ -25,13 +25,13 @@ TEST_P(EvolvedGait, WalksAtTheStatedSpeedWithTheHormoneController) {
   const auto robot = loadRobotFile(kSource / "robots" / (robotName + ".xml")).robot;
   ASSERT_EQ(robot->gaitTableFolder()->filename(), "evolved");  // the robot files use them by default
   const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/evolved", {}, nullptr));
-  checkGaitLibraryCovers(runProtocolDry(robot), *gaits, "gaits/evolved");
+  checkGaitLibraryCovers(runProtocolDry(robot, {Protocol::Thesis, nullptr}), *gaits, "gaits/evolved");
   const auto model = MujocoModel::build(robot, {});
   RunOptions options;
   options.duration = stated.at("time_s").get<double>();
 
   MujocoSimulation hormoneSim(model);
-  HormoneController hormones(robot, gaits);
+  HormoneController hormones(robot, {Protocol::Thesis, gaits});
   const double hormoneSpeed = 100 * *runController(hormoneSim, hormones, options).speed;
   EXPECT_NEAR(hormoneSpeed, stated.at("hormones_cm_s").get<double>(), 0.05 * stated.at("hormones_cm_s").get<double>());
 

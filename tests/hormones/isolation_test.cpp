@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The module controller must see only its ports, its orientation and its clock. This file includes
-// nothing but the controller's header and then declares templates with the names of everything the
-// controller must not see: if the header ever pulls in the robot description, the simulation or
+// A module program must see only its ports, its sensors and its clock. This file includes nothing
+// but the program interface's header and then declares templates with the names of everything a
+// program must not see: if the header ever pulls in the robot description, the simulation or
 // another module's state, those declarations clash and this test stops compiling.
-#include "hormodular/hormones/module_controller.hpp"
+#include "hormodular/hormones/module_program.hpp"
 
 namespace hormodular {
 template <class>
@@ -25,27 +25,31 @@ struct RobotBackend;
 namespace hormodular {
 namespace {
 
-// The only way to make one: an orientation and the gait tables it carries.
-static_assert(std::is_constructible_v<ModuleController, Orientation, std::shared_ptr<const GaitLibrary>>);
-static_assert(!std::is_default_constructible_v<ModuleController>);
+// The only way to make one: the protocol and the gait tables it carries (what every module carries).
+static_assert(std::is_same_v<decltype(makeModuleProgram(std::declval<const ModuleProgramSetup&>())),
+                             std::unique_ptr<ModuleProgram>>);
+
+ModuleSensors facing(Orientation o) { return ModuleSensors{0, o, true}; }
+ModuleClock step(long k) { return ModuleClock{k, 0.1 * static_cast<double>(k), 0.002}; }
 
 // Everything it learns comes through its ports: hand it the pings a tripod centre would receive
 // and it works out that it is 31466.
 TEST(ModuleIsolation, LearnsItsLocalIdFromItsPortsAlone) {
-  ModuleController centre(Orientation{0, 0, 180}, nullptr);
+  const auto centre = makeModuleProgram({Protocol::Thesis, nullptr});
+  const ModuleSensors sensors = facing(Orientation{0, 0, 180});
   ModulePorts ports;
-  centre.communicate(ports, 0);
-  EXPECT_FALSE(centre.localId().has_value());
+  centre->communicate(ports, step(0), sensors);
+  EXPECT_FALSE(centre->status().localId.has_value());
   for (const auto& port : ports) ASSERT_EQ(port.output.size(), 1u);  // pings out of every connector
 
   for (auto& port : ports) port.output.clear();
   ports[code(Connector::Right)].input.push_back({Connector::Back, PingHormone{Orientation{-90, 0, 90}}});
   ports[code(Connector::Back)].input.push_back({Connector::Back, PingHormone{Orientation{0, 90, 0}}});
   ports[code(Connector::Left)].input.push_back({Connector::Back, PingHormone{Orientation{90, 0, -90}}});
-  centre.communicate(ports, 1);
-  ASSERT_TRUE(centre.localId().has_value());
-  EXPECT_EQ(centre.localId()->value(), 31466u);
-  EXPECT_EQ(centre.role(), ModuleRole::Shoulder);
+  centre->communicate(ports, step(1), sensors);
+  ASSERT_TRUE(centre->status().localId.has_value());
+  EXPECT_EQ(centre->status().localId->value(), 31466u);
+  EXPECT_EQ(centre->status().role, ModuleRole::Shoulder);
   for (const auto& port : ports) EXPECT_TRUE(port.input.empty());
 
   // Leg hormones on all three used connectors: it is the head of a tripod.
@@ -56,9 +60,9 @@ TEST(ModuleIsolation, LearnsItsLocalIdFromItsPortsAlone) {
                                                                                         : Orientation{90, 0, -90}}});
     ports[code(c)].input.push_back({Connector::Back, LegHormone{}});
   }
-  centre.communicate(ports, 2);
-  EXPECT_TRUE(centre.isHead());
-  EXPECT_EQ(centre.configurationId(), 1);
+  centre->communicate(ports, step(2), sensors);
+  EXPECT_TRUE(centre->status().isHead);
+  EXPECT_EQ(centre->status().configuration, 1u);
   const auto& out = ports[code(Connector::Left)].output;
   const bool sentHead = std::any_of(out.begin(), out.end(), [](const Hormone& h) {
     const auto* head = std::get_if<HeadHormone>(&h.payload);
@@ -68,23 +72,28 @@ TEST(ModuleIsolation, LearnsItsLocalIdFromItsPortsAlone) {
   EXPECT_TRUE(ports[code(Connector::Front)].output.size() == 1);  // only a ping: nothing is bolted there
 }
 
-TEST(ModuleIsolation, IdenticalSituationsGiveIdenticalModules) {
-  // Two controllers with the same orientation and the same inputs are indistinguishable: there is
-  // no module index or identity to tell them apart.
-  ModuleController a(Orientation{0, 0, 0}, nullptr), b(Orientation{0, 0, 0}, nullptr);
+class IdenticalSituations : public ::testing::TestWithParam<Protocol> {};
+
+TEST_P(IdenticalSituations, GiveIdenticalModules) {
+  // Two programs with the same sensors and the same inputs are indistinguishable: there is no
+  // module index or identity to tell them apart.
+  const auto a = makeModuleProgram({GetParam(), nullptr}), b = makeModuleProgram({GetParam(), nullptr});
   ModulePorts pa, pb;
-  for (long step = 0; step < 3; ++step) {
+  for (long k = 0; k < 3; ++k) {
     pa[code(Connector::Back)].input.push_back({Connector::Front, PingHormone{Orientation{0, 90, 0}}});
     pb[code(Connector::Back)].input.push_back({Connector::Front, PingHormone{Orientation{0, 90, 0}}});
-    a.communicate(pa, step);
-    b.communicate(pb, step);
+    a->communicate(pa, step(k), facing({}));
+    b->communicate(pb, step(k), facing({}));
     ASSERT_EQ(pa[code(Connector::Back)].output, pb[code(Connector::Back)].output);
     for (auto& p : pa) p.output.clear();
     for (auto& p : pb) p.output.clear();
   }
-  EXPECT_EQ(a.localId(), b.localId());
-  EXPECT_EQ(a.role(), ModuleRole::Leg);
+  EXPECT_EQ(a->status().localId, b->status().localId);
+  EXPECT_EQ(a->status().role, ModuleRole::Leg);
 }
+
+INSTANTIATE_TEST_SUITE_P(Protocols, IdenticalSituations, ::testing::Values(Protocol::Thesis, Protocol::Tree),
+                         [](const auto& info) { return protocolName(info.param); });
 
 }  // namespace
 }  // namespace hormodular

@@ -18,6 +18,8 @@ const std::filesystem::path kSource = HORMODULAR_SOURCE_DIR;
 
 RobotPtr robot(const std::string& file) { return loadRobotFile(kSource / "robots" / file).robot; }
 
+ModuleProgramSetup thesis(std::shared_ptr<const GaitLibrary> gaits) { return {Protocol::Thesis, std::move(gaits)}; }
+
 std::shared_ptr<const GaitLibrary> thesisGaits() {
   return std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/thesis", {}, nullptr));
 }
@@ -48,18 +50,18 @@ class EachRobot : public ::testing::TestWithParam<Expected> {};
 TEST_P(EachRobot, EveryModuleEndsWithTheRightKeyAndDiscoveryTakesTheThesisSteps) {
   const Expected& e = GetParam();
   const auto r = robot(e.file);
-  HormoneController controller(r, thesisGaits());
+  HormoneController controller(r, thesis(thesisGaits()));
   for (long k = 0; k < 12; ++k) {
-    controller.communicate(k);
+    controller.communicate(k, ControlTick{}, RobotSensors{});
     controller.deliver(k);
   }
-  ASSERT_EQ(controller.modules().size(), e.keys.size());
+  ASSERT_EQ(controller.moduleCount(), e.keys.size());
   for (size_t i = 0; i < e.keys.size(); ++i) {
-    const auto& m = controller.modules()[i];
-    EXPECT_EQ(m.key(), e.keys[i]) << "module " << i;
-    EXPECT_EQ(m.configurationId(), e.configuration) << "module " << i;
-    EXPECT_EQ(m.isHead(), static_cast<int>(i) == e.head) << "module " << i;
-    EXPECT_EQ(m.localId()->value(), r->module(static_cast<int>(i)).localId.value());
+    const ModuleStatus m = controller.status(i);
+    EXPECT_EQ(m.key, e.keys[i]) << "module " << i;
+    EXPECT_EQ(m.configuration, e.configuration) << "module " << i;
+    EXPECT_EQ(m.isHead, static_cast<int>(i) == e.head) << "module " << i;
+    EXPECT_EQ(m.localId->value(), r->module(static_cast<int>(i)).localId.value());
   }
   EXPECT_EQ(controller.localIdsKnownStep(), 1);
   EXPECT_EQ(controller.discoverySteps(), e.discoverySteps);
@@ -68,7 +70,7 @@ TEST_P(EachRobot, EveryModuleEndsWithTheRightKeyAndDiscoveryTakesTheThesisSteps)
 
 TEST_P(EachRobot, HormonesTravelOnlyBetweenBoltedConnectors) {
   const auto r = robot(GetParam().file);
-  HormoneController controller(r, nullptr);
+  HormoneController controller(r, thesis(nullptr));
   std::set<std::string> types;
   long delivered = 0;
   controller.onDelivery([&](const DeliveredHormone& d) {
@@ -81,7 +83,7 @@ TEST_P(EachRobot, HormonesTravelOnlyBetweenBoltedConnectors) {
     ++delivered;
   });
   for (long k = 0; k < 8; ++k) {
-    controller.communicate(k);
+    controller.communicate(k, ControlTick{}, RobotSensors{});
     controller.deliver(k);
   }
   EXPECT_EQ(types, (std::set<std::string>{"ping", "leg", "head"}));
@@ -92,8 +94,8 @@ INSTANTIATE_TEST_SUITE_P(Thesis, EachRobot, ::testing::ValuesIn(kRobots),
                          [](const auto& info) { return hormodular::testing::testName(info.param.file); });
 
 TEST(Protocol, DryRunGivesTheSameKeysAsTheController) {
-  const auto outcome = runProtocolDry(robot("multidof-11-2.xml"));
-  EXPECT_EQ(outcome.configurationId, protocol::kMultiDof11);
+  const auto outcome = runProtocolDry(robot("multidof-11-2.xml"), thesis(nullptr));
+  EXPECT_EQ(outcome.configuration, protocol::kMultiDof11);
   EXPECT_EQ(outcome.headModule, 1);
   EXPECT_EQ(outcome.modules[9].key, kLegBase + 0);
   EXPECT_EQ(outcome.modules[7].key, 83523u);  // leg 7 hangs on the right of the shoulder 31466
@@ -104,26 +106,26 @@ TEST(Protocol, DryRunGivesTheSameKeysAsTheController) {
 
 TEST(Protocol, ModulesHoldStillUntilTheyHaveParameters) {
   const auto r = robot("multidof-7-tripod.xml");
-  HormoneController controller(r, thesisGaits());
+  HormoneController controller(r, thesis(thesisGaits()));
   std::vector<double> targets(7);
   for (long k = 0; k < 5; ++k) {  // legs get their parameters in step 5
-    controller.communicate(k);
-    controller.jointTargets(0.05 + 0.1 * static_cast<double>(k), targets);
+    controller.communicate(k, ControlTick{}, RobotSensors{});
+    controller.jointTargets(ControlTick{0, 0.05 + 0.1 * static_cast<double>(k), 0.002}, RobotSensors{}, targets);
     for (int leg : {4, 5, 6}) EXPECT_EQ(targets[static_cast<size_t>(leg)], 0.0) << "step " << k;
     controller.deliver(k);
   }
-  controller.communicate(5);
-  controller.jointTargets(0.55, targets);
+  controller.communicate(5, ControlTick{}, RobotSensors{});
+  controller.jointTargets(ControlTick{0, 0.55, 0.002}, RobotSensors{}, targets);
   EXPECT_NE(targets[4], 0.0);
 }
 
 TEST(Protocol, UnrecognisedRobotHoldsStill) {
   const auto r = robot("kusanagi-2.xml");
-  const auto outcome = runProtocolDry(r);
-  EXPECT_FALSE(outcome.configurationId.has_value());
+  const auto outcome = runProtocolDry(r, thesis(nullptr));
+  EXPECT_FALSE(outcome.configuration.has_value());
   EXPECT_FALSE(outcome.headModule.has_value());  // both modules are legs, as in the seed: no head
   for (const auto& m : outcome.modules) EXPECT_EQ(m.role, ModuleRole::Leg);
-  HormoneController controller(r, thesisGaits());
+  HormoneController controller(r, thesis(thesisGaits()));
   MujocoSimulation sim(MujocoModel::build(r, {}));
   RunOptions options;
   options.duration = 2.0;
@@ -137,7 +139,7 @@ TEST(Protocol, DiscoveryTimeScalesWithTheCommunicationPeriod) {
   const auto r = robot("multidof-11-2.xml");
   std::vector<double> completeSeconds;
   for (double tComm : {0.05, 0.1, 0.2}) {
-    HormoneController controller(r, thesisGaits());
+    HormoneController controller(r, thesis(thesisGaits()));
     MujocoSimulation sim(MujocoModel::build(r, {}));
     RunOptions options;
     options.duration = 2.0;
@@ -158,14 +160,14 @@ TEST(Protocol, MissingKeyIsNamedBeforeRunning) {
     if (key != kLegBase + 3) withoutLeg.set(key, params);
   gaits.tables[1] = withoutLeg;
   try {
-    checkGaitLibraryCovers(runProtocolDry(robot("multidof-7-tripod.xml")), gaits, "gaits/x");
+    checkGaitLibraryCovers(runProtocolDry(robot("multidof-7-tripod.xml"), thesis(nullptr)), gaits, "gaits/x");
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("module 6 (leg) will look up key 83524, which T1.txt lacks"), std::string::npos)
         << e.what();
   }
   gaits.tables.erase(1);
-  EXPECT_THROW(checkGaitLibraryCovers(runProtocolDry(robot("multidof-7-tripod.xml")), gaits, "g"), Error);
+  EXPECT_THROW(checkGaitLibraryCovers(runProtocolDry(robot("multidof-7-tripod.xml"), thesis(nullptr)), gaits, "g"), Error);
 }
 
 TEST(KeyedGait, GenotypeRowsGoToTheProtocolsKeys) {
@@ -173,19 +175,19 @@ TEST(KeyedGait, GenotypeRowsGoToTheProtocolsKeys) {
   Genotype g;
   for (int i = 0; i < 7; ++i) g.modules.push_back({static_cast<double>(i), 0, 0});
   g.frequency = 0.8;
-  const KeyedGait keyed = keyGenotype(r, g);
-  EXPECT_EQ(keyed.configurationId, 1);
+  const KeyedGait keyed = keyGenotype(r, g, Protocol::Thesis);
+  EXPECT_EQ(keyed.configuration, 1);
   EXPECT_EQ(keyed.frequency, 0.8);
   EXPECT_EQ(keyed.table.find(kLegBase + 2)->amplitude, 4.0);  // module 4 hangs from the head's back
   EXPECT_EQ(keyed.table.find(31466)->amplitude, 0.0);
-  EXPECT_THROW(keyGenotype(robot("kusanagi-2.xml"), Genotype{{{1, 0, 0}, {1, 0, 0}}, 1.0}), Error);
+  EXPECT_THROW(keyGenotype(robot("kusanagi-2.xml"), Genotype{{{1, 0, 0}, {1, 0, 0}}, 1.0}, Protocol::Thesis), Error);
 }
 
 TEST(KeyedGait, MultiDof11LegsAreKeyedAsTheSeedsVectorToTable) {
   Genotype g;
   for (int i = 0; i < 11; ++i) g.modules.push_back({static_cast<double>(i), 0, 0});
   g.frequency = 0.8;
-  const KeyedGait keyed = keyGenotype(robot("multidof-11-2.xml"), g);
+  const KeyedGait keyed = keyGenotype(robot("multidof-11-2.xml"), g, Protocol::Thesis);
   EXPECT_EQ(keyed.table.find(83523)->amplitude, 7.0);
   EXPECT_EQ(keyed.table.find(83524)->amplitude, 8.0);
   EXPECT_EQ(keyed.table.find(83521)->amplitude, 9.0);
@@ -205,7 +207,7 @@ TEST(GaitLibrary, ReadsTheSeedsFolderAsItIs) {
   EXPECT_EQ(gaits.frequencies.find(2), 1.30367);
   EXPECT_EQ(gaits.tableSources.at(1).filename(), "multidof-7-tripod-gaittable.txt");
   for (const char* file : {"multidof-7-tripod.xml", "multidof-9-quad.xml", "multidof-11-2.xml"})
-    EXPECT_NO_THROW(checkGaitLibraryCovers(runProtocolDry(robot(file)), gaits, "seed")) << file;
+    EXPECT_NO_THROW(checkGaitLibraryCovers(runProtocolDry(robot(file), thesis(nullptr)), gaits, "seed")) << file;
 }
 
 TEST(GaitLibrary, TableFileNames) {

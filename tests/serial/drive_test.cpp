@@ -42,7 +42,7 @@ TEST_P(Drive, LastPulseWidthsMatchTheLastCommandedAngles) {
   EmulatedBoards emulated(firmware(boards));
   const auto robot = loadRobotFile(kSource / "robots" / robotFile).robot;
   const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/evolved", {}, nullptr));
-  HormoneController controller(robot, gaits);
+  HormoneController controller(robot, {Protocol::Thesis, gaits});
   RunOptions options;
   options.duration = 2.0;
   options.controlPeriod = chooseUpdatePeriod(0.002, robot->moduleCount(), options.communicationPeriod, nullptr);
@@ -74,7 +74,7 @@ TEST(Drive, PulledCableEndsTheRunWithinOneSecond) {
   EmulatedBoards emulated(firmware(1));
   const auto robot = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
   const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/evolved", {}, nullptr));
-  HormoneController controller(robot, gaits);
+  HormoneController controller(robot, {Protocol::Thesis, gaits});
   SerialBackend board(emulated.ptyPath(), robot->moduleCount());
   std::thread puller([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(500));

@@ -22,6 +22,7 @@ struct EvolutionConfig {
   unsigned seed = 1;
   GenotypeBounds bounds;
   SimulationSettings settings;
+  Protocol protocol = Protocol::Tree;  // one parameter set per key this protocol gives
 };
 
 struct GenerationRecord {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "hormodular/gait/genotype.hpp"
+#include "hormodular/hormones/gait_library.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
 
 namespace hormodular {
@@ -32,8 +33,8 @@ struct GenotypeBounds {
   }
 };
 
-// Decision vector layout: A0 O0 Φ0 A1 O1 Φ1 … f.
-std::size_t genotypeDimension(int modules);
+// Decision vector layout: A0 O0 Φ0 A1 O1 Φ1 … f, one A O Φ per parameter set.
+std::size_t genotypeDimension(int parameterSets);
 // Candidates with |O| + A > 90 are repaired, never rejected: the amplitude is cut to 90 − |O|.
 Genotype decodeGenotype(const pagmo::vector_double& x);
 pagmo::vector_double encodeGenotype(const Genotype& genotype);
@@ -43,8 +44,10 @@ Genotype denormalizeGenotype(const Genotype& normalized, const GenotypeBounds& b
 class GaitProblem {
  public:
   GaitProblem() = default;  // pagmo needs it; an unconfigured problem throws when used
+  // One parameter set per key `protocol` gives the robot's modules (throws Error when it gives
+  // none), so the best individual is exactly what the hormone controller will run.
   GaitProblem(std::string robotXml, std::string robotFile, SimulationSettings settings, GenotypeBounds bounds,
-              double evaluationTime);
+              double evaluationTime, Protocol protocol);
 
   pagmo::vector_double fitness(const pagmo::vector_double& x) const;
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const;
@@ -53,6 +56,10 @@ class GaitProblem {
 
   // Speed in m/s of the open-loop gait x over the evaluation time.
   double speed(const pagmo::vector_double& x) const;
+  // The parameters of x by module index (each module runs its key's set).
+  Genotype moduleGenotype(const pagmo::vector_double& x) const;
+  Protocol protocol() const { return protocol_; }
+  int parameterSets() const { return parameterSets_; }
   const RobotPtr& robot() const { return robot_; }
   const std::string& robotXml() const { return robotXml_; }
   const SimulationSettings& settings() const { return settings_; }
@@ -63,11 +70,16 @@ class GaitProblem {
   void save(Archive& ar, unsigned) const {
     ar << robotXml_ << robotFile_ << evaluationTime_ << bounds_;
     saveSettings(ar);
+    ar << static_cast<int>(protocol_);
   }
+  // Version 0 (round 1 checkpoints) had no protocol: one set per module, the thesis protocol.
   template <class Archive>
-  void load(Archive& ar, unsigned) {
+  void load(Archive& ar, unsigned version) {
     ar >> robotXml_ >> robotFile_ >> evaluationTime_ >> bounds_;
     loadSettings(ar);
+    int protocol = static_cast<int>(Protocol::Thesis);
+    if (version >= 1) ar >> protocol;
+    protocol_ = static_cast<Protocol>(protocol);
     build();
   }
   BOOST_SERIALIZATION_SPLIT_MEMBER()
@@ -92,6 +104,9 @@ class GaitProblem {
   SimulationSettings settings_;
   GenotypeBounds bounds_;
   double evaluationTime_ = 30;
+  Protocol protocol_ = Protocol::Thesis;
+  std::vector<int> setOfModule_;  // by module index
+  int parameterSets_ = 0;
   RobotPtr robot_;
   MujocoModelPtr model_;  // immutable, shared by copies and threads
 };
@@ -99,3 +114,4 @@ class GaitProblem {
 }  // namespace hormodular
 
 PAGMO_S11N_PROBLEM_EXPORT_KEY(hormodular::GaitProblem)
+BOOST_CLASS_VERSION(hormodular::GaitProblem, 1)

@@ -16,7 +16,8 @@ namespace hormodular {
 
 class GaitTable {
  public:
-  using Key = std::uint32_t;
+  // Thesis protocol: a local ID or a leg key (< 83525); tree protocol: a place key (< 2^48).
+  using Key = std::uint64_t;
 
   void set(Key key, OscillatorParams params);
   std::optional<OscillatorParams> find(Key key) const;
@@ -30,18 +31,24 @@ class GaitTable {
 
 class FrequencyTable {
  public:
-  void set(int configurationId, double frequencyHz);
-  std::optional<double> find(int configurationId) const;
-  const std::map<int, double>& rows() const { return rows_; }
+  using Configuration = std::uint64_t;  // thesis: configuration ID; tree: signature
+  void set(Configuration configuration, double frequencyHz);
+  std::optional<double> find(Configuration configuration) const;
+  const std::map<Configuration, double>& rows() const { return rows_; }
   bool operator==(const FrequencyTable&) const = default;
 
  private:
-  std::map<int, double> rows_;
+  std::map<Configuration, double> rows_;
 };
 
+// Which keys a table may hold: the thesis protocol's (local IDs and leg keys) or the tree's.
+enum class KeySpace { Thesis, Tree };
+inline constexpr GaitTable::Key kMaxTreeKey = (GaitTable::Key{1} << 48) - 1;
+
 // Parsing throws Error("<file>:<line>: ...") for a bad table; warnings (|O| + A > 90) go to notes.
-GaitTable parseGaitTable(const std::string& text, const std::string& fileName, Diagnostics* notes);
-GaitTable readGaitTable(const std::filesystem::path& file, Diagnostics* notes);
+GaitTable parseGaitTable(const std::string& text, const std::string& fileName, Diagnostics* notes,
+                         KeySpace keys = KeySpace::Thesis);
+GaitTable readGaitTable(const std::filesystem::path& file, Diagnostics* notes, KeySpace keys = KeySpace::Thesis);
 FrequencyTable parseFrequencyTable(const std::string& text, const std::string& fileName);
 FrequencyTable readFrequencyTable(const std::filesystem::path& file);
 

@@ -1,7 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The gait tables every module carries: one table per configuration ID plus the frequencies.
+// The gait tables every module carries: one table per configuration plus the frequencies, read
+// from a gait folder. A folder is keyed for one protocol:
+//   thesis: T<configurationID>.txt (or the seed's multidof-7-tripod-gaittable.txt, …) and a
+//           frequency table (SPEC §4);
+//   tree:   index.txt (signature, frequency, table file, robot name per line) and the tables it names.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -12,29 +17,50 @@
 
 namespace hormodular {
 
+enum class Protocol { Thesis, Tree };
+std::string protocolName(Protocol protocol);  // "thesis", "tree"
+std::optional<Protocol> parseProtocol(const std::string& name);
+
 struct GaitLibrary {
-  std::map<int, GaitTable> tables;  // configuration ID -> table
+  using Configuration = FrequencyTable::Configuration;  // thesis: configuration ID; tree: signature
+
+  Protocol protocol = Protocol::Thesis;  // whose keys the tables hold
+  std::map<Configuration, GaitTable> tables;
   FrequencyTable frequencies;
-  std::map<int, std::filesystem::path> tableSources;  // configuration ID -> the file its table came from
-  std::filesystem::path frequencySource;             // the file the frequencies were read from
+  std::map<Configuration, std::filesystem::path> tableSources;  // the file each table came from
+  std::map<Configuration, std::string> robotNames;              // tree: the index's robot names
+  std::filesystem::path frequencySource;                        // thesis: the frequency table read
 
   // The parameters and frequency for a key of a configuration, if both are there.
   struct Entry {
     OscillatorParams params;
     double frequency = 0;
   };
-  std::optional<Entry> find(int configurationId, GaitTable::Key key) const;
+  std::optional<Entry> find(Configuration configuration, GaitTable::Key key) const;
 };
 
-// Which configuration a gait table file in a gait folder belongs to: T<configurationID>.txt, or
-// the seed's names for the thesis robots (multidof-7-tripod-gaittable.txt, …; SPEC §4).
+// Which configuration a thesis gait table file belongs to: T<configurationID>.txt, or the seed's
+// names for the thesis robots (multidof-7-tripod-gaittable.txt, …; SPEC §4).
 std::optional<int> configurationOfTableFile(const std::string& fileName);
 std::string seedTableFileName(int configurationId);  // "multidof-7-tripod-gaittable.txt"
 
-// Reads every gait table in `folder` and the frequency table: the first of `frequencyTables` that
-// exists (folder/frequencies.txt when the list is empty). Throws Error when the folder has no
+inline constexpr const char* kTreeIndexFile = "index.txt";
+// The protocol a gait folder is keyed for (index.txt: tree; else thesis), without reading it.
+Protocol gaitFolderProtocol(const std::filesystem::path& folder);
+
+// Reads a gait folder. For a thesis folder the frequency table is the first of `frequencyTables`
+// that exists (folder/frequencies.txt when the list is empty). Throws Error when the folder has no
 // table, two files hold the same configuration, or no frequency table is found.
 GaitLibrary readGaitLibrary(const std::filesystem::path& folder, const std::vector<std::filesystem::path>& frequencyTables,
                             Diagnostics* notes);
+
+// Adds (or replaces) one configuration in a tree gait folder: its table and its index line. The
+// folder is created if needed; other configurations stay.
+void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature, const std::string& robotName,
+                   const GaitTable& table, double frequencyHz);
+
+// 16 hex digits, as signatures are printed everywhere.
+std::string signatureText(std::uint64_t signature);
+std::optional<std::uint64_t> parseSignature(const std::string& text);
 
 }  // namespace hormodular

@@ -1,26 +1,39 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Turns a genotype (parameters by module index) into a gait table keyed the way the hormone
-// protocol will look it up — the seed's vectorToTable.m, without Octave.
+// Turns a genotype (parameters by module index) into a gait table keyed the way a hormone
+// protocol will look it up — the seed's vectorToTable.m, without Octave — and back.
 #pragma once
 
 #include "hormodular/gait/genotype.hpp"
 #include "hormodular/gait/tables.hpp"
+#include "hormodular/hormones/gait_library.hpp"
 #include "hormodular/topology/robot_description.hpp"
 
 namespace hormodular {
 
 struct KeyedGait {
-  int configurationId = 0;
+  Protocol protocol = Protocol::Thesis;
+  std::uint64_t configuration = 0;  // thesis: configuration ID; tree: signature
+  std::string robotName;
   GaitTable table;
   double frequency = 0;
 };
 
 // Throws Error when the protocol does not recognise the robot, or when two modules that share a
 // key were given different parameters.
-KeyedGait keyGenotype(const RobotPtr& robot, const Genotype& genotype);
+KeyedGait keyGenotype(const RobotPtr& robot, const Genotype& genotype, Protocol protocol);
 
-// Writes T<id>.txt and frequencies.txt into `folder` (created if needed). An existing
-// frequencies.txt keeps its rows for other configurations.
+// Thesis: writes T<id>.txt and frequencies.txt into `folder` (an existing frequencies.txt keeps
+// its rows for other configurations). Tree: the table and its index.txt line. The folder is
+// created if needed; a folder keyed for the other protocol is refused.
 void writeKeyedGait(const KeyedGait& gait, const std::filesystem::path& folder);
+
+// Which parameter set each module runs when every key gets one set: sets numbered in order of
+// their key's first module, so unique keys give the identity.
+struct KeySets {
+  std::vector<GaitTable::Key> keys;  // by set
+  std::vector<int> setOfModule;      // by module index
+  int count() const { return static_cast<int>(keys.size()); }
+};
+KeySets keySets(const std::vector<GaitTable::Key>& keyOfModule);
 
 }  // namespace hormodular

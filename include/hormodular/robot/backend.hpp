@@ -3,6 +3,7 @@
 // real board. Controllers and runners only talk to this.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <span>
@@ -29,6 +30,11 @@ class RobotBackend {
   virtual double time() const = 0;
   // Joint angles in degrees: measured in simulation, last commanded on the real robot.
   virtual std::vector<double> jointAngles() const = 0;
+  // The same into `degrees` (one per joint), without allocating where the backend can.
+  virtual void readJointAngles(std::span<double> degrees) const {
+    const auto angles = jointAngles();
+    std::copy(angles.begin(), angles.end(), degrees.begin());
+  }
   // Module poses; empty when the backend cannot know them.
   virtual std::vector<ModulePose> modulePoses() const = 0;
   // Horizontal straight-line distance of the robot's centre from where it started, in metres;

@@ -3,12 +3,15 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <span>
 #include <vector>
 
+#include "hormodular/gait/gait_model.hpp"
 #include "hormodular/gait/genotype.hpp"
 #include "hormodular/robot/backend.hpp"
+#include "hormodular/robot/sensors.hpp"
 
 namespace hormodular {
 
@@ -17,21 +20,25 @@ class RobotController {
  public:
   virtual ~RobotController() = default;
   // Every communication period (step = 0, 1, 2, …): process hormones and set parameters.
-  virtual void communicate(long step) { (void)step; }
-  // Every control period: the joint targets (degrees, by module index) at time t.
-  virtual void jointTargets(double t, std::span<double> degrees) = 0;
+  virtual void communicate(long step, const ControlTick& tick, const RobotSensors& sensors) {
+    (void)step;
+    (void)tick;
+    (void)sensors;
+  }
+  // Every control period: the joint targets (degrees, by module index).
+  virtual void jointTargets(const ControlTick& tick, const RobotSensors& sensors, std::span<double> degrees) = 0;
   // After the joints are updated in a communication step: deliver the hormones.
   virtual void deliver(long step) { (void)step; }
 };
 
-// One sinusoidal oscillator per module with parameters given by module index.
+// One oscillator per module with parameters given by module index.
 class OpenLoopController final : public RobotController {
  public:
-  explicit OpenLoopController(const Genotype& genotype);
-  void jointTargets(double t, std::span<double> degrees) override;
+  explicit OpenLoopController(const Genotype& genotype, const GaitModelPtr& model = defaultGaitModel());
+  void jointTargets(const ControlTick& tick, const RobotSensors& sensors, std::span<double> degrees) override;
 
  private:
-  std::vector<SinusoidalOscillator> oscillators_;
+  std::vector<std::unique_ptr<Oscillator>> oscillators_;
 };
 
 struct RunOptions {
@@ -39,6 +46,7 @@ struct RunOptions {
   double controlPeriod = 0.002;       // s, t_step: oscillators update and targets go to the backend
   double communicationPeriod = 0.1;   // s, t_comm; a whole multiple of controlPeriod
   double samplePeriod = 0;            // s, > 0: call `sample` this often (and at the start and end)
+  ImuSettings imu;                    // how the simulated IMUs read at the start
   std::function<void(double time, const RobotBackend&)> sample;
 };
 
@@ -68,6 +76,8 @@ class ControlLoop {
   long step_ = 0, communicationSteps_ = 0;
   double start_ = 0;
   std::vector<double> targets_;
+  std::vector<double> jointAngles_;
+  std::vector<ImuReading> imu_;
 };
 
 RunResult runController(RobotBackend& robot, RobotController& controller, const RunOptions& options);

@@ -65,6 +65,7 @@ class MujocoSimulation final : public RobotBackend {
   void advance(double seconds) override;
   double time() const override;
   std::vector<double> jointAngles() const override;
+  void readJointAngles(std::span<double> degrees) const override;
   std::vector<ModulePose> modulePoses() const override;
   std::optional<double> distanceTravelled() const override;
 

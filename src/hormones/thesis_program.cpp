@@ -1,25 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "hormodular/hormones/module_controller.hpp"
+#include "hormones/thesis_program.hpp"
 
 #include "hormodular/hormones/protocol.hpp"
 
 namespace hormodular {
 
-std::string roleName(ModuleRole role) {
-  switch (role) {
-    case ModuleRole::Unknown: return "unknown";
-    case ModuleRole::Head: return "head";
-    case ModuleRole::Shoulder: return "shoulder";
-    case ModuleRole::Limb: return "limb";
-    case ModuleRole::Leg: return "leg";
-  }
-  return "unknown";
-}
+ThesisProgram::ThesisProgram(const ModuleProgramSetup& setup) : setup_(setup) {}
 
-ModuleController::ModuleController(Orientation imu, std::shared_ptr<const GaitLibrary> gaits)
-    : imu_(imu), gaits_(std::move(gaits)) {}
-
-ModuleRole ModuleController::role() const {
+ModuleRole ThesisProgram::role() const {
   if (!localId_) return ModuleRole::Unknown;
   if (head_) return ModuleRole::Head;
   if (usedCount_ == 1) return ModuleRole::Leg;
@@ -27,18 +15,34 @@ ModuleRole ModuleController::role() const {
   return ModuleRole::Limb;
 }
 
-void ModuleController::communicate(ModulePorts& ports, long step) {
-  readPings(ports, step);
+ModuleStatus ThesisProgram::status() const {
+  ModuleStatus s;
+  s.localId = localId_;
+  s.role = role();
+  if (configuration_) s.configuration = static_cast<std::uint64_t>(*configuration_);
+  s.key = key_;
+  s.discoveredStep = discoveredStep_;
+  s.parameters = gait_.parameters();
+  s.isHead = head_;
+  s.orientationTrusted = imuTrusted_;
+  s.unrecognisedLegCount = unrecognisedLegs_;
+  return s;
+}
+
+void ThesisProgram::communicate(ModulePorts& ports, const ModuleClock& clock, const ModuleSensors& sensors) {
+  imu_ = sensors.orientation;
+  imuTrusted_ = sensors.orientationTrusted;
+  readPings(ports, clock.step);
   handleLegs(ports);
   handleHead(ports);
   sendPings(ports);
   for (auto& port : ports) port.input.clear();
-  setParameters(step);
+  setParameters(clock.step);
 }
 
 // A ping tells which connector it came in on, which connector sent it and the sender's
 // orientation: the connector is used, and the mating rotation follows (SPEC §3.3).
-void ModuleController::readPings(const ModulePorts& ports, long step) {
+void ThesisProgram::readPings(const ModulePorts& ports, long step) {
   if (step < 1) return;  // the first pings are sent in step 0 and arrive for step 1
   ConnectorLinks links;
   usedCount_ = 0;
@@ -58,8 +62,9 @@ void ModuleController::readPings(const ModulePorts& ports, long step) {
 }
 
 // Legs emit every step; others relay out of the connectors that heard none; the module that hears
-// legs on every used connector (and is no leg itself) is the head and names the configuration from their number.
-void ModuleController::handleLegs(ModulePorts& ports) {
+// legs on every used connector (and is no leg itself) is the head and names the configuration
+// from their number.
+void ThesisProgram::handleLegs(ModulePorts& ports) {
   if (!localId_) return;
   std::array<bool, kConnectorCount> heard{};
   int heardCount = 0;
@@ -87,7 +92,7 @@ void ModuleController::handleLegs(ModulePorts& ports) {
   }
 }
 
-void ModuleController::handleHead(ModulePorts& ports) {
+void ThesisProgram::handleHead(ModulePorts& ports) {
   if (!localId_) return;
   if (head_) {
     if (!configuration_) return;
@@ -112,11 +117,11 @@ void ModuleController::handleHead(ModulePorts& ports) {
   }
 }
 
-void ModuleController::sendPings(ModulePorts& ports) const {
+void ThesisProgram::sendPings(ModulePorts& ports) const {
   for (Connector c : kAllConnectors) ports[code(c)].output.push_back({c, PingHormone{imu_}});
 }
 
-void ModuleController::setParameters(long step) {
+void ThesisProgram::setParameters(long step) {
   if (!localId_ || !configuration_) return;
   std::optional<GaitTable::Key> key;
   if (usedCount_ == 1) {
@@ -126,15 +131,15 @@ void ModuleController::setParameters(long step) {
   }
   key_ = key;
   if (!key) return;
-  const auto entry = gaits_ ? gaits_->find(*configuration_, *key) : std::nullopt;
+  const auto entry =
+      setup_.gaits ? setup_.gaits->find(static_cast<GaitLibrary::Configuration>(*configuration_), *key) : std::nullopt;
   if (!entry) return;  // keep the last parameters (or keep still)
-  if (!oscillator_ || oscillator_->params() != entry->params || oscillator_->frequency() != entry->frequency)
-    oscillator_.emplace(entry->params, entry->frequency);
+  gait_.set(*setup_.gaitModel, entry->params, entry->frequency);
   if (!discoveredStep_) discoveredStep_ = step;
 }
 
-double ModuleController::jointAngle(double timeSeconds) const {
-  return oscillator_ ? oscillator_->angleAt(timeSeconds) : 0.0;
+double ThesisProgram::jointTarget(const ModuleClock& clock, const ModuleSensors&) const {
+  return gait_.angleAt(clock.time);
 }
 
 }  // namespace hormodular
