@@ -84,6 +84,7 @@ add_executable(hormodular
   src/cli/cmd_id.cpp
   src/cli/cmd_inspect.cpp
   src/cli/cmd_simulate.cpp
+  src/cli/cmd_discover.cpp
   src/cli/cmd_export_mjcf.cpp
   src/cli/cmd_genotype_to_table.cpp
   src/cli/cmd_evolve.cpp

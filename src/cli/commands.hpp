@@ -11,6 +11,7 @@ namespace hormodular::cli {
 void registerIdCommand(CLI::App& app);
 void registerInspectCommand(CLI::App& app);
 void registerSimulateCommand(CLI::App& app);
+void registerDiscoverCommand(CLI::App& app);
 void registerExportMjcfCommand(CLI::App& app);
 void registerGenotypeToTableCommand(CLI::App& app);
 void registerEvolveCommand(CLI::App& app);

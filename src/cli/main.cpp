@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   hormodular::cli::registerIdCommand(app);
   hormodular::cli::registerInspectCommand(app);
   hormodular::cli::registerSimulateCommand(app);
+  hormodular::cli::registerDiscoverCommand(app);
   hormodular::cli::registerExportMjcfCommand(app);
   hormodular::cli::registerGenotypeToTableCommand(app);
   hormodular::cli::registerEvolveCommand(app);

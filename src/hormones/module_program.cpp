@@ -26,6 +26,7 @@ bool ModuleGait::set(const GaitModel& model, const OscillatorParams& params, dou
 }
 
 std::unique_ptr<ModuleProgram> makeModuleProgram(const ModuleProgramSetup& setup) {
+  if (setup.program) return setup.program(setup);
   switch (setup.protocol) {
     case Protocol::Thesis: return std::make_unique<ThesisProgram>(setup);
     case Protocol::Tree: return std::make_unique<TreeProgram>(setup);

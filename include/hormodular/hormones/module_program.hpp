@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -59,11 +60,15 @@ class ModuleProgram {
   virtual ModuleStatus status() const = 0;
 };
 
-// What every module of a robot carries: the same gait tables and gait model.
+struct ModuleProgramSetup;
+using ModuleProgramFactory = std::function<std::unique_ptr<ModuleProgram>(const ModuleProgramSetup&)>;
+
+// What every module of a robot carries: the same program, gait tables and gait model.
 struct ModuleProgramSetup {
   Protocol protocol = Protocol::Tree;
   std::shared_ptr<const GaitLibrary> gaits;  // may be null: discovery only
   GaitModelPtr gaitModel = defaultGaitModel();
+  ModuleProgramFactory program = nullptr;  // a program of your own (closed-loop, …); empty: the protocol's
 };
 std::unique_ptr<ModuleProgram> makeModuleProgram(const ModuleProgramSetup& setup);
 

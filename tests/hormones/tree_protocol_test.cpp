@@ -1,0 +1,340 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The tree protocol on the shipped robots and on robots built in code; the controller seam.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <numbers>
+#include <numeric>
+#include <queue>
+#include <random>
+#include <set>
+
+#include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/hormones/keyed_gait.hpp"
+#include "hormodular/sim/mujoco_backend.hpp"
+#include "test_names.hpp"
+
+namespace hormodular {
+namespace {
+
+const std::filesystem::path kSource = HORMODULAR_SOURCE_DIR;
+const char* const kShipped[] = {"kusanagi-2.xml", "multidof-7-tripod.xml", "multidof-9-quad.xml", "multidof-11-2.xml"};
+
+RobotPtr robot(const std::string& file) { return loadRobotFile(kSource / "robots" / file).robot; }
+
+ProtocolOutcome tree(const RobotPtr& r) { return runProtocolDry(r, ModuleProgramSetup{Protocol::Tree, nullptr}); }
+
+// The tree's radius: the smallest eccentricity (edges to the farthest module) of any module.
+int radius(const RobotDescription& r) {
+  int best = r.moduleCount();
+  for (int start = 0; start < r.moduleCount(); ++start) {
+    std::vector<int> distance(static_cast<size_t>(r.moduleCount()), -1);
+    std::queue<int> queue;
+    distance[static_cast<size_t>(start)] = 0;
+    queue.push(start);
+    int farthest = 0;
+    while (!queue.empty()) {
+      const int m = queue.front();
+      queue.pop();
+      farthest = std::max(farthest, distance[static_cast<size_t>(m)]);
+      for (const auto& c : r.module(m).connections)
+        if (c && distance[static_cast<size_t>(c->module)] < 0) {
+          distance[static_cast<size_t>(c->module)] = distance[static_cast<size_t>(m)] + 1;
+          queue.push(c->module);
+        }
+    }
+    best = std::min(best, farthest);
+  }
+  return best;
+}
+
+// The same robot with its modules numbered by `order` (new index of old module i = order[i]).
+RobotPtr renumbered(const RobotDescription& r, const std::vector<int>& order) {
+  RobotDraft draft;
+  draft.name = r.name();
+  draft.sourceFile = "renumbered " + r.name();
+  for (int i = 0; i < r.moduleCount(); ++i) {
+    RobotDraft::DraftModule m;
+    m.index = order[static_cast<size_t>(i)];
+    m.orientation = r.module(i).orientation;
+    for (const auto& c : r.module(i).connections)
+      if (c) m.connections.push_back({c->local, order[static_cast<size_t>(c->module)], c->remote, c->rotation, 0});
+    draft.modules.push_back(m);
+  }
+  std::shuffle(draft.modules.begin(), draft.modules.end(), std::mt19937(7));  // file order does not matter either
+  return RobotDescription::validate(draft);
+}
+
+// A robot built in code as a user bolts it: each new module's orientation follows from its connection.
+class Builder {
+ public:
+  explicit Builder(Orientation first = {}) { draft_.modules.push_back({0, first, {}, 0}); }
+  int attach(int parent, Connector parentConnector, Connector own, int rotation) {
+    const int child = static_cast<int>(draft_.modules.size());
+    const Rotation world = draft_.modules[static_cast<size_t>(parent)].orientation.rotation() *
+                           matingRotation(parentConnector, own, rotation);
+    draft_.modules.push_back({child, orientationOf(world), {}, 0});
+    draft_.modules[static_cast<size_t>(parent)].connections.push_back({parentConnector, child, own, std::nullopt, 0});
+    draft_.modules[static_cast<size_t>(child)].connections.push_back({own, parent, parentConnector, std::nullopt, 0});
+    return child;
+  }
+  RobotPtr build(const std::string& name) {
+    draft_.name = name;
+    draft_.sourceFile = name;
+    return RobotDescription::validate(draft_);
+  }
+
+ private:
+  RobotDraft draft_;
+};
+
+void expectSoundDiscovery(const RobotPtr& r) {
+  const ProtocolOutcome outcome = tree(r);
+  ASSERT_TRUE(outcome.configuration.has_value()) << r->name();
+  std::set<GaitTable::Key> keys;
+  for (size_t i = 0; i < outcome.modules.size(); ++i) {
+    ASSERT_TRUE(outcome.modules[i].key.has_value()) << r->name() << " module " << i;
+    EXPECT_EQ(outcome.modules[i].configuration, outcome.configuration) << r->name() << " module " << i;
+    EXPECT_LE(*outcome.modules[i].key, kMaxTreeKey);
+    keys.insert(*outcome.modules[i].key);
+  }
+  EXPECT_EQ(keys.size(), outcome.modules.size()) << r->name() << ": every key unique";
+  ASSERT_TRUE(outcome.discoverySteps.has_value());
+  EXPECT_LE(*outcome.discoverySteps, 2 * radius(*r) + 1) << r->name();
+  EXPECT_LE(outcome.maxPayloadBytes, kMaxPayloadBytes);
+  EXPECT_EQ(std::count_if(outcome.modules.begin(), outcome.modules.end(), [](const auto& m) { return m.isHead; }), 1);
+}
+
+class ShippedRobot : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ShippedRobot, EveryModuleGetsItsOwnKeyWithinTwiceTheRadius) { expectSoundDiscovery(robot(GetParam())); }
+
+TEST_P(ShippedRobot, KeysAndSignatureDoNotDependOnTheNumbering) {
+  const auto original = robot(GetParam());
+  const ProtocolOutcome before = tree(original);
+  std::vector<int> order(static_cast<size_t>(original->moduleCount()));
+  std::iota(order.begin(), order.end(), 0);
+  for (unsigned seed : {1u, 2u, 3u}) {
+    std::shuffle(order.begin(), order.end(), std::mt19937(seed));
+    const ProtocolOutcome after = tree(renumbered(*original, order));
+    EXPECT_EQ(after.configuration, before.configuration);
+    for (size_t i = 0; i < order.size(); ++i)
+      EXPECT_EQ(after.modules[static_cast<size_t>(order[i])].key, before.modules[i].key) << "module " << i;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, ShippedRobot, ::testing::ValuesIn(kShipped),
+                         [](const auto& info) { return hormodular::testing::testName(info.param); });
+
+TEST(TreeProtocol, TheThesisRobotsDiscoverInTheThesisSteps) {
+  EXPECT_EQ(tree(robot("multidof-7-tripod.xml")).discoverySteps, 4);
+  EXPECT_EQ(tree(robot("multidof-9-quad.xml")).discoverySteps, 4);
+  EXPECT_EQ(tree(robot("multidof-11-2.xml")).discoverySteps, 6);
+  EXPECT_EQ(tree(robot("multidof-11-2.xml")).headModule, 1);  // the spine's middle is the centre
+}
+
+TEST(TreeProtocol, DifferentRobotsHaveDifferentSignatures) {
+  std::set<std::uint64_t> signatures;
+  for (const char* file : kShipped) signatures.insert(*tree(robot(file)).configuration);
+  // A snake, and the same snake with one module bolted with another rotation.
+  for (int rotation = 0; rotation < 4; ++rotation) {
+    Builder snake;
+    const int m1 = snake.attach(0, Connector::Front, Connector::Back, 0);
+    const int m2 = snake.attach(m1, Connector::Front, Connector::Back, rotation);
+    snake.attach(m2, Connector::Front, Connector::Back, 0);
+    signatures.insert(*tree(snake.build("snake")).configuration);
+  }
+  // A leg moved to another connector of the tripod's centre.
+  Builder tripod({0, 0, 180});
+  for (Connector c : {Connector::Right, Connector::Back, Connector::Front})
+    tripod.attach(tripod.attach(0, c, Connector::Back, 1), Connector::Front, Connector::Back, 3);
+  signatures.insert(*tree(tripod.build("moved leg")).configuration);
+  EXPECT_EQ(signatures.size(), 4u + 4u + 1u);
+}
+
+// Two halves that can be swapped: 0-1 back to back with 2-3. The tie between the two centres is
+// broken by how the halves lie, so every module still gets its own key, whatever the numbering.
+TEST(TreeProtocol, InterchangeableHalvesStillGiveUniqueKeys) {
+  Builder b;
+  const int other = b.attach(0, Connector::Back, Connector::Back, 0);
+  b.attach(0, Connector::Front, Connector::Back, 0);
+  b.attach(other, Connector::Front, Connector::Back, 0);
+  const auto halves = b.build("halves");
+  expectSoundDiscovery(halves);
+  const ProtocolOutcome before = tree(halves);
+  const ProtocolOutcome swapped = tree(renumbered(*halves, {1, 0, 3, 2}));
+  EXPECT_EQ(swapped.configuration, before.configuration);
+  const size_t mirror[] = {1, 0, 3, 2};
+  for (size_t i = 0; i < 4; ++i) EXPECT_EQ(swapped.modules[mirror[i]].key, before.modules[i].key);
+}
+
+TEST(TreeProtocol, AModuleAloneIsItsOwnRoot) { expectSoundDiscovery(Builder().build("one")); }
+
+TEST(TreeProtocol, UnknownConfigurationHoldsStill) {
+  const auto r = robot("multidof-7-tripod.xml");
+  auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/tree", {}, nullptr));
+  gaits->tables.erase(*tree(r).configuration);
+  HormoneController controller(r, {Protocol::Tree, gaits});
+  MujocoSimulation sim(MujocoModel::build(r, {}));
+  RunOptions options;
+  options.duration = 1.5;
+  EXPECT_LT(*runController(sim, controller, options).distance, 1e-3);
+  for (const auto& m : controller.statuses()) {
+    EXPECT_TRUE(m.key.has_value());
+    EXPECT_FALSE(m.parameters.has_value());
+  }
+}
+
+TEST(TreeProtocol, EvolvedGaitsKeyedForTheTreeRunWhatTheGenotypeSays) {
+  for (const char* name : {"multidof-7-tripod", "multidof-9-quad", "multidof-11-2"}) {
+    const auto r = robot(std::string(name) + ".xml");
+    const Genotype genotype = readGenotype(kSource / "gaits/tree" / (std::string(name) + ".genotype"), r->moduleCount(), nullptr);
+    const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/tree", {}, nullptr));
+    const ProtocolOutcome outcome = runProtocolDry(r, {Protocol::Tree, gaits});
+    for (size_t i = 0; i < outcome.modules.size(); ++i) EXPECT_EQ(outcome.modules[i].parameters, genotype.modules[i]) << name;
+    EXPECT_EQ(gaits->frequencies.find(*outcome.configuration), genotype.frequency);
+    EXPECT_EQ(gaits->robotNames.at(*outcome.configuration), r->name());
+  }
+}
+
+// The simulated IMU: up to 30 degrees of noise the rounded orientations are the true ones.
+TEST(SimulatedImu, NoiseUpTo30DegreesChangesNothing) {
+  const auto r = robot("multidof-11-2.xml");
+  const auto model = MujocoModel::build(r, {});
+  MujocoSimulation sim(model);
+  std::vector<Orientation> truth;
+  for (const auto& m : r->modules()) truth.push_back(m.orientation);
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const auto readings = readImu(sim.modulePoses(), {}, {30, seed});
+    ASSERT_EQ(readings.size(), truth.size());
+    for (size_t i = 0; i < truth.size(); ++i) {
+      EXPECT_EQ(readings[i].orientation.rotation(), truth[i].rotation()) << "seed " << seed << " module " << i;
+      EXPECT_TRUE(readings[i].trusted);
+      EXPECT_LE(readings[i].errorDeg, 30.0 + 1e-9);
+    }
+  }
+  EXPECT_EQ(readImu(sim.modulePoses(), {}, {30, 4}), readImu(sim.modulePoses(), {}, {30, 4}));  // seeded
+  EXPECT_NE(readImu(sim.modulePoses(), {}, {30, 4}), readImu(sim.modulePoses(), {}, {30, 5}));
+}
+
+TEST(SimulatedImu, PastFortyFiveDegreesModulesSayTheyCannotTrustIt) {
+  const auto r = robot("multidof-11-2.xml");
+  MujocoSimulation sim(MujocoModel::build(r, {}));
+  int untrusted = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed)
+    for (const auto& reading : readImu(sim.modulePoses(), {}, {60, seed})) untrusted += !reading.trusted;
+  EXPECT_GT(untrusted, 0);
+  // Without poses (the real robot) the file's orientations are read, exactly.
+  const std::vector<Orientation> file{{0, 0, 180}, {0, 90, 0}};
+  const auto readings = readImu({}, file, {60, 1});
+  EXPECT_EQ(readings[1].orientation, file[1]);
+  EXPECT_TRUE(readings[1].trusted);
+}
+
+TEST(SimulatedImu, DiscoveryWithThirtyDegreesOfNoiseIsUnchanged) {
+  const auto r = robot("multidof-7-tripod.xml");
+  const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/tree", {}, nullptr));
+  const auto model = MujocoModel::build(r, {});
+  auto run = [&](double noise, std::uint64_t seed) {
+    MujocoSimulation sim(model);
+    HormoneController controller(r, {Protocol::Tree, gaits});
+    RunOptions options;
+    options.duration = 1.0;
+    options.imu = {noise, seed};
+    runController(sim, controller, options);
+    std::vector<std::optional<GaitTable::Key>> keys;
+    for (const auto& m : controller.statuses()) keys.push_back(m.key);
+    return std::pair{keys, controller.discoverySteps()};
+  };
+  const auto clean = run(0, 1);
+  EXPECT_EQ(clean.second, 4);
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) EXPECT_EQ(run(30, seed), clean) << "seed " << seed;
+}
+
+// A gait model is one class and one add(): here a triangle wave through the same A O Φ.
+class TriangleOscillator final : public Oscillator {
+ public:
+  TriangleOscillator(OscillatorParams p, double f) : p_(p), f_(f) {}
+  double angleAt(double t) const override {
+    const double x = std::fmod(f_ * t + p_.phase / 360.0, 1.0);
+    return clampJoint(p_.offset + p_.amplitude * (4 * std::abs(x - 0.5) - 1));
+  }
+  std::unique_ptr<Oscillator> clone() const override { return std::make_unique<TriangleOscillator>(*this); }
+
+ private:
+  OscillatorParams p_;
+  double f_;
+};
+class TriangleGaitModel final : public GaitModel {
+ public:
+  std::string name() const override { return "triangle"; }
+  std::unique_ptr<Oscillator> make(const OscillatorParams& p, double f) const override {
+    return std::make_unique<TriangleOscillator>(p, f);
+  }
+};
+
+TEST(GaitModels, ANewModelIsOneClassAndOneRegistration) {
+  GaitModels models;
+  models.add(std::make_shared<TriangleGaitModel>());
+  EXPECT_EQ(models.names(), (std::vector<std::string>{"sinusoid", "triangle"}));
+  const Genotype genotype{{{40, 5, 0}, {20, 0, 90}}, 1.0};
+  OpenLoopController triangle(genotype, models.find("triangle")), sinusoid(genotype, models.find("sinusoid"));
+  std::vector<double> a(2), b(2);
+  triangle.jointTargets({0, 0.0, 0.002}, {}, a);
+  EXPECT_DOUBLE_EQ(a[0], 45.0);  // the triangle's peak at phase 0
+  triangle.jointTargets({0, 0.25, 0.002}, {}, a);
+  sinusoid.jointTargets({0, 0.25, 0.002}, {}, b);
+  EXPECT_DOUBLE_EQ(a[0], 5.0);
+  EXPECT_DOUBLE_EQ(b[0], 45.0);
+  EXPECT_THROW(models.find("square"), Error);
+
+  // The hormone controller's modules run the chosen model too.
+  const auto r = robot("multidof-7-tripod.xml");
+  const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/tree", {}, nullptr));
+  HormoneController withTriangles(r, {Protocol::Tree, gaits, models.find("triangle")});
+  for (long k = 0; k < 8; ++k) {
+    withTriangles.communicate(k, {}, {});
+    withTriangles.deliver(k);
+  }
+  std::vector<double> targets(7);
+  withTriangles.jointTargets({0, 1.0, 0.002}, {}, targets);
+  const auto params = *withTriangles.status(0).parameters;
+  const double f = *gaits->frequencies.find(*withTriangles.status(0).configuration);
+  EXPECT_DOUBLE_EQ(targets[0], TriangleOscillator(params, f).angleAt(1.0));
+}
+
+// A closed-loop program of one's own, without touching the core: it sees its joint angle.
+class HoldTheAngleItFinds final : public ModuleProgram {
+ public:
+  void communicate(ModulePorts& ports, const ModuleClock&, const ModuleSensors& sensors) override {
+    for (auto& p : ports) p.input.clear();
+    seen_.push_back(sensors.jointAngleDeg);
+  }
+  double jointTarget(const ModuleClock& clock, const ModuleSensors& sensors) const override {
+    return clock.time < 0.5 ? 30.0 : sensors.jointAngleDeg;  // go to 30, then hold wherever it is
+  }
+  ModuleStatus status() const override { return {}; }
+  static inline std::vector<double> seen_;
+};
+
+TEST(ModuleProgramSeam, AClosedLoopProgramSeesItsJointAngle) {
+  const auto r = robot("kusanagi-2.xml");
+  HoldTheAngleItFinds::seen_.clear();
+  ModuleProgramSetup setup;
+  setup.program = [](const ModuleProgramSetup&) { return std::make_unique<HoldTheAngleItFinds>(); };
+  HormoneController controller(r, setup);
+  MujocoSimulation sim(MujocoModel::build(r, {}));
+  RunOptions options;
+  options.duration = 1.0;
+  runController(sim, controller, options);
+  ASSERT_EQ(HoldTheAngleItFinds::seen_.size(), 2u * 10u);  // two modules, ten communication steps
+  EXPECT_EQ(HoldTheAngleItFinds::seen_[0], 0.0);
+  EXPECT_NEAR(HoldTheAngleItFinds::seen_.back(), 30.0, 3.0);  // it reached 30 and held
+  for (double a : sim.jointAngles()) EXPECT_NEAR(a, 30.0, 3.0);
+}
+
+}  // namespace
+}  // namespace hormodular
