@@ -5,3 +5,8 @@ target_compile_definitions(bench_simulation PRIVATE HORMODULAR_SOURCE_DIR="${PRO
 target_link_libraries(bench_simulation PRIVATE hormodular_core)
 add_dependencies(bench_simulation hormodular)
 set_target_properties(bench_simulation PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+
+add_executable(bench_discovery discovery_bench.cpp)
+target_compile_options(bench_discovery PRIVATE ${HORMODULAR_WARNINGS})
+target_link_libraries(bench_discovery PRIVATE hormodular_core)
+set_target_properties(bench_discovery PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

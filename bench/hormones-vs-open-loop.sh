@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Speed with the hormone controller vs the same parameters applied open-loop by module index.
 # Usage: bench/hormones-vs-open-loop.sh [GAIT_DIR] [seconds]
-#   GAIT_DIR holds T<id>.txt, frequencies.txt and <robot>.genotype (default gaits/thesis).
+#   GAIT_DIR is a gait folder (either protocol's) with <robot>.genotype files for robots/<robot>.xml
+#   (default gaits/thesis); the hormone controller runs the protocol the folder was made for.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 DIR=${1:-gaits/thesis}
@@ -9,8 +10,9 @@ T=${2:-30}
 BIN=build/hormodular
 field() { python3 -c "import json,sys; print(json.load(sys.stdin)['$1'])"; }
 printf '%-20s %14s %14s %8s %10s\n' robot hormones_cm_s open_loop_cm_s ratio discovery
-for robot in multidof-7-tripod multidof-9-quad multidof-11-2; do
-  [ -f "$DIR/$robot.genotype" ] || continue
+for genotype in "$DIR"/*.genotype; do
+  robot=$(basename "$genotype" .genotype)
+  [ -f "robots/$robot.xml" ] || continue
   hj=$($BIN simulate robots/$robot.xml --gaits "$DIR" --time "$T" --json 2>/dev/null)
   h=$(field speed_cm_s <<<"$hj")
   d=$(field discovery_steps <<<"$hj")

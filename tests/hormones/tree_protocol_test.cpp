@@ -338,3 +338,30 @@ TEST(ModuleProgramSeam, AClosedLoopProgramSeesItsJointAngle) {
 
 }  // namespace
 }  // namespace hormodular
+
+namespace hormodular {
+namespace {
+
+// Walker-6 is none of the thesis robots: evolved for the tree protocol (tools/regenerate-tree-gaits.sh),
+// it walks with the hormone controller at 90 % or more of the same gait open-loop.
+TEST(NewRobot, WalkerSixWalksWithHormonesAsFastAsOpenLoop) {
+  const auto r = loadRobotFile(kSource / "robots/walker-6.xml").robot;
+  const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/tree", {}, nullptr));
+  const auto model = MujocoModel::build(r, {});
+  RunOptions options;
+  options.duration = 20;
+  MujocoSimulation hormoneSim(model);
+  HormoneController hormones(r, {Protocol::Tree, gaits});
+  const double withHormones = *runController(hormoneSim, hormones, options).speed;
+  MujocoSimulation openLoopSim(model);
+  OpenLoopController openLoop(readGenotype(kSource / "gaits/tree/walker-6.genotype", r->moduleCount(), nullptr));
+  const double openLoopSpeed = *runController(openLoopSim, openLoop, options).speed;
+  EXPECT_GT(openLoopSpeed, 0.05);  // 5 cm/s: it walks
+  EXPECT_GE(withHormones, 0.9 * openLoopSpeed);
+  EXPECT_EQ(hormones.discoverySteps(), 4);
+  // The thesis protocol cannot name it.
+  EXPECT_FALSE(runProtocolDry(r, {Protocol::Thesis, nullptr}).configuration.has_value());
+}
+
+}  // namespace
+}  // namespace hormodular
