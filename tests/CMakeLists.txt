@@ -12,7 +12,8 @@ function(hormodular_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-hormodular_test(topology_tests topology/local_id_test.cpp topology/orientation_test.cpp topology/robot_file_test.cpp)
+hormodular_test(topology_tests topology/local_id_test.cpp topology/orientation_test.cpp topology/robot_file_test.cpp
+  topology/optional_orientation_test.cpp)
 hormodular_test(gait_tests gait/oscillator_test.cpp gait/tables_test.cpp)
 hormodular_test(cli_tests cli/cli_test.cpp cli/seed_files_test.cpp)
 add_dependencies(cli_tests hormodular)

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <queue>
 #include <sstream>
 
 namespace hormodular {
@@ -76,11 +77,11 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
   description->modules_.resize(static_cast<size_t>(n));
 
   // Each connector holds at most one connection, to an existing other module.
+  std::vector<std::array<const RobotDraft::DraftConnection*, kConnectorCount>> draftAt(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     const auto& draftModule = *byIndex[static_cast<size_t>(i)];
     auto& module = description->modules_[static_cast<size_t>(i)];
     module.index = i;
-    module.orientation = draftModule.orientation;
     module.line = draftModule.line;
     std::array<int, kConnectorCount> firstLine{};
     for (const auto& c : draftModule.connections) {
@@ -98,6 +99,7 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
         throw fail(c.line, "orientation=\"" + std::to_string(*c.declaredRotation) +
                                "\" must be 0, 1, 2 or 3 (quarter turns)");
       module.connections[code(c.local)] = Connection{c.local, c.module, c.remote, 0, c.line};
+      draftAt[static_cast<size_t>(i)][code(c.local)] = &c;
     }
   }
 
@@ -137,6 +139,60 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
                "the robot is not connected: module(s) " + list.str() + " cannot be reached from module 0");
   }
 
+  // Orientations left out: placed breadth-first from the modules that have one (module 0 when none
+  // has), through connections whose mating rotation is written on either side.
+  std::vector<int> placedThrough(static_cast<size_t>(n), 0);  // line of the placing connection
+  std::vector<bool> placed(static_cast<size_t>(n), false);
+  std::queue<int> toVisit;
+  for (int i = 0; i < n; ++i)
+    if (const auto& given = byIndex[static_cast<size_t>(i)]->orientation) {
+      description->modules_[static_cast<size_t>(i)].orientation = *given;
+      placed[static_cast<size_t>(i)] = true;
+      toVisit.push(i);
+    }
+  if (toVisit.empty()) {
+    placed[0] = true;
+    toVisit.push(0);
+  }
+  while (!toVisit.empty()) {
+    const int i = toVisit.front();
+    toVisit.pop();
+    const Rotation world = description->modules_[static_cast<size_t>(i)].orientation.rotation();
+    for (const auto& c : byIndex[static_cast<size_t>(i)]->connections) {
+      if (placed[static_cast<size_t>(c.module)]) continue;
+      const auto* back = draftAt[static_cast<size_t>(c.module)][code(c.remote)];
+      std::optional<Rotation> remoteWorld;
+      if (c.declaredRotation)
+        remoteWorld = world * matingRotation(c.local, c.remote, *c.declaredRotation);
+      else if (back->declaredRotation)
+        remoteWorld = world * matingRotation(c.remote, c.local, *back->declaredRotation).transposed();
+      if (!remoteWorld) continue;
+      description->modules_[static_cast<size_t>(c.module)].orientation = orientationOf(*remoteWorld);
+      placedThrough[static_cast<size_t>(c.module)] = c.declaredRotation ? c.line : back->line;
+      placed[static_cast<size_t>(c.module)] = true;
+      toVisit.push(c.module);
+    }
+  }
+  // The robot is a connected tree, so an unplaced module has a connection to a placed one; name the
+  // lowest-numbered such module and the connection that needs an orientation attribute.
+  for (int i = 0; i < n; ++i) {
+    if (placed[static_cast<size_t>(i)]) continue;
+    for (const auto& c : byIndex[static_cast<size_t>(i)]->connections)
+      if (placed[static_cast<size_t>(c.module)])
+        throw fail(c.line, "module " + std::to_string(i) + " has no <Orientation> and nothing places it: its " +
+                               std::string(hormodular::name(c.local)) + " connection to module " +
+                               std::to_string(c.module) + " has no orientation attribute on either side; add "
+                               "orientation=\"0..3\" (the mating rotation) here, or an <Orientation> to module " +
+                               std::to_string(i));
+  }
+  // How a module's orientation came about, for messages about orientations the user did not write.
+  auto orientationText = [&](int module) {
+    std::string text = description->modules_[static_cast<size_t>(module)].orientation.toString();
+    if (byIndex[static_cast<size_t>(module)]->orientation) return text;
+    if (placedThrough[static_cast<size_t>(module)] == 0) return text + ", by default";
+    return text + ", placed through line " + std::to_string(placedThrough[static_cast<size_t>(module)]);
+  };
+
   // Geometry: the orientations must allow the declared faces to be bolted, with the declared rotation.
   for (int i = 0; i < n; ++i) {
     auto& module = description->modules_[static_cast<size_t>(i)];
@@ -148,13 +204,15 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
       const Rotation relative = module.orientation.rotation().transposed() * remote.orientation.rotation();
       if (!rotation || relative != matingRotation(c.local, c.remote, *rotation))
         throw fail(c.line, "orientations contradict the connection: module " + std::to_string(i) + " (" +
-                               module.orientation.toString() + ") and module " + std::to_string(c.module) +
-                               " (" + remote.orientation.toString() + ") cannot have " + here +
-                               " and " + there + " faces bolted together");
+                               orientationText(i) + ") and module " + std::to_string(c.module) + " (" +
+                               orientationText(c.module) + ") cannot have " + here + " and " + there +
+                               " faces bolted together");
       if (c.declaredRotation && *c.declaredRotation != *rotation)
         throw fail(c.line, "orientation=\"" + std::to_string(*c.declaredRotation) + "\" on " + here +
                                " connector contradicts the module orientations, which give rotation " +
-                               std::to_string(*rotation));
+                               std::to_string(*rotation) + " (module " + std::to_string(i) + ": " +
+                               orientationText(i) + "; module " + std::to_string(c.module) + ": " +
+                               orientationText(c.module) + ")");
       module.connections[code(c.local)]->rotation = *rotation;
     }
   }

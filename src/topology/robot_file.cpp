@@ -152,10 +152,9 @@ class Reader {
     if (!joint) throw error(m, "<Module> has no <Joint> index");
     module.index = integer(joint, text(joint), "<Joint>");
 
-    const auto* orientation = child(m, "Orientation");
-    if (!orientation) throw error(m, "module " + std::to_string(module.index) + " has no <Orientation>");
-    module.orientation = Orientation{rightAngle(orientation, "Roll"), rightAngle(orientation, "Pitch"),
-                                     rightAngle(orientation, "Yaw")};
+    if (const auto* orientation = child(m, "Orientation"))
+      module.orientation = Orientation{rightAngle(orientation, "Roll"), rightAngle(orientation, "Pitch"),
+                                       rightAngle(orientation, "Yaw")};
 
     for (const auto* e = m->FirstChildElement(); e; e = e->NextSiblingElement()) {
       const std::string tag = e->Name();

@@ -124,7 +124,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"unknown-connector-tag", 7, "<top> is not a connector"},
         BadFile{"unknown-remote-connector", 7, "connector=\"side\" is not a connector"},
         BadFile{"rotation-out-of-range", 7, "must be 0, 1, 2 or 3"},
-        BadFile{"no-orientation", 3, "has no <Orientation>"},
+        BadFile{"orientation-undetermined", 19,
+                "module 2 has no <Orientation> and nothing places it: its back connection to module 1 has no "
+                "orientation attribute on either side"},
+        BadFile{"derived-rotation-contradicts", 12, "module 1: 0 90 0, placed through line 6"},
         BadFile{"wrong-root", 2, "root element must be <ModularRobot>"},
         BadFile{"no-modules", 2, "has no <Module>"}, BadFile{"missing-connected-to", 7, "no connectedTo"}),
     [](const auto& info) { return hormodular::testing::testName(info.param.name); });

@@ -36,18 +36,22 @@ struct ModuleDescription {
 };
 
 // A raw, unchecked description as written (by the XML reader or by code). validate() turns it into
-// a RobotDescription or throws an Error that names the line and the problem.
+// a RobotDescription or throws an Error that names the line and the problem. Orientations and
+// mating rotations may be left out where the others determine them: a module without an orientation
+// is placed through a connection to an already placed module whose mating rotation is written on
+// either side; when no module has an orientation, module 0 is 0 0 0.
 struct RobotDraft {
   struct DraftConnection {
     Connector local = Connector::Front;
     int module = 0;
     Connector remote = Connector::Front;
-    std::optional<int> declaredRotation;
+    std::optional<int> declaredRotation;  // the orientation attribute, when written
     int line = 0;
   };
   struct DraftModule {
     int index = 0;
-    Orientation orientation;
+    // Left out, it is derived from a placed neighbour and the connection's mating rotation (SPEC §3.1).
+    std::optional<Orientation> orientation;
     std::vector<DraftConnection> connections;
     int line = 0;
   };

@@ -3,14 +3,13 @@
   <Module>
     <Joint>0</Joint>
     <Connections>
-      <front connectedTo="1" connector="back" orientation="0"/>
+      <front connectedTo="1" connector="back" orientation="1"/>
     </Connections>
   </Module>
   <Module>
     <Joint>1</Joint>
-    <Orientation><Roll>0</Roll><Pitch>0</Pitch><Yaw>0</Yaw></Orientation>
     <Connections>
-      <back connectedTo="0" connector="front" orientation="0"/>
+      <back connectedTo="0" connector="front" orientation="1"/>
     </Connections>
   </Module>
 </ModularRobot>
