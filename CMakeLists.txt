@@ -42,6 +42,8 @@ add_library(hormodular_core STATIC
   src/topology/local_id.cpp
   src/topology/robot_description.cpp
   src/topology/robot_file.cpp
+  src/topology/robot_writer.cpp
+  src/topology/random_robot.cpp
   src/gait/oscillator.cpp
   src/gait/tables.cpp
   src/gait/text_matrix.cpp

@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Robots made in code, for tests and benchmarks. They are built as a user writes a robot file:
+// connections with the mating rotation on one side, no orientations (module 0 is 0 0 0), then
+// validated. The same arguments give the same robot on every platform and standard library.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "hormodular/topology/robot_description.hpp"
+
+namespace hormodular {
+
+// splitmix64 with an unbiased bounded draw: fully specified, unlike std::uniform_int_distribution,
+// whose output differs between standard libraries.
+class PortableRandom {
+ public:
+  explicit PortableRandom(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t next();
+  // Uniform in [0, bound); bound > 0.
+  std::uint64_t below(std::uint64_t bound);
+  int below(int bound) { return static_cast<int>(below(static_cast<std::uint64_t>(bound))); }
+
+ private:
+  std::uint64_t state_;
+};
+
+// A random tree of `modules` modules that could be bolted together: each new module is bolted by a
+// random one of its connectors to a random free connector of a random module already placed, with a
+// random mating rotation, and no two modules overlap at rest (joints at 0; an attachment that would
+// overlap is drawn again). The rotation is written on the older module's side only.
+RobotDraft randomTreeDraft(int modules, std::uint64_t seed);
+RobotPtr randomTree(int modules, std::uint64_t seed);
+
+// A straight chain: the front of module i bolted to the back of module i+1 with rotation 0.
+RobotDraft snakeDraft(int modules);
+RobotPtr snake(int modules);
+
+// The same physical robot with module i renumbered newIndexOf[i] (a permutation of 0..n-1).
+RobotPtr renumbered(const RobotDescription& robot, const std::vector<int>& newIndexOf);
+// A permutation of 0..n-1 drawn from the seed (Fisher–Yates with PortableRandom).
+std::vector<int> randomPermutation(int n, std::uint64_t seed);
+
+}  // namespace hormodular
