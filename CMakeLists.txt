@@ -90,6 +90,7 @@ add_executable(hormodular
   src/cli/cmd_view.cpp
   src/cli/cmd_drive.cpp
   src/cli/cmd_board.cpp
+  src/cli/cmd_generate_robot.cpp
   src/cli/sim_options.cpp
   src/cli/run_setup.cpp
 )

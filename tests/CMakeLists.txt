@@ -15,7 +15,7 @@ endfunction()
 hormodular_test(topology_tests topology/local_id_test.cpp topology/orientation_test.cpp topology/robot_file_test.cpp
   topology/optional_orientation_test.cpp topology/robot_writer_test.cpp topology/random_robot_test.cpp)
 hormodular_test(gait_tests gait/oscillator_test.cpp gait/tables_test.cpp)
-hormodular_test(cli_tests cli/cli_test.cpp cli/seed_files_test.cpp)
+hormodular_test(cli_tests cli/cli_test.cpp cli/seed_files_test.cpp cli/robot_files_cli_test.cpp)
 add_dependencies(cli_tests hormodular)
 hormodular_test(sim_tests sim/simulation_test.cpp sim/random_robot_sim_test.cpp)
 hormodular_test(hormone_tests hormones/protocol_test.cpp hormones/isolation_test.cpp hormones/evolved_gaits_test.cpp)

@@ -5,7 +5,9 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "hormodular/files.hpp"
 #include "hormodular/topology/robot_description.hpp"
+#include "hormodular/topology/robot_writer.hpp"
 
 namespace hormodular::cli {
 
@@ -52,17 +54,42 @@ void printTable(const RobotDescription& robot) {
 
 void registerInspectCommand(CLI::App& app) {
   auto* sub = app.add_subcommand("inspect", "Load and validate a robot file; show modules, connections and local IDs");
-  auto file = std::make_shared<std::string>();
-  auto json = std::make_shared<bool>(false);
-  sub->add_option("robot", *file, "Robot file (XML)")->required();
-  sub->add_flag("--json", *json, "Print one JSON object instead of a table");
-  sub->callback([file, json] {
-    const LoadedRobot loaded = loadRobotFile(*file);
+  struct Args {
+    std::string robot, output;
+    bool json = false, complete = false;
+  };
+  auto args = std::make_shared<Args>();
+  sub->add_option("robot", args->robot, "Robot file (XML)")->required();
+  auto* json = sub->add_flag("--json", args->json, "Print one JSON object instead of a table");
+  auto* complete = sub->add_flag("--complete", args->complete,
+                                 "Print the robot file with every module orientation and every connection "
+                                 "rotation (both sides) filled in")
+                       ->excludes(json);
+  sub->add_option("-o,--output", args->output, "With --complete: write the completed file here (atomically) instead of stdout")
+      ->needs(complete);
+  sub->callback([args] {
+    const LoadedRobot loaded = loadRobotFile(args->robot);
     printDiagnostics(loaded.notes);
-    if (*json)
+    if (args->complete) {
+      const std::string comment =
+          "Completed by hormodular inspect from " + args->robot + ": every orientation and rotation filled in";
+      if (args->output.empty()) {
+        std::cout << robotXml(*loaded.robot, {std::filesystem::current_path(), comment});
+        return;
+      }
+      const std::filesystem::path output = args->output;
+      std::error_code ignored;
+      if (std::filesystem::equivalent(args->robot, output, ignored) ||
+          std::filesystem::weakly_canonical(args->robot, ignored) == std::filesystem::weakly_canonical(output, ignored))
+        throw Error({args->output, 0}, "-o names the robot file being completed; write the completed file elsewhere");
+      writeFileAtomically(output, robotXml(*loaded.robot, {output.parent_path(), comment}));
+      std::cerr << "wrote " << args->output << " (" << loaded.robot->moduleCount() << " modules, every orientation "
+                << "and rotation filled in)\n";
+    } else if (args->json) {
       std::cout << toJson(*loaded.robot).dump(2) << "\n";
-    else
+    } else {
       printTable(*loaded.robot);
+    }
   });
 }
 

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   hormodular::cli::registerViewCommand(app);
   hormodular::cli::registerDriveCommand(app);
   hormodular::cli::registerBoardCommand(app);
+  hormodular::cli::registerGenerateRobotCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
