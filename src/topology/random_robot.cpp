@@ -39,7 +39,8 @@ struct RestPose {
 Vec3 rotate(const Rotation& r, const Vec3& v) {
   Vec3 out{};
   for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k) out[static_cast<size_t>(i)] += r.m[i][k] * v[static_cast<size_t>(k)];
+    for (int k = 0; k < 3; ++k)
+      out[static_cast<size_t>(i)] += r.m[i][k] * v[static_cast<size_t>(k)];
   return out;
 }
 
@@ -51,7 +52,8 @@ RestPose childPose(const RestPose& parent, Connector local, Connector remote, in
   const Vec3 face = geo::connectorFaceCentre(local);
   const Vec3 shift = rotate(parent.world, {face[0] - own[0], face[1] - own[1], face[2] - own[2]});
   return {parent.world * relative,
-          {parent.position[0] + shift[0], parent.position[1] + shift[1], parent.position[2] + shift[2]}};
+          {parent.position[0] + shift[0], parent.position[1] + shift[1],
+           parent.position[2] + shift[2]}};
 }
 
 // Modules are boxes turned by quarter turns, so their boxes are axis-aligned in the world.
@@ -64,14 +66,17 @@ bool overlap(const RestPose& a, const RestPose& b) {
       extentA += std::abs(a.world.m[axis][k]) * half[static_cast<size_t>(k)];
       extentB += std::abs(b.world.m[axis][k]) * half[static_cast<size_t>(k)];
     }
-    const double gap = std::abs(a.position[static_cast<size_t>(axis)] - b.position[static_cast<size_t>(axis)]);
+    const double gap =
+        std::abs(a.position[static_cast<size_t>(axis)] - b.position[static_cast<size_t>(axis)]);
     if (gap >= extentA + extentB - kTouching) return false;
   }
   return true;
 }
 
 RobotDraft emptyDraft(const std::string& name, int modules) {
-  if (modules < 1) throw std::invalid_argument("a robot needs at least one module, not " + std::to_string(modules));
+  if (modules < 1)
+    throw std::invalid_argument("a robot needs at least one module, not " +
+                                std::to_string(modules));
   RobotDraft draft;
   draft.name = name;
   draft.sourceFile = name;
@@ -80,18 +85,23 @@ RobotDraft emptyDraft(const std::string& name, int modules) {
   return draft;
 }
 
-void bolt(RobotDraft& draft, int parent, Connector parentConnector, int child, Connector childConnector, int rotation) {
-  draft.modules[static_cast<size_t>(parent)].connections.push_back({parentConnector, child, childConnector, rotation, 0});
-  draft.modules[static_cast<size_t>(child)].connections.push_back({childConnector, parent, parentConnector, std::nullopt, 0});
+void bolt(RobotDraft& draft, int parent, Connector parentConnector, int child,
+          Connector childConnector, int rotation) {
+  draft.modules[static_cast<size_t>(parent)].connections.push_back(
+      {parentConnector, child, childConnector, rotation, 0});
+  draft.modules[static_cast<size_t>(child)].connections.push_back(
+      {childConnector, parent, parentConnector, std::nullopt, 0});
 }
 
 }  // namespace
 
 RobotDraft randomTreeDraft(int modules, std::uint64_t seed) {
-  RobotDraft draft = emptyDraft("random-tree-" + std::to_string(modules) + "-" + std::to_string(seed), modules);
+  RobotDraft draft =
+      emptyDraft("random-tree-" + std::to_string(modules) + "-" + std::to_string(seed), modules);
   PortableRandom random(seed);
   std::vector<RestPose> poses{RestPose{}};
-  std::vector<std::array<bool, kConnectorCount>> used(static_cast<size_t>(modules), {false, false, false, false});
+  std::vector<std::array<bool, kConnectorCount>> used(static_cast<size_t>(modules),
+                                                      {false, false, false, false});
   // Connectors still worth trying, by module; one where no attachment fits is dropped for good,
   // since more modules only take more room.
   std::vector<int> open{0};
@@ -101,11 +111,14 @@ RobotDraft randomTreeDraft(int modules, std::uint64_t seed) {
       if (!used[static_cast<size_t>(m)][code(c)]) free.push_back(c);
     return free;
   };
-  std::vector<std::array<bool, kConnectorCount>> blocked(static_cast<size_t>(modules), {false, false, false, false});
+  std::vector<std::array<bool, kConnectorCount>> blocked(static_cast<size_t>(modules),
+                                                         {false, false, false, false});
   for (int child = 1; child < modules; ++child) {
     bool placed = false;
     while (!placed) {
-      if (open.empty()) throw std::runtime_error("randomTree: no room left to bolt module " + std::to_string(child));
+      if (open.empty())
+        throw std::runtime_error("randomTree: no room left to bolt module " +
+                                 std::to_string(child));
       const size_t pick = static_cast<size_t>(random.below(static_cast<int>(open.size())));
       const int parent = open[pick];
       std::vector<Connector> candidates;
@@ -115,17 +128,22 @@ RobotDraft randomTreeDraft(int modules, std::uint64_t seed) {
         open.erase(open.begin() + static_cast<std::ptrdiff_t>(pick));
         continue;
       }
-      const Connector parentConnector = candidates[static_cast<size_t>(random.below(static_cast<int>(candidates.size())))];
+      const Connector parentConnector =
+          candidates[static_cast<size_t>(random.below(static_cast<int>(candidates.size())))];
       // Every (child connector, rotation) in a random order; the first that fits is taken.
       std::array<int, kConnectorCount * kRotationCount> attachments{};
-      for (int k = 0; k < static_cast<int>(attachments.size()); ++k) attachments[static_cast<size_t>(k)] = k;
+      for (int k = 0; k < static_cast<int>(attachments.size()); ++k)
+        attachments[static_cast<size_t>(k)] = k;
       for (int k = static_cast<int>(attachments.size()) - 1; k > 0; --k)
-        std::swap(attachments[static_cast<size_t>(k)], attachments[static_cast<size_t>(random.below(k + 1))]);
+        std::swap(attachments[static_cast<size_t>(k)],
+                  attachments[static_cast<size_t>(random.below(k + 1))]);
       for (int attachment : attachments) {
         const Connector childConnector = *connectorFromCode(attachment / kRotationCount);
         const int rotation = attachment % kRotationCount;
-        const RestPose pose = childPose(poses[static_cast<size_t>(parent)], parentConnector, childConnector, rotation);
-        if (std::any_of(poses.begin(), poses.end(), [&](const RestPose& other) { return overlap(pose, other); }))
+        const RestPose pose = childPose(poses[static_cast<size_t>(parent)], parentConnector,
+                                        childConnector, rotation);
+        if (std::any_of(poses.begin(), poses.end(),
+                        [&](const RestPose& other) { return overlap(pose, other); }))
           continue;
         bolt(draft, parent, parentConnector, child, childConnector, rotation);
         used[static_cast<size_t>(parent)][code(parentConnector)] = true;
@@ -141,7 +159,9 @@ RobotDraft randomTreeDraft(int modules, std::uint64_t seed) {
   return draft;
 }
 
-RobotPtr randomTree(int modules, std::uint64_t seed) { return RobotDescription::validate(randomTreeDraft(modules, seed)); }
+RobotPtr randomTree(int modules, std::uint64_t seed) {
+  return RobotDescription::validate(randomTreeDraft(modules, seed));
+}
 
 RobotDraft snakeDraft(int modules) {
   RobotDraft draft = emptyDraft("snake-" + std::to_string(modules), modules);
@@ -149,17 +169,20 @@ RobotDraft snakeDraft(int modules) {
   return draft;
 }
 
-RobotPtr snake(int modules) { return RobotDescription::validate(snakeDraft(modules)); }
+RobotPtr snake(int modules) {
+  return RobotDescription::validate(snakeDraft(modules));
+}
 
 RobotPtr renumbered(const RobotDescription& robot, const std::vector<int>& newIndexOf) {
   const int n = robot.moduleCount();
   std::vector<bool> seen(static_cast<size_t>(n), false);
   if (static_cast<int>(newIndexOf.size()) != n)
-    throw std::invalid_argument("renumbered: " + std::to_string(newIndexOf.size()) + " new indices for " +
-                                std::to_string(n) + " modules");
+    throw std::invalid_argument("renumbered: " + std::to_string(newIndexOf.size()) +
+                                " new indices for " + std::to_string(n) + " modules");
   for (int index : newIndexOf) {
     if (index < 0 || index >= n || seen[static_cast<size_t>(index)])
-      throw std::invalid_argument("renumbered: the new indices are not a permutation of 0.." + std::to_string(n - 1));
+      throw std::invalid_argument("renumbered: the new indices are not a permutation of 0.." +
+                                  std::to_string(n - 1));
     seen[static_cast<size_t>(index)] = true;
   }
   RobotDraft draft = draftOf(robot);
@@ -177,7 +200,9 @@ std::vector<int> randomPermutation(int n, std::uint64_t seed) {
   std::vector<int> permutation(static_cast<size_t>(std::max(n, 0)));
   for (int i = 0; i < n; ++i) permutation[static_cast<size_t>(i)] = i;
   PortableRandom random(seed);
-  for (int i = n - 1; i > 0; --i) std::swap(permutation[static_cast<size_t>(i)], permutation[static_cast<size_t>(random.below(i + 1))]);
+  for (int i = n - 1; i > 0; --i)
+    std::swap(permutation[static_cast<size_t>(i)],
+              permutation[static_cast<size_t>(random.below(i + 1))]);
   return permutation;
 }
 

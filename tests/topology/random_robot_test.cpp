@@ -84,8 +84,8 @@ TEST(RandomTree, IsPinnedForASeed) {
   for (const auto& m : robot->modules())
     for (const auto& c : m.connections)
       if (c && m.index < c->module)
-        shape += std::to_string(m.index) + letter(c->local) + ">" + std::to_string(c->module) + letter(c->remote) +
-                 std::to_string(c->rotation) + " ";
+        shape += std::to_string(m.index) + letter(c->local) + ">" + std::to_string(c->module) +
+                 letter(c->remote) + std::to_string(c->rotation) + " ";
   EXPECT_EQ(shape, kPinnedShape);
 }
 

@@ -26,8 +26,8 @@ TEST_P(ShippedRobotWritten, IsTheShippedFile) {
 }
 
 INSTANTIATE_TEST_SUITE_P(All, ShippedRobotWritten,
-                         ::testing::Values("kusanagi-2.xml", "multidof-7-tripod.xml", "multidof-9-quad.xml",
-                                           "multidof-11-2.xml"),
+                         ::testing::Values("kusanagi-2.xml", "multidof-7-tripod.xml",
+                                           "multidof-9-quad.xml", "multidof-11-2.xml"),
                          [](const auto& info) {
                            std::string name = std::filesystem::path(info.param).stem().string();
                            for (char& ch : name)
@@ -38,7 +38,9 @@ INSTANTIATE_TEST_SUITE_P(All, ShippedRobotWritten,
 TEST(RobotWriter, PathsAreWrittenRelativeToTheNewFilesFolder) {
   const auto robot = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
   const std::string xml = robotXml(*robot, {kSource / "tests/data/elsewhere", ""});
-  EXPECT_NE(xml.find("<gaitTableFolder>../../../gaits/evolved</gaitTableFolder>"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<gaitTableFolder>../../../gaits/evolved</gaitTableFolder>"),
+            std::string::npos)
+      << xml;
   const auto reloaded = parseRobotXml(xml, "elsewhere.xml", kSource / "tests/data/elsewhere").robot;
   EXPECT_EQ(reloaded->gaitTableFolder(), robot->gaitTableFolder());
   EXPECT_EQ(reloaded->frequencyTable(), robot->frequencyTable());
@@ -49,7 +51,9 @@ TEST(RobotWriter, SeedFileKeepsItsSerialPortAndPaths) {
   const auto robot = loadRobotFile(file).robot;
   const std::string xml = robotXml(*robot, {file.parent_path(), ""});
   EXPECT_NE(xml.find("<serialPort>/dev/ttyUSB0</serialPort>"), std::string::npos) << xml;
-  EXPECT_NE(xml.find("<gaitTableFolder>../../data/gait tables/</gaitTableFolder>"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<gaitTableFolder>../../data/gait tables/</gaitTableFolder>"),
+            std::string::npos)
+      << xml;
   EXPECT_NE(xml.find("<ModularRobot name=\"TestRobot\">"), std::string::npos) << xml;
 }
 
@@ -69,10 +73,12 @@ TEST(RobotWriter, CompletedRandomTreesLoadBackIdentical) {
   for (std::uint64_t seed = 0; seed < 10; ++seed) {
     const auto robot = randomTree(40, seed);
     const std::string xml = robotXml(*robot);
-    // Everything filled in: an orientation per module and a rotation on both sides of every connection.
+    // Everything filled in: an orientation per module and a rotation on both sides of every
+    // connection.
     const auto count = [&](const std::string& what) {
       int found = 0;
-      for (size_t at = xml.find(what); at != std::string::npos; at = xml.find(what, at + 1)) ++found;
+      for (size_t at = xml.find(what); at != std::string::npos; at = xml.find(what, at + 1))
+        ++found;
       return found;
     };
     EXPECT_EQ(count("<Orientation><Roll>"), 40);
