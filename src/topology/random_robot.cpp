@@ -25,6 +25,11 @@ std::uint64_t PortableRandom::below(std::uint64_t bound) {
     if (const std::uint64_t r = next(); r >= threshold) return r % bound;
 }
 
+int PortableRandom::below(int bound) {
+  if (bound <= 0) throw std::invalid_argument("PortableRandom::below(" + std::to_string(bound) + ")");
+  return static_cast<int>(below(static_cast<std::uint64_t>(bound)));
+}
+
 namespace {
 
 namespace geo = module_geometry;
@@ -102,15 +107,14 @@ RobotDraft randomTreeDraft(int modules, std::uint64_t seed) {
   std::vector<RestPose> poses{RestPose{}};
   std::vector<std::array<bool, kConnectorCount>> used(static_cast<size_t>(modules),
                                                       {false, false, false, false});
-  // Connectors still worth trying, by module; one where no attachment fits is dropped for good,
-  // since more modules only take more room.
-  std::vector<int> open{0};
+  std::vector<int> open{0};  // modules that may still take a new module
   auto freeConnectors = [&](int m) {
     std::vector<Connector> free;
     for (Connector c : kAllConnectors)
       if (!used[static_cast<size_t>(m)][code(c)]) free.push_back(c);
     return free;
   };
+  // A free connector where no attachment fits stays blocked for good: more modules only take room.
   std::vector<std::array<bool, kConnectorCount>> blocked(static_cast<size_t>(modules),
                                                          {false, false, false, false});
   for (int child = 1; child < modules; ++child) {

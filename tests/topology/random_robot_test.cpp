@@ -32,6 +32,7 @@ TEST(PortableRandom, BoundedDrawsCoverTheRangeAndStayInIt) {
   for (int c : counts) EXPECT_GT(c, 800);  // 1000 expected each; 800 is > 6 standard deviations off
   EXPECT_EQ(PortableRandom(7).below(1), 0);
   EXPECT_THROW(random.below(std::uint64_t{0}), std::invalid_argument);
+  EXPECT_THROW(random.below(-3), std::invalid_argument);
 }
 
 int edges(const RobotDescription& robot) {

@@ -19,7 +19,7 @@ class PortableRandom {
   std::uint64_t next();
   // Uniform in [0, bound); bound > 0.
   std::uint64_t below(std::uint64_t bound);
-  int below(int bound) { return static_cast<int>(below(static_cast<std::uint64_t>(bound))); }
+  int below(int bound);
 
  private:
   std::uint64_t state_;
