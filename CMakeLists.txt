@@ -42,6 +42,8 @@ add_library(hormodular_core STATIC
   src/topology/local_id.cpp
   src/topology/robot_description.cpp
   src/topology/robot_file.cpp
+  src/topology/robot_writer.cpp
+  src/topology/random_robot.cpp
   src/gait/oscillator.cpp
   src/gait/gait_model.cpp
   src/gait/tables.cpp
@@ -93,6 +95,7 @@ add_executable(hormodular
   src/cli/cmd_view.cpp
   src/cli/cmd_drive.cpp
   src/cli/cmd_board.cpp
+  src/cli/cmd_generate_robot.cpp
   src/cli/sim_options.cpp
   src/cli/run_setup.cpp
 )

@@ -68,16 +68,15 @@ RobotPtr renumbered(const RobotDescription& r, const std::vector<int>& order) {
   return RobotDescription::validate(draft);
 }
 
-// A robot built in code as a user bolts it: each new module's orientation follows from its connection.
+// A robot built in code as a user bolts it: connections with their mating rotation, orientations
+// left to the robot file reader to derive.
 class Builder {
  public:
   explicit Builder(Orientation first = {}) { draft_.modules.push_back({0, first, {}, 0}); }
   int attach(int parent, Connector parentConnector, Connector own, int rotation) {
     const int child = static_cast<int>(draft_.modules.size());
-    const Rotation world = draft_.modules[static_cast<size_t>(parent)].orientation.rotation() *
-                           matingRotation(parentConnector, own, rotation);
-    draft_.modules.push_back({child, orientationOf(world), {}, 0});
-    draft_.modules[static_cast<size_t>(parent)].connections.push_back({parentConnector, child, own, std::nullopt, 0});
+    draft_.modules.push_back({child, std::nullopt, {}, 0});
+    draft_.modules[static_cast<size_t>(parent)].connections.push_back({parentConnector, child, own, rotation, 0});
     draft_.modules[static_cast<size_t>(child)].connections.push_back({own, parent, parentConnector, std::nullopt, 0});
     return child;
   }
