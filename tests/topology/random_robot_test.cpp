@@ -64,8 +64,9 @@ TEST(RandomTree, UsesEveryConnectorRotationAndBranchingAcrossSeeds) {
   std::set<std::pair<int, int>> faces;  // (local connector, remote connector)
   std::set<int> rotations;
   int branching = 0;
-  for (std::uint64_t seed = 0; seed < 30; ++seed)
-    for (const auto& m : randomTree(30, seed)->modules()) {
+  for (std::uint64_t seed = 0; seed < 30; ++seed) {
+    const RobotPtr robot = randomTree(30, seed);
+    for (const auto& m : robot->modules()) {
       if (m.usedConnectors() >= 3) ++branching;
       for (const auto& c : m.connections)
         if (c) {
@@ -73,6 +74,7 @@ TEST(RandomTree, UsesEveryConnectorRotationAndBranchingAcrossSeeds) {
           rotations.insert(c->rotation);
         }
     }
+  }
   EXPECT_EQ(faces.size(), 16u);
   EXPECT_EQ(rotations.size(), 4u);
   EXPECT_GT(branching, 30);
