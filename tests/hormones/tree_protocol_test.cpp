@@ -15,6 +15,7 @@
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/keyed_gait.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
+#include "hormodular/topology/random_robot.hpp"
 #include "test_names.hpp"
 
 namespace hormodular {
@@ -49,23 +50,6 @@ int radius(const RobotDescription& r) {
     best = std::min(best, farthest);
   }
   return best;
-}
-
-// The same robot with its modules numbered by `order` (new index of old module i = order[i]).
-RobotPtr renumbered(const RobotDescription& r, const std::vector<int>& order) {
-  RobotDraft draft;
-  draft.name = r.name();
-  draft.sourceFile = "renumbered " + r.name();
-  for (int i = 0; i < r.moduleCount(); ++i) {
-    RobotDraft::DraftModule m;
-    m.index = order[static_cast<size_t>(i)];
-    m.orientation = r.module(i).orientation;
-    for (const auto& c : r.module(i).connections)
-      if (c) m.connections.push_back({c->local, order[static_cast<size_t>(c->module)], c->remote, c->rotation, 0});
-    draft.modules.push_back(m);
-  }
-  std::shuffle(draft.modules.begin(), draft.modules.end(), std::mt19937(7));  // file order does not matter either
-  return RobotDescription::validate(draft);
 }
 
 // A robot built in code as a user bolts it: connections with their mating rotation, orientations
@@ -127,6 +111,37 @@ TEST_P(ShippedRobot, KeysAndSignatureDoNotDependOnTheNumbering) {
 
 INSTANTIATE_TEST_SUITE_P(Robots, ShippedRobot, ::testing::ValuesIn(kShipped),
                          [](const auto& info) { return hormodular::testing::testName(info.param); });
+
+// Random trees of 5 to 100 modules, built as a user bolts modules together (orientations derived
+// from the connections): unique keys within 2·radius + 1 steps and 16-byte hormones; the same keys
+// and signature whatever the numbering; a different signature for every different robot.
+TEST(TreeProtocol, RandomTreesFromFiveToAHundredModules) {
+  std::set<std::uint64_t> signatures;
+  int robots = 0;
+  for (int n : {5, 8, 13, 21, 34, 55, 100})
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      const auto r = randomTree(n, seed);
+      SCOPED_TRACE("tree of " + std::to_string(n) + ", seed " + std::to_string(seed));
+      expectSoundDiscovery(r);
+      const ProtocolOutcome before = tree(r);
+      const auto order = randomPermutation(n, seed + 100);
+      const ProtocolOutcome after = tree(renumbered(*r, order));
+      EXPECT_EQ(after.configuration, before.configuration);
+      for (size_t i = 0; i < order.size(); ++i)
+        EXPECT_EQ(after.modules[static_cast<size_t>(order[i])].key, before.modules[i].key);
+      signatures.insert(*before.configuration);
+      ++robots;
+    }
+  EXPECT_EQ(signatures.size(), static_cast<size_t>(robots));
+}
+
+TEST(TreeProtocol, SnakesDiscoverInTwiceTheirRadius) {
+  for (int n : {2, 3, 10, 51, 100}) {
+    SCOPED_TRACE("snake of " + std::to_string(n));
+    expectSoundDiscovery(snake(n));
+    EXPECT_EQ(tree(snake(n)).discoverySteps, 2 * radius(*snake(n)));
+  }
+}
 
 TEST(TreeProtocol, TheThesisRobotsDiscoverInTheThesisSteps) {
   EXPECT_EQ(tree(robot("multidof-7-tripod.xml")).discoverySteps, 4);
