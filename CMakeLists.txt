@@ -100,6 +100,16 @@ set_target_properties(hormodular PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_B
 if(HORMODULAR_BUILD_TESTS)
   enable_testing()
 endif()
+
+# A test that cannot be built on this machine still shows up in ctest: as skipped, with the reason
+# (ctest lists it under "The following tests did not run").
+function(hormodular_skipped_test name reason)
+  if(HORMODULAR_BUILD_TESTS)
+    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -E echo "skipped: ${reason}")
+    set_tests_properties(${name} PROPERTIES SKIP_REGULAR_EXPRESSION "^skipped: ")
+  endif()
+endfunction()
+
 add_subdirectory(firmware)
 add_subdirectory(tools/board)
 if(TARGET hormodular_board)

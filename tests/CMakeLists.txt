@@ -14,7 +14,7 @@ endfunction()
 
 hormodular_test(topology_tests topology/local_id_test.cpp topology/orientation_test.cpp topology/robot_file_test.cpp)
 hormodular_test(gait_tests gait/oscillator_test.cpp gait/tables_test.cpp)
-hormodular_test(cli_tests cli/cli_test.cpp)
+hormodular_test(cli_tests cli/cli_test.cpp cli/readme_test.cpp)
 add_dependencies(cli_tests hormodular)
 hormodular_test(sim_tests sim/simulation_test.cpp)
 hormodular_test(hormone_tests hormones/protocol_test.cpp hormones/isolation_test.cpp hormones/evolved_gaits_test.cpp)
@@ -25,8 +25,12 @@ hormodular_test(viz_tests viz/render_test.cpp)
 add_library(hormodular_firmware_parser STATIC ${PROJECT_SOURCE_DIR}/firmware/common/parser.c)
 target_include_directories(hormodular_firmware_parser PUBLIC ${PROJECT_SOURCE_DIR}/firmware/common)
 target_compile_options(hormodular_firmware_parser PRIVATE -Wall -Wextra -Werror)
-hormodular_test(firmware_tests firmware/parser_test.cpp serial/wire_test.cpp)
+hormodular_test(firmware_tests firmware/parser_test.cpp serial/wire_test.cpp serial/serial_backend_test.cpp)
+find_library(HORMODULAR_UTIL_LIBRARY util)  # openpty(); part of libc since glibc 2.34
 target_link_libraries(firmware_tests PRIVATE hormodular_firmware_parser)
+if(HORMODULAR_UTIL_LIBRARY)
+  target_link_libraries(firmware_tests PRIVATE ${HORMODULAR_UTIL_LIBRARY})
+endif()
 
 # A short libFuzzer run of the same parser (the long one is bench/fuzz-firmware.sh).
 find_program(CLANG_FOR_FUZZING NAMES clang-14 clang)
@@ -34,6 +38,8 @@ if(CLANG_FOR_FUZZING)
   add_test(NAME firmware_parser_fuzz_short
            COMMAND ${PROJECT_SOURCE_DIR}/bench/fuzz-firmware.sh 20000)
   set_tests_properties(firmware_parser_fuzz_short PROPERTIES TIMEOUT 300)
+else()
+  hormodular_skipped_test(firmware_parser_fuzz_short "clang (clang-14, libclang-rt-14-dev) is not installed: no libFuzzer")
 endif()
 
 # Driving the real firmware in emulated boards through the serial backend.
@@ -44,4 +50,8 @@ if(TARGET hormodular_board AND HORMODULAR_FIRMWARE_DIR)
     HORMODULAR_MASTER_ELF="${HORMODULAR_FIRMWARE_DIR}/hormodular-master.elf"
     HORMODULAR_SLAVE_ELF="${HORMODULAR_FIRMWARE_DIR}/hormodular-slave.elf")
   add_dependencies(drive_tests firmware-master firmware-slave)
+elseif(NOT TARGET hormodular_board)
+  hormodular_skipped_test(drive_tests "simavr (libsimavr-dev, libelf-dev) is not installed: no emulated board to drive")
+else()
+  hormodular_skipped_test(drive_tests "avr-gcc (gcc-avr, avr-libc) is not installed: no firmware to drive")
 endif()

@@ -6,7 +6,9 @@
 #include <iostream>
 #include <random>
 #include <sstream>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "cli/commands.hpp"
 #include "cli/sim_options.hpp"
@@ -72,24 +74,28 @@ pagmo::bfe makeEvaluator(const EvolveArgs& args) {
   return pagmo::bfe(ThreadEvaluator{args.workers});
 }
 
-void report(const EvolutionRun& run) {
+void report(const EvolutionRun& run, const std::vector<std::string>& pictures) {
   const auto& log = run.log();
   std::cout << std::fixed << std::setprecision(2) << "\nbest speed " << 100 * run.bestSpeed() << " cm/s after "
             << run.generation() << " generations (generation 0 best: " << log.front().best << " cm/s), "
             << log.back().evaluations << " evaluations, wall time " << duration(log.back().elapsed) << "\n"
             << "run folder " << run.folder().string()
-            << ": log.csv, best.genotype, gait tables, summary.json, checkpoint, fitness.png, best.mp4\n";
+            << ": log.csv, best.genotype, gait tables, summary.json, checkpoint";
+  for (const auto& picture : pictures) std::cout << ", " << picture;
+  std::cout << "\n";
 }
 
 // What a person looks at first: the fitness curve and a video of the best gait. Skipped with a note
-// when gnuplot or offscreen rendering is not available.
-void writePictures(const EvolutionRun& run, bool video) {
+// when gnuplot or offscreen rendering is not available. Returns the files written.
+std::vector<std::string> writePictures(const EvolutionRun& run, bool video) {
+  std::vector<std::string> written;
   try {
     plotFitness(run.folder(), run.folder(), PlotFormat::Png);
+    written.push_back("fitness.png");
   } catch (const Error& e) {
     std::cerr << "note: no fitness.png: " << e.what() << "\n";
   }
-  if (!video) return;
+  if (!video) return written;
   try {
     const GaitProblem& problem = run.problem();
     const auto model = MujocoModel::build(problem.robot(), problem.settings());
@@ -98,9 +104,11 @@ void writePictures(const EvolutionRun& run, bool video) {
     options.duration = problem.evaluationTime();
     options.controlPeriod = problem.settings().timestep;
     renderRun(model, controller, options, RenderJob{}, (run.folder() / "best.mp4").string());
+    written.push_back("best.mp4");
   } catch (const Error& e) {
     std::cerr << "note: no best.mp4: " << e.what() << "\n";
   }
+  return written;
 }
 
 // A new run's configuration from the flags (the seed is drawn here when not given).
@@ -160,8 +168,8 @@ void evolve(EvolveArgs& args) {
     Progress progress(run->config().generations);
     if (!resuming) progress(run->log().back());  // generation 0
     run->run([&](const GenerationRecord& r) { progress(r); });
-    writePictures(*run, !args.noVideo);
-    report(*run);
+    const auto pictures = writePictures(*run, !args.noVideo);
+    report(*run, pictures);
   } catch (...) {
     if (args.mpi) mpiStop();
     throw;

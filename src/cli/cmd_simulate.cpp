@@ -93,9 +93,9 @@ void simulate(const SimulateArgs& args) {
         j["message"] = unrecognised;
       }
       const auto steps = hormones->discoverySteps();
-      const auto complete = hormones->discoveryCompleteStep();
+      const auto complete = hormones->parametersCompleteTime();
       j["discovery_steps"] = steps ? nlohmann::json(*steps) : nlohmann::json();
-      j["discovery_time_s"] = complete ? nlohmann::json(static_cast<double>(*complete) * options.communicationPeriod) : nlohmann::json();
+      j["discovery_time_s"] = complete ? nlohmann::json(*complete) : nlohmann::json();
       j["comm_period_s"] = options.communicationPeriod;
       nlohmann::json modules = nlohmann::json::array();
       for (size_t i = 0; i < hormones->modules().size(); ++i) {
@@ -129,12 +129,12 @@ void simulate(const SimulateArgs& args) {
     printModuleTable(*hormones);
     std::cout << "\n";
     if (!recognised) std::cout << unrecognised << "\n";
-    if (const auto steps = hormones->discoverySteps())
+    const auto steps = hormones->discoverySteps();
+    if (const auto complete = hormones->parametersCompleteTime(); steps && complete)
       std::cout << "  discovery    " << *steps << " communication steps (" << std::setprecision(0)
                 << static_cast<double>(*steps) * options.communicationPeriod * 1000
                 << " ms) after the local IDs; parameters complete at " << std::setprecision(3)
-                << static_cast<double>(*hormones->discoveryCompleteStep()) * options.communicationPeriod
-                << " s\n";
+                << *complete << " s\n";
   } else {
     std::cout << robot.name() << ", " << prepared.description << "\n";
   }

@@ -21,6 +21,7 @@ void HormoneController::communicate(long step) {
 
 void HormoneController::jointTargets(double t, std::span<double> degrees) {
   for (size_t i = 0; i < modules_.size(); ++i) degrees[i] = modules_[i].jointAngle(t);
+  if (!parametersComplete_ && discoveryCompleteStep()) parametersComplete_ = t;
 }
 
 // Hormones leave through the output buffers and reach only the connector bolted to the sender's.

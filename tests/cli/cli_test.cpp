@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Runs the real binary, as a user would.
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 #include <sys/wait.h>
 
 #include <array>
@@ -11,7 +12,9 @@
 #include <sstream>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <utility>
 
 namespace {
 
@@ -34,6 +37,18 @@ Result runShell(const std::string& shellCommand) {
 }
 
 Result run(const std::string& args) { return runShell(std::string(HORMODULAR_BINARY) + " " + args); }
+
+std::string readAll(const std::string& path) {
+  std::string out;
+  FILE* f = std::fopen(path.c_str(), "r");
+  if (!f) return out;
+  char buffer[4096];
+  size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) out.append(buffer, n);
+  std::fclose(f);
+  return out;
+}
+
 
 const std::string kRobots = std::string(HORMODULAR_SOURCE_DIR) + "/robots/";
 
@@ -68,11 +83,49 @@ TEST(Cli, InspectJsonOfTheTripod) {
             nlohmann::json::parse(R"({"connector":"right","module":2,"remote_connector":"back","rotation":3})"));
 }
 
-TEST(Cli, InspectTableOfEveryShippedRobot) {
+TEST(Cli, InspectTableOfTheTripod) {
+  const std::string file = kRobots + "multidof-7-tripod.xml";
+  const auto r = run("inspect " + file);
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  // Local IDs and connections as SPEC §3.2 and §3.3 give them.
+  EXPECT_EQ(r.out, "MultiDof-7-tripod (" + file + "): 7 modules\n\n"
+                   "module orientation   local ID  used  connections (local -> module:remote rotation)\n"
+                   "0      0 0 180       31466     3     right -> 2:back r3, back -> 1:back r1, left -> 3:back r1\n"
+                   "1      0 90 0        80628     2     front -> 4:back r3, back -> 0:back r1\n"
+                   "2      -90 0 90      80339     2     front -> 5:back r3, back -> 0:right r1\n"
+                   "3      90 0 -90      80917     2     front -> 6:back r3, back -> 0:left r1\n"
+                   "4      0 0 0         80052     1     back -> 1:front r1\n"
+                   "5      -90 0 0       80052     1     back -> 2:front r1\n"
+                   "6      90 0 0        80052     1     back -> 3:front r1\n");
+}
+
+TEST(Cli, InspectTableOfEveryShippedRobotAgreesWithItsJson) {
   for (const char* robot : {"kusanagi-2.xml", "multidof-7-tripod.xml", "multidof-9-quad.xml", "multidof-11-2.xml"}) {
-    const auto r = run("inspect " + kRobots + robot);
-    EXPECT_EQ(r.exitCode, 0) << robot << r.out;
-    EXPECT_NE(r.out.find("local ID"), std::string::npos);
+    const auto table = run("inspect " + kRobots + robot);
+    ASSERT_EQ(table.exitCode, 0) << robot << table.out;
+    const auto json = nlohmann::json::parse(run("inspect " + kRobots + robot + " --json").out);
+    std::istringstream lines(table.out);
+    std::string line;
+    std::getline(lines, line);  // title
+    std::getline(lines, line);  // blank
+    std::getline(lines, line);  // header
+    ASSERT_EQ(line.rfind("module orientation   local ID", 0), 0u) << robot << ": " << line;
+    size_t rows = 0;
+    while (std::getline(lines, line)) {
+      ASSERT_LT(rows, json["modules"].size()) << robot << ": extra row " << line;
+      const auto& m = json["modules"][rows];
+      std::istringstream row(line);
+      int index = -1, roll = 0, pitch = 0, yaw = 0, used = -1;
+      long localId = -1;
+      row >> index >> roll >> pitch >> yaw >> localId >> used;
+      EXPECT_EQ(index, m["index"]) << robot << ": " << line;
+      EXPECT_EQ(nlohmann::json::array({roll, pitch, yaw}), m["orientation"]) << robot << ": " << line;
+      EXPECT_EQ(localId, m["local_id"]) << robot << ": " << line;
+      EXPECT_EQ(used, m["used_connectors"]) << robot << ": " << line;
+      EXPECT_EQ(static_cast<size_t>(used), m["connections"].size()) << robot << ": " << line;
+      ++rows;
+    }
+    EXPECT_EQ(rows, json["modules"].size()) << robot;
   }
 }
 
@@ -168,22 +221,43 @@ TEST(CliSimulate, BadInputIsAClearError) {
 TEST(CliSimulate, SettingsFileAndFlagsChangeThePhysics) {
   const std::string base = "simulate " + kRobots + "kusanagi-2.xml --open-loop --params " + kSourceDir +
                            "/gaits/kusanagi-2.genotype --time 2 --json";
-  const auto settings = tempFile("low-friction.json", "{\"friction\": 0.2, \"timestep_s\": 0.001}");
-  const auto a = nlohmann::json::parse(run(base).out);
-  const auto b = nlohmann::json::parse(run(base + " --settings " + settings).out);
-  EXPECT_EQ(b["dt_s"], 0.001);
-  EXPECT_NE(a["distance_m"], b["distance_m"]);
-  const auto c = nlohmann::json::parse(run(base + " --settings " + settings + " --dt 0.0005").out);
-  EXPECT_EQ(c["dt_s"], 0.0005);
+  const auto simulate = [&](const std::string& extra) {
+    const auto r = run(base + extra);
+    EXPECT_EQ(r.exitCode, 0) << extra << ": " << r.out;
+    return r.exitCode == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
+  };
+  const auto lowFriction = tempFile("low-friction.json", "{\"friction\": 0.2}");
+  const auto fineStep = tempFile("fine-step.json", "{\"timestep_s\": 0.001}");
+  const auto defaults = simulate("");
+  ASSERT_EQ(defaults["dt_s"], 0.002);
+  // Friction alone, from the file or the flag: the same physics, and not the default's.
+  const auto fileFriction = simulate(" --settings " + lowFriction);
+  const auto flagFriction = simulate(" --friction 0.2");
+  EXPECT_EQ(fileFriction["dt_s"], 0.002);
+  EXPECT_EQ(fileFriction["distance_m"], flagFriction["distance_m"]);
+  EXPECT_NE(fileFriction["distance_m"], defaults["distance_m"]);
+  // A flag overrides the file.
+  EXPECT_EQ(simulate(" --settings " + lowFriction + " --friction 1")["distance_m"], defaults["distance_m"]);
+  // The timestep alone: twice the steps for the same time, and other physics.
+  const auto fine = simulate(" --settings " + fineStep);
+  EXPECT_EQ(fine["dt_s"], 0.001);
+  EXPECT_EQ(fine["steps"], 2000);
+  EXPECT_NE(fine["distance_m"], defaults["distance_m"]);
+  const auto finer = simulate(" --settings " + fineStep + " --dt 0.0005");
+  EXPECT_EQ(finer["dt_s"], 0.0005);
+  EXPECT_EQ(finer["steps"], 4000);
 }
 
 TEST(CliExportMjcf, WritesAModelMujocoLoads) {
   const std::string out = "/tmp/hormodular-cli-" + std::to_string(::getpid()) + "-model.xml";
   const auto r = run("export-mjcf " + kRobots + "multidof-11-2.xml -o " + out);
   ASSERT_EQ(r.exitCode, 0) << r.out;
-  FILE* f = std::fopen(out.c_str(), "r");
-  ASSERT_NE(f, nullptr);
-  std::fclose(f);
+  char error[1000] = "";
+  mjModel* model = mj_loadXML(out.c_str(), nullptr, error, sizeof error);
+  ASSERT_NE(model, nullptr) << error;
+  EXPECT_EQ(model->nu, 11);  // one servo per module
+  EXPECT_EQ(model->nbody, 1 + 2 * 11);  // the world and both halves of every module
+  mj_deleteModel(model);
   std::remove(out.c_str());
 }
 
@@ -192,7 +266,7 @@ TEST(CliExportMjcf, WritesAModelMujocoLoads) {
 namespace {
 
 TEST(CliHormones, TripodDiscoversItselfAndWalks) {
-  const auto r = run("simulate " + kRobots + "multidof-7-tripod.xml --time 2 --json");
+  const auto r = run("simulate " + kRobots + "multidof-7-tripod.xml --time 3 --json");
   ASSERT_EQ(r.exitCode, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
   EXPECT_EQ(j["controller"], "hormones");
@@ -206,6 +280,10 @@ TEST(CliHormones, TripodDiscoversItselfAndWalks) {
   EXPECT_EQ(j["modules"][4]["discovered_step"], 5);
   for (const char* key : {"index", "local_id", "role", "key", "discovered_step"})
     EXPECT_TRUE(j["modules"][6].contains(key)) << key;
+  // It walks: the evolved gait covers more than 10 cm in the 2.5 s after discovery (a robot that
+  // holds still moves less than 2 mm, tests/sim/simulation_test.cpp).
+  EXPECT_GT(j["distance_m"].get<double>(), 0.10);
+  EXPECT_NEAR(j["speed_cm_s"].get<double>(), 100 * j["distance_m"].get<double>() / 3.0, 1e-9);
 }
 
 TEST(CliHormones, TableAndTrace) {
@@ -263,9 +341,26 @@ TEST(CliGenotypeToTable, WritesTablesTheControllerRuns) {
   auto r = run("genotype-to-table " + kSourceDir + "/gaits/thesis/multidof-9-quad.genotype " + kRobots +
                "multidof-9-quad.xml -o " + dir);
   ASSERT_EQ(r.exitCode, 0) << r.out;
+  // Every module's row of the genotype sits under the key the protocol gives that module.
+  const auto shipped = run("simulate " + kRobots + "multidof-9-quad.xml --time 1 --gaits " + kSourceDir + "/gaits/thesis --json");
+  ASSERT_EQ(shipped.exitCode, 0) << shipped.out;
+  const auto keyed = nlohmann::json::parse(shipped.out.substr(shipped.out.find('{')));  // after T1.txt's warning
+  std::istringstream genotype(readAll(kSourceDir + "/gaits/thesis/multidof-9-quad.genotype"));
+  std::string table = readAll(dir + "/T2.txt"), line;
+  std::getline(genotype, line);  // comment
+  for (const auto& module : keyed["modules"]) {
+    ASSERT_TRUE(std::getline(genotype, line));
+    const std::string row = " " + std::to_string(module["key"].get<long>()) + " " + line + "\n";
+    EXPECT_NE(table.find(row), std::string::npos) << "module " << module["index"] << ": no row" << row << "in\n" << table;
+  }
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 5 + 9) << table;  // the Octave header and one row per module
+  EXPECT_NE(readAll(dir + "/frequencies.txt").find("\n 2 1\n"), std::string::npos) << readAll(dir + "/frequencies.txt");
+  // The hormone controller runs the written tables as it runs the shipped ones, bit for bit.
   r = run("simulate " + kRobots + "multidof-9-quad.xml --time 1 --gaits " + dir + " --json");
   ASSERT_EQ(r.exitCode, 0) << r.out;
-  EXPECT_EQ(nlohmann::json::parse(r.out)["configuration_id"], 2);
+  const auto written = nlohmann::json::parse(r.out);
+  EXPECT_EQ(written["configuration_id"], 2);
+  EXPECT_EQ(written["distance_m"], keyed["distance_m"]);
   std::filesystem::remove_all(dir);
 }
 
@@ -275,17 +370,6 @@ TEST(CliGenotypeToTable, WritesTablesTheControllerRuns) {
 #include <unistd.h>
 
 namespace {
-
-std::string readAll(const std::string& path) {
-  std::string out;
-  FILE* f = std::fopen(path.c_str(), "r");
-  if (!f) return out;
-  char buffer[4096];
-  size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) out.append(buffer, n);
-  std::fclose(f);
-  return out;
-}
 
 // log.csv without the elapsed-time column, which is the only thing allowed to differ.
 std::string logWithoutTimes(const std::string& folder) {
@@ -308,7 +392,14 @@ TEST(CliEvolve, ResumesBitIdenticallyAfterKillMinus9) {
   std::filesystem::remove_all(reference);
   std::filesystem::remove_all(killed);
   const std::string robot = kRobots + "multidof-11-2.xml";
-  ASSERT_EQ(run("evolve " + robot + " --out " + reference + kEvolveArgs).exitCode, 0);
+  const auto first = run("evolve " + robot + " --out " + reference + kEvolveArgs);
+  ASSERT_EQ(first.exitCode, 0) << first.out;
+  // --no-video: no video, and the list of what the folder holds does not claim one.
+  EXPECT_NE(first.out.find("run folder " + reference + ": log.csv, best.genotype, gait tables, summary.json, checkpoint"),
+            std::string::npos)
+      << first.out;
+  EXPECT_EQ(first.out.find("best.mp4"), std::string::npos) << first.out;
+  EXPECT_FALSE(std::filesystem::exists(reference + "/best.mp4"));
 
   const pid_t child = ::fork();
   if (child == 0) {
@@ -398,6 +489,18 @@ std::string probe(const std::string& file, const std::string& entries) {
   return runShell("ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=" + entries + " -of csv=p=0 " + file).out;
 }
 
+// The darkest and brightest luma of an image (ffprobe's signalstats); nullopt when ffprobe fails or
+// prints anything but one "min,max" line.
+std::optional<std::pair<int, int>> lumaRange(const std::string& image) {
+  const auto r = runShell("ffprobe -v error -f lavfi -i 'movie=" + image +
+                          ",signalstats' -show_entries frame_tags=lavfi.signalstats.YMIN,lavfi.signalstats.YMAX -of csv=p=0");
+  int a = 0, b = 0, consumed = 0;
+  if (r.exitCode != 0 || std::sscanf(r.out.c_str(), "%d,%d\n%n", &a, &b, &consumed) != 2 ||
+      static_cast<size_t>(consumed) != r.out.size())
+    return std::nullopt;
+  return std::pair{std::min(a, b), std::max(a, b)};
+}
+
 TEST(CliRender, VideoHasTheExpectedFramesAndThemAreNotBlank) {
   const std::string base = "/tmp/hormodular-cli-render-" + std::to_string(::getpid());
   auto r = run("render " + kRobots + "multidof-7-tripod.xml --time 2 --fps 10 --size 160x120 -o " + base + ".mp4");
@@ -409,11 +512,9 @@ TEST(CliRender, VideoHasTheExpectedFramesAndThemAreNotBlank) {
   int frames = 0;
   for (const auto& e : std::filesystem::directory_iterator(base + "-frames")) frames += e.path().extension() == ".png";
   EXPECT_EQ(frames, 6);
-  const auto stats = runShell("ffmpeg -v error -i " + base + "-frames/frame-00003.png -vf signalstats -f null - ; ffprobe -v error -f lavfi -i 'movie=" + base +
-                              "-frames/frame-00003.png,signalstats' -show_entries frame_tags=lavfi.signalstats.YMIN,lavfi.signalstats.YMAX -of csv=p=0");
-  int ymin = 255, ymax = 0;
-  std::sscanf(stats.out.substr(stats.out.rfind('\n', stats.out.size() - 2) + 1).c_str(), "%d,%d", &ymax, &ymin);
-  EXPECT_GT(std::abs(ymax - ymin), 50) << stats.out;
+  const auto range = lumaRange(base + "-frames/frame-00003.png");
+  ASSERT_TRUE(range.has_value()) << "ffprobe measured no luma range of frame 3";
+  EXPECT_GT(range->second - range->first, 50) << range->first << ".." << range->second;
   r = run("render " + kRobots + "kusanagi-2.xml --time 1 --fps 10 --size 64x48 -o " + base + ".gif --open-loop --params " +
           kSourceDir + "/gaits/kusanagi-2.genotype");
   ASSERT_EQ(r.exitCode, 0) << r.out;
@@ -496,6 +597,7 @@ TEST(CliEvolve, WritesFitnessPlotAndBestVideo) {
   ASSERT_EQ(r.exitCode, 0) << r.out;
   EXPECT_GT(std::filesystem::file_size(dir + "/fitness.png"), 2000u);
   EXPECT_EQ(probe(dir + "/best.mp4", "nb_read_frames"), "31\n");
+  EXPECT_NE(r.out.find("checkpoint, fitness.png, best.mp4\n"), std::string::npos) << r.out;
   std::filesystem::remove_all(dir);
 }
 
@@ -507,7 +609,7 @@ namespace {
 TEST(CliBoard, DriveAnEmulatedBoard) {
   if (!std::filesystem::exists(std::string(HORMODULAR_SOURCE_DIR) + "/build/firmware") &&
       runShell(std::string(HORMODULAR_BINARY) + " board --help").out.find("--boards") == std::string::npos)
-    GTEST_SKIP();
+    GTEST_SKIP() << "this build has no emulated board (simavr or avr-gcc missing)";
   const std::string out = "/tmp/hormodular-cli-board-" + std::to_string(::getpid());
   const pid_t child = ::fork();
   if (child == 0) {

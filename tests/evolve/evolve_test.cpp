@@ -96,46 +96,67 @@ TEST(Evolution, ImprovesOnGenerationZeroAndIsReproducibleWhateverTheWorkers) {
   std::filesystem::remove_all(b);
 }
 
-TEST(Evolution, ResumesBitIdentically) {
-  const auto whole = scratch("whole"), parts = scratch("parts");
-  auto reference = EvolutionRun::create(whole, kSource / "robots/multidof-9-quad.xml", small(), false, pagmo::bfe(ThreadEvaluator{1}));
-  reference.run();
-
-  EvolutionConfig shorter = small();
-  shorter.generations = 1;
-  {
-    auto first = EvolutionRun::create(parts, kSource / "robots/multidof-9-quad.xml", shorter, false, pagmo::bfe(ThreadEvaluator{2}));
-    first.run();
-  }
-  // Pretend the planned run was longer: rewrite run.json's generations, then resume.
-  std::string runJson = readTextFile(parts / "run.json");
-  runJson.replace(runJson.find("\"generations\": 1"), 16, "\"generations\": 3");
-  writeFileAtomically(parts / "run.json", runJson);
-  auto resumed = EvolutionRun::resume(parts, pagmo::bfe(ThreadEvaluator{1}));
+// Runs `c` in `dir` for one generation, then resumes it for the rest of c.generations, as a run
+// stopped after its first checkpoint would be (pretending the planned run was longer: run.json's
+// generations are rewritten before the resume).
+EvolutionRun runInTwoParts(const std::filesystem::path& dir, const std::filesystem::path& robot, EvolutionConfig c) {
+  const unsigned planned = c.generations;
+  c.generations = 1;
+  EvolutionRun::create(dir, robot, c, false, pagmo::bfe(ThreadEvaluator{2})).run();
+  std::string runJson = readTextFile(dir / "run.json");
+  const std::string one = "\"generations\": 1";
+  runJson.replace(runJson.find(one), one.size(), "\"generations\": " + std::to_string(planned));
+  writeFileAtomically(dir / "run.json", runJson);
+  auto resumed = EvolutionRun::resume(dir, pagmo::bfe(ThreadEvaluator{1}));
   EXPECT_EQ(resumed.generation(), 1u);
   resumed.run();
-  EXPECT_EQ(resumed.best(), reference.best());
-  ASSERT_EQ(resumed.log().size(), reference.log().size());
-  for (size_t g = 0; g < reference.log().size(); ++g) EXPECT_EQ(resumed.log()[g].best, reference.log()[g].best);
+  return resumed;
+}
+
+// The resumed run's log and best gait are the uninterrupted run's, bit for bit.
+void expectSameRun(const EvolutionRun& resumed, const EvolutionRun& whole, const std::string& what) {
+  EXPECT_EQ(resumed.best(), whole.best()) << what;
+  ASSERT_EQ(resumed.log().size(), whole.log().size()) << what;
+  for (size_t g = 0; g < whole.log().size(); ++g) {
+    EXPECT_EQ(resumed.log()[g].best, whole.log()[g].best) << what << ", generation " << g;
+    EXPECT_EQ(resumed.log()[g].mean, whole.log()[g].mean) << what << ", generation " << g;
+    EXPECT_EQ(resumed.log()[g].evaluations, whole.log()[g].evaluations) << what << ", generation " << g;
+  }
+}
+
+TEST(Evolution, ResumesBitIdentically) {
+  const auto whole = scratch("whole"), parts = scratch("parts");
+  const auto robot = kSource / "robots/multidof-9-quad.xml";
+  auto reference = EvolutionRun::create(whole, robot, small(), false, pagmo::bfe(ThreadEvaluator{1}));
+  reference.run();
+  expectSameRun(runInTwoParts(parts, robot, small()), reference, "de");
   std::filesystem::remove_all(whole);
   std::filesystem::remove_all(parts);
 }
 
 TEST(Evolution, OtherAlgorithmsRunAndResume) {
+  const auto robot = kSource / "robots/multidof-7-tripod.xml";
   for (const char* algorithm : {"sade", "cmaes", "pso_gen", "bee_colony"}) {
-    const auto dir = scratch(algorithm);
+    const auto whole = scratch(std::string(algorithm) + "-whole"), parts = scratch(std::string(algorithm) + "-parts");
     EvolutionConfig c = small();
     c.algorithm = algorithm;
     c.evaluationTime = 1;
-    c.generations = 1;
-    {
-      auto run = EvolutionRun::create(dir, kSource / "robots/multidof-7-tripod.xml", c, false, pagmo::bfe(ThreadEvaluator{2}));
-      run.run();
-      EXPECT_GE(run.log().back().best, run.log().front().best) << algorithm;
+    c.generations = 2;
+    auto reference = EvolutionRun::create(whole, robot, c, false, pagmo::bfe(ThreadEvaluator{2}));
+    reference.run();
+    EXPECT_GE(reference.log().back().best, reference.log().front().best) << algorithm;
+    const EvolutionRun resumed = runInTwoParts(parts, robot, c);
+    if (std::string(algorithm) == "pso_gen") {
+      // pagmo's pso_gen keeps no state of its own (velocities, memory): the resumed generation runs
+      // from the checkpointed population but cannot be the uninterrupted one.
+      ASSERT_EQ(resumed.log().size(), reference.log().size());
+      EXPECT_EQ(resumed.log().back().evaluations, reference.log().back().evaluations);
+      EXPECT_EQ(resumed.log()[1].best, reference.log()[1].best);  // the part before the checkpoint
+    } else {
+      expectSameRun(resumed, reference, algorithm);
     }
-    auto resumed = EvolutionRun::resume(dir, pagmo::bfe(ThreadEvaluator{1}));
-    EXPECT_EQ(resumed.generation(), 1u) << algorithm;
-    std::filesystem::remove_all(dir);
+    std::filesystem::remove_all(whole);
+    std::filesystem::remove_all(parts);
   }
 }
 
@@ -149,18 +170,22 @@ std::string errorOf(const std::function<void()>& f) {
 }
 
 // Regression: pagmo's cmaes state can hold NaN (and stale memory) that a text archive wrote but
-// could not read back ("input stream error" on resume, depending on what the heap held).
+// could not read back ("input stream error" on resume, depending on what the heap held). The
+// read-back state must be the written one: the resumed run is the uninterrupted one.
 TEST(Evolution, CmaesCheckpointsAlwaysReadBack) {
   for (unsigned seed : {1u, 2u, 3u, 4u}) {
-    const auto dir = scratch("cmaes-" + std::to_string(seed));
+    const auto whole = scratch("cmaes-whole-" + std::to_string(seed)), parts = scratch("cmaes-parts-" + std::to_string(seed));
+    const auto robot = kSource / "robots/multidof-9-quad.xml";
     EvolutionConfig c = small();
     c.algorithm = "cmaes";
     c.evaluationTime = 0.5;
     c.generations = 2;
     c.seed = seed;
-    EvolutionRun::create(dir, kSource / "robots/multidof-9-quad.xml", c, false, pagmo::bfe(ThreadEvaluator{1})).run();
-    EXPECT_NO_THROW(EvolutionRun::resume(dir, pagmo::bfe(ThreadEvaluator{1}))) << "seed " << seed;
-    std::filesystem::remove_all(dir);
+    auto reference = EvolutionRun::create(whole, robot, c, false, pagmo::bfe(ThreadEvaluator{1}));
+    reference.run();
+    expectSameRun(runInTwoParts(parts, robot, c), reference, "seed " + std::to_string(seed));
+    std::filesystem::remove_all(whole);
+    std::filesystem::remove_all(parts);
   }
 }
 

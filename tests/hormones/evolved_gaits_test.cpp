@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The shipped evolved gaits walk with the hormone controller at the speeds the README states
-// (gaits/evolved/speeds.json holds them), within 5 %, and keep >= 95 % of their open-loop speed.
+// The shipped evolved gaits walk with the hormone controller at the speeds the README states and
+// keep >= 95 % of their open-loop speed. The simulation is deterministic, so the speeds are pinned
+// bit for bit in gaits/evolved/speeds.json, written by the program itself:
+//   tools/pin-evolved-speeds.sh
+// Rerun it (and update the README's table if the rounded figures move) whenever the physics, the
+// controller or the gait tables change.
 #include <gtest/gtest.h>
 
 #include "test_names.hpp"
@@ -27,18 +31,19 @@ TEST_P(EvolvedGait, WalksAtTheStatedSpeedWithTheHormoneController) {
   const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/evolved", std::nullopt, nullptr));
   checkGaitLibraryCovers(runProtocolDry(robot), *gaits, "gaits/evolved");
   const auto model = MujocoModel::build(robot, {});
-  RunOptions options;
+  RunOptions options;  // as `hormodular simulate` runs by default
   options.duration = stated.at("time_s").get<double>();
+  options.controlPeriod = SimulationSettings{}.timestep;
 
   MujocoSimulation hormoneSim(model);
   HormoneController hormones(robot, gaits);
   const double hormoneSpeed = 100 * *runController(hormoneSim, hormones, options).speed;
-  EXPECT_NEAR(hormoneSpeed, stated.at("hormones_cm_s").get<double>(), 0.05 * stated.at("hormones_cm_s").get<double>());
+  EXPECT_EQ(hormoneSpeed, stated.at("hormones_cm_s").get<double>()) << "if the physics changed: tools/pin-evolved-speeds.sh";
 
   MujocoSimulation openLoopSim(model);
   OpenLoopController openLoop(readGenotype(kSource / "gaits/evolved" / (robotName + ".genotype"), robot->moduleCount(), nullptr));
   const double openLoopSpeed = 100 * *runController(openLoopSim, openLoop, options).speed;
-  EXPECT_NEAR(openLoopSpeed, stated.at("open_loop_cm_s").get<double>(), 0.05 * stated.at("open_loop_cm_s").get<double>());
+  EXPECT_EQ(openLoopSpeed, stated.at("open_loop_cm_s").get<double>()) << "if the physics changed: tools/pin-evolved-speeds.sh";
   EXPECT_GE(hormoneSpeed, 0.95 * openLoopSpeed);
 }
 

@@ -131,8 +131,10 @@ TEST(Protocol, UnrecognisedRobotHoldsStill) {
 }
 
 TEST(Protocol, DiscoveryTimeScalesWithTheCommunicationPeriod) {
+  // The time is the run's own: the clock of the first control step in which every module drives its
+  // joint with its parameters. Six steps after the local IDs (known after the first exchange at
+  // step 1), i.e. at communication step 7, whatever t_comm is.
   const auto r = robot("multidof-11-2.xml");
-  std::vector<double> completeSeconds;
   for (double tComm : {0.05, 0.1, 0.2}) {
     HormoneController controller(r, thesisGaits());
     MujocoSimulation sim(MujocoModel::build(r, {}));
@@ -140,12 +142,10 @@ TEST(Protocol, DiscoveryTimeScalesWithTheCommunicationPeriod) {
     options.duration = 2.0;
     options.communicationPeriod = tComm;
     runController(sim, controller, options);
-    ASSERT_EQ(controller.discoverySteps(), 6);
-    completeSeconds.push_back(static_cast<double>(*controller.discoveryCompleteStep()) * tComm);
+    ASSERT_EQ(controller.discoverySteps(), 6) << "t_comm " << tComm;
+    ASSERT_TRUE(controller.parametersCompleteTime().has_value()) << "t_comm " << tComm;
+    EXPECT_NEAR(*controller.parametersCompleteTime(), 7 * tComm, 1e-9) << "t_comm " << tComm;
   }
-  EXPECT_NEAR(completeSeconds[1], 2 * completeSeconds[0], 1e-12);
-  EXPECT_NEAR(completeSeconds[2], 2 * completeSeconds[1], 1e-12);
-  EXPECT_NEAR(completeSeconds[1], 0.7, 1e-12);
 }
 
 TEST(Protocol, MissingKeyIsNamedBeforeRunning) {

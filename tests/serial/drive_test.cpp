@@ -9,7 +9,8 @@
 
 #include <chrono>
 #include <filesystem>
-#include <thread>
+#include <optional>
+#include <span>
 
 #include "../../firmware/common/protocol.h"
 #include "emulated_board.hpp"
@@ -70,28 +71,52 @@ INSTANTIATE_TEST_SUITE_P(Robots, Drive,
                                            DriveCase{"multidof-11-2.xml", 2}),
                          [](const auto& info) { return hormodular::testing::testName(info.param.robot); });
 
-TEST(Drive, PulledCableEndsTheRunWithinOneSecond) {
+// Pulls the cable (unplugs the emulated board) from inside the control loop, at a known frame.
+class PullCableAt final : public RobotController {
+ public:
+  PullCableAt(RobotController& inner, double at, EmulatedBoards& boards, const SerialBackend& link)
+      : inner_(inner), at_(at), boards_(boards), link_(link) {}
+  void communicate(long step) override { inner_.communicate(step); }
+  void jointTargets(double t, std::span<double> degrees) override {
+    inner_.jointTargets(t, degrees);
+    if (!framesWhenPulled_ && t >= at_) {
+      boards_.unplug();
+      framesWhenPulled_ = link_.framesSent();
+      timeWhenPulled_ = link_.time();
+    }
+  }
+  void deliver(long step) override { inner_.deliver(step); }
+  std::optional<long> framesWhenPulled_;
+  double timeWhenPulled_ = 0;
+
+ private:
+  RobotController& inner_;
+  double at_;
+  EmulatedBoards& boards_;
+  const SerialBackend& link_;
+};
+
+// README: `drive` "ends with a clear error within one period when the port goes away": not one more
+// frame goes out after the cable is pulled.
+TEST(Drive, PulledCableEndsTheRunWithinOnePeriod) {
   EmulatedBoards emulated(firmware(1));
   const auto robot = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
   const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/evolved", std::nullopt, nullptr));
-  HormoneController controller(robot, gaits);
+  HormoneController hormones(robot, gaits);
   SerialBackend board(emulated.ptyPath(), robot->moduleCount());
-  std::thread puller([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    emulated.unplug();
-  });
+  PullCableAt controller(hormones, 0.2, emulated, board);
   RunOptions options;
   options.duration = 10.0;
-  const auto start = std::chrono::steady_clock::now();
   try {
     runController(board, controller, options);
     ADD_FAILURE() << "the run went on without its board";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("went away"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the serial port went away"), std::string::npos) << e.what();
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  puller.join();
-  EXPECT_LT(seconds, 0.5 + 1.0);
+  ASSERT_TRUE(controller.framesWhenPulled_.has_value());
+  EXPECT_EQ(*controller.framesWhenPulled_, 100);  // 0.2 s of 2 ms frames went out before
+  EXPECT_EQ(board.framesSent(), *controller.framesWhenPulled_);
+  EXPECT_LT(board.time() - controller.timeWhenPulled_, SerialOptions{}.updatePeriod);
 }
 
 TEST(Drive, NoBannerIsAClearError) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <numbers>
 
 #include "hormodular/robot/runner.hpp"
@@ -24,6 +25,21 @@ Genotype still(int modules) {
   g.frequency = 1.0;
   return g;
 }
+
+// The message of the Error that `f` throws; "no error" when it throws none.
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+#define EXPECT_CONTAINS(text, part)                                  \
+  do {                                                               \
+    const std::string message_ = (text);                             \
+    EXPECT_NE(message_.find(part), std::string::npos) << message_;   \
+  } while (0)
 
 RunResult runOpenLoop(const RobotPtr& r, const Genotype& g, double seconds, const SimulationSettings& s = {}) {
   MujocoSimulation sim(MujocoModel::build(r, s));
@@ -130,29 +146,31 @@ TEST(Simulation, ServoSpeedLimitBinds) {
 }
 
 TEST(Simulation, ServoTorqueLimitBinds) {
-  SimulationSettings s;
-  s.torqueLimit = 0.05;  // too weak to lift the other module quickly
-  const auto model = MujocoModel::build(robot("kusanagi-2.xml"), s);
-  MujocoSimulation sim(model);
-  const std::vector<double> targets = {0.0, 60.0};
-  sim.setJointTargets(targets);
-  double peakTorque = 0;
-  for (int k = 0; k < 200; ++k) {
-    sim.step(1);
-    peakTorque = std::max(peakTorque, std::abs(sim.jointTorques()[1]));
+  // A 60° step asks for velocity gain × top speed = 0.9 N·m: more than the default 0.4 N·m stall
+  // torque, and far more than a weak 0.05 N·m servo has.
+  for (double limit : {SimulationSettings{}.torqueLimit, 0.05}) {
+    SimulationSettings s;
+    s.torqueLimit = limit;
+    const auto model = MujocoModel::build(robot("kusanagi-2.xml"), s);
+    MujocoSimulation sim(model);
+    const std::vector<double> targets = {0.0, 60.0};
+    sim.setJointTargets(targets);
+    double peakTorque = 0;
+    for (int k = 0; k < 200; ++k) {
+      sim.step(1);
+      peakTorque = std::max(peakTorque, std::abs(sim.jointTorques()[1]));
+    }
+    EXPECT_DOUBLE_EQ(peakTorque, limit);
   }
-  EXPECT_DOUBLE_EQ(peakTorque, 0.05);
+  EXPECT_EQ(SimulationSettings{}.torqueLimit, 0.4);  // SPEC §2: the Futaba S3003's
 }
 
 TEST(Simulation, MujocoRejectionsBecomeOurErrors) {
   const auto cwd = std::filesystem::current_path();
-  EXPECT_THROW(compileMjcf("<mujoco><worldbody><body><geom type='box'/></body></worldbody></mujoco>", "bad"), Error);
-  try {
-    compileMjcf("<mujoco><worldbody><geom type='nonsense'/></worldbody></mujoco>", "bad.xml");
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("MuJoCo rejected"), std::string::npos);
-  }
+  EXPECT_CONTAINS(errorOf([] { compileMjcf("<mujoco><worldbody><body><geom type='box'/></body></worldbody></mujoco>", "bad"); }),
+                  "bad: MuJoCo rejected the generated model: ");
+  EXPECT_CONTAINS(errorOf([] { compileMjcf("<mujoco><worldbody><geom type='nonsense'/></worldbody></mujoco>", "bad.xml"); }),
+                  "bad.xml: MuJoCo rejected the generated model: ");
   EXPECT_FALSE(std::filesystem::exists(cwd / "MUJOCO_LOG.TXT"));
 }
 
@@ -167,27 +185,28 @@ TEST(Simulation, UnstableSettingsAreAnError) {
   Genotype g;
   g.modules = {{60, 0, 0}, {60, 0, 120}};
   g.frequency = 1.0;
-  EXPECT_THROW(runOpenLoop(r, g, 2.0, s), Error);
+  EXPECT_CONTAINS(errorOf([&] { runOpenLoop(r, g, 2.0, s); }), "the simulation became unstable near t = ");
 }
 
 TEST(Settings, RangesAreChecked) {
   SimulationSettings s;
   s.timestep = 0.1;
-  EXPECT_THROW(s.validate(), Error);
+  EXPECT_CONTAINS(errorOf([&] { s.validate(); }), "timestep 0.1 s is out of range [1e-05, 0.01] s");
   s = {};
   s.friction = -1;
-  EXPECT_THROW(s.validate(), Error);
+  EXPECT_CONTAINS(errorOf([&] { s.validate(); }), "friction -1 is out of range [0, 10]");
   s = {};
   s.timestep = 0.004;
   s.contactTimeConstant = 0.005;
-  EXPECT_THROW(s.validate(), Error);
-  EXPECT_NO_THROW(SimulationSettings{}.validate());
+  EXPECT_CONTAINS(errorOf([&] { s.validate(); }),
+                  "contact time constant 0.005 s must be at least twice the timestep (0.004 s)");
+  EXPECT_EQ(errorOf([] { SimulationSettings{}.validate(); }), "no error");
 }
 
 TEST(Runner, RejectsBadTimes) {
   const auto r = robot("kusanagi-2.xml");
-  EXPECT_THROW(runOpenLoop(r, still(2), 0.0), Error);
-  EXPECT_THROW(runOpenLoop(r, still(2), -1.0), Error);
+  EXPECT_CONTAINS(errorOf([&] { runOpenLoop(r, still(2), 0.0); }), "the run time must be positive, got 0 s");
+  EXPECT_CONTAINS(errorOf([&] { runOpenLoop(r, still(2), -1.0); }), "the run time must be positive, got -1 s");
 }
 
 }  // namespace

@@ -171,7 +171,7 @@ TEST(EmulatedBoard, HeldInResetUntilTheHostOpensThenSaysOk) {
   EXPECT_EQ(boards.boards(), 1);
   EXPECT_THROW(boards.pulseWidthsUs(1), std::out_of_range);
   EXPECT_EQ(boards.ptyPath().rfind("/dev/pts/", 0), 0u) << boards.ptyPath();
-  std::this_thread::sleep_for(50ms);
+  ASSERT_TRUE(boards.waitUntilHeldForHost(10s)) << "the boards never noticed that nobody has the port open";
   EXPECT_EQ(boards.simulatedSeconds(), 0.0);  // nobody listening yet: not booted
   Host host(boards.ptyPath());
   expectBanner(host);
@@ -312,10 +312,9 @@ TEST(EmulatedBoard, UnplugLooksLikeAPulledCable) {
   EmulatedBoards boards({kMaster}, fast());
   Host host(boards.ptyPath());
   expectBanner(host);
-  const auto start = std::chrono::steady_clock::now();
   boards.unplug();
   pollfd p{host.fd(), POLLIN, 0};
-  ASSERT_GE(::poll(&p, 1, 1000), 1);
+  ASSERT_GE(::poll(&p, 1, 0), 1) << "unplug() returned but the host sees nothing yet";
   bool gone = (p.revents & (POLLHUP | POLLERR)) != 0;
   if (!gone && (p.revents & POLLIN)) {
     uint8_t byte = 0;
@@ -323,7 +322,6 @@ TEST(EmulatedBoard, UnplugLooksLikeAPulledCable) {
     gone = n == 0 || (n < 0 && errno == EIO);
   }
   EXPECT_TRUE(gone) << "revents " << p.revents;
-  EXPECT_LT(std::chrono::steady_clock::now() - start, 1s);
   boards.waitForSimulatedTime(1e9);  // returns: the boards are stopped
 }
 
@@ -335,7 +333,7 @@ TEST(EmulatedBoard, ReopeningResetsTheBoardLikeDtr) {
     host.send({HM_CMD_SET_JOINT, 0, 10, HM_CMD_TOGGLE_LED});
     EXPECT_EQ(queryStatus(host).angles[0], 10);
   }
-  std::this_thread::sleep_for(20ms);
+  ASSERT_TRUE(boards.waitUntilHeldForHost(10s)) << "the boards did not notice the host closing the port";
   Host host(boards.ptyPath());
   expectBanner(host);
   const Status s = queryStatus(host);
@@ -343,17 +341,18 @@ TEST(EmulatedBoard, ReopeningResetsTheBoardLikeDtr) {
   EXPECT_EQ(s.led, 0);
 }
 
+// Paced, the boards' clock never runs ahead of the wall clock (unpaced it runs ~50x faster). How
+// far behind it falls depends on the machine's load, so that is not asserted.
 TEST(EmulatedBoard, RealtimePacesToTheWallClock) {
   EmulatedBoards boards({kMaster});
+  const auto opened = std::chrono::steady_clock::now();  // the boards boot after this
   Host host(boards.ptyPath());
   expectBanner(host);
-  const double t0 = boards.simulatedSeconds();
-  const auto w0 = std::chrono::steady_clock::now();
-  std::this_thread::sleep_for(300ms);
-  const double sim = boards.simulatedSeconds() - t0;
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-  EXPECT_LE(sim, wall + 0.01);  // never ahead of the wall clock (it runs ~50x faster unpaced)
-  EXPECT_GE(sim, 0.5 * wall);   // and not far behind, even on a busy machine
+  boards.waitForSimulatedTime(0.3);
+  const double sim = boards.simulatedSeconds();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - opened).count();
+  EXPECT_GE(sim, 0.3);
+  EXPECT_LE(sim, wall + 0.005);
 }
 
 TEST(EmulatedBoard, BadFirmwareIsAClearError) {

@@ -148,7 +148,8 @@ class EmulatedBoards::Impl {
   bool stop = false;        // guarded by mutex
   bool unplugRequested = false;
   bool unplugged = false;
-  bool threadDone = false;  // guarded by mutex
+  bool threadDone = false;   // guarded by mutex
+  bool heldForHost = false;  // guarded by mutex: no host has the pty open, the boards wait in reset
 
   // Simulation thread only.
   void threadMain(std::vector<std::string> elfs, std::promise<void> ready);
@@ -556,10 +557,18 @@ void EmulatedBoards::Impl::loop() {
         output.clear();
       }
       std::unique_lock lock(mutex);
+      if (!heldForHost) {
+        heldForHost = true;
+        cv.notify_all();
+      }
       cv.wait_for(lock, std::chrono::milliseconds(2), [&] { return stop || unplugRequested; });
       continue;
     }
     if (state == State::WaitingForHost) {
+      {
+        std::lock_guard lock(mutex);
+        heldForHost = false;
+      }
       if (everRan) resetBoards();  // a new session: reset, as the board's DTR auto-reset does
       bootAt = Clock::now() + std::chrono::milliseconds(std::max(0, options.bootDelayMs));
       state = State::Booting;
@@ -942,6 +951,14 @@ void EmulatedBoards::waitForSimulatedTime(double seconds) const {
     return impl_->stop || impl_->finished.load() || static_cast<double>(impl_->cycles.load()) >= target;
   });
   --impl_->waiters;
+}
+
+bool EmulatedBoards::waitUntilHeldForHost(std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(impl_->mutex);
+  ++impl_->waiters;
+  const bool held = impl_->cv.wait_for(lock, timeout, [&] { return impl_->heldForHost; });
+  --impl_->waiters;
+  return held;
 }
 
 void EmulatedBoards::unplug() {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -46,6 +47,9 @@ class EmulatedBoards {
   // clock stands still then). Returns early only when the master can never run again: unplugged,
   // or its firmware crashed or stopped.
   void waitForSimulatedTime(double seconds) const;
+  // Blocks until the boards are held in reset because no host has the pty open (after
+  // construction, or after the host closed it). False when that did not happen within `timeout`.
+  bool waitUntilHeldForHost(std::chrono::milliseconds timeout) const;
   // Closes the pty's master end: the host sees the cable pulled (EIO / POLLHUP). The boards stop.
   void unplug();
 

@@ -39,6 +39,9 @@ class HormoneController final : public RobotController {
   std::optional<long> localIdsKnownStep() const { return localIdsKnown_; }
   std::optional<long> discoveryCompleteStep() const;
   std::optional<long> discoverySteps() const;
+  // Measured from the run: the time (s, the clock the run gave jointTargets) of the first control
+  // step in which every module drove its joint with its own parameters (nullopt until then).
+  std::optional<double> parametersCompleteTime() const { return parametersComplete_; }
 
  private:
   RobotPtr robot_;  // the physical wiring, for delivering hormones; controllers never see it
@@ -46,6 +49,7 @@ class HormoneController final : public RobotController {
   std::vector<ModulePorts> ports_;
   std::function<void(const DeliveredHormone&)> trace_;
   std::optional<long> localIdsKnown_;
+  std::optional<double> parametersComplete_;
 };
 
 // Runs the protocol alone (no physics) until it settles and returns each module's final state:

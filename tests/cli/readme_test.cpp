@@ -1,0 +1,205 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Every ```console block of README.md is run, and what the program prints must be what the README
+// shows. A block is a list of "$ command" lines, each followed by the output it prints (stdout and
+// stderr together, as on a terminal). Commands run in a scratch folder that sees the repository's
+// robots/, gaits/ and tests/ (so README paths work and nothing is written into the checkout);
+// `build/hormodular` is this build's binary. Files a block writes under docs/ must equal the
+// repository's copies byte for byte (the README's pictures).
+//
+// In the README, on the lines right before a block's ```console fence:
+//   <!-- readme-test: skip REASON -->    the block is not run (long runs, background processes,
+//                                        output that depends on the machine)
+//   <!-- readme-test: varies PREFIX -->  an output line starting with PREFIX is compared up to the
+//                                        prefix only (wall and CPU times); may be repeated
+// Inside a block, an output line that is just "…" stands for any number of lines.
+//
+// When the program's output changes on purpose, the failure message prints the real output of the
+// command; paste it into the README block (keeping its "…" elisions), or mark the block.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kSource = HORMODULAR_SOURCE_DIR;
+const std::string kSkip = "<!-- readme-test: skip";
+const std::string kVaries = "<!-- readme-test: varies ";
+const std::string kEllipsis = "…";
+
+struct Command {
+  int line = 0;  // in README.md
+  std::string text;
+  std::vector<std::string> expected;
+};
+
+struct ConsoleBlock {
+  int line = 0;  // of the ```console fence
+  bool skip = false;
+  std::vector<std::string> varyingPrefixes;
+  std::vector<Command> commands;
+};
+
+std::string markerArgument(const std::string& line, const std::string& marker) {
+  std::string rest = line.substr(marker.size());
+  const auto end = rest.rfind("-->");
+  rest = rest.substr(0, end);
+  while (!rest.empty() && rest.back() == ' ') rest.pop_back();
+  if (rest.size() >= 2 && rest.front() == '"' && rest.back() == '"') rest = rest.substr(1, rest.size() - 2);
+  return rest;
+}
+
+std::vector<ConsoleBlock> consoleBlocks(const fs::path& readme) {
+  std::ifstream in(readme);
+  std::vector<ConsoleBlock> blocks;
+  ConsoleBlock pending;
+  bool inConsole = false, inOtherFence = false;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (inConsole) {
+      if (line.rfind("```", 0) == 0) {
+        inConsole = false;
+        blocks.push_back(pending);
+        pending = {};
+      } else if (line.rfind("$ ", 0) == 0) {
+        pending.commands.push_back({number, line.substr(2), {}});
+      } else if (!pending.commands.empty()) {
+        pending.commands.back().expected.push_back(line);
+      } else {
+        ADD_FAILURE() << "README.md:" << number << ": console output before any \"$ command\" line";
+      }
+    } else if (inOtherFence) {
+      if (line.rfind("```", 0) == 0) inOtherFence = false;
+    } else if (line == "```console") {
+      inConsole = true;
+      pending.line = number;
+    } else if (line.rfind("```", 0) == 0) {
+      inOtherFence = true;
+      pending = {};
+    } else if (line.rfind(kSkip, 0) == 0) {
+      pending.skip = true;
+    } else if (line.rfind(kVaries, 0) == 0) {
+      pending.varyingPrefixes.push_back(markerArgument(line, kVaries));
+    } else if (!line.empty()) {
+      pending = {};  // markers belong to the block right after them
+    }
+  }
+  EXPECT_FALSE(inConsole) << "README.md: a ```console block is not closed";
+  return blocks;
+}
+
+struct Output {
+  int exitCode = -1;
+  std::vector<std::string> lines;
+};
+
+Output runInShell(const std::string& command, const fs::path& folder) {
+  const std::string shell = "cd '" + folder.string() + "' && " + command + " 2>&1";
+  Output out;
+  FILE* pipe = ::popen(shell.c_str(), "r");
+  if (!pipe) return out;
+  std::string text;
+  std::array<char, 4096> buffer{};
+  size_t n;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) text.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  out.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) out.lines.push_back(line);
+  return out;
+}
+
+bool lineMatches(const std::string& expected, const std::string& actual, const std::vector<std::string>& varying) {
+  for (const auto& prefix : varying)
+    if (expected.rfind(prefix, 0) == 0) return actual.rfind(prefix, 0) == 0;
+  return expected == actual;
+}
+
+// Expected lines against actual ones; "…" matches any run of lines (including none).
+bool matches(const std::vector<std::string>& expected, size_t e, const std::vector<std::string>& actual, size_t a,
+             const std::vector<std::string>& varying) {
+  if (e == expected.size()) return a == actual.size();
+  if (expected[e] == kEllipsis) {
+    for (size_t skip = a; skip <= actual.size(); ++skip)
+      if (matches(expected, e + 1, actual, skip, varying)) return true;
+    return false;
+  }
+  return a < actual.size() && lineMatches(expected[e], actual[a], varying) && matches(expected, e + 1, actual, a + 1, varying);
+}
+
+std::string joined(const std::vector<std::string>& lines) {
+  std::string text;
+  for (const auto& l : lines) text += l + "\n";
+  return text;
+}
+
+std::string readBytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// A folder in which README paths work: the repository's inputs are linked, outputs stay here.
+fs::path scratchFolder() {
+  const fs::path dir = fs::temp_directory_path() / ("hormodular-readme-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "docs/img");
+  for (const char* input : {"robots", "gaits", "tests"}) fs::create_directory_symlink(kSource / input, dir / input);
+  return dir;
+}
+
+TEST(Readme, ConsoleExamplesShowWhatTheProgramPrints) {
+  const auto blocks = consoleBlocks(kSource / "README.md");
+  ASSERT_GE(blocks.size(), 5u) << "README.md has lost its console examples?";
+  const std::string binary = HORMODULAR_BINARY;
+  int ran = 0;
+  for (const auto& block : blocks) {
+    if (block.skip) continue;
+    const fs::path dir = scratchFolder();
+    for (const auto& command : block.commands) {
+      SCOPED_TRACE("README.md:" + std::to_string(command.line) + ": $ " + command.text);
+      std::string shell = command.text;
+      if (shell.rfind("build/hormodular ", 0) == 0) shell = binary + shell.substr(std::string("build/hormodular").size());
+      const Output actual = runInShell(shell, dir);
+      EXPECT_TRUE(matches(command.expected, 0, actual.lines, 0, block.varyingPrefixes))
+          << "the README shows:\n"
+          << joined(command.expected) << "the program printed (exit code " << actual.exitCode << "):\n"
+          << joined(actual.lines);
+      ++ran;
+    }
+    for (const auto& entry : fs::recursive_directory_iterator(dir / "docs")) {
+      if (!entry.is_regular_file()) continue;
+      const fs::path relative = fs::relative(entry.path(), dir);
+      SCOPED_TRACE("README.md:" + std::to_string(block.line) + ": the block wrote " + relative.string());
+      ASSERT_TRUE(fs::exists(kSource / relative)) << "the repository has no " << relative;
+      EXPECT_TRUE(readBytes(entry.path()) == readBytes(kSource / relative)) << relative << " differs from the repository's";
+    }
+    fs::remove_all(dir);
+  }
+  EXPECT_GE(ran, 5);
+}
+
+// The matcher itself, so that a README block cannot pass by accident.
+TEST(Readme, OutputMatching) {
+  const std::vector<std::string> none;
+  EXPECT_TRUE(matches({"a", "b"}, 0, {"a", "b"}, 0, none));
+  EXPECT_FALSE(matches({"a", "b"}, 0, {"a", "b", "c"}, 0, none));
+  EXPECT_FALSE(matches({"a", "b"}, 0, {"a"}, 0, none));
+  EXPECT_FALSE(matches({"a", "b"}, 0, {"a", "c"}, 0, none));
+  EXPECT_TRUE(matches({"a", kEllipsis, "d"}, 0, {"a", "b", "c", "d"}, 0, none));
+  EXPECT_TRUE(matches({"a", kEllipsis, "d"}, 0, {"a", "d"}, 0, none));
+  EXPECT_FALSE(matches({"a", kEllipsis, "d"}, 0, {"a", "b"}, 0, none));
+  EXPECT_TRUE(matches({"  wall   1 s"}, 0, {"  wall   2 s"}, 0, {"  wall"}));
+  EXPECT_FALSE(matches({"  wall   1 s"}, 0, {"  speed  2 s"}, 0, {"  wall"}));
+}
+
+}  // namespace
