@@ -29,6 +29,9 @@ std::vector<std::string> firmware(int boards) {
   return elfs;
 }
 
+// As tools/board/board_test.cpp and the README: within 3.5 µs of the commanded width.
+constexpr double kPulseToleranceUs = 3.5;
+
 struct DriveCase {
   const char* robot;
   int boards;
@@ -37,7 +40,7 @@ struct DriveCase {
 class Drive : public ::testing::TestWithParam<DriveCase> {};
 
 // After driving the robot with the hormone controller for a few seconds, every servo's last pulse
-// width is the last commanded angle's (within 5 us).
+// width is the last commanded angle's (within 3.5 us).
 TEST_P(Drive, LastPulseWidthsMatchTheLastCommandedAngles) {
   const auto [robotFile, boards] = GetParam();
   EmulatedBoards emulated(firmware(boards));
@@ -56,7 +59,7 @@ TEST_P(Drive, LastPulseWidthsMatchTheLastCommandedAngles) {
   for (int j = 0; j < wire::kMaxJoints && j < 8 * boards; ++j) {
     const double angle = j < robot->moduleCount() ? wire::servoAngle(commanded[static_cast<size_t>(j)]) : HM_ANGLE_START;
     const double expected = hm_pulse_us(static_cast<unsigned char>(angle));
-    EXPECT_NEAR(emulated.pulseWidthsUs(j / 8)[static_cast<size_t>(j % 8)], expected, 5.0) << "joint " << j;
+    EXPECT_NEAR(emulated.pulseWidthsUs(j / 8)[static_cast<size_t>(j % 8)], expected, kPulseToleranceUs) << "joint " << j;
   }
   EXPECT_EQ(board.unexpectedBytes(), 0);
   const auto status = board.status();

@@ -35,6 +35,10 @@ BoardOptions fast() {
   return o;
 }
 
+// The README's figure: pulses measured on the pins are within 3.5 µs of the commanded width (the
+// largest error seen is 3.4 µs, the timer interrupt's latency at 16 MHz).
+constexpr double kPulseToleranceUs = 3.5;
+
 double expectedPulse(int angle) { return HM_PULSE_MIN_US + angle * (HM_PULSE_MAX_US - HM_PULSE_MIN_US) / HM_ANGLE_MAX; }
 
 // The host's end: opened and set up as the serial backend opens the board's port.
@@ -161,7 +165,7 @@ void waitFrames(const EmulatedBoards& boards) {
 void expectPulses(const EmulatedBoards& boards, int board, const std::array<int, 8>& angles) {
   const auto widths = boards.pulseWidthsUs(board);
   for (int c = 0; c < 8; ++c)
-    EXPECT_NEAR(widths[c], expectedPulse(angles[c]), 5.0) << "board " << board << " channel " << c;
+    EXPECT_NEAR(widths[c], expectedPulse(angles[c]), kPulseToleranceUs) << "board " << board << " channel " << c;
 }
 
 const std::array<int, 8> kCentred = {90, 90, 90, 90, 90, 90, 90, 90};
