@@ -54,7 +54,8 @@ std::string markerArgument(const std::string& line, const std::string& marker) {
   const auto end = rest.rfind("-->");
   rest = rest.substr(0, end);
   while (!rest.empty() && rest.back() == ' ') rest.pop_back();
-  if (rest.size() >= 2 && rest.front() == '"' && rest.back() == '"') rest = rest.substr(1, rest.size() - 2);
+  if (rest.size() >= 2 && rest.front() == '"' && rest.back() == '"')
+    rest = rest.substr(1, rest.size() - 2);
   return rest;
 }
 
@@ -119,14 +120,16 @@ Output runInShell(const std::string& command, const fs::path& folder) {
   return out;
 }
 
-bool lineMatches(const std::string& expected, const std::string& actual, const std::vector<std::string>& varying) {
+bool lineMatches(const std::string& expected, const std::string& actual,
+                 const std::vector<std::string>& varying) {
   for (const auto& prefix : varying)
     if (expected.rfind(prefix, 0) == 0) return actual.rfind(prefix, 0) == 0;
   return expected == actual;
 }
 
 // Expected lines against actual ones; "…" matches any run of lines (including none).
-bool matches(const std::vector<std::string>& expected, size_t e, const std::vector<std::string>& actual, size_t a,
+bool matches(const std::vector<std::string>& expected, size_t e,
+             const std::vector<std::string>& actual, size_t a,
              const std::vector<std::string>& varying) {
   if (e == expected.size()) return a == actual.size();
   if (expected[e] == kEllipsis) {
@@ -134,7 +137,8 @@ bool matches(const std::vector<std::string>& expected, size_t e, const std::vect
       if (matches(expected, e + 1, actual, skip, varying)) return true;
     return false;
   }
-  return a < actual.size() && lineMatches(expected[e], actual[a], varying) && matches(expected, e + 1, actual, a + 1, varying);
+  return a < actual.size() && lineMatches(expected[e], actual[a], varying) &&
+         matches(expected, e + 1, actual, a + 1, varying);
 }
 
 std::string joined(const std::vector<std::string>& lines) {
@@ -150,10 +154,12 @@ std::string readBytes(const fs::path& file) {
 
 // A folder in which README paths work: the repository's inputs are linked, outputs stay here.
 fs::path scratchFolder() {
-  const fs::path dir = fs::temp_directory_path() / ("hormodular-readme-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("hormodular-readme-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "docs/img");
-  for (const char* input : {"robots", "gaits", "tests"}) fs::create_directory_symlink(kSource / input, dir / input);
+  for (const char* input : {"robots", "gaits", "tests"})
+    fs::create_directory_symlink(kSource / input, dir / input);
   return dir;
 }
 
@@ -168,20 +174,24 @@ TEST(Readme, ConsoleExamplesShowWhatTheProgramPrints) {
     for (const auto& command : block.commands) {
       SCOPED_TRACE("README.md:" + std::to_string(command.line) + ": $ " + command.text);
       std::string shell = command.text;
-      if (shell.rfind("build/hormodular ", 0) == 0) shell = binary + shell.substr(std::string("build/hormodular").size());
+      if (shell.rfind("build/hormodular ", 0) == 0)
+        shell = binary + shell.substr(std::string("build/hormodular").size());
       const Output actual = runInShell(shell, dir);
       EXPECT_TRUE(matches(command.expected, 0, actual.lines, 0, block.varyingPrefixes))
           << "the README shows:\n"
-          << joined(command.expected) << "the program printed (exit code " << actual.exitCode << "):\n"
+          << joined(command.expected) << "the program printed (exit code " << actual.exitCode
+          << "):\n"
           << joined(actual.lines);
       ++ran;
     }
     for (const auto& entry : fs::recursive_directory_iterator(dir / "docs")) {
       if (!entry.is_regular_file()) continue;
       const fs::path relative = fs::relative(entry.path(), dir);
-      SCOPED_TRACE("README.md:" + std::to_string(block.line) + ": the block wrote " + relative.string());
+      SCOPED_TRACE("README.md:" + std::to_string(block.line) + ": the block wrote " +
+                   relative.string());
       ASSERT_TRUE(fs::exists(kSource / relative)) << "the repository has no " << relative;
-      EXPECT_TRUE(readBytes(entry.path()) == readBytes(kSource / relative)) << relative << " differs from the repository's";
+      EXPECT_TRUE(readBytes(entry.path()) == readBytes(kSource / relative))
+          << relative << " differs from the repository's";
     }
     fs::remove_all(dir);
   }

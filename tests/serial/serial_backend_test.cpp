@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The serial backend against a board played by the test on a pseudo-terminal: no emulator needed.
-#include <gtest/gtest.h>
+#include "hormodular/serial/serial_backend.hpp"
 
+#include <gtest/gtest.h>
 #include <poll.h>
 #include <pty.h>
 #include <termios.h>
@@ -11,7 +12,6 @@
 #include <vector>
 
 #include "hormodular/error.hpp"
-#include "hormodular/serial/serial_backend.hpp"
 #include "hormodular/serial/wire.hpp"
 
 namespace hormodular {
@@ -22,7 +22,8 @@ class ScriptedBoard {
  public:
   ScriptedBoard() {
     char name[256] = "";
-    if (::openpty(&board_, &port_, name, nullptr, nullptr) != 0) throw std::runtime_error("openpty failed");
+    if (::openpty(&board_, &port_, name, nullptr, nullptr) != 0)
+      throw std::runtime_error("openpty failed");
     path_ = name;
     termios tio{};
     ::tcgetattr(port_, &tio);
@@ -57,7 +58,8 @@ class ScriptedBoard {
   }
 
  private:
-  int board_ = -1, port_ = -1;  // the test keeps the port's end open too, so bytes wait for the backend
+  int board_ = -1,
+      port_ = -1;  // the test keeps the port's end open too, so bytes wait for the backend
   std::string path_;
 };
 
