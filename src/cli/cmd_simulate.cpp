@@ -101,9 +101,9 @@ void simulate(const SimulateArgs& args) {
         j["message"] = unrecognised;
       }
       const auto steps = hormones->discoverySteps();
-      const auto complete = hormones->discoveryCompleteStep();
+      const auto complete = hormones->parametersCompleteTime();
       j["discovery_steps"] = steps ? nlohmann::json(*steps) : nlohmann::json();
-      j["discovery_time_s"] = complete ? nlohmann::json(static_cast<double>(*complete) * options.communicationPeriod) : nlohmann::json();
+      j["discovery_time_s"] = complete ? nlohmann::json(*complete) : nlohmann::json();
       j["comm_period_s"] = options.communicationPeriod;
       j["max_payload_bytes"] = hormones->maxPayloadBytes();
       nlohmann::ordered_json modules = nlohmann::ordered_json::array();
@@ -145,12 +145,11 @@ void simulate(const SimulateArgs& args) {
       if (!hormones->status(i).orientationTrusted)
         std::cout << "  module " << i << " cannot trust its IMU: its reading is more than " << kImuTrustLimitDeg
                   << " degrees from any quarter turn\n";
-    if (const auto steps = hormones->discoverySteps())
+    const auto steps = hormones->discoverySteps();
+    if (const auto complete = hormones->parametersCompleteTime(); steps && complete)
       std::cout << "  discovery    " << *steps << " communication steps (" << std::setprecision(0)
                 << static_cast<double>(*steps) * options.communicationPeriod * 1000
-                << " ms) after the local IDs; parameters complete at " << std::setprecision(3)
-                << static_cast<double>(*hormones->discoveryCompleteStep()) * options.communicationPeriod
-                << " s\n";
+                << " ms) after the local IDs; parameters complete at " << std::setprecision(3) << *complete << " s\n";
   } else {
     std::cout << robot.name() << ", " << prepared.description << "\n";
   }

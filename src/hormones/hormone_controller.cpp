@@ -40,6 +40,7 @@ void HormoneController::communicate(long step, const ControlTick& tick, const Ro
 void HormoneController::jointTargets(const ControlTick& tick, const RobotSensors& sensors, std::span<double> degrees) {
   for (size_t i = 0; i < programs_.size(); ++i)
     degrees[i] = programs_[i]->jointTarget(ModuleClock{step_, tick.time, tick.dt}, sensorsOf(i, sensors));
+  if (!parametersComplete_ && discoveryCompleteStep()) parametersComplete_ = tick.time;
 }
 
 // Hormones leave through the output buffers and reach only the connector bolted to the sender's.

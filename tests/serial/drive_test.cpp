@@ -9,7 +9,8 @@
 
 #include <chrono>
 #include <filesystem>
-#include <thread>
+#include <optional>
+#include <span>
 
 #include "../../firmware/common/protocol.h"
 #include "emulated_board.hpp"
@@ -28,6 +29,9 @@ std::vector<std::string> firmware(int boards) {
   return elfs;
 }
 
+// As tools/board/board_test.cpp and the README: within 3.5 µs of the commanded width.
+constexpr double kPulseToleranceUs = 3.5;
+
 struct DriveCase {
   const char* robot;
   int boards;
@@ -36,7 +40,7 @@ struct DriveCase {
 class Drive : public ::testing::TestWithParam<DriveCase> {};
 
 // After driving the robot with the hormone controller for a few seconds, every servo's last pulse
-// width is the last commanded angle's (within 5 us).
+// width is the last commanded angle's (within 3.5 us).
 TEST_P(Drive, LastPulseWidthsMatchTheLastCommandedAngles) {
   const auto [robotFile, boards] = GetParam();
   EmulatedBoards emulated(firmware(boards));
@@ -55,7 +59,7 @@ TEST_P(Drive, LastPulseWidthsMatchTheLastCommandedAngles) {
   for (int j = 0; j < wire::kMaxJoints && j < 8 * boards; ++j) {
     const double angle = j < robot->moduleCount() ? wire::servoAngle(commanded[static_cast<size_t>(j)]) : HM_ANGLE_START;
     const double expected = hm_pulse_us(static_cast<unsigned char>(angle));
-    EXPECT_NEAR(emulated.pulseWidthsUs(j / 8)[static_cast<size_t>(j % 8)], expected, 5.0) << "joint " << j;
+    EXPECT_NEAR(emulated.pulseWidthsUs(j / 8)[static_cast<size_t>(j % 8)], expected, kPulseToleranceUs) << "joint " << j;
   }
   EXPECT_EQ(board.unexpectedBytes(), 0);
   const auto status = board.status();
@@ -70,28 +74,54 @@ INSTANTIATE_TEST_SUITE_P(Robots, Drive,
                                            DriveCase{"multidof-11-2.xml", 2}),
                          [](const auto& info) { return hormodular::testing::testName(info.param.robot); });
 
-TEST(Drive, PulledCableEndsTheRunWithinOneSecond) {
+// Pulls the cable (unplugs the emulated board) from inside the control loop, at a known frame.
+class PullCableAt final : public RobotController {
+ public:
+  PullCableAt(RobotController& inner, double at, EmulatedBoards& boards, const SerialBackend& link)
+      : inner_(inner), at_(at), boards_(boards), link_(link) {}
+  void communicate(long step, const ControlTick& tick, const RobotSensors& sensors) override {
+    inner_.communicate(step, tick, sensors);
+  }
+  void jointTargets(const ControlTick& tick, const RobotSensors& sensors, std::span<double> degrees) override {
+    inner_.jointTargets(tick, sensors, degrees);
+    if (!framesWhenPulled_ && tick.time >= at_) {
+      boards_.unplug();
+      framesWhenPulled_ = link_.framesSent();
+      timeWhenPulled_ = link_.time();
+    }
+  }
+  void deliver(long step) override { inner_.deliver(step); }
+  std::optional<long> framesWhenPulled_;
+  double timeWhenPulled_ = 0;
+
+ private:
+  RobotController& inner_;
+  double at_;
+  EmulatedBoards& boards_;
+  const SerialBackend& link_;
+};
+
+// README: `drive` "ends with a clear error within one period when the port goes away": not one more
+// frame goes out after the cable is pulled.
+TEST(Drive, PulledCableEndsTheRunWithinOnePeriod) {
   EmulatedBoards emulated(firmware(1));
   const auto robot = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
   const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/evolved", {}, nullptr));
-  HormoneController controller(robot, {Protocol::Thesis, gaits});
+  HormoneController hormones(robot, {Protocol::Thesis, gaits});
   SerialBackend board(emulated.ptyPath(), robot->moduleCount());
-  std::thread puller([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    emulated.unplug();
-  });
+  PullCableAt controller(hormones, 0.2, emulated, board);
   RunOptions options;
   options.duration = 10.0;
-  const auto start = std::chrono::steady_clock::now();
   try {
     runController(board, controller, options);
     ADD_FAILURE() << "the run went on without its board";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("went away"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the serial port went away"), std::string::npos) << e.what();
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  puller.join();
-  EXPECT_LT(seconds, 0.5 + 1.0);
+  ASSERT_TRUE(controller.framesWhenPulled_.has_value());
+  EXPECT_EQ(*controller.framesWhenPulled_, 100);  // 0.2 s of 2 ms frames went out before
+  EXPECT_EQ(board.framesSent(), *controller.framesWhenPulled_);
+  EXPECT_LT(board.time() - controller.timeWhenPulled_, SerialOptions{}.updatePeriod);
 }
 
 TEST(Drive, NoBannerIsAClearError) {

@@ -45,6 +45,9 @@ class HormoneController final : public RobotController {
   std::optional<long> localIdsKnownStep() const { return localIdsKnown_; }
   std::optional<long> discoveryCompleteStep() const;
   std::optional<long> discoverySteps() const;
+  // Measured from the run: the time (s, the clock the run gave jointTargets) of the first control
+  // step in which every module drove its joint with its own parameters (nullopt until then).
+  std::optional<double> parametersCompleteTime() const { return parametersComplete_; }
   // The largest payload any delivered hormone carried, bytes.
   std::size_t maxPayloadBytes() const { return maxPayloadBytes_; }
 
@@ -57,6 +60,7 @@ class HormoneController final : public RobotController {
   std::vector<ModulePorts> ports_;
   std::function<void(const DeliveredHormone&)> trace_;
   std::optional<long> localIdsKnown_;
+  std::optional<double> parametersComplete_;
   long step_ = 0;
   std::size_t maxPayloadBytes_ = 0;
 };
