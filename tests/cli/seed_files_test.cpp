@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_runner.hpp"
+#include "hormodular/files.hpp"
 
 namespace hormodular::testing {
 namespace {
@@ -215,6 +216,33 @@ TEST(SeedFiles, NormalisedVectorsAsTheThesisPrintedThem) {
             std::string::npos)
       << wrongCount.out;
   EXPECT_FALSE(fs::exists(dir.path() / "out2"));
+}
+
+TEST(Discover, ReportsEveryModuleAndItsParameters) {
+  const auto r = runCli("discover " + quoted((kRobots / "multidof-11-2.xml").string()) + " --gaits " +
+                        quoted((kSource / "gaits/tree").string()) + " --json");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  const auto j = jsonOf(r);
+  EXPECT_EQ(j["protocol"], "tree");
+  EXPECT_EQ(j["configuration_name"], "MultiDof-11-2");
+  EXPECT_EQ(j["configuration"].get<std::string>().size(), 16u);
+  EXPECT_EQ(j["discovery_steps"], 6);
+  EXPECT_LE(j["max_payload_bytes"].get<int>(), 16);
+  ASSERT_EQ(j["modules"].size(), 11u);
+  EXPECT_EQ(j["modules"][1]["role"], "head");
+  EXPECT_EQ(j["modules"][1]["discovered_step"], 4);
+  EXPECT_EQ(j["modules"][10]["discovered_step"], 7);
+  // The parameters are the genotype's, by module index, and the folder's frequency.
+  const auto genotype = read(kSource / "gaits/tree/multidof-11-2.genotype");
+  EXPECT_EQ(j["modules"][0]["parameters"].size(), 4u);
+  EXPECT_NE(genotype.find(formatNumber(j["modules"][0]["parameters"][0].get<double>())), std::string::npos);
+
+  const auto thesis = jsonOf(runCli("discover " + quoted((kRobots / "multidof-11-2.xml").string()) + " --protocol thesis --json"));
+  EXPECT_EQ(thesis["configuration"], "MultiDof-11-2");
+  EXPECT_EQ(thesis["modules"][7]["key"], 83523);
+  const auto bad = runCli("discover " + quoted((kRobots / "multidof-11-2.xml").string()) + " --protocol seed");
+  EXPECT_NE(bad.exitCode, 0);
+  EXPECT_NE(bad.out.find("\"seed\" is not a protocol (thesis or tree)"), std::string::npos) << bad.out;
 }
 
 }  // namespace

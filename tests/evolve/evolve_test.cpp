@@ -9,6 +9,7 @@
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/evolve/evolution.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/hormones/hormone_controller.hpp"
 
 namespace hormodular {
 namespace {
@@ -123,6 +124,36 @@ void expectSameRun(const EvolutionRun& resumed, const EvolutionRun& whole, const
     EXPECT_EQ(resumed.log()[g].mean, whole.log()[g].mean) << what << ", generation " << g;
     EXPECT_EQ(resumed.log()[g].evaluations, whole.log()[g].evaluations) << what << ", generation " << g;
   }
+}
+
+// Evolved in the tree protocol's key space, the run folder is a tree gait folder, and what the
+// hormone controller runs from it is exactly the best individual, module by module.
+TEST(Evolution, TreeProtocolRunsGiveTheGaitTheHormoneControllerRuns) {
+  const auto folder = scratch("tree");
+  EvolutionConfig c = small();
+  c.protocol = Protocol::Tree;
+  c.generations = 1;
+  auto run = EvolutionRun::create(folder, kSource / "robots/walker-6.xml", c, false, pagmo::bfe(ThreadEvaluator{2}));
+  run.run();
+  EXPECT_EQ(run.problem().parameterSets(), 6);
+  const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(folder, {}, nullptr));
+  EXPECT_EQ(gaits->protocol, Protocol::Tree);
+  const auto outcome = runProtocolDry(run.problem().robot(), {Protocol::Tree, gaits});
+  const Genotype best = run.best();
+  for (size_t i = 0; i < best.modules.size(); ++i) EXPECT_EQ(outcome.modules[i].parameters, best.modules[i]) << i;
+  EXPECT_EQ(gaits->frequencies.find(*outcome.configuration), best.frequency);
+  EXPECT_EQ(readGenotype(folder / "best.genotype", 6, nullptr), best);
+  // The thesis protocol cannot name Walker-6, so it has no keys to evolve for.
+  c.protocol = Protocol::Thesis;
+  try {
+    EvolutionRun::create(scratch("thesis"), kSource / "robots/walker-6.xml", c, false, pagmo::bfe(ThreadEvaluator{1}));
+    ADD_FAILURE() << "evolved for keys the protocol does not give";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("the thesis protocol does not recognise this robot"), std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove_all(folder);
+  std::filesystem::remove_all(scratch("thesis"));
 }
 
 TEST(Evolution, ResumesBitIdentically) {
