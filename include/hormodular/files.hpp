@@ -1,20 +1,137 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+// Reading input files, writing outputs, locking run folders and reading numbers: one way each, so
+// every subcommand makes the same promises (README, "What the program promises").
 #pragma once
 
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
+
+#include "hormodular/error.hpp"
 
 namespace hormodular {
 
-// Whole file as text; throws Error naming the file when it cannot be read.
+// Whole file as text; throws Error naming the file when it cannot be read or is not a file (a
+// folder, a socket). A UTF-8 byte-order mark is kept: the parsers skip it (withoutByteOrderMark).
 std::string readTextFile(const std::filesystem::path& file);
-// Writes to a temporary file beside `file`, flushes it to disk and renames it over `file`, so a
-// reader sees either the old or the new content, never a torn one.
+// `text` without a leading UTF-8 byte-order mark.
+std::string_view withoutByteOrderMark(std::string_view text);
+
+// One output file, checked when it is made (before any long work) and written only when complete.
+//  - a new or regular file is written to a temporary file beside it and renamed over it, so a reader
+//    sees the old or the new content, never a torn one; through a link, the file the link points to
+//    is replaced and the link stays;
+//  - "-" (when `allowStandardOutput`), a FIFO, a terminal or another character device, and paths
+//    under /dev and /proc (e.g. /dev/stdout, /proc/self/fd/1) are written straight through;
+//  - a folder, a link to nothing, a block device or a missing parent folder is refused.
+// Nothing is ever removed but the temporary file this object made.
+class OutputFile {
+ public:
+  explicit OutputFile(std::filesystem::path target, bool allowStandardOutput = false);
+  ~OutputFile();
+  OutputFile(OutputFile&& other) noexcept;
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+  OutputFile& operator=(OutputFile&&) = delete;
+
+  // Writes `content` and commits it.
+  void write(const std::string& content);
+  // A file beside the target for another program (ffmpeg, gnuplot) to write into. Made empty here
+  // (so it is ours to remove) and keeps the target's extension.
+  const std::filesystem::path& temporaryPath();
+  // Puts what was written to temporaryPath() in place (renamed, or copied to a stream target).
+  void commit();
+
+  const std::filesystem::path& target() const { return target_; }
+  bool isStandardOutput() const { return target_ == "-"; }
+  bool isStream() const { return stream_; }
+
+ private:
+  void writeThrough(const std::string& content);
+
+  std::filesystem::path target_;    // as the user named it
+  std::filesystem::path resolved_;  // the file that gets replaced (links followed)
+  std::filesystem::path temporary_;
+  bool stream_ = false;
+  bool committed_ = false;
+};
+
+// A folder of files another program writes (render's PNG frames), made under a temporary name beside
+// the target and renamed into place when complete. An existing target is replaced only when it is
+// empty or an earlier output of the same kind: it holds `marker` (written here) and otherwise only
+// files whose names `ours` accepts. Anything else is refused before work starts.
+class OutputFolder {
+ public:
+  OutputFolder(std::filesystem::path target, std::string marker, bool (*ours)(const std::string& fileName));
+  ~OutputFolder();
+  OutputFolder(const OutputFolder&) = delete;
+  OutputFolder& operator=(const OutputFolder&) = delete;
+
+  const std::filesystem::path& temporaryPath();  // made empty here
+  void commit();
+  const std::filesystem::path& target() const { return target_; }
+
+ private:
+  void checkReplaceable() const;
+
+  std::filesystem::path target_;
+  std::string marker_;
+  bool (*ours_)(const std::string&);
+  std::filesystem::path temporary_;
+};
+
+// Shorthand for OutputFile(file).write(content).
 void writeFileAtomically(const std::filesystem::path& file, const std::string& content);
+
+// Throws Error when `output` (an existing file, through any link) is one of `inputs`.
+void refuseOutputOverInput(const std::filesystem::path& output, const std::vector<std::filesystem::path>& inputs);
+
+// An advisory lock on a folder (flock on FOLDER/.hormodular.lock, holding the owner's PID). It dies
+// with the process; a second process gets an Error naming the holder's PID.
+class FolderLock {
+ public:
+  explicit FolderLock(const std::filesystem::path& folder);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+  static constexpr const char* kFileName = ".hormodular.lock";
+
+ private:
+  int fd_ = -1;
+};
+
 // Shortest text that reads back as the same double.
 std::string formatNumber(double value);
-// The whole token as a finite number; nullopt for anything else ("1.5x", "nan", "").
+// The whole token as a finite number; nullopt for anything else ("1.5x", "nan", "", "1e999").
 std::optional<double> parseNumber(const std::string& token);
+
+// What a number must be: finite, in [low, high] (low excluded when lowOpen), whole when `whole`.
+struct NumberRule {
+  double low = -1e300;
+  double high = 1e300;
+  bool lowOpen = false;
+  bool whole = false;
+  std::string unit;  // " s", " Hz", ""
+
+  static NumberRule positive(double high, std::string unit = "") { return {0, high, true, false, std::move(unit)}; }
+  static NumberRule between(double low, double high, std::string unit = "") { return {low, high, false, false, std::move(unit)}; }
+  static NumberRule wholeBetween(double low, double high, std::string unit = "") {
+    return {low, high, false, true, std::move(unit)};
+  }
+  static NumberRule anyFinite() { return {}; }
+  // "a number in (0, 1e+06] s", "a whole number in [1, 100000]", "a finite number"
+  std::string describe() const;
+};
+
+// The one number reader (options and files): empty when `token` is a number `rule` accepts, else
+// what is wrong with it ("nan is not a finite number", "-1 is out of range: expected a number in (0, 3600] s").
+std::string numberProblem(const std::string& token, const NumberRule& rule);
+// Reads the number or throws Error(where, "<what>: <problem>").
+double readNumber(const std::string& token, const NumberRule& rule, const SourceLocation& where, const std::string& what);
+// Throws Error(where, "<what>: …") when an already parsed value breaks `rule`.
+void checkNumber(double value, const NumberRule& rule, const SourceLocation& where, const std::string& what);
 
 }  // namespace hormodular

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "cli/commands.hpp"
+#include "cli/number_option.hpp"
 
 #ifdef HORMODULAR_HAVE_BOARD
 #include "emulated_board.hpp"
@@ -98,10 +99,12 @@ void registerBoardCommand(CLI::App& app) {
   auto* sub = app.add_subcommand("board", "Run the real firmware on emulated boards (simavr) behind a pseudo-terminal");
   sub->footer("Prints the pty's path on stdout; `hormodular drive … --port PATH` drives it like a real board.");
   auto args = std::make_shared<BoardArgs>();
-  sub->add_option("--boards", args->boards, "1 (up to 8 servos) or 2 (master + second board on I2C, 16 servos)");
+  addNumberOption(sub, "--boards", args->boards, NumberRule::wholeBetween(1, 2),
+                  "1 (up to 8 servos) or 2 (master + second board on I2C, 16 servos)");
   sub->add_option("--firmware", args->firmware, "Folder with hormodular-master.elf and hormodular-slave.elf (default: beside the binary)");
   sub->add_flag("--pulses", args->pulses, "Print the servo pulse widths measured on the pins every second");
-  sub->add_option("--seconds", args->seconds, "Stop after this many wall-clock seconds (default: until Ctrl-C)");
+  addNumberOption(sub, "--seconds", args->seconds, NumberRule::between(0, 1e7, " s"),
+                  "Stop after this many wall-clock seconds (default 0: until Ctrl-C)");
   sub->callback([args] { board(*args); });
 }
 

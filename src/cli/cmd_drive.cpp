@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "cli/number_option.hpp"
 #include "cli/run_setup.hpp"
 #include "hormodular/serial/serial_backend.hpp"
 #include "hormodular/serial/wire.hpp"
@@ -72,8 +73,10 @@ void registerDriveCommand(CLI::App& app) {
   auto args = std::make_shared<DriveArgs>();
   args->run.addTo(sub, 30.0, false);
   sub->add_option("--port", args->port, "Serial port of the board (e.g. /dev/ttyUSB0)")->required();
-  sub->add_option("--step-ms", args->stepMs, "Time between frames, ms (default 2; never shorter than the bytes take)");
-  sub->add_option("--boot-timeout-ms", args->bootTimeoutMs, "How long to wait for the board's \"Ok!\" (default 3000)");
+  addNumberOption(sub, "--step-ms", args->stepMs, NumberRule::positive(1000, " ms"),
+                  "Time between frames, ms (default 2; never shorter than the bytes take)");
+  addNumberOption(sub, "--boot-timeout-ms", args->bootTimeoutMs, NumberRule::wholeBetween(1, 600000, " ms"),
+                  "How long to wait for the board's \"Ok!\" (default 3000)");
   sub->add_flag("--led", args->led, "Only toggle the LED and report its state");
   sub->callback([args] { drive(*args); });
 }

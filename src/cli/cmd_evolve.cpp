@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "cli/commands.hpp"
+#include "cli/number_option.hpp"
 #include "cli/sim_options.hpp"
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/evolve/evolution.hpp"
@@ -122,6 +123,19 @@ void evolve(EvolveArgs& args) {
     if (!mpiAvailable()) throw Error("--mpi: this build has no MPI");
     rank = mpiStart(nullptr, nullptr).first;
   }
+  // Checked on every rank alike, so that all ranks agree on a bad argument: rank 0 reports it, every
+  // rank stops cleanly.
+  try {
+    if (!resuming) {
+      EvolutionConfig c = newRunConfig(args);
+      c.seed = args.seed.value_or(0);
+      validateEvolutionConfig(c);
+    }
+  } catch (...) {
+    if (args.mpi) mpiStop();
+    if (rank != 0) throw CLI::RuntimeError(1);
+    throw;
+  }
   if (rank != 0) {
     // Worker ranks evaluate whatever rank 0 sends; they write nothing.
     try {
@@ -134,8 +148,9 @@ void evolve(EvolveArgs& args) {
       }
       runMpiWorker(pagmo::problem(problem));
     } catch (const std::exception& e) {
+      // Only this rank knows: stop them all rather than leave rank 0 waiting for its results.
       std::cerr << "error: rank " << rank << ": " << e.what() << "\n";
-      std::abort();
+      mpiAbort(1);
     }
     return;
   }
@@ -183,12 +198,14 @@ void registerEvolveCommand(CLI::App& app) {
   sub->add_option("--out", args->out, "Run folder to create");
   sub->add_option("--resume", args->resume, "Continue the run in this folder")->check(CLI::ExistingDirectory);
   sub->add_option("--algorithm", args->config.algorithm, "de (default; rand/1/bin, F=1, CR=0.9), sade, cmaes, pso_gen, bee_colony");
-  sub->add_option("--population", args->config.population, "Population size (default 40)");
-  sub->add_option("--generations", args->config.generations, "Generations after the initial one (default 16)");
-  sub->add_option("--eval-time", args->config.evaluationTime, "Simulated seconds per evaluation (default 30)");
-  sub->add_option("--seed", args->seed, "Random seed (default: drawn and recorded in run.json)");
+  addNumberOption(sub, "--population", args->config.population, populationRule(), "Population size (default 40)");
+  addNumberOption(sub, "--generations", args->config.generations, generationsRule(),
+                  "Generations after the initial one (default 16)");
+  addNumberOption(sub, "--eval-time", args->config.evaluationTime, evaluationTimeRule(),
+                  "Simulated seconds per evaluation (default 30)");
+  addNumberOption(sub, "--seed", args->seed, seedRule(), "Random seed (default: drawn and recorded in run.json)");
   sub->add_option("--bounds", args->bounds, "Gene bounds, e.g. A=0:80,O=-45:45,PHI=0:360,F=0:1.5 (defaults A=0:60,O=-15:15)");
-  sub->add_option("--workers", args->workers, "Evaluation threads (default: all cores)");
+  addNumberOption(sub, "--workers", args->workers, NumberRule::wholeBetween(1, 1024), "Evaluation threads (default: all cores)");
   sub->add_flag("--mpi", args->mpi, "Spread evaluations over MPI ranks (run under mpirun)");
   sub->add_flag("--force", args->force, "Start over in a folder that already holds a run");
   sub->add_flag("--no-video", args->noVideo, "Do not render best.mp4 at the end (fitness.png is still drawn)");

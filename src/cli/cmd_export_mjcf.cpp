@@ -17,14 +17,16 @@ void registerExportMjcfCommand(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   sub->add_option("robot", args->robot, "Robot file (XML)")->required();
-  sub->add_option("-o,--output", args->output, "MJCF file to write")->required();
+  sub->add_option("-o,--output", args->output, "MJCF file to write (- for standard output)")->required();
   args->sim.addTo(sub);
   sub->callback([args] {
+    OutputFile output(args->output, true);
+    refuseOutputOverInput(args->output, {args->robot, args->sim.settingsFile});
     const LoadedRobot loaded = loadRobotFile(args->robot);
     printDiagnostics(loaded.notes);
     // Compiling it first means a model MuJoCo rejects is reported, not written.
     const auto model = MujocoModel::build(loaded.robot, args->sim.resolve());
-    writeFileAtomically(args->output, model->mjcf());
+    output.write(model->mjcf());
     std::cerr << "wrote " << args->output << " (" << loaded.robot->moduleCount() << " modules)\n";
   });
 }

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "hormodular/files.hpp"
 #include "hormodular/evolve/gait_problem.hpp"
 #include "hormodular/hormones/keyed_gait.hpp"
 #include "hormodular/hormones/protocol.hpp"
@@ -33,6 +34,8 @@ void registerGenotypeToTableCommand(CLI::App& app) {
     if (args->normalized) genotype = denormalizeGenotype(genotype, GenotypeBounds::parse(args->bounds));
     printDiagnostics(notes);
     const KeyedGait gait = keyGenotype(loaded.robot, genotype);
+    for (const auto& output : {gaitTablePath(args->output, gait.configurationId), frequencyTablePath(args->output)})
+      refuseOutputOverInput(output, {args->genotype, args->robot});
     writeKeyedGait(gait, args->output);
     std::cout << "wrote " << args->output << "/T" << gait.configurationId << ".txt ("
               << protocol::configurationName(gait.configurationId) << ", " << gait.table.rows().size()

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "cli/number_option.hpp"
 #include "hormodular/topology/local_id.hpp"
 
 namespace hormodular::cli {
@@ -15,7 +16,7 @@ void registerIdCommand(CLI::App& app) {
   auto description = std::make_shared<std::string>();
   auto decode = std::make_shared<long long>(-1);
   sub->add_option("description", *description, "Connector description, e.g. \"(L,90), X, (R,270), X\"");
-  sub->add_option("--decode", *decode, "Print the description of a local ID instead");
+  addNumberOption(sub, "--decode", *decode, NumberRule::wholeBetween(0, kLocalIdCount - 1), "Print the description of a local ID instead");
   sub->callback([description, decode, sub] {
     if (*decode >= 0 && !description->empty())
       throw Error("give either a description or --decode ID, not both");

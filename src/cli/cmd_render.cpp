@@ -6,6 +6,7 @@
 #include <regex>
 
 #include "cli/commands.hpp"
+#include "cli/number_option.hpp"
 #include "cli/run_setup.hpp"
 #include "hormodular/sim/render.hpp"
 
@@ -31,7 +32,11 @@ std::pair<int, int> parseSize(const std::string& text) {
 
 void render(const RenderArgs& args) {
   const auto [width, height] = parseSize(args.size);
+  if (width < 16 || height < 16 || width > 8192 || height > 8192)
+    throw Error("--size " + args.size + ": each side must be 16..8192 pixels");
+  if (args.strip == 0) checkVideoOutput(args.output, width, height);
   PreparedRun prepared = prepareRun(args.run);
+  refuseOutputOverInput(prepared, args.output);
   if (!prepared.unrecognisedMessage().empty()) std::cerr << "note: " << prepared.unrecognisedMessage() << "\n";
   const auto model = MujocoModel::build(prepared.loaded.robot, prepared.settings);
   RenderJob job;
@@ -67,8 +72,9 @@ void registerRenderCommand(CLI::App& app) {
   sub->add_option("-o,--output", args->output, "Output: FILE.mp4, FILE.gif, a folder (PNG frames), or FILE.png with --strip")
       ->required();
   sub->add_option("--size", args->size, "Frame size WxH (default 640x480)");
-  sub->add_option("--fps", args->fps, "Frames per second (default 30)");
-  sub->add_option("--strip", args->strip, "Instead of a video: N frames of the last gait period side by side");
+  addNumberOption(sub, "--fps", args->fps, NumberRule::positive(240), "Frames per second (default 30)");
+  addNumberOption(sub, "--strip", args->strip, NumberRule::wholeBetween(0, 64),
+                  "Instead of a video: N frames of the last gait period side by side");
   sub->add_flag("--shadows", args->shadows, "Render shadows (slower in software OpenGL)");
   sub->callback([args] { render(*args); });
 }

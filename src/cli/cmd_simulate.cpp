@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/number_option.hpp"
 #include "cli/run_setup.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
@@ -44,7 +45,19 @@ class TrajectoryCsv {
 };
 
 void simulate(const SimulateArgs& args) {
+  // Outputs are checked before the run, written after it.
+  std::optional<OutputFile> trajectoryFile, traceFile;
+  if (!args.trajectory.empty()) trajectoryFile.emplace(args.trajectory, true);
+  if (!args.traceHormones.empty()) traceFile.emplace(args.traceHormones, true);
+  if (trajectoryFile && traceFile && trajectoryFile->isStandardOutput() && traceFile->isStandardOutput())
+    throw Error("--trajectory and --trace-hormones cannot both go to standard output");
+  // With a file on standard output the report goes to standard error.
+  std::ostream& report = (trajectoryFile && trajectoryFile->isStandardOutput()) || (traceFile && traceFile->isStandardOutput())
+                             ? std::cerr
+                             : std::cout;
   PreparedRun prepared = prepareRun(args.run);
+  refuseOutputOverInput(prepared, args.trajectory);
+  refuseOutputOverInput(prepared, args.traceHormones);
   const LoadedRobot& loaded = prepared.loaded;
   const RobotDescription& robot = *loaded.robot;
   const SimulationSettings& settings = prepared.settings;
@@ -72,8 +85,8 @@ void simulate(const SimulateArgs& args) {
   const Stopwatch clock;
   const RunResult result = runController(simulation, *controller, options);
   const double wall = clock.wallSeconds(), cpu = clock.cpuSeconds();
-  if (trajectory) writeFileAtomically(args.trajectory, trajectory->text());
-  if (!args.traceHormones.empty()) writeFileAtomically(args.traceHormones, trace.str());
+  if (trajectory) trajectoryFile->write(trajectory->text());
+  if (traceFile) traceFile->write(trace.str());
 
   const double distance = result.distance.value_or(0);
   const double speedCm = 100.0 * result.speed.value_or(0);
@@ -119,33 +132,33 @@ void simulate(const SimulateArgs& args) {
     j["cpu_time_s"] = cpu;
     j["sim_seconds_per_cpu_second"] = cpu > 0 ? result.simulatedTime / cpu : 0.0;
     j["peak_memory_mib"] = peakMemoryMiB();
-    std::cout << j.dump(2) << "\n";
+    report << j.dump(2) << "\n";
     return;
   }
-  std::cout << std::fixed;
+  report << std::fixed;
   if (hormones) {
-    std::cout << robot.name() << ", hormone controller (t_comm = " << std::setprecision(0) << options.communicationPeriod * 1000
+    report << robot.name() << ", hormone controller (t_comm = " << std::setprecision(0) << options.communicationPeriod * 1000
               << " ms)\n\n";
-    printModuleTable(*hormones);
-    std::cout << "\n";
-    if (!recognised) std::cout << unrecognised << "\n";
+    printModuleTable(*hormones, report);
+    report << "\n";
+    if (!recognised) report << unrecognised << "\n";
     if (const auto steps = hormones->discoverySteps())
-      std::cout << "  discovery    " << *steps << " communication steps (" << std::setprecision(0)
+      report << "  discovery    " << *steps << " communication steps (" << std::setprecision(0)
                 << static_cast<double>(*steps) * options.communicationPeriod * 1000
                 << " ms) after the local IDs; parameters complete at " << std::setprecision(3)
                 << static_cast<double>(*hormones->discoveryCompleteStep()) * options.communicationPeriod
                 << " s\n";
   } else {
-    std::cout << robot.name() << ", " << prepared.description << "\n";
+    report << robot.name() << ", " << prepared.description << "\n";
   }
-  std::cout << "  distance     " << std::setprecision(4) << distance << " m\n"
+  report << "  distance     " << std::setprecision(4) << distance << " m\n"
             << "  speed        " << std::setprecision(3) << speedCm << " cm/s\n"
             << "  simulated    " << std::setprecision(3) << result.simulatedTime << " s in " << simulation.stepCount()
             << " steps of " << std::setprecision(2) << settings.timestep * 1000 << " ms\n"
             << "  wall / CPU   " << std::setprecision(3) << wall << " s / " << cpu << " s  (" << std::setprecision(0)
             << (cpu > 0 ? result.simulatedTime / cpu : 0.0) << " simulated s per CPU s)\n";
-  if (trajectory) std::cout << "  trajectory   " << args.trajectory << "\n";
-  if (!args.traceHormones.empty()) std::cout << "  hormones     " << args.traceHormones << "\n";
+  if (trajectory) report << "  trajectory   " << args.trajectory << "\n";
+  if (!args.traceHormones.empty()) report << "  hormones     " << args.traceHormones << "\n";
 }
 
 }  // namespace
@@ -158,10 +171,11 @@ void registerSimulateCommand(CLI::App& app) {
       "the robot file's <gaitTableFolder>). --open-loop --params GENOTYPE sets them by module index.");
   auto args = std::make_shared<SimulateArgs>();
   args->run.addTo(sub);
-  sub->add_option("--trajectory", args->trajectory, "Write a CSV: time, centre x y z, every joint angle");
-  sub->add_option("--sample-period", args->samplePeriod, "Trajectory sample period, s (default 0.01)");
+  sub->add_option("--trajectory", args->trajectory, "Write a CSV: time, centre x y z, every joint angle (- for standard output)");
+  addNumberOption(sub, "--sample-period", args->samplePeriod, NumberRule::positive(3600, " s"),
+                  "Trajectory sample period, s (default 0.01)");
   sub->add_option("--trace-hormones", args->traceHormones,
-                  "Write every delivered hormone as CSV (step, from, to, type, payload)");
+                  "Write every delivered hormone as CSV (step, from, to, type, payload; - for standard output)");
   sub->add_flag("--json", args->json, "Print one JSON object");
   sub->callback([args] { simulate(*args); });
 }

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include <csignal>
 #include <iostream>
 
 #include "cli/commands.hpp"
@@ -12,6 +13,8 @@ void printDiagnostics(const Diagnostics& diagnostics) {
 }  // namespace hormodular::cli
 
 int main(int argc, char** argv) {
+  // A reader that went away (ffmpeg, gnuplot, `| head`) is an error where we write, never a silent death.
+  std::signal(SIGPIPE, SIG_IGN);
   CLI::App app{"hormodular: evolve, discover and drive gaits of modular robots"};
   app.set_version_flag("--version", std::string("hormodular ") + HORMODULAR_VERSION);
   app.require_subcommand(1);

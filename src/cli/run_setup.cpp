@@ -2,6 +2,7 @@
 #include "cli/run_setup.hpp"
 
 #include "cli/commands.hpp"
+#include "cli/number_option.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/protocol.hpp"
 #include "hormodular/sim/render.hpp"
@@ -11,6 +12,8 @@
 
 namespace hormodular::cli {
 
+NumberRule runTimeRule() { return NumberRule::positive(1e6, " s"); }
+
 void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
   time = defaultTime;
   auto* robotOption = app->add_option("robot", robot, "Robot file (XML)");
@@ -18,9 +21,11 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
   app->add_flag("--open-loop", openLoop, "Drive each module's oscillator from --params by module index");
   app->add_option("--params", params, "Genotype file: one \"A O Phi\" line per module, then f")->check(CLI::ExistingFile);
   app->add_option("--gaits", gaits, "Gait table folder (T<configuration>.txt, frequencies.txt)")->check(CLI::ExistingDirectory);
-  app->add_option("--time", time, "Simulated seconds (default " + CLI::detail::to_string(defaultTime) + ")");
-  app->add_option("--comm-period", commPeriod, "t_comm: hormone communication period, s (default 0.1)");
-  app->add_option("--control-period", controlPeriod, "t_step: oscillator update period, s (default: --dt)");
+  addNumberOption(app, "--time", time, runTimeRule(), "Simulated seconds (default " + CLI::detail::to_string(defaultTime) + ")");
+  addNumberOption(app, "--comm-period", commPeriod, NumberRule::positive(3600, " s"),
+                  "t_comm: hormone communication period, s (default 0.1)");
+  addNumberOption(app, "--control-period", controlPeriod, NumberRule::positive(1, " s"),
+                  "t_step: oscillator update period, s (default: --dt)");
   sim.addTo(app);
 }
 
@@ -46,10 +51,26 @@ GaitLibrary loadGaits(const RunCli& args, const RobotDescription& robot, std::st
 
 }  // namespace
 
+namespace {
+void addFolderFiles(const std::filesystem::path& folder, std::vector<std::filesystem::path>* files) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec))
+    if (entry.is_regular_file()) files->push_back(entry.path());
+}
+}  // namespace
+
+void refuseOutputOverInput(const PreparedRun& run, const std::string& output) {
+  if (!output.empty()) hormodular::refuseOutputOverInput(output, run.inputs);
+}
+
 PreparedRun prepareRun(const RunCli& args) {
   PreparedRun run;
+  run.inputs = {args.robot, args.params, args.sim.settingsFile};
+  if (!args.gaits.empty()) addFolderFiles(args.gaits, &run.inputs);
   run.loaded = loadRobotFile(args.robot);
   printDiagnostics(run.loaded.notes);
+  if (const auto& folder = run.loaded.robot->gaitTableFolder()) addFolderFiles(*folder, &run.inputs);
+  if (const auto& frequencies = run.loaded.robot->frequencyTable()) run.inputs.push_back(*frequencies);
   run.settings = args.sim.resolve();
   if (!(args.time > 0)) throw Error("--time must be positive, got " + formatNumber(args.time));
   if (!args.openLoop && !args.params.empty()) throw Error("--params needs --open-loop");
@@ -107,12 +128,12 @@ std::string formatOptional(const std::optional<long>& v) { return v ? std::to_st
 
 }  // namespace
 
-void printModuleTable(const HormoneController& controller) {
-  std::cout << std::left << std::setw(8) << "module" << std::setw(10) << "local ID" << std::setw(10) << "role"
+void printModuleTable(const HormoneController& controller, std::ostream& out) {
+  out << std::left << std::setw(8) << "module" << std::setw(10) << "local ID" << std::setw(10) << "role"
             << std::setw(20) << "configuration" << std::setw(8) << "key" << "parameters at step\n";
   for (size_t i = 0; i < controller.modules().size(); ++i) {
     const auto& m = controller.modules()[i];
-    std::cout << std::left << std::setw(8) << i << std::setw(10)
+    out << std::left << std::setw(8) << i << std::setw(10)
               << (m.localId() ? std::to_string(m.localId()->value()) : "-") << std::setw(10) << roleName(m.role())
               << std::setw(20) << (m.configurationId() ? protocol::configurationName(*m.configurationId()) : "-")
               << std::setw(8) << (m.key() ? std::to_string(*m.key()) : "-") << formatOptional(m.discoveredStep())

@@ -4,16 +4,21 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "cli/sim_options.hpp"
+#include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/topology/robot_description.hpp"
 
 namespace hormodular::cli {
+
+// --time of simulate, render, view and drive: (0, 1e6] s.
+NumberRule runTimeRule();
 
 struct RunCli {
   std::string robot;
@@ -37,6 +42,7 @@ struct PreparedRun {
   RunOptions options;
   double gaitFrequency = 0;  // Hz; 0 when no gait will run
   std::string description;   // "hormone controller" / "open-loop gait from FILE"
+  std::vector<std::filesystem::path> inputs;  // every file read: no output may replace one
 
   // A fresh controller with the same inputs (for restarting a viewer).
   std::function<std::unique_ptr<RobotController>()> makeController;
@@ -49,10 +55,13 @@ struct PreparedRun {
 // Colours by discovered role (grey until a module has its parameters), by module index.
 std::vector<std::array<float, 4>> roleColours(const HormoneController& controller);
 
+// Throws Error when `output` is one of the run's input files.
+void refuseOutputOverInput(const PreparedRun& run, const std::string& output);
+
 // Loads everything and checks it (gait tables cover the protocol's keys, genotype rows…).
 PreparedRun prepareRun(const RunCli& args);
 
 // index, local ID, role, configuration, key, the communication step it got its parameters.
-void printModuleTable(const HormoneController& controller);
+void printModuleTable(const HormoneController& controller, std::ostream& out = std::cout);
 
 }  // namespace hormodular::cli

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "cli/sim_options.hpp"
 
+#include "cli/number_option.hpp"
+
 #include <chrono>
 #include <ctime>
 #include <fstream>
@@ -12,16 +14,17 @@ void SimulationCli::addTo(CLI::App* app) {
   auto def = [](double v) { return " (default " + CLI::detail::to_string(v) + ")"; };
   app->add_option("--settings", settingsFile, "JSON file with simulation settings (flags override it)")
       ->check(CLI::ExistingFile);
-  app->add_option("--dt", timestep, "Physics timestep in seconds" + def(d.timestep));
-  app->add_option("--friction", friction, "Sliding friction coefficient" + def(d.friction));
-  app->add_option("--torque-limit", torqueLimit, "Servo stall torque, N·m" + def(d.torqueLimit));
-  app->add_option("--speed-limit", speedLimit, "Servo top speed, rad/s" + def(d.speedLimit));
-  app->add_option("--position-gain", positionGain, "Servo position gain, 1/s" + def(d.positionGain));
-  app->add_option("--velocity-gain", velocityGain, "Servo velocity gain, N·m·s/rad" + def(d.velocityGain));
-  app->add_option("--armature", armature, "Servo reflected inertia, kg·m²" + def(d.armature));
-  app->add_option("--contact-time-constant", contactTimeConstant,
+  const NumberRule finite = NumberRule::anyFinite();  // the ranges are SimulationSettings::validate()'s
+  addNumberOption(app, "--dt", timestep, finite, "Physics timestep in seconds" + def(d.timestep));
+  addNumberOption(app, "--friction", friction, finite, "Sliding friction coefficient" + def(d.friction));
+  addNumberOption(app, "--torque-limit", torqueLimit, finite, "Servo stall torque, N·m" + def(d.torqueLimit));
+  addNumberOption(app, "--speed-limit", speedLimit, finite, "Servo top speed, rad/s" + def(d.speedLimit));
+  addNumberOption(app, "--position-gain", positionGain, finite, "Servo position gain, 1/s" + def(d.positionGain));
+  addNumberOption(app, "--velocity-gain", velocityGain, finite, "Servo velocity gain, N·m·s/rad" + def(d.velocityGain));
+  addNumberOption(app, "--armature", armature, finite, "Servo reflected inertia, kg·m²" + def(d.armature));
+  addNumberOption(app, "--contact-time-constant", contactTimeConstant, finite,
                   "Contact softness (MuJoCo solref time constant), s" + def(d.contactTimeConstant));
-  app->add_option("--solver-iterations", solverIterations,
+  addNumberOption(app, "--solver-iterations", solverIterations, NumberRule{.whole = true, .unit = ""},
                   "MuJoCo solver iterations (default " + std::to_string(d.solverIterations) + ")");
 }
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hormodular/evolve/evaluators.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <exception>
@@ -67,10 +68,24 @@ void mpiStop() {
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
-  if (rank == 0)
+  if (rank == 0) {
     for (int w = 1; w < size; ++w) MPI_Send(nullptr, 0, MPI_DOUBLE, w, kStopTag, MPI_COMM_WORLD);
+  } else {
+    // A worker that stops with rank 0 takes rank 0's stop message first.
+    for (;;) {
+      MPI_Status status;
+      MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
+      int count = 0;
+      MPI_Get_count(&status, MPI_DOUBLE, &count);
+      std::vector<double> discarded(static_cast<size_t>(std::max(count, 1)));
+      MPI_Recv(discarded.data(), count, MPI_DOUBLE, 0, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      if (status.MPI_TAG == kStopTag) break;
+    }
+  }
   MPI_Finalize();
 }
+
+void mpiAbort(int exitCode) { MPI_Abort(MPI_COMM_WORLD, exitCode); }
 
 pagmo::vector_double MpiEvaluator::operator()(const pagmo::problem& problem, const pagmo::vector_double& dvs) const {
   int size = 1;
@@ -125,6 +140,7 @@ void runMpiWorker(const pagmo::problem& problem) {
 bool mpiAvailable() { return false; }
 std::pair<int, int> mpiStart(int*, char***) { throw Error("this build has no MPI (install libopenmpi-dev)"); }
 void mpiStop() {}
+void mpiAbort(int) {}
 pagmo::vector_double MpiEvaluator::operator()(const pagmo::problem&, const pagmo::vector_double&) const {
   throw Error("this build has no MPI");
 }

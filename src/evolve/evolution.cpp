@@ -88,7 +88,32 @@ std::string robotFingerprint(const RobotDescription& robot) {
   return out.str();
 }
 
+// Every file a run writes into its folder, and only those: what --force may remove. The gait table
+// is the one the run's summary names (a folder may hold other T*.txt files).
+std::vector<fs::path> runOutputs(const fs::path& folder) {
+  std::vector<fs::path> files;
+  for (const char* f : {kRunFile, kCheckpointFile, "log.csv", "best.genotype", "summary.json", "robot.xml",
+                        "settings.json", "frequencies.txt", "fitness.png", "best.mp4"})
+    files.push_back(folder / f);
+  try {
+    const auto summary = nlohmann::json::parse(readTextFile(folder / "summary.json"));
+    const auto table = summary.at("gait_table");
+    if (table.is_string()) {
+      const fs::path name = table.get<std::string>();
+      if (name == name.filename() && name.string().starts_with("T") && name.extension() == ".txt") files.push_back(folder / name);
+    }
+  } catch (const std::exception&) {
+    // No summary (the run stopped before its first generation): it wrote no gait table either.
+  }
+  return files;
+}
+
 }  // namespace
+
+NumberRule evaluationTimeRule() { return NumberRule::positive(3600, " s"); }
+NumberRule populationRule() { return NumberRule::wholeBetween(2, 100000); }
+NumberRule generationsRule() { return NumberRule::wholeBetween(1, 1000000); }
+NumberRule seedRule() { return NumberRule::wholeBetween(0, 4294967295.0); }
 
 std::vector<std::string> knownAlgorithms() {
   std::vector<std::string> names;
@@ -108,13 +133,15 @@ void validateEvolutionConfig(const EvolutionConfig& c) {
   if (c.population < info->minimumPopulation)
     throw Error("a population of " + std::to_string(c.population) + " is too small for " + c.algorithm + " (needs at least " +
                 std::to_string(info->minimumPopulation) + ")");
-  if (c.generations < 1) throw Error("at least one generation is needed");
-  if (!(c.evaluationTime > 0)) throw Error("the evaluation time must be positive");
+  checkNumber(c.population, populationRule(), {}, "the population");
+  checkNumber(c.generations, generationsRule(), {}, "the number of generations");
+  checkNumber(c.evaluationTime, evaluationTimeRule(), {}, "the evaluation time");
   c.bounds.validate();
   c.settings.validate();
 }
 
 struct EvolutionRun::State {
+  std::unique_ptr<FolderLock> lock;  // held while this process owns the run folder
   fs::path folder;
   EvolutionConfig config;
   pagmo::algorithm algorithm;
@@ -248,22 +275,28 @@ EvolutionRun EvolutionRun::create(const fs::path& folder, const fs::path& robotF
   validateEvolutionConfig(config);
   const std::string robotXml = readTextFile(robotFile);
   const LoadedRobot loaded = parseRobotXml(robotXml, robotFile.string(), robotFile.parent_path());
+  auto state = std::make_unique<State>();
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(folder, ec)) && !fs::is_directory(folder, ec))
+    throw Error({folder.string(), 0}, "exists and is not a folder");
+  fs::create_directories(folder, ec);
+  if (ec) throw Error({folder.string(), 0}, "cannot make the run folder: " + ec.message());
+  state->lock = std::make_unique<FolderLock>(folder);
   if (fs::exists(folder / kRunFile) || fs::exists(folder / kCheckpointFile)) {
     if (!force)
       throw Error({folder.string(), 0}, "this folder already holds an evolution run: continue it with --resume " +
                                             folder.string() + ", or start over with --force");
-    for (const char* f : {kRunFile, kCheckpointFile, "log.csv", "best.genotype", "summary.json", "robot.xml",
-                          "settings.json", "frequencies.txt"})
-      fs::remove(folder / f);
+    for (const auto& file : runOutputs(folder)) fs::remove(file);
+  } else {
     for (const auto& entry : fs::directory_iterator(folder))
-      if (entry.path().filename().string().starts_with("T") && entry.path().extension() == ".txt") fs::remove(entry.path());
+      if (entry.path().filename() != FolderLock::kFileName)
+        throw Error({folder.string(), 0}, "is not empty and holds no evolution run (" + entry.path().filename().string() +
+                                              "); a new run needs a new or empty folder");
   }
-  fs::create_directories(folder);
   writeFileAtomically(folder / "robot.xml", robotXml);
   writeFileAtomically(folder / "settings.json", settingsToJson(config.settings));
   writeFileAtomically(folder / kRunFile, configToJson(config, *loaded.robot).dump(2) + "\n");
 
-  auto state = std::make_unique<State>();
   state->folder = folder;
   state->config = config;
   const GaitProblem problem(robotXml, (folder / "robot.xml").string(), config.settings, config.bounds, config.evaluationTime);
@@ -279,20 +312,61 @@ EvolutionConfig readRunConfig(const fs::path& folder) {
   const fs::path file = folder / kRunFile;
   if (!fs::exists(file)) throw Error({folder.string(), 0}, "not an evolution run folder (no run.json)");
   EvolutionConfig c;
+  const std::string what = "cannot read the run description: ";
+  const auto j = nlohmann::json::parse(readTextFile(file), nullptr, false);
+  if (j.is_discarded() || !j.is_object()) throw Error({file.string(), 0}, what + "not a JSON object");
+  auto text = [&](const char* key) {
+    if (!j.contains(key) || !j[key].is_string()) throw Error({file.string(), 0}, what + "\"" + key + "\" must be a string");
+    return j[key].get<std::string>();
+  };
+  auto number = [&](const char* key, const NumberRule& rule) {
+    if (!j.contains(key) || !j[key].is_number())
+      throw Error({file.string(), 0}, what + "\"" + key + "\" must be " + rule.describe());
+    const double value = j[key].get<double>();
+    checkNumber(value, rule, {file.string(), 0}, std::string("\"") + key + "\"");
+    return value;
+  };
+  if (text("format") != "hormodular-evolution-1") throw Error({file.string(), 0}, "unknown run format");
+  c.algorithm = text("algorithm");
+  c.population = static_cast<unsigned>(number("population", populationRule()));
+  c.generations = static_cast<unsigned>(number("generations", generationsRule()));
+  c.evaluationTime = number("eval_time_s", evaluationTimeRule());
+  c.seed = static_cast<unsigned>(number("seed", seedRule()));
   try {
-    const auto j = nlohmann::json::parse(readTextFile(file));
-    if (j.at("format") != "hormodular-evolution-1") throw Error({file.string(), 0}, "unknown run format");
-    c.algorithm = j.at("algorithm").get<std::string>();
-    c.population = j.at("population").get<unsigned>();
-    c.generations = j.at("generations").get<unsigned>();
-    c.evaluationTime = j.at("eval_time_s").get<double>();
-    c.seed = j.at("seed").get<unsigned>();
-    c.bounds = GenotypeBounds::parse(j.at("bounds").get<std::string>());
-  } catch (const nlohmann::json::exception& e) {
-    throw Error({file.string(), 0}, std::string("cannot read the run description: ") + e.what());
+    c.bounds = GenotypeBounds::parse(text("bounds"));
+  } catch (const Error& e) {
+    throw Error({file.string(), 0}, "\"bounds\": " + e.message());
   }
   c.settings = readSettingsFile(folder / "settings.json");
   return c;
+}
+
+// run.json, robot.xml, settings.json and the checkpoint must describe the same run: an edited or
+// mixed-up folder is refused rather than continued with mixed data.
+void checkCheckpointMatches(const EvolutionConfig& config, const pagmo::population& population,
+                            const pagmo::algorithm& algorithm, unsigned generation, const fs::path& folder,
+                            const std::string& robotXml, const RobotDescription& robot) {
+  const fs::path runFile = folder / kRunFile;
+  const fs::path checkpoint = folder / kCheckpointFile;
+  const auto j = nlohmann::json::parse(readTextFile(runFile), nullptr, false);
+  if (j.is_discarded() || !j.contains("robot") || j["robot"] != robot.name() || !j.contains("modules") ||
+      j["modules"] != robot.moduleCount())
+    throw Error({runFile.string(), 0}, "names another robot than robot.xml (" + robot.name() + ", " +
+                                           std::to_string(robot.moduleCount()) + " modules); the folder was edited or mixed up");
+  const GaitProblem& problem = *population.get_problem().extract<GaitProblem>();
+  auto mismatch = [&](const std::string& what) {
+    return Error({checkpoint.string(), 0}, "belongs to another run: its " + what +
+                                               " differs from this folder's; the folder was edited or mixed up "
+                                               "(start over with --force)");
+  };
+  if (problem.robotXml() != robotXml) throw mismatch("robot (robot.xml)");
+  if (problem.evaluationTime() != config.evaluationTime) throw mismatch("evaluation time (run.json eval_time_s)");
+  if (problem.bounds() != config.bounds) throw mismatch("gene bounds (run.json bounds)");
+  if (problem.settings() != config.settings) throw mismatch("simulation settings (settings.json)");
+  if (population.size() != config.population) throw mismatch("population size (run.json population)");
+  if (algorithm.get_name() != makeAlgorithm(config, pagmo::bfe{}).get_name())
+    throw mismatch("algorithm (run.json algorithm)");
+  if (generation > config.generations) throw mismatch("generation count (run.json generations)");
 }
 }  // namespace
 
@@ -305,17 +379,23 @@ GaitProblem EvolutionRun::problemOf(const fs::path& folder) {
 EvolutionRun EvolutionRun::resume(const fs::path& folder, const pagmo::bfe& evaluator,
                                   const std::optional<fs::path>& robotFile) {
   auto state = std::make_unique<State>();
+  if (!fs::exists(folder / kRunFile)) throw Error({folder.string(), 0}, "not an evolution run folder (no run.json)");
+  state->lock = std::make_unique<FolderLock>(folder);
   state->folder = folder;
   state->config = readRunConfig(folder);
   validateEvolutionConfig(state->config);
+  const fs::path robotCopy = folder / "robot.xml";
+  const std::string robotXml = readTextFile(robotCopy);
+  const auto original = parseRobotXml(robotXml, robotCopy.string(), folder).robot;
   if (robotFile) {
     const auto given = loadRobotFile(*robotFile).robot;
-    const auto original = parseRobotXml(readTextFile(folder / "robot.xml"), (folder / "robot.xml").string(), folder).robot;
     if (robotFingerprint(*given) != robotFingerprint(*original))
       throw Error({robotFile->string(), 0}, "this run in " + folder.string() + " was made for another robot (" +
                                                 original->name() + ")");
   }
   state->loadCheckpoint();
+  checkCheckpointMatches(state->config, state->population, state->algorithm, state->generation, folder, robotXml,
+                         *original);
   attachEvaluator(state->algorithm, evaluator);
   return EvolutionRun(std::move(state));
 }

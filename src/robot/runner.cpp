@@ -19,6 +19,11 @@ namespace {
 long wholeMultiple(double value, double unit, const char* what) {
   const double ratio = value / unit;
   const double rounded = std::round(ratio);
+  // Step counts are integers: a count no long holds exactly is an error, never a wrapped number.
+  constexpr double kMostSteps = 1e15;
+  if (!std::isfinite(value) || !std::isfinite(ratio) || rounded > kMostSteps)
+    throw Error(std::string(what) + " " + formatNumber(value) + " s is not a number of control periods (" +
+                formatNumber(unit) + " s) this program can count (at most 1e15)");
   if (rounded < 1 || std::abs(ratio - rounded) > 1e-6 * rounded)
     throw Error(std::string(what) + " " + formatNumber(value) + " s is not a whole multiple of the control period " +
                 formatNumber(unit) + " s");
@@ -30,7 +35,7 @@ ControlLoop::ControlLoop(RobotBackend& robot, RobotController& controller, const
     : robot_(robot), controller_(controller), options_(options) {
   if (!(options.duration > 0) || !std::isfinite(options.duration))
     throw Error("the run time must be positive, got " + formatNumber(options.duration) + " s");
-  if (!(options.controlPeriod > 0)) throw Error("the control period must be positive");
+  if (!(options.controlPeriod > 0) || !std::isfinite(options.controlPeriod)) throw Error("the control period must be positive");
   totalSteps_ = wholeMultiple(options.duration, options.controlPeriod, "the run time");
   stepsPerComm_ = wholeMultiple(options.communicationPeriod, options.controlPeriod, "the communication period");
   stepsPerSample_ =

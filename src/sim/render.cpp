@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hormodular/sim/render.hpp"
 
+#include "hormodular/files.hpp"
 #include "hormodular/sim/mjcf.hpp"
 
 #include <EGL/egl.h>
@@ -10,6 +11,9 @@
 #include <dlfcn.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cctype>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -243,65 +247,113 @@ std::string quote(const std::string& s) {
 }
 }  // namespace
 
+namespace {
+bool isFrameFile(const std::string& name) {
+  return name.size() == 15 && name.starts_with("frame-") && name.ends_with(".png") &&
+         std::all_of(name.begin() + 6, name.begin() + 11, [](unsigned char c) { return std::isdigit(c); });
+}
+constexpr const char* kFramesMarker = ".hormodular-frames";
+}  // namespace
+
+// Runs ffmpeg on raw RGB frames from stdin. A dead encoder (a full disk, a bad path) is an Error
+// naming the output, never a SIGPIPE.
+class FfmpegEncoder {
+ public:
+  FfmpegEncoder(const std::string& arguments, const std::string& output) : output_(output) {
+    if (!commandAvailable("ffmpeg")) throw Error("ffmpeg is not installed (apt-get install ffmpeg)");
+    pipe_ = ::popen(("exec ffmpeg -y -loglevel error -f rawvideo -pixel_format rgb24 " + arguments).c_str(), "w");
+    if (!pipe_) throw Error({output_, 0}, "cannot start ffmpeg");
+  }
+  ~FfmpegEncoder() {
+    if (pipe_) ::pclose(pipe_);
+  }
+  FfmpegEncoder(const FfmpegEncoder&) = delete;
+  FfmpegEncoder& operator=(const FfmpegEncoder&) = delete;
+
+  void write(const std::vector<std::uint8_t>& bytes) {
+    // The CLI ignores SIGPIPE; a library user who does not gets EPIPE here all the same.
+    sigset_t pipeSignal, previous;
+    sigemptyset(&pipeSignal);
+    sigaddset(&pipeSignal, SIGPIPE);
+    pthread_sigmask(SIG_BLOCK, &pipeSignal, &previous);
+    const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), pipe_) == bytes.size() && std::fflush(pipe_) == 0;
+    timespec none{0, 0};
+    while (sigtimedwait(&pipeSignal, nullptr, &none) > 0) {
+    }
+    pthread_sigmask(SIG_SETMASK, &previous, nullptr);
+    if (!ok) throw Error({output_, 0}, "ffmpeg stopped taking frames (see its message above)");
+  }
+  void finish() {
+    const int status = ::pclose(pipe_);
+    pipe_ = nullptr;
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw Error({output_, 0}, "ffmpeg failed to write it (see its message above)");
+  }
+
+ private:
+  std::string output_;
+  FILE* pipe_ = nullptr;
+};
+
+std::string checkVideoOutput(const std::string& output, int width, int height) {
+  namespace fs = std::filesystem;
+  fs::path out = fs::path(output).lexically_normal();
+  if (out.filename().empty()) out = out.parent_path();
+  const std::string ext = out.extension().string();
+  if (!ext.empty() && ext != ".mp4" && ext != ".gif")
+    throw Error({output, 0}, "a video must end in .mp4 or .gif, or be a folder for PNG frames");
+  if (ext == ".mp4" && (width % 2 != 0 || height % 2 != 0))
+    throw Error("--size " + std::to_string(width) + "x" + std::to_string(height) +
+                ": an .mp4 (H.264) needs an even width and height, e.g. " + std::to_string(width + width % 2) + "x" +
+                std::to_string(height + height % 2));
+  return ext;
+}
+
 VideoWriter::VideoWriter(const std::string& output, int width, int height, double fps)
     : output_(output), width_(width), height_(height) {
-  if (!commandAvailable("ffmpeg")) throw Error("ffmpeg is not installed (apt-get install ffmpeg)");
   if (!(fps > 0 && fps <= 240)) throw Error("--fps must be in (0, 240]");
-  namespace fs = std::filesystem;
-  const fs::path out(output);
-  const std::string ext = out.extension().string();
-  folder_ = ext.empty();
-  if (!folder_ && ext != ".mp4" && ext != ".gif")
-    throw Error("the output must end in .mp4 or .gif, or be a folder for PNG frames: " + output);
-  temporary_ = out.parent_path().empty() ? ".hormodular-" + out.filename().string() + ".part" + ext
-                                         : (out.parent_path() / (".hormodular-" + out.filename().string() + ".part" + ext)).string();
+  const std::string ext = checkVideoOutput(output, width, height);
   std::string target;
   std::string filters;  // frames arrive top row first: no vflip needed
-  if (folder_) {
-    fs::remove_all(temporary_);
-    fs::create_directories(temporary_);
-    target = quote((fs::path(temporary_) / "frame-%05d.png").string());
-  } else if (ext == ".gif") {
-    filters = "-vf 'split[a][b];[a]palettegen[p];[b][p]paletteuse'";
-    target = quote(temporary_);
+  if (ext.empty()) {
+    folder_.emplace(output, kFramesMarker, isFrameFile);
+    target = quote((folder_->temporaryPath() / "frame-%05d.png").string());
   } else {
-    filters = "-pix_fmt yuv420p -c:v libx264 -preset veryfast -crf 23";
-    target = "-f mp4 " + quote(temporary_);
+    file_.emplace(output);
+    if (ext == ".gif") {
+      filters = "-vf 'split[a][b];[a]palettegen[p];[b][p]paletteuse'";
+      target = "-f gif " + quote(file_->temporaryPath().string());
+    } else {
+      filters = "-pix_fmt yuv420p -c:v libx264 -preset veryfast -crf 23";
+      target = "-f mp4 " + quote(file_->temporaryPath().string());
+    }
   }
-  const std::string command = "ffmpeg -y -loglevel error -f rawvideo -pixel_format rgb24 -video_size " + std::to_string(width) +
-                              "x" + std::to_string(height) + " -framerate " + std::to_string(fps) + " -i - " + filters + " " +
-                              target;
-  pipe_ = ::popen(command.c_str(), "w");
-  if (!pipe_) throw Error("cannot start ffmpeg");
+  encoder_ = std::make_unique<FfmpegEncoder>("-video_size " + std::to_string(width) + "x" + std::to_string(height) +
+                                           " -framerate " + std::to_string(fps) + " -i - " + filters + " " + target,
+                                       output);
 }
 
 void VideoWriter::add(const Image& frame) {
-  if (!pipe_) throw Error("the video is already finished");
+  if (!encoder_) throw Error("the video is already finished");
   if (frame.width != width_ || frame.height != height_) throw Error("frame size changed");
-  if (std::fwrite(frame.rgb.data(), 1, frame.rgb.size(), pipe_) != frame.rgb.size()) throw Error("ffmpeg stopped taking frames");
+  encoder_->write(frame.rgb);
 }
 
 void VideoWriter::finish() {
-  if (!pipe_) return;
-  const int status = ::pclose(pipe_);
-  pipe_ = nullptr;
-  namespace fs = std::filesystem;
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    fs::remove_all(temporary_);
-    throw Error("ffmpeg failed to write " + output_);
-  }
-  if (folder_) fs::remove_all(output_);
-  fs::rename(temporary_, output_);
+  if (!encoder_) return;
+  const auto encoder = std::move(encoder_);
+  encoder->finish();
+  if (folder_) folder_->commit();
+  if (file_) file_->commit();
 }
 
-VideoWriter::~VideoWriter() {
-  if (pipe_) {
-    ::pclose(pipe_);
-    std::filesystem::remove_all(temporary_);
-  }
-}
+VideoWriter::~VideoWriter() = default;
 
 void writeStrip(const std::vector<Image>& frames, const std::string& output) {
+  OutputFile file(output);
+  writeStrip(frames, file);
+}
+
+void writeStrip(const std::vector<Image>& frames, OutputFile& file) {
   if (frames.empty()) throw Error("a strip needs at least one frame");
   const int w = frames[0].width, h = frames[0].height;
   const int n = static_cast<int>(frames.size());
@@ -313,19 +365,12 @@ void writeStrip(const std::vector<Image>& frames, const std::string& output) {
     for (int y = 0; y < h; ++y)
       std::memcpy(strip.rgb.data() + (static_cast<size_t>(y) * strip.width + static_cast<size_t>(k) * w) * 3,
                   frames[static_cast<size_t>(k)].rgb.data() + static_cast<size_t>(y) * w * 3, static_cast<size_t>(w) * 3);
-  if (!commandAvailable("ffmpeg")) throw Error("ffmpeg is not installed (apt-get install ffmpeg)");
-  const std::string temporary = output + ".part.png";
-  const std::string command = "ffmpeg -y -loglevel error -f rawvideo -pixel_format rgb24 -video_size " +
-                              std::to_string(strip.width) + "x" + std::to_string(h) + " -i - -frames:v 1 " + quote(temporary);
-  FILE* pipe = ::popen(command.c_str(), "w");
-  if (!pipe) throw Error("cannot start ffmpeg");
-  std::fwrite(strip.rgb.data(), 1, strip.rgb.size(), pipe);
-  const int status = ::pclose(pipe);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::filesystem::remove(temporary);
-    throw Error("ffmpeg failed to write " + output);
-  }
-  std::filesystem::rename(temporary, output);
+  FfmpegEncoder encoder("-video_size " + std::to_string(strip.width) + "x" + std::to_string(h) + " -i - -frames:v 1 -f image2 " +
+                      quote(file.temporaryPath().string()),
+                  file.target().string());
+  encoder.write(strip.rgb);
+  encoder.finish();
+  file.commit();
 }
 
 RenderResult renderRun(const MujocoModelPtr& model, RobotController& controller, RunOptions run, const RenderJob& job,
@@ -342,6 +387,8 @@ RenderResult renderRun(const MujocoModelPtr& model, RobotController& controller,
     if (!(job.fps > 0 && job.fps <= 240)) throw Error("the frame rate must be in (0, 240] fps");
     for (long k = 0; static_cast<double>(k) / job.fps <= run.duration + 1e-9; ++k) times.push_back(static_cast<double>(k) / job.fps);
   }
+  std::optional<OutputFile> stripFile;
+  if (job.strip > 0) stripFile.emplace(output);
   MujocoSimulation simulation(model);
   OffscreenRenderer renderer(*model, job.view);
   std::optional<VideoWriter> video;
@@ -365,7 +412,7 @@ RenderResult renderRun(const MujocoModelPtr& model, RobotController& controller,
   if (video)
     video->finish();
   else
-    writeStrip(stripFrames, output);
+    writeStrip(stripFrames, *stripFile);
   return {next, renderer.backend()};
 }
 

@@ -2,59 +2,318 @@
 #include "hormodular/files.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
-#include <sstream>
-
-#include "hormodular/error.hpp"
+#include <iostream>
 
 namespace hormodular {
 
-std::string readTextFile(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error({file.string(), 0}, std::string("cannot open: ") + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr size_t kMaxInputBytes = size_t{256} << 20;
+
+std::string systemError(int code) { return std::strerror(code); }
+
+// Writes all of `text` to `fd`; false (errno set) on failure.
+bool writeAll(int fd, const char* data, size_t size) {
+  size_t written = 0;
+  while (written < size) {
+    const ssize_t n = ::write(fd, data + written, size - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    written += static_cast<size_t>(n);
+  }
+  return true;
 }
 
-void writeFileAtomically(const std::filesystem::path& file, const std::string& content) {
-  const std::filesystem::path temporary = file.string() + ".tmp-" + std::to_string(::getpid());
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw Error({file.string(), 0}, std::string("cannot write: ") + std::strerror(errno));
-  size_t written = 0;
-  while (written < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
+bool underSystemFolder(const fs::path& path) {
+  const std::string text = fs::absolute(path).lexically_normal().string();
+  return text.starts_with("/dev/") || text.starts_with("/proc/");
+}
+
+std::atomic<unsigned> temporaryCounter{0};
+
+fs::path temporaryBeside(const fs::path& file, const std::string& kind) {
+  const fs::path folder = file.parent_path().empty() ? fs::path(".") : file.parent_path();
+  return folder / ("." + file.filename().string() + "." + kind + "-" + std::to_string(::getpid()) + "-" +
+                   std::to_string(temporaryCounter++) + file.extension().string());
+}
+
+}  // namespace
+
+std::string_view withoutByteOrderMark(std::string_view text) {
+  return text.starts_with("\xEF\xBB\xBF") ? text.substr(3) : text;
+}
+
+std::string readTextFile(const fs::path& file) {
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw Error({file.string(), 0}, "cannot open: " + systemError(errno));
+  struct stat info {};
+  if (::fstat(fd, &info) != 0 || S_ISDIR(info.st_mode) || S_ISSOCK(info.st_mode)) {
+    ::close(fd);
+    throw Error({file.string(), 0}, S_ISDIR(info.st_mode) ? "is a folder, not a file" : "is not a file");
+  }
+  std::string text;
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
     if (n < 0) {
       if (errno == EINTR) continue;
       const int saved = errno;
       ::close(fd);
-      ::unlink(temporary.c_str());
-      throw Error({file.string(), 0}, std::string("cannot write: ") + std::strerror(saved));
+      throw Error({file.string(), 0}, "cannot read: " + systemError(saved));
     }
-    written += static_cast<size_t>(n);
+    if (n == 0) break;
+    text.append(buffer, static_cast<size_t>(n));
+    if (text.size() > kMaxInputBytes) {
+      ::close(fd);
+      throw Error({file.string(), 0}, "is larger than 256 MiB: not a file hormodular reads");
+    }
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+  ::close(fd);
+  return text;
+}
+
+OutputFile::OutputFile(fs::path target, bool allowStandardOutput) : target_(std::move(target)) {
+  const std::string name = target_.string();
+  if (name.empty()) throw Error("an output file name is empty");
+  if (name == "-") {
+    if (!allowStandardOutput) throw Error({name, 0}, "this output cannot go to standard output; give a file name");
+    stream_ = true;
+    return;
+  }
+  struct stat link {};
+  if (::lstat(target_.c_str(), &link) != 0) {
+    if (errno != ENOENT) throw Error({name, 0}, "cannot write: " + systemError(errno));
+    const fs::path folder = target_.parent_path().empty() ? fs::path(".") : target_.parent_path();
+    std::error_code ec;
+    if (!fs::is_directory(folder, ec)) throw Error({name, 0}, "cannot write: the folder " + folder.string() + " does not exist");
+    if (::access(folder.c_str(), W_OK) != 0)
+      throw Error({name, 0}, "cannot write in the folder " + folder.string() + ": " + systemError(errno));
+    resolved_ = target_;
+    return;
+  }
+  struct stat info {};
+  if (::stat(target_.c_str(), &info) != 0) {
+    std::error_code ec;
+    const fs::path to = fs::read_symlink(target_, ec);
+    throw Error({name, 0}, "is a link to " + (ec ? std::string("a missing file") : to.string()) +
+                               ", which does not exist; refusing to follow it");
+  }
+  if (S_ISDIR(info.st_mode)) throw Error({name, 0}, "is a folder; give a file name");
+  if (S_ISFIFO(info.st_mode) || S_ISCHR(info.st_mode) || (S_ISREG(info.st_mode) && underSystemFolder(target_))) {
+    stream_ = true;
+    return;
+  }
+  if (!S_ISREG(info.st_mode)) throw Error({name, 0}, "is neither a file, a FIFO nor a terminal; refusing to write to it");
+  resolved_ = fs::canonical(target_);
+  if (::access(resolved_.parent_path().c_str(), W_OK) != 0)
+    throw Error({name, 0}, "cannot write in the folder " + resolved_.parent_path().string() + ": " + systemError(errno));
+}
+
+OutputFile::OutputFile(OutputFile&& other) noexcept
+    : target_(std::move(other.target_)),
+      resolved_(std::move(other.resolved_)),
+      temporary_(std::move(other.temporary_)),
+      stream_(other.stream_),
+      committed_(other.committed_) {
+  other.temporary_.clear();
+  other.committed_ = true;
+}
+
+OutputFile::~OutputFile() {
+  if (!temporary_.empty() && !committed_) ::unlink(temporary_.c_str());
+}
+
+const fs::path& OutputFile::temporaryPath() {
+  if (!temporary_.empty()) return temporary_;
+  const fs::path beside = stream_ ? fs::temp_directory_path() / ("hormodular-" + target_.filename().string()) : resolved_;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const fs::path candidate = temporaryBeside(beside, "part");
+    const int fd = ::open(candidate.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (fd >= 0) {
+      ::close(fd);
+      temporary_ = candidate;
+      return temporary_;
+    }
+    if (errno != EEXIST) throw Error({target_.string(), 0}, "cannot write: " + systemError(errno));
+  }
+  throw Error({target_.string(), 0}, "cannot make a temporary file beside it");
+}
+
+void OutputFile::writeThrough(const std::string& content) {
+  {
+    int fd = 1;
+    if (isStandardOutput()) {
+      std::cout.flush();
+      std::fflush(stdout);
+    } else {
+      fd = ::open(target_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+      if (fd < 0) throw Error({target_.string(), 0}, "cannot write: " + systemError(errno));
+    }
+    const bool ok = writeAll(fd, content.data(), content.size());
     const int saved = errno;
-    ::unlink(temporary.c_str());
-    throw Error({file.string(), 0}, std::string("cannot write: ") + std::strerror(saved));
+    if (fd != 1) ::close(fd);
+    if (!ok) throw Error({target_.string(), 0}, "cannot write: " + systemError(saved));
+    committed_ = true;
   }
-  if (::rename(temporary.c_str(), file.c_str()) != 0) {
+}
+
+void OutputFile::write(const std::string& content) {
+  if (stream_) return writeThrough(content);
+  const fs::path& temporary = temporaryPath();
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
+  if (fd < 0) throw Error({target_.string(), 0}, "cannot write: " + systemError(errno));
+  if (!writeAll(fd, content.data(), content.size()) || ::fsync(fd) != 0) {
     const int saved = errno;
-    ::unlink(temporary.c_str());
-    throw Error({file.string(), 0}, std::string("cannot replace: ") + std::strerror(saved));
+    ::close(fd);
+    throw Error({target_.string(), 0}, "cannot write: " + systemError(saved));
   }
+  if (::close(fd) != 0) throw Error({target_.string(), 0}, "cannot write: " + systemError(errno));
+  commit();
+}
+
+void OutputFile::commit() {
+  if (committed_) return;
+  if (temporary_.empty()) throw Error({target_.string(), 0}, "nothing was written");
+  if (stream_) {
+    writeThrough(readTextFile(temporary_));
+    ::unlink(temporary_.c_str());
+    temporary_.clear();
+    return;
+  }
+  struct stat old {};
+  if (::stat(resolved_.c_str(), &old) == 0) ::chmod(temporary_.c_str(), old.st_mode & 07777);
+  if (::rename(temporary_.c_str(), resolved_.c_str()) != 0)
+    throw Error({target_.string(), 0}, "cannot replace: " + systemError(errno));
+  temporary_.clear();
+  committed_ = true;
+}
+
+OutputFolder::OutputFolder(fs::path target, std::string marker, bool (*ours)(const std::string&))
+    : marker_(std::move(marker)), ours_(ours) {
+  // "frames/" and "frames" name the same folder.
+  target = target.lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();
+  target_ = target;
+  const std::string name = target_.string();
+  if (name.empty() || name == "." || name == ".." || target_.filename() == "..")
+    throw Error({name.empty() ? "." : name, 0}, "refusing to replace this folder; name a new folder for the output");
+  std::error_code ec;
+  const auto status = fs::symlink_status(target_, ec);
+  if (fs::is_symlink(status)) throw Error({name, 0}, "is a link; name a new folder for the output");
+  if (fs::exists(status) && !fs::is_directory(status)) throw Error({name, 0}, "exists and is not a folder");
+  const fs::path parent = target_.parent_path().empty() ? fs::path(".") : target_.parent_path();
+  if (!fs::is_directory(parent, ec)) throw Error({name, 0}, "cannot write: the folder " + parent.string() + " does not exist");
+  if (::access(parent.c_str(), W_OK) != 0)
+    throw Error({name, 0}, "cannot write in the folder " + parent.string() + ": " + systemError(errno));
+  checkReplaceable();
+}
+
+void OutputFolder::checkReplaceable() const {
+  std::error_code ec;
+  if (!fs::is_directory(target_, ec)) return;
+  bool marked = false, foreign = false;
+  for (const auto& entry : fs::directory_iterator(target_)) {
+    const std::string file = entry.path().filename().string();
+    if (file == marker_) marked = true;
+    else if (!entry.is_regular_file() || !ours_(file)) foreign = true;
+  }
+  const bool empty = fs::is_empty(target_, ec);
+  if (!empty && (!marked || foreign))
+    throw Error({target_.string(), 0}, "exists and holds files hormodular did not write; refusing to replace it "
+                                       "(name a new folder, or empty this one)");
+}
+
+const fs::path& OutputFolder::temporaryPath() {
+  if (!temporary_.empty()) return temporary_;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const fs::path candidate = temporaryBeside(target_, "part");
+    if (::mkdir(candidate.c_str(), 0755) == 0) {
+      temporary_ = candidate;
+      writeFileAtomically(temporary_ / marker_, "written by hormodular; replaced by its next output here\n");
+      return temporary_;
+    }
+    if (errno != EEXIST) throw Error({target_.string(), 0}, "cannot make a folder beside it: " + systemError(errno));
+  }
+  throw Error({target_.string(), 0}, "cannot make a temporary folder beside it");
+}
+
+void OutputFolder::commit() {
+  if (temporary_.empty()) throw Error({target_.string(), 0}, "nothing was written");
+  checkReplaceable();
+  std::error_code ec;
+  if (fs::is_directory(target_, ec)) {
+    for (const auto& entry : fs::directory_iterator(target_)) fs::remove(entry.path());
+    if (::rmdir(target_.c_str()) != 0) throw Error({target_.string(), 0}, "cannot replace: " + systemError(errno));
+  }
+  if (::rename(temporary_.c_str(), target_.c_str()) != 0)
+    throw Error({target_.string(), 0}, "cannot replace: " + systemError(errno));
+  temporary_.clear();
+}
+
+OutputFolder::~OutputFolder() {
+  if (temporary_.empty()) return;
+  std::error_code ec;
+  fs::remove_all(temporary_, ec);  // our own folder: only we and the program we ran wrote into it
+}
+
+void writeFileAtomically(const fs::path& file, const std::string& content) { OutputFile(file).write(content); }
+
+void refuseOutputOverInput(const fs::path& output, const std::vector<fs::path>& inputs) {
+  if (output == "-") return;
+  for (const auto& input : inputs) {
+    if (input.empty()) continue;
+    std::error_code ec;
+    if (fs::equivalent(output, input, ec) && !ec)
+      throw Error({output.string(), 0}, "is also an input of this command (" + input.string() +
+                                            "); refusing to overwrite it: give another output");
+  }
+}
+
+FolderLock::FolderLock(const fs::path& folder) {
+  const fs::path file = folder / kFileName;
+  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw Error({folder.string(), 0}, "cannot lock the folder: " + systemError(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int saved = errno;
+    char pid[32] = {0};
+    const ssize_t n = ::pread(fd_, pid, sizeof pid - 1, 0);
+    ::close(fd_);
+    fd_ = -1;
+    if (saved != EWOULDBLOCK) throw Error({folder.string(), 0}, "cannot lock the folder: " + systemError(saved));
+    std::string holder = n > 0 ? std::string(pid, static_cast<size_t>(n)) : "";
+    while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
+    throw Error({folder.string(), 0}, "in use by another hormodular process (PID " + (holder.empty() ? "unknown" : holder) +
+                                          "); wait for it to finish or stop it");
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
+    // The lock holds without the PID; only the message of a second process gets poorer.
+  }
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) ::close(fd_);
 }
 
 std::optional<double> parseNumber(const std::string& token) {
   if (token.empty()) return std::nullopt;
   char* end = nullptr;
+  errno = 0;
   const double value = std::strtod(token.c_str(), &end);
   if (end != token.c_str() + token.size() || !std::isfinite(value)) return std::nullopt;
   return value;
@@ -64,6 +323,51 @@ std::string formatNumber(double value) {
   char buffer[64];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
   return std::string(buffer, result.ptr);
+}
+
+namespace {
+// 600000 rather than 6e+05 in messages; exponents only for big numbers.
+std::string plainNumber(double v) {
+  if (v == std::floor(v) && std::abs(v) < 1e10) return std::to_string(static_cast<long long>(v));
+  return formatNumber(v);
+}
+}  // namespace
+
+std::string NumberRule::describe() const {
+  const bool bounded = low > -1e300 || high < 1e300;
+  if (!bounded) return whole ? "a whole number" : "a finite number";
+  return std::string(whole ? "a whole number" : "a number") + " in " + (lowOpen ? "(" : "[") + plainNumber(low) + ", " +
+         plainNumber(high) + "]" + unit;
+}
+
+namespace {
+std::string problemOf(double value, const std::string& shown, const NumberRule& rule) {
+  if (!std::isfinite(value)) return shown + " is not a finite number (expected " + rule.describe() + ")";
+  if (rule.whole && value != std::floor(value)) return shown + " is not a whole number (expected " + rule.describe() + ")";
+  if (value > rule.high || value < rule.low || (rule.lowOpen && value == rule.low))
+    return shown + " is out of range (expected " + rule.describe() + ")";
+  return {};
+}
+}  // namespace
+
+std::string numberProblem(const std::string& token, const NumberRule& rule) {
+  if (token.empty()) return "the value is empty (expected " + rule.describe() + ")";
+  char* end = nullptr;
+  const double value = std::strtod(token.c_str(), &end);
+  if (end != token.c_str() + token.size() || std::isspace(static_cast<unsigned char>(token[0])))
+    return "\"" + token + "\" is not a number (expected " + rule.describe() + ")";
+  return problemOf(value, token, rule);
+}
+
+double readNumber(const std::string& token, const NumberRule& rule, const SourceLocation& where, const std::string& what) {
+  const std::string problem = numberProblem(token, rule);
+  if (!problem.empty()) throw Error(where, what + ": " + problem);
+  return std::strtod(token.c_str(), nullptr);
+}
+
+void checkNumber(double value, const NumberRule& rule, const SourceLocation& where, const std::string& what) {
+  const std::string problem = problemOf(value, formatNumber(value), rule);
+  if (!problem.empty()) throw Error(where, what + ": " + problem);
 }
 
 }  // namespace hormodular

@@ -31,17 +31,23 @@ std::string extension(PlotFormat format) { return format == PlotFormat::Png ? ".
 void gnuplot(const std::string& script, const fs::path& output) {
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0)
     throw Error("gnuplot is not installed (apt-get install gnuplot-nox)");
-  const fs::path temporary = output.string() + ".part";
+  OutputFile file(output);
+  const fs::path temporary = file.temporaryPath();
   FILE* pipe = ::popen("gnuplot 2>&1", "w");
   if (!pipe) throw Error("cannot start gnuplot");
   const std::string full = "set output " + quoted(temporary) + "\n" + script + "unset output\n";
   std::fputs(full.c_str(), pipe);
   const int status = ::pclose(pipe);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !fs::exists(temporary) || fs::file_size(temporary) == 0) {
-    fs::remove(temporary);
+  std::error_code ec;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || fs::file_size(temporary, ec) == 0 || ec)
     throw Error({output.string(), 0}, "gnuplot could not draw this plot");
-  }
-  fs::rename(temporary, output);
+  file.commit();
+}
+
+void makeOutputFolder(const fs::path& folder) {
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec || !fs::is_directory(folder)) throw Error({folder.string(), 0}, "cannot make the output folder" + (ec ? ": " + ec.message() : ""));
 }
 
 std::vector<std::string> csvHeader(const fs::path& csv) {
@@ -61,7 +67,7 @@ std::vector<fs::path> plotTrajectory(const fs::path& csv, const fs::path& outDir
   const auto columns = csvHeader(csv);
   if (columns.size() < 5 || columns[0] != "time_s" || columns[1] != "x_m" || columns[2] != "y_m")
     throw Error({csv.string(), 1}, "not a trajectory CSV (expected time_s,x_m,y_m,z_m,joint…; see simulate --trajectory)");
-  fs::create_directories(outDir);
+  makeOutputFolder(outDir);
   const std::string common = terminal(format) + "set datafile separator ','\nset key autotitle columnhead\nset grid\n";
   const fs::path path = outDir / ("path" + extension(format));
   gnuplot(common +
@@ -86,7 +92,7 @@ fs::path plotFitness(const fs::path& runFolder, const fs::path& outDir, PlotForm
   if (!fs::exists(log)) throw Error({runFolder.string(), 0}, "not an evolution run folder (no log.csv)");
   const auto columns = csvHeader(log);
   if (columns.size() < 4 || columns[2] != "best_cm_s") throw Error({log.string(), 1}, "not an evolution log");
-  fs::create_directories(outDir);
+  makeOutputFolder(outDir);
   const fs::path out = outDir / ("fitness" + extension(format));
   gnuplot(terminal(format) +
               "set datafile separator ','\nset grid\nset title 'Evolution: speed per generation'\n"

@@ -31,7 +31,9 @@ struct MpiEvaluator {
 bool mpiAvailable();
 // MPI_Init_thread; returns this rank and the number of ranks.
 std::pair<int, int> mpiStart(int* argc, char*** argv);
-void mpiStop();  // tells the workers to stop (rank 0) and finalises
+void mpiStop();  // tells the workers to stop (rank 0) or waits for that (workers), and finalises
+// Stops every rank at once: for a worker whose error rank 0 cannot know about.
+void mpiAbort(int exitCode);
 // The loop of ranks 1..K-1: evaluate what rank 0 sends, until told to stop.
 void runMpiWorker(const pagmo::problem& problem);
 

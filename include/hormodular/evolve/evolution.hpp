@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "hormodular/evolve/gait_problem.hpp"
+#include "hormodular/files.hpp"
 
 namespace hormodular {
 
@@ -31,7 +32,13 @@ struct GenerationRecord {
   double elapsed = 0;                     // s of wall time since the run started (over resumes)
 };
 
-// Throws Error for an unknown algorithm or a population too small for it.
+// The documented ranges of a run's numbers, for the options and run.json alike.
+NumberRule evaluationTimeRule();  // (0, 3600] s
+NumberRule populationRule();      // whole, [2, 100000] (and the algorithm's own minimum)
+NumberRule generationsRule();     // whole, [1, 1000000]
+NumberRule seedRule();            // whole, [0, 2^32 - 1]
+
+// Throws Error for an unknown algorithm, a population too small for it, numbers out of range.
 void validateEvolutionConfig(const EvolutionConfig& config);
 std::vector<std::string> knownAlgorithms();
 

@@ -6,9 +6,11 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "hormodular/files.hpp"
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
 
@@ -70,8 +72,11 @@ class OffscreenRenderer {
   std::string backend_;
 };
 
+class FfmpegEncoder;
+
 // Frames piped into ffmpeg: .mp4, .gif, or a folder (PNG frames). The output appears only when
-// complete (written under a temporary name, then renamed).
+// complete (an OutputFile / OutputFolder: written under a temporary name, then renamed); an existing
+// folder is replaced only when it holds nothing but an earlier render's frames.
 class VideoWriter {
  public:
   VideoWriter(const std::string& output, int width, int height, double fps);
@@ -80,11 +85,16 @@ class VideoWriter {
   void finish();  // throws Error when ffmpeg failed
 
  private:
-  std::string output_, temporary_;
-  bool folder_ = false;
+  std::string output_;
   int width_, height_;
-  FILE* pipe_ = nullptr;
+  std::optional<OutputFile> file_;
+  std::optional<OutputFolder> folder_;
+  std::unique_ptr<FfmpegEncoder> encoder_;
 };
+
+// Throws Error before any work when `output` cannot be a video of this size (extension, an .mp4 of
+// odd size); returns the extension ("" for a PNG folder).
+std::string checkVideoOutput(const std::string& output, int width, int height);
 
 // Runs `controller` on a fresh simulation of `model` and renders it: a video of the whole run at
 // `fps` (output .mp4, .gif or a folder), or with strip > 0 a PNG of `strip` frames spread over the
@@ -106,6 +116,7 @@ RenderResult renderRun(const MujocoModelPtr& model, RobotController& controller,
 
 // Writes images side by side as one PNG (through ffmpeg).
 void writeStrip(const std::vector<Image>& frames, const std::string& output);
+void writeStrip(const std::vector<Image>& frames, OutputFile& output);
 bool commandAvailable(const std::string& command);
 
 }  // namespace hormodular
