@@ -31,6 +31,9 @@ int main(int argc, char** argv) {
   hormodular::cli::registerBoardCommand(app);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::ValidationError& e) {  // a value the option does not take: our errors' form
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const hormodular::Error& e) {

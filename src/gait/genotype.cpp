@@ -15,7 +15,7 @@ Genotype parseGenotype(const std::string& text, const std::string& fileName, int
     std::vector<double> values;
   };
   std::vector<Row> rows;
-  std::istringstream in(text);
+  std::istringstream in{std::string(withoutByteOrderMark(text))};
   std::string line;
   int lineNumber = 0;
   while (std::getline(in, line)) {
@@ -39,17 +39,14 @@ Genotype parseGenotype(const std::string& text, const std::string& fileName, int
     throw Error({fileName, last.line}, "the last line must hold the frequency f alone, found " +
                                            std::to_string(last.values.size()) + " numbers");
   genotype.frequency = last.values[0];
-  if (checkRanges && genotype.frequency < 0)
-    throw Error({fileName, last.line}, "frequency " + formatNumber(genotype.frequency) + " Hz is negative");
+  if (checkRanges) checkNumber(genotype.frequency, frequencyRule(), {fileName, last.line}, "frequency f");
   for (size_t i = 0; i + 1 < rows.size(); ++i) {
     const Row& row = rows[i];
     if (row.values.size() != 3)
       throw Error({fileName, row.line}, "module " + std::to_string(i) + ": expected 3 numbers (A O Phi), found " +
                                             std::to_string(row.values.size()));
     const OscillatorParams p{row.values[0], row.values[1], row.values[2]};
-    if (checkRanges && p.amplitude < 0)
-      throw Error({fileName, row.line}, "module " + std::to_string(i) + ": amplitude " + formatNumber(p.amplitude) +
-                                            " is negative");
+    if (checkRanges) p.check({fileName, row.line}, "module " + std::to_string(i));
     if (checkRanges && !p.withinJointRange() && notes)
       notes->push_back({Diagnostic::Severity::Warning, {fileName, row.line},
                         "module " + std::to_string(i) + ": |O| + A exceeds 90; the joint will be clamped to +-90 degrees"});

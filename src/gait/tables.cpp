@@ -48,9 +48,7 @@ GaitTable parseGaitTable(const std::string& text, const std::string& fileName, D
                                             std::to_string(it->second) + ")");
     firstLine[key] = row.line;
     const OscillatorParams params{row.values[1], row.values[2], row.values[3]};
-    if (params.amplitude < 0)
-      throw Error({fileName, row.line}, "amplitude " + formatNumber(params.amplitude) + " of ID " +
-                                            std::to_string(key) + " is negative");
+    params.check({fileName, row.line}, "ID " + std::to_string(key));
     if (!params.withinJointRange() && notes)
       notes->push_back({Diagnostic::Severity::Warning,
                         {fileName, row.line},
@@ -78,8 +76,7 @@ FrequencyTable parseFrequencyTable(const std::string& text, const std::string& f
       throw Error({fileName, row.line}, "duplicate configuration ID " + std::to_string(config) +
                                             " (first at line " + std::to_string(it->second) + ")");
     firstLine[config] = row.line;
-    if (row.values[1] < 0)
-      throw Error({fileName, row.line}, "frequency " + formatNumber(row.values[1]) + " Hz is negative");
+    checkNumber(row.values[1], frequencyRule(), {fileName, row.line}, "frequency f");
     table.set(config, row.values[1]);
   }
   return table;

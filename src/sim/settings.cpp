@@ -63,13 +63,15 @@ SimulationSettings readSettingsFile(const std::filesystem::path& file, Simulatio
   nlohmann::json json;
   try {
     json = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw Error({file.string(), 0}, std::string("not valid JSON: ") + e.what());
+  } catch (const nlohmann::json::exception& e) {  // parse errors, and numbers too big for a double (1e999)
+    const std::string what = e.what();
+    throw Error({file.string(), 0}, "not valid JSON: " + what.substr(what.find("] ") == std::string::npos ? 0 : what.find("] ") + 2));
   }
   if (!json.is_object()) throw Error({file.string(), 0}, "a settings file holds one JSON object");
   for (const auto& [key, value] : json.items()) {
     if (key == "solver_iterations") {
-      if (!value.is_number_integer()) throw Error({file.string(), 0}, "\"solver_iterations\" must be a whole number");
+      if (!value.is_number_integer() || std::abs(value.get<double>()) > 1e9)  // never wrapped into an int
+        throw Error({file.string(), 0}, "\"solver_iterations\" must be a whole number in [1, 10000]");
       base.solverIterations = value.get<int>();
       continue;
     }

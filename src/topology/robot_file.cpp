@@ -4,6 +4,7 @@
 #include <tinyxml2.h>
 
 #include <cctype>
+#include <cstdio>
 #include <cmath>
 #include <string_view>
 
@@ -34,12 +35,19 @@ std::string describeXmlError(const tinyxml2::XMLDocument& doc) {
   std::string detail = doc.ErrorStr();
   // tinyxml2 writes "Error=... ErrorID=... Line number=N: <detail>"; keep the detail.
   if (const size_t colon = detail.find(": "); colon != std::string::npos) detail = detail.substr(colon + 2);
+  const std::string where = detail.empty() || detail == doc.ErrorStr() ? "" : " (" + detail + ")";
   switch (doc.ErrorID()) {
-    case tinyxml2::XML_ERROR_MISMATCHED_ELEMENT: return "element not closed, or closed by the wrong end tag (" + detail + ")";
-    case tinyxml2::XML_ERROR_PARSING_ELEMENT: return "cannot parse an element (" + detail + ")";
-    case tinyxml2::XML_ERROR_PARSING_ATTRIBUTE: return "cannot parse an attribute (" + detail + ")";
-    case tinyxml2::XML_ERROR_EMPTY_DOCUMENT: return "the file is empty";
-    default: return std::string(doc.ErrorName()) + " (" + detail + ")";
+    case tinyxml2::XML_ERROR_MISMATCHED_ELEMENT: return "element not closed, or closed by the wrong end tag" + where;
+    case tinyxml2::XML_ERROR_PARSING_ELEMENT: return "cannot parse an element" + where;
+    case tinyxml2::XML_ERROR_PARSING_ATTRIBUTE: return "cannot parse an attribute" + where;
+    case tinyxml2::XML_ERROR_PARSING_TEXT: return "text that is not XML (a stray '<' or '&'?)" + where;
+    case tinyxml2::XML_ERROR_PARSING_CDATA: return "a CDATA section is not closed" + where;
+    case tinyxml2::XML_ERROR_PARSING_COMMENT: return "a comment is not closed" + where;
+    case tinyxml2::XML_ERROR_PARSING_DECLARATION: return "a malformed <?xml … ?> declaration" + where;
+    case tinyxml2::XML_ERROR_PARSING_UNKNOWN: return "a malformed <! … > section" + where;
+    case tinyxml2::XML_ERROR_EMPTY_DOCUMENT: return "the file holds no XML element (it is empty)";
+    case tinyxml2::XML_ELEMENT_DEPTH_EXCEEDED: return "elements are nested too deeply" + where;
+    default: return "not well-formed XML" + where;
   }
 }
 
@@ -48,12 +56,16 @@ class Reader {
   Reader(std::string file, std::filesystem::path baseDir) : file_(std::move(file)), baseDir_(std::move(baseDir)) {}
 
   LoadedRobot read(const std::string& xml) {
+    checkUtf8(xml);
     tinyxml2::XMLDocument doc;
     if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS)
       throw Error({file_, doc.ErrorLineNum()}, "malformed XML: " + describeXmlError(doc));
     const tinyxml2::XMLElement* root = doc.RootElement();
     if (!root || !sameName(root->Name(), "ModularRobot"))
       throw Error({file_, root ? root->GetLineNum() : 1}, "the root element must be <ModularRobot>");
+    if (const auto* second = root->NextSiblingElement())
+      throw Error({file_, second->GetLineNum()}, "a second root element <" + std::string(second->Name()) +
+                                                     "> after <ModularRobot> (line " + std::to_string(root->GetLineNum()) + ")");
 
     RobotDraft draft;
     draft.sourceFile = file_;
@@ -63,6 +75,8 @@ class Reader {
 
     for (const auto* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) {
       const std::string tag = e->Name();
+      for (const char* single : {"gaitTableFolder", "frequencyTable", "serialPort"})
+        if (sameName(tag, single)) onlyChild(root, single);
       if (sameName(tag, "Module")) {
         draft.modules.push_back(readModule(e));
       } else if (sameName(tag, "gaitTableFolder")) {
@@ -110,6 +124,47 @@ class Reader {
     return nullptr;
   }
 
+  // The one <tag> of `parent`; a second one is an error, never silently ignored.
+  const tinyxml2::XMLElement* onlyChild(const tinyxml2::XMLElement* parent, std::string_view tag) const {
+    const auto* first = child(parent, tag);
+    if (!first) return nullptr;
+    for (const auto* e = first->NextSiblingElement(); e; e = e->NextSiblingElement())
+      if (sameName(e->Name(), tag))
+        throw error(e, "a second <" + std::string(tag) + "> in <" + parent->Name() + "> (the first is at line " +
+                           std::to_string(first->GetLineNum()) + ")");
+    return first;
+  }
+
+  // XML is UTF-8 here: a byte that is not is reported where it is, not when the name reaches JSON.
+  void checkUtf8(const std::string& text) const {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(text.data());
+    const size_t size = text.size();
+    int line = 1;
+    for (size_t i = 0; i < size;) {
+      const unsigned char c = bytes[i];
+      if (c == '\n') ++line;
+      size_t length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+      bool valid = length > 0 && i + length <= size;
+      for (size_t k = 1; valid && k < length; ++k) valid = (bytes[i + k] & 0xC0) == 0x80;
+      if (valid && length == 2) valid = c >= 0xC2;                                            // overlong
+      if (valid && length == 3) {
+        const unsigned cp = ((c & 0x0Fu) << 12) | ((bytes[i + 1] & 0x3Fu) << 6) | (bytes[i + 2] & 0x3Fu);
+        valid = cp >= 0x800 && (cp < 0xD800 || cp > 0xDFFF);                                  // overlong, surrogates
+      }
+      if (valid && length == 4) {
+        const unsigned cp = ((c & 0x07u) << 18) | ((bytes[i + 1] & 0x3Fu) << 12) | ((bytes[i + 2] & 0x3Fu) << 6) |
+                            (bytes[i + 3] & 0x3Fu);
+        valid = cp >= 0x10000 && cp <= 0x10FFFF;
+      }
+      if (!valid) {
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "0x%02X", c);
+        throw Error({file_, line}, std::string("byte ") + hex + " is not UTF-8 (robot files are UTF-8 text)");
+      }
+      i += length;
+    }
+  }
+
   int integer(const tinyxml2::XMLElement* where, const std::string& value, const std::string& what) const {
     size_t used = 0;
     long long parsed = 0;
@@ -124,7 +179,7 @@ class Reader {
   }
 
   int rightAngle(const tinyxml2::XMLElement* parent, std::string_view tag) const {
-    const auto* e = child(parent, tag);
+    const auto* e = onlyChild(parent, tag);
     if (!e) throw error(parent, "<Orientation> has no <" + std::string(tag) + ">");
     const std::string value = text(e);
     const auto degrees = parseNumber(value);
@@ -138,11 +193,11 @@ class Reader {
   RobotDraft::DraftModule readModule(const tinyxml2::XMLElement* m) {
     RobotDraft::DraftModule module;
     module.line = m->GetLineNum();
-    const auto* joint = child(m, "Joint");
+    const auto* joint = onlyChild(m, "Joint");
     if (!joint) throw error(m, "<Module> has no <Joint> index");
     module.index = integer(joint, text(joint), "<Joint>");
 
-    const auto* orientation = child(m, "Orientation");
+    const auto* orientation = onlyChild(m, "Orientation");
     if (!orientation) throw error(m, "module " + std::to_string(module.index) + " has no <Orientation>");
     module.orientation = Orientation{rightAngle(orientation, "Roll"), rightAngle(orientation, "Pitch"),
                                      rightAngle(orientation, "Yaw")};

@@ -148,12 +148,12 @@ TEST(CliSimulate, BadInputIsAClearError) {
   const auto negative = tempFile("neg.txt", "60 0 0\n-5 0 0\n1\n");
   r = run("simulate " + robot + " --open-loop --params " + negative);
   EXPECT_EQ(r.exitCode, 1);
-  EXPECT_NE(r.out.find(negative + ":2: module 1: amplitude -5 is negative"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(negative + ":2: module 1: amplitude A: -5 is out of range"), std::string::npos) << r.out;
 
   const auto good = kSourceDir + "/gaits/kusanagi-2.genotype";
   r = run("simulate " + robot + " --open-loop --params " + good + " --time 0");
   EXPECT_EQ(r.exitCode, 1);
-  EXPECT_NE(r.out.find("--time must be positive"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--time: 0 is out of range"), std::string::npos) << r.out;
 
   r = run("simulate " + robot + " --open-loop --params " + good + " --dt 0.5");
   EXPECT_EQ(r.exitCode, 1);

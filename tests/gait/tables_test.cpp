@@ -63,7 +63,7 @@ TEST(GaitTable, BadTablesNameFileAndLine) {
   EXPECT_NE(errorOf("\n1 2 abc 4\n").find("t.txt:2: \"abc\" is not a number (column 3)"), std::string::npos);
   EXPECT_NE(errorOf("7 1 1 1\n# c\n7 2 2 2\n").find("t.txt:3: duplicate ID 7 (first at line 1)"),
             std::string::npos);
-  EXPECT_NE(errorOf("7 -1 1 1\n").find("t.txt:1: amplitude -1 of ID 7 is negative"), std::string::npos);
+  EXPECT_NE(errorOf("7 -1 1 1\n").find("t.txt:1: ID 7: amplitude A: -1 is out of range"), std::string::npos);
   EXPECT_NE(errorOf("7.5 1 1 1\n").find("t.txt:1: ID 7.5 is not"), std::string::npos);
   EXPECT_NE(errorOf("99999 1 1 1\n").find("t.txt:1: ID 99999 is not"), std::string::npos);
   EXPECT_NE(errorOf("1 nan 1 1\n").find("not a number"), std::string::npos);
@@ -83,7 +83,7 @@ TEST(GaitTable, OutOfRangeRowLoadsWithAWarning) {
 TEST(FrequencyTable, BadTables) {
   EXPECT_NE(errorOf("1 0.5 3\n", true).find("t.txt:1: expected 2 columns"), std::string::npos);
   EXPECT_NE(errorOf("1 0.5\n1 0.7\n", true).find("t.txt:2: duplicate configuration ID 1"), std::string::npos);
-  EXPECT_NE(errorOf("1 -0.5\n", true).find("negative"), std::string::npos);
+  EXPECT_NE(errorOf("1 -0.5\n", true).find("frequency f: -0.5 is out of range"), std::string::npos);
   EXPECT_NE(errorOf("one 0.5\n", true).find("\"one\" is not a number"), std::string::npos);
   EXPECT_EQ(parseFrequencyTable("0 0.8\n1 1.2\n", "f.txt").find(1), 1.2);
 }

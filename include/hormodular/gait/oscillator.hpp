@@ -2,6 +2,10 @@
 #pragma once
 
 #include <memory>
+#include <string>
+
+#include "hormodular/error.hpp"
+#include "hormodular/files.hpp"
 
 namespace hormodular {
 
@@ -15,7 +19,16 @@ struct OscillatorParams {
   bool operator==(const OscillatorParams&) const = default;
   // |O| + A <= 90: the joint never needs clamping.
   bool withinJointRange() const;
+  // Throws Error(where, "<who>: …") for a value outside the documented ranges below.
+  void check(const SourceLocation& where, const std::string& who) const;
 };
+
+// The documented ranges of gait numbers, in every file that holds them (genotypes, gait tables,
+// frequency tables): A in [0, 180]°, O in [-180, 180]°, Φ in [-3600, 3600]°, f in [0, 10] Hz.
+NumberRule amplitudeRule();
+NumberRule offsetRule();
+NumberRule phaseRule();
+NumberRule frequencyRule();
 
 // What drives one joint: the angle (degrees, in [-90, 90]) at a time.
 class Oscillator {
