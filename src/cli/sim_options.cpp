@@ -24,7 +24,7 @@ void SimulationCli::addTo(CLI::App* app) {
   addNumberOption(app, "--armature", armature, finite, "Servo reflected inertia, kg·m²" + def(d.armature));
   addNumberOption(app, "--contact-time-constant", contactTimeConstant, finite,
                   "Contact softness (MuJoCo solref time constant), s" + def(d.contactTimeConstant));
-  addNumberOption(app, "--solver-iterations", solverIterations, NumberRule{.whole = true, .unit = ""},
+  addNumberOption(app, "--solver-iterations", solverIterations, NumberRule::wholeBetween(1, 10000),
                   "MuJoCo solver iterations (default " + std::to_string(d.solverIterations) + ")");
 }
 

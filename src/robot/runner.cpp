@@ -36,6 +36,8 @@ ControlLoop::ControlLoop(RobotBackend& robot, RobotController& controller, const
   if (!(options.duration > 0) || !std::isfinite(options.duration))
     throw Error("the run time must be positive, got " + formatNumber(options.duration) + " s");
   if (!(options.controlPeriod > 0) || !std::isfinite(options.controlPeriod)) throw Error("the control period must be positive");
+  if (!std::isfinite(options.samplePeriod) || options.samplePeriod < 0)
+    throw Error("the sample period must be 0 (none) or positive, got " + formatNumber(options.samplePeriod) + " s");
   totalSteps_ = wholeMultiple(options.duration, options.controlPeriod, "the run time");
   stepsPerComm_ = wholeMultiple(options.communicationPeriod, options.controlPeriod, "the communication period");
   stepsPerSample_ =

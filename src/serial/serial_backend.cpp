@@ -111,6 +111,12 @@ SerialBackend::SerialBackend(const std::string& device, int joints, SerialOption
     for (auto b : port_.read(64, left)) seen.push_back(static_cast<char>(b));
   }
   unexpected_ = static_cast<long>(seen.size() - banner.size());
+  // Joints 8-15 go through the master to the second board: it must be there, or they never move.
+  if (joints_ > wire::kServosPerBoard) {
+    if (!secondBoardAnswers())
+      throw Error(device + ": the robot has " + std::to_string(joints_) + " joints, but no second board answers the " +
+                  "master (joints 8-15 are driven by a second board on its I2C bus; one board drives 8)");
+  }
 }
 
 void SerialBackend::setJointTargets(std::span<const double> degrees) {
@@ -153,6 +159,15 @@ void SerialBackend::toggleLed() {
   ++bytes_;
 }
 
+bool SerialBackend::secondBoardAnswers() {
+  try {
+    status(true);
+    return true;
+  } catch (const Error&) {
+    return false;
+  }
+}
+
 SerialBackend::Status SerialBackend::status(bool secondBoard) {
   drainUnexpected();
   if (secondBoard)
@@ -167,6 +182,8 @@ SerialBackend::Status SerialBackend::status(bool secondBoard) {
     answer.insert(answer.end(), bytes.begin(), bytes.end());
   }
   const size_t at = secondBoard ? 1 : 0;
+  if (secondBoard && answer.size() == want && answer[0] == HM_CMD_RELAY && answer[1] == 0)
+    throw Error(port_.device() + ": no second board answers the master on its I2C bus");
   if (answer.size() < want || (secondBoard && answer[0] != HM_CMD_RELAY) || answer[at] != HM_CMD_STATUS)
     throw Error(port_.device() + ": no valid status answer from the " + (secondBoard ? "second" : "first") + " board");
   Status s;

@@ -2,7 +2,9 @@
 // The real robot behind the robot interface: joint angles streamed to the control board.
 #pragma once
 
+#include <array>
 #include <chrono>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -37,7 +39,8 @@ struct SerialOptions {
 
 class SerialBackend final : public RobotBackend {
  public:
-  // Opens the port and waits for the board's "Ok!" (clear error on a timeout or on other bytes).
+  // Opens the port and waits for the board's "Ok!" (clear error on a timeout or on other bytes). For
+  // more than 8 joints, asks the master for the second board and refuses to go on without it.
   SerialBackend(const std::string& device, int joints, SerialOptions options = {});
 
   int jointCount() const override { return joints_; }
@@ -53,13 +56,15 @@ class SerialBackend final : public RobotBackend {
   }
 
   void toggleLed();
-  // The board's status (command 0x53): 8 angles, LED, rejected and timed-out command counts.
+  // The board's status (command 0x53): 8 angles, LED, rejected and timed-out command counts. Throws
+  // Error on no answer (for the second board also when the master says none is on its bus).
   struct Status {
     std::array<std::uint8_t, 8> angles{};
     bool led = false;
     int rejected = 0, timeouts = 0;
   };
   Status status(bool secondBoard = false);
+  bool secondBoardAnswers();
 
   long framesSent() const { return frames_; }
   long bytesSent() const { return bytes_; }

@@ -1,0 +1,489 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The binary as a hostile user meets it (issue 12): outputs never destroy data, numbers are never
+// silently wrong, bad files get errors naming the place. One test per line of the issue.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hormodular/files.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exitCode = -1;
+  std::string out;  // stdout and stderr
+};
+
+Result runShell(const std::string& shellCommand) {
+  Result r;
+  FILE* pipe = ::popen((shellCommand + " 2>&1").c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buffer{};
+  size_t n;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return r;
+}
+
+Result run(const std::string& args) { return runShell(std::string(HORMODULAR_BINARY) + " " + args); }
+
+const std::string kSource = HORMODULAR_SOURCE_DIR;
+const std::string kTripod = kSource + "/robots/multidof-7-tripod.xml";
+const std::string kKusanagi = kSource + "/robots/kusanagi-2.xml";
+const std::string kGaits = kSource + "/gaits/thesis";
+
+std::string readAll(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void writeAll(const fs::path& file, const std::string& text) { std::ofstream(file, std::ios::binary) << text; }
+
+// A fresh folder per test, removed afterwards.
+class Hostile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("hormodular-hostile-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string at(const std::string& name) const { return (dir_ / name).string(); }
+  // Everything in the folder, hidden files too, but not the folder's lock.
+  std::set<std::string> listing(const std::string& name = "") const {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(name.empty() ? dir_ : dir_ / name)) names.insert(e.path().filename().string());
+    return names;
+  }
+  fs::path dir_;
+};
+
+const std::string kTinyEvolve = " --population 5 --generations 1 --eval-time 0.2 --seed 3 --workers 1 --no-video";
+
+// ---- Data loss -------------------------------------------------------------------------------
+
+TEST_F(Hostile, RenderIntoAnExistingFolderNeverDeletesItsFiles) {
+  fs::create_directories(at("d"));
+  writeAll(at("d/keep.txt"), "mine");
+  for (const std::string& output : std::vector<std::string>{at("d"), at("d") + "/", dir_.string(), "."}) {
+    const auto r = runShell("cd " + dir_.string() + " && " + HORMODULAR_BINARY + " render " + kTripod +
+                            " --gaits " + kGaits + " --time 0.1 -o " + output);
+    EXPECT_EQ(r.exitCode, 1) << output << r.out;
+    EXPECT_NE(r.out.find("refusing to replace"), std::string::npos) << r.out;
+  }
+  EXPECT_EQ(readAll(at("d/keep.txt")), "mine");
+  EXPECT_EQ(listing(), (std::set<std::string>{"d"}));  // no temporary folder left behind either
+  EXPECT_EQ(listing("d"), (std::set<std::string>{"keep.txt"}));
+}
+
+TEST_F(Hostile, RenderReplacesOnlyItsOwnEarlierFrames) {
+  const std::string base = "render " + kTripod + " --gaits " + kGaits + " --time 0.1 --size 32x32 -o ";
+  auto r = run(base + at("frames") + "/");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_TRUE(fs::exists(at("frames/frame-00001.png")));
+  r = run(base + at("frames"));  // an earlier render: replaced
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  writeAll(at("frames/notes.txt"), "mine");  // now it holds a file of the user's: refused
+  r = run(base + at("frames"));
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_EQ(readAll(at("frames/notes.txt")), "mine");
+}
+
+TEST_F(Hostile, EvolveForceRemovesOnlyTheRunsOwnFiles) {
+  ASSERT_EQ(run("evolve " + kKusanagi + " --out " + at("run") + kTinyEvolve).exitCode, 0);
+  writeAll(at("run/Todo.txt"), "mine");
+  writeAll(at("run/T99.txt"), "my gait table");
+  const auto r = run("evolve " + kKusanagi + " --out " + at("run") + kTinyEvolve + " --force");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_EQ(readAll(at("run/Todo.txt")), "mine");
+  EXPECT_EQ(readAll(at("run/T99.txt")), "my gait table");
+  EXPECT_TRUE(fs::exists(at("run/checkpoint.bin")));
+}
+
+TEST_F(Hostile, EvolveOutIntoAFolderThatHoldsNoRunIsRefused) {
+  fs::create_directories(at("gaits"));
+  writeAll(at("gaits/T1.txt"), "1 2 3 4\n");
+  for (const std::string& extra : std::vector<std::string>{"", " --force"}) {
+    const auto r = run("evolve " + kKusanagi + " --out " + at("gaits") + kTinyEvolve + extra);
+    EXPECT_EQ(r.exitCode, 1) << r.out;
+    EXPECT_NE(r.out.find("is not empty and holds no evolution run"), std::string::npos) << r.out;
+  }
+  EXPECT_EQ(readAll(at("gaits/T1.txt")), "1 2 3 4\n");
+}
+
+TEST_F(Hostile, ASecondProcessOnALockedRunFolderIsRefusedNamingTheHolder) {
+  ASSERT_EQ(run("evolve " + kKusanagi + " --out " + at("run") + kTinyEvolve).exitCode, 0);
+  const std::string log = readAll(at("run/log.csv"));
+  {
+    const hormodular::FolderLock held(at("run"));  // as a running evolve holds it
+    const std::string pid = "PID " + std::to_string(::getpid());
+    for (const std::string& command : std::vector<std::string>{"evolve --resume " + at("run"),
+                                      "evolve " + kKusanagi + " --out " + at("run") + kTinyEvolve + " --force"}) {
+      const auto r = run(command);
+      EXPECT_EQ(r.exitCode, 1) << r.out;
+      EXPECT_NE(r.out.find("in use by another hormodular process (" + pid + ")"), std::string::npos) << r.out;
+    }
+    EXPECT_EQ(readAll(at("run/log.csv")), log);
+  }
+  // The lock dies with its holder: now the run continues.
+  const auto r = run("evolve --resume " + at("run"));
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+}
+
+TEST_F(Hostile, AnOutputThatIsAnInputIsRefused) {
+  fs::copy_file(kKusanagi, at("robot.xml"));
+  fs::create_symlink(at("robot.xml"), at("alias.xml"));
+  const std::string before = readAll(at("robot.xml"));
+  for (const std::string& output : std::vector<std::string>{at("robot.xml"), at("alias.xml")}) {
+    const auto r = run("export-mjcf " + at("robot.xml") + " -o " + output);
+    EXPECT_EQ(r.exitCode, 1) << r.out;
+    EXPECT_NE(r.out.find("is also an input of this command"), std::string::npos) << r.out;
+  }
+  const std::string genotype = kSource + "/gaits/kusanagi-2.genotype";
+  fs::copy_file(genotype, at("g.genotype"));
+  auto r = run("simulate " + at("robot.xml") + " --open-loop --params " + at("g.genotype") + " --time 0.1 --trajectory " +
+               at("g.genotype"));
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("is also an input"), std::string::npos) << r.out;
+  EXPECT_EQ(readAll(at("robot.xml")), before);
+  EXPECT_EQ(readAll(at("g.genotype")), readAll(genotype));
+}
+
+TEST_F(Hostile, OutputsThroughLinksFifosAndStandardOutput) {
+  const std::string simulate = "simulate " + kKusanagi + " --open-loop --params " + kSource +
+                               "/gaits/kusanagi-2.genotype --time 0.1 --trajectory ";
+  writeAll(at("real.csv"), "old");
+  fs::create_symlink("real.csv", at("link.csv"));
+  ASSERT_EQ(run(simulate + at("link.csv")).exitCode, 0);
+  EXPECT_TRUE(fs::is_symlink(at("link.csv")));  // the link stays, its target is replaced
+  EXPECT_EQ(readAll(at("real.csv")).rfind("time_s,x_m", 0), 0u);
+
+  for (const std::string& target : std::vector<std::string>{"-", "/dev/stdout", "/proc/self/fd/1"}) {
+    const auto r = runShell(std::string(HORMODULAR_BINARY) + " " + simulate + target + " 2>/dev/null");
+    EXPECT_EQ(r.exitCode, 0) << target << r.out;
+    EXPECT_EQ(r.out.rfind("time_s,x_m", 0), 0u) << target << r.out;  // the CSV first: the report went to stderr
+  }
+
+  ASSERT_EQ(::mkfifo(at("fifo").c_str(), 0600), 0);
+  const auto r = runShell("cat " + at("fifo") + " > " + at("from-fifo.csv") + " & " + HORMODULAR_BINARY + " " + simulate +
+                          at("fifo") + " > /dev/null; wait");
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_EQ(readAll(at("from-fifo.csv")).rfind("time_s,x_m", 0), 0u);
+  EXPECT_EQ(fs::status(at("fifo")).type(), fs::file_type::fifo);
+
+  fs::create_symlink("nowhere.csv", at("dangling.csv"));
+  const auto dangling = run(simulate + at("dangling.csv"));
+  EXPECT_EQ(dangling.exitCode, 1);
+  EXPECT_NE(dangling.out.find("which does not exist; refusing to follow it"), std::string::npos) << dangling.out;
+  EXPECT_FALSE(fs::exists(at("nowhere.csv")));
+}
+
+TEST_F(Hostile, ExportMjcfToStandardOutput) {
+  const auto r = runShell(std::string(HORMODULAR_BINARY) + " export-mjcf " + kKusanagi + " -o - 2>/dev/null");
+  EXPECT_EQ(r.exitCode, 0);
+  EXPECT_NE(r.out.find("<mujoco model="), std::string::npos);
+}
+
+// ---- Silently wrong results --------------------------------------------------------------------
+
+TEST_F(Hostile, ResumeRefusesAFolderWhosePartsDoNotBelongTogether) {
+  ASSERT_EQ(run("evolve " + kKusanagi + " --out " + at("a") + kTinyEvolve).exitCode, 0);
+  ASSERT_EQ(run("evolve " + kTripod + " --out " + at("b") + kTinyEvolve).exitCode, 0);
+  fs::copy(at("a"), at("mixed"), fs::copy_options::recursive);
+  fs::copy_file(at("b/checkpoint.bin"), at("mixed/checkpoint.bin"), fs::copy_options::overwrite_existing);
+  auto r = run("evolve --resume " + at("mixed"));
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("checkpoint.bin: belongs to another run: its robot"), std::string::npos) << r.out;
+
+  fs::copy(at("a"), at("edited"), fs::copy_options::recursive);
+  std::string runJson = readAll(at("edited/run.json"));
+  runJson = std::regex_replace(runJson, std::regex("\"eval_time_s\": [0-9.]+"), "\"eval_time_s\": 0.4");
+  writeAll(at("edited/run.json"), runJson);
+  r = run("evolve --resume " + at("edited"));
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("its evaluation time"), std::string::npos) << r.out;
+
+  fs::copy(at("a"), at("renamed"), fs::copy_options::recursive);
+  runJson = std::regex_replace(readAll(at("renamed/run.json")), std::regex("\"robot\": \"[^\"]*\""), "\"robot\": \"Other\"");
+  writeAll(at("renamed/run.json"), runJson);
+  r = run("evolve --resume " + at("renamed"));
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("run.json: names another robot than robot.xml"), std::string::npos) << r.out;
+}
+
+TEST_F(Hostile, EvaluationTimeInfinityWritesNothing) {
+  const auto r = run("evolve " + kKusanagi + " --out " + at("run") + " --eval-time inf");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find("--eval-time: inf is not a finite number"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(at("run")));
+  fs::create_directories(at("edited"));
+  ASSERT_EQ(run("evolve " + kKusanagi + " --out " + at("edited/run") + kTinyEvolve).exitCode, 0);
+  writeAll(at("edited/run/run.json"), std::regex_replace(readAll(at("edited/run/run.json")),
+                                                         std::regex("\"population\": [0-9]+"), "\"population\": -1"));
+  const auto resumed = run("evolve --resume " + at("edited/run"));
+  EXPECT_EQ(resumed.exitCode, 1);
+  EXPECT_NE(resumed.out.find("run.json: \"population\": -1 is out of range"), std::string::npos) << resumed.out;
+}
+
+TEST_F(Hostile, AGenotypeFrequencyOfAGigahertzIsAnError) {
+  writeAll(at("fast.genotype"), "60 0 0\n60 0 120\n1e9\n");
+  const auto r = run("simulate " + kKusanagi + " --open-loop --params " + at("fast.genotype") + " --time 0.1");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find(at("fast.genotype") + ":3: frequency f: 1e+09 is out of range (expected a number in [0, 10] Hz)"),
+            std::string::npos)
+      << r.out;
+}
+
+TEST_F(Hostile, SecondJointOrientationRollOrRootIsAnErrorWithItsLine) {
+  const std::string robot = readAll(kKusanagi);
+  struct Case {
+    std::string from, to, message;
+  };
+  const std::vector<Case> cases = {
+      {"<Joint>1</Joint>", "<Joint>1</Joint>\n<Joint>5</Joint>", "a second <Joint> in <Module>"},
+      {"<Roll>0</Roll>", "<Roll>0</Roll><Roll>90</Roll>", "a second <Roll> in <Orientation>"},
+      {"</Orientation>", "</Orientation>\n<Orientation><Roll>0</Roll><Pitch>0</Pitch><Yaw>90</Yaw></Orientation>",
+       "a second <Orientation> in <Module>"},
+      {"</ModularRobot>", "</ModularRobot>\n<ModularRobot name=\"other\"/>", "a second root element <ModularRobot>"},
+  };
+  for (const auto& c : cases) {
+    const size_t at = robot.find(c.from);
+    ASSERT_NE(at, std::string::npos) << c.from;
+    std::string text = robot;
+    text.replace(at, c.from.size(), c.to);
+    writeAll(this->at("robot.xml"), text);
+    const auto r = run("inspect " + this->at("robot.xml"));
+    EXPECT_EQ(r.exitCode, 1) << c.message;
+    EXPECT_TRUE(std::regex_search(r.out, std::regex("robot\\.xml:[0-9]+: "))) << r.out;
+    EXPECT_NE(r.out.find(c.message), std::string::npos) << r.out;
+  }
+}
+
+// ---- Crashes and unclear errors ----------------------------------------------------------------
+
+TEST_F(Hostile, RenderRefusesBadOutputsBeforeFfmpegStarts) {
+  const std::string base = "render " + kTripod + " --gaits " + kGaits + " --time 0.1 ";
+  auto r = run(base + "-o /no/such/dir/c.mp4");
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("/no/such/dir/c.mp4: cannot write: the folder /no/such/dir does not exist"), std::string::npos) << r.out;
+  r = run(base + "--size 641x481 -o " + at("x.mp4"));
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("even width and height, e.g. 642x482"), std::string::npos) << r.out;
+  EXPECT_TRUE(listing().empty());
+}
+
+TEST_F(Hostile, ADeadEncoderIsAnErrorNamingTheOutput) {
+  // An ffmpeg that dies at once, like one that hits a full disk.
+  fs::create_directories(at("bin"));
+  writeAll(at("bin/ffmpeg"), "#!/bin/sh\necho 'ffmpeg: No space left on device' >&2\nexit 1\n");
+  fs::permissions(at("bin/ffmpeg"), fs::perms::owner_all);
+  fs::create_directories(at("out"));
+  const auto r = runShell("PATH=" + at("bin") + ":$PATH " + HORMODULAR_BINARY + " render " + kTripod + " --gaits " + kGaits +
+                          " --time 0.5 -o " + at("out/c.mp4"));
+  EXPECT_EQ(r.exitCode, 1) << r.out;  // not 141 (SIGPIPE)
+  EXPECT_NE(r.out.find("error: " + at("out/c.mp4") + ": ffmpeg"), std::string::npos) << r.out;
+  EXPECT_TRUE(listing("out").empty());  // no 0-byte temporary left behind
+}
+
+TEST_F(Hostile, MpiRanksAgreeOnABadArgumentAndExitCleanly) {
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun is not installed";
+  const auto r = runShell("env ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -x ASAN_OPTIONS -n 2 " +
+                          std::string(HORMODULAR_BINARY) + " evolve " + kKusanagi + " --out " + at("run") +
+                          " --mpi --bounds A=5:1");
+  EXPECT_NE(r.exitCode, 0) << r.out;
+  EXPECT_NE(r.out.find("bounds: A min 5 is greater than max 1"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("backtrace"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("Signal"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("rank 1"), std::string::npos) << r.out;  // rank 0 reports it, once
+}
+
+TEST_F(Hostile, FileErrorsNameTheFileAndNeverALibrarysText) {
+  // A robot name that is not UTF-8.
+  std::string robot = readAll(kKusanagi);
+  robot.replace(robot.find("name=\"") + 6, 0, "\xff");
+  writeAll(at("latin1.xml"), robot);
+  auto r = run("inspect --json " + at("latin1.xml"));
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("latin1\\.xml:[0-9]+: byte 0xFF is not UTF-8"))) << r.out;
+
+  writeAll(at("huge.json"), "{\"friction\": 1e999}");
+  r = run("export-mjcf " + kKusanagi + " -o " + at("m.xml") + " --settings " + at("huge.json"));
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find(at("huge.json") + ": not valid JSON: number overflow"), std::string::npos) << r.out;
+
+  for (const std::string& folder : std::vector<std::string>{dir_.string(), std::string("/proc/self")}) {
+    r = run("inspect " + folder);
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.out.find(folder + ": is a folder, not a file"), std::string::npos) << r.out;
+  }
+
+  fs::create_directories(at("gaits/frequencies.txt"));
+  fs::copy_file(kGaits + "/T1.txt", at("gaits/T1.txt"));
+  r = run("simulate " + kTripod + " --gaits " + at("gaits") + " --time 0.1");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find(at("gaits/frequencies.txt") + ": is a folder, not a file"), std::string::npos) << r.out;
+
+  for (const std::string& garbage : std::vector<std::string>{"<ModularRobot><!-- never closed", "<ModularRobot a=>",
+                                                              "\x01\x02<<>>", "<ModularRobot><![CDATA[ x"}) {
+    writeAll(at("garbage.xml"), garbage);
+    r = run("inspect " + at("garbage.xml"));
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.out.find(at("garbage.xml") + ":1: malformed XML: "), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("XML_"), std::string::npos) << r.out;
+  }
+}
+
+TEST_F(Hostile, AByteOrderMarkIsAccepted) {
+  const std::string bom = "\xEF\xBB\xBF";
+  writeAll(at("g.genotype"), bom + readAll(kSource + "/gaits/kusanagi-2.genotype"));
+  auto r = run("simulate " + kKusanagi + " --open-loop --params " + at("g.genotype") + " --time 0.1");
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+  fs::create_directories(at("gaits"));
+  for (const auto& e : fs::directory_iterator(kGaits)) writeAll(at("gaits") + "/" + e.path().filename().string(), bom + readAll(e.path()));
+  r = run("simulate " + kTripod + " --gaits " + at("gaits") + " --time 0.1");
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+}
+
+// ---- Every numeric option of every subcommand -------------------------------------------------
+
+// The numeric options a subcommand's --help lists (each shows its range as "[a … number …]").
+std::set<std::string> numericOptionsInHelp(const std::string& subcommand) {
+  const auto help = run(subcommand + " --help").out;
+  std::set<std::string> options;
+  std::istringstream lines(help);
+  std::string line, current, entry;
+  const std::regex optionLine("^\\s+(?:-[a-zA-Z], )?(--[a-z-]+)");
+  auto finish = [&] {
+    if (!current.empty() && std::regex_search(entry, std::regex("\\[a (whole |finite )?number"))) options.insert(current);
+  };
+  while (std::getline(lines, line)) {
+    std::smatch m;
+    if (std::regex_search(line, m, optionLine)) {
+      finish();
+      current = m[1];
+      entry.clear();
+    }
+    entry += line + " ";
+  }
+  finish();
+  return options;
+}
+
+enum class Expect { Rejected, Accepted };
+
+struct OptionCase {
+  std::string option;
+  std::map<std::string, Expect> values;  // nan, inf, 1e300 are always rejected
+};
+
+constexpr Expect R = Expect::Rejected;
+constexpr Expect A = Expect::Accepted;
+
+std::vector<OptionCase> runOptions() {
+  return {{"--time", {{"-1", R}, {"0", R}}},
+          {"--comm-period", {{"-1", R}, {"0", R}}},
+          {"--control-period", {{"-1", R}, {"0", R}}}};
+}
+// Finite values here are checked against their documented ranges by SimulationSettings::validate()
+// (the test below), which names the setting.
+std::vector<OptionCase> simulationOptions() {
+  std::vector<OptionCase> list;
+  for (const char* o : {"--dt", "--friction", "--torque-limit", "--speed-limit", "--position-gain", "--velocity-gain",
+                        "--armature", "--contact-time-constant"})
+    list.push_back({o, {{"-1", A}, {"0", A}, {"1e300", A}}});
+  list.push_back({"--solver-iterations", {{"-1", R}, {"0", R}}});
+  return list;
+}
+
+std::vector<OptionCase> join(std::vector<OptionCase> a, const std::vector<OptionCase>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+TEST(HostileNumbers, EveryNumericOptionOfEverySubcommand) {
+  // Each command fails fast after its options are read (a robot file that does not exist), so an
+  // accepted value shows as an error about something else.
+  const std::string missing = "/no/such/robot.xml";
+  struct Subcommand {
+    std::string command;
+    std::vector<OptionCase> options;
+  };
+  const std::vector<Subcommand> subcommands = {
+      {"simulate " + missing, join(join(runOptions(), simulationOptions()), {{"--sample-period", {{"-1", R}, {"0", R}}}})},
+      {"render " + missing + " -o /tmp/x.mp4",
+       join(join(runOptions(), simulationOptions()), {{"--fps", {{"-1", R}, {"0", R}}}, {"--strip", {{"-1", R}, {"0", A}}}})},
+      {"view " + missing, join(runOptions(), simulationOptions())},
+      {"drive " + missing + " --port /no/such/port",
+       join(join(runOptions(), simulationOptions()),
+            {{"--step-ms", {{"-1", R}, {"0", R}}}, {"--boot-timeout-ms", {{"-1", R}, {"0", R}}}})},
+      {"evolve " + missing + " --out /no/such/folder",
+       join(simulationOptions(), {{"--population", {{"-1", R}, {"0", R}}},
+                                  {"--generations", {{"-1", R}, {"0", R}}},
+                                  {"--eval-time", {{"-1", R}, {"0", R}}},
+                                  {"--seed", {{"-1", R}, {"0", A}}},
+                                  {"--workers", {{"-1", R}, {"0", R}}}})},
+      {"export-mjcf " + missing + " -o /tmp/x.xml", simulationOptions()},
+      {"board --firmware /no/such/folder", {{"--boards", {{"-1", R}, {"0", R}}}, {"--seconds", {{"-1", R}, {"0", A}}}}},
+      {"id", {{"--decode", {{"-1", R}, {"0", A}}}}},
+  };
+  std::vector<std::pair<std::string, std::string>> failures;
+  for (const auto& sub : subcommands) {
+    const std::string name = sub.command.substr(0, sub.command.find(' '));
+    std::set<std::string> tested;
+    for (const auto& c : sub.options) {
+      tested.insert(c.option);
+      auto values = c.values;
+      for (const char* always : {"nan", "inf", "1e300"}) values.emplace(always, R);
+      for (const auto& [value, expect] : values) {
+        const auto r = run(sub.command + " " + c.option + " " + value);
+        const std::string named = "error: " + c.option + ": ";
+        const bool rejected = r.exitCode == 1 && r.out.rfind(named, 0) == 0;
+        const bool ok = expect == R ? rejected : r.out.find(c.option + ":") == std::string::npos && r.exitCode != 105;
+        if (!ok) failures.emplace_back(sub.command + " " + c.option + " " + value, r.out);
+        if (expect == R && rejected) {
+          EXPECT_NE(r.out.find(value), std::string::npos) << "the message shows the value: " << r.out;
+        }
+      }
+    }
+    EXPECT_EQ(tested, numericOptionsInHelp(name)) << name << ": the table must cover every numeric option";
+  }
+  for (const auto& [command, out] : failures) ADD_FAILURE() << command << "\n" << out;
+}
+
+TEST(HostileNumbers, SimulationSettingsOutOfRangeNameTheSetting) {
+  const std::string base = "simulate " + kKusanagi + " --open-loop --params " + kSource + "/gaits/kusanagi-2.genotype --time 0.1 ";
+  const std::map<std::string, std::string> settingOf = {
+      {"--dt", "timestep"},         {"--torque-limit", "torque limit"},       {"--speed-limit", "speed limit"},
+      {"--position-gain", "servo position gain"}, {"--velocity-gain", "servo velocity gain"},
+      {"--contact-time-constant", "contact time constant"}, {"--friction", "friction"}, {"--armature", "armature"}};
+  for (const auto& [option, setting] : settingOf) {
+    for (const std::string& value : std::vector<std::string>{"-1", "1e300"}) {
+      const auto r = run(base + option + " " + value);
+      EXPECT_EQ(r.exitCode, 1) << option;
+      EXPECT_EQ(r.out.rfind("error: " + setting + " ", 0), 0u) << option << ": " << r.out;
+      EXPECT_NE(r.out.find("is out of range"), std::string::npos) << option << ": " << r.out;
+    }
+  }
+}
+
+}  // namespace
