@@ -41,7 +41,7 @@ endif()
 
 # Driving the real firmware in emulated boards through the serial backend.
 if(TARGET hormodular_board AND HORMODULAR_FIRMWARE_DIR)
-  hormodular_test(drive_tests serial/drive_test.cpp)
+  hormodular_test(drive_tests serial/drive_test.cpp serial/second_board_test.cpp)
   target_link_libraries(drive_tests PRIVATE hormodular_board util)
   target_compile_definitions(drive_tests PRIVATE
     HORMODULAR_MASTER_ELF="${HORMODULAR_FIRMWARE_DIR}/hormodular-master.elf"
