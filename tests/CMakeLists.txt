@@ -39,6 +39,13 @@ if(CLANG_FOR_FUZZING)
   set_tests_properties(firmware_parser_fuzz_short PROPERTIES TIMEOUT 300)
 endif()
 
+# Short libFuzzer runs of every file parser (the long ones: bench/fuzz-parsers.sh in ./run bench).
+find_program(CLANGXX_FOR_FUZZING NAMES clang++-14 clang++)
+if(CLANGXX_FOR_FUZZING)
+  add_test(NAME file_parsers_fuzz_short COMMAND ${PROJECT_SOURCE_DIR}/bench/fuzz-parsers.sh 20000)
+  set_tests_properties(file_parsers_fuzz_short PROPERTIES TIMEOUT 900)
+endif()
+
 # Driving the real firmware in emulated boards through the serial backend.
 if(TARGET hormodular_board AND HORMODULAR_FIRMWARE_DIR)
   hormodular_test(drive_tests serial/drive_test.cpp serial/second_board_test.cpp)
