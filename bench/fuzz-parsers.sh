@@ -58,15 +58,15 @@ for t in "${TARGETS[@]}"; do
   start=$(date +%s.%N)
   code=0
   "$binary" -runs="$RUNS" -max_len=4096 -timeout=10 -rss_limit_mb=2048 -seed=1 -print_final_stats=1 \
-    -artifact_prefix="$OUT/${t}-" "$CORPUS/$t" > "$OUT/${t}.log" 2>&1 || code=$?
+    -artifact_prefix="$OUT/${t}-" "$CORPUS/$t" > "$CORPUS/${t}.log" 2>&1 || code=$?
   end=$(date +%s.%N)
   if [ "$code" -ne 0 ]; then
-    tail -40 "$OUT/${t}.log" >&2
+    tail -40 "$CORPUS/${t}.log" >&2
     echo "error: $t: the fuzzer found a problem (exit $code); the input is in $OUT/${t}-*" >&2
     status=1
     continue
   fi
-  executed=$(grep -oE "stat::number_of_executed_units: [0-9]+" "$OUT/${t}.log" | grep -oE "[0-9]+$" || echo "?")
+  executed=$(grep -oE "stat::number_of_executed_units: [0-9]+" "$CORPUS/${t}.log" | grep -oE "[0-9]+$" || echo "?")
   python3 -c "print(f'$t: fuzzed $executed inputs in {$end - $start:.1f} s: no crash, no hang, no sanitizer report')"
 done
 exit $status
