@@ -32,7 +32,10 @@ KeyedGait keyGenotype(const RobotPtr& robot, const Genotype& genotype) {
 }
 
 void writeKeyedGait(const KeyedGait& gait, const std::filesystem::path& folder) {
-  std::filesystem::create_directories(folder);
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec || !std::filesystem::is_directory(folder))
+    throw Error({folder.string(), 0}, "cannot make the gait folder" + (ec ? ": " + ec.message() : ": it is not a folder"));
   FrequencyTable frequencies;
   const auto frequencyFile = frequencyTablePath(folder);
   if (std::filesystem::exists(frequencyFile)) frequencies = readFrequencyTable(frequencyFile);
