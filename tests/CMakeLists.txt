@@ -17,6 +17,9 @@ hormodular_test(topology_tests topology/local_id_test.cpp topology/orientation_t
 hormodular_test(gait_tests gait/oscillator_test.cpp gait/tables_test.cpp)
 hormodular_test(cli_tests cli/cli_test.cpp cli/seed_files_test.cpp cli/robot_files_cli_test.cpp cli/readme_test.cpp)
 add_dependencies(cli_tests hormodular)
+hormodular_test(hostile_input_tests cli/hostile_input_test.cpp)
+add_dependencies(hostile_input_tests hormodular)
+hormodular_test(file_tests util/files_test.cpp)
 hormodular_test(sim_tests sim/simulation_test.cpp sim/random_robot_sim_test.cpp)
 hormodular_test(hormone_tests hormones/protocol_test.cpp hormones/isolation_test.cpp hormones/evolved_gaits_test.cpp
   hormones/tree_protocol_test.cpp)
@@ -44,9 +47,16 @@ else()
   hormodular_skipped_test(firmware_parser_fuzz_short "clang (clang-14, libclang-rt-14-dev) is not installed: no libFuzzer")
 endif()
 
+# Short libFuzzer runs of every file parser (the long ones: bench/fuzz-parsers.sh in ./run bench).
+find_program(CLANGXX_FOR_FUZZING NAMES clang++-14 clang++)
+if(CLANGXX_FOR_FUZZING)
+  add_test(NAME file_parsers_fuzz_short COMMAND ${PROJECT_SOURCE_DIR}/bench/fuzz-parsers.sh 20000)
+  set_tests_properties(file_parsers_fuzz_short PROPERTIES TIMEOUT 900)
+endif()
+
 # Driving the real firmware in emulated boards through the serial backend.
 if(TARGET hormodular_board AND HORMODULAR_FIRMWARE_DIR)
-  hormodular_test(drive_tests serial/drive_test.cpp)
+  hormodular_test(drive_tests serial/drive_test.cpp serial/second_board_test.cpp)
   target_link_libraries(drive_tests PRIVATE hormodular_board util)
   target_compile_definitions(drive_tests PRIVATE
     HORMODULAR_MASTER_ELF="${HORMODULAR_FIRMWARE_DIR}/hormodular-master.elf"

@@ -23,7 +23,7 @@ void registerGenotypeToTableCommand(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("robot", args->robot, "Robot file (XML)")->required();
-  sub->add_option("-o,--output", args->output, "Gait folder to write T<id>.txt and frequencies.txt into")->required();
+  sub->add_option("-o,--output", args->output, "Gait folder to write into (thesis: T<id>.txt, frequencies.txt; tree: index.txt and a table)")->required();
   sub->add_option("--protocol", args->protocol,
                   "Key the table for this protocol: thesis or tree (default: what the folder holds; tree for a new one)");
   sub->add_flag("--normalized", args->normalized, "The genotype holds the seed's normalised genes in [-1, 1], as one vector (spaces, commas or lines)");
@@ -42,6 +42,8 @@ void registerGenotypeToTableCommand(CLI::App& app) {
     printDiagnostics(notes);
     const Protocol protocol = chooseProtocol(args->protocol, std::filesystem::path(args->output));
     const KeyedGait gait = keyGenotype(loaded.robot, genotype, protocol);
+    for (const auto& output : keyedGaitOutputs(gait, args->output))
+      hormodular::refuseOutputOverInput(output, {args->genotype, args->robot});
     writeKeyedGait(gait, args->output);
     if (protocol == Protocol::Thesis)
       std::cout << "wrote " << args->output << "/T" << gait.configuration << ".txt ("

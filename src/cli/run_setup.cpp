@@ -2,6 +2,7 @@
 #include "cli/run_setup.hpp"
 
 #include "cli/commands.hpp"
+#include "cli/number_option.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/protocol.hpp"
 #include "hormodular/sim/render.hpp"
@@ -12,6 +13,8 @@
 
 namespace hormodular::cli {
 
+NumberRule runTimeRule() { return NumberRule::positive(1e6, " s"); }
+
 void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
   time = defaultTime;
   auto* robotOption = app->add_option("robot", robot, "Robot file (XML)");
@@ -19,16 +22,20 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
   app->add_flag("--open-loop", openLoop, "Drive each module's oscillator from --params by module index");
   app->add_option("--params", params, "Genotype file: one \"A O Phi\" line per module, then f (optional with --frequency)")
       ->check(CLI::ExistingFile);
-  app->add_option("--frequency", frequency,
+  addNumberOption(app, "--frequency", frequency, frequencyRule(),
                   "Gait frequency for --params, Hz: for the seed's files of \"A O Phi\" rows only, or to override f");
   app->add_option("--gaits", gaits, "Gait folder: T<configuration>.txt + frequencies.txt (thesis), or index.txt (tree)")
       ->check(CLI::ExistingDirectory);
   app->add_option("--protocol", protocol, "Hormone protocol: thesis or tree (default: what the gait folder was made for)");
-  app->add_option("--imu-noise", imuNoise, "Simulated IMU error, degrees (each reading turned by up to this much; default 0)");
-  app->add_option("--seed", seed, "Seed of the simulated IMU noise (default 1)");
-  app->add_option("--time", time, "Simulated seconds (default " + CLI::detail::to_string(defaultTime) + ")");
-  app->add_option("--comm-period", commPeriod, "t_comm: hormone communication period, s (default 0.1)");
-  app->add_option("--control-period", controlPeriod, "t_step: oscillator update period, s (default: --dt)");
+  addNumberOption(app, "--imu-noise", imuNoise, NumberRule::between(0, 180, " degrees"),
+                  "Simulated IMU error, degrees (each reading turned by up to this much; default 0)");
+  addNumberOption(app, "--seed", seed, NumberRule::wholeBetween(0, 4294967295.0),
+                  "Seed of the simulated IMU noise (default 1)");
+  addNumberOption(app, "--time", time, runTimeRule(), "Simulated seconds (default " + CLI::detail::to_string(defaultTime) + ")");
+  addNumberOption(app, "--comm-period", commPeriod, NumberRule::positive(3600, " s"),
+                  "t_comm: hormone communication period, s (default 0.1)");
+  addNumberOption(app, "--control-period", controlPeriod, NumberRule::positive(1, " s"),
+                  "t_step: oscillator update period, s (default: --dt)");
   sim.addTo(app);
 }
 
@@ -64,19 +71,30 @@ Protocol chooseProtocol(const std::string& option, const std::optional<std::file
   return gaitFolder && std::filesystem::is_directory(*gaitFolder) ? gaitFolderProtocol(*gaitFolder) : Protocol::Tree;
 }
 
+namespace {
+void addFolderFiles(const std::filesystem::path& folder, std::vector<std::filesystem::path>* files) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec))
+    if (entry.is_regular_file()) files->push_back(entry.path());
+}
+}  // namespace
+
+void refuseOutputOverInput(const PreparedRun& run, const std::string& output) {
+  if (!output.empty()) hormodular::refuseOutputOverInput(output, run.inputs);
+}
+
 PreparedRun prepareRun(const RunCli& args) {
   PreparedRun run;
+  run.inputs = {args.robot, args.params, args.sim.settingsFile};
+  if (!args.gaits.empty()) addFolderFiles(args.gaits, &run.inputs);
   run.loaded = loadRobotFile(args.robot);
   printDiagnostics(run.loaded.notes);
+  if (const auto& folder = run.loaded.robot->gaitTableFolder()) addFolderFiles(*folder, &run.inputs);
+  if (const auto& frequencies = run.loaded.robot->frequencyTable()) run.inputs.push_back(*frequencies);
   run.settings = args.sim.resolve();
   if (!(args.time > 0)) throw Error("--time must be positive, got " + formatNumber(args.time));
   if (!args.openLoop && !args.params.empty()) throw Error("--params needs --open-loop");
   if (args.frequency && args.params.empty()) throw Error("--frequency applies to --open-loop --params files");
-  if (args.frequency && !(std::isfinite(*args.frequency) && *args.frequency >= 0 && *args.frequency <= kMaxGaitFrequencyHz))
-    throw Error("--frequency must be a number of Hz in [0, " + formatNumber(kMaxGaitFrequencyHz) + "], got " +
-                formatNumber(*args.frequency));
-  if (!(std::isfinite(args.imuNoise) && args.imuNoise >= 0 && args.imuNoise <= 180))
-    throw Error("--imu-noise must be a number of degrees in [0, 180], got " + formatNumber(args.imuNoise));
   run.options.duration = args.time;
   run.options.controlPeriod = args.controlPeriod.value_or(run.settings.timestep);
   run.options.communicationPeriod = args.commPeriod;
@@ -160,17 +178,17 @@ std::string formatOptional(const std::optional<long>& v) { return v ? std::to_st
 
 }  // namespace
 
-void printModuleTable(const HormoneController& controller) {
+void printModuleTable(const HormoneController& controller, std::ostream& out) {
   const bool tree = controller.protocol() == Protocol::Tree;
   const int keyWidth = tree ? 17 : 8;
-  std::cout << std::left << std::setw(8) << "module" << std::setw(10) << "local ID" << std::setw(10) << "role"
-            << std::setw(20) << "configuration" << std::setw(keyWidth) << "key" << "parameters at step\n";
+  out << std::left << std::setw(8) << "module" << std::setw(10) << "local ID" << std::setw(10) << "role"
+      << std::setw(20) << "configuration" << std::setw(keyWidth) << "key" << "parameters at step\n";
   for (size_t i = 0; i < controller.moduleCount(); ++i) {
     const ModuleStatus m = controller.status(i);
-    std::cout << std::left << std::setw(8) << i << std::setw(10) << (m.localId ? std::to_string(m.localId->value()) : "-")
-              << std::setw(10) << roleName(m.role) << std::setw(20)
-              << (m.configuration ? configurationText(controller.protocol(), *m.configuration) : "-") << std::setw(keyWidth)
-              << (m.key ? std::to_string(*m.key) : "-") << formatOptional(m.discoveredStep) << "\n";
+    out << std::left << std::setw(8) << i << std::setw(10) << (m.localId ? std::to_string(m.localId->value()) : "-")
+        << std::setw(10) << roleName(m.role) << std::setw(20)
+        << (m.configuration ? configurationText(controller.protocol(), *m.configuration) : "-") << std::setw(keyWidth)
+        << (m.key ? std::to_string(*m.key) : "-") << formatOptional(m.discoveredStep) << "\n";
   }
 }
 

@@ -15,7 +15,7 @@ Genotype parseGenotype(const std::string& text, const std::string& fileName, int
     std::vector<double> values;
   };
   std::vector<Row> rows;
-  std::istringstream in(text);
+  std::istringstream in{std::string(withoutByteOrderMark(text))};
   std::string line;
   int lineNumber = 0;
   while (std::getline(in, line)) {
@@ -42,8 +42,7 @@ Genotype parseGenotype(const std::string& text, const std::string& fileName, int
                                            " numbers (a file of \"A O Phi\" rows only needs --frequency F)");
   if (hasFrequencyRow) {
     genotype.frequency = last.values[0];
-    if (checkRanges && genotype.frequency < 0)
-      throw Error({fileName, last.line}, "frequency " + formatNumber(genotype.frequency) + " Hz is negative");
+    if (checkRanges) checkNumber(genotype.frequency, frequencyRule(), {fileName, last.line}, "frequency f");
   }
   if (frequency) genotype.frequency = *frequency;
   const size_t moduleRows = hasFrequencyRow ? rows.size() - 1 : rows.size();
@@ -53,9 +52,7 @@ Genotype parseGenotype(const std::string& text, const std::string& fileName, int
       throw Error({fileName, row.line}, "module " + std::to_string(i) + ": expected 3 numbers (A O Phi), found " +
                                             std::to_string(row.values.size()));
     const OscillatorParams p{row.values[0], row.values[1], row.values[2]};
-    if (checkRanges && p.amplitude < 0)
-      throw Error({fileName, row.line}, "module " + std::to_string(i) + ": amplitude " + formatNumber(p.amplitude) +
-                                            " is negative");
+    if (checkRanges) p.check({fileName, row.line}, "module " + std::to_string(i));
     if (checkRanges && !p.withinJointRange() && notes)
       notes->push_back({Diagnostic::Severity::Warning, {fileName, row.line},
                         "module " + std::to_string(i) + ": |O| + A exceeds 90; the joint will be clamped to +-90 degrees"});

@@ -92,11 +92,7 @@ std::vector<IndexLine> parseIndex(const std::string& text, const std::string& fi
     if (!parsed)
       throw Error({fileName, number}, "\"" + signature + "\" is not a configuration signature (16 hex digits)");
     entry.signature = *parsed;
-    const auto f = parseNumber(frequency);
-    if (!f || !(*f >= 0) || *f > kMaxGaitFrequencyHz)
-      throw Error({fileName, number}, "frequency \"" + frequency + "\" is not a number of Hz in [0, " +
-                                          formatNumber(kMaxGaitFrequencyHz) + "]");
-    entry.frequency = *f;
+    entry.frequency = readNumber(frequency, frequencyRule(), {fileName, number}, "frequency f");
     if (table.empty()) throw Error({fileName, number}, "no table file (signature frequency_hz table robot)");
     if (table.find('/') != std::string::npos || table == "." || table == "..")
       throw Error({fileName, number}, "the table \"" + table + "\" must be a file name in this folder");
@@ -167,8 +163,11 @@ GaitLibrary readThesisLibrary(const std::filesystem::path& folder, const std::ve
                                           kTreeIndexFile + ")");
   const std::vector<std::filesystem::path> candidates =
       frequencyTables.empty() ? std::vector{frequencyTablePath(folder)} : frequencyTables;
-  const auto found = std::find_if(candidates.begin(), candidates.end(),
-                                  [](const auto& p) { return std::filesystem::is_regular_file(p); });
+  // The first that exists is read: a folder there is an error that names it, not a reason to look on.
+  const auto found = std::find_if(candidates.begin(), candidates.end(), [](const auto& p) {
+    std::error_code ec;
+    return std::filesystem::exists(p, ec);
+  });
   if (found == candidates.end()) {
     std::string tried;
     for (const auto& p : candidates) tried += (tried.empty() ? "" : ", ") + p.string();
@@ -195,28 +194,36 @@ GaitLibrary readGaitLibrary(const std::filesystem::path& folder, const std::vect
                                                       : readThesisLibrary(folder, frequencyTables, notes);
 }
 
+std::filesystem::path treeTablePath(const std::filesystem::path& folder, std::uint64_t signature,
+                                    const std::string& robotName) {
+  const auto indexFile = folder / kTreeIndexFile;
+  std::vector<IndexLine> lines;
+  if (std::filesystem::exists(indexFile)) lines = parseIndex(readTextFile(indexFile), indexFile.string());
+  for (const auto& l : lines)
+    if (l.signature == signature) return folder / l.table;
+  // One file per configuration, named after the robot; the signature tells two shapes of one name apart.
+  const std::string name = fileStem(robotName) + ".txt";
+  const bool taken = std::any_of(lines.begin(), lines.end(), [&](const IndexLine& l) { return l.table == name; });
+  if (taken || std::filesystem::exists(folder / name))
+    return folder / (fileStem(robotName) + "-" + signatureText(signature).substr(0, 8) + ".txt");
+  return folder / name;
+}
+
 void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature, const std::string& robotName,
                    const GaitTable& table, double frequencyHz) {
   std::filesystem::create_directories(folder);
   const auto indexFile = folder / kTreeIndexFile;
+  const auto tableFile = treeTablePath(folder, signature, robotName);
   std::vector<IndexLine> lines;
   if (std::filesystem::exists(indexFile)) lines = parseIndex(readTextFile(indexFile), indexFile.string());
   auto existing = std::find_if(lines.begin(), lines.end(), [&](const IndexLine& l) { return l.signature == signature; });
-  std::string tableName;
-  if (existing != lines.end()) {
-    tableName = existing->table;
-  } else {
-    // One file per configuration, named after the robot; the signature tells two shapes of one name apart.
-    tableName = fileStem(robotName) + ".txt";
-    const bool taken = std::any_of(lines.begin(), lines.end(), [&](const IndexLine& l) { return l.table == tableName; });
-    if (taken || std::filesystem::exists(folder / tableName))
-      tableName = fileStem(robotName) + "-" + signatureText(signature).substr(0, 8) + ".txt";
-    lines.push_back({signature, 0, tableName, "", 0});
+  if (existing == lines.end()) {
+    lines.push_back({signature, 0, tableFile.filename().string(), "", 0});
     existing = std::prev(lines.end());
   }
   existing->frequency = frequencyHz;
   existing->robot = robotName;
-  writeGaitTable(table, folder / tableName);
+  writeGaitTable(table, tableFile);
   writeFileAtomically(indexFile, formatIndex(lines));
 }
 

@@ -31,6 +31,9 @@ KeyedGait keyGenotype(const RobotPtr& robot, const Genotype& genotype, Protocol 
 }
 
 void writeKeyedGait(const KeyedGait& gait, const std::filesystem::path& folder) {
+  std::error_code ec;
+  if (std::filesystem::exists(std::filesystem::symlink_status(folder, ec)) && !std::filesystem::is_directory(folder, ec))
+    throw Error({folder.string(), 0}, "cannot make the gait folder: it is not a folder");
   const bool exists = std::filesystem::is_directory(folder);
   if (gait.protocol == Protocol::Tree) {
     if (exists && gaitFolderProtocol(folder) == Protocol::Thesis) {
@@ -44,13 +47,20 @@ void writeKeyedGait(const KeyedGait& gait, const std::filesystem::path& folder) 
   }
   if (exists && gaitFolderProtocol(folder) == Protocol::Tree)
     throw Error({folder.string(), 0}, "is a tree-protocol gait folder (index.txt): write thesis gaits into another folder");
-  std::filesystem::create_directories(folder);
+  std::filesystem::create_directories(folder, ec);
+  if (ec) throw Error({folder.string(), 0}, "cannot make the gait folder: " + ec.message());
   FrequencyTable frequencies;
   const auto frequencyFile = frequencyTablePath(folder);
   if (std::filesystem::exists(frequencyFile)) frequencies = readFrequencyTable(frequencyFile);
   frequencies.set(gait.configuration, gait.frequency);
   writeGaitTable(gait.table, gaitTablePath(folder, static_cast<int>(gait.configuration)));
   writeFrequencyTable(frequencies, frequencyFile);
+}
+
+std::vector<std::filesystem::path> keyedGaitOutputs(const KeyedGait& gait, const std::filesystem::path& folder) {
+  if (gait.protocol == Protocol::Tree)
+    return {folder / kTreeIndexFile, treeTablePath(folder, gait.configuration, gait.robotName)};
+  return {gaitTablePath(folder, static_cast<int>(gait.configuration)), frequencyTablePath(folder)};
 }
 
 KeySets keySets(const std::vector<GaitTable::Key>& keyOfModule) {

@@ -177,7 +177,8 @@ TEST(SeedFiles, OpenLoopFileWithoutAFrequencyRowTakesFrequency) {
     const auto r = runCli("simulate " + robot + " --open-loop --params " +
                           quoted((dir.path() / "with-row.genotype").string()) + " --frequency " + bad + " --time 1");
     EXPECT_NE(r.exitCode, 0) << bad;
-    EXPECT_NE(r.out.find("--frequency must be a number of Hz in [0, 20]"), std::string::npos) << bad << ": " << r.out;
+    EXPECT_NE(r.out.find("error: --frequency: " + std::string(bad)), std::string::npos) << bad << ": " << r.out;
+    EXPECT_NE(r.out.find("(expected a number in [0, 10] Hz)"), std::string::npos) << bad << ": " << r.out;
   }
 }
 

@@ -59,6 +59,10 @@ GaitLibrary readGaitLibrary(const std::filesystem::path& folder, const std::vect
 void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature, const std::string& robotName,
                    const GaitTable& table, double frequencyHz);
 
+// The file writeTreeGait() writes a configuration's table to: the one the index names, else
+// <robot>.txt, else <robot>-<signature prefix>.txt when that name is taken.
+std::filesystem::path treeTablePath(const std::filesystem::path& folder, std::uint64_t signature, const std::string& robotName);
+
 // 16 hex digits, as signatures are printed everywhere.
 std::string signatureText(std::uint64_t signature);
 std::optional<std::uint64_t> parseSignature(const std::string& text);

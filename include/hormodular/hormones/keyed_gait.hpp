@@ -26,6 +26,8 @@ KeyedGait keyGenotype(const RobotPtr& robot, const Genotype& genotype, Protocol 
 // its rows for other configurations). Tree: the table and its index.txt line. The folder is
 // created if needed; a folder keyed for the other protocol is refused.
 void writeKeyedGait(const KeyedGait& gait, const std::filesystem::path& folder);
+// The files writeKeyedGait() writes.
+std::vector<std::filesystem::path> keyedGaitOutputs(const KeyedGait& gait, const std::filesystem::path& folder);
 
 // Which parameter set each module runs when every key gets one set: sets numbered in order of
 // their key's first module, so unique keys give the identity.
