@@ -42,12 +42,15 @@ add_library(hormodular_core STATIC
   src/topology/local_id.cpp
   src/topology/robot_description.cpp
   src/topology/robot_file.cpp
+  src/topology/placement.cpp
+  src/topology/generated_robots.cpp
   src/gait/oscillator.cpp
   src/gait/tables.cpp
   src/gait/text_matrix.cpp
   src/util/files.cpp
   src/util/plots.cpp
   src/gait/genotype.cpp
+  src/gait/travelling_wave.cpp
   src/robot/runner.cpp
   src/sim/settings.cpp
   src/sim/mjcf.cpp

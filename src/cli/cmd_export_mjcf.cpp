@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include <filesystem>
 #include <iostream>
 
 #include "cli/commands.hpp"
@@ -23,9 +24,16 @@ void registerExportMjcfCommand(CLI::App& app) {
     const LoadedRobot loaded = loadRobotFile(args->robot);
     printDiagnostics(loaded.notes);
     // Compiling it first means a model MuJoCo rejects is reported, not written.
-    const auto model = MujocoModel::build(loaded.robot, args->sim.resolve());
-    writeFileAtomically(args->output, model->mjcf());
-    std::cerr << "wrote " << args->output << " (" << loaded.robot->moduleCount() << " modules)\n";
+    const SimulationSettings settings = args->sim.resolve();
+    const auto model = MujocoModel::build(loaded.robot, settings);
+    // Robots that nest deeper than one XML file allows come with parts beside the file, named after it.
+    const std::filesystem::path output(args->output);
+    const Mjcf mjcf = generateMjcf(*loaded.robot, settings, model->capacity(), output.stem().string());
+    for (const auto& part : mjcf.parts) writeFileAtomically(output.parent_path() / part.fileName, part.text);
+    writeFileAtomically(output, mjcf.main);
+    std::cerr << "wrote " << args->output << " (" << loaded.robot->moduleCount() << " modules";
+    if (!mjcf.parts.empty()) std::cerr << ", and " << mjcf.parts.size() << " included part(s) beside it";
+    std::cerr << ")\n";
   });
 }
 

@@ -10,6 +10,10 @@ namespace hormodular::cli {
 void SimulationCli::addTo(CLI::App* app) {
   const SimulationSettings d;
   auto def = [](double v) { return " (default " + CLI::detail::to_string(v) + ")"; };
+  app->add_option("--physics", physics,
+                  "Preset the settings start from: default, or round1 (2 ms steps and MuJoCo's broad phase, "
+                  "as in round 1)")
+      ->check(CLI::IsMember(physicsPresetNames()));
   app->add_option("--settings", settingsFile, "JSON file with simulation settings (flags override it)")
       ->check(CLI::ExistingFile);
   app->add_option("--dt", timestep, "Physics timestep in seconds" + def(d.timestep));
@@ -26,7 +30,8 @@ void SimulationCli::addTo(CLI::App* app) {
 }
 
 SimulationSettings SimulationCli::resolve() const {
-  SimulationSettings s = settingsFile.empty() ? SimulationSettings{} : readSettingsFile(settingsFile);
+  const SimulationSettings preset = physicsPreset(physics).value();  // CLI11 checked the name
+  SimulationSettings s = settingsFile.empty() ? preset : readSettingsFile(settingsFile, preset);
   if (timestep) s.timestep = *timestep;
   if (friction) s.friction = *friction;
   if (torqueLimit) s.torqueLimit = *torqueLimit;

@@ -32,20 +32,31 @@ struct VfsDeleter {
 
 }  // namespace
 
-mjModel* compileMjcf(const std::string& mjcf, const std::string& robotFile) {
+namespace {
+
+void addToVfs(mjVFS* vfs, const std::string& name, const std::string& text) {
+  if (mj_makeEmptyFileVFS(vfs, name.c_str(), static_cast<int>(text.size())) != 0)
+    throw Error("MuJoCo: cannot hold the generated model in memory");
+  const int slot = mj_findFileVFS(vfs, name.c_str());
+  std::memcpy(vfs->filedata[slot], text.data(), text.size());
+}
+
+}  // namespace
+
+mjModel* compileMjcf(const Mjcf& mjcf, const std::string& robotFile) {
   installMujocoHandlers();
   std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
   mj_defaultVFS(vfs.get());
-  const char* name = "hormodular-robot.xml";
-  if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(mjcf.size())) != 0)
-    throw Error("MuJoCo: cannot hold the generated model in memory");
-  const int slot = mj_findFileVFS(vfs.get(), name);
-  std::memcpy(vfs->filedata[slot], mjcf.data(), mjcf.size());
+  const std::string name = "hormodular-robot.xml";
+  addToVfs(vfs.get(), name, mjcf.main);
+  for (const auto& part : mjcf.parts) addToVfs(vfs.get(), part.fileName, part.text);
   char error[1024] = "";
-  mjModel* model = mj_loadXML(name, vfs.get(), error, sizeof error);
+  mjModel* model = mj_loadXML(name.c_str(), vfs.get(), error, sizeof error);
   if (!model) throw Error({robotFile, 0}, std::string("MuJoCo rejected the generated model: ") + error);
   return model;
 }
+
+mjModel* compileMjcf(const std::string& mjcf, const std::string& robotFile) { return compileMjcf(Mjcf{mjcf, {}}, robotFile); }
 
 void installMujocoHandlers() {
   static std::once_flag once;
@@ -56,11 +67,18 @@ void installMujocoHandlers() {
 }
 
 std::shared_ptr<const MujocoModel> MujocoModel::build(RobotPtr robot, const SimulationSettings& settings) {
+  const ContactCapacity capacity = initialContactCapacity(*robot);
+  return build(std::move(robot), settings, capacity);
+}
+
+std::shared_ptr<const MujocoModel> MujocoModel::build(RobotPtr robot, const SimulationSettings& settings,
+                                                      const ContactCapacity& capacity) {
   installMujocoHandlers();
   auto built = std::shared_ptr<MujocoModel>(new MujocoModel());
   built->robot_ = std::move(robot);
   built->settings_ = settings;
-  built->mjcf_ = generateMjcf(*built->robot_, settings);
+  built->capacity_ = capacity;
+  built->mjcf_ = generateMjcf(*built->robot_, settings, capacity);
   built->model_ = compileMjcf(built->mjcf_, built->robot_->sourceFile());
   const mjModel* m = built->model_;
   for (const auto& module : built->robot_->modules()) {
@@ -71,7 +89,7 @@ std::shared_ptr<const MujocoModel> MujocoModel::build(RobotPtr robot, const Simu
     built->joints_.push_back({m->jnt_qposadr[joint], m->jnt_dofadr[joint], actuator});
     built->moduleBodies_.push_back(body);
   }
-  built->rootBody_ = built->moduleBodies_.at(0);
+  built->rootBody_ = built->moduleBodies_.at(static_cast<size_t>(kinematicRoot(*built->robot_)));
   return built;
 }
 
@@ -92,6 +110,11 @@ MujocoSimulation::~MujocoSimulation() {
 void MujocoSimulation::reset() {
   mj_resetData(model_->model(), data_);
   mj_forward(model_->model(), data_);
+  while (ranOutOfRoom()) {
+    growCapacity();
+    mj_resetData(model_->model(), data_);
+    mj_forward(model_->model(), data_);
+  }
   targets_.assign(static_cast<size_t>(jointCount()), 0.0);
   steps_ = 0;
   const auto c = centre();
@@ -120,10 +143,17 @@ void MujocoSimulation::applyServos() {
 }
 
 void MujocoSimulation::step(long steps) {
-  const mjModel* m = model_->model();
+  const mjModel* m = model_->model();  // changes when the capacity grows
   for (long k = 0; k < steps; ++k) {
     applyServos();
+    save(beforeStep_);
     mj_step(m, data_);
+    while (ranOutOfRoom()) {
+      growCapacity();
+      m = model_->model();
+      restore(beforeStep_);
+      mj_step(m, data_);
+    }
   }
   steps_ += steps;
   checkWarnings();
@@ -134,9 +164,38 @@ void MujocoSimulation::checkWarnings() {
   if (raised(mjWARN_BADQACC) || raised(mjWARN_BADQVEL) || raised(mjWARN_BADQPOS))
     throw Error("the simulation became unstable near t = " + std::to_string(time()) +
                 " s (MuJoCo: " + lastMujocoWarning + "); use a smaller timestep");
-  if (raised(mjWARN_CONTACTFULL) || raised(mjWARN_CNSTRFULL))
-    throw Error("the simulation ran out of contact slots near t = " + std::to_string(time()) +
-                " s (MuJoCo: " + lastMujocoWarning + ")");
+}
+
+bool MujocoSimulation::ranOutOfRoom() const {
+  return data_->warning[mjWARN_CONTACTFULL].number > 0 || data_->warning[mjWARN_CNSTRFULL].number > 0;
+}
+
+void MujocoSimulation::growCapacity() {
+  const ContactCapacity now = model_->capacity();
+  model_ = MujocoModel::build(model_->robotPtr(), model_->settings(), {2 * now.contacts, 2 * now.rows});
+  mjData* grown = mj_makeData(model_->model());
+  if (!grown) throw Error("MuJoCo: cannot allocate simulation data");
+  mj_deleteData(data_);
+  data_ = grown;
+}
+
+void MujocoSimulation::save(SavedState& state) const {
+  const mjModel* m = model_->model();
+  state.time = data_->time;
+  state.qpos.assign(data_->qpos, data_->qpos + m->nq);
+  state.qvel.assign(data_->qvel, data_->qvel + m->nv);
+  state.act.assign(data_->act, data_->act + m->na);
+  state.warmstart.assign(data_->qacc_warmstart, data_->qacc_warmstart + m->nv);
+  state.ctrl.assign(data_->ctrl, data_->ctrl + m->nu);
+}
+
+void MujocoSimulation::restore(const SavedState& state) {
+  data_->time = state.time;
+  std::copy(state.qpos.begin(), state.qpos.end(), data_->qpos);
+  std::copy(state.qvel.begin(), state.qvel.end(), data_->qvel);
+  std::copy(state.act.begin(), state.act.end(), data_->act);
+  std::copy(state.warmstart.begin(), state.warmstart.end(), data_->qacc_warmstart);
+  std::copy(state.ctrl.begin(), state.ctrl.end(), data_->ctrl);
 }
 
 void MujocoSimulation::advance(double seconds) {

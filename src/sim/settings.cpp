@@ -58,6 +58,21 @@ void SimulationSettings::validate() const {
     throw Error("solver iterations " + std::to_string(solverIterations) + " is out of range [1, 10000]");
 }
 
+std::optional<SimulationSettings> physicsPreset(const std::string& name) {
+  if (name == "default") return SimulationSettings{};
+  if (name == "round1") {
+    SimulationSettings round1;
+    round1.timestep = 0.002;
+    round1.contactPairs = ContactPairs::Broadphase;
+    return round1;
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> physicsPresetNames() { return {"default", "round1"}; }
+
+const char* contactPairsName(ContactPairs pairs) { return pairs == ContactPairs::Broadphase ? "broadphase" : "auto"; }
+
 SimulationSettings readSettingsFile(const std::filesystem::path& file, SimulationSettings base) {
   const std::string text = readTextFile(file);
   nlohmann::json json;
@@ -73,6 +88,13 @@ SimulationSettings readSettingsFile(const std::filesystem::path& file, Simulatio
       base.solverIterations = value.get<int>();
       continue;
     }
+    if (key == "contact_pairs") {
+      const std::string text = value.is_string() ? value.get<std::string>() : "";
+      if (text == "broadphase") base.contactPairs = ContactPairs::Broadphase;
+      else if (text == "auto") base.contactPairs = ContactPairs::Auto;
+      else throw Error({file.string(), 0}, "\"contact_pairs\" must be \"broadphase\" or \"auto\"");
+      continue;
+    }
     bool known = false;
     for (const auto& f : fields()) {
       if (key != f.key) continue;
@@ -83,7 +105,7 @@ SimulationSettings readSettingsFile(const std::filesystem::path& file, Simulatio
     if (!known) {
       std::string list;
       for (const auto& f : fields()) list += std::string(list.empty() ? "" : ", ") + f.key;
-      throw Error({file.string(), 0}, "unknown setting \"" + key + "\" (known: " + list + ", solver_iterations)");
+      throw Error({file.string(), 0}, "unknown setting \"" + key + "\" (known: " + list + ", solver_iterations, contact_pairs)");
     }
   }
   try {
@@ -99,6 +121,7 @@ std::string settingsToJson(const SimulationSettings& settings) {
   SimulationSettings copy = settings;
   for (const auto& f : fields()) json[f.key] = f.number(copy);
   json["solver_iterations"] = settings.solverIterations;
+  json["contact_pairs"] = contactPairsName(settings.contactPairs);
   return json.dump(2) + "\n";
 }
 

@@ -83,7 +83,7 @@ TEST(Simulation, StartsAtRestOnTheFloorWithoutOverlaps) {
 TEST(Simulation, ExportedModelLoadsAndModuleOrientationsMatchTheFile) {
   for (const char* file : kRobots) {
     const auto r = robot(file);
-    const std::string mjcf = generateMjcf(*r, {});
+    const Mjcf mjcf = generateMjcf(*r, {});
     mjModel* m = compileMjcf(mjcf, file);
     mjData* d = mj_makeData(m);
     mj_forward(m, d);

@@ -2,6 +2,7 @@
 // The pagmo problem: "simulate this gait open-loop, return minus its speed" (SPEC §7).
 #pragma once
 
+#include <boost/serialization/version.hpp>
 #include <pagmo/problem.hpp>
 #include <pagmo/s11n.hpp>
 #include <pagmo/types.hpp>
@@ -63,11 +64,15 @@ class GaitProblem {
   void save(Archive& ar, unsigned) const {
     ar << robotXml_ << robotFile_ << evaluationTime_ << bounds_;
     saveSettings(ar);
+    ar << static_cast<int>(settings_.contactPairs);
   }
   template <class Archive>
-  void load(Archive& ar, unsigned) {
+  void load(Archive& ar, unsigned version) {
     ar >> robotXml_ >> robotFile_ >> evaluationTime_ >> bounds_;
     loadSettings(ar);
+    int pairs = static_cast<int>(ContactPairs::Broadphase);  // checkpoints of version 0 predate the setting
+    if (version >= 1) ar >> pairs;
+    settings_.contactPairs = pairs == static_cast<int>(ContactPairs::Auto) ? ContactPairs::Auto : ContactPairs::Broadphase;
     build();
   }
   BOOST_SERIALIZATION_SPLIT_MEMBER()
@@ -97,5 +102,7 @@ class GaitProblem {
 };
 
 }  // namespace hormodular
+
+BOOST_CLASS_VERSION(hormodular::GaitProblem, 1)
 
 PAGMO_S11N_PROBLEM_EXPORT_KEY(hormodular::GaitProblem)

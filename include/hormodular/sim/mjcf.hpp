@@ -2,16 +2,51 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "hormodular/sim/settings.hpp"
 #include "hormodular/topology/robot_description.hpp"
 
 namespace hormodular {
 
-// The MuJoCo model (MJCF text) of the whole robot, generated from its description: two boxes per
-// module on a ±90° hinge about X, modules placed by mating connector faces, resting on a floor.
+// How many contacts and constraint rows MuJoCo's buffers hold (MJCF <size nconmax njmax>).
+struct ContactCapacity {
+  int contacts = 0;
+  int rows = 0;
+  bool operator==(const ContactCapacity&) const = default;
+};
+
+// A first guess sized from the robot: a quarter of the box corners on the floor and some room for
+// boxes touching each other. The simulation grows it when a step needs more (never an error).
+ContactCapacity initialContactCapacity(const RobotDescription& robot);
+
+// The generated model: one MJCF file, plus parts it includes when the kinematic tree nests deeper
+// than one XML file may (MuJoCo's XML reader refuses elements nested more than 100 deep).
+struct Mjcf {
+  struct Part {
+    std::string fileName;  // as the main file's <include> names it
+    std::string text;
+  };
+  std::string main;
+  std::vector<Part> parts;
+};
+
+// The MuJoCo model of the whole robot, generated from its description: two boxes per module on a
+// ±90° hinge about X, modules placed by mating connector faces, resting on a floor. Module 0 keeps
+// its place (centre and trajectory do not depend on how the tree is rooted); the kinematic tree is
+// rooted at the robot's centre module (the one with the fewest hops to the farthest module; the
+// lowest index among equals), so it stays shallow. Parts are named `partPrefix`-part<N>.xml.
 // Throws Error when the placed modules' orientations disagree with the robot file.
-std::string generateMjcf(const RobotDescription& robot, const SimulationSettings& settings);
+Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& settings,
+                  const ContactCapacity& capacity, const std::string& partPrefix = "hormodular-robot");
+Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& settings);
+
+// The module at the root of the generated kinematic tree.
+int kinematicRoot(const RobotDescription& robot);
+
+// Up to this many modules, ContactPairs::Auto lists the pairs of boxes in the model instead of
+// letting MuJoCo sweep for them (measured: bench/physics_bench.cpp).
+inline constexpr int kListedPairsMaxModules = 24;
 
 // MJCF names, shared by the generator and the backend.
 std::string moduleBodyName(int module);   // the body half

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "hormodular/robot/backend.hpp"
+#include "hormodular/sim/mjcf.hpp"
 #include "hormodular/sim/settings.hpp"
 #include "hormodular/topology/robot_description.hpp"
 
@@ -18,6 +19,8 @@ namespace hormodular {
 class MujocoModel {
  public:
   static std::shared_ptr<const MujocoModel> build(RobotPtr robot, const SimulationSettings& settings);
+  static std::shared_ptr<const MujocoModel> build(RobotPtr robot, const SimulationSettings& settings,
+                                                  const ContactCapacity& capacity);
   ~MujocoModel();
   MujocoModel(const MujocoModel&) = delete;
   MujocoModel& operator=(const MujocoModel&) = delete;
@@ -25,7 +28,9 @@ class MujocoModel {
   const mjModel_* model() const { return model_; }
   const RobotDescription& robot() const { return *robot_; }
   const SimulationSettings& settings() const { return settings_; }
-  const std::string& mjcf() const { return mjcf_; }
+  const Mjcf& mjcf() const { return mjcf_; }
+  const ContactCapacity& capacity() const { return capacity_; }
+  RobotPtr robotPtr() const { return robot_; }
 
   struct JointAddress {
     int qpos = 0;
@@ -34,13 +39,14 @@ class MujocoModel {
   };
   const std::vector<JointAddress>& joints() const { return joints_; }
   const std::vector<int>& moduleBodies() const { return moduleBodies_; }
-  int rootBody() const { return rootBody_; }
+  int rootBody() const { return rootBody_; }  // the root of the kinematic tree: its subtree is the whole robot
 
  private:
   MujocoModel() = default;
   RobotPtr robot_;
   SimulationSettings settings_;
-  std::string mjcf_;
+  ContactCapacity capacity_;
+  Mjcf mjcf_;
   mjModel_* model_ = nullptr;
   std::vector<JointAddress> joints_;
   std::vector<int> moduleBodies_;
@@ -50,7 +56,9 @@ class MujocoModel {
 using MujocoModelPtr = std::shared_ptr<const MujocoModel>;
 
 // The MuJoCo backend: one running simulation of a model. Deterministic: the same targets give the
-// same bits.
+// same bits. When a step finds more contacts than the model's buffers hold, the simulation switches
+// to a model with twice the capacity and redoes the step from the saved state, so the result is the
+// one a large enough buffer gives from the start.
 class MujocoSimulation final : public RobotBackend {
  public:
   explicit MujocoSimulation(MujocoModelPtr model);
@@ -75,21 +83,32 @@ class MujocoSimulation final : public RobotBackend {
   std::vector<double> jointSpeeds() const;  // rad/s
   std::vector<double> jointTorques() const;  // N·m
   const mjData_* data() const { return data_; }
-  const MujocoModel& model() const { return *model_; }
+  const MujocoModel& model() const { return *model_; }  // the current one (its capacity may have grown)
 
  private:
   void applyServos();
   void checkWarnings();
+  bool ranOutOfRoom() const;
+  void growCapacity();  // a model with twice the room; the state carries over
+
+  struct SavedState {
+    double time = 0;
+    std::vector<double> qpos, qvel, act, warmstart, ctrl;
+  };
+  void save(SavedState& state) const;
+  void restore(const SavedState& state);
 
   MujocoModelPtr model_;
   mjData_* data_ = nullptr;
   std::vector<double> targets_;  // rad
+  SavedState beforeStep_;
   std::array<double, 3> start_{};
   long steps_ = 0;
 };
 
 // Compiles MJCF text with MuJoCo; throws Error (never exits, never writes MUJOCO_LOG.TXT) when
 // MuJoCo rejects it. The caller owns the result (mj_deleteModel).
+mjModel_* compileMjcf(const Mjcf& mjcf, const std::string& origin);
 mjModel_* compileMjcf(const std::string& mjcf, const std::string& origin);
 
 // Installs MuJoCo error/warning handlers that turn them into hormodular::Error (once per process).

@@ -2,13 +2,22 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace hormodular {
 
-// Physics and servo settings with documented defaults (README "Simulation settings").
+// How MuJoCo finds the pairs of boxes that may touch.
+enum class ContactPairs {
+  Broadphase,  // MuJoCo's sweep over every geom each step (round 1)
+  Auto,        // every pair that may touch listed in the model for small robots (no sweep), the sweep for large ones
+};
+
+// Physics and servo settings with documented defaults (README "Simulation settings"). The defaults
+// are the preset "default"; physicsPreset() gives the others.
 struct SimulationSettings {
-  double timestep = 0.002;           // s, MuJoCo timestep (chosen from measurements, see README)
+  double timestep = 0.004;           // s, MuJoCo timestep (chosen from measurements, see README)
   double friction = 1.0;             // sliding friction coefficient of every contact
   double torqueLimit = 0.4;          // N·m, servo stall torque (Futaba S3003)
   double speedLimit = 4.5;           // rad/s, servo top speed
@@ -18,15 +27,25 @@ struct SimulationSettings {
   double contactTimeConstant = 0.02; // s, MuJoCo solref[0]: contact softness
   double contactDampingRatio = 1.0;  // MuJoCo solref[1]
   int solverIterations = 50;         // MuJoCo solver iterations per step
+  ContactPairs contactPairs = ContactPairs::Auto;
 
   // Throws Error naming the setting when a value is out of range.
   void validate() const;
   bool operator==(const SimulationSettings&) const = default;
 };
 
+// Named starting points for the settings: "default" (SimulationSettings{}) and "round1" (the
+// settings of round 1: 2 ms steps, MuJoCo's broad phase), kept so that old results can be rerun.
+// nullopt for an unknown name.
+std::optional<SimulationSettings> physicsPreset(const std::string& name);
+std::vector<std::string> physicsPresetNames();
+
+const char* contactPairsName(ContactPairs pairs);  // "broadphase", "auto"
+
 // JSON object with any of the keys: timestep_s, friction, torque_limit_nm, speed_limit_rad_s,
 // position_gain, velocity_gain, armature_kg_m2, contact_time_constant_s, contact_damping_ratio,
-// solver_iterations. Missing keys keep the values of `base`; unknown keys are an error.
+// solver_iterations, contact_pairs ("broadphase" or "auto"). Missing keys keep the values of
+// `base`; unknown keys are an error.
 SimulationSettings readSettingsFile(const std::filesystem::path& file, SimulationSettings base = {});
 std::string settingsToJson(const SimulationSettings& settings);
 

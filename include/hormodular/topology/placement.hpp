@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Where bolted modules sit relative to each other (joints at 0): the one place for the mating
+// geometry, shared by the simulation model and the robot generator.
+#pragma once
+
+#include <array>
+
+#include "hormodular/topology/connector.hpp"
+#include "hormodular/topology/orientation.hpp"
+
+namespace hormodular {
+
+using Vec3 = std::array<double, 3>;
+
+// A module's frame (origin at its hinge) in some other frame.
+struct Frame {
+  Rotation rotation = Rotation::identity();
+  Vec3 position{};
+
+  Vec3 apply(const Vec3& local) const;          // a point given in this frame, in the outer frame
+  Frame operator*(const Frame& inner) const;    // `inner` is given in this frame
+};
+
+Vec3 rotate(const Rotation& r, const Vec3& v);
+
+// The frame of a module whose `ownConnector` is bolted to `parentConnector` of its parent, with the
+// mating rotation seen from the parent, in the parent's frame: the two faces meet centre to centre.
+Frame matedFrame(Connector parentConnector, Connector ownConnector, int rotation);
+
+}  // namespace hormodular

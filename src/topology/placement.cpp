@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hormodular/topology/placement.hpp"
+
+#include "hormodular/topology/module_geometry.hpp"
+
+namespace hormodular {
+
+Vec3 rotate(const Rotation& r, const Vec3& v) {
+  Vec3 out{};
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) out[static_cast<size_t>(i)] += r.m[static_cast<size_t>(i)][static_cast<size_t>(k)] * v[static_cast<size_t>(k)];
+  return out;
+}
+
+Vec3 Frame::apply(const Vec3& local) const {
+  const Vec3 turned = rotate(rotation, local);
+  return {position[0] + turned[0], position[1] + turned[1], position[2] + turned[2]};
+}
+
+Frame Frame::operator*(const Frame& inner) const { return {rotation * inner.rotation, apply(inner.position)}; }
+
+Frame matedFrame(Connector parentConnector, Connector ownConnector, int rotation) {
+  Frame frame;
+  frame.rotation = matingRotation(parentConnector, ownConnector, rotation);
+  const Vec3 own = rotate(frame.rotation, module_geometry::connectorFaceCentre(ownConnector));
+  const Vec3 face = module_geometry::connectorFaceCentre(parentConnector);
+  frame.position = {face[0] - own[0], face[1] - own[1], face[2] - own[2]};
+  return frame;
+}
+
+}  // namespace hormodular
