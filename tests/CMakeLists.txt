@@ -16,7 +16,7 @@ hormodular_test(topology_tests topology/local_id_test.cpp topology/orientation_t
 hormodular_test(gait_tests gait/oscillator_test.cpp gait/tables_test.cpp)
 hormodular_test(cli_tests cli/cli_test.cpp)
 add_dependencies(cli_tests hormodular)
-hormodular_test(sim_tests sim/simulation_test.cpp)
+hormodular_test(sim_tests sim/simulation_test.cpp sim/scale_test.cpp)
 hormodular_test(hormone_tests hormones/protocol_test.cpp hormones/isolation_test.cpp hormones/evolved_gaits_test.cpp)
 hormodular_test(evolve_tests evolve/evolve_test.cpp)
 hormodular_test(viz_tests viz/render_test.cpp)

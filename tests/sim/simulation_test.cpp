@@ -72,10 +72,12 @@ TEST(Simulation, StartsAtRestOnTheFloorWithoutOverlaps) {
     ASSERT_GT(d->ncon, 0) << file;
     for (int i = 0; i < d->ncon; ++i) {
       const auto& c = d->contact[i];
-      EXPECT_TRUE(c.geom1 == floor || c.geom2 == floor)
-          << file << ": modules overlap at the start: " << mj_id2name(m, mjOBJ_GEOM, c.geom1) << " / "
-          << mj_id2name(m, mjOBJ_GEOM, c.geom2);
-      EXPECT_GT(c.dist, -1e-9) << file;
+      // Modules may touch (the quad's limbs meet corner to corner), never overlap.
+      EXPECT_GT(c.dist, -1e-9) << file << ": overlap at the start: " << mj_id2name(m, mjOBJ_GEOM, c.geom1) << " / "
+                               << mj_id2name(m, mjOBJ_GEOM, c.geom2);
+      if (c.geom1 != floor && c.geom2 != floor) {
+        EXPECT_LT(c.dist, 1e-9) << file;
+      }
     }
   }
 }
