@@ -68,6 +68,9 @@ class Generator {
   Mjcf generate() {
     placeInWorld();
     buildTree(kinematicRoot(robot_));
+    // With the implicit servo loop the velocity gain is joint damping and the motor gets the rest of
+    // the servo's torque, which the backend clamps (the motor's own range would clamp the wrong sum).
+    const bool implicit = settings_.servoLoop == ServoLoop::Implicit;
     const bool listPairs = settings_.contactPairs == ContactPairs::Auto && robot_.moduleCount() <= kListedPairsMaxModules;
     std::ostringstream out;
     const double range = geo::kJointRangeDeg * std::numbers::pi / 180.0;
@@ -89,7 +92,8 @@ class Generator {
         // Listed pairs take their parameters from here, not from the geoms: the same values.
         << "    <pair friction=\"" << friction << " " << friction << " 0.005 0.0001 0.0001\" solref=\"" << solref << "\"/>\n"
         << "    <joint type=\"hinge\" range=\"" << formatNumber(-range) << " " << formatNumber(range) << "\" armature=\""
-        << formatNumber(settings_.armature) << "\"/>\n"
+        << formatNumber(settings_.armature) << "\"" << (implicit ? " damping=\"" + formatNumber(settings_.velocityGain) + "\"" : "")
+        << "/>\n"
         << "  </default>\n"
         << "  <worldbody>\n"
         << "    <light name=\"sun\" directional=\"true\" pos=\"0 0 3\" dir=\"-0.3 0.2 -1\" diffuse=\"0.8 0.8 0.8\"/>\n"
@@ -101,9 +105,11 @@ class Generator {
     else
       emitExclusions(out);
     out << "  </contact>\n  <actuator>\n";
-    for (const auto& m : robot_.modules())
-      out << "    <motor name=\"servo" << m.index << "\" joint=\"" << jointName(m.index) << "\" ctrlrange=\""
-          << formatNumber(-settings_.torqueLimit) << " " << formatNumber(settings_.torqueLimit) << "\"/>\n";
+    for (const auto& m : robot_.modules()) {
+      out << "    <motor name=\"servo" << m.index << "\" joint=\"" << jointName(m.index) << "\"";
+      if (!implicit) out << " ctrlrange=\"" << formatNumber(-settings_.torqueLimit) << " " << formatNumber(settings_.torqueLimit) << "\"";
+      out << "/>\n";
+    }
     out << "  </actuator>\n</mujoco>\n";
     mjcf_.main = out.str();
     return std::move(mjcf_);
@@ -242,8 +248,18 @@ class Generator {
     }
   }
 
+  // Halves with no hinge between them in the kinematic tree move as one rigid piece (MuJoCo's
+  // weld group); MuJoCo's broad phase never pairs them, and neither do the listed pairs.
+  int rigidGroup(int module, geo::Half half) const {
+    const TreeNode& node = tree_[static_cast<size_t>(module)];
+    const geo::Half outer = node.parent < 0 ? geo::Half::Body : geo::halfOf(node.ownConnector);
+    if (half != outer || node.parent < 0) return 2 * module + (half == geo::Half::Head ? 1 : 0);
+    return rigidGroup(node.parent, geo::halfOf(node.parentConnector));
+  }
+
   // Every pair that may touch, so MuJoCo needs no broad phase: each box with the floor, and each
-  // box with every box of a module that is neither itself nor bolted to it.
+  // box with every box of a module that is neither itself nor bolted to it, unless the two move as
+  // one rigid piece.
   void emitPairs(std::ostringstream& out) const {
     for (const auto& m : robot_.modules())
       for (const auto& g : {moduleBodyName(m.index), moduleHeadName(m.index)})
@@ -251,9 +267,12 @@ class Generator {
     for (const auto& m : robot_.modules())
       for (int other = m.index + 1; other < robot_.moduleCount(); ++other) {
         if (bolted(m, other)) continue;
-        for (const auto& a : {moduleBodyName(m.index), moduleHeadName(m.index)})
-          for (const auto& b : {moduleBodyName(other), moduleHeadName(other)})
-            out << "    <pair geom1=\"" << a << "\" geom2=\"" << b << "\"/>\n";
+        for (const geo::Half a : {geo::Half::Body, geo::Half::Head})
+          for (const geo::Half b : {geo::Half::Body, geo::Half::Head}) {
+            if (rigidGroup(m.index, a) == rigidGroup(other, b)) continue;
+            out << "    <pair geom1=\"" << (a == geo::Half::Body ? moduleBodyName(m.index) : moduleHeadName(m.index))
+                << "\" geom2=\"" << (b == geo::Half::Body ? moduleBodyName(other) : moduleHeadName(other)) << "\"/>\n";
+          }
       }
   }
 

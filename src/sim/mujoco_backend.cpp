@@ -10,6 +10,7 @@
 #include <mutex>
 #include <numbers>
 
+#include "hormodular/files.hpp"
 #include "hormodular/sim/mjcf.hpp"
 
 namespace hormodular {
@@ -116,6 +117,7 @@ void MujocoSimulation::reset() {
     mj_forward(model_->model(), data_);
   }
   targets_.assign(static_cast<size_t>(jointCount()), 0.0);
+  servoTorques_.assign(static_cast<size_t>(jointCount()), 0.0);
   steps_ = 0;
   const auto c = centre();
   start_ = c;
@@ -134,11 +136,14 @@ void MujocoSimulation::setJointTargets(std::span<const double> degrees) {
 void MujocoSimulation::applyServos() {
   const SimulationSettings& s = model_->settings();
   const auto& joints = model_->joints();
+  const bool implicit = s.servoLoop == ServoLoop::Implicit;
   for (size_t i = 0; i < joints.size(); ++i) {
     const double error = targets_[i] - data_->qpos[joints[i].qpos];
     const double speed = std::clamp(s.positionGain * error, -s.speedLimit, s.speedLimit);
-    const double torque = s.velocityGain * (speed - data_->qvel[joints[i].dof]);
-    data_->ctrl[joints[i].actuator] = std::clamp(torque, -s.torqueLimit, s.torqueLimit);
+    const double velocity = data_->qvel[joints[i].dof];
+    servoTorques_[i] = std::clamp(s.velocityGain * (speed - velocity), -s.torqueLimit, s.torqueLimit);
+    // Implicit: the joint's damping (velocity gain) supplies −gain × velocity, the motor the rest.
+    data_->ctrl[joints[i].actuator] = implicit ? servoTorques_[i] + s.velocityGain * velocity : servoTorques_[i];
   }
 }
 
@@ -199,8 +204,12 @@ void MujocoSimulation::restore(const SavedState& state) {
 }
 
 void MujocoSimulation::advance(double seconds) {
-  const double steps = std::round(seconds / model_->settings().timestep);
+  const double dt = model_->settings().timestep;
+  const double steps = std::round(seconds / dt);
   if (seconds < 0 || !std::isfinite(steps)) throw Error("cannot advance by " + std::to_string(seconds) + " s");
+  if (std::abs(steps * dt - seconds) > 1e-9 * std::max(1.0, seconds))
+    throw Error("cannot advance by " + formatNumber(seconds) + " s: not a whole number of " + formatNumber(dt) +
+                " s timesteps (make the control period a multiple of the timestep)");
   step(static_cast<long>(steps));
 }
 
@@ -218,11 +227,7 @@ std::vector<double> MujocoSimulation::jointSpeeds() const {
   return speeds;
 }
 
-std::vector<double> MujocoSimulation::jointTorques() const {
-  std::vector<double> torques;
-  for (const auto& j : model_->joints()) torques.push_back(data_->actuator_force[j.actuator]);
-  return torques;
-}
+std::vector<double> MujocoSimulation::jointTorques() const { return servoTorques_; }
 
 std::vector<ModulePose> MujocoSimulation::modulePoses() const {
   std::vector<ModulePose> poses;

@@ -64,6 +64,7 @@ std::optional<SimulationSettings> physicsPreset(const std::string& name) {
     SimulationSettings round1;
     round1.timestep = 0.002;
     round1.contactPairs = ContactPairs::Broadphase;
+    round1.servoLoop = ServoLoop::Explicit;
     return round1;
   }
   return std::nullopt;
@@ -72,6 +73,7 @@ std::optional<SimulationSettings> physicsPreset(const std::string& name) {
 std::vector<std::string> physicsPresetNames() { return {"default", "round1"}; }
 
 const char* contactPairsName(ContactPairs pairs) { return pairs == ContactPairs::Broadphase ? "broadphase" : "auto"; }
+const char* servoLoopName(ServoLoop loop) { return loop == ServoLoop::Explicit ? "explicit" : "implicit"; }
 
 SimulationSettings readSettingsFile(const std::filesystem::path& file, SimulationSettings base) {
   const std::string text = readTextFile(file);
@@ -95,6 +97,13 @@ SimulationSettings readSettingsFile(const std::filesystem::path& file, Simulatio
       else throw Error({file.string(), 0}, "\"contact_pairs\" must be \"broadphase\" or \"auto\"");
       continue;
     }
+    if (key == "servo_loop") {
+      const std::string text = value.is_string() ? value.get<std::string>() : "";
+      if (text == "explicit") base.servoLoop = ServoLoop::Explicit;
+      else if (text == "implicit") base.servoLoop = ServoLoop::Implicit;
+      else throw Error({file.string(), 0}, "\"servo_loop\" must be \"explicit\" or \"implicit\"");
+      continue;
+    }
     bool known = false;
     for (const auto& f : fields()) {
       if (key != f.key) continue;
@@ -105,7 +114,7 @@ SimulationSettings readSettingsFile(const std::filesystem::path& file, Simulatio
     if (!known) {
       std::string list;
       for (const auto& f : fields()) list += std::string(list.empty() ? "" : ", ") + f.key;
-      throw Error({file.string(), 0}, "unknown setting \"" + key + "\" (known: " + list + ", solver_iterations, contact_pairs)");
+      throw Error({file.string(), 0}, "unknown setting \"" + key + "\" (known: " + list + ", solver_iterations, contact_pairs, servo_loop)");
     }
   }
   try {
@@ -122,6 +131,7 @@ std::string settingsToJson(const SimulationSettings& settings) {
   for (const auto& f : fields()) json[f.key] = f.number(copy);
   json["solver_iterations"] = settings.solverIterations;
   json["contact_pairs"] = contactPairsName(settings.contactPairs);
+  json["servo_loop"] = servoLoopName(settings.servoLoop);
   return json.dump(2) + "\n";
 }
 

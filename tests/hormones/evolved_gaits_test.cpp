@@ -29,6 +29,7 @@ TEST_P(EvolvedGait, WalksAtTheStatedSpeedWithTheHormoneController) {
   const auto model = MujocoModel::build(robot, {});
   RunOptions options;
   options.duration = stated.at("time_s").get<double>();
+  options.controlPeriod = model->settings().timestep;
 
   MujocoSimulation hormoneSim(model);
   HormoneController hormones(robot, gaits);

@@ -12,6 +12,7 @@
 #include "hormodular/sim/mjcf.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
 #include "hormodular/topology/generated_robots.hpp"
+#include "test_names.hpp"
 
 namespace hormodular {
 namespace {
@@ -72,9 +73,15 @@ TEST(Scale, BuffersGrowInsteadOfRunningOutAndTheResultIsTheSame) {
   EXPECT_EQ(a.jointAngles(), b.jointAngles());
 }
 
-TEST(Scale, ListedPairsAndTheBroadPhaseFindTheSameContacts) {
-  const auto robot = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
-  const Genotype gait = readGenotype(kSource / "gaits/evolved/multidof-7-tripod.genotype", robot->moduleCount(), nullptr);
+// The listed pairs are exactly the pairs MuJoCo's broad phase may find: every step finds the same
+// contacts (the quad's limbs, rigidly bolted to one half of module 0, meet corner to corner and
+// must not be paired).
+class ListedPairs : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ListedPairs, FindTheContactsOfTheBroadPhase) {
+  const std::string name = GetParam();
+  const auto robot = loadRobotFile(kSource / "robots" / (name + ".xml")).robot;
+  const Genotype gait = readGenotype(kSource / "gaits/evolved" / (name + ".genotype"), robot->moduleCount(), nullptr);
   SimulationSettings listed, swept;
   swept.contactPairs = ContactPairs::Broadphase;
   const auto listedModel = MujocoModel::build(robot, listed);
@@ -96,29 +103,8 @@ TEST(Scale, ListedPairsAndTheBroadPhaseFindTheSameContacts) {
   for (size_t i = 0; i < 3; ++i) EXPECT_NEAR(a.centre()[i], b.centre()[i], 1e-6);
 }
 
-TEST(Scale, ListedPairsAlsoFindBoxesThatJustTouch) {
-  // The quad's front limb touches the side limbs corner to corner at the start (distance 0); the
-  // broad phase's bounding boxes miss that, the listed pairs do not. Nothing else differs.
-  const auto robot = loadRobotFile(kSource / "robots/multidof-9-quad.xml").robot;
-  SimulationSettings swept;
-  swept.contactPairs = ContactPairs::Broadphase;
-  MujocoSimulation listed(MujocoModel::build(robot, {})), broad(MujocoModel::build(robot, swept));
-  const mjData* a = listed.data();
-  const mjData* b = broad.data();
-  auto same = [](const mjContact& x, const mjContact& y) {
-    return (x.geom1 == y.geom1 && x.geom2 == y.geom2) || (x.geom1 == y.geom2 && x.geom2 == y.geom1);
-  };
-  int extra = 0;
-  for (int i = 0; i < a->ncon; ++i) {
-    bool found = false;
-    for (int j = 0; j < b->ncon; ++j) found = found || same(a->contact[i], b->contact[j]);
-    if (found) continue;
-    ++extra;
-    EXPECT_NEAR(a->contact[i].dist, 0.0, 1e-9);
-  }
-  EXPECT_GT(extra, 0);
-  EXPECT_EQ(a->ncon - extra, b->ncon);
-}
+INSTANTIATE_TEST_SUITE_P(Shipped, ListedPairs, ::testing::Values("multidof-7-tripod", "multidof-9-quad", "multidof-11-2"),
+                         [](const auto& info) { return hormodular::testing::testName(info.param); });
 
 TEST(Scale, RootingAtTheCentreKeepsModuleZeroWhereItWas) {
   // MultiDof-11-2 is rooted at module 1 (its centre); module 0 still starts where the file puts it,

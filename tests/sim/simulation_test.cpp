@@ -72,12 +72,10 @@ TEST(Simulation, StartsAtRestOnTheFloorWithoutOverlaps) {
     ASSERT_GT(d->ncon, 0) << file;
     for (int i = 0; i < d->ncon; ++i) {
       const auto& c = d->contact[i];
-      // Modules may touch (the quad's limbs meet corner to corner), never overlap.
-      EXPECT_GT(c.dist, -1e-9) << file << ": overlap at the start: " << mj_id2name(m, mjOBJ_GEOM, c.geom1) << " / "
-                               << mj_id2name(m, mjOBJ_GEOM, c.geom2);
-      if (c.geom1 != floor && c.geom2 != floor) {
-        EXPECT_LT(c.dist, 1e-9) << file;
-      }
+      EXPECT_TRUE(c.geom1 == floor || c.geom2 == floor)
+          << file << ": modules overlap at the start: " << mj_id2name(m, mjOBJ_GEOM, c.geom1) << " / "
+          << mj_id2name(m, mjOBJ_GEOM, c.geom2);
+      EXPECT_GT(c.dist, -1e-9) << file;
     }
   }
 }
@@ -165,6 +163,7 @@ TEST(Simulation, UnstableSettingsAreAnError) {
   s.positionGain = 10000;
   s.velocityGain = 100;
   s.armature = 0;
+  s.servoLoop = ServoLoop::Explicit;  // the implicit loop keeps even these gains stable
   const auto r = robot("kusanagi-2.xml");
   Genotype g;
   g.modules = {{60, 0, 0}, {60, 0, 120}};

@@ -64,15 +64,17 @@ class GaitProblem {
   void save(Archive& ar, unsigned) const {
     ar << robotXml_ << robotFile_ << evaluationTime_ << bounds_;
     saveSettings(ar);
-    ar << static_cast<int>(settings_.contactPairs);
+    ar << static_cast<int>(settings_.contactPairs) << static_cast<int>(settings_.servoLoop);
   }
   template <class Archive>
   void load(Archive& ar, unsigned version) {
     ar >> robotXml_ >> robotFile_ >> evaluationTime_ >> bounds_;
     loadSettings(ar);
-    int pairs = static_cast<int>(ContactPairs::Broadphase);  // checkpoints of version 0 predate the setting
-    if (version >= 1) ar >> pairs;
+    // Checkpoints of version 0 predate these settings: round 1 had the broad phase and the explicit loop.
+    int pairs = static_cast<int>(ContactPairs::Broadphase), loop = static_cast<int>(ServoLoop::Explicit);
+    if (version >= 1) ar >> pairs >> loop;
     settings_.contactPairs = pairs == static_cast<int>(ContactPairs::Auto) ? ContactPairs::Auto : ContactPairs::Broadphase;
+    settings_.servoLoop = loop == static_cast<int>(ServoLoop::Implicit) ? ServoLoop::Implicit : ServoLoop::Explicit;
     build();
   }
   BOOST_SERIALIZATION_SPLIT_MEMBER()

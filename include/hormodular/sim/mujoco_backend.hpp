@@ -81,7 +81,7 @@ class MujocoSimulation final : public RobotBackend {
   long stepCount() const { return steps_; }
   std::array<double, 3> centre() const;  // centre of mass of the whole robot
   std::vector<double> jointSpeeds() const;  // rad/s
-  std::vector<double> jointTorques() const;  // N·m
+  std::vector<double> jointTorques() const;  // N·m, what each servo applied in the last step
   const mjData_* data() const { return data_; }
   const MujocoModel& model() const { return *model_; }  // the current one (its capacity may have grown)
 
@@ -101,6 +101,7 @@ class MujocoSimulation final : public RobotBackend {
   MujocoModelPtr model_;
   mjData_* data_ = nullptr;
   std::vector<double> targets_;  // rad
+  std::vector<double> servoTorques_;  // N·m
   SavedState beforeStep_;
   std::array<double, 3> start_{};
   long steps_ = 0;

@@ -14,10 +14,17 @@ enum class ContactPairs {
   Auto,        // every pair that may touch listed in the model for small robots (no sweep), the sweep for large ones
 };
 
+// How the servo's speed loop (torque = velocity gain × speed error) enters MuJoCo's integrator.
+enum class ServoLoop {
+  Explicit,  // the torque from the state at the start of the step (round 1)
+  Implicit,  // the velocity gain as joint damping, which MuJoCo's Euler integrator takes implicitly:
+             // the same servo, stable and accurate at larger steps
+};
+
 // Physics and servo settings with documented defaults (README "Simulation settings"). The defaults
 // are the preset "default"; physicsPreset() gives the others.
 struct SimulationSettings {
-  double timestep = 0.004;           // s, MuJoCo timestep (chosen from measurements, see README)
+  double timestep = 0.005;           // s, MuJoCo timestep (chosen from measurements, see README)
   double friction = 1.0;             // sliding friction coefficient of every contact
   double torqueLimit = 0.4;          // N·m, servo stall torque (Futaba S3003)
   double speedLimit = 4.5;           // rad/s, servo top speed
@@ -28,6 +35,7 @@ struct SimulationSettings {
   double contactDampingRatio = 1.0;  // MuJoCo solref[1]
   int solverIterations = 50;         // MuJoCo solver iterations per step
   ContactPairs contactPairs = ContactPairs::Auto;
+  ServoLoop servoLoop = ServoLoop::Implicit;
 
   // Throws Error naming the setting when a value is out of range.
   void validate() const;
@@ -35,16 +43,18 @@ struct SimulationSettings {
 };
 
 // Named starting points for the settings: "default" (SimulationSettings{}) and "round1" (the
-// settings of round 1: 2 ms steps, MuJoCo's broad phase), kept so that old results can be rerun.
+// settings of round 1: 2 ms steps, MuJoCo's broad phase, explicit servo loop), kept so that old results can be rerun.
 // nullopt for an unknown name.
 std::optional<SimulationSettings> physicsPreset(const std::string& name);
 std::vector<std::string> physicsPresetNames();
 
 const char* contactPairsName(ContactPairs pairs);  // "broadphase", "auto"
+const char* servoLoopName(ServoLoop loop);         // "explicit", "implicit"
 
 // JSON object with any of the keys: timestep_s, friction, torque_limit_nm, speed_limit_rad_s,
 // position_gain, velocity_gain, armature_kg_m2, contact_time_constant_s, contact_damping_ratio,
-// solver_iterations, contact_pairs ("broadphase" or "auto"). Missing keys keep the values of
+// solver_iterations, contact_pairs ("broadphase" or "auto"), servo_loop ("explicit" or
+// "implicit"). Missing keys keep the values of
 // `base`; unknown keys are an error.
 SimulationSettings readSettingsFile(const std::filesystem::path& file, SimulationSettings base = {});
 std::string settingsToJson(const SimulationSettings& settings);
