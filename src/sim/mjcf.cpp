@@ -257,9 +257,48 @@ class Generator {
     return rigidGroup(node.parent, geo::halfOf(node.parentConnector));
   }
 
+  Vec3 boxCentre(int module, geo::Half half) const {
+    return world_[static_cast<size_t>(module)].apply({0, (half == geo::Half::Body ? -1 : 1) * geo::kLength / 4, 0});
+  }
+
+  // Two halves whose rigid pieces are joined by a single hinge (the two pieces of one module) move
+  // relative to each other only by that hinge's rotation within its range. They can never touch
+  // when the centre of one stays farther from the other's centre than both boxes' circumradii over
+  // the whole swing (sampled every 0.1°, with room for the sampling error).
+  bool neverMeetAcrossOneHinge(int a, geo::Half ha, int b, geo::Half hb) const {
+    const int ga = rigidGroup(a, ha), gb = rigidGroup(b, hb);
+    for (const auto& m : robot_.modules()) {
+      const int outer = rigidGroup(m.index, geo::Half::Body), inner = rigidGroup(m.index, geo::Half::Head);
+      if (!((ga == outer && gb == inner) || (ga == inner && gb == outer))) continue;
+      const Frame& hinge = world_[static_cast<size_t>(m.index)];
+      const Vec3 axis = rotate(hinge.rotation, {1, 0, 0});
+      const Vec3 fixed = boxCentre(a, ha), moving = boxCentre(b, hb);
+      Vec3 arm{};
+      for (size_t k = 0; k < 3; ++k) arm[k] = moving[k] - hinge.position[k];
+      const double radius = std::sqrt(geo::kWidth * geo::kWidth / 4 + geo::kLength * geo::kLength / 16 + geo::kHeight * geo::kHeight / 4);
+      constexpr double kSampling = 0.002;  // m: sampling error (arm < 1 m at 0.1°) plus slack
+      const double range = geo::kJointRangeDeg * std::numbers::pi / 180.0;
+      for (int i = 0; i <= 1800; ++i) {
+        const double angle = -range + 2 * range * i / 1800.0;
+        // Rodrigues' rotation of the arm about the axis.
+        const double c = std::cos(angle), sn = std::sin(angle);
+        const double along = axis[0] * arm[0] + axis[1] * arm[1] + axis[2] * arm[2];
+        const Vec3 cross{axis[1] * arm[2] - axis[2] * arm[1], axis[2] * arm[0] - axis[0] * arm[2], axis[0] * arm[1] - axis[1] * arm[0]};
+        double distance2 = 0;
+        for (size_t k = 0; k < 3; ++k) {
+          const double p = hinge.position[k] + arm[k] * c + cross[k] * sn + axis[k] * along * (1 - c);
+          distance2 += (p - fixed[k]) * (p - fixed[k]);
+        }
+        if (std::sqrt(distance2) <= 2 * radius + kSampling) return false;
+      }
+      return true;
+    }
+    return false;
+  }
+
   // Every pair that may touch, so MuJoCo needs no broad phase: each box with the floor, and each
   // box with every box of a module that is neither itself nor bolted to it, unless the two move as
-  // one rigid piece.
+  // one rigid piece or can never meet.
   void emitPairs(std::ostringstream& out) const {
     for (const auto& m : robot_.modules())
       for (const auto& g : {moduleBodyName(m.index), moduleHeadName(m.index)})
@@ -269,7 +308,7 @@ class Generator {
         if (bolted(m, other)) continue;
         for (const geo::Half a : {geo::Half::Body, geo::Half::Head})
           for (const geo::Half b : {geo::Half::Body, geo::Half::Head}) {
-            if (rigidGroup(m.index, a) == rigidGroup(other, b)) continue;
+            if (rigidGroup(m.index, a) == rigidGroup(other, b) || neverMeetAcrossOneHinge(m.index, a, other, b)) continue;
             out << "    <pair geom1=\"" << (a == geo::Half::Body ? moduleBodyName(m.index) : moduleHeadName(m.index))
                 << "\" geom2=\"" << (b == geo::Half::Body ? moduleBodyName(other) : moduleHeadName(other)) << "\"/>\n";
           }
