@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Runs the real binary, as a user would.
+#include <cmath>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -116,7 +117,7 @@ TEST(CliSimulate, SameCommandTwiceGivesBitIdenticalNumbers) {
     EXPECT_EQ(ja[key], jb[key]) << key;
   }
   EXPECT_EQ(ja["controller"], "open-loop");
-  EXPECT_EQ(ja["steps"], 1000);
+  EXPECT_EQ(ja["steps"].get<long>(), std::lround(2.0 / ja["dt_s"].get<double>()));
   EXPECT_TRUE(ja.contains("wall_time_s"));
   EXPECT_TRUE(ja.contains("cpu_time_s"));
 }
