@@ -81,7 +81,8 @@ class Generator {
         << "  <compiler angle=\"radian\" autolimits=\"true\"/>\n"
         << "  <option timestep=\"" << formatNumber(settings_.timestep) << "\" iterations=\"" << settings_.solverIterations
         << "\" integrator=\"Euler\" cone=\"pyramidal\"" << (listPairs ? " collision=\"predefined\"" : "") << "/>\n"
-        << "  <size nconmax=\"" << capacity_.contacts << "\" njmax=\"" << capacity_.rows << "\"/>\n"
+        << "  <size nconmax=\"" << capacity_.contacts << "\" njmax=\"" << capacity_.rows << "\" nstack=\"" << stackSize()
+        << "\"/>\n"
         << "  <visual><global offwidth=\"1920\" offheight=\"1080\"/><quality shadowsize=\"2048\"/></visual>\n"
         << "  <asset>\n"
         << "    <texture name=\"grid\" type=\"2d\" builtin=\"checker\" rgb1=\"0.82 0.84 0.86\" rgb2=\"0.72 0.74 0.77\" width=\"512\" height=\"512\"/>\n"
@@ -116,6 +117,14 @@ class Generator {
   }
 
  private:
+  // MuJoCo 2.2.2 sizes its stack for the PGS solver by default, about 5 × njmax² numbers; the Newton
+  // solver used here needs the Jacobian, the Hessian and some vectors (measured: under 10 % of this
+  // on 20–100-module snakes and trees lying flat).
+  long stackSize() const {
+    const long nv = 6 + robot_.moduleCount(), rows = capacity_.rows;
+    return 4 * rows * nv + 4 * nv * nv + 20 * rows + 100000;
+  }
+
   // Breadth-first from module 0, which keeps its place and its file orientation: each module is
   // placed by mating its connector face with its neighbour's, with the connection's rotation.
   void placeInWorld() {
@@ -328,12 +337,12 @@ class Generator {
 
 }  // namespace
 
+ContactCapacity contactCapacityFor(int contacts, const RobotDescription& robot) {
+  return {contacts, 4 * contacts + robot.moduleCount()};
+}
+
 ContactCapacity initialContactCapacity(const RobotDescription& robot) {
-  // A box on the floor makes up to 4 contacts, each of 4 rows (pyramidal friction cone), and every
-  // joint may hit its limit.
-  const int modules = robot.moduleCount();
-  const int contacts = 2 * modules + 32;
-  return {contacts, 4 * contacts + modules};
+  return contactCapacityFor(2 * robot.moduleCount() + 32, robot);
 }
 
 int kinematicRoot(const RobotDescription& robot) {

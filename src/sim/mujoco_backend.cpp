@@ -177,7 +177,8 @@ bool MujocoSimulation::ranOutOfRoom() const {
 
 void MujocoSimulation::growCapacity() {
   const ContactCapacity now = model_->capacity();
-  model_ = MujocoModel::build(model_->robotPtr(), model_->settings(), {2 * now.contacts, 2 * now.rows});
+  model_ = MujocoModel::build(model_->robotPtr(), model_->settings(),
+                              contactCapacityFor(now.contacts + now.contacts / 2 + 1, model_->robot()));
   mjData* grown = mj_makeData(model_->model());
   if (!grown) throw Error("MuJoCo: cannot allocate simulation data");
   mj_deleteData(data_);

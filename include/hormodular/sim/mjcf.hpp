@@ -16,6 +16,9 @@ struct ContactCapacity {
   bool operator==(const ContactCapacity&) const = default;
 };
 
+// Room for `contacts` contacts of 4 rows each (pyramidal friction cone) plus every joint at its limit.
+ContactCapacity contactCapacityFor(int contacts, const RobotDescription& robot);
+
 // A first guess sized from the robot: a quarter of the box corners on the floor and some room for
 // boxes touching each other. The simulation grows it when a step needs more (never an error).
 ContactCapacity initialContactCapacity(const RobotDescription& robot);

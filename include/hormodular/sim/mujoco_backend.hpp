@@ -57,8 +57,8 @@ using MujocoModelPtr = std::shared_ptr<const MujocoModel>;
 
 // The MuJoCo backend: one running simulation of a model. Deterministic: the same targets give the
 // same bits. When a step finds more contacts than the model's buffers hold, the simulation switches
-// to a model with twice the capacity and redoes the step from the saved state, so the result is the
-// one a large enough buffer gives from the start.
+// to a model with 1.5 times the capacity and redoes the step from the saved state, so the result is
+// the one a large enough buffer gives from the start.
 class MujocoSimulation final : public RobotBackend {
  public:
   explicit MujocoSimulation(MujocoModelPtr model);
@@ -89,7 +89,7 @@ class MujocoSimulation final : public RobotBackend {
   void applyServos();
   void checkWarnings();
   bool ranOutOfRoom() const;
-  void growCapacity();  // a model with twice the room; the state carries over
+  void growCapacity();  // a model with 1.5 times the contacts; the state carries over
 
   struct SavedState {
     double time = 0;
