@@ -11,8 +11,8 @@ void SimulationCli::addTo(CLI::App* app) {
   const SimulationSettings d;
   auto def = [](double v) { return " (default " + CLI::detail::to_string(v) + ")"; };
   app->add_option("--physics", physics,
-                  "Preset the settings start from: default, or round1 (2 ms steps and MuJoCo's broad phase, "
-                  "as in round 1)")
+                  "Preset the settings start from: default, or round1 (2 ms steps, explicit servo loop, MuJoCo's "
+                  "broad phase, as in round 1)")
       ->check(CLI::IsMember(physicsPresetNames()));
   app->add_option("--settings", settingsFile, "JSON file with simulation settings (flags override it)")
       ->check(CLI::ExistingFile);

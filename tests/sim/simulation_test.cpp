@@ -3,7 +3,10 @@
 #include <mujoco/mujoco.h>
 
 #include <cmath>
+#include <unistd.h>
+
 #include <filesystem>
+#include <fstream>
 #include <numbers>
 
 #include "hormodular/robot/runner.hpp"
@@ -189,6 +192,45 @@ TEST(Runner, RejectsBadTimes) {
   const auto r = robot("kusanagi-2.xml");
   EXPECT_THROW(runOpenLoop(r, still(2), 0.0), Error);
   EXPECT_THROW(runOpenLoop(r, still(2), -1.0), Error);
+}
+
+}  // namespace
+}  // namespace hormodular
+
+namespace hormodular {
+namespace {
+
+TEST(Settings, PresetsKeepRoundOneSelectable) {
+  const SimulationSettings round1 = *physicsPreset("round1");
+  EXPECT_EQ(round1.timestep, 0.002);
+  EXPECT_EQ(round1.servoLoop, ServoLoop::Explicit);
+  EXPECT_EQ(round1.contactPairs, ContactPairs::Broadphase);
+  EXPECT_EQ(*physicsPreset("default"), SimulationSettings{});
+  EXPECT_FALSE(physicsPreset("round2").has_value());
+}
+
+TEST(Settings, FilesCarryTheNewKeysBothWays) {
+  const auto file = std::filesystem::temp_directory_path() / ("hormodular-settings-" + std::to_string(::getpid()) + ".json");
+  SimulationSettings s = *physicsPreset("round1");
+  s.friction = 0.7;
+  {
+    std::ofstream out(file);
+    out << settingsToJson(s);
+  }
+  EXPECT_EQ(readSettingsFile(file), s);
+  {
+    std::ofstream out(file);
+    out << "{\"contact_pairs\": \"everything\"}";
+  }
+  EXPECT_THROW(readSettingsFile(file), Error);
+  std::filesystem::remove(file);
+}
+
+TEST(Simulation, AdvancingByLessThanAStepIsAnError) {
+  MujocoSimulation sim(MujocoModel::build(loadRobotFile(std::filesystem::path(HORMODULAR_SOURCE_DIR) / "robots/kusanagi-2.xml").robot, {}));
+  EXPECT_THROW(sim.advance(0.002), Error);  // 5 ms steps
+  sim.advance(0.01);
+  EXPECT_EQ(sim.stepCount(), 2);
 }
 
 }  // namespace
