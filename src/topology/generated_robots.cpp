@@ -50,7 +50,8 @@ bool overlap(const Box& a, const Box& b) {
   return true;
 }
 
-// SplitMix64: a small generator whose output is the same on every platform (std's distributions are not).
+// SplitMix64: a small generator whose output is the same on every platform (std's distributions are
+// not).
 class Random {
  public:
   explicit Random(std::uint64_t seed) : state_(seed) {}
@@ -68,18 +69,26 @@ class Random {
 
 class Builder {
  public:
-  explicit Builder(std::string name) { draft_.name = std::move(name); draft_.sourceFile = "<" + draft_.name + ">"; }
+  explicit Builder(std::string name) {
+    draft_.name = std::move(name);
+    draft_.sourceFile = "<" + draft_.name + ">";
+  }
 
   void addRoot() { add(Frame{}); }
 
   // Bolts a new module to `parent`; false (and nothing added) when it would overlap a module.
   bool tryAttach(int parent, Connector parentConnector, Connector ownConnector, int rotation) {
-    const Frame frame = frames_[static_cast<size_t>(parent)] * matedFrame(parentConnector, ownConnector, rotation);
+    const Frame frame =
+        frames_[static_cast<size_t>(parent)] * matedFrame(parentConnector, ownConnector, rotation);
     const Box box = outline(frame);
-    if (std::any_of(boxes_.begin(), boxes_.end(), [&](const Box& other) { return overlap(box, other); })) return false;
+    if (std::any_of(boxes_.begin(), boxes_.end(),
+                    [&](const Box& other) { return overlap(box, other); }))
+      return false;
     const int child = add(frame);
-    draft_.modules[static_cast<size_t>(parent)].connections.push_back({parentConnector, child, ownConnector, {}, 0});
-    draft_.modules[static_cast<size_t>(child)].connections.push_back({ownConnector, parent, parentConnector, {}, 0});
+    draft_.modules[static_cast<size_t>(parent)].connections.push_back(
+        {parentConnector, child, ownConnector, {}, 0});
+    draft_.modules[static_cast<size_t>(child)].connections.push_back(
+        {ownConnector, parent, parentConnector, {}, 0});
     used_[static_cast<size_t>(parent)][code(parentConnector)] = true;
     used_[static_cast<size_t>(child)][code(ownConnector)] = true;
     return true;
@@ -122,11 +131,14 @@ RobotPtr makeRandomTree(int modules, std::uint64_t seed) {
   Random random(seed);
   long attempts = 0;
   while (builder.count() < modules) {
-    if (++attempts > 1000L * modules) throw Error("no room to place " + std::to_string(modules) + " modules");
+    if (++attempts > 1000L * modules)
+      throw Error("no room to place " + std::to_string(modules) + " modules");
     const int parent = random.below(builder.count());
-    const Connector parentConnector = kAllConnectors[static_cast<size_t>(random.below(kConnectorCount))];
+    const Connector parentConnector =
+        kAllConnectors[static_cast<size_t>(random.below(kConnectorCount))];
     if (builder.isUsed(parent, parentConnector)) continue;
-    const Connector ownConnector = kAllConnectors[static_cast<size_t>(random.below(kConnectorCount))];
+    const Connector ownConnector =
+        kAllConnectors[static_cast<size_t>(random.below(kConnectorCount))];
     builder.tryAttach(parent, parentConnector, ownConnector, random.below(kRotationCount));
   }
   return builder.finish();

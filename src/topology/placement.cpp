@@ -8,7 +8,9 @@ namespace hormodular {
 Vec3 rotate(const Rotation& r, const Vec3& v) {
   Vec3 out{};
   for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k) out[static_cast<size_t>(i)] += r.m[static_cast<size_t>(i)][static_cast<size_t>(k)] * v[static_cast<size_t>(k)];
+    for (int k = 0; k < 3; ++k)
+      out[static_cast<size_t>(i)] +=
+          r.m[static_cast<size_t>(i)][static_cast<size_t>(k)] * v[static_cast<size_t>(k)];
   return out;
 }
 
@@ -17,7 +19,9 @@ Vec3 Frame::apply(const Vec3& local) const {
   return {position[0] + turned[0], position[1] + turned[1], position[2] + turned[2]};
 }
 
-Frame Frame::operator*(const Frame& inner) const { return {rotation * inner.rotation, apply(inner.position)}; }
+Frame Frame::operator*(const Frame& inner) const {
+  return {rotation * inner.rotation, apply(inner.position)};
+}
 
 Frame matedFrame(Connector parentConnector, Connector ownConnector, int rotation) {
   Frame frame;

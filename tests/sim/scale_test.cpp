@@ -19,7 +19,8 @@ namespace {
 
 const std::filesystem::path kSource = HORMODULAR_SOURCE_DIR;
 
-RunResult runWave(MujocoSimulation& sim, double seconds, std::vector<std::array<double, 3>>* centres = nullptr) {
+RunResult runWave(MujocoSimulation& sim, double seconds,
+                  std::vector<std::array<double, 3>>* centres = nullptr) {
   OpenLoopController controller(travellingWaveGait(sim.jointCount()));
   RunOptions options;
   options.duration = seconds;
@@ -31,7 +32,9 @@ RunResult runWave(MujocoSimulation& sim, double seconds, std::vector<std::array<
   return runController(sim, controller, options);
 }
 
-bool finite(const std::array<double, 3>& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
+bool finite(const std::array<double, 3>& v) {
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
 
 TEST(Scale, ATreeOf200ModulesSimulatesOneSecond) {
   const auto robot = makeRandomTree(200, 1);
@@ -81,7 +84,8 @@ class ListedPairs : public ::testing::TestWithParam<const char*> {};
 TEST_P(ListedPairs, FindTheContactsOfTheBroadPhase) {
   const std::string name = GetParam();
   const auto robot = loadRobotFile(kSource / "robots" / (name + ".xml")).robot;
-  const Genotype gait = readGenotype(kSource / "gaits/evolved" / (name + ".genotype"), robot->moduleCount(), nullptr);
+  const Genotype gait =
+      readGenotype(kSource / "gaits/evolved" / (name + ".genotype"), robot->moduleCount(), nullptr);
   SimulationSettings listed, swept;
   swept.contactPairs = ContactPairs::Broadphase;
   const auto listedModel = MujocoModel::build(robot, listed);
@@ -103,8 +107,11 @@ TEST_P(ListedPairs, FindTheContactsOfTheBroadPhase) {
   for (size_t i = 0; i < 3; ++i) EXPECT_NEAR(a.centre()[i], b.centre()[i], 1e-6);
 }
 
-INSTANTIATE_TEST_SUITE_P(Shipped, ListedPairs, ::testing::Values("multidof-7-tripod", "multidof-9-quad", "multidof-11-2"),
-                         [](const auto& info) { return hormodular::testing::testName(info.param); });
+INSTANTIATE_TEST_SUITE_P(Shipped, ListedPairs,
+                         ::testing::Values("multidof-7-tripod", "multidof-9-quad", "multidof-11-2"),
+                         [](const auto& info) {
+                           return hormodular::testing::testName(info.param);
+                         });
 
 TEST(Scale, RootingAtTheCentreKeepsModuleZeroWhereItWas) {
   // MultiDof-11-2 is rooted at module 1 (its centre); module 0 still starts where the file puts it,
@@ -129,7 +136,8 @@ TEST(Scale, GeneratedRobotsAreDeterministicAndValid) {
   ASSERT_EQ(a->moduleCount(), 50);
   bool same = true, differs = false;
   for (int i = 0; i < 50; ++i) {
-    same = same && a->module(i).orientation == b->module(i).orientation && a->module(i).localId == b->module(i).localId;
+    same = same && a->module(i).orientation == b->module(i).orientation &&
+           a->module(i).localId == b->module(i).localId;
     differs = differs || a->module(i).localId != c->module(i).localId;
   }
   EXPECT_TRUE(same);

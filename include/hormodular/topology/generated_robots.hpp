@@ -10,7 +10,8 @@
 
 namespace hormodular {
 
-// Module i's front bolted to module i+1's back, all hinges parallel (rotation 0): a chain lying flat.
+// Module i's front bolted to module i+1's back, all hinges parallel (rotation 0): a chain lying
+// flat.
 RobotPtr makeSnake(int modules);
 
 // A random tree: each new module is bolted with a random connector and rotation to a random free

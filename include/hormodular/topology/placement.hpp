@@ -17,8 +17,8 @@ struct Frame {
   Rotation rotation = Rotation::identity();
   Vec3 position{};
 
-  Vec3 apply(const Vec3& local) const;          // a point given in this frame, in the outer frame
-  Frame operator*(const Frame& inner) const;    // `inner` is given in this frame
+  Vec3 apply(const Vec3& local) const;        // a point given in this frame, in the outer frame
+  Frame operator*(const Frame& inner) const;  // `inner` is given in this frame
 };
 
 Vec3 rotate(const Rotation& r, const Vec3& v);
