@@ -31,7 +31,7 @@ best = json.load(open(summary))["best_speed_cm_s"]
 print(f"{mode:<16} {wall:8.2f} {c:8.2f} {int(evals)/wall:12.2f} {int(evals)*float(ev)/c:14.1f} {best:.6f}")
 PY
 }
-common=(evolve robots/$ROBOT.xml --population "$NP" --generations "$GEN" --eval-time "$EVAL" --seed 1)
+common=(evolve robots/$ROBOT.xml --population "$NP" --generations "$GEN" --eval-time "$EVAL" --seed 1 --no-video)
 measure threads-1 $BIN "${common[@]}" --out "$OUT/threads-1" --workers 1
 measure threads-2 $BIN "${common[@]}" --out "$OUT/threads-2" --workers 2
 if command -v mpirun >/dev/null; then
