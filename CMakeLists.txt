@@ -44,6 +44,7 @@ add_library(hormodular_core STATIC
   src/topology/robot_file.cpp
   src/topology/robot_writer.cpp
   src/topology/random_robot.cpp
+  src/topology/placement.cpp
   src/gait/oscillator.cpp
   src/gait/gait_model.cpp
   src/gait/tables.cpp
@@ -51,6 +52,7 @@ add_library(hormodular_core STATIC
   src/util/files.cpp
   src/util/plots.cpp
   src/gait/genotype.cpp
+  src/gait/travelling_wave.cpp
   src/robot/runner.cpp
   src/robot/imu.cpp
   src/sim/settings.cpp

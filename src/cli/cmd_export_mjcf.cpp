@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include <filesystem>
 #include <iostream>
 
 #include "cli/commands.hpp"
@@ -25,9 +26,19 @@ void registerExportMjcfCommand(CLI::App& app) {
     const LoadedRobot loaded = loadRobotFile(args->robot);
     printDiagnostics(loaded.notes);
     // Compiling it first means a model MuJoCo rejects is reported, not written.
-    const auto model = MujocoModel::build(loaded.robot, args->sim.resolve());
-    output.write(model->mjcf());
-    std::cerr << "wrote " << args->output << " (" << loaded.robot->moduleCount() << " modules)\n";
+    const SimulationSettings settings = args->sim.resolve();
+    const auto model = MujocoModel::build(loaded.robot, settings);
+    // Robots that nest deeper than one XML file allows come with parts beside the file, named after it.
+    const std::filesystem::path target(args->output);
+    const Mjcf mjcf = generateMjcf(*loaded.robot, settings, model->capacity(), target.stem().string());
+    if (!mjcf.parts.empty() && output.isStream())
+      throw Error({args->output, 0}, "this robot's model comes in " + std::to_string(mjcf.parts.size() + 1) +
+                                         " files: write it to a file, not a stream");
+    for (const auto& part : mjcf.parts) writeFileAtomically(target.parent_path() / part.fileName, part.text);
+    output.write(mjcf.main);
+    std::cerr << "wrote " << args->output << " (" << loaded.robot->moduleCount() << " modules";
+    if (!mjcf.parts.empty()) std::cerr << ", and " << mjcf.parts.size() << " included part(s) beside it";
+    std::cerr << ")\n";
   });
 }
 

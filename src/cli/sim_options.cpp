@@ -12,6 +12,10 @@ namespace hormodular::cli {
 void SimulationCli::addTo(CLI::App* app) {
   const SimulationSettings d;
   auto def = [](double v) { return " (default " + CLI::detail::to_string(v) + ")"; };
+  app->add_option("--physics", physics,
+                  "Preset the settings start from: default, or round1 (2 ms steps, explicit servo loop, MuJoCo's "
+                  "broad phase, as in round 1)")
+      ->check(CLI::IsMember(physicsPresetNames()));
   app->add_option("--settings", settingsFile, "JSON file with simulation settings (flags override it)")
       ->check(CLI::ExistingFile);
   const NumberRule finite = NumberRule::anyFinite();  // the ranges are SimulationSettings::validate()'s
@@ -29,7 +33,8 @@ void SimulationCli::addTo(CLI::App* app) {
 }
 
 SimulationSettings SimulationCli::resolve() const {
-  SimulationSettings s = settingsFile.empty() ? SimulationSettings{} : readSettingsFile(settingsFile);
+  const SimulationSettings preset = physicsPreset(physics).value();  // CLI11 checked the name
+  SimulationSettings s = settingsFile.empty() ? preset : readSettingsFile(settingsFile, preset);
   if (timestep) s.timestep = *timestep;
   if (friction) s.friction = *friction;
   if (torqueLimit) s.torqueLimit = *torqueLimit;

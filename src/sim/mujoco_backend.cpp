@@ -10,6 +10,7 @@
 #include <mutex>
 #include <numbers>
 
+#include "hormodular/files.hpp"
 #include "hormodular/sim/mjcf.hpp"
 
 namespace hormodular {
@@ -32,20 +33,31 @@ struct VfsDeleter {
 
 }  // namespace
 
-mjModel* compileMjcf(const std::string& mjcf, const std::string& robotFile) {
+namespace {
+
+void addToVfs(mjVFS* vfs, const std::string& name, const std::string& text) {
+  if (mj_makeEmptyFileVFS(vfs, name.c_str(), static_cast<int>(text.size())) != 0)
+    throw Error("MuJoCo: cannot hold the generated model in memory");
+  const int slot = mj_findFileVFS(vfs, name.c_str());
+  std::memcpy(vfs->filedata[slot], text.data(), text.size());
+}
+
+}  // namespace
+
+mjModel* compileMjcf(const Mjcf& mjcf, const std::string& robotFile) {
   installMujocoHandlers();
   std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
   mj_defaultVFS(vfs.get());
-  const char* name = "hormodular-robot.xml";
-  if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(mjcf.size())) != 0)
-    throw Error("MuJoCo: cannot hold the generated model in memory");
-  const int slot = mj_findFileVFS(vfs.get(), name);
-  std::memcpy(vfs->filedata[slot], mjcf.data(), mjcf.size());
+  const std::string name = "hormodular-robot.xml";
+  addToVfs(vfs.get(), name, mjcf.main);
+  for (const auto& part : mjcf.parts) addToVfs(vfs.get(), part.fileName, part.text);
   char error[1024] = "";
-  mjModel* model = mj_loadXML(name, vfs.get(), error, sizeof error);
+  mjModel* model = mj_loadXML(name.c_str(), vfs.get(), error, sizeof error);
   if (!model) throw Error({robotFile, 0}, std::string("MuJoCo rejected the generated model: ") + error);
   return model;
 }
+
+mjModel* compileMjcf(const std::string& mjcf, const std::string& robotFile) { return compileMjcf(Mjcf{mjcf, {}}, robotFile); }
 
 void installMujocoHandlers() {
   static std::once_flag once;
@@ -56,11 +68,18 @@ void installMujocoHandlers() {
 }
 
 std::shared_ptr<const MujocoModel> MujocoModel::build(RobotPtr robot, const SimulationSettings& settings) {
+  const ContactCapacity capacity = initialContactCapacity(*robot);
+  return build(std::move(robot), settings, capacity);
+}
+
+std::shared_ptr<const MujocoModel> MujocoModel::build(RobotPtr robot, const SimulationSettings& settings,
+                                                      const ContactCapacity& capacity) {
   installMujocoHandlers();
   auto built = std::shared_ptr<MujocoModel>(new MujocoModel());
   built->robot_ = std::move(robot);
   built->settings_ = settings;
-  built->mjcf_ = generateMjcf(*built->robot_, settings);
+  built->capacity_ = capacity;
+  built->mjcf_ = generateMjcf(*built->robot_, settings, capacity);
   built->model_ = compileMjcf(built->mjcf_, built->robot_->sourceFile());
   const mjModel* m = built->model_;
   for (const auto& module : built->robot_->modules()) {
@@ -71,7 +90,7 @@ std::shared_ptr<const MujocoModel> MujocoModel::build(RobotPtr robot, const Simu
     built->joints_.push_back({m->jnt_qposadr[joint], m->jnt_dofadr[joint], actuator});
     built->moduleBodies_.push_back(body);
   }
-  built->rootBody_ = built->moduleBodies_.at(0);
+  built->rootBody_ = built->moduleBodies_.at(static_cast<size_t>(kinematicRoot(*built->robot_)));
   return built;
 }
 
@@ -92,7 +111,13 @@ MujocoSimulation::~MujocoSimulation() {
 void MujocoSimulation::reset() {
   mj_resetData(model_->model(), data_);
   mj_forward(model_->model(), data_);
+  while (ranOutOfRoom()) {
+    growCapacity();
+    mj_resetData(model_->model(), data_);
+    mj_forward(model_->model(), data_);
+  }
   targets_.assign(static_cast<size_t>(jointCount()), 0.0);
+  servoTorques_.assign(static_cast<size_t>(jointCount()), 0.0);
   steps_ = 0;
   const auto c = centre();
   start_ = c;
@@ -111,19 +136,29 @@ void MujocoSimulation::setJointTargets(std::span<const double> degrees) {
 void MujocoSimulation::applyServos() {
   const SimulationSettings& s = model_->settings();
   const auto& joints = model_->joints();
+  const bool implicit = s.servoLoop == ServoLoop::Implicit;
   for (size_t i = 0; i < joints.size(); ++i) {
     const double error = targets_[i] - data_->qpos[joints[i].qpos];
     const double speed = std::clamp(s.positionGain * error, -s.speedLimit, s.speedLimit);
-    const double torque = s.velocityGain * (speed - data_->qvel[joints[i].dof]);
-    data_->ctrl[joints[i].actuator] = std::clamp(torque, -s.torqueLimit, s.torqueLimit);
+    const double velocity = data_->qvel[joints[i].dof];
+    servoTorques_[i] = std::clamp(s.velocityGain * (speed - velocity), -s.torqueLimit, s.torqueLimit);
+    // Implicit: the joint's damping (velocity gain) supplies −gain × velocity, the motor the rest.
+    data_->ctrl[joints[i].actuator] = implicit ? servoTorques_[i] + s.velocityGain * velocity : servoTorques_[i];
   }
 }
 
 void MujocoSimulation::step(long steps) {
-  const mjModel* m = model_->model();
+  const mjModel* m = model_->model();  // changes when the capacity grows
   for (long k = 0; k < steps; ++k) {
     applyServos();
+    save(beforeStep_);
     mj_step(m, data_);
+    while (ranOutOfRoom()) {
+      growCapacity();
+      m = model_->model();
+      restore(beforeStep_);
+      mj_step(m, data_);
+    }
   }
   steps_ += steps;
   checkWarnings();
@@ -134,14 +169,48 @@ void MujocoSimulation::checkWarnings() {
   if (raised(mjWARN_BADQACC) || raised(mjWARN_BADQVEL) || raised(mjWARN_BADQPOS))
     throw Error("the simulation became unstable near t = " + std::to_string(time()) +
                 " s (MuJoCo: " + lastMujocoWarning + "); use a smaller timestep");
-  if (raised(mjWARN_CONTACTFULL) || raised(mjWARN_CNSTRFULL))
-    throw Error("the simulation ran out of contact slots near t = " + std::to_string(time()) +
-                " s (MuJoCo: " + lastMujocoWarning + ")");
+}
+
+bool MujocoSimulation::ranOutOfRoom() const {
+  return data_->warning[mjWARN_CONTACTFULL].number > 0 || data_->warning[mjWARN_CNSTRFULL].number > 0;
+}
+
+void MujocoSimulation::growCapacity() {
+  const ContactCapacity now = model_->capacity();
+  model_ = MujocoModel::build(model_->robotPtr(), model_->settings(),
+                              contactCapacityFor(now.contacts + now.contacts / 2 + 1, model_->robot()));
+  mjData* grown = mj_makeData(model_->model());
+  if (!grown) throw Error("MuJoCo: cannot allocate simulation data");
+  mj_deleteData(data_);
+  data_ = grown;
+}
+
+void MujocoSimulation::save(SavedState& state) const {
+  const mjModel* m = model_->model();
+  state.time = data_->time;
+  state.qpos.assign(data_->qpos, data_->qpos + m->nq);
+  state.qvel.assign(data_->qvel, data_->qvel + m->nv);
+  state.act.assign(data_->act, data_->act + m->na);
+  state.warmstart.assign(data_->qacc_warmstart, data_->qacc_warmstart + m->nv);
+  state.ctrl.assign(data_->ctrl, data_->ctrl + m->nu);
+}
+
+void MujocoSimulation::restore(const SavedState& state) {
+  data_->time = state.time;
+  std::copy(state.qpos.begin(), state.qpos.end(), data_->qpos);
+  std::copy(state.qvel.begin(), state.qvel.end(), data_->qvel);
+  std::copy(state.act.begin(), state.act.end(), data_->act);
+  std::copy(state.warmstart.begin(), state.warmstart.end(), data_->qacc_warmstart);
+  std::copy(state.ctrl.begin(), state.ctrl.end(), data_->ctrl);
 }
 
 void MujocoSimulation::advance(double seconds) {
-  const double steps = std::round(seconds / model_->settings().timestep);
+  const double dt = model_->settings().timestep;
+  const double steps = std::round(seconds / dt);
   if (seconds < 0 || !std::isfinite(steps)) throw Error("cannot advance by " + std::to_string(seconds) + " s");
+  if (std::abs(steps * dt - seconds) > 1e-9 * std::max(1.0, seconds))
+    throw Error("cannot advance by " + formatNumber(seconds) + " s: not a whole number of " + formatNumber(dt) +
+                " s timesteps (make the control period a multiple of the timestep)");
   step(static_cast<long>(steps));
 }
 
@@ -164,11 +233,7 @@ std::vector<double> MujocoSimulation::jointSpeeds() const {
   return speeds;
 }
 
-std::vector<double> MujocoSimulation::jointTorques() const {
-  std::vector<double> torques;
-  for (const auto& j : model_->joints()) torques.push_back(data_->actuator_force[j.actuator]);
-  return torques;
-}
+std::vector<double> MujocoSimulation::jointTorques() const { return servoTorques_; }
 
 std::vector<ModulePose> MujocoSimulation::modulePoses() const {
   std::vector<ModulePose> poses;

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Runs the real binary, as a user would.
+#include <cmath>
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 #include <sys/wait.h>
@@ -169,7 +170,7 @@ TEST(CliSimulate, SameCommandTwiceGivesBitIdenticalNumbers) {
     EXPECT_EQ(ja[key], jb[key]) << key;
   }
   EXPECT_EQ(ja["controller"], "open-loop");
-  EXPECT_EQ(ja["steps"], 1000);
+  EXPECT_EQ(ja["steps"].get<long>(), std::lround(2.0 / ja["dt_s"].get<double>()));
   EXPECT_TRUE(ja.contains("wall_time_s"));
   EXPECT_TRUE(ja.contains("cpu_time_s"));
 }
@@ -229,16 +230,16 @@ TEST(CliSimulate, SettingsFileAndFlagsChangeThePhysics) {
   const auto lowFriction = tempFile("low-friction.json", "{\"friction\": 0.2}");
   const auto fineStep = tempFile("fine-step.json", "{\"timestep_s\": 0.001}");
   const auto defaults = simulate("");
-  ASSERT_EQ(defaults["dt_s"], 0.002);
+  ASSERT_EQ(defaults["dt_s"], 0.005);
   // Friction alone, from the file or the flag: the same physics, and not the default's.
   const auto fileFriction = simulate(" --settings " + lowFriction);
   const auto flagFriction = simulate(" --friction 0.2");
-  EXPECT_EQ(fileFriction["dt_s"], 0.002);
+  EXPECT_EQ(fileFriction["dt_s"], 0.005);
   EXPECT_EQ(fileFriction["distance_m"], flagFriction["distance_m"]);
   EXPECT_NE(fileFriction["distance_m"], defaults["distance_m"]);
   // A flag overrides the file.
   EXPECT_EQ(simulate(" --settings " + lowFriction + " --friction 1")["distance_m"], defaults["distance_m"]);
-  // The timestep alone: twice the steps for the same time, and other physics.
+  // The timestep alone: more steps for the same time, and other physics.
   const auto fine = simulate(" --settings " + fineStep);
   EXPECT_EQ(fine["dt_s"], 0.001);
   EXPECT_EQ(fine["steps"], 2000);

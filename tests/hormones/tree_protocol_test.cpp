@@ -194,6 +194,7 @@ TEST(TreeProtocol, UnknownConfigurationHoldsStill) {
   HormoneController controller(r, {Protocol::Tree, gaits});
   MujocoSimulation sim(MujocoModel::build(r, {}));
   RunOptions options;
+  options.controlPeriod = SimulationSettings{}.timestep;
   options.duration = 1.5;
   EXPECT_LT(*runController(sim, controller, options).distance, 1e-3);
   for (const auto& m : controller.statuses()) {
@@ -256,6 +257,8 @@ TEST(SimulatedImu, DiscoveryWithThirtyDegreesOfNoiseIsUnchanged) {
     MujocoSimulation sim(model);
     HormoneController controller(r, {Protocol::Tree, gaits});
     RunOptions options;
+    options.controlPeriod = SimulationSettings{}.timestep;
+  options.controlPeriod = SimulationSettings{}.timestep;
     options.duration = 1.0;
     options.imu = {noise, seed};
     runController(sim, controller, options);
@@ -297,7 +300,7 @@ TEST(GaitModels, ANewModelIsOneClassAndOneRegistration) {
   const Genotype genotype{{{40, 5, 0}, {20, 0, 90}}, 1.0};
   OpenLoopController triangle(genotype, models.find("triangle")), sinusoid(genotype, models.find("sinusoid"));
   std::vector<double> a(2), b(2);
-  triangle.jointTargets({0, 0.0, 0.002}, {}, a);
+  triangle.jointTargets({0, 0.0, 0.005}, {}, a);
   EXPECT_DOUBLE_EQ(a[0], 45.0);  // the triangle's peak at phase 0
   triangle.jointTargets({0, 0.25, 0.002}, {}, a);
   sinusoid.jointTargets({0, 0.25, 0.002}, {}, b);
@@ -342,6 +345,7 @@ TEST(ModuleProgramSeam, AClosedLoopProgramSeesItsJointAngle) {
   HormoneController controller(r, setup);
   MujocoSimulation sim(MujocoModel::build(r, {}));
   RunOptions options;
+  options.controlPeriod = SimulationSettings{}.timestep;
   options.duration = 1.0;
   runController(sim, controller, options);
   ASSERT_EQ(HoldTheAngleItFinds::seen_.size(), 2u * 10u);  // two modules, ten communication steps
@@ -363,6 +367,7 @@ TEST(NewRobot, WalkerSixWalksWithHormonesAsFastAsOpenLoop) {
   const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/tree", {}, nullptr));
   const auto model = MujocoModel::build(r, {});
   RunOptions options;
+  options.controlPeriod = SimulationSettings{}.timestep;
   options.duration = 20;
   MujocoSimulation hormoneSim(model);
   HormoneController hormones(r, {Protocol::Tree, gaits});

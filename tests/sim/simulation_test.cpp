@@ -3,8 +3,11 @@
 #include <mujoco/mujoco.h>
 
 #include <cmath>
+#include <unistd.h>
+
 #include <filesystem>
 #include <functional>
+#include <fstream>
 #include <numbers>
 
 #include "hormodular/robot/runner.hpp"
@@ -99,7 +102,7 @@ TEST(Simulation, StartsAtRestOnTheFloorWithoutOverlaps) {
 TEST(Simulation, ExportedModelLoadsAndModuleOrientationsMatchTheFile) {
   for (const char* file : kRobots) {
     const auto r = robot(file);
-    const std::string mjcf = generateMjcf(*r, {});
+    const Mjcf mjcf = generateMjcf(*r, {});
     mjModel* m = compileMjcf(mjcf, file);
     mjData* d = mj_makeData(m);
     mj_forward(m, d);
@@ -181,6 +184,7 @@ TEST(Simulation, UnstableSettingsAreAnError) {
   s.positionGain = 10000;
   s.velocityGain = 100;
   s.armature = 0;
+  s.servoLoop = ServoLoop::Explicit;  // the implicit loop keeps even these gains stable
   const auto r = robot("kusanagi-2.xml");
   Genotype g;
   g.modules = {{60, 0, 0}, {60, 0, 120}};
@@ -207,6 +211,45 @@ TEST(Runner, RejectsBadTimes) {
   const auto r = robot("kusanagi-2.xml");
   EXPECT_CONTAINS(errorOf([&] { runOpenLoop(r, still(2), 0.0); }), "the run time must be positive, got 0 s");
   EXPECT_CONTAINS(errorOf([&] { runOpenLoop(r, still(2), -1.0); }), "the run time must be positive, got -1 s");
+}
+
+}  // namespace
+}  // namespace hormodular
+
+namespace hormodular {
+namespace {
+
+TEST(Settings, PresetsKeepRoundOneSelectable) {
+  const SimulationSettings round1 = *physicsPreset("round1");
+  EXPECT_EQ(round1.timestep, 0.002);
+  EXPECT_EQ(round1.servoLoop, ServoLoop::Explicit);
+  EXPECT_EQ(round1.contactPairs, ContactPairs::Broadphase);
+  EXPECT_EQ(*physicsPreset("default"), SimulationSettings{});
+  EXPECT_FALSE(physicsPreset("round2").has_value());
+}
+
+TEST(Settings, FilesCarryTheNewKeysBothWays) {
+  const auto file = std::filesystem::temp_directory_path() / ("hormodular-settings-" + std::to_string(::getpid()) + ".json");
+  SimulationSettings s = *physicsPreset("round1");
+  s.friction = 0.7;
+  {
+    std::ofstream out(file);
+    out << settingsToJson(s);
+  }
+  EXPECT_EQ(readSettingsFile(file), s);
+  {
+    std::ofstream out(file);
+    out << "{\"contact_pairs\": \"everything\"}";
+  }
+  EXPECT_THROW(readSettingsFile(file), Error);
+  std::filesystem::remove(file);
+}
+
+TEST(Simulation, AdvancingByLessThanAStepIsAnError) {
+  MujocoSimulation sim(MujocoModel::build(loadRobotFile(std::filesystem::path(HORMODULAR_SOURCE_DIR) / "robots/kusanagi-2.xml").robot, {}));
+  EXPECT_THROW(sim.advance(0.002), Error);  // 5 ms steps
+  sim.advance(0.01);
+  EXPECT_EQ(sim.stepCount(), 2);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // The pagmo problem: "simulate this gait open-loop, return minus its speed" (SPEC §7).
 #pragma once
 
+#include <boost/serialization/version.hpp>
 #include <pagmo/problem.hpp>
 #include <pagmo/s11n.hpp>
 #include <pagmo/types.hpp>
@@ -70,6 +71,7 @@ class GaitProblem {
   void save(Archive& ar, unsigned) const {
     ar << robotXml_ << robotFile_ << evaluationTime_ << bounds_;
     saveSettings(ar);
+    ar << static_cast<int>(settings_.contactPairs) << static_cast<int>(settings_.servoLoop);
     ar << static_cast<int>(protocol_);
   }
   // Version 0 (round 1 checkpoints) had no protocol: one set per module, the thesis protocol.
@@ -77,8 +79,14 @@ class GaitProblem {
   void load(Archive& ar, unsigned version) {
     ar >> robotXml_ >> robotFile_ >> evaluationTime_ >> bounds_;
     loadSettings(ar);
+    // Checkpoints of version 0 predate these settings: round 1 had the broad phase and the explicit loop.
+    int pairs = static_cast<int>(ContactPairs::Broadphase), loop = static_cast<int>(ServoLoop::Explicit);
+    if (version >= 1) ar >> pairs >> loop;
+    settings_.contactPairs = pairs == static_cast<int>(ContactPairs::Auto) ? ContactPairs::Auto : ContactPairs::Broadphase;
+    settings_.servoLoop = loop == static_cast<int>(ServoLoop::Implicit) ? ServoLoop::Implicit : ServoLoop::Explicit;
+    // Before version 2 there was one parameter set per module and the thesis protocol.
     int protocol = static_cast<int>(Protocol::Thesis);
-    if (version >= 1) ar >> protocol;
+    if (version >= 2) ar >> protocol;
     protocol_ = static_cast<Protocol>(protocol);
     build();
   }
@@ -113,5 +121,6 @@ class GaitProblem {
 
 }  // namespace hormodular
 
+BOOST_CLASS_VERSION(hormodular::GaitProblem, 2)
+
 PAGMO_S11N_PROBLEM_EXPORT_KEY(hormodular::GaitProblem)
-BOOST_CLASS_VERSION(hormodular::GaitProblem, 1)
