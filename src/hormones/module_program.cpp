@@ -17,6 +17,25 @@ std::string roleName(ModuleRole role) {
   return "unknown";
 }
 
+std::array<std::optional<PingLink>, kConnectorCount> readPingLinks(const ModulePorts& ports, const Orientation& own) {
+  std::array<std::optional<PingLink>, kConnectorCount> links;
+  for (Connector c : kAllConnectors)
+    for (const Hormone& h : ports[code(c)].input) {
+      const auto* ping = std::get_if<PingHormone>(&h.payload);
+      if (!ping) continue;
+      if (const auto rotation = relativeRotation(c, own, ping->senderOrientation))
+        links[code(c)] = PingLink{h.source, *rotation, ping->senderOrientation};
+    }
+  return links;
+}
+
+LocalId localIdOf(const std::array<std::optional<PingLink>, kConnectorCount>& links) {
+  ConnectorLinks ids;
+  for (size_t i = 0; i < links.size(); ++i)
+    if (links[i]) ids[i] = ConnectorLink{links[i]->remote, links[i]->rotation};
+  return LocalId::fromLinks(ids);
+}
+
 bool ModuleGait::set(const GaitModel& model, const OscillatorParams& params, double frequencyHz) {
   if (oscillator_ && params_ == params && frequency_ == frequencyHz) return false;
   oscillator_ = model.make(params, frequencyHz);

@@ -44,21 +44,13 @@ void ThesisProgram::communicate(ModulePorts& ports, const ModuleClock& clock, co
 // orientation: the connector is used, and the mating rotation follows (SPEC §3.3).
 void ThesisProgram::readPings(const ModulePorts& ports, long step) {
   if (step < 1) return;  // the first pings are sent in step 0 and arrive for step 1
-  ConnectorLinks links;
+  const auto links = readPingLinks(ports, imu_);
   usedCount_ = 0;
   for (Connector c : kAllConnectors) {
-    used_[code(c)] = false;
-    for (const Hormone& h : ports[code(c)].input) {
-      const auto* ping = std::get_if<PingHormone>(&h.payload);
-      if (!ping) continue;
-      const auto rotation = relativeRotation(c, imu_, ping->senderOrientation);
-      if (!rotation) continue;  // no bolted module can send this: not trusted
-      links[code(c)] = ConnectorLink{h.source, *rotation};
-      used_[code(c)] = true;
-    }
+    used_[code(c)] = links[code(c)].has_value();
     usedCount_ += used_[code(c)];
   }
-  localId_ = LocalId::fromLinks(links);
+  localId_ = localIdOf(links);
 }
 
 // Legs emit every step; others relay out of the connectors that heard none; the module that hears

@@ -102,21 +102,9 @@ void TreeProgram::communicate(ModulePorts& ports, const ModuleClock& clock, cons
 
 void TreeProgram::readPings(const ModulePorts& ports, long step) {
   if (step < 1) return;  // the first pings are sent in step 0 and arrive for step 1
-  ConnectorLinks ids;
-  usedCount_ = 0;
-  for (Connector c : kAllConnectors) {
-    links_[code(c)].reset();
-    for (const Hormone& h : ports[code(c)].input) {
-      const auto* ping = std::get_if<PingHormone>(&h.payload);
-      if (!ping) continue;
-      const auto rotation = relativeRotation(c, imu_, ping->senderOrientation);
-      if (!rotation) continue;  // no bolted module can send this: not trusted
-      links_[code(c)] = Link{h.source, *rotation, ping->senderOrientation};
-      ids[code(c)] = ConnectorLink{h.source, *rotation};
-    }
-    usedCount_ += links_[code(c)].has_value();
-  }
-  localId_ = LocalId::fromLinks(ids);
+  links_ = readPingLinks(ports, imu_);
+  usedCount_ = static_cast<int>(std::count_if(links_.begin(), links_.end(), [](const auto& l) { return l.has_value(); }));
+  localId_ = localIdOf(links_);
 }
 
 // The canonical hash of this module's side of the tree as seen through `excluded` (the whole

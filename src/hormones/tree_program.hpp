@@ -36,11 +36,7 @@ class TreeProgram final : public ModuleProgram {
   ModuleStatus status() const override;
 
  private:
-  struct Link {
-    Connector remote;
-    int rotation;  // seen from this module
-    Orientation remoteOrientation;
-  };
+  using Link = PingLink;
   struct Branch {
     std::uint64_t hash;
     int height;

@@ -3,9 +3,11 @@
 #pragma once
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 namespace hormodular::testing {
@@ -31,5 +33,24 @@ inline CliResult runShell(const std::string& shellCommand) {
 inline std::string quoted(const std::string& path) { return "'" + path + "'"; }
 
 inline CliResult runCli(const std::string& args) { return runShell(quoted(HORMODULAR_BINARY) + " " + args); }
+
+// A fresh folder of the test's own under the system's temporary folder, removed at the end.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& prefix = "hormodular-test")
+      : path_(std::filesystem::temp_directory_path() /
+              (prefix + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter_++))) {
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() { std::filesystem::remove_all(path_); }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  static inline int counter_ = 0;
+  std::filesystem::path path_;
+};
 
 }  // namespace hormodular::testing

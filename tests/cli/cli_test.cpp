@@ -2,6 +2,8 @@
 // Runs the real binary, as a user would.
 #include <cmath>
 #include <gtest/gtest.h>
+
+#include "cli/cli_runner.hpp"
 #include <mujoco/mujoco.h>
 #include <sys/wait.h>
 
@@ -19,23 +21,8 @@
 
 namespace {
 
-struct Result {
-  int exitCode = -1;
-  std::string out;  // stdout and stderr
-};
-
-Result runShell(const std::string& shellCommand) {
-  const std::string command = shellCommand + " 2>&1";
-  Result r;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer{};
-  size_t n;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using Result = hormodular::testing::CliResult;
+using hormodular::testing::runShell;
 
 Result run(const std::string& args) { return runShell(std::string(HORMODULAR_BINARY) + " " + args); }
 

@@ -17,21 +17,6 @@ namespace fs = std::filesystem;
 
 const fs::path kSource = HORMODULAR_SOURCE_DIR;
 
-class TempDir {
- public:
-  TempDir()
-      : path_(fs::temp_directory_path() / ("hormodular-robot-files-" + std::to_string(::getpid()) +
-                                           "-" + std::to_string(counter_++))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  static inline int counter_ = 0;
-  fs::path path_;
-};
 
 std::string read(const fs::path& file) {
   std::ifstream in(file);
@@ -79,7 +64,7 @@ std::string stripped(const std::string& xml) {
 class CompleteShippedRobot : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(CompleteShippedRobot, GivesBackTheShippedOrientationsAndLocalIds) {
-  TempDir dir;
+  TempDir dir("hormodular-robot-files");
   const fs::path shippedFile = kSource / "robots" / GetParam();
   const std::string userFile = stripped(read(shippedFile));
   ASSERT_EQ(count(userFile, "<Orientation>"), 1) << userFile;
@@ -137,7 +122,7 @@ TEST(CliInspectComplete, PrintsToStdoutWithoutMinusO) {
 }
 
 TEST(CliInspectComplete, RefusesToOverwriteItsInput) {
-  TempDir dir;
+  TempDir dir("hormodular-robot-files");
   const fs::path input = dir.path() / "robot.xml";
   const std::string original = stripped(read(kSource / "robots/multidof-7-tripod.xml"));
   write(input, original);
@@ -156,7 +141,7 @@ TEST(CliInspectComplete, RefusesToOverwriteItsInput) {
 }
 
 TEST(CliInspectComplete, ABadFileWritesNothing) {
-  TempDir dir;
+  TempDir dir("hormodular-robot-files");
   const fs::path bad = kSource / "tests/data/bad-orientation-undetermined.xml";
   const fs::path output = dir.path() / "out.xml";
   const auto r =
@@ -171,7 +156,7 @@ TEST(CliInspectComplete, ABadFileWritesNothing) {
 }
 
 TEST(CliGenerateRobot, RandomTreesAreTheSameForASeedAndLoad) {
-  TempDir dir;
+  TempDir dir("hormodular-robot-files");
   const fs::path a = dir.path() / "a.xml", b = dir.path() / "b.xml";
   ASSERT_EQ(runCli("generate-robot --tree 30 --seed 4 -o " + quoted(a.string())).exitCode, 0);
   ASSERT_EQ(runCli("generate-robot --tree 30 --seed 4 -o " + quoted(b.string())).exitCode, 0);

@@ -26,20 +26,6 @@ nlohmann::json jsonOf(const CliResult& r) {
   return nlohmann::json::parse(r.out.substr(start));
 }
 
-class TempDir {
- public:
-  TempDir() : path_(fs::temp_directory_path() / ("hormodular-seed-" + std::to_string(::getpid()) + "-" +
-                                                  std::to_string(counter_++))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  static inline int counter_ = 0;
-  fs::path path_;
-};
 
 void copyInto(const fs::path& from, const fs::path& to) {
   fs::create_directories(to.parent_path());
@@ -95,7 +81,7 @@ TEST(SeedFiles, MultiDof11LegsTakeTheSeedsRows) {
 }
 
 TEST(SeedFiles, RobotFilePathsResolveFromTheWorkingDirectoryWhenNothingIsBesideTheFile) {
-  TempDir dir;
+  TempDir dir("hormodular-seed");
   copyInto(kSeedGaits, dir.path() / "data/gait tables");
   write(dir.path() / "robots/tripod.xml",
         robotWithPaths("multidof-7-tripod.xml", "data/gait tables/", "data/gait tables/frequencies.txt"));
@@ -115,7 +101,7 @@ TEST(SeedFiles, RobotFilePathsResolveFromTheWorkingDirectoryWhenNothingIsBesideT
 }
 
 TEST(SeedFiles, GaitsDirWithoutFrequenciesUsesTheRobotFilesFrequencyTable) {
-  TempDir dir;
+  TempDir dir("hormodular-seed");
   copyInto(kSeedGaits / "multidof-7-tripod-gaittable.txt", dir.path() / "tables/multidof-7-tripod-gaittable.txt");
   copyInto(kSeedGaits / "frequencies.txt", dir.path() / "elsewhere/seed frequencies.txt");
   write(dir.path() / "tripod.xml", robotWithPaths("multidof-7-tripod.xml", "tables", "elsewhere/seed frequencies.txt"));
@@ -133,7 +119,7 @@ TEST(SeedFiles, GaitsDirWithoutFrequenciesUsesTheRobotFilesFrequencyTable) {
 }
 
 TEST(SeedFiles, TwoTablesForOneConfigurationAreAnError) {
-  TempDir dir;
+  TempDir dir("hormodular-seed");
   fs::copy(kSeedGaits, dir.path(), fs::copy_options::recursive);
   fs::copy(kSeedGaits / "multidof-7-tripod-gaittable.txt", dir.path() / "T1.txt");
   const auto r = runCli("simulate " + quoted((kRobots / "multidof-7-tripod.xml").string()) + " --gaits " +
@@ -144,7 +130,7 @@ TEST(SeedFiles, TwoTablesForOneConfigurationAreAnError) {
 
 // The seed's open-loop files: one "A O Phi" row per module, the frequency on the command line.
 TEST(SeedFiles, OpenLoopFileWithoutAFrequencyRowTakesFrequency) {
-  TempDir dir;
+  TempDir dir("hormodular-seed");
   write(dir.path() / "gait_table_straight_2_modules_pp.txt", "60 0 0\n60 0 120\n");
   write(dir.path() / "with-row.genotype", "60 0 0\n60 0 120\n0.5\n");
   const std::string robot = quoted((kRobots / "kusanagi-2.xml").string());
@@ -197,7 +183,7 @@ constexpr const char* kThesisTripodVector =
     "-0.348137, 0.579257, 0.0460117];\n";
 
 TEST(SeedFiles, NormalisedVectorsAsTheThesisPrintedThem) {
-  TempDir dir;
+  TempDir dir("hormodular-seed");
   write(dir.path() / "v.txt", kThesisTripodVector);
   write(dir.path() / "short.txt", "0.1, 0.2, 0.3\n");
   const std::string robot = quoted((kRobots / "multidof-7-tripod.xml").string());

@@ -72,6 +72,17 @@ struct ModuleProgramSetup {
 };
 std::unique_ptr<ModuleProgram> makeModuleProgram(const ModuleProgramSetup& setup);
 
+// What a module's pings tell it about one connector: the connector it is bolted to, the mating
+// rotation seen from here, and the neighbour's orientation (SPEC §3.3).
+struct PingLink {
+  Connector remote = Connector::Front;
+  int rotation = 0;
+  Orientation remoteOrientation;
+};
+// Per connector, from the pings received: a ping no bolted module could send is not trusted.
+std::array<std::optional<PingLink>, kConnectorCount> readPingLinks(const ModulePorts& ports, const Orientation& own);
+LocalId localIdOf(const std::array<std::optional<PingLink>, kConnectorCount>& links);
+
 // The oscillator a module runs, rebuilt only when its parameters change.
 class ModuleGait {
  public:
