@@ -35,7 +35,20 @@ if(HORMODULAR_SANITIZE)
   list(APPEND HORMODULAR_WARNINGS -Wno-maybe-uninitialized)
 endif()
 
+# Servos and boards are data; the ones in hardware/ are compiled in as defaults.
+file(READ ${PROJECT_SOURCE_DIR}/hardware/servos/futaba-s3003.json SERVO_FUTABA_S3003)
+file(READ ${PROJECT_SOURCE_DIR}/hardware/servos/towerpro-sg90.json SERVO_TOWERPRO_SG90)
+file(READ ${PROJECT_SOURCE_DIR}/hardware/boards/skymega.json BOARD_SKYMEGA)
+file(READ ${PROJECT_SOURCE_DIR}/hardware/boards/small.json BOARD_SMALL)
+configure_file(src/cad/builtin_hardware.cpp.in ${PROJECT_BINARY_DIR}/generated/builtin_hardware.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  hardware/servos/futaba-s3003.json hardware/servos/towerpro-sg90.json hardware/boards/skymega.json hardware/boards/small.json)
+
 add_library(hormodular_core STATIC
+  src/cad/hardware.cpp
+  src/cad/mesh.cpp
+  src/cad/module_cad.cpp
+  ${PROJECT_BINARY_DIR}/generated/builtin_hardware.cpp
   src/error.cpp
   src/topology/connector.cpp
   src/topology/orientation.cpp
@@ -96,6 +109,7 @@ add_executable(hormodular
   src/cli/cmd_drive.cpp
   src/cli/cmd_board.cpp
   src/cli/cmd_generate_robot.cpp
+  src/cli/cmd_module_cad.cpp
   src/cli/sim_options.cpp
   src/cli/run_setup.cpp
 )

@@ -47,3 +47,7 @@ if(TARGET hormodular_board AND HORMODULAR_FIRMWARE_DIR)
     HORMODULAR_SLAVE_ELF="${HORMODULAR_FIRMWARE_DIR}/hormodular-slave.elf")
   add_dependencies(drive_tests firmware-master firmware-slave)
 endif()
+
+# The printable module (mesh tests skip themselves when openscad is missing).
+hormodular_test(cad_tests cad/module_cad_test.cpp)
+add_dependencies(cad_tests hormodular)

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   hormodular::cli::registerDriveCommand(app);
   hormodular::cli::registerBoardCommand(app);
   hormodular::cli::registerGenerateRobotCommand(app);
+  hormodular::cli::registerModuleCadCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,173 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+#include "cli/commands.hpp"
+#include "hormodular/cad/mesh.hpp"
+#include "hormodular/cad/module_cad.hpp"
+#include "hormodular/files.hpp"
+
+namespace hormodular::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr double kPlaDensity = 1.24;  // g/cm³
+
+struct ModuleCadArgs {
+  std::string servo = "futaba-s3003";
+  std::string board = "skymega";
+  std::string horn = "rounded";
+  std::string part = "both";
+  bool withServo = false;
+  bool json = false;
+  double infill = 1.0;
+  std::string output;
+};
+
+std::optional<fs::path> findOnPath(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  if (!path) return std::nullopt;
+  std::stringstream dirs(path);
+  std::string dir;
+  while (std::getline(dirs, dir, ':')) {
+    if (dir.empty()) continue;
+    const fs::path candidate = fs::path(dir) / program;
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
+  }
+  return std::nullopt;
+}
+
+std::string shellQuote(const std::string& text) {
+  std::string quoted = "'";
+  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+// OpenSCAD writes a temporary STL beside the target, renamed over it once complete.
+void renderStl(const fs::path& openscad, const fs::path& scad, const fs::path& stl) {
+  const fs::path temporary = stl.parent_path() / (stl.stem().string() + ".tmp-" + std::to_string(::getpid()) + ".stl");
+  const std::string command =
+      shellQuote(openscad.string()) + " -o " + shellQuote(temporary.string()) + " " + shellQuote(scad.string()) + " 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) throw Error({scad.string(), 0}, "cannot run openscad");
+  std::string log;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe)) log += buffer;
+  const int status = ::pclose(pipe);
+  std::error_code ignored;
+  if (status != 0 || !fs::exists(temporary)) {
+    fs::remove(temporary, ignored);
+    throw Error({scad.string(), 0}, "openscad failed:\n" + log);
+  }
+  fs::rename(temporary, stl);
+}
+
+json box(const cad::BoundingBox& b) {
+  const auto size = b.size();
+  return {{"min_mm", b.min}, {"max_mm", b.max}, {"size_mm", size}};
+}
+
+void run(const ModuleCadArgs& args) {
+  if (!(args.infill > 0 && args.infill <= 1)) throw Error("--infill: a fraction in (0, 1], e.g. 0.3");
+  std::vector<cad::Part> parts;
+  if (args.part == "lower") parts = {cad::Part::Lower};
+  else if (args.part == "upper") parts = {cad::Part::Upper};
+  else if (args.part == "both") parts = {cad::Part::Lower, cad::Part::Upper};
+  else if (args.part == "assembly") parts = {cad::Part::Assembly};
+  else throw Error("--part: lower, upper, both or assembly, not \"" + args.part + "\"");
+  if (args.withServo && args.part != "assembly")
+    throw Error("--with-servo shows the servo in the assembly: use it with --part assembly");
+
+  const cad::ModuleGeometry module =
+      cad::deriveModule(cad::loadServo(args.servo), cad::loadBoard(args.board), args.horn);
+
+  const fs::path folder = args.output;
+  if (fs::exists(folder) && !fs::is_directory(folder))
+    throw Error({folder.string(), 0}, "exists and is not a folder");
+  fs::create_directories(folder);
+  const auto openscad = findOnPath("openscad");
+  if (!openscad)
+    std::cerr << "note: openscad is not installed: writing the .scad sources only (apt-get install openscad)\n";
+
+  json report{{"servo", module.servo.name},
+              {"board", module.board.name},
+              {"horn", module.hornName},
+              {"side_mm", module.side},
+              {"assembled_height_mm", module.assembledHeight},
+              {"hinge_height_mm", module.hingeHeight},
+              {"side_connectors", module.sideConnectors},
+              {"pla_density_g_cm3", kPlaDensity},
+              {"infill", args.infill},
+              {"servo_mass_g", module.servo.massGrams},
+              {"board_mass_g", module.board.massGrams},
+              {"parts", json::object()}};
+  double printedVolume = 0;
+  bool allMeasured = true;
+  for (const cad::Part part : parts) {
+    const std::string name = cad::partName(part) + (args.withServo ? "-with-servo" : "");
+    const fs::path scad = folder / (name + ".scad");
+    writeFileAtomically(scad, cad::moduleScad(module, part, args.withServo));
+    json entry{{"scad", scad.string()}};
+    if (!args.json) std::cout << scad.string() << "\n";
+    if (openscad) {
+      const fs::path stl = folder / (name + ".stl");
+      renderStl(*openscad, scad, stl);
+      const cad::Mesh mesh = cad::readStl(stl);
+      const double volumeCm3 = mesh.volume() / 1000;
+      entry["stl"] = stl.string();
+      entry["triangles"] = mesh.triangles.size();
+      entry["volume_cm3"] = volumeCm3;
+      entry["bounding_box"] = box(mesh.bounds());
+      if (!args.withServo) {
+        entry["printed_mass_g"] = volumeCm3 * kPlaDensity * args.infill;
+        printedVolume += volumeCm3;
+      }
+      if (!args.json) std::cout << stl.string() << "\n";
+    } else {
+      allMeasured = false;
+    }
+    report["parts"][name] = entry;
+  }
+  const bool wholeModule = args.part == "both" || (args.part == "assembly" && !args.withServo);
+  if (wholeModule && allMeasured) {
+    const double printed = printedVolume * kPlaDensity * args.infill;
+    report["printed_mass_g"] = printed;
+    report["module_mass_g"] = printed + module.servo.massGrams + module.board.massGrams;
+  }
+  if (args.json) std::cout << report.dump(2) << "\n";
+}
+
+}  // namespace
+
+void registerModuleCadCommand(CLI::App& app) {
+  auto* sub = app.add_subcommand("module-cad", "Write the printable REPY-2.1 module (OpenSCAD sources and STL files)");
+  auto args = std::make_shared<ModuleCadArgs>();
+  sub->add_option("--servo", args->servo, "futaba-s3003, towerpro-sg90, or a servo .json file")->capture_default_str();
+  sub->add_option("--board", args->board, "skymega, small, or a board .json file")->capture_default_str();
+  sub->add_option("--horn", args->horn, "Servo horn the upper part is seated for: rounded, 2, 4 or 6 (arms)")
+      ->capture_default_str();
+  sub->add_option("--part", args->part, "lower, upper, both (laid flat for printing) or assembly")
+      ->capture_default_str();
+  sub->add_flag("--with-servo", args->withServo, "Show the servo and horn in the assembly");
+  sub->add_flag("--json", args->json, "Print volumes, masses and bounding boxes per part as JSON");
+  sub->add_option("--infill", args->infill, "Printed fraction of each part's volume, for the masses")
+      ->capture_default_str();
+  sub->add_option("-o,--output", args->output, "Folder for the .scad and .stl files (created if missing)")->required();
+  sub->footer(
+      "Without openscad on PATH only the .scad sources are written. Files are replaced atomically;\n"
+      "nothing else in the folder is touched. Standard module: --servo futaba-s3003 --board skymega;\n"
+      "small module: --servo towerpro-sg90 --board small.");
+  sub->callback([args] { run(*args); });
+}
+
+}  // namespace hormodular::cli
