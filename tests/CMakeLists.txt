@@ -48,6 +48,15 @@ if(TARGET hormodular_board AND HORMODULAR_FIRMWARE_DIR)
   add_dependencies(drive_tests firmware-master firmware-slave)
 endif()
 
-# The printable module (mesh tests skip themselves when openscad is missing).
-hormodular_test(cad_tests cad/module_cad_test.cpp)
+# The printable module. One ctest entry for the whole binary, so that the modules are generated
+# once (gtest_discover_tests would run it once per test); the mesh tests skip themselves, with a
+# message, when openscad is missing.
+add_executable(cad_tests cad/module_cad_test.cpp)
+target_compile_options(cad_tests PRIVATE ${HORMODULAR_WARNINGS})
+target_include_directories(cad_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(cad_tests PRIVATE
+  HORMODULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HORMODULAR_BINARY="$<TARGET_FILE:hormodular>")
+target_link_libraries(cad_tests PRIVATE hormodular_core GTest::gtest_main)
 add_dependencies(cad_tests hormodular)
+add_test(NAME cad_tests COMMAND cad_tests)
+set_tests_properties(cad_tests PROPERTIES TIMEOUT 300)

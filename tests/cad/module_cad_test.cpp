@@ -184,9 +184,12 @@ TEST_F(GeneratedModules, EveryPartIsAClosedManifoldWithPositiveVolume) {
       ASSERT_EQ(admesh.status, 0) << admesh.output;
       for (const char* clean :
            {"Facets with 1 disconnected edge  :     0                   0", "Backwards edges       :     0",
-            "Number of parts       :     1", "Normals fixed         :     0", "Degenerate facets     :     0"})
+            "Normals fixed         :     0", "Degenerate facets     :     0"})
         EXPECT_NE(admesh.output.find(clean), std::string::npos) << "admesh: expected \"" << clean << "\" in\n"
                                                                  << admesh.output;
+      // One solid per printed part; the assembly is the two parts, apart.
+      const std::string parts = std::string("Number of parts       :     ") + (part == std::string("assembly") ? "2" : "1");
+      EXPECT_NE(admesh.output.find(parts), std::string::npos) << admesh.output;
     }
 }
 
