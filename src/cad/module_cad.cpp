@@ -22,16 +22,20 @@ std::string num(double value) {
 
 void require(bool condition, const ModuleGeometry& m, const std::string& problem) {
   if (!condition)
-    throw Error("servo " + m.servo.name + " does not fit a module for board " + m.board.name + ": " + problem);
+    throw Error("servo " + m.servo.name + " does not fit a module for board " + m.board.name +
+                ": " + problem);
 }
 
 }  // namespace
 
 std::string partName(Part part) {
   switch (part) {
-    case Part::Lower: return "lower";
-    case Part::Upper: return "upper";
-    case Part::Assembly: return "assembly";
+    case Part::Lower:
+      return "lower";
+    case Part::Upper:
+      return "upper";
+    case Part::Assembly:
+      return "assembly";
   }
   return "?";
 }
@@ -44,7 +48,8 @@ ModuleGeometry deriveModule(const Servo& servo, const Board& board, const std::s
   if (horn == servo.horns.end()) {
     std::string known;
     for (const auto& [name, unused] : servo.horns) known += (known.empty() ? "" : ", ") + name;
-    throw Error("servo " + servo.name + " has no horn \"" + hornName + "\" (it has: " + known + ")");
+    throw Error("servo " + servo.name + " has no horn \"" + hornName + "\" (it has: " + known +
+                ")");
   }
   m.hornName = hornName;
   m.horn = horn->second;
@@ -66,16 +71,20 @@ ModuleGeometry deriveModule(const Servo& servo, const Board& board, const std::s
   m.servoBottomX = servoTopX - servo.height;
   const double legTopX = m.servoBottomX + servo.legHeightFromBottom + servo.legZ;
   m.lowerFrontEar = {legTopX, legTopX + 4 * m.scaleY};
-  m.lowerBackEar = {m.servoBottomX - m.earClearance - 4 * m.scaleY, m.servoBottomX - m.earClearance};
+  m.lowerBackEar = {m.servoBottomX - m.earClearance - 4 * m.scaleY,
+                    m.servoBottomX - m.earClearance};
   m.servoBodyZ = {m.plateThickness + servo.legY, m.plateThickness + servo.legY + servo.length};
 
-  require(m.lowerFrontEar.to <= servoTopX, m, "the ear holding the legs would reach past the servo's top");
+  require(m.lowerFrontEar.to <= servoTopX, m,
+          "the ear holding the legs would reach past the servo's top");
   require(m.lowerBackEar.from >= m.upperBackEar.to + m.earClearance, m,
           "the servo is too tall for the cross-section (lower and upper back ears collide)");
-  require(servo.width + m.bodyToleranceX < m.side - 2, m, "the servo is wider than the cross-section");
+  require(servo.width + m.bodyToleranceX < m.side - 2, m,
+          "the servo is wider than the cross-section");
   require(servo.legY + servo.length - servo.axisPositionAlongLength <= m.earRadius, m,
           "the servo's far leg reaches beyond the rounded end of the ears");
-  require(m.hingeHeight - m.earRadius > m.plateThickness, m, "the upper ears would reach the lower plate");
+  require(m.hingeHeight - m.earRadius > m.plateThickness, m,
+          "the upper ears would reach the lower plate");
 
   m.drillDiameter = board.drillDiameter;
   m.drillSpacingX = board.drillSpacingX;
@@ -87,14 +96,15 @@ ModuleGeometry deriveModule(const Servo& servo, const Board& board, const std::s
   // only where the whole pattern lies in the straight part of the ears.
   const double hingeToPlate = servo.legY + servo.axisPositionAlongLength;
   m.sideConnectorCentreZ = m.hingeHeight + hingeToPlate / 2;
-  m.sideConnectors = m.earRadius >= m.drillSpacingY / 2 + m.drillDiameter / 2 + 1 &&
-                     m.sideConnectorCentreZ - m.drillSpacingX / 2 - m.drillDiameter / 2 >= m.hingeHeight &&
-                     m.sideConnectorCentreZ + m.drillSpacingX / 2 + m.drillDiameter / 2 + 0.5 <=
-                         m.assembledHeight - m.plateThickness;
+  m.sideConnectors =
+      m.earRadius >= m.drillSpacingY / 2 + m.drillDiameter / 2 + 1 &&
+      m.sideConnectorCentreZ - m.drillSpacingX / 2 - m.drillDiameter / 2 >= m.hingeHeight &&
+      m.sideConnectorCentreZ + m.drillSpacingX / 2 + m.drillDiameter / 2 + 0.5 <=
+          m.assembledHeight - m.plateThickness;
 
   m.hornSeatDepth = servo.hornSeatDistance - m.earClearance;
-  require(m.hornSeatDepth > 0 && m.hornSeatDepth < m.upperFrontEar.to - m.upperFrontEar.from - 0.4, m,
-          "the horn seat (horn_seat_distance - ear clearance) does not fit in the front ear");
+  require(m.hornSeatDepth > 0 && m.hornSeatDepth < m.upperFrontEar.to - m.upperFrontEar.from - 0.4,
+          m, "the horn seat (horn_seat_distance - ear clearance) does not fit in the front ear");
   m.fakeAxisRadius = servo.axisRadius;
   return m;
 }
@@ -104,8 +114,8 @@ namespace {
 std::string header(const ModuleGeometry& m, Part part, bool withServo) {
   const Servo& s = m.servo;
   std::ostringstream o;
-  o << "// REPY-2.1 module, " << partName(part) << (withServo ? " with servo" : "") << ": servo " << s.name
-    << ", board " << m.board.name << ", horn " << m.hornName << ".\n"
+  o << "// REPY-2.1 module, " << partName(part) << (withServo ? " with servo" : "") << ": servo "
+    << s.name << ", board " << m.board.name << ", horn " << m.hornName << ".\n"
     << "// Generated by `hormodular module-cad`; edit the servo/board data, not this file.\n"
     << "$fa = 6;\n$fs = 0.6;\n"
     << "side = " << num(m.side) << ";\n"
@@ -126,12 +136,13 @@ std::string header(const ModuleGeometry& m, Part part, bool withServo) {
     << "bz0 = " << num(m.servoBodyZ.from) << ";\n"
     << "sw = " << num(s.width) << "; sl = " << num(s.length) << "; sh = " << num(s.height) << ";\n"
     << "tolX = " << num(m.bodyToleranceX) << "; tolY = " << num(m.bodyToleranceY) << ";\n"
-    << "legH = " << num(s.legHeightFromBottom) << "; legX = " << num(s.legX) << "; legY = " << num(s.legY)
-    << "; legZ = " << num(s.legZ) << ";\n"
+    << "legH = " << num(s.legHeightFromBottom) << "; legX = " << num(s.legX)
+    << "; legY = " << num(s.legY) << "; legZ = " << num(s.legZ) << ";\n"
     << "legR = " << num(s.legHoleRadius) << ";\n"
     << "axisR = " << num(s.axisRadius) << "; axisH = " << num(s.axisHeightAboveBody) << ";\n"
     << "fa = " << num(m.fakeAxisRadius) << "; faTol = " << num(m.fakeAxisTolerance) << ";\n"
-    << "seatDepth = " << num(m.hornSeatDepth) << "; seatDistance = " << num(s.hornSeatDistance) << ";\n"
+    << "seatDepth = " << num(m.hornSeatDepth) << "; seatDistance = " << num(s.hornSeatDistance)
+    << ";\n"
     << "hornTopH = " << num(m.horn.topHeight) << "; hornTopR = " << num(m.horn.topRadius) << ";\n"
     << "hornHubR = " << num(m.horn.hubRadius) << ";\n"
     << "wx = " << num(10 * m.scaleX) << "; wy = " << num(16 * m.scaleY) << ";\n"
@@ -144,7 +155,8 @@ std::string header(const ModuleGeometry& m, Part part, bool withServo) {
   const double farZ = m.servoBodyZ.to + s.legY - s.legHoleY;
   bool first = true;
   for (double z : {nearZ, farZ}) {
-    for (double y : s.legHoleCount == 4 ? std::vector<double>{-s.legHoleX, s.legHoleX} : std::vector<double>{0.0}) {
+    for (double y : s.legHoleCount == 4 ? std::vector<double>{-s.legHoleX, s.legHoleX}
+                                        : std::vector<double>{0.0}) {
       o << (first ? "" : ", ") << "[" << num(y) << ", " << num(z) << "]";
       first = false;
     }
@@ -158,10 +170,12 @@ std::string header(const ModuleGeometry& m, Part part, bool withServo) {
     o << "  union() {\n    circle(r = hornTopR);\n";
     for (int i = 0; i < m.horn.arms; ++i) {
       const double angle = 360.0 * i / m.horn.arms;
-      const double distance =
-          (m.horn.arms == 4 && i % 2 == 1) ? m.horn.armDistance - m.horn.armShift : m.horn.armDistance;
+      const double distance = (m.horn.arms == 4 && i % 2 == 1)
+                                  ? m.horn.armDistance - m.horn.armShift
+                                  : m.horn.armDistance;
       o << "    rotate(" << num(angle) << ") hull() { circle(r = " << num(m.horn.armRadius)
-        << "); translate([" << num(distance) << ", 0]) circle(r = " << num(m.horn.armRadius) << "); }\n";
+        << "); translate([" << num(distance) << ", 0]) circle(r = " << num(m.horn.armRadius)
+        << "); }\n";
     }
     o << "  }\n";
   }
@@ -248,8 +262,14 @@ std::string moduleScad(const ModuleGeometry& m, Part part, bool withServo) {
     throw Error("the servo is shown in the assembly only; printed parts never include it");
   std::string scad = header(m, part, withServo) + kBody;
   switch (part) {
-    case Part::Lower: scad += "\nlower_part();\n"; break;
-    case Part::Upper: scad += "\n// Laid flat: plate on the bed.\ntranslate([0, 0, 2 * H]) rotate([180, 0, 0]) upper_part();\n"; break;
+    case Part::Lower:
+      scad += "\nlower_part();\n";
+      break;
+    case Part::Upper:
+      scad +=
+          "\n// Laid flat: plate on the bed.\ntranslate([0, 0, 2 * H]) rotate([180, 0, 0]) "
+          "upper_part();\n";
+      break;
     case Part::Assembly:
       scad += "\nlower_part();\nupper_part();\n";
       if (withServo) scad += "color(\"DimGray\") servo();\n";
@@ -263,7 +283,8 @@ std::vector<ConnectorHole> connectorHoles(const ModuleGeometry& m, Part part) {
   const double top = m.assembledHeight;
   auto plate = [&](const std::string& face, double z) {
     for (int i : {-1, 1})
-      for (int j : {-1, 1}) holes.push_back({face, {i * m.drillSpacingX / 2, j * m.drillSpacingY / 2, z}, {0, 0, 1}});
+      for (int j : {-1, 1})
+        holes.push_back({face, {i * m.drillSpacingX / 2, j * m.drillSpacingY / 2, z}, {0, 0, 1}});
   };
   // Side holes in the module frame; flipped for the upper part's print layout.
   auto sides = [&](bool flipped) {
@@ -274,12 +295,15 @@ std::vector<ConnectorHole> connectorHoles(const ModuleGeometry& m, Part part) {
     for (const auto& [face, x] : walls)
       for (int j : {-1, 1})
         for (int k : {-1, 1}) {
-          const double y = j * m.drillSpacingY / 2, z = m.sideConnectorCentreZ + k * m.drillSpacingX / 2;
+          const double y = j * m.drillSpacingY / 2,
+                       z = m.sideConnectorCentreZ + k * m.drillSpacingX / 2;
           holes.push_back({face, {x, flipped ? -y : y, flipped ? top - z : z}, {1, 0, 0}});
         }
   };
   switch (part) {
-    case Part::Lower: plate("lower-plate", m.plateThickness / 2); break;
+    case Part::Lower:
+      plate("lower-plate", m.plateThickness / 2);
+      break;
     case Part::Upper:
       plate("upper-plate", m.plateThickness / 2);
       sides(true);

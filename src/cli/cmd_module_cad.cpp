@@ -55,9 +55,11 @@ std::string shellQuote(const std::string& text) {
 
 // OpenSCAD writes a temporary STL beside the target, renamed over it once complete.
 void renderStl(const fs::path& openscad, const fs::path& scad, const fs::path& stl) {
-  const fs::path temporary = stl.parent_path() / (stl.stem().string() + ".tmp-" + std::to_string(::getpid()) + ".stl");
-  const std::string command =
-      shellQuote(openscad.string()) + " -o " + shellQuote(temporary.string()) + " " + shellQuote(scad.string()) + " 2>&1";
+  const fs::path temporary =
+      stl.parent_path() / (stl.stem().string() + ".tmp-" + std::to_string(::getpid()) + ".stl");
+  const std::string command = shellQuote(openscad.string()) + " -o " +
+                              shellQuote(temporary.string()) + " " + shellQuote(scad.string()) +
+                              " 2>&1";
   FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) throw Error({scad.string(), 0}, "cannot run openscad");
   std::string log;
@@ -78,13 +80,19 @@ json box(const cad::BoundingBox& b) {
 }
 
 void run(const ModuleCadArgs& args) {
-  if (!(args.infill > 0 && args.infill <= 1)) throw Error("--infill: a fraction in (0, 1], e.g. 0.3");
+  if (!(args.infill > 0 && args.infill <= 1))
+    throw Error("--infill: a fraction in (0, 1], e.g. 0.3");
   std::vector<cad::Part> parts;
-  if (args.part == "lower") parts = {cad::Part::Lower};
-  else if (args.part == "upper") parts = {cad::Part::Upper};
-  else if (args.part == "both") parts = {cad::Part::Lower, cad::Part::Upper};
-  else if (args.part == "assembly") parts = {cad::Part::Assembly};
-  else throw Error("--part: lower, upper, both or assembly, not \"" + args.part + "\"");
+  if (args.part == "lower")
+    parts = {cad::Part::Lower};
+  else if (args.part == "upper")
+    parts = {cad::Part::Upper};
+  else if (args.part == "both")
+    parts = {cad::Part::Lower, cad::Part::Upper};
+  else if (args.part == "assembly")
+    parts = {cad::Part::Assembly};
+  else
+    throw Error("--part: lower, upper, both or assembly, not \"" + args.part + "\"");
   if (args.withServo && args.part != "assembly")
     throw Error("--with-servo shows the servo in the assembly: use it with --part assembly");
 
@@ -97,7 +105,8 @@ void run(const ModuleCadArgs& args) {
   fs::create_directories(folder);
   const auto openscad = findOnPath("openscad");
   if (!openscad)
-    std::cerr << "note: openscad is not installed: writing the .scad sources only (apt-get install openscad)\n";
+    std::cerr << "note: openscad is not installed: writing the .scad sources only (apt-get install "
+                 "openscad)\n";
 
   json report{{"servo", module.servo.name},
               {"board", module.board.name},
@@ -150,22 +159,31 @@ void run(const ModuleCadArgs& args) {
 }  // namespace
 
 void registerModuleCadCommand(CLI::App& app) {
-  auto* sub = app.add_subcommand("module-cad", "Write the printable REPY-2.1 module (OpenSCAD sources and STL files)");
+  auto* sub = app.add_subcommand(
+      "module-cad", "Write the printable REPY-2.1 module (OpenSCAD sources and STL files)");
   auto args = std::make_shared<ModuleCadArgs>();
-  sub->add_option("--servo", args->servo, "futaba-s3003, towerpro-sg90, or a servo .json file")->capture_default_str();
-  sub->add_option("--board", args->board, "skymega, small, or a board .json file")->capture_default_str();
-  sub->add_option("--horn", args->horn, "Servo horn the upper part is seated for: rounded, 2, 4 or 6 (arms)")
+  sub->add_option("--servo", args->servo, "futaba-s3003, towerpro-sg90, or a servo .json file")
+      ->capture_default_str();
+  sub->add_option("--board", args->board, "skymega, small, or a board .json file")
+      ->capture_default_str();
+  sub->add_option("--horn", args->horn,
+                  "Servo horn the upper part is seated for: rounded, 2, 4 or 6 (arms)")
       ->capture_default_str();
   sub->add_option("--part", args->part, "lower, upper, both (laid flat for printing) or assembly")
       ->capture_default_str();
   sub->add_flag("--with-servo", args->withServo, "Show the servo and horn in the assembly");
   sub->add_flag("--json", args->json, "Print volumes, masses and bounding boxes per part as JSON");
-  sub->add_option("--infill", args->infill, "Printed fraction of each part's volume, for the masses")
+  sub->add_option("--infill", args->infill,
+                  "Printed fraction of each part's volume, for the masses")
       ->capture_default_str();
-  sub->add_option("-o,--output", args->output, "Folder for the .scad and .stl files (created if missing)")->required();
+  sub->add_option("-o,--output", args->output,
+                  "Folder for the .scad and .stl files (created if missing)")
+      ->required();
   sub->footer(
-      "Without openscad on PATH only the .scad sources are written. Files are replaced atomically;\n"
-      "nothing else in the folder is touched. Standard module: --servo futaba-s3003 --board skymega;\n"
+      "Without openscad on PATH only the .scad sources are written. Files are replaced "
+      "atomically;\n"
+      "nothing else in the folder is touched. Standard module: --servo futaba-s3003 --board "
+      "skymega;\n"
       "small module: --servo towerpro-sg90 --board small.");
   sub->callback([args] { run(*args); });
 }

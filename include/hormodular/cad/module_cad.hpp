@@ -26,7 +26,7 @@ struct ModuleGeometry {
   Horn horn;
 
   double scaleX = 0, scaleY = 0, scaleZ = 0;  // servo relative to the S3003
-  double side = 0;                           // square cross-section
+  double side = 0;                            // square cross-section
   double plateThickness = 0, plateCornerRadius = 1.5;
   double hingeHeight = 0;  // from the lower plate's outer face
   double assembledHeight = 0;
@@ -41,7 +41,8 @@ struct ModuleGeometry {
   // Tolerances (mm).
   double bodyToleranceX = 0.5, bodyToleranceY = 1.0, earClearance = 0.5, fakeAxisTolerance = 0.5;
 
-  // Connector pattern: the board's 4 drills, on both base plates and (when they fit) both side faces.
+  // Connector pattern: the board's 4 drills, on both base plates and (when they fit) both side
+  // faces.
   double drillDiameter = 0, drillSpacingX = 0, drillSpacingY = 0;
   double nutPocketRadius = 3.3, nutPocketDepth = 8;
   bool sideConnectors = false;
