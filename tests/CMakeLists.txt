@@ -67,3 +67,16 @@ elseif(NOT TARGET hormodular_board)
 else()
   hormodular_skipped_test(drive_tests "avr-gcc (gcc-avr, avr-libc) is not installed: no firmware to drive")
 endif()
+
+# The printable module. One ctest entry for the whole binary, so that the modules are generated
+# once (gtest_discover_tests would run it once per test); the mesh tests skip themselves, with a
+# message, when openscad is missing.
+add_executable(cad_tests cad/module_cad_test.cpp)
+target_compile_options(cad_tests PRIVATE ${HORMODULAR_WARNINGS})
+target_include_directories(cad_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(cad_tests PRIVATE
+  HORMODULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HORMODULAR_BINARY="$<TARGET_FILE:hormodular>")
+target_link_libraries(cad_tests PRIVATE hormodular_core GTest::gtest_main)
+add_dependencies(cad_tests hormodular)
+add_test(NAME cad_tests COMMAND cad_tests)
+set_tests_properties(cad_tests PROPERTIES TIMEOUT 300)
