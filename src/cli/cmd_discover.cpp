@@ -19,8 +19,6 @@ struct DiscoverArgs {
   bool json = false;
 };
 
-std::string formatOptional(const std::optional<long>& v) { return v ? std::to_string(*v) : "-"; }
-
 void discover(const DiscoverArgs& args) {
   const LoadedRobot loaded = loadRobotFile(args.robot);
   printDiagnostics(loaded.notes);
@@ -29,10 +27,8 @@ void discover(const DiscoverArgs& args) {
       chooseProtocol(args.protocol, args.gaits.empty() ? std::nullopt : std::optional<std::filesystem::path>(args.gaits));
   std::shared_ptr<GaitLibrary> gaits;
   if (!args.gaits.empty()) {
-    std::vector<std::filesystem::path> frequencies{frequencyTablePath(args.gaits)};
-    if (robot.frequencyTable()) frequencies.push_back(*robot.frequencyTable());
     Diagnostics notes;
-    gaits = std::make_shared<GaitLibrary>(readGaitLibrary(args.gaits, frequencies, &notes));
+    gaits = std::make_shared<GaitLibrary>(readGaitLibrary(args.gaits, frequencyTablesFor(args.gaits, robot), &notes));
     printDiagnostics(notes);
     if (gaits->protocol != protocol)
       throw Error({args.gaits, 0}, "the gait folder is keyed for the " + protocolName(gaits->protocol) +

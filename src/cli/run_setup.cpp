@@ -49,11 +49,7 @@ struct GaitSource {
 // Where the gait tables come from: --gaits DIR, else the robot file's <gaitTableFolder>. The
 // frequencies: DIR/frequencies.txt, else the robot file's <frequencyTable> (which names it, any name).
 std::optional<GaitSource> gaitSource(const RunCli& args, const RobotDescription& robot) {
-  if (!args.gaits.empty()) {
-    GaitSource source{args.gaits, {frequencyTablePath(args.gaits)}};
-    if (robot.frequencyTable()) source.frequencyTables.push_back(*robot.frequencyTable());
-    return source;
-  }
+  if (!args.gaits.empty()) return GaitSource{args.gaits, frequencyTablesFor(args.gaits, robot)};
   if (robot.gaitTableFolder())
     return GaitSource{*robot.gaitTableFolder(),
                       {robot.frequencyTable().value_or(frequencyTablePath(*robot.gaitTableFolder()))}};
@@ -61,6 +57,12 @@ std::optional<GaitSource> gaitSource(const RunCli& args, const RobotDescription&
 }
 
 }  // namespace
+
+std::vector<std::filesystem::path> frequencyTablesFor(const std::filesystem::path& gaits, const RobotDescription& robot) {
+  std::vector<std::filesystem::path> tables{frequencyTablePath(gaits)};
+  if (robot.frequencyTable()) tables.push_back(*robot.frequencyTable());
+  return tables;
+}
 
 Protocol chooseProtocol(const std::string& option, const std::optional<std::filesystem::path>& gaitFolder) {
   if (!option.empty()) {
@@ -173,10 +175,7 @@ std::vector<std::array<float, 4>> PreparedRun::moduleColours() const {
   return hormones ? roleColours(*hormones) : std::vector<std::array<float, 4>>{};
 }
 
-namespace {
 std::string formatOptional(const std::optional<long>& v) { return v ? std::to_string(*v) : "-"; }
-
-}  // namespace
 
 void printModuleTable(const HormoneController& controller, std::ostream& out) {
   const bool tree = controller.protocol() == Protocol::Tree;

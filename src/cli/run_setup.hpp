@@ -64,6 +64,12 @@ struct PreparedRun {
 // Colours by discovered role (grey until a module has its parameters), by module index.
 std::vector<std::array<float, 4>> roleColours(const HormoneController& controller);
 
+// Where the frequencies of `--gaits DIR` come from: DIR/frequencies.txt, else the robot file's
+// <frequencyTable> (SPEC §4).
+std::vector<std::filesystem::path> frequencyTablesFor(const std::filesystem::path& gaits, const RobotDescription& robot);
+// A step number for tables, "-" when there is none.
+std::string formatOptional(const std::optional<long>& v);
+
 // What `--protocol` says, else the protocol `gaitFolder` was made for (the tree protocol without one).
 Protocol chooseProtocol(const std::string& option, const std::optional<std::filesystem::path>& gaitFolder);
 

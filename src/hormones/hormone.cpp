@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hormodular/hormones/hormone.hpp"
 
-#include <cstdio>
+#include "hormodular/hormones/gait_library.hpp"
 
 namespace hormodular {
 
@@ -12,11 +12,6 @@ struct Overloaded : Ts... {
 };
 template <class... Ts>
 Overloaded(Ts...) -> Overloaded<Ts...>;
-std::string hex(std::uint64_t v) {
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(v));
-  return text;
-}
 }  // namespace
 
 std::string typeName(const Hormone& hormone) {
@@ -36,10 +31,10 @@ std::string payloadText(const Hormone& hormone) {
                                         " discriminator=" + std::to_string(h.discriminator);
                                },
                                [](const SubtreeHormone& h) {
-                                 return "hash=" + hex(h.hash) + " height=" + std::to_string(h.height);
+                                 return "hash=" + signatureText(h.hash) + " height=" + std::to_string(h.height);
                                },
                                [](const TreeHeadHormone& h) {
-                                 return "signature=" + hex(h.signature) + " key=" + std::to_string(h.senderKey);
+                                 return "signature=" + signatureText(h.signature) + " key=" + std::to_string(h.senderKey);
                                }},
                     hormone.payload);
 }

@@ -35,12 +35,13 @@ void HormoneController::communicate(long step, const ControlTick& tick, const Ro
   if (!localIdsKnown_ && std::all_of(programs_.begin(), programs_.end(),
                                      [](const auto& p) { return p->status().localId.has_value(); }))
     localIdsKnown_ = step;
+  if (!allHaveParameters_) allHaveParameters_ = discoveryCompleteStep().has_value();
 }
 
 void HormoneController::jointTargets(const ControlTick& tick, const RobotSensors& sensors, std::span<double> degrees) {
   for (size_t i = 0; i < programs_.size(); ++i)
     degrees[i] = programs_[i]->jointTarget(ModuleClock{step_, tick.time, tick.dt}, sensorsOf(i, sensors));
-  if (!parametersComplete_ && discoveryCompleteStep()) parametersComplete_ = tick.time;
+  if (!parametersComplete_ && allHaveParameters_) parametersComplete_ = tick.time;
 }
 
 // Hormones leave through the output buffers and reach only the connector bolted to the sender's.

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hormodular/topology/random_robot.hpp"
 
+#include "hormodular/topology/placement.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -33,32 +35,12 @@ int PortableRandom::below(int bound) {
 namespace {
 
 namespace geo = module_geometry;
-using Vec3 = std::array<double, 3>;
-
 // Where a module sits at rest (joints at 0): its rotation in the world and its hinge position.
-struct RestPose {
-  Rotation world = Rotation::identity();
-  Vec3 position{};
-};
+using RestPose = Frame;
 
-Vec3 rotate(const Rotation& r, const Vec3& v) {
-  Vec3 out{};
-  for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k)
-      out[static_cast<size_t>(i)] += r.m[i][k] * v[static_cast<size_t>(k)];
-  return out;
-}
-
-// The same mating of faces as the simulation's placement: the child's connector face centre on the
-// parent's, turned by the mating rotation.
+// The same mating of faces as the simulation's placement (topology/placement.hpp).
 RestPose childPose(const RestPose& parent, Connector local, Connector remote, int rotation) {
-  const Rotation relative = matingRotation(local, remote, rotation);
-  const Vec3 own = rotate(relative, geo::connectorFaceCentre(remote));
-  const Vec3 face = geo::connectorFaceCentre(local);
-  const Vec3 shift = rotate(parent.world, {face[0] - own[0], face[1] - own[1], face[2] - own[2]});
-  return {parent.world * relative,
-          {parent.position[0] + shift[0], parent.position[1] + shift[1],
-           parent.position[2] + shift[2]}};
+  return parent * matedFrame(local, remote, rotation);
 }
 
 // Modules are boxes turned by quarter turns, so their boxes are axis-aligned in the world.
@@ -68,8 +50,8 @@ bool overlap(const RestPose& a, const RestPose& b) {
   for (int axis = 0; axis < 3; ++axis) {
     double extentA = 0, extentB = 0;
     for (int k = 0; k < 3; ++k) {
-      extentA += std::abs(a.world.m[axis][k]) * half[static_cast<size_t>(k)];
-      extentB += std::abs(b.world.m[axis][k]) * half[static_cast<size_t>(k)];
+      extentA += std::abs(a.rotation.m[axis][k]) * half[static_cast<size_t>(k)];
+      extentB += std::abs(b.rotation.m[axis][k]) * half[static_cast<size_t>(k)];
     }
     const double gap =
         std::abs(a.position[static_cast<size_t>(axis)] - b.position[static_cast<size_t>(axis)]);

@@ -60,6 +60,7 @@ class HormoneController final : public RobotController {
   std::vector<ModulePorts> ports_;
   std::function<void(const DeliveredHormone&)> trace_;
   std::optional<long> localIdsKnown_;
+  bool allHaveParameters_ = false;  // set after a communication step; parameters change only there
   std::optional<double> parametersComplete_;
   long step_ = 0;
   std::size_t maxPayloadBytes_ = 0;
