@@ -44,57 +44,87 @@ configure_file(src/cad/builtin_hardware.cpp.in ${PROJECT_BINARY_DIR}/generated/b
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   hardware/servos/futaba-s3003.json hardware/servos/towerpro-sg90.json hardware/boards/skymega.json hardware/boards/small.json)
 
-add_library(hormodular_core STATIC
-  src/cad/hardware.cpp
-  src/cad/mesh.cpp
-  src/cad/module_cad.cpp
-  ${PROJECT_BINARY_DIR}/generated/builtin_hardware.cpp
-  src/error.cpp
-  src/topology/connector.cpp
-  src/topology/orientation.cpp
-  src/topology/local_id.cpp
-  src/topology/robot_description.cpp
-  src/topology/robot_file.cpp
-  src/topology/robot_writer.cpp
-  src/topology/random_robot.cpp
-  src/topology/placement.cpp
-  src/gait/oscillator.cpp
-  src/gait/gait_model.cpp
-  src/gait/tables.cpp
-  src/gait/text_matrix.cpp
-  src/util/files.cpp
-  src/util/plots.cpp
-  src/gait/genotype.cpp
-  src/gait/travelling_wave.cpp
-  src/robot/runner.cpp
-  src/robot/imu.cpp
-  src/sim/settings.cpp
-  src/sim/mjcf.cpp
-  src/sim/mujoco_backend.cpp
-  src/sim/render.cpp
-  src/hormones/hormone.cpp
-  src/hormones/protocol.cpp
-  src/hormones/gait_library.cpp
-  src/hormones/module_program.cpp
-  src/hormones/thesis_program.cpp
-  src/hormones/tree_program.cpp
-  src/hormones/hormone_controller.cpp
-  src/hormones/keyed_gait.cpp
-  src/evolve/gait_problem.cpp
-  src/evolve/batch_de.cpp
-  src/evolve/evaluators.cpp
-  src/evolve/evolution.cpp
-  src/serial/wire.cpp
-  src/serial/serial_backend.cpp
-)
-target_include_directories(hormodular_core PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_compile_options(hormodular_core PRIVATE ${HORMODULAR_WARNINGS})
-target_link_libraries(hormodular_core PRIVATE tinyxml2::tinyxml2
-  PUBLIC mujoco::mujoco nlohmann_json::nlohmann_json Pagmo::pagmo Boost::serialization ${CMAKE_DL_LIBS})
+# The packages are the architecture (ARCHITECTURE.md): each one a library that links only the
+# packages below it, listed in DEPENDS. tools/check-layering.py (run by every build) fails the build
+# when a file includes a header of a package that is not below its own.
+include(GNUInstallDirs)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the Python module links the same static libraries
+set(HORMODULAR_LAYERING_TABLE ${PROJECT_BINARY_DIR}/layering.txt)
+file(WRITE ${HORMODULAR_LAYERING_TABLE} "")
+
+# hormodular_package(NAME SOURCES … [DEPENDS packages…] [PUBLIC libs…] [PRIVATE libs…]
+#                    [OWNS path prefixes…]) — OWNS: the source and header path prefixes of this
+# package, for the layering check (default: src/NAME/ and include/hormodular/NAME/).
+function(hormodular_package name)
+  cmake_parse_arguments(P "" "" "SOURCES;DEPENDS;PUBLIC;PRIVATE;OWNS" ${ARGN})
+  add_library(hormodular_${name} STATIC ${P_SOURCES})
+  add_library(hormodular::${name} ALIAS hormodular_${name})
+  set_target_properties(hormodular_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(hormodular_${name}
+    PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_features(hormodular_${name} PUBLIC cxx_std_20)
+  target_compile_options(hormodular_${name} PRIVATE ${HORMODULAR_WARNINGS})
+  foreach(dep IN LISTS P_DEPENDS)
+    target_link_libraries(hormodular_${name} PUBLIC hormodular_${dep})
+  endforeach()
+  target_link_libraries(hormodular_${name} PUBLIC ${P_PUBLIC} PRIVATE ${P_PRIVATE})
+  if(NOT P_OWNS)
+    set(P_OWNS src/${name}/ include/hormodular/${name}/)
+  endif()
+  list(JOIN P_OWNS "," owns)
+  list(JOIN P_DEPENDS "," depends)
+  file(APPEND ${HORMODULAR_LAYERING_TABLE} "${name} owns=${owns} depends=${depends}\n")
+  set_property(GLOBAL APPEND PROPERTY HORMODULAR_PACKAGES hormodular_${name})
+endfunction()
+
+hormodular_package(core
+  SOURCES src/error.cpp src/util/files.cpp
+  OWNS src/error.cpp src/util/files.cpp include/hormodular/error.hpp include/hormodular/files.hpp)
+hormodular_package(topology
+  SOURCES src/topology/connector.cpp src/topology/orientation.cpp src/topology/local_id.cpp
+          src/topology/robot_description.cpp src/topology/robot_file.cpp src/topology/robot_writer.cpp
+          src/topology/random_robot.cpp src/topology/placement.cpp
+  DEPENDS core PRIVATE tinyxml2::tinyxml2)
+hormodular_package(cad
+  SOURCES src/cad/hardware.cpp src/cad/mesh.cpp src/cad/module_cad.cpp ${PROJECT_BINARY_DIR}/generated/builtin_hardware.cpp
+  DEPENDS core PRIVATE nlohmann_json::nlohmann_json)
+hormodular_package(gait
+  SOURCES src/gait/oscillator.cpp src/gait/gait_model.cpp src/gait/tables.cpp src/gait/text_matrix.cpp
+          src/gait/genotype.cpp src/gait/travelling_wave.cpp
+  DEPENDS topology)
+hormodular_package(robot
+  SOURCES src/robot/runner.cpp src/robot/imu.cpp
+  DEPENDS gait)
+hormodular_package(hormones
+  SOURCES src/hormones/hormone.cpp src/hormones/protocol.cpp src/hormones/gait_library.cpp
+          src/hormones/module_program.cpp src/hormones/thesis_program.cpp src/hormones/tree_program.cpp
+          src/hormones/hormone_controller.cpp src/hormones/keyed_gait.cpp
+  DEPENDS robot)
+hormodular_package(sim
+  SOURCES src/sim/settings.cpp src/sim/mjcf.cpp src/sim/mujoco_backend.cpp
+  DEPENDS robot PUBLIC mujoco::mujoco PRIVATE nlohmann_json::nlohmann_json)
+# The firmware's wire protocol, shared by the AVR firmware, the serial backend and the emulator.
+add_library(hormodular_firmware_protocol INTERFACE)
+add_library(hormodular::firmware_protocol ALIAS hormodular_firmware_protocol)
+set_target_properties(hormodular_firmware_protocol PROPERTIES EXPORT_NAME firmware_protocol)
+target_include_directories(hormodular_firmware_protocol INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/firmware/common> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hormodular/firmware>)
+set_property(GLOBAL APPEND PROPERTY HORMODULAR_PACKAGES hormodular_firmware_protocol)
+hormodular_package(serial
+  SOURCES src/serial/wire.cpp src/serial/serial_backend.cpp
+  DEPENDS robot PRIVATE hormodular_firmware_protocol)
+hormodular_package(evolve
+  SOURCES src/evolve/gait_problem.cpp src/evolve/batch_de.cpp src/evolve/evaluators.cpp src/evolve/evolution.cpp
+  DEPENDS hormones sim PUBLIC Pagmo::pagmo Boost::serialization PRIVATE nlohmann_json::nlohmann_json)
 if(MPI_CXX_FOUND)
-  target_compile_definitions(hormodular_core PUBLIC HORMODULAR_HAVE_MPI)
-  target_link_libraries(hormodular_core PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(hormodular_evolve PRIVATE HORMODULAR_HAVE_MPI)
+  target_link_libraries(hormodular_evolve PRIVATE MPI::MPI_CXX)
 endif()
+hormodular_package(viz
+  SOURCES src/sim/render.cpp src/util/plots.cpp
+  DEPENDS sim PRIVATE ${CMAKE_DL_LIBS}
+  OWNS src/sim/render src/util/plots include/hormodular/sim/render include/hormodular/plots.hpp)
 
 add_executable(hormodular
   src/cli/main.cpp
@@ -112,13 +142,18 @@ add_executable(hormodular
   src/cli/cmd_board.cpp
   src/cli/cmd_generate_robot.cpp
   src/cli/cmd_module_cad.cpp
-  src/cli/sim_options.cpp
-  src/cli/run_setup.cpp
 )
+# What the CLI and the Python module share: the run options, one simulated run and its report, the
+# protocol alone, a robot as JSON. Not installed: the installed API is the packages.
+add_library(hormodular_frontend STATIC
+  src/cli/sim_options.cpp src/cli/run_setup.cpp src/cli/simulation_run.cpp src/cli/discovery.cpp src/cli/robot_json.cpp)
+target_include_directories(hormodular_frontend PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(hormodular_frontend PRIVATE ${HORMODULAR_WARNINGS})
+target_link_libraries(hormodular_frontend PUBLIC hormodular::hormodular CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(hormodular PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(hormodular PRIVATE ${HORMODULAR_WARNINGS})
 target_compile_definitions(hormodular PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
-target_link_libraries(hormodular PRIVATE hormodular_core CLI11::CLI11 nlohmann_json::nlohmann_json glfw)
+target_link_libraries(hormodular PRIVATE hormodular_frontend glfw)
 set_target_properties(hormodular PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 if(HORMODULAR_BUILD_TESTS)
@@ -135,10 +170,35 @@ function(hormodular_skipped_test name reason)
 endfunction()
 
 add_subdirectory(firmware)
-add_subdirectory(tools/board)
+set(HORMODULAR_SIMAVR_FROM_PKG_CONFIG OFF)
+add_subdirectory(src/board)
 if(TARGET hormodular_board)
-  target_link_libraries(hormodular PRIVATE hormodular_board)
   target_compile_definitions(hormodular PRIVATE HORMODULAR_HAVE_BOARD)
+endif()
+
+# The umbrella: every package.
+get_property(HORMODULAR_PACKAGES GLOBAL PROPERTY HORMODULAR_PACKAGES)
+add_library(hormodular_all INTERFACE)
+add_library(hormodular::hormodular ALIAS hormodular_all)
+set_target_properties(hormodular_all PROPERTIES EXPORT_NAME hormodular)
+target_link_libraries(hormodular_all INTERFACE ${HORMODULAR_PACKAGES})
+
+# The CLI and the Python module sit on top of every package.
+string(REPLACE "hormodular_" "" HORMODULAR_PACKAGE_NAMES "${HORMODULAR_PACKAGES}")
+list(JOIN HORMODULAR_PACKAGE_NAMES "," all_packages)
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "cli owns=src/cli/,src/python/ depends=${all_packages}\n")
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  file(GLOB_RECURSE HORMODULAR_ALL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp ${PROJECT_SOURCE_DIR}/src/*.hpp
+       ${PROJECT_SOURCE_DIR}/include/*.hpp)
+  add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/layering.ok
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check-layering.py ${PROJECT_SOURCE_DIR} ${HORMODULAR_LAYERING_TABLE}
+    COMMAND ${CMAKE_COMMAND} -E touch ${PROJECT_BINARY_DIR}/layering.ok
+    DEPENDS ${PROJECT_SOURCE_DIR}/tools/check-layering.py ${HORMODULAR_LAYERING_TABLE} ${HORMODULAR_ALL_SOURCES}
+    COMMENT "Checking that no package includes a package above it"
+    VERBATIM)
+  add_custom_target(check_layering ALL DEPENDS ${PROJECT_BINARY_DIR}/layering.ok)
+  add_dependencies(hormodular check_layering)
 endif()
 
 if(HORMODULAR_BUILD_TESTS)
@@ -148,3 +208,24 @@ endif()
 if(HORMODULAR_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# ---- Install: the CLI, the libraries and their headers, the data, the CMake package, the manual.
+include(CMakePackageConfigHelpers)
+set(HORMODULAR_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/hormodular)
+set(HORMODULAR_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/hormodular)
+install(TARGETS hormodular RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set(HORMODULAR_EXPORTED ${HORMODULAR_PACKAGES} hormodular_all)
+if(TARGET hormodular_simavr)
+  list(APPEND HORMODULAR_EXPORTED hormodular_simavr)
+endif()
+install(TARGETS ${HORMODULAR_EXPORTED} EXPORT hormodularTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/hormodular DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES firmware/common/protocol.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hormodular/firmware)
+install(DIRECTORY robots gaits hardware DESTINATION ${HORMODULAR_INSTALL_DATADIR})
+install(EXPORT hormodularTargets NAMESPACE hormodular:: DESTINATION ${HORMODULAR_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/hormodularConfig.cmake.in ${PROJECT_BINARY_DIR}/hormodularConfig.cmake
+  INSTALL_DESTINATION ${HORMODULAR_INSTALL_CMAKEDIR} PATH_VARS HORMODULAR_INSTALL_DATADIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/hormodularConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/hormodularConfig.cmake ${PROJECT_BINARY_DIR}/hormodularConfigVersion.cmake
+        DESTINATION ${HORMODULAR_INSTALL_CMAKEDIR})

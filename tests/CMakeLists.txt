@@ -8,7 +8,7 @@ function(hormodular_test name)
   target_compile_definitions(${name} PRIVATE
     HORMODULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HORMODULAR_BINARY="$<TARGET_FILE:hormodular>")
-  target_link_libraries(${name} PRIVATE hormodular_core GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE hormodular::hormodular GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
@@ -26,9 +26,13 @@ hormodular_test(hormone_tests hormones/protocol_test.cpp hormones/isolation_test
 hormodular_test(evolve_tests evolve/evolve_test.cpp)
 hormodular_test(viz_tests viz/render_test.cpp)
 
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME layering_check_fails_on_an_upward_include
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layering/layering_test.py ${PROJECT_SOURCE_DIR}/tools/check-layering.py)
+
 # The firmware's command parser, built for the host.
 add_library(hormodular_firmware_parser STATIC ${PROJECT_SOURCE_DIR}/firmware/common/parser.c)
-target_include_directories(hormodular_firmware_parser PUBLIC ${PROJECT_SOURCE_DIR}/firmware/common)
+target_link_libraries(hormodular_firmware_parser PUBLIC hormodular::firmware_protocol)
 target_compile_options(hormodular_firmware_parser PRIVATE -Wall -Wextra -Werror)
 hormodular_test(firmware_tests firmware/parser_test.cpp serial/wire_test.cpp serial/serial_backend_test.cpp)
 find_library(HORMODULAR_UTIL_LIBRARY util)  # openpty(); part of libc since glibc 2.34
@@ -57,7 +61,7 @@ endif()
 # Driving the real firmware in emulated boards through the serial backend.
 if(TARGET hormodular_board AND HORMODULAR_FIRMWARE_DIR)
   hormodular_test(drive_tests serial/drive_test.cpp serial/second_board_test.cpp)
-  target_link_libraries(drive_tests PRIVATE hormodular_board util)
+  target_link_libraries(drive_tests PRIVATE hormodular_firmware_protocol util)
   target_compile_definitions(drive_tests PRIVATE
     HORMODULAR_MASTER_ELF="${HORMODULAR_FIRMWARE_DIR}/hormodular-master.elf"
     HORMODULAR_SLAVE_ELF="${HORMODULAR_FIRMWARE_DIR}/hormodular-slave.elf")
@@ -76,7 +80,7 @@ target_compile_options(cad_tests PRIVATE ${HORMODULAR_WARNINGS})
 target_include_directories(cad_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(cad_tests PRIVATE
   HORMODULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HORMODULAR_BINARY="$<TARGET_FILE:hormodular>")
-target_link_libraries(cad_tests PRIVATE hormodular_core GTest::gtest_main)
+target_link_libraries(cad_tests PRIVATE hormodular::hormodular GTest::gtest_main)
 add_dependencies(cad_tests hormodular)
 add_test(NAME cad_tests COMMAND cad_tests)
 set_tests_properties(cad_tests PROPERTIES TIMEOUT 300)

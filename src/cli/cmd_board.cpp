@@ -14,7 +14,7 @@
 #include "cli/number_option.hpp"
 
 #ifdef HORMODULAR_HAVE_BOARD
-#include "emulated_board.hpp"
+#include "hormodular/board/emulated_board.hpp"
 #endif
 
 namespace hormodular::cli {

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/discovery.hpp"
 #include "cli/run_setup.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
@@ -12,63 +13,29 @@ namespace hormodular::cli {
 
 namespace {
 
-struct DiscoverArgs {
-  std::string robot;
-  std::string protocol;
-  std::string gaits;
-  bool json = false;
-};
-
 void discover(const DiscoverArgs& args) {
-  const LoadedRobot loaded = loadRobotFile(args.robot);
-  printDiagnostics(loaded.notes);
-  const RobotDescription& robot = *loaded.robot;
-  const Protocol protocol =
-      chooseProtocol(args.protocol, args.gaits.empty() ? std::nullopt : std::optional<std::filesystem::path>(args.gaits));
-  std::shared_ptr<GaitLibrary> gaits;
-  if (!args.gaits.empty()) {
-    Diagnostics notes;
-    gaits = std::make_shared<GaitLibrary>(readGaitLibrary(args.gaits, frequencyTablesFor(args.gaits, robot), &notes));
-    printDiagnostics(notes);
-    if (gaits->protocol != protocol)
-      throw Error({args.gaits, 0}, "the gait folder is keyed for the " + protocolName(gaits->protocol) +
-                                       " protocol, not the " + protocolName(protocol) + " protocol");
-  }
-  const ProtocolOutcome outcome = runProtocolDry(loaded.robot, ModuleProgramSetup{protocol, gaits});
-  const auto configuration =
-      outcome.configuration ? std::optional(configurationText(protocol, *outcome.configuration)) : std::nullopt;
-  const bool hasGait = gaits && outcome.configuration && gaits->tables.count(*outcome.configuration);
-  std::optional<double> frequency;
-  if (hasGait) frequency = gaits->frequencies.find(*outcome.configuration);
-  const double f = frequency.value_or(0);
-
-  if (args.json) {
-    nlohmann::ordered_json j;
-    j["robot"] = robot.name();
-    j["protocol"] = protocolName(protocol);
-    j["configuration"] = configuration ? nlohmann::json(*configuration) : nlohmann::json();
-    if (hasGait && protocol == Protocol::Tree) j["configuration_name"] = gaits->robotNames.at(*outcome.configuration);
-    j["discovery_steps"] = outcome.discoverySteps ? nlohmann::json(*outcome.discoverySteps) : nlohmann::json();
-    j["max_payload_bytes"] = outcome.maxPayloadBytes;
-    nlohmann::ordered_json modules = nlohmann::ordered_json::array();
-    for (size_t i = 0; i < outcome.modules.size(); ++i) {
-      const ModuleStatus& m = outcome.modules[i];
-      nlohmann::ordered_json module;
-      module["index"] = i;
-      module["local_id"] = m.localId ? nlohmann::json(m.localId->value()) : nlohmann::json();
-      module["role"] = roleName(m.role);
-      module["key"] = m.key ? nlohmann::json(*m.key) : nlohmann::json();
-      module["discovered_step"] = outcome.keySteps[i] ? nlohmann::json(*outcome.keySteps[i]) : nlohmann::json();
-      if (gaits)
-        module["parameters"] = m.parameters && frequency
-                                   ? nlohmann::json({m.parameters->amplitude, m.parameters->offset, m.parameters->phase, f})
-                                   : nlohmann::json();
-      modules.push_back(module);
+  Diagnostics notes;
+  const Discovery d = [&] {
+    try {
+      return runDiscovery(args, &notes);
+    } catch (...) {
+      printDiagnostics(notes);  // the notes before the error still count
+      throw;
     }
-    j["modules"] = modules;
-    std::cout << j.dump(2) << "\n";
+  }();
+  printDiagnostics(notes);
+  if (args.json) {
+    std::cout << discoveryJson(d).dump(2) << "\n";
     return;
   }
+  const RobotDescription& robot = *d.loaded.robot;
+  const Protocol protocol = d.protocol;
+  const auto& gaits = d.gaits;
+  const ProtocolOutcome& outcome = d.outcome;
+  const auto& configuration = d.configuration;
+  const bool hasGait = d.hasGait;
+  const auto& frequency = d.frequency;
+  const double f = frequency.value_or(0);
   std::cout << robot.name() << ": " << protocolName(protocol) << " protocol, configuration "
             << configuration.value_or("not recognised");
   if (hasGait && protocol == Protocol::Tree) std::cout << " (" << gaits->robotNames.at(*outcome.configuration) << ")";

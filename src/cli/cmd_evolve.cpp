@@ -123,6 +123,14 @@ EvolutionConfig newRunConfig(const EvolveArgs& args) {
   return c;
 }
 
+// Rank 0 prints the error before it releases the workers: mpirun aborts the whole job as soon as one
+// rank exits non-zero, and would otherwise kill rank 0 before its message is out.
+[[noreturn]] void stopRanksAfterReporting(int rank, const std::exception& e) {
+  if (rank == 0) std::cerr << "error: " << e.what() << std::endl;
+  mpiStop();
+  throw CLI::RuntimeError(1);
+}
+
 void evolve(EvolveArgs& args) {
   const bool resuming = !args.resume.empty();
   if (!resuming && (args.robot.empty() || args.out.empty()))
@@ -142,10 +150,9 @@ void evolve(EvolveArgs& args) {
       c.seed = args.seed.value_or(0);
       validateEvolutionConfig(c);
     }
-  } catch (...) {
-    if (args.mpi) mpiStop();
-    if (rank != 0) throw CLI::RuntimeError(1);
-    throw;
+  } catch (const std::exception& e) {
+    if (!args.mpi) throw;
+    stopRanksAfterReporting(rank, e);
   }
   if (rank != 0) {
     // Worker ranks evaluate whatever rank 0 sends; they write nothing.
@@ -189,9 +196,9 @@ void evolve(EvolveArgs& args) {
     run->run([&](const GenerationRecord& r) { progress(r); });
     const auto pictures = writePictures(*run, !args.noVideo);
     report(*run, pictures);
-  } catch (...) {
-    if (args.mpi) mpiStop();
-    throw;
+  } catch (const std::exception& e) {
+    if (!args.mpi) throw;
+    stopRanksAfterReporting(rank, e);
   }
   if (args.mpi) mpiStop();
 }

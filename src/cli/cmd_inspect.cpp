@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/robot_json.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/topology/robot_description.hpp"
 #include "hormodular/topology/robot_writer.hpp"
@@ -12,25 +13,6 @@
 namespace hormodular::cli {
 
 namespace {
-
-nlohmann::json toJson(const RobotDescription& robot) {
-  nlohmann::json modules = nlohmann::json::array();
-  for (const auto& m : robot.modules()) {
-    nlohmann::json connections = nlohmann::json::array();
-    for (const auto& c : m.connections)
-      if (c)
-        connections.push_back({{"connector", name(c->local)},
-                               {"module", c->module},
-                               {"remote_connector", name(c->remote)},
-                               {"rotation", c->rotation}});
-    modules.push_back({{"index", m.index},
-                       {"local_id", m.localId.value()},
-                       {"orientation", {m.orientation.roll, m.orientation.pitch, m.orientation.yaw}},
-                       {"used_connectors", m.usedConnectors()},
-                       {"connections", connections}});
-  }
-  return {{"name", robot.name()}, {"modules", modules}};
-}
 
 void printTable(const RobotDescription& robot) {
   std::cout << robot.name() << " (" << robot.sourceFile() << "): " << robot.moduleCount() << " modules\n\n";
@@ -86,7 +68,7 @@ void registerInspectCommand(CLI::App& app) {
       std::cerr << "wrote " << args->output << " (" << loaded.robot->moduleCount() << " modules, every orientation "
                 << "and rotation filled in)\n";
     } else if (args->json) {
-      std::cout << toJson(*loaded.robot).dump(2) << "\n";
+      std::cout << robotJson(*loaded.robot).dump(2) << "\n";
     } else {
       printTable(*loaded.robot);
     }

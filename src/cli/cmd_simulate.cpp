@@ -7,6 +7,7 @@
 #include "cli/commands.hpp"
 #include "cli/number_option.hpp"
 #include "cli/run_setup.hpp"
+#include "cli/simulation_run.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/protocol.hpp"
@@ -25,24 +26,21 @@ struct SimulateArgs {
   bool json = false;
 };
 
-class TrajectoryCsv {
- public:
-  explicit TrajectoryCsv(int joints) {
-    out_ << "time_s,x_m,y_m,z_m";
-    for (int j = 0; j < joints; ++j) out_ << ",joint" << j << "_deg";
-    out_ << "\n";
+std::string trajectoryCsv(const Trajectory& trajectory) {
+  std::ostringstream out;
+  out << "time_s,x_m,y_m,z_m";
+  const size_t joints = trajectory.jointAngles.empty() ? 0 : trajectory.jointAngles.front().size();
+  for (size_t j = 0; j < joints; ++j) out << ",joint" << j << "_deg";
+  out << "\n";
+  for (size_t i = 0; i < trajectory.time.size(); ++i) {
+    const auto& c = trajectory.centre[i];
+    out << formatNumber(trajectory.time[i]) << ',' << formatNumber(c[0]) << ',' << formatNumber(c[1]) << ','
+        << formatNumber(c[2]);
+    for (double a : trajectory.jointAngles[i]) out << ',' << formatNumber(a);
+    out << "\n";
   }
-  void add(double t, const MujocoSimulation& sim) {
-    const auto c = sim.centre();
-    out_ << formatNumber(t) << ',' << formatNumber(c[0]) << ',' << formatNumber(c[1]) << ',' << formatNumber(c[2]);
-    for (double a : sim.jointAngles()) out_ << ',' << formatNumber(a);
-    out_ << "\n";
-  }
-  std::string text() const { return out_.str(); }
-
- private:
-  std::ostringstream out_;
-};
+  return out.str();
+}
 
 void simulate(const SimulateArgs& args) {
   // Outputs are checked before the run, written after it.
@@ -61,10 +59,8 @@ void simulate(const SimulateArgs& args) {
   const LoadedRobot& loaded = prepared.loaded;
   const RobotDescription& robot = *loaded.robot;
   const SimulationSettings& settings = prepared.settings;
-  RunOptions& options = prepared.options;
-  RobotController* controller = prepared.controller.get();
+  const RunOptions& options = prepared.options;
   HormoneController* hormones = prepared.hormones;
-  const auto& outcome = prepared.outcome;
   std::ostringstream trace;
   if (hormones && !args.traceHormones.empty()) {
     trace << "step,from_module,from_connector,to_module,to_connector,type,payload\n";
@@ -74,77 +70,18 @@ void simulate(const SimulateArgs& args) {
     });
   }
 
-  const auto model = MujocoModel::build(loaded.robot, settings);
-  MujocoSimulation simulation(model);
-  std::optional<TrajectoryCsv> trajectory;
-  if (!args.trajectory.empty()) {
-    trajectory.emplace(simulation.jointCount());
-    options.samplePeriod = args.samplePeriod;
-    options.sample = [&](double t, const RobotBackend&) { trajectory->add(t, simulation); };
-  }
-  const Stopwatch clock;
-  const RunResult result = runController(simulation, *controller, options);
-  const double wall = clock.wallSeconds(), cpu = clock.cpuSeconds();
-  if (trajectory) trajectoryFile->write(trajectory->text());
+  const SimulationOutcome outcome = runSimulation(prepared, trajectoryFile ? std::optional(args.samplePeriod) : std::nullopt);
+  if (trajectoryFile) trajectoryFile->write(trajectoryCsv(*outcome.trajectory));
   if (traceFile) traceFile->write(trace.str());
+  const RunResult& result = outcome.result;
+  const double wall = outcome.wallSeconds, cpu = outcome.cpuSeconds;
 
   const double distance = result.distance.value_or(0);
   const double speedCm = 100.0 * result.speed.value_or(0);
-  const bool recognised = !outcome || outcome->configuration.has_value();
   const std::string unrecognised = prepared.unrecognisedMessage();
 
   if (args.json) {
-    nlohmann::ordered_json j;
-    j["robot"] = robot.name();
-    j["controller"] = hormones ? "hormones" : "open-loop";
-    if (hormones) {
-      const bool thesis = hormones->protocol() == Protocol::Thesis;
-      j["protocol"] = protocolName(hormones->protocol());
-      j["configuration_recognised"] = recognised;
-      j["configuration"] =
-          outcome->configuration ? nlohmann::json(configurationText(hormones->protocol(), *outcome->configuration)) : nlohmann::json();
-      if (thesis)
-        j["configuration_id"] = outcome->configuration ? nlohmann::json(*outcome->configuration) : nlohmann::json();
-      j["configuration_has_gait"] = prepared.configurationHasGait();
-      if (!unrecognised.empty()) {
-        j["head_module"] = outcome->headModule ? nlohmann::json(*outcome->headModule) : nlohmann::json();
-        if (thesis)
-          j["head_heard_limbs"] =
-              outcome->unrecognisedLegCount ? nlohmann::json(*outcome->unrecognisedLegCount) : nlohmann::json();
-        j["message"] = unrecognised;
-      }
-      const auto steps = hormones->discoverySteps();
-      const auto complete = hormones->parametersCompleteTime();
-      j["discovery_steps"] = steps ? nlohmann::json(*steps) : nlohmann::json();
-      j["discovery_time_s"] = complete ? nlohmann::json(*complete) : nlohmann::json();
-      j["comm_period_s"] = options.communicationPeriod;
-      j["max_payload_bytes"] = hormones->maxPayloadBytes();
-      nlohmann::ordered_json modules = nlohmann::ordered_json::array();
-      for (size_t i = 0; i < hormones->moduleCount(); ++i) {
-        const ModuleStatus m = hormones->status(i);
-        nlohmann::ordered_json module;
-        module["index"] = i;
-        module["local_id"] = m.localId ? nlohmann::json(m.localId->value()) : nlohmann::json();
-        module["role"] = roleName(m.role);
-        if (thesis) module["configuration_id"] = m.configuration ? nlohmann::json(*m.configuration) : nlohmann::json();
-        module["key"] = m.key ? nlohmann::json(*m.key) : nlohmann::json();
-        module["discovered_step"] = m.discoveredStep ? nlohmann::json(*m.discoveredStep) : nlohmann::json();
-        if (!m.orientationTrusted) module["orientation_trusted"] = false;
-        modules.push_back(module);
-      }
-      j["modules"] = modules;
-    }
-    j["distance_m"] = distance;
-    j["speed_cm_s"] = speedCm;
-    j["sim_time_s"] = result.simulatedTime;
-    j["steps"] = simulation.stepCount();
-    j["dt_s"] = settings.timestep;
-    j["control_period_s"] = options.controlPeriod;
-    j["wall_time_s"] = wall;
-    j["cpu_time_s"] = cpu;
-    j["sim_seconds_per_cpu_second"] = cpu > 0 ? result.simulatedTime / cpu : 0.0;
-    j["peak_memory_mib"] = peakMemoryMiB();
-    report << j.dump(2) << "\n";
+    report << simulationJson(prepared, outcome).dump(2) << "\n";
     return;
   }
   report << std::fixed;
@@ -168,11 +105,11 @@ void simulate(const SimulateArgs& args) {
   }
   report << "  distance     " << std::setprecision(4) << distance << " m\n"
             << "  speed        " << std::setprecision(3) << speedCm << " cm/s\n"
-            << "  simulated    " << std::setprecision(3) << result.simulatedTime << " s in " << simulation.stepCount()
+            << "  simulated    " << std::setprecision(3) << result.simulatedTime << " s in " << outcome.steps
             << " steps of " << std::setprecision(2) << settings.timestep * 1000 << " ms\n"
             << "  wall / CPU   " << std::setprecision(3) << wall << " s / " << cpu << " s  (" << std::setprecision(0)
             << (cpu > 0 ? result.simulatedTime / cpu : 0.0) << " simulated s per CPU s)\n";
-  if (trajectory) report << "  trajectory   " << args.trajectory << "\n";
+  if (trajectoryFile) report << "  trajectory   " << args.trajectory << "\n";
   if (!args.traceHormones.empty()) report << "  hormones     " << args.traceHormones << "\n";
 }
 

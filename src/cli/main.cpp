@@ -3,11 +3,24 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "cli/run_setup.hpp"
 
 namespace hormodular::cli {
 
 void printDiagnostics(const Diagnostics& diagnostics) {
   for (const auto& d : diagnostics) std::cerr << d.format() << "\n";
+}
+
+PreparedRun prepareRun(const RunCli& args) {
+  Diagnostics notes;
+  try {
+    PreparedRun run = prepareRun(args, &notes);
+    printDiagnostics(notes);
+    return run;
+  } catch (...) {
+    printDiagnostics(notes);  // the notes before the error still count
+    throw;
+  }
 }
 
 }  // namespace hormodular::cli

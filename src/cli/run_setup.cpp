@@ -85,12 +85,12 @@ void refuseOutputOverInput(const PreparedRun& run, const std::string& output) {
   if (!output.empty()) hormodular::refuseOutputOverInput(output, run.inputs);
 }
 
-PreparedRun prepareRun(const RunCli& args) {
+PreparedRun prepareRun(const RunCli& args, Diagnostics* notes) {
   PreparedRun run;
   run.inputs = {args.robot, args.params, args.sim.settingsFile};
   if (!args.gaits.empty()) addFolderFiles(args.gaits, &run.inputs);
   run.loaded = loadRobotFile(args.robot);
-  printDiagnostics(run.loaded.notes);
+  notes->insert(notes->end(), run.loaded.notes.begin(), run.loaded.notes.end());
   if (const auto& folder = run.loaded.robot->gaitTableFolder()) addFolderFiles(*folder, &run.inputs);
   if (const auto& frequencies = run.loaded.robot->frequencyTable()) run.inputs.push_back(*frequencies);
   run.settings = args.sim.resolve();
@@ -105,9 +105,7 @@ PreparedRun prepareRun(const RunCli& args) {
   if (args.openLoop) {
     if (args.params.empty()) throw Error("--open-loop needs --params GENOTYPE (one \"A O Phi\" line per module, then f)");
     if (!args.protocol.empty()) throw Error("--protocol applies to the hormone controller, not to --open-loop");
-    Diagnostics notes;
-    const Genotype genotype = readGenotype(args.params, run.loaded.robot->moduleCount(), &notes, true, args.frequency);
-    printDiagnostics(notes);
+    const Genotype genotype = readGenotype(args.params, run.loaded.robot->moduleCount(), notes, true, args.frequency);
     run.gaitFrequency = genotype.frequency;
     run.description = "open-loop gait from " + args.params;
     run.makeController = [genotype] { return std::make_unique<OpenLoopController>(genotype); };
@@ -124,9 +122,7 @@ PreparedRun prepareRun(const RunCli& args) {
       if (!source)
         throw Error({robot.sourceFile(), 0},
                     "no gait tables: give --gaits DIR, or <gaitTableFolder> in the robot file (or use --open-loop --params)");
-      Diagnostics notes;
-      *gaits = readGaitLibrary(source->folder, source->frequencyTables, &notes);
-      printDiagnostics(notes);
+      *gaits = readGaitLibrary(source->folder, source->frequencyTables, notes);
       run.gaitSource = source->folder.string();
       checkGaitLibraryCovers(*run.outcome, *gaits, run.gaitSource);
       run.gaitFrequency = gaits->frequencies.find(*run.outcome->configuration).value_or(0);

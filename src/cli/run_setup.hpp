@@ -76,7 +76,10 @@ Protocol chooseProtocol(const std::string& option, const std::optional<std::file
 // Throws Error when `output` is one of the run's input files.
 void refuseOutputOverInput(const PreparedRun& run, const std::string& output);
 
-// Loads everything and checks it (gait tables cover the protocol's keys, genotype rows…).
+// Loads everything and checks it (gait tables cover the protocol's keys, genotype rows…). The
+// notes (warnings about the files) go to `notes`, also those before an error.
+PreparedRun prepareRun(const RunCli& args, Diagnostics* notes);
+// The same, printing the notes (the CLI's form).
 PreparedRun prepareRun(const RunCli& args);
 
 // index, local ID, role, configuration, key, the communication step it got its parameters.

@@ -11,7 +11,7 @@
 #include <cstring>
 #include <thread>
 
-#include "../../firmware/common/protocol.h"
+#include "protocol.h"
 #include "hormodular/error.hpp"
 #include "hormodular/serial/wire.hpp"
 

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "../../firmware/common/protocol.h"
+#include "protocol.h"
 #include "hormodular/error.hpp"
 
 namespace hormodular::wire {

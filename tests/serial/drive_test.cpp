@@ -12,8 +12,8 @@
 #include <optional>
 #include <span>
 
-#include "../../firmware/common/protocol.h"
-#include "emulated_board.hpp"
+#include "protocol.h"
+#include "hormodular/board/emulated_board.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/serial/serial_backend.hpp"
 #include "hormodular/serial/wire.hpp"

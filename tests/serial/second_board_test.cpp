@@ -3,7 +3,7 @@
 // refused, not reported as "2 boards" while joints 8-15 never move (issue 12).
 #include <gtest/gtest.h>
 
-#include "emulated_board.hpp"
+#include "hormodular/board/emulated_board.hpp"
 #include "hormodular/error.hpp"
 #include "hormodular/serial/serial_backend.hpp"
 

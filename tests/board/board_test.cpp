@@ -17,7 +17,7 @@
 
 #include <gtest/gtest.h>
 
-#include "emulated_board.hpp"
+#include "hormodular/board/emulated_board.hpp"
 #include "protocol.h"
 
 namespace hormodular {

@@ -1,11 +1,12 @@
-# The emulated control board: the real AVR firmware on libsimavr behind a pty (./run deps installs
-# simavr libsimavr-dev libelf-dev). Included by the top level with add_subdirectory(tools/board).
+# The board emulator package: the real AVR firmware on libsimavr behind a pty (./run deps installs
+# simavr libsimavr-dev libelf-dev). `hormodular board` and the drive tests use it.
 find_package(PkgConfig QUIET)
 if(PKG_CONFIG_FOUND)
-  pkg_check_modules(SIMAVR QUIET IMPORTED_TARGET simavr libelf)
+  pkg_check_modules(SIMAVR QUIET IMPORTED_TARGET GLOBAL simavr libelf)
 endif()
 if(SIMAVR_FOUND)
   set(HORMODULAR_SIMAVR_TARGET PkgConfig::SIMAVR)
+  set(HORMODULAR_SIMAVR_FROM_PKG_CONFIG ON PARENT_SCOPE)  # the installed package config looks it up again
 else()
   find_path(SIMAVR_INCLUDE_DIR simavr/sim_avr.h)
   find_library(SIMAVR_LIBRARY simavr)
@@ -23,12 +24,9 @@ endif()
 find_package(Threads REQUIRED)
 find_library(HORMODULAR_UTIL_LIBRARY util)  # openpty(); part of libc since glibc 2.34
 
-add_library(hormodular_board STATIC emulated_board.cpp)
-target_include_directories(hormodular_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_features(hormodular_board PUBLIC cxx_std_20)
-target_compile_options(hormodular_board PRIVATE ${HORMODULAR_WARNINGS})
-# An imported target's include directories are SYSTEM: simavr's headers do not trip -Werror.
-target_link_libraries(hormodular_board PRIVATE ${HORMODULAR_SIMAVR_TARGET} Threads::Threads)
+hormodular_package(board
+  SOURCES emulated_board.cpp
+  DEPENDS core PRIVATE ${HORMODULAR_SIMAVR_TARGET} Threads::Threads)
 if(HORMODULAR_UTIL_LIBRARY)
   target_link_libraries(hormodular_board PRIVATE ${HORMODULAR_UTIL_LIBRARY})
 endif()
@@ -46,13 +44,12 @@ if(NOT DEFINED HORMODULAR_BUILD_TESTS OR HORMODULAR_BUILD_TESTS)
     return()
   endif()
   include(GoogleTest)
-  add_executable(board_tests board_test.cpp)
+  add_executable(board_tests ${PROJECT_SOURCE_DIR}/tests/board/board_test.cpp)
   target_compile_options(board_tests PRIVATE ${HORMODULAR_WARNINGS})
-  target_include_directories(board_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../firmware/common)
   target_compile_definitions(board_tests PRIVATE
     HORMODULAR_MASTER_ELF="${HORMODULAR_FIRMWARE_DIR}/hormodular-master.elf"
     HORMODULAR_SLAVE_ELF="${HORMODULAR_FIRMWARE_DIR}/hormodular-slave.elf")
-  target_link_libraries(board_tests PRIVATE hormodular_board GTest::gtest_main Threads::Threads)
+  target_link_libraries(board_tests PRIVATE hormodular_board hormodular_firmware_protocol GTest::gtest_main Threads::Threads)
   foreach(firmware firmware-master firmware-slave)
     if(TARGET ${firmware})
       add_dependencies(board_tests ${firmware})

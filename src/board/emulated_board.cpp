@@ -12,7 +12,7 @@
 //    and paces bytes at twice their real time (ignores U2X, counts 11 bits): cycles_per_byte fixed;
 //  - a sleeping core usleep()s by default: replaced, pacing to the wall clock is done here;
 //  - strict level-triggered INT0/INT1 slow the core ~50x (bug 465): switched off.
-#include "emulated_board.hpp"
+#include "hormodular/board/emulated_board.hpp"
 
 #include <fcntl.h>
 #include <poll.h>

@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `discover`: the hormone protocol alone, without physics — shared by the CLI and the Python module.
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "hormodular/hormones/hormone_controller.hpp"
+
+namespace hormodular::cli {
+
+struct DiscoverArgs {
+  std::string robot;
+  std::string protocol;
+  std::string gaits;
+  bool json = false;
+};
+
+struct Discovery {
+  LoadedRobot loaded;
+  Protocol protocol = Protocol::Tree;
+  std::shared_ptr<GaitLibrary> gaits;  // when --gaits was given
+  ProtocolOutcome outcome;
+  std::optional<std::string> configuration;  // its text, when found
+  bool hasGait = false;
+  std::optional<double> frequency;  // Hz, of the configuration's gait
+};
+
+// Loads the robot (and the gait folder) and runs the protocol; notes go to `notes`.
+Discovery runDiscovery(const DiscoverArgs& args, Diagnostics* notes);
+// What `discover --json` prints.
+nlohmann::ordered_json discoveryJson(const Discovery& discovery);
+
+}  // namespace hormodular::cli

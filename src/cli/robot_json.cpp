@@ -1,0 +1,25 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "cli/robot_json.hpp"
+
+namespace hormodular::cli {
+
+nlohmann::json robotJson(const RobotDescription& robot) {
+  nlohmann::json modules = nlohmann::json::array();
+  for (const auto& m : robot.modules()) {
+    nlohmann::json connections = nlohmann::json::array();
+    for (const auto& c : m.connections)
+      if (c)
+        connections.push_back({{"connector", name(c->local)},
+                               {"module", c->module},
+                               {"remote_connector", name(c->remote)},
+                               {"rotation", c->rotation}});
+    modules.push_back({{"index", m.index},
+                       {"local_id", m.localId.value()},
+                       {"orientation", {m.orientation.roll, m.orientation.pitch, m.orientation.yaw}},
+                       {"used_connectors", m.usedConnectors()},
+                       {"connections", connections}});
+  }
+  return {{"name", robot.name()}, {"modules", modules}};
+}
+
+}  // namespace hormodular::cli

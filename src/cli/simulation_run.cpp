@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "cli/simulation_run.hpp"
+
+#include "hormodular/hormones/protocol.hpp"
+
+namespace hormodular::cli {
+
+SimulationOutcome runSimulation(PreparedRun& run, std::optional<double> samplePeriod) {
+  const auto model = MujocoModel::build(run.loaded.robot, run.settings);
+  MujocoSimulation simulation(model);
+  SimulationOutcome outcome;
+  RunOptions options = run.options;
+  if (samplePeriod) {
+    outcome.trajectory.emplace();
+    options.samplePeriod = *samplePeriod;
+    options.sample = [&](double t, const RobotBackend&) {
+      outcome.trajectory->time.push_back(t);
+      outcome.trajectory->centre.push_back(simulation.centre());
+      outcome.trajectory->jointAngles.push_back(simulation.jointAngles());
+    };
+  }
+  const Stopwatch clock;
+  outcome.result = runController(simulation, *run.controller, options);
+  outcome.wallSeconds = clock.wallSeconds();
+  outcome.cpuSeconds = clock.cpuSeconds();
+  outcome.steps = simulation.stepCount();
+  return outcome;
+}
+
+nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOutcome& outcome) {
+  const RobotDescription& robot = *run.loaded.robot;
+  const HormoneController* hormones = run.hormones;
+  const auto& outcomeOfProtocol = run.outcome;
+  const RunOptions& options = run.options;
+  const SimulationSettings& settings = run.settings;
+  const double distance = outcome.result.distance.value_or(0);
+  const double speedCm = 100.0 * outcome.result.speed.value_or(0);
+  const bool recognised = !outcomeOfProtocol || outcomeOfProtocol->configuration.has_value();
+  const std::string unrecognised = run.unrecognisedMessage();
+  nlohmann::ordered_json j;
+  j["robot"] = robot.name();
+  j["controller"] = hormones ? "hormones" : "open-loop";
+  if (hormones) {
+    const bool thesis = hormones->protocol() == Protocol::Thesis;
+    j["protocol"] = protocolName(hormones->protocol());
+    j["configuration_recognised"] = recognised;
+    j["configuration"] =
+        outcomeOfProtocol->configuration ? nlohmann::json(configurationText(hormones->protocol(), *outcomeOfProtocol->configuration)) : nlohmann::json();
+    if (thesis)
+      j["configuration_id"] = outcomeOfProtocol->configuration ? nlohmann::json(*outcomeOfProtocol->configuration) : nlohmann::json();
+    j["configuration_has_gait"] = run.configurationHasGait();
+    if (!unrecognised.empty()) {
+      j["head_module"] = outcomeOfProtocol->headModule ? nlohmann::json(*outcomeOfProtocol->headModule) : nlohmann::json();
+      if (thesis)
+        j["head_heard_limbs"] =
+            outcomeOfProtocol->unrecognisedLegCount ? nlohmann::json(*outcomeOfProtocol->unrecognisedLegCount) : nlohmann::json();
+      j["message"] = unrecognised;
+    }
+    const auto steps = hormones->discoverySteps();
+    const auto complete = hormones->parametersCompleteTime();
+    j["discovery_steps"] = steps ? nlohmann::json(*steps) : nlohmann::json();
+    j["discovery_time_s"] = complete ? nlohmann::json(*complete) : nlohmann::json();
+    j["comm_period_s"] = options.communicationPeriod;
+    j["max_payload_bytes"] = hormones->maxPayloadBytes();
+    nlohmann::ordered_json modules = nlohmann::ordered_json::array();
+    for (size_t i = 0; i < hormones->moduleCount(); ++i) {
+      const ModuleStatus m = hormones->status(i);
+      nlohmann::ordered_json module;
+      module["index"] = i;
+      module["local_id"] = m.localId ? nlohmann::json(m.localId->value()) : nlohmann::json();
+      module["role"] = roleName(m.role);
+      if (thesis) module["configuration_id"] = m.configuration ? nlohmann::json(*m.configuration) : nlohmann::json();
+      module["key"] = m.key ? nlohmann::json(*m.key) : nlohmann::json();
+      module["discovered_step"] = m.discoveredStep ? nlohmann::json(*m.discoveredStep) : nlohmann::json();
+      if (!m.orientationTrusted) module["orientation_trusted"] = false;
+      modules.push_back(module);
+    }
+    j["modules"] = modules;
+  }
+  j["distance_m"] = distance;
+  j["speed_cm_s"] = speedCm;
+  j["sim_time_s"] = outcome.result.simulatedTime;
+  j["steps"] = outcome.steps;
+  j["dt_s"] = settings.timestep;
+  j["control_period_s"] = options.controlPeriod;
+  j["wall_time_s"] = outcome.wallSeconds;
+  j["cpu_time_s"] = outcome.cpuSeconds;
+  j["sim_seconds_per_cpu_second"] = outcome.cpuSeconds > 0 ? outcome.result.simulatedTime / outcome.cpuSeconds : 0.0;
+  j["peak_memory_mib"] = peakMemoryMiB();
+  return j;
+}
+
+}  // namespace hormodular::cli

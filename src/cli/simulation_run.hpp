@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// One simulated run of a prepared controller and its report: what `simulate` prints and what the
+// Python module returns, from the same code.
+#pragma once
+
+#include <array>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <vector>
+
+#include "cli/run_setup.hpp"
+#include "hormodular/sim/mujoco_backend.hpp"
+
+namespace hormodular::cli {
+
+struct Trajectory {
+  std::vector<double> time;                    // s
+  std::vector<std::array<double, 3>> centre;   // m, the robot's centre of mass
+  std::vector<std::vector<double>> jointAngles;  // degrees, by module index
+};
+
+struct SimulationOutcome {
+  RunResult result;
+  long steps = 0;
+  double wallSeconds = 0, cpuSeconds = 0;
+  std::optional<Trajectory> trajectory;
+};
+
+// Runs the prepared controller in MuJoCo; samples the trajectory every `samplePeriod` s when given.
+SimulationOutcome runSimulation(PreparedRun& run, std::optional<double> samplePeriod);
+
+// What `simulate --json` prints.
+nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOutcome& outcome);
+
+}  // namespace hormodular::cli
