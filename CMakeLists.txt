@@ -102,7 +102,7 @@ hormodular_package(hormones
           src/hormones/hormone_controller.cpp src/hormones/keyed_gait.cpp
   DEPENDS robot)
 hormodular_package(sim
-  SOURCES src/sim/settings.cpp src/sim/mjcf.cpp src/sim/mujoco_backend.cpp
+  SOURCES src/sim/settings.cpp src/sim/mjcf.cpp src/sim/mujoco_backend.cpp src/sim/simulation_pool.cpp
   DEPENDS robot PUBLIC mujoco::mujoco PRIVATE nlohmann_json::nlohmann_json)
 # The firmware's wire protocol, shared by the AVR firmware, the serial backend and the emulator.
 add_library(hormodular_firmware_protocol INTERFACE)
@@ -155,6 +155,12 @@ target_compile_options(hormodular PRIVATE ${HORMODULAR_WARNINGS})
 target_compile_definitions(hormodular PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hormodular PRIVATE hormodular_frontend glfw)
 set_target_properties(hormodular PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# The man page, from the program's own --help texts.
+add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/hormodular.1
+  COMMAND ${PROJECT_SOURCE_DIR}/tools/make-manpage.sh $<TARGET_FILE:hormodular> ${PROJECT_VERSION} ${PROJECT_BINARY_DIR}/hormodular.1
+  DEPENDS hormodular ${PROJECT_SOURCE_DIR}/tools/make-manpage.sh
+  COMMENT "Writing the man page hormodular.1" VERBATIM)
+add_custom_target(manpage ALL DEPENDS ${PROJECT_BINARY_DIR}/hormodular.1)
 
 if(HORMODULAR_BUILD_TESTS)
   enable_testing()
@@ -187,18 +193,46 @@ target_link_libraries(hormodular_all INTERFACE ${HORMODULAR_PACKAGES})
 string(REPLACE "hormodular_" "" HORMODULAR_PACKAGE_NAMES "${HORMODULAR_PACKAGES}")
 list(JOIN HORMODULAR_PACKAGE_NAMES "," all_packages)
 file(APPEND ${HORMODULAR_LAYERING_TABLE} "cli owns=src/cli/,src/python/ depends=${all_packages}\n")
-find_package(Python3 COMPONENTS Interpreter)
-if(Python3_Interpreter_FOUND)
+# The system's Python (Debian's numpy, pytest and pybind11 are built for it), not one first on PATH.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python COMPONENTS Interpreter Development.Module)
+if(Python_Interpreter_FOUND)
   file(GLOB_RECURSE HORMODULAR_ALL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp ${PROJECT_SOURCE_DIR}/src/*.hpp
        ${PROJECT_SOURCE_DIR}/include/*.hpp)
   add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/layering.ok
-    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check-layering.py ${PROJECT_SOURCE_DIR} ${HORMODULAR_LAYERING_TABLE}
+    COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check-layering.py ${PROJECT_SOURCE_DIR} ${HORMODULAR_LAYERING_TABLE}
     COMMAND ${CMAKE_COMMAND} -E touch ${PROJECT_BINARY_DIR}/layering.ok
     DEPENDS ${PROJECT_SOURCE_DIR}/tools/check-layering.py ${HORMODULAR_LAYERING_TABLE} ${HORMODULAR_ALL_SOURCES}
     COMMENT "Checking that no package includes a package above it"
     VERBATIM)
   add_custom_target(check_layering ALL DEPENDS ${PROJECT_BINARY_DIR}/layering.ok)
   add_dependencies(hormodular check_layering)
+endif()
+
+# The Python module: build/python/hormodular (PYTHONPATH=build/python), installed into the
+# interpreter's dist-packages under the prefix.
+option(HORMODULAR_BUILD_PYTHON "Build the Python module (pybind11)" ON)
+set(HORMODULAR_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
+if(HORMODULAR_BUILD_PYTHON AND Python_Development.Module_FOUND)
+  find_package(pybind11 2.6 CONFIG)
+endif()
+if(pybind11_FOUND)
+  pybind11_add_module(hormodular_python MODULE NO_EXTRAS src/python/module.cpp)
+  set_target_properties(hormodular_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${HORMODULAR_PYTHON_DIR}/hormodular)
+  target_compile_options(hormodular_python PRIVATE ${HORMODULAR_WARNINGS})
+  target_compile_definitions(hormodular_python PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
+  target_link_libraries(hormodular_python PRIVATE hormodular_frontend)
+  add_custom_command(TARGET hormodular_python POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${PROJECT_SOURCE_DIR}/src/python/hormodular/__init__.py
+            ${HORMODULAR_PYTHON_DIR}/hormodular/__init__.py VERBATIM)
+  set(HORMODULAR_PYTHON_INSTALL_DIR lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages
+      CACHE STRING "Where the Python package goes, under the install prefix")
+  install(TARGETS hormodular_python LIBRARY DESTINATION ${HORMODULAR_PYTHON_INSTALL_DIR}/hormodular)
+  install(FILES src/python/hormodular/__init__.py DESTINATION ${HORMODULAR_PYTHON_INSTALL_DIR}/hormodular)
+else()
+  message(STATUS "pybind11 or the Python headers not found: no Python module (./run deps installs pybind11-dev python3-dev)")
 endif()
 
 if(HORMODULAR_BUILD_TESTS)
@@ -214,6 +248,7 @@ include(CMakePackageConfigHelpers)
 set(HORMODULAR_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/hormodular)
 set(HORMODULAR_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/hormodular)
 install(TARGETS hormodular RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${PROJECT_BINARY_DIR}/hormodular.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 set(HORMODULAR_EXPORTED ${HORMODULAR_PACKAGES} hormodular_all)
 if(TARGET hormodular_simavr)
   list(APPEND HORMODULAR_EXPORTED hormodular_simavr)

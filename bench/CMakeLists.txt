@@ -16,3 +16,8 @@ target_compile_options(bench_physics PRIVATE ${HORMODULAR_WARNINGS})
 target_compile_definitions(bench_physics PRIVATE HORMODULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(bench_physics PRIVATE hormodular::hormodular)
 set_target_properties(bench_physics PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+
+add_executable(bench_evaluate evaluate_bench.cpp)
+target_compile_options(bench_evaluate PRIVATE ${HORMODULAR_WARNINGS})
+target_link_libraries(bench_evaluate PRIVATE hormodular::evolve)
+set_target_properties(bench_evaluate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

@@ -26,9 +26,8 @@ hormodular_test(hormone_tests hormones/protocol_test.cpp hormones/isolation_test
 hormodular_test(evolve_tests evolve/evolve_test.cpp)
 hormodular_test(viz_tests viz/render_test.cpp)
 
-find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME layering_check_fails_on_an_upward_include
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layering/layering_test.py ${PROJECT_SOURCE_DIR}/tools/check-layering.py)
+         COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layering/layering_test.py ${PROJECT_SOURCE_DIR}/tools/check-layering.py)
 
 # The firmware's command parser, built for the host.
 add_library(hormodular_firmware_parser STATIC ${PROJECT_SOURCE_DIR}/firmware/common/parser.c)
@@ -84,3 +83,21 @@ target_link_libraries(cad_tests PRIVATE hormodular::hormodular GTest::gtest_main
 add_dependencies(cad_tests hormodular)
 add_test(NAME cad_tests COMMAND cad_tests)
 set_tests_properties(cad_tests PROPERTIES TIMEOUT 300)
+
+# Installing, then using the installed package from C++ (find_package) and from Python. Not under
+# the sanitizers: the consumer would need their runtime too.
+if(NOT HORMODULAR_SANITIZE)
+  add_test(NAME package_installs_and_builds_a_users_project
+           COMMAND ${CMAKE_COMMAND} -E env $<$<TARGET_EXISTS:hormodular_python>:PYTHON=${Python_EXECUTABLE}>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/package/package_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(package_installs_and_builds_a_users_project PROPERTIES TIMEOUT 600)
+endif()
+
+# The Python module's tests (pytest), against the build tree's module.
+if(TARGET hormodular_python)
+  add_test(NAME python_tests
+           COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${HORMODULAR_PYTHON_DIR} HORMODULAR_BINARY=$<TARGET_FILE:hormodular>
+                   HORMODULAR_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_tests PROPERTIES TIMEOUT 900)
+endif()

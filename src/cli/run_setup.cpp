@@ -95,19 +95,23 @@ PreparedRun prepareRun(const RunCli& args, Diagnostics* notes) {
   if (const auto& frequencies = run.loaded.robot->frequencyTable()) run.inputs.push_back(*frequencies);
   run.settings = args.sim.resolve();
   if (!(args.time > 0)) throw Error("--time must be positive, got " + formatNumber(args.time));
-  if (!args.openLoop && !args.params.empty()) throw Error("--params needs --open-loop");
-  if (args.frequency && args.params.empty()) throw Error("--frequency applies to --open-loop --params files");
+  const bool hasParams = !args.params.empty() || !args.paramsText.empty();
+  if (!args.openLoop && hasParams) throw Error("--params needs --open-loop");
+  if (args.frequency && !hasParams) throw Error("--frequency applies to --open-loop --params files");
   run.options.duration = args.time;
   run.options.controlPeriod = args.controlPeriod.value_or(run.settings.timestep);
   run.options.communicationPeriod = args.commPeriod;
   run.options.imu = ImuSettings{args.imuNoise, args.seed};
 
   if (args.openLoop) {
-    if (args.params.empty()) throw Error("--open-loop needs --params GENOTYPE (one \"A O Phi\" line per module, then f)");
+    if (!hasParams) throw Error("--open-loop needs --params GENOTYPE (one \"A O Phi\" line per module, then f)");
     if (!args.protocol.empty()) throw Error("--protocol applies to the hormone controller, not to --open-loop");
-    const Genotype genotype = readGenotype(args.params, run.loaded.robot->moduleCount(), notes, true, args.frequency);
+    const int modules = run.loaded.robot->moduleCount();
+    const Genotype genotype = args.paramsText.empty()
+                                  ? readGenotype(args.params, modules, notes, true, args.frequency)
+                                  : parseGenotype(args.paramsText, "genotype", modules, notes, true, args.frequency);
     run.gaitFrequency = genotype.frequency;
-    run.description = "open-loop gait from " + args.params;
+    run.description = "open-loop gait from " + (args.paramsText.empty() ? args.params : std::string("a genotype array"));
     run.makeController = [genotype] { return std::make_unique<OpenLoopController>(genotype); };
   } else {
     const RobotDescription& robot = *run.loaded.robot;

@@ -24,6 +24,7 @@ struct RunCli {
   std::string robot;
   bool openLoop = false;
   std::string params;
+  std::string paramsText;  // a genotype's text instead of a --params file (the Python module's arrays)
   std::optional<double> frequency;  // Hz: for --params files without a frequency row, or to override it
   std::string gaits;
   double time = 30.0;

@@ -16,19 +16,19 @@
 
 namespace hormodular {
 
-pagmo::vector_double ThreadEvaluator::operator()(const pagmo::problem& problem, const pagmo::vector_double& dvs) const {
-  const auto nx = problem.get_nx();
-  const size_t count = dvs.size() / nx;
-  pagmo::vector_double fitness(count);
+namespace {
+
+// Runs work(i) for i in [0, count) on up to `workers` threads, each taking the next index; rethrows
+// the first failure.
+template <class Work>
+void forEachIndex(size_t count, unsigned workers, const Work& work) {
   std::atomic<size_t> next{0};
   std::exception_ptr failure;
   std::mutex failureLock;
-  auto work = [&] {
-    pagmo::problem local = problem;  // its own copy: its own counters, and a new mjData per evaluation
+  auto loop = [&] {
     for (size_t i = next++; i < count; i = next++) {
       try {
-        const pagmo::vector_double x(dvs.begin() + static_cast<long>(i * nx), dvs.begin() + static_cast<long>((i + 1) * nx));
-        fitness[i] = local.fitness(x)[0];
+        work(i);
       } catch (...) {
         std::lock_guard lock(failureLock);
         if (!failure) failure = std::current_exception();
@@ -37,14 +37,34 @@ pagmo::vector_double ThreadEvaluator::operator()(const pagmo::problem& problem, 
   };
   const unsigned threads = std::max(1u, std::min<unsigned>(workers, static_cast<unsigned>(count)));
   if (threads == 1) {
-    work();
+    loop();
   } else {
     std::vector<std::thread> pool;
-    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(work);
+    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(loop);
     for (auto& t : pool) t.join();
   }
   if (failure) std::rethrow_exception(failure);
+}
+
+}  // namespace
+
+pagmo::vector_double ThreadEvaluator::operator()(const pagmo::problem& problem, const pagmo::vector_double& dvs) const {
+  const auto nx = problem.get_nx();
+  const size_t count = dvs.size() / nx;
+  pagmo::vector_double fitness(count);
+  forEachIndex(count, workers, [&](size_t i) {
+    const pagmo::vector_double x(dvs.begin() + static_cast<long>(i * nx), dvs.begin() + static_cast<long>((i + 1) * nx));
+    fitness[i] = problem.fitness(x)[0];
+  });
   return fitness;
+}
+
+std::vector<double> evaluateGenotypes(SimulationPool& pool, const std::vector<Genotype>& genotypes, double evaluationTime,
+                                      unsigned workers) {
+  std::vector<double> speeds(genotypes.size());
+  forEachIndex(genotypes.size(), workers,
+               [&](size_t i) { speeds[i] = openLoopSpeed(*pool.acquire(), genotypes[i], evaluationTime); });
+  return speeds;
 }
 
 #ifdef HORMODULAR_HAVE_MPI

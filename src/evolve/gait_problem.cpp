@@ -127,6 +127,7 @@ void GaitProblem::build() {
   setOfModule_ = sets.setOfModule;
   parameterSets_ = sets.count();
   model_ = MujocoModel::build(robot_, settings_);
+  pool_ = std::make_shared<SimulationPool>(model_);
 }
 
 Genotype GaitProblem::moduleGenotype(const pagmo::vector_double& x) const {
@@ -149,24 +150,17 @@ std::pair<pagmo::vector_double, pagmo::vector_double> GaitProblem::get_bounds() 
   return {low, high};
 }
 
+double openLoopSpeed(MujocoSimulation& simulation, const Genotype& genotype, double evaluationTime) {
+  OpenLoopController controller(genotype);
+  RunOptions options;
+  options.duration = evaluationTime;
+  options.controlPeriod = simulation.model().settings().timestep;
+  return runController(simulation, controller, options).speed.value_or(0.0);
+}
+
 double GaitProblem::speed(const pagmo::vector_double& x) const {
   if (!model_) throw Error("the gait problem has no robot");
-  // One simulation per thread and model, reset between evaluations: allocating MuJoCo's data for
-  // every candidate costs more than a short evaluation.
-  thread_local std::shared_ptr<const MujocoModel> cachedModel;
-  thread_local std::unique_ptr<MujocoSimulation> cached;
-  if (!cached || cachedModel != model_) {
-    cached = std::make_unique<MujocoSimulation>(model_);
-    cachedModel = model_;
-  } else {
-    cached->reset();
-  }
-  MujocoSimulation& simulation = *cached;
-  OpenLoopController controller(moduleGenotype(x));
-  RunOptions options;
-  options.duration = evaluationTime_;
-  options.controlPeriod = settings_.timestep;
-  return runController(simulation, controller, options).speed.value_or(0.0);
+  return openLoopSpeed(*pool_->acquire(), moduleGenotype(x), evaluationTime_);
 }
 
 pagmo::vector_double GaitProblem::fitness(const pagmo::vector_double& x) const { return {-speed(x)}; }

@@ -69,6 +69,23 @@ Genotype readGenotype(const std::filesystem::path& file, int expectedModules, Di
   return parseGenotype(readTextFile(file), file.string(), expectedModules, notes, checkRanges, frequency);
 }
 
+Genotype genotypeFromGenes(const std::vector<double>& genes, int modules, const std::string& where) {
+  const size_t expected = 3 * static_cast<size_t>(modules) + 1;
+  if (genes.size() != expected)
+    throw Error(where + ": expected " + std::to_string(expected) + " genes for " + std::to_string(modules) +
+                " modules (A O Phi per module, then f), got " + std::to_string(genes.size()));
+  Genotype genotype;
+  for (int i = 0; i < modules; ++i) {
+    const size_t at = 3 * static_cast<size_t>(i);
+    const OscillatorParams p{genes[at], genes[at + 1], genes[at + 2]};
+    p.check({where, 0}, "module " + std::to_string(i));
+    genotype.modules.push_back(p);
+  }
+  genotype.frequency = genes.back();
+  checkNumber(genotype.frequency, frequencyRule(), {where, 0}, "frequency f");
+  return genotype;
+}
+
 Genotype parseGeneVector(const std::string& text, const std::string& fileName, int modules) {
   std::vector<double> genes;
   std::istringstream in(text);

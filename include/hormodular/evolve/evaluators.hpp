@@ -5,6 +5,9 @@
 
 #include <pagmo/bfe.hpp>
 #include <pagmo/problem.hpp>
+#include <vector>
+
+#include "hormodular/evolve/gait_problem.hpp"
 
 namespace hormodular {
 
@@ -27,6 +30,11 @@ struct MpiEvaluator {
   template <class Archive>
   void serialize(Archive&, unsigned) {}
 };
+
+// Speeds in m/s of open-loop genotypes (by module index) over `evaluationTime`, simulated on
+// `workers` threads with simulations from `pool`; the same numbers for any number of workers.
+std::vector<double> evaluateGenotypes(SimulationPool& pool, const std::vector<Genotype>& genotypes, double evaluationTime,
+                                      unsigned workers);
 
 bool mpiAvailable();
 // MPI_Init_thread; returns this rank and the number of ranks.

@@ -11,6 +11,7 @@
 #include "hormodular/gait/genotype.hpp"
 #include "hormodular/hormones/gait_library.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
+#include "hormodular/sim/simulation_pool.hpp"
 
 namespace hormodular {
 
@@ -117,7 +118,12 @@ class GaitProblem {
   int parameterSets_ = 0;
   RobotPtr robot_;
   MujocoModelPtr model_;  // immutable, shared by copies and threads
+  std::shared_ptr<SimulationPool> pool_;  // this problem's simulations, shared by its copies
 };
+
+// Speed in m/s of an open-loop genotype (by module index) from the simulation's current state (a
+// fresh or reset simulation: the start pose) over `evaluationTime`.
+double openLoopSpeed(MujocoSimulation& simulation, const Genotype& genotype, double evaluationTime);
 
 }  // namespace hormodular
 

@@ -32,6 +32,9 @@ Genotype readGenotype(const std::filesystem::path& file, int expectedModules, Di
 // or many, separated by spaces, commas, semicolons or newlines — as the thesis printed its
 // normalised vectors ("v = [ 0.434181, 0.845216, … ];"). No range checks: the genes are raw.
 Genotype parseGeneVector(const std::string& text, const std::string& fileName, int modules);
+// A genotype from 3·modules + 1 numbers (A O Phi per module, then f), with a genotype file's checks;
+// errors name `where` and the module.
+Genotype genotypeFromGenes(const std::vector<double>& genes, int modules, const std::string& where);
 std::string formatGenotype(const Genotype& genotype);
 void writeGenotype(const Genotype& genotype, const std::filesystem::path& file);
 

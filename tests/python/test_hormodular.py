@@ -1,0 +1,166 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""The Python module against the CLI: the same inputs give the same numbers, bit for bit."""
+import csv
+import io
+import json
+import os
+import re
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import hormodular
+
+SOURCE = os.environ.get("HORMODULAR_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+BINARY = os.environ.get("HORMODULAR_BINARY", os.path.join(SOURCE, "build", "hormodular"))
+TRIPOD = os.path.join(SOURCE, "robots", "multidof-7-tripod.xml")
+QUAD = os.path.join(SOURCE, "robots", "multidof-9-quad.xml")
+THESIS_GAITS = os.path.join(SOURCE, "gaits", "thesis")
+TRIPOD_GENOTYPE = os.path.join(SOURCE, "gaits", "thesis", "multidof-7-tripod.genotype")
+# What depends on the machine, not on the inputs.
+TIMINGS = {"wall_time_s", "cpu_time_s", "sim_seconds_per_cpu_second", "peak_memory_mib"}
+
+
+def cli(*args):
+    run = subprocess.run([BINARY, *args], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    return run.stdout
+
+
+def without_timings(report):
+    return {k: v for k, v in report.items() if k not in TIMINGS}
+
+
+def genes_of(path):
+    rows = [line.split() for line in open(path, encoding="utf-8") if line.strip() and not line.startswith("#")]
+    return np.array([float(x) for row in rows for x in row])
+
+
+def test_load_robot_is_inspect_json():
+    robot = hormodular.load_robot(TRIPOD)
+    expected = json.loads(cli("inspect", "--json", TRIPOD))
+    assert robot.name == expected["name"] == "MultiDof-7-tripod"
+    assert robot.modules == expected["modules"]
+    assert robot.local_ids == [m["local_id"] for m in expected["modules"]]
+    assert len(robot.connections) == 6  # a tree of 7 modules
+    for a, connector, b, remote, rotation in robot.connections:
+        back = [c for c in robot.modules[b]["connections"] if c["module"] == a and c["connector"] == remote]
+        assert back and back[0]["remote_connector"] == connector and rotation in (0, 1, 2, 3)
+    mjcf = robot.to_mjcf(friction=0.5)
+    assert "<mujoco model=\"MultiDof-7-tripod\"" in mjcf and "friction=\"0.5 " in mjcf
+
+
+def test_a_bad_robot_file_raises_with_file_and_line(tmp_path):
+    bad = tmp_path / "bad.xml"
+    bad.write_text(open(TRIPOD, encoding="utf-8").read().replace("</Module>", "</Modul>", 1))
+    with pytest.raises(hormodular.Error, match=re.escape(str(bad)) + r":[0-9]+: "):
+        hormodular.load_robot(bad)
+    with pytest.raises(hormodular.Error, match="no-such.xml"):
+        hormodular.simulate(tmp_path / "no-such.xml", time=1)
+
+
+def test_simulate_with_hormones_equals_the_cli(tmp_path):
+    result = hormodular.simulate(TRIPOD, gaits=THESIS_GAITS, time=3, comm_period=0.05, sample_period=0.1)
+    trajectory = tmp_path / "t.csv"
+    expected = json.loads(cli("simulate", TRIPOD, "--gaits", THESIS_GAITS, "--time", "3", "--comm-period", "0.05",
+                              "--json", "--trajectory", str(trajectory), "--sample-period", "0.1"))
+    assert without_timings(result.report) == without_timings(expected)
+    assert result.distance == expected["distance_m"] > 0.01
+    assert result.report["discovery_steps"] == 4
+    rows = list(csv.reader(io.StringIO(trajectory.read_text())))[1:]
+    table = np.array([[float(x) for x in row] for row in rows])
+    assert result.time.shape == (31,) and result.centre.shape == (31, 3) and result.joint_angles.shape == (31, 7)
+    assert np.array_equal(result.time, table[:, 0])
+    assert np.array_equal(result.centre, table[:, 1:4])
+    assert np.array_equal(result.joint_angles, table[:, 4:])
+
+
+def test_simulate_open_loop_from_an_array_equals_the_cli_with_the_file():
+    genes = genes_of(TRIPOD_GENOTYPE)
+    from_array = hormodular.simulate(TRIPOD, genes, time=2, sample_period=None, friction=0.9)
+    from_file = hormodular.simulate(TRIPOD, TRIPOD_GENOTYPE, time=2, sample_period=None, friction=0.9)
+    expected = json.loads(cli("simulate", TRIPOD, "--open-loop", "--params", TRIPOD_GENOTYPE, "--time", "2",
+                              "--friction", "0.9", "--json"))
+    assert without_timings(from_array.report) == without_timings(expected) == without_timings(from_file.report)
+    assert from_array.time is None and expected["controller"] == "open-loop"
+
+
+def test_options_have_the_clis_rules_and_messages():
+    for value in (float("nan"), float("inf"), 0, -1, 1e300):
+        with pytest.raises(hormodular.Error, match="--time"):
+            hormodular.simulate(TRIPOD, gaits=THESIS_GAITS, time=value)
+    with pytest.raises(hormodular.Error, match="--comm-period"):
+        hormodular.simulate(TRIPOD, gaits=THESIS_GAITS, time=1, comm_period=float("nan"))
+    with pytest.raises(hormodular.Error, match="--no-such-option"):
+        hormodular.simulate(TRIPOD, time=1, no_such_option=3)
+    with pytest.raises(hormodular.Error, match="sample_period"):
+        hormodular.simulate(TRIPOD, gaits=THESIS_GAITS, time=1, sample_period=-1)
+    with pytest.raises(hormodular.Error, match="genotype:3: module 2: "):
+        genes = genes_of(TRIPOD_GENOTYPE)
+        genes[6] = 500  # module 2's amplitude
+        hormodular.simulate(TRIPOD, genes, time=1)
+
+
+def test_discover_equals_the_cli():
+    for protocol in ("thesis", "tree"):
+        assert hormodular.discover(QUAD, protocol=protocol) == json.loads(
+            cli("discover", QUAD, "--protocol", protocol, "--json"))
+    with_gaits = hormodular.discover(TRIPOD, gaits=THESIS_GAITS)
+    assert with_gaits == json.loads(cli("discover", TRIPOD, "--gaits", THESIS_GAITS, "--json"))
+    assert with_gaits["discovery_steps"] == 4 and all(m["parameters"] for m in with_gaits["modules"])
+
+
+def test_evaluate_equals_simulate_and_does_not_depend_on_the_workers():
+    genes = genes_of(TRIPOD_GENOTYPE)
+    rng = np.random.default_rng(3)
+    batch = np.vstack([genes] + [genes * rng.uniform(0.6, 1.0, genes.size) for _ in range(3)])
+    one = hormodular.evaluate(TRIPOD, batch, eval_time=1.5, workers=1)
+    two = hormodular.evaluate(TRIPOD, batch, eval_time=1.5, workers=2)
+    assert one.shape == (4,) and np.array_equal(one, two)
+    assert len(set(one.tolist())) == 4  # different gaits, different speeds
+    alone = hormodular.simulate(TRIPOD, batch[2], time=1.5, sample_period=None)
+    assert one[2] == alone.speed
+    assert hormodular.genotype_dimension(TRIPOD) == batch.shape[1] == 22
+
+
+def test_evaluate_rejects_bad_batches():
+    genes = genes_of(TRIPOD_GENOTYPE)
+    with pytest.raises(hormodular.Error, match="expected 22 genes"):
+        hormodular.evaluate(TRIPOD, genes[:-1], eval_time=1)
+    bad = np.vstack([genes, genes])
+    bad[1, -1] = float("nan")
+    with pytest.raises(hormodular.Error, match="genotypes row 1.*frequency"):
+        hormodular.evaluate(TRIPOD, bad, eval_time=1)
+    with pytest.raises(hormodular.Error, match="eval_time"):
+        hormodular.evaluate(TRIPOD, genes, eval_time=0)
+    with pytest.raises(hormodular.Error, match="workers"):
+        hormodular.evaluate(TRIPOD, genes, eval_time=1, workers=0)
+
+
+def test_evolve_reports_every_generation_and_writes_a_run_folder(tmp_path):
+    seen = []
+    out = tmp_path / "run"
+    result = hormodular.evolve(TRIPOD, out, population=6, generations=2, eval_time=1, seed=5, workers=2,
+                               progress=seen.append)
+    assert [r["generation"] for r in seen] == [0, 1, 2]
+    assert result["generations"] == 2 and result["folder"] == str(out)
+    assert result["best_speed_cm_s"] == pytest.approx(max(r["best_cm_s"] for r in result["log"]))
+    assert (out / "summary.json").exists() and (out / "best.genotype").exists()
+    assert result["evaluations"] == seen[-1]["evaluations"] >= 18
+    # The best genotype walks at the reported speed when simulated again.
+    again = hormodular.simulate(TRIPOD, out / "best.genotype", time=1, sample_period=None)
+    assert again.speed == pytest.approx(result["best_speed_cm_s"], rel=1e-12)
+    with pytest.raises(hormodular.Error, match="already"):
+        hormodular.evolve(TRIPOD, out, population=6, generations=1, eval_time=1)
+
+
+def test_the_readme_example_runs(tmp_path):
+    readme = open(os.path.join(SOURCE, "README.md"), encoding="utf-8").read()
+    blocks = re.findall(r"```python\n(.*?)```", readme, re.S)
+    assert blocks, "the README has no Python example"
+    env = dict(os.environ, MPLBACKEND="Agg")
+    run = subprocess.run([sys.executable, "-c", blocks[0]], cwd=SOURCE, capture_output=True, text=True, env=env)
+    assert run.returncode == 0, run.stderr
+    assert re.search(r"MultiDof-7-tripod: \d+\.\d+ cm/s", run.stdout), run.stdout
