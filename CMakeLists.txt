@@ -115,7 +115,7 @@ hormodular_package(serial
   SOURCES src/serial/wire.cpp src/serial/serial_backend.cpp
   DEPENDS robot PRIVATE hormodular_firmware_protocol)
 hormodular_package(evolve
-  SOURCES src/evolve/gait_problem.cpp src/evolve/batch_de.cpp src/evolve/evaluators.cpp src/evolve/evolution.cpp
+  SOURCES src/evolve/gait_problem.cpp src/evolve/batch_de.cpp src/evolve/evaluators.cpp src/evolve/mpi.cpp src/evolve/evolution.cpp
   DEPENDS hormones sim PUBLIC Pagmo::pagmo Boost::serialization PRIVATE nlohmann_json::nlohmann_json)
 if(MPI_CXX_FOUND)
   target_compile_definitions(hormodular_evolve PRIVATE HORMODULAR_HAVE_MPI)

@@ -14,6 +14,7 @@
 
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
+#include "sim/mujoco_internal.hpp"
 
 using namespace hormodular;
 

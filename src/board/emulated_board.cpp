@@ -14,6 +14,8 @@
 //  - strict level-triggered INT0/INT1 slow the core ~50x (bug 465): switched off.
 #include "hormodular/board/emulated_board.hpp"
 
+#include "hormodular/error.hpp"
+
 #include <fcntl.h>
 #include <poll.h>
 #include <pthread.h>
@@ -36,6 +38,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 #include <simavr/avr_extint.h>
 #include <simavr/avr_ioport.h>
@@ -143,6 +146,12 @@ class EmulatedBoards::Impl {
   std::atomic<bool> finished{false};  // the master can no longer run: unplugged, stopped or halted
 
   mutable std::mutex mutex;
+  mutable std::mutex notesMutex;
+  Diagnostics notes;  // what happened on the boards since the last takeNotes()
+  void note(std::string text) {
+    std::lock_guard lock(notesMutex);
+    notes.push_back({Diagnostic::Severity::Warning, {}, std::move(text)});
+  }
   mutable std::condition_variable cv;
   mutable int waiters = 0;  // guarded by mutex
   bool stop = false;        // guarded by mutex
@@ -319,17 +328,17 @@ void freeIrqs(avr_t* avr) {
 
 EmulatedBoards::Impl::Impl(const std::vector<std::string>& elfs, BoardOptions o) : options(o) {
   if (elfs.empty() || elfs.size() > 2)
-    throw std::runtime_error("emulated board: give the master's ELF, or the master's and the slave's (got " +
+    throw Error("emulated board: give the master's ELF, or the master's and the slave's (got " +
                              std::to_string(elfs.size()) + " files)");
   for (const std::string& elf : elfs)
     if (::access(elf.c_str(), R_OK) != 0)
-      throw std::runtime_error("emulated board: cannot read firmware '" + elf + "': " + errnoText());
+      throw Error("emulated board: cannot read firmware '" + elf + "': " + errnoText());
   count = static_cast<int>(elfs.size());
   installLogger();
 
   int slave = -1;
   if (::openpty(&fd, &slave, nullptr, nullptr, nullptr) != 0)
-    throw std::runtime_error("emulated board: openpty failed: " + errnoText());
+    throw Error("emulated board: openpty failed: " + errnoText());
   termios tio{};
   if (::tcgetattr(slave, &tio) == 0) {
     ::cfmakeraw(&tio);
@@ -342,7 +351,7 @@ EmulatedBoards::Impl::Impl(const std::vector<std::string>& elfs, BoardOptions o)
     const std::string why = errnoText();
     ::close(slave);
     ::close(fd);
-    throw std::runtime_error("emulated board: ptsname failed: " + why);
+    throw Error("emulated board: ptsname failed: " + why);
   }
   pty = name;
   ::close(slave);  // until a host opens it, the master end reports POLLHUP
@@ -384,7 +393,7 @@ void EmulatedBoards::Impl::threadMain(std::vector<std::string> elfs, std::promis
   try {
     loop();
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "emulated board: simulation stopped: %s\n", e.what());
+    note(std::string("emulated board: simulation stopped: ") + e.what());
   }
   freeBoards();
   std::lock_guard lock(mutex);
@@ -402,28 +411,28 @@ void EmulatedBoards::Impl::createBoards(const std::vector<std::string>& elfs) {
     std::memset(&fw, 0, sizeof fw);
     if (elf_read_firmware(path.c_str(), &fw) != 0) {
       freeFirmware(fw);
-      throw std::runtime_error("emulated board: '" + path + "' is not a readable AVR ELF file");
+      throw Error("emulated board: '" + path + "' is not a readable AVR ELF file");
     }
     if (fw.flashsize == 0 || !fw.flash) {
       freeFirmware(fw);
-      throw std::runtime_error("emulated board: '" + path + "' holds no program (.text)");
+      throw Error("emulated board: '" + path + "' holds no program (.text)");
     }
     if (fw.mmcu[0] && std::strcmp(fw.mmcu, "atmega328p") != 0) {
       const std::string mmcu = fw.mmcu;
       freeFirmware(fw);
-      throw std::runtime_error("emulated board: '" + path + "' is built for " + mmcu + ", the boards are ATmega328P");
+      throw Error("emulated board: '" + path + "' is built for " + mmcu + ", the boards are ATmega328P");
     }
     board->avr = avr_make_mcu_by_name("atmega328p");
     if (!board->avr) {
       freeFirmware(fw);
-      throw std::runtime_error("emulated board: this libsimavr has no ATmega328P core");
+      throw Error("emulated board: this libsimavr has no ATmega328P core");
     }
     Board& b = *board;
     boards.push_back(std::move(board));  // freed by freeBoards() from here on
     b.avr->log = LOG_ERROR;
     if (avr_init(b.avr) != 0) {
       freeFirmware(fw);
-      throw std::runtime_error("emulated board: avr_init failed");
+      throw Error("emulated board: avr_init failed");
     }
     b.initialized = true;
     b.avr->frequency = kFrequency;
@@ -432,27 +441,27 @@ void EmulatedBoards::Impl::createBoards(const std::vector<std::string>& elfs) {
     freeFirmware(fw);
     b.avr->frequency = kFrequency;
     if (b.avr->flashend < 0x7FFF || b.avr->ramend < 0x8FF)
-      throw std::runtime_error("emulated board: unexpected ATmega328P memory map in libsimavr");
+      throw Error("emulated board: unexpected ATmega328P memory map in libsimavr");
 
     b.twi = findModule<avr_twi_t>(b.avr, "twi");
     b.uart = findModule<avr_uart_t>(b.avr, "uart");
     if (!b.twi || b.twi->twi.vector != kTwiVector || !b.uart)
-      throw std::runtime_error("emulated board: libsimavr's ATmega328P lacks the expected TWI/UART modules");
+      throw Error("emulated board: libsimavr's ATmega328P lacks the expected TWI/UART modules");
     auto& twcr = b.avr->io[AVR_DATA_TO_IO(kTwcr)].w;
     if (twcr.param != b.twi)
-      throw std::runtime_error("emulated board: libsimavr's TWCR handler is not the TWI module's (shared register?)");
+      throw Error("emulated board: libsimavr's TWCR handler is not the TWI module's (shared register?)");
     twcr.c = i == 0 ? masterTwcrWrite : slaveTwcrWrite;
     twcr.param = this;
 
     for (int c = 0; c < 8; ++c) {
       b.hooks[c] = {&b, c};
       avr_irq_t* irq = avr_io_getirq(b.avr, AVR_IOCTL_IOPORT_GETIRQ(kServoPins[c].port), kServoPins[c].bit);
-      if (!irq) throw std::runtime_error("emulated board: no IRQ for a servo pin");
+      if (!irq) throw Error("emulated board: no IRQ for a servo pin");
       avr_irq_register_notify(irq, onPin, &b.hooks[c]);
     }
     b.hooks[kLedHook] = {&b, kLedHook};
     avr_irq_t* led = avr_io_getirq(b.avr, AVR_IOCTL_IOPORT_GETIRQ(kLedPin.port), kLedPin.bit);
-    if (!led) throw std::runtime_error("emulated board: no IRQ for the LED pin");
+    if (!led) throw Error("emulated board: no IRQ for the LED pin");
     avr_irq_register_notify(led, onPin, &b.hooks[kLedHook]);
 
     if (i == 0) {
@@ -617,9 +626,10 @@ void EmulatedBoards::Impl::step(Board& b) {
   const int s = avr_run(b.avr);
   if (s == cpu_Done || s == cpu_Crashed) {
     b.halted = true;
-    std::fprintf(stderr, "emulated board %d: the firmware %s at pc 0x%04x\n", b.index,
-                 s == cpu_Crashed ? "crashed" : "stopped (sleep with interrupts off?)",
-                 static_cast<unsigned>(b.avr->pc));
+    char pc[8];
+    std::snprintf(pc, sizeof pc, "%04x", static_cast<unsigned>(b.avr->pc));
+    note("emulated board " + std::to_string(b.index) + ": the firmware " +
+         (s == cpu_Crashed ? "crashed" : "stopped (sleep with interrupts off?)") + " at pc 0x" + pc);
   }
 }
 
@@ -930,6 +940,11 @@ std::array<double, 8> EmulatedBoards::pulseWidthsUs(int board) const {
   const Board& b = *impl_->boards[board];
   for (int c = 0; c < 8; ++c) widths[c] = b.widths[c].load(std::memory_order_relaxed);
   return widths;
+}
+
+Diagnostics EmulatedBoards::takeNotes() {
+  std::lock_guard lock(impl_->notesMutex);
+  return std::exchange(impl_->notes, {});
 }
 
 bool EmulatedBoards::led(int board) const {

@@ -64,7 +64,7 @@ void board(const BoardArgs& args) {
   std::unique_ptr<EmulatedBoards> emulated;
   try {
     emulated = std::make_unique<EmulatedBoards>(elfs);
-  } catch (const std::runtime_error& e) {
+  } catch (const Error& e) {
     throw Error(std::string("cannot start the emulated board: ") + e.what());
   }
   std::signal(SIGINT, onSignal);
@@ -80,6 +80,7 @@ void board(const BoardArgs& args) {
   auto lastPrint = start;
   while (!stopRequested) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    printDiagnostics(emulated->takeNotes());
     const auto now = std::chrono::steady_clock::now();
     if (args.seconds > 0 && now - start > std::chrono::duration<double>(args.seconds)) break;
     if (args.pulses && now - lastPrint > std::chrono::seconds(1)) {
@@ -87,6 +88,7 @@ void board(const BoardArgs& args) {
       lastPrint = now;
     }
   }
+  printDiagnostics(emulated->takeNotes());
   std::cout << "servo pulse widths when stopped (" << std::fixed << std::setprecision(2) << emulated->simulatedSeconds()
             << " s of board time, " << emulated->bytesReceived() << " bytes received):\n";
   printPulses(*emulated);

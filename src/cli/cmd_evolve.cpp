@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "evolve/mpi.hpp"
 #include "cli/run_setup.hpp"
 #include "cli/number_option.hpp"
 #include "cli/sim_options.hpp"

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "hormodular/evolve/batch_de.hpp"
+#include "evolve/batch_de.hpp"
 
 #include <numeric>
 #include <pagmo/utils/generic.hpp>

@@ -16,7 +16,7 @@
 #include <pagmo/population.hpp>
 #include <sstream>
 
-#include "hormodular/evolve/batch_de.hpp"
+#include "evolve/batch_de.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/keyed_gait.hpp"
 

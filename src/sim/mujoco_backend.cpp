@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hormodular/sim/mujoco_backend.hpp"
 
+#include "sim/mujoco_internal.hpp"
+
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
@@ -17,10 +19,9 @@ namespace hormodular {
 
 namespace {
 
-thread_local std::string lastMujocoWarning;
-
 [[noreturn]] void onMujocoError(const char* message) { throw Error(std::string("MuJoCo: ") + message); }
-void onMujocoWarning(const char* message) { lastMujocoWarning = message; }
+// Warnings are read per simulation from its mjData (checkWarnings), not from this process-wide hook.
+void onMujocoWarning(const char*) {}
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
@@ -165,10 +166,13 @@ void MujocoSimulation::step(long steps) {
 }
 
 void MujocoSimulation::checkWarnings() {
-  const auto raised = [this](mjtWarning w) { return data_->warning[w].number > 0; };
-  if (raised(mjWARN_BADQACC) || raised(mjWARN_BADQVEL) || raised(mjWARN_BADQPOS))
-    throw Error("the simulation became unstable near t = " + std::to_string(time()) +
-                " s (MuJoCo: " + lastMujocoWarning + "); use a smaller timestep");
+  static constexpr std::pair<mjtWarning, const char*> kUnstable[] = {
+      {mjWARN_BADQACC, "acceleration"}, {mjWARN_BADQVEL, "velocity"}, {mjWARN_BADQPOS, "position"}};
+  for (const auto& [warning, quantity] : kUnstable)
+    if (data_->warning[warning].number > 0)
+      throw Error("the simulation became unstable near t = " + std::to_string(time()) + " s (MuJoCo: NaN, Inf or huge " +
+                  quantity + " at degree of freedom " + std::to_string(data_->warning[warning].lastinfo) +
+                  "); use a smaller timestep");
 }
 
 bool MujocoSimulation::ranOutOfRoom() const {

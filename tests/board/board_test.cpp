@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <stdexcept>
@@ -372,6 +373,30 @@ TEST(EmulatedBoard, BadFirmwareIsAClearError) {
   std::remove(junk.c_str());
   EXPECT_THROW(EmulatedBoards({}), std::runtime_error);
   EXPECT_THROW(EmulatedBoards({kMaster, kSlave, kSlave}), std::runtime_error);
+}
+
+TEST(EmulatedBoard, AFirmwareThatStopsIsANoteNotAPrint) {
+  // A program that sleeps with interrupts off: the core can never wake again.
+  const std::string dir = ::testing::TempDir() + "board_test_stop";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/stop.c") << "#include <avr/interrupt.h>\n#include <avr/sleep.h>\n"
+                                    "int main(void) { cli(); sleep_enable(); sleep_cpu(); return 0; }\n";
+  const std::string elf = dir + "/stop.elf";
+  ASSERT_EQ(std::system(("avr-gcc -mmcu=atmega328p -Os -o " + elf + " " + dir + "/stop.c").c_str()), 0);
+  EmulatedBoards boards({elf}, fast());
+  EXPECT_TRUE(boards.takeNotes().empty());  // held in reset until a host opens the port
+  Host host(boards.ptyPath());
+  Diagnostics notes;
+  for (int i = 0; i < 200 && notes.empty(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    notes = boards.takeNotes();
+  }
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].message.find("emulated board 0: the firmware stopped (sleep with interrupts off?) at pc 0x"),
+            std::string::npos)
+      << notes[0].message;
+  EXPECT_TRUE(boards.takeNotes().empty());  // taken once
+  std::filesystem::remove_all(dir);
 }
 
 TEST(TwoBoards, RelayedSetAllDrivesTheSlavesServos) {

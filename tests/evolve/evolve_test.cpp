@@ -5,7 +5,7 @@
 #include <pagmo/algorithms/de.hpp>
 #include <pagmo/problems/rosenbrock.hpp>
 
-#include "hormodular/evolve/batch_de.hpp"
+#include "evolve/batch_de.hpp"
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/evolve/evolution.hpp"
 #include "hormodular/files.hpp"

@@ -6,6 +6,7 @@
 
 #include "hormodular/sim/mjcf.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
+#include "sim/mujoco_internal.hpp"
 #include "hormodular/topology/random_robot.hpp"
 
 namespace hormodular {

@@ -13,6 +13,7 @@
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/sim/mjcf.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
+#include "sim/mujoco_internal.hpp"
 
 namespace hormodular {
 namespace {

@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+
+#include "hormodular/error.hpp"
 #include <vector>
 
 namespace hormodular {
@@ -28,7 +30,7 @@ struct BoardOptions {
 // real TWI does. All of libsimavr runs in one thread of this object; the methods are thread-safe.
 class EmulatedBoards {
  public:
-  // elfs: {master} or {master, slave}. Throws std::runtime_error with a clear message on failure.
+  // elfs: {master} or {master, slave}. Throws Error with a clear message on failure.
   explicit EmulatedBoards(const std::vector<std::string>& elfs, BoardOptions options = {});
   ~EmulatedBoards();  // stops the thread, closes the pty, frees simavr
   EmulatedBoards(const EmulatedBoards&) = delete;
@@ -41,6 +43,9 @@ class EmulatedBoards {
   // cycles) of each servo channel of board `board` (0 master, 1 slave); 0 until a full pulse was seen.
   std::array<double, 8> pulseWidthsUs(int board) const;
   bool led(int board) const;        // pin 13 (PB5) level
+  // What happened on the boards since the last call (a firmware that crashed or stopped, the
+  // emulation stopping on an error); the emulator never prints.
+  Diagnostics takeNotes();
   double simulatedSeconds() const;  // master's simulated time since construction
   uint64_t bytesReceived() const;   // bytes the master's UART has taken from the host
   // Blocks until the master's clock passes `seconds` (also while no host has the pty open: the

@@ -108,12 +108,4 @@ class MujocoSimulation final : public RobotBackend {
   long steps_ = 0;
 };
 
-// Compiles MJCF text with MuJoCo; throws Error (never exits, never writes MUJOCO_LOG.TXT) when
-// MuJoCo rejects it. The caller owns the result (mj_deleteModel).
-mjModel_* compileMjcf(const Mjcf& mjcf, const std::string& origin);
-mjModel_* compileMjcf(const std::string& mjcf, const std::string& origin);
-
-// Installs MuJoCo error/warning handlers that turn them into hormodular::Error (once per process).
-void installMujocoHandlers();
-
 }  // namespace hormodular

@@ -1,0 +1,120 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "evolve/mpi.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <thread>
+#include <vector>
+
+#include "hormodular/evolve/evaluators.hpp"
+
+#ifdef HORMODULAR_HAVE_MPI
+#include <mpi.h>
+#endif
+
+namespace hormodular {
+
+#ifdef HORMODULAR_HAVE_MPI
+
+namespace {
+constexpr int kWorkTag = 1, kResultTag = 2, kStopTag = 3;
+}
+
+bool mpiAvailable() { return true; }
+
+std::pair<int, int> mpiStart(int* argc, char*** argv) {
+  int provided = 0;
+  MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  return {rank, size};
+}
+
+void mpiStop() {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  if (rank == 0) {
+    for (int w = 1; w < size; ++w) MPI_Send(nullptr, 0, MPI_DOUBLE, w, kStopTag, MPI_COMM_WORLD);
+  } else {
+    // A worker that stops with rank 0 takes rank 0's stop message first.
+    for (;;) {
+      MPI_Status status;
+      MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
+      int count = 0;
+      MPI_Get_count(&status, MPI_DOUBLE, &count);
+      std::vector<double> discarded(static_cast<size_t>(std::max(count, 1)));
+      MPI_Recv(discarded.data(), count, MPI_DOUBLE, 0, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      if (status.MPI_TAG == kStopTag) break;
+    }
+  }
+  MPI_Finalize();
+}
+
+void mpiAbort(int exitCode) { MPI_Abort(MPI_COMM_WORLD, exitCode); }
+
+pagmo::vector_double MpiEvaluator::operator()(const pagmo::problem& problem, const pagmo::vector_double& dvs) const {
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  const auto nx = problem.get_nx();
+  const size_t count = dvs.size() / nx;
+  if (size < 2) return ThreadEvaluator{1}(problem, dvs);  // no worker ranks: evaluate here
+  pagmo::vector_double fitness(count);
+  std::vector<double> message(nx + 1);
+  size_t sent = 0, received = 0;
+  auto sendTo = [&](int worker) {
+    message[0] = static_cast<double>(sent);
+    std::copy_n(dvs.begin() + static_cast<long>(sent * nx), nx, message.begin() + 1);
+    MPI_Send(message.data(), static_cast<int>(nx + 1), MPI_DOUBLE, worker, kWorkTag, MPI_COMM_WORLD);
+    ++sent;
+  };
+  for (int w = 1; w < size && sent < count; ++w) sendTo(w);
+  while (received < count) {
+    // Poll with a short sleep rather than block, so rank 0 does not eat a core.
+    int ready = 0;
+    MPI_Status status;
+    while (!ready) {
+      MPI_Iprobe(MPI_ANY_SOURCE, kResultTag, MPI_COMM_WORLD, &ready, &status);
+      if (!ready) std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    double result[2];
+    MPI_Recv(result, 2, MPI_DOUBLE, status.MPI_SOURCE, kResultTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    fitness[static_cast<size_t>(result[0])] = result[1];
+    ++received;
+    if (sent < count) sendTo(status.MPI_SOURCE);
+  }
+  return fitness;
+}
+
+void runMpiWorker(const pagmo::problem& problem) {
+  pagmo::problem local = problem;
+  const auto nx = local.get_nx();
+  std::vector<double> message(nx + 1);
+  for (;;) {
+    MPI_Status status;
+    MPI_Recv(message.data(), static_cast<int>(nx + 1), MPI_DOUBLE, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
+    if (status.MPI_TAG == kStopTag) break;
+    const pagmo::vector_double x(message.begin() + 1, message.end());
+    const double result[2] = {message[0], local.fitness(x)[0]};
+    MPI_Send(result, 2, MPI_DOUBLE, 0, kResultTag, MPI_COMM_WORLD);
+  }
+  MPI_Finalize();
+}
+
+#else
+
+bool mpiAvailable() { return false; }
+std::pair<int, int> mpiStart(int*, char***) { throw Error("this build has no MPI (install libopenmpi-dev)"); }
+void mpiStop() {}
+void mpiAbort(int) {}
+pagmo::vector_double MpiEvaluator::operator()(const pagmo::problem&, const pagmo::vector_double&) const {
+  throw Error("this build has no MPI");
+}
+void runMpiWorker(const pagmo::problem&) { throw Error("this build has no MPI"); }
+
+#endif
+
+}  // namespace hormodular
+
+PAGMO_S11N_BFE_IMPLEMENT(hormodular::MpiEvaluator)

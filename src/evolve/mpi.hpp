@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Evaluations over MPI ranks, for `hormodular evolve --mpi` (the CLI owns MPI's start and stop).
+#pragma once
+
+#include <pagmo/bfe.hpp>
+#include <pagmo/problem.hpp>
+#include <utility>
+
+namespace hormodular {
+
+// Rank 0 hands out one vector per message to the worker ranks (dynamic scheduling) and collects
+// the results by index. Needs MPI initialised and runMpiWorker() running on ranks 1..K-1.
+struct MpiEvaluator {
+  pagmo::vector_double operator()(const pagmo::problem& problem, const pagmo::vector_double& dvs) const;
+  std::string get_name() const { return "hormodular MPI"; }
+  template <class Archive>
+  void serialize(Archive&, unsigned) {}
+};
+
+bool mpiAvailable();
+// MPI_Init_thread; returns this rank and the number of ranks.
+std::pair<int, int> mpiStart(int* argc, char*** argv);
+void mpiStop();  // tells the workers to stop (rank 0) or waits for that (workers), and finalises
+// Stops every rank at once: for a worker whose error rank 0 cannot know about.
+void mpiAbort(int exitCode);
+// The loop of ranks 1..K-1: evaluate what rank 0 sends, until told to stop.
+void runMpiWorker(const pagmo::problem& problem);
+
+}  // namespace hormodular
+
+PAGMO_S11N_BFE_EXPORT_KEY(hormodular::MpiEvaluator)
