@@ -40,14 +40,18 @@ file(READ ${PROJECT_SOURCE_DIR}/hardware/servos/futaba-s3003.json SERVO_FUTABA_S
 file(READ ${PROJECT_SOURCE_DIR}/hardware/servos/towerpro-sg90.json SERVO_TOWERPRO_SG90)
 file(READ ${PROJECT_SOURCE_DIR}/hardware/boards/skymega.json BOARD_SKYMEGA)
 file(READ ${PROJECT_SOURCE_DIR}/hardware/boards/small.json BOARD_SMALL)
+file(READ ${PROJECT_SOURCE_DIR}/hardware/modules.json HARDWARE_MODULES)
 configure_file(src/cad/builtin_hardware.cpp.in ${PROJECT_BINARY_DIR}/generated/builtin_hardware.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-  hardware/servos/futaba-s3003.json hardware/servos/towerpro-sg90.json hardware/boards/skymega.json hardware/boards/small.json)
+  hardware/servos/futaba-s3003.json hardware/servos/towerpro-sg90.json hardware/boards/skymega.json hardware/boards/small.json
+  hardware/modules.json)
 
 add_library(hormodular_core STATIC
   src/cad/hardware.cpp
   src/cad/mesh.cpp
   src/cad/module_cad.cpp
+  src/cad/module_catalogue.cpp
+  src/cad/openscad.cpp
   ${PROJECT_BINARY_DIR}/generated/builtin_hardware.cpp
   src/error.cpp
   src/topology/connector.cpp

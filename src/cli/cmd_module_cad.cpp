@@ -1,6 +1,4 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include <unistd.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -11,6 +9,8 @@
 
 #include "cli/commands.hpp"
 #include "hormodular/cad/mesh.hpp"
+#include "hormodular/cad/module_catalogue.hpp"
+#include "hormodular/cad/openscad.hpp"
 #include "hormodular/cad/module_cad.hpp"
 #include "hormodular/files.hpp"
 
@@ -21,7 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr double kPlaDensity = 1.24;  // g/cm³
+using cad::kPlaDensity;
 
 struct ModuleCadArgs {
   std::string servo = "futaba-s3003";
@@ -33,46 +33,6 @@ struct ModuleCadArgs {
   double infill = 1.0;
   std::string output;
 };
-
-std::optional<fs::path> findOnPath(const std::string& program) {
-  const char* path = std::getenv("PATH");
-  if (!path) return std::nullopt;
-  std::stringstream dirs(path);
-  std::string dir;
-  while (std::getline(dirs, dir, ':')) {
-    if (dir.empty()) continue;
-    const fs::path candidate = fs::path(dir) / program;
-    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
-  }
-  return std::nullopt;
-}
-
-std::string shellQuote(const std::string& text) {
-  std::string quoted = "'";
-  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
-// OpenSCAD writes a temporary STL beside the target, renamed over it once complete.
-void renderStl(const fs::path& openscad, const fs::path& scad, const fs::path& stl) {
-  const fs::path temporary =
-      stl.parent_path() / (stl.stem().string() + ".tmp-" + std::to_string(::getpid()) + ".stl");
-  const std::string command = shellQuote(openscad.string()) + " -o " +
-                              shellQuote(temporary.string()) + " " + shellQuote(scad.string()) +
-                              " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) throw Error({scad.string(), 0}, "cannot run openscad");
-  std::string log;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe)) log += buffer;
-  const int status = ::pclose(pipe);
-  std::error_code ignored;
-  if (status != 0 || !fs::exists(temporary)) {
-    fs::remove(temporary, ignored);
-    throw Error({scad.string(), 0}, "openscad failed:\n" + log);
-  }
-  fs::rename(temporary, stl);
-}
 
 json box(const cad::BoundingBox& b) {
   const auto size = b.size();
@@ -103,7 +63,7 @@ void run(const ModuleCadArgs& args) {
   if (fs::exists(folder) && !fs::is_directory(folder))
     throw Error({folder.string(), 0}, "exists and is not a folder");
   fs::create_directories(folder);
-  const auto openscad = findOnPath("openscad");
+  const auto openscad = cad::findOpenscad();
   if (!openscad)
     std::cerr << "note: openscad is not installed: writing the .scad sources only (apt-get install "
                  "openscad)\n";
@@ -130,7 +90,7 @@ void run(const ModuleCadArgs& args) {
     if (!args.json) std::cout << scad.string() << "\n";
     if (openscad) {
       const fs::path stl = folder / (name + ".stl");
-      renderStl(*openscad, scad, stl);
+      cad::renderStl(*openscad, scad, stl);
       const cad::Mesh mesh = cad::readStl(stl);
       const double volumeCm3 = mesh.volume() / 1000;
       entry["stl"] = stl.string();

@@ -2,7 +2,9 @@
 #include "cli/sim_options.hpp"
 
 #include "cli/number_option.hpp"
+#include "hormodular/cad/module_catalogue.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <fstream>
@@ -16,6 +18,18 @@ void SimulationCli::addTo(CLI::App* app) {
                   "Preset the settings start from: default, or round1 (2 ms steps, explicit servo loop, MuJoCo's "
                   "broad phase, as in round 1)")
       ->check(CLI::IsMember(physicsPresetNames()));
+  std::string modules;
+  for (const auto& name : cad::simulatedModuleNames()) modules += (modules.empty() ? "" : ", ") + name;
+  app->add_option("--module", module,
+                  "What the robot is built of: thesis (default: the S3003 module's box with the thesis' 25 g halves, "
+                  "0.4 N·m, 4.5 rad/s), futaba-s3003 or towerpro-sg90 (the printed modules of module-cad: their "
+                  "masses, their servo's datasheet torque and speed)")
+      ->check([modules](const std::string& name) {
+        const auto names = cad::simulatedModuleNames();
+        return std::find(names.begin(), names.end(), name) != names.end()
+                   ? std::string()
+                   : "unknown module \"" + name + "\" (choose one of: " + modules + ")";
+      });
   app->add_option("--settings", settingsFile, "JSON file with simulation settings (flags override it)")
       ->check(CLI::ExistingFile);
   const NumberRule finite = NumberRule::anyFinite();  // the ranges are SimulationSettings::validate()'s
@@ -34,7 +48,8 @@ void SimulationCli::addTo(CLI::App* app) {
 
 SimulationSettings SimulationCli::resolve() const {
   const SimulationSettings preset = physicsPreset(physics).value();  // CLI11 checked the name
-  SimulationSettings s = settingsFile.empty() ? preset : readSettingsFile(settingsFile, preset);
+  const SimulationSettings built = withModule(preset, module);
+  SimulationSettings s = settingsFile.empty() ? built : readSettingsFile(settingsFile, built);
   if (timestep) s.timestep = *timestep;
   if (friction) s.friction = *friction;
   if (torqueLimit) s.torqueLimit = *torqueLimit;

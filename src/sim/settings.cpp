@@ -72,6 +72,13 @@ std::optional<SimulationSettings> physicsPreset(const std::string& name) {
 
 std::vector<std::string> physicsPresetNames() { return {"default", "round1"}; }
 
+SimulationSettings withModule(SimulationSettings settings, const std::string& module) {
+  settings.module = cad::simulatedModule(module);
+  settings.torqueLimit = settings.module.servoTorque;
+  settings.speedLimit = settings.module.servoSpeed;
+  return settings;
+}
+
 const char* contactPairsName(ContactPairs pairs) { return pairs == ContactPairs::Broadphase ? "broadphase" : "auto"; }
 const char* servoLoopName(ServoLoop loop) { return loop == ServoLoop::Explicit ? "explicit" : "implicit"; }
 
@@ -85,7 +92,17 @@ SimulationSettings readSettingsFile(const std::filesystem::path& file, Simulatio
     throw Error({file.string(), 0}, "not valid JSON: " + what.substr(what.find("] ") == std::string::npos ? 0 : what.find("] ") + 2));
   }
   if (!json.is_object()) throw Error({file.string(), 0}, "a settings file holds one JSON object");
+  if (json.contains("module")) {  // first: the keys below override its servo values
+    const auto& value = json.at("module");
+    if (!value.is_string()) throw Error({file.string(), 0}, "\"module\" must be a module name");
+    try {
+      base = withModule(base, value.get<std::string>());
+    } catch (const Error& e) {
+      throw Error({file.string(), 0}, e.message());
+    }
+  }
   for (const auto& [key, value] : json.items()) {
+    if (key == "module") continue;
     if (key == "solver_iterations") {
       if (!value.is_number_integer() || std::abs(value.get<double>()) > 1e9)  // never wrapped into an int
         throw Error({file.string(), 0}, "\"solver_iterations\" must be a whole number in [1, 10000]");
@@ -116,7 +133,7 @@ SimulationSettings readSettingsFile(const std::filesystem::path& file, Simulatio
     if (!known) {
       std::string list;
       for (const auto& f : fields()) list += std::string(list.empty() ? "" : ", ") + f.key;
-      throw Error({file.string(), 0}, "unknown setting \"" + key + "\" (known: " + list + ", solver_iterations, contact_pairs, servo_loop)");
+      throw Error({file.string(), 0}, "unknown setting \"" + key + "\" (known: module, " + list + ", solver_iterations, contact_pairs, servo_loop)");
     }
   }
   try {
@@ -129,6 +146,7 @@ SimulationSettings readSettingsFile(const std::filesystem::path& file, Simulatio
 
 std::string settingsToJson(const SimulationSettings& settings) {
   nlohmann::ordered_json json;
+  json["module"] = settings.module.name;
   SimulationSettings copy = settings;
   for (const auto& f : fields()) json[f.key] = f.number(copy);
   json["solver_iterations"] = settings.solverIterations;

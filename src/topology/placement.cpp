@@ -23,11 +23,11 @@ Frame Frame::operator*(const Frame& inner) const {
   return {rotation * inner.rotation, apply(inner.position)};
 }
 
-Frame matedFrame(Connector parentConnector, Connector ownConnector, int rotation) {
+Frame matedFrame(const ModuleShape& module, Connector parentConnector, Connector ownConnector, int rotation) {
   Frame frame;
   frame.rotation = matingRotation(parentConnector, ownConnector, rotation);
-  const Vec3 own = rotate(frame.rotation, module_geometry::connectorFaceCentre(ownConnector));
-  const Vec3 face = module_geometry::connectorFaceCentre(parentConnector);
+  const Vec3 own = rotate(frame.rotation, module.connectorFaceCentre(ownConnector));
+  const Vec3 face = module.connectorFaceCentre(parentConnector);
   frame.position = {face[0] - own[0], face[1] - own[1], face[2] - own[2]};
   return frame;
 }

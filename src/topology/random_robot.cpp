@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/topology/module_geometry.hpp"
 #include "hormodular/topology/robot_writer.hpp"
 
@@ -34,19 +35,19 @@ int PortableRandom::below(int bound) {
 
 namespace {
 
-namespace geo = module_geometry;
 // Where a module sits at rest (joints at 0): its rotation in the world and its hinge position.
 using RestPose = Frame;
 
 // The same mating of faces as the simulation's placement (topology/placement.hpp).
 RestPose childPose(const RestPose& parent, Connector local, Connector remote, int rotation) {
-  return parent * matedFrame(local, remote, rotation);
+  return parent * matedFrame(cad::defaultModule(), local, remote, rotation);
 }
 
 // Modules are boxes turned by quarter turns, so their boxes are axis-aligned in the world.
 bool overlap(const RestPose& a, const RestPose& b) {
   constexpr double kTouching = 1e-6;  // m: faces that touch do not overlap
-  const Vec3 half{geo::kWidth / 2, geo::kLength / 2, geo::kHeight / 2};
+  const ModuleShape& module = cad::defaultModule();
+  const Vec3 half{module.width / 2, module.length / 2, module.height / 2};
   for (int axis = 0; axis < 3; ++axis) {
     double extentA = 0, extentB = 0;
     for (int k = 0; k < 3; ++k) {

@@ -73,6 +73,7 @@ class GaitProblem {
     saveSettings(ar);
     ar << static_cast<int>(settings_.contactPairs) << static_cast<int>(settings_.servoLoop);
     ar << static_cast<int>(protocol_);
+    ar << settings_.module.name;
   }
   // Version 0 (round 1 checkpoints) had no protocol: one set per module, the thesis protocol.
   template <class Archive>
@@ -88,6 +89,10 @@ class GaitProblem {
     int protocol = static_cast<int>(Protocol::Thesis);
     if (version >= 2) ar >> protocol;
     protocol_ = static_cast<Protocol>(protocol);
+    // Before version 3 every robot was built of the default module.
+    std::string module = settings_.module.name;
+    if (version >= 3) ar >> module;
+    settings_.module = cad::simulatedModule(module);
     build();
   }
   BOOST_SERIALIZATION_SPLIT_MEMBER()
@@ -121,6 +126,6 @@ class GaitProblem {
 
 }  // namespace hormodular
 
-BOOST_CLASS_VERSION(hormodular::GaitProblem, 2)
+BOOST_CLASS_VERSION(hormodular::GaitProblem, 3)
 
 PAGMO_S11N_PROBLEM_EXPORT_KEY(hormodular::GaitProblem)

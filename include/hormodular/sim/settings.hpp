@@ -6,6 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "hormodular/cad/module_catalogue.hpp"
+#include "hormodular/topology/module_geometry.hpp"
+
 namespace hormodular {
 
 // How MuJoCo finds the pairs of boxes that may touch.
@@ -24,10 +27,11 @@ enum class ServoLoop {
 // Physics and servo settings with documented defaults (README "Simulation settings"). The defaults
 // are the preset "default"; physicsPreset() gives the others.
 struct SimulationSettings {
+  ModuleShape module = cad::defaultModule();  // what the robot is built of (--module); withModule()
   double timestep = 0.005;           // s, MuJoCo timestep (chosen from measurements, see README)
   double friction = 1.0;             // sliding friction coefficient of every contact
-  double torqueLimit = 0.4;          // N·m, servo stall torque (Futaba S3003)
-  double speedLimit = 4.5;           // rad/s, servo top speed
+  double torqueLimit = module.servoTorque;  // N·m, servo stall torque (the module's servo)
+  double speedLimit = module.servoSpeed;    // rad/s, servo top speed
   double positionGain = 20.0;        // 1/s: commanded speed = gain × angle error, clamped to the top speed
   double velocityGain = 0.2;         // N·m·s/rad: torque = gain × speed error, clamped to the torque limit
   double armature = 0.002;           // kg·m², reflected rotor inertia of the servo gearbox
@@ -46,12 +50,16 @@ struct SimulationSettings {
 // settings of round 1: 2 ms steps, MuJoCo's broad phase, explicit servo loop), kept so that old results can be rerun.
 // nullopt for an unknown name.
 std::optional<SimulationSettings> physicsPreset(const std::string& name);
+
+// `settings` built of the module named `module` (cad::simulatedModuleNames()): its shape, and its
+// servo's torque and speed as the limits. Throws Error listing the names for an unknown one.
+SimulationSettings withModule(SimulationSettings settings, const std::string& module);
 std::vector<std::string> physicsPresetNames();
 
 const char* contactPairsName(ContactPairs pairs);  // "broadphase", "auto"
 const char* servoLoopName(ServoLoop loop);         // "explicit", "implicit"
 
-// JSON object with any of the keys: timestep_s, friction, torque_limit_nm, speed_limit_rad_s,
+// JSON object with any of the keys: module (a name, applied first: shape, servo torque and speed), timestep_s, friction, torque_limit_nm, speed_limit_rad_s,
 // position_gain, velocity_gain, armature_kg_m2, contact_time_constant_s, contact_damping_ratio,
 // solver_iterations, contact_pairs ("broadphase" or "auto"), servo_loop ("explicit" or
 // "implicit"). Missing keys keep the values of

@@ -6,6 +6,7 @@
 #include <array>
 
 #include "hormodular/topology/connector.hpp"
+#include "hormodular/topology/module_geometry.hpp"
 #include "hormodular/topology/orientation.hpp"
 
 namespace hormodular {
@@ -25,6 +26,7 @@ Vec3 rotate(const Rotation& r, const Vec3& v);
 
 // The frame of a module whose `ownConnector` is bolted to `parentConnector` of its parent, with the
 // mating rotation seen from the parent, in the parent's frame: the two faces meet centre to centre.
-Frame matedFrame(Connector parentConnector, Connector ownConnector, int rotation);
+// Both modules are of the kind `module`.
+Frame matedFrame(const ModuleShape& module, Connector parentConnector, Connector ownConnector, int rotation);
 
 }  // namespace hormodular
