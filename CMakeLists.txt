@@ -52,6 +52,7 @@ add_library(hormodular_core STATIC
   src/cad/module_cad.cpp
   src/cad/module_catalogue.cpp
   src/cad/openscad.cpp
+  src/cad/module_meshes.cpp
   ${PROJECT_BINARY_DIR}/generated/builtin_hardware.cpp
   src/error.cpp
   src/topology/connector.cpp
@@ -76,6 +77,9 @@ add_library(hormodular_core STATIC
   src/sim/mjcf.cpp
   src/sim/mujoco_backend.cpp
   src/sim/render.cpp
+  src/sim/gl_context.cpp
+  src/sim/scene.cpp
+  src/sim/video.cpp
   src/hormones/hormone.cpp
   src/hormones/protocol.cpp
   src/hormones/gait_library.cpp
@@ -117,6 +121,7 @@ add_executable(hormodular
   src/cli/cmd_generate_robot.cpp
   src/cli/cmd_module_cad.cpp
   src/cli/sim_options.cpp
+  src/cli/mesh_options.cpp
   src/cli/run_setup.cpp
 )
 target_include_directories(hormodular PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -150,6 +150,31 @@ bool Mesh::contains(const Vec3& point) const {
   return inside >= 2;
 }
 
+std::string binaryStl(const Mesh& mesh) {
+  std::string bytes(80, ' ');
+  bytes.replace(0, 22, "hormodular module mesh");
+  auto put = [&bytes](const void* data, std::size_t size) { bytes.append(static_cast<const char*>(data), size); };
+  const auto count = static_cast<std::uint32_t>(mesh.triangles.size());
+  put(&count, 4);
+  for (const auto& t : mesh.triangles) {
+    Vec3 normal = cross(minus(t[1], t[0]), minus(t[2], t[0]));
+    const double length = std::sqrt(dot(normal, normal));
+    for (double& v : normal) v = length > 0 ? v / length : 0;
+    for (double v : normal) {
+      const auto f = static_cast<float>(v);
+      put(&f, 4);
+    }
+    for (const auto& corner : t)
+      for (double v : corner) {
+        const auto f = static_cast<float>(v);
+        put(&f, 4);
+      }
+    const std::uint16_t attributes = 0;
+    put(&attributes, 2);
+  }
+  return bytes;
+}
+
 Mesh readStl(const std::filesystem::path& file) {
   const std::string bytes = readTextFile(file);
   if (bytes.size() >= 84) {

@@ -6,6 +6,7 @@
 #include <regex>
 
 #include "cli/commands.hpp"
+#include "cli/mesh_options.hpp"
 #include "cli/number_option.hpp"
 #include "cli/run_setup.hpp"
 #include "hormodular/sim/render.hpp"
@@ -16,6 +17,7 @@ namespace {
 
 struct RenderArgs {
   RunCli run;
+  MeshCli meshes;
   std::string output;
   std::string size = "640x480";
   double fps = 30;
@@ -38,7 +40,7 @@ void render(const RenderArgs& args) {
   PreparedRun prepared = prepareRun(args.run);
   refuseOutputOverInput(prepared, args.output);
   if (!prepared.unrecognisedMessage().empty()) std::cerr << "note: " << prepared.unrecognisedMessage() << "\n";
-  const auto model = MujocoModel::build(prepared.loaded.robot, prepared.settings);
+  const auto model = MujocoModel::build(prepared.loaded.robot, prepared.settings, args.meshes.load(prepared.settings));
   RenderJob job;
   job.view.width = width;
   job.view.height = height;
@@ -76,6 +78,7 @@ void registerRenderCommand(CLI::App& app) {
   addNumberOption(sub, "--strip", args->strip, NumberRule::wholeBetween(0, 64),
                   "Instead of a video: N frames of the last gait period side by side");
   sub->add_flag("--shadows", args->shadows, "Render shadows (slower in software OpenGL)");
+  args->meshes.addTo(sub);
   sub->callback([args] { render(*args); });
 }
 

@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "cli/mesh_options.hpp"
 #include "cli/run_setup.hpp"
 #include "hormodular/sim/render.hpp"
 
@@ -16,10 +17,7 @@ namespace hormodular::cli {
 namespace {
 
 struct ViewState {
-  mjvCamera camera{};
-  mjvOption option{};
-  mjvScene scene{};
-  mjrContext gl{};
+  RobotScene* scene = nullptr;
   bool paused = false;
   bool restart = false;
   double slowdown = 1.0;
@@ -58,22 +56,22 @@ void onMove(GLFWwindow* w, double x, double y) {
   const bool shift = glfwGetKey(w, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
   mjtMouse action = s.right ? (shift ? mjMOUSE_MOVE_H : mjMOUSE_MOVE_V)
                             : (s.left ? (shift ? mjMOUSE_ROTATE_H : mjMOUSE_ROTATE_V) : mjMOUSE_ZOOM);
-  mjv_moveCamera(s.model, action, dx / height, dy / height, &s.scene, &s.camera);
+  mjv_moveCamera(s.model, action, dx / height, dy / height, s.scene->scene(), s.scene->camera());
 }
 
 void onScroll(GLFWwindow* w, double, double dy) {
   ViewState& s = *stateOf(w);
-  mjv_moveCamera(s.model, mjMOUSE_ZOOM, 0, -0.05 * dy, &s.scene, &s.camera);
+  mjv_moveCamera(s.model, mjMOUSE_ZOOM, 0, -0.05 * dy, s.scene->scene(), s.scene->camera());
 }
 
-void view(const RunCli& args) {
+void view(const RunCli& args, const MeshCli& meshes) {
   const char* display = std::getenv("DISPLAY");
   const char* wayland = std::getenv("WAYLAND_DISPLAY");
   if ((!display || !*display) && (!wayland || !*wayland))
     throw Error("no display: `hormodular view` needs a window (DISPLAY is not set). For a video without a display use "
                 "`hormodular render ROBOT.xml -o gait.mp4`");
   PreparedRun prepared = prepareRun(args);
-  const auto model = MujocoModel::build(prepared.loaded.robot, prepared.settings);
+  const auto model = MujocoModel::build(prepared.loaded.robot, prepared.settings, meshes.load(prepared.settings));
   if (!glfwInit()) throw Error("cannot open a window on this display; use `hormodular render` instead");
   GLFWwindow* window = glfwCreateWindow(1200, 900, ("hormodular — " + prepared.loaded.robot->name()).c_str(), nullptr, nullptr);
   if (!window) {
@@ -85,17 +83,14 @@ void view(const RunCli& args) {
 
   ViewState s;
   s.model = model->model();
-  mjv_defaultCamera(&s.camera);
-  mjv_defaultOption(&s.option);
-  mjv_defaultScene(&s.scene);
-  mjr_defaultContext(&s.gl);
-  mjv_makeScene(s.model, &s.scene, 2000);
-  mjr_makeContext(s.model, &s.gl, mjFONTSCALE_150);
-  s.camera.type = mjCAMERA_TRACKING;
-  s.camera.trackbodyid = model->rootBody();
-  s.camera.distance = 0.9;
-  s.camera.azimuth = 135;
-  s.camera.elevation = -25;
+  auto scene = std::make_unique<RobotScene>(*model, model->model(), SceneOptions{true, true, mjFONTSCALE_150});
+  s.scene = scene.get();
+  mjvCamera& camera = *scene->camera();
+  camera.type = mjCAMERA_TRACKING;
+  camera.trackbodyid = model->rootBody();
+  camera.distance = 0.9;
+  camera.azimuth = 135;
+  camera.elevation = -25;
   glfwSetWindowUserPointer(window, &s);
   glfwSetKeyCallback(window, onKey);
   glfwSetMouseButtonCallback(window, onButton);
@@ -104,7 +99,6 @@ void view(const RunCli& args) {
   std::cerr << "space: pause   backspace: restart   S: slow motion (1x, 1/4, 1/16)   mouse: rotate (left), move "
                "(right), zoom (scroll)   Q/Esc: quit\n";
 
-  const ModuleColouring colouring(*model);
   auto simulation = std::make_unique<MujocoSimulation>(model);
   auto controller = prepared.makeController();
   auto* hormones = dynamic_cast<HormoneController*>(controller.get());
@@ -128,19 +122,16 @@ void view(const RunCli& args) {
     }
     int width = 0, height = 0;
     glfwGetFramebufferSize(window, &width, &height);
-    mjv_updateScene(s.model, const_cast<mjData*>(simulation->data()), &s.option, nullptr, &s.camera, mjCAT_ALL, &s.scene);
-    if (hormones) colouring.apply(&s.scene, roleColours(*hormones));
-    const mjrRect viewport{0, 0, width, height};
-    mjr_render(viewport, &s.scene, &s.gl);
+    scene->update(simulation->data(), hormones ? roleColours(*hormones) : std::vector<Rgba>{});
+    scene->draw(width, height);
     const std::string status = "t = " + std::to_string(loop->time()).substr(0, 6) + " s" + (s.paused ? "  paused" : "") +
                                (s.slowdown > 1 ? "  slow x1/" + std::to_string(static_cast<int>(s.slowdown)) : "") +
                                "  distance " + std::to_string(simulation->distanceTravelled().value_or(0)).substr(0, 5) + " m";
-    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, status.c_str(), nullptr, &s.gl);
+    scene->overlay(status, width, height);
     glfwSwapBuffers(window);
     glfwPollEvents();
   }
-  mjr_freeContext(&s.gl);
-  mjv_freeScene(&s.scene);
+  scene.reset();  // while its GL context is still current
   glfwDestroyWindow(window);
   glfwTerminate();
 }
@@ -150,8 +141,10 @@ void view(const RunCli& args) {
 void registerViewCommand(CLI::App& app) {
   auto* sub = app.add_subcommand("view", "Watch the simulation live in a window (pause, restart, slow motion, camera)");
   auto args = std::make_shared<RunCli>();
+  auto meshes = std::make_shared<MeshCli>();
   args->addTo(sub, 60.0);
-  sub->callback([args] { view(*args); });
+  meshes->addTo(sub);
+  sub->callback([args, meshes] { view(*args, *meshes); });
 }
 
 }  // namespace hormodular::cli

@@ -18,6 +18,9 @@ namespace {
 
 namespace geo = module_geometry;
 
+constexpr const char* kBodyMesh = "module_body";
+constexpr const char* kHeadMesh = "module_head";
+
 // Element depth allowed within one generated file before the subtree moves to an included part;
 // MuJoCo's XML reader (tinyxml2) refuses depths above 100.
 constexpr int kMaxDepthPerFile = 80;
@@ -62,8 +65,9 @@ struct TreeNode {
 class Generator {
  public:
   Generator(const RobotDescription& robot, const SimulationSettings& settings, const ContactCapacity& capacity,
-            std::string partPrefix)
-      : robot_(robot), settings_(settings), module_(settings.module), capacity_(capacity), partPrefix_(std::move(partPrefix)) {}
+            std::string partPrefix, const ModuleMeshes* meshes)
+      : robot_(robot), settings_(settings), module_(settings.module), capacity_(capacity), partPrefix_(std::move(partPrefix)),
+        meshes_(meshes) {}
 
   Mjcf generate() {
     placeInWorld();
@@ -86,8 +90,14 @@ class Generator {
         << "  <visual><global offwidth=\"1920\" offheight=\"1080\"/><quality shadowsize=\"2048\"/></visual>\n"
         << "  <asset>\n"
         << "    <texture name=\"grid\" type=\"2d\" builtin=\"checker\" rgb1=\"0.82 0.84 0.86\" rgb2=\"0.72 0.74 0.77\" width=\"512\" height=\"512\"/>\n"
-        << "    <material name=\"floor\" texture=\"grid\" texrepeat=\"20 20\" reflectance=\"0.05\"/>\n"
-        << "  </asset>\n"
+        << "    <material name=\"floor\" texture=\"grid\" texrepeat=\"20 20\" reflectance=\"0.05\"/>\n";
+    if (meshes_) {
+      for (const auto& [name, bytes] : {std::pair{kBodyMesh, &meshes_->bodyStl}, std::pair{kHeadMesh, &meshes_->headStl}}) {
+        out << "    <mesh name=\"" << name << "\" file=\"" << name << ".stl\"/>\n";
+        mjcf_.assets.push_back({std::string(name) + ".stl", *bytes});
+      }
+    }
+    out << "  </asset>\n"
         << "  <default>\n"
         << "    <geom friction=\"" << friction << " 0.005 0.0001\" solref=\"" << solref << "\"/>\n"
         // Listed pairs take their parameters from here, not from the geoms: the same values.
@@ -187,10 +197,16 @@ class Generator {
 
   void emitGeom(std::ostringstream& out, int module, geo::Half half, const std::string& indent) const {
     const bool body = half == geo::Half::Body;
-    out << indent << "<geom name=\"" << (body ? moduleBodyName(module) : moduleHeadName(module)) << "\" type=\"box\" size=\""
+    const std::string name = body ? moduleBodyName(module) : moduleHeadName(module);
+    const char* colour = body ? "0.3 0.32 0.36 1" : "0.93 0.55 0.12 1";
+    out << indent << "<geom name=\"" << name << "\" type=\"box\" size=\""
         << vec({module_.width / 2, module_.length / 4, module_.height / 2}) << "\" pos=\""
         << vec({0, (body ? -1 : 1) * module_.length / 4, 0}) << "\" mass=\"" << formatNumber(body ? module_.bodyMass : module_.headMass)
-        << "\" rgba=\"" << (body ? "0.3 0.32 0.36 1" : "0.93 0.55 0.12 1") << "\"/>\n";
+        << "\" rgba=\"" << colour << "\"" << (meshes_ ? " group=\"3\"" : "") << "/>\n";
+    // The printed part in its place, drawn instead of the box (group 3 is hidden by default).
+    if (meshes_)
+      out << indent << "<geom name=\"" << meshGeomName(name) << "\" type=\"mesh\" mesh=\"" << (body ? kBodyMesh : kHeadMesh)
+          << "\" contype=\"0\" conaffinity=\"0\" mass=\"0\" rgba=\"" << colour << "\"/>\n";
   }
 
   // `depth` is the element depth of the bodies emitted here, counted from the file's root element.
@@ -329,6 +345,7 @@ class Generator {
   const ModuleShape& module_;
   ContactCapacity capacity_;
   std::string partPrefix_;
+  const ModuleMeshes* meshes_;
   std::vector<Frame> world_;
   std::vector<TreeNode> tree_;
   int root_ = 0;
@@ -362,9 +379,10 @@ int kinematicRoot(const RobotDescription& robot) {
 std::string moduleBodyName(int module) { return "m" + std::to_string(module) + "_body"; }
 std::string moduleHeadName(int module) { return "m" + std::to_string(module) + "_head"; }
 std::string jointName(int module) { return "joint" + std::to_string(module); }
+std::string meshGeomName(const std::string& halfGeomName) { return halfGeomName + "_mesh"; }
 
 Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& settings, const ContactCapacity& capacity,
-                  const std::string& partPrefix) {
+                  const std::string& partPrefix, const ModuleMeshes* meshes) {
   settings.validate();
   if (capacity.contacts < 1 || capacity.rows < 1) throw Error("the contact capacity must be positive");
   if (!settings.module.sideConnectors)
@@ -375,7 +393,7 @@ Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& setti
                       "module " + std::to_string(m.index) + " uses its " + std::string(name(c->local)) + " connector, but the " +
                           settings.module.name + " module has no side connectors (its ears are too small for the board's drill "
                           "pattern): this robot cannot be built of it");
-  return Generator(robot, settings, capacity, partPrefix).generate();
+  return Generator(robot, settings, capacity, partPrefix, meshes).generate();
 }
 
 Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& settings) {

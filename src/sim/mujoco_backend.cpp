@@ -51,13 +51,14 @@ mjModel* compileMjcf(const Mjcf& mjcf, const std::string& robotFile) {
   const std::string name = "hormodular-robot.xml";
   addToVfs(vfs.get(), name, mjcf.main);
   for (const auto& part : mjcf.parts) addToVfs(vfs.get(), part.fileName, part.text);
+  for (const auto& asset : mjcf.assets) addToVfs(vfs.get(), asset.fileName, asset.text);
   char error[1024] = "";
   mjModel* model = mj_loadXML(name.c_str(), vfs.get(), error, sizeof error);
   if (!model) throw Error({robotFile, 0}, std::string("MuJoCo rejected the generated model: ") + error);
   return model;
 }
 
-mjModel* compileMjcf(const std::string& mjcf, const std::string& robotFile) { return compileMjcf(Mjcf{mjcf, {}}, robotFile); }
+mjModel* compileMjcf(const std::string& mjcf, const std::string& robotFile) { return compileMjcf(Mjcf{mjcf, {}, {}}, robotFile); }
 
 void installMujocoHandlers() {
   static std::once_flag once;
@@ -73,13 +74,21 @@ std::shared_ptr<const MujocoModel> MujocoModel::build(RobotPtr robot, const Simu
 }
 
 std::shared_ptr<const MujocoModel> MujocoModel::build(RobotPtr robot, const SimulationSettings& settings,
-                                                      const ContactCapacity& capacity) {
+                                                      std::optional<ModuleMeshes> meshes) {
+  const ContactCapacity capacity = initialContactCapacity(*robot);
+  return build(std::move(robot), settings, capacity, std::move(meshes));
+}
+
+std::shared_ptr<const MujocoModel> MujocoModel::build(RobotPtr robot, const SimulationSettings& settings,
+                                                      const ContactCapacity& capacity, std::optional<ModuleMeshes> meshes) {
   installMujocoHandlers();
   auto built = std::shared_ptr<MujocoModel>(new MujocoModel());
   built->robot_ = std::move(robot);
   built->settings_ = settings;
   built->capacity_ = capacity;
-  built->mjcf_ = generateMjcf(*built->robot_, settings, capacity);
+  built->meshes_ = std::move(meshes);
+  built->mjcf_ = generateMjcf(*built->robot_, settings, capacity, "hormodular-robot",
+                              built->meshes_ ? &*built->meshes_ : nullptr);
   built->model_ = compileMjcf(built->mjcf_, built->robot_->sourceFile());
   const mjModel* m = built->model_;
   for (const auto& module : built->robot_->modules()) {
@@ -178,7 +187,7 @@ bool MujocoSimulation::ranOutOfRoom() const {
 void MujocoSimulation::growCapacity() {
   const ContactCapacity now = model_->capacity();
   model_ = MujocoModel::build(model_->robotPtr(), model_->settings(),
-                              contactCapacityFor(now.contacts + now.contacts / 2 + 1, model_->robot()));
+                              contactCapacityFor(now.contacts + now.contacts / 2 + 1, model_->robot()), model_->meshes());
   mjData* grown = mj_makeData(model_->model());
   if (!grown) throw Error("MuJoCo: cannot allocate simulation data");
   mj_deleteData(data_);

@@ -16,6 +16,7 @@
 
 #include "hormodular/cad/hardware.hpp"
 #include "hormodular/cad/mesh.hpp"
+#include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/error.hpp"
 
 namespace fs = std::filesystem;
@@ -279,3 +280,23 @@ TEST_F(GeneratedModules, JsonReportsVolumesMassesAndBoxes) {
   EXPECT_NEAR(report["module_mass_g"].get<double>(), (lower + upper) * 1.24 + 37.2 + 15.0, 1e-6);
   EXPECT_NEAR(report["parts"]["upper"]["bounding_box"]["size_mm"][2].get<double>(), 60, 1.5);
 }
+
+// The simulated modules come from these very parts: their boxes are the assembly's bounding box
+// (to 0.1 mm), their masses the printed volumes recorded in hardware/modules.json.
+TEST_F(GeneratedModules, SimulatedModulesAreThePrintedOnes) {
+  for (const auto& module : {kStandard, kSmall}) {
+    SCOPED_TRACE(module.servo);
+    const ModuleShape& shape = simulatedModule(module.servo);
+    const ModuleRecipe recipe = moduleRecipe(module.servo);
+    EXPECT_EQ(recipe.board, module.board);
+    const auto assembly = mesh(module, "assembly").bounds().size();
+    EXPECT_NEAR(shape.width * 1000, assembly[0], 0.05 + 1e-3);
+    EXPECT_NEAR(shape.height * 1000, assembly[1], 0.05 + 1e-3);
+    EXPECT_NEAR(shape.length * 1000, assembly[2], 0.05 + 1e-3);
+    EXPECT_NEAR(recipe.lowerVolumeCm3, mesh(module, "lower").volume() / 1000, 1e-4);
+    EXPECT_NEAR(recipe.upperVolumeCm3, mesh(module, "upper").volume() / 1000, 1e-4);
+    const auto report = nlohmann::json::parse(reports_.at(module.servo + "/both"));
+    EXPECT_NEAR((shape.bodyMass + shape.headMass) * 1000, report["module_mass_g"].get<double>(), 0.01);
+  }
+}
+

@@ -639,3 +639,42 @@ TEST(CliBoard, DriveAnEmulatedBoard) {
 }
 
 }  // namespace
+
+namespace {
+
+// --module: what the robot is built of, on every command that simulates.
+TEST(CliModule, UnknownModulesListTheChoices) {
+  for (const char* command : {"simulate", "evolve", "render", "export-mjcf"}) {
+    const auto r = run(std::string(command) + " " + kRobots + "kusanagi-2.xml --module sg90 -o /tmp/x.mp4 --out /tmp/x");
+    EXPECT_NE(r.exitCode, 0) << command;
+    EXPECT_NE(r.out.find("--module: unknown module \"sg90\" (choose one of: thesis, futaba-s3003, towerpro-sg90)"),
+              std::string::npos)
+        << command << ": " << r.out;
+  }
+}
+
+TEST(CliModule, TheSmallModulesGaitsEvolveAndWalk) {
+  const std::string dir = "/tmp/hormodular-cli-sg90-" + std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
+  const auto evolved = run("evolve " + kRobots + "kusanagi-2.xml --module towerpro-sg90 --out " + dir +
+                           " --population 8 --generations 3 --eval-time 5 --seed 1 --workers 1 --no-video");
+  ASSERT_EQ(evolved.exitCode, 0) << evolved.out;
+  const auto summary = nlohmann::json::parse(readAll(dir + "/summary.json"));
+  EXPECT_GE(summary["best_speed_cm_s"].get<double>(), summary["generation0_best_cm_s"].get<double>());
+  EXPECT_GT(summary["best_speed_cm_s"].get<double>(), 0.5);
+  EXPECT_NE(readAll(dir + "/settings.json").find("\"module\": \"towerpro-sg90\""), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/kusanagi-2.txt"));
+
+  // The evolved gait walks the small module; the same gait on the heavier default module differs.
+  auto distance = [&](const std::string& module) {
+    const auto r = run("simulate " + kRobots + "kusanagi-2.xml --gaits " + dir + " --time 10 --json --module " + module);
+    EXPECT_EQ(r.exitCode, 0) << r.out;
+    return r.exitCode == 0 ? nlohmann::json::parse(r.out)["distance_m"].get<double>() : -1.0;
+  };
+  const double small = distance("towerpro-sg90");
+  EXPECT_GT(small, 0.02);
+  EXPECT_NE(small, distance("thesis"));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace

@@ -30,5 +30,7 @@ struct Mesh {
 
 // ASCII or binary STL; throws Error naming the file and the problem.
 Mesh readStl(const std::filesystem::path& file);
+// The bytes of a binary STL file (what MuJoCo reads), normals from the winding.
+std::string binaryStl(const Mesh& mesh);
 
 }  // namespace hormodular::cad

@@ -32,6 +32,13 @@ struct Mjcf {
   };
   std::string main;
   std::vector<Part> parts;
+  std::vector<Part> assets;  // binary files the model reads (the module meshes), held in memory
+};
+
+// Visual meshes of the module's two halves (binary STL, module frame, metres), drawn instead of the
+// boxes. They never touch anything and weigh nothing: the physics stays the boxes', bit for bit.
+struct ModuleMeshes {
+  std::string bodyStl, headStl;
 };
 
 // The MuJoCo model of the whole robot, generated from its description: two boxes per module on a
@@ -41,7 +48,8 @@ struct Mjcf {
 // lowest index among equals), so it stays shallow. Parts are named `partPrefix`-part<N>.xml.
 // Throws Error when the placed modules' orientations disagree with the robot file.
 Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& settings,
-                  const ContactCapacity& capacity, const std::string& partPrefix = "hormodular-robot");
+                  const ContactCapacity& capacity, const std::string& partPrefix = "hormodular-robot",
+                  const ModuleMeshes* meshes = nullptr);
 Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& settings);
 
 // The module at the root of the generated kinematic tree.
@@ -55,5 +63,6 @@ inline constexpr int kListedPairsMaxModules = 24;
 std::string moduleBodyName(int module);   // the body half
 std::string moduleHeadName(int module);   // the head half
 std::string jointName(int module);
+std::string meshGeomName(const std::string& halfGeomName);  // the visual mesh of a half: "<half>_mesh"
 
 }  // namespace hormodular

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "hormodular/robot/backend.hpp"
@@ -20,7 +21,11 @@ class MujocoModel {
  public:
   static std::shared_ptr<const MujocoModel> build(RobotPtr robot, const SimulationSettings& settings);
   static std::shared_ptr<const MujocoModel> build(RobotPtr robot, const SimulationSettings& settings,
-                                                  const ContactCapacity& capacity);
+                                                  const ContactCapacity& capacity,
+                                                  std::optional<ModuleMeshes> meshes = std::nullopt);
+  // With the module's printed parts drawn instead of its boxes (render, view); the same physics.
+  static std::shared_ptr<const MujocoModel> build(RobotPtr robot, const SimulationSettings& settings,
+                                                  std::optional<ModuleMeshes> meshes);
   ~MujocoModel();
   MujocoModel(const MujocoModel&) = delete;
   MujocoModel& operator=(const MujocoModel&) = delete;
@@ -30,6 +35,7 @@ class MujocoModel {
   const SimulationSettings& settings() const { return settings_; }
   const Mjcf& mjcf() const { return mjcf_; }
   const ContactCapacity& capacity() const { return capacity_; }
+  const std::optional<ModuleMeshes>& meshes() const { return meshes_; }
   RobotPtr robotPtr() const { return robot_; }
 
   struct JointAddress {
@@ -46,6 +52,7 @@ class MujocoModel {
   RobotPtr robot_;
   SimulationSettings settings_;
   ContactCapacity capacity_;
+  std::optional<ModuleMeshes> meshes_;
   Mjcf mjcf_;
   mjModel_* model_ = nullptr;
   std::vector<JointAddress> joints_;
