@@ -24,7 +24,7 @@ hormodular_test(sim_tests sim/simulation_test.cpp sim/random_robot_sim_test.cpp 
 hormodular_test(hormone_tests hormones/protocol_test.cpp hormones/isolation_test.cpp hormones/evolved_gaits_test.cpp
   hormones/tree_protocol_test.cpp)
 hormodular_test(evolve_tests evolve/evolve_test.cpp)
-hormodular_test(viz_tests viz/render_test.cpp)
+hormodular_test(viz_tests viz/render_test.cpp viz/mesh_render_test.cpp)
 
 # The firmware's command parser, built for the host.
 add_library(hormodular_firmware_parser STATIC ${PROJECT_SOURCE_DIR}/firmware/common/parser.c)

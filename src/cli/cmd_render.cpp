@@ -23,6 +23,7 @@ struct RenderArgs {
   double fps = 30;
   int strip = 0;
   bool shadows = false;
+  double cameraDistance = RenderOptions{}.cameraDistance;
 };
 
 std::pair<int, int> parseSize(const std::string& text) {
@@ -45,6 +46,7 @@ void render(const RenderArgs& args) {
   job.view.width = width;
   job.view.height = height;
   job.view.shadows = args.shadows;
+  job.view.cameraDistance = args.cameraDistance;
   job.fps = args.fps;
   job.strip = args.strip;
   job.gaitFrequency = prepared.gaitFrequency;
@@ -78,6 +80,8 @@ void registerRenderCommand(CLI::App& app) {
   addNumberOption(sub, "--strip", args->strip, NumberRule::wholeBetween(0, 64),
                   "Instead of a video: N frames of the last gait period side by side");
   sub->add_flag("--shadows", args->shadows, "Render shadows (slower in software OpenGL)");
+  addNumberOption(sub, "--camera-distance", args->cameraDistance, NumberRule::positive(100),
+                  "Camera distance from the robot's centre, m (default " + formatNumber(args->cameraDistance) + ")");
   args->meshes.addTo(sub);
   sub->callback([args] { render(*args); });
 }

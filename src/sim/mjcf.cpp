@@ -203,10 +203,13 @@ class Generator {
         << vec({module_.width / 2, module_.length / 4, module_.height / 2}) << "\" pos=\""
         << vec({0, (body ? -1 : 1) * module_.length / 4, 0}) << "\" mass=\"" << formatNumber(body ? module_.bodyMass : module_.headMass)
         << "\" rgba=\"" << colour << "\"" << (meshes_ ? " group=\"3\"" : "") << "/>\n";
-    // The printed part in its place, drawn instead of the box (group 3 is hidden by default).
+    // The printed part in its place, drawn instead of the box (group 3 is hidden by default). In a
+    // massless body welded to the half: a second geom in the half's own body would make MuJoCo
+    // diagonalise the half's inertia anew (the same inertia, other bits).
     if (meshes_)
-      out << indent << "<geom name=\"" << meshGeomName(name) << "\" type=\"mesh\" mesh=\"" << (body ? kBodyMesh : kHeadMesh)
-          << "\" contype=\"0\" conaffinity=\"0\" mass=\"0\" rgba=\"" << colour << "\"/>\n";
+      out << indent << "<body name=\"" << meshGeomName(name) << "\"><geom name=\"" << meshGeomName(name)
+          << "\" type=\"mesh\" mesh=\"" << (body ? kBodyMesh : kHeadMesh)
+          << "\" contype=\"0\" conaffinity=\"0\" mass=\"0\" rgba=\"" << colour << "\"/></body>\n";
   }
 
   // `depth` is the element depth of the bodies emitted here, counted from the file's root element.

@@ -434,7 +434,9 @@ TEST(HostileNumbers, EveryNumericOptionOfEverySubcommand) {
   const std::vector<Subcommand> subcommands = {
       {"simulate " + missing, join(join(runOptions(), simulationOptions()), {{"--sample-period", {{"-1", R}, {"0", R}}}})},
       {"render " + missing + " -o /tmp/x.mp4",
-       join(join(runOptions(), simulationOptions()), {{"--fps", {{"-1", R}, {"0", R}}}, {"--strip", {{"-1", R}, {"0", A}}}})},
+       join(join(runOptions(), simulationOptions()), {{"--fps", {{"-1", R}, {"0", R}}},
+                                                      {"--strip", {{"-1", R}, {"0", A}}},
+                                                      {"--camera-distance", {{"-1", R}, {"0", R}}}})},
       {"view " + missing, join(runOptions(), simulationOptions())},
       {"drive " + missing + " --port /no/such/port",
        join(join(runOptions(), simulationOptions()),

@@ -28,7 +28,7 @@ cad::ModuleGeometry cadOf(const std::string& module) {
 constexpr double kTenthMm = 0.05e-3 + 1e-12;
 
 TEST(SimulatedModule, ItsBoxesAreTheCadsOuterDimensions) {
-  for (const std::string name : cad::simulatedModuleNames()) {
+  for (const std::string& name : cad::simulatedModuleNames()) {
     SCOPED_TRACE(name);
     const cad::ModuleGeometry geometry = cadOf(name);
     EXPECT_DOUBLE_EQ(geometry.assembledHeight, 2 * geometry.hingeHeight);  // hinge in the middle
