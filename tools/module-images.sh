@@ -14,7 +14,7 @@ trap 'rm -rf "$WORK"' EXIT
 # A robot of one module, lying flat: the module alone, its body half dark, its head half orange.
 cat > "$WORK/one-module.xml" <<'XML'
 <ModularRobot name="one-module">
-  <Module><Joint>0</Joint><Orientation>0 0 0</Orientation></Module>
+  <Module><Joint>0</Joint></Module>
 </ModularRobot>
 XML
 printf '0 0 0\n1\n' > "$WORK/still.genotype"  # held straight: amplitude 0, 1 Hz
