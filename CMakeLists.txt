@@ -40,9 +40,11 @@ file(READ ${PROJECT_SOURCE_DIR}/hardware/servos/futaba-s3003.json SERVO_FUTABA_S
 file(READ ${PROJECT_SOURCE_DIR}/hardware/servos/towerpro-sg90.json SERVO_TOWERPRO_SG90)
 file(READ ${PROJECT_SOURCE_DIR}/hardware/boards/skymega.json BOARD_SKYMEGA)
 file(READ ${PROJECT_SOURCE_DIR}/hardware/boards/small.json BOARD_SMALL)
+file(READ ${PROJECT_SOURCE_DIR}/hardware/modules.json HARDWARE_MODULES)
 configure_file(src/cad/builtin_hardware.cpp.in ${PROJECT_BINARY_DIR}/generated/builtin_hardware.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-  hardware/servos/futaba-s3003.json hardware/servos/towerpro-sg90.json hardware/boards/skymega.json hardware/boards/small.json)
+  hardware/servos/futaba-s3003.json hardware/servos/towerpro-sg90.json hardware/boards/skymega.json hardware/boards/small.json
+  hardware/modules.json)
 
 # The packages are the architecture (ARCHITECTURE.md): each one a library that links only the
 # packages below it, listed in DEPENDS. tools/check-layering.py (run by every build) fails the build
@@ -87,8 +89,9 @@ hormodular_package(topology
           src/topology/random_robot.cpp src/topology/placement.cpp
   DEPENDS core PRIVATE tinyxml2::tinyxml2)
 hormodular_package(cad
-  SOURCES src/cad/hardware.cpp src/cad/mesh.cpp src/cad/module_cad.cpp ${PROJECT_BINARY_DIR}/generated/builtin_hardware.cpp
-  DEPENDS core PRIVATE nlohmann_json::nlohmann_json)
+  SOURCES src/cad/hardware.cpp src/cad/mesh.cpp src/cad/module_cad.cpp src/cad/module_catalogue.cpp src/cad/openscad.cpp
+          src/cad/module_meshes.cpp ${PROJECT_BINARY_DIR}/generated/builtin_hardware.cpp
+  DEPENDS topology PRIVATE nlohmann_json::nlohmann_json)
 hormodular_package(gait
   SOURCES src/gait/oscillator.cpp src/gait/gait_model.cpp src/gait/tables.cpp src/gait/text_matrix.cpp
           src/gait/genotype.cpp src/gait/travelling_wave.cpp
@@ -103,7 +106,7 @@ hormodular_package(hormones
   DEPENDS robot)
 hormodular_package(sim
   SOURCES src/sim/settings.cpp src/sim/mjcf.cpp src/sim/mujoco_backend.cpp src/sim/simulation_pool.cpp
-  DEPENDS robot PUBLIC mujoco::mujoco PRIVATE nlohmann_json::nlohmann_json)
+  DEPENDS robot cad PUBLIC mujoco::mujoco PRIVATE nlohmann_json::nlohmann_json)
 # The firmware's wire protocol, shared by the AVR firmware, the serial backend and the emulator.
 add_library(hormodular_firmware_protocol INTERFACE)
 add_library(hormodular::firmware_protocol ALIAS hormodular_firmware_protocol)
@@ -122,9 +125,8 @@ if(MPI_CXX_FOUND)
   target_link_libraries(hormodular_evolve PRIVATE MPI::MPI_CXX)
 endif()
 hormodular_package(viz
-  SOURCES src/sim/render.cpp src/util/plots.cpp
-  DEPENDS sim PRIVATE ${CMAKE_DL_LIBS}
-  OWNS src/sim/render src/util/plots include/hormodular/sim/render include/hormodular/plots.hpp)
+  SOURCES src/viz/render.cpp src/viz/gl_context.cpp src/viz/scene.cpp src/viz/video.cpp src/viz/plots.cpp
+  DEPENDS sim PRIVATE ${CMAKE_DL_LIBS})
 
 add_executable(hormodular
   src/cli/main.cpp
@@ -142,6 +144,7 @@ add_executable(hormodular
   src/cli/cmd_board.cpp
   src/cli/cmd_generate_robot.cpp
   src/cli/cmd_module_cad.cpp
+  src/cli/mesh_options.cpp
 )
 # What the CLI and the Python module share: the run options, one simulated run and its report, the
 # protocol alone, a robot as JSON. Not installed: the installed API is the packages.

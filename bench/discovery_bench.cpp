@@ -9,6 +9,7 @@
 #include <ctime>
 #include <queue>
 
+#include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/topology/random_robot.hpp"
 
@@ -48,7 +49,7 @@ void measure(const char* kind, int modules, int seeds) {
   long communicationSteps = 0;
   bool withinBound = true;
   for (int seed = 1; seed <= seeds; ++seed) {
-    const RobotPtr robot = kind[0] == 't' ? randomTree(modules, static_cast<std::uint64_t>(seed)) : snake(modules);
+    const RobotPtr robot = kind[0] == 't' ? randomTree(modules, static_cast<std::uint64_t>(seed), cad::defaultModule()) : snake(modules);
     const double start = cpuSeconds();
     const ProtocolOutcome outcome = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr});
     cpu += cpuSeconds() - start;

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/gait/travelling_wave.hpp"
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
@@ -144,7 +145,7 @@ int main(int argc, char** argv) {
   for (const char* family : {"tree", "snake"}) {
     double at20 = 0;
     for (int n : {10, 20, 50, 100, 200}) {
-      const auto robot = std::string(family) == "tree" ? randomTree(n, 1) : snake(n);
+      const auto robot = std::string(family) == "tree" ? randomTree(n, 1, cad::defaultModule()) : snake(n);
       const double simSeconds = std::max(1.0, std::min(seconds, 1000.0 / n));
       std::vector<double> cpu;
       Run run;

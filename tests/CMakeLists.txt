@@ -20,11 +20,11 @@ add_dependencies(cli_tests hormodular)
 hormodular_test(hostile_input_tests cli/hostile_input_test.cpp)
 add_dependencies(hostile_input_tests hormodular)
 hormodular_test(file_tests util/files_test.cpp)
-hormodular_test(sim_tests sim/simulation_test.cpp sim/random_robot_sim_test.cpp sim/scale_test.cpp)
+hormodular_test(sim_tests sim/simulation_test.cpp sim/random_robot_sim_test.cpp sim/scale_test.cpp sim/module_test.cpp)
 hormodular_test(hormone_tests hormones/protocol_test.cpp hormones/isolation_test.cpp hormones/evolved_gaits_test.cpp
   hormones/tree_protocol_test.cpp)
 hormodular_test(evolve_tests evolve/evolve_test.cpp)
-hormodular_test(viz_tests viz/render_test.cpp)
+hormodular_test(viz_tests viz/render_test.cpp viz/mesh_render_test.cpp)
 
 add_test(NAME layering_check_fails_on_an_upward_include
          COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layering/layering_test.py ${PROJECT_SOURCE_DIR}/tools/check-layering.py)
@@ -53,7 +53,9 @@ endif()
 # Short libFuzzer runs of every file parser (the long ones: bench/fuzz-parsers.sh in ./run bench).
 find_program(CLANGXX_FOR_FUZZING NAMES clang++-14 clang++)
 if(CLANGXX_FOR_FUZZING)
-  add_test(NAME file_parsers_fuzz_short COMMAND ${PROJECT_SOURCE_DIR}/bench/fuzz-parsers.sh 20000)
+  add_test(NAME file_parsers_fuzz_short
+           COMMAND ${CMAKE_COMMAND} -E env HORMODULAR_BUILTIN_HARDWARE=${PROJECT_BINARY_DIR}/generated/builtin_hardware.cpp
+                   HORMODULAR_FUZZ_DIR=${PROJECT_BINARY_DIR}/fuzz ${PROJECT_SOURCE_DIR}/bench/fuzz-parsers.sh 20000)
   set_tests_properties(file_parsers_fuzz_short PROPERTIES TIMEOUT 900)
 endif()
 

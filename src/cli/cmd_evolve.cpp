@@ -18,8 +18,8 @@
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/evolve/evolution.hpp"
 #include "hormodular/files.hpp"
-#include "hormodular/plots.hpp"
-#include "hormodular/sim/render.hpp"
+#include "hormodular/viz/plots.hpp"
+#include "hormodular/viz/render.hpp"
 
 namespace hormodular::cli {
 
@@ -107,7 +107,9 @@ std::vector<std::string> writePictures(const EvolutionRun& run, bool video) {
     RunOptions options;
     options.duration = problem.evaluationTime();
     options.controlPeriod = problem.settings().timestep;
-    renderRun(model, controller, options, RenderJob{}, (run.folder() / "best.mp4").string());
+    RenderJob job;
+    job.view.gl = glBackendFromEnvironment();
+    renderRun(model, controller, options, job, (run.folder() / "best.mp4").string());
     written.push_back("best.mp4");
   } catch (const Error& e) {
     std::cerr << "note: no best.mp4: " << e.what() << "\n";

@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
-#include "hormodular/plots.hpp"
+#include "hormodular/viz/plots.hpp"
 
 namespace hormodular::cli {
 

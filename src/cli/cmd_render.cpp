@@ -6,9 +6,10 @@
 #include <regex>
 
 #include "cli/commands.hpp"
+#include "cli/mesh_options.hpp"
 #include "cli/number_option.hpp"
 #include "cli/run_setup.hpp"
-#include "hormodular/sim/render.hpp"
+#include "hormodular/viz/render.hpp"
 
 namespace hormodular::cli {
 
@@ -16,11 +17,13 @@ namespace {
 
 struct RenderArgs {
   RunCli run;
+  MeshCli meshes;
   std::string output;
   std::string size = "640x480";
   double fps = 30;
   int strip = 0;
   bool shadows = false;
+  double cameraDistance = RenderOptions{}.cameraDistance;
 };
 
 std::pair<int, int> parseSize(const std::string& text) {
@@ -38,11 +41,13 @@ void render(const RenderArgs& args) {
   PreparedRun prepared = prepareRun(args.run);
   refuseOutputOverInput(prepared, args.output);
   if (!prepared.unrecognisedMessage().empty()) std::cerr << "note: " << prepared.unrecognisedMessage() << "\n";
-  const auto model = MujocoModel::build(prepared.loaded.robot, prepared.settings);
+  const auto model = MujocoModel::build(prepared.loaded.robot, prepared.settings, args.meshes.load(prepared.settings));
   RenderJob job;
   job.view.width = width;
   job.view.height = height;
   job.view.shadows = args.shadows;
+  job.view.gl = glBackendFromEnvironment();
+  job.view.cameraDistance = args.cameraDistance;
   job.fps = args.fps;
   job.strip = args.strip;
   job.gaitFrequency = prepared.gaitFrequency;
@@ -76,6 +81,9 @@ void registerRenderCommand(CLI::App& app) {
   addNumberOption(sub, "--strip", args->strip, NumberRule::wholeBetween(0, 64),
                   "Instead of a video: N frames of the last gait period side by side");
   sub->add_flag("--shadows", args->shadows, "Render shadows (slower in software OpenGL)");
+  addNumberOption(sub, "--camera-distance", args->cameraDistance, NumberRule::positive(100),
+                  "Camera distance from the robot's centre, m (default " + formatNumber(args->cameraDistance) + ")");
+  args->meshes.addTo(sub);
   sub->callback([args] { render(*args); });
 }
 

@@ -5,9 +5,10 @@
 #include "cli/number_option.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/protocol.hpp"
-#include "hormodular/sim/render.hpp"
+#include "hormodular/viz/render.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <iomanip>
 #include <iostream>
 
@@ -80,6 +81,13 @@ void addFolderFiles(const std::filesystem::path& folder, std::vector<std::filesy
     if (entry.is_regular_file()) files->push_back(entry.path());
 }
 }  // namespace
+
+GlBackend glBackendFromEnvironment() {
+  const char* name = std::getenv("HORMODULAR_GL");
+  const auto backend = parseGlBackend(name ? name : "");
+  if (!backend) throw Error(std::string("HORMODULAR_GL=") + name + ": expected egl or osmesa");
+  return *backend;
+}
 
 void refuseOutputOverInput(const PreparedRun& run, const std::string& output) {
   if (!output.empty()) hormodular::refuseOutputOverInput(output, run.inputs);

@@ -14,6 +14,7 @@
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/topology/robot_description.hpp"
+#include "hormodular/viz/gl_context.hpp"
 
 namespace hormodular::cli {
 
@@ -73,6 +74,10 @@ std::string formatOptional(const std::optional<long>& v);
 
 // What `--protocol` says, else the protocol `gaitFolder` was made for (the tree protocol without one).
 Protocol chooseProtocol(const std::string& option, const std::optional<std::filesystem::path>& gaitFolder);
+
+// The offscreen OpenGL the environment asks for: HORMODULAR_GL=egl|osmesa, else any (the library
+// itself never reads the environment).
+GlBackend glBackendFromEnvironment();
 
 // Throws Error when `output` is one of the run's input files.
 void refuseOutputOverInput(const PreparedRun& run, const std::string& output);

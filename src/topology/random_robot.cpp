@@ -34,19 +34,18 @@ int PortableRandom::below(int bound) {
 
 namespace {
 
-namespace geo = module_geometry;
 // Where a module sits at rest (joints at 0): its rotation in the world and its hinge position.
 using RestPose = Frame;
 
 // The same mating of faces as the simulation's placement (topology/placement.hpp).
-RestPose childPose(const RestPose& parent, Connector local, Connector remote, int rotation) {
-  return parent * matedFrame(local, remote, rotation);
+RestPose childPose(const ModuleShape& module, const RestPose& parent, Connector local, Connector remote, int rotation) {
+  return parent * matedFrame(module, local, remote, rotation);
 }
 
 // Modules are boxes turned by quarter turns, so their boxes are axis-aligned in the world.
-bool overlap(const RestPose& a, const RestPose& b) {
+bool overlap(const ModuleShape& module, const RestPose& a, const RestPose& b) {
   constexpr double kTouching = 1e-6;  // m: faces that touch do not overlap
-  const Vec3 half{geo::kWidth / 2, geo::kLength / 2, geo::kHeight / 2};
+  const Vec3 half{module.width / 2, module.length / 2, module.height / 2};
   for (int axis = 0; axis < 3; ++axis) {
     double extentA = 0, extentB = 0;
     for (int k = 0; k < 3; ++k) {
@@ -82,7 +81,7 @@ void bolt(RobotDraft& draft, int parent, Connector parentConnector, int child,
 
 }  // namespace
 
-RobotDraft randomTreeDraft(int modules, std::uint64_t seed) {
+RobotDraft randomTreeDraft(int modules, std::uint64_t seed, const ModuleShape& module) {
   RobotDraft draft =
       emptyDraft("random-tree-" + std::to_string(modules) + "-" + std::to_string(seed), modules);
   PortableRandom random(seed);
@@ -126,10 +125,10 @@ RobotDraft randomTreeDraft(int modules, std::uint64_t seed) {
       for (int attachment : attachments) {
         const Connector childConnector = *connectorFromCode(attachment / kRotationCount);
         const int rotation = attachment % kRotationCount;
-        const RestPose pose = childPose(poses[static_cast<size_t>(parent)], parentConnector,
+        const RestPose pose = childPose(module, poses[static_cast<size_t>(parent)], parentConnector,
                                         childConnector, rotation);
         if (std::any_of(poses.begin(), poses.end(),
-                        [&](const RestPose& other) { return overlap(pose, other); }))
+                        [&](const RestPose& other) { return overlap(module, pose, other); }))
           continue;
         bolt(draft, parent, parentConnector, child, childConnector, rotation);
         used[static_cast<size_t>(parent)][code(parentConnector)] = true;
@@ -145,8 +144,8 @@ RobotDraft randomTreeDraft(int modules, std::uint64_t seed) {
   return draft;
 }
 
-RobotPtr randomTree(int modules, std::uint64_t seed) {
-  return RobotDescription::validate(randomTreeDraft(modules, seed));
+RobotPtr randomTree(int modules, std::uint64_t seed, const ModuleShape& module) {
+  return RobotDescription::validate(randomTreeDraft(modules, seed, module));
 }
 
 RobotDraft snakeDraft(int modules) {

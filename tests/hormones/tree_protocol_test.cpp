@@ -12,6 +12,7 @@
 #include <random>
 #include <set>
 
+#include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/keyed_gait.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
@@ -120,7 +121,7 @@ TEST(TreeProtocol, RandomTreesFromFiveToAHundredModules) {
   int robots = 0;
   for (int n : {5, 8, 13, 21, 34, 55, 100})
     for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-      const auto r = randomTree(n, seed);
+      const auto r = randomTree(n, seed, cad::defaultModule());
       SCOPED_TRACE("tree of " + std::to_string(n) + ", seed " + std::to_string(seed));
       expectSoundDiscovery(r);
       const ProtocolOutcome before = tree(r);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/sim/mjcf.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
 #include "sim/mujoco_internal.hpp"
@@ -15,7 +16,7 @@ namespace {
 TEST(RandomTreeInSimulation, ModulesSitWhereTheirDerivedOrientationsSayAndDoNotOverlap) {
   installMujocoHandlers();
   for (std::uint64_t seed = 0; seed < 8; ++seed) {
-    const RobotPtr robot = randomTree(20, seed);
+    const RobotPtr robot = randomTree(20, seed, cad::defaultModule());
     // generateMjcf places every module through its parent connection and throws when that gives
     // another orientation than the description's.
     mjModel* m = compileMjcf(generateMjcf(*robot, {}), robot->name());

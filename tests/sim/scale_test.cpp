@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/gait/travelling_wave.hpp"
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/sim/mjcf.hpp"
@@ -37,7 +38,7 @@ bool finite(const std::array<double, 3>& v) {
 }
 
 TEST(Scale, ATreeOf200ModulesSimulatesOneSecond) {
-  const auto robot = randomTree(200, 1);
+  const auto robot = randomTree(200, 1, cad::defaultModule());
   MujocoSimulation sim(MujocoModel::build(robot, {}));
   const RunResult result = runWave(sim, 1.0);
   EXPECT_NEAR(result.simulatedTime, 1.0, 1e-9);
@@ -132,7 +133,7 @@ TEST(Scale, RootingAtTheCentreKeepsModuleZeroWhereItWas) {
 }
 
 TEST(Scale, GeneratedRobotsAreDeterministicAndValid) {
-  const auto a = randomTree(50, 7), b = randomTree(50, 7), c = randomTree(50, 8);
+  const auto a = randomTree(50, 7, cad::defaultModule()), b = randomTree(50, 7, cad::defaultModule()), c = randomTree(50, 8, cad::defaultModule());
   ASSERT_EQ(a->moduleCount(), 50);
   bool same = true, differs = false;
   for (int i = 0; i < 50; ++i) {

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/topology/random_robot.hpp"
 
 #include <gtest/gtest.h>
@@ -43,7 +44,7 @@ int edges(const RobotDescription& robot) {
 
 TEST(RandomTree, IsAValidTreeBuiltWithoutOrientations) {
   for (int n : {1, 2, 5, 17, 100, 1000}) {
-    const RobotDraft draft = randomTreeDraft(n, 1234);
+    const RobotDraft draft = randomTreeDraft(n, 1234, cad::defaultModule());
     ASSERT_EQ(static_cast<int>(draft.modules.size()), n);
     for (const auto& m : draft.modules) EXPECT_FALSE(m.orientation.has_value());
     const RobotPtr robot = RobotDescription::validate(draft);
@@ -54,9 +55,9 @@ TEST(RandomTree, IsAValidTreeBuiltWithoutOrientations) {
 }
 
 TEST(RandomTree, IsTheSameForASeedAndDiffersBetweenSeeds) {
-  EXPECT_EQ(robotXml(*randomTree(40, 9)), robotXml(*randomTree(40, 9)));
+  EXPECT_EQ(robotXml(*randomTree(40, 9, cad::defaultModule())), robotXml(*randomTree(40, 9, cad::defaultModule())));
   std::set<std::string> robots;
-  for (std::uint64_t seed = 0; seed < 20; ++seed) robots.insert(robotXml(*randomTree(12, seed)));
+  for (std::uint64_t seed = 0; seed < 20; ++seed) robots.insert(robotXml(*randomTree(12, seed, cad::defaultModule())));
   EXPECT_EQ(robots.size(), 20u);
 }
 
@@ -65,7 +66,7 @@ TEST(RandomTree, UsesEveryConnectorRotationAndBranchingAcrossSeeds) {
   std::set<int> rotations;
   int branching = 0;
   for (std::uint64_t seed = 0; seed < 30; ++seed) {
-    const RobotPtr robot = randomTree(30, seed);
+    const RobotPtr robot = randomTree(30, seed, cad::defaultModule());
     for (const auto& m : robot->modules()) {
       if (m.usedConnectors() >= 3) ++branching;
       for (const auto& c : m.connections)
@@ -82,7 +83,7 @@ TEST(RandomTree, UsesEveryConnectorRotationAndBranchingAcrossSeeds) {
 
 TEST(RandomTree, IsPinnedForASeed) {
   // Pins the generator's draw order: tests and benchmarks of other packages name robots by seed.
-  const auto robot = randomTree(6, 2026);
+  const auto robot = randomTree(6, 2026, cad::defaultModule());
   std::string shape;
   for (const auto& m : robot->modules())
     for (const auto& c : m.connections)
@@ -109,7 +110,7 @@ TEST(Snake, IsAStraightChainOfFrontToBackConnections) {
 }
 
 TEST(Renumbered, KeepsThePhysicalRobot) {
-  const auto robot = randomTree(25, 5);
+  const auto robot = randomTree(25, 5, cad::defaultModule());
   const auto permutation = randomPermutation(25, 77);
   EXPECT_NE(permutation, randomPermutation(25, 78));
   const auto shuffled = renumbered(*robot, permutation);

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/topology/robot_writer.hpp"
 
 #include <gtest/gtest.h>
@@ -71,7 +72,7 @@ TEST(RobotWriter, EscapesTextAndComments) {
 
 TEST(RobotWriter, CompletedRandomTreesLoadBackIdentical) {
   for (std::uint64_t seed = 0; seed < 10; ++seed) {
-    const auto robot = randomTree(40, seed);
+    const auto robot = randomTree(40, seed, cad::defaultModule());
     const std::string xml = robotXml(*robot);
     // Everything filled in: an orientation per module and a rotation on both sides of every
     // connection.

@@ -4,7 +4,7 @@
 #include <filesystem>
 
 #include "hormodular/hormones/hormone_controller.hpp"
-#include "hormodular/sim/render.hpp"
+#include "hormodular/viz/render.hpp"
 
 namespace hormodular {
 namespace {
@@ -50,14 +50,14 @@ TEST(Render, FramesShowTheRobotInItsRoleColours) {
 TEST(Render, MissingRendererIsTheDocumentedError) {
   const auto robot = loadRobotFile(kSource / "robots/kusanagi-2.xml").robot;
   const auto model = MujocoModel::build(robot, {});
-  ::setenv("HORMODULAR_GL", "none", 1);
+  RenderOptions none;
+  none.gl = GlBackend::None;
   try {
-    OffscreenRenderer renderer(*model, {});
+    OffscreenRenderer renderer(*model, none);
     FAIL() << "made a context";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("no offscreen OpenGL"), std::string::npos) << e.what();
   }
-  ::unsetenv("HORMODULAR_GL");
 }
 
 // The OSMesa fallback is tested through the CLI (tests/cli): MuJoCo's GL loader binds to the first

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "hormodular/topology/module_geometry.hpp"
 #include "hormodular/topology/robot_description.hpp"
 
 namespace hormodular {
@@ -28,9 +29,10 @@ class PortableRandom {
 // A random tree of `modules` modules that could be bolted together: each new module is bolted by a
 // random one of its connectors to a random free connector of a random module already placed, with a
 // random mating rotation, and no two modules overlap at rest (joints at 0; an attachment that would
-// overlap is drawn again). The rotation is written on the older module's side only.
-RobotDraft randomTreeDraft(int modules, std::uint64_t seed);
-RobotPtr randomTree(int modules, std::uint64_t seed);
+// overlap is drawn again: `module` gives the boxes, e.g. cad::defaultModule()). The rotation is
+// written on the older module's side only.
+RobotDraft randomTreeDraft(int modules, std::uint64_t seed, const ModuleShape& module);
+RobotPtr randomTree(int modules, std::uint64_t seed, const ModuleShape& module);
 
 // A straight chain: the front of module i bolted to the back of module i+1 with rotation 0.
 RobotDraft snakeDraft(int modules);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "hormodular/plots.hpp"
+#include "hormodular/viz/plots.hpp"
 
 #include <sys/wait.h>
 

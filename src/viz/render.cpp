@@ -1,0 +1,111 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hormodular/viz/render.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <cstring>
+#include <optional>
+
+#include "hormodular/files.hpp"
+
+namespace hormodular {
+
+namespace {
+
+const RenderOptions& checkedFrameSize(const RenderOptions& options) {
+  if (options.width < 16 || options.height < 16 || options.width > 8192 || options.height > 8192)
+    throw Error("frame size " + std::to_string(options.width) + "x" + std::to_string(options.height) +
+                " is out of range (16..8192)");
+  return options;
+}
+
+// Our own copy of the model: MuJoCo sizes the offscreen buffer from the model when the GPU context
+// is made.
+mjModel* drawnCopy(const MujocoModel& model, const RenderOptions& options) {
+  mjModel* copy = mj_copyModel(nullptr, model.model());
+  copy->vis.global.offwidth = options.width;
+  copy->vis.global.offheight = options.height;
+  if (!options.shadows) copy->vis.quality.shadowsize = 0;
+  return copy;
+}
+
+}  // namespace
+
+OffscreenRenderer::OffscreenRenderer(const MujocoModel& model, RenderOptions options)
+    : context_(checkedFrameSize(options).width, options.height, options.gl),
+      drawn_(drawnCopy(model, options), [](mjModel* m) { mj_deleteModel(m); }),
+      scene_(model, drawn_.get(), SceneOptions{options.shadows, false, mjFONTSCALE_100}),
+      options_(options) {
+  mjr_setBuffer(mjFB_OFFSCREEN, scene_.gl());
+  if (scene_.gl()->currentBuffer != mjFB_OFFSCREEN) throw Error("the OpenGL context has no offscreen buffer");
+  mjvCamera& camera = *scene_.camera();
+  camera.type = mjCAMERA_FREE;  // its look-at point is put on the robot's centre each frame
+  camera.distance = options.cameraDistance;
+  camera.azimuth = options.cameraAzimuth;
+  camera.elevation = options.cameraElevation;
+}
+
+OffscreenRenderer::~OffscreenRenderer() = default;
+
+Image OffscreenRenderer::render(const MujocoSimulation& simulation, const std::vector<Rgba>& moduleColours) {
+  const auto centre = simulation.centre();
+  for (int k = 0; k < 3; ++k) scene_.camera()->lookat[k] = centre[static_cast<size_t>(k)];
+  scene_.update(simulation.data(), moduleColours);
+  scene_.draw(options_.width, options_.height);
+  Image image;
+  image.width = options_.width;
+  image.height = options_.height;
+  std::vector<std::uint8_t> bottomUp(static_cast<size_t>(image.width) * image.height * 3);
+  mjr_readPixels(bottomUp.data(), nullptr, mjrRect{0, 0, image.width, image.height}, scene_.gl());
+  image.rgb.resize(bottomUp.size());
+  const size_t row = static_cast<size_t>(image.width) * 3;
+  for (int y = 0; y < image.height; ++y)
+    std::memcpy(image.rgb.data() + static_cast<size_t>(y) * row,
+                bottomUp.data() + static_cast<size_t>(image.height - 1 - y) * row, row);
+  return image;
+}
+
+RenderResult renderRun(const MujocoModelPtr& model, RobotController& controller, RunOptions run, const RenderJob& job,
+                       const std::string& output) {
+  if (job.strip < 0 || job.strip > 64) throw Error("a strip takes 1..64 frames");
+  std::vector<double> times;
+  if (job.strip > 0) {
+    if (!(job.gaitFrequency > 0)) throw Error("a strip needs a gait with a frequency above 0");
+    const double period = 1.0 / job.gaitFrequency;
+    if (period > run.duration)
+      throw Error("the run time must cover at least one gait period (" + std::to_string(period) + " s)");
+    for (int k = 0; k < job.strip; ++k) times.push_back(run.duration - period + period * k / job.strip);
+  } else {
+    if (!(job.fps > 0 && job.fps <= 240)) throw Error("the frame rate must be in (0, 240] fps");
+    for (long k = 0; static_cast<double>(k) / job.fps <= run.duration + 1e-9; ++k) times.push_back(static_cast<double>(k) / job.fps);
+  }
+  std::optional<OutputFile> stripFile;
+  if (job.strip > 0) stripFile.emplace(output);
+  MujocoSimulation simulation(model);
+  OffscreenRenderer renderer(*model, job.view);
+  std::optional<VideoWriter> video;
+  if (job.strip == 0) video.emplace(output, job.view.width, job.view.height, job.fps);
+  std::vector<Image> stripFrames;
+  size_t next = 0;
+  const double tolerance = 0.5 * run.controlPeriod;
+  run.samplePeriod = run.controlPeriod;
+  run.sample = [&](double t, const RobotBackend&) {
+    while (next < times.size() && t + tolerance >= times[next]) {
+      const Image frame = renderer.render(simulation, job.colours ? job.colours() : std::vector<Rgba>{});
+      if (video)
+        video->add(frame);
+      else
+        stripFrames.push_back(frame);
+      ++next;
+      if (job.progress) job.progress(next, times.size());
+    }
+  };
+  runController(simulation, controller, run);
+  if (video)
+    video->finish();
+  else
+    writeStrip(stripFrames, *stripFile);
+  return {next, renderer.backend()};
+}
+
+}  // namespace hormodular
