@@ -17,7 +17,10 @@ mkdir -p "$OUT/obj"
 FLAGS=(-std=c++20 -O1 -g -fno-sanitize-recover=all -Iinclude -Isrc)
 SOURCES=(src/error.cpp src/util/files.cpp src/gait/text_matrix.cpp src/gait/tables.cpp src/gait/genotype.cpp
          src/gait/oscillator.cpp src/topology/connector.cpp src/topology/local_id.cpp src/topology/orientation.cpp
-         src/topology/robot_description.cpp src/topology/robot_file.cpp src/sim/settings.cpp)
+         src/topology/robot_description.cpp src/topology/robot_file.cpp src/sim/settings.cpp
+         src/cad/module_catalogue.cpp src/cad/module_cad.cpp src/cad/hardware.cpp
+         "${HORMODULAR_GENERATED_DIR:-build/generated}/builtin_hardware.cpp")  # settings name a module
+[ -f "${SOURCES[-1]}" ] || { echo "error: ${SOURCES[-1]} is missing: build first (./run build), or set HORMODULAR_GENERATED_DIR" >&2; exit 1; }
 newer() {  # newer TARGET FILE...: TARGET is missing or older than a FILE or a header
   local target=$1; shift
   [ -f "$target" ] || return 0

@@ -51,7 +51,8 @@ endif()
 find_program(CLANGXX_FOR_FUZZING NAMES clang++-14 clang++)
 if(CLANGXX_FOR_FUZZING)
   add_test(NAME file_parsers_fuzz_short COMMAND ${PROJECT_SOURCE_DIR}/bench/fuzz-parsers.sh 20000)
-  set_tests_properties(file_parsers_fuzz_short PROPERTIES TIMEOUT 900)
+  set_tests_properties(file_parsers_fuzz_short PROPERTIES TIMEOUT 900
+    ENVIRONMENT "HORMODULAR_GENERATED_DIR=${PROJECT_BINARY_DIR}/generated")
 endif()
 
 # Driving the real firmware in emulated boards through the serial backend.

@@ -21,7 +21,9 @@ constexpr const char* kOrigin = "built-in hardware/modules.json";
 
 // mm -> m, to 0.1 mm: the simulation models the printed module to a tenth of a millimetre (a
 // printer's tolerance), which also keeps the S3003 box at the 82.6 mm of SPEC §2.
-double tenthOfMillimetre(double mm) { return std::round(mm * 10) / 10000.0; }
+double tenthOfMillimetre(double mm) {
+  return std::round(mm * 10) / 10000.0;
+}
 
 double number(const json& entry, const std::string& name, const char* key) {
   if (!entry.contains(key) || !entry.at(key).is_number() || !(entry.at(key).get<double>() > 0))
@@ -109,6 +111,8 @@ ModuleRecipe moduleRecipe(const std::string& name) {
     recipe.lowerVolumeCm3 = number(volumes, name, "lower");
     recipe.upperVolumeCm3 = number(volumes, name, "upper");
     recipe.infill = number(entry, name, "infill");
+    if (recipe.infill > 1)
+      throw Error({kOrigin, 0}, "module \"" + name + "\": \"infill\" is a fraction in (0, 1]");
   }
   return recipe;
 }

@@ -19,7 +19,8 @@ class TemporaryFolder {
  public:
   TemporaryFolder() {
     std::string pattern = (fs::temp_directory_path() / "hormodular-meshes-XXXXXX").string();
-    if (!::mkdtemp(pattern.data())) throw Error("cannot make a temporary folder for the module meshes");
+    if (!::mkdtemp(pattern.data()))
+      throw Error("cannot make a temporary folder for the module meshes");
     path_ = pattern;
   }
   ~TemporaryFolder() {
@@ -38,10 +39,12 @@ class TemporaryFolder {
 
 void MeshCli::addTo(CLI::App* app) {
   app->add_flag("--meshes", meshes,
-                "Draw the modules as their printed parts (module-cad's STL, made with openscad) instead of boxes; "
+                "Draw the modules as their printed parts (module-cad's STL, made with openscad) "
+                "instead of boxes; "
                 "the physics stays the boxes'");
   app->add_option("--mesh-folder", folder,
-                  "With --meshes: read lower.stl and upper.stl from this folder (module-cad -o DIR), or write them "
+                  "With --meshes: read lower.stl and upper.stl from this folder (module-cad -o "
+                  "DIR), or write them "
                   "there first; implies --meshes");
 }
 
@@ -55,7 +58,8 @@ std::optional<ModuleMeshes> MeshCli::load(const SimulationSettings& settings) co
     const TemporaryFolder temporary;
     halves = cad::printedHalfMeshes(geometry, temporary.path());
   } else {
-    if (fs::exists(folder) && !fs::is_directory(folder)) throw Error({folder, 0}, "--mesh-folder: not a folder");
+    if (fs::exists(folder) && !fs::is_directory(folder))
+      throw Error({folder, 0}, "--mesh-folder: not a folder");
     halves = cad::printedHalfMeshes(geometry, folder);
   }
   return ModuleMeshes{cad::binaryStl(halves.body), cad::binaryStl(halves.head)};

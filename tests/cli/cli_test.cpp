@@ -653,6 +653,21 @@ TEST(CliModule, UnknownModulesListTheChoices) {
   }
 }
 
+TEST(CliModule, MeshesWithoutOpenscadSayHowToGetIt) {
+  const auto empty = std::filesystem::temp_directory_path() / ("hormodular-no-openscad-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(empty);
+  const auto r = runShell("env PATH=" + empty.string() + " " + std::string(HORMODULAR_BINARY) + " render " + kRobots +
+                          "kusanagi-2.xml --meshes -o " + (empty / "x.mp4").string());
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("error: openscad is not installed (apt-get install openscad"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(empty / "x.mp4"));
+  const auto file = run("render " + kRobots + "kusanagi-2.xml --mesh-folder " + kRobots + "kusanagi-2.xml -o " +
+                        (empty / "x.mp4").string());
+  EXPECT_EQ(file.exitCode, 1) << file.out;
+  EXPECT_NE(file.out.find("kusanagi-2.xml: --mesh-folder: not a folder"), std::string::npos) << file.out;
+  std::filesystem::remove_all(empty);
+}
+
 TEST(CliModule, TheSmallModulesGaitsEvolveAndWalk) {
   const std::string dir = "/tmp/hormodular-cli-sg90-" + std::to_string(::getpid());
   std::filesystem::remove_all(dir);

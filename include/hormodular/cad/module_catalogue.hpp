@@ -28,7 +28,8 @@ const ModuleShape& simulatedModule(const std::string& name);
 const ModuleShape& defaultModule();  // "thesis"
 std::vector<std::string> simulatedModuleNames();
 
-// What a simulated module is made of (for tests and the README): the entry of hardware/modules.json.
+// What a simulated module is made of (for tests and the README): the entry of
+// hardware/modules.json.
 struct ModuleRecipe {
   std::string name, servo, board, horn;
   double infill = 1;

@@ -20,8 +20,8 @@ struct Image {
 class FfmpegEncoder;
 
 // Frames piped into ffmpeg: .mp4, .gif, or a folder (PNG frames). The output appears only when
-// complete (an OutputFile / OutputFolder: written under a temporary name, then renamed); an existing
-// folder is replaced only when it holds nothing but an earlier render's frames.
+// complete (an OutputFile / OutputFolder: written under a temporary name, then renamed); an
+// existing folder is replaced only when it holds nothing but an earlier render's frames.
 class VideoWriter {
  public:
   VideoWriter(const std::string& output, int width, int height, double fps);

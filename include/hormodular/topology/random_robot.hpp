@@ -27,8 +27,8 @@ class PortableRandom {
 
 // A random tree of `modules` modules that could be bolted together: each new module is bolted by a
 // random one of its connectors to a random free connector of a random module already placed, with a
-// random mating rotation, and no two modules overlap at rest (joints at 0; an attachment that would
-// overlap is drawn again). The rotation is written on the older module's side only.
+// random mating rotation, and no two modules overlap at rest (the default module's boxes, joints at
+// 0; an attachment that would overlap is drawn again). The rotation is written on the older module's side only.
 RobotDraft randomTreeDraft(int modules, std::uint64_t seed);
 RobotPtr randomTree(int modules, std::uint64_t seed);
 
