@@ -166,6 +166,28 @@ TEST(Evolution, ResumesBitIdentically) {
   std::filesystem::remove_all(parts);
 }
 
+// The module a run was built of comes back with it: from settings.json and from the checkpoint.
+TEST(Evolution, ARunOfSmallModulesResumesWithThem) {
+  const auto whole = scratch("sg90-whole"), parts = scratch("sg90-parts");
+  const auto robot = kSource / "robots/kusanagi-2.xml";
+  EvolutionConfig c = small();
+  c.protocol = Protocol::Tree;
+  c.settings = withModule(c.settings, "towerpro-sg90");
+  auto reference = EvolutionRun::create(whole, robot, c, false, pagmo::bfe(ThreadEvaluator{1}));
+  reference.run();
+  const EvolutionRun resumed = runInTwoParts(parts, robot, c);
+  EXPECT_EQ(resumed.problem().settings().module.name, "towerpro-sg90");
+  EXPECT_EQ(resumed.problem().settings(), c.settings);
+  expectSameRun(resumed, reference, "towerpro-sg90");
+  // The same run on the default module evolves other gaits.
+  EvolutionConfig thesis = c;
+  thesis.settings = SimulationSettings{};
+  auto other = EvolutionRun::create(scratch("sg90-thesis"), robot, thesis, false, pagmo::bfe(ThreadEvaluator{1}));
+  other.run();
+  EXPECT_NE(other.log().back().best, reference.log().back().best);
+  for (const auto& dir : {whole, parts, scratch("sg90-thesis")}) std::filesystem::remove_all(dir);
+}
+
 TEST(Evolution, OtherAlgorithmsRunAndResume) {
   const auto robot = kSource / "robots/multidof-7-tripod.xml";
   for (const char* algorithm : {"sade", "cmaes", "pso_gen", "bee_colony"}) {
