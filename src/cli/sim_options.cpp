@@ -23,7 +23,8 @@ void SimulationCli::addTo(CLI::App* app) {
   app->add_option("--module", module,
                   "What the robot is built of: thesis (default: the S3003 module's box with the thesis' 25 g halves, "
                   "0.4 N·m, 4.5 rad/s), futaba-s3003 or towerpro-sg90 (the printed modules of module-cad: their "
-                  "masses, their servo's datasheet torque and speed)")
+                  "masses, their servo's datasheet torque and speed). Sets the servo limits; after --settings, before "
+                  "--torque-limit and --speed-limit")
       ->check([modules](const std::string& name) {
         const auto names = cad::simulatedModuleNames();
         return std::find(names.begin(), names.end(), name) != names.end()
@@ -48,8 +49,8 @@ void SimulationCli::addTo(CLI::App* app) {
 
 SimulationSettings SimulationCli::resolve() const {
   const SimulationSettings preset = physicsPreset(physics).value();  // CLI11 checked the name
-  const SimulationSettings built = withModule(preset, module);
-  SimulationSettings s = settingsFile.empty() ? built : readSettingsFile(settingsFile, built);
+  SimulationSettings s = settingsFile.empty() ? preset : readSettingsFile(settingsFile, preset);
+  if (module) s = withModule(s, *module);
   if (timestep) s.timestep = *timestep;
   if (friction) s.friction = *friction;
   if (torqueLimit) s.torqueLimit = *torqueLimit;

@@ -12,14 +12,14 @@ namespace hormodular::cli {
 
 struct SimulationCli {
   std::string physics = "default";
-  std::string module = "thesis";
+  std::optional<std::string> module;  // --module; the settings file's or "thesis" when not given
   std::string settingsFile;
   std::optional<double> timestep, friction, torqueLimit, speedLimit, positionGain, velocityGain, armature,
       contactTimeConstant;
   std::optional<int> solverIterations;
 
   void addTo(CLI::App* app);
-  // The --physics preset, then --module, then the settings file, then the flags. Throws Error for values out of range.
+  // The --physics preset, then the settings file, then --module, then the other flags. Throws Error for values out of range.
   SimulationSettings resolve() const;
 };
 

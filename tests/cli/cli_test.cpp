@@ -653,6 +653,21 @@ TEST(CliModule, UnknownModulesListTheChoices) {
   }
 }
 
+// The module's boxes reach the model; the flag comes after a settings file's key.
+TEST(CliModule, TheFlagOverridesTheSettingsFile) {
+  const std::string settings = tempFile("module-settings.json", R"({"module": "towerpro-sg90", "friction": 0.9})");
+  const std::string small = "size=\"0.019 0.012375 0.019\"", standard = "size=\"0.0275 0.02065 0.0275\"";
+  auto r = run("export-mjcf " + kRobots + "kusanagi-2.xml --settings " + settings + " -o -");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_NE(r.out.find(small), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("friction=\"0.9 "), std::string::npos) << r.out;
+  r = run("export-mjcf " + kRobots + "kusanagi-2.xml --settings " + settings + " --module thesis -o -");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_NE(r.out.find(standard), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find(small), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("friction=\"0.9 "), std::string::npos) << r.out;
+}
+
 TEST(CliModule, MeshesWithoutOpenscadSayHowToGetIt) {
   const auto empty = std::filesystem::temp_directory_path() / ("hormodular-no-openscad-" + std::to_string(::getpid()));
   std::filesystem::create_directories(empty);

@@ -50,17 +50,17 @@ struct SimulationSettings {
 // settings of round 1: 2 ms steps, MuJoCo's broad phase, explicit servo loop), kept so that old results can be rerun.
 // nullopt for an unknown name.
 std::optional<SimulationSettings> physicsPreset(const std::string& name);
+std::vector<std::string> physicsPresetNames();
 
 // `settings` built of the module named `module` (cad::simulatedModuleNames()): its shape, and its
 // servo's torque and speed as the limits. Throws Error listing the names for an unknown one.
 SimulationSettings withModule(SimulationSettings settings, const std::string& module);
-std::vector<std::string> physicsPresetNames();
 
 const char* contactPairsName(ContactPairs pairs);  // "broadphase", "auto"
 const char* servoLoopName(ServoLoop loop);         // "explicit", "implicit"
 
-// JSON object with any of the keys: module (a name, applied first: shape, servo torque and speed), timestep_s, friction, torque_limit_nm, speed_limit_rad_s,
-// position_gain, velocity_gain, armature_kg_m2, contact_time_constant_s, contact_damping_ratio,
+// JSON object with any of the keys: module (a name, applied first: its shape, servo torque and
+// speed), timestep_s, friction, torque_limit_nm, speed_limit_rad_s, position_gain, velocity_gain, armature_kg_m2, contact_time_constant_s, contact_damping_ratio,
 // solver_iterations, contact_pairs ("broadphase" or "auto"), servo_loop ("explicit" or
 // "implicit"). Missing keys keep the values of
 // `base`; unknown keys are an error.
