@@ -653,6 +653,36 @@ TEST(CliModule, UnknownModulesListTheChoices) {
   }
 }
 
+// The module's boxes reach the model; the flag comes after a settings file's key.
+TEST(CliModule, TheFlagOverridesTheSettingsFile) {
+  const std::string settings = tempFile("module-settings.json", R"({"module": "towerpro-sg90", "friction": 0.9})");
+  const std::string small = "size=\"0.019 0.012375 0.019\"", standard = "size=\"0.0275 0.02065 0.0275\"";
+  auto r = run("export-mjcf " + kRobots + "kusanagi-2.xml --settings " + settings + " -o -");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_NE(r.out.find(small), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("friction=\"0.9 "), std::string::npos) << r.out;
+  r = run("export-mjcf " + kRobots + "kusanagi-2.xml --settings " + settings + " --module thesis -o -");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_NE(r.out.find(standard), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find(small), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("friction=\"0.9 "), std::string::npos) << r.out;
+}
+
+TEST(CliModule, MeshesWithoutOpenscadSayHowToGetIt) {
+  const auto empty = std::filesystem::temp_directory_path() / ("hormodular-no-openscad-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(empty);
+  const auto r = runShell("env PATH=" + empty.string() + " " + std::string(HORMODULAR_BINARY) + " render " + kRobots +
+                          "kusanagi-2.xml --meshes -o " + (empty / "x.mp4").string());
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("error: openscad is not installed (apt-get install openscad"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(empty / "x.mp4"));
+  const auto file = run("render " + kRobots + "kusanagi-2.xml --mesh-folder " + kRobots + "kusanagi-2.xml -o " +
+                        (empty / "x.mp4").string());
+  EXPECT_EQ(file.exitCode, 1) << file.out;
+  EXPECT_NE(file.out.find("kusanagi-2.xml: --mesh-folder: not a folder"), std::string::npos) << file.out;
+  std::filesystem::remove_all(empty);
+}
+
 TEST(CliModule, TheSmallModulesGaitsEvolveAndWalk) {
   const std::string dir = "/tmp/hormodular-cli-sg90-" + std::to_string(::getpid());
   std::filesystem::remove_all(dir);
