@@ -58,6 +58,7 @@ add_library(hormodular_core STATIC
   src/topology/robot_writer.cpp
   src/topology/random_robot.cpp
   src/topology/placement.cpp
+  src/topology/wiring.cpp
   src/gait/oscillator.cpp
   src/gait/gait_model.cpp
   src/gait/tables.cpp
@@ -68,10 +69,12 @@ add_library(hormodular_core STATIC
   src/gait/travelling_wave.cpp
   src/robot/runner.cpp
   src/robot/imu.cpp
+  src/robot/scenario.cpp
   src/sim/settings.cpp
   src/sim/mjcf.cpp
   src/sim/mujoco_backend.cpp
   src/sim/render.cpp
+  src/sim/scenario_run.cpp
   src/hormones/hormone.cpp
   src/hormones/protocol.cpp
   src/hormones/gait_library.cpp

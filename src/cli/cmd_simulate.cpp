@@ -12,6 +12,7 @@
 #include "hormodular/hormones/protocol.hpp"
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
+#include "hormodular/sim/scenario_run.hpp"
 
 namespace hormodular::cli {
 
@@ -44,6 +45,27 @@ class TrajectoryCsv {
   std::ostringstream out_;
 };
 
+// Per event: when the modules noticed and settled, what they found and the speed before and after.
+void printEvents(const ScenarioOutcome& scenario, const GaitLibrary& gaits, std::ostream& report) {
+  report << "\n" << std::left << std::setw(34) << "event" << std::setw(8) << "step" << std::setw(10) << "noticed"
+         << std::setw(13) << "rediscovered" << std::setw(46) << "configuration (module)" << "speed before/after cm/s\n";
+  for (const EventReport& e : scenario.events) {
+    std::string configuration = "-";
+    if (e.configuration) {
+      configuration = signatureText(*e.configuration);
+      const auto name = gaits.robotNames.find(*e.configuration);
+      configuration += name != gaits.robotNames.end() ? " " + name->second : e.configurationHasGait ? "" : " no gait";
+    }
+    configuration += " (" + std::to_string(e.reportedModule) + ")";
+    const auto after = [&e](const std::optional<long>& s) { return s ? "+" + std::to_string(*s - e.step) : std::string("-"); };
+    report << std::left << std::setw(34) << e.event.text << std::setw(8) << e.step << std::setw(10) << after(e.noticedStep)
+           << std::setw(13) << after(e.rediscoveredStep) << std::setw(46) << configuration << std::fixed
+           << std::setprecision(2) << e.speedBeforeCmS << " / " << e.speedAfterCmS << "\n";
+  }
+  report << "  (noticed, rediscovered: communication steps after the event; modules that held still have no gait\n"
+            "   for the configuration they found)\n";
+}
+
 void simulate(const SimulateArgs& args) {
   // Outputs are checked before the run, written after it.
   std::optional<OutputFile> trajectoryFile, traceFile;
@@ -74,7 +96,9 @@ void simulate(const SimulateArgs& args) {
     });
   }
 
-  const auto model = MujocoModel::build(loaded.robot, settings);
+  const auto model = prepared.scenario ? MujocoModel::build(loaded.robot, settings, initialContactCapacity(robot),
+                                                           scenarioBolts(*prepared.scenario, robot))
+                                       : MujocoModel::build(loaded.robot, settings);
   MujocoSimulation simulation(model);
   std::optional<TrajectoryCsv> trajectory;
   if (!args.trajectory.empty()) {
@@ -83,7 +107,10 @@ void simulate(const SimulateArgs& args) {
     options.sample = [&](double t, const RobotBackend&) { trajectory->add(t, simulation); };
   }
   const Stopwatch clock;
-  const RunResult result = runController(simulation, *controller, options);
+  std::optional<ScenarioOutcome> scenario;
+  if (prepared.scenario)
+    scenario = runScenario(simulation, *hormones, *prepared.scenario, options, prepared.gaits.get());
+  const RunResult result = scenario ? scenario->result : runController(simulation, *controller, options);
   const double wall = clock.wallSeconds(), cpu = clock.cpuSeconds();
   if (trajectory) trajectoryFile->write(trajectory->text());
   if (traceFile) traceFile->write(trace.str());
@@ -133,6 +160,32 @@ void simulate(const SimulateArgs& args) {
         modules.push_back(module);
       }
       j["modules"] = modules;
+      if (hormones->concurrent()) {
+        const TransportSettings& t = hormones->transport();
+        j["transport"] = {{"loss", t.loss},           {"duplicate", t.duplicate},     {"latency_ms", t.latencyMs},
+                          {"drift_ppm", t.driftPpm},  {"random_phase", t.randomPhase}, {"seed", t.seed}};
+      }
+      if (scenario) {
+        nlohmann::ordered_json events = nlohmann::ordered_json::array();
+        for (const EventReport& e : scenario->events) {
+          nlohmann::ordered_json event;
+          event["time"] = e.event.time;
+          event["kind"] = kindName(e.event.kind);
+          event["event"] = e.event.text;
+          event["step"] = e.step;
+          event["noticed_step"] = e.noticedStep ? nlohmann::json(*e.noticedStep) : nlohmann::json();
+          event["rediscovered_step"] = e.rediscoveredStep ? nlohmann::json(*e.rediscoveredStep) : nlohmann::json();
+          event["module"] = e.reportedModule;
+          event["configuration"] = e.configuration ? nlohmann::json(signatureText(*e.configuration)) : nlohmann::json();
+          const auto name = e.configuration ? prepared.gaits->robotNames.find(*e.configuration) : prepared.gaits->robotNames.end();
+          event["configuration_name"] = name != prepared.gaits->robotNames.end() ? nlohmann::json(name->second) : nlohmann::json();
+          event["configuration_has_gait"] = e.configurationHasGait;
+          event["speed_before_cm_s"] = e.speedBeforeCmS;
+          event["speed_after_cm_s"] = e.speedAfterCmS;
+          events.push_back(event);
+        }
+        j["events"] = events;
+      }
     }
     j["distance_m"] = distance;
     j["speed_cm_s"] = speedCm;
@@ -163,6 +216,8 @@ void simulate(const SimulateArgs& args) {
       report << "  discovery    " << *steps << " communication steps (" << std::setprecision(0)
                 << static_cast<double>(*steps) * options.communicationPeriod * 1000
                 << " ms) after the local IDs; parameters complete at " << std::setprecision(3) << *complete << " s\n";
+    if (hormones->concurrent()) report << "  transport    " << transportText(hormones->transport()) << "\n";
+    if (scenario) printEvents(*scenario, *prepared.gaits, report);
   } else {
     report << robot.name() << ", " << prepared.description << "\n";
   }
@@ -191,6 +246,10 @@ void registerSimulateCommand(CLI::App& app) {
                   "Trajectory sample period, s (default 0.01)");
   sub->add_option("--trace-hormones", args->traceHormones,
                   "Write every delivered hormone as CSV (step, from, to, type, payload; - for standard output)");
+  sub->add_option("--scenario", args->run.scenario,
+                  "Timed events (detach, attach, fail, loss, clock; README \"Scenarios\"); tree protocol")
+      ->check(CLI::ExistingFile);
+  addTransportOptions(sub, args->run.transport);
   sub->add_flag("--json", args->json, "Print one JSON object");
   sub->callback([args] { simulate(*args); });
 }

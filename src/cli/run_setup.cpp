@@ -10,6 +10,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 
 namespace hormodular::cli {
 
@@ -24,8 +25,11 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
       ->check(CLI::ExistingFile);
   addNumberOption(app, "--frequency", frequency, frequencyRule(),
                   "Gait frequency for --params, Hz: for the seed's files of \"A O Phi\" rows only, or to override f");
-  app->add_option("--gaits", gaits, "Gait folder: T<configuration>.txt + frequencies.txt (thesis), or index.txt (tree)")
-      ->check(CLI::ExistingDirectory);
+  app->add_option("--gaits", gaits,
+                  "Gait folder: T<configuration>.txt + frequencies.txt (thesis), or index.txt (tree); may be given "
+                  "several times (their configurations are merged)")
+      ->check(CLI::ExistingDirectory)
+      ->allow_extra_args(false);
   app->add_option("--protocol", protocol, "Hormone protocol: thesis or tree (default: what the gait folder was made for)");
   addNumberOption(app, "--imu-noise", imuNoise, NumberRule::between(0, 180, " degrees"),
                   "Simulated IMU error, degrees (each reading turned by up to this much; default 0)");
@@ -46,14 +50,16 @@ struct GaitSource {
   std::vector<std::filesystem::path> frequencyTables;
 };
 
-// Where the gait tables come from: --gaits DIR, else the robot file's <gaitTableFolder>. The
-// frequencies: DIR/frequencies.txt, else the robot file's <frequencyTable> (which names it, any name).
-std::optional<GaitSource> gaitSource(const RunCli& args, const RobotDescription& robot) {
-  if (!args.gaits.empty()) return GaitSource{args.gaits, frequencyTablesFor(args.gaits, robot)};
-  if (robot.gaitTableFolder())
-    return GaitSource{*robot.gaitTableFolder(),
-                      {robot.frequencyTable().value_or(frequencyTablePath(*robot.gaitTableFolder()))}};
-  return std::nullopt;
+// Where the gait tables come from: --gaits DIR (each of them), else the robot file's
+// <gaitTableFolder>. The frequencies: DIR/frequencies.txt, else the robot file's <frequencyTable>
+// (which names it, any name).
+std::vector<GaitSource> gaitSources(const RunCli& args, const RobotDescription& robot) {
+  std::vector<GaitSource> sources;
+  for (const auto& folder : args.gaits) sources.push_back({folder, frequencyTablesFor(folder, robot)});
+  if (sources.empty() && robot.gaitTableFolder())
+    sources.push_back({*robot.gaitTableFolder(),
+                       {robot.frequencyTable().value_or(frequencyTablePath(*robot.gaitTableFolder()))}});
+  return sources;
 }
 
 }  // namespace
@@ -88,7 +94,8 @@ void refuseOutputOverInput(const PreparedRun& run, const std::string& output) {
 PreparedRun prepareRun(const RunCli& args) {
   PreparedRun run;
   run.inputs = {args.robot, args.params, args.sim.settingsFile};
-  if (!args.gaits.empty()) addFolderFiles(args.gaits, &run.inputs);
+  for (const auto& folder : args.gaits) addFolderFiles(folder, &run.inputs);
+  if (!args.scenario.empty()) run.inputs.push_back(args.scenario);
   run.loaded = loadRobotFile(args.robot);
   printDiagnostics(run.loaded.notes);
   if (const auto& folder = run.loaded.robot->gaitTableFolder()) addFolderFiles(*folder, &run.inputs);
@@ -113,29 +120,47 @@ PreparedRun prepareRun(const RunCli& args) {
     run.makeController = [genotype] { return std::make_unique<OpenLoopController>(genotype); };
   } else {
     const RobotDescription& robot = *run.loaded.robot;
-    const auto source = gaitSource(args, robot);
-    const Protocol protocol = chooseProtocol(args.protocol, source ? std::optional(source->folder) : std::nullopt);
+    const auto sources = gaitSources(args, robot);
+    const Protocol protocol =
+        chooseProtocol(args.protocol, sources.empty() ? std::nullopt : std::optional(sources.front().folder));
+    if (!args.scenario.empty()) {
+      run.scenario = readScenarioFile(args.scenario, robot);
+      if (protocol != Protocol::Tree) throw Error("--scenario needs the tree protocol (--protocol tree, or a tree gait folder)");
+    }
+    TransportSettings transport = args.transport;
+    transport.seed = args.seed;
+    transport.commPeriod = args.commPeriod;
+    transport.forceConcurrent = run.scenario && run.scenario->changesClocks();
+    if (transport.concurrent() && protocol != Protocol::Tree)
+      throw Error("the concurrent transport (--loss, --latency-ms, --drift-ppm, --random-phase, clock events) needs the "
+                  "tree protocol");
     run.outcome = runProtocolDry(run.loaded.robot, ModuleProgramSetup{protocol, nullptr});
     auto gaits = std::make_shared<GaitLibrary>();
     gaits->protocol = protocol;
-    if (!source && protocol == Protocol::Tree) {
+    if (sources.empty() && protocol == Protocol::Tree) {
       run.gaitSource = "no gait folder (--gaits DIR or <gaitTableFolder>)";
-    } else if (run.outcome->configuration) {
-      if (!source)
+    } else if (run.outcome->configuration || run.scenario) {
+      if (sources.empty())
         throw Error({robot.sourceFile(), 0},
                     "no gait tables: give --gaits DIR, or <gaitTableFolder> in the robot file (or use --open-loop --params)");
       Diagnostics notes;
-      *gaits = readGaitLibrary(source->folder, source->frequencyTables, &notes);
+      for (size_t i = 0; i < sources.size(); ++i) {
+        const GaitLibrary more = readGaitLibrary(sources[i].folder, sources[i].frequencyTables, &notes);
+        if (i == 0) *gaits = more;
+        else mergeGaitLibrary(*gaits, more, sources[i].folder.string());
+        run.gaitSource += (i ? ", " : "") + sources[i].folder.string();
+      }
       printDiagnostics(notes);
-      run.gaitSource = source->folder.string();
-      checkGaitLibraryCovers(*run.outcome, *gaits, run.gaitSource);
-      run.gaitFrequency = gaits->frequencies.find(*run.outcome->configuration).value_or(0);
+      if (run.outcome->configuration) {
+        checkGaitLibraryCovers(*run.outcome, *gaits, run.gaitSource);
+        run.gaitFrequency = gaits->frequencies.find(*run.outcome->configuration).value_or(0);
+      }
     }
     run.gaits = gaits;
     run.description = "hormone controller";
     const RobotPtr robotPtr = run.loaded.robot;
-    run.makeController = [robotPtr, gaits, protocol] {
-      return std::make_unique<HormoneController>(robotPtr, ModuleProgramSetup{protocol, gaits});
+    run.makeController = [robotPtr, gaits, protocol, transport] {
+      return std::make_unique<HormoneController>(robotPtr, ModuleProgramSetup{protocol, gaits}, transport);
     };
   }
   run.controller = run.makeController();
@@ -173,6 +198,28 @@ std::vector<std::array<float, 4>> roleColours(const HormoneController& controlle
 
 std::vector<std::array<float, 4>> PreparedRun::moduleColours() const {
   return hormones ? roleColours(*hormones) : std::vector<std::array<float, 4>>{};
+}
+
+void addTransportOptions(CLI::App* app, TransportSettings& transport) {
+  addNumberOption(app, "--loss", transport.loss, NumberRule::between(0, 1),
+                  "Concurrent mode: probability that a hormone is lost, 0..1 (default 0)");
+  addNumberOption(app, "--duplicate", transport.duplicate, NumberRule::between(0, 1),
+                  "Concurrent mode: probability that a hormone arrives twice, 0..1 (default 0)");
+  addNumberOption(app, "--latency-ms", transport.latencyMs, NumberRule::between(0, 10000, " ms"),
+                  "Concurrent mode: mean hormone latency, ms; each takes 0.5 to 1.5 times this (default 0)");
+  addNumberOption(app, "--drift-ppm", transport.driftPpm, NumberRule::between(0, kMaxClockPpm, " ppm"),
+                  "Concurrent mode: every module's clock runs fast or slow by up to this, ppm (default 0)");
+  app->add_flag("--random-phase", transport.randomPhase,
+                "Concurrent mode: every module starts its communication period at a random moment");
+}
+
+std::string transportText(const TransportSettings& t) {
+  if (!t.concurrent()) return "ideal (lock-step)";
+  std::ostringstream out;
+  out << "concurrent: loss " << formatNumber(100 * t.loss) << " %, duplicates " << formatNumber(100 * t.duplicate)
+      << " %, latency " << formatNumber(t.latencyMs) << " ms, drift up to " << formatNumber(t.driftPpm) << " ppm, "
+      << (t.randomPhase ? "random" : "equal") << " phases, seed " << t.seed;
+  return out.str();
 }
 
 std::string formatOptional(const std::optional<long>& v) { return v ? std::to_string(*v) : "-"; }

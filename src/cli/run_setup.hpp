@@ -25,7 +25,7 @@ struct RunCli {
   bool openLoop = false;
   std::string params;
   std::optional<double> frequency;  // Hz: for --params files without a frequency row, or to override it
-  std::string gaits;
+  std::vector<std::string> gaits;  // gait folders, merged (a scenario's robot may need several)
   double time = 30.0;
   std::optional<double> controlPeriod;
   double commPeriod = 0.1;
@@ -33,9 +33,17 @@ struct RunCli {
   double imuNoise = 0;   // degrees
   std::uint64_t seed = 1;
   SimulationCli sim;
+  TransportSettings transport;  // --loss, --latency-ms, … (simulate; seed and period filled in by prepareRun)
+  std::string scenario;         // --scenario FILE (simulate)
 
   void addTo(CLI::App* app, double defaultTime = 30.0, bool robotRequired = true);
 };
+
+// --loss, --duplicate, --latency-ms, --drift-ppm, --random-phase (simulate and discover).
+void addTransportOptions(CLI::App* app, TransportSettings& transport);
+// The transport options as one line for reports ("loss 10 %, latency 20 ms, …"); "ideal" when none.
+std::string transportText(const TransportSettings& transport);
+
 
 struct PreparedRun {
   LoadedRobot loaded;
@@ -49,7 +57,7 @@ struct PreparedRun {
   double gaitFrequency = 0;  // Hz; 0 when no gait will run
   std::string description;   // "hormone controller" / "open-loop gait from FILE"
   std::vector<std::filesystem::path> inputs;  // every file read: no output may replace one
-
+  std::optional<Scenario> scenario;           // --scenario
   // A fresh controller with the same inputs (for restarting a viewer).
   std::function<std::unique_ptr<RobotController>()> makeController;
   // False when the protocol found a configuration the gait folder has no table for (tree).

@@ -194,6 +194,24 @@ GaitLibrary readGaitLibrary(const std::filesystem::path& folder, const std::vect
                                                       : readThesisLibrary(folder, frequencyTables, notes);
 }
 
+void mergeGaitLibrary(GaitLibrary& into, const GaitLibrary& more, const std::string& source) {
+  if (into.protocol != more.protocol)
+    throw Error({source, 0}, "this gait folder is keyed for the " + protocolName(more.protocol) +
+                                 " protocol, the one before it for the " + protocolName(into.protocol) + " protocol");
+  for (const auto& [configuration, table] : more.tables) {
+    if (into.tables.count(configuration))
+      throw Error({source, 0}, "configuration " + (more.protocol == Protocol::Tree ? signatureText(configuration)
+                                                                                     : std::to_string(configuration)) +
+                                   " is also in an earlier gait folder: give it once");
+    into.tables.emplace(configuration, table);
+    if (const auto f = more.frequencies.find(configuration)) into.frequencies.set(configuration, *f);
+    if (const auto file = more.tableSources.find(configuration); file != more.tableSources.end())
+      into.tableSources.emplace(configuration, file->second);
+    if (const auto name = more.robotNames.find(configuration); name != more.robotNames.end())
+      into.robotNames.emplace(configuration, name->second);
+  }
+}
+
 std::filesystem::path treeTablePath(const std::filesystem::path& folder, std::uint64_t signature,
                                     const std::string& robotName) {
   const auto indexFile = folder / kTreeIndexFile;

@@ -2,24 +2,66 @@
 #include "hormodular/hormones/hormone_controller.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <set>
 
+#include "hormodular/files.hpp"
 #include "hormodular/hormones/protocol.hpp"
 
 namespace hormodular {
 
-HormoneController::HormoneController(RobotPtr robot, ModuleProgramSetup setup)
-    : robot_(std::move(robot)), setup_(std::move(setup)) {
+namespace {
+// Communications due within this of a control tick happen at that tick (the tick times are
+// products of integers and the control period, the communication times sums of periods).
+constexpr double kTimeSlack = 1e-9;
+
+bool laterInFlight(double aArrival, std::uint64_t aOrder, double bArrival, std::uint64_t bOrder) {
+  return aArrival != bArrival ? aArrival > bArrival : aOrder > bOrder;
+}
+}  // namespace
+
+HormoneController::HormoneController(RobotPtr robot, ModuleProgramSetup setup, TransportSettings transport)
+    : robot_(std::move(robot)),
+      wiring_(*robot_),
+      setup_(std::move(setup)),
+      transport_(transport),
+      concurrent_(transport.concurrent()),
+      random_(transport.seed) {
   for (int i = 0; i < robot_->moduleCount(); ++i) programs_.push_back(makeModuleProgram(setup_));
-  ports_.resize(programs_.size());
+  const size_t n = programs_.size();
+  ports_.resize(n);
+  failure_.assign(n, std::nullopt);
+  frozenAngle_.assign(n, 0.0);
+  linkLoss_.assign(n, {0, 0, 0, 0});
+  reoriented_.assign(n, false);
+  idTime_.assign(n, std::nullopt);
+  keyTime_.assign(n, std::nullopt);
+  parametersTime_.assign(n, std::nullopt);
+  if (!concurrent_) return;
+  if (!(transport_.commPeriod > 0)) throw Error("the communication period must be positive");
+  // Drawn in module order, clocks first: the same seed gives the same clocks whatever the transport.
+  for (size_t i = 0; i < n; ++i) {
+    const double ppm = transport_.driftPpm * (2 * uniform() - 1);
+    rate_.push_back(1 + ppm * 1e-6);
+  }
+  for (size_t i = 0; i < n; ++i) phase_.push_back(transport_.randomPhase ? uniform() * transport_.commPeriod : 0.0);
+  clockAt_.assign(n, 0.0);
+  realAt_.assign(n, 0.0);
+  localStep_.assign(n, 0);
 }
 
+double HormoneController::uniform() { return static_cast<double>(random_.next() >> 11) * 0x1.0p-53; }
+
 // What module i's own sensors read. A run without IMU readings (the real robot: its boards have
-// none) gives each module the orientation its robot file states.
+// none) gives each module the orientation its robot file states; a module bolted on by a scenario
+// reads the orientation the bolt gives it.
 ModuleSensors HormoneController::sensorsOf(size_t module, const RobotSensors& sensors) const {
   ModuleSensors s;
   if (module < sensors.jointAnglesDeg.size()) s.jointAngleDeg = sensors.jointAnglesDeg[module];
-  if (module < sensors.imu.size()) {
+  if (reoriented_[module]) {
+    s.orientation = wiring_.orientation(static_cast<int>(module));
+  } else if (module < sensors.imu.size()) {
     s.orientation = sensors.imu[module].orientation;
     s.orientationTrusted = sensors.imu[module].trusted;
   } else {
@@ -29,9 +71,12 @@ ModuleSensors HormoneController::sensorsOf(size_t module, const RobotSensors& se
 }
 
 void HormoneController::communicate(long step, const ControlTick& tick, const RobotSensors& sensors) {
+  if (concurrent_) return;  // the modules' own clocks decide (advanceTo)
   step_ = step;
-  for (size_t i = 0; i < programs_.size(); ++i)
+  for (size_t i = 0; i < programs_.size(); ++i) {
+    if (failure_[i]) continue;
     programs_[i]->communicate(ports_[i], ModuleClock{step, tick.time, tick.dt}, sensorsOf(i, sensors));
+  }
   if (!localIdsKnown_ && std::all_of(programs_.begin(), programs_.end(),
                                      [](const auto& p) { return p->status().localId.has_value(); }))
     localIdsKnown_ = step;
@@ -39,28 +84,167 @@ void HormoneController::communicate(long step, const ControlTick& tick, const Ro
 }
 
 void HormoneController::jointTargets(const ControlTick& tick, const RobotSensors& sensors, std::span<double> degrees) {
-  for (size_t i = 0; i < programs_.size(); ++i)
-    degrees[i] = programs_[i]->jointTarget(ModuleClock{step_, tick.time, tick.dt}, sensorsOf(i, sensors));
+  if (concurrent_) advanceTo(tick.time, sensors);
+  for (size_t i = 0; i < programs_.size(); ++i) {
+    if (failure_[i]) {
+      degrees[i] = *failure_[i] == FailureMode::Freeze || i >= sensors.jointAnglesDeg.size() ? frozenAngle_[i]
+                                                                                               : sensors.jointAnglesDeg[i];
+      continue;
+    }
+    const double time = concurrent_ ? localTime(i, tick.time) : tick.time;
+    const long step = concurrent_ ? localStep_[i] : step_;
+    degrees[i] = programs_[i]->jointTarget(ModuleClock{step, time, tick.dt}, sensorsOf(i, sensors));
+  }
   if (!parametersComplete_ && allHaveParameters_) parametersComplete_ = tick.time;
 }
 
-// Hormones leave through the output buffers and reach only the connector bolted to the sender's.
+double HormoneController::lossOn(int module, Connector c) const {
+  const double link = linkLoss_[static_cast<size_t>(module)][code(c)];
+  return 1 - (1 - transport_.loss) * (1 - link);
+}
+
+// Lock-step: hormones leave through the output buffers and reach only the connector bolted to the
+// sender's, in time for the next step.
 void HormoneController::deliver(long step) {
-  for (const auto& module : robot_->modules()) {
-    auto& ports = ports_[static_cast<size_t>(module.index)];
+  if (concurrent_) return;
+  for (int index = 0; index < wiring_.moduleCount(); ++index) {
+    auto& ports = ports_[static_cast<size_t>(index)];
     for (Connector c : kAllConnectors) {
       auto& output = ports[code(c)].output;
-      if (const auto& connection = module.at(c)) {
+      if (const auto& connection = wiring_.at(index, c); connection && !failure_[static_cast<size_t>(connection->module)]) {
+        const double loss = lossOn(index, c);
         auto& input = ports_[static_cast<size_t>(connection->module)][code(connection->remote)].input;
         for (const Hormone& h : output) {
+          if (loss > 0 && uniform() < loss) continue;
           input.push_back(h);
           maxPayloadBytes_ = std::max(maxPayloadBytes_, payloadBytes(h));
-          if (trace_) trace_({step, module.index, c, connection->module, connection->remote, h});
+          if (trace_) trace_({step, index, c, connection->module, connection->remote, h});
         }
       }
       output.clear();  // a free connector sends into the air
     }
   }
+}
+
+double HormoneController::fireTime(size_t module, long localStep) const {
+  const double target = phase_[module] + static_cast<double>(localStep) * transport_.commPeriod;
+  return realAt_[module] + (target - clockAt_[module]) / rate_[module];
+}
+
+double HormoneController::localTime(size_t module, double time) const {
+  return clockAt_[module] + (time - realAt_[module]) * rate_[module];
+}
+
+// Concurrent: a module's outputs go on the wire when it communicates; each hormone arrives after
+// the latency (or is lost, or arrives twice).
+void HormoneController::route(int module, double sendTime) {
+  auto& ports = ports_[static_cast<size_t>(module)];
+  for (Connector c : kAllConnectors) {
+    auto& output = ports[code(c)].output;
+    if (const auto& connection = wiring_.at(module, c)) {
+      const double loss = lossOn(module, c);
+      for (const Hormone& h : output) {
+        maxPayloadBytes_ = std::max(maxPayloadBytes_, payloadBytes(h));
+        if (loss > 0 && uniform() < loss) continue;
+        const int copies = transport_.duplicate > 0 && uniform() < transport_.duplicate ? 2 : 1;
+        for (int copy = 0; copy < copies; ++copy) {
+          const double delay = transport_.latencyMs > 0 ? transport_.latencyMs * 1e-3 * (0.5 + uniform()) : 0.0;
+          inFlight_.push_back({sendTime + delay, sent_++, module, c, connection->module, connection->remote, h});
+          std::push_heap(inFlight_.begin(), inFlight_.end(), [](const InFlight& a, const InFlight& b) {
+            return laterInFlight(a.arrival, a.order, b.arrival, b.order);
+          });
+        }
+      }
+    }
+    output.clear();
+  }
+}
+
+void HormoneController::advanceTo(double time, const RobotSensors& sensors) {
+  if (!concurrent_) return;
+  const auto later = [](const InFlight& a, const InFlight& b) { return laterInFlight(a.arrival, a.order, b.arrival, b.order); };
+  for (;;) {
+    size_t who = programs_.size();
+    double when = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < programs_.size(); ++i)
+      if (const double t = fireTime(i, localStep_[i]); t < when) {
+        when = t;
+        who = i;
+      }
+    if (who == programs_.size() || when > time + kTimeSlack) break;
+    // Hormones that arrived before this moment wait in the input buffers; one sent at this very
+    // moment (latency 0) is read at the receiver's next communication, as in lock-step.
+    while (!inFlight_.empty() && inFlight_.front().arrival < when) {
+      std::pop_heap(inFlight_.begin(), inFlight_.end(), later);
+      InFlight h = std::move(inFlight_.back());
+      inFlight_.pop_back();
+      const auto& now = wiring_.at(h.fromModule, h.fromConnector);
+      if (!now || now->module != h.toModule || failure_[static_cast<size_t>(h.toModule)]) continue;  // unbolted on the way
+      ports_[static_cast<size_t>(h.toModule)][code(h.toConnector)].input.push_back(h.hormone);
+      if (trace_)
+        trace_({static_cast<long>(std::floor(h.arrival / transport_.commPeriod + kTimeSlack)), h.fromModule,
+                h.fromConnector, h.toModule, h.toConnector, h.hormone});
+    }
+    now_ = when;
+    step_ = static_cast<long>(std::floor(when / transport_.commPeriod + kTimeSlack));
+    if (!failure_[who]) {
+      programs_[who]->communicate(ports_[who], ModuleClock{localStep_[who], localTime(who, when), transport_.commPeriod},
+                                  sensorsOf(who, sensors));
+      route(static_cast<int>(who), when);
+    } else {
+      for (auto& port : ports_[who]) port = Port{};
+    }
+    ++localStep_[who];
+    noteProgress(when);
+  }
+}
+
+std::optional<long> HormoneController::keyStep(size_t module) const {
+  const auto& t = keyTime_.at(module);
+  if (!concurrent_ || !t) return std::nullopt;
+  return static_cast<long>(std::ceil(*t / transport_.commPeriod - kTimeSlack));
+}
+
+void HormoneController::noteProgress(double time) {
+  bool allIds = true, allParameters = true;
+  for (size_t i = 0; i < programs_.size(); ++i) {
+    const ModuleStatus s = programs_[i]->status();
+    if (s.localId && !idTime_[i]) idTime_[i] = time;
+    if (s.key && !keyTime_[i]) keyTime_[i] = time;
+    if (s.discoveredStep && !parametersTime_[i]) parametersTime_[i] = time;
+    allIds = allIds && idTime_[i];
+    allParameters = allParameters && parametersTime_[i];
+  }
+  const auto stepAt = [this](double t) { return static_cast<long>(std::ceil(t / transport_.commPeriod - kTimeSlack)); };
+  if (allIds && !localIdsKnown_) localIdsKnown_ = stepAt(time);
+  if (allParameters) allHaveParameters_ = true;
+}
+
+void HormoneController::detach(int module, Connector c) { wiring_.detach(module, c); }
+
+void HormoneController::attach(int module, Connector c, int other, Connector otherConnector, int rotation) {
+  wiring_.attach(module, c, other, otherConnector, rotation);
+  for (int m : wiring_.partOf(other)) reoriented_[static_cast<size_t>(m)] = true;
+}
+
+void HormoneController::fail(int module, FailureMode mode, double angleDeg) {
+  failure_.at(static_cast<size_t>(module)) = mode;
+  frozenAngle_[static_cast<size_t>(module)] = angleDeg;
+  ports_[static_cast<size_t>(module)] = ModulePorts{};
+}
+
+void HormoneController::setLinkLoss(int module, Connector c, double fraction) {
+  linkLoss_.at(static_cast<size_t>(module))[code(c)] = fraction;
+  if (const auto& connection = wiring_.at(module, c))
+    linkLoss_[static_cast<size_t>(connection->module)][code(connection->remote)] = fraction;
+}
+
+void HormoneController::setClockPpm(int module, double ppm, double now) {
+  if (!concurrent_) throw Error("a module's clock can drift only in the concurrent mode");
+  const auto i = static_cast<size_t>(module);
+  clockAt_[i] = localTime(i, now);
+  realAt_[i] = now;
+  rate_[i] = 1 + ppm * 1e-6;
 }
 
 std::vector<ModuleStatus> HormoneController::statuses() const {
@@ -70,6 +254,14 @@ std::vector<ModuleStatus> HormoneController::statuses() const {
 }
 
 std::optional<long> HormoneController::discoveryCompleteStep() const {
+  if (concurrent_) {
+    double last = 0;
+    for (const auto& t : parametersTime_) {
+      if (!t) return std::nullopt;
+      last = std::max(last, *t);
+    }
+    return static_cast<long>(std::ceil(last / transport_.commPeriod - kTimeSlack));
+  }
   long last = -1;
   for (const auto& p : programs_) {
     const auto discovered = p->status().discoveredStep;
@@ -85,22 +277,27 @@ std::optional<long> HormoneController::discoverySteps() const {
   return *complete - *localIdsKnown_;
 }
 
-ProtocolOutcome runProtocolDry(const RobotPtr& robot, const ModuleProgramSetup& setup) {
-  HormoneController controller(robot, setup);
+ProtocolOutcome runProtocolDry(const RobotPtr& robot, const ModuleProgramSetup& setup, const TransportSettings& transport) {
+  HormoneController controller(robot, setup, transport);
   ProtocolOutcome outcome;
   outcome.protocol = setup.protocol;
   outcome.keySteps.assign(controller.moduleCount(), std::nullopt);
   // Discovery needs at most 2·radius + 1 steps after the local IDs; a path of n modules has radius
   // n/2. Stop two steps after every module has its key (and its parameters, with gaits).
-  const long limit = 2L * robot->moduleCount() + 20;
+  const bool concurrent = controller.concurrent();
+  const long limit = concurrent ? kConcurrentDryPeriodsPerModule * (robot->moduleCount() + 5) : 2L * robot->moduleCount() + 20;
   long settledAt = -1;
   for (long k = 0; k < limit && (settledAt < 0 || k <= settledAt + 2); ++k) {
-    controller.communicate(k, ControlTick{}, RobotSensors{});
-    controller.deliver(k);
+    if (concurrent) {
+      controller.advanceTo(static_cast<double>(k) * transport.commPeriod, RobotSensors{});
+    } else {
+      controller.communicate(k, ControlTick{}, RobotSensors{});
+      controller.deliver(k);
+    }
     bool settled = true;
     for (size_t i = 0; i < controller.moduleCount(); ++i) {
       const ModuleStatus s = controller.status(i);
-      if (s.key && !outcome.keySteps[i]) outcome.keySteps[i] = k;
+      if (s.key && !outcome.keySteps[i]) outcome.keySteps[i] = concurrent ? controller.keyStep(i).value_or(k) : k;
       settled = settled && s.key && (!setup.gaits || s.discoveredStep);
     }
     if (settled && settledAt < 0) settledAt = k;

@@ -72,8 +72,8 @@ void TreeProgram::communicate(ModulePorts& ports, const ModuleClock& clock, cons
   imuTrusted_ = sensors.orientationTrusted;
   readPings(ports, clock.step);
   if (localId_) {
+    // A branch is what its connector last said: hormones lost or late leave the last word standing.
     for (Connector c : kAllConnectors) {
-      branches_[code(c)].reset();
       if (!links_[code(c)]) continue;
       for (const Hormone& h : ports[code(c)].input)
         if (const auto* subtree = std::get_if<SubtreeHormone>(&h.payload))
@@ -100,9 +100,22 @@ void TreeProgram::communicate(ModulePorts& ports, const ModuleClock& clock, cons
   setParameters(clock.step);
 }
 
+// A connector is used from the first ping heard on it until kLinkTimeoutSteps steps pass without
+// one (the neighbour is gone, or has failed); what it said about its side goes with it.
 void TreeProgram::readPings(const ModulePorts& ports, long step) {
   if (step < 1) return;  // the first pings are sent in step 0 and arrive for step 1
-  links_ = readPingLinks(ports, imu_);
+  const auto heard = readPingLinks(ports, imu_);
+  for (Connector c : kAllConnectors) {
+    auto& link = links_[code(c)];
+    if (const auto& ping = heard[code(c)]) {
+      if (!link || link->remote != ping->remote || link->rotation != ping->rotation) branches_[code(c)].reset();
+      link = ping;
+      lastPing_[code(c)] = step;
+    } else if (link && step - lastPing_[code(c)] >= kLinkTimeoutSteps) {
+      link.reset();
+      branches_[code(c)].reset();
+    }
+  }
   usedCount_ = static_cast<int>(std::count_if(links_.begin(), links_.end(), [](const auto& l) { return l.has_value(); }));
   localId_ = localIdOf(links_);
 }
@@ -186,7 +199,10 @@ void TreeProgram::followTreeHead(ModulePorts& ports) {
 void TreeProgram::setParameters(long step) {
   if (!signature_ || !key_) return;
   const auto entry = setup_.gaits ? setup_.gaits->find(*signature_, *key_) : std::nullopt;
-  if (!entry) return;  // keep the last parameters (or keep still)
+  if (!entry) {
+    gait_.clear();  // no gait for the configuration found: hold still
+    return;
+  }
   gait_.set(*setup_.gaitModel, entry->params, entry->frequency);
   if (!discoveredStep_) discoveredStep_ = step;
 }

@@ -21,6 +21,13 @@
 // Subtree hormones reach the centre after `radius` steps and TreeHead hormones the farthest module
 // after `radius` more: 2·radius communication steps after the local IDs (thesis' counting).
 // Payloads: Subtree 10 bytes, TreeHead 14 bytes, Ping 3 bytes.
+//
+// Every hormone is sent again every step and every value is the sender's whole current answer, so
+// the protocol needs no sequence numbers: a lost hormone is replaced by the next, a duplicate or a
+// late one says what was already known, and when the robot changes (a part comes off or on, a
+// neighbour fails) the new answers overwrite the old within 2·radius steps of the change being
+// noticed. A connector counts as used until kLinkTimeoutSteps steps pass without a ping on it.
+// In the ideal lock-step transport none of this changes a step count.
 #pragma once
 
 #include "hormodular/hormones/module_program.hpp"
@@ -53,6 +60,7 @@ class TreeProgram final : public ModuleProgram {
   bool imuTrusted_ = true;
   std::array<std::optional<Link>, kConnectorCount> links_;
   std::array<std::optional<Branch>, kConnectorCount> branches_;
+  std::array<long, kConnectorCount> lastPing_{};
   int usedCount_ = 0;
   std::optional<LocalId> localId_;
   bool root_ = false;
@@ -61,6 +69,11 @@ class TreeProgram final : public ModuleProgram {
   std::optional<long> discoveredStep_;
   ModuleGait gait_;
 };
+
+// Steps without a ping after which a neighbour counts as gone: a module notices a lost neighbour
+// within this many of its communication steps. Five lost pings in a row happen once in 10^5 steps
+// at 10 % loss.
+inline constexpr long kLinkTimeoutSteps = 5;
 
 namespace tree_protocol {
 // The root's key, and a module's key from its parent's and the connection it hangs from.

@@ -62,12 +62,12 @@ struct TreeNode {
 class Generator {
  public:
   Generator(const RobotDescription& robot, const SimulationSettings& settings, const ContactCapacity& capacity,
-            std::string partPrefix)
-      : robot_(robot), settings_(settings), capacity_(capacity), partPrefix_(std::move(partPrefix)) {}
+            std::string partPrefix, const std::vector<SwitchableBolt>& bolts)
+      : robot_(robot), settings_(settings), capacity_(capacity), partPrefix_(std::move(partPrefix)), bolts_(bolts) {}
 
   Mjcf generate() {
     placeInWorld();
-    buildTree(kinematicRoot(robot_));
+    buildForest();
     // With the implicit servo loop the velocity gain is joint damping and the motor gets the rest of
     // the servo's torque, which the backend clamps (the motor's own range would clamp the wrong sum).
     const bool implicit = settings_.servoLoop == ServoLoop::Implicit;
@@ -99,8 +99,10 @@ class Generator {
         << "  <worldbody>\n"
         << "    <light name=\"sun\" directional=\"true\" pos=\"0 0 3\" dir=\"-0.3 0.2 -1\" diffuse=\"0.8 0.8 0.8\"/>\n"
         << "    <geom name=\"floor\" type=\"plane\" size=\"20 20 0.1\" material=\"floor\"/>\n";
-    emitModule(out, root_, 2);
-    out << "  </worldbody>\n  <contact>\n";
+    for (int root : roots_) emitModule(out, root, 2);
+    out << "  </worldbody>\n";
+    emitBolts(out);
+    out << "  <contact>\n";
     if (listPairs)
       emitPairs(out);
     else
@@ -121,7 +123,7 @@ class Generator {
   // solver used here needs the Jacobian, the Hessian and some vectors (measured: under 10 % of this
   // on 20–100-module snakes and trees lying flat).
   long stackSize() const {
-    const long nv = 6 + robot_.moduleCount(), rows = capacity_.rows;
+    const long nv = 6 * static_cast<long>(roots_.size()) + robot_.moduleCount(), rows = capacity_.rows;
     return 4 * rows * nv + 4 * nv * nv + 20 * rows + 100000;
   }
 
@@ -160,11 +162,29 @@ class Generator {
     height_ = -lowest;
   }
 
+  bool cut(int module, Connector c) const {
+    return std::any_of(bolts_.begin(), bolts_.end(), [&](const SwitchableBolt& b) {
+      return b.boltedAtStart && ((b.module == module && b.connector == c) || (b.other == module && b.otherConnector == c));
+    });
+  }
+
+  // The robot's kinematic root first; then every part a bolt cuts off, rooted at the far side of
+  // its first bolt.
+  void buildForest() {
+    tree_.assign(static_cast<size_t>(robot_.moduleCount()), TreeNode{});
+    seen_.assign(static_cast<size_t>(robot_.moduleCount()), false);
+    buildTree(kinematicRoot(robot_));
+    for (const auto& b : bolts_)
+      for (int m : {b.other, b.module})
+        if (!seen_[static_cast<size_t>(m)]) buildTree(m);
+    for (int m = 0; m < robot_.moduleCount(); ++m)
+      if (!seen_[static_cast<size_t>(m)]) buildTree(m);
+  }
+
   // Breadth-first from the root: each module hangs from the neighbour it was reached from.
   void buildTree(int root) {
-    root_ = root;
-    tree_.assign(static_cast<size_t>(robot_.moduleCount()), TreeNode{});
-    std::vector<bool> seen(static_cast<size_t>(robot_.moduleCount()), false);
+    roots_.push_back(root);
+    std::vector<bool>& seen = seen_;
     seen[static_cast<size_t>(root)] = true;
     std::queue<int> queue;
     queue.push(root);
@@ -172,7 +192,7 @@ class Generator {
       const int i = queue.front();
       queue.pop();
       for (const auto& c : robot_.module(i).connections) {
-        if (!c || seen[static_cast<size_t>(c->module)]) continue;
+        if (!c || seen[static_cast<size_t>(c->module)] || cut(i, c->local)) continue;
         seen[static_cast<size_t>(c->module)] = true;
         TreeNode& child = tree_[static_cast<size_t>(c->module)];
         child.parent = i;
@@ -225,7 +245,8 @@ class Generator {
       out << indent << "<body name=\"" << nameOf(outer) << "\" pos=\""
           << vec({frame.position[0], frame.position[1], frame.position[2] + height_}) << "\" xyaxes=\""
           << xyaxes(frame.rotation) << "\">\n"
-          << indent << "  <freejoint name=\"root\"/>\n";
+          << indent << "  <freejoint name=\"" << (module == roots_.front() ? std::string("root") : freeJointName(module))
+          << "\"/>\n";
     } else {
       out << indent << "<body name=\"" << nameOf(outer) << "\" pos=\"" << vec(node.relative.position) << "\" xyaxes=\""
           << xyaxes(node.relative.rotation) << "\">\n";
@@ -240,8 +261,50 @@ class Generator {
     out << indent << "  </body>\n" << indent << "</body>\n";
   }
 
-  static bool bolted(const ModuleDescription& a, int b) {
-    return std::any_of(a.connections.begin(), a.connections.end(), [b](const auto& c) { return c && c->module == b; });
+  // Bolted at the start or by a scenario: their faces touch, and they never collide.
+  bool bolted(const ModuleDescription& a, int b) const {
+    return std::any_of(a.connections.begin(), a.connections.end(), [b](const auto& c) { return c && c->module == b; }) ||
+           std::any_of(bolts_.begin(), bolts_.end(), [&](const SwitchableBolt& bolt) {
+             return (bolt.module == a.index && bolt.other == b) || (bolt.module == b && bolt.other == a.index);
+           });
+  }
+
+  // A weld holds the two halves in the mated pose: the halves' frames are their modules' frames
+  // at joint 0, so the pose is the mated frame whatever the joint angles.
+  void emitBolts(std::ostringstream& out) const {
+    if (bolts_.empty()) return;
+    out << "  <equality>\n";
+    for (size_t k = 0; k < bolts_.size(); ++k) {
+      const SwitchableBolt& b = bolts_[k];
+      const Frame mated = matedFrame(b.connector, b.otherConnector, b.rotation);
+      const auto q = quaternionOf(mated.rotation);
+      out << "    <weld name=\"" << boltName(k) << "\" body1=\"" << halfName(b.module, b.connector) << "\" body2=\""
+          << halfName(b.other, b.otherConnector) << "\" relpose=\"" << vec(mated.position) << " " << formatNumber(q[0]) << " "
+          << formatNumber(q[1]) << " " << formatNumber(q[2]) << " " << formatNumber(q[3]) << "\" active=\""
+          << (b.boltedAtStart ? "true" : "false") << "\" solref=\"" << formatNumber(2 * settings_.timestep) << " 1\"/>\n";
+    }
+    out << "  </equality>\n";
+  }
+
+  // A quarter-turn rotation as a unit quaternion (w, x, y, z).
+  static std::array<double, 4> quaternionOf(const Rotation& r) {
+    const auto& m = r.m;
+    const double trace = m[0][0] + m[1][1] + m[2][2];
+    std::array<double, 4> q{};
+    if (trace > 0) {
+      const double s = 2 * std::sqrt(trace + 1);
+      q = {s / 4, (m[2][1] - m[1][2]) / s, (m[0][2] - m[2][0]) / s, (m[1][0] - m[0][1]) / s};
+    } else if (m[0][0] >= m[1][1] && m[0][0] >= m[2][2]) {
+      const double s = 2 * std::sqrt(1.0 + m[0][0] - m[1][1] - m[2][2]);
+      q = {(m[2][1] - m[1][2]) / s, s / 4, (m[0][1] + m[1][0]) / s, (m[0][2] + m[2][0]) / s};
+    } else if (m[1][1] >= m[2][2]) {
+      const double s = 2 * std::sqrt(1.0 + m[1][1] - m[0][0] - m[2][2]);
+      q = {(m[0][2] - m[2][0]) / s, (m[0][1] + m[1][0]) / s, s / 4, (m[1][2] + m[2][1]) / s};
+    } else {
+      const double s = 2 * std::sqrt(1.0 + m[2][2] - m[0][0] - m[1][1]);
+      q = {(m[1][0] - m[0][1]) / s, (m[0][2] + m[2][0]) / s, (m[1][2] + m[2][1]) / s, s / 4};
+    }
+    return q;
   }
 
   // MuJoCo's broad phase finds the pairs; these are the ones it must skip.
@@ -254,6 +317,14 @@ class Generator {
           for (const auto& b : {moduleBodyName(c->module), moduleHeadName(c->module)})
             out << "    <exclude body1=\"" << a << "\" body2=\"" << b << "\"/>\n";
       }
+    }
+    for (const auto& bolt : bolts_) {
+      const auto& connections = robot_.module(bolt.module).connections;
+      if (std::any_of(connections.begin(), connections.end(), [&](const auto& c) { return c && c->module == bolt.other; }))
+        continue;  // excluded above
+      for (const auto& a : {moduleBodyName(bolt.module), moduleHeadName(bolt.module)})
+        for (const auto& b : {moduleBodyName(bolt.other), moduleHeadName(bolt.other)})
+          out << "    <exclude body1=\"" << a << "\" body2=\"" << b << "\"/>\n";
     }
   }
 
@@ -329,8 +400,10 @@ class Generator {
   ContactCapacity capacity_;
   std::string partPrefix_;
   std::vector<Frame> world_;
+  const std::vector<SwitchableBolt>& bolts_;
   std::vector<TreeNode> tree_;
-  int root_ = 0;
+  std::vector<bool> seen_;
+  std::vector<int> roots_;  // the robot's kinematic root first
   double height_ = 0;
   Mjcf mjcf_;
 };
@@ -361,12 +434,17 @@ int kinematicRoot(const RobotDescription& robot) {
 std::string moduleBodyName(int module) { return "m" + std::to_string(module) + "_body"; }
 std::string moduleHeadName(int module) { return "m" + std::to_string(module) + "_head"; }
 std::string jointName(int module) { return "joint" + std::to_string(module); }
+std::string boltName(size_t bolt) { return "bolt" + std::to_string(bolt); }
+std::string freeJointName(int module) { return "free" + std::to_string(module); }
+std::string halfName(int module, Connector c) {
+  return geo::halfOf(c) == geo::Half::Body ? moduleBodyName(module) : moduleHeadName(module);
+}
 
 Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& settings, const ContactCapacity& capacity,
-                  const std::string& partPrefix) {
+                  const std::string& partPrefix, const std::vector<SwitchableBolt>& bolts) {
   settings.validate();
   if (capacity.contacts < 1 || capacity.rows < 1) throw Error("the contact capacity must be positive");
-  return Generator(robot, settings, capacity, partPrefix).generate();
+  return Generator(robot, settings, capacity, partPrefix, bolts).generate();
 }
 
 Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& settings) {

@@ -74,12 +74,18 @@ std::shared_ptr<const MujocoModel> MujocoModel::build(RobotPtr robot, const Simu
 
 std::shared_ptr<const MujocoModel> MujocoModel::build(RobotPtr robot, const SimulationSettings& settings,
                                                       const ContactCapacity& capacity) {
+  return build(std::move(robot), settings, capacity, {});
+}
+
+std::shared_ptr<const MujocoModel> MujocoModel::build(RobotPtr robot, const SimulationSettings& settings,
+                                                      const ContactCapacity& capacity, std::vector<SwitchableBolt> bolts) {
   installMujocoHandlers();
   auto built = std::shared_ptr<MujocoModel>(new MujocoModel());
   built->robot_ = std::move(robot);
   built->settings_ = settings;
   built->capacity_ = capacity;
-  built->mjcf_ = generateMjcf(*built->robot_, settings, capacity);
+  built->bolts_ = std::move(bolts);
+  built->mjcf_ = generateMjcf(*built->robot_, settings, capacity, "hormodular-robot", built->bolts_);
   built->model_ = compileMjcf(built->mjcf_, built->robot_->sourceFile());
   const mjModel* m = built->model_;
   for (const auto& module : built->robot_->modules()) {
@@ -91,6 +97,16 @@ std::shared_ptr<const MujocoModel> MujocoModel::build(RobotPtr robot, const Simu
     built->moduleBodies_.push_back(body);
   }
   built->rootBody_ = built->moduleBodies_.at(static_cast<size_t>(kinematicRoot(*built->robot_)));
+  for (size_t k = 0; k < built->bolts_.size(); ++k) {
+    const int eq = mj_name2id(m, mjOBJ_EQUALITY, boltName(k).c_str());
+    if (eq < 0) throw Error("generated model lacks " + boltName(k));
+    built->boltEqualities_.push_back(eq);
+  }
+  for (const auto& module : built->robot_->modules()) {
+    int body = built->moduleBodies_[static_cast<size_t>(module.index)];
+    while (m->body_parentid[body] != 0) body = m->body_parentid[body];
+    built->partJoint_.push_back(m->jnt_qposadr[m->body_jntadr[body]]);
+  }
   return built;
 }
 
@@ -106,15 +122,30 @@ MujocoSimulation::MujocoSimulation(MujocoModelPtr model) : model_(std::move(mode
 
 MujocoSimulation::~MujocoSimulation() {
   if (data_) mj_deleteData(data_);
+  if (own_) mj_deleteModel(own_);
+}
+
+const mjModel* MujocoSimulation::current() const { return own_ ? own_ : model_->model(); }
+
+void MujocoSimulation::copyModel() {
+  if (model_->bolts().empty()) return;
+  if (own_) mj_deleteModel(own_);  // a grown model has other sizes
+  own_ = mj_copyModel(nullptr, model_->model());
+  if (!own_) throw Error("MuJoCo: cannot copy the model");
+  for (size_t k = 0; k < bolted_.size(); ++k) own_->eq_active[model_->boltEqualities()[k]] = bolted_[k] ? 1 : 0;
 }
 
 void MujocoSimulation::reset() {
-  mj_resetData(model_->model(), data_);
-  mj_forward(model_->model(), data_);
+  bolted_.clear();
+  for (const auto& b : model_->bolts()) bolted_.push_back(b.boltedAtStart);
+  limp_.assign(model_->joints().size(), false);
+  copyModel();
+  mj_resetData(current(), data_);
+  mj_forward(current(), data_);
   while (ranOutOfRoom()) {
     growCapacity();
-    mj_resetData(model_->model(), data_);
-    mj_forward(model_->model(), data_);
+    mj_resetData(current(), data_);
+    mj_forward(current(), data_);
   }
   targets_.assign(static_cast<size_t>(jointCount()), 0.0);
   servoTorques_.assign(static_cast<size_t>(jointCount()), 0.0);
@@ -144,18 +175,22 @@ void MujocoSimulation::applyServos() {
     servoTorques_[i] = std::clamp(s.velocityGain * (speed - velocity), -s.torqueLimit, s.torqueLimit);
     // Implicit: the joint's damping (velocity gain) supplies −gain × velocity, the motor the rest.
     data_->ctrl[joints[i].actuator] = implicit ? servoTorques_[i] + s.velocityGain * velocity : servoTorques_[i];
+    if (limp_[i]) {
+      servoTorques_[i] = 0;
+      data_->ctrl[joints[i].actuator] = 0;
+    }
   }
 }
 
 void MujocoSimulation::step(long steps) {
-  const mjModel* m = model_->model();  // changes when the capacity grows
+  const mjModel* m = current();  // changes when the capacity grows
   for (long k = 0; k < steps; ++k) {
     applyServos();
     save(beforeStep_);
     mj_step(m, data_);
     while (ranOutOfRoom()) {
       growCapacity();
-      m = model_->model();
+      m = current();
       restore(beforeStep_);
       mj_step(m, data_);
     }
@@ -178,15 +213,16 @@ bool MujocoSimulation::ranOutOfRoom() const {
 void MujocoSimulation::growCapacity() {
   const ContactCapacity now = model_->capacity();
   model_ = MujocoModel::build(model_->robotPtr(), model_->settings(),
-                              contactCapacityFor(now.contacts + now.contacts / 2 + 1, model_->robot()));
-  mjData* grown = mj_makeData(model_->model());
+                              contactCapacityFor(now.contacts + now.contacts / 2 + 1, model_->robot()), model_->bolts());
+  copyModel();
+  mjData* grown = mj_makeData(current());
   if (!grown) throw Error("MuJoCo: cannot allocate simulation data");
   mj_deleteData(data_);
   data_ = grown;
 }
 
 void MujocoSimulation::save(SavedState& state) const {
-  const mjModel* m = model_->model();
+  const mjModel* m = current();
   state.time = data_->time;
   state.qpos.assign(data_->qpos, data_->qpos + m->nq);
   state.qvel.assign(data_->qvel, data_->qvel + m->nv);
@@ -244,6 +280,47 @@ std::vector<ModulePose> MujocoSimulation::modulePoses() const {
     poses.push_back(pose);
   }
   return poses;
+}
+
+void MujocoSimulation::setBolted(size_t bolt, bool bolted) {
+  bolted_.at(bolt) = bolted;
+  own_->eq_active[model_->boltEqualities()[bolt]] = bolted ? 1 : 0;
+}
+
+void MujocoSimulation::setLimp(int joint, bool limp) { limp_.at(static_cast<size_t>(joint)) = limp; }
+
+void MujocoSimulation::placeAndBolt(size_t bolt, const std::vector<int>& modules) {
+  const mjModel* m = current();
+  const int eq = model_->boltEqualities()[bolt];
+  const int body1 = m->eq_obj1id[eq], body2 = m->eq_obj2id[eq];
+  // Where body2 must be: body1's pose times the weld's relative pose.
+  mjtNum target[3], targetQuat[4];
+  mju_mulPose(target, targetQuat, data_->xpos + 3 * body1, data_->xquat + 4 * body1, m->eq_data + mjNEQDATA * eq + 3,
+              m->eq_data + mjNEQDATA * eq + 6);
+  // The turn and shift that bring body2 there, applied to every part that holds one of `modules`.
+  mjtNum inversePos[3], inverseQuat[4], movePos[3], moveQuat[4];
+  mju_negPose(inversePos, inverseQuat, data_->xpos + 3 * body2, data_->xquat + 4 * body2);
+  mju_mulPose(movePos, moveQuat, target, targetQuat, inversePos, inverseQuat);
+  std::vector<int> moved;
+  for (int module : modules) {
+    const int qpos = model_->partJoint().at(static_cast<size_t>(module));
+    if (std::find(moved.begin(), moved.end(), qpos) != moved.end()) continue;
+    moved.push_back(qpos);
+    mjtNum pos[3], quat[4];
+    mju_mulPose(pos, quat, movePos, moveQuat, data_->qpos + qpos, data_->qpos + qpos + 3);
+    mju_copy3(data_->qpos + qpos, pos);
+    mju_copy4(data_->qpos + qpos + 3, quat);
+    mju_normalize4(data_->qpos + qpos + 3);
+  }
+  // The moved parts start at rest.
+  for (int body = 1; body < m->nbody; ++body) {
+    int root = body;
+    while (m->body_parentid[root] != 0) root = m->body_parentid[root];
+    if (std::find(moved.begin(), moved.end(), m->jnt_qposadr[m->body_jntadr[root]]) != moved.end())
+      mju_zero(data_->qvel + m->body_dofadr[body], m->body_dofnum[body]);
+  }
+  setBolted(bolt, true);
+  mj_forward(m, data_);
 }
 
 std::array<double, 3> MujocoSimulation::centre() const {

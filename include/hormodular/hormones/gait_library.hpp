@@ -54,6 +54,10 @@ Protocol gaitFolderProtocol(const std::filesystem::path& folder);
 GaitLibrary readGaitLibrary(const std::filesystem::path& folder, const std::vector<std::filesystem::path>& frequencyTables,
                             Diagnostics* notes);
 
+// Adds the configurations of `more` (read from `source`) to `into` (several --gaits folders).
+// Throws Error when the protocols differ or both hold a configuration.
+void mergeGaitLibrary(GaitLibrary& into, const GaitLibrary& more, const std::string& source);
+
 // Adds (or replaces) one configuration in a tree gait folder: its table and its index line. The
 // folder is created if needed; other configurations stay.
 void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature, const std::string& robotName,

@@ -1,9 +1,16 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The hormone transport and the module programs of a robot, run phase by phase in one thread (the
-// seed's deterministic mode). The transport is generic: every module runs the same program, and
-// hormones travel only between bolted connectors, one hop per communication step.
+// The hormone transport and the module programs of a robot, run in one thread. The transport is
+// generic: every module runs the same program, and hormones travel only between bolted connectors.
+//  - lock-step (the seed's deterministic mode): every module communicates in the same step and
+//    hormones take one hop per communication step;
+//  - concurrent (TransportSettings::concurrent()): every module runs on its own clock (drift in
+//    ppm, a random phase of its communication period) and each hormone is sent when its module
+//    communicates and arrives after a latency, or twice, or never (all drawn from the seed).
+// Scenario events change the wiring (detach, attach), silence a module (fail), make a link lossy
+// or a clock drift while the robot runs; the programs learn of it only through their ports.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -12,9 +19,28 @@
 
 #include "hormodular/hormones/module_program.hpp"
 #include "hormodular/robot/runner.hpp"
+#include "hormodular/robot/scenario.hpp"
+#include "hormodular/topology/random_robot.hpp"
 #include "hormodular/topology/robot_description.hpp"
+#include "hormodular/topology/wiring.hpp"
 
 namespace hormodular {
+
+// How hormones travel between modules and how the modules' clocks run.
+struct TransportSettings {
+  double loss = 0;          // probability that a hormone is lost, 0..1
+  double duplicate = 0;     // probability that a hormone arrives twice, 0..1
+  double latencyMs = 0;     // mean delay; each hormone takes between 0.5 and 1.5 times this
+  double driftPpm = 0;      // each module's clock runs fast or slow by up to this (uniform)
+  bool randomPhase = false;  // each module starts its communication period at a random time in it
+  std::uint64_t seed = 1;
+  bool forceConcurrent = false;  // concurrent even when all of the above are ideal (clock events)
+  double commPeriod = 0.1;      // s, t_comm (the period of a module whose clock is exact)
+
+  bool concurrent() const {
+    return forceConcurrent || loss > 0 || duplicate > 0 || latencyMs > 0 || driftPpm > 0 || randomPhase;
+  }
+};
 
 struct DeliveredHormone {
   long step = 0;
@@ -27,7 +53,7 @@ struct DeliveredHormone {
 
 class HormoneController final : public RobotController {
  public:
-  HormoneController(RobotPtr robot, ModuleProgramSetup setup);
+  HormoneController(RobotPtr robot, ModuleProgramSetup setup, TransportSettings transport = {});
 
   void communicate(long step, const ControlTick& tick, const RobotSensors& sensors) override;
   void jointTargets(const ControlTick& tick, const RobotSensors& sensors, std::span<double> degrees) override;
@@ -51,11 +77,41 @@ class HormoneController final : public RobotController {
   // The largest payload any delivered hormone carried, bytes.
   std::size_t maxPayloadBytes() const { return maxPayloadBytes_; }
 
+  // Concurrent mode: runs every module communication due up to `time` (s); the lock-step mode
+  // ignores it (the runner calls communicate and deliver). Dry runs call it with sensors {}.
+  void advanceTo(double time, const RobotSensors& sensors);
+  bool concurrent() const { return concurrent_; }
+  // Concurrent mode: the step (of an exact clock) in which the module first had its key.
+  std::optional<long> keyStep(size_t module) const;
+  const TransportSettings& transport() const { return transport_; }
+  // The communication step the robot is in, counted in periods of an exact clock.
+  long currentStep() const { return step_; }
+
+  // Scenario events, from the next communication on.
+  void detach(int module, Connector c);
+  void attach(int module, Connector c, int other, Connector otherConnector, int rotation);
+  // The module stops talking; with Freeze its joint holds `angleDeg`.
+  void fail(int module, FailureMode mode, double angleDeg);
+  void setLinkLoss(int module, Connector c, double fraction);
+  // Concurrent mode only (throws Error otherwise): the module's clock from now on.
+  void setClockPpm(int module, double ppm, double now);
+  bool failed(size_t module) const { return failure_.at(module).has_value(); }
+  const Wiring& wiring() const { return wiring_; }
+
  private:
   ModuleSensors sensorsOf(size_t module, const RobotSensors& sensors) const;
+  void route(int module, double sendTime);  // the module's output buffers onto the wires
+  void noteProgress(double time);          // after communications: who has its ID, key, parameters
+  double lossOn(int module, Connector c) const;
+  double fireTime(size_t module, long localStep) const;
+  double localTime(size_t module, double time) const;
+  double uniform();  // [0, 1) from the seed
 
-  RobotPtr robot_;  // the physical wiring, for delivering hormones; programs never see it
+  RobotPtr robot_;  // the physical robot as built; programs never see it
+  Wiring wiring_;   // what is bolted now, for delivering hormones
   ModuleProgramSetup setup_;
+  TransportSettings transport_;
+  bool concurrent_ = false;
   std::vector<std::unique_ptr<ModuleProgram>> programs_;
   std::vector<ModulePorts> ports_;
   std::function<void(const DeliveredHormone&)> trace_;
@@ -64,6 +120,29 @@ class HormoneController final : public RobotController {
   std::optional<double> parametersComplete_;
   long step_ = 0;
   std::size_t maxPayloadBytes_ = 0;
+  PortableRandom random_;
+  std::vector<std::optional<FailureMode>> failure_;
+  std::vector<double> frozenAngle_;
+  std::vector<std::array<double, kConnectorCount>> linkLoss_;  // per module and connector
+  std::vector<bool> reoriented_;  // attached after the start: the IMU reads what the wiring says
+
+  // Concurrent mode. A module's clock reads clockAt_ + (t − realAt_)·rate_ at real time t; it
+  // communicates when its clock reads phase_ + k·t_comm (its step k).
+  struct InFlight {
+    double arrival = 0;
+    std::uint64_t order = 0;  // ties in arrival keep the sending order
+    int fromModule = 0;
+    Connector fromConnector = Connector::Front;
+    int toModule = 0;
+    Connector toConnector = Connector::Front;
+    Hormone hormone;
+  };
+  std::vector<double> rate_, clockAt_, realAt_, phase_;
+  std::vector<long> localStep_;
+  std::vector<InFlight> inFlight_;  // a heap on (arrival, order)
+  std::uint64_t sent_ = 0;
+  double now_ = 0;
+  std::vector<std::optional<double>> idTime_, keyTime_, parametersTime_;
 };
 
 // Runs the protocol alone (no physics) until every module has its key (or a step limit) and
@@ -80,7 +159,11 @@ struct ProtocolOutcome {
   std::optional<long> discoveryCompleteStep;
   std::size_t maxPayloadBytes = 0;
 };
-ProtocolOutcome runProtocolDry(const RobotPtr& robot, const ModuleProgramSetup& setup);
+ProtocolOutcome runProtocolDry(const RobotPtr& robot, const ModuleProgramSetup& setup, const TransportSettings& transport = {});
+
+// In concurrent mode the dry run gives up after this many communication periods per module of the
+// robot (plus a constant): far more than the ideal 2·radius + 1.
+inline constexpr long kConcurrentDryPeriodsPerModule = 20;
 
 // The keys the protocol gives, by module index: throws Error when the protocol does not recognise
 // the robot (thesis) or two modules got the same key (tree).

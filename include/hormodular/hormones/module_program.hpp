@@ -88,6 +88,10 @@ class ModuleGait {
  public:
   // Sets the parameters; returns true when they changed.
   bool set(const GaitModel& model, const OscillatorParams& params, double frequencyHz);
+  void clear() {
+    oscillator_.reset();
+    params_.reset();
+  }
   double angleAt(double timeSeconds) const { return oscillator_ ? oscillator_->angleAt(timeSeconds) : 0.0; }
   std::optional<OscillatorParams> parameters() const { return params_; }
 

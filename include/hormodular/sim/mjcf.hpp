@@ -34,14 +34,31 @@ struct Mjcf {
   std::vector<Part> parts;
 };
 
+// A connection a scenario unbolts or bolts while the robot runs. Such runs build it as a weld
+// constraint between the two halves that carry the connectors (active from the start when it is
+// bolted at the start), and cut the kinematic tree there: every part is a free body of its own,
+// held on by its welds until the simulation switches one off. Runs without scenarios have none.
+struct SwitchableBolt {
+  int module = 0;
+  Connector connector = Connector::Front;
+  int other = 0;
+  Connector otherConnector = Connector::Front;
+  int rotation = 0;  // the mating rotation seen from `module`
+  bool boltedAtStart = true;
+  bool operator==(const SwitchableBolt&) const = default;
+};
+
 // The MuJoCo model of the whole robot, generated from its description: two boxes per module on a
 // ±90° hinge about X, modules placed by mating connector faces, resting on a floor. Module 0 keeps
 // its place (centre and trajectory do not depend on how the tree is rooted); the kinematic tree is
 // rooted at the robot's centre module (the one with the fewest hops to the farthest module; the
 // lowest index among equals), so it stays shallow. Parts are named `partPrefix`-part<N>.xml.
 // Throws Error when the placed modules' orientations disagree with the robot file.
+// With `bolts`, each bolt k is the weld "bolt<k>" and each part cut off the kinematic tree hangs
+// from a free joint "free<module>" (the module at the far side of its first bolt).
 Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& settings,
-                  const ContactCapacity& capacity, const std::string& partPrefix = "hormodular-robot");
+                  const ContactCapacity& capacity, const std::string& partPrefix = "hormodular-robot",
+                  const std::vector<SwitchableBolt>& bolts = {});
 Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& settings);
 
 // The module at the root of the generated kinematic tree.
@@ -55,5 +72,9 @@ inline constexpr int kListedPairsMaxModules = 24;
 std::string moduleBodyName(int module);   // the body half
 std::string moduleHeadName(int module);   // the head half
 std::string jointName(int module);
+std::string boltName(size_t bolt);
+std::string freeJointName(int module);  // a part's own free joint
+// The name of the half that carries connector `c`.
+std::string halfName(int module, Connector c);
 
 }  // namespace hormodular

@@ -21,6 +21,9 @@ class MujocoModel {
   static std::shared_ptr<const MujocoModel> build(RobotPtr robot, const SimulationSettings& settings);
   static std::shared_ptr<const MujocoModel> build(RobotPtr robot, const SimulationSettings& settings,
                                                   const ContactCapacity& capacity);
+  // A model whose `bolts` can be switched while it runs (scenarios; see SwitchableBolt).
+  static std::shared_ptr<const MujocoModel> build(RobotPtr robot, const SimulationSettings& settings,
+                                                  const ContactCapacity& capacity, std::vector<SwitchableBolt> bolts);
   ~MujocoModel();
   MujocoModel(const MujocoModel&) = delete;
   MujocoModel& operator=(const MujocoModel&) = delete;
@@ -41,6 +44,11 @@ class MujocoModel {
   const std::vector<int>& moduleBodies() const { return moduleBodies_; }
   int rootBody() const { return rootBody_; }  // the root of the kinematic tree: its subtree is the whole robot
 
+  const std::vector<SwitchableBolt>& bolts() const { return bolts_; }
+  const std::vector<int>& boltEqualities() const { return boltEqualities_; }
+  // Per module, the free joint of the part its body hangs from (its qpos address; one per part).
+  const std::vector<int>& partJoint() const { return partJoint_; }
+
  private:
   MujocoModel() = default;
   RobotPtr robot_;
@@ -51,6 +59,9 @@ class MujocoModel {
   std::vector<JointAddress> joints_;
   std::vector<int> moduleBodies_;
   int rootBody_ = 0;
+  std::vector<SwitchableBolt> bolts_;
+  std::vector<int> boltEqualities_;
+  std::vector<int> partJoint_;
 };
 
 using MujocoModelPtr = std::shared_ptr<const MujocoModel>;
@@ -84,6 +95,14 @@ class MujocoSimulation final : public RobotBackend {
   std::vector<double> jointSpeeds() const;  // rad/s
   std::vector<double> jointTorques() const;  // N·m, what each servo applied in the last step
   const mjData_* data() const { return data_; }
+
+  // Scenario runs (a model with bolts): unbolts or bolts bolt k from the next step on.
+  void setBolted(size_t bolt, bool bolted);
+  // Moves the parts holding `modules` as one rigid piece so that bolt k's halves meet in the mated
+  // pose (at rest), then bolts it: the part is put where the event bolts it.
+  void placeAndBolt(size_t bolt, const std::vector<int>& modules);
+  // A limp joint's servo applies no torque (the joint keeps only its damping).
+  void setLimp(int joint, bool limp);
   const MujocoModel& model() const { return *model_; }  // the current one (its capacity may have grown)
 
  private:
@@ -99,7 +118,13 @@ class MujocoSimulation final : public RobotBackend {
   void save(SavedState& state) const;
   void restore(const SavedState& state);
 
+  const mjModel_* current() const;  // the model stepped: the own copy when bolts switch
+  void copyModel();                 // the own copy, with the bolts' current state
+
   MujocoModelPtr model_;
+  mjModel_* own_ = nullptr;
+  std::vector<bool> bolted_;
+  std::vector<bool> limp_;
   mjData_* data_ = nullptr;
   std::vector<double> targets_;  // rad
   std::vector<double> servoTorques_;  // N·m
