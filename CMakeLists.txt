@@ -83,6 +83,7 @@ add_library(hormodular_core STATIC
   src/hormones/tree_program.cpp
   src/hormones/hormone_controller.cpp
   src/hormones/keyed_gait.cpp
+  src/hormones/threaded_run.cpp
   src/evolve/gait_problem.cpp
   src/evolve/batch_de.cpp
   src/evolve/evaluators.cpp

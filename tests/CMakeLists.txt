@@ -22,7 +22,7 @@ add_dependencies(hostile_input_tests hormodular)
 hormodular_test(file_tests util/files_test.cpp)
 hormodular_test(sim_tests sim/simulation_test.cpp sim/random_robot_sim_test.cpp sim/scale_test.cpp)
 hormodular_test(hormone_tests hormones/protocol_test.cpp hormones/isolation_test.cpp hormones/evolved_gaits_test.cpp
-  hormones/tree_protocol_test.cpp)
+  hormones/tree_protocol_test.cpp hormones/reconfiguration_test.cpp)
 hormodular_test(evolve_tests evolve/evolve_test.cpp)
 hormodular_test(viz_tests viz/render_test.cpp)
 

@@ -4,9 +4,11 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/number_option.hpp"
 #include "cli/run_setup.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/hormones/threaded_run.hpp"
 
 namespace hormodular::cli {
 
@@ -17,6 +19,9 @@ struct DiscoverArgs {
   std::string protocol;
   std::string gaits;
   bool json = false;
+  TransportSettings transport;
+  std::uint64_t seed = 1;
+  bool threads = false;
 };
 
 void discover(const DiscoverArgs& args) {
@@ -34,7 +39,16 @@ void discover(const DiscoverArgs& args) {
       throw Error({args.gaits, 0}, "the gait folder is keyed for the " + protocolName(gaits->protocol) +
                                        " protocol, not the " + protocolName(protocol) + " protocol");
   }
-  const ProtocolOutcome outcome = runProtocolDry(loaded.robot, ModuleProgramSetup{protocol, gaits});
+  TransportSettings transport = args.transport;
+  transport.seed = args.seed;
+  if (transport.concurrent() && protocol != Protocol::Tree)
+    throw Error("the concurrent transport (--loss, --duplicate, --latency-ms, --drift-ppm, --random-phase) needs the tree protocol");
+  if (transport.concurrent() && args.threads)
+    throw Error("--threads runs the lock-step protocol on threads: it does not combine with the concurrent transport");
+  std::optional<ThreadedOutcome> threaded;
+  if (args.threads) threaded = runProtocolThreaded(loaded.robot, ModuleProgramSetup{protocol, gaits});
+  const ProtocolOutcome outcome =
+      threaded ? threaded->protocol : runProtocolDry(loaded.robot, ModuleProgramSetup{protocol, gaits}, transport);
   const auto configuration =
       outcome.configuration ? std::optional(configurationText(protocol, *outcome.configuration)) : std::nullopt;
   const bool hasGait = gaits && outcome.configuration && gaits->tables.count(*outcome.configuration);
@@ -49,7 +63,12 @@ void discover(const DiscoverArgs& args) {
     j["configuration"] = configuration ? nlohmann::json(*configuration) : nlohmann::json();
     if (hasGait && protocol == Protocol::Tree) j["configuration_name"] = gaits->robotNames.at(*outcome.configuration);
     j["discovery_steps"] = outcome.discoverySteps ? nlohmann::json(*outcome.discoverySteps) : nlohmann::json();
-    j["max_payload_bytes"] = outcome.maxPayloadBytes;
+    if (!threaded) j["max_payload_bytes"] = outcome.maxPayloadBytes;
+    if (transport.concurrent())
+      j["transport"] = {{"loss", transport.loss},         {"duplicate", transport.duplicate},
+                        {"latency_ms", transport.latencyMs}, {"drift_ppm", transport.driftPpm},
+                        {"random_phase", transport.randomPhase}, {"seed", transport.seed}};
+    if (threaded) j["threads"] = {{"threads", threaded->threads}, {"dropped_full_queue", threaded->dropped}};
     nlohmann::ordered_json modules = nlohmann::ordered_json::array();
     for (size_t i = 0; i < outcome.modules.size(); ++i) {
       const ModuleStatus& m = outcome.modules[i];
@@ -91,7 +110,14 @@ void discover(const DiscoverArgs& args) {
   std::cout << "\n";
   if (outcome.discoverySteps)
     std::cout << "  discovery    " << *outcome.discoverySteps << " communication steps after the local IDs\n";
-  std::cout << "  payload      at most " << outcome.maxPayloadBytes << " bytes per hormone\n";
+  if (!threaded) std::cout << "  payload      at most " << outcome.maxPayloadBytes << " bytes per hormone\n";
+  if (transport.concurrent()) std::cout << "  transport    " << transportText(transport) << "\n";
+  if (threaded)
+    std::cout << "  threads      " << threaded->threads << " module threads, bounded queues of " << kPortQueueCapacity
+              << " hormones per port, " << threaded->dropped << " dropped\n";
+  if (!outcome.discoverySteps && transport.concurrent())
+    std::cout << "  discovery did not complete within " << kConcurrentDryPeriodsPerModule * (robot.moduleCount() + 5)
+              << " communication periods\n";
   if (gaits && outcome.configuration && !hasGait)
     std::cout << "  no gait table for this configuration in " << args.gaits << ": evolve one with `hormodular evolve "
               << args.robot << " --protocol " << protocolName(protocol) << " --out DIR`\n";
@@ -111,6 +137,11 @@ void registerDiscoverCommand(CLI::App& app) {
   sub->add_option("robot", args->robot, "Robot file (XML)")->required();
   sub->add_option("--protocol", args->protocol, "thesis or tree (default: the gait folder's; tree without one)");
   sub->add_option("--gaits", args->gaits, "Gait folder: show each module's parameters")->check(CLI::ExistingDirectory);
+  addTransportOptions(sub, args->transport);
+  addNumberOption(sub, "--seed", args->seed, NumberRule::wholeBetween(0, 4294967295.0),
+                  "Seed of the concurrent transport's clocks, losses and delays (default 1)");
+  sub->add_flag("--threads", args->threads,
+                "Run every module program on its own thread, exchanging hormones through bounded queues");
   sub->add_flag("--json", args->json, "Print one JSON object");
   sub->callback([args] { discover(*args); });
 }

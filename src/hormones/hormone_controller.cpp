@@ -277,33 +277,9 @@ std::optional<long> HormoneController::discoverySteps() const {
   return *complete - *localIdsKnown_;
 }
 
-ProtocolOutcome runProtocolDry(const RobotPtr& robot, const ModuleProgramSetup& setup, const TransportSettings& transport) {
-  HormoneController controller(robot, setup, transport);
-  ProtocolOutcome outcome;
-  outcome.protocol = setup.protocol;
-  outcome.keySteps.assign(controller.moduleCount(), std::nullopt);
-  // Discovery needs at most 2·radius + 1 steps after the local IDs; a path of n modules has radius
-  // n/2. Stop two steps after every module has its key (and its parameters, with gaits).
-  const bool concurrent = controller.concurrent();
-  const long limit = concurrent ? kConcurrentDryPeriodsPerModule * (robot->moduleCount() + 5) : 2L * robot->moduleCount() + 20;
-  long settledAt = -1;
-  for (long k = 0; k < limit && (settledAt < 0 || k <= settledAt + 2); ++k) {
-    if (concurrent) {
-      controller.advanceTo(static_cast<double>(k) * transport.commPeriod, RobotSensors{});
-    } else {
-      controller.communicate(k, ControlTick{}, RobotSensors{});
-      controller.deliver(k);
-    }
-    bool settled = true;
-    for (size_t i = 0; i < controller.moduleCount(); ++i) {
-      const ModuleStatus s = controller.status(i);
-      if (s.key && !outcome.keySteps[i]) outcome.keySteps[i] = concurrent ? controller.keyStep(i).value_or(k) : k;
-      settled = settled && s.key && (!setup.gaits || s.discoveredStep);
-    }
-    if (settled && settledAt < 0) settledAt = k;
-  }
-  outcome.modules = controller.statuses();
-  outcome.maxPayloadBytes = controller.maxPayloadBytes();
+namespace {
+
+void nameHead(ProtocolOutcome& outcome) {
   for (size_t i = 0; i < outcome.modules.size(); ++i) {
     const auto& m = outcome.modules[i];
     if (m.isHead && !outcome.headModule) {
@@ -312,6 +288,82 @@ ProtocolOutcome runProtocolDry(const RobotPtr& robot, const ModuleProgramSetup& 
       outcome.unrecognisedLegCount = m.unrecognisedLegCount;
     }
   }
+}
+
+// Concurrent: lost or late hormones can give a module a wrong local ID, and so a wrong key, for a
+// while; the protocol then corrects itself. So the run goes on for the whole horizon, and a module
+// counts as discovered from the step after which its key (and configuration, and parameters with
+// gaits) no longer change; the local IDs likewise.
+ProtocolOutcome runConcurrentDry(const RobotPtr& robot, const ModuleProgramSetup& setup, const TransportSettings& transport) {
+  HormoneController controller(robot, setup, transport);
+  ProtocolOutcome outcome;
+  outcome.protocol = setup.protocol;
+  const size_t n = controller.moduleCount();
+  const long horizon = kConcurrentDryPeriodsPerModule * (robot->moduleCount() + 5);
+  struct Track {
+    ModuleStatus last;
+    long keyFrom = 0, idFrom = 0;  // the step the key (local ID) last changed
+  };
+  std::vector<Track> tracks(n);
+  for (long k = 0; k <= horizon; ++k) {
+    controller.advanceTo(static_cast<double>(k) * transport.commPeriod, RobotSensors{});
+    for (size_t i = 0; i < n; ++i) {
+      const ModuleStatus s = controller.status(i);
+      Track& t = tracks[i];
+      if (s.localId != t.last.localId) t.idFrom = k;
+      if (s.key != t.last.key || s.configuration != t.last.configuration ||
+          s.parameters.has_value() != t.last.parameters.has_value())
+        t.keyFrom = k;
+      t.last = s;
+    }
+  }
+  for (const Track& t : tracks) outcome.modules.push_back(t.last);
+  outcome.maxPayloadBytes = controller.maxPayloadBytes();
+  bool complete = true, ids = true;
+  long lastKey = 0, lastId = 0;
+  outcome.keySteps.assign(n, std::nullopt);
+  for (size_t i = 0; i < n; ++i) {
+    const auto& m = outcome.modules[i];
+    if (m.key) outcome.keySteps[i] = tracks[i].keyFrom;
+    complete = complete && m.key && (!setup.gaits || m.parameters);
+    ids = ids && m.localId;
+    lastKey = std::max(lastKey, tracks[i].keyFrom);
+    lastId = std::max(lastId, tracks[i].idFrom);
+  }
+  nameHead(outcome);
+  if (complete && n > 0) {
+    outcome.discoveryCompleteStep = lastKey;
+    if (ids) outcome.discoverySteps = lastKey - lastId;
+  }
+  return outcome;
+}
+
+}  // namespace
+
+ProtocolOutcome runProtocolDry(const RobotPtr& robot, const ModuleProgramSetup& setup, const TransportSettings& transport) {
+  if (transport.concurrent()) return runConcurrentDry(robot, setup, transport);
+  HormoneController controller(robot, setup);
+  ProtocolOutcome outcome;
+  outcome.protocol = setup.protocol;
+  outcome.keySteps.assign(controller.moduleCount(), std::nullopt);
+  // Discovery needs at most 2·radius + 1 steps after the local IDs; a path of n modules has radius
+  // n/2. Stop two steps after every module has its key (and its parameters, with gaits).
+  const long limit = 2L * robot->moduleCount() + 20;
+  long settledAt = -1;
+  for (long k = 0; k < limit && (settledAt < 0 || k <= settledAt + 2); ++k) {
+    controller.communicate(k, ControlTick{}, RobotSensors{});
+    controller.deliver(k);
+    bool settled = true;
+    for (size_t i = 0; i < controller.moduleCount(); ++i) {
+      const ModuleStatus s = controller.status(i);
+      if (s.key && !outcome.keySteps[i]) outcome.keySteps[i] = k;
+      settled = settled && s.key && (!setup.gaits || s.discoveredStep);
+    }
+    if (settled && settledAt < 0) settledAt = k;
+  }
+  outcome.modules = controller.statuses();
+  outcome.maxPayloadBytes = controller.maxPayloadBytes();
+  nameHead(outcome);
   if (setup.gaits) {
     outcome.discoveryCompleteStep = controller.discoveryCompleteStep();
   } else if (std::all_of(outcome.keySteps.begin(), outcome.keySteps.end(), [](const auto& s) { return s.has_value(); })) {

@@ -71,9 +71,10 @@ class TreeProgram final : public ModuleProgram {
 };
 
 // Steps without a ping after which a neighbour counts as gone: a module notices a lost neighbour
-// within this many of its communication steps. Five lost pings in a row happen once in 10^5 steps
-// at 10 % loss.
-inline constexpr long kLinkTimeoutSteps = 5;
+// within this many of its communication steps (0.8 s at t_comm = 100 ms). Eight lost pings in a
+// row happen once in 10^8 steps at 10 % loss, once in 15 000 at 30 % (then the neighbour drops
+// out for a moment and the protocol settles again).
+inline constexpr long kLinkTimeoutSteps = 8;
 
 namespace tree_protocol {
 // The root's key, and a module's key from its parent's and the connection it hangs from.

@@ -161,8 +161,9 @@ struct ProtocolOutcome {
 };
 ProtocolOutcome runProtocolDry(const RobotPtr& robot, const ModuleProgramSetup& setup, const TransportSettings& transport = {});
 
-// In concurrent mode the dry run gives up after this many communication periods per module of the
-// robot (plus a constant): far more than the ideal 2·radius + 1.
+// In concurrent mode the dry run lasts this many communication periods per module of the robot
+// (plus five modules' worth): far more than the ideal 2·radius + 1. Its discovery step is the one
+// after which no module's key changes again within that horizon.
 inline constexpr long kConcurrentDryPeriodsPerModule = 20;
 
 // The keys the protocol gives, by module index: throws Error when the protocol does not recognise
