@@ -124,7 +124,13 @@ ScenarioOutcome runScenario(MujocoSimulation& simulation, HormoneController& con
     EventReport report;
     report.event = e;
     const size_t first = firstObservation[i];
-    const size_t end = i + 1 < firstObservation.size() ? firstObservation[i + 1] : track.size();
+    // The window runs to the next event that happens later (events at one time share it).
+    size_t end = track.size();
+    for (size_t j = i + 1; j < firstObservation.size(); ++j)
+      if (firstObservation[j] > first) {
+        end = firstObservation[j];
+        break;
+      }
     const Observation& before = track[first > 0 ? first - 1 : 0];
     report.step = eventStep[i];
     for (size_t o = first; o < end && !report.noticedStep; ++o)
@@ -151,7 +157,12 @@ ScenarioOutcome runScenario(MujocoSimulation& simulation, HormoneController& con
     report.configuration = last.modules.at(static_cast<size_t>(report.reportedModule)).configuration;
     report.configurationHasGait = gaits && report.configuration && gaits->tables.count(*report.configuration);
     const double eventTime = first < track.size() ? track[first].time : outcome.result.simulatedTime;
-    const double previousTime = i > 0 && firstObservation[i - 1] < track.size() ? track[firstObservation[i - 1]].time : 0.0;
+    double previousTime = 0;
+    for (size_t j = i; j-- > 0;)
+      if (firstObservation[j] < first) {
+        previousTime = track[firstObservation[j]].time;
+        break;
+      }
     const double endTime = end < track.size() ? track[end].time : outcome.result.simulatedTime;
     double settled = eventTime;
     if (report.rediscoveredStep)

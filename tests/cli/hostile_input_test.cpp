@@ -418,6 +418,14 @@ std::vector<OptionCase> simulationOptions() {
   return list;
 }
 
+// The concurrent transport (simulate and discover).
+std::vector<OptionCase> transportOptions() {
+  return {{"--loss", {{"-1", R}, {"0", A}, {"1.5", R}}},
+          {"--duplicate", {{"-1", R}, {"0", A}, {"1.5", R}}},
+          {"--latency-ms", {{"-1", R}, {"0", A}}},
+          {"--drift-ppm", {{"-1", R}, {"0", A}, {"200000", R}}}};
+}
+
 std::vector<OptionCase> join(std::vector<OptionCase> a, const std::vector<OptionCase>& b) {
   a.insert(a.end(), b.begin(), b.end());
   return a;
@@ -432,7 +440,9 @@ TEST(HostileNumbers, EveryNumericOptionOfEverySubcommand) {
     std::vector<OptionCase> options;
   };
   const std::vector<Subcommand> subcommands = {
-      {"simulate " + missing, join(join(runOptions(), simulationOptions()), {{"--sample-period", {{"-1", R}, {"0", R}}}})},
+      {"simulate " + missing, join(join(join(runOptions(), simulationOptions()), transportOptions()),
+                                   {{"--sample-period", {{"-1", R}, {"0", R}}}})},
+      {"discover " + missing, join(transportOptions(), {{"--seed", {{"-1", R}, {"0", A}}}})},
       {"render " + missing + " -o /tmp/x.mp4",
        join(join(runOptions(), simulationOptions()), {{"--fps", {{"-1", R}, {"0", R}}}, {"--strip", {{"-1", R}, {"0", A}}}})},
       {"view " + missing, join(runOptions(), simulationOptions())},

@@ -1,0 +1,175 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Scenarios in the physics: the tripod that loses its tail limb at t = 10 s re-discovers and walks
+// on its two-limb gait; a module moved elsewhere is bolted where the event says and found there;
+// failed joints; the same seed gives the same bits. And the CLI's report of it.
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <fstream>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "cli/cli_runner.hpp"
+#include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/sim/scenario_run.hpp"
+#include "hormones/tree_program.hpp"
+
+namespace hormodular {
+namespace {
+
+const std::filesystem::path kSource = HORMODULAR_SOURCE_DIR;
+
+struct ScenarioSetup {
+  RobotPtr robot = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
+  std::shared_ptr<GaitLibrary> gaits = std::make_shared<GaitLibrary>();
+  Scenario scenario;
+  MujocoModelPtr model;
+
+  explicit ScenarioSetup(const std::string& events) {
+    Diagnostics notes;
+    *gaits = readGaitLibrary(kSource / "gaits/tree", {}, &notes);
+    mergeGaitLibrary(*gaits, readGaitLibrary(kSource / "gaits/reconfiguration", {}, &notes), "reconfiguration");
+    scenario = parseScenario(events, "test scenario", *robot);
+    model = MujocoModel::build(robot, SimulationSettings{}, initialContactCapacity(*robot), scenarioBolts(scenario, *robot));
+  }
+  RunOptions options(double seconds) const {
+    RunOptions o;
+    o.duration = seconds;
+    o.controlPeriod = SimulationSettings{}.timestep;
+    return o;
+  }
+};
+
+// How far body2 of bolt k is from where the weld holds it (m).
+double boltGap(const MujocoSimulation& sim, size_t bolt) {
+  const mjModel* m = sim.model().model();
+  const mjData* d = sim.data();
+  const int eq = sim.model().boltEqualities().at(bolt);
+  const int b1 = m->eq_obj1id[eq], b2 = m->eq_obj2id[eq];
+  mjtNum target[3], quat[4];
+  mju_mulPose(target, quat, d->xpos + 3 * b1, d->xquat + 4 * b1, m->eq_data + mjNEQDATA * eq + 3,
+              m->eq_data + mjNEQDATA * eq + 6);
+  return std::hypot(target[0] - d->xpos[3 * b2], target[1] - d->xpos[3 * b2 + 1], target[2] - d->xpos[3 * b2 + 2]);
+}
+
+double distanceBetween(const MujocoSimulation& sim, int a, int b) {
+  const auto poses = sim.modulePoses();
+  const auto& p = poses.at(static_cast<size_t>(a)).position;
+  const auto& q = poses.at(static_cast<size_t>(b)).position;
+  return std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]);
+}
+
+TEST(ScenarioPhysics, TheTripodThatLosesItsTailRediscoversAndWalksOnItsTwoLimbGait) {
+  ScenarioSetup setup("10 detach 0 back\n");
+  MujocoSimulation sim(setup.model);
+  HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, setup.gaits});
+  const auto noTail = runProtocolDry(loadRobotFile(kSource / "robots/multidof-7-tripod-no-tail.xml").robot,
+                                     ModuleProgramSetup{Protocol::Tree, nullptr});
+  const ScenarioOutcome outcome = runScenario(sim, controller, setup.scenario, setup.options(30), setup.gaits.get());
+  ASSERT_EQ(outcome.events.size(), 1u);
+  const EventReport& e = outcome.events[0];
+  EXPECT_EQ(e.step, 100);
+  ASSERT_TRUE(e.noticedStep.has_value());
+  EXPECT_LE(*e.noticedStep - e.step, kLinkTimeoutSteps + 1);
+  ASSERT_TRUE(e.rediscoveredStep.has_value());
+  EXPECT_LE(*e.rediscoveredStep - *e.noticedStep, 2 * 2 + 2);  // the remaining robot has radius 2
+  EXPECT_EQ(e.configuration, noTail.configuration);
+  EXPECT_TRUE(e.configurationHasGait);
+  EXPECT_GT(e.speedBeforeCmS, 5.0);
+  EXPECT_GT(e.speedAfterCmS, 1.0) << "it walks on its two-limb gait";
+  // Every module of the body runs its two-limb parameters; the lost limb found itself and holds still.
+  for (int m : {0, 2, 3, 5, 6}) {
+    EXPECT_EQ(controller.status(static_cast<size_t>(m)).configuration, noTail.configuration) << m;
+    EXPECT_TRUE(controller.status(static_cast<size_t>(m)).parameters.has_value()) << m;
+  }
+  for (int m : {1, 4}) EXPECT_FALSE(controller.status(static_cast<size_t>(m)).parameters.has_value()) << m;
+  // The limb is a separate body: the robot walked away from it.
+  EXPECT_GT(distanceBetween(sim, 0, 1), 0.3);
+}
+
+TEST(ScenarioPhysics, WeldsHoldTheMatedPoseUntilTheEvent) {
+  ScenarioSetup setup("10 detach 0 back\n");
+  MujocoSimulation sim(setup.model);
+  EXPECT_LT(boltGap(sim, 0), 1e-9) << "the weld's pose is the mated pose";
+  HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, setup.gaits});
+  runScenario(sim, controller, setup.scenario, setup.options(8), setup.gaits.get());
+  EXPECT_LT(boltGap(sim, 0), 0.003) << "walking, the bolt stays shut";
+}
+
+TEST(ScenarioPhysics, AModuleMovedElsewhereIsBoltedThereAndFoundInItsNewPlace) {
+  ScenarioSetup setup("2 detach 1 front\n4 attach 5 front 4 back 0\n");
+  MujocoSimulation sim(setup.model);
+  HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, setup.gaits});
+  const auto outcome = runScenario(sim, controller, setup.scenario, setup.options(8), setup.gaits.get());
+  ASSERT_EQ(outcome.events.size(), 2u);
+  EXPECT_TRUE(outcome.events[1].noticedStep.has_value());
+  EXPECT_TRUE(outcome.events[1].rediscoveredStep.has_value());
+  EXPECT_EQ(controller.status(4).configuration, controller.status(0).configuration);
+  EXPECT_EQ(controller.status(4).role, ModuleRole::Leg);
+  EXPECT_LT(boltGap(sim, 1), 0.003) << "module 4 sits on module 5's front";
+  EXPECT_LT(distanceBetween(sim, 4, 5), 0.12);
+}
+
+TEST(ScenarioPhysics, AFrozenJointHoldsItsAngleAndTheRunIsDeterministic) {
+  ScenarioSetup setup("3 fail 2 freeze\n3 loss 0 left 0.5\n");
+  const auto runFor = [&](double seconds, std::vector<double>* angles) {
+    MujocoSimulation sim(setup.model);
+    HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, setup.gaits});
+    const auto outcome = runScenario(sim, controller, setup.scenario, setup.options(seconds), setup.gaits.get());
+    *angles = sim.jointAngles();
+    return outcome;
+  };
+  std::vector<double> first, second, earlier;
+  const auto a = runFor(6, &first);
+  const auto b = runFor(6, &second);
+  runFor(4, &earlier);
+  EXPECT_EQ(first, second);
+  EXPECT_EQ(a.result.distance, b.result.distance);
+  EXPECT_NEAR(first[2], earlier[2], 2.0) << "the frozen joint holds its angle";
+  EXPECT_GT(std::abs(first[0] - earlier[0]) + std::abs(first[5] - earlier[5]), 0.0);
+  ASSERT_EQ(a.events.size(), 2u);
+  EXPECT_TRUE(a.events[0].noticedStep.has_value()) << "its neighbours stop hearing it";
+}
+
+TEST(ScenarioPhysics, ALimpJointAppliesNoTorque) {
+  ScenarioSetup setup("1 fail 3 limp\n");
+  MujocoSimulation sim(setup.model);
+  HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, setup.gaits});
+  runScenario(sim, controller, setup.scenario, setup.options(3), setup.gaits.get());
+  EXPECT_EQ(sim.jointTorques().at(3), 0.0);
+  EXPECT_TRUE(controller.failed(3));
+}
+
+TEST(ScenarioCli, JsonListsTheEvents) {
+  const auto r = testing::runCli("simulate " + (kSource / "robots/multidof-7-tripod.xml").string() + " --gaits " +
+                                 (kSource / "gaits/tree").string() + " --gaits " + (kSource / "gaits/reconfiguration").string() +
+                                 " --scenario " + (kSource / "scenarios/tripod-loses-tail.txt").string() + " --time 14 --json");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["events"].size(), 1u);
+  const auto& e = j["events"][0];
+  for (const char* field : {"time", "kind", "noticed_step", "rediscovered_step", "configuration", "speed_before_cm_s",
+                            "speed_after_cm_s"})
+    EXPECT_TRUE(e.contains(field)) << field;
+  EXPECT_EQ(e["kind"], "detach");
+  EXPECT_EQ(e["configuration_name"], "MultiDof-7-tripod-no-tail");
+}
+
+TEST(ScenarioCli, ThesisProtocolAndBadFilesAreRefused) {
+  const std::string tripod = (kSource / "robots/multidof-7-tripod.xml").string();
+  const auto thesis = testing::runCli("simulate " + tripod + " --gaits " + (kSource / "gaits/thesis").string() +
+                                      " --scenario " + (kSource / "scenarios/tripod-loses-tail.txt").string());
+  EXPECT_EQ(thesis.exitCode, 1);
+  EXPECT_NE(thesis.out.find("--scenario needs the tree protocol"), std::string::npos) << thesis.out;
+  testing::TempDir dir;
+  const auto bad = dir.path() / "bad.txt";
+  std::ofstream(bad) << "# fine\n5 detach 0 front\n";
+  const auto r = testing::runCli("simulate " + tripod + " --gaits " + (kSource / "gaits/tree").string() + " --scenario " +
+                                 bad.string());
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find(bad.string() + ":2: cannot detach module 0 front"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace hormodular
