@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Discovery with the tree protocol over the concurrent transport: for the thesis robots and random
-// trees of 10, 20 and 30 modules, over many transport seeds, the communication step by which every
-// module holds its final key (counted from the start; the dry run's definition), as median, 95th
-// percentile and worst, against hormone loss, latency and clock drift (random phases throughout but
-// in the "ideal" row). Also the share of runs that ended with the keys the ideal run gives.
+// trees of 10, 20 and 30 modules, over many transport seeds: the first communication step in which
+// every module holds its final key ("first", counted from the start) and the step after which no key
+// changes again ("settled"; they differ when a neighbour drops out for a moment under heavy loss),
+// as median, 95th percentile and worst, against hormone loss, latency and clock drift (random
+// phases and 100 ppm clocks throughout but in the "ideal" row). Also the share of runs that ended
+// with the keys the ideal run gives.
 // Usage: bench_concurrent [seeds, default 50]
 #include <algorithm>
 #include <cstdio>
@@ -57,11 +59,13 @@ int main(int argc, char** argv) {
     conditions.push_back({"drift " + std::to_string(static_cast<int>(drift)) + " ppm", with(0, 0, drift, true)});
   conditions.push_back({"10 %, 20 ms, 1 %", with(0.1, 20, 10000, true)});
 
-  std::printf("%-18s %-18s %8s %8s %8s %8s %10s\n", "condition", "robot", "ideal", "median", "p95", "worst", "correct");
+  std::printf("%-18s %-18s %6s | %-20s | %-20s | %7s\n", "", "", "", "first: median p95 max", "settled: median p95 max", "");
+  std::printf("%-18s %-18s %6s | %6s %6s %6s | %6s %6s %6s | %7s\n", "condition", "robot", "ideal", "", "", "", "", "", "",
+              "correct");
   for (const auto& [name, robot] : robots) {
     const ProtocolOutcome ideal = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr});
     for (const Condition& condition : conditions) {
-      std::vector<long> steps;
+      std::vector<long> steps, first;
       int correct = 0;
       const int runs = condition.name == "ideal" ? 1 : seeds;
       for (int seed = 1; seed <= runs; ++seed) {
@@ -69,12 +73,14 @@ int main(int argc, char** argv) {
         t.seed = static_cast<std::uint64_t>(seed);
         const ProtocolOutcome o = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr}, t);
         steps.push_back(o.discoveryCompleteStep.value_or(-1));
+        first.push_back(o.firstCompleteStep.value_or(-1));
         bool same = o.configuration == ideal.configuration;
         for (size_t i = 0; i < ideal.modules.size(); ++i) same = same && o.modules[i].key == ideal.modules[i].key;
         correct += same;
       }
-      std::printf("%-18s %-18s %8ld %8ld %8ld %8ld %9.0f%%\n", condition.name.c_str(), name.c_str(),
-                  *ideal.discoveryCompleteStep, percentile(steps, 0.5), percentile(steps, 0.95),
+      std::printf("%-18s %-18s %6ld | %6ld %6ld %6ld | %6ld %6ld %6ld | %6.0f%%\n", condition.name.c_str(), name.c_str(),
+                  *ideal.discoveryCompleteStep, percentile(first, 0.5), percentile(first, 0.95),
+                  *std::max_element(first.begin(), first.end()), percentile(steps, 0.5), percentile(steps, 0.95),
                   *std::max_element(steps.begin(), steps.end()), 100.0 * correct / runs);
     }
   }

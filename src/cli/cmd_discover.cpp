@@ -68,6 +68,10 @@ void discover(const DiscoverArgs& args) {
       j["transport"] = {{"loss", transport.loss},         {"duplicate", transport.duplicate},
                         {"latency_ms", transport.latencyMs}, {"drift_ppm", transport.driftPpm},
                         {"random_phase", transport.randomPhase}, {"seed", transport.seed}};
+    if (transport.concurrent()) {
+      j["first_complete_step"] = outcome.firstCompleteStep ? nlohmann::json(*outcome.firstCompleteStep) : nlohmann::json();
+      j["settled_step"] = outcome.discoveryCompleteStep ? nlohmann::json(*outcome.discoveryCompleteStep) : nlohmann::json();
+    }
     if (threaded) j["threads"] = {{"threads", threaded->threads}, {"dropped_full_queue", threaded->dropped}};
     nlohmann::ordered_json modules = nlohmann::ordered_json::array();
     for (size_t i = 0; i < outcome.modules.size(); ++i) {
@@ -111,7 +115,13 @@ void discover(const DiscoverArgs& args) {
   if (outcome.discoverySteps)
     std::cout << "  discovery    " << *outcome.discoverySteps << " communication steps after the local IDs\n";
   if (!threaded) std::cout << "  payload      at most " << outcome.maxPayloadBytes << " bytes per hormone\n";
-  if (transport.concurrent()) std::cout << "  transport    " << transportText(transport) << "\n";
+  if (transport.concurrent()) {
+    std::cout << "  transport    " << transportText(transport) << "\n";
+    if (outcome.firstCompleteStep && outcome.discoveryCompleteStep)
+      std::cout << "  keys         every module holds its final key from step " << *outcome.firstCompleteStep
+                << "; none changes after step " << *outcome.discoveryCompleteStep << " (of "
+                << kConcurrentDryPeriodsPerModule * (robot.moduleCount() + 5) << ")\n";
+  }
   if (threaded)
     std::cout << "  threads      " << threaded->threads << " module threads, bounded queues of " << kPortQueueCapacity
               << " hormones per port, " << threaded->dropped << " dropped\n";

@@ -48,7 +48,7 @@ class TrajectoryCsv {
 // Per event: when the modules noticed and settled, what they found and the speed before and after.
 void printEvents(const ScenarioOutcome& scenario, const GaitLibrary& gaits, std::ostream& report) {
   report << "\n" << std::left << std::setw(34) << "event" << std::setw(8) << "step" << std::setw(10) << "noticed"
-         << std::setw(13) << "rediscovered" << std::setw(46) << "configuration (module)" << "speed before/after cm/s\n";
+         << std::setw(13) << "rediscovered" << std::setw(48) << "configuration (module)" << "speed before/after cm/s\n";
   for (const EventReport& e : scenario.events) {
     std::string configuration = "-";
     if (e.configuration) {
@@ -56,10 +56,10 @@ void printEvents(const ScenarioOutcome& scenario, const GaitLibrary& gaits, std:
       const auto name = gaits.robotNames.find(*e.configuration);
       configuration += name != gaits.robotNames.end() ? " " + name->second : e.configurationHasGait ? "" : " no gait";
     }
-    configuration += " (" + std::to_string(e.reportedModule) + ")";
+    configuration += " (" + std::to_string(e.reportedModule) + ") ";
     const auto after = [&e](const std::optional<long>& s) { return s ? "+" + std::to_string(*s - e.step) : std::string("-"); };
     report << std::left << std::setw(34) << e.event.text << std::setw(8) << e.step << std::setw(10) << after(e.noticedStep)
-           << std::setw(13) << after(e.rediscoveredStep) << std::setw(46) << configuration << std::fixed
+           << std::setw(13) << after(e.rediscoveredStep) << std::setw(48) << configuration << std::fixed
            << std::setprecision(2) << e.speedBeforeCmS << " / " << e.speedAfterCmS << "\n";
   }
   report << "  (noticed, rediscovered: communication steps after the event; modules that held still have no gait\n"

@@ -305,10 +305,14 @@ ProtocolOutcome runConcurrentDry(const RobotPtr& robot, const ModuleProgramSetup
     long keyFrom = 0, idFrom = 0;  // the step the key (local ID) last changed
   };
   std::vector<Track> tracks(n);
+  using Held = std::pair<std::optional<GaitTable::Key>, std::optional<std::uint64_t>>;
+  std::vector<std::vector<Held>> history;  // per step, what every module held
   for (long k = 0; k <= horizon; ++k) {
     controller.advanceTo(static_cast<double>(k) * transport.commPeriod, RobotSensors{});
+    history.emplace_back();
     for (size_t i = 0; i < n; ++i) {
       const ModuleStatus s = controller.status(i);
+      history.back().emplace_back(s.key, s.configuration);
       Track& t = tracks[i];
       if (s.localId != t.last.localId) t.idFrom = k;
       if (s.key != t.last.key || s.configuration != t.last.configuration ||
@@ -332,6 +336,8 @@ ProtocolOutcome runConcurrentDry(const RobotPtr& robot, const ModuleProgramSetup
   }
   nameHead(outcome);
   if (complete && n > 0) {
+    for (size_t k = 0; k < history.size() && !outcome.firstCompleteStep; ++k)
+      if (history[k] == history.back()) outcome.firstCompleteStep = static_cast<long>(k);
     outcome.discoveryCompleteStep = lastKey;
     if (ids) outcome.discoverySteps = lastKey - lastId;
   }

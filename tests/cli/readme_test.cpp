@@ -158,7 +158,7 @@ fs::path scratchFolder() {
       fs::temp_directory_path() / ("hormodular-readme-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "docs/img");
-  for (const char* input : {"robots", "gaits", "tests"})
+  for (const char* input : {"robots", "gaits", "tests", "scenarios"})
     fs::create_directory_symlink(kSource / input, dir / input);
   return dir;
 }

@@ -158,6 +158,10 @@ struct ProtocolOutcome {
   std::optional<long> discoverySteps;          // from all local IDs to the last key (or parameters, with gaits)
   std::optional<long> discoveryCompleteStep;
   std::size_t maxPayloadBytes = 0;
+  // Concurrent dry runs: the first step in which every module held the key (and configuration) it
+  // ends with; discoveryCompleteStep is the step after which none changed again (a neighbour that
+  // dropped out for a moment under heavy loss makes the two differ).
+  std::optional<long> firstCompleteStep;
 };
 ProtocolOutcome runProtocolDry(const RobotPtr& robot, const ModuleProgramSetup& setup, const TransportSettings& transport = {});
 
