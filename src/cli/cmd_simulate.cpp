@@ -217,6 +217,8 @@ void simulate(const SimulateArgs& args) {
                 << static_cast<double>(*steps) * options.communicationPeriod * 1000
                 << " ms) after the local IDs; parameters complete at " << std::setprecision(3) << *complete << " s\n";
     if (hormones->concurrent()) report << "  transport    " << transportText(hormones->transport()) << "\n";
+    if (hormones->transport().threads)
+      report << "  threads      " << hormones->moduleCount() << " module threads\n";
     if (scenario) printEvents(*scenario, *prepared.gaits, report);
   } else {
     report << robot.name() << ", " << prepared.description << "\n";
@@ -250,6 +252,8 @@ void registerSimulateCommand(CLI::App& app) {
                   "Timed events (detach, attach, fail, loss, clock; README \"Scenarios\"); tree protocol")
       ->check(CLI::ExistingFile);
   addTransportOptions(sub, args->run.transport);
+  sub->add_flag("--threads", args->run.transport.threads,
+                "Run every module program on its own thread (lock-step; the same results as one thread)");
   sub->add_flag("--json", args->json, "Print one JSON object");
   sub->callback([args] { simulate(*args); });
 }

@@ -131,6 +131,9 @@ PreparedRun prepareRun(const RunCli& args) {
     transport.seed = args.seed;
     transport.commPeriod = args.commPeriod;
     transport.forceConcurrent = run.scenario && run.scenario->changesClocks();
+    if (transport.concurrent() && transport.threads)
+      throw Error("--threads runs the lock-step protocol on threads: it does not combine with --loss, --duplicate, "
+                  "--latency-ms, --drift-ppm, --random-phase or clock events");
     if (transport.concurrent() && protocol != Protocol::Tree)
       throw Error("the concurrent transport (--loss, --latency-ms, --drift-ppm, --random-phase, clock events) needs the "
                   "tree protocol");

@@ -2,9 +2,12 @@
 #include "hormodular/hormones/hormone_controller.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <barrier>
 #include <cmath>
 #include <limits>
 #include <set>
+#include <thread>
 
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/protocol.hpp"
@@ -21,6 +24,41 @@ bool laterInFlight(double aArrival, std::uint64_t aOrder, double bArrival, std::
 }
 }  // namespace
 
+// One thread per module program. The main thread hands out a job (communicate, or a joint target)
+// and waits at the barrier until every module has done its own part.
+class HormoneController::ModuleThreads {
+ public:
+  explicit ModuleThreads(size_t modules) : meet_(static_cast<std::ptrdiff_t>(modules) + 1) {
+    for (size_t i = 0; i < modules; ++i)
+      threads_.emplace_back([this, i] {
+        for (;;) {
+          meet_.arrive_and_wait();
+          if (quit_.load()) return;
+          job_(i);
+          meet_.arrive_and_wait();
+        }
+      });
+  }
+  ~ModuleThreads() {
+    quit_ = true;
+    meet_.arrive_and_wait();
+    for (auto& t : threads_) t.join();
+  }
+  void run(const std::function<void(size_t)>& job) {
+    job_ = job;
+    meet_.arrive_and_wait();
+    meet_.arrive_and_wait();
+  }
+
+ private:
+  std::barrier<> meet_;
+  std::function<void(size_t)> job_;
+  std::atomic<bool> quit_{false};
+  std::vector<std::thread> threads_;
+};
+
+HormoneController::~HormoneController() = default;
+
 HormoneController::HormoneController(RobotPtr robot, ModuleProgramSetup setup, TransportSettings transport)
     : robot_(std::move(robot)),
       wiring_(*robot_),
@@ -35,6 +73,9 @@ HormoneController::HormoneController(RobotPtr robot, ModuleProgramSetup setup, T
   frozenAngle_.assign(n, 0.0);
   linkLoss_.assign(n, {0, 0, 0, 0});
   reoriented_.assign(n, false);
+  if (transport_.threads && concurrent_)
+    throw Error("the thread mode runs the lock-step protocol: it does not combine with the concurrent transport");
+  if (transport_.threads) threads_ = std::make_unique<ModuleThreads>(n);
   idTime_.assign(n, std::nullopt);
   keyTime_.assign(n, std::nullopt);
   parametersTime_.assign(n, std::nullopt);
@@ -73,9 +114,13 @@ ModuleSensors HormoneController::sensorsOf(size_t module, const RobotSensors& se
 void HormoneController::communicate(long step, const ControlTick& tick, const RobotSensors& sensors) {
   if (concurrent_) return;  // the modules' own clocks decide (advanceTo)
   step_ = step;
-  for (size_t i = 0; i < programs_.size(); ++i) {
-    if (failure_[i]) continue;
-    programs_[i]->communicate(ports_[i], ModuleClock{step, tick.time, tick.dt}, sensorsOf(i, sensors));
+  const auto one = [&](size_t i) {
+    if (!failure_[i]) programs_[i]->communicate(ports_[i], ModuleClock{step, tick.time, tick.dt}, sensorsOf(i, sensors));
+  };
+  if (threads_) {
+    threads_->run(one);
+  } else {
+    for (size_t i = 0; i < programs_.size(); ++i) one(i);
   }
   if (!localIdsKnown_ && std::all_of(programs_.begin(), programs_.end(),
                                      [](const auto& p) { return p->status().localId.has_value(); }))
@@ -85,15 +130,20 @@ void HormoneController::communicate(long step, const ControlTick& tick, const Ro
 
 void HormoneController::jointTargets(const ControlTick& tick, const RobotSensors& sensors, std::span<double> degrees) {
   if (concurrent_) advanceTo(tick.time, sensors);
-  for (size_t i = 0; i < programs_.size(); ++i) {
+  const auto one = [&](size_t i) {
     if (failure_[i]) {
       degrees[i] = *failure_[i] == FailureMode::Freeze || i >= sensors.jointAnglesDeg.size() ? frozenAngle_[i]
                                                                                                : sensors.jointAnglesDeg[i];
-      continue;
+      return;
     }
     const double time = concurrent_ ? localTime(i, tick.time) : tick.time;
     const long step = concurrent_ ? localStep_[i] : step_;
     degrees[i] = programs_[i]->jointTarget(ModuleClock{step, time, tick.dt}, sensorsOf(i, sensors));
+  };
+  if (threads_) {
+    threads_->run(one);
+  } else {
+    for (size_t i = 0; i < programs_.size(); ++i) one(i);
   }
   if (!parametersComplete_ && allHaveParameters_) parametersComplete_ = tick.time;
 }

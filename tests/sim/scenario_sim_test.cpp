@@ -141,6 +141,26 @@ TEST(ScenarioPhysics, ALimpJointAppliesNoTorque) {
   EXPECT_TRUE(controller.failed(3));
 }
 
+TEST(ScenarioPhysics, ModuleProgramsOnThreadsGiveTheSameBits) {
+  ScenarioSetup setup("4 detach 0 back\n");
+  const auto runWith = [&](bool threads, std::vector<double>* angles) {
+    MujocoSimulation sim(setup.model);
+    TransportSettings transport;
+    transport.threads = threads;
+    HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, setup.gaits}, transport);
+    const auto outcome = runScenario(sim, controller, setup.scenario, setup.options(8), setup.gaits.get());
+    *angles = sim.jointAngles();
+    return std::pair{outcome, controller.statuses()};
+  };
+  std::vector<double> one, many;
+  const auto [sequential, sequentialStatus] = runWith(false, &one);
+  const auto [threaded, threadedStatus] = runWith(true, &many);
+  EXPECT_EQ(one, many);
+  EXPECT_EQ(sequential.result.distance, threaded.result.distance);
+  EXPECT_EQ(sequential.events[0].rediscoveredStep, threaded.events[0].rediscoveredStep);
+  for (size_t m = 0; m < sequentialStatus.size(); ++m) EXPECT_EQ(sequentialStatus[m].key, threadedStatus[m].key) << m;
+}
+
 TEST(ScenarioCli, JsonListsTheEvents) {
   const auto r = testing::runCli("simulate " + (kSource / "robots/multidof-7-tripod.xml").string() + " --gaits " +
                                  (kSource / "gaits/tree").string() + " --gaits " + (kSource / "gaits/reconfiguration").string() +

@@ -35,6 +35,10 @@ struct TransportSettings {
   bool randomPhase = false;  // each module starts its communication period at a random time in it
   std::uint64_t seed = 1;
   bool forceConcurrent = false;  // concurrent even when all of the above are ideal (clock events)
+  // Lock-step only: every module program runs on a thread of its own; the threads meet at a
+  // barrier around each communication and each control step, and hormones still go through the
+  // controller's ports (the bus). Same results as one thread.
+  bool threads = false;
   double commPeriod = 0.1;      // s, t_comm (the period of a module whose clock is exact)
 
   bool concurrent() const {
@@ -54,6 +58,7 @@ struct DeliveredHormone {
 class HormoneController final : public RobotController {
  public:
   HormoneController(RobotPtr robot, ModuleProgramSetup setup, TransportSettings transport = {});
+  ~HormoneController() override;
 
   void communicate(long step, const ControlTick& tick, const RobotSensors& sensors) override;
   void jointTargets(const ControlTick& tick, const RobotSensors& sensors, std::span<double> degrees) override;
@@ -106,6 +111,9 @@ class HormoneController final : public RobotController {
   double fireTime(size_t module, long localStep) const;
   double localTime(size_t module, double time) const;
   double uniform();  // [0, 1) from the seed
+
+  class ModuleThreads;
+  std::unique_ptr<ModuleThreads> threads_;
 
   RobotPtr robot_;  // the physical robot as built; programs never see it
   Wiring wiring_;   // what is bolted now, for delivering hormones
