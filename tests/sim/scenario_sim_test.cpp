@@ -13,6 +13,8 @@
 #include "cli/cli_runner.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/sim/scenario_run.hpp"
+#include "hormodular/topology/random_robot.hpp"
+#include "hormodular/topology/wiring.hpp"
 #include "hormones/tree_program.hpp"
 
 namespace hormodular {
@@ -159,6 +161,76 @@ TEST(ScenarioPhysics, ModuleProgramsOnThreadsGiveTheSameBits) {
   EXPECT_EQ(sequential.result.distance, threaded.result.distance);
   EXPECT_EQ(sequential.events[0].rediscoveredStep, threaded.events[0].rediscoveredStep);
   for (size_t m = 0; m < sequentialStatus.size(); ++m) EXPECT_EQ(sequentialStatus[m].key, threadedStatus[m].key) << m;
+}
+
+// Random scenarios on the tripod in the physics: nothing crashes or goes unstable, and at the end
+// no working module runs parameters of a configuration its part does not have.
+TEST(ScenarioPhysics, RandomScenariosNeverCrashNorLeaveStaleParameters) {
+  const auto tripod = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
+  int scenarios = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    PortableRandom random(seed);
+    Wiring plan(*tripod);
+    std::vector<int> loose;
+    std::vector<bool> failed(7, false);
+    std::string text;
+    double t = 0.5;
+    for (int e = 0; e < 5; ++e) {
+      t += 0.6 + 0.1 * random.below(10);
+      const int m = random.below(7);
+      const int kind = random.below(5);
+      std::vector<Connector> used, free;
+      for (Connector c : kAllConnectors) (plan.at(m, c) ? used : free).push_back(c);
+      const auto pick = [&](const std::vector<Connector>& list) { return list[static_cast<size_t>(random.below(static_cast<int>(list.size())))]; };
+      const std::string at = std::to_string(t) + " ";
+      if (kind == 0 && !used.empty()) {
+        const Connector c = pick(used);
+        loose.push_back(plan.detach(m, c).module);
+        text += at + "detach " + std::to_string(m) + " " + std::string(name(c)) + "\n";
+      } else if (kind == 1 && !loose.empty() && !free.empty()) {
+        const int root = loose.back();
+        const auto part = plan.partOf(root);
+        std::vector<Connector> rootFree;
+        for (Connector c : kAllConnectors)
+          if (!plan.at(root, c)) rootFree.push_back(c);
+        if (std::find(part.begin(), part.end(), m) != part.end() || rootFree.empty()) continue;
+        const Connector mc = pick(free), rc = pick(rootFree);
+        const int rotation = random.below(4);
+        plan.attach(m, mc, root, rc, rotation);
+        loose.pop_back();
+        text += at + "attach " + std::to_string(m) + " " + std::string(name(mc)) + " " + std::to_string(root) + " " +
+                std::string(name(rc)) + " " + std::to_string(rotation) + "\n";
+      } else if (kind == 2 && !failed[static_cast<size_t>(m)]) {
+        failed[static_cast<size_t>(m)] = true;
+        text += at + "fail " + std::to_string(m) + (random.below(2) ? " limp\n" : " freeze\n");
+      } else if (kind == 3) {
+        text += at + "loss " + std::to_string(m) + " front 0.3\n";
+      } else if (kind == 4) {
+        text += at + "clock " + std::to_string(m) + " 2000\n";
+      }
+    }
+    SCOPED_TRACE("seed " + std::to_string(seed) + ":\n" + text);
+    ScenarioSetup setup(text);
+    MujocoSimulation sim(setup.model);
+    TransportSettings transport;
+    transport.forceConcurrent = setup.scenario.changesClocks();
+    HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, setup.gaits}, transport);
+    ASSERT_NO_THROW(runScenario(sim, controller, setup.scenario, setup.options(t + 3), setup.gaits.get()));
+    for (size_t m = 0; m < 7; ++m) {
+      if (controller.failed(m)) continue;
+      const ModuleStatus s = controller.status(m);
+      if (!s.parameters) continue;
+      ASSERT_TRUE(s.configuration && s.key);
+      EXPECT_TRUE(setup.gaits->find(*s.configuration, *s.key).has_value()) << "module " << m;
+      // The configuration it runs is the one its part has now: every working module of the part agrees.
+      for (int other : controller.wiring().partOf(static_cast<int>(m))) {
+        if (controller.failed(static_cast<size_t>(other))) continue;
+        EXPECT_EQ(controller.status(static_cast<size_t>(other)).configuration, s.configuration) << m << " vs " << other;
+      }
+    }
+    ++scenarios;
+  }
+  EXPECT_EQ(scenarios, 8);
 }
 
 TEST(ScenarioCli, JsonListsTheEvents) {
