@@ -9,6 +9,7 @@
 #include "cli/number_option.hpp"
 #include "cli/run_setup.hpp"
 #include "hormodular/sim/render.hpp"
+#include "hormodular/sim/scenario_run.hpp"
 
 namespace hormodular::cli {
 
@@ -38,7 +39,11 @@ void render(const RenderArgs& args) {
   PreparedRun prepared = prepareRun(args.run);
   refuseOutputOverInput(prepared, args.output);
   if (!prepared.unrecognisedMessage().empty()) std::cerr << "note: " << prepared.unrecognisedMessage() << "\n";
-  const auto model = MujocoModel::build(prepared.loaded.robot, prepared.settings);
+  const RobotDescription& robot = *prepared.loaded.robot;
+  const auto model = prepared.scenario ? MujocoModel::build(prepared.loaded.robot, prepared.settings,
+                                                            initialContactCapacity(robot),
+                                                            scenarioBolts(*prepared.scenario, robot))
+                                       : MujocoModel::build(prepared.loaded.robot, prepared.settings);
   RenderJob job;
   job.view.width = width;
   job.view.height = height;
@@ -51,6 +56,10 @@ void render(const RenderArgs& args) {
   job.progress = [tty](size_t done, size_t total) {
     if (tty && (done % 10 == 0 || done == total)) std::cerr << "\r\033[Krendering frame " << done << "/" << total << std::flush;
   };
+  if (prepared.scenario)
+    job.run = [&prepared](MujocoSimulation& simulation, const RunOptions& options) {
+      runScenario(simulation, *prepared.hormones, *prepared.scenario, options, prepared.gaits.get());
+    };
   const RenderResult result = renderRun(model, *prepared.controller, prepared.options, job, args.output);
   if (tty) std::cerr << "\n";
   std::cout << "wrote " << args.output << " (" << result.frames << (args.strip ? " frames side by side, " : " frames, ")
@@ -76,6 +85,9 @@ void registerRenderCommand(CLI::App& app) {
   addNumberOption(sub, "--strip", args->strip, NumberRule::wholeBetween(0, 64),
                   "Instead of a video: N frames of the last gait period side by side");
   sub->add_flag("--shadows", args->shadows, "Render shadows (slower in software OpenGL)");
+  sub->add_option("--scenario", args->run.scenario,
+                  "Timed events as for simulate: a detached part falls away, colours change as modules re-discover")
+      ->check(CLI::ExistingFile);
   sub->callback([args] { render(*args); });
 }
 

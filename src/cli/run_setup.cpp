@@ -195,7 +195,9 @@ std::string PreparedRun::unrecognisedMessage() const {
 
 std::vector<std::array<float, 4>> roleColours(const HormoneController& controller) {
   std::vector<std::array<float, 4>> colours;
-  for (const auto& m : controller.statuses()) colours.push_back(roleColour(m.discoveredStep ? roleName(m.role) : "unknown"));
+  const auto statuses = controller.statuses();
+  for (size_t i = 0; i < statuses.size(); ++i)
+    colours.push_back(roleColour(statuses[i].parameters && !controller.failed(i) ? roleName(statuses[i].role) : "unknown"));
   return colours;
 }
 

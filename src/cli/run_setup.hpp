@@ -69,7 +69,7 @@ struct PreparedRun {
   std::vector<std::array<float, 4>> moduleColours() const;
 };
 
-// Colours by discovered role (grey until a module has its parameters), by module index.
+// Colours by discovered role (grey while a module has no parameters, or has failed), by module index.
 std::vector<std::array<float, 4>> roleColours(const HormoneController& controller);
 
 // Where the frequencies of `--gaits DIR` come from: DIR/frequencies.txt, else the robot file's

@@ -408,7 +408,10 @@ RenderResult renderRun(const MujocoModelPtr& model, RobotController& controller,
       if (job.progress) job.progress(next, times.size());
     }
   };
-  runController(simulation, controller, run);
+  if (job.run)
+    job.run(simulation, run);
+  else
+    runController(simulation, controller, run);
   if (video)
     video->finish();
   else

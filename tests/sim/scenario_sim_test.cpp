@@ -248,6 +248,18 @@ TEST(ScenarioCli, JsonListsTheEvents) {
   EXPECT_EQ(e["configuration_name"], "MultiDof-7-tripod-no-tail");
 }
 
+TEST(ScenarioCli, RenderShowsTheScenario) {
+  testing::TempDir dir;
+  const auto frames = dir.path() / "frames";
+  const auto r = testing::runCli("render " + (kSource / "robots/multidof-7-tripod.xml").string() + " --gaits " +
+                                 (kSource / "gaits/tree").string() + " --scenario " +
+                                 (kSource / "scenarios/tripod-loses-tail.txt").string() +
+                                 " --time 12 --fps 2 --size 64x48 -o " + frames.string());
+  if (r.out.find("no OpenGL") != std::string::npos) GTEST_SKIP() << r.out;
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_NE(r.out.find("(25 frames"), std::string::npos) << r.out;
+}
+
 TEST(ScenarioCli, ThesisProtocolAndBadFilesAreRefused) {
   const std::string tripod = (kSource / "robots/multidof-7-tripod.xml").string();
   const auto thesis = testing::runCli("simulate " + tripod + " --gaits " + (kSource / "gaits/thesis").string() +

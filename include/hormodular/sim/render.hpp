@@ -106,6 +106,8 @@ struct RenderJob {
   double gaitFrequency = 0;
   std::function<std::vector<Rgba>()> colours;
   std::function<void(size_t done, size_t total)> progress;
+  // Runs the controller on the simulation (default: runController); a scenario run goes here.
+  std::function<void(MujocoSimulation&, const RunOptions&)> run;
 };
 struct RenderResult {
   size_t frames = 0;
