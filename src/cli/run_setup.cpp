@@ -112,6 +112,10 @@ PreparedRun prepareRun(const RunCli& args) {
   if (args.openLoop) {
     if (args.params.empty()) throw Error("--open-loop needs --params GENOTYPE (one \"A O Phi\" line per module, then f)");
     if (!args.protocol.empty()) throw Error("--protocol applies to the hormone controller, not to --open-loop");
+    if (!args.scenario.empty()) throw Error("--scenario applies to the hormone controller, not to --open-loop");
+    if (args.transport.concurrent() || args.transport.threads)
+      throw Error("--loss, --duplicate, --latency-ms, --drift-ppm, --random-phase and --threads apply to the hormone "
+                  "controller, not to --open-loop");
     Diagnostics notes;
     const Genotype genotype = readGenotype(args.params, run.loaded.robot->moduleCount(), &notes, true, args.frequency);
     printDiagnostics(notes);

@@ -235,7 +235,6 @@ void HormoneController::advanceTo(double time, const RobotSensors& sensors) {
         trace_({static_cast<long>(std::floor(h.arrival / transport_.commPeriod + kTimeSlack)), h.fromModule,
                 h.fromConnector, h.toModule, h.toConnector, h.hormone});
     }
-    now_ = when;
     step_ = static_cast<long>(std::floor(when / transport_.commPeriod + kTimeSlack));
     if (!failure_[who]) {
       programs_[who]->communicate(ports_[who], ModuleClock{localStep_[who], localTime(who, when), transport_.commPeriod},

@@ -11,33 +11,46 @@ namespace hormodular {
 
 namespace {
 
-bool sameBolt(const SwitchableBolt& b, int module, Connector c, int other, Connector otherConnector) {
+bool samePair(const SwitchableBolt& b, int module, Connector c, int other, Connector otherConnector) {
   return (b.module == module && b.connector == c && b.other == other && b.otherConnector == otherConnector) ||
          (b.module == other && b.connector == otherConnector && b.other == module && b.otherConnector == c);
 }
 
-// The bolt each detach or attach event switches (bolts.size() for the other events).
+// The bolt each detach or attach event switches (-1 for the other events). A detach switches off
+// the bolt that holds the pair now; an attach reuses an open bolt of the same pair, direction and
+// rotation, else gets a new one.
 std::vector<size_t> eventBolts(const Scenario& scenario, const RobotDescription& robot, std::vector<SwitchableBolt>* bolts) {
   Wiring wiring(robot);
   std::vector<size_t> of;
-  const auto find = [&](int m, Connector c, int n, Connector nc, int rotation, bool atStart) {
-    for (size_t k = 0; k < bolts->size(); ++k)
-      if (sameBolt((*bolts)[k], m, c, n, nc)) return k;
-    bolts->push_back({m, c, n, nc, rotation, atStart});
-    return bolts->size() - 1;
-  };
+  std::vector<bool> shut;  // per bolt, whether it holds now
   for (const ScenarioEvent& e : scenario.events) {
+    size_t chosen = static_cast<size_t>(-1);
     if (e.kind == ScenarioEventKind::Detach) {
       const Connection gone = wiring.detach(e.module, e.connector);
-      const auto& original = robot.module(e.module).at(e.connector);
-      const bool atStart = original && original->module == gone.module && original->remote == gone.remote;
-      of.push_back(find(e.module, e.connector, gone.module, gone.remote, gone.rotation, atStart));
+      for (size_t k = 0; k < bolts->size() && chosen == static_cast<size_t>(-1); ++k)
+        if (shut[k] && samePair((*bolts)[k], e.module, e.connector, gone.module, gone.remote)) chosen = k;
+      if (chosen == static_cast<size_t>(-1)) {  // bolted in the robot file
+        bolts->push_back({e.module, e.connector, gone.module, gone.remote, gone.rotation, true});
+        shut.push_back(true);
+        chosen = bolts->size() - 1;
+      }
+      shut[chosen] = false;
     } else if (e.kind == ScenarioEventKind::Attach) {
       wiring.attach(e.module, e.connector, e.other, e.otherConnector, e.rotation);
-      of.push_back(find(e.module, e.connector, e.other, e.otherConnector, e.rotation, false));
-    } else {
-      of.push_back(static_cast<size_t>(-1));
+      const SwitchableBolt wanted{e.module, e.connector, e.other, e.otherConnector, e.rotation, false};
+      for (size_t k = 0; k < bolts->size() && chosen == static_cast<size_t>(-1); ++k) {
+        SwitchableBolt candidate = (*bolts)[k];
+        candidate.boltedAtStart = false;
+        if (!shut[k] && candidate == wanted) chosen = k;
+      }
+      if (chosen == static_cast<size_t>(-1)) {
+        bolts->push_back(wanted);
+        shut.push_back(false);
+        chosen = bolts->size() - 1;
+      }
+      shut[chosen] = true;
     }
+    of.push_back(chosen);
   }
   return of;
 }

@@ -113,6 +113,21 @@ TEST(ScenarioPhysics, AModuleMovedElsewhereIsBoltedThereAndFoundInItsNewPlace) {
   EXPECT_LT(distanceBetween(sim, 4, 5), 0.12);
 }
 
+TEST(ScenarioPhysics, ALimbBoltedBackWithAnotherRotationGetsABoltOfItsOwn) {
+  ScenarioSetup setup("2 detach 0 back\n4 attach 0 back 1 back 3\n6 detach 0 back\n7 attach 0 back 1 back 1\n");
+  ASSERT_EQ(setup.model->bolts().size(), 2u);  // the file's bolt (rotation 1) is reused at 7 s
+  EXPECT_EQ(setup.model->bolts()[1].rotation, 3);
+  MujocoSimulation sim(setup.model);
+  HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, setup.gaits});
+  runScenario(sim, controller, setup.scenario, setup.options(5), setup.gaits.get());
+  EXPECT_LT(boltGap(sim, 1), 0.003);
+  MujocoSimulation again(setup.model);
+  HormoneController fresh(setup.robot, ModuleProgramSetup{Protocol::Tree, setup.gaits});
+  runScenario(again, fresh, setup.scenario, setup.options(9), setup.gaits.get());
+  EXPECT_LT(boltGap(again, 0), 0.003);
+  EXPECT_EQ(fresh.status(1).configuration, fresh.status(0).configuration);
+}
+
 TEST(ScenarioPhysics, AFrozenJointHoldsItsAngleAndTheRunIsDeterministic) {
   ScenarioSetup setup("3 fail 2 freeze\n3 loss 0 left 0.5\n");
   const auto runFor = [&](double seconds, std::vector<double>* angles) {
@@ -266,6 +281,11 @@ TEST(ScenarioCli, ThesisProtocolAndBadFilesAreRefused) {
                                       " --scenario " + (kSource / "scenarios/tripod-loses-tail.txt").string());
   EXPECT_EQ(thesis.exitCode, 1);
   EXPECT_NE(thesis.out.find("--scenario needs the tree protocol"), std::string::npos) << thesis.out;
+  const auto openLoop = testing::runCli("simulate " + (kSource / "robots/kusanagi-2.xml").string() + " --open-loop --params " +
+                                        (kSource / "gaits/kusanagi-2.genotype").string() + " --scenario " +
+                                        (kSource / "scenarios/tripod-loses-tail.txt").string());
+  EXPECT_EQ(openLoop.exitCode, 1);
+  EXPECT_NE(openLoop.out.find("--scenario applies to the hormone controller"), std::string::npos) << openLoop.out;
   testing::TempDir dir;
   const auto bad = dir.path() / "bad.txt";
   std::ofstream(bad) << "# fine\n5 detach 0 front\n";

@@ -149,7 +149,6 @@ class HormoneController final : public RobotController {
   std::vector<long> localStep_;
   std::vector<InFlight> inFlight_;  // a heap on (arrival, order)
   std::uint64_t sent_ = 0;
-  double now_ = 0;
   std::vector<std::optional<double>> idTime_, keyTime_, parametersTime_;
 };
 
