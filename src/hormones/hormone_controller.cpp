@@ -244,7 +244,7 @@ void HormoneController::advanceTo(double time, const RobotSensors& sensors) {
       for (auto& port : ports_[who]) port = Port{};
     }
     ++localStep_[who];
-    noteProgress(when);
+    noteProgress(who, when);
   }
 }
 
@@ -254,19 +254,21 @@ std::optional<long> HormoneController::keyStep(size_t module) const {
   return static_cast<long>(std::ceil(*t / transport_.commPeriod - kTimeSlack));
 }
 
-void HormoneController::noteProgress(double time) {
-  bool allIds = true, allParameters = true;
-  for (size_t i = 0; i < programs_.size(); ++i) {
-    const ModuleStatus s = programs_[i]->status();
-    if (s.localId && !idTime_[i]) idTime_[i] = time;
-    if (s.key && !keyTime_[i]) keyTime_[i] = time;
-    if (s.discoveredStep && !parametersTime_[i]) parametersTime_[i] = time;
-    allIds = allIds && idTime_[i];
-    allParameters = allParameters && parametersTime_[i];
+// Only the module that just communicated can have changed.
+void HormoneController::noteProgress(size_t module, double time) {
+  const ModuleStatus s = programs_[module]->status();
+  if (s.localId && !idTime_[module]) {
+    idTime_[module] = time;
+    ++withId_;
+  }
+  if (s.key && !keyTime_[module]) keyTime_[module] = time;
+  if (s.discoveredStep && !parametersTime_[module]) {
+    parametersTime_[module] = time;
+    ++withParameters_;
   }
   const auto stepAt = [this](double t) { return static_cast<long>(std::ceil(t / transport_.commPeriod - kTimeSlack)); };
-  if (allIds && !localIdsKnown_) localIdsKnown_ = stepAt(time);
-  if (allParameters) allHaveParameters_ = true;
+  if (withId_ == programs_.size() && !localIdsKnown_) localIdsKnown_ = stepAt(time);
+  if (withParameters_ == programs_.size()) allHaveParameters_ = true;
 }
 
 void HormoneController::detach(int module, Connector c) { wiring_.detach(module, c); }

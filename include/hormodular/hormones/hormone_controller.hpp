@@ -106,7 +106,7 @@ class HormoneController final : public RobotController {
  private:
   ModuleSensors sensorsOf(size_t module, const RobotSensors& sensors) const;
   void route(int module, double sendTime);  // the module's output buffers onto the wires
-  void noteProgress(double time);          // after communications: who has its ID, key, parameters
+  void noteProgress(size_t module, double time);  // after it communicated: has it its ID, key, parameters
   double lossOn(int module, Connector c) const;
   double fireTime(size_t module, long localStep) const;
   double localTime(size_t module, double time) const;
@@ -150,6 +150,7 @@ class HormoneController final : public RobotController {
   std::vector<InFlight> inFlight_;  // a heap on (arrival, order)
   std::uint64_t sent_ = 0;
   std::vector<std::optional<double>> idTime_, keyTime_, parametersTime_;
+  size_t withId_ = 0, withParameters_ = 0;
 };
 
 // Runs the protocol alone (no physics) until every module has its key (or a step limit) and
