@@ -86,7 +86,7 @@ hormodular_package(core
 hormodular_package(topology
   SOURCES src/topology/connector.cpp src/topology/orientation.cpp src/topology/local_id.cpp
           src/topology/robot_description.cpp src/topology/robot_file.cpp src/topology/robot_writer.cpp
-          src/topology/random_robot.cpp src/topology/placement.cpp
+          src/topology/random_robot.cpp src/topology/placement.cpp src/topology/wiring.cpp
   DEPENDS core PRIVATE tinyxml2::tinyxml2)
 hormodular_package(cad
   SOURCES src/cad/hardware.cpp src/cad/mesh.cpp src/cad/module_cad.cpp src/cad/module_catalogue.cpp src/cad/openscad.cpp
@@ -97,16 +97,17 @@ hormodular_package(gait
           src/gait/genotype.cpp src/gait/travelling_wave.cpp
   DEPENDS topology)
 hormodular_package(robot
-  SOURCES src/robot/runner.cpp src/robot/imu.cpp
+  SOURCES src/robot/runner.cpp src/robot/imu.cpp src/robot/scenario.cpp
   DEPENDS gait)
 hormodular_package(hormones
   SOURCES src/hormones/hormone.cpp src/hormones/protocol.cpp src/hormones/gait_library.cpp
           src/hormones/module_program.cpp src/hormones/thesis_program.cpp src/hormones/tree_program.cpp
-          src/hormones/hormone_controller.cpp src/hormones/keyed_gait.cpp
+          src/hormones/hormone_controller.cpp src/hormones/keyed_gait.cpp src/hormones/threaded_run.cpp
   DEPENDS robot)
 hormodular_package(sim
   SOURCES src/sim/settings.cpp src/sim/mjcf.cpp src/sim/mujoco_backend.cpp src/sim/simulation_pool.cpp
-  DEPENDS robot cad PUBLIC mujoco::mujoco PRIVATE nlohmann_json::nlohmann_json)
+          src/sim/scenario_run.cpp
+  DEPENDS hormones cad PUBLIC mujoco::mujoco PRIVATE nlohmann_json::nlohmann_json)
 # The firmware's wire protocol, shared by the AVR firmware, the serial backend and the emulator.
 add_library(hormodular_firmware_protocol INTERFACE)
 add_library(hormodular::firmware_protocol ALIAS hormodular_firmware_protocol)

@@ -5,9 +5,11 @@
 
 #include "cli/commands.hpp"
 #include "cli/discovery.hpp"
+#include "cli/number_option.hpp"
 #include "cli/run_setup.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/hormones/threaded_run.hpp"
 
 namespace hormodular::cli {
 
@@ -35,6 +37,8 @@ void discover(const DiscoverArgs& args) {
   const auto& configuration = d.configuration;
   const bool hasGait = d.hasGait;
   const auto& frequency = d.frequency;
+  const auto& threaded = d.threaded;
+  const TransportSettings& transport = d.transport;
   const double f = frequency.value_or(0);
   std::cout << robot.name() << ": " << protocolName(protocol) << " protocol, configuration "
             << configuration.value_or("not recognised");
@@ -58,7 +62,20 @@ void discover(const DiscoverArgs& args) {
   std::cout << "\n";
   if (outcome.discoverySteps)
     std::cout << "  discovery    " << *outcome.discoverySteps << " communication steps after the local IDs\n";
-  std::cout << "  payload      at most " << outcome.maxPayloadBytes << " bytes per hormone\n";
+  if (!threaded) std::cout << "  payload      at most " << outcome.maxPayloadBytes << " bytes per hormone\n";
+  if (transport.concurrent()) {
+    std::cout << "  transport    " << transportText(transport) << "\n";
+    if (outcome.firstCompleteStep && outcome.discoveryCompleteStep)
+      std::cout << "  keys         every module holds its final key from step " << *outcome.firstCompleteStep
+                << "; none changes after step " << *outcome.discoveryCompleteStep << " (of "
+                << kConcurrentDryPeriodsPerModule * (robot.moduleCount() + 5) << ")\n";
+  }
+  if (threaded)
+    std::cout << "  threads      " << threaded->threads << " module threads, bounded queues of " << kPortQueueCapacity
+              << " hormones per port, " << threaded->dropped << " dropped\n";
+  if (!outcome.discoverySteps && transport.concurrent())
+    std::cout << "  discovery did not complete within " << kConcurrentDryPeriodsPerModule * (robot.moduleCount() + 5)
+              << " communication periods\n";
   if (gaits && outcome.configuration && !hasGait)
     std::cout << "  no gait table for this configuration in " << args.gaits << ": evolve one with `hormodular evolve "
               << args.robot << " --protocol " << protocolName(protocol) << " --out DIR`\n";
@@ -78,6 +95,11 @@ void registerDiscoverCommand(CLI::App& app) {
   sub->add_option("robot", args->robot, "Robot file (XML)")->required();
   sub->add_option("--protocol", args->protocol, "thesis or tree (default: the gait folder's; tree without one)");
   sub->add_option("--gaits", args->gaits, "Gait folder: show each module's parameters")->check(CLI::ExistingDirectory);
+  addTransportOptions(sub, args->transport);
+  addNumberOption(sub, "--seed", args->seed, NumberRule::wholeBetween(0, 4294967295.0),
+                  "Seed of the concurrent transport's clocks, losses and delays (default 1)");
+  sub->add_flag("--threads", args->threads,
+                "Run every module program on its own thread, exchanging hormones through bounded queues");
   sub->add_flag("--json", args->json, "Print one JSON object");
   sub->callback([args] { discover(*args); });
 }

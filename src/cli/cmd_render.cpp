@@ -9,6 +9,7 @@
 #include "cli/mesh_options.hpp"
 #include "cli/number_option.hpp"
 #include "cli/run_setup.hpp"
+#include "hormodular/sim/scenario_run.hpp"
 #include "hormodular/viz/render.hpp"
 
 namespace hormodular::cli {
@@ -41,7 +42,12 @@ void render(const RenderArgs& args) {
   PreparedRun prepared = prepareRun(args.run);
   refuseOutputOverInput(prepared, args.output);
   if (!prepared.unrecognisedMessage().empty()) std::cerr << "note: " << prepared.unrecognisedMessage() << "\n";
-  const auto model = MujocoModel::build(prepared.loaded.robot, prepared.settings, args.meshes.load(prepared.settings));
+  const RobotDescription& robot = *prepared.loaded.robot;
+  const auto model = prepared.scenario ? MujocoModel::build(prepared.loaded.robot, prepared.settings,
+                                                            initialContactCapacity(robot), args.meshes.load(prepared.settings),
+                                                            scenarioBolts(*prepared.scenario, robot))
+                                       : MujocoModel::build(prepared.loaded.robot, prepared.settings,
+                                                            args.meshes.load(prepared.settings));
   RenderJob job;
   job.view.width = width;
   job.view.height = height;
@@ -56,6 +62,10 @@ void render(const RenderArgs& args) {
   job.progress = [tty](size_t done, size_t total) {
     if (tty && (done % 10 == 0 || done == total)) std::cerr << "\r\033[Krendering frame " << done << "/" << total << std::flush;
   };
+  if (prepared.scenario)
+    job.run = [&prepared](MujocoSimulation& simulation, const RunOptions& options) {
+      runScenario(simulation, *prepared.hormones, *prepared.scenario, options, prepared.gaits.get());
+    };
   const RenderResult result = renderRun(model, *prepared.controller, prepared.options, job, args.output);
   if (tty) std::cerr << "\n";
   std::cout << "wrote " << args.output << " (" << result.frames << (args.strip ? " frames side by side, " : " frames, ")
@@ -84,6 +94,9 @@ void registerRenderCommand(CLI::App& app) {
   addNumberOption(sub, "--camera-distance", args->cameraDistance, NumberRule::positive(100),
                   "Camera distance from the robot's centre, m (default " + formatNumber(args->cameraDistance) + ")");
   args->meshes.addTo(sub);
+  sub->add_option("--scenario", args->run.scenario,
+                  "Timed events as for simulate: a detached part falls away, colours change as modules re-discover")
+      ->check(CLI::ExistingFile);
   sub->callback([args] { render(*args); });
 }
 

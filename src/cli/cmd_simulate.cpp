@@ -13,6 +13,7 @@
 #include "hormodular/hormones/protocol.hpp"
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
+#include "hormodular/sim/scenario_run.hpp"
 
 namespace hormodular::cli {
 
@@ -40,6 +41,27 @@ std::string trajectoryCsv(const Trajectory& trajectory) {
     out << "\n";
   }
   return out.str();
+}
+
+// Per event: when the modules noticed and settled, what they found and the speed before and after.
+void printEvents(const ScenarioOutcome& scenario, const GaitLibrary& gaits, std::ostream& report) {
+  report << "\n" << std::left << std::setw(34) << "event" << std::setw(8) << "step" << std::setw(10) << "noticed"
+         << std::setw(13) << "rediscovered" << std::setw(48) << "configuration (module)" << "speed before/after cm/s\n";
+  for (const EventReport& e : scenario.events) {
+    std::string configuration = "-";
+    if (e.configuration) {
+      configuration = signatureText(*e.configuration);
+      const auto name = gaits.robotNames.find(*e.configuration);
+      configuration += name != gaits.robotNames.end() ? " " + name->second : e.configurationHasGait ? "" : " no gait";
+    }
+    configuration += " (" + std::to_string(e.reportedModule) + ") ";
+    const auto after = [&e](const std::optional<long>& s) { return s ? "+" + std::to_string(*s - e.step) : std::string("-"); };
+    report << std::left << std::setw(34) << e.event.text << std::setw(8) << e.step << std::setw(10) << after(e.noticedStep)
+           << std::setw(13) << after(e.rediscoveredStep) << std::setw(48) << configuration << std::fixed
+           << std::setprecision(2) << e.speedBeforeCmS << " / " << e.speedAfterCmS << "\n";
+  }
+  report << "  (noticed, rediscovered: communication steps after the event; modules that held still have no gait\n"
+            "   for the configuration they found)\n";
 }
 
 void simulate(const SimulateArgs& args) {
@@ -100,6 +122,10 @@ void simulate(const SimulateArgs& args) {
       report << "  discovery    " << *steps << " communication steps (" << std::setprecision(0)
                 << static_cast<double>(*steps) * options.communicationPeriod * 1000
                 << " ms) after the local IDs; parameters complete at " << std::setprecision(3) << *complete << " s\n";
+    if (hormones->concurrent()) report << "  transport    " << transportText(hormones->transport()) << "\n";
+    if (hormones->transport().threads)
+      report << "  threads      " << hormones->moduleCount() << " module threads\n";
+    if (outcome.scenario) printEvents(*outcome.scenario, *prepared.gaits, report);
   } else {
     report << robot.name() << ", " << prepared.description << "\n";
   }
@@ -128,6 +154,12 @@ void registerSimulateCommand(CLI::App& app) {
                   "Trajectory sample period, s (default 0.01)");
   sub->add_option("--trace-hormones", args->traceHormones,
                   "Write every delivered hormone as CSV (step, from, to, type, payload; - for standard output)");
+  sub->add_option("--scenario", args->run.scenario,
+                  "Timed events (detach, attach, fail, loss, clock; README \"Scenarios\"); tree protocol")
+      ->check(CLI::ExistingFile);
+  addTransportOptions(sub, args->run.transport);
+  sub->add_flag("--threads", args->run.transport.threads,
+                "Run every module program on its own thread (lock-step; the same results as one thread)");
   sub->add_flag("--json", args->json, "Print one JSON object");
   sub->callback([args] { simulate(*args); });
 }

@@ -18,7 +18,15 @@ Discovery runDiscovery(const DiscoverArgs& args, Diagnostics* notes) {
       throw Error({args.gaits, 0}, "the gait folder is keyed for the " + protocolName(d.gaits->protocol) +
                                        " protocol, not the " + protocolName(d.protocol) + " protocol");
   }
-  d.outcome = runProtocolDry(d.loaded.robot, ModuleProgramSetup{d.protocol, d.gaits});
+  d.transport = args.transport;
+  d.transport.seed = args.seed;
+  if (d.transport.concurrent() && d.protocol != Protocol::Tree)
+    throw Error("the concurrent transport (--loss, --duplicate, --latency-ms, --drift-ppm, --random-phase) needs the tree protocol");
+  if (d.transport.concurrent() && args.threads)
+    throw Error("--threads runs the lock-step protocol on threads: it does not combine with the concurrent transport");
+  if (args.threads) d.threaded = runProtocolThreaded(d.loaded.robot, ModuleProgramSetup{d.protocol, d.gaits});
+  d.outcome = d.threaded ? d.threaded->protocol
+                         : runProtocolDry(d.loaded.robot, ModuleProgramSetup{d.protocol, d.gaits}, d.transport);
   if (d.outcome.configuration) d.configuration = configurationText(d.protocol, *d.outcome.configuration);
   d.hasGait = d.gaits && d.outcome.configuration && d.gaits->tables.count(*d.outcome.configuration);
   if (d.hasGait) d.frequency = d.gaits->frequencies.find(*d.outcome.configuration);
@@ -33,6 +41,8 @@ nlohmann::ordered_json discoveryJson(const Discovery& d) {
   const auto& configuration = d.configuration;
   const bool hasGait = d.hasGait;
   const auto& frequency = d.frequency;
+  const auto& threaded = d.threaded;
+  const TransportSettings& transport = d.transport;
   const double f = frequency.value_or(0);
   nlohmann::ordered_json j;
   j["robot"] = robot.name();
@@ -40,7 +50,15 @@ nlohmann::ordered_json discoveryJson(const Discovery& d) {
   j["configuration"] = configuration ? nlohmann::json(*configuration) : nlohmann::json();
   if (hasGait && protocol == Protocol::Tree) j["configuration_name"] = gaits->robotNames.at(*outcome.configuration);
   j["discovery_steps"] = outcome.discoverySteps ? nlohmann::json(*outcome.discoverySteps) : nlohmann::json();
-  j["max_payload_bytes"] = outcome.maxPayloadBytes;
+  if (!threaded) j["max_payload_bytes"] = outcome.maxPayloadBytes;
+  if (transport.concurrent()) {
+    j["transport"] = {{"loss", transport.loss},         {"duplicate", transport.duplicate},
+                      {"latency_ms", transport.latencyMs}, {"drift_ppm", transport.driftPpm},
+                      {"random_phase", transport.randomPhase}, {"seed", transport.seed}};
+    j["first_complete_step"] = outcome.firstCompleteStep ? nlohmann::json(*outcome.firstCompleteStep) : nlohmann::json();
+    j["settled_step"] = outcome.discoveryCompleteStep ? nlohmann::json(*outcome.discoveryCompleteStep) : nlohmann::json();
+  }
+  if (threaded) j["threads"] = {{"threads", threaded->threads}, {"dropped_full_queue", threaded->dropped}};
   nlohmann::ordered_json modules = nlohmann::ordered_json::array();
   for (size_t i = 0; i < outcome.modules.size(); ++i) {
     const ModuleStatus& m = outcome.modules[i];

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/hormones/threaded_run.hpp"
 
 namespace hormodular::cli {
 
@@ -16,6 +17,9 @@ struct DiscoverArgs {
   std::string protocol;
   std::string gaits;
   bool json = false;
+  TransportSettings transport;
+  std::uint64_t seed = 1;
+  bool threads = false;
 };
 
 struct Discovery {
@@ -26,6 +30,8 @@ struct Discovery {
   std::optional<std::string> configuration;  // its text, when found
   bool hasGait = false;
   std::optional<double> frequency;  // Hz, of the configuration's gait
+  TransportSettings transport;      // with the seed
+  std::optional<ThreadedOutcome> threaded;  // with --threads
 };
 
 // Loads the robot (and the gait folder) and runs the protocol; notes go to `notes`.

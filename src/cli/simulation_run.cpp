@@ -6,7 +6,10 @@
 namespace hormodular::cli {
 
 SimulationOutcome runSimulation(PreparedRun& run, std::optional<double> samplePeriod) {
-  const auto model = MujocoModel::build(run.loaded.robot, run.settings);
+  const RobotDescription& robot = *run.loaded.robot;
+  const auto model = run.scenario ? MujocoModel::build(run.loaded.robot, run.settings, initialContactCapacity(robot),
+                                                       std::nullopt, scenarioBolts(*run.scenario, robot))
+                                  : MujocoModel::build(run.loaded.robot, run.settings);
   MujocoSimulation simulation(model);
   SimulationOutcome outcome;
   RunOptions options = run.options;
@@ -20,7 +23,12 @@ SimulationOutcome runSimulation(PreparedRun& run, std::optional<double> samplePe
     };
   }
   const Stopwatch clock;
-  outcome.result = runController(simulation, *run.controller, options);
+  if (run.scenario) {
+    outcome.scenario = runScenario(simulation, *run.hormones, *run.scenario, options, run.gaits.get());
+    outcome.result = outcome.scenario->result;
+  } else {
+    outcome.result = runController(simulation, *run.controller, options);
+  }
   outcome.wallSeconds = clock.wallSeconds();
   outcome.cpuSeconds = clock.cpuSeconds();
   outcome.steps = simulation.stepCount();
@@ -76,6 +84,32 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
       modules.push_back(module);
     }
     j["modules"] = modules;
+    if (hormones->concurrent()) {
+      const TransportSettings& t = hormones->transport();
+      j["transport"] = {{"loss", t.loss},           {"duplicate", t.duplicate},     {"latency_ms", t.latencyMs},
+                        {"drift_ppm", t.driftPpm},  {"random_phase", t.randomPhase}, {"seed", t.seed}};
+    }
+    if (outcome.scenario) {
+      nlohmann::ordered_json events = nlohmann::ordered_json::array();
+      for (const EventReport& e : outcome.scenario->events) {
+        nlohmann::ordered_json event;
+        event["time"] = e.event.time;
+        event["kind"] = kindName(e.event.kind);
+        event["event"] = e.event.text;
+        event["step"] = e.step;
+        event["noticed_step"] = e.noticedStep ? nlohmann::json(*e.noticedStep) : nlohmann::json();
+        event["rediscovered_step"] = e.rediscoveredStep ? nlohmann::json(*e.rediscoveredStep) : nlohmann::json();
+        event["module"] = e.reportedModule;
+        event["configuration"] = e.configuration ? nlohmann::json(signatureText(*e.configuration)) : nlohmann::json();
+        const auto name = e.configuration ? run.gaits->robotNames.find(*e.configuration) : run.gaits->robotNames.end();
+        event["configuration_name"] = name != run.gaits->robotNames.end() ? nlohmann::json(name->second) : nlohmann::json();
+        event["configuration_has_gait"] = e.configurationHasGait;
+        event["speed_before_cm_s"] = e.speedBeforeCmS;
+        event["speed_after_cm_s"] = e.speedAfterCmS;
+        events.push_back(event);
+      }
+      j["events"] = events;
+    }
   }
   j["distance_m"] = distance;
   j["speed_cm_s"] = speedCm;

@@ -10,6 +10,7 @@
 
 #include "cli/run_setup.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
+#include "hormodular/sim/scenario_run.hpp"
 
 namespace hormodular::cli {
 
@@ -24,9 +25,11 @@ struct SimulationOutcome {
   long steps = 0;
   double wallSeconds = 0, cpuSeconds = 0;
   std::optional<Trajectory> trajectory;
+  std::optional<ScenarioOutcome> scenario;  // when the run had a scenario: what each event did
 };
 
-// Runs the prepared controller in MuJoCo; samples the trajectory every `samplePeriod` s when given.
+// Runs the prepared controller (and its scenario) in MuJoCo; samples the trajectory every
+// `samplePeriod` s when given.
 SimulationOutcome runSimulation(PreparedRun& run, std::optional<double> samplePeriod);
 
 // What `simulate --json` prints.

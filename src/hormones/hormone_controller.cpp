@@ -2,24 +2,107 @@
 #include "hormodular/hormones/hormone_controller.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <barrier>
+#include <cmath>
+#include <limits>
 #include <set>
+#include <thread>
 
+#include "hormodular/files.hpp"
 #include "hormodular/hormones/protocol.hpp"
 
 namespace hormodular {
 
-HormoneController::HormoneController(RobotPtr robot, ModuleProgramSetup setup)
-    : robot_(std::move(robot)), setup_(std::move(setup)) {
+namespace {
+// Communications due within this of a control tick happen at that tick (the tick times are
+// products of integers and the control period, the communication times sums of periods).
+constexpr double kTimeSlack = 1e-9;
+
+bool laterInFlight(double aArrival, std::uint64_t aOrder, double bArrival, std::uint64_t bOrder) {
+  return aArrival != bArrival ? aArrival > bArrival : aOrder > bOrder;
+}
+}  // namespace
+
+// One thread per module program. The main thread hands out a job (communicate, or a joint target)
+// and waits at the barrier until every module has done its own part.
+class HormoneController::ModuleThreads {
+ public:
+  explicit ModuleThreads(size_t modules) : meet_(static_cast<std::ptrdiff_t>(modules) + 1) {
+    for (size_t i = 0; i < modules; ++i)
+      threads_.emplace_back([this, i] {
+        for (;;) {
+          meet_.arrive_and_wait();
+          if (quit_.load()) return;
+          job_(i);
+          meet_.arrive_and_wait();
+        }
+      });
+  }
+  ~ModuleThreads() {
+    quit_ = true;
+    meet_.arrive_and_wait();
+    for (auto& t : threads_) t.join();
+  }
+  void run(const std::function<void(size_t)>& job) {
+    job_ = job;
+    meet_.arrive_and_wait();
+    meet_.arrive_and_wait();
+  }
+
+ private:
+  std::barrier<> meet_;
+  std::function<void(size_t)> job_;
+  std::atomic<bool> quit_{false};
+  std::vector<std::thread> threads_;
+};
+
+HormoneController::~HormoneController() = default;
+
+HormoneController::HormoneController(RobotPtr robot, ModuleProgramSetup setup, TransportSettings transport)
+    : robot_(std::move(robot)),
+      wiring_(*robot_),
+      setup_(std::move(setup)),
+      transport_(transport),
+      concurrent_(transport.concurrent()),
+      random_(transport.seed) {
   for (int i = 0; i < robot_->moduleCount(); ++i) programs_.push_back(makeModuleProgram(setup_));
-  ports_.resize(programs_.size());
+  const size_t n = programs_.size();
+  ports_.resize(n);
+  failure_.assign(n, std::nullopt);
+  frozenAngle_.assign(n, 0.0);
+  linkLoss_.assign(n, {0, 0, 0, 0});
+  reoriented_.assign(n, false);
+  if (transport_.threads && concurrent_)
+    throw Error("the thread mode runs the lock-step protocol: it does not combine with the concurrent transport");
+  if (transport_.threads) threads_ = std::make_unique<ModuleThreads>(n);
+  idTime_.assign(n, std::nullopt);
+  keyTime_.assign(n, std::nullopt);
+  parametersTime_.assign(n, std::nullopt);
+  if (!concurrent_) return;
+  if (!(transport_.commPeriod > 0)) throw Error("the communication period must be positive");
+  // Drawn in module order, clocks first: the same seed gives the same clocks whatever the transport.
+  for (size_t i = 0; i < n; ++i) {
+    const double ppm = transport_.driftPpm * (2 * uniform() - 1);
+    rate_.push_back(1 + ppm * 1e-6);
+  }
+  for (size_t i = 0; i < n; ++i) phase_.push_back(transport_.randomPhase ? uniform() * transport_.commPeriod : 0.0);
+  clockAt_.assign(n, 0.0);
+  realAt_.assign(n, 0.0);
+  localStep_.assign(n, 0);
 }
 
+double HormoneController::uniform() { return static_cast<double>(random_.next() >> 11) * 0x1.0p-53; }
+
 // What module i's own sensors read. A run without IMU readings (the real robot: its boards have
-// none) gives each module the orientation its robot file states.
+// none) gives each module the orientation its robot file states; a module bolted on by a scenario
+// reads the orientation the bolt gives it.
 ModuleSensors HormoneController::sensorsOf(size_t module, const RobotSensors& sensors) const {
   ModuleSensors s;
   if (module < sensors.jointAnglesDeg.size()) s.jointAngleDeg = sensors.jointAnglesDeg[module];
-  if (module < sensors.imu.size()) {
+  if (reoriented_[module]) {
+    s.orientation = wiring_.orientation(static_cast<int>(module));
+  } else if (module < sensors.imu.size()) {
     s.orientation = sensors.imu[module].orientation;
     s.orientationTrusted = sensors.imu[module].trusted;
   } else {
@@ -29,9 +112,16 @@ ModuleSensors HormoneController::sensorsOf(size_t module, const RobotSensors& se
 }
 
 void HormoneController::communicate(long step, const ControlTick& tick, const RobotSensors& sensors) {
+  if (concurrent_) return;  // the modules' own clocks decide (advanceTo)
   step_ = step;
-  for (size_t i = 0; i < programs_.size(); ++i)
-    programs_[i]->communicate(ports_[i], ModuleClock{step, tick.time, tick.dt}, sensorsOf(i, sensors));
+  const auto one = [&](size_t i) {
+    if (!failure_[i]) programs_[i]->communicate(ports_[i], ModuleClock{step, tick.time, tick.dt}, sensorsOf(i, sensors));
+  };
+  if (threads_) {
+    threads_->run(one);
+  } else {
+    for (size_t i = 0; i < programs_.size(); ++i) one(i);
+  }
   if (!localIdsKnown_ && std::all_of(programs_.begin(), programs_.end(),
                                      [](const auto& p) { return p->status().localId.has_value(); }))
     localIdsKnown_ = step;
@@ -39,28 +129,173 @@ void HormoneController::communicate(long step, const ControlTick& tick, const Ro
 }
 
 void HormoneController::jointTargets(const ControlTick& tick, const RobotSensors& sensors, std::span<double> degrees) {
-  for (size_t i = 0; i < programs_.size(); ++i)
-    degrees[i] = programs_[i]->jointTarget(ModuleClock{step_, tick.time, tick.dt}, sensorsOf(i, sensors));
+  if (concurrent_) advanceTo(tick.time, sensors);
+  const auto one = [&](size_t i) {
+    if (failure_[i]) {
+      degrees[i] = *failure_[i] == FailureMode::Freeze || i >= sensors.jointAnglesDeg.size() ? frozenAngle_[i]
+                                                                                               : sensors.jointAnglesDeg[i];
+      return;
+    }
+    const double time = concurrent_ ? localTime(i, tick.time) : tick.time;
+    const long step = concurrent_ ? localStep_[i] : step_;
+    degrees[i] = programs_[i]->jointTarget(ModuleClock{step, time, tick.dt}, sensorsOf(i, sensors));
+  };
+  if (threads_) {
+    threads_->run(one);
+  } else {
+    for (size_t i = 0; i < programs_.size(); ++i) one(i);
+  }
   if (!parametersComplete_ && allHaveParameters_) parametersComplete_ = tick.time;
 }
 
-// Hormones leave through the output buffers and reach only the connector bolted to the sender's.
+double HormoneController::lossOn(int module, Connector c) const {
+  const double link = linkLoss_[static_cast<size_t>(module)][code(c)];
+  return 1 - (1 - transport_.loss) * (1 - link);
+}
+
+// Lock-step: hormones leave through the output buffers and reach only the connector bolted to the
+// sender's, in time for the next step.
 void HormoneController::deliver(long step) {
-  for (const auto& module : robot_->modules()) {
-    auto& ports = ports_[static_cast<size_t>(module.index)];
+  if (concurrent_) return;
+  for (int index = 0; index < wiring_.moduleCount(); ++index) {
+    auto& ports = ports_[static_cast<size_t>(index)];
     for (Connector c : kAllConnectors) {
       auto& output = ports[code(c)].output;
-      if (const auto& connection = module.at(c)) {
+      if (const auto& connection = wiring_.at(index, c); connection && !failure_[static_cast<size_t>(connection->module)]) {
+        const double loss = lossOn(index, c);
         auto& input = ports_[static_cast<size_t>(connection->module)][code(connection->remote)].input;
         for (const Hormone& h : output) {
+          if (loss > 0 && uniform() < loss) continue;
           input.push_back(h);
           maxPayloadBytes_ = std::max(maxPayloadBytes_, payloadBytes(h));
-          if (trace_) trace_({step, module.index, c, connection->module, connection->remote, h});
+          if (trace_) trace_({step, index, c, connection->module, connection->remote, h});
         }
       }
       output.clear();  // a free connector sends into the air
     }
   }
+}
+
+double HormoneController::fireTime(size_t module, long localStep) const {
+  const double target = phase_[module] + static_cast<double>(localStep) * transport_.commPeriod;
+  return realAt_[module] + (target - clockAt_[module]) / rate_[module];
+}
+
+double HormoneController::localTime(size_t module, double time) const {
+  return clockAt_[module] + (time - realAt_[module]) * rate_[module];
+}
+
+// Concurrent: a module's outputs go on the wire when it communicates; each hormone arrives after
+// the latency (or is lost, or arrives twice).
+void HormoneController::route(int module, double sendTime) {
+  auto& ports = ports_[static_cast<size_t>(module)];
+  for (Connector c : kAllConnectors) {
+    auto& output = ports[code(c)].output;
+    if (const auto& connection = wiring_.at(module, c)) {
+      const double loss = lossOn(module, c);
+      for (const Hormone& h : output) {
+        maxPayloadBytes_ = std::max(maxPayloadBytes_, payloadBytes(h));
+        if (loss > 0 && uniform() < loss) continue;
+        const int copies = transport_.duplicate > 0 && uniform() < transport_.duplicate ? 2 : 1;
+        for (int copy = 0; copy < copies; ++copy) {
+          const double delay = transport_.latencyMs > 0 ? transport_.latencyMs * 1e-3 * (0.5 + uniform()) : 0.0;
+          inFlight_.push_back({sendTime + delay, sent_++, module, c, connection->module, connection->remote, h});
+          std::push_heap(inFlight_.begin(), inFlight_.end(), [](const InFlight& a, const InFlight& b) {
+            return laterInFlight(a.arrival, a.order, b.arrival, b.order);
+          });
+        }
+      }
+    }
+    output.clear();
+  }
+}
+
+void HormoneController::advanceTo(double time, const RobotSensors& sensors) {
+  if (!concurrent_) return;
+  const auto later = [](const InFlight& a, const InFlight& b) { return laterInFlight(a.arrival, a.order, b.arrival, b.order); };
+  for (;;) {
+    size_t who = programs_.size();
+    double when = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < programs_.size(); ++i)
+      if (const double t = fireTime(i, localStep_[i]); t < when) {
+        when = t;
+        who = i;
+      }
+    if (who == programs_.size() || when > time + kTimeSlack) break;
+    // Hormones that arrived before this moment wait in the input buffers; one sent at this very
+    // moment (latency 0) is read at the receiver's next communication, as in lock-step.
+    while (!inFlight_.empty() && inFlight_.front().arrival < when) {
+      std::pop_heap(inFlight_.begin(), inFlight_.end(), later);
+      InFlight h = std::move(inFlight_.back());
+      inFlight_.pop_back();
+      const auto& now = wiring_.at(h.fromModule, h.fromConnector);
+      if (!now || now->module != h.toModule || failure_[static_cast<size_t>(h.toModule)]) continue;  // unbolted on the way
+      ports_[static_cast<size_t>(h.toModule)][code(h.toConnector)].input.push_back(h.hormone);
+      if (trace_)
+        trace_({static_cast<long>(std::floor(h.arrival / transport_.commPeriod + kTimeSlack)), h.fromModule,
+                h.fromConnector, h.toModule, h.toConnector, h.hormone});
+    }
+    step_ = static_cast<long>(std::floor(when / transport_.commPeriod + kTimeSlack));
+    if (!failure_[who]) {
+      programs_[who]->communicate(ports_[who], ModuleClock{localStep_[who], localTime(who, when), transport_.commPeriod},
+                                  sensorsOf(who, sensors));
+      route(static_cast<int>(who), when);
+    } else {
+      for (auto& port : ports_[who]) port = Port{};
+    }
+    ++localStep_[who];
+    noteProgress(who, when);
+  }
+}
+
+std::optional<long> HormoneController::keyStep(size_t module) const {
+  const auto& t = keyTime_.at(module);
+  if (!concurrent_ || !t) return std::nullopt;
+  return static_cast<long>(std::ceil(*t / transport_.commPeriod - kTimeSlack));
+}
+
+// Only the module that just communicated can have changed.
+void HormoneController::noteProgress(size_t module, double time) {
+  const ModuleStatus s = programs_[module]->status();
+  if (s.localId && !idTime_[module]) {
+    idTime_[module] = time;
+    ++withId_;
+  }
+  if (s.key && !keyTime_[module]) keyTime_[module] = time;
+  if (s.discoveredStep && !parametersTime_[module]) {
+    parametersTime_[module] = time;
+    ++withParameters_;
+  }
+  const auto stepAt = [this](double t) { return static_cast<long>(std::ceil(t / transport_.commPeriod - kTimeSlack)); };
+  if (withId_ == programs_.size() && !localIdsKnown_) localIdsKnown_ = stepAt(time);
+  if (withParameters_ == programs_.size()) allHaveParameters_ = true;
+}
+
+void HormoneController::detach(int module, Connector c) { wiring_.detach(module, c); }
+
+void HormoneController::attach(int module, Connector c, int other, Connector otherConnector, int rotation) {
+  wiring_.attach(module, c, other, otherConnector, rotation);
+  for (int m : wiring_.partOf(other)) reoriented_[static_cast<size_t>(m)] = true;
+}
+
+void HormoneController::fail(int module, FailureMode mode, double angleDeg) {
+  failure_.at(static_cast<size_t>(module)) = mode;
+  frozenAngle_[static_cast<size_t>(module)] = angleDeg;
+  ports_[static_cast<size_t>(module)] = ModulePorts{};
+}
+
+void HormoneController::setLinkLoss(int module, Connector c, double fraction) {
+  linkLoss_.at(static_cast<size_t>(module))[code(c)] = fraction;
+  if (const auto& connection = wiring_.at(module, c))
+    linkLoss_[static_cast<size_t>(connection->module)][code(connection->remote)] = fraction;
+}
+
+void HormoneController::setClockPpm(int module, double ppm, double now) {
+  if (!concurrent_) throw Error("a module's clock can drift only in the concurrent mode");
+  const auto i = static_cast<size_t>(module);
+  clockAt_[i] = localTime(i, now);
+  realAt_[i] = now;
+  rate_[i] = 1 + ppm * 1e-6;
 }
 
 std::vector<ModuleStatus> HormoneController::statuses() const {
@@ -70,6 +305,14 @@ std::vector<ModuleStatus> HormoneController::statuses() const {
 }
 
 std::optional<long> HormoneController::discoveryCompleteStep() const {
+  if (concurrent_) {
+    double last = 0;
+    for (const auto& t : parametersTime_) {
+      if (!t) return std::nullopt;
+      last = std::max(last, *t);
+    }
+    return static_cast<long>(std::ceil(last / transport_.commPeriod - kTimeSlack));
+  }
   long last = -1;
   for (const auto& p : programs_) {
     const auto discovered = p->status().discoveredStep;
@@ -85,7 +328,77 @@ std::optional<long> HormoneController::discoverySteps() const {
   return *complete - *localIdsKnown_;
 }
 
-ProtocolOutcome runProtocolDry(const RobotPtr& robot, const ModuleProgramSetup& setup) {
+namespace {
+
+void nameHead(ProtocolOutcome& outcome) {
+  for (size_t i = 0; i < outcome.modules.size(); ++i) {
+    const auto& m = outcome.modules[i];
+    if (m.isHead && !outcome.headModule) {
+      outcome.headModule = static_cast<int>(i);
+      outcome.configuration = m.configuration;
+      outcome.unrecognisedLegCount = m.unrecognisedLegCount;
+    }
+  }
+}
+
+// Concurrent: lost or late hormones can give a module a wrong local ID, and so a wrong key, for a
+// while; the protocol then corrects itself. So the run goes on for the whole horizon, and a module
+// counts as discovered from the step after which its key (and configuration, and parameters with
+// gaits) no longer change; the local IDs likewise.
+ProtocolOutcome runConcurrentDry(const RobotPtr& robot, const ModuleProgramSetup& setup, const TransportSettings& transport) {
+  HormoneController controller(robot, setup, transport);
+  ProtocolOutcome outcome;
+  outcome.protocol = setup.protocol;
+  const size_t n = controller.moduleCount();
+  const long horizon = kConcurrentDryPeriodsPerModule * (robot->moduleCount() + 5);
+  struct Track {
+    ModuleStatus last;
+    long keyFrom = 0, idFrom = 0;  // the step the key (local ID) last changed
+  };
+  std::vector<Track> tracks(n);
+  using Held = std::pair<std::optional<GaitTable::Key>, std::optional<std::uint64_t>>;
+  std::vector<std::vector<Held>> history;  // per step, what every module held
+  for (long k = 0; k <= horizon; ++k) {
+    controller.advanceTo(static_cast<double>(k) * transport.commPeriod, RobotSensors{});
+    history.emplace_back();
+    for (size_t i = 0; i < n; ++i) {
+      const ModuleStatus s = controller.status(i);
+      history.back().emplace_back(s.key, s.configuration);
+      Track& t = tracks[i];
+      if (s.localId != t.last.localId) t.idFrom = k;
+      if (s.key != t.last.key || s.configuration != t.last.configuration ||
+          s.parameters.has_value() != t.last.parameters.has_value())
+        t.keyFrom = k;
+      t.last = s;
+    }
+  }
+  for (const Track& t : tracks) outcome.modules.push_back(t.last);
+  outcome.maxPayloadBytes = controller.maxPayloadBytes();
+  bool complete = true, ids = true;
+  long lastKey = 0, lastId = 0;
+  outcome.keySteps.assign(n, std::nullopt);
+  for (size_t i = 0; i < n; ++i) {
+    const auto& m = outcome.modules[i];
+    if (m.key) outcome.keySteps[i] = tracks[i].keyFrom;
+    complete = complete && m.key && (!setup.gaits || m.parameters);
+    ids = ids && m.localId;
+    lastKey = std::max(lastKey, tracks[i].keyFrom);
+    lastId = std::max(lastId, tracks[i].idFrom);
+  }
+  nameHead(outcome);
+  if (complete && n > 0) {
+    for (size_t k = 0; k < history.size() && !outcome.firstCompleteStep; ++k)
+      if (history[k] == history.back()) outcome.firstCompleteStep = static_cast<long>(k);
+    outcome.discoveryCompleteStep = lastKey;
+    if (ids) outcome.discoverySteps = lastKey - lastId;
+  }
+  return outcome;
+}
+
+}  // namespace
+
+ProtocolOutcome runProtocolDry(const RobotPtr& robot, const ModuleProgramSetup& setup, const TransportSettings& transport) {
+  if (transport.concurrent()) return runConcurrentDry(robot, setup, transport);
   HormoneController controller(robot, setup);
   ProtocolOutcome outcome;
   outcome.protocol = setup.protocol;
@@ -107,14 +420,7 @@ ProtocolOutcome runProtocolDry(const RobotPtr& robot, const ModuleProgramSetup& 
   }
   outcome.modules = controller.statuses();
   outcome.maxPayloadBytes = controller.maxPayloadBytes();
-  for (size_t i = 0; i < outcome.modules.size(); ++i) {
-    const auto& m = outcome.modules[i];
-    if (m.isHead && !outcome.headModule) {
-      outcome.headModule = static_cast<int>(i);
-      outcome.configuration = m.configuration;
-      outcome.unrecognisedLegCount = m.unrecognisedLegCount;
-    }
-  }
+  nameHead(outcome);
   if (setup.gaits) {
     outcome.discoveryCompleteStep = controller.discoveryCompleteStep();
   } else if (std::all_of(outcome.keySteps.begin(), outcome.keySteps.end(), [](const auto& s) { return s.has_value(); })) {

@@ -29,7 +29,7 @@ std::vector<std::string> firmware(int boards) {
   return elfs;
 }
 
-// As tools/board/board_test.cpp and the README: within 3.5 µs of the commanded width.
+// As tests/board/board_test.cpp and the README: within 3.5 µs of the commanded width.
 constexpr double kPulseToleranceUs = 3.5;
 
 struct DriveCase {
