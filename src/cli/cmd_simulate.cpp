@@ -154,12 +154,7 @@ void registerSimulateCommand(CLI::App& app) {
                   "Trajectory sample period, s (default 0.01)");
   sub->add_option("--trace-hormones", args->traceHormones,
                   "Write every delivered hormone as CSV (step, from, to, type, payload; - for standard output)");
-  sub->add_option("--scenario", args->run.scenario,
-                  "Timed events (detach, attach, fail, loss, clock; README \"Scenarios\"); tree protocol")
-      ->check(CLI::ExistingFile);
-  addTransportOptions(sub, args->run.transport);
-  sub->add_flag("--threads", args->run.transport.threads,
-                "Run every module program on its own thread (lock-step; the same results as one thread)");
+  args->run.addSimulateOptionsTo(sub);
   sub->add_flag("--json", args->json, "Print one JSON object");
   sub->callback([args] { simulate(*args); });
 }

@@ -44,6 +44,15 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
   sim.addTo(app);
 }
 
+void RunCli::addSimulateOptionsTo(CLI::App* app) {
+  app->add_option("--scenario", scenario,
+                  "Timed events (detach, attach, fail, loss, clock; README \"Scenarios\"); tree protocol")
+      ->check(CLI::ExistingFile);
+  addTransportOptions(app, transport);
+  app->add_flag("--threads", transport.threads,
+                "Run every module program on its own thread (lock-step; the same results as one thread)");
+}
+
 namespace {
 
 struct GaitSource {

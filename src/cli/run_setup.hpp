@@ -39,6 +39,9 @@ struct RunCli {
   std::string scenario;         // --scenario FILE (simulate)
 
   void addTo(CLI::App* app, double defaultTime = 30.0, bool robotRequired = true);
+  // What only `simulate` (and the Python module's simulate) takes: --scenario, the concurrent
+  // transport, --threads.
+  void addSimulateOptionsTo(CLI::App* app);
 };
 
 // --loss, --duplicate, --latency-ms, --drift-ppm, --random-phase (simulate and discover).

@@ -67,7 +67,10 @@ py::tuple trajectoryArrays(const cli::Trajectory& t) {
 Simulated simulate(const std::vector<std::string>& flags, const std::string& genotypeText,
                    std::optional<double> samplePeriod) {
   cli::RunCli args;
-  parseFlags("simulate", flags, [&](CLI::App* app) { args.addTo(app); });
+  parseFlags("simulate", flags, [&](CLI::App* app) {
+    args.addTo(app);
+    args.addSimulateOptionsTo(app);
+  });
   if (samplePeriod) checkNumber(*samplePeriod, NumberRule::positive(3600, " s"), {}, "sample_period");
   if (!genotypeText.empty()) {
     args.openLoop = true;

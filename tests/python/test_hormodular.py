@@ -164,3 +164,22 @@ def test_the_readme_example_runs(tmp_path):
     run = subprocess.run([sys.executable, "-c", blocks[0]], cwd=SOURCE, capture_output=True, text=True, env=env)
     assert run.returncode == 0, run.stderr
     assert re.search(r"MultiDof-7-tripod: \d+\.\d+ cm/s", run.stdout), run.stdout
+
+
+def test_a_scenario_and_the_concurrent_transport_from_python_equal_the_cli():
+    gaits = [os.path.join(SOURCE, "gaits", "tree"), os.path.join(SOURCE, "gaits", "reconfiguration")]
+    scenario = os.path.join(SOURCE, "scenarios", "tripod-loses-tail.txt")
+    result = hormodular.simulate(TRIPOD, gaits=gaits, scenario=scenario, time=12, sample_period=None)
+    expected = json.loads(cli("simulate", TRIPOD, "--gaits", gaits[0], "--gaits", gaits[1], "--scenario", scenario,
+                              "--time", "12", "--json"))
+    assert without_timings(result.report) == without_timings(expected)
+    assert [e["kind"] for e in result.report["events"]] == ["detach"]
+    assert result.report["events"][0]["noticed_step"] is not None
+    lossy = hormodular.simulate(TRIPOD, gaits=gaits[0], time=2, loss=0.1, drift_ppm=10000, random_phase=True,
+                                seed=3, sample_period=None)
+    assert without_timings(lossy.report) == without_timings(json.loads(cli(
+        "simulate", TRIPOD, "--gaits", gaits[0], "--time", "2", "--loss", "0.1", "--drift-ppm", "10000",
+        "--random-phase", "--seed", "3", "--json")))
+    assert lossy.report["transport"]["loss"] == 0.1
+    with pytest.raises(hormodular.Error, match="--loss"):
+        hormodular.simulate(TRIPOD, gaits=gaits[0], time=1, loss=2)
