@@ -17,28 +17,6 @@ using namespace hormodular;
 
 namespace {
 
-int radius(const RobotDescription& r) {
-  // Two sweeps find a diameter of a tree; the radius is half of it, rounded up.
-  auto farthest = [&](int start) {
-    std::vector<int> distance(static_cast<size_t>(r.moduleCount()), -1);
-    std::queue<int> queue;
-    distance[static_cast<size_t>(start)] = 0;
-    queue.push(start);
-    int last = start;
-    while (!queue.empty()) {
-      last = queue.front();
-      queue.pop();
-      for (const auto& c : r.module(last).connections)
-        if (c && distance[static_cast<size_t>(c->module)] < 0) {
-          distance[static_cast<size_t>(c->module)] = distance[static_cast<size_t>(last)] + 1;
-          queue.push(c->module);
-        }
-    }
-    return std::pair{last, distance[static_cast<size_t>(last)]};
-  };
-  const int diameter = farthest(farthest(0).first).second;
-  return (diameter + 1) / 2;
-}
 
 double cpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
@@ -53,7 +31,7 @@ void measure(const char* kind, int modules, int seeds) {
     const double start = cpuSeconds();
     const ProtocolOutcome outcome = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr});
     cpu += cpuSeconds() - start;
-    const long bound = 2L * radius(*robot) + 1;
+    const long bound = 2L * treeRadius(*robot) + 1;
     const long taken = outcome.discoverySteps.value_or(-1);
     withinBound = withinBound && taken >= 0 && taken <= bound;
     steps += taken;

@@ -16,16 +16,7 @@ namespace hormodular::cli {
 namespace {
 
 void discover(const DiscoverArgs& args) {
-  Diagnostics notes;
-  const Discovery d = [&] {
-    try {
-      return runDiscovery(args, &notes);
-    } catch (...) {
-      printDiagnostics(notes);  // the notes before the error still count
-      throw;
-    }
-  }();
-  printDiagnostics(notes);
+  const Discovery d = printingNotes([&](Diagnostics* notes) { return runDiscovery(args, notes); });
   if (args.json) {
     std::cout << discoveryJson(d).dump(2) << "\n";
     return;

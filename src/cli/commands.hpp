@@ -26,4 +26,18 @@ void registerModuleCadCommand(CLI::App& app);
 // Notes and warnings go to stderr so that stdout stays machine-readable.
 void printDiagnostics(const Diagnostics& diagnostics);
 
+// Runs work(&notes) and prints the notes it gathered, also those gathered before an error.
+template <class Work>
+auto printingNotes(const Work& work) {
+  Diagnostics notes;
+  try {
+    auto result = work(&notes);
+    printDiagnostics(notes);
+    return result;
+  } catch (...) {
+    printDiagnostics(notes);
+    throw;
+  }
+}
+
 }  // namespace hormodular::cli

@@ -34,23 +34,15 @@ Discovery runDiscovery(const DiscoverArgs& args, Diagnostics* notes) {
 }
 
 nlohmann::ordered_json discoveryJson(const Discovery& d) {
-  const RobotDescription& robot = *d.loaded.robot;
-  const Protocol protocol = d.protocol;
-  const auto& gaits = d.gaits;
   const ProtocolOutcome& outcome = d.outcome;
-  const auto& configuration = d.configuration;
-  const bool hasGait = d.hasGait;
-  const auto& frequency = d.frequency;
-  const auto& threaded = d.threaded;
   const TransportSettings& transport = d.transport;
-  const double f = frequency.value_or(0);
   nlohmann::ordered_json j;
-  j["robot"] = robot.name();
-  j["protocol"] = protocolName(protocol);
-  j["configuration"] = configuration ? nlohmann::json(*configuration) : nlohmann::json();
-  if (hasGait && protocol == Protocol::Tree) j["configuration_name"] = gaits->robotNames.at(*outcome.configuration);
+  j["robot"] = d.loaded.robot->name();
+  j["protocol"] = protocolName(d.protocol);
+  j["configuration"] = d.configuration ? nlohmann::json(*d.configuration) : nlohmann::json();
+  if (d.hasGait && d.protocol == Protocol::Tree) j["configuration_name"] = d.gaits->robotNames.at(*outcome.configuration);
   j["discovery_steps"] = outcome.discoverySteps ? nlohmann::json(*outcome.discoverySteps) : nlohmann::json();
-  if (!threaded) j["max_payload_bytes"] = outcome.maxPayloadBytes;
+  if (!d.threaded) j["max_payload_bytes"] = outcome.maxPayloadBytes;
   if (transport.concurrent()) {
     j["transport"] = {{"loss", transport.loss},         {"duplicate", transport.duplicate},
                       {"latency_ms", transport.latencyMs}, {"drift_ppm", transport.driftPpm},
@@ -58,7 +50,7 @@ nlohmann::ordered_json discoveryJson(const Discovery& d) {
     j["first_complete_step"] = outcome.firstCompleteStep ? nlohmann::json(*outcome.firstCompleteStep) : nlohmann::json();
     j["settled_step"] = outcome.discoveryCompleteStep ? nlohmann::json(*outcome.discoveryCompleteStep) : nlohmann::json();
   }
-  if (threaded) j["threads"] = {{"threads", threaded->threads}, {"dropped_full_queue", threaded->dropped}};
+  if (d.threaded) j["threads"] = {{"threads", d.threaded->threads}, {"dropped_full_queue", d.threaded->dropped}};
   nlohmann::ordered_json modules = nlohmann::ordered_json::array();
   for (size_t i = 0; i < outcome.modules.size(); ++i) {
     const ModuleStatus& m = outcome.modules[i];
@@ -68,10 +60,11 @@ nlohmann::ordered_json discoveryJson(const Discovery& d) {
     module["role"] = roleName(m.role);
     module["key"] = m.key ? nlohmann::json(*m.key) : nlohmann::json();
     module["discovered_step"] = outcome.keySteps[i] ? nlohmann::json(*outcome.keySteps[i]) : nlohmann::json();
-    if (gaits)
-      module["parameters"] = m.parameters && frequency
-                                 ? nlohmann::json({m.parameters->amplitude, m.parameters->offset, m.parameters->phase, f})
-                                 : nlohmann::json();
+    if (d.gaits)
+      module["parameters"] =
+          m.parameters && d.frequency
+              ? nlohmann::json({m.parameters->amplitude, m.parameters->offset, m.parameters->phase, *d.frequency})
+              : nlohmann::json();
     modules.push_back(module);
   }
   j["modules"] = modules;

@@ -12,15 +12,7 @@ void printDiagnostics(const Diagnostics& diagnostics) {
 }
 
 PreparedRun prepareRun(const RunCli& args) {
-  Diagnostics notes;
-  try {
-    PreparedRun run = prepareRun(args, &notes);
-    printDiagnostics(notes);
-    return run;
-  } catch (...) {
-    printDiagnostics(notes);  // the notes before the error still count
-    throw;
-  }
+  return printingNotes([&](Diagnostics* notes) { return prepareRun(args, notes); });
 }
 
 }  // namespace hormodular::cli

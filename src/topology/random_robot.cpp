@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <queue>
 #include <stdexcept>
 #include <string>
 
@@ -189,6 +190,28 @@ std::vector<int> randomPermutation(int n, std::uint64_t seed) {
     std::swap(permutation[static_cast<size_t>(i)],
               permutation[static_cast<size_t>(random.below(i + 1))]);
   return permutation;
+}
+
+int treeRadius(const RobotDescription& robot) {
+  // Two sweeps find a diameter of a tree; the radius is half of it, rounded up.
+  auto farthest = [&](int start) {
+    std::vector<int> distance(static_cast<size_t>(robot.moduleCount()), -1);
+    std::queue<int> queue;
+    distance[static_cast<size_t>(start)] = 0;
+    queue.push(start);
+    int last = start;
+    while (!queue.empty()) {
+      last = queue.front();
+      queue.pop();
+      for (const auto& c : robot.module(last).connections)
+        if (c && distance[static_cast<size_t>(c->module)] < 0) {
+          distance[static_cast<size_t>(c->module)] = distance[static_cast<size_t>(last)] + 1;
+          queue.push(c->module);
+        }
+    }
+    return std::pair{last, distance[static_cast<size_t>(last)]};
+  };
+  return (farthest(farthest(0).first).second + 1) / 2;
 }
 
 }  // namespace hormodular

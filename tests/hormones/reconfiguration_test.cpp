@@ -261,29 +261,6 @@ TEST(Reconfiguration, RandomScenariosNeverLeaveAStaleConfiguration) {
   EXPECT_GT(events, 30);
 }
 
-// The radius of a tree: the smallest eccentricity of any module.
-int radius(const RobotDescription& r) {
-  int best = r.moduleCount();
-  for (int start = 0; start < r.moduleCount(); ++start) {
-    std::vector<int> distance(static_cast<size_t>(r.moduleCount()), -1);
-    std::queue<int> queue;
-    distance[static_cast<size_t>(start)] = 0;
-    queue.push(start);
-    int farthest = 0;
-    while (!queue.empty()) {
-      const int m = queue.front();
-      queue.pop();
-      farthest = std::max(farthest, distance[static_cast<size_t>(m)]);
-      for (const auto& c : r.module(m).connections)
-        if (c && distance[static_cast<size_t>(c->module)] < 0) {
-          distance[static_cast<size_t>(c->module)] = distance[static_cast<size_t>(m)] + 1;
-          queue.push(c->module);
-        }
-    }
-    best = std::min(best, farthest);
-  }
-  return best;
-}
 
 TEST(ConcurrentTransport, IdealSettingsGiveTheLockStepSteps) {
   for (const char* file : {"multidof-7-tripod.xml", "multidof-9-quad.xml", "multidof-11-2.xml", "walker-6.xml"}) {
@@ -317,7 +294,7 @@ TEST(ConcurrentTransport, DiscoveryCompletesOnRandomTreesUpToThirtyModulesWithLo
       ASSERT_TRUE(lossy.discoveryCompleteStep.has_value());
       EXPECT_EQ(lossy.configuration, ideal.configuration);
       for (size_t i = 0; i < ideal.modules.size(); ++i) EXPECT_EQ(lossy.modules[i].key, ideal.modules[i].key) << i;
-      const long bound = 3L * (2 * radius(*robot) + 1) + 6;
+      const long bound = 3L * (2 * treeRadius(*robot) + 1) + 6;
       EXPECT_LE(*lossy.discoveryCompleteStep, bound);
       worstMargin = std::max(worstMargin, *lossy.discoveryCompleteStep - bound);
     }

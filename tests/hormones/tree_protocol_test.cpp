@@ -29,29 +29,6 @@ RobotPtr robot(const std::string& file) { return loadRobotFile(kSource / "robots
 
 ProtocolOutcome tree(const RobotPtr& r) { return runProtocolDry(r, ModuleProgramSetup{Protocol::Tree, nullptr}); }
 
-// The tree's radius: the smallest eccentricity (edges to the farthest module) of any module.
-int radius(const RobotDescription& r) {
-  int best = r.moduleCount();
-  for (int start = 0; start < r.moduleCount(); ++start) {
-    std::vector<int> distance(static_cast<size_t>(r.moduleCount()), -1);
-    std::queue<int> queue;
-    distance[static_cast<size_t>(start)] = 0;
-    queue.push(start);
-    int farthest = 0;
-    while (!queue.empty()) {
-      const int m = queue.front();
-      queue.pop();
-      farthest = std::max(farthest, distance[static_cast<size_t>(m)]);
-      for (const auto& c : r.module(m).connections)
-        if (c && distance[static_cast<size_t>(c->module)] < 0) {
-          distance[static_cast<size_t>(c->module)] = distance[static_cast<size_t>(m)] + 1;
-          queue.push(c->module);
-        }
-    }
-    best = std::min(best, farthest);
-  }
-  return best;
-}
 
 // A robot built in code as a user bolts it: connections with their mating rotation, orientations
 // left to the robot file reader to derive.
@@ -87,7 +64,7 @@ void expectSoundDiscovery(const RobotPtr& r) {
   }
   EXPECT_EQ(keys.size(), outcome.modules.size()) << r->name() << ": every key unique";
   ASSERT_TRUE(outcome.discoverySteps.has_value());
-  EXPECT_LE(*outcome.discoverySteps, 2 * radius(*r) + 1) << r->name();
+  EXPECT_LE(*outcome.discoverySteps, 2 * treeRadius(*r) + 1) << r->name();
   EXPECT_LE(outcome.maxPayloadBytes, kMaxPayloadBytes);
   EXPECT_EQ(std::count_if(outcome.modules.begin(), outcome.modules.end(), [](const auto& m) { return m.isHead; }), 1);
 }
@@ -140,7 +117,7 @@ TEST(TreeProtocol, SnakesDiscoverInTwiceTheirRadius) {
   for (int n : {2, 3, 10, 51, 100}) {
     SCOPED_TRACE("snake of " + std::to_string(n));
     expectSoundDiscovery(snake(n));
-    EXPECT_EQ(tree(snake(n)).discoverySteps, 2 * radius(*snake(n)));
+    EXPECT_EQ(tree(snake(n)).discoverySteps, 2 * treeRadius(*snake(n)));
   }
 }
 

@@ -38,6 +38,10 @@ RobotPtr randomTree(int modules, std::uint64_t seed, const ModuleShape& module);
 RobotDraft snakeDraft(int modules);
 RobotPtr snake(int modules);
 
+// The tree's radius: the fewest connections from any one module to the one farthest from it (the
+// tree protocol's discovery bound is 2 · radius + 1).
+int treeRadius(const RobotDescription& robot);
+
 // The same physical robot with module i renumbered newIndexOf[i] (a permutation of 0..n-1).
 RobotPtr renumbered(const RobotDescription& robot, const std::vector<int>& newIndexOf);
 // A permutation of 0..n-1 drawn from the seed (Fisher–Yates with PortableRandom).
