@@ -8,7 +8,7 @@ ROBOT=${1:-multidof-11-2}
 NP=${2:-20}
 GEN=${3:-2}
 EVAL=${4:-10}
-BIN=build/hormodular
+BIN=${HORMODULAR_BINARY:-build/hormodular}  # the binary to measure
 OUT=$(mktemp -d)
 trap 'rm -rf "$OUT"' EXIT
 EVALS=$((NP * (GEN + 1)))

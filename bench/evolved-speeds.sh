@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 DEST=${1:-gaits/evolved}
-python3 - build/hormodular "$DEST" <<'PY'
+python3 - "${HORMODULAR_BINARY:-build/hormodular}" "$DEST" <<'PY'
 import json, subprocess, sys
 binary, dest = sys.argv[1:]
 def speed(*args):

@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 DIR=${1:-gaits/thesis}
 T=${2:-30}
-BIN=build/hormodular
+BIN=${HORMODULAR_BINARY:-build/hormodular}  # the binary to measure
 field() { python3 -c "import json,sys; print(json.load(sys.stdin)['$1'])"; }
 printf '%-20s %14s %14s %8s %10s\n' robot hormones_cm_s open_loop_cm_s ratio discovery
 for genotype in "$DIR"/*.genotype; do

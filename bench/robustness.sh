@@ -6,7 +6,7 @@
 # Usage: bench/robustness.sh [--physics NAME] [seconds]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-BIN=build/hormodular
+BIN=${HORMODULAR_BINARY:-build/hormodular}  # the binary to measure
 PHYSICS=default
 if [ "${1:-}" = --physics ]; then PHYSICS=$2; shift 2; fi
 T=${1:-30}

@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 T=${1:-30}
-BIN=build/hormodular
+BIN=${HORMODULAR_BINARY:-build/hormodular}  # the binary to measure
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 printf '%-28s %8s %13s %-28s %12s %12s\n' event noticed rediscovered configuration before_cm_s after_cm_s

@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 T=${1:-30}
-BIN=build/hormodular
+BIN=${HORMODULAR_BINARY:-build/hormodular}  # the binary to measure
 printf '%-20s %14s %14s %10s\n' robot hormones_cm_s thesis_cm_s discovery
 for entry in multidof-7-tripod:9.06 multidof-9-quad:9.57 multidof-11-2:8.53; do
   robot=${entry%%:*}

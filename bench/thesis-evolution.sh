@@ -8,7 +8,7 @@
 # Usage: bench/thesis-evolution.sh [--physics NAME] [--install] [--out DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-BIN=build/hormodular
+BIN=${HORMODULAR_BINARY:-build/hormodular}  # the binary to measure
 PHYSICS=default
 INSTALL=0
 OUT=""

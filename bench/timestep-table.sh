@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 T=${1:-30}
-BIN=build/hormodular
+BIN=${HORMODULAR_BINARY:-build/hormodular}  # the binary to measure
 printf '%-20s %-8s %12s %14s %16s\n' robot dt_ms speed_cm_s vs_0.25ms sim_s_per_cpu_s
 for robot in kusanagi-2 multidof-7-tripod multidof-9-quad multidof-11-2; do
   gait=gaits/evolved/$robot.genotype

@@ -59,6 +59,8 @@ if(CLANGXX_FOR_FUZZING)
            COMMAND ${CMAKE_COMMAND} -E env HORMODULAR_GENERATED_DIR=${PROJECT_BINARY_DIR}/generated
                    HORMODULAR_FUZZ_DIR=${PROJECT_BINARY_DIR}/fuzz ${PROJECT_SOURCE_DIR}/bench/fuzz-parsers.sh 20000)
   set_tests_properties(file_parsers_fuzz_short PROPERTIES TIMEOUT 900)
+else()
+  hormodular_skipped_test(file_parsers_fuzz_short "clang (clang-14, libclang-rt-14-dev) is not installed: no libFuzzer")
 endif()
 
 # Driving the real firmware in emulated boards through the serial backend.

@@ -12,33 +12,44 @@
 namespace hormodular::cli {
 
 void registerGenotypeToTableCommand(CLI::App& app) {
-  auto* sub = app.add_subcommand(
-      "genotype-to-table", "Write a genotype as a gait table keyed for the hormone controller (the seed's vectorToTable.m)");
+  auto* sub = app.add_subcommand("genotype-to-table",
+                                 "Write a genotype as a gait table keyed for the hormone "
+                                 "controller (the seed's vectorToTable.m)");
   struct Args {
     std::string genotype, robot, output, bounds, protocol;
     bool normalized = false;
   };
   auto args = std::make_shared<Args>();
-  sub->add_option("genotype", args->genotype, "Genotype file (one \"A O Phi\" line per module, then f)")
+  sub->add_option("genotype", args->genotype,
+                  "Genotype file (one \"A O Phi\" line per module, then f)")
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("robot", args->robot, "Robot file (XML)")->required();
-  sub->add_option("-o,--output", args->output, "Gait folder to write into (thesis: T<id>.txt, frequencies.txt; tree: index.txt and a table)")->required();
+  sub->add_option("-o,--output", args->output,
+                  "Gait folder to write into (thesis: T<id>.txt, frequencies.txt; tree: index.txt "
+                  "and a table)")
+      ->required();
   sub->add_option("--protocol", args->protocol,
-                  "Key the table for this protocol: thesis or tree (default: what the folder holds; tree for a new one)");
-  sub->add_flag("--normalized", args->normalized, "The genotype holds the seed's normalised genes in [-1, 1], as one vector (spaces, commas or lines)");
+                  "Key the table for this protocol: thesis or tree (default: what the folder "
+                  "holds; tree for a new one)");
+  sub->add_flag("--normalized", args->normalized,
+                "The genotype holds the seed's normalised genes in [-1, 1], as one vector (spaces, "
+                "commas or lines)");
   sub->add_option("--bounds", args->bounds,
-                  "Bounds the normalised genes map onto, e.g. A=0:80,O=-45:45,PHI=0:360,F=0:1.5 (defaults A=0:60,O=-15:15)");
+                  "Bounds the normalised genes map onto, e.g. A=0:80,O=-45:45,PHI=0:360,F=0:1.5 "
+                  "(defaults A=0:60,O=-15:15)");
   sub->callback([args] {
     const LoadedRobot loaded = loadRobotFile(args->robot);
     printDiagnostics(loaded.notes);
     Diagnostics notes;
-    if (!args->bounds.empty() && !args->normalized) throw Error("--bounds only applies to --normalized genotypes");
+    if (!args->bounds.empty() && !args->normalized)
+      throw Error("--bounds only applies to --normalized genotypes");
     const Genotype genotype =
-        args->normalized ? denormalizeGenotype(parseGeneVector(readTextFile(args->genotype), args->genotype,
-                                                               loaded.robot->moduleCount()),
-                                               GenotypeBounds::parse(args->bounds))
-                         : readGenotype(args->genotype, loaded.robot->moduleCount(), &notes);
+        args->normalized
+            ? denormalizeGenotype(parseGeneVector(readTextFile(args->genotype), args->genotype,
+                                                  loaded.robot->moduleCount()),
+                                  GenotypeBounds::parse(args->bounds), args->genotype)
+            : readGenotype(args->genotype, loaded.robot->moduleCount(), &notes);
     printDiagnostics(notes);
     const Protocol protocol = chooseProtocol(args->protocol, std::filesystem::path(args->output));
     const KeyedGait gait = keyGenotype(loaded.robot, genotype, protocol);
@@ -47,12 +58,14 @@ void registerGenotypeToTableCommand(CLI::App& app) {
     writeKeyedGait(gait, args->output);
     if (protocol == Protocol::Thesis)
       std::cout << "wrote " << args->output << "/T" << gait.configuration << ".txt ("
-                << configurationText(protocol, gait.configuration) << ", " << gait.table.rows().size()
-                << " keys) and frequencies.txt (f = " << gait.frequency << " Hz)\n";
+                << configurationText(protocol, gait.configuration) << ", "
+                << gait.table.rows().size() << " keys) and frequencies.txt (f = " << gait.frequency
+                << " Hz)\n";
     else
       std::cout << "wrote " << args->output << "/" << kTreeIndexFile << " (configuration "
                 << signatureText(gait.configuration) << ", " << loaded.robot->name() << ", "
-                << gait.table.rows().size() << " keys, f = " << gait.frequency << " Hz) and its table\n";
+                << gait.table.rows().size() << " keys, f = " << gait.frequency
+                << " Hz) and its table\n";
   });
 }
 

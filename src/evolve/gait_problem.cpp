@@ -1,13 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hormodular/evolve/gait_problem.hpp"
 
-#include "hormodular/hormones/hormone_controller.hpp"
-#include "hormodular/hormones/keyed_gait.hpp"
-
 #include <cmath>
 #include <sstream>
 
 #include "hormodular/files.hpp"
+#include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/hormones/keyed_gait.hpp"
 #include "hormodular/robot/runner.hpp"
 
 namespace hormodular {
@@ -52,19 +51,20 @@ GenotypeBounds GenotypeBounds::parse(const std::string& text, GenotypeBounds b) 
 }
 
 std::string GenotypeBounds::toString() const {
-  return "A=" + formatNumber(amplitudeMin) + ":" + formatNumber(amplitudeMax) + ",O=" + formatNumber(offsetMin) + ":" +
-         formatNumber(offsetMax) + ",PHI=" + formatNumber(phaseMin) + ":" + formatNumber(phaseMax) +
+  return "A=" + formatNumber(amplitudeMin) + ":" + formatNumber(amplitudeMax) +
+         ",O=" + formatNumber(offsetMin) + ":" + formatNumber(offsetMax) +
+         ",PHI=" + formatNumber(phaseMin) + ":" + formatNumber(phaseMax) +
          ",F=" + formatNumber(frequencyMin) + ":" + formatNumber(frequencyMax);
 }
 
 void GenotypeBounds::validate() const {
   auto check = [](const char* gene, double low, double high, double lowest, double highest) {
     if (low > high)
-      throw Error(std::string("bounds: ") + gene + " min " + formatNumber(low) + " is greater than max " +
-                  formatNumber(high));
+      throw Error(std::string("bounds: ") + gene + " min " + formatNumber(low) +
+                  " is greater than max " + formatNumber(high));
     if (low < lowest || high > highest)
-      throw Error(std::string("bounds: ") + gene + " must stay within [" + formatNumber(lowest) + ", " +
-                  formatNumber(highest) + "]");
+      throw Error(std::string("bounds: ") + gene + " must stay within [" + formatNumber(lowest) +
+                  ", " + formatNumber(highest) + "]");
   };
   check("A", amplitudeMin, amplitudeMax, 0, 90);
   check("O", offsetMin, offsetMax, -90, 90);
@@ -72,14 +72,17 @@ void GenotypeBounds::validate() const {
   check("F", frequencyMin, frequencyMax, 0, 10);
 }
 
-std::size_t genotypeDimension(int parameterSets) { return 3 * static_cast<std::size_t>(parameterSets) + 1; }
+std::size_t genotypeDimension(int parameterSets) {
+  return 3 * static_cast<std::size_t>(parameterSets) + 1;
+}
 
 Genotype decodeGenotype(const pagmo::vector_double& x) {
   Genotype g;
   const size_t modules = (x.size() - 1) / 3;
   for (size_t i = 0; i < modules; ++i) {
     OscillatorParams p{x[3 * i], x[3 * i + 1], x[3 * i + 2]};
-    p.amplitude = std::min(p.amplitude, kJointLimitDeg - std::abs(p.offset));  // the documented repair
+    p.amplitude =
+        std::min(p.amplitude, kJointLimitDeg - std::abs(p.offset));  // the documented repair
     g.modules.push_back(p);
   }
   g.frequency = x.back();
@@ -93,22 +96,27 @@ pagmo::vector_double encodeGenotype(const Genotype& g) {
   return x;
 }
 
-Genotype denormalizeGenotype(const Genotype& normalized, const GenotypeBounds& b) {
-  auto map = [](double v, double low, double high, const char* gene) {
+Genotype denormalizeGenotype(const Genotype& normalized, const GenotypeBounds& b,
+                             const std::string& where) {
+  auto map = [&where](double v, double low, double high, const std::string& gene) {
     if (v < -1 || v > 1)
-      throw Error(std::string("normalised ") + gene + " " + formatNumber(v) + " is outside [-1, 1]");
+      throw Error({where, 0}, gene + ": normalised " + formatNumber(v) + " is outside [-1, 1]");
     return low + (v + 1) / 2 * (high - low);
   };
   Genotype g;
-  for (const auto& p : normalized.modules)
-    g.modules.push_back({map(p.amplitude, b.amplitudeMin, b.amplitudeMax, "A"), map(p.offset, b.offsetMin, b.offsetMax, "O"),
-                         map(p.phase, b.phaseMin, b.phaseMax, "PHI")});
+  for (size_t i = 0; i < normalized.modules.size(); ++i) {
+    const auto& p = normalized.modules[i];
+    const std::string module = "module " + std::to_string(i) + " ";
+    g.modules.push_back({map(p.amplitude, b.amplitudeMin, b.amplitudeMax, module + "A"),
+                         map(p.offset, b.offsetMin, b.offsetMax, module + "O"),
+                         map(p.phase, b.phaseMin, b.phaseMax, module + "PHI")});
+  }
   g.frequency = map(normalized.frequency, b.frequencyMin, b.frequencyMax, "F");
   return g;
 }
 
-GaitProblem::GaitProblem(std::string robotXml, std::string robotFile, SimulationSettings settings, GenotypeBounds bounds,
-                         double evaluationTime, Protocol protocol)
+GaitProblem::GaitProblem(std::string robotXml, std::string robotFile, SimulationSettings settings,
+                         GenotypeBounds bounds, double evaluationTime, Protocol protocol)
     : robotXml_(std::move(robotXml)),
       robotFile_(std::move(robotFile)),
       settings_(settings),
@@ -121,9 +129,10 @@ GaitProblem::GaitProblem(std::string robotXml, std::string robotFile, Simulation
 }
 
 void GaitProblem::build() {
-  robot_ = parseRobotXml(robotXml_, robotFile_, std::filesystem::path(robotFile_).parent_path()).robot;
-  const KeySets sets =
-      keySets(protocolKeys(runProtocolDry(robot_, ModuleProgramSetup{protocol_, nullptr}), *robot_));
+  robot_ =
+      parseRobotXml(robotXml_, robotFile_, std::filesystem::path(robotFile_).parent_path()).robot;
+  const KeySets sets = keySets(
+      protocolKeys(runProtocolDry(robot_, ModuleProgramSetup{protocol_, nullptr}), *robot_));
   setOfModule_ = sets.setOfModule;
   parameterSets_ = sets.count();
   model_ = MujocoModel::build(robot_, settings_);
@@ -150,7 +159,8 @@ std::pair<pagmo::vector_double, pagmo::vector_double> GaitProblem::get_bounds() 
   return {low, high};
 }
 
-double openLoopSpeed(MujocoSimulation& simulation, const Genotype& genotype, double evaluationTime) {
+double openLoopSpeed(MujocoSimulation& simulation, const Genotype& genotype,
+                     double evaluationTime) {
   OpenLoopController controller(genotype);
   RunOptions options;
   options.duration = evaluationTime;
@@ -163,7 +173,9 @@ double GaitProblem::speed(const pagmo::vector_double& x) const {
   return openLoopSpeed(*pool_->acquire(), moduleGenotype(x), evaluationTime_);
 }
 
-pagmo::vector_double GaitProblem::fitness(const pagmo::vector_double& x) const { return {-speed(x)}; }
+pagmo::vector_double GaitProblem::fitness(const pagmo::vector_double& x) const {
+  return {-speed(x)};
+}
 
 }  // namespace hormodular
 

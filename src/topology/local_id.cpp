@@ -21,7 +21,8 @@ LocalId LocalId::fromLinks(const ConnectorLinks& links) {
     if (links[i]) {
       if (links[i]->rotation < 0 || links[i]->rotation >= kRotationCount)
         throw Error("rotation " + std::to_string(links[i]->rotation) + " is not in 0..3");
-      symbol = static_cast<std::uint32_t>(code(links[i]->remote) + kConnectorCount * links[i]->rotation);
+      symbol =
+          static_cast<std::uint32_t>(code(links[i]->remote) + kConnectorCount * links[i]->rotation);
     }
     value += symbol * kPlaceValue[i];
   }
@@ -74,7 +75,8 @@ LocalId LocalId::parse(const std::string& description) {
   for (char ch : description)
     if (!std::isspace(static_cast<unsigned char>(ch))) compact += ch;
   const auto quoted = "\"" + description + "\"";
-  if (compact.size() >= 2 && compact.front() == '(') {  // outer brackets: the first "(" closes at the end
+  if (compact.size() >= 2 &&
+      compact.front() == '(') {  // outer brackets: the first "(" closes at the end
     int depth = 0;
     size_t close = 0, innerCommas = 0;
     for (size_t i = 0; i < compact.size() && !close; ++i) {
@@ -82,7 +84,8 @@ LocalId LocalId::parse(const std::string& description) {
       innerCommas += compact[i] == ',' && depth == 1;
       if (depth == 0) close = i;
     }
-    if (close == compact.size() - 1 && innerCommas == kConnectorCount - 1) compact = compact.substr(1, compact.size() - 2);
+    if (close == compact.size() - 1 && innerCommas == kConnectorCount - 1)
+      compact = compact.substr(1, compact.size() - 2);
   }
   // Split on commas that are outside parentheses.
   std::vector<std::string> entries;
@@ -91,7 +94,10 @@ LocalId LocalId::parse(const std::string& description) {
   for (char ch : compact) {
     if (ch == '(') ++depth;
     if (ch == ')') --depth;
-    if (depth < 0 || depth > 1) throw Error("unbalanced parentheses in " + quoted);
+    if (depth < 0) throw Error("unbalanced parentheses in " + quoted + ": a \")\" closes nothing");
+    if (depth > 1)
+      throw Error("nested parentheses in " + quoted +
+                  ": write each used connector as (SIDE,ROTATION), e.g. \"(L,90), X, (R,270), X\"");
     if (ch == ',' && depth == 0) {
       entries.push_back(current);
       current.clear();
@@ -102,7 +108,8 @@ LocalId LocalId::parse(const std::string& description) {
   if (depth != 0) throw Error("unbalanced parentheses in " + quoted);
   entries.push_back(current);
   if (entries.size() != kConnectorCount)
-    throw Error("expected 4 entries (front, right, back, left), got " + std::to_string(entries.size()) + " in " + quoted);
+    throw Error("expected 4 entries (front, right, back, left), got " +
+                std::to_string(entries.size()) + " in " + quoted);
 
   struct Rotation {
     int value;
@@ -112,8 +119,9 @@ LocalId LocalId::parse(const std::string& description) {
   ConnectorLinks links;
   for (int i = 0; i < kConnectorCount; ++i) {
     const std::string& entry = entries[static_cast<size_t>(i)];
-    const std::string where = "entry " + std::to_string(i + 1) + " (" + std::string(name(static_cast<Connector>(i))) +
-                              ") \"" + entry + "\": ";
+    const std::string where = "entry " + std::to_string(i + 1) + " (" +
+                              std::string(name(static_cast<Connector>(i))) + ") \"" + entry +
+                              "\": ";
     if (entry == "X" || entry == "x") continue;
     if (entry.size() < 5 || entry.front() != '(' || entry.back() != ')')
       throw Error(where + "expected X or (C,rotation) with C one of F, R, B, L");
@@ -140,15 +148,17 @@ LocalId LocalId::parse(const std::string& description) {
       quarterTurns = rotation / 90;
       firstAngle = firstAngle.value_or(Rotation{rotation, i + 1});
     } else if (rotation != 0) {
-      throw Error(where + "rotation " + rotationText + " is neither an angle (0, 90, 180, 270) nor a code (0..3)");
+      throw Error(where + "rotation " + rotationText +
+                  " is neither an angle (0, 90, 180, 270) nor a code (0..3)");
     }
     links[static_cast<size_t>(i)] = ConnectorLink{*remote, quarterTurns};
   }
   if (firstCode && firstAngle)
-    throw Error("ambiguous rotations in " + quoted + ": entry " + std::to_string(firstCode->entry) + " writes " +
-                std::to_string(firstCode->value) + " (a code, " + std::to_string(90 * firstCode->value) +
-                " degrees?) and entry " + std::to_string(firstAngle->entry) + " writes " +
-                std::to_string(firstAngle->value) + " (an angle): write every rotation as degrees or every one as a code");
+    throw Error("ambiguous rotations in " + quoted + ": entry " + std::to_string(firstCode->entry) +
+                " writes " + std::to_string(firstCode->value) + " (a code, " +
+                std::to_string(90 * firstCode->value) + " degrees?) and entry " +
+                std::to_string(firstAngle->entry) + " writes " + std::to_string(firstAngle->value) +
+                " (an angle): write every rotation as degrees or every one as a code");
   return fromLinks(links);
 }
 

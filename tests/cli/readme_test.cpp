@@ -3,8 +3,9 @@
 // shows. A block is a list of "$ command" lines, each followed by the output it prints (stdout and
 // stderr together, as on a terminal). Commands run in a scratch folder that sees the repository's
 // robots/, gaits/ and tests/ (so README paths work and nothing is written into the checkout);
-// `build/hormodular` is this build's binary. Files a block writes under docs/ must equal the
-// repository's copies byte for byte (the README's pictures).
+// `build/hormodular` is this build's binary (also for the bench/ scripts, through
+// HORMODULAR_BINARY). Files a block writes under docs/ must equal the repository's copies byte for
+// byte (the README's pictures).
 //
 // In the README, on the lines right before a block's ```console fence:
 //   <!-- readme-test: skip REASON -->    the block is not run (long runs, background processes,
@@ -19,6 +20,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -158,7 +160,7 @@ fs::path scratchFolder() {
       fs::temp_directory_path() / ("hormodular-readme-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "docs/img");
-  for (const char* input : {"robots", "gaits", "tests", "scenarios"})
+  for (const char* input : {"robots", "gaits", "tests", "scenarios", "bench"})
     fs::create_directory_symlink(kSource / input, dir / input);
   return dir;
 }
@@ -167,6 +169,7 @@ TEST(Readme, ConsoleExamplesShowWhatTheProgramPrints) {
   const auto blocks = consoleBlocks(kSource / "README.md");
   ASSERT_GE(blocks.size(), 5u) << "README.md has lost its console examples?";
   const std::string binary = HORMODULAR_BINARY;
+  ::setenv("HORMODULAR_BINARY", binary.c_str(), 1);  // what the bench/ scripts run
   int ran = 0;
   for (const auto& block : blocks) {
     if (block.skip) continue;
@@ -182,6 +185,12 @@ TEST(Readme, ConsoleExamplesShowWhatTheProgramPrints) {
           << joined(command.expected) << "the program printed (exit code " << actual.exitCode
           << "):\n"
           << joined(actual.lines);
+      const bool showsAnError =
+          std::any_of(command.expected.begin(), command.expected.end(),
+                      [](const std::string& l) { return l.find("error: ") != std::string::npos; });
+      if (!showsAnError) {
+        EXPECT_EQ(actual.exitCode, 0) << "the README shows no error";
+      }
       ++ran;
     }
     for (const auto& entry : fs::recursive_directory_iterator(dir / "docs")) {
