@@ -60,9 +60,10 @@ int main(int argc, char** argv) {
     conditions.push_back({"drift " + std::to_string(static_cast<int>(drift)) + " ppm", with(0, 0, drift, true)});
   conditions.push_back({"10 %, 20 ms, 1 %", with(0.1, 20, 10000, true)});
 
-  std::printf("%-18s %-18s %6s | %-20s | %-20s | %7s\n", "", "", "", "first: median p95 max", "settled: median p95 max", "");
-  std::printf("%-18s %-18s %6s | %6s %6s %6s | %6s %6s %6s | %7s\n", "condition", "robot", "ideal", "", "", "", "", "", "",
-              "correct");
+  std::printf("%-18s %-18s %6s | %-20s | %-20s | %7s\n", "", "", "", "first: median p95 max", "settled: median p95 max",
+              "");
+  std::printf("%-18s %-18s %6s | %6s %6s %6s | %6s %6s %6s | %7s\n", "condition", "robot", "ideal", "", "", "", "", "",
+              "", "correct");
   for (const auto& [name, robot] : robots) {
     const ProtocolOutcome ideal = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr});
     for (const Condition& condition : conditions) {
@@ -79,8 +80,8 @@ int main(int argc, char** argv) {
         for (size_t i = 0; i < ideal.modules.size(); ++i) same = same && o.modules[i].key == ideal.modules[i].key;
         correct += same;
       }
-      std::printf("%-18s %-18s %6ld | %6ld %6ld %6ld | %6ld %6ld %6ld | %6.0f%%\n", condition.name.c_str(), name.c_str(),
-                  *ideal.discoveryCompleteStep, percentile(first, 0.5), percentile(first, 0.95),
+      std::printf("%-18s %-18s %6ld | %6ld %6ld %6ld | %6ld %6ld %6ld | %6.0f%%\n", condition.name.c_str(),
+                  name.c_str(), *ideal.discoveryCompleteStep, percentile(first, 0.5), percentile(first, 0.95),
                   *std::max_element(first.begin(), first.end()), percentile(steps, 0.5), percentile(steps, 0.95),
                   *std::max_element(steps.begin(), steps.end()), 100.0 * correct / runs);
     }

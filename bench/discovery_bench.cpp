@@ -17,8 +17,9 @@ using namespace hormodular;
 
 namespace {
 
-
-double cpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+double cpuSeconds() {
+  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
 
 void measure(const char* kind, int modules, int seeds) {
   long worstSteps = 0, worstBound = 0, steps = 0;
@@ -27,7 +28,8 @@ void measure(const char* kind, int modules, int seeds) {
   long communicationSteps = 0;
   bool withinBound = true;
   for (int seed = 1; seed <= seeds; ++seed) {
-    const RobotPtr robot = kind[0] == 't' ? randomTree(modules, static_cast<std::uint64_t>(seed), cad::defaultModule()) : snake(modules);
+    const RobotPtr robot =
+        kind[0] == 't' ? randomTree(modules, static_cast<std::uint64_t>(seed), cad::defaultModule()) : snake(modules);
     const double start = cpuSeconds();
     const ProtocolOutcome outcome = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr});
     cpu += cpuSeconds() - start;
@@ -39,7 +41,7 @@ void measure(const char* kind, int modules, int seeds) {
     worstBound = std::max(worstBound, bound);
     payload = std::max(payload, outcome.maxPayloadBytes);
     communicationSteps += *outcome.discoveryCompleteStep + 3;  // the dry run stops two steps after the last key
-    if (kind[0] == 's') break;  // a snake has one shape
+    if (kind[0] == 's') break;                                 // a snake has one shape
   }
   const int runs = kind[0] == 's' ? 1 : seeds;
   std::printf("%-6s %7d %10.1f %10ld %10ld %10s %14.1f %10zu\n", kind, modules, static_cast<double>(steps) / runs,

@@ -25,13 +25,15 @@ int main(int argc, char** argv) {
     const auto batch = static_cast<size_t>(readNumber(argv[2], NumberRule::wholeBetween(1, 1e6), {}, "BATCH"));
     const double evalTime = readNumber(argv[3], NumberRule::positive(3600), {}, "EVAL_TIME");
     const auto workers = static_cast<unsigned>(readNumber(argv[4], NumberRule::wholeBetween(1, 1024), {}, "WORKERS"));
-    const GaitProblem gait(readTextFile(robot), robot, SimulationSettings{}, GenotypeBounds{}, evalTime, Protocol::Tree);
+    const GaitProblem gait(readTextFile(robot), robot, SimulationSettings{}, GenotypeBounds{}, evalTime,
+                           Protocol::Tree);
     const pagmo::problem problem(gait);
     const auto [low, high] = problem.get_bounds();
     std::mt19937_64 random(1);
     pagmo::vector_double dvs;
     for (size_t i = 0; i < batch; ++i)
-      for (size_t g = 0; g < low.size(); ++g) dvs.push_back(std::uniform_real_distribution<double>(low[g], high[g])(random));
+      for (size_t g = 0; g < low.size(); ++g)
+        dvs.push_back(std::uniform_real_distribution<double>(low[g], high[g])(random));
     const auto start = std::chrono::steady_clock::now();
     const pagmo::vector_double fitness = pagmo::bfe(ThreadEvaluator{workers})(problem, dvs);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

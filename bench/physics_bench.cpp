@@ -42,8 +42,7 @@ struct Run {
   int contactCapacity = 0;
 };
 
-Run simulate(const RobotPtr& robot, const Genotype& gait, const SimulationSettings& settings,
-             double seconds) {
+Run simulate(const RobotPtr& robot, const Genotype& gait, const SimulationSettings& settings, double seconds) {
   MujocoSimulation sim(MujocoModel::build(robot, settings));
   OpenLoopController controller(gait);
   RunOptions options;
@@ -55,8 +54,7 @@ Run simulate(const RobotPtr& robot, const Genotype& gait, const SimulationSettin
   run.cpuSeconds = cpuNow() - t0;
   run.speedCmS = 100 * result.speed.value_or(0);
   const mjData* d = sim.data();
-  run.dataMiB = static_cast<double>(d->nbuffer + d->nstack * static_cast<long>(sizeof(mjtNum))) /
-                (1024.0 * 1024.0);
+  run.dataMiB = static_cast<double>(d->nbuffer + d->nstack * static_cast<long>(sizeof(mjtNum))) / (1024.0 * 1024.0);
   run.contactCapacity = sim.model().capacity().contacts;
   return run;
 }
@@ -94,10 +92,9 @@ int main(int argc, char** argv) {
       {"multidof-11-2", "gaits/thesis/multidof-11-2.genotype"},
   };
 
-  std::printf("CPU cost, median of %d interleaved runs (s/s = simulated seconds per CPU second)\n",
-              repeats);
-  std::printf("%-40s %12s %12s %8s %13s %13s\n", "gait", "round1 s/s", "default s/s", "ratio",
-              "round1 MiB", "default MiB");
+  std::printf("CPU cost, median of %d interleaved runs (s/s = simulated seconds per CPU second)\n", repeats);
+  std::printf("%-40s %12s %12s %8s %13s %13s\n", "gait", "round1 s/s", "default s/s", "ratio", "round1 MiB",
+              "default MiB");
   double worstRatio = 1e9;
   for (size_t g = 0; g < 4; ++g) {
     const auto robot = loadRobotFile(source / "robots" / (gaits[g].robot + ".xml")).robot;
@@ -112,14 +109,13 @@ int main(int argc, char** argv) {
     }
     const double ratio = median(now) / median(old);
     worstRatio = std::min(worstRatio, ratio);
-    std::printf("%-40s %12.0f %12.0f %7.2fx %13.2f %13.2f\n", gaits[g].gait.c_str(), median(old),
-                median(now), ratio, oldRun.dataMiB, newRun.dataMiB);
+    std::printf("%-40s %12.0f %12.0f %7.2fx %13.2f %13.2f\n", gaits[g].gait.c_str(), median(old), median(now), ratio,
+                oldRun.dataMiB, newRun.dataMiB);
   }
   std::printf("lowest ratio %.2fx\n\n", worstRatio);
 
   std::printf("Fidelity: speed of every shipped gait, cm/s\n");
-  std::printf("%-40s %11s %11s %11s %10s %10s\n", "gait", "reference", "round1", "default",
-              "round1 %", "default %");
+  std::printf("%-40s %11s %11s %11s %10s %10s\n", "gait", "reference", "round1", "default", "round1 %", "default %");
   double worst = 0;
   for (const auto& g : gaits) {
     const auto robot = loadRobotFile(source / "robots" / (g.robot + ".xml")).robot;
@@ -129,8 +125,7 @@ int main(int argc, char** argv) {
     const double now = simulate(robot, gait, current, seconds).speedCmS;
     const double oldDev = 100 * (old / ref - 1), newDev = 100 * (now / ref - 1);
     if (g.gait.find("thesis/") == std::string::npos) worst = std::max(worst, std::abs(newDev));
-    std::printf("%-40s %11.3f %11.3f %11.3f %+9.1f%% %+9.1f%%\n", g.gait.c_str(), ref, old, now,
-                oldDev, newDev);
+    std::printf("%-40s %11.3f %11.3f %11.3f %+9.1f%% %+9.1f%%\n", g.gait.c_str(), ref, old, now, oldDev, newDev);
   }
   std::printf(
       "largest deviation of the default from the reference (evolved gaits and the snake): %.1f "
@@ -140,8 +135,8 @@ int main(int argc, char** argv) {
   std::printf(
       "Scale: generated robots, travelling-wave gait (30 deg, 1 Hz, 60 deg per module), default "
       "settings\n");
-  std::printf("%-10s %8s %10s %10s %16s %14s %14s %11s\n", "robot", "modules", "sim_s", "s/s",
-              "module-s/CPU-s", "us/module-step", "vs 20 modules", "data MiB");
+  std::printf("%-10s %8s %10s %10s %16s %14s %14s %11s\n", "robot", "modules", "sim_s", "s/s", "module-s/CPU-s",
+              "us/module-step", "vs 20 modules", "data MiB");
   for (const char* family : {"tree", "snake"}) {
     double at20 = 0;
     for (int n : {10, 20, 50, 100, 200}) {
@@ -156,11 +151,9 @@ int main(int argc, char** argv) {
       const double c = median(cpu);
       const double perModuleStep = 1e6 * c / (simSeconds / current.timestep) / n;
       if (n == 20) at20 = perModuleStep;
-      std::printf(
-          "%-10s %8d %10.1f %10.1f %16.0f %14.2f %14s %11.1f\n", family, n, simSeconds,
-          simSeconds / c, n * simSeconds / c, perModuleStep,
-          at20 > 0 ? (std::to_string(perModuleStep / at20).substr(0, 4) + "x").c_str() : "-",
-          run.dataMiB);
+      std::printf("%-10s %8d %10.1f %10.1f %16.0f %14.2f %14s %11.1f\n", family, n, simSeconds, simSeconds / c,
+                  n * simSeconds / c, perModuleStep,
+                  at20 > 0 ? (std::to_string(perModuleStep / at20).substr(0, 4) + "x").c_str() : "-", run.dataMiB);
     }
   }
   return 0;

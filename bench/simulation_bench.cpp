@@ -3,6 +3,7 @@
 // `hormodular simulate` runs) against a raw mj_step loop on the exported model replaying the same
 // controls, and against mujoco-testspeed; plus steps per second and the CLI's peak memory.
 #include <mujoco/mujoco.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <ctime>
@@ -64,8 +65,8 @@ int main(int argc, char** argv) {
       std::vector<double> targets(static_cast<size_t>(robot->moduleCount()));
       const int nu = model->model()->nu;
       for (long k = 0; k < steps; ++k) {
-        controller.jointTargets(ControlTick{k, static_cast<double>(k) * settings.timestep, settings.timestep}, RobotSensors{},
-                                targets);
+        controller.jointTargets(ControlTick{k, static_cast<double>(k) * settings.timestep, settings.timestep},
+                                RobotSensors{}, targets);
         sim.setJointTargets(targets);
         sim.step(1);
         controls.insert(controls.end(), sim.data()->ctrl, sim.data()->ctrl + nu);
@@ -104,25 +105,29 @@ int main(int argc, char** argv) {
     // mujoco-testspeed on the exported model (no control: the robot lies still, so its contacts differ).
     double testspeed = 0;
     const auto exported = std::filesystem::temp_directory_path() / ("hormodular-bench-" + std::string(name) + ".xml");
-    capture(std::string(HORMODULAR_BINARY) + " export-mjcf " + robotFile.string() + " -o " + exported.string() + " 2>&1");
-    const std::string out = capture("mujoco-testspeed " + exported.string() + " " + std::to_string(steps) + " 1 0 0 2>&1");
+    capture(std::string(HORMODULAR_BINARY) + " export-mjcf " + robotFile.string() + " -o " + exported.string() +
+            " 2>&1");
+    const std::string out =
+        capture("mujoco-testspeed " + exported.string() + " " + std::to_string(steps) + " 1 0 0 2>&1");
     std::smatch match;
     if (std::regex_search(out, match, std::regex("Realtime factor\\s*:\\s*([0-9.]+)"))) testspeed = std::stod(match[1]);
     std::filesystem::remove(exported);
 
     // The CLI's own figures: its loop speed and its peak memory (VmHWM).
-    const std::string cli = capture(std::string(HORMODULAR_BINARY) + " simulate " + robotFile.string() +
-                                    " --open-loop --params " + gait.string() + " --time " + std::to_string(seconds) +
-                                    " --json 2>/dev/null");
+    const std::string cli =
+        capture(std::string(HORMODULAR_BINARY) + " simulate " + robotFile.string() + " --open-loop --params " +
+                gait.string() + " --time " + std::to_string(seconds) + " --json 2>/dev/null");
     double peak = 0, cliRate = 0;
     if (std::regex_search(cli, match, std::regex("\"peak_memory_mib\": ([0-9.]+)"))) peak = std::stod(match[1]);
-    if (std::regex_search(cli, match, std::regex("\"sim_seconds_per_cpu_second\": ([0-9.]+)"))) cliRate = std::stod(match[1]);
+    if (std::regex_search(cli, match, std::regex("\"sim_seconds_per_cpu_second\": ([0-9.]+)")))
+      cliRate = std::stod(match[1]);
     std::printf("%-18s %10.0f %10.0f %10.0f %8.3f %12.0f %10.0f %9.1f\n", name, ours, cliRate, raw, ours / raw,
                 testspeed, ours / settings.timestep, peak);
   }
-  std::printf("\ns/s = simulated seconds per CPU second. loop: our simulation loop in this process; CLI: what\n"
-              "`hormodular simulate` reports; raw: mj_step on the exported model replaying the same controls.\n"
-              "ratio = loop / raw (target >= 0.95). mujoco-testspeed runs without control, so the robot lies still\n"
-              "and makes several times more contacts than while walking: not the same work.\n");
+  std::printf(
+      "\ns/s = simulated seconds per CPU second. loop: our simulation loop in this process; CLI: what\n"
+      "`hormodular simulate` reports; raw: mj_step on the exported model replaying the same controls.\n"
+      "ratio = loop / raw (target >= 0.95). mujoco-testspeed runs without control, so the robot lies still\n"
+      "and makes several times more contacts than while walking: not the same work.\n");
   return 0;
 }

@@ -12,9 +12,7 @@ std::string formatLocated(const SourceLocation& where, const std::string& messag
 Error::Error(std::string message) : Error(SourceLocation{}, std::move(message)) {}
 
 Error::Error(SourceLocation where, std::string message)
-    : std::runtime_error(formatLocated(where, message)),
-      where_(std::move(where)),
-      message_(std::move(message)) {}
+    : std::runtime_error(formatLocated(where, message)), where_(std::move(where)), message_(std::move(message)) {}
 
 std::string Diagnostic::format() const {
   const char* label = severity == Severity::Warning ? "warning: " : "note: ";

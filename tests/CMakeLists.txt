@@ -107,3 +107,11 @@ if(TARGET hormodular_python)
                    ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_tests PROPERTIES TIMEOUT 900)
 endif()
+
+# The sources follow .clang-format (tools/check-format.sh lists the files that do not).
+find_program(CLANG_FORMAT NAMES clang-format-14 clang-format)
+if(CLANG_FORMAT)
+  add_test(NAME sources_are_formatted COMMAND ${PROJECT_SOURCE_DIR}/tools/check-format.sh ${CLANG_FORMAT})
+else()
+  hormodular_skipped_test(sources_are_formatted "clang-format (clang-format-14) is not installed")
+endif()

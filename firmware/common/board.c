@@ -12,7 +12,7 @@ static const uint8_t kBit[HM_SERVOS] = {0, 1, 2, 3, 0, 1, 2, 3};
 
 static volatile uint16_t ticks[HM_SERVOS]; /* pulse widths in Timer1 ticks of 0.5 us */
 static uint8_t angles[HM_SERVOS];
-static volatile int8_t channel = -1;      /* the channel whose pulse is high, -1 between frames */
+static volatile int8_t channel = -1; /* the channel whose pulse is high, -1 between frames */
 static volatile uint16_t ms;
 static uint8_t led;
 
@@ -23,7 +23,9 @@ void servo_set(uint8_t c, uint8_t angle) {
   if (c >= HM_SERVOS || angle > HM_ANGLE_MAX) return;
   angles[c] = angle;
   const uint16_t t = (uint16_t)(hm_pulse_us(angle) * TICKS_PER_US);
-  ATOMIC_BLOCK(ATOMIC_RESTORESTATE) { ticks[c] = t; }
+  ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
+    ticks[c] = t;
+  }
 }
 
 /* One pulse after the other, as the Arduino Servo library does, then wait out the 20 ms frame.
@@ -44,16 +46,20 @@ ISR(TIMER1_COMPA_vect) {
   }
   /* Both edges as close together as possible, at the same point of every interrupt: the widths
    * stay what the timer counted. */
-  if (previous >= 0) *kPort[previous] &= (uint8_t)~(1u << kBit[previous]);
+  if (previous >= 0) *kPort[previous] &= (uint8_t) ~(1u << kBit[previous]);
   if (next < HM_SERVOS) *kPort[next] |= (uint8_t)(1u << kBit[next]);
   channel = next < HM_SERVOS ? next : -1;
 }
 
-ISR(TIMER0_COMPA_vect) { ++ms; }
+ISR(TIMER0_COMPA_vect) {
+  ++ms;
+}
 
 uint16_t millis16(void) {
   uint16_t now;
-  ATOMIC_BLOCK(ATOMIC_RESTORESTATE) { now = ms; }
+  ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
+    now = ms;
+  }
   return now;
 }
 
@@ -62,7 +68,7 @@ void led_toggle(void) {
   if (led)
     PORTB |= (uint8_t)(1u << LED_BIT);
   else
-    PORTB &= (uint8_t)~(1u << LED_BIT);
+    PORTB &= (uint8_t) ~(1u << LED_BIT);
 }
 
 void board_init(void) {

@@ -43,16 +43,24 @@ void hm_parser_feed(hm_parser* p, uint8_t byte, uint16_t now_ms, const hm_action
   if (p->command == 0) {
     if (byte < HM_CMD_FIRST || byte > HM_CMD_LAST) return; /* not a command byte: resynchronise */
     switch (byte) {
-      case HM_CMD_SET_ALL: p->expected = HM_SERVOS; break;
-      case HM_CMD_SET_JOINT: p->expected = 2; break;
-      case HM_CMD_RELAY: p->expected = 1; break; /* the count, then the payload */
+      case HM_CMD_SET_ALL:
+        p->expected = HM_SERVOS;
+        break;
+      case HM_CMD_SET_JOINT:
+        p->expected = 2;
+        break;
+      case HM_CMD_RELAY:
+        p->expected = 1;
+        break; /* the count, then the payload */
       case HM_CMD_TOGGLE_LED:
         if (a->toggle_led) a->toggle_led(a->ctx);
         return;
       case HM_CMD_STATUS:
         if (a->status) a->status(a->ctx);
         return;
-      default: ++p->rejected; return; /* a command byte we do not know */
+      default:
+        ++p->rejected;
+        return; /* a command byte we do not know */
     }
     p->command = byte;
     p->length = 0;

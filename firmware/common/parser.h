@@ -22,14 +22,14 @@ typedef struct {
 } hm_actions;
 
 typedef struct {
-  uint8_t command;      /* command being read, 0 when idle */
-  uint8_t expected;     /* bytes still expected for it */
-  uint8_t length;       /* bytes stored in data */
-  uint8_t discarding;   /* skipping an oversized relay payload */
+  uint8_t command;    /* command being read, 0 when idle */
+  uint8_t expected;   /* bytes still expected for it */
+  uint8_t length;     /* bytes stored in data */
+  uint8_t discarding; /* skipping an oversized relay payload */
   uint8_t data[HM_RELAY_MAX + 1];
-  uint16_t last_ms;     /* time of the last byte of the current command */
-  uint8_t rejected;     /* commands refused (bad joint, bad angle, oversized relay, unknown) */
-  uint8_t timeouts;     /* commands dropped because they were cut short */
+  uint16_t last_ms; /* time of the last byte of the current command */
+  uint8_t rejected; /* commands refused (bad joint, bad angle, oversized relay, unknown) */
+  uint8_t timeouts; /* commands dropped because they were cut short */
 } hm_parser;
 
 void hm_parser_init(hm_parser* p);

@@ -50,5 +50,6 @@ void uart_write_all(const uint8_t* bytes, uint8_t count) {
   for (uint8_t i = 0; i < count; ++i) uart_write(bytes[i]);
 }
 
-
-uint8_t uart_read_pending(void) { return head != tail; }
+uint8_t uart_read_pending(void) {
+  return head != tail;
+}

@@ -117,7 +117,9 @@ struct NumberRule {
   std::string unit;  // " s", " Hz", ""
 
   static NumberRule positive(double high, std::string unit = "") { return {0, high, true, false, std::move(unit)}; }
-  static NumberRule between(double low, double high, std::string unit = "") { return {low, high, false, false, std::move(unit)}; }
+  static NumberRule between(double low, double high, std::string unit = "") {
+    return {low, high, false, false, std::move(unit)};
+  }
   static NumberRule wholeBetween(double low, double high, std::string unit = "") {
     return {low, high, false, true, std::move(unit)};
   }
@@ -130,7 +132,8 @@ struct NumberRule {
 // what is wrong with it ("nan is not a finite number", "-1 is out of range: expected a number in (0, 3600] s").
 std::string numberProblem(const std::string& token, const NumberRule& rule);
 // Reads the number or throws Error(where, "<what>: <problem>").
-double readNumber(const std::string& token, const NumberRule& rule, const SourceLocation& where, const std::string& what);
+double readNumber(const std::string& token, const NumberRule& rule, const SourceLocation& where,
+                  const std::string& what);
 // Throws Error(where, "<what>: …") when an already parsed value breaks `rule`.
 void checkNumber(double value, const NumberRule& rule, const SourceLocation& where, const std::string& what);
 

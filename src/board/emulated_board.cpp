@@ -14,12 +14,20 @@
 //  - strict level-triggered INT0/INT1 slow the core ~50x (bug 465): switched off.
 #include "hormodular/board/emulated_board.hpp"
 
-#include "hormodular/error.hpp"
-
 #include <fcntl.h>
 #include <poll.h>
 #include <pthread.h>
 #include <pty.h>
+#include <simavr/avr_extint.h>
+#include <simavr/avr_ioport.h>
+#include <simavr/avr_twi.h>
+#include <simavr/avr_uart.h>
+#include <simavr/sim_avr.h>
+#include <simavr/sim_cycle_timers.h>
+#include <simavr/sim_elf.h>
+#include <simavr/sim_interrupts.h>
+#include <simavr/sim_io.h>
+#include <simavr/sim_irq.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -40,16 +48,7 @@
 #include <thread>
 #include <utility>
 
-#include <simavr/avr_extint.h>
-#include <simavr/avr_ioport.h>
-#include <simavr/avr_twi.h>
-#include <simavr/avr_uart.h>
-#include <simavr/sim_avr.h>
-#include <simavr/sim_cycle_timers.h>
-#include <simavr/sim_elf.h>
-#include <simavr/sim_interrupts.h>
-#include <simavr/sim_io.h>
-#include <simavr/sim_irq.h>
+#include "hormodular/error.hpp"
 
 // Not in every simavr release: called only when the library has it.
 extern "C" void avr_extint_set_strict_lvl_trig(avr_t* avr, uint8_t extint_no, uint8_t strict) __attribute__((weak));
@@ -62,11 +61,11 @@ using Clock = std::chrono::steady_clock;
 
 constexpr uint32_t kFrequency = 16000000;
 constexpr avr_cycle_count_t kCyclesPerUs = kFrequency / 1000000;
-constexpr avr_cycle_count_t kSliceCycles = kFrequency / 1000;      // 1 ms: pty I/O and pacing
-constexpr avr_cycle_count_t kLockstepCycles = 10 * kCyclesPerUs;   // the two clocks stay within 10 us
-constexpr avr_cycle_count_t kStretchLimit = 20 * kFrequency / 1000; // a slave holding SCL 20 ms is ignored
-constexpr std::size_t kInputLimit = 4096;                           // bytes read ahead from the host
-constexpr std::size_t kOutputLimit = 1 << 16;                       // bytes kept for a host not reading
+constexpr avr_cycle_count_t kSliceCycles = kFrequency / 1000;        // 1 ms: pty I/O and pacing
+constexpr avr_cycle_count_t kLockstepCycles = 10 * kCyclesPerUs;     // the two clocks stay within 10 us
+constexpr avr_cycle_count_t kStretchLimit = 20 * kFrequency / 1000;  // a slave holding SCL 20 ms is ignored
+constexpr std::size_t kInputLimit = 4096;                            // bytes read ahead from the host
+constexpr std::size_t kOutputLimit = 1 << 16;                        // bytes kept for a host not reading
 
 // ATmega328P registers (data addresses) and bits.
 constexpr avr_io_addr_t kTwbr = 0xB8, kTwsr = 0xB9, kTwar = 0xBA, kTwdr = 0xBB, kTwcr = 0xBC, kTwamr = 0xBD;
@@ -75,7 +74,7 @@ constexpr avr_io_addr_t kUcsr0a = 0xC0, kUcsr0b = 0xC1, kUcsr0c = 0xC2, kUbrr0l 
 constexpr uint8_t kRxen0 = 0x10, kU2x0 = 0x02, kUcsz02 = 0x04, kUsbs0 = 0x08;
 constexpr avr_io_addr_t kBaudRegisters[4] = {kUcsr0a, kUcsr0c, kUbrr0l, kUbrr0h};
 constexpr double kHostBaud = 57600;  // what the host sets; a pty has no baud rate of its own
-constexpr uint8_t kTwiVector = 24;  // TWI_vect on the ATmega328P
+constexpr uint8_t kTwiVector = 24;   // TWI_vect on the ATmega328P
 
 struct ServoPin {
   char port;
@@ -102,10 +101,14 @@ avr_cycle_count_t lockstepTick(avr_t*, avr_cycle_count_t when, void*) {
   return when + kLockstepCycles;  // bounds how far a sleeping core jumps ahead in one avr_run()
 }
 
-std::string errnoText() { return std::strerror(errno); }
+std::string errnoText() {
+  return std::strerror(errno);
+}
 
 // simavr's header declares the FIFO but not its accessors.
-bool fifoFull(const uart_fifo_t& f) { return ((f.write + 1u) & (uart_fifo_fifo_size - 1u)) == f.read; }
+bool fifoFull(const uart_fifo_t& f) {
+  return ((f.write + 1u) & (uart_fifo_fifo_size - 1u)) == f.read;
+}
 
 struct Board;
 struct PinHook {
@@ -118,7 +121,7 @@ struct Board {
   avr_t* avr = nullptr;
   avr_twi_t* twi = nullptr;
   avr_uart_t* uart = nullptr;
-  bool halted = false;  // the firmware crashed or stopped
+  bool halted = false;       // the firmware crashed or stopped
   bool initialized = false;  // avr_init() done: avr_terminate() needed
   std::array<PinHook, 9> hooks{};
   std::array<avr_cycle_count_t, 8> rise{};
@@ -248,7 +251,9 @@ void onUartXon(avr_irq_t*, uint32_t, void* param) {
   impl->feedUart();
 }
 
-void onUartXoff(avr_irq_t*, uint32_t, void* param) { static_cast<EmulatedBoards::Impl*>(param)->xoff = true; }
+void onUartXoff(avr_irq_t*, uint32_t, void* param) {
+  static_cast<EmulatedBoards::Impl*>(param)->xoff = true;
+}
 
 void masterTwcrWrite(avr_t*, avr_io_addr_t, uint8_t v, void* param) {
   static_cast<EmulatedBoards::Impl*>(param)->onMasterTwcr(v);
@@ -329,7 +334,7 @@ void freeIrqs(avr_t* avr) {
 EmulatedBoards::Impl::Impl(const std::vector<std::string>& elfs, BoardOptions o) : options(o) {
   if (elfs.empty() || elfs.size() > 2)
     throw Error("emulated board: give the master's ELF, or the master's and the slave's (got " +
-                             std::to_string(elfs.size()) + " files)");
+                std::to_string(elfs.size()) + " files)");
   for (const std::string& elf : elfs)
     if (::access(elf.c_str(), R_OK) != 0)
       throw Error("emulated board: cannot read firmware '" + elf + "': " + errnoText());
@@ -927,9 +932,13 @@ EmulatedBoards::EmulatedBoards(const std::vector<std::string>& elfs, BoardOption
 
 EmulatedBoards::~EmulatedBoards() = default;
 
-const std::string& EmulatedBoards::ptyPath() const { return impl_->pty; }
+const std::string& EmulatedBoards::ptyPath() const {
+  return impl_->pty;
+}
 
-int EmulatedBoards::boards() const { return impl_->count; }
+int EmulatedBoards::boards() const {
+  return impl_->count;
+}
 
 std::array<double, 8> EmulatedBoards::pulseWidthsUs(int board) const {
   std::array<double, 8> widths{};
@@ -954,9 +963,13 @@ bool EmulatedBoards::led(int board) const {
   return impl_->boards[board]->led.load(std::memory_order_relaxed);
 }
 
-double EmulatedBoards::simulatedSeconds() const { return static_cast<double>(impl_->cycles.load()) / kFrequency; }
+double EmulatedBoards::simulatedSeconds() const {
+  return static_cast<double>(impl_->cycles.load()) / kFrequency;
+}
 
-uint64_t EmulatedBoards::bytesReceived() const { return impl_->received.load(); }
+uint64_t EmulatedBoards::bytesReceived() const {
+  return impl_->received.load();
+}
 
 void EmulatedBoards::waitForSimulatedTime(double seconds) const {
   const double target = seconds * kFrequency;

@@ -23,21 +23,18 @@ json parseJson(const std::string& text, const std::string& origin) {
   }
 }
 
-const json& field(const json& object, const std::string& key, const std::string& origin,
-                  const std::string& path) {
-  if (!object.is_object() || !object.contains(key))
-    throw Error({origin, 0}, "missing field \"" + path + key + "\"");
+const json& field(const json& object, const std::string& key, const std::string& origin, const std::string& path) {
+  if (!object.is_object() || !object.contains(key)) throw Error({origin, 0}, "missing field \"" + path + key + "\"");
   return object.at(key);
 }
 
-double positive(const json& object, const std::string& key, const std::string& origin,
-                const std::string& path = "", bool allowZero = false) {
+double positive(const json& object, const std::string& key, const std::string& origin, const std::string& path = "",
+                bool allowZero = false) {
   const json& value = field(object, key, origin, path);
   if (!value.is_number()) throw Error({origin, 0}, "field \"" + path + key + "\" is not a number");
   const double number = value.get<double>();
   if (!(number > 0 || (allowZero && number == 0)))
-    throw Error({origin, 0}, "field \"" + path + key + "\" must be " +
-                                 (allowZero ? "zero or more" : "positive"));
+    throw Error({origin, 0}, "field \"" + path + key + "\" must be " + (allowZero ? "zero or more" : "positive"));
   return number;
 }
 
@@ -52,8 +49,8 @@ bool looksLikeFile(const std::string& nameOrFile) {
 }
 
 template <class Parse>
-auto load(const std::string& nameOrFile, const std::map<std::string, std::string>& builtins,
-          const char* kind, Parse parse) {
+auto load(const std::string& nameOrFile, const std::map<std::string, std::string>& builtins, const char* kind,
+          Parse parse) {
   if (looksLikeFile(nameOrFile)) return parse(readTextFile(nameOrFile), nameOrFile);
   const auto found = builtins.find(nameOrFile);
   if (found == builtins.end()) {
@@ -89,8 +86,7 @@ Servo parseServo(const std::string& jsonText, const std::string& origin) {
   const json& holes = field(root, "leg_holes", origin, "");
   const json& count = field(holes, "count", origin, "leg_holes.");
   if (!count.is_number_integer() || (count.get<int>() != 2 && count.get<int>() != 4))
-    throw Error({origin, 0},
-                "field \"leg_holes.count\" must be 2 (one per leg) or 4 (two per leg)");
+    throw Error({origin, 0}, "field \"leg_holes.count\" must be 2 (one per leg) or 4 (two per leg)");
   servo.legHoleCount = count.get<int>();
   servo.legHoleRadius = positive(holes, "radius", origin, "leg_holes.");
   servo.legHoleX = positive(holes, "x", origin, "leg_holes.", true);
@@ -104,13 +100,11 @@ Servo parseServo(const std::string& jsonText, const std::string& origin) {
   servo.torqueNm = positive(root, "torque_nm", origin);
   servo.secondsPer60Degrees = positive(root, "speed_s_per_60deg", origin);
   if (servo.legHeightFromBottom + servo.legZ > servo.height)
-    throw Error({origin, 0},
-                "the legs (legs.height_from_bottom + legs.z) stand above the body's top");
+    throw Error({origin, 0}, "the legs (legs.height_from_bottom + legs.z) stand above the body's top");
   if (servo.axisPositionAlongLength >= servo.length)
     throw Error({origin, 0}, "output_axis.position_along_length is beyond the body's length");
   const json& horns = field(root, "horns", origin, "");
-  if (!horns.is_object() || horns.empty())
-    throw Error({origin, 0}, "field \"horns\" must list at least one horn");
+  if (!horns.is_object() || horns.empty()) throw Error({origin, 0}, "field \"horns\" must list at least one horn");
   for (const auto& [name, spec] : horns.items()) {
     const std::string path = "horns." + name + ".";
     Horn horn;
@@ -125,11 +119,9 @@ Servo parseServo(const std::string& jsonText, const std::string& origin) {
       horn.arms = arms.get<int>();
       horn.armRadius = positive(spec, "arm_r", origin, path);
       horn.armDistance = positive(spec, "arm_distance", origin, path);
-      if (spec.contains("arm_shift"))
-        horn.armShift = positive(spec, "arm_shift", origin, path, true);
+      if (spec.contains("arm_shift")) horn.armShift = positive(spec, "arm_shift", origin, path, true);
       if (horn.armShift >= horn.armDistance)
-        throw Error({origin, 0},
-                    "field \"" + path + "arm_shift\" must be shorter than arm_distance");
+        throw Error({origin, 0}, "field \"" + path + "arm_shift\" must be shorter than arm_distance");
     }
     servo.horns[name] = horn;
   }
@@ -144,16 +136,15 @@ Board parseBoard(const std::string& jsonText, const std::string& origin) {
   board.side = positive(root, "side", origin);
   board.drillDiameter = positive(root, "drill_diameter", origin);
   const json& spacing = field(root, "drill_spacing", origin, "");
-  if (!spacing.is_array() || spacing.size() != 2 || !spacing[0].is_number() ||
-      !spacing[1].is_number() || spacing[0].get<double>() <= 0 || spacing[1].get<double>() <= 0)
+  if (!spacing.is_array() || spacing.size() != 2 || !spacing[0].is_number() || !spacing[1].is_number() ||
+      spacing[0].get<double>() <= 0 || spacing[1].get<double>() <= 0)
     throw Error({origin, 0}, "field \"drill_spacing\" must be [x, y], two positive numbers");
   board.drillSpacingX = spacing[0].get<double>();
   board.drillSpacingY = spacing[1].get<double>();
   board.massGrams = positive(root, "mass_g", origin);
   if (board.drillSpacingX + board.drillDiameter >= board.side ||
       board.drillSpacingY + board.drillDiameter >= board.side)
-    throw Error({origin, 0},
-                "the drills (drill_spacing + drill_diameter) do not fit on the board's side");
+    throw Error({origin, 0}, "the drills (drill_spacing + drill_diameter) do not fit on the board's side");
   return board;
 }
 

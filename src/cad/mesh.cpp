@@ -47,8 +47,7 @@ Mesh readBinary(const std::string& bytes, const std::filesystem::path& file) {
   std::uint32_t count = 0;
   std::memcpy(&count, bytes.data() + 80, 4);
   if (bytes.size() != 84 + std::size_t{count} * 50)
-    throw Error({file.string(), 0},
-                "binary STL: size does not match its " + std::to_string(count) + " triangles");
+    throw Error({file.string(), 0}, "binary STL: size does not match its " + std::to_string(count) + " triangles");
   Mesh mesh;
   mesh.triangles.resize(count);
   for (std::uint32_t i = 0; i < count; ++i) {
@@ -78,13 +77,11 @@ Mesh readAscii(const std::string& text, const std::filesystem::path& file) {
     if (keyword == "outer") {
       corners = 0;
     } else if (keyword == "vertex") {
-      if (corners == 3)
-        throw Error({file.string(), lineNumber}, "a facet with more than 3 vertices");
+      if (corners == 3) throw Error({file.string(), lineNumber}, "a facet with more than 3 vertices");
       std::string x, y, z;
       words >> x >> y >> z;
       const auto vx = parseNumber(x), vy = parseNumber(y), vz = parseNumber(z);
-      if (!vx || !vy || !vz)
-        throw Error({file.string(), lineNumber}, "a vertex needs three numbers");
+      if (!vx || !vy || !vz) throw Error({file.string(), lineNumber}, "a vertex needs three numbers");
       triangle[corners++] = {*vx, *vy, *vz};
     } else if (keyword == "endloop") {
       if (corners != 3) throw Error({file.string(), lineNumber}, "a facet without 3 vertices");
@@ -104,10 +101,10 @@ double Mesh::volume() const {
 
 BoundingBox Mesh::bounds() const {
   if (triangles.empty()) return {};
-  BoundingBox box{{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
-                   std::numeric_limits<double>::max()},
-                  {std::numeric_limits<double>::lowest(), std::numeric_limits<double>::lowest(),
-                   std::numeric_limits<double>::lowest()}};
+  BoundingBox box{
+      {std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::max()},
+      {std::numeric_limits<double>::lowest(), std::numeric_limits<double>::lowest(),
+       std::numeric_limits<double>::lowest()}};
   for (const auto& t : triangles)
     for (const auto& v : t)
       for (int axis = 0; axis < 3; ++axis) {
@@ -119,9 +116,7 @@ BoundingBox Mesh::bounds() const {
 
 std::size_t Mesh::badEdgeCount() const {
   std::map<Vec3, int> vertexIds;
-  auto id = [&](const Vec3& v) {
-    return vertexIds.emplace(v, static_cast<int>(vertexIds.size())).first->second;
-  };
+  auto id = [&](const Vec3& v) { return vertexIds.emplace(v, static_cast<int>(vertexIds.size())).first->second; };
   // Directed edge -> how many times it is traversed.
   std::map<std::pair<int, int>, int> directed;
   for (const auto& t : triangles) {
@@ -139,8 +134,7 @@ std::size_t Mesh::badEdgeCount() const {
 }
 
 bool Mesh::contains(const Vec3& point) const {
-  static const Vec3 directions[3] = {
-      {0.5773, 0.5814, 0.5731}, {-0.3127, 0.8123, -0.4923}, {0.7071, -0.1234, -0.6963}};
+  static const Vec3 directions[3] = {{0.5773, 0.5814, 0.5731}, {-0.3127, 0.8123, -0.4923}, {0.7071, -0.1234, -0.6963}};
   int inside = 0;
   for (const auto& direction : directions) {
     int crossings = 0;
@@ -182,8 +176,7 @@ Mesh readStl(const std::filesystem::path& file) {
     std::memcpy(&count, bytes.data() + 80, 4);
     if (bytes.size() == 84 + std::size_t{count} * 50) return readBinary(bytes, file);
   }
-  if (bytes.rfind("solid", 0) != 0)
-    throw Error({file.string(), 1}, "not an STL file (neither ASCII nor binary)");
+  if (bytes.rfind("solid", 0) != 0) throw Error({file.string(), 1}, "not an STL file (neither ASCII nor binary)");
   return readAscii(bytes, file);
 }
 

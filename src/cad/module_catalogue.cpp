@@ -111,8 +111,7 @@ ModuleRecipe moduleRecipe(const std::string& name) {
     recipe.lowerVolumeCm3 = number(volumes, name, "lower");
     recipe.upperVolumeCm3 = number(volumes, name, "upper");
     recipe.infill = number(entry, name, "infill");
-    if (recipe.infill > 1)
-      throw Error({kOrigin, 0}, "module \"" + name + "\": \"infill\" is a fraction in (0, 1]");
+    if (recipe.infill > 1) throw Error({kOrigin, 0}, "module \"" + name + "\": \"infill\" is a fraction in (0, 1]");
   }
   return recipe;
 }

@@ -24,14 +24,12 @@ Mesh transformed(const Mesh& mesh, Transform to) {
 
 void checkPart(const Mesh& mesh, const ModuleGeometry& module, const fs::path& file) {
   const Vec3 size = mesh.bounds().size();
-  if (mesh.triangles.empty() || std::abs(size[0] - module.side) > 0.5 ||
-      std::abs(size[1] - module.side) > 0.5)
-    throw Error({file.string(), 0},
-                "measures " + formatNumber(size[0]) + " x " + formatNumber(size[1]) +
-                    " mm across, not the " + formatNumber(module.side) + " mm of the " +
-                    module.servo.name + " module with board " + module.board.name +
-                    ": write this module's parts with `hormodular module-cad --servo " +
-                    module.servo.name + " --board " + module.board.name + " -o FOLDER`");
+  if (mesh.triangles.empty() || std::abs(size[0] - module.side) > 0.5 || std::abs(size[1] - module.side) > 0.5)
+    throw Error({file.string(), 0}, "measures " + formatNumber(size[0]) + " x " + formatNumber(size[1]) +
+                                        " mm across, not the " + formatNumber(module.side) + " mm of the " +
+                                        module.servo.name + " module with board " + module.board.name +
+                                        ": write this module's parts with `hormodular module-cad --servo " +
+                                        module.servo.name + " --board " + module.board.name + " -o FOLDER`");
 }
 
 }  // namespace

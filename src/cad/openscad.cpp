@@ -38,11 +38,9 @@ std::optional<fs::path> findOpenscad() {
 }
 
 void renderStl(const fs::path& openscad, const fs::path& scad, const fs::path& stl) {
-  const fs::path temporary =
-      stl.parent_path() / (stl.stem().string() + ".tmp-" + std::to_string(::getpid()) + ".stl");
-  const std::string command = shellQuote(openscad.string()) + " -o " +
-                              shellQuote(temporary.string()) + " " + shellQuote(scad.string()) +
-                              " 2>&1";
+  const fs::path temporary = stl.parent_path() / (stl.stem().string() + ".tmp-" + std::to_string(::getpid()) + ".stl");
+  const std::string command = shellQuote(openscad.string()) + " -o " + shellQuote(temporary.string()) + " " +
+                              shellQuote(scad.string()) + " 2>&1";
   FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) throw Error({scad.string(), 0}, "cannot run openscad");
   std::string log;

@@ -22,7 +22,9 @@ namespace hormodular::cli {
 namespace {
 
 std::atomic<bool> stopRequested{false};
-void onSignal(int) { stopRequested = true; }
+void onSignal(int) {
+  stopRequested = true;
+}
 
 std::filesystem::path defaultFirmwareDir() {
   // The firmware is built beside the binary: build/hormodular and build/firmware/.
@@ -42,7 +44,8 @@ struct BoardArgs {
 void printPulses(const EmulatedBoards& emulated) {
   for (int b = 0; b < emulated.boards(); ++b) {
     std::cout << (b == 0 ? "board 1 (joints 0-7): " : "board 2 (joints 8-15):");
-    for (double us : emulated.pulseWidthsUs(b)) std::cout << ' ' << std::setw(6) << std::fixed << std::setprecision(1) << us;
+    for (double us : emulated.pulseWidthsUs(b))
+      std::cout << ' ' << std::setw(6) << std::fixed << std::setprecision(1) << us;
     std::cout << " us  LED " << (emulated.led(b) ? "on" : "off") << "\n";
   }
   std::cout << std::flush;
@@ -60,7 +63,8 @@ void board(const BoardArgs& args) {
   if (args.boards == 2) elfs.push_back((dir / "hormodular-slave.elf").string());
   for (const auto& elf : elfs)
     if (!std::filesystem::exists(elf))
-      throw Error({elf, 0}, "firmware not found (it is built with avr-gcc into build/firmware/; or give --firmware DIR)");
+      throw Error({elf, 0},
+                  "firmware not found (it is built with avr-gcc into build/firmware/; or give --firmware DIR)");
   std::unique_ptr<EmulatedBoards> emulated;
   try {
     emulated = std::make_unique<EmulatedBoards>(elfs);
@@ -103,7 +107,8 @@ void registerBoardCommand(CLI::App& app) {
   auto args = std::make_shared<BoardArgs>();
   addNumberOption(sub, "--boards", args->boards, NumberRule::wholeBetween(1, 2),
                   "1 (up to 8 servos) or 2 (master + second board on I2C, 16 servos)");
-  sub->add_option("--firmware", args->firmware, "Folder with hormodular-master.elf and hormodular-slave.elf (default: beside the binary)");
+  sub->add_option("--firmware", args->firmware,
+                  "Folder with hormodular-master.elf and hormodular-slave.elf (default: beside the binary)");
   sub->add_flag("--pulses", args->pulses, "Print the servo pulse widths measured on the pins every second");
   addNumberOption(sub, "--seconds", args->seconds, NumberRule::between(0, 1e7, " s"),
                   "Stop after this many wall-clock seconds (default 0: until Ctrl-C)");

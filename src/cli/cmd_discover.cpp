@@ -40,9 +40,10 @@ void discover(const DiscoverArgs& args) {
             << std::setw(keyWidth) << "key" << std::setw(8) << "step" << (gaits ? "A O Phi f" : "") << "\n";
   for (size_t i = 0; i < outcome.modules.size(); ++i) {
     const ModuleStatus& m = outcome.modules[i];
-    std::cout << std::left << std::setw(8) << i << std::setw(10) << (m.localId ? std::to_string(m.localId->value()) : "-")
-              << std::setw(10) << roleName(m.role) << std::setw(keyWidth) << (m.key ? std::to_string(*m.key) : "-")
-              << std::setw(8) << formatOptional(outcome.keySteps[i]);
+    std::cout << std::left << std::setw(8) << i << std::setw(10)
+              << (m.localId ? std::to_string(m.localId->value()) : "-") << std::setw(10) << roleName(m.role)
+              << std::setw(keyWidth) << (m.key ? std::to_string(*m.key) : "-") << std::setw(8)
+              << formatOptional(outcome.keySteps[i]);
     if (gaits && m.parameters && frequency)
       std::cout << formatNumber(m.parameters->amplitude) << ' ' << formatNumber(m.parameters->offset) << ' '
                 << formatNumber(m.parameters->phase) << ' ' << formatNumber(f);

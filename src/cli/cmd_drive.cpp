@@ -36,11 +36,13 @@ void drive(DriveArgs& args) {
   if (joints > wire::kMaxJoints)
     throw Error("the robot has " + std::to_string(joints) + " joints; two boards drive at most 16");
   bool increased = false;
-  const double period = chooseUpdatePeriod(args.stepMs / 1000, joints, prepared.options.communicationPeriod, &increased);
+  const double period =
+      chooseUpdatePeriod(args.stepMs / 1000, joints, prepared.options.communicationPeriod, &increased);
   if (increased)
-    std::cerr << "warning: a frame for " << joints << " joints is " << wire::frameBytes(joints) << " bytes = " << std::fixed
-              << std::setprecision(2) << wire::frameSeconds(joints) * 1000 << " ms at 57600 baud; sending one every "
-              << period * 1000 << " ms instead of " << args.stepMs << " ms\n";
+    std::cerr << "warning: a frame for " << joints << " joints is " << wire::frameBytes(joints)
+              << " bytes = " << std::fixed << std::setprecision(2) << wire::frameSeconds(joints) * 1000
+              << " ms at 57600 baud; sending one every " << period * 1000 << " ms instead of " << args.stepMs
+              << " ms\n";
   prepared.options.controlPeriod = period;
   if (!prepared.unrecognisedMessage().empty()) std::cerr << "note: " << prepared.unrecognisedMessage() << "\n";
 
@@ -55,8 +57,9 @@ void drive(DriveArgs& args) {
     if (const auto steps = prepared.hormones->discoverySteps())
       std::cout << "\n  discovery    " << *steps << " communication steps\n";
   }
-  std::cout << std::fixed << "  sent         " << board.framesSent() << " frames, " << board.bytesSent() << " bytes, one every "
-            << std::setprecision(2) << period * 1000 << " ms, for " << std::setprecision(2) << result.simulatedTime << " s\n"
+  std::cout << std::fixed << "  sent         " << board.framesSent() << " frames, " << board.bytesSent()
+            << " bytes, one every " << std::setprecision(2) << period * 1000 << " ms, for " << std::setprecision(2)
+            << result.simulatedTime << " s\n"
             << "  distance     not measured: " << board.distanceUnavailableReason() << "\n";
   if (board.unexpectedBytes() > 0)
     std::cout << "  warning      the board sent " << board.unexpectedBytes() << " unexpected bytes (ignored)\n";
@@ -65,7 +68,8 @@ void drive(DriveArgs& args) {
 }  // namespace
 
 void registerDriveCommand(CLI::App& app) {
-  auto* sub = app.add_subcommand("drive", "Drive the real robot: the controllers run here, joint angles stream to the board");
+  auto* sub =
+      app.add_subcommand("drive", "Drive the real robot: the controllers run here, joint angles stream to the board");
   sub->footer(
       "  hormodular drive robots/multidof-7-tripod.xml --port /dev/ttyUSB0 --time 30\n"
       "  hormodular drive --port /dev/ttyUSB0 --led        toggles the board's LED (connection test)\n"

@@ -11,10 +11,10 @@
 #include <vector>
 
 #include "cli/commands.hpp"
-#include "evolve/mpi.hpp"
-#include "cli/run_setup.hpp"
 #include "cli/number_option.hpp"
+#include "cli/run_setup.hpp"
 #include "cli/sim_options.hpp"
+#include "evolve/mpi.hpp"
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/evolve/evolution.hpp"
 #include "hormodular/files.hpp"
@@ -180,8 +180,9 @@ void evolve(EvolveArgs& args) {
     const pagmo::bfe evaluator = makeEvaluator(args);
     std::optional<EvolutionRun> run;
     if (resuming) {
-      run.emplace(EvolutionRun::resume(args.resume, evaluator,
-                                       args.robot.empty() ? std::nullopt : std::optional<std::filesystem::path>(args.robot)));
+      run.emplace(
+          EvolutionRun::resume(args.resume, evaluator,
+                               args.robot.empty() ? std::nullopt : std::optional<std::filesystem::path>(args.robot)));
       std::cerr << "resuming " << args.resume << " at generation " << run->generation() << " of "
                 << run->config().generations << "\n";
     } else {
@@ -209,7 +210,8 @@ void evolve(EvolveArgs& args) {
 }  // namespace
 
 void registerEvolveCommand(CLI::App& app) {
-  auto* sub = app.add_subcommand("evolve", "Evolve a gait in simulation (pagmo2): all cores, or many machines over MPI");
+  auto* sub =
+      app.add_subcommand("evolve", "Evolve a gait in simulation (pagmo2): all cores, or many machines over MPI");
   sub->footer(
       "New run:  hormodular evolve ROBOT.xml --out DIR [options]\n"
       "Resume:   hormodular evolve --resume DIR   (after an interruption, even kill -9)\n"
@@ -219,18 +221,22 @@ void registerEvolveCommand(CLI::App& app) {
   sub->add_option("robot", args->robot, "Robot file (XML)");
   sub->add_option("--out", args->out, "Run folder to create");
   sub->add_option("--resume", args->resume, "Continue the run in this folder")->check(CLI::ExistingDirectory);
-  sub->add_option("--algorithm", args->config.algorithm, "de (default; rand/1/bin, F=1, CR=0.9), sade, cmaes, pso_gen, bee_colony");
+  sub->add_option("--algorithm", args->config.algorithm,
+                  "de (default; rand/1/bin, F=1, CR=0.9), sade, cmaes, pso_gen, bee_colony");
   addNumberOption(sub, "--population", args->config.population, populationRule(), "Population size (default 40)");
   addNumberOption(sub, "--generations", args->config.generations, generationsRule(),
                   "Generations after the initial one (default 16)");
   addNumberOption(sub, "--eval-time", args->config.evaluationTime, evaluationTimeRule(),
                   "Simulated seconds per evaluation (default 30)");
   addNumberOption(sub, "--seed", args->seed, seedRule(), "Random seed (default: drawn and recorded in run.json)");
-  sub->add_option("--bounds", args->bounds, "Gene bounds, e.g. A=0:80,O=-45:45,PHI=0:360,F=0:1.5 (defaults A=0:60,O=-15:15)");
-  sub->add_option("--protocol", args->protocol,
-                  "Evolve one parameter set per key of this protocol: tree (default) or thesis; the run's gait table is "
-                  "keyed for it");
-  addNumberOption(sub, "--workers", args->workers, NumberRule::wholeBetween(1, 1024), "Evaluation threads (default: all cores)");
+  sub->add_option("--bounds", args->bounds,
+                  "Gene bounds, e.g. A=0:80,O=-45:45,PHI=0:360,F=0:1.5 (defaults A=0:60,O=-15:15)");
+  sub->add_option(
+      "--protocol", args->protocol,
+      "Evolve one parameter set per key of this protocol: tree (default) or thesis; the run's gait table is "
+      "keyed for it");
+  addNumberOption(sub, "--workers", args->workers, NumberRule::wholeBetween(1, 1024),
+                  "Evaluation threads (default: all cores)");
   sub->add_flag("--mpi", args->mpi, "Spread evaluations over MPI ranks (run under mpirun)");
   sub->add_flag("--force", args->force, "Start over in a folder that already holds a run");
   sub->add_flag("--no-video", args->noVideo, "Do not render best.mp4 at the end (fitness.png is still drawn)");

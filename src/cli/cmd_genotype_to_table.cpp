@@ -20,8 +20,7 @@ void registerGenotypeToTableCommand(CLI::App& app) {
     bool normalized = false;
   };
   auto args = std::make_shared<Args>();
-  sub->add_option("genotype", args->genotype,
-                  "Genotype file (one \"A O Phi\" line per module, then f)")
+  sub->add_option("genotype", args->genotype, "Genotype file (one \"A O Phi\" line per module, then f)")
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("robot", args->robot, "Robot file (XML)")->required();
@@ -42,14 +41,12 @@ void registerGenotypeToTableCommand(CLI::App& app) {
     const LoadedRobot loaded = loadRobotFile(args->robot);
     printDiagnostics(loaded.notes);
     Diagnostics notes;
-    if (!args->bounds.empty() && !args->normalized)
-      throw Error("--bounds only applies to --normalized genotypes");
-    const Genotype genotype =
-        args->normalized
-            ? denormalizeGenotype(parseGeneVector(readTextFile(args->genotype), args->genotype,
-                                                  loaded.robot->moduleCount()),
-                                  GenotypeBounds::parse(args->bounds), args->genotype)
-            : readGenotype(args->genotype, loaded.robot->moduleCount(), &notes);
+    if (!args->bounds.empty() && !args->normalized) throw Error("--bounds only applies to --normalized genotypes");
+    const Genotype genotype = args->normalized
+                                  ? denormalizeGenotype(parseGeneVector(readTextFile(args->genotype), args->genotype,
+                                                                        loaded.robot->moduleCount()),
+                                                        GenotypeBounds::parse(args->bounds), args->genotype)
+                                  : readGenotype(args->genotype, loaded.robot->moduleCount(), &notes);
     printDiagnostics(notes);
     const Protocol protocol = chooseProtocol(args->protocol, std::filesystem::path(args->output));
     const KeyedGait gait = keyGenotype(loaded.robot, genotype, protocol);
@@ -58,14 +55,12 @@ void registerGenotypeToTableCommand(CLI::App& app) {
     writeKeyedGait(gait, args->output);
     if (protocol == Protocol::Thesis)
       std::cout << "wrote " << args->output << "/T" << gait.configuration << ".txt ("
-                << configurationText(protocol, gait.configuration) << ", "
-                << gait.table.rows().size() << " keys) and frequencies.txt (f = " << gait.frequency
-                << " Hz)\n";
+                << configurationText(protocol, gait.configuration) << ", " << gait.table.rows().size()
+                << " keys) and frequencies.txt (f = " << gait.frequency << " Hz)\n";
     else
       std::cout << "wrote " << args->output << "/" << kTreeIndexFile << " (configuration "
-                << signatureText(gait.configuration) << ", " << loaded.robot->name() << ", "
-                << gait.table.rows().size() << " keys, f = " << gait.frequency
-                << " Hz) and its table\n";
+                << signatureText(gait.configuration) << ", " << loaded.robot->name() << ", " << gait.table.rows().size()
+                << " keys, f = " << gait.frequency << " Hz) and its table\n";
   });
 }
 

@@ -17,10 +17,10 @@ void registerIdCommand(CLI::App& app) {
   auto description = std::make_shared<std::string>();
   auto decode = std::make_shared<long long>(-1);
   sub->add_option("description", *description, "Connector description, e.g. \"(L,90), X, (R,270), X\"");
-  addNumberOption(sub, "--decode", *decode, NumberRule::wholeBetween(0, kLocalIdCount - 1), "Print the description of a local ID instead");
+  addNumberOption(sub, "--decode", *decode, NumberRule::wholeBetween(0, kLocalIdCount - 1),
+                  "Print the description of a local ID instead");
   sub->callback([description, decode, sub] {
-    if (*decode >= 0 && !description->empty())
-      throw Error("give either a description or --decode ID, not both");
+    if (*decode >= 0 && !description->empty()) throw Error("give either a description or --decode ID, not both");
     if (sub->count("--decode")) {
       if (*decode < 0) throw Error("--decode: a local ID is not negative");
       std::cout << LocalId::fromValue(static_cast<std::uint32_t>(*decode)).describe() << "\n";

@@ -16,8 +16,9 @@ namespace {
 
 void printTable(const RobotDescription& robot) {
   std::cout << robot.name() << " (" << robot.sourceFile() << "): " << robot.moduleCount() << " modules\n\n";
-  std::cout << std::left << std::setw(7) << "module" << std::setw(14) << "orientation" << std::setw(10)
-            << "local ID" << std::setw(6) << "used" << "connections (local -> module:remote rotation)\n";
+  std::cout << std::left << std::setw(7) << "module" << std::setw(14) << "orientation" << std::setw(10) << "local ID"
+            << std::setw(6) << "used"
+            << "connections (local -> module:remote rotation)\n";
   for (const auto& m : robot.modules()) {
     std::ostringstream links;
     bool first = true;
@@ -27,8 +28,8 @@ void printTable(const RobotDescription& robot) {
             << c->rotation;
       first = false;
     }
-    std::cout << std::left << std::setw(7) << m.index << std::setw(14) << m.orientation.toString()
-              << std::setw(10) << m.localId.value() << std::setw(6) << m.usedConnectors() << links.str() << "\n";
+    std::cout << std::left << std::setw(7) << m.index << std::setw(14) << m.orientation.toString() << std::setw(10)
+              << m.localId.value() << std::setw(6) << m.usedConnectors() << links.str() << "\n";
   }
 }
 
@@ -47,7 +48,8 @@ void registerInspectCommand(CLI::App& app) {
                                  "Print the robot file with every module orientation and every connection "
                                  "rotation (both sides) filled in")
                        ->excludes(json);
-  sub->add_option("-o,--output", args->output, "With --complete: write the completed file here (atomically) instead of stdout")
+  sub->add_option("-o,--output", args->output,
+                  "With --complete: write the completed file here (atomically) instead of stdout")
       ->needs(complete);
   sub->callback([args] {
     const LoadedRobot loaded = loadRobotFile(args->robot);

@@ -9,9 +9,9 @@
 
 #include "cli/commands.hpp"
 #include "hormodular/cad/mesh.hpp"
+#include "hormodular/cad/module_cad.hpp"
 #include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/cad/openscad.hpp"
-#include "hormodular/cad/module_cad.hpp"
 #include "hormodular/files.hpp"
 
 namespace hormodular::cli {
@@ -40,8 +40,7 @@ json box(const cad::BoundingBox& b) {
 }
 
 void run(const ModuleCadArgs& args) {
-  if (!(args.infill > 0 && args.infill <= 1))
-    throw Error("--infill: a fraction in (0, 1], e.g. 0.3");
+  if (!(args.infill > 0 && args.infill <= 1)) throw Error("--infill: a fraction in (0, 1], e.g. 0.3");
   std::vector<cad::Part> parts;
   if (args.part == "lower")
     parts = {cad::Part::Lower};
@@ -60,8 +59,7 @@ void run(const ModuleCadArgs& args) {
       cad::deriveModule(cad::loadServo(args.servo), cad::loadBoard(args.board), args.horn);
 
   const fs::path folder = args.output;
-  if (fs::exists(folder) && !fs::is_directory(folder))
-    throw Error({folder.string(), 0}, "exists and is not a folder");
+  if (fs::exists(folder) && !fs::is_directory(folder)) throw Error({folder.string(), 0}, "exists and is not a folder");
   fs::create_directories(folder);
   const auto openscad = cad::findOpenscad();
   if (!openscad)
@@ -119,26 +117,19 @@ void run(const ModuleCadArgs& args) {
 }  // namespace
 
 void registerModuleCadCommand(CLI::App& app) {
-  auto* sub = app.add_subcommand(
-      "module-cad", "Write the printable REPY-2.1 module (OpenSCAD sources and STL files)");
+  auto* sub = app.add_subcommand("module-cad", "Write the printable REPY-2.1 module (OpenSCAD sources and STL files)");
   auto args = std::make_shared<ModuleCadArgs>();
-  sub->add_option("--servo", args->servo, "futaba-s3003, towerpro-sg90, or a servo .json file")
-      ->capture_default_str();
-  sub->add_option("--board", args->board, "skymega, small, or a board .json file")
-      ->capture_default_str();
-  sub->add_option("--horn", args->horn,
-                  "Servo horn the upper part is seated for: rounded, 2, 4 or 6 (arms)")
+  sub->add_option("--servo", args->servo, "futaba-s3003, towerpro-sg90, or a servo .json file")->capture_default_str();
+  sub->add_option("--board", args->board, "skymega, small, or a board .json file")->capture_default_str();
+  sub->add_option("--horn", args->horn, "Servo horn the upper part is seated for: rounded, 2, 4 or 6 (arms)")
       ->capture_default_str();
   sub->add_option("--part", args->part, "lower, upper, both (laid flat for printing) or assembly")
       ->capture_default_str();
   sub->add_flag("--with-servo", args->withServo, "Show the servo and horn in the assembly");
   sub->add_flag("--json", args->json, "Print volumes, masses and bounding boxes per part as JSON");
-  sub->add_option("--infill", args->infill,
-                  "Printed fraction of each part's volume, for the masses")
+  sub->add_option("--infill", args->infill, "Printed fraction of each part's volume, for the masses")
       ->capture_default_str();
-  sub->add_option("-o,--output", args->output,
-                  "Folder for the .scad and .stl files (created if missing)")
-      ->required();
+  sub->add_option("-o,--output", args->output, "Folder for the .scad and .stl files (created if missing)")->required();
   sub->footer(
       "Without openscad on PATH only the .scad sources are written. Files are replaced "
       "atomically;\n"

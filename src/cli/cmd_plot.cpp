@@ -8,9 +8,11 @@
 namespace hormodular::cli {
 
 void registerPlotCommand(CLI::App& app) {
-  auto* sub = app.add_subcommand("plot", "Plot a trajectory (path, joint angles) or an evolution run (fitness) with gnuplot");
-  sub->footer("  hormodular plot trajectory.csv -o plots/     path.png, joints.png\n"
-              "  hormodular plot runs/tripod -o plots/        fitness.png");
+  auto* sub =
+      app.add_subcommand("plot", "Plot a trajectory (path, joint angles) or an evolution run (fitness) with gnuplot");
+  sub->footer(
+      "  hormodular plot trajectory.csv -o plots/     path.png, joints.png\n"
+      "  hormodular plot runs/tripod -o plots/        fitness.png");
   struct Args {
     std::string input, output;
     std::string format = "png";

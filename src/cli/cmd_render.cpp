@@ -43,11 +43,11 @@ void render(const RenderArgs& args) {
   refuseOutputOverInput(prepared, args.output);
   if (!prepared.unrecognisedMessage().empty()) std::cerr << "note: " << prepared.unrecognisedMessage() << "\n";
   const RobotDescription& robot = *prepared.loaded.robot;
-  const auto model = prepared.scenario ? MujocoModel::build(prepared.loaded.robot, prepared.settings,
-                                                            initialContactCapacity(robot), args.meshes.load(prepared.settings),
-                                                            scenarioBolts(*prepared.scenario, robot))
-                                       : MujocoModel::build(prepared.loaded.robot, prepared.settings,
-                                                            args.meshes.load(prepared.settings));
+  const auto model =
+      prepared.scenario
+          ? MujocoModel::build(prepared.loaded.robot, prepared.settings, initialContactCapacity(robot),
+                               args.meshes.load(prepared.settings), scenarioBolts(*prepared.scenario, robot))
+          : MujocoModel::build(prepared.loaded.robot, prepared.settings, args.meshes.load(prepared.settings));
   RenderJob job;
   job.view.width = width;
   job.view.height = height;
@@ -60,7 +60,8 @@ void render(const RenderArgs& args) {
   job.colours = [&prepared] { return prepared.moduleColours(); };
   const bool tty = ::isatty(2);
   job.progress = [tty](size_t done, size_t total) {
-    if (tty && (done % 10 == 0 || done == total)) std::cerr << "\r\033[Krendering frame " << done << "/" << total << std::flush;
+    if (tty && (done % 10 == 0 || done == total))
+      std::cerr << "\r\033[Krendering frame " << done << "/" << total << std::flush;
   };
   if (prepared.scenario)
     job.run = [&prepared](MujocoSimulation& simulation, const RunOptions& options) {
@@ -75,7 +76,8 @@ void render(const RenderArgs& args) {
 }  // namespace
 
 void registerRenderCommand(CLI::App& app) {
-  auto* sub = app.add_subcommand("render", "Render a simulation offscreen to a video (.mp4, .gif, PNG folder) or a gait strip");
+  auto* sub =
+      app.add_subcommand("render", "Render a simulation offscreen to a video (.mp4, .gif, PNG folder) or a gait strip");
   sub->footer(
       "Works without a display (EGL surfaceless, OSMesa as fallback); frames are piped to ffmpeg.\n"
       "With the hormone controller modules are coloured by role: head red, shoulder purple, limb blue,\n"
@@ -84,7 +86,8 @@ void registerRenderCommand(CLI::App& app) {
       "  hormodular render robots/multidof-7-tripod.xml --strip 6 -o strip.png");
   auto args = std::make_shared<RenderArgs>();
   args->run.addTo(sub, 10.0);
-  sub->add_option("-o,--output", args->output, "Output: FILE.mp4, FILE.gif, a folder (PNG frames), or FILE.png with --strip")
+  sub->add_option("-o,--output", args->output,
+                  "Output: FILE.mp4, FILE.gif, a folder (PNG frames), or FILE.png with --strip")
       ->required();
   sub->add_option("--size", args->size, "Frame size WxH (default 640x480)");
   addNumberOption(sub, "--fps", args->fps, NumberRule::positive(240), "Frames per second (default 30)");

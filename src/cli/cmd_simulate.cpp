@@ -45,8 +45,10 @@ std::string trajectoryCsv(const Trajectory& trajectory) {
 
 // Per event: when the modules noticed and settled, what they found and the speed before and after.
 void printEvents(const ScenarioOutcome& scenario, const GaitLibrary& gaits, std::ostream& report) {
-  report << "\n" << std::left << std::setw(34) << "event" << std::setw(8) << "step" << std::setw(10) << "noticed"
-         << std::setw(13) << "rediscovered" << std::setw(48) << "configuration (module)" << "speed before/after cm/s\n";
+  report << "\n"
+         << std::left << std::setw(34) << "event" << std::setw(8) << "step" << std::setw(10) << "noticed"
+         << std::setw(13) << "rediscovered" << std::setw(48) << "configuration (module)"
+         << "speed before/after cm/s\n";
   for (const EventReport& e : scenario.events) {
     std::string configuration = "-";
     if (e.configuration) {
@@ -55,10 +57,12 @@ void printEvents(const ScenarioOutcome& scenario, const GaitLibrary& gaits, std:
       configuration += name != gaits.robotNames.end() ? " " + name->second : e.configurationHasGait ? "" : " no gait";
     }
     configuration += " (" + std::to_string(e.reportedModule) + ") ";
-    const auto after = [&e](const std::optional<long>& s) { return s ? "+" + std::to_string(*s - e.step) : std::string("-"); };
-    report << std::left << std::setw(34) << e.event.text << std::setw(8) << e.step << std::setw(10) << after(e.noticedStep)
-           << std::setw(13) << after(e.rediscoveredStep) << std::setw(48) << configuration << std::fixed
-           << std::setprecision(2) << e.speedBeforeCmS << " / " << e.speedAfterCmS << "\n";
+    const auto after = [&e](const std::optional<long>& s) {
+      return s ? "+" + std::to_string(*s - e.step) : std::string("-");
+    };
+    report << std::left << std::setw(34) << e.event.text << std::setw(8) << e.step << std::setw(10)
+           << after(e.noticedStep) << std::setw(13) << after(e.rediscoveredStep) << std::setw(48) << configuration
+           << std::fixed << std::setprecision(2) << e.speedBeforeCmS << " / " << e.speedAfterCmS << "\n";
   }
   report << "  (noticed, rediscovered: communication steps after the event; modules that held still have no gait\n"
             "   for the configuration they found)\n";
@@ -72,9 +76,10 @@ void simulate(const SimulateArgs& args) {
   if (trajectoryFile && traceFile && trajectoryFile->isStandardOutput() && traceFile->isStandardOutput())
     throw Error("--trajectory and --trace-hormones cannot both go to standard output");
   // With a file on standard output the report goes to standard error.
-  std::ostream& report = (trajectoryFile && trajectoryFile->isStandardOutput()) || (traceFile && traceFile->isStandardOutput())
-                             ? std::cerr
-                             : std::cout;
+  std::ostream& report =
+      (trajectoryFile && trajectoryFile->isStandardOutput()) || (traceFile && traceFile->isStandardOutput())
+          ? std::cerr
+          : std::cout;
   PreparedRun prepared = prepareRun(args.run);
   refuseOutputOverInput(prepared, args.trajectory);
   refuseOutputOverInput(prepared, args.traceHormones);
@@ -92,7 +97,8 @@ void simulate(const SimulateArgs& args) {
     });
   }
 
-  const SimulationOutcome outcome = runSimulation(prepared, trajectoryFile ? std::optional(args.samplePeriod) : std::nullopt);
+  const SimulationOutcome outcome =
+      runSimulation(prepared, trajectoryFile ? std::optional(args.samplePeriod) : std::nullopt);
   if (trajectoryFile) trajectoryFile->write(trajectoryCsv(*outcome.trajectory));
   if (traceFile) traceFile->write(trace.str());
   const RunResult& result = outcome.result;
@@ -109,32 +115,31 @@ void simulate(const SimulateArgs& args) {
   report << std::fixed;
   if (hormones) {
     report << robot.name() << ", hormone controller (" << protocolName(hormones->protocol())
-              << " protocol, t_comm = " << std::setprecision(0) << options.communicationPeriod * 1000 << " ms)\n\n";
+           << " protocol, t_comm = " << std::setprecision(0) << options.communicationPeriod * 1000 << " ms)\n\n";
     printModuleTable(*hormones, report);
     report << "\n";
     if (!unrecognised.empty()) report << unrecognised << "\n";
     for (size_t i = 0; i < hormones->moduleCount(); ++i)
       if (!hormones->status(i).orientationTrusted)
         report << "  module " << i << " cannot trust its IMU: its reading is more than " << kImuTrustLimitDeg
-                  << " degrees from any quarter turn\n";
+               << " degrees from any quarter turn\n";
     const auto steps = hormones->discoverySteps();
     if (const auto complete = hormones->parametersCompleteTime(); steps && complete)
       report << "  discovery    " << *steps << " communication steps (" << std::setprecision(0)
-                << static_cast<double>(*steps) * options.communicationPeriod * 1000
-                << " ms) after the local IDs; parameters complete at " << std::setprecision(3) << *complete << " s\n";
+             << static_cast<double>(*steps) * options.communicationPeriod * 1000
+             << " ms) after the local IDs; parameters complete at " << std::setprecision(3) << *complete << " s\n";
     if (hormones->concurrent()) report << "  transport    " << transportText(hormones->transport()) << "\n";
-    if (hormones->transport().threads)
-      report << "  threads      " << hormones->moduleCount() << " module threads\n";
+    if (hormones->transport().threads) report << "  threads      " << hormones->moduleCount() << " module threads\n";
     if (outcome.scenario) printEvents(*outcome.scenario, *prepared.gaits, report);
   } else {
     report << robot.name() << ", " << prepared.description << "\n";
   }
   report << "  distance     " << std::setprecision(4) << distance << " m\n"
-            << "  speed        " << std::setprecision(3) << speedCm << " cm/s\n"
-            << "  simulated    " << std::setprecision(3) << result.simulatedTime << " s in " << outcome.steps
-            << " steps of " << std::setprecision(2) << settings.timestep * 1000 << " ms\n"
-            << "  wall / CPU   " << std::setprecision(3) << wall << " s / " << cpu << " s  (" << std::setprecision(0)
-            << (cpu > 0 ? result.simulatedTime / cpu : 0.0) << " simulated s per CPU s)\n";
+         << "  speed        " << std::setprecision(3) << speedCm << " cm/s\n"
+         << "  simulated    " << std::setprecision(3) << result.simulatedTime << " s in " << outcome.steps
+         << " steps of " << std::setprecision(2) << settings.timestep * 1000 << " ms\n"
+         << "  wall / CPU   " << std::setprecision(3) << wall << " s / " << cpu << " s  (" << std::setprecision(0)
+         << (cpu > 0 ? result.simulatedTime / cpu : 0.0) << " simulated s per CPU s)\n";
   if (trajectoryFile) report << "  trajectory   " << args.trajectory << "\n";
   if (!args.traceHormones.empty()) report << "  hormones     " << args.traceHormones << "\n";
 }
@@ -149,7 +154,8 @@ void registerSimulateCommand(CLI::App& app) {
       "the robot file's <gaitTableFolder>). --open-loop --params GENOTYPE sets them by module index.");
   auto args = std::make_shared<SimulateArgs>();
   args->run.addTo(sub);
-  sub->add_option("--trajectory", args->trajectory, "Write a CSV: time, centre x y z, every joint angle (- for standard output)");
+  sub->add_option("--trajectory", args->trajectory,
+                  "Write a CSV: time, centre x y z, every joint angle (- for standard output)");
   addNumberOption(sub, "--sample-period", args->samplePeriod, NumberRule::positive(3600, " s"),
                   "Trajectory sample period, s (default 0.01)");
   sub->add_option("--trace-hormones", args->traceHormones,

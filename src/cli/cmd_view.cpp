@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <optional>
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 
 #include "cli/commands.hpp"
 #include "cli/mesh_options.hpp"
@@ -30,7 +30,9 @@ struct ViewState {
   const mjModel* model = nullptr;
 };
 
-ViewState* stateOf(GLFWwindow* w) { return static_cast<ViewState*>(glfwGetWindowUserPointer(w)); }
+ViewState* stateOf(GLFWwindow* w) {
+  return static_cast<ViewState*>(glfwGetWindowUserPointer(w));
+}
 
 void onKey(GLFWwindow* w, int key, int, int action, int) {
   if (action != GLFW_PRESS) return;
@@ -57,7 +59,8 @@ void onMove(GLFWwindow* w, double x, double y) {
   s.lastY = y;
   int width = 1, height = 1;
   glfwGetWindowSize(w, &width, &height);
-  const bool shift = glfwGetKey(w, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
+  const bool shift =
+      glfwGetKey(w, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
   mjtMouse action = s.right ? (shift ? mjMOUSE_MOVE_H : mjMOUSE_MOVE_V)
                             : (s.left ? (shift ? mjMOUSE_ROTATE_H : mjMOUSE_ROTATE_V) : mjMOUSE_ZOOM);
   mjv_moveCamera(s.model, action, dx / height, dy / height, s.scene->scene(), s.scene->camera());
@@ -99,19 +102,20 @@ void view(const RunCli& args, const MeshCli& meshes) {
   const char* display = std::getenv("DISPLAY");
   const char* wayland = std::getenv("WAYLAND_DISPLAY");
   if ((!display || !*display) && (!wayland || !*wayland))
-    throw Error("no display: `hormodular view` needs a window (DISPLAY is not set). For a video without a display use "
-                "`hormodular render ROBOT.xml -o gait.mp4`");
+    throw Error(
+        "no display: `hormodular view` needs a window (DISPLAY is not set). For a video without a display use "
+        "`hormodular render ROBOT.xml -o gait.mp4`");
   PreparedRun prepared = prepareRun(args);
   const RobotDescription& robot = *prepared.loaded.robot;
-  const auto model = prepared.scenario ? MujocoModel::build(prepared.loaded.robot, prepared.settings,
-                                                            initialContactCapacity(robot), meshes.load(prepared.settings),
-                                                            scenarioBolts(*prepared.scenario, robot))
-                                       : MujocoModel::build(prepared.loaded.robot, prepared.settings,
-                                                            meshes.load(prepared.settings));
+  const auto model = prepared.scenario
+                         ? MujocoModel::build(prepared.loaded.robot, prepared.settings, initialContactCapacity(robot),
+                                              meshes.load(prepared.settings), scenarioBolts(*prepared.scenario, robot))
+                         : MujocoModel::build(prepared.loaded.robot, prepared.settings, meshes.load(prepared.settings));
   std::optional<Recording> recording;
   if (prepared.scenario) recording = recordScenario(model, prepared);
   if (!glfwInit()) throw Error("cannot open a window on this display; use `hormodular render` instead");
-  GLFWwindow* window = glfwCreateWindow(1200, 900, ("hormodular — " + prepared.loaded.robot->name()).c_str(), nullptr, nullptr);
+  GLFWwindow* window =
+      glfwCreateWindow(1200, 900, ("hormodular — " + prepared.loaded.robot->name()).c_str(), nullptr, nullptr);
   if (!window) {
     glfwTerminate();
     throw Error("cannot create an OpenGL window; use `hormodular render` instead");
@@ -153,7 +157,9 @@ void view(const RunCli& args, const MeshCli& meshes) {
     const double elapsed = std::chrono::duration<double>(now - wall).count();
     wall = now;
     const size_t last = recording->qpos.size() - 1;
-    if (!s.paused) playback = std::min(playback + std::min(elapsed, 0.1) / s.slowdown, static_cast<double>(last) * recording->period);
+    if (!s.paused)
+      playback =
+          std::min(playback + std::min(elapsed, 0.1) / s.slowdown, static_cast<double>(last) * recording->period);
     const size_t frame = std::min(last, static_cast<size_t>(playback / recording->period));
     std::copy(recording->qpos[frame].begin(), recording->qpos[frame].end(), shown->qpos);
     mj_forward(model->model(), shown.get());
@@ -189,9 +195,10 @@ void view(const RunCli& args, const MeshCli& meshes) {
     glfwGetFramebufferSize(window, &width, &height);
     scene->update(simulation->data(), hormones ? roleColours(*hormones) : std::vector<Rgba>{});
     scene->draw(width, height);
-    const std::string status = "t = " + std::to_string(loop->time()).substr(0, 6) + " s" + (s.paused ? "  paused" : "") +
-                               (s.slowdown > 1 ? "  slow x1/" + std::to_string(static_cast<int>(s.slowdown)) : "") +
-                               "  distance " + std::to_string(simulation->distanceTravelled().value_or(0)).substr(0, 5) + " m";
+    const std::string status =
+        "t = " + std::to_string(loop->time()).substr(0, 6) + " s" + (s.paused ? "  paused" : "") +
+        (s.slowdown > 1 ? "  slow x1/" + std::to_string(static_cast<int>(s.slowdown)) : "") + "  distance " +
+        std::to_string(simulation->distanceTravelled().value_or(0)).substr(0, 5) + " m";
     scene->overlay(status, width, height);
     glfwSwapBuffers(window);
     glfwPollEvents();

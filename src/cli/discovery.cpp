@@ -10,8 +10,8 @@ Discovery runDiscovery(const DiscoverArgs& args, Diagnostics* notes) {
   d.loaded = loadRobotFile(args.robot);
   if (notes) notes->insert(notes->end(), d.loaded.notes.begin(), d.loaded.notes.end());
   const RobotDescription& robot = *d.loaded.robot;
-  d.protocol =
-      chooseProtocol(args.protocol, args.gaits.empty() ? std::nullopt : std::optional<std::filesystem::path>(args.gaits));
+  d.protocol = chooseProtocol(args.protocol,
+                              args.gaits.empty() ? std::nullopt : std::optional<std::filesystem::path>(args.gaits));
   if (!args.gaits.empty()) {
     d.gaits = std::make_shared<GaitLibrary>(readGaitLibrary(args.gaits, frequencyTablesFor(args.gaits, robot), notes));
     if (d.gaits->protocol != d.protocol)
@@ -21,7 +21,9 @@ Discovery runDiscovery(const DiscoverArgs& args, Diagnostics* notes) {
   d.transport = args.transport;
   d.transport.seed = args.seed;
   if (d.transport.concurrent() && d.protocol != Protocol::Tree)
-    throw Error("the concurrent transport (--loss, --duplicate, --latency-ms, --drift-ppm, --random-phase) needs the tree protocol");
+    throw Error(
+        "the concurrent transport (--loss, --duplicate, --latency-ms, --drift-ppm, --random-phase) needs the tree "
+        "protocol");
   if (d.transport.concurrent() && args.threads)
     throw Error("--threads runs the lock-step protocol on threads: it does not combine with the concurrent transport");
   if (args.threads) d.threaded = runProtocolThreaded(d.loaded.robot, ModuleProgramSetup{d.protocol, d.gaits});
@@ -40,15 +42,18 @@ nlohmann::ordered_json discoveryJson(const Discovery& d) {
   j["robot"] = d.loaded.robot->name();
   j["protocol"] = protocolName(d.protocol);
   j["configuration"] = d.configuration ? nlohmann::json(*d.configuration) : nlohmann::json();
-  if (d.hasGait && d.protocol == Protocol::Tree) j["configuration_name"] = d.gaits->robotNames.at(*outcome.configuration);
+  if (d.hasGait && d.protocol == Protocol::Tree)
+    j["configuration_name"] = d.gaits->robotNames.at(*outcome.configuration);
   j["discovery_steps"] = outcome.discoverySteps ? nlohmann::json(*outcome.discoverySteps) : nlohmann::json();
   if (!d.threaded) j["max_payload_bytes"] = outcome.maxPayloadBytes;
   if (transport.concurrent()) {
-    j["transport"] = {{"loss", transport.loss},         {"duplicate", transport.duplicate},
-                      {"latency_ms", transport.latencyMs}, {"drift_ppm", transport.driftPpm},
-                      {"random_phase", transport.randomPhase}, {"seed", transport.seed}};
-    j["first_complete_step"] = outcome.firstCompleteStep ? nlohmann::json(*outcome.firstCompleteStep) : nlohmann::json();
-    j["settled_step"] = outcome.discoveryCompleteStep ? nlohmann::json(*outcome.discoveryCompleteStep) : nlohmann::json();
+    j["transport"] = {
+        {"loss", transport.loss},          {"duplicate", transport.duplicate},      {"latency_ms", transport.latencyMs},
+        {"drift_ppm", transport.driftPpm}, {"random_phase", transport.randomPhase}, {"seed", transport.seed}};
+    j["first_complete_step"] =
+        outcome.firstCompleteStep ? nlohmann::json(*outcome.firstCompleteStep) : nlohmann::json();
+    j["settled_step"] =
+        outcome.discoveryCompleteStep ? nlohmann::json(*outcome.discoveryCompleteStep) : nlohmann::json();
   }
   if (d.threaded) j["threads"] = {{"threads", d.threaded->threads}, {"dropped_full_queue", d.threaded->dropped}};
   nlohmann::ordered_json modules = nlohmann::ordered_json::array();

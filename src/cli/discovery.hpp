@@ -29,8 +29,8 @@ struct Discovery {
   ProtocolOutcome outcome;
   std::optional<std::string> configuration;  // its text, when found
   bool hasGait = false;
-  std::optional<double> frequency;  // Hz, of the configuration's gait
-  TransportSettings transport;      // with the seed
+  std::optional<double> frequency;          // Hz, of the configuration's gait
+  TransportSettings transport;              // with the seed
   std::optional<ThreadedOutcome> threaded;  // with --threads
 };
 

@@ -19,8 +19,7 @@ class TemporaryFolder {
  public:
   TemporaryFolder() {
     std::string pattern = (fs::temp_directory_path() / "hormodular-meshes-XXXXXX").string();
-    if (!::mkdtemp(pattern.data()))
-      throw Error("cannot make a temporary folder for the module meshes");
+    if (!::mkdtemp(pattern.data())) throw Error("cannot make a temporary folder for the module meshes");
     path_ = pattern;
   }
   ~TemporaryFolder() {
@@ -58,8 +57,7 @@ std::optional<ModuleMeshes> MeshCli::load(const SimulationSettings& settings) co
     const TemporaryFolder temporary;
     halves = cad::printedHalfMeshes(geometry, temporary.path());
   } else {
-    if (fs::exists(folder) && !fs::is_directory(folder))
-      throw Error({folder, 0}, "--mesh-folder: not a folder");
+    if (fs::exists(folder) && !fs::is_directory(folder)) throw Error({folder, 0}, "--mesh-folder: not a folder");
     halves = cad::printedHalfMeshes(geometry, folder);
   }
   return ModuleMeshes{cad::binaryStl(halves.body), cad::binaryStl(halves.head)};

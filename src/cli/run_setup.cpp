@@ -1,28 +1,31 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "cli/run_setup.hpp"
 
-#include "cli/commands.hpp"
-#include "cli/number_option.hpp"
-#include "hormodular/files.hpp"
-#include "hormodular/hormones/protocol.hpp"
-#include "hormodular/viz/render.hpp"
-
 #include <cmath>
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
 
+#include "cli/commands.hpp"
+#include "cli/number_option.hpp"
+#include "hormodular/files.hpp"
+#include "hormodular/hormones/protocol.hpp"
+#include "hormodular/viz/render.hpp"
+
 namespace hormodular::cli {
 
-NumberRule runTimeRule() { return NumberRule::positive(1e6, " s"); }
+NumberRule runTimeRule() {
+  return NumberRule::positive(1e6, " s");
+}
 
 void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
   time = defaultTime;
   auto* robotOption = app->add_option("robot", robot, "Robot file (XML)");
   if (robotRequired) robotOption->required();
   app->add_flag("--open-loop", openLoop, "Drive each module's oscillator from --params by module index");
-  app->add_option("--params", params, "Genotype file: one \"A O Phi\" line per module, then f (optional with --frequency)")
+  app->add_option("--params", params,
+                  "Genotype file: one \"A O Phi\" line per module, then f (optional with --frequency)")
       ->check(CLI::ExistingFile);
   addNumberOption(app, "--frequency", frequency, frequencyRule(),
                   "Gait frequency for --params, Hz: for the seed's files of \"A O Phi\" rows only, or to override f");
@@ -31,12 +34,14 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
                   "several times (their configurations are merged)")
       ->check(CLI::ExistingDirectory)
       ->allow_extra_args(false);
-  app->add_option("--protocol", protocol, "Hormone protocol: thesis or tree (default: what the gait folder was made for)");
+  app->add_option("--protocol", protocol,
+                  "Hormone protocol: thesis or tree (default: what the gait folder was made for)");
   addNumberOption(app, "--imu-noise", imuNoise, NumberRule::between(0, 180, " degrees"),
                   "Simulated IMU error, degrees (each reading turned by up to this much; default 0)");
   addNumberOption(app, "--seed", seed, NumberRule::wholeBetween(0, 4294967295.0),
                   "Seed of the simulated IMU noise (default 1)");
-  addNumberOption(app, "--time", time, runTimeRule(), "Simulated seconds (default " + CLI::detail::to_string(defaultTime) + ")");
+  addNumberOption(app, "--time", time, runTimeRule(),
+                  "Simulated seconds (default " + CLI::detail::to_string(defaultTime) + ")");
   addNumberOption(app, "--comm-period", commPeriod, NumberRule::positive(3600, " s"),
                   "t_comm: hormone communication period, s (default 0.1)");
   addNumberOption(app, "--control-period", controlPeriod, NumberRule::positive(1, " s"),
@@ -67,14 +72,15 @@ std::vector<GaitSource> gaitSources(const RunCli& args, const RobotDescription& 
   std::vector<GaitSource> sources;
   for (const auto& folder : args.gaits) sources.push_back({folder, frequencyTablesFor(folder, robot)});
   if (sources.empty() && robot.gaitTableFolder())
-    sources.push_back({*robot.gaitTableFolder(),
-                       {robot.frequencyTable().value_or(frequencyTablePath(*robot.gaitTableFolder()))}});
+    sources.push_back(
+        {*robot.gaitTableFolder(), {robot.frequencyTable().value_or(frequencyTablePath(*robot.gaitTableFolder()))}});
   return sources;
 }
 
 }  // namespace
 
-std::vector<std::filesystem::path> frequencyTablesFor(const std::filesystem::path& gaits, const RobotDescription& robot) {
+std::vector<std::filesystem::path> frequencyTablesFor(const std::filesystem::path& gaits,
+                                                      const RobotDescription& robot) {
   std::vector<std::filesystem::path> tables{frequencyTablePath(gaits)};
   if (robot.frequencyTable()) tables.push_back(*robot.frequencyTable());
   return tables;
@@ -132,14 +138,16 @@ PreparedRun prepareRun(const RunCli& args, Diagnostics* notes) {
     if (!args.protocol.empty()) throw Error("--protocol applies to the hormone controller, not to --open-loop");
     if (!args.scenario.empty()) throw Error("--scenario applies to the hormone controller, not to --open-loop");
     if (args.transport.concurrent() || args.transport.threads)
-      throw Error("--loss, --duplicate, --latency-ms, --drift-ppm, --random-phase and --threads apply to the hormone "
-                  "controller, not to --open-loop");
+      throw Error(
+          "--loss, --duplicate, --latency-ms, --drift-ppm, --random-phase and --threads apply to the hormone "
+          "controller, not to --open-loop");
     const int modules = run.loaded.robot->moduleCount();
     const Genotype genotype = args.paramsText.empty()
                                   ? readGenotype(args.params, modules, notes, true, args.frequency)
                                   : parseGenotype(args.paramsText, "genotype", modules, notes, true, args.frequency);
     run.gaitFrequency = genotype.frequency;
-    run.description = "open-loop gait from " + (args.paramsText.empty() ? args.params : std::string("a genotype array"));
+    run.description =
+        "open-loop gait from " + (args.paramsText.empty() ? args.params : std::string("a genotype array"));
     run.makeController = [genotype] { return std::make_unique<OpenLoopController>(genotype); };
   } else {
     const RobotDescription& robot = *run.loaded.robot;
@@ -148,18 +156,21 @@ PreparedRun prepareRun(const RunCli& args, Diagnostics* notes) {
         chooseProtocol(args.protocol, sources.empty() ? std::nullopt : std::optional(sources.front().folder));
     if (!args.scenario.empty()) {
       run.scenario = readScenarioFile(args.scenario, robot);
-      if (protocol != Protocol::Tree) throw Error("--scenario needs the tree protocol (--protocol tree, or a tree gait folder)");
+      if (protocol != Protocol::Tree)
+        throw Error("--scenario needs the tree protocol (--protocol tree, or a tree gait folder)");
     }
     TransportSettings transport = args.transport;
     transport.seed = args.seed;
     transport.commPeriod = args.commPeriod;
     transport.forceConcurrent = run.scenario && run.scenario->changesClocks();
     if (transport.concurrent() && transport.threads)
-      throw Error("--threads runs the lock-step protocol on threads: it does not combine with --loss, --duplicate, "
-                  "--latency-ms, --drift-ppm, --random-phase or clock events");
+      throw Error(
+          "--threads runs the lock-step protocol on threads: it does not combine with --loss, --duplicate, "
+          "--latency-ms, --drift-ppm, --random-phase or clock events");
     if (transport.concurrent() && protocol != Protocol::Tree)
-      throw Error("the concurrent transport (--loss, --latency-ms, --drift-ppm, --random-phase, clock events) needs the "
-                  "tree protocol");
+      throw Error(
+          "the concurrent transport (--loss, --latency-ms, --drift-ppm, --random-phase, clock events) needs the "
+          "tree protocol");
     run.outcome = runProtocolDry(run.loaded.robot, ModuleProgramSetup{protocol, nullptr});
     auto gaits = std::make_shared<GaitLibrary>();
     gaits->protocol = protocol;
@@ -167,12 +178,15 @@ PreparedRun prepareRun(const RunCli& args, Diagnostics* notes) {
       run.gaitSource = "no gait folder (--gaits DIR or <gaitTableFolder>)";
     } else if (run.outcome->configuration || run.scenario) {
       if (sources.empty())
-        throw Error({robot.sourceFile(), 0},
-                    "no gait tables: give --gaits DIR, or <gaitTableFolder> in the robot file (or use --open-loop --params)");
+        throw Error(
+            {robot.sourceFile(), 0},
+            "no gait tables: give --gaits DIR, or <gaitTableFolder> in the robot file (or use --open-loop --params)");
       for (size_t i = 0; i < sources.size(); ++i) {
         const GaitLibrary more = readGaitLibrary(sources[i].folder, sources[i].frequencyTables, notes);
-        if (i == 0) *gaits = more;
-        else mergeGaitLibrary(*gaits, more, sources[i].folder.string());
+        if (i == 0)
+          *gaits = more;
+        else
+          mergeGaitLibrary(*gaits, more, sources[i].folder.string());
         run.gaitSource += (i ? ", " : "") + sources[i].folder.string();
       }
       if (run.outcome->configuration) {
@@ -218,7 +232,8 @@ std::vector<std::array<float, 4>> roleColours(const HormoneController& controlle
   std::vector<std::array<float, 4>> colours;
   const auto statuses = controller.statuses();
   for (size_t i = 0; i < statuses.size(); ++i)
-    colours.push_back(roleColour(statuses[i].parameters && !controller.failed(i) ? roleName(statuses[i].role) : "unknown"));
+    colours.push_back(
+        roleColour(statuses[i].parameters && !controller.failed(i) ? roleName(statuses[i].role) : "unknown"));
   return colours;
 }
 
@@ -248,13 +263,16 @@ std::string transportText(const TransportSettings& t) {
   return out.str();
 }
 
-std::string formatOptional(const std::optional<long>& v) { return v ? std::to_string(*v) : "-"; }
+std::string formatOptional(const std::optional<long>& v) {
+  return v ? std::to_string(*v) : "-";
+}
 
 void printModuleTable(const HormoneController& controller, std::ostream& out) {
   const bool tree = controller.protocol() == Protocol::Tree;
   const int keyWidth = tree ? 17 : 8;
   out << std::left << std::setw(8) << "module" << std::setw(10) << "local ID" << std::setw(10) << "role"
-      << std::setw(20) << "configuration" << std::setw(keyWidth) << "key" << "parameters at step\n";
+      << std::setw(20) << "configuration" << std::setw(keyWidth) << "key"
+      << "parameters at step\n";
   for (size_t i = 0; i < controller.moduleCount(); ++i) {
     const ModuleStatus m = controller.status(i);
     out << std::left << std::setw(8) << i << std::setw(10) << (m.localId ? std::to_string(m.localId->value()) : "-")

@@ -25,9 +25,9 @@ struct RunCli {
   std::string robot;
   bool openLoop = false;
   std::string params;
-  std::string paramsText;  // a genotype's text instead of a --params file (the Python module's arrays)
+  std::string paramsText;           // a genotype's text instead of a --params file (the Python module's arrays)
   std::optional<double> frequency;  // Hz: for --params files without a frequency row, or to override it
-  std::vector<std::string> gaits;  // gait folders, merged (a scenario's robot may need several)
+  std::vector<std::string> gaits;   // gait folders, merged (a scenario's robot may need several)
   double time = 30.0;
   std::optional<double> controlPeriod;
   double commPeriod = 0.1;
@@ -49,7 +49,6 @@ void addTransportOptions(CLI::App* app, TransportSettings& transport);
 // The transport options as one line for reports ("loss 10 %, latency 20 ms, …"); "ideal" when none.
 std::string transportText(const TransportSettings& transport);
 
-
 struct PreparedRun {
   LoadedRobot loaded;
   SimulationSettings settings;
@@ -59,8 +58,8 @@ struct PreparedRun {
   std::shared_ptr<const GaitLibrary> gaits;  // the hormone controller's gait tables
   std::string gaitSource;                    // where they came from
   RunOptions options;
-  double gaitFrequency = 0;  // Hz; 0 when no gait will run
-  std::string description;   // "hormone controller" / "open-loop gait from FILE"
+  double gaitFrequency = 0;                   // Hz; 0 when no gait will run
+  std::string description;                    // "hormone controller" / "open-loop gait from FILE"
   std::vector<std::filesystem::path> inputs;  // every file read: no output may replace one
   std::optional<Scenario> scenario;           // --scenario
   // A fresh controller with the same inputs (for restarting a viewer).
@@ -79,7 +78,8 @@ std::vector<std::array<float, 4>> roleColours(const HormoneController& controlle
 
 // Where the frequencies of `--gaits DIR` come from: DIR/frequencies.txt, else the robot file's
 // <frequencyTable> (SPEC §4).
-std::vector<std::filesystem::path> frequencyTablesFor(const std::filesystem::path& gaits, const RobotDescription& robot);
+std::vector<std::filesystem::path> frequencyTablesFor(const std::filesystem::path& gaits,
+                                                      const RobotDescription& robot);
 // A step number for tables, "-" when there is none.
 std::string formatOptional(const std::optional<long>& v);
 

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "cli/sim_options.hpp"
 
-#include "cli/number_option.hpp"
-#include "hormodular/cad/module_catalogue.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <fstream>
+
+#include "cli/number_option.hpp"
+#include "hormodular/cad/module_catalogue.hpp"
 
 namespace hormodular::cli {
 
@@ -73,8 +73,12 @@ double now(clockid_t clock) {
 }  // namespace
 
 Stopwatch::Stopwatch() : wallStart_(now(CLOCK_MONOTONIC)), cpuStart_(now(CLOCK_PROCESS_CPUTIME_ID)) {}
-double Stopwatch::wallSeconds() const { return now(CLOCK_MONOTONIC) - wallStart_; }
-double Stopwatch::cpuSeconds() const { return now(CLOCK_PROCESS_CPUTIME_ID) - cpuStart_; }
+double Stopwatch::wallSeconds() const {
+  return now(CLOCK_MONOTONIC) - wallStart_;
+}
+double Stopwatch::cpuSeconds() const {
+  return now(CLOCK_PROCESS_CPUTIME_ID) - cpuStart_;
+}
 
 double peakMemoryMiB() {
   std::ifstream status("/proc/self/status");

@@ -19,7 +19,8 @@ struct SimulationCli {
   std::optional<int> solverIterations;
 
   void addTo(CLI::App* app);
-  // The --physics preset, then the settings file, then --module, then the other flags. Throws Error for values out of range.
+  // The --physics preset, then the settings file, then --module, then the other flags. Throws Error for values out of
+  // range.
   SimulationSettings resolve() const;
 };
 

@@ -53,15 +53,20 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
     j["protocol"] = protocolName(hormones->protocol());
     j["configuration_recognised"] = recognised;
     j["configuration"] =
-        outcomeOfProtocol->configuration ? nlohmann::json(configurationText(hormones->protocol(), *outcomeOfProtocol->configuration)) : nlohmann::json();
+        outcomeOfProtocol->configuration
+            ? nlohmann::json(configurationText(hormones->protocol(), *outcomeOfProtocol->configuration))
+            : nlohmann::json();
     if (thesis)
-      j["configuration_id"] = outcomeOfProtocol->configuration ? nlohmann::json(*outcomeOfProtocol->configuration) : nlohmann::json();
+      j["configuration_id"] =
+          outcomeOfProtocol->configuration ? nlohmann::json(*outcomeOfProtocol->configuration) : nlohmann::json();
     j["configuration_has_gait"] = run.configurationHasGait();
     if (!unrecognised.empty()) {
-      j["head_module"] = outcomeOfProtocol->headModule ? nlohmann::json(*outcomeOfProtocol->headModule) : nlohmann::json();
+      j["head_module"] =
+          outcomeOfProtocol->headModule ? nlohmann::json(*outcomeOfProtocol->headModule) : nlohmann::json();
       if (thesis)
-        j["head_heard_limbs"] =
-            outcomeOfProtocol->unrecognisedLegCount ? nlohmann::json(*outcomeOfProtocol->unrecognisedLegCount) : nlohmann::json();
+        j["head_heard_limbs"] = outcomeOfProtocol->unrecognisedLegCount
+                                    ? nlohmann::json(*outcomeOfProtocol->unrecognisedLegCount)
+                                    : nlohmann::json();
       j["message"] = unrecognised;
     }
     const auto steps = hormones->discoverySteps();
@@ -86,8 +91,8 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
     j["modules"] = modules;
     if (hormones->concurrent()) {
       const TransportSettings& t = hormones->transport();
-      j["transport"] = {{"loss", t.loss},           {"duplicate", t.duplicate},     {"latency_ms", t.latencyMs},
-                        {"drift_ppm", t.driftPpm},  {"random_phase", t.randomPhase}, {"seed", t.seed}};
+      j["transport"] = {{"loss", t.loss},          {"duplicate", t.duplicate},      {"latency_ms", t.latencyMs},
+                        {"drift_ppm", t.driftPpm}, {"random_phase", t.randomPhase}, {"seed", t.seed}};
     }
     if (outcome.scenario) {
       nlohmann::ordered_json events = nlohmann::ordered_json::array();
@@ -102,7 +107,8 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
         event["module"] = e.reportedModule;
         event["configuration"] = e.configuration ? nlohmann::json(signatureText(*e.configuration)) : nlohmann::json();
         const auto name = e.configuration ? run.gaits->robotNames.find(*e.configuration) : run.gaits->robotNames.end();
-        event["configuration_name"] = name != run.gaits->robotNames.end() ? nlohmann::json(name->second) : nlohmann::json();
+        event["configuration_name"] =
+            name != run.gaits->robotNames.end() ? nlohmann::json(name->second) : nlohmann::json();
         event["configuration_has_gait"] = e.configurationHasGait;
         event["speed_before_cm_s"] = e.speedBeforeCmS;
         event["speed_after_cm_s"] = e.speedAfterCmS;

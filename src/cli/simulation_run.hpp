@@ -15,8 +15,8 @@
 namespace hormodular::cli {
 
 struct Trajectory {
-  std::vector<double> time;                    // s
-  std::vector<std::array<double, 3>> centre;   // m, the robot's centre of mass
+  std::vector<double> time;                      // s
+  std::vector<std::array<double, 3>> centre;     // m, the robot's centre of mass
   std::vector<std::vector<double>> jointAngles;  // degrees, by module index
 };
 

@@ -57,7 +57,8 @@ pagmo::population BatchDe::evolve(pagmo::population pop) const {
     const pagmo::vector_double newFitness = bfe_(problem, trials);
     for (pagmo::population::size_type i = 0; i < NP; ++i) {
       if (newFitness[i] <= fit[i][0]) {
-        pagmo::vector_double x(trials.begin() + static_cast<long>(i * dim), trials.begin() + static_cast<long>((i + 1) * dim));
+        pagmo::vector_double x(trials.begin() + static_cast<long>(i * dim),
+                               trials.begin() + static_cast<long>((i + 1) * dim));
         pop.set_xf(i, x, {newFitness[i]});
       }
     }

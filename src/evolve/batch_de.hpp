@@ -23,7 +23,7 @@ class BatchDe {
 
   template <class Archive>
   void serialize(Archive& ar, unsigned) {
-    ar & generations_ & F_ & CR_ & seed_ & engine_;
+    ar& generations_& F_& CR_& seed_& engine_;
   }
 
  private:

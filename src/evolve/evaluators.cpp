@@ -10,7 +10,6 @@
 
 #include "hormodular/error.hpp"
 
-
 namespace hormodular {
 
 namespace {
@@ -53,22 +52,22 @@ pagmo::vector_double ThreadEvaluator::operator()(const pagmo::problem& problem, 
   forEachIndex(count, workers, [&] {
     // Each thread its own copy: pagmo counts the evaluations on the population's problem itself.
     return [&, local = problem](size_t i) {
-      const pagmo::vector_double x(dvs.begin() + static_cast<long>(i * nx), dvs.begin() + static_cast<long>((i + 1) * nx));
+      const pagmo::vector_double x(dvs.begin() + static_cast<long>(i * nx),
+                                   dvs.begin() + static_cast<long>((i + 1) * nx));
       fitness[i] = local.fitness(x)[0];
     };
   });
   return fitness;
 }
 
-std::vector<double> evaluateGenotypes(SimulationPool& pool, const std::vector<Genotype>& genotypes, double evaluationTime,
-                                      unsigned workers) {
+std::vector<double> evaluateGenotypes(SimulationPool& pool, const std::vector<Genotype>& genotypes,
+                                      double evaluationTime, unsigned workers) {
   std::vector<double> speeds(genotypes.size());
   forEachIndex(genotypes.size(), workers, [&] {
     return [&](size_t i) { speeds[i] = openLoopSpeed(*pool.acquire(), genotypes[i], evaluationTime); };
   });
   return speeds;
 }
-
 
 }  // namespace hormodular
 

@@ -70,16 +70,11 @@ std::string fnv1a(const std::string& text) {
 }
 
 nlohmann::json configToJson(const EvolutionConfig& c, const RobotDescription& robot) {
-  return {{"format", "hormodular-evolution-1"},
-          {"robot", robot.name()},
-          {"modules", robot.moduleCount()},
-          {"algorithm", c.algorithm},
-          {"population", c.population},
-          {"generations", c.generations},
-          {"eval_time_s", c.evaluationTime},
-          {"seed", c.seed},
-          {"bounds", c.bounds.toString()},
-          {"protocol", protocolName(c.protocol)}};
+  return {{"format", "hormodular-evolution-1"}, {"robot", robot.name()},
+          {"modules", robot.moduleCount()},     {"algorithm", c.algorithm},
+          {"population", c.population},         {"generations", c.generations},
+          {"eval_time_s", c.evaluationTime},    {"seed", c.seed},
+          {"bounds", c.bounds.toString()},      {"protocol", protocolName(c.protocol)}};
 }
 
 std::string robotFingerprint(const RobotDescription& robot) {
@@ -103,7 +98,8 @@ std::vector<fs::path> runOutputs(const fs::path& folder) {
       const fs::path name = table.get<std::string>();
       if (name == name.filename() && name.extension() == ".txt") files.push_back(folder / name);
     }
-    if (summary.contains("gait_index") && summary.at("gait_index") == kTreeIndexFile) files.push_back(folder / kTreeIndexFile);
+    if (summary.contains("gait_index") && summary.at("gait_index") == kTreeIndexFile)
+      files.push_back(folder / kTreeIndexFile);
   } catch (const std::exception&) {
     // No summary (the run stopped before its first generation): it wrote no gait table either.
   }
@@ -112,10 +108,18 @@ std::vector<fs::path> runOutputs(const fs::path& folder) {
 
 }  // namespace
 
-NumberRule evaluationTimeRule() { return NumberRule::positive(3600, " s"); }
-NumberRule populationRule() { return NumberRule::wholeBetween(2, 100000); }
-NumberRule generationsRule() { return NumberRule::wholeBetween(1, 1000000); }
-NumberRule seedRule() { return NumberRule::wholeBetween(0, 4294967295.0); }
+NumberRule evaluationTimeRule() {
+  return NumberRule::positive(3600, " s");
+}
+NumberRule populationRule() {
+  return NumberRule::wholeBetween(2, 100000);
+}
+NumberRule generationsRule() {
+  return NumberRule::wholeBetween(1, 1000000);
+}
+NumberRule seedRule() {
+  return NumberRule::wholeBetween(0, 4294967295.0);
+}
 
 std::vector<std::string> knownAlgorithms() {
   std::vector<std::string> names;
@@ -133,8 +137,8 @@ void validateEvolutionConfig(const EvolutionConfig& c) {
     throw Error("unknown algorithm \"" + c.algorithm + "\" (known: " + list + ")");
   }
   if (c.population < info->minimumPopulation)
-    throw Error("a population of " + std::to_string(c.population) + " is too small for " + c.algorithm + " (needs at least " +
-                std::to_string(info->minimumPopulation) + ")");
+    throw Error("a population of " + std::to_string(c.population) + " is too small for " + c.algorithm +
+                " (needs at least " + std::to_string(info->minimumPopulation) + ")");
   checkNumber(c.population, populationRule(), {}, "the population");
   checkNumber(c.generations, generationsRule(), {}, "the number of generations");
   checkNumber(c.evaluationTime, evaluationTimeRule(), {}, "the evaluation time");
@@ -190,15 +194,16 @@ struct EvolutionRun::State {
       archive << generation << elapsedNow << rows << algorithm << population;
     }
     const std::string body = payload.str();
-    writeFileAtomically(folder / kCheckpointFile,
-                        std::string(kCheckpointMagic) + " " + std::to_string(body.size()) + " " + fnv1a(body) + "\n" + body);
+    writeFileAtomically(folder / kCheckpointFile, std::string(kCheckpointMagic) + " " + std::to_string(body.size()) +
+                                                      " " + fnv1a(body) + "\n" + body);
   }
 
   void loadCheckpoint() {
     const fs::path file = folder / kCheckpointFile;
     if (!fs::exists(file))
-      throw Error({file.string(), 0}, "no checkpoint: the run stopped before its first generation was evaluated "
-                                      "(start again with --force)");
+      throw Error({file.string(), 0},
+                  "no checkpoint: the run stopped before its first generation was evaluated "
+                  "(start again with --force)");
     const std::string text = readTextFile(file);
     const size_t newline = text.find('\n');
     std::istringstream header(text.substr(0, newline == std::string::npos ? 0 : newline));
@@ -216,8 +221,8 @@ struct EvolutionRun::State {
       archive >> generation >> elapsedBefore >> rows >> algorithm >> population;
       log.clear();
       for (size_t i = 0; i + 5 < rows.size(); i += 6)
-        log.push_back({static_cast<unsigned>(rows[i]), static_cast<unsigned long>(rows[i + 1]), rows[i + 2], rows[i + 3],
-                       rows[i + 4], rows[i + 5]});
+        log.push_back({static_cast<unsigned>(rows[i]), static_cast<unsigned long>(rows[i + 1]), rows[i + 2],
+                       rows[i + 3], rows[i + 4], rows[i + 5]});
     } catch (const Error&) {
       throw;
     } catch (const std::exception& e) {
@@ -259,7 +264,8 @@ struct EvolutionRun::State {
       } else {
         summary["configuration"] = signatureText(keyed.configuration);
         summary["gait_index"] = kTreeIndexFile;
-        summary["gait_table"] = readGaitLibrary(folder, {}, nullptr).tableSources.at(keyed.configuration).filename().string();
+        summary["gait_table"] =
+            readGaitLibrary(folder, {}, nullptr).tableSources.at(keyed.configuration).filename().string();
       }
     } catch (const Error& e) {
       summary["gait_table"] = nullptr;
@@ -299,7 +305,8 @@ EvolutionRun EvolutionRun::create(const fs::path& folder, const fs::path& robotF
   } else {
     for (const auto& entry : fs::directory_iterator(folder))
       if (entry.path().filename() != FolderLock::kFileName)
-        throw Error({folder.string(), 0}, "is not empty and holds no evolution run (" + entry.path().filename().string() +
+        throw Error({folder.string(), 0}, "is not empty and holds no evolution run (" +
+                                              entry.path().filename().string() +
                                               "); a new run needs a new or empty folder");
   }
   writeFileAtomically(folder / "robot.xml", robotXml);
@@ -308,8 +315,8 @@ EvolutionRun EvolutionRun::create(const fs::path& folder, const fs::path& robotF
 
   state->folder = folder;
   state->config = config;
-  const GaitProblem problem(robotXml, (folder / "robot.xml").string(), config.settings, config.bounds, config.evaluationTime,
-                            config.protocol);
+  const GaitProblem problem(robotXml, (folder / "robot.xml").string(), config.settings, config.bounds,
+                            config.evaluationTime, config.protocol);
   state->algorithm = makeAlgorithm(config, evaluator);
   state->population = pagmo::population(pagmo::problem(problem), evaluator, config.population, config.seed);
   state->generation = 0;
@@ -326,7 +333,8 @@ EvolutionConfig readRunConfig(const fs::path& folder) {
   const auto j = nlohmann::json::parse(readTextFile(file), nullptr, false);
   if (j.is_discarded() || !j.is_object()) throw Error({file.string(), 0}, what + "not a JSON object");
   auto text = [&](const char* key) {
-    if (!j.contains(key) || !j[key].is_string()) throw Error({file.string(), 0}, what + "\"" + key + "\" must be a string");
+    if (!j.contains(key) || !j[key].is_string())
+      throw Error({file.string(), 0}, what + "\"" + key + "\" must be a string");
     return j[key].get<std::string>();
   };
   auto number = [&](const char* key, const NumberRule& rule) {
@@ -367,7 +375,8 @@ void checkCheckpointMatches(const EvolutionConfig& config, const pagmo::populati
   if (j.is_discarded() || !j.contains("robot") || j["robot"] != robot.name() || !j.contains("modules") ||
       j["modules"] != robot.moduleCount())
     throw Error({runFile.string(), 0}, "names another robot than robot.xml (" + robot.name() + ", " +
-                                           std::to_string(robot.moduleCount()) + " modules); the folder was edited or mixed up");
+                                           std::to_string(robot.moduleCount()) +
+                                           " modules); the folder was edited or mixed up");
   const GaitProblem& problem = *population.get_problem().extract<GaitProblem>();
   auto mismatch = [&](const std::string& what) {
     return Error({checkpoint.string(), 0}, "belongs to another run: its " + what +
@@ -405,8 +414,8 @@ EvolutionRun EvolutionRun::resume(const fs::path& folder, const pagmo::bfe& eval
   if (robotFile) {
     const auto given = loadRobotFile(*robotFile).robot;
     if (robotFingerprint(*given) != robotFingerprint(*original))
-      throw Error({robotFile->string(), 0}, "this run in " + folder.string() + " was made for another robot (" +
-                                                original->name() + ")");
+      throw Error({robotFile->string(), 0},
+                  "this run in " + folder.string() + " was made for another robot (" + original->name() + ")");
   }
   state->loadCheckpoint();
   checkCheckpointMatches(state->config, state->population, state->algorithm, state->generation, folder, robotXml,
@@ -425,12 +434,26 @@ void EvolutionRun::run(const std::function<void(const GenerationRecord&)>& onGen
   }
 }
 
-const EvolutionConfig& EvolutionRun::config() const { return state_->config; }
-const std::vector<GenerationRecord>& EvolutionRun::log() const { return state_->log; }
-unsigned EvolutionRun::generation() const { return state_->generation; }
-const GaitProblem& EvolutionRun::problem() const { return state_->problem(); }
-Genotype EvolutionRun::best() const { return problem().moduleGenotype(state_->population.champion_x()); }
-double EvolutionRun::bestSpeed() const { return -state_->population.champion_f()[0]; }
-const fs::path& EvolutionRun::folder() const { return state_->folder; }
+const EvolutionConfig& EvolutionRun::config() const {
+  return state_->config;
+}
+const std::vector<GenerationRecord>& EvolutionRun::log() const {
+  return state_->log;
+}
+unsigned EvolutionRun::generation() const {
+  return state_->generation;
+}
+const GaitProblem& EvolutionRun::problem() const {
+  return state_->problem();
+}
+Genotype EvolutionRun::best() const {
+  return problem().moduleGenotype(state_->population.champion_x());
+}
+double EvolutionRun::bestSpeed() const {
+  return -state_->population.champion_f()[0];
+}
+const fs::path& EvolutionRun::folder() const {
+  return state_->folder;
+}
 
 }  // namespace hormodular

@@ -51,20 +51,19 @@ GenotypeBounds GenotypeBounds::parse(const std::string& text, GenotypeBounds b) 
 }
 
 std::string GenotypeBounds::toString() const {
-  return "A=" + formatNumber(amplitudeMin) + ":" + formatNumber(amplitudeMax) +
-         ",O=" + formatNumber(offsetMin) + ":" + formatNumber(offsetMax) +
-         ",PHI=" + formatNumber(phaseMin) + ":" + formatNumber(phaseMax) +
+  return "A=" + formatNumber(amplitudeMin) + ":" + formatNumber(amplitudeMax) + ",O=" + formatNumber(offsetMin) + ":" +
+         formatNumber(offsetMax) + ",PHI=" + formatNumber(phaseMin) + ":" + formatNumber(phaseMax) +
          ",F=" + formatNumber(frequencyMin) + ":" + formatNumber(frequencyMax);
 }
 
 void GenotypeBounds::validate() const {
   auto check = [](const char* gene, double low, double high, double lowest, double highest) {
     if (low > high)
-      throw Error(std::string("bounds: ") + gene + " min " + formatNumber(low) +
-                  " is greater than max " + formatNumber(high));
+      throw Error(std::string("bounds: ") + gene + " min " + formatNumber(low) + " is greater than max " +
+                  formatNumber(high));
     if (low < lowest || high > highest)
-      throw Error(std::string("bounds: ") + gene + " must stay within [" + formatNumber(lowest) +
-                  ", " + formatNumber(highest) + "]");
+      throw Error(std::string("bounds: ") + gene + " must stay within [" + formatNumber(lowest) + ", " +
+                  formatNumber(highest) + "]");
   };
   check("A", amplitudeMin, amplitudeMax, 0, 90);
   check("O", offsetMin, offsetMax, -90, 90);
@@ -81,8 +80,7 @@ Genotype decodeGenotype(const pagmo::vector_double& x) {
   const size_t modules = (x.size() - 1) / 3;
   for (size_t i = 0; i < modules; ++i) {
     OscillatorParams p{x[3 * i], x[3 * i + 1], x[3 * i + 2]};
-    p.amplitude =
-        std::min(p.amplitude, kJointLimitDeg - std::abs(p.offset));  // the documented repair
+    p.amplitude = std::min(p.amplitude, kJointLimitDeg - std::abs(p.offset));  // the documented repair
     g.modules.push_back(p);
   }
   g.frequency = x.back();
@@ -96,11 +94,9 @@ pagmo::vector_double encodeGenotype(const Genotype& g) {
   return x;
 }
 
-Genotype denormalizeGenotype(const Genotype& normalized, const GenotypeBounds& b,
-                             const std::string& where) {
+Genotype denormalizeGenotype(const Genotype& normalized, const GenotypeBounds& b, const std::string& where) {
   auto map = [&where](double v, double low, double high, const std::string& gene) {
-    if (v < -1 || v > 1)
-      throw Error({where, 0}, gene + ": normalised " + formatNumber(v) + " is outside [-1, 1]");
+    if (v < -1 || v > 1) throw Error({where, 0}, gene + ": normalised " + formatNumber(v) + " is outside [-1, 1]");
     return low + (v + 1) / 2 * (high - low);
   };
   Genotype g;
@@ -129,10 +125,8 @@ GaitProblem::GaitProblem(std::string robotXml, std::string robotFile, Simulation
 }
 
 void GaitProblem::build() {
-  robot_ =
-      parseRobotXml(robotXml_, robotFile_, std::filesystem::path(robotFile_).parent_path()).robot;
-  const KeySets sets = keySets(
-      protocolKeys(runProtocolDry(robot_, ModuleProgramSetup{protocol_, nullptr}), *robot_));
+  robot_ = parseRobotXml(robotXml_, robotFile_, std::filesystem::path(robotFile_).parent_path()).robot;
+  const KeySets sets = keySets(protocolKeys(runProtocolDry(robot_, ModuleProgramSetup{protocol_, nullptr}), *robot_));
   setOfModule_ = sets.setOfModule;
   parameterSets_ = sets.count();
   model_ = MujocoModel::build(robot_, settings_);
@@ -159,8 +153,7 @@ std::pair<pagmo::vector_double, pagmo::vector_double> GaitProblem::get_bounds() 
   return {low, high};
 }
 
-double openLoopSpeed(MujocoSimulation& simulation, const Genotype& genotype,
-                     double evaluationTime) {
+double openLoopSpeed(MujocoSimulation& simulation, const Genotype& genotype, double evaluationTime) {
   OpenLoopController controller(genotype);
   RunOptions options;
   options.duration = evaluationTime;

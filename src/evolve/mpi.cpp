@@ -20,7 +20,9 @@ namespace {
 constexpr int kWorkTag = 1, kResultTag = 2, kStopTag = 3;
 }
 
-bool mpiAvailable() { return true; }
+bool mpiAvailable() {
+  return true;
+}
 
 std::pair<int, int> mpiStart(int* argc, char*** argv) {
   int provided = 0;
@@ -52,7 +54,9 @@ void mpiStop() {
   MPI_Finalize();
 }
 
-void mpiAbort(int exitCode) { MPI_Abort(MPI_COMM_WORLD, exitCode); }
+void mpiAbort(int exitCode) {
+  MPI_Abort(MPI_COMM_WORLD, exitCode);
+}
 
 pagmo::vector_double MpiEvaluator::operator()(const pagmo::problem& problem, const pagmo::vector_double& dvs) const {
   int size = 1;
@@ -104,14 +108,20 @@ void runMpiWorker(const pagmo::problem& problem) {
 
 #else
 
-bool mpiAvailable() { return false; }
-std::pair<int, int> mpiStart(int*, char***) { throw Error("this build has no MPI (install libopenmpi-dev)"); }
+bool mpiAvailable() {
+  return false;
+}
+std::pair<int, int> mpiStart(int*, char***) {
+  throw Error("this build has no MPI (install libopenmpi-dev)");
+}
 void mpiStop() {}
 void mpiAbort(int) {}
 pagmo::vector_double MpiEvaluator::operator()(const pagmo::problem&, const pagmo::vector_double&) const {
   throw Error("this build has no MPI");
 }
-void runMpiWorker(const pagmo::problem&) { throw Error("this build has no MPI"); }
+void runMpiWorker(const pagmo::problem&) {
+  throw Error("this build has no MPI");
+}
 
 #endif
 

@@ -9,7 +9,9 @@ std::unique_ptr<Oscillator> SinusoidGaitModel::make(const OscillatorParams& para
   return std::make_unique<SinusoidalOscillator>(params, frequencyHz);
 }
 
-GaitModels::GaitModels() { add(std::make_shared<SinusoidGaitModel>()); }
+GaitModels::GaitModels() {
+  add(std::make_shared<SinusoidGaitModel>());
+}
 
 void GaitModels::add(GaitModelPtr model) {
   if (!model) throw Error("a gait model cannot be null");

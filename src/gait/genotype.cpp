@@ -8,8 +8,8 @@
 
 namespace hormodular {
 
-Genotype parseGenotype(const std::string& text, const std::string& fileName, int expectedModules,
-                       Diagnostics* notes, bool checkRanges, std::optional<double> frequency) {
+Genotype parseGenotype(const std::string& text, const std::string& fileName, int expectedModules, Diagnostics* notes,
+                       bool checkRanges, std::optional<double> frequency) {
   struct Row {
     int line;
     std::vector<double> values;
@@ -33,58 +33,50 @@ Genotype parseGenotype(const std::string& text, const std::string& fileName, int
     rows.push_back(std::move(row));
   }
   if (rows.empty())
-    throw Error({fileName, 0},
-                "the genotype is empty (expected one \"A O Phi\" line per module, then f)");
+    throw Error({fileName, 0}, "the genotype is empty (expected one \"A O Phi\" line per module, then f)");
   Genotype genotype;
   const Row& last = rows.back();
   const bool hasFrequencyRow = last.values.size() == 1;
   if (!hasFrequencyRow && !frequency)
-    throw Error({fileName, last.line},
-                "the last line must hold the frequency f alone, found " +
-                    std::to_string(last.values.size()) +
-                    " numbers (a file of \"A O Phi\" rows only needs --frequency F)");
+    throw Error({fileName, last.line}, "the last line must hold the frequency f alone, found " +
+                                           std::to_string(last.values.size()) +
+                                           " numbers (a file of \"A O Phi\" rows only needs --frequency F)");
   if (hasFrequencyRow) {
     genotype.frequency = last.values[0];
-    if (checkRanges)
-      checkNumber(genotype.frequency, frequencyRule(), {fileName, last.line}, "frequency f");
+    if (checkRanges) checkNumber(genotype.frequency, frequencyRule(), {fileName, last.line}, "frequency f");
   }
   if (frequency) genotype.frequency = *frequency;
   const size_t moduleRows = hasFrequencyRow ? rows.size() - 1 : rows.size();
   for (size_t i = 0; i < moduleRows; ++i) {
     const Row& row = rows[i];
     if (row.values.size() != 3)
-      throw Error({fileName, row.line}, "module " + std::to_string(i) +
-                                            ": expected 3 numbers (A O Phi), found " +
+      throw Error({fileName, row.line}, "module " + std::to_string(i) + ": expected 3 numbers (A O Phi), found " +
                                             std::to_string(row.values.size()));
     const OscillatorParams p{row.values[0], row.values[1], row.values[2]};
     if (checkRanges) p.check({fileName, row.line}, "module " + std::to_string(i));
     if (checkRanges && !p.withinJointRange() && notes)
-      notes->push_back({Diagnostic::Severity::Warning,
-                        {fileName, row.line},
-                        "module " + std::to_string(i) +
-                            ": |O| + A exceeds 90; the joint will be clamped to +-90 degrees"});
+      notes->push_back(
+          {Diagnostic::Severity::Warning,
+           {fileName, row.line},
+           "module " + std::to_string(i) + ": |O| + A exceeds 90; the joint will be clamped to +-90 degrees"});
     genotype.modules.push_back(p);
   }
   if (expectedModules >= 0 && static_cast<int>(genotype.modules.size()) != expectedModules)
     throw Error({fileName, 0}, "the genotype has " + std::to_string(genotype.modules.size()) +
-                                   " module rows but the robot has " +
-                                   std::to_string(expectedModules) + " modules");
+                                   " module rows but the robot has " + std::to_string(expectedModules) + " modules");
   return genotype;
 }
 
-Genotype readGenotype(const std::filesystem::path& file, int expectedModules, Diagnostics* notes,
-                      bool checkRanges, std::optional<double> frequency) {
-  return parseGenotype(readTextFile(file), file.string(), expectedModules, notes, checkRanges,
-                       frequency);
+Genotype readGenotype(const std::filesystem::path& file, int expectedModules, Diagnostics* notes, bool checkRanges,
+                      std::optional<double> frequency) {
+  return parseGenotype(readTextFile(file), file.string(), expectedModules, notes, checkRanges, frequency);
 }
 
-Genotype genotypeFromGenes(const std::vector<double>& genes, int modules,
-                           const std::string& where) {
+Genotype genotypeFromGenes(const std::vector<double>& genes, int modules, const std::string& where) {
   const size_t expected = 3 * static_cast<size_t>(modules) + 1;
   if (genes.size() != expected)
-    throw Error(where + ": expected " + std::to_string(expected) + " genes for " +
-                std::to_string(modules) + " modules (A O Phi per module, then f), got " +
-                std::to_string(genes.size()));
+    throw Error(where + ": expected " + std::to_string(expected) + " genes for " + std::to_string(modules) +
+                " modules (A O Phi per module, then f), got " + std::to_string(genes.size()));
   Genotype genotype;
   for (int i = 0; i < modules; ++i) {
     const size_t at = 3 * static_cast<size_t>(i);
@@ -107,14 +99,12 @@ Genotype parseGeneVector(const std::string& text, const std::string& fileName, i
     ++lineNumber;
     const size_t first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos || line[first] == '#' || line[first] == '%') continue;
-    if (const size_t open = line.find('['); open != std::string::npos)
-      line = line.substr(open + 1);  // "v = [ ..."
+    if (const size_t open = line.find('['); open != std::string::npos) line = line.substr(open + 1);  // "v = [ ..."
     bool afterSeparator = false;  // "1, , 2" or "1,,2" is a gene left out, not a vector to shorten
     for (char& ch : line) {
       const bool separator = ch == ',' || ch == ';';
       if (separator && afterSeparator)
-        throw Error({fileName, lineNumber},
-                    "two separators with no number between them (a gene left out?)");
+        throw Error({fileName, lineNumber}, "two separators with no number between them (a gene left out?)");
       if (separator)
         afterSeparator = true;
       else if (ch != ' ' && ch != '\t' && ch != '\r')
@@ -132,12 +122,11 @@ Genotype parseGeneVector(const std::string& text, const std::string& fileName, i
   }
   const size_t expected = 3 * static_cast<size_t>(modules) + 1;
   if (genes.size() != expected)
-    throw Error({fileName, firstLine},
-                "expected " + std::to_string(expected) + " genes for " + std::to_string(modules) +
-                    " modules (A O Phi per module, then f), found " + std::to_string(genes.size()));
+    throw Error({fileName, firstLine}, "expected " + std::to_string(expected) + " genes for " +
+                                           std::to_string(modules) + " modules (A O Phi per module, then f), found " +
+                                           std::to_string(genes.size()));
   Genotype genotype;
-  for (size_t i = 0; i + 1 < genes.size(); i += 3)
-    genotype.modules.push_back({genes[i], genes[i + 1], genes[i + 2]});
+  for (size_t i = 0; i + 1 < genes.size(); i += 3) genotype.modules.push_back({genes[i], genes[i + 1], genes[i + 2]});
   genotype.frequency = genes.back();
   return genotype;
 }
@@ -147,8 +136,7 @@ std::string formatGenotype(const Genotype& genotype) {
   out << "# hormodular genotype: one line per module (A O Phi, degrees), then the frequency f "
          "(Hz)\n";
   for (const auto& p : genotype.modules)
-    out << formatNumber(p.amplitude) << ' ' << formatNumber(p.offset) << ' '
-        << formatNumber(p.phase) << "\n";
+    out << formatNumber(p.amplitude) << ' ' << formatNumber(p.offset) << ' ' << formatNumber(p.phase) << "\n";
   out << formatNumber(genotype.frequency) << "\n";
   return out.str();
 }

@@ -7,12 +7,22 @@
 
 namespace hormodular {
 
-bool OscillatorParams::withinJointRange() const { return std::abs(offset) + amplitude <= kJointLimitDeg; }
+bool OscillatorParams::withinJointRange() const {
+  return std::abs(offset) + amplitude <= kJointLimitDeg;
+}
 
-NumberRule amplitudeRule() { return NumberRule::between(0, 180, "°"); }
-NumberRule offsetRule() { return NumberRule::between(-180, 180, "°"); }
-NumberRule phaseRule() { return NumberRule::between(-3600, 3600, "°"); }
-NumberRule frequencyRule() { return NumberRule::between(0, kMaxGaitFrequencyHz, " Hz"); }
+NumberRule amplitudeRule() {
+  return NumberRule::between(0, 180, "°");
+}
+NumberRule offsetRule() {
+  return NumberRule::between(-180, 180, "°");
+}
+NumberRule phaseRule() {
+  return NumberRule::between(-3600, 3600, "°");
+}
+NumberRule frequencyRule() {
+  return NumberRule::between(0, kMaxGaitFrequencyHz, " Hz");
+}
 
 void OscillatorParams::check(const SourceLocation& where, const std::string& who) const {
   checkNumber(amplitude, amplitudeRule(), where, who + ": amplitude A");
@@ -20,7 +30,9 @@ void OscillatorParams::check(const SourceLocation& where, const std::string& who
   checkNumber(phase, phaseRule(), where, who + ": phase Phi");
 }
 
-double clampJoint(double angleDeg) { return std::clamp(angleDeg, -kJointLimitDeg, kJointLimitDeg); }
+double clampJoint(double angleDeg) {
+  return std::clamp(angleDeg, -kJointLimitDeg, kJointLimitDeg);
+}
 
 SinusoidalOscillator::SinusoidalOscillator(OscillatorParams params, double frequencyHz)
     : params_(params),

@@ -15,10 +15,14 @@ constexpr const char* kFrequencyColumns = "configurationID f";
 // Local IDs, then the leg keys 17^4 + discriminator.
 constexpr double kMaxThesisKey = kLocalIdCount + kConnectorCount - 1;
 
-bool isWhole(double v) { return v == std::floor(v); }
+bool isWhole(double v) {
+  return v == std::floor(v);
+}
 }  // namespace
 
-void GaitTable::set(Key key, OscillatorParams params) { rows_[key] = params; }
+void GaitTable::set(Key key, OscillatorParams params) {
+  rows_[key] = params;
+}
 
 std::optional<OscillatorParams> GaitTable::find(Key key) const {
   const auto it = rows_.find(key);
@@ -26,7 +30,9 @@ std::optional<OscillatorParams> GaitTable::find(Key key) const {
   return it->second;
 }
 
-void FrequencyTable::set(Configuration configuration, double frequencyHz) { rows_[configuration] = frequencyHz; }
+void FrequencyTable::set(Configuration configuration, double frequencyHz) {
+  rows_[configuration] = frequencyHz;
+}
 
 std::optional<double> FrequencyTable::find(Configuration configuration) const {
   const auto it = rows_.find(configuration);
@@ -46,16 +52,16 @@ GaitTable parseGaitTable(const std::string& text, const std::string& fileName, D
                                             formatNumber(maxKey) + ")");
     const auto key = static_cast<GaitTable::Key>(id);
     if (const auto it = firstLine.find(key); it != firstLine.end())
-      throw Error({fileName, row.line}, "duplicate ID " + std::to_string(key) + " (first at line " +
-                                            std::to_string(it->second) + ")");
+      throw Error({fileName, row.line},
+                  "duplicate ID " + std::to_string(key) + " (first at line " + std::to_string(it->second) + ")");
     firstLine[key] = row.line;
     const OscillatorParams params{row.values[1], row.values[2], row.values[3]};
     params.check({fileName, row.line}, "ID " + std::to_string(key));
     if (!params.withinJointRange() && notes)
       notes->push_back({Diagnostic::Severity::Warning,
                         {fileName, row.line},
-                        "ID " + std::to_string(key) + ": |O| + A = " +
-                            formatNumber(std::abs(params.offset) + params.amplitude) +
+                        "ID " + std::to_string(key) +
+                            ": |O| + A = " + formatNumber(std::abs(params.offset) + params.amplitude) +
                             " exceeds 90; the joint will be clamped to +-90 degrees"});
     table.set(key, params);
   }
@@ -75,8 +81,8 @@ FrequencyTable parseFrequencyTable(const std::string& text, const std::string& f
       throw Error({fileName, row.line}, "configuration ID " + formatNumber(id) + " is not a whole number >= 0");
     const auto config = static_cast<FrequencyTable::Configuration>(id);
     if (const auto it = firstLine.find(config); it != firstLine.end())
-      throw Error({fileName, row.line}, "duplicate configuration ID " + std::to_string(config) +
-                                            " (first at line " + std::to_string(it->second) + ")");
+      throw Error({fileName, row.line}, "duplicate configuration ID " + std::to_string(config) + " (first at line " +
+                                            std::to_string(it->second) + ")");
     firstLine[config] = row.line;
     checkNumber(row.values[1], frequencyRule(), {fileName, row.line}, "frequency f");
     table.set(config, row.values[1]);
@@ -90,8 +96,7 @@ FrequencyTable readFrequencyTable(const std::filesystem::path& file) {
 
 std::string formatGaitTable(const GaitTable& table, const std::string& name) {
   std::vector<std::vector<double>> rows;
-  for (const auto& [key, p] : table.rows())
-    rows.push_back({static_cast<double>(key), p.amplitude, p.offset, p.phase});
+  for (const auto& [key, p] : table.rows()) rows.push_back({static_cast<double>(key), p.amplitude, p.offset, p.phase});
   return formatTextMatrix(name, rows, 4, kGaitColumns);
 }
 
@@ -113,6 +118,8 @@ std::filesystem::path gaitTablePath(const std::filesystem::path& folder, int con
   return folder / ("T" + std::to_string(configurationId) + ".txt");
 }
 
-std::filesystem::path frequencyTablePath(const std::filesystem::path& folder) { return folder / "frequencies.txt"; }
+std::filesystem::path frequencyTablePath(const std::filesystem::path& folder) {
+  return folder / "frequencies.txt";
+}
 
 }  // namespace hormodular

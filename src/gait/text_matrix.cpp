@@ -10,8 +10,8 @@
 
 namespace hormodular {
 
-std::vector<TextMatrixRow> parseTextMatrix(const std::string& text, const std::string& fileName,
-                                           size_t columns, const std::string& columnNames) {
+std::vector<TextMatrixRow> parseTextMatrix(const std::string& text, const std::string& fileName, size_t columns,
+                                           const std::string& columnNames) {
   std::vector<TextMatrixRow> rows;
   std::istringstream in{std::string(withoutByteOrderMark(text))};
   std::string line;
@@ -30,8 +30,8 @@ std::vector<TextMatrixRow> parseTextMatrix(const std::string& text, const std::s
       if (header >> key && (header >> value)) {
         if (key == "columns:" && value != static_cast<long>(columns))
           throw Error({fileName, lineNumber}, "the header declares " + std::to_string(value) +
-                                                  " columns; this table has " + std::to_string(columns) +
-                                                  " (" + columnNames + ")");
+                                                  " columns; this table has " + std::to_string(columns) + " (" +
+                                                  columnNames + ")");
         if (key == "rows:") {
           declaredRows = value;
           declaredRowsLine = lineNumber;
@@ -46,8 +46,8 @@ std::vector<TextMatrixRow> parseTextMatrix(const std::string& text, const std::s
     while (fields >> token) {
       const auto value = parseNumber(token);
       if (!value)
-        throw Error({fileName, lineNumber}, "\"" + token + "\" is not a number (column " +
-                                                std::to_string(row.values.size() + 1) + ")");
+        throw Error({fileName, lineNumber},
+                    "\"" + token + "\" is not a number (column " + std::to_string(row.values.size() + 1) + ")");
       row.values.push_back(*value);
     }
     if (row.values.size() != columns)
@@ -61,8 +61,8 @@ std::vector<TextMatrixRow> parseTextMatrix(const std::string& text, const std::s
   return rows;
 }
 
-std::string formatTextMatrix(const std::string& name, const std::vector<std::vector<double>>& rows,
-                             size_t columns, const std::string& columnNames) {
+std::string formatTextMatrix(const std::string& name, const std::vector<std::vector<double>>& rows, size_t columns,
+                             const std::string& columnNames) {
   std::ostringstream out;
   out << "# Created by hormodular. Columns: " << columnNames << "\n"
       << "# name: " << name << "\n# type: matrix\n# rows: " << rows.size() << "\n# columns: " << columns << "\n";

@@ -13,10 +13,10 @@ struct TextMatrixRow {
 };
 
 // Throws Error with file and line when a row has the wrong number of columns or a non-number.
-std::vector<TextMatrixRow> parseTextMatrix(const std::string& text, const std::string& fileName,
-                                           size_t columns, const std::string& columnNames);
+std::vector<TextMatrixRow> parseTextMatrix(const std::string& text, const std::string& fileName, size_t columns,
+                                           const std::string& columnNames);
 
-std::string formatTextMatrix(const std::string& name, const std::vector<std::vector<double>>& rows,
-                             size_t columns, const std::string& columnNames);
+std::string formatTextMatrix(const std::string& name, const std::vector<std::vector<double>>& rows, size_t columns,
+                             const std::string& columnNames);
 
 }  // namespace hormodular

@@ -29,14 +29,12 @@ std::string signatureText(std::uint64_t signature) {
 }
 
 std::optional<std::uint64_t> parseSignature(const std::string& text) {
-  if (text.size() != 16 ||
-      !std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isxdigit(c); }))
+  if (text.size() != 16 || !std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isxdigit(c); }))
     return std::nullopt;
   return std::stoull(text, nullptr, 16);
 }
 
-std::optional<GaitLibrary::Entry> GaitLibrary::find(Configuration configuration,
-                                                    GaitTable::Key key) const {
+std::optional<GaitLibrary::Entry> GaitLibrary::find(Configuration configuration, GaitTable::Key key) const {
   const auto table = tables.find(configuration);
   if (table == tables.end()) return std::nullopt;
   const auto params = table->second.find(key);
@@ -59,8 +57,7 @@ std::optional<int> configurationOfTableFile(const std::string& fileName) {
 
 std::string seedTableFileName(int configurationId) {
   std::string name = protocol::configurationName(configurationId);
-  std::transform(name.begin(), name.end(), name.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
+  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
   return name + "-gaittable.txt";
 }
 
@@ -96,15 +93,12 @@ std::vector<IndexLine> parseIndex(const std::string& text, const std::string& fi
     entry.line = number;
     const auto parsed = parseSignature(signature);
     if (!parsed)
-      throw Error({fileName, number},
-                  "\"" + signature + "\" is not a configuration signature (16 hex digits)");
+      throw Error({fileName, number}, "\"" + signature + "\" is not a configuration signature (16 hex digits)");
     entry.signature = *parsed;
     entry.frequency = readNumber(frequency, frequencyRule(), {fileName, number}, "frequency f");
-    if (table.empty())
-      throw Error({fileName, number}, "no table file (signature frequency_hz table robot)");
+    if (table.empty()) throw Error({fileName, number}, "no table file (signature frequency_hz table robot)");
     if (table.find('/') != std::string::npos || table == "." || table == "..")
-      throw Error({fileName, number},
-                  "the table \"" + table + "\" must be a file name in this folder");
+      throw Error({fileName, number}, "the table \"" + table + "\" must be a file name in this folder");
     entry.table = table;
     std::getline(fields, entry.robot);
     const size_t nameStart = entry.robot.find_first_not_of(" \t");
@@ -145,40 +139,33 @@ GaitLibrary readTreeLibrary(const std::filesystem::path& folder, Diagnostics* no
     library.frequencies.set(entry.signature, entry.frequency);
     library.robotNames[entry.signature] = entry.robot;
   }
-  if (library.tables.empty())
-    throw Error({indexFile.string(), 0}, "the index lists no configuration");
+  if (library.tables.empty()) throw Error({indexFile.string(), 0}, "the index lists no configuration");
   library.frequencySource = indexFile;
   return library;
 }
 
 GaitLibrary readThesisLibrary(const std::filesystem::path& folder,
-                              const std::vector<std::filesystem::path>& frequencyTables,
-                              Diagnostics* notes) {
+                              const std::vector<std::filesystem::path>& frequencyTables, Diagnostics* notes) {
   GaitLibrary library;
   std::vector<std::filesystem::path> files;
-  for (const auto& entry : std::filesystem::directory_iterator(folder))
-    files.push_back(entry.path());
-  std::sort(
-      files.begin(),
-      files.end());  // directory order is not defined; reading order decides which file is named
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) files.push_back(entry.path());
+  std::sort(files.begin(),
+            files.end());  // directory order is not defined; reading order decides which file is named
   for (const auto& file : files) {
     const auto id = configurationOfTableFile(file.filename().string());
     if (!id || !std::filesystem::is_regular_file(file)) continue;
     const auto configuration = static_cast<GaitLibrary::Configuration>(*id);
-    if (const auto other = library.tableSources.find(configuration);
-        other != library.tableSources.end())
-      throw Error({file.string(), 0}, "a second gait table for configuration " +
-                                          std::to_string(*id) + " (" +
+    if (const auto other = library.tableSources.find(configuration); other != library.tableSources.end())
+      throw Error({file.string(), 0}, "a second gait table for configuration " + std::to_string(*id) + " (" +
                                           protocol::configurationName(*id) + "; the first is " +
                                           other->second.filename().string() + "): keep one");
     library.tableSources[configuration] = file;
     library.tables[configuration] = readGaitTable(file, notes);
   }
   if (library.tables.empty())
-    throw Error({folder.string(), 0},
-                "no gait tables here (expected T<configurationID>.txt, e.g. T1.txt, the seed's " +
-                    seedTableFileName(protocol::kTripod) + ", or a tree-protocol " +
-                    kTreeIndexFile + ")");
+    throw Error({folder.string(), 0}, "no gait tables here (expected T<configurationID>.txt, e.g. T1.txt, the seed's " +
+                                          seedTableFileName(protocol::kTripod) + ", or a tree-protocol " +
+                                          kTreeIndexFile + ")");
   const std::vector<std::filesystem::path> candidates =
       frequencyTables.empty() ? std::vector{frequencyTablePath(folder)} : frequencyTables;
   // The first that exists is read: a folder there is an error that names it, not a reason to look
@@ -197,9 +184,8 @@ GaitLibrary readThesisLibrary(const std::filesystem::path& folder,
   if (found != candidates.begin() && notes) {
     Diagnostic note;
     note.where = SourceLocation{folder.string(), 0};
-    note.message = "no " + candidates.front().filename().string() +
-                   " here: the frequencies come from " + found->string() +
-                   " (the robot file's <frequencyTable>)";
+    note.message = "no " + candidates.front().filename().string() + " here: the frequencies come from " +
+                   found->string() + " (the robot file's <frequencyTable>)";
     notes->push_back(std::move(note));
   }
   return library;
@@ -208,38 +194,31 @@ GaitLibrary readThesisLibrary(const std::filesystem::path& folder,
 // "MultiDof-11-2" -> "multidof-11-2"; other characters become '-'.
 std::string fileStem(const std::string& robotName) {
   std::string stem;
-  for (unsigned char c : robotName)
-    stem += std::isalnum(c) ? static_cast<char>(std::tolower(c)) : '-';
+  for (unsigned char c : robotName) stem += std::isalnum(c) ? static_cast<char>(std::tolower(c)) : '-';
   return stem.empty() ? "robot" : stem;
 }
 
 }  // namespace
 
 GaitLibrary readGaitLibrary(const std::filesystem::path& folder,
-                            const std::vector<std::filesystem::path>& frequencyTables,
-                            Diagnostics* notes) {
-  if (!std::filesystem::is_directory(folder))
-    throw Error({folder.string(), 0}, "the gait table folder does not exist");
-  return gaitFolderProtocol(folder) == Protocol::Tree
-             ? readTreeLibrary(folder, notes)
-             : readThesisLibrary(folder, frequencyTables, notes);
+                            const std::vector<std::filesystem::path>& frequencyTables, Diagnostics* notes) {
+  if (!std::filesystem::is_directory(folder)) throw Error({folder.string(), 0}, "the gait table folder does not exist");
+  return gaitFolderProtocol(folder) == Protocol::Tree ? readTreeLibrary(folder, notes)
+                                                      : readThesisLibrary(folder, frequencyTables, notes);
 }
 
 void mergeGaitLibrary(GaitLibrary& into, const GaitLibrary& more, const std::string& source) {
   if (into.protocol != more.protocol)
     throw Error({source, 0}, "this gait folder is keyed for the " + protocolName(more.protocol) +
-                                 " protocol, the one before it for the " +
-                                 protocolName(into.protocol) + " protocol");
+                                 " protocol, the one before it for the " + protocolName(into.protocol) + " protocol");
   for (const auto& [configuration, table] : more.tables) {
     if (into.tables.count(configuration))
       throw Error({source, 0},
                   "configuration " +
-                      (more.protocol == Protocol::Tree ? signatureText(configuration)
-                                                       : std::to_string(configuration)) +
+                      (more.protocol == Protocol::Tree ? signatureText(configuration) : std::to_string(configuration)) +
                       " is also in an earlier gait folder: give it once");
     into.tables.emplace(configuration, table);
-    if (const auto f = more.frequencies.find(configuration))
-      into.frequencies.set(configuration, *f);
+    if (const auto f = more.frequencies.find(configuration)) into.frequencies.set(configuration, *f);
     if (const auto file = more.tableSources.find(configuration); file != more.tableSources.end())
       into.tableSources.emplace(configuration, file->second);
     if (const auto name = more.robotNames.find(configuration); name != more.robotNames.end())
@@ -251,30 +230,27 @@ std::filesystem::path treeTablePath(const std::filesystem::path& folder, std::ui
                                     const std::string& robotName) {
   const auto indexFile = folder / kTreeIndexFile;
   std::vector<IndexLine> lines;
-  if (std::filesystem::exists(indexFile))
-    lines = parseIndex(readTextFile(indexFile), indexFile.string());
+  if (std::filesystem::exists(indexFile)) lines = parseIndex(readTextFile(indexFile), indexFile.string());
   for (const auto& l : lines)
     if (l.signature == signature) return folder / l.table;
   // One file per configuration, named after the robot; the signature tells two shapes of one name
   // apart.
   const std::string name = fileStem(robotName) + ".txt";
-  const bool taken =
-      std::any_of(lines.begin(), lines.end(), [&](const IndexLine& l) { return l.table == name; });
+  const bool taken = std::any_of(lines.begin(), lines.end(), [&](const IndexLine& l) { return l.table == name; });
   if (taken || std::filesystem::exists(folder / name))
     return folder / (fileStem(robotName) + "-" + signatureText(signature).substr(0, 8) + ".txt");
   return folder / name;
 }
 
-void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature,
-                   const std::string& robotName, const GaitTable& table, double frequencyHz) {
+void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature, const std::string& robotName,
+                   const GaitTable& table, double frequencyHz) {
   std::filesystem::create_directories(folder);
   const auto indexFile = folder / kTreeIndexFile;
   const auto tableFile = treeTablePath(folder, signature, robotName);
   std::vector<IndexLine> lines;
-  if (std::filesystem::exists(indexFile))
-    lines = parseIndex(readTextFile(indexFile), indexFile.string());
-  auto existing = std::find_if(lines.begin(), lines.end(),
-                               [&](const IndexLine& l) { return l.signature == signature; });
+  if (std::filesystem::exists(indexFile)) lines = parseIndex(readTextFile(indexFile), indexFile.string());
+  auto existing =
+      std::find_if(lines.begin(), lines.end(), [&](const IndexLine& l) { return l.signature == signature; });
   if (existing == lines.end()) {
     lines.push_back({signature, 0, tableFile.filename().string(), "", 0});
     existing = std::prev(lines.end());

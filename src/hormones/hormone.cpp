@@ -34,7 +34,8 @@ std::string payloadText(const Hormone& hormone) {
                                  return "hash=" + signatureText(h.hash) + " height=" + std::to_string(h.height);
                                },
                                [](const TreeHeadHormone& h) {
-                                 return "signature=" + signatureText(h.signature) + " key=" + std::to_string(h.senderKey);
+                                 return "signature=" + signatureText(h.signature) +
+                                        " key=" + std::to_string(h.senderKey);
                                }},
                     hormone.payload);
 }

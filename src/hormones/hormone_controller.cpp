@@ -92,7 +92,9 @@ HormoneController::HormoneController(RobotPtr robot, ModuleProgramSetup setup, T
   localStep_.assign(n, 0);
 }
 
-double HormoneController::uniform() { return static_cast<double>(random_.next() >> 11) * 0x1.0p-53; }
+double HormoneController::uniform() {
+  return static_cast<double>(random_.next() >> 11) * 0x1.0p-53;
+}
 
 // What module i's own sensors read. A run without IMU readings (the real robot: its boards have
 // none) gives each module the orientation its robot file states; a module bolted on by a scenario
@@ -115,15 +117,16 @@ void HormoneController::communicate(long step, const ControlTick& tick, const Ro
   if (concurrent_) return;  // the modules' own clocks decide (advanceTo)
   step_ = step;
   const auto one = [&](size_t i) {
-    if (!failure_[i]) programs_[i]->communicate(ports_[i], ModuleClock{step, tick.time, tick.dt}, sensorsOf(i, sensors));
+    if (!failure_[i])
+      programs_[i]->communicate(ports_[i], ModuleClock{step, tick.time, tick.dt}, sensorsOf(i, sensors));
   };
   if (threads_) {
     threads_->run(one);
   } else {
     for (size_t i = 0; i < programs_.size(); ++i) one(i);
   }
-  if (!localIdsKnown_ && std::all_of(programs_.begin(), programs_.end(),
-                                     [](const auto& p) { return p->status().localId.has_value(); }))
+  if (!localIdsKnown_ &&
+      std::all_of(programs_.begin(), programs_.end(), [](const auto& p) { return p->status().localId.has_value(); }))
     localIdsKnown_ = step;
   if (!allHaveParameters_) allHaveParameters_ = discoveryCompleteStep().has_value();
 }
@@ -132,8 +135,9 @@ void HormoneController::jointTargets(const ControlTick& tick, const RobotSensors
   if (concurrent_) advanceTo(tick.time, sensors);
   const auto one = [&](size_t i) {
     if (failure_[i]) {
-      degrees[i] = *failure_[i] == FailureMode::Freeze || i >= sensors.jointAnglesDeg.size() ? frozenAngle_[i]
-                                                                                               : sensors.jointAnglesDeg[i];
+      degrees[i] = *failure_[i] == FailureMode::Freeze || i >= sensors.jointAnglesDeg.size()
+                       ? frozenAngle_[i]
+                       : sensors.jointAnglesDeg[i];
       return;
     }
     const double time = concurrent_ ? localTime(i, tick.time) : tick.time;
@@ -161,7 +165,8 @@ void HormoneController::deliver(long step) {
     auto& ports = ports_[static_cast<size_t>(index)];
     for (Connector c : kAllConnectors) {
       auto& output = ports[code(c)].output;
-      if (const auto& connection = wiring_.at(index, c); connection && !failure_[static_cast<size_t>(connection->module)]) {
+      if (const auto& connection = wiring_.at(index, c);
+          connection && !failure_[static_cast<size_t>(connection->module)]) {
         const double loss = lossOn(index, c);
         auto& input = ports_[static_cast<size_t>(connection->module)][code(connection->remote)].input;
         for (const Hormone& h : output) {
@@ -212,7 +217,9 @@ void HormoneController::route(int module, double sendTime) {
 
 void HormoneController::advanceTo(double time, const RobotSensors& sensors) {
   if (!concurrent_) return;
-  const auto later = [](const InFlight& a, const InFlight& b) { return laterInFlight(a.arrival, a.order, b.arrival, b.order); };
+  const auto later = [](const InFlight& a, const InFlight& b) {
+    return laterInFlight(a.arrival, a.order, b.arrival, b.order);
+  };
   for (;;) {
     size_t who = programs_.size();
     double when = std::numeric_limits<double>::infinity();
@@ -229,7 +236,8 @@ void HormoneController::advanceTo(double time, const RobotSensors& sensors) {
       InFlight h = std::move(inFlight_.back());
       inFlight_.pop_back();
       const auto& now = wiring_.at(h.fromModule, h.fromConnector);
-      if (!now || now->module != h.toModule || failure_[static_cast<size_t>(h.toModule)]) continue;  // unbolted on the way
+      if (!now || now->module != h.toModule || failure_[static_cast<size_t>(h.toModule)])
+        continue;  // unbolted on the way
       ports_[static_cast<size_t>(h.toModule)][code(h.toConnector)].input.push_back(h.hormone);
       if (trace_)
         trace_({static_cast<long>(std::floor(h.arrival / transport_.commPeriod + kTimeSlack)), h.fromModule,
@@ -237,7 +245,8 @@ void HormoneController::advanceTo(double time, const RobotSensors& sensors) {
     }
     step_ = static_cast<long>(std::floor(when / transport_.commPeriod + kTimeSlack));
     if (!failure_[who]) {
-      programs_[who]->communicate(ports_[who], ModuleClock{localStep_[who], localTime(who, when), transport_.commPeriod},
+      programs_[who]->communicate(ports_[who],
+                                  ModuleClock{localStep_[who], localTime(who, when), transport_.commPeriod},
                                   sensorsOf(who, sensors));
       route(static_cast<int>(who), when);
     } else {
@@ -271,7 +280,9 @@ void HormoneController::noteProgress(size_t module, double time) {
   if (withParameters_ == programs_.size()) allHaveParameters_ = true;
 }
 
-void HormoneController::detach(int module, Connector c) { wiring_.detach(module, c); }
+void HormoneController::detach(int module, Connector c) {
+  wiring_.detach(module, c);
+}
 
 void HormoneController::attach(int module, Connector c, int other, Connector otherConnector, int rotation) {
   wiring_.attach(module, c, other, otherConnector, rotation);
@@ -345,7 +356,8 @@ void nameHead(ProtocolOutcome& outcome) {
 // while; the protocol then corrects itself. So the run goes on for the whole horizon, and a module
 // counts as discovered from the step after which its key (and configuration, and parameters with
 // gaits) no longer change; the local IDs likewise.
-ProtocolOutcome runConcurrentDry(const RobotPtr& robot, const ModuleProgramSetup& setup, const TransportSettings& transport) {
+ProtocolOutcome runConcurrentDry(const RobotPtr& robot, const ModuleProgramSetup& setup,
+                                 const TransportSettings& transport) {
   HormoneController controller(robot, setup, transport);
   ProtocolOutcome outcome;
   outcome.protocol = setup.protocol;
@@ -397,7 +409,8 @@ ProtocolOutcome runConcurrentDry(const RobotPtr& robot, const ModuleProgramSetup
 
 }  // namespace
 
-ProtocolOutcome runProtocolDry(const RobotPtr& robot, const ModuleProgramSetup& setup, const TransportSettings& transport) {
+ProtocolOutcome runProtocolDry(const RobotPtr& robot, const ModuleProgramSetup& setup,
+                               const TransportSettings& transport) {
   if (transport.concurrent()) return runConcurrentDry(robot, setup, transport);
   HormoneController controller(robot, setup);
   ProtocolOutcome outcome;
@@ -423,7 +436,8 @@ ProtocolOutcome runProtocolDry(const RobotPtr& robot, const ModuleProgramSetup& 
   nameHead(outcome);
   if (setup.gaits) {
     outcome.discoveryCompleteStep = controller.discoveryCompleteStep();
-  } else if (std::all_of(outcome.keySteps.begin(), outcome.keySteps.end(), [](const auto& s) { return s.has_value(); })) {
+  } else if (std::all_of(outcome.keySteps.begin(), outcome.keySteps.end(),
+                         [](const auto& s) { return s.has_value(); })) {
     outcome.discoveryCompleteStep = **std::max_element(outcome.keySteps.begin(), outcome.keySteps.end());
   }
   if (outcome.discoveryCompleteStep && controller.localIdsKnownStep())
@@ -438,12 +452,11 @@ std::string configurationText(Protocol protocol, std::uint64_t configuration) {
 
 std::vector<GaitTable::Key> protocolKeys(const ProtocolOutcome& outcome, const RobotDescription& robot) {
   if (!outcome.configuration)
-    throw Error({robot.sourceFile(), 0},
-                outcome.protocol == Protocol::Thesis
-                    ? "the thesis protocol does not recognise this robot (the head heard " +
-                          std::to_string(outcome.unrecognisedLegCount.value_or(0)) +
-                          " limbs; it knows 2, 3 and 4): use --protocol tree"
-                    : "the tree protocol found no root for this robot");
+    throw Error({robot.sourceFile(), 0}, outcome.protocol == Protocol::Thesis
+                                             ? "the thesis protocol does not recognise this robot (the head heard " +
+                                                   std::to_string(outcome.unrecognisedLegCount.value_or(0)) +
+                                                   " limbs; it knows 2, 3 and 4): use --protocol tree"
+                                             : "the tree protocol found no root for this robot");
   std::vector<GaitTable::Key> keys;
   std::map<GaitTable::Key, size_t> owner;
   for (size_t i = 0; i < outcome.modules.size(); ++i) {
@@ -462,15 +475,15 @@ void checkGaitLibraryCovers(const ProtocolOutcome& outcome, const GaitLibrary& g
   if (!outcome.configuration) return;  // nothing to look up: the modules will hold still
   const auto config = *outcome.configuration;
   if (gaits.protocol != outcome.protocol)
-    throw Error({source, 0}, "the gait folder is keyed for the " + protocolName(gaits.protocol) + " protocol, not the " +
-                                 protocolName(outcome.protocol) + " protocol (--protocol " +
+    throw Error({source, 0}, "the gait folder is keyed for the " + protocolName(gaits.protocol) +
+                                 " protocol, not the " + protocolName(outcome.protocol) + " protocol (--protocol " +
                                  protocolName(gaits.protocol) + ", or another --gaits)");
   const auto table = gaits.tables.find(config);
   if (table == gaits.tables.end()) {
     if (outcome.protocol == Protocol::Tree) return;
     throw Error({source, 0}, "no gait table for configuration " + std::to_string(config) + " (" +
-                                 configurationText(outcome.protocol, config) + "): expected T" + std::to_string(config) +
-                                 ".txt");
+                                 configurationText(outcome.protocol, config) + "): expected T" +
+                                 std::to_string(config) + ".txt");
   }
   if (!gaits.frequencies.find(config))
     throw Error({source, 0}, "the frequency table has no row for configuration " + std::to_string(config) + " (" +

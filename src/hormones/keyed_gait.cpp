@@ -32,7 +32,8 @@ KeyedGait keyGenotype(const RobotPtr& robot, const Genotype& genotype, Protocol 
 
 void writeKeyedGait(const KeyedGait& gait, const std::filesystem::path& folder) {
   std::error_code ec;
-  if (std::filesystem::exists(std::filesystem::symlink_status(folder, ec)) && !std::filesystem::is_directory(folder, ec))
+  if (std::filesystem::exists(std::filesystem::symlink_status(folder, ec)) &&
+      !std::filesystem::is_directory(folder, ec))
     throw Error({folder.string(), 0}, "cannot make the gait folder: it is not a folder");
   const bool exists = std::filesystem::is_directory(folder);
   if (gait.protocol == Protocol::Tree) {
@@ -46,7 +47,8 @@ void writeKeyedGait(const KeyedGait& gait, const std::filesystem::path& folder) 
     return;
   }
   if (exists && gaitFolderProtocol(folder) == Protocol::Tree)
-    throw Error({folder.string(), 0}, "is a tree-protocol gait folder (index.txt): write thesis gaits into another folder");
+    throw Error({folder.string(), 0},
+                "is a tree-protocol gait folder (index.txt): write thesis gaits into another folder");
   std::filesystem::create_directories(folder, ec);
   if (ec) throw Error({folder.string(), 0}, "cannot make the gait folder: " + ec.message());
   FrequencyTable frequencies;

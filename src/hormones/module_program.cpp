@@ -8,11 +8,16 @@ namespace hormodular {
 
 std::string roleName(ModuleRole role) {
   switch (role) {
-    case ModuleRole::Unknown: return "unknown";
-    case ModuleRole::Head: return "head";
-    case ModuleRole::Shoulder: return "shoulder";
-    case ModuleRole::Limb: return "limb";
-    case ModuleRole::Leg: return "leg";
+    case ModuleRole::Unknown:
+      return "unknown";
+    case ModuleRole::Head:
+      return "head";
+    case ModuleRole::Shoulder:
+      return "shoulder";
+    case ModuleRole::Limb:
+      return "limb";
+    case ModuleRole::Leg:
+      return "leg";
   }
   return "unknown";
 }
@@ -47,8 +52,10 @@ bool ModuleGait::set(const GaitModel& model, const OscillatorParams& params, dou
 std::unique_ptr<ModuleProgram> makeModuleProgram(const ModuleProgramSetup& setup) {
   if (setup.program) return setup.program(setup);
   switch (setup.protocol) {
-    case Protocol::Thesis: return std::make_unique<ThesisProgram>(setup);
-    case Protocol::Tree: return std::make_unique<TreeProgram>(setup);
+    case Protocol::Thesis:
+      return std::make_unique<ThesisProgram>(setup);
+    case Protocol::Tree:
+      return std::make_unique<TreeProgram>(setup);
   }
   return nullptr;
 }

@@ -5,19 +5,27 @@ namespace hormodular::protocol {
 
 std::optional<int> configurationForLegCount(int legs) {
   switch (legs) {
-    case 2: return kMultiDof11;
-    case 3: return kTripod;
-    case 4: return kQuad;
-    default: return std::nullopt;
+    case 2:
+      return kMultiDof11;
+    case 3:
+      return kTripod;
+    case 4:
+      return kQuad;
+    default:
+      return std::nullopt;
   }
 }
 
 std::string configurationName(int configurationId) {
   switch (configurationId) {
-    case kMultiDof11: return "MultiDof-11-2";
-    case kTripod: return "MultiDof-7-tripod";
-    case kQuad: return "MultiDof-9-quad";
-    default: return "configuration " + std::to_string(configurationId);
+    case kMultiDof11:
+      return "MultiDof-11-2";
+    case kTripod:
+      return "MultiDof-7-tripod";
+    case kQuad:
+      return "MultiDof-9-quad";
+    default:
+      return "configuration " + std::to_string(configurationId);
   }
 }
 

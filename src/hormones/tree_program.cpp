@@ -23,7 +23,9 @@ std::uint64_t mix(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-std::uint64_t combine(std::uint64_t h, std::uint64_t v) { return mix(h ^ mix(v)); }
+std::uint64_t combine(std::uint64_t h, std::uint64_t v) {
+  return mix(h ^ mix(v));
+}
 
 // An orientation as a number: its rotation matrix entries in base 3.
 std::uint64_t orientationCode(const Orientation& o) {
@@ -37,7 +39,9 @@ std::uint64_t orientationCode(const Orientation& o) {
 }  // namespace
 
 namespace tree_protocol {
-GaitTable::Key rootKey() { return mix(kKeyTag) >> 16; }
+GaitTable::Key rootKey() {
+  return mix(kKeyTag) >> 16;
+}
 GaitTable::Key childKey(GaitTable::Key parent, Connector parentConnector, Connector ownConnector, int rotation) {
   std::uint64_t h = combine(kKeyTag, parent);
   h = combine(h, static_cast<std::uint64_t>(code(parentConnector)));
@@ -86,8 +90,10 @@ void TreeProgram::communicate(ModulePorts& ports, const ModuleClock& clock, cons
       bool complete = true;
       for (Connector c : kAllConnectors) {
         if (c == out || !links_[code(c)]) continue;
-        if (!branches_[code(c)]) complete = false;
-        else height = std::max(height, branches_[code(c)]->height + 1);
+        if (!branches_[code(c)])
+          complete = false;
+        else
+          height = std::max(height, branches_[code(c)]->height + 1);
       }
       if (complete)
         ports[code(out)].output.push_back({out, SubtreeHormone{sideHash(out), static_cast<std::uint16_t>(height)}});
@@ -116,7 +122,8 @@ void TreeProgram::readPings(const ModulePorts& ports, long step) {
       branches_[code(c)].reset();
     }
   }
-  usedCount_ = static_cast<int>(std::count_if(links_.begin(), links_.end(), [](const auto& l) { return l.has_value(); }));
+  usedCount_ =
+      static_cast<int>(std::count_if(links_.begin(), links_.end(), [](const auto& l) { return l.has_value(); }));
   localId_ = localIdOf(links_);
 }
 
@@ -131,7 +138,8 @@ std::uint64_t TreeProgram::sideHash(std::optional<Connector> excluded) const {
       h = combine(h, kFreeSlot);
       continue;
     }
-    std::uint64_t slot = combine(static_cast<std::uint64_t>(code(link->remote)), static_cast<std::uint64_t>(link->rotation));
+    std::uint64_t slot =
+        combine(static_cast<std::uint64_t>(code(link->remote)), static_cast<std::uint64_t>(link->rotation));
     h = combine(h, combine(slot, branches_[code(c)]->hash));
   }
   return h;
@@ -165,11 +173,11 @@ void TreeProgram::findRoot(ModulePorts& ports) {
     const auto mine = std::tuple{sideHash(*deepest), code(*deepest), links_[code(*deepest)]->rotation};
     const auto theirs = std::tuple{branches_[code(*deepest)]->hash, code(other.remote), otherRotation};
     const auto [low, high] = std::minmax(mine, theirs);
-    signature = combine(combine(combine(combine(combine(combine(kBicentreTag, std::get<0>(low)), std::get<1>(low)),
-                                                std::get<2>(low)),
-                                        std::get<0>(high)),
-                                std::get<1>(high)),
-                        std::get<2>(high));
+    signature = combine(
+        combine(combine(combine(combine(combine(kBicentreTag, std::get<0>(low)), std::get<1>(low)), std::get<2>(low)),
+                        std::get<0>(high)),
+                std::get<1>(high)),
+        std::get<2>(high));
     root_ = std::tuple_cat(mine, std::tuple{orientationCode(imu_)}) <
             std::tuple_cat(theirs, std::tuple{orientationCode(other.remoteOrientation)});
   }
@@ -190,7 +198,8 @@ void TreeProgram::followTreeHead(ModulePorts& ports) {
       signature_ = head->signature;
       key_ = tree_protocol::childKey(head->senderKey, parent.remote, in, parent.rotation);
       for (Connector out : kAllConnectors)
-        if (out != in && links_[code(out)]) ports[code(out)].output.push_back({out, TreeHeadHormone{*signature_, *key_}});
+        if (out != in && links_[code(out)])
+          ports[code(out)].output.push_back({out, TreeHeadHormone{*signature_, *key_}});
       return;
     }
   }
@@ -207,6 +216,8 @@ void TreeProgram::setParameters(long step) {
   if (!discoveredStep_) discoveredStep_ = step;
 }
 
-double TreeProgram::jointTarget(const ModuleClock& clock, const ModuleSensors&) const { return gait_.angleAt(clock.time); }
+double TreeProgram::jointTarget(const ModuleClock& clock, const ModuleSensors&) const {
+  return gait_.angleAt(clock.time);
+}
 
 }  // namespace hormodular

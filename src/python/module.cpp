@@ -122,7 +122,8 @@ std::string mjcf(const std::string& path, const std::vector<std::string>& settin
   return model->mjcf().main;
 }
 
-py::array_t<double> evaluate(const std::string& path, py::array_t<double, py::array::c_style | py::array::forcecast> genotypes,
+py::array_t<double> evaluate(const std::string& path,
+                             py::array_t<double, py::array::c_style | py::array::forcecast> genotypes,
                              double evaluationTime, double workers, const std::vector<std::string>& settingsFlags) {
   checkNumber(evaluationTime, evaluationTimeRule(), {}, "eval_time");
   checkNumber(workers, NumberRule::wholeBetween(1, 1024), {}, "workers");
@@ -182,7 +183,8 @@ py::dict evolve(const std::string& robot, const std::string& out, const std::str
   std::optional<EvolutionRun> run;
   {
     py::gil_scoped_release release;
-    run.emplace(EvolutionRun::create(out, robot, c, force, pagmo::bfe(ThreadEvaluator{static_cast<unsigned>(workers)})));
+    run.emplace(
+        EvolutionRun::create(out, robot, c, force, pagmo::bfe(ThreadEvaluator{static_cast<unsigned>(workers)})));
   }
   auto report = [&](const GenerationRecord& r) {
     if (!progress) return;

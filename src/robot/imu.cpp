@@ -32,7 +32,9 @@ Matrix product(const Matrix& a, const Matrix& b) {
 
 // A uniform draw in [0, 1) from the generator's bits: std::uniform_real_distribution differs
 // between standard libraries, the generator does not.
-double unit(std::mt19937_64& random) { return static_cast<double>(random() >> 11) * 0x1.0p-53; }
+double unit(std::mt19937_64& random) {
+  return static_cast<double>(random() >> 11) * 0x1.0p-53;
+}
 
 // A rotation by an angle uniform in [0, maxDeg] about an axis uniform on the sphere.
 Matrix noise(std::mt19937_64& random, double maxDeg) {

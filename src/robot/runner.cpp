@@ -35,7 +35,8 @@ ControlLoop::ControlLoop(RobotBackend& robot, RobotController& controller, const
     : robot_(robot), controller_(controller), options_(options) {
   if (!(options.duration > 0) || !std::isfinite(options.duration))
     throw Error("the run time must be positive, got " + formatNumber(options.duration) + " s");
-  if (!(options.controlPeriod > 0) || !std::isfinite(options.controlPeriod)) throw Error("the control period must be positive");
+  if (!(options.controlPeriod > 0) || !std::isfinite(options.controlPeriod))
+    throw Error("the control period must be positive");
   if (!std::isfinite(options.samplePeriod) || options.samplePeriod < 0)
     throw Error("the sample period must be 0 (none) or positive, got " + formatNumber(options.samplePeriod) + " s");
   totalSteps_ = wholeMultiple(options.duration, options.controlPeriod, "the run time");
@@ -66,7 +67,8 @@ void ControlLoop::step() {
   }
   robot_.advance(options_.controlPeriod);
   ++step_;
-  if (stepsPerSample_ && options_.sample && step_ % stepsPerSample_ == 0) options_.sample(robot_.time() - start_, robot_);
+  if (stepsPerSample_ && options_.sample && step_ % stepsPerSample_ == 0)
+    options_.sample(robot_.time() - start_, robot_);
 }
 
 RunResult ControlLoop::result() const {

@@ -11,11 +11,16 @@ namespace hormodular {
 
 std::string kindName(ScenarioEventKind kind) {
   switch (kind) {
-    case ScenarioEventKind::Detach: return "detach";
-    case ScenarioEventKind::Attach: return "attach";
-    case ScenarioEventKind::Fail: return "fail";
-    case ScenarioEventKind::Loss: return "loss";
-    case ScenarioEventKind::Clock: return "clock";
+    case ScenarioEventKind::Detach:
+      return "detach";
+    case ScenarioEventKind::Attach:
+      return "attach";
+    case ScenarioEventKind::Fail:
+      return "fail";
+    case ScenarioEventKind::Loss:
+      return "loss";
+    case ScenarioEventKind::Clock:
+      return "clock";
   }
   return "?";
 }
@@ -27,7 +32,8 @@ bool Scenario::changesWiring() const {
 }
 
 bool Scenario::changesClocks() const {
-  return std::any_of(events.begin(), events.end(), [](const ScenarioEvent& e) { return e.kind == ScenarioEventKind::Clock; });
+  return std::any_of(events.begin(), events.end(),
+                     [](const ScenarioEvent& e) { return e.kind == ScenarioEventKind::Clock; });
 }
 
 namespace {
@@ -65,7 +71,8 @@ class LineReader {
   const RobotDescription& robot_;
 };
 
-ScenarioEvent parseLine(const std::vector<std::string>& words, const SourceLocation& where, const RobotDescription& robot) {
+ScenarioEvent parseLine(const std::vector<std::string>& words, const SourceLocation& where,
+                        const RobotDescription& robot) {
   if (words.size() < 2) throw Error(where, kFormat);
   const LineReader read(words, where, robot);
   ScenarioEvent e;
@@ -89,9 +96,12 @@ ScenarioEvent parseLine(const std::vector<std::string>& words, const SourceLocat
     read.expectCount(4, kind);
     e.kind = ScenarioEventKind::Fail;
     e.module = read.module(2);
-    if (read.word(3) == "limp") e.failure = FailureMode::Limp;
-    else if (read.word(3) == "freeze") e.failure = FailureMode::Freeze;
-    else throw Error(where, "\"" + read.word(3) + "\": a failing joint goes `limp` or `freeze`s");
+    if (read.word(3) == "limp")
+      e.failure = FailureMode::Limp;
+    else if (read.word(3) == "freeze")
+      e.failure = FailureMode::Freeze;
+    else
+      throw Error(where, "\"" + read.word(3) + "\": a failing joint goes `limp` or `freeze`s");
   } else if (kind == "loss") {
     read.expectCount(5, kind);
     e.kind = ScenarioEventKind::Loss;
@@ -140,15 +150,20 @@ Scenario parseScenario(const std::string& text, const std::string& fileName, con
     const SourceLocation where{fileName, e.line};
     try {
       switch (e.kind) {
-        case ScenarioEventKind::Detach: wiring.detach(e.module, e.connector); break;
-        case ScenarioEventKind::Attach: wiring.attach(e.module, e.connector, e.other, e.otherConnector, e.rotation); break;
+        case ScenarioEventKind::Detach:
+          wiring.detach(e.module, e.connector);
+          break;
+        case ScenarioEventKind::Attach:
+          wiring.attach(e.module, e.connector, e.other, e.otherConnector, e.rotation);
+          break;
         case ScenarioEventKind::Fail:
           if (failed[static_cast<size_t>(e.module)])
             throw Error("module " + std::to_string(e.module) + " has already failed");
           failed[static_cast<size_t>(e.module)] = true;
           break;
         case ScenarioEventKind::Loss:
-        case ScenarioEventKind::Clock: break;
+        case ScenarioEventKind::Clock:
+          break;
       }
     } catch (const Error& error) {
       throw Error(where, error.message());

@@ -11,9 +11,9 @@
 #include <cstring>
 #include <thread>
 
-#include "protocol.h"
 #include "hormodular/error.hpp"
 #include "hormodular/serial/wire.hpp"
+#include "protocol.h"
 
 namespace hormodular {
 
@@ -97,13 +97,15 @@ std::vector<std::uint8_t> SerialPort::read(std::size_t max, std::chrono::millise
 SerialBackend::SerialBackend(const std::string& device, int joints, SerialOptions options)
     : port_(device), joints_(joints), options_(options), targets_(static_cast<size_t>(joints), 0.0) {
   if (joints < 1 || joints > wire::kMaxJoints)
-    throw Error("the serial link drives 1.." + std::to_string(wire::kMaxJoints) + " joints, not " + std::to_string(joints));
+    throw Error("the serial link drives 1.." + std::to_string(wire::kMaxJoints) + " joints, not " +
+                std::to_string(joints));
   // The board says "Ok!" when it starts; anything else before it is reported.
   const std::string banner = HM_BANNER;
   std::string seen;
   const auto deadline = std::chrono::steady_clock::now() + options_.bootTimeout;
   while (seen.find(banner) == std::string::npos) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0)
       throw Error(device + ": no \"Ok!\" from the board within " + std::to_string(options_.bootTimeout.count()) +
                   " ms (is the firmware flashed, the baud rate 57600, the right port?)" +

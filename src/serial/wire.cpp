@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "protocol.h"
 #include "hormodular/error.hpp"
+#include "protocol.h"
 
 namespace hormodular::wire {
 
@@ -19,8 +19,8 @@ std::uint8_t servoAngle(double jointDegrees) {
 
 std::vector<std::uint8_t> frame(std::span<const double> joints) {
   if (joints.size() > kMaxJoints)
-    throw Error("the serial link drives at most " + std::to_string(kMaxJoints) + " joints (two boards), the robot has " +
-                std::to_string(joints.size()));
+    throw Error("the serial link drives at most " + std::to_string(kMaxJoints) +
+                " joints (two boards), the robot has " + std::to_string(joints.size()));
   std::vector<std::uint8_t> bytes;
   auto board = [&](size_t first) {
     bytes.push_back(HM_CMD_SET_ALL);
@@ -36,7 +36,9 @@ std::vector<std::uint8_t> frame(std::span<const double> joints) {
   return bytes;
 }
 
-std::size_t frameBytes(int joints) { return joints > kServosPerBoard ? 2 * (1 + kServosPerBoard) + 2 : 1 + kServosPerBoard; }
+std::size_t frameBytes(int joints) {
+  return joints > kServosPerBoard ? 2 * (1 + kServosPerBoard) + 2 : 1 + kServosPerBoard;
+}
 
 double frameSeconds(int joints) {
   return static_cast<double>(frameBytes(joints) * kBitsPerByte) / static_cast<double>(kBaud);

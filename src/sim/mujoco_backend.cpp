@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hormodular/sim/mujoco_backend.hpp"
 
-#include "sim/mujoco_internal.hpp"
-
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
@@ -14,12 +12,15 @@
 
 #include "hormodular/files.hpp"
 #include "hormodular/sim/mjcf.hpp"
+#include "sim/mujoco_internal.hpp"
 
 namespace hormodular {
 
 namespace {
 
-[[noreturn]] void onMujocoError(const char* message) { throw Error(std::string("MuJoCo: ") + message); }
+[[noreturn]] void onMujocoError(const char* message) {
+  throw Error(std::string("MuJoCo: ") + message);
+}
 // Warnings are read per simulation from its mjData (checkWarnings), not from this process-wide hook.
 void onMujocoWarning(const char*) {}
 
@@ -59,7 +60,9 @@ mjModel* compileMjcf(const Mjcf& mjcf, const std::string& robotFile) {
   return model;
 }
 
-mjModel* compileMjcf(const std::string& mjcf, const std::string& robotFile) { return compileMjcf(Mjcf{mjcf, {}, {}}, robotFile); }
+mjModel* compileMjcf(const std::string& mjcf, const std::string& robotFile) {
+  return compileMjcf(Mjcf{mjcf, {}, {}}, robotFile);
+}
 
 void installMujocoHandlers() {
   static std::once_flag once;
@@ -81,7 +84,8 @@ std::shared_ptr<const MujocoModel> MujocoModel::build(RobotPtr robot, const Simu
 }
 
 std::shared_ptr<const MujocoModel> MujocoModel::build(RobotPtr robot, const SimulationSettings& settings,
-                                                      const ContactCapacity& capacity, std::optional<ModuleMeshes> meshes,
+                                                      const ContactCapacity& capacity,
+                                                      std::optional<ModuleMeshes> meshes,
                                                       std::vector<SwitchableBolt> bolts) {
   installMujocoHandlers();
   auto built = std::shared_ptr<MujocoModel>(new MujocoModel());
@@ -98,7 +102,8 @@ std::shared_ptr<const MujocoModel> MujocoModel::build(RobotPtr robot, const Simu
     const int joint = mj_name2id(m, mjOBJ_JOINT, jointName(module.index).c_str());
     const int actuator = mj_name2id(m, mjOBJ_ACTUATOR, ("servo" + std::to_string(module.index)).c_str());
     const int body = mj_name2id(m, mjOBJ_BODY, moduleBodyName(module.index).c_str());
-    if (joint < 0 || actuator < 0 || body < 0) throw Error("generated model lacks module " + std::to_string(module.index));
+    if (joint < 0 || actuator < 0 || body < 0)
+      throw Error("generated model lacks module " + std::to_string(module.index));
     built->joints_.push_back({m->jnt_qposadr[joint], m->jnt_dofadr[joint], actuator});
     built->moduleBodies_.push_back(body);
   }
@@ -131,7 +136,9 @@ MujocoSimulation::~MujocoSimulation() {
   if (own_) mj_deleteModel(own_);
 }
 
-const mjModel* MujocoSimulation::current() const { return own_ ? own_ : model_->model(); }
+const mjModel* MujocoSimulation::current() const {
+  return own_ ? own_ : model_->model();
+}
 
 void MujocoSimulation::copyModel() {
   if (model_->bolts().empty()) return;
@@ -160,7 +167,9 @@ void MujocoSimulation::reset() {
   start_ = c;
 }
 
-int MujocoSimulation::jointCount() const { return static_cast<int>(model_->joints().size()); }
+int MujocoSimulation::jointCount() const {
+  return static_cast<int>(model_->joints().size());
+}
 
 void MujocoSimulation::setJointTargets(std::span<const double> degrees) {
   if (static_cast<int>(degrees.size()) != jointCount())
@@ -210,9 +219,9 @@ void MujocoSimulation::checkWarnings() {
       {mjWARN_BADQACC, "acceleration"}, {mjWARN_BADQVEL, "velocity"}, {mjWARN_BADQPOS, "position"}};
   for (const auto& [warning, quantity] : kUnstable)
     if (data_->warning[warning].number > 0)
-      throw Error("the simulation became unstable near t = " + std::to_string(time()) + " s (MuJoCo: NaN, Inf or huge " +
-                  quantity + " at degree of freedom " + std::to_string(data_->warning[warning].lastinfo) +
-                  "); use a smaller timestep");
+      throw Error("the simulation became unstable near t = " + std::to_string(time()) +
+                  " s (MuJoCo: NaN, Inf or huge " + quantity + " at degree of freedom " +
+                  std::to_string(data_->warning[warning].lastinfo) + "); use a smaller timestep");
 }
 
 bool MujocoSimulation::ranOutOfRoom() const {
@@ -222,8 +231,8 @@ bool MujocoSimulation::ranOutOfRoom() const {
 void MujocoSimulation::growCapacity() {
   const ContactCapacity now = model_->capacity();
   model_ = MujocoModel::build(model_->robotPtr(), model_->settings(),
-                              contactCapacityFor(now.contacts + now.contacts / 2 + 1, model_->robot()), model_->meshes(),
-                              model_->bolts());
+                              contactCapacityFor(now.contacts + now.contacts / 2 + 1, model_->robot()),
+                              model_->meshes(), model_->bolts());
   copyModel();
   mjData* grown = mj_makeData(current());
   if (!grown) throw Error("MuJoCo: cannot allocate simulation data");
@@ -260,7 +269,9 @@ void MujocoSimulation::advance(double seconds) {
   step(static_cast<long>(steps));
 }
 
-double MujocoSimulation::time() const { return static_cast<double>(steps_) * model_->settings().timestep; }
+double MujocoSimulation::time() const {
+  return static_cast<double>(steps_) * model_->settings().timestep;
+}
 
 std::vector<double> MujocoSimulation::jointAngles() const {
   std::vector<double> angles;
@@ -279,7 +290,9 @@ std::vector<double> MujocoSimulation::jointSpeeds() const {
   return speeds;
 }
 
-std::vector<double> MujocoSimulation::jointTorques() const { return servoTorques_; }
+std::vector<double> MujocoSimulation::jointTorques() const {
+  return servoTorques_;
+}
 
 std::vector<ModulePose> MujocoSimulation::modulePoses() const {
   std::vector<ModulePose> poses;
@@ -297,7 +310,9 @@ void MujocoSimulation::setBolted(size_t bolt, bool bolted) {
   own_->eq_active[model_->boltEqualities()[bolt]] = bolted ? 1 : 0;
 }
 
-void MujocoSimulation::setLimp(int joint, bool limp) { limp_.at(static_cast<size_t>(joint)) = limp; }
+void MujocoSimulation::setLimp(int joint, bool limp) {
+  limp_.at(static_cast<size_t>(joint)) = limp;
+}
 
 void MujocoSimulation::placeAndBolt(size_t bolt, const std::vector<int>& modules) {
   const mjModel* m = current();

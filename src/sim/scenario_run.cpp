@@ -19,7 +19,8 @@ bool samePair(const SwitchableBolt& b, int module, Connector c, int other, Conne
 // The bolt each detach or attach event switches (-1 for the other events). A detach switches off
 // the bolt that holds the pair now; an attach reuses an open bolt of the same pair, direction and
 // rotation, else gets a new one.
-std::vector<size_t> eventBolts(const Scenario& scenario, const RobotDescription& robot, std::vector<SwitchableBolt>* bolts) {
+std::vector<size_t> eventBolts(const Scenario& scenario, const RobotDescription& robot,
+                               std::vector<SwitchableBolt>* bolts) {
   Wiring wiring(robot);
   std::vector<size_t> of;
   std::vector<bool> shut;  // per bolt, whether it holds now
@@ -88,11 +89,21 @@ std::vector<SwitchableBolt> scenarioBolts(const Scenario& scenario, const RobotD
 
 void applyToController(HormoneController& controller, const ScenarioEvent& e, double now, double angleDeg) {
   switch (e.kind) {
-    case ScenarioEventKind::Detach: controller.detach(e.module, e.connector); break;
-    case ScenarioEventKind::Attach: controller.attach(e.module, e.connector, e.other, e.otherConnector, e.rotation); break;
-    case ScenarioEventKind::Fail: controller.fail(e.module, e.failure, angleDeg); break;
-    case ScenarioEventKind::Loss: controller.setLinkLoss(e.module, e.connector, e.fraction); break;
-    case ScenarioEventKind::Clock: controller.setClockPpm(e.module, e.ppm, now); break;
+    case ScenarioEventKind::Detach:
+      controller.detach(e.module, e.connector);
+      break;
+    case ScenarioEventKind::Attach:
+      controller.attach(e.module, e.connector, e.other, e.otherConnector, e.rotation);
+      break;
+    case ScenarioEventKind::Fail:
+      controller.fail(e.module, e.failure, angleDeg);
+      break;
+    case ScenarioEventKind::Loss:
+      controller.setLinkLoss(e.module, e.connector, e.fraction);
+      break;
+    case ScenarioEventKind::Clock:
+      controller.setClockPpm(e.module, e.ppm, now);
+      break;
   }
 }
 
@@ -106,7 +117,7 @@ ScenarioOutcome runScenario(MujocoSimulation& simulation, HormoneController& con
   const long stepsPerComm = std::max(1L, std::lround(options.communicationPeriod / options.controlPeriod));
   std::vector<Observation> track;
   std::vector<size_t> firstObservation;  // per event: the first observation after it
-  std::vector<long> eventStep;            // per event: the communication step it happened in
+  std::vector<long> eventStep;           // per event: the communication step it happened in
   const auto observe = [&](long controlStep) {
     track.push_back({controlStep / stepsPerComm, loop.time(), simulation.centre(), controller.statuses()});
   };
@@ -116,9 +127,11 @@ ScenarioOutcome runScenario(MujocoSimulation& simulation, HormoneController& con
   while (!loop.done()) {
     while (next < scenario.events.size() && scenario.events[next].time <= loop.time() + 1e-9) {
       const ScenarioEvent& e = scenario.events[next];
-      const double angle = e.kind == ScenarioEventKind::Fail ? simulation.jointAngles().at(static_cast<size_t>(e.module)) : 0;
+      const double angle =
+          e.kind == ScenarioEventKind::Fail ? simulation.jointAngles().at(static_cast<size_t>(e.module)) : 0;
       if (e.kind == ScenarioEventKind::Detach) simulation.setBolted(boltOf[next], false);
-      if (e.kind == ScenarioEventKind::Attach) simulation.placeAndBolt(boltOf[next], controller.wiring().partOf(e.other));
+      if (e.kind == ScenarioEventKind::Attach)
+        simulation.placeAndBolt(boltOf[next], controller.wiring().partOf(e.other));
       if (e.kind == ScenarioEventKind::Fail && e.failure == FailureMode::Limp) simulation.setLimp(e.module, true);
       applyToController(controller, e, loop.time(), angle);
       firstObservation.push_back(track.size());

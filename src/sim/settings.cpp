@@ -35,8 +35,8 @@ const std::vector<Field>& fields() {
 
 void requireRange(const char* what, double value, double low, double high, const char* unit) {
   if (!std::isfinite(value) || value < low || value > high)
-    throw Error(std::string(what) + " " + formatNumber(value) + unit + " is out of range [" + formatNumber(low) +
-                ", " + formatNumber(high) + "]" + unit);
+    throw Error(std::string(what) + " " + formatNumber(value) + unit + " is out of range [" + formatNumber(low) + ", " +
+                formatNumber(high) + "]" + unit);
 }
 
 }  // namespace
@@ -52,8 +52,9 @@ void SimulationSettings::validate() const {
   requireRange("contact time constant", contactTimeConstant, 1e-4, 1.0, " s");
   requireRange("contact damping ratio", contactDampingRatio, 0.01, 100.0, "");
   if (contactTimeConstant < 2 * timestep)
-    throw Error("contact time constant " + formatNumber(contactTimeConstant) + " s must be at least twice the timestep (" +
-                formatNumber(timestep) + " s), or contacts become unstable");
+    throw Error("contact time constant " + formatNumber(contactTimeConstant) +
+                " s must be at least twice the timestep (" + formatNumber(timestep) +
+                " s), or contacts become unstable");
   if (solverIterations < 1 || solverIterations > 10000)
     throw Error("solver iterations " + std::to_string(solverIterations) + " is out of range [1, 10000]");
 }
@@ -70,7 +71,9 @@ std::optional<SimulationSettings> physicsPreset(const std::string& name) {
   return std::nullopt;
 }
 
-std::vector<std::string> physicsPresetNames() { return {"default", "round1"}; }
+std::vector<std::string> physicsPresetNames() {
+  return {"default", "round1"};
+}
 
 SimulationSettings withModule(SimulationSettings settings, const std::string& module) {
   settings.module = cad::simulatedModule(module);
@@ -79,8 +82,12 @@ SimulationSettings withModule(SimulationSettings settings, const std::string& mo
   return settings;
 }
 
-const char* contactPairsName(ContactPairs pairs) { return pairs == ContactPairs::Broadphase ? "broadphase" : "auto"; }
-const char* servoLoopName(ServoLoop loop) { return loop == ServoLoop::Explicit ? "explicit" : "implicit"; }
+const char* contactPairsName(ContactPairs pairs) {
+  return pairs == ContactPairs::Broadphase ? "broadphase" : "auto";
+}
+const char* servoLoopName(ServoLoop loop) {
+  return loop == ServoLoop::Explicit ? "explicit" : "implicit";
+}
 
 SimulationSettings readSettingsFile(const std::filesystem::path& file, SimulationSettings base) {
   const std::string text = readTextFile(file);
@@ -89,7 +96,8 @@ SimulationSettings readSettingsFile(const std::filesystem::path& file, Simulatio
     json = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {  // parse errors, and numbers too big for a double (1e999)
     const std::string what = e.what();
-    throw Error({file.string(), 0}, "not valid JSON: " + what.substr(what.find("] ") == std::string::npos ? 0 : what.find("] ") + 2));
+    throw Error({file.string(), 0},
+                "not valid JSON: " + what.substr(what.find("] ") == std::string::npos ? 0 : what.find("] ") + 2));
   }
   if (!json.is_object()) throw Error({file.string(), 0}, "a settings file holds one JSON object");
   if (json.contains("module")) {  // first: the keys below override its servo values
@@ -111,16 +119,22 @@ SimulationSettings readSettingsFile(const std::filesystem::path& file, Simulatio
     }
     if (key == "contact_pairs") {
       const std::string text = value.is_string() ? value.get<std::string>() : "";
-      if (text == "broadphase") base.contactPairs = ContactPairs::Broadphase;
-      else if (text == "auto") base.contactPairs = ContactPairs::Auto;
-      else throw Error({file.string(), 0}, "\"contact_pairs\" must be \"broadphase\" or \"auto\"");
+      if (text == "broadphase")
+        base.contactPairs = ContactPairs::Broadphase;
+      else if (text == "auto")
+        base.contactPairs = ContactPairs::Auto;
+      else
+        throw Error({file.string(), 0}, "\"contact_pairs\" must be \"broadphase\" or \"auto\"");
       continue;
     }
     if (key == "servo_loop") {
       const std::string text = value.is_string() ? value.get<std::string>() : "";
-      if (text == "explicit") base.servoLoop = ServoLoop::Explicit;
-      else if (text == "implicit") base.servoLoop = ServoLoop::Implicit;
-      else throw Error({file.string(), 0}, "\"servo_loop\" must be \"explicit\" or \"implicit\"");
+      if (text == "explicit")
+        base.servoLoop = ServoLoop::Explicit;
+      else if (text == "implicit")
+        base.servoLoop = ServoLoop::Implicit;
+      else
+        throw Error({file.string(), 0}, "\"servo_loop\" must be \"explicit\" or \"implicit\"");
       continue;
     }
     bool known = false;
@@ -133,7 +147,8 @@ SimulationSettings readSettingsFile(const std::filesystem::path& file, Simulatio
     if (!known) {
       std::string list;
       for (const auto& f : fields()) list += std::string(list.empty() ? "" : ", ") + f.key;
-      throw Error({file.string(), 0}, "unknown setting \"" + key + "\" (known: module, " + list + ", solver_iterations, contact_pairs, servo_loop)");
+      throw Error({file.string(), 0}, "unknown setting \"" + key + "\" (known: module, " + list +
+                                          ", solver_iterations, contact_pairs, servo_loop)");
     }
   }
   try {

@@ -17,8 +17,12 @@ std::optional<Connector> connectorFromCode(int value) {
   return static_cast<Connector>(value);
 }
 
-std::string_view name(Connector c) { return kNames[code(c)]; }
-char letter(Connector c) { return kLetters[code(c)]; }
+std::string_view name(Connector c) {
+  return kNames[code(c)];
+}
+char letter(Connector c) {
+  return kLetters[code(c)];
+}
 
 std::optional<Connector> parseConnector(std::string_view text) {
   std::string lower(text);

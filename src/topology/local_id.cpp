@@ -21,8 +21,7 @@ LocalId LocalId::fromLinks(const ConnectorLinks& links) {
     if (links[i]) {
       if (links[i]->rotation < 0 || links[i]->rotation >= kRotationCount)
         throw Error("rotation " + std::to_string(links[i]->rotation) + " is not in 0..3");
-      symbol =
-          static_cast<std::uint32_t>(code(links[i]->remote) + kConnectorCount * links[i]->rotation);
+      symbol = static_cast<std::uint32_t>(code(links[i]->remote) + kConnectorCount * links[i]->rotation);
     }
     value += symbol * kPlaceValue[i];
   }
@@ -31,8 +30,8 @@ LocalId LocalId::fromLinks(const ConnectorLinks& links) {
 
 LocalId LocalId::fromValue(std::uint32_t value) {
   if (value >= kLocalIdCount)
-    throw Error("local ID " + std::to_string(value) + " is out of range (0.." +
-                std::to_string(kLocalIdCount - 1) + ")");
+    throw Error("local ID " + std::to_string(value) + " is out of range (0.." + std::to_string(kLocalIdCount - 1) +
+                ")");
   return LocalId(value);
 }
 
@@ -43,8 +42,8 @@ ConnectorLinks LocalId::links() const {
     const std::uint32_t symbol = rest % kSymbolsPerConnector;
     rest /= kSymbolsPerConnector;
     if (symbol != kFreeConnectorSymbol)
-      links[i] = ConnectorLink{static_cast<Connector>(symbol % kConnectorCount),
-                               static_cast<int>(symbol / kConnectorCount)};
+      links[i] =
+          ConnectorLink{static_cast<Connector>(symbol % kConnectorCount), static_cast<int>(symbol / kConnectorCount)};
   }
   return links;
 }
@@ -75,8 +74,7 @@ LocalId LocalId::parse(const std::string& description) {
   for (char ch : description)
     if (!std::isspace(static_cast<unsigned char>(ch))) compact += ch;
   const auto quoted = "\"" + description + "\"";
-  if (compact.size() >= 2 &&
-      compact.front() == '(') {  // outer brackets: the first "(" closes at the end
+  if (compact.size() >= 2 && compact.front() == '(') {  // outer brackets: the first "(" closes at the end
     int depth = 0;
     size_t close = 0, innerCommas = 0;
     for (size_t i = 0; i < compact.size() && !close; ++i) {
@@ -108,8 +106,8 @@ LocalId LocalId::parse(const std::string& description) {
   if (depth != 0) throw Error("unbalanced parentheses in " + quoted);
   entries.push_back(current);
   if (entries.size() != kConnectorCount)
-    throw Error("expected 4 entries (front, right, back, left), got " +
-                std::to_string(entries.size()) + " in " + quoted);
+    throw Error("expected 4 entries (front, right, back, left), got " + std::to_string(entries.size()) + " in " +
+                quoted);
 
   struct Rotation {
     int value;
@@ -119,9 +117,8 @@ LocalId LocalId::parse(const std::string& description) {
   ConnectorLinks links;
   for (int i = 0; i < kConnectorCount; ++i) {
     const std::string& entry = entries[static_cast<size_t>(i)];
-    const std::string where = "entry " + std::to_string(i + 1) + " (" +
-                              std::string(name(static_cast<Connector>(i))) + ") \"" + entry +
-                              "\": ";
+    const std::string where = "entry " + std::to_string(i + 1) + " (" + std::string(name(static_cast<Connector>(i))) +
+                              ") \"" + entry + "\": ";
     if (entry == "X" || entry == "x") continue;
     if (entry.size() < 5 || entry.front() != '(' || entry.back() != ')')
       throw Error(where + "expected X or (C,rotation) with C one of F, R, B, L");
@@ -148,16 +145,15 @@ LocalId LocalId::parse(const std::string& description) {
       quarterTurns = rotation / 90;
       firstAngle = firstAngle.value_or(Rotation{rotation, i + 1});
     } else if (rotation != 0) {
-      throw Error(where + "rotation " + rotationText +
-                  " is neither an angle (0, 90, 180, 270) nor a code (0..3)");
+      throw Error(where + "rotation " + rotationText + " is neither an angle (0, 90, 180, 270) nor a code (0..3)");
     }
     links[static_cast<size_t>(i)] = ConnectorLink{*remote, quarterTurns};
   }
   if (firstCode && firstAngle)
-    throw Error("ambiguous rotations in " + quoted + ": entry " + std::to_string(firstCode->entry) +
-                " writes " + std::to_string(firstCode->value) + " (a code, " +
-                std::to_string(90 * firstCode->value) + " degrees?) and entry " +
-                std::to_string(firstAngle->entry) + " writes " + std::to_string(firstAngle->value) +
+    throw Error("ambiguous rotations in " + quoted + ": entry " + std::to_string(firstCode->entry) + " writes " +
+                std::to_string(firstCode->value) + " (a code, " + std::to_string(90 * firstCode->value) +
+                " degrees?) and entry " + std::to_string(firstAngle->entry) + " writes " +
+                std::to_string(firstAngle->value) +
                 " (an angle): write every rotation as degrees or every one as a code");
   return fromLinks(links);
 }

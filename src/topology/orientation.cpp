@@ -15,10 +15,14 @@ int quarterSin(int quarterTurns) {
   constexpr int kSin[4] = {0, 1, 0, -1};
   return kSin[((quarterTurns % 4) + 4) % 4];
 }
-int quarterTurnsOf(int degrees) { return degrees / 90; }
+int quarterTurnsOf(int degrees) {
+  return degrees / 90;
+}
 }  // namespace
 
-Rotation Rotation::identity() { return Rotation{{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}}; }
+Rotation Rotation::identity() {
+  return Rotation{{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}};
+}
 
 Rotation Rotation::aboutX(int q) {
   const int c = quarterCos(q), s = quarterSin(q);
@@ -83,10 +87,14 @@ std::string Orientation::toString() const {
 
 Vector3i connectorNormal(Connector c) {
   switch (c) {
-    case Connector::Front: return {0, 1, 0};
-    case Connector::Right: return {1, 0, 0};
-    case Connector::Back: return {0, -1, 0};
-    case Connector::Left: return {-1, 0, 0};
+    case Connector::Front:
+      return {0, 1, 0};
+    case Connector::Right:
+      return {1, 0, 0};
+    case Connector::Back:
+      return {0, -1, 0};
+    case Connector::Left:
+      return {-1, 0, 0};
   }
   return {0, 0, 0};
 }

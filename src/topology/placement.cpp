@@ -9,8 +9,7 @@ Vec3 rotate(const Rotation& r, const Vec3& v) {
   Vec3 out{};
   for (int i = 0; i < 3; ++i)
     for (int k = 0; k < 3; ++k)
-      out[static_cast<size_t>(i)] +=
-          r.m[static_cast<size_t>(i)][static_cast<size_t>(k)] * v[static_cast<size_t>(k)];
+      out[static_cast<size_t>(i)] += r.m[static_cast<size_t>(i)][static_cast<size_t>(k)] * v[static_cast<size_t>(k)];
   return out;
 }
 

@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hormodular/topology/random_robot.hpp"
 
-#include "hormodular/topology/placement.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <queue>
@@ -10,6 +8,7 @@
 #include <string>
 
 #include "hormodular/topology/module_geometry.hpp"
+#include "hormodular/topology/placement.hpp"
 #include "hormodular/topology/robot_writer.hpp"
 
 namespace hormodular {
@@ -53,17 +52,14 @@ bool overlap(const ModuleShape& module, const RestPose& a, const RestPose& b) {
       extentA += std::abs(a.rotation.m[axis][k]) * half[static_cast<size_t>(k)];
       extentB += std::abs(b.rotation.m[axis][k]) * half[static_cast<size_t>(k)];
     }
-    const double gap =
-        std::abs(a.position[static_cast<size_t>(axis)] - b.position[static_cast<size_t>(axis)]);
+    const double gap = std::abs(a.position[static_cast<size_t>(axis)] - b.position[static_cast<size_t>(axis)]);
     if (gap >= extentA + extentB - kTouching) return false;
   }
   return true;
 }
 
 RobotDraft emptyDraft(const std::string& name, int modules) {
-  if (modules < 1)
-    throw std::invalid_argument("a robot needs at least one module, not " +
-                                std::to_string(modules));
+  if (modules < 1) throw std::invalid_argument("a robot needs at least one module, not " + std::to_string(modules));
   RobotDraft draft;
   draft.name = name;
   draft.sourceFile = name;
@@ -72,8 +68,7 @@ RobotDraft emptyDraft(const std::string& name, int modules) {
   return draft;
 }
 
-void bolt(RobotDraft& draft, int parent, Connector parentConnector, int child,
-          Connector childConnector, int rotation) {
+void bolt(RobotDraft& draft, int parent, Connector parentConnector, int child, Connector childConnector, int rotation) {
   draft.modules[static_cast<size_t>(parent)].connections.push_back(
       {parentConnector, child, childConnector, rotation, 0});
   draft.modules[static_cast<size_t>(child)].connections.push_back(
@@ -83,12 +78,10 @@ void bolt(RobotDraft& draft, int parent, Connector parentConnector, int child,
 }  // namespace
 
 RobotDraft randomTreeDraft(int modules, std::uint64_t seed, const ModuleShape& module) {
-  RobotDraft draft =
-      emptyDraft("random-tree-" + std::to_string(modules) + "-" + std::to_string(seed), modules);
+  RobotDraft draft = emptyDraft("random-tree-" + std::to_string(modules) + "-" + std::to_string(seed), modules);
   PortableRandom random(seed);
   std::vector<RestPose> poses{RestPose{}};
-  std::vector<std::array<bool, kConnectorCount>> used(static_cast<size_t>(modules),
-                                                      {false, false, false, false});
+  std::vector<std::array<bool, kConnectorCount>> used(static_cast<size_t>(modules), {false, false, false, false});
   std::vector<int> open{0};  // modules that may still take a new module
   auto freeConnectors = [&](int m) {
     std::vector<Connector> free;
@@ -97,14 +90,11 @@ RobotDraft randomTreeDraft(int modules, std::uint64_t seed, const ModuleShape& m
     return free;
   };
   // A free connector where no attachment fits stays blocked for good: more modules only take room.
-  std::vector<std::array<bool, kConnectorCount>> blocked(static_cast<size_t>(modules),
-                                                         {false, false, false, false});
+  std::vector<std::array<bool, kConnectorCount>> blocked(static_cast<size_t>(modules), {false, false, false, false});
   for (int child = 1; child < modules; ++child) {
     bool placed = false;
     while (!placed) {
-      if (open.empty())
-        throw std::runtime_error("randomTree: no room left to bolt module " +
-                                 std::to_string(child));
+      if (open.empty()) throw std::runtime_error("randomTree: no room left to bolt module " + std::to_string(child));
       const size_t pick = static_cast<size_t>(random.below(static_cast<int>(open.size())));
       const int parent = open[pick];
       std::vector<Connector> candidates;
@@ -118,16 +108,14 @@ RobotDraft randomTreeDraft(int modules, std::uint64_t seed, const ModuleShape& m
           candidates[static_cast<size_t>(random.below(static_cast<int>(candidates.size())))];
       // Every (child connector, rotation) in a random order; the first that fits is taken.
       std::array<int, kConnectorCount * kRotationCount> attachments{};
-      for (int k = 0; k < static_cast<int>(attachments.size()); ++k)
-        attachments[static_cast<size_t>(k)] = k;
+      for (int k = 0; k < static_cast<int>(attachments.size()); ++k) attachments[static_cast<size_t>(k)] = k;
       for (int k = static_cast<int>(attachments.size()) - 1; k > 0; --k)
-        std::swap(attachments[static_cast<size_t>(k)],
-                  attachments[static_cast<size_t>(random.below(k + 1))]);
+        std::swap(attachments[static_cast<size_t>(k)], attachments[static_cast<size_t>(random.below(k + 1))]);
       for (int attachment : attachments) {
         const Connector childConnector = *connectorFromCode(attachment / kRotationCount);
         const int rotation = attachment % kRotationCount;
-        const RestPose pose = childPose(module, poses[static_cast<size_t>(parent)], parentConnector,
-                                        childConnector, rotation);
+        const RestPose pose =
+            childPose(module, poses[static_cast<size_t>(parent)], parentConnector, childConnector, rotation);
         if (std::any_of(poses.begin(), poses.end(),
                         [&](const RestPose& other) { return overlap(module, pose, other); }))
           continue;
@@ -163,12 +151,11 @@ RobotPtr renumbered(const RobotDescription& robot, const std::vector<int>& newIn
   const int n = robot.moduleCount();
   std::vector<bool> seen(static_cast<size_t>(n), false);
   if (static_cast<int>(newIndexOf.size()) != n)
-    throw std::invalid_argument("renumbered: " + std::to_string(newIndexOf.size()) +
-                                " new indices for " + std::to_string(n) + " modules");
+    throw std::invalid_argument("renumbered: " + std::to_string(newIndexOf.size()) + " new indices for " +
+                                std::to_string(n) + " modules");
   for (int index : newIndexOf) {
     if (index < 0 || index >= n || seen[static_cast<size_t>(index)])
-      throw std::invalid_argument("renumbered: the new indices are not a permutation of 0.." +
-                                  std::to_string(n - 1));
+      throw std::invalid_argument("renumbered: the new indices are not a permutation of 0.." + std::to_string(n - 1));
     seen[static_cast<size_t>(index)] = true;
   }
   RobotDraft draft = draftOf(robot);
@@ -187,8 +174,7 @@ std::vector<int> randomPermutation(int n, std::uint64_t seed) {
   for (int i = 0; i < n; ++i) permutation[static_cast<size_t>(i)] = i;
   PortableRandom random(seed);
   for (int i = n - 1; i > 0; --i)
-    std::swap(permutation[static_cast<size_t>(i)],
-              permutation[static_cast<size_t>(random.below(i + 1))]);
+    std::swap(permutation[static_cast<size_t>(i)], permutation[static_cast<size_t>(random.below(i + 1))]);
   return permutation;
 }
 

@@ -36,15 +36,13 @@ class DisjointSets {
 }  // namespace
 
 int ModuleDescription::usedConnectors() const {
-  return static_cast<int>(std::count_if(connections.begin(), connections.end(),
-                                        [](const auto& c) { return c.has_value(); }));
+  return static_cast<int>(
+      std::count_if(connections.begin(), connections.end(), [](const auto& c) { return c.has_value(); }));
 }
 
 RobotPtr RobotDescription::validate(const RobotDraft& draft) {
   const std::string& file = draft.sourceFile;
-  auto fail = [&](int line, const std::string& message) -> Error {
-    return Error(SourceLocation{file, line}, message);
-  };
+  auto fail = [&](int line, const std::string& message) -> Error { return Error(SourceLocation{file, line}, message); };
 
   if (draft.modules.empty()) throw fail(draft.line, "the robot has no <Module>");
   const int n = static_cast<int>(draft.modules.size());
@@ -58,8 +56,8 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
         if (other.index >= 0 && other.index < n) present[static_cast<size_t>(other.index)] = true;
       const auto missing = std::find(present.begin(), present.end(), false) - present.begin();
       throw fail(m.line, "joint index " + std::to_string(m.index) + " is out of range: a robot of " +
-                             std::to_string(n) + " modules uses joints 0.." + std::to_string(n - 1) +
-                             " (joint " + std::to_string(missing) + " is missing)");
+                             std::to_string(n) + " modules uses joints 0.." + std::to_string(n - 1) + " (joint " +
+                             std::to_string(missing) + " is missing)");
     }
     auto& slot = byIndex[static_cast<size_t>(m.index)];
     if (slot)
@@ -87,8 +85,7 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
     for (const auto& c : draftModule.connections) {
       if (firstLine[code(c.local)])
         throw fail(c.line, "two modules on one connector: " + moduleConnector(i, c.local) +
-                               " connector is already used at line " +
-                               std::to_string(firstLine[code(c.local)]));
+                               " connector is already used at line " + std::to_string(firstLine[code(c.local)]));
       firstLine[code(c.local)] = c.line;
       if (c.module < 0 || c.module >= n)
         throw fail(c.line, moduleConnector(i, c.local) + " connector is connected to module " +
@@ -96,8 +93,8 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
                                std::to_string(n - 1) + ")");
       if (c.module == i) throw fail(c.line, moduleConnector(i, c.local) + " connector is connected to its own module");
       if (c.declaredRotation && (*c.declaredRotation < 0 || *c.declaredRotation >= kRotationCount))
-        throw fail(c.line, "orientation=\"" + std::to_string(*c.declaredRotation) +
-                               "\" must be 0, 1, 2 or 3 (quarter turns)");
+        throw fail(c.line,
+                   "orientation=\"" + std::to_string(*c.declaredRotation) + "\" must be 0, 1, 2 or 3 (quarter turns)");
       module.connections[code(c.local)] = Connection{c.local, c.module, c.remote, 0, c.line};
       draftAt[static_cast<size_t>(i)][code(c.local)] = &c;
     }
@@ -116,8 +113,8 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
                                std::string(hormodular::name(c.remote)) + " connector is free)");
       if (back->module != i)
         throw fail(c.line, "two modules on one connector: " + here + " connector and " +
-                               moduleConnector(back->module, back->local) + " connector both claim " +
-                               there + " connector (line " + std::to_string(back->line) + ")");
+                               moduleConnector(back->module, back->local) + " connector both claim " + there +
+                               " connector (line " + std::to_string(back->line) + ")");
       if (back->remote != c.local)
         throw fail(c.line, here + " connector is bolted to " + there + " connector, but module " +
                                std::to_string(c.module) + " says its " + std::string(hormodular::name(c.remote)) +
@@ -125,8 +122,8 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
                                std::string(hormodular::name(back->remote)) + " connector (line " +
                                std::to_string(back->line) + ")");
       if (i < c.module && !components.unite(static_cast<size_t>(i), static_cast<size_t>(c.module)))
-        throw fail(c.line, "the connection " + here + " -> " + there +
-                               " closes a loop: robots must be trees of modules");
+        throw fail(c.line,
+                   "the connection " + here + " -> " + there + " closes a loop: robots must be trees of modules");
     }
   }
   std::vector<int> unreachable;
@@ -181,7 +178,8 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
       if (placed[static_cast<size_t>(c.module)])
         throw fail(c.line, "module " + std::to_string(i) + " has no <Orientation> and nothing places it: its " +
                                std::string(hormodular::name(c.local)) + " connection to module " +
-                               std::to_string(c.module) + " has no orientation attribute on either side; add "
+                               std::to_string(c.module) +
+                               " has no orientation attribute on either side; add "
                                "orientation=\"0..3\" (the mating rotation) here, or an <Orientation> to module " +
                                std::to_string(i));
   }
@@ -210,9 +208,8 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
       if (c.declaredRotation && *c.declaredRotation != *rotation)
         throw fail(c.line, "orientation=\"" + std::to_string(*c.declaredRotation) + "\" on " + here +
                                " connector contradicts the module orientations, which give rotation " +
-                               std::to_string(*rotation) + " (module " + std::to_string(i) + ": " +
-                               orientationText(i) + "; module " + std::to_string(c.module) + ": " +
-                               orientationText(c.module) + ")");
+                               std::to_string(*rotation) + " (module " + std::to_string(i) + ": " + orientationText(i) +
+                               "; module " + std::to_string(c.module) + ": " + orientationText(c.module) + ")");
       module.connections[code(c.local)]->rotation = *rotation;
     }
   }

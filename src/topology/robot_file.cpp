@@ -4,8 +4,8 @@
 #include <tinyxml2.h>
 
 #include <cctype>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <string_view>
 
 #include "hormodular/files.hpp"
@@ -18,8 +18,7 @@ namespace {
 bool sameName(std::string_view a, std::string_view b) {
   if (a.size() != b.size()) return false;
   for (size_t i = 0; i < a.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i])))
-      return false;
+    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
   return true;
 }
 
@@ -37,17 +36,28 @@ std::string describeXmlError(const tinyxml2::XMLDocument& doc) {
   if (const size_t colon = detail.find(": "); colon != std::string::npos) detail = detail.substr(colon + 2);
   const std::string where = detail.empty() || detail == doc.ErrorStr() ? "" : " (" + detail + ")";
   switch (doc.ErrorID()) {
-    case tinyxml2::XML_ERROR_MISMATCHED_ELEMENT: return "element not closed, or closed by the wrong end tag" + where;
-    case tinyxml2::XML_ERROR_PARSING_ELEMENT: return "cannot parse an element" + where;
-    case tinyxml2::XML_ERROR_PARSING_ATTRIBUTE: return "cannot parse an attribute" + where;
-    case tinyxml2::XML_ERROR_PARSING_TEXT: return "text that is not XML (a stray '<' or '&'?)" + where;
-    case tinyxml2::XML_ERROR_PARSING_CDATA: return "a CDATA section is not closed" + where;
-    case tinyxml2::XML_ERROR_PARSING_COMMENT: return "a comment is not closed" + where;
-    case tinyxml2::XML_ERROR_PARSING_DECLARATION: return "a malformed <?xml … ?> declaration" + where;
-    case tinyxml2::XML_ERROR_PARSING_UNKNOWN: return "a malformed <! … > section" + where;
-    case tinyxml2::XML_ERROR_EMPTY_DOCUMENT: return "the file holds no XML element (it is empty)";
-    case tinyxml2::XML_ELEMENT_DEPTH_EXCEEDED: return "elements are nested too deeply" + where;
-    default: return "not well-formed XML" + where;
+    case tinyxml2::XML_ERROR_MISMATCHED_ELEMENT:
+      return "element not closed, or closed by the wrong end tag" + where;
+    case tinyxml2::XML_ERROR_PARSING_ELEMENT:
+      return "cannot parse an element" + where;
+    case tinyxml2::XML_ERROR_PARSING_ATTRIBUTE:
+      return "cannot parse an attribute" + where;
+    case tinyxml2::XML_ERROR_PARSING_TEXT:
+      return "text that is not XML (a stray '<' or '&'?)" + where;
+    case tinyxml2::XML_ERROR_PARSING_CDATA:
+      return "a CDATA section is not closed" + where;
+    case tinyxml2::XML_ERROR_PARSING_COMMENT:
+      return "a comment is not closed" + where;
+    case tinyxml2::XML_ERROR_PARSING_DECLARATION:
+      return "a malformed <?xml … ?> declaration" + where;
+    case tinyxml2::XML_ERROR_PARSING_UNKNOWN:
+      return "a malformed <! … > section" + where;
+    case tinyxml2::XML_ERROR_EMPTY_DOCUMENT:
+      return "the file holds no XML element (it is empty)";
+    case tinyxml2::XML_ELEMENT_DEPTH_EXCEEDED:
+      return "elements are nested too deeply" + where;
+    default:
+      return "not well-formed XML" + where;
   }
 }
 
@@ -65,7 +75,8 @@ class Reader {
       throw Error({file_, root ? root->GetLineNum() : 1}, "the root element must be <ModularRobot>");
     if (const auto* second = root->NextSiblingElement())
       throw Error({file_, second->GetLineNum()}, "a second root element <" + std::string(second->Name()) +
-                                                     "> after <ModularRobot> (line " + std::to_string(root->GetLineNum()) + ")");
+                                                     "> after <ModularRobot> (line " +
+                                                     std::to_string(root->GetLineNum()) + ")");
 
     RobotDraft draft;
     draft.sourceFile = file_;
@@ -86,7 +97,8 @@ class Reader {
       } else if (sameName(tag, "serialPort")) {
         draft.serialPort = text(e);
       } else if (sameName(tag, "simulationFile")) {
-        note(e, "ignoring <simulationFile> (the seed's OpenRAVE model): the MuJoCo model is generated from the modules");
+        note(e,
+             "ignoring <simulationFile> (the seed's OpenRAVE model): the MuJoCo model is generated from the modules");
       } else if (sameName(tag, "IDs")) {
         note(e, "ignoring <IDs>: local IDs are computed from the connections");
       } else {
@@ -156,10 +168,10 @@ class Reader {
       size_t length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
       bool valid = length > 0 && i + length <= size;
       for (size_t k = 1; valid && k < length; ++k) valid = (bytes[i + k] & 0xC0) == 0x80;
-      if (valid && length == 2) valid = c >= 0xC2;                                            // overlong
+      if (valid && length == 2) valid = c >= 0xC2;  // overlong
       if (valid && length == 3) {
         const unsigned cp = ((c & 0x0Fu) << 12) | ((bytes[i + 1] & 0x3Fu) << 6) | (bytes[i + 2] & 0x3Fu);
-        valid = cp >= 0x800 && (cp < 0xD800 || cp > 0xDFFF);                                  // overlong, surrogates
+        valid = cp >= 0x800 && (cp < 0xD800 || cp > 0xDFFF);  // overlong, surrogates
       }
       if (valid && length == 4) {
         const unsigned cp = ((c & 0x07u) << 18) | ((bytes[i + 1] & 0x3Fu) << 12) | ((bytes[i + 2] & 0x3Fu) << 6) |
@@ -228,8 +240,7 @@ class Reader {
     RobotDraft::DraftConnection connection;
     connection.line = c->GetLineNum();
     const auto local = parseConnector(c->Name());
-    if (!local)
-      throw error(c, "<" + std::string(c->Name()) + "> is not a connector (use front, right, back or left)");
+    if (!local) throw error(c, "<" + std::string(c->Name()) + "> is not a connector (use front, right, back or left)");
     connection.local = *local;
     const char* to = c->Attribute("connectedTo");
     if (!to) throw error(c, "<" + std::string(c->Name()) + "> has no connectedTo attribute");
@@ -255,8 +266,7 @@ class Reader {
 
 }  // namespace
 
-LoadedRobot parseRobotXml(const std::string& xml, const std::string& fileName,
-                          const std::filesystem::path& baseDir) {
+LoadedRobot parseRobotXml(const std::string& xml, const std::string& fileName, const std::filesystem::path& baseDir) {
   return Reader(fileName, baseDir).read(xml);
 }
 

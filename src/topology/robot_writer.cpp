@@ -32,15 +32,12 @@ std::string escaped(const std::string& text) {
 
 // "--" may not appear inside an XML comment.
 std::string commentText(std::string text) {
-  for (size_t at = text.find("--"); at != std::string::npos; at = text.find("--", at))
-    text.replace(at, 2, "- -");
+  for (size_t at = text.find("--"); at != std::string::npos; at = text.find("--", at)) text.replace(at, 2, "- -");
   return text;
 }
 
-std::filesystem::path relativeTo(const std::filesystem::path& path,
-                                 const std::filesystem::path& folder) {
-  const std::filesystem::path base =
-      std::filesystem::absolute(folder.empty() ? "." : folder).lexically_normal();
+std::filesystem::path relativeTo(const std::filesystem::path& path, const std::filesystem::path& folder) {
+  const std::filesystem::path base = std::filesystem::absolute(folder.empty() ? "." : folder).lexically_normal();
   const std::filesystem::path target = std::filesystem::absolute(path).lexically_normal();
   auto b = base.begin();
   auto t = target.begin();
@@ -61,25 +58,22 @@ std::string robotXml(const RobotDescription& robot, const RobotXmlOptions& optio
   if (!robot.name().empty()) out << " name=\"" << escaped(robot.name()) << "\"";
   out << ">\n";
   if (robot.gaitTableFolder())
-    out << "  <gaitTableFolder>"
-        << escaped(relativeTo(*robot.gaitTableFolder(), options.folder).string())
+    out << "  <gaitTableFolder>" << escaped(relativeTo(*robot.gaitTableFolder(), options.folder).string())
         << "</gaitTableFolder>\n";
   if (robot.frequencyTable())
-    out << "  <frequencyTable>"
-        << escaped(relativeTo(*robot.frequencyTable(), options.folder).string())
+    out << "  <frequencyTable>" << escaped(relativeTo(*robot.frequencyTable(), options.folder).string())
         << "</frequencyTable>\n";
-  if (robot.serialPort())
-    out << "  <serialPort>" << escaped(*robot.serialPort()) << "</serialPort>\n";
+  if (robot.serialPort()) out << "  <serialPort>" << escaped(*robot.serialPort()) << "</serialPort>\n";
   for (const auto& m : robot.modules()) {
     out << "  <Module>\n    <Joint>" << m.index << "</Joint>\n";
-    out << "    <Orientation><Roll>" << m.orientation.roll << "</Roll><Pitch>"
-        << m.orientation.pitch << "</Pitch><Yaw>" << m.orientation.yaw << "</Yaw></Orientation>\n";
+    out << "    <Orientation><Roll>" << m.orientation.roll << "</Roll><Pitch>" << m.orientation.pitch << "</Pitch><Yaw>"
+        << m.orientation.yaw << "</Yaw></Orientation>\n";
     if (m.usedConnectors() > 0) {
       out << "    <Connections>\n";
       for (const auto& c : m.connections)
         if (c)
-          out << "      <" << name(c->local) << " connectedTo=\"" << c->module << "\" connector=\""
-              << name(c->remote) << "\" orientation=\"" << c->rotation << "\"/>\n";
+          out << "      <" << name(c->local) << " connectedTo=\"" << c->module << "\" connector=\"" << name(c->remote)
+              << "\" orientation=\"" << c->rotation << "\"/>\n";
       out << "    </Connections>\n";
     }
     out << "  </Module>\n";

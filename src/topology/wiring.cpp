@@ -15,7 +15,9 @@ Wiring::Wiring(const RobotDescription& robot) {
 }
 
 namespace {
-std::string place(int module, Connector c) { return "module " + std::to_string(module) + " " + std::string(name(c)); }
+std::string place(int module, Connector c) {
+  return "module " + std::to_string(module) + " " + std::string(name(c));
+}
 }  // namespace
 
 Connection Wiring::detach(int module, Connector c) {
@@ -31,8 +33,9 @@ void Wiring::attach(int module, Connector c, int other, Connector otherConnector
   if (module < 0 || module >= moduleCount() || other < 0 || other >= moduleCount())
     throw Error("cannot attach: the robot has modules 0 to " + std::to_string(moduleCount() - 1));
   if (rotation < 0 || rotation > 3) throw Error("cannot attach: the mating rotation must be 0, 1, 2 or 3");
-  if (at(module, c)) throw Error("cannot attach to " + place(module, c) + ": it is bolted to module " +
-                                 std::to_string(at(module, c)->module));
+  if (at(module, c))
+    throw Error("cannot attach to " + place(module, c) + ": it is bolted to module " +
+                std::to_string(at(module, c)->module));
   if (at(other, otherConnector))
     throw Error("cannot attach " + place(other, otherConnector) + ": it is bolted to module " +
                 std::to_string(at(other, otherConnector)->module));

@@ -23,7 +23,9 @@ namespace {
 
 constexpr size_t kMaxInputBytes = size_t{256} << 20;
 
-std::string systemError(int code) { return std::strerror(code); }
+std::string systemError(int code) {
+  return std::strerror(code);
+}
 
 // Writes all of `text` to `fd`; false (errno set) on failure.
 bool writeAll(int fd, const char* data, size_t size) {
@@ -100,7 +102,8 @@ OutputFile::OutputFile(fs::path target, bool allowStandardOutput) : target_(std:
     if (errno != ENOENT) throw Error({name, 0}, "cannot write: " + systemError(errno));
     const fs::path folder = target_.parent_path().empty() ? fs::path(".") : target_.parent_path();
     std::error_code ec;
-    if (!fs::is_directory(folder, ec)) throw Error({name, 0}, "cannot write: the folder " + folder.string() + " does not exist");
+    if (!fs::is_directory(folder, ec))
+      throw Error({name, 0}, "cannot write: the folder " + folder.string() + " does not exist");
     if (::access(folder.c_str(), W_OK) != 0)
       throw Error({name, 0}, "cannot write in the folder " + folder.string() + ": " + systemError(errno));
     resolved_ = target_;
@@ -118,10 +121,12 @@ OutputFile::OutputFile(fs::path target, bool allowStandardOutput) : target_(std:
     stream_ = true;
     return;
   }
-  if (!S_ISREG(info.st_mode)) throw Error({name, 0}, "is neither a file, a FIFO nor a terminal; refusing to write to it");
+  if (!S_ISREG(info.st_mode))
+    throw Error({name, 0}, "is neither a file, a FIFO nor a terminal; refusing to write to it");
   resolved_ = fs::canonical(target_);
   if (::access(resolved_.parent_path().c_str(), W_OK) != 0)
-    throw Error({name, 0}, "cannot write in the folder " + resolved_.parent_path().string() + ": " + systemError(errno));
+    throw Error({name, 0},
+                "cannot write in the folder " + resolved_.parent_path().string() + ": " + systemError(errno));
 }
 
 OutputFile::OutputFile(OutputFile&& other) noexcept
@@ -140,7 +145,8 @@ OutputFile::~OutputFile() {
 
 const fs::path& OutputFile::temporaryPath() {
   if (!temporary_.empty()) return temporary_;
-  const fs::path beside = stream_ ? fs::temp_directory_path() / ("hormodular-" + target_.filename().string()) : resolved_;
+  const fs::path beside =
+      stream_ ? fs::temp_directory_path() / ("hormodular-" + target_.filename().string()) : resolved_;
   for (int attempt = 0; attempt < 100; ++attempt) {
     const fs::path candidate = temporaryBeside(beside, "part");
     const int fd = ::open(candidate.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
@@ -217,7 +223,8 @@ OutputFolder::OutputFolder(fs::path target, std::string marker, bool (*ours)(con
   if (fs::is_symlink(status)) throw Error({name, 0}, "is a link; name a new folder for the output");
   if (fs::exists(status) && !fs::is_directory(status)) throw Error({name, 0}, "exists and is not a folder");
   const fs::path parent = target_.parent_path().empty() ? fs::path(".") : target_.parent_path();
-  if (!fs::is_directory(parent, ec)) throw Error({name, 0}, "cannot write: the folder " + parent.string() + " does not exist");
+  if (!fs::is_directory(parent, ec))
+    throw Error({name, 0}, "cannot write: the folder " + parent.string() + " does not exist");
   if (::access(parent.c_str(), W_OK) != 0)
     throw Error({name, 0}, "cannot write in the folder " + parent.string() + ": " + systemError(errno));
   checkReplaceable();
@@ -229,13 +236,16 @@ void OutputFolder::checkReplaceable() const {
   bool marked = false, foreign = false;
   for (const auto& entry : fs::directory_iterator(target_)) {
     const std::string file = entry.path().filename().string();
-    if (file == marker_) marked = true;
-    else if (!entry.is_regular_file() || !ours_(file)) foreign = true;
+    if (file == marker_)
+      marked = true;
+    else if (!entry.is_regular_file() || !ours_(file))
+      foreign = true;
   }
   const bool empty = fs::is_empty(target_, ec);
   if (!empty && (!marked || foreign))
-    throw Error({target_.string(), 0}, "exists and holds files hormodular did not write; refusing to replace it "
-                                       "(name a new folder, or empty this one)");
+    throw Error({target_.string(), 0},
+                "exists and holds files hormodular did not write; refusing to replace it "
+                "(name a new folder, or empty this one)");
 }
 
 const fs::path& OutputFolder::temporaryPath() {
@@ -271,7 +281,9 @@ OutputFolder::~OutputFolder() {
   fs::remove_all(temporary_, ec);  // our own folder: only we and the program we ran wrote into it
 }
 
-void writeFileAtomically(const fs::path& file, const std::string& content) { OutputFile(file).write(content); }
+void writeFileAtomically(const fs::path& file, const std::string& content) {
+  OutputFile(file).write(content);
+}
 
 void refuseOutputOverInput(const fs::path& output, const std::vector<fs::path>& inputs) {
   if (output == "-") return;
@@ -297,7 +309,8 @@ FolderLock::FolderLock(const fs::path& folder) {
     if (saved != EWOULDBLOCK) throw Error({folder.string(), 0}, "cannot lock the folder: " + systemError(saved));
     std::string holder = n > 0 ? std::string(pid, static_cast<size_t>(n)) : "";
     while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
-    throw Error({folder.string(), 0}, "in use by another hormodular process (PID " + (holder.empty() ? "unknown" : holder) +
+    throw Error({folder.string(), 0}, "in use by another hormodular process (PID " +
+                                          (holder.empty() ? "unknown" : holder) +
                                           "); wait for it to finish or stop it");
   }
   const std::string pid = std::to_string(::getpid()) + "\n";
@@ -343,7 +356,8 @@ std::string NumberRule::describe() const {
 namespace {
 std::string problemOf(double value, const std::string& shown, const NumberRule& rule) {
   if (!std::isfinite(value)) return shown + " is not a finite number (expected " + rule.describe() + ")";
-  if (rule.whole && value != std::floor(value)) return shown + " is not a whole number (expected " + rule.describe() + ")";
+  if (rule.whole && value != std::floor(value))
+    return shown + " is not a whole number (expected " + rule.describe() + ")";
   if (value > rule.high || value < rule.low || (rule.lowOpen && value == rule.low))
     return shown + " is out of range (expected " + rule.describe() + ")";
   return {};
@@ -359,7 +373,8 @@ std::string numberProblem(const std::string& token, const NumberRule& rule) {
   return problemOf(value, token, rule);
 }
 
-double readNumber(const std::string& token, const NumberRule& rule, const SourceLocation& where, const std::string& what) {
+double readNumber(const std::string& token, const NumberRule& rule, const SourceLocation& where,
+                  const std::string& what) {
   const std::string problem = numberProblem(token, rule);
   if (!problem.empty()) throw Error(where, what + ": " + problem);
   return std::strtod(token.c_str(), nullptr);

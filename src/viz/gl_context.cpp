@@ -59,11 +59,8 @@ struct OffscreenGlContext::Impl {
     auto createContext = egl->get<PFNEGLCREATECONTEXTPROC>("eglCreateContext");
     auto makeCurrent = egl->get<PFNEGLMAKECURRENTPROC>("eglMakeCurrent");
     auto getPlatformDisplay =
-        getProc
-            ? reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(getProc("eglGetPlatformDisplayEXT"))
-            : nullptr;
-    if (!initialize || !chooseConfig || !bindApi || !createContext || !makeCurrent ||
-        !getPlatformDisplay) {
+        getProc ? reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(getProc("eglGetPlatformDisplayEXT")) : nullptr;
+    if (!initialize || !chooseConfig || !bindApi || !createContext || !makeCurrent || !getPlatformDisplay) {
       *why = "EGL: no EGL_EXT_platform_base";
       egl.reset();
       return false;
@@ -76,15 +73,12 @@ struct OffscreenGlContext::Impl {
       return false;
     }
     // Surfaceless Mesa may offer no config at all; then EGL_KHR_no_config_context applies.
-    const EGLint attributes[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE,
-                                 EGL_OPENGL_BIT, EGL_NONE};
+    const EGLint attributes[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
     EGLConfig config = EGL_NO_CONFIG_KHR;
     EGLint count = 0;
-    if (!chooseConfig(display, attributes, &config, 1, &count) || count < 1)
-      config = EGL_NO_CONFIG_KHR;
+    if (!chooseConfig(display, attributes, &config, 1, &count) || count < 1) config = EGL_NO_CONFIG_KHR;
     if (bindApi(EGL_OPENGL_API)) context = createContext(display, config, EGL_NO_CONTEXT, nullptr);
-    if (context == EGL_NO_CONTEXT ||
-        !makeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
+    if (context == EGL_NO_CONTEXT || !makeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
       *why = "EGL: cannot make an OpenGL context current";
       releaseEgl();
       return false;
@@ -106,11 +100,10 @@ struct OffscreenGlContext::Impl {
   bool makeOsmesa(std::string* why) {
     osmesaLib = std::make_unique<Library>("libOSMesa.so.8");
     if (!*osmesaLib) osmesaLib = std::make_unique<Library>("libOSMesa.so.6");
-    auto create = osmesaLib->get<OSMesaContext (*)(GLenum, GLint, GLint, GLint, OSMesaContext)>(
-        "OSMesaCreateContextExt");
+    auto create =
+        osmesaLib->get<OSMesaContext (*)(GLenum, GLint, GLint, GLint, OSMesaContext)>("OSMesaCreateContextExt");
     auto makeCurrent =
-        osmesaLib->get<GLboolean (*)(OSMesaContext, void*, GLenum, GLsizei, GLsizei)>(
-            "OSMesaMakeCurrent");
+        osmesaLib->get<GLboolean (*)(OSMesaContext, void*, GLenum, GLsizei, GLsizei)>("OSMesaMakeCurrent");
     if (!create || !makeCurrent) {
       *why += "; OSMesa: libOSMesa not found";
       osmesaLib.reset();
@@ -128,8 +121,7 @@ struct OffscreenGlContext::Impl {
   ~Impl() {
     releaseEgl();
     if (osmesa && osmesaLib)
-      if (auto destroy = osmesaLib->get<void (*)(OSMesaContext)>("OSMesaDestroyContext"))
-        destroy(osmesa);
+      if (auto destroy = osmesaLib->get<void (*)(OSMesaContext)>("OSMesaDestroyContext")) destroy(osmesa);
   }
 };
 
@@ -153,8 +145,7 @@ OffscreenGlContext::OffscreenGlContext(int width, int height, GlBackend backend)
   else if (tryOsmesa && impl_->makeOsmesa(&why))
     backend_ = "OSMesa";
   else
-    throw Error("no offscreen OpenGL: " + why +
-                " (install libegl-mesa0 libgl1-mesa-dri, or libosmesa6)");
+    throw Error("no offscreen OpenGL: " + why + " (install libegl-mesa0 libgl1-mesa-dri, or libosmesa6)");
 }
 
 OffscreenGlContext::~OffscreenGlContext() = default;

@@ -25,7 +25,9 @@ std::string terminal(PlotFormat format) {
   return format == PlotFormat::Png ? "set terminal pngcairo size 900,700 enhanced font 'sans,11'\n"
                                    : "set terminal svg size 900,700 enhanced font 'sans,11'\n";
 }
-std::string extension(PlotFormat format) { return format == PlotFormat::Png ? ".png" : ".svg"; }
+std::string extension(PlotFormat format) {
+  return format == PlotFormat::Png ? ".png" : ".svg";
+}
 
 // Runs a gnuplot script; the plot appears under its name only when gnuplot succeeded.
 void gnuplot(const std::string& script, const fs::path& output) {
@@ -47,7 +49,8 @@ void gnuplot(const std::string& script, const fs::path& output) {
 void makeOutputFolder(const fs::path& folder) {
   std::error_code ec;
   fs::create_directories(folder, ec);
-  if (ec || !fs::is_directory(folder)) throw Error({folder.string(), 0}, "cannot make the output folder" + (ec ? ": " + ec.message() : ""));
+  if (ec || !fs::is_directory(folder))
+    throw Error({folder.string(), 0}, "cannot make the output folder" + (ec ? ": " + ec.message() : ""));
 }
 
 std::vector<std::string> csvHeader(const fs::path& csv) {
@@ -66,17 +69,22 @@ std::vector<std::string> csvHeader(const fs::path& csv) {
 std::vector<fs::path> plotTrajectory(const fs::path& csv, const fs::path& outDir, PlotFormat format) {
   const auto columns = csvHeader(csv);
   if (columns.size() < 5 || columns[0] != "time_s" || columns[1] != "x_m" || columns[2] != "y_m")
-    throw Error({csv.string(), 1}, "not a trajectory CSV (expected time_s,x_m,y_m,z_m,joint…; see simulate --trajectory)");
+    throw Error({csv.string(), 1},
+                "not a trajectory CSV (expected time_s,x_m,y_m,z_m,joint…; see simulate --trajectory)");
   makeOutputFolder(outDir);
   const std::string common = terminal(format) + "set datafile separator ','\nset key autotitle columnhead\nset grid\n";
   const fs::path path = outDir / ("path" + extension(format));
   gnuplot(common +
               "set title 'Path of the robot''s centre on the floor'\nset xlabel 'x (m)'\nset ylabel 'y (m)'\n"
               "set size ratio -1\nunset key\n"
-              "plot " + quoted(csv) + " using 2:3 with lines lw 2 lc rgb '#1f77b4', '' every ::1::1 using 2:3 with points pt 7 ps 1.5 lc rgb '#2ca02c'\n",
+              "plot " +
+              quoted(csv) +
+              " using 2:3 with lines lw 2 lc rgb '#1f77b4', '' every ::1::1 using 2:3 with points pt 7 ps 1.5 lc rgb "
+              "'#2ca02c'\n",
           path);
   std::ostringstream joints;
-  joints << common << "set title 'Joint angles'\nset xlabel 'time (s)'\nset ylabel 'angle (degrees)'\nset yrange [-95:95]\n"
+  joints << common
+         << "set title 'Joint angles'\nset xlabel 'time (s)'\nset ylabel 'angle (degrees)'\nset yrange [-95:95]\n"
          << "set key outside right\nplot ";
   for (size_t c = 4; c < columns.size(); ++c)
     joints << (c > 4 ? ", " : "") << (c == 4 ? quoted(csv) : "''") << " using 1:" << c + 1 << " with lines title '"
@@ -94,11 +102,14 @@ fs::path plotFitness(const fs::path& runFolder, const fs::path& outDir, PlotForm
   if (columns.size() < 4 || columns[2] != "best_cm_s") throw Error({log.string(), 1}, "not an evolution log");
   makeOutputFolder(outDir);
   const fs::path out = outDir / ("fitness" + extension(format));
-  gnuplot(terminal(format) +
-              "set datafile separator ','\nset grid\nset title 'Evolution: speed per generation'\n"
-              "set xlabel 'generation'\nset ylabel 'speed (cm/s)'\nset key top left\n"
-              "plot " + quoted(log) + " using 1:3 with linespoints lw 2 pt 7 title 'best', '' using 1:4 with linespoints lw 2 pt 5 title 'mean'\n",
-          out);
+  gnuplot(
+      terminal(format) +
+          "set datafile separator ','\nset grid\nset title 'Evolution: speed per generation'\n"
+          "set xlabel 'generation'\nset ylabel 'speed (cm/s)'\nset key top left\n"
+          "plot " +
+          quoted(log) +
+          " using 1:3 with linespoints lw 2 pt 7 title 'best', '' using 1:4 with linespoints lw 2 pt 5 title 'mean'\n",
+      out);
   return out;
 }
 

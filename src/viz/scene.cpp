@@ -19,8 +19,7 @@ ModuleColouring::ModuleColouring(const MujocoModel& model) {
   const mjModel* m = model.model();
   owners_.assign(static_cast<size_t>(m->ngeom), GeomOwner{});
   for (int i = 0; i < model.robot().moduleCount(); ++i)
-    for (const auto& [half, bodyHalf] :
-         {std::pair{moduleBodyName(i), true}, std::pair{moduleHeadName(i), false}})
+    for (const auto& [half, bodyHalf] : {std::pair{moduleBodyName(i), true}, std::pair{moduleHeadName(i), false}})
       for (const std::string& geom : {half, meshGeomName(half)}) {
         const int id = mj_name2id(m, mjOBJ_GEOM, geom.c_str());
         if (id >= 0) owners_[static_cast<size_t>(id)] = {i, bodyHalf};
@@ -31,9 +30,7 @@ void ModuleColouring::apply(mjvScene* scene, const std::vector<Rgba>& colours) c
   if (colours.empty()) return;
   for (int g = 0; g < scene->ngeom; ++g) {
     mjvGeom& geom = scene->geoms[g];
-    if (geom.objtype != mjOBJ_GEOM || geom.objid < 0 ||
-        geom.objid >= static_cast<int>(owners_.size()))
-      continue;
+    if (geom.objtype != mjOBJ_GEOM || geom.objid < 0 || geom.objid >= static_cast<int>(owners_.size())) continue;
     const GeomOwner& owner = owners_[static_cast<size_t>(geom.objid)];
     if (owner.module < 0 || owner.module >= static_cast<int>(colours.size())) continue;
     const Rgba& c = colours[static_cast<size_t>(owner.module)];
@@ -71,8 +68,7 @@ RobotScene::RobotScene(const MujocoModel& model, const mjModel* drawn, SceneOpti
 RobotScene::~RobotScene() = default;
 
 void RobotScene::update(const mjData* data, const std::vector<Rgba>& moduleColours) {
-  mjv_updateScene(drawn_, const_cast<mjData*>(data), &impl_->option, nullptr, &impl_->camera,
-                  mjCAT_ALL, &impl_->scene);
+  mjv_updateScene(drawn_, const_cast<mjData*>(data), &impl_->option, nullptr, &impl_->camera, mjCAT_ALL, &impl_->scene);
   impl_->colouring.apply(&impl_->scene, moduleColours);
 }
 
@@ -81,8 +77,7 @@ void RobotScene::draw(int width, int height) {
 }
 
 void RobotScene::overlay(const std::string& text, int width, int height) {
-  mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, mjrRect{0, 0, width, height}, text.c_str(), nullptr,
-              &impl_->gl);
+  mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, mjrRect{0, 0, width, height}, text.c_str(), nullptr, &impl_->gl);
 }
 
 mjvCamera* RobotScene::camera() {

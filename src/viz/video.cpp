@@ -30,8 +30,7 @@ std::string quote(const std::string& s) {
 namespace {
 bool isFrameFile(const std::string& name) {
   return name.size() == 15 && name.starts_with("frame-") && name.ends_with(".png") &&
-         std::all_of(name.begin() + 6, name.begin() + 11,
-                     [](unsigned char c) { return std::isdigit(c); });
+         std::all_of(name.begin() + 6, name.begin() + 11, [](unsigned char c) { return std::isdigit(c); });
 }
 constexpr const char* kFramesMarker = ".hormodular-frames";
 }  // namespace
@@ -41,11 +40,8 @@ constexpr const char* kFramesMarker = ".hormodular-frames";
 class FfmpegEncoder {
  public:
   FfmpegEncoder(const std::string& arguments, const std::string& output) : output_(output) {
-    if (!commandAvailable("ffmpeg"))
-      throw Error("ffmpeg is not installed (apt-get install ffmpeg)");
-    pipe_ = ::popen(
-        ("exec ffmpeg -y -loglevel error -f rawvideo -pixel_format rgb24 " + arguments).c_str(),
-        "w");
+    if (!commandAvailable("ffmpeg")) throw Error("ffmpeg is not installed (apt-get install ffmpeg)");
+    pipe_ = ::popen(("exec ffmpeg -y -loglevel error -f rawvideo -pixel_format rgb24 " + arguments).c_str(), "w");
     if (!pipe_) throw Error({output_, 0}, "cannot start ffmpeg");
   }
   ~FfmpegEncoder() {
@@ -60,8 +56,7 @@ class FfmpegEncoder {
     sigemptyset(&pipeSignal);
     sigaddset(&pipeSignal, SIGPIPE);
     pthread_sigmask(SIG_BLOCK, &pipeSignal, &previous);
-    const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), pipe_) == bytes.size() &&
-                    std::fflush(pipe_) == 0;
+    const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), pipe_) == bytes.size() && std::fflush(pipe_) == 0;
     timespec none{0, 0};
     while (sigtimedwait(&pipeSignal, nullptr, &none) > 0) {
     }
@@ -89,8 +84,8 @@ std::string checkVideoOutput(const std::string& output, int width, int height) {
     throw Error({output, 0}, "a video must end in .mp4 or .gif, or be a folder for PNG frames");
   if (ext == ".mp4" && (width % 2 != 0 || height % 2 != 0))
     throw Error("--size " + std::to_string(width) + "x" + std::to_string(height) +
-                ": an .mp4 (H.264) needs an even width and height, e.g. " +
-                std::to_string(width + width % 2) + "x" + std::to_string(height + height % 2));
+                ": an .mp4 (H.264) needs an even width and height, e.g. " + std::to_string(width + width % 2) + "x" +
+                std::to_string(height + height % 2));
   return ext;
 }
 
@@ -113,10 +108,10 @@ VideoWriter::VideoWriter(const std::string& output, int width, int height, doubl
       target = "-f mp4 " + quote(file_->temporaryPath().string());
     }
   }
-  encoder_ = std::make_unique<FfmpegEncoder>(
-      "-video_size " + std::to_string(width) + "x" + std::to_string(height) + " -framerate " +
-          std::to_string(fps) + " -i - " + filters + " " + target,
-      output);
+  encoder_ =
+      std::make_unique<FfmpegEncoder>("-video_size " + std::to_string(width) + "x" + std::to_string(height) +
+                                          " -framerate " + std::to_string(fps) + " -i - " + filters + " " + target,
+                                      output);
 }
 
 void VideoWriter::add(const Image& frame) {
@@ -150,8 +145,7 @@ void writeStrip(const std::vector<Image>& frames, OutputFile& file) {
   strip.rgb.resize(static_cast<size_t>(strip.width) * h * 3);
   for (int k = 0; k < n; ++k)
     for (int y = 0; y < h; ++y)
-      std::memcpy(strip.rgb.data() +
-                      (static_cast<size_t>(y) * strip.width + static_cast<size_t>(k) * w) * 3,
+      std::memcpy(strip.rgb.data() + (static_cast<size_t>(y) * strip.width + static_cast<size_t>(k) * w) * 3,
                   frames[static_cast<size_t>(k)].rgb.data() + static_cast<size_t>(y) * w * 3,
                   static_cast<size_t>(w) * 3);
   FfmpegEncoder encoder("-video_size " + std::to_string(strip.width) + "x" + std::to_string(h) +

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The real firmware on the emulated boards, driven through the pty as the host drives the real board.
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <poll.h>
 #include <termios.h>
 #include <unistd.h>
@@ -15,8 +16,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "hormodular/board/emulated_board.hpp"
 #include "protocol.h"
@@ -40,7 +39,9 @@ BoardOptions fast() {
 // largest error seen is 3.4 µs, the timer interrupt's latency at 16 MHz).
 constexpr double kPulseToleranceUs = 3.5;
 
-double expectedPulse(int angle) { return HM_PULSE_MIN_US + angle * (HM_PULSE_MAX_US - HM_PULSE_MIN_US) / HM_ANGLE_MAX; }
+double expectedPulse(int angle) {
+  return HM_PULSE_MIN_US + angle * (HM_PULSE_MAX_US - HM_PULSE_MIN_US) / HM_ANGLE_MAX;
+}
 
 // The host's end: opened and set up as the serial backend opens the board's port.
 class Host {
@@ -278,7 +279,7 @@ TEST(EmulatedBoard, RelayWithoutSecondBoardAnswersNoSlave) {
   const Bytes answer = host.read(1 + HM_STATUS_LENGTH);
   ASSERT_EQ(answer.size(), static_cast<std::size_t>(1 + HM_STATUS_LENGTH));
   EXPECT_EQ(answer[0], HM_CMD_RELAY);
-  EXPECT_EQ(answer[1], 0);  // 0: no slave
+  EXPECT_EQ(answer[1], 0);                          // 0: no slave
   EXPECT_EQ(queryStatus(host).tag, HM_CMD_STATUS);  // and the master goes on
 }
 
@@ -302,7 +303,7 @@ TEST(EmulatedBoard, GarbageLeavesTheBoardResponsive) {
   host.send({HM_CMD_SET_JOINT, 9, 10});   // joint 9 does not exist
   host.send({HM_CMD_SET_JOINT, 0, 200});  // angle beyond 180
   host.send({HM_CMD_SET_ALL, 10, 20, 30, 40, 200, 60, 70, 80});
-  host.send({HM_CMD_SET_JOINT, 1});  // cut off
+  host.send({HM_CMD_SET_JOINT, 1});                               // cut off
   boards.waitForSimulatedTime(boards.simulatedSeconds() + 0.05);  // past the 20 ms command timeout
   const Status after = queryStatus(host);
   EXPECT_EQ(after.rejected, (before.rejected + 3) % 256);

@@ -62,9 +62,8 @@ class GeneratedModules : public ::testing::Test {
     for (const auto& module : {kStandard, kSmall}) {
       const fs::path out = folder_ / module.servo;
       for (const char* part : {"both", "assembly"}) {
-        const Command c = runCommand(std::string(HORMODULAR_BINARY) +
-                                     " module-cad --json --servo " + module.servo + " --board " +
-                                     module.board + " --part " + part + " -o " + out.string());
+        const Command c = runCommand(std::string(HORMODULAR_BINARY) + " module-cad --json --servo " + module.servo +
+                                     " --board " + module.board + " --part " + part + " -o " + out.string());
         ASSERT_EQ(c.status, 0) << c.output;
         reports_[module.servo + "/" + part] = c.output;
       }
@@ -77,8 +76,7 @@ class GeneratedModules : public ::testing::Test {
     if (!folder_.empty()) fs::remove_all(folder_, ignored);
   }
   void SetUp() override {
-    if (!haveOpenscad())
-      GTEST_SKIP() << "openscad is not installed (./run deps installs it): mesh tests skipped";
+    if (!haveOpenscad()) GTEST_SKIP() << "openscad is not installed (./run deps installs it): mesh tests skipped";
   }
   static const Mesh& mesh(const ModuleCase& module, const std::string& part) {
     return meshes_.at(module.servo + "/" + part);
@@ -98,8 +96,7 @@ ModuleGeometry derive(const ModuleCase& module) {
 // Distance from `centre` along `direction` to where the solid starts (the hole's wall).
 double distanceToWall(const Mesh& mesh, const Vec3& centre, const Vec3& direction, double maximum) {
   auto at = [&](double r) {
-    return Vec3{centre[0] + r * direction[0], centre[1] + r * direction[1],
-                centre[2] + r * direction[2]};
+    return Vec3{centre[0] + r * direction[0], centre[1] + r * direction[1], centre[2] + r * direction[2]};
   };
   double empty = 0, solid = maximum;
   if (mesh.contains(at(empty)) || !mesh.contains(at(solid))) return std::nan("");
@@ -160,8 +157,7 @@ TEST(ModuleGeometry, RejectsUnknownHornsAndServosTooBigForTheBoard) {
 
 TEST(HardwareFiles, BadFilesNameTheOriginAndTheField) {
   try {
-    parseBoard(R"({"name": "b", "thickness": 1, "side": 40, "drill_diameter": 3, "mass_g": 2})",
-               "my-board.json");
+    parseBoard(R"({"name": "b", "thickness": 1, "side": 40, "drill_diameter": 3, "mass_g": 2})", "my-board.json");
     FAIL() << "a board without drill_spacing was accepted";
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()), "my-board.json: missing field \"drill_spacing\"");
@@ -172,16 +168,14 @@ TEST(HardwareFiles, BadFilesNameTheOriginAndTheField) {
 TEST(HardwareFiles, CompiledInDefaultsMatchTheFilesInTheRepository) {
   for (const auto& name : builtinServoNames()) {
     const Servo builtin = loadServo(name);
-    const Servo file =
-        loadServo(std::string(HORMODULAR_SOURCE_DIR) + "/hardware/servos/" + name + ".json");
+    const Servo file = loadServo(std::string(HORMODULAR_SOURCE_DIR) + "/hardware/servos/" + name + ".json");
     EXPECT_EQ(builtin.name, name);
     EXPECT_EQ(file.height, builtin.height);
     EXPECT_EQ(file.horns.size(), builtin.horns.size());
   }
   for (const auto& name : builtinBoardNames())
-    EXPECT_EQ(
-        loadBoard(name).side,
-        loadBoard(std::string(HORMODULAR_SOURCE_DIR) + "/hardware/boards/" + name + ".json").side);
+    EXPECT_EQ(loadBoard(name).side,
+              loadBoard(std::string(HORMODULAR_SOURCE_DIR) + "/hardware/boards/" + name + ".json").side);
 }
 
 TEST_F(GeneratedModules, EveryPartIsAClosedManifoldWithPositiveVolume) {
@@ -195,15 +189,14 @@ TEST_F(GeneratedModules, EveryPartIsAClosedManifoldWithPositiveVolume) {
       if (!haveAdmesh()) continue;
       const Command admesh = runCommand("admesh " + stl(module, part).string());
       ASSERT_EQ(admesh.status, 0) << admesh.output;
-      for (const char* clean : {"Facets with 1 disconnected edge  :     0                   0",
-                                "Backwards edges       :     0", "Normals fixed         :     0",
-                                "Degenerate facets     :     0"})
-        EXPECT_NE(admesh.output.find(clean), std::string::npos)
-            << "admesh: expected \"" << clean << "\" in\n"
-            << admesh.output;
+      for (const char* clean :
+           {"Facets with 1 disconnected edge  :     0                   0", "Backwards edges       :     0",
+            "Normals fixed         :     0", "Degenerate facets     :     0"})
+        EXPECT_NE(admesh.output.find(clean), std::string::npos) << "admesh: expected \"" << clean << "\" in\n"
+                                                                << admesh.output;
       // One solid per printed part; the assembly is the two parts, apart.
-      const std::string parts = std::string("Number of parts       :     ") +
-                                (part == std::string("assembly") ? "2" : "1");
+      const std::string parts =
+          std::string("Number of parts       :     ") + (part == std::string("assembly") ? "2" : "1");
       EXPECT_NE(admesh.output.find(parts), std::string::npos) << admesh.output;
     }
 }
@@ -237,8 +230,7 @@ TEST_F(GeneratedModules, ConnectorPatternIsOnEveryConnectorFace) {
   for (const auto& module : {kStandard, kSmall}) {
     const ModuleGeometry geometry = derive(module);
     for (const auto& [part, partEnum] :
-         {std::pair{"lower", Part::Lower}, std::pair{"upper", Part::Upper},
-          std::pair{"assembly", Part::Assembly}}) {
+         {std::pair{"lower", Part::Lower}, std::pair{"upper", Part::Upper}, std::pair{"assembly", Part::Assembly}}) {
       std::map<std::string, std::vector<MeasuredHole>> faces;
       for (const ConnectorHole& hole : connectorHoles(geometry, partEnum)) {
         SCOPED_TRACE(module.servo + " " + part + " " + hole.face);
@@ -248,9 +240,7 @@ TEST_F(GeneratedModules, ConnectorPatternIsOnEveryConnectorFace) {
         faces[hole.face].push_back(*measured);
       }
       const std::size_t expectedFaces =
-          partEnum == Part::Lower
-              ? 1
-              : (geometry.sideConnectors ? 3 : 1) + (partEnum == Part::Assembly);
+          partEnum == Part::Lower ? 1 : (geometry.sideConnectors ? 3 : 1) + (partEnum == Part::Assembly);
       EXPECT_EQ(faces.size(), expectedFaces) << module.servo << " " << part;
       for (const auto& [face, holes] : faces) {
         SCOPED_TRACE(module.servo + " " + part + " " + face);
@@ -299,4 +289,3 @@ TEST_F(GeneratedModules, SimulatedModulesAreThePrintedOnes) {
     EXPECT_NEAR((shape.bodyMass + shape.headMass) * 1000, report["module_mass_g"].get<double>(), 0.01);
   }
 }
-

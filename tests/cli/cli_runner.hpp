@@ -30,9 +30,13 @@ inline CliResult runShell(const std::string& shellCommand) {
   return r;
 }
 
-inline std::string quoted(const std::string& path) { return "'" + path + "'"; }
+inline std::string quoted(const std::string& path) {
+  return "'" + path + "'";
+}
 
-inline CliResult runCli(const std::string& args) { return runShell(quoted(HORMODULAR_BINARY) + " " + args); }
+inline CliResult runCli(const std::string& args) {
+  return runShell(quoted(HORMODULAR_BINARY) + " " + args);
+}
 
 // A fresh folder of the test's own under the system's temporary folder, removed at the end.
 class TempDir {

@@ -68,8 +68,7 @@ TEST(Cli, InspectJsonOfTheTripod) {
   EXPECT_EQ(j["modules"][0]["local_id"], 31466);
   EXPECT_EQ(j["modules"][0]["orientation"], nlohmann::json::parse("[0, 0, 180]"));
   EXPECT_EQ(j["modules"][0]["connections"][0],
-            nlohmann::json::parse(
-                R"({"connector":"right","module":2,"remote_connector":"back","rotation":3})"));
+            nlohmann::json::parse(R"({"connector":"right","module":2,"remote_connector":"back","rotation":3})"));
 }
 
 TEST(Cli, InspectTableOfTheTripod) {
@@ -77,24 +76,21 @@ TEST(Cli, InspectTableOfTheTripod) {
   const auto r = run("inspect " + file);
   ASSERT_EQ(r.exitCode, 0) << r.out;
   // Local IDs and connections as SPEC §3.2 and §3.3 give them.
-  EXPECT_EQ(
-      r.out,
-      "MultiDof-7-tripod (" + file +
-          "): 7 modules\n\n"
-          "module orientation   local ID  used  connections (local -> module:remote rotation)\n"
-          "0      0 0 180       31466     3     right -> 2:back r3, back -> 1:back r1, left -> "
-          "3:back r1\n"
-          "1      0 90 0        80628     2     front -> 4:back r3, back -> 0:back r1\n"
-          "2      -90 0 90      80339     2     front -> 5:back r3, back -> 0:right r1\n"
-          "3      90 0 -90      80917     2     front -> 6:back r3, back -> 0:left r1\n"
-          "4      0 0 0         80052     1     back -> 1:front r1\n"
-          "5      -90 0 0       80052     1     back -> 2:front r1\n"
-          "6      90 0 0        80052     1     back -> 3:front r1\n");
+  EXPECT_EQ(r.out, "MultiDof-7-tripod (" + file +
+                       "): 7 modules\n\n"
+                       "module orientation   local ID  used  connections (local -> module:remote rotation)\n"
+                       "0      0 0 180       31466     3     right -> 2:back r3, back -> 1:back r1, left -> "
+                       "3:back r1\n"
+                       "1      0 90 0        80628     2     front -> 4:back r3, back -> 0:back r1\n"
+                       "2      -90 0 90      80339     2     front -> 5:back r3, back -> 0:right r1\n"
+                       "3      90 0 -90      80917     2     front -> 6:back r3, back -> 0:left r1\n"
+                       "4      0 0 0         80052     1     back -> 1:front r1\n"
+                       "5      -90 0 0       80052     1     back -> 2:front r1\n"
+                       "6      90 0 0        80052     1     back -> 3:front r1\n");
 }
 
 TEST(Cli, InspectTableOfEveryShippedRobotAgreesWithItsJson) {
-  for (const char* robot :
-       {"kusanagi-2.xml", "multidof-7-tripod.xml", "multidof-9-quad.xml", "multidof-11-2.xml"}) {
+  for (const char* robot : {"kusanagi-2.xml", "multidof-7-tripod.xml", "multidof-9-quad.xml", "multidof-11-2.xml"}) {
     const auto table = run("inspect " + kRobots + robot);
     ASSERT_EQ(table.exitCode, 0) << robot << table.out;
     const auto json = nlohmann::json::parse(run("inspect " + kRobots + robot + " --json").out);
@@ -113,8 +109,7 @@ TEST(Cli, InspectTableOfEveryShippedRobotAgreesWithItsJson) {
       long localId = -1;
       row >> index >> roll >> pitch >> yaw >> localId >> used;
       EXPECT_EQ(index, m["index"]) << robot << ": " << line;
-      EXPECT_EQ(nlohmann::json::array({roll, pitch, yaw}), m["orientation"])
-          << robot << ": " << line;
+      EXPECT_EQ(nlohmann::json::array({roll, pitch, yaw}), m["orientation"]) << robot << ": " << line;
       EXPECT_EQ(localId, m["local_id"]) << robot << ": " << line;
       EXPECT_EQ(used, m["used_connectors"]) << robot << ": " << line;
       EXPECT_EQ(static_cast<size_t>(used), m["connections"].size()) << robot << ": " << line;
@@ -153,8 +148,8 @@ std::string tempFile(const std::string& name, const std::string& content) {
 }
 
 TEST(CliSimulate, SameCommandTwiceGivesBitIdenticalNumbers) {
-  const std::string cmd = "simulate " + kRobots + "multidof-7-tripod.xml --open-loop --params " +
-                          kSourceDir + "/gaits/thesis/multidof-7-tripod.genotype --time 2 --json";
+  const std::string cmd = "simulate " + kRobots + "multidof-7-tripod.xml --open-loop --params " + kSourceDir +
+                          "/gaits/thesis/multidof-7-tripod.genotype --time 2 --json";
   const auto a = run(cmd), b = run(cmd);
   ASSERT_EQ(a.exitCode, 0) << a.out;
   const auto ja = nlohmann::json::parse(a.out.substr(a.out.find('{')));
@@ -171,9 +166,8 @@ TEST(CliSimulate, SameCommandTwiceGivesBitIdenticalNumbers) {
 
 TEST(CliSimulate, TrajectoryHasTimeCentreAndEveryJoint) {
   const std::string csv = "/tmp/hormodular-cli-" + std::to_string(::getpid()) + "-trajectory.csv";
-  const auto r =
-      run("simulate " + kRobots + "kusanagi-2.xml --open-loop --params " + kSourceDir +
-          "/gaits/kusanagi-2.genotype --time 1 --trajectory " + csv + " --sample-period 0.1");
+  const auto r = run("simulate " + kRobots + "kusanagi-2.xml --open-loop --params " + kSourceDir +
+                     "/gaits/kusanagi-2.genotype --time 1 --trajectory " + csv + " --sample-period 0.1");
   ASSERT_EQ(r.exitCode, 0) << r.out;
   FILE* f = std::fopen(csv.c_str(), "r");
   ASSERT_NE(f, nullptr);
@@ -197,9 +191,7 @@ TEST(CliSimulate, BadInputIsAClearError) {
   const auto negative = tempFile("neg.txt", "60 0 0\n-5 0 0\n1\n");
   r = run("simulate " + robot + " --open-loop --params " + negative);
   EXPECT_EQ(r.exitCode, 1);
-  EXPECT_NE(r.out.find(negative + ":2: module 1: amplitude A: -5 is out of range"),
-            std::string::npos)
-      << r.out;
+  EXPECT_NE(r.out.find(negative + ":2: module 1: amplitude A: -5 is out of range"), std::string::npos) << r.out;
 
   const auto good = kSourceDir + "/gaits/kusanagi-2.genotype";
   r = run("simulate " + robot + " --open-loop --params " + good + " --time 0");
@@ -217,8 +209,8 @@ TEST(CliSimulate, BadInputIsAClearError) {
 }
 
 TEST(CliSimulate, SettingsFileAndFlagsChangeThePhysics) {
-  const std::string base = "simulate " + kRobots + "kusanagi-2.xml --open-loop --params " +
-                           kSourceDir + "/gaits/kusanagi-2.genotype --time 2 --json";
+  const std::string base = "simulate " + kRobots + "kusanagi-2.xml --open-loop --params " + kSourceDir +
+                           "/gaits/kusanagi-2.genotype --time 2 --json";
   const auto simulate = [&](const std::string& extra) {
     const auto r = run(base + extra);
     EXPECT_EQ(r.exitCode, 0) << extra << ": " << r.out;
@@ -235,8 +227,7 @@ TEST(CliSimulate, SettingsFileAndFlagsChangeThePhysics) {
   EXPECT_EQ(fileFriction["distance_m"], flagFriction["distance_m"]);
   EXPECT_NE(fileFriction["distance_m"], defaults["distance_m"]);
   // A flag overrides the file.
-  EXPECT_EQ(simulate(" --settings " + lowFriction + " --friction 1")["distance_m"],
-            defaults["distance_m"]);
+  EXPECT_EQ(simulate(" --settings " + lowFriction + " --friction 1")["distance_m"], defaults["distance_m"]);
   // The timestep alone: more steps for the same time, and other physics.
   const auto fine = simulate(" --settings " + fineStep);
   EXPECT_EQ(fine["dt_s"], 0.001);
@@ -287,8 +278,7 @@ TEST(CliHormones, TripodDiscoversItselfAndWalks) {
 
 TEST(CliHormones, TableAndTrace) {
   const std::string trace = "/tmp/hormodular-cli-" + std::to_string(::getpid()) + "-trace.csv";
-  const auto r =
-      run("simulate " + kRobots + "multidof-11-2.xml --time 1 --trace-hormones " + trace);
+  const auto r = run("simulate " + kRobots + "multidof-11-2.xml --time 1 --trace-hormones " + trace);
   ASSERT_EQ(r.exitCode, 0) << r.out;
   EXPECT_NE(r.out.find("discovery    6 communication steps (600 ms)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("shoulder"), std::string::npos);
@@ -309,15 +299,12 @@ TEST(CliHormones, TableAndTrace) {
 TEST(CliHormones, UnrecognisedConfigurationIsReportedNotACrash) {
   const auto r = run("simulate " + kRobots + "kusanagi-2.xml --time 1 --protocol thesis");
   EXPECT_EQ(r.exitCode, 0) << r.out;
-  EXPECT_NE(
-      r.out.find(
-          "configuration not recognised: no module heard Leg hormones on all of its connectors"),
-      std::string::npos)
+  EXPECT_NE(r.out.find("configuration not recognised: no module heard Leg hormones on all of its connectors"),
+            std::string::npos)
       << r.out;
-  EXPECT_EQ(r.out.find("head      "), std::string::npos)
-      << r.out;  // no head in the role column: both are legs
-  const auto j = nlohmann::json::parse(
-      run("simulate " + kRobots + "kusanagi-2.xml --time 1 --json --protocol thesis").out);
+  EXPECT_EQ(r.out.find("head      "), std::string::npos) << r.out;  // no head in the role column: both are legs
+  const auto j =
+      nlohmann::json::parse(run("simulate " + kRobots + "kusanagi-2.xml --time 1 --json --protocol thesis").out);
   EXPECT_EQ(j["configuration_recognised"], false);
   EXPECT_TRUE(j["head_module"].is_null());
   EXPECT_EQ(j["modules"][0]["role"], "leg");
@@ -335,41 +322,35 @@ TEST(CliHormones, GaitFolderProblemsAreClearErrors) {
   const std::string tripodOnly = empty + "/tripod";
   std::filesystem::create_directories(tripodOnly);
   std::filesystem::copy_file(kSourceDir + "/gaits/thesis/T1.txt", tripodOnly + "/T1.txt");
-  std::filesystem::copy_file(kSourceDir + "/gaits/thesis/frequencies.txt",
-                             tripodOnly + "/frequencies.txt");
+  std::filesystem::copy_file(kSourceDir + "/gaits/thesis/frequencies.txt", tripodOnly + "/frequencies.txt");
   r = run("simulate " + kRobots + "multidof-9-quad.xml --time 1 --gaits " + tripodOnly);
   EXPECT_EQ(r.exitCode, 1);
-  EXPECT_NE(r.out.find("no gait table for configuration 2 (MultiDof-9-quad): expected T2.txt"),
-            std::string::npos)
+  EXPECT_NE(r.out.find("no gait table for configuration 2 (MultiDof-9-quad): expected T2.txt"), std::string::npos)
       << r.out;
   std::filesystem::remove_all(empty);
 }
 
 TEST(CliGenotypeToTable, WritesTablesTheControllerRuns) {
   const std::string dir = "/tmp/hormodular-cli-" + std::to_string(::getpid()) + "-keyed";
-  auto r = run("genotype-to-table " + kSourceDir + "/gaits/thesis/multidof-9-quad.genotype " +
-               kRobots + "multidof-9-quad.xml -o " + dir + " --protocol thesis");
+  auto r = run("genotype-to-table " + kSourceDir + "/gaits/thesis/multidof-9-quad.genotype " + kRobots +
+               "multidof-9-quad.xml -o " + dir + " --protocol thesis");
   ASSERT_EQ(r.exitCode, 0) << r.out;
   // Every module's row of the genotype sits under the key the protocol gives that module.
-  const auto shipped = run("simulate " + kRobots + "multidof-9-quad.xml --time 1 --gaits " +
-                           kSourceDir + "/gaits/thesis --json");
+  const auto shipped =
+      run("simulate " + kRobots + "multidof-9-quad.xml --time 1 --gaits " + kSourceDir + "/gaits/thesis --json");
   ASSERT_EQ(shipped.exitCode, 0) << shipped.out;
-  const auto keyed =
-      nlohmann::json::parse(shipped.out.substr(shipped.out.find('{')));  // after T1.txt's warning
+  const auto keyed = nlohmann::json::parse(shipped.out.substr(shipped.out.find('{')));  // after T1.txt's warning
   std::istringstream genotype(readAll(kSourceDir + "/gaits/thesis/multidof-9-quad.genotype"));
   std::string table = readAll(dir + "/T2.txt"), line;
   std::getline(genotype, line);  // comment
   for (const auto& module : keyed["modules"]) {
     ASSERT_TRUE(std::getline(genotype, line));
     const std::string row = " " + std::to_string(module["key"].get<long>()) + " " + line + "\n";
-    EXPECT_NE(table.find(row), std::string::npos)
-        << "module " << module["index"] << ": no row" << row << "in\n"
-        << table;
+    EXPECT_NE(table.find(row), std::string::npos) << "module " << module["index"] << ": no row" << row << "in\n"
+                                                  << table;
   }
-  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 5 + 9)
-      << table;  // the Octave header and one row per module
-  EXPECT_NE(readAll(dir + "/frequencies.txt").find("\n 2 1\n"), std::string::npos)
-      << readAll(dir + "/frequencies.txt");
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 5 + 9) << table;  // the Octave header and one row per module
+  EXPECT_NE(readAll(dir + "/frequencies.txt").find("\n 2 1\n"), std::string::npos) << readAll(dir + "/frequencies.txt");
   // The hormone controller runs the written tables as it runs the shipped ones, bit for bit.
   r = run("simulate " + kRobots + "multidof-9-quad.xml --time 1 --gaits " + dir + " --json");
   ASSERT_EQ(r.exitCode, 0) << r.out;
@@ -399,8 +380,7 @@ int countLines(const std::string& path) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
 }
 
-const std::string kEvolveArgs =
-    " --population 8 --generations 8 --eval-time 3 --seed 9 --workers 1 --no-video";
+const std::string kEvolveArgs = " --population 8 --generations 8 --eval-time 3 --seed 9 --workers 1 --no-video";
 
 TEST(CliEvolve, ResumesBitIdenticallyAfterKillMinus9) {
   const std::string base = "/tmp/hormodular-cli-" + std::to_string(::getpid());
@@ -411,9 +391,9 @@ TEST(CliEvolve, ResumesBitIdenticallyAfterKillMinus9) {
   const auto first = run("evolve " + robot + " --out " + reference + kEvolveArgs);
   ASSERT_EQ(first.exitCode, 0) << first.out;
   // --no-video: no video, and the list of what the folder holds does not claim one.
-  EXPECT_NE(first.out.find("run folder " + reference +
-                           ": log.csv, best.genotype, gait tables, summary.json, checkpoint"),
-            std::string::npos)
+  EXPECT_NE(
+      first.out.find("run folder " + reference + ": log.csv, best.genotype, gait tables, summary.json, checkpoint"),
+      std::string::npos)
       << first.out;
   EXPECT_EQ(first.out.find("best.mp4"), std::string::npos) << first.out;
   EXPECT_FALSE(std::filesystem::exists(reference + "/best.mp4"));
@@ -423,9 +403,8 @@ TEST(CliEvolve, ResumesBitIdenticallyAfterKillMinus9) {
     const int devnull = ::open("/dev/null", O_WRONLY);
     ::dup2(devnull, 1);
     ::dup2(devnull, 2);
-    ::execl(HORMODULAR_BINARY, HORMODULAR_BINARY, "evolve", robot.c_str(), "--out", killed.c_str(),
-            "--population", "8", "--generations", "8", "--eval-time", "3", "--seed", "9",
-            "--workers", "1", "--no-video", nullptr);
+    ::execl(HORMODULAR_BINARY, HORMODULAR_BINARY, "evolve", robot.c_str(), "--out", killed.c_str(), "--population", "8",
+            "--generations", "8", "--eval-time", "3", "--seed", "9", "--workers", "1", "--no-video", nullptr);
     ::_exit(127);
   }
   // Wait for the checkpoint of generation 1, then pull the plug.
@@ -454,21 +433,18 @@ TEST(CliEvolve, ResumesBitIdenticallyAfterKillMinus9) {
 }
 
 TEST(CliEvolve, MpiWithThreeRanksGivesTheSameResult) {
-  if (std::system("command -v mpirun > /dev/null 2>&1") != 0)
-    GTEST_SKIP() << "mpirun is not installed";
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun is not installed";
   const std::string base = "/tmp/hormodular-cli-mpi-" + std::to_string(::getpid());
   std::filesystem::remove_all(base + "-threads");
   std::filesystem::remove_all(base + "-mpi");
   const std::string robot = kRobots + "multidof-7-tripod.xml";
   const std::string args = " --population 8 --generations 2 --eval-time 2 --seed 4 --no-video";
-  ASSERT_EQ(run("evolve " + robot + " --out " + base + "-threads" + args + " --workers 2").exitCode,
-            0);
+  ASSERT_EQ(run("evolve " + robot + " --out " + base + "-threads" + args + " --workers 2").exitCode, 0);
   // LeakSanitizer (in the sanitizer build) objects to Open MPI's own allocations.
   const auto r = runShell(
       "env ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -x ASAN_OPTIONS "
       "-n 3 " +
-      std::string(HORMODULAR_BINARY) + " evolve " + robot + " --out " + base + "-mpi" + args +
-      " --mpi");
+      std::string(HORMODULAR_BINARY) + " evolve " + robot + " --out " + base + "-mpi" + args + " --mpi");
   ASSERT_EQ(r.exitCode, 0) << r.out;
   EXPECT_EQ(readAll(base + "-mpi/best.genotype"), readAll(base + "-threads/best.genotype"));
   EXPECT_EQ(logWithoutTimes(base + "-mpi"), logWithoutTimes(base + "-threads"));
@@ -493,14 +469,12 @@ TEST(CliEvolve, BadInputIsAClearError) {
 
 TEST(CliGenotypeToTable, NormalisedGenotypes) {
   const std::string dir = "/tmp/hormodular-cli-norm-" + std::to_string(::getpid());
-  const auto genotype =
-      tempFile("norm.txt", "-1 0 1\n1 -1 0\n0.5 0.5 -0.5\n1 1 1\n1 0 0\n1 0 0\n1 0 0\n1\n");
-  const auto r = run("genotype-to-table " + genotype + " " + kRobots + "multidof-7-tripod.xml -o " +
-                     dir + " --normalized --bounds A=0:80,O=-45:45 --protocol thesis");
+  const auto genotype = tempFile("norm.txt", "-1 0 1\n1 -1 0\n0.5 0.5 -0.5\n1 1 1\n1 0 0\n1 0 0\n1 0 0\n1\n");
+  const auto r = run("genotype-to-table " + genotype + " " + kRobots + "multidof-7-tripod.xml -o " + dir +
+                     " --normalized --bounds A=0:80,O=-45:45 --protocol thesis");
   ASSERT_EQ(r.exitCode, 0) << r.out;
   const std::string table = readAll(dir + "/T1.txt");
-  EXPECT_NE(table.find(" 31466 0 0 360\n"), std::string::npos)
-      << table;  // module 0: A=-1→0, O=0→0, PHI=1→360
+  EXPECT_NE(table.find(" 31466 0 0 360\n"), std::string::npos) << table;     // module 0: A=-1→0, O=0→0, PHI=1→360
   EXPECT_NE(table.find(" 80628 80 -45 180\n"), std::string::npos) << table;  // module 1
   EXPECT_NE(readAll(dir + "/frequencies.txt").find(" 1 1.5\n"), std::string::npos);
   std::filesystem::remove_all(dir);
@@ -511,8 +485,8 @@ TEST(CliGenotypeToTable, NormalisedGenotypes) {
 namespace {
 
 std::string probe(const std::string& file, const std::string& entries) {
-  return runShell("ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=" +
-                  entries + " -of csv=p=0 " + file)
+  return runShell("ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=" + entries +
+                  " -of csv=p=0 " + file)
       .out;
 }
 
@@ -531,18 +505,15 @@ std::optional<std::pair<int, int>> lumaRange(const std::string& image) {
 
 TEST(CliRender, VideoHasTheExpectedFramesAndThemAreNotBlank) {
   const std::string base = "/tmp/hormodular-cli-render-" + std::to_string(::getpid());
-  auto r = run("render " + kRobots + "multidof-7-tripod.xml --time 2 --fps 10 --size 160x120 -o " +
-               base + ".mp4");
+  auto r = run("render " + kRobots + "multidof-7-tripod.xml --time 2 --fps 10 --size 160x120 -o " + base + ".mp4");
   ASSERT_EQ(r.exitCode, 0) << r.out;
   EXPECT_EQ(probe(base + ".mp4", "nb_read_frames,width,height"),
             "160,120,21\n");  // t = 0, 0.1, …, 2.0
   // The same as PNG frames: count them and check one is not blank (its pixel values vary).
-  r = run("render " + kRobots + "multidof-7-tripod.xml --time 1 --fps 5 --size 160x120 -o " + base +
-          "-frames");
+  r = run("render " + kRobots + "multidof-7-tripod.xml --time 1 --fps 5 --size 160x120 -o " + base + "-frames");
   ASSERT_EQ(r.exitCode, 0) << r.out;
   int frames = 0;
-  for (const auto& e : std::filesystem::directory_iterator(base + "-frames"))
-    frames += e.path().extension() == ".png";
+  for (const auto& e : std::filesystem::directory_iterator(base + "-frames")) frames += e.path().extension() == ".png";
   EXPECT_EQ(frames, 6);
   const auto range = lumaRange(base + "-frames/frame-00003.png");
   ASSERT_TRUE(range.has_value()) << "ffprobe measured no luma range of frame 3";
@@ -558,8 +529,7 @@ TEST(CliRender, VideoHasTheExpectedFramesAndThemAreNotBlank) {
 
 TEST(CliRender, StripHasNFramesSideBySide) {
   const std::string file = "/tmp/hormodular-cli-strip-" + std::to_string(::getpid()) + ".png";
-  const auto r =
-      run("render " + kRobots + "multidof-9-quad.xml --time 3 --strip 4 --size 120x90 -o " + file);
+  const auto r = run("render " + kRobots + "multidof-9-quad.xml --time 3 --strip 4 --size 120x90 -o " + file);
   ASSERT_EQ(r.exitCode, 0) << r.out;
   EXPECT_EQ(probe(file, "width,height"), "480,90\n");
   EXPECT_GT(std::filesystem::file_size(file), 1000u);
@@ -567,19 +537,17 @@ TEST(CliRender, StripHasNFramesSideBySide) {
   EXPECT_NE(run("render " + kRobots + "multidof-9-quad.xml --time 0.2 --strip 4 -o " + file)
                 .out.find("at least one gait period"),
             std::string::npos);
-  EXPECT_NE(run("render " + kRobots + "multidof-9-quad.xml --time 1 -o x.avi")
-                .out.find("must end in .mp4 or .gif"),
+  EXPECT_NE(run("render " + kRobots + "multidof-9-quad.xml --time 1 -o x.avi").out.find("must end in .mp4 or .gif"),
             std::string::npos);
-  EXPECT_NE(run("render " + kRobots + "multidof-9-quad.xml --time 1 --size big -o x.mp4")
-                .out.find("--size must look like"),
-            std::string::npos);
+  EXPECT_NE(
+      run("render " + kRobots + "multidof-9-quad.xml --time 1 --size big -o x.mp4").out.find("--size must look like"),
+      std::string::npos);
 }
 
 TEST(CliRender, MissingRendererIsAClearError) {
-  const auto r =
-      runShell("HORMODULAR_GL=none " + std::string(HORMODULAR_BINARY) + " render " + kRobots +
-               "kusanagi-2.xml --time 1 -o /tmp/never.mp4 --open-loop --params " + kSourceDir +
-               "/gaits/kusanagi-2.genotype");
+  const auto r = runShell("HORMODULAR_GL=none " + std::string(HORMODULAR_BINARY) + " render " + kRobots +
+                          "kusanagi-2.xml --time 1 -o /tmp/never.mp4 --open-loop --params " + kSourceDir +
+                          "/gaits/kusanagi-2.genotype");
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.out.find("error: no offscreen OpenGL"), std::string::npos) << r.out;
   EXPECT_FALSE(std::filesystem::exists("/tmp/never.mp4"));
@@ -588,9 +556,8 @@ TEST(CliRender, MissingRendererIsAClearError) {
 TEST(CliRender, OsmesaFallbackRenders) {
   const std::string file = "/tmp/hormodular-cli-osmesa-" + std::to_string(::getpid()) + ".gif";
   // LeakSanitizer (in the sanitizer build) objects to Mesa's own allocations.
-  const auto r = runShell("HORMODULAR_GL=osmesa ASAN_OPTIONS=detect_leaks=0 " +
-                          std::string(HORMODULAR_BINARY) + " render " + kRobots +
-                          "kusanagi-2.xml --time 0.5 --fps 10 --size 64x48 -o " + file +
+  const auto r = runShell("HORMODULAR_GL=osmesa ASAN_OPTIONS=detect_leaks=0 " + std::string(HORMODULAR_BINARY) +
+                          " render " + kRobots + "kusanagi-2.xml --time 0.5 --fps 10 --size 64x48 -o " + file +
                           " --open-loop --params " + kSourceDir + "/gaits/kusanagi-2.genotype");
   ASSERT_EQ(r.exitCode, 0) << r.out;
   EXPECT_NE(r.out.find("OSMesa"), std::string::npos) << r.out;
@@ -599,8 +566,8 @@ TEST(CliRender, OsmesaFallbackRenders) {
 }
 
 TEST(CliView, WithoutADisplayItSaysSoAndSuggestsRender) {
-  const auto r = runShell("env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(HORMODULAR_BINARY) +
-                          " view " + kRobots + "multidof-7-tripod.xml");
+  const auto r = runShell("env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(HORMODULAR_BINARY) + " view " + kRobots +
+                          "multidof-7-tripod.xml");
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.out.find("no display"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("hormodular render"), std::string::npos) << r.out;
@@ -608,10 +575,7 @@ TEST(CliView, WithoutADisplayItSaysSoAndSuggestsRender) {
 
 TEST(CliPlot, TrajectoryAndFitnessPlots) {
   const std::string base = "/tmp/hormodular-cli-plot-" + std::to_string(::getpid());
-  ASSERT_EQ(
-      run("simulate " + kRobots + "multidof-7-tripod.xml --time 3 --trajectory " + base + ".csv")
-          .exitCode,
-      0);
+  ASSERT_EQ(run("simulate " + kRobots + "multidof-7-tripod.xml --time 3 --trajectory " + base + ".csv").exitCode, 0);
   auto r = run("plot " + base + ".csv -o " + base);
   ASSERT_EQ(r.exitCode, 0) << r.out;
   r = run("plot " + base + ".csv -o " + base + " --format svg");
@@ -650,13 +614,10 @@ namespace {
 // `hormodular board` in the background, `hormodular drive` against the pty it prints.
 TEST(CliBoard, DriveAnEmulatedBoard) {
   // `board` finds the firmware beside the binary; either part missing is a skip, not a failure.
-  const auto firmware =
-      std::filesystem::path(HORMODULAR_BINARY).parent_path() / "firmware" / "hormodular-master.elf";
-  if (runShell(std::string(HORMODULAR_BINARY) + " board --help").out.find("--boards") ==
-      std::string::npos)
+  const auto firmware = std::filesystem::path(HORMODULAR_BINARY).parent_path() / "firmware" / "hormodular-master.elf";
+  if (runShell(std::string(HORMODULAR_BINARY) + " board --help").out.find("--boards") == std::string::npos)
     GTEST_SKIP() << "this build has no emulated board (simavr missing)";
-  if (!std::filesystem::exists(firmware))
-    GTEST_SKIP() << "no firmware at " << firmware << " (avr-gcc missing)";
+  if (!std::filesystem::exists(firmware)) GTEST_SKIP() << "no firmware at " << firmware << " (avr-gcc missing)";
   const std::string out = "/tmp/hormodular-cli-board-" + std::to_string(::getpid());
   const pid_t child = ::fork();
   if (child == 0) {
@@ -681,8 +642,7 @@ TEST(CliBoard, DriveAnEmulatedBoard) {
   EXPECT_EQ(r.exitCode, 0) << r.out;
   EXPECT_NE(r.out.find("sent         500 frames, 4500 bytes"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("distance     not measured"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("83524"), std::string::npos)
-      << r.out;  // the hormone controller found the legs' keys
+  EXPECT_NE(r.out.find("83524"), std::string::npos) << r.out;  // the hormone controller found the legs' keys
   ::kill(child, SIGINT);
   int status = 0;
   ::waitpid(child, &status, 0);
@@ -702,8 +662,8 @@ namespace {
 // --module: what the robot is built of, on every command that simulates.
 TEST(CliModule, UnknownModulesListTheChoices) {
   for (const char* command : {"simulate", "evolve", "render", "export-mjcf"}) {
-    const auto r = run(std::string(command) + " " + kRobots +
-                       "kusanagi-2.xml --module sg90 -o /tmp/x.mp4 --out /tmp/x");
+    const auto r =
+        run(std::string(command) + " " + kRobots + "kusanagi-2.xml --module sg90 -o /tmp/x.mp4 --out /tmp/x");
     EXPECT_NE(r.exitCode, 0) << command;
     EXPECT_NE(r.out.find("--module: unknown module \"sg90\" (choose one of: thesis, futaba-s3003, "
                          "towerpro-sg90)"),
@@ -714,16 +674,13 @@ TEST(CliModule, UnknownModulesListTheChoices) {
 
 // The module's boxes reach the model; the flag comes after a settings file's key.
 TEST(CliModule, TheFlagOverridesTheSettingsFile) {
-  const std::string settings =
-      tempFile("module-settings.json", R"({"module": "towerpro-sg90", "friction": 0.9})");
-  const std::string small = "size=\"0.019 0.012375 0.019\"",
-                    standard = "size=\"0.0275 0.02065 0.0275\"";
+  const std::string settings = tempFile("module-settings.json", R"({"module": "towerpro-sg90", "friction": 0.9})");
+  const std::string small = "size=\"0.019 0.012375 0.019\"", standard = "size=\"0.0275 0.02065 0.0275\"";
   auto r = run("export-mjcf " + kRobots + "kusanagi-2.xml --settings " + settings + " -o -");
   ASSERT_EQ(r.exitCode, 0) << r.out;
   EXPECT_NE(r.out.find(small), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("friction=\"0.9 "), std::string::npos) << r.out;
-  r = run("export-mjcf " + kRobots + "kusanagi-2.xml --settings " + settings +
-          " --module thesis -o -");
+  r = run("export-mjcf " + kRobots + "kusanagi-2.xml --settings " + settings + " --module thesis -o -");
   ASSERT_EQ(r.exitCode, 0) << r.out;
   EXPECT_NE(r.out.find(standard), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find(small), std::string::npos) << r.out;
@@ -731,44 +688,36 @@ TEST(CliModule, TheFlagOverridesTheSettingsFile) {
 }
 
 TEST(CliModule, MeshesWithoutOpenscadSayHowToGetIt) {
-  const auto empty = std::filesystem::temp_directory_path() /
-                     ("hormodular-no-openscad-" + std::to_string(::getpid()));
+  const auto empty = std::filesystem::temp_directory_path() / ("hormodular-no-openscad-" + std::to_string(::getpid()));
   std::filesystem::create_directories(empty);
-  const auto r =
-      runShell("env PATH=" + empty.string() + " " + std::string(HORMODULAR_BINARY) + " render " +
-               kRobots + "kusanagi-2.xml --meshes -o " + (empty / "x.mp4").string());
+  const auto r = runShell("env PATH=" + empty.string() + " " + std::string(HORMODULAR_BINARY) + " render " + kRobots +
+                          "kusanagi-2.xml --meshes -o " + (empty / "x.mp4").string());
   EXPECT_EQ(r.exitCode, 1) << r.out;
-  EXPECT_NE(r.out.find("error: openscad is not installed (apt-get install openscad"),
-            std::string::npos)
-      << r.out;
+  EXPECT_NE(r.out.find("error: openscad is not installed (apt-get install openscad"), std::string::npos) << r.out;
   EXPECT_FALSE(std::filesystem::exists(empty / "x.mp4"));
-  const auto file = run("render " + kRobots + "kusanagi-2.xml --mesh-folder " + kRobots +
-                        "kusanagi-2.xml -o " + (empty / "x.mp4").string());
+  const auto file = run("render " + kRobots + "kusanagi-2.xml --mesh-folder " + kRobots + "kusanagi-2.xml -o " +
+                        (empty / "x.mp4").string());
   EXPECT_EQ(file.exitCode, 1) << file.out;
-  EXPECT_NE(file.out.find("kusanagi-2.xml: --mesh-folder: not a folder"), std::string::npos)
-      << file.out;
+  EXPECT_NE(file.out.find("kusanagi-2.xml: --mesh-folder: not a folder"), std::string::npos) << file.out;
   std::filesystem::remove_all(empty);
 }
 
 TEST(CliModule, TheSmallModulesGaitsEvolveAndWalk) {
   const std::string dir = "/tmp/hormodular-cli-sg90-" + std::to_string(::getpid());
   std::filesystem::remove_all(dir);
-  const auto evolved =
-      run("evolve " + kRobots + "kusanagi-2.xml --module towerpro-sg90 --out " + dir +
-          " --population 8 --generations 3 --eval-time 5 --seed 1 --workers 1 --no-video");
+  const auto evolved = run("evolve " + kRobots + "kusanagi-2.xml --module towerpro-sg90 --out " + dir +
+                           " --population 8 --generations 3 --eval-time 5 --seed 1 --workers 1 --no-video");
   ASSERT_EQ(evolved.exitCode, 0) << evolved.out;
   const auto summary = nlohmann::json::parse(readAll(dir + "/summary.json"));
-  EXPECT_GE(summary["best_speed_cm_s"].get<double>(),
-            summary["generation0_best_cm_s"].get<double>());
+  EXPECT_GE(summary["best_speed_cm_s"].get<double>(), summary["generation0_best_cm_s"].get<double>());
   EXPECT_GT(summary["best_speed_cm_s"].get<double>(), 0.5);
-  EXPECT_NE(readAll(dir + "/settings.json").find("\"module\": \"towerpro-sg90\""),
-            std::string::npos);
+  EXPECT_NE(readAll(dir + "/settings.json").find("\"module\": \"towerpro-sg90\""), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(dir + "/kusanagi-2.txt"));
 
   // The evolved gait walks the small module; the same gait on the heavier default module differs.
   auto distance = [&](const std::string& module) {
-    const auto r = run("simulate " + kRobots + "kusanagi-2.xml --gaits " + dir +
-                       " --time 10 --json --module " + module);
+    const auto r =
+        run("simulate " + kRobots + "kusanagi-2.xml --gaits " + dir + " --time 10 --json --module " + module);
     EXPECT_EQ(r.exitCode, 0) << r.out;
     return r.exitCode == 0 ? nlohmann::json::parse(r.out)["distance_m"].get<double>() : -1.0;
   };

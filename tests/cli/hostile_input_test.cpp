@@ -41,7 +41,9 @@ Result runShell(const std::string& shellCommand) {
   return r;
 }
 
-Result run(const std::string& args) { return runShell(std::string(HORMODULAR_BINARY) + " " + args); }
+Result run(const std::string& args) {
+  return runShell(std::string(HORMODULAR_BINARY) + " " + args);
+}
 
 const std::string kSource = HORMODULAR_SOURCE_DIR;
 const std::string kTripod = kSource + "/robots/multidof-7-tripod.xml";
@@ -55,15 +57,16 @@ std::string readAll(const fs::path& file) {
   return text.str();
 }
 
-void writeAll(const fs::path& file, const std::string& text) { std::ofstream(file, std::ios::binary) << text; }
+void writeAll(const fs::path& file, const std::string& text) {
+  std::ofstream(file, std::ios::binary) << text;
+}
 
 // A fresh folder per test, removed afterwards.
 class Hostile : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("hormodular-hostile-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("hormodular-hostile-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -72,7 +75,8 @@ class Hostile : public ::testing::Test {
   // Everything in the folder, hidden files too, but not the folder's lock.
   std::set<std::string> listing(const std::string& name = "") const {
     std::set<std::string> names;
-    for (const auto& e : fs::directory_iterator(name.empty() ? dir_ : dir_ / name)) names.insert(e.path().filename().string());
+    for (const auto& e : fs::directory_iterator(name.empty() ? dir_ : dir_ / name))
+      names.insert(e.path().filename().string());
     return names;
   }
   fs::path dir_;
@@ -86,8 +90,8 @@ TEST_F(Hostile, RenderIntoAnExistingFolderNeverDeletesItsFiles) {
   fs::create_directories(at("d"));
   writeAll(at("d/keep.txt"), "mine");
   for (const std::string& output : std::vector<std::string>{at("d"), at("d") + "/", dir_.string(), "."}) {
-    const auto r = runShell("cd " + dir_.string() + " && " + HORMODULAR_BINARY + " render " + kTripod +
-                            " --gaits " + kGaits + " --time 0.1 -o " + output);
+    const auto r = runShell("cd " + dir_.string() + " && " + HORMODULAR_BINARY + " render " + kTripod + " --gaits " +
+                            kGaits + " --time 0.1 -o " + output);
     EXPECT_EQ(r.exitCode, 1) << output << r.out;
     EXPECT_NE(r.out.find("refusing to replace"), std::string::npos) << r.out;
   }
@@ -137,8 +141,9 @@ TEST_F(Hostile, ASecondProcessOnALockedRunFolderIsRefusedNamingTheHolder) {
   {
     const hormodular::FolderLock held(at("run"));  // as a running evolve holds it
     const std::string pid = "PID " + std::to_string(::getpid());
-    for (const std::string& command : std::vector<std::string>{"evolve --resume " + at("run"),
-                                      "evolve " + kKusanagi + " --out " + at("run") + kTinyEvolve + " --force"}) {
+    for (const std::string& command :
+         std::vector<std::string>{"evolve --resume " + at("run"),
+                                  "evolve " + kKusanagi + " --out " + at("run") + kTinyEvolve + " --force"}) {
       const auto r = run(command);
       EXPECT_EQ(r.exitCode, 1) << r.out;
       EXPECT_NE(r.out.find("in use by another hormodular process (" + pid + ")"), std::string::npos) << r.out;
@@ -161,8 +166,8 @@ TEST_F(Hostile, AnOutputThatIsAnInputIsRefused) {
   }
   const std::string genotype = kSource + "/gaits/kusanagi-2.genotype";
   fs::copy_file(genotype, at("g.genotype"));
-  auto r = run("simulate " + at("robot.xml") + " --open-loop --params " + at("g.genotype") + " --time 0.1 --trajectory " +
-               at("g.genotype"));
+  auto r = run("simulate " + at("robot.xml") + " --open-loop --params " + at("g.genotype") +
+               " --time 0.1 --trajectory " + at("g.genotype"));
   EXPECT_EQ(r.exitCode, 1) << r.out;
   EXPECT_NE(r.out.find("is also an input"), std::string::npos) << r.out;
   EXPECT_EQ(readAll(at("robot.xml")), before);
@@ -185,8 +190,8 @@ TEST_F(Hostile, OutputsThroughLinksFifosAndStandardOutput) {
   }
 
   ASSERT_EQ(::mkfifo(at("fifo").c_str(), 0600), 0);
-  const auto r = runShell("cat " + at("fifo") + " > " + at("from-fifo.csv") + " & " + HORMODULAR_BINARY + " " + simulate +
-                          at("fifo") + " > /dev/null; wait");
+  const auto r = runShell("cat " + at("fifo") + " > " + at("from-fifo.csv") + " & " + HORMODULAR_BINARY + " " +
+                          simulate + at("fifo") + " > /dev/null; wait");
   EXPECT_EQ(r.exitCode, 0) << r.out;
   EXPECT_EQ(readAll(at("from-fifo.csv")).rfind("time_s,x_m", 0), 0u);
   EXPECT_EQ(fs::status(at("fifo")).type(), fs::file_type::fifo);
@@ -224,7 +229,8 @@ TEST_F(Hostile, ResumeRefusesAFolderWhosePartsDoNotBelongTogether) {
   EXPECT_NE(r.out.find("its evaluation time"), std::string::npos) << r.out;
 
   fs::copy(at("a"), at("renamed"), fs::copy_options::recursive);
-  runJson = std::regex_replace(readAll(at("renamed/run.json")), std::regex("\"robot\": \"[^\"]*\""), "\"robot\": \"Other\"");
+  runJson =
+      std::regex_replace(readAll(at("renamed/run.json")), std::regex("\"robot\": \"[^\"]*\""), "\"robot\": \"Other\"");
   writeAll(at("renamed/run.json"), runJson);
   r = run("evolve --resume " + at("renamed"));
   EXPECT_EQ(r.exitCode, 1) << r.out;
@@ -249,8 +255,9 @@ TEST_F(Hostile, AGenotypeFrequencyOfAGigahertzIsAnError) {
   writeAll(at("fast.genotype"), "60 0 0\n60 0 120\n1e9\n");
   const auto r = run("simulate " + kKusanagi + " --open-loop --params " + at("fast.genotype") + " --time 0.1");
   EXPECT_EQ(r.exitCode, 1);
-  EXPECT_NE(r.out.find(at("fast.genotype") + ":3: frequency f: 1e+09 is out of range (expected a number in [0, 10] Hz)"),
-            std::string::npos)
+  EXPECT_NE(
+      r.out.find(at("fast.genotype") + ":3: frequency f: 1e+09 is out of range (expected a number in [0, 10] Hz)"),
+      std::string::npos)
       << r.out;
 }
 
@@ -285,7 +292,8 @@ TEST_F(Hostile, RenderRefusesBadOutputsBeforeFfmpegStarts) {
   const std::string base = "render " + kTripod + " --gaits " + kGaits + " --time 0.1 ";
   auto r = run(base + "-o /no/such/dir/c.mp4");
   EXPECT_EQ(r.exitCode, 1) << r.out;
-  EXPECT_NE(r.out.find("/no/such/dir/c.mp4: cannot write: the folder /no/such/dir does not exist"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("/no/such/dir/c.mp4: cannot write: the folder /no/such/dir does not exist"), std::string::npos)
+      << r.out;
   r = run(base + "--size 641x481 -o " + at("x.mp4"));
   EXPECT_EQ(r.exitCode, 1) << r.out;
   EXPECT_NE(r.out.find("even width and height, e.g. 642x482"), std::string::npos) << r.out;
@@ -298,8 +306,8 @@ TEST_F(Hostile, ADeadEncoderIsAnErrorNamingTheOutput) {
   writeAll(at("bin/ffmpeg"), "#!/bin/sh\necho 'ffmpeg: No space left on device' >&2\nexit 1\n");
   fs::permissions(at("bin/ffmpeg"), fs::perms::owner_all);
   fs::create_directories(at("out"));
-  const auto r = runShell("PATH=" + at("bin") + ":$PATH " + HORMODULAR_BINARY + " render " + kTripod + " --gaits " + kGaits +
-                          " --time 0.5 -o " + at("out/c.mp4"));
+  const auto r = runShell("PATH=" + at("bin") + ":$PATH " + HORMODULAR_BINARY + " render " + kTripod + " --gaits " +
+                          kGaits + " --time 0.5 -o " + at("out/c.mp4"));
   EXPECT_EQ(r.exitCode, 1) << r.out;  // not 141 (SIGPIPE)
   EXPECT_NE(r.out.find("error: " + at("out/c.mp4") + ": ffmpeg"), std::string::npos) << r.out;
   EXPECT_TRUE(listing("out").empty());  // no 0-byte temporary left behind
@@ -307,9 +315,9 @@ TEST_F(Hostile, ADeadEncoderIsAnErrorNamingTheOutput) {
 
 TEST_F(Hostile, MpiRanksAgreeOnABadArgumentAndExitCleanly) {
   if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun is not installed";
-  const auto r = runShell("env ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -x ASAN_OPTIONS -n 2 " +
-                          std::string(HORMODULAR_BINARY) + " evolve " + kKusanagi + " --out " + at("run") +
-                          " --mpi --bounds A=5:1");
+  const auto r = runShell(
+      "env ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -x ASAN_OPTIONS -n 2 " +
+      std::string(HORMODULAR_BINARY) + " evolve " + kKusanagi + " --out " + at("run") + " --mpi --bounds A=5:1");
   EXPECT_NE(r.exitCode, 0) << r.out;
   EXPECT_NE(r.out.find("bounds: A min 5 is greater than max 1"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("backtrace"), std::string::npos) << r.out;
@@ -344,7 +352,7 @@ TEST_F(Hostile, FileErrorsNameTheFileAndNeverALibrarysText) {
   EXPECT_NE(r.out.find(at("gaits/frequencies.txt") + ": is a folder, not a file"), std::string::npos) << r.out;
 
   for (const std::string& garbage : std::vector<std::string>{"<ModularRobot><!-- never closed", "<ModularRobot a=>",
-                                                              "\x01\x02<<>>", "<ModularRobot><![CDATA[ x"}) {
+                                                             "\x01\x02<<>>", "<ModularRobot><![CDATA[ x"}) {
     writeAll(at("garbage.xml"), garbage);
     r = run("inspect " + at("garbage.xml"));
     EXPECT_EQ(r.exitCode, 1);
@@ -359,7 +367,8 @@ TEST_F(Hostile, AByteOrderMarkIsAccepted) {
   auto r = run("simulate " + kKusanagi + " --open-loop --params " + at("g.genotype") + " --time 0.1");
   EXPECT_EQ(r.exitCode, 0) << r.out;
   fs::create_directories(at("gaits"));
-  for (const auto& e : fs::directory_iterator(kGaits)) writeAll(at("gaits") + "/" + e.path().filename().string(), bom + readAll(e.path()));
+  for (const auto& e : fs::directory_iterator(kGaits))
+    writeAll(at("gaits") + "/" + e.path().filename().string(), bom + readAll(e.path()));
   r = run("simulate " + kTripod + " --gaits " + at("gaits") + " --time 0.1");
   EXPECT_EQ(r.exitCode, 0) << r.out;
 }
@@ -374,7 +383,8 @@ std::set<std::string> numericOptionsInHelp(const std::string& subcommand) {
   std::string line, current, entry;
   const std::regex optionLine("^\\s+(?:-[a-zA-Z], )?(--[a-z-]+)");
   auto finish = [&] {
-    if (!current.empty() && std::regex_search(entry, std::regex("\\[a (whole |finite )?number"))) options.insert(current);
+    if (!current.empty() && std::regex_search(entry, std::regex("\\[a (whole |finite )?number")))
+      options.insert(current);
   };
   while (std::getline(lines, line)) {
     std::smatch m;
@@ -400,12 +410,9 @@ constexpr Expect R = Expect::Rejected;
 constexpr Expect A = Expect::Accepted;
 
 std::vector<OptionCase> runOptions() {
-  return {{"--time", {{"-1", R}, {"0", R}}},
-          {"--comm-period", {{"-1", R}, {"0", R}}},
-          {"--control-period", {{"-1", R}, {"0", R}}},
-          {"--frequency", {{"-1", R}, {"0", A}}},
-          {"--imu-noise", {{"-1", R}, {"0", A}}},
-          {"--seed", {{"-1", R}, {"0", A}}}};
+  return {{"--time", {{"-1", R}, {"0", R}}},           {"--comm-period", {{"-1", R}, {"0", R}}},
+          {"--control-period", {{"-1", R}, {"0", R}}}, {"--frequency", {{"-1", R}, {"0", A}}},
+          {"--imu-noise", {{"-1", R}, {"0", A}}},      {"--seed", {{"-1", R}, {"0", A}}}};
 }
 // Finite values here are checked against their documented ranges by SimulationSettings::validate()
 // (the test below), which names the setting.
@@ -486,11 +493,16 @@ TEST(HostileNumbers, EveryNumericOptionOfEverySubcommand) {
 }
 
 TEST(HostileNumbers, SimulationSettingsOutOfRangeNameTheSetting) {
-  const std::string base = "simulate " + kKusanagi + " --open-loop --params " + kSource + "/gaits/kusanagi-2.genotype --time 0.1 ";
-  const std::map<std::string, std::string> settingOf = {
-      {"--dt", "timestep"},         {"--torque-limit", "torque limit"},       {"--speed-limit", "speed limit"},
-      {"--position-gain", "servo position gain"}, {"--velocity-gain", "servo velocity gain"},
-      {"--contact-time-constant", "contact time constant"}, {"--friction", "friction"}, {"--armature", "armature"}};
+  const std::string base =
+      "simulate " + kKusanagi + " --open-loop --params " + kSource + "/gaits/kusanagi-2.genotype --time 0.1 ";
+  const std::map<std::string, std::string> settingOf = {{"--dt", "timestep"},
+                                                        {"--torque-limit", "torque limit"},
+                                                        {"--speed-limit", "speed limit"},
+                                                        {"--position-gain", "servo position gain"},
+                                                        {"--velocity-gain", "servo velocity gain"},
+                                                        {"--contact-time-constant", "contact time constant"},
+                                                        {"--friction", "friction"},
+                                                        {"--armature", "armature"}};
   for (const auto& [option, setting] : settingOf) {
     for (const std::string& value : std::vector<std::string>{"-1", "1e300"}) {
       const auto r = run(base + option + " " + value);

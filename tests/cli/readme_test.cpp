@@ -56,8 +56,7 @@ std::string markerArgument(const std::string& line, const std::string& marker) {
   const auto end = rest.rfind("-->");
   rest = rest.substr(0, end);
   while (!rest.empty() && rest.back() == ' ') rest.pop_back();
-  if (rest.size() >= 2 && rest.front() == '"' && rest.back() == '"')
-    rest = rest.substr(1, rest.size() - 2);
+  if (rest.size() >= 2 && rest.front() == '"' && rest.back() == '"') rest = rest.substr(1, rest.size() - 2);
   return rest;
 }
 
@@ -122,16 +121,14 @@ Output runInShell(const std::string& command, const fs::path& folder) {
   return out;
 }
 
-bool lineMatches(const std::string& expected, const std::string& actual,
-                 const std::vector<std::string>& varying) {
+bool lineMatches(const std::string& expected, const std::string& actual, const std::vector<std::string>& varying) {
   for (const auto& prefix : varying)
     if (expected.rfind(prefix, 0) == 0) return actual.rfind(prefix, 0) == 0;
   return expected == actual;
 }
 
 // Expected lines against actual ones; "…" matches any run of lines (including none).
-bool matches(const std::vector<std::string>& expected, size_t e,
-             const std::vector<std::string>& actual, size_t a,
+bool matches(const std::vector<std::string>& expected, size_t e, const std::vector<std::string>& actual, size_t a,
              const std::vector<std::string>& varying) {
   if (e == expected.size()) return a == actual.size();
   if (expected[e] == kEllipsis) {
@@ -156,8 +153,7 @@ std::string readBytes(const fs::path& file) {
 
 // A folder in which README paths work: the repository's inputs are linked, outputs stay here.
 fs::path scratchFolder() {
-  const fs::path dir =
-      fs::temp_directory_path() / ("hormodular-readme-" + std::to_string(::getpid()));
+  const fs::path dir = fs::temp_directory_path() / ("hormodular-readme-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "docs/img");
   for (const char* input : {"robots", "gaits", "tests", "scenarios", "bench"})
@@ -182,12 +178,11 @@ TEST(Readme, ConsoleExamplesShowWhatTheProgramPrints) {
       const Output actual = runInShell(shell, dir);
       EXPECT_TRUE(matches(command.expected, 0, actual.lines, 0, block.varyingPrefixes))
           << "the README shows:\n"
-          << joined(command.expected) << "the program printed (exit code " << actual.exitCode
-          << "):\n"
+          << joined(command.expected) << "the program printed (exit code " << actual.exitCode << "):\n"
           << joined(actual.lines);
-      const bool showsAnError =
-          std::any_of(command.expected.begin(), command.expected.end(),
-                      [](const std::string& l) { return l.find("error: ") != std::string::npos; });
+      const bool showsAnError = std::any_of(command.expected.begin(), command.expected.end(), [](const std::string& l) {
+        return l.find("error: ") != std::string::npos;
+      });
       if (!showsAnError) {
         EXPECT_EQ(actual.exitCode, 0) << "the README shows no error";
       }
@@ -196,8 +191,7 @@ TEST(Readme, ConsoleExamplesShowWhatTheProgramPrints) {
     for (const auto& entry : fs::recursive_directory_iterator(dir / "docs")) {
       if (!entry.is_regular_file()) continue;
       const fs::path relative = fs::relative(entry.path(), dir);
-      SCOPED_TRACE("README.md:" + std::to_string(block.line) + ": the block wrote " +
-                   relative.string());
+      SCOPED_TRACE("README.md:" + std::to_string(block.line) + ": the block wrote " + relative.string());
       ASSERT_TRUE(fs::exists(kSource / relative)) << "the repository has no " << relative;
       EXPECT_TRUE(readBytes(entry.path()) == readBytes(kSource / relative))
           << relative << " differs from the repository's";

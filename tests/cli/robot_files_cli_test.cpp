@@ -17,7 +17,6 @@ namespace fs = std::filesystem;
 
 const fs::path kSource = HORMODULAR_SOURCE_DIR;
 
-
 std::string read(const fs::path& file) {
   std::ifstream in(file);
   return {std::istreambuf_iterator<char>(in), {}};
@@ -40,8 +39,7 @@ std::string stripped(const std::string& xml) {
   const size_t firstModuleEnd = xml.find("</Module>");
   std::string rest = std::regex_replace(xml.substr(firstModuleEnd), orientation, "");
   // Every connection listed on a module other than 0 to a lower-numbered module loses its rotation.
-  static const std::regex connection(
-      R"re(<Joint>(\d+)</Joint>|connectedTo="(\d+)"([^>]*?) orientation="\d")re");
+  static const std::regex connection(R"re(<Joint>(\d+)</Joint>|connectedTo="(\d+)"([^>]*?) orientation="\d")re");
   std::string out;
   int module = 0;
   auto last = rest.cbegin();
@@ -74,8 +72,7 @@ TEST_P(CompleteShippedRobot, GivesBackTheShippedOrientationsAndLocalIds) {
   const fs::path output = dir.path() / "completed" / GetParam();
   fs::create_directories(output.parent_path());
 
-  const auto r =
-      runCli("inspect " + quoted(input.string()) + " --complete -o " + quoted(output.string()));
+  const auto r = runCli("inspect " + quoted(input.string()) + " --complete -o " + quoted(output.string()));
   ASSERT_EQ(r.exitCode, 0) << r.out;
   EXPECT_NE(r.out.find("wrote " + output.string()), std::string::npos) << r.out;
 
@@ -86,8 +83,7 @@ TEST_P(CompleteShippedRobot, GivesBackTheShippedOrientationsAndLocalIds) {
   for (const auto& m : shipped->modules()) connections += m.usedConnectors();
   EXPECT_EQ(count(completed, "\" orientation=\""), connections);
   // The modules are written exactly as the shipped file writes them.
-  EXPECT_EQ(completed.substr(completed.find("<Module>")),
-            read(shippedFile).substr(read(shippedFile).find("<Module>")));
+  EXPECT_EQ(completed.substr(completed.find("<Module>")), read(shippedFile).substr(read(shippedFile).find("<Module>")));
 
   const auto loaded = loadRobotFile(output);
   EXPECT_TRUE(loaded.notes.empty());
@@ -104,8 +100,8 @@ TEST_P(CompleteShippedRobot, GivesBackTheShippedOrientationsAndLocalIds) {
 }
 
 INSTANTIATE_TEST_SUITE_P(All, CompleteShippedRobot,
-                         ::testing::Values("kusanagi-2.xml", "multidof-7-tripod.xml",
-                                           "multidof-9-quad.xml", "multidof-11-2.xml"),
+                         ::testing::Values("kusanagi-2.xml", "multidof-7-tripod.xml", "multidof-9-quad.xml",
+                                           "multidof-11-2.xml"),
                          [](const auto& info) {
                            std::string name = fs::path(info.param).stem().string();
                            for (char& ch : name)
@@ -114,8 +110,7 @@ INSTANTIATE_TEST_SUITE_P(All, CompleteShippedRobot,
                          });
 
 TEST(CliInspectComplete, PrintsToStdoutWithoutMinusO) {
-  const auto r =
-      runCli("inspect " + quoted((kSource / "robots/kusanagi-2.xml").string()) + " --complete");
+  const auto r = runCli("inspect " + quoted((kSource / "robots/kusanagi-2.xml").string()) + " --complete");
   ASSERT_EQ(r.exitCode, 0) << r.out;
   EXPECT_EQ(r.out.rfind("<?xml", 0), 0u) << r.out;
   EXPECT_EQ(count(r.out, "<Orientation>"), 2);
@@ -127,13 +122,11 @@ TEST(CliInspectComplete, RefusesToOverwriteItsInput) {
   const std::string original = stripped(read(kSource / "robots/multidof-7-tripod.xml"));
   write(input, original);
   fs::create_symlink(input, dir.path() / "link.xml");
-  for (const std::string& output : {input.string(), (dir.path() / "." / "robot.xml").string(),
-                                    (dir.path() / "link.xml").string()}) {
+  for (const std::string& output :
+       {input.string(), (dir.path() / "." / "robot.xml").string(), (dir.path() / "link.xml").string()}) {
     const auto r = runCli("inspect " + quoted(input.string()) + " --complete -o " + quoted(output));
     EXPECT_EQ(r.exitCode, 1) << r.out;
-    EXPECT_NE(r.out.find("error: " + output + ": -o names the robot file being completed"),
-              std::string::npos)
-        << r.out;
+    EXPECT_NE(r.out.find("error: " + output + ": -o names the robot file being completed"), std::string::npos) << r.out;
   }
   EXPECT_EQ(read(input), original);
   EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()),
@@ -144,15 +137,11 @@ TEST(CliInspectComplete, ABadFileWritesNothing) {
   TempDir dir("hormodular-robot-files");
   const fs::path bad = kSource / "tests/data/bad-orientation-undetermined.xml";
   const fs::path output = dir.path() / "out.xml";
-  const auto r =
-      runCli("inspect " + quoted(bad.string()) + " --complete -o " + quoted(output.string()));
+  const auto r = runCli("inspect " + quoted(bad.string()) + " --complete -o " + quoted(output.string()));
   EXPECT_EQ(r.exitCode, 1);
-  EXPECT_NE(r.out.find("error: " + bad.string() + ":19: module 2 has no <Orientation>"),
-            std::string::npos)
-      << r.out;
+  EXPECT_NE(r.out.find("error: " + bad.string() + ":19: module 2 has no <Orientation>"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(output));
-  EXPECT_NE(runCli("inspect " + quoted(bad.string()) + " -o " + quoted(output.string())).exitCode,
-            0);
+  EXPECT_NE(runCli("inspect " + quoted(bad.string()) + " -o " + quoted(output.string())).exitCode, 0);
 }
 
 TEST(CliGenerateRobot, RandomTreesAreTheSameForASeedAndLoad) {

@@ -42,8 +42,7 @@ std::string read(const fs::path& file) {
 }
 
 // The robot file with its gait paths replaced.
-std::string robotWithPaths(const std::string& robot, const std::string& folder,
-                           const std::string& frequencies) {
+std::string robotWithPaths(const std::string& robot, const std::string& folder, const std::string& frequencies) {
   std::string xml = read(kRobots / robot);
   const auto replace = [&xml](const std::string& tag, const std::string& value) {
     const size_t open = xml.find("<" + tag + ">");
@@ -56,11 +55,10 @@ std::string robotWithPaths(const std::string& robot, const std::string& folder,
 }
 
 TEST(SeedFiles, TheSeedsGaitFolderDrivesEveryThesisRobot) {
-  for (const auto& [robot, configuration] : {std::pair{"multidof-7-tripod.xml", 1},
-                                             {"multidof-9-quad.xml", 2},
-                                             {"multidof-11-2.xml", 0}}) {
-    const auto r = runCli("simulate " + quoted((kRobots / robot).string()) + " --gaits " +
-                          quoted(kSeedGaits.string()) + " --time 1.5 --json");
+  for (const auto& [robot, configuration] :
+       {std::pair{"multidof-7-tripod.xml", 1}, {"multidof-9-quad.xml", 2}, {"multidof-11-2.xml", 0}}) {
+    const auto r = runCli("simulate " + quoted((kRobots / robot).string()) + " --gaits " + quoted(kSeedGaits.string()) +
+                          " --time 1.5 --json");
     ASSERT_EQ(r.exitCode, 0) << robot << ": " << r.out;
     const auto j = jsonOf(r);
     EXPECT_EQ(j["configuration_id"], configuration) << robot;
@@ -71,8 +69,8 @@ TEST(SeedFiles, TheSeedsGaitFolderDrivesEveryThesisRobot) {
 // SPEC §5: on MultiDof-11-2 the legs on the shoulder 31466 (7, 8) take the rows 83523/83524 of the
 // seed's table, those on 70056 (9, 10) the rows 83521/83522.
 TEST(SeedFiles, MultiDof11LegsTakeTheSeedsRows) {
-  const auto r = runCli("simulate " + quoted((kRobots / "multidof-11-2.xml").string()) +
-                        " --gaits " + quoted(kSeedGaits.string()) + " --time 1 --json");
+  const auto r = runCli("simulate " + quoted((kRobots / "multidof-11-2.xml").string()) + " --gaits " +
+                        quoted(kSeedGaits.string()) + " --time 1 --json");
   ASSERT_EQ(r.exitCode, 0) << r.out;
   const auto modules = jsonOf(r)["modules"];
   EXPECT_EQ(modules[7]["key"], 83523);
@@ -85,39 +83,31 @@ TEST(SeedFiles, RobotFilePathsResolveFromTheWorkingDirectoryWhenNothingIsBesideT
   TempDir dir("hormodular-seed");
   copyInto(kSeedGaits, dir.path() / "data/gait tables");
   write(dir.path() / "robots/tripod.xml",
-        robotWithPaths("multidof-7-tripod.xml", "data/gait tables/",
-                       "data/gait tables/frequencies.txt"));
+        robotWithPaths("multidof-7-tripod.xml", "data/gait tables/", "data/gait tables/frequencies.txt"));
   const auto r = runShell("cd " + quoted(dir.path().string()) + " && " + quoted(HORMODULAR_BINARY) +
                           " simulate robots/tripod.xml --time 1.5");
   ASSERT_EQ(r.exitCode, 0) << r.out;
-  EXPECT_NE(
-      r.out.find("<gaitTableFolder> \"data/gait tables/\" resolved from the working directory"),
-      std::string::npos)
+  EXPECT_NE(r.out.find("<gaitTableFolder> \"data/gait tables/\" resolved from the working directory"),
+            std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("discovery    4 communication steps"), std::string::npos) << r.out;
 
   // Beside the robot file wins, without a note.
   copyInto(kSeedGaits, dir.path() / "robots/data/gait tables");
-  const auto beside =
-      runShell("cd " + quoted(dir.path().string()) + " && " + quoted(HORMODULAR_BINARY) +
-               " simulate robots/tripod.xml --time 1.5");
+  const auto beside = runShell("cd " + quoted(dir.path().string()) + " && " + quoted(HORMODULAR_BINARY) +
+                               " simulate robots/tripod.xml --time 1.5");
   ASSERT_EQ(beside.exitCode, 0) << beside.out;
-  EXPECT_EQ(beside.out.find("resolved from the working directory"), std::string::npos)
-      << beside.out;
+  EXPECT_EQ(beside.out.find("resolved from the working directory"), std::string::npos) << beside.out;
 }
 
 TEST(SeedFiles, GaitsDirWithoutFrequenciesUsesTheRobotFilesFrequencyTable) {
   TempDir dir("hormodular-seed");
-  copyInto(kSeedGaits / "multidof-7-tripod-gaittable.txt",
-           dir.path() / "tables/multidof-7-tripod-gaittable.txt");
+  copyInto(kSeedGaits / "multidof-7-tripod-gaittable.txt", dir.path() / "tables/multidof-7-tripod-gaittable.txt");
   copyInto(kSeedGaits / "frequencies.txt", dir.path() / "elsewhere/seed frequencies.txt");
-  write(dir.path() / "tripod.xml",
-        robotWithPaths("multidof-7-tripod.xml", "tables", "elsewhere/seed frequencies.txt"));
-  const std::string discover = "discover " + quoted((dir.path() / "tripod.xml").string()) +
-                               " --gaits " + quoted((dir.path() / "tables").string()) + " --json";
-  const auto frequencyOf = [](const CliResult& r) {
-    return jsonOf(r)["modules"][0]["parameters"][3].get<double>();
-  };
+  write(dir.path() / "tripod.xml", robotWithPaths("multidof-7-tripod.xml", "tables", "elsewhere/seed frequencies.txt"));
+  const std::string discover = "discover " + quoted((dir.path() / "tripod.xml").string()) + " --gaits " +
+                               quoted((dir.path() / "tables").string()) + " --json";
+  const auto frequencyOf = [](const CliResult& r) { return jsonOf(r)["modules"][0]["parameters"][3].get<double>(); };
 
   // Nothing in DIR: the robot file's <frequencyTable> (the seed's row "1 1.26509"), and a note says
   // so.
@@ -148,8 +138,8 @@ TEST(SeedFiles, TwoTablesForOneConfigurationAreAnError) {
   TempDir dir("hormodular-seed");
   fs::copy(kSeedGaits, dir.path(), fs::copy_options::recursive);
   fs::copy(kSeedGaits / "multidof-7-tripod-gaittable.txt", dir.path() / "T1.txt");
-  const auto r = runCli("simulate " + quoted((kRobots / "multidof-7-tripod.xml").string()) +
-                        " --gaits " + quoted(dir.path().string()) + " --time 1");
+  const auto r = runCli("simulate " + quoted((kRobots / "multidof-7-tripod.xml").string()) + " --gaits " +
+                        quoted(dir.path().string()) + " --time 1");
   EXPECT_NE(r.exitCode, 0);
   EXPECT_NE(r.out.find("a second gait table for configuration 1"), std::string::npos) << r.out;
 }
@@ -160,44 +150,38 @@ TEST(SeedFiles, OpenLoopFileWithoutAFrequencyRowTakesFrequency) {
   write(dir.path() / "gait_table_straight_2_modules_pp.txt", "60 0 0\n60 0 120\n");
   write(dir.path() / "with-row.genotype", "60 0 0\n60 0 120\n0.5\n");
   const std::string robot = quoted((kRobots / "kusanagi-2.xml").string());
-  const auto seed = runCli("simulate " + robot + " --open-loop --params " +
-                           quoted((dir.path() / "gait_table_straight_2_modules_pp.txt").string()) +
-                           " --frequency 1 --time 4 --json");
+  const auto seed =
+      runCli("simulate " + robot + " --open-loop --params " +
+             quoted((dir.path() / "gait_table_straight_2_modules_pp.txt").string()) + " --frequency 1 --time 4 --json");
   ASSERT_EQ(seed.exitCode, 0) << seed.out;
   const double distance = jsonOf(seed)["distance_m"].get<double>();
   EXPECT_GT(distance, 0.08);  // the thesis' TestMovement: more than 10 cm in 10 s; here 4 s
 
   // --frequency overrides a genotype's frequency row: the same run, bit for bit.
-  const auto overridden = runCli("simulate " + robot + " --open-loop --params " +
-                                 quoted((dir.path() / "with-row.genotype").string()) +
-                                 " --frequency 1 --time 4 --json");
+  const auto overridden =
+      runCli("simulate " + robot + " --open-loop --params " + quoted((dir.path() / "with-row.genotype").string()) +
+             " --frequency 1 --time 4 --json");
   ASSERT_EQ(overridden.exitCode, 0) << overridden.out;
   EXPECT_EQ(jsonOf(overridden)["distance_m"].get<double>(), distance);
   // Its own row (0.5 Hz) otherwise: another gait.
-  const auto ownRow =
-      runCli("simulate " + robot + " --open-loop --params " +
-             quoted((dir.path() / "with-row.genotype").string()) + " --time 4 --json");
+  const auto ownRow = runCli("simulate " + robot + " --open-loop --params " +
+                             quoted((dir.path() / "with-row.genotype").string()) + " --time 4 --json");
   ASSERT_EQ(ownRow.exitCode, 0) << ownRow.out;
   EXPECT_NE(jsonOf(ownRow)["distance_m"].get<double>(), distance);
 
-  const auto noFrequency =
-      runCli("simulate " + robot + " --open-loop --params " +
-             quoted((dir.path() / "gait_table_straight_2_modules_pp.txt").string()) + " --time 1");
+  const auto noFrequency = runCli("simulate " + robot + " --open-loop --params " +
+                                  quoted((dir.path() / "gait_table_straight_2_modules_pp.txt").string()) + " --time 1");
   EXPECT_NE(noFrequency.exitCode, 0);
-  EXPECT_NE(noFrequency.out.find(
-                "gait_table_straight_2_modules_pp.txt:2: the last line must hold the frequency"),
+  EXPECT_NE(noFrequency.out.find("gait_table_straight_2_modules_pp.txt:2: the last line must hold the frequency"),
             std::string::npos)
       << noFrequency.out;
   EXPECT_NE(noFrequency.out.find("--frequency F"), std::string::npos) << noFrequency.out;
   for (const char* bad : {"nan", "inf", "-1", "1e300"}) {
     const auto r = runCli("simulate " + robot + " --open-loop --params " +
-                          quoted((dir.path() / "with-row.genotype").string()) + " --frequency " +
-                          bad + " --time 1");
+                          quoted((dir.path() / "with-row.genotype").string()) + " --frequency " + bad + " --time 1");
     EXPECT_NE(r.exitCode, 0) << bad;
-    EXPECT_NE(r.out.find("error: --frequency: " + std::string(bad)), std::string::npos)
-        << bad << ": " << r.out;
-    EXPECT_NE(r.out.find("(expected a number in [0, 10] Hz)"), std::string::npos)
-        << bad << ": " << r.out;
+    EXPECT_NE(r.out.find("error: --frequency: " + std::string(bad)), std::string::npos) << bad << ": " << r.out;
+    EXPECT_NE(r.out.find("(expected a number in [0, 10] Hz)"), std::string::npos) << bad << ": " << r.out;
   }
 }
 
@@ -225,22 +209,18 @@ TEST(SeedFiles, NormalisedVectorsAsTheThesisPrintedThem) {
   const auto r = runCli(
       "genotype-to-table --protocol thesis --normalized --bounds "
       "A=0:80,O=-45:45,PHI=0:360,F=0:1.5 " +
-      quoted((dir.path() / "v.txt").string()) + " " + robot + " -o " +
-      quoted((dir.path() / "out").string()));
+      quoted((dir.path() / "v.txt").string()) + " " + robot + " -o " + quoted((dir.path() / "out").string()));
   ASSERT_EQ(r.exitCode, 0) << r.out;
   // Module 0 (the head, key 31466): A = (0.434181 + 1) / 2 * 80.
   const std::string table = read(dir.path() / "out/T1.txt");
   EXPECT_NE(table.find(" 31466 57.367"), std::string::npos) << table;
   EXPECT_EQ(table.find("nan"), std::string::npos) << table;
 
-  const auto wrongCount =
-      runCli("genotype-to-table --normalized " + quoted((dir.path() / "short.txt").string()) + " " +
-             robot + " -o " + quoted((dir.path() / "out2").string()));
+  const auto wrongCount = runCli("genotype-to-table --normalized " + quoted((dir.path() / "short.txt").string()) + " " +
+                                 robot + " -o " + quoted((dir.path() / "out2").string()));
   EXPECT_NE(wrongCount.exitCode, 0);
-  EXPECT_NE(
-      wrongCount.out.find(
-          "short.txt:1: expected 22 genes for 7 modules (A O Phi per module, then f), found 3"),
-      std::string::npos)
+  EXPECT_NE(wrongCount.out.find("short.txt:1: expected 22 genes for 7 modules (A O Phi per module, then f), found 3"),
+            std::string::npos)
       << wrongCount.out;
   EXPECT_FALSE(fs::exists(dir.path() / "out2"));
 
@@ -248,30 +228,26 @@ TEST(SeedFiles, NormalisedVectorsAsTheThesisPrintedThem) {
   std::string doubled = kThesisTripodVector;
   doubled.replace(doubled.find(", "), 2, ", ,");
   write(dir.path() / "doubled.txt", doubled);
-  const auto leftOut =
-      runCli("genotype-to-table --normalized " + quoted((dir.path() / "doubled.txt").string()) +
-             " " + robot + " -o " + quoted((dir.path() / "out3").string()));
+  const auto leftOut = runCli("genotype-to-table --normalized " + quoted((dir.path() / "doubled.txt").string()) + " " +
+                              robot + " -o " + quoted((dir.path() / "out3").string()));
   EXPECT_NE(leftOut.exitCode, 0);
-  EXPECT_NE(leftOut.out.find("doubled.txt:1: two separators with no number between them"),
-            std::string::npos)
+  EXPECT_NE(leftOut.out.find("doubled.txt:1: two separators with no number between them"), std::string::npos)
       << leftOut.out;
   std::string outside = kThesisTripodVector;
   outside.replace(outside.find("0.434181"), 8, "1.434181");
   write(dir.path() / "outside.txt", outside);
-  const auto beyond =
-      runCli("genotype-to-table --normalized " + quoted((dir.path() / "outside.txt").string()) +
-             " " + robot + " -o " + quoted((dir.path() / "out4").string()));
+  const auto beyond = runCli("genotype-to-table --normalized " + quoted((dir.path() / "outside.txt").string()) + " " +
+                             robot + " -o " + quoted((dir.path() / "out4").string()));
   EXPECT_NE(beyond.exitCode, 0);
-  EXPECT_NE(beyond.out.find("outside.txt: module 0 A: normalised 1.434181 is outside [-1, 1]"),
-            std::string::npos)
+  EXPECT_NE(beyond.out.find("outside.txt: module 0 A: normalised 1.434181 is outside [-1, 1]"), std::string::npos)
       << beyond.out;
   EXPECT_FALSE(fs::exists(dir.path() / "out3"));
   EXPECT_FALSE(fs::exists(dir.path() / "out4"));
 }
 
 TEST(Discover, ReportsEveryModuleAndItsParameters) {
-  const auto r = runCli("discover " + quoted((kRobots / "multidof-11-2.xml").string()) +
-                        " --gaits " + quoted((kSource / "gaits/tree").string()) + " --json");
+  const auto r = runCli("discover " + quoted((kRobots / "multidof-11-2.xml").string()) + " --gaits " +
+                        quoted((kSource / "gaits/tree").string()) + " --json");
   ASSERT_EQ(r.exitCode, 0) << r.out;
   const auto j = jsonOf(r);
   EXPECT_EQ(j["protocol"], "tree");
@@ -286,18 +262,15 @@ TEST(Discover, ReportsEveryModuleAndItsParameters) {
   // The parameters are the genotype's, by module index, and the folder's frequency.
   const auto genotype = read(kSource / "gaits/tree/multidof-11-2.genotype");
   EXPECT_EQ(j["modules"][0]["parameters"].size(), 4u);
-  EXPECT_NE(genotype.find(formatNumber(j["modules"][0]["parameters"][0].get<double>())),
-            std::string::npos);
+  EXPECT_NE(genotype.find(formatNumber(j["modules"][0]["parameters"][0].get<double>())), std::string::npos);
 
-  const auto thesis = jsonOf(runCli("discover " + quoted((kRobots / "multidof-11-2.xml").string()) +
-                                    " --protocol thesis --json"));
+  const auto thesis =
+      jsonOf(runCli("discover " + quoted((kRobots / "multidof-11-2.xml").string()) + " --protocol thesis --json"));
   EXPECT_EQ(thesis["configuration"], "MultiDof-11-2");
   EXPECT_EQ(thesis["modules"][7]["key"], 83523);
-  const auto bad =
-      runCli("discover " + quoted((kRobots / "multidof-11-2.xml").string()) + " --protocol seed");
+  const auto bad = runCli("discover " + quoted((kRobots / "multidof-11-2.xml").string()) + " --protocol seed");
   EXPECT_NE(bad.exitCode, 0);
-  EXPECT_NE(bad.out.find("\"seed\" is not a protocol (thesis or tree)"), std::string::npos)
-      << bad.out;
+  EXPECT_NE(bad.out.find("\"seed\" is not a protocol (thesis or tree)"), std::string::npos) << bad.out;
 }
 
 }  // namespace

@@ -17,8 +17,8 @@ namespace {
 const std::filesystem::path kSource = HORMODULAR_SOURCE_DIR;
 
 std::filesystem::path scratch(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("hormodular-evolve-" + std::to_string(::getpid()) + "-" + name);
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("hormodular-evolve-" + std::to_string(::getpid()) + "-" + name);
   std::filesystem::remove_all(dir);
   return dir;
 }
@@ -34,8 +34,7 @@ TEST(BatchDe, BitIdenticalToPagmoDeVariant7) {
     ours.set_bfe(pagmo::bfe(ThreadEvaluator{workers}));
     pagmo::algorithm algorithm(ours);
     auto population = start;
-    for (int g = 0; g < 25; ++g)
-      population = algorithm.evolve(population);  // one generation at a time
+    for (int g = 0; g < 25; ++g) population = algorithm.evolve(population);  // one generation at a time
     EXPECT_EQ(population.get_x(), expected.get_x()) << workers << " workers";
     EXPECT_EQ(population.get_f(), expected.get_f());
     EXPECT_EQ(population.champion_x(), expected.champion_x());
@@ -84,11 +83,11 @@ EvolutionConfig small() {
 
 TEST(Evolution, ImprovesOnGenerationZeroAndIsReproducibleWhateverTheWorkers) {
   const auto a = scratch("a"), b = scratch("b");
-  auto runA = EvolutionRun::create(a, kSource / "robots/multidof-7-tripod.xml", small(), false,
-                                   pagmo::bfe(ThreadEvaluator{1}));
+  auto runA =
+      EvolutionRun::create(a, kSource / "robots/multidof-7-tripod.xml", small(), false, pagmo::bfe(ThreadEvaluator{1}));
   runA.run();
-  auto runB = EvolutionRun::create(b, kSource / "robots/multidof-7-tripod.xml", small(), false,
-                                   pagmo::bfe(ThreadEvaluator{2}));
+  auto runB =
+      EvolutionRun::create(b, kSource / "robots/multidof-7-tripod.xml", small(), false, pagmo::bfe(ThreadEvaluator{2}));
   runB.run();
   ASSERT_EQ(runA.log().size(), 4u);
   EXPECT_GT(runA.log().back().best, runA.log().front().best);
@@ -100,8 +99,8 @@ TEST(Evolution, ImprovesOnGenerationZeroAndIsReproducibleWhateverTheWorkers) {
   }
   EXPECT_EQ(runA.log().back().evaluations, 8u * 4u);
   // The run folder has everything a user needs.
-  for (const char* f : {"robot.xml", "settings.json", "run.json", "log.csv", "best.genotype",
-                        "T1.txt", "frequencies.txt", "summary.json", "checkpoint.bin"})
+  for (const char* f : {"robot.xml", "settings.json", "run.json", "log.csv", "best.genotype", "T1.txt",
+                        "frequencies.txt", "summary.json", "checkpoint.bin"})
     EXPECT_TRUE(std::filesystem::exists(a / f)) << f;
   EXPECT_EQ(readGenotype(a / "best.genotype", 7, nullptr), runA.best());
   std::filesystem::remove_all(a);
@@ -111,8 +110,7 @@ TEST(Evolution, ImprovesOnGenerationZeroAndIsReproducibleWhateverTheWorkers) {
 // Runs `c` in `dir` for one generation, then resumes it for the rest of c.generations, as a run
 // stopped after its first checkpoint would be (pretending the planned run was longer: run.json's
 // generations are rewritten before the resume).
-EvolutionRun runInTwoParts(const std::filesystem::path& dir, const std::filesystem::path& robot,
-                           EvolutionConfig c) {
+EvolutionRun runInTwoParts(const std::filesystem::path& dir, const std::filesystem::path& robot, EvolutionConfig c) {
   const unsigned planned = c.generations;
   c.generations = 1;
   EvolutionRun::create(dir, robot, c, false, pagmo::bfe(ThreadEvaluator{2})).run();
@@ -127,15 +125,13 @@ EvolutionRun runInTwoParts(const std::filesystem::path& dir, const std::filesyst
 }
 
 // The resumed run's log and best gait are the uninterrupted run's, bit for bit.
-void expectSameRun(const EvolutionRun& resumed, const EvolutionRun& whole,
-                   const std::string& what) {
+void expectSameRun(const EvolutionRun& resumed, const EvolutionRun& whole, const std::string& what) {
   EXPECT_EQ(resumed.best(), whole.best()) << what;
   ASSERT_EQ(resumed.log().size(), whole.log().size()) << what;
   for (size_t g = 0; g < whole.log().size(); ++g) {
     EXPECT_EQ(resumed.log()[g].best, whole.log()[g].best) << what << ", generation " << g;
     EXPECT_EQ(resumed.log()[g].mean, whole.log()[g].mean) << what << ", generation " << g;
-    EXPECT_EQ(resumed.log()[g].evaluations, whole.log()[g].evaluations)
-        << what << ", generation " << g;
+    EXPECT_EQ(resumed.log()[g].evaluations, whole.log()[g].evaluations) << what << ", generation " << g;
   }
 }
 
@@ -146,27 +142,23 @@ TEST(Evolution, TreeProtocolRunsGiveTheGaitTheHormoneControllerRuns) {
   EvolutionConfig c = small();
   c.protocol = Protocol::Tree;
   c.generations = 1;
-  auto run = EvolutionRun::create(folder, kSource / "robots/walker-6.xml", c, false,
-                                  pagmo::bfe(ThreadEvaluator{2}));
+  auto run = EvolutionRun::create(folder, kSource / "robots/walker-6.xml", c, false, pagmo::bfe(ThreadEvaluator{2}));
   run.run();
   EXPECT_EQ(run.problem().parameterSets(), 6);
   const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(folder, {}, nullptr));
   EXPECT_EQ(gaits->protocol, Protocol::Tree);
   const auto outcome = runProtocolDry(run.problem().robot(), {Protocol::Tree, gaits});
   const Genotype best = run.best();
-  for (size_t i = 0; i < best.modules.size(); ++i)
-    EXPECT_EQ(outcome.modules[i].parameters, best.modules[i]) << i;
+  for (size_t i = 0; i < best.modules.size(); ++i) EXPECT_EQ(outcome.modules[i].parameters, best.modules[i]) << i;
   EXPECT_EQ(gaits->frequencies.find(*outcome.configuration), best.frequency);
   EXPECT_EQ(readGenotype(folder / "best.genotype", 6, nullptr), best);
   // The thesis protocol cannot name Walker-6, so it has no keys to evolve for.
   c.protocol = Protocol::Thesis;
   try {
-    EvolutionRun::create(scratch("thesis"), kSource / "robots/walker-6.xml", c, false,
-                         pagmo::bfe(ThreadEvaluator{1}));
+    EvolutionRun::create(scratch("thesis"), kSource / "robots/walker-6.xml", c, false, pagmo::bfe(ThreadEvaluator{1}));
     ADD_FAILURE() << "evolved for keys the protocol does not give";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("the thesis protocol does not recognise this robot"),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("the thesis protocol does not recognise this robot"), std::string::npos)
         << e.what();
   }
   std::filesystem::remove_all(folder);
@@ -176,8 +168,7 @@ TEST(Evolution, TreeProtocolRunsGiveTheGaitTheHormoneControllerRuns) {
 TEST(Evolution, ResumesBitIdentically) {
   const auto whole = scratch("whole"), parts = scratch("parts");
   const auto robot = kSource / "robots/multidof-9-quad.xml";
-  auto reference =
-      EvolutionRun::create(whole, robot, small(), false, pagmo::bfe(ThreadEvaluator{1}));
+  auto reference = EvolutionRun::create(whole, robot, small(), false, pagmo::bfe(ThreadEvaluator{1}));
   reference.run();
   expectSameRun(runInTwoParts(parts, robot, small()), reference, "de");
   std::filesystem::remove_all(whole);
@@ -200,8 +191,7 @@ TEST(Evolution, ARunOfSmallModulesResumesWithThem) {
   // The same run on the default module evolves other gaits.
   EvolutionConfig thesis = c;
   thesis.settings = SimulationSettings{};
-  auto other = EvolutionRun::create(scratch("sg90-thesis"), robot, thesis, false,
-                                    pagmo::bfe(ThreadEvaluator{1}));
+  auto other = EvolutionRun::create(scratch("sg90-thesis"), robot, thesis, false, pagmo::bfe(ThreadEvaluator{1}));
   other.run();
   EXPECT_NE(other.log().back().best, reference.log().back().best);
   for (const auto& dir : {whole, parts, scratch("sg90-thesis")}) std::filesystem::remove_all(dir);
@@ -210,8 +200,7 @@ TEST(Evolution, ARunOfSmallModulesResumesWithThem) {
 TEST(Evolution, OtherAlgorithmsRunAndResume) {
   const auto robot = kSource / "robots/multidof-7-tripod.xml";
   for (const char* algorithm : {"sade", "cmaes", "pso_gen", "bee_colony"}) {
-    const auto whole = scratch(std::string(algorithm) + "-whole"),
-               parts = scratch(std::string(algorithm) + "-parts");
+    const auto whole = scratch(std::string(algorithm) + "-whole"), parts = scratch(std::string(algorithm) + "-parts");
     EvolutionConfig c = small();
     c.algorithm = algorithm;
     c.evaluationTime = 1;
@@ -269,16 +258,13 @@ TEST(Evolution, BadInputIsRefusedAndNothingIsOverwritten) {
   const pagmo::bfe one(ThreadEvaluator{1});
   EvolutionConfig c = small();
   c.algorithm = "simplex";
-  EXPECT_NE(errorOf([&] {
-              EvolutionRun::create(scratch("x"), robot, c, false, one);
-            }).find("unknown algorithm \"simplex\""),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf([&] { EvolutionRun::create(scratch("x"), robot, c, false, one); }).find("unknown algorithm \"simplex\""),
+      std::string::npos);
   c = small();
   c.algorithm = "sade";
   c.population = 5;
-  EXPECT_NE(errorOf([&] {
-              EvolutionRun::create(scratch("x"), robot, c, false, one);
-            }).find("too small for sade"),
+  EXPECT_NE(errorOf([&] { EvolutionRun::create(scratch("x"), robot, c, false, one); }).find("too small for sade"),
             std::string::npos);
 
   const auto dir = scratch("existing");
@@ -286,9 +272,7 @@ TEST(Evolution, BadInputIsRefusedAndNothingIsOverwritten) {
   c.generations = 1;
   EvolutionRun::create(dir, robot, c, false, one).run();
   const std::string log = readTextFile(dir / "log.csv");
-  EXPECT_NE(errorOf([&] {
-              EvolutionRun::create(dir, robot, c, false, one);
-            }).find("already holds an evolution run"),
+  EXPECT_NE(errorOf([&] { EvolutionRun::create(dir, robot, c, false, one); }).find("already holds an evolution run"),
             std::string::npos);
   EXPECT_EQ(readTextFile(dir / "log.csv"), log);
   EXPECT_NE(errorOf([&] {
@@ -299,13 +283,11 @@ TEST(Evolution, BadInputIsRefusedAndNothingIsOverwritten) {
   // A torn checkpoint (cut short) and a corrupt one (a flipped byte) are refused.
   const std::string checkpoint = readTextFile(dir / "checkpoint.bin");
   writeFileAtomically(dir / "checkpoint.bin", checkpoint.substr(0, checkpoint.size() / 2));
-  EXPECT_NE(errorOf([&] { EvolutionRun::resume(dir, one); }).find("torn or corrupt"),
-            std::string::npos);
+  EXPECT_NE(errorOf([&] { EvolutionRun::resume(dir, one); }).find("torn or corrupt"), std::string::npos);
   std::string flipped = checkpoint;
   flipped[flipped.size() - 10] ^= 1;
   writeFileAtomically(dir / "checkpoint.bin", flipped);
-  EXPECT_NE(errorOf([&] { EvolutionRun::resume(dir, one); }).find("torn or corrupt"),
-            std::string::npos);
+  EXPECT_NE(errorOf([&] { EvolutionRun::resume(dir, one); }).find("torn or corrupt"), std::string::npos);
   writeFileAtomically(dir / "checkpoint.bin", checkpoint);
   EXPECT_NO_THROW(EvolutionRun::resume(dir, one));
   // --force starts over.

@@ -24,7 +24,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       Diagnostics notes;
       const GaitTable table = parseGaitTable(text, "T1.txt", &notes);
       for (const auto& [key, p] : table.rows())
-        if (!std::isfinite(p.amplitude) || !std::isfinite(p.offset) || !std::isfinite(p.phase) || p.amplitude < 0) std::abort();
+        if (!std::isfinite(p.amplitude) || !std::isfinite(p.offset) || !std::isfinite(p.phase) || p.amplitude < 0)
+          std::abort();
       if (parseGaitTable(formatGaitTable(table, "T1"), "again.txt", nullptr).rows() != table.rows()) std::abort();
     }
   } catch (const Error& e) {

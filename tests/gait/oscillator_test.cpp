@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include <gtest/gtest.h>
-
 #include "hormodular/gait/oscillator.hpp"
+
+#include <gtest/gtest.h>
 
 namespace hormodular {
 namespace {
@@ -11,7 +11,7 @@ TEST(SinusoidalOscillator, FollowsTheFormula) {
   EXPECT_NEAR(osc.angleAt(0.0), 70.0, 1e-9);          // 60 sin(90°) + 10
   EXPECT_NEAR(osc.angleAt(0.5), 10.0, 1e-9);          // sin(180°) = 0
   EXPECT_NEAR(osc.angleAt(1.0), -50.0, 1e-9);
-  EXPECT_NEAR(osc.angleAt(2.0), 70.0, 1e-9);          // one period later
+  EXPECT_NEAR(osc.angleAt(2.0), 70.0, 1e-9);  // one period later
 }
 
 TEST(SinusoidalOscillator, ClampsToTheServoRange) {

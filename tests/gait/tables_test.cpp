@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include "hormodular/gait/tables.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
 #include "hormodular/files.hpp"
-#include "hormodular/gait/tables.hpp"
 
 namespace hormodular {
 namespace {
@@ -61,8 +62,7 @@ TEST(GaitTable, BadTablesNameFileAndLine) {
   EXPECT_NE(errorOf("1 2 3 4\n5 6 7\n").find("t.txt:2: expected 4 columns"), std::string::npos);
   EXPECT_NE(errorOf("1 2 3 4 5\n").find("t.txt:1: expected 4 columns"), std::string::npos);
   EXPECT_NE(errorOf("\n1 2 abc 4\n").find("t.txt:2: \"abc\" is not a number (column 3)"), std::string::npos);
-  EXPECT_NE(errorOf("7 1 1 1\n# c\n7 2 2 2\n").find("t.txt:3: duplicate ID 7 (first at line 1)"),
-            std::string::npos);
+  EXPECT_NE(errorOf("7 1 1 1\n# c\n7 2 2 2\n").find("t.txt:3: duplicate ID 7 (first at line 1)"), std::string::npos);
   EXPECT_NE(errorOf("7 -1 1 1\n").find("t.txt:1: ID 7: amplitude A: -1 is out of range"), std::string::npos);
   EXPECT_NE(errorOf("7.5 1 1 1\n").find("t.txt:1: ID 7.5 is not"), std::string::npos);
   EXPECT_NE(errorOf("99999 1 1 1\n").find("t.txt:1: ID 99999 is not"), std::string::npos);
@@ -88,7 +88,9 @@ TEST(FrequencyTable, BadTables) {
   EXPECT_EQ(parseFrequencyTable("0 0.8\n1 1.2\n", "f.txt").find(1), 1.2);
 }
 
-TEST(GaitTable, MissingFileIsAnError) { EXPECT_THROW(readGaitTable("/nonexistent/T1.txt", nullptr), Error); }
+TEST(GaitTable, MissingFileIsAnError) {
+  EXPECT_THROW(readGaitTable("/nonexistent/T1.txt", nullptr), Error);
+}
 
 }  // namespace
 }  // namespace hormodular

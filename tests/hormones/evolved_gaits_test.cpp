@@ -9,14 +9,13 @@
 // controller or the gait tables change.
 #include <gtest/gtest.h>
 
-#include "test_names.hpp"
-
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
+#include "test_names.hpp"
 
 namespace hormodular {
 namespace {
@@ -40,16 +39,20 @@ TEST_P(EvolvedGait, WalksAtTheStatedSpeedWithTheHormoneController) {
   MujocoSimulation hormoneSim(model);
   HormoneController hormones(robot, {Protocol::Thesis, gaits});
   const double hormoneSpeed = 100 * *runController(hormoneSim, hormones, options).speed;
-  EXPECT_EQ(hormoneSpeed, stated.at("hormones_cm_s").get<double>()) << "if the physics changed: tools/pin-evolved-speeds.sh";
+  EXPECT_EQ(hormoneSpeed, stated.at("hormones_cm_s").get<double>())
+      << "if the physics changed: tools/pin-evolved-speeds.sh";
 
   MujocoSimulation openLoopSim(model);
-  OpenLoopController openLoop(readGenotype(kSource / "gaits/evolved" / (robotName + ".genotype"), robot->moduleCount(), nullptr));
+  OpenLoopController openLoop(
+      readGenotype(kSource / "gaits/evolved" / (robotName + ".genotype"), robot->moduleCount(), nullptr));
   const double openLoopSpeed = 100 * *runController(openLoopSim, openLoop, options).speed;
-  EXPECT_EQ(openLoopSpeed, stated.at("open_loop_cm_s").get<double>()) << "if the physics changed: tools/pin-evolved-speeds.sh";
+  EXPECT_EQ(openLoopSpeed, stated.at("open_loop_cm_s").get<double>())
+      << "if the physics changed: tools/pin-evolved-speeds.sh";
   EXPECT_GE(hormoneSpeed, 0.90 * openLoopSpeed);
 }
 
-INSTANTIATE_TEST_SUITE_P(Shipped, EvolvedGait, ::testing::Values("multidof-7-tripod", "multidof-9-quad", "multidof-11-2"),
+INSTANTIATE_TEST_SUITE_P(Shipped, EvolvedGait,
+                         ::testing::Values("multidof-7-tripod", "multidof-9-quad", "multidof-11-2"),
                          [](const auto& info) { return hormodular::testing::testName(info.param); });
 
 }  // namespace

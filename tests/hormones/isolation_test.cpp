@@ -29,8 +29,12 @@ namespace {
 static_assert(std::is_same_v<decltype(makeModuleProgram(std::declval<const ModuleProgramSetup&>())),
                              std::unique_ptr<ModuleProgram>>);
 
-ModuleSensors facing(Orientation o) { return ModuleSensors{0, o, true}; }
-ModuleClock step(long k) { return ModuleClock{k, 0.1 * static_cast<double>(k), 0.002}; }
+ModuleSensors facing(Orientation o) {
+  return ModuleSensors{0, o, true};
+}
+ModuleClock step(long k) {
+  return ModuleClock{k, 0.1 * static_cast<double>(k), 0.002};
+}
 
 // Everything it learns comes through its ports: hand it the pings a tripod centre would receive
 // and it works out that it is 31466.
@@ -55,9 +59,9 @@ TEST(ModuleIsolation, LearnsItsLocalIdFromItsPortsAlone) {
   // Leg hormones on all three used connectors: it is the head of a tripod.
   for (auto& port : ports) port.output.clear();
   for (Connector c : {Connector::Right, Connector::Back, Connector::Left}) {
-    ports[code(c)].input.push_back({Connector::Back, PingHormone{c == Connector::Back ? Orientation{0, 90, 0}
-                                                                : c == Connector::Right ? Orientation{-90, 0, 90}
-                                                                                        : Orientation{90, 0, -90}}});
+    ports[code(c)].input.push_back({Connector::Back, PingHormone{c == Connector::Back    ? Orientation{0, 90, 0}
+                                                                 : c == Connector::Right ? Orientation{-90, 0, 90}
+                                                                                         : Orientation{90, 0, -90}}});
     ports[code(c)].input.push_back({Connector::Back, LegHormone{}});
   }
   centre->communicate(ports, step(2), sensors);

@@ -1,24 +1,28 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include <gtest/gtest.h>
+#include "hormodular/hormones/protocol.hpp"
 
-#include "test_names.hpp"
+#include <gtest/gtest.h>
 
 #include <filesystem>
 #include <set>
 
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/keyed_gait.hpp"
-#include "hormodular/hormones/protocol.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
+#include "test_names.hpp"
 
 namespace hormodular {
 namespace {
 
 const std::filesystem::path kSource = HORMODULAR_SOURCE_DIR;
 
-RobotPtr robot(const std::string& file) { return loadRobotFile(kSource / "robots" / file).robot; }
+RobotPtr robot(const std::string& file) {
+  return loadRobotFile(kSource / "robots" / file).robot;
+}
 
-ModuleProgramSetup thesis(std::shared_ptr<const GaitLibrary> gaits) { return {Protocol::Thesis, std::move(gaits)}; }
+ModuleProgramSetup thesis(std::shared_ptr<const GaitLibrary> gaits) {
+  return {Protocol::Thesis, std::move(gaits)};
+}
 
 std::shared_ptr<const GaitLibrary> thesisGaits() {
   return std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/thesis", {}, nullptr));
@@ -39,9 +43,15 @@ struct Expected {
 constexpr std::uint32_t kLegBase = 83521;
 const Expected kRobots[] = {
     {"multidof-7-tripod.xml", 1, 0, 4, {31466, 80628, 80339, 80917, kLegBase + 2, kLegBase + 1, kLegBase + 3}},
-    {"multidof-9-quad.xml", 2, 0, 4,
+    {"multidof-9-quad.xml",
+     2,
+     0,
+     4,
      {31464, 80628, 80339, 80917, kLegBase + 2, kLegBase + 1, kLegBase + 3, 80050, kLegBase + 0}},
-    {"multidof-11-2.xml", 0, 1, 6,
+    {"multidof-11-2.xml",
+     0,
+     1,
+     6,
      {31466, 80628, 80339, 80917, 70056, 82651, 83229, kLegBase + 2, kLegBase + 3, kLegBase + 0, kLegBase + 1}},
 };
 
@@ -165,11 +175,13 @@ TEST(Protocol, MissingKeyIsNamedBeforeRunning) {
     checkGaitLibraryCovers(runProtocolDry(robot("multidof-7-tripod.xml"), thesis(nullptr)), gaits, "gaits/x");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("module 6 (leg) will look up key 83524, which T1.txt lacks"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("module 6 (leg) will look up key 83524, which T1.txt lacks"),
+              std::string::npos)
         << e.what();
   }
   gaits.tables.erase(1);
-  EXPECT_THROW(checkGaitLibraryCovers(runProtocolDry(robot("multidof-7-tripod.xml"), thesis(nullptr)), gaits, "g"), Error);
+  EXPECT_THROW(checkGaitLibraryCovers(runProtocolDry(robot("multidof-7-tripod.xml"), thesis(nullptr)), gaits, "g"),
+               Error);
 }
 
 TEST(KeyedGait, GenotypeRowsGoToTheProtocolsKeys) {

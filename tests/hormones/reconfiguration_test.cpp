@@ -21,7 +21,9 @@ namespace hormodular {
 namespace {
 
 const std::filesystem::path kSource = HORMODULAR_SOURCE_DIR;
-RobotPtr shipped(const std::string& file) { return loadRobotFile(kSource / "robots" / file).robot; }
+RobotPtr shipped(const std::string& file) {
+  return loadRobotFile(kSource / "robots" / file).robot;
+}
 
 std::string parseError(const std::string& text, const RobotDescription& robot) {
   try {
@@ -68,7 +70,8 @@ TEST(ScenarioFile, NamesTheLineOfEveryMistake) {
       {"1 detach 0 back\n2 detach 0 back\n", "s.txt:2: cannot detach module 0 back"},
       {"1 detach 0\n", "s.txt:1: `detach` takes 2 values after the time, got 1"},
       {"1 attach 0 front 4 front 1\n", "s.txt:1: cannot attach module 4 to module 0: they are already in one part"},
-      {"1 detach 0 back\n2 attach 0 right 1 back 0\n", "s.txt:2: cannot attach to module 0 right: it is bolted to module 2"},
+      {"1 detach 0 back\n2 attach 0 right 1 back 0\n",
+       "s.txt:2: cannot attach to module 0 right: it is bolted to module 2"},
       {"1 detach 0 back\n2 attach 0 back 1 back 4\n", "s.txt:2: mating rotation: 4 is out of range"},
       {"1 fail 0 melt\n", "s.txt:1: \"melt\": a failing joint goes `limp` or `freeze`s"},
       {"1 fail 0 limp\n2 fail 0 freeze\n", "s.txt:2: module 0 has already failed"},
@@ -153,7 +156,8 @@ void expectEveryPartRediscovered(const HormoneController& controller, const std:
     for (int member : part) {
       if (checked.count(member)) continue;
       const auto piece = alive.partOf(member);
-      const ProtocolOutcome fresh = runProtocolDry(partAsRobot(alive, piece), ModuleProgramSetup{Protocol::Tree, nullptr});
+      const ProtocolOutcome fresh =
+          runProtocolDry(partAsRobot(alive, piece), ModuleProgramSetup{Protocol::Tree, nullptr});
       for (size_t i = 0; i < piece.size(); ++i) {
         checked.insert(piece[i]);
         const ModuleStatus s = controller.status(static_cast<size_t>(piece[i]));
@@ -261,7 +265,6 @@ TEST(Reconfiguration, RandomScenariosNeverLeaveAStaleConfiguration) {
   EXPECT_GT(events, 30);
 }
 
-
 TEST(ConcurrentTransport, IdealSettingsGiveTheLockStepSteps) {
   for (const char* file : {"multidof-7-tripod.xml", "multidof-9-quad.xml", "multidof-11-2.xml", "walker-6.xml"}) {
     const auto robot = shipped(file);
@@ -319,8 +322,10 @@ TEST(ConcurrentTransport, TheSameSeedGivesTheSameRunAndAnotherSeedAnotherOne) {
 }
 
 TEST(ThreadMode, GivesTheKeysAndStepsOfTheSequentialRun) {
-  std::vector<RobotPtr> robots = {shipped("multidof-7-tripod.xml"), shipped("multidof-11-2.xml"), shipped("walker-6.xml")};
-  for (std::uint64_t seed = 1; seed <= 4; ++seed) robots.push_back(randomTree(10 + 5 * static_cast<int>(seed), seed, cad::defaultModule()));
+  std::vector<RobotPtr> robots = {shipped("multidof-7-tripod.xml"), shipped("multidof-11-2.xml"),
+                                  shipped("walker-6.xml")};
+  for (std::uint64_t seed = 1; seed <= 4; ++seed)
+    robots.push_back(randomTree(10 + 5 * static_cast<int>(seed), seed, cad::defaultModule()));
   for (const auto& robot : robots) {
     const ProtocolOutcome sequential = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr});
     const ThreadedOutcome threaded = runProtocolThreaded(robot, ModuleProgramSetup{Protocol::Tree, nullptr});
@@ -335,7 +340,8 @@ TEST(ThreadMode, GivesTheKeysAndStepsOfTheSequentialRun) {
 }
 
 TEST(ThreadMode, AFullQueueDropsAndSaysSo) {
-  const ThreadedOutcome tiny = runProtocolThreaded(shipped("multidof-7-tripod.xml"), ModuleProgramSetup{Protocol::Tree, nullptr}, 1);
+  const ThreadedOutcome tiny =
+      runProtocolThreaded(shipped("multidof-7-tripod.xml"), ModuleProgramSetup{Protocol::Tree, nullptr}, 1);
   EXPECT_GT(tiny.dropped, 0u);
 }
 

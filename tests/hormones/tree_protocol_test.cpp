@@ -25,10 +25,13 @@ namespace {
 const std::filesystem::path kSource = HORMODULAR_SOURCE_DIR;
 const char* const kShipped[] = {"kusanagi-2.xml", "multidof-7-tripod.xml", "multidof-9-quad.xml", "multidof-11-2.xml"};
 
-RobotPtr robot(const std::string& file) { return loadRobotFile(kSource / "robots" / file).robot; }
+RobotPtr robot(const std::string& file) {
+  return loadRobotFile(kSource / "robots" / file).robot;
+}
 
-ProtocolOutcome tree(const RobotPtr& r) { return runProtocolDry(r, ModuleProgramSetup{Protocol::Tree, nullptr}); }
-
+ProtocolOutcome tree(const RobotPtr& r) {
+  return runProtocolDry(r, ModuleProgramSetup{Protocol::Tree, nullptr});
+}
 
 // A robot built in code as a user bolts it: connections with their mating rotation, orientations
 // left to the robot file reader to derive.
@@ -71,7 +74,9 @@ void expectSoundDiscovery(const RobotPtr& r) {
 
 class ShippedRobot : public ::testing::TestWithParam<const char*> {};
 
-TEST_P(ShippedRobot, EveryModuleGetsItsOwnKeyWithinTwiceTheRadius) { expectSoundDiscovery(robot(GetParam())); }
+TEST_P(ShippedRobot, EveryModuleGetsItsOwnKeyWithinTwiceTheRadius) {
+  expectSoundDiscovery(robot(GetParam()));
+}
 
 TEST_P(ShippedRobot, KeysAndSignatureDoNotDependOnTheNumbering) {
   const auto original = robot(GetParam());
@@ -163,7 +168,9 @@ TEST(TreeProtocol, InterchangeableHalvesStillGiveUniqueKeys) {
   for (size_t i = 0; i < 4; ++i) EXPECT_EQ(swapped.modules[mirror[i]].key, before.modules[i].key);
 }
 
-TEST(TreeProtocol, AModuleAloneIsItsOwnRoot) { expectSoundDiscovery(Builder().build("one")); }
+TEST(TreeProtocol, AModuleAloneIsItsOwnRoot) {
+  expectSoundDiscovery(Builder().build("one"));
+}
 
 TEST(TreeProtocol, UnknownConfigurationHoldsStill) {
   const auto r = robot("multidof-7-tripod.xml");
@@ -184,10 +191,12 @@ TEST(TreeProtocol, UnknownConfigurationHoldsStill) {
 TEST(TreeProtocol, EvolvedGaitsKeyedForTheTreeRunWhatTheGenotypeSays) {
   for (const char* name : {"multidof-7-tripod", "multidof-9-quad", "multidof-11-2"}) {
     const auto r = robot(std::string(name) + ".xml");
-    const Genotype genotype = readGenotype(kSource / "gaits/tree" / (std::string(name) + ".genotype"), r->moduleCount(), nullptr);
+    const Genotype genotype =
+        readGenotype(kSource / "gaits/tree" / (std::string(name) + ".genotype"), r->moduleCount(), nullptr);
     const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/tree", {}, nullptr));
     const ProtocolOutcome outcome = runProtocolDry(r, {Protocol::Tree, gaits});
-    for (size_t i = 0; i < outcome.modules.size(); ++i) EXPECT_EQ(outcome.modules[i].parameters, genotype.modules[i]) << name;
+    for (size_t i = 0; i < outcome.modules.size(); ++i)
+      EXPECT_EQ(outcome.modules[i].parameters, genotype.modules[i]) << name;
     EXPECT_EQ(gaits->frequencies.find(*outcome.configuration), genotype.frequency);
     EXPECT_EQ(gaits->robotNames.at(*outcome.configuration), r->name());
   }
@@ -236,7 +245,7 @@ TEST(SimulatedImu, DiscoveryWithThirtyDegreesOfNoiseIsUnchanged) {
     HormoneController controller(r, {Protocol::Tree, gaits});
     RunOptions options;
     options.controlPeriod = SimulationSettings{}.timestep;
-  options.controlPeriod = SimulationSettings{}.timestep;
+    options.controlPeriod = SimulationSettings{}.timestep;
     options.duration = 1.0;
     options.imu = {noise, seed};
     runController(sim, controller, options);

@@ -1,9 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The real firmware in emulated boards, driven through the serial backend exactly as `drive` does.
 #include <gtest/gtest.h>
-
-#include "test_names.hpp"
-
 #include <pty.h>
 #include <unistd.h>
 
@@ -12,11 +9,12 @@
 #include <optional>
 #include <span>
 
-#include "protocol.h"
 #include "hormodular/board/emulated_board.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/serial/serial_backend.hpp"
 #include "hormodular/serial/wire.hpp"
+#include "protocol.h"
+#include "test_names.hpp"
 
 namespace hormodular {
 namespace {
@@ -57,9 +55,11 @@ TEST_P(Drive, LastPulseWidthsMatchTheLastCommandedAngles) {
   emulated.waitForSimulatedTime(emulated.simulatedSeconds() + 0.05);
   const auto commanded = board.jointAngles();
   for (int j = 0; j < wire::kMaxJoints && j < 8 * boards; ++j) {
-    const double angle = j < robot->moduleCount() ? wire::servoAngle(commanded[static_cast<size_t>(j)]) : HM_ANGLE_START;
+    const double angle =
+        j < robot->moduleCount() ? wire::servoAngle(commanded[static_cast<size_t>(j)]) : HM_ANGLE_START;
     const double expected = hm_pulse_us(static_cast<unsigned char>(angle));
-    EXPECT_NEAR(emulated.pulseWidthsUs(j / 8)[static_cast<size_t>(j % 8)], expected, kPulseToleranceUs) << "joint " << j;
+    EXPECT_NEAR(emulated.pulseWidthsUs(j / 8)[static_cast<size_t>(j % 8)], expected, kPulseToleranceUs)
+        << "joint " << j;
   }
   EXPECT_EQ(board.unexpectedBytes(), 0);
   const auto status = board.status();

@@ -16,7 +16,8 @@ TEST(SecondBoard, ARobotThatNeedsAMissingSecondBoardIsRefused) {
     SerialBackend board(one.ptyPath(), 9, SerialOptions{0.004});
     FAIL() << "a 9-joint robot was accepted by a single board";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("the robot has 9 joints, but no second board answers the master"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("the robot has 9 joints, but no second board answers the master"),
+              std::string::npos)
         << e.what();
   }
 }

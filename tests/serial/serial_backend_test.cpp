@@ -22,8 +22,7 @@ class ScriptedBoard {
  public:
   ScriptedBoard() {
     char name[256] = "";
-    if (::openpty(&board_, &port_, name, nullptr, nullptr) != 0)
-      throw std::runtime_error("openpty failed");
+    if (::openpty(&board_, &port_, name, nullptr, nullptr) != 0) throw std::runtime_error("openpty failed");
     path_ = name;
     termios tio{};
     ::tcgetattr(port_, &tio);

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include "hormodular/serial/wire.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
 #include <vector>
 
 #include "hormodular/error.hpp"
 #include "hormodular/serial/serial_backend.hpp"
-#include "hormodular/serial/wire.hpp"
 
 namespace hormodular {
 namespace {

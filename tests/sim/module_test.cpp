@@ -31,11 +31,9 @@ TEST(SimulatedModule, ItsBoxesAreTheCadsOuterDimensions) {
     SCOPED_TRACE(name);
     const cad::ModuleGeometry geometry = cadOf(name);
     EXPECT_DOUBLE_EQ(geometry.assembledHeight, 2 * geometry.hingeHeight);  // hinge in the middle
-    const auto model = MujocoModel::build(loadRobotFile(kSource / "robots/kusanagi-2.xml").robot,
-                                          withModule({}, name));
+    const auto model = MujocoModel::build(loadRobotFile(kSource / "robots/kusanagi-2.xml").robot, withModule({}, name));
     const mjModel* m = model->model();
-    for (const std::string& geom :
-         {moduleBodyName(0), moduleHeadName(0), moduleBodyName(1), moduleHeadName(1)}) {
+    for (const std::string& geom : {moduleBodyName(0), moduleHeadName(0), moduleBodyName(1), moduleHeadName(1)}) {
       const int id = mj_name2id(m, mjOBJ_GEOM, geom.c_str());
       ASSERT_GE(id, 0);
       const double* half = m->geom_size + 3 * id;
@@ -52,8 +50,7 @@ TEST(SimulatedModule, ItsBoxesAreTheCadsOuterDimensions) {
     mjData* d = mj_makeData(m);
     mj_forward(m, d);
     double pitch = 0;
-    for (int k = 0; k < 3; ++k)
-      pitch += std::pow(d->xpos[3 * body0 + k] - d->xpos[3 * body1 + k], 2);
+    for (int k = 0; k < 3; ++k) pitch += std::pow(d->xpos[3 * body0 + k] - d->xpos[3 * body1 + k], 2);
     mj_deleteData(d);
     EXPECT_NEAR(std::sqrt(pitch), geometry.assembledHeight * 1e-3, kTenthMm);
   }
@@ -87,10 +84,8 @@ TEST(SimulatedModule, PrintedModulesWeighTheirPartsServoAndBoard) {
     const cad::Servo servo = cad::loadServo(recipe.servo);
     const cad::Board board = cad::loadBoard(recipe.board);
     const ModuleShape& shape = cad::simulatedModule(name);
-    const double printed =
-        (recipe.lowerVolumeCm3 + recipe.upperVolumeCm3) * cad::kPlaDensity * recipe.infill;
-    EXPECT_NEAR((shape.bodyMass + shape.headMass) * 1000,
-                printed + servo.massGrams + board.massGrams, 1e-9);
+    const double printed = (recipe.lowerVolumeCm3 + recipe.upperVolumeCm3) * cad::kPlaDensity * recipe.infill;
+    EXPECT_NEAR((shape.bodyMass + shape.headMass) * 1000, printed + servo.massGrams + board.massGrams, 1e-9);
     EXPECT_GT(shape.bodyMass, shape.headMass);  // the servo and the board are in the body half
     EXPECT_DOUBLE_EQ(shape.servoTorque, servo.torqueNm);
     EXPECT_DOUBLE_EQ(shape.servoSpeed, std::numbers::pi / 3 / servo.secondsPer60Degrees);
@@ -98,19 +93,14 @@ TEST(SimulatedModule, PrintedModulesWeighTheirPartsServoAndBoard) {
     // The settings take the servo's values, and the model the masses.
     const SimulationSettings settings = withModule({}, name);
     EXPECT_DOUBLE_EQ(settings.torqueLimit, servo.torqueNm);
-    const auto model =
-        MujocoModel::build(loadRobotFile(kSource / "robots/kusanagi-2.xml").robot, settings);
+    const auto model = MujocoModel::build(loadRobotFile(kSource / "robots/kusanagi-2.xml").robot, settings);
     const mjModel* m = model->model();
-    EXPECT_NEAR(m->body_mass[mj_name2id(m, mjOBJ_BODY, moduleBodyName(0).c_str())], shape.bodyMass,
-                1e-12);
-    EXPECT_NEAR(m->body_mass[mj_name2id(m, mjOBJ_BODY, moduleHeadName(1).c_str())], shape.headMass,
-                1e-12);
+    EXPECT_NEAR(m->body_mass[mj_name2id(m, mjOBJ_BODY, moduleBodyName(0).c_str())], shape.bodyMass, 1e-12);
+    EXPECT_NEAR(m->body_mass[mj_name2id(m, mjOBJ_BODY, moduleHeadName(1).c_str())], shape.headMass, 1e-12);
   }
   // The small module is about a quarter of the standard one.
-  const double standard =
-      cad::simulatedModule("futaba-s3003").bodyMass + cad::simulatedModule("futaba-s3003").headMass;
-  const double small = cad::simulatedModule("towerpro-sg90").bodyMass +
-                       cad::simulatedModule("towerpro-sg90").headMass;
+  const double standard = cad::simulatedModule("futaba-s3003").bodyMass + cad::simulatedModule("futaba-s3003").headMass;
+  const double small = cad::simulatedModule("towerpro-sg90").bodyMass + cad::simulatedModule("towerpro-sg90").headMass;
   EXPECT_LT(small, standard / 3);
 }
 
@@ -146,16 +136,14 @@ TEST(SimulatedModule, UnknownNamesListTheChoices) {
     cad::simulatedModule("futaba");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("thesis, futaba-s3003, towerpro-sg90"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("thesis, futaba-s3003, towerpro-sg90"), std::string::npos) << e.what();
   }
 }
 
 TEST(SimulatedModule, ASettingsFileNamesItsModuleAndKeepsIt) {
   const SimulationSettings small = withModule({}, "towerpro-sg90");
   const std::filesystem::path file =
-      std::filesystem::temp_directory_path() /
-      ("hormodular-module-settings-" + std::to_string(::getpid()) + ".json");
+      std::filesystem::temp_directory_path() / ("hormodular-module-settings-" + std::to_string(::getpid()) + ".json");
   {
     std::FILE* out = std::fopen(file.c_str(), "w");
     const std::string text = settingsToJson(small);

@@ -7,8 +7,8 @@
 #include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/sim/mjcf.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
-#include "sim/mujoco_internal.hpp"
 #include "hormodular/topology/random_robot.hpp"
+#include "sim/mujoco_internal.hpp"
 
 namespace hormodular {
 namespace {
@@ -28,12 +28,11 @@ TEST(RandomTreeInSimulation, ModulesSitWhereTheirDerivedOrientationsSayAndDoNotO
       const Rotation expected = module.orientation.rotation();
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
-          EXPECT_NEAR(d->xmat[9 * body + 3 * i + j], expected.m[i][j], 1e-9)
-              << robot->name() << " " << module.index;
+          EXPECT_NEAR(d->xmat[9 * body + 3 * i + j], expected.m[i][j], 1e-9) << robot->name() << " " << module.index;
     }
     for (int k = 0; k < d->ncon; ++k)
-      EXPECT_GT(d->contact[k].dist, -1e-6) << robot->name() << ": geoms " << d->contact[k].geom1
-                                           << " and " << d->contact[k].geom2 << " overlap at rest";
+      EXPECT_GT(d->contact[k].dist, -1e-6)
+          << robot->name() << ": geoms " << d->contact[k].geom1 << " and " << d->contact[k].geom2 << " overlap at rest";
     mj_deleteData(d);
     mj_deleteModel(m);
   }

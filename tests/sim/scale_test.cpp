@@ -20,8 +20,7 @@ namespace {
 
 const std::filesystem::path kSource = HORMODULAR_SOURCE_DIR;
 
-RunResult runWave(MujocoSimulation& sim, double seconds,
-                  std::vector<std::array<double, 3>>* centres = nullptr) {
+RunResult runWave(MujocoSimulation& sim, double seconds, std::vector<std::array<double, 3>>* centres = nullptr) {
   OpenLoopController controller(travellingWaveGait(sim.jointCount()));
   RunOptions options;
   options.duration = seconds;
@@ -85,8 +84,7 @@ class ListedPairs : public ::testing::TestWithParam<const char*> {};
 TEST_P(ListedPairs, FindTheContactsOfTheBroadPhase) {
   const std::string name = GetParam();
   const auto robot = loadRobotFile(kSource / "robots" / (name + ".xml")).robot;
-  const Genotype gait =
-      readGenotype(kSource / "gaits/evolved" / (name + ".genotype"), robot->moduleCount(), nullptr);
+  const Genotype gait = readGenotype(kSource / "gaits/evolved" / (name + ".genotype"), robot->moduleCount(), nullptr);
   SimulationSettings listed, swept;
   swept.contactPairs = ContactPairs::Broadphase;
   const auto listedModel = MujocoModel::build(robot, listed);
@@ -110,9 +108,7 @@ TEST_P(ListedPairs, FindTheContactsOfTheBroadPhase) {
 
 INSTANTIATE_TEST_SUITE_P(Shipped, ListedPairs,
                          ::testing::Values("multidof-7-tripod", "multidof-9-quad", "multidof-11-2"),
-                         [](const auto& info) {
-                           return hormodular::testing::testName(info.param);
-                         });
+                         [](const auto& info) { return hormodular::testing::testName(info.param); });
 
 TEST(Scale, RootingAtTheCentreKeepsModuleZeroWhereItWas) {
   // MultiDof-11-2 is rooted at module 1 (its centre); module 0 still starts where the file puts it,
@@ -133,12 +129,12 @@ TEST(Scale, RootingAtTheCentreKeepsModuleZeroWhereItWas) {
 }
 
 TEST(Scale, GeneratedRobotsAreDeterministicAndValid) {
-  const auto a = randomTree(50, 7, cad::defaultModule()), b = randomTree(50, 7, cad::defaultModule()), c = randomTree(50, 8, cad::defaultModule());
+  const auto a = randomTree(50, 7, cad::defaultModule()), b = randomTree(50, 7, cad::defaultModule()),
+             c = randomTree(50, 8, cad::defaultModule());
   ASSERT_EQ(a->moduleCount(), 50);
   bool same = true, differs = false;
   for (int i = 0; i < 50; ++i) {
-    same = same && a->module(i).orientation == b->module(i).orientation &&
-           a->module(i).localId == b->module(i).localId;
+    same = same && a->module(i).orientation == b->module(i).orientation && a->module(i).localId == b->module(i).localId;
     differs = differs || a->module(i).localId != c->module(i).localId;
   }
   EXPECT_TRUE(same);

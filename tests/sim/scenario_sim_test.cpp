@@ -6,8 +6,8 @@
 #include <mujoco/mujoco.h>
 
 #include <cmath>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_runner.hpp"
@@ -33,7 +33,8 @@ struct ScenarioSetup {
     *gaits = readGaitLibrary(kSource / "gaits/tree", {}, &notes);
     mergeGaitLibrary(*gaits, readGaitLibrary(kSource / "gaits/reconfiguration", {}, &notes), "reconfiguration");
     scenario = parseScenario(events, "test scenario", *robot);
-    model = MujocoModel::build(robot, SimulationSettings{}, initialContactCapacity(*robot), std::nullopt, scenarioBolts(scenario, *robot));
+    model = MujocoModel::build(robot, SimulationSettings{}, initialContactCapacity(*robot), std::nullopt,
+                               scenarioBolts(scenario, *robot));
   }
   RunOptions options(double seconds) const {
     RunOptions o;
@@ -196,7 +197,9 @@ TEST(ScenarioPhysics, RandomScenariosNeverCrashNorLeaveStaleParameters) {
       const int kind = random.below(5);
       std::vector<Connector> used, free;
       for (Connector c : kAllConnectors) (plan.at(m, c) ? used : free).push_back(c);
-      const auto pick = [&](const std::vector<Connector>& list) { return list[static_cast<size_t>(random.below(static_cast<int>(list.size())))]; };
+      const auto pick = [&](const std::vector<Connector>& list) {
+        return list[static_cast<size_t>(random.below(static_cast<int>(list.size())))];
+      };
       const std::string at = std::to_string(t) + " ";
       if (kind == 0 && !used.empty()) {
         const Connector c = pick(used);
@@ -249,15 +252,16 @@ TEST(ScenarioPhysics, RandomScenariosNeverCrashNorLeaveStaleParameters) {
 }
 
 TEST(ScenarioCli, JsonListsTheEvents) {
-  const auto r = testing::runCli("simulate " + (kSource / "robots/multidof-7-tripod.xml").string() + " --gaits " +
-                                 (kSource / "gaits/tree").string() + " --gaits " + (kSource / "gaits/reconfiguration").string() +
-                                 " --scenario " + (kSource / "scenarios/tripod-loses-tail.txt").string() + " --time 14 --json");
+  const auto r =
+      testing::runCli("simulate " + (kSource / "robots/multidof-7-tripod.xml").string() + " --gaits " +
+                      (kSource / "gaits/tree").string() + " --gaits " + (kSource / "gaits/reconfiguration").string() +
+                      " --scenario " + (kSource / "scenarios/tripod-loses-tail.txt").string() + " --time 14 --json");
   ASSERT_EQ(r.exitCode, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["events"].size(), 1u);
   const auto& e = j["events"][0];
-  for (const char* field : {"time", "kind", "noticed_step", "rediscovered_step", "configuration", "speed_before_cm_s",
-                            "speed_after_cm_s"})
+  for (const char* field :
+       {"time", "kind", "noticed_step", "rediscovered_step", "configuration", "speed_before_cm_s", "speed_after_cm_s"})
     EXPECT_TRUE(e.contains(field)) << field;
   EXPECT_EQ(e["kind"], "detach");
   EXPECT_EQ(e["configuration_name"], "MultiDof-7-tripod-no-tail");
@@ -281,16 +285,16 @@ TEST(ScenarioCli, ThesisProtocolAndBadFilesAreRefused) {
                                       " --scenario " + (kSource / "scenarios/tripod-loses-tail.txt").string());
   EXPECT_EQ(thesis.exitCode, 1);
   EXPECT_NE(thesis.out.find("--scenario needs the tree protocol"), std::string::npos) << thesis.out;
-  const auto openLoop = testing::runCli("simulate " + (kSource / "robots/kusanagi-2.xml").string() + " --open-loop --params " +
-                                        (kSource / "gaits/kusanagi-2.genotype").string() + " --scenario " +
-                                        (kSource / "scenarios/tripod-loses-tail.txt").string());
+  const auto openLoop = testing::runCli("simulate " + (kSource / "robots/kusanagi-2.xml").string() +
+                                        " --open-loop --params " + (kSource / "gaits/kusanagi-2.genotype").string() +
+                                        " --scenario " + (kSource / "scenarios/tripod-loses-tail.txt").string());
   EXPECT_EQ(openLoop.exitCode, 1);
   EXPECT_NE(openLoop.out.find("--scenario applies to the hormone controller"), std::string::npos) << openLoop.out;
   testing::TempDir dir;
   const auto bad = dir.path() / "bad.txt";
   std::ofstream(bad) << "# fine\n5 detach 0 front\n";
-  const auto r = testing::runCli("simulate " + tripod + " --gaits " + (kSource / "gaits/tree").string() + " --scenario " +
-                                 bad.string());
+  const auto r = testing::runCli("simulate " + tripod + " --gaits " + (kSource / "gaits/tree").string() +
+                                 " --scenario " + bad.string());
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.out.find(bad.string() + ":2: cannot detach module 0 front"), std::string::npos) << r.out;
 }

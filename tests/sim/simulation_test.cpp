@@ -18,8 +18,7 @@ namespace hormodular {
 namespace {
 
 const std::filesystem::path kSource = HORMODULAR_SOURCE_DIR;
-const char* kRobots[] = {"kusanagi-2.xml", "multidof-7-tripod.xml", "multidof-9-quad.xml",
-                         "multidof-11-2.xml"};
+const char* kRobots[] = {"kusanagi-2.xml", "multidof-7-tripod.xml", "multidof-9-quad.xml", "multidof-11-2.xml"};
 
 RobotPtr robot(const std::string& file) {
   return loadRobotFile(kSource / "robots" / file).robot;
@@ -47,8 +46,7 @@ std::string errorOf(const std::function<void()>& f) {
     EXPECT_NE(message_.find(part), std::string::npos) << message_; \
   } while (0)
 
-RunResult runOpenLoop(const RobotPtr& r, const Genotype& g, double seconds,
-                      const SimulationSettings& s = {}) {
+RunResult runOpenLoop(const RobotPtr& r, const Genotype& g, double seconds, const SimulationSettings& s = {}) {
   MujocoSimulation sim(MujocoModel::build(r, s));
   OpenLoopController controller(g);
   RunOptions options;
@@ -78,8 +76,7 @@ TEST(Simulation, ServosHoldingZeroStayPut) {
 TEST(Simulation, IsDeterministic) {
   const auto r = robot("multidof-9-quad.xml");
   Diagnostics notes;
-  const Genotype g =
-      readGenotype(kSource / "gaits/thesis/multidof-9-quad.genotype", r->moduleCount(), &notes);
+  const Genotype g = readGenotype(kSource / "gaits/thesis/multidof-9-quad.genotype", r->moduleCount(), &notes);
   const RunResult a = runOpenLoop(r, g, 3.0);
   const RunResult b = runOpenLoop(r, g, 3.0);
   EXPECT_EQ(*a.distance, *b.distance);  // bit for bit
@@ -97,8 +94,8 @@ TEST(Simulation, StartsAtRestOnTheFloorWithoutOverlaps) {
     for (int i = 0; i < d->ncon; ++i) {
       const auto& c = d->contact[i];
       EXPECT_TRUE(c.geom1 == floor || c.geom2 == floor)
-          << file << ": modules overlap at the start: " << mj_id2name(m, mjOBJ_GEOM, c.geom1)
-          << " / " << mj_id2name(m, mjOBJ_GEOM, c.geom2);
+          << file << ": modules overlap at the start: " << mj_id2name(m, mjOBJ_GEOM, c.geom1) << " / "
+          << mj_id2name(m, mjOBJ_GEOM, c.geom2);
       EXPECT_GT(c.dist, -1e-9) << file;
     }
   }
@@ -117,8 +114,7 @@ TEST(Simulation, ExportedModelLoadsAndModuleOrientationsMatchTheFile) {
       const Rotation expected = module.orientation.rotation();
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
-          EXPECT_NEAR(d->xmat[9 * body + 3 * i + j], expected.m[i][j], 1e-9)
-              << file << " module " << module.index;
+          EXPECT_NEAR(d->xmat[9 * body + 3 * i + j], expected.m[i][j], 1e-9) << file << " module " << module.index;
     }
     mj_deleteData(d);
     mj_deleteModel(m);
@@ -176,17 +172,12 @@ TEST(Simulation, ServoTorqueLimitBinds) {
 
 TEST(Simulation, MujocoRejectionsBecomeOurErrors) {
   const auto cwd = std::filesystem::current_path();
-  EXPECT_CONTAINS(errorOf([] {
-                    compileMjcf(
-                        "<mujoco><worldbody><body><geom type='box'/></body></worldbody></mujoco>",
-                        "bad");
-                  }),
-                  "bad: MuJoCo rejected the generated model: ");
-  EXPECT_CONTAINS(errorOf([] {
-                    compileMjcf("<mujoco><worldbody><geom type='nonsense'/></worldbody></mujoco>",
-                                "bad.xml");
-                  }),
-                  "bad.xml: MuJoCo rejected the generated model: ");
+  EXPECT_CONTAINS(
+      errorOf([] { compileMjcf("<mujoco><worldbody><body><geom type='box'/></body></worldbody></mujoco>", "bad"); }),
+      "bad: MuJoCo rejected the generated model: ");
+  EXPECT_CONTAINS(
+      errorOf([] { compileMjcf("<mujoco><worldbody><geom type='nonsense'/></worldbody></mujoco>", "bad.xml"); }),
+      "bad.xml: MuJoCo rejected the generated model: ");
   EXPECT_FALSE(std::filesystem::exists(cwd / "MUJOCO_LOG.TXT"));
 }
 
@@ -202,8 +193,7 @@ TEST(Simulation, UnstableSettingsAreAnError) {
   Genotype g;
   g.modules = {{60, 0, 0}, {60, 0, 120}};
   g.frequency = 1.0;
-  EXPECT_CONTAINS(errorOf([&] { runOpenLoop(r, g, 2.0, s); }),
-                  "the simulation became unstable near t = ");
+  EXPECT_CONTAINS(errorOf([&] { runOpenLoop(r, g, 2.0, s); }), "the simulation became unstable near t = ");
 }
 
 TEST(Settings, RangesAreChecked) {
@@ -223,10 +213,8 @@ TEST(Settings, RangesAreChecked) {
 
 TEST(Runner, RejectsBadTimes) {
   const auto r = robot("kusanagi-2.xml");
-  EXPECT_CONTAINS(errorOf([&] { runOpenLoop(r, still(2), 0.0); }),
-                  "the run time must be positive, got 0 s");
-  EXPECT_CONTAINS(errorOf([&] { runOpenLoop(r, still(2), -1.0); }),
-                  "the run time must be positive, got -1 s");
+  EXPECT_CONTAINS(errorOf([&] { runOpenLoop(r, still(2), 0.0); }), "the run time must be positive, got 0 s");
+  EXPECT_CONTAINS(errorOf([&] { runOpenLoop(r, still(2), -1.0); }), "the run time must be positive, got -1 s");
 }
 
 }  // namespace
@@ -245,8 +233,8 @@ TEST(Settings, PresetsKeepRoundOneSelectable) {
 }
 
 TEST(Settings, FilesCarryTheNewKeysBothWays) {
-  const auto file = std::filesystem::temp_directory_path() /
-                    ("hormodular-settings-" + std::to_string(::getpid()) + ".json");
+  const auto file =
+      std::filesystem::temp_directory_path() / ("hormodular-settings-" + std::to_string(::getpid()) + ".json");
   SimulationSettings s = *physicsPreset("round1");
   s.friction = 0.7;
   {
@@ -258,15 +246,13 @@ TEST(Settings, FilesCarryTheNewKeysBothWays) {
     std::ofstream out(file);
     out << "{\"contact_pairs\": \"everything\"}";
   }
-  EXPECT_CONTAINS(errorOf([&] { readSettingsFile(file); }),
-                  "\"contact_pairs\" must be \"broadphase\" or \"auto\"");
+  EXPECT_CONTAINS(errorOf([&] { readSettingsFile(file); }), "\"contact_pairs\" must be \"broadphase\" or \"auto\"");
   std::filesystem::remove(file);
 }
 
 TEST(Simulation, AdvancingByLessThanAStepIsAnError) {
   MujocoSimulation sim(MujocoModel::build(
-      loadRobotFile(std::filesystem::path(HORMODULAR_SOURCE_DIR) / "robots/kusanagi-2.xml").robot,
-      {}));
+      loadRobotFile(std::filesystem::path(HORMODULAR_SOURCE_DIR) / "robots/kusanagi-2.xml").robot, {}));
   EXPECT_CONTAINS(errorOf([&] { sim.advance(0.002); }),  // 5 ms steps
                   "cannot advance by 0.002 s: not a whole number of 0.005 s timesteps");
   sim.advance(0.01);

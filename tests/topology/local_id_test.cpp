@@ -54,9 +54,8 @@ TEST(LocalId, MixedRotationCodesAndAnglesAreAmbiguous) {
     FAIL() << "accepted a code beside an angle";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("ambiguous rotations"), std::string::npos) << e.what();
-    EXPECT_NE(
-        std::string(e.what()).find("entry 1 writes 1 (a code, 90 degrees?) and entry 3 writes 270"),
-        std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("entry 1 writes 1 (a code, 90 degrees?) and entry 3 writes 270"),
+              std::string::npos)
         << e.what();
   }
   EXPECT_THROW(LocalId::parse("(L,45), X, X, X"), Error);
@@ -90,15 +89,12 @@ TEST(LocalId, BadDescriptionsAreRejectedWithTheEntry) {
   };
   EXPECT_NE(message("X, X, X").find("expected 4 entries"), std::string::npos);
   EXPECT_NE(message("(Q,90), X, X, X").find("unknown connector"), std::string::npos);
-  EXPECT_NE(message("(L,45), X, X, X").find("neither an angle (0, 90, 180, 270) nor a code (0..3)"),
-            std::string::npos);
+  EXPECT_NE(message("(L,45), X, X, X").find("neither an angle (0, 90, 180, 270) nor a code (0..3)"), std::string::npos);
   EXPECT_NE(message("(L,ninety), X, X, X").find("not a whole number"), std::string::npos);
   EXPECT_NE(message("(L,90, X, X, X").find("unbalanced"), std::string::npos);
-  EXPECT_NE(message("(L,90)), X, X, X")
-                .find("unbalanced parentheses in \"(L,90)), X, X, X\": a \")\" closes nothing"),
+  EXPECT_NE(message("(L,90)), X, X, X").find("unbalanced parentheses in \"(L,90)), X, X, X\": a \")\" closes nothing"),
             std::string::npos);
-  EXPECT_NE(message("((B,1)), X, X, X").find("nested parentheses in \"((B,1)), X, X, X\""),
-            std::string::npos);
+  EXPECT_NE(message("((B,1)), X, X, X").find("nested parentheses in \"((B,1)), X, X, X\""), std::string::npos);
   EXPECT_NE(message("X, Y, X, X").find("entry 2 (right)"), std::string::npos);
   EXPECT_THROW(LocalId::fromValue(kLocalIdCount), Error);
 }

@@ -14,12 +14,11 @@ namespace hormodular {
 namespace {
 
 const std::filesystem::path kSource = HORMODULAR_SOURCE_DIR;
-const char* const kShippedRobots[] = {"kusanagi-2.xml", "multidof-7-tripod.xml",
-                                      "multidof-9-quad.xml", "multidof-11-2.xml"};
+const char* const kShippedRobots[] = {"kusanagi-2.xml", "multidof-7-tripod.xml", "multidof-9-quad.xml",
+                                      "multidof-11-2.xml"};
 
 // Applies `edit(moduleIndex, moduleText)` to every <Module>...</Module> block of a robot file.
-std::string editModules(const std::string& xml,
-                        const std::function<std::string(int, std::string)>& edit) {
+std::string editModules(const std::string& xml, const std::function<std::string(int, std::string)>& edit) {
   static const std::regex module(R"(<Module>[\s\S]*?</Module>)");
   static const std::regex joint(R"(<Joint>\s*(\d+)\s*</Joint>)");
   std::string out;
@@ -47,13 +46,10 @@ std::string withOneSidedRotations(int module, const std::string& moduleText, boo
   static const std::regex connection(R"re(connectedTo="(\d+)"([^>]*?) orientation="\d")re");
   std::string out;
   auto last = moduleText.cbegin();
-  for (std::sregex_iterator it(moduleText.begin(), moduleText.end(), connection), end; it != end;
-       ++it) {
+  for (std::sregex_iterator it(moduleText.begin(), moduleText.end(), connection), end; it != end; ++it) {
     const int remote = std::stoi((*it)[1].str());
     out.append(last, (*it)[0].first);
-    out += (remote > module) == towardsHigher
-               ? "connectedTo=\"" + (*it)[1].str() + "\"" + (*it)[2].str()
-               : it->str();
+    out += (remote > module) == towardsHigher ? "connectedTo=\"" + (*it)[1].str() + "\"" + (*it)[2].str() : it->str();
     last = (*it)[0].second;
   }
   out.append(last, moduleText.cend());
@@ -64,8 +60,7 @@ RobotPtr parse(const std::string& xml) {
   return parseRobotXml(xml, "stripped.xml", kSource / "robots").robot;
 }
 
-void expectSameRobot(const RobotDescription& expected, const RobotDescription& actual,
-                     bool sameOrientations) {
+void expectSameRobot(const RobotDescription& expected, const RobotDescription& actual, bool sameOrientations) {
   ASSERT_EQ(expected.moduleCount(), actual.moduleCount());
   for (const auto& m : expected.modules()) {
     const auto& other = actual.module(m.index);
@@ -76,8 +71,7 @@ void expectSameRobot(const RobotDescription& expected, const RobotDescription& a
     for (Connector c : kAllConnectors) {
       ASSERT_EQ(m.at(c).has_value(), other.at(c).has_value());
       if (m.at(c)) {
-        EXPECT_EQ(m.at(c)->rotation, other.at(c)->rotation)
-            << "module " << m.index << " " << name(c);
+        EXPECT_EQ(m.at(c)->rotation, other.at(c)->rotation) << "module " << m.index << " " << name(c);
       }
     }
   }
@@ -90,15 +84,13 @@ class ShippedRobotStripped : public ::testing::TestWithParam<const char*> {
 };
 
 TEST_P(ShippedRobotStripped, OnlyModuleZerosOrientationGivesBackEveryOrientation) {
-  const auto stripped =
-      editModules(xml(), [](int i, std::string m) { return i == 0 ? m : withoutOrientation(m); });
+  const auto stripped = editModules(xml(), [](int i, std::string m) { return i == 0 ? m : withoutOrientation(m); });
   ASSERT_EQ(stripped.find("<Orientation>", stripped.find("<Orientation>") + 1), std::string::npos);
   expectSameRobot(*shipped(), *parse(stripped), true);
 }
 
 TEST_P(ShippedRobotStripped, NoOrientationAtAllGivesTheSameLocalIds) {
-  const auto stripped =
-      editModules(xml(), [](int, std::string m) { return withoutOrientation(m); });
+  const auto stripped = editModules(xml(), [](int, std::string m) { return withoutOrientation(m); });
   const auto robot = parse(stripped);
   const auto original = shipped();
   EXPECT_EQ(robot->module(0).orientation, (Orientation{0, 0, 0}));
@@ -106,8 +98,7 @@ TEST_P(ShippedRobotStripped, NoOrientationAtAllGivesTheSameLocalIds) {
   // The whole robot is turned by module 0's orientation, nothing else.
   const Rotation turn = original->module(0).orientation.rotation().transposed();
   for (const auto& m : original->modules())
-    EXPECT_EQ(robot->module(m.index).orientation.rotation(), turn * m.orientation.rotation())
-        << m.index;
+    EXPECT_EQ(robot->module(m.index).orientation.rotation(), turn * m.orientation.rotation()) << m.index;
 }
 
 TEST_P(ShippedRobotStripped, RotationsOnOneSideOnlyAreEnough) {
@@ -128,18 +119,16 @@ TEST_P(ShippedRobotStripped, OrientationsAloneDetermineTheRotations) {
 
 TEST_P(ShippedRobotStripped, ALastModulesOrientationPlacesTheOthers) {
   const int last = shipped()->moduleCount() - 1;
-  const auto stripped = editModules(
-      xml(), [&](int i, std::string m) { return i == last ? m : withoutOrientation(m); });
+  const auto stripped = editModules(xml(), [&](int i, std::string m) { return i == last ? m : withoutOrientation(m); });
   expectSameRobot(*shipped(), *parse(stripped), true);
 }
 
-INSTANTIATE_TEST_SUITE_P(All, ShippedRobotStripped, ::testing::ValuesIn(kShippedRobots),
-                         [](const auto& info) {
-                           std::string name = std::filesystem::path(info.param).stem().string();
-                           for (char& ch : name)
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(All, ShippedRobotStripped, ::testing::ValuesIn(kShippedRobots), [](const auto& info) {
+  std::string name = std::filesystem::path(info.param).stem().string();
+  for (char& ch : name)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return name;
+});
 
 const char* const kTwoModules = R"(<ModularRobot name="Two">
   <Module>
@@ -167,8 +156,7 @@ TEST(OptionalOrientation, TheReadmesNewRobotLoadsAsTheReadmeSays) {
   EXPECT_EQ(robot->module(1).orientation, (Orientation{0, 0, 0}));
   EXPECT_EQ(robot->module(2).orientation, (Orientation{-90, 0, 90}));
   EXPECT_EQ(robot->module(2).at(Connector::Back)->rotation, 3);
-  EXPECT_NE(readTextFile(kSource / "README.md").find("```xml\n" + readTextFile(file) + "```\n"),
-            std::string::npos)
+  EXPECT_NE(readTextFile(kSource / "README.md").find("```xml\n" + readTextFile(file) + "```\n"), std::string::npos)
       << "README's \"Writing a new robot\" example differs from " << file;
 }
 
@@ -188,8 +176,7 @@ TEST(OptionalOrientation, ADraftWithoutOrientationsIsPlacedAsTheFileWouldBe) {
   EXPECT_EQ(robot->module(2).orientation.rotation(),
             r1 * matingRotation(Connector::Back, Connector::Front, 3).transposed());
   EXPECT_EQ(robot->module(2).at(Connector::Back)->rotation, 3);
-  EXPECT_EQ(*relativeRotation(Connector::Front, robot->module(1).orientation,
-                              robot->module(2).orientation),
+  EXPECT_EQ(*relativeRotation(Connector::Front, robot->module(1).orientation, robot->module(2).orientation),
             robot->module(1).at(Connector::Front)->rotation);
 }
 
@@ -209,8 +196,7 @@ TEST(OptionalOrientation, GivenOrientationsThatDisagreeWithADerivedOneAreAnError
     FAIL() << "loaded";
   } catch (const Error& e) {
     EXPECT_EQ(e.where().file, "three.xml");
-    EXPECT_NE(e.message().find("orientations contradict the connection"), std::string::npos)
-        << e.what();
+    EXPECT_NE(e.message().find("orientations contradict the connection"), std::string::npos) << e.what();
     EXPECT_NE(e.message().find("placed through line"), std::string::npos) << e.what();
   }
 }

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include "hormodular/topology/orientation.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <vector>
-
-#include "hormodular/topology/orientation.hpp"
 
 namespace hormodular {
 namespace {
@@ -26,8 +26,8 @@ TEST(Orientation, RelativeRotationOfTheTripodCentre) {
 }
 
 TEST(Orientation, AnglesOfARotationReadAsTheShippedRobotsWriteThem) {
-  const Orientation shipped[] = {{0, 0, 180}, {0, 90, 0}, {-90, 0, 90}, {90, 0, -90}, {0, 0, 0},
-                                 {-90, 0, 0}, {90, 0, 0},  {180, -90, 0}, {180, 0, 0}};
+  const Orientation shipped[] = {{0, 0, 180}, {0, 90, 0}, {-90, 0, 90},  {90, 0, -90}, {0, 0, 0},
+                                 {-90, 0, 0}, {90, 0, 0}, {180, -90, 0}, {180, 0, 0}};
   for (const auto& o : shipped) EXPECT_EQ(orientationOf(o.rotation()), o) << o.toString();
   int distinct = 0;
   std::vector<Rotation> seen;
@@ -59,14 +59,16 @@ TEST(Orientation, MatingRotationAgreesWithRelativeRotation) {
   std::vector<std::pair<Orientation, Rotation>> orientations;  // every orientation in quarter turns
   for (int roll = -90; roll <= 180; roll += 90)
     for (int pitch = -90; pitch <= 180; pitch += 90)
-      for (int yaw = -90; yaw <= 180; yaw += 90) orientations.push_back({{roll, pitch, yaw}, Orientation{roll, pitch, yaw}.rotation()});
+      for (int yaw = -90; yaw <= 180; yaw += 90)
+        orientations.push_back({{roll, pitch, yaw}, Orientation{roll, pitch, yaw}.rotation()});
   for (Connector local : kAllConnectors)
     for (Connector remote : kAllConnectors)
       for (int r = 0; r < 4; ++r) {
         const Rotation rel = matingRotation(local, remote, r);
         const Vector3i n = connectorNormal(local);
         EXPECT_EQ(rel * connectorNormal(remote), (Vector3i{-n[0], -n[1], -n[2]}));
-        const auto placed = std::find_if(orientations.begin(), orientations.end(), [&](const auto& o) { return o.second == rel; });
+        const auto placed =
+            std::find_if(orientations.begin(), orientations.end(), [&](const auto& o) { return o.second == rel; });
         ASSERT_NE(placed, orientations.end());
         EXPECT_EQ(relativeRotation(local, Orientation{}, placed->first), r)
             << name(local) << " -> " << name(remote) << " r" << r << ", remote " << placed->first.toString();
@@ -127,13 +129,13 @@ const SpecRobot kMultiDof11{"MultiDof-11-2",
                              {90, 0, 0},
                              {-90, 0, 0},
                              {90, 0, 0}},
-                            {{0, Connector::Right, 2, 3},  {0, Connector::Back, 1, 1},  {0, Connector::Left, 3, 1},
-                             {1, Connector::Front, 4, 3},  {1, Connector::Back, 0, 1},  {2, Connector::Front, 7, 3},
-                             {2, Connector::Back, 0, 1},   {3, Connector::Front, 8, 3}, {3, Connector::Back, 0, 1},
-                             {4, Connector::Right, 5, 1},  {4, Connector::Back, 1, 1},  {4, Connector::Left, 6, 3},
-                             {5, Connector::Front, 9, 3},  {5, Connector::Back, 4, 3},  {6, Connector::Front, 10, 3},
-                             {6, Connector::Back, 4, 3},   {7, Connector::Back, 2, 1},  {8, Connector::Back, 3, 1},
-                             {9, Connector::Back, 5, 1},   {10, Connector::Back, 6, 1}}};
+                            {{0, Connector::Right, 2, 3}, {0, Connector::Back, 1, 1},  {0, Connector::Left, 3, 1},
+                             {1, Connector::Front, 4, 3}, {1, Connector::Back, 0, 1},  {2, Connector::Front, 7, 3},
+                             {2, Connector::Back, 0, 1},  {3, Connector::Front, 8, 3}, {3, Connector::Back, 0, 1},
+                             {4, Connector::Right, 5, 1}, {4, Connector::Back, 1, 1},  {4, Connector::Left, 6, 3},
+                             {5, Connector::Front, 9, 3}, {5, Connector::Back, 4, 3},  {6, Connector::Front, 10, 3},
+                             {6, Connector::Back, 4, 3},  {7, Connector::Back, 2, 1},  {8, Connector::Back, 3, 1},
+                             {9, Connector::Back, 5, 1},  {10, Connector::Back, 6, 1}}};
 
 TEST(Orientation, RelativeRotationOfEveryConnectionOfTheThesisRobots) {
   int checked = 0;

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/topology/random_robot.hpp"
 
 #include <gtest/gtest.h>
 
 #include <set>
 
+#include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/topology/robot_writer.hpp"
 
 namespace hormodular {
@@ -88,8 +88,8 @@ TEST(RandomTree, IsPinnedForASeed) {
   for (const auto& m : robot->modules())
     for (const auto& c : m.connections)
       if (c && m.index < c->module)
-        shape += std::to_string(m.index) + letter(c->local) + ">" + std::to_string(c->module) +
-                 letter(c->remote) + std::to_string(c->rotation) + " ";
+        shape += std::to_string(m.index) + letter(c->local) + ">" + std::to_string(c->module) + letter(c->remote) +
+                 std::to_string(c->rotation) + " ";
   EXPECT_EQ(shape, kPinnedShape);
 }
 

@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <gtest/gtest.h>
 
-#include "test_names.hpp"
-
 #include <filesystem>
 
 #include "hormodular/topology/robot_description.hpp"
+#include "test_names.hpp"
 
 namespace hormodular {
 namespace {
@@ -21,9 +20,9 @@ std::vector<std::uint32_t> localIds(const std::string& robotFile) {
 
 // Expected IDs derived by hand from SPEC §3.2 and the formula of §3.3:
 // c = remote connector + 4 * rotation (16 when free), ID = c_front + 17 c_right + 289 c_back + 4913 c_left.
-constexpr std::uint32_t kLeg = 16 + 16 * 17 + (0 + 4 * 1) * 289 + 16 * 4913;             // back -> front r1
+constexpr std::uint32_t kLeg = 16 + 16 * 17 + (0 + 4 * 1) * 289 + 16 * 4913;  // back -> front r1
 constexpr std::uint32_t kCentre = 16 + (2 + 4 * 3) * 17 + (2 + 4 * 1) * 289 + (2 + 4 * 1) * 4913;
-constexpr std::uint32_t kTail = (2 + 4 * 3) + 16 * 17 + (2 + 4 * 1) * 289 + 16 * 4913;   // front->back r3, back->back r1
+constexpr std::uint32_t kTail = (2 + 4 * 3) + 16 * 17 + (2 + 4 * 1) * 289 + 16 * 4913;  // front->back r3, back->back r1
 constexpr std::uint32_t kRightShoulder = (2 + 4 * 3) + 16 * 17 + (1 + 4 * 1) * 289 + 16 * 4913;
 constexpr std::uint32_t kLeftShoulder = (2 + 4 * 3) + 16 * 17 + (3 + 4 * 1) * 289 + 16 * 4913;
 
@@ -47,8 +46,8 @@ TEST(ShippedRobots, MultiDof11Ids) {
   constexpr std::uint32_t limb5 = (2 + 4 * 3) + 16 * 17 + (1 + 4 * 3) * 289 + 16 * 4913;
   constexpr std::uint32_t limb6 = (2 + 4 * 3) + 16 * 17 + (3 + 4 * 3) * 289 + 16 * 4913;
   EXPECT_EQ(localIds("multidof-11-2.xml"),
-            (std::vector<std::uint32_t>{kCentre, kTail, kRightShoulder, kLeftShoulder, rearShoulder, limb5, limb6,
-                                        kLeg, kLeg, kLeg, kLeg}));
+            (std::vector<std::uint32_t>{kCentre, kTail, kRightShoulder, kLeftShoulder, rearShoulder, limb5, limb6, kLeg,
+                                        kLeg, kLeg, kLeg}));
 }
 
 TEST(ShippedRobots, KusanagiIds) {
@@ -109,8 +108,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"joint-not-a-number", 11, "\"one\" is not a whole number"},
         BadFile{"duplicate-joint", 10, "duplicate joint index 0 (first used at line 3)"},
         BadFile{"missing-joint", 10, "joint 1 is missing"},
-        BadFile{"unknown-module", 7, "module 5, which does not exist"},
-        BadFile{"self-connection", 7, "its own module"},
+        BadFile{"unknown-module", 7, "module 5, which does not exist"}, BadFile{"self-connection", 7, "its own module"},
         BadFile{"not-reciprocated", 7, "does not list that connection"},
         BadFile{"wrong-remote-connector", 7, "says its back connector is bolted to module 0's left"},
         BadFile{"two-tags-one-connector", 8, "two modules on one connector"},
@@ -128,8 +126,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "module 2 has no <Orientation> and nothing places it: its back connection to module 1 has no "
                 "orientation attribute on either side"},
         BadFile{"derived-rotation-contradicts", 12, "module 1: 0 90 0, placed through line 6"},
-        BadFile{"wrong-root", 2, "root element must be <ModularRobot>"},
-        BadFile{"no-modules", 2, "has no <Module>"}, BadFile{"missing-connected-to", 7, "no connectedTo"}),
+        BadFile{"wrong-root", 2, "root element must be <ModularRobot>"}, BadFile{"no-modules", 2, "has no <Module>"},
+        BadFile{"missing-connected-to", 7, "no connectedTo"}),
     [](const auto& info) { return hormodular::testing::testName(info.param.name); });
 
 TEST(RobotFile, MissingFileIsAnError) {

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/topology/robot_writer.hpp"
 
 #include <gtest/gtest.h>
 
 #include <regex>
 
+#include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/topology/random_robot.hpp"
 
@@ -27,8 +27,8 @@ TEST_P(ShippedRobotWritten, IsTheShippedFile) {
 }
 
 INSTANTIATE_TEST_SUITE_P(All, ShippedRobotWritten,
-                         ::testing::Values("kusanagi-2.xml", "multidof-7-tripod.xml",
-                                           "multidof-9-quad.xml", "multidof-11-2.xml"),
+                         ::testing::Values("kusanagi-2.xml", "multidof-7-tripod.xml", "multidof-9-quad.xml",
+                                           "multidof-11-2.xml"),
                          [](const auto& info) {
                            std::string name = std::filesystem::path(info.param).stem().string();
                            for (char& ch : name)
@@ -39,9 +39,7 @@ INSTANTIATE_TEST_SUITE_P(All, ShippedRobotWritten,
 TEST(RobotWriter, PathsAreWrittenRelativeToTheNewFilesFolder) {
   const auto robot = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
   const std::string xml = robotXml(*robot, {kSource / "tests/data/elsewhere", ""});
-  EXPECT_NE(xml.find("<gaitTableFolder>../../../gaits/evolved</gaitTableFolder>"),
-            std::string::npos)
-      << xml;
+  EXPECT_NE(xml.find("<gaitTableFolder>../../../gaits/evolved</gaitTableFolder>"), std::string::npos) << xml;
   const auto reloaded = parseRobotXml(xml, "elsewhere.xml", kSource / "tests/data/elsewhere").robot;
   EXPECT_EQ(reloaded->gaitTableFolder(), robot->gaitTableFolder());
   EXPECT_EQ(reloaded->frequencyTable(), robot->frequencyTable());
@@ -52,9 +50,7 @@ TEST(RobotWriter, SeedFileKeepsItsSerialPortAndPaths) {
   const auto robot = loadRobotFile(file).robot;
   const std::string xml = robotXml(*robot, {file.parent_path(), ""});
   EXPECT_NE(xml.find("<serialPort>/dev/ttyUSB0</serialPort>"), std::string::npos) << xml;
-  EXPECT_NE(xml.find("<gaitTableFolder>../../data/gait tables/</gaitTableFolder>"),
-            std::string::npos)
-      << xml;
+  EXPECT_NE(xml.find("<gaitTableFolder>../../data/gait tables/</gaitTableFolder>"), std::string::npos) << xml;
   EXPECT_NE(xml.find("<ModularRobot name=\"TestRobot\">"), std::string::npos) << xml;
 }
 
@@ -78,8 +74,7 @@ TEST(RobotWriter, CompletedRandomTreesLoadBackIdentical) {
     // connection.
     const auto count = [&](const std::string& what) {
       int found = 0;
-      for (size_t at = xml.find(what); at != std::string::npos; at = xml.find(what, at + 1))
-        ++found;
+      for (size_t at = xml.find(what); at != std::string::npos; at = xml.find(what, at + 1)) ++found;
       return found;
     };
     EXPECT_EQ(count("<Orientation><Roll>"), 40);

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The shared mechanisms behind every output and every number (files.hpp).
+#include "hormodular/files.hpp"
+
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -9,7 +11,6 @@
 #include <fstream>
 #include <sstream>
 
-#include "hormodular/files.hpp"
 #include "hormodular/robot/runner.hpp"
 
 namespace hormodular {
@@ -36,7 +37,9 @@ std::string readAll(const fs::path& file) {
   return s.str();
 }
 
-size_t entries(const fs::path& dir) { return static_cast<size_t>(std::distance(fs::directory_iterator(dir), {})); }
+size_t entries(const fs::path& dir) {
+  return static_cast<size_t>(std::distance(fs::directory_iterator(dir), {}));
+}
 
 TEST_F(Files, AnOutputAppearsOnlyWhenCommittedAndLeavesNothingBehindOtherwise) {
   {
@@ -58,7 +61,8 @@ TEST_F(Files, ReplacingAFileKeepsItsPermissionsAndALinkStaysALink) {
   writeFileAtomically(dir_ / "link.txt", "new");
   EXPECT_TRUE(fs::is_symlink(dir_ / "link.txt"));
   EXPECT_EQ(readAll(dir_ / "target.txt"), "new");
-  EXPECT_EQ(fs::status(dir_ / "target.txt").permissions() & fs::perms::all, fs::perms::owner_read | fs::perms::owner_write);
+  EXPECT_EQ(fs::status(dir_ / "target.txt").permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write);
 }
 
 TEST_F(Files, FoldersDanglingLinksAndMissingFoldersAreRefused) {
@@ -114,7 +118,9 @@ TEST_F(Files, ReadingAFolderOrAMissingFileNamesIt) {
     EXPECT_EQ(e.message(), "is a folder, not a file");
   }
   EXPECT_THROW(readTextFile(dir_ / "missing"), Error);
-  EXPECT_EQ(withoutByteOrderMark("\xEF\xBB\xBF" "60"), "60");
+  EXPECT_EQ(withoutByteOrderMark("\xEF\xBB\xBF"
+                                 "60"),
+            "60");
 }
 
 TEST(NumberReader, FiniteInRangeAndWhole) {

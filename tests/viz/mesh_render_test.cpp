@@ -24,8 +24,7 @@ cad::Mesh boxMesh(const cad::Vec3& low, const cad::Vec3& high) {
   auto corner = [&](int i) {
     return cad::Vec3{i & 1 ? high[0] : low[0], i & 2 ? high[1] : low[1], i & 4 ? high[2] : low[2]};
   };
-  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   for (const auto& f : faces) {
     mesh.triangles.push_back({corner(f[0]), corner(f[1]), corner(f[2])});
     mesh.triangles.push_back({corner(f[0]), corner(f[2]), corner(f[3])});
@@ -46,8 +45,7 @@ std::vector<double> trajectory(const MujocoModelPtr& model) {
   std::vector<double> states;
   for (int k = 0; k < 200; ++k) {
     std::vector<double> targets(static_cast<size_t>(simulation.jointCount()));
-    for (size_t j = 0; j < targets.size(); ++j)
-      targets[j] = 50 * std::sin(0.05 * k + static_cast<double>(j));
+    for (size_t j = 0; j < targets.size(); ++j) targets[j] = 50 * std::sin(0.05 * k + static_cast<double>(j));
     simulation.setJointTargets(targets);
     simulation.step(4);
     const mjModel* m = model->model();
@@ -67,8 +65,7 @@ TEST(ModuleMeshes, AreDrawnButNeverTouchNorWeigh) {
     EXPECT_EQ(meshed->model()->ngeom, plain->model()->ngeom + 2 * robot->moduleCount());
     const auto a = trajectory(plain), b = trajectory(meshed);
     ASSERT_EQ(a.size(), b.size());
-    for (size_t i = 0; i < a.size(); ++i)
-      ASSERT_EQ(a[i], b[i]) << "qpos differs at " << i;  // bit for bit
+    for (size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << "qpos differs at " << i;  // bit for bit
   }
 }
 
@@ -80,8 +77,8 @@ TEST(ModuleMeshes, ThePrintedPartsSitInTheModulesBoxes) {
     const cad::ModuleRecipe recipe = cad::moduleRecipe(name);
     const cad::ModuleGeometry geometry =
         cad::deriveModule(cad::loadServo(recipe.servo), cad::loadBoard(recipe.board), recipe.horn);
-    const auto folder = std::filesystem::temp_directory_path() /
-                        ("hormodular-meshes-test-" + name + "-" + std::to_string(::getpid()));
+    const auto folder =
+        std::filesystem::temp_directory_path() / ("hormodular-meshes-test-" + name + "-" + std::to_string(::getpid()));
     const cad::HalfMeshes halves = cad::printedHalfMeshes(geometry, folder);
     const ModuleShape& shape = cad::simulatedModule(name);
     // Body half: y in [-length/2, 0]; head half: y in [0, length/2]; both within the box across.
@@ -100,14 +97,12 @@ TEST(ModuleMeshes, ThePrintedPartsSitInTheModulesBoxes) {
     if (name == "towerpro-sg90") {
       const cad::ModuleRecipe standard = cad::moduleRecipe("futaba-s3003");
       try {
-        cad::printedHalfMeshes(cad::deriveModule(cad::loadServo(standard.servo),
-                                                 cad::loadBoard(standard.board), standard.horn),
-                               folder);
+        cad::printedHalfMeshes(
+            cad::deriveModule(cad::loadServo(standard.servo), cad::loadBoard(standard.board), standard.horn), folder);
         FAIL() << "took the small module's parts for the standard module";
       } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find("lower.stl"), std::string::npos) << e.what();
-        EXPECT_NE(std::string(e.what()).find("module-cad --servo futaba-s3003"), std::string::npos)
-            << e.what();
+        EXPECT_NE(std::string(e.what()).find("module-cad --servo futaba-s3003"), std::string::npos) << e.what();
       }
     }
     std::filesystem::remove_all(folder);
@@ -126,8 +121,7 @@ TEST(ModuleMeshes, RenderTheModulesInTheirColours) {
   const Image coloured = renderer.render(sim, green);
   long greenPixels = 0;
   for (size_t i = 0; i + 2 < coloured.rgb.size(); i += 3)
-    greenPixels += coloured.rgb[i + 1] > 2 * coloured.rgb[i] + 40 &&
-                   coloured.rgb[i + 1] > 2 * coloured.rgb[i + 2] + 40;
+    greenPixels += coloured.rgb[i + 1] > 2 * coloured.rgb[i] + 40 && coloured.rgb[i + 1] > 2 * coloured.rgb[i + 2] + 40;
   EXPECT_GT(greenPixels, 100);  // the meshes take the module colours (the boxes are hidden)
 }
 

@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include "hormodular/viz/render.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
 #include "hormodular/hormones/hormone_controller.hpp"
-#include "hormodular/viz/render.hpp"
 
 namespace hormodular {
 namespace {
@@ -38,7 +39,8 @@ TEST(Render, FramesShowTheRobotInItsRoleColours) {
   const Image coloured = renderer.render(sim, green);
   auto greenish = [](const Image& im) {
     long n = 0;
-    for (size_t i = 0; i + 2 < im.rgb.size(); i += 3) n += im.rgb[i + 1] > 2 * im.rgb[i] + 40 && im.rgb[i + 1] > 2 * im.rgb[i + 2] + 40;
+    for (size_t i = 0; i + 2 < im.rgb.size(); i += 3)
+      n += im.rgb[i + 1] > 2 * im.rgb[i] + 40 && im.rgb[i + 1] > 2 * im.rgb[i + 2] + 40;
     return n;
   };
   EXPECT_GT(greenish(coloured), 100);

@@ -9,9 +9,9 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "hormodular/error.hpp"
-#include <vector>
 
 namespace hormodular {
 
@@ -42,7 +42,7 @@ class EmulatedBoards {
   // Last measured pulse width (microseconds, from the pin's rising and falling edges timed in AVR
   // cycles) of each servo channel of board `board` (0 master, 1 slave); 0 until a full pulse was seen.
   std::array<double, 8> pulseWidthsUs(int board) const;
-  bool led(int board) const;        // pin 13 (PB5) level
+  bool led(int board) const;  // pin 13 (PB5) level
   // What happened on the boards since the last call (a firmware that crashed or stopped, the
   // emulation stopping on an error); the emulator never prints.
   Diagnostics takeNotes();

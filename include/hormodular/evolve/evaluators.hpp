@@ -18,14 +18,14 @@ struct ThreadEvaluator {
   std::string get_name() const { return "hormodular threads"; }
   template <class Archive>
   void serialize(Archive& ar, unsigned) {
-    ar & workers;
+    ar& workers;
   }
 };
 
 // Speeds in m/s of open-loop genotypes (by module index) over `evaluationTime`, simulated on
 // `workers` threads with simulations from `pool`; the same numbers for any number of workers.
-std::vector<double> evaluateGenotypes(SimulationPool& pool, const std::vector<Genotype>& genotypes, double evaluationTime,
-                                      unsigned workers);
+std::vector<double> evaluateGenotypes(SimulationPool& pool, const std::vector<Genotype>& genotypes,
+                                      double evaluationTime, unsigned workers);
 
 }  // namespace hormodular
 

@@ -30,7 +30,7 @@ struct GenerationRecord {
   unsigned generation = 0;
   unsigned long evaluations = 0;
   double best = 0, mean = 0, worst = 0;  // speeds, cm/s
-  double elapsed = 0;                     // s of wall time since the run started (over resumes)
+  double elapsed = 0;                    // s of wall time since the run started (over resumes)
 };
 
 // The documented ranges of a run's numbers, for the options and run.json alike.

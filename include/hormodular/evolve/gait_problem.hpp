@@ -31,8 +31,7 @@ struct GenotypeBounds {
 
   template <class Archive>
   void serialize(Archive& ar, unsigned) {
-    ar& amplitudeMin& amplitudeMax& offsetMin& offsetMax& phaseMin& phaseMax& frequencyMin&
-        frequencyMax;
+    ar& amplitudeMin& amplitudeMax& offsetMin& offsetMax& phaseMin& phaseMax& frequencyMin& frequencyMax;
   }
 };
 
@@ -42,16 +41,15 @@ std::size_t genotypeDimension(int parameterSets);
 Genotype decodeGenotype(const pagmo::vector_double& x);
 pagmo::vector_double encodeGenotype(const Genotype& genotype);
 // The seed's normalised vectors: every gene in [-1, 1] maps linearly onto its bounds.
-Genotype denormalizeGenotype(const Genotype& normalized, const GenotypeBounds& bounds,
-                             const std::string& where = "");
+Genotype denormalizeGenotype(const Genotype& normalized, const GenotypeBounds& bounds, const std::string& where = "");
 
 class GaitProblem {
  public:
   GaitProblem() = default;  // pagmo needs it; an unconfigured problem throws when used
   // One parameter set per key `protocol` gives the robot's modules (throws Error when it gives
   // none), so the best individual is exactly what the hormone controller will run.
-  GaitProblem(std::string robotXml, std::string robotFile, SimulationSettings settings,
-              GenotypeBounds bounds, double evaluationTime, Protocol protocol);
+  GaitProblem(std::string robotXml, std::string robotFile, SimulationSettings settings, GenotypeBounds bounds,
+              double evaluationTime, Protocol protocol);
 
   pagmo::vector_double fitness(const pagmo::vector_double& x) const;
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const;
@@ -85,14 +83,11 @@ class GaitProblem {
     loadSettings(ar);
     // Checkpoints of version 0 predate these settings: round 1 had the broad phase and the explicit
     // loop.
-    int pairs = static_cast<int>(ContactPairs::Broadphase),
-        loop = static_cast<int>(ServoLoop::Explicit);
+    int pairs = static_cast<int>(ContactPairs::Broadphase), loop = static_cast<int>(ServoLoop::Explicit);
     if (version >= 1) ar >> pairs >> loop;
-    settings_.contactPairs = pairs == static_cast<int>(ContactPairs::Auto)
-                                 ? ContactPairs::Auto
-                                 : ContactPairs::Broadphase;
-    settings_.servoLoop =
-        loop == static_cast<int>(ServoLoop::Implicit) ? ServoLoop::Implicit : ServoLoop::Explicit;
+    settings_.contactPairs =
+        pairs == static_cast<int>(ContactPairs::Auto) ? ContactPairs::Auto : ContactPairs::Broadphase;
+    settings_.servoLoop = loop == static_cast<int>(ServoLoop::Implicit) ? ServoLoop::Implicit : ServoLoop::Explicit;
     // Before version 2 there was one parameter set per module and the thesis protocol.
     int protocol = static_cast<int>(Protocol::Thesis);
     if (version >= 2) ar >> protocol;
@@ -109,16 +104,14 @@ class GaitProblem {
   template <class Archive>
   void saveSettings(Archive& ar) const {
     ar << settings_.timestep << settings_.friction << settings_.torqueLimit << settings_.speedLimit
-       << settings_.positionGain << settings_.velocityGain << settings_.armature
-       << settings_.contactTimeConstant << settings_.contactDampingRatio
-       << settings_.solverIterations;
+       << settings_.positionGain << settings_.velocityGain << settings_.armature << settings_.contactTimeConstant
+       << settings_.contactDampingRatio << settings_.solverIterations;
   }
   template <class Archive>
   void loadSettings(Archive& ar) {
-    ar >> settings_.timestep >> settings_.friction >> settings_.torqueLimit >>
-        settings_.speedLimit >> settings_.positionGain >> settings_.velocityGain >>
-        settings_.armature >> settings_.contactTimeConstant >> settings_.contactDampingRatio >>
-        settings_.solverIterations;
+    ar >> settings_.timestep >> settings_.friction >> settings_.torqueLimit >> settings_.speedLimit >>
+        settings_.positionGain >> settings_.velocityGain >> settings_.armature >> settings_.contactTimeConstant >>
+        settings_.contactDampingRatio >> settings_.solverIterations;
   }
   void build();
 

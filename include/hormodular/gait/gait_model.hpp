@@ -33,8 +33,8 @@ using GaitModelPtr = std::shared_ptr<const GaitModel>;
 // The gait models a run can choose by name. A value, not a global: each user holds its own.
 class GaitModels {
  public:
-  GaitModels();  // the built-in models
-  void add(GaitModelPtr model);  // replaces a model of the same name
+  GaitModels();                                      // the built-in models
+  void add(GaitModelPtr model);                      // replaces a model of the same name
   GaitModelPtr find(const std::string& name) const;  // throws Error naming the known models
   std::vector<std::string> names() const;
 

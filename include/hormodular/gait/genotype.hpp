@@ -26,8 +26,8 @@ struct Genotype {
 // seed's open-loop gait files: one "A O Phi" row per module, the frequency on the command line).
 Genotype parseGenotype(const std::string& text, const std::string& fileName, int expectedModules, Diagnostics* notes,
                        bool checkRanges = true, std::optional<double> frequency = std::nullopt);
-Genotype readGenotype(const std::filesystem::path& file, int expectedModules, Diagnostics* notes, bool checkRanges = true,
-                      std::optional<double> frequency = std::nullopt);
+Genotype readGenotype(const std::filesystem::path& file, int expectedModules, Diagnostics* notes,
+                      bool checkRanges = true, std::optional<double> frequency = std::nullopt);
 // A genotype written as one vector of 3·modules + 1 numbers (A O Phi per module, then f) on one line
 // or many, separated by spaces, commas, semicolons or newlines — as the thesis printed its
 // normalised vectors ("v = [ 0.434181, 0.845216, … ];"). No range checks: the genes are raw.

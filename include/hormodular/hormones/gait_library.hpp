@@ -51,8 +51,8 @@ Protocol gaitFolderProtocol(const std::filesystem::path& folder);
 // Reads a gait folder. For a thesis folder the frequency table is the first of `frequencyTables`
 // that exists (folder/frequencies.txt when the list is empty). Throws Error when the folder has no
 // table, two files hold the same configuration, or no frequency table is found.
-GaitLibrary readGaitLibrary(const std::filesystem::path& folder, const std::vector<std::filesystem::path>& frequencyTables,
-                            Diagnostics* notes);
+GaitLibrary readGaitLibrary(const std::filesystem::path& folder,
+                            const std::vector<std::filesystem::path>& frequencyTables, Diagnostics* notes);
 
 // Adds the configurations of `more` (read from `source`) to `into` (several --gaits folders).
 // Throws Error when the protocols differ or both hold a configuration.
@@ -65,7 +65,8 @@ void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature,
 
 // The file writeTreeGait() writes a configuration's table to: the one the index names, else
 // <robot>.txt, else <robot>-<signature prefix>.txt when that name is taken.
-std::filesystem::path treeTablePath(const std::filesystem::path& folder, std::uint64_t signature, const std::string& robotName);
+std::filesystem::path treeTablePath(const std::filesystem::path& folder, std::uint64_t signature,
+                                    const std::string& robotName);
 
 // 16 hex digits, as signatures are printed everywhere.
 std::string signatureText(std::uint64_t signature);

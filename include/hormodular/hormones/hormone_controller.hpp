@@ -28,10 +28,10 @@ namespace hormodular {
 
 // How hormones travel between modules and how the modules' clocks run.
 struct TransportSettings {
-  double loss = 0;          // probability that a hormone is lost, 0..1
-  double duplicate = 0;     // probability that a hormone arrives twice, 0..1
-  double latencyMs = 0;     // mean delay; each hormone takes between 0.5 and 1.5 times this
-  double driftPpm = 0;      // each module's clock runs fast or slow by up to this (uniform)
+  double loss = 0;           // probability that a hormone is lost, 0..1
+  double duplicate = 0;      // probability that a hormone arrives twice, 0..1
+  double latencyMs = 0;      // mean delay; each hormone takes between 0.5 and 1.5 times this
+  double driftPpm = 0;       // each module's clock runs fast or slow by up to this (uniform)
   bool randomPhase = false;  // each module starts its communication period at a random time in it
   std::uint64_t seed = 1;
   bool forceConcurrent = false;  // concurrent even when all of the above are ideal (clock events)
@@ -39,7 +39,7 @@ struct TransportSettings {
   // barrier around each communication and each control step, and hormones still go through the
   // controller's ports (the bus). Same results as one thread.
   bool threads = false;
-  double commPeriod = 0.1;      // s, t_comm (the period of a module whose clock is exact)
+  double commPeriod = 0.1;  // s, t_comm (the period of a module whose clock is exact)
 
   bool concurrent() const {
     return forceConcurrent || loss > 0 || duplicate > 0 || latencyMs > 0 || driftPpm > 0 || randomPhase;
@@ -105,7 +105,7 @@ class HormoneController final : public RobotController {
 
  private:
   ModuleSensors sensorsOf(size_t module, const RobotSensors& sensors) const;
-  void route(int module, double sendTime);  // the module's output buffers onto the wires
+  void route(int module, double sendTime);        // the module's output buffers onto the wires
   void noteProgress(size_t module, double time);  // after it communicated: has it its ID, key, parameters
   double lossOn(int module, Connector c) const;
   double fireTime(size_t module, long localStep) const;
@@ -162,8 +162,8 @@ struct ProtocolOutcome {
   std::vector<std::optional<long>> keySteps;   // the step each module first had its key
   std::optional<std::uint64_t> configuration;  // the one the head (root) found
   std::optional<int> headModule;
-  std::optional<int> unrecognisedLegCount;     // thesis
-  std::optional<long> discoverySteps;          // from all local IDs to the last key (or parameters, with gaits)
+  std::optional<int> unrecognisedLegCount;  // thesis
+  std::optional<long> discoverySteps;       // from all local IDs to the last key (or parameters, with gaits)
   std::optional<long> discoveryCompleteStep;
   std::size_t maxPayloadBytes = 0;
   // Concurrent dry runs: the first step in which every module held the key (and configuration) it
@@ -171,7 +171,8 @@ struct ProtocolOutcome {
   // dropped out for a moment under heavy loss makes the two differ).
   std::optional<long> firstCompleteStep;
 };
-ProtocolOutcome runProtocolDry(const RobotPtr& robot, const ModuleProgramSetup& setup, const TransportSettings& transport = {});
+ProtocolOutcome runProtocolDry(const RobotPtr& robot, const ModuleProgramSetup& setup,
+                               const TransportSettings& transport = {});
 
 // In concurrent mode the dry run lasts this many communication periods per module of the robot
 // (plus five modules' worth): far more than the ideal 2·radius + 1. Its discovery step is the one

@@ -25,15 +25,15 @@ std::string roleName(ModuleRole role);
 // The module's own sensors.
 struct ModuleSensors {
   double jointAngleDeg = 0;
-  Orientation orientation;          // from the IMU, rounded to quarter turns
-  bool orientationTrusted = true;   // false: the IMU reading was too far from any quarter turn
+  Orientation orientation;         // from the IMU, rounded to quarter turns
+  bool orientationTrusted = true;  // false: the IMU reading was too far from any quarter turn
 };
 
 // The module's clock: the communication step it is in, the time, and its control period.
 struct ModuleClock {
-  long step = 0;     // communication step
-  double time = 0;   // s
-  double dt = 0;     // s, control period
+  long step = 0;    // communication step
+  double time = 0;  // s
+  double dt = 0;    // s, control period
 };
 
 // What a module knows, for reports (discover, simulate --json).
@@ -46,7 +46,7 @@ struct ModuleStatus {
   std::optional<OscillatorParams> parameters;  // what it runs
   bool isHead = false;                         // thesis: the head; tree: the root of the tree
   bool orientationTrusted = true;
-  std::optional<int> unrecognisedLegCount;     // thesis: a head that could not name the configuration
+  std::optional<int> unrecognisedLegCount;  // thesis: a head that could not name the configuration
 };
 
 class ModuleProgram {

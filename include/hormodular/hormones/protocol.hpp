@@ -19,7 +19,9 @@ std::string configurationName(int configurationId);  // "MultiDof-7-tripod", …
 
 // A leg's gait-table key: 17^4 + discriminator.
 inline constexpr std::uint32_t kLegKeyBase = kLocalIdCount;
-constexpr std::uint32_t legKey(int discriminator) { return kLegKeyBase + static_cast<std::uint32_t>(discriminator); }
+constexpr std::uint32_t legKey(int discriminator) {
+  return kLegKeyBase + static_cast<std::uint32_t>(discriminator);
+}
 
 // In MultiDof-11-2 the two shoulders fill in the discriminator of the Head hormones they relay to
 // their side limbs: 2/3 (right/left) for the shoulder whose ID is 31466, 0/1 for 70056 — the order

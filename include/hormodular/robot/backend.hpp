@@ -13,7 +13,7 @@
 namespace hormodular {
 
 struct ModulePose {
-  std::array<double, 3> position{};       // m, world frame (centre of the module's body half frame)
+  std::array<double, 3> position{};              // m, world frame (centre of the module's body half frame)
   std::array<double, 4> quaternion{1, 0, 0, 0};  // w x y z
 };
 

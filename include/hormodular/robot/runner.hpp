@@ -42,11 +42,11 @@ class OpenLoopController final : public RobotController {
 };
 
 struct RunOptions {
-  double duration = 30.0;             // s
-  double controlPeriod = 0.002;       // s, t_step: oscillators update and targets go to the backend
-  double communicationPeriod = 0.1;   // s, t_comm; a whole multiple of controlPeriod
-  double samplePeriod = 0;            // s, > 0: call `sample` this often (and at the start and end)
-  ImuSettings imu;                    // how the simulated IMUs read at the start
+  double duration = 30.0;            // s
+  double controlPeriod = 0.002;      // s, t_step: oscillators update and targets go to the backend
+  double communicationPeriod = 0.1;  // s, t_comm; a whole multiple of controlPeriod
+  double samplePeriod = 0;           // s, > 0: call `sample` this often (and at the start and end)
+  ImuSettings imu;                   // how the simulated IMUs read at the start
   std::function<void(double time, const RobotBackend&)> sample;
 };
 

@@ -27,12 +27,12 @@ struct ScenarioEvent {
   ScenarioEventKind kind = ScenarioEventKind::Detach;
   int module = 0;
   Connector connector = Connector::Front;
-  int other = 0;                              // attach: the module bolted on
+  int other = 0;                                // attach: the module bolted on
   Connector otherConnector = Connector::Front;  // attach
-  int rotation = 0;                           // attach: the mating rotation seen from `module`
-  FailureMode failure = FailureMode::Limp;    // fail
-  double fraction = 0;                        // loss: 0..1
-  double ppm = 0;                             // clock
+  int rotation = 0;                             // attach: the mating rotation seen from `module`
+  FailureMode failure = FailureMode::Limp;      // fail
+  double fraction = 0;                          // loss: 0..1
+  double ppm = 0;                               // clock
   int line = 0;
   std::string text;  // the line as written, for reports
 };

@@ -15,8 +15,8 @@ namespace hormodular {
 // rotation (modules are bolted at right angles), and how far the raw reading was from it.
 struct ImuReading {
   Orientation orientation;
-  double errorDeg = 0;   // angle between the raw reading and `orientation`
-  bool trusted = true;   // errorDeg <= kImuTrustLimitDeg
+  double errorDeg = 0;  // angle between the raw reading and `orientation`
+  bool trusted = true;  // errorDeg <= kImuTrustLimitDeg
   bool operator==(const ImuReading&) const = default;
 };
 // Up to 30° of error the nearest quarter turn is always the true one (and discovery unchanged);
@@ -41,9 +41,9 @@ struct RobotSensors {
 
 // The control loop's clock.
 struct ControlTick {
-  long step = 0;     // control step
-  double time = 0;   // s since the start
-  double dt = 0;     // s, the control period
+  long step = 0;    // control step
+  double time = 0;  // s since the start
+  double dt = 0;    // s, the control period
 };
 
 }  // namespace hormodular

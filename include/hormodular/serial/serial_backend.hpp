@@ -4,8 +4,8 @@
 
 #include <array>
 #include <chrono>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hormodular/robot/backend.hpp"
@@ -33,8 +33,8 @@ class SerialPort {
 };
 
 struct SerialOptions {
-  double updatePeriod = 0.002;                          // s between frames
-  std::chrono::milliseconds bootTimeout{3000};          // waiting for "Ok!"
+  double updatePeriod = 0.002;                  // s between frames
+  std::chrono::milliseconds bootTimeout{3000};  // waiting for "Ok!"
 };
 
 class SerialBackend final : public RobotBackend {

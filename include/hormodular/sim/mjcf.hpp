@@ -63,9 +63,9 @@ struct SwitchableBolt {
 // Throws Error when the placed modules' orientations disagree with the robot file.
 // With `bolts`, each bolt k is the weld "bolt<k>" and each part cut off the kinematic tree hangs
 // from a free joint "free<module>" (the module at the far side of its first bolt).
-Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& settings,
-                  const ContactCapacity& capacity, const std::string& partPrefix = "hormodular-robot",
-                  const ModuleMeshes* meshes = nullptr, const std::vector<SwitchableBolt>& bolts = {});
+Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& settings, const ContactCapacity& capacity,
+                  const std::string& partPrefix = "hormodular-robot", const ModuleMeshes* meshes = nullptr,
+                  const std::vector<SwitchableBolt>& bolts = {});
 Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& settings);
 
 // The module at the root of the generated kinematic tree.
@@ -76,8 +76,8 @@ int kinematicRoot(const RobotDescription& robot);
 inline constexpr int kListedPairsMaxModules = 24;
 
 // MJCF names, shared by the generator and the backend.
-std::string moduleBodyName(int module);   // the body half
-std::string moduleHeadName(int module);   // the head half
+std::string moduleBodyName(int module);  // the body half
+std::string moduleHeadName(int module);  // the head half
 std::string jointName(int module);
 std::string meshGeomName(const std::string& halfGeomName);  // the visual mesh of a half: "<half>_mesh"
 std::string boltName(size_t bolt);

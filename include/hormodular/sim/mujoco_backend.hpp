@@ -96,8 +96,8 @@ class MujocoSimulation final : public RobotBackend {
   // Advances exactly `steps` physics steps.
   void step(long steps);
   long stepCount() const { return steps_; }
-  std::array<double, 3> centre() const;  // centre of mass of the whole robot
-  std::vector<double> jointSpeeds() const;  // rad/s
+  std::array<double, 3> centre() const;      // centre of mass of the whole robot
+  std::vector<double> jointSpeeds() const;   // rad/s
   std::vector<double> jointTorques() const;  // N·m, what each servo applied in the last step
   const mjData_* data() const { return data_; }
 
@@ -131,7 +131,7 @@ class MujocoSimulation final : public RobotBackend {
   std::vector<bool> bolted_;
   std::vector<bool> limp_;
   mjData_* data_ = nullptr;
-  std::vector<double> targets_;  // rad
+  std::vector<double> targets_;       // rad
   std::vector<double> servoTorques_;  // N·m
   SavedState beforeStep_;
   std::array<double, 3> start_{};

@@ -23,11 +23,11 @@ std::vector<SwitchableBolt> scenarioBolts(const Scenario& scenario, const RobotD
 
 struct EventReport {
   ScenarioEvent event;
-  long step = 0;                          // the communication step the event happened in
-  std::optional<long> noticedStep;        // the first step a module's local ID showed the change
-  std::optional<long> rediscoveredStep;   // the last step before the next event (or the end) any module's
-                                          // configuration, key or parameters changed
-  int reportedModule = 0;                 // whose configuration `configuration` is
+  long step = 0;                               // the communication step the event happened in
+  std::optional<long> noticedStep;             // the first step a module's local ID showed the change
+  std::optional<long> rediscoveredStep;        // the last step before the next event (or the end) any module's
+                                               // configuration, key or parameters changed
+  int reportedModule = 0;                      // whose configuration `configuration` is
   std::optional<std::uint64_t> configuration;  // what that module found
   bool configurationHasGait = false;
   double speedBeforeCmS = 0;  // from the previous event (or the start) to this one

@@ -28,16 +28,16 @@ enum class ServoLoop {
 // are the preset "default"; physicsPreset() gives the others.
 struct SimulationSettings {
   ModuleShape module = cad::defaultModule();  // what the robot is built of (--module); withModule()
-  double timestep = 0.005;           // s, MuJoCo timestep (chosen from measurements, see README)
-  double friction = 1.0;             // sliding friction coefficient of every contact
-  double torqueLimit = module.servoTorque;  // N·m, servo stall torque (the module's servo)
-  double speedLimit = module.servoSpeed;    // rad/s, servo top speed
-  double positionGain = 20.0;        // 1/s: commanded speed = gain × angle error, clamped to the top speed
-  double velocityGain = 0.2;         // N·m·s/rad: torque = gain × speed error, clamped to the torque limit
-  double armature = 0.002;           // kg·m², reflected rotor inertia of the servo gearbox
-  double contactTimeConstant = 0.02; // s, MuJoCo solref[0]: contact softness
-  double contactDampingRatio = 1.0;  // MuJoCo solref[1]
-  int solverIterations = 50;         // MuJoCo solver iterations per step
+  double timestep = 0.005;                    // s, MuJoCo timestep (chosen from measurements, see README)
+  double friction = 1.0;                      // sliding friction coefficient of every contact
+  double torqueLimit = module.servoTorque;    // N·m, servo stall torque (the module's servo)
+  double speedLimit = module.servoSpeed;      // rad/s, servo top speed
+  double positionGain = 20.0;                 // 1/s: commanded speed = gain × angle error, clamped to the top speed
+  double velocityGain = 0.2;                  // N·m·s/rad: torque = gain × speed error, clamped to the torque limit
+  double armature = 0.002;                    // kg·m², reflected rotor inertia of the servo gearbox
+  double contactTimeConstant = 0.02;          // s, MuJoCo solref[0]: contact softness
+  double contactDampingRatio = 1.0;           // MuJoCo solref[1]
+  int solverIterations = 50;                  // MuJoCo solver iterations per step
   ContactPairs contactPairs = ContactPairs::Auto;
   ServoLoop servoLoop = ServoLoop::Implicit;
 
@@ -60,10 +60,9 @@ const char* contactPairsName(ContactPairs pairs);  // "broadphase", "auto"
 const char* servoLoopName(ServoLoop loop);         // "explicit", "implicit"
 
 // JSON object with any of the keys: module (a name, applied first: its shape, servo torque and
-// speed), timestep_s, friction, torque_limit_nm, speed_limit_rad_s, position_gain, velocity_gain, armature_kg_m2, contact_time_constant_s, contact_damping_ratio,
-// solver_iterations, contact_pairs ("broadphase" or "auto"), servo_loop ("explicit" or
-// "implicit"). Missing keys keep the values of
-// `base`; unknown keys are an error.
+// speed), timestep_s, friction, torque_limit_nm, speed_limit_rad_s, position_gain, velocity_gain, armature_kg_m2,
+// contact_time_constant_s, contact_damping_ratio, solver_iterations, contact_pairs ("broadphase" or "auto"), servo_loop
+// ("explicit" or "implicit"). Missing keys keep the values of `base`; unknown keys are an error.
 SimulationSettings readSettingsFile(const std::filesystem::path& file, SimulationSettings base = {});
 std::string settingsToJson(const SimulationSettings& settings);
 

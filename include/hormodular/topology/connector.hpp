@@ -12,10 +12,12 @@ namespace hormodular {
 enum class Connector : std::uint8_t { Front = 0, Right = 1, Back = 2, Left = 3 };
 
 inline constexpr int kConnectorCount = 4;
-inline constexpr std::array<Connector, kConnectorCount> kAllConnectors = {
-    Connector::Front, Connector::Right, Connector::Back, Connector::Left};
+inline constexpr std::array<Connector, kConnectorCount> kAllConnectors = {Connector::Front, Connector::Right,
+                                                                          Connector::Back, Connector::Left};
 
-constexpr int code(Connector c) { return static_cast<int>(c); }
+constexpr int code(Connector c) {
+  return static_cast<int>(c);
+}
 std::optional<Connector> connectorFromCode(int code);
 
 // "front", "right", "back", "left".

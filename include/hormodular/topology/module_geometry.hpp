@@ -17,11 +17,11 @@ namespace hormodular {
 // and left connectors.
 struct ModuleShape {
   std::string name;
-  double width = 0;   // m, along X (the hinge axis)
-  double length = 0;  // m, along Y; also the front-to-back pitch of two bolted modules
-  double height = 0;  // m, along Z
-  bool sideConnectors = false;      // whether the head half has right and left connectors
-  double sideConnectorOffset = 0;   // m, along +Y from the hinge: centre of their drill pattern
+  double width = 0;                   // m, along X (the hinge axis)
+  double length = 0;                  // m, along Y; also the front-to-back pitch of two bolted modules
+  double height = 0;                  // m, along Z
+  bool sideConnectors = false;        // whether the head half has right and left connectors
+  double sideConnectorOffset = 0;     // m, along +Y from the hinge: centre of their drill pattern
   double bodyMass = 0, headMass = 0;  // kg
   double jointRangeDeg = 90;
   double servoTorque = 0;  // N·m, the servo's stall torque (the settings' torque limit starts here)
@@ -30,10 +30,14 @@ struct ModuleShape {
   // Centre of a connector's face in the module frame (joint at 0).
   std::array<double, 3> connectorFaceCentre(Connector c) const {
     switch (c) {
-      case Connector::Front: return {0, length / 2, 0};
-      case Connector::Back: return {0, -length / 2, 0};
-      case Connector::Right: return {width / 2, sideConnectorOffset, 0};
-      case Connector::Left: return {-width / 2, sideConnectorOffset, 0};
+      case Connector::Front:
+        return {0, length / 2, 0};
+      case Connector::Back:
+        return {0, -length / 2, 0};
+      case Connector::Right:
+        return {width / 2, sideConnectorOffset, 0};
+      case Connector::Left:
+        return {-width / 2, sideConnectorOffset, 0};
     }
     return {0, 0, 0};
   }
@@ -44,7 +48,9 @@ namespace module_geometry {
 
 enum class Half { Body, Head };
 
-constexpr Half halfOf(Connector c) { return c == Connector::Back ? Half::Body : Half::Head; }
+constexpr Half halfOf(Connector c) {
+  return c == Connector::Back ? Half::Body : Half::Head;
+}
 
 }  // namespace module_geometry
 

@@ -96,10 +96,10 @@ struct LoadedRobot {
 };
 
 // Reads and validates a robot file (SPEC §3.1). Relative paths inside are resolved against the
-// file's folder and, when nothing is there, against the working directory (with a note). Throws Error with the file and line of the first problem.
+// file's folder and, when nothing is there, against the working directory (with a note). Throws Error with the file and
+// line of the first problem.
 LoadedRobot loadRobotFile(const std::filesystem::path& file);
 // Same, from text in memory; `fileName` and `baseDir` are used for messages and relative paths.
-LoadedRobot parseRobotXml(const std::string& xml, const std::string& fileName,
-                          const std::filesystem::path& baseDir);
+LoadedRobot parseRobotXml(const std::string& xml, const std::string& fileName, const std::filesystem::path& baseDir);
 
 }  // namespace hormodular

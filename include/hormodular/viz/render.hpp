@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "hormodular/robot/runner.hpp"
-#include "hormodular/viz/gl_context.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
+#include "hormodular/viz/gl_context.hpp"
 #include "hormodular/viz/scene.hpp"
 #include "hormodular/viz/video.hpp"
 
@@ -21,10 +21,10 @@ namespace hormodular {
 struct RenderOptions {
   int width = 640;
   int height = 480;
-  double cameraDistance = 0.6;   // m from the robot's centre
-  double cameraAzimuth = 135;    // degrees
-  double cameraElevation = -30;  // degrees
-  bool shadows = false;          // ~3x slower in software GL
+  double cameraDistance = 0.6;    // m from the robot's centre
+  double cameraAzimuth = 135;     // degrees
+  double cameraElevation = -30;   // degrees
+  bool shadows = false;           // ~3x slower in software GL
   GlBackend gl = GlBackend::Any;  // which offscreen OpenGL to use
 };
 

@@ -57,7 +57,7 @@ class RobotScene {
 
   // The scene of this state of the simulation, modules recoloured (`moduleColours` may be empty).
   void update(const mjData_* data, const std::vector<Rgba>& moduleColours = {});
-  void draw(int width, int height);  // into the current buffer, viewport from (0, 0)
+  void draw(int width, int height);                              // into the current buffer, viewport from (0, 0)
   void overlay(const std::string& text, int width, int height);  // top left
 
   mjvCamera_* camera();
