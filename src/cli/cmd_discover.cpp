@@ -71,6 +71,9 @@ void discover(const DiscoverArgs& args) {
   if (gaits && outcome.configuration && !hasGait)
     std::cout << "  no gait table for this configuration in " << args.gaits << ": evolve one with `hormodular evolve "
               << args.robot << " --protocol " << protocolName(protocol) << " --out DIR`\n";
+  if (outcome.heads.size() > 1) std::cout << "  the modules do not agree: " << severalHeadsText(outcome) << "\n";
+  if (!outcome.settled)
+    std::cout << "  the modules' keys did not settle within " << dryRunStepLimit(robot) << " communication steps\n";
   if (!outcome.configuration && protocol == Protocol::Thesis)
     std::cout << "  the thesis protocol knows 2, 3 and 4 limbs (MultiDof-11-2, tripod, quad): try --protocol tree\n";
 }

@@ -123,6 +123,8 @@ void simulate(const SimulateArgs& args) {
       if (!hormones->status(i).orientationTrusted)
         report << "  module " << i << " cannot trust its IMU: its reading is more than " << kImuTrustLimitDeg
                << " degrees from any quarter turn\n";
+    if (const auto incomplete = incompleteDiscoveryMessage(*hormones); unrecognised.empty() && !incomplete.empty())
+      report << "  " << incomplete << "\n";
     const auto steps = hormones->discoverySteps();
     if (const auto complete = hormones->parametersCompleteTime(); steps && complete)
       report << "  discovery    " << *steps << " communication steps (" << std::setprecision(0)

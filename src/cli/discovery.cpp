@@ -46,6 +46,8 @@ nlohmann::ordered_json discoveryJson(const Discovery& d) {
     j["configuration_name"] = d.gaits->robotNames.at(*outcome.configuration);
   j["discovery_steps"] = outcome.discoverySteps ? nlohmann::json(*outcome.discoverySteps) : nlohmann::json();
   if (!d.threaded) j["max_payload_bytes"] = outcome.maxPayloadBytes;
+  if (outcome.heads.size() > 1) j["heads"] = outcome.heads;  // the modules do not agree on one robot
+  if (!outcome.settled) j["settled"] = false;
   if (transport.concurrent()) {
     j["transport"] = {
         {"loss", transport.loss},          {"duplicate", transport.duplicate},      {"latency_ms", transport.latencyMs},

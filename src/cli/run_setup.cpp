@@ -172,6 +172,7 @@ PreparedRun prepareRun(const RunCli& args, Diagnostics* notes) {
           "the concurrent transport (--loss, --latency-ms, --drift-ppm, --random-phase, clock events) needs the "
           "tree protocol");
     run.outcome = runProtocolDry(run.loaded.robot, ModuleProgramSetup{protocol, nullptr});
+    checkProtocolAgrees(*run.outcome, robot);
     auto gaits = std::make_shared<GaitLibrary>();
     gaits->protocol = protocol;
     if (sources.empty() && protocol == Protocol::Tree) {

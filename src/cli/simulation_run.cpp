@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "cli/simulation_run.hpp"
 
+#include "hormodular/files.hpp"
 #include "hormodular/hormones/protocol.hpp"
+#include "hormodular/robot/sensors.hpp"
 
 namespace hormodular::cli {
 
@@ -73,6 +75,8 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
     const auto complete = hormones->parametersCompleteTime();
     j["discovery_steps"] = steps ? nlohmann::json(*steps) : nlohmann::json();
     j["discovery_time_s"] = complete ? nlohmann::json(*complete) : nlohmann::json();
+    if (const auto incomplete = incompleteDiscoveryMessage(*hormones); unrecognised.empty() && !incomplete.empty())
+      j["message"] = incomplete;
     j["comm_period_s"] = options.communicationPeriod;
     j["max_payload_bytes"] = hormones->maxPayloadBytes();
     nlohmann::ordered_json modules = nlohmann::ordered_json::array();
@@ -128,6 +132,22 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
   j["sim_seconds_per_cpu_second"] = outcome.cpuSeconds > 0 ? outcome.result.simulatedTime / outcome.cpuSeconds : 0.0;
   j["peak_memory_mib"] = peakMemoryMiB();
   return j;
+}
+
+std::string incompleteDiscoveryMessage(const HormoneController& hormones) {
+  if (hormones.discoverySteps()) return {};
+  std::vector<std::string> untrusted;
+  for (size_t i = 0; i < hormones.moduleCount(); ++i)
+    if (!hormones.status(i).orientationTrusted) untrusted.push_back(std::to_string(i));
+  std::string message = "discovery did not complete in this run";
+  if (!untrusted.empty()) {
+    message += ": module" + std::string(untrusted.size() > 1 ? "s " : " ");
+    for (size_t i = 0; i < untrusted.size(); ++i)
+      message += (i == 0 ? "" : i + 1 == untrusted.size() ? " and " : ", ") + untrusted[i];
+    message += untrusted.size() > 1 ? " cannot trust their IMU" : " cannot trust its IMU";
+    message += " (more than " + formatNumber(kImuTrustLimitDeg) + " degrees from any quarter turn)";
+  }
+  return message + "; modules without parameters held still";
 }
 
 }  // namespace hormodular::cli

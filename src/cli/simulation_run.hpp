@@ -34,5 +34,8 @@ SimulationOutcome runSimulation(PreparedRun& run, std::optional<double> samplePe
 
 // What `simulate --json` prints.
 nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOutcome& outcome);
+// Why discovery did not complete in a run of a recognised robot (modules that cannot trust their
+// IMU, or too short a run); empty when it completed.
+std::string incompleteDiscoveryMessage(const HormoneController& hormones);
 
 }  // namespace hormodular::cli

@@ -11,6 +11,7 @@
 
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/protocol.hpp"
+#include "hormones/dry_run.hpp"
 
 namespace hormodular {
 
@@ -341,17 +342,6 @@ std::optional<long> HormoneController::discoverySteps() const {
 
 namespace {
 
-void nameHead(ProtocolOutcome& outcome) {
-  for (size_t i = 0; i < outcome.modules.size(); ++i) {
-    const auto& m = outcome.modules[i];
-    if (m.isHead && !outcome.headModule) {
-      outcome.headModule = static_cast<int>(i);
-      outcome.configuration = m.configuration;
-      outcome.unrecognisedLegCount = m.unrecognisedLegCount;
-    }
-  }
-}
-
 // Concurrent: lost or late hormones can give a module a wrong local ID, and so a wrong key, for a
 // while; the protocol then corrects itself. So the run goes on for the whole horizon, and a module
 // counts as discovered from the step after which its key (and configuration, and parameters with
@@ -397,7 +387,7 @@ ProtocolOutcome runConcurrentDry(const RobotPtr& robot, const ModuleProgramSetup
     lastKey = std::max(lastKey, tracks[i].keyFrom);
     lastId = std::max(lastId, tracks[i].idFrom);
   }
-  nameHead(outcome);
+  nameHeads(outcome);
   if (complete && n > 0) {
     for (size_t k = 0; k < history.size() && !outcome.firstCompleteStep; ++k)
       if (history[k] == history.back()) outcome.firstCompleteStep = static_cast<long>(k);
@@ -415,31 +405,25 @@ ProtocolOutcome runProtocolDry(const RobotPtr& robot, const ModuleProgramSetup& 
   HormoneController controller(robot, setup);
   ProtocolOutcome outcome;
   outcome.protocol = setup.protocol;
-  outcome.keySteps.assign(controller.moduleCount(), std::nullopt);
-  // Discovery needs at most 2·radius + 1 steps after the local IDs; a path of n modules has radius
-  // n/2. Stop two steps after every module has its key (and its parameters, with gaits).
-  const long limit = 2L * robot->moduleCount() + 20;
-  long settledAt = -1;
-  for (long k = 0; k < limit && (settledAt < 0 || k <= settledAt + 2); ++k) {
+  DryRunWatch watch(controller.moduleCount(), setup.gaits != nullptr, dryRunQuietSteps(*robot),
+                    dryRunStepLimit(*robot));
+  for (long k = 0;; ++k) {
     controller.communicate(k, ControlTick{}, RobotSensors{});
     controller.deliver(k);
-    bool settled = true;
-    for (size_t i = 0; i < controller.moduleCount(); ++i) {
-      const ModuleStatus s = controller.status(i);
-      if (s.key && !outcome.keySteps[i]) outcome.keySteps[i] = k;
-      settled = settled && s.key && (!setup.gaits || s.discoveredStep);
-    }
-    if (settled && settledAt < 0) settledAt = k;
+    if (!watch.goOn(k, controller.statuses())) break;
   }
+  outcome.keySteps = watch.keySteps();
+  outcome.settled = watch.settled();
   outcome.modules = controller.statuses();
   outcome.maxPayloadBytes = controller.maxPayloadBytes();
-  nameHead(outcome);
+  nameHeads(outcome);
   if (setup.gaits) {
     outcome.discoveryCompleteStep = controller.discoveryCompleteStep();
   } else if (std::all_of(outcome.keySteps.begin(), outcome.keySteps.end(),
                          [](const auto& s) { return s.has_value(); })) {
     outcome.discoveryCompleteStep = **std::max_element(outcome.keySteps.begin(), outcome.keySteps.end());
   }
+  if (!outcome.settled) outcome.discoveryCompleteStep.reset();
   if (outcome.discoveryCompleteStep && controller.localIdsKnownStep())
     outcome.discoverySteps = *outcome.discoveryCompleteStep - *controller.localIdsKnownStep();
   return outcome;
@@ -450,7 +434,27 @@ std::string configurationText(Protocol protocol, std::uint64_t configuration) {
                                       : signatureText(configuration);
 }
 
+std::string severalHeadsText(const ProtocolOutcome& outcome) {
+  std::string modules;
+  for (size_t i = 0; i < outcome.heads.size(); ++i)
+    modules += (i == 0 ? "" : i + 1 == outcome.heads.size() ? " and " : ", ") + std::to_string(outcome.heads[i]);
+  return "modules " + modules + (outcome.heads.size() == 2 ? " both" : " all") + " act as the head";
+}
+
+void checkProtocolAgrees(const ProtocolOutcome& outcome, const RobotDescription& robot) {
+  if (outcome.heads.size() > 1)
+    throw Error({robot.sourceFile(), 0}, "the " + protocolName(outcome.protocol) +
+                                             " protocol does not recognise this robot (" + severalHeadsText(outcome) +
+                                             "; it knows the thesis' three robots): use --protocol tree");
+  if (!outcome.settled)
+    throw Error({robot.sourceFile(), 0}, "the " + protocolName(outcome.protocol) +
+                                             " protocol does not settle on this robot (its modules keep changing "
+                                             "their keys)" +
+                                             (outcome.protocol == Protocol::Thesis ? ": use --protocol tree" : ""));
+}
+
 std::vector<GaitTable::Key> protocolKeys(const ProtocolOutcome& outcome, const RobotDescription& robot) {
+  checkProtocolAgrees(outcome, robot);
   if (!outcome.configuration)
     throw Error({robot.sourceFile(), 0}, outcome.protocol == Protocol::Thesis
                                              ? "the thesis protocol does not recognise this robot (the head heard " +

@@ -8,6 +8,8 @@
 #include <mutex>
 #include <thread>
 
+#include "hormones/dry_run.hpp"
+
 namespace hormodular {
 
 namespace {
@@ -80,43 +82,35 @@ ThreadedOutcome runProtocolThreaded(const RobotPtr& robot, const ModuleProgramSe
   result.threads = n;
   ProtocolOutcome& outcome = result.protocol;
   outcome.protocol = setup.protocol;
-  outcome.keySteps.assign(count, std::nullopt);
   std::vector<std::optional<long>> parameterSteps(count);
   std::optional<long> idsKnown;
-  const long limit = 2L * n + 20;  // as runProtocolDry
-  long settledAt = -1;
-  for (long k = 0; k < limit && (settledAt < 0 || k <= settledAt + 2); ++k) {
+  DryRunWatch watch(count, setup.gaits != nullptr, dryRunQuietSteps(*robot), dryRunStepLimit(*robot));
+  for (long k = 0;; ++k) {
     meet.arrive_and_wait();
     meet.arrive_and_wait();
     meet.arrive_and_wait();
-    bool settled = true, allIds = true;
+    bool allIds = true;
     for (size_t i = 0; i < count; ++i) {
       const ModuleStatus& s = published[i];
-      if (s.key && !outcome.keySteps[i]) outcome.keySteps[i] = k;
       if (s.discoveredStep && !parameterSteps[i]) parameterSteps[i] = *s.discoveredStep;
       allIds = allIds && s.localId;
-      settled = settled && s.key && (!setup.gaits || s.discoveredStep);
     }
     if (allIds && !idsKnown) idsKnown = k;
-    if (settled && settledAt < 0) settledAt = k;
+    if (!watch.goOn(k, published)) break;
   }
+  outcome.keySteps = watch.keySteps();
+  outcome.settled = watch.settled();
   stop = true;
   meet.arrive_and_wait();
   for (auto& t : threads) t.join();
   result.dropped = dropped.load();
 
   outcome.modules = published;
-  for (size_t i = 0; i < count; ++i) {
-    const auto& m = outcome.modules[i];
-    if (m.isHead && !outcome.headModule) {
-      outcome.headModule = static_cast<int>(i);
-      outcome.configuration = m.configuration;
-      outcome.unrecognisedLegCount = m.unrecognisedLegCount;
-    }
-  }
+  nameHeads(outcome);
   const auto& steps = setup.gaits ? parameterSteps : outcome.keySteps;
   if (std::all_of(steps.begin(), steps.end(), [](const auto& s) { return s.has_value(); }))
     outcome.discoveryCompleteStep = **std::max_element(steps.begin(), steps.end());
+  if (!outcome.settled) outcome.discoveryCompleteStep.reset();
   if (outcome.discoveryCompleteStep && idsKnown) outcome.discoverySteps = *outcome.discoveryCompleteStep - *idsKnown;
   return result;
 }

@@ -312,6 +312,59 @@ TEST(CliHormones, UnrecognisedConfigurationIsReportedNotACrash) {
   EXPECT_LT(j["distance_m"].get<double>(), 1e-3);
 }
 
+// A tree-protocol robot with no table holds still and says what would make it walk.
+TEST(CliHormones, UnknownTreeConfigurationNamesItsSignatureAndHowToEvolveIt) {
+  const std::string simulate = "simulate " + kRobots + "kusanagi-2.xml --time 1 --gaits " + kSourceDir + "/gaits/tree";
+  const auto r = run(simulate);
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_NE(r.out.find("configuration 38b8bfacb0bad768 (Kusanagi-2, 2 modules) has no gait table"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("Evolve one with `hormodular evolve " + kRobots + "kusanagi-2.xml --protocol tree --out DIR`"),
+            std::string::npos)
+      << r.out;
+  const auto j = nlohmann::json::parse(run(simulate + " --json").out);
+  EXPECT_EQ(j["configuration"], "38b8bfacb0bad768");
+  EXPECT_EQ(j["configuration_has_gait"], false);
+  EXPECT_LT(j["distance_m"].get<double>(), 1e-3);
+}
+
+// The thesis protocol on a robot it was not made for: refused before the run, named in discover.
+TEST(CliHormones, ThesisProtocolWithSeveralHeadsIsRefused) {
+  const auto r = run("simulate " + kRobots + "walker-6.xml --time 1 --gaits " + kSourceDir + "/gaits/thesis");
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("walker-6.xml: the thesis protocol does not recognise this robot (modules 0, 1 and 2 all act "
+                       "as the head"),
+            std::string::npos)
+      << r.out;
+  const auto d = run("discover " + kRobots + "walker-6.xml --protocol thesis");
+  EXPECT_EQ(d.exitCode, 0) << d.out;
+  EXPECT_NE(d.out.find("the modules do not agree: modules 0, 1 and 2 all act as the head"), std::string::npos) << d.out;
+  const auto j = nlohmann::json::parse(run("discover " + kRobots + "walker-6.xml --protocol thesis --json").out);
+  EXPECT_EQ(j["heads"], nlohmann::json::array({0, 1, 2}));
+}
+
+// Past the trust limit a module says it cannot trust its IMU, and the run says discovery did not
+// complete and why.
+TEST(CliHormones, ModulesThatCannotTrustTheirImuSaySo) {
+  const std::string simulate = "simulate " + kRobots + "multidof-7-tripod.xml --time 1 --imu-noise 60";
+  const auto r = run(simulate);
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_NE(r.out.find("cannot trust its IMU: its reading is more than 30 degrees from any quarter turn"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("discovery did not complete in this run: modules "), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(run(simulate + " --json").out);
+  EXPECT_TRUE(j["discovery_steps"].is_null());
+  EXPECT_NE(j["message"].get<std::string>().find("cannot trust their IMU"), std::string::npos) << j.dump();
+  // Within 30 degrees nothing changes.
+  const auto calm = nlohmann::json::parse(run("simulate " + kRobots + "multidof-7-tripod.xml --time 1 --json").out);
+  const auto noisy =
+      nlohmann::json::parse(run("simulate " + kRobots + "multidof-7-tripod.xml --time 1 --json --imu-noise 30").out);
+  EXPECT_EQ(noisy["discovery_steps"], calm["discovery_steps"]);
+  EXPECT_EQ(noisy["distance_m"], calm["distance_m"]);
+  EXPECT_TRUE(noisy.find("message") == noisy.end()) << noisy.dump();
+}
+
 TEST(CliHormones, GaitFolderProblemsAreClearErrors) {
   const std::string empty = "/tmp/hormodular-cli-" + std::to_string(::getpid()) + "-empty";
   std::filesystem::create_directories(empty);

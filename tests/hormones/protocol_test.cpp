@@ -4,11 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 #include <set>
 
+#include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/keyed_gait.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
+#include "hormodular/topology/random_robot.hpp"
 #include "test_names.hpp"
 
 namespace hormodular {
@@ -144,6 +147,49 @@ TEST(Protocol, UnrecognisedRobotHoldsStill) {
   EXPECT_LT(*result.distance, 1e-3);
   for (double a : sim.jointAngles()) EXPECT_NEAR(a, 0.0, 1.0);
   EXPECT_FALSE(controller.discoveryCompleteStep().has_value());
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// The thesis protocol knows its three robots. On others its modules may not agree (several heads)
+// or keep passing keys around; the dry run follows them until they settle and the keys are refused,
+// instead of being taken from a passing state (regression: a 9-module tree was evolved for keys its
+// modules did not end with, and then ran with two heads and a module without parameters).
+TEST(Protocol, ThesisProtocolOnARobotItDoesNotKnowIsRefusedNotKeyedFromAPassingState) {
+  const auto walker = robot("walker-6.xml");
+  const auto w = runProtocolDry(walker, thesis(nullptr));
+  EXPECT_EQ(w.heads, (std::vector<int>{0, 1, 2}));
+  EXPECT_FALSE(w.configuration.has_value());
+  EXPECT_EQ(errorOf([&] { protocolKeys(w, *walker); }),
+            walker->sourceFile() +
+                ": the thesis protocol does not recognise this robot (modules 0, 1 and 2 all act as the head; it "
+                "knows the thesis' three robots): use --protocol tree");
+
+  const auto tree = randomTree(9, 1, cad::defaultModule());
+  const auto t = runProtocolDry(tree, thesis(nullptr));
+  EXPECT_FALSE(t.settled);
+  EXPECT_FALSE(t.discoverySteps.has_value());
+  EXPECT_NE(errorOf([&] { protocolKeys(t, *tree); }).find("the thesis protocol does not settle on this robot"),
+            std::string::npos);
+  // The tree protocol settles on it, with one root.
+  const auto treeOutcome = runProtocolDry(tree, {Protocol::Tree, nullptr});
+  EXPECT_TRUE(treeOutcome.settled);
+  EXPECT_EQ(treeOutcome.heads.size(), 1u);
+  EXPECT_EQ(protocolKeys(treeOutcome, *tree).size(), 9u);
+
+  // The thesis' robots settle with one head and the keys they had at once.
+  for (const auto& expected : kRobots) {
+    const auto outcome = runProtocolDry(robot(expected.file), thesis(nullptr));
+    EXPECT_TRUE(outcome.settled) << expected.file;
+    EXPECT_EQ(outcome.heads, std::vector<int>{expected.head}) << expected.file;
+  }
 }
 
 TEST(Protocol, DiscoveryTimeScalesWithTheCommunicationPeriod) {

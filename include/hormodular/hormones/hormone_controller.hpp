@@ -159,11 +159,13 @@ class HormoneController final : public RobotController {
 struct ProtocolOutcome {
   Protocol protocol = Protocol::Thesis;
   std::vector<ModuleStatus> modules;
-  std::vector<std::optional<long>> keySteps;   // the step each module first had its key
-  std::optional<std::uint64_t> configuration;  // the one the head (root) found
-  std::optional<int> headModule;
-  std::optional<int> unrecognisedLegCount;  // thesis
-  std::optional<long> discoverySteps;       // from all local IDs to the last key (or parameters, with gaits)
+  std::vector<std::optional<long>> keySteps;   // the step from which each module holds the key it ends with
+  std::optional<std::uint64_t> configuration;  // the one the head (root) found; none with several heads
+  std::optional<int> headModule;               // the first head
+  std::vector<int> heads;                      // every module acting as the head (more than one: not recognised)
+  bool settled = true;                         // lock-step: the statuses stopped changing within the run
+  std::optional<int> unrecognisedLegCount;     // thesis
+  std::optional<long> discoverySteps;          // from all local IDs to the last key (or parameters, with gaits)
   std::optional<long> discoveryCompleteStep;
   std::size_t maxPayloadBytes = 0;
   // Concurrent dry runs: the first step in which every module held the key (and configuration) it
@@ -173,14 +175,26 @@ struct ProtocolOutcome {
 };
 ProtocolOutcome runProtocolDry(const RobotPtr& robot, const ModuleProgramSetup& setup,
                                const TransportSettings& transport = {});
+// A lock-step dry run ends when the statuses settle, or after this many communication steps.
+inline long dryRunStepLimit(const RobotDescription& robot) {
+  return 4L * robot.moduleCount() + 20;
+}
 
 // In concurrent mode the dry run lasts this many communication periods per module of the robot
 // (plus five modules' worth): far more than the ideal 2·radius + 1. Its discovery step is the one
 // after which no module's key changes again within that horizon.
 inline constexpr long kConcurrentDryPeriodsPerModule = 20;
 
+// "modules 0 and 5 all act as the head", for outcomes with several heads.
+std::string severalHeadsText(const ProtocolOutcome& outcome);
+
+// Throws Error when the modules would not agree on one robot: several heads, or statuses that did
+// not settle (the thesis protocol on a tree it was not made for). No head at all is not an error
+// here: the modules hold still.
+void checkProtocolAgrees(const ProtocolOutcome& outcome, const RobotDescription& robot);
+
 // The keys the protocol gives, by module index: throws Error when the protocol does not recognise
-// the robot (thesis) or two modules got the same key (tree).
+// the robot (thesis: no head or several), did not settle, or two modules got the same key (tree).
 std::vector<GaitTable::Key> protocolKeys(const ProtocolOutcome& outcome, const RobotDescription& robot);
 
 // Throws Error naming the module and key when a key the protocol produces is missing from a

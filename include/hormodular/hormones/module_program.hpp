@@ -47,6 +47,8 @@ struct ModuleStatus {
   bool isHead = false;                         // thesis: the head; tree: the root of the tree
   bool orientationTrusted = true;
   std::optional<int> unrecognisedLegCount;  // thesis: a head that could not name the configuration
+
+  bool operator==(const ModuleStatus&) const = default;
 };
 
 class ModuleProgram {
