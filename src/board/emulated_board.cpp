@@ -981,6 +981,23 @@ void EmulatedBoards::waitForSimulatedTime(double seconds) const {
   --impl_->waiters;
 }
 
+bool EmulatedBoards::waitForBytesReceived(uint64_t count, std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(impl_->mutex);
+  ++impl_->waiters;
+  const bool received = impl_->cv.wait_for(
+      lock, timeout, [&] { return impl_->received.load() >= count || impl_->stop || impl_->finished.load(); });
+  --impl_->waiters;
+  return received && impl_->received.load() >= count;
+}
+
+bool EmulatedBoards::waitUntilStopped(std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(impl_->mutex);
+  ++impl_->waiters;
+  const bool stopped = impl_->cv.wait_for(lock, timeout, [&] { return impl_->stop || impl_->finished.load(); });
+  --impl_->waiters;
+  return stopped;
+}
+
 bool EmulatedBoards::waitUntilHeldForHost(std::chrono::milliseconds timeout) const {
   std::unique_lock lock(impl_->mutex);
   ++impl_->waiters;

@@ -146,7 +146,7 @@ void SerialBackend::advance(double seconds) {
   for (long k = 0; k < periods; ++k) {
     port_.checkConnected();
     const auto bytes = wire::frame(targets_);
-    port_.write(bytes);
+    write(bytes);
     ++frames_;
     bytes_ += static_cast<long>(bytes.size());
     drainUnexpected();
@@ -156,8 +156,13 @@ void SerialBackend::advance(double seconds) {
   }
 }
 
+void SerialBackend::write(const std::vector<std::uint8_t>& bytes) {
+  port_.write(bytes);
+  written_ += static_cast<long>(bytes.size());
+}
+
 void SerialBackend::toggleLed() {
-  port_.write({HM_CMD_TOGGLE_LED});
+  write({HM_CMD_TOGGLE_LED});
   ++bytes_;
 }
 
@@ -173,9 +178,9 @@ bool SerialBackend::secondBoardAnswers() {
 SerialBackend::Status SerialBackend::status(bool secondBoard) {
   drainUnexpected();
   if (secondBoard)
-    port_.write({HM_CMD_RELAY, 1, HM_CMD_STATUS});
+    write({HM_CMD_RELAY, 1, HM_CMD_STATUS});
   else
-    port_.write({HM_CMD_STATUS});
+    write({HM_CMD_STATUS});
   const size_t want = HM_STATUS_LENGTH + (secondBoard ? 1 : 0);
   std::vector<std::uint8_t> answer;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(1000);

@@ -292,9 +292,7 @@ TEST(EmulatedBoard, GarbageLeavesTheBoardResponsive) {
   Bytes garbage(400);
   for (auto& b : garbage) b = static_cast<uint8_t>(random());
   host.send(garbage);
-  const auto deadline = std::chrono::steady_clock::now() + 5s;
-  while (boards.bytesReceived() < garbage.size() && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(1ms);
+  EXPECT_TRUE(boards.waitForBytesReceived(garbage.size(), 10s));
   EXPECT_EQ(boards.bytesReceived(), garbage.size());
   boards.waitForSimulatedTime(boards.simulatedSeconds() + 0.1);  // the UART FIFO, the 20 ms timeouts
   host.drain();  // answers to the status queries and relays among the garbage
@@ -387,11 +385,8 @@ TEST(EmulatedBoard, AFirmwareThatStopsIsANoteNotAPrint) {
   EmulatedBoards boards({elf}, fast());
   EXPECT_TRUE(boards.takeNotes().empty());  // held in reset until a host opens the port
   Host host(boards.ptyPath());
-  Diagnostics notes;
-  for (int i = 0; i < 200 && notes.empty(); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    notes = boards.takeNotes();
-  }
+  ASSERT_TRUE(boards.waitUntilStopped(std::chrono::seconds(10)));
+  const Diagnostics notes = boards.takeNotes();
   ASSERT_EQ(notes.size(), 1u);
   EXPECT_NE(notes[0].message.find("emulated board 0: the firmware stopped (sleep with interrupts off?) at pc 0x"),
             std::string::npos)

@@ -22,6 +22,7 @@ namespace {
 
 using Result = hormodular::testing::CliResult;
 using hormodular::testing::runShell;
+using hormodular::testing::TempDir;
 
 Result run(const std::string& args) {
   return runShell(std::string(HORMODULAR_BINARY) + " " + args);
@@ -314,16 +315,19 @@ TEST(CliHormones, UnrecognisedConfigurationIsReportedNotACrash) {
 
 // A tree-protocol robot with no table holds still and says what would make it walk.
 TEST(CliHormones, UnknownTreeConfigurationNamesItsSignatureAndHowToEvolveIt) {
-  const std::string simulate = "simulate " + kRobots + "kusanagi-2.xml --time 1 --gaits " + kSourceDir + "/gaits/tree";
+  TempDir dir("hormodular-cli-unknown");
+  const std::string snake = (dir.path() / "snake-3.xml").string();
+  ASSERT_EQ(run("generate-robot --snake 3 -o " + snake).exitCode, 0);
+  const std::string simulate = "simulate " + snake + " --time 1 --gaits " + kSourceDir + "/gaits/tree";
   const auto r = run(simulate);
   EXPECT_EQ(r.exitCode, 0) << r.out;
-  EXPECT_NE(r.out.find("configuration 38b8bfacb0bad768 (Kusanagi-2, 2 modules) has no gait table"), std::string::npos)
+  EXPECT_NE(r.out.find("configuration d1197fafabd998bb (snake-3, 3 modules) has no gait table"), std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("Evolve one with `hormodular evolve " + kRobots + "kusanagi-2.xml --protocol tree --out DIR`"),
+  EXPECT_NE(r.out.find("Evolve one with `hormodular evolve " + snake + " --protocol tree --out DIR`"),
             std::string::npos)
       << r.out;
   const auto j = nlohmann::json::parse(run(simulate + " --json").out);
-  EXPECT_EQ(j["configuration"], "38b8bfacb0bad768");
+  EXPECT_EQ(j["configuration"], "d1197fafabd998bb");
   EXPECT_EQ(j["configuration_has_gait"], false);
   EXPECT_LT(j["distance_m"].get<double>(), 1e-3);
 }

@@ -51,7 +51,9 @@ TEST_P(Drive, LastPulseWidthsMatchTheLastCommandedAngles) {
   SerialBackend board(emulated.ptyPath(), robot->moduleCount(), SerialOptions{options.controlPeriod});
   runController(board, controller, options);
   ASSERT_TRUE(controller.discoveryCompleteStep().has_value());
-  // Let the last frame arrive and two full servo frames (20 ms each) go out.
+  // Let the last frame arrive (every byte sent taken by the master's UART: a loaded machine may
+  // keep it in the pty for a while), then two full servo frames (20 ms each) go out.
+  ASSERT_TRUE(emulated.waitForBytesReceived(static_cast<uint64_t>(board.bytesWritten()), std::chrono::seconds(10)));
   emulated.waitForSimulatedTime(emulated.simulatedSeconds() + 0.05);
   const auto commanded = board.jointAngles();
   for (int j = 0; j < wire::kMaxJoints && j < 8 * boards; ++j) {

@@ -52,6 +52,12 @@ class EmulatedBoards {
   // clock stands still then). Returns early only when the master can never run again: unplugged,
   // or its firmware crashed or stopped.
   void waitForSimulatedTime(double seconds) const;
+  // Blocks until the master's UART has taken `count` bytes from the host in all. False when that did
+  // not happen within `timeout` (wall clock) or the master can never run again.
+  bool waitForBytesReceived(uint64_t count, std::chrono::milliseconds timeout) const;
+  // Blocks until the master can never run again (unplugged, its firmware crashed or stopped). False
+  // when that did not happen within `timeout`.
+  bool waitUntilStopped(std::chrono::milliseconds timeout) const;
   // Blocks until the boards are held in reset because no host has the pty open (after
   // construction, or after the host closed it). False when that did not happen within `timeout`.
   bool waitUntilHeldForHost(std::chrono::milliseconds timeout) const;

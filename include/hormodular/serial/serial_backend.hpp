@@ -67,19 +67,21 @@ class SerialBackend final : public RobotBackend {
   bool secondBoardAnswers();
 
   long framesSent() const { return frames_; }
-  long bytesSent() const { return bytes_; }
+  long bytesSent() const { return bytes_; }       // in frames and LED commands
+  long bytesWritten() const { return written_; }  // every byte put on the wire, status queries too
   // Bytes the board sent that nobody asked for: reported, never trusted.
   long unexpectedBytes() const { return unexpected_; }
 
  private:
   void drainUnexpected();
+  void write(const std::vector<std::uint8_t>& bytes);
 
   SerialPort port_;
   int joints_;
   SerialOptions options_;
   std::vector<double> targets_;
   double time_ = 0;
-  long frames_ = 0, bytes_ = 0, unexpected_ = 0;
+  long frames_ = 0, bytes_ = 0, written_ = 0, unexpected_ = 0;
   std::chrono::steady_clock::time_point next_;
   bool started_ = false;
 };
