@@ -12,6 +12,18 @@ Discovery runDiscovery(const DiscoverArgs& args, Diagnostics* notes) {
   const RobotDescription& robot = *d.loaded.robot;
   d.protocol = chooseProtocol(args.protocol,
                               args.gaits.empty() ? std::nullopt : std::optional<std::filesystem::path>(args.gaits));
+  // simulate takes the robot file's gait folder (and its protocol); discover only --gaits: say so
+  // where the two would run different protocols.
+  if (const auto& folder = robot.gaitTableFolder();
+      notes && args.gaits.empty() && args.protocol.empty() && folder && std::filesystem::is_directory(*folder))
+    if (const Protocol simulated = gaitFolderProtocol(*folder); simulated != d.protocol) {
+      Diagnostic note;
+      note.where = SourceLocation{robot.sourceFile(), 0};
+      note.message = "its <gaitTableFolder> " + folder->string() + " is keyed for the " + protocolName(simulated) +
+                     " protocol, which simulate runs; discover runs the " + protocolName(d.protocol) +
+                     " protocol unless given --protocol " + protocolName(simulated) + " or --gaits";
+      notes->push_back(std::move(note));
+    }
   if (!args.gaits.empty()) {
     d.gaits = std::make_shared<GaitLibrary>(readGaitLibrary(args.gaits, frequencyTablesFor(args.gaits, robot), notes));
     if (d.gaits->protocol != d.protocol)

@@ -136,6 +136,8 @@ PreparedRun prepareRun(const RunCli& args, Diagnostics* notes) {
   if (args.openLoop) {
     if (!hasParams) throw Error("--open-loop needs --params GENOTYPE (one \"A O Phi\" line per module, then f)");
     if (!args.protocol.empty()) throw Error("--protocol applies to the hormone controller, not to --open-loop");
+    if (args.imuNoise != 0)
+      throw Error("--imu-noise applies to the hormone controller (its modules read their IMU), not to --open-loop");
     if (!args.scenario.empty()) throw Error("--scenario applies to the hormone controller, not to --open-loop");
     if (args.transport.concurrent() || args.transport.threads)
       throw Error(

@@ -367,6 +367,15 @@ TEST(CliHormones, ModulesThatCannotTrustTheirImuSaySo) {
   EXPECT_EQ(noisy["discovery_steps"], calm["discovery_steps"]);
   EXPECT_EQ(noisy["distance_m"], calm["distance_m"]);
   EXPECT_TRUE(noisy.find("message") == noisy.end()) << noisy.dump();
+  // Where no module reads an IMU, the option is refused rather than ignored.
+  const auto openLoop = run("simulate " + kRobots + "multidof-7-tripod.xml --time 1 --open-loop --params " +
+                            kSourceDir + "/gaits/evolved/multidof-7-tripod.genotype --imu-noise 10");
+  EXPECT_EQ(openLoop.exitCode, 1);
+  EXPECT_NE(openLoop.out.find("error: --imu-noise applies to the hormone controller"), std::string::npos)
+      << openLoop.out;
+  const auto drive = run("drive " + kRobots + "multidof-7-tripod.xml --port /dev/null --imu-noise 10");
+  EXPECT_EQ(drive.exitCode, 1);
+  EXPECT_NE(drive.out.find("error: --imu-noise: the real robot's modules have no IMU"), std::string::npos) << drive.out;
 }
 
 TEST(CliHormones, GaitFolderProblemsAreClearErrors) {
