@@ -245,7 +245,6 @@ TEST(SimulatedImu, DiscoveryWithThirtyDegreesOfNoiseIsUnchanged) {
     HormoneController controller(r, {Protocol::Tree, gaits});
     RunOptions options;
     options.controlPeriod = SimulationSettings{}.timestep;
-    options.controlPeriod = SimulationSettings{}.timestep;
     options.duration = 1.0;
     options.imu = {noise, seed};
     runController(sim, controller, options);
