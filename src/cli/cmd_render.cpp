@@ -38,7 +38,10 @@ void render(const RenderArgs& args) {
   const auto [width, height] = parseSize(args.size);
   if (width < 16 || height < 16 || width > 8192 || height > 8192)
     throw Error("--size " + args.size + ": each side must be 16..8192 pixels");
-  if (args.strip == 0) checkVideoOutput(args.output, width, height);
+  if (args.strip == 0)
+    checkVideoOutput(args.output, width, height);
+  else
+    checkStripOutput(args.output);
   PreparedRun prepared = prepareRun(args.run);
   refuseOutputOverInput(prepared, args.output);
   if (!prepared.unrecognisedMessage().empty()) std::cerr << "note: " << prepared.unrecognisedMessage() << "\n";
@@ -87,7 +90,7 @@ void registerRenderCommand(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   args->run.addTo(sub, 10.0);
   sub->add_option("-o,--output", args->output,
-                  "Output: FILE.mp4, FILE.gif, a folder (PNG frames), or FILE.png with --strip")
+                  "Output: FILE.mp4, FILE.gif, a folder (PNG frames), or FILE.png / FILE.jpg with --strip")
       ->required();
   sub->add_option("--size", args->size, "Frame size WxH (default 640x480)");
   addNumberOption(sub, "--fps", args->fps, NumberRule::positive(240), "Frames per second (default 30)");

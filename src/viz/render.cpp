@@ -81,7 +81,10 @@ RenderResult renderRun(const MujocoModelPtr& model, RobotController& controller,
       times.push_back(static_cast<double>(k) / job.fps);
   }
   std::optional<OutputFile> stripFile;
-  if (job.strip > 0) stripFile.emplace(output);
+  if (job.strip > 0) {
+    checkStripOutput(output);
+    stripFile.emplace(output);
+  }
   MujocoSimulation simulation(model);
   OffscreenRenderer renderer(*model, job.view);
   std::optional<VideoWriter> video;

@@ -77,6 +77,10 @@ class FfmpegEncoder {
 
 std::string checkVideoOutput(const std::string& output, int width, int height) {
   namespace fs = std::filesystem;
+  if (output == "-")
+    throw Error(
+        {output, 0},
+        "a video or its frames cannot go to standard output; give FILE.mp4, FILE.gif or a folder for PNG frames");
   fs::path out = fs::path(output).lexically_normal();
   if (out.filename().empty()) out = out.parent_path();
   const std::string ext = out.extension().string();
@@ -87,6 +91,14 @@ std::string checkVideoOutput(const std::string& output, int width, int height) {
                 ": an .mp4 (H.264) needs an even width and height, e.g. " + std::to_string(width + width % 2) + "x" +
                 std::to_string(height + height % 2));
   return ext;
+}
+
+void checkStripOutput(const std::string& output) {
+  if (output == "-") throw Error({output, 0}, "a strip cannot go to standard output; give FILE.png or FILE.jpg");
+  const std::string ext = std::filesystem::path(output).extension().string();
+  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg")
+    throw Error({output, 0}, (ext.empty() ? std::string("has no extension") : "ends in " + ext + ",") +
+                                 " but a strip is an image: end it in .png, .jpg or .jpeg");
 }
 
 VideoWriter::VideoWriter(const std::string& output, int width, int height, double fps)
@@ -136,6 +148,7 @@ void writeStrip(const std::vector<Image>& frames, const std::string& output) {
 }
 
 void writeStrip(const std::vector<Image>& frames, OutputFile& file) {
+  checkStripOutput(file.target().string());  // ffmpeg picks the format by the extension
   if (frames.empty()) throw Error("a strip needs at least one frame");
   const int w = frames[0].width, h = frames[0].height;
   const int n = static_cast<int>(frames.size());

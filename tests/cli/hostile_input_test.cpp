@@ -297,6 +297,17 @@ TEST_F(Hostile, RenderRefusesBadOutputsBeforeFfmpegStarts) {
   r = run(base + "--size 641x481 -o " + at("x.mp4"));
   EXPECT_EQ(r.exitCode, 1) << r.out;
   EXPECT_NE(r.out.find("even width and height, e.g. 642x482"), std::string::npos) << r.out;
+  // Frames cannot go to standard output: no folder named "-".
+  r = runShell("cd " + dir_.string() + " && " + HORMODULAR_BINARY + " " + base + "-o -");
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("error: -: a video or its frames cannot go to standard output"), std::string::npos) << r.out;
+  for (const std::string strip : {"strip", "strip.bmp", "-"}) {
+    r = runShell("cd " + dir_.string() + " && " + HORMODULAR_BINARY + " " + base + "--strip 3 -o " + strip);
+    EXPECT_EQ(r.exitCode, 1) << r.out;
+    EXPECT_NE(r.out.find(strip == "-" ? "a strip cannot go to standard output" : "end it in .png, .jpg or .jpeg"),
+              std::string::npos)
+        << r.out;
+  }
   EXPECT_TRUE(listing().empty());
 }
 

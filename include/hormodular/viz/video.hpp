@@ -41,7 +41,11 @@ class VideoWriter {
 // odd size); returns the extension ("" for a PNG folder).
 std::string checkVideoOutput(const std::string& output, int width, int height);
 
-// Writes images side by side as one PNG (through ffmpeg).
+// Throws Error before any work when `output` cannot be a strip: an image named FILE.png, FILE.jpg or
+// FILE.jpeg (ffmpeg picks the format by the extension), never standard output.
+void checkStripOutput(const std::string& output);
+
+// Writes images side by side as one PNG or JPEG (through ffmpeg).
 void writeStrip(const std::vector<Image>& frames, const std::string& output);
 void writeStrip(const std::vector<Image>& frames, OutputFile& output);
 bool commandAvailable(const std::string& command);
