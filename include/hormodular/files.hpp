@@ -20,12 +20,14 @@ std::string readTextFile(const std::filesystem::path& file);
 std::string_view withoutByteOrderMark(std::string_view text);
 
 // One output file, checked when it is made (before any long work) and written only when complete.
-//  - a new or regular file is written to a temporary file beside it and renamed over it, so a reader
-//    sees the old or the new content, never a torn one; through a link, the file the link points to
-//    is replaced and the link stays;
-//  - "-" (when `allowStandardOutput`), a FIFO, a terminal or another character device, and paths
-//    under /dev and /proc (e.g. /dev/stdout, /proc/self/fd/1) are written straight through;
-//  - a folder, a link to nothing, a block device or a missing parent folder is refused.
+//  - a new or regular file, wherever it is (/dev/shm too), is written to a temporary file beside it
+//    and renamed over it, so a reader sees the old or the new content, never a torn one; through a
+//    link (/dev/stdout redirected to a file among them), the file the link points to is replaced and
+//    the link stays;
+//  - "-" (when `allowStandardOutput`), a FIFO, a terminal or another character device are written
+//    straight through, as is a socket named as one of this process' descriptors (/dev/stdout,
+//    /proc/self/fd/N);
+//  - a folder, a link to nothing, a block device, another socket or a missing parent folder is refused.
 // Nothing is ever removed but the temporary file this object made.
 class OutputFile {
  public:
@@ -54,6 +56,7 @@ class OutputFile {
   std::filesystem::path target_;    // as the user named it
   std::filesystem::path resolved_;  // the file that gets replaced (links followed)
   std::filesystem::path temporary_;
+  std::optional<int> descriptor_;  // a stream named as one of this process' descriptors
   bool stream_ = false;
   bool committed_ = false;
 };
@@ -97,10 +100,16 @@ class FolderLock {
   FolderLock(const FolderLock&) = delete;
   FolderLock& operator=(const FolderLock&) = delete;
 
+  // Releases the lock, removing its file when this object made it (a refused run leaves the folder
+  // as it found it); a lock file that was there before stays.
+  void removeIfCreated();
+
   static constexpr const char* kFileName = ".hormodular.lock";
 
  private:
+  std::filesystem::path file_;
   int fd_ = -1;
+  bool created_ = false;
 };
 
 // Shortest text that reads back as the same double.

@@ -41,9 +41,25 @@ bool writeAll(int fd, const char* data, size_t size) {
   return true;
 }
 
-bool underSystemFolder(const fs::path& path) {
-  const std::string text = fs::absolute(path).lexically_normal().string();
-  return text.starts_with("/dev/") || text.starts_with("/proc/");
+// The descriptor a name of this process' own open files stands for (/dev/stdout, /dev/fd/N,
+// /proc/self/fd/N), written to directly: a socket there cannot be opened by name.
+std::optional<int> ownDescriptor(const fs::path& path) {
+  const std::string text = path.lexically_normal().string();
+  if (text == "/dev/stdout") return 1;
+  if (text == "/dev/stderr") return 2;
+  for (const std::string& prefix :
+       std::vector<std::string>{"/dev/fd/", "/proc/self/fd/", "/proc/" + std::to_string(::getpid()) + "/fd/"}) {
+    if (!text.starts_with(prefix)) continue;
+    const std::string digits = text.substr(prefix.size());
+    int fd = -1;
+    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), fd);
+    if (error == std::errc() && end == digits.data() + digits.size() && !digits.empty()) return fd;
+  }
+  return std::nullopt;
+}
+
+bool isStreamType(mode_t mode) {
+  return S_ISFIFO(mode) || S_ISCHR(mode) || S_ISSOCK(mode);
 }
 
 std::atomic<unsigned> temporaryCounter{0};
@@ -117,10 +133,15 @@ OutputFile::OutputFile(fs::path target, bool allowStandardOutput) : target_(std:
                                ", which does not exist; refusing to follow it");
   }
   if (S_ISDIR(info.st_mode)) throw Error({name, 0}, "is a folder; give a file name");
-  if (S_ISFIFO(info.st_mode) || S_ISCHR(info.st_mode) || (S_ISREG(info.st_mode) && underSystemFolder(target_))) {
+  if (isStreamType(info.st_mode)) {
+    descriptor_ = ownDescriptor(target_);
+    if (S_ISSOCK(info.st_mode) && !descriptor_)
+      throw Error({name, 0}, "is a socket; hormodular writes to a socket only as its standard output (-)");
     stream_ = true;
     return;
   }
+  // A regular file is replaced atomically wherever it is, /dev/shm and /dev/stdout redirected to a
+  // file among them: appending to it would leave its old content in front.
   if (!S_ISREG(info.st_mode))
     throw Error({name, 0}, "is neither a file, a FIFO nor a terminal; refusing to write to it");
   resolved_ = fs::canonical(target_);
@@ -133,6 +154,7 @@ OutputFile::OutputFile(OutputFile&& other) noexcept
     : target_(std::move(other.target_)),
       resolved_(std::move(other.resolved_)),
       temporary_(std::move(other.temporary_)),
+      descriptor_(other.descriptor_),
       stream_(other.stream_),
       committed_(other.committed_) {
   other.temporary_.clear();
@@ -162,17 +184,19 @@ const fs::path& OutputFile::temporaryPath() {
 
 void OutputFile::writeThrough(const std::string& content) {
   {
-    int fd = 1;
-    if (isStandardOutput()) {
+    const int own = isStandardOutput() ? 1 : descriptor_.value_or(-1);
+    int fd = own;
+    if (own >= 0) {
       std::cout.flush();
-      std::fflush(stdout);
+      std::cerr.flush();
+      std::fflush(nullptr);
     } else {
-      fd = ::open(target_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+      fd = ::open(target_.c_str(), O_WRONLY | O_CLOEXEC);
       if (fd < 0) throw Error({target_.string(), 0}, "cannot write: " + systemError(errno));
     }
     const bool ok = writeAll(fd, content.data(), content.size());
     const int saved = errno;
-    if (fd != 1) ::close(fd);
+    if (fd != own) ::close(fd);
     if (!ok) throw Error({target_.string(), 0}, "cannot write: " + systemError(saved));
     committed_ = true;
   }
@@ -296,27 +320,55 @@ void refuseOutputOverInput(const fs::path& output, const std::vector<fs::path>& 
   }
 }
 
-FolderLock::FolderLock(const fs::path& folder) {
-  const fs::path file = folder / kFileName;
-  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw Error({folder.string(), 0}, "cannot lock the folder: " + systemError(errno));
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    const int saved = errno;
-    char pid[32] = {0};
-    const ssize_t n = ::pread(fd_, pid, sizeof pid - 1, 0);
+FolderLock::FolderLock(const fs::path& folder) : file_(folder / kFileName) {
+  for (int attempt = 0;; ++attempt) {
+    bool created = true;
+    fd_ = ::open(file_.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (fd_ < 0 && errno == EEXIST) {
+      created = false;
+      fd_ = ::open(file_.c_str(), O_RDWR | O_CLOEXEC);
+    }
+    if (fd_ < 0) {
+      if (errno == ENOENT && attempt < 100) continue;  // removed between the two opens
+      throw Error({folder.string(), 0}, "cannot lock the folder: " + systemError(errno));
+    }
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int saved = errno;
+      char pid[32] = {0};
+      const ssize_t n = ::pread(fd_, pid, sizeof pid - 1, 0);
+      ::close(fd_);
+      fd_ = -1;
+      if (saved != EWOULDBLOCK) throw Error({folder.string(), 0}, "cannot lock the folder: " + systemError(saved));
+      std::string holder = n > 0 ? std::string(pid, static_cast<size_t>(n)) : "";
+      while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
+      throw Error({folder.string(), 0}, "in use by another hormodular process (PID " +
+                                            (holder.empty() ? "unknown" : holder) +
+                                            "); wait for it to finish or stop it");
+    }
+    // The holder of a lock may remove its file (a refused run, removeIfCreated): a lock on a file that
+    // is no longer the one in the folder locks nothing, so take the one there now.
+    struct stat held {
+    }, there{};
+    if (::fstat(fd_, &held) == 0 && ::stat(file_.c_str(), &there) == 0 && held.st_dev == there.st_dev &&
+        held.st_ino == there.st_ino) {
+      created_ = created;
+      break;
+    }
     ::close(fd_);
     fd_ = -1;
-    if (saved != EWOULDBLOCK) throw Error({folder.string(), 0}, "cannot lock the folder: " + systemError(saved));
-    std::string holder = n > 0 ? std::string(pid, static_cast<size_t>(n)) : "";
-    while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
-    throw Error({folder.string(), 0}, "in use by another hormodular process (PID " +
-                                          (holder.empty() ? "unknown" : holder) +
-                                          "); wait for it to finish or stop it");
+    if (attempt >= 100) throw Error({folder.string(), 0}, "cannot lock the folder: its lock file keeps changing");
   }
   const std::string pid = std::to_string(::getpid()) + "\n";
   if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
     // The lock holds without the PID; only the message of a second process gets poorer.
   }
+}
+
+void FolderLock::removeIfCreated() {
+  if (fd_ < 0) return;
+  if (created_) ::unlink(file_.c_str());  // while still held: no other process holds it meanwhile
+  ::close(fd_);
+  fd_ = -1;
 }
 
 FolderLock::~FolderLock() {

@@ -2,6 +2,7 @@
 // The shared mechanisms behind every output and every number (files.hpp).
 #include "hormodular/files.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -107,6 +108,59 @@ TEST_F(Files, AFolderLockRefusesASecondHolderNamingThePid) {
     }
   }
   EXPECT_NO_THROW(FolderLock{dir_});  // released with its holder
+}
+
+TEST_F(Files, AFolderLockRemovesOnlyALockFileItMade) {
+  {
+    FolderLock made(dir_);
+    made.removeIfCreated();  // a refused run: the folder as it was, empty
+  }
+  EXPECT_EQ(entries(dir_), 0u);
+  { const FolderLock earlier(dir_); }  // a finished run leaves its lock file
+  ASSERT_TRUE(fs::exists(dir_ / FolderLock::kFileName));
+  {
+    FolderLock found(dir_);
+    found.removeIfCreated();
+  }
+  EXPECT_TRUE(fs::exists(dir_ / FolderLock::kFileName));
+}
+
+TEST_F(Files, ARegularFileUnderDevIsReplacedNeverAppendedTo) {
+  const fs::path shm = "/dev/shm";
+  if (!fs::is_directory(shm) || ::access(shm.c_str(), W_OK) != 0)
+    GTEST_SKIP() << "no writable /dev/shm on this machine: no regular file under /dev to write";
+  const fs::path file = shm / ("hormodular-files-" + std::to_string(::getpid()) + ".csv");
+  std::ofstream(file) << "old content\n";
+  struct stat before {};
+  ASSERT_EQ(::stat(file.c_str(), &before), 0);
+  {
+    OutputFile out(file);
+    EXPECT_FALSE(out.isStream());
+    out.write("new\n");
+  }
+  EXPECT_EQ(readAll(file), "new\n");
+  struct stat after {};
+  ASSERT_EQ(::stat(file.c_str(), &after), 0);
+  EXPECT_NE(after.st_ino, before.st_ino);  // renamed into place, not written in place
+
+  fs::create_symlink(file, dir_ / "link.csv");  // through a link: the target
+  writeFileAtomically(dir_ / "link.csv", "newer\n");
+  EXPECT_TRUE(fs::is_symlink(dir_ / "link.csv"));
+  EXPECT_EQ(readAll(file), "newer\n");
+
+  // /proc/self/fd/N naming a regular file: that file, replaced.
+  const int fd = ::open(file.c_str(), O_RDONLY);
+  ASSERT_GE(fd, 0);
+  writeFileAtomically("/proc/self/fd/" + std::to_string(fd), "newest\n");
+  ::close(fd);
+  EXPECT_EQ(readAll(file), "newest\n");
+  EXPECT_TRUE(fs::exists(file));
+  fs::remove(file);
+
+  // Streams stay streams.
+  EXPECT_TRUE(OutputFile("/dev/null").isStream());
+  ASSERT_EQ(::mkfifo((dir_ / "fifo").c_str(), 0600), 0);
+  EXPECT_TRUE(OutputFile(dir_ / "fifo").isStream());
 }
 
 TEST_F(Files, ReadingAFolderOrAMissingFileNamesIt) {
