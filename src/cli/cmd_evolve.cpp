@@ -146,12 +146,18 @@ void evolve(EvolveArgs& args) {
     rank = mpiStart(nullptr, nullptr).first;
   }
   // Checked on every rank alike, so that all ranks agree on a bad argument: rank 0 reports it, every
-  // rank stops cleanly.
+  // rank stops cleanly. Under MPI that includes reading the robot (or the run folder) and building
+  // the problem the workers evaluate, so a missing or bad file is no worker's error alone.
+  GaitProblem problem;
   try {
     if (!resuming) {
       EvolutionConfig c = newRunConfig(args);
       c.seed = args.seed.value_or(0);
       validateEvolutionConfig(c);
+      if (args.mpi)
+        problem = GaitProblem(readTextFile(args.robot), args.robot, c.settings, c.bounds, c.evaluationTime, c.protocol);
+    } else if (args.mpi) {
+      problem = EvolutionRun::problemOf(args.resume);
     }
   } catch (const std::exception& e) {
     if (!args.mpi) throw;
@@ -160,13 +166,6 @@ void evolve(EvolveArgs& args) {
   if (rank != 0) {
     // Worker ranks evaluate whatever rank 0 sends; they write nothing.
     try {
-      GaitProblem problem;
-      if (resuming) {
-        problem = EvolutionRun::problemOf(args.resume);
-      } else {
-        const EvolutionConfig c = newRunConfig(args);
-        problem = GaitProblem(readTextFile(args.robot), args.robot, c.settings, c.bounds, c.evaluationTime, c.protocol);
-      }
       runMpiWorker(pagmo::problem(problem));
     } catch (const std::exception& e) {
       // Only this rank knows: stop them all rather than leave rank 0 waiting for its results.

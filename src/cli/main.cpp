@@ -4,6 +4,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/run_setup.hpp"
+#include "evolve/mpi.hpp"
 
 namespace hormodular::cli {
 
@@ -37,18 +38,22 @@ int main(int argc, char** argv) {
   hormodular::cli::registerBoardCommand(app);
   hormodular::cli::registerGenerateRobotCommand(app);
   hormodular::cli::registerModuleCadCommand(app);
+  // Under mpirun every rank parses the same command line and meets the same error before MPI starts:
+  // rank 0 alone says what is wrong (errors only one rank knows are printed where they happen).
+  const bool quiet = hormodular::launcherRank() != 0;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ValidationError& e) {  // a value the option does not take: our errors' form
-    std::cerr << "error: " << e.what() << "\n";
+    if (!quiet) std::cerr << "error: " << e.what() << "\n";
     return 1;
   } catch (const CLI::ParseError& e) {
+    if (quiet) return e.get_exit_code();
     return app.exit(e);
   } catch (const hormodular::Error& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    if (!quiet) std::cerr << "error: " << e.what() << "\n";
     return 1;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    if (!quiet) std::cerr << "error: " << e.what() << "\n";
     return 1;
   }
   return 0;

@@ -336,6 +336,29 @@ TEST_F(Hostile, MpiRanksAgreeOnABadArgumentAndExitCleanly) {
   EXPECT_EQ(r.out.find("rank 1"), std::string::npos) << r.out;  // rank 0 reports it, once
 }
 
+TEST_F(Hostile, MpiRanksAgreeOnAMissingRobotFileAndABadCommandLine) {
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun is not installed";
+  const std::string mpirun =
+      "env ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -x "
+      "ASAN_OPTIONS -n 2 " +
+      std::string(HORMODULAR_BINARY) + " evolve ";
+  auto count = [](const std::string& text, const std::string& part) {
+    size_t n = 0;
+    for (size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + 1)) ++n;
+    return n;
+  };
+  auto r = runShell(mpirun + at("missing.xml") + " --out " + at("run") + " --mpi");
+  EXPECT_NE(r.exitCode, 0) << r.out;
+  EXPECT_EQ(count(r.out, "error: " + at("missing.xml") + ": cannot open"), 1u) << r.out;
+  for (const std::string noise : {"rank 1", "MPI_ABORT", "ORTE_ERROR_LOG", "backtrace"})
+    EXPECT_EQ(r.out.find(noise), std::string::npos) << noise << "\n" << r.out;
+  EXPECT_FALSE(fs::exists(at("run")));
+
+  r = runShell(mpirun + kKusanagi + " --out " + at("run") + " --mpi --eval-time nan");
+  EXPECT_NE(r.exitCode, 0) << r.out;
+  EXPECT_EQ(count(r.out, "--eval-time: nan is not a finite number"), 1u) << r.out;
+}
+
 TEST_F(Hostile, FileErrorsNameTheFileAndNeverALibrarysText) {
   // A robot name that is not UTF-8.
   std::string robot = readAll(kKusanagi);
