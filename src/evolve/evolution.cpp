@@ -384,6 +384,8 @@ void checkCheckpointMatches(const EvolutionConfig& config, const pagmo::populati
                                                "(start over with --force)");
   };
   if (problem.robotXml() != robotXml) throw mismatch("robot (robot.xml)");
+  if (problem.protocol() != config.protocol) throw mismatch("protocol (run.json protocol)");
+  if (population.get_seed() != config.seed) throw mismatch("seed (run.json seed)");
   if (problem.evaluationTime() != config.evaluationTime) throw mismatch("evaluation time (run.json eval_time_s)");
   if (problem.bounds() != config.bounds) throw mismatch("gene bounds (run.json bounds)");
   if (problem.settings() != config.settings) throw mismatch("simulation settings (settings.json)");

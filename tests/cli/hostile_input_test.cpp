@@ -235,6 +235,21 @@ TEST_F(Hostile, ResumeRefusesAFolderWhosePartsDoNotBelongTogether) {
   r = run("evolve --resume " + at("renamed"));
   EXPECT_EQ(r.exitCode, 1) << r.out;
   EXPECT_NE(r.out.find("run.json: names another robot than robot.xml"), std::string::npos) << r.out;
+
+  struct Edit {
+    std::string from, to, message;
+  };
+  for (const auto& e : std::vector<Edit>{{"\"protocol\": \"tree\"", "\"protocol\": \"thesis\"", "its protocol"},
+                                         {"\"seed\": 3", "\"seed\": 999", "its seed"}}) {
+    fs::remove_all(at("edited"));
+    fs::copy(at("a"), at("edited"), fs::copy_options::recursive);
+    const std::string text = readAll(at("edited/run.json"));
+    ASSERT_NE(text.find(e.from), std::string::npos) << text;
+    writeAll(at("edited/run.json"), std::regex_replace(text, std::regex(e.from), e.to));
+    r = run("evolve --resume " + at("edited"));
+    EXPECT_EQ(r.exitCode, 1) << r.out;
+    EXPECT_NE(r.out.find("checkpoint.bin: belongs to another run: " + e.message), std::string::npos) << r.out;
+  }
 }
 
 TEST_F(Hostile, EvaluationTimeInfinityWritesNothing) {
