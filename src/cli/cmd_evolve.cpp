@@ -78,13 +78,18 @@ pagmo::bfe makeEvaluator(const EvolveArgs& args) {
   return pagmo::bfe(ThreadEvaluator{args.workers});
 }
 
+// Names only the files really written.
 void report(const EvolutionRun& run, const std::vector<std::string>& pictures) {
   const auto& log = run.log();
   std::cout << std::fixed << std::setprecision(2) << "\nbest speed " << 100 * run.bestSpeed() << " cm/s after "
             << run.generation() << " generations (generation 0 best: " << log.front().best << " cm/s), "
             << log.back().evaluations << " evaluations, wall time " << duration(log.back().elapsed) << "\n"
-            << "run folder " << run.folder().string()
-            << ": log.csv, best.genotype, gait tables, summary.json, checkpoint";
+            << "run folder " << run.folder().string() << ":";
+  std::string separator = " ";
+  for (const auto& file : run.outputs()) {
+    std::cout << separator << file;
+    separator = ", ";
+  }
   for (const auto& picture : pictures) std::cout << ", " << picture;
   std::cout << "\n";
 }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hormodular/evolve/evolution.hpp"
 
+#include <algorithm>
 #include <boost/archive/binary_iarchive.hpp>
 #include <boost/archive/binary_oarchive.hpp>
 #include <boost/serialization/vector.hpp>
@@ -84,26 +85,91 @@ std::string robotFingerprint(const RobotDescription& robot) {
   return out.str();
 }
 
-// Every file a run writes into its folder, and only those: what --force may remove. The gait table
-// is the one the run's summary names (a folder may hold other T*.txt files).
-std::vector<fs::path> runOutputs(const fs::path& folder) {
-  std::vector<fs::path> files;
-  for (const char* f : {kRunFile, kCheckpointFile, "log.csv", "best.genotype", "summary.json", "robot.xml",
-                        "settings.json", "frequencies.txt", "fitness.png", "best.mp4"})
-    files.push_back(folder / f);
-  try {
-    const auto summary = nlohmann::json::parse(readTextFile(folder / "summary.json"));
-    const auto table = summary.at("gait_table");
-    if (table.is_string()) {
-      const fs::path name = table.get<std::string>();
-      if (name == name.filename() && name.extension() == ".txt") files.push_back(folder / name);
-    }
-    if (summary.contains("gait_index") && summary.at("gait_index") == kTreeIndexFile)
-      files.push_back(folder / kTreeIndexFile);
-  } catch (const std::exception&) {
-    // No summary (the run stopped before its first generation): it wrote no gait table either.
+// The files every run writes into its folder, whatever its protocol.
+constexpr const char* kRunFiles[] = {kRunFile,    kCheckpointFile, "log.csv",     "best.genotype", "summary.json",
+                                     "robot.xml", "settings.json", "fitness.png", "best.mp4"};
+
+// The gait files a run keyed like `keyed` wrote into `folder`: thesis T<id>.txt and
+// frequencies.txt; tree index.txt and the table the index names for the signature, only when that
+// is one of the names a run gives it (index.txt can be edited: a name read there alone is no proof).
+std::vector<fs::path> earlierGaitOutputs(const KeyedGait& keyed, const fs::path& folder) {
+  if (keyed.protocol == Protocol::Thesis) return keyedGaitOutputs(keyed, folder);
+  std::vector<fs::path> files{folder / kTreeIndexFile};
+  if (const auto table = indexedTreeTable(folder, keyed.configuration)) {
+    const auto names = treeTableNames(keyed.configuration, keyed.robotName);
+    if (std::find(names.begin(), names.end(), table->filename().string()) != names.end()) files.push_back(*table);
   }
   return files;
+}
+
+// Every file the run in `folder` wrote there, and only those: what --force may remove. The gait
+// files follow from the run's own robot.xml and protocol (run.json), never from a file name
+// read in the folder; when those cannot be read, no gait file is removed.
+std::vector<fs::path> runOutputs(const fs::path& folder) {
+  std::vector<fs::path> files;
+  for (const char* f : kRunFiles) files.push_back(folder / f);
+  try {
+    const auto run = nlohmann::json::parse(readTextFile(folder / kRunFile));
+    // Round 1 runs have no protocol: they were made for the thesis protocol.
+    const auto protocol = parseProtocol(run.contains("protocol") ? run.at("protocol").get<std::string>() : "thesis");
+    const fs::path robotCopy = folder / "robot.xml";
+    const auto robot = parseRobotXml(readTextFile(robotCopy), robotCopy.string(), folder).robot;
+    if (protocol)
+      for (auto& file : earlierGaitOutputs(keyedConfiguration(robot, *protocol), folder)) files.push_back(file);
+  } catch (const std::exception&) {
+    // An unreadable run.json or robot.xml, or a protocol that never keyed the robot: the gait
+    // files stay, and a new run that would write over one of them is refused (checkGaitFilesFree).
+  }
+  return files;
+}
+
+bool contains(const std::vector<fs::path>& files, const fs::path& file) {
+  return std::find(files.begin(), files.end(), file) != files.end();
+}
+
+// The gait files a new run keyed like `keyed` will write into `folder` once `removed` are gone.
+// Throws Error, before anything is written or removed, when one of them is a file the run did not
+// write, or when a file left there would be read as one of the run's gaits.
+std::vector<fs::path> checkGaitFilesFree(const KeyedGait& keyed, const fs::path& folder,
+                                         const std::vector<fs::path>& removed) {
+  auto present = [&](const fs::path& file) {
+    std::error_code ec;
+    return fs::exists(fs::symlink_status(file, ec)) && !contains(removed, file);
+  };
+  auto refuse = [&](const fs::path& file, const std::string& why) {
+    return Error({file.string(), 0}, why + " and no earlier run here wrote it; move it away or use a new folder");
+  };
+  const fs::path index = folder / kTreeIndexFile;
+  if (present(index))
+    throw refuse(index, keyed.protocol == Protocol::Tree
+                            ? "this run would write its tree-protocol index here"
+                            : "an index.txt makes the folder a tree-protocol gait folder, hiding this thesis run's "
+                              "tables,");
+  if (keyed.protocol == Protocol::Tree) {
+    for (const auto& name : treeTableNames(keyed.configuration, keyed.robotName))
+      if (!present(folder / name)) return {index, folder / name};
+    throw refuse(folder / treeTableNames(keyed.configuration, keyed.robotName).back(),
+                 "this run would write its gait table here");
+  }
+  const auto files = keyedGaitOutputs(keyed, folder);
+  for (const auto& file : files)
+    if (present(file)) throw refuse(file, "this run would write its gait table or frequencies here");
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(folder, ec))
+    if (configurationOfTableFile(entry.path().filename().string()) && present(entry.path()))
+      throw refuse(entry.path(), "a thesis-protocol run's folder would read this gait table as its own");
+  return files;
+}
+
+// Folders create_directories() is about to make for `folder`, the innermost first.
+std::vector<fs::path> missingFolders(const fs::path& folder) {
+  std::vector<fs::path> missing;
+  std::error_code ec;
+  for (fs::path f = folder; !f.empty() && !fs::exists(fs::symlink_status(f, ec)); f = f.parent_path()) {
+    missing.push_back(f);
+    if (f == f.parent_path()) break;
+  }
+  return missing;
 }
 
 }  // namespace
@@ -255,23 +321,25 @@ struct EvolutionRun::State {
     summary["wall_time_s"] = log.empty() ? 0.0 : log.back().elapsed;
     summary["best_genotype"] = "best.genotype";
     summary["protocol"] = protocolName(config.protocol);
-    try {
-      const KeyedGait keyed = keyGenotype(problem().robot(), best, config.protocol);
-      writeKeyedGait(keyed, folder);
-      if (keyed.protocol == Protocol::Thesis) {
-        summary["configuration_id"] = keyed.configuration;
-        summary["gait_table"] = gaitTablePath(".", static_cast<int>(keyed.configuration)).filename().string();
-      } else {
-        summary["configuration"] = signatureText(keyed.configuration);
-        summary["gait_index"] = kTreeIndexFile;
-        summary["gait_table"] =
-            readGaitLibrary(folder, {}, nullptr).tableSources.at(keyed.configuration).filename().string();
-      }
-    } catch (const Error& e) {
-      summary["gait_table"] = nullptr;
-      summary["gait_table_note"] = e.message();
+    // The protocol keyed this robot and the folder was checked when the run was made: a gait table
+    // that cannot be written now (a full disk) is an error, never a note.
+    const KeyedGait keyed = keyGenotype(problem().robot(), best, config.protocol);
+    writeKeyedGait(keyed, folder, GaitFolderKind::Run);
+    const auto gaitFiles = gaitOutputs();
+    if (keyed.protocol == Protocol::Thesis) {
+      summary["configuration_id"] = keyed.configuration;
+    } else {
+      summary["configuration"] = signatureText(keyed.configuration);
+      summary["gait_index"] = kTreeIndexFile;
     }
+    summary["gait_table"] = gaitFiles.at(keyed.protocol == Protocol::Thesis ? 0 : 1).filename().string();
     writeFileAtomically(folder / "summary.json", summary.dump(2) + "\n");
+  }
+
+  // The gait files this run writes (its index first for the tree protocol, the table then).
+  std::vector<fs::path> gaitOutputs() const {
+    KeyedGait keyed = keyedConfiguration(problem().robot(), config.protocol);
+    return keyedGaitOutputs(keyed, folder);
   }
 
   void finishGeneration() {
@@ -290,35 +358,49 @@ EvolutionRun EvolutionRun::create(const fs::path& folder, const fs::path& robotF
   validateEvolutionConfig(config);
   const std::string robotXml = readTextFile(robotFile);
   const LoadedRobot loaded = parseRobotXml(robotXml, robotFile.string(), robotFile.parent_path());
+  // Everything that can refuse the run is checked before anything is written: a refused run leaves
+  // the folder as it found it (the protocol's keys first, before the folder is even made).
+  const KeyedGait keyed = keyedConfiguration(loaded.robot, config.protocol);
   auto state = std::make_unique<State>();
   std::error_code ec;
   if (fs::exists(fs::symlink_status(folder, ec)) && !fs::is_directory(folder, ec))
     throw Error({folder.string(), 0}, "exists and is not a folder");
+  const std::vector<fs::path> made = missingFolders(folder);
   fs::create_directories(folder, ec);
   if (ec) throw Error({folder.string(), 0}, "cannot make the run folder: " + ec.message());
-  state->lock = std::make_unique<FolderLock>(folder);
-  if (fs::exists(folder / kRunFile) || fs::exists(folder / kCheckpointFile)) {
-    if (!force)
-      throw Error({folder.string(), 0}, "this folder already holds an evolution run: continue it with --resume " +
-                                            folder.string() + ", or start over with --force");
-    for (const auto& file : runOutputs(folder)) fs::remove(file);
-  } else {
-    for (const auto& entry : fs::directory_iterator(folder))
-      if (entry.path().filename() != FolderLock::kFileName)
-        throw Error({folder.string(), 0}, "is not empty and holds no evolution run (" +
-                                              entry.path().filename().string() +
-                                              "); a new run needs a new or empty folder");
+  std::vector<fs::path> earlier;
+  std::optional<GaitProblem> problem;
+  try {
+    state->lock = std::make_unique<FolderLock>(folder);
+    if (fs::exists(folder / kRunFile) || fs::exists(folder / kCheckpointFile)) {
+      if (!force)
+        throw Error({folder.string(), 0}, "this folder already holds an evolution run: continue it with --resume " +
+                                              folder.string() + ", or start over with --force");
+      earlier = runOutputs(folder);
+    } else {
+      for (const auto& entry : fs::directory_iterator(folder))
+        if (entry.path().filename() != FolderLock::kFileName)
+          throw Error({folder.string(), 0}, "is not empty and holds no evolution run (" +
+                                                entry.path().filename().string() +
+                                                "); a new run needs a new or empty folder");
+    }
+    checkGaitFilesFree(keyed, folder, earlier);
+    problem.emplace(robotXml, (folder / "robot.xml").string(), config.settings, config.bounds, config.evaluationTime,
+                    config.protocol);
+  } catch (...) {
+    if (state->lock) state->lock->removeIfCreated();
+    for (const auto& f : made) fs::remove(f, ec);  // only an empty folder: the ones made just now
+    throw;
   }
+  for (const auto& file : earlier) fs::remove(file);
   writeFileAtomically(folder / "robot.xml", robotXml);
   writeFileAtomically(folder / "settings.json", settingsToJson(config.settings));
   writeFileAtomically(folder / kRunFile, configToJson(config, *loaded.robot).dump(2) + "\n");
 
   state->folder = folder;
   state->config = config;
-  const GaitProblem problem(robotXml, (folder / "robot.xml").string(), config.settings, config.bounds,
-                            config.evaluationTime, config.protocol);
   state->algorithm = makeAlgorithm(config, evaluator);
-  state->population = pagmo::population(pagmo::problem(problem), evaluator, config.population, config.seed);
+  state->population = pagmo::population(pagmo::problem(*problem), evaluator, config.population, config.seed);
   state->generation = 0;
   state->finishGeneration();
   return EvolutionRun(std::move(state));
@@ -407,21 +489,26 @@ EvolutionRun EvolutionRun::resume(const fs::path& folder, const pagmo::bfe& eval
   auto state = std::make_unique<State>();
   if (!fs::exists(folder / kRunFile)) throw Error({folder.string(), 0}, "not an evolution run folder (no run.json)");
   state->lock = std::make_unique<FolderLock>(folder);
-  state->folder = folder;
-  state->config = readRunConfig(folder);
-  validateEvolutionConfig(state->config);
-  const fs::path robotCopy = folder / "robot.xml";
-  const std::string robotXml = readTextFile(robotCopy);
-  const auto original = parseRobotXml(robotXml, robotCopy.string(), folder).robot;
-  if (robotFile) {
-    const auto given = loadRobotFile(*robotFile).robot;
-    if (robotFingerprint(*given) != robotFingerprint(*original))
-      throw Error({robotFile->string(), 0},
-                  "this run in " + folder.string() + " was made for another robot (" + original->name() + ")");
+  try {
+    state->folder = folder;
+    state->config = readRunConfig(folder);
+    validateEvolutionConfig(state->config);
+    const fs::path robotCopy = folder / "robot.xml";
+    const std::string robotXml = readTextFile(robotCopy);
+    const auto original = parseRobotXml(robotXml, robotCopy.string(), folder).robot;
+    if (robotFile) {
+      const auto given = loadRobotFile(*robotFile).robot;
+      if (robotFingerprint(*given) != robotFingerprint(*original))
+        throw Error({robotFile->string(), 0},
+                    "this run in " + folder.string() + " was made for another robot (" + original->name() + ")");
+    }
+    state->loadCheckpoint();
+    checkCheckpointMatches(state->config, state->population, state->algorithm, state->generation, folder, robotXml,
+                           *original);
+  } catch (...) {
+    state->lock->removeIfCreated();
+    throw;
   }
-  state->loadCheckpoint();
-  checkCheckpointMatches(state->config, state->population, state->algorithm, state->generation, folder, robotXml,
-                         *original);
   attachEvaluator(state->algorithm, evaluator);
   return EvolutionRun(std::move(state));
 }
@@ -456,6 +543,12 @@ double EvolutionRun::bestSpeed() const {
 }
 const fs::path& EvolutionRun::folder() const {
   return state_->folder;
+}
+std::vector<std::string> EvolutionRun::outputs() const {
+  std::vector<std::string> files{"log.csv", "best.genotype"};
+  for (const auto& file : state_->gaitOutputs()) files.push_back(file.filename().string());
+  files.insert(files.end(), {"summary.json", kCheckpointFile});
+  return files;
 }
 
 }  // namespace hormodular

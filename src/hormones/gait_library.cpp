@@ -226,20 +226,30 @@ void mergeGaitLibrary(GaitLibrary& into, const GaitLibrary& more, const std::str
   }
 }
 
+std::vector<std::string> treeTableNames(std::uint64_t signature, const std::string& robotName) {
+  // One file per configuration, named after the robot; the signature tells two shapes of one name
+  // apart.
+  return {fileStem(robotName) + ".txt", fileStem(robotName) + "-" + signatureText(signature).substr(0, 8) + ".txt"};
+}
+
+std::optional<std::filesystem::path> indexedTreeTable(const std::filesystem::path& folder, std::uint64_t signature) {
+  const auto indexFile = folder / kTreeIndexFile;
+  if (!std::filesystem::exists(indexFile)) return std::nullopt;
+  for (const auto& l : parseIndex(readTextFile(indexFile), indexFile.string()))
+    if (l.signature == signature) return folder / l.table;
+  return std::nullopt;
+}
+
 std::filesystem::path treeTablePath(const std::filesystem::path& folder, std::uint64_t signature,
                                     const std::string& robotName) {
+  if (const auto indexed = indexedTreeTable(folder, signature)) return *indexed;
   const auto indexFile = folder / kTreeIndexFile;
   std::vector<IndexLine> lines;
   if (std::filesystem::exists(indexFile)) lines = parseIndex(readTextFile(indexFile), indexFile.string());
-  for (const auto& l : lines)
-    if (l.signature == signature) return folder / l.table;
-  // One file per configuration, named after the robot; the signature tells two shapes of one name
-  // apart.
-  const std::string name = fileStem(robotName) + ".txt";
-  const bool taken = std::any_of(lines.begin(), lines.end(), [&](const IndexLine& l) { return l.table == name; });
-  if (taken || std::filesystem::exists(folder / name))
-    return folder / (fileStem(robotName) + "-" + signatureText(signature).substr(0, 8) + ".txt");
-  return folder / name;
+  const auto names = treeTableNames(signature, robotName);
+  const bool taken = std::any_of(lines.begin(), lines.end(), [&](const IndexLine& l) { return l.table == names[0]; });
+  if (taken || std::filesystem::exists(folder / names[0])) return folder / names[1];
+  return folder / names[0];
 }
 
 void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature, const std::string& robotName,

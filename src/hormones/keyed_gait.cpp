@@ -9,6 +9,16 @@
 
 namespace hormodular {
 
+KeyedGait keyedConfiguration(const RobotPtr& robot, Protocol protocol) {
+  const ProtocolOutcome outcome = runProtocolDry(robot, ModuleProgramSetup{protocol, nullptr});
+  protocolKeys(outcome, *robot);  // throws when the protocol does not recognise the robot
+  KeyedGait gait;
+  gait.protocol = protocol;
+  gait.configuration = *outcome.configuration;
+  gait.robotName = robot->name();
+  return gait;
+}
+
 KeyedGait keyGenotype(const RobotPtr& robot, const Genotype& genotype, Protocol protocol) {
   if (static_cast<int>(genotype.modules.size()) != robot->moduleCount())
     throw Error("the genotype has " + std::to_string(genotype.modules.size()) + " modules, the robot " +
@@ -30,14 +40,14 @@ KeyedGait keyGenotype(const RobotPtr& robot, const Genotype& genotype, Protocol 
   return gait;
 }
 
-void writeKeyedGait(const KeyedGait& gait, const std::filesystem::path& folder) {
+void writeKeyedGait(const KeyedGait& gait, const std::filesystem::path& folder, GaitFolderKind kind) {
   std::error_code ec;
   if (std::filesystem::exists(std::filesystem::symlink_status(folder, ec)) &&
       !std::filesystem::is_directory(folder, ec))
     throw Error({folder.string(), 0}, "cannot make the gait folder: it is not a folder");
   const bool exists = std::filesystem::is_directory(folder);
   if (gait.protocol == Protocol::Tree) {
-    if (exists && gaitFolderProtocol(folder) == Protocol::Thesis) {
+    if (kind == GaitFolderKind::Gaits && exists && gaitFolderProtocol(folder) == Protocol::Thesis) {
       for (const auto& entry : std::filesystem::directory_iterator(folder))
         if (configurationOfTableFile(entry.path().filename().string()))
           throw Error({folder.string(), 0}, "holds thesis-protocol gait tables (" + entry.path().filename().string() +

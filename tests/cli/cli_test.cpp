@@ -391,9 +391,9 @@ TEST(CliEvolve, ResumesBitIdenticallyAfterKillMinus9) {
   const auto first = run("evolve " + robot + " --out " + reference + kEvolveArgs);
   ASSERT_EQ(first.exitCode, 0) << first.out;
   // --no-video: no video, and the list of what the folder holds does not claim one.
-  EXPECT_NE(
-      first.out.find("run folder " + reference + ": log.csv, best.genotype, gait tables, summary.json, checkpoint"),
-      std::string::npos)
+  EXPECT_NE(first.out.find("run folder " + reference +
+                           ": log.csv, best.genotype, index.txt, multidof-11-2.txt, summary.json, checkpoint.bin"),
+            std::string::npos)
       << first.out;
   EXPECT_EQ(first.out.find("best.mp4"), std::string::npos) << first.out;
   EXPECT_FALSE(std::filesystem::exists(reference + "/best.mp4"));
@@ -603,7 +603,7 @@ TEST(CliEvolve, WritesFitnessPlotAndBestVideo) {
   ASSERT_EQ(r.exitCode, 0) << r.out;
   EXPECT_GT(std::filesystem::file_size(dir + "/fitness.png"), 2000u);
   EXPECT_EQ(probe(dir + "/best.mp4", "nb_read_frames"), "31\n");
-  EXPECT_NE(r.out.find("checkpoint, fitness.png, best.mp4\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("checkpoint.bin, fitness.png, best.mp4\n"), std::string::npos) << r.out;
   std::filesystem::remove_all(dir);
 }
 

@@ -114,14 +114,53 @@ TEST_F(Hostile, RenderReplacesOnlyItsOwnEarlierFrames) {
 }
 
 TEST_F(Hostile, EvolveForceRemovesOnlyTheRunsOwnFiles) {
-  ASSERT_EQ(run("evolve " + kKusanagi + " --out " + at("run") + kTinyEvolve).exitCode, 0);
+  ASSERT_EQ(run("evolve " + kKusanagi + " --out " + at("run") + kTinyEvolve).exitCode, 0);  // tree protocol
   writeAll(at("run/Todo.txt"), "mine");
   writeAll(at("run/T99.txt"), "my gait table");
+  writeAll(at("run/frequencies.txt"), "my frequencies");  // a tree-protocol run writes none
+  // A name read from an editable file is no reason to remove a file.
+  writeAll(at("run/summary.json"),
+           std::regex_replace(readAll(at("run/summary.json")), std::regex("\"gait_table\": \"[^\"]*\""),
+                              "\"gait_table\": \"Todo.txt\""));
   const auto r = run("evolve " + kKusanagi + " --out " + at("run") + kTinyEvolve + " --force");
   ASSERT_EQ(r.exitCode, 0) << r.out;
   EXPECT_EQ(readAll(at("run/Todo.txt")), "mine");
   EXPECT_EQ(readAll(at("run/T99.txt")), "my gait table");
+  EXPECT_EQ(readAll(at("run/frequencies.txt")), "my frequencies");
   EXPECT_TRUE(fs::exists(at("run/checkpoint.bin")));
+  // The new run wrote its gait tables beside the files it kept, and names what it wrote.
+  EXPECT_NE(readAll(at("run/index.txt")).find("kusanagi-2.txt"), std::string::npos);
+  EXPECT_TRUE(fs::exists(at("run/kusanagi-2.txt")));
+  EXPECT_NE(readAll(at("run/summary.json")).find("\"gait_table\": \"kusanagi-2.txt\""), std::string::npos);
+  EXPECT_NE(r.out.find("run folder " + at("run") +
+                       ": log.csv, best.genotype, index.txt, kusanagi-2.txt, summary.json, checkpoint.bin"),
+            std::string::npos)
+      << r.out;
+  const auto discovered = run("discover " + kKusanagi + " --gaits " + at("run"));
+  EXPECT_EQ(discovered.exitCode, 0) << discovered.out;
+}
+
+TEST_F(Hostile, EvolveForceRefusesBeforeWorkWhenAFileItKeptWouldBeTakenForTheRunsGaits) {
+  const std::string thesis = " --protocol thesis";
+  ASSERT_EQ(run("evolve " + kTripod + " --out " + at("thesis") + kTinyEvolve + thesis).exitCode, 0);
+  writeAll(at("thesis/T99.txt"), "my gait table");  // a thesis-protocol folder reads every T*.txt
+  ASSERT_EQ(run("evolve " + kTripod + " --out " + at("tree") + kTinyEvolve).exitCode, 0);
+  writeAll(at("tree/frequencies.txt"), "my frequencies");  // a thesis-protocol run would write over it
+  struct Case {
+    std::string folder, message;
+  };
+  for (const auto& c :
+       std::vector<Case>{{"thesis", "T99.txt: a thesis-protocol run's folder would read this gait table as its own"},
+                         {"tree", "frequencies.txt: this run would write its gait table or frequencies here"}}) {
+    const auto before = listing(c.folder);
+    const std::string log = readAll(at(c.folder + "/log.csv"));
+    const auto r = run("evolve " + kTripod + " --out " + at(c.folder) + kTinyEvolve + thesis + " --force");
+    EXPECT_EQ(r.exitCode, 1) << r.out;
+    EXPECT_NE(r.out.find(c.message + " and no earlier run here wrote it"), std::string::npos) << r.out;
+    EXPECT_EQ(listing(c.folder), before);
+    EXPECT_EQ(readAll(at(c.folder + "/log.csv")), log);
+  }
+  EXPECT_EQ(readAll(at("tree/frequencies.txt")), "my frequencies");
 }
 
 TEST_F(Hostile, EvolveOutIntoAFolderThatHoldsNoRunIsRefused) {
@@ -133,6 +172,26 @@ TEST_F(Hostile, EvolveOutIntoAFolderThatHoldsNoRunIsRefused) {
     EXPECT_NE(r.out.find("is not empty and holds no evolution run"), std::string::npos) << r.out;
   }
   EXPECT_EQ(readAll(at("gaits/T1.txt")), "1 2 3 4\n");
+  EXPECT_EQ(listing("gaits"), (std::set<std::string>{"T1.txt"}));  // the refused run's lock file is gone too
+}
+
+TEST_F(Hostile, ARefusedEvolveLeavesTheFolderAsItFoundIt) {
+  // The thesis protocol cannot key a 6-legged walker: refused before the folder is made.
+  const std::string walker = kSource + "/robots/walker-6.xml";
+  auto r = run("evolve " + walker + " --protocol thesis --out " + at("ev2") + kTinyEvolve);
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("the thesis protocol does not recognise this robot"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(at("ev2")));
+  fs::create_directories(at("empty"));
+  r = run("evolve " + walker + " --protocol thesis --out " + at("empty/run") + kTinyEvolve);
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  r = run("evolve " + walker + " --protocol thesis --out " + at("empty") + kTinyEvolve);
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_TRUE(listing("empty").empty());
+  // The retry with a protocol that keys it is a new run, not "already holds an evolution run".
+  r = run("evolve " + walker + " --protocol tree --out " + at("ev2") + kTinyEvolve);
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_TRUE(fs::exists(at("ev2/checkpoint.bin")));
 }
 
 TEST_F(Hostile, ASecondProcessOnALockedRunFolderIsRefusedNamingTheHolder) {
@@ -149,6 +208,7 @@ TEST_F(Hostile, ASecondProcessOnALockedRunFolderIsRefusedNamingTheHolder) {
       EXPECT_NE(r.out.find("in use by another hormodular process (" + pid + ")"), std::string::npos) << r.out;
     }
     EXPECT_EQ(readAll(at("run/log.csv")), log);
+    EXPECT_TRUE(fs::exists(at("run/.hormodular.lock")));  // not the refused process' to remove
   }
   // The lock dies with its holder: now the run continues.
   const auto r = run("evolve --resume " + at("run"));

@@ -68,6 +68,9 @@ class EvolutionRun {
   const GaitProblem& problem() const;
   double bestSpeed() const;  // m/s
   const std::filesystem::path& folder() const;
+  // The files the run has written into its folder (log.csv, best.genotype, its gait tables by
+  // name, summary.json, checkpoint.bin); pictures are the CLI's.
+  std::vector<std::string> outputs() const;
 
  private:
   struct State;

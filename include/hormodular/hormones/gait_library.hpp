@@ -67,6 +67,10 @@ void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature,
 // <robot>.txt, else <robot>-<signature prefix>.txt when that name is taken.
 std::filesystem::path treeTablePath(const std::filesystem::path& folder, std::uint64_t signature,
                                     const std::string& robotName);
+// The two names treeTablePath() gives a new configuration's table: <robot>.txt, <robot>-<prefix>.txt.
+std::vector<std::string> treeTableNames(std::uint64_t signature, const std::string& robotName);
+// The table the folder's index.txt names for this signature, if it has an index that lists it.
+std::optional<std::filesystem::path> indexedTreeTable(const std::filesystem::path& folder, std::uint64_t signature);
 
 // 16 hex digits, as signatures are printed everywhere.
 std::string signatureText(std::uint64_t signature);

@@ -22,10 +22,20 @@ struct KeyedGait {
 // key were given different parameters.
 KeyedGait keyGenotype(const RobotPtr& robot, const Genotype& genotype, Protocol protocol);
 
+// The configuration `protocol` names for `robot`, with an empty table: what decides the gait files
+// (keyedGaitOutputs) before any genotype exists. Throws Error when the protocol does not recognise it.
+KeyedGait keyedConfiguration(const RobotPtr& robot, Protocol protocol);
+
+// Where writeKeyedGait() writes. A gait folder keyed for the other protocol is refused. A run
+// folder (evolve) was checked when the run was made: files of the user's that `--force` kept
+// there (another T*.txt beside a tree-protocol run's index.txt) are left as they are.
+enum class GaitFolderKind { Gaits, Run };
+
 // Thesis: writes T<id>.txt and frequencies.txt into `folder` (an existing frequencies.txt keeps
 // its rows for other configurations). Tree: the table and its index.txt line. The folder is
-// created if needed; a folder keyed for the other protocol is refused.
-void writeKeyedGait(const KeyedGait& gait, const std::filesystem::path& folder);
+// created if needed.
+void writeKeyedGait(const KeyedGait& gait, const std::filesystem::path& folder,
+                    GaitFolderKind kind = GaitFolderKind::Gaits);
 // The files writeKeyedGait() writes.
 std::vector<std::filesystem::path> keyedGaitOutputs(const KeyedGait& gait, const std::filesystem::path& folder);
 
