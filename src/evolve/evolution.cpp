@@ -127,11 +127,10 @@ bool contains(const std::vector<fs::path>& files, const fs::path& file) {
   return std::find(files.begin(), files.end(), file) != files.end();
 }
 
-// The gait files a new run keyed like `keyed` will write into `folder` once `removed` are gone.
-// Throws Error, before anything is written or removed, when one of them is a file the run did not
-// write, or when a file left there would be read as one of the run's gaits.
-std::vector<fs::path> checkGaitFilesFree(const KeyedGait& keyed, const fs::path& folder,
-                                         const std::vector<fs::path>& removed) {
+// Throws Error, before anything is written or removed, when a gait file a new run keyed like
+// `keyed` will write into `folder` (once `removed` are gone) is a file no earlier run wrote, or when
+// a file left there would be read as one of the run's gaits.
+void checkGaitFilesFree(const KeyedGait& keyed, const fs::path& folder, const std::vector<fs::path>& removed) {
   auto present = [&](const fs::path& file) {
     std::error_code ec;
     return fs::exists(fs::symlink_status(file, ec)) && !contains(removed, file);
@@ -147,18 +146,16 @@ std::vector<fs::path> checkGaitFilesFree(const KeyedGait& keyed, const fs::path&
                               "tables,");
   if (keyed.protocol == Protocol::Tree) {
     for (const auto& name : treeTableNames(keyed.configuration, keyed.robotName))
-      if (!present(folder / name)) return {index, folder / name};
+      if (!present(folder / name)) return;
     throw refuse(folder / treeTableNames(keyed.configuration, keyed.robotName).back(),
                  "this run would write its gait table here");
   }
-  const auto files = keyedGaitOutputs(keyed, folder);
-  for (const auto& file : files)
+  for (const auto& file : keyedGaitOutputs(keyed, folder))
     if (present(file)) throw refuse(file, "this run would write its gait table or frequencies here");
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(folder, ec))
     if (configurationOfTableFile(entry.path().filename().string()) && present(entry.path()))
       throw refuse(entry.path(), "a thesis-protocol run's folder would read this gait table as its own");
-  return files;
 }
 
 // Folders create_directories() is about to make for `folder`, the innermost first.
