@@ -114,14 +114,53 @@ TEST_F(Hostile, RenderReplacesOnlyItsOwnEarlierFrames) {
 }
 
 TEST_F(Hostile, EvolveForceRemovesOnlyTheRunsOwnFiles) {
-  ASSERT_EQ(run("evolve " + kKusanagi + " --out " + at("run") + kTinyEvolve).exitCode, 0);
+  ASSERT_EQ(run("evolve " + kKusanagi + " --out " + at("run") + kTinyEvolve).exitCode, 0);  // tree protocol
   writeAll(at("run/Todo.txt"), "mine");
   writeAll(at("run/T99.txt"), "my gait table");
+  writeAll(at("run/frequencies.txt"), "my frequencies");  // a tree-protocol run writes none
+  // A name read from an editable file is no reason to remove a file.
+  writeAll(at("run/summary.json"),
+           std::regex_replace(readAll(at("run/summary.json")), std::regex("\"gait_table\": \"[^\"]*\""),
+                              "\"gait_table\": \"Todo.txt\""));
   const auto r = run("evolve " + kKusanagi + " --out " + at("run") + kTinyEvolve + " --force");
   ASSERT_EQ(r.exitCode, 0) << r.out;
   EXPECT_EQ(readAll(at("run/Todo.txt")), "mine");
   EXPECT_EQ(readAll(at("run/T99.txt")), "my gait table");
+  EXPECT_EQ(readAll(at("run/frequencies.txt")), "my frequencies");
   EXPECT_TRUE(fs::exists(at("run/checkpoint.bin")));
+  // The new run wrote its gait tables beside the files it kept, and names what it wrote.
+  EXPECT_NE(readAll(at("run/index.txt")).find("kusanagi-2.txt"), std::string::npos);
+  EXPECT_TRUE(fs::exists(at("run/kusanagi-2.txt")));
+  EXPECT_NE(readAll(at("run/summary.json")).find("\"gait_table\": \"kusanagi-2.txt\""), std::string::npos);
+  EXPECT_NE(r.out.find("run folder " + at("run") +
+                       ": log.csv, best.genotype, index.txt, kusanagi-2.txt, summary.json, checkpoint.bin"),
+            std::string::npos)
+      << r.out;
+  const auto discovered = run("discover " + kKusanagi + " --gaits " + at("run"));
+  EXPECT_EQ(discovered.exitCode, 0) << discovered.out;
+}
+
+TEST_F(Hostile, EvolveForceRefusesBeforeWorkWhenAFileItKeptWouldBeTakenForTheRunsGaits) {
+  const std::string thesis = " --protocol thesis";
+  ASSERT_EQ(run("evolve " + kTripod + " --out " + at("thesis") + kTinyEvolve + thesis).exitCode, 0);
+  writeAll(at("thesis/T99.txt"), "my gait table");  // a thesis-protocol folder reads every T*.txt
+  ASSERT_EQ(run("evolve " + kTripod + " --out " + at("tree") + kTinyEvolve).exitCode, 0);
+  writeAll(at("tree/frequencies.txt"), "my frequencies");  // a thesis-protocol run would write over it
+  struct Case {
+    std::string folder, message;
+  };
+  for (const auto& c :
+       std::vector<Case>{{"thesis", "T99.txt: a thesis-protocol run's folder would read this gait table as its own"},
+                         {"tree", "frequencies.txt: this run would write its gait table or frequencies here"}}) {
+    const auto before = listing(c.folder);
+    const std::string log = readAll(at(c.folder + "/log.csv"));
+    const auto r = run("evolve " + kTripod + " --out " + at(c.folder) + kTinyEvolve + thesis + " --force");
+    EXPECT_EQ(r.exitCode, 1) << r.out;
+    EXPECT_NE(r.out.find(c.message + " and no earlier run here wrote it"), std::string::npos) << r.out;
+    EXPECT_EQ(listing(c.folder), before);
+    EXPECT_EQ(readAll(at(c.folder + "/log.csv")), log);
+  }
+  EXPECT_EQ(readAll(at("tree/frequencies.txt")), "my frequencies");
 }
 
 TEST_F(Hostile, EvolveOutIntoAFolderThatHoldsNoRunIsRefused) {
@@ -133,6 +172,26 @@ TEST_F(Hostile, EvolveOutIntoAFolderThatHoldsNoRunIsRefused) {
     EXPECT_NE(r.out.find("is not empty and holds no evolution run"), std::string::npos) << r.out;
   }
   EXPECT_EQ(readAll(at("gaits/T1.txt")), "1 2 3 4\n");
+  EXPECT_EQ(listing("gaits"), (std::set<std::string>{"T1.txt"}));  // the refused run's lock file is gone too
+}
+
+TEST_F(Hostile, ARefusedEvolveLeavesTheFolderAsItFoundIt) {
+  // The thesis protocol cannot key a 6-legged walker: refused before the folder is made.
+  const std::string walker = kSource + "/robots/walker-6.xml";
+  auto r = run("evolve " + walker + " --protocol thesis --out " + at("ev2") + kTinyEvolve);
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("the thesis protocol does not recognise this robot"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(at("ev2")));
+  fs::create_directories(at("empty"));
+  r = run("evolve " + walker + " --protocol thesis --out " + at("empty/run") + kTinyEvolve);
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  r = run("evolve " + walker + " --protocol thesis --out " + at("empty") + kTinyEvolve);
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_TRUE(listing("empty").empty());
+  // The retry with a protocol that keys it is a new run, not "already holds an evolution run".
+  r = run("evolve " + walker + " --protocol tree --out " + at("ev2") + kTinyEvolve);
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_TRUE(fs::exists(at("ev2/checkpoint.bin")));
 }
 
 TEST_F(Hostile, ASecondProcessOnALockedRunFolderIsRefusedNamingTheHolder) {
@@ -149,6 +208,7 @@ TEST_F(Hostile, ASecondProcessOnALockedRunFolderIsRefusedNamingTheHolder) {
       EXPECT_NE(r.out.find("in use by another hormodular process (" + pid + ")"), std::string::npos) << r.out;
     }
     EXPECT_EQ(readAll(at("run/log.csv")), log);
+    EXPECT_TRUE(fs::exists(at("run/.hormodular.lock")));  // not the refused process' to remove
   }
   // The lock dies with its holder: now the run continues.
   const auto r = run("evolve --resume " + at("run"));
@@ -235,6 +295,21 @@ TEST_F(Hostile, ResumeRefusesAFolderWhosePartsDoNotBelongTogether) {
   r = run("evolve --resume " + at("renamed"));
   EXPECT_EQ(r.exitCode, 1) << r.out;
   EXPECT_NE(r.out.find("run.json: names another robot than robot.xml"), std::string::npos) << r.out;
+
+  struct Edit {
+    std::string from, to, message;
+  };
+  for (const auto& e : std::vector<Edit>{{"\"protocol\": \"tree\"", "\"protocol\": \"thesis\"", "its protocol"},
+                                         {"\"seed\": 3", "\"seed\": 999", "its seed"}}) {
+    fs::remove_all(at("edited"));
+    fs::copy(at("a"), at("edited"), fs::copy_options::recursive);
+    const std::string text = readAll(at("edited/run.json"));
+    ASSERT_NE(text.find(e.from), std::string::npos) << text;
+    writeAll(at("edited/run.json"), std::regex_replace(text, std::regex(e.from), e.to));
+    r = run("evolve --resume " + at("edited"));
+    EXPECT_EQ(r.exitCode, 1) << r.out;
+    EXPECT_NE(r.out.find("checkpoint.bin: belongs to another run: " + e.message), std::string::npos) << r.out;
+  }
 }
 
 TEST_F(Hostile, EvaluationTimeInfinityWritesNothing) {
@@ -297,6 +372,17 @@ TEST_F(Hostile, RenderRefusesBadOutputsBeforeFfmpegStarts) {
   r = run(base + "--size 641x481 -o " + at("x.mp4"));
   EXPECT_EQ(r.exitCode, 1) << r.out;
   EXPECT_NE(r.out.find("even width and height, e.g. 642x482"), std::string::npos) << r.out;
+  // Frames cannot go to standard output: no folder named "-".
+  r = runShell("cd " + dir_.string() + " && " + HORMODULAR_BINARY + " " + base + "-o -");
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("error: -: a video or its frames cannot go to standard output"), std::string::npos) << r.out;
+  for (const std::string strip : {"strip", "strip.bmp", "-"}) {
+    r = runShell("cd " + dir_.string() + " && " + HORMODULAR_BINARY + " " + base + "--strip 3 -o " + strip);
+    EXPECT_EQ(r.exitCode, 1) << r.out;
+    EXPECT_NE(r.out.find(strip == "-" ? "a strip cannot go to standard output" : "end it in .png, .jpg or .jpeg"),
+              std::string::npos)
+        << r.out;
+  }
   EXPECT_TRUE(listing().empty());
 }
 
@@ -323,6 +409,29 @@ TEST_F(Hostile, MpiRanksAgreeOnABadArgumentAndExitCleanly) {
   EXPECT_EQ(r.out.find("backtrace"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("Signal"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("rank 1"), std::string::npos) << r.out;  // rank 0 reports it, once
+}
+
+TEST_F(Hostile, MpiRanksAgreeOnAMissingRobotFileAndABadCommandLine) {
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun is not installed";
+  const std::string mpirun =
+      "env ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -x "
+      "ASAN_OPTIONS -n 2 " +
+      std::string(HORMODULAR_BINARY) + " evolve ";
+  auto count = [](const std::string& text, const std::string& part) {
+    size_t n = 0;
+    for (size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + 1)) ++n;
+    return n;
+  };
+  auto r = runShell(mpirun + at("missing.xml") + " --out " + at("run") + " --mpi");
+  EXPECT_NE(r.exitCode, 0) << r.out;
+  EXPECT_EQ(count(r.out, "error: " + at("missing.xml") + ": cannot open"), 1u) << r.out;
+  for (const std::string noise : {"rank 1", "MPI_ABORT", "ORTE_ERROR_LOG", "backtrace"})
+    EXPECT_EQ(r.out.find(noise), std::string::npos) << noise << "\n" << r.out;
+  EXPECT_FALSE(fs::exists(at("run")));
+
+  r = runShell(mpirun + kKusanagi + " --out " + at("run") + " --mpi --eval-time nan");
+  EXPECT_NE(r.exitCode, 0) << r.out;
+  EXPECT_EQ(count(r.out, "--eval-time: nan is not a finite number"), 1u) << r.out;
 }
 
 TEST_F(Hostile, FileErrorsNameTheFileAndNeverALibrarysText) {
