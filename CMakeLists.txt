@@ -81,8 +81,10 @@ function(hormodular_package name)
 endfunction()
 
 hormodular_package(core
-  SOURCES src/error.cpp src/util/files.cpp
-  OWNS src/error.cpp src/util/files.cpp include/hormodular/error.hpp include/hormodular/files.hpp)
+  SOURCES src/error.cpp src/util/files.cpp src/util/json_input.cpp
+  PUBLIC nlohmann_json::nlohmann_json
+  OWNS src/error.cpp src/util/files.cpp src/util/json_input.cpp include/hormodular/error.hpp include/hormodular/files.hpp
+       include/hormodular/json_input.hpp)
 hormodular_package(topology
   SOURCES src/topology/connector.cpp src/topology/orientation.cpp src/topology/local_id.cpp
           src/topology/robot_description.cpp src/topology/robot_file.cpp src/topology/robot_writer.cpp

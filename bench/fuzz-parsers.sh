@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Fuzzes every file parser with libFuzzer (clang, AddressSanitizer + UndefinedBehaviorSanitizer):
-# robot XML, gait and frequency tables, genotypes, settings JSON. 10^6 inputs per target by default.
+# robot XML, gait and frequency tables, genotypes, settings JSON, tree gait folders' index.txt,
+# normalised gene vectors, scenario files. 10^6 inputs per target by default.
 # Usage: bench/fuzz-parsers.sh [runs-per-target] [target...]
 # Targets live in tests/fuzz/ (the firmware's parser has its own: bench/fuzz-firmware.sh). The
 # parser sources are compiled once into build/fuzz/ (again only when a source changed).
@@ -9,15 +10,16 @@ cd "$(dirname "$0")/.."
 RUNS=${1:-1000000}
 shift || true
 TARGETS=("$@")
-[ ${#TARGETS[@]} -gt 0 ] || TARGETS=(robot_xml gait_table genotype settings_json)
+[ ${#TARGETS[@]} -gt 0 ] || TARGETS=(robot_xml gait_table genotype settings_json tree_index gene_vector scenario)
 CXX=$(command -v clang++-14 || command -v clang++ || true)
 [ -n "$CXX" ] || { echo "error: clang++ is not installed (./run deps installs clang-14 and libclang-rt-14-dev)" >&2; exit 1; }
 OUT=${HORMODULAR_FUZZ_DIR:-build/fuzz}
 mkdir -p "$OUT/obj"
 FLAGS=(-std=c++20 -O1 -g -fno-sanitize-recover=all -Iinclude -Isrc)
-SOURCES=(src/error.cpp src/util/files.cpp src/gait/text_matrix.cpp src/gait/tables.cpp src/gait/genotype.cpp
+SOURCES=(src/error.cpp src/util/files.cpp src/util/json_input.cpp src/gait/text_matrix.cpp src/gait/tables.cpp src/gait/genotype.cpp
          src/gait/oscillator.cpp src/topology/connector.cpp src/topology/local_id.cpp src/topology/orientation.cpp
-         src/topology/robot_description.cpp src/topology/robot_file.cpp src/sim/settings.cpp
+         src/topology/robot_description.cpp src/topology/robot_file.cpp src/topology/wiring.cpp src/sim/settings.cpp
+         src/hormones/protocol.cpp src/hormones/gait_library.cpp src/robot/scenario.cpp
          src/cad/module_catalogue.cpp src/cad/module_cad.cpp src/cad/hardware.cpp
          "${HORMODULAR_GENERATED_DIR:-build/generated}/builtin_hardware.cpp")  # settings name a module
 [ -f "${SOURCES[-1]}" ] || { echo "error: ${SOURCES[-1]} is missing: build first (./run build), or set HORMODULAR_GENERATED_DIR" >&2; exit 1; }
@@ -50,6 +52,18 @@ for f in gaits/*.genotype gaits/*/*.genotype; do [ -f "$f" ] && seed genotype "$
 mkdir -p "$CORPUS/settings_json"
 echo '{"timestep_s": 0.001, "friction": 0.8, "solver_iterations": 60}' > "$CORPUS/settings_json/some"
 echo '{}' > "$CORPUS/settings_json/empty"
+# index.txt as shipped, every line naming the table the fuzzer's folder holds (a.txt).
+for f in gaits/*/index.txt; do
+  mkdir -p "$CORPUS/tree_index"
+  sed -E 's/^([0-9a-f]{16} +[^ ]+ +)[^ ]+/\1a.txt/' "$f" > "$CORPUS/tree_index/$(echo "$f" | tr / _)"
+done
+mkdir -p "$CORPUS/gene_vector"  # the first byte: modules - 1
+printf '\006v = [ 0.434181, 0.845216, -0.5, 0.25, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, -0.7, 0.9, 1, -1, 0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6 ];\n' \
+  > "$CORPUS/gene_vector/tripod"
+printf '\0010.1 0.2 0.3\n0.4\n' > "$CORPUS/gene_vector/one"
+printf '\0010.1; 0.2, 0.3\n# f\n0.4\n' > "$CORPUS/gene_vector/separators"
+for f in scenarios/*.txt; do seed scenario "$(basename "$f")" "" "$f"; done
+printf '1 fail 2 limp\n2 loss 0 back 0.5\n3 clock 1 -200\n0.5 detach 0 back\n' > "$CORPUS/scenario/events"
 
 status=0
 for t in "${TARGETS[@]}"; do

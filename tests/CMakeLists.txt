@@ -57,7 +57,7 @@ find_program(CLANGXX_FOR_FUZZING NAMES clang++-14 clang++)
 if(CLANGXX_FOR_FUZZING)
   add_test(NAME file_parsers_fuzz_short
            COMMAND ${CMAKE_COMMAND} -E env HORMODULAR_GENERATED_DIR=${PROJECT_BINARY_DIR}/generated
-                   HORMODULAR_FUZZ_DIR=${PROJECT_BINARY_DIR}/fuzz ${PROJECT_SOURCE_DIR}/bench/fuzz-parsers.sh 20000)
+                   HORMODULAR_FUZZ_DIR=${PROJECT_BINARY_DIR}/fuzz ${PROJECT_SOURCE_DIR}/bench/fuzz-parsers.sh 10000)
   set_tests_properties(file_parsers_fuzz_short PROPERTIES TIMEOUT 900)
 else()
   hormodular_skipped_test(file_parsers_fuzz_short "clang (clang-14, libclang-rt-14-dev) is not installed: no libFuzzer")

@@ -13,11 +13,13 @@
 
 namespace hormodular {
 
-// Whole file as text; throws Error naming the file when it cannot be read or is not a file (a
-// folder, a socket). A UTF-8 byte-order mark is kept: the parsers skip it (withoutByteOrderMark).
+// Whole file as bytes (an STL mesh, a checkpoint); throws Error naming the file when it cannot be
+// read or is not a file (a folder, a socket).
+std::string readFileBytes(const std::filesystem::path& file);
+// Whole file as text, for every text file hormodular reads: as readFileBytes, without a leading
+// UTF-8 byte-order mark (the parsers never see one), and an Error naming file:line for a NUL byte
+// (a parser would stop there and silently ignore the rest).
 std::string readTextFile(const std::filesystem::path& file);
-// `text` without a leading UTF-8 byte-order mark.
-std::string_view withoutByteOrderMark(std::string_view text);
 
 // One output file, checked when it is made (before any long work) and written only when complete.
 //  - a new or regular file is written to a temporary file beside it and renamed over it, so a reader

@@ -5,6 +5,7 @@
 
 #include "hormodular/error.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/json_input.hpp"
 
 namespace hormodular::cad {
 
@@ -14,14 +15,6 @@ const std::map<std::string, std::string>& builtinBoardFiles();
 namespace {
 
 using nlohmann::json;
-
-json parseJson(const std::string& text, const std::string& origin) {
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw Error({origin, 0}, std::string("not valid JSON: ") + e.what());
-  }
-}
 
 const json& field(const json& object, const std::string& key, const std::string& origin, const std::string& path) {
   if (!object.is_object() || !object.contains(key)) throw Error({origin, 0}, "missing field \"" + path + key + "\"");

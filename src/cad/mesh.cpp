@@ -170,7 +170,7 @@ std::string binaryStl(const Mesh& mesh) {
 }
 
 Mesh readStl(const std::filesystem::path& file) {
-  const std::string bytes = readTextFile(file);
+  const std::string bytes = readFileBytes(file);
   if (bytes.size() >= 84) {
     std::uint32_t count = 0;
     std::memcpy(&count, bytes.data() + 80, 4);

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "hormodular/error.hpp"
+#include "hormodular/json_input.hpp"
 
 namespace hormodular::cad {
 
@@ -38,7 +39,7 @@ std::string text(const json& entry, const std::string& name, const char* key) {
 }
 
 const json& catalogue() {
-  static const json parsed = json::parse(builtinModulesFile());
+  static const json parsed = parseJson(builtinModulesFile(), kOrigin);
   return parsed;
 }
 

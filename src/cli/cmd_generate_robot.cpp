@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "cli/number_option.hpp"
 #include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/topology/random_robot.hpp"
@@ -18,11 +19,14 @@ void registerGenerateRobotCommand(CLI::App& app) {
     std::string output;
   };
   auto args = std::make_shared<Args>();
-  auto* tree = sub->add_option("--tree", args->tree, "A random tree of N modules")->check(CLI::Range(1, 10000));
-  auto* snakeOption =
-      sub->add_option("--snake", args->snake, "A chain of N modules, front to back")->check(CLI::Range(1, 100000));
+  auto* tree =
+      addNumberOption(sub, "--tree", args->tree, NumberRule::wholeBetween(1, 10000), "A random tree of N modules");
+  auto* snakeOption = addNumberOption(sub, "--snake", args->snake, NumberRule::wholeBetween(1, 100000),
+                                      "A chain of N modules, front to back");
   tree->excludes(snakeOption);
-  sub->add_option("--seed", args->seed, "Seed of the random tree")->capture_default_str()->needs(tree);
+  addNumberOption(sub, "--seed", args->seed, NumberRule::wholeBetween(0, 4294967295.0), "Seed of the random tree")
+      ->capture_default_str()
+      ->needs(tree);
   sub->add_option("-o,--output", args->output, "Robot file to write (atomically); stdout when left out");
   sub->callback([args] {
     if (!args->tree && !args->snake) throw CLI::RequiredError("--tree or --snake");

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/number_option.hpp"
 #include "hormodular/cad/mesh.hpp"
 #include "hormodular/cad/module_cad.hpp"
 #include "hormodular/cad/module_catalogue.hpp"
@@ -40,7 +41,6 @@ json box(const cad::BoundingBox& b) {
 }
 
 void run(const ModuleCadArgs& args) {
-  if (!(args.infill > 0 && args.infill <= 1)) throw Error("--infill: a fraction in (0, 1], e.g. 0.3");
   std::vector<cad::Part> parts;
   if (args.part == "lower")
     parts = {cad::Part::Lower};
@@ -127,7 +127,8 @@ void registerModuleCadCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--with-servo", args->withServo, "Show the servo and horn in the assembly");
   sub->add_flag("--json", args->json, "Print volumes, masses and bounding boxes per part as JSON");
-  sub->add_option("--infill", args->infill, "Printed fraction of each part's volume, for the masses")
+  addNumberOption(sub, "--infill", args->infill, NumberRule::positive(1),
+                  "Printed fraction of each part's volume, for the masses (e.g. 0.3)")
       ->capture_default_str();
   sub->add_option("-o,--output", args->output, "Folder for the .scad and .stl files (created if missing)")->required();
   sub->footer(

@@ -15,6 +15,17 @@ PreparedRun prepareRun(const RunCli& args) {
   return printingNotes([&](Diagnostics* notes) { return prepareRun(args, notes); });
 }
 
+void refuseEmptyValues(CLI::App& app) {
+  const CLI::Validator notEmpty(
+      [](std::string& value) {
+        return value.empty() ? std::string("the value is empty (give one, or leave the option out)") : std::string();
+      },
+      "", "not empty");
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    for (CLI::Option* option : sub->get_options([](CLI::Option* o) { return o->get_type_size_max() > 0; }))
+      option->check(notEmpty);
+}
+
 }  // namespace hormodular::cli
 
 int main(int argc, char** argv) {
@@ -37,6 +48,7 @@ int main(int argc, char** argv) {
   hormodular::cli::registerBoardCommand(app);
   hormodular::cli::registerGenerateRobotCommand(app);
   hormodular::cli::registerModuleCadCommand(app);
+  hormodular::cli::refuseEmptyValues(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ValidationError& e) {  // a value the option does not take: our errors' form

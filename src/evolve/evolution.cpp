@@ -19,6 +19,7 @@
 #include "evolve/batch_de.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/keyed_gait.hpp"
+#include "hormodular/json_input.hpp"
 
 namespace hormodular {
 
@@ -92,7 +93,7 @@ std::vector<fs::path> runOutputs(const fs::path& folder) {
                         "settings.json", "frequencies.txt", "fitness.png", "best.mp4"})
     files.push_back(folder / f);
   try {
-    const auto summary = nlohmann::json::parse(readTextFile(folder / "summary.json"));
+    const auto summary = parseJson(readTextFile(folder / "summary.json"), (folder / "summary.json").string());
     const auto table = summary.at("gait_table");
     if (table.is_string()) {
       const fs::path name = table.get<std::string>();
@@ -204,7 +205,7 @@ struct EvolutionRun::State {
       throw Error({file.string(), 0},
                   "no checkpoint: the run stopped before its first generation was evaluated "
                   "(start again with --force)");
-    const std::string text = readTextFile(file);
+    const std::string text = readFileBytes(file);
     const size_t newline = text.find('\n');
     std::istringstream header(text.substr(0, newline == std::string::npos ? 0 : newline));
     std::string magic, hash;
@@ -330,8 +331,8 @@ EvolutionConfig readRunConfig(const fs::path& folder) {
   if (!fs::exists(file)) throw Error({folder.string(), 0}, "not an evolution run folder (no run.json)");
   EvolutionConfig c;
   const std::string what = "cannot read the run description: ";
-  const auto j = nlohmann::json::parse(readTextFile(file), nullptr, false);
-  if (j.is_discarded() || !j.is_object()) throw Error({file.string(), 0}, what + "not a JSON object");
+  const auto j = parseJson(readTextFile(file), file.string());
+  if (!j.is_object()) throw Error({file.string(), 0}, what + "not a JSON object");
   auto text = [&](const char* key) {
     if (!j.contains(key) || !j[key].is_string())
       throw Error({file.string(), 0}, what + "\"" + key + "\" must be a string");
@@ -371,8 +372,8 @@ void checkCheckpointMatches(const EvolutionConfig& config, const pagmo::populati
                             const std::string& robotXml, const RobotDescription& robot) {
   const fs::path runFile = folder / kRunFile;
   const fs::path checkpoint = folder / kCheckpointFile;
-  const auto j = nlohmann::json::parse(readTextFile(runFile), nullptr, false);
-  if (j.is_discarded() || !j.contains("robot") || j["robot"] != robot.name() || !j.contains("modules") ||
+  const auto j = parseJson(readTextFile(runFile), runFile.string());
+  if (!j.is_object() || !j.contains("robot") || j["robot"] != robot.name() || !j.contains("modules") ||
       j["modules"] != robot.moduleCount())
     throw Error({runFile.string(), 0}, "names another robot than robot.xml (" + robot.name() + ", " +
                                            std::to_string(robot.moduleCount()) +

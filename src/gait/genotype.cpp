@@ -15,7 +15,7 @@ Genotype parseGenotype(const std::string& text, const std::string& fileName, int
     std::vector<double> values;
   };
   std::vector<Row> rows;
-  std::istringstream in{std::string(withoutByteOrderMark(text))};
+  std::istringstream in(text);
   std::string line;
   int lineNumber = 0;
   while (std::getline(in, line)) {

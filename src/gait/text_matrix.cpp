@@ -13,7 +13,7 @@ namespace hormodular {
 std::vector<TextMatrixRow> parseTextMatrix(const std::string& text, const std::string& fileName, size_t columns,
                                            const std::string& columnNames) {
   std::vector<TextMatrixRow> rows;
-  std::istringstream in{std::string(withoutByteOrderMark(text))};
+  std::istringstream in(text);
   std::string line;
   int lineNumber = 0;
   long declaredRows = -1;

@@ -124,7 +124,7 @@ ScenarioEvent parseLine(const std::vector<std::string>& words, const SourceLocat
 Scenario parseScenario(const std::string& text, const std::string& fileName, const RobotDescription& robot) {
   Scenario scenario;
   scenario.sourceFile = fileName;
-  std::istringstream lines{std::string(withoutByteOrderMark(text))};
+  std::istringstream lines(text);
   std::string line;
   int number = 0;
   while (std::getline(lines, line)) {

@@ -8,6 +8,7 @@
 
 #include "hormodular/error.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/json_input.hpp"
 
 namespace hormodular {
 
@@ -91,14 +92,7 @@ const char* servoLoopName(ServoLoop loop) {
 
 SimulationSettings readSettingsFile(const std::filesystem::path& file, SimulationSettings base) {
   const std::string text = readTextFile(file);
-  nlohmann::json json;
-  try {
-    json = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {  // parse errors, and numbers too big for a double (1e999)
-    const std::string what = e.what();
-    throw Error({file.string(), 0},
-                "not valid JSON: " + what.substr(what.find("] ") == std::string::npos ? 0 : what.find("] ") + 2));
-  }
+  const nlohmann::json json = parseJson(text, file.string());
   if (!json.is_object()) throw Error({file.string(), 0}, "a settings file holds one JSON object");
   if (json.contains("module")) {  // first: the keys below override its servo values
     const auto& value = json.at("module");

@@ -30,34 +30,40 @@ std::string trimmed(const char* text) {
   return s.substr(b, e - b);
 }
 
+// What tinyxml2 found, in our words: its own text ("XMLElement name=Module", "Element nesting is too
+// deep.") is never shown; the element it names is.
 std::string describeXmlError(const tinyxml2::XMLDocument& doc) {
-  std::string detail = doc.ErrorStr();
-  // tinyxml2 writes "Error=... ErrorID=... Line number=N: <detail>"; keep the detail.
-  if (const size_t colon = detail.find(": "); colon != std::string::npos) detail = detail.substr(colon + 2);
-  const std::string where = detail.empty() || detail == doc.ErrorStr() ? "" : " (" + detail + ")";
+  const std::string detail = doc.ErrorStr();
+  // tinyxml2 writes "Error=... ErrorID=... Line number=N: XMLElement name=<element>" for element errors.
+  const std::string marker = "XMLElement name=";
+  const size_t at = detail.find(marker);
+  const std::string element = at == std::string::npos ? "" : trimmed(detail.substr(at + marker.size()).c_str());
+  const std::string in = element.empty() ? "" : " in <" + element + ">";
   switch (doc.ErrorID()) {
     case tinyxml2::XML_ERROR_MISMATCHED_ELEMENT:
-      return "element not closed, or closed by the wrong end tag" + where;
+      return element.empty() ? "an element is not closed, or is closed by the wrong end tag"
+                             : "<" + element + "> is not closed, or is closed by the wrong end tag";
     case tinyxml2::XML_ERROR_PARSING_ELEMENT:
-      return "cannot parse an element" + where;
+      return element.empty() ? "cannot parse an element" : "cannot parse the element <" + element + ">";
     case tinyxml2::XML_ERROR_PARSING_ATTRIBUTE:
-      return "cannot parse an attribute" + where;
+      return "cannot parse an attribute" + in + " (name=\"value\" expected)";
     case tinyxml2::XML_ERROR_PARSING_TEXT:
-      return "text that is not XML (a stray '<' or '&'?)" + where;
+      return "text that is not XML (a stray '<' or '&'?)" + in;
     case tinyxml2::XML_ERROR_PARSING_CDATA:
-      return "a CDATA section is not closed" + where;
+      return "a CDATA section is not closed";
     case tinyxml2::XML_ERROR_PARSING_COMMENT:
-      return "a comment is not closed" + where;
+      return "a comment is not closed";
     case tinyxml2::XML_ERROR_PARSING_DECLARATION:
-      return "a malformed <?xml … ?> declaration" + where;
+      return "a malformed <?xml … ?> declaration";
     case tinyxml2::XML_ERROR_PARSING_UNKNOWN:
-      return "a malformed <! … > section" + where;
+      return "a malformed <! … > section";
     case tinyxml2::XML_ERROR_EMPTY_DOCUMENT:
       return "the file holds no XML element (it is empty)";
     case tinyxml2::XML_ELEMENT_DEPTH_EXCEEDED:
-      return "elements are nested too deeply" + where;
+      return "elements are nested more than " + std::to_string(TINYXML2_MAX_ELEMENT_DEPTH) +
+             " deep (a robot file needs 5)";
     default:
-      return "not well-formed XML" + where;
+      return "not well-formed XML" + in;
   }
 }
 
@@ -102,7 +108,7 @@ class Reader {
       } else if (sameName(tag, "IDs")) {
         note(e, "ignoring <IDs>: local IDs are computed from the connections");
       } else {
-        note(e, "ignoring unknown element <" + tag + ">");
+        warn(e, "ignoring unknown element <" + tag + "> in <ModularRobot> (a misspelt tag?)");
       }
     }
     LoadedRobot loaded;
@@ -117,6 +123,9 @@ class Reader {
   }
   void note(const tinyxml2::XMLElement* e, const std::string& message) {
     notes_.push_back({Diagnostic::Severity::Note, {file_, e->GetLineNum()}, message});
+  }
+  void warn(const tinyxml2::XMLElement* e, const std::string& message) {
+    notes_.push_back({Diagnostic::Severity::Warning, {file_, e->GetLineNum()}, message});
   }
 
   std::string text(const tinyxml2::XMLElement* e) const {
@@ -219,19 +228,24 @@ class Reader {
     if (!joint) throw error(m, "<Module> has no <Joint> index");
     module.index = integer(joint, text(joint), "<Joint>");
 
-    if (const auto* orientation = onlyChild(m, "Orientation"))
+    if (const auto* orientation = onlyChild(m, "Orientation")) {
       module.orientation = Orientation{rightAngle(orientation, "Roll"), rightAngle(orientation, "Pitch"),
                                        rightAngle(orientation, "Yaw")};
+      for (const auto* e = orientation->FirstChildElement(); e; e = e->NextSiblingElement())
+        if (!sameName(e->Name(), "Roll") && !sameName(e->Name(), "Pitch") && !sameName(e->Name(), "Yaw"))
+          warn(e, "ignoring unknown element <" + std::string(e->Name()) + "> in the <Orientation> of module " +
+                      std::to_string(module.index) + " (a misspelt tag?)");
+    }
+
+    if (const auto* connections = onlyChild(m, "Connections"))
+      for (const auto* c = connections->FirstChildElement(); c; c = c->NextSiblingElement())
+        module.connections.push_back(readConnection(c));
 
     for (const auto* e = m->FirstChildElement(); e; e = e->NextSiblingElement()) {
       const std::string tag = e->Name();
-      if (sameName(tag, "Joint") || sameName(tag, "Orientation")) continue;
-      if (sameName(tag, "Connections")) {
-        for (const auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement())
-          module.connections.push_back(readConnection(c));
-      } else {
-        note(e, "ignoring unknown element <" + tag + "> in module " + std::to_string(module.index));
-      }
+      if (!sameName(tag, "Joint") && !sameName(tag, "Orientation") && !sameName(tag, "Connections"))
+        warn(e,
+             "ignoring unknown element <" + tag + "> in module " + std::to_string(module.index) + " (a misspelt tag?)");
     }
     return module;
   }

@@ -2,11 +2,14 @@
 #include "hormodular/files.hpp"
 
 #include <fcntl.h>
+#include <locale.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -56,11 +59,7 @@ fs::path temporaryBeside(const fs::path& file, const std::string& kind) {
 
 }  // namespace
 
-std::string_view withoutByteOrderMark(std::string_view text) {
-  return text.starts_with("\xEF\xBB\xBF") ? text.substr(3) : text;
-}
-
-std::string readTextFile(const fs::path& file) {
+std::string readFileBytes(const fs::path& file) {
   const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw Error({file.string(), 0}, "cannot open: " + systemError(errno));
   struct stat info {};
@@ -86,6 +85,17 @@ std::string readTextFile(const fs::path& file) {
     }
   }
   ::close(fd);
+  return text;
+}
+
+std::string readTextFile(const fs::path& file) {
+  std::string text = readFileBytes(file);
+  if (const size_t nul = text.find('\0'); nul != std::string::npos) {
+    const int line =
+        1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n'));
+    throw Error({file.string(), line}, "holds a NUL byte: not a text file");
+  }
+  if (text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);
   return text;
 }
 
@@ -323,12 +333,53 @@ FolderLock::~FolderLock() {
   if (fd_ >= 0) ::close(fd_);
 }
 
+namespace {
+
+// Decimal notation only: an optional sign, digits with at most one point (a digit on at least one
+// side), an optional exponent. Nothing strtod would also take: no hexadecimal, no "inf"/"nan" words,
+// no spaces.
+bool isDecimalNumber(std::string_view token) {
+  size_t i = 0;
+  auto digitsFrom = [&] {
+    const size_t start = i;
+    while (i < token.size() && token[i] >= '0' && token[i] <= '9') ++i;
+    return i - start;
+  };
+  if (i < token.size() && (token[i] == '+' || token[i] == '-')) ++i;
+  size_t digits = digitsFrom();
+  if (i < token.size() && token[i] == '.') {
+    ++i;
+    digits += digitsFrom();
+  }
+  if (digits == 0) return false;
+  if (i < token.size() && (token[i] == 'e' || token[i] == 'E')) {
+    ++i;
+    if (i < token.size() && (token[i] == '+' || token[i] == '-')) ++i;
+    if (digitsFrom() == 0) return false;
+  }
+  return i == token.size();
+}
+
+// "inf", "-Infinity", "nan": words for numbers that are not finite.
+bool namesANonFiniteNumber(std::string_view token) {
+  if (!token.empty() && (token[0] == '+' || token[0] == '-')) token.remove_prefix(1);
+  std::string lower(token);
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return lower == "inf" || lower == "infinity" || lower == "nan";
+}
+
+// The value of a decimal token, whatever locale the process runs in; +-inf when it overflows.
+double decimalValue(const std::string& token) {
+  static const locale_t c = ::newlocale(LC_ALL_MASK, "C", locale_t{});
+  return ::strtod_l(token.c_str(), nullptr, c);
+}
+
+}  // namespace
+
 std::optional<double> parseNumber(const std::string& token) {
-  if (token.empty()) return std::nullopt;
-  char* end = nullptr;
-  errno = 0;
-  const double value = std::strtod(token.c_str(), &end);
-  if (end != token.c_str() + token.size() || !std::isfinite(value)) return std::nullopt;
+  if (!isDecimalNumber(token)) return std::nullopt;
+  const double value = decimalValue(token);
+  if (!std::isfinite(value)) return std::nullopt;
   return value;
 }
 
@@ -366,18 +417,16 @@ std::string problemOf(double value, const std::string& shown, const NumberRule& 
 
 std::string numberProblem(const std::string& token, const NumberRule& rule) {
   if (token.empty()) return "the value is empty (expected " + rule.describe() + ")";
-  char* end = nullptr;
-  const double value = std::strtod(token.c_str(), &end);
-  if (end != token.c_str() + token.size() || std::isspace(static_cast<unsigned char>(token[0])))
-    return "\"" + token + "\" is not a number (expected " + rule.describe() + ")";
-  return problemOf(value, token, rule);
+  if (namesANonFiniteNumber(token)) return token + " is not a finite number (expected " + rule.describe() + ")";
+  if (!isDecimalNumber(token)) return "\"" + token + "\" is not a number (expected " + rule.describe() + ")";
+  return problemOf(decimalValue(token), token, rule);
 }
 
 double readNumber(const std::string& token, const NumberRule& rule, const SourceLocation& where,
                   const std::string& what) {
   const std::string problem = numberProblem(token, rule);
   if (!problem.empty()) throw Error(where, what + ": " + problem);
-  return std::strtod(token.c_str(), nullptr);
+  return decimalValue(token);
 }
 
 void checkNumber(double value, const NumberRule& rule, const SourceLocation& where, const std::string& what) {

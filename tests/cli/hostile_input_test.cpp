@@ -272,6 +272,8 @@ TEST_F(Hostile, SecondJointOrientationRollOrRootIsAnErrorWithItsLine) {
       {"</Orientation>", "</Orientation>\n<Orientation><Roll>0</Roll><Pitch>0</Pitch><Yaw>90</Yaw></Orientation>",
        "a second <Orientation> in <Module>"},
       {"</ModularRobot>", "</ModularRobot>\n<ModularRobot name=\"other\"/>", "a second root element <ModularRobot>"},
+      {"</Connections>", "</Connections>\n<Connections><left connectedTo=\"1\" connector=\"back\"/></Connections>",
+       "a second <Connections> in <Module>"},
   };
   for (const auto& c : cases) {
     const size_t at = robot.find(c.from);
@@ -283,6 +285,36 @@ TEST_F(Hostile, SecondJointOrientationRollOrRootIsAnErrorWithItsLine) {
     EXPECT_EQ(r.exitCode, 1) << c.message;
     EXPECT_TRUE(std::regex_search(r.out, std::regex("robot\\.xml:[0-9]+: "))) << r.out;
     EXPECT_NE(r.out.find(c.message), std::string::npos) << r.out;
+  }
+}
+
+TEST_F(Hostile, AnUnknownElementInAModuleIsAWarningWithItsLine) {
+  const std::string robot = readAll(kKusanagi);
+  struct Case {
+    std::string from, to, message;
+  };
+  const std::vector<Case> cases = {
+      {"<Joint>1</Joint>", "<Joint>1</Joint>\n<Jiont>2</Jiont>", "ignoring unknown element <Jiont> in module 1"},
+      {"<Roll>0</Roll>", "<Roll>0</Roll><Rol>90</Rol>",
+       "ignoring unknown element <Rol> in the <Orientation> of module"},
+  };
+  for (const auto& c : cases) {
+    std::string text = robot;
+    text.replace(text.find(c.from), c.from.size(), c.to);
+    writeAll(at("robot.xml"), text);
+    const auto r = run("inspect " + at("robot.xml"));
+    EXPECT_EQ(r.exitCode, 0) << r.out;  // the seed's files may carry tags we do not read
+    EXPECT_TRUE(std::regex_search(r.out, std::regex("warning: .*robot\\.xml:[0-9]+: " + c.message.substr(0, 30))))
+        << r.out;
+    EXPECT_NE(r.out.find(c.message), std::string::npos) << r.out;
+  }
+  // The seed's own files stay as they were: notes for the elements it wrote and we do not read, no warning.
+  const auto seed = run("inspect " + kSource + "/tests/data/seed-kusanagi-2.xml");
+  EXPECT_EQ(seed.exitCode, 0) << seed.out;
+  EXPECT_EQ(seed.out.find("warning"), std::string::npos) << seed.out;
+  for (const auto& e : fs::directory_iterator(kSource + "/robots")) {
+    const auto r = run("inspect " + e.path().string());
+    EXPECT_EQ(r.out.find("warning"), std::string::npos) << r.out;
   }
 }
 
@@ -334,10 +366,33 @@ TEST_F(Hostile, FileErrorsNameTheFileAndNeverALibrarysText) {
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_TRUE(std::regex_search(r.out, std::regex("latin1\\.xml:[0-9]+: byte 0xFF is not UTF-8"))) << r.out;
 
-  writeAll(at("huge.json"), "{\"friction\": 1e999}");
+  writeAll(at("huge.json"), "{\n\"friction\": 1e999}");
   r = run("export-mjcf " + kKusanagi + " -o " + at("m.xml") + " --settings " + at("huge.json"));
   EXPECT_EQ(r.exitCode, 1);
-  EXPECT_NE(r.out.find(at("huge.json") + ": not valid JSON: number overflow"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(at("huge.json") + ":2: not valid JSON: number overflow: 1e999 is too large"), std::string::npos)
+      << r.out;
+
+  // Servo and board files: the same reader.
+  for (const std::string& kind : {std::string("servo"), std::string("board")}) {
+    const std::string original =
+        readAll(kSource + (kind == "servo" ? "/hardware/servos/futaba-s3003.json" : "/hardware/boards/skymega.json"));
+    const size_t mass = original.find("\"mass_g\": ");
+    ASSERT_NE(mass, std::string::npos);
+    std::string text = original;
+    text.replace(mass + 10, text.find_first_of(",\n}", mass + 10) - mass - 10, "1e999");
+    writeAll(at(kind + ".json"), text);
+    r = run("module-cad --" + kind + " " + at(kind + ".json") + " -o " + at("cad"));
+    EXPECT_EQ(r.exitCode, 1) << r.out;
+    EXPECT_TRUE(std::regex_search(r.out, std::regex(kind + "\\.json:[0-9]+: not valid JSON: number overflow: 1e999")))
+        << r.out;
+    EXPECT_EQ(r.out.find("json.exception"), std::string::npos) << r.out;
+    writeAll(at(kind + ".json"), original.substr(0, original.size() / 2));
+    r = run("module-cad --" + kind + " " + at(kind + ".json") + " -o " + at("cad"));
+    EXPECT_EQ(r.exitCode, 1) << r.out;
+    EXPECT_TRUE(std::regex_search(r.out, std::regex(kind + "\\.json:[0-9]+: not valid JSON: "))) << r.out;
+    EXPECT_EQ(r.out.find("json.exception"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("syntax error while parsing"), std::string::npos) << r.out;
+  }
 
   for (const std::string& folder : std::vector<std::string>{dir_.string(), std::string("/proc/self")}) {
     r = run("inspect " + folder);
@@ -359,6 +414,37 @@ TEST_F(Hostile, FileErrorsNameTheFileAndNeverALibrarysText) {
     EXPECT_NE(r.out.find(at("garbage.xml") + ":1: malformed XML: "), std::string::npos) << r.out;
     EXPECT_EQ(r.out.find("XML_"), std::string::npos) << r.out;
   }
+  // tinyxml2's own detail is never appended; what it names is said in our words.
+  std::string deep;
+  for (int i = 0; i < 200; ++i) deep += "<a>";
+  const std::vector<std::pair<std::string, std::string>> ourWords = {
+      {"<ModularRobot name=\"x\">\n<Module>\n</ModularRobot>", "<Module> is not closed"},
+      {deep, "elements are nested more than 100 deep"},
+      {"<ModularRobot a=>", "cannot parse an attribute in <ModularRobot>"},
+  };
+  for (const auto& [garbage, words] : ourWords) {
+    writeAll(at("garbage.xml"), garbage);
+    r = run("inspect " + at("garbage.xml"));
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.out.find(words), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("XMLElement"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("Element nesting"), std::string::npos) << r.out;
+  }
+}
+
+TEST_F(Hostile, SettingsWithANulByteOrAKeyGivenTwiceAreErrorsNamingTheFile) {
+  const std::string base = "export-mjcf " + kKusanagi + " -o " + at("m.xml") + " --settings ";
+  // Everything after the NUL would be ignored: here the friction that makes the file wrong.
+  writeAll(at("nul.json"), std::string("{\"timestep_s\": 0.001}\n") + '\0' + "{\"friction\": -5}");
+  auto r = run(base + at("nul.json"));
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("error: " + at("nul.json") + ":2: holds a NUL byte"), std::string::npos) << r.out;
+  writeAll(at("twice.json"), "{\"friction\": -5,\n \"friction\": 0.8}");
+  r = run(base + at("twice.json"));
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("error: " + at("twice.json") + ": the key \"friction\" is given twice"), std::string::npos)
+      << r.out;
+  EXPECT_FALSE(fs::exists(at("m.xml")));
 }
 
 TEST_F(Hostile, AByteOrderMarkIsAccepted) {
@@ -371,31 +457,84 @@ TEST_F(Hostile, AByteOrderMarkIsAccepted) {
     writeAll(at("gaits") + "/" + e.path().filename().string(), bom + readAll(e.path()));
   r = run("simulate " + kTripod + " --gaits " + at("gaits") + " --time 0.1");
   EXPECT_EQ(r.exitCode, 0) << r.out;
+
+  // A tree-protocol folder: index.txt and its tables.
+  fs::create_directories(at("tree"));
+  for (const auto& e : fs::directory_iterator(kSource + "/gaits/tree"))
+    writeAll(at("tree") + "/" + e.path().filename().string(), bom + readAll(e.path()));
+  r = run("simulate " + kTripod + " --gaits " + at("tree") + " --time 0.1");
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+
+  // A scenario file.
+  writeAll(at("events.txt"), bom + readAll(kSource + "/scenarios/tripod-loses-tail.txt"));
+  r = run("simulate " + kTripod + " --gaits " + at("tree") + " --scenario " + at("events.txt") + " --time 0.1");
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+
+  // A settings file.
+  writeAll(at("settings.json"), bom + "{\"friction\": 0.9}");
+  r = run("export-mjcf " + kTripod + " -o " + at("m.xml") + " --settings " + at("settings.json"));
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+
+  // A normalised vector (22 genes for the tripod), as Octave prints it.
+  std::string vector = "v = [";
+  for (int i = 0; i < 22; ++i) vector += (i ? ", " : " ") + std::string(i % 2 ? "0.25" : "-0.5");
+  writeAll(at("v.txt"), bom + vector + " ];\n");
+  r = run("genotype-to-table " + at("v.txt") + " " + kTripod + " --normalized -o " + at("table"));
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+  // Only one mark is the file's: a second one is text, and an error naming the line.
+  writeAll(at("v2.txt"), bom + bom + vector.substr(vector.find('[') + 1) + "\n");
+  r = run("genotype-to-table " + at("v2.txt") + " " + kTripod + " --normalized -o " + at("table2"));
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find(at("v2.txt") + ":1: "), std::string::npos) << r.out;
 }
 
 // ---- Every numeric option of every subcommand -------------------------------------------------
 
-// The numeric options a subcommand's --help lists (each shows its range as "[a … number …]").
-std::set<std::string> numericOptionsInHelp(const std::string& subcommand) {
+// The subcommands `hormodular --help` lists.
+std::set<std::string> subcommandsInHelp() {
+  const auto help = run("--help").out;
+  std::set<std::string> names;
+  std::istringstream lines(help.substr(help.find("Subcommands:")));
+  std::string line;
+  const std::regex entry("^  ([a-z][a-z-]*)\\s");
+  while (std::getline(lines, line)) {
+    std::smatch m;
+    if (std::regex_search(line, m, entry)) names.insert(m[1]);
+  }
+  return names;
+}
+
+// An option of a subcommand's --help: the type CLI11 shows for its value ("INT", "FLOAT", "TEXT",
+// "TEXT:FILE"; empty for a flag), and whether it shows a number's range ("[a … number …]", which
+// addNumberOption adds).
+struct HelpOption {
+  std::string type;
+  bool showsRange = false;
+  bool numeric() const { return showsRange || type == "INT" || type == "UINT" || type == "FLOAT"; }
+};
+
+std::map<std::string, HelpOption> optionsInHelp(const std::string& subcommand) {
   const auto help = run(subcommand + " --help").out;
-  std::set<std::string> options;
+  std::map<std::string, HelpOption> options;
   std::istringstream lines(help);
   std::string line, current, entry;
-  const std::regex optionLine("^\\s+(?:-[a-zA-Z], )?(--[a-z-]+)");
+  const std::regex optionLine("^\\s+(?:-[a-zA-Z],\\s?)?(--[a-z][a-z-]*)(?: ([A-Z][A-Z0-9_]*)(?=[\\s=:]|$))?");
   auto finish = [&] {
-    if (!current.empty() && std::regex_search(entry, std::regex("\\[a (whole |finite )?number")))
-      options.insert(current);
+    if (!current.empty())
+      options[current].showsRange = std::regex_search(entry, std::regex("\\[a (whole |finite )?number"));
   };
   while (std::getline(lines, line)) {
     std::smatch m;
     if (std::regex_search(line, m, optionLine)) {
       finish();
       current = m[1];
+      options[current].type = m[2];
       entry.clear();
     }
     entry += line + " ";
   }
   finish();
+  options.erase("--help");
   return options;
 }
 
@@ -403,7 +542,7 @@ enum class Expect { Rejected, Accepted };
 
 struct OptionCase {
   std::string option;
-  std::map<std::string, Expect> values;  // nan, inf, 1e300 are always rejected
+  std::map<std::string, Expect> values;  // -1 and 0; nan, inf, 1e300, 0x10 and "" are always rejected
 };
 
 constexpr Expect R = Expect::Rejected;
@@ -412,7 +551,7 @@ constexpr Expect A = Expect::Accepted;
 std::vector<OptionCase> runOptions() {
   return {{"--time", {{"-1", R}, {"0", R}}},           {"--comm-period", {{"-1", R}, {"0", R}}},
           {"--control-period", {{"-1", R}, {"0", R}}}, {"--frequency", {{"-1", R}, {"0", A}}},
-          {"--imu-noise", {{"-1", R}, {"0", A}}},      {"--seed", {{"-1", R}, {"0", A}}}};
+          {"--imu-noise", {{"-1", R}, {"0", A}}},      {"--seed", {{"-1", R}, {"0", A}, {"4294967296", R}}}};
 }
 // Finite values here are checked against their documented ranges by SimulationSettings::validate()
 // (the test below), which names the setting.
@@ -421,7 +560,7 @@ std::vector<OptionCase> simulationOptions() {
   for (const char* o : {"--dt", "--friction", "--torque-limit", "--speed-limit", "--position-gain", "--velocity-gain",
                         "--armature", "--contact-time-constant"})
     list.push_back({o, {{"-1", A}, {"0", A}, {"1e300", A}}});
-  list.push_back({"--solver-iterations", {{"-1", R}, {"0", R}}});
+  list.push_back({"--solver-iterations", {{"-1", R}, {"0", R}, {"1.5", R}, {"010", A}}});
   return list;
 }
 
@@ -438,15 +577,18 @@ std::vector<OptionCase> join(std::vector<OptionCase> a, const std::vector<Option
   return a;
 }
 
-TEST(HostileNumbers, EveryNumericOptionOfEverySubcommand) {
-  // Each command fails fast after its options are read (a robot file that does not exist), so an
-  // accepted value shows as an error about something else.
+// Every subcommand, as a command that fails fast after its options are read (a robot file that
+// does not exist, a folder it cannot write in), so an accepted value shows as an error about
+// something else; with the numeric options it has.
+struct Subcommand {
+  std::string command;
+  std::vector<OptionCase> options;
+  std::string name() const { return command.substr(0, command.find(' ')); }
+};
+
+std::vector<Subcommand> everySubcommand() {
   const std::string missing = "/no/such/robot.xml";
-  struct Subcommand {
-    std::string command;
-    std::vector<OptionCase> options;
-  };
-  const std::vector<Subcommand> subcommands = {
+  return {
       {"simulate " + missing, join(join(join(runOptions(), simulationOptions()), transportOptions()),
                                    {{"--sample-period", {{"-1", R}, {"0", R}}}})},
       {"discover " + missing, join(transportOptions(), {{"--seed", {{"-1", R}, {"0", A}}}})},
@@ -467,29 +609,69 @@ TEST(HostileNumbers, EveryNumericOptionOfEverySubcommand) {
       {"export-mjcf " + missing + " -o /tmp/x.xml", simulationOptions()},
       {"board --firmware /no/such/folder", {{"--boards", {{"-1", R}, {"0", R}}}, {"--seconds", {{"-1", R}, {"0", A}}}}},
       {"id", {{"--decode", {{"-1", R}, {"0", A}}}}},
+      {"generate-robot -o /no/such/folder/robot.xml",
+       {{"--tree", {{"-1", R}, {"0", R}, {"1.5", R}, {"3", A}, {"10001", R}}},
+        {"--snake", {{"-1", R}, {"0", R}, {"3", A}}},
+        {"--seed", {{"-1", R}, {"0", A}, {"1.5", R}, {"4294967296", R}}}}},
+      {"module-cad --servo /no/such/servo.json -o /no/such/folder",
+       {{"--infill", {{"-1", R}, {"0", R}, {"0.3", A}, {"1", A}, {"1.5", R}}}}},
+      {"inspect " + missing, {}},
+      {"genotype-to-table " + kSource + "/gaits/kusanagi-2.genotype " + kKusanagi + " -o /no/such/folder", {}},
+      {"plot " + kSource + "/README.md -o /no/such/folder", {}},
   };
+}
+
+TEST(HostileNumbers, EveryNumericOptionOfEverySubcommand) {
+  const auto subcommands = everySubcommand();
+  std::set<std::string> covered;
+  for (const auto& sub : subcommands) covered.insert(sub.name());
+  EXPECT_EQ(covered, subcommandsInHelp()) << "the table must hold every subcommand";
   std::vector<std::pair<std::string, std::string>> failures;
   for (const auto& sub : subcommands) {
-    const std::string name = sub.command.substr(0, sub.command.find(' '));
-    std::set<std::string> tested;
+    std::set<std::string> tested, numeric;
+    for (const auto& [option, shown] : optionsInHelp(sub.name())) {
+      if (!shown.numeric()) continue;
+      numeric.insert(option);
+      EXPECT_TRUE(shown.showsRange) << sub.name() << " " << option << " (" << shown.type
+                                    << ") is numeric but shows no range: register it with addNumberOption";
+    }
     for (const auto& c : sub.options) {
       tested.insert(c.option);
+      EXPECT_TRUE(c.values.count("-1") && c.values.count("0")) << c.option << ": say what -1 and 0 do";
       auto values = c.values;
-      for (const char* always : {"nan", "inf", "1e300"}) values.emplace(always, R);
+      for (const char* always : {"nan", "inf", "1e300", "0x10", ""}) values.emplace(always, R);
       for (const auto& [value, expect] : values) {
-        const auto r = run(sub.command + " " + c.option + " " + value);
+        const auto r = run(sub.command + " " + c.option + " '" + value + "'");
         const std::string named = "error: " + c.option + ": ";
         const bool rejected = r.exitCode == 1 && r.out.rfind(named, 0) == 0;
         const bool ok = expect == R ? rejected : r.out.find(c.option + ":") == std::string::npos && r.exitCode != 105;
-        if (!ok) failures.emplace_back(sub.command + " " + c.option + " " + value, r.out);
+        if (!ok) failures.emplace_back(sub.command + " " + c.option + " '" + value + "'", r.out);
         if (expect == R && rejected) {
           EXPECT_NE(r.out.find(value), std::string::npos) << "the message shows the value: " << r.out;
         }
       }
     }
-    EXPECT_EQ(tested, numericOptionsInHelp(name)) << name << ": the table must cover every numeric option";
+    EXPECT_EQ(tested, numeric) << sub.name() << ": the table must cover every numeric option";
   }
   for (const auto& [command, out] : failures) ADD_FAILURE() << command << "\n" << out;
+  // Plain decimal: "010" is ten, never octal eight (CLI11 alone reads integers in base 0).
+  EXPECT_EQ(run("id --decode 010").out, run("id --decode 10").out);
+  EXPECT_NE(run("id --decode 010").out, run("id --decode 8").out);
+}
+
+TEST(HostileNumbers, AnEmptyValueIsAnErrorNamingTheOption) {
+  for (const auto& sub : everySubcommand()) {
+    for (const auto& [option, shown] : optionsInHelp(sub.name())) {
+      if (shown.type.empty()) continue;  // a flag
+      const auto r = run(sub.command + " " + option + " ''");
+      EXPECT_EQ(r.exitCode, 1) << sub.name() << " " << option << " '': " << r.out;
+      EXPECT_EQ(r.out.rfind("error: " + option + ": ", 0), 0u) << sub.name() << " " << option << " '': " << r.out;
+    }
+  }
+  // An option that names something is never silently its default when empty.
+  const auto r = run("simulate " + kTripod + " --gaits " + kGaits + " --time 0.1 --protocol ''");
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("error: --protocol: the value is empty"), std::string::npos) << r.out;
 }
 
 TEST(HostileNumbers, SimulationSettingsOutOfRangeNameTheSetting) {

@@ -104,8 +104,8 @@ TEST_P(BadRobotFile, IsRejectedWithLineAndProblem) {
 INSTANTIATE_TEST_SUITE_P(
     All, BadRobotFile,
     ::testing::Values(
-        BadFile{"malformed-xml", 10, "malformed XML: element not closed"}, BadFile{"no-joint", 10, "has no <Joint>"},
-        BadFile{"joint-not-a-number", 11, "\"one\" is not a whole number"},
+        BadFile{"malformed-xml", 10, "malformed XML: <Module> is not closed"},
+        BadFile{"no-joint", 10, "has no <Joint>"}, BadFile{"joint-not-a-number", 11, "\"one\" is not a whole number"},
         BadFile{"duplicate-joint", 10, "duplicate joint index 0 (first used at line 3)"},
         BadFile{"missing-joint", 10, "joint 1 is missing"},
         BadFile{"unknown-module", 7, "module 5, which does not exist"}, BadFile{"self-connection", 7, "its own module"},

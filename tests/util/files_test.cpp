@@ -9,8 +9,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "hormodular/json_input.hpp"
 #include "hormodular/robot/runner.hpp"
 
 namespace hormodular {
@@ -118,9 +120,46 @@ TEST_F(Files, ReadingAFolderOrAMissingFileNamesIt) {
     EXPECT_EQ(e.message(), "is a folder, not a file");
   }
   EXPECT_THROW(readTextFile(dir_ / "missing"), Error);
-  EXPECT_EQ(withoutByteOrderMark("\xEF\xBB\xBF"
-                                 "60"),
-            "60");
+}
+
+TEST_F(Files, TextFilesLoseTheirByteOrderMarkOnceAndANulByteIsAnError) {
+  const std::string bom = "\xEF\xBB\xBF";
+  std::ofstream(dir_ / "bom.txt", std::ios::binary) << bom << bom << "60\n";
+  EXPECT_EQ(readTextFile(dir_ / "bom.txt"), bom + "60\n");  // a second mark is text: the parser names it
+  EXPECT_EQ(readFileBytes(dir_ / "bom.txt"), bom + bom + "60\n");
+  std::ofstream(dir_ / "nul.json", std::ios::binary) << std::string("{\"a\": 1,\n\"b\": 2}") + '\0' + "{\"c\": 3}";
+  try {
+    readTextFile(dir_ / "nul.json");
+    FAIL() << "a NUL byte was read as text";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), ((dir_ / "nul.json").string() + ":2: holds a NUL byte: not a text file").c_str());
+  }
+  EXPECT_EQ(readFileBytes(dir_ / "nul.json").size(), 25u);  // bytes (a mesh, a checkpoint) are read whole
+}
+
+TEST(JsonFiles, ErrorsNameTheFileAndLineInOurWords) {
+  auto problem = [](const std::string& text) {
+    try {
+      parseJson(text, "f.json");
+    } catch (const Error& e) {
+      EXPECT_EQ(e.where().file, "f.json");
+      EXPECT_EQ(std::string(e.what()).find("json.exception"), std::string::npos) << e.what();
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(problem("{\n\"a\": 1,\n\"b\": 1e999}"),
+            "f.json:3: not valid JSON: number overflow: 1e999 is too large for a double");
+  EXPECT_EQ(problem("{\"a\": {\"b\": 1, \"b\": 2}}"),
+            "f.json: the key \"b\" is given twice in one object (which one is meant?)");
+  EXPECT_EQ(problem("{\"a\": 1,\n\"a\": 1}"),
+            "f.json: the key \"a\" is given twice in one object (which one is meant?)");
+  EXPECT_EQ(problem(std::string("{\"a\": 1}\n") + '\0' + "junk"), "f.json:2: holds a NUL byte: not JSON text");
+  EXPECT_EQ(problem("{\n\"a\": 1,\n}"),
+            "f.json:3: not valid JSON: at column 1: unexpected '}'; expected string literal");
+  EXPECT_EQ(problem(" \n"), "f.json: is empty: expected JSON text");
+  // The same key in two objects, and a key that is a prefix of another, are fine.
+  EXPECT_EQ(parseJson("[{\"a\": 1}, {\"a\": 2, \"ab\": {\"a\": 3}}]", "f.json")[1]["ab"]["a"], 3);
 }
 
 TEST(NumberReader, FiniteInRangeAndWhole) {
@@ -128,6 +167,18 @@ TEST(NumberReader, FiniteInRangeAndWhole) {
   EXPECT_EQ(readNumber("0.5", seconds, {}, "--x"), 0.5);
   for (const char* bad : {"nan", "inf", "-inf", "1e300", "1e999", "0", "-1", "", "1.5x", " 1", "0x"})
     EXPECT_FALSE(numberProblem(bad, seconds).empty()) << bad;
+  // Decimal notation only: what strtod would also take is not a number here.
+  for (const char* notDecimal : {"0x10", "0X1p4", "1e", "e5", ".", "+", "1..2", "1e+", "1 ", "1,5", "١"}) {
+    EXPECT_EQ(numberProblem(notDecimal, seconds),
+              "\"" + std::string(notDecimal) + "\" is not a number (expected a number in (0, 3600] s)");
+    EXPECT_FALSE(parseNumber(notDecimal)) << notDecimal;
+  }
+  for (const char* decimal : {"16", "+16", "16.", ".5", "1.6e1", "1600E-2", "0016"})
+    EXPECT_TRUE(numberProblem(decimal, seconds).empty()) << decimal;
+  EXPECT_EQ(parseNumber("1600E-2"), 16.0);
+  EXPECT_EQ(parseNumber("-.5"), -0.5);
+  EXPECT_EQ(numberProblem("-Infinity", seconds), "-Infinity is not a finite number (expected a number in (0, 3600] s)");
+  EXPECT_EQ(numberProblem("1e999", seconds), "1e999 is not a finite number (expected a number in (0, 3600] s)");
   EXPECT_EQ(numberProblem("0", seconds), "0 is out of range (expected a number in (0, 3600] s)");
   EXPECT_EQ(numberProblem("nan", seconds), "nan is not a finite number (expected a number in (0, 3600] s)");
   const NumberRule count = NumberRule::wholeBetween(1, 100);
