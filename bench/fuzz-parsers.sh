@@ -52,11 +52,7 @@ for f in gaits/*.genotype gaits/*/*.genotype; do [ -f "$f" ] && seed genotype "$
 mkdir -p "$CORPUS/settings_json"
 echo '{"timestep_s": 0.001, "friction": 0.8, "solver_iterations": 60}' > "$CORPUS/settings_json/some"
 echo '{}' > "$CORPUS/settings_json/empty"
-# index.txt as shipped, every line naming the table the fuzzer's folder holds (a.txt).
-for f in gaits/*/index.txt; do
-  mkdir -p "$CORPUS/tree_index"
-  sed -E 's/^([0-9a-f]{16} +[^ ]+ +)[^ ]+/\1a.txt/' "$f" > "$CORPUS/tree_index/$(echo "$f" | tr / _)"
-done
+for f in gaits/*/index.txt; do seed tree_index "$(echo "$f" | tr / _)" "" "$f"; done
 mkdir -p "$CORPUS/gene_vector"  # the first byte: modules - 1
 printf '\006v = [ 0.434181, 0.845216, -0.5, 0.25, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, -0.7, 0.9, 1, -1, 0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6 ];\n' \
   > "$CORPUS/gene_vector/tripod"

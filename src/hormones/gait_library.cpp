@@ -65,18 +65,8 @@ Protocol gaitFolderProtocol(const std::filesystem::path& folder) {
   return std::filesystem::exists(folder / kTreeIndexFile) ? Protocol::Tree : Protocol::Thesis;
 }
 
-namespace {
-
-struct IndexLine {
-  std::uint64_t signature = 0;
-  double frequency = 0;
-  std::string table;
-  std::string robot;
-  int line = 0;
-};
-
-std::vector<IndexLine> parseIndex(const std::string& text, const std::string& fileName) {
-  std::vector<IndexLine> lines;
+std::vector<TreeIndexLine> parseTreeIndex(const std::string& text, const std::string& fileName) {
+  std::vector<TreeIndexLine> lines;
   std::set<std::uint64_t> seen;
   std::istringstream in(text);
   std::string line;
@@ -89,7 +79,7 @@ std::vector<IndexLine> parseIndex(const std::string& text, const std::string& fi
     std::istringstream fields(line);
     std::string signature, frequency, table;
     fields >> signature >> frequency >> table;
-    IndexLine entry;
+    TreeIndexLine entry;
     entry.line = number;
     const auto parsed = parseSignature(signature);
     if (!parsed)
@@ -110,26 +100,30 @@ std::vector<IndexLine> parseIndex(const std::string& text, const std::string& fi
   return lines;
 }
 
-std::string formatIndex(const std::vector<IndexLine>& lines) {
+std::string formatTreeIndex(const std::vector<TreeIndexLine>& lines) {
   std::ostringstream out;
   out << "# hormodular gait folder for the tree protocol: one configuration per line\n"
       << "# signature       frequency_hz           table                          robot\n";
+  auto padded = [](std::string text, size_t width) {  // never cut: a long table name stays whole
+    if (text.size() < width) text.append(width - text.size(), ' ');
+    return text;
+  };
   for (const auto& l : lines) {
-    char row[160];
-    std::snprintf(row, sizeof row, "%s  %-22s %-30s ", signatureText(l.signature).c_str(),
-                  formatNumber(l.frequency).c_str(), l.table.c_str());
-    std::string text = row + l.robot;
+    std::string text = signatureText(l.signature) + "  " + padded(formatNumber(l.frequency), 22) + " " +
+                       padded(l.table, 30) + " " + l.robot;
     while (!text.empty() && text.back() == ' ') text.pop_back();
     out << text << "\n";
   }
   return out.str();
 }
 
+namespace {
+
 GaitLibrary readTreeLibrary(const std::filesystem::path& folder, Diagnostics* notes) {
   GaitLibrary library;
   library.protocol = Protocol::Tree;
   const auto indexFile = folder / kTreeIndexFile;
-  for (const auto& entry : parseIndex(readTextFile(indexFile), indexFile.string())) {
+  for (const auto& entry : parseTreeIndex(readTextFile(indexFile), indexFile.string())) {
     const auto file = folder / entry.table;
     if (!std::filesystem::is_regular_file(file))
       throw Error({indexFile.string(), entry.line},
@@ -229,14 +223,14 @@ void mergeGaitLibrary(GaitLibrary& into, const GaitLibrary& more, const std::str
 std::filesystem::path treeTablePath(const std::filesystem::path& folder, std::uint64_t signature,
                                     const std::string& robotName) {
   const auto indexFile = folder / kTreeIndexFile;
-  std::vector<IndexLine> lines;
-  if (std::filesystem::exists(indexFile)) lines = parseIndex(readTextFile(indexFile), indexFile.string());
+  std::vector<TreeIndexLine> lines;
+  if (std::filesystem::exists(indexFile)) lines = parseTreeIndex(readTextFile(indexFile), indexFile.string());
   for (const auto& l : lines)
     if (l.signature == signature) return folder / l.table;
   // One file per configuration, named after the robot; the signature tells two shapes of one name
   // apart.
   const std::string name = fileStem(robotName) + ".txt";
-  const bool taken = std::any_of(lines.begin(), lines.end(), [&](const IndexLine& l) { return l.table == name; });
+  const bool taken = std::any_of(lines.begin(), lines.end(), [&](const TreeIndexLine& l) { return l.table == name; });
   if (taken || std::filesystem::exists(folder / name))
     return folder / (fileStem(robotName) + "-" + signatureText(signature).substr(0, 8) + ".txt");
   return folder / name;
@@ -247,10 +241,10 @@ void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature,
   std::filesystem::create_directories(folder);
   const auto indexFile = folder / kTreeIndexFile;
   const auto tableFile = treeTablePath(folder, signature, robotName);
-  std::vector<IndexLine> lines;
-  if (std::filesystem::exists(indexFile)) lines = parseIndex(readTextFile(indexFile), indexFile.string());
+  std::vector<TreeIndexLine> lines;
+  if (std::filesystem::exists(indexFile)) lines = parseTreeIndex(readTextFile(indexFile), indexFile.string());
   auto existing =
-      std::find_if(lines.begin(), lines.end(), [&](const IndexLine& l) { return l.signature == signature; });
+      std::find_if(lines.begin(), lines.end(), [&](const TreeIndexLine& l) { return l.signature == signature; });
   if (existing == lines.end()) {
     lines.push_back({signature, 0, tableFile.filename().string(), "", 0});
     existing = std::prev(lines.end());
@@ -258,7 +252,7 @@ void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature,
   existing->frequency = frequencyHz;
   existing->robot = robotName;
   writeGaitTable(table, tableFile);
-  writeFileAtomically(indexFile, formatIndex(lines));
+  writeFileAtomically(indexFile, formatTreeIndex(lines));
 }
 
 }  // namespace hormodular

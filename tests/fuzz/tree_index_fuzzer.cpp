@@ -1,54 +1,44 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // libFuzzer target: a tree-protocol gait folder's index.txt (signature, frequency, table, robot per
-// line), read as `--gaits DIR` reads it: written into a folder that also holds one valid table,
-// a.txt. Any input loads or raises a hormodular::Error naming a file of that folder; a loaded
-// library has a table and a frequency in range for every configuration.
-#include <unistd.h>
-
+// line). Any input loads or raises a hormodular::Error naming the file; a loaded index has distinct
+// signatures, frequencies in range, table names inside the folder, and writes back to text that
+// reads as the same index.
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
+#include <set>
 #include <string>
 
 #include "hormodular/error.hpp"
 #include "hormodular/hormones/gait_library.hpp"
 
 using namespace hormodular;
-namespace fs = std::filesystem;
 
 namespace {
-
-const fs::path& folder() {
-  static const fs::path made = [] {
-    const fs::path f = fs::temp_directory_path() / ("hormodular-fuzz-index-" + std::to_string(::getpid()));
-    fs::create_directories(f);
-    std::ofstream(f / "a.txt") << "# rows: 2\n0 30 0 0\n1 20 -10 90\n";
-    std::atexit([] { fs::remove_all(folder()); });
-    return f;
-  }();
-  return made;
+std::string withoutTrailingSpace(std::string text) {
+  while (!text.empty() && (text.back() == ' ' || text.back() == '\t')) text.pop_back();
+  return text;
 }
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const fs::path& dir = folder();
-  {
-    std::ofstream index(dir / kTreeIndexFile, std::ios::binary | std::ios::trunc);
-    index.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
-  }
+  const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    const GaitLibrary library = readGaitLibrary(dir, {}, nullptr);
-    if (library.protocol != Protocol::Tree || library.tables.empty()) std::abort();
-    for (const auto& [signature, table] : library.tables) {
-      const auto f = library.frequencies.find(signature);
-      if (!f || !std::isfinite(*f) || *f < 0 || *f > 10) std::abort();
-      if (library.tableSources.at(signature).parent_path() != dir) std::abort();  // never outside the folder
+    const auto lines = parseTreeIndex(text, "index.txt");
+    std::set<std::uint64_t> signatures;
+    for (const auto& l : lines) {
+      if (!signatures.insert(l.signature).second) std::abort();
+      if (!std::isfinite(l.frequency) || l.frequency < 0 || l.frequency > 10) std::abort();
+      if (l.table.empty() || l.table.find('/') != std::string::npos || l.table == "." || l.table == "..") std::abort();
     }
+    const auto again = parseTreeIndex(formatTreeIndex(lines), "again.txt");
+    if (again.size() != lines.size()) std::abort();
+    for (size_t i = 0; i < lines.size(); ++i)
+      if (again[i].signature != lines[i].signature || again[i].frequency != lines[i].frequency ||
+          again[i].table != lines[i].table || again[i].robot != withoutTrailingSpace(lines[i].robot))
+        std::abort();
   } catch (const Error& e) {
-    if (e.where().file.rfind(dir.string(), 0) != 0) std::abort();
+    if (e.where().file != "index.txt") std::abort();
   }
   return 0;
 }

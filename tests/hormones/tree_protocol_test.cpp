@@ -369,5 +369,20 @@ TEST(NewRobot, WalkerSixWalksWithHormonesAsFastAsOpenLoop) {
   EXPECT_FALSE(runProtocolDry(r, {Protocol::Thesis, nullptr}).configuration.has_value());
 }
 
+TEST(TreeIndexFiles, EveryLineWritesBackWholeHoweverLongItsNames) {
+  // A robot name of 200 characters gives a table name as long; the index once cut rows at 160.
+  const std::string name(200, 'r');
+  const std::vector<TreeIndexLine> lines = {{0xd1bee0075212a031, 1.4820049945595353, name + ".txt", name, 3},
+                                            {0x1, 0.5, "t.txt", "", 4}};
+  const auto again = parseTreeIndex(formatTreeIndex(lines), "index.txt");
+  ASSERT_EQ(again.size(), 2u);
+  for (size_t i = 0; i < lines.size(); ++i) {
+    EXPECT_EQ(again[i].signature, lines[i].signature);
+    EXPECT_EQ(again[i].frequency, lines[i].frequency);
+    EXPECT_EQ(again[i].table, lines[i].table);
+    EXPECT_EQ(again[i].robot, lines[i].robot);
+  }
+}
+
 }  // namespace
 }  // namespace hormodular

@@ -48,6 +48,19 @@ inline constexpr const char* kTreeIndexFile = "index.txt";
 // The protocol a gait folder is keyed for (index.txt: tree; else thesis), without reading it.
 Protocol gaitFolderProtocol(const std::filesystem::path& folder);
 
+// One line of a tree gait folder's index.txt: "signature frequency_hz table robot".
+struct TreeIndexLine {
+  std::uint64_t signature = 0;
+  double frequency = 0;  // Hz
+  std::string table;     // a file name in the folder
+  std::string robot;
+  int line = 0;
+};
+// Throws Error naming file:line for a line that is not one, a signature listed twice, a frequency
+// out of range or a table outside the folder.
+std::vector<TreeIndexLine> parseTreeIndex(const std::string& text, const std::string& fileName);
+std::string formatTreeIndex(const std::vector<TreeIndexLine>& lines);
+
 // Reads a gait folder. For a thesis folder the frequency table is the first of `frequencyTables`
 // that exists (folder/frequencies.txt when the list is empty). Throws Error when the folder has no
 // table, two files hold the same configuration, or no frequency table is found.
