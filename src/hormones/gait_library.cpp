@@ -91,8 +91,11 @@ std::vector<TreeIndexLine> parseTreeIndex(const std::string& text, const std::st
       throw Error({fileName, number}, "the table \"" + table + "\" must be a file name in this folder");
     entry.table = table;
     std::getline(fields, entry.robot);
-    const size_t nameStart = entry.robot.find_first_not_of(" \t");
-    entry.robot = nameStart == std::string::npos ? "" : entry.robot.substr(nameStart);
+    const char* const space = " \t\r\v\f";  // what >> skips, so that the name writes back as it reads
+    const size_t nameStart = entry.robot.find_first_not_of(space);
+    entry.robot = nameStart == std::string::npos
+                      ? ""
+                      : entry.robot.substr(nameStart, entry.robot.find_last_not_of(space) - nameStart + 1);
     if (!seen.insert(entry.signature).second)
       throw Error({fileName, number}, "signature " + signature + " is listed twice");
     lines.push_back(entry);

@@ -14,13 +14,6 @@
 
 using namespace hormodular;
 
-namespace {
-std::string withoutTrailingSpace(std::string text) {
-  while (!text.empty() && (text.back() == ' ' || text.back() == '\t')) text.pop_back();
-  return text;
-}
-}  // namespace
-
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
@@ -35,7 +28,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (again.size() != lines.size()) std::abort();
     for (size_t i = 0; i < lines.size(); ++i)
       if (again[i].signature != lines[i].signature || again[i].frequency != lines[i].frequency ||
-          again[i].table != lines[i].table || again[i].robot != withoutTrailingSpace(lines[i].robot))
+          again[i].table != lines[i].table || again[i].robot != lines[i].robot)
         std::abort();
   } catch (const Error& e) {
     if (e.where().file != "index.txt") std::abort();

@@ -382,6 +382,8 @@ TEST(TreeIndexFiles, EveryLineWritesBackWholeHoweverLongItsNames) {
     EXPECT_EQ(again[i].table, lines[i].table);
     EXPECT_EQ(again[i].robot, lines[i].robot);
   }
+  // Space around the robot's name is not part of it (a tab, a second carriage return).
+  EXPECT_EQ(parseTreeIndex("0000000000000001 0.5 t.txt \v walker 6\t\r\r\n", "index.txt").at(0).robot, "walker 6");
 }
 
 }  // namespace
