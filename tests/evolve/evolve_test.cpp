@@ -281,7 +281,7 @@ TEST(Evolution, BadInputIsRefusedAndNothingIsOverwritten) {
             std::string::npos);
 
   // A torn checkpoint (cut short) and a corrupt one (a flipped byte) are refused.
-  const std::string checkpoint = readTextFile(dir / "checkpoint.bin");
+  const std::string checkpoint = readFileBytes(dir / "checkpoint.bin");
   writeFileAtomically(dir / "checkpoint.bin", checkpoint.substr(0, checkpoint.size() / 2));
   EXPECT_NE(errorOf([&] { EvolutionRun::resume(dir, one); }).find("torn or corrupt"), std::string::npos);
   std::string flipped = checkpoint;
