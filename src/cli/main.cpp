@@ -16,6 +16,17 @@ PreparedRun prepareRun(const RunCli& args) {
   return printingNotes([&](Diagnostics* notes) { return prepareRun(args, notes); });
 }
 
+void refuseEmptyValues(CLI::App& app) {
+  const CLI::Validator notEmpty(
+      [](std::string& value) {
+        return value.empty() ? std::string("the value is empty (give one, or leave the option out)") : std::string();
+      },
+      "", "not empty");
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    for (CLI::Option* option : sub->get_options([](CLI::Option* o) { return o->get_type_size_max() > 0; }))
+      option->check(notEmpty);
+}
+
 }  // namespace hormodular::cli
 
 int main(int argc, char** argv) {
@@ -38,6 +49,7 @@ int main(int argc, char** argv) {
   hormodular::cli::registerBoardCommand(app);
   hormodular::cli::registerGenerateRobotCommand(app);
   hormodular::cli::registerModuleCadCommand(app);
+  hormodular::cli::refuseEmptyValues(app);
   // Under mpirun every rank parses the same command line and meets the same error before MPI starts:
   // rank 0 alone says what is wrong (errors only one rank knows are printed where they happen).
   const bool quiet = hormodular::launcherRank() != 0;

@@ -65,18 +65,8 @@ Protocol gaitFolderProtocol(const std::filesystem::path& folder) {
   return std::filesystem::exists(folder / kTreeIndexFile) ? Protocol::Tree : Protocol::Thesis;
 }
 
-namespace {
-
-struct IndexLine {
-  std::uint64_t signature = 0;
-  double frequency = 0;
-  std::string table;
-  std::string robot;
-  int line = 0;
-};
-
-std::vector<IndexLine> parseIndex(const std::string& text, const std::string& fileName) {
-  std::vector<IndexLine> lines;
+std::vector<TreeIndexLine> parseTreeIndex(const std::string& text, const std::string& fileName) {
+  std::vector<TreeIndexLine> lines;
   std::set<std::uint64_t> seen;
   std::istringstream in(text);
   std::string line;
@@ -89,7 +79,7 @@ std::vector<IndexLine> parseIndex(const std::string& text, const std::string& fi
     std::istringstream fields(line);
     std::string signature, frequency, table;
     fields >> signature >> frequency >> table;
-    IndexLine entry;
+    TreeIndexLine entry;
     entry.line = number;
     const auto parsed = parseSignature(signature);
     if (!parsed)
@@ -101,8 +91,11 @@ std::vector<IndexLine> parseIndex(const std::string& text, const std::string& fi
       throw Error({fileName, number}, "the table \"" + table + "\" must be a file name in this folder");
     entry.table = table;
     std::getline(fields, entry.robot);
-    const size_t nameStart = entry.robot.find_first_not_of(" \t");
-    entry.robot = nameStart == std::string::npos ? "" : entry.robot.substr(nameStart);
+    const char* const space = " \t\r\v\f";  // what >> skips, so that the name writes back as it reads
+    const size_t nameStart = entry.robot.find_first_not_of(space);
+    entry.robot = nameStart == std::string::npos
+                      ? ""
+                      : entry.robot.substr(nameStart, entry.robot.find_last_not_of(space) - nameStart + 1);
     if (!seen.insert(entry.signature).second)
       throw Error({fileName, number}, "signature " + signature + " is listed twice");
     lines.push_back(entry);
@@ -110,26 +103,30 @@ std::vector<IndexLine> parseIndex(const std::string& text, const std::string& fi
   return lines;
 }
 
-std::string formatIndex(const std::vector<IndexLine>& lines) {
+std::string formatTreeIndex(const std::vector<TreeIndexLine>& lines) {
   std::ostringstream out;
   out << "# hormodular gait folder for the tree protocol: one configuration per line\n"
       << "# signature       frequency_hz           table                          robot\n";
+  auto padded = [](std::string text, size_t width) {  // never cut: a long table name stays whole
+    if (text.size() < width) text.append(width - text.size(), ' ');
+    return text;
+  };
   for (const auto& l : lines) {
-    char row[160];
-    std::snprintf(row, sizeof row, "%s  %-22s %-30s ", signatureText(l.signature).c_str(),
-                  formatNumber(l.frequency).c_str(), l.table.c_str());
-    std::string text = row + l.robot;
+    std::string text = signatureText(l.signature) + "  " + padded(formatNumber(l.frequency), 22) + " " +
+                       padded(l.table, 30) + " " + l.robot;
     while (!text.empty() && text.back() == ' ') text.pop_back();
     out << text << "\n";
   }
   return out.str();
 }
 
+namespace {
+
 GaitLibrary readTreeLibrary(const std::filesystem::path& folder, Diagnostics* notes) {
   GaitLibrary library;
   library.protocol = Protocol::Tree;
   const auto indexFile = folder / kTreeIndexFile;
-  for (const auto& entry : parseIndex(readTextFile(indexFile), indexFile.string())) {
+  for (const auto& entry : parseTreeIndex(readTextFile(indexFile), indexFile.string())) {
     const auto file = folder / entry.table;
     if (!std::filesystem::is_regular_file(file))
       throw Error({indexFile.string(), entry.line},
@@ -235,7 +232,7 @@ std::vector<std::string> treeTableNames(std::uint64_t signature, const std::stri
 std::optional<std::filesystem::path> indexedTreeTable(const std::filesystem::path& folder, std::uint64_t signature) {
   const auto indexFile = folder / kTreeIndexFile;
   if (!std::filesystem::exists(indexFile)) return std::nullopt;
-  for (const auto& l : parseIndex(readTextFile(indexFile), indexFile.string()))
+  for (const auto& l : parseTreeIndex(readTextFile(indexFile), indexFile.string()))
     if (l.signature == signature) return folder / l.table;
   return std::nullopt;
 }
@@ -244,10 +241,11 @@ std::filesystem::path treeTablePath(const std::filesystem::path& folder, std::ui
                                     const std::string& robotName) {
   if (const auto indexed = indexedTreeTable(folder, signature)) return *indexed;
   const auto indexFile = folder / kTreeIndexFile;
-  std::vector<IndexLine> lines;
-  if (std::filesystem::exists(indexFile)) lines = parseIndex(readTextFile(indexFile), indexFile.string());
+  std::vector<TreeIndexLine> lines;
+  if (std::filesystem::exists(indexFile)) lines = parseTreeIndex(readTextFile(indexFile), indexFile.string());
   const auto names = treeTableNames(signature, robotName);
-  const bool taken = std::any_of(lines.begin(), lines.end(), [&](const IndexLine& l) { return l.table == names[0]; });
+  const bool taken =
+      std::any_of(lines.begin(), lines.end(), [&](const TreeIndexLine& l) { return l.table == names[0]; });
   if (taken || std::filesystem::exists(folder / names[0])) return folder / names[1];
   return folder / names[0];
 }
@@ -257,10 +255,10 @@ void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature,
   std::filesystem::create_directories(folder);
   const auto indexFile = folder / kTreeIndexFile;
   const auto tableFile = treeTablePath(folder, signature, robotName);
-  std::vector<IndexLine> lines;
-  if (std::filesystem::exists(indexFile)) lines = parseIndex(readTextFile(indexFile), indexFile.string());
+  std::vector<TreeIndexLine> lines;
+  if (std::filesystem::exists(indexFile)) lines = parseTreeIndex(readTextFile(indexFile), indexFile.string());
   auto existing =
-      std::find_if(lines.begin(), lines.end(), [&](const IndexLine& l) { return l.signature == signature; });
+      std::find_if(lines.begin(), lines.end(), [&](const TreeIndexLine& l) { return l.signature == signature; });
   if (existing == lines.end()) {
     lines.push_back({signature, 0, tableFile.filename().string(), "", 0});
     existing = std::prev(lines.end());
@@ -268,7 +266,7 @@ void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature,
   existing->frequency = frequencyHz;
   existing->robot = robotName;
   writeGaitTable(table, tableFile);
-  writeFileAtomically(indexFile, formatIndex(lines));
+  writeFileAtomically(indexFile, formatTreeIndex(lines));
 }
 
 }  // namespace hormodular
