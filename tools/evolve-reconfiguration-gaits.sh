@@ -7,7 +7,7 @@
 # Usage: tools/evolve-reconfiguration-gaits.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
-BIN=build/hormodular
+BIN=${HORMODULAR_BINARY:-build/hormodular}
 OUT=gaits/reconfiguration
 ROBOT=multidof-7-tripod-no-tail
 work=$(mktemp -d)

@@ -136,17 +136,14 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
 
 std::string incompleteDiscoveryMessage(const HormoneController& hormones) {
   if (hormones.discoverySteps()) return {};
-  std::vector<std::string> untrusted;
+  std::vector<int> untrusted;
   for (size_t i = 0; i < hormones.moduleCount(); ++i)
-    if (!hormones.status(i).orientationTrusted) untrusted.push_back(std::to_string(i));
+    if (!hormones.status(i).orientationTrusted) untrusted.push_back(static_cast<int>(i));
   std::string message = "discovery did not complete in this run";
-  if (!untrusted.empty()) {
-    message += ": module" + std::string(untrusted.size() > 1 ? "s " : " ");
-    for (size_t i = 0; i < untrusted.size(); ++i)
-      message += (i == 0 ? "" : i + 1 == untrusted.size() ? " and " : ", ") + untrusted[i];
-    message += untrusted.size() > 1 ? " cannot trust their IMU" : " cannot trust its IMU";
-    message += " (more than " + formatNumber(kImuTrustLimitDeg) + " degrees from any quarter turn)";
-  }
+  if (!untrusted.empty())
+    message += ": " + modulesText(untrusted) +
+               (untrusted.size() > 1 ? " cannot trust their IMU" : " cannot trust its IMU") + " (more than " +
+               formatNumber(kImuTrustLimitDeg) + " degrees from any quarter turn)";
   return message + "; modules without parameters held still";
 }
 

@@ -434,11 +434,15 @@ std::string configurationText(Protocol protocol, std::uint64_t configuration) {
                                       : signatureText(configuration);
 }
 
+std::string modulesText(const std::vector<int>& modules) {
+  std::string text = modules.size() == 1 ? "module " : "modules ";
+  for (size_t i = 0; i < modules.size(); ++i)
+    text += (i == 0 ? "" : i + 1 == modules.size() ? " and " : ", ") + std::to_string(modules[i]);
+  return text;
+}
+
 std::string severalHeadsText(const ProtocolOutcome& outcome) {
-  std::string modules;
-  for (size_t i = 0; i < outcome.heads.size(); ++i)
-    modules += (i == 0 ? "" : i + 1 == outcome.heads.size() ? " and " : ", ") + std::to_string(outcome.heads[i]);
-  return "modules " + modules + (outcome.heads.size() == 2 ? " both" : " all") + " act as the head";
+  return modulesText(outcome.heads) + (outcome.heads.size() == 2 ? " both" : " all") + " act as the head";
 }
 
 void checkProtocolAgrees(const ProtocolOutcome& outcome, const RobotDescription& robot) {

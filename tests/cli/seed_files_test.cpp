@@ -204,7 +204,6 @@ constexpr const char* kThesisTripodVector =
 TEST(SeedFiles, NormalisedVectorsAsTheThesisPrintedThem) {
   TempDir dir("hormodular-seed");
   write(dir.path() / "v.txt", kThesisTripodVector);
-  write(dir.path() / "short.txt", "0.1, 0.2, 0.3\n");
   const std::string robot = quoted((kRobots / "multidof-7-tripod.xml").string());
   const auto r = runCli(
       "genotype-to-table --protocol thesis --normalized --bounds "
@@ -216,33 +215,31 @@ TEST(SeedFiles, NormalisedVectorsAsTheThesisPrintedThem) {
   EXPECT_NE(table.find(" 31466 57.367"), std::string::npos) << table;
   EXPECT_EQ(table.find("nan"), std::string::npos) << table;
 
-  const auto wrongCount = runCli("genotype-to-table --normalized " + quoted((dir.path() / "short.txt").string()) + " " +
-                                 robot + " -o " + quoted((dir.path() / "out2").string()));
-  EXPECT_NE(wrongCount.exitCode, 0);
-  EXPECT_NE(wrongCount.out.find("short.txt:1: expected 22 genes for 7 modules (A O Phi per module, then f), found 3"),
+  // A vector genotype-to-table refuses, writing nothing: its message.
+  const auto refused = [&](const std::string& name, const std::string& vector) {
+    write(dir.path() / name, vector);
+    const fs::path out = dir.path() / ("out-" + name);
+    const auto refusal = runCli("genotype-to-table --normalized " + quoted((dir.path() / name).string()) + " " + robot +
+                                " -o " + quoted(out.string()));
+    EXPECT_NE(refusal.exitCode, 0) << name;
+    EXPECT_FALSE(fs::exists(out)) << name;
+    return refusal.out;
+  };
+  const std::string wrongCount = refused("short.txt", "0.1, 0.2, 0.3\n");
+  EXPECT_NE(wrongCount.find("short.txt:1: expected 22 genes for 7 modules (A O Phi per module, then f), found 3"),
             std::string::npos)
-      << wrongCount.out;
-  EXPECT_FALSE(fs::exists(dir.path() / "out2"));
+      << wrongCount;
 
   // A gene left out between two commas is not a shorter vector; a gene outside [-1, 1] is named.
   std::string doubled = kThesisTripodVector;
   doubled.replace(doubled.find(", "), 2, ", ,");
-  write(dir.path() / "doubled.txt", doubled);
-  const auto leftOut = runCli("genotype-to-table --normalized " + quoted((dir.path() / "doubled.txt").string()) + " " +
-                              robot + " -o " + quoted((dir.path() / "out3").string()));
-  EXPECT_NE(leftOut.exitCode, 0);
-  EXPECT_NE(leftOut.out.find("doubled.txt:1: two separators with no number between them"), std::string::npos)
-      << leftOut.out;
+  const std::string leftOut = refused("doubled.txt", doubled);
+  EXPECT_NE(leftOut.find("doubled.txt:1: two separators with no number between them"), std::string::npos) << leftOut;
   std::string outside = kThesisTripodVector;
   outside.replace(outside.find("0.434181"), 8, "1.434181");
-  write(dir.path() / "outside.txt", outside);
-  const auto beyond = runCli("genotype-to-table --normalized " + quoted((dir.path() / "outside.txt").string()) + " " +
-                             robot + " -o " + quoted((dir.path() / "out4").string()));
-  EXPECT_NE(beyond.exitCode, 0);
-  EXPECT_NE(beyond.out.find("outside.txt: module 0 A: normalised 1.434181 is outside [-1, 1]"), std::string::npos)
-      << beyond.out;
-  EXPECT_FALSE(fs::exists(dir.path() / "out3"));
-  EXPECT_FALSE(fs::exists(dir.path() / "out4"));
+  const std::string beyond = refused("outside.txt", outside);
+  EXPECT_NE(beyond.find("outside.txt: module 0 A: normalised 1.434181 is outside [-1, 1]"), std::string::npos)
+      << beyond;
 }
 
 TEST(Discover, ReportsEveryModuleAndItsParameters) {

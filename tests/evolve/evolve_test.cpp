@@ -5,6 +5,7 @@
 #include <pagmo/algorithms/de.hpp>
 #include <pagmo/problems/rosenbrock.hpp>
 
+#include "error_text.hpp"
 #include "evolve/batch_de.hpp"
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/evolve/evolution.hpp"
@@ -13,6 +14,8 @@
 
 namespace hormodular {
 namespace {
+
+using hormodular::testing::errorOf;
 
 const std::filesystem::path kSource = HORMODULAR_SOURCE_DIR;
 
@@ -63,12 +66,10 @@ TEST(Genotype, OutOfRangeCandidatesAreRepaired) {
   const Genotype n = denormalizeGenotype(Genotype{{{-1, 0, 1}}, 1}, b);
   EXPECT_EQ(n.modules[0], (OscillatorParams{0, 0, 360}));
   EXPECT_EQ(n.frequency, 1.5);
-  try {
-    denormalizeGenotype(Genotype{{{0, 0, 0}, {0, 2, 0}}, 0}, b, "v.txt");
-    ADD_FAILURE() << "a normalised gene of 2 was accepted";
-  } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "v.txt: module 1 O: normalised 2 is outside [-1, 1]");
-  }
+  EXPECT_EQ(errorOf([&] {
+              denormalizeGenotype(Genotype{{{0, 0, 0}, {0, 2, 0}}, 0}, b, "v.txt");
+            }),
+            "v.txt: module 1 O: normalised 2 is outside [-1, 1]");
 }
 
 EvolutionConfig small() {
@@ -221,15 +222,6 @@ TEST(Evolution, OtherAlgorithmsRunAndResume) {
     std::filesystem::remove_all(whole);
     std::filesystem::remove_all(parts);
   }
-}
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
 }
 
 // Regression: pagmo's cmaes state can hold NaN (and stale memory) that a text archive wrote but

@@ -7,6 +7,7 @@
 #include <functional>
 #include <set>
 
+#include "error_text.hpp"
 #include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/keyed_gait.hpp"
@@ -16,6 +17,8 @@
 
 namespace hormodular {
 namespace {
+
+using hormodular::testing::errorOf;
 
 const std::filesystem::path kSource = HORMODULAR_SOURCE_DIR;
 
@@ -147,15 +150,6 @@ TEST(Protocol, UnrecognisedRobotHoldsStill) {
   EXPECT_LT(*result.distance, 1e-3);
   for (double a : sim.jointAngles()) EXPECT_NEAR(a, 0.0, 1.0);
   EXPECT_FALSE(controller.discoveryCompleteStep().has_value());
-}
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
 }
 
 // The thesis protocol knows its three robots. On others its modules may not agree (several heads)

@@ -9,6 +9,7 @@
 #include <functional>
 #include <numbers>
 
+#include "error_text.hpp"
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/sim/mjcf.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
@@ -16,6 +17,8 @@
 
 namespace hormodular {
 namespace {
+
+using hormodular::testing::errorOf;
 
 const std::filesystem::path kSource = HORMODULAR_SOURCE_DIR;
 const char* kRobots[] = {"kusanagi-2.xml", "multidof-7-tripod.xml", "multidof-9-quad.xml", "multidof-11-2.xml"};
@@ -31,15 +34,6 @@ Genotype still(int modules) {
   return g;
 }
 
-// The message of the Error that `f` throws; "no error" when it throws none.
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
 #define EXPECT_CONTAINS(text, part)                                \
   do {                                                             \
     const std::string message_ = (text);                           \

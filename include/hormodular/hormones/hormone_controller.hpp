@@ -185,7 +185,9 @@ inline long dryRunStepLimit(const RobotDescription& robot) {
 // after which no module's key changes again within that horizon.
 inline constexpr long kConcurrentDryPeriodsPerModule = 20;
 
-// "modules 0 and 5 all act as the head", for outcomes with several heads.
+// "module 3", "modules 0 and 5", "modules 0, 1 and 2".
+std::string modulesText(const std::vector<int>& modules);
+// "modules 0 and 5 both act as the head", for outcomes with several heads.
 std::string severalHeadsText(const ProtocolOutcome& outcome);
 
 // Throws Error when the modules would not agree on one robot: several heads, or statuses that did
