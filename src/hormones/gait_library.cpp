@@ -89,6 +89,12 @@ std::vector<TreeIndexLine> parseTreeIndex(const std::string& text, const std::st
     if (table.empty()) throw Error({fileName, number}, "no table file (signature frequency_hz table robot)");
     if (table.find('/') != std::string::npos || table == "." || table == "..")
       throw Error({fileName, number}, "the table \"" + table + "\" must be a file name in this folder");
+    if (table == kTreeIndexFile)
+      throw Error({fileName, number}, std::string("the table cannot be the index ") + kTreeIndexFile + " itself");
+    for (const auto& earlier : lines)
+      if (earlier.table == table)
+        throw Error({fileName, number}, "the table " + table + " is also the table of line " +
+                                            std::to_string(earlier.line) + ": every configuration has its own");
     entry.table = table;
     std::getline(fields, entry.robot);
     const char* const space = " \t\r\v\f";  // what >> skips, so that the name writes back as it reads
@@ -250,11 +256,50 @@ std::filesystem::path treeTablePath(const std::filesystem::path& folder, std::ui
   return folder / names[0];
 }
 
+void checkGaitFileReplaceable(const std::filesystem::path& file, GaitFile kind) {
+  std::error_code ec;
+  const auto status = std::filesystem::symlink_status(file, ec);
+  if (ec || status.type() == std::filesystem::file_type::not_found) return;
+  const std::string refusal =
+      ": hormodular replaces only the gait files it wrote; move it away or write into "
+      "another folder";
+  if (status.type() == std::filesystem::file_type::symlink)
+    throw Error({file.string(), 0},
+                "is a link, which could lead out of the gait folder; hormodular never writes "
+                "through a link there: remove it or write into another folder");
+  if (status.type() != std::filesystem::file_type::regular)
+    throw Error({file.string(), 0}, "is not a regular file" + refusal);
+  try {
+    Diagnostics ignored;
+    switch (kind) {
+      case GaitFile::Table:
+        readGaitTable(file, &ignored);
+        break;
+      case GaitFile::TreeTable:
+        readGaitTable(file, &ignored, KeySpace::Tree);
+        break;
+      case GaitFile::FrequencyTable:
+        readFrequencyTable(file);
+        break;
+      case GaitFile::TreeIndex:
+        parseTreeIndex(readTextFile(file), file.string());
+        break;
+    }
+  } catch (const Error& e) {
+    const char* what = kind == GaitFile::FrequencyTable ? "a frequency table"
+                       : kind == GaitFile::TreeIndex    ? "a tree gait index"
+                                                        : "a gait table";
+    throw Error({file.string(), 0}, std::string("is not ") + what + " (" + e.what() + ")" + refusal);
+  }
+}
+
 void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature, const std::string& robotName,
                    const GaitTable& table, double frequencyHz) {
-  std::filesystem::create_directories(folder);
   const auto indexFile = folder / kTreeIndexFile;
+  checkGaitFileReplaceable(indexFile, GaitFile::TreeIndex);
+  std::filesystem::create_directories(folder);
   const auto tableFile = treeTablePath(folder, signature, robotName);
+  checkGaitFileReplaceable(tableFile, GaitFile::TreeTable);
   std::vector<TreeIndexLine> lines;
   if (std::filesystem::exists(indexFile)) lines = parseTreeIndex(readTextFile(indexFile), indexFile.string());
   auto existing =

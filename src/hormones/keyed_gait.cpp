@@ -63,9 +63,12 @@ void writeKeyedGait(const KeyedGait& gait, const std::filesystem::path& folder, 
   if (ec) throw Error({folder.string(), 0}, "cannot make the gait folder: " + ec.message());
   FrequencyTable frequencies;
   const auto frequencyFile = frequencyTablePath(folder);
+  const auto tableFile = gaitTablePath(folder, static_cast<int>(gait.configuration));
+  checkGaitFileReplaceable(frequencyFile, GaitFile::FrequencyTable);
+  checkGaitFileReplaceable(tableFile, GaitFile::Table);
   if (std::filesystem::exists(frequencyFile)) frequencies = readFrequencyTable(frequencyFile);
   frequencies.set(gait.configuration, gait.frequency);
-  writeGaitTable(gait.table, gaitTablePath(folder, static_cast<int>(gait.configuration)));
+  writeGaitTable(gait.table, tableFile);
   writeFrequencyTable(frequencies, frequencyFile);
 }
 

@@ -804,4 +804,113 @@ TEST(HostileNumbers, SimulationSettingsOutOfRangeNameTheSetting) {
   }
 }
 
+// ---- Round 3: gait folders are written only where the program may write ------------------------
+
+// A copy of the shipped tree gait folder, and the tripod's line of its index.
+class HostileGaitFolder : public Hostile {
+ protected:
+  void SetUp() override {
+    Hostile::SetUp();
+    fs::copy(kSource + "/gaits/tree", at("gaits"));
+  }
+  // index.txt with the tripod's table renamed to `table`.
+  void indexTripodTableAs(const std::string& table) {
+    std::string index = readAll(at("gaits/index.txt"));
+    const size_t at = index.find("multidof-7-tripod.txt");
+    index.replace(at, std::string("multidof-7-tripod.txt").size(), table);
+    writeAll(this->at("gaits/index.txt"), index);
+  }
+};
+
+TEST_F(HostileGaitFolder, ATableThisProgramWroteIsReplaced) {
+  const auto r =
+      run("genotype-to-table " + kSource + "/gaits/tree/multidof-7-tripod.genotype " + kTripod + " -o " + at("gaits"));
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_EQ(readAll(at("gaits/multidof-7-tripod.txt")), readAll(kSource + "/gaits/tree/multidof-7-tripod.txt"));
+}
+
+TEST_F(HostileGaitFolder, AnIndexNamingAUsersFileNeverGetsItReplaced) {
+  writeAll(at("gaits/notes.txt"), "my notes\n");
+  indexTripodTableAs("notes.txt");
+  const std::string index = readAll(at("gaits/index.txt"));
+  const auto r =
+      run("genotype-to-table " + kSource + "/gaits/tree/multidof-7-tripod.genotype " + kTripod + " -o " + at("gaits"));
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("notes.txt: is not a gait table"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("replaces only the gait files it wrote"), std::string::npos) << r.out;
+  EXPECT_EQ(readAll(at("gaits/notes.txt")), "my notes\n");
+  EXPECT_EQ(readAll(at("gaits/index.txt")), index);
+}
+
+TEST_F(HostileGaitFolder, AnIndexNamingItselfOrOneTableTwiceIsAnErrorWithItsLine) {
+  indexTripodTableAs("index.txt");
+  std::string index = readAll(at("gaits/index.txt"));
+  auto r =
+      run("genotype-to-table " + kSource + "/gaits/tree/multidof-7-tripod.genotype " + kTripod + " -o " + at("gaits"));
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("index.txt:3: the table cannot be the index index.txt itself"), std::string::npos) << r.out;
+  EXPECT_EQ(readAll(at("gaits/index.txt")), index);
+  // The tripod's line names the quad's table: writing one would change the other.
+  fs::copy_file(kSource + "/gaits/tree/index.txt", at("gaits/index.txt"), fs::copy_options::overwrite_existing);
+  indexTripodTableAs("multidof-9-quad.txt");
+  index = readAll(at("gaits/index.txt"));
+  r = run("genotype-to-table " + kSource + "/gaits/tree/multidof-7-tripod.genotype " + kTripod + " -o " + at("gaits"));
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("index.txt:4: the table multidof-9-quad.txt is also the table of line 3"), std::string::npos)
+      << r.out;
+  EXPECT_EQ(readAll(at("gaits/multidof-9-quad.txt")), readAll(kSource + "/gaits/tree/multidof-9-quad.txt"));
+  // simulate reads the same rule.
+  r = run("simulate " + kTripod + " --gaits " + at("gaits") + " --time 0.1");
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("is also the table of line 3"), std::string::npos) << r.out;
+}
+
+TEST_F(HostileGaitFolder, ALinkIsNeverFollowedOutOfTheFolder) {
+  writeAll(at("outside.txt"), "a file outside the gait folder\n");
+  fs::remove(at("gaits/multidof-7-tripod.txt"));
+  fs::create_symlink(at("outside.txt"), at("gaits/multidof-7-tripod.txt"));
+  auto r =
+      run("genotype-to-table " + kSource + "/gaits/tree/multidof-7-tripod.genotype " + kTripod + " -o " + at("gaits"));
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("multidof-7-tripod.txt: is a link"), std::string::npos) << r.out;
+  EXPECT_EQ(readAll(at("outside.txt")), "a file outside the gait folder\n");
+  EXPECT_TRUE(fs::is_symlink(at("gaits/multidof-7-tripod.txt")));
+  // Even a link to a real gait table elsewhere: the folder's own files only.
+  fs::remove(at("gaits/multidof-7-tripod.txt"));
+  fs::copy_file(kSource + "/gaits/tree/multidof-7-tripod.txt", at("table-elsewhere.txt"));
+  fs::create_symlink(at("table-elsewhere.txt"), at("gaits/multidof-7-tripod.txt"));
+  r = run("genotype-to-table " + kSource + "/gaits/tree/multidof-9-quad.genotype " + kSource +
+          "/robots/multidof-9-quad.xml -o " + at("gaits"));
+  EXPECT_EQ(r.exitCode, 0) << r.out;  // another configuration's table is not touched
+  r = run("genotype-to-table " + kSource + "/gaits/tree/multidof-7-tripod.genotype " + kTripod + " -o " + at("gaits"));
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  // The index itself as a link.
+  fs::rename(at("gaits/index.txt"), at("index-elsewhere.txt"));
+  fs::create_symlink(at("index-elsewhere.txt"), at("gaits/index.txt"));
+  const std::string index = readAll(at("index-elsewhere.txt"));
+  r = run("genotype-to-table " + kSource + "/gaits/tree/multidof-9-quad.genotype " + kSource +
+          "/robots/multidof-9-quad.xml -o " + at("gaits"));
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("index.txt: is a link"), std::string::npos) << r.out;
+  EXPECT_EQ(readAll(at("index-elsewhere.txt")), index);
+}
+
+TEST_F(Hostile, AThesisGaitFolderReplacesOnlyItsOwnTablesAndNeverThroughALink) {
+  fs::copy(kSource + "/gaits/thesis", at("gaits"));
+  const std::string genotype = kSource + "/gaits/thesis/multidof-7-tripod.genotype";
+  writeAll(at("outside.txt"), "outside\n");
+  fs::remove(at("gaits/T1.txt"));
+  fs::create_symlink(at("outside.txt"), at("gaits/T1.txt"));
+  auto r = run("genotype-to-table " + genotype + " " + kTripod + " --protocol thesis -o " + at("gaits"));
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("T1.txt: is a link"), std::string::npos) << r.out;
+  EXPECT_EQ(readAll(at("outside.txt")), "outside\n");
+  fs::remove(at("gaits/T1.txt"));
+  writeAll(at("gaits/frequencies.txt"), "not a frequency table\n");
+  r = run("genotype-to-table " + genotype + " " + kTripod + " --protocol thesis -o " + at("gaits"));
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("frequencies.txt: is not a frequency table"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(at("gaits/T1.txt")));
+}
+
 }  // namespace

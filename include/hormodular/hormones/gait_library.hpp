@@ -57,7 +57,7 @@ struct TreeIndexLine {
   int line = 0;
 };
 // Throws Error naming file:line for a line that is not one, a signature listed twice, a frequency
-// out of range or a table outside the folder.
+// out of range, a table outside the folder, the index itself as a table, or one table named twice.
 std::vector<TreeIndexLine> parseTreeIndex(const std::string& text, const std::string& fileName);
 std::string formatTreeIndex(const std::vector<TreeIndexLine>& lines);
 
@@ -71,8 +71,15 @@ GaitLibrary readGaitLibrary(const std::filesystem::path& folder,
 // Throws Error when the protocols differ or both hold a configuration.
 void mergeGaitLibrary(GaitLibrary& into, const GaitLibrary& more, const std::string& source);
 
+// What a gait folder writer may replace: nothing there yet, or a file of that kind (it reads as a
+// gait table, a frequency table or a tree index). Throws Error naming the file for a link (it
+// could lead out of the folder), a folder, a device, or any other file (a user's notes).
+enum class GaitFile { Table, TreeTable, FrequencyTable, TreeIndex };
+void checkGaitFileReplaceable(const std::filesystem::path& file, GaitFile kind);
+
 // Adds (or replaces) one configuration in a tree gait folder: its table and its index line. The
-// folder is created if needed; other configurations stay.
+// folder is created if needed; other configurations stay. Replaces only files that pass
+// checkGaitFileReplaceable().
 void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature, const std::string& robotName,
                    const GaitTable& table, double frequencyHz);
 
