@@ -42,9 +42,14 @@ if(HORMODULAR_UTIL_LIBRARY)
   target_link_libraries(firmware_tests PRIVATE ${HORMODULAR_UTIL_LIBRARY})
 endif()
 
-# A short libFuzzer run of the same parser (the long one is bench/fuzz-firmware.sh).
+# A short libFuzzer run of the same parser (the long one is bench/fuzz-firmware.sh). The fuzzers
+# carry their own sanitizers (clang's), whatever the build: they run in the release build's ctest
+# only, not a second time in the sanitizer build's.
 find_program(CLANG_FOR_FUZZING NAMES clang-14 clang)
-if(CLANG_FOR_FUZZING)
+set(HORMODULAR_FUZZ_ELSEWHERE "the fuzzers run (with their own sanitizers) in the release build's ctest")
+if(HORMODULAR_SANITIZE)
+  hormodular_skipped_test(firmware_parser_fuzz_short "${HORMODULAR_FUZZ_ELSEWHERE}")
+elseif(CLANG_FOR_FUZZING)
   add_test(NAME firmware_parser_fuzz_short
            COMMAND ${PROJECT_SOURCE_DIR}/bench/fuzz-firmware.sh 20000)
   set_tests_properties(firmware_parser_fuzz_short PROPERTIES TIMEOUT 300)
@@ -54,7 +59,9 @@ endif()
 
 # Short libFuzzer runs of every file parser (the long ones: bench/fuzz-parsers.sh in ./run bench).
 find_program(CLANGXX_FOR_FUZZING NAMES clang++-14 clang++)
-if(CLANGXX_FOR_FUZZING)
+if(HORMODULAR_SANITIZE)
+  hormodular_skipped_test(file_parsers_fuzz_short "${HORMODULAR_FUZZ_ELSEWHERE}")
+elseif(CLANGXX_FOR_FUZZING)
   add_test(NAME file_parsers_fuzz_short
            COMMAND ${CMAKE_COMMAND} -E env HORMODULAR_GENERATED_DIR=${PROJECT_BINARY_DIR}/generated
                    HORMODULAR_FUZZ_DIR=${PROJECT_BINARY_DIR}/fuzz ${PROJECT_SOURCE_DIR}/bench/fuzz-parsers.sh 10000)
@@ -110,7 +117,9 @@ endif()
 
 # The sources follow .clang-format (tools/check-format.sh lists the files that do not).
 find_program(CLANG_FORMAT NAMES clang-format-14 clang-format)
-if(CLANG_FORMAT)
+if(HORMODULAR_SANITIZE)
+  hormodular_skipped_test(sources_are_formatted "the sources are the same in every build: checked in the release build")
+elseif(CLANG_FORMAT)
   add_test(NAME sources_are_formatted COMMAND ${PROJECT_SOURCE_DIR}/tools/check-format.sh ${CLANG_FORMAT})
 else()
   hormodular_skipped_test(sources_are_formatted "clang-format (clang-format-14) is not installed")

@@ -730,54 +730,74 @@ std::vector<Subcommand> everySubcommand() {
   };
 }
 
-TEST(HostileNumbers, EveryNumericOptionOfEverySubcommand) {
-  const auto subcommands = everySubcommand();
+TEST(HostileNumbers, TheTableHoldsEverySubcommand) {
   std::set<std::string> covered;
-  for (const auto& sub : subcommands) covered.insert(sub.name());
+  for (const auto& sub : everySubcommand()) covered.insert(sub.name());
   EXPECT_EQ(covered, subcommandsInHelp()) << "the table must hold every subcommand";
+}
+
+// One test per subcommand: each spawns a few dozen short commands, so none comes near its timeout
+// (one test for all of them took 61 s in the release build and ran into 300 s under ASan).
+void PrintTo(const Subcommand& sub, std::ostream* out) {
+  *out << sub.command;
+}
+
+class HostileNumbersOf : public ::testing::TestWithParam<Subcommand> {};
+
+TEST_P(HostileNumbersOf, EveryNumericOptionIsCheckedAndNamedInItsError) {
+  const Subcommand& sub = GetParam();
   std::vector<std::pair<std::string, std::string>> failures;
-  for (const auto& sub : subcommands) {
-    std::set<std::string> tested, numeric;
-    for (const auto& [option, shown] : optionsInHelp(sub.name())) {
-      if (!shown.numeric()) continue;
-      numeric.insert(option);
-      EXPECT_TRUE(shown.showsRange) << sub.name() << " " << option << " (" << shown.type
-                                    << ") is numeric but shows no range: register it with addNumberOption";
-    }
-    for (const auto& c : sub.options) {
-      tested.insert(c.option);
-      EXPECT_TRUE(c.values.count("-1") && c.values.count("0")) << c.option << ": say what -1 and 0 do";
-      auto values = c.values;
-      for (const char* always : {"nan", "inf", "1e300", "0x10", ""}) values.emplace(always, R);
-      for (const auto& [value, expect] : values) {
-        const auto r = run(sub.command + " " + c.option + " '" + value + "'");
-        const std::string named = "error: " + c.option + ": ";
-        const bool rejected = r.exitCode == 1 && r.out.rfind(named, 0) == 0;
-        const bool ok = expect == R ? rejected : r.out.find(c.option + ":") == std::string::npos && r.exitCode != 105;
-        if (!ok) failures.emplace_back(sub.command + " " + c.option + " '" + value + "'", r.out);
-        if (expect == R && rejected) {
-          EXPECT_NE(r.out.find(value), std::string::npos) << "the message shows the value: " << r.out;
-        }
+  std::set<std::string> tested, numeric;
+  for (const auto& [option, shown] : optionsInHelp(sub.name())) {
+    if (!shown.numeric()) continue;
+    numeric.insert(option);
+    EXPECT_TRUE(shown.showsRange) << sub.name() << " " << option << " (" << shown.type
+                                  << ") is numeric but shows no range: register it with addNumberOption";
+  }
+  for (const auto& c : sub.options) {
+    tested.insert(c.option);
+    EXPECT_TRUE(c.values.count("-1") && c.values.count("0")) << c.option << ": say what -1 and 0 do";
+    auto values = c.values;
+    for (const char* always : {"nan", "inf", "1e300", "0x10", ""}) values.emplace(always, R);
+    for (const auto& [value, expect] : values) {
+      const auto r = run(sub.command + " " + c.option + " '" + value + "'");
+      const std::string named = "error: " + c.option + ": ";
+      const bool rejected = r.exitCode == 1 && r.out.rfind(named, 0) == 0;
+      const bool ok = expect == R ? rejected : r.out.find(c.option + ":") == std::string::npos && r.exitCode != 105;
+      if (!ok) failures.emplace_back(sub.command + " " + c.option + " '" + value + "'", r.out);
+      if (expect == R && rejected) {
+        EXPECT_NE(r.out.find(value), std::string::npos) << "the message shows the value: " << r.out;
       }
     }
-    EXPECT_EQ(tested, numeric) << sub.name() << ": the table must cover every numeric option";
   }
+  EXPECT_EQ(tested, numeric) << sub.name() << ": the table must cover every numeric option";
   for (const auto& [command, out] : failures) ADD_FAILURE() << command << "\n" << out;
-  // Plain decimal: "010" is ten, never octal eight (CLI11 alone reads integers in base 0).
+}
+
+TEST_P(HostileNumbersOf, AnEmptyValueIsAnErrorNamingTheOption) {
+  const Subcommand& sub = GetParam();
+  for (const auto& [option, shown] : optionsInHelp(sub.name())) {
+    if (shown.type.empty()) continue;  // a flag
+    const auto r = run(sub.command + " " + option + " ''");
+    EXPECT_EQ(r.exitCode, 1) << sub.name() << " " << option << " '': " << r.out;
+    EXPECT_EQ(r.out.rfind("error: " + option + ": ", 0), 0u) << sub.name() << " " << option << " '': " << r.out;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(EverySubcommand, HostileNumbersOf, ::testing::ValuesIn(everySubcommand()),
+                         [](const ::testing::TestParamInfo<Subcommand>& info) {
+                           std::string name;
+                           for (char c : info.param.name()) name += c == '-' ? '_' : c;
+                           return name;
+                         });
+
+TEST(HostileNumbers, IntegersAreReadInPlainDecimal) {
+  // "010" is ten, never octal eight (CLI11 alone reads integers in base 0).
   EXPECT_EQ(run("id --decode 010").out, run("id --decode 10").out);
   EXPECT_NE(run("id --decode 010").out, run("id --decode 8").out);
 }
 
-TEST(HostileNumbers, AnEmptyValueIsAnErrorNamingTheOption) {
-  for (const auto& sub : everySubcommand()) {
-    for (const auto& [option, shown] : optionsInHelp(sub.name())) {
-      if (shown.type.empty()) continue;  // a flag
-      const auto r = run(sub.command + " " + option + " ''");
-      EXPECT_EQ(r.exitCode, 1) << sub.name() << " " << option << " '': " << r.out;
-      EXPECT_EQ(r.out.rfind("error: " + option + ": ", 0), 0u) << sub.name() << " " << option << " '': " << r.out;
-    }
-  }
-  // An option that names something is never silently its default when empty.
+TEST(HostileNumbers, AnOptionThatNamesSomethingIsNeverSilentlyItsDefaultWhenEmpty) {
   const auto r = run("simulate " + kTripod + " --gaits " + kGaits + " --time 0.1 --protocol ''");
   EXPECT_EQ(r.exitCode, 1) << r.out;
   EXPECT_NE(r.out.find("error: --protocol: the value is empty"), std::string::npos) << r.out;
