@@ -60,30 +60,34 @@ int main(int argc, char** argv) {
     conditions.push_back({"drift " + std::to_string(static_cast<int>(drift)) + " ppm", with(0, 0, drift, true)});
   conditions.push_back({"10 %, 20 ms, 1 %", with(0.1, 20, 10000, true)});
 
-  std::printf("%-18s %-18s %6s | %-20s | %-20s | %7s\n", "", "", "", "first: median p95 max", "settled: median p95 max",
-              "");
-  std::printf("%-18s %-18s %6s | %6s %6s %6s | %6s %6s %6s | %7s\n", "condition", "robot", "ideal", "", "", "", "", "",
-              "", "correct");
+  std::printf("%-18s %-18s %6s | %-20s | %-20s | %7s %7s\n", "", "", "", "first: median p95 max",
+              "settled: median p95 max", "", "");
+  std::printf("%-18s %-18s %6s | %6s %6s %6s | %6s %6s %6s | %7s %7s\n", "condition", "robot", "ideal", "", "", "", "",
+              "", "", "correct", "settled");
   for (const auto& [name, robot] : robots) {
     const ProtocolOutcome ideal = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr});
     for (const Condition& condition : conditions) {
       std::vector<long> steps, first;
-      int correct = 0;
+      int correct = 0, settled = 0;
       const int runs = condition.name == "ideal" ? 1 : seeds;
       for (int seed = 1; seed <= runs; ++seed) {
         TransportSettings t = condition.transport;
         t.seed = static_cast<std::uint64_t>(seed);
         const ProtocolOutcome o = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr}, t);
-        steps.push_back(o.discoveryCompleteStep.value_or(-1));
-        first.push_back(o.firstCompleteStep.value_or(-1));
+        if (o.settled) {  // steps only where the run says it found the keys
+          ++settled;
+          steps.push_back(*o.discoveryCompleteStep);
+          first.push_back(*o.firstCompleteStep);
+        }
         bool same = o.configuration == ideal.configuration;
         for (size_t i = 0; i < ideal.modules.size(); ++i) same = same && o.modules[i].key == ideal.modules[i].key;
         correct += same;
       }
-      std::printf("%-18s %-18s %6ld | %6ld %6ld %6ld | %6ld %6ld %6ld | %6.0f%%\n", condition.name.c_str(),
+      if (steps.empty()) steps = first = {-1};
+      std::printf("%-18s %-18s %6ld | %6ld %6ld %6ld | %6ld %6ld %6ld | %6.0f%% %6.0f%%\n", condition.name.c_str(),
                   name.c_str(), *ideal.discoveryCompleteStep, percentile(first, 0.5), percentile(first, 0.95),
                   *std::max_element(first.begin(), first.end()), percentile(steps, 0.5), percentile(steps, 0.95),
-                  *std::max_element(steps.begin(), steps.end()), 100.0 * correct / runs);
+                  *std::max_element(steps.begin(), steps.end()), 100.0 * correct / runs, 100.0 * settled / runs);
     }
   }
   return 0;

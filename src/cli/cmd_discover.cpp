@@ -55,24 +55,31 @@ void discover(const DiscoverArgs& args) {
   if (outcome.discoverySteps)
     std::cout << "  discovery    " << *outcome.discoverySteps << " communication steps after the local IDs\n";
   if (!threaded) std::cout << "  payload      at most " << outcome.maxPayloadBytes << " bytes per hormone\n";
+  const long periods = concurrentDryRunPeriods(robot);
   if (transport.concurrent()) {
     std::cout << "  transport    " << transportText(transport) << "\n";
-    if (outcome.firstCompleteStep && outcome.discoveryCompleteStep)
+    if (outcome.settled && outcome.firstCompleteStep && outcome.discoveryCompleteStep)
       std::cout << "  keys         every module holds its final key from step " << *outcome.firstCompleteStep
-                << "; none changes after step " << *outcome.discoveryCompleteStep << " (of "
-                << kConcurrentDryPeriodsPerModule * (robot.moduleCount() + 5) << ")\n";
+                << "; none changes after step " << *outcome.discoveryCompleteStep << " (of " << periods
+                << "), and they are the lossless run's\n";
   }
   if (threaded)
     std::cout << "  threads      " << threaded->threads << " module threads, bounded queues of " << kPortQueueCapacity
               << " hormones per port, " << threaded->dropped << " dropped\n";
-  if (!outcome.discoverySteps && transport.concurrent())
-    std::cout << "  discovery did not complete within " << kConcurrentDryPeriodsPerModule * (robot.moduleCount() + 5)
-              << " communication periods\n";
+  if (transport.concurrent() && !outcome.settled) {
+    std::cout << "  not settled  discovery did not end agreed and stable within " << periods
+              << " communication periods: ";
+    if (!outcome.disagreeing.empty())
+      std::cout << modulesText(outcome.disagreeing) << " hold a key or configuration the lossless run does not give";
+    else
+      std::cout << "the modules' keys were still changing in the last quarter of the run";
+    std::cout << "; these are not the robot's keys\n";
+  }
   if (gaits && outcome.configuration && !hasGait)
     std::cout << "  no gait table for this configuration in " << args.gaits << ": evolve one with `hormodular evolve "
               << args.robot << " --protocol " << protocolName(protocol) << " --out DIR`\n";
   if (outcome.heads.size() > 1) std::cout << "  the modules do not agree: " << severalHeadsText(outcome) << "\n";
-  if (!outcome.settled)
+  if (!outcome.settled && !transport.concurrent())
     std::cout << "  the modules' keys did not settle within " << dryRunStepLimit(robot) << " communication steps\n";
   if (!outcome.configuration && protocol == Protocol::Thesis)
     std::cout << "  the thesis protocol knows 2, 3 and 4 limbs (MultiDof-11-2, tripod, quad): try --protocol tree\n";

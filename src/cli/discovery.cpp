@@ -60,6 +60,7 @@ nlohmann::ordered_json discoveryJson(const Discovery& d) {
   if (!d.threaded) j["max_payload_bytes"] = outcome.maxPayloadBytes;
   if (outcome.heads.size() > 1) j["heads"] = outcome.heads;  // the modules do not agree on one robot
   if (!outcome.settled) j["settled"] = false;
+  if (!outcome.disagreeing.empty()) j["disagreeing"] = outcome.disagreeing;  // keys the lossless run does not give
   if (transport.concurrent()) {
     j["transport"] = {
         {"loss", transport.loss},          {"duplicate", transport.duplicate},      {"latency_ms", transport.latencyMs},

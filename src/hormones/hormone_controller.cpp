@@ -352,20 +352,26 @@ ProtocolOutcome runConcurrentDry(const RobotPtr& robot, const ModuleProgramSetup
   ProtocolOutcome outcome;
   outcome.protocol = setup.protocol;
   const size_t n = controller.moduleCount();
-  const long horizon = kConcurrentDryPeriodsPerModule * (robot->moduleCount() + 5);
+  const long horizon = concurrentDryRunPeriods(*robot);
   struct Track {
     ModuleStatus last;
     long keyFrom = 0, idFrom = 0;  // the step the key (local ID) last changed
   };
   std::vector<Track> tracks(n);
-  using Held = std::pair<std::optional<GaitTable::Key>, std::optional<std::uint64_t>>;
+  struct Held {
+    std::optional<LocalId> localId;
+    std::optional<GaitTable::Key> key;
+    std::optional<std::uint64_t> configuration;
+    bool parameters = false;
+    bool operator==(const Held&) const = default;
+  };
   std::vector<std::vector<Held>> history;  // per step, what every module held
   for (long k = 0; k <= horizon; ++k) {
     controller.advanceTo(static_cast<double>(k) * transport.commPeriod, RobotSensors{});
     history.emplace_back();
     for (size_t i = 0; i < n; ++i) {
       const ModuleStatus s = controller.status(i);
-      history.back().emplace_back(s.key, s.configuration);
+      history.back().push_back({s.localId, s.key, s.configuration, s.parameters.has_value()});
       Track& t = tracks[i];
       if (s.localId != t.last.localId) t.idFrom = k;
       if (s.key != t.last.key || s.configuration != t.last.configuration ||
@@ -376,23 +382,41 @@ ProtocolOutcome runConcurrentDry(const RobotPtr& robot, const ModuleProgramSetup
   }
   for (const Track& t : tracks) outcome.modules.push_back(t.last);
   outcome.maxPayloadBytes = controller.maxPayloadBytes();
-  bool complete = true, ids = true;
-  long lastKey = 0, lastId = 0;
+  bool complete = n > 0;
+  long lastChange = 0;
   outcome.keySteps.assign(n, std::nullopt);
   for (size_t i = 0; i < n; ++i) {
     const auto& m = outcome.modules[i];
     if (m.key) outcome.keySteps[i] = tracks[i].keyFrom;
-    complete = complete && m.key && (!setup.gaits || m.parameters);
-    ids = ids && m.localId;
-    lastKey = std::max(lastKey, tracks[i].keyFrom);
-    lastId = std::max(lastId, tracks[i].idFrom);
+    complete = complete && m.key && m.localId && (!setup.gaits || m.parameters);
+    lastChange = std::max({lastChange, tracks[i].keyFrom, tracks[i].idFrom});
   }
   nameHeads(outcome);
-  if (complete && n > 0) {
-    for (size_t k = 0; k < history.size() && !outcome.firstCompleteStep; ++k)
-      if (history[k] == history.back()) outcome.firstCompleteStep = static_cast<long>(k);
-    outcome.discoveryCompleteStep = lastKey;
-    if (ids) outcome.discoverySteps = lastKey - lastId;
+  // Agreed: every module ends with what the protocol gives this robot without loss, delay or
+  // drift (checked against a lock-step run of the same programs); stable: nothing changed for
+  // the last quarter of the run. Anything else is reported as not settled, never as found.
+  const ProtocolOutcome lossless = runProtocolDry(robot, setup);
+  for (size_t i = 0; i < n; ++i)
+    if (outcome.modules[i].key != lossless.modules[i].key ||
+        outcome.modules[i].configuration != lossless.modules[i].configuration)
+      outcome.disagreeing.push_back(static_cast<int>(i));
+  outcome.settled =
+      complete && outcome.disagreeing.empty() && outcome.heads.size() <= 1 && horizon - lastChange >= horizon / 4;
+  if (outcome.settled) {
+    // The first step in which every module held the local ID it ends with, and the first from
+    // there in which every module held everything it ends with.
+    size_t ids = 0;
+    const auto idsFinal = [&](size_t k) {
+      for (size_t i = 0; i < n; ++i)
+        if (history[k][i].localId != history.back()[i].localId) return false;
+      return true;
+    };
+    while (!idsFinal(ids)) ++ids;
+    size_t keys = ids;
+    while (history[keys] != history.back()) ++keys;
+    outcome.firstCompleteStep = static_cast<long>(keys);
+    outcome.discoveryCompleteStep = lastChange;
+    outcome.discoverySteps = static_cast<long>(keys - ids);
   }
   return outcome;
 }

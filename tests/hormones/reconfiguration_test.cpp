@@ -304,6 +304,46 @@ TEST(ConcurrentTransport, DiscoveryCompletesOnRandomTreesUpToThirtyModulesWithLo
   RecordProperty("worst_margin_steps", static_cast<int>(worstMargin));
 }
 
+// Issue 23: at heavy loss a run can end with keys (or a signature) the lossless run does not give,
+// or still changing. Such a run says it did not settle and claims no step; a run that says it
+// settled holds the lossless keys, and its counts are never negative.
+TEST(ConcurrentTransport, AtHeavyLossARunEndsAgreedAndStableOrSaysItDidNot) {
+  const auto robot = shipped("multidof-7-tripod.xml");
+  const ProtocolOutcome lossless = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr});
+  int settled = 0, unsettled = 0, wrongAndUnsettled = 0;
+  for (double loss : {0.3, 0.6, 0.7})
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+      SCOPED_TRACE("loss " + std::to_string(loss) + ", seed " + std::to_string(seed));
+      TransportSettings t;
+      t.loss = loss;
+      t.seed = seed;
+      const ProtocolOutcome o = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr}, t);
+      bool same = o.configuration == lossless.configuration;
+      for (size_t i = 0; i < o.modules.size(); ++i) same = same && o.modules[i].key == lossless.modules[i].key;
+      if (o.settled) {
+        ++settled;
+        EXPECT_TRUE(same) << "a settled run holds the lossless keys";
+        EXPECT_TRUE(o.disagreeing.empty());
+        ASSERT_TRUE(o.discoverySteps && o.firstCompleteStep && o.discoveryCompleteStep);
+        EXPECT_GE(*o.discoverySteps, 0);
+        EXPECT_LE(*o.firstCompleteStep, *o.discoveryCompleteStep);
+      } else {
+        ++unsettled;
+        wrongAndUnsettled += !same;
+        EXPECT_FALSE(o.discoverySteps.has_value());
+        EXPECT_FALSE(o.firstCompleteStep.has_value());
+        EXPECT_FALSE(o.discoveryCompleteStep.has_value());
+        if (!same) {
+          EXPECT_FALSE(o.disagreeing.empty()) << "the modules whose keys are wrong are named";
+        }
+      }
+    }
+  // The rule has both sides here: some runs find the robot, some end with wrong keys.
+  EXPECT_GT(settled, 0);
+  EXPECT_GT(wrongAndUnsettled, 0);
+  RecordProperty("unsettled_runs", unsettled);
+}
+
 TEST(ConcurrentTransport, TheSameSeedGivesTheSameRunAndAnotherSeedAnotherOne) {
   const auto robot = randomTree(20, 5, cad::defaultModule());
   TransportSettings t;

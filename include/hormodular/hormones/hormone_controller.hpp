@@ -163,9 +163,12 @@ struct ProtocolOutcome {
   std::optional<std::uint64_t> configuration;  // the one the head (root) found; none with several heads
   std::optional<int> headModule;               // the first head
   std::vector<int> heads;                      // every module acting as the head (more than one: not recognised)
-  bool settled = true;                         // lock-step: the statuses stopped changing within the run
-  std::optional<int> unrecognisedLegCount;     // thesis
-  std::optional<long> discoverySteps;          // from all local IDs to the last key (or parameters, with gaits)
+  // Lock-step: the statuses stopped changing within the run. Concurrent: every module ended with
+  // the key and configuration of the lossless run, and nothing changed in the run's last quarter.
+  bool settled = true;
+  std::vector<int> disagreeing;  // concurrent: the modules whose key or configuration the lossless run does not give
+  std::optional<int> unrecognisedLegCount;  // thesis
+  std::optional<long> discoverySteps;       // from all local IDs to the last key (or parameters, with gaits)
   std::optional<long> discoveryCompleteStep;
   std::size_t maxPayloadBytes = 0;
   // Concurrent dry runs: the first step in which every module held the key (and configuration) it
@@ -184,6 +187,9 @@ inline long dryRunStepLimit(const RobotDescription& robot) {
 // (plus five modules' worth): far more than the ideal 2·radius + 1. Its discovery step is the one
 // after which no module's key changes again within that horizon.
 inline constexpr long kConcurrentDryPeriodsPerModule = 20;
+inline long concurrentDryRunPeriods(const RobotDescription& robot) {
+  return kConcurrentDryPeriodsPerModule * (robot.moduleCount() + 5);
+}
 
 // "module 3", "modules 0 and 5", "modules 0, 1 and 2".
 std::string modulesText(const std::vector<int>& modules);
