@@ -245,7 +245,21 @@ void registerEvolveCommand(CLI::App& app) {
   sub->add_flag("--force", args->force, "Start over in a folder that already holds a run");
   sub->add_flag("--no-video", args->noVideo, "Do not render best.mp4 at the end (fitness.png is still drawn)");
   args->sim.addTo(sub);
-  sub->callback([args] { evolve(*args); });
+  sub->callback([args, sub] {
+    // A resumed run is the run in its folder (run.json, the checkpoint): an option that would
+    // change it is an error, never silently ignored. Only how it runs may change.
+    if (!args->resume.empty())
+      for (const CLI::Option* option : sub->get_options()) {
+        const std::string name = option->get_name();
+        if (option->count() == 0 || option->get_positional() || name == "--resume" || name == "--out" ||
+            name == "--workers" || name == "--mpi" || name == "--no-video")
+          continue;
+        throw Error(option->get_name() + ": the run in " + args->resume +
+                    " keeps what it was started with (run.json); --resume continues it as it is: drop " +
+                    option->get_name() + ", or start a new run with --out");
+      }
+    evolve(*args);
+  });
 }
 
 }  // namespace hormodular::cli

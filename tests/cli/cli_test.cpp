@@ -493,7 +493,24 @@ TEST(CliEvolve, ResumesBitIdenticallyAfterKillMinus9) {
   EXPECT_NE(resumed.out.find("resuming"), std::string::npos);
   EXPECT_EQ(readAll(killed + "/best.genotype"), readAll(reference + "/best.genotype"));
   EXPECT_EQ(logWithoutTimes(killed), logWithoutTimes(reference));
-  EXPECT_EQ(readAll(killed + "/T0.txt"), readAll(reference + "/T0.txt"));
+  // The run's gait folder (tree protocol): the table and the index it wrote, bit for bit.
+  for (const char* file : {"/index.txt", "/multidof-11-2.txt"}) {
+    ASSERT_TRUE(std::filesystem::is_regular_file(reference + file)) << file;
+    EXPECT_FALSE(readAll(reference + file).empty()) << file;
+    EXPECT_EQ(readAll(killed + file), readAll(reference + file)) << file;
+  }
+  // A resumed run is the run in its folder: a flag that would change it is an error, not ignored.
+  const std::string log = readAll(killed + "/log.csv");
+  for (const std::string flag : {"--generations 20", "--population 12", "--eval-time 5", "--seed 3", "--dt 0.002",
+                                 "--protocol thesis", "--force", "--bounds A=0:10", "--algorithm sade"}) {
+    const auto refused = run("evolve --resume " + killed + " " + flag);
+    EXPECT_EQ(refused.exitCode, 1) << flag << ": " << refused.out;
+    const std::string option = flag.substr(0, flag.find(' '));
+    EXPECT_EQ(refused.out.rfind("error: " + option + ": the run in " + killed + " keeps what it was started with", 0),
+              0u)
+        << flag << ": " << refused.out;
+  }
+  EXPECT_EQ(readAll(killed + "/log.csv"), log);
   std::filesystem::remove_all(reference);
   std::filesystem::remove_all(killed);
 }

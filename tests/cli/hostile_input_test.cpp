@@ -933,4 +933,23 @@ TEST_F(Hostile, AThesisGaitFolderReplacesOnlyItsOwnTablesAndNeverThroughALink) {
   EXPECT_FALSE(fs::exists(at("gaits/T1.txt")));
 }
 
+TEST(HostileDiscovery, HeavyLossNeverReportsWrongKeysAsFound) {
+  // Tripod, 60 % loss, seed 4: the modules end with another signature than the lossless run's.
+  auto r = run("discover " + kTripod + " --loss 0.6 --seed 4");
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_EQ(r.out.find("holds its final key"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("not settled"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the lossless run does not give"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("discovery    "), std::string::npos) << "no step count is claimed: " << r.out;
+  r = run("discover " + kTripod + " --loss 0.6 --seed 4 --json");
+  EXPECT_NE(r.out.find("\"settled\": false"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"disagreeing\": ["), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"discovery_steps\": null"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("\"discovery_steps\": -"), std::string::npos) << r.out;
+  // At 30 % loss the same robot settles, with the lossless signature.
+  r = run("discover " + kTripod + " --loss 0.3 --seed 4 --json");
+  EXPECT_EQ(r.out.find("\"settled\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"configuration\": \"d1bee0075212a031\""), std::string::npos) << r.out;
+}
+
 }  // namespace
