@@ -183,3 +183,19 @@ def test_a_scenario_and_the_concurrent_transport_from_python_equal_the_cli():
     assert lossy.report["transport"]["loss"] == 0.1
     with pytest.raises(hormodular.Error, match="--loss"):
         hormodular.simulate(TRIPOD, gaits=gaits[0], time=1, loss=2)
+
+
+def test_what_python_cannot_take_is_refused_not_guessed():
+    # time=None is no duration (it ran the 30 s default).
+    with pytest.raises(TypeError, match="time must be the simulated seconds"):
+        hormodular.simulate(TRIPOD, gaits=THESIS_GAITS, time=None)
+    # A 2-D genotype is not one gait (it was flattened).
+    genes = genes_of(TRIPOD_GENOTYPE)
+    with pytest.raises(ValueError, match=r"shape \(2, 22\)"):
+        hormodular.simulate(TRIPOD, np.vstack([genes, genes]), time=0.1)
+    with pytest.raises(ValueError, match=r"got shape \(1, 2, 22\)"):
+        hormodular.evaluate(TRIPOD, np.vstack([genes, genes])[np.newaxis], eval_time=0.1)
+    # force="no" is not False (it meant force).
+    with pytest.raises(TypeError, match="force must be True or False, not 'no'"):
+        hormodular.evolve(TRIPOD, "/nonexistent/never-written", force="no")
+    assert not os.path.exists("/nonexistent/never-written")

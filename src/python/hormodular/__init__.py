@@ -47,6 +47,13 @@ def _flags(options):
     return flags
 
 
+def _flag_value(name, value):
+    """A True/False argument: refuses what only looks like one ("no" would be true in Python)."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be True or False, not {value!r}")
+    return bool(value)
+
+
 def _text(value):
     if isinstance(value, (float, np.floating)):
         return repr(float(value))  # the shortest text that reads back as the same double
@@ -103,7 +110,10 @@ def _robot_path(robot):
 
 def _genotype_text(genotype):
     """A genotype file's text from an array of 3 × modules + 1 genes."""
-    genes = np.asarray(genotype, dtype=float).ravel()
+    genes = np.asarray(genotype, dtype=float)
+    if genes.ndim != 1:
+        raise ValueError(f"genotype: expected one row of 3 × modules + 1 genes, got an array of shape {genes.shape} "
+                         "(for a batch use evaluate())")
     if genes.size < 1 or (genes.size - 1) % 3:
         raise Error(f"genotype: expected 3 × modules + 1 genes (A O Phi per module, then f), got {genes.size}")
     rows = [" ".join(repr(float(g)) for g in genes[i:i + 3]) for i in range(0, genes.size - 1, 3)]
@@ -138,6 +148,8 @@ def simulate(robot, genotype=None, *, gaits=None, time=30.0, sample_period=0.01,
     ``settings`` (a JSON file), ``dt``, ``friction``, ``torque_limit`` … ``sample_period=None``
     skips the trajectory.
     """
+    if time is None:
+        raise TypeError("time must be the simulated seconds (a number), not None")
     flags = [_robot_path(robot)] + _flags(dict(gaits=gaits, time=time, **options))
     text = ""
     if isinstance(genotype, (str, os.PathLike)):
@@ -166,6 +178,8 @@ def evaluate(robot, genotypes, eval_time=30.0, workers=1, **settings):
     batch = np.asarray(genotypes, dtype=float)
     if batch.ndim == 1:
         batch = batch[np.newaxis, :]
+    if batch.ndim != 2:
+        raise ValueError(f"genotypes: expected an N × D array (D = 3 × modules + 1), got shape {batch.shape}")
     return _core.evaluate(_robot_path(robot), batch, float(eval_time), float(workers), _flags(settings))
 
 
@@ -176,5 +190,6 @@ def evolve(robot, out, *, algorithm="de", population=40, generations=16, eval_ti
     dict: generation, evaluations, best_cm_s, mean_cm_s, worst_cm_s, elapsed_s. Returns the folder,
     the best speed, the best genotype (a genotype file's text) and the log."""
     return _core.evolve(_robot_path(robot), _path(out), algorithm, float(population), float(generations),
-                        float(eval_time), float(seed), float(workers), protocol or "", bounds or "", bool(force),
+                        float(eval_time), float(seed), float(workers), protocol or "", bounds or "",
+                        _flag_value("force", force),
                         _flags(settings), progress)
