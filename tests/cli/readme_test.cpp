@@ -183,7 +183,9 @@ TEST(Readme, ConsoleExamplesShowWhatTheProgramPrints) {
       const bool showsAnError = std::any_of(command.expected.begin(), command.expected.end(), [](const std::string& l) {
         return l.find("error: ") != std::string::npos;
       });
-      if (!showsAnError) {
+      if (showsAnError) {
+        EXPECT_EQ(actual.exitCode, 1) << "the README shows an error: the program exits 1 on errors";
+      } else {
         EXPECT_EQ(actual.exitCode, 0) << "the README shows no error";
       }
       ++ran;
