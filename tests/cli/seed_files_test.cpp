@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "cli/cli_runner.hpp"
 #include "hormodular/files.hpp"
@@ -210,10 +213,51 @@ TEST(SeedFiles, NormalisedVectorsAsTheThesisPrintedThem) {
       "A=0:80,O=-45:45,PHI=0:360,F=0:1.5 " +
       quoted((dir.path() / "v.txt").string()) + " " + robot + " -o " + quoted((dir.path() / "out").string()));
   ASSERT_EQ(r.exitCode, 0) << r.out;
-  // Module 0 (the head, key 31466): A = (0.434181 + 1) / 2 * 80.
-  const std::string table = read(dir.path() / "out/T1.txt");
-  EXPECT_NE(table.find(" 31466 57.367"), std::string::npos) << table;
-  EXPECT_EQ(table.find("nan"), std::string::npos) << table;
+  // Every gene, by hand: a normalised g in [-1, 1] is lo + (g + 1) / 2 · (hi − lo) of its bound; the
+  // genes run A O Phi per module index, then f. Each module's row is found by its thesis key.
+  std::vector<double> v;
+  {
+    std::string text = kThesisTripodVector;
+    text = text.substr(text.find('[') + 1);
+    for (char& c : text)
+      if (c == ',' || c == ']' || c == ';') c = ' ';
+    std::istringstream numbers(text);
+    for (double g; numbers >> g;) v.push_back(g);
+  }
+  ASSERT_EQ(v.size(), 22u);
+  const auto mapped = [](double g, double lo, double hi) { return lo + (g + 1) / 2 * (hi - lo); };
+  const auto keys = nlohmann::json::parse(runCli("discover --protocol thesis --json " + robot).out)["modules"];
+  std::map<long, std::array<double, 3>> rows;
+  {
+    std::istringstream table(read(dir.path() / "out/T1.txt"));
+    for (std::string line; std::getline(table, line);) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream fields(line);
+      long key = 0;
+      std::array<double, 3> row{};
+      fields >> key >> row[0] >> row[1] >> row[2];
+      rows[key] = row;
+    }
+  }
+  ASSERT_EQ(keys.size(), 7u);
+  for (size_t i = 0; i < 7; ++i) {
+    const long key = keys[i]["key"].get<long>();
+    ASSERT_TRUE(rows.count(key)) << "module " << i << " key " << key;
+    EXPECT_NEAR(rows[key][0], mapped(v[3 * i], 0, 80), 1e-9) << "module " << i << " A";
+    EXPECT_NEAR(rows[key][1], mapped(v[3 * i + 1], -45, 45), 1e-9) << "module " << i << " O";
+    EXPECT_NEAR(rows[key][2], mapped(v[3 * i + 2], 0, 360), 1e-9) << "module " << i << " Phi";
+  }
+  EXPECT_NEAR(rows[31466][0], 57.36724, 1e-9);  // module 0, the head: (0.434181 + 1) / 2 · 80
+  const std::string frequencies = read(dir.path() / "out/frequencies.txt");
+  std::istringstream fLines(frequencies);
+  double f = -1;
+  for (std::string line; std::getline(fLines, line);)
+    if (!line.empty() && line[0] != '#') {
+      std::istringstream fields(line);
+      double id = 0;
+      fields >> id >> f;
+    }
+  EXPECT_NEAR(f, mapped(v[21], 0, 1.5), 1e-9) << frequencies;
 
   // A vector genotype-to-table refuses, writing nothing: its message.
   const auto refused = [&](const std::string& name, const std::string& vector) {
