@@ -222,13 +222,29 @@ TEST(SimulatedImu, NoiseUpTo30DegreesChangesNothing) {
   EXPECT_NE(readImu(sim.modulePoses(), {}, {30, 4}), readImu(sim.modulePoses(), {}, {30, 5}));
 }
 
-TEST(SimulatedImu, PastFortyFiveDegreesModulesSayTheyCannotTrustIt) {
+// Two quarter-turn orientations are at least 90° apart, so a reading θ away from the truth rounds to
+// the truth while θ < 45°; past 45° it can round to a wrong one, which then lies at least 90° − θ
+// from the reading — more than the 30° trust limit while θ < 60°. So below 45° no reading is
+// wrong, and past it the wrong ones are exactly among those the module says it cannot trust.
+TEST(SimulatedImu, PastFortyFiveDegreesAWrongReadingSaysItCannotBeTrusted) {
   const auto r = robot("multidof-11-2.xml");
   MujocoSimulation sim(MujocoModel::build(r, {}));
-  int untrusted = 0;
-  for (std::uint64_t seed = 1; seed <= 20; ++seed)
-    for (const auto& reading : readImu(sim.modulePoses(), {}, {60, seed})) untrusted += !reading.trusted;
-  EXPECT_GT(untrusted, 0);
+  std::vector<Orientation> truth;
+  for (const auto& m : r->modules()) truth.push_back(m.orientation);
+  int wrongBelow45 = 0, wrongPast45 = 0, wrongButTrusted = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    const auto below = readImu(sim.modulePoses(), {}, {44, seed});
+    const auto past = readImu(sim.modulePoses(), {}, {59, seed});
+    for (size_t i = 0; i < truth.size(); ++i) {
+      wrongBelow45 += below[i].orientation.rotation() != truth[i].rotation();
+      const bool wrong = past[i].orientation.rotation() != truth[i].rotation();
+      wrongPast45 += wrong;
+      wrongButTrusted += wrong && past[i].trusted;
+    }
+  }
+  EXPECT_EQ(wrongBelow45, 0);
+  EXPECT_GT(wrongPast45, 0) << "59° of noise should round some readings wrong";
+  EXPECT_EQ(wrongButTrusted, 0);
   // Without poses (the real robot) the file's orientations are read, exactly.
   const std::vector<Orientation> file{{0, 0, 180}, {0, 90, 0}};
   const auto readings = readImu({}, file, {60, 1});

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -76,7 +77,7 @@ TEST(ScenarioPhysics, TheTripodThatLosesItsTailRediscoversAndWalksOnItsTwoLimbGa
   ASSERT_TRUE(e.noticedStep.has_value());
   EXPECT_LE(*e.noticedStep - e.step, kLinkTimeoutSteps + 1);
   ASSERT_TRUE(e.rediscoveredStep.has_value());
-  EXPECT_LE(*e.rediscoveredStep - *e.noticedStep, 2 * 2 + 2);  // the remaining robot has radius 2
+  EXPECT_LE(*e.rediscoveredStep - *e.noticedStep, 2 * 2 + 1);  // 2·radius + 1: the remaining robot has radius 2
   EXPECT_EQ(e.configuration, noTail.configuration);
   EXPECT_TRUE(e.configurationHasGait);
   EXPECT_GT(e.speedBeforeCmS, 5.0);
@@ -274,9 +275,33 @@ TEST(ScenarioCli, RenderShowsTheScenario) {
                                  (kSource / "gaits/tree").string() + " --scenario " +
                                  (kSource / "scenarios/tripod-loses-tail.txt").string() +
                                  " --time 12 --fps 2 --size 64x48 -o " + frames.string());
-  if (r.out.find("no OpenGL") != std::string::npos) GTEST_SKIP() << r.out;
+  if (r.out.find("no offscreen OpenGL") != std::string::npos) GTEST_SKIP() << r.out;
   ASSERT_EQ(r.exitCode, 0) << r.out;
   EXPECT_NE(r.out.find("(25 frames"), std::string::npos) << r.out;
+  // The same run without the scenario, twice: those two give the same last frame (the render is
+  // deterministic), the scenario's differs (the tail limb came off).
+  std::vector<std::vector<std::filesystem::path>> plainFrames;
+  for (const char* name : {"plain-1", "plain-2"}) {
+    const auto p = testing::runCli("render " + (kSource / "robots/multidof-7-tripod.xml").string() + " --gaits " +
+                                   (kSource / "gaits/tree").string() + " --time 12 --fps 2 --size 64x48 -o " +
+                                   (dir.path() / name).string());
+    ASSERT_EQ(p.exitCode, 0) << p.out;
+    plainFrames.emplace_back();
+    for (const auto& e : std::filesystem::directory_iterator(dir.path() / name)) plainFrames.back().push_back(e.path());
+    std::sort(plainFrames.back().begin(), plainFrames.back().end());
+  }
+  std::vector<std::filesystem::path> with;
+  for (const auto& e : std::filesystem::directory_iterator(frames)) with.push_back(e.path());
+  std::sort(with.begin(), with.end());
+  const auto& without = plainFrames[0];
+  ASSERT_EQ(with.size(), without.size());
+  ASSERT_GE(with.size(), 25u);
+  const auto bytes = [](const std::filesystem::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  EXPECT_EQ(bytes(plainFrames[1][24]), bytes(without[24])) << "the same run renders the same frame";
+  EXPECT_NE(bytes(with[24]), bytes(without[24])) << "12 s: the scenario shows";
 }
 
 TEST(ScenarioCli, ThesisProtocolAndBadFilesAreRefused) {

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "hormodular/hormones/hormone_controller.hpp"
@@ -34,17 +35,35 @@ TEST(Render, FramesShowTheRobotInItsRoleColours) {
   ASSERT_EQ(plain.rgb.size(), 160u * 120u * 3u);
   EXPECT_GT(variance(plain), 50.0);  // not a blank frame
 
-  // Everything pure green: the robot's pixels turn green.
-  const std::vector<Rgba> green(7, Rgba{0, 1, 0, 1});
-  const Image coloured = renderer.render(sim, green);
-  auto greenish = [](const Image& im) {
+  // The role palette, as the hormone controller's roles give it (head red, limbs blue, legs green):
+  // each role's colour shows where the plain frame has none of it.
+  const ProtocolOutcome roles = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr});
+  std::vector<Rgba> palette;
+  for (const auto& m : roles.modules) palette.push_back(roleColour(roleName(m.role)));
+  const Image coloured = renderer.render(sim, palette);
+  const auto count = [](const Image& im, int channel) {  // pixels where one channel clearly dominates
     long n = 0;
-    for (size_t i = 0; i + 2 < im.rgb.size(); i += 3)
-      n += im.rgb[i + 1] > 2 * im.rgb[i] + 40 && im.rgb[i + 1] > 2 * im.rgb[i + 2] + 40;
+    for (size_t i = 0; i + 2 < im.rgb.size(); i += 3) {
+      const int c = im.rgb[i + static_cast<size_t>(channel)];
+      const int a = im.rgb[i + static_cast<size_t>((channel + 1) % 3)];
+      const int b = im.rgb[i + static_cast<size_t>((channel + 2) % 3)];
+      n += c > a + 60 && c > b + 60;
+    }
     return n;
   };
-  EXPECT_GT(greenish(coloured), 100);
-  EXPECT_EQ(greenish(plain), 0);
+  for (const auto& [role, channel] : {std::pair{"head", 0}, std::pair{"leg", 1}, std::pair{"limb", 2}}) {
+    // The same frame with this role's modules in the grey of "unknown": its colour goes away.
+    std::vector<Rgba> without = palette;
+    int modules = 0;
+    for (size_t i = 0; i < roles.modules.size(); ++i)
+      if (roleName(roles.modules[i].role) == role) {
+        without[i] = roleColour("unknown");
+        ++modules;
+      }
+    ASSERT_GT(modules, 0) << "the tripod has a " << role;
+    EXPECT_GT(count(coloured, channel) - count(renderer.render(sim, without), channel), 20)
+        << role << ": its modules show in its colour";
+  }
   EXPECT_EQ(roleColour("unknown"), roleColour("anything else"));
   EXPECT_NE(roleColour("head"), roleColour("leg"));
 }
