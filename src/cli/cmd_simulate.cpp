@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include <algorithm>
+#include <array>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -44,11 +46,11 @@ std::string trajectoryCsv(const Trajectory& trajectory) {
 }
 
 // Per event: when the modules noticed and settled, what they found and the speed before and after.
+// Every column is as wide as its longest entry (an event line can be long) plus two spaces.
 void printEvents(const ScenarioOutcome& scenario, const GaitLibrary& gaits, std::ostream& report) {
-  report << "\n"
-         << std::left << std::setw(34) << "event" << std::setw(8) << "step" << std::setw(10) << "noticed"
-         << std::setw(13) << "rediscovered" << std::setw(48) << "configuration (module)"
-         << "speed before/after cm/s\n";
+  using Row = std::array<std::string, 6>;
+  std::vector<Row> rows{
+      {"event", "step", "noticed", "rediscovered", "configuration (module)", "speed before/after cm/s"}};
   for (const EventReport& e : scenario.events) {
     std::string configuration = "-";
     if (e.configuration) {
@@ -56,13 +58,23 @@ void printEvents(const ScenarioOutcome& scenario, const GaitLibrary& gaits, std:
       const auto name = gaits.robotNames.find(*e.configuration);
       configuration += name != gaits.robotNames.end() ? " " + name->second : e.configurationHasGait ? "" : " no gait";
     }
-    configuration += " (" + std::to_string(e.reportedModule) + ") ";
+    configuration += " (" + std::to_string(e.reportedModule) + ")";
     const auto after = [&e](const std::optional<long>& s) {
       return s ? "+" + std::to_string(*s - e.step) : std::string("-");
     };
-    report << std::left << std::setw(34) << e.event.text << std::setw(8) << e.step << std::setw(10)
-           << after(e.noticedStep) << std::setw(13) << after(e.rediscoveredStep) << std::setw(48) << configuration
-           << std::fixed << std::setprecision(2) << e.speedBeforeCmS << " / " << e.speedAfterCmS << "\n";
+    std::ostringstream speeds;
+    speeds << std::fixed << std::setprecision(2) << e.speedBeforeCmS << " / " << e.speedAfterCmS;
+    rows.push_back({e.event.text, std::to_string(e.step), after(e.noticedStep), after(e.rediscoveredStep),
+                    configuration, speeds.str()});
+  }
+  Row::size_type columns = rows.front().size();
+  std::vector<size_t> width(columns, 0);
+  for (const Row& row : rows)
+    for (size_t c = 0; c < columns; ++c) width[c] = std::max(width[c], row[c].size() + 2);
+  report << "\n";
+  for (const Row& row : rows) {
+    for (size_t c = 0; c + 1 < columns; ++c) report << std::left << std::setw(static_cast<int>(width[c])) << row[c];
+    report << row.back() << "\n";
   }
   report << "  (noticed, rediscovered: communication steps after the event; modules that held still have no gait\n"
             "   for the configuration they found)\n";
@@ -123,7 +135,8 @@ void simulate(const SimulateArgs& args) {
       if (!hormones->status(i).orientationTrusted)
         report << "  module " << i << " cannot trust its IMU: its reading is more than " << kImuTrustLimitDeg
                << " degrees from any quarter turn\n";
-    if (const auto incomplete = incompleteDiscoveryMessage(*hormones); unrecognised.empty() && !incomplete.empty())
+    if (const auto incomplete = incompleteDiscoveryMessage(prepared, outcome);
+        unrecognised.empty() && !incomplete.empty())
       report << "  " << incomplete << "\n";
     const auto steps = hormones->discoverySteps();
     if (const auto complete = hormones->parametersCompleteTime(); steps && complete)

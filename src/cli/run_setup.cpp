@@ -11,6 +11,7 @@
 #include "cli/number_option.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/protocol.hpp"
+#include "hormodular/sim/scenario_run.hpp"
 #include "hormodular/viz/render.hpp"
 
 namespace hormodular::cli {
@@ -158,6 +159,7 @@ PreparedRun prepareRun(const RunCli& args, Diagnostics* notes) {
         chooseProtocol(args.protocol, sources.empty() ? std::nullopt : std::optional(sources.front().folder));
     if (!args.scenario.empty()) {
       run.scenario = readScenarioFile(args.scenario, robot);
+      checkScenarioFitsRun(*run.scenario, run.options, "--time");
       if (protocol != Protocol::Tree)
         throw Error("--scenario needs the tree protocol (--protocol tree, or a tree gait folder)");
     }

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "cli/simulation_run.hpp"
 
+#include <algorithm>
+
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/protocol.hpp"
 #include "hormodular/robot/sensors.hpp"
@@ -45,7 +47,9 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
   const SimulationSettings& settings = run.settings;
   const double distance = outcome.result.distance.value_or(0);
   const double speedCm = 100.0 * outcome.result.speed.value_or(0);
-  const bool recognised = !outcomeOfProtocol || outcomeOfProtocol->configuration.has_value();
+  // What the modules of this run found, not only what the protocol gives the robot.
+  const std::optional<std::uint64_t> found = configurationFoundInRun(run, outcome);
+  const bool recognised = !outcomeOfProtocol || found.has_value();
   const std::string unrecognised = run.unrecognisedMessage();
   nlohmann::ordered_json j;
   j["robot"] = robot.name();
@@ -54,14 +58,9 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
     const bool thesis = hormones->protocol() == Protocol::Thesis;
     j["protocol"] = protocolName(hormones->protocol());
     j["configuration_recognised"] = recognised;
-    j["configuration"] =
-        outcomeOfProtocol->configuration
-            ? nlohmann::json(configurationText(hormones->protocol(), *outcomeOfProtocol->configuration))
-            : nlohmann::json();
-    if (thesis)
-      j["configuration_id"] =
-          outcomeOfProtocol->configuration ? nlohmann::json(*outcomeOfProtocol->configuration) : nlohmann::json();
-    j["configuration_has_gait"] = run.configurationHasGait();
+    j["configuration"] = found ? nlohmann::json(configurationText(hormones->protocol(), *found)) : nlohmann::json();
+    if (thesis) j["configuration_id"] = found ? nlohmann::json(*found) : nlohmann::json();
+    j["configuration_has_gait"] = found ? nlohmann::json(run.configurationHasGait()) : nlohmann::json();
     if (!unrecognised.empty()) {
       j["head_module"] =
           outcomeOfProtocol->headModule ? nlohmann::json(*outcomeOfProtocol->headModule) : nlohmann::json();
@@ -75,7 +74,7 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
     const auto complete = hormones->parametersCompleteTime();
     j["discovery_steps"] = steps ? nlohmann::json(*steps) : nlohmann::json();
     j["discovery_time_s"] = complete ? nlohmann::json(*complete) : nlohmann::json();
-    if (const auto incomplete = incompleteDiscoveryMessage(*hormones); unrecognised.empty() && !incomplete.empty())
+    if (const auto incomplete = incompleteDiscoveryMessage(run, outcome); unrecognised.empty() && !incomplete.empty())
       j["message"] = incomplete;
     j["comm_period_s"] = options.communicationPeriod;
     j["max_payload_bytes"] = hormones->maxPayloadBytes();
@@ -87,6 +86,8 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
       module["local_id"] = m.localId ? nlohmann::json(m.localId->value()) : nlohmann::json();
       module["role"] = roleName(m.role);
       if (thesis) module["configuration_id"] = m.configuration ? nlohmann::json(*m.configuration) : nlohmann::json();
+      if (!thesis)
+        module["configuration"] = m.configuration ? nlohmann::json(signatureText(*m.configuration)) : nlohmann::json();
       module["key"] = m.key ? nlohmann::json(*m.key) : nlohmann::json();
       module["discovered_step"] = m.discoveredStep ? nlohmann::json(*m.discoveredStep) : nlohmann::json();
       if (!m.orientationTrusted) module["orientation_trusted"] = false;
@@ -134,14 +135,34 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
   return j;
 }
 
-std::string incompleteDiscoveryMessage(const HormoneController& hormones) {
-  if (hormones.discoverySteps()) return {};
+std::optional<std::uint64_t> configurationFoundInRun(const PreparedRun& run, const SimulationOutcome& outcome) {
+  if (!run.hormones || !run.outcome || !run.outcome->configuration) return std::nullopt;
+  const std::vector<ModuleStatus> statuses =
+      outcome.scenario ? outcome.scenario->beforeFirstEvent : run.hormones->statuses();
+  const bool all = std::all_of(statuses.begin(), statuses.end(), [&](const ModuleStatus& m) {
+    return m.key && m.configuration == run.outcome->configuration;
+  });
+  return all ? run.outcome->configuration : std::nullopt;
+}
+
+std::string incompleteDiscoveryMessage(const PreparedRun& run, const SimulationOutcome& outcome) {
+  const HormoneController& hormones = *run.hormones;
+  const bool found = !run.outcome || !run.outcome->configuration || configurationFoundInRun(run, outcome);
+  if (hormones.discoverySteps() && found) return {};
   std::vector<int> untrusted;
   for (size_t i = 0; i < hormones.moduleCount(); ++i)
     if (!hormones.status(i).orientationTrusted) untrusted.push_back(static_cast<int>(i));
-  std::string message = "discovery did not complete in this run";
+  const bool beforeEvent = outcome.scenario && !outcome.scenario->events.empty();
+  std::string message = beforeEvent && hormones.discoverySteps()
+                            ? "discovery had not completed when the first event happened (t = " +
+                                  formatNumber(outcome.scenario->events.front().event.time) + " s)"
+                            : "discovery did not complete in this run";
+  if (!found)
+    message += ": the modules did not all find configuration " +
+               configurationText(hormones.protocol(), *run.outcome->configuration) +
+               " (the one a lossless run gives) or their keys";
   if (!untrusted.empty())
-    message += ": " + modulesText(untrusted) +
+    message += std::string(found ? ": " : "; ") + modulesText(untrusted) +
                (untrusted.size() > 1 ? " cannot trust their IMU" : " cannot trust its IMU") + " (more than " +
                formatNumber(kImuTrustLimitDeg) + " degrees from any quarter turn)";
   return message + "; modules without parameters held still";

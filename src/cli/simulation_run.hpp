@@ -34,8 +34,12 @@ SimulationOutcome runSimulation(PreparedRun& run, std::optional<double> samplePe
 
 // What `simulate --json` prints.
 nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOutcome& outcome);
+// The configuration the run's modules found: the one the protocol gives the robot, when every
+// module held it with a key at the end (before the first event, in a scenario run); nullopt when
+// they did not (lost hormones, too short a run, an event before discovery completed).
+std::optional<std::uint64_t> configurationFoundInRun(const PreparedRun& run, const SimulationOutcome& outcome);
 // Why discovery did not complete in a run of a recognised robot (modules that cannot trust their
-// IMU, or too short a run); empty when it completed.
-std::string incompleteDiscoveryMessage(const HormoneController& hormones);
+// IMU, hormones lost, too short a run); empty when it completed.
+std::string incompleteDiscoveryMessage(const PreparedRun& run, const SimulationOutcome& outcome);
 
 }  // namespace hormodular::cli

@@ -119,6 +119,52 @@ ScenarioEvent parseLine(const std::vector<std::string>& words, const SourceLocat
   return e;
 }
 
+// Which module is the root of each part a detach cut off: the module on the far side of the cut
+// (from the part that keeps the robot's centre module, or from the old part's root). Only a root
+// may be bolted on elsewhere: an attach moves its whole part, and the centre's part never moves.
+class DetachedParts {
+ public:
+  explicit DetachedParts(const RobotDescription& robot)
+      : centre_(kinematicRoot(robot)), line_(static_cast<size_t>(robot.moduleCount()), 0) {}
+
+  // `module` and `other` were bolted together until now (the event on `line`).
+  void detached(const Wiring& wiring, int module, int other, int line) {
+    const auto holds = [&](const std::vector<int>& part, int m) {
+      return std::find(part.begin(), part.end(), m) != part.end();
+    };
+    const std::vector<int> side = wiring.partOf(module), otherSide = wiring.partOf(other);
+    // The side that keeps the centre, or the old part's root, stays; the other side is a new part.
+    const auto keeps = [&](const std::vector<int>& part) {
+      return holds(part, centre_) || std::any_of(part.begin(), part.end(), [&](int m) { return isRoot(m); });
+    };
+    const int root = keeps(side) ? other : keeps(otherSide) ? module : other;
+    line_[static_cast<size_t>(root)] = line;
+  }
+  // Throws Error unless `module` is the root of a part detached earlier.
+  void checkAttachable(const Wiring& wiring, int module) const {
+    const std::vector<int> part = wiring.partOf(module);
+    const std::string who = "cannot attach module " + std::to_string(module);
+    if (std::find(part.begin(), part.end(), centre_) != part.end())
+      throw Error(who + ": its part holds the robot's centre (module " + std::to_string(centre_) +
+                  "), which never moves; attach the root of a part detached earlier (the module on the far side of "
+                  "its detach)");
+    if (!isRoot(module)) {
+      const auto root = std::find_if(part.begin(), part.end(), [&](int m) { return isRoot(m); });
+      throw Error(who + ": it is not the root of its part" +
+                  (root != part.end() ? " (module " + std::to_string(*root) + ", detached on line " +
+                                            std::to_string(line_[static_cast<size_t>(*root)]) + ")"
+                                      : std::string()));
+    }
+  }
+  // `module`'s part is bolted on: it is no part's root any more.
+  void attached(int module) { line_[static_cast<size_t>(module)] = 0; }
+
+ private:
+  bool isRoot(int module) const { return line_[static_cast<size_t>(module)] > 0; }
+  int centre_;
+  std::vector<int> line_;  // per module: the line of the detach that made it a part's root; 0: none
+};
+
 }  // namespace
 
 Scenario parseScenario(const std::string& text, const std::string& fileName, const RobotDescription& robot) {
@@ -145,17 +191,24 @@ Scenario parseScenario(const std::string& text, const std::string& fileName, con
                    [](const ScenarioEvent& a, const ScenarioEvent& b) { return a.time < b.time; });
   // Check each event against the robot as the events before it leave it.
   Wiring wiring(robot);
+  DetachedParts detached(robot);
   std::vector<bool> failed(static_cast<size_t>(robot.moduleCount()), false);
   for (const ScenarioEvent& e : scenario.events) {
     const SourceLocation where{fileName, e.line};
     try {
       switch (e.kind) {
-        case ScenarioEventKind::Detach:
-          wiring.detach(e.module, e.connector);
+        case ScenarioEventKind::Detach: {
+          const Connection gone = wiring.detach(e.module, e.connector);
+          detached.detached(wiring, e.module, gone.module, e.line);
           break;
-        case ScenarioEventKind::Attach:
+        }
+        case ScenarioEventKind::Attach: {
+          const Wiring before = wiring;
           wiring.attach(e.module, e.connector, e.other, e.otherConnector, e.rotation);
+          detached.checkAttachable(before, e.other);
+          detached.attached(e.other);
           break;
+        }
         case ScenarioEventKind::Fail:
           if (failed[static_cast<size_t>(e.module)])
             throw Error("module " + std::to_string(e.module) + " has already failed");

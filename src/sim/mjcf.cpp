@@ -36,24 +36,6 @@ std::string xyaxes(const Rotation& r) {
   return out.str();
 }
 
-// Hops from `from` to every module.
-std::vector<int> hopsFrom(const RobotDescription& robot, int from) {
-  std::vector<int> hops(static_cast<size_t>(robot.moduleCount()), -1);
-  std::queue<int> queue;
-  hops[static_cast<size_t>(from)] = 0;
-  queue.push(from);
-  while (!queue.empty()) {
-    const int i = queue.front();
-    queue.pop();
-    for (const auto& c : robot.module(i).connections)
-      if (c && hops[static_cast<size_t>(c->module)] < 0) {
-        hops[static_cast<size_t>(c->module)] = hops[static_cast<size_t>(i)] + 1;
-        queue.push(c->module);
-      }
-  }
-  return hops;
-}
-
 struct TreeNode {
   int parent = -1;              // module this one hangs from in the kinematic tree (-1: the root)
   Connector parentConnector{};  // on the parent
@@ -465,19 +447,6 @@ ContactCapacity contactCapacityFor(int contacts, const RobotDescription& robot) 
 
 ContactCapacity initialContactCapacity(const RobotDescription& robot) {
   return contactCapacityFor(2 * robot.moduleCount() + 32, robot);
-}
-
-int kinematicRoot(const RobotDescription& robot) {
-  int best = 0, bestReach = std::numeric_limits<int>::max();
-  for (int i = 0; i < robot.moduleCount(); ++i) {
-    const auto hops = hopsFrom(robot, i);
-    const int reach = *std::max_element(hops.begin(), hops.end());
-    if (reach < bestReach) {
-      best = i;
-      bestReach = reach;
-    }
-  }
-  return best;
 }
 
 std::string moduleBodyName(int module) {

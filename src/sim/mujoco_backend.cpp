@@ -314,8 +314,13 @@ void MujocoSimulation::setLimp(int joint, bool limp) {
   limp_.at(static_cast<size_t>(joint)) = limp;
 }
 
-void MujocoSimulation::placeAndBolt(size_t bolt, const std::vector<int>& modules) {
+std::optional<PlacementOverlap> MujocoSimulation::placeAndBolt(size_t bolt, const std::vector<int>& modules) {
   const mjModel* m = current();
+  const auto partRoot = [m](int body) {
+    while (m->body_parentid[body] != 0) body = m->body_parentid[body];
+    return body;
+  };
+  const int centrePart = partRoot(model_->rootBody());
   const int eq = model_->boltEqualities()[bolt];
   const int body1 = m->eq_obj1id[eq], body2 = m->eq_obj2id[eq];
   // Where body2 must be: body1's pose times the weld's relative pose.
@@ -326,11 +331,18 @@ void MujocoSimulation::placeAndBolt(size_t bolt, const std::vector<int>& modules
   mjtNum inversePos[3], inverseQuat[4], movePos[3], moveQuat[4];
   mju_negPose(inversePos, inverseQuat, data_->xpos + 3 * body2, data_->xquat + 4 * body2);
   mju_mulPose(movePos, moveQuat, target, targetQuat, inversePos, inverseQuat);
-  std::vector<int> moved;
+  std::vector<int> moved;  // the moved parts' root bodies
   for (int module : modules) {
-    const int qpos = model_->partJoint().at(static_cast<size_t>(module));
-    if (std::find(moved.begin(), moved.end(), qpos) != moved.end()) continue;
-    moved.push_back(qpos);
+    const int root = partRoot(model_->moduleBodies().at(static_cast<size_t>(module)));
+    if (root == centrePart)
+      throw Error("cannot move module " + std::to_string(module) +
+                  ": its part holds the robot's centre (the distance would count the jump)");
+    if (std::find(moved.begin(), moved.end(), root) == moved.end()) moved.push_back(root);
+  }
+  SavedState before;
+  save(before);
+  for (int root : moved) {
+    const int qpos = m->jnt_qposadr[m->body_jntadr[root]];
     mjtNum pos[3], quat[4];
     mju_mulPose(pos, quat, movePos, moveQuat, data_->qpos + qpos, data_->qpos + qpos + 3);
     mju_copy3(data_->qpos + qpos, pos);
@@ -338,14 +350,36 @@ void MujocoSimulation::placeAndBolt(size_t bolt, const std::vector<int>& modules
     mju_normalize4(data_->qpos + qpos + 3);
   }
   // The moved parts start at rest.
-  for (int body = 1; body < m->nbody; ++body) {
-    int root = body;
-    while (m->body_parentid[root] != 0) root = m->body_parentid[root];
-    if (std::find(moved.begin(), moved.end(), m->jnt_qposadr[m->body_jntadr[root]]) != moved.end())
-      mju_zero(data_->qvel + m->body_dofadr[body], m->body_dofnum[body]);
+  const auto isMoved = [&](int body) { return std::find(moved.begin(), moved.end(), partRoot(body)) != moved.end(); };
+  for (int body = 1; body < m->nbody; ++body)
+    if (isMoved(body)) mju_zero(data_->qvel + m->body_dofadr[body], m->body_dofnum[body]);
+  mj_forward(m, data_);
+  // The deepest contact between a moved box and the floor or a box that did not move.
+  std::vector<int> moduleOfBody(static_cast<size_t>(m->nbody), -1);
+  for (int module = 0; module < static_cast<int>(model_->moduleBodies().size()); ++module)
+    for (const std::string& name : {moduleBodyName(module), moduleHeadName(module)}) {
+      const int body = mj_name2id(m, mjOBJ_BODY, name.c_str());
+      if (body >= 0) moduleOfBody[static_cast<size_t>(body)] = module;
+    }
+  std::optional<PlacementOverlap> deepest;
+  for (int i = 0; i < data_->ncon; ++i) {
+    const mjContact& contact = data_->contact[i];
+    int a = m->geom_bodyid[contact.geom1], b = m->geom_bodyid[contact.geom2];
+    if (isMoved(b) && !isMoved(a)) std::swap(a, b);
+    if (!isMoved(a) || (b != 0 && isMoved(b))) continue;
+    const double depth = -contact.dist;
+    if (depth <= kPlacementOverlapLimit || (deepest && depth <= deepest->depth)) continue;
+    deepest = PlacementOverlap{moduleOfBody[static_cast<size_t>(a)],
+                               b == 0 ? std::nullopt : std::optional(moduleOfBody[static_cast<size_t>(b)]), depth};
+  }
+  if (deepest) {
+    restore(before);
+    mj_forward(m, data_);
+    return deepest;
   }
   setBolted(bolt, true);
   mj_forward(m, data_);
+  return std::nullopt;
 }
 
 std::array<double, 3> MujocoSimulation::centre() const {

@@ -79,7 +79,30 @@ double speedBetween(const std::vector<Observation>& track, double from, double t
   return 100.0 * std::hypot(b.centre[0] - a.centre[0], b.centre[1] - a.centre[1]) / (b.time - a.time);
 }
 
+std::string overlapText(const ScenarioEvent& e, double time, const PlacementOverlap& overlap) {
+  return "at t = " + formatNumber(time) + " s this attach would put module " + std::to_string(overlap.module) +
+         " inside " +
+         (overlap.otherModule ? "module " + std::to_string(*overlap.otherModule) : std::string("the floor")) + " (" +
+         formatNumber(std::round(overlap.depth * 1e4) / 10) + " mm deep; at most " +
+         formatNumber(kPlacementOverlapLimit * 1000) + " mm is allowed): MuJoCo would push the part out and fling " +
+         "the robot. Bolt module " + std::to_string(e.other) +
+         " on with another connector or rotation, or at another time";
+}
+
 }  // namespace
+
+void checkScenarioFitsRun(const Scenario& scenario, const RunOptions& options, const std::string& timeName) {
+  // Events happen before a control step; the last one starts a control period before the end.
+  const double steps = std::round(options.duration / options.controlPeriod);
+  const double last = std::max(0.0, steps - 1) * options.controlPeriod;
+  for (const ScenarioEvent& e : scenario.events)
+    if (e.time > last + 1e-9)
+      throw Error({scenario.sourceFile, e.line},
+                  "the event at " + formatNumber(e.time) + " s would never happen: the run ends at " + timeName + " " +
+                      formatNumber(options.duration) + " s" +
+                      (e.time < options.duration ? " (its last control step starts at " + formatNumber(last) + " s)"
+                                                 : std::string()));
+}
 
 std::vector<SwitchableBolt> scenarioBolts(const Scenario& scenario, const RobotDescription& robot) {
   std::vector<SwitchableBolt> bolts;
@@ -113,6 +136,7 @@ ScenarioOutcome runScenario(MujocoSimulation& simulation, HormoneController& con
   const std::vector<size_t> boltOf = eventBolts(scenario, simulation.model().robot(), &bolts);
   if (bolts != simulation.model().bolts())
     throw Error("the simulation was not built for this scenario (build it with scenarioBolts())");
+  checkScenarioFitsRun(scenario, options, "the run time");
   ControlLoop loop(simulation, controller, options);
   const long stepsPerComm = std::max(1L, std::lround(options.communicationPeriod / options.controlPeriod));
   std::vector<Observation> track;
@@ -131,7 +155,8 @@ ScenarioOutcome runScenario(MujocoSimulation& simulation, HormoneController& con
           e.kind == ScenarioEventKind::Fail ? simulation.jointAngles().at(static_cast<size_t>(e.module)) : 0;
       if (e.kind == ScenarioEventKind::Detach) simulation.setBolted(boltOf[next], false);
       if (e.kind == ScenarioEventKind::Attach)
-        simulation.placeAndBolt(boltOf[next], controller.wiring().partOf(e.other));
+        if (const auto overlap = simulation.placeAndBolt(boltOf[next], controller.wiring().partOf(e.other)))
+          throw Error({scenario.sourceFile, e.line}, overlapText(e, loop.time(), *overlap));
       if (e.kind == ScenarioEventKind::Fail && e.failure == FailureMode::Limp) simulation.setLimp(e.module, true);
       applyToController(controller, e, loop.time(), angle);
       firstObservation.push_back(track.size());
@@ -142,9 +167,10 @@ ScenarioOutcome runScenario(MujocoSimulation& simulation, HormoneController& con
     ++controlStep;
     if (controlStep % stepsPerComm == 0 || loop.done()) observe(controlStep);
   }
-  // Events past the end of the run never happened.
   ScenarioOutcome outcome;
   outcome.result = loop.result();
+  outcome.beforeFirstEvent =
+      firstObservation.empty() ? controller.statuses() : track[std::max<size_t>(firstObservation[0], 1) - 1].modules;
   for (size_t i = 0; i < firstObservation.size(); ++i) {
     const ScenarioEvent& e = scenario.events[i];
     EventReport report;

@@ -2,10 +2,46 @@
 #include "hormodular/topology/wiring.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <queue>
 #include <string>
 
 namespace hormodular {
+
+namespace {
+
+// Hops from `from` to every module.
+std::vector<int> hopsFrom(const RobotDescription& robot, int from) {
+  std::vector<int> hops(static_cast<size_t>(robot.moduleCount()), -1);
+  std::queue<int> queue;
+  hops[static_cast<size_t>(from)] = 0;
+  queue.push(from);
+  while (!queue.empty()) {
+    const int i = queue.front();
+    queue.pop();
+    for (const auto& c : robot.module(i).connections)
+      if (c && hops[static_cast<size_t>(c->module)] < 0) {
+        hops[static_cast<size_t>(c->module)] = hops[static_cast<size_t>(i)] + 1;
+        queue.push(c->module);
+      }
+  }
+  return hops;
+}
+
+}  // namespace
+
+int kinematicRoot(const RobotDescription& robot) {
+  int best = 0, bestReach = std::numeric_limits<int>::max();
+  for (int i = 0; i < robot.moduleCount(); ++i) {
+    const auto hops = hopsFrom(robot, i);
+    const int reach = *std::max_element(hops.begin(), hops.end());
+    if (reach < bestReach) {
+      best = i;
+      bestReach = reach;
+    }
+  }
+  return best;
+}
 
 Wiring::Wiring(const RobotDescription& robot) {
   for (const auto& m : robot.modules()) {

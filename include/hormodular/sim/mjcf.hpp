@@ -6,6 +6,7 @@
 
 #include "hormodular/sim/settings.hpp"
 #include "hormodular/topology/robot_description.hpp"
+#include "hormodular/topology/wiring.hpp"  // kinematicRoot
 
 namespace hormodular {
 
@@ -67,9 +68,6 @@ Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& setti
                   const std::string& partPrefix = "hormodular-robot", const ModuleMeshes* meshes = nullptr,
                   const std::vector<SwitchableBolt>& bolts = {});
 Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& settings);
-
-// The module at the root of the generated kinematic tree.
-int kinematicRoot(const RobotDescription& robot);
 
 // Up to this many modules, ContactPairs::Auto lists the pairs of boxes in the model instead of
 // letting MuJoCo sweep for them (measured: bench/physics_bench.cpp).

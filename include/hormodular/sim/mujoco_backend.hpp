@@ -71,6 +71,17 @@ class MujocoModel {
 
 using MujocoModelPtr = std::shared_ptr<const MujocoModel>;
 
+// Where a placed part would sit inside something: `module` (of the part) in the floor
+// (`otherModule` empty) or in module `otherModule`, `depth` metres deep.
+struct PlacementOverlap {
+  int module = 0;
+  std::optional<int> otherModule;
+  double depth = 0;
+};
+// How deep a placed part may sit in the floor or another module: a resting module sinks about a
+// tenth of this into the floor (soft contacts), and MuJoCo resolves this much without a kick.
+inline constexpr double kPlacementOverlapLimit = 0.002;  // m
+
 // The MuJoCo backend: one running simulation of a model. Deterministic: the same targets give the
 // same bits. When a step finds more contacts than the model's buffers hold, the simulation switches
 // to a model with 1.5 times the capacity and redoes the step from the saved state, so the result is
@@ -104,8 +115,12 @@ class MujocoSimulation final : public RobotBackend {
   // Scenario runs (a model with bolts): unbolts or bolts bolt k from the next step on.
   void setBolted(size_t bolt, bool bolted);
   // Moves the parts holding `modules` as one rigid piece so that bolt k's halves meet in the mated
-  // pose (at rest), then bolts it: the part is put where the event bolts it.
-  void placeAndBolt(size_t bolt, const std::vector<int>& modules);
+  // pose (at rest), then bolts it: the part is put where the event bolts it. A placement never
+  // moves the part that holds the robot's centre (Error: the centre would jump). When the placed
+  // part would sit inside the floor or inside a module outside it deeper than
+  // kPlacementOverlapLimit, nothing moves, the bolt stays open and the deepest overlap is returned
+  // (MuJoCo would push the part out and fling the robot with it).
+  std::optional<PlacementOverlap> placeAndBolt(size_t bolt, const std::vector<int>& modules);
   // A limp joint's servo applies no torque (the joint keeps only its damping).
   void setLimp(int joint, bool limp);
   const MujocoModel& model() const { return *model_; }  // the current one (its capacity may have grown)

@@ -37,10 +37,21 @@ struct EventReport {
 struct ScenarioOutcome {
   RunResult result;
   std::vector<EventReport> events;
+  // What every module held just before the first event (at the end when there was none): what the
+  // modules made of the robot as its file describes it.
+  std::vector<ModuleStatus> beforeFirstEvent;
 };
 
+// Throws Error naming the event's line when an event would happen after the last control step of
+// a run of `options` (at or after its end): it would never happen. `timeName` names the run time
+// in the message ("--time").
+void checkScenarioFitsRun(const Scenario& scenario, const RunOptions& options, const std::string& timeName);
+
 // Runs `controller` on `simulation` (built with scenarioBolts()) for options.duration seconds with
-// the scenario's events. Every event due at a control step is applied before that step.
+// the scenario's events. Every event due at a control step is applied before that step. Throws
+// Error naming the event's line when an event falls after the run's last control step
+// (checkScenarioFitsRun) or an attach would put its part inside the floor or the robot
+// (MujocoSimulation::placeAndBolt).
 ScenarioOutcome runScenario(MujocoSimulation& simulation, HormoneController& controller, const Scenario& scenario,
                             const RunOptions& options, const GaitLibrary* gaits);
 

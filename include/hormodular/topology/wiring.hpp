@@ -12,6 +12,11 @@
 
 namespace hormodular {
 
+// The robot's centre module: the one with the fewest hops to the farthest module (the lowest index
+// among equals). The generated kinematic tree is rooted there, and the distance a robot walks is
+// the one of the part that keeps it.
+int kinematicRoot(const RobotDescription& robot);
+
 class Wiring {
  public:
   explicit Wiring(const RobotDescription& robot);
