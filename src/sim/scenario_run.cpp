@@ -136,7 +136,6 @@ ScenarioOutcome runScenario(MujocoSimulation& simulation, HormoneController& con
   const std::vector<size_t> boltOf = eventBolts(scenario, simulation.model().robot(), &bolts);
   if (bolts != simulation.model().bolts())
     throw Error("the simulation was not built for this scenario (build it with scenarioBolts())");
-  checkScenarioFitsRun(scenario, options, "the run time");
   ControlLoop loop(simulation, controller, options);
   const long stepsPerComm = std::max(1L, std::lround(options.communicationPeriod / options.controlPeriod));
   std::vector<Observation> track;

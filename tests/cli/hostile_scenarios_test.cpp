@@ -28,8 +28,8 @@ struct ScenarioRun {
   TempDir dir{"hormodular-hostile-scenario"};
   std::string file = (dir.path() / "s.txt").string();
   explicit ScenarioRun(const std::string& text) { std::ofstream(file) << text; }
-  CliResult simulate(const std::string& options) const {
-    return runCli("simulate " + kTripod + kBothGaits + " --scenario " + file + " " + options);
+  CliResult simulate(const std::string& options, const std::string& gaits = kBothGaits) const {
+    return runCli("simulate " + kTripod + gaits + " --scenario " + file + " " + options);
   }
 };
 
@@ -138,6 +138,31 @@ TEST(HostileScenarios, AttachTakesOnlyTheRootOfAPartDetachedEarlier) {
   // Detached by its own connector: module 1 is still the root of the part that left.
   const ScenarioRun own("1 detach 1 back\n1.5 attach 0 back 1 back 1\n");
   EXPECT_EQ(own.simulate("--time 2").exitCode, 0);
+}
+
+// An attach that would put its part inside the floor or the robot is refused with the event's
+// line: MuJoCo would push the part out and fling the robot, and the flight counted as walking
+// (25 cm/s for a tripod that holds still after losing its tail, before this was refused).
+TEST(HostileScenarios, APlacementInsideTheFloorOrTheRobotIsRefusedWithItsLine) {
+  const std::string treeOnly = " --gaits " + kTreeGaits;  // the body holds still once the limb is off
+  const std::pair<std::string, std::string> cases[] = {
+      {"1 detach 0 back\n3 attach 2 right 1 back 0\n",
+       ":2: at t = 3 s this attach would put module 4 inside the floor ("},
+      {"1 detach 0 back\n1.5 attach 0 front 1 right 0\n",
+       ":2: at t = 1.5 s this attach would put module 4 inside module 2 ("},
+  };
+  for (const auto& [text, expected] : cases) {
+    const ScenarioRun s(text);
+    const CliResult r = s.simulate("--time 4", treeOnly);
+    EXPECT_EQ(r.exitCode, 1) << text << r.out;
+    EXPECT_NE(r.out.find("error: " + s.file + expected), std::string::npos) << text << r.out;
+  }
+  // Put clear of both, the same limb is bolted on and the robot that holds still stays where it is.
+  const ScenarioRun clear("1 detach 0 back\n3 attach 0 back 1 back 1\n");
+  const CliResult r = clear.simulate("--time 4 --json", treeOnly);
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_LT(j["events"][0]["speed_after_cm_s"].get<double>(), 1.0) << r.out;
 }
 
 }  // namespace

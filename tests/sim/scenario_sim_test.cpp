@@ -5,12 +5,14 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_runner.hpp"
+#include "error_text.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/sim/scenario_run.hpp"
 #include "hormodular/topology/random_robot.hpp"
@@ -118,13 +120,17 @@ TEST(ScenarioPhysics, ALimbBoltedBackWithAnotherRotationGetsABoltOfItsOwn) {
   ScenarioSetup setup("2 detach 0 back\n4 attach 0 back 1 back 3\n6 detach 0 back\n7 attach 0 back 1 back 1\n");
   ASSERT_EQ(setup.model->bolts().size(), 2u);  // the file's bolt (rotation 1) is reused at 7 s
   EXPECT_EQ(setup.model->bolts()[1].rotation, 3);
+  // Without the two-limb gait the body holds still while the limb is off, so the limb goes back
+  // clear of the floor (on the rocking two-limb walker it would go 5 cm into it: refused).
+  Diagnostics notes;
+  const auto treeGaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/tree", {}, &notes));
   MujocoSimulation sim(setup.model);
-  HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, setup.gaits});
-  runScenario(sim, controller, setup.scenario, setup.options(5), setup.gaits.get());
+  HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, treeGaits});
+  runScenario(sim, controller, setup.scenario, setup.options(5), treeGaits.get());
   EXPECT_LT(boltGap(sim, 1), 0.003);
   MujocoSimulation again(setup.model);
-  HormoneController fresh(setup.robot, ModuleProgramSetup{Protocol::Tree, setup.gaits});
-  runScenario(again, fresh, setup.scenario, setup.options(9), setup.gaits.get());
+  HormoneController fresh(setup.robot, ModuleProgramSetup{Protocol::Tree, treeGaits});
+  runScenario(again, fresh, setup.scenario, setup.options(9), treeGaits.get());
   EXPECT_LT(boltGap(again, 0), 0.003);
   EXPECT_EQ(fresh.status(1).configuration, fresh.status(0).configuration);
 }
@@ -183,11 +189,11 @@ TEST(ScenarioPhysics, ModuleProgramsOnThreadsGiveTheSameBits) {
 // no working module runs parameters of a configuration its part does not have.
 TEST(ScenarioPhysics, RandomScenariosNeverCrashNorLeaveStaleParameters) {
   const auto tripod = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
-  int scenarios = 0;
+  int scenarios = 0, refused = 0;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     PortableRandom random(seed);
     Wiring plan(*tripod);
-    std::vector<int> loose;
+    std::vector<int> loose;  // roots of the parts detached so far (the far side of their detach)
     std::vector<bool> failed(7, false);
     std::string text;
     double t = 0.5;
@@ -203,7 +209,12 @@ TEST(ScenarioPhysics, RandomScenariosNeverCrashNorLeaveStaleParameters) {
       const std::string at = std::to_string(t) + " ";
       if (kind == 0 && !used.empty()) {
         const Connector c = pick(used);
-        loose.push_back(plan.detach(m, c).module);
+        const int other = plan.detach(m, c).module;
+        const auto side = plan.partOf(m);
+        const bool mStays = std::any_of(side.begin(), side.end(), [&](int k) {
+          return k == kinematicRoot(*tripod) || std::find(loose.begin(), loose.end(), k) != loose.end();
+        });
+        loose.push_back(mStays ? other : m);
         text += at + "detach " + std::to_string(m) + " " + std::string(name(c)) + "\n";
       } else if (kind == 1 && !loose.empty() && !free.empty()) {
         const int root = loose.back();
@@ -233,7 +244,14 @@ TEST(ScenarioPhysics, RandomScenariosNeverCrashNorLeaveStaleParameters) {
     TransportSettings transport;
     transport.forceConcurrent = setup.scenario.changesClocks();
     HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, setup.gaits}, transport);
-    ASSERT_NO_THROW(runScenario(sim, controller, setup.scenario, setup.options(t + 3), setup.gaits.get()));
+    // A placement inside the floor or the robot is refused (naming its line); the rest must run.
+    try {
+      runScenario(sim, controller, setup.scenario, setup.options(t + 3), setup.gaits.get());
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("this attach would put module"), std::string::npos) << e.what();
+      ++refused;
+      continue;
+    }
     for (size_t m = 0; m < 7; ++m) {
       if (controller.failed(m)) continue;
       const ModuleStatus s = controller.status(m);
@@ -248,7 +266,53 @@ TEST(ScenarioPhysics, RandomScenariosNeverCrashNorLeaveStaleParameters) {
     }
     ++scenarios;
   }
-  EXPECT_EQ(scenarios, 8);
+  EXPECT_EQ(scenarios + refused, 8);
+  EXPECT_GE(scenarios, 4) << "most random scenarios run to the end";
+}
+
+// An attach that would put the part inside the floor is refused with the event's line, before
+// anything moves; MuJoCo would otherwise push it out and fling the robot (reported as walking).
+TEST(ScenarioPhysics, APlacementInsideTheFloorIsRefusedAndNothingMoves) {
+  // The tail limb bolted on the front without its quarter turn: its bent joint points into the floor.
+  ScenarioSetup setup("1 detach 0 back\n1.5 attach 0 front 1 back 0\n");
+  MujocoSimulation sim(setup.model);
+  HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, setup.gaits});
+  const std::string error =
+      testing::errorOf([&] { runScenario(sim, controller, setup.scenario, setup.options(2), setup.gaits.get()); });
+  EXPECT_NE(error.find("test scenario:2: at t = 1.5 s this attach would put module"), std::string::npos) << error;
+  EXPECT_NE(error.find("inside the floor"), std::string::npos) << error;
+  EXPECT_GT(boltGap(sim, 1), 0.05) << "the limb was not moved there";
+}
+
+// A placement never moves the part that holds the robot's centre: the distance would count the jump.
+TEST(ScenarioPhysics, APlacementNeverMovesThePartThatHoldsTheCentre) {
+  ScenarioSetup setup("1 detach 0 back\n2 attach 0 back 1 back 1\n");
+  MujocoSimulation sim(setup.model);
+  sim.setBolted(0, false);
+  const auto centre = sim.centre();
+  EXPECT_NE(testing::errorOf([&] {
+              sim.placeAndBolt(0, {0, 2, 3, 5, 6});
+            }).find("cannot move module 0: its part holds the robot's centre"),
+            std::string::npos);
+  EXPECT_EQ(sim.centre(), centre);
+  EXPECT_EQ(sim.distanceTravelled(), 0.0);
+}
+
+// The overlap a placement may have is far deeper than what a robot at rest sinks into the floor
+// (soft contacts): a part put where a resting box would be is never refused for it.
+TEST(ScenarioPhysics, ARobotAtRestSinksFarLessThanThePlacementLimit) {
+  ScenarioSetup setup("");
+  MujocoSimulation sim(setup.model);
+  HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, nullptr});  // no gait: it holds still
+  ControlLoop loop(sim, controller, setup.options(2));
+  double deepest = 0;
+  while (!loop.done()) {
+    loop.step();
+    if (sim.time() < 1) continue;  // settled
+    for (int i = 0; i < sim.data()->ncon; ++i) deepest = std::max(deepest, -sim.data()->contact[i].dist);
+  }
+  EXPECT_GT(deepest, 0.0) << "it rests on the floor";
+  EXPECT_LT(deepest, kPlacementOverlapLimit / 10) << "deepest contact " << deepest << " m";
 }
 
 TEST(ScenarioCli, JsonListsTheEvents) {

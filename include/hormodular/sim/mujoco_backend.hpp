@@ -78,8 +78,11 @@ struct PlacementOverlap {
   std::optional<int> otherModule;
   double depth = 0;
 };
-// How deep a placed part may sit in the floor or another module: a resting module sinks about a
-// tenth of this into the floor (soft contacts), and MuJoCo resolves this much without a kick.
+// How deep a placed part may sit in the floor or another module. A robot at rest sinks about a
+// hundredth of this into the floor (soft contacts; a walking one up to a few millimetres for a
+// moment at impacts); MuJoCo pushes an overlap out by its depth, so the robot's centre moves by
+// at most about this much. The part bolted on a walking robot whose joints are bent can be
+// centimetres deep: that is refused.
 inline constexpr double kPlacementOverlapLimit = 0.002;  // m
 
 // The MuJoCo backend: one running simulation of a model. Deterministic: the same targets give the

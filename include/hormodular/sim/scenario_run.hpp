@@ -48,9 +48,9 @@ struct ScenarioOutcome {
 void checkScenarioFitsRun(const Scenario& scenario, const RunOptions& options, const std::string& timeName);
 
 // Runs `controller` on `simulation` (built with scenarioBolts()) for options.duration seconds with
-// the scenario's events. Every event due at a control step is applied before that step. Throws
-// Error naming the event's line when an event falls after the run's last control step
-// (checkScenarioFitsRun) or an attach would put its part inside the floor or the robot
+// the scenario's events. Every event due at a control step is applied before that step; events
+// after the last one never happen (the CLI refuses them up front: checkScenarioFitsRun). Throws
+// Error naming the event's line when an attach would put its part inside the floor or the robot
 // (MujocoSimulation::placeAndBolt).
 ScenarioOutcome runScenario(MujocoSimulation& simulation, HormoneController& controller, const Scenario& scenario,
                             const RunOptions& options, const GaitLibrary* gaits);
