@@ -157,14 +157,14 @@ std::string incompleteDiscoveryMessage(const PreparedRun& run, const SimulationO
                             ? "discovery had not completed when the first event happened (t = " +
                                   formatNumber(outcome.scenario->events.front().event.time) + " s)"
                             : "discovery did not complete in this run";
-  if (!found)
-    message += ": the modules did not all find configuration " +
-               configurationText(hormones.protocol(), *run.outcome->configuration) +
-               " (the one a lossless run gives) or their keys";
   if (!untrusted.empty())
-    message += std::string(found ? ": " : "; ") + modulesText(untrusted) +
+    message += ": " + modulesText(untrusted) +
                (untrusted.size() > 1 ? " cannot trust their IMU" : " cannot trust its IMU") + " (more than " +
                formatNumber(kImuTrustLimitDeg) + " degrees from any quarter turn)";
+  if (!found)
+    message += std::string(untrusted.empty() ? ": " : "; ") + "the modules did not all find configuration " +
+               configurationText(hormones.protocol(), *run.outcome->configuration) +
+               " (the one a lossless run gives) or their keys";
   return message + "; modules without parameters held still";
 }
 

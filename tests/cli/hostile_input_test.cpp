@@ -576,7 +576,7 @@ TEST_F(Hostile, AByteOrderMarkIsAccepted) {
 
   // A scenario file.
   writeAll(at("events.txt"), bom + readAll(kSource + "/scenarios/tripod-loses-tail.txt"));
-  r = run("simulate " + kTripod + " --gaits " + at("tree") + " --scenario " + at("events.txt") + " --time 0.1");
+  r = run("simulate " + kTripod + " --gaits " + at("tree") + " --scenario " + at("events.txt") + " --time 10.5");
   EXPECT_EQ(r.exitCode, 0) << r.out;
 
   // A settings file.
