@@ -354,23 +354,36 @@ std::optional<PlacementOverlap> MujocoSimulation::placeAndBolt(size_t bolt, cons
   for (int body = 1; body < m->nbody; ++body)
     if (isMoved(body)) mju_zero(data_->qvel + m->body_dofadr[body], m->body_dofnum[body]);
   mj_forward(m, data_);
-  // The deepest contact between a moved box and the floor or a box that did not move.
+  // The deepest overlap of a moved box with the floor or a box that did not move: every pair, also
+  // those the model never lets collide (boxes bolted together in the robot file), since a part put
+  // inside one of those would pass through it.
   std::vector<int> moduleOfBody(static_cast<size_t>(m->nbody), -1);
   for (int module = 0; module < static_cast<int>(model_->moduleBodies().size()); ++module)
     for (const std::string& name : {moduleBodyName(module), moduleHeadName(module)}) {
       const int body = mj_name2id(m, mjOBJ_BODY, name.c_str());
       if (body >= 0) moduleOfBody[static_cast<size_t>(body)] = module;
     }
+  const auto isBox = [&](int geom) { return moduleOfBody[static_cast<size_t>(m->geom_bodyid[geom])] >= 0; };
+  std::vector<mjContact> contacts(mjMAXCONPAIR);
   std::optional<PlacementOverlap> deepest;
-  for (int i = 0; i < data_->ncon; ++i) {
-    const mjContact& contact = data_->contact[i];
-    int a = m->geom_bodyid[contact.geom1], b = m->geom_bodyid[contact.geom2];
-    if (isMoved(b) && !isMoved(a)) std::swap(a, b);
-    if (!isMoved(a) || (b != 0 && isMoved(b))) continue;
-    const double depth = -contact.dist;
-    if (depth <= kPlacementOverlapLimit || (deepest && depth <= deepest->depth)) continue;
-    deepest = PlacementOverlap{moduleOfBody[static_cast<size_t>(a)],
-                               b == 0 ? std::nullopt : std::optional(moduleOfBody[static_cast<size_t>(b)]), depth};
+  for (int g1 = 0; g1 < m->ngeom; ++g1) {
+    if (!isBox(g1) || !isMoved(m->geom_bodyid[g1])) continue;
+    for (int g2 = 0; g2 < m->ngeom; ++g2) {
+      const int b2 = m->geom_bodyid[g2];
+      const bool floor = b2 == 0 && m->geom_type[g2] == mjGEOM_PLANE;
+      if (!floor && (!isBox(g2) || isMoved(b2))) continue;
+      const bool inOrder = m->geom_type[g1] <= m->geom_type[g2];
+      const int a = inOrder ? g1 : g2, b = inOrder ? g2 : g1;
+      const mjfCollision collide = mjCOLLISIONFUNC[m->geom_type[a]][m->geom_type[b]];
+      if (!collide) continue;
+      const int found = collide(m, data_, contacts.data(), a, b, 0);
+      for (int k = 0; k < found; ++k) {
+        const double depth = -contacts[static_cast<size_t>(k)].dist;
+        if (depth <= kPlacementOverlapLimit || (deepest && depth <= deepest->depth)) continue;
+        deepest = PlacementOverlap{moduleOfBody[static_cast<size_t>(m->geom_bodyid[g1])],
+                                   floor ? std::nullopt : std::optional(moduleOfBody[static_cast<size_t>(b2)]), depth};
+      }
+    }
   }
   if (deepest) {
     restore(before);
