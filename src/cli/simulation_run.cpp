@@ -114,7 +114,7 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
         const auto name = e.configuration ? run.gaits->robotNames.find(*e.configuration) : run.gaits->robotNames.end();
         event["configuration_name"] =
             name != run.gaits->robotNames.end() ? nlohmann::json(name->second) : nlohmann::json();
-        event["configuration_has_gait"] = e.configurationHasGait;
+        event["configuration_has_gait"] = e.configuration ? nlohmann::json(e.configurationHasGait) : nlohmann::json();
         event["speed_before_cm_s"] = e.speedBeforeCmS;
         event["speed_after_cm_s"] = e.speedAfterCmS;
         events.push_back(event);

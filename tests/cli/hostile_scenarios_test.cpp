@@ -72,6 +72,11 @@ TEST(HostileScenarios, AnEventBeforeDiscoveryCompletedIsNotReportedAsRecognised)
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["configuration_recognised"], false) << r.out;
   EXPECT_NE(j["message"].get<std::string>().find("did not all find configuration"), std::string::npos) << r.out;
+  // An event whose module found no configuration before the end: no claim about its gait either.
+  const ScenarioRun early("0 loss 0 right 0.5\n");
+  const auto e = nlohmann::json::parse(early.simulate("--time 0.1 --json").out)["events"].at(0);
+  EXPECT_TRUE(e["configuration"].is_null()) << e;
+  EXPECT_TRUE(e["configuration_has_gait"].is_null()) << e;
 }
 
 // The event table's columns are as wide as their longest entry: a long event line never runs
