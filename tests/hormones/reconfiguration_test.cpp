@@ -85,6 +85,34 @@ TEST(ScenarioFile, NamesTheLineOfEveryMistake) {
   }
 }
 
+// An attach moves module N's whole part: N must be the root of a part detached earlier (the module
+// on the far side of its detach, from the part that keeps the centre or the old part's root).
+TEST(ScenarioFile, AttachTakesTheRootOfAPartDetachedEarlier) {
+  const auto tripod = shipped("multidof-7-tripod.xml");  // its centre module is 0
+  const std::pair<const char*, const char*> refused[] = {
+      {"1 detach 0 back\n2 attach 0 front 4 front 0\n",
+       "s.txt:2: cannot attach module 4: it is not the root of its part (module 1, detached on line 1)"},
+      {"1 detach 0 back\n2 attach 1 right 0 front 0\n",
+       "s.txt:2: cannot attach module 0: its part holds the robot's centre"},
+      {"1 detach 1 back\n2 attach 4 right 2 right 0\n",
+       "s.txt:2: cannot attach module 2: its part holds the robot's centre"},
+      // Bolted onto another detached part, it is no part's root any more.
+      {"1 detach 0 back\n2 detach 2 front\n3 attach 5 front 1 back 0\n4 attach 0 back 1 right 0\n",
+       "s.txt:4: cannot attach module 1: it is not the root of its part (module 5, detached on line 2)"},
+  };
+  for (const auto& [text, expected] : refused) {
+    const std::string error = parseError(text, *tripod);
+    EXPECT_NE(error.find(expected), std::string::npos) << text << " gave: " << error;
+  }
+  for (const char* text : {
+           "1 detach 0 back\n2 detach 1 front\n3 attach 0 back 4 back 0\n",  // cut off the detached limb: its own root
+           "1 detach 0 back\n2 detach 4 back\n3 attach 0 back 4 back 1\n",   // the far side from the old root
+           "1 detach 0 back\n2 detach 1 front\n3 attach 0 back 1 back 1\n",  // the old root stays the root
+           "1 detach 1 back\n2 attach 0 back 1 back 1\n",                    // detached from its own side
+       })
+    EXPECT_EQ(parseError(text, *tripod), "") << text;
+}
+
 TEST(Wiring, AttachTurnsThePartToTheOrientationTheBoltGives) {
   const auto tripod = shipped("multidof-7-tripod.xml");
   Wiring wiring(*tripod);
