@@ -108,7 +108,7 @@ hormodular_package(hormones
   DEPENDS robot)
 hormodular_package(sim
   SOURCES src/sim/settings.cpp src/sim/mjcf.cpp src/sim/mujoco_backend.cpp src/sim/simulation_pool.cpp
-          src/sim/scenario_run.cpp
+          src/sim/scenario_run.cpp src/sim/scenario_recording.cpp
   DEPENDS hormones cad PUBLIC mujoco::mujoco PRIVATE nlohmann_json::nlohmann_json)
 # The firmware's wire protocol, shared by the AVR firmware, the serial backend and the emulator.
 add_library(hormodular_firmware_protocol INTERFACE)

@@ -17,7 +17,7 @@ hormodular_test(topology_tests topology/local_id_test.cpp topology/orientation_t
 hormodular_test(gait_tests gait/oscillator_test.cpp gait/tables_test.cpp)
 hormodular_test(cli_tests cli/cli_test.cpp cli/seed_files_test.cpp cli/robot_files_cli_test.cpp cli/readme_test.cpp)
 add_dependencies(cli_tests hormodular)
-hormodular_test(hostile_input_tests cli/hostile_input_test.cpp)
+hormodular_test(hostile_input_tests cli/hostile_input_test.cpp cli/hostile_limits_test.cpp)
 add_dependencies(hostile_input_tests hormodular)
 hormodular_test(file_tests util/files_test.cpp)
 hormodular_test(sim_tests sim/simulation_test.cpp sim/random_robot_sim_test.cpp sim/scale_test.cpp sim/module_test.cpp

@@ -20,6 +20,10 @@ std::string readFileBytes(const std::filesystem::path& file);
 // UTF-8 byte-order mark (the parsers never see one), and an Error naming file:line for a NUL byte
 // (a parser would stop there and silently ignore the rest).
 std::string readTextFile(const std::filesystem::path& file);
+// An Error naming file:line at the first byte of `text` that is not UTF-8 (an overlong form or a
+// surrogate is not either), with `why` in parentheses: "robot files are UTF-8 text". Text we read
+// is checked where it is read, never when a name reaches a JSON writer after the run.
+void checkUtf8(std::string_view text, const std::string& file, const std::string& why);
 
 // One output file, checked when it is made (before any long work) and written only when complete.
 //  - a new or regular file, wherever it is (/dev/shm too), is written to a temporary file beside it

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hormodular/cad/hardware.hpp"
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 
 #include "hormodular/error.hpp"
@@ -107,9 +108,10 @@ Servo parseServo(const std::string& jsonText, const std::string& origin) {
     horn.hubRadius = positive(spec, "hub_r", origin, path);
     if (spec.contains("arms")) {
       const json& arms = spec.at("arms");
-      if (!arms.is_number_integer() || arms.get<int>() < 1)
-        throw Error({origin, 0}, "field \"" + path + "arms\" must be a positive whole number");
-      horn.arms = arms.get<int>();
+      if (!arms.is_number_integer() || arms.get<std::int64_t>() < 1 || arms.get<std::int64_t>() > kMaxHornArms)
+        throw Error({origin, 0},
+                    "field \"" + path + "arms\" must be a whole number in [1, " + std::to_string(kMaxHornArms) + "]");
+      horn.arms = static_cast<int>(arms.get<std::int64_t>());
       horn.armRadius = positive(spec, "arm_r", origin, path);
       horn.armDistance = positive(spec, "arm_distance", origin, path);
       if (spec.contains("arm_shift")) horn.armShift = positive(spec, "arm_shift", origin, path, true);

@@ -93,7 +93,8 @@ void registerRenderCommand(CLI::App& app) {
                   "Output: FILE.mp4, FILE.gif, a folder (PNG frames), or FILE.png / FILE.jpg with --strip")
       ->required();
   sub->add_option("--size", args->size, "Frame size WxH (default 640x480)");
-  addNumberOption(sub, "--fps", args->fps, NumberRule::positive(240), "Frames per second (default 30)");
+  addNumberOption(sub, "--fps", args->fps, NumberRule::between(kMinVideoFps, kMaxVideoFps, " frames per second"),
+                  "Frames per second (default 30)");
   addNumberOption(sub, "--strip", args->strip, NumberRule::wholeBetween(0, 64),
                   "Instead of a video: N frames of the last gait period side by side");
   sub->add_flag("--shadows", args->shadows, "Render shadows (slower in software OpenGL)");

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <csignal>
+#include <filesystem>
 #include <iostream>
 
 #include "cli/commands.hpp"
@@ -59,8 +60,15 @@ int main(int argc, char** argv) {
     if (!quiet) std::cerr << "error: " << e.what() << "\n";
     return 1;
   } catch (const CLI::ParseError& e) {
-    if (quiet) return e.get_exit_code();
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return quiet ? 0 : app.exit(e);  // --help, --version
+    // Every other parse error in our errors' form and with our exit code (CLI11's own are 105–114).
+    if (!quiet) std::cerr << "error: " << e.what() << "\n(run with --help for the options)\n";
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {  // a link loop, a device: the path and the reason
+    if (!quiet)
+      std::cerr << "error: " << (e.path1().empty() ? "" : e.path1().string() + ": ")
+                << (e.code() ? e.code().message() : std::string(e.what())) << "\n";
+    return 1;
   } catch (const hormodular::Error& e) {
     if (!quiet) std::cerr << "error: " << e.what() << "\n";
     return 1;

@@ -17,13 +17,14 @@ namespace {
 // Runs work(i) for i in [0, count) on up to `workers` threads, each taking the next index with its
 // own worker from makeWorker(); rethrows the first failure.
 template <class MakeWorker>
-void forEachIndex(size_t count, unsigned workers, const MakeWorker& makeWorker) {
+void forEachIndex(size_t count, unsigned workers, const MakeWorker& makeWorker,
+                  const std::atomic<bool>* stop = nullptr) {
   std::atomic<size_t> next{0};
   std::exception_ptr failure;
   std::mutex failureLock;
   auto loop = [&] {
     auto work = makeWorker();
-    for (size_t i = next++; i < count; i = next++) {
+    for (size_t i = next++; i < count && !(stop && *stop); i = next++) {
       try {
         work(i);
       } catch (...) {
@@ -41,6 +42,7 @@ void forEachIndex(size_t count, unsigned workers, const MakeWorker& makeWorker) 
     for (auto& t : pool) t.join();
   }
   if (failure) std::rethrow_exception(failure);
+  if (stop && *stop) throw Error("stopped before every evaluation was done");
 }
 
 }  // namespace
@@ -61,11 +63,12 @@ pagmo::vector_double ThreadEvaluator::operator()(const pagmo::problem& problem, 
 }
 
 std::vector<double> evaluateGenotypes(SimulationPool& pool, const std::vector<Genotype>& genotypes,
-                                      double evaluationTime, unsigned workers) {
+                                      double evaluationTime, unsigned workers, const std::atomic<bool>* stop) {
   std::vector<double> speeds(genotypes.size());
-  forEachIndex(genotypes.size(), workers, [&] {
-    return [&](size_t i) { speeds[i] = openLoopSpeed(*pool.acquire(), genotypes[i], evaluationTime); };
-  });
+  forEachIndex(
+      genotypes.size(), workers,
+      [&] { return [&](size_t i) { speeds[i] = openLoopSpeed(*pool.acquire(), genotypes[i], evaluationTime); }; },
+      stop);
   return speeds;
 }
 

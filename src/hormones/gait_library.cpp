@@ -61,11 +61,26 @@ std::string seedTableFileName(int configurationId) {
   return name + "-gaittable.txt";
 }
 
+namespace {
+
+// Whether something is at `path`; an Error naming it when the system cannot tell (a link loop, no
+// permission), never std::filesystem's own exception.
+bool existsAt(const std::filesystem::path& path) {
+  std::error_code ec;
+  const bool exists = std::filesystem::exists(path, ec);
+  if (ec) throw Error({path.string(), 0}, "cannot look at it: " + ec.message());
+  return exists;
+}
+
+}  // namespace
+
 Protocol gaitFolderProtocol(const std::filesystem::path& folder) {
-  return std::filesystem::exists(folder / kTreeIndexFile) ? Protocol::Tree : Protocol::Thesis;
+  return existsAt(folder / kTreeIndexFile) ? Protocol::Tree : Protocol::Thesis;
 }
 
 std::vector<TreeIndexLine> parseTreeIndex(const std::string& text, const std::string& fileName) {
+  // Its names reach JSON reports and file names: a byte that is not UTF-8 is refused here, at its line.
+  checkUtf8(text, fileName, "an index.txt is UTF-8 text: robot and table names included");
   std::vector<TreeIndexLine> lines;
   std::set<std::uint64_t> seen;
   std::istringstream in(text);
@@ -128,9 +143,13 @@ GaitLibrary readTreeLibrary(const std::filesystem::path& folder, Diagnostics* no
   const auto indexFile = folder / kTreeIndexFile;
   for (const auto& entry : parseTreeIndex(readTextFile(indexFile), indexFile.string())) {
     const auto file = folder / entry.table;
-    if (!std::filesystem::is_regular_file(file))
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec))
       throw Error({indexFile.string(), entry.line},
-                  "the table " + entry.table + " does not exist in " + folder.string());
+                  "the table " + entry.table +
+                      (ec && ec != std::errc::no_such_file_or_directory
+                           ? " cannot be read in " + folder.string() + ": " + ec.message()
+                           : " does not exist in " + folder.string()));
     library.tables[entry.signature] = readGaitTable(file, notes, KeySpace::Tree);
     library.tableSources[entry.signature] = file;
     library.frequencies.set(entry.signature, entry.frequency);
@@ -145,12 +164,21 @@ GaitLibrary readThesisLibrary(const std::filesystem::path& folder,
                               const std::vector<std::filesystem::path>& frequencyTables, Diagnostics* notes) {
   GaitLibrary library;
   std::vector<std::filesystem::path> files;
-  for (const auto& entry : std::filesystem::directory_iterator(folder)) files.push_back(entry.path());
+  std::error_code ec;
+  for (auto it = std::filesystem::directory_iterator(folder, ec); !ec && it != std::filesystem::directory_iterator();
+       it.increment(ec))
+    files.push_back(it->path());
+  if (ec) throw Error({folder.string(), 0}, "cannot list the gait table folder: " + ec.message());
   std::sort(files.begin(),
             files.end());  // directory order is not defined; reading order decides which file is named
   for (const auto& file : files) {
     const auto id = configurationOfTableFile(file.filename().string());
-    if (!id || !std::filesystem::is_regular_file(file)) continue;
+    if (!id) continue;
+    if (!std::filesystem::is_regular_file(file, ec)) {
+      if (ec && ec != std::errc::no_such_file_or_directory)
+        throw Error({file.string(), 0}, "cannot look at this gait table: " + ec.message());
+      continue;
+    }
     const auto configuration = static_cast<GaitLibrary::Configuration>(*id);
     if (const auto other = library.tableSources.find(configuration); other != library.tableSources.end())
       throw Error({file.string(), 0}, "a second gait table for configuration " + std::to_string(*id) + " (" +
@@ -199,7 +227,11 @@ std::string fileStem(const std::string& robotName) {
 
 GaitLibrary readGaitLibrary(const std::filesystem::path& folder,
                             const std::vector<std::filesystem::path>& frequencyTables, Diagnostics* notes) {
-  if (!std::filesystem::is_directory(folder)) throw Error({folder.string(), 0}, "the gait table folder does not exist");
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec))
+    throw Error({folder.string(), 0}, ec && ec != std::errc::no_such_file_or_directory
+                                          ? "cannot open the gait table folder: " + ec.message()
+                                          : "the gait table folder does not exist");
   return gaitFolderProtocol(folder) == Protocol::Tree ? readTreeLibrary(folder, notes)
                                                       : readThesisLibrary(folder, frequencyTables, notes);
 }
@@ -231,7 +263,7 @@ std::vector<std::string> treeTableNames(std::uint64_t signature, const std::stri
 
 std::optional<std::filesystem::path> indexedTreeTable(const std::filesystem::path& folder, std::uint64_t signature) {
   const auto indexFile = folder / kTreeIndexFile;
-  if (!std::filesystem::exists(indexFile)) return std::nullopt;
+  if (!existsAt(indexFile)) return std::nullopt;
   for (const auto& l : parseTreeIndex(readTextFile(indexFile), indexFile.string()))
     if (l.signature == signature) return folder / l.table;
   return std::nullopt;
@@ -242,11 +274,11 @@ std::filesystem::path treeTablePath(const std::filesystem::path& folder, std::ui
   if (const auto indexed = indexedTreeTable(folder, signature)) return *indexed;
   const auto indexFile = folder / kTreeIndexFile;
   std::vector<TreeIndexLine> lines;
-  if (std::filesystem::exists(indexFile)) lines = parseTreeIndex(readTextFile(indexFile), indexFile.string());
+  if (existsAt(indexFile)) lines = parseTreeIndex(readTextFile(indexFile), indexFile.string());
   const auto names = treeTableNames(signature, robotName);
   const bool taken =
       std::any_of(lines.begin(), lines.end(), [&](const TreeIndexLine& l) { return l.table == names[0]; });
-  if (taken || std::filesystem::exists(folder / names[0])) return folder / names[1];
+  if (taken || existsAt(folder / names[0])) return folder / names[1];
   return folder / names[0];
 }
 
@@ -256,7 +288,7 @@ void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature,
   const auto indexFile = folder / kTreeIndexFile;
   const auto tableFile = treeTablePath(folder, signature, robotName);
   std::vector<TreeIndexLine> lines;
-  if (std::filesystem::exists(indexFile)) lines = parseTreeIndex(readTextFile(indexFile), indexFile.string());
+  if (existsAt(indexFile)) lines = parseTreeIndex(readTextFile(indexFile), indexFile.string());
   auto existing =
       std::find_if(lines.begin(), lines.end(), [&](const TreeIndexLine& l) { return l.signature == signature; });
   if (existing == lines.end()) {

@@ -8,7 +8,10 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <future>
 
 #include "cli/discovery.hpp"
 #include "cli/robot_json.hpp"
@@ -139,11 +142,29 @@ py::array_t<double> evaluate(const std::string& path,
     batch.push_back(genotypeFromGenes(genes, modules, "genotypes row " + std::to_string(r)));
   }
   SimulationPool pool(MujocoModel::build(loaded.robot, settingsFrom(settingsFlags)));
+  // The batch runs on a thread of its own while this one looks for Ctrl-C every 50 ms: Python runs
+  // its signal handlers only between bytecodes, never during a C++ call, so a long batch would
+  // otherwise run to its end first. No evaluation starts after the interrupt.
   std::vector<double> speeds;
+  std::atomic<bool> stop{false};
   {
     py::gil_scoped_release release;
-    speeds = evaluateGenotypes(pool, batch, evaluationTime, static_cast<unsigned>(workers));
+    auto done = std::async(std::launch::async, [&] {
+      return evaluateGenotypes(pool, batch, evaluationTime, static_cast<unsigned>(workers), &stop);
+    });
+    while (done.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
+      py::gil_scoped_acquire acquire;
+      if (PyErr_CheckSignals() != 0) {
+        stop = true;
+        break;
+      }
+    }
+    if (stop)
+      done.wait();
+    else
+      speeds = done.get();
   }
+  if (stop) throw py::error_already_set();  // the KeyboardInterrupt (or the handler's own error)
   py::array_t<double> out(static_cast<py::ssize_t>(speeds.size()));
   auto o = out.mutable_unchecked<1>();
   for (size_t i = 0; i < speeds.size(); ++i) o(static_cast<py::ssize_t>(i)) = 100.0 * speeds[i];  // cm/s

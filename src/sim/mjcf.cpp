@@ -502,9 +502,26 @@ std::string halfName(int module, Connector c) {
   return geo::halfOf(c) == geo::Half::Body ? moduleBodyName(module) : moduleHeadName(module);
 }
 
+void checkModelLimits(const RobotDescription& robot) {
+  if (robot.moduleCount() > kMaxSimulatedModules)
+    throw Error({robot.sourceFile(), 0},
+                std::to_string(robot.moduleCount()) + " modules: MuJoCo 2.2.2 simulates at most " +
+                    std::to_string(kMaxSimulatedModules) +
+                    " modules (its simulation data must fit one int-sized buffer, with room for the contacts; "
+                    "its XML reader recurses once per nested body)");
+}
+
+int maxConstraintRows(int dofs) {
+  // 12·r² + 24·r·dofs bytes (efc_AR and its column indices, efc_J, efc_JT and theirs) within 2^31,
+  // less a tenth for the rest of mjData.
+  const double budget = 0.9 * 2147483647.0, b = 24.0 * dofs;
+  return static_cast<int>((-b + std::sqrt(b * b + 48.0 * budget)) / 24.0);
+}
+
 Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& settings, const ContactCapacity& capacity,
                   const std::string& partPrefix, const ModuleMeshes* meshes, const std::vector<SwitchableBolt>& bolts) {
   settings.validate();
+  checkModelLimits(robot);
   if (capacity.contacts < 1 || capacity.rows < 1) throw Error("the contact capacity must be positive");
   if (!settings.module.sideConnectors)
     for (const auto& m : robot.modules())

@@ -230,9 +230,18 @@ bool MujocoSimulation::ranOutOfRoom() const {
 
 void MujocoSimulation::growCapacity() {
   const ContactCapacity now = model_->capacity();
-  model_ = MujocoModel::build(model_->robotPtr(), model_->settings(),
-                              contactCapacityFor(now.contacts + now.contacts / 2 + 1, model_->robot()),
-                              model_->meshes(), model_->bolts());
+  // Never more than mjData holds (it would fail with "could not create mjData" after its gigabytes).
+  const int modules = model_->robot().moduleCount();
+  const int mostContacts = (maxConstraintRows(current()->nv) - modules) / 4;
+  if (now.contacts >= mostContacts)
+    throw Error({model_->robot().sourceFile(), 0},
+                "near t = " + formatNumber(time()) + " s the robot makes more than " + std::to_string(mostContacts) +
+                    " contacts (with the floor and itself): MuJoCo 2.2.2's simulation data hold no more for " +
+                    std::to_string(modules) + " modules");
+  model_ = MujocoModel::build(
+      model_->robotPtr(), model_->settings(),
+      contactCapacityFor(std::min(mostContacts, now.contacts + now.contacts / 2 + 1), model_->robot()),
+      model_->meshes(), model_->bolts());
   copyModel();
   mjData* grown = mj_makeData(current());
   if (!grown) throw Error("MuJoCo: cannot allocate simulation data");

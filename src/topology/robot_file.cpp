@@ -3,6 +3,7 @@
 // numbers; RobotDescription::validate() decides whether the robot makes sense.
 #include <tinyxml2.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -67,12 +68,18 @@ std::string describeXmlError(const tinyxml2::XMLDocument& doc) {
   }
 }
 
+// Attributes one element of a robot file may have. A robot file uses at most three (connectedTo,
+// connector, orientation); tinyxml2 compares every attribute with the element's earlier ones, so
+// an element with 10^5 of them would take half a minute to parse.
+constexpr int kMaxAttributesPerElement = 64;
+
 class Reader {
  public:
   Reader(std::string file, std::filesystem::path baseDir) : file_(std::move(file)), baseDir_(std::move(baseDir)) {}
 
   LoadedRobot read(const std::string& xml) {
-    checkUtf8(xml);
+    checkUtf8(xml, file_, "robot files are UTF-8 text");
+    checkAttributeCounts(xml);
     tinyxml2::XMLDocument doc;
     if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS)
       throw Error({file_, doc.ErrorLineNum()}, "malformed XML: " + describeXmlError(doc));
@@ -166,33 +173,62 @@ class Reader {
     return first;
   }
 
-  // XML is UTF-8 here: a byte that is not is reported where it is, not when the name reaches JSON.
-  void checkUtf8(const std::string& text) const {
-    const auto* bytes = reinterpret_cast<const unsigned char*>(text.data());
-    const size_t size = text.size();
+  // One linear pass over the text before tinyxml2 sees it: an element with more attributes than a
+  // robot file ever needs is refused at its line (tinyxml2's duplicate check is quadratic).
+  void checkAttributeCounts(const std::string& xml) const {
+    const size_t size = xml.size();
     int line = 1;
-    for (size_t i = 0; i < size;) {
-      const unsigned char c = bytes[i];
-      if (c == '\n') ++line;
-      size_t length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
-      bool valid = length > 0 && i + length <= size;
-      for (size_t k = 1; valid && k < length; ++k) valid = (bytes[i + k] & 0xC0) == 0x80;
-      if (valid && length == 2) valid = c >= 0xC2;  // overlong
-      if (valid && length == 3) {
-        const unsigned cp = ((c & 0x0Fu) << 12) | ((bytes[i + 1] & 0x3Fu) << 6) | (bytes[i + 2] & 0x3Fu);
-        valid = cp >= 0x800 && (cp < 0xD800 || cp > 0xDFFF);  // overlong, surrogates
+    size_t i = 0;
+    auto skipPast = [&](std::string_view end) {
+      size_t stop = xml.find(end, i);
+      stop = stop == std::string::npos ? size : stop + end.size();
+      line +=
+          static_cast<int>(std::count(xml.begin() + static_cast<long>(i), xml.begin() + static_cast<long>(stop), '\n'));
+      i = stop;
+    };
+    while (i < size) {
+      if (xml[i] != '<') {
+        line += xml[i] == '\n';
+        ++i;
+        continue;
       }
-      if (valid && length == 4) {
-        const unsigned cp = ((c & 0x07u) << 18) | ((bytes[i + 1] & 0x3Fu) << 12) | ((bytes[i + 2] & 0x3Fu) << 6) |
-                            (bytes[i + 3] & 0x3Fu);
-        valid = cp >= 0x10000 && cp <= 0x10FFFF;
+      const std::string_view rest = std::string_view(xml).substr(i);
+      if (rest.starts_with("<!--")) {
+        skipPast("-->");
+      } else if (rest.starts_with("<![CDATA[")) {
+        skipPast("]]>");
+      } else if (rest.starts_with("<?")) {
+        skipPast("?>");
+      } else if (rest.starts_with("<!") || rest.starts_with("</")) {
+        skipPast(">");
+      } else {
+        const int tagLine = line;
+        size_t nameEnd = i + 1;
+        while (nameEnd < size && !std::isspace(static_cast<unsigned char>(xml[nameEnd])) && xml[nameEnd] != '>' &&
+               xml[nameEnd] != '/')
+          ++nameEnd;
+        const std::string name = xml.substr(i + 1, std::min<size_t>(nameEnd - i - 1, 40));
+        int attributes = 0;
+        char quote = 0;
+        for (i = nameEnd; i < size; ++i) {
+          const char c = xml[i];
+          line += c == '\n';
+          if (quote) {
+            if (c == quote) quote = 0;
+          } else if (c == '"' || c == '\'') {
+            quote = c;
+          } else if (c == '=') {
+            ++attributes;
+          } else if (c == '>') {
+            ++i;
+            break;
+          }
+        }
+        if (attributes > kMaxAttributesPerElement)
+          throw Error({file_, tagLine}, "<" + name + "> has " + std::to_string(attributes) +
+                                            " attributes; a robot file's elements may have at most " +
+                                            std::to_string(kMaxAttributesPerElement) + " (they use 3 at most)");
       }
-      if (!valid) {
-        char hex[8];
-        std::snprintf(hex, sizeof hex, "0x%02X", c);
-        throw Error({file_, line}, std::string("byte ") + hex + " is not UTF-8 (robot files are UTF-8 text)");
-      }
-      i += length;
     }
   }
 

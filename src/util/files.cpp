@@ -75,6 +75,35 @@ fs::path temporaryBeside(const fs::path& file, const std::string& kind) {
 
 }  // namespace
 
+void checkUtf8(std::string_view text, const std::string& file, const std::string& why) {
+  const auto* bytes = reinterpret_cast<const unsigned char*>(text.data());
+  const size_t size = text.size();
+  int line = 1;
+  for (size_t i = 0; i < size;) {
+    const unsigned char c = bytes[i];
+    if (c == '\n') ++line;
+    size_t length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    bool valid = length > 0 && i + length <= size;
+    for (size_t k = 1; valid && k < length; ++k) valid = (bytes[i + k] & 0xC0) == 0x80;
+    if (valid && length == 2) valid = c >= 0xC2;  // overlong
+    if (valid && length == 3) {
+      const unsigned cp = ((c & 0x0Fu) << 12) | ((bytes[i + 1] & 0x3Fu) << 6) | (bytes[i + 2] & 0x3Fu);
+      valid = cp >= 0x800 && (cp < 0xD800 || cp > 0xDFFF);  // overlong, surrogates
+    }
+    if (valid && length == 4) {
+      const unsigned cp =
+          ((c & 0x07u) << 18) | ((bytes[i + 1] & 0x3Fu) << 12) | ((bytes[i + 2] & 0x3Fu) << 6) | (bytes[i + 3] & 0x3Fu);
+      valid = cp >= 0x10000 && cp <= 0x10FFFF;
+    }
+    if (!valid) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02X", c);
+      throw Error({file, line}, std::string("byte ") + hex + " is not UTF-8 (" + why + ")");
+    }
+    i += length;
+  }
+}
+
 std::string readFileBytes(const fs::path& file) {
   const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw Error({file.string(), 0}, "cannot open: " + systemError(errno));

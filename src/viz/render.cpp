@@ -76,7 +76,7 @@ RenderResult renderRun(const MujocoModelPtr& model, RobotController& controller,
       throw Error("the run time must cover at least one gait period (" + std::to_string(period) + " s)");
     for (int k = 0; k < job.strip; ++k) times.push_back(run.duration - period + period * k / job.strip);
   } else {
-    if (!(job.fps > 0 && job.fps <= 240)) throw Error("the frame rate must be in (0, 240] fps");
+    checkVideoFps(job.fps);
     for (long k = 0; static_cast<double>(k) / job.fps <= run.duration + 1e-9; ++k)
       times.push_back(static_cast<double>(k) / job.fps);
   }

@@ -101,9 +101,15 @@ void checkStripOutput(const std::string& output) {
                                  " but a strip is an image: end it in .png, .jpg or .jpeg");
 }
 
+void checkVideoFps(double fps) {
+  if (!(fps >= kMinVideoFps && fps <= kMaxVideoFps))
+    throw Error("--fps " + formatNumber(fps) + " is out of range: a video takes [" + formatNumber(kMinVideoFps) + ", " +
+                formatNumber(kMaxVideoFps) + "] frames per second");
+}
+
 VideoWriter::VideoWriter(const std::string& output, int width, int height, double fps)
     : output_(output), width_(width), height_(height) {
-  if (!(fps > 0 && fps <= 240)) throw Error("--fps must be in (0, 240]");
+  checkVideoFps(fps);
   const std::string ext = checkVideoOutput(output, width, height);
   std::string target;
   std::string filters;  // frames arrive top row first: no vflip needed
@@ -120,10 +126,9 @@ VideoWriter::VideoWriter(const std::string& output, int width, int height, doubl
       target = "-f mp4 " + quote(file_->temporaryPath().string());
     }
   }
-  encoder_ =
-      std::make_unique<FfmpegEncoder>("-video_size " + std::to_string(width) + "x" + std::to_string(height) +
-                                          " -framerate " + std::to_string(fps) + " -i - " + filters + " " + target,
-                                      output);
+  encoder_ = std::make_unique<FfmpegEncoder>("-video_size " + std::to_string(width) + "x" + std::to_string(height) +
+                                                 " -framerate " + formatNumber(fps) + " -i - " + filters + " " + target,
+                                             output);
 }
 
 void VideoWriter::add(const Image& frame) {

@@ -9,6 +9,10 @@
 
 namespace hormodular::cad {
 
+// A horn has 1..kMaxHornArms arms (servo horns come with 1, 2, 4, 6 or 8); each is a hull in the
+// OpenSCAD source, so the count bounds the work.
+inline constexpr int kMaxHornArms = 12;
+
 struct Horn {
   double topHeight = 0, topRadius = 0;  // the flat disk seated in the upper part
   double hubHeight = 0, hubRadius = 0;  // the hub on the servo's output axis

@@ -3,6 +3,7 @@
 // whatever the number of workers — which is what keeps evolution reproducible.
 #pragma once
 
+#include <atomic>
 #include <pagmo/bfe.hpp>
 #include <pagmo/problem.hpp>
 #include <vector>
@@ -24,8 +25,9 @@ struct ThreadEvaluator {
 
 // Speeds in m/s of open-loop genotypes (by module index) over `evaluationTime`, simulated on
 // `workers` threads with simulations from `pool`; the same numbers for any number of workers.
+// When `stop` becomes true no further evaluation starts: those running finish, then it throws Error.
 std::vector<double> evaluateGenotypes(SimulationPool& pool, const std::vector<Genotype>& genotypes,
-                                      double evaluationTime, unsigned workers);
+                                      double evaluationTime, unsigned workers, const std::atomic<bool>* stop = nullptr);
 
 }  // namespace hormodular
 

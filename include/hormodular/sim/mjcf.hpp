@@ -71,6 +71,22 @@ Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& setti
 // The module at the root of the generated kinematic tree.
 int kinematicRoot(const RobotDescription& robot);
 
+// The most modules a model may have (README, "Limits"), measured on MuJoCo 2.2.2; the one place.
+//  - Its mjData keeps the constraint rows against each other in one buffer sized by an int
+//    (12·rows² + 24·rows·dofs bytes under 2^31: about 13000 rows). A contact takes 4 rows and the
+//    capacity grows with the contacts the robot makes: a 1500-module robot failed before its first
+//    step ("could not create mjData"), a 500-module snake that curled up after 2 s. 250 modules
+//    leave room for 13 contacts a module (two boxes flat on the floor make 8).
+//  - Its XML reader recurses once per nested body, two per module: a 4200-module snake (2100
+//    connections from its centre) crashed it with SIGSEGV on an 8 MiB stack; 250 modules nest at
+//    most 250 bodies deep, about 0.5 MiB.
+inline constexpr int kMaxSimulatedModules = 250;
+// Throws Error naming the robot file when the robot has more modules: checked before any model is
+// generated (generateMjcf: simulate, export-mjcf, render, view, evolve, Python) and by generate-robot.
+void checkModelLimits(const RobotDescription& robot);
+// The most constraint rows MuJoCo 2.2.2's mjData holds for a model of `dofs` degrees of freedom.
+int maxConstraintRows(int dofs);
+
 // Up to this many modules, ContactPairs::Auto lists the pairs of boxes in the model instead of
 // letting MuJoCo sweep for them (measured: bench/physics_bench.cpp).
 inline constexpr int kListedPairsMaxModules = 24;

@@ -19,6 +19,14 @@ struct Image {
 
 class FfmpegEncoder;
 
+// The frame rates a video is made at, frames per second. Below 0.01 ffmpeg 5.1's mp4 muxer fails
+// on the timestamps (measured: 10^-5 fps "Not yet implemented", 10^-6 "duration is invalid") once
+// every frame has been rendered; above 240 is no use for a simulation sampled at its control period.
+inline constexpr double kMinVideoFps = 0.01;
+inline constexpr double kMaxVideoFps = 240;
+// "--fps must be in [0.01, 240] (frames per second)": checked before any work.
+void checkVideoFps(double fps);
+
 // Frames piped into ffmpeg: .mp4, .gif, or a folder (PNG frames). The output appears only when
 // complete (an OutputFile / OutputFolder: written under a temporary name, then renamed); an
 // existing folder is replaced only when it holds nothing but an earlier render's frames.
