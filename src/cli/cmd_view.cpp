@@ -13,6 +13,7 @@
 #include "cli/commands.hpp"
 #include "cli/mesh_options.hpp"
 #include "cli/run_setup.hpp"
+#include "hormodular/sim/scenario_recording.hpp"
 #include "hormodular/sim/scenario_run.hpp"
 #include "hormodular/viz/render.hpp"
 
@@ -71,33 +72,6 @@ void onScroll(GLFWwindow* w, double, double dy) {
   mjv_moveCamera(s.model, mjMOUSE_ZOOM, 0, -0.05 * dy, s.scene->scene(), s.scene->camera());
 }
 
-// A scenario run is recorded first (30 simulated seconds take well under a second) and then played
-// back: its events rebuild the wiring and switch welds in the simulation's own model, which the live
-// loop below does not do.
-struct Recording {
-  double period = 0;  // s between frames
-  std::vector<std::vector<double>> qpos;
-  std::vector<std::vector<Rgba>> colours;
-  std::vector<double> distance;
-};
-
-Recording recordScenario(const MujocoModelPtr& model, PreparedRun& prepared) {
-  MujocoSimulation simulation(model);
-  Recording r;
-  RunOptions options = prepared.options;
-  const long stepsPerFrame = std::max(1L, std::lround(1.0 / (60 * options.controlPeriod)));
-  r.period = static_cast<double>(stepsPerFrame) * options.controlPeriod;
-  options.samplePeriod = r.period;
-  options.sample = [&](double, const RobotBackend&) {
-    const mjData* d = simulation.data();
-    r.qpos.emplace_back(d->qpos, d->qpos + model->model()->nq);
-    r.colours.push_back(roleColours(*prepared.hormones));
-    r.distance.push_back(simulation.distanceTravelled().value_or(0));
-  };
-  runScenario(simulation, *prepared.hormones, *prepared.scenario, options, prepared.gaits.get());
-  return r;
-}
-
 void view(const RunCli& args, const MeshCli& meshes) {
   const char* display = std::getenv("DISPLAY");
   const char* wayland = std::getenv("WAYLAND_DISPLAY");
@@ -111,8 +85,10 @@ void view(const RunCli& args, const MeshCli& meshes) {
                          ? MujocoModel::build(prepared.loaded.robot, prepared.settings, initialContactCapacity(robot),
                                               meshes.load(prepared.settings), scenarioBolts(*prepared.scenario, robot))
                          : MujocoModel::build(prepared.loaded.robot, prepared.settings, meshes.load(prepared.settings));
-  std::optional<Recording> recording;
-  if (prepared.scenario) recording = recordScenario(model, prepared);
+  // A scenario run is recorded beside the window, a few seconds ahead of the frame shown, and played
+  // back: its events rebuild the wiring and switch welds in the simulation's own model, which the
+  // live loop below does not do.
+  if (prepared.scenario) checkRecordingSize(*model, prepared.options.duration, prepared.options.controlPeriod);
   if (!glfwInit()) throw Error("cannot open a window on this display; use `hormodular render` instead");
   GLFWwindow* window =
       glfwCreateWindow(1200, 900, ("hormodular — " + prepared.loaded.robot->name()).c_str(), nullptr, nullptr);
@@ -145,6 +121,10 @@ void view(const RunCli& args, const MeshCli& meshes) {
   auto controller = prepared.makeController();
   auto* hormones = dynamic_cast<HormoneController*>(controller.get());
   auto loop = std::make_unique<ControlLoop>(*simulation, *controller, prepared.options);
+  std::optional<ScenarioRecorder> recording;
+  if (prepared.scenario)
+    recording.emplace(model, *prepared.hormones, *prepared.scenario, prepared.options, prepared.gaits.get(),
+                      [&prepared] { return roleColours(*prepared.hormones); });
   std::unique_ptr<mjData, void (*)(mjData*)> shown(recording ? mj_makeData(model->model()) : nullptr, mj_deleteData);
   double playback = 0;  // s into the recording
   auto wall = std::chrono::steady_clock::now();
@@ -156,21 +136,26 @@ void view(const RunCli& args, const MeshCli& meshes) {
     const auto now = std::chrono::steady_clock::now();
     const double elapsed = std::chrono::duration<double>(now - wall).count();
     wall = now;
-    const size_t last = recording->qpos.size() - 1;
+    const size_t recorded = recording->waitFor(1);  // the first frame comes at once
+    const bool complete = recording->complete();
+    const size_t last = recorded - 1;
     if (!s.paused)
       playback =
-          std::min(playback + std::min(elapsed, 0.1) / s.slowdown, static_cast<double>(last) * recording->period);
-    const size_t frame = std::min(last, static_cast<size_t>(playback / recording->period));
-    std::copy(recording->qpos[frame].begin(), recording->qpos[frame].end(), shown->qpos);
+          std::min(playback + std::min(elapsed, 0.1) / s.slowdown, static_cast<double>(last) * recording->period());
+    const size_t frame = std::min(last, static_cast<size_t>(playback / recording->period()));
+    recording->watching(frame);
+    const RecordedFrame shownFrame = recording->frame(frame);
+    std::copy(shownFrame.qpos.begin(), shownFrame.qpos.end(), shown->qpos);
     mj_forward(model->model(), shown.get());
     int width = 0, height = 0;
     glfwGetFramebufferSize(window, &width, &height);
-    scene->update(shown.get(), recording->colours[frame]);
+    scene->update(shown.get(), shownFrame.colours);
     scene->draw(width, height);
-    const std::string status = "t = " + std::to_string(static_cast<double>(frame) * recording->period).substr(0, 6) +
-                               " s (scenario, recorded)" + (s.paused ? "  paused" : "") +
+    const std::string status = "t = " + std::to_string(static_cast<double>(frame) * recording->period()).substr(0, 6) +
+                               (complete ? " s (scenario, recorded)" : " s (scenario, recording)") +
+                               (s.paused ? "  paused" : "") +
                                (s.slowdown > 1 ? "  slow x1/" + std::to_string(static_cast<int>(s.slowdown)) : "") +
-                               "  distance " + std::to_string(recording->distance[frame]).substr(0, 5) + " m";
+                               "  distance " + std::to_string(shownFrame.distance).substr(0, 5) + " m";
     scene->overlay(status, width, height);
     glfwSwapBuffers(window);
     glfwPollEvents();
@@ -217,8 +202,8 @@ void registerViewCommand(CLI::App& app) {
   args->addTo(sub, 60.0);
   meshes->addTo(sub);
   sub->add_option("--scenario", args->scenario,
-                  "Timed events as for simulate: recorded first, then played back (a detached part falls away, "
-                  "colours change as modules re-discover)")
+                  "Timed events as for simulate: recorded a few seconds ahead of what is shown and played back "
+                  "(a detached part falls away, colours change as modules re-discover)")
       ->check(CLI::ExistingFile);
   sub->callback([args, meshes] { view(*args, *meshes); });
 }
