@@ -72,6 +72,14 @@ bool existsAt(const std::filesystem::path& path) {
   return exists;
 }
 
+// A gait folder holds regular files: a FIFO would block the reader, a device never end.
+void requireRegularFile(const std::filesystem::path& path, const std::string& what) {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(path, ec)) return;
+  throw Error({path.string(), 0}, ec ? "cannot look at it: " + ec.message()
+                                     : what + " must be a regular file (this is a FIFO, a device or a folder)");
+}
+
 }  // namespace
 
 Protocol gaitFolderProtocol(const std::filesystem::path& folder) {
@@ -141,6 +149,7 @@ GaitLibrary readTreeLibrary(const std::filesystem::path& folder, Diagnostics* no
   GaitLibrary library;
   library.protocol = Protocol::Tree;
   const auto indexFile = folder / kTreeIndexFile;
+  requireRegularFile(indexFile, "a gait folder's index");
   for (const auto& entry : parseTreeIndex(readTextFile(indexFile), indexFile.string())) {
     const auto file = folder / entry.table;
     std::error_code ec;
@@ -149,7 +158,8 @@ GaitLibrary readTreeLibrary(const std::filesystem::path& folder, Diagnostics* no
                   "the table " + entry.table +
                       (ec && ec != std::errc::no_such_file_or_directory
                            ? " cannot be read in " + folder.string() + ": " + ec.message()
-                           : " does not exist in " + folder.string()));
+                       : existsAt(file) ? " in " + folder.string() + " is not a regular file (a FIFO or a device?)"
+                                        : " does not exist in " + folder.string()));
     library.tables[entry.signature] = readGaitTable(file, notes, KeySpace::Tree);
     library.tableSources[entry.signature] = file;
     library.frequencies.set(entry.signature, entry.frequency);
@@ -204,6 +214,7 @@ GaitLibrary readThesisLibrary(const std::filesystem::path& folder,
     for (const auto& p : candidates) tried += (tried.empty() ? "" : ", ") + p.string();
     throw Error({folder.string(), 0}, "no frequency table (looked for " + tried + ")");
   }
+  requireRegularFile(*found, "a frequency table");
   library.frequencies = readFrequencyTable(*found);
   library.frequencySource = *found;
   if (found != candidates.begin() && notes) {

@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <future>
 
 #include "cli/discovery.hpp"
@@ -241,6 +242,8 @@ PYBIND11_MODULE(_core, m) {
       if (p) std::rethrow_exception(p);
     } catch (const hormodular::Error& e) {
       error(e.what());
+    } catch (const std::filesystem::filesystem_error& e) {  // a link loop, no permission: the path and why
+      error(((e.path1().empty() ? "" : e.path1().string() + ": ") + e.code().message()).c_str());
     }
   });
   m.def("robot_json", &robotJson, py::arg("path"));

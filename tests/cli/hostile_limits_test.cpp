@@ -4,6 +4,7 @@
 // no input makes a command work for minutes before it refuses.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
+#include <sys/stat.h>
 
 #include <chrono>
 #include <filesystem>
@@ -140,13 +141,21 @@ TEST(HostileLimits, LinkLoopsAndDevicesInGaitFoldersAreOurErrors) {
   fs::create_directories(dir.path() / "thesis");
   fs::create_symlink("/dev/null", dir.path() / "thesis/T1.txt");
   fs::create_symlink("/dev/null", dir.path() / "thesis/frequencies.txt");
+  // A FIFO would block the reader for ever: refused, never opened.
+  fs::create_directories(dir.path() / "fifoindex");
+  ASSERT_EQ(::mkfifo((dir.path() / "fifoindex/index.txt").c_str(), 0600), 0);
+  fs::create_directories(dir.path() / "fifofrequencies");
+  fs::copy_file(kSource + "/gaits/thesis/T1.txt", dir.path() / "fifofrequencies/T1.txt");
+  ASSERT_EQ(::mkfifo((dir.path() / "fifofrequencies/frequencies.txt").c_str(), 0600), 0);
   fs::create_directories(dir.path() / "indexloop");
   fs::create_symlink(dir.path() / "indexloop/index.txt", dir.path() / "indexloop/index.txt");
-  for (const fs::path& gaits : {loop, dir.path() / "tree", dir.path() / "thesis", dir.path() / "indexloop"}) {
+  for (const fs::path& gaits : {loop, dir.path() / "tree", dir.path() / "thesis", dir.path() / "indexloop",
+                                dir.path() / "fifoindex", dir.path() / "fifofrequencies"}) {
     const CliResult r = runCli("simulate " + kTripod + " --gaits " + quoted(gaits.string()) + " --time 0.05");
     EXPECT_EQ(r.exitCode, 1) << gaits << "\n" << r.out;
-    EXPECT_TRUE(r.out.starts_with("error: " + gaits.string()) || r.out.starts_with("error: --gaits: ")) << gaits << "\n"
-                                                                                                        << r.out;
+    EXPECT_TRUE(contains("\n" + r.out, "\nerror: " + gaits.string()) || r.out.starts_with("error: --gaits: "))
+        << gaits << "\n"
+        << r.out;
     EXPECT_FALSE(contains(r.out, "filesystem error")) << r.out;
   }
 }
