@@ -21,7 +21,7 @@ void registerGenerateRobotCommand(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   // Only robots MuJoCo 2.2.2 can load and run (hormodular/sim/mjcf.hpp has the limit and why).
-  const NumberRule modules = NumberRule::wholeBetween(1, kMaxSimulatedModules, " modules (MuJoCo 2.2.2's limit)");
+  const NumberRule modules = NumberRule::wholeBetween(1, kMaxSimulatedModules, " modules, MuJoCo 2.2.2's limit");
   auto* tree = addNumberOption(sub, "--tree", args->tree, modules, "A random tree of N modules");
   auto* snakeOption = addNumberOption(sub, "--snake", args->snake, modules, "A chain of N modules, front to back");
   tree->excludes(snakeOption);

@@ -74,7 +74,7 @@ TEST(HostileLimits, TheLongestSnakeGenerateRobotAcceptsRuns) {
     r = runCli("generate-robot " + option + " " + std::to_string(longest + 1) + " -o " + quoted(file + ".2"));
     EXPECT_EQ(r.exitCode, 1) << r.out;
     EXPECT_TRUE(r.out.starts_with("error: " + option)) << r.out;
-    EXPECT_TRUE(contains(r.out, std::to_string(longest) + "] modules (MuJoCo 2.2.2")) << r.out;
+    EXPECT_TRUE(contains(r.out, std::to_string(longest) + "] modules, MuJoCo 2.2.2's limit")) << r.out;
     EXPECT_FALSE(fs::exists(file + ".2"));
   }
 }
