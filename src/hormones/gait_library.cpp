@@ -75,9 +75,18 @@ bool existsAt(const std::filesystem::path& path) {
 // A gait folder holds regular files: a FIFO would block the reader, a device never end.
 void requireRegularFile(const std::filesystem::path& path, const std::string& what) {
   std::error_code ec;
-  if (std::filesystem::is_regular_file(path, ec)) return;
-  throw Error({path.string(), 0}, ec ? "cannot look at it: " + ec.message()
-                                     : what + " must be a regular file (this is a FIFO, a device or a folder)");
+  const auto status = std::filesystem::status(path, ec);
+  if (ec) throw Error({path.string(), 0}, "cannot look at it: " + ec.message());
+  switch (status.type()) {
+    case std::filesystem::file_type::regular:
+      return;
+    case std::filesystem::file_type::directory:
+      throw Error({path.string(), 0}, "is a folder, not a file");
+    case std::filesystem::file_type::fifo:
+      throw Error({path.string(), 0}, what + " must be a regular file, not a FIFO (reading it would block)");
+    default:
+      throw Error({path.string(), 0}, what + " must be a regular file, not a device or socket");
+  }
 }
 
 }  // namespace

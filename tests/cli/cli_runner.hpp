@@ -8,6 +8,8 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 namespace hormodular::testing {
@@ -36,6 +38,18 @@ inline std::string quoted(const std::string& path) {
 
 inline CliResult runCli(const std::string& args) {
   return runShell(quoted(HORMODULAR_BINARY) + " " + args);
+}
+
+// A file's bytes ("" when it cannot be read), and a file written with exactly these bytes.
+inline std::string readAll(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+inline void writeAll(const std::filesystem::path& file, const std::string& text) {
+  std::ofstream(file, std::ios::binary) << text;
 }
 
 // A fresh folder of the test's own under the system's temporary folder, removed at the end.

@@ -18,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "cli/cli_runner.hpp"
 #include "hormodular/files.hpp"
 
 namespace {
@@ -50,16 +51,8 @@ const std::string kTripod = kSource + "/robots/multidof-7-tripod.xml";
 const std::string kKusanagi = kSource + "/robots/kusanagi-2.xml";
 const std::string kGaits = kSource + "/gaits/thesis";
 
-std::string readAll(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void writeAll(const fs::path& file, const std::string& text) {
-  std::ofstream(file, std::ios::binary) << text;
-}
+using hormodular::testing::readAll;
+using hormodular::testing::writeAll;
 
 // A fresh folder per test, removed afterwards.
 class Hostile : public ::testing::Test {

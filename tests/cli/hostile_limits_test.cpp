@@ -38,16 +38,8 @@ using hormodular::testing::TempDir;
 const std::string kSource = HORMODULAR_SOURCE_DIR;
 const std::string kTripod = kSource + "/robots/multidof-7-tripod.xml";
 
-std::string readAll(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void writeAll(const fs::path& file, const std::string& text) {
-  std::ofstream(file, std::ios::binary) << text;
-}
+using hormodular::testing::readAll;
+using hormodular::testing::writeAll;
 
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
