@@ -87,6 +87,26 @@ TEST(SimulatedModule, PrintedModulesWeighTheirPartsServoAndBoard) {
     const double printed = (recipe.lowerVolumeCm3 + recipe.upperVolumeCm3) * cad::kPlaDensity * recipe.infill;
     EXPECT_NEAR((shape.bodyMass + shape.headMass) * 1000, printed + servo.massGrams + board.massGrams, 1e-9);
     EXPECT_GT(shape.bodyMass, shape.headMass);  // the servo and the board are in the body half
+  }
+  // By hand, from the facts of the seed's CAD project (the servos' datasheet masses, PLA at
+  // 1.24 g/cm³, a bare FR4 board at 1.85 g/cm³ of side² × thickness) and the volumes measured on
+  // the printed parts' STL (hardware/modules.json; tests/cad checks them against fresh parts).
+  const auto board = [](double sideMm, double thicknessMm) { return sideMm * sideMm * thicknessMm / 1000 * 1.85; };
+  struct ByHand {
+    const char* name;
+    double lowerCm3, upperCm3, servoGrams, boardGrams;
+  };
+  for (const ByHand& m : {ByHand{"futaba-s3003", 25.2388, 30.7555, 37.2, board(52, 3)},
+                          ByHand{"towerpro-sg90", 6.8998, 7.7798, 9.0, board(35, 1.6)}}) {
+    SCOPED_TRACE(m.name);
+    const ModuleShape& shape = cad::simulatedModule(m.name);
+    EXPECT_NEAR(shape.bodyMass * 1000, m.lowerCm3 * 1.24 + m.servoGrams + m.boardGrams, 0.05);  // boards: 0.1 g
+    EXPECT_NEAR(shape.headMass * 1000, m.upperCm3 * 1.24, 1e-6);
+  }
+  for (const std::string name : {"futaba-s3003", "towerpro-sg90"}) {
+    SCOPED_TRACE(name);
+    const ModuleShape& shape = cad::simulatedModule(name);
+    const cad::Servo servo = cad::loadServo(cad::moduleRecipe(name).servo);
     EXPECT_DOUBLE_EQ(shape.servoTorque, servo.torqueNm);
     EXPECT_DOUBLE_EQ(shape.servoSpeed, std::numbers::pi / 3 / servo.secondsPer60Degrees);
 
