@@ -2,6 +2,10 @@
 #include <csignal>
 #include <filesystem>
 #include <iostream>
+#include <iterator>
+#include <regex>
+#include <sstream>
+#include <vector>
 
 #include "cli/commands.hpp"
 #include "cli/run_setup.hpp"
@@ -15,6 +19,24 @@ void printDiagnostics(const Diagnostics& diagnostics) {
 
 PreparedRun prepareRun(const RunCli& args) {
   return printingNotes([&](Diagnostics* notes) { return prepareRun(args, notes); });
+}
+
+// CLI11's wording for the two errors users meet most, in ours: an option given twice ("--fps: At Most
+// 1 required but received 2") and words the command does not take (listed last first).
+std::string parseErrorText(const CLI::ParseError& e) {
+  const std::string text = e.what();
+  std::smatch m;
+  if (std::regex_match(text, m, std::regex("(-[-a-zA-Z0-9]+): At Most 1 required but received ([0-9]+)")))
+    return m[1].str() + ": given " + m[2].str() + " times; give it once";
+  const std::string extras = "The following arguments were not expected: ";
+  if (text.rfind(extras, 0) == 0) {
+    std::istringstream words(text.substr(extras.size()));
+    std::vector<std::string> list{std::istream_iterator<std::string>(words), std::istream_iterator<std::string>()};
+    std::string inOrder;
+    for (auto w = list.rbegin(); w != list.rend(); ++w) inOrder += (inOrder.empty() ? "" : " ") + *w;
+    return "this command does not take: " + inOrder;
+  }
+  return text;
 }
 
 void refuseEmptyValues(CLI::App& app) {
@@ -62,7 +84,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return quiet ? 0 : app.exit(e);  // --help, --version
     // Every other parse error in our errors' form and with our exit code (CLI11's own are 105–114).
-    if (!quiet) std::cerr << "error: " << e.what() << "\n(run with --help for the options)\n";
+    if (!quiet) std::cerr << "error: " << hormodular::cli::parseErrorText(e) << "\n(run with --help for the options)\n";
     return 1;
   } catch (const std::filesystem::filesystem_error& e) {  // a link loop, a device: the path and the reason
     if (!quiet)

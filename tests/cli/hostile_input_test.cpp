@@ -695,9 +695,10 @@ std::vector<Subcommand> everySubcommand() {
                                    {{"--sample-period", {{"-1", R}, {"0", R}}}})},
       {"discover " + missing, join(transportOptions(), {{"--seed", {{"-1", R}, {"0", A}}}})},
       {"render " + missing + " -o /tmp/x.mp4",
-       join(join(runOptions(), simulationOptions()), {{"--fps", {{"-1", R}, {"0", R}}},
-                                                      {"--strip", {{"-1", R}, {"0", A}}},
-                                                      {"--camera-distance", {{"-1", R}, {"0", R}}}})},
+       join(join(runOptions(), simulationOptions()),
+            {{"--fps", {{"-1", R}, {"0", R}, {"0.001", R}, {"0.01", A}, {"240", A}, {"241", R}}},
+             {"--strip", {{"-1", R}, {"0", A}}},
+             {"--camera-distance", {{"-1", R}, {"0", R}}}})},
       {"view " + missing, join(runOptions(), simulationOptions())},
       {"drive " + missing + " --port /no/such/port",
        join(join(runOptions(), simulationOptions()),
@@ -712,8 +713,8 @@ std::vector<Subcommand> everySubcommand() {
       {"board --firmware /no/such/folder", {{"--boards", {{"-1", R}, {"0", R}}}, {"--seconds", {{"-1", R}, {"0", A}}}}},
       {"id", {{"--decode", {{"-1", R}, {"0", A}}}}},
       {"generate-robot -o /no/such/folder/robot.xml",
-       {{"--tree", {{"-1", R}, {"0", R}, {"1.5", R}, {"3", A}, {"10001", R}}},
-        {"--snake", {{"-1", R}, {"0", R}, {"3", A}}},
+       {{"--tree", {{"-1", R}, {"0", R}, {"1.5", R}, {"3", A}, {"250", A}, {"251", R}, {"10001", R}}},
+        {"--snake", {{"-1", R}, {"0", R}, {"3", A}, {"250", A}, {"251", R}}},
         {"--seed", {{"-1", R}, {"0", A}, {"1.5", R}, {"4294967296", R}}}}},
       {"module-cad --servo /no/such/servo.json -o /no/such/folder",
        {{"--infill", {{"-1", R}, {"0", R}, {"0.3", A}, {"1", A}, {"1.5", R}}}}},
@@ -794,6 +795,19 @@ TEST(HostileNumbers, AnOptionThatNamesSomethingIsNeverSilentlyItsDefaultWhenEmpt
   const auto r = run("simulate " + kTripod + " --gaits " + kGaits + " --time 0.1 --protocol ''");
   EXPECT_EQ(r.exitCode, 1) << r.out;
   EXPECT_NE(r.out.find("error: --protocol: the value is empty"), std::string::npos) << r.out;
+}
+
+TEST(HostileNumbers, AnOptionGivenTwiceOrOfAnotherCommandIsAnErrorInOurWords) {
+  for (const std::string& command : {std::string("render ") + kKusanagi + " --fps 10 --fps 20 -o /tmp/x.mp4",
+                                     std::string("generate-robot --snake 3 --snake 4 -o /tmp/x.xml")}) {
+    const auto r = run(command);
+    EXPECT_EQ(r.exitCode, 1) << command;
+    EXPECT_NE(r.out.find(": given 2 times; give it once"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("At Most"), std::string::npos) << r.out;
+  }
+  const auto r = run("simulate " + kKusanagi + " --fps 10");  // render's option
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_EQ(r.out.rfind("error: this command does not take: --fps 10\n", 0), 0u) << r.out;
 }
 
 TEST(HostileNumbers, SimulationSettingsOutOfRangeNameTheSetting) {
