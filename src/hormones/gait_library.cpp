@@ -167,14 +167,10 @@ GaitLibrary readTreeLibrary(const std::filesystem::path& folder, Diagnostics* no
   requireRegularFile(indexFile, "a gait folder's index");
   for (const auto& entry : parseTreeIndex(readTextFile(indexFile), indexFile.string())) {
     const auto file = folder / entry.table;
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(file, ec))
+    if (!existsAt(file))
       throw Error({indexFile.string(), entry.line},
-                  "the table " + entry.table +
-                      (ec && ec != std::errc::no_such_file_or_directory
-                           ? " cannot be read in " + folder.string() + ": " + ec.message()
-                       : existsAt(file) ? " in " + folder.string() + " is not a regular file (a FIFO or a device?)"
-                                        : " does not exist in " + folder.string()));
+                  "the table " + entry.table + " does not exist in " + folder.string());
+    requireRegularFile(file, "a gait table");
     library.tables[entry.signature] = readGaitTable(file, notes, KeySpace::Tree);
     library.tableSources[entry.signature] = file;
     library.frequencies.set(entry.signature, entry.frequency);

@@ -139,10 +139,15 @@ TEST(HostileLimits, LinkLoopsAndDevicesInGaitFoldersAreOurErrors) {
   fs::create_directories(dir.path() / "fifofrequencies");
   fs::copy_file(kSource + "/gaits/thesis/T1.txt", dir.path() / "fifofrequencies/T1.txt");
   ASSERT_EQ(::mkfifo((dir.path() / "fifofrequencies/frequencies.txt").c_str(), 0600), 0);
+  fs::create_directories(dir.path() / "fifotable");  // a table the index names
+  fs::copy_file(kSource + "/gaits/tree/index.txt", dir.path() / "fifotable/index.txt");
+  for (const char* table : {"multidof-9-quad.txt", "multidof-11-2.txt"})
+    fs::copy_file(kSource + "/gaits/tree/" + table, dir.path() / "fifotable" / table);
+  ASSERT_EQ(::mkfifo((dir.path() / "fifotable/multidof-7-tripod.txt").c_str(), 0600), 0);
   fs::create_directories(dir.path() / "indexloop");
   fs::create_symlink(dir.path() / "indexloop/index.txt", dir.path() / "indexloop/index.txt");
   for (const fs::path& gaits : {loop, dir.path() / "tree", dir.path() / "thesis", dir.path() / "indexloop",
-                                dir.path() / "fifoindex", dir.path() / "fifofrequencies"}) {
+                                dir.path() / "fifoindex", dir.path() / "fifofrequencies", dir.path() / "fifotable"}) {
     const CliResult r = runCli("simulate " + kTripod + " --gaits " + quoted(gaits.string()) + " --time 0.05");
     EXPECT_EQ(r.exitCode, 1) << gaits << "\n" << r.out;
     EXPECT_TRUE(contains("\n" + r.out, "\nerror: " + gaits.string()) || r.out.starts_with("error: --gaits: "))
