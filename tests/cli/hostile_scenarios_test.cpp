@@ -33,6 +33,15 @@ struct ScenarioRun {
   }
 };
 
+// A 2 s run of the scenario `text` exits 1 with "error: FILE" followed by `expected` (":LINE: …").
+CliResult expectRefusedAtItsLine(const std::string& text, const std::string& expected) {
+  const ScenarioRun s(text);
+  const CliResult r = s.simulate("--time 2");
+  EXPECT_EQ(r.exitCode, 1) << text << r.out;
+  EXPECT_NE(r.out.find("error: " + s.file + expected), std::string::npos) << text << r.out;
+  return r;
+}
+
 std::vector<std::string> linesOf(const std::string& text) {
   std::vector<std::string> lines;
   std::istringstream in(text);
@@ -113,10 +122,7 @@ TEST(HostileScenarios, AnEventAtOrAfterTheEndOfTheRunIsAnError) {
        "control step starts at 1.995 s)"},
   };
   for (const auto& [text, expected] : cases) {
-    const ScenarioRun s(text);
-    const CliResult r = s.simulate("--time 2");
-    EXPECT_EQ(r.exitCode, 1) << text << r.out;
-    EXPECT_NE(r.out.find("error: " + s.file + expected), std::string::npos) << text << r.out;
+    const CliResult r = expectRefusedAtItsLine(text, expected);
     EXPECT_EQ(r.out.find("distance"), std::string::npos) << "refused before the run:\n" << r.out;
   }
   const ScenarioRun last("1.995 detach 0 back\n");
@@ -134,12 +140,7 @@ TEST(HostileScenarios, AttachTakesOnlyTheRootOfAPartDetachedEarlier) {
       {"1 detach 1 back\n1.5 attach 1 right 0 front 0\n",
        ":2: cannot attach module 0: its part holds the robot's centre (module 0)"},
   };
-  for (const auto& [text, expected] : cases) {
-    const ScenarioRun s(text);
-    const CliResult r = s.simulate("--time 2");
-    EXPECT_EQ(r.exitCode, 1) << text << r.out;
-    EXPECT_NE(r.out.find("error: " + s.file + expected), std::string::npos) << text << r.out;
-  }
+  for (const auto& [text, expected] : cases) expectRefusedAtItsLine(text, expected);
   // Detached by its own connector: module 1 is still the root of the part that left.
   const ScenarioRun own("1 detach 1 back\n1.5 attach 0 back 1 back 1\n");
   EXPECT_EQ(own.simulate("--time 2").exitCode, 0);
