@@ -95,7 +95,7 @@ hormodular_package(cad
           src/cad/module_meshes.cpp ${PROJECT_BINARY_DIR}/generated/builtin_hardware.cpp
   DEPENDS topology PRIVATE nlohmann_json::nlohmann_json)
 hormodular_package(gait
-  SOURCES src/gait/oscillator.cpp src/gait/gait_model.cpp src/gait/tables.cpp src/gait/text_matrix.cpp
+  SOURCES src/gait/oscillator.cpp src/gait/gait_model.cpp src/gait/cpg.cpp src/gait/tables.cpp src/gait/text_matrix.cpp
           src/gait/genotype.cpp src/gait/travelling_wave.cpp
   DEPENDS topology)
 hormodular_package(robot

@@ -33,6 +33,8 @@ struct EvolveArgs {
   std::optional<unsigned> seed;
   std::string bounds;
   std::string protocol;
+  std::string gaitModel;
+  TransportSettings transport;
   unsigned workers = std::max(1u, std::thread::hardware_concurrency());
   bool mpi = false;
   bool force = false;
@@ -108,13 +110,21 @@ std::vector<std::string> writePictures(const EvolutionRun& run, bool video) {
   try {
     const GaitProblem& problem = run.problem();
     const auto model = MujocoModel::build(problem.robot(), problem.settings());
-    OpenLoopController controller(run.best());
+    std::unique_ptr<RobotController> controller;
     RunOptions options;
     options.duration = problem.evaluationTime();
     options.controlPeriod = problem.settings().timestep;
+    if (problem.evaluation().closedLoop()) {
+      KeyedGait keyed = keyGenotype(problem.robot(), run.best(), problem.protocol());
+      keyed.model = problem.gaitModel();
+      controller = keyedHormoneController(problem.robot(), keyed, problem.gaitModel(), problem.evaluation().transport);
+      options.communicationPeriod = problem.evaluation().transport.commPeriod;
+    } else {
+      controller = std::make_unique<OpenLoopController>(run.best());
+    }
     RenderJob job;
     job.view.gl = glBackendFromEnvironment();
-    renderRun(model, controller, options, job, (run.folder() / "best.mp4").string());
+    renderRun(model, *controller, options, job, (run.folder() / "best.mp4").string());
     written.push_back("best.mp4");
   } catch (const Error& e) {
     std::cerr << "note: no best.mp4: " << e.what() << "\n";
@@ -128,6 +138,15 @@ EvolutionConfig newRunConfig(const EvolveArgs& args) {
   c.settings = args.sim.resolve();
   if (!args.bounds.empty()) c.bounds = GenotypeBounds::parse(args.bounds, c.bounds);
   c.protocol = chooseProtocol(args.protocol, std::nullopt);
+  if (!args.gaitModel.empty()) {
+    const GaitModels models;
+    if (!models.contains(args.gaitModel))
+      throw Error("--gait-model: \"" + args.gaitModel + "\" is not a gait model (" + models.namesText() + ")");
+    c.evaluation.gaitModel = args.gaitModel;
+  }
+  c.evaluation.transport = args.transport;
+  if (c.evaluation.transport.concurrent() && c.protocol != Protocol::Tree)
+    throw Error("--loss, --latency-ms, --drift-ppm and --random-phase need the tree protocol");
   return c;
 }
 
@@ -158,9 +177,11 @@ void evolve(EvolveArgs& args) {
     if (!resuming) {
       EvolutionConfig c = newRunConfig(args);
       c.seed = args.seed.value_or(0);
+      c.evaluation.transport.seed = c.seed;
       validateEvolutionConfig(c);
       if (args.mpi)
-        problem = GaitProblem(readTextFile(args.robot), args.robot, c.settings, c.bounds, c.evaluationTime, c.protocol);
+        problem = GaitProblem(readTextFile(args.robot), args.robot, c.settings, c.bounds, c.evaluationTime, c.protocol,
+                              c.evaluation);
     } else if (args.mpi) {
       problem = EvolutionRun::problemOf(args.resume);
     }
@@ -192,11 +213,14 @@ void evolve(EvolveArgs& args) {
     } else {
       EvolutionConfig c = newRunConfig(args);
       c.seed = args.seed.value_or(std::random_device{}());
+      c.evaluation.transport.seed = c.seed;
       validateEvolutionConfig(c);
       std::cerr << "evolving " << args.robot << " with " << c.algorithm << ", population " << c.population << ", "
                 << c.generations << " generations of " << c.evaluationTime << " s evaluations, "
-                << protocolName(c.protocol) << " protocol, seed " << c.seed << ", "
-                << (args.mpi ? std::string("MPI ranks") : std::to_string(args.workers) + " worker thread(s)") << "\n";
+                << protocolName(c.protocol) << " protocol, " << c.evaluation.gaitModel << " gait model"
+                << (c.evaluation.closedLoop() ? " (evaluated with the hormone controller)" : "") << ", seed " << c.seed
+                << ", " << (args.mpi ? std::string("MPI ranks") : std::to_string(args.workers) + " worker thread(s)")
+                << "\n";
       run.emplace(EvolutionRun::create(args.out, args.robot, c, args.force, evaluator));
     }
     Progress progress(run->config().generations);
@@ -239,6 +263,10 @@ void registerEvolveCommand(CLI::App& app) {
       "--protocol", args->protocol,
       "Evolve one parameter set per key of this protocol: tree (default) or thesis; the run's gait table is "
       "keyed for it");
+  sub->add_option("--gait-model", args->gaitModel,
+                  "Gait model to evolve: sinusoid (default) or cpg (its coupling K per key is a gene too, bounds "
+                  "K=min:max within [0, 20]); cpg runs are evaluated with the hormone controller");
+  addTransportOptions(sub, args->transport);
   addNumberOption(sub, "--workers", args->workers, NumberRule::wholeBetween(1, 1024),
                   "Evaluation threads (default: all cores)");
   sub->add_flag("--mpi", args->mpi, "Spread evaluations over MPI ranks (run under mpirun)");

@@ -16,7 +16,7 @@ void registerGenotypeToTableCommand(CLI::App& app) {
                                  "Write a genotype as a gait table keyed for the hormone "
                                  "controller (the seed's vectorToTable.m)");
   struct Args {
-    std::string genotype, robot, output, bounds, protocol;
+    std::string genotype, robot, output, bounds, protocol, gaitModel;
     bool normalized = false;
   };
   auto args = std::make_shared<Args>();
@@ -31,6 +31,9 @@ void registerGenotypeToTableCommand(CLI::App& app) {
   sub->add_option("--protocol", args->protocol,
                   "Key the table for this protocol: thesis or tree (default: what the folder "
                   "holds; tree for a new one)");
+  sub->add_option("--gait-model", args->gaitModel,
+                  "The genotype's gait model: sinusoid (rows A O Phi) or cpg (rows A O Phi K); default: what the "
+                  "folder records, else sinusoid. The folder records it");
   sub->add_flag("--normalized", args->normalized,
                 "The genotype holds the seed's normalised genes in [-1, 1], as one vector (spaces, "
                 "commas or lines)");
@@ -42,14 +45,24 @@ void registerGenotypeToTableCommand(CLI::App& app) {
     printDiagnostics(loaded.notes);
     Diagnostics notes;
     if (!args->bounds.empty() && !args->normalized) throw Error("--bounds only applies to --normalized genotypes");
-    const Genotype genotype = args->normalized
-                                  ? denormalizeGenotype(parseGeneVector(readTextFile(args->genotype), args->genotype,
-                                                                        loaded.robot->moduleCount()),
-                                                        GenotypeBounds::parse(args->bounds), args->genotype)
-                                  : readGenotype(args->genotype, loaded.robot->moduleCount(), &notes);
+    const GaitModels models;
+    if (!args->gaitModel.empty() && !models.contains(args->gaitModel))
+      throw Error("--gait-model: \"" + args->gaitModel + "\" is not a gait model (" + models.namesText() + ")");
+    const GaitModelPtr model =
+        models.find(args->gaitModel.empty() ? gaitFolderModel(args->output, models) : args->gaitModel);
+    if (args->normalized && !model->extraColumns().empty())
+      throw Error("--normalized reads the seed's vectors of sinusoid genes; give a " + model->name() +
+                  " genotype as rows (" + gaitTableColumnsText(*model).substr(3) + ")");
+    const Genotype genotype =
+        args->normalized
+            ? denormalizeGenotype(
+                  parseGeneVector(readTextFile(args->genotype), args->genotype, loaded.robot->moduleCount()),
+                  GenotypeBounds::parse(args->bounds), args->genotype)
+            : readGenotype(args->genotype, loaded.robot->moduleCount(), &notes, true, std::nullopt, *model);
     printDiagnostics(notes);
     const Protocol protocol = chooseProtocol(args->protocol, std::filesystem::path(args->output));
-    const KeyedGait gait = keyGenotype(loaded.robot, genotype, protocol);
+    KeyedGait gait = keyGenotype(loaded.robot, genotype, protocol);
+    gait.model = model;
     for (const auto& output : keyedGaitOutputs(gait, args->output))
       hormodular::refuseOutputOverInput(output, {args->genotype, args->robot});
     writeKeyedGait(gait, args->output);

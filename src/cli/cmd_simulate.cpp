@@ -76,8 +76,8 @@ void printEvents(const ScenarioOutcome& scenario, const GaitLibrary& gaits, std:
     for (size_t c = 0; c + 1 < columns; ++c) report << std::left << std::setw(static_cast<int>(width[c])) << row[c];
     report << row.back() << "\n";
   }
-  report << "  (noticed, rediscovered: communication steps after the event; modules that held still have no gait\n"
-            "   for the configuration they found)\n";
+  report << "  (noticed, rediscovered: communication steps after the event; a part whose configuration has no\n"
+            "   table runs the default gait, or holds still with --no-default-gait)\n";
 }
 
 void simulate(const SimulateArgs& args) {
@@ -126,8 +126,9 @@ void simulate(const SimulateArgs& args) {
   }
   report << std::fixed;
   if (hormones) {
-    report << robot.name() << ", hormone controller (" << protocolName(hormones->protocol())
-           << " protocol, t_comm = " << std::setprecision(0) << options.communicationPeriod * 1000 << " ms)\n\n";
+    report << robot.name() << ", hormone controller (" << protocolName(hormones->protocol()) << " protocol, "
+           << (prepared.gaitModel ? prepared.gaitModel->name() : kDefaultGaitModelName)
+           << " gait model, t_comm = " << std::setprecision(0) << options.communicationPeriod * 1000 << " ms)\n\n";
     printModuleTable(*hormones, report);
     report << "\n";
     if (!unrecognised.empty()) report << unrecognised << "\n";
@@ -144,6 +145,15 @@ void simulate(const SimulateArgs& args) {
              << static_cast<double>(*steps) * options.communicationPeriod * 1000
              << " ms) after the local IDs; parameters complete at " << std::setprecision(3) << *complete << " s\n";
     if (hormones->concurrent()) report << "  transport    " << transportText(hormones->transport()) << "\n";
+    if (const auto& locking = outcome.phaseLocking; locking.sampled) {
+      report << "  phase lock   ";
+      if (locking.lockedAt)
+        report << "neighbours within " << std::setprecision(0) << kPhaseLockedDeg << " degrees from "
+               << std::setprecision(1) << *locking.lockedAt << " s; largest error since " << std::setprecision(2)
+               << locking.maxErrorDeg << " degrees\n";
+      else
+        report << "not locked at the end (error " << std::setprecision(1) << locking.maxErrorDeg << " degrees)\n";
+    }
     if (hormones->transport().threads) report << "  threads      " << hormones->moduleCount() << " module threads\n";
     if (outcome.scenario) printEvents(*outcome.scenario, *prepared.gaits, report);
   } else {

@@ -37,6 +37,11 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
       ->allow_extra_args(false);
   app->add_option("--protocol", protocol,
                   "Hormone protocol: thesis or tree (default: what the gait folder was made for)");
+  app->add_option("--gait-model", gaitModel,
+                  "Gait model: sinusoid or cpg (coupled oscillators; default: what the gait folder records, else "
+                  "sinusoid)");
+  app->add_flag("--no-default-gait", noDefaultGait,
+                "Tree protocol: a configuration with no gait table holds still (default: it runs the default gait)");
   addNumberOption(app, "--imu-noise", imuNoise, NumberRule::between(0, 180, " degrees"),
                   "Simulated IMU error, degrees (each reading turned by up to this much; default 0)");
   addNumberOption(app, "--seed", seed, NumberRule::wholeBetween(0, 4294967295.0),
@@ -85,6 +90,15 @@ std::vector<std::filesystem::path> frequencyTablesFor(const std::filesystem::pat
   std::vector<std::filesystem::path> tables{frequencyTablePath(gaits)};
   if (robot.frequencyTable()) tables.push_back(*robot.frequencyTable());
   return tables;
+}
+
+GaitModelPtr chooseGaitModel(const std::string& option, const GaitLibrary& gaits) {
+  const GaitModels models;
+  if (option.empty()) return models.find(gaits.gaitModel);
+  if (!models.contains(option))
+    throw Error("--gait-model: \"" + option + "\" is not a gait model (" + models.namesText() + ")");
+  checkGaitModelRuns(gaits, *models.find(option), "--gait-model " + option);
+  return models.find(option);
 }
 
 Protocol chooseProtocol(const std::string& option, const std::optional<std::filesystem::path>& gaitFolder) {
@@ -202,8 +216,13 @@ PreparedRun prepareRun(const RunCli& args, Diagnostics* notes) {
     run.gaits = gaits;
     run.description = "hormone controller";
     const RobotPtr robotPtr = run.loaded.robot;
-    run.makeController = [robotPtr, gaits, protocol, transport] {
-      return std::make_unique<HormoneController>(robotPtr, ModuleProgramSetup{protocol, gaits}, transport);
+    ModuleProgramSetup setup{protocol, gaits};
+    setup.gaitModel = chooseGaitModel(args.gaitModel, *gaits);
+    setup.defaultGait = !args.noDefaultGait;
+    run.gaitModel = setup.gaitModel;
+    run.defaultGait = setup.defaultGait;
+    run.makeController = [robotPtr, setup, transport] {
+      return std::make_unique<HormoneController>(robotPtr, setup, transport);
     };
   }
   run.controller = run.makeController();
@@ -221,7 +240,10 @@ std::string PreparedRun::unrecognisedMessage() const {
     if (configurationHasGait()) return {};
     return "configuration " + signatureText(*outcome->configuration) + " (" + loaded.robot->name() + ", " +
            std::to_string(loaded.robot->moduleCount()) + " modules) has no gait table (" + gaitSource + ")" +
-           ": the modules held still. Evolve one with `hormodular evolve " + loaded.robot->sourceFile() +
+           (defaultGait ? ": the modules ran the default gait (a travelling wave they derive themselves; "
+                          "--no-default-gait holds them still)"
+                        : ": the modules held still") +
+           ". Evolve a gait with `hormodular evolve " + loaded.robot->sourceFile() +
            " --protocol tree --out DIR`, then run with --gaits DIR.";
   }
   if (!outcome->headModule)
@@ -276,14 +298,15 @@ void printModuleTable(const HormoneController& controller, std::ostream& out) {
   const bool tree = controller.protocol() == Protocol::Tree;
   const int keyWidth = tree ? 17 : 8;
   out << std::left << std::setw(8) << "module" << std::setw(10) << "local ID" << std::setw(10) << "role"
-      << std::setw(20) << "configuration" << std::setw(keyWidth) << "key"
-      << "parameters at step\n";
+      << std::setw(20) << "configuration" << std::setw(keyWidth) << "key" << std::setw(20) << "parameters at step"
+      << "gait\n";
   for (size_t i = 0; i < controller.moduleCount(); ++i) {
     const ModuleStatus m = controller.status(i);
     out << std::left << std::setw(8) << i << std::setw(10) << (m.localId ? std::to_string(m.localId->value()) : "-")
         << std::setw(10) << roleName(m.role) << std::setw(20)
         << (m.configuration ? configurationText(controller.protocol(), *m.configuration) : "-") << std::setw(keyWidth)
-        << (m.key ? std::to_string(*m.key) : "-") << formatOptional(m.discoveredStep) << "\n";
+        << (m.key ? std::to_string(*m.key) : "-") << std::setw(20) << formatOptional(m.discoveredStep)
+        << gaitOriginName(m.gait) << "\n";
   }
 }
 

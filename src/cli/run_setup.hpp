@@ -31,8 +31,10 @@ struct RunCli {
   double time = 30.0;
   std::optional<double> controlPeriod;
   double commPeriod = 0.1;
-  std::string protocol;  // empty: the one the gait folder was made for
-  double imuNoise = 0;   // degrees
+  std::string protocol;   // empty: the one the gait folder was made for
+  std::string gaitModel;  // empty: the one the gait folder records (sinusoid without a record)
+  bool noDefaultGait = false;
+  double imuNoise = 0;  // degrees
   std::uint64_t seed = 1;
   SimulationCli sim;
   TransportSettings transport;  // --loss, --latency-ms, … (simulate; seed and period filled in by prepareRun)
@@ -58,6 +60,8 @@ struct PreparedRun {
   std::shared_ptr<const GaitLibrary> gaits;  // the hormone controller's gait tables
   std::string gaitSource;                    // where they came from
   RunOptions options;
+  GaitModelPtr gaitModel;                     // the hormone controller's
+  bool defaultGait = true;                    // a configuration without a table runs the default gait
   double gaitFrequency = 0;                   // Hz; 0 when no gait will run
   std::string description;                    // "hormone controller" / "open-loop gait from FILE"
   std::vector<std::filesystem::path> inputs;  // every file read: no output may replace one
@@ -82,6 +86,9 @@ std::vector<std::filesystem::path> frequencyTablesFor(const std::filesystem::pat
                                                       const RobotDescription& robot);
 // A step number for tables, "-" when there is none.
 std::string formatOptional(const std::optional<long>& v);
+
+// What `--gait-model` says (checked against what the gait folders hold), else the folders' model.
+GaitModelPtr chooseGaitModel(const std::string& option, const GaitLibrary& gaits);
 
 // What `--protocol` says, else the protocol `gaitFolder` was made for (the tree protocol without one).
 Protocol chooseProtocol(const std::string& option, const std::optional<std::filesystem::path>& gaitFolder);

@@ -2,6 +2,7 @@
 #include "cli/simulation_run.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/protocol.hpp"
@@ -24,6 +25,12 @@ SimulationOutcome runSimulation(PreparedRun& run, std::optional<double> samplePe
       outcome.trajectory->time.push_back(t);
       outcome.trajectory->centre.push_back(simulation.centre());
       outcome.trajectory->jointAngles.push_back(simulation.jointAngles());
+    };
+  }
+  if (run.hormones) {
+    const long every = std::max(1L, std::lround(options.communicationPeriod / options.controlPeriod));
+    options.afterControlStep = [&](const ControlTick& tick) {
+      if (tick.step % every == 0) outcome.phaseLocking.sample(tick.time, run.hormones->phaseErrorDeg(tick.time));
     };
   }
   const Stopwatch clock;
@@ -77,6 +84,12 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
     if (const auto incomplete = incompleteDiscoveryMessage(run, outcome); unrecognised.empty() && !incomplete.empty())
       j["message"] = incomplete;
     j["comm_period_s"] = options.communicationPeriod;
+    j["gait_model"] = run.gaitModel ? run.gaitModel->name() : kDefaultGaitModelName;
+    if (outcome.phaseLocking.sampled) {
+      const auto& locking = outcome.phaseLocking;
+      j["phase_locking"] = {{"locked_at_s", locking.lockedAt ? nlohmann::json(*locking.lockedAt) : nlohmann::json()},
+                            {"max_error_deg", locking.maxErrorDeg}};
+    }
     j["max_payload_bytes"] = hormones->maxPayloadBytes();
     nlohmann::ordered_json modules = nlohmann::ordered_json::array();
     for (size_t i = 0; i < hormones->moduleCount(); ++i) {
@@ -90,6 +103,7 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
         module["configuration"] = m.configuration ? nlohmann::json(signatureText(*m.configuration)) : nlohmann::json();
       module["key"] = m.key ? nlohmann::json(*m.key) : nlohmann::json();
       module["discovered_step"] = m.discoveredStep ? nlohmann::json(*m.discoveredStep) : nlohmann::json();
+      module["gait"] = gaitOriginName(m.gait);
       if (!m.orientationTrusted) module["orientation_trusted"] = false;
       modules.push_back(module);
     }

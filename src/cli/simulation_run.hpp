@@ -26,6 +26,7 @@ struct SimulationOutcome {
   double wallSeconds = 0, cpuSeconds = 0;
   std::optional<Trajectory> trajectory;
   std::optional<ScenarioOutcome> scenario;  // when the run had a scenario: what each event did
+  PhaseLocking phaseLocking;                // coupled oscillators: sampled every communication period
 };
 
 // Runs the prepared controller (and its scenario) in MuJoCo; samples the trajectory every

@@ -72,11 +72,17 @@ std::string fnv1a(const std::string& text) {
 }
 
 nlohmann::json configToJson(const EvolutionConfig& c, const RobotDescription& robot) {
-  return {{"format", "hormodular-evolution-1"}, {"robot", robot.name()},
-          {"modules", robot.moduleCount()},     {"algorithm", c.algorithm},
-          {"population", c.population},         {"generations", c.generations},
-          {"eval_time_s", c.evaluationTime},    {"seed", c.seed},
-          {"bounds", c.bounds.toString()},      {"protocol", protocolName(c.protocol)}};
+  nlohmann::json j = {{"format", "hormodular-evolution-1"}, {"robot", robot.name()},
+                      {"modules", robot.moduleCount()},     {"algorithm", c.algorithm},
+                      {"population", c.population},         {"generations", c.generations},
+                      {"eval_time_s", c.evaluationTime},    {"seed", c.seed},
+                      {"bounds", c.bounds.toString()},      {"protocol", protocolName(c.protocol)}};
+  // Written only when they differ from round 2's runs (the sinusoid, open loop), which have none.
+  if (c.evaluation.gaitModel != kDefaultGaitModelName) j["gait_model"] = c.evaluation.gaitModel;
+  if (const auto& t = c.evaluation.transport; t.concurrent())
+    j["transport"] = {{"loss", t.loss},          {"duplicate", t.duplicate},      {"latency_ms", t.latencyMs},
+                      {"drift_ppm", t.driftPpm}, {"random_phase", t.randomPhase}, {"comm_period_s", t.commPeriod}};
+  return j;
 }
 
 std::string robotFingerprint(const RobotDescription& robot) {
@@ -207,6 +213,10 @@ void validateEvolutionConfig(const EvolutionConfig& c) {
   checkNumber(c.generations, generationsRule(), {}, "the number of generations");
   checkNumber(c.evaluationTime, evaluationTimeRule(), {}, "the evaluation time");
   c.bounds.validate();
+  const GaitModels models;
+  if (!models.contains(c.evaluation.gaitModel))
+    throw Error("unknown gait model \"" + c.evaluation.gaitModel + "\" (known: " + models.namesText() + ")");
+  c.bounds.checkFits(*models.find(c.evaluation.gaitModel));
   c.settings.validate();
 }
 
@@ -319,9 +329,12 @@ struct EvolutionRun::State {
     summary["wall_time_s"] = log.empty() ? 0.0 : log.back().elapsed;
     summary["best_genotype"] = "best.genotype";
     summary["protocol"] = protocolName(config.protocol);
+    summary["gait_model"] = config.evaluation.gaitModel;
+    summary["evaluation"] = config.evaluation.closedLoop() ? "hormone controller" : "open loop";
     // The protocol keyed this robot and the folder was checked when the run was made: a gait table
     // that cannot be written now (a full disk) is an error, never a note.
-    const KeyedGait keyed = keyGenotype(problem().robot(), best, config.protocol);
+    KeyedGait keyed = keyGenotype(problem().robot(), best, config.protocol);
+    keyed.model = problem().gaitModel();
     writeKeyedGait(keyed, folder, GaitFolderKind::Run);
     const auto gaitFiles = gaitOutputs();
     if (keyed.protocol == Protocol::Thesis) {
@@ -337,6 +350,7 @@ struct EvolutionRun::State {
   // The gait files this run writes (its index first for the tree protocol, the table then).
   std::vector<fs::path> gaitOutputs() const {
     KeyedGait keyed = keyedConfiguration(problem().robot(), config.protocol);
+    keyed.model = problem().gaitModel();
     return keyedGaitOutputs(keyed, folder);
   }
 
@@ -351,14 +365,17 @@ EvolutionRun::EvolutionRun(std::unique_ptr<State> state) : state_(std::move(stat
 EvolutionRun::EvolutionRun(EvolutionRun&&) noexcept = default;
 EvolutionRun::~EvolutionRun() = default;
 
-EvolutionRun EvolutionRun::create(const fs::path& folder, const fs::path& robotFile, const EvolutionConfig& config,
+EvolutionRun EvolutionRun::create(const fs::path& folder, const fs::path& robotFile, const EvolutionConfig& given,
                                   bool force, const pagmo::bfe& evaluator) {
+  EvolutionConfig config = given;
+  config.evaluation.transport.seed = config.seed;
   validateEvolutionConfig(config);
   const std::string robotXml = readTextFile(robotFile);
   const LoadedRobot loaded = parseRobotXml(robotXml, robotFile.string(), robotFile.parent_path());
   // Everything that can refuse the run is checked before anything is written: a refused run leaves
   // the folder as it found it (the protocol's keys first, before the folder is even made).
-  const KeyedGait keyed = keyedConfiguration(loaded.robot, config.protocol);
+  KeyedGait keyed = keyedConfiguration(loaded.robot, config.protocol);
+  keyed.model = GaitModels().find(config.evaluation.gaitModel);
   auto state = std::make_unique<State>();
   std::error_code ec;
   if (fs::exists(fs::symlink_status(folder, ec)) && !fs::is_directory(folder, ec))
@@ -384,7 +401,7 @@ EvolutionRun EvolutionRun::create(const fs::path& folder, const fs::path& robotF
     }
     checkGaitFilesFree(keyed, folder, earlier);
     problem.emplace(robotXml, (folder / "robot.xml").string(), config.settings, config.bounds, config.evaluationTime,
-                    config.protocol);
+                    config.protocol, config.evaluation);
   } catch (...) {
     if (state->lock) state->lock->removeIfCreated();
     for (const auto& f : made) fs::remove(f, ec);  // only an empty folder: the ones made just now
@@ -440,6 +457,32 @@ EvolutionConfig readRunConfig(const fs::path& folder) {
   const auto parsed = parseProtocol(protocol);
   if (!parsed) throw Error({file.string(), 0}, what + "unknown \"protocol\" \"" + protocol + "\" (thesis or tree)");
   c.protocol = *parsed;
+  if (j.contains("gait_model")) {
+    c.evaluation.gaitModel = text("gait_model");
+    if (!GaitModels().contains(c.evaluation.gaitModel))
+      throw Error({file.string(), 0}, what + "unknown \"gait_model\" \"" + c.evaluation.gaitModel + "\" (" +
+                                          GaitModels().namesText() + ")");
+  }
+  if (j.contains("transport")) {
+    const auto& t = j["transport"];
+    auto field = [&](const char* key, const NumberRule& rule) {
+      if (!t.is_object() || !t.contains(key) || !t[key].is_number())
+        throw Error({file.string(), 0}, what + "\"transport\": \"" + key + "\" must be " + rule.describe());
+      const double value = t[key].get<double>();
+      checkNumber(value, rule, {file.string(), 0}, std::string("\"transport\": \"") + key + "\"");
+      return value;
+    };
+    auto& transport = c.evaluation.transport;
+    transport.loss = field("loss", NumberRule::between(0, 1));
+    transport.duplicate = field("duplicate", NumberRule::between(0, 1));
+    transport.latencyMs = field("latency_ms", NumberRule::between(0, 10000, " ms"));
+    transport.driftPpm = field("drift_ppm", NumberRule::between(0, kMaxClockPpm, " ppm"));
+    transport.commPeriod = field("comm_period_s", NumberRule::positive(3600, " s"));
+    if (!t.contains("random_phase") || !t["random_phase"].is_boolean())
+      throw Error({file.string(), 0}, what + "\"transport\": \"random_phase\" must be true or false");
+    transport.randomPhase = t["random_phase"].get<bool>();
+  }
+  c.evaluation.transport.seed = c.seed;
   c.settings = readSettingsFile(folder / "settings.json");
   return c;
 }
@@ -468,6 +511,7 @@ void checkCheckpointMatches(const EvolutionConfig& config, const pagmo::populati
   if (population.get_seed() != config.seed) throw mismatch("seed (run.json seed)");
   if (problem.evaluationTime() != config.evaluationTime) throw mismatch("evaluation time (run.json eval_time_s)");
   if (problem.bounds() != config.bounds) throw mismatch("gene bounds (run.json bounds)");
+  if (!(problem.evaluation() == config.evaluation)) throw mismatch("gait model or transport (run.json)");
   if (problem.settings() != config.settings) throw mismatch("simulation settings (settings.json)");
   if (population.size() != config.population) throw mismatch("population size (run.json population)");
   if (algorithm.get_name() != makeAlgorithm(config, pagmo::bfe{}).get_name())
@@ -479,7 +523,7 @@ void checkCheckpointMatches(const EvolutionConfig& config, const pagmo::populati
 GaitProblem EvolutionRun::problemOf(const fs::path& folder) {
   const EvolutionConfig c = readRunConfig(folder);
   return GaitProblem(readTextFile(folder / "robot.xml"), (folder / "robot.xml").string(), c.settings, c.bounds,
-                     c.evaluationTime, c.protocol);
+                     c.evaluationTime, c.protocol, c.evaluation);
 }
 
 EvolutionRun EvolutionRun::resume(const fs::path& folder, const pagmo::bfe& evaluator,

@@ -2,15 +2,38 @@
 #include "hormodular/gait/gait_model.hpp"
 
 #include "hormodular/error.hpp"
+#include "hormodular/gait/cpg.hpp"
 
 namespace hormodular {
 
-std::unique_ptr<Oscillator> SinusoidGaitModel::make(const OscillatorParams& params, double frequencyHz) const {
+std::unique_ptr<Oscillator> SinusoidGaitModel::make(const OscillatorParams& params, double frequencyHz,
+                                                    std::optional<double>) const {
   return std::make_unique<SinusoidalOscillator>(params, frequencyHz);
+}
+
+std::vector<GaitColumn> CpgGaitModel::extraColumns() const {
+  return {{"K", "coupling strength, 1/s", couplingRule(), kDefaultCoupling}};
+}
+
+std::unique_ptr<Oscillator> CpgGaitModel::make(const OscillatorParams& params, double frequencyHz,
+                                               std::optional<double> startPhase) const {
+  return std::make_unique<CpgOscillator>(params, frequencyHz, extraValue(*this, params, 0), startPhase);
+}
+
+std::string gaitTableColumnsText(const GaitModel& model) {
+  std::string text = "ID A O Phi";
+  for (const auto& column : model.extraColumns()) text += " " + column.name;
+  return text;
+}
+
+double extraValue(const GaitModel& model, const OscillatorParams& params, size_t column) {
+  if (column < params.extra.size()) return params.extra[column];
+  return model.extraColumns().at(column).defaultValue;
 }
 
 GaitModels::GaitModels() {
   add(std::make_shared<SinusoidGaitModel>());
+  add(std::make_shared<CpgGaitModel>());
 }
 
 void GaitModels::add(GaitModelPtr model) {
@@ -21,9 +44,13 @@ void GaitModels::add(GaitModelPtr model) {
 
 GaitModelPtr GaitModels::find(const std::string& name) const {
   if (const auto it = models_.find(name); it != models_.end()) return it->second;
+  throw Error("unknown gait model \"" + name + "\" (known: " + namesText() + ")");
+}
+
+std::string GaitModels::namesText() const {
   std::string known;
   for (const auto& [n, m] : models_) known += (known.empty() ? "" : ", ") + n;
-  throw Error("unknown gait model \"" + name + "\" (known: " + known + ")");
+  return known;
 }
 
 std::vector<std::string> GaitModels::names() const {

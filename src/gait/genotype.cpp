@@ -8,8 +8,24 @@
 
 namespace hormodular {
 
+namespace {
+// A O Phi and the model's columns, as a row names them: "A O Phi K".
+std::string rowText(const std::vector<GaitColumn>& extras) {
+  std::string text = "A O Phi";
+  for (const auto& c : extras) text += " " + c.name;
+  return text;
+}
+void checkExtras(const OscillatorParams& p, const std::vector<GaitColumn>& extras, const SourceLocation& where,
+                 const std::string& who) {
+  for (size_t i = 0; i < extras.size(); ++i)
+    checkNumber(p.extra.at(i), extras[i].rule, where, who + ": " + extras[i].description + " " + extras[i].name);
+}
+}  // namespace
+
 Genotype parseGenotype(const std::string& text, const std::string& fileName, int expectedModules, Diagnostics* notes,
-                       bool checkRanges, std::optional<double> frequency) {
+                       bool checkRanges, std::optional<double> frequency, const GaitModel& model) {
+  const auto extras = model.extraColumns();
+  const size_t columns = 3 + extras.size();
   struct Row {
     int line;
     std::vector<double> values;
@@ -49,11 +65,14 @@ Genotype parseGenotype(const std::string& text, const std::string& fileName, int
   const size_t moduleRows = hasFrequencyRow ? rows.size() - 1 : rows.size();
   for (size_t i = 0; i < moduleRows; ++i) {
     const Row& row = rows[i];
-    if (row.values.size() != 3)
-      throw Error({fileName, row.line}, "module " + std::to_string(i) + ": expected 3 numbers (A O Phi), found " +
-                                            std::to_string(row.values.size()));
-    const OscillatorParams p{row.values[0], row.values[1], row.values[2]};
+    if (row.values.size() != columns)
+      throw Error({fileName, row.line}, "module " + std::to_string(i) + ": expected " + std::to_string(columns) +
+                                            " numbers (" + rowText(extras) + ": gait model " + model.name() +
+                                            "), found " + std::to_string(row.values.size()));
+    const OscillatorParams p{row.values[0], row.values[1], row.values[2],
+                             std::vector<double>(row.values.begin() + 3, row.values.end())};
     if (checkRanges) p.check({fileName, row.line}, "module " + std::to_string(i));
+    if (checkRanges) checkExtras(p, extras, {fileName, row.line}, "module " + std::to_string(i));
     if (checkRanges && !p.withinJointRange() && notes)
       notes->push_back(
           {Diagnostic::Severity::Warning,
@@ -68,20 +87,26 @@ Genotype parseGenotype(const std::string& text, const std::string& fileName, int
 }
 
 Genotype readGenotype(const std::filesystem::path& file, int expectedModules, Diagnostics* notes, bool checkRanges,
-                      std::optional<double> frequency) {
-  return parseGenotype(readTextFile(file), file.string(), expectedModules, notes, checkRanges, frequency);
+                      std::optional<double> frequency, const GaitModel& model) {
+  return parseGenotype(readTextFile(file), file.string(), expectedModules, notes, checkRanges, frequency, model);
 }
 
-Genotype genotypeFromGenes(const std::vector<double>& genes, int modules, const std::string& where) {
-  const size_t expected = 3 * static_cast<size_t>(modules) + 1;
+Genotype genotypeFromGenes(const std::vector<double>& genes, int modules, const std::string& where,
+                           const GaitModel& model) {
+  const auto extras = model.extraColumns();
+  const size_t perModule = 3 + extras.size();
+  const size_t expected = perModule * static_cast<size_t>(modules) + 1;
   if (genes.size() != expected)
     throw Error(where + ": expected " + std::to_string(expected) + " genes for " + std::to_string(modules) +
-                " modules (A O Phi per module, then f), got " + std::to_string(genes.size()));
+                " modules (" + rowText(extras) + " per module, then f), got " + std::to_string(genes.size()));
   Genotype genotype;
   for (int i = 0; i < modules; ++i) {
-    const size_t at = 3 * static_cast<size_t>(i);
-    const OscillatorParams p{genes[at], genes[at + 1], genes[at + 2]};
+    const size_t at = perModule * static_cast<size_t>(i);
+    const OscillatorParams p{genes[at], genes[at + 1], genes[at + 2],
+                             std::vector<double>(genes.begin() + static_cast<long>(at) + 3,
+                                                 genes.begin() + static_cast<long>(at + perModule))};
     p.check({where, 0}, "module " + std::to_string(i));
+    checkExtras(p, extras, {where, 0}, "module " + std::to_string(i));
     genotype.modules.push_back(p);
   }
   genotype.frequency = genes.back();
@@ -133,10 +158,15 @@ Genotype parseGeneVector(const std::string& text, const std::string& fileName, i
 
 std::string formatGenotype(const Genotype& genotype) {
   std::ostringstream out;
-  out << "# hormodular genotype: one line per module (A O Phi, degrees), then the frequency f "
-         "(Hz)\n";
-  for (const auto& p : genotype.modules)
-    out << formatNumber(p.amplitude) << ' ' << formatNumber(p.offset) << ' ' << formatNumber(p.phase) << "\n";
+  const bool extras = !genotype.modules.empty() && !genotype.modules.front().extra.empty();
+  out << (extras ? "# hormodular genotype: one line per module (A O Phi in degrees, then the gait model's columns), "
+                   "then the frequency f (Hz)\n"
+                 : "# hormodular genotype: one line per module (A O Phi, degrees), then the frequency f (Hz)\n");
+  for (const auto& p : genotype.modules) {
+    out << formatNumber(p.amplitude) << ' ' << formatNumber(p.offset) << ' ' << formatNumber(p.phase);
+    for (double v : p.extra) out << ' ' << formatNumber(v);
+    out << "\n";
+  }
   out << formatNumber(genotype.frequency) << "\n";
   return out.str();
 }

@@ -10,7 +10,6 @@
 namespace hormodular {
 
 namespace {
-constexpr const char* kGaitColumns = "ID A O Phi";
 constexpr const char* kFrequencyColumns = "configurationID f";
 // Local IDs, then the leg keys 17^4 + discriminator.
 constexpr double kMaxThesisKey = kLocalIdCount + kConnectorCount - 1;
@@ -40,12 +39,15 @@ std::optional<double> FrequencyTable::find(Configuration configuration) const {
   return it->second;
 }
 
-GaitTable parseGaitTable(const std::string& text, const std::string& fileName, Diagnostics* notes, KeySpace keys) {
+GaitTable parseGaitTable(const std::string& text, const std::string& fileName, Diagnostics* notes, KeySpace keys,
+                         const GaitModel& model) {
   const double maxKey = keys == KeySpace::Thesis ? kMaxThesisKey : static_cast<double>(kMaxTreeKey);
   const char* keyKind = keys == KeySpace::Thesis ? "a local ID or leg key" : "a tree-protocol key";
   GaitTable table;
   std::map<GaitTable::Key, int> firstLine;
-  for (const auto& row : parseTextMatrix(text, fileName, 4, kGaitColumns)) {
+  const auto extras = model.extraColumns();
+  const std::string columnNames = gaitTableColumnsText(model) + ": gait model " + model.name();
+  for (const auto& row : parseTextMatrix(text, fileName, 4 + extras.size(), columnNames)) {
     const double id = row.values[0];
     if (!isWhole(id) || id < 0 || id > maxKey)
       throw Error({fileName, row.line}, "ID " + formatNumber(id) + " is not " + keyKind + " (a whole number in 0.." +
@@ -55,8 +57,12 @@ GaitTable parseGaitTable(const std::string& text, const std::string& fileName, D
       throw Error({fileName, row.line},
                   "duplicate ID " + std::to_string(key) + " (first at line " + std::to_string(it->second) + ")");
     firstLine[key] = row.line;
-    const OscillatorParams params{row.values[1], row.values[2], row.values[3]};
+    const OscillatorParams params{row.values[1], row.values[2], row.values[3],
+                                  std::vector<double>(row.values.begin() + 4, row.values.end())};
     params.check({fileName, row.line}, "ID " + std::to_string(key));
+    for (size_t i = 0; i < extras.size(); ++i)
+      checkNumber(params.extra[i], extras[i].rule, {fileName, row.line},
+                  "ID " + std::to_string(key) + ": " + extras[i].description + " " + extras[i].name);
     if (!params.withinJointRange() && notes)
       notes->push_back({Diagnostic::Severity::Warning,
                         {fileName, row.line},
@@ -68,8 +74,8 @@ GaitTable parseGaitTable(const std::string& text, const std::string& fileName, D
   return table;
 }
 
-GaitTable readGaitTable(const std::filesystem::path& file, Diagnostics* notes, KeySpace keys) {
-  return parseGaitTable(readTextFile(file), file.string(), notes, keys);
+GaitTable readGaitTable(const std::filesystem::path& file, Diagnostics* notes, KeySpace keys, const GaitModel& model) {
+  return parseGaitTable(readTextFile(file), file.string(), notes, keys, model);
 }
 
 FrequencyTable parseFrequencyTable(const std::string& text, const std::string& fileName) {
@@ -94,10 +100,14 @@ FrequencyTable readFrequencyTable(const std::filesystem::path& file) {
   return parseFrequencyTable(readTextFile(file), file.string());
 }
 
-std::string formatGaitTable(const GaitTable& table, const std::string& name) {
+std::string formatGaitTable(const GaitTable& table, const std::string& name, const GaitModel& model) {
+  const size_t extras = model.extraColumns().size();
   std::vector<std::vector<double>> rows;
-  for (const auto& [key, p] : table.rows()) rows.push_back({static_cast<double>(key), p.amplitude, p.offset, p.phase});
-  return formatTextMatrix(name, rows, 4, kGaitColumns);
+  for (const auto& [key, p] : table.rows()) {
+    rows.push_back({static_cast<double>(key), p.amplitude, p.offset, p.phase});
+    for (size_t i = 0; i < extras; ++i) rows.back().push_back(extraValue(model, p, i));
+  }
+  return formatTextMatrix(name, rows, 4 + extras, gaitTableColumnsText(model));
 }
 
 std::string formatFrequencyTable(const FrequencyTable& table, const std::string& name) {
@@ -106,8 +116,8 @@ std::string formatFrequencyTable(const FrequencyTable& table, const std::string&
   return formatTextMatrix(name, rows, 2, kFrequencyColumns);
 }
 
-void writeGaitTable(const GaitTable& table, const std::filesystem::path& file) {
-  writeFileAtomically(file, formatGaitTable(table, file.stem().string()));
+void writeGaitTable(const GaitTable& table, const std::filesystem::path& file, const GaitModel& model) {
+  writeFileAtomically(file, formatGaitTable(table, file.stem().string(), model));
 }
 
 void writeFrequencyTable(const FrequencyTable& table, const std::filesystem::path& file) {

@@ -160,7 +160,7 @@ std::string formatTreeIndex(const std::vector<TreeIndexLine>& lines) {
 
 namespace {
 
-GaitLibrary readTreeLibrary(const std::filesystem::path& folder, Diagnostics* notes) {
+GaitLibrary readTreeLibrary(const std::filesystem::path& folder, Diagnostics* notes, const GaitModel& model) {
   GaitLibrary library;
   library.protocol = Protocol::Tree;
   const auto indexFile = folder / kTreeIndexFile;
@@ -171,7 +171,7 @@ GaitLibrary readTreeLibrary(const std::filesystem::path& folder, Diagnostics* no
       throw Error({indexFile.string(), entry.line},
                   "the table " + entry.table + " does not exist in " + folder.string());
     requireRegularFile(file, "a gait table");
-    library.tables[entry.signature] = readGaitTable(file, notes, KeySpace::Tree);
+    library.tables[entry.signature] = readGaitTable(file, notes, KeySpace::Tree, model);
     library.tableSources[entry.signature] = file;
     library.frequencies.set(entry.signature, entry.frequency);
     library.robotNames[entry.signature] = entry.robot;
@@ -182,7 +182,8 @@ GaitLibrary readTreeLibrary(const std::filesystem::path& folder, Diagnostics* no
 }
 
 GaitLibrary readThesisLibrary(const std::filesystem::path& folder,
-                              const std::vector<std::filesystem::path>& frequencyTables, Diagnostics* notes) {
+                              const std::vector<std::filesystem::path>& frequencyTables, Diagnostics* notes,
+                              const GaitModel& model) {
   GaitLibrary library;
   std::vector<std::filesystem::path> files;
   std::error_code ec;
@@ -206,7 +207,7 @@ GaitLibrary readThesisLibrary(const std::filesystem::path& folder,
                                           protocol::configurationName(*id) + "; the first is " +
                                           other->second.filename().string() + "): keep one");
     library.tableSources[configuration] = file;
-    library.tables[configuration] = readGaitTable(file, notes);
+    library.tables[configuration] = readGaitTable(file, notes, KeySpace::Thesis, model);
   }
   if (library.tables.empty())
     throw Error({folder.string(), 0}, "no gait tables here (expected T<configurationID>.txt, e.g. T1.txt, the seed's " +
@@ -254,14 +255,71 @@ GaitLibrary readGaitLibrary(const std::filesystem::path& folder,
     throw Error({folder.string(), 0}, ec && ec != std::errc::no_such_file_or_directory
                                           ? "cannot open the gait table folder: " + ec.message()
                                           : "the gait table folder does not exist");
-  return gaitFolderProtocol(folder) == Protocol::Tree ? readTreeLibrary(folder, notes)
-                                                      : readThesisLibrary(folder, frequencyTables, notes);
+  const GaitModels models;
+  const GaitModelPtr model = models.find(gaitFolderModel(folder, models));
+  GaitLibrary library = gaitFolderProtocol(folder) == Protocol::Tree
+                            ? readTreeLibrary(folder, notes, *model)
+                            : readThesisLibrary(folder, frequencyTables, notes, *model);
+  library.gaitModel = model->name();
+  if (existsAt(folder / kGaitModelFile)) library.gaitModelSource = folder / kGaitModelFile;
+  return library;
+}
+
+std::string gaitFolderModel(const std::filesystem::path& folder, const GaitModels& models) {
+  const auto record = folder / kGaitModelFile;
+  if (!existsAt(record)) return kDefaultGaitModelName;
+  requireRegularFile(record, "a gait folder's gait-model record");
+  std::istringstream in(readTextFile(record));
+  std::string line, name;
+  int lineNumber = 0, nameLine = 0;
+  while (std::getline(in, line)) {
+    ++lineNumber;
+    std::istringstream words(line);
+    std::string word;
+    if (!(words >> word) || word[0] == '#') continue;
+    std::string more;
+    if (!name.empty() || (words >> more && more[0] != '#'))
+      throw Error({record.string(), lineNumber},
+                  "expected one line naming the gait model (" + models.namesText() + ")");
+    name = word;
+    nameLine = lineNumber;
+  }
+  if (name.empty())
+    throw Error({record.string(), 0}, "names no gait model (expected one line: " + models.namesText() + ")");
+  if (!models.contains(name))
+    throw Error({record.string(), nameLine}, "unknown gait model \"" + name + "\" (known: " + models.namesText() + ")");
+  return name;
+}
+
+void checkGaitModelRuns(const GaitLibrary& gaits, const GaitModel& model, const std::string& who) {
+  if (gaits.gaitModel == model.name() || gaits.gaitModel == kDefaultGaitModelName) return;
+  const std::string where =
+      gaits.gaitModelSource.empty() ? std::string("the gait folder") : gaits.gaitModelSource.string();
+  throw Error({where, 0}, "the gait tables are for the " + gaits.gaitModel + " gait model (it has columns " +
+                              gaitTableColumnsText(*GaitModels().find(gaits.gaitModel)) + "); " + who +
+                              " cannot run them: leave --gait-model out, or give --gait-model " + gaits.gaitModel);
+}
+
+void claimGaitFolderModel(const std::filesystem::path& folder, const GaitModel& model, bool folderHasTables) {
+  const std::string recorded = gaitFolderModel(folder);
+  if (recorded == model.name()) return;
+  const auto record = folder / kGaitModelFile;
+  if (existsAt(record) || folderHasTables)
+    throw Error({existsAt(record) ? record.string() : folder.string(), 0},
+                "this gait folder holds " + recorded + " gait tables; " + model.name() +
+                    " tables go into a folder of their own (another --out or --gaits folder)");
+  checkGaitFileReplaceable(record, GaitFile::GaitModelRecord);
+  std::filesystem::create_directories(folder);
+  writeFileAtomically(record, "# hormodular gait folder: the gait model its tables are for\n" + model.name() + "\n");
 }
 
 void mergeGaitLibrary(GaitLibrary& into, const GaitLibrary& more, const std::string& source) {
   if (into.protocol != more.protocol)
     throw Error({source, 0}, "this gait folder is keyed for the " + protocolName(more.protocol) +
                                  " protocol, the one before it for the " + protocolName(into.protocol) + " protocol");
+  if (into.gaitModel != more.gaitModel)
+    throw Error({source, 0}, "this gait folder holds " + more.gaitModel + " gait tables, the one before it " +
+                                 into.gaitModel + " tables: one run drives one gait model");
   for (const auto& [configuration, table] : more.tables) {
     if (into.tables.count(configuration))
       throw Error({source, 0},
@@ -319,12 +377,16 @@ void checkGaitFileReplaceable(const std::filesystem::path& file, GaitFile kind) 
     throw Error({file.string(), 0}, "is not a regular file" + refusal);
   try {
     Diagnostics ignored;
+    const auto folderModel = [&] { return GaitModels().find(gaitFolderModel(file.parent_path())); };
     switch (kind) {
       case GaitFile::Table:
-        readGaitTable(file, &ignored);
+        readGaitTable(file, &ignored, KeySpace::Thesis, *folderModel());
         break;
       case GaitFile::TreeTable:
-        readGaitTable(file, &ignored, KeySpace::Tree);
+        readGaitTable(file, &ignored, KeySpace::Tree, *folderModel());
+        break;
+      case GaitFile::GaitModelRecord:
+        gaitFolderModel(file.parent_path());
         break;
       case GaitFile::FrequencyTable:
         readFrequencyTable(file);
@@ -334,17 +396,19 @@ void checkGaitFileReplaceable(const std::filesystem::path& file, GaitFile kind) 
         break;
     }
   } catch (const Error& e) {
-    const char* what = kind == GaitFile::FrequencyTable ? "a frequency table"
-                       : kind == GaitFile::TreeIndex    ? "a tree gait index"
-                                                        : "a gait table";
+    const char* what = kind == GaitFile::FrequencyTable    ? "a frequency table"
+                       : kind == GaitFile::TreeIndex       ? "a tree gait index"
+                       : kind == GaitFile::GaitModelRecord ? "a gait-model record"
+                                                           : "a gait table";
     throw Error({file.string(), 0}, std::string("is not ") + what + " (" + e.what() + ")" + refusal);
   }
 }
 
 void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature, const std::string& robotName,
-                   const GaitTable& table, double frequencyHz) {
+                   const GaitTable& table, double frequencyHz, const GaitModel& model) {
   const auto indexFile = folder / kTreeIndexFile;
   checkGaitFileReplaceable(indexFile, GaitFile::TreeIndex);
+  claimGaitFolderModel(folder, model, existsAt(indexFile));
   std::filesystem::create_directories(folder);
   const auto tableFile = treeTablePath(folder, signature, robotName);
   checkGaitFileReplaceable(tableFile, GaitFile::TreeTable);
@@ -358,7 +422,7 @@ void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature,
   }
   existing->frequency = frequencyHz;
   existing->robot = robotName;
-  writeGaitTable(table, tableFile);
+  writeGaitTable(table, tableFile, model);
   writeFileAtomically(indexFile, formatTreeIndex(lines));
 }
 

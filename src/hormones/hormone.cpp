@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hormodular/hormones/hormone.hpp"
 
+#include <cmath>
+#include <numbers>
+
 #include "hormodular/hormones/gait_library.hpp"
 
 namespace hormodular {
@@ -19,7 +22,9 @@ std::string typeName(const Hormone& hormone) {
                                [](const LegHormone&) { return std::string("leg"); },
                                [](const HeadHormone&) { return std::string("head"); },
                                [](const SubtreeHormone&) { return std::string("subtree"); },
-                               [](const TreeHeadHormone&) { return std::string("tree-head"); }},
+                               [](const TreeHeadHormone&) { return std::string("tree-head"); },
+                               [](const PhaseHormone&) { return std::string("phase"); },
+                               [](const CustomHormone& h) { return "custom-" + std::to_string(h.type); }},
                     hormone.payload);
 }
 
@@ -35,20 +40,44 @@ std::string payloadText(const Hormone& hormone) {
                                },
                                [](const TreeHeadHormone& h) {
                                  return "signature=" + signatureText(h.signature) +
-                                        " key=" + std::to_string(h.senderKey);
+                                        " key=" + std::to_string(h.senderKey) +
+                                        " default-phase=" + std::to_string(h.defaultPhase);
+                               },
+                               [](const PhaseHormone& h) { return "phase=" + std::to_string(h.phase); },
+                               [](const CustomHormone& h) {
+                                 static const char* hex = "0123456789abcdef";
+                                 std::string text = "bytes=";
+                                 for (size_t i = 0; i < h.size; ++i) {
+                                   text += hex[h.bytes[i] >> 4];
+                                   text += hex[h.bytes[i] & 15];
+                                 }
+                                 return text;
                                }},
                     hormone.payload);
 }
 
 // Ping: three angles as quarter-turn codes (1 byte each); Head: configuration and discriminator;
-// Subtree: 8-byte hash + 2-byte height; TreeHead: 8-byte signature + 6-byte key.
+// Subtree: 8-byte hash + 2-byte height; TreeHead: 8-byte signature + 6-byte key + 2-byte default
+// phase; Phase: 2 bytes; Custom: its own bytes.
 std::size_t payloadBytes(const Hormone& hormone) {
   return std::visit(Overloaded{[](const PingHormone&) -> std::size_t { return 3; },
                                [](const LegHormone&) -> std::size_t { return 0; },
                                [](const HeadHormone&) -> std::size_t { return 2; },
                                [](const SubtreeHormone&) -> std::size_t { return 10; },
-                               [](const TreeHeadHormone&) -> std::size_t { return 14; }},
+                               [](const TreeHeadHormone&) -> std::size_t { return 16; },
+                               [](const PhaseHormone&) -> std::size_t { return 2; },
+                               [](const CustomHormone& h) -> std::size_t { return h.size; }},
                     hormone.payload);
+}
+
+std::uint16_t phaseToWire(double radians) {
+  const double turns = radians / (2 * std::numbers::pi);
+  const double fraction = turns - std::floor(turns);
+  return static_cast<std::uint16_t>(static_cast<long>(std::lround(fraction * 65536.0)) & 0xffff);
+}
+
+double phaseFromWire(std::uint16_t turns) {
+  return static_cast<double>(turns) * (2 * std::numbers::pi / 65536.0);
 }
 
 }  // namespace hormodular

@@ -6,6 +6,7 @@
 #include <barrier>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <set>
 #include <thread>
 
@@ -67,8 +68,16 @@ HormoneController::HormoneController(RobotPtr robot, ModuleProgramSetup setup, T
       transport_(transport),
       concurrent_(transport.concurrent()),
       random_(transport.seed) {
+  setup_.linkLatency = transport_.latencyMs * 1e-3;
   for (int i = 0; i < robot_->moduleCount(); ++i) programs_.push_back(makeModuleProgram(setup_));
   const size_t n = programs_.size();
+  startPhase_.assign(n, std::nullopt);
+  if (transport_.randomPhase) {
+    // A stream of its own: the clocks, phases and losses of a seed stay what they were.
+    PortableRandom powerOn(transport_.seed ^ 0x506f7765724f6e21ULL);
+    for (auto& phase : startPhase_)
+      phase = static_cast<double>(powerOn.next() >> 11) * 0x1.0p-53 * 2 * 3.14159265358979323846;
+  }
   ports_.resize(n);
   failure_.assign(n, std::nullopt);
   frozenAngle_.assign(n, 0.0);
@@ -119,8 +128,10 @@ void HormoneController::communicate(long step, const ControlTick& tick, const Ro
   step_ = step;
   const auto one = [&](size_t i) {
     if (!failure_[i])
-      programs_[i]->communicate(ports_[i], ModuleClock{step, tick.time, tick.dt}, sensorsOf(i, sensors));
+      programs_[i]->communicate(ports_[i], ModuleClock{step, tick.time, tick.dt, startPhase_[i]},
+                                sensorsOf(i, sensors));
   };
+  lastCommunication_ = tick.time;
   if (threads_) {
     threads_->run(one);
   } else {
@@ -143,7 +154,7 @@ void HormoneController::jointTargets(const ControlTick& tick, const RobotSensors
     }
     const double time = concurrent_ ? localTime(i, tick.time) : tick.time;
     const long step = concurrent_ ? localStep_[i] : step_;
-    degrees[i] = programs_[i]->jointTarget(ModuleClock{step, time, tick.dt}, sensorsOf(i, sensors));
+    degrees[i] = programs_[i]->control(ModuleClock{step, time, tick.dt, startPhase_[i]}, sensorsOf(i, sensors));
   };
   if (threads_) {
     threads_->run(one);
@@ -173,6 +184,7 @@ void HormoneController::deliver(long step) {
         for (const Hormone& h : output) {
           if (loss > 0 && uniform() < loss) continue;
           input.push_back(h);
+          input.back().arrivedAt = lastCommunication_;
           maxPayloadBytes_ = std::max(maxPayloadBytes_, payloadBytes(h));
           if (trace_) trace_({step, index, c, connection->module, connection->remote, h});
         }
@@ -239,16 +251,18 @@ void HormoneController::advanceTo(double time, const RobotSensors& sensors) {
       const auto& now = wiring_.at(h.fromModule, h.fromConnector);
       if (!now || now->module != h.toModule || failure_[static_cast<size_t>(h.toModule)])
         continue;  // unbolted on the way
-      ports_[static_cast<size_t>(h.toModule)][code(h.toConnector)].input.push_back(h.hormone);
+      auto& input = ports_[static_cast<size_t>(h.toModule)][code(h.toConnector)].input;
+      input.push_back(h.hormone);
+      input.back().arrivedAt = localTime(static_cast<size_t>(h.toModule), h.arrival);
       if (trace_)
         trace_({static_cast<long>(std::floor(h.arrival / transport_.commPeriod + kTimeSlack)), h.fromModule,
                 h.fromConnector, h.toModule, h.toConnector, h.hormone});
     }
     step_ = static_cast<long>(std::floor(when / transport_.commPeriod + kTimeSlack));
     if (!failure_[who]) {
-      programs_[who]->communicate(ports_[who],
-                                  ModuleClock{localStep_[who], localTime(who, when), transport_.commPeriod},
-                                  sensorsOf(who, sensors));
+      programs_[who]->communicate(
+          ports_[who], ModuleClock{localStep_[who], localTime(who, when), transport_.commPeriod, startPhase_[who]},
+          sensorsOf(who, sensors));
       route(static_cast<int>(who), when);
     } else {
       for (auto& port : ports_[who]) port = Port{};
@@ -308,6 +322,44 @@ void HormoneController::setClockPpm(int module, double ppm, double now) {
   clockAt_[i] = localTime(i, now);
   realAt_[i] = now;
   rate_[i] = 1 + ppm * 1e-6;
+}
+
+std::optional<double> HormoneController::phaseErrorDeg(double time) const {
+  std::optional<double> worst;
+  for (const PhasePair& p : phasePairs(time)) worst = std::max(worst.value_or(0.0), std::abs(p.errorDeg));
+  return worst;
+}
+
+std::vector<HormoneController::PhasePair> HormoneController::phasePairs(double time) const {
+  std::vector<std::optional<double>> phases;
+  for (size_t i = 0; i < programs_.size(); ++i)
+    phases.push_back(failure_[i] ? std::nullopt : programs_[i]->sharedPhase(concurrent_ ? localTime(i, time) : time));
+  std::vector<PhasePair> pairs;
+  for (int a = 0; a < wiring_.moduleCount(); ++a)
+    for (Connector c : kAllConnectors) {
+      const auto& connection = wiring_.at(a, c);
+      if (!connection || connection->module < a) continue;
+      const auto& pa = phases[static_cast<size_t>(a)];
+      const auto& pb = phases[static_cast<size_t>(connection->module)];
+      if (!pa || !pb) continue;
+      const double difference = std::remainder(*pa - *pb, 2 * std::numbers::pi);
+      pairs.push_back({a, connection->module, difference * 180 / std::numbers::pi});
+    }
+  return pairs;
+}
+
+void PhaseLocking::sample(double time, std::optional<double> errorDeg) {
+  if (!errorDeg) return;
+  sampled = true;
+  if (*errorDeg > kPhaseLockedDeg) {
+    lockedAt.reset();
+    maxErrorDeg = *errorDeg;
+  } else if (!lockedAt) {
+    lockedAt = time;
+    maxErrorDeg = *errorDeg;
+  } else {
+    maxErrorDeg = std::max(maxErrorDeg, *errorDeg);
+  }
 }
 
 std::vector<ModuleStatus> HormoneController::statuses() const {

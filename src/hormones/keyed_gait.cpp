@@ -53,7 +53,7 @@ void writeKeyedGait(const KeyedGait& gait, const std::filesystem::path& folder, 
           throw Error({folder.string(), 0}, "holds thesis-protocol gait tables (" + entry.path().filename().string() +
                                                 "): write tree-protocol gaits into another folder");
     }
-    writeTreeGait(folder, gait.configuration, gait.robotName, gait.table, gait.frequency);
+    writeTreeGait(folder, gait.configuration, gait.robotName, gait.table, gait.frequency, *gait.model);
     return;
   }
   if (exists && gaitFolderProtocol(folder) == Protocol::Tree)
@@ -66,16 +66,21 @@ void writeKeyedGait(const KeyedGait& gait, const std::filesystem::path& folder, 
   const auto tableFile = gaitTablePath(folder, static_cast<int>(gait.configuration));
   checkGaitFileReplaceable(frequencyFile, GaitFile::FrequencyTable);
   checkGaitFileReplaceable(tableFile, GaitFile::Table);
+  claimGaitFolderModel(folder, *gait.model,
+                       std::filesystem::exists(std::filesystem::symlink_status(frequencyFile, ec)));
   if (std::filesystem::exists(frequencyFile)) frequencies = readFrequencyTable(frequencyFile);
   frequencies.set(gait.configuration, gait.frequency);
-  writeGaitTable(gait.table, tableFile);
+  writeGaitTable(gait.table, tableFile, *gait.model);
   writeFrequencyTable(frequencies, frequencyFile);
 }
 
 std::vector<std::filesystem::path> keyedGaitOutputs(const KeyedGait& gait, const std::filesystem::path& folder) {
-  if (gait.protocol == Protocol::Tree)
-    return {folder / kTreeIndexFile, treeTablePath(folder, gait.configuration, gait.robotName)};
-  return {gaitTablePath(folder, static_cast<int>(gait.configuration)), frequencyTablePath(folder)};
+  std::vector<std::filesystem::path> files =
+      gait.protocol == Protocol::Tree
+          ? std::vector{folder / kTreeIndexFile, treeTablePath(folder, gait.configuration, gait.robotName)}
+          : std::vector{gaitTablePath(folder, static_cast<int>(gait.configuration)), frequencyTablePath(folder)};
+  if (gait.model->name() != kDefaultGaitModelName) files.push_back(folder / kGaitModelFile);
+  return files;
 }
 
 KeySets keySets(const std::vector<GaitTable::Key>& keyOfModule) {

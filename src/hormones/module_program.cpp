@@ -41,12 +41,47 @@ LocalId localIdOf(const std::array<std::optional<PingLink>, kConnectorCount>& li
   return LocalId::fromLinks(ids);
 }
 
-bool ModuleGait::set(const GaitModel& model, const OscillatorParams& params, double frequencyHz) {
+std::string gaitOriginName(GaitOrigin origin) {
+  switch (origin) {
+    case GaitOrigin::None:
+      return "none";
+    case GaitOrigin::Table:
+      return "table";
+    case GaitOrigin::Default:
+      return "default";
+  }
+  return "none";
+}
+
+bool ModuleGait::set(const GaitModel& model, const OscillatorParams& params, double frequencyHz, GaitOrigin origin,
+                     const ModuleClock& clock) {
+  origin_ = origin;
   if (oscillator_ && params_ == params && frequency_ == frequencyHz) return false;
-  oscillator_ = model.make(params, frequencyHz);
+  const auto start = oscillator_ ? oscillator_->sharedPhase(clock.time) : std::nullopt;
+  auto replacement = model.make(params, frequencyHz, start ? start : clock.startPhase);
+  lastHeard_.fill(std::nullopt);  // the new oscillator has heard no one yet
+  oscillator_ = std::move(replacement);
   params_ = params;
   frequency_ = frequencyHz;
   return true;
+}
+
+void ModuleGait::communicate(ModulePorts& ports, const ModuleClock& clock, double linkLatency) {
+  if (!oscillator_) return;
+  for (Connector c : kAllConnectors) {
+    const int slot = code(c);
+    for (const Hormone& h : ports[slot].input)
+      if (const auto* phase = std::get_if<PhaseHormone>(&h.payload)) {
+        oscillator_->hear(slot, phaseFromWire(phase->phase), h.arrivedAt - linkLatency);
+        lastHeard_[slot] = clock.step;
+      }
+    if (lastHeard_[slot] && clock.step - *lastHeard_[slot] >= kLinkTimeoutSteps) {
+      oscillator_->forget(slot);
+      lastHeard_[slot].reset();
+    }
+  }
+  if (const auto phase = oscillator_->sharedPhase(clock.time))
+    for (Connector c : kAllConnectors) ports[code(c)].output.push_back({c, PhaseHormone{phaseToWire(*phase)}});
 }
 
 std::unique_ptr<ModuleProgram> makeModuleProgram(const ModuleProgramSetup& setup) {

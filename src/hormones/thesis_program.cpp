@@ -23,6 +23,7 @@ ModuleStatus ThesisProgram::status() const {
   s.key = key_;
   s.discoveredStep = discoveredStep_;
   s.parameters = gait_.parameters();
+  s.gait = gait_.origin();
   s.isHead = head_;
   s.orientationTrusted = imuTrusted_;
   s.unrecognisedLegCount = unrecognisedLegs_;
@@ -36,8 +37,9 @@ void ThesisProgram::communicate(ModulePorts& ports, const ModuleClock& clock, co
   handleLegs(ports);
   handleHead(ports);
   sendPings(ports);
+  gait_.communicate(ports, clock, setup_.linkLatency);
   for (auto& port : ports) port.input.clear();
-  setParameters(clock.step);
+  setParameters(clock);
 }
 
 // A ping tells which connector it came in on, which connector sent it and the sender's
@@ -113,7 +115,7 @@ void ThesisProgram::sendPings(ModulePorts& ports) const {
   for (Connector c : kAllConnectors) ports[code(c)].output.push_back({c, PingHormone{imu_}});
 }
 
-void ThesisProgram::setParameters(long step) {
+void ThesisProgram::setParameters(const ModuleClock& clock) {
   if (!localId_ || !configuration_) return;
   std::optional<GaitTable::Key> key;
   if (usedCount_ == 1) {
@@ -126,12 +128,12 @@ void ThesisProgram::setParameters(long step) {
   const auto entry =
       setup_.gaits ? setup_.gaits->find(static_cast<GaitLibrary::Configuration>(*configuration_), *key) : std::nullopt;
   if (!entry) return;  // keep the last parameters (or keep still)
-  gait_.set(*setup_.gaitModel, entry->params, entry->frequency);
-  if (!discoveredStep_) discoveredStep_ = step;
+  gait_.set(*setup_.gaitModel, entry->params, entry->frequency, GaitOrigin::Table, clock);
+  if (!discoveredStep_) discoveredStep_ = clock.step;
 }
 
-double ThesisProgram::jointTarget(const ModuleClock& clock, const ModuleSensors&) const {
-  return gait_.angleAt(clock.time);
+double ThesisProgram::control(const ModuleClock& clock, const ModuleSensors&) {
+  return gait_.control(clock);
 }
 
 }  // namespace hormodular

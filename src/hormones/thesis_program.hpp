@@ -12,8 +12,9 @@ class ThesisProgram final : public ModuleProgram {
   explicit ThesisProgram(const ModuleProgramSetup& setup);
 
   void communicate(ModulePorts& ports, const ModuleClock& clock, const ModuleSensors& sensors) override;
-  double jointTarget(const ModuleClock& clock, const ModuleSensors& sensors) const override;
+  double control(const ModuleClock& clock, const ModuleSensors& sensors) override;
   ModuleStatus status() const override;
+  std::optional<double> sharedPhase(double time) const override { return gait_.sharedPhase(time); }
 
  private:
   ModuleRole role() const;
@@ -21,7 +22,7 @@ class ThesisProgram final : public ModuleProgram {
   void handleLegs(ModulePorts& ports);
   void handleHead(ModulePorts& ports);
   void sendPings(ModulePorts& ports) const;
-  void setParameters(long step);
+  void setParameters(const ModuleClock& clock);
 
   ModuleProgramSetup setup_;
   Orientation imu_;

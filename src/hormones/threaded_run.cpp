@@ -65,7 +65,7 @@ ThreadedOutcome runProtocolThreaded(const RobotPtr& robot, const ModuleProgramSe
         if (stop.load()) break;
         for (Connector c : kAllConnectors) ports[code(c)].input = queues[static_cast<size_t>(i)][code(c)]->drain();
         meet.arrive_and_wait();  // everyone has read: sending now cannot mix with this step's input
-        program->communicate(ports, ModuleClock{step, 0, 0}, sensors);
+        program->communicate(ports, ModuleClock{step, 0, 0, std::nullopt}, sensors);
         for (Connector c : kAllConnectors) {
           auto& output = ports[code(c)].output;
           if (const auto& link = self.at(c))

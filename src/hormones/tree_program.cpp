@@ -2,6 +2,8 @@
 #include "hormones/tree_program.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <tuple>
 
 namespace hormodular {
@@ -49,6 +51,14 @@ GaitTable::Key childKey(GaitTable::Key parent, Connector parentConnector, Connec
   h = combine(h, static_cast<std::uint64_t>(rotation));
   return h >> 16;  // 48 bits: exact in a gait table's numbers
 }
+std::uint16_t childDefaultPhase(std::uint16_t parent, Connector parentConnector) {
+  const double stepDeg = parentConnector == Connector::Front  ? kDefaultWaveDeg
+                         : parentConnector == Connector::Back ? -kDefaultWaveDeg
+                         : parentConnector == Connector::Left ? 90.0
+                                                              : -90.0;
+  const auto step = static_cast<long>(std::lround(stepDeg / 360.0 * 65536.0));
+  return static_cast<std::uint16_t>((static_cast<long>(parent) + step) & 0xffff);
+}
 }  // namespace tree_protocol
 
 TreeProgram::TreeProgram(const ModuleProgramSetup& setup) : setup_(setup) {}
@@ -66,6 +76,7 @@ ModuleStatus TreeProgram::status() const {
   s.key = key_;
   s.discoveredStep = discoveredStep_;
   s.parameters = gait_.parameters();
+  s.gait = gait_.origin();
   s.isHead = root_;
   s.orientationTrusted = imuTrusted_;
   return s;
@@ -102,8 +113,9 @@ void TreeProgram::communicate(ModulePorts& ports, const ModuleClock& clock, cons
     if (!root_) followTreeHead(ports);
   }
   for (Connector c : kAllConnectors) ports[code(c)].output.push_back({c, PingHormone{imu_}});
+  gait_.communicate(ports, clock, setup_.linkLatency);
   for (auto& port : ports) port.input.clear();
-  setParameters(clock.step);
+  setParameters(clock);
 }
 
 // A connector is used from the first ping heard on it until kLinkTimeoutSteps steps pass without
@@ -184,8 +196,9 @@ void TreeProgram::findRoot(ModulePorts& ports) {
   if (!root_) return;
   signature_ = signature;
   key_ = tree_protocol::rootKey();
+  defaultPhase_ = 0;
   for (Connector c : kAllConnectors)
-    if (links_[code(c)]) ports[code(c)].output.push_back({c, TreeHeadHormone{signature, *key_}});
+    if (links_[code(c)]) ports[code(c)].output.push_back({c, TreeHeadHormone{signature, *key_, defaultPhase_}});
 }
 
 void TreeProgram::followTreeHead(ModulePorts& ports) {
@@ -197,27 +210,32 @@ void TreeProgram::followTreeHead(ModulePorts& ports) {
       const Link& parent = *links_[code(in)];
       signature_ = head->signature;
       key_ = tree_protocol::childKey(head->senderKey, parent.remote, in, parent.rotation);
+      defaultPhase_ = tree_protocol::childDefaultPhase(head->defaultPhase, parent.remote);
       for (Connector out : kAllConnectors)
         if (out != in && links_[code(out)])
-          ports[code(out)].output.push_back({out, TreeHeadHormone{*signature_, *key_}});
+          ports[code(out)].output.push_back({out, TreeHeadHormone{*signature_, *key_, defaultPhase_}});
       return;
     }
   }
 }
 
-void TreeProgram::setParameters(long step) {
+void TreeProgram::setParameters(const ModuleClock& clock) {
   if (!signature_ || !key_) return;
-  const auto entry = setup_.gaits ? setup_.gaits->find(*signature_, *key_) : std::nullopt;
-  if (!entry) {
-    gait_.clear();  // no gait for the configuration found: hold still
+  if (!setup_.gaits) return;  // discovery only
+  if (const auto entry = setup_.gaits->find(*signature_, *key_)) {
+    gait_.set(*setup_.gaitModel, entry->params, entry->frequency, GaitOrigin::Table, clock);
+  } else if (setup_.defaultGait && !setup_.gaits->tables.count(*signature_)) {
+    const OscillatorParams params{kDefaultAmplitudeDeg, 0, phaseFromWire(defaultPhase_) * 180.0 / std::numbers::pi};
+    gait_.set(*setup_.gaitModel, params, kDefaultFrequencyHz, GaitOrigin::Default, clock);
+  } else {
+    gait_.clear();  // no gait for this module of the configuration found: hold still
     return;
   }
-  gait_.set(*setup_.gaitModel, entry->params, entry->frequency);
-  if (!discoveredStep_) discoveredStep_ = step;
+  if (!discoveredStep_) discoveredStep_ = clock.step;
 }
 
-double TreeProgram::jointTarget(const ModuleClock& clock, const ModuleSensors&) const {
-  return gait_.angleAt(clock.time);
+double TreeProgram::control(const ModuleClock& clock, const ModuleSensors&) {
+  return gait_.control(clock);
 }
 
 }  // namespace hormodular

@@ -20,7 +20,14 @@
 //     it hangs from, so it names the module's physical place.
 // Subtree hormones reach the centre after `radius` steps and TreeHead hormones the farthest module
 // after `radius` more: 2·radius communication steps after the local IDs (thesis' counting).
-// Payloads: Subtree 10 bytes, TreeHead 14 bytes, Ping 3 bytes.
+// Payloads: Subtree 10 bytes, TreeHead 16 bytes, Ping 3 bytes (and Phase 2 bytes with cpg).
+//
+// The default gait (a configuration with no table; ModuleProgramSetup::defaultGait): a travelling
+// wave the modules work out from the TreeHead hormones alone. The root's phase is 0; a module's is
+// its parent's plus a step that depends on the parent's connector it hangs from: ±kDefaultWaveDeg
+// along the parent's Front/Back axis (a chain carries one wave from end to end), ±90° to its
+// Left/Right (the limbs of one branch point in antiphase). Every module swings its joint by
+// kDefaultAmplitudeDeg about 0 at kDefaultFrequencyHz, through the run's gait model.
 //
 // Every hormone is sent again every step and every value is the sender's whole current answer, so
 // the protocol needs no sequence numbers: a lost hormone is replaced by the next, a duplicate or a
@@ -39,8 +46,9 @@ class TreeProgram final : public ModuleProgram {
   explicit TreeProgram(const ModuleProgramSetup& setup);
 
   void communicate(ModulePorts& ports, const ModuleClock& clock, const ModuleSensors& sensors) override;
-  double jointTarget(const ModuleClock& clock, const ModuleSensors& sensors) const override;
+  double control(const ModuleClock& clock, const ModuleSensors& sensors) override;
   ModuleStatus status() const override;
+  std::optional<double> sharedPhase(double time) const override { return gait_.sharedPhase(time); }
 
  private:
   using Link = PingLink;
@@ -53,7 +61,7 @@ class TreeProgram final : public ModuleProgram {
   std::uint64_t sideHash(std::optional<Connector> excluded) const;
   void findRoot(ModulePorts& ports);
   void followTreeHead(ModulePorts& ports);
-  void setParameters(long step);
+  void setParameters(const ModuleClock& clock);
 
   ModuleProgramSetup setup_;
   Orientation imu_;
@@ -66,20 +74,21 @@ class TreeProgram final : public ModuleProgram {
   bool root_ = false;
   std::optional<std::uint64_t> signature_;
   std::optional<GaitTable::Key> key_;
+  std::uint16_t defaultPhase_ = 0;  // 1/65536 turns
   std::optional<long> discoveredStep_;
   ModuleGait gait_;
 };
 
-// Steps without a ping after which a neighbour counts as gone: a module notices a lost neighbour
-// within this many of its communication steps (0.8 s at t_comm = 100 ms). Eight lost pings in a
-// row happen once in 10^8 steps at 10 % loss, once in 15 000 at 30 % (then the neighbour drops
-// out for a moment and the protocol settles again).
-inline constexpr long kLinkTimeoutSteps = 8;
+inline constexpr double kDefaultAmplitudeDeg = 40.0;
+inline constexpr double kDefaultWaveDeg = 60.0;
+inline constexpr double kDefaultFrequencyHz = 1.0;
 
 namespace tree_protocol {
 // The root's key, and a module's key from its parent's and the connection it hangs from.
 GaitTable::Key rootKey();
 GaitTable::Key childKey(GaitTable::Key parent, Connector parentConnector, Connector ownConnector, int rotation);
+// The default gait's phase of a module hanging from its parent's `parentConnector`.
+std::uint16_t childDefaultPhase(std::uint16_t parent, Connector parentConnector);
 }  // namespace tree_protocol
 
 }  // namespace hormodular

@@ -12,7 +12,7 @@ OpenLoopController::OpenLoopController(const Genotype& genotype, const GaitModel
 }
 
 void OpenLoopController::jointTargets(const ControlTick& tick, const RobotSensors&, std::span<double> degrees) {
-  for (size_t i = 0; i < oscillators_.size(); ++i) degrees[i] = oscillators_[i]->angleAt(tick.time);
+  for (size_t i = 0; i < oscillators_.size(); ++i) degrees[i] = oscillators_[i]->advance(tick.time);
 }
 
 namespace {
@@ -65,6 +65,7 @@ void ControlLoop::step() {
     controller_.deliver(commIndex);
     ++communicationSteps_;
   }
+  if (options_.afterControlStep) options_.afterControlStep(tick);
   robot_.advance(options_.controlPeriod);
   ++step_;
   if (stepsPerSample_ && options_.sample && step_ % stepsPerSample_ == 0)

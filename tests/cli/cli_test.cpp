@@ -313,23 +313,35 @@ TEST(CliHormones, UnrecognisedConfigurationIsReportedNotACrash) {
   EXPECT_LT(j["distance_m"].get<double>(), 1e-3);
 }
 
-// A tree-protocol robot with no table holds still and says what would make it walk.
+// A tree-protocol robot with no table runs the default gait (or holds still with
+// --no-default-gait) and says what would give it a gait of its own.
 TEST(CliHormones, UnknownTreeConfigurationNamesItsSignatureAndHowToEvolveIt) {
   TempDir dir("hormodular-cli-unknown");
   const std::string snake = (dir.path() / "snake-3.xml").string();
   ASSERT_EQ(run("generate-robot --snake 3 -o " + snake).exitCode, 0);
-  const std::string simulate = "simulate " + snake + " --time 1 --gaits " + kSourceDir + "/gaits/tree";
+  const std::string simulate = "simulate " + snake + " --time 4 --gaits " + kSourceDir + "/gaits/tree";
   const auto r = run(simulate);
   EXPECT_EQ(r.exitCode, 0) << r.out;
   EXPECT_NE(r.out.find("configuration d1197fafabd998bb (snake-3, 3 modules) has no gait table"), std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("Evolve one with `hormodular evolve " + snake + " --protocol tree --out DIR`"),
+  EXPECT_NE(r.out.find("the modules ran the default gait"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Evolve a gait with `hormodular evolve " + snake + " --protocol tree --out DIR`"),
             std::string::npos)
       << r.out;
-  const auto j = nlohmann::json::parse(run(simulate + " --json").out);
-  EXPECT_EQ(j["configuration"], "d1197fafabd998bb");
-  EXPECT_EQ(j["configuration_has_gait"], false);
-  EXPECT_LT(j["distance_m"].get<double>(), 1e-3);
+  for (bool defaultGait : {true, false}) {
+    const auto j = nlohmann::json::parse(run(simulate + " --json" + (defaultGait ? "" : " --no-default-gait")).out);
+    EXPECT_EQ(j["configuration"], "d1197fafabd998bb");
+    EXPECT_EQ(j["configuration_has_gait"], false);
+    for (const auto& m : j["modules"]) EXPECT_EQ(m["gait"], defaultGait ? "default" : "none");
+    if (defaultGait)
+      EXPECT_GT(j["distance_m"].get<double>(), 1e-3);
+    else
+      EXPECT_LT(j["distance_m"].get<double>(), 1e-3);
+  }
+  const auto held = run(simulate + " --no-default-gait");
+  EXPECT_NE(held.out.find("has no gait table (" + kSourceDir + "/gaits/tree): the modules held still."),
+            std::string::npos)
+      << held.out;
 }
 
 // The thesis protocol on a robot it was not made for: refused before the run, named in discover.

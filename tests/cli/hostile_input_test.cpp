@@ -666,7 +666,7 @@ std::vector<OptionCase> simulationOptions() {
   return list;
 }
 
-// The concurrent transport (simulate and discover).
+// The concurrent transport (simulate, discover and evolve).
 std::vector<OptionCase> transportOptions() {
   return {{"--loss", {{"-1", R}, {"0", A}, {"1.5", R}}},
           {"--duplicate", {{"-1", R}, {"0", A}, {"1.5", R}}},
@@ -704,11 +704,11 @@ std::vector<Subcommand> everySubcommand() {
        join(join(runOptions(), simulationOptions()),
             {{"--step-ms", {{"-1", R}, {"0", R}}}, {"--boot-timeout-ms", {{"-1", R}, {"0", R}}}})},
       {"evolve " + missing + " --out /no/such/folder",
-       join(simulationOptions(), {{"--population", {{"-1", R}, {"0", R}}},
-                                  {"--generations", {{"-1", R}, {"0", R}}},
-                                  {"--eval-time", {{"-1", R}, {"0", R}}},
-                                  {"--seed", {{"-1", R}, {"0", A}}},
-                                  {"--workers", {{"-1", R}, {"0", R}}}})},
+       join(join(simulationOptions(), transportOptions()), {{"--population", {{"-1", R}, {"0", R}}},
+                                                            {"--generations", {{"-1", R}, {"0", R}}},
+                                                            {"--eval-time", {{"-1", R}, {"0", R}}},
+                                                            {"--seed", {{"-1", R}, {"0", A}}},
+                                                            {"--workers", {{"-1", R}, {"0", R}}}})},
       {"export-mjcf " + missing + " -o /tmp/x.xml", simulationOptions()},
       {"board --firmware /no/such/folder", {{"--boards", {{"-1", R}, {"0", R}}}, {"--seconds", {{"-1", R}, {"0", A}}}}},
       {"id", {{"--decode", {{"-1", R}, {"0", A}}}}},

@@ -150,7 +150,8 @@ TEST(HostileScenarios, AttachTakesOnlyTheRootOfAPartDetachedEarlier) {
 // line: MuJoCo would push the part out and fling the robot, and the flight counted as walking
 // (25 cm/s for a tripod that holds still after losing its tail, before this was refused).
 TEST(HostileScenarios, APlacementInsideTheFloorOrTheRobotIsRefusedWithItsLine) {
-  const std::string treeOnly = " --gaits " + kTreeGaits;  // the body holds still once the limb is off
+  // The body holds still once the limb is off (no two-limb table, no default gait).
+  const std::string treeOnly = " --gaits " + kTreeGaits + " --no-default-gait";
   const std::pair<std::string, std::string> cases[] = {
       {"1 detach 0 back\n3 attach 2 right 1 back 0\n",
        ":2: at t = 3 s this attach would put module 4 inside the floor ("},

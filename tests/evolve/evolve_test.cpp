@@ -54,6 +54,28 @@ TEST(Bounds, ParseAndValidate) {
   EXPECT_THROW(GenotypeBounds::parse("A=0:100"), Error);
   EXPECT_THROW(GenotypeBounds::parse("Q=0:1"), Error);
   EXPECT_THROW(GenotypeBounds::parse("A=x:1"), Error);
+  // A gait model's own genes: named by the model, within the column's documented range.
+  const auto k = GenotypeBounds::parse("K=2:12");
+  EXPECT_EQ(GenotypeBounds::parse(k.toString()), k);
+  EXPECT_NO_THROW(k.checkFits(*GaitModels().find("cpg")));
+  EXPECT_EQ(k.rangeOf(GaitModels().find("cpg")->extraColumns().at(0)), std::make_pair(2.0, 12.0));
+  EXPECT_THROW(k.checkFits(*GaitModels().find("sinusoid")), Error);
+  EXPECT_THROW(GenotypeBounds::parse("K=0:30").checkFits(*GaitModels().find("cpg")), Error);
+  EXPECT_THROW(GenotypeBounds::parse("K=-1:3").checkFits(*GaitModels().find("cpg")), Error);
+  EXPECT_THROW(GenotypeBounds::parse("K=5:3"), Error);
+}
+
+TEST(Genotype, ACpgGenotypeHasTheCouplingAfterEachPhi) {
+  const Genotype g = decodeGenotype({10, 5, 20, 7, 30, -2, 40, 12, 0.5}, 1);
+  ASSERT_EQ(g.modules.size(), 2u);
+  EXPECT_EQ(g.modules[1].extra, std::vector<double>{12});
+  EXPECT_EQ(encodeGenotype(g), (pagmo::vector_double{10, 5, 20, 7, 30, -2, 40, 12, 0.5}));
+  EXPECT_EQ(genotypeDimension(2, 1), 9u);
+  const auto cpg = GaitModels().find("cpg");
+  const Genotype parsed = parseGenotype(formatGenotype(g), "g", 2, nullptr, true, std::nullopt, *cpg);
+  EXPECT_EQ(parsed, g);
+  EXPECT_THROW(parseGenotype(formatGenotype(g), "g", 2, nullptr), Error);  // rows of 4 are not a sinusoid's
+  EXPECT_THROW(parseGenotype("10 5 20 25\n1\n", "g", 1, nullptr, true, std::nullopt, *cpg), Error);  // K > 20
 }
 
 TEST(Genotype, OutOfRangeCandidatesAreRepaired) {
@@ -174,6 +196,38 @@ TEST(Evolution, ResumesBitIdentically) {
   expectSameRun(runInTwoParts(parts, robot, small()), reference, "de");
   std::filesystem::remove_all(whole);
   std::filesystem::remove_all(parts);
+}
+
+// A cpg run evaluated with the hormone controller on drifting, lossy clocks resumes bit for bit, and
+// its folder records the model: the hormone controller runs it as the cpg it was evolved as.
+TEST(Evolution, ACpgRunOnDriftingClocksResumesBitIdentically) {
+  const auto whole = scratch("cpg-whole"), parts = scratch("cpg-parts");
+  const auto robot = kSource / "robots/kusanagi-2.xml";
+  EvolutionConfig c = small();
+  c.protocol = Protocol::Tree;
+  c.evaluation.gaitModel = "cpg";
+  c.evaluation.transport.driftPpm = 5000;
+  c.evaluation.transport.randomPhase = true;
+  c.evaluation.transport.loss = 0.1;
+  auto reference = EvolutionRun::create(whole, robot, c, false, pagmo::bfe(ThreadEvaluator{1}));
+  reference.run();
+  expectSameRun(runInTwoParts(parts, robot, c), reference, "cpg");
+  EXPECT_EQ(gaitFolderModel(whole), "cpg");
+  const GaitLibrary gaits = readGaitLibrary(whole, {}, nullptr);
+  EXPECT_EQ(gaits.gaitModel, "cpg");
+  for (const auto& [key, p] : gaits.tables.begin()->second.rows()) {
+    ASSERT_EQ(p.extra.size(), 1u);
+    EXPECT_GE(p.extra[0], 0);
+    EXPECT_LE(p.extra[0], 20);
+  }
+  // The same genes evaluated open loop (no coupling, exact clocks) give another speed.
+  EvolutionConfig open = c;
+  open.evaluation = {};
+  open.evaluation.gaitModel = "cpg";
+  auto other = EvolutionRun::create(scratch("cpg-ideal"), robot, open, false, pagmo::bfe(ThreadEvaluator{1}));
+  other.run();
+  EXPECT_NE(other.log().front().best, reference.log().front().best);
+  for (const auto& dir : {whole, parts, scratch("cpg-ideal")}) std::filesystem::remove_all(dir);
 }
 
 // The module a run was built of comes back with it: from settings.json and from the checkpoint.

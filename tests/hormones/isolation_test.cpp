@@ -30,10 +30,12 @@ static_assert(std::is_same_v<decltype(makeModuleProgram(std::declval<const Modul
                              std::unique_ptr<ModuleProgram>>);
 
 ModuleSensors facing(Orientation o) {
-  return ModuleSensors{0, o, true};
+  ModuleSensors s;
+  s.orientation = o;
+  return s;
 }
 ModuleClock step(long k) {
-  return ModuleClock{k, 0.1 * static_cast<double>(k), 0.002};
+  return ModuleClock{k, 0.1 * static_cast<double>(k), 0.002, std::nullopt};
 }
 
 // Everything it learns comes through its ports: hand it the pings a tripod centre would receive

@@ -129,8 +129,14 @@ TEST(Wiring, AttachTurnsThePartToTheOrientationTheBoltGives) {
 struct DryRun {
   HormoneController controller;
   long step = 0;
-  DryRun(const RobotPtr& robot, std::shared_ptr<const GaitLibrary> gaits = nullptr, TransportSettings transport = {})
-      : controller(robot, ModuleProgramSetup{Protocol::Tree, std::move(gaits)}, transport) {}
+  DryRun(const RobotPtr& robot, std::shared_ptr<const GaitLibrary> gaits = nullptr, TransportSettings transport = {},
+         bool defaultGait = true)
+      : controller(robot, setupOf(std::move(gaits), defaultGait), transport) {}
+  static ModuleProgramSetup setupOf(std::shared_ptr<const GaitLibrary> gaits, bool defaultGait) {
+    ModuleProgramSetup setup{Protocol::Tree, std::move(gaits)};
+    setup.defaultGait = defaultGait;
+    return setup;
+  }
   void run(long steps) {
     for (long end = step + steps; step < end; ++step) {
       if (controller.concurrent()) {
@@ -230,16 +236,24 @@ TEST(Reconfiguration, AModuleAttachedElsewhereIsFoundInItsNewPlace) {
   EXPECT_NE(run.controller.status(4).key, tailKey);
 }
 
-TEST(Reconfiguration, WithoutAGaitForTheNewShapeTheModulesHoldStill) {
+TEST(Reconfiguration, WithoutAGaitForTheNewShapeTheModulesRunTheDefaultGaitOrHoldStill) {
   const auto tripod = shipped("multidof-7-tripod.xml");
   Diagnostics notes;
   auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits" / "tree", {}, &notes));
-  DryRun run(tripod, gaits);
-  run.run(20);
-  for (size_t m = 0; m < 7; ++m) ASSERT_TRUE(run.controller.status(m).parameters.has_value()) << m;
-  run.controller.detach(0, Connector::Back);
-  run.run(30);
-  for (size_t m = 0; m < 7; ++m) EXPECT_FALSE(run.controller.status(m).parameters.has_value()) << m;
+  for (bool defaultGait : {true, false}) {
+    DryRun run(tripod, gaits, {}, defaultGait);
+    run.run(20);
+    for (size_t m = 0; m < 7; ++m) {
+      ASSERT_TRUE(run.controller.status(m).parameters.has_value()) << m;
+      ASSERT_EQ(run.controller.status(m).gait, GaitOrigin::Table) << m;
+    }
+    run.controller.detach(0, Connector::Back);
+    run.run(30);
+    for (size_t m = 0; m < 7; ++m) {
+      EXPECT_EQ(run.controller.status(m).parameters.has_value(), defaultGait) << m;
+      EXPECT_EQ(run.controller.status(m).gait, defaultGait ? GaitOrigin::Default : GaitOrigin::None) << m;
+    }
+  }
 }
 
 // Many random scenarios on random trees: after every event, once the modules have had time, every

@@ -172,19 +172,27 @@ TEST(TreeProtocol, AModuleAloneIsItsOwnRoot) {
   expectSoundDiscovery(Builder().build("one"));
 }
 
-TEST(TreeProtocol, UnknownConfigurationHoldsStill) {
+TEST(TreeProtocol, UnknownConfigurationRunsTheDefaultGaitOrHoldsStill) {
   const auto r = robot("multidof-7-tripod.xml");
   auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/tree", {}, nullptr));
   gaits->tables.erase(*tree(r).configuration);
-  HormoneController controller(r, {Protocol::Tree, gaits});
-  MujocoSimulation sim(MujocoModel::build(r, {}));
-  RunOptions options;
-  options.controlPeriod = SimulationSettings{}.timestep;
-  options.duration = 1.5;
-  EXPECT_LT(*runController(sim, controller, options).distance, 1e-3);
-  for (const auto& m : controller.statuses()) {
-    EXPECT_TRUE(m.key.has_value());
-    EXPECT_FALSE(m.parameters.has_value());
+  for (bool defaultGait : {false, true}) {
+    ModuleProgramSetup setup{Protocol::Tree, gaits};
+    setup.defaultGait = defaultGait;
+    HormoneController controller(r, setup);
+    MujocoSimulation sim(MujocoModel::build(r, {}));
+    RunOptions options;
+    options.controlPeriod = SimulationSettings{}.timestep;
+    options.duration = 4;
+    const double distance = *runController(sim, controller, options).distance;
+    if (defaultGait)
+      EXPECT_GT(distance, 0.04);  // ≥ 1 cm/s
+    else
+      EXPECT_LT(distance, 1e-3);
+    for (const auto& m : controller.statuses()) {
+      EXPECT_TRUE(m.key.has_value());
+      EXPECT_EQ(m.parameters.has_value(), defaultGait);
+    }
   }
 }
 
@@ -277,7 +285,8 @@ TEST(SimulatedImu, DiscoveryWithThirtyDegreesOfNoiseIsUnchanged) {
 class TriangleOscillator final : public Oscillator {
  public:
   TriangleOscillator(OscillatorParams p, double f) : p_(p), f_(f) {}
-  double angleAt(double t) const override {
+  double advance(double t) override { return angleAt(t); }
+  double angleAt(double t) const {
     const double x = std::fmod(f_ * t + p_.phase / 360.0, 1.0);
     return clampJoint(p_.offset + p_.amplitude * (4 * std::abs(x - 0.5) - 1));
   }
@@ -290,7 +299,7 @@ class TriangleOscillator final : public Oscillator {
 class TriangleGaitModel final : public GaitModel {
  public:
   std::string name() const override { return "triangle"; }
-  std::unique_ptr<Oscillator> make(const OscillatorParams& p, double f) const override {
+  std::unique_ptr<Oscillator> make(const OscillatorParams& p, double f, std::optional<double>) const override {
     return std::make_unique<TriangleOscillator>(p, f);
   }
 };
@@ -298,7 +307,7 @@ class TriangleGaitModel final : public GaitModel {
 TEST(GaitModels, ANewModelIsOneClassAndOneRegistration) {
   GaitModels models;
   models.add(std::make_shared<TriangleGaitModel>());
-  EXPECT_EQ(models.names(), (std::vector<std::string>{"sinusoid", "triangle"}));
+  EXPECT_EQ(models.names(), (std::vector<std::string>{"cpg", "sinusoid", "triangle"}));
   const Genotype genotype{{{40, 5, 0}, {20, 0, 90}}, 1.0};
   OpenLoopController triangle(genotype, models.find("triangle")), sinusoid(genotype, models.find("sinusoid"));
   std::vector<double> a(2), b(2);
@@ -332,7 +341,7 @@ class HoldTheAngleItFinds final : public ModuleProgram {
     for (auto& p : ports) p.input.clear();
     seen_.push_back(sensors.jointAngleDeg);
   }
-  double jointTarget(const ModuleClock& clock, const ModuleSensors& sensors) const override {
+  double control(const ModuleClock& clock, const ModuleSensors& sensors) override {
     return clock.time < 0.5 ? 30.0 : sensors.jointAngleDeg;  // go to 30, then hold wherever it is
   }
   ModuleStatus status() const override { return {}; }

@@ -83,12 +83,14 @@ TEST(ScenarioPhysics, TheTripodThatLosesItsTailRediscoversAndWalksOnItsTwoLimbGa
   EXPECT_TRUE(e.configurationHasGait);
   EXPECT_GT(e.speedBeforeCmS, 5.0);
   EXPECT_GT(e.speedAfterCmS, 1.0) << "it walks on its two-limb gait";
-  // Every module of the body runs its two-limb parameters; the lost limb found itself and holds still.
+  // Every module of the body runs its two-limb parameters.
   for (int m : {0, 2, 3, 5, 6}) {
     EXPECT_EQ(controller.status(static_cast<size_t>(m)).configuration, noTail.configuration) << m;
     EXPECT_TRUE(controller.status(static_cast<size_t>(m)).parameters.has_value()) << m;
   }
-  for (int m : {1, 4}) EXPECT_FALSE(controller.status(static_cast<size_t>(m)).parameters.has_value()) << m;
+  for (int m : {0, 2, 3, 5, 6}) EXPECT_EQ(controller.status(static_cast<size_t>(m)).gait, GaitOrigin::Table) << m;
+  // The lost limb has no table: it runs the default gait its two modules derive.
+  for (int m : {1, 4}) EXPECT_EQ(controller.status(static_cast<size_t>(m)).gait, GaitOrigin::Default) << m;
   // The limb is a separate body: the robot walked away from it.
   EXPECT_GT(distanceBetween(sim, 0, 1), 0.3);
 }
@@ -105,7 +107,10 @@ TEST(ScenarioPhysics, WeldsHoldTheMatedPoseUntilTheEvent) {
 TEST(ScenarioPhysics, AModuleMovedElsewhereIsBoltedThereAndFoundInItsNewPlace) {
   ScenarioSetup setup("2 detach 1 front\n4 attach 5 front 4 back 0\n");
   MujocoSimulation sim(setup.model);
-  HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, setup.gaits});
+  // The module taken off holds still (no default gait) so that it goes on where the test puts it.
+  ModuleProgramSetup program{Protocol::Tree, setup.gaits};
+  program.defaultGait = false;
+  HormoneController controller(setup.robot, program);
   const auto outcome = runScenario(sim, controller, setup.scenario, setup.options(8), setup.gaits.get());
   ASSERT_EQ(outcome.events.size(), 2u);
   EXPECT_TRUE(outcome.events[1].noticedStep.has_value());
@@ -125,7 +130,9 @@ TEST(ScenarioPhysics, ALimbBoltedBackWithAnotherRotationGetsABoltOfItsOwn) {
   Diagnostics notes;
   const auto treeGaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/tree", {}, &notes));
   MujocoSimulation sim(setup.model);
-  HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, treeGaits});
+  ModuleProgramSetup program{Protocol::Tree, treeGaits};
+  program.defaultGait = false;
+  HormoneController controller(setup.robot, program);
   runScenario(sim, controller, setup.scenario, setup.options(5), treeGaits.get());
   EXPECT_LT(boltGap(sim, 1), 0.003);
   MujocoSimulation again(setup.model);
@@ -257,12 +264,26 @@ TEST(ScenarioPhysics, RandomScenariosNeverCrashNorLeaveStaleParameters) {
       const ModuleStatus s = controller.status(m);
       if (!s.parameters) continue;
       ASSERT_TRUE(s.configuration && s.key);
-      EXPECT_TRUE(setup.gaits->find(*s.configuration, *s.key).has_value()) << "module " << m;
-      // The configuration it runs is the one its part has now: every working module of the part agrees.
-      for (int other : controller.wiring().partOf(static_cast<int>(m))) {
-        if (controller.failed(static_cast<size_t>(other))) continue;
+      // A table's gait for a configuration the folders have, the default gait for one they lack.
+      if (s.gait == GaitOrigin::Table)
+        EXPECT_TRUE(setup.gaits->find(*s.configuration, *s.key).has_value()) << "module " << m;
+      else
+        EXPECT_FALSE(setup.gaits->tables.count(*s.configuration)) << "module " << m;
+      // The configuration it runs is the one its part has now: every working module it can talk
+      // to (bolted through working modules: a failed one cuts the part in two) agrees.
+      std::vector<int> talking{static_cast<int>(m)};
+      std::vector<bool> seen(7, false);
+      seen[m] = true;
+      for (size_t next = 0; next < talking.size(); ++next)
+        for (Connector c : kAllConnectors)
+          if (const auto& link = controller.wiring().at(talking[next], c);
+              link && !seen[static_cast<size_t>(link->module)] &&
+              !controller.failed(static_cast<size_t>(link->module))) {
+            seen[static_cast<size_t>(link->module)] = true;
+            talking.push_back(link->module);
+          }
+      for (int other : talking)
         EXPECT_EQ(controller.status(static_cast<size_t>(other)).configuration, s.configuration) << m << " vs " << other;
-      }
     }
     ++scenarios;
   }

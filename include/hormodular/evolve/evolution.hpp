@@ -24,6 +24,7 @@ struct EvolutionConfig {
   GenotypeBounds bounds;
   SimulationSettings settings;
   Protocol protocol = Protocol::Tree;  // one parameter set per key this protocol gives
+  EvaluationSetup evaluation;          // the gait model, and the transport of closed-loop evaluations
 };
 
 struct GenerationRecord {

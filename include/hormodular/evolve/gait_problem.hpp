@@ -2,6 +2,8 @@
 // The pagmo problem: "simulate this gait open-loop, return minus its speed" (SPEC §7).
 #pragma once
 
+#include <boost/serialization/string.hpp>
+#include <boost/serialization/vector.hpp>
 #include <boost/serialization/version.hpp>
 #include <pagmo/problem.hpp>
 #include <pagmo/s11n.hpp>
@@ -10,6 +12,8 @@
 
 #include "hormodular/gait/genotype.hpp"
 #include "hormodular/hormones/gait_library.hpp"
+#include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/hormones/keyed_gait.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
 #include "hormodular/sim/simulation_pool.hpp"
 
@@ -21,24 +25,65 @@ struct GenotypeBounds {
   double offsetMin = -15, offsetMax = 15;
   double phaseMin = 0, phaseMax = 360;
   double frequencyMin = 0, frequencyMax = 1.5;
+  // A gait model's own genes ("K=0:20"); a column not listed ranges over its documented range.
+  struct Extra {
+    std::string name;
+    double min = 0, max = 0;
+    bool operator==(const Extra&) const = default;
+    template <class Archive>
+    void serialize(Archive& ar, unsigned) {
+      ar& name& min& max;
+    }
+  };
+  std::vector<Extra> extra;
 
-  // "A=0:80,O=-45:45,PHI=0:360,F=0:1.5" (any subset, in any order); throws Error when malformed.
+  // "A=0:80,O=-45:45,PHI=0:360,F=0:1.5,K=2:20" (any subset, in any order); throws Error when
+  // malformed. Names other than A O PHI F are a gait model's genes (checked by rangeOf()).
   static GenotypeBounds parse(const std::string& text) { return parse(text, GenotypeBounds{}); }
   static GenotypeBounds parse(const std::string& text, GenotypeBounds base);
   std::string toString() const;
   void validate() const;
   bool operator==(const GenotypeBounds&) const = default;
 
+  // The bounds of the model's column: the given ones, else its documented range. Throws Error for
+  // a given gene the model does not have, or bounds outside the column's range.
+  std::pair<double, double> rangeOf(const GaitColumn& column) const;
+  void checkFits(const GaitModel& model) const;
+
   template <class Archive>
-  void serialize(Archive& ar, unsigned) {
+  void serialize(Archive& ar, unsigned version) {
     ar& amplitudeMin& amplitudeMax& offsetMin& offsetMax& phaseMin& phaseMax& frequencyMin& frequencyMax;
+    if (version >= 1) ar& extra;
   }
 };
 
-// Decision vector layout: A0 O0 Φ0 A1 O1 Φ1 … f, one A O Φ per parameter set.
-std::size_t genotypeDimension(int parameterSets);
+// How candidates are evaluated beyond the physics: the gait model and the hormone transport.
+// With the sinusoid and the ideal transport a candidate runs open loop (the thesis' evaluation);
+// otherwise every module runs the hormone controller with the candidate keyed into its table, on
+// this transport, so a gait is evolved for the clocks it will run on. An evolution run sets the
+// transport's seed to its own: every candidate meets the same clocks and losses.
+struct EvaluationSetup {
+  std::string gaitModel = kDefaultGaitModelName;
+  TransportSettings transport;
+  bool closedLoop() const { return gaitModel != kDefaultGaitModelName || transport.concurrent(); }
+  bool operator==(const EvaluationSetup& o) const {
+    const auto& a = transport;
+    const auto& b = o.transport;
+    return gaitModel == o.gaitModel && a.loss == b.loss && a.duplicate == b.duplicate && a.latencyMs == b.latencyMs &&
+           a.driftPpm == b.driftPpm && a.randomPhase == b.randomPhase && a.commPeriod == b.commPeriod;
+  }
+  template <class Archive>
+  void serialize(Archive& ar, unsigned) {
+    ar& gaitModel& transport.loss& transport.duplicate& transport.latencyMs& transport.driftPpm& transport
+        .randomPhase& transport.seed& transport.commPeriod;
+  }
+};
+
+// Decision vector layout: A0 O0 Φ0 A1 O1 Φ1 … f, one A O Φ per parameter set (then the gait
+// model's columns after each Φ: A0 O0 Φ0 K0 …).
+std::size_t genotypeDimension(int parameterSets, std::size_t extraColumns = 0);
 // Candidates with |O| + A > 90 are repaired, never rejected: the amplitude is cut to 90 − |O|.
-Genotype decodeGenotype(const pagmo::vector_double& x);
+Genotype decodeGenotype(const pagmo::vector_double& x, std::size_t extraColumns = 0);
 pagmo::vector_double encodeGenotype(const Genotype& genotype);
 // The seed's normalised vectors: every gene in [-1, 1] maps linearly onto its bounds.
 Genotype denormalizeGenotype(const Genotype& normalized, const GenotypeBounds& bounds, const std::string& where = "");
@@ -49,7 +94,7 @@ class GaitProblem {
   // One parameter set per key `protocol` gives the robot's modules (throws Error when it gives
   // none), so the best individual is exactly what the hormone controller will run.
   GaitProblem(std::string robotXml, std::string robotFile, SimulationSettings settings, GenotypeBounds bounds,
-              double evaluationTime, Protocol protocol);
+              double evaluationTime, Protocol protocol, EvaluationSetup evaluation = {});
 
   pagmo::vector_double fitness(const pagmo::vector_double& x) const;
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const;
@@ -67,6 +112,8 @@ class GaitProblem {
   const SimulationSettings& settings() const { return settings_; }
   const GenotypeBounds& bounds() const { return bounds_; }
   double evaluationTime() const { return evaluationTime_; }
+  const EvaluationSetup& evaluation() const { return evaluation_; }
+  const GaitModelPtr& gaitModel() const { return gaitModel_; }
 
   template <class Archive>
   void save(Archive& ar, unsigned) const {
@@ -75,6 +122,7 @@ class GaitProblem {
     ar << static_cast<int>(settings_.contactPairs) << static_cast<int>(settings_.servoLoop);
     ar << static_cast<int>(protocol_);
     ar << settings_.module.name;
+    ar << evaluation_;
   }
   // Version 0 (round 1 checkpoints) had no protocol: one set per module, the thesis protocol.
   template <class Archive>
@@ -96,6 +144,9 @@ class GaitProblem {
     std::string module = settings_.module.name;
     if (version >= 3) ar >> module;
     settings_.module = cad::simulatedModule(module);
+    // Before version 4 every run evolved the sinusoid, open loop.
+    evaluation_ = {};
+    if (version >= 4) ar >> evaluation_;
     build();
   }
   BOOST_SERIALIZATION_SPLIT_MEMBER()
@@ -121,7 +172,11 @@ class GaitProblem {
   GenotypeBounds bounds_;
   double evaluationTime_ = 30;
   Protocol protocol_ = Protocol::Thesis;
+  EvaluationSetup evaluation_;
+  GaitModelPtr gaitModel_;
   std::vector<int> setOfModule_;  // by module index
+  std::vector<GaitTable::Key> setKeys_;
+  std::uint64_t configuration_ = 0;
   int parameterSets_ = 0;
   RobotPtr robot_;
   MujocoModelPtr model_;                  // immutable, shared by copies and threads
@@ -132,8 +187,18 @@ class GaitProblem {
 // fresh or reset simulation: the start pose) over `evaluationTime`.
 double openLoopSpeed(MujocoSimulation& simulation, const Genotype& genotype, double evaluationTime);
 
+// The hormone controller of a robot whose modules carry one keyed gait (its only table).
+std::unique_ptr<HormoneController> keyedHormoneController(const RobotPtr& robot, const KeyedGait& gait,
+                                                          const GaitModelPtr& model,
+                                                          const TransportSettings& transport);
+// Speed in m/s of a gait keyed for the hormone controller (one table), run with its gait model on
+// `transport` from the simulation's current state.
+double hormoneSpeed(MujocoSimulation& simulation, const RobotPtr& robot, const KeyedGait& gait,
+                    const GaitModelPtr& model, const TransportSettings& transport, double evaluationTime);
+
 }  // namespace hormodular
 
-BOOST_CLASS_VERSION(hormodular::GaitProblem, 3)
+BOOST_CLASS_VERSION(hormodular::GaitProblem, 4)
+BOOST_CLASS_VERSION(hormodular::GenotypeBounds, 1)
 
 PAGMO_S11N_PROBLEM_EXPORT_KEY(hormodular::GaitProblem)

@@ -1,31 +1,55 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Gait models: what turns one module's parameters (A, O, Φ and the robot's frequency) into an
-// oscillator. Controllers hold oscillators only through the Oscillator interface and make them
-// through a GaitModel, so a new gait model is one class plus one line in GaitModels' constructor
-// (or one add() call by a user of the library).
+// Gait models: what turns one module's parameters (A, O, Φ, the model's own columns and the
+// robot's frequency) into an oscillator. Controllers hold oscillators only through the Oscillator
+// interface and make them through a GaitModel, so a new gait model is one class plus one line in
+// GaitModels' constructor (or one add() call by a user of the library).
 #pragma once
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "hormodular/files.hpp"
 #include "hormodular/gait/oscillator.hpp"
 
 namespace hormodular {
+
+// A column a gait model adds after A O Φ in gait tables and genotype rows.
+struct GaitColumn {
+  std::string name;         // in table headers: "K"
+  std::string description;  // "coupling strength, 1/s"
+  NumberRule rule;          // the documented range; also the gene's bounds in evolution
+  double defaultValue = 0;  // what a table without the column (a sinusoid table) runs with
+};
 
 class GaitModel {
  public:
   virtual ~GaitModel() = default;
   virtual std::string name() const = 0;
-  virtual std::unique_ptr<Oscillator> make(const OscillatorParams& params, double frequencyHz) const = 0;
+  virtual std::vector<GaitColumn> extraColumns() const { return {}; }
+  // `startPhase` (radians): where a stateful oscillator starts (the phase of the one it replaces,
+  // or a module's power-on state); nullopt: it follows the module's clock, as the sinusoid does.
+  virtual std::unique_ptr<Oscillator> make(const OscillatorParams& params, double frequencyHz,
+                                           std::optional<double> startPhase = std::nullopt) const = 0;
 };
 
 // φ(t) = A · sin(2π f t + Φ) + O (SPEC §4): the thesis' model and the default.
 class SinusoidGaitModel final : public GaitModel {
  public:
   std::string name() const override { return "sinusoid"; }
-  std::unique_ptr<Oscillator> make(const OscillatorParams& params, double frequencyHz) const override;
+  std::unique_ptr<Oscillator> make(const OscillatorParams& params, double frequencyHz,
+                                   std::optional<double> startPhase) const override;
+};
+
+// Coupled phase oscillators (`cpg`, gait/cpg.hpp): the sinusoid's A O Φ plus a coupling strength K.
+class CpgGaitModel final : public GaitModel {
+ public:
+  std::string name() const override { return "cpg"; }
+  std::vector<GaitColumn> extraColumns() const override;
+  std::unique_ptr<Oscillator> make(const OscillatorParams& params, double frequencyHz,
+                                   std::optional<double> startPhase) const override;
 };
 
 using GaitModelPtr = std::shared_ptr<const GaitModel>;
@@ -36,12 +60,20 @@ class GaitModels {
   GaitModels();                                      // the built-in models
   void add(GaitModelPtr model);                      // replaces a model of the same name
   GaitModelPtr find(const std::string& name) const;  // throws Error naming the known models
+  bool contains(const std::string& name) const { return models_.count(name) != 0; }
   std::vector<std::string> names() const;
+  std::string namesText() const;  // "cpg, sinusoid"
 
  private:
   std::map<std::string, GaitModelPtr> models_;
 };
 
 GaitModelPtr defaultGaitModel();  // the sinusoid
+inline constexpr const char* kDefaultGaitModelName = "sinusoid";
+
+// "ID A O Phi" followed by the model's columns ("ID A O Phi K").
+std::string gaitTableColumnsText(const GaitModel& model);
+// The value of the model's extra column `column` in `params`: the table's, else the model's default.
+double extraValue(const GaitModel& model, const OscillatorParams& params, size_t column);
 
 }  // namespace hormodular

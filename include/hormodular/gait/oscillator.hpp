@@ -2,7 +2,9 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "hormodular/error.hpp"
 #include "hormodular/files.hpp"
@@ -15,9 +17,15 @@ inline constexpr double kMaxGaitFrequencyHz = 10.0;
 
 // A, O, Φ of one oscillator, in degrees (SPEC §4).
 struct OscillatorParams {
+  OscillatorParams() = default;
+  OscillatorParams(double a, double o, double phi, std::vector<double> extraColumns = {})
+      : amplitude(a), offset(o), phase(phi), extra(std::move(extraColumns)) {}
   double amplitude = 0;  // A >= 0
   double offset = 0;     // O
   double phase = 0;      // Φ
+  // The gait model's own columns after A O Φ (GaitModel::extraColumns(), e.g. cpg's coupling K);
+  // empty: the model's defaults.
+  std::vector<double> extra;
   bool operator==(const OscillatorParams&) const = default;
   // |O| + A <= 90: the joint never needs clamping.
   bool withinJointRange() const;
@@ -32,19 +40,38 @@ NumberRule offsetRule();
 NumberRule phaseRule();
 NumberRule frequencyRule();
 
-// What drives one joint: the angle (degrees, in [-90, 90]) at a time.
+// What drives one joint: the angle (degrees, in [-90, 90]) at every control step. An oscillator may
+// keep state (a phase it integrates); coupled ones (cpg) also share a phase with the oscillators of
+// the neighbouring modules, which the module program carries in hormones.
 class Oscillator {
  public:
   virtual ~Oscillator() = default;
-  virtual double angleAt(double timeSeconds) const = 0;
+  // The joint angle at `timeSeconds` (the module's own clock). Called once per control step with
+  // times that never decrease; a stateful oscillator integrates up to that time.
+  virtual double advance(double timeSeconds) = 0;
   virtual std::unique_ptr<Oscillator> clone() const = 0;
+  // Coupled oscillators: the phase (radians) to share with the neighbours, as it is at
+  // `timeSeconds`; nullopt for an oscillator that is not coupled.
+  virtual std::optional<double> sharedPhase(double timeSeconds) const {
+    (void)timeSeconds;
+    return std::nullopt;
+  }
+  // What the neighbour on `slot` (a connector) shared: its phase as it was at `atTime` (this
+  // module's clock), and that it stopped talking.
+  virtual void hear(int slot, double phase, double atTime) {
+    (void)slot;
+    (void)phase;
+    (void)atTime;
+  }
+  virtual void forget(int slot) { (void)slot; }
 };
 
 // φ(t) = A · sin(2π f t + Φ) + O, clamped to ±90°.
 class SinusoidalOscillator final : public Oscillator {
  public:
   SinusoidalOscillator(OscillatorParams params, double frequencyHz);
-  double angleAt(double timeSeconds) const override;
+  double angleAt(double timeSeconds) const;
+  double advance(double timeSeconds) override { return angleAt(timeSeconds); }
   std::unique_ptr<Oscillator> clone() const override;
   const OscillatorParams& params() const { return params_; }
   double frequency() const { return frequency_; }

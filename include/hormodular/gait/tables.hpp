@@ -10,6 +10,7 @@
 #include <string>
 
 #include "hormodular/error.hpp"
+#include "hormodular/gait/gait_model.hpp"
 #include "hormodular/gait/oscillator.hpp"
 
 namespace hormodular {
@@ -46,16 +47,20 @@ enum class KeySpace { Thesis, Tree };
 inline constexpr GaitTable::Key kMaxTreeKey = (GaitTable::Key{1} << 48) - 1;
 
 // Parsing throws Error("<file>:<line>: ...") for a bad table; warnings (|O| + A > 90) go to notes.
+// A table has the columns ID A O Phi and then the gait model's own (cpg: K).
 GaitTable parseGaitTable(const std::string& text, const std::string& fileName, Diagnostics* notes,
-                         KeySpace keys = KeySpace::Thesis);
-GaitTable readGaitTable(const std::filesystem::path& file, Diagnostics* notes, KeySpace keys = KeySpace::Thesis);
+                         KeySpace keys = KeySpace::Thesis, const GaitModel& model = *defaultGaitModel());
+GaitTable readGaitTable(const std::filesystem::path& file, Diagnostics* notes, KeySpace keys = KeySpace::Thesis,
+                        const GaitModel& model = *defaultGaitModel());
 FrequencyTable parseFrequencyTable(const std::string& text, const std::string& fileName);
 FrequencyTable readFrequencyTable(const std::filesystem::path& file);
 
-std::string formatGaitTable(const GaitTable& table, const std::string& name);
+std::string formatGaitTable(const GaitTable& table, const std::string& name,
+                            const GaitModel& model = *defaultGaitModel());
 std::string formatFrequencyTable(const FrequencyTable& table, const std::string& name);
 // Written atomically (temporary file + rename).
-void writeGaitTable(const GaitTable& table, const std::filesystem::path& file);
+void writeGaitTable(const GaitTable& table, const std::filesystem::path& file,
+                    const GaitModel& model = *defaultGaitModel());
 void writeFrequencyTable(const FrequencyTable& table, const std::filesystem::path& file);
 
 // Folder layout (the seed's vectorToTable.m naming): T<configurationId>.txt and frequencies.txt.

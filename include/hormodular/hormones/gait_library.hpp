@@ -30,6 +30,8 @@ struct GaitLibrary {
   std::map<Configuration, std::filesystem::path> tableSources;  // the file each table came from
   std::map<Configuration, std::string> robotNames;              // tree: the index's robot names
   std::filesystem::path frequencySource;                        // thesis: the frequency table read
+  std::string gaitModel = kDefaultGaitModelName;                // what the tables are for (gait-model.txt)
+  std::filesystem::path gaitModelSource;                        // the record it came from, if any
 
   // The parameters and frequency for a key of a configuration, if both are there.
   struct Entry {
@@ -45,6 +47,15 @@ std::optional<int> configurationOfTableFile(const std::string& fileName);
 std::string seedTableFileName(int configurationId);  // "multidof-7-tripod-gaittable.txt"
 
 inline constexpr const char* kTreeIndexFile = "index.txt";
+// A gait folder's record of the gait model its tables are for: one line with the model's name
+// ('#' comments allowed). A folder without it holds sinusoid tables.
+inline constexpr const char* kGaitModelFile = "gait-model.txt";
+// The model a folder records (sinusoid without a record). Throws Error naming file:line for a
+// record that names no model of `models`.
+std::string gaitFolderModel(const std::filesystem::path& folder, const GaitModels& models = GaitModels());
+// Throws Error when `model` cannot run the library's tables: tables of another model than the
+// sinusoid (whose A O Φ every model reads). `who` names the choice ("--gait-model sinusoid").
+void checkGaitModelRuns(const GaitLibrary& gaits, const GaitModel& model, const std::string& who);
 // The protocol a gait folder is keyed for (index.txt: tree; else thesis), without reading it.
 Protocol gaitFolderProtocol(const std::filesystem::path& folder);
 
@@ -74,14 +85,18 @@ void mergeGaitLibrary(GaitLibrary& into, const GaitLibrary& more, const std::str
 // What a gait folder writer may replace: nothing there yet, or a file of that kind (it reads as a
 // gait table, a frequency table or a tree index). Throws Error naming the file for a link (it
 // could lead out of the folder), a folder, a device, or any other file (a user's notes).
-enum class GaitFile { Table, TreeTable, FrequencyTable, TreeIndex };
+enum class GaitFile { Table, TreeTable, FrequencyTable, TreeIndex, GaitModelRecord };
 void checkGaitFileReplaceable(const std::filesystem::path& file, GaitFile kind);
 
 // Adds (or replaces) one configuration in a tree gait folder: its table and its index line. The
 // folder is created if needed; other configurations stay. Replaces only files that pass
-// checkGaitFileReplaceable().
+// checkGaitFileReplaceable(). A folder recording another gait model than `model` is refused; a new
+// folder for a model other than the sinusoid gets its gait-model.txt.
 void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature, const std::string& robotName,
-                   const GaitTable& table, double frequencyHz);
+                   const GaitTable& table, double frequencyHz, const GaitModel& model = *defaultGaitModel());
+// Before a writer adds `model`'s tables to `folder`: refuses a folder that records another model
+// (or holds sinusoid tables, for another model), and writes the record for a new one.
+void claimGaitFolderModel(const std::filesystem::path& folder, const GaitModel& model, bool folderHasTables);
 
 // The file writeTreeGait() writes a configuration's table to: the one the index names, else
 // <robot>.txt, else <robot>-<signature prefix>.txt when that name is taken.

@@ -79,6 +79,15 @@ class HormoneController final : public RobotController {
   // Measured from the run: the time (s, the clock the run gave jointTargets) of the first control
   // step in which every module drove its joint with its own parameters (nullopt until then).
   std::optional<double> parametersCompleteTime() const { return parametersComplete_; }
+  // Coupled oscillators (cpg), for reports: over every pair of bolted, working modules that both
+  // share a phase, the largest difference between their phases at `time` (s) — the error of their
+  // phase difference from the one their gait table asks for — in degrees; nullopt without pairs.
+  std::optional<double> phaseErrorDeg(double time) const;
+  struct PhasePair {
+    int a = 0, b = 0;     // bolted modules, a < b
+    double errorDeg = 0;  // a's phase minus b's, in (-180, 180]
+  };
+  std::vector<PhasePair> phasePairs(double time) const;
   // The largest payload any delivered hormone carried, bytes.
   std::size_t maxPayloadBytes() const { return maxPayloadBytes_; }
 
@@ -132,7 +141,9 @@ class HormoneController final : public RobotController {
   std::vector<std::optional<FailureMode>> failure_;
   std::vector<double> frozenAngle_;
   std::vector<std::array<double, kConnectorCount>> linkLoss_;  // per module and connector
-  std::vector<bool> reoriented_;  // attached after the start: the IMU reads what the wiring says
+  std::vector<bool> reoriented_;                   // attached after the start: the IMU reads what the wiring says
+  std::vector<std::optional<double>> startPhase_;  // radians: each module's power-on oscillator phase
+  double lastCommunication_ = 0;                   // lock-step: the time of the last communication
 
   // Concurrent mode. A module's clock reads clockAt_ + (t − realAt_)·rate_ at real time t; it
   // communicates when its clock reads phase_ + k·t_comm (its step k).
@@ -151,6 +162,16 @@ class HormoneController final : public RobotController {
   std::uint64_t sent_ = 0;
   std::vector<std::optional<double>> idTime_, keyTime_, parametersTime_;
   size_t withId_ = 0, withParameters_ = 0;
+};
+
+// Phase locking of coupled oscillators over a run, from HormoneController::phaseErrorDeg samples:
+// locked from the first sample after which every sample is within kPhaseLockedDeg.
+inline constexpr double kPhaseLockedDeg = 10.0;
+struct PhaseLocking {
+  bool sampled = false;
+  std::optional<double> lockedAt;  // s
+  double maxErrorDeg = 0;          // since lockedAt; the last sample's while not locked
+  void sample(double time, std::optional<double> errorDeg);
 };
 
 // Runs the protocol alone (no physics) until every module has its key (or a step limit) and

@@ -16,6 +16,7 @@ struct KeyedGait {
   std::string robotName;
   GaitTable table;
   double frequency = 0;
+  GaitModelPtr model = defaultGaitModel();  // what the table's columns are for
 };
 
 // Throws Error when the protocol does not recognise the robot, or when two modules that share a

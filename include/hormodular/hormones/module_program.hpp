@@ -22,11 +22,18 @@ namespace hormodular {
 enum class ModuleRole { Unknown, Head, Shoulder, Limb, Leg };
 std::string roleName(ModuleRole role);
 
-// The module's own sensors.
+// The module's own sensors, read at every communication and every control step.
 struct ModuleSensors {
   double jointAngleDeg = 0;
-  Orientation orientation;         // from the IMU, rounded to quarter turns
+  double jointVelocityDegS = 0;
+  Orientation orientation;         // from the IMU at the start, rounded to quarter turns (discovery)
   bool orientationTrusted = true;  // false: the IMU reading was too far from any quarter turn
+  // The IMU now (simulation; with --imu-noise): gravity's direction in the module's frame (a unit
+  // vector; (0, 0, -1) when the module lies as its frame) and the angular rate about its axes.
+  // imuLive is false where the backend has no IMU (the real robot's boards): both hold still.
+  bool imuLive = false;
+  std::array<double, 3> gravity{0, 0, -1};
+  std::array<double, 3> angularRateDegS{0, 0, 0};
 };
 
 // The module's clock: the communication step it is in, the time, and its control period.
@@ -34,7 +41,14 @@ struct ModuleClock {
   long step = 0;    // communication step
   double time = 0;  // s
   double dt = 0;    // s, control period
+  // Where a free-running oscillator of this module starts (radians): its power-on state, drawn
+  // for every module under --random-phase; nullopt: it follows the clock.
+  std::optional<double> startPhase;
 };
+
+// Where a module's gait parameters came from.
+enum class GaitOrigin { None, Table, Default };
+std::string gaitOriginName(GaitOrigin origin);  // "none", "table", "default"
 
 // What a module knows, for reports (discover, simulate --json).
 struct ModuleStatus {
@@ -47,6 +61,7 @@ struct ModuleStatus {
   bool isHead = false;                         // thesis: the head; tree: the root of the tree
   bool orientationTrusted = true;
   std::optional<int> unrecognisedLegCount;  // thesis: a head that could not name the configuration
+  GaitOrigin gait = GaitOrigin::None;       // what it runs
 
   bool operator==(const ModuleStatus&) const = default;
 };
@@ -58,8 +73,14 @@ class ModuleProgram {
   // put the hormones to send in the output buffers, and set the gait parameters.
   virtual void communicate(ModulePorts& ports, const ModuleClock& clock, const ModuleSensors& sensors) = 0;
   // Every control step: the joint target in degrees (0, holding still, until parameters are known).
-  virtual double jointTarget(const ModuleClock& clock, const ModuleSensors& sensors) const = 0;
+  // A program may keep state here (an oscillator it integrates, a filter of its sensors).
+  virtual double control(const ModuleClock& clock, const ModuleSensors& sensors) = 0;
   virtual ModuleStatus status() const = 0;
+  // For reports only (phase locking): the phase its oscillator shares with the neighbours.
+  virtual std::optional<double> sharedPhase(double time) const {
+    (void)time;
+    return std::nullopt;
+  }
 };
 
 struct ModuleProgramSetup;
@@ -71,6 +92,12 @@ struct ModuleProgramSetup {
   std::shared_ptr<const GaitLibrary> gaits;  // may be null: discovery only
   GaitModelPtr gaitModel = defaultGaitModel();
   ModuleProgramFactory program = nullptr;  // a program of your own (closed-loop, …); empty: the protocol's
+  // Tree protocol: a configuration with no table runs the default gait the modules derive
+  // themselves (tree_program.hpp); false: it holds still.
+  bool defaultGait = true;
+  // s: the links' nominal delay, a property of the bus the firmware is built for (the hormone
+  // controller sets it from its transport); coupled oscillators allow for it.
+  double linkLatency = 0;
 };
 std::unique_ptr<ModuleProgram> makeModuleProgram(const ModuleProgramSetup& setup);
 
@@ -85,22 +112,40 @@ struct PingLink {
 std::array<std::optional<PingLink>, kConnectorCount> readPingLinks(const ModulePorts& ports, const Orientation& own);
 LocalId localIdOf(const std::array<std::optional<PingLink>, kConnectorCount>& links);
 
-// The oscillator a module runs, rebuilt only when its parameters change.
+// Steps without a hormone on a connector after which its neighbour counts as gone: a module
+// notices a lost neighbour within this many of its communication steps (0.8 s at t_comm = 100 ms).
+// Eight lost pings in a row happen once in 10^8 steps at 10 % loss, once in 15 000 at 30 % (then
+// the neighbour drops out for a moment and the protocol settles again).
+inline constexpr long kLinkTimeoutSteps = 8;
+
+// The oscillator a module runs, rebuilt only when its parameters change (a stateful one goes on
+// from the phase the old one had). For coupled models it also carries the phase hormones.
 class ModuleGait {
  public:
   // Sets the parameters; returns true when they changed.
-  bool set(const GaitModel& model, const OscillatorParams& params, double frequencyHz);
+  bool set(const GaitModel& model, const OscillatorParams& params, double frequencyHz, GaitOrigin origin,
+           const ModuleClock& clock);
   void clear() {
     oscillator_.reset();
     params_.reset();
+    origin_ = GaitOrigin::None;
   }
-  double angleAt(double timeSeconds) const { return oscillator_ ? oscillator_->angleAt(timeSeconds) : 0.0; }
+  // At every communication, before the program clears its input buffers: hands the neighbours'
+  // phases to the oscillator and sends its own out of every connector (coupled models only).
+  void communicate(ModulePorts& ports, const ModuleClock& clock, double linkLatency);
+  double control(const ModuleClock& clock) { return oscillator_ ? oscillator_->advance(clock.time) : 0.0; }
   std::optional<OscillatorParams> parameters() const { return params_; }
+  GaitOrigin origin() const { return origin_; }
+  std::optional<double> sharedPhase(double time) const {
+    return oscillator_ ? oscillator_->sharedPhase(time) : std::nullopt;
+  }
 
  private:
   std::unique_ptr<Oscillator> oscillator_;
   std::optional<OscillatorParams> params_;
   double frequency_ = 0;
+  GaitOrigin origin_ = GaitOrigin::None;
+  std::array<std::optional<long>, kConnectorCount> lastHeard_;  // the step a phase last came in
 };
 
 }  // namespace hormodular

@@ -48,6 +48,7 @@ struct RunOptions {
   double samplePeriod = 0;           // s, > 0: call `sample` this often (and at the start and end)
   ImuSettings imu;                   // how the simulated IMUs read at the start
   std::function<void(double time, const RobotBackend&)> sample;
+  std::function<void(const ControlTick&)> afterControlStep;  // reports that watch the controller
 };
 
 struct RunResult {
