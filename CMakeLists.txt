@@ -102,7 +102,7 @@ hormodular_package(robot
   SOURCES src/robot/runner.cpp src/robot/imu.cpp src/robot/scenario.cpp
   DEPENDS gait)
 hormodular_package(hormones
-  SOURCES src/hormones/hormone.cpp src/hormones/protocol.cpp src/hormones/gait_library.cpp
+  SOURCES src/hormones/hormone.cpp src/hormones/protocol.cpp src/hormones/protocols.cpp src/hormones/gait_library.cpp
           src/hormones/module_program.cpp src/hormones/thesis_program.cpp src/hormones/tree_program.cpp
           src/hormones/hormone_controller.cpp src/hormones/keyed_gait.cpp src/hormones/threaded_run.cpp
   DEPENDS robot)

@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
   std::printf("%-18s %-18s %6s | %6s %6s %6s | %6s %6s %6s | %7s %7s\n", "condition", "robot", "ideal", "", "", "", "",
               "", "", "correct", "settled");
   for (const auto& [name, robot] : robots) {
-    const ProtocolOutcome ideal = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr});
+    const ProtocolOutcome ideal = runProtocolDry(robot, ModuleProgramSetup{Protocol::tree(), nullptr});
     for (const Condition& condition : conditions) {
       std::vector<long> steps, first;
       int correct = 0, settled = 0;
@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
       for (int seed = 1; seed <= runs; ++seed) {
         TransportSettings t = condition.transport;
         t.seed = static_cast<std::uint64_t>(seed);
-        const ProtocolOutcome o = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr}, t);
+        const ProtocolOutcome o = runProtocolDry(robot, ModuleProgramSetup{Protocol::tree(), nullptr}, t);
         if (o.settled) {  // steps only where the run says it found the keys
           ++settled;
           steps.push_back(*o.discoveryCompleteStep);

@@ -6,11 +6,12 @@
 #  2. the whole run's speed at D = 10000 with loss 0.1, loss 0.3 and latency 50 ms, against lock step,
 #     and the cpg's phase locking (locked_at_s, max_error_deg);
 # and writes the tripod's windows as docs/cpg-drift.png (gnuplot) when given --plot.
-# Usage: bench/cpg-drift.sh [seconds, default 300] [--plot]
+# Usage: bench/cpg-drift.sh [seconds, default 300] [--plot] [--part 1|2]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 T=${1:-300}
 PLOT=${2:-}
+PART=${4:-all}
 BIN=${HORMODULAR_BINARY:-build/hormodular}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -30,6 +31,7 @@ print(' '.join(out))
 PY
 }
 
+if [ "$PART" != 2 ]; then
 echo "1. speed (cm/s) in each 30 s window of a ${T} s run; --random-phase --loss 0.1 --drift-ppm D"
 printf '%-18s %-9s %6s  %s\n' robot model ppm "windows 0-30, 30-60, ..."
 for r in $robots; do
@@ -41,10 +43,13 @@ for r in $robots; do
     done
   done
 done
+fi
 
+if [ "$PART" != 1 ]; then
 echo
 echo "2. whole-run speed (cm/s) at 10000 ppm, --random-phase, against lock step; cpg phase locking"
-printf '%-18s %-9s %9s %9s %9s %9s %9s %9s  %s\n' robot model lockstep loss0.1 kept loss0.3 kept lat50ms kept "locked_at_s/max_error_deg (loss 0.1)"
+printf '%-18s %-9s %9s %9s %6s %9s %6s %9s %6s  %s\n' robot model lockstep loss0.1 kept loss0.3 kept lat50ms kept \
+  "locked_at_s/max_error_deg (loss 0.1)"
 for r in $robots; do
   for m in sinusoid cpg; do
     speed() { $BIN simulate robots/$r.xml --gaits gaits/tree --gait-model $m --time "$T" --json "$@" |
@@ -54,12 +59,13 @@ for r in $robots; do
     read -r l3 _ <<<"$(speed --random-phase --drift-ppm 10000 --loss 0.3)"
     read -r lat _ <<<"$(speed --random-phase --drift-ppm 10000 --latency-ms 50)"
     kept() { python3 -c "print('%.0f%%' % (100 * $1 / $lock if $lock else 0))"; }
-    printf '%-18s %-9s %9s %9s %9s %9s %9s %9s  %s\n' "$r" "$m" "$lock" "$l1" "$(kept "$l1")" "$l3" "$(kept "$l3")" \
+    printf '%-18s %-9s %9s %9s %6s %9s %6s %9s %6s  %s\n' "$r" "$m" "$lock" "$l1" "$(kept "$l1")" "$l3" "$(kept "$l3")" \
       "$lat" "$(kept "$lat")" "$locking"
   done
 done
+fi
 
-if [ "$PLOT" = "--plot" ]; then
+if [ "$PLOT" = "--plot" ] && [ "$PART" != 2 ]; then
   for m in sinusoid cpg; do
     for d in 0 1000 5000 10000; do
       windows "$work/multidof-7-tripod-$m-$d.csv" | tr ' ' '\n' | awk -v m=$m -v d=$d '{print 30*NR-15, $1}' \

@@ -31,7 +31,7 @@ void measure(const char* kind, int modules, int seeds) {
     const RobotPtr robot =
         kind[0] == 't' ? randomTree(modules, static_cast<std::uint64_t>(seed), cad::defaultModule()) : snake(modules);
     const double start = cpuSeconds();
-    const ProtocolOutcome outcome = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr});
+    const ProtocolOutcome outcome = runProtocolDry(robot, ModuleProgramSetup{Protocol::tree(), nullptr});
     cpu += cpuSeconds() - start;
     const long bound = 2L * treeRadius(*robot) + 1;
     const long taken = outcome.discoverySteps.value_or(-1);

@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
     const double evalTime = readNumber(argv[3], NumberRule::positive(3600), {}, "EVAL_TIME");
     const auto workers = static_cast<unsigned>(readNumber(argv[4], NumberRule::wholeBetween(1, 1024), {}, "WORKERS"));
     const GaitProblem gait(readTextFile(robot), robot, SimulationSettings{}, GenotypeBounds{}, evalTime,
-                           Protocol::Tree);
+                           Protocol::tree());
     const pagmo::problem problem(gait);
     const auto [low, high] = problem.get_bounds();
     std::mt19937_64 random(1);

@@ -19,7 +19,8 @@ FLAGS=(-std=c++20 -O1 -g -fno-sanitize-recover=all -Iinclude -Isrc)
 SOURCES=(src/error.cpp src/util/files.cpp src/util/json_input.cpp src/gait/text_matrix.cpp src/gait/tables.cpp src/gait/genotype.cpp
          src/gait/oscillator.cpp src/gait/gait_model.cpp src/gait/cpg.cpp src/topology/connector.cpp src/topology/local_id.cpp src/topology/orientation.cpp
          src/topology/robot_description.cpp src/topology/robot_file.cpp src/topology/wiring.cpp src/sim/settings.cpp
-         src/hormones/protocol.cpp src/hormones/gait_library.cpp src/robot/scenario.cpp
+         src/hormones/protocol.cpp src/hormones/protocols.cpp src/hormones/gait_library.cpp src/hormones/hormone.cpp
+         src/hormones/module_program.cpp src/hormones/thesis_program.cpp src/hormones/tree_program.cpp src/robot/scenario.cpp
          src/cad/module_catalogue.cpp src/cad/module_cad.cpp src/cad/hardware.cpp
          "${HORMODULAR_GENERATED_DIR:-build/generated}/builtin_hardware.cpp")  # settings name a module
 [ -f "${SOURCES[-1]}" ] || { echo "error: ${SOURCES[-1]} is missing: build first (./run build), or set HORMODULAR_GENERATED_DIR" >&2; exit 1; }

@@ -26,7 +26,7 @@ hormodular_test(sim_tests sim/simulation_test.cpp sim/random_robot_sim_test.cpp 
 add_dependencies(sim_tests hormodular)
 hormodular_test(hormone_tests hormones/protocol_test.cpp hormones/isolation_test.cpp hormones/evolved_gaits_test.cpp
   hormones/tree_protocol_test.cpp hormones/reconfiguration_test.cpp hormones/cpg_test.cpp)
-hormodular_test(evolve_tests evolve/evolve_test.cpp)
+hormodular_test(evolve_tests evolve/evolve_test.cpp evolve/protocol_registry_test.cpp)
 hormodular_test(viz_tests viz/render_test.cpp viz/mesh_render_test.cpp)
 
 add_test(NAME layering_check_fails_on_an_upward_include

@@ -33,9 +33,9 @@ void discover(const DiscoverArgs& args) {
   const double f = frequency.value_or(0);
   std::cout << robot.name() << ": " << protocolName(protocol) << " protocol, configuration "
             << configuration.value_or("not recognised");
-  if (hasGait && protocol == Protocol::Tree) std::cout << " (" << gaits->robotNames.at(*outcome.configuration) << ")";
+  if (hasGait && protocol.usesIndex()) std::cout << " (" << gaits->robotNames.at(*outcome.configuration) << ")";
   std::cout << "\n\n";
-  const int keyWidth = protocol == Protocol::Tree ? 17 : 8;
+  const int keyWidth = protocol.usesIndex() ? 17 : 8;
   std::cout << std::left << std::setw(8) << "module" << std::setw(10) << "local ID" << std::setw(10) << "role"
             << std::setw(keyWidth) << "key" << std::setw(8) << "step" << (gaits ? "A O Phi f" : "") << "\n";
   for (size_t i = 0; i < outcome.modules.size(); ++i) {
@@ -81,7 +81,7 @@ void discover(const DiscoverArgs& args) {
   if (outcome.heads.size() > 1) std::cout << "  the modules do not agree: " << severalHeadsText(outcome) << "\n";
   if (!outcome.settled && !transport.concurrent())
     std::cout << "  the modules' keys did not settle within " << dryRunStepLimit(robot) << " communication steps\n";
-  if (!outcome.configuration && protocol == Protocol::Thesis)
+  if (!outcome.configuration && protocol == Protocol::thesis())
     std::cout << "  the thesis protocol knows 2, 3 and 4 limbs (MultiDof-11-2, tripod, quad): try --protocol tree\n";
 }
 

@@ -145,8 +145,9 @@ EvolutionConfig newRunConfig(const EvolveArgs& args) {
     c.evaluation.gaitModel = args.gaitModel;
   }
   c.evaluation.transport = args.transport;
-  if (c.evaluation.transport.concurrent() && c.protocol != Protocol::Tree)
-    throw Error("--loss, --latency-ms, --drift-ppm and --random-phase need the tree protocol");
+  if (c.evaluation.transport.concurrent() && !c.protocol.definition().supportsConcurrent())
+    throw Error("--loss, --latency-ms, --drift-ppm and --random-phase: the " + c.protocol.name() +
+                " protocol does not run on the concurrent transport (use --protocol tree)");
   return c;
 }
 

@@ -66,7 +66,7 @@ void registerGenotypeToTableCommand(CLI::App& app) {
     for (const auto& output : keyedGaitOutputs(gait, args->output))
       hormodular::refuseOutputOverInput(output, {args->genotype, args->robot});
     writeKeyedGait(gait, args->output);
-    if (protocol == Protocol::Thesis)
+    if (!protocol.usesIndex())
       std::cout << "wrote " << args->output << "/T" << gait.configuration << ".txt ("
                 << configurationText(protocol, gait.configuration) << ", " << gait.table.rows().size()
                 << " keys) and frequencies.txt (f = " << gait.frequency << " Hz)\n";

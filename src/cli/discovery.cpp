@@ -32,7 +32,7 @@ Discovery runDiscovery(const DiscoverArgs& args, Diagnostics* notes) {
   }
   d.transport = args.transport;
   d.transport.seed = args.seed;
-  if (d.transport.concurrent() && d.protocol != Protocol::Tree)
+  if (d.transport.concurrent() && !d.protocol.definition().supportsConcurrent())
     throw Error(
         "the concurrent transport (--loss, --duplicate, --latency-ms, --drift-ppm, --random-phase) needs the tree "
         "protocol");
@@ -54,8 +54,7 @@ nlohmann::ordered_json discoveryJson(const Discovery& d) {
   j["robot"] = d.loaded.robot->name();
   j["protocol"] = protocolName(d.protocol);
   j["configuration"] = d.configuration ? nlohmann::json(*d.configuration) : nlohmann::json();
-  if (d.hasGait && d.protocol == Protocol::Tree)
-    j["configuration_name"] = d.gaits->robotNames.at(*outcome.configuration);
+  if (d.hasGait && d.protocol.usesIndex()) j["configuration_name"] = d.gaits->robotNames.at(*outcome.configuration);
   j["discovery_steps"] = outcome.discoverySteps ? nlohmann::json(*outcome.discoverySteps) : nlohmann::json();
   if (!d.threaded) j["max_payload_bytes"] = outcome.maxPayloadBytes;
   if (outcome.heads.size() > 1) j["heads"] = outcome.heads;  // the modules do not agree on one robot

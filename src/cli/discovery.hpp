@@ -24,7 +24,7 @@ struct DiscoverArgs {
 
 struct Discovery {
   LoadedRobot loaded;
-  Protocol protocol = Protocol::Tree;
+  Protocol protocol = Protocol::tree();
   std::shared_ptr<GaitLibrary> gaits;  // when --gaits was given
   ProtocolOutcome outcome;
   std::optional<std::string> configuration;  // its text, when found

@@ -104,10 +104,10 @@ GaitModelPtr chooseGaitModel(const std::string& option, const GaitLibrary& gaits
 Protocol chooseProtocol(const std::string& option, const std::optional<std::filesystem::path>& gaitFolder) {
   if (!option.empty()) {
     const auto protocol = parseProtocol(option);
-    if (!protocol) throw Error("--protocol: \"" + option + "\" is not a protocol (thesis or tree)");
+    if (!protocol) throw Error("--protocol: \"" + option + "\" is not a protocol (" + protocolNamesText() + ")");
     return *protocol;
   }
-  return gaitFolder && std::filesystem::is_directory(*gaitFolder) ? gaitFolderProtocol(*gaitFolder) : Protocol::Tree;
+  return gaitFolder && std::filesystem::is_directory(*gaitFolder) ? gaitFolderProtocol(*gaitFolder) : Protocol::tree();
 }
 
 namespace {
@@ -174,8 +174,9 @@ PreparedRun prepareRun(const RunCli& args, Diagnostics* notes) {
     if (!args.scenario.empty()) {
       run.scenario = readScenarioFile(args.scenario, robot);
       checkScenarioFitsRun(*run.scenario, run.options, "--time");
-      if (protocol != Protocol::Tree)
-        throw Error("--scenario needs the tree protocol (--protocol tree, or a tree gait folder)");
+      if (!protocol.definition().supportsScenarios())
+        throw Error("--scenario: the " + protocol.name() +
+                    " protocol does not follow a robot that changes (--protocol tree, or a tree gait folder)");
     }
     TransportSettings transport = args.transport;
     transport.seed = args.seed;
@@ -185,15 +186,14 @@ PreparedRun prepareRun(const RunCli& args, Diagnostics* notes) {
       throw Error(
           "--threads runs the lock-step protocol on threads: it does not combine with --loss, --duplicate, "
           "--latency-ms, --drift-ppm, --random-phase or clock events");
-    if (transport.concurrent() && protocol != Protocol::Tree)
-      throw Error(
-          "the concurrent transport (--loss, --latency-ms, --drift-ppm, --random-phase, clock events) needs the "
-          "tree protocol");
+    if (transport.concurrent() && !protocol.definition().supportsConcurrent())
+      throw Error("the concurrent transport (--loss, --latency-ms, --drift-ppm, --random-phase, clock events): the " +
+                  protocol.name() + " protocol does not run on it (--protocol tree)");
     run.outcome = runProtocolDry(run.loaded.robot, ModuleProgramSetup{protocol, nullptr});
     checkProtocolAgrees(*run.outcome, robot);
     auto gaits = std::make_shared<GaitLibrary>();
     gaits->protocol = protocol;
-    if (sources.empty() && protocol == Protocol::Tree) {
+    if (sources.empty() && protocol.usesIndex()) {
       run.gaitSource = "no gait folder (--gaits DIR or <gaitTableFolder>)";
     } else if (run.outcome->configuration || run.scenario) {
       if (sources.empty())
@@ -295,7 +295,7 @@ std::string formatOptional(const std::optional<long>& v) {
 }
 
 void printModuleTable(const HormoneController& controller, std::ostream& out) {
-  const bool tree = controller.protocol() == Protocol::Tree;
+  const bool tree = controller.protocol().usesIndex();  // keys up to 2^48
   const int keyWidth = tree ? 17 : 8;
   out << std::left << std::setw(8) << "module" << std::setw(10) << "local ID" << std::setw(10) << "role"
       << std::setw(20) << "configuration" << std::setw(keyWidth) << "key" << std::setw(20) << "parameters at step"

@@ -29,7 +29,7 @@ SimulationOutcome runSimulation(PreparedRun& run, std::optional<double> samplePe
   }
   if (run.hormones) {
     const long every = std::max(1L, std::lround(options.communicationPeriod / options.controlPeriod));
-    options.afterControlStep = [&](const ControlTick& tick) {
+    options.afterControlStep = [&outcome, &run, every](const ControlTick& tick) {
       if (tick.step % every == 0) outcome.phaseLocking.sample(tick.time, run.hormones->phaseErrorDeg(tick.time));
     };
   }
@@ -62,7 +62,7 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
   j["robot"] = robot.name();
   j["controller"] = hormones ? "hormones" : "open-loop";
   if (hormones) {
-    const bool thesis = hormones->protocol() == Protocol::Thesis;
+    const bool thesis = !hormones->protocol().usesIndex();  // configuration IDs, not signatures
     j["protocol"] = protocolName(hormones->protocol());
     j["configuration_recognised"] = recognised;
     j["configuration"] = found ? nlohmann::json(configurationText(hormones->protocol(), *found)) : nlohmann::json();

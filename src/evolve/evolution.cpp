@@ -100,7 +100,7 @@ constexpr const char* kRunFiles[] = {kRunFile,    kCheckpointFile, "log.csv",   
 // frequencies.txt; tree index.txt and the table the index names for the signature, only when that
 // is one of the names a run gives it (index.txt can be edited: a name read there alone is no proof).
 std::vector<fs::path> earlierGaitOutputs(const KeyedGait& keyed, const fs::path& folder) {
-  if (keyed.protocol == Protocol::Thesis) return keyedGaitOutputs(keyed, folder);
+  if (!keyed.protocol.usesIndex()) return keyedGaitOutputs(keyed, folder);
   std::vector<fs::path> files{folder / kTreeIndexFile};
   if (const auto table = indexedTreeTable(folder, keyed.configuration)) {
     const auto names = treeTableNames(keyed.configuration, keyed.robotName);
@@ -147,11 +147,11 @@ void checkGaitFilesFree(const KeyedGait& keyed, const fs::path& folder, const st
   };
   const fs::path index = folder / kTreeIndexFile;
   if (present(index))
-    throw refuse(index, keyed.protocol == Protocol::Tree
+    throw refuse(index, keyed.protocol.usesIndex()
                             ? "this run would write its tree-protocol index here"
                             : "an index.txt makes the folder a tree-protocol gait folder, hiding this thesis run's "
                               "tables,");
-  if (keyed.protocol == Protocol::Tree) {
+  if (keyed.protocol.usesIndex()) {
     for (const auto& name : treeTableNames(keyed.configuration, keyed.robotName))
       if (!present(folder / name)) return;
     throw refuse(folder / treeTableNames(keyed.configuration, keyed.robotName).back(),
@@ -337,13 +337,13 @@ struct EvolutionRun::State {
     keyed.model = problem().gaitModel();
     writeKeyedGait(keyed, folder, GaitFolderKind::Run);
     const auto gaitFiles = gaitOutputs();
-    if (keyed.protocol == Protocol::Thesis) {
+    if (!keyed.protocol.usesIndex()) {
       summary["configuration_id"] = keyed.configuration;
     } else {
       summary["configuration"] = signatureText(keyed.configuration);
       summary["gait_index"] = kTreeIndexFile;
     }
-    summary["gait_table"] = gaitFiles.at(keyed.protocol == Protocol::Thesis ? 0 : 1).filename().string();
+    summary["gait_table"] = gaitFiles.at(keyed.protocol.usesIndex() ? 1 : 0).filename().string();
     writeFileAtomically(folder / "summary.json", summary.dump(2) + "\n");
   }
 
@@ -455,7 +455,8 @@ EvolutionConfig readRunConfig(const fs::path& folder) {
   // Round 1 runs have no protocol: they were made for the thesis protocol.
   const std::string protocol = j.contains("protocol") ? text("protocol") : "thesis";
   const auto parsed = parseProtocol(protocol);
-  if (!parsed) throw Error({file.string(), 0}, what + "unknown \"protocol\" \"" + protocol + "\" (thesis or tree)");
+  if (!parsed)
+    throw Error({file.string(), 0}, what + "unknown \"protocol\" \"" + protocol + "\" (" + protocolNamesText() + ")");
   c.protocol = *parsed;
   if (j.contains("gait_model")) {
     c.evaluation.gaitModel = text("gait_model");

@@ -46,6 +46,12 @@ std::string gaitModelGenesText() {
 }
 }  // namespace
 
+Protocol protocolForCheckpoint(const std::string& name) {
+  if (const auto protocol = findProtocol(name)) return *protocol;
+  throw Error("the checkpoint's run was evolved for the " + name + " protocol, which this program does not know (" +
+              protocolNamesText() + ")");
+}
+
 GenotypeBounds GenotypeBounds::parse(const std::string& text, GenotypeBounds b) {
   std::istringstream in(text);
   std::string item;
@@ -198,8 +204,10 @@ void GaitProblem::build() {
   setKeys_ = sets.keys;
   configuration_ = outcome.configuration.value_or(0);
   parameterSets_ = sets.count();
-  if (evaluation_.closedLoop() && evaluation_.transport.concurrent() && protocol_ != Protocol::Tree)
-    throw Error("the concurrent transport (--loss, --latency-ms, --drift-ppm, --random-phase) needs the tree protocol");
+  if (evaluation_.closedLoop() && evaluation_.transport.concurrent() && !protocol_.definition().supportsConcurrent())
+    throw Error(
+        "the " + protocol_.name() +
+        " protocol does not run on the concurrent transport (--loss, --latency-ms, --drift-ppm, --random-phase)");
   model_ = MujocoModel::build(robot_, settings_);
   pool_ = std::make_shared<SimulationPool>(model_);
 }

@@ -12,14 +12,21 @@
 
 namespace hormodular {
 
-std::string protocolName(Protocol protocol) {
-  return protocol == Protocol::Thesis ? "thesis" : "tree";
-}
+namespace {
+constexpr const char* kIndexHeadline = "# hormodular gait folder for the ";
+constexpr const char* kIndexHeadlineEnd = " protocol";
+}  // namespace
 
-std::optional<Protocol> parseProtocol(const std::string& name) {
-  if (name == "thesis") return Protocol::Thesis;
-  if (name == "tree") return Protocol::Tree;
-  return std::nullopt;
+std::optional<Protocol> protocolNamedByIndex(const std::string& text, const std::string& fileName) {
+  const std::string first = text.substr(0, text.find('\n'));
+  if (first.rfind(kIndexHeadline, 0) != 0) return std::nullopt;
+  const std::string rest = first.substr(std::string(kIndexHeadline).size());
+  const size_t end = rest.find(kIndexHeadlineEnd);
+  if (end == std::string::npos) return std::nullopt;
+  const std::string name = rest.substr(0, end);
+  if (const auto protocol = findProtocol(name)) return protocol;
+  throw Error({fileName, 1},
+              "keyed for the " + name + " protocol, which this program does not know (" + protocolNamesText() + ")");
 }
 
 std::string signatureText(std::uint64_t signature) {
@@ -92,7 +99,10 @@ void requireRegularFile(const std::filesystem::path& path, const std::string& wh
 }  // namespace
 
 Protocol gaitFolderProtocol(const std::filesystem::path& folder) {
-  return existsAt(folder / kTreeIndexFile) ? Protocol::Tree : Protocol::Thesis;
+  const auto index = folder / kTreeIndexFile;
+  if (!existsAt(index)) return Protocol::thesis();
+  requireRegularFile(index, "a gait folder's index");
+  return protocolNamedByIndex(readTextFile(index), index.string()).value_or(Protocol::tree());
 }
 
 std::vector<TreeIndexLine> parseTreeIndex(const std::string& text, const std::string& fileName) {
@@ -141,9 +151,9 @@ std::vector<TreeIndexLine> parseTreeIndex(const std::string& text, const std::st
   return lines;
 }
 
-std::string formatTreeIndex(const std::vector<TreeIndexLine>& lines) {
+std::string formatTreeIndex(const std::vector<TreeIndexLine>& lines, const Protocol& protocol) {
   std::ostringstream out;
-  out << "# hormodular gait folder for the tree protocol: one configuration per line\n"
+  out << kIndexHeadline << protocol.name() << kIndexHeadlineEnd << ": one configuration per line\n"
       << "# signature       frequency_hz           table                          robot\n";
   auto padded = [](std::string text, size_t width) {  // never cut: a long table name stays whole
     if (text.size() < width) text.append(width - text.size(), ' ');
@@ -162,7 +172,7 @@ namespace {
 
 GaitLibrary readTreeLibrary(const std::filesystem::path& folder, Diagnostics* notes, const GaitModel& model) {
   GaitLibrary library;
-  library.protocol = Protocol::Tree;
+  library.protocol = gaitFolderProtocol(folder);
   const auto indexFile = folder / kTreeIndexFile;
   requireRegularFile(indexFile, "a gait folder's index");
   for (const auto& entry : parseTreeIndex(readTextFile(indexFile), indexFile.string())) {
@@ -257,7 +267,7 @@ GaitLibrary readGaitLibrary(const std::filesystem::path& folder,
                                           : "the gait table folder does not exist");
   const GaitModels models;
   const GaitModelPtr model = models.find(gaitFolderModel(folder, models));
-  GaitLibrary library = gaitFolderProtocol(folder) == Protocol::Tree
+  GaitLibrary library = gaitFolderProtocol(folder).usesIndex()
                             ? readTreeLibrary(folder, notes, *model)
                             : readThesisLibrary(folder, frequencyTables, notes, *model);
   library.gaitModel = model->name();
@@ -324,7 +334,7 @@ void mergeGaitLibrary(GaitLibrary& into, const GaitLibrary& more, const std::str
     if (into.tables.count(configuration))
       throw Error({source, 0},
                   "configuration " +
-                      (more.protocol == Protocol::Tree ? signatureText(configuration) : std::to_string(configuration)) +
+                      (more.protocol.usesIndex() ? signatureText(configuration) : std::to_string(configuration)) +
                       " is also in an earlier gait folder: give it once");
     into.tables.emplace(configuration, table);
     if (const auto f = more.frequencies.find(configuration)) into.frequencies.set(configuration, *f);
@@ -405,7 +415,7 @@ void checkGaitFileReplaceable(const std::filesystem::path& file, GaitFile kind) 
 }
 
 void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature, const std::string& robotName,
-                   const GaitTable& table, double frequencyHz, const GaitModel& model) {
+                   const GaitTable& table, double frequencyHz, const GaitModel& model, const Protocol& protocol) {
   const auto indexFile = folder / kTreeIndexFile;
   checkGaitFileReplaceable(indexFile, GaitFile::TreeIndex);
   claimGaitFolderModel(folder, model, existsAt(indexFile));
@@ -423,7 +433,7 @@ void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature,
   existing->frequency = frequencyHz;
   existing->robot = robotName;
   writeGaitTable(table, tableFile, model);
-  writeFileAtomically(indexFile, formatTreeIndex(lines));
+  writeFileAtomically(indexFile, formatTreeIndex(lines, protocol));
 }
 
 }  // namespace hormodular

@@ -112,6 +112,13 @@ double HormoneController::uniform() {
 ModuleSensors HormoneController::sensorsOf(size_t module, const RobotSensors& sensors) const {
   ModuleSensors s;
   if (module < sensors.jointAnglesDeg.size()) s.jointAngleDeg = sensors.jointAnglesDeg[module];
+  if (module < sensors.motion.size()) {
+    const ModuleMotion& live = sensors.motion[module];
+    s.imuLive = true;
+    s.jointVelocityDegS = live.jointVelocityDegS;
+    s.gravity = live.gravity;
+    s.angularRateDegS = live.angularRateDegS;
+  }
   if (reoriented_[module]) {
     s.orientation = wiring_.orientation(static_cast<int>(module));
   } else if (module < sensors.imu.size()) {
@@ -506,8 +513,7 @@ ProtocolOutcome runProtocolDry(const RobotPtr& robot, const ModuleProgramSetup& 
 }
 
 std::string configurationText(Protocol protocol, std::uint64_t configuration) {
-  return protocol == Protocol::Thesis ? protocol::configurationName(static_cast<int>(configuration))
-                                      : signatureText(configuration);
+  return protocol.definition().configurationText(configuration);
 }
 
 std::string modulesText(const std::vector<int>& modules) {
@@ -530,23 +536,26 @@ void checkProtocolAgrees(const ProtocolOutcome& outcome, const RobotDescription&
     throw Error({robot.sourceFile(), 0}, "the " + protocolName(outcome.protocol) +
                                              " protocol does not settle on this robot (its modules keep changing "
                                              "their keys)" +
-                                             (outcome.protocol == Protocol::Thesis ? ": use --protocol tree" : ""));
+                                             (outcome.protocol.definition().unrecognisedAdvice().empty()
+                                                  ? ""
+                                                  : ": " + outcome.protocol.definition().unrecognisedAdvice()));
 }
 
 std::vector<GaitTable::Key> protocolKeys(const ProtocolOutcome& outcome, const RobotDescription& robot) {
   checkProtocolAgrees(outcome, robot);
   if (!outcome.configuration)
-    throw Error({robot.sourceFile(), 0}, outcome.protocol == Protocol::Thesis
-                                             ? "the thesis protocol does not recognise this robot (the head heard " +
-                                                   std::to_string(outcome.unrecognisedLegCount.value_or(0)) +
-                                                   " limbs; it knows 2, 3 and 4): use --protocol tree"
-                                             : "the tree protocol found no root for this robot");
+    throw Error({robot.sourceFile(), 0},
+                outcome.protocol == Protocol::thesis()
+                    ? "the thesis protocol does not recognise this robot (the head heard " +
+                          std::to_string(outcome.unrecognisedLegCount.value_or(0)) +
+                          " limbs; it knows 2, 3 and 4): use --protocol tree"
+                    : "the " + outcome.protocol.name() + " protocol found no configuration for this robot");
   std::vector<GaitTable::Key> keys;
   std::map<GaitTable::Key, size_t> owner;
   for (size_t i = 0; i < outcome.modules.size(); ++i) {
     const auto& key = outcome.modules[i].key;
     if (!key) throw Error("module " + std::to_string(i) + " gets no gait-table key from the protocol");
-    if (outcome.protocol == Protocol::Tree)
+    if (outcome.protocol.definition().uniqueKeys())
       if (const auto [it, inserted] = owner.emplace(*key, i); !inserted)
         throw Error("modules " + std::to_string(it->second) + " and " + std::to_string(i) + " got the same key " +
                     std::to_string(*key) + " (a hash collision: please report this robot)");
@@ -564,7 +573,7 @@ void checkGaitLibraryCovers(const ProtocolOutcome& outcome, const GaitLibrary& g
                                  protocolName(gaits.protocol) + ", or another --gaits)");
   const auto table = gaits.tables.find(config);
   if (table == gaits.tables.end()) {
-    if (outcome.protocol == Protocol::Tree) return;
+    if (outcome.protocol.usesIndex()) return;
     throw Error({source, 0}, "no gait table for configuration " + std::to_string(config) + " (" +
                                  configurationText(outcome.protocol, config) + "): expected T" +
                                  std::to_string(config) + ".txt");

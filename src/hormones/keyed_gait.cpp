@@ -46,17 +46,21 @@ void writeKeyedGait(const KeyedGait& gait, const std::filesystem::path& folder, 
       !std::filesystem::is_directory(folder, ec))
     throw Error({folder.string(), 0}, "cannot make the gait folder: it is not a folder");
   const bool exists = std::filesystem::is_directory(folder);
-  if (gait.protocol == Protocol::Tree) {
-    if (kind == GaitFolderKind::Gaits && exists && gaitFolderProtocol(folder) == Protocol::Thesis) {
+  if (gait.protocol.usesIndex()) {
+    if (kind == GaitFolderKind::Gaits && exists && !gaitFolderProtocol(folder).usesIndex()) {
       for (const auto& entry : std::filesystem::directory_iterator(folder))
         if (configurationOfTableFile(entry.path().filename().string()))
           throw Error({folder.string(), 0}, "holds thesis-protocol gait tables (" + entry.path().filename().string() +
                                                 "): write tree-protocol gaits into another folder");
     }
-    writeTreeGait(folder, gait.configuration, gait.robotName, gait.table, gait.frequency, *gait.model);
+    if (exists && gaitFolderProtocol(folder).usesIndex() && !(gaitFolderProtocol(folder) == gait.protocol))
+      throw Error({folder.string(), 0}, "is keyed for the " + gaitFolderProtocol(folder).name() +
+                                            " protocol (index.txt): write " + gait.protocol.name() +
+                                            "-protocol gaits into another folder");
+    writeTreeGait(folder, gait.configuration, gait.robotName, gait.table, gait.frequency, *gait.model, gait.protocol);
     return;
   }
-  if (exists && gaitFolderProtocol(folder) == Protocol::Tree)
+  if (exists && gaitFolderProtocol(folder).usesIndex())
     throw Error({folder.string(), 0},
                 "is a tree-protocol gait folder (index.txt): write thesis gaits into another folder");
   std::filesystem::create_directories(folder, ec);
@@ -76,7 +80,7 @@ void writeKeyedGait(const KeyedGait& gait, const std::filesystem::path& folder, 
 
 std::vector<std::filesystem::path> keyedGaitOutputs(const KeyedGait& gait, const std::filesystem::path& folder) {
   std::vector<std::filesystem::path> files =
-      gait.protocol == Protocol::Tree
+      gait.protocol.usesIndex()
           ? std::vector{folder / kTreeIndexFile, treeTablePath(folder, gait.configuration, gait.robotName)}
           : std::vector{gaitTablePath(folder, static_cast<int>(gait.configuration)), frequencyTablePath(folder)};
   if (gait.model->name() != kDefaultGaitModelName) files.push_back(folder / kGaitModelFile);

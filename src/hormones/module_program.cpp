@@ -1,9 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hormodular/hormones/module_program.hpp"
 
-#include "hormones/thesis_program.hpp"
-#include "hormones/tree_program.hpp"
-
 namespace hormodular {
 
 std::string roleName(ModuleRole role) {
@@ -86,13 +83,7 @@ void ModuleGait::communicate(ModulePorts& ports, const ModuleClock& clock, doubl
 
 std::unique_ptr<ModuleProgram> makeModuleProgram(const ModuleProgramSetup& setup) {
   if (setup.program) return setup.program(setup);
-  switch (setup.protocol) {
-    case Protocol::Thesis:
-      return std::make_unique<ThesisProgram>(setup);
-    case Protocol::Tree:
-      return std::make_unique<TreeProgram>(setup);
-  }
-  return nullptr;
+  return setup.protocol.definition().makeProgram(setup);
 }
 
 }  // namespace hormodular

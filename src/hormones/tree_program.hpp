@@ -79,9 +79,9 @@ class TreeProgram final : public ModuleProgram {
   ModuleGait gait_;
 };
 
-inline constexpr double kDefaultAmplitudeDeg = 40.0;
+inline constexpr double kDefaultAmplitudeDeg = 50.0;
 inline constexpr double kDefaultWaveDeg = 60.0;
-inline constexpr double kDefaultFrequencyHz = 1.0;
+inline constexpr double kDefaultFrequencyHz = 1.5;
 
 namespace tree_protocol {
 // The root's key, and a module's key from its parent's and the connection it hangs from.

@@ -186,7 +186,8 @@ py::dict generationDict(const GenerationRecord& r) {
 py::dict evolve(const std::string& robot, const std::string& out, const std::string& algorithm, double population,
                 double generations, double evaluationTime, double seed, double workers, const std::string& protocol,
                 const std::string& bounds, bool force, const std::vector<std::string>& settingsFlags,
-                const std::function<void(py::dict)>& progress) {
+                const std::function<void(py::dict)>& progress, const std::string& gaitModel, double loss,
+                double latencyMs, double driftPpm, bool randomPhase) {
   EvolutionConfig c;
   c.algorithm = algorithm;
   checkNumber(population, populationRule(), {}, "population");
@@ -201,6 +202,16 @@ py::dict evolve(const std::string& robot, const std::string& out, const std::str
   c.settings = settingsFrom(settingsFlags);
   if (!bounds.empty()) c.bounds = GenotypeBounds::parse(bounds, c.bounds);
   c.protocol = cli::chooseProtocol(protocol, std::nullopt);
+  if (!GaitModels().contains(gaitModel))
+    throw Error("gait_model: \"" + gaitModel + "\" is not a gait model (" + GaitModels().namesText() + ")");
+  c.evaluation.gaitModel = gaitModel;
+  checkNumber(loss, NumberRule::between(0, 1), {}, "loss");
+  checkNumber(latencyMs, NumberRule::between(0, 10000, " ms"), {}, "latency_ms");
+  checkNumber(driftPpm, NumberRule::between(0, kMaxClockPpm, " ppm"), {}, "drift_ppm");
+  c.evaluation.transport.loss = loss;
+  c.evaluation.transport.latencyMs = latencyMs;
+  c.evaluation.transport.driftPpm = driftPpm;
+  c.evaluation.transport.randomPhase = randomPhase;
   validateEvolutionConfig(c);
   std::optional<EvolutionRun> run;
   {
@@ -258,6 +269,7 @@ PYBIND11_MODULE(_core, m) {
         py::arg("settings_flags"));
   m.def("evolve", &evolve, py::arg("robot"), py::arg("out"), py::arg("algorithm"), py::arg("population"),
         py::arg("generations"), py::arg("eval_time"), py::arg("seed"), py::arg("workers"), py::arg("protocol"),
-        py::arg("bounds"), py::arg("force"), py::arg("settings_flags"), py::arg("progress"));
+        py::arg("bounds"), py::arg("force"), py::arg("settings_flags"), py::arg("progress"), py::arg("gait_model"),
+        py::arg("loss"), py::arg("latency_ms"), py::arg("drift_ppm"), py::arg("random_phase"));
   m.attr("version") = HORMODULAR_VERSION;
 }

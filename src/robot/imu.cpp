@@ -30,6 +30,14 @@ Matrix product(const Matrix& a, const Matrix& b) {
   return r;
 }
 
+// splitmix64: a small, fast generator whose whole state is one number (the control loop keeps it).
+double nextUnit(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+}
+
 // A uniform draw in [0, 1) from the generator's bits: std::uniform_real_distribution differs
 // between standard libraries, the generator does not.
 double unit(std::mt19937_64& random) {
@@ -81,6 +89,23 @@ ImuReading round(const Matrix& raw) {
 }
 
 }  // namespace
+
+void addImuNoise(ModuleMotion& motion, std::uint64_t& state, double noiseDeg) {
+  const double z = 2 * nextUnit(state) - 1, azimuth = 2 * std::numbers::pi * nextUnit(state);
+  const double r = std::sqrt(std::max(0.0, 1 - z * z));
+  const double axis[3] = {r * std::cos(azimuth), r * std::sin(azimuth), z};
+  const double angle = noiseDeg * nextUnit(state) * std::numbers::pi / 180;
+  // Rodrigues: v cos θ + (k × v) sin θ + k (k · v)(1 − cos θ)
+  const auto& v = motion.gravity;
+  const double dot = axis[0] * v[0] + axis[1] * v[1] + axis[2] * v[2];
+  const double cross[3] = {axis[1] * v[2] - axis[2] * v[1], axis[2] * v[0] - axis[0] * v[2],
+                           axis[0] * v[1] - axis[1] * v[0]};
+  std::array<double, 3> turned{};
+  for (int i = 0; i < 3; ++i)
+    turned[i] = v[i] * std::cos(angle) + cross[i] * std::sin(angle) + axis[i] * dot * (1 - std::cos(angle));
+  motion.gravity = turned;
+  for (double& rate : motion.angularRateDegS) rate += noiseDeg * (2 * nextUnit(state) - 1);
+}
 
 std::vector<ImuReading> readImu(std::span<const ModulePose> poses, std::span<const Orientation> fileOrientations,
                                 const ImuSettings& settings) {

@@ -46,6 +46,9 @@ ControlLoop::ControlLoop(RobotBackend& robot, RobotController& controller, const
   targets_.assign(static_cast<size_t>(robot.jointCount()), 0.0);
   jointAngles_.assign(static_cast<size_t>(robot.jointCount()), 0.0);
   imu_ = readImu(robot.modulePoses(), {}, options.imu);  // the real robot has none: controllers use the file's
+  motion_.assign(static_cast<size_t>(robot.jointCount()), ModuleMotion{});
+  liveMotion_ = robot.readMotion(motion_);
+  noiseState_ = options.imu.seed ^ 0x4c697665496d7521ULL;  // a stream of its own: the start readings stay
   start_ = robot.time();
   if (stepsPerSample_ && options_.sample) options_.sample(0.0, robot_);
 }
@@ -56,7 +59,13 @@ void ControlLoop::step() {
   const bool communicationStep = k % stepsPerComm_ == 0;
   const long commIndex = k / stepsPerComm_;
   robot_.readJointAngles(jointAngles_);
-  const RobotSensors sensors{jointAngles_, imu_};
+  if (liveMotion_) {
+    robot_.readMotion(motion_);
+    if (options_.imu.noiseDeg > 0)
+      for (auto& m : motion_) addImuNoise(m, noiseState_, options_.imu.noiseDeg);
+  }
+  const RobotSensors sensors{jointAngles_, imu_,
+                             liveMotion_ ? std::span<const ModuleMotion>(motion_) : std::span<const ModuleMotion>()};
   const ControlTick tick{k, t, options_.controlPeriod};
   if (communicationStep) controller_.communicate(commIndex, tick, sensors);
   controller_.jointTargets(tick, sensors, targets_);

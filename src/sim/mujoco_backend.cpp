@@ -314,6 +314,23 @@ std::vector<ModulePose> MujocoSimulation::modulePoses() const {
   return poses;
 }
 
+bool MujocoSimulation::readMotion(std::span<ModuleMotion> motion) const {
+  const mjModel* m = current();
+  const auto& bodies = model_->moduleBodies();
+  const auto& joints = model_->joints();
+  for (size_t i = 0; i < bodies.size() && i < motion.size(); ++i) {
+    const int body = bodies[i];
+    const mjtNum* r = data_->xmat + 9 * body;  // world from body, row-major
+    // Gravity (0, 0, -1) in the body frame: minus the third row of the rotation.
+    motion[i].gravity = {-r[6], -r[7], -r[8]};
+    mjtNum velocity[6];
+    mj_objectVelocity(m, data_, mjOBJ_BODY, body, velocity, 1);  // [rotation; translation], body frame
+    for (int k = 0; k < 3; ++k) motion[i].angularRateDegS[static_cast<size_t>(k)] = velocity[k] / kDegToRad;
+    if (i < joints.size()) motion[i].jointVelocityDegS = data_->qvel[joints[i].dof] / kDegToRad;
+  }
+  return true;
+}
+
 void MujocoSimulation::setBolted(size_t bolt, bool bolted) {
   bolted_.at(bolt) = bolted;
   own_->eq_active[model_->boltEqualities()[bolt]] = bolted ? 1 : 0;

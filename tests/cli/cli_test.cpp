@@ -313,6 +313,67 @@ TEST(CliHormones, UnrecognisedConfigurationIsReportedNotACrash) {
   EXPECT_LT(j["distance_m"].get<double>(), 1e-3);
 }
 
+// The cpg gait model from the command line: it reports phase locking (a run that did not capture
+// its sampling period reported none: a regression), and its bad inputs name the file and line.
+TEST(CliHormones, TheCpgReportsPhaseLockingAndItsBadInputsNameTheirPlace) {
+  const std::string tripod = kSourceDir + "/robots/multidof-7-tripod.xml";
+  const std::string tree = " --gaits " + kSourceDir + "/gaits/tree";
+  const auto cpg = run("simulate " + tripod + tree +
+                       " --gait-model cpg --random-phase --drift-ppm 10000 --loss 0.1 --time 10 --json");
+  ASSERT_EQ(cpg.exitCode, 0) << cpg.out;
+  const auto j = nlohmann::json::parse(cpg.out);
+  EXPECT_EQ(j["gait_model"], "cpg");
+  ASSERT_TRUE(j.contains("phase_locking")) << cpg.out;
+  EXPECT_LE(j["phase_locking"]["locked_at_s"].get<double>(), 3.0);
+  EXPECT_LE(j["phase_locking"]["max_error_deg"].get<double>(), 10.0);
+  EXPECT_LE(j["max_payload_bytes"].get<int>(), 16);
+  for (const auto& m : j["modules"]) EXPECT_EQ(m["gait"], "table");
+  const auto sine = nlohmann::json::parse(run("simulate " + tripod + tree + " --time 2 --json").out);
+  EXPECT_FALSE(sine.contains("phase_locking"));
+  EXPECT_EQ(sine["gait_model"], "sinusoid");
+
+  TempDir dir("hormodular-cli-cpg");
+  const auto folder = dir.path() / "gaits";
+  std::filesystem::create_directories(folder);
+  std::filesystem::copy_file(kSourceDir + "/gaits/tree/multidof-7-tripod.txt", folder / "multidof-7-tripod.txt");
+  std::string index;  // the tripod's line only
+  std::istringstream indexLines(hormodular::testing::readAll(kSourceDir + "/gaits/tree/index.txt"));
+  for (std::string line; std::getline(indexLines, line);)
+    if (line.rfind('#', 0) == 0 || line.find("multidof-7-tripod.txt") != std::string::npos) index += line + "\n";
+  hormodular::testing::writeAll(folder / "index.txt", index);
+  const std::string mine = " --gaits " + folder.string() + " --time 1";
+  hormodular::testing::writeAll(folder / "gait-model.txt", "# the model\nsquare\n");
+  auto r = run("simulate " + tripod + mine);
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find((folder / "gait-model.txt").string() + ":2: unknown gait model \"square\""), std::string::npos)
+      << r.out;
+  hormodular::testing::writeAll(folder / "gait-model.txt", "cpg\n");  // but the tables have no K column
+  r = run("simulate " + tripod + mine);
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find("multidof-7-tripod.txt:5: the header declares 4 columns; this table has 5 (ID A O Phi K"),
+            std::string::npos)
+      << r.out;
+  std::filesystem::remove(folder / "gait-model.txt");  // a sinusoid folder again, with a cpg table in it
+  std::string table = hormodular::testing::readAll(folder / "multidof-7-tripod.txt");
+  table.replace(table.find("# columns: 4"), 12, "# columns: 5");
+  std::string withK;
+  std::istringstream lines(table);
+  for (std::string line; std::getline(lines, line);) withK += line + (line.rfind('#', 0) == 0 ? "" : " 8") + "\n";
+  hormodular::testing::writeAll(folder / "multidof-7-tripod.txt", withK);
+  r = run("simulate " + tripod + mine);
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find("this table has 4 (ID A O Phi: gait model sinusoid)"), std::string::npos) << r.out;
+  hormodular::testing::writeAll(folder / "gait-model.txt",
+                                "cpg\n");  // now it is a cpg folder: it runs as one, never as a sinusoid
+  EXPECT_EQ(run("simulate " + tripod + mine).exitCode, 0);
+  r = run("simulate " + tripod + mine + " --gait-model sinusoid");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find("--gait-model sinusoid cannot run them"), std::string::npos) << r.out;
+  r = run("simulate " + tripod + tree + " --gait-model square --time 1");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find("--gait-model: \"square\" is not a gait model (cpg, sinusoid)"), std::string::npos) << r.out;
+}
+
 // A tree-protocol robot with no table runs the default gait (or holds still with
 // --no-default-gait) and says what would give it a gait of its own.
 TEST(CliHormones, UnknownTreeConfigurationNamesItsSignatureAndHowToEvolveIt) {

@@ -260,7 +260,7 @@ TEST(HostileLimits, AScenarioRecordingStaysABoundedLeadAheadOfItsPlayback) {
   options.duration = 2;
   options.controlPeriod = SimulationSettings{}.timestep;
 
-  HormoneController watched(robot, ModuleProgramSetup{Protocol::Tree, gaits});
+  HormoneController watched(robot, ModuleProgramSetup{Protocol::tree(), gaits});
   ScenarioRecorder recorder(model, watched, scenario, options, gaits.get(), nullptr, 0.3);
   const auto lead = static_cast<size_t>(std::ceil(0.3 / recorder.period()));
   EXPECT_EQ(recorder.waitFor(100000), lead);  // nothing watched yet: it waits there
@@ -274,7 +274,7 @@ TEST(HostileLimits, AScenarioRecordingStaysABoundedLeadAheadOfItsPlayback) {
   EXPECT_TRUE(recorder.complete());
 
   // The same run, unwatched and sampled as often: the same frames, bit for bit.
-  HormoneController alone(robot, ModuleProgramSetup{Protocol::Tree, gaits});
+  HormoneController alone(robot, ModuleProgramSetup{Protocol::tree(), gaits});
   MujocoSimulation simulation(model);
   std::vector<std::vector<double>> poses;
   RunOptions sampled = options;
@@ -290,7 +290,7 @@ TEST(HostileLimits, AScenarioRecordingStaysABoundedLeadAheadOfItsPlayback) {
 
   // A --time whose frames would not fit is refused before any run, naming the longest that does.
   const std::string refused = hormodular::testing::errorOf([&] {
-    HormoneController c(robot, ModuleProgramSetup{Protocol::Tree, gaits});
+    HormoneController c(robot, ModuleProgramSetup{Protocol::tree(), gaits});
     ScenarioRecorder tooLong(
         model, c, scenario,
         [&] {

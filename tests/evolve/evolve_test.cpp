@@ -100,7 +100,7 @@ EvolutionConfig small() {
   c.generations = 3;
   c.evaluationTime = 2;
   c.seed = 5;
-  c.protocol = Protocol::Thesis;
+  c.protocol = Protocol::thesis();
   return c;
 }
 
@@ -163,20 +163,20 @@ void expectSameRun(const EvolutionRun& resumed, const EvolutionRun& whole, const
 TEST(Evolution, TreeProtocolRunsGiveTheGaitTheHormoneControllerRuns) {
   const auto folder = scratch("tree");
   EvolutionConfig c = small();
-  c.protocol = Protocol::Tree;
+  c.protocol = Protocol::tree();
   c.generations = 1;
   auto run = EvolutionRun::create(folder, kSource / "robots/walker-6.xml", c, false, pagmo::bfe(ThreadEvaluator{2}));
   run.run();
   EXPECT_EQ(run.problem().parameterSets(), 6);
   const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(folder, {}, nullptr));
-  EXPECT_EQ(gaits->protocol, Protocol::Tree);
-  const auto outcome = runProtocolDry(run.problem().robot(), {Protocol::Tree, gaits});
+  EXPECT_EQ(gaits->protocol, Protocol::tree());
+  const auto outcome = runProtocolDry(run.problem().robot(), {Protocol::tree(), gaits});
   const Genotype best = run.best();
   for (size_t i = 0; i < best.modules.size(); ++i) EXPECT_EQ(outcome.modules[i].parameters, best.modules[i]) << i;
   EXPECT_EQ(gaits->frequencies.find(*outcome.configuration), best.frequency);
   EXPECT_EQ(readGenotype(folder / "best.genotype", 6, nullptr), best);
   // The thesis protocol cannot name Walker-6, so it has no keys to evolve for.
-  c.protocol = Protocol::Thesis;
+  c.protocol = Protocol::thesis();
   try {
     EvolutionRun::create(scratch("thesis"), kSource / "robots/walker-6.xml", c, false, pagmo::bfe(ThreadEvaluator{1}));
     ADD_FAILURE() << "evolved for keys the protocol does not give";
@@ -204,7 +204,7 @@ TEST(Evolution, ACpgRunOnDriftingClocksResumesBitIdentically) {
   const auto whole = scratch("cpg-whole"), parts = scratch("cpg-parts");
   const auto robot = kSource / "robots/kusanagi-2.xml";
   EvolutionConfig c = small();
-  c.protocol = Protocol::Tree;
+  c.protocol = Protocol::tree();
   c.evaluation.gaitModel = "cpg";
   c.evaluation.transport.driftPpm = 5000;
   c.evaluation.transport.randomPhase = true;
@@ -235,7 +235,7 @@ TEST(Evolution, ARunOfSmallModulesResumesWithThem) {
   const auto whole = scratch("sg90-whole"), parts = scratch("sg90-parts");
   const auto robot = kSource / "robots/kusanagi-2.xml";
   EvolutionConfig c = small();
-  c.protocol = Protocol::Tree;
+  c.protocol = Protocol::tree();
   c.settings = withModule(c.settings, "towerpro-sg90");
   auto reference = EvolutionRun::create(whole, robot, c, false, pagmo::bfe(ThreadEvaluator{1}));
   reference.run();

@@ -29,7 +29,7 @@ std::shared_ptr<const GaitLibrary> treeGaits() {
 }
 
 ModuleProgramSetup setupFor(const std::string& model, std::shared_ptr<const GaitLibrary> gaits = treeGaits()) {
-  ModuleProgramSetup setup{Protocol::Tree, std::move(gaits)};
+  ModuleProgramSetup setup{Protocol::tree(), std::move(gaits)};
   setup.gaitModel = GaitModels().find(model);
   return setup;
 }
@@ -159,7 +159,7 @@ TEST(Cpg, ThePhaseOnTheWireRoundTrips) {
 TEST(DefaultGait, AConfigurationWithNoTableRunsTheDefaultGaitEveryModuleDerives) {
   const auto r = robot("multidof-7-tripod.xml");
   auto others = std::make_shared<GaitLibrary>(*treeGaits());
-  const auto outcome = runProtocolDry(r, ModuleProgramSetup{Protocol::Tree, nullptr});
+  const auto outcome = runProtocolDry(r, ModuleProgramSetup{Protocol::tree(), nullptr});
   others->tables.erase(*outcome.configuration);
   for (bool on : {true, false}) {
     auto setup = setupFor("sinusoid", others);

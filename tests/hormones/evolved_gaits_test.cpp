@@ -30,14 +30,14 @@ TEST_P(EvolvedGait, WalksAtTheStatedSpeedWithTheHormoneController) {
   const auto robot = loadRobotFile(kSource / "robots" / (robotName + ".xml")).robot;
   ASSERT_EQ(robot->gaitTableFolder()->filename(), "evolved");  // the robot files use them by default
   const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/evolved", {}, nullptr));
-  checkGaitLibraryCovers(runProtocolDry(robot, {Protocol::Thesis, nullptr}), *gaits, "gaits/evolved");
+  checkGaitLibraryCovers(runProtocolDry(robot, {Protocol::thesis(), nullptr}), *gaits, "gaits/evolved");
   const auto model = MujocoModel::build(robot, {});
   RunOptions options;  // as `hormodular simulate` runs by default
   options.duration = stated.at("time_s").get<double>();
   options.controlPeriod = model->settings().timestep;
 
   MujocoSimulation hormoneSim(model);
-  HormoneController hormones(robot, {Protocol::Thesis, gaits});
+  HormoneController hormones(robot, {Protocol::thesis(), gaits});
   const double hormoneSpeed = 100 * *runController(hormoneSim, hormones, options).speed;
   EXPECT_EQ(hormoneSpeed, stated.at("hormones_cm_s").get<double>())
       << "if the physics changed: tools/pin-evolved-speeds.sh";

@@ -41,7 +41,7 @@ ModuleClock step(long k) {
 // Everything it learns comes through its ports: hand it the pings a tripod centre would receive
 // and it works out that it is 31466.
 TEST(ModuleIsolation, LearnsItsLocalIdFromItsPortsAlone) {
-  const auto centre = makeModuleProgram({Protocol::Thesis, nullptr});
+  const auto centre = makeModuleProgram({Protocol::thesis(), nullptr});
   const ModuleSensors sensors = facing(Orientation{0, 0, 180});
   ModulePorts ports;
   centre->communicate(ports, step(0), sensors);
@@ -98,7 +98,7 @@ TEST_P(IdenticalSituations, GiveIdenticalModules) {
   EXPECT_EQ(a->status().role, ModuleRole::Leg);
 }
 
-INSTANTIATE_TEST_SUITE_P(Protocols, IdenticalSituations, ::testing::Values(Protocol::Thesis, Protocol::Tree),
+INSTANTIATE_TEST_SUITE_P(Protocols, IdenticalSituations, ::testing::Values(Protocol::thesis(), Protocol::tree()),
                          [](const auto& info) { return protocolName(info.param); });
 
 }  // namespace

@@ -27,7 +27,7 @@ RobotPtr robot(const std::string& file) {
 }
 
 ModuleProgramSetup thesis(std::shared_ptr<const GaitLibrary> gaits) {
-  return {Protocol::Thesis, std::move(gaits)};
+  return {Protocol::thesis(), std::move(gaits)};
 }
 
 std::shared_ptr<const GaitLibrary> thesisGaits() {
@@ -173,7 +173,7 @@ TEST(Protocol, ThesisProtocolOnARobotItDoesNotKnowIsRefusedNotKeyedFromAPassingS
   EXPECT_NE(errorOf([&] { protocolKeys(t, *tree); }).find("the thesis protocol does not settle on this robot"),
             std::string::npos);
   // The tree protocol settles on it, with one root.
-  const auto treeOutcome = runProtocolDry(tree, {Protocol::Tree, nullptr});
+  const auto treeOutcome = runProtocolDry(tree, {Protocol::tree(), nullptr});
   EXPECT_TRUE(treeOutcome.settled);
   EXPECT_EQ(treeOutcome.heads.size(), 1u);
   EXPECT_EQ(protocolKeys(treeOutcome, *tree).size(), 9u);
@@ -229,19 +229,19 @@ TEST(KeyedGait, GenotypeRowsGoToTheProtocolsKeys) {
   Genotype g;
   for (int i = 0; i < 7; ++i) g.modules.push_back({static_cast<double>(i), 0, 0});
   g.frequency = 0.8;
-  const KeyedGait keyed = keyGenotype(r, g, Protocol::Thesis);
+  const KeyedGait keyed = keyGenotype(r, g, Protocol::thesis());
   EXPECT_EQ(keyed.configuration, 1);
   EXPECT_EQ(keyed.frequency, 0.8);
   EXPECT_EQ(keyed.table.find(kLegBase + 2)->amplitude, 4.0);  // module 4 hangs from the head's back
   EXPECT_EQ(keyed.table.find(31466)->amplitude, 0.0);
-  EXPECT_THROW(keyGenotype(robot("kusanagi-2.xml"), Genotype{{{1, 0, 0}, {1, 0, 0}}, 1.0}, Protocol::Thesis), Error);
+  EXPECT_THROW(keyGenotype(robot("kusanagi-2.xml"), Genotype{{{1, 0, 0}, {1, 0, 0}}, 1.0}, Protocol::thesis()), Error);
 }
 
 TEST(KeyedGait, MultiDof11LegsAreKeyedAsTheSeedsVectorToTable) {
   Genotype g;
   for (int i = 0; i < 11; ++i) g.modules.push_back({static_cast<double>(i), 0, 0});
   g.frequency = 0.8;
-  const KeyedGait keyed = keyGenotype(robot("multidof-11-2.xml"), g, Protocol::Thesis);
+  const KeyedGait keyed = keyGenotype(robot("multidof-11-2.xml"), g, Protocol::thesis());
   EXPECT_EQ(keyed.table.find(83523)->amplitude, 7.0);
   EXPECT_EQ(keyed.table.find(83524)->amplitude, 8.0);
   EXPECT_EQ(keyed.table.find(83521)->amplitude, 9.0);

@@ -133,7 +133,7 @@ struct DryRun {
          bool defaultGait = true)
       : controller(robot, setupOf(std::move(gaits), defaultGait), transport) {}
   static ModuleProgramSetup setupOf(std::shared_ptr<const GaitLibrary> gaits, bool defaultGait) {
-    ModuleProgramSetup setup{Protocol::Tree, std::move(gaits)};
+    ModuleProgramSetup setup{Protocol::tree(), std::move(gaits)};
     setup.defaultGait = defaultGait;
     return setup;
   }
@@ -191,7 +191,7 @@ void expectEveryPartRediscovered(const HormoneController& controller, const std:
       if (checked.count(member)) continue;
       const auto piece = alive.partOf(member);
       const ProtocolOutcome fresh =
-          runProtocolDry(partAsRobot(alive, piece), ModuleProgramSetup{Protocol::Tree, nullptr});
+          runProtocolDry(partAsRobot(alive, piece), ModuleProgramSetup{Protocol::tree(), nullptr});
       for (size_t i = 0; i < piece.size(); ++i) {
         checked.insert(piece[i]);
         const ModuleStatus s = controller.status(static_cast<size_t>(piece[i]));
@@ -310,10 +310,10 @@ TEST(Reconfiguration, RandomScenariosNeverLeaveAStaleConfiguration) {
 TEST(ConcurrentTransport, IdealSettingsGiveTheLockStepSteps) {
   for (const char* file : {"multidof-7-tripod.xml", "multidof-9-quad.xml", "multidof-11-2.xml", "walker-6.xml"}) {
     const auto robot = shipped(file);
-    const ProtocolOutcome lockStep = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr});
+    const ProtocolOutcome lockStep = runProtocolDry(robot, ModuleProgramSetup{Protocol::tree(), nullptr});
     TransportSettings forced;
     forced.forceConcurrent = true;
-    const ProtocolOutcome concurrent = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr}, forced);
+    const ProtocolOutcome concurrent = runProtocolDry(robot, ModuleProgramSetup{Protocol::tree(), nullptr}, forced);
     EXPECT_EQ(concurrent.discoverySteps, lockStep.discoverySteps) << file;
     EXPECT_EQ(concurrent.keySteps, lockStep.keySteps) << file;
     EXPECT_EQ(concurrent.configuration, lockStep.configuration) << file;
@@ -329,13 +329,13 @@ TEST(ConcurrentTransport, DiscoveryCompletesOnRandomTreesUpToThirtyModulesWithLo
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       const auto robot = randomTree(n, seed, cad::defaultModule());
       SCOPED_TRACE("tree of " + std::to_string(n) + ", seed " + std::to_string(seed));
-      const ProtocolOutcome ideal = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr});
+      const ProtocolOutcome ideal = runProtocolDry(robot, ModuleProgramSetup{Protocol::tree(), nullptr});
       TransportSettings transport;
       transport.loss = 0.1;
       transport.driftPpm = 10000;
       transport.randomPhase = true;
       transport.seed = seed * 1000 + static_cast<std::uint64_t>(n);
-      const ProtocolOutcome lossy = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr}, transport);
+      const ProtocolOutcome lossy = runProtocolDry(robot, ModuleProgramSetup{Protocol::tree(), nullptr}, transport);
       ASSERT_TRUE(lossy.discoveryCompleteStep.has_value());
       EXPECT_EQ(lossy.configuration, ideal.configuration);
       for (size_t i = 0; i < ideal.modules.size(); ++i) EXPECT_EQ(lossy.modules[i].key, ideal.modules[i].key) << i;
@@ -351,7 +351,7 @@ TEST(ConcurrentTransport, DiscoveryCompletesOnRandomTreesUpToThirtyModulesWithLo
 // settled holds the lossless keys, and its counts are never negative.
 TEST(ConcurrentTransport, AtHeavyLossARunEndsAgreedAndStableOrSaysItDidNot) {
   const auto robot = shipped("multidof-7-tripod.xml");
-  const ProtocolOutcome lossless = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr});
+  const ProtocolOutcome lossless = runProtocolDry(robot, ModuleProgramSetup{Protocol::tree(), nullptr});
   int settled = 0, unsettled = 0, wrongAndUnsettled = 0;
   for (double loss : {0.3, 0.6, 0.7})
     for (std::uint64_t seed = 1; seed <= 8; ++seed) {
@@ -359,7 +359,7 @@ TEST(ConcurrentTransport, AtHeavyLossARunEndsAgreedAndStableOrSaysItDidNot) {
       TransportSettings t;
       t.loss = loss;
       t.seed = seed;
-      const ProtocolOutcome o = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr}, t);
+      const ProtocolOutcome o = runProtocolDry(robot, ModuleProgramSetup{Protocol::tree(), nullptr}, t);
       bool same = o.configuration == lossless.configuration;
       for (size_t i = 0; i < o.modules.size(); ++i) same = same && o.modules[i].key == lossless.modules[i].key;
       if (o.settled) {
@@ -394,11 +394,11 @@ TEST(ConcurrentTransport, TheSameSeedGivesTheSameRunAndAnotherSeedAnotherOne) {
   t.duplicate = 0.1;
   t.driftPpm = 5000;
   t.randomPhase = true;
-  const auto a = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr}, t);
-  const auto b = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr}, t);
+  const auto a = runProtocolDry(robot, ModuleProgramSetup{Protocol::tree(), nullptr}, t);
+  const auto b = runProtocolDry(robot, ModuleProgramSetup{Protocol::tree(), nullptr}, t);
   EXPECT_EQ(a.keySteps, b.keySteps);
   t.seed = 2;
-  const auto c = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr}, t);
+  const auto c = runProtocolDry(robot, ModuleProgramSetup{Protocol::tree(), nullptr}, t);
   EXPECT_NE(a.keySteps, c.keySteps);
   EXPECT_EQ(a.configuration, c.configuration);
 }
@@ -409,8 +409,8 @@ TEST(ThreadMode, GivesTheKeysAndStepsOfTheSequentialRun) {
   for (std::uint64_t seed = 1; seed <= 4; ++seed)
     robots.push_back(randomTree(10 + 5 * static_cast<int>(seed), seed, cad::defaultModule()));
   for (const auto& robot : robots) {
-    const ProtocolOutcome sequential = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr});
-    const ThreadedOutcome threaded = runProtocolThreaded(robot, ModuleProgramSetup{Protocol::Tree, nullptr});
+    const ProtocolOutcome sequential = runProtocolDry(robot, ModuleProgramSetup{Protocol::tree(), nullptr});
+    const ThreadedOutcome threaded = runProtocolThreaded(robot, ModuleProgramSetup{Protocol::tree(), nullptr});
     EXPECT_EQ(threaded.threads, robot->moduleCount());
     EXPECT_EQ(threaded.dropped, 0u);
     EXPECT_EQ(threaded.protocol.configuration, sequential.configuration) << robot->name();
@@ -423,7 +423,7 @@ TEST(ThreadMode, GivesTheKeysAndStepsOfTheSequentialRun) {
 
 TEST(ThreadMode, AFullQueueDropsAndSaysSo) {
   const ThreadedOutcome tiny =
-      runProtocolThreaded(shipped("multidof-7-tripod.xml"), ModuleProgramSetup{Protocol::Tree, nullptr}, 1);
+      runProtocolThreaded(shipped("multidof-7-tripod.xml"), ModuleProgramSetup{Protocol::tree(), nullptr}, 1);
   EXPECT_GT(tiny.dropped, 0u);
 }
 

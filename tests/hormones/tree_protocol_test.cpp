@@ -30,7 +30,7 @@ RobotPtr robot(const std::string& file) {
 }
 
 ProtocolOutcome tree(const RobotPtr& r) {
-  return runProtocolDry(r, ModuleProgramSetup{Protocol::Tree, nullptr});
+  return runProtocolDry(r, ModuleProgramSetup{Protocol::tree(), nullptr});
 }
 
 // A robot built in code as a user bolts it: connections with their mating rotation, orientations
@@ -177,7 +177,7 @@ TEST(TreeProtocol, UnknownConfigurationRunsTheDefaultGaitOrHoldsStill) {
   auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/tree", {}, nullptr));
   gaits->tables.erase(*tree(r).configuration);
   for (bool defaultGait : {false, true}) {
-    ModuleProgramSetup setup{Protocol::Tree, gaits};
+    ModuleProgramSetup setup{Protocol::tree(), gaits};
     setup.defaultGait = defaultGait;
     HormoneController controller(r, setup);
     MujocoSimulation sim(MujocoModel::build(r, {}));
@@ -202,7 +202,7 @@ TEST(TreeProtocol, EvolvedGaitsKeyedForTheTreeRunWhatTheGenotypeSays) {
     const Genotype genotype =
         readGenotype(kSource / "gaits/tree" / (std::string(name) + ".genotype"), r->moduleCount(), nullptr);
     const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/tree", {}, nullptr));
-    const ProtocolOutcome outcome = runProtocolDry(r, {Protocol::Tree, gaits});
+    const ProtocolOutcome outcome = runProtocolDry(r, {Protocol::tree(), gaits});
     for (size_t i = 0; i < outcome.modules.size(); ++i)
       EXPECT_EQ(outcome.modules[i].parameters, genotype.modules[i]) << name;
     EXPECT_EQ(gaits->frequencies.find(*outcome.configuration), genotype.frequency);
@@ -266,7 +266,7 @@ TEST(SimulatedImu, DiscoveryWithThirtyDegreesOfNoiseIsUnchanged) {
   const auto model = MujocoModel::build(r, {});
   auto run = [&](double noise, std::uint64_t seed) {
     MujocoSimulation sim(model);
-    HormoneController controller(r, {Protocol::Tree, gaits});
+    HormoneController controller(r, {Protocol::tree(), gaits});
     RunOptions options;
     options.controlPeriod = SimulationSettings{}.timestep;
     options.duration = 1.0;
@@ -322,7 +322,7 @@ TEST(GaitModels, ANewModelIsOneClassAndOneRegistration) {
   // The hormone controller's modules run the chosen model too.
   const auto r = robot("multidof-7-tripod.xml");
   const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/tree", {}, nullptr));
-  HormoneController withTriangles(r, {Protocol::Tree, gaits, models.find("triangle")});
+  HormoneController withTriangles(r, {Protocol::tree(), gaits, models.find("triangle")});
   for (long k = 0; k < 8; ++k) {
     withTriangles.communicate(k, {}, {});
     withTriangles.deliver(k);
@@ -381,7 +381,7 @@ TEST(NewRobot, WalkerSixWalksWithHormonesAsFastAsOpenLoop) {
   options.controlPeriod = SimulationSettings{}.timestep;
   options.duration = 20;
   MujocoSimulation hormoneSim(model);
-  HormoneController hormones(r, {Protocol::Tree, gaits});
+  HormoneController hormones(r, {Protocol::tree(), gaits});
   const double withHormones = *runController(hormoneSim, hormones, options).speed;
   MujocoSimulation openLoopSim(model);
   OpenLoopController openLoop(readGenotype(kSource / "gaits/tree/walker-6.genotype", r->moduleCount(), nullptr));
@@ -390,7 +390,7 @@ TEST(NewRobot, WalkerSixWalksWithHormonesAsFastAsOpenLoop) {
   EXPECT_GE(withHormones, 0.9 * openLoopSpeed);
   EXPECT_EQ(hormones.discoverySteps(), 4);
   // The thesis protocol cannot name it.
-  EXPECT_FALSE(runProtocolDry(r, {Protocol::Thesis, nullptr}).configuration.has_value());
+  EXPECT_FALSE(runProtocolDry(r, {Protocol::thesis(), nullptr}).configuration.has_value());
 }
 
 TEST(TreeIndexFiles, EveryLineWritesBackWholeHoweverLongItsNames) {
@@ -408,6 +408,80 @@ TEST(TreeIndexFiles, EveryLineWritesBackWholeHoweverLongItsNames) {
   }
   // Space around the robot's name is not part of it (a tab, a second carriage return).
   EXPECT_EQ(parseTreeIndex("0000000000000001 0.5 t.txt \v walker 6\t\r\r\n", "index.txt").at(0).robot, "walker 6");
+}
+
+}  // namespace
+}  // namespace hormodular
+
+namespace hormodular {
+namespace {
+
+// The live sensors at every control step: gravity in the module's own frame (the IMU), its angular
+// rate and the joint's speed; a stateful control step that integrates them.
+class RecordMotion final : public ModuleProgram {
+ public:
+  void communicate(ModulePorts& ports, const ModuleClock&, const ModuleSensors&) override {
+    for (auto& p : ports) p.input.clear();
+  }
+  double control(const ModuleClock& clock, const ModuleSensors& sensors) override {
+    if (samples_ == 0) first_ = sensors;
+    ++samples_;
+    live_ = live_ && sensors.imuLive;
+    largestRate_ = std::max(
+        largestRate_, std::hypot(sensors.angularRateDegS[0], sensors.angularRateDegS[1], sensors.angularRateDegS[2]));
+    largestJointSpeed_ = std::max(largestJointSpeed_, std::abs(sensors.jointVelocityDegS));
+    return clock.time < 0.3 ? 0.0 : 40.0;  // hold, then swing to 40 degrees
+  }
+  ModuleStatus status() const override { return {}; }
+  ModuleSensors first_;
+  long samples_ = 0;
+  bool live_ = true;
+  double largestRate_ = 0, largestJointSpeed_ = 0;
+};
+
+TEST(ModuleProgramSeam, LiveSensorsReadGravityInTheModulesFrameAndItsMotion) {
+  const auto r = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
+  std::vector<RecordMotion*> programs;
+  ModuleProgramSetup setup;
+  setup.program = [&programs](const ModuleProgramSetup&) {
+    auto p = std::make_unique<RecordMotion>();
+    programs.push_back(p.get());
+    return p;
+  };
+  HormoneController controller(r, setup);
+  MujocoSimulation sim(MujocoModel::build(r, {}));
+  RunOptions options;
+  options.controlPeriod = SimulationSettings{}.timestep;
+  options.duration = 1.0;
+  runController(sim, controller, options);
+  ASSERT_EQ(programs.size(), 7u);
+  for (int m = 0; m < 7; ++m) {
+    const RecordMotion& p = *programs[static_cast<size_t>(m)];
+    EXPECT_EQ(p.samples_, 200);
+    EXPECT_TRUE(p.live_);
+    // At rest, gravity in the module frame is the world's -Z turned by the module's orientation.
+    const Rotation rotation = r->module(m).orientation.rotation();
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(p.first_.gravity[static_cast<size_t>(k)], -rotation.m[2][static_cast<size_t>(k)], 0.05)
+          << "module " << m << " axis " << k;
+    EXPECT_GT(p.largestJointSpeed_, 50.0) << "the joint swung: degrees per second";
+    EXPECT_GT(p.largestRate_, 1.0) << "the swing moved the module";
+  }
+  // With --imu-noise the readings turn by up to that much.
+  options.imu.noiseDeg = 20;
+  programs.clear();
+  HormoneController noisy(r, setup);
+  MujocoSimulation again(MujocoModel::build(r, {}));
+  runController(again, noisy, options);
+  for (int m = 0; m < 7; ++m) {
+    const auto& g = programs[static_cast<size_t>(m)]->first_.gravity;
+    const Rotation rotation = r->module(m).orientation.rotation();
+    double dot = 0;
+    for (size_t k = 0; k < 3; ++k) dot -= g[k] * rotation.m[2][k];
+    const double angle = std::acos(std::clamp(dot, -1.0, 1.0)) * 180 / std::numbers::pi;
+    EXPECT_LE(angle, 20.0 + 1.0) << "module " << m;
+    EXPECT_GT(angle, 0.01) << "module " << m;
+  }
 }
 
 }  // namespace

@@ -19,6 +19,7 @@ TRIPOD = os.path.join(SOURCE, "robots", "multidof-7-tripod.xml")
 QUAD = os.path.join(SOURCE, "robots", "multidof-9-quad.xml")
 THESIS_GAITS = os.path.join(SOURCE, "gaits", "thesis")
 TRIPOD_GENOTYPE = os.path.join(SOURCE, "gaits", "thesis", "multidof-7-tripod.genotype")
+TREE_GAITS = os.path.join(SOURCE, "gaits", "tree")
 # What depends on the machine, not on the inputs.
 TIMINGS = {"wall_time_s", "cpu_time_s", "sim_seconds_per_cpu_second", "peak_memory_mib"}
 
@@ -199,3 +200,25 @@ def test_what_python_cannot_take_is_refused_not_guessed():
     with pytest.raises(TypeError, match="force must be True or False, not 'no'"):
         hormodular.evolve(TRIPOD, "/nonexistent/never-written", force="no")
     assert not os.path.exists("/nonexistent/never-written")
+
+
+def test_the_cpg_gait_model_from_python_equals_the_cli(tmp_path):
+    drifting = dict(gait_model="cpg", drift_ppm=10000, random_phase=True, loss=0.1, time=20)
+    run = hormodular.simulate(TRIPOD, gaits=TREE_GAITS, sample_period=None, **drifting)
+    cli = json.loads(subprocess.run([BINARY, "simulate", TRIPOD, "--gaits", TREE_GAITS, "--gait-model", "cpg",
+                                     "--drift-ppm", "10000", "--random-phase", "--loss", "0.1", "--time", "20",
+                                     "--json"], capture_output=True, text=True, check=True).stdout)
+    assert run.report["speed_cm_s"] == cli["speed_cm_s"]
+    assert run.report["gait_model"] == "cpg"
+    assert run.report["phase_locking"]["locked_at_s"] is not None
+    assert run.report["phase_locking"]["max_error_deg"] <= 10
+    with pytest.raises(hormodular.Error, match="not a gait model"):
+        hormodular.simulate(TRIPOD, gaits=TREE_GAITS, gait_model="square", time=1)
+    # Evolved as a cpg on drifting clocks: the folder records the model and its tables hold K.
+    out = tmp_path / "cpg"
+    result = hormodular.evolve(TRIPOD, out, population=6, generations=1, eval_time=1, seed=2, gait_model="cpg",
+                               drift_ppm=5000, random_phase=True)
+    assert (out / "gait-model.txt").read_text().split()[-1] == "cpg"
+    assert all(len(line.split()) == 4 for line in result["best_genotype"].splitlines()[1:-1])
+    with pytest.raises(TypeError):
+        hormodular.evolve(TRIPOD, tmp_path / "x", population=6, generations=1, random_phase="yes")

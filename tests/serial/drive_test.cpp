@@ -44,7 +44,7 @@ TEST_P(Drive, LastPulseWidthsMatchTheLastCommandedAngles) {
   EmulatedBoards emulated(firmware(boards));
   const auto robot = loadRobotFile(kSource / "robots" / robotFile).robot;
   const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/evolved", {}, nullptr));
-  HormoneController controller(robot, {Protocol::Thesis, gaits});
+  HormoneController controller(robot, {Protocol::thesis(), gaits});
   RunOptions options;
   options.duration = 2.0;
   options.controlPeriod = chooseUpdatePeriod(0.002, robot->moduleCount(), options.communicationPeriod, nullptr);
@@ -109,7 +109,7 @@ TEST(Drive, PulledCableEndsTheRunWithinOnePeriod) {
   EmulatedBoards emulated(firmware(1));
   const auto robot = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
   const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/evolved", {}, nullptr));
-  HormoneController hormones(robot, {Protocol::Thesis, gaits});
+  HormoneController hormones(robot, {Protocol::thesis(), gaits});
   SerialBackend board(emulated.ptyPath(), robot->moduleCount());
   PullCableAt controller(hormones, 0.2, emulated, board);
   RunOptions options;

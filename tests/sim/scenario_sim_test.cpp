@@ -68,9 +68,9 @@ double distanceBetween(const MujocoSimulation& sim, int a, int b) {
 TEST(ScenarioPhysics, TheTripodThatLosesItsTailRediscoversAndWalksOnItsTwoLimbGait) {
   ScenarioSetup setup("10 detach 0 back\n");
   MujocoSimulation sim(setup.model);
-  HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, setup.gaits});
+  HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::tree(), setup.gaits});
   const auto noTail = runProtocolDry(loadRobotFile(kSource / "robots/multidof-7-tripod-no-tail.xml").robot,
-                                     ModuleProgramSetup{Protocol::Tree, nullptr});
+                                     ModuleProgramSetup{Protocol::tree(), nullptr});
   const ScenarioOutcome outcome = runScenario(sim, controller, setup.scenario, setup.options(30), setup.gaits.get());
   ASSERT_EQ(outcome.events.size(), 1u);
   const EventReport& e = outcome.events[0];
@@ -99,7 +99,7 @@ TEST(ScenarioPhysics, WeldsHoldTheMatedPoseUntilTheEvent) {
   ScenarioSetup setup("10 detach 0 back\n");
   MujocoSimulation sim(setup.model);
   EXPECT_LT(boltGap(sim, 0), 1e-9) << "the weld's pose is the mated pose";
-  HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, setup.gaits});
+  HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::tree(), setup.gaits});
   runScenario(sim, controller, setup.scenario, setup.options(8), setup.gaits.get());
   EXPECT_LT(boltGap(sim, 0), 0.003) << "walking, the bolt stays shut";
 }
@@ -108,7 +108,7 @@ TEST(ScenarioPhysics, AModuleMovedElsewhereIsBoltedThereAndFoundInItsNewPlace) {
   ScenarioSetup setup("2 detach 1 front\n4 attach 5 front 4 back 0\n");
   MujocoSimulation sim(setup.model);
   // The module taken off holds still (no default gait) so that it goes on where the test puts it.
-  ModuleProgramSetup program{Protocol::Tree, setup.gaits};
+  ModuleProgramSetup program{Protocol::tree(), setup.gaits};
   program.defaultGait = false;
   HormoneController controller(setup.robot, program);
   const auto outcome = runScenario(sim, controller, setup.scenario, setup.options(8), setup.gaits.get());
@@ -130,13 +130,13 @@ TEST(ScenarioPhysics, ALimbBoltedBackWithAnotherRotationGetsABoltOfItsOwn) {
   Diagnostics notes;
   const auto treeGaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/tree", {}, &notes));
   MujocoSimulation sim(setup.model);
-  ModuleProgramSetup program{Protocol::Tree, treeGaits};
+  ModuleProgramSetup program{Protocol::tree(), treeGaits};
   program.defaultGait = false;
   HormoneController controller(setup.robot, program);
   runScenario(sim, controller, setup.scenario, setup.options(5), treeGaits.get());
   EXPECT_LT(boltGap(sim, 1), 0.003);
   MujocoSimulation again(setup.model);
-  HormoneController fresh(setup.robot, ModuleProgramSetup{Protocol::Tree, treeGaits});
+  HormoneController fresh(setup.robot, program);
   runScenario(again, fresh, setup.scenario, setup.options(9), treeGaits.get());
   EXPECT_LT(boltGap(again, 0), 0.003);
   EXPECT_EQ(fresh.status(1).configuration, fresh.status(0).configuration);
@@ -146,7 +146,7 @@ TEST(ScenarioPhysics, AFrozenJointHoldsItsAngleAndTheRunIsDeterministic) {
   ScenarioSetup setup("3 fail 2 freeze\n3 loss 0 left 0.5\n");
   const auto runFor = [&](double seconds, std::vector<double>* angles) {
     MujocoSimulation sim(setup.model);
-    HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, setup.gaits});
+    HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::tree(), setup.gaits});
     const auto outcome = runScenario(sim, controller, setup.scenario, setup.options(seconds), setup.gaits.get());
     *angles = sim.jointAngles();
     return outcome;
@@ -166,7 +166,7 @@ TEST(ScenarioPhysics, AFrozenJointHoldsItsAngleAndTheRunIsDeterministic) {
 TEST(ScenarioPhysics, ALimpJointAppliesNoTorque) {
   ScenarioSetup setup("1 fail 3 limp\n");
   MujocoSimulation sim(setup.model);
-  HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, setup.gaits});
+  HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::tree(), setup.gaits});
   runScenario(sim, controller, setup.scenario, setup.options(3), setup.gaits.get());
   EXPECT_EQ(sim.jointTorques().at(3), 0.0);
   EXPECT_TRUE(controller.failed(3));
@@ -178,7 +178,7 @@ TEST(ScenarioPhysics, ModuleProgramsOnThreadsGiveTheSameBits) {
     MujocoSimulation sim(setup.model);
     TransportSettings transport;
     transport.threads = threads;
-    HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, setup.gaits}, transport);
+    HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::tree(), setup.gaits}, transport);
     const auto outcome = runScenario(sim, controller, setup.scenario, setup.options(8), setup.gaits.get());
     *angles = sim.jointAngles();
     return std::pair{outcome, controller.statuses()};
@@ -250,7 +250,7 @@ TEST(ScenarioPhysics, RandomScenariosNeverCrashNorLeaveStaleParameters) {
     MujocoSimulation sim(setup.model);
     TransportSettings transport;
     transport.forceConcurrent = setup.scenario.changesClocks();
-    HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, setup.gaits}, transport);
+    HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::tree(), setup.gaits}, transport);
     // A placement inside the floor or the robot is refused (naming its line); the rest must run.
     try {
       runScenario(sim, controller, setup.scenario, setup.options(t + 3), setup.gaits.get());
@@ -297,7 +297,7 @@ TEST(ScenarioPhysics, APlacementInsideTheFloorIsRefusedAndNothingMoves) {
   // The tail limb bolted on the front without its quarter turn: its bent joint points into the floor.
   ScenarioSetup setup("1 detach 0 back\n1.5 attach 0 front 1 back 0\n");
   MujocoSimulation sim(setup.model);
-  HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, setup.gaits});
+  HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::tree(), setup.gaits});
   const std::string error =
       testing::errorOf([&] { runScenario(sim, controller, setup.scenario, setup.options(2), setup.gaits.get()); });
   EXPECT_NE(error.find("test scenario:2: at t = 1.5 s this attach would put module"), std::string::npos) << error;
@@ -324,7 +324,7 @@ TEST(ScenarioPhysics, APlacementNeverMovesThePartThatHoldsTheCentre) {
 TEST(ScenarioPhysics, ARobotAtRestSinksFarLessThanThePlacementLimit) {
   ScenarioSetup setup("");
   MujocoSimulation sim(setup.model);
-  HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::Tree, nullptr});  // no gait: it holds still
+  HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::tree(), nullptr});  // no gait: it holds still
   ControlLoop loop(sim, controller, setup.options(2));
   double deepest = 0;
   while (!loop.done()) {
@@ -393,7 +393,8 @@ TEST(ScenarioCli, ThesisProtocolAndBadFilesAreRefused) {
   const auto thesis = testing::runCli("simulate " + tripod + " --gaits " + (kSource / "gaits/thesis").string() +
                                       " --scenario " + (kSource / "scenarios/tripod-loses-tail.txt").string());
   EXPECT_EQ(thesis.exitCode, 1);
-  EXPECT_NE(thesis.out.find("--scenario needs the tree protocol"), std::string::npos) << thesis.out;
+  EXPECT_NE(thesis.out.find("--scenario: the thesis protocol does not follow a robot that changes"), std::string::npos)
+      << thesis.out;
   const auto openLoop = testing::runCli("simulate " + (kSource / "robots/kusanagi-2.xml").string() +
                                         " --open-loop --params " + (kSource / "gaits/kusanagi-2.genotype").string() +
                                         " --scenario " + (kSource / "scenarios/tripod-loses-tail.txt").string());

@@ -37,7 +37,7 @@ TEST(Render, FramesShowTheRobotInItsRoleColours) {
 
   // The role palette, as the hormone controller's roles give it (head red, limbs blue, legs green):
   // each role's colour shows where the plain frame has none of it.
-  const ProtocolOutcome roles = runProtocolDry(robot, ModuleProgramSetup{Protocol::Tree, nullptr});
+  const ProtocolOutcome roles = runProtocolDry(robot, ModuleProgramSetup{Protocol::tree(), nullptr});
   std::vector<Rgba> palette;
   for (const auto& m : roles.modules) palette.push_back(roleColour(roleName(m.role)));
   const Image coloured = renderer.render(sim, palette);

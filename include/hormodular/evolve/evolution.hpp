@@ -23,8 +23,8 @@ struct EvolutionConfig {
   unsigned seed = 1;
   GenotypeBounds bounds;
   SimulationSettings settings;
-  Protocol protocol = Protocol::Tree;  // one parameter set per key this protocol gives
-  EvaluationSetup evaluation;          // the gait model, and the transport of closed-loop evaluations
+  Protocol protocol = Protocol::tree();  // one parameter set per key this protocol gives
+  EvaluationSetup evaluation;            // the gait model, and the transport of closed-loop evaluations
 };
 
 struct GenerationRecord {

@@ -88,6 +88,9 @@ pagmo::vector_double encodeGenotype(const Genotype& genotype);
 // The seed's normalised vectors: every gene in [-1, 1] maps linearly onto its bounds.
 Genotype denormalizeGenotype(const Genotype& normalized, const GenotypeBounds& bounds, const std::string& where = "");
 
+// The registered protocol of this name; throws Error for one this program does not know.
+Protocol protocolForCheckpoint(const std::string& name);
+
 class GaitProblem {
  public:
   GaitProblem() = default;  // pagmo needs it; an unconfigured problem throws when used
@@ -120,7 +123,7 @@ class GaitProblem {
     ar << robotXml_ << robotFile_ << evaluationTime_ << bounds_;
     saveSettings(ar);
     ar << static_cast<int>(settings_.contactPairs) << static_cast<int>(settings_.servoLoop);
-    ar << static_cast<int>(protocol_);
+    ar << protocol_.name();
     ar << settings_.module.name;
     ar << evaluation_;
   }
@@ -137,9 +140,17 @@ class GaitProblem {
         pairs == static_cast<int>(ContactPairs::Auto) ? ContactPairs::Auto : ContactPairs::Broadphase;
     settings_.servoLoop = loop == static_cast<int>(ServoLoop::Implicit) ? ServoLoop::Implicit : ServoLoop::Explicit;
     // Before version 2 there was one parameter set per module and the thesis protocol.
-    int protocol = static_cast<int>(Protocol::Thesis);
-    if (version >= 2) ar >> protocol;
-    protocol_ = static_cast<Protocol>(protocol);
+    // Versions 2 and 3 numbered the two built-in protocols; from version 4 it is by name.
+    protocol_ = Protocol::thesis();
+    if (version >= 4) {
+      std::string name;
+      ar >> name;
+      protocol_ = protocolForCheckpoint(name);
+    } else if (version >= 2) {
+      int protocol = 0;
+      ar >> protocol;
+      protocol_ = protocol == 1 ? Protocol::tree() : Protocol::thesis();
+    }
     // Before version 3 every robot was built of the default module.
     std::string module = settings_.module.name;
     if (version >= 3) ar >> module;
@@ -171,7 +182,7 @@ class GaitProblem {
   SimulationSettings settings_;
   GenotypeBounds bounds_;
   double evaluationTime_ = 30;
-  Protocol protocol_ = Protocol::Thesis;
+  Protocol protocol_ = Protocol::thesis();
   EvaluationSetup evaluation_;
   GaitModelPtr gaitModel_;
   std::vector<int> setOfModule_;  // by module index

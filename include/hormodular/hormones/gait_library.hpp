@@ -14,17 +14,14 @@
 #include <vector>
 
 #include "hormodular/gait/tables.hpp"
+#include "hormodular/hormones/protocols.hpp"
 
 namespace hormodular {
-
-enum class Protocol { Thesis, Tree };
-std::string protocolName(Protocol protocol);  // "thesis", "tree"
-std::optional<Protocol> parseProtocol(const std::string& name);
 
 struct GaitLibrary {
   using Configuration = FrequencyTable::Configuration;  // thesis: configuration ID; tree: signature
 
-  Protocol protocol = Protocol::Thesis;  // whose keys the tables hold
+  Protocol protocol = Protocol::thesis();  // whose keys the tables hold
   std::map<Configuration, GaitTable> tables;
   FrequencyTable frequencies;
   std::map<Configuration, std::filesystem::path> tableSources;  // the file each table came from
@@ -56,7 +53,10 @@ std::string gaitFolderModel(const std::filesystem::path& folder, const GaitModel
 // Throws Error when `model` cannot run the library's tables: tables of another model than the
 // sinusoid (whose A O Φ every model reads). `who` names the choice ("--gait-model sinusoid").
 void checkGaitModelRuns(const GaitLibrary& gaits, const GaitModel& model, const std::string& who);
-// The protocol a gait folder is keyed for (index.txt: tree; else thesis), without reading it.
+// The protocol a gait folder is keyed for, without reading its tables: a folder with an index.txt
+// is keyed for the protocol its first line names ("# hormodular gait folder for the NAME
+// protocol", tree when it names none), any other for the thesis. Throws Error for an index naming
+// a protocol this program does not know.
 Protocol gaitFolderProtocol(const std::filesystem::path& folder);
 
 // One line of a tree gait folder's index.txt: "signature frequency_hz table robot".
@@ -70,7 +70,7 @@ struct TreeIndexLine {
 // Throws Error naming file:line for a line that is not one, a signature listed twice, a frequency
 // out of range, a table outside the folder, the index itself as a table, or one table named twice.
 std::vector<TreeIndexLine> parseTreeIndex(const std::string& text, const std::string& fileName);
-std::string formatTreeIndex(const std::vector<TreeIndexLine>& lines);
+std::string formatTreeIndex(const std::vector<TreeIndexLine>& lines, const Protocol& protocol = Protocol::tree());
 
 // Reads a gait folder. For a thesis folder the frequency table is the first of `frequencyTables`
 // that exists (folder/frequencies.txt when the list is empty). Throws Error when the folder has no
@@ -93,7 +93,8 @@ void checkGaitFileReplaceable(const std::filesystem::path& file, GaitFile kind);
 // checkGaitFileReplaceable(). A folder recording another gait model than `model` is refused; a new
 // folder for a model other than the sinusoid gets its gait-model.txt.
 void writeTreeGait(const std::filesystem::path& folder, std::uint64_t signature, const std::string& robotName,
-                   const GaitTable& table, double frequencyHz, const GaitModel& model = *defaultGaitModel());
+                   const GaitTable& table, double frequencyHz, const GaitModel& model = *defaultGaitModel(),
+                   const Protocol& protocol = Protocol::tree());
 // Before a writer adds `model`'s tables to `folder`: refuses a folder that records another model
 // (or holds sinusoid tables, for another model), and writes the record for a new one.
 void claimGaitFolderModel(const std::filesystem::path& folder, const GaitModel& model, bool folderHasTables);

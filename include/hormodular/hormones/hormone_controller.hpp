@@ -178,7 +178,7 @@ struct PhaseLocking {
 // returns each module's final state: what the protocol produces for this robot. Used to check the
 // gait tables before a run, to key evolved gaits and by `discover`.
 struct ProtocolOutcome {
-  Protocol protocol = Protocol::Thesis;
+  Protocol protocol = Protocol::thesis();
   std::vector<ModuleStatus> modules;
   std::vector<std::optional<long>> keySteps;   // the step from which each module holds the key it ends with
   std::optional<std::uint64_t> configuration;  // the one the head (root) found; none with several heads

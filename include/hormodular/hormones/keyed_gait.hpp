@@ -11,7 +11,7 @@
 namespace hormodular {
 
 struct KeyedGait {
-  Protocol protocol = Protocol::Thesis;
+  Protocol protocol = Protocol::thesis();
   std::uint64_t configuration = 0;  // thesis: configuration ID; tree: signature
   std::string robotName;
   GaitTable table;

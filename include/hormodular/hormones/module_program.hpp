@@ -88,7 +88,7 @@ using ModuleProgramFactory = std::function<std::unique_ptr<ModuleProgram>(const 
 
 // What every module of a robot carries: the same program, gait tables and gait model.
 struct ModuleProgramSetup {
-  Protocol protocol = Protocol::Tree;
+  Protocol protocol = Protocol::tree();
   std::shared_ptr<const GaitLibrary> gaits;  // may be null: discovery only
   GaitModelPtr gaitModel = defaultGaitModel();
   ModuleProgramFactory program = nullptr;  // a program of your own (closed-loop, …); empty: the protocol's

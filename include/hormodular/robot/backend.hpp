@@ -17,6 +17,15 @@ struct ModulePose {
   std::array<double, 4> quaternion{1, 0, 0, 0};  // w x y z
 };
 
+// What a module's own sensors measure now, in the module's frame (its body half): the joint's
+// speed, gravity's direction (a unit vector, what an accelerometer at rest reads, negated) and the
+// angular rate (a gyroscope).
+struct ModuleMotion {
+  double jointVelocityDegS = 0;
+  std::array<double, 3> gravity{0, 0, -1};
+  std::array<double, 3> angularRateDegS{0, 0, 0};
+};
+
 class RobotBackend {
  public:
   virtual ~RobotBackend() = default;
@@ -37,6 +46,12 @@ class RobotBackend {
   }
   // Module poses; empty when the backend cannot know them.
   virtual std::vector<ModulePose> modulePoses() const = 0;
+  // Every module's motion into `motion` (one per module); false when the backend cannot measure
+  // it (the real robot's boards have no IMU).
+  virtual bool readMotion(std::span<ModuleMotion> motion) const {
+    (void)motion;
+    return false;
+  }
   // Horizontal straight-line distance of the robot's centre from where it started, in metres;
   // nullopt when the backend cannot measure it (the real robot).
   virtual std::optional<double> distanceTravelled() const = 0;

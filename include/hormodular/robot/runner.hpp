@@ -79,6 +79,9 @@ class ControlLoop {
   std::vector<double> targets_;
   std::vector<double> jointAngles_;
   std::vector<ImuReading> imu_;
+  std::vector<ModuleMotion> motion_;
+  bool liveMotion_ = false;
+  std::uint64_t noiseState_ = 0;
 };
 
 RunResult runController(RobotBackend& robot, RobotController& controller, const RunOptions& options);

@@ -33,10 +33,15 @@ struct ImuSettings {
 std::vector<ImuReading> readImu(std::span<const ModulePose> poses, std::span<const Orientation> fileOrientations,
                                 const ImuSettings& settings);
 
+// Turns a live reading by the IMU's error (ImuSettings::noiseDeg): gravity's direction by up to
+// that many degrees about a random axis, each angular rate by up to that many degrees per second.
+void addImuNoise(ModuleMotion& motion, std::uint64_t& state, double noiseDeg);
+
 // Sensor readings of the whole robot, by module index.
 struct RobotSensors {
   std::span<const double> jointAnglesDeg;  // measured in simulation, last commanded on the real robot
   std::span<const ImuReading> imu;         // empty when the run has none: controllers use the file's
+  std::span<const ModuleMotion> motion;    // live, every control step; empty where the backend has none
 };
 
 // The control loop's clock.

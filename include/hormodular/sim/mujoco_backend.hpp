@@ -105,6 +105,7 @@ class MujocoSimulation final : public RobotBackend {
   std::vector<double> jointAngles() const override;
   void readJointAngles(std::span<double> degrees) const override;
   std::vector<ModulePose> modulePoses() const override;
+  bool readMotion(std::span<ModuleMotion> motion) const override;
   std::optional<double> distanceTravelled() const override;
 
   // Advances exactly `steps` physics steps.

@@ -144,7 +144,8 @@ def simulate(robot, genotype=None, *, gaits=None, time=30.0, sample_period=0.01,
     With ``genotype`` (an array of 3 × modules + 1 genes, or a genotype file) the modules run it
     open loop by module index; without, they run the hormone controller with the gait folder
     ``gaits`` (or the robot file's). Other options are the CLI's: ``comm_period``,
-    ``control_period``, ``protocol``, ``imu_noise``, ``seed``, ``frequency``, ``physics``,
+    ``control_period``, ``protocol``, ``gait_model`` (``"cpg"``), ``no_default_gait``, ``imu_noise``,
+    ``seed``, ``frequency``, ``physics``, ``loss``, ``drift_ppm``, ``random_phase``,
     ``settings`` (a JSON file), ``dt``, ``friction``, ``torque_limit`` … ``sample_period=None``
     skips the trajectory.
     """
@@ -184,12 +185,19 @@ def evaluate(robot, genotypes, eval_time=30.0, workers=1, **settings):
 
 
 def evolve(robot, out, *, algorithm="de", population=40, generations=16, eval_time=30.0, seed=1, workers=1,
-           protocol="tree", bounds=None, force=False, progress=None, **settings):
+           protocol="tree", bounds=None, force=False, progress=None, gait_model="sinusoid", loss=0.0,
+           latency_ms=0.0, drift_ppm=0.0, random_phase=False, **settings):
     """Evolves a gait into the run folder ``out`` (as ``hormodular evolve``: log, checkpoint, gait
     tables keyed for the protocol). ``progress(record)`` is called after every generation with a
-    dict: generation, evaluations, best_cm_s, mean_cm_s, worst_cm_s, elapsed_s. Returns the folder,
-    the best speed, the best genotype (a genotype file's text) and the log."""
+    dict: generation, evaluations, best_cm_s, mean_cm_s, worst_cm_s, elapsed_s. ``gait_model="cpg"``
+    evolves coupled oscillators (a coupling K per key, bounds ``"K=min:max"``); with it, or with
+    ``loss``, ``latency_ms``, ``drift_ppm`` or ``random_phase``, every candidate runs the hormone
+    controller on that transport. Returns the folder, the best speed, the best genotype (a genotype
+    file's text) and the log."""
+    if not isinstance(gait_model, str):
+        raise TypeError(f"gait_model must be a gait model's name, not {gait_model!r}")
     return _core.evolve(_robot_path(robot), _path(out), algorithm, float(population), float(generations),
                         float(eval_time), float(seed), float(workers), protocol or "", bounds or "",
                         _flag_value("force", force),
-                        _flags(settings), progress)
+                        _flags(settings), progress, gait_model, float(loss), float(latency_ms), float(drift_ppm),
+                        _flag_value("random_phase", random_phase))

@@ -15,7 +15,7 @@ int main() {
     Diagnostics notes;
     auto gaits = std::make_shared<GaitLibrary>(
         readGaitLibrary(data / "gaits/thesis", {frequencyTablePath(data / "gaits/thesis")}, &notes));
-    HormoneController controller(loaded.robot, ModuleProgramSetup{Protocol::Thesis, gaits});
+    HormoneController controller(loaded.robot, ModuleProgramSetup{Protocol::thesis(), gaits});
     const SimulationSettings settings;
     MujocoSimulation simulation(MujocoModel::build(loaded.robot, settings));
     RunOptions options;
