@@ -2,7 +2,7 @@
 # The walking speed kept after each kind of scenario event: MultiDof-7-tripod on its tree gait
 # (gaits/tree, plus gaits/reconfiguration for the shape without the tail limb), one event at 10 s,
 # 30 s in all. Per event: steps to notice and to re-discover, the configuration the centre's part
-# found, speed before and after. Usage: bench/scenario-speeds.sh [seconds, default 30]
+# found (a part with no table runs the default gait), speed before and after. Usage: bench/scenario-speeds.sh [seconds, default 30]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 T=${1:-30}
@@ -17,7 +17,7 @@ while read -r line; do
 import json, sys
 e = json.load(sys.stdin)['events'][0]
 d = lambda s: '-' if s is None else '+%d' % (s - e['step'])
-name = e['configuration_name'] or ('no gait' if not e['configuration_has_gait'] else e['configuration'])
+name = e['configuration_name'] or ('no table: default gait' if not e['configuration_has_gait'] else e['configuration'])
 print('%-28s %8s %13s %-28s %12.2f %12.2f' % (e['event'], d(e['noticed_step']), d(e['rediscovered_step']), name,
                                              e['speed_before_cm_s'], e['speed_after_cm_s']))"
 done <<'EVENTS'

@@ -724,6 +724,26 @@ std::vector<Subcommand> everySubcommand() {
   };
 }
 
+// A name option given empty is an error naming it, never the default it would fall back to.
+TEST(HostileNames, AnEmptyProtocolOrGaitModelIsRefusedNamingTheOption) {
+  const std::pair<std::string, std::string> cases[] = {
+      {"simulate " + kTripod + " --gait-model ''", "--gait-model: give a gait model's name"},
+      {"simulate " + kTripod + " --protocol ''", "--protocol: give a protocol's name"},
+      {"evolve " + kTripod + " --out /no/such/folder --gait-model ''", "--gait-model: give a gait model's name"},
+      {"discover " + kTripod + " --protocol ''", "--protocol: give a protocol's name"},
+      {"genotype-to-table " + kSource + "/gaits/kusanagi-2.genotype " + kSource +
+           "/robots/kusanagi-2.xml -o /no/such/folder --gait-model ''",
+       "--gait-model: give a gait model's name"},
+      {"evolve " + kTripod + " --out /no/such/folder --gait-model square",
+       "--gait-model: \"square\" is not a gait model"},
+  };
+  for (const auto& [command, expected] : cases) {
+    const auto r = run(command);
+    EXPECT_EQ(r.exitCode, 1) << command << "\n" << r.out;
+    EXPECT_NE(r.out.find(expected), std::string::npos) << command << "\n" << r.out;
+  }
+}
+
 TEST(HostileNumbers, TheTableHoldsEverySubcommand) {
   std::set<std::string> covered;
   for (const auto& sub : everySubcommand()) covered.insert(sub.name());
