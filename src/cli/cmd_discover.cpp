@@ -95,8 +95,7 @@ void registerDiscoverCommand(CLI::App& app) {
       "discovery steps and the largest hormone payload. Default protocol: the gait folder's, else tree.");
   auto args = std::make_shared<DiscoverArgs>();
   sub->add_option("robot", args->robot, "Robot file (XML)")->required();
-  sub->add_option("--protocol", args->protocol, "thesis or tree (default: the gait folder's; tree without one)")
-      ->check(aName("a protocol"));
+  sub->add_option("--protocol", args->protocol, "thesis or tree (default: the gait folder's; tree without one)");
   sub->add_option("--gaits", args->gaits, "Gait folder: show each module's parameters")->check(CLI::ExistingDirectory);
   addTransportOptions(sub, args->transport);
   addNumberOption(sub, "--seed", args->seed, NumberRule::wholeBetween(0, 4294967295.0),

@@ -261,14 +261,12 @@ void registerEvolveCommand(CLI::App& app) {
   sub->add_option("--bounds", args->bounds,
                   "Gene bounds, e.g. A=0:80,O=-45:45,PHI=0:360,F=0:1.5 (defaults A=0:60,O=-15:15)");
   sub->add_option(
-         "--protocol", args->protocol,
-         "Evolve one parameter set per key of this protocol: tree (default) or thesis; the run's gait table is "
-         "keyed for it")
-      ->check(aName("a protocol"));
+      "--protocol", args->protocol,
+      "Evolve one parameter set per key of this protocol: tree (default) or thesis; the run's gait table is "
+      "keyed for it");
   sub->add_option("--gait-model", args->gaitModel,
                   "Gait model to evolve: sinusoid (default) or cpg (its coupling K per key is a gene too, bounds "
-                  "K=min:max within [0, 20]); cpg runs are evaluated with the hormone controller")
-      ->check(aName("a gait model"));
+                  "K=min:max within [0, 20]); cpg runs are evaluated with the hormone controller");
   addTransportOptions(sub, args->transport);
   addNumberOption(sub, "--workers", args->workers, NumberRule::wholeBetween(1, 1024),
                   "Evaluation threads (default: all cores)");

@@ -31,12 +31,10 @@ void registerGenotypeToTableCommand(CLI::App& app) {
       ->required();
   sub->add_option("--protocol", args->protocol,
                   "Key the table for this protocol: thesis or tree (default: what the folder "
-                  "holds; tree for a new one)")
-      ->check(aName("a protocol"));
+                  "holds; tree for a new one)");
   sub->add_option("--gait-model", args->gaitModel,
                   "The genotype's gait model: sinusoid (rows A O Phi) or cpg (rows A O Phi K); default: what the "
-                  "folder records, else sinusoid. The folder records it")
-      ->check(aName("a gait model"));
+                  "folder records, else sinusoid. The folder records it");
   sub->add_flag("--normalized", args->normalized,
                 "The genotype holds the seed's normalised genes in [-1, 1], as one vector (spaces, "
                 "commas or lines)");

@@ -15,16 +15,6 @@
 
 namespace hormodular::cli {
 
-// A name option (--protocol, --gait-model): an empty value is an error naming the option, never
-// the default it would otherwise fall back to.
-inline CLI::Validator aName(const std::string& what) {
-  return CLI::Validator(
-      [what](std::string& value) {
-        return value.empty() ? "give " + what + "'s name, not an empty value" : std::string();
-      },
-      "NAME");
-}
-
 namespace detail {
 template <class T>
 struct NumberTarget {

@@ -36,12 +36,10 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
       ->check(CLI::ExistingDirectory)
       ->allow_extra_args(false);
   app->add_option("--protocol", protocol,
-                  "Hormone protocol: thesis or tree (default: what the gait folder was made for)")
-      ->check(aName("a protocol"));
+                  "Hormone protocol: thesis or tree (default: what the gait folder was made for)");
   app->add_option("--gait-model", gaitModel,
                   "Gait model: sinusoid or cpg (coupled oscillators; default: what the gait folder records, else "
-                  "sinusoid)")
-      ->check(aName("a gait model"));
+                  "sinusoid)");
   app->add_flag("--no-default-gait", noDefaultGait,
                 "Tree protocol: a configuration with no gait table holds still (default: it runs the default gait)");
   addNumberOption(app, "--imu-noise", imuNoise, NumberRule::between(0, 180, " degrees"),

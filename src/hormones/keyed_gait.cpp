@@ -79,10 +79,16 @@ void writeKeyedGait(const KeyedGait& gait, const std::filesystem::path& folder, 
 }
 
 std::vector<std::filesystem::path> keyedGaitOutputs(const KeyedGait& gait, const std::filesystem::path& folder) {
-  std::vector<std::filesystem::path> files =
-      gait.protocol.usesIndex()
-          ? std::vector{folder / kTreeIndexFile, treeTablePath(folder, gait.configuration, gait.robotName)}
-          : std::vector{gaitTablePath(folder, static_cast<int>(gait.configuration)), frequencyTablePath(folder)};
+  // Pushed one by one: a conditional between two initializer lists ends the lists' lifetime early
+  // under GCC 12 (AddressSanitizer's stack-use-after-scope).
+  std::vector<std::filesystem::path> files;
+  if (gait.protocol.usesIndex()) {
+    files.push_back(folder / kTreeIndexFile);
+    files.push_back(treeTablePath(folder, gait.configuration, gait.robotName));
+  } else {
+    files.push_back(gaitTablePath(folder, static_cast<int>(gait.configuration)));
+    files.push_back(frequencyTablePath(folder));
+  }
   if (gait.model->name() != kDefaultGaitModelName) files.push_back(folder / kGaitModelFile);
   return files;
 }

@@ -724,16 +724,16 @@ std::vector<Subcommand> everySubcommand() {
   };
 }
 
-// A name option given empty is an error naming it, never the default it would fall back to.
+// The new name options too: given empty, an error naming the option, never the default.
 TEST(HostileNames, AnEmptyProtocolOrGaitModelIsRefusedNamingTheOption) {
   const std::pair<std::string, std::string> cases[] = {
-      {"simulate " + kTripod + " --gait-model ''", "--gait-model: give a gait model's name"},
-      {"simulate " + kTripod + " --protocol ''", "--protocol: give a protocol's name"},
-      {"evolve " + kTripod + " --out /no/such/folder --gait-model ''", "--gait-model: give a gait model's name"},
-      {"discover " + kTripod + " --protocol ''", "--protocol: give a protocol's name"},
+      {"simulate " + kTripod + " --gait-model ''", "--gait-model: the value is empty"},
+      {"simulate " + kTripod + " --protocol ''", "--protocol: the value is empty"},
+      {"evolve " + kTripod + " --out /no/such/folder --gait-model ''", "--gait-model: the value is empty"},
+      {"discover " + kTripod + " --protocol ''", "--protocol: the value is empty"},
       {"genotype-to-table " + kSource + "/gaits/kusanagi-2.genotype " + kSource +
            "/robots/kusanagi-2.xml -o /no/such/folder --gait-model ''",
-       "--gait-model: give a gait model's name"},
+       "--gait-model: the value is empty"},
       {"evolve " + kTripod + " --out /no/such/folder --gait-model square",
        "--gait-model: \"square\" is not a gait model"},
   };

@@ -134,6 +134,25 @@ TEST(Cpg, InLockStepACpgRunsTheSinusoidsGait) {
   EXPECT_EQ(cpg.maxPayloadBytes(), kMaxPayloadBytes);  // TreeHead 16, Phase 2
 }
 
+TEST(Cpg, ModuleThreadsRunTheSameCoupledGaitAsOneThread) {
+  const auto r = robot("multidof-9-quad.xml");
+  TransportSettings threads;
+  threads.threads = true;
+  HormoneController one(r, setupFor("cpg")), many(r, setupFor("cpg"), threads);
+  std::vector<double> a(9), b(9);
+  for (long k = 0; k < 400; ++k) {
+    const ControlTick tick{k, static_cast<double>(k) * 0.005, 0.005};
+    for (HormoneController* c : {&one, &many})
+      if (k % 20 == 0) c->communicate(k / 20, tick, {});
+    one.jointTargets(tick, {}, a);
+    many.jointTargets(tick, {}, b);
+    for (HormoneController* c : {&one, &many})
+      if (k % 20 == 0) c->deliver(k / 20);
+    ASSERT_EQ(a, b) << "control step " << k;
+  }
+  EXPECT_TRUE(many.phaseErrorDeg(2.0).has_value());
+}
+
 TEST(Cpg, WithoutCouplingTheRandomPhasesStayApart) {
   // The same run with K = 0 in every row: nothing pulls the phases together.
   auto gaits = std::make_shared<GaitLibrary>(*treeGaits());
