@@ -15,8 +15,8 @@ namespace hormodular {
 namespace {
 constexpr const char* kIndexHeadline = "# hormodular gait folder for the ";
 constexpr const char* kIndexHeadlineEnd = " protocol";
-}  // namespace
 
+// The protocol an index's first line names; nullopt for an index without that line (tree).
 std::optional<Protocol> protocolNamedByIndex(const std::string& text, const std::string& fileName) {
   const std::string first = text.substr(0, text.find('\n'));
   if (first.rfind(kIndexHeadline, 0) != 0) return std::nullopt;
@@ -28,6 +28,7 @@ std::optional<Protocol> protocolNamedByIndex(const std::string& text, const std:
   throw Error({fileName, 1},
               "keyed for the " + name + " protocol, which this program does not know (" + protocolNamesText() + ")");
 }
+}  // namespace
 
 std::string signatureText(std::uint64_t signature) {
   char text[17];
