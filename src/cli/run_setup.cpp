@@ -194,7 +194,7 @@ PreparedRun prepareRun(const RunCli& args, Diagnostics* notes) {
     auto gaits = std::make_shared<GaitLibrary>();
     gaits->protocol = protocol;
     if (sources.empty() && protocol.usesIndex()) {
-      run.gaitSource = "no gait folder (--gaits DIR or <gaitTableFolder>)";
+      run.gaitSource = "no gait folder: --gaits DIR or <gaitTableFolder>";
     } else if (run.outcome->configuration || run.scenario) {
       if (sources.empty())
         throw Error(
