@@ -23,10 +23,6 @@ void registerBoardCommand(CLI::App& app);
 void registerGenerateRobotCommand(CLI::App& app);
 void registerModuleCadCommand(CLI::App& app);
 
-// An empty value ("--protocol ''") names nothing and is no number: an error naming the option, for
-// every option and argument of every subcommand (never silently the default). Call after registering.
-void refuseEmptyValues(CLI::App& app);
-
 // Notes and warnings go to stderr so that stdout stays machine-readable.
 void printDiagnostics(const Diagnostics& diagnostics);
 

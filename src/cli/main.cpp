@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/number_option.hpp"
 #include "cli/run_setup.hpp"
 #include "evolve/mpi.hpp"
 
@@ -29,6 +30,8 @@ std::string parseErrorText(const CLI::ParseError& e) {
   if (std::regex_match(text, m, std::regex("(-[-a-zA-Z0-9]+): At Most 1 required but received ([0-9]+)")))
     return m[1].str() + ": given " + m[2].str() + " times; give it once";
   const std::string extras = "The following arguments were not expected: ";
+  const std::string extra = "The following argument was not expected: ";
+  if (text.rfind(extra, 0) == 0) return "this command does not take: " + text.substr(extra.size());
   if (text.rfind(extras, 0) == 0) {
     std::istringstream words(text.substr(extras.size()));
     std::vector<std::string> list{std::istream_iterator<std::string>(words), std::istream_iterator<std::string>()};
@@ -37,17 +40,6 @@ std::string parseErrorText(const CLI::ParseError& e) {
     return "this command does not take: " + inOrder;
   }
   return text;
-}
-
-void refuseEmptyValues(CLI::App& app) {
-  const CLI::Validator notEmpty(
-      [](std::string& value) {
-        return value.empty() ? std::string("the value is empty (give one, or leave the option out)") : std::string();
-      },
-      "", "not empty");
-  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
-    for (CLI::Option* option : sub->get_options([](CLI::Option* o) { return o->get_type_size_max() > 0; }))
-      option->check(notEmpty);
 }
 
 }  // namespace hormodular::cli

@@ -10,10 +10,27 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "hormodular/files.hpp"
 
 namespace hormodular::cli {
+
+// An empty value ("--protocol ''") names nothing and is no number: an error naming the option, for
+// every option and argument of the app and of every subcommand (never silently the default). Call
+// after registering: the CLI and the Python module's flag parser both do.
+inline void refuseEmptyValues(CLI::App& app) {
+  const CLI::Validator notEmpty(
+      [](std::string& value) {
+        return value.empty() ? std::string("the value is empty (give one, or leave the option out)") : std::string();
+      },
+      "", "not empty");
+  std::vector<CLI::App*> apps{&app};
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) apps.push_back(sub);
+  for (CLI::App* each : apps)
+    for (CLI::Option* option : each->get_options([](CLI::Option* o) { return o->get_type_size_max() > 0; }))
+      option->check(notEmpty);
+}
 
 namespace detail {
 template <class T>

@@ -151,6 +151,10 @@ PreparedRun prepareRun(const RunCli& args, Diagnostics* notes) {
   if (args.openLoop) {
     if (!hasParams) throw Error("--open-loop needs --params GENOTYPE (one \"A O Phi\" line per module, then f)");
     if (!args.protocol.empty()) throw Error("--protocol applies to the hormone controller, not to --open-loop");
+    if (!args.gaitModel.empty() || args.noDefaultGait)
+      throw Error(
+          "--gait-model and --no-default-gait apply to the hormone controller, not to --open-loop (its genotype "
+          "runs as the sinusoid)");
     if (args.imuNoise != 0)
       throw Error("--imu-noise applies to the hormone controller (its modules read their IMU), not to --open-loop");
     if (!args.scenario.empty()) throw Error("--scenario applies to the hormone controller, not to --open-loop");

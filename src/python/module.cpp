@@ -15,6 +15,7 @@
 #include <future>
 
 #include "cli/discovery.hpp"
+#include "cli/number_option.hpp"
 #include "cli/robot_json.hpp"
 #include "cli/run_setup.hpp"
 #include "cli/simulation_run.hpp"
@@ -38,6 +39,7 @@ template <class AddOptions>
 void parseFlags(const std::string& what, std::vector<std::string> flags, AddOptions addOptions) {
   CLI::App app{what};
   addOptions(&app);
+  cli::refuseEmptyValues(app);
   std::reverse(flags.begin(), flags.end());
   try {
     app.parse(flags);

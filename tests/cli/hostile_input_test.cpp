@@ -725,7 +725,7 @@ std::vector<Subcommand> everySubcommand() {
 }
 
 // The new name options too: given empty, an error naming the option, never the default.
-TEST(HostileNames, AnEmptyProtocolOrGaitModelIsRefusedNamingTheOption) {
+TEST(HostileNames, TheGaitModelOptionsRefuseEmptyTwiceWrongCommandAndBadCompany) {
   const std::pair<std::string, std::string> cases[] = {
       {"simulate " + kTripod + " --gait-model ''", "--gait-model: the value is empty"},
       {"simulate " + kTripod + " --protocol ''", "--protocol: the value is empty"},
@@ -736,6 +736,20 @@ TEST(HostileNames, AnEmptyProtocolOrGaitModelIsRefusedNamingTheOption) {
        "--gait-model: the value is empty"},
       {"evolve " + kTripod + " --out /no/such/folder --gait-model square",
        "--gait-model: \"square\" is not a gait model"},
+      {"simulate " + kTripod + " --gait-model cpg --gait-model cpg", "--gait-model: given 2 times; give it once"},
+      {"discover " + kTripod + " --gait-model cpg", "this command does not take: --gait-model cpg"},
+      {"inspect " + kTripod + " --no-default-gait", "this command does not take: --no-default-gait"},
+      {"simulate " + kTripod + " --open-loop --params " + kSource +
+           "/gaits/thesis/multidof-7-tripod.genotype --gait-model cpg",
+       "--gait-model and --no-default-gait apply to the hormone controller, not to --open-loop"},
+      {"simulate " + kTripod + " --open-loop --params " + kSource +
+           "/gaits/thesis/multidof-7-tripod.genotype --no-default-gait",
+       "--gait-model and --no-default-gait apply to the hormone controller, not to --open-loop"},
+      {"evolve " + kTripod + " --out /no/such/folder --bounds K=0:3", "the sinusoid gait model has no gene K"},
+      {"evolve " + kTripod + " --out /no/such/folder --gait-model cpg --bounds K=0:inf",
+       "bounds: \"inf\" is not a number"},
+      {"evolve " + kTripod + " --out /no/such/folder --loss 0.1 --protocol thesis",
+       "the thesis protocol does not run on the concurrent transport"},
   };
   for (const auto& [command, expected] : cases) {
     const auto r = run(command);

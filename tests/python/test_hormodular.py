@@ -214,6 +214,8 @@ def test_the_cpg_gait_model_from_python_equals_the_cli(tmp_path):
     assert run.report["phase_locking"]["max_error_deg"] <= 10
     with pytest.raises(hormodular.Error, match="not a gait model"):
         hormodular.simulate(TRIPOD, gaits=TREE_GAITS, gait_model="square", time=1)
+    with pytest.raises(hormodular.Error, match="--gait-model: the value is empty"):  # as the CLI, never the default
+        hormodular.simulate(TRIPOD, gaits=TREE_GAITS, gait_model="", time=1)
     # Evolved as a cpg on drifting clocks: the folder records the model and its tables hold K.
     out = tmp_path / "cpg"
     result = hormodular.evolve(TRIPOD, out, population=6, generations=1, eval_time=1, seed=2, gait_model="cpg",
