@@ -2,6 +2,7 @@
 #include "hormodular/hormones/keyed_gait.hpp"
 
 #include <map>
+#include <optional>
 
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
@@ -46,21 +47,21 @@ void writeKeyedGait(const KeyedGait& gait, const std::filesystem::path& folder, 
       !std::filesystem::is_directory(folder, ec))
     throw Error({folder.string(), 0}, "cannot make the gait folder: it is not a folder");
   const bool exists = std::filesystem::is_directory(folder);
+  const std::optional<Protocol> keyedFor = exists ? std::optional(gaitFolderProtocol(folder)) : std::nullopt;
   if (gait.protocol.usesIndex()) {
-    if (kind == GaitFolderKind::Gaits && exists && !gaitFolderProtocol(folder).usesIndex()) {
+    if (kind == GaitFolderKind::Gaits && keyedFor && !keyedFor->usesIndex()) {
       for (const auto& entry : std::filesystem::directory_iterator(folder))
         if (configurationOfTableFile(entry.path().filename().string()))
           throw Error({folder.string(), 0}, "holds thesis-protocol gait tables (" + entry.path().filename().string() +
                                                 "): write tree-protocol gaits into another folder");
     }
-    if (exists && gaitFolderProtocol(folder).usesIndex() && !(gaitFolderProtocol(folder) == gait.protocol))
-      throw Error({folder.string(), 0}, "is keyed for the " + gaitFolderProtocol(folder).name() +
-                                            " protocol (index.txt): write " + gait.protocol.name() +
-                                            "-protocol gaits into another folder");
+    if (keyedFor && keyedFor->usesIndex() && !(*keyedFor == gait.protocol))
+      throw Error({folder.string(), 0}, "is keyed for the " + keyedFor->name() + " protocol (index.txt): write " +
+                                            gait.protocol.name() + "-protocol gaits into another folder");
     writeTreeGait(folder, gait.configuration, gait.robotName, gait.table, gait.frequency, *gait.model, gait.protocol);
     return;
   }
-  if (exists && gaitFolderProtocol(folder).usesIndex())
+  if (keyedFor && keyedFor->usesIndex())
     throw Error({folder.string(), 0},
                 "is a tree-protocol gait folder (index.txt): write thesis gaits into another folder");
   std::filesystem::create_directories(folder, ec);

@@ -34,19 +34,25 @@ ModuleProgramSetup setupFor(const std::string& model, std::shared_ptr<const Gait
   return setup;
 }
 
-// Runs the controller without physics for `seconds` at a 5 ms control period and returns the
-// largest neighbour phase error at each whole second.
+// Control step k (5 ms) of a run without physics; in lock step, a communication every 20 steps.
+double controlStep(HormoneController& controller, long k, std::vector<double>& targets) {
+  const ControlTick tick{k, static_cast<double>(k) * 0.005, 0.005};
+  const bool communication = !controller.concurrent() && k % 20 == 0;
+  if (communication) controller.communicate(k / 20, tick, {});
+  controller.jointTargets(tick, {}, targets);
+  if (communication) controller.deliver(k / 20);
+  return tick.time;
+}
+
+// Runs the controller without physics for `seconds` and returns the largest neighbour phase error
+// at each whole second.
 std::vector<double> phaseErrors(HormoneController& controller, double seconds) {
-  const double dt = 0.005;
   std::vector<double> targets(controller.moduleCount());
   std::vector<double> errors;
-  const long steps = std::lround(seconds / dt);
+  const long steps = std::lround(seconds / 0.005);
   for (long k = 0; k <= steps; ++k) {
-    const ControlTick tick{k, static_cast<double>(k) * dt, dt};
-    if (!controller.concurrent() && k % 20 == 0) controller.communicate(k / 20, tick, {});
-    controller.jointTargets(tick, {}, targets);
-    if (!controller.concurrent() && k % 20 == 0) controller.deliver(k / 20);
-    if (k % 200 == 0) errors.push_back(controller.phaseErrorDeg(tick.time).value_or(999));
+    const double time = controlStep(controller, k, targets);
+    if (k % 200 == 0) errors.push_back(controller.phaseErrorDeg(time).value_or(999));
   }
   return errors;
 }
@@ -97,11 +103,10 @@ TEST(Cpg, LockedPhaseDifferencesAreTheTablesUnderLatency) {
     int samples = 0;
     double worst = 0;
     for (long k = 0; k <= 6000; ++k) {
-      const ControlTick tick{k, static_cast<double>(k) * 0.005, 0.005};
-      controller.jointTargets(tick, {}, targets);
+      const double time = controlStep(controller, k, targets);
       if (k >= 2000 && k % 20 == 0) {
         ++samples;
-        for (const auto& p : controller.phasePairs(tick.time)) {
+        for (const auto& p : controller.phasePairs(time)) {
           sum[{p.a, p.b}] += p.errorDeg;
           worst = std::max(worst, std::abs(p.errorDeg));
         }
@@ -120,13 +125,8 @@ TEST(Cpg, InLockStepACpgRunsTheSinusoidsGait) {
   std::vector<double> a(7), b(7);
   double worst = 0;
   for (long k = 0; k < 4000; ++k) {
-    const ControlTick tick{k, static_cast<double>(k) * 0.005, 0.005};
-    for (HormoneController* c : {&cpg, &sinusoid})
-      if (k % 20 == 0) c->communicate(k / 20, tick, {});
-    cpg.jointTargets(tick, {}, a);
-    sinusoid.jointTargets(tick, {}, b);
-    for (HormoneController* c : {&cpg, &sinusoid})
-      if (k % 20 == 0) c->deliver(k / 20);
+    controlStep(cpg, k, a);
+    controlStep(sinusoid, k, b);
     for (size_t i = 0; i < 7; ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
   }
   EXPECT_LT(worst, 0.1);  // degrees of joint angle: the phase on the wire has 2^16 steps a turn
@@ -141,13 +141,8 @@ TEST(Cpg, ModuleThreadsRunTheSameCoupledGaitAsOneThread) {
   HormoneController one(r, setupFor("cpg")), many(r, setupFor("cpg"), threads);
   std::vector<double> a(9), b(9);
   for (long k = 0; k < 400; ++k) {
-    const ControlTick tick{k, static_cast<double>(k) * 0.005, 0.005};
-    for (HormoneController* c : {&one, &many})
-      if (k % 20 == 0) c->communicate(k / 20, tick, {});
-    one.jointTargets(tick, {}, a);
-    many.jointTargets(tick, {}, b);
-    for (HormoneController* c : {&one, &many})
-      if (k % 20 == 0) c->deliver(k / 20);
+    controlStep(one, k, a);
+    controlStep(many, k, b);
     ASSERT_EQ(a, b) << "control step " << k;
   }
   EXPECT_TRUE(many.phaseErrorDeg(2.0).has_value());
