@@ -148,18 +148,21 @@ add_executable(hormodular
   src/cli/cmd_generate_robot.cpp
   src/cli/cmd_module_cad.cpp
   src/cli/mesh_options.cpp
+  src/cli/run_options.cpp
 )
-# What the CLI and the Python module share: the run options, one simulated run and its report, the
-# protocol alone, a robot as JSON. Not installed: the installed API is the packages.
-add_library(hormodular_frontend STATIC
-  src/cli/sim_options.cpp src/cli/run_setup.cpp src/cli/simulation_run.cpp src/cli/discovery.cpp src/cli/robot_json.cpp)
-target_include_directories(hormodular_frontend PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_compile_options(hormodular_frontend PRIVATE ${HORMODULAR_WARNINGS})
-target_link_libraries(hormodular_frontend PUBLIC hormodular::hormodular CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The application layer (src/app) the CLI and the Python module share: typed requests, one
+# simulated run and its report, the protocol alone, a robot as JSON. It knows no CLI11. Not
+# installed: the installed API is the packages.
+add_library(hormodular_app STATIC
+  src/app/options.cpp src/app/run_setup.cpp src/app/simulation_run.cpp src/app/discovery.cpp src/app/robot_json.cpp
+  src/app/render_run.cpp)
+target_include_directories(hormodular_app PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(hormodular_app PRIVATE ${HORMODULAR_WARNINGS})
+target_link_libraries(hormodular_app PUBLIC hormodular::hormodular nlohmann_json::nlohmann_json)
 target_include_directories(hormodular PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(hormodular PRIVATE ${HORMODULAR_WARNINGS})
 target_compile_definitions(hormodular PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
-target_link_libraries(hormodular PRIVATE hormodular_frontend glfw)
+target_link_libraries(hormodular PRIVATE hormodular_app CLI11::CLI11 glfw)
 set_target_properties(hormodular PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # The man page, from the program's own --help texts.
 add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/hormodular.1
@@ -198,7 +201,11 @@ target_link_libraries(hormodular_all INTERFACE ${HORMODULAR_PACKAGES})
 # The CLI and the Python module sit on top of every package.
 string(REPLACE "hormodular_" "" HORMODULAR_PACKAGE_NAMES "${HORMODULAR_PACKAGES}")
 list(JOIN HORMODULAR_PACKAGE_NAMES "," all_packages)
-file(APPEND ${HORMODULAR_LAYERING_TABLE} "cli owns=src/cli/,src/python/ depends=${all_packages}\n")
+# The application layer sits on every package; the CLI and the Python module on it, and neither on
+# the other.
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "app owns=src/app/ depends=${all_packages}\n")
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "cli owns=src/cli/ depends=app\n")
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "python owns=src/python/ depends=app\n")
 # The system's Python (Debian's numpy, pytest and pybind11 are built for it), not one first on PATH.
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)
@@ -229,14 +236,24 @@ if(pybind11_FOUND)
   set_target_properties(hormodular_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${HORMODULAR_PYTHON_DIR}/hormodular)
   target_compile_options(hormodular_python PRIVATE ${HORMODULAR_WARNINGS})
   target_compile_definitions(hormodular_python PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
-  target_link_libraries(hormodular_python PRIVATE hormodular_frontend)
-  add_custom_command(TARGET hormodular_python POST_BUILD
-    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${PROJECT_SOURCE_DIR}/src/python/hormodular/__init__.py
-            ${HORMODULAR_PYTHON_DIR}/hormodular/__init__.py VERBATIM)
+  target_link_libraries(hormodular_python PRIVATE hormodular_app)
+  # The package's Python files beside the module, copied whenever they change.
+  set(HORMODULAR_PYTHON_FILES __init__.py __init__.pyi py.typed)
+  set(copied)
+  foreach(file IN LISTS HORMODULAR_PYTHON_FILES)
+    add_custom_command(OUTPUT ${HORMODULAR_PYTHON_DIR}/hormodular/${file}
+      COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/src/python/hormodular/${file}
+              ${HORMODULAR_PYTHON_DIR}/hormodular/${file}
+      DEPENDS ${PROJECT_SOURCE_DIR}/src/python/hormodular/${file} VERBATIM)
+    list(APPEND copied ${HORMODULAR_PYTHON_DIR}/hormodular/${file})
+  endforeach()
+  add_custom_target(hormodular_python_files ALL DEPENDS ${copied})
+  add_dependencies(hormodular_python hormodular_python_files)
   set(HORMODULAR_PYTHON_INSTALL_DIR lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages
       CACHE STRING "Where the Python package goes, under the install prefix")
   install(TARGETS hormodular_python LIBRARY DESTINATION ${HORMODULAR_PYTHON_INSTALL_DIR}/hormodular)
-  install(FILES src/python/hormodular/__init__.py DESTINATION ${HORMODULAR_PYTHON_INSTALL_DIR}/hormodular)
+  list(TRANSFORM HORMODULAR_PYTHON_FILES PREPEND src/python/hormodular/)
+  install(FILES ${HORMODULAR_PYTHON_FILES} DESTINATION ${HORMODULAR_PYTHON_INSTALL_DIR}/hormodular)
 else()
   message(STATUS "pybind11 or the Python headers not found: no Python module (./run deps installs pybind11-dev python3-dev)")
 endif()

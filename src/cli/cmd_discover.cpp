@@ -3,10 +3,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "app/discovery.hpp"
 #include "cli/commands.hpp"
-#include "cli/discovery.hpp"
 #include "cli/number_option.hpp"
-#include "cli/run_setup.hpp"
+#include "cli/run_options.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/threaded_run.hpp"
@@ -14,6 +14,10 @@
 namespace hormodular::cli {
 
 namespace {
+
+struct DiscoverArgs : DiscoverRequest {
+  bool json = false;
+};
 
 void discover(const DiscoverArgs& args) {
   const Discovery d = printingNotes([&](Diagnostics* notes) { return runDiscovery(args, notes); });
@@ -98,7 +102,7 @@ void registerDiscoverCommand(CLI::App& app) {
   sub->add_option("--protocol", args->protocol, "thesis or tree (default: the gait folder's; tree without one)");
   sub->add_option("--gaits", args->gaits, "Gait folder: show each module's parameters")->check(CLI::ExistingDirectory);
   addTransportOptions(sub, args->transport);
-  addNumberOption(sub, "--seed", args->seed, NumberRule::wholeBetween(0, 4294967295.0),
+  addNumberOption(sub, "--seed", args->seed, options::seed().rule,
                   "Seed of the concurrent transport's clocks, losses and delays (default 1)");
   sub->add_flag("--threads", args->threads,
                 "Run every module program on its own thread, exchanging hormones through bounded queues");

@@ -12,8 +12,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/number_option.hpp"
-#include "cli/run_setup.hpp"
-#include "cli/sim_options.hpp"
+#include "cli/run_options.hpp"
 #include "evolve/mpi.hpp"
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/evolve/evolution.hpp"
@@ -77,7 +76,7 @@ class Progress {
 pagmo::bfe makeEvaluator(const EvolveArgs& args) {
   if (args.mpi) return pagmo::bfe(MpiEvaluator{});
   if (args.workers < 1) throw Error("--workers must be at least 1");
-  return pagmo::bfe(ThreadEvaluator{args.workers});
+  return pagmo::bfe(ThreadEvaluator{args.workers, nullptr});
 }
 
 // Names only the files really written.

@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
-#include "cli/sim_options.hpp"
+#include "cli/run_options.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
 

@@ -3,7 +3,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/number_option.hpp"
-#include "cli/run_setup.hpp"
+#include "cli/run_options.hpp"
 #include "hormodular/evolve/gait_problem.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"

@@ -4,8 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "app/robot_json.hpp"
 #include "cli/commands.hpp"
-#include "cli/robot_json.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/topology/robot_description.hpp"
 #include "hormodular/topology/robot_writer.hpp"

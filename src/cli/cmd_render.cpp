@@ -5,10 +5,11 @@
 #include <iostream>
 #include <regex>
 
+#include "app/render_run.hpp"
 #include "cli/commands.hpp"
 #include "cli/mesh_options.hpp"
 #include "cli/number_option.hpp"
-#include "cli/run_setup.hpp"
+#include "cli/run_options.hpp"
 #include "hormodular/sim/scenario_run.hpp"
 #include "hormodular/viz/render.hpp"
 
@@ -36,44 +37,28 @@ std::pair<int, int> parseSize(const std::string& text) {
 
 void render(const RenderArgs& args) {
   const auto [width, height] = parseSize(args.size);
-  if (width < 16 || height < 16 || width > 8192 || height > 8192)
-    throw Error("--size " + args.size + ": each side must be 16..8192 pixels");
-  if (args.strip == 0)
-    checkVideoOutput(args.output, width, height);
-  else
-    checkStripOutput(args.output);
-  PreparedRun prepared = prepareRun(args.run);
-  refuseOutputOverInput(prepared, args.output);
-  if (!prepared.unrecognisedMessage().empty()) std::cerr << "note: " << prepared.unrecognisedMessage() << "\n";
-  const RobotDescription& robot = *prepared.loaded.robot;
-  const auto model =
-      prepared.scenario
-          ? MujocoModel::build(prepared.loaded.robot, prepared.settings, initialContactCapacity(robot),
-                               args.meshes.load(prepared.settings), scenarioBolts(*prepared.scenario, robot))
-          : MujocoModel::build(prepared.loaded.robot, prepared.settings, args.meshes.load(prepared.settings));
-  RenderJob job;
-  job.view.width = width;
-  job.view.height = height;
-  job.view.shadows = args.shadows;
-  job.view.gl = glBackendFromEnvironment();
-  job.view.cameraDistance = args.cameraDistance;
-  job.fps = args.fps;
-  job.strip = args.strip;
-  job.gaitFrequency = prepared.gaitFrequency;
-  job.colours = [&prepared] { return prepared.moduleColours(); };
+  RenderRequest request;
+  request.run = args.run;
+  request.output = args.output;
+  request.width = width;
+  request.height = height;
+  request.fps = args.fps;
+  request.strip = args.strip;
+  request.shadows = args.shadows;
+  request.cameraDistance = args.cameraDistance;
+  const MeshCli meshes = args.meshes;
+  request.meshes = [meshes](const SimulationSettings& settings) { return meshes.load(settings); };
   const bool tty = ::isatty(2);
-  job.progress = [tty](size_t done, size_t total) {
+  request.progress = [tty](size_t done, size_t total) {
     if (tty && (done % 10 == 0 || done == total))
       std::cerr << "\r\033[Krendering frame " << done << "/" << total << std::flush;
   };
-  if (prepared.scenario)
-    job.run = [&prepared](MujocoSimulation& simulation, const RunOptions& options) {
-      runScenario(simulation, *prepared.hormones, *prepared.scenario, options, prepared.gaits.get());
-    };
-  const RenderResult result = renderRun(model, *prepared.controller, prepared.options, job, args.output);
+  const RenderOutcome outcome = printingNotes([&](Diagnostics* notes) { return renderToFile(request, notes); });
   if (tty) std::cerr << "\n";
-  std::cout << "wrote " << args.output << " (" << result.frames << (args.strip ? " frames side by side, " : " frames, ")
-            << width << "x" << height << ", " << result.backend << ")\n";
+  if (!outcome.note.empty()) std::cerr << "note: " << outcome.note << "\n";
+  std::cout << "wrote " << args.output << " (" << outcome.result.frames
+            << (args.strip ? " frames side by side, " : " frames, ") << width << "x" << height << ", "
+            << outcome.result.backend << ")\n";
 }
 
 }  // namespace

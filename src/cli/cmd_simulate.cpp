@@ -6,10 +6,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "app/simulation_run.hpp"
 #include "cli/commands.hpp"
 #include "cli/number_option.hpp"
-#include "cli/run_setup.hpp"
-#include "cli/simulation_run.hpp"
+#include "cli/run_options.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/protocol.hpp"

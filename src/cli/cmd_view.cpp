@@ -12,7 +12,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/mesh_options.hpp"
-#include "cli/run_setup.hpp"
+#include "cli/run_options.hpp"
 #include "hormodular/sim/scenario_recording.hpp"
 #include "hormodular/sim/scenario_run.hpp"
 #include "hormodular/viz/render.hpp"

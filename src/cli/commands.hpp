@@ -6,7 +6,11 @@
 
 #include "hormodular/error.hpp"
 
+namespace hormodular::app {}
+
 namespace hormodular::cli {
+
+using namespace hormodular::app;  // the CLI is a face of the application layer (src/app)
 
 void registerIdCommand(CLI::App& app);
 void registerInspectCommand(CLI::App& app);

@@ -9,7 +9,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/number_option.hpp"
-#include "cli/run_setup.hpp"
+#include "cli/run_options.hpp"
 #include "evolve/mpi.hpp"
 
 namespace hormodular::cli {

@@ -51,14 +51,17 @@ pagmo::vector_double ThreadEvaluator::operator()(const pagmo::problem& problem, 
   const auto nx = problem.get_nx();
   const size_t count = dvs.size() / nx;
   pagmo::vector_double fitness(count);
-  forEachIndex(count, workers, [&] {
-    // Each thread its own copy: pagmo counts the evaluations on the population's problem itself.
-    return [&, local = problem](size_t i) {
-      const pagmo::vector_double x(dvs.begin() + static_cast<long>(i * nx),
-                                   dvs.begin() + static_cast<long>((i + 1) * nx));
-      fitness[i] = local.fitness(x)[0];
-    };
-  });
+  forEachIndex(
+      count, workers,
+      [&] {
+        // Each thread its own copy: pagmo counts the evaluations on the population's problem itself.
+        return [&, local = problem](size_t i) {
+          const pagmo::vector_double x(dvs.begin() + static_cast<long>(i * nx),
+                                       dvs.begin() + static_cast<long>((i + 1) * nx));
+          fitness[i] = local.fitness(x)[0];
+        };
+      },
+      stop.get());
   return fitness;
 }
 

@@ -70,7 +70,7 @@ pagmo::vector_double MpiEvaluator::operator()(const pagmo::problem& problem, con
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   const auto nx = problem.get_nx();
   const size_t count = dvs.size() / nx;
-  if (size < 2) return ThreadEvaluator{1}(problem, dvs);  // no worker ranks: evaluate here
+  if (size < 2) return ThreadEvaluator{1, nullptr}(problem, dvs);  // no worker ranks: evaluate here
   pagmo::vector_double fitness(count);
   std::vector<double> message(nx + 1);
   size_t sent = 0, received = 0;

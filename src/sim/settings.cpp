@@ -94,20 +94,25 @@ SimulationSettings readSettingsFile(const std::filesystem::path& file, Simulatio
   const std::string text = readTextFile(file);
   const nlohmann::json json = parseJson(text, file.string());
   if (!json.is_object()) throw Error({file.string(), 0}, "a settings file holds one JSON object");
+  return settingsFromJson(json, std::move(base), file.string());
+}
+
+SimulationSettings settingsFromJson(const nlohmann::json& json, SimulationSettings base, const std::string& where) {
+  const SourceLocation file{where, 0};
   if (json.contains("module")) {  // first: the keys below override its servo values
     const auto& value = json.at("module");
-    if (!value.is_string()) throw Error({file.string(), 0}, "\"module\" must be a module name");
+    if (!value.is_string()) throw Error(file, "\"module\" must be a module name");
     try {
       base = withModule(base, value.get<std::string>());
     } catch (const Error& e) {
-      throw Error({file.string(), 0}, e.message());
+      throw Error(file, e.message());
     }
   }
   for (const auto& [key, value] : json.items()) {
     if (key == "module") continue;
     if (key == "solver_iterations") {
       if (!value.is_number_integer() || std::abs(value.get<double>()) > 1e9)  // never wrapped into an int
-        throw Error({file.string(), 0}, "\"solver_iterations\" must be a whole number in [1, 10000]");
+        throw Error(file, "\"solver_iterations\" must be a whole number in [1, 10000]");
       base.solverIterations = value.get<int>();
       continue;
     }
@@ -118,7 +123,7 @@ SimulationSettings readSettingsFile(const std::filesystem::path& file, Simulatio
       else if (text == "auto")
         base.contactPairs = ContactPairs::Auto;
       else
-        throw Error({file.string(), 0}, "\"contact_pairs\" must be \"broadphase\" or \"auto\"");
+        throw Error(file, "\"contact_pairs\" must be \"broadphase\" or \"auto\"");
       continue;
     }
     if (key == "servo_loop") {
@@ -128,32 +133,36 @@ SimulationSettings readSettingsFile(const std::filesystem::path& file, Simulatio
       else if (text == "implicit")
         base.servoLoop = ServoLoop::Implicit;
       else
-        throw Error({file.string(), 0}, "\"servo_loop\" must be \"explicit\" or \"implicit\"");
+        throw Error(file, "\"servo_loop\" must be \"explicit\" or \"implicit\"");
       continue;
     }
     bool known = false;
     for (const auto& f : fields()) {
       if (key != f.key) continue;
-      if (!value.is_number()) throw Error({file.string(), 0}, "\"" + key + "\" must be a number");
+      if (!value.is_number()) throw Error(file, "\"" + key + "\" must be a number");
       f.number(base) = value.get<double>();
       known = true;
     }
     if (!known) {
       std::string list;
       for (const auto& f : fields()) list += std::string(list.empty() ? "" : ", ") + f.key;
-      throw Error({file.string(), 0}, "unknown setting \"" + key + "\" (known: module, " + list +
-                                          ", solver_iterations, contact_pairs, servo_loop)");
+      throw Error(file, "unknown setting \"" + key + "\" (known: module, " + list +
+                            ", solver_iterations, contact_pairs, servo_loop)");
     }
   }
   try {
     base.validate();
   } catch (const Error& e) {
-    throw Error({file.string(), 0}, e.message());
+    throw Error(file, e.message());
   }
   return base;
 }
 
 std::string settingsToJson(const SimulationSettings& settings) {
+  return settingsObject(settings).dump(2) + "\n";
+}
+
+nlohmann::ordered_json settingsObject(const SimulationSettings& settings) {
   nlohmann::ordered_json json;
   json["module"] = settings.module.name;
   SimulationSettings copy = settings;
@@ -161,7 +170,7 @@ std::string settingsToJson(const SimulationSettings& settings) {
   json["solver_iterations"] = settings.solverIterations;
   json["contact_pairs"] = contactPairsName(settings.contactPairs);
   json["servo_loop"] = servoLoopName(settings.servoLoop);
-  return json.dump(2) + "\n";
+  return json;
 }
 
 }  // namespace hormodular

@@ -39,18 +39,24 @@ def genes_of(path):
     return np.array([float(x) for row in rows for x in row])
 
 
-def test_load_robot_is_inspect_json():
-    robot = hormodular.load_robot(TRIPOD)
+def test_a_robot_is_what_inspect_json_prints():
+    robot = hormodular.Robot.from_file(TRIPOD)
     expected = json.loads(cli("inspect", "--json", TRIPOD))
     assert robot.name == expected["name"] == "MultiDof-7-tripod"
-    assert robot.modules == expected["modules"]
+    for module, want in zip(robot.modules, expected["modules"], strict=True):
+        assert module.index == want["index"] and module.local_id == want["local_id"]
+        assert list(module.orientation) == want["orientation"]
+        assert [(c.connector, c.other, c.other_connector, c.rotation) for c in module.connections] == [
+            (c["connector"], c["module"], c["remote_connector"], c["rotation"]) for c in want["connections"]]
     assert robot.local_ids == [m["local_id"] for m in expected["modules"]]
     assert len(robot.connections) == 6  # a tree of 7 modules
-    for a, connector, b, remote, rotation in robot.connections:
-        back = [c for c in robot.modules[b]["connections"] if c["module"] == a and c["connector"] == remote]
-        assert back and back[0]["remote_connector"] == connector and rotation in (0, 1, 2, 3)
-    mjcf = robot.to_mjcf(friction=0.5)
+    for c in robot.connections:
+        back = [b for b in robot.modules[c.other].connections if b.other == c.module and b.connector == c.other_connector]
+        assert back and back[0].other_connector == c.connector and c.rotation in (0, 1, 2, 3)
+    mjcf = robot.to_mjcf(hormodular.Settings(friction=0.5))
     assert "<mujoco model=\"MultiDof-7-tripod\"" in mjcf and "friction=\"0.5 " in mjcf
+    assert f"{robot.signature:016x}" == json.loads(cli("discover", TRIPOD, "--protocol", "tree", "--json"))[
+        "configuration"]
 
 
 def test_a_bad_robot_file_raises_with_file_and_line(tmp_path):
@@ -64,6 +70,8 @@ def test_a_bad_robot_file_raises_with_file_and_line(tmp_path):
 
 def test_simulate_with_hormones_equals_the_cli(tmp_path):
     result = hormodular.simulate(TRIPOD, gaits=THESIS_GAITS, time=3, comm_period=0.05, sample_period=0.1)
+    assert isinstance(result, hormodular.SimulationReport) and "SimulationReport(robot='MultiDof-7-tripod'" in repr(result)
+    assert result.modules[0].role is hormodular.Role.HEAD and result.modules[0].local_id == 31466
     trajectory = tmp_path / "t.csv"
     expected = json.loads(cli("simulate", TRIPOD, "--gaits", THESIS_GAITS, "--time", "3", "--comm-period", "0.05",
                               "--json", "--trajectory", str(trajectory), "--sample-period", "0.1"))
@@ -80,8 +88,9 @@ def test_simulate_with_hormones_equals_the_cli(tmp_path):
 
 def test_simulate_open_loop_from_an_array_equals_the_cli_with_the_file():
     genes = genes_of(TRIPOD_GENOTYPE)
-    from_array = hormodular.simulate(TRIPOD, genes, time=2, sample_period=None, friction=0.9)
-    from_file = hormodular.simulate(TRIPOD, TRIPOD_GENOTYPE, time=2, sample_period=None, friction=0.9)
+    settings = hormodular.Settings(friction=0.9)
+    from_array = hormodular.simulate(TRIPOD, genes, time=2, sample_period=None, settings=settings)
+    from_file = hormodular.simulate(TRIPOD, TRIPOD_GENOTYPE, time=2, sample_period=None, settings=settings)
     expected = json.loads(cli("simulate", TRIPOD, "--open-loop", "--params", TRIPOD_GENOTYPE, "--time", "2",
                               "--friction", "0.9", "--json"))
     assert without_timings(from_array.report) == without_timings(expected) == without_timings(from_file.report)
@@ -90,12 +99,27 @@ def test_simulate_open_loop_from_an_array_equals_the_cli_with_the_file():
 
 def test_options_have_the_clis_rules_and_messages():
     for value in (float("nan"), float("inf"), 0, -1, 1e300):
-        with pytest.raises(hormodular.Error, match="--time"):
+        with pytest.raises(hormodular.Error, match=r"^time: .*expected a number in \(0, 1000000\] s"):
             hormodular.simulate(TRIPOD, gaits=THESIS_GAITS, time=value)
-    with pytest.raises(hormodular.Error, match="--comm-period"):
+    with pytest.raises(hormodular.Error, match="^comm_period: nan is not a finite number"):
         hormodular.simulate(TRIPOD, gaits=THESIS_GAITS, time=1, comm_period=float("nan"))
-    with pytest.raises(hormodular.Error, match="--no-such-option"):
-        hormodular.simulate(TRIPOD, time=1, no_such_option=3)
+    for name, value in (("imu_noise", 181), ("seed", -1), ("seed", 0.5), ("loss", 2), ("latency_ms", 1e300),
+                        ("drift_ppm", float("inf")), ("control_period", 0), ("frequency", -1)):
+        with pytest.raises(hormodular.Error, match=f"^{name}: "):
+            hormodular.simulate(TRIPOD, gaits=THESIS_GAITS, time=1, **{name: value})
+    # A typo is Python's TypeError, not a flag; a wrong type says which argument and what it got.
+    with pytest.raises(TypeError, match="frcition"):
+        hormodular.simulate(TRIPOD, time=1, frcition=0.5)
+    with pytest.raises(TypeError, match=r"time must be a number, not \[1, 2\]"):
+        hormodular.simulate(TRIPOD, time=[1, 2])
+    with pytest.raises(TypeError, match="random_phase must be True or False, not 'yes'"):
+        hormodular.simulate(TRIPOD, time=1, random_phase="yes")
+    with pytest.raises(TypeError, match="settings must be a hormodular.Settings"):
+        hormodular.simulate(TRIPOD, time=1, settings={"friction": 2})
+    with pytest.raises(hormodular.Error, match="friction"):
+        hormodular.Settings(friction=-1)
+    with pytest.raises(TypeError):
+        hormodular.Settings(friction="high")
     with pytest.raises(hormodular.Error, match="sample_period"):
         hormodular.simulate(TRIPOD, gaits=THESIS_GAITS, time=1, sample_period=-1)
     with pytest.raises(hormodular.Error, match="genotype:3: module 2: "):
@@ -106,11 +130,17 @@ def test_options_have_the_clis_rules_and_messages():
 
 def test_discover_equals_the_cli():
     for protocol in ("thesis", "tree"):
-        assert hormodular.discover(QUAD, protocol=protocol) == json.loads(
+        assert hormodular.discover(QUAD, protocol=protocol).report == json.loads(
             cli("discover", QUAD, "--protocol", protocol, "--json"))
     with_gaits = hormodular.discover(TRIPOD, gaits=THESIS_GAITS)
-    assert with_gaits == json.loads(cli("discover", TRIPOD, "--gaits", THESIS_GAITS, "--json"))
-    assert with_gaits["discovery_steps"] == 4 and all(m["parameters"] for m in with_gaits["modules"])
+    assert with_gaits.report == json.loads(cli("discover", TRIPOD, "--gaits", THESIS_GAITS, "--json"))
+    assert with_gaits.discovery_steps == 4 and all(m.parameters for m in with_gaits.modules)
+    lossy = hormodular.discover(TRIPOD, loss=0.2, latency_ms=30, drift_ppm=2000, random_phase=True, seed=4)
+    assert lossy.report == json.loads(cli("discover", TRIPOD, "--loss", "0.2", "--latency-ms", "30", "--drift-ppm",
+                                          "2000", "--random-phase", "--seed", "4", "--json"))
+    assert lossy.transport["loss"] == 0.2
+    threaded = hormodular.discover(TRIPOD, threads=True)
+    assert threaded.report == json.loads(cli("discover", TRIPOD, "--threads", "--json"))
 
 
 def test_evaluate_equals_simulate_and_does_not_depend_on_the_workers():
@@ -145,6 +175,9 @@ def test_evolve_reports_every_generation_and_writes_a_run_folder(tmp_path):
     out = tmp_path / "run"
     result = hormodular.evolve(TRIPOD, out, population=6, generations=2, eval_time=1, seed=5, workers=2,
                                progress=seen.append)
+    with pytest.raises(hormodular.Error, match="robot file"):
+        hormodular.evolve(hormodular.snake(3), tmp_path / "snake", population=6, generations=1)
+    assert not (tmp_path / "snake").exists()
     assert [r["generation"] for r in seen] == [0, 1, 2]
     assert result["generations"] == 2 and result["folder"] == str(out)
     assert result["best_speed_cm_s"] == pytest.approx(max(r["best_cm_s"] for r in result["log"]))
@@ -182,13 +215,13 @@ def test_a_scenario_and_the_concurrent_transport_from_python_equal_the_cli():
         "simulate", TRIPOD, "--gaits", gaits[0], "--time", "2", "--loss", "0.1", "--drift-ppm", "10000",
         "--random-phase", "--seed", "3", "--json")))
     assert lossy.report["transport"]["loss"] == 0.1
-    with pytest.raises(hormodular.Error, match="--loss"):
+    with pytest.raises(hormodular.Error, match="^loss: "):
         hormodular.simulate(TRIPOD, gaits=gaits[0], time=1, loss=2)
 
 
 def test_what_python_cannot_take_is_refused_not_guessed():
     # time=None is no duration (it ran the 30 s default).
-    with pytest.raises(TypeError, match="time must be the simulated seconds"):
+    with pytest.raises(TypeError, match="time must be a number, not None"):
         hormodular.simulate(TRIPOD, gaits=THESIS_GAITS, time=None)
     # A 2-D genotype is not one gait (it was flattened).
     genes = genes_of(TRIPOD_GENOTYPE)
@@ -214,7 +247,7 @@ def test_the_cpg_gait_model_from_python_equals_the_cli(tmp_path):
     assert run.report["phase_locking"]["max_error_deg"] <= 10
     with pytest.raises(hormodular.Error, match="not a gait model"):
         hormodular.simulate(TRIPOD, gaits=TREE_GAITS, gait_model="square", time=1)
-    with pytest.raises(hormodular.Error, match="--gait-model: the value is empty"):  # as the CLI, never the default
+    with pytest.raises(ValueError, match="gait_model: the value is empty"):  # as the CLI, never the default
         hormodular.simulate(TRIPOD, gaits=TREE_GAITS, gait_model="", time=1)
     # Evolved as a cpg on drifting clocks: the folder records the model and its tables hold K.
     out = tmp_path / "cpg"
@@ -224,3 +257,18 @@ def test_the_cpg_gait_model_from_python_equals_the_cli(tmp_path):
     assert all(len(line.split()) == 4 for line in result["best_genotype"].splitlines()[1:-1])
     with pytest.raises(TypeError):
         hormodular.evolve(TRIPOD, tmp_path / "x", population=6, generations=1, random_phase="yes")
+
+
+def test_the_python_guide_runs():
+    guide = open(os.path.join(SOURCE, "docs", "python.md"), encoding="utf-8").read()
+    blocks = re.findall(r"```python\n(.*?)```", guide, re.S)
+    assert len(blocks) >= 8, "the guide lost its examples"
+    run = subprocess.run([sys.executable, "-c", "\n".join(blocks)], cwd=SOURCE, capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    out = run.stdout
+    ids = re.search(r"local IDs found: (\[.*\])\nlocal IDs of the file: (\[.*\])", out)
+    assert ids and ids.group(1) == ids.group(2), out  # the Python program discovered the robot
+    m = re.search(r"Python controller (\S+) m, open loop (\S+) m", out)
+    assert m and m.group(1) == m.group(2), out
+    assert re.search(r"frame \(120, 160, 3\) uint8", out) or "OpenGL" in run.stderr, out
+    assert "time: -1 is out of range" in out and "frcition" in out, out

@@ -33,11 +33,11 @@ CHILD = textwrap.dedent(
 )
 
 
-def interrupted(workers):
-    child = subprocess.Popen([sys.executable, "-c", CHILD, TRIPOD, TRIPOD_GENOTYPE, str(workers)],
+def interrupted(workers, child_code=CHILD):
+    child = subprocess.Popen([sys.executable, "-c", child_code, TRIPOD, TRIPOD_GENOTYPE, str(workers)],
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        assert child.stdout.readline().strip() == "evaluating"
+        assert child.stdout.readline().strip() == "evaluating", child.stderr.read()
         try:
             child.wait(timeout=1.0)  # let it get into the batch
         except subprocess.TimeoutExpired:
@@ -56,3 +56,35 @@ def test_evaluate_honours_ctrl_c_between_evaluations():
         code, out, err = interrupted(workers)
         assert code == 3, (out, err)
         assert out.strip() == "KeyboardInterrupt", (out, err)
+
+
+# Each of these would run for many minutes; Ctrl-C must end it with KeyboardInterrupt.
+LONG_CALLS = {
+    "simulate": "hormodular.simulate(sys.argv[1], gaits=os.path.join(os.path.dirname(sys.argv[2])), time=1e5)",
+    "simulate with a Python controller": "hormodular.simulate(sys.argv[1], time=1e5, "
+                                         "controller=lambda tick, sensors: np.zeros(7))",
+    "Simulation.step": "hormodular.Simulation(sys.argv[1]).step(10**8)",
+    "evolve": "hormodular.evolve(sys.argv[1], os.path.join(sys.argv[4], 'run'), population=40, generations=1000, "
+              "eval_time=30, workers=int(sys.argv[3]))",
+}
+
+
+def test_simulate_evolve_and_step_honour_ctrl_c(tmp_path):
+    for name, call in LONG_CALLS.items():
+        code = textwrap.dedent(f"""
+            import os, sys
+            import numpy as np
+            import hormodular
+            sys.argv.append({str(tmp_path)!r})
+            print("evaluating", flush=True)
+            try:
+                {call}
+            except KeyboardInterrupt:
+                print("KeyboardInterrupt", flush=True)
+                sys.exit(3)
+            print("finished", flush=True)
+            """)
+        code_, out, err = interrupted(2, code)
+        assert code_ == 3 and out.strip() == "KeyboardInterrupt", (name, out, err)
+    # The interrupted evolution keeps its folder (what it wrote before the interrupt).
+    assert (tmp_path / "run").is_dir()

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <memory>
 #include <pagmo/bfe.hpp>
 #include <pagmo/problem.hpp>
 #include <vector>
@@ -14,7 +15,13 @@ namespace hormodular {
 
 // N threads, each simulating with its own MuJoCo data; dynamic scheduling.
 struct ThreadEvaluator {
+  ThreadEvaluator() = default;
+  explicit ThreadEvaluator(unsigned workerCount, std::shared_ptr<std::atomic<bool>> stopFlag = nullptr)
+      : workers(workerCount), stop(std::move(stopFlag)) {}
   unsigned workers = 1;
+  // When it becomes true no further evaluation starts and the batch throws Error (Ctrl-C from
+  // Python). Not part of a checkpoint.
+  std::shared_ptr<std::atomic<bool>> stop;
   pagmo::vector_double operator()(const pagmo::problem& problem, const pagmo::vector_double& dvs) const;
   std::string get_name() const { return "hormodular threads"; }
   template <class Archive>

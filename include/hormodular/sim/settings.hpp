@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,6 +65,9 @@ const char* servoLoopName(ServoLoop loop);         // "explicit", "implicit"
 // contact_time_constant_s, contact_damping_ratio, solver_iterations, contact_pairs ("broadphase" or "auto"), servo_loop
 // ("explicit" or "implicit"). Missing keys keep the values of `base`; unknown keys are an error.
 SimulationSettings readSettingsFile(const std::filesystem::path& file, SimulationSettings base = {});
+// The same keys from a JSON object already read (Python's Settings); errors name `where`.
+SimulationSettings settingsFromJson(const nlohmann::json& object, SimulationSettings base, const std::string& where);
 std::string settingsToJson(const SimulationSettings& settings);
+nlohmann::ordered_json settingsObject(const SimulationSettings& settings);  // what settingsToJson writes
 
 }  // namespace hormodular

@@ -7,20 +7,11 @@
 #include <optional>
 #include <string>
 
+#include "app/run_request.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/threaded_run.hpp"
 
-namespace hormodular::cli {
-
-struct DiscoverArgs {
-  std::string robot;
-  std::string protocol;
-  std::string gaits;
-  bool json = false;
-  TransportSettings transport;
-  std::uint64_t seed = 1;
-  bool threads = false;
-};
+namespace hormodular::app {
 
 struct Discovery {
   LoadedRobot loaded;
@@ -35,8 +26,8 @@ struct Discovery {
 };
 
 // Loads the robot (and the gait folder) and runs the protocol; notes go to `notes`.
-Discovery runDiscovery(const DiscoverArgs& args, Diagnostics* notes);
+Discovery runDiscovery(const DiscoverRequest& request, Diagnostics* notes);
 // What `discover --json` prints.
 nlohmann::ordered_json discoveryJson(const Discovery& discovery);
 
-}  // namespace hormodular::cli
+}  // namespace hormodular::app

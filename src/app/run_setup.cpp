@@ -1,68 +1,19 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "cli/run_setup.hpp"
+#include "app/run_setup.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
 
-#include "cli/commands.hpp"
-#include "cli/number_option.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/protocol.hpp"
 #include "hormodular/sim/scenario_run.hpp"
 #include "hormodular/viz/render.hpp"
 
-namespace hormodular::cli {
-
-NumberRule runTimeRule() {
-  return NumberRule::positive(1e6, " s");
-}
-
-void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
-  time = defaultTime;
-  auto* robotOption = app->add_option("robot", robot, "Robot file (XML)");
-  if (robotRequired) robotOption->required();
-  app->add_flag("--open-loop", openLoop, "Drive each module's oscillator from --params by module index");
-  app->add_option("--params", params,
-                  "Genotype file: one \"A O Phi\" line per module, then f (optional with --frequency)")
-      ->check(CLI::ExistingFile);
-  addNumberOption(app, "--frequency", frequency, frequencyRule(),
-                  "Gait frequency for --params, Hz: for the seed's files of \"A O Phi\" rows only, or to override f");
-  app->add_option("--gaits", gaits,
-                  "Gait folder: T<configuration>.txt + frequencies.txt (thesis), or index.txt (tree); may be given "
-                  "several times (their configurations are merged)")
-      ->check(CLI::ExistingDirectory)
-      ->allow_extra_args(false);
-  app->add_option("--protocol", protocol,
-                  "Hormone protocol: thesis or tree (default: what the gait folder was made for)");
-  app->add_option("--gait-model", gaitModel,
-                  "Gait model: sinusoid or cpg (coupled oscillators; default: what the gait folder records, else "
-                  "sinusoid)");
-  app->add_flag("--no-default-gait", noDefaultGait,
-                "Tree protocol: a configuration with no gait table holds still (default: it runs the default gait)");
-  addNumberOption(app, "--imu-noise", imuNoise, NumberRule::between(0, 180, " degrees"),
-                  "Simulated IMU error, degrees (each reading turned by up to this much; default 0)");
-  addNumberOption(app, "--seed", seed, NumberRule::wholeBetween(0, 4294967295.0),
-                  "Seed of the simulated IMU noise (default 1)");
-  addNumberOption(app, "--time", time, runTimeRule(),
-                  "Simulated seconds (default " + CLI::detail::to_string(defaultTime) + ")");
-  addNumberOption(app, "--comm-period", commPeriod, NumberRule::positive(3600, " s"),
-                  "t_comm: hormone communication period, s (default 0.1)");
-  addNumberOption(app, "--control-period", controlPeriod, NumberRule::positive(1, " s"),
-                  "t_step: oscillator update period, s (default: --dt)");
-  sim.addTo(app);
-}
-
-void RunCli::addSimulateOptionsTo(CLI::App* app) {
-  app->add_option("--scenario", scenario,
-                  "Timed events (detach, attach, fail, loss, clock; README \"Scenarios\"); tree protocol")
-      ->check(CLI::ExistingFile);
-  addTransportOptions(app, transport);
-  app->add_flag("--threads", transport.threads,
-                "Run every module program on its own thread (lock-step; the same results as one thread)");
-}
+namespace hormodular::app {
 
 namespace {
 
@@ -74,7 +25,7 @@ struct GaitSource {
 // Where the gait tables come from: --gaits DIR (each of them), else the robot file's
 // <gaitTableFolder>. The frequencies: DIR/frequencies.txt, else the robot file's <frequencyTable>
 // (which names it, any name).
-std::vector<GaitSource> gaitSources(const RunCli& args, const RobotDescription& robot) {
+std::vector<GaitSource> gaitSources(const RunRequest& args, const RobotDescription& robot) {
   std::vector<GaitSource> sources;
   for (const auto& folder : args.gaits) sources.push_back({folder, frequencyTablesFor(folder, robot)});
   if (sources.empty() && robot.gaitTableFolder())
@@ -92,19 +43,32 @@ std::vector<std::filesystem::path> frequencyTablesFor(const std::filesystem::pat
   return tables;
 }
 
-GaitModelPtr chooseGaitModel(const std::string& option, const GaitLibrary& gaits) {
+std::string spelled(const std::string& flag, OptionStyle style) {
+  if (style == OptionStyle::Cli) return flag;
+  if (flag == "--open-loop") return "a genotype";
+  if (flag == "--no-default-gait") return "default_gait=False";
+  std::string name = flag.substr(flag.rfind('-', 1) == 1 ? 2 : 0);
+  std::replace(name.begin(), name.end(), '-', '_');
+  return name;
+}
+
+GaitModelPtr chooseGaitModel(const std::string& option, const GaitLibrary& gaits, OptionStyle style) {
   const GaitModels models;
+  const std::string named = spelled("--gait-model", style);
   if (option.empty()) return models.find(gaits.gaitModel);
   if (!models.contains(option))
-    throw Error("--gait-model: \"" + option + "\" is not a gait model (" + models.namesText() + ")");
-  checkGaitModelRuns(gaits, *models.find(option), "--gait-model " + option);
+    throw Error(named + ": \"" + option + "\" is not a gait model (" + models.namesText() + ")");
+  checkGaitModelRuns(gaits, *models.find(option), named + " " + option);
   return models.find(option);
 }
 
-Protocol chooseProtocol(const std::string& option, const std::optional<std::filesystem::path>& gaitFolder) {
+Protocol chooseProtocol(const std::string& option, const std::optional<std::filesystem::path>& gaitFolder,
+                        OptionStyle style) {
   if (!option.empty()) {
     const auto protocol = parseProtocol(option);
-    if (!protocol) throw Error("--protocol: \"" + option + "\" is not a protocol (" + protocolNamesText() + ")");
+    if (!protocol)
+      throw Error(spelled("--protocol", style) + ": \"" + option + "\" is not a protocol (" + protocolNamesText() +
+                  ")");
     return *protocol;
   }
   return gaitFolder && std::filesystem::is_directory(*gaitFolder) ? gaitFolderProtocol(*gaitFolder) : Protocol::tree();
@@ -129,17 +93,32 @@ void refuseOutputOverInput(const PreparedRun& run, const std::string& output) {
   if (!output.empty()) hormodular::refuseOutputOverInput(output, run.inputs);
 }
 
-PreparedRun prepareRun(const RunCli& args, Diagnostics* notes) {
+PreparedRun prepareRun(const RunRequest& args, Diagnostics* notes) {
   PreparedRun run;
   run.inputs = {args.robot, args.params, args.sim.settingsFile};
   for (const auto& folder : args.gaits) addFolderFiles(folder, &run.inputs);
   if (!args.scenario.empty()) run.inputs.push_back(args.scenario);
-  run.loaded = loadRobotFile(args.robot);
+  const OptionStyle style = args.style;
+  const auto named = [style](const std::string& flag) { return spelled(flag, style); };
+  const std::string transportNames = named("--loss") + ", " + named("--duplicate") + ", " + named("--latency-ms") +
+                                     ", " + named("--drift-ppm") + ", " + named("--random-phase");
+  options::time().check(args.time, style);
+  options::commPeriod().check(args.commPeriod, style);
+  if (args.controlPeriod) options::controlPeriod().check(*args.controlPeriod, style);
+  options::imuNoise().check(args.imuNoise, style);
+  options::seed().check(static_cast<double>(args.seed), style);
+  if (args.frequency) options::frequency().check(*args.frequency, style);
+  options::loss().check(args.transport.loss, style);
+  options::duplicate().check(args.transport.duplicate, style);
+  options::latencyMs().check(args.transport.latencyMs, style);
+  options::driftPpm().check(args.transport.driftPpm, style);
+  run.loaded = loadRequestedRobot(args.robot, args.robotGiven);
   notes->insert(notes->end(), run.loaded.notes.begin(), run.loaded.notes.end());
   if (const auto& folder = run.loaded.robot->gaitTableFolder()) addFolderFiles(*folder, &run.inputs);
   if (const auto& frequencies = run.loaded.robot->frequencyTable()) run.inputs.push_back(*frequencies);
   run.settings = args.sim.resolve();
-  if (!(args.time > 0)) throw Error("--time must be positive, got " + formatNumber(args.time));
+  if (args.program && args.controller)
+    throw Error("a run takes either a module program or a controller of its own, not both");
   const bool hasParams = !args.params.empty() || !args.paramsText.empty();
   if (!args.openLoop && hasParams) throw Error("--params needs --open-loop");
   if (args.frequency && !hasParams) throw Error("--frequency applies to --open-loop --params files");
@@ -148,20 +127,29 @@ PreparedRun prepareRun(const RunCli& args, Diagnostics* notes) {
   run.options.communicationPeriod = args.commPeriod;
   run.options.imu = ImuSettings{args.imuNoise, args.seed};
 
-  if (args.openLoop) {
-    if (!hasParams) throw Error("--open-loop needs --params GENOTYPE (one \"A O Phi\" line per module, then f)");
-    if (!args.protocol.empty()) throw Error("--protocol applies to the hormone controller, not to --open-loop");
+  if (args.openLoop || args.controller) {
+    const std::string what = args.controller ? std::string("a controller of your own") : named("--open-loop");
+    if (args.openLoop && args.controller) throw Error("a run takes either a genotype or a controller, not both");
+    if (args.openLoop && !hasParams)
+      throw Error("--open-loop needs --params GENOTYPE (one \"A O Phi\" line per module, then f)");
+    if (args.program) throw Error("a module program runs in the hormone controller, not with " + what);
+    if (!args.protocol.empty()) throw Error(named("--protocol") + " applies to the hormone controller, not to " + what);
     if (!args.gaitModel.empty() || args.noDefaultGait)
-      throw Error(
-          "--gait-model and --no-default-gait apply to the hormone controller, not to --open-loop (its genotype "
-          "runs as the sinusoid)");
-    if (args.imuNoise != 0)
-      throw Error("--imu-noise applies to the hormone controller (its modules read their IMU), not to --open-loop");
-    if (!args.scenario.empty()) throw Error("--scenario applies to the hormone controller, not to --open-loop");
+      throw Error(named("--gait-model") + " and " + named("--no-default-gait") +
+                  " apply to the hormone controller, not to " + what +
+                  (args.openLoop ? " (its genotype runs as the sinusoid)" : ""));
+    if (args.imuNoise != 0 && args.openLoop)
+      throw Error(named("--imu-noise") + " applies to the hormone controller (its modules read their IMU), not to " +
+                  what);
+    if (!args.scenario.empty()) throw Error(named("--scenario") + " applies to the hormone controller, not to " + what);
     if (args.transport.concurrent() || args.transport.threads)
-      throw Error(
-          "--loss, --duplicate, --latency-ms, --drift-ppm, --random-phase and --threads apply to the hormone "
-          "controller, not to --open-loop");
+      throw Error(transportNames + " and " + named("--threads") + " apply to the hormone controller, not to " + what);
+  }
+  if (args.controller) {
+    run.description = "a controller of your own";
+    run.ownController = true;
+    run.makeController = args.controller;
+  } else if (args.openLoop) {
     const int modules = run.loaded.robot->moduleCount();
     const Genotype genotype = args.paramsText.empty()
                                   ? readGenotype(args.params, modules, notes, true, args.frequency)
@@ -174,10 +162,10 @@ PreparedRun prepareRun(const RunCli& args, Diagnostics* notes) {
     const RobotDescription& robot = *run.loaded.robot;
     const auto sources = gaitSources(args, robot);
     const Protocol protocol =
-        chooseProtocol(args.protocol, sources.empty() ? std::nullopt : std::optional(sources.front().folder));
+        chooseProtocol(args.protocol, sources.empty() ? std::nullopt : std::optional(sources.front().folder), style);
     if (!args.scenario.empty()) {
       run.scenario = readScenarioFile(args.scenario, robot);
-      checkScenarioFitsRun(*run.scenario, run.options, "--time");
+      checkScenarioFitsRun(*run.scenario, run.options, named("--time"));
       if (!protocol.definition().supportsScenarios())
         throw Error("--scenario: the " + protocol.name() +
                     " protocol does not follow a robot that changes (--protocol tree, or a tree gait folder)");
@@ -187,14 +175,15 @@ PreparedRun prepareRun(const RunCli& args, Diagnostics* notes) {
     transport.commPeriod = args.commPeriod;
     transport.forceConcurrent = run.scenario && run.scenario->changesClocks();
     if (transport.concurrent() && transport.threads)
-      throw Error(
-          "--threads runs the lock-step protocol on threads: it does not combine with --loss, --duplicate, "
-          "--latency-ms, --drift-ppm, --random-phase or clock events");
-    if (transport.concurrent() && !protocol.definition().supportsConcurrent())
-      throw Error("the concurrent transport (--loss, --latency-ms, --drift-ppm, --random-phase, clock events): the " +
-                  protocol.name() + " protocol does not run on it (--protocol tree)");
-    run.outcome = runProtocolDry(run.loaded.robot, ModuleProgramSetup{protocol, nullptr});
-    checkProtocolAgrees(*run.outcome, robot);
+      throw Error(named("--threads") + " runs the lock-step protocol on threads: it does not combine with " +
+                  transportNames + " or clock events");
+    if (transport.concurrent() && !protocol.definition().supportsConcurrent() && !args.program)
+      throw Error("the concurrent transport (" + transportNames + ", clock events): the " + protocol.name() +
+                  " protocol does not run on it (" + named("--protocol") + " tree)");
+    ModuleProgramSetup drySetup{protocol, nullptr};
+    drySetup.program = args.program;
+    run.outcome = runProtocolDry(run.loaded.robot, drySetup);
+    if (!args.program) checkProtocolAgrees(*run.outcome, robot);  // a program of your own may do as it likes
     auto gaits = std::make_shared<GaitLibrary>();
     gaits->protocol = protocol;
     if (sources.empty() && protocol.usesIndex()) {
@@ -212,7 +201,7 @@ PreparedRun prepareRun(const RunCli& args, Diagnostics* notes) {
           mergeGaitLibrary(*gaits, more, sources[i].folder.string());
         run.gaitSource += (i ? ", " : "") + sources[i].folder.string();
       }
-      if (run.outcome->configuration) {
+      if (run.outcome->configuration && !args.program) {
         checkGaitLibraryCovers(*run.outcome, *gaits, run.gaitSource);
         run.gaitFrequency = gaits->frequencies.find(*run.outcome->configuration).value_or(0);
       }
@@ -221,8 +210,10 @@ PreparedRun prepareRun(const RunCli& args, Diagnostics* notes) {
     run.description = "hormone controller";
     const RobotPtr robotPtr = run.loaded.robot;
     ModuleProgramSetup setup{protocol, gaits};
-    setup.gaitModel = chooseGaitModel(args.gaitModel, *gaits);
+    setup.gaitModel = chooseGaitModel(args.gaitModel, *gaits, style);
     setup.defaultGait = !args.noDefaultGait;
+    setup.program = args.program;
+    if (args.program) run.description = "hormone controller with a module program of your own";
     run.gaitModel = setup.gaitModel;
     run.defaultGait = setup.defaultGait;
     run.makeController = [robotPtr, setup, transport] {
@@ -272,19 +263,6 @@ std::vector<std::array<float, 4>> PreparedRun::moduleColours() const {
   return hormones ? roleColours(*hormones) : std::vector<std::array<float, 4>>{};
 }
 
-void addTransportOptions(CLI::App* app, TransportSettings& transport) {
-  addNumberOption(app, "--loss", transport.loss, NumberRule::between(0, 1),
-                  "Concurrent mode: probability that a hormone is lost, 0..1 (default 0)");
-  addNumberOption(app, "--duplicate", transport.duplicate, NumberRule::between(0, 1),
-                  "Concurrent mode: probability that a hormone arrives twice, 0..1 (default 0)");
-  addNumberOption(app, "--latency-ms", transport.latencyMs, NumberRule::between(0, 10000, " ms"),
-                  "Concurrent mode: mean hormone latency, ms; each takes 0.5 to 1.5 times this (default 0)");
-  addNumberOption(app, "--drift-ppm", transport.driftPpm, NumberRule::between(0, kMaxClockPpm, " ppm"),
-                  "Concurrent mode: every module's clock runs fast or slow by up to this, ppm (default 0)");
-  app->add_flag("--random-phase", transport.randomPhase,
-                "Concurrent mode: every module starts its communication period at a random moment");
-}
-
 std::string transportText(const TransportSettings& t) {
   if (!t.concurrent()) return "ideal (lock-step)";
   std::ostringstream out;
@@ -314,4 +292,4 @@ void printModuleTable(const HormoneController& controller, std::ostream& out) {
   }
 }
 
-}  // namespace hormodular::cli
+}  // namespace hormodular::app

@@ -1,54 +1,23 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// What `simulate`, `render` and `view` share: the robot, the controller (hormones or open-loop),
-// the physics settings and the run timing, from the same options.
+// What `simulate`, `render`, `view` and the Python module share: the robot, the controller
+// (hormones, open-loop, or the caller's own), the physics settings and the run timing, from a request.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
 
-#include "cli/sim_options.hpp"
+#include "app/run_request.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/topology/robot_description.hpp"
 #include "hormodular/viz/gl_context.hpp"
 
-namespace hormodular::cli {
+namespace hormodular::app {
 
-// --time of simulate, render, view and drive: (0, 1e6] s.
-NumberRule runTimeRule();
-
-struct RunCli {
-  std::string robot;
-  bool openLoop = false;
-  std::string params;
-  std::string paramsText;           // a genotype's text instead of a --params file (the Python module's arrays)
-  std::optional<double> frequency;  // Hz: for --params files without a frequency row, or to override it
-  std::vector<std::string> gaits;   // gait folders, merged (a scenario's robot may need several)
-  double time = 30.0;
-  std::optional<double> controlPeriod;
-  double commPeriod = 0.1;
-  std::string protocol;   // empty: the one the gait folder was made for
-  std::string gaitModel;  // empty: the one the gait folder records (sinusoid without a record)
-  bool noDefaultGait = false;
-  double imuNoise = 0;  // degrees
-  std::uint64_t seed = 1;
-  SimulationCli sim;
-  TransportSettings transport;  // --loss, --latency-ms, … (simulate; seed and period filled in by prepareRun)
-  std::string scenario;         // --scenario FILE (simulate)
-
-  void addTo(CLI::App* app, double defaultTime = 30.0, bool robotRequired = true);
-  // What only `simulate` (and the Python module's simulate) takes: --scenario, the concurrent
-  // transport, --threads.
-  void addSimulateOptionsTo(CLI::App* app);
-};
-
-// --loss, --duplicate, --latency-ms, --drift-ppm, --random-phase (simulate and discover).
-void addTransportOptions(CLI::App* app, TransportSettings& transport);
-// The transport options as one line for reports ("loss 10 %, latency 20 ms, …"); "ideal" when none.
+// The transport as one line for reports ("loss 10 %, latency 20 ms, …"); "ideal" when none.
 std::string transportText(const TransportSettings& transport);
 
 struct PreparedRun {
@@ -64,6 +33,7 @@ struct PreparedRun {
   bool defaultGait = true;                    // a configuration without a table runs the default gait
   double gaitFrequency = 0;                   // Hz; 0 when no gait will run
   std::string description;                    // "hormone controller" / "open-loop gait from FILE"
+  bool ownController = false;                 // the request's own controller drives the joints
   std::vector<std::filesystem::path> inputs;  // every file read: no output may replace one
   std::optional<Scenario> scenario;           // --scenario
   // A fresh controller with the same inputs (for restarting a viewer).
@@ -88,10 +58,13 @@ std::vector<std::filesystem::path> frequencyTablesFor(const std::filesystem::pat
 std::string formatOptional(const std::optional<long>& v);
 
 // What `--gait-model` says (checked against what the gait folders hold), else the folders' model.
-GaitModelPtr chooseGaitModel(const std::string& option, const GaitLibrary& gaits);
+GaitModelPtr chooseGaitModel(const std::string& option, const GaitLibrary& gaits, OptionStyle style = OptionStyle::Cli);
 
 // What `--protocol` says, else the protocol `gaitFolder` was made for (the tree protocol without one).
-Protocol chooseProtocol(const std::string& option, const std::optional<std::filesystem::path>& gaitFolder);
+Protocol chooseProtocol(const std::string& option, const std::optional<std::filesystem::path>& gaitFolder,
+                        OptionStyle style = OptionStyle::Cli);
+// "--protocol" as the style spells it ("protocol" for Python).
+std::string spelled(const std::string& flag, OptionStyle style);
 
 // The offscreen OpenGL the environment asks for: HORMODULAR_GL=egl|osmesa, else any (the library
 // itself never reads the environment).
@@ -102,11 +75,9 @@ void refuseOutputOverInput(const PreparedRun& run, const std::string& output);
 
 // Loads everything and checks it (gait tables cover the protocol's keys, genotype rows…). The
 // notes (warnings about the files) go to `notes`, also those before an error.
-PreparedRun prepareRun(const RunCli& args, Diagnostics* notes);
-// The same, printing the notes (the CLI's form).
-PreparedRun prepareRun(const RunCli& args);
+PreparedRun prepareRun(const RunRequest& request, Diagnostics* notes);
 
 // index, local ID, role, configuration, key, the communication step it got its parameters.
 void printModuleTable(const HormoneController& controller, std::ostream& out = std::cout);
 
-}  // namespace hormodular::cli
+}  // namespace hormodular::app

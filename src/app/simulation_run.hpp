@@ -8,11 +8,11 @@
 #include <optional>
 #include <vector>
 
-#include "cli/run_setup.hpp"
+#include "app/run_setup.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
 #include "hormodular/sim/scenario_run.hpp"
 
-namespace hormodular::cli {
+namespace hormodular::app {
 
 struct Trajectory {
   std::vector<double> time;                      // s
@@ -43,4 +43,4 @@ std::optional<std::uint64_t> configurationFoundInRun(const PreparedRun& run, con
 // IMU, hormones lost, too short a run); empty when it completed.
 std::string incompleteDiscoveryMessage(const PreparedRun& run, const SimulationOutcome& outcome);
 
-}  // namespace hormodular::cli
+}  // namespace hormodular::app

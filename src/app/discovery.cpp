@@ -1,21 +1,27 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "cli/discovery.hpp"
+#include "app/discovery.hpp"
 
-#include "cli/run_setup.hpp"
+#include "app/run_setup.hpp"
 
-namespace hormodular::cli {
+namespace hormodular::app {
 
-Discovery runDiscovery(const DiscoverArgs& args, Diagnostics* notes) {
+Discovery runDiscovery(const DiscoverRequest& args, Diagnostics* notes) {
   Discovery d;
-  d.loaded = loadRobotFile(args.robot);
+  options::seed().check(static_cast<double>(args.seed), args.style);
+  options::loss().check(args.transport.loss, args.style);
+  options::duplicate().check(args.transport.duplicate, args.style);
+  options::latencyMs().check(args.transport.latencyMs, args.style);
+  options::driftPpm().check(args.transport.driftPpm, args.style);
+  d.loaded = loadRequestedRobot(args.robot, args.robotGiven);
   if (notes) notes->insert(notes->end(), d.loaded.notes.begin(), d.loaded.notes.end());
   const RobotDescription& robot = *d.loaded.robot;
-  d.protocol = chooseProtocol(args.protocol,
-                              args.gaits.empty() ? std::nullopt : std::optional<std::filesystem::path>(args.gaits));
+  d.protocol = chooseProtocol(
+      args.protocol, args.gaits.empty() ? std::nullopt : std::optional<std::filesystem::path>(args.gaits), args.style);
   // simulate takes the robot file's gait folder (and its protocol); discover only --gaits: say so
   // where the two would run different protocols.
-  if (const auto& folder = robot.gaitTableFolder();
-      notes && args.gaits.empty() && args.protocol.empty() && folder && std::filesystem::is_directory(*folder))
+  if (const auto& folder = robot.gaitTableFolder(); notes && !args.program && args.gaits.empty() &&
+                                                    args.protocol.empty() && folder &&
+                                                    std::filesystem::is_directory(*folder))
     if (const Protocol simulated = gaitFolderProtocol(*folder); simulated != d.protocol) {
       Diagnostic note;
       note.where = SourceLocation{robot.sourceFile(), 0};
@@ -38,9 +44,10 @@ Discovery runDiscovery(const DiscoverArgs& args, Diagnostics* notes) {
         "protocol");
   if (d.transport.concurrent() && args.threads)
     throw Error("--threads runs the lock-step protocol on threads: it does not combine with the concurrent transport");
-  if (args.threads) d.threaded = runProtocolThreaded(d.loaded.robot, ModuleProgramSetup{d.protocol, d.gaits});
-  d.outcome = d.threaded ? d.threaded->protocol
-                         : runProtocolDry(d.loaded.robot, ModuleProgramSetup{d.protocol, d.gaits}, d.transport);
+  ModuleProgramSetup setup{d.protocol, d.gaits};
+  setup.program = args.program;
+  if (args.threads) d.threaded = runProtocolThreaded(d.loaded.robot, setup);
+  d.outcome = d.threaded ? d.threaded->protocol : runProtocolDry(d.loaded.robot, setup, d.transport);
   if (d.outcome.configuration) d.configuration = configurationText(d.protocol, *d.outcome.configuration);
   d.hasGait = d.gaits && d.outcome.configuration && d.gaits->tables.count(*d.outcome.configuration);
   if (d.hasGait) d.frequency = d.gaits->frequencies.find(*d.outcome.configuration);
@@ -90,4 +97,4 @@ nlohmann::ordered_json discoveryJson(const Discovery& d) {
   return j;
 }
 
-}  // namespace hormodular::cli
+}  // namespace hormodular::app

@@ -1,14 +1,15 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "cli/simulation_run.hpp"
+#include "app/simulation_run.hpp"
 
 #include <algorithm>
 #include <cmath>
 
+#include "app/stopwatch.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/protocol.hpp"
 #include "hormodular/robot/sensors.hpp"
 
-namespace hormodular::cli {
+namespace hormodular::app {
 
 SimulationOutcome runSimulation(PreparedRun& run, std::optional<double> samplePeriod) {
   const RobotDescription& robot = *run.loaded.robot;
@@ -29,7 +30,8 @@ SimulationOutcome runSimulation(PreparedRun& run, std::optional<double> samplePe
   }
   if (run.hormones) {
     const long every = std::max(1L, std::lround(options.communicationPeriod / options.controlPeriod));
-    options.afterControlStep = [&outcome, &run, every](const ControlTick& tick) {
+    options.afterControlStep = [&outcome, &run, every, before = options.afterControlStep](const ControlTick& tick) {
+      if (before) before(tick);
       if (tick.step % every == 0) outcome.phaseLocking.sample(tick.time, run.hormones->phaseErrorDeg(tick.time));
     };
   }
@@ -60,7 +62,7 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
   const std::string unrecognised = run.unrecognisedMessage();
   nlohmann::ordered_json j;
   j["robot"] = robot.name();
-  j["controller"] = hormones ? "hormones" : "open-loop";
+  j["controller"] = hormones ? "hormones" : run.ownController ? "own" : "open-loop";
   if (hormones) {
     const bool thesis = !hormones->protocol().usesIndex();  // configuration IDs, not signatures
     j["protocol"] = protocolName(hormones->protocol());
@@ -182,4 +184,4 @@ std::string incompleteDiscoveryMessage(const PreparedRun& run, const SimulationO
   return message + "; modules without parameters held still";
 }
 
-}  // namespace hormodular::cli
+}  // namespace hormodular::app

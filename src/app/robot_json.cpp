@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "cli/robot_json.hpp"
+#include "app/robot_json.hpp"
 
-namespace hormodular::cli {
+namespace hormodular::app {
 
 nlohmann::json robotJson(const RobotDescription& robot) {
   nlohmann::json modules = nlohmann::json::array();
@@ -22,4 +22,4 @@ nlohmann::json robotJson(const RobotDescription& robot) {
   return {{"name", robot.name()}, {"modules", modules}};
 }
 
-}  // namespace hormodular::cli
+}  // namespace hormodular::app

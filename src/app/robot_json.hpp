@@ -5,10 +5,10 @@
 
 #include "hormodular/topology/robot_description.hpp"
 
-namespace hormodular::cli {
+namespace hormodular::app {
 
 // What `inspect --json` prints: the name, and per module its index, local ID, orientation, used
 // connectors and connections.
 nlohmann::json robotJson(const RobotDescription& robot);
 
-}  // namespace hormodular::cli
+}  // namespace hormodular::app

@@ -1,0 +1,142 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <algorithm>
+#include <ctime>
+#include <fstream>
+
+#include "app/run_request.hpp"
+#include "app/stopwatch.hpp"
+#include "hormodular/gait/oscillator.hpp"
+
+namespace hormodular::app {
+
+std::string NumberOption::keyword() const {
+  std::string text = name;
+  std::replace(text.begin(), text.end(), '-', '_');
+  return text;
+}
+
+void NumberOption::check(double value, OptionStyle style) const {
+  checkNumber(value, rule, {}, named(style));
+}
+
+namespace options {
+const NumberOption& time() {
+  static const NumberOption o{"time", NumberRule::positive(1e6, " s"), "Simulated seconds"};
+  return o;
+}
+const NumberOption& commPeriod() {
+  static const NumberOption o{"comm-period", NumberRule::positive(3600, " s"),
+                              "t_comm: hormone communication period, s (default 0.1)"};
+  return o;
+}
+const NumberOption& controlPeriod() {
+  static const NumberOption o{"control-period", NumberRule::positive(1, " s"),
+                              "t_step: oscillator update period, s (default: --dt)"};
+  return o;
+}
+const NumberOption& imuNoise() {
+  static const NumberOption o{"imu-noise", NumberRule::between(0, 180, " degrees"),
+                              "Simulated IMU error, degrees (each reading turned by up to this much; default 0)"};
+  return o;
+}
+const NumberOption& seed() {
+  static const NumberOption o{"seed", NumberRule::wholeBetween(0, 4294967295.0),
+                              "Seed of the simulated IMU noise (default 1)"};
+  return o;
+}
+const NumberOption& frequency() {
+  static const NumberOption o{
+      "frequency", frequencyRule(),
+      "Gait frequency for --params, Hz: for the seed's files of \"A O Phi\" rows only, or to override f"};
+  return o;
+}
+const NumberOption& loss() {
+  static const NumberOption o{"loss", NumberRule::between(0, 1),
+                              "Concurrent mode: probability that a hormone is lost, 0..1 (default 0)"};
+  return o;
+}
+const NumberOption& duplicate() {
+  static const NumberOption o{"duplicate", NumberRule::between(0, 1),
+                              "Concurrent mode: probability that a hormone arrives twice, 0..1 (default 0)"};
+  return o;
+}
+const NumberOption& latencyMs() {
+  static const NumberOption o{
+      "latency-ms", NumberRule::between(0, 10000, " ms"),
+      "Concurrent mode: mean hormone latency, ms; each takes 0.5 to 1.5 times this (default 0)"};
+  return o;
+}
+const NumberOption& driftPpm() {
+  static const NumberOption o{"drift-ppm", NumberRule::between(0, kMaxClockPpm, " ppm"),
+                              "Concurrent mode: every module's clock runs fast or slow by up to this, ppm (default 0)"};
+  return o;
+}
+const NumberOption& samplePeriod() {
+  static const NumberOption o{"sample-period", NumberRule::positive(3600, " s"),
+                              "How often the trajectory is sampled, s"};
+  return o;
+}
+}  // namespace options
+
+SimulationSettings SettingsRequest::resolve() const {
+  if (given) {
+    given->validate();
+    return *given;
+  }
+  const auto preset = physicsPreset(physics);
+  if (!preset) {
+    std::string names;
+    for (const auto& n : physicsPresetNames()) names += (names.empty() ? "" : ", ") + n;
+    throw Error("physics: \"" + physics + "\" is not a preset (" + names + ")");
+  }
+  SimulationSettings s = settingsFile.empty() ? *preset : readSettingsFile(settingsFile, *preset);
+  if (module) s = withModule(s, *module);
+  if (timestep) s.timestep = *timestep;
+  if (friction) s.friction = *friction;
+  if (torqueLimit) s.torqueLimit = *torqueLimit;
+  if (speedLimit) s.speedLimit = *speedLimit;
+  if (positionGain) s.positionGain = *positionGain;
+  if (velocityGain) s.velocityGain = *velocityGain;
+  if (armature) s.armature = *armature;
+  if (contactTimeConstant) s.contactTimeConstant = *contactTimeConstant;
+  if (solverIterations) s.solverIterations = *solverIterations;
+  s.validate();
+  return s;
+}
+
+LoadedRobot loadRequestedRobot(const std::string& file, const RobotPtr& given) {
+  if (given) return LoadedRobot{given, {}};
+  return loadRobotFile(file);
+}
+
+namespace {
+double now(clockid_t clock) {
+  timespec ts{};
+  clock_gettime(clock, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
+
+Stopwatch::Stopwatch() : wallStart_(now(CLOCK_MONOTONIC)), cpuStart_(now(CLOCK_PROCESS_CPUTIME_ID)) {}
+double Stopwatch::wallSeconds() const {
+  return now(CLOCK_MONOTONIC) - wallStart_;
+}
+double Stopwatch::cpuSeconds() const {
+  return now(CLOCK_PROCESS_CPUTIME_ID) - cpuStart_;
+}
+
+double peakMemoryMiB() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key) {
+    if (key == "VmHWM:") {
+      double kib = 0;
+      status >> kib;
+      return kib / 1024.0;
+    }
+    status.ignore(1 << 12, '\n');
+  }
+  return 0;
+}
+
+}  // namespace hormodular::app

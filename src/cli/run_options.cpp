@@ -1,0 +1,99 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "cli/run_options.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <fstream>
+
+#include "cli/number_option.hpp"
+#include "hormodular/cad/module_catalogue.hpp"
+
+namespace hormodular::cli {
+
+void addSettingsOptions(CLI::App* app, SettingsRequest& settings) {
+  const SimulationSettings d;
+  auto def = [](double v) { return " (default " + CLI::detail::to_string(v) + ")"; };
+  app->add_option("--physics", settings.physics,
+                  "Preset the settings start from: default, or round1 (2 ms steps, explicit servo loop, MuJoCo's "
+                  "broad phase, as in round 1)")
+      ->check(CLI::IsMember(physicsPresetNames()));
+  std::string modules;
+  for (const auto& name : cad::simulatedModuleNames()) modules += (modules.empty() ? "" : ", ") + name;
+  app->add_option("--module", settings.module,
+                  "What the robot is built of: thesis (default: the S3003 module's box with the thesis' 25 g halves, "
+                  "0.4 N·m, 4.5 rad/s), futaba-s3003 or towerpro-sg90 (the printed modules of module-cad: their "
+                  "masses, their servo's datasheet torque and speed). Sets the servo limits; after --settings, before "
+                  "--torque-limit and --speed-limit")
+      ->check([modules](const std::string& name) {
+        const auto names = cad::simulatedModuleNames();
+        return std::find(names.begin(), names.end(), name) != names.end()
+                   ? std::string()
+                   : "unknown module \"" + name + "\" (choose one of: " + modules + ")";
+      });
+  app->add_option("--settings", settings.settingsFile, "JSON file with simulation settings (flags override it)")
+      ->check(CLI::ExistingFile);
+  const NumberRule finite = NumberRule::anyFinite();  // the ranges are SimulationSettings::validate()'s
+  addNumberOption(app, "--dt", settings.timestep, finite, "Physics timestep in seconds" + def(d.timestep));
+  addNumberOption(app, "--friction", settings.friction, finite, "Sliding friction coefficient" + def(d.friction));
+  addNumberOption(app, "--torque-limit", settings.torqueLimit, finite, "Servo stall torque, N·m" + def(d.torqueLimit));
+  addNumberOption(app, "--speed-limit", settings.speedLimit, finite, "Servo top speed, rad/s" + def(d.speedLimit));
+  addNumberOption(app, "--position-gain", settings.positionGain, finite,
+                  "Servo position gain, 1/s" + def(d.positionGain));
+  addNumberOption(app, "--velocity-gain", settings.velocityGain, finite,
+                  "Servo velocity gain, N·m·s/rad" + def(d.velocityGain));
+  addNumberOption(app, "--armature", settings.armature, finite, "Servo reflected inertia, kg·m²" + def(d.armature));
+  addNumberOption(app, "--contact-time-constant", settings.contactTimeConstant, finite,
+                  "Contact softness (MuJoCo solref time constant), s" + def(d.contactTimeConstant));
+  addNumberOption(app, "--solver-iterations", settings.solverIterations, NumberRule::wholeBetween(1, 10000),
+                  "MuJoCo solver iterations (default " + std::to_string(d.solverIterations) + ")");
+}
+
+void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
+  time = defaultTime;
+  auto* robotOption = app->add_option("robot", robot, "Robot file (XML)");
+  if (robotRequired) robotOption->required();
+  app->add_flag("--open-loop", openLoop, "Drive each module's oscillator from --params by module index");
+  app->add_option("--params", params,
+                  "Genotype file: one \"A O Phi\" line per module, then f (optional with --frequency)")
+      ->check(CLI::ExistingFile);
+  addNumberOption(app, options::frequency(), frequency);
+  app->add_option("--gaits", gaits,
+                  "Gait folder: T<configuration>.txt + frequencies.txt (thesis), or index.txt (tree); may be given "
+                  "several times (their configurations are merged)")
+      ->check(CLI::ExistingDirectory)
+      ->allow_extra_args(false);
+  app->add_option("--protocol", protocol,
+                  "Hormone protocol: thesis or tree (default: what the gait folder was made for)");
+  app->add_option("--gait-model", gaitModel,
+                  "Gait model: sinusoid or cpg (coupled oscillators; default: what the gait folder records, else "
+                  "sinusoid)");
+  app->add_flag("--no-default-gait", noDefaultGait,
+                "Tree protocol: a configuration with no gait table holds still (default: it runs the default gait)");
+  addNumberOption(app, options::imuNoise(), imuNoise);
+  addNumberOption(app, options::seed(), seed);
+  addNumberOption(app, options::time(), time, " (default " + CLI::detail::to_string(defaultTime) + ")");
+  addNumberOption(app, options::commPeriod(), commPeriod);
+  addNumberOption(app, options::controlPeriod(), controlPeriod);
+  addSettingsOptions(app, sim);
+}
+
+void RunCli::addSimulateOptionsTo(CLI::App* app) {
+  app->add_option("--scenario", scenario,
+                  "Timed events (detach, attach, fail, loss, clock; README \"Scenarios\"); tree protocol")
+      ->check(CLI::ExistingFile);
+  addTransportOptions(app, transport);
+  app->add_flag("--threads", transport.threads,
+                "Run every module program on its own thread (lock-step; the same results as one thread)");
+}
+
+void addTransportOptions(CLI::App* app, TransportSettings& transport) {
+  addNumberOption(app, options::loss(), transport.loss);
+  addNumberOption(app, options::duplicate(), transport.duplicate);
+  addNumberOption(app, options::latencyMs(), transport.latencyMs);
+  addNumberOption(app, options::driftPpm(), transport.driftPpm);
+  app->add_flag("--random-phase", transport.randomPhase,
+                "Concurrent mode: every module starts its communication period at a random moment");
+}
+
+}  // namespace hormodular::cli

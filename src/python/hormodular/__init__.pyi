@@ -1,0 +1,318 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Type stub of the hormodular package, for editors and type checkers (docs/python.md is the guide).
+import enum
+import os
+from dataclasses import dataclass
+from typing import Callable, Iterable, Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+PathLike = Union[str, os.PathLike]
+ArrayLike = npt.ArrayLike
+
+class Error(ValueError): ...
+
+class Connector(enum.Enum):
+    FRONT: int
+    RIGHT: int
+    BACK: int
+    LEFT: int
+
+ConnectorLike = Union[Connector, str]
+
+@dataclass(frozen=True)
+class Connection:
+    module: int
+    connector: str
+    other: int
+    other_connector: str
+    rotation: int
+
+@dataclass(frozen=True)
+class Module:
+    index: int
+    local_id: int
+    orientation: tuple[int, int, int]
+    connections: tuple[Connection, ...]
+
+class Robot:
+    @classmethod
+    def from_file(cls, path: PathLike) -> Robot: ...
+    @classmethod
+    def from_xml(cls, text: str, base_dir: PathLike = ".") -> Robot: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def path(self) -> Optional[str]: ...
+    @property
+    def modules(self) -> tuple[Module, ...]: ...
+    @property
+    def connections(self) -> tuple[Connection, ...]: ...
+    @property
+    def local_ids(self) -> list[int]: ...
+    @property
+    def signature(self) -> int: ...
+    def to_xml(self) -> str: ...
+    def to_mjcf(self, settings: Optional[Settings] = None) -> str: ...
+    def __len__(self) -> int: ...
+    def __hash__(self) -> int: ...
+
+RobotLike = Union[Robot, PathLike]
+
+def load_robot(path: PathLike) -> Robot: ...
+
+class RobotBuilder:
+    def __init__(self, name: str = "robot") -> None: ...
+    def add_module(self, orientation: Optional[tuple[int, int, int]] = None) -> int: ...
+    def connect(self, module: int, connector: ConnectorLike, other: int, other_connector: ConnectorLike,
+                rotation: int = 0) -> RobotBuilder: ...
+    def build(self) -> Robot: ...
+
+def snake(n: int) -> Robot: ...
+def random_tree(n: int, seed: int = 1) -> Robot: ...
+def genotype_dimension(robot: RobotLike) -> int: ...
+
+@dataclass(frozen=True)
+class Settings:
+    module: str = "thesis"
+    timestep_s: float = 0.005
+    friction: float = 1.0
+    torque_limit_nm: Optional[float] = None
+    speed_limit_rad_s: Optional[float] = None
+    position_gain: float = 20.0
+    velocity_gain: float = 0.2
+    armature_kg_m2: float = 0.002
+    contact_time_constant_s: float = 0.02
+    contact_damping_ratio: float = 1.0
+    solver_iterations: int = 50
+    contact_pairs: str = "auto"
+    servo_loop: str = "implicit"
+    @classmethod
+    def preset(cls, name: str) -> Settings: ...
+
+class Role(str, enum.Enum):
+    UNKNOWN = "unknown"
+    HEAD = "head"
+    SHOULDER = "shoulder"
+    LIMB = "limb"
+    LEG = "leg"
+
+@dataclass(frozen=True)
+class ModuleStatus:
+    index: int
+    local_id: Optional[int]
+    role: Role
+    key: Optional[int]
+    discovered_step: Optional[int]
+    configuration_id: Optional[int] = None
+    gait: Optional[str] = None
+    parameters: Optional[tuple[float, ...]] = None
+
+@dataclass(frozen=True)
+class SimulationReport:
+    robot: str
+    controller: str
+    distance_m: Optional[float]
+    speed_cm_s: Optional[float]
+    sim_time_s: float
+    steps: int
+    dt_s: float
+    control_period_s: float
+    modules: tuple[ModuleStatus, ...] = ()
+    protocol: Optional[str] = None
+    configuration: Optional[str] = None
+    configuration_recognised: Optional[bool] = None
+    discovery_steps: Optional[int] = None
+    gait_model: Optional[str] = None
+    events: tuple[dict, ...] = ()
+    transport: Optional[dict] = None
+    phase_locking: Optional[dict] = None
+    wall_time_s: float = 0.0
+    cpu_time_s: float = 0.0
+    sim_seconds_per_cpu_second: float = 0.0
+    report: dict = ...
+    time: Optional[np.ndarray] = None
+    centre: Optional[np.ndarray] = None
+    joint_angles: Optional[np.ndarray] = None
+    hormones: Optional[np.ndarray] = None
+    @property
+    def distance(self) -> Optional[float]: ...
+    @property
+    def speed(self) -> Optional[float]: ...
+
+@dataclass(frozen=True)
+class DiscoveryReport:
+    robot: str
+    protocol: str
+    configuration: Optional[str]
+    discovery_steps: Optional[int]
+    modules: tuple[ModuleStatus, ...] = ()
+    configuration_name: Optional[str] = None
+    max_payload_bytes: Optional[int] = None
+    settled: bool = True
+    transport: Optional[dict] = None
+    report: dict = ...
+
+@dataclass(frozen=True)
+class RenderReport:
+    out: str
+    frames: int
+    backend: str
+    note: str = ""
+
+HORMONE_DTYPE: np.dtype
+
+class Tick:
+    step: int
+    time: float
+    dt: float
+
+class Sensors:
+    joint_angles: np.ndarray
+    joint_velocities: np.ndarray
+    gravity: np.ndarray
+    angular_rate: np.ndarray
+
+class ModuleClock:
+    step: int
+    time: float
+    dt: float
+    start_phase: Optional[float]
+
+class ModuleSensors:
+    joint_angle: float
+    joint_velocity: float
+    orientation: tuple[int, int, int]
+    orientation_trusted: bool
+    imu_live: bool
+    gravity: list[float]
+    angular_rate: list[float]
+
+class PingHormone:
+    sender_orientation: tuple[int, int, int]
+    def __init__(self, sender_orientation: tuple[int, int, int] = (0, 0, 0)) -> None: ...
+
+class LegHormone:
+    def __init__(self) -> None: ...
+
+class HeadHormone:
+    configuration_id: int
+    discriminator: int
+    def __init__(self, configuration_id: int = 0, discriminator: int = 0) -> None: ...
+
+class SubtreeHormone:
+    hash: int
+    height: int
+    def __init__(self, hash: int = 0, height: int = 0) -> None: ...
+
+class TreeHeadHormone:
+    signature: int
+    sender_key: int
+    default_phase: int
+    def __init__(self, signature: int = 0, sender_key: int = 0, default_phase: int = 0) -> None: ...
+
+class PhaseHormone:
+    phase: int
+    def __init__(self, phase: int = 0) -> None: ...
+
+class CustomHormone:
+    type: int
+    data: bytes
+    def __init__(self, type: int, data: bytes = b"") -> None: ...
+
+Payload = Union[PingHormone, LegHormone, HeadHormone, SubtreeHormone, TreeHeadHormone, PhaseHormone, CustomHormone]
+
+class Hormone:
+    source: Connector
+    payload: Payload
+    arrived_at: float
+    type: str
+    def __init__(self, source: ConnectorLike, payload: Payload) -> None: ...
+
+class HormoneList(list[Hormone]): ...
+
+class Port:
+    input: HormoneList
+    output: HormoneList
+    def send(self, payload: Payload, source: ConnectorLike) -> None: ...
+
+class Ports:
+    def __getitem__(self, connector: ConnectorLike) -> Port: ...
+    def __len__(self) -> int: ...
+
+class ModuleProgram:
+    def communicate(self, ports: Ports, clock: ModuleClock, sensors: ModuleSensors) -> None: ...
+    def joint_target(self, clock: ModuleClock, sensors: ModuleSensors) -> float: ...
+    def status(self) -> Optional[dict]: ...
+
+def read_ping_links(ports: Ports, orientation: Sequence[int]) -> list[Optional[tuple[Connector, int, tuple[int, int, int]]]]: ...
+def local_id_of(ports: Ports, orientation: Sequence[int]) -> int: ...
+
+Controller = Callable[[Tick, Sensors], ArrayLike]
+Genotype = Union[ArrayLike, PathLike]
+
+def simulate(robot: RobotLike, genotype: Optional[Genotype] = None, *, controller: Optional[Controller] = None,
+             program: Optional[type[ModuleProgram]] = None, gaits: Union[None, PathLike, Iterable[PathLike]] = None,
+             time: float = 30.0, sample_period: Optional[float] = 0.01, settings: Optional[Settings] = None,
+             comm_period: float = 0.1, control_period: Optional[float] = None, protocol: Optional[str] = None,
+             gait_model: Optional[str] = None, default_gait: bool = True, imu_noise: float = 0.0, seed: int = 1,
+             frequency: Optional[float] = None, loss: float = 0.0, duplicate: float = 0.0, latency_ms: float = 0.0,
+             drift_ppm: float = 0.0, random_phase: bool = False, threads: bool = False,
+             scenario: Optional[PathLike] = None, trace: bool = False) -> SimulationReport: ...
+
+def discover(robot: RobotLike, *, protocol: Optional[str] = None, gaits: Optional[PathLike] = None,
+             program: Optional[type[ModuleProgram]] = None, loss: float = 0.0, duplicate: float = 0.0,
+             latency_ms: float = 0.0, drift_ppm: float = 0.0, random_phase: bool = False, seed: int = 1,
+             threads: bool = False) -> DiscoveryReport: ...
+
+def render(robot: RobotLike, out: PathLike, genotype: Optional[Genotype] = None, *,
+           controller: Optional[Controller] = None, program: Optional[type[ModuleProgram]] = None,
+           gaits: Union[None, PathLike, Iterable[PathLike]] = None, time: float = 10.0,
+           size: tuple[int, int] = (640, 480), fps: float = 30.0, strip: int = 0, shadows: bool = False,
+           camera_distance: float = 0.6, settings: Optional[Settings] = None, comm_period: float = 0.1,
+           control_period: Optional[float] = None, protocol: Optional[str] = None, gait_model: Optional[str] = None,
+           default_gait: bool = True, imu_noise: float = 0.0, seed: int = 1, frequency: Optional[float] = None,
+           scenario: Optional[PathLike] = None) -> RenderReport: ...
+
+@dataclass(frozen=True)
+class SimulationState:
+    time: float
+    joint_angles: np.ndarray
+    joint_velocities: np.ndarray
+    joint_torques: np.ndarray
+    module_poses: np.ndarray
+    gravity: np.ndarray
+    angular_rate: np.ndarray
+    centre: tuple[float, float, float] = ...
+    distance: float = 0.0
+
+class Simulation:
+    robot: Robot
+    settings: Settings
+    def __init__(self, robot: RobotLike, settings: Optional[Settings] = None) -> None: ...
+    @property
+    def modules(self) -> int: ...
+    @property
+    def dt(self) -> float: ...
+    @property
+    def time(self) -> float: ...
+    @property
+    def targets(self) -> np.ndarray: ...
+    def set_targets(self, degrees: ArrayLike) -> None: ...
+    def step(self, n: int = 1) -> None: ...
+    def reset(self) -> None: ...
+    @property
+    def state(self) -> SimulationState: ...
+    def render(self, width: int = 640, height: int = 480) -> np.ndarray: ...
+
+def evaluate(robot: RobotLike, genotypes: ArrayLike, eval_time: float = 30.0, workers: int = 1,
+             settings: Optional[Settings] = None) -> np.ndarray: ...
+def default_bounds(robot: RobotLike) -> tuple[np.ndarray, np.ndarray]: ...
+def save_genotype(path: PathLike, genotype: ArrayLike, force: bool = False) -> None: ...
+def evolve(robot: RobotLike, out: PathLike, *, algorithm: str = "de", population: int = 40, generations: int = 16,
+           eval_time: float = 30.0, seed: int = 1, workers: int = 1, protocol: str = "tree",
+           bounds: Optional[str] = None, force: bool = False, progress: Optional[Callable[[dict], None]] = None,
+           gait_model: str = "sinusoid", loss: float = 0.0, latency_ms: float = 0.0, drift_ppm: float = 0.0,
+           random_phase: bool = False, settings: Optional[Settings] = None) -> dict: ...
