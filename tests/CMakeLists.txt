@@ -30,7 +30,8 @@ hormodular_test(evolve_tests evolve/evolve_test.cpp evolve/protocol_registry_tes
 hormodular_test(viz_tests viz/render_test.cpp viz/mesh_render_test.cpp)
 
 add_test(NAME layering_check_fails_on_an_upward_include
-         COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layering/layering_test.py ${PROJECT_SOURCE_DIR}/tools/check-layering.py)
+         COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layering/layering_test.py ${PROJECT_SOURCE_DIR}/tools/check-layering.py
+                 ${HORMODULAR_LAYERING_TABLE})
 
 # The firmware's command parser, built for the host.
 add_library(hormodular_firmware_parser STATIC ${PROJECT_SOURCE_DIR}/firmware/common/parser.c)

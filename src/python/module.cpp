@@ -378,9 +378,13 @@ class PythonProgram final : public ModuleProgram {
  public:
   explicit PythonProgram(std::shared_ptr<py::object> self) : self_(std::move(self)) {}
 
+  // Python gets a copy of the ports, copied back after the call: ports a program keeps past its
+  // call stay valid objects (of a step gone by) and never point into the transport's buffers.
   void communicate(ModulePorts& ports, const ModuleClock& clock, const ModuleSensors& sensors) override {
     py::gil_scoped_acquire acquire;
-    self_->attr("communicate")(py::cast(&ports, py::return_value_policy::reference), clock, sensors);
+    const auto copy = std::make_shared<ModulePorts>(ports);
+    self_->attr("communicate")(copy, clock, sensors);
+    ports = *copy;
   }
   double control(const ModuleClock& clock, const ModuleSensors& sensors) override {
     py::gil_scoped_acquire acquire;
@@ -943,7 +947,8 @@ void bindHormones(py::module_& m) {
       .def_property_readonly("type", [](const Hormone& h) { return typeName(h); })
       .def(py::self == py::self)
       .def("__repr__", &hormoneRepr);
-  py::bind_vector<std::vector<Hormone>>(m, "HormoneList");
+  py::bind_vector<std::vector<Hormone>>(m, "HormoneList").doc() =
+      "A port's hormones: a list you read, clear() and append() to";
   py::class_<Port>(m, "Port", "One connector: hormones received since the last step, and hormones to send")
       .def_property_readonly(
           "input", [](Port& p) -> std::vector<Hormone>& { return p.input; },
@@ -957,9 +962,8 @@ void bindHormones(py::module_& m) {
             p.output.push_back(Hormone{connectorOf(source, "send"), std::move(payload), 0.0});
           },
           "payload"_a, "source"_a);
-  py::class_<ModulePorts>(m, "Ports",
-                          "A module's four ports, by connector (\"front\" or Connector.FRONT); valid only "
-                          "during the communicate() call it is given to")
+  py::class_<ModulePorts, std::shared_ptr<ModulePorts>>(
+      m, "Ports", "A module's four ports, by connector (\"front\" or Connector.FRONT), in communicate()")
       .def(
           "__getitem__", [](ModulePorts& p, py::handle c) -> Port& { return p[code(connectorOf(c, "ports[…]"))]; },
           py::return_value_policy::reference_internal)
@@ -998,6 +1002,7 @@ PYBIND11_MODULE(_core, m) {
   using namespace hormodular::python;
   m.doc() = "Hormodular's C++ core; use the hormodular package";
   static py::exception<Error> error(m, "Error", PyExc_ValueError);
+  error.doc() = "A bad file, option or value: the CLI's message, naming the file and line where there is one";
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

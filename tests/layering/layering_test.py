@@ -45,4 +45,23 @@ with tempfile.TemporaryDirectory() as root:
     into_cli = check(root)
     assert into_cli.returncode == 1, into_cli
     assert "package core includes \"cli/options.hpp\" of package cli" in into_cli.stderr, into_cli.stderr
+
+# The build's own table: the Python module and the CLI sit on the application layer, and neither
+# may include the other (nor the application layer either of them).
+table = open(sys.argv[2], encoding="utf-8").read()
+with tempfile.TemporaryDirectory() as root:
+    write(root, "layering.txt", table)
+    write(root, "src/app/run_request.hpp", "#pragma once\n")
+    write(root, "src/cli/run_options.hpp", '#pragma once\n#include "app/run_request.hpp"\n')
+    write(root, "src/python/module.cpp", '#include "app/run_request.hpp"\n')
+    clean = check(root)
+    assert clean.returncode == 0, clean.stderr
+    write(root, "src/python/module.cpp", '#include "app/run_request.hpp"\n#include "cli/run_options.hpp"\n')
+    write(root, "src/app/options.cpp", '#include "cli/run_options.hpp"\n')
+    into_cli = check(root)
+    assert into_cli.returncode == 1, into_cli
+    assert 'src/python/module.cpp:2: package python includes "cli/run_options.hpp" of package cli' in into_cli.stderr, \
+        into_cli.stderr
+    assert 'src/app/options.cpp:1: package app includes "cli/run_options.hpp" of package cli' in into_cli.stderr, \
+        into_cli.stderr
 print("layering check: clean tree passes, upward includes fail with file:line")

@@ -74,6 +74,8 @@ def test_robots_built_in_code():
     bad.connect(0, "front", 1, "back").connect(0, "front", 2, "back")
     with pytest.raises(hormodular.Error, match="front"):
         bad.build()
+    with pytest.raises(hormodular.Error, match="multiple of 90"):
+        hormodular.RobotBuilder().add_module((45, 0, 0))
     with pytest.raises(TypeError):
         hormodular.snake(2.5)
     with pytest.raises(hormodular.Error, match="n: "):
@@ -174,6 +176,21 @@ def test_a_module_program_in_python_discovers_the_robot():
         hormodular.discover(robot, program=PingsAndIds())
 
 
+def test_ports_a_program_keeps_stay_valid_objects():
+    class Keeper(hormodular.ModuleProgram):
+        kept = []
+
+        def communicate(self, ports, clock, sensors):
+            Keeper.kept.append(ports)
+            ports["front"].send(hormodular.LegHormone(), "front")
+
+    hormodular.discover(hormodular.snake(2), program=Keeper)
+    assert len(Keeper.kept) > 2
+    # A copy of a step gone by, never the transport's buffers: reading it after the run is safe.
+    assert [h.type for h in Keeper.kept[0]["front"].output] == ["leg"]
+    assert len(Keeper.kept[0]) == 4
+
+
 def test_custom_hormones_carry_bytes_between_python_programs():
     class Counter(hormodular.ModuleProgram):
         def __init__(self):
@@ -245,3 +262,13 @@ def test_a_frame_rendered_from_python():
         pytest.skip(str(e))
     assert frame.shape == (48, 64, 3) and frame.dtype == np.uint8
     assert frame.std() > 5  # a scene, not a blank frame
+
+
+def test_every_public_name_is_documented_and_in_the_stub():
+    stub = open(os.path.join(os.path.dirname(hormodular.__file__), "__init__.pyi"), encoding="utf-8").read()
+    for name in hormodular.__all__:
+        if name.startswith("__") or name == "HORMONE_DTYPE":
+            continue
+        thing = getattr(hormodular, name)
+        assert (thing.__doc__ or "").strip(), f"{name} has no docstring"
+        assert f"class {name}" in stub or f"def {name}(" in stub, f"{name} is not in __init__.pyi"

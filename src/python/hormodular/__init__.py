@@ -205,6 +205,8 @@ class RobotBuilder:
             if len(orientation) != 3:
                 raise TypeError(f"orientation must be (roll, pitch, yaw), not {orientation!r}")
             orientation = tuple(_whole(v, "orientation", -360, 360) for v in orientation)
+            if any(v % 90 for v in orientation):
+                raise Error(f"orientation {orientation}: each angle must be a multiple of 90 degrees")
         self._modules.append(orientation)
         return len(self._modules) - 1
 
