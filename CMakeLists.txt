@@ -96,7 +96,7 @@ hormodular_package(cad
   DEPENDS topology PRIVATE nlohmann_json::nlohmann_json)
 hormodular_package(gait
   SOURCES src/gait/oscillator.cpp src/gait/gait_model.cpp src/gait/cpg.cpp src/gait/tables.cpp src/gait/text_matrix.cpp
-          src/gait/genotype.cpp src/gait/travelling_wave.cpp
+          src/gait/genotype.cpp src/gait/genotype_bounds.cpp src/gait/travelling_wave.cpp
   DEPENDS topology)
 hormodular_package(robot
   SOURCES src/robot/runner.cpp src/robot/imu.cpp src/robot/scenario.cpp
@@ -131,6 +131,13 @@ hormodular_package(viz
   SOURCES src/viz/render.cpp src/viz/gl_context.cpp src/viz/scene.cpp src/viz/video.cpp src/viz/plots.cpp
   DEPENDS sim PRIVATE ${CMAKE_DL_LIBS})
 
+# The CLI: `hormodular` and, for `hormodular evolve`, `hormodular-evolve` (which hormodular execs),
+# so that no other subcommand loads pagmo and MPI.
+add_library(hormodular_cli_common STATIC src/cli/cli_main.cpp src/cli/run_options.cpp src/cli/mesh_options.cpp)
+target_include_directories(hormodular_cli_common PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(hormodular_cli_common PRIVATE ${HORMODULAR_WARNINGS})
+target_compile_definitions(hormodular_cli_common PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
+target_link_libraries(hormodular_cli_common PUBLIC hormodular_app CLI11::CLI11)
 add_executable(hormodular
   src/cli/main.cpp
   src/cli/cmd_id.cpp
@@ -139,7 +146,6 @@ add_executable(hormodular
   src/cli/cmd_discover.cpp
   src/cli/cmd_export_mjcf.cpp
   src/cli/cmd_genotype_to_table.cpp
-  src/cli/cmd_evolve.cpp
   src/cli/cmd_render.cpp
   src/cli/cmd_plot.cpp
   src/cli/cmd_view.cpp
@@ -147,27 +153,22 @@ add_executable(hormodular
   src/cli/cmd_board.cpp
   src/cli/cmd_generate_robot.cpp
   src/cli/cmd_module_cad.cpp
-  src/cli/mesh_options.cpp
-  src/cli/run_options.cpp
 )
-# The application layer (src/app) the CLI and the Python module share: typed requests, one
-# simulated run and its report, the protocol alone, a robot as JSON. It knows no CLI11. Not
-# installed: the installed API is the packages.
-add_library(hormodular_app STATIC
-  src/app/options.cpp src/app/run_setup.cpp src/app/simulation_run.cpp src/app/discovery.cpp src/app/robot_json.cpp
-  src/app/render_run.cpp)
-target_include_directories(hormodular_app PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_compile_options(hormodular_app PRIVATE ${HORMODULAR_WARNINGS})
-target_link_libraries(hormodular_app PUBLIC hormodular::hormodular nlohmann_json::nlohmann_json)
-target_include_directories(hormodular PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_compile_options(hormodular PRIVATE ${HORMODULAR_WARNINGS})
-target_compile_definitions(hormodular PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
-target_link_libraries(hormodular PRIVATE hormodular_app CLI11::CLI11 glfw)
-set_target_properties(hormodular PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+add_executable(hormodular_evolve_program src/cli/evolve_main.cpp src/cli/cmd_evolve.cpp)
+set_target_properties(hormodular_evolve_program PROPERTIES OUTPUT_NAME hormodular-evolve)
+foreach(program hormodular hormodular_evolve_program)
+  target_include_directories(${program} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(${program} PRIVATE ${HORMODULAR_WARNINGS})
+  target_compile_definitions(${program} PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
+  set_target_properties(${program} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endforeach()
+target_link_libraries(hormodular PRIVATE hormodular_cli_common glfw)
+target_link_libraries(hormodular_evolve_program PRIVATE hormodular_cli_common hormodular_evolve)
+add_dependencies(hormodular hormodular_evolve_program)  # `hormodular evolve` needs it beside it
 # The man page, from the program's own --help texts.
 add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/hormodular.1
   COMMAND ${PROJECT_SOURCE_DIR}/tools/make-manpage.sh $<TARGET_FILE:hormodular> ${PROJECT_VERSION} ${PROJECT_BINARY_DIR}/hormodular.1
-  DEPENDS hormodular ${PROJECT_SOURCE_DIR}/tools/make-manpage.sh
+  DEPENDS hormodular hormodular_evolve_program ${PROJECT_SOURCE_DIR}/tools/make-manpage.sh
   COMMENT "Writing the man page hormodular.1" VERBATIM)
 add_custom_target(manpage ALL DEPENDS ${PROJECT_BINARY_DIR}/hormodular.1)
 
@@ -198,14 +199,23 @@ add_library(hormodular::hormodular ALIAS hormodular_all)
 set_target_properties(hormodular_all PROPERTIES EXPORT_NAME hormodular)
 target_link_libraries(hormodular_all INTERFACE ${HORMODULAR_PACKAGES})
 
-# The CLI and the Python module sit on top of every package.
-string(REPLACE "hormodular_" "" HORMODULAR_PACKAGE_NAMES "${HORMODULAR_PACKAGES}")
-list(JOIN HORMODULAR_PACKAGE_NAMES "," all_packages)
-# The application layer sits on every package; the CLI and the Python module on it, and neither on
-# the other.
-file(APPEND ${HORMODULAR_LAYERING_TABLE} "app owns=src/app/ depends=${all_packages}\n")
-file(APPEND ${HORMODULAR_LAYERING_TABLE} "cli owns=src/cli/ depends=app\n")
-file(APPEND ${HORMODULAR_LAYERING_TABLE} "python owns=src/python/ depends=app\n")
+# The application layer links every package but evolution (the Python module adds it).
+set(HORMODULAR_APP_PACKAGES ${HORMODULAR_PACKAGES})
+list(REMOVE_ITEM HORMODULAR_APP_PACKAGES hormodular_evolve)
+add_library(hormodular_app STATIC
+  src/app/options.cpp src/app/run_setup.cpp src/app/simulation_run.cpp src/app/discovery.cpp src/app/robot_json.cpp
+  src/app/render_run.cpp)
+target_include_directories(hormodular_app PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(hormodular_app PRIVATE ${HORMODULAR_WARNINGS})
+target_link_libraries(hormodular_app PUBLIC ${HORMODULAR_APP_PACKAGES} nlohmann_json::nlohmann_json)
+
+# The application layer sits on every package but evolution; the CLI and the Python module on it
+# and on evolution, and neither on the other.
+string(REPLACE "hormodular_" "" HORMODULAR_APP_PACKAGE_NAMES "${HORMODULAR_APP_PACKAGES}")
+list(JOIN HORMODULAR_APP_PACKAGE_NAMES "," app_packages)
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "app owns=src/app/ depends=${app_packages}\n")
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "cli owns=src/cli/ depends=app,evolve\n")
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "python owns=src/python/ depends=app,evolve\n")
 # The system's Python (Debian's numpy, pytest and pybind11 are built for it), not one first on PATH.
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)
@@ -236,7 +246,7 @@ if(pybind11_FOUND)
   set_target_properties(hormodular_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${HORMODULAR_PYTHON_DIR}/hormodular)
   target_compile_options(hormodular_python PRIVATE ${HORMODULAR_WARNINGS})
   target_compile_definitions(hormodular_python PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
-  target_link_libraries(hormodular_python PRIVATE hormodular_app)
+  target_link_libraries(hormodular_python PRIVATE hormodular_app hormodular_evolve)
   # The package's Python files beside the module, copied whenever they change.
   set(HORMODULAR_PYTHON_FILES __init__.py __init__.pyi py.typed)
   set(copied)
@@ -271,6 +281,7 @@ include(CMakePackageConfigHelpers)
 set(HORMODULAR_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/hormodular)
 set(HORMODULAR_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/hormodular)
 install(TARGETS hormodular RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS hormodular_evolve_program RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/hormodular)
 install(FILES ${PROJECT_BINARY_DIR}/hormodular.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 set(HORMODULAR_EXPORTED ${HORMODULAR_PACKAGES} hormodular_all)
 if(TARGET hormodular_simavr)
@@ -287,3 +298,26 @@ configure_package_config_file(cmake/hormodularConfig.cmake.in ${PROJECT_BINARY_D
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/hormodularConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/hormodularConfig.cmake ${PROJECT_BINARY_DIR}/hormodularConfigVersion.cmake
         DESTINATION ${HORMODULAR_INSTALL_CMAKEDIR})
+
+# ---- The Debian package (`./run package`): what `cmake --install` puts under /usr, with Depends
+# worked out by dpkg-shlibdeps from the libraries the programs and the Python module link.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME hormodular)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_CONTACT "Hormodular developers <hormodular@users.noreply.github.com>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "modular-robot locomotion: digital hormones, evolved gaits, MuJoCo")
+set(CPACK_PACKAGE_DESCRIPTION "Hormodular evolves gaits of modular robots in MuJoCo, runs a distributed digital-hormone
+ controller in which identical modules discover where they sit and which robot they are part of,
+ and drives the real robot through its control board. The command-line tool, the firmware images,
+ the robots and gaits, the C++ libraries (find_package(hormodular)) and the Python module.")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_LICENSE GPL-3.0-or-later)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# What the programs run rather than link: ffmpeg (videos), the Mesa drivers (offscreen OpenGL),
+# Python and numpy for the module.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3 (>= 3.11), python3-numpy, ffmpeg, libegl-mesa0, libgl1-mesa-dri")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox, openmpi-bin, openscad, admesh")
+set(CPACK_DEBIAN_COMPRESSION_TYPE gzip)  # xz takes minutes over the static libraries
+include(CPack)

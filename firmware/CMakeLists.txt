@@ -28,4 +28,5 @@ foreach(board master slave)
     COMMENT "avr-gcc: firmware ${board}"
     VERBATIM)
   add_custom_target(firmware-${board} ALL DEPENDS ${elf} ${hex})
+  install(FILES ${elf} ${hex} DESTINATION ${CMAKE_INSTALL_DATADIR}/hormodular/firmware)
 endforeach()

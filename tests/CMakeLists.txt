@@ -106,6 +106,9 @@ if(NOT HORMODULAR_SANITIZE)
            COMMAND ${CMAKE_COMMAND} -E env $<$<TARGET_EXISTS:hormodular_python>:PYTHON=${Python_EXECUTABLE}>
                    ${CMAKE_CURRENT_SOURCE_DIR}/package/package_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(package_installs_and_builds_a_users_project PROPERTIES TIMEOUT 600)
+  add_test(NAME debian_package_unpacks_and_runs
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/deb_test.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(debian_package_unpacks_and_runs PROPERTIES TIMEOUT 600)
 endif()
 
 # The Python module's tests (pytest), against the build tree's module.

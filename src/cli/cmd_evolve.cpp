@@ -238,8 +238,7 @@ void evolve(EvolveArgs& args) {
 }  // namespace
 
 void registerEvolveCommand(CLI::App& app) {
-  auto* sub =
-      app.add_subcommand("evolve", "Evolve a gait in simulation (pagmo2): all cores, or many machines over MPI");
+  auto* sub = app.add_subcommand("evolve", kEvolveSummary);
   sub->footer(
       "New run:  hormodular evolve ROBOT.xml --out DIR [options]\n"
       "Resume:   hormodular evolve --resume DIR   (after an interruption, even kill -9)\n"

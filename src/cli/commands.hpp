@@ -19,6 +19,9 @@ void registerDiscoverCommand(CLI::App& app);
 void registerExportMjcfCommand(CLI::App& app);
 void registerGenotypeToTableCommand(CLI::App& app);
 void registerEvolveCommand(CLI::App& app);
+// `evolve` in `hormodular --help` (the subcommand itself runs in hormodular-evolve).
+inline constexpr const char* kEvolveSummary =
+    "Evolve a gait in simulation (pagmo2): all cores, or many machines over MPI";
 void registerRenderCommand(CLI::App& app);
 void registerPlotCommand(CLI::App& app);
 void registerViewCommand(CLI::App& app);

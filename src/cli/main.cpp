@@ -1,62 +1,50 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include <csignal>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
-#include <iterator>
-#include <regex>
-#include <sstream>
+#include <string_view>
 #include <vector>
 
+#include "cli/cli_main.hpp"
 #include "cli/commands.hpp"
-#include "cli/number_option.hpp"
-#include "cli/run_options.hpp"
-#include "evolve/mpi.hpp"
 
-namespace hormodular::cli {
+namespace {
 
-void printDiagnostics(const Diagnostics& diagnostics) {
-  for (const auto& d : diagnostics) std::cerr << d.format() << "\n";
+// `evolve` is its own program, hormodular-evolve, beside this one (the build tree) or in
+// ../libexec/hormodular (installed): pagmo and MPI take 35 MiB when loaded, which no other
+// subcommand needs. It gets this command line as it is.
+int runEvolve(char** argv) {
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const auto dir = self.parent_path();
+  for (const auto& program :
+       {dir / "hormodular-evolve", dir.parent_path() / "libexec" / "hormodular" / "hormodular-evolve"})
+    if (::access(program.c_str(), X_OK) == 0) {
+      ::execv(program.c_str(), argv);
+      std::cerr << "error: " << program.string() << ": " << std::strerror(errno) << "\n";
+      return 1;
+    }
+  std::cerr << "error: hormodular-evolve (which runs `hormodular evolve`) is neither beside " << self.string()
+            << " nor in " << (dir.parent_path() / "libexec" / "hormodular").string() << "\n";
+  return 1;
 }
 
-PreparedRun prepareRun(const RunCli& args) {
-  return printingNotes([&](Diagnostics* notes) { return prepareRun(args, notes); });
-}
-
-// CLI11's wording for the two errors users meet most, in ours: an option given twice ("--fps: At Most
-// 1 required but received 2") and words the command does not take (listed last first).
-std::string parseErrorText(const CLI::ParseError& e) {
-  const std::string text = e.what();
-  std::smatch m;
-  if (std::regex_match(text, m, std::regex("(-[-a-zA-Z0-9]+): At Most 1 required but received ([0-9]+)")))
-    return m[1].str() + ": given " + m[2].str() + " times; give it once";
-  const std::string extras = "The following arguments were not expected: ";
-  const std::string extra = "The following argument was not expected: ";
-  if (text.rfind(extra, 0) == 0) return "this command does not take: " + text.substr(extra.size());
-  if (text.rfind(extras, 0) == 0) {
-    std::istringstream words(text.substr(extras.size()));
-    std::vector<std::string> list{std::istream_iterator<std::string>(words), std::istream_iterator<std::string>()};
-    std::string inOrder;
-    for (auto w = list.rbegin(); w != list.rend(); ++w) inOrder += (inOrder.empty() ? "" : " ") + *w;
-    return "this command does not take: " + inOrder;
-  }
-  return text;
-}
-
-}  // namespace hormodular::cli
+}  // namespace
 
 int main(int argc, char** argv) {
-  // A reader that went away (ffmpeg, gnuplot, `| head`) is an error where we write, never a silent death.
-  std::signal(SIGPIPE, SIG_IGN);
+  if (argc >= 2 && std::string_view(argv[1]) == "evolve") return runEvolve(argv);
   CLI::App app{"hormodular: evolve, discover and drive gaits of modular robots"};
-  app.set_version_flag("--version", std::string("hormodular ") + HORMODULAR_VERSION);
-  app.require_subcommand(1);
+  hormodular::cli::prepareApp(app);
   hormodular::cli::registerIdCommand(app);
   hormodular::cli::registerInspectCommand(app);
   hormodular::cli::registerSimulateCommand(app);
   hormodular::cli::registerDiscoverCommand(app);
   hormodular::cli::registerExportMjcfCommand(app);
   hormodular::cli::registerGenotypeToTableCommand(app);
-  hormodular::cli::registerEvolveCommand(app);
+  app.add_subcommand("evolve", hormodular::cli::kEvolveSummary);  // listed here, run by hormodular-evolve
   hormodular::cli::registerRenderCommand(app);
   hormodular::cli::registerPlotCommand(app);
   hormodular::cli::registerViewCommand(app);
@@ -64,31 +52,5 @@ int main(int argc, char** argv) {
   hormodular::cli::registerBoardCommand(app);
   hormodular::cli::registerGenerateRobotCommand(app);
   hormodular::cli::registerModuleCadCommand(app);
-  hormodular::cli::refuseEmptyValues(app);
-  // Under mpirun every rank parses the same command line and meets the same error before MPI starts:
-  // rank 0 alone says what is wrong (errors only one rank knows are printed where they happen).
-  const bool quiet = hormodular::launcherRank() != 0;
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ValidationError& e) {  // a value the option does not take: our errors' form
-    if (!quiet) std::cerr << "error: " << e.what() << "\n";
-    return 1;
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return quiet ? 0 : app.exit(e);  // --help, --version
-    // Every other parse error in our errors' form and with our exit code (CLI11's own are 105–114).
-    if (!quiet) std::cerr << "error: " << hormodular::cli::parseErrorText(e) << "\n(run with --help for the options)\n";
-    return 1;
-  } catch (const std::filesystem::filesystem_error& e) {  // a link loop, a device: the path and the reason
-    if (!quiet)
-      std::cerr << "error: " << (e.path1().empty() ? "" : e.path1().string() + ": ")
-                << (e.code() ? e.code().message() : std::string(e.what())) << "\n";
-    return 1;
-  } catch (const hormodular::Error& e) {
-    if (!quiet) std::cerr << "error: " << e.what() << "\n";
-    return 1;
-  } catch (const std::exception& e) {
-    if (!quiet) std::cerr << "error: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+  return hormodular::cli::runCommandLine(app, argc, argv);
 }

@@ -15,12 +15,6 @@
 
 namespace hormodular {
 
-int launcherRank() {
-  for (const char* variable : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"})
-    if (const char* value = std::getenv(variable)) return std::atoi(value);
-  return 0;
-}
-
 #ifdef HORMODULAR_HAVE_MPI
 
 namespace {

@@ -18,9 +18,6 @@ struct MpiEvaluator {
 };
 
 bool mpiAvailable();
-// This process' rank as mpirun's environment gives it, before MPI starts (0 outside an MPI job):
-// for messages that every rank would print alike, such as a bad command line.
-int launcherRank();
 // MPI_Init_thread; returns this rank and the number of ranks.
 std::pair<int, int> mpiStart(int* argc, char*** argv);
 void mpiStop();  // tells the workers to stop (rank 0) or waits for that (workers), and finalises

@@ -19,7 +19,11 @@ namespace {
 // it finds in the process, so only the one we use may be loaded.
 class Library {
  public:
-  explicit Library(const char* name) : handle_(::dlopen(name, RTLD_NOW | RTLD_GLOBAL)) {}
+  // RTLD_NODELETE: the library stays loaded after dlclose. MuJoCo keeps the GL entry points it
+  // looked up for the first context of the process; a library unloaded and loaded again at another
+  // address would leave them dangling (a second render in one process, as from Python, failed
+  // with "Default framebuffer is not complete, error 0x0", or worse).
+  explicit Library(const char* name) : handle_(::dlopen(name, RTLD_NOW | RTLD_GLOBAL | RTLD_NODELETE)) {}
   ~Library() {
     if (handle_) ::dlclose(handle_);
   }
@@ -86,12 +90,14 @@ struct OffscreenGlContext::Impl {
     return true;
   }
 
+  // The context is released and destroyed; the display is not terminated: it is the process's one
+  // surfaceless display, the same handle for every context made after this one.
   void releaseEgl() {
     if (!egl) return;
     auto destroyContext = egl->get<PFNEGLDESTROYCONTEXTPROC>("eglDestroyContext");
-    auto terminate = egl->get<PFNEGLTERMINATEPROC>("eglTerminate");
+    auto makeCurrent = egl->get<PFNEGLMAKECURRENTPROC>("eglMakeCurrent");
+    if (display != EGL_NO_DISPLAY && makeCurrent) makeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (context != EGL_NO_CONTEXT && destroyContext) destroyContext(display, context);
-    if (display != EGL_NO_DISPLAY && terminate) terminate(display);
     context = EGL_NO_CONTEXT;
     display = EGL_NO_DISPLAY;
     egl.reset();

@@ -262,6 +262,11 @@ def test_a_frame_rendered_from_python():
         pytest.skip(str(e))
     assert frame.shape == (48, 64, 3) and frame.dtype == np.uint8
     assert frame.std() > 5  # a scene, not a blank frame
+    # Another size, another renderer, then back: each makes and frees its own OpenGL context in
+    # this one process, and the frame comes out the same.
+    assert sim.render(80, 60).shape == (60, 80, 3)
+    assert np.array_equal(sim.render(64, 48), frame)
+    assert np.array_equal(hormodular.Simulation(hormodular.snake(3)).render(64, 48), frame)
 
 
 def test_every_public_name_is_documented_and_in_the_stub():

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 
 #include "hormodular/hormones/hormone_controller.hpp"
 
@@ -66,6 +67,30 @@ TEST(Render, FramesShowTheRobotInItsRoleColours) {
   }
   EXPECT_EQ(roleColour("unknown"), roleColour("anything else"));
   EXPECT_NE(roleColour("head"), roleColour("leg"));
+}
+
+// Python renders many times in one process: each renderer makes and frees its own context, and
+// the last frame equals the first (the GL libraries stay loaded; MuJoCo keeps their entry points).
+TEST(Render, RenderersOneAfterAnotherInOneProcessDrawTheSameFrame) {
+  const auto robot = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
+  const auto model = MujocoModel::build(robot, {});
+  MujocoSimulation sim(model);
+  RenderOptions options;
+  options.width = 96;
+  options.height = 72;
+  std::optional<Image> first;
+  for (int i = 0; i < 4; ++i) {
+    options.width = i % 2 ? 80 : 96;  // a new size each time, as a new frame size makes a new renderer
+    OffscreenRenderer renderer(*model, options);
+    const Image frame = renderer.render(sim);
+    EXPECT_GT(variance(frame), 50.0) << "renderer " << i;
+    if (i % 2 == 0) {
+      if (!first)
+        first = frame;
+      else
+        EXPECT_EQ(frame.rgb, first->rgb) << "renderer " << i;
+    }
+  }
 }
 
 TEST(Render, MissingRendererIsTheDocumentedError) {

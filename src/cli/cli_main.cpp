@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "cli/cli_main.hpp"
+
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <iterator>
+#include <regex>
+#include <sstream>
+#include <vector>
+
+#include "cli/commands.hpp"
+#include "cli/number_option.hpp"
+#include "cli/run_options.hpp"
+
+namespace hormodular::cli {
+
+void printDiagnostics(const Diagnostics& diagnostics) {
+  for (const auto& d : diagnostics) std::cerr << d.format() << "\n";
+}
+
+PreparedRun prepareRun(const RunCli& args) {
+  return printingNotes([&](Diagnostics* notes) { return prepareRun(args, notes); });
+}
+
+// CLI11's wording for the two errors users meet most, in ours: an option given twice ("--fps: At Most
+// 1 required but received 2") and words the command does not take (listed last first).
+std::string parseErrorText(const CLI::ParseError& e) {
+  const std::string text = e.what();
+  std::smatch m;
+  if (std::regex_match(text, m, std::regex("(-[-a-zA-Z0-9]+): At Most 1 required but received ([0-9]+)")))
+    return m[1].str() + ": given " + m[2].str() + " times; give it once";
+  const std::string extras = "The following arguments were not expected: ";
+  const std::string extra = "The following argument was not expected: ";
+  if (text.rfind(extra, 0) == 0) return "this command does not take: " + text.substr(extra.size());
+  if (text.rfind(extras, 0) == 0) {
+    std::istringstream words(text.substr(extras.size()));
+    std::vector<std::string> list{std::istream_iterator<std::string>(words), std::istream_iterator<std::string>()};
+    std::string inOrder;
+    for (auto w = list.rbegin(); w != list.rend(); ++w) inOrder += (inOrder.empty() ? "" : " ") + *w;
+    return "this command does not take: " + inOrder;
+  }
+  return text;
+}
+
+namespace {
+// This process' rank as mpirun's environment gives it, before MPI starts (0 outside an MPI job):
+// under mpirun every rank parses the same command line and meets the same error, and rank 0
+// alone says what is wrong.
+int launcherRank() {
+  for (const char* variable : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"})
+    if (const char* value = std::getenv(variable)) return std::atoi(value);
+  return 0;
+}
+}  // namespace
+
+void prepareApp(CLI::App& app) {
+  app.set_version_flag("--version", std::string("hormodular ") + HORMODULAR_VERSION);
+  app.require_subcommand(1);
+}
+
+int runCommandLine(CLI::App& app, int argc, char** argv) {
+  // A reader that went away (ffmpeg, gnuplot, `| head`) is an error where we write, never a silent death.
+  std::signal(SIGPIPE, SIG_IGN);
+  refuseEmptyValues(app);
+  // Errors only one rank knows are printed where they happen.
+  const bool quiet = launcherRank() != 0;
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ValidationError& e) {  // a value the option does not take: our errors' form
+    if (!quiet) std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return quiet ? 0 : app.exit(e);  // --help, --version
+    // Every other parse error in our errors' form and with our exit code (CLI11's own are 105–114).
+    if (!quiet) std::cerr << "error: " << parseErrorText(e) << "\n(run with --help for the options)\n";
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {  // a link loop, a device: the path and the reason
+    if (!quiet)
+      std::cerr << "error: " << (e.path1().empty() ? "" : e.path1().string() + ": ")
+                << (e.code() ? e.code().message() : std::string(e.what())) << "\n";
+    return 1;
+  } catch (const Error& e) {
+    if (!quiet) std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    if (!quiet) std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace hormodular::cli

@@ -1,0 +1,16 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// What both programs of the CLI share — `hormodular` and `hormodular-evolve`, which runs
+// `hormodular evolve` so that the other subcommands never load pagmo and MPI: parsing the command
+// line with our errors' form and exit codes.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace hormodular::cli {
+
+// The app of either program, with --version and the empty-value rule.
+void prepareApp(CLI::App& app);
+// Parses and runs the subcommand; returns the exit code (errors printed as "error: …").
+int runCommandLine(CLI::App& app, int argc, char** argv);
+
+}  // namespace hormodular::cli
