@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The thesis experiment (SPEC §7) on this machine: the three robots one after the other, DE
+# The thesis experiment (docs/spec.md §7) on this machine: the three robots one after the other, DE
 # rand/1/bin (F = 1, CR = 0.9), population 40, 16 generations, 30 s evaluations, seed 1, 2 worker
 # threads, no video; wall and CPU time and the evolved speeds per robot.
 # With --install the results become gaits/evolved/: genotypes, logs and summaries copied, the gait

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* The serial protocol between the PC and the control board (SPEC section 8), shared by the
+/* The serial protocol between the PC and the control board (docs/spec.md §8), shared by the
  * firmware, the host's serial backend and the tests: the one place for its bytes. */
 #ifndef HORMODULAR_FIRMWARE_PROTOCOL_H
 #define HORMODULAR_FIRMWARE_PROTOCOL_H

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* The master board: the serial protocol of SPEC section 8 from the PC, servos 0..7 on its own pins,
+/* The master board: the serial protocol of docs/spec.md §8 from the PC, servos 0..7 on its own pins,
  * 0x52 relays to the second board over I2C (address 2). */
 #include <avr/interrupt.h>
 #include <avr/io.h>

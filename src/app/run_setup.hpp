@@ -51,7 +51,7 @@ struct PreparedRun {
 std::vector<std::array<float, 4>> roleColours(const HormoneController& controller);
 
 // Where the frequencies of `--gaits DIR` come from: DIR/frequencies.txt, else the robot file's
-// <frequencyTable> (SPEC §4).
+// <frequencyTable> (docs/spec.md §4).
 std::vector<std::filesystem::path> frequencyTablesFor(const std::filesystem::path& gaits,
                                                       const RobotDescription& robot);
 // A step number for tables, "-" when there is none.

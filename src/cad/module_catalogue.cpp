@@ -21,7 +21,7 @@ using nlohmann::json;
 constexpr const char* kOrigin = "built-in hardware/modules.json";
 
 // mm -> m, to 0.1 mm: the simulation models the printed module to a tenth of a millimetre (a
-// printer's tolerance), which also keeps the S3003 box at the 82.6 mm of SPEC §2.
+// printer's tolerance), which also keeps the S3003 box at the 82.6 mm of docs/spec.md §2.
 double tenthOfMillimetre(double mm) {
   return std::round(mm * 10) / 10000.0;
 }

@@ -18,7 +18,7 @@ namespace hormodular::cli {
 
 // An empty value ("--protocol ''") names nothing and is no number: an error naming the option, for
 // every option and argument of the app and of every subcommand (never silently the default). Call
-// after registering: the CLI and the Python module's flag parser both do.
+// after registering (the CLI does; the Python module takes typed arguments, checked by the app layer).
 inline void refuseEmptyValues(CLI::App& app) {
   const CLI::Validator notEmpty(
       [](std::string& value) {

@@ -43,7 +43,7 @@ void ThesisProgram::communicate(ModulePorts& ports, const ModuleClock& clock, co
 }
 
 // A ping tells which connector it came in on, which connector sent it and the sender's
-// orientation: the connector is used, and the mating rotation follows (SPEC §3.3).
+// orientation: the connector is used, and the mating rotation follows (docs/spec.md §3.3).
 void ThesisProgram::readPings(const ModulePorts& ports, long step) {
   if (step < 1) return;  // the first pings are sent in step 0 and arrive for step 1
   const auto links = readPingLinks(ports, imu_);

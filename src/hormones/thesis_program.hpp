@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The thesis' hormone protocol (SPEC §5, thesis ch. 6) as a module program: pings, Leg hormones
+// The thesis' hormone protocol (docs/spec.md §5, thesis ch. 6) as a module program: pings, Leg hormones
 // towards the head, Head hormones back; the head names the configuration from its leg count.
 #pragma once
 

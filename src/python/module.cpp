@@ -879,7 +879,7 @@ std::string hormoneRepr(const Hormone& h) {
 
 void bindHormones(py::module_& m) {
   py::enum_<Connector>(m, "Connector",
-                       "A module's four connectors (SPEC §2); wherever one is taken, \"front\" works too")
+                       "A module's four connectors (docs/spec.md §2); wherever one is taken, \"front\" works too")
       .value("FRONT", Connector::Front)
       .value("RIGHT", Connector::Right)
       .value("BACK", Connector::Back)

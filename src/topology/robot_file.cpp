@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The XML reader for robot files (SPEC §3.1). It only turns text into a RobotDraft, with line
+// The XML reader for robot files (docs/spec.md §3.1). It only turns text into a RobotDraft, with line
 // numbers; RobotDescription::validate() decides whether the robot makes sense.
 #include <tinyxml2.h>
 

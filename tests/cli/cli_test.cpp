@@ -76,7 +76,7 @@ TEST(Cli, InspectTableOfTheTripod) {
   const std::string file = kRobots + "multidof-7-tripod.xml";
   const auto r = run("inspect " + file);
   ASSERT_EQ(r.exitCode, 0) << r.out;
-  // Local IDs and connections as SPEC §3.2 and §3.3 give them.
+  // Local IDs and connections as docs/spec.md §3.2 and §3.3 give them.
   EXPECT_EQ(r.out, "MultiDof-7-tripod (" + file +
                        "): 7 modules\n\n"
                        "module orientation   local ID  used  connections (local -> module:remote rotation)\n"

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The seed's own files and tools, used as a user coming from the seed would (SPEC §4, issue 11).
+// The seed's own files and tools, used as a user coming from the seed would (docs/spec.md §4, issue 11).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -69,7 +69,7 @@ TEST(SeedFiles, TheSeedsGaitFolderDrivesEveryThesisRobot) {
   }
 }
 
-// SPEC §5: on MultiDof-11-2 the legs on the shoulder 31466 (7, 8) take the rows 83523/83524 of the
+// docs/spec.md §5: on MultiDof-11-2 the legs on the shoulder 31466 (7, 8) take the rows 83523/83524 of the
 // seed's table, those on 70056 (9, 10) the rows 83521/83522.
 TEST(SeedFiles, MultiDof11LegsTakeTheSeedsRows) {
   const auto r = runCli("simulate " + quoted((kRobots / "multidof-11-2.xml").string()) + " --gaits " +

@@ -45,7 +45,7 @@ struct Expected {
 // Keys derived by hand: non-legs use their local ID (see tests/topology/robot_file_test.cpp);
 // legs use 17^4 + discriminator, the discriminator being the head connector the limb hangs from
 // (tripod, quad) or the shoulder's (2/3 right/left of 31466, 0/1 of 70056) in MultiDof-11-2: the
-// order of the seed's vectorToTable.m and gait table, SPEC §5.
+// order of the seed's vectorToTable.m and gait table, docs/spec.md §5.
 constexpr std::uint32_t kLegBase = 83521;
 const Expected kRobots[] = {
     {"multidof-7-tripod.xml", 1, 0, 4, {31466, 80628, 80339, 80917, kLegBase + 2, kLegBase + 1, kLegBase + 3}},
@@ -248,7 +248,7 @@ TEST(KeyedGait, MultiDof11LegsAreKeyedAsTheSeedsVectorToTable) {
   EXPECT_EQ(keyed.table.find(83522)->amplitude, 10.0);
 }
 
-// The seed's gait folder as it shipped (SPEC §4), under its own folder name with a space.
+// The seed's gait folder as it shipped (docs/spec.md §4), under its own folder name with a space.
 TEST(GaitLibrary, ReadsTheSeedsFolderAsItIs) {
   Diagnostics notes;
   const auto gaits = readGaitLibrary(kSource / "tests/data/seed/data/gait tables", {}, &notes);

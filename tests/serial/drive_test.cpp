@@ -114,6 +114,7 @@ TEST(Drive, PulledCableEndsTheRunWithinOnePeriod) {
   PullCableAt controller(hormones, 0.2, emulated, board);
   RunOptions options;
   options.duration = 10.0;
+  options.controlPeriod = SerialOptions{}.updatePeriod;  // one frame per control step
   try {
     runController(board, controller, options);
     ADD_FAILURE() << "the run went on without its board";

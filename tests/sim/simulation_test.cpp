@@ -59,6 +59,23 @@ TEST(Simulation, ThesisTwoModuleTestMovesMoreThanTenCentimetres) {
   EXPECT_NEAR(*r.speed, *r.distance / 10.0, 1e-15);
 }
 
+// A library user who takes both defaults (issue 27): the control period fits the timestep, and
+// gives what the CLI's default run gives.
+TEST(Simulation, TheDefaultRunOptionsFitTheDefaultSettings) {
+  EXPECT_EQ(RunOptions{}.controlPeriod, SimulationSettings{}.timestep);
+  const auto tripod = robot("multidof-7-tripod.xml");
+  Genotype g;
+  g.modules.assign(7, OscillatorParams{30, 0, 0});
+  g.frequency = 1.0;
+  MujocoSimulation sim(MujocoModel::build(tripod, {}));
+  OpenLoopController controller(g);
+  RunOptions options;
+  options.duration = 1.0;
+  const RunResult defaults = runController(sim, controller, options);
+  EXPECT_EQ(defaults.controlSteps, 200);
+  EXPECT_EQ(*defaults.distance, *runOpenLoop(tripod, g, 1.0).distance);
+}
+
 TEST(Simulation, ServosHoldingZeroStayPut) {
   for (const char* file : kRobots) {
     const auto r = robot(file);
@@ -161,7 +178,7 @@ TEST(Simulation, ServoTorqueLimitBinds) {
     }
     EXPECT_DOUBLE_EQ(peakTorque, limit);
   }
-  EXPECT_EQ(SimulationSettings{}.torqueLimit, 0.4);  // SPEC §2: the Futaba S3003's
+  EXPECT_EQ(SimulationSettings{}.torqueLimit, 0.4);  // docs/spec.md §2: the Futaba S3003's
 }
 
 TEST(Simulation, MujocoRejectionsBecomeOurErrors) {

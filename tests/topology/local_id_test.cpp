@@ -14,7 +14,7 @@ ConnectorLinks only(Connector local, Connector remote, int rotation) {
   return links;
 }
 
-// The worked values of SPEC §3.3.
+// The worked values of docs/spec.md §3.3.
 TEST(LocalId, WorkedValuesOfTheSpec) {
   EXPECT_EQ(LocalId::fromLinks(only(Connector::Front, Connector::Back, 0)).value(), 83506u);
   EXPECT_EQ(LocalId::fromLinks(only(Connector::Back, Connector::Front, 0)).value(), 78896u);
@@ -38,7 +38,7 @@ TEST(LocalId, SeedCalculatorNotation) {
   EXPECT_EQ(LocalId::parse("(B,0), X, X, X").value(), 83506u);
 }
 
-// What the seed's IDcalculator.py accepted (SPEC §4): outer brackets, spaces anywhere, rotation
+// What the seed's IDcalculator.py accepted (docs/spec.md §4): outer brackets, spaces anywhere, rotation
 // codes.
 TEST(LocalId, SeedCalculatorInputsAsItAcceptedThem) {
   EXPECT_EQ(LocalId::parse("((L,90), X, (R, 270), X)").value(), 82644u);

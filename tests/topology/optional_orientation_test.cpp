@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Robot files may leave out module orientations and connection rotations where the rest of the
-// file determines them (SPEC §3.1): the shipped robots, stripped, must come back exactly.
+// file determines them (docs/spec.md §3.1): the shipped robots, stripped, must come back exactly.
 #include <gtest/gtest.h>
 
 #include <filesystem>

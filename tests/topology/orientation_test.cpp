@@ -75,7 +75,7 @@ TEST(Orientation, MatingRotationAgreesWithRelativeRotation) {
       }
 }
 
-// SPEC §3.2: the orientation of every module of the thesis' three robots and the mating rotation of
+// docs/spec.md §3.2: the orientation of every module of the thesis' three robots and the mating rotation of
 // each of their connections, as the seed's files give them (48 connections, each seen from both
 // sides). Typed in from the specification, not read from robots/.
 struct SpecConnection {

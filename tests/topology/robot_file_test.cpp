@@ -18,7 +18,7 @@ std::vector<std::uint32_t> localIds(const std::string& robotFile) {
   return ids;
 }
 
-// Expected IDs derived by hand from SPEC §3.2 and the formula of §3.3:
+// Expected IDs derived by hand from docs/spec.md §3.2 and the formula of §3.3:
 // c = remote connector + 4 * rotation (16 when free), ID = c_front + 17 c_right + 289 c_back + 4913 c_left.
 constexpr std::uint32_t kLeg = 16 + 16 * 17 + (0 + 4 * 1) * 289 + 16 * 4913;  // back -> front r1
 constexpr std::uint32_t kCentre = 16 + (2 + 4 * 3) * 17 + (2 + 4 * 1) * 289 + (2 + 4 * 1) * 4913;

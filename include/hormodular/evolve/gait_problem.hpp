@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The pagmo problem: "simulate this gait open-loop, return minus its speed" (SPEC §7).
+// The pagmo problem: "simulate this gait open-loop, return minus its speed" (docs/spec.md §7).
 #pragma once
 
 #include <boost/serialization/string.hpp>

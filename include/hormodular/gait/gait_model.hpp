@@ -35,7 +35,7 @@ class GaitModel {
                                            std::optional<double> startPhase = std::nullopt) const = 0;
 };
 
-// φ(t) = A · sin(2π f t + Φ) + O (SPEC §4): the thesis' model and the default.
+// φ(t) = A · sin(2π f t + Φ) + O (docs/spec.md §4): the thesis' model and the default.
 class SinusoidGaitModel final : public GaitModel {
  public:
   std::string name() const override { return "sinusoid"; }

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // A genotype: the oscillator parameters of every module, by module index, plus the shared
-// frequency (SPEC §7). The file has one "A O Φ" line per module, then one line with f.
+// frequency (docs/spec.md §7). The file has one "A O Φ" line per module, then one line with f.
 #pragma once
 
 #include <filesystem>

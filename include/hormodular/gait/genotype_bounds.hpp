@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The range of every gene of a genotype: what evolution searches and what the seed's normalised
-// vectors map onto (SPEC §7). Serialisable for checkpoints (Boost's archives call serialize()).
+// vectors map onto (docs/spec.md §7). Serialisable for checkpoints (Boost's archives call serialize()).
 #pragma once
 
 #include <string>
@@ -12,7 +12,7 @@
 
 namespace hormodular {
 
-// Bounds of each gene. Defaults from the thesis (SPEC §7).
+// Bounds of each gene. Defaults from the thesis (docs/spec.md §7).
 struct GenotypeBounds {
   double amplitudeMin = 0, amplitudeMax = 60;
   double offsetMin = -15, offsetMax = 15;

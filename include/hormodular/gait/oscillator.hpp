@@ -12,10 +12,10 @@
 namespace hormodular {
 
 inline constexpr double kJointLimitDeg = 90.0;
-// No servo of SPEC §2 follows a faster gait; a larger frequency is a typo, not a gait.
+// No servo of docs/spec.md §2 follows a faster gait; a larger frequency is a typo, not a gait.
 inline constexpr double kMaxGaitFrequencyHz = 10.0;
 
-// A, O, Φ of one oscillator, in degrees (SPEC §4).
+// A, O, Φ of one oscillator, in degrees (docs/spec.md §4).
 struct OscillatorParams {
   OscillatorParams() = default;
   OscillatorParams(double a, double o, double phi, std::vector<double> extraColumns = {})

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Gait tables (key -> A O Φ) and frequency tables (configuration ID -> f), in the Octave/Matlab
-// text format of the seed (SPEC §4).
+// text format of the seed (docs/spec.md §4).
 #pragma once
 
 #include <cstdint>

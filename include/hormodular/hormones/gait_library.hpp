@@ -2,7 +2,7 @@
 // The gait tables every module carries: one table per configuration plus the frequencies, read
 // from a gait folder. A folder is keyed for one protocol:
 //   thesis: T<configurationID>.txt (or the seed's multidof-7-tripod-gaittable.txt, …) and a
-//           frequency table (SPEC §4);
+//           frequency table (docs/spec.md §4);
 //   tree:   index.txt (signature, frequency, table file, robot name per line) and the tables it names.
 #pragma once
 
@@ -39,7 +39,7 @@ struct GaitLibrary {
 };
 
 // Which configuration a thesis gait table file belongs to: T<configurationID>.txt, or the seed's
-// names for the thesis robots (multidof-7-tripod-gaittable.txt, …; SPEC §4).
+// names for the thesis robots (multidof-7-tripod-gaittable.txt, …; docs/spec.md §4).
 std::optional<int> configurationOfTableFile(const std::string& fileName);
 std::string seedTableFileName(int configurationId);  // "multidof-7-tripod-gaittable.txt"
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Hormones: typed messages that travel only between bolted connectors (SPEC §5, thesis §6.3).
+// Hormones: typed messages that travel only between bolted connectors (docs/spec.md §5, thesis §6.3).
 #pragma once
 
 #include <array>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// What runs inside one module (SPEC §5, ARCHITECTURE "Round 2"): identical in every module, it
+// What runs inside one module (docs/spec.md §5, docs/architecture.md): identical in every module, it
 // sees its four ports, its own sensors (joint angle, IMU orientation) and its clock, and makes
 // hormones on its ports and one joint target. It cannot see the robot description or any other
 // module: this header does not even declare them (tests/hormones/isolation_test.cpp fails to
@@ -102,7 +102,7 @@ struct ModuleProgramSetup {
 std::unique_ptr<ModuleProgram> makeModuleProgram(const ModuleProgramSetup& setup);
 
 // What a module's pings tell it about one connector: the connector it is bolted to, the mating
-// rotation seen from here, and the neighbour's orientation (SPEC §3.3).
+// rotation seen from here, and the neighbour's orientation (docs/spec.md §3.3).
 struct PingLink {
   Connector remote = Connector::Front;
   int rotation = 0;

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The constants of the thesis' hormone protocol (SPEC §5), in one place.
+// The constants of the thesis' hormone protocol (docs/spec.md §5), in one place.
 #pragma once
 
 #include <optional>
@@ -25,7 +25,7 @@ constexpr std::uint32_t legKey(int discriminator) {
 
 // In MultiDof-11-2 the two shoulders fill in the discriminator of the Head hormones they relay to
 // their side limbs: 2/3 (right/left) for the shoulder whose ID is 31466, 0/1 for 70056 — the order
-// of the seed's vectorToTable.m and its MultiDof-11-2 gait table (SPEC §5).
+// of the seed's vectorToTable.m and its MultiDof-11-2 gait table (docs/spec.md §5).
 // nullopt: relay the discriminator unchanged.
 std::optional<int> shoulderDiscriminator(int configurationId, LocalId shoulder, Connector outgoing);
 

@@ -12,6 +12,7 @@
 #include "hormodular/gait/genotype.hpp"
 #include "hormodular/robot/backend.hpp"
 #include "hormodular/robot/sensors.hpp"
+#include "hormodular/robot/timing.hpp"
 
 namespace hormodular {
 
@@ -42,11 +43,11 @@ class OpenLoopController final : public RobotController {
 };
 
 struct RunOptions {
-  double duration = 30.0;            // s
-  double controlPeriod = 0.002;      // s, t_step: oscillators update and targets go to the backend
-  double communicationPeriod = 0.1;  // s, t_comm; a whole multiple of controlPeriod
-  double samplePeriod = 0;           // s, > 0: call `sample` this often (and at the start and end)
-  ImuSettings imu;                   // how the simulated IMUs read at the start
+  double duration = 30.0;                     // s
+  double controlPeriod = kDefaultStepPeriod;  // s, t_step: oscillators update and targets go to the backend
+  double communicationPeriod = 0.1;           // s, t_comm; a whole multiple of controlPeriod
+  double samplePeriod = 0;                    // s, > 0: call `sample` this often (and at the start and end)
+  ImuSettings imu;                            // how the simulated IMUs read at the start
   std::function<void(double time, const RobotBackend&)> sample;
   std::function<void(const ControlTick&)> afterControlStep;  // reports that watch the controller
 };
@@ -56,7 +57,7 @@ struct RunResult {
   long controlSteps = 0;
   long communicationSteps = 0;
   std::optional<double> distance;  // m
-  std::optional<double> speed;     // m/s: distance / simulated time (SPEC §6 fitness)
+  std::optional<double> speed;     // m/s: distance / simulated time (docs/spec.md §6 fitness)
 };
 
 // The loop one control step at a time (for viewers); runController() runs it to the end.

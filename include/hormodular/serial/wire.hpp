@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The serial protocol's frames as the host builds them (SPEC §8; byte values in firmware/common/protocol.h).
+// The serial protocol's frames as the host builds them (docs/spec.md §8; byte values in firmware/common/protocol.h).
 #pragma once
 
 #include <cstdint>

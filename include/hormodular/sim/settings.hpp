@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hormodular/cad/module_catalogue.hpp"
+#include "hormodular/robot/timing.hpp"
 #include "hormodular/topology/module_geometry.hpp"
 
 namespace hormodular {
@@ -29,7 +30,7 @@ enum class ServoLoop {
 // are the preset "default"; physicsPreset() gives the others.
 struct SimulationSettings {
   ModuleShape module = cad::defaultModule();  // what the robot is built of (--module); withModule()
-  double timestep = 0.005;                    // s, MuJoCo timestep (chosen from measurements, see README)
+  double timestep = kDefaultStepPeriod;       // s, MuJoCo timestep (chosen from measurements, see README)
   double friction = 1.0;                      // sliding friction coefficient of every contact
   double torqueLimit = module.servoTorque;    // N·m, servo stall torque (the module's servo)
   double speedLimit = module.servoSpeed;      // rad/s, servo top speed

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The one place that defines the connectors of a module and their codes (SPEC §2).
+// The one place that defines the connectors of a module and their codes (docs/spec.md §2).
 #pragma once
 
 #include <array>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The module's local ID: the one place that holds the 17^4 formula (SPEC §3.3, thesis eq. 5.1).
+// The module's local ID: the one place that holds the 17^4 formula (docs/spec.md §3.3, thesis eq. 5.1).
 #pragma once
 
 #include <array>

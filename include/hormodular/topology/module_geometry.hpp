@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The module as the placement and the simulation see it: two boxes on one hinge (SPEC §2). The
+// The module as the placement and the simulation see it: two boxes on one hinge (docs/spec.md §2). The
 // values are never typed here: they come from the printable module's description
 // (hormodular/cad/module_catalogue.hpp), so the printed and the simulated module are one.
 #pragma once

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Module orientations (Tait-Bryan roll/pitch/yaw in multiples of 90°) and the exact rotation algebra
-// used to relate two bolted modules (SPEC §3.3, thesis §3.3.12).
+// used to relate two bolted modules (docs/spec.md §3.3, thesis §3.3.12).
 #pragma once
 
 #include <array>
@@ -55,7 +55,7 @@ Rotation quarterTurnsAbout(Connector local, int quarterTurns);
 // is the local Z turned `rotation` quarter turns about rotationAxis(local).
 Rotation matingRotation(Connector local, Connector remote, int rotation);
 
-// The mating rotation (0..3) seen from `local`, from the two orientations, as SPEC §3.3 computes it:
+// The mating rotation (0..3) seen from `local`, from the two orientations, as docs/spec.md §3.3 computes it:
 // map Z through R_local⁻¹·R_remote and count the quarter turns about the connector axis that bring
 // Z onto it. nullopt when no count does (the orientations cannot belong to bolted modules).
 std::optional<int> relativeRotation(Connector local, const Orientation& localOrientation,

@@ -50,7 +50,7 @@ struct RobotDraft {
   };
   struct DraftModule {
     int index = 0;
-    // Left out, it is derived from a placed neighbour and the connection's mating rotation (SPEC §3.1).
+    // Left out, it is derived from a placed neighbour and the connection's mating rotation (docs/spec.md §3.1).
     std::optional<Orientation> orientation;
     std::vector<DraftConnection> connections;
     int line = 0;
@@ -95,7 +95,7 @@ struct LoadedRobot {
   Diagnostics notes;  // ignored seed tags and the like
 };
 
-// Reads and validates a robot file (SPEC §3.1). Relative paths inside are resolved against the
+// Reads and validates a robot file (docs/spec.md §3.1). Relative paths inside are resolved against the
 // file's folder and, when nothing is there, against the working directory (with a note). Throws Error with the file and
 // line of the first problem.
 LoadedRobot loadRobotFile(const std::filesystem::path& file);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Writes a robot description as a robot file (SPEC §3.1) with everything filled in: every module's
+// Writes a robot description as a robot file (docs/spec.md §3.1) with everything filled in: every module's
 // <Orientation> and the orientation attribute on both sides of every connection, in the style of
 // the seed's files and robots/*.xml, so that the seed's tools and ours read it alike.
 #pragma once

@@ -61,7 +61,7 @@ class Connection:
 
 @dataclass(frozen=True)
 class Module:
-    """A module of a robot: its index, the local ID its neighbours give it (SPEC §3.3), its
+    """A module of a robot: its index, the local ID its neighbours give it (docs/spec.md §3.3), its
     orientation (roll, pitch, yaw in degrees) and its connections."""
 
     index: int
@@ -312,7 +312,7 @@ def _settings_dict(settings):
 # ---- Reports.
 
 class Role(str, enum.Enum):
-    """What a module found it is (SPEC §5)."""
+    """What a module found it is (docs/spec.md §5)."""
 
     UNKNOWN = "unknown"
     HEAD = "head"
@@ -459,7 +459,7 @@ def read_ping_links(ports, orientation):
 
 
 def local_id_of(ports, orientation):
-    """The module's local ID (SPEC §3.3) from the pings on its ports."""
+    """The module's local ID (docs/spec.md §3.3) from the pings on its ports."""
     return _core.local_id_of_ports(ports, tuple(orientation))
 
 
