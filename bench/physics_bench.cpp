@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "gait/travelling_wave.hpp"
 #include "hormodular/cad/module_catalogue.hpp"
-#include "hormodular/gait/travelling_wave.hpp"
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
 #include "hormodular/topology/random_robot.hpp"

@@ -9,7 +9,7 @@
 
 #include "app/run_request.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
-#include "hormodular/hormones/threaded_run.hpp"
+#include "hormones/threaded_run.hpp"
 
 namespace hormodular::app {
 

@@ -6,7 +6,7 @@
 
 #include "hormodular/error.hpp"
 #include "hormodular/files.hpp"
-#include "hormodular/json_input.hpp"
+#include "util/json_input.hpp"
 
 namespace hormodular::cad {
 

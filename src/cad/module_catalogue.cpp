@@ -8,7 +8,7 @@
 #include <numbers>
 
 #include "hormodular/error.hpp"
-#include "hormodular/json_input.hpp"
+#include "util/json_input.hpp"
 
 namespace hormodular::cad {
 

@@ -9,7 +9,7 @@
 #include "cli/run_options.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
-#include "hormodular/hormones/threaded_run.hpp"
+#include "hormones/threaded_run.hpp"
 
 namespace hormodular::cli {
 

@@ -20,7 +20,7 @@
 #include "evolve/batch_de.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/keyed_gait.hpp"
-#include "hormodular/json_input.hpp"
+#include "util/json_input.hpp"
 
 namespace hormodular {
 

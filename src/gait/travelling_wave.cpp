@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "hormodular/gait/travelling_wave.hpp"
+#include "gait/travelling_wave.hpp"
 
 namespace hormodular {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "hormodular/hormones/threaded_run.hpp"
+#include "hormones/threaded_run.hpp"
 
 #include <algorithm>
 #include <atomic>

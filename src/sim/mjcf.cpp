@@ -10,7 +10,7 @@
 
 #include "hormodular/files.hpp"
 #include "hormodular/topology/module_geometry.hpp"
-#include "hormodular/topology/placement.hpp"
+#include "topology/placement.hpp"
 
 namespace hormodular {
 

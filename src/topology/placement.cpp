@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "hormodular/topology/placement.hpp"
+#include "topology/placement.hpp"
 
 #include "hormodular/topology/module_geometry.hpp"
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "hormodular/json_input.hpp"
+#include "util/json_input.hpp"
 
 #include <algorithm>
 #include <functional>

@@ -10,11 +10,11 @@
 
 #include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
-#include "hormodular/hormones/threaded_run.hpp"
 #include "hormodular/robot/scenario.hpp"
 #include "hormodular/sim/scenario_run.hpp"
 #include "hormodular/topology/random_robot.hpp"
 #include "hormodular/topology/wiring.hpp"
+#include "hormones/threaded_run.hpp"
 #include "hormones/tree_program.hpp"
 
 namespace hormodular {

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include "gait/travelling_wave.hpp"
 #include "hormodular/cad/module_catalogue.hpp"
-#include "hormodular/gait/travelling_wave.hpp"
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/sim/mjcf.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"

@@ -13,8 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "hormodular/json_input.hpp"
 #include "hormodular/robot/runner.hpp"
+#include "util/json_input.hpp"
 
 namespace hormodular {
 namespace {

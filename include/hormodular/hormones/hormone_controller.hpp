@@ -18,9 +18,9 @@
 #include <vector>
 
 #include "hormodular/hormones/module_program.hpp"
+#include "hormodular/portable_random.hpp"
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/robot/scenario.hpp"
-#include "hormodular/topology/random_robot.hpp"
 #include "hormodular/topology/robot_description.hpp"
 #include "hormodular/topology/wiring.hpp"
 

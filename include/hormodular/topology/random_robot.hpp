@@ -7,24 +7,11 @@
 #include <cstdint>
 #include <vector>
 
+#include "hormodular/portable_random.hpp"
 #include "hormodular/topology/module_geometry.hpp"
 #include "hormodular/topology/robot_description.hpp"
 
 namespace hormodular {
-
-// splitmix64 with an unbiased bounded draw: fully specified, unlike std::uniform_int_distribution,
-// whose output differs between standard libraries.
-class PortableRandom {
- public:
-  explicit PortableRandom(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next();
-  // Uniform in [0, bound); bound > 0.
-  std::uint64_t below(std::uint64_t bound);
-  int below(int bound);
-
- private:
-  std::uint64_t state_;
-};
 
 // A random tree of `modules` modules that could be bolted together: each new module is bolted by a
 // random one of its connectors to a random free connector of a random module already placed, with a
