@@ -104,7 +104,7 @@ hormodular_package(robot
 hormodular_package(hormones
   SOURCES src/hormones/hormone.cpp src/hormones/protocol.cpp src/hormones/protocols.cpp src/hormones/gait_library.cpp
           src/hormones/module_program.cpp src/hormones/thesis_program.cpp src/hormones/tree_program.cpp
-          src/hormones/hormone_controller.cpp src/hormones/keyed_gait.cpp src/hormones/threaded_run.cpp
+          src/hormones/hormone_controller.cpp src/hormones/protocol_outcome.cpp src/hormones/keyed_gait.cpp src/hormones/threaded_run.cpp
   DEPENDS robot)
 hormodular_package(sim
   SOURCES src/sim/settings.cpp src/sim/mjcf.cpp src/sim/mujoco_backend.cpp src/sim/simulation_pool.cpp
