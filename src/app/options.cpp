@@ -6,13 +6,17 @@
 #include "app/run_request.hpp"
 #include "app/stopwatch.hpp"
 #include "hormodular/gait/oscillator.hpp"
+#include "hormodular/viz/video.hpp"
 
 namespace hormodular::app {
 
-std::string NumberOption::keyword() const {
-  std::string text = name;
-  std::replace(text.begin(), text.end(), '-', '_');
-  return text;
+std::string spelled(const std::string& flag, OptionStyle style) {
+  if (style == OptionStyle::Cli) return flag;
+  if (flag == "--open-loop") return "a genotype";
+  if (flag == "--no-default-gait") return "default_gait=False";
+  std::string name = flag.substr(flag.rfind('-', 1) == 1 ? 2 : 0);
+  std::replace(name.begin(), name.end(), '-', '_');
+  return name;
 }
 
 void NumberOption::check(double value, OptionStyle style) const {
@@ -74,6 +78,21 @@ const NumberOption& driftPpm() {
 const NumberOption& samplePeriod() {
   static const NumberOption o{"sample-period", NumberRule::positive(3600, " s"),
                               "How often the trajectory is sampled, s"};
+  return o;
+}
+const NumberOption& fps() {
+  static const NumberOption o{"fps", NumberRule::between(kMinVideoFps, kMaxVideoFps, " frames per second"),
+                              "Frames per second (default 30)"};
+  return o;
+}
+const NumberOption& strip() {
+  static const NumberOption o{"strip", NumberRule::wholeBetween(0, 64),
+                              "Instead of a video: N frames of the last gait period side by side"};
+  return o;
+}
+const NumberOption& cameraDistance() {
+  static const NumberOption o{"camera-distance", NumberRule::positive(100),
+                              "Camera distance from the robot's centre, m"};
   return o;
 }
 }  // namespace options

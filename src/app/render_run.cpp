@@ -11,10 +11,9 @@ RenderOutcome renderToFile(const RenderRequest& request, Diagnostics* notes) {
   const std::string size = std::to_string(request.width) + "x" + std::to_string(request.height);
   if (request.width < 16 || request.height < 16 || request.width > 8192 || request.height > 8192)
     throw Error(spelled("--size", style) + " " + size + ": each side must be 16..8192 pixels");
-  checkNumber(request.fps, NumberRule::between(kMinVideoFps, kMaxVideoFps, " frames per second"), {},
-              spelled("--fps", style));
-  checkNumber(request.strip, NumberRule::wholeBetween(0, 64), {}, spelled("--strip", style));
-  checkNumber(request.cameraDistance, NumberRule::positive(100), {}, spelled("--camera-distance", style));
+  options::fps().check(request.fps, style);
+  options::strip().check(request.strip, style);
+  options::cameraDistance().check(request.cameraDistance, style);
   if (request.strip == 0)
     checkVideoOutput(request.output, request.width, request.height);
   else

@@ -21,6 +21,8 @@ namespace hormodular::app {
 
 // How an option is named in messages: "--imu-noise" (the CLI) or "imu_noise" (Python).
 enum class OptionStyle { Cli, Python };
+// "--protocol" as the style spells it ("protocol" for Python; "--open-loop" is "a genotype").
+std::string spelled(const std::string& flag, OptionStyle style);
 
 // A numeric option of the one option table: its name as the CLI spells it without "--"
 // ("imu-noise"), what it must be and what it means. The CLI adds it with this rule and help; a
@@ -31,8 +33,8 @@ struct NumberOption {
   std::string help;
 
   std::string flag() const { return "--" + name; }
-  std::string keyword() const;  // "imu_noise"
-  std::string named(OptionStyle style) const { return style == OptionStyle::Cli ? flag() : keyword(); }
+  std::string keyword() const { return spelled(flag(), OptionStyle::Python); }  // "imu_noise"
+  std::string named(OptionStyle style) const { return spelled(flag(), style); }
   // Throws Error("<name>: …") when `value` breaks the rule.
   void check(double value, OptionStyle style) const;
 };
@@ -49,6 +51,9 @@ const NumberOption& duplicate();
 const NumberOption& latencyMs();
 const NumberOption& driftPpm();
 const NumberOption& samplePeriod();
+const NumberOption& fps();             // render
+const NumberOption& strip();           // render
+const NumberOption& cameraDistance();  // render, view
 }  // namespace options
 
 // The physics settings of a run: a preset, then a settings file, then a module, then each value

@@ -43,15 +43,6 @@ std::vector<std::filesystem::path> frequencyTablesFor(const std::filesystem::pat
   return tables;
 }
 
-std::string spelled(const std::string& flag, OptionStyle style) {
-  if (style == OptionStyle::Cli) return flag;
-  if (flag == "--open-loop") return "a genotype";
-  if (flag == "--no-default-gait") return "default_gait=False";
-  std::string name = flag.substr(flag.rfind('-', 1) == 1 ? 2 : 0);
-  std::replace(name.begin(), name.end(), '-', '_');
-  return name;
-}
-
 GaitModelPtr chooseGaitModel(const std::string& option, const GaitLibrary& gaits, OptionStyle style) {
   const GaitModels models;
   const std::string named = spelled("--gait-model", style);

@@ -63,8 +63,6 @@ GaitModelPtr chooseGaitModel(const std::string& option, const GaitLibrary& gaits
 // What `--protocol` says, else the protocol `gaitFolder` was made for (the tree protocol without one).
 Protocol chooseProtocol(const std::string& option, const std::optional<std::filesystem::path>& gaitFolder,
                         OptionStyle style = OptionStyle::Cli);
-// "--protocol" as the style spells it ("protocol" for Python).
-std::string spelled(const std::string& flag, OptionStyle style);
 
 // The offscreen OpenGL the environment asks for: HORMODULAR_GL=egl|osmesa, else any (the library
 // itself never reads the environment).

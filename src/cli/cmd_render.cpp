@@ -78,13 +78,11 @@ void registerRenderCommand(CLI::App& app) {
                   "Output: FILE.mp4, FILE.gif, a folder (PNG frames), or FILE.png / FILE.jpg with --strip")
       ->required();
   sub->add_option("--size", args->size, "Frame size WxH (default 640x480)");
-  addNumberOption(sub, "--fps", args->fps, NumberRule::between(kMinVideoFps, kMaxVideoFps, " frames per second"),
-                  "Frames per second (default 30)");
-  addNumberOption(sub, "--strip", args->strip, NumberRule::wholeBetween(0, 64),
-                  "Instead of a video: N frames of the last gait period side by side");
+  addNumberOption(sub, options::fps(), args->fps);
+  addNumberOption(sub, options::strip(), args->strip);
   sub->add_flag("--shadows", args->shadows, "Render shadows (slower in software OpenGL)");
-  addNumberOption(sub, "--camera-distance", args->cameraDistance, NumberRule::positive(100),
-                  "Camera distance from the robot's centre, m (default " + formatNumber(args->cameraDistance) + ")");
+  addNumberOption(sub, options::cameraDistance(), args->cameraDistance,
+                  " (default " + formatNumber(args->cameraDistance) + ")");
   args->meshes.addTo(sub);
   sub->add_option("--scenario", args->run.scenario,
                   "Timed events as for simulate: a detached part falls away, colours change as modules re-discover")

@@ -428,6 +428,13 @@ ModuleProgramFactory programFactory(py::object programClass) {
 
 // ---- Requests.
 
+// o["gaits"] as a folder that exists; "" for None.
+std::string gaitFolder(const py::dict& o) {
+  const std::string path = text(o, "gaits");
+  if (!path.empty() && !std::filesystem::is_directory(path)) throw Error({path, 0}, "gaits: no such gait folder");
+  return path;
+}
+
 // loss, duplicate, latency_ms, drift_ppm, random_phase (checked by the request's own rules).
 TransportSettings transportOf(const py::dict& o) {
   TransportSettings t;
@@ -461,9 +468,7 @@ app::RunRequest runRequest(const RobotHandlePtr& robot, const py::dict& o) {
     const py::object g = o["gaits"];
     const bool many = py::isinstance<py::list>(g) || py::isinstance<py::tuple>(g);
     for (const auto& folder : many ? g.cast<py::list>() : py::list(py::make_tuple(g))) {
-      const std::string path = text(py::dict("gaits"_a = folder), "gaits");
-      if (!std::filesystem::is_directory(path)) throw Error({path, 0}, "gaits: no such gait folder");
-      r.gaits.push_back(path);
+      r.gaits.push_back(gaitFolder(py::dict("gaits"_a = folder)));
     }
   }
   const std::string genotype = text(o, "genotype_file");
@@ -564,9 +569,7 @@ py::dict discover(const RobotHandlePtr& robot, const py::dict& o) {
   r.style = OptionStyle::Python;
   r.robotGiven = robot->robot;
   r.protocol = text(o, "protocol");
-  r.gaits = text(o, "gaits");
-  if (!r.gaits.empty() && !std::filesystem::is_directory(r.gaits))
-    throw Error({r.gaits, 0}, "gaits: no such gait folder");
+  r.gaits = gaitFolder(o);
   r.transport = transportOf(o);
   r.seed = seedOf(o, "seed");
   r.threads = flag(o, "threads");
