@@ -203,7 +203,7 @@ target_link_libraries(hormodular_all INTERFACE ${HORMODULAR_PACKAGES})
 set(HORMODULAR_APP_PACKAGES ${HORMODULAR_PACKAGES})
 list(REMOVE_ITEM HORMODULAR_APP_PACKAGES hormodular_evolve)
 add_library(hormodular_app STATIC
-  src/app/options.cpp src/app/run_setup.cpp src/app/simulation_run.cpp src/app/discovery.cpp src/app/robot_json.cpp
+  src/app/run_request.cpp src/app/stopwatch.cpp src/app/run_setup.cpp src/app/simulation_run.cpp src/app/discovery.cpp src/app/robot_json.cpp
   src/app/render_run.cpp)
 target_include_directories(hormodular_app PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(hormodular_app PRIVATE ${HORMODULAR_WARNINGS})

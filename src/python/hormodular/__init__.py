@@ -75,7 +75,7 @@ class Robot:
     files). Make one with :meth:`from_file`, :meth:`from_xml`, :class:`RobotBuilder`,
     :func:`snake` or :func:`random_tree`; a run never reads its file again."""
 
-    __slots__ = ("_handle", "_xml", "_path")
+    __slots__ = ("_handle", "_xml", "_path", "_modules")
 
     def __init__(self, handle, path=None):
         if not isinstance(handle, _core.RobotHandle):
@@ -83,6 +83,10 @@ class Robot:
         self._handle = handle
         self._path = path
         self._xml = handle.xml("")
+        self._modules = tuple(
+            Module(index, local_id, tuple(orientation),
+                   tuple(Connection(index, c, other, oc, rotation) for c, other, oc, rotation in links))
+            for index, local_id, orientation, links in handle.modules())
         _warn(handle.notes)
 
     @classmethod
@@ -110,9 +114,7 @@ class Robot:
     @property
     def modules(self):
         """The modules, by index (:class:`Module`)."""
-        return tuple(Module(index, local_id, tuple(orientation),
-                            tuple(Connection(index, c, other, oc, rotation) for c, other, oc, rotation in links))
-                     for index, local_id, orientation, links in self._handle.modules())
+        return self._modules
 
     @property
     def connections(self):

@@ -1,10 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include <algorithm>
-#include <ctime>
-#include <fstream>
-
 #include "app/run_request.hpp"
-#include "app/stopwatch.hpp"
+
+#include <algorithm>
+
 #include "hormodular/gait/oscillator.hpp"
 #include "hormodular/viz/video.hpp"
 
@@ -126,36 +124,6 @@ SimulationSettings SettingsRequest::resolve() const {
 LoadedRobot loadRequestedRobot(const std::string& file, const RobotPtr& given) {
   if (given) return LoadedRobot{given, {}};
   return loadRobotFile(file);
-}
-
-namespace {
-double now(clockid_t clock) {
-  timespec ts{};
-  clock_gettime(clock, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-}  // namespace
-
-Stopwatch::Stopwatch() : wallStart_(now(CLOCK_MONOTONIC)), cpuStart_(now(CLOCK_PROCESS_CPUTIME_ID)) {}
-double Stopwatch::wallSeconds() const {
-  return now(CLOCK_MONOTONIC) - wallStart_;
-}
-double Stopwatch::cpuSeconds() const {
-  return now(CLOCK_PROCESS_CPUTIME_ID) - cpuStart_;
-}
-
-double peakMemoryMiB() {
-  std::ifstream status("/proc/self/status");
-  std::string key;
-  while (status >> key) {
-    if (key == "VmHWM:") {
-      double kib = 0;
-      status >> kib;
-      return kib / 1024.0;
-    }
-    status.ignore(1 << 12, '\n');
-  }
-  return 0;
 }
 
 }  // namespace hormodular::app
