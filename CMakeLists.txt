@@ -26,6 +26,7 @@ find_package(Pagmo 2.18 REQUIRED)
 find_package(Boost REQUIRED COMPONENTS serialization)
 find_package(MPI COMPONENTS CXX)
 find_package(glfw3 3.3 REQUIRED)
+find_package(PNG REQUIRED)
 
 # Our own code is warning-free; third-party headers are included as SYSTEM by their imported targets.
 # -Wno-restrict, -Wno-stringop-overflow: GCC 12 false positives in libstdc++ at -O3 (GCC bugs 105329, 106199).
@@ -108,8 +109,8 @@ hormodular_package(hormones
   DEPENDS robot)
 hormodular_package(sim
   SOURCES src/sim/settings.cpp src/sim/mjcf.cpp src/sim/mujoco_backend.cpp src/sim/simulation_pool.cpp
-          src/sim/scenario_run.cpp src/sim/scenario_recording.cpp
-  DEPENDS hormones cad PUBLIC mujoco::mujoco PRIVATE nlohmann_json::nlohmann_json)
+          src/sim/scenario_run.cpp src/sim/scenario_recording.cpp src/sim/terrain.cpp
+  DEPENDS hormones cad PUBLIC mujoco::mujoco PRIVATE nlohmann_json::nlohmann_json PNG::PNG)
 # The firmware's wire protocol, shared by the AVR firmware, the serial backend and the emulator.
 add_library(hormodular_firmware_protocol INTERFACE)
 add_library(hormodular::firmware_protocol ALIAS hormodular_firmware_protocol)

@@ -96,6 +96,24 @@ const NumberOption& cameraDistance() {
 }  // namespace options
 
 SimulationSettings SettingsRequest::resolve() const {
+  if (terrains.size() > 1)
+    throw Error(spelled("--terrain", style) + ": a run walks on one terrain; only evolve takes several");
+  auto each = resolveEach();
+  return each.front();
+}
+
+std::vector<SimulationSettings> SettingsRequest::resolveEach() const {
+  const SimulationSettings base = resolveFlat();
+  if (terrains.empty()) return {base};
+  std::vector<SimulationSettings> each;
+  for (const auto& spec : terrains) {
+    each.push_back(base);
+    each.back().terrain = parseTerrain(spec, spelled("--terrain", style));
+  }
+  return each;
+}
+
+SimulationSettings SettingsRequest::resolveFlat() const {
   if (given) {
     given->validate();
     return *given;

@@ -65,10 +65,18 @@ struct SettingsRequest {
   std::optional<double> timestep, friction, torqueLimit, speedLimit, positionGain, velocityGain, armature,
       contactTimeConstant;
   std::optional<int> solverIterations;
-  std::optional<SimulationSettings> given;  // used as they are when set
+  std::optional<SimulationSettings> given;  // used as they are when set (but for the terrain)
+  // Terrain specs (terrain.hpp); none: flat. Evolution takes several; every other run one.
+  std::vector<std::string> terrains;
+  OptionStyle style = OptionStyle::Cli;  // how the terrain option is named in errors
 
-  // Throws Error for an unknown preset or values out of range.
+  // Throws Error for an unknown preset, values out of range, a bad terrain or more than one.
   SimulationSettings resolve() const;
+  // The settings once per terrain (evolution's terrain set), in the order given; flat when none.
+  std::vector<SimulationSettings> resolveEach() const;
+
+ private:
+  SimulationSettings resolveFlat() const;
 };
 
 // A controller of the caller's own for the whole robot (Python's controller= callback).

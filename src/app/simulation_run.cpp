@@ -138,7 +138,9 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
       j["events"] = events;
     }
   }
+  j["terrain"] = terrainSpec(settings.terrain);
   j["distance_m"] = distance;
+  j["climb_m"] = outcome.result.climb ? nlohmann::json(*outcome.result.climb) : nlohmann::json();
   j["speed_cm_s"] = speedCm;
   j["sim_time_s"] = outcome.result.simulatedTime;
   j["steps"] = outcome.steps;

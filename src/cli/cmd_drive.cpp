@@ -32,6 +32,8 @@ void drive(DriveArgs& args) {
   if (args.run.robot.empty()) throw Error("give ROBOT.xml (or --led to test the connection)");
   if (args.run.imuNoise != 0)
     throw Error("--imu-noise: the real robot's modules have no IMU (their orientations come from the robot file)");
+  if (!args.run.sim.terrains.empty())
+    throw Error("--terrain: the real robot walks on the real floor (terrains are for simulations)");
   if (!(args.stepMs > 0)) throw Error("--step-ms must be positive");
   PreparedRun prepared = prepareRun(args.run);
   const int joints = prepared.loaded.robot->moduleCount();

@@ -159,6 +159,9 @@ void simulate(const SimulateArgs& args) {
   } else {
     report << robot.name() << ", " << prepared.description << "\n";
   }
+  if (!settings.terrain.flat())
+    report << "  terrain      " << terrainSpec(settings.terrain) << "; the centre climbed " << std::setprecision(4)
+           << result.climb.value_or(0) << " m\n";
   report << "  distance     " << std::setprecision(4) << distance << " m\n"
          << "  speed        " << std::setprecision(3) << speedCm << " cm/s\n"
          << "  simulated    " << std::setprecision(3) << result.simulatedTime << " s in " << outcome.steps

@@ -16,7 +16,8 @@ namespace hormodular::cli {
 using namespace hormodular::app;  // the CLI is a face of the application layer (src/app)
 
 // The physics settings from --physics, --module, --settings, --dt, …
-void addSettingsOptions(CLI::App* app, SettingsRequest& settings);
+// `manyTerrains`: --terrain may be given several times (evolve's terrain set).
+void addSettingsOptions(CLI::App* app, SettingsRequest& settings, bool manyTerrains = false);
 struct SimulationCli : SettingsRequest {
   void addTo(CLI::App* app) { addSettingsOptions(app, *this); }
 };

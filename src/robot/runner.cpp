@@ -87,6 +87,7 @@ RunResult ControlLoop::result() const {
   result.communicationSteps = communicationSteps_;
   result.simulatedTime = time();
   result.distance = robot_.distanceTravelled();
+  result.climb = robot_.heightGained();
   if (result.distance && result.simulatedTime > 0) result.speed = *result.distance / result.simulatedTime;
   return result;
 }

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "hormodular/files.hpp"
+#include "hormodular/sim/terrain.hpp"
 #include "hormodular/topology/module_geometry.hpp"
 #include "topology/placement.hpp"
 
@@ -62,8 +63,11 @@ class Generator {
     // With the implicit servo loop the velocity gain is joint damping and the motor gets the rest of
     // the servo's torque, which the backend clamps (the motor's own range would clamp the wrong sum).
     const bool implicit = settings_.servoLoop == ServoLoop::Implicit;
-    const bool listPairs =
-        settings_.contactPairs == ContactPairs::Auto && robot_.moduleCount() <= kListedPairsMaxModules;
+    // A listed pair of boxes is tested every step unless their bounding spheres are apart, and a
+    // step's sphere spans the stair: with steps MuJoCo's sweep finds the pairs (measured: 3.6× the
+    // flat step listed, BENCH terrain).
+    const bool listPairs = settings_.contactPairs == ContactPairs::Auto &&
+                           robot_.moduleCount() <= kListedPairsMaxModules && stair_.empty();
     std::ostringstream out;
     const double range = module_.jointRangeDeg * std::numbers::pi / 180.0;
     const std::string friction = formatNumber(settings_.friction);
@@ -89,6 +93,12 @@ class Generator {
         mjcf_.assets.push_back({std::string(name) + ".stl", *bytes});
       }
     }
+    if (field_) {
+      const std::string file = partPrefix_ + "-terrain.hfield";
+      out << "    <hfield name=\"terrain\" file=\"" << file << "\" size=\"" << formatNumber(field_->halfX) << " "
+          << formatNumber(field_->halfY) << " " << formatNumber(field_->elevation) << " 0.05\"/>\n";
+      mjcf_.assets.push_back({file, field_->binaryFile()});
+    }
     out << "  </asset>\n"
         << "  <default>\n"
         << "    <geom friction=\"" << friction << " 0.005 0.0001\" solref=\"" << solref
@@ -102,7 +112,7 @@ class Generator {
         << "  </default>\n"
         << "  <worldbody>\n"
         << "    <light name=\"sun\" directional=\"true\" pos=\"0 0 3\" dir=\"-0.3 0.2 -1\" diffuse=\"0.8 0.8 0.8\"/>\n"
-        << "    <geom name=\"floor\" type=\"plane\" size=\"20 20 0.1\" material=\"floor\"/>\n";
+        << floorGeom();
     for (int root : roots_) emitModule(out, root, 2);
     out << "  </worldbody>\n";
     emitBolts(out);
@@ -169,6 +179,95 @@ class Generator {
             lowest = std::min(
                 lowest, frame.apply({sx * module_.width / 2, sy * module_.length / 2, sz * module_.height / 2})[2]);
     height_ = -lowest;
+    const Terrain& terrain = settings_.terrain;
+    tilted_ = terrain.kind == TerrainKind::Slope;
+    slope_ = slopeRotation(terrain);
+    if (usesHeightField(terrain)) restOnHeightField(terrain);
+    if (terrain.kind == TerrainKind::Steps) {
+      double front = -std::numeric_limits<double>::infinity();
+      for (const auto& frame : world_)
+        for (double sx : {-1.0, 1.0})
+          for (double sy : {-1.0, 1.0})
+            for (double sz : {-1.0, 1.0})
+              front = std::max(
+                  front, frame.apply({sx * module_.width / 2, sy * module_.length / 2, sz * module_.height / 2})[0]);
+      stair_ = stairOf(terrain, front);
+    }
+  }
+
+  // Every module's box over the highest ground under it; the robot as high as its most lifted one.
+  void restOnHeightField(const Terrain& terrain) {
+    std::vector<std::array<double, 4>> footprints;  // x min, x max, y min, y max
+    std::vector<double> lowestOf;
+    for (const auto& frame : world_) {
+      std::array<double, 4> box{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                                std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+      double low = std::numeric_limits<double>::infinity();
+      for (double sx : {-1.0, 1.0})
+        for (double sy : {-1.0, 1.0})
+          for (double sz : {-1.0, 1.0}) {
+            const Vec3 p = frame.apply({sx * module_.width / 2, sy * module_.length / 2, sz * module_.height / 2});
+            box = {std::min(box[0], p[0]), std::max(box[1], p[0]), std::min(box[2], p[1]), std::max(box[3], p[1])};
+            low = std::min(low, p[2]);
+          }
+      footprints.push_back(box);
+      lowestOf.push_back(low);
+    }
+    field_ = heightFieldOf(terrain);
+    height_ = -std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < footprints.size(); ++i) {
+      const auto& b = footprints[i];
+      height_ = std::max(height_, field_->highestIn(b[0], b[1], b[2], b[3]) - lowestOf[i]);
+    }
+  }
+
+  Vec3 tilt(const Vec3& v) const {
+    Vec3 out{};
+    for (size_t i = 0; i < 3; ++i) out[i] = slope_[i][0] * v[0] + slope_[i][1] * v[1] + slope_[i][2] * v[2];
+    return out;
+  }
+  // The x and y axes of slope × r.
+  std::string tiltedXyaxes(const Rotation& r) const {
+    std::string text;
+    for (size_t column = 0; column < 2; ++column) {
+      const Vec3 axis = tilt({static_cast<double>(r.m[0][column]), static_cast<double>(r.m[1][column]),
+                              static_cast<double>(r.m[2][column])});
+      for (size_t k = 0; k < 3; ++k) text += (text.empty() ? "" : " ") + formatNumber(axis[k]);
+    }
+    return text;
+  }
+
+  // The ground: today's plane on flat terrain; a tilted plane on a slope; else the height field.
+  // A ground friction of its own takes precedence over the boxes' (geom priority; listed pairs
+  // name it).
+  std::string floorGeom() const {
+    const Terrain& terrain = settings_.terrain;
+    if (terrain.flat()) return "    <geom name=\"floor\" type=\"plane\" size=\"20 20 0.1\" material=\"floor\"/>\n";
+    std::string geom = "    <geom name=\"floor\"";
+    if (field_)
+      geom +=
+          " type=\"hfield\" hfield=\"terrain\" pos=\"" + vec({field_->centreX, field_->centreY, field_->bottom}) + "\"";
+    else
+      geom += " type=\"plane\" size=\"20 20 0.1\"" +
+              (tilted_ ? " xyaxes=\"" + tiltedXyaxes(Rotation::identity()) + "\"" : std::string());
+    const std::string friction =
+        terrain.friction ? " friction=\"" + formatNumber(*terrain.friction) + " 0.005 0.0001\" priority=\"1\"" : "";
+    geom += " material=\"floor\"" + friction + "/>\n";
+    for (size_t k = 0; k < stair_.size(); ++k) {
+      const StepBox& step = stair_[k];
+      geom += "    <geom name=\"" + groundGeomName(k + 1) + "\" type=\"box\" pos=\"" +
+              vec({step.centreX, 0, step.top / 2}) + "\" size=\"" + vec({step.halfX, step.halfY, step.top / 2}) +
+              "\" material=\"floor\"" + friction + "/>\n";
+    }
+    return geom;
+  }
+  // The ground's geoms: the floor, then the steps.
+  static std::string groundGeomName(size_t k) { return k == 0 ? "floor" : "step" + std::to_string(k); }
+  std::string groundPairFriction() const {
+    const auto& f = settings_.terrain.friction;
+    if (!f) return {};
+    const std::string text = formatNumber(*f);
+    return " friction=\"" + text + " " + text + " 0.005 0.0001 0.0001\"";
   }
 
   bool cut(int module, Connector c) const {
@@ -265,9 +364,10 @@ class Generator {
     };
     if (node.parent < 0) {
       const Frame& frame = world_[static_cast<size_t>(module)];
+      const Vec3 position{frame.position[0], frame.position[1], frame.position[2] + height_};
       out << indent << "<body name=\"" << nameOf(outer) << "\" pos=\""
-          << vec({frame.position[0], frame.position[1], frame.position[2] + height_}) << "\" xyaxes=\""
-          << xyaxes(frame.rotation) << "\">\n"
+          << (tilted_ ? vec(tilt(position)) : vec(position)) << "\" xyaxes=\""
+          << (tilted_ ? tiltedXyaxes(frame.rotation) : xyaxes(frame.rotation)) << "\">\n"
           << indent << "  <freejoint name=\""
           << (module == roots_.front() ? std::string("root") : freeJointName(module)) << "\"/>\n";
     } else {
@@ -408,9 +508,11 @@ class Generator {
   // box with every box of a module that is neither itself nor bolted to it, unless the two move as
   // one rigid piece or can never meet.
   void emitPairs(std::ostringstream& out) const {
-    for (const auto& m : robot_.modules())
-      for (const auto& g : {moduleBodyName(m.index), moduleHeadName(m.index)})
-        out << "    <pair geom1=\"floor\" geom2=\"" << g << "\"/>\n";
+    for (size_t ground = 0; ground <= stair_.size(); ++ground)
+      for (const auto& m : robot_.modules())
+        for (const auto& g : {moduleBodyName(m.index), moduleHeadName(m.index)})
+          out << "    <pair geom1=\"" << groundGeomName(ground) << "\" geom2=\"" << g << "\"" << groundPairFriction()
+              << "/>\n";
     for (const auto& m : robot_.modules())
       for (int other = m.index + 1; other < robot_.moduleCount(); ++other) {
         if (bolted(m, other)) continue;
@@ -436,6 +538,10 @@ class Generator {
   std::vector<bool> seen_;
   std::vector<int> roots_;  // the robot's kinematic root first
   double height_ = 0;
+  bool tilted_ = false;
+  std::array<std::array<double, 3>, 3> slope_{};
+  std::optional<HeightField> field_;
+  std::vector<StepBox> stair_;
   Mjcf mjcf_;
 };
 

@@ -426,6 +426,10 @@ std::array<double, 3> MujocoSimulation::centre() const {
   return {data_->subtree_com[3 * root], data_->subtree_com[3 * root + 1], data_->subtree_com[3 * root + 2]};
 }
 
+std::optional<double> MujocoSimulation::heightGained() const {
+  return centre()[2] - start_[2];
+}
+
 std::optional<double> MujocoSimulation::distanceTravelled() const {
   const auto c = centre();
   return std::hypot(c[0] - start_[0], c[1] - start_[1]);

@@ -55,6 +55,9 @@ class RobotBackend {
   // Horizontal straight-line distance of the robot's centre from where it started, in metres;
   // nullopt when the backend cannot measure it (the real robot).
   virtual std::optional<double> distanceTravelled() const = 0;
+  // Height gained by the robot's centre since the start, in metres (climbing a slope or a stair);
+  // nullopt when the backend cannot measure it.
+  virtual std::optional<double> heightGained() const { return std::nullopt; }
   // Why distanceTravelled() is nullopt, for people.
   virtual std::string distanceUnavailableReason() const { return {}; }
 };

@@ -58,6 +58,7 @@ struct RunResult {
   long communicationSteps = 0;
   std::optional<double> distance;  // m
   std::optional<double> speed;     // m/s: distance / simulated time (docs/spec.md §6 fitness)
+  std::optional<double> climb;     // m: height gained by the centre
 };
 
 // The loop one control step at a time (for viewers); runController() runs it to the end.

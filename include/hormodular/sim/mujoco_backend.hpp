@@ -101,6 +101,7 @@ class MujocoSimulation final : public RobotBackend {
   int jointCount() const override;
   void setJointTargets(std::span<const double> degrees) override;
   void advance(double seconds) override;
+  std::optional<double> heightGained() const override;
   double time() const override;
   std::vector<double> jointAngles() const override;
   void readJointAngles(std::span<double> degrees) const override;

@@ -9,6 +9,7 @@
 
 #include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/robot/timing.hpp"
+#include "hormodular/sim/terrain.hpp"
 #include "hormodular/topology/module_geometry.hpp"
 
 namespace hormodular {
@@ -42,6 +43,8 @@ struct SimulationSettings {
   int solverIterations = 50;                  // MuJoCo solver iterations per step
   ContactPairs contactPairs = ContactPairs::Auto;
   ServoLoop servoLoop = ServoLoop::Implicit;
+  // The ground (--terrain, terrain.hpp): not a settings-file key, since a run may walk on several.
+  Terrain terrain;
 
   // Throws Error naming the setting when a value is out of range.
   void validate() const;
