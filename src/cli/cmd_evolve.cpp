@@ -39,6 +39,8 @@ struct EvolveArgs {
   bool force = false;
   bool noVideo = false;
   SimulationCli sim;
+  std::string aggregate = "mean";
+  std::optional<unsigned> terrainSeeds;
 };
 
 std::string duration(double seconds) {
@@ -134,7 +136,33 @@ std::vector<std::string> writePictures(const EvolutionRun& run, bool video) {
 // A new run's configuration from the flags (the seed is drawn here when not given).
 EvolutionConfig newRunConfig(const EvolveArgs& args) {
   EvolutionConfig c = args.config;
-  c.settings = args.sim.resolve();
+  SettingsRequest flat = args.sim;
+  flat.terrains.clear();
+  c.settings = flat.resolve();  // settings.json: the terrains are the evaluation's (run.json)
+  for (const SimulationSettings& each : args.sim.resolveEach())
+    if (!args.sim.terrains.empty()) c.evaluation.terrains.push_back(each.terrain);
+  if (args.terrainSeeds) {
+    std::vector<Terrain> drawn;
+    bool rough = false;
+    for (const Terrain& t : c.evaluation.terrains) {
+      if (t.kind != TerrainKind::Rough) {
+        drawn.push_back(t);
+        continue;
+      }
+      rough = true;
+      for (unsigned k = 0; k < *args.terrainSeeds; ++k) {
+        drawn.push_back(t);
+        drawn.back().seed = t.seed + k;
+      }
+    }
+    if (!rough) throw Error("--terrain-seeds: draws grounds of a rough terrain; give --terrain rough:…");
+    c.evaluation.terrains = drawn;
+  }
+  if (args.aggregate != "mean" && args.aggregate != "min")
+    throw Error("--aggregate: \"" + args.aggregate + "\" is not mean or min");
+  c.evaluation.aggregateMin = args.aggregate == "min";
+  if (c.evaluation.aggregateMin && c.evaluation.terrains.size() < 2)
+    throw Error("--aggregate: one terrain has one speed; give --terrain several times");
   if (!args.bounds.empty()) c.bounds = GenotypeBounds::parse(args.bounds, c.bounds);
   c.protocol = chooseProtocol(args.protocol, std::nullopt);
   if (!args.gaitModel.empty()) {
@@ -271,7 +299,11 @@ void registerEvolveCommand(CLI::App& app) {
   sub->add_flag("--mpi", args->mpi, "Spread evaluations over MPI ranks (run under mpirun)");
   sub->add_flag("--force", args->force, "Start over in a folder that already holds a run");
   sub->add_flag("--no-video", args->noVideo, "Do not render best.mp4 at the end (fitness.png is still drawn)");
-  args->sim.addTo(sub);
+  addSettingsOptions(sub, args->sim, true);
+  sub->add_option("--aggregate", args->aggregate,
+                  "With several terrains: a candidate's fitness is the mean of its speeds (default) or min");
+  addNumberOption(sub, "--terrain-seeds", args->terrainSeeds, NumberRule::wholeBetween(1, 100),
+                  "Draw K grounds of each rough terrain (its seed, seed+1, …; fixed for the run, in run.json)");
   sub->callback([args, sub] {
     // A resumed run is the run in its folder (run.json, the checkpoint): an option that would
     // change it is an error, never silently ignored. Only how it runs may change.

@@ -79,6 +79,12 @@ nlohmann::json configToJson(const EvolutionConfig& c, const RobotDescription& ro
                       {"bounds", c.bounds.toString()},      {"protocol", protocolName(c.protocol)}};
   // Written only when they differ from round 2's runs (the sinusoid, open loop), which have none.
   if (c.evaluation.gaitModel != kDefaultGaitModelName) j["gait_model"] = c.evaluation.gaitModel;
+  if (!c.evaluation.terrains.empty()) {
+    nlohmann::ordered_json terrains = nlohmann::ordered_json::array();
+    for (const Terrain& t : c.evaluation.terrains) terrains.push_back(terrainSpec(t));
+    j["terrains"] = terrains;
+    j["aggregate"] = c.evaluation.aggregateMin ? "min" : "mean";
+  }
   if (const auto& t = c.evaluation.transport; t.concurrent())
     j["transport"] = {{"loss", t.loss},          {"duplicate", t.duplicate},      {"latency_ms", t.latencyMs},
                       {"drift_ppm", t.driftPpm}, {"random_phase", t.randomPhase}, {"comm_period_s", t.commPeriod}};
@@ -463,6 +469,19 @@ EvolutionConfig readRunConfig(const fs::path& folder) {
     if (!GaitModels().contains(c.evaluation.gaitModel))
       throw Error({file.string(), 0}, what + "unknown \"gait_model\" \"" + c.evaluation.gaitModel + "\" (" +
                                           GaitModels().namesText() + ")");
+  }
+  if (j.contains("terrains")) {
+    const auto& terrains = j["terrains"];
+    if (!terrains.is_array() || terrains.empty())
+      throw Error({file.string(), 0}, what + "\"terrains\" must be a list of terrain specs");
+    for (const auto& spec : terrains) {
+      if (!spec.is_string()) throw Error({file.string(), 0}, what + "\"terrains\" must be a list of terrain specs");
+      c.evaluation.terrains.push_back(parseTerrain(spec.get<std::string>(), file.string() + ": \"terrains\""));
+    }
+    const std::string aggregate = text("aggregate");
+    if (aggregate != "mean" && aggregate != "min")
+      throw Error({file.string(), 0}, what + "\"aggregate\" must be \"mean\" or \"min\"");
+    c.evaluation.aggregateMin = aggregate == "min";
   }
   if (j.contains("transport")) {
     const auto& t = j["transport"];

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "hormodular/files.hpp"
@@ -75,8 +76,14 @@ void GaitProblem::build() {
     throw Error(
         "the " + protocol_.name() +
         " protocol does not run on the concurrent transport (--loss, --latency-ms, --drift-ppm, --random-phase)");
-  model_ = MujocoModel::build(robot_, settings_);
-  pool_ = std::make_shared<SimulationPool>(model_);
+  pools_.clear();
+  for (const Terrain& ground :
+       evaluation_.terrains.empty() ? std::vector<Terrain>{settings_.terrain} : evaluation_.terrains) {
+    SimulationSettings settings = settings_;
+    settings.terrain = ground;
+    pools_.push_back(std::make_shared<SimulationPool>(MujocoModel::build(robot_, settings)));
+  }
+  model_ = pools_.front()->model();
 }
 
 Genotype GaitProblem::moduleGenotype(const pagmo::vector_double& x) const {
@@ -138,7 +145,18 @@ double hormoneSpeed(MujocoSimulation& simulation, const RobotPtr& robot, const K
 
 double GaitProblem::speed(const pagmo::vector_double& x) const {
   if (!model_) throw Error("the gait problem has no robot");
-  if (!evaluation_.closedLoop()) return openLoopSpeed(*pool_->acquire(), moduleGenotype(x), evaluationTime_);
+  double total = 0, least = std::numeric_limits<double>::infinity();
+  for (size_t ground = 0; ground < pools_.size(); ++ground) {
+    const double v = speedOn(ground, x);
+    total += v;
+    least = std::min(least, v);
+  }
+  return evaluation_.aggregateMin ? least : total / static_cast<double>(pools_.size());
+}
+
+double GaitProblem::speedOn(size_t ground, const pagmo::vector_double& x) const {
+  SimulationPool& pool = *pools_[ground];
+  if (!evaluation_.closedLoop()) return openLoopSpeed(*pool.acquire(), moduleGenotype(x), evaluationTime_);
   const Genotype sets = decodeGenotype(x, gaitModel_->extraColumns().size());
   KeyedGait gait;
   gait.protocol = protocol_;
@@ -146,7 +164,7 @@ double GaitProblem::speed(const pagmo::vector_double& x) const {
   gait.frequency = sets.frequency;
   gait.model = gaitModel_;
   for (size_t set = 0; set < setKeys_.size(); ++set) gait.table.set(setKeys_[set], sets.modules.at(set));
-  return hormoneSpeed(*pool_->acquire(), robot_, gait, gaitModel_, evaluation_.transport, evaluationTime_);
+  return hormoneSpeed(*pool.acquire(), robot_, gait, gaitModel_, evaluation_.transport, evaluationTime_);
 }
 
 pagmo::vector_double GaitProblem::fitness(const pagmo::vector_double& x) const {

@@ -230,6 +230,39 @@ TEST(Evolution, ACpgRunOnDriftingClocksResumesBitIdentically) {
   for (const auto& dir : {whole, parts, scratch("cpg-ideal")}) std::filesystem::remove_all(dir);
 }
 
+// A run evolved for several grounds: each candidate walks on every one, its fitness is their mean
+// (or the least), the grounds are in run.json and the checkpoint, and it resumes bit for bit.
+TEST(Evolution, ARunOnATerrainSetScoresEveryGroundAndResumesBitIdentically) {
+  const auto whole = scratch("terrain-whole"), parts = scratch("terrain-parts");
+  const auto robot = kSource / "robots/multidof-7-tripod.xml";
+  EvolutionConfig c = small();
+  c.evaluation.terrains = {parseTerrain("flat"), parseTerrain("rough:0.02:0.25:3"), parseTerrain("slope:10")};
+  auto reference = EvolutionRun::create(whole, robot, c, false, pagmo::bfe(ThreadEvaluator{1}));
+  reference.run();
+  expectSameRun(runInTwoParts(parts, robot, c), reference, "terrains");
+  const std::string run = readTextFile(whole / "run.json");
+  EXPECT_NE(run.find("\"rough:0.02:0.25:3\""), std::string::npos) << run;
+  EXPECT_NE(run.find("\"aggregate\": \"mean\""), std::string::npos) << run;
+
+  const std::string xml = readTextFile(robot);
+  const GaitProblem set(xml, robot.string(), {}, {}, 2.0, Protocol::tree(), c.evaluation);
+  const pagmo::vector_double x = set.get_bounds().second;
+  double total = 0, least = 1e300;
+  for (const Terrain& t : c.evaluation.terrains) {
+    SimulationSettings s;
+    s.terrain = t;
+    const double v = GaitProblem(xml, robot.string(), s, {}, 2.0, Protocol::tree()).speed(x);
+    total += v;
+    least = std::min(least, v);
+  }
+  EXPECT_DOUBLE_EQ(set.speed(x), total / 3);
+  EvaluationSetup worst = c.evaluation;
+  worst.aggregateMin = true;
+  EXPECT_DOUBLE_EQ(GaitProblem(xml, robot.string(), {}, {}, 2.0, Protocol::tree(), worst).speed(x), least);
+  EXPECT_NE(total / 3, least);
+  for (const auto& dir : {whole, parts}) std::filesystem::remove_all(dir);
+}
+
 // The module a run was built of comes back with it: from settings.json and from the checkpoint.
 TEST(Evolution, ARunOfSmallModulesResumesWithThem) {
   const auto whole = scratch("sg90-whole"), parts = scratch("sg90-parts");

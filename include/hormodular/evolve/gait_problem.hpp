@@ -2,6 +2,7 @@
 // The pagmo problem: "simulate this gait open-loop, return minus its speed" (docs/spec.md §7).
 #pragma once
 
+#include <algorithm>
 #include <boost/serialization/string.hpp>
 #include <boost/serialization/vector.hpp>
 #include <boost/serialization/version.hpp>
@@ -28,12 +29,17 @@ namespace hormodular {
 struct EvaluationSetup {
   std::string gaitModel = kDefaultGaitModelName;
   TransportSettings transport;
+  // The grounds every candidate walks on (evolve --terrain, several times); its fitness is the
+  // mean of its speeds, or the least with aggregateMin. Empty: the settings' own ground.
+  std::vector<Terrain> terrains;
+  bool aggregateMin = false;
   bool closedLoop() const { return gaitModel != kDefaultGaitModelName || transport.concurrent(); }
   bool operator==(const EvaluationSetup& o) const {
     const auto& a = transport;
     const auto& b = o.transport;
-    return gaitModel == o.gaitModel && a.loss == b.loss && a.duplicate == b.duplicate && a.latencyMs == b.latencyMs &&
-           a.driftPpm == b.driftPpm && a.randomPhase == b.randomPhase && a.commPeriod == b.commPeriod;
+    return gaitModel == o.gaitModel && terrains == o.terrains && aggregateMin == o.aggregateMin && a.loss == b.loss &&
+           a.duplicate == b.duplicate && a.latencyMs == b.latencyMs && a.driftPpm == b.driftPpm &&
+           a.randomPhase == b.randomPhase && a.commPeriod == b.commPeriod;
   }
   template <class Archive>
   void serialize(Archive& ar, unsigned) {
@@ -87,6 +93,16 @@ class GaitProblem {
     ar << protocol_.name();
     ar << settings_.module.name;
     ar << evaluation_;
+    const auto count = static_cast<std::uint32_t>(evaluation_.terrains.size());
+    ar << count << evaluation_.aggregateMin;
+    for (const Terrain& t : evaluation_.terrains) {
+      const int kind = static_cast<int>(t.kind);
+      const bool hasFriction = t.friction.has_value();
+      const double friction = t.friction.value_or(0);
+      const std::uint64_t seed = t.seed;
+      ar << kind << t.slopeDeg << t.azimuthDeg << t.amplitude << t.wavelength << seed << t.stepHeight << t.stepDepth
+         << t.file << t.sizeX << t.sizeY << t.maxHeight << t.rows << t.columns << t.heights << hasFriction << friction;
+    }
   }
   // Version 0 (round 1 checkpoints) had no protocol: one set per module, the thesis protocol.
   template <class Archive>
@@ -119,6 +135,24 @@ class GaitProblem {
     // Before version 4 every run evolved the sinusoid, open loop.
     evaluation_ = {};
     if (version >= 4) ar >> evaluation_;
+    // Before version 5 every run evolved on the flat floor.
+    if (version >= 5) {
+      std::uint32_t count = 0;
+      ar >> count >> evaluation_.aggregateMin;
+      evaluation_.terrains.resize(count);
+      for (Terrain& t : evaluation_.terrains) {
+        int kind = 0;
+        bool hasFriction = false;
+        double friction = 0;
+        std::uint64_t seed = 1;
+        ar >> kind >> t.slopeDeg >> t.azimuthDeg >> t.amplitude >> t.wavelength >> seed >> t.stepHeight >>
+            t.stepDepth >> t.file >> t.sizeX >> t.sizeY >> t.maxHeight >> t.rows >> t.columns >> t.heights >>
+            hasFriction >> friction;
+        t.kind = static_cast<TerrainKind>(std::clamp(kind, 0, static_cast<int>(TerrainKind::Heightmap)));
+        t.seed = seed;
+        if (hasFriction) t.friction = friction;
+      }
+    }
     build();
   }
   BOOST_SERIALIZATION_SPLIT_MEMBER()
@@ -151,8 +185,11 @@ class GaitProblem {
   std::uint64_t configuration_ = 0;
   int parameterSets_ = 0;
   RobotPtr robot_;
-  MujocoModelPtr model_;                  // immutable, shared by copies and threads
-  std::shared_ptr<SimulationPool> pool_;  // this problem's simulations, shared by its copies
+  // Speed of x on ground k (its pool).
+  double speedOn(size_t ground, const pagmo::vector_double& x) const;
+
+  MujocoModelPtr model_;                                // immutable, shared by copies and threads (the first ground's)
+  std::vector<std::shared_ptr<SimulationPool>> pools_;  // per ground, shared by the problem's copies
 };
 
 // Speed in m/s of an open-loop genotype (by module index) from the simulation's current state (a
@@ -170,7 +207,7 @@ double hormoneSpeed(MujocoSimulation& simulation, const RobotPtr& robot, const K
 
 }  // namespace hormodular
 
-BOOST_CLASS_VERSION(hormodular::GaitProblem, 4)
+BOOST_CLASS_VERSION(hormodular::GaitProblem, 5)
 BOOST_CLASS_VERSION(hormodular::GenotypeBounds, 1)
 
 PAGMO_S11N_PROBLEM_EXPORT_KEY(hormodular::GaitProblem)
