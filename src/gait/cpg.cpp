@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hormodular/gait/cpg.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -20,14 +21,34 @@ double wrapped(double phase) {
 NumberRule couplingRule() {
   return NumberRule::between(0, 20, " /s");
 }
+NumberRule tiltGainRule() {
+  return NumberRule::between(-1, 1);
+}
+NumberRule lagGainRule() {
+  return NumberRule::between(0, 10, " /s");
+}
+
+namespace {
+// The module's rotation about its hinge axis (x) from `resting` to `now`, degrees.
+double tiltAboutHingeDeg(const std::array<double, 3>& resting, const std::array<double, 3>& now) {
+  const double cross = resting[1] * now[2] - resting[2] * now[1];
+  const double dot = resting[1] * now[1] + resting[2] * now[2];
+  return std::atan2(cross, dot) * 180.0 / std::numbers::pi;
+}
+}  // namespace
 
 CpgOscillator::CpgOscillator(OscillatorParams params, double frequencyHz, double coupling,
-                             std::optional<double> startPhase)
+                             std::optional<double> startPhase, CpgFeedback feedback)
     : params_(std::move(params)),
       omega_(kTurn * frequencyHz),
       phaseRad_(params_.phase * std::numbers::pi / 180.0),
       coupling_(coupling),
-      startPhase_(startPhase) {}
+      startPhase_(startPhase),
+      feedback_(feedback) {}
+
+void CpgOscillator::sense(const OscillatorSensors& sensors) {
+  if (feedback_.any()) sensed_ = sensors;
+}
 
 double CpgOscillator::advance(double t) {
   if (!started_) {
@@ -42,11 +63,22 @@ double CpgOscillator::advance(double t) {
         pull += std::remainder(h->phase + omega_ * (time_ - h->at) - psi_, kTurn);
         ++heard;
       }
-    const double rate = omega_ + (heard ? coupling_ * pull / heard : 0.0);
+    double rate = omega_ + (heard ? coupling_ * pull / heard : 0.0);
+    if (sensed_ && feedback_.lag != 0 && commanded_) {
+      const double error = (sensed_->jointAngleDeg - *commanded_) * std::numbers::pi / 180.0;
+      rate = std::clamp(rate + feedback_.lag * error * std::cos(psi_ + phaseRad_), 0.0, 2 * omega_);
+    }
+    if (sensed_ && feedback_.tilt != 0 && sensed_->imuLive) {
+      const double tilt = tiltAboutHingeDeg(sensed_->restingGravity, sensed_->gravity);
+      tiltDeg_ += (tilt - tiltDeg_) * std::min(1.0, dt / kTiltTimeConstant);
+    }
     psi_ = wrapped(psi_ + rate * dt);
     time_ = t;
   }
-  return clampJoint(params_.amplitude * std::sin(psi_ + phaseRad_) + params_.offset);
+  if (!feedback_.any()) return clampJoint(params_.amplitude * std::sin(psi_ + phaseRad_) + params_.offset);
+  const double offset = params_.offset + feedback_.tilt * tiltDeg_;
+  commanded_ = clampJoint(params_.amplitude * std::sin(psi_ + phaseRad_) + offset);
+  return *commanded_;
 }
 
 std::unique_ptr<Oscillator> CpgOscillator::clone() const {

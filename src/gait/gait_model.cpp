@@ -20,6 +20,19 @@ std::unique_ptr<Oscillator> CpgGaitModel::make(const OscillatorParams& params, d
   return std::make_unique<CpgOscillator>(params, frequencyHz, extraValue(*this, params, 0), startPhase);
 }
 
+std::vector<GaitColumn> CpgFeedbackGaitModel::extraColumns() const {
+  auto columns = CpgGaitModel().extraColumns();
+  columns.push_back({"TILT", "tilt reflex gain, degrees of offset per degree of tilt", tiltGainRule(), 0.0});
+  columns.push_back({"LAG", "lag feedback gain, 1/s per rad of angle error", lagGainRule(), 0.0});
+  return columns;
+}
+
+std::unique_ptr<Oscillator> CpgFeedbackGaitModel::make(const OscillatorParams& params, double frequencyHz,
+                                                       std::optional<double> startPhase) const {
+  const CpgFeedback feedback{extraValue(*this, params, 1), extraValue(*this, params, 2)};
+  return std::make_unique<CpgOscillator>(params, frequencyHz, extraValue(*this, params, 0), startPhase, feedback);
+}
+
 std::string gaitTableColumnsText(const GaitModel& model) {
   std::string text = "ID A O Phi";
   for (const auto& column : model.extraColumns()) text += " " + column.name;
@@ -34,6 +47,7 @@ double extraValue(const GaitModel& model, const OscillatorParams& params, size_t
 GaitModels::GaitModels() {
   add(std::make_shared<SinusoidGaitModel>());
   add(std::make_shared<CpgGaitModel>());
+  add(std::make_shared<CpgFeedbackGaitModel>());
 }
 
 void GaitModels::add(GaitModelPtr model) {

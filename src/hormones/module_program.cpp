@@ -63,6 +63,20 @@ bool ModuleGait::set(const GaitModel& model, const OscillatorParams& params, dou
   return true;
 }
 
+double ModuleGait::control(const ModuleClock& clock, const ModuleSensors& sensors) {
+  if (!oscillator_) return 0.0;
+  OscillatorSensors s;
+  s.jointAngleDeg = sensors.jointAngleDeg;
+  s.imuLive = sensors.imuLive;
+  s.gravity = sensors.gravity;
+  s.angularRateDegS = sensors.angularRateDegS;
+  const Rotation r = sensors.orientation.rotation();  // module → world: gravity −z is −(row z) here
+  s.restingGravity = {-static_cast<double>(r.m[2][0]), -static_cast<double>(r.m[2][1]),
+                      -static_cast<double>(r.m[2][2])};
+  oscillator_->sense(s);
+  return oscillator_->advance(clock.time);
+}
+
 void ModuleGait::communicate(ModulePorts& ports, const ModuleClock& clock, double linkLatency) {
   if (!oscillator_) return;
   for (Connector c : kAllConnectors) {

@@ -132,8 +132,8 @@ void ThesisProgram::setParameters(const ModuleClock& clock) {
   if (!discoveredStep_) discoveredStep_ = clock.step;
 }
 
-double ThesisProgram::control(const ModuleClock& clock, const ModuleSensors&) {
-  return gait_.control(clock);
+double ThesisProgram::control(const ModuleClock& clock, const ModuleSensors& sensors) {
+  return gait_.control(clock, sensors);
 }
 
 }  // namespace hormodular

@@ -234,8 +234,8 @@ void TreeProgram::setParameters(const ModuleClock& clock) {
   if (!discoveredStep_) discoveredStep_ = clock.step;
 }
 
-double TreeProgram::control(const ModuleClock& clock, const ModuleSensors&) {
-  return gait_.control(clock);
+double TreeProgram::control(const ModuleClock& clock, const ModuleSensors& sensors) {
+  return gait_.control(clock, sensors);
 }
 
 }  // namespace hormodular

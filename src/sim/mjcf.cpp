@@ -253,16 +253,26 @@ class Generator {
     const std::string friction =
         terrain.friction ? " friction=\"" + formatNumber(*terrain.friction) + " 0.005 0.0001\" priority=\"1\"" : "";
     geom += " material=\"floor\"" + friction + "/>\n";
+    // Past a height field's edge a plane just under its lowest point, so that a robot walking off it
+    // steps down instead of falling through the world.
+    if (field_)
+      geom += "    <geom name=\"beyond\" type=\"plane\" size=\"20 20 0.1\" pos=\"" +
+              vec({0, 0, field_->bottom - 0.005}) + "\" material=\"floor\"" + friction + "/>\n";
     for (size_t k = 0; k < stair_.size(); ++k) {
       const StepBox& step = stair_[k];
-      geom += "    <geom name=\"" + groundGeomName(k + 1) + "\" type=\"box\" pos=\"" +
+      geom += "    <geom name=\"step" + std::to_string(k + 1) + "\" type=\"box\" pos=\"" +
               vec({step.centreX, 0, step.top / 2}) + "\" size=\"" + vec({step.halfX, step.halfY, step.top / 2}) +
               "\" material=\"floor\"" + friction + "/>\n";
     }
     return geom;
   }
   // The ground's geoms: the floor, then the steps.
-  static std::string groundGeomName(size_t k) { return k == 0 ? "floor" : "step" + std::to_string(k); }
+  std::vector<std::string> groundGeomNames() const {
+    std::vector<std::string> names{"floor"};
+    if (field_) names.emplace_back("beyond");
+    for (size_t k = 0; k < stair_.size(); ++k) names.push_back("step" + std::to_string(k + 1));
+    return names;
+  }
   std::string groundPairFriction() const {
     const auto& f = settings_.terrain.friction;
     if (!f) return {};
@@ -508,11 +518,10 @@ class Generator {
   // box with every box of a module that is neither itself nor bolted to it, unless the two move as
   // one rigid piece or can never meet.
   void emitPairs(std::ostringstream& out) const {
-    for (size_t ground = 0; ground <= stair_.size(); ++ground)
+    for (const std::string& ground : groundGeomNames())
       for (const auto& m : robot_.modules())
         for (const auto& g : {moduleBodyName(m.index), moduleHeadName(m.index)})
-          out << "    <pair geom1=\"" << groundGeomName(ground) << "\" geom2=\"" << g << "\"" << groundPairFriction()
-              << "/>\n";
+          out << "    <pair geom1=\"" << ground << "\" geom2=\"" << g << "\"" << groundPairFriction() << "/>\n";
     for (const auto& m : robot_.modules())
       for (int other = m.index + 1; other < robot_.moduleCount(); ++other) {
         if (bolted(m, other)) continue;

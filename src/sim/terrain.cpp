@@ -18,9 +18,9 @@ namespace hormodular {
 namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
-// How far generated grounds reach from the start in every direction (m): 6 m is 40 s of the
-// fastest gait in the README; past the edge there is no ground.
-constexpr double kGeneratedHalfExtent = 6.0;
+// How far generated grounds reach from the start in every direction (m): 10 m is 70 s of the
+// fastest gait in the README; past the edge the ground is a plane under the field's lowest point.
+constexpr double kGeneratedHalfExtent = 10.0;
 constexpr double kStairLength = 4.0;  // m of steps ahead of the robot; a landing 2 m deep after them
 constexpr int kMaxSteps = 200;
 constexpr double kThinRange = 1e-12;  // m: a field flatter than this is a plateau

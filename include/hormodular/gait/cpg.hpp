@@ -29,9 +29,29 @@ namespace hormodular {
 NumberRule couplingRule();
 inline constexpr double kDefaultCoupling = 10.0;
 
+// Sensory feedback of the `cpg-feedback` model (docs/spec.md §4.2, README "Sensory feedback"):
+//  - a tilt reflex, offset modulation: O + TILT · θ, where θ is the module's tilt about its own hinge
+//    axis away from how it lay at the start (IMU gravity, low-passed over kTiltTimeConstant so the
+//    gait's own rocking averages out): on a slope the joints lean into it (the vestibular reflex of
+//    Kimura et al.'s Tekken quadrupeds);
+//  - a lag feedback, phase modulation: dψ/dt += LAG · e · cos(ψ + Φ), e the joint's angle error
+//    (measured − commanded, rad): a joint held back by the ground slows its oscillator until it
+//    follows, one ahead of it hurries it (Owaki et al.'s local "Tegotae" rule with the servo's
+//    tracking error as its load sensor); the rate stays within [0, 2 · 2π f].
+struct CpgFeedback {
+  double tilt = 0;  // degrees of offset per degree of tilt
+  double lag = 0;   // 1/s per rad of angle error
+  bool any() const { return tilt != 0 || lag != 0; }
+};
+NumberRule tiltGainRule();                        // [-1, 1]
+NumberRule lagGainRule();                         // [0, 10] /s
+inline constexpr double kTiltTimeConstant = 0.5;  // s
+
 class CpgOscillator final : public Oscillator {
  public:
-  CpgOscillator(OscillatorParams params, double frequencyHz, double coupling, std::optional<double> startPhase);
+  CpgOscillator(OscillatorParams params, double frequencyHz, double coupling, std::optional<double> startPhase,
+                CpgFeedback feedback = {});
+  void sense(const OscillatorSensors& sensors) override;
   double advance(double timeSeconds) override;
   std::unique_ptr<Oscillator> clone() const override;
   std::optional<double> sharedPhase(double timeSeconds) const override;
@@ -50,6 +70,10 @@ class CpgOscillator final : public Oscillator {
   bool started_ = false;
   double psi_ = 0;   // radians, in [0, 2π)
   double time_ = 0;  // the time psi_ is at
+  CpgFeedback feedback_;
+  std::optional<OscillatorSensors> sensed_;
+  std::optional<double> commanded_;  // degrees, the last output
+  double tiltDeg_ = 0;               // low-passed
   std::array<std::optional<Heard>, kConnectorCount> heard_;
 };
 

@@ -52,6 +52,16 @@ class CpgGaitModel final : public GaitModel {
                                    std::optional<double> startPhase) const override;
 };
 
+// Coupled oscillators with sensory feedback (`cpg-feedback`, CpgFeedback in gait/cpg.hpp): cpg's
+// columns plus the tilt reflex's gain TILT and the lag feedback's gain LAG. With both at 0 it is cpg.
+class CpgFeedbackGaitModel final : public GaitModel {
+ public:
+  std::string name() const override { return "cpg-feedback"; }
+  std::vector<GaitColumn> extraColumns() const override;
+  std::unique_ptr<Oscillator> make(const OscillatorParams& params, double frequencyHz,
+                                   std::optional<double> startPhase) const override;
+};
+
 using GaitModelPtr = std::shared_ptr<const GaitModel>;
 
 // The gait models a run can choose by name. A value, not a global: each user holds its own.

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -40,6 +41,15 @@ NumberRule offsetRule();
 NumberRule phaseRule();
 NumberRule frequencyRule();
 
+// What a module senses, handed to its oscillator before every control step (feedback gait models).
+struct OscillatorSensors {
+  double jointAngleDeg = 0;                        // measured
+  bool imuLive = false;                            // false: no IMU now (the real robot's boards); gravity holds still
+  std::array<double, 3> gravity{0, 0, -1};         // measured, in the module's frame
+  std::array<double, 3> restingGravity{0, 0, -1};  // where it points with the module as it lay at the start
+  std::array<double, 3> angularRateDegS{0, 0, 0};
+};
+
 // What drives one joint: the angle (degrees, in [-90, 90]) at every control step. An oscillator may
 // keep state (a phase it integrates); coupled ones (cpg) also share a phase with the oscillators of
 // the neighbouring modules, which the module program carries in hormones.
@@ -64,6 +74,8 @@ class Oscillator {
     (void)atTime;
   }
   virtual void forget(int slot) { (void)slot; }
+  // The module's sensors now, before advance(); oscillators without feedback ignore them.
+  virtual void sense(const OscillatorSensors& sensors) { (void)sensors; }
 };
 
 // φ(t) = A · sin(2π f t + Φ) + O, clamped to ±90°.

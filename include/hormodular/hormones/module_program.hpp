@@ -133,7 +133,8 @@ class ModuleGait {
   // At every communication, before the program clears its input buffers: hands the neighbours'
   // phases to the oscillator and sends its own out of every connector (coupled models only).
   void communicate(ModulePorts& ports, const ModuleClock& clock, double linkLatency);
-  double control(const ModuleClock& clock) { return oscillator_ ? oscillator_->advance(clock.time) : 0.0; }
+  // Hands the module's sensors to the oscillator (feedback models), then advances it.
+  double control(const ModuleClock& clock, const ModuleSensors& sensors);
   std::optional<OscillatorParams> parameters() const { return params_; }
   GaitOrigin origin() const { return origin_; }
   std::optional<double> sharedPhase(double time) const {
