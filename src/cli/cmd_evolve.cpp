@@ -141,23 +141,8 @@ EvolutionConfig newRunConfig(const EvolveArgs& args) {
   c.settings = flat.resolve();  // settings.json: the terrains are the evaluation's (run.json)
   for (const SimulationSettings& each : args.sim.resolveEach())
     if (!args.sim.terrains.empty()) c.evaluation.terrains.push_back(each.terrain);
-  if (args.terrainSeeds) {
-    std::vector<Terrain> drawn;
-    bool rough = false;
-    for (const Terrain& t : c.evaluation.terrains) {
-      if (t.kind != TerrainKind::Rough) {
-        drawn.push_back(t);
-        continue;
-      }
-      rough = true;
-      for (unsigned k = 0; k < *args.terrainSeeds; ++k) {
-        drawn.push_back(t);
-        drawn.back().seed = t.seed + k;
-      }
-    }
-    if (!rough) throw Error("--terrain-seeds: draws grounds of a rough terrain; give --terrain rough:…");
-    c.evaluation.terrains = drawn;
-  }
+  if (args.terrainSeeds)
+    c.evaluation.terrains = drawTerrainSeeds(c.evaluation.terrains, *args.terrainSeeds, "--terrain-seeds");
   if (args.aggregate != "mean" && args.aggregate != "min")
     throw Error("--aggregate: \"" + args.aggregate + "\" is not mean or min");
   c.evaluation.aggregateMin = args.aggregate == "min";

@@ -31,13 +31,17 @@ void registerExportMjcfCommand(CLI::App& app) {
     // Robots that nest deeper than one XML file allows come with parts beside the file, named after it.
     const std::filesystem::path target(args->output);
     const Mjcf mjcf = generateMjcf(*loaded.robot, settings, model->capacity(), target.stem().string());
-    if (!mjcf.parts.empty() && output.isStream())
-      throw Error({args->output, 0}, "this robot's model comes in " + std::to_string(mjcf.parts.size() + 1) +
+    // A height field terrain comes as a binary file beside the model, named after it too.
+    const size_t files = mjcf.parts.size() + mjcf.assets.size();
+    if (files > 0 && output.isStream())
+      throw Error({args->output, 0}, "this robot's model comes in " + std::to_string(files + 1) +
                                          " files: write it to a file, not a stream");
     for (const auto& part : mjcf.parts) writeFileAtomically(target.parent_path() / part.fileName, part.text);
+    for (const auto& asset : mjcf.assets) writeFileAtomically(target.parent_path() / asset.fileName, asset.text);
     output.write(mjcf.main);
     std::cerr << "wrote " << args->output << " (" << loaded.robot->moduleCount() << " modules";
     if (!mjcf.parts.empty()) std::cerr << ", and " << mjcf.parts.size() << " included part(s) beside it";
+    for (const auto& asset : mjcf.assets) std::cerr << ", and " << asset.fileName << " beside it";
     std::cerr << ")\n";
   });
 }

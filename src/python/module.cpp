@@ -286,19 +286,24 @@ SimulationSettings settingsOf(py::handle settings) {
   if (settings.is_none()) return SimulationSettings{};
   const auto dict = settings.cast<py::dict>();
   std::string physics = "default";
+  std::optional<std::string> terrain;
   nlohmann::json object = nlohmann::json::object();
   for (const auto& [key, value] : dict) {
     const auto name = key.cast<std::string>();
     if (value.is_none()) continue;
     if (name == "physics")
       physics = value.cast<std::string>();
+    else if (name == "terrain")
+      terrain = value.cast<std::string>();
     else
       object[name] = toJson(value, "settings." + name);
   }
   app::SettingsRequest request;
   request.physics = physics;
   SimulationSettings base = request.resolve();
-  return settingsFromJson(object, base, "settings");
+  SimulationSettings resolved = settingsFromJson(object, base, "settings");
+  if (terrain) resolved.terrain = parseTerrain(*terrain, "terrain");
+  return resolved;
 }
 
 py::object settingsDict(const std::string& physics) {
@@ -786,6 +791,15 @@ py::dict evolve(const std::string& robotFile, const py::dict& o, const std::func
   c.evaluationTime = evaluationTime;
   c.seed = static_cast<unsigned>(seedOf(o, "seed"));
   c.settings = settingsOf(o["settings"]);
+  for (const auto& spec : o["terrains"].cast<std::vector<std::string>>())
+    c.evaluation.terrains.push_back(parseTerrain(spec, "terrain"));
+  if (!o["terrain_seeds"].is_none()) {
+    const int seeds = wholeNumber(o["terrain_seeds"], "terrain_seeds", 1, 100);
+    c.evaluation.terrains = drawTerrainSeeds(c.evaluation.terrains, static_cast<unsigned>(seeds), "terrain_seeds");
+  }
+  const std::string aggregate = text(o, "aggregate");
+  if (aggregate != "mean" && aggregate != "min") throw Error("aggregate: \"" + aggregate + "\" is not mean or min");
+  c.evaluation.aggregateMin = aggregate == "min";
   if (const std::string bounds = text(o, "bounds"); !bounds.empty()) c.bounds = GenotypeBounds::parse(bounds, c.bounds);
   c.protocol = app::chooseProtocol(text(o, "protocol"), std::nullopt, OptionStyle::Python);
   const std::string gaitModel = text(o, "gait_model");

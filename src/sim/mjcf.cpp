@@ -98,6 +98,10 @@ class Generator {
       out << "    <hfield name=\"terrain\" file=\"" << file << "\" size=\"" << formatNumber(field_->halfX) << " "
           << formatNumber(field_->halfY) << " " << formatNumber(field_->elevation) << " 0.05\"/>\n";
       mjcf_.assets.push_back({file, field_->binaryFile()});
+      // A finer checker than the floor's (25 cm squares) so that the bumps show in renders.
+      out << "    <material name=\"terrain\" texture=\"grid\" texrepeat=\""
+          << formatNumber(std::round(field_->halfX * 8)) << " " << formatNumber(std::round(field_->halfY * 8))
+          << "\" reflectance=\"0.05\"/>\n";
     }
     out << "  </asset>\n"
         << "  <default>\n"
@@ -184,14 +188,15 @@ class Generator {
     slope_ = slopeRotation(terrain);
     if (usesHeightField(terrain)) restOnHeightField(terrain);
     if (terrain.kind == TerrainKind::Steps) {
-      double front = -std::numeric_limits<double>::infinity();
+      double reach = 0;
       for (const auto& frame : world_)
         for (double sx : {-1.0, 1.0})
           for (double sy : {-1.0, 1.0})
-            for (double sz : {-1.0, 1.0})
-              front = std::max(
-                  front, frame.apply({sx * module_.width / 2, sy * module_.length / 2, sz * module_.height / 2})[0]);
-      stair_ = stairOf(terrain, front);
+            for (double sz : {-1.0, 1.0}) {
+              const Vec3 p = frame.apply({sx * module_.width / 2, sy * module_.length / 2, sz * module_.height / 2});
+              reach = std::max({reach, std::abs(p[0]), std::abs(p[1])});
+            }
+      stair_ = stairOf(terrain, reach);
     }
   }
 
@@ -252,7 +257,7 @@ class Generator {
               (tilted_ ? " xyaxes=\"" + tiltedXyaxes(Rotation::identity()) + "\"" : std::string());
     const std::string friction =
         terrain.friction ? " friction=\"" + formatNumber(*terrain.friction) + " 0.005 0.0001\" priority=\"1\"" : "";
-    geom += " material=\"floor\"" + friction + "/>\n";
+    geom += std::string(" material=\"") + (field_ ? "terrain" : "floor") + "\"" + friction + "/>\n";
     // Past a height field's edge a plane just under its lowest point, so that a robot walking off it
     // steps down instead of falling through the world.
     if (field_)
@@ -261,8 +266,8 @@ class Generator {
     for (size_t k = 0; k < stair_.size(); ++k) {
       const StepBox& step = stair_[k];
       geom += "    <geom name=\"step" + std::to_string(k + 1) + "\" type=\"box\" pos=\"" +
-              vec({step.centreX, 0, step.top / 2}) + "\" size=\"" + vec({step.halfX, step.halfY, step.top / 2}) +
-              "\" material=\"floor\"" + friction + "/>\n";
+              vec({step.centreX, step.centreY, step.top / 2}) + "\" size=\"" +
+              vec({step.halfX, step.halfY, step.top / 2}) + "\" material=\"floor\"" + friction + "/>\n";
     }
     return geom;
   }

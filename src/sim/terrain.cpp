@@ -21,8 +21,9 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 // How far generated grounds reach from the start in every direction (m): 10 m is 70 s of the
 // fastest gait in the README; past the edge the ground is a plane under the field's lowest point.
 constexpr double kGeneratedHalfExtent = 10.0;
-constexpr double kStairLength = 4.0;  // m of steps ahead of the robot; a landing 2 m deep after them
-constexpr int kMaxSteps = 200;
+constexpr double kStairLength = 2.0;   // m of terraces around the robot
+constexpr double kLandingDepth = 1.0;  // m, the last terrace
+constexpr int kMaxTerraces = 50;
 constexpr double kThinRange = 1e-12;  // m: a field flatter than this is a plateau
 // MuJoCo 2.2.2 collides a box with a height field one triangular prism at a time, one contact per
 // prism: a box over one coarse cell rests on a single point and rocks. Cells well under a box
@@ -242,6 +243,20 @@ Terrain parseTerrain(const std::string& spec, const std::string& what) {
   return t;
 }
 
+std::vector<Terrain> drawTerrainSeeds(const std::vector<Terrain>& terrains, unsigned count, const std::string& what) {
+  std::vector<Terrain> drawn;
+  bool rough = false;
+  for (const Terrain& t : terrains) {
+    rough = rough || t.kind == TerrainKind::Rough;
+    for (unsigned k = 0; k < (t.kind == TerrainKind::Rough ? count : 1u); ++k) {
+      drawn.push_back(t);
+      drawn.back().seed = t.seed + k;
+    }
+  }
+  if (!rough) throw Error(what + ": draws grounds of a rough terrain; give a rough terrain too");
+  return drawn;
+}
+
 std::string terrainSpec(const Terrain& t) {
   std::string spec = terrainKindName(t.kind);
   switch (t.kind) {
@@ -270,15 +285,18 @@ bool usesHeightField(const Terrain& t) {
   return t.kind == TerrainKind::Rough || t.kind == TerrainKind::Heightmap;
 }
 
-std::vector<StepBox> stairOf(const Terrain& t, double frontX) {
+std::vector<StepBox> stairOf(const Terrain& t, double reach) {
   std::vector<StepBox> stair;
   if (t.kind != TerrainKind::Steps) return stair;
-  const int steps = std::clamp(static_cast<int>(std::ceil(kStairLength / t.stepDepth)), 1, kMaxSteps);
-  const double firstRiser = frontX + t.stepDepth;
-  for (int k = 1; k <= steps; ++k) {
-    const double start = firstRiser + (k - 1) * t.stepDepth;
-    const double depth = k == steps ? 2.0 : t.stepDepth;
-    stair.push_back({start + depth / 2, depth / 2, kGeneratedHalfExtent, k * t.stepHeight});
+  const int terraces = std::clamp(static_cast<int>(std::ceil(kStairLength / t.stepDepth)), 1, kMaxTerraces);
+  for (int k = 1; k <= terraces; ++k) {
+    const double inner = reach + k * t.stepDepth;
+    const double width = k == terraces ? kLandingDepth : t.stepDepth, outer = inner + width;
+    const double top = k * t.stepHeight, middle = (inner + outer) / 2;
+    stair.push_back({0, middle, outer, width / 2, top});
+    stair.push_back({0, -middle, outer, width / 2, top});
+    stair.push_back({middle, 0, width / 2, inner, top});
+    stair.push_back({-middle, 0, width / 2, inner, top});
   }
   return stair;
 }

@@ -80,7 +80,9 @@ class CentroidProgram final : public ModuleProgram {
         }
     }
   }
-  double control(const ModuleClock& clock, const ModuleSensors&) override { return gait_.control(clock); }
+  double control(const ModuleClock& clock, const ModuleSensors& sensors) override {
+    return gait_.control(clock, sensors);
+  }
   ModuleStatus status() const override {
     ModuleStatus s;
     s.localId = localId_;

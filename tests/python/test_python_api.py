@@ -277,3 +277,30 @@ def test_every_public_name_is_documented_and_in_the_stub():
         thing = getattr(hormodular, name)
         assert (thing.__doc__ or "").strip(), f"{name} has no docstring"
         assert f"class {name}" in stub or f"def {name}(" in stub, f"{name} is not in __init__.pyi"
+
+
+def test_terrains_are_a_keyword_of_the_runs_and_refused_when_bad(tmp_path):
+    flat = hormodular.simulate(TRIPOD, time=2, sample_period=None)
+    assert flat.terrain == "flat"
+    uphill = hormodular.simulate(TRIPOD, time=2, sample_period=None, terrain="slope:10")
+    assert uphill.terrain == "slope:10" and uphill.climb_m > 0
+    # The same terrain through the Simulation and evaluate: the ground is in the model.
+    assert 'type="hfield"' in hormodular.Robot.from_file(TRIPOD).to_mjcf(terrain="rough:0.02:0.25:3")
+    genes = np.zeros((1, 22))
+    genes[0, -1] = 1.0
+    assert hormodular.evaluate(TRIPOD, genes, eval_time=1, terrain="slope:20") != \
+        hormodular.evaluate(TRIPOD, genes, eval_time=1)
+    with pytest.raises(hormodular.Error, match="terrain: the slope 95 is out of range"):
+        hormodular.simulate(TRIPOD, time=1, terrain="slope:95")
+    with pytest.raises(TypeError, match="terrain must be a terrain spec"):
+        hormodular.simulate(TRIPOD, time=1, terrain=10)
+    with pytest.raises(hormodular.Error, match="terrain_seeds: draws grounds of a rough terrain"):
+        hormodular.evolve(TRIPOD, tmp_path / "run", population=6, generations=1, eval_time=1, terrain="flat",
+                          terrain_seeds=2)
+    assert not (tmp_path / "run").exists()
+    run = hormodular.evolve(TRIPOD, tmp_path / "set", population=6, generations=1, eval_time=1,
+                            terrain=["flat", "rough:0.02:0.25"], terrain_seeds=2, aggregate="min")
+    recorded = __import__("json").loads((tmp_path / "set" / "run.json").read_text())
+    assert recorded["terrains"] == ["flat", "rough:0.02:0.25:1", "rough:0.02:0.25:2"]
+    assert recorded["aggregate"] == "min"
+    assert run is not None

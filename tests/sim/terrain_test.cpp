@@ -185,6 +185,29 @@ TEST(Terrain, TheHeightmapLiesWhereItsFileSays) {
   mj_deleteData(d);
 }
 
+// Steps are terraces rising away from the start in every direction, one step a depth.
+TEST(Terrain, StepsRiseAwayFromTheStartInEveryDirection) {
+  const auto model = MujocoModel::build(robot("multidof-7-tripod.xml"), on("steps:0.02:0.1"));
+  const mjModel* m = model->model();
+  mjData* d = mj_makeData(m);
+  mj_forward(m, d);
+  const mjtNum down[3] = {0, 0, -1};
+  auto groundAt = [&](double x, double y) {
+    const mjtNum from[3] = {x, y, 5};
+    int geom = -1;
+    const mjtNum distance = mj_ray(m, d, from, down, nullptr, 1, -1, &geom);
+    EXPECT_EQ(m->geom_bodyid[geom], 0);  // the ground, beyond the robot
+    return 5 - distance;
+  };
+  for (const auto& [dx, dy] : {std::pair{1.0, 0.0}, {-1.0, 0.0}, {0.0, 1.0}, {0.0, -1.0}, {0.7, 0.7}}) {
+    const double near = groundAt(0.5 * dx, 0.5 * dy), far = groundAt(dx, dy);
+    EXPECT_GE(near, 0.02 - 1e-9) << dx << " " << dy;
+    EXPECT_NEAR(std::remainder(near, 0.02), 0, 1e-9);  // whole steps
+    EXPECT_NEAR(far - near, 0.02 * 5 * std::max(std::abs(dx), std::abs(dy)), 0.02 + 1e-9) << dx << " " << dy;
+  }
+  mj_deleteData(d);
+}
+
 TEST(Terrain, RoughGroundStaysWithinItsAmplitudeAndDependsOnItsSeed) {
   const HeightField a = heightFieldOf(parseTerrain("rough:0.02:0.25:7"));
   const HeightField b = heightFieldOf(parseTerrain("rough:0.02:0.25:7"));

@@ -41,6 +41,9 @@ struct Terrain {
 // each optionally followed by ",friction=F". Reads a heightmap's file now. Throws Error naming
 // `what` (the flag), or the file and line, for anything out of range.
 Terrain parseTerrain(const std::string& spec, const std::string& what = "--terrain");
+// Each rough terrain of `terrains` as `count` grounds, seeds s, s + 1, …, s + count − 1 (evolve
+// --terrain-seeds); the others once. Throws Error naming `what` when none is rough.
+std::vector<Terrain> drawTerrainSeeds(const std::vector<Terrain>& terrains, unsigned count, const std::string& what);
 // The spec that parses back to `terrain` (a heightmap names its file).
 std::string terrainSpec(const Terrain& terrain);
 // The kind's name: "flat", "slope", …
@@ -67,14 +70,17 @@ struct HeightField {
 HeightField heightFieldOf(const Terrain& terrain);
 bool usesHeightField(const Terrain& terrain);
 
-// One step of a staircase: a box on the floor from z = 0 up to `top`, centred at x, reaching ±halfY.
+// A piece of a staircase: a box on the floor from z = 0 up to `top`.
 struct StepBox {
-  double centreX = 0, halfX = 0, halfY = 0, top = 0;
+  double centreX = 0, centreY = 0, halfX = 0, halfY = 0, top = 0;
 };
-// The steps of a steps terrain (boxes: a height field cannot hold a vertical riser), 4 m of them
-// and a 2 m landing; the first riser one step's depth beyond `frontX`, the robot's foremost x at
-// the start. Empty for other terrains.
-std::vector<StepBox> stairOf(const Terrain& terrain, double frontX);
+// The steps of a steps terrain: square terraces around the start, each a step's depth wide and a
+// step higher than the one inside it, so that a gait climbs whichever way it walks (the thesis'
+// robots walk wherever their gait takes them). 2 m of them, then a 1 m landing; four boxes a
+// terrace (a height field cannot hold a vertical riser). The first riser is one step's depth
+// beyond `reach`, the farthest the robot's boxes reach from the start along x or y. Empty for
+// other terrains.
+std::vector<StepBox> stairOf(const Terrain& terrain, double reach);
 
 // The slope's rotation (flat → world) as a row-major 3×3 matrix; identity for other terrains.
 std::array<std::array<double, 3>, 3> slopeRotation(const Terrain& terrain);

@@ -135,9 +135,9 @@ class Robot:
         """The robot file's text: every orientation and mating rotation written out."""
         return self._xml
 
-    def to_mjcf(self, settings=None):
+    def to_mjcf(self, settings=None, terrain=None):
         """The MuJoCo model (MJCF text) of this robot with these :class:`Settings`."""
-        return _core.mjcf(self._handle, _settings_dict(settings))
+        return _core.mjcf(self._handle, _settings_dict(settings, terrain))
 
     def __len__(self):
         return self._handle.module_count
@@ -303,12 +303,17 @@ def _settings_fields(settings):
     return {f.name: getattr(settings, f.name) for f in dataclasses.fields(settings)}
 
 
-def _settings_dict(settings):
+def _settings_dict(settings, terrain=None):
+    if terrain is not None and not isinstance(terrain, str):
+        raise TypeError(f"terrain must be a terrain spec such as \"rough:0.02:0.25:7\", not {terrain!r}")
     if settings is None:
-        return None
+        return None if terrain is None else dict(terrain=terrain)
     if not isinstance(settings, Settings):
         raise TypeError(f"settings must be a hormodular.Settings, not {settings!r}")
-    return _settings_fields(settings)
+    fields = _settings_fields(settings)
+    if terrain is not None:
+        fields["terrain"] = terrain
+    return fields
 
 
 # ---- Reports.
@@ -376,6 +381,8 @@ class SimulationReport:
     configuration_recognised: Optional[bool] = None
     discovery_steps: Optional[int] = None
     gait_model: Optional[str] = None
+    terrain: str = "flat"
+    climb_m: Optional[float] = None
     events: tuple = ()
     transport: Optional[dict] = None
     phase_locking: Optional[dict] = None
@@ -482,7 +489,8 @@ def _genotype_text(genotype):
 def _run_options(robot, genotype, controller, program, settings, options):
     if not isinstance(program, (type(None), type)):
         raise TypeError(f"program must be a ModuleProgram class (made once per module), not {program!r}")
-    options = dict(options, controller=controller, program=program, settings=_settings_dict(settings),
+    settings, terrain = settings if isinstance(settings, tuple) else (settings, None)
+    options = dict(options, controller=controller, program=program, settings=_settings_dict(settings, terrain),
                    genotype_file=None, genotype_text=None)
     if isinstance(genotype, (str, os.PathLike)):
         options["genotype_file"] = os.fspath(genotype)
@@ -496,7 +504,7 @@ def _run_options(robot, genotype, controller, program, settings, options):
 def simulate(robot, genotype=None, *, controller=None, program=None, gaits=None, time=30.0, sample_period=0.01,
              settings=None, comm_period=0.1, control_period=None, protocol=None, gait_model=None, default_gait=True,
              imu_noise=0.0, seed=1, frequency=None, loss=0.0, duplicate=0.0, latency_ms=0.0, drift_ppm=0.0,
-             random_phase=False, threads=False, scenario=None, trace=False):
+             random_phase=False, threads=False, scenario=None, trace=False, terrain=None):
     """Simulates the robot in MuJoCo and returns a :class:`SimulationReport`.
 
     What drives the joints:
@@ -515,11 +523,12 @@ def simulate(robot, genotype=None, *, controller=None, program=None, gaits=None,
     ``protocol`` ("thesis", "tree"), ``gait_model`` ("sinusoid", "cpg"), ``imu_noise`` (degrees),
     ``seed``, ``frequency`` (Hz, for genotype files without one), the concurrent transport
     (``loss``, ``duplicate``, ``latency_ms``, ``drift_ppm``, ``random_phase``), ``threads``,
-    ``scenario`` (a file). ``sample_period=None`` skips the trajectory; ``trace=True`` keeps every
+    ``scenario`` (a file), ``terrain`` (a spec: "slope:10", "rough:0.02:0.25:7", …; README
+    "Terrains"). ``sample_period=None`` skips the trajectory; ``trace=True`` keeps every
     hormone delivered. Ctrl-C stops it within a second (KeyboardInterrupt).
     """
     robot = _robot(robot)
-    options = _run_options(robot, genotype, controller, program, settings, dict(
+    options = _run_options(robot, genotype, controller, program, (settings, terrain), dict(
         gaits=gaits, time=time, sample_period=sample_period, comm_period=comm_period, control_period=control_period,
         protocol=protocol, gait_model=gait_model, default_gait=default_gait, imu_noise=imu_noise, seed=seed,
         frequency=frequency, loss=loss, duplicate=duplicate, latency_ms=latency_ms, drift_ppm=drift_ppm,
@@ -561,14 +570,14 @@ def discover(robot, *, protocol=None, gaits=None, program=None, loss=0.0, duplic
 def render(robot, out, genotype=None, *, controller=None, program=None, gaits=None, time=10.0, size=(640, 480),
            fps=30.0, strip=0, shadows=False, camera_distance=0.6, settings=None, comm_period=0.1,
            control_period=None, protocol=None, gait_model=None, default_gait=True, imu_noise=0.0, seed=1,
-           frequency=None, scenario=None):
+           frequency=None, scenario=None, terrain=None):
     """Renders a run offscreen (``hormodular render``): a video (``out`` FILE.mp4 or FILE.gif), a
     folder of PNG frames, or with ``strip=N`` a PNG of N frames of the last gait period. What
     drives the joints and the options are :func:`simulate`'s. Returns a :class:`RenderReport`."""
     robot = _robot(robot)
     if not isinstance(size, (tuple, list)):
         raise TypeError(f"size must be (width, height), not {size!r}")
-    options = _run_options(robot, genotype, controller, program, settings, dict(
+    options = _run_options(robot, genotype, controller, program, (settings, terrain), dict(
         out=_path(out, "out"), gaits=gaits, time=time, size=tuple(size), fps=fps, strip=strip, shadows=shadows,
         camera_distance=camera_distance, comm_period=comm_period, control_period=control_period, protocol=protocol,
         gait_model=gait_model, default_gait=default_gait, imu_noise=imu_noise, seed=seed, frequency=frequency,
@@ -609,10 +618,11 @@ class Simulation:
     >>> sim.state.joint_angles  # doctest: +SKIP
     """
 
-    def __init__(self, robot, settings=None):
+    def __init__(self, robot, settings=None, terrain=None):
         self.robot = _robot(robot)
         self.settings = settings if settings is not None else Settings()
-        self._stepper = _core.Stepper(self.robot._handle, _settings_dict(self.settings))
+        self.terrain = terrain
+        self._stepper = _core.Stepper(self.robot._handle, _settings_dict(self.settings, terrain))
 
     @property
     def modules(self):
@@ -659,7 +669,7 @@ class Simulation:
 
 # ---- Batches, bounds, genotypes, evolution.
 
-def evaluate(robot, genotypes, eval_time=30.0, workers=1, settings=None):
+def evaluate(robot, genotypes, eval_time=30.0, workers=1, settings=None, terrain=None):
     """Speeds in cm/s of a batch of open-loop genotypes (an N × D array, D = 3 × modules + 1),
     simulated on ``workers`` C++ threads with the GIL released; the same numbers for any number
     of workers. The robot's compiled model is kept for the next call with the same settings.
@@ -672,7 +682,7 @@ def evaluate(robot, genotypes, eval_time=30.0, workers=1, settings=None):
         raise ValueError(f"genotypes: expected an N × D array (D = 3 × modules + 1), got shape {batch.shape}")
     if isinstance(eval_time, bool) or not isinstance(eval_time, (int, float, np.number)):
         raise TypeError(f"eval_time must be a number, not {eval_time!r}")
-    return _core.evaluate(robot._handle, batch, float(eval_time), workers, _settings_dict(settings))
+    return _core.evaluate(robot._handle, batch, float(eval_time), workers, _settings_dict(settings, terrain))
 
 
 def default_bounds(robot):
@@ -692,7 +702,8 @@ def save_genotype(path, genotype, force=False):
 
 def evolve(robot, out, *, algorithm="de", population=40, generations=16, eval_time=30.0, seed=1, workers=1,
            protocol="tree", bounds=None, force=False, progress=None, gait_model="sinusoid", loss=0.0,
-           latency_ms=0.0, drift_ppm=0.0, random_phase=False, settings=None):
+           latency_ms=0.0, drift_ppm=0.0, random_phase=False, settings=None, terrain=None, aggregate="mean",
+           terrain_seeds=None):
     """Evolves a gait into the run folder ``out`` (as ``hormodular evolve``: log, checkpoint, gait
     tables keyed for the protocol). ``progress(record)`` is called after every generation with a
     dict: generation, evaluations, best_cm_s, mean_cm_s, worst_cm_s, elapsed_s. ``gait_model="cpg"``
@@ -700,7 +711,9 @@ def evolve(robot, out, *, algorithm="de", population=40, generations=16, eval_ti
     ``loss``, ``latency_ms``, ``drift_ppm`` or ``random_phase``, every candidate runs the hormone
     controller on that transport. The robot must come from a file (the run folder names it).
     Ctrl-C stops it within an evaluation (KeyboardInterrupt); the folder resumes from its last
-    generation with ``hormodular evolve --resume``. Returns the folder, the best speed, the best
+    generation with ``hormodular evolve --resume``. ``terrain``: a spec or a list of them (every
+    candidate walks on each; fitness the mean, or ``aggregate="min"``), ``terrain_seeds=K`` draws K
+    grounds of each rough one. Returns the folder, the best speed, the best
     genotype (a genotype file's text) and the log."""
     robot = _robot(robot)
     if robot.path is None:
@@ -712,4 +725,15 @@ def evolve(robot, out, *, algorithm="de", population=40, generations=16, eval_ti
                                          generations=generations, eval_time=eval_time, seed=seed, workers=workers,
                                          protocol=protocol, bounds=bounds, force=force, gait_model=gait_model,
                                          loss=loss, latency_ms=latency_ms, drift_ppm=drift_ppm,
-                                         random_phase=random_phase, settings=_settings_dict(settings)), progress)
+                                         random_phase=random_phase, settings=_settings_dict(settings),
+                                         terrains=_terrain_list(terrain), aggregate=aggregate,
+                                         terrain_seeds=terrain_seeds), progress)
+
+
+def _terrain_list(terrain):
+    if terrain is None:
+        return []
+    terrains = [terrain] if isinstance(terrain, str) else list(terrain) if isinstance(terrain, (list, tuple)) else None
+    if terrains is None or not all(isinstance(t, str) for t in terrains):
+        raise TypeError(f"terrain must be a terrain spec or a list of them, not {terrain!r}")
+    return terrains
