@@ -276,8 +276,9 @@ void registerEvolveCommand(CLI::App& app) {
       "Evolve one parameter set per key of this protocol: tree (default) or thesis; the run's gait table is "
       "keyed for it");
   sub->add_option("--gait-model", args->gaitModel,
-                  "Gait model to evolve: sinusoid (default) or cpg (its coupling K per key is a gene too, bounds "
-                  "K=min:max within [0, 20]); cpg runs are evaluated with the hormone controller");
+                  "Gait model to evolve: sinusoid (default), cpg (its coupling K per key is a gene too, bounds "
+                  "K=min:max within [0, 20]) or cpg-feedback (K, TILT in [-1, 1] and LAG in [0, 10] too); cpg runs "
+                  "are evaluated with the hormone controller");
   addTransportOptions(sub, args->transport);
   addNumberOption(sub, "--workers", args->workers, NumberRule::wholeBetween(1, 1024),
                   "Evaluation threads (default: all cores)");

@@ -994,3 +994,54 @@ TEST(HostileDiscovery, HeavyLossNeverReportsWrongKeysAsFound) {
 }
 
 }  // namespace
+
+namespace {
+
+// --terrain on every command that simulates: a bad spec is refused naming the flag before any
+// work starts (no output written); drive refuses any terrain; evolve takes several.
+TEST_F(Hostile, TerrainsAreRefusedBeforeAnyWorkAndDriveRefusesThem) {
+  const std::string csv = at("map.csv");
+  writeAll(csv, "0,0.5\n0,nan\n");
+  const std::pair<std::string, std::string> bad[] = {
+      {"slope:95", "--terrain: the slope 95 is out of range"},
+      {"rough:-1:0.2", "--terrain: the amplitude -1 is out of range"},
+      {"rough:0.02:0", "--terrain: the wavelength 0 is out of range"},
+      {"lava", "--terrain: unknown terrain \"lava\""},
+      {"heightmap:" + csv + ":1:1:0.1", "map.csv:2: cell 2: the height nan is not a finite number"},
+      {"heightmap:" + csv + ":1:1:inf", "--terrain: the heightmap's highest height inf"},
+      {"flat,friction=1e300", "--terrain: the ground's friction 1e300 is out of range"},
+  };
+  const std::string commands[] = {
+      "simulate " + kTripod + " --time 1 --json",
+      "render " + kTripod + " --time 1 -o " + at("out.mp4"),
+      "export-mjcf " + kTripod + " -o " + at("out.xml"),
+      "evolve " + kTripod + " --out " + at("run") + kTinyEvolve,
+  };
+  for (const auto& command : commands)
+    for (const auto& [spec, problem] : bad) {
+      const Result r = run(command + " --terrain '" + spec + "'");
+      EXPECT_NE(r.exitCode, 0) << command << " " << spec;
+      EXPECT_NE(r.out.find(problem), std::string::npos) << command << " " << spec << ": " << r.out;
+    }
+  EXPECT_EQ(listing(), (std::set<std::string>{"map.csv"}));  // nothing written
+
+  Result r = run("simulate " + kTripod + " --time 1 --terrain flat --terrain slope:5");
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.out.find("--terrain: given 2 times"), std::string::npos) << r.out;
+  r = run("drive " + kTripod + " --port " + at("no-such-port") + " --terrain slope:5");
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.out.find("--terrain: the real robot walks on the real floor"), std::string::npos) << r.out;
+  r = run("evolve " + kTripod + " --out " + at("seeds") + kTinyEvolve + " --terrain flat --terrain-seeds 2");
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.out.find("--terrain-seeds: draws grounds of a rough terrain"), std::string::npos) << r.out;
+  r = run("evolve " + kTripod + " --out " + at("min") + kTinyEvolve + " --aggregate min");
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.out.find("--aggregate: one terrain has one speed"), std::string::npos) << r.out;
+  r = run("evolve " + kTripod + " --out " + at("set") + kTinyEvolve + " --terrain flat --terrain slope:5");
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+  r = run("evolve --resume " + at("set") + " --terrain flat");
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.out.find("--terrain: the run in"), std::string::npos) << r.out;
+}
+
+}  // namespace

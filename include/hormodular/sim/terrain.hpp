@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The ground a robot walks on (--terrain, docs/spec.md §6.3): a value, parsed once from its spec,
+// The ground a robot walks on (--terrain, docs/spec.md §6.7): a value, parsed once from its spec,
 // so a run never re-reads a heightmap file. The MJCF generator turns it into MuJoCo's floor: a
 // plane (flat, slope) or a height field (rough, steps, heightmap), always the geom "floor".
 #pragma once
@@ -35,7 +35,7 @@ struct Terrain {
   bool operator==(const Terrain&) const = default;
 };
 
-// Parses a terrain spec (docs/spec.md §6.3): flat, slope:DEG[:AZIMUTH_DEG],
+// Parses a terrain spec (docs/spec.md §6.7): flat, slope:DEG[:AZIMUTH_DEG],
 // rough:AMPLITUDE_M:WAVELENGTH_M[:SEED], steps:HEIGHT_M:DEPTH_M,
 // heightmap:FILE:SIZE_X_M:SIZE_Y_M:MAX_HEIGHT_M (a CSV of heights in [0, 1] or an 8-bit grey PNG),
 // each optionally followed by ",friction=F". Reads a heightmap's file now. Throws Error naming
