@@ -74,7 +74,8 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
   app->add_option("--protocol", protocol,
                   "Hormone protocol: thesis or tree (default: what the gait folder was made for)");
   app->add_option("--gait-model", gaitModel,
-                  "Gait model: sinusoid, cpg (coupled oscillators) or cpg-feedback (with sensory feedback; default: what the gait folder records, else "
+                  "Gait model: sinusoid, cpg (coupled oscillators) or cpg-feedback (with sensory feedback; default: "
+                  "what the gait folder records, else "
                   "sinusoid)");
   app->add_flag("--no-default-gait", noDefaultGait,
                 "Tree protocol: a configuration with no gait table holds still (default: it runs the default gait)");

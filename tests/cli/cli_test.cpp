@@ -371,7 +371,8 @@ TEST(CliHormones, TheCpgReportsPhaseLockingAndItsBadInputsNameTheirPlace) {
   EXPECT_NE(r.out.find("--gait-model sinusoid cannot run them"), std::string::npos) << r.out;
   r = run("simulate " + tripod + tree + " --gait-model square --time 1");
   EXPECT_EQ(r.exitCode, 1);
-  EXPECT_NE(r.out.find("--gait-model: \"square\" is not a gait model (cpg, cpg-feedback, sinusoid)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--gait-model: \"square\" is not a gait model (cpg, cpg-feedback, sinusoid)"), std::string::npos)
+      << r.out;
 }
 
 // A tree-protocol robot with no table runs the default gait (or holds still with

@@ -307,7 +307,7 @@ class TriangleGaitModel final : public GaitModel {
 TEST(GaitModels, ANewModelIsOneClassAndOneRegistration) {
   GaitModels models;
   models.add(std::make_shared<TriangleGaitModel>());
-  EXPECT_EQ(models.names(), (std::vector<std::string>{"cpg", "sinusoid", "triangle"}));
+  EXPECT_EQ(models.names(), (std::vector<std::string>{"cpg", "cpg-feedback", "sinusoid", "triangle"}));
   const Genotype genotype{{{40, 5, 0}, {20, 0, 90}}, 1.0};
   OpenLoopController triangle(genotype, models.find("triangle")), sinusoid(genotype, models.find("sinusoid"));
   std::vector<double> a(2), b(2);
