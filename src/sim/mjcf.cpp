@@ -26,6 +26,9 @@ constexpr const char* kHeadMesh = "module_head";
 // MuJoCo's XML reader (tinyxml2) refuses depths above 100.
 constexpr int kMaxDepthPerFile = 80;
 
+// m: how far a height field's prisms reach below its lowest point (MuJoCo's hfield base).
+constexpr double kHeightFieldBase = 0.05;
+
 std::string vec(const Vec3& v) {
   return formatNumber(v[0]) + " " + formatNumber(v[1]) + " " + formatNumber(v[2]);
 }
@@ -96,7 +99,8 @@ class Generator {
     if (field_) {
       const std::string file = partPrefix_ + "-terrain.hfield";
       out << "    <hfield name=\"terrain\" file=\"" << file << "\" size=\"" << formatNumber(field_->halfX) << " "
-          << formatNumber(field_->halfY) << " " << formatNumber(field_->elevation) << " 0.05\"/>\n";
+          << formatNumber(field_->halfY) << " " << formatNumber(field_->elevation) << " "
+          << formatNumber(kHeightFieldBase) << "\"/>\n";
       mjcf_.assets.push_back({file, field_->binaryFile()});
       // A finer checker than the floor's (25 cm squares) so that the bumps show in renders.
       out << "    <material name=\"terrain\" texture=\"grid\" texrepeat=\""
@@ -258,11 +262,11 @@ class Generator {
     const std::string friction =
         terrain.friction ? " friction=\"" + formatNumber(*terrain.friction) + " 0.005 0.0001\" priority=\"1\"" : "";
     geom += std::string(" material=\"") + (field_ ? "terrain" : "floor") + "\"" + friction + "/>\n";
-    // Past a height field's edge a plane just under its lowest point, so that a robot walking off it
-    // steps down instead of falling through the world.
+    // Past a height field's edge a plane at the bottom of its base, so that a robot walking off it
+    // steps down instead of falling through the world (and never touches it on the field).
     if (field_)
       geom += "    <geom name=\"beyond\" type=\"plane\" size=\"20 20 0.1\" pos=\"" +
-              vec({0, 0, field_->bottom - 0.005}) + "\" material=\"floor\"" + friction + "/>\n";
+              vec({0, 0, field_->bottom - kHeightFieldBase}) + "\" material=\"floor\"" + friction + "/>\n";
     for (size_t k = 0; k < stair_.size(); ++k) {
       const StepBox& step = stair_[k];
       geom += "    <geom name=\"step" + std::to_string(k + 1) + "\" type=\"box\" pos=\"" +

@@ -380,7 +380,7 @@ std::optional<PlacementOverlap> MujocoSimulation::placeAndBolt(size_t bolt, cons
   for (int body = 1; body < m->nbody; ++body)
     if (isMoved(body)) mju_zero(data_->qvel + m->body_dofadr[body], m->body_dofnum[body]);
   mj_forward(m, data_);
-  // The deepest overlap of a moved box with the floor or a box that did not move: every pair, also
+  // The deepest overlap of a moved box with the ground or a box that did not move: every pair, also
   // those the model never lets collide (boxes bolted together in the robot file), since a part put
   // inside one of those would pass through it.
   std::vector<int> moduleOfBody(static_cast<size_t>(m->nbody), -1);
@@ -396,7 +396,7 @@ std::optional<PlacementOverlap> MujocoSimulation::placeAndBolt(size_t bolt, cons
     if (!isBox(g1) || !isMoved(m->geom_bodyid[g1])) continue;
     for (int g2 = 0; g2 < m->ngeom; ++g2) {
       const int b2 = m->geom_bodyid[g2];
-      const bool floor = b2 == 0 && m->geom_type[g2] == mjGEOM_PLANE;
+      const bool floor = b2 == 0;  // the ground: a plane, a height field or the steps of a terrain
       if (!floor && (!isBox(g2) || isMoved(b2))) continue;
       const bool inOrder = m->geom_type[g1] <= m->geom_type[g2];
       const int a = inOrder ? g1 : g2, b = inOrder ? g2 : g1;

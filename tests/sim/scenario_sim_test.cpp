@@ -30,12 +30,12 @@ struct ScenarioSetup {
   Scenario scenario;
   MujocoModelPtr model;
 
-  explicit ScenarioSetup(const std::string& events) {
+  explicit ScenarioSetup(const std::string& events, const SimulationSettings& settings = {}) {
     Diagnostics notes;
     *gaits = readGaitLibrary(kSource / "gaits/tree", {}, &notes);
     mergeGaitLibrary(*gaits, readGaitLibrary(kSource / "gaits/reconfiguration", {}, &notes), "reconfiguration");
     scenario = parseScenario(events, "test scenario", *robot);
-    model = MujocoModel::build(robot, SimulationSettings{}, initialContactCapacity(*robot), std::nullopt,
+    model = MujocoModel::build(robot, settings, initialContactCapacity(*robot), std::nullopt,
                                scenarioBolts(scenario, *robot));
   }
   RunOptions options(double seconds) const {
@@ -303,6 +303,24 @@ TEST(ScenarioPhysics, APlacementInsideTheFloorIsRefusedAndNothingMoves) {
   EXPECT_NE(error.find("test scenario:2: at t = 1.5 s this attach would put module"), std::string::npos) << error;
   EXPECT_NE(error.find("inside the floor"), std::string::npos) << error;
   EXPECT_GT(boltGap(sim, 1), 0.05) << "the limb was not moved there";
+}
+
+// On a terrain the ground is the height field (or the steps), not a plane: a placement inside it
+// is refused the same way.
+TEST(ScenarioPhysics, APlacementInsideATerrainIsRefused) {
+  const auto plateau = std::filesystem::temp_directory_path() / ("plateau-" + std::to_string(getpid()) + ".csv");
+  std::ofstream(plateau) << "1,1\n1,1\n";
+  for (const std::string& spec : {"heightmap:" + plateau.string() + ":20:20:0.3", std::string("steps:0.02:0.1")}) {
+    SimulationSettings settings;
+    settings.terrain = parseTerrain(spec);
+    ScenarioSetup setup("1 detach 0 back\n1.5 attach 0 front 1 back 0\n", settings);
+    MujocoSimulation sim(setup.model);
+    HormoneController controller(setup.robot, ModuleProgramSetup{Protocol::tree(), setup.gaits});
+    const std::string error =
+        testing::errorOf([&] { runScenario(sim, controller, setup.scenario, setup.options(2), setup.gaits.get()); });
+    EXPECT_NE(error.find("inside the floor"), std::string::npos) << spec << ": " << error;
+  }
+  std::filesystem::remove(plateau);
 }
 
 // A placement never moves the part that holds the robot's centre: the distance would count the jump.
