@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Fuzzes every file parser with libFuzzer (clang, AddressSanitizer + UndefinedBehaviorSanitizer):
 # robot XML, gait and frequency tables, genotypes, settings JSON, tree gait folders' index.txt,
-# normalised gene vectors, scenario files. 10^6 inputs per target by default.
+# normalised gene vectors, scenario files, terrain heightmaps (CSV or PNG). 10^6 inputs per target by
+# default.
 # Usage: bench/fuzz-parsers.sh [runs-per-target] [target...]
 # Targets live in tests/fuzz/ (the firmware's parser has its own: bench/fuzz-firmware.sh). The
 # parser sources are compiled once into build/fuzz/ (again only when a source changed).
@@ -10,7 +11,7 @@ cd "$(dirname "$0")/.."
 RUNS=${1:-1000000}
 shift || true
 TARGETS=("$@")
-[ ${#TARGETS[@]} -gt 0 ] || TARGETS=(robot_xml gait_table genotype settings_json tree_index gene_vector scenario)
+[ ${#TARGETS[@]} -gt 0 ] || TARGETS=(robot_xml gait_table genotype settings_json tree_index gene_vector scenario heightmap)
 CXX=$(command -v clang++-14 || command -v clang++ || true)
 [ -n "$CXX" ] || { echo "error: clang++ is not installed (./run deps installs clang-14 and libclang-rt-14-dev)" >&2; exit 1; }
 OUT=${HORMODULAR_FUZZ_DIR:-build/fuzz}
@@ -19,7 +20,7 @@ FLAGS=(-std=c++20 -O1 -g -fno-sanitize-recover=all -Iinclude -Isrc)
 SOURCES=(src/error.cpp src/util/files.cpp src/util/json_input.cpp src/gait/text_matrix.cpp src/gait/tables.cpp src/gait/genotype.cpp
          src/gait/oscillator.cpp src/gait/gait_model.cpp src/gait/cpg.cpp src/topology/connector.cpp src/topology/local_id.cpp src/topology/orientation.cpp
          src/topology/robot_description.cpp src/topology/robot_file.cpp src/topology/wiring.cpp src/sim/settings.cpp
-         src/hormones/protocol.cpp src/hormones/protocols.cpp src/hormones/gait_library.cpp src/hormones/hormone.cpp
+         src/sim/terrain.cpp src/util/portable_random.cpp src/hormones/protocol.cpp src/hormones/protocols.cpp src/hormones/gait_library.cpp src/hormones/hormone.cpp
          src/hormones/module_program.cpp src/hormones/thesis_program.cpp src/hormones/tree_program.cpp src/robot/scenario.cpp
          src/cad/module_catalogue.cpp src/cad/module_cad.cpp src/cad/hardware.cpp
          "${HORMODULAR_GENERATED_DIR:-build/generated}/builtin_hardware.cpp")  # settings name a module
@@ -61,12 +62,20 @@ printf '\0010.1 0.2 0.3\n0.4\n' > "$CORPUS/gene_vector/one"
 printf '\0010.1; 0.2, 0.3\n# f\n0.4\n' > "$CORPUS/gene_vector/separators"
 for f in scenarios/*.txt; do seed scenario "$(basename "$f")" "" "$f"; done
 printf '1 fail 2 limp\n2 loss 0 back 0.5\n3 clock 1 -200\n0.5 detach 0 back\n' > "$CORPUS/scenario/events"
+mkdir -p "$CORPUS/heightmap"  # the first byte: even a CSV, odd a PNG
+printf '\0000,0.5,1\n0.25, 0.75 ,0\n' > "$CORPUS/heightmap/csv"
+printf '\0001,1\r\n1,1\r\n' > "$CORPUS/heightmap/plateau"
+for f in docs/img/*.png; do seed heightmap "png-$(basename "$f")" '\001' "$f"; done  # colour: refused
+if command -v ffmpeg >/dev/null; then  # a grey one
+  ffmpeg -loglevel error -f lavfi -i color=gray:s=5x4 -frames:v 1 -pix_fmt gray "$CORPUS/grey.png" &&
+    seed heightmap png-grey '\001' "$CORPUS/grey.png" && rm "$CORPUS/grey.png"
+fi
 
 status=0
 for t in "${TARGETS[@]}"; do
   binary="$OUT/${t}_fuzzer"
   if newer "$binary" "tests/fuzz/${t}_fuzzer.cpp" "${OBJECTS[@]}"; then
-    "$CXX" "${FLAGS[@]}" -fsanitize=fuzzer,address,undefined "tests/fuzz/${t}_fuzzer.cpp" "${OBJECTS[@]}" -ltinyxml2 -o "$binary"
+    "$CXX" "${FLAGS[@]}" -fsanitize=fuzzer,address,undefined "tests/fuzz/${t}_fuzzer.cpp" "${OBJECTS[@]}" -ltinyxml2 -lpng -o "$binary"
   fi
   mkdir -p "$CORPUS/$t"
   start=$(date +%s.%N)

@@ -28,8 +28,9 @@ constexpr double kThinRange = 1e-12;  // m: a field flatter than this is a plate
 // MuJoCo 2.2.2 collides a box with a height field one triangular prism at a time, one contact per
 // prism: a box over one coarse cell rests on a single point and rocks. Cells well under a box
 // (5.5 cm) keep several contacts under it; finer ones cost more (measured: BENCH terrain).
-constexpr double kFieldSpacing = 0.05;  // m, at most
-constexpr int kMaxFieldSamples = 1001;  // per side
+constexpr double kFieldSpacing = 0.05;        // m, at most
+constexpr int kMaxFieldSamples = 1001;        // per side
+constexpr unsigned kMaxHeightmapSide = 4096;  // pixels or cells a side: 16 million heights
 
 std::vector<std::string> split(const std::string& text, char separator) {
   std::vector<std::string> parts;
@@ -74,7 +75,9 @@ void readCsvHeights(Terrain& t) {
       t.heights.push_back(*parseNumber(cell));
     }
     t.columns = static_cast<int>(cells.size());
-    ++t.rows;
+    if (++t.rows > static_cast<int>(kMaxHeightmapSide) || t.columns > static_cast<int>(kMaxHeightmapSide))
+      throw Error({t.file, lineNumber},
+                  "a heightmap has at most " + std::to_string(kMaxHeightmapSide) + " rows and columns");
   }
 }
 
@@ -92,6 +95,11 @@ void readPngHeights(Terrain& t) {
   if (image.width == 0 || image.height == 0) {
     png_image_free(&image);
     throw Error({t.file, 0}, "an empty PNG (0 × 0)");
+  }
+  if (image.width > kMaxHeightmapSide || image.height > kMaxHeightmapSide) {
+    png_image_free(&image);
+    throw Error({t.file, 0}, "a PNG of " + std::to_string(image.width) + " × " + std::to_string(image.height) +
+                                 " pixels: a heightmap has at most " + std::to_string(kMaxHeightmapSide) + " a side");
   }
   image.format = PNG_FORMAT_GRAY;
   std::vector<png_byte> pixels(PNG_IMAGE_SIZE(image));

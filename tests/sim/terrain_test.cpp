@@ -130,6 +130,9 @@ TEST(Terrain, BadHeightmapsAreRefusedNamingTheFileAndLine) {
   const auto csv = [&](const std::string& text) {
     return scratch.write("map" + std::to_string(++files) + ".csv", text);
   };
+  std::string wide = "0";
+  for (int column = 1; column <= 4096; ++column) wide += ",0";
+  wide += "\n";
   const std::pair<std::string, const char*> cases[] = {
       {"heightmap:" + csv("0,0\n0,nan\n") + ":1:1:0.1", "2: cell 2: the height nan is not a finite number"},
       {"heightmap:" + csv("0,0\n0,\n") + ":1:1:0.1", "2: cell 2 is blank"},
@@ -137,6 +140,7 @@ TEST(Terrain, BadHeightmapsAreRefusedNamingTheFileAndLine) {
       {"heightmap:" + csv("0,0\n0,0,0\n") + ":1:1:0.1", "2: a ragged row: 3 cells where row 1 has 2"},
       {"heightmap:" + csv("0,0\n0,1.5\n") + ":1:1:0.1", "the height 1.5 is out of range"},
       {"heightmap:" + csv("0,0,0\n") + ":1:1:0.1", "at least 2 × 2 heights, this one has 1 × 3"},
+      {"heightmap:" + csv(wide) + ":1:1:0.1", "1: a heightmap has at most 4096 rows and columns"},
       {"heightmap:" + csv("0,0\n0,0\n") + ":1:1:0", "highest height 0 is out of range"},
       {"heightmap:" + csv("0,0\n0,0\n") + ":1:1:inf", "highest height inf is not a finite number"},
       {"heightmap:" + scratch.png("colour.png", 4, 4, true, 9) + ":1:1:0.1", "colour.png: a colour PNG"},
