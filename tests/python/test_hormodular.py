@@ -190,14 +190,18 @@ def test_evolve_reports_every_generation_and_writes_a_run_folder(tmp_path):
         hormodular.evolve(TRIPOD, out, population=6, generations=1, eval_time=1)
 
 
-def test_the_readme_example_runs(tmp_path):
+def test_the_readme_examples_run(tmp_path):
     readme = open(os.path.join(SOURCE, "README.md"), encoding="utf-8").read()
     blocks = re.findall(r"```python\n(.*?)```", readme, re.S)
-    assert blocks, "the README has no Python example"
+    assert len(blocks) >= 2, "the README has lost its Python examples"
     env = dict(os.environ, MPLBACKEND="Agg")
-    run = subprocess.run([sys.executable, "-c", blocks[0]], cwd=SOURCE, capture_output=True, text=True, env=env)
-    assert run.returncode == 0, run.stderr
-    assert re.search(r"MultiDof-7-tripod: \d+\.\d+ cm/s", run.stdout), run.stdout
+    printed = ""
+    for block in blocks:
+        run = subprocess.run([sys.executable, "-c", block], cwd=SOURCE, capture_output=True, text=True, env=env)
+        assert run.returncode == 0, block + run.stderr
+        printed += run.stdout
+    assert re.search(r"MultiDof-7-tripod: \d+\.\d+ cm/s", printed), printed  # the library's example
+    assert re.search(r"rough:0\.02:0\.25:7 \d+\.\d+ -?\d", printed), printed  # the terrain's
 
 
 def test_a_scenario_and_the_concurrent_transport_from_python_equal_the_cli():
