@@ -226,7 +226,7 @@ void validateEvolutionConfig(const EvolutionConfig& c) {
   c.settings.validate();
 }
 
-struct EvolutionRun::State {
+struct EvolutionRun::RunState {
   std::unique_ptr<FolderLock> lock;  // held while this process owns the run folder
   fs::path folder;
   EvolutionConfig config;
@@ -367,7 +367,7 @@ struct EvolutionRun::State {
   }
 };
 
-EvolutionRun::EvolutionRun(std::unique_ptr<State> state) : state_(std::move(state)) {}
+EvolutionRun::EvolutionRun(std::unique_ptr<RunState> state) : state_(std::move(state)) {}
 EvolutionRun::EvolutionRun(EvolutionRun&&) noexcept = default;
 EvolutionRun::~EvolutionRun() = default;
 
@@ -382,7 +382,7 @@ EvolutionRun EvolutionRun::create(const fs::path& folder, const fs::path& robotF
   // the folder as it found it (the protocol's keys first, before the folder is even made).
   KeyedGait keyed = keyedConfiguration(loaded.robot, config.protocol);
   keyed.model = GaitModels().find(config.evaluation.gaitModel);
-  auto state = std::make_unique<State>();
+  auto state = std::make_unique<RunState>();
   std::error_code ec;
   if (fs::exists(fs::symlink_status(folder, ec)) && !fs::is_directory(folder, ec))
     throw Error({folder.string(), 0}, "exists and is not a folder");
@@ -548,7 +548,7 @@ GaitProblem EvolutionRun::problemOf(const fs::path& folder) {
 
 EvolutionRun EvolutionRun::resume(const fs::path& folder, const pagmo::bfe& evaluator,
                                   const std::optional<fs::path>& robotFile) {
-  auto state = std::make_unique<State>();
+  auto state = std::make_unique<RunState>();
   if (!fs::exists(folder / kRunFile)) throw Error({folder.string(), 0}, "not an evolution run folder (no run.json)");
   state->lock = std::make_unique<FolderLock>(folder);
   try {
@@ -576,7 +576,7 @@ EvolutionRun EvolutionRun::resume(const fs::path& folder, const pagmo::bfe& eval
 }
 
 void EvolutionRun::run(const std::function<void(const GenerationRecord&)>& onGeneration) {
-  State& s = *state_;
+  RunState& s = *state_;
   while (s.generation < s.config.generations) {
     s.population = s.algorithm.evolve(s.population);
     ++s.generation;

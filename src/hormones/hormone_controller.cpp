@@ -57,16 +57,16 @@ HormoneController::HormoneController(RobotPtr robot, ModuleProgramSetup setup, T
   if (!(transport_.commPeriod > 0)) throw Error("the communication period must be positive");
   // Drawn in module order, clocks first: the same seed gives the same clocks whatever the transport.
   for (size_t i = 0; i < n; ++i) {
-    const double ppm = transport_.driftPpm * (2 * uniform() - 1);
+    const double ppm = transport_.driftPpm * (2 * drawUniform() - 1);
     rate_.push_back(1 + ppm * 1e-6);
   }
-  for (size_t i = 0; i < n; ++i) phase_.push_back(transport_.randomPhase ? uniform() * transport_.commPeriod : 0.0);
+  for (size_t i = 0; i < n; ++i) phase_.push_back(transport_.randomPhase ? drawUniform() * transport_.commPeriod : 0.0);
   clockAt_.assign(n, 0.0);
   realAt_.assign(n, 0.0);
   localStep_.assign(n, 0);
 }
 
-double HormoneController::uniform() {
+double HormoneController::drawUniform() {
   return static_cast<double>(random_.next() >> 11) * 0x1.0p-53;
 }
 
@@ -153,7 +153,7 @@ void HormoneController::deliver(long step) {
         const double loss = lossOn(index, c);
         auto& input = ports_[static_cast<size_t>(connection->module)][code(connection->remote)].input;
         for (const Hormone& h : output) {
-          if (loss > 0 && uniform() < loss) continue;
+          if (loss > 0 && drawUniform() < loss) continue;
           input.push_back(h);
           input.back().arrivedAt = lastCommunication_;
           maxPayloadBytes_ = std::max(maxPayloadBytes_, payloadBytes(h));
@@ -184,10 +184,10 @@ void HormoneController::route(int module, double sendTime) {
       const double loss = lossOn(module, c);
       for (const Hormone& h : output) {
         maxPayloadBytes_ = std::max(maxPayloadBytes_, payloadBytes(h));
-        if (loss > 0 && uniform() < loss) continue;
-        const int copies = transport_.duplicate > 0 && uniform() < transport_.duplicate ? 2 : 1;
+        if (loss > 0 && drawUniform() < loss) continue;
+        const int copies = transport_.duplicate > 0 && drawUniform() < transport_.duplicate ? 2 : 1;
         for (int copy = 0; copy < copies; ++copy) {
-          const double delay = transport_.latencyMs > 0 ? transport_.latencyMs * 1e-3 * (0.5 + uniform()) : 0.0;
+          const double delay = transport_.latencyMs > 0 ? transport_.latencyMs * 1e-3 * (0.5 + drawUniform()) : 0.0;
           inFlight_.push_back({sendTime + delay, sent_++, module, c, connection->module, connection->remote, h});
           std::push_heap(inFlight_.begin(), inFlight_.end(), [](const InFlight& a, const InFlight& b) {
             return laterInFlight(a.arrival, a.order, b.arrival, b.order);

@@ -48,10 +48,10 @@ struct TreeNode {
   std::vector<int> children;
 };
 
-class Generator {
+class MjcfWriter {
  public:
-  Generator(const RobotDescription& robot, const SimulationSettings& settings, const ContactCapacity& capacity,
-            std::string partPrefix, const ModuleMeshes* meshes, const std::vector<SwitchableBolt>& bolts)
+  MjcfWriter(const RobotDescription& robot, const SimulationSettings& settings, const ContactCapacity& capacity,
+             std::string partPrefix, const ModuleMeshes* meshes, const std::vector<SwitchableBolt>& bolts)
       : robot_(robot),
         settings_(settings),
         module_(settings.module),
@@ -625,7 +625,7 @@ Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& setti
                           " connector, but the " + settings.module.name +
                           " module has no side connectors (its ears are too small for the board's drill "
                           "pattern): this robot cannot be built of it");
-  return Generator(robot, settings, capacity, partPrefix, meshes, bolts).generate();
+  return MjcfWriter(robot, settings, capacity, partPrefix, meshes, bolts).generate();
 }
 
 Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& settings) {

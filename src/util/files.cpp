@@ -486,7 +486,7 @@ std::string NumberRule::describe() const {
 }
 
 namespace {
-std::string problemOf(double value, const std::string& shown, const NumberRule& rule) {
+std::string valueProblem(double value, const std::string& shown, const NumberRule& rule) {
   if (!std::isfinite(value)) return shown + " is not a finite number (expected " + rule.describe() + ")";
   if (rule.whole && value != std::floor(value))
     return shown + " is not a whole number (expected " + rule.describe() + ")";
@@ -500,7 +500,7 @@ std::string numberProblem(const std::string& token, const NumberRule& rule) {
   if (token.empty()) return "the value is empty (expected " + rule.describe() + ")";
   if (namesANonFiniteNumber(token)) return token + " is not a finite number (expected " + rule.describe() + ")";
   if (!isDecimalNumber(token)) return "\"" + token + "\" is not a number (expected " + rule.describe() + ")";
-  return problemOf(decimalValue(token), token, rule);
+  return valueProblem(decimalValue(token), token, rule);
 }
 
 double readNumber(const std::string& token, const NumberRule& rule, const SourceLocation& where,
@@ -511,7 +511,7 @@ double readNumber(const std::string& token, const NumberRule& rule, const Source
 }
 
 void checkNumber(double value, const NumberRule& rule, const SourceLocation& where, const std::string& what) {
-  const std::string problem = problemOf(value, formatNumber(value), rule);
+  const std::string problem = valueProblem(value, formatNumber(value), rule);
   if (!problem.empty()) throw Error(where, what + ": " + problem);
 }
 

@@ -74,9 +74,9 @@ class EvolutionRun {
   std::vector<std::string> outputs() const;
 
  private:
-  struct State;
-  explicit EvolutionRun(std::unique_ptr<State> state);
-  std::unique_ptr<State> state_;
+  struct RunState;  // the run folder, its lock, config, population and algorithm (evolution.cpp)
+  explicit EvolutionRun(std::unique_ptr<RunState> state);
+  std::unique_ptr<RunState> state_;
 };
 
 }  // namespace hormodular

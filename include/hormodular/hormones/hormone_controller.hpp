@@ -119,7 +119,7 @@ class HormoneController final : public RobotController {
   double lossOn(int module, Connector c) const;
   double fireTime(size_t module, long localStep) const;
   double localTime(size_t module, double time) const;
-  double uniform();  // [0, 1) from the seed
+  double drawUniform();  // [0, 1) from the seed
 
   class ModuleThreads;
   std::unique_ptr<ModuleThreads> threads_;

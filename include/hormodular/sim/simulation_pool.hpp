@@ -8,7 +8,7 @@
 #include <mutex>
 #include <vector>
 
-#include "hormodular/sim/mujoco_backend.hpp"
+#include "hormodular/sim/mujoco_simulation.hpp"
 
 namespace hormodular {
 
