@@ -143,11 +143,7 @@ EvolutionConfig newRunConfig(const EvolveArgs& args) {
     if (!args.sim.terrains.empty()) c.evaluation.terrains.push_back(each.terrain);
   if (args.terrainSeeds)
     c.evaluation.terrains = drawTerrainSeeds(c.evaluation.terrains, *args.terrainSeeds, "--terrain-seeds");
-  if (args.aggregate != "mean" && args.aggregate != "min")
-    throw Error("--aggregate: \"" + args.aggregate + "\" is not mean or min");
-  c.evaluation.aggregateMin = args.aggregate == "min";
-  if (c.evaluation.aggregateMin && c.evaluation.terrains.size() < 2)
-    throw Error("--aggregate: one terrain has one speed; give --terrain several times");
+  c.evaluation.aggregateMin = parseAggregate(args.aggregate, c.evaluation.terrains.size(), "--aggregate");
   if (!args.bounds.empty()) c.bounds = GenotypeBounds::parse(args.bounds, c.bounds);
   c.protocol = chooseProtocol(args.protocol, std::nullopt);
   if (!args.gaitModel.empty()) {

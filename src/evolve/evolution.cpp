@@ -203,6 +203,12 @@ std::vector<std::string> knownAlgorithms() {
   return names;
 }
 
+bool parseAggregate(const std::string& text, std::size_t terrains, const std::string& option) {
+  if (text != "mean" && text != "min") throw Error(option + ": \"" + text + "\" is not mean or min");
+  if (text == "min" && terrains < 2) throw Error(option + ": one terrain has one speed; give several terrains");
+  return text == "min";
+}
+
 void validateEvolutionConfig(const EvolutionConfig& c) {
   const AlgorithmInfo* info = nullptr;
   for (const auto& a : kAlgorithms)
@@ -478,10 +484,11 @@ EvolutionConfig readRunConfig(const fs::path& folder) {
       if (!spec.is_string()) throw Error({file.string(), 0}, what + "\"terrains\" must be a list of terrain specs");
       c.evaluation.terrains.push_back(parseTerrain(spec.get<std::string>(), file.string() + ": \"terrains\""));
     }
-    const std::string aggregate = text("aggregate");
-    if (aggregate != "mean" && aggregate != "min")
-      throw Error({file.string(), 0}, what + "\"aggregate\" must be \"mean\" or \"min\"");
-    c.evaluation.aggregateMin = aggregate == "min";
+    try {
+      c.evaluation.aggregateMin = parseAggregate(text("aggregate"), c.evaluation.terrains.size(), "\"aggregate\"");
+    } catch (const Error& e) {
+      throw Error({file.string(), 0}, what + e.message());
+    }
   }
   if (j.contains("transport")) {
     const auto& t = j["transport"];

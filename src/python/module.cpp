@@ -797,9 +797,7 @@ py::dict evolve(const std::string& robotFile, const py::dict& o, const std::func
     const int seeds = wholeNumber(o["terrain_seeds"], "terrain_seeds", 1, 100);
     c.evaluation.terrains = drawTerrainSeeds(c.evaluation.terrains, static_cast<unsigned>(seeds), "terrain_seeds");
   }
-  const std::string aggregate = text(o, "aggregate");
-  if (aggregate != "mean" && aggregate != "min") throw Error("aggregate: \"" + aggregate + "\" is not mean or min");
-  c.evaluation.aggregateMin = aggregate == "min";
+  c.evaluation.aggregateMin = parseAggregate(text(o, "aggregate"), c.evaluation.terrains.size(), "aggregate");
   if (const std::string bounds = text(o, "bounds"); !bounds.empty()) c.bounds = GenotypeBounds::parse(bounds, c.bounds);
   c.protocol = app::chooseProtocol(text(o, "protocol"), std::nullopt, OptionStyle::Python);
   const std::string gaitModel = text(o, "gait_model");

@@ -42,6 +42,7 @@ std::vector<std::string> split(const std::string& text, char separator) {
 }
 
 double number(const std::string& token, const NumberRule& rule, const std::string& what, const std::string& name) {
+  if (token.empty()) throw Error(what + ": the " + name + " is missing (expected " + rule.describe() + ")");
   if (const std::string problem = numberProblem(token, rule); !problem.empty())
     throw Error(what + ": the " + name + " " + problem);
   return *parseNumber(token);

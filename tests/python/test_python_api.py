@@ -298,6 +298,9 @@ def test_terrains_are_a_keyword_of_the_runs_and_refused_when_bad(tmp_path):
         hormodular.evolve(TRIPOD, tmp_path / "run", population=6, generations=1, eval_time=1, terrain="flat",
                           terrain_seeds=2)
     assert not (tmp_path / "run").exists()
+    with pytest.raises(hormodular.Error, match="aggregate: one terrain has one speed"):
+        hormodular.evolve(TRIPOD, tmp_path / "one", population=6, generations=1, eval_time=1, aggregate="min")
+    assert not (tmp_path / "one").exists()
     run = hormodular.evolve(TRIPOD, tmp_path / "set", population=6, generations=1, eval_time=1,
                             terrain=["flat", "rough:0.02:0.25"], terrain_seeds=2, aggregate="min")
     recorded = __import__("json").loads((tmp_path / "set" / "run.json").read_text())

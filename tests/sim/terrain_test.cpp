@@ -115,6 +115,8 @@ TEST(Terrain, BadSpecsAreRefusedNamingTheFlagAndTheProblem) {
       {"flat:1", "not of the form flat"},
       {"flat,grip=1", "the only option is friction=F"},
       {"flat,friction=-1", "friction -1 is out of range"},
+      {"flat,friction=", "the ground's friction is missing (expected a number in [0, 10])"},
+      {"slope:", "the slope is missing"},
       {"heightmap:x.csv:1:1", "not of the form heightmap:FILE"},
   };
   for (const auto& [spec, problem] : cases) {

@@ -27,6 +27,11 @@ struct EvolutionConfig {
   EvaluationSetup evaluation;            // the gait model, and the transport of closed-loop evaluations
 };
 
+// How a candidate's speeds on several terrains make its fitness (evolve --aggregate): "mean" or
+// "min"; true for min. Throws Error naming `option` for another word, or for min over fewer than two
+// terrains (one terrain has one speed).
+bool parseAggregate(const std::string& text, std::size_t terrains, const std::string& option);
+
 struct GenerationRecord {
   unsigned generation = 0;
   unsigned long evaluations = 0;
