@@ -98,19 +98,15 @@ const NumberOption& cameraDistance() {
 SimulationSettings SettingsRequest::resolve() const {
   if (terrains.size() > 1)
     throw Error(spelled("--terrain", style) + ": a run walks on one terrain; only evolve takes several");
-  auto each = resolveEach();
-  return each.front();
+  SimulationSettings settings = resolveFlat();
+  if (!terrains.empty()) settings.terrain = parsedTerrains().front();
+  return settings;
 }
 
-std::vector<SimulationSettings> SettingsRequest::resolveEach() const {
-  const SimulationSettings base = resolveFlat();
-  if (terrains.empty()) return {base};
-  std::vector<SimulationSettings> each;
-  for (const auto& spec : terrains) {
-    each.push_back(base);
-    each.back().terrain = parseTerrain(spec, spelled("--terrain", style));
-  }
-  return each;
+std::vector<Terrain> SettingsRequest::parsedTerrains() const {
+  std::vector<Terrain> parsed;
+  for (const auto& spec : terrains) parsed.push_back(parseTerrain(spec, spelled("--terrain", style)));
+  return parsed;
 }
 
 SimulationSettings SettingsRequest::resolveFlat() const {

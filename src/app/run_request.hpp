@@ -72,8 +72,8 @@ struct SettingsRequest {
 
   // Throws Error for an unknown preset, values out of range, a bad terrain or more than one.
   SimulationSettings resolve() const;
-  // The settings once per terrain (evolution's terrain set), in the order given; flat when none.
-  std::vector<SimulationSettings> resolveEach() const;
+  // The terrains given, parsed (evolution's terrain set), in the order given.
+  std::vector<Terrain> parsedTerrains() const;
 
  private:
   SimulationSettings resolveFlat() const;

@@ -139,8 +139,7 @@ EvolutionConfig newRunConfig(const EvolveArgs& args) {
   SettingsRequest flat = args.sim;
   flat.terrains.clear();
   c.settings = flat.resolve();  // settings.json: the terrains are the evaluation's (run.json)
-  for (const SimulationSettings& each : args.sim.resolveEach())
-    if (!args.sim.terrains.empty()) c.evaluation.terrains.push_back(each.terrain);
+  c.evaluation.terrains = args.sim.parsedTerrains();
   if (args.terrainSeeds)
     c.evaluation.terrains = drawTerrainSeeds(c.evaluation.terrains, *args.terrainSeeds, "--terrain-seeds");
   c.evaluation.aggregateMin = parseAggregate(args.aggregate, c.evaluation.terrains.size(), "--aggregate");

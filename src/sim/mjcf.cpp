@@ -181,11 +181,7 @@ class MjcfWriter {
     // Rest the lowest corner of any box on the floor.
     double lowest = std::numeric_limits<double>::infinity();
     for (const auto& frame : world_)
-      for (double sx : {-1.0, 1.0})
-        for (double sy : {-1.0, 0.0, 1.0})
-          for (double sz : {-1.0, 1.0})
-            lowest = std::min(
-                lowest, frame.apply({sx * module_.width / 2, sy * module_.length / 2, sz * module_.height / 2})[2]);
+      for (const Vec3& p : moduleCorners(frame)) lowest = std::min(lowest, p[2]);
     height_ = -lowest;
     const Terrain& terrain = settings_.terrain;
     tilted_ = terrain.kind == TerrainKind::Slope;
@@ -194,14 +190,20 @@ class MjcfWriter {
     if (terrain.kind == TerrainKind::Steps) {
       double reach = 0;
       for (const auto& frame : world_)
-        for (double sx : {-1.0, 1.0})
-          for (double sy : {-1.0, 1.0})
-            for (double sz : {-1.0, 1.0}) {
-              const Vec3 p = frame.apply({sx * module_.width / 2, sy * module_.length / 2, sz * module_.height / 2});
-              reach = std::max({reach, std::abs(p[0]), std::abs(p[1])});
-            }
+        for (const Vec3& p : moduleCorners(frame)) reach = std::max({reach, std::abs(p[0]), std::abs(p[1])});
       stair_ = stairOf(terrain, reach);
     }
+  }
+
+  // The eight corners of a module's whole box (both halves) placed at `frame`.
+  std::array<Vec3, 8> moduleCorners(const Frame& frame) const {
+    std::array<Vec3, 8> corners{};
+    size_t k = 0;
+    for (double sx : {-1.0, 1.0})
+      for (double sy : {-1.0, 1.0})
+        for (double sz : {-1.0, 1.0})
+          corners[k++] = frame.apply({sx * module_.width / 2, sy * module_.length / 2, sz * module_.height / 2});
+    return corners;
   }
 
   // Every module's box over the highest ground under it; the robot as high as its most lifted one.
@@ -212,13 +214,10 @@ class MjcfWriter {
       std::array<double, 4> box{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
                                 std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
       double low = std::numeric_limits<double>::infinity();
-      for (double sx : {-1.0, 1.0})
-        for (double sy : {-1.0, 1.0})
-          for (double sz : {-1.0, 1.0}) {
-            const Vec3 p = frame.apply({sx * module_.width / 2, sy * module_.length / 2, sz * module_.height / 2});
-            box = {std::min(box[0], p[0]), std::max(box[1], p[0]), std::min(box[2], p[1]), std::max(box[3], p[1])};
-            low = std::min(low, p[2]);
-          }
+      for (const Vec3& p : moduleCorners(frame)) {
+        box = {std::min(box[0], p[0]), std::max(box[1], p[0]), std::min(box[2], p[1]), std::max(box[3], p[1])};
+        low = std::min(low, p[2]);
+      }
       footprints.push_back(box);
       lowestOf.push_back(low);
     }

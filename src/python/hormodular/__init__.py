@@ -486,10 +486,9 @@ def _genotype_text(genotype):
     return "\n".join(rows + [repr(float(genes[-1]))]) + "\n"
 
 
-def _run_options(robot, genotype, controller, program, settings, options):
+def _run_options(robot, genotype, controller, program, settings, terrain, options):
     if not isinstance(program, (type(None), type)):
         raise TypeError(f"program must be a ModuleProgram class (made once per module), not {program!r}")
-    settings, terrain = settings if isinstance(settings, tuple) else (settings, None)
     options = dict(options, controller=controller, program=program, settings=_settings_dict(settings, terrain),
                    genotype_file=None, genotype_text=None)
     if isinstance(genotype, (str, os.PathLike)):
@@ -528,7 +527,7 @@ def simulate(robot, genotype=None, *, controller=None, program=None, gaits=None,
     hormone delivered. Ctrl-C stops it within a second (KeyboardInterrupt).
     """
     robot = _robot(robot)
-    options = _run_options(robot, genotype, controller, program, (settings, terrain), dict(
+    options = _run_options(robot, genotype, controller, program, settings, terrain, dict(
         gaits=gaits, time=time, sample_period=sample_period, comm_period=comm_period, control_period=control_period,
         protocol=protocol, gait_model=gait_model, default_gait=default_gait, imu_noise=imu_noise, seed=seed,
         frequency=frequency, loss=loss, duplicate=duplicate, latency_ms=latency_ms, drift_ppm=drift_ppm,
@@ -577,7 +576,7 @@ def render(robot, out, genotype=None, *, controller=None, program=None, gaits=No
     robot = _robot(robot)
     if not isinstance(size, (tuple, list)):
         raise TypeError(f"size must be (width, height), not {size!r}")
-    options = _run_options(robot, genotype, controller, program, (settings, terrain), dict(
+    options = _run_options(robot, genotype, controller, program, settings, terrain, dict(
         out=_path(out, "out"), gaits=gaits, time=time, size=tuple(size), fps=fps, strip=strip, shadows=shadows,
         camera_distance=camera_distance, comm_period=comm_period, control_period=control_period, protocol=protocol,
         gait_model=gait_model, default_gait=default_gait, imu_noise=imu_noise, seed=seed, frequency=frequency,
