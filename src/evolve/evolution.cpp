@@ -538,7 +538,10 @@ void checkCheckpointMatches(const EvolutionConfig& config, const pagmo::populati
   if (population.get_seed() != config.seed) throw mismatch("seed (run.json seed)");
   if (problem.evaluationTime() != config.evaluationTime) throw mismatch("evaluation time (run.json eval_time_s)");
   if (problem.bounds() != config.bounds) throw mismatch("gene bounds (run.json bounds)");
-  if (!(problem.evaluation() == config.evaluation)) throw mismatch("gait model or transport (run.json)");
+  const EvaluationSetup& saved = problem.evaluation();
+  if (saved.terrains != config.evaluation.terrains || saved.aggregateMin != config.evaluation.aggregateMin)
+    throw mismatch("ground (run.json terrains and aggregate, or a heightmap file they name)");
+  if (!(saved == config.evaluation)) throw mismatch("gait model or transport (run.json)");
   if (problem.settings() != config.settings) throw mismatch("simulation settings (settings.json)");
   if (population.size() != config.population) throw mismatch("population size (run.json population)");
   if (algorithm.get_name() != makeAlgorithm(config, pagmo::bfe{}).get_name())

@@ -1043,6 +1043,16 @@ TEST_F(Hostile, TerrainsAreRefusedBeforeAnyWorkAndDriveRefusesThem) {
   r = run("evolve --resume " + at("set") + " --terrain flat");
   EXPECT_NE(r.exitCode, 0);
   EXPECT_NE(r.out.find("--terrain: the run in"), std::string::npos) << r.out;
+  // A heightmap edited after the run started: the checkpoint's ground is not the file's any more.
+  writeAll(csv, "0,0.5\n0.5,1\n");
+  r = run("evolve " + kTripod + " --out " + at("map") + kTinyEvolve + " --terrain heightmap:" + csv + ":4:4:0.02");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  writeAll(csv, "0,0.5\n0.5,0.9\n");
+  r = run("evolve --resume " + at("map") + " --no-video");
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.out.find("its ground (run.json terrains and aggregate, or a heightmap file they name) differs"),
+            std::string::npos)
+      << r.out;
 }
 
 }  // namespace
