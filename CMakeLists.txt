@@ -27,6 +27,7 @@ find_package(Boost REQUIRED COMPONENTS serialization)
 find_package(MPI COMPONENTS CXX)
 find_package(glfw3 3.3 REQUIRED)
 find_package(PNG REQUIRED)
+find_package(SQLite3 REQUIRED)
 
 # Our own code is warning-free; third-party headers are included as SYSTEM by their imported targets.
 # -Wno-restrict, -Wno-stringop-overflow: GCC 12 false positives in libstdc++ at -O3 (GCC bugs 105329, 106199).
@@ -155,7 +156,15 @@ add_executable(hormodular
   src/cli/cmd_generate_robot.cpp
   src/cli/cmd_module_cad.cpp
 )
-add_executable(hormodular_evolve_program src/cli/evolve_main.cpp src/cli/cmd_evolve.cpp)
+# Studies: a grid of evolution runs in one SQLite database (src/study/), above the application layer
+# and evolution.
+add_library(hormodular_study STATIC src/study/statistics.cpp src/study/sqlite.cpp src/study/study_definition.cpp
+  src/study/study_database.cpp src/study/study_runner.cpp src/study/study_report.cpp)
+target_include_directories(hormodular_study PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(hormodular_study PRIVATE ${HORMODULAR_WARNINGS})
+target_compile_definitions(hormodular_study PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
+target_link_libraries(hormodular_study PUBLIC hormodular_app hormodular_evolve PRIVATE SQLite::SQLite3)
+add_executable(hormodular_evolve_program src/cli/evolve_main.cpp src/cli/cmd_evolve.cpp src/cli/cmd_study.cpp)
 set_target_properties(hormodular_evolve_program PROPERTIES OUTPUT_NAME hormodular-evolve)
 foreach(program hormodular hormodular_evolve_program)
   target_include_directories(${program} PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -164,7 +173,7 @@ foreach(program hormodular hormodular_evolve_program)
   set_target_properties(${program} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endforeach()
 target_link_libraries(hormodular PRIVATE hormodular_cli_common glfw)
-target_link_libraries(hormodular_evolve_program PRIVATE hormodular_cli_common hormodular_evolve)
+target_link_libraries(hormodular_evolve_program PRIVATE hormodular_cli_common hormodular_evolve hormodular_study)
 add_dependencies(hormodular hormodular_evolve_program)  # `hormodular evolve` needs it beside it
 # The man page, from the program's own --help texts.
 add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/hormodular.1
@@ -215,8 +224,9 @@ target_link_libraries(hormodular_app PUBLIC ${HORMODULAR_APP_PACKAGES} nlohmann_
 string(REPLACE "hormodular_" "" HORMODULAR_APP_PACKAGE_NAMES "${HORMODULAR_APP_PACKAGES}")
 list(JOIN HORMODULAR_APP_PACKAGE_NAMES "," app_packages)
 file(APPEND ${HORMODULAR_LAYERING_TABLE} "app owns=src/app/ depends=${app_packages}\n")
-file(APPEND ${HORMODULAR_LAYERING_TABLE} "cli owns=src/cli/ depends=app,evolve\n")
-file(APPEND ${HORMODULAR_LAYERING_TABLE} "python owns=src/python/ depends=app,evolve\n")
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "study owns=src/study/ depends=app,evolve\n")
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "cli owns=src/cli/ depends=app,evolve,study\n")
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "python owns=src/python/ depends=app,evolve,study\n")
 # The system's Python (Debian's numpy, pytest and pybind11 are built for it), not one first on PATH.
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)

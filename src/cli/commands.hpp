@@ -22,6 +22,9 @@ void registerEvolveCommand(CLI::App& app);
 // `evolve` in `hormodular --help` (the subcommand itself runs in hormodular-evolve).
 inline constexpr const char* kEvolveSummary =
     "Evolve a gait in simulation (pagmo2): all cores, or many machines over MPI";
+void registerStudyCommand(CLI::App& app);
+inline constexpr const char* kStudySummary =
+    "Run a study (a grid of evolution runs over seeds) into one SQLite database, and report it";
 void registerRenderCommand(CLI::App& app);
 void registerPlotCommand(CLI::App& app);
 void registerViewCommand(CLI::App& app);

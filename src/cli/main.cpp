@@ -13,7 +13,7 @@
 
 namespace {
 
-// `evolve` is its own program, hormodular-evolve, beside this one (the build tree) or in
+// `evolve` and `study` are their own program, hormodular-evolve, beside this one (the build tree) or in
 // ../libexec/hormodular (installed): pagmo and MPI take 35 MiB when loaded, which no other
 // subcommand needs. It gets this command line as it is.
 int runEvolve(char** argv) {
@@ -35,7 +35,8 @@ int runEvolve(char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 2 && std::string_view(argv[1]) == "evolve") return runEvolve(argv);
+  if (argc >= 2 && (std::string_view(argv[1]) == "evolve" || std::string_view(argv[1]) == "study"))
+    return runEvolve(argv);
   CLI::App app{"hormodular: evolve, discover and drive gaits of modular robots"};
   hormodular::cli::prepareApp(app);
   hormodular::cli::registerIdCommand(app);
@@ -45,6 +46,7 @@ int main(int argc, char** argv) {
   hormodular::cli::registerExportMjcfCommand(app);
   hormodular::cli::registerGenotypeToTableCommand(app);
   app.add_subcommand("evolve", hormodular::cli::kEvolveSummary);  // listed here, run by hormodular-evolve
+  app.add_subcommand("study", hormodular::cli::kStudySummary);    // likewise
   hormodular::cli::registerRenderCommand(app);
   hormodular::cli::registerPlotCommand(app);
   hormodular::cli::registerViewCommand(app);

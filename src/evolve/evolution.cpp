@@ -32,7 +32,9 @@ constexpr const char* kRunFile = "run.json";
 constexpr const char* kCheckpointFile = "checkpoint.bin";
 // A text header (magic, payload size, checksum) and a Boost binary archive: binary because some
 // algorithms' state (pagmo's cmaes) holds values, NaN among them, that a text archive cannot read back.
-constexpr const char* kCheckpointMagic = "hormodular-checkpoint-2";
+// 3: a generation's row holds the median too; 2 (round 3) is read with the medians unknown.
+constexpr const char* kCheckpointMagic = "hormodular-checkpoint-3";
+constexpr const char* kCheckpointMagicWithoutMedians = "hormodular-checkpoint-2";
 
 struct AlgorithmInfo {
   const char* name;
@@ -257,13 +259,18 @@ struct EvolutionRun::RunState {
     double sum = 0;
     r.best = -1e300;
     r.worst = 1e300;
+    std::vector<double> speeds;
     for (const auto& v : f) {
       const double speed = -100.0 * v[0];
       r.best = std::max(r.best, speed);
       r.worst = std::min(r.worst, speed);
       sum += speed;
+      speeds.push_back(speed);
     }
     r.mean = sum / static_cast<double>(f.size());
+    std::sort(speeds.begin(), speeds.end());
+    const std::size_t half = speeds.size() / 2;
+    r.median = speeds.size() % 2 ? speeds[half] : (speeds[half - 1] + speeds[half]) / 2;
     r.elapsed = elapsed();
     return r;
   }
@@ -275,7 +282,7 @@ struct EvolutionRun::RunState {
       std::vector<double> rows;
       for (const auto& r : log)
         rows.insert(rows.end(), {static_cast<double>(r.generation), static_cast<double>(r.evaluations), r.best, r.mean,
-                                 r.worst, r.elapsed});
+                                 r.worst, r.elapsed, r.median});
       const double elapsedNow = log.empty() ? elapsedBefore : log.back().elapsed;
       archive << generation << elapsedNow << rows << algorithm << population;
     }
@@ -297,7 +304,9 @@ struct EvolutionRun::RunState {
     size_t size = 0;
     header >> magic >> size >> hash;
     const std::string body = newline == std::string::npos ? "" : text.substr(newline + 1);
-    if (magic != kCheckpointMagic) throw Error({file.string(), 1}, "not a hormodular checkpoint");
+    if (magic != kCheckpointMagic && magic != kCheckpointMagicWithoutMedians)
+      throw Error({file.string(), 1}, "not a hormodular checkpoint");
+    const std::size_t columns = magic == kCheckpointMagic ? 7 : 6;
     if (body.size() != size || fnv1a(body) != hash)
       throw Error({file.string(), 0}, "the checkpoint is torn or corrupt (size or checksum does not match)");
     try {
@@ -306,9 +315,9 @@ struct EvolutionRun::RunState {
       std::vector<double> rows;
       archive >> generation >> elapsedBefore >> rows >> algorithm >> population;
       log.clear();
-      for (size_t i = 0; i + 5 < rows.size(); i += 6)
+      for (size_t i = 0; i + columns <= rows.size(); i += columns)
         log.push_back({static_cast<unsigned>(rows[i]), static_cast<unsigned long>(rows[i + 1]), rows[i + 2],
-                       rows[i + 3], rows[i + 4], rows[i + 5]});
+                       rows[i + 3], rows[i + 4], columns == 7 ? rows[i + 6] : std::nan(""), rows[i + 5]});
     } catch (const Error&) {
       throw;
     } catch (const std::exception& e) {
@@ -318,10 +327,12 @@ struct EvolutionRun::RunState {
 
   void writeOutputs() const {
     std::ostringstream csv;
-    csv << "generation,evaluations,best_cm_s,mean_cm_s,worst_cm_s,elapsed_s\n";
+    // The median after the worst, so that readers of round 3's columns by position still work.
+    csv << "generation,evaluations,best_cm_s,mean_cm_s,worst_cm_s,median_cm_s,elapsed_s\n";
     for (const auto& r : log)
       csv << r.generation << ',' << r.evaluations << ',' << formatNumber(r.best) << ',' << formatNumber(r.mean) << ','
-          << formatNumber(r.worst) << ',' << formatNumber(r.elapsed) << "\n";
+          << formatNumber(r.worst) << ',' << (std::isnan(r.median) ? "" : formatNumber(r.median)) << ','
+          << formatNumber(r.elapsed) << "\n";
     writeFileAtomically(folder / "log.csv", csv.str());
 
     const Genotype best = problem().moduleGenotype(population.champion_x());

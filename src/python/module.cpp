@@ -30,6 +30,7 @@
 #include "hormodular/topology/random_robot.hpp"
 #include "hormodular/topology/robot_writer.hpp"
 #include "hormodular/viz/render.hpp"
+#include "study/study_schema.hpp"
 
 PYBIND11_MAKE_OPAQUE(std::vector<hormodular::Hormone>)
 PYBIND11_MAKE_OPAQUE(hormodular::ModulePorts)
@@ -774,7 +775,8 @@ py::array_t<double> evaluate(const RobotHandlePtr& robot,
 
 py::dict generationDict(const GenerationRecord& r) {
   return py::dict("generation"_a = r.generation, "evaluations"_a = r.evaluations, "best_cm_s"_a = r.best,
-                  "mean_cm_s"_a = r.mean, "worst_cm_s"_a = r.worst, "elapsed_s"_a = r.elapsed);
+                  "median_cm_s"_a = r.median, "mean_cm_s"_a = r.mean, "worst_cm_s"_a = r.worst,
+                  "elapsed_s"_a = r.elapsed);
 }
 
 py::dict evolve(const std::string& robotFile, const py::dict& o, const std::function<void(py::dict)>& progress) {
@@ -1105,4 +1107,5 @@ PYBIND11_MODULE(_core, m) {
     return names;
   });
   m.attr("version") = HORMODULAR_VERSION;
+  m.attr("study_schema_version") = study::kSchemaVersion;  // hormodular.load_study reads up to this one
 }

@@ -113,4 +113,66 @@ fs::path plotFitness(const fs::path& runFolder, const fs::path& outDir, PlotForm
   return out;
 }
 
+namespace {
+
+// A gnuplot string literal: gnuplot's enhanced text treats _ ^ @ & { } as markup, so they are escaped.
+std::string label(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '_' || c == '^' || c == '@' || c == '&' || c == '{' || c == '}') out += "\\\\";
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string datablock(const std::string& name, const std::ostringstream& rows) {
+  return "$" + name + " << EOD\n" + rows.str() + "EOD\n";
+}
+
+}  // namespace
+
+fs::path plotBands(const std::vector<BandCurve>& curves, const std::string& title, const std::string& xLabel,
+                   const std::string& yLabel, const fs::path& output) {
+  std::string script = terminal(PlotFormat::Png), plot;
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    std::ostringstream rows;
+    rows.precision(10);
+    const BandCurve& c = curves[i];
+    for (std::size_t k = 0; k < c.x.size(); ++k)
+      rows << c.x[k] << ' ' << c.middle[k] << ' ' << c.low[k] << ' ' << c.high[k] << '\n';
+    const std::string name = "C" + std::to_string(i), colour = std::to_string(i + 1);
+    script += datablock(name, rows);
+    plot += std::string(plot.empty() ? "plot " : ", ") + "$" + name +
+            " using 1:3:4 with filledcurves fillstyle transparent solid 0.2 noborder lc " + colour + " notitle, $" +
+            name + " using 1:2 with lines lw 2 lc " + colour + " title " + label(c.title);
+  }
+  gnuplot(script + "set grid\nset key bottom right\nset title " + label(title) + "\nset xlabel " + label(xLabel) +
+              "\nset ylabel " + label(yLabel) + "\n" + plot + "\n",
+          output);
+  return output;
+}
+
+fs::path plotBoxes(const std::vector<BoxSample>& samples, const std::string& title, const std::string& yLabel,
+                   const fs::path& output) {
+  std::string script = terminal(PlotFormat::Png), plot, tics;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    std::ostringstream rows;
+    rows.precision(10);
+    for (const double v : samples[i].values) rows << v << '\n';
+    const std::string name = "B" + std::to_string(i), x = std::to_string(i + 1);
+    script += datablock(name, rows);
+    tics += std::string(tics.empty() ? "" : ", ") + label(samples[i].title) + " " + x;
+    plot += std::string(plot.empty() ? "plot " : ", ") + "$" + name + " using (" + x +
+            "):1 with boxplot lc 1 notitle, $" + name + " using (" + x + "):1 with points pt 7 ps 0.6 lc 7 notitle";
+  }
+  gnuplot(script +
+              "set grid ytics\nset style boxplot outliers pointtype 7\nset style data boxplot\n"
+              "set boxwidth 0.5\nset xtics rotate by -30 left (" +
+              tics + ")\nset xrange [0.5:" + std::to_string(samples.size() + 0.5) + "]\nset title " + label(title) +
+              "\nset ylabel " + label(yLabel) + "\nset bmargin 8\n" + plot + "\n",
+          output);
+  return output;
+}
+
 }  // namespace hormodular

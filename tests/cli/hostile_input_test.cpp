@@ -710,6 +710,7 @@ std::vector<Subcommand> everySubcommand() {
                                                             {"--seed", {{"-1", R}, {"0", A}}},
                                                             {"--workers", {{"-1", R}, {"0", R}}},
                                                             {"--terrain-seeds", {{"-1", R}, {"0", R}, {"1.5", R}}}})},
+      {"study " + kSource + "/studies/thesis.json -o /no/such/folder", {{"--workers", {{"-1", R}, {"0", R}}}}},
       {"export-mjcf " + missing + " -o /tmp/x.xml", simulationOptions()},
       {"board --firmware /no/such/folder", {{"--boards", {{"-1", R}, {"0", R}}}, {"--seconds", {{"-1", R}, {"0", A}}}}},
       {"id", {{"--decode", {{"-1", R}, {"0", A}}}}},

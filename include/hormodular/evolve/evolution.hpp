@@ -36,6 +36,7 @@ struct GenerationRecord {
   unsigned generation = 0;
   unsigned long evaluations = 0;
   double best = 0, mean = 0, worst = 0;  // speeds, cm/s
+  double median = 0;                     // cm/s; NaN in a log resumed from a round 3 checkpoint
   double elapsed = 0;                    // s of wall time since the run started (over resumes)
 };
 

@@ -18,4 +18,20 @@ std::vector<std::filesystem::path> plotTrajectory(const std::filesystem::path& c
 std::filesystem::path plotFitness(const std::filesystem::path& runFolder, const std::filesystem::path& outDir,
                                   PlotFormat format);
 
+// Lines with a shaded band around each (a study's median and quartiles over evaluations).
+struct BandCurve {
+  std::string title;
+  std::vector<double> x, middle, low, high;
+};
+std::filesystem::path plotBands(const std::vector<BandCurve>& curves, const std::string& title,
+                                const std::string& xLabel, const std::string& yLabel,
+                                const std::filesystem::path& output);
+// One box (quartiles, whiskers to the extremes) and its points per sample.
+struct BoxSample {
+  std::string title;
+  std::vector<double> values;
+};
+std::filesystem::path plotBoxes(const std::vector<BoxSample>& samples, const std::string& title,
+                                const std::string& yLabel, const std::filesystem::path& output);
+
 }  // namespace hormodular

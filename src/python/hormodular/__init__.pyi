@@ -322,3 +322,14 @@ def evolve(robot: RobotLike, out: PathLike, *, algorithm: str = "de", population
            random_phase: bool = False, settings: Optional[Settings] = None,
            terrain: Union[None, str, Iterable[str]] = None, aggregate: str = "mean",
            terrain_seeds: Optional[int] = None) -> dict: ...
+
+@dataclass(frozen=True)
+class StudyTables:
+    name: str
+    definition: str
+    cells: np.ndarray
+    runs: np.ndarray
+    generations: np.ndarray
+    best_genotypes: np.ndarray
+
+def load_study(folder: PathLike) -> StudyTables: ...

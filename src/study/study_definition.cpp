@@ -1,0 +1,258 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "study/study_definition.hpp"
+
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "hormodular/gait/gait_model.hpp"
+#include "hormodular/hormones/protocols.hpp"
+#include "hormodular/sim/terrain.hpp"
+#include "hormodular/topology/robot_description.hpp"
+#include "util/json_input.hpp"
+
+namespace hormodular::study {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// What a study file may hold, and where each key belongs.
+const std::set<std::string> kTopKeys = {"name", "robots", "gait_models", "terrains", "seeds", "evolve", "options"};
+const std::set<std::string> kEvolveKeys = {"population", "generations", "eval_time", "algorithm", "bounds"};
+const std::set<std::string> kOptionKeys = {"protocol", "physics", "settings"};
+const std::set<std::string> kRobotKeys = {"file", "bounds"};
+
+class StudyReader {
+ public:
+  explicit StudyReader(fs::path file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& problem) const {
+    throw Error({file_.string(), 0}, "\"" + key + "\": " + problem);
+  }
+
+  void checkKeys(const json& object, const std::set<std::string>& known, const std::string& where) const {
+    for (const auto& [key, value] : object.items())
+      if (!known.count(key)) {
+        std::string list;
+        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+        fail(where.empty() ? key : where + "." + key, "unknown key (a study file holds " + list + ")");
+      }
+  }
+
+  std::string text(const json& value, const std::string& key) const {
+    if (!value.is_string() || value.get<std::string>().empty()) fail(key, "must be a non-empty string");
+    return value.get<std::string>();
+  }
+
+  double number(const json& value, const std::string& key, const NumberRule& rule) const {
+    if (!value.is_number()) fail(key, "must be " + rule.describe());
+    const double v = value.get<double>();
+    checkNumber(v, rule, {file_.string(), 0}, "\"" + key + "\"");
+    return v;
+  }
+
+  std::vector<std::string> texts(const json& object, const std::string& key,
+                                 const std::vector<std::string>& fallback) const {
+    if (!object.contains(key)) return fallback;
+    const json& list = object[key];
+    if (!list.is_array() || list.empty()) fail(key, "must be a non-empty list of strings");
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      out.push_back(text(list[i], key + "[" + std::to_string(i) + "]"));
+      for (std::size_t j = 0; j + 1 < out.size(); ++j)
+        if (out[j] == out.back()) fail(key, "\"" + out.back() + "\" is listed twice");
+    }
+    return out;
+  }
+
+  fs::path relative(const std::string& path) const {
+    const fs::path p(path);
+    return p.is_absolute() ? p : file_.parent_path() / p;
+  }
+
+  const fs::path& file() const { return file_; }
+
+ private:
+  fs::path file_;
+};
+
+// A terrain spec's heightmap file is relative to the study file, as every path in it.
+std::string resolveTerrainFile(const std::string& spec, const StudyReader& reader) {
+  const std::string prefix = "heightmap:";
+  if (spec.rfind(prefix, 0) != 0) return spec;
+  const std::size_t end = spec.find(':', prefix.size());
+  const std::string path =
+      spec.substr(prefix.size(), end == std::string::npos ? std::string::npos : end - prefix.size());
+  if (path.empty() || fs::path(path).is_absolute()) return spec;
+  return prefix + reader.relative(path).string() + (end == std::string::npos ? "" : spec.substr(end));
+}
+
+// The part of a cell name a terrain spec gives: its letters, digits, dots and dashes.
+std::string slug(const std::string& spec) {
+  std::string out;
+  for (const char c : spec)
+    out += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_') ? c : '-';
+  return out;
+}
+
+std::string fnv1a(const std::string& text) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
+  return buffer;
+}
+
+}  // namespace
+
+StudyDefinition readStudyFile(const fs::path& file) {
+  const StudyReader reader(file);
+  const json j = parseJson(readTextFile(file), file.string());
+  if (!j.is_object()) throw Error({file.string(), 0}, "a study file is a JSON object (docs/studies.md)");
+  reader.checkKeys(j, kTopKeys, "");
+  StudyDefinition d;
+  d.file = file;
+  if (!j.contains("name")) reader.fail("name", "missing: a study has a name");
+  d.name = reader.text(j["name"], "name");
+
+  EvolutionConfig& c = d.base;
+  const json evolve = j.value("evolve", json::object());
+  if (!evolve.is_object()) reader.fail("evolve", "must be an object");
+  reader.checkKeys(evolve, kEvolveKeys, "evolve");
+  if (evolve.contains("population"))
+    c.population = static_cast<unsigned>(reader.number(evolve["population"], "evolve.population", populationRule()));
+  if (evolve.contains("generations"))
+    c.generations =
+        static_cast<unsigned>(reader.number(evolve["generations"], "evolve.generations", generationsRule()));
+  if (evolve.contains("eval_time"))
+    c.evaluationTime = reader.number(evolve["eval_time"], "evolve.eval_time", evaluationTimeRule());
+  if (evolve.contains("algorithm")) c.algorithm = reader.text(evolve["algorithm"], "evolve.algorithm");
+  const std::string bounds = evolve.contains("bounds") ? reader.text(evolve["bounds"], "evolve.bounds") : "";
+
+  const json options = j.value("options", json::object());
+  if (!options.is_object()) reader.fail("options", "must be an object");
+  reader.checkKeys(options, kOptionKeys, "options");
+  const std::string protocol =
+      options.contains("protocol") ? reader.text(options["protocol"], "options.protocol") : "tree";
+  const auto parsed = parseProtocol(protocol);
+  if (!parsed) reader.fail("options.protocol", "\"" + protocol + "\" is not a protocol (" + protocolNamesText() + ")");
+  c.protocol = *parsed;
+  const std::string physics =
+      options.contains("physics") ? reader.text(options["physics"], "options.physics") : "default";
+  const auto preset = physicsPreset(physics);
+  if (!preset) {
+    std::string names;
+    for (const auto& n : physicsPresetNames()) names += (names.empty() ? "" : ", ") + n;
+    reader.fail("options.physics", "\"" + physics + "\" is not a physics preset (" + names + ")");
+  }
+  c.settings = *preset;
+  if (options.contains("settings"))
+    c.settings = readSettingsFile(reader.relative(reader.text(options["settings"], "options.settings")), c.settings);
+
+  if (!j.contains("robots")) reader.fail("robots", "missing: a study needs at least one robot");
+  const json& robots = j["robots"];
+  if (!robots.is_array() || robots.empty()) reader.fail("robots", "must be a non-empty list of robot files");
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    const std::string key = "robots[" + std::to_string(i) + "]";
+    StudyRobot robot;
+    robot.bounds = bounds;
+    if (robots[i].is_object()) {
+      reader.checkKeys(robots[i], kRobotKeys, key);
+      if (!robots[i].contains("file")) reader.fail(key + ".file", "missing: the robot file");
+      robot.given = reader.text(robots[i]["file"], key + ".file");
+      if (robots[i].contains("bounds")) robot.bounds = reader.text(robots[i]["bounds"], key + ".bounds");
+    } else {
+      robot.given = reader.text(robots[i], key);
+    }
+    robot.file = reader.relative(robot.given);
+    try {
+      robot.xml = readTextFile(robot.file);
+      parseRobotXml(robot.xml, robot.file.string(), robot.file.parent_path());
+      if (!robot.bounds.empty()) GenotypeBounds::parse(robot.bounds);
+    } catch (const Error& e) {
+      throw Error({file.string(), 0}, "\"" + key + "\": " + e.what());
+    }
+    robot.name = robot.file.stem().string();
+    for (const auto& other : d.robots)
+      if (other.name == robot.name)
+        reader.fail(key, "two robots are named " + robot.name + " (" + other.given + " and " + robot.given +
+                             "): their cells would share a folder");
+    d.robots.push_back(std::move(robot));
+  }
+
+  d.gaitModels = reader.texts(j, "gait_models", {kDefaultGaitModelName});
+  const GaitModels models;
+  for (const auto& model : d.gaitModels)
+    if (!models.contains(model))
+      reader.fail("gait_models", "\"" + model + "\" is not a gait model (" + models.namesText() + ")");
+  d.terrains = reader.texts(j, "terrains", {"flat"});
+  for (std::size_t i = 0; i < d.terrains.size(); ++i) {
+    try {
+      parseTerrain(resolveTerrainFile(d.terrains[i], reader), "\"terrains[" + std::to_string(i) + "]\"");
+    } catch (const Error& e) {
+      throw Error({file.string(), 0}, e.what());
+    }
+  }
+
+  if (!j.contains("seeds")) reader.fail("seeds", "missing: every seed is one run of each cell");
+  const json& seeds = j["seeds"];
+  if (!seeds.is_array() || seeds.empty()) reader.fail("seeds", "must be a non-empty list of whole numbers");
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
+    const auto seed = static_cast<unsigned>(reader.number(seeds[i], "seeds[" + std::to_string(i) + "]", seedRule()));
+    for (const unsigned s : d.seeds)
+      if (s == seed) reader.fail("seeds", "seed " + std::to_string(seed) + " is listed twice");
+    d.seeds.push_back(seed);
+  }
+
+  for (std::size_t r = 0; r < d.robots.size(); ++r)
+    for (const auto& model : d.gaitModels)
+      for (const auto& terrain : d.terrains) {
+        StudyCell cell{d.robots[r].name + "/" + model + "/" + slug(terrain), r, model, terrain};
+        for (const auto& other : d.cells)
+          if (other.name == cell.name)
+            reader.fail("terrains", "two terrains make the same cell name " + cell.name + " (\"" + other.terrain +
+                                        "\" and \"" + terrain + "\")");
+        d.cells.push_back(cell);
+      }
+  for (const auto& cell : d.cells) {
+    try {
+      validateEvolutionConfig(d.configFor(cell, d.seeds.front()));
+    } catch (const Error& e) {
+      throw Error({file.string(), 0}, "cell " + cell.name + ": " + e.what());
+    }
+  }
+  return d;
+}
+
+EvolutionConfig StudyDefinition::configFor(const StudyCell& cell, unsigned seed) const {
+  EvolutionConfig c = base;
+  const StudyRobot& robot = robots.at(cell.robot);
+  if (!robot.bounds.empty()) c.bounds = GenotypeBounds::parse(robot.bounds);
+  c.evaluation.gaitModel = cell.gaitModel;
+  const Terrain terrain = parseTerrain(resolveTerrainFile(cell.terrain, StudyReader(file)), "terrain");
+  c.evaluation.terrains.clear();
+  if (!terrain.flat()) c.evaluation.terrains.push_back(terrain);  // as `evolve` without --terrain
+  c.seed = seed;
+  c.evaluation.transport.seed = seed;
+  return c;
+}
+
+std::string StudyDefinition::fingerprint() const {
+  nlohmann::ordered_json j;
+  j["name"] = name;
+  for (const auto& robot : robots)
+    j["robots"].push_back({{"file", robot.given}, {"content_fnv1a", fnv1a(robot.xml)}, {"bounds", robot.bounds}});
+  j["gait_models"] = gaitModels;
+  j["terrains"] = terrains;
+  j["seeds"] = seeds;
+  j["evolve"] = {{"algorithm", base.algorithm},
+                 {"population", base.population},
+                 {"generations", base.generations},
+                 {"eval_time", base.evaluationTime},
+                 {"bounds", base.bounds.toString()}};
+  j["options"] = {{"protocol", protocolName(base.protocol)}, {"settings", settingsObject(base.settings)}};
+  return j.dump(2);
+}
+
+}  // namespace hormodular::study

@@ -1,0 +1,201 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "study/study_runner.hpp"
+
+#include <sys/resource.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+
+#include "hormodular/files.hpp"
+#include "hormodular/gait/genotype.hpp"
+#include "study/study_database.hpp"
+
+namespace hormodular::study {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double processCpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
+
+// The first top-level key whose value differs between two fingerprints, for the refusal.
+std::string firstDifference(const std::string& a, const std::string& b) {
+  try {
+    const auto ja = nlohmann::json::parse(a), jb = nlohmann::json::parse(b);
+    for (const auto& [key, value] : ja.items())
+      if (!jb.contains(key) || jb[key] != value) return key;
+  } catch (const std::exception&) {
+  }
+  return "definition";
+}
+
+// The folder's files a run made before its first checkpoint (killed while it was being made):
+// they are ours, and a new run starts in their place.
+void removeUnfinishedStart(const fs::path& runFolder) {
+  if (fs::exists(runFolder / "checkpoint.bin")) return;
+  for (const char* file : {"run.json", "robot.xml", "settings.json"}) fs::remove(runFolder / file);
+}
+
+class StudyRunner {
+ public:
+  StudyRunner(const StudyDefinition& study, fs::path folder, const pagmo::bfe& evaluator,
+              const StudyRunOptions& options)
+      : study_(study), folder_(std::move(folder)), evaluator_(evaluator), options_(options) {}
+
+  void run() {
+    openStudyFolder();
+    runs_ = database_->runs();
+    for (const auto& r : runs_)
+      if (r.status == "done") ++runsDone_;
+    for (const auto& r : runs_) {
+      if (r.status == "done") continue;
+      runOne(r);
+      ++runsDone_;
+    }
+  }
+
+ private:
+  void openStudyFolder() {
+    std::error_code ec;
+    const fs::path databaseFile = folder_ / kDatabaseFile;
+    if (options_.resume) {
+      if (!fs::is_directory(folder_)) throw Error({folder_.string(), 0}, "no study folder to resume");
+      if (!fs::exists(databaseFile))
+        throw Error({folder_.string(), 0}, "holds no study (no study.sqlite): start it without --resume");
+      lock_ = std::make_unique<FolderLock>(folder_);
+      database_.emplace(StudyDatabase::open(databaseFile, true));
+      const std::string recorded = database_->fingerprint();
+      if (recorded != study_.fingerprint())
+        throw Error({databaseFile.string(), 0}, "holds another study than " + study_.file.string() + " (its \"" +
+                                                    firstDifference(recorded, study_.fingerprint()) +
+                                                    "\" differs); --resume continues the study it was made from");
+      return;
+    }
+    if (fs::exists(fs::symlink_status(folder_, ec)) && !fs::is_directory(folder_, ec))
+      throw Error({folder_.string(), 0}, "exists and is not a folder");
+    std::vector<fs::path> made;
+    for (fs::path f = folder_; !f.empty() && !fs::exists(fs::symlink_status(f, ec)); f = f.parent_path())
+      made.push_back(f);
+    fs::create_directories(folder_, ec);
+    if (ec) throw Error({folder_.string(), 0}, "cannot make the study folder: " + ec.message());
+    bool madeDatabase = false;
+    try {
+      lock_ = std::make_unique<FolderLock>(folder_);
+      if (fs::exists(databaseFile))
+        throw Error({folder_.string(), 0}, "already holds a study: continue it with --resume, or give a new folder");
+      for (const auto& entry : fs::directory_iterator(folder_))
+        if (entry.path().filename() != FolderLock::kFileName)
+          throw Error({folder_.string(), 0}, "is not empty and holds no study (" + entry.path().filename().string() +
+                                                 "); a new study needs a new or empty folder");
+      madeDatabase = true;
+      database_.emplace(StudyDatabase::create(databaseFile, study_));
+    } catch (...) {
+      database_.reset();
+      if (madeDatabase)  // only the database this call began to make, never one that was there
+        for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(databaseFile.string() + suffix, ec);
+      if (lock_) lock_->removeIfCreated();
+      for (const auto& f : made) fs::remove(f, ec);
+      throw;
+    }
+    writeFileAtomically(folder_ / "study.json", readTextFile(study_.file));
+  }
+
+  const StudyCell& cellNamed(const std::string& name) const {
+    for (const auto& c : study_.cells)
+      if (c.name == name) return c;
+    throw Error("the study has no cell " + name);
+  }
+
+  void runOne(const RunRow& row) {
+    const StudyCell& cell = cellNamed(row.cell);
+    const fs::path runFolder = folder_ / row.folder;
+    const double cpuStart = processCpuSeconds();
+    auto cpu = [&] { return row.cpuSeconds + (processCpuSeconds() - cpuStart); };
+    std::optional<EvolutionRun> run;
+    if (fs::exists(runFolder / "checkpoint.bin")) {
+      run.emplace(EvolutionRun::resume(runFolder, evaluator_));
+      if (options_.note)
+        options_.note("resuming " + row.cell + " seed " + std::to_string(row.seed) + " at generation " +
+                      std::to_string(run->generation()));
+    } else {
+      removeUnfinishedStart(runFolder);
+      run.emplace(EvolutionRun::create(runFolder, study_.robots[cell.robot].file, study_.configFor(cell, row.seed),
+                                       false, evaluator_));
+    }
+    database_->markRunning(row.id);
+    // Every generation the run holds, again: a kill between a checkpoint and its row loses nothing.
+    for (const auto& r : run->log()) database_->recordGeneration(row.id, r, cpu());
+    report(row, run->log().back(), false);
+    run->run([&](const GenerationRecord& r) {
+      database_->recordGeneration(row.id, r, cpu());
+      report(row, r, false);
+    });
+    database_->finishRun(row.id, formatGenotype(run->best()), 100 * run->bestSpeed(), cpu());
+    report(row, run->log().back(), true);
+  }
+
+  void report(const RunRow& row, const GenerationRecord& r, bool finished) {
+    if (!options_.progress) return;
+    const auto now = std::chrono::steady_clock::now();
+    const unsigned generations = study_.base.generations;
+    // Each run has generations + 1 evaluated populations; the rate is this session's.
+    const double doneHere = static_cast<double>(generationsHere_);
+    if (!finished) ++generationsHere_;
+    StudyProgress p;
+    p.cells = study_.cells.size();
+    p.runs = runs_.size();
+    p.runsDone = runsDone_ + (finished ? 1 : 0);
+    p.cellsDone = cellsDone(row, finished);
+    p.cell = row.cell;
+    p.seed = row.seed;
+    p.generation = r;
+    p.generations = generations;
+    p.runFinished = finished;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    if (doneHere > 1) {
+      const double left = static_cast<double>((runs_.size() - p.runsDone) * (generations + 1)) -
+                          (finished ? 0 : static_cast<double>(r.generation + 1));
+      p.etaSeconds = std::max(0.0, left) * elapsed / doneHere;
+    }
+    options_.progress(p);
+  }
+
+  std::size_t cellsDone(const RunRow& current, bool finished) {
+    std::size_t done = 0;
+    for (const auto& c : study_.cells) {
+      bool all = true;
+      for (const auto& r : runs_)
+        if (r.cell == c.name) {
+          const bool finishedNow = r.id < current.id || (r.id == current.id && finished);
+          all = all && (r.status == "done" || finishedNow);
+        }
+      done += all;
+    }
+    return done;
+  }
+
+  const StudyDefinition& study_;
+  fs::path folder_;
+  const pagmo::bfe& evaluator_;
+  const StudyRunOptions& options_;
+  std::unique_ptr<FolderLock> lock_;
+  std::optional<StudyDatabase> database_;
+  std::vector<RunRow> runs_;
+  std::size_t runsDone_ = 0;
+  std::size_t generationsHere_ = 0;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+void runStudy(const StudyDefinition& study, const fs::path& folder, const pagmo::bfe& evaluator,
+              const StudyRunOptions& options) {
+  StudyRunner(study, folder, evaluator, options).run();
+}
+
+}  // namespace hormodular::study

@@ -1,0 +1,351 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sqlite3.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/cli_runner.hpp"
+#include "hormodular/evolve/evaluators.hpp"
+#include "study/sqlite.hpp"
+#include "study/study_database.hpp"
+#include "study/study_definition.hpp"
+#include "study/study_report.hpp"
+#include "study/study_runner.hpp"
+
+namespace hormodular::study {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::readAll;
+using testing::TempDir;
+using testing::writeAll;
+
+const std::string kRobots = std::string(HORMODULAR_SOURCE_DIR) + "/robots/";
+const std::string kEvolveBinary = (fs::path(HORMODULAR_BINARY).parent_path() / "hormodular-evolve").string();
+
+// A small study: the tripod, two gait models, two seeds, 5 candidates, 2 generations of 1 s.
+nlohmann::json smallStudy() {
+  return {{"name", "small"},
+          {"robots", {kRobots + "multidof-7-tripod.xml"}},
+          {"gait_models", {"sinusoid", "cpg"}},
+          {"seeds", {3, 4}},
+          {"evolve", {{"population", 5}, {"generations", 2}, {"eval_time", 1}}}};
+}
+
+fs::path writeStudy(const TempDir& dir, const nlohmann::json& study, const std::string& name = "study.json") {
+  const fs::path file = dir.path() / name;
+  writeAll(file, study.dump(2));
+  return file;
+}
+
+std::string errorOf(const fs::path& file) {
+  try {
+    readStudyFile(file);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(StudyFile, EveryMistakeNamesTheFileAndTheKey) {
+  TempDir dir("hormodular-study");
+  struct Case {
+    std::function<void(nlohmann::json&)> edit;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {[](nlohmann::json& j) { j["populaton"] = 3; }, "\"populaton\": unknown key"},
+      {[](nlohmann::json& j) { j["evolve"]["generatons"] = 3; }, "\"evolve.generatons\": unknown key"},
+      {[](nlohmann::json& j) { j.erase("seeds"); }, "\"seeds\": missing"},
+      {[](nlohmann::json& j) { j["seeds"] = nlohmann::json::array(); }, "\"seeds\": must be a non-empty list"},
+      {[](nlohmann::json& j) {
+         j["seeds"] = {1, 2, 1};
+       },
+       "\"seeds\": seed 1 is listed twice"},
+      {[](nlohmann::json& j) {
+         j["seeds"] = {1, -1};
+       },
+       "\"seeds[1]\": -1 is out of range"},
+      {[](nlohmann::json& j) { j["seeds"] = {1.5}; }, "\"seeds[0]\""},
+      {[](nlohmann::json& j) {
+         j["gait_models"] = {"sinusoid", "cgp"};
+       },
+       "\"gait_models\": \"cgp\" is not a gait model"},
+      {[](nlohmann::json& j) { j["terrains"] = {"rocky"}; }, "\"terrains[0]\""},
+      {[](nlohmann::json& j) { j["terrains"] = {"slope:95"}; }, "\"terrains[0]\""},
+      {[](nlohmann::json& j) { j["robots"] = {"no-such-robot.xml"}; }, "\"robots[0]\": "},
+      {[](nlohmann::json& j) {
+         j["robots"] = {kRobots + "multidof-7-tripod.xml", kRobots + "../robots/multidof-7-tripod.xml"};
+       },
+       "\"robots[1]\": two robots are named multidof-7-tripod"},
+      {[](nlohmann::json& j) { j["evolve"]["population"] = 0; }, "\"evolve.population\""},
+      {[](nlohmann::json& j) { j["evolve"]["eval_time"] = 1e300; }, "\"evolve.eval_time\""},
+      {[](nlohmann::json& j) { j["evolve"]["algorithm"] = "magic"; }, "magic"},
+      {[](nlohmann::json& j) { j["options"]["protocol"] = "gossip"; },
+       "\"options.protocol\": \"gossip\" is not a protocol"},
+      {[](nlohmann::json& j) { j["options"]["physics"] = "moon"; }, "\"options.physics\""},
+      {[](nlohmann::json& j) { j.erase("name"); }, "\"name\": missing"},
+  };
+  for (const auto& c : cases) {
+    nlohmann::json j = smallStudy();
+    c.edit(j);
+    const fs::path file = writeStudy(dir, j);
+    const std::string error = errorOf(file);
+    EXPECT_EQ(error.rfind(file.string(), 0), 0u) << error;
+    EXPECT_NE(error.find(c.message), std::string::npos) << j.dump() << "\n" << error;
+  }
+  writeAll(dir.path() / "broken.json", "{\"name\": \"x\",\n \"seeds\": [1,}");
+  EXPECT_NE(errorOf(dir.path() / "broken.json").find("broken.json:2"), std::string::npos)
+      << errorOf(dir.path() / "broken.json");
+}
+
+TEST(StudyFile, CellsArePathsRelativeToTheStudyFileAndNamedForTheirFolders) {
+  TempDir dir("hormodular-study");
+  fs::create_directories(dir.path() / "sub");
+  fs::copy_file(kRobots + "multidof-7-tripod.xml", dir.path() / "tripod.xml");
+  nlohmann::json j = smallStudy();
+  j["robots"] = {"../tripod.xml", {{"file", kRobots + "multidof-9-quad.xml"}, {"bounds", "A=0:40"}}};
+  j["terrains"] = {"flat", "rough:0.01:0.5"};
+  const StudyDefinition d = readStudyFile(writeStudy(dir, j, "sub/s.json"));
+  ASSERT_EQ(d.cells.size(), 8u);
+  EXPECT_EQ(d.cells[0].name, "tripod/sinusoid/flat");
+  EXPECT_EQ(d.cells[1].name, "tripod/sinusoid/rough-0.01-0.5");
+  EXPECT_EQ(d.cells[7].name, "multidof-9-quad/cpg/rough-0.01-0.5");
+  EXPECT_EQ(d.configFor(d.cells[4], 4).bounds.toString(), GenotypeBounds::parse("A=0:40").toString());
+  EXPECT_TRUE(d.configFor(d.cells[0], 3).evaluation.terrains.empty());  // flat: as evolve without --terrain
+  EXPECT_EQ(d.configFor(d.cells[1], 3).evaluation.terrains.size(), 1u);
+  EXPECT_EQ(d.configFor(d.cells[1], 3).seed, 3u);
+}
+
+struct StudyResult {
+  std::vector<std::tuple<std::int64_t, std::int64_t, std::int64_t, double, double, double, double>> generations;
+  std::vector<std::tuple<std::int64_t, std::string, double, std::int64_t>> runs;
+  std::vector<std::pair<std::int64_t, std::string>> genotypes;
+  bool operator==(const StudyResult&) const = default;
+};
+
+// Everything but the times, which are all that may differ between two runs of a study.
+StudyResult resultOf(const fs::path& folder) {
+  Database db(folder / kDatabaseFile, Database::Mode::ReadOnly);
+  StudyResult r;
+  Statement g = db.prepare(
+      "SELECT run_id, generation, evaluations, best_cm_s, median_cm_s, mean_cm_s, worst_cm_s FROM generations ORDER BY "
+      "run_id, generation");
+  while (g.step())
+    r.generations.emplace_back(g.integer(0), g.integer(1), g.integer(2), g.real(3), g.real(4), g.real(5), g.real(6));
+  Statement s = db.prepare("SELECT id, status, best_cm_s, evaluations FROM runs ORDER BY id");
+  while (s.step()) r.runs.emplace_back(s.integer(0), s.text(1), s.real(2), s.integer(3));
+  Statement b = db.prepare("SELECT run_id, genotype FROM best_genotypes ORDER BY run_id");
+  while (b.step()) r.genotypes.emplace_back(b.integer(0), b.text(1));
+  return r;
+}
+
+// log.csv without its last column, the wall time.
+std::string logWithoutTimes(const fs::path& folder) {
+  std::string out, line;
+  std::istringstream in(readAll(folder / "log.csv"));
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+TEST(Study, EveryRunIsTheEvolveRunOfItsCellAndSeedAndTheDatabaseHoldsItAll) {
+  TempDir dir("hormodular-study");
+  const StudyDefinition d = readStudyFile(writeStudy(dir, smallStudy()));
+  const pagmo::bfe evaluator(ThreadEvaluator{2, nullptr});
+  std::vector<StudyProgress> progress;
+  StudyRunOptions options;
+  options.progress = [&](const StudyProgress& p) { progress.push_back(p); };
+  runStudy(d, dir.path() / "out", evaluator, options);
+  const StudyResult result = resultOf(dir.path() / "out");
+  ASSERT_EQ(result.runs.size(), 4u);
+  ASSERT_EQ(result.generations.size(), 12u);  // generations 0, 1, 2 of each run
+  ASSERT_EQ(result.genotypes.size(), 4u);
+  EXPECT_TRUE(fs::is_regular_file(dir.path() / "out/study.json"));
+  EXPECT_EQ(progress.back().runsDone, 4u);
+  EXPECT_EQ(progress.back().cellsDone, 2u);
+  // The cpg cell's seed 4 by hand, as `evolve` makes it: the same speeds bit for bit.
+  EvolutionRun byHand = EvolutionRun::create(dir.path() / "by-hand", kRobots + "multidof-7-tripod.xml",
+                                             d.configFor(d.cells[1], 4), false, evaluator);
+  byHand.run();
+  EXPECT_EQ(std::get<1>(result.runs[3]), "done");
+  EXPECT_EQ(std::get<2>(result.runs[3]), 100 * byHand.bestSpeed());
+  EXPECT_EQ(logWithoutTimes(dir.path() / "out/runs/multidof-7-tripod/cpg/flat/4"),
+            logWithoutTimes(dir.path() / "by-hand"));
+  EXPECT_EQ(readAll(dir.path() / "out/runs/multidof-7-tripod/cpg/flat/4/best.genotype"),
+            readAll(dir.path() / "by-hand/best.genotype"));
+  for (std::size_t g = 0; g < 3; ++g) {
+    EXPECT_EQ(std::get<3>(result.generations[9 + g]), byHand.log()[g].best);
+    EXPECT_EQ(std::get<4>(result.generations[9 + g]), byHand.log()[g].median);
+    EXPECT_EQ(std::get<5>(result.generations[9 + g]), byHand.log()[g].mean);
+  }
+  EXPECT_EQ(result.genotypes[3].second, formatGenotype(byHand.best()));
+
+  // The database passes SQLite's own check, and the report reads it.
+  Database db(dir.path() / "out" / kDatabaseFile, Database::Mode::ReadOnly);
+  Statement check = db.prepare("PRAGMA integrity_check");
+  ASSERT_TRUE(check.step());
+  EXPECT_EQ(check.text(0), "ok");
+  const StudyReport report = readStudyReport(dir.path() / "out");
+  ASSERT_EQ(report.cells.size(), 2u);
+  EXPECT_EQ(report.runsDone, 4u);
+  EXPECT_EQ(report.cells[1].max, 100 * byHand.bestSpeed());
+  ASSERT_EQ(report.comparisons.size(), 1u);
+  EXPECT_EQ(report.comparisons[0].a, "multidof-7-tripod/sinusoid/flat");
+  const auto json = reportJson(report);
+  EXPECT_EQ(json["cells"][1]["runs"][1]["seed"], 4);
+  EXPECT_EQ(json["cells"][1]["max_cm_s"].get<double>(), 100 * byHand.bestSpeed());
+  EXPECT_TRUE(json["comparisons"][0].contains("p_value"));
+  EXPECT_TRUE(json["comparisons"][0].contains("a12"));
+}
+
+std::string runError(const std::function<void()>& work) {
+  try {
+    work();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Study, RefusesFoldersAndDatabasesThatAreNotItsOwnAndLosesNothing) {
+  TempDir dir("hormodular-study");
+  const StudyDefinition d = readStudyFile(writeStudy(dir, smallStudy()));
+  const pagmo::bfe evaluator(ThreadEvaluator{1, nullptr});
+  StudyRunOptions fresh, resume;
+  resume.resume = true;
+  // A folder holding something else.
+  fs::create_directories(dir.path() / "busy");
+  writeAll(dir.path() / "busy/notes.txt", "mine");
+  EXPECT_NE(runError([&] {
+              runStudy(d, dir.path() / "busy", evaluator, fresh);
+            }).find("is not empty and holds no study (notes.txt)"),
+            std::string::npos);
+  EXPECT_EQ(readAll(dir.path() / "busy/notes.txt"), "mine");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.path() / "busy"), fs::directory_iterator()), 1);
+  // --resume of a folder without a study.
+  EXPECT_NE(runError([&] { runStudy(d, dir.path() / "busy", evaluator, resume); }).find("holds no study"),
+            std::string::npos);
+  // A finished study: started again it is refused, its database untouched.
+  runStudy(d, dir.path() / "out", evaluator, fresh);
+  const StudyResult before = resultOf(dir.path() / "out");
+  EXPECT_NE(runError([&] { runStudy(d, dir.path() / "out", evaluator, fresh); }).find("already holds a study"),
+            std::string::npos);
+  EXPECT_EQ(resultOf(dir.path() / "out"), before);
+  // Resumed, nothing is run again.
+  std::size_t reports = 0;
+  resume.progress = [&](const StudyProgress&) { ++reports; };
+  runStudy(d, dir.path() / "out", evaluator, resume);
+  EXPECT_EQ(reports, 0u);
+  EXPECT_EQ(resultOf(dir.path() / "out"), before);
+  // Another study's definition (one more seed).
+  nlohmann::json other = smallStudy();
+  other["seeds"] = {3, 4, 5};
+  const StudyDefinition d2 = readStudyFile(writeStudy(dir, other, "other.json"));
+  const std::string refused = runError([&] { runStudy(d2, dir.path() / "out", evaluator, resume); });
+  EXPECT_NE(refused.find("holds another study than"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("\"seeds\" differs"), std::string::npos) << refused;
+  EXPECT_EQ(resultOf(dir.path() / "out"), before);
+  // A database from a newer schema, and a file that is no database.
+  {
+    Database db(dir.path() / "out" / kDatabaseFile, Database::Mode::ReadWrite);
+    db.exec("PRAGMA user_version = 99");
+  }
+  const std::string newer = runError([&] { runStudy(d, dir.path() / "out", evaluator, resume); });
+  EXPECT_NE(newer.find("made by a newer hormodular (study schema 99"), std::string::npos) << newer;
+  EXPECT_NE(runError([&] { readStudyReport(dir.path() / "out"); }).find("newer"), std::string::npos);
+  fs::create_directories(dir.path() / "junk");
+  writeAll(dir.path() / "junk" / kDatabaseFile, "not a database at all, just text that is long enough to be read");
+  EXPECT_NE(runError([&] { readStudyReport(dir.path() / "junk"); }).find("study.sqlite"), std::string::npos);
+}
+
+int countGenerations(const fs::path& database) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(database.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    sqlite3_close(db);
+    return 0;
+  }
+  sqlite3_stmt* s = nullptr;
+  int count = 0;
+  if (sqlite3_prepare_v2(db, "SELECT count(*) FROM generations", -1, &s, nullptr) == SQLITE_OK &&
+      sqlite3_step(s) == SQLITE_ROW)
+    count = sqlite3_column_int(s, 0);
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+  return count;
+}
+
+TEST(StudyCli, AKillMinus9CostsOnlyTheTimeAndTheReportGivesTheStatistics) {
+  TempDir dir("hormodular-study-cli");
+  nlohmann::json j = smallStudy();
+  j["evolve"] = {{"population", 6}, {"generations", 6}, {"eval_time", 2}};
+  const fs::path file = writeStudy(dir, j);
+  const std::string reference = (dir.path() / "reference").string(), killed = (dir.path() / "killed").string();
+  const auto first = testing::runShell(kEvolveBinary + " study " + file.string() + " -o " + reference + " --workers 2");
+  ASSERT_EQ(first.exitCode, 0) << first.out;
+  EXPECT_NE(first.out.find("study small: 4 of 4 runs done"), std::string::npos) << first.out;
+
+  const pid_t child = ::fork();
+  if (child == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1);
+    ::dup2(devnull, 2);
+    ::execl(kEvolveBinary.c_str(), kEvolveBinary.c_str(), "study", file.c_str(), "-o", killed.c_str(), "--workers", "1",
+            nullptr);
+    ::_exit(127);
+  }
+  // In the middle of the second run (generation 2 of seed 4).
+  bool running = true;
+  while (countGenerations(fs::path(killed) / kDatabaseFile) < 10) {
+    int status = 0;
+    if (::waitpid(child, &status, WNOHANG) == child) {
+      running = false;
+      break;
+    }
+    ::usleep(5000);
+  }
+  ASSERT_TRUE(running) << "the study finished before it could be killed";
+  ::kill(child, SIGKILL);
+  ::waitpid(child, nullptr, 0);
+  {
+    Database db(fs::path(killed) / kDatabaseFile, Database::Mode::ReadOnly);
+    Statement check = db.prepare("PRAGMA integrity_check");
+    ASSERT_TRUE(check.step());
+    EXPECT_EQ(check.text(0), "ok");
+  }
+  const auto again = testing::runShell(kEvolveBinary + " study " + file.string() + " -o " + killed);
+  EXPECT_EQ(again.exitCode, 1);
+  EXPECT_NE(again.out.find("already holds a study: continue it with --resume"), std::string::npos) << again.out;
+  const auto resumed = testing::runShell(kEvolveBinary + " study " + file.string() + " -o " + killed + " --resume");
+  ASSERT_EQ(resumed.exitCode, 0) << resumed.out;
+  EXPECT_NE(resumed.out.find("resuming multidof-7-tripod/sinusoid/flat seed 4"), std::string::npos) << resumed.out;
+  EXPECT_EQ(resultOf(killed), resultOf(reference));
+
+  // The report, as text, as JSON and with its plots.
+  const auto text = testing::runShell(kEvolveBinary + " study report " + killed);
+  ASSERT_EQ(text.exitCode, 0) << text.out;
+  EXPECT_NE(text.out.find("multidof-7-tripod/cpg/flat"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("Mann-Whitney"), std::string::npos) << text.out;
+  const auto json = testing::runShell(kEvolveBinary + " study report " + killed + " --json 2>/dev/null");
+  ASSERT_EQ(json.exitCode, 0) << json.out;
+  const auto parsed = nlohmann::json::parse(json.out);
+  EXPECT_EQ(parsed["cells"].size(), 2u);
+  EXPECT_EQ(parsed["comparisons"][0]["b"], "multidof-7-tripod/cpg/flat");
+  const std::string reportDir = (dir.path() / "report").string();
+  const auto withPlots = testing::runShell(kEvolveBinary + " study report " + killed + " -o " + reportDir);
+  ASSERT_EQ(withPlots.exitCode, 0) << withPlots.out;
+  EXPECT_EQ(readAll(reportDir + "/report.txt"), text.out);
+  if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
+    EXPECT_GT(fs::file_size(reportDir + "/speeds.png"), 1000u);
+    EXPECT_GT(fs::file_size(reportDir + "/fitness-multidof-7-tripod.png"), 1000u);
+  }
+  // A report folder holding other files is refused, and they stay.
+  writeAll(dir.path() / "mine.txt", "x");
+  const auto refused = testing::runShell(kEvolveBinary + " study report " + killed + " -o " + dir.path().string());
+  EXPECT_EQ(refused.exitCode, 1) << refused.out;
+  EXPECT_EQ(readAll(dir.path() / "mine.txt"), "x");
+}
+
+}  // namespace
+}  // namespace hormodular::study
