@@ -9,6 +9,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/number_option.hpp"
+#include "evolve/mpi.hpp"
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/files.hpp"
 #include "study/study_definition.hpp"
@@ -24,6 +25,7 @@ struct StudyArgs {
   std::string out;
   bool resume = false;
   unsigned workers = std::max(1u, std::thread::hardware_concurrency());
+  bool mpi = false;
 };
 
 struct ReportArgs {
@@ -58,21 +60,56 @@ void showProgress(const study::StudyProgress& p) {
 
 void runStudyCommand(const StudyArgs& args) {
   if (args.out.empty()) throw Error("-o DIR: the study folder is missing");
-  const study::StudyDefinition definition = study::readStudyFile(args.file);
-  const pagmo::bfe evaluator(ThreadEvaluator{args.workers, nullptr});
-  std::cerr << "study " << definition.name << ": " << definition.cells.size() << " cells x " << definition.seeds.size()
-            << " seeds, " << definition.base.algorithm << " population " << definition.base.population << ", "
-            << definition.base.generations << " generations of " << definition.base.evaluationTime << " s, "
-            << args.workers << " worker thread(s)\n";
-  study::StudyRunOptions options;
-  options.resume = args.resume;
-  options.progress = showProgress;
-  options.note = [](const std::string& note) { std::cerr << (::isatty(2) ? "\r\033[K" : "") << note << "\n"; };
-  study::runStudy(definition, args.out, evaluator, options);
-  std::cerr << (::isatty(2) ? "\r\033[K" : "");
-  std::cout << study::reportText(study::readStudyReport(args.out));
-  std::cout << "study folder " << args.out << ": study.sqlite, study.json, runs/ (report: hormodular study report "
-            << args.out << ")\n";
+  int rank = 0;
+  if (args.mpi) {
+    if (!mpiAvailable()) throw Error("--mpi: this build has no MPI");
+    rank = mpiStart(nullptr, nullptr).first;
+  }
+  // Every rank reads the study, so that all agree on a bad file: rank 0 reports it, all stop.
+  std::optional<study::StudyDefinition> definition;
+  try {
+    definition.emplace(study::readStudyFile(args.file));
+  } catch (const std::exception& e) {
+    if (!args.mpi) throw;
+    if (rank == 0) std::cerr << "error: " << e.what() << std::endl;
+    mpiStop();
+    throw CLI::RuntimeError(1);
+  }
+  if (rank != 0) {
+    try {
+      runMpiWorker([&](unsigned run) { return pagmo::problem(definition->problemOf(run)); });
+    } catch (const std::exception& e) {
+      std::cerr << "error: rank " << rank << ": " << e.what() << "\n";
+      mpiAbort(1);
+    }
+    return;
+  }
+  try {
+    std::cerr << "study " << definition->name << ": " << definition->cells.size() << " cells x "
+              << definition->seeds.size() << " seeds, " << definition->base.algorithm << " population "
+              << definition->base.population << ", " << definition->base.generations << " generations of "
+              << definition->base.evaluationTime << " s, "
+              << (args.mpi ? std::string("MPI ranks") : std::to_string(args.workers) + " worker thread(s)") << "\n";
+    study::StudyRunOptions options;
+    options.resume = args.resume;
+    options.progress = showProgress;
+    options.note = [](const std::string& note) { std::cerr << (::isatty(2) ? "\r\033[K" : "") << note << "\n"; };
+    const pagmo::bfe threads(ThreadEvaluator{args.workers, nullptr});
+    study::runStudy(
+        *definition, args.out,
+        [&](std::size_t run) { return args.mpi ? pagmo::bfe(MpiEvaluator{static_cast<unsigned>(run)}) : threads; },
+        options);
+    std::cerr << (::isatty(2) ? "\r\033[K" : "");
+    std::cout << study::reportText(study::readStudyReport(args.out));
+    std::cout << "study folder " << args.out << ": study.sqlite, study.json, runs/ (report: hormodular study report "
+              << args.out << ")\n";
+  } catch (const std::exception& e) {
+    if (!args.mpi) throw;
+    std::cerr << "error: " << e.what() << std::endl;
+    mpiStop();
+    throw CLI::RuntimeError(1);
+  }
+  if (args.mpi) mpiStop();
 }
 
 bool isReportFile(const std::string& name) {
@@ -109,6 +146,7 @@ void registerStudyCommand(CLI::App& app) {
   sub->footer(
       "New study:  hormodular study STUDY.json -o DIR        (the grid of runs, docs/studies.md)\n"
       "Continue:   hormodular study STUDY.json -o DIR --resume   (after an interruption, even kill -9)\n"
+      "Cluster:    mpirun -n K hormodular study STUDY.json -o DIR --mpi\n"
       "Report:     hormodular study report DIR [--json] [-o REPORT_DIR]");
   auto args = std::make_shared<StudyArgs>();
   sub->add_option("study", args->file, "Study file (JSON): robots, gait models, terrains, seeds, evolve, options")
@@ -118,6 +156,7 @@ void registerStudyCommand(CLI::App& app) {
                 "Continue the study in DIR: finished runs are kept, one in progress resumes from its checkpoint");
   addNumberOption(sub, "--workers", args->workers, NumberRule::wholeBetween(1, 1024),
                   "Evaluation threads (default: all cores)");
+  sub->add_flag("--mpi", args->mpi, "Spread evaluations over MPI ranks (run under mpirun; rank 0 runs the study)");
   auto* report = sub->add_subcommand("report", "Statistics and plots of a study: medians, quartiles, Mann-Whitney U");
   auto reportArgs = std::make_shared<ReportArgs>();
   report->add_option("folder", reportArgs->folder, "Study folder (holding study.sqlite)")->required();

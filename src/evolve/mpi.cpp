@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <map>
 #include <thread>
 #include <vector>
 
@@ -66,12 +67,14 @@ pagmo::vector_double MpiEvaluator::operator()(const pagmo::problem& problem, con
   const size_t count = dvs.size() / nx;
   if (size < 2) return ThreadEvaluator{1, nullptr}(problem, dvs);  // no worker ranks: evaluate here
   pagmo::vector_double fitness(count);
-  std::vector<double> message(nx + 1);
+  // [index, problem, x…]
+  std::vector<double> message(nx + 2);
+  message[1] = static_cast<double>(this->problem);
   size_t sent = 0, received = 0;
   auto sendTo = [&](int worker) {
     message[0] = static_cast<double>(sent);
-    std::copy_n(dvs.begin() + static_cast<long>(sent * nx), nx, message.begin() + 1);
-    MPI_Send(message.data(), static_cast<int>(nx + 1), MPI_DOUBLE, worker, kWorkTag, MPI_COMM_WORLD);
+    std::copy_n(dvs.begin() + static_cast<long>(sent * nx), nx, message.begin() + 2);
+    MPI_Send(message.data(), static_cast<int>(nx + 2), MPI_DOUBLE, worker, kWorkTag, MPI_COMM_WORLD);
     ++sent;
   };
   for (int w = 1; w < size && sent < count; ++w) sendTo(w);
@@ -93,15 +96,25 @@ pagmo::vector_double MpiEvaluator::operator()(const pagmo::problem& problem, con
 }
 
 void runMpiWorker(const pagmo::problem& problem) {
-  pagmo::problem local = problem;
-  const auto nx = local.get_nx();
-  std::vector<double> message(nx + 1);
+  runMpiWorker([&](unsigned) { return problem; });
+}
+
+void runMpiWorker(const std::function<pagmo::problem(unsigned id)>& problemFor) {
+  std::map<unsigned, pagmo::problem> problems;
+  std::vector<double> message;
   for (;;) {
     MPI_Status status;
-    MPI_Recv(message.data(), static_cast<int>(nx + 1), MPI_DOUBLE, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
+    MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
+    int count = 0;
+    MPI_Get_count(&status, MPI_DOUBLE, &count);
+    message.resize(static_cast<size_t>(std::max(count, 1)));
+    MPI_Recv(message.data(), count, MPI_DOUBLE, 0, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (status.MPI_TAG == kStopTag) break;
-    const pagmo::vector_double x(message.begin() + 1, message.end());
-    const double result[2] = {message[0], local.fitness(x)[0]};
+    const auto id = static_cast<unsigned>(message.at(1));
+    auto found = problems.find(id);
+    if (found == problems.end()) found = problems.emplace(id, problemFor(id)).first;
+    const pagmo::vector_double x(message.begin() + 2, message.begin() + count);
+    const double result[2] = {message[0], found->second.fitness(x)[0]};
     MPI_Send(result, 2, MPI_DOUBLE, 0, kResultTag, MPI_COMM_WORLD);
   }
   MPI_Finalize();
@@ -121,6 +134,9 @@ pagmo::vector_double MpiEvaluator::operator()(const pagmo::problem&, const pagmo
   throw Error("this build has no MPI");
 }
 void runMpiWorker(const pagmo::problem&) {
+  throw Error("this build has no MPI");
+}
+void runMpiWorker(const std::function<pagmo::problem(unsigned)>&) {
   throw Error("this build has no MPI");
 }
 

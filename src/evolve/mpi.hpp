@@ -2,6 +2,7 @@
 // Evaluations over MPI ranks, for `hormodular evolve --mpi` (the CLI owns MPI's start and stop).
 #pragma once
 
+#include <functional>
 #include <pagmo/bfe.hpp>
 #include <pagmo/problem.hpp>
 #include <utility>
@@ -9,8 +10,12 @@
 namespace hormodular {
 
 // Rank 0 hands out one vector per message to the worker ranks (dynamic scheduling) and collects
-// the results by index. Needs MPI initialised and runMpiWorker() running on ranks 1..K-1.
+// the results by index. Needs MPI initialised and runMpiWorker() running on ranks 1..K-1. A message
+// names its problem by `problem` (a study's run); a lone `evolve` has problem 0.
 struct MpiEvaluator {
+  MpiEvaluator() = default;
+  explicit MpiEvaluator(unsigned problemId) : problem(problemId) {}
+  unsigned problem = 0;  // not part of a checkpoint: a resumed run gets its evaluator again
   pagmo::vector_double operator()(const pagmo::problem& problem, const pagmo::vector_double& dvs) const;
   std::string get_name() const { return "hormodular MPI"; }
   template <class Archive>
@@ -23,8 +28,10 @@ std::pair<int, int> mpiStart(int* argc, char*** argv);
 void mpiStop();  // tells the workers to stop (rank 0) or waits for that (workers), and finalises
 // Stops every rank at once: for a worker whose error rank 0 cannot know about.
 void mpiAbort(int exitCode);
-// The loop of ranks 1..K-1: evaluate what rank 0 sends, until told to stop.
+// The loop of ranks 1..K-1: evaluate what rank 0 sends, until told to stop. `problemFor(id)` gives
+// the problem a message names (made when first named, kept for the next).
 void runMpiWorker(const pagmo::problem& problem);
+void runMpiWorker(const std::function<pagmo::problem(unsigned id)>& problemFor);
 
 }  // namespace hormodular
 

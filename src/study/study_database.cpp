@@ -88,13 +88,12 @@ StudyDatabase StudyDatabase::create(const fs::path& file, const StudyDefinition&
     const StudyRobot& robot = study.robots[c.robot];
     cell.bind(1, c.name).bind(2, robot.name).bind(3, robot.given).bind(4, c.gaitModel).bind(5, c.terrain);
     cell.bind(6, study.configFor(c, study.seeds.front()).bounds.toString()).run();
-    const std::int64_t cellId = db->lastInsertId();
-    for (const unsigned seed : study.seeds)
-      run.bind(1, cellId)
-          .bind(2, static_cast<std::int64_t>(seed))
-          .bind(3, "runs/" + c.name + "/" + std::to_string(seed))
-          .run();
   }
+  for (const auto& r : study.runs())  // cells got ids 1, 2, … in their order
+    run.bind(1, static_cast<std::int64_t>(r.cell + 1))
+        .bind(2, static_cast<std::int64_t>(r.seed))
+        .bind(3, "runs/" + study.cells[r.cell].name + "/" + std::to_string(r.seed))
+        .run();
   db->exec("PRAGMA user_version = " + std::to_string(kSchemaVersion));
   transaction.commit();
   return StudyDatabase(std::move(db));

@@ -238,6 +238,21 @@ EvolutionConfig StudyDefinition::configFor(const StudyCell& cell, unsigned seed)
   return c;
 }
 
+std::vector<StudyDefinition::Run> StudyDefinition::runs() const {
+  std::vector<Run> out;
+  for (std::size_t c = 0; c < cells.size(); ++c)
+    for (const unsigned seed : seeds) out.push_back({c, seed});
+  return out;
+}
+
+GaitProblem StudyDefinition::problemOf(std::size_t index) const {
+  const Run run = runs().at(index);
+  const StudyCell& cell = cells[run.cell];
+  const StudyRobot& robot = robots[cell.robot];
+  const EvolutionConfig c = configFor(cell, run.seed);
+  return GaitProblem(robot.xml, robot.file.string(), c.settings, c.bounds, c.evaluationTime, c.protocol, c.evaluation);
+}
+
 std::string StudyDefinition::fingerprint() const {
   nlohmann::ordered_json j;
   j["name"] = name;

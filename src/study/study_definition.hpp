@@ -38,6 +38,15 @@ struct StudyDefinition {
 
   // The configuration of one replicate: the cell's robot bounds, gait model and terrain, the seed.
   EvolutionConfig configFor(const StudyCell& cell, unsigned seed) const;
+  // Every run, in the order they run: cell by cell, seed by seed (index i is the database's run i + 1
+  // and the MPI problem i).
+  struct Run {
+    std::size_t cell = 0;
+    unsigned seed = 0;
+  };
+  std::vector<Run> runs() const;
+  // The problem run `index` evolves (what an MPI worker evaluates for it).
+  GaitProblem problemOf(std::size_t index) const;
   // Everything that decides the study's results, as canonical JSON text (the robots by their
   // content): two definitions with the same fingerprint give the same runs.
   std::string fingerprint() const;

@@ -43,18 +43,18 @@ void removeUnfinishedStart(const fs::path& runFolder) {
 
 class StudyRunner {
  public:
-  StudyRunner(const StudyDefinition& study, fs::path folder, const pagmo::bfe& evaluator,
+  StudyRunner(const StudyDefinition& study, fs::path folder, const std::function<pagmo::bfe(std::size_t)>& evaluatorFor,
               const StudyRunOptions& options)
-      : study_(study), folder_(std::move(folder)), evaluator_(evaluator), options_(options) {}
+      : study_(study), folder_(std::move(folder)), evaluatorFor_(evaluatorFor), options_(options) {}
 
   void run() {
     openStudyFolder();
     runs_ = database_->runs();
     for (const auto& r : runs_)
       if (r.status == "done") ++runsDone_;
-    for (const auto& r : runs_) {
-      if (r.status == "done") continue;
-      runOne(r);
+    for (std::size_t i = 0; i < runs_.size(); ++i) {
+      if (runs_[i].status == "done") continue;
+      runOne(runs_[i], evaluatorFor_(i));
       ++runsDone_;
     }
   }
@@ -111,21 +111,21 @@ class StudyRunner {
     throw Error("the study has no cell " + name);
   }
 
-  void runOne(const RunRow& row) {
+  void runOne(const RunRow& row, const pagmo::bfe& evaluator) {
     const StudyCell& cell = cellNamed(row.cell);
     const fs::path runFolder = folder_ / row.folder;
     const double cpuStart = processCpuSeconds();
     auto cpu = [&] { return row.cpuSeconds + (processCpuSeconds() - cpuStart); };
     std::optional<EvolutionRun> run;
     if (fs::exists(runFolder / "checkpoint.bin")) {
-      run.emplace(EvolutionRun::resume(runFolder, evaluator_));
+      run.emplace(EvolutionRun::resume(runFolder, evaluator));
       if (options_.note)
         options_.note("resuming " + row.cell + " seed " + std::to_string(row.seed) + " at generation " +
                       std::to_string(run->generation()));
     } else {
       removeUnfinishedStart(runFolder);
       run.emplace(EvolutionRun::create(runFolder, study_.robots[cell.robot].file, study_.configFor(cell, row.seed),
-                                       false, evaluator_));
+                                       false, evaluator));
     }
     database_->markRunning(row.id);
     // Every generation the run holds, again: a kill between a checkpoint and its row loses nothing.
@@ -181,7 +181,7 @@ class StudyRunner {
 
   const StudyDefinition& study_;
   fs::path folder_;
-  const pagmo::bfe& evaluator_;
+  const std::function<pagmo::bfe(std::size_t)>& evaluatorFor_;
   const StudyRunOptions& options_;
   std::unique_ptr<FolderLock> lock_;
   std::optional<StudyDatabase> database_;
@@ -193,9 +193,15 @@ class StudyRunner {
 
 }  // namespace
 
+void runStudy(const StudyDefinition& study, const fs::path& folder,
+              const std::function<pagmo::bfe(std::size_t)>& evaluatorFor, const StudyRunOptions& options) {
+  StudyRunner(study, folder, evaluatorFor, options).run();
+}
+
 void runStudy(const StudyDefinition& study, const fs::path& folder, const pagmo::bfe& evaluator,
               const StudyRunOptions& options) {
-  StudyRunner(study, folder, evaluator, options).run();
+  runStudy(
+      study, folder, [&](std::size_t) { return evaluator; }, options);
 }
 
 }  // namespace hormodular::study

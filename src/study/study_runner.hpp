@@ -33,6 +33,11 @@ struct StudyRunOptions {
 // Makes the study folder (new or empty; with `resume`, one holding this study), locks it for the
 // whole run, and runs what is left: a run marked done is not run again, one in progress resumes
 // from its checkpoint. Refusals come before anything is written.
+// `evaluatorFor(i)` gives the evaluator of run i of study.runs() (threads: the same for all; MPI:
+// one naming the run's problem).
+void runStudy(const StudyDefinition& study, const std::filesystem::path& folder,
+              const std::function<pagmo::bfe(std::size_t run)>& evaluatorFor, const StudyRunOptions& options);
+// The same evaluator for every run.
 void runStudy(const StudyDefinition& study, const std::filesystem::path& folder, const pagmo::bfe& evaluator,
               const StudyRunOptions& options);
 

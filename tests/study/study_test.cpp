@@ -347,5 +347,43 @@ TEST(StudyCli, AKillMinus9CostsOnlyTheTimeAndTheReportGivesTheStatistics) {
   EXPECT_EQ(readAll(dir.path() / "mine.txt"), "x");
 }
 
+TEST(StudyCli, MpiRanksGiveTheSameStudyAsThreads) {
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun is not installed";
+  TempDir dir("hormodular-study-mpi");
+  const fs::path file = writeStudy(dir, smallStudy());
+  const std::string threads = (dir.path() / "threads").string(), mpi = (dir.path() / "mpi").string();
+  const auto t = testing::runShell(kEvolveBinary + " study " + file.string() + " -o " + threads + " --workers 2");
+  ASSERT_EQ(t.exitCode, 0) << t.out;
+  // Two runs of each of two cells: the workers make each run's problem when it is first named.
+  const auto m = testing::runShell(
+      "env ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -x ASAN_OPTIONS -n 3 " +
+      kEvolveBinary + " study " + file.string() + " -o " + mpi + " --mpi");
+  ASSERT_EQ(m.exitCode, 0) << m.out;
+  EXPECT_NE(m.out.find("MPI ranks"), std::string::npos) << m.out;
+  EXPECT_EQ(resultOf(mpi), resultOf(threads));
+  // A bad study file under MPI: one error, every rank stops.
+  writeAll(dir.path() / "bad.json", "{\"name\": \"x\"}");
+  const auto bad = testing::runShell(
+      "env ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -x "
+      "ASAN_OPTIONS -n 2 " +
+      kEvolveBinary + " study " + (dir.path() / "bad.json").string() + " -o " + (dir.path() / "none").string() +
+      " --mpi");
+  EXPECT_NE(bad.exitCode, 0);
+  EXPECT_NE(bad.out.find("\"robots\": missing"), std::string::npos) << bad.out;
+  EXPECT_FALSE(fs::exists(dir.path() / "none"));
+}
+
+TEST(Study, ASecondRunOfTheSameStudyFolderIsRefusedWhileTheFirstHoldsIt) {
+  TempDir dir("hormodular-study");
+  const StudyDefinition d = readStudyFile(writeStudy(dir, smallStudy()));
+  fs::create_directories(dir.path() / "out");
+  const FolderLock held(dir.path() / "out");  // as a running study holds it
+  const std::string error = runError([&] {
+    runStudy(d, dir.path() / "out", pagmo::bfe(ThreadEvaluator{1, nullptr}), StudyRunOptions{});
+  });
+  EXPECT_NE(error.find(std::to_string(::getpid())), std::string::npos) << error;
+  EXPECT_FALSE(fs::exists(dir.path() / "out" / kDatabaseFile));
+}
+
 }  // namespace
 }  // namespace hormodular::study
