@@ -123,7 +123,8 @@ hormodular_package(serial
   SOURCES src/serial/wire.cpp src/serial/serial_backend.cpp
   DEPENDS robot PRIVATE hormodular_firmware_protocol)
 hormodular_package(evolve
-  SOURCES src/evolve/gait_problem.cpp src/evolve/batch_de.cpp src/evolve/evaluators.cpp src/evolve/mpi.cpp src/evolve/evolution.cpp
+  SOURCES src/evolve/gait_problem.cpp src/evolve/batch_de.cpp src/evolve/evaluators.cpp src/evolve/mpi.cpp src/evolve/algorithms.cpp
+          src/evolve/run_folder.cpp src/evolve/evolution.cpp
   DEPENDS hormones sim PUBLIC Pagmo::pagmo Boost::serialization PRIVATE nlohmann_json::nlohmann_json)
 if(MPI_CXX_FOUND)
   target_compile_definitions(hormodular_evolve PRIVATE HORMODULAR_HAVE_MPI)
@@ -302,7 +303,7 @@ install(TARGETS ${HORMODULAR_EXPORTED} EXPORT hormodularTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY include/hormodular DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES firmware/common/protocol.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hormodular/firmware)
-install(DIRECTORY robots gaits hardware DESTINATION ${HORMODULAR_INSTALL_DATADIR})
+install(DIRECTORY robots gaits hardware studies DESTINATION ${HORMODULAR_INSTALL_DATADIR})
 install(EXPORT hormodularTargets NAMESPACE hormodular:: DESTINATION ${HORMODULAR_INSTALL_CMAKEDIR})
 configure_package_config_file(cmake/hormodularConfig.cmake.in ${PROJECT_BINARY_DIR}/hormodularConfig.cmake
   INSTALL_DESTINATION ${HORMODULAR_INSTALL_CMAKEDIR} PATH_VARS HORMODULAR_INSTALL_DATADIR)

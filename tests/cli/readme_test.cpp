@@ -2,7 +2,7 @@
 // Every ```console block of README.md is run, and what the program prints must be what the README
 // shows. A block is a list of "$ command" lines, each followed by the output it prints (stdout and
 // stderr together, as on a terminal). Commands run in a scratch folder that sees the repository's
-// robots/, gaits/ and tests/ (so README paths work and nothing is written into the checkout);
+// robots/, gaits/, studies/ and tests/ (so README paths work and nothing is written into the checkout);
 // `build/hormodular` is this build's binary (also for the bench/ scripts, through
 // HORMODULAR_BINARY). Files a block writes under docs/ must equal the repository's copies byte for
 // byte (the README's pictures).
@@ -156,7 +156,7 @@ fs::path scratchFolder() {
   const fs::path dir = fs::temp_directory_path() / ("hormodular-readme-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "docs/img");
-  for (const char* input : {"robots", "gaits", "tests", "scenarios", "bench"})
+  for (const char* input : {"robots", "gaits", "tests", "scenarios", "bench", "studies"})
     fs::create_directory_symlink(kSource / input, dir / input);
   return dir;
 }
