@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Terrains (README "Terrains"): what a simulated second costs on each ground, and the table of the
+# Terrains (docs/terrain.md): what a simulated second costs on each ground, and the table of the
 # three thesis robots × {flat, slope 5° and 10° up, rough 1 cm, rough 2 cm, steps 1.5 cm} ×
 # {shipped sinusoid, cpg, cpg-feedback}, each evolved on flat ground and on a terrain set (flat,
 # slope 5° rising along +x and along −x — so that walking downhill pays no more than uphill — two

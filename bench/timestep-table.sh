@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Speed of one gait per configuration and simulated seconds per CPU second, for each timestep, with
-# the default physics otherwise (README "Physics presets"; bench_physics compares the presets).
+# the default physics otherwise (docs/simulation.md "Physics presets"; bench_physics compares the presets).
 # Usage: bench/timestep-table.sh [seconds]   (default 30 simulated seconds per run)
 set -euo pipefail
 cd "$(dirname "$0")/.."

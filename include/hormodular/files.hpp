@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Reading input files, writing outputs, locking run folders and reading numbers: one way each, so
-// every subcommand makes the same promises (README, "What the program promises").
+// every subcommand makes the same promises (docs/cli.md "What the program promises").
 #pragma once
 
 #include <filesystem>

@@ -51,7 +51,7 @@ void addSettingsOptions(CLI::App* app, SettingsRequest& settings, bool manyTerra
                                   std::string("The ground (default flat): flat, slope:DEG[:AZIMUTH_DEG], "
                                               "rough:AMPLITUDE_M:WAVELENGTH_M[:SEED], steps:HEIGHT_M:DEPTH_M, "
                                               "heightmap:FILE:SIZE_X_M:SIZE_Y_M:MAX_HEIGHT_M (CSV or grey PNG), each "
-                                              "optionally with ,friction=F (README \"Terrains\")") +
+                                              "optionally with ,friction=F (docs/terrain.md)") +
                                       (manyTerrains ? "; give it several times to evolve for all of them" : ""));
   terrain->allow_extra_args(false);
   if (!manyTerrains) terrain->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::Throw);
@@ -89,7 +89,7 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
 
 void RunCli::addSimulateOptionsTo(CLI::App* app) {
   app->add_option("--scenario", scenario,
-                  "Timed events (detach, attach, fail, loss, clock; README \"Scenarios\"); tree protocol")
+                  "Timed events (detach, attach, fail, loss, clock; docs/hormones.md); tree protocol")
       ->check(CLI::ExistingFile);
   addTransportOptions(app, transport);
   app->add_flag("--threads", transport.threads,

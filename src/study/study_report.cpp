@@ -138,8 +138,8 @@ StudyReport readStudyReport(const fs::path& studyFolder) {
 
 std::string reportText(const StudyReport& report) {
   std::ostringstream out;
-  out << "study " << report.name << ": " << report.runsDone << " of " << report.runs << " runs done, "
-      << fixed(report.cpuSeconds, 0) << " CPU-s\n"
+  out << "study " << report.name << ": " << report.runsDone << " of " << report.runs << " runs done in "
+      << fixed(report.wallSeconds, 0) << " s of wall time (" << fixed(report.cpuSeconds, 0) << " CPU-s)\n"
       << "best speed over the seeds, cm/s (median [quartiles] min-max); evaluations to 90 % of a run's best\n";
   std::size_t width = 4;
   for (const auto& c : report.cells) width = std::max(width, c.name.size());
@@ -227,7 +227,7 @@ std::vector<fs::path> writeReportPlots(const StudyReport& report, const fs::path
   std::vector<BoxSample> boxes;
   for (const auto& c : report.cells) {
     const auto speeds = bestSpeeds(c);
-    if (!speeds.empty()) boxes.push_back({c.name, speeds});
+    if (!speeds.empty()) boxes.push_back({c.name, speeds, c.min, c.q1, c.median, c.q3, c.max});
   }
   if (!boxes.empty())
     written.push_back(plotBoxes(boxes, report.name + ": best speed per run", "speed (cm/s)", folder / "speeds.png"));

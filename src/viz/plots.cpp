@@ -156,21 +156,25 @@ fs::path plotBands(const std::vector<BandCurve>& curves, const std::string& titl
 fs::path plotBoxes(const std::vector<BoxSample>& samples, const std::string& title, const std::string& yLabel,
                    const fs::path& output) {
   std::string script = terminal(PlotFormat::Png), plot, tics;
+  std::ostringstream boxes;
+  boxes.precision(10);
   for (std::size_t i = 0; i < samples.size(); ++i) {
+    const BoxSample& b = samples[i];
+    const std::string x = std::to_string(i + 1);
+    boxes << x << ' ' << b.min << ' ' << b.q1 << ' ' << b.median << ' ' << b.q3 << ' ' << b.max << '\n';
     std::ostringstream rows;
     rows.precision(10);
-    for (const double v : samples[i].values) rows << v << '\n';
-    const std::string name = "B" + std::to_string(i), x = std::to_string(i + 1);
-    script += datablock(name, rows);
-    tics += std::string(tics.empty() ? "" : ", ") + label(samples[i].title) + " " + x;
-    plot += std::string(plot.empty() ? "plot " : ", ") + "$" + name + " using (" + x +
-            "):1 with boxplot lc 1 notitle, $" + name + " using (" + x + "):1 with points pt 7 ps 0.6 lc 7 notitle";
+    for (const double v : b.values) rows << x << ' ' << v << '\n';
+    script += datablock("P" + std::to_string(i), rows);
+    plot += ", $P" + std::to_string(i) + " using 1:2 with points pt 7 ps 0.6 lc 7 notitle";
+    tics += std::string(tics.empty() ? "" : ", ") + label(b.title) + " " + x;
   }
-  gnuplot(script +
-              "set grid ytics\nset style boxplot outliers pointtype 7\nset style data boxplot\n"
-              "set boxwidth 0.5\nset xtics rotate by -30 left (" +
-              tics + ")\nset xrange [0.5:" + std::to_string(samples.size() + 0.5) + "]\nset title " + label(title) +
-              "\nset ylabel " + label(yLabel) + "\nset bmargin 8\n" + plot + "\n",
+  script += datablock("BOXES", boxes);
+  gnuplot(script + "set grid ytics\nset boxwidth 0.4\nset xtics rotate by -30 left (" + tics + ")\nset xrange [0.5:" +
+              std::to_string(samples.size() + 0.5) + "]\nset title " + label(title) + "\nset ylabel " + label(yLabel) +
+              "\nset bmargin 8\nplot $BOXES using 1:3:2:6:5 with candlesticks whiskerbars lc 1 lw 1.5 notitle, "
+              "$BOXES using 1:4:4:4:4 with candlesticks lc 1 lw 2.5 notitle" +
+              plot + "\n",
           output);
   return output;
 }

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Every ```console block of README.md is run, and what the program prints must be what the README
-// shows. A block is a list of "$ command" lines, each followed by the output it prints (stdout and
-// stderr together, as on a terminal). Commands run in a scratch folder that sees the repository's
+// Every ```console block of README.md and of the guides in docs/ is run, and what the program prints
+// must be what the page shows (one test per page). A block is a list of "$ command" lines, each followed by the output
+// it prints (stdout and stderr together, as on a terminal). Commands run in a scratch folder that sees the repository's
 // robots/, gaits/, studies/ and tests/ (so README paths work and nothing is written into the checkout);
 // `build/hormodular` is this build's binary (also for the bench/ scripts, through
 // HORMODULAR_BINARY). Files a block writes under docs/ must equal the repository's copies byte for
@@ -62,6 +62,7 @@ std::string markerArgument(const std::string& line, const std::string& marker) {
 
 std::vector<ConsoleBlock> consoleBlocks(const fs::path& readme) {
   std::ifstream in(readme);
+  const std::string name = fs::relative(readme, kSource).string();
   std::vector<ConsoleBlock> blocks;
   ConsoleBlock pending;
   bool inConsole = false, inOtherFence = false;
@@ -77,7 +78,7 @@ std::vector<ConsoleBlock> consoleBlocks(const fs::path& readme) {
       } else if (!pending.commands.empty()) {
         pending.commands.back().expected.push_back(line);
       } else {
-        ADD_FAILURE() << "README.md:" << number << ": console output before any \"$ command\" line";
+        ADD_FAILURE() << name << ":" << number << ": console output before any \"$ command\" line";
       }
     } else if (inOtherFence) {
       if (line.rfind("```", 0) == 0) inOtherFence = false;
@@ -95,7 +96,7 @@ std::vector<ConsoleBlock> consoleBlocks(const fs::path& readme) {
       pending = {};  // markers belong to the block right after them
     }
   }
-  EXPECT_FALSE(inConsole) << "README.md: a ```console block is not closed";
+  EXPECT_FALSE(inConsole) << name << ": a ```console block is not closed";
   return blocks;
 }
 
@@ -161,46 +162,76 @@ fs::path scratchFolder() {
   return dir;
 }
 
-TEST(Readme, ConsoleExamplesShowWhatTheProgramPrints) {
-  const auto blocks = consoleBlocks(kSource / "README.md");
-  ASSERT_GE(blocks.size(), 5u) << "README.md has lost its console examples?";
+// README.md and every guide in docs/.
+std::vector<std::string> pages() {
+  std::vector<std::string> out;
+  for (const auto& entry : fs::directory_iterator(kSource / "docs"))
+    if (entry.path().extension() == ".md") out.push_back("docs/" + entry.path().filename().string());
+  std::sort(out.begin(), out.end());
+  out.insert(out.begin(), "README.md");
+  return out;
+}
+
+class ConsoleExamples : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ConsoleExamples, ShowWhatTheProgramPrints) {
+  const std::string page = GetParam();
+  const auto blocks = consoleBlocks(kSource / page);
   const std::string binary = HORMODULAR_BINARY;
   ::setenv("HORMODULAR_BINARY", binary.c_str(), 1);  // what the bench/ scripts run
-  int ran = 0;
   for (const auto& block : blocks) {
     if (block.skip) continue;
     const fs::path dir = scratchFolder();
     for (const auto& command : block.commands) {
-      SCOPED_TRACE("README.md:" + std::to_string(command.line) + ": $ " + command.text);
+      SCOPED_TRACE(page + ":" + std::to_string(command.line) + ": $ " + command.text);
       std::string shell = command.text;
       if (shell.rfind("build/hormodular ", 0) == 0)
         shell = binary + shell.substr(std::string("build/hormodular").size());
       const Output actual = runInShell(shell, dir);
       EXPECT_TRUE(matches(command.expected, 0, actual.lines, 0, block.varyingPrefixes))
-          << "the README shows:\n"
+          << "the page shows:\n"
           << joined(command.expected) << "the program printed (exit code " << actual.exitCode << "):\n"
           << joined(actual.lines);
       const bool showsAnError = std::any_of(command.expected.begin(), command.expected.end(), [](const std::string& l) {
         return l.find("error: ") != std::string::npos;
       });
       if (showsAnError) {
-        EXPECT_EQ(actual.exitCode, 1) << "the README shows an error: the program exits 1 on errors";
+        EXPECT_EQ(actual.exitCode, 1) << "the page shows an error: the program exits 1 on errors";
       } else {
-        EXPECT_EQ(actual.exitCode, 0) << "the README shows no error";
+        EXPECT_EQ(actual.exitCode, 0) << "the page shows no error";
       }
-      ++ran;
     }
     for (const auto& entry : fs::recursive_directory_iterator(dir / "docs")) {
       if (!entry.is_regular_file()) continue;
       const fs::path relative = fs::relative(entry.path(), dir);
-      SCOPED_TRACE("README.md:" + std::to_string(block.line) + ": the block wrote " + relative.string());
+      SCOPED_TRACE(page + ":" + std::to_string(block.line) + ": the block wrote " + relative.string());
       ASSERT_TRUE(fs::exists(kSource / relative)) << "the repository has no " << relative;
       EXPECT_TRUE(readBytes(entry.path()) == readBytes(kSource / relative))
           << relative << " differs from the repository's";
     }
     fs::remove_all(dir);
   }
-  EXPECT_GE(ran, 5);
+}
+
+INSTANTIATE_TEST_SUITE_P(Pages, ConsoleExamples, ::testing::ValuesIn(pages()),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string name;
+                           for (const char c : info.param)
+                             name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+                           return name;
+                         });
+
+// The pages and the guides hold the examples: none may lose them all unnoticed.
+TEST(Readme, ThePagesHoldTheirConsoleExamples) {
+  std::size_t run = 0;
+  for (const auto& page : pages()) {
+    const auto blocks = consoleBlocks(kSource / page);
+    for (const auto& block : blocks) run += block.skip ? 0 : block.commands.size();
+  }
+  EXPECT_GE(run, 25u);
+  EXPECT_GE(consoleBlocks(kSource / "README.md").size(), 1u);
+  for (const char* guide : {"docs/cli.md", "docs/hormones.md", "docs/simulation.md", "docs/terrain.md"})
+    EXPECT_GE(consoleBlocks(kSource / guide).size(), 2u) << guide;
 }
 
 // The matcher itself, so that a README block cannot pass by accident.

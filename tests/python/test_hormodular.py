@@ -191,9 +191,13 @@ def test_evolve_reports_every_generation_and_writes_a_run_folder(tmp_path):
 
 
 def test_the_readme_examples_run(tmp_path):
-    readme = open(os.path.join(SOURCE, "README.md"), encoding="utf-8").read()
-    blocks = re.findall(r"```python\n(.*?)```", readme, re.S)
-    assert len(blocks) >= 2, "the README has lost its Python examples"
+    """The Python blocks of the README and of the guides (but docs/python.md, which has its own test)."""
+    pages = ["README.md"] + sorted(os.path.join("docs", name) for name in os.listdir(os.path.join(SOURCE, "docs"))
+                                   if name.endswith(".md") and name != "python.md")
+    blocks = [block for page in pages
+              for block in re.findall(r"```python\n(.*?)```", open(os.path.join(SOURCE, page), encoding="utf-8").read(),
+                                      re.S)]
+    assert len(blocks) >= 2, "the README and the guides have lost their Python examples"
     env = dict(os.environ, MPLBACKEND="Agg")
     printed = ""
     for block in blocks:

@@ -259,7 +259,7 @@ TEST(Terrain, ARobotHoldingStillOnATwentyDegreeSlopeSlidesOnlyWithLowFriction) {
 // A height field of zeros is the flat floor, and a plateau the flat floor at its height. Not bit
 // for bit: MuJoCo 2.2.2 collides a box with a height field one triangular prism at a time (one
 // contact each, from libccd), not by the box–plane test, and the tripod walks 9 % slower on it
-// (README "Terrains"). A field in the wrong place or at the wrong height fails by far more.
+// (docs/terrain.md). A field in the wrong place or at the wrong height fails by far more.
 TEST(Terrain, AHeightmapOfZerosAndAPlateauWalkAsOnTheFlat) {
   Scratch scratch;
   const auto tripod = robot("multidof-7-tripod.xml");

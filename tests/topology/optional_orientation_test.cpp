@@ -156,8 +156,8 @@ TEST(OptionalOrientation, TheReadmesNewRobotLoadsAsTheReadmeSays) {
   EXPECT_EQ(robot->module(1).orientation, (Orientation{0, 0, 0}));
   EXPECT_EQ(robot->module(2).orientation, (Orientation{-90, 0, 90}));
   EXPECT_EQ(robot->module(2).at(Connector::Back)->rotation, 3);
-  EXPECT_NE(readTextFile(kSource / "README.md").find("```xml\n" + readTextFile(file) + "```\n"), std::string::npos)
-      << "README's \"Writing a new robot\" example differs from " << file;
+  EXPECT_NE(readTextFile(kSource / "docs/files.md").find("```xml\n" + readTextFile(file) + "```\n"), std::string::npos)
+      << "docs/files.md: its \"Writing a new robot\" example differs from " << file;
 }
 
 TEST(OptionalOrientation, ADraftWithoutOrientationsIsPlacedAsTheFileWouldBe) {

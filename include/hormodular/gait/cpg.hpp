@@ -29,7 +29,7 @@ namespace hormodular {
 NumberRule couplingRule();
 inline constexpr double kDefaultCoupling = 10.0;
 
-// Sensory feedback of the `cpg-feedback` model (docs/spec.md §4.2, README "Sensory feedback"):
+// Sensory feedback of the `cpg-feedback` model (docs/spec.md §4.2, docs/terrain.md "Sensory feedback"):
 //  - a tilt reflex, offset modulation: O + TILT · θ, where θ is the module's tilt about its own hinge
 //    axis away from how it lay at the start (IMU gravity, low-passed over kTiltTimeConstant so the
 //    gait's own rocking averages out): on a slope the joints lean into it (the vestibular reflex of

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The one default step of a run: MuJoCo's timestep (SimulationSettings::timestep, chosen from
-// measurements, see README) and the control period (RunOptions::controlPeriod), so that the two
+// measurements, docs/simulation.md) and the control period (RunOptions::controlPeriod), so that the two
 // defaults always fit together.
 #pragma once
 

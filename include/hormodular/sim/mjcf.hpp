@@ -69,7 +69,7 @@ Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& setti
                   const std::vector<SwitchableBolt>& bolts = {});
 Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& settings);
 
-// The most modules a model may have (README, "Limits"), measured on MuJoCo 2.2.2; the one place.
+// The most modules a model may have (docs/simulation.md "Robots of any size"), measured on MuJoCo 2.2.2; the one place.
 //  - Its mjData keeps the constraint rows against each other in one buffer sized by an int
 //    (12·rows² + 24·rows·dofs bytes under 2^31: about 13000 rows). A contact takes 4 rows and the
 //    capacity grows with the contacts the robot makes: a 1500-module robot failed before its first

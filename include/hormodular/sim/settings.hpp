@@ -27,11 +27,11 @@ enum class ServoLoop {
              // the same servo, stable and accurate at larger steps
 };
 
-// Physics and servo settings with documented defaults (README "Simulation settings"). The defaults
+// Physics and servo settings with documented defaults (docs/simulation.md). The defaults
 // are the preset "default"; physicsPreset() gives the others.
 struct SimulationSettings {
   ModuleShape module = cad::defaultModule();  // what the robot is built of (--module); withModule()
-  double timestep = kDefaultStepPeriod;       // s, MuJoCo timestep (chosen from measurements, see README)
+  double timestep = kDefaultStepPeriod;       // s, MuJoCo timestep (chosen from measurements, docs/simulation.md)
   double friction = 1.0;                      // sliding friction coefficient of every contact
   double torqueLimit = module.servoTorque;    // N·m, servo stall torque (the module's servo)
   double speedLimit = module.servoSpeed;      // rad/s, servo top speed

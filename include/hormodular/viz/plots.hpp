@@ -26,10 +26,12 @@ struct BandCurve {
 std::filesystem::path plotBands(const std::vector<BandCurve>& curves, const std::string& title,
                                 const std::string& xLabel, const std::string& yLabel,
                                 const std::filesystem::path& output);
-// One box (quartiles, whiskers to the extremes) and its points per sample.
+// One box per sample — the quartiles and the median as given (so that a plot shows the numbers of
+// its table, whatever quantile rule made them), whiskers to the extremes — and its points.
 struct BoxSample {
   std::string title;
   std::vector<double> values;
+  double min = 0, q1 = 0, median = 0, q3 = 0, max = 0;
 };
 std::filesystem::path plotBoxes(const std::vector<BoxSample>& samples, const std::string& title,
                                 const std::string& yLabel, const std::filesystem::path& output);

@@ -254,7 +254,7 @@ _DEFAULTS = _core.default_settings()
 
 @dataclass(frozen=True)
 class Settings:
-    """Physics and servo settings (README "Simulation settings"), with their documented defaults.
+    """Physics and servo settings (docs/simulation.md), with their documented defaults.
     The keys are a settings file's. ``torque_limit_nm`` and ``speed_limit_rad_s`` of None are the
     module's servo. :meth:`preset` gives the settings of a named preset (``"round1"``)."""
 
@@ -522,8 +522,8 @@ def simulate(robot, genotype=None, *, controller=None, program=None, gaits=None,
     ``protocol`` ("thesis", "tree"), ``gait_model`` ("sinusoid", "cpg"), ``imu_noise`` (degrees),
     ``seed``, ``frequency`` (Hz, for genotype files without one), the concurrent transport
     (``loss``, ``duplicate``, ``latency_ms``, ``drift_ppm``, ``random_phase``), ``threads``,
-    ``scenario`` (a file), ``terrain`` (a spec: "slope:10", "rough:0.02:0.25:7", …; README
-    "Terrains"). ``sample_period=None`` skips the trajectory; ``trace=True`` keeps every
+    ``scenario`` (a file), ``terrain`` (a spec: "slope:10", "rough:0.02:0.25:7", …;
+    docs/terrain.md). ``sample_period=None`` skips the trajectory; ``trace=True`` keeps every
     hormone delivered. Ctrl-C stops it within a second (KeyboardInterrupt).
     """
     robot = _robot(robot)
