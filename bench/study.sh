@@ -21,12 +21,18 @@ cat > "$out/small.json" <<JSON
 JSON
 TIMEFORMAT='%U %S'
 cpu() { { time "$@" > /dev/null 2>&1; } 2>&1 | /usr/bin/python3 -c 'import sys; u, s = map(float, sys.stdin.read().split()); print(u + s)'; }
+byhand() {
+  for s in 1 2 3 4; do
+    env PATH=/nonexistent "$bin" evolve "$robot" --out "$out/byhand/$s" --seed "$s" --population 10 --generations 8 \
+      --eval-time 5 --workers 1 --no-video
+  done
+}
 study_cpu=() byhand_cpu=()
 for r in $(seq "$repeat"); do
   rm -rf "$out/study" "$out/byhand"
   study_cpu+=("$(cpu "$bin" study "$out/small.json" -o "$out/study" --workers 1)")
   mkdir -p "$out/byhand"
-  byhand_cpu+=("$(cpu env PATH=/nonexistent bash -c "for s in 1 2 3 4; do '$bin' evolve '$robot' --out '$out/byhand/\$s' --seed \$s --population 10 --generations 8 --eval-time 5 --workers 1 --no-video || exit 1; done")")
+  byhand_cpu+=("$(cpu byhand)")
 done
 /usr/bin/python3 - "${study_cpu[*]}" "${byhand_cpu[*]}" <<'PY'
 import statistics, sys
