@@ -119,12 +119,14 @@ bool isReportFile(const std::string& name) {
 
 void runReportCommand(const ReportArgs& args) {
   const study::StudyReport report = study::readStudyReport(args.folder);
+  // The report folder is checked before anything is printed or drawn.
+  std::optional<OutputFolder> folder;
+  if (!args.out.empty()) folder.emplace(args.out, ".hormodular-study-report", isReportFile);
   const std::string text = study::reportText(report);
   const std::string json = study::reportJson(report).dump(2) + "\n";
   std::cout << (args.json ? json : text);
-  if (args.out.empty()) return;
-  OutputFolder folder(args.out, ".hormodular-study-report", isReportFile);
-  const auto& temporary = folder.temporaryPath();
+  if (!folder) return;
+  const auto& temporary = folder->temporaryPath();
   writeFileAtomically(temporary / "report.txt", text);
   writeFileAtomically(temporary / "report.json", json);
   std::vector<std::filesystem::path> plots;
@@ -133,7 +135,7 @@ void runReportCommand(const ReportArgs& args) {
   } catch (const Error& e) {
     std::cerr << "note: no plots: " << e.what() << "\n";
   }
-  folder.commit();
+  folder->commit();
   std::cerr << "report folder " << args.out << ": report.txt, report.json";
   for (const auto& plot : plots) std::cerr << ", " << plot.filename().string();
   std::cerr << "\n";

@@ -345,6 +345,11 @@ TEST(StudyCli, AKillMinus9CostsOnlyTheTimeAndTheReportGivesTheStatistics) {
   const auto refused = testing::runShell(kEvolveBinary + " study report " + killed + " -o " + dir.path().string());
   EXPECT_EQ(refused.exitCode, 1) << refused.out;
   EXPECT_EQ(readAll(dir.path() / "mine.txt"), "x");
+  // … before anything is printed (regression: the report came out, then the refusal).
+  EXPECT_EQ(refused.out.rfind("error: ", 0), 0u) << refused.out;
+  const auto onAFile = testing::runShell(kEvolveBinary + " study report " + killed + " -o " + file.string());
+  EXPECT_EQ(onAFile.exitCode, 1) << onAFile.out;
+  EXPECT_EQ(onAFile.out, "error: " + file.string() + ": exists and is not a folder\n");
 }
 
 TEST(StudyCli, MpiRanksGiveTheSameStudyAsThreads) {
