@@ -14,7 +14,7 @@ echo "built $(basename "$deb") ($(du -h "$deb" | cut -f1))"
 fields=$(dpkg-deb -f "$deb" Package Version Architecture Depends)
 echo "$fields"
 grep -q '^Package: hormodular$' <<< "$fields"
-for library in libmujoco libpagmo libtinyxml2 libglfw3 python3-numpy ffmpeg; do
+for library in libmujoco libpagmo libtinyxml2 libglfw3 libsqlite3 python3-numpy ffmpeg; do
   grep -q "^Depends:.*$library" <<< "$fields" || { echo "Depends lacks $library" >&2; exit 1; }
 done
 dpkg-deb -x "$deb" "$work/root"
@@ -22,6 +22,8 @@ usr=$work/root/usr
 "$usr/bin/hormodular" --version
 "$usr/bin/hormodular" inspect "$usr/share/hormodular/robots/multidof-7-tripod.xml" | head -3
 "$usr/bin/hormodular" evolve --help | grep -q -- '--resume'
+# The shipped study's report, read from the installed (read-only) database.
+"$usr/bin/hormodular" study report "$usr/share/hormodular/studies/thesis-results" | grep -q "30 of 30 runs done"
 test -f "$usr/share/man/man1/hormodular.1"
 test -f "$usr/share/hormodular/gaits/thesis/T1.txt"
 if [ -d "$build/firmware" ]; then test -f "$usr/share/hormodular/firmware/hormodular-master.hex"; fi
