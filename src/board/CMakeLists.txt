@@ -25,7 +25,7 @@ find_package(Threads REQUIRED)
 find_library(HORMODULAR_UTIL_LIBRARY util)  # openpty(); part of libc since glibc 2.34
 
 hormodular_package(board
-  SOURCES emulated_board.cpp
+  SOURCES emulated_board.cpp board_host.cpp board_i2c.cpp
   DEPENDS core PRIVATE ${HORMODULAR_SIMAVR_TARGET} Threads::Threads)
 if(HORMODULAR_UTIL_LIBRARY)
   target_link_libraries(hormodular_board PRIVATE ${HORMODULAR_UTIL_LIBRARY})
