@@ -109,7 +109,7 @@ hormodular_package(hormones
           src/hormones/hormone_controller.cpp src/hormones/protocol_outcome.cpp src/hormones/keyed_gait.cpp src/hormones/threaded_run.cpp
   DEPENDS robot)
 hormodular_package(sim
-  SOURCES src/sim/settings.cpp src/sim/mjcf.cpp src/sim/mujoco_backend.cpp src/sim/simulation_pool.cpp
+  SOURCES src/sim/settings.cpp src/sim/mjcf.cpp src/sim/mjcf_sections.cpp src/sim/mujoco_backend.cpp src/sim/simulation_pool.cpp
           src/sim/scenario_run.cpp src/sim/scenario_recording.cpp src/sim/terrain.cpp
   DEPENDS hormones cad PUBLIC mujoco::mujoco PRIVATE nlohmann_json::nlohmann_json PNG::PNG)
 # The firmware's wire protocol, shared by the AVR firmware, the serial backend and the emulator.
