@@ -191,6 +191,20 @@ TEST(Study, EveryRunIsTheEvolveRunOfItsCellAndSeedAndTheDatabaseHoldsItAll) {
   ASSERT_EQ(report.cells.size(), 2u);
   EXPECT_EQ(report.runsDone, 4u);
   EXPECT_EQ(report.cells[1].max, 100 * byHand.bestSpeed());
+  // Evaluations to 90 %: those done when the best so far first reached 90 % of the run's best.
+  unsigned long to90 = 0;
+  double bestSoFar = -1e300;
+  for (const auto& r : byHand.log()) {
+    bestSoFar = std::max(bestSoFar, r.best);
+    if (bestSoFar >= 0.9 * 100 * byHand.bestSpeed()) {
+      to90 = r.evaluations;
+      break;
+    }
+  }
+  ASSERT_EQ(report.cells[1].runs.size(), 2u);
+  EXPECT_EQ(report.cells[1].runs[1].seed, 4u);
+  EXPECT_EQ(report.cells[1].runs[1].evaluationsTo90, to90);
+  EXPECT_GT(to90, 0u);
   ASSERT_EQ(report.comparisons.size(), 1u);
   EXPECT_EQ(report.comparisons[0].a, "multidof-7-tripod/sinusoid/flat");
   const auto json = reportJson(report);
