@@ -103,11 +103,21 @@ hormodular_package(gait
 hormodular_package(robot
   SOURCES src/robot/runner.cpp src/robot/imu.cpp src/robot/scenario.cpp
   DEPENDS gait)
+# The module firmware's C sources (firmware/module/) built for the host: `--program firmware` runs
+# them in every simulated module; avr-gcc builds the same files for a module's own MCU.
+add_library(hormodular_module_firmware STATIC firmware/module/frame.c firmware/module/module.c)
+add_library(hormodular::module_firmware ALIAS hormodular_module_firmware)
+set_target_properties(hormodular_module_firmware PROPERTIES EXPORT_NAME module_firmware C_STANDARD 11)
+target_include_directories(hormodular_module_firmware PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/firmware/module>)
+target_compile_options(hormodular_module_firmware PRIVATE ${HORMODULAR_WARNINGS})
+target_link_libraries(hormodular_module_firmware PRIVATE m)
+set_property(GLOBAL APPEND PROPERTY HORMODULAR_PACKAGES hormodular_module_firmware)
 hormodular_package(hormones
   SOURCES src/hormones/hormone.cpp src/hormones/protocol.cpp src/hormones/protocols.cpp src/hormones/gait_library.cpp
           src/hormones/module_program.cpp src/hormones/thesis_program.cpp src/hormones/tree_program.cpp
           src/hormones/hormone_controller.cpp src/hormones/protocol_outcome.cpp src/hormones/keyed_gait.cpp src/hormones/threaded_run.cpp
-  DEPENDS robot)
+          src/hormones/hormone_frames.cpp src/hormones/firmware_program.cpp
+  DEPENDS robot PRIVATE hormodular_module_firmware)
 hormodular_package(sim
   SOURCES src/sim/settings.cpp src/sim/mjcf.cpp src/sim/mjcf_sections.cpp src/sim/mujoco_backend.cpp src/sim/simulation_pool.cpp
           src/sim/scenario_run.cpp src/sim/scenario_recording.cpp src/sim/terrain.cpp
@@ -156,6 +166,7 @@ add_executable(hormodular
   src/cli/cmd_board.cpp
   src/cli/cmd_generate_robot.cpp
   src/cli/cmd_module_cad.cpp
+  src/cli/cmd_module_firmware.cpp
 )
 # Studies: a grid of evolution runs in one SQLite database (src/study/), above the application layer
 # and evolution.
@@ -174,6 +185,7 @@ foreach(program hormodular hormodular_evolve_program)
   set_target_properties(${program} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endforeach()
 target_link_libraries(hormodular PRIVATE hormodular_cli_common glfw)
+target_compile_definitions(hormodular PRIVATE HORMODULAR_FIRMWARE_SOURCE_DIR="${PROJECT_SOURCE_DIR}/firmware")
 target_link_libraries(hormodular_evolve_program PRIVATE hormodular_cli_common hormodular_evolve hormodular_study)
 add_dependencies(hormodular hormodular_evolve_program)  # `hormodular evolve` needs it beside it
 # The man page, from the program's own --help texts.

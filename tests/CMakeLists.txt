@@ -15,7 +15,8 @@ endfunction()
 hormodular_test(topology_tests topology/local_id_test.cpp topology/orientation_test.cpp topology/robot_file_test.cpp
   topology/optional_orientation_test.cpp topology/robot_writer_test.cpp topology/random_robot_test.cpp)
 hormodular_test(gait_tests gait/oscillator_test.cpp gait/tables_test.cpp)
-hormodular_test(cli_tests cli/cli_test.cpp cli/seed_files_test.cpp cli/robot_files_cli_test.cpp cli/readme_test.cpp)
+hormodular_test(cli_tests cli/cli_test.cpp cli/seed_files_test.cpp cli/robot_files_cli_test.cpp cli/readme_test.cpp
+  cli/module_firmware_test.cpp)
 add_dependencies(cli_tests hormodular)
 hormodular_test(hostile_input_tests cli/hostile_input_test.cpp cli/hostile_scenarios_test.cpp
   cli/hostile_limits_test.cpp)
@@ -26,7 +27,9 @@ hormodular_test(sim_tests sim/simulation_test.cpp sim/random_robot_sim_test.cpp 
 target_link_libraries(sim_tests PRIVATE PNG::PNG)
 add_dependencies(sim_tests hormodular)
 hormodular_test(hormone_tests hormones/protocol_test.cpp hormones/isolation_test.cpp hormones/evolved_gaits_test.cpp
-  hormones/tree_protocol_test.cpp hormones/reconfiguration_test.cpp hormones/cpg_test.cpp)
+  hormones/tree_protocol_test.cpp hormones/reconfiguration_test.cpp hormones/cpg_test.cpp
+  hormones/firmware_program_test.cpp)
+target_link_libraries(hormone_tests PRIVATE hormodular::module_firmware)
 hormodular_test(evolve_tests evolve/evolve_test.cpp evolve/protocol_registry_test.cpp)
 hormodular_test(viz_tests viz/render_test.cpp viz/mesh_render_test.cpp)
 

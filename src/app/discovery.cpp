@@ -45,7 +45,10 @@ Discovery runDiscovery(const DiscoverRequest& args, Diagnostics* notes) {
   if (d.transport.concurrent() && args.threads)
     throw Error("--threads runs the lock-step protocol on threads: it does not combine with the concurrent transport");
   ModuleProgramSetup setup{d.protocol, d.gaits};
-  setup.program = args.program;
+  if (args.program && args.firmware)
+    throw Error(spelled("--program", args.style) +
+                " firmware runs the module firmware, not a module program of your own");
+  setup.program = args.firmware ? firmwareProgramFor(d.protocol, nullptr, args.style) : args.program;
   if (args.threads) d.threaded = runProtocolThreaded(d.loaded.robot, setup);
   d.outcome = d.threaded ? d.threaded->protocol : runProtocolDry(d.loaded.robot, setup, d.transport);
   if (d.outcome.configuration) d.configuration = configurationText(d.protocol, *d.outcome.configuration);

@@ -103,6 +103,7 @@ struct RunRequest {
   TransportSettings transport;   // loss, latency, … (seed and period filled in by prepareRun)
   std::string scenario;          // a scenario file (simulate)
   ModuleProgramFactory program;  // every module runs this program instead of the protocol's
+  bool firmware = false;         // --program firmware: every module runs the module firmware (host build)
   ControllerFactory controller;  // the robot runs this controller instead of the hormones
   OptionStyle style = OptionStyle::Cli;
 };
@@ -117,6 +118,7 @@ struct DiscoverRequest {
   std::uint64_t seed = 1;
   bool threads = false;
   ModuleProgramFactory program;
+  bool firmware = false;  // --program firmware
   OptionStyle style = OptionStyle::Cli;
 };
 

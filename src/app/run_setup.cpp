@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "hormodular/files.hpp"
+#include "hormodular/hormones/firmware_program.hpp"
 #include "hormodular/hormones/protocol.hpp"
 #include "hormodular/sim/scenario_run.hpp"
 #include "hormodular/viz/render.hpp"
@@ -43,6 +44,16 @@ std::vector<std::filesystem::path> frequencyTablesFor(const std::filesystem::pat
   return tables;
 }
 
+ModuleProgramFactory firmwareProgramFor(const Protocol& protocol, const GaitModel* model, OptionStyle style) {
+  const std::string named = spelled("--program", style) + " firmware";
+  if (protocol != Protocol::tree())
+    throw Error(named + ": the module firmware speaks the tree protocol, not the " + protocol.name() + " protocol");
+  if (model && !firmwareRunsGaitModel(model->name()))
+    throw Error(named + ": the module firmware runs the " + kFirmwareGaitModelsText + " gait model, not " +
+                model->name());
+  return firmwareModuleProgram();
+}
+
 GaitModelPtr chooseGaitModel(const std::string& option, const GaitLibrary& gaits, OptionStyle style) {
   const GaitModels models;
   const std::string named = spelled("--gait-model", style);
@@ -65,13 +76,11 @@ Protocol chooseProtocol(const std::string& option, const std::optional<std::file
   return gaitFolder && std::filesystem::is_directory(*gaitFolder) ? gaitFolderProtocol(*gaitFolder) : Protocol::tree();
 }
 
-namespace {
 void addFolderFiles(const std::filesystem::path& folder, std::vector<std::filesystem::path>* files) {
   std::error_code ec;
   for (const auto& entry : std::filesystem::directory_iterator(folder, ec))
     if (entry.is_regular_file()) files->push_back(entry.path());
 }
-}  // namespace
 
 GlBackend glBackendFromEnvironment() {
   const char* name = std::getenv("HORMODULAR_GL");
@@ -108,6 +117,8 @@ PreparedRun prepareRun(const RunRequest& args, Diagnostics* notes) {
   if (const auto& folder = run.loaded.robot->gaitTableFolder()) addFolderFiles(*folder, &run.inputs);
   if (const auto& frequencies = run.loaded.robot->frequencyTable()) run.inputs.push_back(*frequencies);
   run.settings = args.sim.resolve();
+  if (args.program && args.firmware)
+    throw Error(named("--program") + " firmware runs the module firmware, not a module program of your own");
   if (args.program && args.controller)
     throw Error("a run takes either a module program or a controller of its own, not both");
   const bool hasParams = !args.params.empty() || !args.paramsText.empty();
@@ -123,7 +134,7 @@ PreparedRun prepareRun(const RunRequest& args, Diagnostics* notes) {
     if (args.openLoop && args.controller) throw Error("a run takes either a genotype or a controller, not both");
     if (args.openLoop && !hasParams)
       throw Error("--open-loop needs --params GENOTYPE (one \"A O Phi\" line per module, then f)");
-    if (args.program) throw Error("a module program runs in the hormone controller, not with " + what);
+    if (args.program || args.firmware) throw Error("a module program runs in the hormone controller, not with " + what);
     if (!args.protocol.empty()) throw Error(named("--protocol") + " applies to the hormone controller, not to " + what);
     if (!args.gaitModel.empty() || args.noDefaultGait)
       throw Error(named("--gait-model") + " and " + named("--no-default-gait") +
@@ -172,7 +183,7 @@ PreparedRun prepareRun(const RunRequest& args, Diagnostics* notes) {
       throw Error("the concurrent transport (" + transportNames + ", clock events): the " + protocol.name() +
                   " protocol does not run on it (" + named("--protocol") + " tree)");
     ModuleProgramSetup drySetup{protocol, nullptr};
-    drySetup.program = args.program;
+    drySetup.program = args.firmware ? firmwareProgramFor(protocol, nullptr, style) : args.program;
     run.outcome = runProtocolDry(run.loaded.robot, drySetup);
     if (!args.program) checkProtocolAgrees(*run.outcome, robot);  // a program of your own may do as it likes
     auto gaits = std::make_shared<GaitLibrary>();
@@ -203,8 +214,10 @@ PreparedRun prepareRun(const RunRequest& args, Diagnostics* notes) {
     ModuleProgramSetup setup{protocol, gaits};
     setup.gaitModel = chooseGaitModel(args.gaitModel, *gaits, style);
     setup.defaultGait = !args.noDefaultGait;
-    setup.program = args.program;
+    setup.program = args.firmware ? firmwareProgramFor(protocol, setup.gaitModel.get(), style) : args.program;
     if (args.program) run.description = "hormone controller with a module program of your own";
+    run.moduleProgram = args.firmware ? "firmware" : args.program ? "own" : "cpp";
+    if (args.firmware) run.description = "hormone controller, every module running the module firmware (host build)";
     run.gaitModel = setup.gaitModel;
     run.defaultGait = setup.defaultGait;
     run.makeController = [robotPtr, setup, transport] {

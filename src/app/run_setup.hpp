@@ -34,6 +34,7 @@ struct PreparedRun {
   double gaitFrequency = 0;                   // Hz; 0 when no gait will run
   std::string description;                    // "hormone controller" / "open-loop gait from FILE"
   bool ownController = false;                 // the request's own controller drives the joints
+  std::string moduleProgram = "cpp";          // what the modules run: cpp, firmware, or own
   std::vector<std::filesystem::path> inputs;  // every file read: no output may replace one
   std::optional<Scenario> scenario;           // --scenario
   // A fresh controller with the same inputs (for restarting a viewer).
@@ -58,6 +59,13 @@ std::vector<std::filesystem::path> frequencyTablesFor(const std::filesystem::pat
 std::string formatOptional(const std::optional<long>& v);
 
 // What `--gait-model` says (checked against what the gait folders hold), else the folders' model.
+// Appends the regular files in `folder` (a run's inputs: no output may replace one).
+void addFolderFiles(const std::filesystem::path& folder, std::vector<std::filesystem::path>* files);
+
+// --program firmware: the module firmware's program factory, after checking that it runs this
+// protocol and gait model (nullptr for a null model: discovery only). Throws Error naming --program.
+ModuleProgramFactory firmwareProgramFor(const Protocol& protocol, const GaitModel* model, OptionStyle style);
+
 GaitModelPtr chooseGaitModel(const std::string& option, const GaitLibrary& gaits, OptionStyle style = OptionStyle::Cli);
 
 // What `--protocol` says, else the protocol `gaitFolder` was made for (the tree protocol without one).

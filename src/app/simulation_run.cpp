@@ -6,6 +6,7 @@
 
 #include "app/stopwatch.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/hormones/firmware_program.hpp"
 #include "hormodular/hormones/protocol.hpp"
 #include "hormodular/robot/sensors.hpp"
 
@@ -66,6 +67,17 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
   if (hormones) {
     const bool thesis = !hormones->protocol().usesIndex();  // configuration IDs, not signatures
     j["protocol"] = protocolName(hormones->protocol());
+    j["program"] = run.moduleProgram;
+    if (run.moduleProgram == "firmware") {
+      FirmwareFrameCounts total;
+      for (size_t i = 0; i < hormones->moduleCount(); ++i)
+        if (const auto counts = firmwareFrameCounts(hormones->program(i))) {
+          total.dropped += counts->dropped;
+          total.overflow += counts->overflow;
+          total.ignored += counts->ignored;
+        }
+      j["firmware_frames"] = {{"dropped", total.dropped}, {"overflow", total.overflow}, {"ignored", total.ignored}};
+    }
     j["configuration_recognised"] = recognised;
     j["configuration"] = found ? nlohmann::json(configurationText(hormones->protocol(), *found)) : nlohmann::json();
     if (thesis) j["configuration_id"] = found ? nlohmann::json(*found) : nlohmann::json();

@@ -100,6 +100,7 @@ void registerDiscoverCommand(CLI::App& app) {
   auto args = std::make_shared<DiscoverArgs>();
   sub->add_option("robot", args->robot, "Robot file (XML)")->required();
   sub->add_option("--protocol", args->protocol, "thesis or tree (default: the gait folder's; tree without one)");
+  addProgramOption(sub, args->firmware);
   sub->add_option("--gaits", args->gaits, "Gait folder: show each module's parameters")->check(CLI::ExistingDirectory);
   addTransportOptions(sub, args->transport);
   addNumberOption(sub, "--seed", args->seed, options::seed().rule,

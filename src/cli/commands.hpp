@@ -32,6 +32,7 @@ void registerDriveCommand(CLI::App& app);
 void registerBoardCommand(CLI::App& app);
 void registerGenerateRobotCommand(CLI::App& app);
 void registerModuleCadCommand(CLI::App& app);
+void registerModuleFirmwareCommand(CLI::App& app);
 
 // Notes and warnings go to stderr so that stdout stays machine-readable.
 void printDiagnostics(const Diagnostics& diagnostics);

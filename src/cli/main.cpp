@@ -54,5 +54,6 @@ int main(int argc, char** argv) {
   hormodular::cli::registerBoardCommand(app);
   hormodular::cli::registerGenerateRobotCommand(app);
   hormodular::cli::registerModuleCadCommand(app);
+  hormodular::cli::registerModuleFirmwareCommand(app);
   return hormodular::cli::runCommandLine(app, argc, argv);
 }

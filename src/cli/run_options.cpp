@@ -77,6 +77,7 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
                   "Gait model: sinusoid, cpg (coupled oscillators) or cpg-feedback (with sensory feedback; default: "
                   "what the gait folder records, else "
                   "sinusoid)");
+  addProgramOption(app, firmware);
   app->add_flag("--no-default-gait", noDefaultGait,
                 "Tree protocol: a configuration with no gait table holds still (default: it runs the default gait)");
   addNumberOption(app, options::imuNoise(), imuNoise);
@@ -94,6 +95,19 @@ void RunCli::addSimulateOptionsTo(CLI::App* app) {
   addTransportOptions(app, transport);
   app->add_flag("--threads", transport.threads,
                 "Run every module program on its own thread (lock-step; the same results as one thread)");
+}
+
+void addProgramOption(CLI::App* app, bool& firmware) {
+  app->add_option_function<std::string>(
+         "--program", [&firmware](const std::string& program) { firmware = program == "firmware"; },
+         "What every module runs: cpp (the C++ module program, default) or firmware (the module firmware's C, "
+         "firmware/module/, built for this computer: tree protocol, sinusoid or cpg)")
+      ->check([](const std::string& program) {
+        return program.empty() || program == "cpp" || program == "firmware"
+                   ? std::string()  // empty: refuseEmptyValues() says so
+                   : "\"" + program + "\" is not a module program (cpp or firmware)";
+      })
+      ->multi_option_policy(CLI::MultiOptionPolicy::Throw);
 }
 
 void addTransportOptions(CLI::App* app, TransportSettings& transport) {

@@ -30,6 +30,7 @@ struct RunCli : RunRequest {
 };
 
 // --loss, --duplicate, --latency-ms, --drift-ppm, --random-phase (simulate and discover).
+void addProgramOption(CLI::App* app, bool& firmware);  // --program cpp|firmware
 void addTransportOptions(CLI::App* app, TransportSettings& transport);
 
 // A numeric option of the option table (app/run_request.hpp), with its rule and help.

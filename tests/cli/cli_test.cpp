@@ -406,6 +406,35 @@ TEST(CliHormones, UnknownTreeConfigurationNamesItsSignatureAndHowToEvolveIt) {
       << held.out;
 }
 
+// The module firmware's C, built for the host, in every module: the C++ program's keys, steps and walk.
+TEST(CliHormones, TheModuleFirmwareWalksTheTripodAsTheCppProgramDoes) {
+  const std::string tripod = kSourceDir + "/robots/multidof-7-tripod.xml --gaits " + kSourceDir + "/gaits/tree";
+  const auto discover = [&](const std::string& program) {
+    const auto r = run("discover " + tripod + " --json --program " + program);
+    EXPECT_EQ(r.exitCode, 0) << r.out;
+    return nlohmann::json::parse(r.out);
+  };
+  const auto cpp = discover("cpp"), firmware = discover("firmware");
+  EXPECT_EQ(cpp["configuration"], firmware["configuration"]);
+  EXPECT_EQ(cpp["discovery_steps"], firmware["discovery_steps"]);
+  ASSERT_EQ(cpp["modules"].size(), 7u);
+  for (size_t i = 0; i < 7; ++i) {
+    EXPECT_EQ(cpp["modules"][i]["key"], firmware["modules"][i]["key"]) << i;
+    EXPECT_EQ(cpp["modules"][i]["discovered_step"], firmware["modules"][i]["discovered_step"]) << i;
+  }
+  for (const std::string model : {"sinusoid", "cpg"}) {
+    const std::string simulate = "simulate " + tripod + " --time 8 --json --gait-model " + model + " --program ";
+    const auto a = nlohmann::json::parse(run(simulate + "cpp").out);
+    const auto b = nlohmann::json::parse(run(simulate + "firmware").out);
+    EXPECT_EQ(a["program"], "cpp");
+    EXPECT_EQ(b["program"], "firmware");
+    EXPECT_EQ(b["firmware_frames"], nlohmann::json::parse(R"({"dropped": 0, "overflow": 0, "ignored": 0})"));
+    const double speed = a["speed_cm_s"].get<double>();
+    EXPECT_GT(speed, 5.0) << model;
+    EXPECT_NEAR(b["speed_cm_s"].get<double>(), speed, 0.05 * speed) << model;
+  }
+}
+
 // The thesis protocol on a robot it was not made for: refused before the run, named in discover.
 TEST(CliHormones, ThesisProtocolWithSeveralHeadsIsRefused) {
   const auto r = run("simulate " + kRobots + "walker-6.xml --time 1 --gaits " + kSourceDir + "/gaits/thesis");

@@ -752,6 +752,18 @@ TEST(HostileNames, TheGaitModelOptionsRefuseEmptyTwiceWrongCommandAndBadCompany)
        "bounds: \"inf\" is not a number"},
       {"evolve " + kTripod + " --out /no/such/folder --loss 0.1 --protocol thesis",
        "the thesis protocol does not run on the concurrent transport"},
+      {"simulate " + kTripod + " --program ''", "--program: the value is empty"},
+      {"simulate " + kTripod + " --program java", "--program: \"java\" is not a module program (cpp or firmware)"},
+      {"simulate " + kTripod + " --program firmware --program cpp", "--program: given 2 times; give it once"},
+      {"simulate " + kTripod + " --program firmware --gaits " + kSource + "/gaits/thesis",
+       "--program firmware: the module firmware speaks the tree protocol, not the thesis protocol"},
+      {"simulate " + kTripod + " --program firmware --gaits " + kSource + "/gaits/tree --gait-model cpg-feedback",
+       "--program firmware: the module firmware runs the sinusoid or cpg gait model, not cpg-feedback"},
+      {"simulate " + kTripod + " --open-loop --params " + kSource +
+           "/gaits/thesis/multidof-7-tripod.genotype --program firmware",
+       "a module program runs in the hormone controller, not with --open-loop"},
+      {"discover " + kTripod + " --program firmware --protocol thesis", "the module firmware speaks the tree protocol"},
+      {"inspect " + kTripod + " --program firmware", "this command does not take: --program firmware"},
   };
   for (const auto& [command, expected] : cases) {
     const auto r = run(command);

@@ -67,6 +67,7 @@ class HormoneController final : public RobotController {
   Protocol protocol() const { return setup_.protocol; }
   size_t moduleCount() const { return programs_.size(); }
   ModuleStatus status(size_t module) const { return programs_.at(module)->status(); }
+  const ModuleProgram& program(size_t module) const { return *programs_.at(module); }
   std::vector<ModuleStatus> statuses() const;
   // Called for every hormone that reaches a module.
   void onDelivery(std::function<void(const DeliveredHormone&)> trace) { trace_ = std::move(trace); }

@@ -1,0 +1,140 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The module program in C: what one module's microcontroller runs (docs/spec.md §5.5).
+ *
+ * The tree protocol (src/hormones/tree_program.hpp explains it; this is the same protocol, step
+ * for step and hash for hash), the lookup of the module's own gait parameters in the gait tables
+ * compiled into its flash, and the `sinusoid` and `cpg` gait models. Hormones come in and go out
+ * as frames (frame.h), one byte at a time, on one link per connector.
+ *
+ * One source for both builds: avr-gcc builds it for the module's ATmega2560 (firmware/module/
+ * avr_main.c drives the UARTs, the timer and the servo pulse), the host compiler for the simulator,
+ * where `simulate --program firmware` runs it in every module (src/hormones/firmware_program.cpp).
+ * Numbers are float, as on the MCU. */
+#ifndef HORMODULAR_MODULE_H
+#define HORMODULAR_MODULE_H
+
+#include <stdint.h>
+
+#include "frame.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#if defined(__AVR__) && !defined(__cplusplus)
+#define HM_FLASH __flash
+#else
+#define HM_FLASH
+#endif
+
+#define HM_CONNECTORS 4
+#define HM_INBOX_FRAMES 8 /* frames a connector holds between two communication steps */
+#define HM_OUTBOX_BYTES 64
+#define HM_LINK_TIMEOUT_STEPS 8 /* kLinkTimeoutSteps */
+#define HM_NO_STEP (-1L)
+
+enum { HM_MODEL_SINUSOID = 0, HM_MODEL_CPG = 1 };
+enum { HM_ORIGIN_NONE = 0, HM_ORIGIN_TABLE = 1, HM_ORIGIN_DEFAULT = 2 };
+
+/* An IMU reading rounded to quarter turns: roll, pitch, yaw, each 0..3
+ * (the module frame in the world is Rx(yaw) Ry(pitch) Rz(roll)). */
+typedef struct {
+  uint8_t roll, pitch, yaw;
+} hm_orientation;
+
+/* The gait tables, as the build step writes them (hormodular module-firmware). */
+typedef struct {
+  uint64_t key; /* < 2^48 */
+  float amplitude, offset, phase_deg;
+  float coupling; /* cpg's K, 1/s */
+} hm_gait_entry;
+typedef struct {
+  uint64_t signature;
+  float frequency_hz;
+  uint16_t first_entry, entry_count;
+} hm_gait_configuration;
+typedef struct {
+  const HM_FLASH hm_gait_configuration* configurations;
+  uint16_t configuration_count;
+  const HM_FLASH hm_gait_entry* entries;
+} hm_gait_folder;
+
+typedef struct {
+  /* what the pings said */
+  uint8_t linked, remote, rotation;
+  hm_orientation remote_orientation;
+  int32_t last_ping;
+  /* the side behind this connector, from its Subtree hormone */
+  uint8_t has_branch;
+  uint16_t branch_height;
+  uint64_t branch_hash;
+  /* cpg: the neighbour's phase */
+  uint8_t heard;
+  float heard_phase, heard_at;
+  int32_t last_heard;
+  /* the link */
+  hm_frame_reader reader;
+  uint8_t inbox_count;
+  hm_frame inbox[HM_INBOX_FRAMES];
+  uint8_t outbox_length;
+  uint8_t outbox[HM_OUTBOX_BYTES];
+} hm_port;
+
+typedef struct {
+  const hm_gait_folder* gaits; /* NULL: discovery only */
+  uint8_t model;
+  uint8_t default_gait;
+  float link_latency; /* s */
+
+  hm_orientation imu;
+  hm_port ports[HM_CONNECTORS];
+  uint8_t used_count;
+  uint8_t has_local_id;
+  uint32_t local_id;
+  uint8_t root;
+  uint8_t has_signature, has_key;
+  uint64_t signature, key;
+  uint16_t default_phase; /* 1/65536 turns */
+  int32_t discovered_step;
+
+  /* the gait */
+  uint8_t origin;
+  uint8_t running;
+  float amplitude, offset, phase_deg, frequency_hz, coupling;
+  uint8_t started, has_start_phase, has_power_on_phase;
+  float psi, psi_time, start_phase, power_on_phase;
+
+  /* counters */
+  uint32_t frames_dropped;  /* corrupt or cut off */
+  uint32_t frames_overflow; /* more than HM_INBOX_FRAMES in one step */
+  uint32_t frames_ignored;  /* whole frames of a type or size this program does not use */
+} hm_module;
+
+void hm_module_init(hm_module* m, const hm_gait_folder* gaits, uint8_t model, uint8_t default_gait, float link_latency);
+/* Where a free-running oscillator starts (radians; its power-on state under --random-phase). */
+void hm_module_set_start_phase(hm_module* m, float radians);
+void hm_module_set_orientation(hm_module* m, hm_orientation imu);
+
+/* A byte from connector c's link at time `now` (s); a link silent for a byte time: quiet. */
+void hm_module_receive(hm_module* m, uint8_t c, uint8_t byte, float now);
+void hm_module_link_quiet(hm_module* m, uint8_t c);
+
+/* One communication step: reads the frames received since the last one and fills every
+ * connector's outbox (the caller sends ports[c].outbox, then sets outbox_length to 0). */
+void hm_module_communicate(hm_module* m, int32_t step, float now);
+/* One control step: the joint target, degrees (0 until the module has its parameters). */
+float hm_module_control(hm_module* m, float now);
+/* cpg: the phase shared with the neighbours (radians); returns 0 when there is none. */
+uint8_t hm_module_shared_phase(const hm_module* m, float now, float* phase);
+
+/* Exposed for the tests: the protocol's keys and orientation arithmetic. */
+uint64_t hm_root_key(void);
+uint64_t hm_child_key(uint64_t parent, uint8_t parent_connector, uint8_t own_connector, uint8_t rotation);
+/* 0..3, or -1 when no mating rotation gives the neighbour's orientation. */
+int8_t hm_relative_rotation(uint8_t local, hm_orientation own, hm_orientation remote);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

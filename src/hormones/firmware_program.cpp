@@ -1,0 +1,208 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hormodular/hormones/firmware_program.hpp"
+
+#include <cstdio>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "hormodular/error.hpp"
+#include "hormones/hormone_frames.hpp"
+#include "module.h"
+
+namespace hormodular {
+
+namespace {
+
+// The gait tables as the firmware's flash holds them, made from a gait library.
+struct FirmwareGaits {
+  std::vector<hm_gait_configuration> configurations;
+  std::vector<hm_gait_entry> entries;
+  hm_gait_folder folder{};
+};
+
+std::shared_ptr<const FirmwareGaits> firmwareGaits(const GaitLibrary& library, const GaitModel& model) {
+  auto gaits = std::make_shared<FirmwareGaits>();
+  const bool coupled = model.name() == "cpg";
+  for (const auto& [signature, table] : library.tables) {
+    const auto frequency = library.frequencies.find(signature);
+    if (!frequency) continue;  // GaitLibrary::find finds nothing there either
+    hm_gait_configuration configuration{};
+    configuration.signature = signature;
+    configuration.frequency_hz = static_cast<float>(*frequency);
+    configuration.first_entry = static_cast<std::uint16_t>(gaits->entries.size());
+    for (const auto& [key, params] : table.rows()) {
+      hm_gait_entry entry{};
+      entry.key = key;
+      entry.amplitude = static_cast<float>(params.amplitude);
+      entry.offset = static_cast<float>(params.offset);
+      entry.phase_deg = static_cast<float>(params.phase);
+      entry.coupling = coupled ? static_cast<float>(extraValue(model, params, 0)) : 0.0f;
+      gaits->entries.push_back(entry);
+    }
+    configuration.entry_count = static_cast<std::uint16_t>(gaits->entries.size() - configuration.first_entry);
+    gaits->configurations.push_back(configuration);
+  }
+  gaits->folder.configurations = gaits->configurations.data();
+  gaits->folder.configuration_count = static_cast<std::uint16_t>(gaits->configurations.size());
+  gaits->folder.entries = gaits->entries.data();
+  return gaits;
+}
+
+std::string floatLiteral(float value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9gf", static_cast<double>(value));  // 9 digits: the float exactly
+  std::string literal = text;
+  if (literal.find_first_of(".e") == std::string::npos) literal.insert(literal.size() - 1, ".0");
+  return literal;
+}
+
+class FirmwareProgram final : public ModuleProgram {
+ public:
+  FirmwareProgram(const ModuleProgramSetup& setup, std::shared_ptr<const FirmwareGaits> gaits)
+      : gaits_(std::move(gaits)), coupled_(setup.gaitModel->name() == "cpg") {
+    hm_module_init(&module_, gaits_ ? &gaits_->folder : nullptr, coupled_ ? HM_MODEL_CPG : HM_MODEL_SINUSOID,
+                   setup.defaultGait ? 1 : 0, static_cast<float>(setup.linkLatency));
+  }
+
+  void communicate(ModulePorts& ports, const ModuleClock& clock, const ModuleSensors& sensors) override {
+    const Orientation& o = sensors.orientation;
+    hm_module_set_orientation(&module_, {quarterTurnCode(o.roll), quarterTurnCode(o.pitch), quarterTurnCode(o.yaw)});
+    orientationTrusted_ = sensors.orientationTrusted;
+    if (clock.startPhase) hm_module_set_start_phase(&module_, static_cast<float>(*clock.startPhase));
+    for (Connector c : kAllConnectors) {
+      const auto slot = static_cast<std::uint8_t>(code(c));
+      for (const Hormone& h : ports[slot].input)
+        for (std::uint8_t byte : encodeHormoneFrame(h))
+          hm_module_receive(&module_, slot, byte, static_cast<float>(h.arrivedAt));
+      ports[slot].input.clear();
+    }
+    hm_module_communicate(&module_, static_cast<std::int32_t>(clock.step), static_cast<float>(clock.time));
+    for (Connector c : kAllConnectors) {
+      hm_port& port = module_.ports[code(c)];
+      hm_frame_reader reader{};
+      for (std::uint8_t i = 0; i < port.outbox_length; ++i)
+        if (hm_frame_reader_put(&reader, port.outbox[i], 0.0f) == HM_FRAME_DONE)
+          if (auto hormone = decodeHormoneFrame(reader.frame)) ports[code(c)].output.push_back(*hormone);
+      port.outbox_length = 0;
+    }
+  }
+
+  double control(const ModuleClock& clock, const ModuleSensors&) override {
+    return hm_module_control(&module_, static_cast<float>(clock.time));
+  }
+
+  ModuleStatus status() const override {
+    ModuleStatus s;
+    const hm_module& m = module_;
+    if (m.has_local_id) {
+      s.localId = LocalId::fromValue(m.local_id);
+      s.role = m.root              ? ModuleRole::Head
+               : m.used_count == 1 ? ModuleRole::Leg
+               : m.used_count >= 3 ? ModuleRole::Shoulder
+                                   : ModuleRole::Limb;
+    }
+    if (m.has_signature) s.configuration = m.signature;
+    if (m.has_key) s.key = m.key;
+    if (m.discovered_step != HM_NO_STEP) s.discoveredStep = m.discovered_step;
+    if (m.running) {
+      OscillatorParams params{m.amplitude, m.offset, m.phase_deg};
+      if (coupled_) params.extra = {m.coupling};
+      s.parameters = params;
+    }
+    s.gait = m.origin == HM_ORIGIN_TABLE     ? GaitOrigin::Table
+             : m.origin == HM_ORIGIN_DEFAULT ? GaitOrigin::Default
+                                             : GaitOrigin::None;
+    s.isHead = m.root != 0;
+    s.orientationTrusted = orientationTrusted_;
+    return s;
+  }
+
+  std::optional<double> sharedPhase(double time) const override {
+    float phase = 0;
+    if (!hm_module_shared_phase(&module_, static_cast<float>(time), &phase)) return std::nullopt;
+    return phase;
+  }
+
+  FirmwareFrameCounts counts() const {
+    return {module_.frames_dropped, module_.frames_overflow, module_.frames_ignored};
+  }
+
+ private:
+  std::shared_ptr<const FirmwareGaits> gaits_;
+  bool coupled_;
+  bool orientationTrusted_ = true;
+  hm_module module_{};
+};
+
+}  // namespace
+
+bool firmwareRunsGaitModel(const std::string& model) {
+  return model == "sinusoid" || model == "cpg";
+}
+
+ModuleProgramFactory firmwareModuleProgram() {
+  // The tables are made once per gait library and model, and shared by every module.
+  struct Cache {
+    std::shared_ptr<const GaitLibrary> library;
+    GaitModelPtr model;
+    std::shared_ptr<const FirmwareGaits> gaits;
+    std::mutex mutex;  // modules may be made on several threads (--threads)
+  };
+  auto cache = std::make_shared<Cache>();
+  return [cache](const ModuleProgramSetup& setup) -> std::unique_ptr<ModuleProgram> {
+    if (!firmwareRunsGaitModel(setup.gaitModel->name()))
+      throw Error("the module firmware runs the " + std::string(kFirmwareGaitModelsText) + " gait model, not " +
+                  setup.gaitModel->name());
+    const std::lock_guard lock(cache->mutex);
+    if (setup.gaits && (cache->library != setup.gaits || cache->model != setup.gaitModel)) {
+      cache->library = setup.gaits;
+      cache->model = setup.gaitModel;
+      cache->gaits = firmwareGaits(*setup.gaits, *setup.gaitModel);
+    }
+    return std::make_unique<FirmwareProgram>(setup, setup.gaits ? cache->gaits : nullptr);
+  };
+}
+
+std::string firmwareGaitSource(const GaitLibrary& library, const GaitModel& model, const std::string& folder) {
+  if (!library.protocol.usesIndex())
+    throw Error({folder, 0}, "the module firmware speaks the tree protocol; this folder is keyed for the " +
+                                 library.protocol.name() + " protocol");
+  if (!firmwareRunsGaitModel(model.name()))
+    throw Error({folder, 0}, "its tables are for the " + model.name() + " gait model; the module firmware runs " +
+                                 kFirmwareGaitModelsText);
+  const auto gaits = firmwareGaits(library, model);
+  const std::size_t bytes =
+      gaits->entries.size() * kFirmwareEntryBytes + gaits->configurations.size() * kFirmwareConfigurationBytes;
+  if (bytes > kFirmwareTableLimitBytes)
+    throw Error({folder, 0}, "its gait tables take " + std::to_string(bytes) + " bytes of flash (" +
+                                 std::to_string(gaits->configurations.size()) + " configurations, " +
+                                 std::to_string(gaits->entries.size()) +
+                                 " modules); the module firmware holds at most " +
+                                 std::to_string(kFirmwareTableLimitBytes) + " bytes of tables");
+  std::string c = "/* Written by hormodular module-firmware from " + folder + ": " +
+                  std::to_string(gaits->configurations.size()) + " configurations, " +
+                  std::to_string(gaits->entries.size()) + " modules, " + std::to_string(bytes) +
+                  " bytes of tables. */\n#include \"module_gaits.h\"\n\n";
+  c += "static const HM_FLASH hm_gait_configuration configurations[] = {\n";
+  for (const auto& k : gaits->configurations)
+    c += "    {0x" + signatureText(k.signature) + "ULL, " + floatLiteral(k.frequency_hz) + ", " +
+         std::to_string(k.first_entry) + ", " + std::to_string(k.entry_count) + "},\n";
+  if (gaits->configurations.empty()) c += "    {0, 0.0f, 0, 0},\n";  // C has no empty arrays
+  c += "};\nstatic const HM_FLASH hm_gait_entry entries[] = {\n";
+  for (const auto& e : gaits->entries)
+    c += "    {" + std::to_string(e.key) + "ULL, " + floatLiteral(e.amplitude) + ", " + floatLiteral(e.offset) + ", " +
+         floatLiteral(e.phase_deg) + ", " + floatLiteral(e.coupling) + "},\n";
+  if (gaits->entries.empty()) c += "    {0, 0.0f, 0.0f, 0.0f, 0.0f},\n";
+  c += "};\nconst hm_gait_folder hm_module_gaits = {configurations, " + std::to_string(gaits->configurations.size()) +
+       ", entries};\nconst uint8_t hm_module_gait_model = " +
+       std::string(model.name() == "cpg" ? "HM_MODEL_CPG" : "HM_MODEL_SINUSOID") + ";\n";
+  return c;
+}
+
+std::optional<FirmwareFrameCounts> firmwareFrameCounts(const ModuleProgram& program) {
+  if (const auto* firmware = dynamic_cast<const FirmwareProgram*>(&program)) return firmware->counts();
+  return std::nullopt;
+}
+
+}  // namespace hormodular
