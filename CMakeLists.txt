@@ -185,7 +185,6 @@ foreach(program hormodular hormodular_evolve_program)
   set_target_properties(${program} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endforeach()
 target_link_libraries(hormodular PRIVATE hormodular_cli_common glfw)
-target_compile_definitions(hormodular PRIVATE HORMODULAR_FIRMWARE_SOURCE_DIR="${PROJECT_SOURCE_DIR}/firmware")
 target_link_libraries(hormodular_evolve_program PRIVATE hormodular_cli_common hormodular_evolve hormodular_study)
 add_dependencies(hormodular hormodular_evolve_program)  # `hormodular evolve` needs it beside it
 # The man page, from the program's own --help texts.
@@ -227,8 +226,10 @@ set(HORMODULAR_APP_PACKAGES ${HORMODULAR_PACKAGES})
 list(REMOVE_ITEM HORMODULAR_APP_PACKAGES hormodular_evolve)
 add_library(hormodular_app STATIC
   src/app/run_request.cpp src/app/stopwatch.cpp src/app/run_setup.cpp src/app/simulation_run.cpp src/app/discovery.cpp src/app/robot_json.cpp
-  src/app/render_run.cpp)
+  src/app/render_run.cpp src/app/module_emulation.cpp)
 target_include_directories(hormodular_app PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(hormodular_app PRIVATE HORMODULAR_FIRMWARE_SOURCE_DIR="${PROJECT_SOURCE_DIR}/firmware"
+  $<$<TARGET_EXISTS:hormodular_board>:HORMODULAR_HAVE_BOARD>)
 target_compile_options(hormodular_app PRIVATE ${HORMODULAR_WARNINGS})
 target_link_libraries(hormodular_app PUBLIC ${HORMODULAR_APP_PACKAGES} nlohmann_json::nlohmann_json)
 

@@ -137,3 +137,15 @@ endif()
 hormodular_test(study_tests study/statistics_test.cpp study/study_test.cpp)
 target_link_libraries(study_tests PRIVATE hormodular_study SQLite::SQLite3)
 add_dependencies(study_tests hormodular_evolve_program)
+
+# One emulated MCU per module (simavr) running the module firmware built with gaits/tree.
+if(TARGET hormodular_board AND TARGET firmware-module)
+  hormodular_test(emulated_module_tests board/emulated_modules_test.cpp)
+  target_compile_definitions(emulated_module_tests PRIVATE
+    HORMODULAR_MODULE_ELF="${HORMODULAR_FIRMWARE_DIR}/hormodular-module.elf"
+    HORMODULAR_MASTER_ELF="${HORMODULAR_FIRMWARE_DIR}/hormodular-master.elf")
+  target_link_libraries(emulated_module_tests PRIVATE hormodular_app)
+  add_dependencies(emulated_module_tests firmware-module firmware-master hormodular)
+else()
+  hormodular_skipped_test(emulated_module_tests "simavr or avr-gcc is not installed: no emulated modules")
+endif()

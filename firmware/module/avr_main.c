@@ -8,7 +8,9 @@
  *    0..180 degrees (the joint's -90..90). Each frame is a control step; every fifth (100 ms) a
  *    communication step.
  *  - The IMU's orientation at power-on, in quarter turns (roll, pitch, yaw), is in EEPROM bytes 0..2
- *    (written when the module is bolted in; the emulator writes what the simulated IMU reads).
+ *    (written when the module is bolted in; the emulator writes what the simulated IMU reads);
+ *    EEPROM byte 3 bit 0 set: a configuration without a table holds still (no default gait).
+ *  - What the module knows is in `status` (hm_status), whose address is in GPIOR1 and GPIOR2.
  *  - The gait tables are in flash (module_gaits.c, written by `hormodular module-firmware`).
  * Received bytes are queued by the RX interrupts with their frame tick and handed to the module
  * program in the main loop, which sleeps while there is nothing to do. */
@@ -40,6 +42,7 @@ static uint8_t tx_length[HM_CONNECTORS], tx_next[HM_CONNECTORS];
 static uint8_t tx[HM_CONNECTORS][HM_OUTBOX_BYTES];
 static hm_module module;
 static uint8_t quiet_frames[HM_CONNECTORS];
+static hm_status status;
 
 static void rx_put(uint8_t c, uint8_t byte) {
   rx_queue* q = &rx[c];
@@ -122,10 +125,32 @@ static void drain_links(float now) {
   }
 }
 
+/* CPU cycles since `start_frames`/`start_ticks` (Timer1 counts 0.5 us, 8 cycles). */
+static uint32_t cycles_since(uint16_t start_frames, uint16_t start_ticks) {
+  uint16_t now_frames, now_ticks;
+  ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
+    now_ticks = TCNT1;
+    now_frames = frames;
+  }
+  return ((uint32_t)(uint16_t)(now_frames - start_frames) * FRAME_TICKS + now_ticks - start_ticks) * 8u;
+}
+
+static void mark(uint16_t* at_frames, uint16_t* at_ticks) {
+  ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
+    *at_ticks = TCNT1;
+    *at_frames = frames;
+  }
+}
+
 int main(void) {
   hm_orientation imu = {eeprom_read_byte((const uint8_t*)0) & 3, eeprom_read_byte((const uint8_t*)1) & 3,
                         eeprom_read_byte((const uint8_t*)2) & 3};
-  hm_module_init(&module, &hm_module_gaits, hm_module_gait_model, 1, 0.0f);
+  const uint8_t no_default_gait = eeprom_read_byte((const uint8_t*)3) & 1;
+  hm_module_init(&module, &hm_module_gaits, hm_module_gait_model, (uint8_t)!no_default_gait, 0.0f);
+  hm_module_status(&module, &status);
+  status.step = -1;
+  GPIOR1 = (uint8_t)(uintptr_t)&status;
+  GPIOR2 = (uint8_t)((uintptr_t)&status >> 8);
   hm_module_set_orientation(&module, imu);
 
   DDRB |= _BV(PB5);
@@ -157,10 +182,21 @@ int main(void) {
     ++frame_count;
     const float now = (float)frame_count * FRAME_SECONDS;
     drain_links(now);
+    uint16_t at_frames, at_ticks;
     if (frame_count % FRAMES_PER_COMMUNICATION == 0) {
-      hm_module_communicate(&module, step++, now);
+      mark(&at_frames, &at_ticks);
+      hm_module_communicate(&module, step, now);
       send_outboxes();
+      const uint32_t busiest = status.busiest_communication_cycles, control = status.busiest_control_cycles;
+      hm_module_status(&module, &status);
+      const uint32_t took = cycles_since(at_frames, at_ticks);
+      status.busiest_communication_cycles = took > busiest ? took : busiest;
+      status.busiest_control_cycles = control;
+      status.step = step++;
     }
+    mark(&at_frames, &at_ticks);
     servo_set(hm_module_control(&module, now));
+    const uint32_t took = cycles_since(at_frames, at_ticks);
+    if (took > status.busiest_control_cycles) status.busiest_control_cycles = took;
   }
 }

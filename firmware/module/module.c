@@ -189,6 +189,22 @@ void hm_module_init(hm_module* m, const hm_gait_folder* gaits, uint8_t model, ui
   for (uint8_t c = 0; c < HM_CONNECTORS; ++c) m->ports[c].last_heard = HM_NO_STEP;
 }
 
+void hm_module_status(const hm_module* m, hm_status* s) {
+  s->magic = HM_STATUS_MAGIC;
+  s->flags = (uint8_t)((m->has_local_id ? HM_STATUS_LOCAL_ID : 0) | (m->root ? HM_STATUS_ROOT : 0) |
+                       (m->has_signature ? HM_STATUS_SIGNATURE : 0) | (m->has_key ? HM_STATUS_KEY : 0) |
+                       (m->running ? HM_STATUS_RUNNING : 0));
+  s->origin = m->origin;
+  s->used_count = m->used_count;
+  s->local_id = m->local_id;
+  s->signature = m->signature;
+  s->key = m->key;
+  s->discovered_step = m->discovered_step;
+  s->frames_dropped = m->frames_dropped;
+  s->frames_overflow = m->frames_overflow;
+  s->frames_ignored = m->frames_ignored;
+}
+
 void hm_module_set_start_phase(hm_module* m, float radians) {
   m->has_power_on_phase = 1;
   m->power_on_phase = radians;

@@ -110,6 +110,31 @@ typedef struct {
   uint32_t frames_ignored;  /* whole frames of a type or size this program does not use */
 } hm_module;
 
+/* What the module knows, in a fixed little-endian layout: the MCU keeps one up to date after every
+ * communication step, and tells where it is in GPIOR1 (low byte) and GPIOR2 (high byte), so that an
+ * emulator (or a debugger) reads the module's key without a line of output. */
+#define HM_STATUS_MAGIC 0x4D48 /* "HM" */
+#define HM_STATUS_LOCAL_ID 0x01
+#define HM_STATUS_ROOT 0x02
+#define HM_STATUS_SIGNATURE 0x04
+#define HM_STATUS_KEY 0x08
+#define HM_STATUS_RUNNING 0x10
+typedef struct __attribute__((packed)) {
+  uint16_t magic;
+  uint8_t flags;
+  uint8_t origin;
+  uint8_t used_count;
+  uint32_t local_id;
+  uint64_t signature;
+  uint64_t key;
+  int32_t discovered_step;
+  int32_t step;
+  uint32_t frames_dropped, frames_overflow, frames_ignored;
+  uint32_t busiest_communication_cycles; /* the longest communication step so far, CPU cycles */
+  uint32_t busiest_control_cycles;       /* the longest control step so far */
+} hm_status;
+void hm_module_status(const hm_module* m, hm_status* status);
+
 void hm_module_init(hm_module* m, const hm_gait_folder* gaits, uint8_t model, uint8_t default_gait, float link_latency);
 /* Where a free-running oscillator starts (radians; its power-on state under --random-phase). */
 void hm_module_set_start_phase(hm_module* m, float radians);

@@ -91,6 +91,20 @@ class OutputFolder {
   std::filesystem::path temporary_;
 };
 
+// A folder of this process' own under the system's temporary folder (PREFIX-XXXXXX), removed with
+// everything in it when this object goes: for files no user sees.
+class TemporaryFolder {
+ public:
+  explicit TemporaryFolder(const std::string& prefix);
+  ~TemporaryFolder();
+  TemporaryFolder(const TemporaryFolder&) = delete;
+  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
 // Shorthand for OutputFile(file).write(content).
 void writeFileAtomically(const std::filesystem::path& file, const std::string& content);
 

@@ -104,6 +104,7 @@ struct RunRequest {
   std::string scenario;          // a scenario file (simulate)
   ModuleProgramFactory program;  // every module runs this program instead of the protocol's
   bool firmware = false;         // --program firmware: every module runs the module firmware (host build)
+  bool emulateModules = false;   // --emulate-modules: one emulated MCU per module runs the module firmware
   ControllerFactory controller;  // the robot runs this controller instead of the hormones
   OptionStyle style = OptionStyle::Cli;
 };

@@ -134,7 +134,8 @@ PreparedRun prepareRun(const RunRequest& args, Diagnostics* notes) {
     if (args.openLoop && args.controller) throw Error("a run takes either a genotype or a controller, not both");
     if (args.openLoop && !hasParams)
       throw Error("--open-loop needs --params GENOTYPE (one \"A O Phi\" line per module, then f)");
-    if (args.program || args.firmware) throw Error("a module program runs in the hormone controller, not with " + what);
+    if (args.program || args.firmware || args.emulateModules)
+      throw Error("a module program runs in the hormone controller, not with " + what);
     if (!args.protocol.empty()) throw Error(named("--protocol") + " applies to the hormone controller, not to " + what);
     if (!args.gaitModel.empty() || args.noDefaultGait)
       throw Error(named("--gait-model") + " and " + named("--no-default-gait") +
@@ -223,9 +224,42 @@ PreparedRun prepareRun(const RunRequest& args, Diagnostics* notes) {
     run.makeController = [robotPtr, setup, transport] {
       return std::make_unique<HormoneController>(robotPtr, setup, transport);
     };
+    if (args.emulateModules) {
+      const std::string flag = named("--emulate-modules");
+      if (args.program || args.firmware)
+        throw Error(flag + " runs the module firmware on emulated MCUs; it does not take " + named("--program"));
+      if (protocol != Protocol::tree())
+        throw Error(flag + ": the module firmware speaks the tree protocol, not the " + protocol.name() + " protocol");
+      if (!firmwareRunsGaitModel(setup.gaitModel->name()))
+        throw Error(flag + ": the module firmware runs the " + kFirmwareGaitModelsText + " gait model, not " +
+                    setup.gaitModel->name());
+      if (run.scenario) throw Error(flag + " does not run scenarios (" + named("--scenario") + ") yet");
+      if (args.transport.loss != 0 || args.transport.duplicate != 0 || args.transport.latencyMs != 0 ||
+          args.transport.randomPhase || args.transport.threads)
+        throw Error(flag + ": the links are the modules' own UART wires, so " + named("--loss") + ", " +
+                    named("--duplicate") + ", " + named("--latency-ms") + ", " + named("--random-phase") + " and " +
+                    named("--threads") + " do not apply (" + named("--drift-ppm") +
+                    " sets each module's resonator error)");
+      if (args.imuNoise != 0)
+        throw Error(flag + ": " + named("--imu-noise") +
+                    " does not apply (each module's orientation is written into its EEPROM)");
+      auto folder = std::make_shared<const TemporaryFolder>("hormodular-emulated");
+      auto build = std::make_shared<ModuleFirmwareBuild>(
+          buildModuleFirmware(*gaits, *setup.gaitModel, run.gaitSource.empty() ? "(no gait folder)" : run.gaitSource,
+                              folder->path() / "module.hex", folder->path() / "module.elf"));
+      build->folder = folder;
+      const auto emulated =
+          emulatedModulesSetup(robot, build->elf, args.transport.driftPpm, args.seed, setup.defaultGait);
+      run.description = std::to_string(robot.moduleCount()) + " emulated ATmega2560s running the module firmware";
+      run.moduleProgram = "emulated";
+      run.makeController = [robotPtr, emulated, build]() -> std::unique_ptr<RobotController> {
+        return std::make_unique<EmulatedModulesController>(robotPtr, emulated, build);
+      };
+    }
   }
   run.controller = run.makeController();
   run.hormones = dynamic_cast<HormoneController*>(run.controller.get());
+  run.emulated = dynamic_cast<EmulatedModulesController*>(run.controller.get());
   return run;
 }
 

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "app/module_emulation.hpp"
 #include "app/run_request.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
@@ -29,14 +30,15 @@ struct PreparedRun {
   std::shared_ptr<const GaitLibrary> gaits;  // the hormone controller's gait tables
   std::string gaitSource;                    // where they came from
   RunOptions options;
-  GaitModelPtr gaitModel;                     // the hormone controller's
-  bool defaultGait = true;                    // a configuration without a table runs the default gait
-  double gaitFrequency = 0;                   // Hz; 0 when no gait will run
-  std::string description;                    // "hormone controller" / "open-loop gait from FILE"
-  bool ownController = false;                 // the request's own controller drives the joints
-  std::string moduleProgram = "cpp";          // what the modules run: cpp, firmware, or own
-  std::vector<std::filesystem::path> inputs;  // every file read: no output may replace one
-  std::optional<Scenario> scenario;           // --scenario
+  GaitModelPtr gaitModel;                         // the hormone controller's
+  bool defaultGait = true;                        // a configuration without a table runs the default gait
+  double gaitFrequency = 0;                       // Hz; 0 when no gait will run
+  std::string description;                        // "hormone controller" / "open-loop gait from FILE"
+  bool ownController = false;                     // the request's own controller drives the joints
+  std::string moduleProgram = "cpp";              // what the modules run: cpp, firmware, or own
+  EmulatedModulesController* emulated = nullptr;  // --emulate-modules: the controller
+  std::vector<std::filesystem::path> inputs;      // every file read: no output may replace one
+  std::optional<Scenario> scenario;               // --scenario
   // A fresh controller with the same inputs (for restarting a viewer).
   std::function<std::unique_ptr<RobotController>()> makeController;
   // False when the protocol found a configuration the gait folder has no table for (tree).

@@ -49,6 +49,64 @@ SimulationOutcome runSimulation(PreparedRun& run, std::optional<double> samplePe
   return outcome;
 }
 
+std::vector<EmulatedModuleStatus> emulatedStatuses(const PreparedRun& run) {
+  std::vector<EmulatedModuleStatus> statuses;
+  const EmulatedModules& e = run.emulated->emulator();
+  for (int i = 0; i < e.modules(); ++i) statuses.push_back(e.status(i));
+  return statuses;
+}
+
+std::vector<int> emulatedKeysDifferingFromCpp(const PreparedRun& run) {
+  std::vector<int> differing;
+  const auto statuses = emulatedStatuses(run);
+  for (size_t i = 0; i < statuses.size(); ++i) {
+    const ModuleStatus& cpp = run.outcome->modules.at(i);
+    if (statuses[i].key != cpp.key || statuses[i].signature != cpp.configuration)
+      differing.push_back(static_cast<int>(i));
+  }
+  return differing;
+}
+
+nlohmann::ordered_json emulatedModulesJson(const PreparedRun& run, const SimulationOutcome& outcome) {
+  const EmulatedModules& e = run.emulated->emulator();
+  const auto statuses = emulatedStatuses(run);
+  std::uint32_t dropped = 0, control = 0, communication = 0;
+  for (const auto& s : statuses) {
+    dropped += s.framesDropped + s.framesOverflow;
+    control = std::max(control, s.busiestControlCycles);
+    communication = std::max(communication, s.busiestCommunicationCycles);
+  }
+  nlohmann::ordered_json j;
+  j["mcu"] = "ATmega2560";
+  j["clock_hz"] = EmulatedModules::kClockHz;
+  if (const auto* build = run.emulated->firmware()) {
+    j["flash_bytes"] = build->flashBytes;
+    j["ram_bytes"] = build->ramBytes;
+  }
+  j["cycles_per_control_step"] = control;              // the busiest, of 320 000 in its 20 ms
+  j["cycles_per_communication_step"] = communication;  // of 1 600 000 in its 100 ms
+  j["frames_dropped"] = dropped;
+  j["bytes_sent"] = e.bytesSent();
+  j["realtime_factor"] = outcome.wallSeconds > 0 ? outcome.result.simulatedTime / outcome.wallSeconds : 0.0;
+  j["keys_as_cpp"] = emulatedKeysDifferingFromCpp(run).empty();
+  nlohmann::ordered_json modules = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < statuses.size(); ++i) {
+    const auto& s = statuses[i];
+    modules.push_back({{"index", i},
+                       {"local_id", s.localId ? nlohmann::json(*s.localId) : nlohmann::json()},
+                       {"root", s.root},
+                       {"signature", s.signature ? nlohmann::json(signatureText(*s.signature)) : nlohmann::json()},
+                       {"key", s.key ? nlohmann::json(*s.key) : nlohmann::json()},
+                       {"discovered_step", s.discoveredStep ? nlohmann::json(*s.discoveredStep) : nlohmann::json()},
+                       {"gait", s.origin == 1   ? "table"
+                                : s.origin == 2 ? "default"
+                                                : "none"},
+                       {"cycles", e.cycles(static_cast<int>(i))}});
+  }
+  j["modules"] = modules;
+  return j;
+}
+
 nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOutcome& outcome) {
   const RobotDescription& robot = *run.loaded.robot;
   const HormoneController* hormones = run.hormones;
@@ -63,7 +121,8 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
   const std::string unrecognised = run.unrecognisedMessage();
   nlohmann::ordered_json j;
   j["robot"] = robot.name();
-  j["controller"] = hormones ? "hormones" : run.ownController ? "own" : "open-loop";
+  j["controller"] = hormones ? "hormones" : run.emulated ? "emulated-modules" : run.ownController ? "own" : "open-loop";
+  if (run.emulated) j["emulated"] = emulatedModulesJson(run, outcome);
   if (hormones) {
     const bool thesis = !hormones->protocol().usesIndex();  // configuration IDs, not signatures
     j["protocol"] = protocolName(hormones->protocol());

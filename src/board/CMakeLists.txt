@@ -25,8 +25,8 @@ find_package(Threads REQUIRED)
 find_library(HORMODULAR_UTIL_LIBRARY util)  # openpty(); part of libc since glibc 2.34
 
 hormodular_package(board
-  SOURCES emulated_board.cpp board_host.cpp board_i2c.cpp
-  DEPENDS core PRIVATE ${HORMODULAR_SIMAVR_TARGET} Threads::Threads)
+  SOURCES emulated_board.cpp board_host.cpp board_i2c.cpp emulated_modules.cpp
+  DEPENDS core PRIVATE ${HORMODULAR_SIMAVR_TARGET} Threads::Threads hormodular_module_firmware)
 if(HORMODULAR_UTIL_LIBRARY)
   target_link_libraries(hormodular_board PRIVATE ${HORMODULAR_UTIL_LIBRARY})
 endif()

@@ -39,6 +39,7 @@
 #include <thread>
 #include <utility>
 
+#include "board/simavr_support.hpp"
 #include "hormodular/board/emulated_board.hpp"
 #include "hormodular/error.hpp"
 

@@ -18,20 +18,26 @@ namespace hormodular {
 
 using namespace emulation;
 
+namespace emulation {
+
+void noSleep(avr_t*, avr_cycle_count_t) {}
+
 namespace {
-
-void noSleep(avr_t*, avr_cycle_count_t) {}  // replaces simavr's usleep() while the core sleeps
-
 // simavr's ELF loader chats on stdout ("Loaded 2178 .text ..."): keep its errors and warnings only.
 void quietLogger(avr_t* avr, const int level, const char* format, va_list ap) {
   if (level > LOG_WARNING || (avr && avr->log < level)) return;
   std::vfprintf(stderr, format, ap);
 }
+}  // namespace
 
 void installLogger() {
   static std::once_flag once;
   std::call_once(once, [] { avr_global_logger_set(quietLogger); });
 }
+
+}  // namespace emulation
+
+namespace {
 
 avr_cycle_count_t lockstepTick(avr_t*, avr_cycle_count_t when, void*) {
   return when + kLockstepCycles;  // bounds how far a sleeping core jumps ahead in one avr_run()
@@ -109,6 +115,9 @@ T* findModule(avr_t* avr, const char* kind) {
   return nullptr;
 }
 
+}  // namespace
+
+namespace emulation {
 void freeFirmware(elf_firmware_t& fw) {
   std::free(fw.flash);
   std::free(fw.eeprom);
@@ -122,6 +131,7 @@ void freeFirmware(elf_firmware_t& fw) {
 #endif
   std::memset(&fw, 0, sizeof fw);
 }
+}  // namespace emulation
 
 // avr_terminate() (1.6) leaves the IRQ pool behind: the pool's array, every IRQ's name and notify
 // hooks, and the IRQ arrays avr_alloc_irq() made. The pool lists IRQs in creation order, so an
@@ -147,8 +157,6 @@ void freeIrqs(avr_t* avr) {
   pool.irq = nullptr;
   pool.count = 0;
 }
-
-}  // namespace
 
 // ---------------------------------------------------------------------------------------------
 // Construction and teardown

@@ -80,6 +80,49 @@ void printEvents(const ScenarioOutcome& scenario, const GaitLibrary& gaits, std:
             "   table runs the default gait, or holds still with --no-default-gait)\n";
 }
 
+// --emulate-modules: what each module's own MCU found, and what the MCUs cost.
+void printEmulatedModules(const PreparedRun& run, const SimulationOutcome& outcome, std::ostream& report) {
+  const auto statuses = emulatedStatuses(run);
+  const auto json = emulatedModulesJson(run, outcome);
+  report << run.loaded.robot->name() << ", " << run.description << " (tree protocol, "
+         << (run.gaitModel ? run.gaitModel->name() : kDefaultGaitModelName) << " gait model)\n\n"
+         << "  module  local ID  role      key              discovered  gait     MCU cycles\n";
+  for (size_t i = 0; i < statuses.size(); ++i) {
+    const auto& s = statuses[i];
+    const std::string role = !s.localId              ? "-"
+                             : s.root                ? "root"
+                             : s.usedConnectors == 1 ? "leg"
+                             : s.usedConnectors >= 3 ? "shoulder"
+                                                     : "limb";
+    report << "  " << std::setw(6) << i << "  " << std::setw(8) << (s.localId ? std::to_string(*s.localId) : "-")
+           << "  " << std::left << std::setw(8) << role << "  " << std::setw(15)
+           << (s.key ? std::to_string(*s.key) : "-") << std::right << "  " << std::setw(10)
+           << (s.discoveredStep ? "step " + std::to_string(*s.discoveredStep) : "-") << "  " << std::left
+           << std::setw(7)
+           << (s.origin == 1   ? "table"
+               : s.origin == 2 ? "default"
+                               : "none")
+           << std::right << "  " << run.emulated->emulator().cycles(static_cast<int>(i)) << "\n";
+  }
+  const auto differing = emulatedKeysDifferingFromCpp(run);
+  report << "\n  keys         "
+         << (differing.empty() ? "every module's key and signature are the C++ tree protocol's"
+                               : "differ from the C++ tree protocol's in " + modulesText(differing))
+         << "\n";
+  if (statuses.front().signature) report << "  signature    " << signatureText(*statuses.front().signature) << "\n";
+  report << "  MCUs         ATmega2560 at 16 MHz";
+  if (json.contains("flash_bytes"))
+    report << ", firmware " << json["flash_bytes"].get<std::size_t>() << " bytes of flash, "
+           << json["ram_bytes"].get<std::size_t>() << " of RAM";
+  report << "\n  busiest      control step " << json["cycles_per_control_step"].get<std::uint32_t>()
+         << " cycles of 320000 (20 ms); communication step "
+         << json["cycles_per_communication_step"].get<std::uint32_t>() << " of 1600000 (100 ms)\n"
+         << "  links        " << json["bytes_sent"].get<std::uint64_t>() << " bytes over the UARTs, "
+         << json["frames_dropped"].get<std::uint32_t>() << " frames dropped\n"
+         << "  real time    " << std::setprecision(2) << json["realtime_factor"].get<double>()
+         << " x (simulated seconds per wall second, physics and MCUs)\n";
+}
+
 void simulate(const SimulateArgs& args) {
   // Outputs are checked before the run, written after it.
   std::optional<OutputFile> trajectoryFile, traceFile;
@@ -156,6 +199,8 @@ void simulate(const SimulateArgs& args) {
     }
     if (hormones->transport().threads) report << "  threads      " << hormones->moduleCount() << " module threads\n";
     if (outcome.scenario) printEvents(*outcome.scenario, *prepared.gaits, report);
+  } else if (prepared.emulated) {
+    printEmulatedModules(prepared, outcome, report);
   } else {
     report << robot.name() << ", " << prepared.description << "\n";
   }

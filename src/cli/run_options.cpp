@@ -78,6 +78,10 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
                   "what the gait folder records, else "
                   "sinusoid)");
   addProgramOption(app, firmware);
+  app->add_flag("--emulate-modules", emulateModules,
+                "Run every module on its own emulated ATmega2560 (simavr, 16 MHz): the module firmware built with "
+                "avr-gcc from the gait tables, its UARTs wired as the robot is bolted, its servo pulse driving the "
+                "joint (tree protocol; --drift-ppm: each resonator's error)");
   app->add_flag("--no-default-gait", noDefaultGait,
                 "Tree protocol: a configuration with no gait table holds still (default: it runs the default gait)");
   addNumberOption(app, options::imuNoise(), imuNoise);

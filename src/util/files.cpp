@@ -344,6 +344,18 @@ OutputFolder::~OutputFolder() {
   fs::remove_all(temporary_, ec);  // our own folder: only we and the program we ran wrote into it
 }
 
+TemporaryFolder::TemporaryFolder(const std::string& prefix) {
+  std::string pattern = (fs::temp_directory_path() / (prefix + "-XXXXXX")).string();
+  if (!::mkdtemp(pattern.data()))
+    throw Error("cannot make a temporary folder " + pattern + ": " + std::strerror(errno));
+  path_ = pattern;
+}
+
+TemporaryFolder::~TemporaryFolder() {
+  std::error_code ignored;
+  fs::remove_all(path_, ignored);  // the folder this object made, and only it
+}
+
 void writeFileAtomically(const fs::path& file, const std::string& content) {
   OutputFile(file).write(content);
 }

@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// One emulated microcontroller per module (libsimavr): every module runs the module firmware
+// (firmware/module/, built by `hormodular module-firmware`) on its own ATmega2560 at 16 MHz times its
+// resonator's error, and the robot's connections are wires between the UARTs of the connectors
+// they join: a byte one module sends out of a connector reaches only the module bolted there.
+// Everything runs in the caller's thread, in a fixed order, so a run is deterministic: advanceTo(t)
+// runs every MCU, slice by slice, to its own cycle count for t.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "hormodular/error.hpp"
+
+namespace hormodular {
+
+struct EmulatedModulesSetup {
+  std::filesystem::path firmware;  // the module firmware's ELF
+  // Per module: its IMU at power-on in quarter turns (roll, pitch, yaw; 0..3), written to its EEPROM.
+  std::vector<std::array<std::uint8_t, 3>> orientations;
+  // Per module: its resonator's error, parts per million (+: fast).
+  std::vector<double> driftPpm;
+  // A connection: module a's connector ca wired to module b's connector cb (connectors 0..3).
+  struct Link {
+    int a, ca, b, cb;
+  };
+  std::vector<Link> links;
+  bool defaultGait = true;  // false: a configuration without a table holds still (EEPROM byte 3)
+};
+
+// What a module's firmware knows, read from its status block in RAM (firmware/module/module.h).
+struct EmulatedModuleStatus {
+  std::optional<std::uint32_t> localId;
+  bool root = false;
+  std::optional<std::uint64_t> signature;
+  std::optional<std::uint64_t> key;
+  std::optional<long> discoveredStep;
+  long step = -1;  // the last communication step it finished
+  int origin = 0;  // 0 none, 1 table, 2 default gait
+  int usedConnectors = 0;
+  std::uint32_t framesDropped = 0, framesOverflow = 0, framesIgnored = 0;
+  std::uint32_t busiestCommunicationCycles = 0, busiestControlCycles = 0;
+};
+
+class EmulatedModules {
+ public:
+  static constexpr double kClockHz = 16e6;
+  // Throws Error for an unreadable or foreign ELF, a connector outside 0..3 or wired twice.
+  explicit EmulatedModules(const EmulatedModulesSetup& setup);
+  ~EmulatedModules();
+  EmulatedModules(const EmulatedModules&) = delete;
+  EmulatedModules& operator=(const EmulatedModules&) = delete;
+
+  int modules() const;
+  // Runs every MCU until its clock reads `seconds` (never backwards). Throws Error naming the
+  // module when a firmware crashed, stopped, or made no communication step for a second.
+  void advanceTo(double seconds);
+  double time() const;
+  // The joint angle the module's servo pulse asks for (degrees, -90..90), from the width Timer1
+  // makes on OC1A; nullopt while the module sends no pulse.
+  std::optional<double> jointTargetDeg(int module) const;
+  EmulatedModuleStatus status(int module) const;
+  // Cuts or restores the wires of link `index` (as given in the setup): a detach.
+  void setLinkConnected(std::size_t index, bool connected);
+  std::uint64_t cycles(int module) const;  // CPU cycles it has run
+  std::uint64_t bytesSent() const;         // over every link
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hormodular

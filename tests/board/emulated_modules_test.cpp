@@ -1,0 +1,157 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// One emulated ATmega2560 per module, running the module firmware over UART links: the keys and
+// discovery steps of the C++ tree protocol, its gait's joint targets, and its failures reported.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "app/module_emulation.hpp"
+#include "cli/cli_runner.hpp"
+#include "hormodular/cad/module_catalogue.hpp"
+#include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/topology/random_robot.hpp"
+
+namespace hormodular {
+namespace {
+
+const std::filesystem::path kSource = HORMODULAR_SOURCE_DIR;
+const std::filesystem::path kElf = HORMODULAR_MODULE_ELF;  // built with gaits/tree
+
+// Every module's key, signature and discovery step against the C++ program's lock-step dry run.
+// The firmware's step counter starts one step later than the dry run's (its first pings go out in
+// its step 0, heard in step 1 as in the dry run), so the steps are equal.
+void expectCppOutcome(const RobotPtr& robot, double seconds, const std::string& what) {
+  SCOPED_TRACE(what);
+  const auto cpp = runProtocolDry(robot, ModuleProgramSetup{Protocol::tree(), nullptr});
+  EmulatedModules emulated(app::emulatedModulesSetup(*robot, kElf, 0, 1, true));
+  emulated.advanceTo(seconds);
+  for (int i = 0; i < robot->moduleCount(); ++i) {
+    const auto s = emulated.status(i);
+    const auto& c = cpp.modules.at(static_cast<size_t>(i));
+    EXPECT_EQ(s.key, c.key) << "module " << i;
+    EXPECT_EQ(s.signature, c.configuration) << "module " << i;
+    EXPECT_EQ(s.localId, c.localId->value()) << "module " << i;
+    EXPECT_EQ(s.root, c.isHead) << "module " << i;
+    EXPECT_EQ(s.framesDropped + s.framesOverflow + s.framesIgnored, 0u) << "module " << i;
+    EXPECT_GT(s.busiestCommunicationCycles, 0u);
+    EXPECT_LT(s.busiestCommunicationCycles, 1'600'000u);  // well inside its 100 ms (1.6 M cycles)
+  }
+  EXPECT_GT(emulated.bytesSent(), 0u);
+}
+
+TEST(EmulatedModules, TheTripodsSevenMcusFindTheCppKeys) {
+  const RobotPtr tripod = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
+  expectCppOutcome(tripod, 1.5, "tripod");
+}
+
+TEST(EmulatedModules, RandomTreesUpToTwelveModulesFindTheCppKeys) {
+  for (int modules : {2, 5, 9, 12}) {
+    const RobotPtr robot = randomTree(modules, 77 + static_cast<std::uint64_t>(modules), cad::defaultModule());
+    expectCppOutcome(robot, 0.1 * (2 * modules + 6), std::to_string(modules) + " modules");
+  }
+}
+
+TEST(EmulatedModules, TheTripodsModulesRunTheirTablesGait) {
+  const RobotPtr tripod = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
+  EmulatedModules emulated(app::emulatedModulesSetup(*tripod, kElf, 0, 1, true));
+  emulated.advanceTo(1.0);
+  std::vector<double> low(7, 1e9), high(7, -1e9);
+  for (double t = 1.0; t < 2.0; t += 0.02) {
+    emulated.advanceTo(t);
+    for (int i = 0; i < 7; ++i) {
+      const auto target = emulated.jointTargetDeg(i);
+      ASSERT_TRUE(target) << i;
+      low[static_cast<size_t>(i)] = std::min(low[static_cast<size_t>(i)], *target);
+      high[static_cast<size_t>(i)] = std::max(high[static_cast<size_t>(i)], *target);
+    }
+  }
+  for (int i = 0; i < 7; ++i) {
+    EXPECT_EQ(emulated.status(i).origin, 1) << i;                                      // from the table
+    EXPECT_GT(high[static_cast<size_t>(i)] - low[static_cast<size_t>(i)], 10.0) << i;  // it swings
+  }
+}
+
+TEST(EmulatedModules, ACutLinkIsNoticedAndTheRobotSplits) {
+  const RobotPtr tripod = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
+  auto setup = app::emulatedModulesSetup(*tripod, kElf, 0, 1, true);
+  EmulatedModules emulated(setup);
+  emulated.advanceTo(1.5);
+  const auto before = emulated.status(setup.links.front().b).signature;
+  emulated.setLinkConnected(0, false);
+  emulated.advanceTo(4.0);
+  EXPECT_NE(emulated.status(setup.links.front().b).signature, before);
+}
+
+TEST(EmulatedModules, RefusesWhatIsNotTheModuleFirmware) {
+  const RobotPtr tripod = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
+  auto setup = app::emulatedModulesSetup(*tripod, kSource / "README.md", 0, 1, true);
+  EXPECT_THROW({ EmulatedModules e(setup); }, Error);
+  // An ATmega328P board's firmware (its ELF names no MCU): it never makes a communication step.
+  setup.firmware = std::filesystem::path(HORMODULAR_MASTER_ELF);
+  EmulatedModules wrong(setup);
+  try {
+    wrong.advanceTo(1.5);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("emulated module 0: its firmware made no communication step from 0"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// `simulate --emulate-modules`: the issue's own command, shortened: the tripod's seven MCUs find the
+// C++ keys through their UARTs and walk it within 5 % of the C++ module program's speed.
+TEST(EmulatedModulesCli, SimulateWalksTheTripodAsTheCppProgramDoes) {
+  const std::string tripod = (kSource / "robots/multidof-7-tripod.xml").string() + " --gaits " +
+                             (kSource / "gaits/tree").string() + " --time 10 --json";
+  const auto emulated = testing::runCli("simulate " + tripod + " --emulate-modules");
+  ASSERT_EQ(emulated.exitCode, 0) << emulated.out;
+  const auto e = nlohmann::json::parse(emulated.out);
+  const auto c = nlohmann::json::parse(testing::runCli("simulate " + tripod).out);
+  EXPECT_EQ(e["controller"], "emulated-modules");
+  EXPECT_EQ(e["emulated"]["mcu"], "ATmega2560");
+  EXPECT_EQ(e["emulated"]["keys_as_cpp"], true);
+  EXPECT_EQ(e["emulated"]["frames_dropped"], 0);
+  EXPECT_GT(e["emulated"]["flash_bytes"].get<int>(), 1000);
+  EXPECT_LT(e["emulated"]["flash_bytes"].get<int>(), 262144);
+  EXPECT_LT(e["emulated"]["ram_bytes"].get<int>(), 8192);
+  EXPECT_LT(e["emulated"]["cycles_per_communication_step"].get<int>(), 1600000);
+  ASSERT_EQ(e["emulated"]["modules"].size(), 7u);
+  for (size_t i = 0; i < 7; ++i) {
+    EXPECT_EQ(e["emulated"]["modules"][i]["key"], c["modules"][i]["key"]) << i;
+    EXPECT_EQ(e["emulated"]["modules"][i]["gait"], "table") << i;
+  }
+  const double speed = c["speed_cm_s"].get<double>();
+  EXPECT_GT(speed, 5.0);
+  EXPECT_NEAR(e["speed_cm_s"].get<double>(), speed, 0.05 * speed);
+}
+
+TEST(EmulatedModulesCli, RefusesWhatTheModulesCannotDo) {
+  const std::string tripod = (kSource / "robots/multidof-7-tripod.xml").string();
+  const std::string tree = " --gaits " + (kSource / "gaits/tree").string();
+  const std::pair<std::string, std::string> cases[] = {
+      {"simulate " + tripod + " --emulate-modules --gaits " + (kSource / "gaits/thesis").string(),
+       "--emulate-modules: the module firmware speaks the tree protocol, not the thesis protocol"},
+      {"simulate " + tripod + tree + " --emulate-modules --gait-model cpg-feedback",
+       "--emulate-modules: the module firmware runs the sinusoid or cpg gait model, not cpg-feedback"},
+      {"simulate " + tripod + tree + " --emulate-modules --loss 0.1",
+       "--emulate-modules: the links are the modules' own UART wires"},
+      {"simulate " + tripod + tree + " --emulate-modules --program firmware", "it does not take --program"},
+      {"simulate " + tripod + tree + " --emulate-modules --imu-noise 5", "--imu-noise does not apply"},
+      {"simulate " + tripod + tree + " --emulate-modules --scenario " + (kSource / "scenarios").string() +
+           "/tripod-loses-tail.txt --time 20",
+       "does not run scenarios (--scenario) yet"},
+      {"simulate " + tripod + " --emulate-modules --open-loop --params " + (kSource / "gaits/thesis").string() +
+           "/multidof-7-tripod.genotype",
+       "a module program runs in the hormone controller, not with --open-loop"},
+  };
+  for (const auto& [command, expected] : cases) {
+    const auto r = testing::runCli(command.find("--time") == std::string::npos ? command + " --time 1" : command);
+    EXPECT_EQ(r.exitCode, 1) << command << "\n" << r.out;
+    EXPECT_NE(r.out.find(expected), std::string::npos) << command << "\n" << r.out;
+  }
+}
+
+}  // namespace
+}  // namespace hormodular
