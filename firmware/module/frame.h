@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* Hormone frames on a module's connector link (docs/spec.md §5.4): one UART per connector, 8N1.
+/* Hormone frames on a module's connector link (docs/spec.md §8.5): one UART per connector, 8N1.
  *
  *   0xA5  TYPE  SOURCE  LENGTH  PAYLOAD[LENGTH]  CRC
  *

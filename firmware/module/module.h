@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* The module program in C: what one module's microcontroller runs (docs/spec.md §5.5).
+/* The module program in C: what one module's microcontroller runs (docs/spec.md §8.6).
  *
  * The tree protocol (src/hormones/tree_program.hpp explains it; this is the same protocol, step
  * for step and hash for hash), the lookup of the module's own gait parameters in the gait tables

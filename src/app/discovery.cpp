@@ -1,9 +1,63 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "app/discovery.hpp"
 
+#include <algorithm>
+
 #include "app/run_setup.hpp"
 
 namespace hormodular::app {
+
+namespace {
+
+// The module firmware on one emulated MCU per module, run until every module has held its key for
+// five communication steps (or the dry run's step limit).
+Discovery::Emulated discoverEmulated(const DiscoverRequest& args, const Discovery& d) {
+  const std::string flag = spelled("--emulate-modules", args.style);
+  if (d.protocol != Protocol::tree())
+    throw Error(flag + ": the module firmware speaks the tree protocol, not the " + d.protocol.name() + " protocol");
+  if (args.program || args.firmware || args.threads)
+    throw Error(flag + " runs the module firmware on emulated MCUs; it does not take " +
+                spelled("--program", args.style) + " or " + spelled("--threads", args.style));
+  const TransportSettings& t = args.transport;
+  if (t.loss != 0 || t.duplicate != 0 || t.latencyMs != 0 || t.randomPhase)
+    throw Error(flag +
+                ": the links are the modules' own UART wires, so --loss, --duplicate, --latency-ms and "
+                "--random-phase do not apply (--drift-ppm sets each module's resonator error)");
+  GaitLibrary empty;
+  empty.protocol = Protocol::tree();
+  const GaitLibrary& library = d.gaits ? *d.gaits : empty;
+  const TemporaryFolder folder("hormodular-discover");
+  const auto build =
+      buildModuleFirmware(library, *chooseGaitModel("", library), args.gaits.empty() ? "(no gait folder)" : args.gaits,
+                          folder.path() / "module.hex", folder.path() / "module.elf");
+  const RobotDescription& robot = *d.loaded.robot;
+  EmulatedModules emulator(emulatedModulesSetup(robot, build.elf, t.driftPpm, args.seed, true));
+  constexpr double kStep = 0.1;  // the firmware's communication period
+  Discovery::Emulated result;
+  result.flashBytes = build.flashBytes;
+  result.ramBytes = build.ramBytes;
+  int stable = 0;
+  for (long step = 1; step <= dryRunStepLimit(robot) && stable < 5; ++step) {
+    emulator.advanceTo(static_cast<double>(step + 1) * kStep);
+    std::vector<EmulatedModuleStatus> now;
+    for (int i = 0; i < emulator.modules(); ++i) now.push_back(emulator.status(i));
+    const bool keyed = std::all_of(now.begin(), now.end(), [](const auto& s) { return s.key.has_value(); });
+    const bool same = keyed && !result.modules.empty() &&
+                      std::equal(now.begin(), now.end(), result.modules.begin(), [](const auto& a, const auto& b) {
+                        return a.key == b.key && a.signature == b.signature;
+                      });
+    stable = same ? stable + 1 : 0;
+    result.modules = std::move(now);
+  }
+  result.seconds = emulator.time();
+  for (size_t i = 0; i < result.modules.size(); ++i)
+    if (result.modules[i].key != d.outcome.modules.at(i).key ||
+        result.modules[i].signature != d.outcome.modules.at(i).configuration)
+      result.differing.push_back(static_cast<int>(i));
+  return result;
+}
+
+}  // namespace
 
 Discovery runDiscovery(const DiscoverRequest& args, Diagnostics* notes) {
   Discovery d;
@@ -51,6 +105,7 @@ Discovery runDiscovery(const DiscoverRequest& args, Diagnostics* notes) {
   setup.program = args.firmware ? firmwareProgramFor(d.protocol, nullptr, args.style) : args.program;
   if (args.threads) d.threaded = runProtocolThreaded(d.loaded.robot, setup);
   d.outcome = d.threaded ? d.threaded->protocol : runProtocolDry(d.loaded.robot, setup, d.transport);
+  if (args.emulateModules) d.emulated = discoverEmulated(args, d);
   if (d.outcome.configuration) d.configuration = configurationText(d.protocol, *d.outcome.configuration);
   d.hasGait = d.gaits && d.outcome.configuration && d.gaits->tables.count(*d.outcome.configuration);
   if (d.hasGait) d.frequency = d.gaits->frequencies.find(*d.outcome.configuration);
@@ -97,6 +152,25 @@ nlohmann::ordered_json discoveryJson(const Discovery& d) {
     modules.push_back(module);
   }
   j["modules"] = modules;
+  if (d.emulated) {
+    nlohmann::ordered_json emulated;
+    emulated["mcu"] = "ATmega2560";
+    emulated["flash_bytes"] = d.emulated->flashBytes;
+    emulated["ram_bytes"] = d.emulated->ramBytes;
+    emulated["mcu_seconds"] = d.emulated->seconds;
+    emulated["keys_as_cpp"] = d.emulated->differing.empty();
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (size_t i = 0; i < d.emulated->modules.size(); ++i) {
+      const auto& s = d.emulated->modules[i];
+      list.push_back({{"index", i},
+                      {"local_id", s.localId ? nlohmann::json(*s.localId) : nlohmann::json()},
+                      {"key", s.key ? nlohmann::json(*s.key) : nlohmann::json()},
+                      {"discovered_step", s.discoveredStep ? nlohmann::json(*s.discoveredStep) : nlohmann::json()},
+                      {"frames_dropped", s.framesDropped + s.framesOverflow}});
+    }
+    emulated["modules"] = list;
+    j["emulated"] = emulated;
+  }
   return j;
 }
 

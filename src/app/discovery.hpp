@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "app/module_emulation.hpp"
 #include "app/run_request.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormones/threaded_run.hpp"
@@ -23,6 +24,15 @@ struct Discovery {
   std::optional<double> frequency;          // Hz, of the configuration's gait
   TransportSettings transport;              // with the seed
   std::optional<ThreadedOutcome> threaded;  // with --threads
+  // --emulate-modules: what each emulated module's firmware found, when every module had its key
+  // (or at the step limit), and the firmware's size.
+  struct Emulated {
+    std::vector<EmulatedModuleStatus> modules;
+    std::vector<int> differing;  // modules whose key or signature is not the C++ protocol's
+    double seconds = 0;          // MCU time run
+    std::size_t flashBytes = 0, ramBytes = 0;
+  };
+  std::optional<Emulated> emulated;
 };
 
 // Loads the robot (and the gait folder) and runs the protocol; notes go to `notes`.

@@ -119,7 +119,8 @@ struct DiscoverRequest {
   std::uint64_t seed = 1;
   bool threads = false;
   ModuleProgramFactory program;
-  bool firmware = false;  // --program firmware
+  bool firmware = false;        // --program firmware
+  bool emulateModules = false;  // --emulate-modules: the module firmware on one emulated MCU per module
   OptionStyle style = OptionStyle::Cli;
 };
 

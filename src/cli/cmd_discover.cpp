@@ -59,6 +59,15 @@ void discover(const DiscoverArgs& args) {
   if (outcome.discoverySteps)
     std::cout << "  discovery    " << *outcome.discoverySteps << " communication steps after the local IDs\n";
   if (!threaded) std::cout << "  payload      at most " << outcome.maxPayloadBytes << " bytes per hormone\n";
+  if (const auto& e = d.emulated) {
+    std::cout << "  emulated     " << e->modules.size() << " ATmega2560s running the module firmware (" << e->flashBytes
+              << " bytes of flash, " << e->ramBytes << " of RAM) over their UARTs for " << std::fixed
+              << std::setprecision(1) << e->seconds << " s of their time: ";
+    if (e->differing.empty())
+      std::cout << "every module found the key and signature above\n";
+    else
+      std::cout << modulesText(e->differing) << " found another key or signature than above\n";
+  }
   const long periods = concurrentDryRunPeriods(robot);
   if (transport.concurrent()) {
     std::cout << "  transport    " << transportText(transport) << "\n";
@@ -101,6 +110,9 @@ void registerDiscoverCommand(CLI::App& app) {
   sub->add_option("robot", args->robot, "Robot file (XML)")->required();
   sub->add_option("--protocol", args->protocol, "thesis or tree (default: the gait folder's; tree without one)");
   addProgramOption(sub, args->firmware);
+  sub->add_flag("--emulate-modules", args->emulateModules,
+                "Also run the module firmware on one emulated ATmega2560 per module (simavr), wired as the robot "
+                "is bolted, and compare what each finds with the protocol above (tree protocol; avr-gcc)");
   sub->add_option("--gaits", args->gaits, "Gait folder: show each module's parameters")->check(CLI::ExistingDirectory);
   addTransportOptions(sub, args->transport);
   addNumberOption(sub, "--seed", args->seed, options::seed().rule,

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Hormones as the module firmware's link frames (firmware/module/frame.h, docs/spec.md §5.4), both
+// Hormones as the module firmware's link frames (firmware/module/frame.h, docs/spec.md §8.5), both
 // ways: the one place that knows which payload bytes a hormone has on a module's wire.
 #pragma once
 

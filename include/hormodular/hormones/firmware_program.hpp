@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The module firmware as a module program (`--program firmware`): the host build of the C sources
 // in firmware/module/, which avr-gcc builds for a module's own microcontroller. Every hormone goes
-// into it and comes out of it as frame bytes (docs/spec.md §5.4), so the framing is exercised too.
+// into it and comes out of it as frame bytes (docs/spec.md §8.5), so the framing is exercised too.
 // It speaks the tree protocol and runs the sinusoid and cpg gait models; its keys, signatures and
 // discovery steps are the C++ TreeProgram's (tests/hormones/firmware_program_test.cpp).
 #pragma once
