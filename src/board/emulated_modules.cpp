@@ -259,6 +259,11 @@ void EmulatedModules::setLinkConnected(std::size_t index, bool connected) {
   impl_->connected.at(index) = connected;
 }
 
+void EmulatedModules::inject(int module, int connector, const std::vector<std::uint8_t>& bytes) {
+  avr_irq_t* input = impl_->mcus.at(static_cast<size_t>(module)).input.at(static_cast<size_t>(connector));
+  for (std::uint8_t byte : bytes) avr_raise_irq(input, byte);
+}
+
 std::uint64_t EmulatedModules::cycles(int module) const {
   const Impl::Mcu& m = impl_->mcus.at(static_cast<size_t>(module));
   return m.avr->cycle - m.start;

@@ -421,8 +421,18 @@ class PythonProgram final : public ModuleProgram {
   std::shared_ptr<py::object> self_;
 };
 
+// program="firmware" (the module firmware's C) or "cpp" (the protocol's own, the default).
+bool firmwareProgram(const py::object& program) {
+  if (!py::isinstance<py::str>(program)) return false;
+  const auto name = program.cast<std::string>();
+  if (name != "firmware" && name != "cpp")
+    throw py::value_error("program: \"" + name +
+                          "\" is not a module program (\"cpp\", \"firmware\" or a ModuleProgram class)");
+  return name == "firmware";
+}
+
 ModuleProgramFactory programFactory(py::object programClass) {
-  if (programClass.is_none()) return nullptr;
+  if (programClass.is_none() || py::isinstance<py::str>(programClass)) return nullptr;
   if (!PyCallable_Check(programClass.ptr()))
     throw py::type_error("program must be a ModuleProgram class (called once per module), not " + reprOf(programClass));
   const auto held = holdPython(std::move(programClass));
@@ -491,6 +501,8 @@ app::RunRequest runRequest(const RobotHandlePtr& robot, const py::dict& o) {
   if (!o["program"].is_none() && r.transport.threads)
     throw Error("threads: a Python module program runs under the GIL, one module at a time; leave threads out");
   r.program = programFactory(o["program"]);
+  r.firmware = firmwareProgram(o["program"]);
+  r.emulateModules = o.contains("emulate_modules") && flag(o, "emulate_modules");
   if (!o["controller"].is_none()) {
     const py::object f = o["controller"];
     if (!PyCallable_Check(f.ptr()))
@@ -582,6 +594,8 @@ py::dict discover(const RobotHandlePtr& robot, const py::dict& o) {
   if (!o["program"].is_none() && r.threads)
     throw Error("threads: a Python module program runs under the GIL, one module at a time; leave threads out");
   r.program = programFactory(o["program"]);
+  r.firmware = firmwareProgram(o["program"]);
+  r.emulateModules = o.contains("emulate_modules") && flag(o, "emulate_modules");
   Diagnostics notes;
   std::optional<app::Discovery> d;
   {

@@ -83,6 +83,31 @@ TEST(EmulatedModules, ACutLinkIsNoticedAndTheRobotSplits) {
   EXPECT_NE(emulated.status(setup.links.front().b).signature, before);
 }
 
+// Noise on a live link: garbage, a frame with a flipped bit, a frame cut off by silence. Each bad
+// frame is dropped and counted by the module's firmware, and nothing it said is acted on.
+TEST(EmulatedModules, GarbageCorruptAndCutOffFramesAreDroppedAndCounted) {
+  const RobotPtr tripod = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
+  const auto setup = app::emulatedModulesSetup(*tripod, kElf, 0, 1, true);
+  EmulatedModules emulated(setup);
+  emulated.advanceTo(1.5);
+  const auto link = setup.links.front();
+  const auto before = emulated.status(link.a);
+  ASSERT_TRUE(before.key);
+  // A tree-head frame that would give module a another signature and key, with its CRC broken.
+  std::vector<std::uint8_t> forged = {0xA5, 5, static_cast<std::uint8_t>(link.cb), 16};
+  for (int i = 0; i < 16; ++i) forged.push_back(0x11);
+  forged.push_back(0x00);  // not its CRC
+  emulated.inject(link.a, link.ca, forged);
+  emulated.advanceTo(1.52);
+  emulated.inject(link.a, link.ca, {0x00, 0xff, 0x13});                             // garbage, no sync
+  emulated.inject(link.a, link.ca, {0xA5, 1, static_cast<std::uint8_t>(link.cb)});  // cut off: silence follows
+  emulated.advanceTo(2.5);
+  const auto after = emulated.status(link.a);
+  EXPECT_EQ(after.framesDropped, before.framesDropped + 2);  // the forged one and the cut-off one
+  EXPECT_EQ(after.key, before.key);
+  EXPECT_EQ(after.signature, before.signature);
+}
+
 TEST(EmulatedModules, RefusesWhatIsNotTheModuleFirmware) {
   const RobotPtr tripod = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
   auto setup = app::emulatedModulesSetup(*tripod, kSource / "README.md", 0, 1, true);

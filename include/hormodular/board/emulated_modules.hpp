@@ -66,6 +66,9 @@ class EmulatedModules {
   EmulatedModuleStatus status(int module) const;
   // Cuts or restores the wires of link `index` (as given in the setup): a detach.
   void setLinkConnected(std::size_t index, bool connected);
+  // Bytes on module's connector RX wire now, as if a neighbour (or noise) sent them: for tests of
+  // garbage, corrupted and cut-off frames.
+  void inject(int module, int connector, const std::vector<std::uint8_t>& bytes);
   std::uint64_t cycles(int module) const;  // CPU cycles it has run
   std::uint64_t bytesSent() const;         // over every link
 

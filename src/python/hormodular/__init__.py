@@ -487,7 +487,7 @@ def _genotype_text(genotype):
 
 
 def _run_options(robot, genotype, controller, program, settings, terrain, options):
-    if not isinstance(program, (type(None), type)):
+    if not isinstance(program, (type(None), type, str)):
         raise TypeError(f"program must be a ModuleProgram class (made once per module), not {program!r}")
     options = dict(options, controller=controller, program=program, settings=_settings_dict(settings, terrain),
                    genotype_file=None, genotype_text=None)
@@ -503,7 +503,7 @@ def _run_options(robot, genotype, controller, program, settings, terrain, option
 def simulate(robot, genotype=None, *, controller=None, program=None, gaits=None, time=30.0, sample_period=0.01,
              settings=None, comm_period=0.1, control_period=None, protocol=None, gait_model=None, default_gait=True,
              imu_noise=0.0, seed=1, frequency=None, loss=0.0, duplicate=0.0, latency_ms=0.0, drift_ppm=0.0,
-             random_phase=False, threads=False, scenario=None, trace=False, terrain=None):
+             random_phase=False, threads=False, scenario=None, trace=False, terrain=None, emulate_modules=False):
     """Simulates the robot in MuJoCo and returns a :class:`SimulationReport`.
 
     What drives the joints:
@@ -516,7 +516,9 @@ def simulate(robot, genotype=None, *, controller=None, program=None, gaits=None,
     - ``controller``: your function ``f(tick, sensors) -> targets`` (degrees, one per module),
       called every control period (:class:`Tick`, :class:`Sensors`);
     - ``program``: your :class:`ModuleProgram` subclass, run in every module by the hormone
-      transport.
+      transport; or ``"firmware"``: the module firmware's C (``--program firmware``);
+    - ``emulate_modules=True``: every module on an emulated ATmega2560 of its own running the
+      module firmware (``--emulate-modules``; ``report.report["emulated"]`` says what they found).
 
     The others are the CLI's options: ``time`` (s), ``comm_period``, ``control_period``,
     ``protocol`` ("thesis", "tree"), ``gait_model`` ("sinusoid", "cpg"), ``imu_noise`` (degrees),
@@ -531,7 +533,7 @@ def simulate(robot, genotype=None, *, controller=None, program=None, gaits=None,
         gaits=gaits, time=time, sample_period=sample_period, comm_period=comm_period, control_period=control_period,
         protocol=protocol, gait_model=gait_model, default_gait=default_gait, imu_noise=imu_noise, seed=seed,
         frequency=frequency, loss=loss, duplicate=duplicate, latency_ms=latency_ms, drift_ppm=drift_ppm,
-        random_phase=random_phase, threads=threads, scenario=scenario, trace=trace))
+        random_phase=random_phase, threads=threads, scenario=scenario, trace=trace, emulate_modules=emulate_modules))
     run = _core.simulate(robot._handle, options)
     _warn(run["notes"])
     report = run["report"]
@@ -547,18 +549,21 @@ def simulate(robot, genotype=None, *, controller=None, program=None, gaits=None,
 
 
 def discover(robot, *, protocol=None, gaits=None, program=None, loss=0.0, duplicate=0.0, latency_ms=0.0,
-             drift_ppm=0.0, random_phase=False, seed=1, threads=False):
+             drift_ppm=0.0, random_phase=False, seed=1, threads=False, emulate_modules=False):
     """Runs the hormone protocol alone, without physics (``hormodular discover``): what every
-    module finds out. ``program``: your :class:`ModuleProgram` subclass instead of the protocol's.
+    module finds out. ``program``: your :class:`ModuleProgram` subclass instead of the protocol's,
+    or ``"firmware"`` (the module firmware's C); ``emulate_modules=True`` also runs the firmware on
+    one emulated ATmega2560 per module (``report.report["emulated"]``).
     The transport options are :func:`simulate`'s. Returns a :class:`DiscoveryReport`."""
     robot = _robot(robot)
-    if not isinstance(program, (type(None), type)):
-        raise TypeError(f"program must be a ModuleProgram class (made once per module), not {program!r}")
+    if not isinstance(program, (type(None), type, str)):
+        raise TypeError(f"program must be a ModuleProgram class (made once per module) or \"firmware\", not {program!r}")
     if isinstance(gaits, os.PathLike):
         gaits = os.fspath(gaits)
     run = _core.discover(robot._handle, dict(protocol=protocol, gaits=gaits, program=program, loss=loss,
                                              duplicate=duplicate, latency_ms=latency_ms, drift_ppm=drift_ppm,
-                                             random_phase=random_phase, seed=seed, threads=threads))
+                                             random_phase=random_phase, seed=seed, threads=threads,
+                                             emulate_modules=emulate_modules))
     _warn(run["notes"])
     report = run["report"]
     values = _known(DiscoveryReport, report, skip=("report", "modules"))

@@ -256,22 +256,22 @@ Controller = Callable[[Tick, Sensors], ArrayLike]
 Genotype = Union[ArrayLike, PathLike]
 
 def simulate(robot: RobotLike, genotype: Optional[Genotype] = None, *, controller: Optional[Controller] = None,
-             program: Optional[type[ModuleProgram]] = None, gaits: Union[None, PathLike, Iterable[PathLike]] = None,
+             program: Union[None, type[ModuleProgram], str] = None, gaits: Union[None, PathLike, Iterable[PathLike]] = None,
              time: float = 30.0, sample_period: Optional[float] = 0.01, settings: Optional[Settings] = None,
              comm_period: float = 0.1, control_period: Optional[float] = None, protocol: Optional[str] = None,
              gait_model: Optional[str] = None, default_gait: bool = True, imu_noise: float = 0.0, seed: int = 1,
              frequency: Optional[float] = None, loss: float = 0.0, duplicate: float = 0.0, latency_ms: float = 0.0,
              drift_ppm: float = 0.0, random_phase: bool = False, threads: bool = False,
              scenario: Optional[PathLike] = None, trace: bool = False,
-             terrain: Optional[str] = None) -> SimulationReport: ...
+             terrain: Optional[str] = None, emulate_modules: bool = False) -> SimulationReport: ...
 
 def discover(robot: RobotLike, *, protocol: Optional[str] = None, gaits: Optional[PathLike] = None,
-             program: Optional[type[ModuleProgram]] = None, loss: float = 0.0, duplicate: float = 0.0,
+             program: Union[None, type[ModuleProgram], str] = None, loss: float = 0.0, duplicate: float = 0.0,
              latency_ms: float = 0.0, drift_ppm: float = 0.0, random_phase: bool = False, seed: int = 1,
-             threads: bool = False) -> DiscoveryReport: ...
+             threads: bool = False, emulate_modules: bool = False) -> DiscoveryReport: ...
 
 def render(robot: RobotLike, out: PathLike, genotype: Optional[Genotype] = None, *,
-           controller: Optional[Controller] = None, program: Optional[type[ModuleProgram]] = None,
+           controller: Optional[Controller] = None, program: Union[None, type[ModuleProgram], str] = None,
            gaits: Union[None, PathLike, Iterable[PathLike]] = None, time: float = 10.0,
            size: tuple[int, int] = (640, 480), fps: float = 30.0, strip: int = 0, shadows: bool = False,
            camera_distance: float = 0.6, settings: Optional[Settings] = None, comm_period: float = 0.1,

@@ -1,0 +1,35 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""The module firmware from Python: program="firmware" and emulate_modules=True."""
+import os
+import shutil
+
+import pytest
+
+import hormodular
+
+SOURCE = os.environ.get("HORMODULAR_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+TRIPOD = os.path.join(SOURCE, "robots", "multidof-7-tripod.xml")
+TREE = os.path.join(SOURCE, "gaits", "tree")
+
+
+def test_the_firmware_program_finds_the_cpp_keys():
+    cpp = hormodular.discover(TRIPOD, gaits=TREE)
+    firmware = hormodular.discover(TRIPOD, gaits=TREE, program="firmware")
+    assert [m.key for m in firmware.modules] == [m.key for m in cpp.modules]
+    assert firmware.discovery_steps == cpp.discovery_steps
+
+
+def test_a_module_program_name_that_is_not_one_is_refused():
+    with pytest.raises(ValueError, match='program: "java" is not a module program'):
+        hormodular.discover(TRIPOD, program="java")
+
+
+@pytest.mark.skipif(shutil.which("avr-gcc") is None, reason="avr-gcc is not installed")
+def test_emulated_modules_walk_the_tripod():
+    report = hormodular.simulate(TRIPOD, gaits=TREE, time=5, emulate_modules=True)
+    emulated = report.report["emulated"]
+    assert emulated["keys_as_cpp"] is True
+    assert len(emulated["modules"]) == 7
+    assert report.speed_cm_s > 5
+    found = hormodular.discover(TRIPOD, gaits=TREE, emulate_modules=True)
+    assert found.report["emulated"]["keys_as_cpp"] is True
