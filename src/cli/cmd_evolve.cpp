@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/evolve_cli.hpp"
 #include "cli/number_option.hpp"
 #include "cli/run_options.hpp"
 #include "evolve/mpi.hpp"
@@ -43,16 +44,6 @@ struct EvolveArgs {
   std::optional<unsigned> terrainSeeds;
 };
 
-std::string duration(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  const long s = std::lround(seconds);
-  std::ostringstream out;
-  if (s >= 3600) out << s / 3600 << "h";
-  if (s >= 60) out << (s % 3600) / 60 << "m";
-  out << s % 60 << "s";
-  return out.str();
-}
-
 class Progress {
  public:
   explicit Progress(unsigned generations) : generations_(generations), tty_(::isatty(2)) {}
@@ -62,7 +53,7 @@ class Progress {
     std::ostringstream line;
     line << std::fixed << "generation " << r.generation << "/" << generations_ << "  best " << std::setprecision(2)
          << r.best << " cm/s  mean " << r.mean << " cm/s  " << std::setprecision(1) << rate << " evaluations/s  ETA "
-         << duration(perGeneration * (generations_ - r.generation));
+         << durationText(perGeneration * (generations_ - r.generation));
     if (tty_)
       std::cerr << "\r\033[K" << line.str() << std::flush;
     else
@@ -86,7 +77,7 @@ void report(const EvolutionRun& run, const std::vector<std::string>& pictures) {
   const auto& log = run.log();
   std::cout << std::fixed << std::setprecision(2) << "\nbest speed " << 100 * run.bestSpeed() << " cm/s after "
             << run.generation() << " generations (generation 0 best: " << log.front().best << " cm/s), "
-            << log.back().evaluations << " evaluations, wall time " << duration(log.back().elapsed) << "\n"
+            << log.back().evaluations << " evaluations, wall time " << durationText(log.back().elapsed) << "\n"
             << "run folder " << run.folder().string() << ":";
   std::string separator = " ";
   for (const auto& file : run.outputs()) {
@@ -158,25 +149,13 @@ EvolutionConfig newRunConfig(const EvolveArgs& args) {
   return c;
 }
 
-// Rank 0 prints the error before it releases the workers: mpirun aborts the whole job as soon as one
-// rank exits non-zero, and would otherwise kill rank 0 before its message is out.
-[[noreturn]] void stopRanksAfterReporting(int rank, const std::exception& e) {
-  if (rank == 0) std::cerr << "error: " << e.what() << std::endl;
-  mpiStop();
-  throw CLI::RuntimeError(1);
-}
-
 void evolve(EvolveArgs& args) {
   const bool resuming = !args.resume.empty();
   if (!resuming && (args.robot.empty() || args.out.empty()))
     throw Error("give ROBOT.xml --out DIR for a new run, or --resume DIR");
   if (resuming && !args.out.empty()) throw Error("--resume DIR continues a run in DIR; drop --out");
 
-  int rank = 0;
-  if (args.mpi) {
-    if (!mpiAvailable()) throw Error("--mpi: this build has no MPI");
-    rank = mpiStart(nullptr, nullptr).first;
-  }
+  const int rank = startRanks(args.mpi);
   // Checked on every rank alike, so that all ranks agree on a bad argument: rank 0 reports it, every
   // rank stops cleanly. Under MPI that includes reading the robot (or the run folder) and building
   // the problem the workers evaluate, so a missing or bad file is no worker's error alone.
@@ -198,14 +177,7 @@ void evolve(EvolveArgs& args) {
     stopRanksAfterReporting(rank, e);
   }
   if (rank != 0) {
-    // Worker ranks evaluate whatever rank 0 sends; they write nothing.
-    try {
-      runMpiWorker(pagmo::problem(problem));
-    } catch (const std::exception& e) {
-      // Only this rank knows: stop them all rather than leave rank 0 waiting for its results.
-      std::cerr << "error: rank " << rank << ": " << e.what() << "\n";
-      mpiAbort(1);
-    }
+    serveAsWorker(rank, [&] { runMpiWorker(pagmo::problem(problem)); });
     return;
   }
 

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "cli/commands.hpp"
+#include "cli/evolve_cli.hpp"
 #include "cli/number_option.hpp"
 #include "evolve/mpi.hpp"
 #include "hormodular/evolve/evaluators.hpp"
@@ -34,16 +35,6 @@ struct ReportArgs {
   bool json = false;
 };
 
-std::string duration(double seconds) {
-  if (seconds < 0) return "?";
-  const long s = std::lround(seconds);
-  std::ostringstream out;
-  if (s >= 3600) out << s / 3600 << "h";
-  if (s >= 60) out << (s % 3600) / 60 << "m";
-  out << s % 60 << "s";
-  return out.str();
-}
-
 // One line per generation on a terminal (rewritten in place), one per finished run otherwise.
 void showProgress(const study::StudyProgress& p) {
   const bool tty = ::isatty(2);
@@ -51,7 +42,7 @@ void showProgress(const study::StudyProgress& p) {
   std::ostringstream line;
   line << std::fixed << std::setprecision(2) << "cells " << p.cellsDone << "/" << p.cells << ", runs " << p.runsDone
        << "/" << p.runs << " done; " << p.cell << " seed " << p.seed << " generation " << p.generation.generation << "/"
-       << p.generations << " best " << p.generation.best << " cm/s; ETA " << duration(p.etaSeconds);
+       << p.generations << " best " << p.generation.best << " cm/s; ETA " << durationText(p.etaSeconds);
   if (tty)
     std::cerr << "\r\033[K" << line.str() << (p.runFinished && p.runsDone == p.runs ? "\n" : "") << std::flush;
   else
@@ -60,28 +51,18 @@ void showProgress(const study::StudyProgress& p) {
 
 void runStudyCommand(const StudyArgs& args) {
   if (args.out.empty()) throw Error("-o DIR: the study folder is missing");
-  int rank = 0;
-  if (args.mpi) {
-    if (!mpiAvailable()) throw Error("--mpi: this build has no MPI");
-    rank = mpiStart(nullptr, nullptr).first;
-  }
+  const int rank = startRanks(args.mpi);
   // Every rank reads the study, so that all agree on a bad file: rank 0 reports it, all stop.
   std::optional<study::StudyDefinition> definition;
   try {
     definition.emplace(study::readStudyFile(args.file));
   } catch (const std::exception& e) {
     if (!args.mpi) throw;
-    if (rank == 0) std::cerr << "error: " << e.what() << std::endl;
-    mpiStop();
-    throw CLI::RuntimeError(1);
+    stopRanksAfterReporting(rank, e);
   }
   if (rank != 0) {
-    try {
-      runMpiWorker([&](unsigned run) { return pagmo::problem(definition->problemOf(run)); });
-    } catch (const std::exception& e) {
-      std::cerr << "error: rank " << rank << ": " << e.what() << "\n";
-      mpiAbort(1);
-    }
+    serveAsWorker(rank,
+                  [&] { runMpiWorker([&](unsigned run) { return pagmo::problem(definition->problemOf(run)); }); });
     return;
   }
   try {
@@ -105,9 +86,7 @@ void runStudyCommand(const StudyArgs& args) {
               << args.out << ")\n";
   } catch (const std::exception& e) {
     if (!args.mpi) throw;
-    std::cerr << "error: " << e.what() << std::endl;
-    mpiStop();
-    throw CLI::RuntimeError(1);
+    stopRanksAfterReporting(rank, e);
   }
   if (args.mpi) mpiStop();
 }

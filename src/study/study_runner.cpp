@@ -6,6 +6,7 @@
 #include <chrono>
 #include <nlohmann/json.hpp>
 
+#include "evolve/run_folder.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/gait/genotype.hpp"
 #include "study/study_database.hpp"
@@ -78,9 +79,7 @@ class StudyRunner {
     }
     if (fs::exists(fs::symlink_status(folder_, ec)) && !fs::is_directory(folder_, ec))
       throw Error({folder_.string(), 0}, "exists and is not a folder");
-    std::vector<fs::path> made;
-    for (fs::path f = folder_; !f.empty() && !fs::exists(fs::symlink_status(f, ec)); f = f.parent_path())
-      made.push_back(f);
+    const std::vector<fs::path> made = missingFolders(folder_);
     fs::create_directories(folder_, ec);
     if (ec) throw Error({folder_.string(), 0}, "cannot make the study folder: " + ec.message());
     bool madeDatabase = false;

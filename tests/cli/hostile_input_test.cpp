@@ -723,6 +723,7 @@ std::vector<Subcommand> everySubcommand() {
       {"inspect " + missing, {}},
       {"genotype-to-table " + kSource + "/gaits/kusanagi-2.genotype " + kKusanagi + " -o /no/such/folder", {}},
       {"plot " + kSource + "/README.md -o /no/such/folder", {}},
+      {"module-firmware --gaits " + kSource + "/gaits/tree -o /no/such/folder/module.c", {}},
   };
 }
 
