@@ -7,8 +7,9 @@
  *  - Timer1 makes the servo pulse on OC1A (PB5): 20 ms frames, 0.5 us steps, 544..2400 us for
  *    0..180 degrees (the joint's -90..90). Each frame is a control step; every fifth (100 ms) a
  *    communication step.
- *  - The IMU's orientation at power-on, in quarter turns (roll, pitch, yaw), is in EEPROM bytes 0..2
- *    (written when the module is bolted in; the emulator writes what the simulated IMU reads);
+ *  - The IMU's orientation in quarter turns (roll, pitch, yaw) is in EEPROM bytes 0..2, read at
+ *    every communication step (written when the module is bolted in; the emulator writes what the
+ *    simulated IMU reads, also when a scenario bolts the module's part on another way);
  *    EEPROM byte 3 bit 0 set: a configuration without a table holds still (no default gait).
  *  - What the module knows is in `status` (hm_status), whose address is in GPIOR1 and GPIOR2.
  *  - The gait tables are in flash (module_gaits.c, written by `hormodular module-firmware`).
@@ -108,6 +109,12 @@ static void send_outboxes(void) {
   uart3_send();
 }
 
+static hm_orientation read_orientation(void) {
+  const hm_orientation imu = {eeprom_read_byte((const uint8_t*)0) & 3, eeprom_read_byte((const uint8_t*)1) & 3,
+                              eeprom_read_byte((const uint8_t*)2) & 3};
+  return imu;
+}
+
 static void drain_links(float now) {
   for (uint8_t c = 0; c < HM_CONNECTORS; ++c) {
     rx_queue* q = &rx[c];
@@ -143,15 +150,13 @@ static void mark(uint16_t* at_frames, uint16_t* at_ticks) {
 }
 
 int main(void) {
-  hm_orientation imu = {eeprom_read_byte((const uint8_t*)0) & 3, eeprom_read_byte((const uint8_t*)1) & 3,
-                        eeprom_read_byte((const uint8_t*)2) & 3};
   const uint8_t no_default_gait = eeprom_read_byte((const uint8_t*)3) & 1;
   hm_module_init(&module, &hm_module_gaits, hm_module_gait_model, (uint8_t)!no_default_gait, 0.0f);
   hm_module_status(&module, &status);
   status.step = -1;
   GPIOR1 = (uint8_t)(uintptr_t)&status;
   GPIOR2 = (uint8_t)((uintptr_t)&status >> 8);
-  hm_module_set_orientation(&module, imu);
+  hm_module_set_orientation(&module, read_orientation());
 
   DDRB |= _BV(PB5);
   TCCR1A = _BV(COM1A1) | _BV(WGM11);            /* fast PWM, TOP = ICR1 */
@@ -185,6 +190,7 @@ int main(void) {
     uint16_t at_frames, at_ticks;
     if (frame_count % FRAMES_PER_COMMUNICATION == 0) {
       mark(&at_frames, &at_ticks);
+      hm_module_set_orientation(&module, read_orientation());
       hm_module_communicate(&module, step, now);
       send_outboxes();
       const uint32_t busiest = status.busiest_communication_cycles, control = status.busiest_control_cycles;

@@ -203,6 +203,10 @@ void hm_module_status(const hm_module* m, hm_status* s) {
   s->frames_dropped = m->frames_dropped;
   s->frames_overflow = m->frames_overflow;
   s->frames_ignored = m->frames_ignored;
+  s->amplitude = m->amplitude;
+  s->offset = m->offset;
+  s->phase_deg = m->phase_deg;
+  s->frequency_hz = m->frequency_hz;
 }
 
 void hm_module_set_start_phase(hm_module* m, float radians) {

@@ -130,8 +130,9 @@ typedef struct __attribute__((packed)) {
   int32_t discovered_step;
   int32_t step;
   uint32_t frames_dropped, frames_overflow, frames_ignored;
-  uint32_t busiest_communication_cycles; /* the longest communication step so far, CPU cycles */
-  uint32_t busiest_control_cycles;       /* the longest control step so far */
+  uint32_t busiest_communication_cycles;            /* the longest communication step so far, CPU cycles */
+  uint32_t busiest_control_cycles;                  /* the longest control step so far */
+  float amplitude, offset, phase_deg, frequency_hz; /* what it runs (HM_STATUS_RUNNING) */
 } hm_status;
 void hm_module_status(const hm_module* m, hm_status* status);
 

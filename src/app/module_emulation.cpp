@@ -158,8 +158,85 @@ EmulatedModulesController::EmulatedModulesController(RobotPtr robot, EmulatedMod
     : robot_(std::move(robot)),
       setup_(std::move(setup)),
       firmware_(std::move(firmware)),
-      emulator_(std::make_unique<EmulatedModules>(setup_)) {
-  last_.assign(static_cast<size_t>(robot_->moduleCount()), 0.0);
+      emulator_(std::make_unique<EmulatedModules>(setup_)),
+      wiring_(*robot_),
+      links_(setup_.links),
+      connected_(setup_.links.size(), true) {
+  const auto modules = static_cast<size_t>(robot_->moduleCount());
+  last_.assign(modules, 0.0);
+  frozen_.assign(modules, std::nullopt);
+  limp_.assign(modules, false);
+}
+
+namespace {
+bool joins(const EmulatedModulesSetup::Link& l, int module, int connector) {
+  return (l.a == module && l.ca == connector) || (l.b == module && l.cb == connector);
+}
+}  // namespace
+
+void EmulatedModulesController::detach(int module, Connector c) {
+  wiring_.detach(module, c);
+  for (size_t i = 0; i < links_.size(); ++i)
+    if (connected_[i] && joins(links_[i], module, code(c))) {
+      emulator_->setLinkConnected(i, false);
+      connected_[i] = false;
+    }
+}
+
+void EmulatedModulesController::attach(int module, Connector c, int other, Connector otherConnector, int rotation) {
+  wiring_.attach(module, c, other, otherConnector, rotation);
+  for (int m : wiring_.partOf(other)) {
+    const Orientation& o = wiring_.orientation(m);
+    emulator_->setOrientation(m, {quarterTurnCode(o.roll), quarterTurnCode(o.pitch), quarterTurnCode(o.yaw)});
+  }
+  for (size_t i = 0; i < links_.size(); ++i)
+    if (!connected_[i] && joins(links_[i], module, code(c)) && joins(links_[i], other, code(otherConnector))) {
+      emulator_->setLinkConnected(i, true);
+      connected_[i] = true;
+      return;
+    }
+  const EmulatedModulesSetup::Link link{module, code(c), other, code(otherConnector)};
+  if (emulator_->addLink(link) != links_.size()) throw Error("emulated modules: the links lost count");
+  links_.push_back(link);
+  connected_.push_back(true);
+}
+
+void EmulatedModulesController::fail(int module, FailureMode mode, double angleDeg) {
+  emulator_->halt(module);
+  if (mode == FailureMode::Freeze)
+    frozen_.at(static_cast<size_t>(module)) = angleDeg;
+  else
+    limp_.at(static_cast<size_t>(module)) = true;
+}
+
+void EmulatedModulesController::setLinkLoss(int, Connector, double) {
+  throw Error("a loss event: with --emulate-modules the links are the modules' own wires (detach cuts them)");
+}
+
+void EmulatedModulesController::setClockPpm(int module, double ppm, double) {
+  emulator_->setDriftPpm(module, ppm);
+}
+
+std::vector<ModuleStatus> EmulatedModulesController::statuses() const {
+  std::vector<ModuleStatus> out;
+  for (int i = 0; i < emulator_->modules(); ++i) {
+    const EmulatedModuleStatus e = emulator_->status(i);
+    ModuleStatus s;
+    if (e.localId && *e.localId < kLocalIdCount) s.localId = LocalId::fromValue(*e.localId);
+    if (s.localId)
+      s.role = e.root                  ? ModuleRole::Head
+               : e.usedConnectors == 1 ? ModuleRole::Leg
+               : e.usedConnectors >= 3 ? ModuleRole::Shoulder
+                                       : ModuleRole::Limb;
+    s.configuration = e.signature;
+    s.key = e.key;
+    s.discoveredStep = e.discoveredStep;
+    s.isHead = e.root;
+    s.gait = e.origin == 1 ? GaitOrigin::Table : e.origin == 2 ? GaitOrigin::Default : GaitOrigin::None;
+    if (e.running) s.parameters = OscillatorParams{e.amplitude, e.offset, e.phaseDeg};
+    out.push_back(s);
+  }
+  return out;
 }
 
 void EmulatedModulesController::jointTargets(const ControlTick& tick, const RobotSensors&, std::span<double> degrees) {
@@ -167,17 +244,29 @@ void EmulatedModulesController::jointTargets(const ControlTick& tick, const Robo
   emulator_->advanceTo(tick.time);
   wall_ += std::chrono::steady_clock::now() - start;
   for (size_t i = 0; i < degrees.size() && i < last_.size(); ++i) {
-    if (const auto target = emulator_->jointTargetDeg(static_cast<int>(i))) last_[i] = *target;
+    if (frozen_[i]) {
+      degrees[i] = *frozen_[i];
+      continue;
+    }
+    if (const auto target = emulator_->jointTargetDeg(static_cast<int>(i)); target && !limp_[i]) last_[i] = *target;
     degrees[i] = last_[i];  // no pulse: the servo holds where it was
   }
 }
 #else
 EmulatedModulesController::EmulatedModulesController(RobotPtr robot, EmulatedModulesSetup setup,
                                                      std::shared_ptr<const ModuleFirmwareBuild> firmware)
-    : robot_(std::move(robot)), setup_(std::move(setup)), firmware_(std::move(firmware)) {
+    : robot_(std::move(robot)), setup_(std::move(setup)), firmware_(std::move(firmware)), wiring_(*robot_) {
   throw Error("--emulate-modules: this build has no simavr (install libsimavr-dev libelf-dev and rebuild)");
 }
 void EmulatedModulesController::jointTargets(const ControlTick&, const RobotSensors&, std::span<double>) {}
+void EmulatedModulesController::detach(int, Connector) {}
+void EmulatedModulesController::attach(int, Connector, int, Connector, int) {}
+void EmulatedModulesController::fail(int, FailureMode, double) {}
+void EmulatedModulesController::setLinkLoss(int, Connector, double) {}
+void EmulatedModulesController::setClockPpm(int, double, double) {}
+std::vector<ModuleStatus> EmulatedModulesController::statuses() const {
+  return {};
+}
 #endif
 
 }  // namespace hormodular::app

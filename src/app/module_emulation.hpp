@@ -13,6 +13,7 @@
 #include "hormodular/board/emulated_modules.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/gait_library.hpp"
+#include "hormodular/hormones/scenario_target.hpp"
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/topology/robot_description.hpp"
 
@@ -41,13 +42,24 @@ inline constexpr std::size_t kModuleRamBytes = 8192;
 
 // A robot controller of emulated modules: every control step runs every MCU to the step's time
 // and reads the joint targets from their servo pulses.
-class EmulatedModulesController final : public RobotController {
+class EmulatedModulesController final : public ScenarioTarget {
  public:
   // `firmware`: the build the setup's ELF belongs to (kept while the controller lives).
   EmulatedModulesController(RobotPtr robot, EmulatedModulesSetup setup,
                             std::shared_ptr<const ModuleFirmwareBuild> firmware = nullptr);
   const ModuleFirmwareBuild* firmware() const { return firmware_.get(); }
   void jointTargets(const ControlTick& tick, const RobotSensors& sensors, std::span<double> degrees) override;
+  // Scenario events: a detach cuts the link's wires, an attach wires the connectors (and writes the
+  // turned part's orientation into its modules' EEPROM), a failure stops the module's MCU, a clock
+  // event changes its resonator; a loss event is refused (the links are wires).
+  void detach(int module, Connector c) override;
+  void attach(int module, Connector c, int other, Connector otherConnector, int rotation) override;
+  void fail(int module, FailureMode mode, double angleDeg) override;
+  void setLinkLoss(int module, Connector c, double fraction) override;
+  void setClockPpm(int module, double ppm, double now) override;
+  std::vector<ModuleStatus> statuses() const override;
+  bool failed(size_t module) const override { return frozen_.at(module).has_value() || limp_.at(module); }
+  const Wiring& wiring() const override { return wiring_; }
   const EmulatedModules& emulator() const { return *emulator_; }
   double emulationWallSeconds() const { return wall_.count(); }
 
@@ -58,6 +70,11 @@ class EmulatedModulesController final : public RobotController {
   std::unique_ptr<EmulatedModules> emulator_;
   std::vector<double> last_;
   std::chrono::duration<double> wall_{0};
+  Wiring wiring_;
+  std::vector<EmulatedModulesSetup::Link> links_;  // every link wired so far, by the emulator's index
+  std::vector<bool> connected_;
+  std::vector<std::optional<double>> frozen_;  // a failed module whose joint holds this angle
+  std::vector<bool> limp_;
 };
 
 }  // namespace hormodular::app

@@ -41,7 +41,7 @@ RenderOutcome renderToFile(const RenderRequest& request, Diagnostics* notes) {
   job.progress = request.progress;
   if (prepared.scenario)
     job.run = [&prepared](MujocoSimulation& simulation, const RunOptions& options) {
-      runScenario(simulation, *prepared.hormones, *prepared.scenario, options, prepared.gaits.get());
+      runScenario(simulation, *prepared.scenarioTarget, *prepared.scenario, options, prepared.gaits.get());
     };
   outcome.result = renderRun(model, *prepared.controller, prepared.options, job, request.output);
   return outcome;

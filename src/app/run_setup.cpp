@@ -233,7 +233,11 @@ PreparedRun prepareRun(const RunRequest& args, Diagnostics* notes) {
       if (!firmwareRunsGaitModel(setup.gaitModel->name()))
         throw Error(flag + ": the module firmware runs the " + kFirmwareGaitModelsText + " gait model, not " +
                     setup.gaitModel->name());
-      if (run.scenario) throw Error(flag + " does not run scenarios (" + named("--scenario") + ") yet");
+      if (run.scenario)
+        for (const ScenarioEvent& e : run.scenario->events)
+          if (e.kind == ScenarioEventKind::Loss)
+            throw Error({run.scenario->sourceFile, e.line},
+                        "a loss event: with " + flag + " the links are the modules' own wires (detach cuts them)");
       if (args.transport.loss != 0 || args.transport.duplicate != 0 || args.transport.latencyMs != 0 ||
           args.transport.randomPhase || args.transport.threads)
         throw Error(flag + ": the links are the modules' own UART wires, so " + named("--loss") + ", " +
@@ -260,6 +264,7 @@ PreparedRun prepareRun(const RunRequest& args, Diagnostics* notes) {
   run.controller = run.makeController();
   run.hormones = dynamic_cast<HormoneController*>(run.controller.get());
   run.emulated = dynamic_cast<EmulatedModulesController*>(run.controller.get());
+  run.scenarioTarget = dynamic_cast<ScenarioTarget*>(run.controller.get());
   return run;
 }
 

@@ -37,6 +37,7 @@ struct PreparedRun {
   bool ownController = false;                     // the request's own controller drives the joints
   std::string moduleProgram = "cpp";              // what the modules run: cpp, firmware, or own
   EmulatedModulesController* emulated = nullptr;  // --emulate-modules: the controller
+  ScenarioTarget* scenarioTarget = nullptr;       // what a scenario's events happen to: either of the two
   std::vector<std::filesystem::path> inputs;      // every file read: no output may replace one
   std::optional<Scenario> scenario;               // --scenario
   // A fresh controller with the same inputs (for restarting a viewer).

@@ -38,7 +38,7 @@ SimulationOutcome runSimulation(PreparedRun& run, std::optional<double> samplePe
   }
   const Stopwatch clock;
   if (run.scenario) {
-    outcome.scenario = runScenario(simulation, *run.hormones, *run.scenario, options, run.gaits.get());
+    outcome.scenario = runScenario(simulation, *run.scenarioTarget, *run.scenario, options, run.gaits.get());
     outcome.result = outcome.scenario->result;
   } else {
     outcome.result = runController(simulation, *run.controller, options);
@@ -56,12 +56,13 @@ std::vector<EmulatedModuleStatus> emulatedStatuses(const PreparedRun& run) {
   return statuses;
 }
 
-std::vector<int> emulatedKeysDifferingFromCpp(const PreparedRun& run) {
+std::vector<int> emulatedKeysDifferingFromCpp(const PreparedRun& run, const SimulationOutcome& outcome) {
   std::vector<int> differing;
-  const auto statuses = emulatedStatuses(run);
+  const std::vector<ModuleStatus> statuses =
+      outcome.scenario ? outcome.scenario->beforeFirstEvent : run.emulated->statuses();
   for (size_t i = 0; i < statuses.size(); ++i) {
     const ModuleStatus& cpp = run.outcome->modules.at(i);
-    if (statuses[i].key != cpp.key || statuses[i].signature != cpp.configuration)
+    if (statuses[i].key != cpp.key || statuses[i].configuration != cpp.configuration)
       differing.push_back(static_cast<int>(i));
   }
   return differing;
@@ -88,7 +89,7 @@ nlohmann::ordered_json emulatedModulesJson(const PreparedRun& run, const Simulat
   j["frames_dropped"] = dropped;
   j["bytes_sent"] = e.bytesSent();
   j["realtime_factor"] = outcome.wallSeconds > 0 ? outcome.result.simulatedTime / outcome.wallSeconds : 0.0;
-  j["keys_as_cpp"] = emulatedKeysDifferingFromCpp(run).empty();
+  j["keys_as_cpp"] = emulatedKeysDifferingFromCpp(run, outcome).empty();
   nlohmann::ordered_json modules = nlohmann::ordered_json::array();
   for (size_t i = 0; i < statuses.size(); ++i) {
     const auto& s = statuses[i];
@@ -186,28 +187,28 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
       j["transport"] = {{"loss", t.loss},          {"duplicate", t.duplicate},      {"latency_ms", t.latencyMs},
                         {"drift_ppm", t.driftPpm}, {"random_phase", t.randomPhase}, {"seed", t.seed}};
     }
-    if (outcome.scenario) {
-      nlohmann::ordered_json events = nlohmann::ordered_json::array();
-      for (const EventReport& e : outcome.scenario->events) {
-        nlohmann::ordered_json event;
-        event["time"] = e.event.time;
-        event["kind"] = kindName(e.event.kind);
-        event["event"] = e.event.text;
-        event["step"] = e.step;
-        event["noticed_step"] = e.noticedStep ? nlohmann::json(*e.noticedStep) : nlohmann::json();
-        event["rediscovered_step"] = e.rediscoveredStep ? nlohmann::json(*e.rediscoveredStep) : nlohmann::json();
-        event["module"] = e.reportedModule;
-        event["configuration"] = e.configuration ? nlohmann::json(signatureText(*e.configuration)) : nlohmann::json();
-        const auto name = e.configuration ? run.gaits->robotNames.find(*e.configuration) : run.gaits->robotNames.end();
-        event["configuration_name"] =
-            name != run.gaits->robotNames.end() ? nlohmann::json(name->second) : nlohmann::json();
-        event["configuration_has_gait"] = e.configuration ? nlohmann::json(e.configurationHasGait) : nlohmann::json();
-        event["speed_before_cm_s"] = e.speedBeforeCmS;
-        event["speed_after_cm_s"] = e.speedAfterCmS;
-        events.push_back(event);
-      }
-      j["events"] = events;
+  }
+  if (outcome.scenario) {
+    nlohmann::ordered_json events = nlohmann::ordered_json::array();
+    for (const EventReport& e : outcome.scenario->events) {
+      nlohmann::ordered_json event;
+      event["time"] = e.event.time;
+      event["kind"] = kindName(e.event.kind);
+      event["event"] = e.event.text;
+      event["step"] = e.step;
+      event["noticed_step"] = e.noticedStep ? nlohmann::json(*e.noticedStep) : nlohmann::json();
+      event["rediscovered_step"] = e.rediscoveredStep ? nlohmann::json(*e.rediscoveredStep) : nlohmann::json();
+      event["module"] = e.reportedModule;
+      event["configuration"] = e.configuration ? nlohmann::json(signatureText(*e.configuration)) : nlohmann::json();
+      const auto name = e.configuration ? run.gaits->robotNames.find(*e.configuration) : run.gaits->robotNames.end();
+      event["configuration_name"] =
+          name != run.gaits->robotNames.end() ? nlohmann::json(name->second) : nlohmann::json();
+      event["configuration_has_gait"] = e.configuration ? nlohmann::json(e.configurationHasGait) : nlohmann::json();
+      event["speed_before_cm_s"] = e.speedBeforeCmS;
+      event["speed_after_cm_s"] = e.speedAfterCmS;
+      events.push_back(event);
     }
+    j["events"] = events;
   }
   j["terrain"] = terrainSpec(settings.terrain);
   j["distance_m"] = distance;

@@ -38,7 +38,8 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
 // --emulate-modules: what every emulated module's firmware knows (from its status block), and the
 // modules whose key or signature is not the C++ tree protocol's dry run's.
 std::vector<EmulatedModuleStatus> emulatedStatuses(const PreparedRun& run);
-std::vector<int> emulatedKeysDifferingFromCpp(const PreparedRun& run);
+// (Before the first event, with a scenario.)
+std::vector<int> emulatedKeysDifferingFromCpp(const PreparedRun& run, const SimulationOutcome& outcome);
 nlohmann::ordered_json emulatedModulesJson(const PreparedRun& run, const SimulationOutcome& outcome);
 // The configuration the run's modules found: the one the protocol gives the robot, when every
 // module held it with a key at the end (before the first event, in a scenario run); nullopt when

@@ -54,16 +54,25 @@ struct EmulatedModules::Impl {
     bool initialized = false;
     double frequency = kClockHz;
     avr_cycle_count_t start = 0;  // avr->cycle at time 0
+    double origin = 0;            // the target cycle count at time t is origin + t · frequency
     std::array<avr_uart_t*, 4> uarts{};
     std::array<avr_irq_t*, 4> input{};
     std::array<Endpoint, 4> peer{};  // who each connector is wired to
     std::array<UartHook, 4> hooks{};
     long lastStep = -1;
     double lastStepAt = 0;
+    bool halted = false;
   };
 
   std::vector<Mcu> mcus;
+  std::vector<EmulatedModulesSetup::Link> links;
   std::vector<bool> connected;
+
+  void wire(std::size_t index) {
+    const auto& link = links[index];
+    mcus[static_cast<size_t>(link.a)].peer[static_cast<size_t>(link.ca)] = {link.b, link.cb, index};
+    mcus[static_cast<size_t>(link.b)].peer[static_cast<size_t>(link.cb)] = {link.a, link.ca, index};
+  }
   double now = 0;
   std::uint64_t bytes = 0;
 
@@ -124,8 +133,8 @@ EmulatedModules::EmulatedModules(const EmulatedModulesSetup& setup) : impl_(std:
         throw Error("emulated modules: module " + std::to_string(module) + "'s connector " + std::to_string(connector) +
                     " is wired twice");
     }
-    impl_->mcus[static_cast<size_t>(link.a)].peer[static_cast<size_t>(link.ca)] = {link.b, link.cb, l};
-    impl_->mcus[static_cast<size_t>(link.b)].peer[static_cast<size_t>(link.cb)] = {link.a, link.ca, l};
+    impl_->links.push_back(link);
+    impl_->wire(l);
   }
   for (std::size_t i = 0; i < count; ++i) {
     Impl::Mcu& m = impl_->mcus[i];
@@ -183,6 +192,7 @@ EmulatedModules::EmulatedModules(const EmulatedModulesSetup& setup) : impl_(std:
     }
     avr_cycle_timer_register(m.avr, kSliceCycles, boundSleep, nullptr);
     m.start = m.avr->cycle;
+    m.origin = static_cast<double>(m.start);
   }
 }
 
@@ -203,7 +213,8 @@ void EmulatedModules::advanceTo(double seconds) {
     const double next = std::min(seconds, impl_->now + sliceSeconds);
     for (std::size_t i = 0; i < impl_->mcus.size(); ++i) {
       Impl::Mcu& m = impl_->mcus[i];
-      const auto target = m.start + static_cast<avr_cycle_count_t>(std::llround(next * m.frequency));
+      if (m.halted) continue;
+      const auto target = static_cast<avr_cycle_count_t>(std::llround(m.origin + next * m.frequency));
       while (m.avr->cycle < target) {
         const int state = avr_run(m.avr);
         if (state == cpu_Done || state == cpu_Crashed)
@@ -216,6 +227,7 @@ void EmulatedModules::advanceTo(double seconds) {
   }
   for (std::size_t i = 0; i < impl_->mcus.size(); ++i) {
     Impl::Mcu& m = impl_->mcus[i];
+    if (m.halted) continue;
     const long step = impl_->read(static_cast<int>(i)).step;
     if (step != m.lastStep) {
       m.lastStep = step;
@@ -247,6 +259,11 @@ EmulatedModuleStatus EmulatedModules::status(int module) const {
   out.step = s.step;
   out.origin = s.origin;
   out.usedConnectors = s.used_count;
+  out.running = (s.flags & HM_STATUS_RUNNING) != 0;
+  out.amplitude = s.amplitude;
+  out.offset = s.offset;
+  out.phaseDeg = s.phase_deg;
+  out.frequencyHz = s.frequency_hz;
   out.framesDropped = s.frames_dropped;
   out.framesOverflow = s.frames_overflow;
   out.framesIgnored = s.frames_ignored;
@@ -257,6 +274,39 @@ EmulatedModuleStatus EmulatedModules::status(int module) const {
 
 void EmulatedModules::setLinkConnected(std::size_t index, bool connected) {
   impl_->connected.at(index) = connected;
+  if (connected) impl_->wire(index);  // its connectors may have been wired to another since
+}
+
+std::size_t EmulatedModules::addLink(const EmulatedModulesSetup::Link& link) {
+  for (auto [module, connector] : {std::pair{link.a, link.ca}, std::pair{link.b, link.cb}})
+    if (module < 0 || static_cast<std::size_t>(module) >= impl_->mcus.size() || connector < 0 || connector > 3 ||
+        (impl_->mcus[static_cast<size_t>(module)].peer[static_cast<size_t>(connector)].module >= 0 &&
+         impl_->connected[impl_->mcus[static_cast<size_t>(module)].peer[static_cast<size_t>(connector)].link]))
+      throw Error("emulated modules: module " + std::to_string(module) + "'s connector " + std::to_string(connector) +
+                  " is not free to wire");
+  const std::size_t index = impl_->connected.size();
+  impl_->connected.push_back(true);
+  impl_->links.push_back(link);
+  impl_->wire(index);
+  return index;
+}
+
+void EmulatedModules::halt(int module) {
+  impl_->mcus.at(static_cast<size_t>(module)).halted = true;
+}
+
+void EmulatedModules::setDriftPpm(int module, double ppm) {
+  Impl::Mcu& m = impl_->mcus.at(static_cast<size_t>(module));
+  const double frequency = kClockHz * (1.0 + ppm * 1e-6);
+  m.origin += impl_->now * (m.frequency - frequency);  // the count at this time stays; the new rate from now on
+  m.frequency = frequency;
+}
+
+void EmulatedModules::setOrientation(int module, const std::array<std::uint8_t, 3>& quarterTurns) {
+  Impl::Mcu& m = impl_->mcus.at(static_cast<size_t>(module));
+  std::array<std::uint8_t, 3> bytes = quarterTurns;
+  avr_eeprom_desc_t desc{bytes.data(), 0, static_cast<uint32_t>(bytes.size())};
+  avr_ioctl(m.avr, AVR_IOCTL_EEPROM_SET, &desc);
 }
 
 void EmulatedModules::inject(int module, int connector, const std::vector<std::uint8_t>& bytes) {

@@ -104,11 +104,12 @@ void printEmulatedModules(const PreparedRun& run, const SimulationOutcome& outco
                                : "none")
            << std::right << "  " << run.emulated->emulator().cycles(static_cast<int>(i)) << "\n";
   }
-  const auto differing = emulatedKeysDifferingFromCpp(run);
+  const auto differing = emulatedKeysDifferingFromCpp(run, outcome);
+  if (outcome.scenario) printEvents(*outcome.scenario, *run.gaits, report);
   report << "\n  keys         "
          << (differing.empty() ? "every module's key and signature are the C++ tree protocol's"
                                : "differ from the C++ tree protocol's in " + modulesText(differing))
-         << "\n";
+         << (outcome.scenario && !outcome.scenario->events.empty() ? " (before the first event)" : "") << "\n";
   if (statuses.front().signature) report << "  signature    " << signatureText(*statuses.front().signature) << "\n";
   report << "  MCUs         ATmega2560 at 16 MHz";
   if (json.contains("flash_bytes"))

@@ -123,8 +123,8 @@ void view(const RunCli& args, const MeshCli& meshes) {
   auto loop = std::make_unique<ControlLoop>(*simulation, *controller, prepared.options);
   std::optional<ScenarioRecorder> recording;
   if (prepared.scenario)
-    recording.emplace(model, *prepared.hormones, *prepared.scenario, prepared.options, prepared.gaits.get(),
-                      [&prepared] { return roleColours(*prepared.hormones); });
+    recording.emplace(model, *prepared.scenarioTarget, *prepared.scenario, prepared.options, prepared.gaits.get(),
+                      [&prepared] { return prepared.moduleColours(); });
   std::unique_ptr<mjData, void (*)(mjData*)> shown(recording ? mj_makeData(model->model()) : nullptr, mj_deleteData);
   double playback = 0;  // s into the recording
   auto wall = std::chrono::steady_clock::now();

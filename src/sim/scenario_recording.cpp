@@ -41,7 +41,7 @@ void checkRecordingSize(const MujocoModel& model, double duration, double contro
               formatNumber(longest) + " s (" + megabytes(kMaxRecordingBytes) + ")");
 }
 
-ScenarioRecorder::ScenarioRecorder(MujocoModelPtr model, HormoneController& controller, const Scenario& scenario,
+ScenarioRecorder::ScenarioRecorder(MujocoModelPtr model, ScenarioTarget& controller, const Scenario& scenario,
                                    RunOptions options, const GaitLibrary* gaits, Colours colours, double leadSeconds)
     : model_(std::move(model)), colours_(std::move(colours)) {
   checkRecordingSize(*model_, options.duration, options.controlPeriod);

@@ -110,7 +110,7 @@ std::vector<SwitchableBolt> scenarioBolts(const Scenario& scenario, const RobotD
   return bolts;
 }
 
-void applyToController(HormoneController& controller, const ScenarioEvent& e, double now, double angleDeg) {
+void applyToController(ScenarioTarget& controller, const ScenarioEvent& e, double now, double angleDeg) {
   switch (e.kind) {
     case ScenarioEventKind::Detach:
       controller.detach(e.module, e.connector);
@@ -130,7 +130,7 @@ void applyToController(HormoneController& controller, const ScenarioEvent& e, do
   }
 }
 
-ScenarioOutcome runScenario(MujocoSimulation& simulation, HormoneController& controller, const Scenario& scenario,
+ScenarioOutcome runScenario(MujocoSimulation& simulation, ScenarioTarget& controller, const Scenario& scenario,
                             const RunOptions& options, const GaitLibrary* gaits) {
   std::vector<SwitchableBolt> bolts;
   const std::vector<size_t> boltOf = eventBolts(scenario, simulation.model().robot(), &bolts);

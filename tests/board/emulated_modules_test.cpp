@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "app/module_emulation.hpp"
@@ -152,7 +153,41 @@ TEST(EmulatedModulesCli, SimulateWalksTheTripodAsTheCppProgramDoes) {
   EXPECT_NEAR(e["speed_cm_s"].get<double>(), speed, 0.05 * speed);
 }
 
+// A scenario on emulated modules: the detach cuts the link's wires and the attach wires the new
+// pair (the moved part's IMUs read their new orientation); what the modules then find is what the
+// C++ controller's modules find in the same scenario.
+TEST(EmulatedModulesCli, ScenariosCutAndWireTheLinksAsTheCppControllerSeesThem) {
+  // The tail tip moves to the right limb's tip (scenarios/move-tail-tip.txt) at 5 s rather than 4 s:
+  // the servos take a new pulse every 20 ms, so the limb is not quite where the C++ run has it, and
+  // at 4 s the attach would put the tip into the floor.
+  testing::TempDir dir("hormodular-emulated-scenarios");
+  std::ofstream(dir.path() / "move-tail-tip.txt") << "2 detach 1 front\n5 attach 5 front 4 back 0\n";
+  const std::string run = "simulate " + (kSource / "robots/multidof-7-tripod.xml").string() + " --gaits " +
+                          (kSource / "gaits/tree").string() + " --gaits " +
+                          (kSource / "gaits/reconfiguration").string() + " --json --scenario ";
+  for (const std::string& scenario : {(kSource / "scenarios/tripod-loses-tail.txt").string() + " --time 14",
+                                      (dir.path() / "move-tail-tip.txt").string() + " --time 8"}) {
+    SCOPED_TRACE(scenario);
+    const std::string command = run + scenario;
+    const auto emulated = testing::runCli(command + " --emulate-modules");
+    ASSERT_EQ(emulated.exitCode, 0) << emulated.out;
+    const auto e = nlohmann::json::parse(emulated.out);
+    const auto c = nlohmann::json::parse(testing::runCli(command).out);
+    EXPECT_EQ(e["emulated"]["keys_as_cpp"], true);
+    ASSERT_EQ(e["events"].size(), c["events"].size());
+    for (size_t i = 0; i < c["events"].size(); ++i) {
+      EXPECT_EQ(e["events"][i]["configuration"], c["events"][i]["configuration"]) << i;
+      EXPECT_TRUE(e["events"][i]["noticed_step"].is_number()) << i;
+      EXPECT_TRUE(e["events"][i]["rediscovered_step"].is_number()) << i;
+    }
+    EXPECT_GT(e["speed_cm_s"].get<double>(), 1.0);
+  }
+}
+
 TEST(EmulatedModulesCli, RefusesWhatTheModulesCannotDo) {
+  testing::TempDir dir("hormodular-emulated-scenario");
+  const auto lossy = dir.path() / "lossy.txt";
+  std::ofstream(lossy) << "1 loss 0 back 0.5\n";
   const std::string tripod = (kSource / "robots/multidof-7-tripod.xml").string();
   const std::string tree = " --gaits " + (kSource / "gaits/tree").string();
   const std::pair<std::string, std::string> cases[] = {
@@ -164,9 +199,8 @@ TEST(EmulatedModulesCli, RefusesWhatTheModulesCannotDo) {
        "--emulate-modules: the links are the modules' own UART wires"},
       {"simulate " + tripod + tree + " --emulate-modules --program firmware", "it does not take --program"},
       {"simulate " + tripod + tree + " --emulate-modules --imu-noise 5", "--imu-noise does not apply"},
-      {"simulate " + tripod + tree + " --emulate-modules --scenario " + (kSource / "scenarios").string() +
-           "/tripod-loses-tail.txt --time 20",
-       "does not run scenarios (--scenario) yet"},
+      {"simulate " + tripod + tree + " --emulate-modules --time 3 --scenario " + lossy.string(),
+       "lossy.txt:1: a loss event: with --emulate-modules the links are the modules' own wires"},
       {"simulate " + tripod + " --emulate-modules --open-loop --params " + (kSource / "gaits/thesis").string() +
            "/multidof-7-tripod.genotype",
        "a module program runs in the hormone controller, not with --open-loop"},

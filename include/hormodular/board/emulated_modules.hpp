@@ -39,6 +39,8 @@ struct EmulatedModuleStatus {
   std::optional<std::uint64_t> signature;
   std::optional<std::uint64_t> key;
   std::optional<long> discoveredStep;
+  bool running = false;  // it runs a gait: these parameters
+  double amplitude = 0, offset = 0, phaseDeg = 0, frequencyHz = 0;
   long step = -1;  // the last communication step it finished
   int origin = 0;  // 0 none, 1 table, 2 default gait
   int usedConnectors = 0;
@@ -66,6 +68,14 @@ class EmulatedModules {
   EmulatedModuleStatus status(int module) const;
   // Cuts or restores the wires of link `index` (as given in the setup): a detach.
   void setLinkConnected(std::size_t index, bool connected);
+  // Wires two connectors that were not wired in the setup (an attach); returns the link's index.
+  std::size_t addLink(const EmulatedModulesSetup::Link& link);
+  // The module's MCU stops (its firmware no longer runs: no bytes, no new pulse), for a failure.
+  void halt(int module);
+  // The module's resonator from now on, parts per million.
+  void setDriftPpm(int module, double ppm);
+  // What the module's IMU reads from now on (its EEPROM bytes 0..2, quarter turns).
+  void setOrientation(int module, const std::array<std::uint8_t, 3>& quarterTurns);
   // Bytes on module's connector RX wire now, as if a neighbour (or noise) sent them: for tests of
   // garbage, corrupted and cut-off frames.
   void inject(int module, int connector, const std::vector<std::uint8_t>& bytes);

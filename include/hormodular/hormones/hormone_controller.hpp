@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "hormodular/hormones/module_program.hpp"
+#include "hormodular/hormones/scenario_target.hpp"
 #include "hormodular/portable_random.hpp"
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/robot/scenario.hpp"
@@ -55,7 +56,7 @@ struct DeliveredHormone {
   Hormone hormone;
 };
 
-class HormoneController final : public RobotController {
+class HormoneController final : public ScenarioTarget {
  public:
   HormoneController(RobotPtr robot, ModuleProgramSetup setup, TransportSettings transport = {});
   ~HormoneController() override;
@@ -68,7 +69,7 @@ class HormoneController final : public RobotController {
   size_t moduleCount() const { return programs_.size(); }
   ModuleStatus status(size_t module) const { return programs_.at(module)->status(); }
   const ModuleProgram& program(size_t module) const { return *programs_.at(module); }
-  std::vector<ModuleStatus> statuses() const;
+  std::vector<ModuleStatus> statuses() const override;
   // Called for every hormone that reaches a module.
   void onDelivery(std::function<void(const DeliveredHormone&)> trace) { trace_ = std::move(trace); }
 
@@ -103,15 +104,15 @@ class HormoneController final : public RobotController {
   long currentStep() const { return step_; }
 
   // Scenario events, from the next communication on.
-  void detach(int module, Connector c);
-  void attach(int module, Connector c, int other, Connector otherConnector, int rotation);
+  void detach(int module, Connector c) override;
+  void attach(int module, Connector c, int other, Connector otherConnector, int rotation) override;
   // The module stops talking; with Freeze its joint holds `angleDeg`.
-  void fail(int module, FailureMode mode, double angleDeg);
-  void setLinkLoss(int module, Connector c, double fraction);
+  void fail(int module, FailureMode mode, double angleDeg) override;
+  void setLinkLoss(int module, Connector c, double fraction) override;
   // Concurrent mode only (throws Error otherwise): the module's clock from now on.
-  void setClockPpm(int module, double ppm, double now);
-  bool failed(size_t module) const { return failure_.at(module).has_value(); }
-  const Wiring& wiring() const { return wiring_; }
+  void setClockPpm(int module, double ppm, double now) override;
+  bool failed(size_t module) const override { return failure_.at(module).has_value(); }
+  const Wiring& wiring() const override { return wiring_; }
 
  private:
   ModuleSensors sensorsOf(size_t module, const RobotSensors& sensors) const;

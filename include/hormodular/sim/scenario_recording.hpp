@@ -43,7 +43,7 @@ class ScenarioRecorder {
   // Starts the run. `controller`, `scenario` and `gaits` must outlive the recorder; `colours` is
   // called on the recording thread at each frame. `leadSeconds`: how far the run may get ahead of
   // the frame last passed to watching().
-  ScenarioRecorder(MujocoModelPtr model, HormoneController& controller, const Scenario& scenario, RunOptions options,
+  ScenarioRecorder(MujocoModelPtr model, ScenarioTarget& controller, const Scenario& scenario, RunOptions options,
                    const GaitLibrary* gaits, Colours colours, double leadSeconds = 5);
   ~ScenarioRecorder();  // stops the run where it is
   ScenarioRecorder(const ScenarioRecorder&) = delete;

@@ -52,11 +52,11 @@ void checkScenarioFitsRun(const Scenario& scenario, const RunOptions& options, c
 // after the last one never happen (the CLI refuses them up front: checkScenarioFitsRun). Throws
 // Error naming the event's line when an attach would put its part inside the floor or the robot
 // (MujocoSimulation::placeAndBolt).
-ScenarioOutcome runScenario(MujocoSimulation& simulation, HormoneController& controller, const Scenario& scenario,
+ScenarioOutcome runScenario(MujocoSimulation& simulation, ScenarioTarget& controller, const Scenario& scenario,
                             const RunOptions& options, const GaitLibrary* gaits);
 
 // Applies one event to a controller alone (no physics): dry runs and tests. `angleDeg` is the
 // failing joint's angle.
-void applyToController(HormoneController& controller, const ScenarioEvent& event, double now, double angleDeg = 0);
+void applyToController(ScenarioTarget& controller, const ScenarioEvent& event, double now, double angleDeg = 0);
 
 }  // namespace hormodular
