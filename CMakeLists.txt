@@ -83,10 +83,11 @@ function(hormodular_package name)
 endfunction()
 
 hormodular_package(core
-  SOURCES src/error.cpp src/util/files.cpp src/util/json_input.cpp src/util/portable_random.cpp
+  SOURCES src/error.cpp src/util/files.cpp src/util/numbers.cpp src/util/json_input.cpp src/util/portable_random.cpp
   PUBLIC nlohmann_json::nlohmann_json
-  OWNS src/error.cpp src/util/files.cpp src/util/json_input.cpp src/util/json_input.hpp src/util/portable_random.cpp
-       include/hormodular/error.hpp include/hormodular/files.hpp include/hormodular/portable_random.hpp)
+  OWNS src/error.cpp src/util/files.cpp src/util/numbers.cpp src/util/json_input.cpp src/util/json_input.hpp src/util/portable_random.cpp
+       include/hormodular/error.hpp include/hormodular/files.hpp include/hormodular/numbers.hpp
+       include/hormodular/portable_random.hpp)
 hormodular_package(topology
   SOURCES src/topology/connector.cpp src/topology/orientation.cpp src/topology/local_id.cpp
           src/topology/robot_description.cpp src/topology/robot_file.cpp src/topology/robot_writer.cpp

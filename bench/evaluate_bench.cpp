@@ -12,6 +12,7 @@
 
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 
 using namespace hormodular;
 

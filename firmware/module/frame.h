@@ -23,11 +23,15 @@ extern "C" {
 #define HM_FRAME_OVERHEAD 5 /* sync, type, source, length, crc */
 #define HM_FRAME_MAX (HM_FRAME_OVERHEAD + HM_FRAME_PAYLOAD_MAX)
 
-/* The tree protocol's hormones and their payloads. */
-#define HM_FRAME_PING 1      /* 3 bytes: roll, pitch, yaw as quarter turns 0..3 */
-#define HM_FRAME_SUBTREE 4   /* 10 bytes: hash (8), height (2) */
-#define HM_FRAME_TREE_HEAD 5 /* 16 bytes: signature (8), sender's key (6), default-gait phase (2) */
-#define HM_FRAME_PHASE 6     /* 2 bytes: oscillator phase, 1/65536 turns */
+/* The tree protocol's hormones and the payload size each must have (the one place for both). */
+#define HM_FRAME_PING 1 /* roll, pitch, yaw as quarter turns 0..3 */
+#define HM_FRAME_PING_BYTES 3
+#define HM_FRAME_SUBTREE 4 /* hash (8), height (2) */
+#define HM_FRAME_SUBTREE_BYTES 10
+#define HM_FRAME_TREE_HEAD 5 /* signature (8), sender's key (6), default-gait phase (2) */
+#define HM_FRAME_TREE_HEAD_BYTES 16
+#define HM_FRAME_PHASE 6 /* oscillator phase, 1/65536 turns */
+#define HM_FRAME_PHASE_BYTES 2
 
 typedef struct {
   uint8_t type;

@@ -146,14 +146,14 @@ static void send(hm_module* m, uint8_t c, uint8_t type, const uint8_t* payload, 
 }
 
 static void send_subtree(hm_module* m, uint8_t c, uint64_t hash, uint16_t height) {
-  uint8_t p[10];
+  uint8_t p[HM_FRAME_SUBTREE_BYTES];
   write_le(p, hash, 8);
   write_le(p + 8, height, 2);
   send(m, c, HM_FRAME_SUBTREE, p, sizeof p);
 }
 
 static void send_tree_head(hm_module* m, uint8_t c) {
-  uint8_t p[16];
+  uint8_t p[HM_FRAME_TREE_HEAD_BYTES];
   write_le(p, m->signature, 8);
   write_le(p + 8, m->key, 6);
   write_le(p + 14, m->default_phase, 2);
@@ -164,13 +164,13 @@ static void send_tree_head(hm_module* m, uint8_t c) {
 static uint8_t expected_length(uint8_t type) {
   switch (type) {
     case HM_FRAME_PING:
-      return 3;
+      return HM_FRAME_PING_BYTES;
     case HM_FRAME_SUBTREE:
-      return 10;
+      return HM_FRAME_SUBTREE_BYTES;
     case HM_FRAME_TREE_HEAD:
-      return 16;
+      return HM_FRAME_TREE_HEAD_BYTES;
     case HM_FRAME_PHASE:
-      return 2;
+      return HM_FRAME_PHASE_BYTES;
     default:
       return 0xff;
   }

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Reading input files, writing outputs, locking run folders and reading numbers: one way each, so
-// every subcommand makes the same promises (docs/cli.md "What the program promises").
+// Reading input files, writing outputs and locking run folders: one way each, so every subcommand
+// makes the same promises (docs/cli.md "What the program promises"). Numbers: numbers.hpp.
 #pragma once
 
 #include <filesystem>
@@ -131,39 +131,5 @@ class FolderLock {
   int fd_ = -1;
   bool created_ = false;
 };
-
-// Shortest text that reads back as the same double.
-std::string formatNumber(double value);
-// The whole token as a finite number; nullopt for anything else ("1.5x", "nan", "", "1e999").
-std::optional<double> parseNumber(const std::string& token);
-
-// What a number must be: finite, in [low, high] (low excluded when lowOpen), whole when `whole`.
-struct NumberRule {
-  double low = -1e300;
-  double high = 1e300;
-  bool lowOpen = false;
-  bool whole = false;
-  std::string unit;  // " s", " Hz", ""
-
-  static NumberRule positive(double high, std::string unit = "") { return {0, high, true, false, std::move(unit)}; }
-  static NumberRule between(double low, double high, std::string unit = "") {
-    return {low, high, false, false, std::move(unit)};
-  }
-  static NumberRule wholeBetween(double low, double high, std::string unit = "") {
-    return {low, high, false, true, std::move(unit)};
-  }
-  static NumberRule anyFinite() { return {}; }
-  // "a number in (0, 1e+06] s", "a whole number in [1, 100000]", "a finite number"
-  std::string describe() const;
-};
-
-// The one number reader (options and files): empty when `token` is a number `rule` accepts, else
-// what is wrong with it ("nan is not a finite number", "-1 is out of range: expected a number in (0, 3600] s").
-std::string numberProblem(const std::string& token, const NumberRule& rule);
-// Reads the number or throws Error(where, "<what>: <problem>").
-double readNumber(const std::string& token, const NumberRule& rule, const SourceLocation& where,
-                  const std::string& what);
-// Throws Error(where, "<what>: …") when an already parsed value breaks `rule`.
-void checkNumber(double value, const NumberRule& rule, const SourceLocation& where, const std::string& what);
 
 }  // namespace hormodular

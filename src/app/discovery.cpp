@@ -13,8 +13,7 @@ namespace {
 // five communication steps (or the dry run's step limit).
 Discovery::Emulated discoverEmulated(const DiscoverRequest& args, const Discovery& d) {
   const std::string flag = spelled("--emulate-modules", args.style);
-  if (d.protocol != Protocol::tree())
-    throw Error(flag + ": the module firmware speaks the tree protocol, not the " + d.protocol.name() + " protocol");
+  checkFirmwareProtocol(flag, d.protocol, args.style);
   if (args.program || args.firmware || args.threads)
     throw Error(flag + " runs the module firmware on emulated MCUs; it does not take " +
                 spelled("--program", args.style) + " or " + spelled("--threads", args.style));

@@ -12,6 +12,7 @@
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/firmware_program.hpp"
 #include "hormodular/hormones/gait_library.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/portable_random.hpp"
 #include "hormones/hormone_frames.hpp"
 
@@ -68,12 +69,6 @@ std::filesystem::path firmwareSources() {
               ")");
 }
 
-std::string thousands(std::size_t n) {
-  std::string digits = std::to_string(n);
-  for (int i = static_cast<int>(digits.size()) - 3; i > 0; i -= 3) digits.insert(static_cast<size_t>(i), ",");
-  return digits;
-}
-
 }  // namespace
 
 ModuleFirmwareBuild buildModuleFirmware(const std::filesystem::path& gaits, const std::string& gaitModel,
@@ -109,7 +104,7 @@ ModuleFirmwareBuild buildModuleFirmware(const GaitLibrary& library, const GaitMo
     if (compiled.second.find("overflowed") != std::string::npos ||
         compiled.second.find("will not fit") != std::string::npos)
       throw Error({gaits, 0}, "the firmware with these gait tables does not fit the ATmega2560's " +
-                                  thousands(kModuleFlashBytes) + " bytes of flash:\n" + compiled.second);
+                                  thousandsText(kModuleFlashBytes) + " bytes of flash:\n" + compiled.second);
     throw Error("module-firmware: avr-gcc failed:\n" + compiled.second);
   }
   const auto copied = runProgram({"avr-objcopy", "-O", "ihex", "-R", ".eeprom", elf.string(), hex.string()});

@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "hormodular/gait/oscillator.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/viz/video.hpp"
 
 namespace hormodular::app {

@@ -13,6 +13,7 @@
 
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/sim/settings.hpp"
 #include "hormodular/topology/robot_description.hpp"

@@ -11,6 +11,7 @@
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/firmware_program.hpp"
 #include "hormodular/hormones/protocol.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/sim/scenario_run.hpp"
 #include "hormodular/viz/render.hpp"
 
@@ -44,10 +45,15 @@ std::vector<std::filesystem::path> frequencyTablesFor(const std::filesystem::pat
   return tables;
 }
 
+void checkFirmwareProtocol(const std::string& named, const Protocol& protocol, OptionStyle style) {
+  if (protocol != Protocol::tree())
+    throw Error(named + ": the module firmware speaks the tree protocol, not the " + protocol.name() +
+                " protocol (give " + spelled("--gaits", style) + " a tree-protocol gait folder, such as gaits/tree)");
+}
+
 ModuleProgramFactory firmwareProgramFor(const Protocol& protocol, const GaitModel* model, OptionStyle style) {
   const std::string named = spelled("--program", style) + " firmware";
-  if (protocol != Protocol::tree())
-    throw Error(named + ": the module firmware speaks the tree protocol, not the " + protocol.name() + " protocol");
+  checkFirmwareProtocol(named, protocol, style);
   if (model && !firmwareRunsGaitModel(model->name()))
     throw Error(named + ": the module firmware runs the " + kFirmwareGaitModelsText + " gait model, not " +
                 model->name());
@@ -228,8 +234,7 @@ PreparedRun prepareRun(const RunRequest& args, Diagnostics* notes) {
       const std::string flag = named("--emulate-modules");
       if (args.program || args.firmware)
         throw Error(flag + " runs the module firmware on emulated MCUs; it does not take " + named("--program"));
-      if (protocol != Protocol::tree())
-        throw Error(flag + ": the module firmware speaks the tree protocol, not the " + protocol.name() + " protocol");
+      checkFirmwareProtocol(flag, protocol, style);
       if (!firmwareRunsGaitModel(setup.gaitModel->name()))
         throw Error(flag + ": the module firmware runs the " + kFirmwareGaitModelsText + " gait model, not " +
                     setup.gaitModel->name());

@@ -68,6 +68,9 @@ void addFolderFiles(const std::filesystem::path& folder, std::vector<std::filesy
 // --program firmware: the module firmware's program factory, after checking that it runs this
 // protocol and gait model (nullptr for a null model: discovery only). Throws Error naming --program.
 ModuleProgramFactory firmwareProgramFor(const Protocol& protocol, const GaitModel* model, OptionStyle style);
+// Throws Error(`named`: …) unless `protocol` is the tree protocol, the one the module firmware
+// speaks, pointing at the shipped tree-protocol gait folder.
+void checkFirmwareProtocol(const std::string& named, const Protocol& protocol, OptionStyle style);
 
 GaitModelPtr chooseGaitModel(const std::string& option, const GaitLibrary& gaits, OptionStyle style = OptionStyle::Cli);
 

@@ -8,6 +8,7 @@
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/firmware_program.hpp"
 #include "hormodular/hormones/protocol.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/robot/sensors.hpp"
 
 namespace hormodular::app {
@@ -68,9 +69,9 @@ std::vector<int> emulatedKeysDifferingFromCpp(const PreparedRun& run, const Simu
   return differing;
 }
 
-nlohmann::ordered_json emulatedModulesJson(const PreparedRun& run, const SimulationOutcome& outcome) {
+nlohmann::ordered_json emulatedModulesJson(const PreparedRun& run, const SimulationOutcome& outcome,
+                                           const std::vector<EmulatedModuleStatus>& statuses) {
   const EmulatedModules& e = run.emulated->emulator();
-  const auto statuses = emulatedStatuses(run);
   std::uint32_t dropped = 0, control = 0, communication = 0;
   for (const auto& s : statuses) {
     dropped += s.framesDropped + s.framesOverflow;
@@ -123,7 +124,7 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
   nlohmann::ordered_json j;
   j["robot"] = robot.name();
   j["controller"] = hormones ? "hormones" : run.emulated ? "emulated-modules" : run.ownController ? "own" : "open-loop";
-  if (run.emulated) j["emulated"] = emulatedModulesJson(run, outcome);
+  if (run.emulated) j["emulated"] = emulatedModulesJson(run, outcome, emulatedStatuses(run));
   if (hormones) {
     const bool thesis = !hormones->protocol().usesIndex();  // configuration IDs, not signatures
     j["protocol"] = protocolName(hormones->protocol());

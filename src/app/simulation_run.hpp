@@ -40,7 +40,9 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
 std::vector<EmulatedModuleStatus> emulatedStatuses(const PreparedRun& run);
 // (Before the first event, with a scenario.)
 std::vector<int> emulatedKeysDifferingFromCpp(const PreparedRun& run, const SimulationOutcome& outcome);
-nlohmann::ordered_json emulatedModulesJson(const PreparedRun& run, const SimulationOutcome& outcome);
+// The emulated MCUs' block of the report, from their statuses read once (emulatedStatuses(run)).
+nlohmann::ordered_json emulatedModulesJson(const PreparedRun& run, const SimulationOutcome& outcome,
+                                           const std::vector<EmulatedModuleStatus>& statuses);
 // The configuration the run's modules found: the one the protocol gives the robot, when every
 // module held it with a key at the end (before the first event, in a scenario run); nullopt when
 // they did not (lost hormones, too short a run, an event before discovery completed).

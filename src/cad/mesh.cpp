@@ -11,6 +11,7 @@
 
 #include "hormodular/error.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 
 namespace hormodular::cad {
 

@@ -6,6 +6,7 @@
 #include "hormodular/cad/openscad.hpp"
 #include "hormodular/error.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 
 namespace hormodular::cad {
 

@@ -63,7 +63,7 @@ void prepareApp(CLI::App& app) {
 int runCommandLine(CLI::App& app, int argc, char** argv) {
   // A reader that went away (ffmpeg, gnuplot, `| head`) is an error where we write, never a silent death.
   std::signal(SIGPIPE, SIG_IGN);
-  refuseEmptyValues(app);
+  applyOptionRules(app);
   // Errors only one rank knows are printed where they happen.
   const bool quiet = launcherRank() != 0;
   try {

@@ -8,7 +8,7 @@
 
 namespace hormodular::cli {
 
-// The app of either program, with --version and the empty-value rule.
+// The app of either program, with --version and the option rules (applyOptionRules).
 void prepareApp(CLI::App& app);
 // Parses and runs the subcommand; returns the exit code (errors printed as "error: …").
 int runCommandLine(CLI::App& app, int argc, char** argv);

@@ -15,6 +15,7 @@
 
 #ifdef HORMODULAR_HAVE_BOARD
 #include "hormodular/board/emulated_board.hpp"
+#include "hormodular/numbers.hpp"
 #endif
 
 namespace hormodular::cli {

@@ -2,6 +2,7 @@
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "app/discovery.hpp"
 #include "cli/commands.hpp"
@@ -9,11 +10,18 @@
 #include "cli/run_options.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormones/threaded_run.hpp"
 
 namespace hormodular::cli {
 
 namespace {
+
+std::string oneDecimal(double value) {
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(1) << value;
+  return text.str();
+}
 
 struct DiscoverArgs : DiscoverRequest {
   bool json = false;
@@ -61,8 +69,8 @@ void discover(const DiscoverArgs& args) {
   if (!threaded) std::cout << "  payload      at most " << outcome.maxPayloadBytes << " bytes per hormone\n";
   if (const auto& e = d.emulated) {
     std::cout << "  emulated     " << e->modules.size() << " ATmega2560s running the module firmware (" << e->flashBytes
-              << " bytes of flash, " << e->ramBytes << " of RAM) over their UARTs for " << std::fixed
-              << std::setprecision(1) << e->seconds << " s of their time: ";
+              << " bytes of flash, " << e->ramBytes << " of RAM) over their UARTs for " << oneDecimal(e->seconds)
+              << " s of their time: ";
     if (e->differing.empty())
       std::cout << "every module found the key and signature above\n";
     else
@@ -113,7 +121,8 @@ void registerDiscoverCommand(CLI::App& app) {
   sub->add_flag("--emulate-modules", args->emulateModules,
                 "Also run the module firmware on one emulated ATmega2560 per module (simavr), wired as the robot "
                 "is bolted, and compare what each finds with the protocol above (tree protocol; avr-gcc)");
-  sub->add_option("--gaits", args->gaits, "Gait folder: show each module's parameters")->check(CLI::ExistingDirectory);
+  sub->add_option("--gaits", args->gaits, "Gait folder: show each module's parameters")
+      ->check(nonEmpty(CLI::ExistingDirectory));
   addTransportOptions(sub, args->transport);
   addNumberOption(sub, "--seed", args->seed, options::seed().rule,
                   "Seed of the concurrent transport's clocks, losses and delays (default 1)");

@@ -6,6 +6,7 @@
 #include "cli/commands.hpp"
 #include "cli/number_option.hpp"
 #include "cli/run_options.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/serial/serial_backend.hpp"
 #include "hormodular/serial/wire.hpp"
 

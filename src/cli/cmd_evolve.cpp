@@ -18,6 +18,7 @@
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/evolve/evolution.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/viz/plots.hpp"
 #include "hormodular/viz/render.hpp"
 
@@ -227,7 +228,7 @@ void registerEvolveCommand(CLI::App& app) {
   auto args = std::make_shared<EvolveArgs>();
   sub->add_option("robot", args->robot, "Robot file (XML)");
   sub->add_option("--out", args->out, "Run folder to create");
-  sub->add_option("--resume", args->resume, "Continue the run in this folder")->check(CLI::ExistingDirectory);
+  sub->add_option("--resume", args->resume, "Continue the run in this folder")->check(nonEmpty(CLI::ExistingDirectory));
   sub->add_option("--algorithm", args->config.algorithm,
                   "de (default; rand/1/bin, F=1, CR=0.9), sade, cmaes, pso_gen, bee_colony");
   addNumberOption(sub, "--population", args->config.population, populationRule(), "Population size (default 40)");

@@ -5,6 +5,7 @@
 #include "cli/number_option.hpp"
 #include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/sim/mjcf.hpp"
 #include "hormodular/topology/random_robot.hpp"
 #include "hormodular/topology/robot_writer.hpp"

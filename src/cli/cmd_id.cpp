@@ -3,6 +3,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/number_option.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/topology/local_id.hpp"
 
 namespace hormodular::cli {

@@ -14,6 +14,7 @@
 #include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/cad/openscad.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 
 namespace hormodular::cli {
 

@@ -14,16 +14,11 @@
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/firmware_program.hpp"
 #include "hormodular/hormones/gait_library.hpp"
+#include "hormodular/numbers.hpp"
 
 namespace hormodular::cli {
 
 namespace {
-
-std::string thousands(std::size_t n) {
-  std::string digits = std::to_string(n);
-  for (int i = static_cast<int>(digits.size()) - 3; i > 0; i -= 3) digits.insert(static_cast<size_t>(i), ",");
-  return digits;
-}
 
 std::string percent(std::size_t part, std::size_t whole) {
   std::ostringstream s;
@@ -68,10 +63,11 @@ void moduleFirmware(const Args& args) {
   std::cout << "wrote " << args.output << (elfOutput ? " and " + args.elf : "")
             << ": the module firmware for the ATmega2560 (16 MHz), " << model->name() << ", the gait tables of "
             << args.gaits << "\n"
-            << "  flash  " << thousands(build.flashBytes) << " of " << thousands(kModuleFlashBytes) << " bytes ("
-            << percent(build.flashBytes, kModuleFlashBytes) << "), of which gait tables " << thousands(build.tableBytes)
-            << " (" << build.configurations << " configurations, " << build.entries << " modules)\n"
-            << "  RAM    " << thousands(build.ramBytes) << " of " << thousands(kModuleRamBytes) << " bytes ("
+            << "  flash  " << thousandsText(build.flashBytes) << " of " << thousandsText(kModuleFlashBytes)
+            << " bytes (" << percent(build.flashBytes, kModuleFlashBytes) << "), of which gait tables "
+            << thousandsText(build.tableBytes) << " (" << build.configurations << " configurations, " << build.entries
+            << " modules)\n"
+            << "  RAM    " << thousandsText(build.ramBytes) << " of " << thousandsText(kModuleRamBytes) << " bytes ("
             << percent(build.ramBytes, kModuleRamBytes) << ") before the stack\n"
             << "  flash it: avrdude -p m2560 -c wiring -P /dev/ttyACM0 -b 115200 -D -U flash:w:" << args.output
             << ":i\n";
@@ -86,7 +82,7 @@ void registerModuleFirmwareCommand(CLI::App& app) {
   auto args = std::make_shared<Args>();
   sub->add_option("--gaits", args->gaits, "Tree-protocol gait folder whose tables go into flash")
       ->required()
-      ->check(CLI::ExistingDirectory);
+      ->check(nonEmpty(CLI::ExistingDirectory));
   sub->add_option("-o,--output", args->output,
                   "FILE.hex: the firmware, built with avr-gcc (flash it with avrdude); FILE.c: only the gait "
                   "tables as C")

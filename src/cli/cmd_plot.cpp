@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "cli/number_option.hpp"
 #include "hormodular/viz/plots.hpp"
 
 namespace hormodular::cli {
@@ -20,7 +21,7 @@ void registerPlotCommand(CLI::App& app) {
   auto args = std::make_shared<Args>();
   sub->add_option("input", args->input, "Trajectory CSV (simulate --trajectory) or evolution run folder")
       ->required()
-      ->check(CLI::ExistingPath);
+      ->check(nonEmpty(CLI::ExistingPath));
   sub->add_option("-o,--output", args->output, "Folder for the plots")->required();
   sub->add_option("--format", args->format, "png (default) or svg")->check(CLI::IsMember({"png", "svg"}));
   sub->callback([args] {

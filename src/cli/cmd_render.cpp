@@ -10,6 +10,7 @@
 #include "cli/mesh_options.hpp"
 #include "cli/number_option.hpp"
 #include "cli/run_options.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/sim/scenario_run.hpp"
 #include "hormodular/viz/render.hpp"
 
@@ -86,7 +87,7 @@ void registerRenderCommand(CLI::App& app) {
   args->meshes.addTo(sub);
   sub->add_option("--scenario", args->run.scenario,
                   "Timed events as for simulate: a detached part falls away, colours change as modules re-discover")
-      ->check(CLI::ExistingFile);
+      ->check(nonEmpty(CLI::ExistingFile));
   sub->callback([args] { render(*args); });
 }
 

@@ -13,6 +13,7 @@
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/protocol.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
 #include "hormodular/sim/scenario_run.hpp"
@@ -83,7 +84,7 @@ void printEvents(const ScenarioOutcome& scenario, const GaitLibrary& gaits, std:
 // --emulate-modules: what each module's own MCU found, and what the MCUs cost.
 void printEmulatedModules(const PreparedRun& run, const SimulationOutcome& outcome, std::ostream& report) {
   const auto statuses = emulatedStatuses(run);
-  const auto json = emulatedModulesJson(run, outcome);
+  const auto json = emulatedModulesJson(run, outcome, statuses);
   report << run.loaded.robot->name() << ", " << run.description << " (tree protocol, "
          << (run.gaitModel ? run.gaitModel->name() : kDefaultGaitModelName) << " gait model)\n\n"
          << "  module  local ID  role      key              discovered  gait     MCU cycles\n";

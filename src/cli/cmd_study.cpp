@@ -13,6 +13,7 @@
 #include "evolve/mpi.hpp"
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 #include "study/study_definition.hpp"
 #include "study/study_report.hpp"
 #include "study/study_runner.hpp"
@@ -131,7 +132,7 @@ void registerStudyCommand(CLI::App& app) {
       "Report:     hormodular study report DIR [--json] [-o REPORT_DIR]");
   auto args = std::make_shared<StudyArgs>();
   sub->add_option("study", args->file, "Study file (JSON): robots, gait models, terrains, seeds, evolve, options")
-      ->check(CLI::ExistingFile);
+      ->check(nonEmpty(CLI::ExistingFile));
   sub->add_option("-o,--out", args->out, "Study folder: study.sqlite, study.json and runs/CELL/SEED/");
   sub->add_flag("--resume", args->resume,
                 "Continue the study in DIR: finished runs are kept, one in progress resumes from its checkpoint");

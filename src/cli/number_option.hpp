@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Every numeric option goes through the one number reader (files.hpp): a value that is not a decimal
+// Every numeric option goes through the one number reader (numbers.hpp): a value that is not a decimal
 // number, not finite, not whole when it must be, or outside the option's documented range is an
 // error naming the option, before any work starts. The range is shown in --help.
 #pragma once
@@ -13,23 +13,45 @@
 #include <vector>
 
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 
 namespace hormodular::cli {
 
-// An empty value ("--protocol ''") names nothing and is no number: an error naming the option, for
-// every option and argument of the app and of every subcommand (never silently the default). Call
-// after registering (the CLI does; the Python module takes typed arguments, checked by the app layer).
-inline void refuseEmptyValues(CLI::App& app) {
-  const CLI::Validator notEmpty(
-      [](std::string& value) {
-        return value.empty() ? std::string("the value is empty (give one, or leave the option out)") : std::string();
-      },
-      "", "not empty");
+inline std::string emptyValueProblem() {
+  return "the value is empty (give one, or leave the option out)";
+}
+
+// The app and every subcommand in it, at any depth (`study report`).
+inline std::vector<CLI::App*> appAndSubcommands(CLI::App& app) {
   std::vector<CLI::App*> apps{&app};
-  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) apps.push_back(sub);
-  for (CLI::App* each : apps)
-    for (CLI::Option* option : each->get_options([](CLI::Option* o) { return o->get_type_size_max() > 0; }))
-      option->check(notEmpty);
+  for (size_t i = 0; i < apps.size(); ++i)
+    for (CLI::App* sub : apps[i]->get_subcommands([](CLI::App*) { return true; })) apps.push_back(sub);
+  return apps;
+}
+
+// An empty value ("--protocol ''") names nothing and is no number: an error naming the option, for
+// every option and argument of the app and of every subcommand (never silently the default). A flag
+// given twice ("--json --json") is a mistake, said like an option given twice. Call after
+// registering (the CLI does; the Python module takes typed arguments, checked by the app layer).
+inline void applyOptionRules(CLI::App& app) {
+  const CLI::Validator notEmpty([](std::string& value) { return value.empty() ? emptyValueProblem() : std::string(); },
+                                "", "not empty");
+  for (CLI::App* each : appAndSubcommands(app))
+    for (CLI::Option* option : each->get_options([](CLI::Option*) { return true; })) {
+      if (option->get_expected_max() > 0)  // an option that takes values (a flag takes none)
+        option->check(notEmpty);
+      else if (option != each->get_help_ptr() && option != each->get_help_all_ptr() &&
+               option != each->get_version_ptr())
+        option->multi_option_policy(CLI::MultiOptionPolicy::Throw);
+    }
+}
+
+// CLI11's path checks (CLI::ExistingFile, …) with the empty value said as such first: "--gaits ''"
+// is "the value is empty", not "Directory does not exist: ".
+inline CLI::Validator nonEmpty(CLI::Validator check) {
+  const std::string description = check.get_description();
+  return CLI::Validator([check](std::string& value) { return value.empty() ? emptyValueProblem() : check(value); },
+                        description);
 }
 
 namespace detail {

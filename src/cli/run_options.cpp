@@ -8,6 +8,7 @@
 
 #include "cli/number_option.hpp"
 #include "hormodular/cad/module_catalogue.hpp"
+#include "hormodular/numbers.hpp"
 
 namespace hormodular::cli {
 
@@ -32,7 +33,7 @@ void addSettingsOptions(CLI::App* app, SettingsRequest& settings, bool manyTerra
                    : "unknown module \"" + name + "\" (choose one of: " + modules + ")";
       });
   app->add_option("--settings", settings.settingsFile, "JSON file with simulation settings (flags override it)")
-      ->check(CLI::ExistingFile);
+      ->check(nonEmpty(CLI::ExistingFile));
   const NumberRule finite = NumberRule::anyFinite();  // the ranges are SimulationSettings::validate()'s
   addNumberOption(app, "--dt", settings.timestep, finite, "Physics timestep in seconds" + def(d.timestep));
   addNumberOption(app, "--friction", settings.friction, finite, "Sliding friction coefficient" + def(d.friction));
@@ -64,12 +65,12 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
   app->add_flag("--open-loop", openLoop, "Drive each module's oscillator from --params by module index");
   app->add_option("--params", params,
                   "Genotype file: one \"A O Phi\" line per module, then f (optional with --frequency)")
-      ->check(CLI::ExistingFile);
+      ->check(nonEmpty(CLI::ExistingFile));
   addNumberOption(app, options::frequency(), frequency);
   app->add_option("--gaits", gaits,
                   "Gait folder: T<configuration>.txt + frequencies.txt (thesis), or index.txt (tree); may be given "
                   "several times (their configurations are merged)")
-      ->check(CLI::ExistingDirectory)
+      ->check(nonEmpty(CLI::ExistingDirectory))
       ->allow_extra_args(false);
   app->add_option("--protocol", protocol,
                   "Hormone protocol: thesis or tree (default: what the gait folder was made for)");
@@ -95,7 +96,7 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
 void RunCli::addSimulateOptionsTo(CLI::App* app) {
   app->add_option("--scenario", scenario,
                   "Timed events (detach, attach, fail, loss, clock; docs/hormones.md); tree protocol")
-      ->check(CLI::ExistingFile);
+      ->check(nonEmpty(CLI::ExistingFile));
   addTransportOptions(app, transport);
   app->add_flag("--threads", transport.threads,
                 "Run every module program on its own thread (lock-step; the same results as one thread)");
@@ -108,7 +109,7 @@ void addProgramOption(CLI::App* app, bool& firmware) {
          "firmware/module/, built for this computer: tree protocol, sinusoid or cpg)")
       ->check([](const std::string& program) {
         return program.empty() || program == "cpp" || program == "firmware"
-                   ? std::string()  // empty: refuseEmptyValues() says so
+                   ? std::string()  // empty: applyOptionRules() says so
                    : "\"" + program + "\" is not a module program (cpp or firmware)";
       })
       ->multi_option_policy(CLI::MultiOptionPolicy::Throw);

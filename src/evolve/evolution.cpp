@@ -16,6 +16,7 @@
 #include "evolve/run_folder.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/keyed_gait.hpp"
+#include "hormodular/numbers.hpp"
 #include "util/json_input.hpp"
 
 namespace hormodular {

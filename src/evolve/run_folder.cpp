@@ -11,6 +11,7 @@
 
 #include "evolve/algorithms.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 #include "util/json_input.hpp"
 
 namespace hormodular {

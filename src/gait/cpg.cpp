@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "hormodular/numbers.hpp"
+
 namespace hormodular {
 
 namespace {

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 
 namespace hormodular {
 

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 
 namespace hormodular {
 

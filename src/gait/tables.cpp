@@ -5,6 +5,7 @@
 
 #include "gait/text_matrix.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/topology/local_id.hpp"
 
 namespace hormodular {

@@ -9,6 +9,7 @@
 
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/protocol.hpp"
+#include "hormodular/numbers.hpp"
 
 namespace hormodular {
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "frame.h"
 #include "hormodular/hormones/gait_library.hpp"
 
 namespace hormodular {
@@ -56,16 +57,15 @@ std::string payloadText(const Hormone& hormone) {
                     hormone.payload);
 }
 
-// Ping: three angles as quarter-turn codes (1 byte each); Head: configuration and discriminator;
-// Subtree: 8-byte hash + 2-byte height; TreeHead: 8-byte signature + 6-byte key + 2-byte default
-// phase; Phase: 2 bytes; Custom: its own bytes.
+// The tree protocol's hormones as their frames carry them (firmware/module/frame.h); Head:
+// configuration and discriminator; Custom: its own bytes.
 std::size_t payloadBytes(const Hormone& hormone) {
-  return std::visit(Overloaded{[](const PingHormone&) -> std::size_t { return 3; },
+  return std::visit(Overloaded{[](const PingHormone&) -> std::size_t { return HM_FRAME_PING_BYTES; },
                                [](const LegHormone&) -> std::size_t { return 0; },
                                [](const HeadHormone&) -> std::size_t { return 2; },
-                               [](const SubtreeHormone&) -> std::size_t { return 10; },
-                               [](const TreeHeadHormone&) -> std::size_t { return 16; },
-                               [](const PhaseHormone&) -> std::size_t { return 2; },
+                               [](const SubtreeHormone&) -> std::size_t { return HM_FRAME_SUBTREE_BYTES; },
+                               [](const TreeHeadHormone&) -> std::size_t { return HM_FRAME_TREE_HEAD_BYTES; },
+                               [](const PhaseHormone&) -> std::size_t { return HM_FRAME_PHASE_BYTES; },
                                [](const CustomHormone& h) -> std::size_t { return h.size; }},
                     hormone.payload);
 }

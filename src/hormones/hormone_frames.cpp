@@ -58,16 +58,16 @@ std::optional<Hormone> decodeHormoneFrame(const hm_frame& frame) {
   if (!source) return std::nullopt;
   Hormone hormone{*source, PingHormone{}};
   hormone.arrivedAt = frame.arrived;
-  if (frame.type == HM_FRAME_PING && frame.length == 3) {
+  if (frame.type == HM_FRAME_PING && frame.length == HM_FRAME_PING_BYTES) {
     if (frame.payload[0] > 3 || frame.payload[1] > 3 || frame.payload[2] > 3) return std::nullopt;
     hormone.payload = PingHormone{orientationFromCodes(frame.payload[0], frame.payload[1], frame.payload[2])};
-  } else if (frame.type == HM_FRAME_SUBTREE && frame.length == 10) {
+  } else if (frame.type == HM_FRAME_SUBTREE && frame.length == HM_FRAME_SUBTREE_BYTES) {
     hormone.payload =
         SubtreeHormone{getLittleEndian(frame, 0, 8), static_cast<std::uint16_t>(getLittleEndian(frame, 8, 2))};
-  } else if (frame.type == HM_FRAME_TREE_HEAD && frame.length == 16) {
+  } else if (frame.type == HM_FRAME_TREE_HEAD && frame.length == HM_FRAME_TREE_HEAD_BYTES) {
     hormone.payload = TreeHeadHormone{getLittleEndian(frame, 0, 8), getLittleEndian(frame, 8, 6),
                                       static_cast<std::uint16_t>(getLittleEndian(frame, 14, 2))};
-  } else if (frame.type == HM_FRAME_PHASE && frame.length == 2) {
+  } else if (frame.type == HM_FRAME_PHASE && frame.length == HM_FRAME_PHASE_BYTES) {
     hormone.payload = PhaseHormone{static_cast<std::uint16_t>(getLittleEndian(frame, 0, 2))};
   } else {
     return std::nullopt;

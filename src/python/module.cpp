@@ -26,6 +26,7 @@
 #include "app/simulation_run.hpp"
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/evolve/evolution.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/sim/simulation_pool.hpp"
 #include "hormodular/topology/random_robot.hpp"
 #include "hormodular/topology/robot_writer.hpp"

@@ -7,6 +7,7 @@
 
 #include "hormodular/error.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/robot/sensors.hpp"
 
 namespace hormodular {

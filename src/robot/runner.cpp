@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 
 namespace hormodular {
 

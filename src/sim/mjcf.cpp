@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/sim/terrain.hpp"
 #include "hormodular/topology/module_geometry.hpp"
 #include "sim/mjcf_sections.hpp"

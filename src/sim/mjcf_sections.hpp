@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/sim/mjcf.hpp"
 #include "hormodular/sim/settings.hpp"
 #include "hormodular/topology/module_geometry.hpp"

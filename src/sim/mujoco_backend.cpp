@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/sim/mjcf.hpp"
 #include "sim/mujoco_internal.hpp"
 

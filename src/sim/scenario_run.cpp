@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/topology/wiring.hpp"
 
 namespace hormodular {

@@ -8,6 +8,7 @@
 
 #include "hormodular/error.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 #include "util/json_input.hpp"
 
 namespace hormodular {

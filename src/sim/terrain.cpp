@@ -11,6 +11,7 @@
 
 #include "hormodular/error.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/portable_random.hpp"
 
 namespace hormodular {

@@ -6,6 +6,7 @@
 
 #include "hormodular/gait/gait_model.hpp"
 #include "hormodular/hormones/protocols.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/sim/terrain.hpp"
 #include "hormodular/topology/robot_description.hpp"
 #include "util/json_input.hpp"

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/topology/robot_description.hpp"
 
 namespace hormodular {

@@ -12,6 +12,7 @@
 #include <filesystem>
 
 #include "hormodular/error.hpp"
+#include "hormodular/numbers.hpp"
 
 namespace hormodular {
 

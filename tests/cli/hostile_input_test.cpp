@@ -757,7 +757,8 @@ TEST(HostileNames, TheGaitModelOptionsRefuseEmptyTwiceWrongCommandAndBadCompany)
       {"simulate " + kTripod + " --program java", "--program: \"java\" is not a module program (cpp or firmware)"},
       {"simulate " + kTripod + " --program firmware --program cpp", "--program: given 2 times; give it once"},
       {"simulate " + kTripod + " --program firmware --gaits " + kSource + "/gaits/thesis",
-       "--program firmware: the module firmware speaks the tree protocol, not the thesis protocol"},
+       "--program firmware: the module firmware speaks the tree protocol, not the thesis protocol (give --gaits a "
+       "tree-protocol gait folder, such as gaits/tree)"},
       {"simulate " + kTripod + " --program firmware --gaits " + kSource + "/gaits/tree --gait-model cpg-feedback",
        "--program firmware: the module firmware runs the sinusoid or cpg gait model, not cpg-feedback"},
       {"simulate " + kTripod + " --open-loop --params " + kSource +
@@ -857,6 +858,36 @@ TEST(HostileNumbers, AnOptionGivenTwiceOrOfAnotherCommandIsAnErrorInOurWords) {
   const auto r = run("simulate " + kKusanagi + " --fps 10");  // render's option
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_EQ(r.out.rfind("error: this command does not take: --fps 10\n", 0), 0u) << r.out;
+}
+
+TEST(HostileNumbers, AFlagGivenTwiceIsAnErrorAtEveryDepth) {
+  // Flags as options: "--json --json" is a slip, said as for an option given twice, in a subcommand's
+  // subcommand too (study report). --help given twice still helps.
+  for (const auto& [command, flag] : std::vector<std::pair<std::string, std::string>>{
+           {"simulate " + kTripod + " --gaits " + kGaits + " --time 0.1 --json --json", "--json"},
+           {"simulate " + kTripod + " --gaits " + kGaits + " --time 0.1 --emulate-modules --emulate-modules",
+            "--emulate-modules"},
+           {"inspect " + kTripod + " --complete --complete", "--complete"},
+           {"study report /no/such/study.db --json --json", "--json"}}) {
+    const auto r = run(command);
+    EXPECT_EQ(r.exitCode, 1) << command << "\n" << r.out;
+    EXPECT_NE(r.out.find("error: " + flag + ": given 2 times; give it once"), std::string::npos) << command << "\n"
+                                                                                                 << r.out;
+  }
+  EXPECT_EQ(run("inspect --help --help").exitCode, 0);
+}
+
+TEST(HostileNumbers, AnEmptyPathIsSaidToBeEmptyNotMissing) {
+  for (const auto& [command, option] : std::vector<std::pair<std::string, std::string>>{
+           {"module-firmware --gaits '' -o /no/such/module.hex", "--gaits"},
+           {"simulate " + kTripod + " --gaits ''", "--gaits"},
+           {"simulate '' --time 0.1", "robot"},
+           {"plot '' -o /no/such/plots", "input"}}) {
+    const auto r = run(command);
+    EXPECT_EQ(r.exitCode, 1) << command << "\n" << r.out;
+    EXPECT_NE(r.out.find(option + ": the value is empty"), std::string::npos) << command << "\n" << r.out;
+    EXPECT_EQ(r.out.find("does not exist"), std::string::npos) << command << "\n" << r.out;
+  }
 }
 
 TEST(HostileNumbers, SimulationSettingsOutOfRangeNameTheSetting) {

@@ -20,6 +20,7 @@
 #include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/sim/mjcf.hpp"
 #include "hormodular/sim/scenario_recording.hpp"
 #include "hormodular/topology/random_robot.hpp"

@@ -12,6 +12,7 @@
 
 #include "cli/cli_runner.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 
 namespace hormodular::testing {
 namespace {

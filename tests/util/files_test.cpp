@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "hormodular/numbers.hpp"
 #include "hormodular/robot/runner.hpp"
 #include "util/json_input.hpp"
 

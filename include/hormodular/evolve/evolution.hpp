@@ -12,6 +12,7 @@
 
 #include "hormodular/evolve/gait_problem.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 
 namespace hormodular {
 

@@ -21,6 +21,7 @@
 #include <optional>
 
 #include "hormodular/gait/oscillator.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/topology/connector.hpp"
 
 namespace hormodular {

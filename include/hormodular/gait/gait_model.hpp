@@ -13,6 +13,7 @@
 
 #include "hormodular/files.hpp"
 #include "hormodular/gait/oscillator.hpp"
+#include "hormodular/numbers.hpp"
 
 namespace hormodular {
 
