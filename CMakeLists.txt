@@ -116,7 +116,7 @@ set_property(GLOBAL APPEND PROPERTY HORMODULAR_PACKAGES hormodular_module_firmwa
 hormodular_package(hormones
   SOURCES src/hormones/hormone.cpp src/hormones/protocol.cpp src/hormones/protocols.cpp src/hormones/gait_library.cpp
           src/hormones/module_program.cpp src/hormones/thesis_program.cpp src/hormones/tree_program.cpp
-          src/hormones/hormone_controller.cpp src/hormones/protocol_outcome.cpp src/hormones/keyed_gait.cpp src/hormones/threaded_run.cpp
+          src/hormones/hormone_controller.cpp src/hormones/hormone_links.cpp src/hormones/concurrent_transport.cpp src/hormones/protocol_outcome.cpp src/hormones/keyed_gait.cpp src/hormones/threaded_run.cpp
           src/hormones/hormone_frames.cpp src/hormones/firmware_program.cpp
   DEPENDS robot PRIVATE hormodular_module_firmware)
 hormodular_package(sim

@@ -16,8 +16,8 @@ CXX=$(command -v clang++-14 || command -v clang++ || true)
 [ -n "$CXX" ] || { echo "error: clang++ is not installed (./run deps installs clang-14 and libclang-rt-14-dev)" >&2; exit 1; }
 OUT=${HORMODULAR_FUZZ_DIR:-build/fuzz}
 mkdir -p "$OUT/obj"
-FLAGS=(-std=c++20 -O1 -g -fno-sanitize-recover=all -Iinclude -Isrc)
-SOURCES=(src/error.cpp src/util/files.cpp src/util/json_input.cpp src/gait/text_matrix.cpp src/gait/tables.cpp src/gait/genotype.cpp
+FLAGS=(-std=c++20 -O1 -g -fno-sanitize-recover=all -Iinclude -Isrc -Ifirmware/module)
+SOURCES=(src/error.cpp src/util/files.cpp src/util/numbers.cpp src/util/json_input.cpp src/gait/text_matrix.cpp src/gait/tables.cpp src/gait/genotype.cpp
          src/gait/oscillator.cpp src/gait/gait_model.cpp src/gait/cpg.cpp src/topology/connector.cpp src/topology/local_id.cpp src/topology/orientation.cpp
          src/topology/robot_description.cpp src/topology/robot_file.cpp src/topology/wiring.cpp src/sim/settings.cpp
          src/sim/terrain.cpp src/util/portable_random.cpp src/hormones/protocol.cpp src/hormones/protocols.cpp src/hormones/gait_library.cpp src/hormones/hormone.cpp

@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "app/run_setup.hpp"
+#include "hormodular/hormones/protocol_outcome.hpp"
 
 namespace hormodular::app {
 

@@ -10,6 +10,7 @@
 #include "app/module_emulation.hpp"
 #include "app/run_request.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormones/threaded_run.hpp"
 
 namespace hormodular::app {

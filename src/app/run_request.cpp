@@ -5,7 +5,7 @@
 
 #include "hormodular/gait/oscillator.hpp"
 #include "hormodular/numbers.hpp"
-#include "hormodular/viz/video.hpp"
+#include "hormodular/viz/render.hpp"
 
 namespace hormodular::app {
 

@@ -11,6 +11,7 @@
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/firmware_program.hpp"
 #include "hormodular/hormones/protocol.hpp"
+#include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormodular/numbers.hpp"
 #include "hormodular/sim/scenario_run.hpp"
 #include "hormodular/viz/render.hpp"

@@ -12,9 +12,10 @@
 #include "app/run_request.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/topology/robot_description.hpp"
-#include "hormodular/viz/gl_context.hpp"
+#include "hormodular/viz/render.hpp"
 
 namespace hormodular::app {
 

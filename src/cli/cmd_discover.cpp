@@ -10,6 +10,7 @@
 #include "cli/run_options.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormodular/numbers.hpp"
 #include "hormones/threaded_run.hpp"
 

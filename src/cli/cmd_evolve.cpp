@@ -171,7 +171,7 @@ void evolve(EvolveArgs& args) {
         problem = GaitProblem(readTextFile(args.robot), args.robot, c.settings, c.bounds, c.evaluationTime, c.protocol,
                               c.evaluation);
     } else if (args.mpi) {
-      problem = EvolutionRun::problemOf(args.resume);
+      problem = EvolutionRun::problemInFolder(args.resume);
     }
   } catch (const std::exception& e) {
     if (!args.mpi) throw;

@@ -9,6 +9,7 @@
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/keyed_gait.hpp"
 #include "hormodular/hormones/protocol.hpp"
+#include "hormodular/hormones/protocol_outcome.hpp"
 
 namespace hormodular::cli {
 

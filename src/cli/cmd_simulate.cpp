@@ -13,6 +13,7 @@
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/protocol.hpp"
+#include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormodular/numbers.hpp"
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"

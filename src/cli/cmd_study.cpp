@@ -63,7 +63,7 @@ void runStudyCommand(const StudyArgs& args) {
   }
   if (rank != 0) {
     serveAsWorker(rank,
-                  [&] { runMpiWorker([&](unsigned run) { return pagmo::problem(definition->problemOf(run)); }); });
+                  [&] { runMpiWorker([&](unsigned run) { return pagmo::problem(definition->problemOfRun(run)); }); });
     return;
   }
   try {

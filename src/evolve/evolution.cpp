@@ -223,7 +223,7 @@ EvolutionRun EvolutionRun::create(const fs::path& folder, const fs::path& robotF
   return EvolutionRun(std::move(state));
 }
 
-GaitProblem EvolutionRun::problemOf(const fs::path& folder) {
+GaitProblem EvolutionRun::problemInFolder(const fs::path& folder) {
   const EvolutionConfig c = readRunConfig(folder);
   return GaitProblem(readTextFile(folder / "robot.xml"), (folder / "robot.xml").string(), c.settings, c.bounds,
                      c.evaluationTime, c.protocol, c.evaluation);

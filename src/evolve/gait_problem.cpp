@@ -10,6 +10,7 @@
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/keyed_gait.hpp"
+#include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormodular/robot/runner.hpp"
 
 namespace hormodular {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormodular/topology/random_robot.hpp"
 
 namespace hormodular {

@@ -7,6 +7,7 @@
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/protocol.hpp"
+#include "hormodular/hormones/protocol_outcome.hpp"
 
 namespace hormodular {
 

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The protocol alone (dry runs, lock-step and concurrent) and the checks of what it produced:
 // agreement on one robot, the keys, a gait library that covers them.
+#include "hormodular/hormones/protocol_outcome.hpp"
+
 #include <algorithm>
 
 #include "hormodular/files.hpp"

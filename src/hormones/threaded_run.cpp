@@ -8,6 +8,7 @@
 #include <mutex>
 #include <thread>
 
+#include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormones/dry_run.hpp"
 
 namespace hormodular {

@@ -8,6 +8,7 @@
 #pragma once
 
 #include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/hormones/protocol_outcome.hpp"
 
 namespace hormodular {
 

@@ -26,6 +26,7 @@
 #include "app/simulation_run.hpp"
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/evolve/evolution.hpp"
+#include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormodular/numbers.hpp"
 #include "hormodular/sim/simulation_pool.hpp"
 #include "hormodular/topology/random_robot.hpp"

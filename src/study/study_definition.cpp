@@ -246,7 +246,7 @@ std::vector<StudyDefinition::Run> StudyDefinition::runs() const {
   return out;
 }
 
-GaitProblem StudyDefinition::problemOf(std::size_t index) const {
+GaitProblem StudyDefinition::problemOfRun(std::size_t index) const {
   const Run run = runs().at(index);
   const StudyCell& cell = cells[run.cell];
   const StudyRobot& robot = robots[cell.robot];

@@ -46,7 +46,7 @@ struct StudyDefinition {
   };
   std::vector<Run> runs() const;
   // The problem run `index` evolves (what an MPI worker evaluates for it).
-  GaitProblem problemOf(std::size_t index) const;
+  GaitProblem problemOfRun(std::size_t index) const;
   // Everything that decides the study's results, as canonical JSON text (the robots by their
   // content): two definitions with the same fingerprint give the same runs.
   std::string fingerprint() const;

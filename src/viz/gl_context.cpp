@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "hormodular/viz/gl_context.hpp"
+#include "viz/gl_context.hpp"
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>

@@ -7,6 +7,8 @@
 #include <optional>
 
 #include "hormodular/files.hpp"
+#include "viz/gl_context.hpp"
+#include "viz/video.hpp"
 
 namespace hormodular {
 
@@ -31,14 +33,24 @@ mjModel* drawnCopy(const MujocoModel& model, const RenderOptions& options) {
 
 }  // namespace
 
+struct OffscreenRenderer::Impl {
+  Impl(const MujocoModel& model, const RenderOptions& options)
+      : context(checkedFrameSize(options).width, options.height, options.gl),
+        drawn(drawnCopy(model, options), [](mjModel* m) { mj_deleteModel(m); }),
+        scene(model, drawn.get(), SceneOptions{options.shadows, false, mjFONTSCALE_100}),
+        options(options) {}
+  OffscreenGlContext context;
+  std::unique_ptr<mjModel, void (*)(mjModel*)> drawn;  // a copy of the model: its offscreen size is the frame size
+  RobotScene scene;
+  RenderOptions options;
+};
+
 OffscreenRenderer::OffscreenRenderer(const MujocoModel& model, RenderOptions options)
-    : context_(checkedFrameSize(options).width, options.height, options.gl),
-      drawn_(drawnCopy(model, options), [](mjModel* m) { mj_deleteModel(m); }),
-      scene_(model, drawn_.get(), SceneOptions{options.shadows, false, mjFONTSCALE_100}),
-      options_(options) {
-  mjr_setBuffer(mjFB_OFFSCREEN, scene_.gl());
-  if (scene_.gl()->currentBuffer != mjFB_OFFSCREEN) throw Error("the OpenGL context has no offscreen buffer");
-  mjvCamera& camera = *scene_.camera();
+    : impl_(std::make_unique<Impl>(model, options)) {
+  RobotScene& scene = impl_->scene;
+  mjr_setBuffer(mjFB_OFFSCREEN, scene.gl());
+  if (scene.gl()->currentBuffer != mjFB_OFFSCREEN) throw Error("the OpenGL context has no offscreen buffer");
+  mjvCamera& camera = *scene.camera();
   camera.type = mjCAMERA_FREE;  // its look-at point is put on the robot's centre each frame
   camera.distance = options.cameraDistance;
   camera.azimuth = options.cameraAzimuth;
@@ -47,16 +59,22 @@ OffscreenRenderer::OffscreenRenderer(const MujocoModel& model, RenderOptions opt
 
 OffscreenRenderer::~OffscreenRenderer() = default;
 
+const std::string& OffscreenRenderer::backend() const {
+  return impl_->context.backend();
+}
+
 Image OffscreenRenderer::render(const MujocoSimulation& simulation, const std::vector<Rgba>& moduleColours) {
+  RobotScene& scene = impl_->scene;
+  const RenderOptions& options = impl_->options;
   const auto centre = simulation.centre();
-  for (int k = 0; k < 3; ++k) scene_.camera()->lookat[k] = centre[static_cast<size_t>(k)];
-  scene_.update(simulation.data(), moduleColours);
-  scene_.draw(options_.width, options_.height);
+  for (int k = 0; k < 3; ++k) scene.camera()->lookat[k] = centre[static_cast<size_t>(k)];
+  scene.update(simulation.data(), moduleColours);
+  scene.draw(options.width, options.height);
   Image image;
-  image.width = options_.width;
-  image.height = options_.height;
+  image.width = options.width;
+  image.height = options.height;
   std::vector<std::uint8_t> bottomUp(static_cast<size_t>(image.width) * image.height * 3);
-  mjr_readPixels(bottomUp.data(), nullptr, mjrRect{0, 0, image.width, image.height}, scene_.gl());
+  mjr_readPixels(bottomUp.data(), nullptr, mjrRect{0, 0, image.width, image.height}, scene.gl());
   image.rgb.resize(bottomUp.size());
   const size_t row = static_cast<size_t>(image.width) * 3;
   for (int y = 0; y < image.height; ++y)

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "hormodular/viz/video.hpp"
+#include "viz/video.hpp"
 
 #include <sys/wait.h>
 

@@ -2,6 +2,8 @@
 // Runs the real binary, as a user would: exit code and everything it printed.
 #pragma once
 
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -9,8 +11,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace hormodular::testing {
 
@@ -70,5 +74,31 @@ class TempDir {
   static inline int counter_ = 0;
   std::filesystem::path path_;
 };
+
+// Starts `program arguments…` (its output thrown away), waits until `ready()` or the program ends,
+// and kills it with SIGKILL: a run stopped as a power cut would stop it. True when it was killed,
+// false when it ended first.
+inline bool killWhen(const std::string& program, const std::vector<std::string>& arguments,
+                     const std::function<bool()>& ready) {
+  const pid_t child = ::fork();
+  if (child == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1);
+    ::dup2(devnull, 2);
+    std::vector<char*> argv{const_cast<char*>(program.c_str())};
+    for (const std::string& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(program.c_str(), argv.data());
+    ::_exit(127);
+  }
+  while (!ready()) {
+    int status = 0;
+    if (::waitpid(child, &status, WNOHANG) == child) return false;
+    ::usleep(5000);
+  }
+  ::kill(child, SIGKILL);
+  ::waitpid(child, nullptr, 0);
+  return true;
+}
 
 }  // namespace hormodular::testing

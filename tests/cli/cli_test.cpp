@@ -567,28 +567,12 @@ TEST(CliEvolve, ResumesBitIdenticallyAfterKillMinus9) {
   EXPECT_EQ(first.out.find("best.mp4"), std::string::npos) << first.out;
   EXPECT_FALSE(std::filesystem::exists(reference + "/best.mp4"));
 
-  const pid_t child = ::fork();
-  if (child == 0) {
-    const int devnull = ::open("/dev/null", O_WRONLY);
-    ::dup2(devnull, 1);
-    ::dup2(devnull, 2);
-    ::execl(HORMODULAR_BINARY, HORMODULAR_BINARY, "evolve", robot.c_str(), "--out", killed.c_str(), "--population", "8",
-            "--generations", "8", "--eval-time", "3", "--seed", "9", "--workers", "1", "--no-video", nullptr);
-    ::_exit(127);
-  }
-  // Wait for the checkpoint of generation 1, then pull the plug.
-  bool running = true;
-  while (countLines(killed + "/log.csv") < 3) {
-    int status = 0;
-    if (::waitpid(child, &status, WNOHANG) == child) {
-      running = false;
-      break;
-    }
-    ::usleep(5000);
-  }
-  ASSERT_TRUE(running) << "the run finished before it could be killed";
-  ::kill(child, SIGKILL);
-  ::waitpid(child, nullptr, 0);
+  // Killed after the checkpoint of generation 1.
+  ASSERT_TRUE(hormodular::testing::killWhen(HORMODULAR_BINARY,
+                                            {"evolve", robot, "--out", killed, "--population", "8", "--generations",
+                                             "8", "--eval-time", "3", "--seed", "9", "--workers", "1", "--no-video"},
+                                            [&] { return countLines(killed + "/log.csv") >= 3; }))
+      << "the run finished before it could be killed";
   EXPECT_LT(countLines(killed + "/log.csv"), 10);
 
   const auto resumed = run("evolve --resume " + killed + " --workers 2");

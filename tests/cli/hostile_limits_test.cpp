@@ -25,7 +25,7 @@
 #include "hormodular/sim/scenario_recording.hpp"
 #include "hormodular/topology/random_robot.hpp"
 #include "hormodular/topology/robot_writer.hpp"
-#include "hormodular/viz/video.hpp"
+#include "hormodular/viz/render.hpp"
 
 namespace {
 

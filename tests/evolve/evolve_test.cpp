@@ -11,6 +11,7 @@
 #include "hormodular/evolve/evolution.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/hormones/protocol_outcome.hpp"
 
 namespace hormodular {
 namespace {

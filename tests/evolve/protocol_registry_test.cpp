@@ -18,6 +18,7 @@
 #include "hormodular/evolve/evolution.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/keyed_gait.hpp"
+#include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
 
 namespace hormodular {

@@ -14,6 +14,7 @@
 
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
 #include "test_names.hpp"
 

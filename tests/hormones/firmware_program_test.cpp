@@ -10,6 +10,7 @@
 #include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/hormones/gait_library.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormodular/topology/random_robot.hpp"
 #include "hormones/hormone_frames.hpp"
 #include "hormones/tree_program.hpp"

@@ -10,6 +10,7 @@
 
 #include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormodular/robot/scenario.hpp"
 #include "hormodular/sim/scenario_run.hpp"
 #include "hormodular/topology/random_robot.hpp"

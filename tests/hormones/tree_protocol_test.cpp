@@ -15,6 +15,7 @@
 #include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/keyed_gait.hpp"
+#include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
 #include "hormodular/topology/random_robot.hpp"
 #include "test_names.hpp"

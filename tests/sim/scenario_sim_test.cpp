@@ -14,6 +14,7 @@
 #include "cli/cli_runner.hpp"
 #include "error_text.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormodular/sim/scenario_run.hpp"
 #include "hormodular/topology/random_robot.hpp"
 #include "hormodular/topology/wiring.hpp"

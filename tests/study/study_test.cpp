@@ -300,28 +300,10 @@ TEST(StudyCli, AKillMinus9CostsOnlyTheTimeAndTheReportGivesTheStatistics) {
   ASSERT_EQ(first.exitCode, 0) << first.out;
   EXPECT_NE(first.out.find("study small: 4 of 4 runs done"), std::string::npos) << first.out;
 
-  const pid_t child = ::fork();
-  if (child == 0) {
-    const int devnull = ::open("/dev/null", O_WRONLY);
-    ::dup2(devnull, 1);
-    ::dup2(devnull, 2);
-    ::execl(kEvolveBinary.c_str(), kEvolveBinary.c_str(), "study", file.c_str(), "-o", killed.c_str(), "--workers", "1",
-            nullptr);
-    ::_exit(127);
-  }
-  // In the middle of the second run (generation 2 of seed 4).
-  bool running = true;
-  while (countGenerations(fs::path(killed) / kDatabaseFile) < 10) {
-    int status = 0;
-    if (::waitpid(child, &status, WNOHANG) == child) {
-      running = false;
-      break;
-    }
-    ::usleep(5000);
-  }
-  ASSERT_TRUE(running) << "the study finished before it could be killed";
-  ::kill(child, SIGKILL);
-  ::waitpid(child, nullptr, 0);
+  // Killed in the middle of the second run (generation 2 of seed 4).
+  ASSERT_TRUE(testing::killWhen(kEvolveBinary, {"study", file.string(), "-o", killed, "--workers", "1"}, [&] {
+    return countGenerations(fs::path(killed) / kDatabaseFile) >= 10;
+  })) << "the study finished before it could be killed";
   {
     Database db(fs::path(killed) / kDatabaseFile, Database::Mode::ReadOnly);
     Statement check = db.prepare("PRAGMA integrity_check");

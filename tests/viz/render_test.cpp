@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/hormones/protocol_outcome.hpp"
 
 namespace hormodular {
 namespace {

@@ -61,7 +61,7 @@ class EvolutionRun {
   static EvolutionRun resume(const std::filesystem::path& folder, const pagmo::bfe& evaluator,
                              const std::optional<std::filesystem::path>& robotFile = std::nullopt);
   // The problem a run folder describes (for MPI workers).
-  static GaitProblem problemOf(const std::filesystem::path& folder);
+  static GaitProblem problemInFolder(const std::filesystem::path& folder);
 
   EvolutionRun(EvolutionRun&&) noexcept;
   ~EvolutionRun();

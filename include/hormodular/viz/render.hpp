@@ -1,22 +1,45 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Offscreen rendering of a running simulation: a GL context (gl_context.hpp), the robot's scene
-// (scene.hpp, shared with the viewer) and a video sink (video.hpp).
+// Offscreen rendering of a running simulation: a GL context (src/viz/gl_context.cpp), the robot's
+// scene (scene.hpp, shared with the viewer) and a video sink (src/viz/video.cpp).
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
-#include "hormodular/viz/gl_context.hpp"
 #include "hormodular/viz/scene.hpp"
-#include "hormodular/viz/video.hpp"
-
-struct mjModel_;
 
 namespace hormodular {
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb;  // rows top to bottom
+};
+
+enum class GlBackend { Any, Egl, Osmesa, None };  // None: try nothing (for tests of the error path)
+// "egl", "osmesa", "none", "" (any); nullopt for anything else.
+std::optional<GlBackend> parseGlBackend(const std::string& name);
+
+// The frame rates a video is made at, frames per second. Below 0.01 ffmpeg 5.1's mp4 muxer fails
+// on the timestamps (measured: 10^-5 fps "Not yet implemented", 10^-6 "duration is invalid") once
+// every frame has been rendered; above 240 is no use for a simulation sampled at its control period.
+inline constexpr double kMinVideoFps = 0.01;
+inline constexpr double kMaxVideoFps = 240;
+// "--fps must be in [0.01, 240] (frames per second)": checked before any work.
+void checkVideoFps(double fps);
+
+// Throws Error before any work when `output` cannot be a video of this size (extension, an .mp4 of
+// odd size); returns the extension ("" for a PNG folder).
+std::string checkVideoOutput(const std::string& output, int width, int height);
+
+// Throws Error before any work when `output` cannot be a strip: an image named FILE.png, FILE.jpg or
+// FILE.jpeg (ffmpeg picks the format by the extension), never standard output.
+void checkStripOutput(const std::string& output);
 
 struct RenderOptions {
   int width = 640;
@@ -40,13 +63,11 @@ class OffscreenRenderer {
   // One frame of the simulation, the camera tracking the robot; `moduleColours` (by module index,
   // may be empty) recolours the modules.
   Image render(const MujocoSimulation& simulation, const std::vector<Rgba>& moduleColours = {});
-  const std::string& backend() const { return context_.backend(); }  // "EGL" or "OSMesa"
+  const std::string& backend() const;  // "EGL" or "OSMesa"
 
  private:
-  OffscreenGlContext context_;
-  std::unique_ptr<mjModel_, void (*)(mjModel_*)> drawn_;  // a copy of the model: its offscreen size is the frame size
-  RobotScene scene_;
-  RenderOptions options_;
+  struct Impl;  // the GL context, the drawn model, the scene
+  std::unique_ptr<Impl> impl_;
 };
 
 // Runs `controller` on a fresh simulation of `model` and renders it: a video of the whole run at

@@ -7,11 +7,9 @@
 #include <optional>
 #include <string>
 
-namespace hormodular {
+#include "hormodular/viz/render.hpp"
 
-enum class GlBackend { Any, Egl, Osmesa, None };  // None: try nothing (for tests of the error path)
-// "egl", "osmesa", "none", "" (any); nullopt for anything else.
-std::optional<GlBackend> parseGlBackend(const std::string& name);
+namespace hormodular {
 
 class OffscreenGlContext {
  public:
