@@ -47,7 +47,6 @@ Run simulate(const RobotPtr& robot, const Genotype& gait, const SimulationSettin
   OpenLoopController controller(gait);
   RunOptions options;
   options.duration = seconds;
-  options.controlPeriod = settings.timestep;
   const double t0 = cpuNow();
   const RunResult result = runController(sim, controller, options);
   Run run;

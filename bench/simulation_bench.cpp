@@ -80,7 +80,6 @@ int main(int argc, char** argv) {
       OpenLoopController controller(genotype);
       RunOptions options;
       options.duration = seconds;
-      options.controlPeriod = settings.timestep;
       const double t0 = cpuNow();
       runController(sim, controller, options);
       ours = seconds / (cpuNow() - t0);

@@ -132,7 +132,7 @@ PreparedRun prepareRun(const RunRequest& args, Diagnostics* notes) {
   if (!args.openLoop && hasParams) throw Error("--params needs --open-loop");
   if (args.frequency && !hasParams) throw Error("--frequency applies to --open-loop --params files");
   run.options.duration = args.time;
-  run.options.controlPeriod = args.controlPeriod.value_or(run.settings.timestep);
+  run.options.controlPeriod = args.controlPeriod;  // unset: the timestep
   run.options.communicationPeriod = args.commPeriod;
   run.options.imu = ImuSettings{args.imuNoise, args.seed};
 
@@ -175,7 +175,7 @@ PreparedRun prepareRun(const RunRequest& args, Diagnostics* notes) {
         chooseProtocol(args.protocol, sources.empty() ? std::nullopt : std::optional(sources.front().folder), style);
     if (!args.scenario.empty()) {
       run.scenario = readScenarioFile(args.scenario, robot);
-      checkScenarioFitsRun(*run.scenario, run.options, named("--time"));
+      checkScenarioFitsRun(*run.scenario, run.options, run.settings.timestep, named("--time"));
       if (!protocol.definition().supportsScenarios())
         throw Error("--scenario: the " + protocol.name() +
                     " protocol does not follow a robot that changes (--protocol tree, or a tree gait folder)");

@@ -32,7 +32,8 @@ SimulationOutcome runSimulation(PreparedRun& run, std::optional<double> samplePe
     };
   }
   if (run.hormones) {
-    const long every = std::max(1L, std::lround(options.communicationPeriod / options.controlPeriod));
+    const long every =
+        std::max(1L, std::lround(options.communicationPeriod / options.controlPeriodFor(simulation.stepPeriod())));
     options.afterControlStep = [&outcome, &run, every, before = options.afterControlStep](const ControlTick& tick) {
       if (before) before(tick);
       if (tick.step % every == 0) outcome.phaseLocking.sample(tick.time, run.hormones->phaseErrorDeg(tick.time));
@@ -219,7 +220,7 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
   j["sim_time_s"] = outcome.result.simulatedTime;
   j["steps"] = outcome.steps;
   j["dt_s"] = settings.timestep;
-  j["control_period_s"] = options.controlPeriod;
+  j["control_period_s"] = options.controlPeriodFor(settings.timestep);
   j["wall_time_s"] = outcome.wallSeconds;
   j["cpu_time_s"] = outcome.cpuSeconds;
   j["sim_seconds_per_cpu_second"] = outcome.cpuSeconds > 0 ? outcome.result.simulatedTime / outcome.cpuSeconds : 0.0;

@@ -106,7 +106,6 @@ std::vector<std::string> writePictures(const EvolutionRun& run, bool video) {
     std::unique_ptr<RobotController> controller;
     RunOptions options;
     options.duration = problem.evaluationTime();
-    options.controlPeriod = problem.settings().timestep;
     if (problem.evaluation().closedLoop()) {
       KeyedGait keyed = keyGenotype(problem.robot(), run.best(), problem.protocol());
       keyed.model = problem.gaitModel();

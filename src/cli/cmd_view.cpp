@@ -88,7 +88,9 @@ void view(const RunCli& args, const MeshCli& meshes) {
   // A scenario run is recorded beside the window, a few seconds ahead of the frame shown, and played
   // back: its events rebuild the wiring and switch welds in the simulation's own model, which the
   // live loop below does not do.
-  if (prepared.scenario) checkRecordingSize(*model, prepared.options.duration, prepared.options.controlPeriod);
+  if (prepared.scenario)
+    checkRecordingSize(*model, prepared.options.duration,
+                       prepared.options.controlPeriodFor(model->settings().timestep));
   if (!glfwInit()) throw Error("cannot open a window on this display; use `hormodular render` instead");
   GLFWwindow* window =
       glfwCreateWindow(1200, 900, ("hormodular — " + prepared.loaded.robot->name()).c_str(), nullptr, nullptr);

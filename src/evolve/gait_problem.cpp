@@ -117,7 +117,6 @@ double openLoopSpeed(MujocoSimulation& simulation, const Genotype& genotype, dou
   OpenLoopController controller(genotype);
   RunOptions options;
   options.duration = evaluationTime;
-  options.controlPeriod = simulation.model().settings().timestep;
   return runController(simulation, controller, options).speed.value_or(0.0);
 }
 
@@ -139,7 +138,6 @@ double hormoneSpeed(MujocoSimulation& simulation, const RobotPtr& robot, const K
   const auto controller = keyedHormoneController(robot, gait, model, transport);
   RunOptions options;
   options.duration = evaluationTime;
-  options.controlPeriod = simulation.model().settings().timestep;
   options.communicationPeriod = transport.commPeriod;
   return runController(simulation, *controller, options).speed.value_or(0.0);
 }

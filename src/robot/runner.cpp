@@ -33,17 +33,19 @@ long wholeMultiple(double value, double unit, const char* what) {
 }  // namespace
 
 ControlLoop::ControlLoop(RobotBackend& robot, RobotController& controller, const RunOptions& options)
-    : robot_(robot), controller_(controller), options_(options) {
+    : robot_(robot),
+      controller_(controller),
+      options_(options),
+      controlPeriod_(options.controlPeriodFor(robot.stepPeriod())) {
   if (!(options.duration > 0) || !std::isfinite(options.duration))
     throw Error("the run time must be positive, got " + formatNumber(options.duration) + " s");
-  if (!(options.controlPeriod > 0) || !std::isfinite(options.controlPeriod))
-    throw Error("the control period must be positive");
+  if (!(controlPeriod_ > 0) || !std::isfinite(controlPeriod_)) throw Error("the control period must be positive");
   if (!std::isfinite(options.samplePeriod) || options.samplePeriod < 0)
     throw Error("the sample period must be 0 (none) or positive, got " + formatNumber(options.samplePeriod) + " s");
-  totalSteps_ = wholeMultiple(options.duration, options.controlPeriod, "the run time");
-  stepsPerComm_ = wholeMultiple(options.communicationPeriod, options.controlPeriod, "the communication period");
+  totalSteps_ = wholeMultiple(options.duration, controlPeriod_, "the run time");
+  stepsPerComm_ = wholeMultiple(options.communicationPeriod, controlPeriod_, "the communication period");
   stepsPerSample_ =
-      options.samplePeriod > 0 ? wholeMultiple(options.samplePeriod, options.controlPeriod, "the sample period") : 0;
+      options.samplePeriod > 0 ? wholeMultiple(options.samplePeriod, controlPeriod_, "the sample period") : 0;
   targets_.assign(static_cast<size_t>(robot.jointCount()), 0.0);
   jointAngles_.assign(static_cast<size_t>(robot.jointCount()), 0.0);
   imu_ = readImu(robot.modulePoses(), {}, options.imu);  // the real robot has none: controllers use the file's
@@ -56,7 +58,7 @@ ControlLoop::ControlLoop(RobotBackend& robot, RobotController& controller, const
 
 void ControlLoop::step() {
   const long k = step_;
-  const double t = static_cast<double>(k) * options_.controlPeriod;  // integer ticks: no drift
+  const double t = static_cast<double>(k) * controlPeriod_;  // integer ticks: no drift
   const bool communicationStep = k % stepsPerComm_ == 0;
   const long commIndex = k / stepsPerComm_;
   robot_.readJointAngles(jointAngles_);
@@ -67,7 +69,7 @@ void ControlLoop::step() {
   }
   const RobotSensors sensors{jointAngles_, imu_,
                              liveMotion_ ? std::span<const ModuleMotion>(motion_) : std::span<const ModuleMotion>()};
-  const ControlTick tick{k, t, options_.controlPeriod};
+  const ControlTick tick{k, t, controlPeriod_};
   if (communicationStep) controller_.communicate(commIndex, tick, sensors);
   controller_.jointTargets(tick, sensors, targets_);
   robot_.setJointTargets(targets_);
@@ -76,7 +78,7 @@ void ControlLoop::step() {
     ++communicationSteps_;
   }
   if (options_.afterControlStep) options_.afterControlStep(tick);
-  robot_.advance(options_.controlPeriod);
+  robot_.advance(controlPeriod_);
   ++step_;
   if (stepsPerSample_ && options_.sample && step_ % stepsPerSample_ == 0)
     options_.sample(robot_.time() - start_, robot_);

@@ -279,6 +279,10 @@ void MujocoSimulation::advance(double seconds) {
   step(static_cast<long>(steps));
 }
 
+double MujocoSimulation::stepPeriod() const {
+  return model_->settings().timestep;
+}
+
 double MujocoSimulation::time() const {
   return static_cast<double>(steps_) * model_->settings().timestep;
 }

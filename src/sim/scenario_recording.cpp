@@ -45,8 +45,9 @@ void checkRecordingSize(const MujocoModel& model, double duration, double contro
 ScenarioRecorder::ScenarioRecorder(MujocoModelPtr model, ScenarioTarget& controller, const Scenario& scenario,
                                    RunOptions options, const GaitLibrary* gaits, Colours colours, double leadSeconds)
     : model_(std::move(model)), colours_(std::move(colours)) {
-  checkRecordingSize(*model_, options.duration, options.controlPeriod);
-  period_ = framePeriod(options.controlPeriod);
+  const double controlPeriod = options.controlPeriodFor(model_->settings().timestep);
+  checkRecordingSize(*model_, options.duration, controlPeriod);
+  period_ = framePeriod(controlPeriod);
   leadFrames_ = std::max<size_t>(1, static_cast<size_t>(std::ceil(leadSeconds / period_)));
   thread_ = std::thread([this, &controller, &scenario, options, gaits]() mutable {
     try {

@@ -92,10 +92,12 @@ std::string overlapText(const ScenarioEvent& e, double time, const PlacementOver
 
 }  // namespace
 
-void checkScenarioFitsRun(const Scenario& scenario, const RunOptions& options, const std::string& timeName) {
+void checkScenarioFitsRun(const Scenario& scenario, const RunOptions& options, double timestep,
+                          const std::string& timeName) {
   // Events happen before a control step; the last one starts a control period before the end.
-  const double steps = std::round(options.duration / options.controlPeriod);
-  const double last = std::max(0.0, steps - 1) * options.controlPeriod;
+  const double period = options.controlPeriodFor(timestep);
+  const double steps = std::round(options.duration / period);
+  const double last = std::max(0.0, steps - 1) * period;
   for (const ScenarioEvent& e : scenario.events)
     if (e.time > last + 1e-9)
       throw Error({scenario.sourceFile, e.line},
@@ -138,7 +140,8 @@ ScenarioOutcome runScenario(MujocoSimulation& simulation, ScenarioTarget& contro
   if (bolts != simulation.model().bolts())
     throw Error("the simulation was not built for this scenario (build it with scenarioBolts())");
   ControlLoop loop(simulation, controller, options);
-  const long stepsPerComm = std::max(1L, std::lround(options.communicationPeriod / options.controlPeriod));
+  const long stepsPerComm =
+      std::max(1L, std::lround(options.communicationPeriod / options.controlPeriodFor(simulation.stepPeriod())));
   std::vector<Observation> track;
   std::vector<size_t> firstObservation;  // per event: the first observation after it
   std::vector<long> eventStep;           // per event: the communication step it happened in

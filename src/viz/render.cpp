@@ -109,8 +109,9 @@ RenderResult renderRun(const MujocoModelPtr& model, RobotController& controller,
   if (job.strip == 0) video.emplace(output, job.view.width, job.view.height, job.fps);
   std::vector<Image> stripFrames;
   size_t next = 0;
-  const double tolerance = 0.5 * run.controlPeriod;
-  run.samplePeriod = run.controlPeriod;
+  const double controlPeriod = run.controlPeriodFor(simulation.stepPeriod());
+  const double tolerance = 0.5 * controlPeriod;
+  run.samplePeriod = controlPeriod;
   run.sample = [&](double t, const RobotBackend&) {
     while (next < times.size() && t + tolerance >= times[next]) {
       const Image frame = renderer.render(simulation, job.colours ? job.colours() : std::vector<Rgba>{});

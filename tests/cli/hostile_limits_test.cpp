@@ -259,7 +259,6 @@ TEST(HostileLimits, AScenarioRecordingStaysABoundedLeadAheadOfItsPlayback) {
                                         scenarioBolts(scenario, *robot));
   RunOptions options;
   options.duration = 2;
-  options.controlPeriod = SimulationSettings{}.timestep;
 
   HormoneController watched(robot, ModuleProgramSetup{Protocol::tree(), gaits});
   ScenarioRecorder recorder(model, watched, scenario, options, gaits.get(), nullptr, 0.3);
@@ -303,7 +302,7 @@ TEST(HostileLimits, AScenarioRecordingStaysABoundedLeadAheadOfItsPlayback) {
   });
   EXPECT_TRUE(refused.starts_with("--time 1e+06 s: a recorded scenario of this robot keeps")) << refused;
   EXPECT_TRUE(contains(refused, "at most ")) << refused;
-  checkRecordingSize(*model, 60, options.controlPeriod);  // the default --time fits
+  checkRecordingSize(*model, 60, options.controlPeriodFor(model->settings().timestep));  // the default --time fits
 }
 
 }  // namespace

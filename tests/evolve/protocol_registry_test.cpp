@@ -182,7 +182,6 @@ TEST(ProtocolRegistry, ItsGaitFolderIsWrittenReadAndWalked) {
   HormoneController controller(tripod, ModuleProgramSetup{centroid(), gaits});
   MujocoSimulation sim(MujocoModel::build(tripod, {}));
   RunOptions options;
-  options.controlPeriod = SimulationSettings{}.timestep;
   options.duration = 10;
   const double speed = *runController(sim, controller, options).speed;
   OpenLoopController openLoop(genotype);

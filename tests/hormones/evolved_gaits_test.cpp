@@ -35,7 +35,6 @@ TEST_P(EvolvedGait, WalksAtTheStatedSpeedWithTheHormoneController) {
   const auto model = MujocoModel::build(robot, {});
   RunOptions options;  // as `hormodular simulate` runs by default
   options.duration = stated.at("time_s").get<double>();
-  options.controlPeriod = model->settings().timestep;
 
   MujocoSimulation hormoneSim(model);
   HormoneController hormones(robot, {Protocol::thesis(), gaits});

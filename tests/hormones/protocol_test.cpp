@@ -146,7 +146,6 @@ TEST(Protocol, UnrecognisedRobotHoldsStill) {
   MujocoSimulation sim(MujocoModel::build(r, {}));
   RunOptions options;
   options.duration = 2.0;
-  options.controlPeriod = SimulationSettings{}.timestep;
   const RunResult result = runController(sim, controller, options);
   EXPECT_LT(*result.distance, 1e-3);
   for (double a : sim.jointAngles()) EXPECT_NEAR(a, 0.0, 1.0);
@@ -197,7 +196,6 @@ TEST(Protocol, DiscoveryTimeScalesWithTheCommunicationPeriod) {
     MujocoSimulation sim(MujocoModel::build(r, {}));
     RunOptions options;
     options.duration = 2.0;
-    options.controlPeriod = SimulationSettings{}.timestep;
     options.communicationPeriod = tComm;
     runController(sim, controller, options);
     ASSERT_EQ(controller.discoverySteps(), 6) << "t_comm " << tComm;

@@ -183,7 +183,6 @@ TEST(TreeProtocol, UnknownConfigurationRunsTheDefaultGaitOrHoldsStill) {
     HormoneController controller(r, setup);
     MujocoSimulation sim(MujocoModel::build(r, {}));
     RunOptions options;
-    options.controlPeriod = SimulationSettings{}.timestep;
     options.duration = 4;
     const double distance = *runController(sim, controller, options).distance;
     if (defaultGait)
@@ -269,7 +268,6 @@ TEST(SimulatedImu, DiscoveryWithThirtyDegreesOfNoiseIsUnchanged) {
     MujocoSimulation sim(model);
     HormoneController controller(r, {Protocol::tree(), gaits});
     RunOptions options;
-    options.controlPeriod = SimulationSettings{}.timestep;
     options.duration = 1.0;
     options.imu = {noise, seed};
     runController(sim, controller, options);
@@ -357,7 +355,6 @@ TEST(ModuleProgramSeam, AClosedLoopProgramSeesItsJointAngle) {
   HormoneController controller(r, setup);
   MujocoSimulation sim(MujocoModel::build(r, {}));
   RunOptions options;
-  options.controlPeriod = SimulationSettings{}.timestep;
   options.duration = 1.0;
   runController(sim, controller, options);
   ASSERT_EQ(HoldTheAngleItFinds::seen_.size(), 2u * 10u);  // two modules, ten communication steps
@@ -379,7 +376,6 @@ TEST(NewRobot, WalkerSixWalksWithHormonesAsFastAsOpenLoop) {
   const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/tree", {}, nullptr));
   const auto model = MujocoModel::build(r, {});
   RunOptions options;
-  options.controlPeriod = SimulationSettings{}.timestep;
   options.duration = 20;
   MujocoSimulation hormoneSim(model);
   HormoneController hormones(r, {Protocol::tree(), gaits});
@@ -452,7 +448,6 @@ TEST(ModuleProgramSeam, LiveSensorsReadGravityInTheModulesFrameAndItsMotion) {
   HormoneController controller(r, setup);
   MujocoSimulation sim(MujocoModel::build(r, {}));
   RunOptions options;
-  options.controlPeriod = SimulationSettings{}.timestep;
   options.duration = 1.0;
   runController(sim, controller, options);
   ASSERT_EQ(programs.size(), 7u);

@@ -47,8 +47,8 @@ TEST_P(Drive, LastPulseWidthsMatchTheLastCommandedAngles) {
   HormoneController controller(robot, {Protocol::thesis(), gaits});
   RunOptions options;
   options.duration = 2.0;
-  options.controlPeriod = chooseUpdatePeriod(0.002, robot->moduleCount(), options.communicationPeriod, nullptr);
-  SerialBackend board(emulated.ptyPath(), robot->moduleCount(), SerialOptions{options.controlPeriod});
+  const double period = chooseUpdatePeriod(0.002, robot->moduleCount(), options.communicationPeriod, nullptr);
+  SerialBackend board(emulated.ptyPath(), robot->moduleCount(), SerialOptions{period});  // its step: the control period
   runController(board, controller, options);
   ASSERT_TRUE(controller.discoveryCompleteStep().has_value());
   // Let the last frame arrive (every byte sent taken by the master's UART: a loaded machine may
@@ -114,7 +114,7 @@ TEST(Drive, PulledCableEndsTheRunWithinOnePeriod) {
   PullCableAt controller(hormones, 0.2, emulated, board);
   RunOptions options;
   options.duration = 10.0;
-  options.controlPeriod = SerialOptions{}.updatePeriod;  // one frame per control step
+  // The control period: the board's update period (one frame per control step).
   try {
     runController(board, controller, options);
     ADD_FAILURE() << "the run went on without its board";

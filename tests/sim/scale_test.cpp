@@ -24,7 +24,6 @@ RunResult runWave(MujocoSimulation& sim, double seconds, std::vector<std::array<
   OpenLoopController controller(travellingWaveGait(sim.jointCount()));
   RunOptions options;
   options.duration = seconds;
-  options.controlPeriod = sim.model().settings().timestep;
   if (centres) {
     options.samplePeriod = 0.1;
     options.sample = [&](double, const RobotBackend&) { centres->push_back(sim.centre()); };

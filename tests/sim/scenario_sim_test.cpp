@@ -42,7 +42,6 @@ struct ScenarioSetup {
   RunOptions options(double seconds) const {
     RunOptions o;
     o.duration = seconds;
-    o.controlPeriod = SimulationSettings{}.timestep;
     return o;
   }
 };

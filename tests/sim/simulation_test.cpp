@@ -45,7 +45,6 @@ RunResult runOpenLoop(const RobotPtr& r, const Genotype& g, double seconds, cons
   OpenLoopController controller(g);
   RunOptions options;
   options.duration = seconds;
-  options.controlPeriod = s.timestep;
   return runController(sim, controller, options);
 }
 
@@ -59,10 +58,11 @@ TEST(Simulation, ThesisTwoModuleTestMovesMoreThanTenCentimetres) {
   EXPECT_NEAR(*r.speed, *r.distance / 10.0, 1e-15);
 }
 
-// A library user who takes both defaults (issue 27): the control period fits the timestep, and
-// gives what the CLI's default run gives.
+// A library user who takes both defaults (issue 27): the control period is the timestep, and gives
+// what the CLI's default run gives.
 TEST(Simulation, TheDefaultRunOptionsFitTheDefaultSettings) {
-  EXPECT_EQ(RunOptions{}.controlPeriod, SimulationSettings{}.timestep);
+  EXPECT_FALSE(RunOptions{}.controlPeriod);
+  EXPECT_EQ(RunOptions{}.controlPeriodFor(SimulationSettings{}.timestep), SimulationSettings{}.timestep);
   const auto tripod = robot("multidof-7-tripod.xml");
   Genotype g;
   g.modules.assign(7, OscillatorParams{30, 0, 0});
@@ -74,6 +74,43 @@ TEST(Simulation, TheDefaultRunOptionsFitTheDefaultSettings) {
   const RunResult defaults = runController(sim, controller, options);
   EXPECT_EQ(defaults.controlSteps, 200);
   EXPECT_EQ(*defaults.distance, *runOpenLoop(tripod, g, 1.0).distance);
+}
+
+// The control period defaults to the timestep of the simulation it runs on, whatever that is: a run
+// with another timestep and default options works, one control step per timestep.
+TEST(Simulation, TheControlPeriodDefaultsToTheSimulationsTimestep) {
+  const auto tripod = robot("multidof-7-tripod.xml");
+  Genotype g;
+  g.modules.assign(7, OscillatorParams{30, 0, 0});
+  g.frequency = 1.0;
+  SimulationSettings settings;
+  settings.timestep = 0.002;
+  MujocoSimulation sim(MujocoModel::build(tripod, settings));
+  EXPECT_EQ(sim.stepPeriod(), 0.002);
+  OpenLoopController controller(g);
+  RunOptions options;
+  options.duration = 1.0;
+  const RunResult r = runController(sim, controller, options);
+  EXPECT_EQ(r.controlSteps, 500);
+  EXPECT_EQ(r.communicationSteps, 10);
+  EXPECT_NEAR(r.simulatedTime, 1.0, 1e-12);
+  // Asked for, it is what was asked: 0.004 s is two timesteps.
+  MujocoSimulation other(MujocoModel::build(tripod, settings));
+  OpenLoopController again(g);
+  options.controlPeriod = 0.004;
+  EXPECT_EQ(runController(other, again, options).controlSteps, 250);
+  // One that is no whole number of timesteps is refused, naming both.
+  MujocoSimulation third(MujocoModel::build(tripod, settings));
+  OpenLoopController once(g);
+  options.controlPeriod = 0.003;
+  options.duration = 0.6;
+  options.communicationPeriod = 0.3;
+  try {
+    runController(third, once, options);
+    ADD_FAILURE() << "a 3 ms control period ran on 2 ms timesteps";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("not a whole number of 0.002 s timesteps"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Simulation, ServosHoldingZeroStayPut) {

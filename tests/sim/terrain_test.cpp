@@ -74,7 +74,6 @@ RunResult walk(const RobotPtr& r, const Genotype& g, double seconds, const Simul
   OpenLoopController controller(g);
   RunOptions options;
   options.duration = seconds;
-  options.controlPeriod = s.timestep;
   return runController(sim, controller, options);
 }
 

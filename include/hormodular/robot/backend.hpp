@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "hormodular/robot/timing.hpp"
+
 namespace hormodular {
 
 struct ModulePose {
@@ -37,6 +39,9 @@ class RobotBackend {
   virtual void advance(double seconds) = 0;
   // Time since start, seconds.
   virtual double time() const = 0;
+  // The backend's own step, s: the control period a run takes unless it asks for another (MuJoCo's
+  // timestep, the board's update period).
+  virtual double stepPeriod() const { return kDefaultStepPeriod; }
   // Joint angles in degrees: measured in simulation, last commanded on the real robot.
   virtual std::vector<double> jointAngles() const = 0;
   // The same into `degrees` (one per joint), without allocating where the backend can.

@@ -43,13 +43,18 @@ class OpenLoopController final : public RobotController {
 };
 
 struct RunOptions {
-  double duration = 30.0;                     // s
-  double controlPeriod = kDefaultStepPeriod;  // s, t_step: oscillators update and targets go to the backend
-  double communicationPeriod = 0.1;           // s, t_comm; a whole multiple of controlPeriod
-  double samplePeriod = 0;                    // s, > 0: call `sample` this often (and at the start and end)
-  ImuSettings imu;                            // how the simulated IMUs read at the start
+  double duration = 30.0;  // s
+  // s, t_step: oscillators update and targets go to the backend. Unset: the backend's own step
+  // (RobotBackend::stepPeriod(): MuJoCo's timestep, the board's update period).
+  std::optional<double> controlPeriod;
+  double communicationPeriod = 0.1;  // s, t_comm; a whole multiple of the control period
+  double samplePeriod = 0;           // s, > 0: call `sample` this often (and at the start and end)
+  ImuSettings imu;                   // how the simulated IMUs read at the start
   std::function<void(double time, const RobotBackend&)> sample;
   std::function<void(const ControlTick&)> afterControlStep;  // reports that watch the controller
+
+  // The control period on a backend whose own step is `backendStep` (s).
+  double controlPeriodFor(double backendStep) const { return controlPeriod.value_or(backendStep); }
 };
 
 struct RunResult {
@@ -68,13 +73,14 @@ class ControlLoop {
   ControlLoop(RobotBackend& robot, RobotController& controller, const RunOptions& options);
   bool done() const { return step_ >= totalSteps_; }
   void step();
-  double time() const { return static_cast<double>(step_) * options_.controlPeriod; }
+  double time() const { return static_cast<double>(step_) * controlPeriod_; }
   RunResult result() const;
 
  private:
   RobotBackend& robot_;
   RobotController& controller_;
   RunOptions options_;
+  double controlPeriod_ = 0;  // s, options_.controlPeriod or the backend's step
   long totalSteps_ = 0, stepsPerComm_ = 0, stepsPerSample_ = 0;
   long step_ = 0, communicationSteps_ = 0;
   double start_ = 0;

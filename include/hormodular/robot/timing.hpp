@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The one default step of a run: MuJoCo's timestep (SimulationSettings::timestep, chosen from
-// measurements, docs/simulation.md) and the control period (RunOptions::controlPeriod), so that the two
-// defaults always fit together.
+// measurements, docs/simulation.md) and the step of a backend that has none of its own
+// (RobotBackend::stepPeriod(), which an unset RunOptions::controlPeriod takes).
 #pragma once
 
 namespace hormodular {

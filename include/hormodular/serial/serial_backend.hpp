@@ -48,6 +48,7 @@ class SerialBackend final : public RobotBackend {
   // Sends one frame per update period, paced by the wall clock, for `seconds`.
   void advance(double seconds) override;
   double time() const override { return time_; }
+  double stepPeriod() const override { return options_.updatePeriod; }
   std::vector<double> jointAngles() const override { return targets_; }  // last commanded
   std::vector<ModulePose> modulePoses() const override { return {}; }
   std::optional<double> distanceTravelled() const override { return std::nullopt; }

@@ -46,6 +46,7 @@ class MujocoSimulation final : public RobotBackend {
   void advance(double seconds) override;
   std::optional<double> heightGained() const override;
   double time() const override;
+  double stepPeriod() const override;  // the model's timestep
   std::vector<double> jointAngles() const override;
   void readJointAngles(std::span<double> degrees) const override;
   std::vector<ModulePose> modulePoses() const override;

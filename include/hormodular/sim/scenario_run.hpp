@@ -45,7 +45,8 @@ struct ScenarioOutcome {
 // Throws Error naming the event's line when an event would happen after the last control step of
 // a run of `options` (at or after its end): it would never happen. `timeName` names the run time
 // in the message ("--time").
-void checkScenarioFitsRun(const Scenario& scenario, const RunOptions& options, const std::string& timeName);
+void checkScenarioFitsRun(const Scenario& scenario, const RunOptions& options, double timestep,
+                          const std::string& timeName);
 
 // Runs `controller` on `simulation` (built with scenarioBolts()) for options.duration seconds with
 // the scenario's events. Every event due at a control step is applied before that step; events

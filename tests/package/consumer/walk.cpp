@@ -20,7 +20,6 @@ int main() {
     MujocoSimulation simulation(MujocoModel::build(loaded.robot, settings));
     RunOptions options;
     options.duration = 3;
-    options.controlPeriod = settings.timestep;
     const RunResult result = runController(simulation, controller, options);
     std::cout << loaded.robot->name() << " walked " << result.distance.value_or(0) << " m in " << result.simulatedTime
               << " s; discovery " << controller.discoverySteps().value_or(-1) << " steps\n";
