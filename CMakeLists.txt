@@ -48,7 +48,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   hardware/servos/futaba-s3003.json hardware/servos/towerpro-sg90.json hardware/boards/skymega.json hardware/boards/small.json
   hardware/modules.json)
 
-# The packages are the architecture (ARCHITECTURE.md): each one a library that links only the
+# The packages are the architecture (docs/architecture.md): each one a library that links only the
 # packages below it, listed in DEPENDS. tools/check-layering.py (run by every build) fails the build
 # when a file includes a header of a package that is not below its own.
 include(GNUInstallDirs)

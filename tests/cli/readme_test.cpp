@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -232,6 +233,75 @@ TEST(Readme, ThePagesHoldTheirConsoleExamples) {
   EXPECT_GE(consoleBlocks(kSource / "README.md").size(), 1u);
   for (const char* guide : {"docs/cli.md", "docs/hormones.md", "docs/simulation.md", "docs/terrain.md"})
     EXPECT_GE(consoleBlocks(kSource / guide).size(), 2u) << guide;
+}
+
+// GitHub's anchor of a heading: lower case, only letters, digits, spaces, hyphens and underscores
+// kept (so "§3" is "3" and backticks go), spaces as hyphens.
+std::string headingAnchor(const std::string& heading) {
+  std::string anchor;
+  for (unsigned char c : heading) {
+    if (c >= 0x80) continue;  // "§", "…", "–": not letters GitHub keeps (our headings use no others)
+    if (std::isalnum(c) || c == '-' || c == '_')
+      anchor += static_cast<char>(std::tolower(c));
+    else if (c == ' ')
+      anchor += '-';
+  }
+  return anchor;
+}
+
+// Every heading's anchor in a page (outside fenced blocks); a repeated one also as "-1", "-2".
+std::vector<std::string> anchorsOf(const fs::path& page) {
+  std::ifstream in(page);
+  std::vector<std::string> anchors;
+  bool fenced = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("```", 0) == 0) fenced = !fenced;
+    if (fenced || line.empty() || line[0] != '#') continue;
+    const size_t text = line.find_first_not_of('#');
+    if (text == std::string::npos || line[text] != ' ') continue;
+    const std::string base = headingAnchor(line.substr(text + 1));
+    std::string anchor = base;
+    for (int n = 1; std::find(anchors.begin(), anchors.end(), anchor) != anchors.end(); ++n)
+      anchor = base + "-" + std::to_string(n);
+    anchors.push_back(anchor);
+  }
+  return anchors;
+}
+
+// A newcomer follows every link of the README and the guides to a file in the repository, and every
+// #anchor to a heading of its page.
+TEST(Readme, EveryLinkLeadsToAFileAndEveryAnchorToAHeading) {
+  std::size_t checked = 0;
+  for (const auto& page : pages()) {
+    std::ifstream in(kSource / page);
+    bool fenced = false;
+    int number = 0;
+    for (std::string line; std::getline(in, line);) {
+      ++number;
+      if (line.rfind("```", 0) == 0) fenced = !fenced;
+      if (fenced) continue;
+      for (size_t at = line.find("]("); at != std::string::npos; at = line.find("](", at + 2)) {
+        const size_t end = line.find(')', at + 2);
+        if (end == std::string::npos) break;
+        const std::string target = line.substr(at + 2, end - at - 2);
+        if (target.empty() || target.find("://") != std::string::npos || target.rfind("mailto:", 0) == 0) continue;
+        const size_t hash = target.find('#');
+        const std::string file = target.substr(0, hash);
+        const fs::path resolved =
+            file.empty() ? kSource / page : (kSource / fs::path(page).parent_path() / file).lexically_normal();
+        const std::string where = page + ":" + std::to_string(number) + ": " + target;
+        ++checked;
+        ASSERT_TRUE(fs::exists(resolved)) << where << " leads to no file";
+        if (hash == std::string::npos) continue;
+        const auto anchors = anchorsOf(resolved);
+        EXPECT_TRUE(std::find(anchors.begin(), anchors.end(), target.substr(hash + 1)) != anchors.end())
+            << where << ": no such heading in " << resolved.filename().string();
+      }
+    }
+  }
+  EXPECT_GE(checked, 30u);
+  EXPECT_EQ(headingAnchor("§8.5 Module links: hormone frames"), "85-module-links-hormone-frames");
+  EXPECT_EQ(headingAnchor("`--module thesis|futaba-s3003`"), "--module-thesisfutaba-s3003");
 }
 
 // The matcher itself, so that a README block cannot pass by accident.
