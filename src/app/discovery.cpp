@@ -32,7 +32,7 @@ Discovery::Emulated discoverEmulated(const DiscoverRequest& args, const Discover
                           folder.path() / "module.hex", folder.path() / "module.elf");
   const RobotDescription& robot = *d.loaded.robot;
   EmulatedModules emulator(emulatedModulesSetup(robot, build.elf, t.driftPpm, args.seed, true));
-  constexpr double kStep = 0.1;  // the firmware's communication period
+  constexpr double kStep = EmulatedModules::kCommunicationPeriod;
   Discovery::Emulated result;
   result.flashBytes = build.flashBytes;
   result.ramBytes = build.ramBytes;

@@ -49,6 +49,7 @@ class EmulatedModulesController final : public ScenarioTarget {
                             std::shared_ptr<const ModuleFirmwareBuild> firmware = nullptr);
   const ModuleFirmwareBuild* firmware() const { return firmware_.get(); }
   void jointTargets(const ControlTick& tick, const RobotSensors& sensors, std::span<double> degrees) override;
+  std::optional<double> ownCommunicationPeriod() const override { return EmulatedModules::kCommunicationPeriod; }
   // Scenario events: a detach cuts the link's wires, an attach wires the connectors (and writes the
   // turned part's orientation into its modules' EEPROM), a failure stops the module's MCU, a clock
   // event changes its resonator; a loss event is refused (the links are wires).

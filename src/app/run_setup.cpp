@@ -253,6 +253,10 @@ PreparedRun prepareRun(const RunRequest& args, Diagnostics* notes) {
       if (args.imuNoise != 0)
         throw Error(flag + ": " + named("--imu-noise") +
                     " does not apply (each module's orientation is written into its EEPROM)");
+      if (args.commPeriod != EmulatedModules::kCommunicationPeriod)
+        throw Error(flag + ": the module firmware communicates every " +
+                    formatNumber(EmulatedModules::kCommunicationPeriod * 1000) + " ms (every fifth servo frame), so " +
+                    named("--comm-period") + " " + formatNumber(args.commPeriod) + " does not apply");
       auto folder = std::make_shared<const TemporaryFolder>("hormodular-emulated");
       auto build = std::make_shared<ModuleFirmwareBuild>(
           buildModuleFirmware(*gaits, *setup.gaitModel, run.gaitSource.empty() ? "(no gait folder)" : run.gaitSource,

@@ -46,6 +46,11 @@ const TransportSettings& HormoneController::transport() const {
   return links_->settings();
 }
 
+std::optional<double> HormoneController::ownCommunicationPeriod() const {
+  if (!concurrent_) return std::nullopt;  // lock step: the run's communicate() is the modules' step
+  return links_->settings().commPeriod;
+}
+
 const Wiring& HormoneController::wiring() const {
   return links_->wiring();
 }

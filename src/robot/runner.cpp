@@ -44,6 +44,11 @@ ControlLoop::ControlLoop(RobotBackend& robot, RobotController& controller, const
     throw Error("the sample period must be 0 (none) or positive, got " + formatNumber(options.samplePeriod) + " s");
   totalSteps_ = wholeMultiple(options.duration, controlPeriod_, "the run time");
   stepsPerComm_ = wholeMultiple(options.communicationPeriod, controlPeriod_, "the communication period");
+  if (const auto own = controller.ownCommunicationPeriod();
+      own && std::abs(*own - options.communicationPeriod) > 1e-9 * *own)
+    throw Error("the run's communication period " + formatNumber(options.communicationPeriod) +
+                " s is not the one the modules keep on their own clocks, " + formatNumber(*own) +
+                " s (RunOptions::communicationPeriod and TransportSettings::commPeriod must agree)");
   stepsPerSample_ =
       options.samplePeriod > 0 ? wholeMultiple(options.samplePeriod, controlPeriod_, "the sample period") : 0;
   targets_.assign(static_cast<size_t>(robot.jointCount()), 0.0);

@@ -766,6 +766,9 @@ TEST(HostileNames, TheGaitModelOptionsRefuseEmptyTwiceWrongCommandAndBadCompany)
        "a module program runs in the hormone controller, not with --open-loop"},
       {"discover " + kTripod + " --program firmware --protocol thesis", "the module firmware speaks the tree protocol"},
       {"inspect " + kTripod + " --program firmware", "this command does not take: --program firmware"},
+      {"simulate " + kTripod + " --gaits " + kSource + "/gaits/tree --emulate-modules --comm-period 0.2 --time 1",
+       "--emulate-modules: the module firmware communicates every 100 ms (every fifth servo frame), so --comm-period "
+       "0.2 does not apply"},
   };
   for (const auto& [command, expected] : cases) {
     const auto r = run(command);

@@ -3,6 +3,8 @@
 // transport (own clocks, hormones in flight).
 #include <gtest/gtest.h>
 
+#include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/robot/runner.hpp"
 #include "hormodular/topology/random_robot.hpp"
 #include "hormones/concurrent_transport.hpp"
 #include "hormones/hormone_links.hpp"
@@ -113,6 +115,58 @@ TEST(ConcurrentTransport, EachModuleKeepsItsOwnClock) {
   EXPECT_EQ(transport.stepContaining(0.25), 2);
   EXPECT_EQ(transport.firstStepFrom(0.25), 3);
   EXPECT_EQ(transport.firstStepFrom(0.2), 2);
+}
+
+}  // namespace
+}  // namespace hormodular
+
+namespace hormodular {
+namespace {
+
+// A backend that only keeps time, for runs whose joints nobody looks at.
+class StillRobot final : public RobotBackend {
+ public:
+  explicit StillRobot(int joints) : joints_(joints) {}
+  int jointCount() const override { return joints_; }
+  void setJointTargets(std::span<const double>) override {}
+  void advance(double seconds) override { time_ += seconds; }
+  double time() const override { return time_; }
+  std::vector<double> jointAngles() const override { return std::vector<double>(static_cast<size_t>(joints_), 0.0); }
+  std::vector<ModulePose> modulePoses() const override { return {}; }
+  std::optional<double> distanceTravelled() const override { return std::nullopt; }
+
+ private:
+  int joints_;
+  double time_ = 0;
+};
+
+TEST(ConcurrentTransport, ARunMustCommunicateAtThePeriodTheModulesKeep) {
+  const RobotPtr robot = snake(3);
+  TransportSettings transport;
+  transport.driftPpm = 100;
+  transport.commPeriod = 0.2;
+  HormoneController modules(robot, {Protocol::tree(), nullptr}, transport);
+  EXPECT_EQ(modules.ownCommunicationPeriod(), 0.2);
+  StillRobot still(3);
+  RunOptions options;
+  options.duration = 1.0;  // t_comm 0.1 s by default
+  try {
+    runController(still, modules, options);
+    ADD_FAILURE() << "a 0.1 s run drove modules that keep 0.2 s";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("communication period 0.1 s is not the one the modules keep on their own "
+                                         "clocks, 0.2 s"),
+              std::string::npos)
+        << e.what();
+  }
+  options.communicationPeriod = 0.2;
+  EXPECT_EQ(runController(still, modules, options).communicationSteps, 5);
+  // In lock step the run's communicate() is the modules' step: any period the loop can count.
+  HormoneController lockStep(robot, {Protocol::tree(), nullptr}, TransportSettings{});
+  EXPECT_FALSE(lockStep.ownCommunicationPeriod());
+  options.communicationPeriod = 0.05;
+  StillRobot other(3);
+  EXPECT_EQ(runController(other, lockStep, options).communicationSteps, 20);
 }
 
 }  // namespace

@@ -51,6 +51,8 @@ struct EmulatedModuleStatus {
 class EmulatedModules {
  public:
   static constexpr double kClockHz = 16e6;
+  // The firmware's communication period, s: every fifth 20 ms servo frame (firmware/module/avr_main.c).
+  static constexpr double kCommunicationPeriod = 0.1;
   // Throws Error for an unreadable or foreign ELF, a connector outside 0..3 or wired twice.
   explicit EmulatedModules(const EmulatedModulesSetup& setup);
   ~EmulatedModules();

@@ -39,6 +39,7 @@ class HormoneController final : public ScenarioTarget {
   void communicate(long step, const ControlTick& tick, const RobotSensors& sensors) override;
   void jointTargets(const ControlTick& tick, const RobotSensors& sensors, std::span<double> degrees) override;
   void deliver(long step) override;
+  std::optional<double> ownCommunicationPeriod() const override;  // concurrent: the transport's t_comm
 
   Protocol protocol() const { return setup_.protocol; }
   size_t moduleCount() const { return programs_.size(); }

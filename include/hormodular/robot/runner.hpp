@@ -30,6 +30,10 @@ class RobotController {
   virtual void jointTargets(const ControlTick& tick, const RobotSensors& sensors, std::span<double> degrees) = 0;
   // After the joints are updated in a communication step: deliver the hormones.
   virtual void deliver(long step) { (void)step; }
+  // The period (s) at which the controller's modules communicate on clocks of their own (the
+  // concurrent hormone transport's t_comm, the module firmware's 100 ms); nullopt when they
+  // communicate when the run calls communicate(). A run must then communicate at the same period.
+  virtual std::optional<double> ownCommunicationPeriod() const { return std::nullopt; }
 };
 
 // One oscillator per module with parameters given by module index.
