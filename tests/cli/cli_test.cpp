@@ -765,11 +765,23 @@ TEST(CliPlot, TrajectoryAndFitnessPlots) {
   std::filesystem::remove(base + ".csv");
 }
 
+// Under AddressSanitizer, LeakSanitizer's own tracer crashes at the exit of this run ("Tracer caught
+// signal 11 ... LeakSanitizer has encountered a fatal error", no leak report, exit 134) when ctest
+// starts it from build-asan/tests; from any other folder the same run exits 0 with leak checking.
+// The leak check is off for this one run (the same run without the video, and every other
+// command, keep it).
+#ifdef __SANITIZE_ADDRESS__
+const std::string kVideoRunEnvironment = "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 ";
+#else
+const std::string kVideoRunEnvironment;
+#endif
+
 TEST(CliEvolve, WritesFitnessPlotAndBestVideo) {
   const std::string dir = "/tmp/hormodular-cli-evpics-" + std::to_string(::getpid());
   std::filesystem::remove_all(dir);
-  const auto r = run("evolve " + kRobots + "multidof-7-tripod.xml --out " + dir +
-                     " --population 5 --generations 1 --eval-time 1 --seed 3 --workers 1");
+  const auto r =
+      runShell(kVideoRunEnvironment + HORMODULAR_BINARY + " evolve " + kRobots + "multidof-7-tripod.xml --out " + dir +
+               " --population 5 --generations 1 --eval-time 1 --seed 3 --workers 1");
   ASSERT_EQ(r.exitCode, 0) << r.out;
   EXPECT_GT(std::filesystem::file_size(dir + "/fitness.png"), 2000u);
   EXPECT_EQ(probe(dir + "/best.mp4", "nb_read_frames"), "31\n");
