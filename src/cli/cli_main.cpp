@@ -24,12 +24,15 @@ PreparedRun prepareRun(const RunCli& args) {
   return printingNotes([&](Diagnostics* notes) { return prepareRun(args, notes); });
 }
 
-// CLI11's wording for the two errors users meet most, in ours: an option given twice ("--fps: At Most
-// 1 required but received 2") and words the command does not take (listed last first).
+// CLI11's wording in ours: an option given twice ("--fps: At Most 1 required but received 2"), words
+// the command does not take (listed last first), a missing argument or value, options that need or
+// exclude each other. A parse error we have no wording for keeps CLI11's text.
 std::string parseErrorText(const CLI::ParseError& e) {
   const std::string text = e.what();
   std::smatch m;
-  if (std::regex_match(text, m, std::regex("(-[-a-zA-Z0-9]+): At Most 1 required but received ([0-9]+)")))
+  auto matches = [&](const char* pattern) { return std::regex_match(text, m, std::regex(pattern)); };
+  auto named = [](const std::string& name) { return name.starts_with("-") ? name : "<" + name + ">"; };
+  if (matches("(-[-a-zA-Z0-9]+): At Most 1 required but received ([0-9]+)"))
     return m[1].str() + ": given " + m[2].str() + " times; give it once";
   const std::string extras = "The following arguments were not expected: ";
   const std::string extra = "The following argument was not expected: ";
@@ -41,6 +44,17 @@ std::string parseErrorText(const CLI::ParseError& e) {
     for (auto w = list.rbegin(); w != list.rend(); ++w) inOrder += (inOrder.empty() ? "" : " ") + *w;
     return "this command does not take: " + inOrder;
   }
+  if (matches("(-[-a-zA-Z0-9]+): [0-9]+ required \\S+ missing")) return m[1].str() + ": needs a value after it";
+  if (matches("([^ ]+): [0-9]+ required \\S+ missing") || matches("([^ ]+) is required"))
+    return named(m[1].str()) + " is missing: the command needs it";
+  if (matches("A subcommand is required") || matches("Requires at least 1 subcommands.*"))
+    return "no subcommand given: name one of the commands --help lists";
+  if (matches("(-[-a-zA-Z0-9]+): At least ([0-9]+) required but received ([0-9]+)"))
+    return m[1].str() + ": needs at least " + m[2].str() + " values, got " + m[3].str();
+  if (matches("Expected exactly ([0-9]+) arguments to (.+), got ([0-9]+)"))
+    return named(m[2].str()) + ": takes " + m[1].str() + " values, got " + m[3].str();
+  if (matches("([^ ]+) requires ([^ ]+)")) return m[1].str() + " needs " + m[2].str() + " as well";
+  if (matches("([^ ]+) excludes ([^ ]+)")) return m[1].str() + " and " + m[2].str() + " cannot be given together";
   return text;
 }
 

@@ -122,8 +122,7 @@ void registerDiscoverCommand(CLI::App& app) {
   sub->add_flag("--emulate-modules", args->emulateModules,
                 "Also run the module firmware on one emulated ATmega2560 per module (simavr), wired as the robot "
                 "is bolted, and compare what each finds with the protocol above (tree protocol; avr-gcc)");
-  sub->add_option("--gaits", args->gaits, "Gait folder: show each module's parameters")
-      ->check(nonEmpty(CLI::ExistingDirectory));
+  sub->add_option("--gaits", args->gaits, "Gait folder: show each module's parameters")->check(existingFolder());
   addTransportOptions(sub, args->transport);
   addNumberOption(sub, "--seed", args->seed, options::seed().rule,
                   "Seed of the concurrent transport's clocks, losses and delays (default 1)");

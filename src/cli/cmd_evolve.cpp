@@ -227,7 +227,7 @@ void registerEvolveCommand(CLI::App& app) {
   auto args = std::make_shared<EvolveArgs>();
   sub->add_option("robot", args->robot, "Robot file (XML)");
   sub->add_option("--out", args->out, "Run folder to create");
-  sub->add_option("--resume", args->resume, "Continue the run in this folder")->check(nonEmpty(CLI::ExistingDirectory));
+  sub->add_option("--resume", args->resume, "Continue the run in this folder")->check(existingFolder());
   sub->add_option("--algorithm", args->config.algorithm,
                   "de (default; rand/1/bin, F=1, CR=0.9), sade, cmaes, pso_gen, bee_colony");
   addNumberOption(sub, "--population", args->config.population, populationRule(), "Population size (default 40)");

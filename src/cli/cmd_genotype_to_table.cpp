@@ -24,7 +24,7 @@ void registerGenotypeToTableCommand(CLI::App& app) {
   auto args = std::make_shared<Args>();
   sub->add_option("genotype", args->genotype, "Genotype file (one \"A O Phi\" line per module, then f)")
       ->required()
-      ->check(nonEmpty(CLI::ExistingFile));
+      ->check(existingFile());
   sub->add_option("robot", args->robot, "Robot file (XML)")->required();
   sub->add_option("-o,--output", args->output,
                   "Gait folder to write into (thesis: T<id>.txt, frequencies.txt; tree: index.txt "

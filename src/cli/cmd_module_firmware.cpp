@@ -82,7 +82,7 @@ void registerModuleFirmwareCommand(CLI::App& app) {
   auto args = std::make_shared<Args>();
   sub->add_option("--gaits", args->gaits, "Tree-protocol gait folder whose tables go into flash")
       ->required()
-      ->check(nonEmpty(CLI::ExistingDirectory));
+      ->check(existingFolder());
   sub->add_option("-o,--output", args->output,
                   "FILE.hex: the firmware, built with avr-gcc (flash it with avrdude); FILE.c: only the gait "
                   "tables as C")

@@ -21,9 +21,9 @@ void registerPlotCommand(CLI::App& app) {
   auto args = std::make_shared<Args>();
   sub->add_option("input", args->input, "Trajectory CSV (simulate --trajectory) or evolution run folder")
       ->required()
-      ->check(nonEmpty(CLI::ExistingPath));
+      ->check(existingPath());
   sub->add_option("-o,--output", args->output, "Folder for the plots")->required();
-  sub->add_option("--format", args->format, "png (default) or svg")->check(CLI::IsMember({"png", "svg"}));
+  sub->add_option("--format", args->format, "png (default) or svg")->check(oneOf({"png", "svg"}));
   sub->callback([args] {
     const PlotFormat format = args->format == "svg" ? PlotFormat::Svg : PlotFormat::Png;
     std::vector<std::filesystem::path> written;

@@ -87,7 +87,7 @@ void registerRenderCommand(CLI::App& app) {
   args->meshes.addTo(sub);
   sub->add_option("--scenario", args->run.scenario,
                   "Timed events as for simulate: a detached part falls away, colours change as modules re-discover")
-      ->check(nonEmpty(CLI::ExistingFile));
+      ->check(existingFile());
   sub->callback([args] { render(*args); });
 }
 

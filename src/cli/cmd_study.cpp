@@ -132,7 +132,7 @@ void registerStudyCommand(CLI::App& app) {
       "Report:     hormodular study report DIR [--json] [-o REPORT_DIR]");
   auto args = std::make_shared<StudyArgs>();
   sub->add_option("study", args->file, "Study file (JSON): robots, gait models, terrains, seeds, evolve, options")
-      ->check(nonEmpty(CLI::ExistingFile));
+      ->check(existingFile());
   sub->add_option("-o,--out", args->out, "Study folder: study.sqlite, study.json and runs/CELL/SEED/");
   sub->add_flag("--resume", args->resume,
                 "Continue the study in DIR: finished runs are kept, one in progress resumes from its checkpoint");

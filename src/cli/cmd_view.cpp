@@ -206,7 +206,7 @@ void registerViewCommand(CLI::App& app) {
   sub->add_option("--scenario", args->scenario,
                   "Timed events as for simulate: recorded a few seconds ahead of what is shown and played back "
                   "(a detached part falls away, colours change as modules re-discover)")
-      ->check(nonEmpty(CLI::ExistingFile));
+      ->check(existingFile());
   sub->callback([args, meshes] { view(*args, *meshes); });
 }
 

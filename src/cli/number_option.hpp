@@ -5,6 +5,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -46,12 +47,47 @@ inline void applyOptionRules(CLI::App& app) {
     }
 }
 
-// CLI11's path checks (CLI::ExistingFile, …) with the empty value said as such first: "--gaits ''"
-// is "the value is empty", not "Directory does not exist: ".
-inline CLI::Validator nonEmpty(CLI::Validator check) {
-  const std::string description = check.get_description();
-  return CLI::Validator([check](std::string& value) { return value.empty() ? emptyValueProblem() : check(value); },
-                        description);
+// The paths an option names, checked in our words before any work starts ("--gaits: gaits/x does not
+// exist", "... is a file, not a folder"); an empty value is "the value is empty", not a missing file.
+enum class PathKind { File, Folder, Any };
+
+inline std::string pathProblem(const std::string& value, PathKind kind) {
+  if (value.empty()) return emptyValueProblem();
+  std::error_code ec;
+  const auto status = std::filesystem::status(value, ec);
+  if (ec || !std::filesystem::exists(status)) {
+    std::error_code linkEc;
+    if (std::filesystem::is_symlink(std::filesystem::symlink_status(value, linkEc)))
+      return value + " is a link to something that does not exist";
+    return value + " does not exist";
+  }
+  if (kind == PathKind::File && std::filesystem::is_directory(status)) return value + " is a folder, not a file";
+  if (kind == PathKind::Folder && !std::filesystem::is_directory(status)) return value + " is a file, not a folder";
+  return "";
+}
+
+inline CLI::Validator existingFile() {
+  return CLI::Validator([](std::string& value) { return pathProblem(value, PathKind::File); }, "FILE");
+}
+inline CLI::Validator existingFolder() {
+  return CLI::Validator([](std::string& value) { return pathProblem(value, PathKind::Folder); }, "DIR");
+}
+inline CLI::Validator existingPath() {
+  return CLI::Validator([](std::string& value) { return pathProblem(value, PathKind::Any); }, "PATH");
+}
+
+// One of a fixed list of words ("--format: jpg is not one of png, svg").
+inline CLI::Validator oneOf(std::vector<std::string> words) {
+  std::string list;
+  for (const auto& w : words) list += (list.empty() ? "" : ", ") + w;
+  return CLI::Validator(
+      [words, list](std::string& value) {
+        if (value.empty()) return emptyValueProblem();
+        for (const auto& w : words)
+          if (value == w) return std::string();
+        return value + " is not one of " + list;
+      },
+      "{" + list + "}");
 }
 
 namespace detail {

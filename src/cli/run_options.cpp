@@ -18,7 +18,7 @@ void addSettingsOptions(CLI::App* app, SettingsRequest& settings, bool manyTerra
   app->add_option("--physics", settings.physics,
                   "Preset the settings start from: default, or round1 (2 ms steps, explicit servo loop, MuJoCo's "
                   "broad phase, as in round 1)")
-      ->check(CLI::IsMember(physicsPresetNames()));
+      ->check(oneOf(physicsPresetNames()));
   std::string modules;
   for (const auto& name : cad::simulatedModuleNames()) modules += (modules.empty() ? "" : ", ") + name;
   app->add_option("--module", settings.module,
@@ -33,7 +33,7 @@ void addSettingsOptions(CLI::App* app, SettingsRequest& settings, bool manyTerra
                    : "unknown module \"" + name + "\" (choose one of: " + modules + ")";
       });
   app->add_option("--settings", settings.settingsFile, "JSON file with simulation settings (flags override it)")
-      ->check(nonEmpty(CLI::ExistingFile));
+      ->check(existingFile());
   const NumberRule finite = NumberRule::anyFinite();  // the ranges are SimulationSettings::validate()'s
   addNumberOption(app, "--dt", settings.timestep, finite, "Physics timestep in seconds" + def(d.timestep));
   addNumberOption(app, "--friction", settings.friction, finite, "Sliding friction coefficient" + def(d.friction));
@@ -65,12 +65,12 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
   app->add_flag("--open-loop", openLoop, "Drive each module's oscillator from --params by module index");
   app->add_option("--params", params,
                   "Genotype file: one \"A O Phi\" line per module, then f (optional with --frequency)")
-      ->check(nonEmpty(CLI::ExistingFile));
+      ->check(existingFile());
   addNumberOption(app, options::frequency(), frequency);
   app->add_option("--gaits", gaits,
                   "Gait folder: T<configuration>.txt + frequencies.txt (thesis), or index.txt (tree); may be given "
                   "several times (their configurations are merged)")
-      ->check(nonEmpty(CLI::ExistingDirectory))
+      ->check(existingFolder())
       ->allow_extra_args(false);
   app->add_option("--protocol", protocol,
                   "Hormone protocol: thesis or tree (default: what the gait folder was made for)");
@@ -96,7 +96,7 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
 void RunCli::addSimulateOptionsTo(CLI::App* app) {
   app->add_option("--scenario", scenario,
                   "Timed events (detach, attach, fail, loss, clock; docs/hormones.md); tree protocol")
-      ->check(nonEmpty(CLI::ExistingFile));
+      ->check(existingFile());
   addTransportOptions(app, transport);
   app->add_flag("--threads", transport.threads,
                 "Run every module program on its own thread (lock-step; the same results as one thread)");

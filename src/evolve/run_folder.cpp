@@ -11,6 +11,7 @@
 
 #include "evolve/algorithms.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/hormones/gait_library.hpp"
 #include "hormodular/numbers.hpp"
 #include "util/json_input.hpp"
 
@@ -98,6 +99,11 @@ std::vector<fs::path> runOutputs(const fs::path& folder) {
     const auto robot = parseRobotXml(readTextFile(robotCopy), robotCopy.string(), folder).robot;
     if (protocol)
       for (auto& file : earlierGaitOutputs(keyedConfiguration(robot, *protocol), folder)) files.push_back(file);
+    // The gait model's record is the run's own when it names the model run.json says the run was
+    // for (round 2's sinusoid runs wrote none).
+    const std::string model = run.contains("gait_model") ? run.at("gait_model").get<std::string>() : "";
+    if (!model.empty() && model != kDefaultGaitModelName && gaitFolderModel(folder) == model)
+      files.push_back(folder / kGaitModelFile);
   } catch (const std::exception&) {
     // An unreadable run.json or robot.xml, or a protocol that never keyed the robot: the gait
     // files stay, and a new run that would write over one of them is refused (checkGaitFilesFree).
@@ -116,6 +122,12 @@ void checkGaitFilesFree(const KeyedGait& keyed, const fs::path& folder, const st
   auto refuse = [&](const fs::path& file, const std::string& why) {
     return Error({file.string(), 0}, why + " and no earlier run here wrote it; move it away or use a new folder");
   };
+  // A gait-model record that stays names the model of the tables beside it: one for another model
+  // would refuse the new run's tables once the old ones were gone.
+  const fs::path record = folder / kGaitModelFile;
+  if (present(record) && gaitFolderModel(folder) != keyed.model->name())
+    throw refuse(record, "it says this folder holds " + gaitFolderModel(folder) + " gait tables, this run writes " +
+                             keyed.model->name() + " ones,");
   const fs::path index = folder / kTreeIndexFile;
   if (present(index))
     throw refuse(index, keyed.protocol.usesIndex()

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csetjmp>
+#include <cstdio>
 #include <cstring>
 #include <numbers>
 #include <sstream>
@@ -83,33 +85,99 @@ void readCsvHeights(Terrain& t) {
   }
 }
 
+// libpng reports errors through a callback that must not return; it jumps back to png_read_heights'
+// setjmp with the message kept here. The bytes are read from memory, so nothing blocks.
+struct PngReading {
+  const std::string* bytes = nullptr;
+  size_t offset = 0;
+  char message[200] = {};
+};
+
+[[noreturn]] void pngFailed(png_structp png, png_const_charp message) {
+  auto* reading = static_cast<PngReading*>(png_get_error_ptr(png));
+  std::snprintf(reading->message, sizeof reading->message, "%s", message);
+  png_longjmp(png, 1);
+}
+
+void pngWarning(png_structp, png_const_charp) {}
+
+void pngReadBytes(png_structp png, png_bytep out, size_t count) {
+  auto* reading = static_cast<PngReading*>(png_get_io_ptr(png));
+  if (reading->bytes->size() - reading->offset < count) png_error(png, "the file ends inside the image");
+  std::memcpy(out, reading->bytes->data() + reading->offset, count);
+  reading->offset += count;
+}
+
+// The grey samples of a PNG exactly as stored, as heights in [0, 1]: sample / (2^depth − 1), for bit
+// depths 1 to 16. No gamma or colour-space conversion (libpng's simplified API turns 16-bit grey into
+// 8-bit sRGB, a non-linear curve). Colour, palette and transparent images are refused: their
+// brightness is not one height.
+struct PngGrey {
+  png_uint_32 width = 0, height = 0;
+  int bitDepth = 0;
+  std::vector<png_byte> rows;  // 1 byte a sample up to 8 bits (expanded), 2 big-endian bytes at 16
+};
+
+std::string readPngGrey(const std::string& bytes, PngGrey& grey) {
+  PngReading reading;
+  reading.bytes = &bytes;
+  if (bytes.size() < 8 || png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) != 0)
+    return "not a readable PNG: no PNG signature";
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &reading, pngFailed, pngWarning);
+  if (png == nullptr) return "not a readable PNG: libpng could not start";
+  png_infop info = png_create_info_struct(png);
+  std::vector<png_bytep> rowPointers;
+  if (info == nullptr || setjmp(png_jmpbuf(png))) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    return std::string("not a readable PNG: ") + reading.message;
+  }
+  png_set_read_fn(png, &reading, pngReadBytes);
+  png_read_info(png, info);
+  const int colourType = png_get_color_type(png, info);
+  std::string refusal;
+  if (colourType & PNG_COLOR_MASK_COLOR)
+    refusal = (colourType & PNG_COLOR_MASK_PALETTE)
+                  ? "a palette PNG: a heightmap is a grey image (its brightness is the height)"
+                  : "a colour PNG: a heightmap is a grey image (its brightness is the height)";
+  else if ((colourType & PNG_COLOR_MASK_ALPHA) || png_get_valid(png, info, PNG_INFO_tRNS))
+    refusal = "a PNG with transparency: a heightmap is a grey image without an alpha channel";
+  if (!refusal.empty()) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    return refusal;
+  }
+  grey.width = png_get_image_width(png, info);
+  grey.height = png_get_image_height(png, info);
+  if (grey.width > kMaxHeightmapSide || grey.height > kMaxHeightmapSide) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    return "a PNG of " + std::to_string(grey.width) + " × " + std::to_string(grey.height) +
+           " pixels: a heightmap has at most " + std::to_string(kMaxHeightmapSide) + " a side";
+  }
+  grey.bitDepth = png_get_bit_depth(png, info);
+  if (grey.bitDepth < 8) png_set_expand_gray_1_2_4_to_8(png);  // scales to 0..255: exact for 1, 2, 4 bits
+  png_set_interlace_handling(png);
+  png_read_update_info(png, info);
+  const size_t rowBytes = png_get_rowbytes(png, info);
+  grey.rows.assign(rowBytes * grey.height, 0);
+  for (png_uint_32 r = 0; r < grey.height; ++r) rowPointers.push_back(grey.rows.data() + r * rowBytes);
+  png_read_image(png, rowPointers.data());
+  png_read_end(png, nullptr);
+  png_destroy_read_struct(&png, &info, nullptr);
+  return "";
+}
+
 void readPngHeights(Terrain& t) {
   const std::string bytes = readFileBytes(t.file);
-  png_image image;
-  std::memset(&image, 0, sizeof image);
-  image.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_memory(&image, bytes.data(), bytes.size()))
-    throw Error({t.file, 0}, std::string("not a readable PNG: ") + image.message);
-  if (image.format & PNG_FORMAT_FLAG_COLOR) {
-    png_image_free(&image);
-    throw Error({t.file, 0}, "a colour PNG: a heightmap is a grey image (its brightness is the height)");
-  }
-  if (image.width == 0 || image.height == 0) {
-    png_image_free(&image);
-    throw Error({t.file, 0}, "an empty PNG (0 × 0)");
-  }
-  if (image.width > kMaxHeightmapSide || image.height > kMaxHeightmapSide) {
-    png_image_free(&image);
-    throw Error({t.file, 0}, "a PNG of " + std::to_string(image.width) + " × " + std::to_string(image.height) +
-                                 " pixels: a heightmap has at most " + std::to_string(kMaxHeightmapSide) + " a side");
-  }
-  image.format = PNG_FORMAT_GRAY;
-  std::vector<png_byte> pixels(PNG_IMAGE_SIZE(image));
-  if (!png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr))
-    throw Error({t.file, 0}, std::string("not a readable PNG: ") + image.message);
-  t.rows = static_cast<int>(image.height);
-  t.columns = static_cast<int>(image.width);
-  for (png_byte p : pixels) t.heights.push_back(p / 255.0);
+  PngGrey grey;
+  if (const std::string problem = readPngGrey(bytes, grey); !problem.empty()) throw Error({t.file, 0}, problem);
+  if (grey.width == 0 || grey.height == 0) throw Error({t.file, 0}, "an empty PNG (0 × 0)");
+  t.rows = static_cast<int>(grey.height);
+  t.columns = static_cast<int>(grey.width);
+  t.heights.reserve(static_cast<size_t>(grey.width) * grey.height);
+  if (grey.bitDepth == 16)
+    for (size_t i = 0; i + 1 < grey.rows.size(); i += 2)
+      t.heights.push_back((grey.rows[i] * 256 + grey.rows[i + 1]) / 65535.0);
+  else
+    for (png_byte p : grey.rows) t.heights.push_back(p / 255.0);
 }
 
 void readHeightmap(Terrain& t, const std::string& what) {

@@ -133,6 +133,32 @@ TEST_F(Hostile, EvolveForceRemovesOnlyTheRunsOwnFiles) {
   EXPECT_EQ(discovered.exitCode, 0) << discovered.out;
 }
 
+// A forced restart over a finished cpg run starts clean: the run's own gait-model record goes with its
+// tables (it was kept, and the new run then failed on it with the old run already gone). A record
+// the old run did not write, for another model, is refused before anything is removed.
+TEST_F(Hostile, EvolveForceOverACpgRunStartsCleanOrIsRefusedBeforeRemovingAnything) {
+  const std::string cpg = " --gait-model cpg";
+  ASSERT_EQ(run("evolve " + kTripod + " --out " + at("run") + kTinyEvolve + cpg).exitCode, 0);
+  ASSERT_TRUE(fs::exists(at("run/gait-model.txt")));
+  for (const std::string& model : {cpg, std::string(" --gait-model sinusoid"), cpg}) {
+    const auto r = run("evolve " + kTripod + " --out " + at("run") + kTinyEvolve + model + " --force");
+    ASSERT_EQ(r.exitCode, 0) << model << "\n" << r.out;
+    EXPECT_TRUE(fs::exists(at("run/checkpoint.bin"))) << model;
+    EXPECT_EQ(fs::exists(at("run/gait-model.txt")), model == cpg) << model;
+    const auto walked = run("simulate " + kTripod + " --gaits " + at("run") + " --time 0.5");
+    EXPECT_EQ(walked.exitCode, 0) << model << "\n" << walked.out;
+  }
+  // A record the run did not write (it names another model than run.json's): refused, nothing gone.
+  writeAll(at("run/gait-model.txt"), "sinusoid\n");
+  const auto before = listing("run");
+  const std::string log = readAll(at("run/log.csv"));
+  const auto r = run("evolve " + kTripod + " --out " + at("run") + kTinyEvolve + cpg + " --force");
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("gait-model.txt: it says this folder holds sinusoid gait tables"), std::string::npos) << r.out;
+  EXPECT_EQ(listing("run"), before);
+  EXPECT_EQ(readAll(at("run/log.csv")), log);
+}
+
 TEST_F(Hostile, EvolveForceRefusesBeforeWorkWhenAFileItKeptWouldBeTakenForTheRunsGaits) {
   const std::string thesis = " --protocol thesis";
   ASSERT_EQ(run("evolve " + kTripod + " --out " + at("thesis") + kTinyEvolve + thesis).exitCode, 0);
@@ -890,6 +916,37 @@ TEST(HostileNumbers, AnEmptyPathIsSaidToBeEmptyNotMissing) {
     EXPECT_EQ(r.exitCode, 1) << command << "\n" << r.out;
     EXPECT_NE(r.out.find(option + ": the value is empty"), std::string::npos) << command << "\n" << r.out;
     EXPECT_EQ(r.out.find("does not exist"), std::string::npos) << command << "\n" << r.out;
+  }
+}
+
+// CLI11's own phrases never reach the user: a missing argument or value, a path that is not there or
+// of the wrong kind, a word not in a list, no subcommand. Each is said in our words, naming what
+// is wrong, with exit code 1.
+TEST(HostileNumbers, ParseErrorsAreInOurWordsNeverCli11s) {
+  const std::vector<std::string> cli11Phrases = {"File does not exist",   "Directory does not exist",
+                                                 "Path does not exist",   "is actually a",
+                                                 "required TEXT missing", " is required",
+                                                 "A subcommand",          " not in {",
+                                                 "Expected exactly",      "Could not convert",
+                                                 "required but received", "FAILED"};
+  for (const auto& [command, ours] : std::vector<std::pair<std::string, std::string>>{
+           {"inspect", "<robot> is missing: the command needs it"},
+           {"export-mjcf " + kTripod, "--output is missing: the command needs it"},
+           {"simulate " + kTripod + " --gaits", "--gaits: needs a value after it"},
+           {"simulate " + kTripod + " --gaits /no/such/gaits", "--gaits: /no/such/gaits does not exist"},
+           {"simulate " + kTripod + " --gaits " + kTripod, "--gaits: " + kTripod + " is a file, not a folder"},
+           {"simulate /no/such/robot.xml", "/no/such/robot.xml: cannot open: No such file or directory"},
+           {"simulate " + kGaits, kGaits + ": is a folder, not a file"},
+           {"evolve --resume /no/such/run", "--resume: /no/such/run does not exist"},
+           {"plot /no/such/run -o /no/such/plots", "input: /no/such/run does not exist"},
+           {"plot " + kGaits + " -o /no/such/plots --format jpg", "--format: jpg is not one of png, svg"},
+           {"simulate " + kTripod + " --physics fast", "--physics: fast is not one of"},
+           {"", "no subcommand given"}}) {
+    const auto r = run(command);
+    EXPECT_EQ(r.exitCode, 1) << command << "\n" << r.out;
+    EXPECT_NE(r.out.find(ours), std::string::npos) << command << "\n" << r.out;
+    for (const auto& phrase : cli11Phrases)
+      EXPECT_EQ(r.out.find(phrase), std::string::npos) << command << "\n" << r.out;
   }
 }
 

@@ -84,7 +84,7 @@ TEST(ModuleFirmware, RefusesWhatItCannotBuild) {
       {"module-firmware" + tree + " -o " + (dir.path() / "a.c").string() + " --gait-model cpg-feedback",
        "the module firmware runs sinusoid or cpg"},
       {"module-firmware" + tree + " -o " + (dir.path() / "no/such/a.c").string(), "a.c"},
-      {"module-firmware" + tree, "--output is required"},
+      {"module-firmware" + tree, "--output is missing: the command needs it"},
       {"module-firmware --gaits /no/such/folder -o " + (dir.path() / "a.c").string(), "--gaits"},
   };
   for (const auto& [command, expected] : cases) {

@@ -12,11 +12,14 @@
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/protocol_outcome.hpp"
+#include "two_part_run.hpp"
 
 namespace hormodular {
 namespace {
 
 using hormodular::testing::errorOf;
+using hormodular::testing::expectSameRun;
+using hormodular::testing::runInTwoParts;
 
 const std::filesystem::path kSource = HORMODULAR_SOURCE_DIR;
 
@@ -129,34 +132,6 @@ TEST(Evolution, ImprovesOnGenerationZeroAndIsReproducibleWhateverTheWorkers) {
   EXPECT_EQ(readGenotype(a / "best.genotype", 7, nullptr), runA.best());
   std::filesystem::remove_all(a);
   std::filesystem::remove_all(b);
-}
-
-// Runs `c` in `dir` for one generation, then resumes it for the rest of c.generations, as a run
-// stopped after its first checkpoint would be (pretending the planned run was longer: run.json's
-// generations are rewritten before the resume).
-EvolutionRun runInTwoParts(const std::filesystem::path& dir, const std::filesystem::path& robot, EvolutionConfig c) {
-  const unsigned planned = c.generations;
-  c.generations = 1;
-  EvolutionRun::create(dir, robot, c, false, pagmo::bfe(ThreadEvaluator{2})).run();
-  std::string runJson = readTextFile(dir / "run.json");
-  const std::string one = "\"generations\": 1";
-  runJson.replace(runJson.find(one), one.size(), "\"generations\": " + std::to_string(planned));
-  writeFileAtomically(dir / "run.json", runJson);
-  auto resumed = EvolutionRun::resume(dir, pagmo::bfe(ThreadEvaluator{1}));
-  EXPECT_EQ(resumed.generation(), 1u);
-  resumed.run();
-  return resumed;
-}
-
-// The resumed run's log and best gait are the uninterrupted run's, bit for bit.
-void expectSameRun(const EvolutionRun& resumed, const EvolutionRun& whole, const std::string& what) {
-  EXPECT_EQ(resumed.best(), whole.best()) << what;
-  ASSERT_EQ(resumed.log().size(), whole.log().size()) << what;
-  for (size_t g = 0; g < whole.log().size(); ++g) {
-    EXPECT_EQ(resumed.log()[g].best, whole.log()[g].best) << what << ", generation " << g;
-    EXPECT_EQ(resumed.log()[g].mean, whole.log()[g].mean) << what << ", generation " << g;
-    EXPECT_EQ(resumed.log()[g].evaluations, whole.log()[g].evaluations) << what << ", generation " << g;
-  }
 }
 
 // Evolved in the tree protocol's key space, the run folder is a tree gait folder, and what the

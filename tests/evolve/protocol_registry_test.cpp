@@ -20,6 +20,7 @@
 #include "hormodular/hormones/keyed_gait.hpp"
 #include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
+#include "two_part_run.hpp"
 
 namespace hormodular {
 namespace {
@@ -198,28 +199,32 @@ TEST(ProtocolRegistry, ItsGaitFolderIsWrittenReadAndWalked) {
   std::filesystem::remove_all(folder);
 }
 
+// A run of a user's protocol is found again by the protocol's name in run.json: stopped after its
+// first generation and resumed, it goes on to the uninterrupted run's result bit for bit.
 TEST(ProtocolRegistry, ItEvolvesAndResumesByName) {
-  const auto folder = scratch("run");
   EvolutionConfig c;
   c.population = 8;
   c.generations = 2;
   c.evaluationTime = 2;
   c.seed = 3;
   c.protocol = centroid();
-  const auto tripod = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
+  const auto robotFile = kSource / "robots/multidof-7-tripod.xml";
+  const auto tripod = loadRobotFile(robotFile).robot;
   std::set<std::uint32_t> localIds;
   for (int m = 0; m < 7; ++m) localIds.insert(tripod->module(m).localId.value());
-  {
-    auto run = EvolutionRun::create(folder, kSource / "robots/multidof-7-tripod.xml", c, false,
-                                    pagmo::bfe(ThreadEvaluator{1}));
-    run.run();
-    EXPECT_EQ(run.problem().parameterSets(), static_cast<int>(localIds.size()));  // one set per local ID
-  }
+  const auto whole = scratch("whole");
+  auto reference = EvolutionRun::create(whole, robotFile, c, false, pagmo::bfe(ThreadEvaluator{1}));
+  reference.run();
+  EXPECT_EQ(reference.problem().parameterSets(), static_cast<int>(localIds.size()));  // one set per local ID
+  const auto folder = scratch("run");
+  const EvolutionRun resumed = testing::runInTwoParts(folder, robotFile, c);
+  EXPECT_EQ(resumed.problem().protocol(), centroid());
+  EXPECT_NE(readTextFile(folder / "run.json").find("\"protocol\": \"centroid\""), std::string::npos);
+  testing::expectSameRun(resumed, reference, "centroid");
   EXPECT_EQ(gaitFolderProtocol(folder), centroid());
   const GaitLibrary gaits = readGaitLibrary(folder, {}, nullptr);
   EXPECT_EQ(gaits.tables.at(7).rows().size(), localIds.size());
-  const auto resumed = EvolutionRun::resume(folder, pagmo::bfe(ThreadEvaluator{1}));
-  EXPECT_EQ(resumed.problem().protocol(), centroid());
+  std::filesystem::remove_all(whole);
   std::filesystem::remove_all(folder);
 }
 

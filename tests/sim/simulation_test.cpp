@@ -8,6 +8,7 @@
 #include <fstream>
 #include <functional>
 #include <numbers>
+#include <optional>
 
 #include "error_text.hpp"
 #include "hormodular/robot/runner.hpp"
@@ -61,19 +62,31 @@ TEST(Simulation, ThesisTwoModuleTestMovesMoreThanTenCentimetres) {
 // A library user who takes both defaults (issue 27): the control period is the timestep, and gives
 // what the CLI's default run gives.
 TEST(Simulation, TheDefaultRunOptionsFitTheDefaultSettings) {
+  // The defaults as documented (docs/simulation.md): a 5 ms timestep, and one control step per
+  // timestep when the options name no control period.
+  EXPECT_EQ(SimulationSettings{}.timestep, 0.005);
   EXPECT_FALSE(RunOptions{}.controlPeriod);
-  EXPECT_EQ(RunOptions{}.controlPeriodFor(SimulationSettings{}.timestep), SimulationSettings{}.timestep);
+  EXPECT_EQ(RunOptions{}.controlPeriodFor(0.005), 0.005);
   const auto tripod = robot("multidof-7-tripod.xml");
   Genotype g;
   g.modules.assign(7, OscillatorParams{30, 0, 0});
   g.frequency = 1.0;
-  MujocoSimulation sim(MujocoModel::build(tripod, {}));
-  OpenLoopController controller(g);
-  RunOptions options;
-  options.duration = 1.0;
-  const RunResult defaults = runController(sim, controller, options);
+  auto runWith = [&](std::optional<double> controlPeriod) {
+    MujocoSimulation sim(MujocoModel::build(tripod, {}));
+    OpenLoopController controller(g);
+    RunOptions options;
+    options.duration = 1.0;
+    options.controlPeriod = controlPeriod;
+    return runController(sim, controller, options);
+  };
+  const RunResult defaults = runWith(std::nullopt);
+  const RunResult explicitFive = runWith(0.005);
+  const RunResult explicitTen = runWith(0.010);
   EXPECT_EQ(defaults.controlSteps, 200);
-  EXPECT_EQ(*defaults.distance, *runOpenLoop(tripod, g, 1.0).distance);
+  EXPECT_EQ(explicitTen.controlSteps, 100);
+  // Default options are the 5 ms control period said out loud, bit for bit, and not another one.
+  EXPECT_EQ(*defaults.distance, *explicitFive.distance);
+  EXPECT_NE(*defaults.distance, *explicitTen.distance);
 }
 
 // The control period defaults to the timestep of the simulation it runs on, whatever that is: a run

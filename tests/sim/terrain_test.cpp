@@ -10,6 +10,7 @@
 #include <zlib.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -152,6 +153,99 @@ TEST(Terrain, BadHeightmapsAreRefusedNamingTheFileAndLine) {
   for (const auto& [spec, problem] : cases) EXPECT_CONTAINS(errorOf([&] { parseTerrain(spec); }), problem);
 }
 
+// A PNG written with libpng's low-level writer: the samples exactly as given (no gamma chunk, no
+// conversion), any bit depth and colour type, optionally interlaced.
+std::string writeRawPng(const std::string& file, int width, int height, int bitDepth, int colourType,
+                        const std::vector<unsigned>& samples, bool interlaced = false) {
+  FILE* out = std::fopen(file.c_str(), "wb");
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  png_init_io(png, out);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), bitDepth, colourType,
+               interlaced ? PNG_INTERLACE_ADAM7 : PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  if (colourType == PNG_COLOR_TYPE_PALETTE) {
+    png_color palette[2] = {{0, 0, 0}, {255, 255, 255}};
+    png_set_PLTE(png, info, palette, 2);
+  }
+  png_write_info(png, info);
+  const int channels = (colourType == PNG_COLOR_TYPE_GRAY_ALPHA) ? 2 : 1;
+  const int bytesPerSample = bitDepth == 16 ? 2 : 1;
+  std::vector<std::vector<png_byte>> rows(static_cast<size_t>(height));
+  for (int r = 0; r < height; ++r) {
+    auto& row = rows[static_cast<size_t>(r)];
+    for (int c = 0; c < width * channels; ++c) {
+      const unsigned v = samples[static_cast<size_t>(r * width * channels + c)];
+      if (bitDepth < 8) {  // packed, the first sample in the highest bits
+        const int perByte = 8 / bitDepth;
+        if (c % perByte == 0) row.push_back(0);
+        row.back() = static_cast<png_byte>(row.back() | (v << (8 - bitDepth * (c % perByte + 1))));
+        continue;
+      }
+      if (bytesPerSample == 2) row.push_back(static_cast<png_byte>(v >> 8));
+      row.push_back(static_cast<png_byte>(v & 0xff));
+    }
+  }
+  std::vector<png_bytep> pointers;
+  for (auto& row : rows) pointers.push_back(row.data());
+  png_write_image(png, pointers.data());
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  std::fclose(out);
+  return file;
+}
+
+// Every sample is read exactly: a 16-bit grey PNG gives sample / 65535 (it went through libpng's
+// simplified API before, which turned 16-bit linear values into 8-bit sRGB: 1000 read as 0.216),
+// an 8-bit one sample / 255, interlaced or not; the same heights in 8 and 16 bits agree.
+TEST(Terrain, PngSamplesAreReadExactlyAtEveryBitDepth) {
+  Scratch scratch;
+  const std::string folder = std::filesystem::path(scratch.write("x", "")).parent_path().string();
+  const std::vector<unsigned> wide = {0, 1000, 32768, 65535, 257, 12345};
+  for (bool interlaced : {false, true}) {
+    const std::string file = writeRawPng(folder + "/sixteen" + std::to_string(interlaced) + ".png", 3, 2, 16,
+                                         PNG_COLOR_TYPE_GRAY, wide, interlaced);
+    const Terrain t = parseTerrain("heightmap:" + file + ":1:1:0.1");
+    ASSERT_EQ(t.rows, 2);
+    ASSERT_EQ(t.columns, 3);
+    for (size_t i = 0; i < wide.size(); ++i) EXPECT_EQ(t.heights[i], wide[i] / 65535.0) << i;
+  }
+  const std::vector<unsigned> narrow = {0, 51, 128, 255};
+  const Terrain eight = parseTerrain(
+      "heightmap:" + writeRawPng(folder + "/eight.png", 2, 2, 8, PNG_COLOR_TYPE_GRAY, narrow) + ":1:1:0.1");
+  std::vector<unsigned> sameIn16;
+  for (unsigned v : narrow) sameIn16.push_back(v * 257);  // 255 · 257 = 65535
+  const Terrain sixteen = parseTerrain(
+      "heightmap:" + writeRawPng(folder + "/same16.png", 2, 2, 16, PNG_COLOR_TYPE_GRAY, sameIn16) + ":1:1:0.1");
+  for (size_t i = 0; i < narrow.size(); ++i) {
+    EXPECT_EQ(eight.heights[i], narrow[i] / 255.0) << i;
+    EXPECT_DOUBLE_EQ(sixteen.heights[i], eight.heights[i]) << i;
+  }
+  const Terrain oneBit = parseTerrain(
+      "heightmap:" + writeRawPng(folder + "/one.png", 2, 2, 1, PNG_COLOR_TYPE_GRAY, {0, 1, 1, 0}) + ":1:1:0.1");
+  EXPECT_EQ(oneBit.heights, (std::vector<double>{0, 1, 1, 0}));
+}
+
+// Images whose brightness is not one height are refused, not silently flattened onto a background.
+TEST(Terrain, PngsWithTransparencyOrAPaletteAreRefused) {
+  Scratch scratch;
+  const std::string folder = std::filesystem::path(scratch.write("x", "")).parent_path().string();
+  const std::string alpha =
+      writeRawPng(folder + "/alpha.png", 2, 2, 8, PNG_COLOR_TYPE_GRAY_ALPHA, {0, 255, 9, 0, 40, 128, 255, 255});
+  EXPECT_CONTAINS(errorOf([&] { parseTerrain("heightmap:" + alpha + ":1:1:0.1"); }),
+                  "alpha.png: a PNG with transparency");
+  const std::string palette = writeRawPng(folder + "/palette.png", 2, 2, 8, PNG_COLOR_TYPE_PALETTE, {0, 1, 1, 0});
+  EXPECT_CONTAINS(errorOf([&] { parseTerrain("heightmap:" + palette + ":1:1:0.1"); }), "palette.png: a palette PNG");
+  std::string bytes = scratch.write("cut.png", "");
+  {
+    std::ifstream in(writeRawPng(folder + "/whole.png", 3, 2, 16, PNG_COLOR_TYPE_GRAY, {1, 2, 3, 4, 5, 6}),
+                     std::ios::binary);
+    std::string whole((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    scratch.write("cut.png", whole.substr(0, whole.size() - 20));
+  }
+  EXPECT_CONTAINS(errorOf([&] { parseTerrain("heightmap:" + bytes + ":1:1:0.1"); }), "cut.png: not a readable PNG");
+}
+
 // A PNG that says it is 0 × 0 (libpng cannot write one): its IHDR with a width and height of 0.
 TEST(Terrain, AnEmptyPngIsRefused) {
   Scratch scratch;
@@ -275,9 +369,19 @@ TEST(Terrain, AHeightmapOfZerosAndAPlateauWalkAsOnTheFlat) {
 }
 
 TEST(Terrain, FlatIsTodaysFloorBitForBit) {
-  const auto tripod = robot("multidof-7-tripod.xml");
-  EXPECT_EQ(generateMjcf(*tripod, on("flat")).main, generateMjcf(*tripod, SimulationSettings{}).main);
-  EXPECT_EQ(generateMjcf(*tripod, SimulationSettings{}).main.find("hfield"), std::string::npos);
+  // The golden is the floor before terrains existed: the README at 7859e3f~1 (the commit before
+  // --terrain) published Kusanagi-2's open-loop gait walking 0.4401 m in 10 s (docs/cli.md still
+  // does). `flat`, said or left out, is that floor: the same distance to the printed digits, and
+  // the same run bit for bit whichever way it is asked for.
+  const auto kusanagi = robot("kusanagi-2.xml");
+  const Genotype gait = readGenotype(kSource / "gaits/kusanagi-2.genotype", kusanagi->moduleCount(), nullptr);
+  const RunResult onFlat = walk(kusanagi, gait, 10.0, on("flat"));
+  const RunResult byDefault = walk(kusanagi, gait, 10.0, SimulationSettings{});
+  ASSERT_TRUE(onFlat.distance && byDefault.distance);
+  EXPECT_NEAR(*onFlat.distance, 0.4401, 0.5e-4);
+  EXPECT_EQ(*onFlat.distance, *byDefault.distance);
+  // And the floor is a plane: no height field is written for it.
+  EXPECT_EQ(generateMjcf(*kusanagi, on("flat")).main.find("hfield"), std::string::npos);
 }
 
 TEST(Terrain, StepsAndSlopesAreClimbed) {

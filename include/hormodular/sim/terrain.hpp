@@ -37,7 +37,7 @@ struct Terrain {
 
 // Parses a terrain spec (docs/spec.md §6.7): flat, slope:DEG[:AZIMUTH_DEG],
 // rough:AMPLITUDE_M:WAVELENGTH_M[:SEED], steps:HEIGHT_M:DEPTH_M,
-// heightmap:FILE:SIZE_X_M:SIZE_Y_M:MAX_HEIGHT_M (a CSV of heights in [0, 1] or an 8-bit grey PNG),
+// heightmap:FILE:SIZE_X_M:SIZE_Y_M:MAX_HEIGHT_M (a CSV of heights in [0, 1] or a grey PNG of 1–16 bits, read exactly),
 // each optionally followed by ",friction=F". Reads a heightmap's file now. Throws Error naming
 // `what` (the flag), or the file and line, for anything out of range.
 Terrain parseTerrain(const std::string& spec, const std::string& what = "--terrain");
