@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <sstream>
 
 #include "hormodular/files.hpp"
@@ -46,12 +47,17 @@ std::string gaitModelGenesText() {
 GenotypeBounds GenotypeBounds::parse(const std::string& text, GenotypeBounds b) {
   std::istringstream in(text);
   std::string item;
+  std::set<std::string> given;
+  if (!text.empty() && text.back() == ',')
+    throw Error("bounds: an empty entry in \"" + text + "\" (two commas, or one at an end)");
   while (std::getline(in, item, ',')) {
-    if (item.empty()) continue;
+    if (item.empty()) throw Error("bounds: an empty entry in \"" + text + "\" (two commas, or one at an end)");
     const size_t eq = item.find('=');
     if (eq == std::string::npos) throw Error("bounds: expected KEY=min:max, got \"" + item + "\"");
     std::string key = item.substr(0, eq);
     for (char& c : key) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    // A gene given twice would silently take its last range.
+    if (!given.insert(key).second) throw Error("bounds: " + key + " is given twice in \"" + text + "\"; give it once");
     const std::string range = item.substr(eq + 1);
     if (key == "A")
       setRange(range, b.amplitudeMin, b.amplitudeMax);

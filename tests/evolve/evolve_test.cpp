@@ -57,6 +57,11 @@ TEST(Bounds, ParseAndValidate) {
   EXPECT_THROW(GenotypeBounds::parse("A=60:10"), Error);
   EXPECT_THROW(GenotypeBounds::parse("A=0:100"), Error);
   EXPECT_THROW(GenotypeBounds::parse("Q=0:1"), Error);
+  // A gene given twice, or an empty entry, is never silently the last range or nothing.
+  EXPECT_NE(errorOf([] { GenotypeBounds::parse("A=0:60,a=0:30"); }).find("bounds: A is given twice"),
+            std::string::npos);
+  EXPECT_NE(errorOf([] { GenotypeBounds::parse("A=0:60,"); }).find("bounds: an empty entry"), std::string::npos);
+  EXPECT_NE(errorOf([] { GenotypeBounds::parse("A=0:60,,O=0:1"); }).find("bounds: an empty entry"), std::string::npos);
   EXPECT_THROW(GenotypeBounds::parse("A=x:1"), Error);
   // A gait model's own genes: named by the model, within the column's documented range.
   const auto k = GenotypeBounds::parse("K=2:12");
