@@ -4,12 +4,41 @@
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "hormodular/error.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/numbers.hpp"
 
 namespace hormodular {
+
+namespace {
+std::vector<std::string> lowerWords(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> words;
+  for (std::string w; in >> w;) {
+    for (char& c : w) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    words.push_back(w);
+  }
+  return words;
+}
+
+// A header that names its columns ("# Created by hormodular. Columns: ID A O Phi") names the
+// columns they are read as: a table whose header says "ID O A Phi", or has a K column where the
+// model has none, would be read silently as another table.
+void checkNamedColumns(const std::string& line, const std::string& fileName, int lineNumber,
+                       const std::string& columnNames) {
+  const std::string marker = "Columns:";
+  const size_t at = line.find(marker);
+  if (at == std::string::npos) return;
+  const std::string expected = columnNames.substr(0, columnNames.find(':'));
+  if (lowerWords(line.substr(at + marker.size())) != lowerWords(expected))
+    throw Error({fileName, lineNumber}, "the header names the columns" + line.substr(at + marker.size()) +
+                                            "; they are read as " + expected + " (" + columnNames +
+                                            "): fix the header or the table");
+}
+}  // namespace
 
 std::vector<TextMatrixRow> parseTextMatrix(const std::string& text, const std::string& fileName, size_t columns,
                                            const std::string& columnNames) {
@@ -25,6 +54,7 @@ std::vector<TextMatrixRow> parseTextMatrix(const std::string& text, const std::s
     const size_t first = line.find_first_not_of(" \t");
     if (first == std::string::npos) continue;
     if (line[first] == '#' || line[first] == '%') {
+      checkNamedColumns(line, fileName, lineNumber, columnNames);
       std::istringstream header(line.substr(first + 1));
       std::string key;
       long value = 0;

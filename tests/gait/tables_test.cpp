@@ -58,6 +58,22 @@ TEST(GaitTable, OctaveHeaderIsChecked) {
   EXPECT_NE(errorOf("# columns: 3\n 1 2 3\n").find("t.txt:1: the header declares 3 columns"), std::string::npos);
 }
 
+// A header that names the columns is held to it: swapped names, or a column the model has not, are an
+// error on the header's line, never a table read as another one.
+TEST(GaitTable, AHeaderNamingTheColumnsIsHeldToIt) {
+  const std::string rows = "# rows: 1\n 7 10 20 30\n";
+  EXPECT_EQ(parseGaitTable("# Created by hormodular. Columns: ID A O Phi\n" + rows, "t.txt", nullptr).find(7),
+            (OscillatorParams{10, 20, 30}));
+  EXPECT_EQ(parseGaitTable("# Columns: id a o PHI\n" + rows, "t.txt", nullptr).rows().size(), 1u);
+  EXPECT_NE(errorOf("# Created by hormodular. Columns: ID O A Phi\n" + rows)
+                .find("t.txt:1: the header names the columns ID O A Phi; they are read as ID A O Phi"),
+            std::string::npos);
+  EXPECT_NE(errorOf("# Columns: ID A O Phi K\n" + rows).find("t.txt:1: the header names the columns ID A O Phi K"),
+            std::string::npos);
+  EXPECT_NE(errorOf("# Columns: f configurationID\n 0 1\n", true).find("t.txt:1: the header names the columns"),
+            std::string::npos);
+}
+
 TEST(GaitTable, BadTablesNameFileAndLine) {
   EXPECT_NE(errorOf("1 2 3 4\n5 6 7\n").find("t.txt:2: expected 4 columns"), std::string::npos);
   EXPECT_NE(errorOf("1 2 3 4 5\n").find("t.txt:1: expected 4 columns"), std::string::npos);
