@@ -82,6 +82,8 @@ int runCommandLine(CLI::App& app, int argc, char** argv) {
   const bool quiet = launcherRank() != 0;
   try {
     app.parse(argc, argv);
+  } catch (const ErrorAlreadyReported&) {
+    return 1;
   } catch (const CLI::ValidationError& e) {  // a value the option does not take: our errors' form
     if (!quiet) std::cerr << "error: " << e.what() << "\n";
     return 1;

@@ -8,6 +8,10 @@
 
 namespace hormodular::cli {
 
+// Thrown once a command has printed its error itself (rank 0 of an MPI job, before it releases the
+// workers): exit code 1 and nothing more printed.
+struct ErrorAlreadyReported {};
+
 // The app of either program, with --version and the option rules (applyOptionRules).
 void prepareApp(CLI::App& app);
 // Parses and runs the subcommand; returns the exit code (errors printed as "error: …").

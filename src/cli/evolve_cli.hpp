@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli/cli_main.hpp"
 #include "evolve/mpi.hpp"
 #include "hormodular/error.hpp"
 
@@ -39,7 +40,7 @@ inline int startRanks(bool mpi) {
 [[noreturn]] inline void stopRanksAfterReporting(int rank, const std::exception& e) {
   if (rank == 0) std::cerr << "error: " << e.what() << std::endl;
   mpiStop();
-  throw CLI::RuntimeError(1);
+  throw ErrorAlreadyReported{};
 }
 
 // A worker rank evaluates whatever rank 0 sends and writes nothing. An error only it knows stops

@@ -476,9 +476,18 @@ TEST_F(Hostile, MpiRanksAgreeOnAMissingRobotFileAndABadCommandLine) {
   auto r = runShell(mpirun + at("missing.xml") + " --out " + at("run") + " --mpi");
   EXPECT_NE(r.exitCode, 0) << r.out;
   EXPECT_EQ(count(r.out, "error: " + at("missing.xml") + ": cannot open"), 1u) << r.out;
-  for (const std::string noise : {"rank 1", "MPI_ABORT", "ORTE_ERROR_LOG", "backtrace"})
-    EXPECT_EQ(r.out.find(noise), std::string::npos) << noise << "\n" << r.out;
+  // One error, ours: no parser's "Runtime error" after it, no advice to read --help about a file.
+  const std::vector<std::string> noise = {"rank 1",    "MPI_ABORT",     "ORTE_ERROR_LOG",
+                                          "backtrace", "Runtime error", "--help"};
+  for (const auto& n : noise) EXPECT_EQ(r.out.find(n), std::string::npos) << n << "\n" << r.out;
   EXPECT_FALSE(fs::exists(at("run")));
+  fs::create_directories(at("full"));
+  writeAll(at("full/mine.txt"), "mine");
+  r = runShell(mpirun + kKusanagi + " --out " + at("full") + " --mpi");
+  EXPECT_NE(r.exitCode, 0) << r.out;
+  EXPECT_EQ(count(r.out, "error: "), 1u) << r.out;
+  EXPECT_EQ(count(r.out, "is not empty and holds no evolution run"), 1u) << r.out;
+  for (const auto& n : noise) EXPECT_EQ(r.out.find(n), std::string::npos) << n << "\n" << r.out;
 
   r = runShell(mpirun + kKusanagi + " --out " + at("run") + " --mpi --eval-time nan");
   EXPECT_NE(r.exitCode, 0) << r.out;
