@@ -207,6 +207,15 @@ function(hormodular_skipped_test name reason)
     set_tests_properties(${name} PROPERTIES SKIP_REGULAR_EXPRESSION "^skipped: ")
   endif()
 endfunction()
+# A test this build cannot make because something `./run deps` installs is missing: skipped with the
+# reason, or failed when HORMODULAR_REQUIRE_ALL=1 (CI sets it; tests/required_tools.hpp has the rule).
+# A test that runs in another build by design is a hormodular_skipped_test.
+function(hormodular_missing_dependency_test name reason)
+  if(HORMODULAR_BUILD_TESTS)
+    add_test(NAME ${name} COMMAND missing_dependency "${reason}")  # built in tests/
+    set_tests_properties(${name} PROPERTIES SKIP_REGULAR_EXPRESSION "^skipped: ")
+  endif()
+endfunction()
 
 add_subdirectory(firmware)
 set(HORMODULAR_SIMAVR_FROM_PKG_CONFIG OFF)

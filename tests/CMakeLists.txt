@@ -12,11 +12,16 @@ function(hormodular_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
+# What hormodular_missing_dependency_test runs (tests/required_tools.hpp).
+add_executable(missing_dependency missing_dependency_main.cpp)
+target_compile_options(missing_dependency PRIVATE ${HORMODULAR_WARNINGS})
+target_link_libraries(missing_dependency PRIVATE GTest::gtest)
+
 hormodular_test(topology_tests topology/local_id_test.cpp topology/orientation_test.cpp topology/robot_file_test.cpp
   topology/optional_orientation_test.cpp topology/robot_writer_test.cpp topology/random_robot_test.cpp)
 hormodular_test(gait_tests gait/oscillator_test.cpp gait/tables_test.cpp)
 hormodular_test(cli_tests cli/cli_test.cpp cli/seed_files_test.cpp cli/robot_files_cli_test.cpp cli/readme_test.cpp
-  cli/module_firmware_test.cpp)
+  cli/module_firmware_test.cpp cli/missing_tools_test.cpp)
 add_dependencies(cli_tests hormodular)
 hormodular_test(hostile_input_tests cli/hostile_input_test.cpp cli/hostile_scenarios_test.cpp
   cli/hostile_limits_test.cpp)
@@ -60,7 +65,7 @@ elseif(CLANG_FOR_FUZZING)
            COMMAND ${PROJECT_SOURCE_DIR}/bench/fuzz-firmware.sh 20000)
   set_tests_properties(firmware_parser_fuzz_short PROPERTIES TIMEOUT 300)
 else()
-  hormodular_skipped_test(firmware_parser_fuzz_short "clang (clang-14, libclang-rt-14-dev) is not installed: no libFuzzer")
+  hormodular_missing_dependency_test(firmware_parser_fuzz_short "clang (clang-14, libclang-rt-14-dev) is not installed: no libFuzzer")
 endif()
 
 # Short libFuzzer runs of every file parser (the long ones: bench/fuzz-parsers.sh in ./run bench).
@@ -73,7 +78,7 @@ elseif(CLANGXX_FOR_FUZZING)
                    HORMODULAR_FUZZ_DIR=${PROJECT_BINARY_DIR}/fuzz ${PROJECT_SOURCE_DIR}/bench/fuzz-parsers.sh 10000)
   set_tests_properties(file_parsers_fuzz_short PROPERTIES TIMEOUT 900)
 else()
-  hormodular_skipped_test(file_parsers_fuzz_short "clang (clang-14, libclang-rt-14-dev) is not installed: no libFuzzer")
+  hormodular_missing_dependency_test(file_parsers_fuzz_short "clang (clang-14, libclang-rt-14-dev) is not installed: no libFuzzer")
 endif()
 
 # Driving the real firmware in emulated boards through the serial backend.
@@ -85,9 +90,9 @@ if(TARGET hormodular_board AND HORMODULAR_FIRMWARE_DIR)
     HORMODULAR_SLAVE_ELF="${HORMODULAR_FIRMWARE_DIR}/hormodular-slave.elf")
   add_dependencies(drive_tests firmware-master firmware-slave)
 elseif(NOT TARGET hormodular_board)
-  hormodular_skipped_test(drive_tests "simavr (libsimavr-dev, libelf-dev) is not installed: no emulated board to drive")
+  hormodular_missing_dependency_test(drive_tests "simavr (libsimavr-dev, libelf-dev) is not installed: no emulated board to drive")
 else()
-  hormodular_skipped_test(drive_tests "avr-gcc (gcc-avr, avr-libc) is not installed: no firmware to drive")
+  hormodular_missing_dependency_test(drive_tests "avr-gcc (gcc-avr, avr-libc) is not installed: no firmware to drive")
 endif()
 
 # The printable module. One ctest entry for the whole binary, so that the modules are generated
@@ -122,6 +127,10 @@ if(TARGET hormodular_python)
                    HORMODULAR_SOURCE_DIR=${PROJECT_SOURCE_DIR}
                    ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_tests PROPERTIES TIMEOUT 900)
+elseif(NOT HORMODULAR_BUILD_PYTHON)
+  hormodular_skipped_test(python_tests "this build has no Python module (HORMODULAR_BUILD_PYTHON=OFF): tested in the release build")
+else()
+  hormodular_missing_dependency_test(python_tests "pybind11 or the Python headers (pybind11-dev, python3-dev) are not installed: no Python module to test")
 endif()
 
 # The sources follow .clang-format (tools/check-format.sh lists the files that do not).
@@ -131,7 +140,7 @@ if(HORMODULAR_SANITIZE)
 elseif(CLANG_FORMAT)
   add_test(NAME sources_are_formatted COMMAND ${PROJECT_SOURCE_DIR}/tools/check-format.sh ${CLANG_FORMAT})
 else()
-  hormodular_skipped_test(sources_are_formatted "clang-format (clang-format-14) is not installed")
+  hormodular_missing_dependency_test(sources_are_formatted "clang-format (clang-format-14) is not installed")
 endif()
 
 hormodular_test(study_tests study/statistics_test.cpp study/study_test.cpp)
@@ -147,5 +156,5 @@ if(TARGET hormodular_board AND TARGET firmware-module)
   target_link_libraries(emulated_module_tests PRIVATE hormodular_app)
   add_dependencies(emulated_module_tests firmware-module firmware-master hormodular)
 else()
-  hormodular_skipped_test(emulated_module_tests "simavr or avr-gcc is not installed: no emulated modules")
+  hormodular_missing_dependency_test(emulated_module_tests "simavr or avr-gcc is not installed: no emulated modules")
 endif()

@@ -18,6 +18,7 @@
 #include "hormodular/cad/mesh.hpp"
 #include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/error.hpp"
+#include "required_tools.hpp"
 
 namespace fs = std::filesystem;
 using namespace hormodular;
@@ -42,9 +43,6 @@ Command runCommand(const std::string& command) {
 
 bool haveOpenscad() {
   return runCommand("command -v openscad").status == 0;
-}
-bool haveAdmesh() {
-  return runCommand("command -v admesh").status == 0;
 }
 
 struct ModuleCase {
@@ -76,7 +74,7 @@ class GeneratedModules : public ::testing::Test {
     if (!folder_.empty()) fs::remove_all(folder_, ignored);
   }
   void SetUp() override {
-    if (!haveOpenscad()) GTEST_SKIP() << "openscad is not installed (./run deps installs it): mesh tests skipped";
+    if (!haveOpenscad()) SKIP_UNLESS_REQUIRED("openscad is not installed (./run deps installs it): mesh tests skipped");
   }
   static const Mesh& mesh(const ModuleCase& module, const std::string& part) {
     return meshes_.at(module.servo + "/" + part);
@@ -186,7 +184,7 @@ TEST_F(GeneratedModules, EveryPartIsAClosedManifoldWithPositiveVolume) {
       EXPECT_GT(m.triangles.size(), 100u);
       EXPECT_EQ(m.badEdgeCount(), 0u);
       EXPECT_GT(m.volume(), 1000.0);  // mm³
-      if (!haveAdmesh()) continue;
+      if (!hormodular::testing::toolForCheck("admesh", "admesh's report of the mesh")) continue;
       const Command admesh = runCommand("admesh " + stl(module, part).string());
       ASSERT_EQ(admesh.status, 0) << admesh.output;
       for (const char* clean :

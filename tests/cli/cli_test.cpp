@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "cli/cli_runner.hpp"
+#include "required_tools.hpp"
 
 namespace {
 
@@ -603,7 +604,8 @@ TEST(CliEvolve, ResumesBitIdenticallyAfterKillMinus9) {
 }
 
 TEST(CliEvolve, MpiWithThreeRanksGivesTheSameResult) {
-  if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun is not installed";
+  if (!hormodular::testing::onPath("mpirun"))
+    SKIP_UNLESS_REQUIRED("mpirun is not installed (./run deps installs openmpi-bin)");
   const std::string base = "/tmp/hormodular-cli-mpi-" + std::to_string(::getpid());
   std::filesystem::remove_all(base + "-threads");
   std::filesystem::remove_all(base + "-mpi");
@@ -744,6 +746,8 @@ TEST(CliView, WithoutADisplayItSaysSoAndSuggestsRender) {
 }
 
 TEST(CliPlot, TrajectoryAndFitnessPlots) {
+  if (!hormodular::testing::onPath("gnuplot"))
+    SKIP_UNLESS_REQUIRED("gnuplot is not installed (./run deps installs gnuplot-nox): no plots to check");
   const std::string base = "/tmp/hormodular-cli-plot-" + std::to_string(::getpid());
   ASSERT_EQ(run("simulate " + kRobots + "multidof-7-tripod.xml --time 3 --trajectory " + base + ".csv").exitCode, 0);
   auto r = run("plot " + base + ".csv -o " + base);
@@ -777,6 +781,8 @@ const std::string kVideoRunEnvironment;
 #endif
 
 TEST(CliEvolve, WritesFitnessPlotAndBestVideo) {
+  if (!hormodular::testing::onPath("gnuplot"))
+    SKIP_UNLESS_REQUIRED("gnuplot is not installed (./run deps installs gnuplot-nox): no fitness.png to check");
   const std::string dir = "/tmp/hormodular-cli-evpics-" + std::to_string(::getpid());
   std::filesystem::remove_all(dir);
   const auto r =
@@ -798,8 +804,9 @@ TEST(CliBoard, DriveAnEmulatedBoard) {
   // `board` finds the firmware beside the binary; either part missing is a skip, not a failure.
   const auto firmware = std::filesystem::path(HORMODULAR_BINARY).parent_path() / "firmware" / "hormodular-master.elf";
   if (runShell(std::string(HORMODULAR_BINARY) + " board --help").out.find("--boards") == std::string::npos)
-    GTEST_SKIP() << "this build has no emulated board (simavr missing)";
-  if (!std::filesystem::exists(firmware)) GTEST_SKIP() << "no firmware at " << firmware << " (avr-gcc missing)";
+    SKIP_UNLESS_REQUIRED("this build has no emulated board (simavr missing; ./run deps installs it)");
+  if (!std::filesystem::exists(firmware))
+    SKIP_UNLESS_REQUIRED("no firmware at " << firmware << " (avr-gcc missing; ./run deps installs it)");
   const std::string out = "/tmp/hormodular-cli-board-" + std::to_string(::getpid());
   const pid_t child = ::fork();
   if (child == 0) {

@@ -20,6 +20,7 @@
 
 #include "cli/cli_runner.hpp"
 #include "hormodular/files.hpp"
+#include "required_tools.hpp"
 
 namespace {
 
@@ -425,7 +426,8 @@ TEST_F(Hostile, ADeadEncoderIsAnErrorNamingTheOutput) {
 }
 
 TEST_F(Hostile, MpiRanksAgreeOnABadArgumentAndExitCleanly) {
-  if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun is not installed";
+  if (!hormodular::testing::onPath("mpirun"))
+    SKIP_UNLESS_REQUIRED("mpirun is not installed (./run deps installs openmpi-bin)");
   const auto r = runShell(
       "env ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -x ASAN_OPTIONS -n 2 " +
       std::string(HORMODULAR_BINARY) + " evolve " + kKusanagi + " --out " + at("run") + " --mpi --bounds A=5:1");
@@ -437,7 +439,8 @@ TEST_F(Hostile, MpiRanksAgreeOnABadArgumentAndExitCleanly) {
 }
 
 TEST_F(Hostile, MpiRanksAgreeOnAMissingRobotFileAndABadCommandLine) {
-  if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun is not installed";
+  if (!hormodular::testing::onPath("mpirun"))
+    SKIP_UNLESS_REQUIRED("mpirun is not installed (./run deps installs openmpi-bin)");
   const std::string mpirun =
       "env ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -x "
       "ASAN_OPTIONS -n 2 " +

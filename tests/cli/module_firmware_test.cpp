@@ -6,6 +6,7 @@
 
 #include "cli/cli_runner.hpp"
 #include "hormodular/files.hpp"
+#include "required_tools.hpp"
 
 namespace {
 
@@ -33,7 +34,7 @@ TEST(ModuleFirmware, WritesTheTablesAsC) {
 }
 
 TEST(ModuleFirmware, BuildsTheHexAndSaysWhatItTakes) {
-  if (!haveAvrGcc()) GTEST_SKIP() << "avr-gcc is not installed";
+  if (!haveAvrGcc()) SKIP_UNLESS_REQUIRED("avr-gcc is not installed (./run deps installs gcc-avr)");
   TempDir dir("hormodular-module-firmware-hex");
   std::ofstream(dir.path() / "notes.txt") << "a user's file\n";
   const auto hex = dir.path() / "module.hex", elf = dir.path() / "module.elf";

@@ -19,6 +19,7 @@
 #include "hormodular/topology/random_robot.hpp"
 #include "hormodular/topology/wiring.hpp"
 #include "hormones/tree_program.hpp"
+#include "required_tools.hpp"
 
 namespace hormodular {
 namespace {
@@ -377,7 +378,7 @@ TEST(ScenarioCli, RenderShowsTheScenario) {
                                  (kSource / "gaits/tree").string() + " --scenario " +
                                  (kSource / "scenarios/tripod-loses-tail.txt").string() +
                                  " --time 12 --fps 2 --size 64x48 -o " + frames.string());
-  if (r.out.find("no offscreen OpenGL") != std::string::npos) GTEST_SKIP() << r.out;
+  if (r.out.find("no offscreen OpenGL") != std::string::npos) SKIP_UNLESS_REQUIRED(r.out);
   ASSERT_EQ(r.exitCode, 0) << r.out;
   EXPECT_NE(r.out.find("(25 frames"), std::string::npos) << r.out;
   // The same run without the scenario, twice: those two give the same last frame (the render is

@@ -8,6 +8,7 @@
 
 #include "cli/cli_runner.hpp"
 #include "hormodular/evolve/evaluators.hpp"
+#include "required_tools.hpp"
 #include "study/sqlite.hpp"
 #include "study/study_database.hpp"
 #include "study/study_definition.hpp"
@@ -332,7 +333,7 @@ TEST(StudyCli, AKillMinus9CostsOnlyTheTimeAndTheReportGivesTheStatistics) {
   const auto withPlots = testing::runShell(kEvolveBinary + " study report " + killed + " -o " + reportDir);
   ASSERT_EQ(withPlots.exitCode, 0) << withPlots.out;
   EXPECT_EQ(readAll(reportDir + "/report.txt"), text.out);
-  if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
+  if (hormodular::testing::toolForCheck("gnuplot", "the report's plots")) {
     EXPECT_GT(fs::file_size(reportDir + "/speeds.png"), 1000u);
     EXPECT_GT(fs::file_size(reportDir + "/fitness-multidof-7-tripod.png"), 1000u);
   }
@@ -349,7 +350,8 @@ TEST(StudyCli, AKillMinus9CostsOnlyTheTimeAndTheReportGivesTheStatistics) {
 }
 
 TEST(StudyCli, MpiRanksGiveTheSameStudyAsThreads) {
-  if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun is not installed";
+  if (!hormodular::testing::onPath("mpirun"))
+    SKIP_UNLESS_REQUIRED("mpirun is not installed (./run deps installs openmpi-bin)");
   TempDir dir("hormodular-study-mpi");
   const fs::path file = writeStudy(dir, smallStudy());
   const std::string threads = (dir.path() / "threads").string(), mpi = (dir.path() / "mpi").string();

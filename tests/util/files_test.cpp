@@ -15,6 +15,7 @@
 
 #include "hormodular/numbers.hpp"
 #include "hormodular/robot/runner.hpp"
+#include "required_tools.hpp"
 #include "util/json_input.hpp"
 
 namespace hormodular {
@@ -131,7 +132,7 @@ TEST_F(Files, AFolderLockRemovesOnlyALockFileItMade) {
 TEST_F(Files, ARegularFileUnderDevIsReplacedNeverAppendedTo) {
   const fs::path shm = "/dev/shm";
   if (!fs::is_directory(shm) || ::access(shm.c_str(), W_OK) != 0)
-    GTEST_SKIP() << "no writable /dev/shm on this machine: no regular file under /dev to write";
+    SKIP_UNLESS_REQUIRED("no writable /dev/shm on this machine: no regular file under /dev to write");
   const fs::path file = shm / ("hormodular-files-" + std::to_string(::getpid()) + ".csv");
   std::ofstream(file) << "old content\n";
   struct stat before {};

@@ -11,6 +11,7 @@
 #include "hormodular/cad/module_meshes.hpp"
 #include "hormodular/cad/openscad.hpp"
 #include "hormodular/viz/render.hpp"
+#include "required_tools.hpp"
 
 namespace hormodular {
 namespace {
@@ -71,7 +72,7 @@ TEST(ModuleMeshes, AreDrawnButNeverTouchNorWeigh) {
 
 TEST(ModuleMeshes, ThePrintedPartsSitInTheModulesBoxes) {
   const auto openscad = cad::findOpenscad();
-  if (!openscad) GTEST_SKIP() << "openscad is not installed (./run deps installs it)";
+  if (!openscad) SKIP_UNLESS_REQUIRED("openscad is not installed (./run deps installs it)");
   for (const std::string name : {"futaba-s3003", "towerpro-sg90"}) {
     SCOPED_TRACE(name);
     const cad::ModuleRecipe recipe = cad::moduleRecipe(name);
