@@ -3,6 +3,9 @@
 // discovery steps of the C++ tree protocol, its gait's joint targets, and its failures reported.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -10,6 +13,7 @@
 #include "app/module_emulation.hpp"
 #include "cli/cli_runner.hpp"
 #include "hormodular/cad/module_catalogue.hpp"
+#include "hormodular/hormones/gait_library.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormodular/topology/random_robot.hpp"
@@ -19,6 +23,11 @@ namespace {
 
 const std::filesystem::path kSource = HORMODULAR_SOURCE_DIR;
 const std::filesystem::path kElf = HORMODULAR_MODULE_ELF;  // built with gaits/tree
+
+std::shared_ptr<const GaitLibrary> shippedTreeGaits() {
+  static const auto gaits = std::make_shared<const GaitLibrary>(readGaitLibrary(kSource / "gaits/tree", {}, nullptr));
+  return gaits;
+}
 
 // Every module's key, signature and discovery step against the C++ program's lock-step dry run.
 // The firmware's step counter starts one step later than the dry run's (its first pings go out in
@@ -52,6 +61,118 @@ TEST(EmulatedModules, RandomTreesUpToTwelveModulesFindTheCppKeys) {
     const RobotPtr robot = randomTree(modules, 77 + static_cast<std::uint64_t>(modules), cad::defaultModule());
     expectCppOutcome(robot, 0.1 * (2 * modules + 6), std::to_string(modules) + " modules");
   }
+}
+
+// Every shipped robot on emulated MCUs, one ctest each: run as `discover --emulate-modules` runs
+// them (until every module has held its key for five communication steps), every module's key,
+// signature, local ID, role, root, discovery step and gait origin are those of the C++ hormone
+// controller with the same gait tables (the firmware's ELF is built with gaits/tree).
+class EmulatedShippedRobot : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EmulatedShippedRobot, EveryModuleFindsTheCppKeyLocalIdAndRole) {
+  const RobotPtr robot = loadRobotFile(kSource / "robots" / (GetParam() + ".xml")).robot;
+  const auto cpp = runProtocolDry(robot, ModuleProgramSetup{Protocol::tree(), shippedTreeGaits()});
+  ASSERT_TRUE(cpp.settled);
+  app::EmulatedModulesController emulated(robot, app::emulatedModulesSetup(*robot, kElf, 0, 1, true));
+  std::vector<double> targets(static_cast<size_t>(robot->moduleCount()));
+  std::vector<ModuleStatus> found;
+  int stable = 0;
+  long step = 1;
+  for (; step <= dryRunStepLimit(*robot) && stable < 5; ++step) {
+    emulated.jointTargets(ControlTick{step, static_cast<double>(step + 1) * EmulatedModules::kCommunicationPeriod,
+                                      EmulatedModules::kCommunicationPeriod},
+                          RobotSensors{}, targets);
+    auto now = emulated.statuses();
+    const bool keyed = std::all_of(now.begin(), now.end(), [](const ModuleStatus& m) { return m.key.has_value(); });
+    stable = keyed && now == found ? stable + 1 : 0;
+    found = std::move(now);
+  }
+  ASSERT_EQ(stable, 5) << "the modules' keys did not settle in " << step << " communication steps";
+  ASSERT_EQ(found.size(), cpp.modules.size());
+  for (size_t i = 0; i < found.size(); ++i) {
+    SCOPED_TRACE("module " + std::to_string(i));
+    const ModuleStatus& c = cpp.modules[i];
+    ASSERT_TRUE(c.key && c.localId);
+    EXPECT_EQ(found[i].key, c.key);
+    EXPECT_EQ(found[i].configuration, c.configuration);
+    EXPECT_EQ(found[i].localId, c.localId);
+    EXPECT_EQ(found[i].role, c.role);
+    EXPECT_EQ(found[i].isHead, c.isHead);
+    EXPECT_EQ(found[i].discoveredStep, c.discoveredStep);
+    EXPECT_EQ(found[i].gait, c.gait);
+  }
+}
+
+std::vector<std::string> shippedRobots() {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(kSource / "robots"))
+    if (entry.path().extension() == ".xml") names.push_back(entry.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, EmulatedShippedRobot, ::testing::ValuesIn(shippedRobots()),
+                         [](const ::testing::TestParamInfo<std::string>& robot) {
+                           std::string name = robot.param;
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
+
+TEST(EmulatedShippedRobots, AreTheRobotsFolder) {
+  EXPECT_GE(shippedRobots().size(), 6u);  // a robots/ folder read wrongly would leave no ctest
+}
+
+// Frame by frame, the joint targets of the emulated modules (their servo pulses, read as the
+// simulator reads them) against the C++ module program's, in lock step on exact clocks: both run the
+// same table's sinusoid on the same time. The firmware writes a new pulse every 20 ms servo frame
+// (its gait's time at frame m is m × 20 ms; in a communication frame after the communication step,
+// up to 14 ms into the frame) and the C++ controller a target every 5 ms control step, so each
+// frame's pulse, read at the frame's last control step (15 ms in), is compared with the C++ target
+// at the frame's own time. The pulse has 0.5 µs steps over the 1856 µs of 180°, 0.0485° a step: a
+// rounded pulse is within half a step (0.0243°) of its angle, and the firmware's float arithmetic
+// adds about 1e-4°.
+void expectCppJointTargets(const RobotPtr& robot, double seconds, const std::string& what) {
+  SCOPED_TRACE(what);
+  constexpr double kPulsePrecisionDeg = 0.5 * 0.5 * 180.0 / (2400 - 544) + 1e-3;
+  constexpr double kDt = 0.005;
+  constexpr long kStepsPerFrame = 4, kStepsPerCommunication = 20;
+  HormoneController cpp(robot, ModuleProgramSetup{Protocol::tree(), shippedTreeGaits()});
+  app::EmulatedModulesController emulated(robot, app::emulatedModulesSetup(*robot, kElf, 0, 1, true));
+  const auto n = static_cast<size_t>(robot->moduleCount());
+  std::vector<double> cppTargets(n), cppAtFrame(n), emulatedTargets(n);
+  std::vector<int> compared(n, 0);
+  double largest = 0;
+  const long steps = std::lround(seconds / kDt);
+  for (long k = 0; k < steps; ++k) {
+    const ControlTick tick{k, static_cast<double>(k) * kDt, kDt};
+    if (k % kStepsPerCommunication == 0) cpp.communicate(k / kStepsPerCommunication, tick, RobotSensors{});
+    cpp.jointTargets(tick, RobotSensors{}, cppTargets);
+    if (k % kStepsPerCommunication == 0) cpp.deliver(k / kStepsPerCommunication);
+    emulated.jointTargets(tick, RobotSensors{}, emulatedTargets);
+    if (k % kStepsPerFrame == 0) cppAtFrame = cppTargets;
+    if (k % kStepsPerFrame != kStepsPerFrame - 1) continue;
+    const auto statuses = emulated.statuses();
+    for (size_t i = 0; i < n; ++i) {
+      // The firmware has its parameters one communication step after the C++ module (its first
+      // step ends at 100 ms, the C++ one at 0): compare where both drive their joints.
+      if (!statuses[i].parameters || !cpp.status(i).parameters) continue;
+      EXPECT_NEAR(emulatedTargets[i], cppAtFrame[i], kPulsePrecisionDeg)
+          << "module " << i << ", the frame at " << tick.time - (kStepsPerFrame - 1) * kDt << " s";
+      largest = std::max(largest, std::abs(emulatedTargets[i] - cppAtFrame[i]));
+      ++compared[i];
+    }
+  }
+  const int frames = static_cast<int>(steps / kStepsPerFrame);
+  for (size_t i = 0; i < n; ++i) EXPECT_GT(compared[i], frames - 50) << "module " << i << " ran no gait";
+  ::testing::Test::RecordProperty("largest_difference_deg", std::to_string(largest));
+}
+
+TEST(EmulatedModules, JointTargetsAreTheCppProgramsFrameByFrame) {
+  const RobotPtr tripod = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
+  expectCppJointTargets(tripod, 3.0, "tripod, its table");
+  // A shape without a table: the default gait, its phases derived from the tree by every module.
+  expectCppJointTargets(randomTree(9, 4, cad::defaultModule()), 3.0, "random tree of 9, the default gait");
 }
 
 TEST(EmulatedModules, TheTripodsModulesRunTheirTablesGait) {
@@ -127,11 +248,12 @@ TEST(EmulatedModules, RefusesWhatIsNotTheModuleFirmware) {
   }
 }
 
-// `simulate --emulate-modules`: the issue's own command, shortened: the tripod's seven MCUs find the
-// C++ keys through their UARTs and walk it within 5 % of the C++ module program's speed.
+// `simulate --emulate-modules`: the tripod's seven MCUs find the C++ keys through their UARTs and
+// walk it within 1 % of the C++ module program's speed over the 30 s of docs/hardware.md's table
+// (measured: 12.287 against 12.367 cm/s, -0.6 %).
 TEST(EmulatedModulesCli, SimulateWalksTheTripodAsTheCppProgramDoes) {
   const std::string tripod = (kSource / "robots/multidof-7-tripod.xml").string() + " --gaits " +
-                             (kSource / "gaits/tree").string() + " --time 10 --json";
+                             (kSource / "gaits/tree").string() + " --time 30 --json";
   const auto emulated = testing::runCli("simulate " + tripod + " --emulate-modules");
   ASSERT_EQ(emulated.exitCode, 0) << emulated.out;
   const auto e = nlohmann::json::parse(emulated.out);
@@ -151,7 +273,7 @@ TEST(EmulatedModulesCli, SimulateWalksTheTripodAsTheCppProgramDoes) {
   }
   const double speed = c["speed_cm_s"].get<double>();
   EXPECT_GT(speed, 5.0);
-  EXPECT_NEAR(e["speed_cm_s"].get<double>(), speed, 0.05 * speed);
+  EXPECT_NEAR(e["speed_cm_s"].get<double>(), speed, 0.01 * speed);
 }
 
 // A scenario on emulated modules: the detach cuts the link's wires and the attach wires the new
