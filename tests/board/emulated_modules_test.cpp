@@ -280,16 +280,11 @@ TEST(EmulatedModulesCli, SimulateWalksTheTripodAsTheCppProgramDoes) {
 // pair (the moved part's IMUs read their new orientation); what the modules then find is what the
 // C++ controller's modules find in the same scenario.
 TEST(EmulatedModulesCli, ScenariosCutAndWireTheLinksAsTheCppControllerSeesThem) {
-  // The tail tip moves to the right limb's tip (scenarios/move-tail-tip.txt) at 5 s rather than 4 s:
-  // the servos take a new pulse every 20 ms, so the limb is not quite where the C++ run has it, and
-  // at 4 s the attach would put the tip into the floor.
-  testing::TempDir dir("hormodular-emulated-scenarios");
-  std::ofstream(dir.path() / "move-tail-tip.txt") << "2 detach 1 front\n5 attach 5 front 4 back 0\n";
   const std::string run = "simulate " + (kSource / "robots/multidof-7-tripod.xml").string() + " --gaits " +
                           (kSource / "gaits/tree").string() + " --gaits " +
                           (kSource / "gaits/reconfiguration").string() + " --json --scenario ";
   for (const std::string& scenario : {(kSource / "scenarios/tripod-loses-tail.txt").string() + " --time 14",
-                                      (dir.path() / "move-tail-tip.txt").string() + " --time 8"}) {
+                                      (kSource / "scenarios/move-tail-tip.txt").string() + " --time 8"}) {
     SCOPED_TRACE(scenario);
     const std::string command = run + scenario;
     const auto emulated = testing::runCli(command + " --emulate-modules");
