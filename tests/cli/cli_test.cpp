@@ -351,19 +351,24 @@ TEST(CliHormones, TheCpgReportsPhaseLockingAndItsBadInputsNameTheirPlace) {
   hormodular::testing::writeAll(folder / "gait-model.txt", "cpg\n");  // but the tables have no K column
   r = run("simulate " + tripod + mine);
   EXPECT_EQ(r.exitCode, 1);
-  EXPECT_NE(r.out.find("multidof-7-tripod.txt:5: the header declares 4 columns; this table has 5 (ID A O Phi K"),
+  EXPECT_NE(r.out.find("multidof-7-tripod.txt:1: the header names the columns ID A O Phi; they are read as ID A O "
+                       "Phi K (ID A O Phi K: gait model cpg)"),
             std::string::npos)
       << r.out;
   std::filesystem::remove(folder / "gait-model.txt");  // a sinusoid folder again, with a cpg table in it
   std::string table = hormodular::testing::readAll(folder / "multidof-7-tripod.txt");
   table.replace(table.find("# columns: 4"), 12, "# columns: 5");
+  table.replace(table.find("Columns: ID A O Phi"), 19, "Columns: ID A O Phi K");
   std::string withK;
   std::istringstream lines(table);
   for (std::string line; std::getline(lines, line);) withK += line + (line.rfind('#', 0) == 0 ? "" : " 8") + "\n";
   hormodular::testing::writeAll(folder / "multidof-7-tripod.txt", withK);
   r = run("simulate " + tripod + mine);
   EXPECT_EQ(r.exitCode, 1);
-  EXPECT_NE(r.out.find("this table has 4 (ID A O Phi: gait model sinusoid)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the header names the columns ID A O Phi K; they are read as ID A O Phi (ID A O Phi: gait "
+                       "model sinusoid)"),
+            std::string::npos)
+      << r.out;
   hormodular::testing::writeAll(folder / "gait-model.txt",
                                 "cpg\n");  // now it is a cpg folder: it runs as one, never as a sinusoid
   EXPECT_EQ(run("simulate " + tripod + mine).exitCode, 0);
