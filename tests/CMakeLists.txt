@@ -134,7 +134,7 @@ else()
   hormodular_skipped_test(sources_are_formatted "clang-format (clang-format-14) is not installed")
 endif()
 
-hormodular_test(study_tests study/statistics_test.cpp study/study_test.cpp)
+hormodular_test(study_tests study/statistics_test.cpp study/study_test.cpp study/study_kill_test.cpp)
 target_link_libraries(study_tests PRIVATE hormodular_study SQLite::SQLite3)
 add_dependencies(study_tests hormodular_evolve_program)
 

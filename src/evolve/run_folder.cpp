@@ -136,6 +136,62 @@ void checkGaitFilesFree(const KeyedGait& keyed, const fs::path& folder, const st
       throw refuse(entry.path(), "a thesis-protocol run's folder would read this gait table as its own");
 }
 
+namespace {
+
+// OutputFile's temporary beside `name`: "." + name + ".part-" + PID + "-" + counter + extension.
+bool isTemporaryOf(const std::string& file, const std::string& name) {
+  const std::string prefix = "." + name + ".part-";
+  if (!file.starts_with(prefix)) return false;
+  const std::string rest = file.substr(prefix.size());
+  const std::string extension = fs::path(name).extension().string();
+  if (!rest.ends_with(extension)) return false;
+  const std::string numbers = rest.substr(0, rest.size() - extension.size());
+  const std::size_t dash = numbers.find('-');
+  auto digits = [](const std::string& t) {
+    return !t.empty() && std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  return dash != std::string::npos && digits(numbers.substr(0, dash)) && digits(numbers.substr(dash + 1));
+}
+
+bool isTemporaryOfAny(const std::string& file, const std::vector<std::string>& names) {
+  return std::any_of(names.begin(), names.end(), [&](const std::string& name) { return isTemporaryOf(file, name); });
+}
+
+}  // namespace
+
+void removeStaleTemporaries(const fs::path& folder, const std::vector<std::string>& names) {
+  std::error_code ec;
+  std::vector<fs::path> stale;
+  for (const auto& entry : fs::directory_iterator(folder, ec))
+    if (entry.is_regular_file(ec) && isTemporaryOfAny(entry.path().filename().string(), names))
+      stale.push_back(entry.path());
+  for (const auto& file : stale) fs::remove(file, ec);
+}
+
+std::vector<std::string> runFileNames(const KeyedGait& keyed) {
+  std::vector<std::string> names(std::begin(kRunFiles), std::end(kRunFiles));
+  for (const auto& file : keyedGaitOutputs(keyed, fs::path())) names.push_back(file.filename().string());
+  return names;
+}
+
+void removeUnfinishedRunStart(const fs::path& folder, const KeyedGait& keyed) {
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) return;
+  const std::vector<std::string> names = runFileNames(keyed);
+  std::vector<fs::path> ours;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    const std::string file = entry.path().filename().string();
+    if (file == FolderLock::kFileName) continue;
+    const bool regular = entry.is_regular_file(ec) && !entry.is_symlink(ec);
+    if (!regular || (std::find(names.begin(), names.end(), file) == names.end() && !isTemporaryOfAny(file, names)))
+      throw Error({entry.path().string(), 0},
+                  "is in the folder of a run that never finished its first generation, and no run wrote it; "
+                  "move it away to let the run start again");
+    ours.push_back(entry.path());
+  }
+  for (const auto& file : ours) fs::remove(file);
+}
+
 // Folders create_directories() is about to make for `folder`, the innermost first.
 std::vector<fs::path> missingFolders(const fs::path& folder) {
   std::vector<fs::path> missing;

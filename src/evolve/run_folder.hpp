@@ -32,6 +32,16 @@ std::vector<std::filesystem::path> runOutputs(const std::filesystem::path& folde
 // a file left there would be read as one of the run's gaits.
 void checkGaitFilesFree(const KeyedGait& keyed, const std::filesystem::path& folder,
                         const std::vector<std::filesystem::path>& removed);
+// Removes the temporary files (.NAME.part-PID-N…, OutputFile's) a killed process left beside the
+// files `names` of `folder`. Only for a folder this process has locked: nobody else writes there.
+void removeStaleTemporaries(const std::filesystem::path& folder, const std::vector<std::string>& names);
+// The names of every file a run keyed like `keyed` writes into its folder.
+std::vector<std::string> runFileNames(const KeyedGait& keyed);
+// What a run killed before its first checkpoint left in `folder` (run.json, robot.xml, a log, gait
+// tables, half-written temporaries of them): removed, so that the run can start again there. Any
+// other file is an Error naming it, before anything is removed. Only for a folder this process has
+// locked.
+void removeUnfinishedRunStart(const std::filesystem::path& folder, const KeyedGait& keyed);
 // Folders create_directories() is about to make for `folder`, the innermost first.
 std::vector<std::filesystem::path> missingFolders(const std::filesystem::path& folder);
 

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "hormodular/error.hpp"
+#include "util/kill_point.hpp"
 
 namespace hormodular::study {
 
@@ -116,8 +117,10 @@ Transaction::~Transaction() {
   if (!done_) sqlite3_exec(db_.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
 }
 void Transaction::commit() {
+  killPointForTests();
   db_.exec("COMMIT");
   done_ = true;
+  killPointForTests();
 }
 
 }  // namespace hormodular::study

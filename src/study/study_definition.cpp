@@ -89,14 +89,6 @@ std::string resolveTerrainFile(const std::string& spec, const StudyReader& reade
   return prefix + reader.relative(path).string() + (end == std::string::npos ? "" : spec.substr(end));
 }
 
-// The part of a cell name a terrain spec gives: its letters, digits, dots and dashes.
-std::string slug(const std::string& spec) {
-  std::string out;
-  for (const char c : spec)
-    out += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_') ? c : '-';
-  return out;
-}
-
 std::string fnv1a(const std::string& text) {
   std::uint64_t h = 14695981039346656037ull;
   for (const unsigned char c : text) h = (h ^ c) * 1099511628211ull;
@@ -105,7 +97,27 @@ std::string fnv1a(const std::string& text) {
   return buffer;
 }
 
+// A list key's entries, refused when there are more than `most` (before any is looked at).
+const json& boundedList(const StudyReader& reader, const json& list, const std::string& key, std::size_t most,
+                        const std::string& what) {
+  if (list.is_array() && list.size() > most)
+    reader.fail(key, std::to_string(list.size()) + " " + what + " is more than a study runs (at most " +
+                         std::to_string(most) + ")");
+  return list;
+}
+
 }  // namespace
+
+std::string folderNameOf(const std::string& text) {
+  std::string out;
+  for (const char c : text)
+    out += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_') ? c : '-';
+  for (char& c : out) {
+    if (c != '.') break;
+    c = '-';
+  }
+  return out;
+}
 
 StudyDefinition readStudyFile(const fs::path& file) {
   const StudyReader reader(file);
@@ -114,6 +126,8 @@ StudyDefinition readStudyFile(const fs::path& file) {
   reader.checkKeys(j, kTopKeys, "");
   StudyDefinition d;
   d.file = file;
+
+  // First every key, cheaply: no file is read and nothing is expanded until all of them are right.
   if (!j.contains("name")) reader.fail("name", "missing: a study has a name");
   d.name = reader.text(j["name"], "name");
 
@@ -130,6 +144,11 @@ StudyDefinition readStudyFile(const fs::path& file) {
     c.evaluationTime = reader.number(evolve["eval_time"], "evolve.eval_time", evaluationTimeRule());
   if (evolve.contains("algorithm")) c.algorithm = reader.text(evolve["algorithm"], "evolve.algorithm");
   const std::string bounds = evolve.contains("bounds") ? reader.text(evolve["bounds"], "evolve.bounds") : "";
+  try {
+    if (!bounds.empty()) GenotypeBounds::parse(bounds);
+  } catch (const Error& e) {
+    reader.fail("evolve.bounds", e.message());
+  }
 
   const json options = j.value("options", json::object());
   if (!options.is_object()) reader.fail("options", "must be an object");
@@ -148,11 +167,11 @@ StudyDefinition readStudyFile(const fs::path& file) {
     reader.fail("options.physics", "\"" + physics + "\" is not a physics preset (" + names + ")");
   }
   c.settings = *preset;
-  if (options.contains("settings"))
-    c.settings = readSettingsFile(reader.relative(reader.text(options["settings"], "options.settings")), c.settings);
+  const std::string settingsFile =
+      options.contains("settings") ? reader.text(options["settings"], "options.settings") : "";
 
   if (!j.contains("robots")) reader.fail("robots", "missing: a study needs at least one robot");
-  const json& robots = j["robots"];
+  const json& robots = boundedList(reader, j["robots"], "robots", kMaxRobots, "robots");
   if (!robots.is_array() || robots.empty()) reader.fail("robots", "must be a non-empty list of robot files");
   for (std::size_t i = 0; i < robots.size(); ++i) {
     const std::string key = "robots[" + std::to_string(i) + "]";
@@ -162,23 +181,19 @@ StudyDefinition readStudyFile(const fs::path& file) {
       reader.checkKeys(robots[i], kRobotKeys, key);
       if (!robots[i].contains("file")) reader.fail(key + ".file", "missing: the robot file");
       robot.given = reader.text(robots[i]["file"], key + ".file");
-      if (robots[i].contains("bounds")) robot.bounds = reader.text(robots[i]["bounds"], key + ".bounds");
+      if (robots[i].contains("bounds")) {
+        robot.bounds = reader.text(robots[i]["bounds"], key + ".bounds");
+        try {
+          GenotypeBounds::parse(robot.bounds);
+        } catch (const Error& e) {
+          reader.fail(key + ".bounds", e.message());
+        }
+      }
     } else {
       robot.given = reader.text(robots[i], key);
     }
     robot.file = reader.relative(robot.given);
-    try {
-      robot.xml = readTextFile(robot.file);
-      parseRobotXml(robot.xml, robot.file.string(), robot.file.parent_path());
-      if (!robot.bounds.empty()) GenotypeBounds::parse(robot.bounds);
-    } catch (const Error& e) {
-      throw Error({file.string(), 0}, "\"" + key + "\": " + e.what());
-    }
-    robot.name = robot.file.stem().string();
-    for (const auto& other : d.robots)
-      if (other.name == robot.name)
-        reader.fail(key, "two robots are named " + robot.name + " (" + other.given + " and " + robot.given +
-                             "): their cells would share a folder");
+    robot.name = folderNameOf(robot.file.stem().string());
     d.robots.push_back(std::move(robot));
   }
 
@@ -187,35 +202,69 @@ StudyDefinition readStudyFile(const fs::path& file) {
   for (const auto& model : d.gaitModels)
     if (!models.contains(model))
       reader.fail("gait_models", "\"" + model + "\" is not a gait model (" + models.namesText() + ")");
+  if (j.contains("terrains")) boundedList(reader, j["terrains"], "terrains", kMaxTerrains, "terrains");
   d.terrains = reader.texts(j, "terrains", {"flat"});
-  for (std::size_t i = 0; i < d.terrains.size(); ++i) {
-    try {
-      parseTerrain(resolveTerrainFile(d.terrains[i], reader), "\"terrains[" + std::to_string(i) + "]\"");
-    } catch (const Error& e) {
-      throw Error({file.string(), 0}, e.what());
-    }
-  }
 
   if (!j.contains("seeds")) reader.fail("seeds", "missing: every seed is one run of each cell");
-  const json& seeds = j["seeds"];
+  const json& seeds = boundedList(reader, j["seeds"], "seeds", kMaxSeeds, "seeds");
   if (!seeds.is_array() || seeds.empty()) reader.fail("seeds", "must be a non-empty list of whole numbers");
+  std::set<unsigned> seen;
   for (std::size_t i = 0; i < seeds.size(); ++i) {
     const auto seed = static_cast<unsigned>(reader.number(seeds[i], "seeds[" + std::to_string(i) + "]", seedRule()));
-    for (const unsigned s : d.seeds)
-      if (s == seed) reader.fail("seeds", "seed " + std::to_string(seed) + " is listed twice");
+    if (!seen.insert(seed).second) reader.fail("seeds", "seed " + std::to_string(seed) + " is listed twice");
     d.seeds.push_back(seed);
   }
+  const std::size_t runs = d.robots.size() * d.gaitModels.size() * d.terrains.size() * d.seeds.size();
+  if (runs > kMaxRuns)
+    reader.fail("seeds", std::to_string(d.robots.size()) + " robots x " + std::to_string(d.gaitModels.size()) +
+                             " gait models x " + std::to_string(d.terrains.size()) + " terrains x " +
+                             std::to_string(d.seeds.size()) + " seeds make " + std::to_string(runs) +
+                             " runs, more than a study runs (at most " + std::to_string(kMaxRuns) + ")");
 
+  for (std::size_t r = 0; r < d.robots.size(); ++r)
+    for (std::size_t o = 0; o < r; ++o)
+      if (d.robots[o].name == d.robots[r].name)
+        reader.fail("robots[" + std::to_string(r) + "]", "two robots are named " + d.robots[r].name + " (" +
+                                                             d.robots[o].given + " and " + d.robots[r].given +
+                                                             "): their cells would share a folder");
   for (std::size_t r = 0; r < d.robots.size(); ++r)
     for (const auto& model : d.gaitModels)
       for (const auto& terrain : d.terrains) {
-        StudyCell cell{d.robots[r].name + "/" + model + "/" + slug(terrain), r, model, terrain};
+        StudyCell cell{d.robots[r].name + "/" + model + "/" + folderNameOf(terrain), r, model, terrain};
         for (const auto& other : d.cells)
           if (other.name == cell.name)
             reader.fail("terrains", "two terrains make the same cell name " + cell.name + " (\"" + other.terrain +
                                         "\" and \"" + terrain + "\")");
         d.cells.push_back(cell);
       }
+
+  // Then the files the keys name, each read once and fingerprinted by its content.
+  if (!settingsFile.empty()) {
+    const fs::path settings = reader.relative(settingsFile);
+    c.settings = readSettingsFile(settings, c.settings);
+    d.inputs.push_back({"options.settings", settingsFile, settings, fnv1a(readFileBytes(settings))});
+  }
+  for (std::size_t i = 0; i < d.robots.size(); ++i) {
+    const std::string key = "robots[" + std::to_string(i) + "]";
+    StudyRobot& robot = d.robots[i];
+    try {
+      robot.xml = readTextFile(robot.file);
+      parseRobotXml(robot.xml, robot.file.string(), robot.file.parent_path());
+    } catch (const Error& e) {
+      throw Error({file.string(), 0}, "\"" + key + "\": " + e.what());
+    }
+    d.inputs.push_back({key, robot.given, robot.file, fnv1a(robot.xml)});
+  }
+  for (std::size_t i = 0; i < d.terrains.size(); ++i) {
+    const std::string key = "terrains[" + std::to_string(i) + "]";
+    try {
+      const Terrain terrain = parseTerrain(resolveTerrainFile(d.terrains[i], reader), "\"" + key + "\"");
+      if (terrain.kind == TerrainKind::Heightmap)
+        d.inputs.push_back({key, d.terrains[i], terrain.file, fnv1a(readFileBytes(terrain.file))});
+    } catch (const Error& e) {
+      throw Error({file.string(), 0}, e.what());
+    }
+  }
   for (const auto& cell : d.cells) {
     try {
       validateEvolutionConfig(d.configFor(cell, d.seeds.front()));
@@ -268,6 +317,9 @@ std::string StudyDefinition::fingerprint() const {
                  {"eval_time", base.evaluationTime},
                  {"bounds", base.bounds.toString()}};
   j["options"] = {{"protocol", protocolName(base.protocol)}, {"settings", settingsObject(base.settings)}};
+  // Every file the runs read, by its content (round 3's studies recorded the robots' only).
+  for (const auto& input : inputs)
+    j["inputs"].push_back({{"key", input.key}, {"file", input.given}, {"content_fnv1a", input.contentHash}});
   return j.dump(2);
 }
 

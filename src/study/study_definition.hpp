@@ -19,6 +19,15 @@ struct StudyRobot {
   std::string bounds;          // its own gene bounds, or the study's
 };
 
+// A file a study's runs read (a robot, a heightmap, a settings file), by its content when the study
+// was read: a resumed study whose inputs changed is refused, naming the file.
+struct StudyInput {
+  std::string key;             // the study file's key naming it: "robots[0]", "terrains[1]", "options.settings"
+  std::string given;           // as the study file names it
+  std::filesystem::path file;  // resolved against the study file's folder
+  std::string contentHash;     // FNV-1a of its bytes
+};
+
 struct StudyCell {
   std::string name;  // ROBOT/GAIT_MODEL/TERRAIN: the folder under runs/ too
   std::size_t robot = 0;
@@ -35,6 +44,7 @@ struct StudyDefinition {
   std::vector<unsigned> seeds;
   EvolutionConfig base;  // algorithm, population, generations, time, bounds, settings, protocol
   std::vector<StudyCell> cells;
+  std::vector<StudyInput> inputs;
 
   // The configuration of one replicate: the cell's robot bounds, gait model and terrain, the seed.
   EvolutionConfig configFor(const StudyCell& cell, unsigned seed) const;
@@ -52,9 +62,19 @@ struct StudyDefinition {
   std::string fingerprint() const;
 };
 
+// At most this many seeds, robots, terrains and runs in one study: a list longer than that is a
+// mistake, refused before any work.
+inline constexpr std::size_t kMaxSeeds = 10000, kMaxRobots = 1000, kMaxTerrains = 1000, kMaxRuns = 100000;
+
+// The part of a cell name, and of its folder, that a robot file's stem or a terrain spec gives:
+// letters, digits, `.`, `-` and `_`, every other character a `-`, and a leading `.` a `-` (so that
+// no name is `.`, `..` or hidden, and none reaches outside the study folder's runs/).
+std::string folderNameOf(const std::string& text);
+
 // Reads and checks a study file: an Error naming the file and the key for anything unknown, missing
 // or out of range, a robot that does not load, a gait model or terrain that does not exist, an empty
-// or repeated seed list, two cells with one name.
+// or repeated seed list, two cells with one name. Every key is checked (cheaply: no file is read)
+// before the robots, heightmaps and settings it names are read.
 StudyDefinition readStudyFile(const std::filesystem::path& file);
 
 }  // namespace hormodular::study

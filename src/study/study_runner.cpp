@@ -8,7 +8,10 @@
 
 #include "evolve/run_folder.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/gait/gait_model.hpp"
 #include "hormodular/gait/genotype.hpp"
+#include "hormodular/hormones/keyed_gait.hpp"
+#include "hormodular/topology/robot_description.hpp"
 #include "study/study_database.hpp"
 
 namespace hormodular::study {
@@ -24,22 +27,64 @@ double processCpuSeconds() {
   return seconds(usage.ru_utime) + seconds(usage.ru_stime);
 }
 
-// The first top-level key whose value differs between two fingerprints, for the refusal.
-std::string firstDifference(const std::string& a, const std::string& b) {
+// Why `study` is not the study a database recorded (`recorded`, its fingerprint): an Error naming the
+// input file that changed, or the study file and the first key that differs; none when it is the same.
+std::optional<Error> studyDifference(const std::string& recorded, const StudyDefinition& study,
+                                     const fs::path& databaseFile) {
+  nlohmann::json was, now = nlohmann::json::parse(study.fingerprint());
   try {
-    const auto ja = nlohmann::json::parse(a), jb = nlohmann::json::parse(b);
-    for (const auto& [key, value] : ja.items())
-      if (!jb.contains(key) || jb[key] != value) return key;
+    was = nlohmann::json::parse(recorded);
   } catch (const std::exception&) {
+    return Error({databaseFile.string(), 0}, "its study definition cannot be read");
   }
-  return "definition";
+  if (!was.contains("inputs")) now.erase("inputs");  // a round-3 study recorded its robots' content only
+  if (was == now) return std::nullopt;
+  auto changed = [&](const fs::path& file, const std::string& key) {
+    return Error({file.string(), 0}, "(" + key + " of " + study.file.string() +
+                                         ") changed since the study began: its content is not what " +
+                                         databaseFile.string() +
+                                         " recorded, and --resume would run the rest of the study on other "
+                                         "inputs; restore it, or start a new study in a new folder");
+  };
+  if (was.contains("inputs") && was["inputs"].is_array())
+    for (const auto& input : study.inputs)
+      for (const auto& w : was["inputs"])
+        if (w.is_object() && w.value("key", "") == input.key && w.value("file", "") == input.given &&
+            w.value("content_fnv1a", "") != input.contentHash)
+          return changed(input.file, input.key);
+  if (was.contains("robots") && was["robots"].is_array() && was["robots"].size() == study.robots.size())
+    for (std::size_t i = 0; i < study.robots.size(); ++i) {
+      const auto& w = was["robots"][i];
+      if (w.is_object() && w.value("file", "") == study.robots[i].given &&
+          w.value("content_fnv1a", "") != now["robots"][i]["content_fnv1a"])
+        return changed(study.robots[i].file, "robots[" + std::to_string(i) + "]");
+    }
+  std::string key = "definition";
+  for (const auto& [k, value] : was.items())
+    if (!now.contains(k) || now[k] != value) {
+      key = k;
+      break;
+    }
+  if (key == "definition")
+    for (const auto& [k, value] : now.items())
+      if (!was.contains(k)) {
+        key = k;
+        break;
+      }
+  return Error({databaseFile.string(), 0}, "holds another study than " + study.file.string() + " (its \"" + key +
+                                               "\" differs); --resume continues the study it was made from");
 }
 
-// The folder's files a run made before its first checkpoint (killed while it was being made):
-// they are ours, and a new run starts in their place.
-void removeUnfinishedStart(const fs::path& runFolder) {
-  if (fs::exists(runFolder / "checkpoint.bin")) return;
-  for (const char* file : {"run.json", "robot.xml", "settings.json"}) fs::remove(runFolder / file);
+// Whether `file` is a database a kill left before its schema was committed: no table, no version.
+bool isUnmadeDatabase(const fs::path& file) {
+  try {
+    Database db(file, Database::Mode::ReadWrite);
+    Statement tables = db.prepare("SELECT count(*) FROM sqlite_master");
+    Statement version = db.prepare("PRAGMA user_version");
+    return tables.step() && tables.integer(0) == 0 && version.step() && version.integer(0) == 0;
+  } catch (const Error&) {
+    return false;  // not a database at all: refused as such where it is opened
+  }
 }
 
 class StudyRunner {
@@ -66,15 +111,29 @@ class StudyRunner {
     const fs::path databaseFile = folder_ / kDatabaseFile;
     if (options_.resume) {
       if (!fs::is_directory(folder_)) throw Error({folder_.string(), 0}, "no study folder to resume");
-      if (!fs::exists(databaseFile))
-        throw Error({folder_.string(), 0}, "holds no study (no study.sqlite): start it without --resume");
       lock_ = std::make_unique<FolderLock>(folder_);
-      database_.emplace(StudyDatabase::open(databaseFile, true));
-      const std::string recorded = database_->fingerprint();
-      if (recorded != study_.fingerprint())
-        throw Error({databaseFile.string(), 0}, "holds another study than " + study_.file.string() + " (its \"" +
-                                                    firstDifference(recorded, study_.fingerprint()) +
-                                                    "\" differs); --resume continues the study it was made from");
+      try {
+        if (fs::exists(databaseFile) && !isUnmadeDatabase(databaseFile)) {
+          database_.emplace(StudyDatabase::open(databaseFile, true));
+          if (auto refusal = studyDifference(database_->fingerprint(), study_, databaseFile)) throw *refusal;
+          writeStudyCopy();  // a study killed before it was written
+          return;
+        }
+        // Killed before its database was made, or while it was being made: it starts now.
+        for (const auto& entry : fs::directory_iterator(folder_)) {
+          const std::string name = entry.path().filename().string();
+          if (name != FolderLock::kFileName && !name.starts_with(kDatabaseFile))
+            throw Error({folder_.string(), 0}, "holds no study (no study.sqlite): start it without --resume");
+        }
+        for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(databaseFile.string() + suffix);
+        database_.emplace(StudyDatabase::create(databaseFile, study_));
+      } catch (...) {
+        database_.reset();
+        lock_->removeIfCreated();
+        throw;
+      }
+      if (options_.note) options_.note("starting the study: it was stopped before its database was made");
+      writeStudyCopy();
       return;
     }
     if (fs::exists(fs::symlink_status(folder_, ec)) && !fs::is_directory(folder_, ec))
@@ -101,7 +160,13 @@ class StudyRunner {
       for (const auto& f : made) fs::remove(f, ec);
       throw;
     }
-    writeFileAtomically(folder_ / "study.json", readTextFile(study_.file));
+    writeStudyCopy();
+  }
+
+  // study.json, the study file as it was given, unless a resumed study has it already.
+  void writeStudyCopy() {
+    removeStaleTemporaries(folder_, {"study.json"});
+    if (!fs::exists(folder_ / "study.json")) writeFileAtomically(folder_ / "study.json", readTextFile(study_.file));
   }
 
   const StudyCell& cellNamed(const std::string& name) const {
@@ -112,7 +177,18 @@ class StudyRunner {
 
   void runOne(const RunRow& row, const pagmo::bfe& evaluator) {
     const StudyCell& cell = cellNamed(row.cell);
+    const std::string expected = "runs/" + cell.name + "/" + std::to_string(row.seed);
+    if (row.folder != expected)
+      throw Error({(folder_ / kDatabaseFile).string(), 0}, "run " + std::to_string(row.id) + "'s folder is \"" +
+                                                               row.folder + "\", not the study's " + expected +
+                                                               "; the database was edited");
     const fs::path runFolder = folder_ / row.folder;
+    const StudyRobot& robot = study_.robots[cell.robot];
+    KeyedGait keyed = keyedConfiguration(parseRobotXml(robot.xml, robot.file.string(), robot.file.parent_path()).robot,
+                                         study_.base.protocol);
+    keyed.model = GaitModels().find(cell.gaitModel);
+    std::error_code ec;
+    if (fs::is_directory(runFolder, ec)) removeStaleTemporaries(runFolder, runFileNames(keyed));
     const double cpuStart = processCpuSeconds();
     auto cpu = [&] { return row.cpuSeconds + (processCpuSeconds() - cpuStart); };
     std::optional<EvolutionRun> run;
@@ -122,7 +198,7 @@ class StudyRunner {
         options_.note("resuming " + row.cell + " seed " + std::to_string(row.seed) + " at generation " +
                       std::to_string(run->generation()));
     } else {
-      removeUnfinishedStart(runFolder);
+      removeUnfinishedRunStart(runFolder, keyed);
       run.emplace(EvolutionRun::create(runFolder, study_.robots[cell.robot].file, study_.configFor(cell, row.seed),
                                        false, evaluator));
     }

@@ -3,6 +3,7 @@
 
 #include <fcntl.h>
 #include <locale.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -17,6 +18,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+
+#include "util/kill_point.hpp"
 
 namespace hormodular {
 
@@ -75,6 +78,15 @@ fs::path temporaryBeside(const fs::path& file, const std::string& kind) {
 
 }  // namespace
 
+void killPointForTests() {
+  static const long target = [] {
+    const char* text = std::getenv("HORMODULAR_TEST_KILL_AT");
+    return text ? std::strtol(text, nullptr, 10) : 0L;
+  }();
+  static std::atomic<long> reached{0};
+  if (target > 0 && ++reached == target) ::raise(SIGKILL);
+}
+
 void checkUtf8(std::string_view text, const std::string& file, const std::string& why) {
   const auto* bytes = reinterpret_cast<const unsigned char*>(text.data());
   const size_t size = text.size();
@@ -104,13 +116,24 @@ void checkUtf8(std::string_view text, const std::string& file, const std::string
   }
 }
 
+// Only regular files are read, checked before anything is: a FIFO would block the reader and a device
+// (/dev/zero) never end.
 std::string readFileBytes(const fs::path& file) {
-  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: opening a FIFO waits for a writer otherwise; a regular file reads as always.
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) throw Error({file.string(), 0}, "cannot open: " + systemError(errno));
   struct stat info {};
-  if (::fstat(fd, &info) != 0 || S_ISDIR(info.st_mode) || S_ISSOCK(info.st_mode)) {
+  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
+    const mode_t mode = info.st_mode;
     ::close(fd);
-    throw Error({file.string(), 0}, S_ISDIR(info.st_mode) ? "is a folder, not a file" : "is not a file");
+    throw Error({file.string(), 0}, S_ISDIR(mode)    ? "is a folder, not a file"
+                                    : S_ISFIFO(mode) ? "is a FIFO, not a file (reading it would wait for a writer)"
+                                    : S_ISCHR(mode) || S_ISBLK(mode) ? "is a device, not a file"
+                                                                     : "is not a regular file");
+  }
+  if (static_cast<std::uintmax_t>(info.st_size) > kMaxInputBytes) {
+    ::close(fd);
+    throw Error({file.string(), 0}, "is larger than 256 MiB: not a file hormodular reads");
   }
   std::string text;
   char buffer[1 << 16];
@@ -124,7 +147,7 @@ std::string readFileBytes(const fs::path& file) {
     }
     if (n == 0) break;
     text.append(buffer, static_cast<size_t>(n));
-    if (text.size() > kMaxInputBytes) {
+    if (text.size() > kMaxInputBytes) {  // a file that grows while it is read
       ::close(fd);
       throw Error({file.string(), 0}, "is larger than 256 MiB: not a file hormodular reads");
     }
@@ -252,7 +275,9 @@ void OutputFile::write(const std::string& content) {
     throw Error({target_.string(), 0}, "cannot write: " + systemError(saved));
   }
   if (::close(fd) != 0) throw Error({target_.string(), 0}, "cannot write: " + systemError(errno));
+  killPointForTests();  // the new content beside the file, not yet in its place
   commit();
+  killPointForTests();
 }
 
 void OutputFile::commit() {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sqlite3.h>
+#include <sys/stat.h>
 
 #include <nlohmann/json.hpp>
 
@@ -13,6 +14,7 @@
 #include "study/study_definition.hpp"
 #include "study/study_report.hpp"
 #include "study/study_runner.hpp"
+#include "study/study_testing.hpp"
 
 namespace hormodular::study {
 namespace {
@@ -119,6 +121,169 @@ TEST(StudyFile, CellsArePathsRelativeToTheStudyFileAndNamedForTheirFolders) {
   EXPECT_EQ(d.configFor(d.cells[1], 3).seed, 3u);
 }
 
+std::string runError(const std::function<void()>& work) {
+  try {
+    work();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(StudyFile, ARobotStemOfDotsOrOtherCharactersNamesAFolderInsideRunsAndTwoThatMeetAreRefused) {
+  TempDir dir("hormodular-study");
+  // "...xml" has the stem "..", "..xml" the stem ".", "a b.xml" a space.
+  for (const char* name : {"...xml", "..xml", "a b.xml", ".hidden.xml", "a-b.xml"})
+    fs::copy_file(kRobots + "multidof-7-tripod.xml", dir.path() / name);
+  nlohmann::json j = smallStudy();
+  j["gait_models"] = {"sinusoid"};
+  j["robots"] = {"...xml", "..xml", "a b.xml", ".hidden.xml"};
+  const StudyDefinition d = readStudyFile(writeStudy(dir, j));
+  ASSERT_EQ(d.cells.size(), 4u);
+  EXPECT_EQ(d.cells[0].name, "--/sinusoid/flat");
+  EXPECT_EQ(d.cells[1].name, "-/sinusoid/flat");
+  EXPECT_EQ(d.cells[2].name, "a-b/sinusoid/flat");
+  EXPECT_EQ(d.cells[3].name, "-hidden/sinusoid/flat");
+  j["robots"] = {"a b.xml", "a-b.xml"};
+  const std::string error = errorOf(writeStudy(dir, j));
+  EXPECT_NE(error.find("\"robots[1]\": two robots are named a-b (a b.xml and a-b.xml)"), std::string::npos) << error;
+
+  // The run of "...xml" goes under runs/, and nothing of the study outside its folder.
+  j["robots"] = {"...xml"};
+  j["seeds"] = {3};
+  j["evolve"] = {{"population", 5}, {"generations", 1}, {"eval_time", 0.2}};
+  const fs::path study = dir.path() / "in" / "study";
+  fs::create_directories(dir.path() / "in");
+  runStudy(readStudyFile(writeStudy(dir, j)), study, pagmo::bfe(ThreadEvaluator{1, nullptr}), StudyRunOptions{});
+  EXPECT_TRUE(fs::is_regular_file(study / "runs/--/sinusoid/flat/3/checkpoint.bin"));
+  std::set<std::string> top, besideTheStudy;
+  for (const auto& e : fs::directory_iterator(study)) top.insert(e.path().filename().string());
+  EXPECT_EQ(top, (std::set<std::string>{".hormodular.lock", "runs", "study.json", "study.sqlite"}));
+  for (const auto& e : fs::directory_iterator(dir.path() / "in")) besideTheStudy.insert(e.path().filename().string());
+  EXPECT_EQ(besideTheStudy, std::set<std::string>{"study"});
+}
+
+TEST(StudyFile, AbsurdCountsAreRefusedNamingTheKeyBeforeAnyFileIsRead) {
+  TempDir dir("hormodular-study");
+  nlohmann::json j = smallStudy();
+  j["seeds"] = nlohmann::json::array();
+  for (unsigned s = 0; s < 1000000; ++s) j["seeds"].push_back(s);
+  j["robots"] = {"not-read-yet.xml"};
+  std::string error = errorOf(writeStudy(dir, j));
+  EXPECT_NE(error.find("\"seeds\": 1000000 seeds is more than a study runs (at most 10000)"), std::string::npos)
+      << error;
+  // At the bound the seeds are checked in O(n log n), and another key's mistake comes before any
+  // robot file is read.
+  j["seeds"] = nlohmann::json::array();
+  for (unsigned s = 0; s < kMaxSeeds; ++s) j["seeds"].push_back(s);
+  j["gait_models"] = {"cgp"};
+  error = errorOf(writeStudy(dir, j));
+  EXPECT_NE(error.find("\"gait_models\": \"cgp\" is not a gait model"), std::string::npos) << error;
+  j["gait_models"] = {"sinusoid"};
+  j["seeds"][kMaxSeeds - 1] = 17;
+  error = errorOf(writeStudy(dir, j));
+  EXPECT_NE(error.find("\"seeds\": seed 17 is listed twice"), std::string::npos) << error;
+  j["seeds"][kMaxSeeds - 1] = kMaxSeeds - 1;
+  error = errorOf(writeStudy(dir, j));
+  EXPECT_NE(error.find("\"robots[0]\": "), std::string::npos) << error;  // only now the robot is read
+  // The product: 11 terrains x 10000 seeds.
+  j["terrains"] = nlohmann::json::array();
+  for (int t = 1; t <= 11; ++t) j["terrains"].push_back("slope:" + std::to_string(t));
+  error = errorOf(writeStudy(dir, j));
+  EXPECT_NE(error.find("\"seeds\": 1 robots x 1 gait models x 11 terrains x 10000 seeds make 110000 runs, more than "
+                       "a study runs (at most 100000)"),
+            std::string::npos)
+      << error;
+  j["terrains"] = nlohmann::json::array();
+  for (std::size_t t = 0; t <= kMaxTerrains; ++t) j["terrains"].push_back("slope:" + std::to_string(t));
+  error = errorOf(writeStudy(dir, j));
+  EXPECT_NE(error.find("\"terrains\": 1001 terrains is more than a study runs (at most 1000)"), std::string::npos)
+      << error;
+}
+
+// A FIFO would block the reader for ever and /dev/zero never end: refused before anything is read,
+// as the study file, a robot file, the settings file or a heightmap (through the CLI, with a
+// timeout: a reader that blocks fails the test instead of hanging it).
+TEST(StudyCli, SpecialFilesAsInputsAreRefusedWithoutBlocking) {
+  TempDir dir("hormodular-study-special");
+  ASSERT_EQ(::mkfifo((dir.path() / "fifo.xml").c_str(), 0600), 0);
+  ASSERT_EQ(::mkfifo((dir.path() / "fifo.csv").c_str(), 0600), 0);
+  fs::create_directories(dir.path() / "folder.json");
+  const std::string fifo = (dir.path() / "fifo.xml").string();
+  auto study = [&](const std::string& file) {
+    return testing::runShell("timeout 60 " + kEvolveBinary + " study " + file + " -o " + (dir.path() / "out").string());
+  };
+  auto refused = [&](const std::string& file, const std::string& message) {
+    const auto r = study(file);
+    EXPECT_EQ(r.exitCode, 1) << file << ": " << r.out;
+    EXPECT_NE(r.out.find(message), std::string::npos) << file << ": " << r.out;
+    EXPECT_FALSE(fs::exists(dir.path() / "out"));
+  };
+  refused(fifo, fifo + ": is a FIFO, not a file");
+  refused("/dev/zero", "/dev/zero: is a device, not a file");
+  refused((dir.path() / "folder.json").string(), "folder.json");
+  const std::vector<std::pair<std::string, std::function<void(nlohmann::json&)>>> inside = {
+      {"robots", [&](nlohmann::json& j) { j["robots"] = {fifo}; }},
+      {"/dev/zero", [&](nlohmann::json& j) { j["robots"] = {"/dev/zero"}; }},
+      {"options.settings",
+       [&](nlohmann::json& j) {
+         j["options"] = {{"settings", fifo}};
+       }},
+      {"terrains",
+       [&](nlohmann::json& j) { j["terrains"] = {"heightmap:" + (dir.path() / "fifo.csv").string() + ":1:1:0.01"}; }},
+  };
+  for (const auto& [what, edit] : inside) {
+    nlohmann::json j = smallStudy();
+    edit(j);
+    const fs::path file = writeStudy(dir, j);
+    const auto r = study(file.string());
+    EXPECT_EQ(r.exitCode, 1) << what << ": " << r.out;
+    EXPECT_TRUE(r.out.find("is a FIFO, not a file") != std::string::npos ||
+                r.out.find("is a device, not a file") != std::string::npos)
+        << what << ": " << r.out;
+    EXPECT_FALSE(fs::exists(dir.path() / "out"));
+  }
+}
+
+TEST(Study, AResumedStudyRefusesAnInputThatChangedNamingTheFile) {
+  TempDir dir("hormodular-study");
+  fs::copy_file(kRobots + "multidof-7-tripod.xml", dir.path() / "tripod.xml");
+  writeAll(dir.path() / "ground.csv", "0,0.5,0\n0.5,1,0.5\n0,0.5,0\n");
+  writeAll(dir.path() / "settings.json", "{\"timestep_s\": 0.002}");
+  nlohmann::json j = smallStudy();
+  j["robots"] = {"tripod.xml"};
+  j["gait_models"] = {"sinusoid"};
+  j["terrains"] = {"flat", "heightmap:ground.csv:1:1:0.005"};
+  j["seeds"] = {3};
+  j["evolve"] = {{"population", 5}, {"generations", 1}, {"eval_time", 0.2}};
+  j["options"] = {{"settings", "settings.json"}};
+  const fs::path file = writeStudy(dir, j);
+  const pagmo::bfe evaluator(ThreadEvaluator{1, nullptr});
+  StudyRunOptions resume;
+  resume.resume = true;
+  runStudy(readStudyFile(file), dir.path() / "out", evaluator, StudyRunOptions{});
+  const std::string before = testing::studyTablesOf(dir.path() / "out" / kDatabaseFile);
+  runStudy(readStudyFile(file), dir.path() / "out", evaluator, resume);  // the same inputs: resumes
+  struct Change {
+    fs::path file;
+    std::string key, edit;
+  };
+  for (const Change& c :
+       std::vector<Change>{{dir.path() / "ground.csv", "terrains[1]", "0,0.5,0\n0.5,0.9,0.5\n0,0.5,0\n"},
+                           {dir.path() / "settings.json", "options.settings", "{\"timestep_s\": 0.001}"},
+                           {dir.path() / "tripod.xml", "robots[0]", ""}}) {
+    const std::string original = readAll(c.file);
+    writeAll(c.file, c.edit.empty() ? original + "\n<!-- edited -->\n" : c.edit);
+    const std::string error = runError([&] { runStudy(readStudyFile(file), dir.path() / "out", evaluator, resume); });
+    EXPECT_EQ(
+        error.rfind(c.file.string() + ": (" + c.key + " of " + file.string() + ") changed since the study began", 0),
+        0u)
+        << error;
+    EXPECT_EQ(testing::studyTablesOf(dir.path() / "out" / kDatabaseFile), before);
+    writeAll(c.file, original);
+  }
+}
+
 struct StudyResult {
   std::vector<std::tuple<std::int64_t, std::int64_t, std::int64_t, double, double, double, double>> generations;
   std::vector<std::tuple<std::int64_t, std::string, double, std::int64_t>> runs;
@@ -214,15 +379,6 @@ TEST(Study, EveryRunIsTheEvolveRunOfItsCellAndSeedAndTheDatabaseHoldsItAll) {
   EXPECT_TRUE(json["comparisons"][0].contains("a12"));
 }
 
-std::string runError(const std::function<void()>& work) {
-  try {
-    work();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(Study, RefusesFoldersAndDatabasesThatAreNotItsOwnAndLosesNothing) {
   TempDir dir("hormodular-study");
   const StudyDefinition d = readStudyFile(writeStudy(dir, smallStudy()));
@@ -243,16 +399,16 @@ TEST(Study, RefusesFoldersAndDatabasesThatAreNotItsOwnAndLosesNothing) {
             std::string::npos);
   // A finished study: started again it is refused, its database untouched.
   runStudy(d, dir.path() / "out", evaluator, fresh);
-  const StudyResult before = resultOf(dir.path() / "out");
+  const std::string before = testing::studyTablesOf(dir.path() / "out" / kDatabaseFile);
   EXPECT_NE(runError([&] { runStudy(d, dir.path() / "out", evaluator, fresh); }).find("already holds a study"),
             std::string::npos);
-  EXPECT_EQ(resultOf(dir.path() / "out"), before);
+  EXPECT_EQ(testing::studyTablesOf(dir.path() / "out" / kDatabaseFile), before);
   // Resumed, nothing is run again.
   std::size_t reports = 0;
   resume.progress = [&](const StudyProgress&) { ++reports; };
   runStudy(d, dir.path() / "out", evaluator, resume);
   EXPECT_EQ(reports, 0u);
-  EXPECT_EQ(resultOf(dir.path() / "out"), before);
+  EXPECT_EQ(testing::studyTablesOf(dir.path() / "out" / kDatabaseFile), before);
   // Another study's definition (one more seed).
   nlohmann::json other = smallStudy();
   other["seeds"] = {3, 4, 5};
@@ -260,7 +416,7 @@ TEST(Study, RefusesFoldersAndDatabasesThatAreNotItsOwnAndLosesNothing) {
   const std::string refused = runError([&] { runStudy(d2, dir.path() / "out", evaluator, resume); });
   EXPECT_NE(refused.find("holds another study than"), std::string::npos) << refused;
   EXPECT_NE(refused.find("\"seeds\" differs"), std::string::npos) << refused;
-  EXPECT_EQ(resultOf(dir.path() / "out"), before);
+  EXPECT_EQ(testing::studyTablesOf(dir.path() / "out" / kDatabaseFile), before);
   // A database from a newer schema, and a file that is no database.
   {
     Database db(dir.path() / "out" / kDatabaseFile, Database::Mode::ReadWrite);
@@ -316,7 +472,7 @@ TEST(StudyCli, AKillMinus9CostsOnlyTheTimeAndTheReportGivesTheStatistics) {
   const auto resumed = testing::runShell(kEvolveBinary + " study " + file.string() + " -o " + killed + " --resume");
   ASSERT_EQ(resumed.exitCode, 0) << resumed.out;
   EXPECT_NE(resumed.out.find("resuming multidof-7-tripod/sinusoid/flat seed 4"), std::string::npos) << resumed.out;
-  EXPECT_EQ(resultOf(killed), resultOf(reference));
+  EXPECT_EQ(testing::studyFilesOf(killed), testing::studyFilesOf(reference));
 
   // The report, as text, as JSON and with its plots.
   const auto text = testing::runShell(kEvolveBinary + " study report " + killed);
@@ -361,7 +517,8 @@ TEST(StudyCli, MpiRanksGiveTheSameStudyAsThreads) {
       kEvolveBinary + " study " + file.string() + " -o " + mpi + " --mpi");
   ASSERT_EQ(m.exitCode, 0) << m.out;
   EXPECT_NE(m.out.find("MPI ranks"), std::string::npos) << m.out;
-  EXPECT_EQ(resultOf(mpi), resultOf(threads));
+  EXPECT_EQ(testing::studyTablesOf(fs::path(mpi) / kDatabaseFile),
+            testing::studyTablesOf(fs::path(threads) / kDatabaseFile));
   // A bad study file under MPI: one error, every rank stops.
   writeAll(dir.path() / "bad.json", "{\"name\": \"x\"}");
   const auto bad = testing::runShell(
