@@ -16,7 +16,7 @@ hormodular_test(topology_tests topology/local_id_test.cpp topology/orientation_t
   topology/optional_orientation_test.cpp topology/robot_writer_test.cpp topology/random_robot_test.cpp)
 hormodular_test(gait_tests gait/oscillator_test.cpp gait/tables_test.cpp)
 hormodular_test(cli_tests cli/cli_test.cpp cli/seed_files_test.cpp cli/robot_files_cli_test.cpp cli/readme_test.cpp
-  cli/module_firmware_test.cpp)
+  cli/module_firmware_test.cpp cli/output_paths_test.cpp)
 add_dependencies(cli_tests hormodular)
 hormodular_test(hostile_input_tests cli/hostile_input_test.cpp cli/hostile_scenarios_test.cpp
   cli/hostile_limits_test.cpp)

@@ -6,6 +6,7 @@
 #include "cli/run_options.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
+#include "hormodular/sim/terrain.hpp"
 
 namespace hormodular::cli {
 
@@ -36,8 +37,20 @@ void registerExportMjcfCommand(CLI::App& app) {
     if (files > 0 && output.isStream())
       throw Error({args->output, 0}, "this robot's model comes in " + std::to_string(files + 1) +
                                          " files: write it to a file, not a stream");
-    for (const auto& part : mjcf.parts) writeFileAtomically(target.parent_path() / part.fileName, part.text);
-    for (const auto& asset : mjcf.assets) writeFileAtomically(target.parent_path() / asset.fileName, asset.text);
+    // The files beside the model are outputs too: each is checked, against the inputs and the model,
+    // before anything is written.
+    std::vector<std::filesystem::path> inputs{args->robot, args->sim.settingsFile};
+    if (settings.terrain.kind == TerrainKind::Heightmap) inputs.push_back(settings.terrain.file);
+    refuseOutputOverInput(args->output, inputs);
+    if (!output.isStream()) inputs.push_back(args->output);
+    std::vector<std::pair<OutputFile, const std::string*>> beside;
+    for (const auto* files : {&mjcf.parts, &mjcf.assets})
+      for (const auto& file : *files) {
+        const std::filesystem::path path = target.parent_path() / file.fileName;
+        refuseOutputOverInput(path, inputs);
+        beside.emplace_back(OutputFile(path), &file.text);
+      }
+    for (auto& [file, text] : beside) file.write(*text);
     output.write(mjcf.main);
     std::cerr << "wrote " << args->output << " (" << loaded.robot->moduleCount() << " modules";
     if (!mjcf.parts.empty()) std::cerr << ", and " << mjcf.parts.size() << " included part(s) beside it";

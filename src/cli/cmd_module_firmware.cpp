@@ -54,6 +54,12 @@ void moduleFirmware(const Args& args) {
   if (!args.elf.empty()) {
     elfOutput.emplace(args.elf);
     refuseOutputOverInput(elfOutput->target(), inputs);
+    // Committed after the firmware, the ELF would replace it.
+    std::error_code ec;
+    if (std::filesystem::weakly_canonical(std::filesystem::absolute(args.elf), ec) ==
+        std::filesystem::weakly_canonical(std::filesystem::absolute(args.output), ec))
+      throw Error({args.elf, 0}, "--elf names the firmware file -o " + args.output +
+                                     " itself; give the ELF a file of its own (FILE.elf)");
   }
   TemporaryFolder work("hormodular-module-elf");
   const auto build = buildModuleFirmware(args.gaits, args.gaitModel, output.temporaryPath(),

@@ -71,9 +71,12 @@ std::vector<fs::path> plotTrajectory(const fs::path& csv, const fs::path& outDir
   if (columns.size() < 5 || columns[0] != "time_s" || columns[1] != "x_m" || columns[2] != "y_m")
     throw Error({csv.string(), 1},
                 "not a trajectory CSV (expected time_s,x_m,y_m,z_m,joint…; see simulate --trajectory)");
+  const fs::path path = outDir / ("path" + extension(format));
+  const fs::path jointsFile = outDir / ("joints" + extension(format));
+  // gnuplot reads the CSV for both plots: neither may replace it.
+  for (const auto& plot : {path, jointsFile}) refuseOutputOverInput(plot, {csv});
   makeOutputFolder(outDir);
   const std::string common = terminal(format) + "set datafile separator ','\nset key autotitle columnhead\nset grid\n";
-  const fs::path path = outDir / ("path" + extension(format));
   gnuplot(common +
               "set title 'Path of the robot''s centre on the floor'\nset xlabel 'x (m)'\nset ylabel 'y (m)'\n"
               "set size ratio -1\nunset key\n"
@@ -90,7 +93,6 @@ std::vector<fs::path> plotTrajectory(const fs::path& csv, const fs::path& outDir
     joints << (c > 4 ? ", " : "") << (c == 4 ? quoted(csv) : "''") << " using 1:" << c + 1 << " with lines title '"
            << columns[c].substr(0, columns[c].find('_')) << "'";
   joints << "\n";
-  const fs::path jointsFile = outDir / ("joints" + extension(format));
   gnuplot(joints.str(), jointsFile);
   return {path, jointsFile};
 }

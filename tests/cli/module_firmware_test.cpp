@@ -81,6 +81,10 @@ TEST(ModuleFirmware, RefusesWhatItCannotBuild) {
        "give FILE.c (the gait tables as C) or FILE.hex"},
       {"module-firmware" + tree + " -o " + (dir.path() / "a.c").string() + " --elf " + (dir.path() / "a.elf").string(),
        "--elf: the ELF is built with the firmware (-o FILE.hex)"},
+      // The ELF, committed after the firmware, would have replaced it.
+      {"module-firmware" + tree + " -o " + (dir.path() / "a.hex").string() + " --elf " + dir.path().string() +
+           "/./a.hex",
+       "/./a.hex: --elf names the firmware file -o " + (dir.path() / "a.hex").string() + " itself"},
       {"module-firmware" + tree + " -o " + (dir.path() / "a.c").string() + " --gait-model cpg-feedback",
        "the module firmware runs sinusoid or cpg"},
       {"module-firmware" + tree + " -o " + (dir.path() / "no/such/a.c").string(), "a.c"},
