@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_runner.hpp"
@@ -39,45 +40,72 @@ bool killed(const hormodular::testing::CliResult& r) {
 // in place) and every database transaction (about to commit, committed). The study: one cell of
 // the cpg gait model (its run folders hold every kind of file a run writes, gait-model.txt among
 // them), two seeds, generation 0 and 1 each.
-TEST(StudyKill, AKillMinus9AtEveryStepResumesToTheUninterruptedStudyTableByTableAndFileByFile) {
-  TempDir dir("hormodular-study-kill");
-  const fs::path file = writeStudy(dir, {{"name", "killed"},
-                                         {"robots", {kRobots + "multidof-7-tripod.xml"}},
-                                         {"gait_models", {"cpg"}},
-                                         {"seeds", {3, 4}},
-                                         {"evolve", {{"population", 5}, {"generations", 1}, {"eval_time", 0.3}}}});
-  const std::string study = kEvolveBinary + " study " + file.string() + " --workers 1 -o ";
-  const fs::path reference = dir.path() / "reference";
-  const auto uninterrupted = runShell(study + reference.string());
-  ASSERT_EQ(uninterrupted.exitCode, 0) << uninterrupted.out;
-  const auto expected = hormodular::testing::studyFilesOf(reference);
-  ASSERT_NE(expected.at("study.sqlite").find("status=\"done\""), std::string::npos);
-
-  int step = 1;
-  for (;; ++step) {
-    const fs::path folder = dir.path() / ("killed-at-" + std::to_string(step));
-    const auto first = runShell("HORMODULAR_TEST_KILL_AT=" + std::to_string(step) + " exec " + study + folder.string());
-    if (!killed(first)) {
-      // Past the last step: the study ran to its end.
-      ASSERT_EQ(first.exitCode, 0) << "step " << step << ": " << first.out;
-      EXPECT_EQ(hormodular::testing::studyFilesOf(folder), expected);
-      break;
-    }
-    const auto resumed = runShell(study + folder.string() + " --resume");
-    ASSERT_EQ(resumed.exitCode, 0) << "killed at step " << step << ", --resume: " << resumed.out;
-    const auto files = hormodular::testing::studyFilesOf(folder);
-    EXPECT_EQ(files.at("study.sqlite"), expected.at("study.sqlite")) << "killed at step " << step;
-    EXPECT_EQ(files, expected) << "killed at step " << step;
-    if (::testing::Test::HasFailure()) break;
-    fs::remove_all(folder);
+class StudyKill : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    file_ = writeStudy(dir_, {{"name", "killed"},
+                              {"robots", {kRobots + "multidof-7-tripod.xml"}},
+                              {"gait_models", {"cpg"}},
+                              {"seeds", {3, 4}},
+                              {"evolve", {{"population", 5}, {"generations", 1}, {"eval_time", 0.3}}}});
+    const auto uninterrupted = runShell(study() + (dir_.path() / "reference").string());
+    ASSERT_EQ(uninterrupted.exitCode, 0) << uninterrupted.out;
+    expected_ = hormodular::testing::studyFilesOf(dir_.path() / "reference");
+    ASSERT_NE(expected_.at("study.sqlite").find("status=\"done\""), std::string::npos);
   }
-  // Two steps each: the database made and study.json to start; per run its three files, the seven
-  // files of generation 0 (gait-model.txt among them, written once), the six of generation 1, a
-  // transaction per generation and the one that finishes the run.
-  EXPECT_GE(step - 1, 2 * 2 + 2 * 2 * ((3 + 7 + 6) + (2 + 1))) << "the kill points are not all reached";
+
+  std::string study() const { return kEvolveBinary + " study " + file_.string() + " --workers 1 -o "; }
+
+  // Kills the study at each step from `first` to `last`, resumes it and compares it with the
+  // uninterrupted study; the first step the study ran past (it finished), or last + 1.
+  int killAtSteps(int first, int last) {
+    for (int step = first; step <= last; ++step) {
+      const fs::path folder = dir_.path() / ("killed-at-" + std::to_string(step));
+      const auto killedRun =
+          runShell("HORMODULAR_TEST_KILL_AT=" + std::to_string(step) + " exec " + study() + folder.string());
+      if (!killed(killedRun)) {
+        EXPECT_EQ(killedRun.exitCode, 0) << "step " << step << ": " << killedRun.out;
+        EXPECT_EQ(hormodular::testing::studyFilesOf(folder), expected_);
+        return step;
+      }
+      const auto resumed = runShell(study() + folder.string() + " --resume");
+      EXPECT_EQ(resumed.exitCode, 0) << "killed at step " << step << ", --resume: " << resumed.out;
+      const auto files = hormodular::testing::studyFilesOf(folder);
+      EXPECT_EQ(files.at("study.sqlite"), expected_.at("study.sqlite")) << "killed at step " << step;
+      EXPECT_EQ(files, expected_) << "killed at step " << step;
+      if (HasFailure()) return step;
+      fs::remove_all(folder);
+    }
+    return last + 1;
+  }
+
+  TempDir dir_{"hormodular-study-kill"};
+  fs::path file_;
+  std::map<std::string, std::string> expected_;
+};
+
+// Two steps each: the database made and study.json to start; per run its three files, the seven
+// files of generation 0 (gait-model.txt among them, written once), the six of generation 1, a
+// transaction per generation and the one that finishes the run. In four tests, to keep each short.
+constexpr int kSteps = 2 * 2 + 2 * 2 * ((3 + 7 + 6) + (2 + 1));
+
+TEST_F(StudyKill, AKillMinus9AtEachOfTheFirstStepsResumesToTheUninterruptedStudyTableByTableAndFileByFile) {
+  EXPECT_EQ(killAtSteps(1, 20), 21) << "the study ended before its 20th step";
 }
 
-TEST(StudyKill, ASecondStudyProcessOnTheSameFolderIsRefusedNamingTheFirstAndChangesNothing) {
+TEST_F(StudyKill, AKillMinus9AtEachOfSteps21To40ResumesToTheUninterruptedStudyTableByTableAndFileByFile) {
+  EXPECT_EQ(killAtSteps(21, 40), 41) << "the study ended before its 40th step";
+}
+
+TEST_F(StudyKill, AKillMinus9AtEachOfSteps41To60ResumesToTheUninterruptedStudyTableByTableAndFileByFile) {
+  EXPECT_EQ(killAtSteps(41, 60), 61) << "the study ended before its 60th step";
+}
+
+TEST_F(StudyKill, AKillMinus9AtEachOfTheLastStepsResumesToTheUninterruptedStudyTableByTableAndFileByFile) {
+  EXPECT_GE(killAtSteps(61, 1000) - 1, kSteps) << "the kill points are not all reached";
+}
+
+TEST(StudyLock, ASecondStudyProcessOnTheSameFolderIsRefusedNamingTheFirstAndChangesNothing) {
   TempDir dir("hormodular-study-lock");
   const fs::path file = writeStudy(dir, {{"name", "locked"},
                                          {"robots", {kRobots + "multidof-7-tripod.xml"}},

@@ -307,14 +307,6 @@ StudyResult resultOf(const fs::path& folder) {
   return r;
 }
 
-// log.csv without its last column, the wall time.
-std::string logWithoutTimes(const fs::path& folder) {
-  std::string out, line;
-  std::istringstream in(readAll(folder / "log.csv"));
-  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
-  return out;
-}
-
 TEST(Study, EveryRunIsTheEvolveRunOfItsCellAndSeedAndTheDatabaseHoldsItAll) {
   TempDir dir("hormodular-study");
   const StudyDefinition d = readStudyFile(writeStudy(dir, smallStudy()));
@@ -330,22 +322,29 @@ TEST(Study, EveryRunIsTheEvolveRunOfItsCellAndSeedAndTheDatabaseHoldsItAll) {
   EXPECT_TRUE(fs::is_regular_file(dir.path() / "out/study.json"));
   EXPECT_EQ(progress.back().runsDone, 4u);
   EXPECT_EQ(progress.back().cellsDone, 2u);
-  // The cpg cell's seed 4 by hand, as `evolve` makes it: the same speeds bit for bit.
-  EvolutionRun byHand = EvolutionRun::create(dir.path() / "by-hand", kRobots + "multidof-7-tripod.xml",
-                                             d.configFor(d.cells[1], 4), false, evaluator);
-  byHand.run();
-  EXPECT_EQ(std::get<1>(result.runs[3]), "done");
-  EXPECT_EQ(std::get<2>(result.runs[3]), 100 * byHand.bestSpeed());
-  EXPECT_EQ(logWithoutTimes(dir.path() / "out/runs/multidof-7-tripod/cpg/flat/4"),
-            logWithoutTimes(dir.path() / "by-hand"));
-  EXPECT_EQ(readAll(dir.path() / "out/runs/multidof-7-tripod/cpg/flat/4/best.genotype"),
-            readAll(dir.path() / "by-hand/best.genotype"));
-  for (std::size_t g = 0; g < 3; ++g) {
-    EXPECT_EQ(std::get<3>(result.generations[9 + g]), byHand.log()[g].best);
-    EXPECT_EQ(std::get<4>(result.generations[9 + g]), byHand.log()[g].median);
-    EXPECT_EQ(std::get<5>(result.generations[9 + g]), byHand.log()[g].mean);
+  // Every run by hand, as `evolve` makes it: the same run folder (every file, the times aside) and
+  // the same speeds in the database, bit for bit.
+  std::optional<EvolutionRun> byHand;  // the last: the cpg cell's seed 4
+  for (std::size_t i = 0; i < 4; ++i) {
+    const StudyCell& cell = d.cells[i / 2];
+    const unsigned seed = d.seeds[i % 2];
+    const fs::path folder = dir.path() / ("by-hand-" + std::to_string(i));
+    byHand.emplace(
+        EvolutionRun::create(folder, kRobots + "multidof-7-tripod.xml", d.configFor(cell, seed), false, evaluator));
+    byHand->run();
+    EXPECT_EQ(testing::studyFilesOf(dir.path() / "out/runs" / cell.name / std::to_string(seed)),
+              testing::studyFilesOf(folder))
+        << cell.name << " seed " << seed;
+    EXPECT_EQ(std::get<1>(result.runs[i]), "done");
+    EXPECT_EQ(std::get<2>(result.runs[i]), 100 * byHand->bestSpeed());
+    for (std::size_t g = 0; g < 3; ++g) {
+      EXPECT_EQ(std::get<3>(result.generations[3 * i + g]), byHand->log()[g].best);
+      EXPECT_EQ(std::get<4>(result.generations[3 * i + g]), byHand->log()[g].median);
+      EXPECT_EQ(std::get<5>(result.generations[3 * i + g]), byHand->log()[g].mean);
+      EXPECT_EQ(std::get<6>(result.generations[3 * i + g]), byHand->log()[g].worst);
+    }
+    EXPECT_EQ(result.genotypes[i].second, formatGenotype(byHand->best()));
   }
-  EXPECT_EQ(result.genotypes[3].second, formatGenotype(byHand.best()));
 
   // The database passes SQLite's own check, and the report reads it.
   Database db(dir.path() / "out" / kDatabaseFile, Database::Mode::ReadOnly);
@@ -355,13 +354,13 @@ TEST(Study, EveryRunIsTheEvolveRunOfItsCellAndSeedAndTheDatabaseHoldsItAll) {
   const StudyReport report = readStudyReport(dir.path() / "out");
   ASSERT_EQ(report.cells.size(), 2u);
   EXPECT_EQ(report.runsDone, 4u);
-  EXPECT_EQ(report.cells[1].max, 100 * byHand.bestSpeed());
+  EXPECT_EQ(report.cells[1].max, 100 * byHand->bestSpeed());
   // Evaluations to 90 %: those done when the best so far first reached 90 % of the run's best.
   unsigned long to90 = 0;
   double bestSoFar = -1e300;
-  for (const auto& r : byHand.log()) {
+  for (const auto& r : byHand->log()) {
     bestSoFar = std::max(bestSoFar, r.best);
-    if (bestSoFar >= 0.9 * 100 * byHand.bestSpeed()) {
+    if (bestSoFar >= 0.9 * 100 * byHand->bestSpeed()) {
       to90 = r.evaluations;
       break;
     }
@@ -374,7 +373,7 @@ TEST(Study, EveryRunIsTheEvolveRunOfItsCellAndSeedAndTheDatabaseHoldsItAll) {
   EXPECT_EQ(report.comparisons[0].a, "multidof-7-tripod/sinusoid/flat");
   const auto json = reportJson(report);
   EXPECT_EQ(json["cells"][1]["runs"][1]["seed"], 4);
-  EXPECT_EQ(json["cells"][1]["max_cm_s"].get<double>(), 100 * byHand.bestSpeed());
+  EXPECT_EQ(json["cells"][1]["max_cm_s"].get<double>(), 100 * byHand->bestSpeed());
   EXPECT_TRUE(json["comparisons"][0].contains("p_value"));
   EXPECT_TRUE(json["comparisons"][0].contains("a12"));
 }
@@ -499,6 +498,15 @@ TEST(StudyCli, AKillMinus9CostsOnlyTheTimeAndTheReportGivesTheStatistics) {
   EXPECT_EQ(readAll(dir.path() / "mine.txt"), "x");
   // … before anything is printed (regression: the report came out, then the refusal).
   EXPECT_EQ(refused.out.rfind("error: ", 0), 0u) << refused.out;
+  // Nor is the study folder, its runs/ or its database: the report never writes over what it reads.
+  const std::string tables = testing::studyTablesOf(fs::path(killed) / kDatabaseFile);
+  for (const std::string& over : {killed, killed + "/runs", killed + "/study.sqlite", killed + "/runs/."}) {
+    const auto r = testing::runShell(kEvolveBinary + " study report " + killed + " -o " + over);
+    EXPECT_EQ(r.exitCode, 1) << over << ": " << r.out;
+    EXPECT_EQ(r.out.rfind("error: ", 0), 0u) << r.out;
+  }
+  EXPECT_EQ(testing::studyTablesOf(fs::path(killed) / kDatabaseFile), tables);
+  EXPECT_TRUE(fs::is_regular_file(fs::path(killed) / "runs/multidof-7-tripod/cpg/flat/4/checkpoint.bin"));
   const auto onAFile = testing::runShell(kEvolveBinary + " study report " + killed + " -o " + file.string());
   EXPECT_EQ(onAFile.exitCode, 1) << onAFile.out;
   EXPECT_EQ(onAFile.out, "error: " + file.string() + ": exists and is not a folder\n");
