@@ -429,6 +429,24 @@ TEST(Study, RefusesFoldersAndDatabasesThatAreNotItsOwnAndLosesNothing) {
   EXPECT_NE(runError([&] { readStudyReport(dir.path() / "junk"); }).find("study.sqlite"), std::string::npos);
 }
 
+// Round 3 recorded the robots' content but no other input's: its studies still resume.
+TEST(Study, ARound3StudyResumesWithItsStudyFile) {
+  TempDir dir("hormodular-study");
+  const std::string shipped = std::string(HORMODULAR_SOURCE_DIR) + "/studies/";
+  fs::create_directories(dir.path() / "old");
+  fs::copy_file(shipped + "sine-vs-cpg-results/study.sqlite", dir.path() / "old" / kDatabaseFile);
+  const std::string before = testing::studyTablesOf(dir.path() / "old" / kDatabaseFile);
+  ASSERT_EQ(before.find("\"inputs\""), std::string::npos) << "not a round-3 database";
+  std::size_t reports = 0;
+  StudyRunOptions resume;
+  resume.resume = true;
+  resume.progress = [&](const StudyProgress&) { ++reports; };
+  runStudy(readStudyFile(shipped + "sine-vs-cpg.json"), dir.path() / "old", pagmo::bfe(ThreadEvaluator{1, nullptr}),
+           resume);
+  EXPECT_EQ(reports, 0u);  // every run is done
+  EXPECT_EQ(testing::studyTablesOf(dir.path() / "old" / kDatabaseFile), before);
+}
+
 int countGenerations(const fs::path& database) {
   sqlite3* db = nullptr;
   if (sqlite3_open_v2(database.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
