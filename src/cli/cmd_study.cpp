@@ -67,12 +67,15 @@ void runStudyCommand(const StudyArgs& args) {
     return;
   }
   try {
-    std::cerr << "study " << definition->name << ": " << definition->cells.size() << " cells x "
-              << definition->seeds.size() << " seeds, " << definition->base.algorithm << " population "
-              << definition->base.population << ", " << definition->base.generations << " generations of "
-              << definition->base.evaluationTime << " s, "
-              << (args.mpi ? std::string("MPI ranks") : std::to_string(args.workers) + " worker thread(s)") << "\n";
     study::StudyRunOptions options;
+    // Once the folder is the study's: a refused folder gets its error alone.
+    options.started = [&] {
+      std::cerr << "study " << definition->name << ": " << definition->cells.size() << " cells x "
+                << definition->seeds.size() << " seeds, " << definition->base.algorithm << " population "
+                << definition->base.population << ", " << definition->base.generations << " generations of "
+                << definition->base.evaluationTime << " s, "
+                << (args.mpi ? std::string("MPI ranks") : std::to_string(args.workers) + " worker thread(s)") << "\n";
+    };
     options.resume = args.resume;
     options.progress = showProgress;
     options.note = [](const std::string& note) { std::cerr << (::isatty(2) ? "\r\033[K" : "") << note << "\n"; };

@@ -95,6 +95,7 @@ class StudyRunner {
 
   void run() {
     openStudyFolder();
+    if (options_.started) options_.started();
     runs_ = database_->runs();
     for (const auto& r : runs_)
       if (r.status == "done") ++runsDone_;

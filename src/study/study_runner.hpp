@@ -28,6 +28,7 @@ struct StudyRunOptions {
   bool resume = false;  // continue the study in the folder (its definition must be the same)
   std::function<void(const StudyProgress&)> progress;
   std::function<void(const std::string&)> note;  // "resuming …", "skipping …"
+  std::function<void()> started;                 // the folder is the study's and locked: runs begin
 };
 
 // Makes the study folder (new or empty; with `resume`, one holding this study), locks it for the

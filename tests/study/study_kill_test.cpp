@@ -130,9 +130,9 @@ TEST(StudyLock, ASecondStudyProcessOnTheSameFolderIsRefusedNamingTheFirstAndChan
   for (const std::string flags : {"", " --resume"}) {
     const auto second = runShell(kEvolveBinary + " study " + file.string() + " -o " + folder.string() + flags);
     EXPECT_EQ(second.exitCode, 1) << flags << second.out;
-    const std::string refusal = "\nerror: " + folder.string() + ": in use by another hormodular process (PID " +
-                                std::to_string(first) + "); wait for it to finish or stop it\n";
-    EXPECT_TRUE(("\n" + second.out).ends_with(refusal)) << flags << second.out;
+    EXPECT_EQ(second.out, "error: " + folder.string() + ": in use by another hormodular process (PID " +
+                              std::to_string(first) + "); wait for it to finish or stop it\n")
+        << flags;
   }
   int status = 0;
   EXPECT_EQ(::waitpid(first, &status, WNOHANG), 0) << "the first study ended before the second was refused";
