@@ -77,6 +77,8 @@ std::optional<Error> studyDifference(const std::string& recorded, const StudyDef
 
 // Whether `file` is a database a kill left before its schema was committed: no table, no version.
 bool isUnmadeDatabase(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return false;  // refused where it is opened; SQLite would block on a FIFO
   try {
     Database db(file, Database::Mode::ReadWrite);
     Statement tables = db.prepare("SELECT count(*) FROM sqlite_master");
@@ -123,7 +125,9 @@ class StudyRunner {
         // Killed before its database was made, or while it was being made: it starts now.
         for (const auto& entry : fs::directory_iterator(folder_)) {
           const std::string name = entry.path().filename().string();
-          if (name != FolderLock::kFileName && !name.starts_with(kDatabaseFile))
+          const std::string database = kDatabaseFile;
+          if (name != FolderLock::kFileName && name != database && name != database + "-wal" &&
+              name != database + "-shm" && name != database + "-journal")
             throw Error({folder_.string(), 0}, "holds no study (no study.sqlite): start it without --resume");
         }
         for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(databaseFile.string() + suffix);

@@ -232,6 +232,17 @@ TEST(StudyCli, SpecialFilesAsInputsAreRefusedWithoutBlocking) {
       {"terrains",
        [&](nlohmann::json& j) { j["terrains"] = {"heightmap:" + (dir.path() / "fifo.csv").string() + ":1:1:0.01"}; }},
   };
+  // A FIFO for the database of a study to resume, or to report.
+  fs::create_directories(dir.path() / "fifo-study");
+  ASSERT_EQ(::mkfifo((dir.path() / "fifo-study" / kDatabaseFile).c_str(), 0600), 0);
+  const fs::path good = writeStudy(dir, smallStudy());
+  for (const std::string& command :
+       {"study " + good.string() + " -o " + (dir.path() / "fifo-study").string() + " --resume",
+        "study report " + (dir.path() / "fifo-study").string()}) {
+    const auto r = testing::runShell("timeout 60 " + kEvolveBinary + " " + command);
+    EXPECT_EQ(r.exitCode, 1) << command << ": " << r.out;
+    EXPECT_NE(r.out.find("study.sqlite: no study database here"), std::string::npos) << command << ": " << r.out;
+  }
   for (const auto& [what, edit] : inside) {
     nlohmann::json j = smallStudy();
     edit(j);
