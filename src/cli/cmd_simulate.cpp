@@ -133,6 +133,12 @@ void simulate(const SimulateArgs& args) {
   if (!args.traceHormones.empty()) traceFile.emplace(args.traceHormones, true);
   if (trajectoryFile && traceFile && trajectoryFile->isStandardOutput() && traceFile->isStandardOutput())
     throw Error("--trajectory and --trace-hormones cannot both go to standard output");
+  std::error_code ec;
+  if (trajectoryFile && traceFile && !trajectoryFile->isStream() &&
+      std::filesystem::weakly_canonical(std::filesystem::absolute(args.trajectory), ec) ==
+          std::filesystem::weakly_canonical(std::filesystem::absolute(args.traceHormones), ec))
+    throw Error({args.traceHormones, 0}, "--trace-hormones names the --trajectory file " + args.trajectory +
+                                             " too: the second would replace the first; give each its own file");
   // With a file on standard output the report goes to standard error.
   std::ostream& report =
       (trajectoryFile && trajectoryFile->isStandardOutput()) || (traceFile && traceFile->isStandardOutput())

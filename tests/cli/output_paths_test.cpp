@@ -50,4 +50,14 @@ TEST(OutputPaths, TheFilesBesideAnMjcfModelNeverReplaceAnInput) {
   EXPECT_TRUE(fs::is_regular_file(dir.path() / "m-terrain.hfield"));
 }
 
+TEST(OutputPaths, SimulateRefusesTheTrajectoryAndTheHormoneTraceInOneFile) {
+  TempDir dir("hormodular-output-paths");
+  const std::string file = (dir.path() / "out.csv").string();
+  const auto r = runCli("simulate " + kTripod + " --time 0.2 --trajectory " + file + " --trace-hormones " +
+                        dir.path().string() + "/./out.csv");
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_NE(r.out.find("--trace-hormones names the --trajectory file " + file + " too"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(file));
+}
+
 }  // namespace
