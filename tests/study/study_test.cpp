@@ -512,6 +512,49 @@ TEST(StudyCli, AKillMinus9CostsOnlyTheTimeAndTheReportGivesTheStatistics) {
   const auto parsed = nlohmann::json::parse(json.out);
   EXPECT_EQ(parsed["cells"].size(), 2u);
   EXPECT_EQ(parsed["comparisons"][0]["b"], "multidof-7-tripod/cpg/flat");
+  // The statistics, computed here from the database's rows by hand: two runs a cell, so the median
+  // is their mean, the quartiles a quarter of the way in, U the pairs won (plus half the ties) and
+  // the exact p-value twice the smaller tail over the 6 ways to split the 4 runs.
+  std::vector<std::vector<double>> speeds(2);
+  {
+    Database db(fs::path(killed) / kDatabaseFile, Database::Mode::ReadOnly);
+    Statement s = db.prepare("SELECT cell_id, best_cm_s FROM runs ORDER BY id");
+    while (s.step()) speeds.at(static_cast<std::size_t>(s.integer(0) - 1)).push_back(s.real(1));
+  }
+  for (std::size_t c = 0; c < 2; ++c) {
+    ASSERT_EQ(speeds[c].size(), 2u);
+    const double low = std::min(speeds[c][0], speeds[c][1]), high = std::max(speeds[c][0], speeds[c][1]);
+    const auto& cell = parsed["cells"][c];
+    EXPECT_DOUBLE_EQ(cell["median_cm_s"].get<double>(), (low + high) / 2);
+    EXPECT_DOUBLE_EQ(cell["q1_cm_s"].get<double>(), low + 0.25 * (high - low));
+    EXPECT_DOUBLE_EQ(cell["q3_cm_s"].get<double>(), low + 0.75 * (high - low));
+    EXPECT_EQ(cell["min_cm_s"].get<double>(), low);
+    EXPECT_EQ(cell["max_cm_s"].get<double>(), high);
+  }
+  auto wins = [](const std::vector<double>& a, const std::vector<double>& b) {
+    double u = 0;
+    for (const double x : a)
+      for (const double y : b) u += x > y ? 1 : x == y ? 0.5 : 0;
+    return u;
+  };
+  const double u = wins(speeds[0], speeds[1]);
+  EXPECT_EQ(parsed["comparisons"][0]["u"].get<double>(), u);
+  const std::vector<double> pooled{speeds[0][0], speeds[0][1], speeds[1][0], speeds[1][1]};
+  int atMost = 0, atLeast = 0, splits = 0;
+  for (int i = 0; i < 4; ++i)
+    for (int k = i + 1; k < 4; ++k) {
+      std::vector<double> a{pooled[i], pooled[k]}, b;
+      for (int m = 0; m < 4; ++m)
+        if (m != i && m != k) b.push_back(pooled[m]);
+      const double split = wins(a, b);
+      atMost += split <= u;
+      atLeast += split >= u;
+      ++splits;
+    }
+  EXPECT_TRUE(parsed["comparisons"][0]["exact"].get<bool>());
+  EXPECT_DOUBLE_EQ(parsed["comparisons"][0]["p_value"].get<double>(),
+                   std::min(1.0, 2.0 * std::min(atMost, atLeast) / splits));
+  EXPECT_DOUBLE_EQ(parsed["comparisons"][0]["a12"].get<double>(), u / 4);
   const std::string reportDir = (dir.path() / "report").string();
   const auto withPlots = testing::runShell(kEvolveBinary + " study report " + killed + " -o " + reportDir);
   ASSERT_EQ(withPlots.exitCode, 0) << withPlots.out;
