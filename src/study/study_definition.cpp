@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "study/study_definition.hpp"
 
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -227,14 +228,19 @@ StudyDefinition readStudyFile(const fs::path& file) {
         reader.fail("robots[" + std::to_string(r) + "]", "two robots are named " + d.robots[r].name + " (" +
                                                              d.robots[o].given + " and " + d.robots[r].given +
                                                              "): their cells would share a folder");
+  // Robot and gait model names are unique: only two terrains can make one cell name.
+  std::map<std::string, std::string> terrainOfName;
+  for (const auto& terrain : d.terrains) {
+    const auto [other, inserted] = terrainOfName.emplace(folderNameOf(terrain), terrain);
+    if (!inserted)
+      reader.fail("terrains", "two terrains make the same cell name " + d.robots.front().name + "/" +
+                                  d.gaitModels.front() + "/" + other->first + " (\"" + other->second + "\" and \"" +
+                                  terrain + "\")");
+  }
   for (std::size_t r = 0; r < d.robots.size(); ++r)
     for (const auto& model : d.gaitModels)
       for (const auto& terrain : d.terrains) {
         StudyCell cell{d.robots[r].name + "/" + model + "/" + folderNameOf(terrain), r, model, terrain};
-        for (const auto& other : d.cells)
-          if (other.name == cell.name)
-            reader.fail("terrains", "two terrains make the same cell name " + cell.name + " (\"" + other.terrain +
-                                        "\" and \"" + terrain + "\")");
         d.cells.push_back(cell);
       }
 
@@ -265,7 +271,9 @@ StudyDefinition readStudyFile(const fs::path& file) {
       throw Error({file.string(), 0}, e.what());
     }
   }
-  for (const auto& cell : d.cells) {
+  // A cell's configuration is its robot's and gait model's; the terrain was checked above.
+  for (std::size_t c = 0; c < d.cells.size(); c += d.terrains.size()) {
+    const StudyCell& cell = d.cells[c];
     try {
       validateEvolutionConfig(d.configFor(cell, d.seeds.front()));
     } catch (const Error& e) {

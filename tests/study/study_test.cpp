@@ -76,6 +76,11 @@ TEST(StudyFile, EveryMistakeNamesTheFileAndTheKey) {
        },
        "\"gait_models\": \"cgp\" is not a gait model"},
       {[](nlohmann::json& j) { j["terrains"] = {"rocky"}; }, "\"terrains[0]\""},
+      {[](nlohmann::json& j) {
+         j["terrains"] = {"flat", "slope:5", "slope=5"};
+       },
+       "\"terrains\": two terrains make the same cell name multidof-7-tripod/sinusoid/slope-5 (\"slope:5\" and "
+       "\"slope=5\")"},
       {[](nlohmann::json& j) { j["terrains"] = {"slope:95"}; }, "\"terrains[0]\""},
       {[](nlohmann::json& j) { j["robots"] = {"no-such-robot.xml"}; }, "\"robots[0]\": "},
       {[](nlohmann::json& j) {
