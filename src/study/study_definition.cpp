@@ -304,7 +304,8 @@ std::vector<StudyDefinition::Run> StudyDefinition::runs() const {
 }
 
 GaitProblem StudyDefinition::problemOfRun(std::size_t index) const {
-  const Run run = runs().at(index);
+  if (index >= cells.size() * seeds.size()) throw Error("the study has no run " + std::to_string(index));
+  const Run run{index / seeds.size(), seeds[index % seeds.size()]};  // runs()[index], without making them all
   const StudyCell& cell = cells[run.cell];
   const StudyRobot& robot = robots[cell.robot];
   const EvolutionConfig c = configFor(cell, run.seed);
