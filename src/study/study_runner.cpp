@@ -4,6 +4,7 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "evolve/run_folder.hpp"
@@ -99,12 +100,19 @@ class StudyRunner {
     openStudyFolder();
     if (options_.started) options_.started();
     runs_ = database_->runs();
-    for (const auto& r : runs_)
-      if (r.status == "done") ++runsDone_;
+    for (const auto& c : study_.cells) runsLeft_[c.name] = 0;
+    for (const auto& r : runs_) {
+      if (r.status == "done")
+        ++runsDone_;
+      else
+        ++runsLeft_[r.cell];
+    }
+    for (const auto& [cell, left] : runsLeft_) cellsDone_ += left == 0;
     for (std::size_t i = 0; i < runs_.size(); ++i) {
       if (runs_[i].status == "done") continue;
       runOne(runs_[i], evaluatorFor_(i));
       ++runsDone_;
+      if (--runsLeft_[runs_[i].cell] == 0) ++cellsDone_;
     }
   }
 
@@ -245,18 +253,9 @@ class StudyRunner {
     options_.progress(p);
   }
 
+  // The cells whose every run is done, the current one's too once `finished`.
   std::size_t cellsDone(const RunRow& current, bool finished) {
-    std::size_t done = 0;
-    for (const auto& c : study_.cells) {
-      bool all = true;
-      for (const auto& r : runs_)
-        if (r.cell == c.name) {
-          const bool finishedNow = r.id < current.id || (r.id == current.id && finished);
-          all = all && (r.status == "done" || finishedNow);
-        }
-      done += all;
-    }
-    return done;
+    return cellsDone_ + (finished && runsLeft_[current.cell] == 1 ? 1 : 0);
   }
 
   const StudyDefinition& study_;
@@ -267,6 +266,8 @@ class StudyRunner {
   std::optional<StudyDatabase> database_;
   std::vector<RunRow> runs_;
   std::size_t runsDone_ = 0;
+  std::map<std::string, std::size_t> runsLeft_;  // per cell: the runs not done
+  std::size_t cellsDone_ = 0;
   std::size_t generationsHere_ = 0;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };

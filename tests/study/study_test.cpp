@@ -336,8 +336,10 @@ TEST(Study, EveryRunIsTheEvolveRunOfItsCellAndSeedAndTheDatabaseHoldsItAll) {
   ASSERT_EQ(result.generations.size(), 12u);  // generations 0, 1, 2 of each run
   ASSERT_EQ(result.genotypes.size(), 4u);
   EXPECT_TRUE(fs::is_regular_file(dir.path() / "out/study.json"));
-  EXPECT_EQ(progress.back().runsDone, 4u);
-  EXPECT_EQ(progress.back().cellsDone, 2u);
+  std::vector<std::pair<std::size_t, std::size_t>> finished;  // runs and cells done as each run finished
+  for (const auto& p : progress)
+    if (p.runFinished) finished.emplace_back(p.runsDone, p.cellsDone);
+  EXPECT_EQ(finished, (std::vector<std::pair<std::size_t, std::size_t>>{{1, 0}, {2, 1}, {3, 1}, {4, 2}}));
   // Every run by hand, as `evolve` makes it: the same run folder (every file, the times aside) and
   // the same speeds in the database, bit for bit.
   std::optional<EvolutionRun> byHand;  // the last: the cpg cell's seed 4
