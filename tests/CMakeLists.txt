@@ -22,7 +22,7 @@ hormodular_test(topology_tests topology/local_id_test.cpp topology/orientation_t
 hormodular_test(gait_tests gait/oscillator_test.cpp gait/tables_test.cpp gait/cpg_drift_test.cpp)
 add_dependencies(gait_tests hormodular)  # cpg_drift_test runs the CLI
 hormodular_test(cli_tests cli/cli_test.cpp cli/seed_files_test.cpp cli/robot_files_cli_test.cpp cli/readme_test.cpp
-  cli/module_firmware_test.cpp cli/shipped_examples_test.cpp cli/missing_tools_test.cpp)
+  cli/module_firmware_test.cpp cli/shipped_examples_test.cpp cli/missing_tools_test.cpp cli/output_paths_test.cpp)
 add_dependencies(cli_tests hormodular)
 hormodular_test(hostile_input_tests cli/hostile_input_test.cpp cli/hostile_scenarios_test.cpp
   cli/hostile_limits_test.cpp)
@@ -144,7 +144,7 @@ else()
   hormodular_missing_dependency_test(sources_are_formatted "clang-format (clang-format-14) is not installed")
 endif()
 
-hormodular_test(study_tests study/statistics_test.cpp study/study_test.cpp)
+hormodular_test(study_tests study/statistics_test.cpp study/study_test.cpp study/study_kill_test.cpp)
 target_link_libraries(study_tests PRIVATE hormodular_study SQLite::SQLite3)
 add_dependencies(study_tests hormodular_evolve_program)
 
