@@ -73,8 +73,7 @@ class MjcfWriter {
         << "<mujoco model=\"" << robot_.name() << "\">\n"
         << "  <compiler angle=\"radian\" autolimits=\"true\"/>\n"
         << "  <option timestep=\"" << formatNumber(settings_.timestep) << "\" iterations=\""
-        << settings_.solverIterations << "\" integrator=\"Euler\" cone=\"pyramidal\""
-        << (listPairs ? " collision=\"predefined\"" : "") << "/>\n"
+        << settings_.solverIterations << "\" integrator=\"Euler\" cone=\"pyramidal\"/>\n"
         << "  <size nconmax=\"" << capacity_.contacts << "\" njmax=\"" << capacity_.rows << "\" nstack=\""
         << stackSize() << "\"/>\n"
         << "  <visual><global offwidth=\"1920\" offheight=\"1080\"/><quality shadowsize=\"2048\"/></visual>\n"
@@ -103,7 +102,12 @@ class MjcfWriter {
     out << "  </asset>\n"
         << "  <default>\n"
         << "    <geom friction=\"" << friction << " 0.005 0.0001\" solref=\"" << solref
-        << "\"/>\n"
+        << "\""
+        // Only the listed pairs collide, in every MuJoCo: no geom takes part in MuJoCo's own sweep,
+        // and a listed pair ignores contype and conaffinity (compileMjcf also skips 2.2.2's sweep).
+        // Not collision="predefined": MuJoCo 3 and later refuse it.
+        << (listPairs ? " contype=\"0\" conaffinity=\"0\"" : "")
+        << "/>\n"
         // Listed pairs take their parameters from here, not from the geoms: the same values.
         << "    <pair friction=\"" << friction << " " << friction << " 0.005 0.0001 0.0001\" solref=\"" << solref
         << "\"/>\n"
@@ -424,6 +428,10 @@ ContactCapacity contactCapacityFor(int contacts, const RobotDescription& robot) 
 
 ContactCapacity initialContactCapacity(const RobotDescription& robot) {
   return contactCapacityFor(2 * robot.moduleCount() + 32, robot);
+}
+
+ContactCapacity writtenModelContactCapacity(const RobotDescription& robot) {
+  return contactCapacityFor(8 * robot.moduleCount() + 32, robot);
 }
 
 std::string moduleBodyName(int module) {

@@ -58,6 +58,14 @@ mjModel* compileMjcf(const Mjcf& mjcf, const std::string& robotFile) {
   char error[1024] = "";
   mjModel* model = mj_loadXML(name.c_str(), vfs.get(), error, sizeof error);
   if (!model) throw Error({robotFile, 0}, std::string("MuJoCo rejected the generated model: ") + error);
+  // Geoms that collide only through the listed pairs (contype and conaffinity 0, as generateMjcf
+  // writes them for every MuJoCo) leave MuJoCo 2.2.2's broad phase nothing to find, but it still
+  // runs (8 % of a step): skipped. MJCF's collision="predefined" said the same; MuJoCo 3 refuses it.
+  const bool onlyListedPairs =
+      model->npair > 0 &&
+      std::all_of(model->geom_contype, model->geom_contype + model->ngeom, [](int t) { return t == 0; }) &&
+      std::all_of(model->geom_conaffinity, model->geom_conaffinity + model->ngeom, [](int a) { return a == 0; });
+  if (onlyListedPairs) model->opt.collision = mjCOL_PAIR;
   return model;
 }
 

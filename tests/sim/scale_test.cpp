@@ -87,7 +87,11 @@ TEST_P(ListedPairs, FindTheContactsOfTheBroadPhase) {
   SimulationSettings listed, swept;
   swept.contactPairs = ContactPairs::Broadphase;
   const auto listedModel = MujocoModel::build(robot, listed);
-  EXPECT_NE(listedModel->mjcf().main.find("collision=\"predefined\""), std::string::npos);
+  // Only the pairs collide, in every MuJoCo (MuJoCo 3 refuses collision="predefined"), and MuJoCo
+  // 2.2.2 skips its broad phase.
+  EXPECT_NE(listedModel->mjcf().main.find("contype=\"0\" conaffinity=\"0\""), std::string::npos);
+  EXPECT_EQ(listedModel->mjcf().main.find("collision="), std::string::npos);
+  EXPECT_EQ(listedModel->model()->opt.collision, mjCOL_PAIR);
   MujocoSimulation a(listedModel), b(MujocoModel::build(robot, swept));
   OpenLoopController controller(gait);
   std::vector<double> targets(static_cast<size_t>(robot->moduleCount()));

@@ -24,6 +24,12 @@ ContactCapacity contactCapacityFor(int contacts, const RobotDescription& robot);
 // boxes touching each other. The simulation grows it when a step needs more (never an error).
 ContactCapacity initialContactCapacity(const RobotDescription& robot);
 
+// Room for a model written for the user's own MuJoCo (export-mjcf, Python's Robot.to_mjcf), which
+// cannot grow its buffers as the simulation does: every box flat on the ground (4 contacts each)
+// and the first guess's 32 more. MuJoCo 2.2.2 drops the contacts beyond nconmax (and warns);
+// MuJoCo 3 and later size their buffers themselves.
+ContactCapacity writtenModelContactCapacity(const RobotDescription& robot);
+
 // The generated model: one MJCF file, plus parts it includes when the kinematic tree nests deeper
 // than one XML file may (MuJoCo's XML reader refuses elements nested more than 100 deep).
 struct Mjcf {
