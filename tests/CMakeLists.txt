@@ -149,3 +149,15 @@ if(TARGET hormodular_board AND TARGET firmware-module)
 else()
   hormodular_skipped_test(emulated_module_tests "simavr or avr-gcc is not installed: no emulated modules")
 endif()
+
+# What export-mjcf writes, stepped in MuJoCo 2.2.2 and in today's MuJoCo (@mujoco/mujoco under node,
+# installed by ./run deps in tests/node): the same contacts in both.
+add_executable(contact_report export/contact_report.cpp)
+target_compile_options(contact_report PRIVATE ${HORMODULAR_WARNINGS})
+target_link_libraries(contact_report PRIVATE mujoco::mujoco)
+foreach(mujoco 2.2.2 current)
+  add_test(NAME exported_models_step_in_mujoco_${mujoco}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/export/exported_models_test.sh ${mujoco} $<TARGET_FILE:hormodular>
+                   $<TARGET_FILE:contact_report>)
+  set_tests_properties(exported_models_step_in_mujoco_${mujoco} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+endforeach()
