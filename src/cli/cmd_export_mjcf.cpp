@@ -27,11 +27,10 @@ void registerExportMjcfCommand(CLI::App& app) {
     printDiagnostics(loaded.notes);
     // Compiling it first means a model MuJoCo rejects is reported, not written.
     const SimulationSettings settings = args->sim.resolve();
-    const auto model = MujocoModel::build(loaded.robot, settings);
+    const auto model = MujocoModel::build(loaded.robot, settings, writtenModelContactCapacity(*loaded.robot));
     // Robots that nest deeper than one XML file allows come with parts beside the file, named after it.
     const std::filesystem::path target(args->output);
-    const Mjcf mjcf =
-        generateMjcf(*loaded.robot, settings, writtenModelContactCapacity(*loaded.robot), target.stem().string());
+    const Mjcf mjcf = generateMjcf(*loaded.robot, settings, model->capacity(), target.stem().string());
     // A height field terrain comes as a binary file beside the model, named after it too.
     const size_t files = mjcf.parts.size() + mjcf.assets.size();
     if (files > 0 && output.isStream())

@@ -1073,14 +1073,12 @@ PYBIND11_MODULE(_core, m) {
   m.def("default_settings", &settingsDict, "physics"_a = "default");
   m.def("check_settings", [](py::handle settings) { settingsOf(settings); });
   m.def("mjcf", [](const RobotHandlePtr& r, py::handle settings) {
-    // Compiled first, so that a model MuJoCo rejects is an error, not a text.
-    const SimulationSettings resolved = settingsOf(settings);
-    MujocoModel::build(r->robot, resolved);
-    const Mjcf mjcf = generateMjcf(*r->robot, resolved, writtenModelContactCapacity(*r->robot));
-    if (!mjcf.parts.empty())
-      throw Error("this robot's model comes in " + std::to_string(mjcf.parts.size() + 1) +
+    // With the buffers of a written model (export-mjcf's), compiled: one MuJoCo rejects is an error.
+    const auto model = MujocoModel::build(r->robot, settingsOf(settings), writtenModelContactCapacity(*r->robot));
+    if (!model->mjcf().parts.empty())
+      throw Error("this robot's model comes in " + std::to_string(model->mjcf().parts.size() + 1) +
                   " files: write it with `hormodular export-mjcf`");
-    return mjcf.main;
+    return model->mjcf().main;
   });
 
   py::class_<ControlTick>(m, "Tick", "The control loop's clock: step, time (s), dt (s, the control period)")
