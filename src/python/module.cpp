@@ -1073,7 +1073,8 @@ PYBIND11_MODULE(_core, m) {
   m.def("default_settings", &settingsDict, "physics"_a = "default");
   m.def("check_settings", [](py::handle settings) { settingsOf(settings); });
   m.def("mjcf", [](const RobotHandlePtr& r, py::handle settings) {
-    const auto model = MujocoModel::build(r->robot, settingsOf(settings));
+    // With the buffers of a written model (export-mjcf's), compiled: one MuJoCo rejects is an error.
+    const auto model = MujocoModel::build(r->robot, settingsOf(settings), writtenModelContactCapacity(*r->robot));
     if (!model->mjcf().parts.empty())
       throw Error("this robot's model comes in " + std::to_string(model->mjcf().parts.size() + 1) +
                   " files: write it with `hormodular export-mjcf`");
