@@ -13,7 +13,8 @@ function(hormodular_test name)
 endfunction()
 
 hormodular_test(topology_tests topology/local_id_test.cpp topology/orientation_test.cpp topology/robot_file_test.cpp
-  topology/optional_orientation_test.cpp topology/robot_writer_test.cpp topology/random_robot_test.cpp)
+  topology/optional_orientation_test.cpp topology/robot_writer_test.cpp topology/random_robot_test.cpp
+  topology/module_overlap_test.cpp)
 hormodular_test(gait_tests gait/oscillator_test.cpp gait/tables_test.cpp)
 hormodular_test(cli_tests cli/cli_test.cpp cli/seed_files_test.cpp cli/robot_files_cli_test.cpp cli/readme_test.cpp
   cli/module_firmware_test.cpp)

@@ -3,8 +3,10 @@
 
 #include <algorithm>
 
+#include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/gait/oscillator.hpp"
 #include "hormodular/numbers.hpp"
+#include "hormodular/topology/module_overlap.hpp"
 #include "hormodular/viz/render.hpp"
 
 namespace hormodular::app {
@@ -138,7 +140,9 @@ SimulationSettings SettingsRequest::resolveFlat() const {
 
 LoadedRobot loadRequestedRobot(const std::string& file, const RobotPtr& given) {
   if (given) return LoadedRobot{given, {}};
-  return loadRobotFile(file);
+  LoadedRobot loaded = loadRobotFile(file);
+  requireModulesApart(*loaded.robot, cad::defaultModule());
+  return loaded;
 }
 
 }  // namespace hormodular::app

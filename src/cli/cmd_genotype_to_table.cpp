@@ -4,12 +4,14 @@
 #include "cli/commands.hpp"
 #include "cli/number_option.hpp"
 #include "cli/run_options.hpp"
+#include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/evolve/gait_problem.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/keyed_gait.hpp"
 #include "hormodular/hormones/protocol.hpp"
 #include "hormodular/hormones/protocol_outcome.hpp"
+#include "hormodular/topology/module_overlap.hpp"
 
 namespace hormodular::cli {
 
@@ -44,6 +46,7 @@ void registerGenotypeToTableCommand(CLI::App& app) {
                   "(defaults A=0:60,O=-15:15)");
   sub->callback([args] {
     const LoadedRobot loaded = loadRobotFile(args->robot);
+    requireModulesApart(*loaded.robot, cad::defaultModule());
     printDiagnostics(loaded.notes);
     Diagnostics notes;
     if (!args->bounds.empty() && !args->normalized) throw Error("--bounds only applies to --normalized genotypes");

@@ -6,7 +6,9 @@
 
 #include "app/robot_json.hpp"
 #include "cli/commands.hpp"
+#include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/topology/module_overlap.hpp"
 #include "hormodular/topology/robot_description.hpp"
 #include "hormodular/topology/robot_writer.hpp"
 
@@ -53,6 +55,7 @@ void registerInspectCommand(CLI::App& app) {
       ->needs(complete);
   sub->callback([args] {
     const LoadedRobot loaded = loadRobotFile(args->robot);
+    requireModulesApart(*loaded.robot, cad::defaultModule());
     printDiagnostics(loaded.notes);
     if (args->complete) {
       const std::string comment =

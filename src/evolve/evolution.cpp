@@ -17,6 +17,7 @@
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/keyed_gait.hpp"
 #include "hormodular/numbers.hpp"
+#include "hormodular/topology/module_overlap.hpp"
 #include "util/json_input.hpp"
 
 namespace hormodular {
@@ -174,6 +175,7 @@ EvolutionRun EvolutionRun::create(const fs::path& folder, const fs::path& robotF
   validateEvolutionConfig(config);
   const std::string robotXml = readTextFile(robotFile);
   const LoadedRobot loaded = parseRobotXml(robotXml, robotFile.string(), robotFile.parent_path());
+  requireModulesApart(*loaded.robot, config.settings.module);
   // Everything that can refuse the run is checked before anything is written: a refused run leaves
   // the folder as it found it (the protocol's keys first, before the folder is even made).
   KeyedGait keyed = keyedConfiguration(loaded.robot, config.protocol);

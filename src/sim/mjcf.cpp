@@ -12,6 +12,7 @@
 #include "hormodular/numbers.hpp"
 #include "hormodular/sim/terrain.hpp"
 #include "hormodular/topology/module_geometry.hpp"
+#include "hormodular/topology/module_overlap.hpp"
 #include "sim/mjcf_sections.hpp"
 #include "topology/placement.hpp"
 
@@ -478,6 +479,7 @@ Mjcf generateMjcf(const RobotDescription& robot, const SimulationSettings& setti
                           " connector, but the " + settings.module.name +
                           " module has no side connectors (its ears are too small for the board's drill "
                           "pattern): this robot cannot be built of it");
+  requireModulesApart(robot, settings.module);
   return MjcfWriter(robot, settings, capacity, partPrefix, meshes, bolts).generate();
 }
 

@@ -4,10 +4,12 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/gait/gait_model.hpp"
 #include "hormodular/hormones/protocols.hpp"
 #include "hormodular/numbers.hpp"
 #include "hormodular/sim/terrain.hpp"
+#include "hormodular/topology/module_overlap.hpp"
 #include "hormodular/topology/robot_description.hpp"
 #include "util/json_input.hpp"
 
@@ -169,7 +171,8 @@ StudyDefinition readStudyFile(const fs::path& file) {
     robot.file = reader.relative(robot.given);
     try {
       robot.xml = readTextFile(robot.file);
-      parseRobotXml(robot.xml, robot.file.string(), robot.file.parent_path());
+      requireModulesApart(*parseRobotXml(robot.xml, robot.file.string(), robot.file.parent_path()).robot,
+                          cad::defaultModule());
       if (!robot.bounds.empty()) GenotypeBounds::parse(robot.bounds);
     } catch (const Error& e) {
       throw Error({file.string(), 0}, "\"" + key + "\": " + e.what());

@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "topology/placement.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include "hormodular/topology/module_geometry.hpp"
 
 namespace hormodular {
@@ -29,6 +33,20 @@ Frame matedFrame(const ModuleShape& module, Connector parentConnector, Connector
   const Vec3 face = module.connectorFaceCentre(parentConnector);
   frame.position = {face[0] - own[0], face[1] - own[1], face[2] - own[2]};
   return frame;
+}
+
+double restOverlapDepth(const ModuleShape& module, const Frame& a, const Frame& b) {
+  const Vec3 half{module.width / 2, module.length / 2, module.height / 2};
+  double depth = std::numeric_limits<double>::infinity();
+  for (size_t axis = 0; axis < 3; ++axis) {
+    double extentA = 0, extentB = 0;
+    for (size_t k = 0; k < 3; ++k) {
+      extentA += std::abs(a.rotation.m[axis][k]) * half[k];
+      extentB += std::abs(b.rotation.m[axis][k]) * half[k];
+    }
+    depth = std::min(depth, extentA + extentB - std::abs(a.position[axis] - b.position[axis]));
+  }
+  return depth;
 }
 
 }  // namespace hormodular

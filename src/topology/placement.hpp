@@ -29,4 +29,10 @@ Vec3 rotate(const Rotation& r, const Vec3& v);
 // Both modules are of the kind `module`.
 Frame matedFrame(const ModuleShape& module, Connector parentConnector, Connector ownConnector, int rotation);
 
+// How far the boxes of two modules at rest (frames `a` and `b`) overlap, m: along the world axis
+// where they overlap least; 0 or less when they are apart or touch. The rotations are quarter
+// turns, so both boxes are axis-aligned in the world and these three axes separate any two that
+// are apart (the separating axis test of two aligned boxes).
+double restOverlapDepth(const ModuleShape& module, const Frame& a, const Frame& b);
+
 }  // namespace hormodular

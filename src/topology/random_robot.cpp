@@ -8,6 +8,7 @@
 #include <string>
 
 #include "hormodular/topology/module_geometry.hpp"
+#include "hormodular/topology/module_overlap.hpp"
 #include "hormodular/topology/robot_writer.hpp"
 #include "topology/placement.hpp"
 
@@ -23,20 +24,9 @@ RestPose childPose(const ModuleShape& module, const RestPose& parent, Connector 
   return parent * matedFrame(module, local, remote, rotation);
 }
 
-// Modules are boxes turned by quarter turns, so their boxes are axis-aligned in the world.
+// The validity check's own test (hormodular/topology/module_overlap.hpp), so every tree drawn passes it.
 bool overlap(const ModuleShape& module, const RestPose& a, const RestPose& b) {
-  constexpr double kTouching = 1e-6;  // m: faces that touch do not overlap
-  const Vec3 half{module.width / 2, module.length / 2, module.height / 2};
-  for (int axis = 0; axis < 3; ++axis) {
-    double extentA = 0, extentB = 0;
-    for (int k = 0; k < 3; ++k) {
-      extentA += std::abs(a.rotation.m[axis][k]) * half[static_cast<size_t>(k)];
-      extentB += std::abs(b.rotation.m[axis][k]) * half[static_cast<size_t>(k)];
-    }
-    const double gap = std::abs(a.position[static_cast<size_t>(axis)] - b.position[static_cast<size_t>(axis)]);
-    if (gap >= extentA + extentB - kTouching) return false;
-  }
-  return true;
+  return restOverlapDepth(module, a, b) > kModuleTouchingTolerance;
 }
 
 RobotDraft emptyDraft(const std::string& name, int modules) {
