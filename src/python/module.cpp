@@ -24,11 +24,13 @@
 #include "app/robot_json.hpp"
 #include "app/run_setup.hpp"
 #include "app/simulation_run.hpp"
+#include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/evolve/evolution.hpp"
 #include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormodular/numbers.hpp"
 #include "hormodular/sim/simulation_pool.hpp"
+#include "hormodular/topology/module_overlap.hpp"
 #include "hormodular/topology/random_robot.hpp"
 #include "hormodular/topology/robot_writer.hpp"
 #include "hormodular/viz/render.hpp"
@@ -75,11 +77,37 @@ py::object toPython(const nlohmann::ordered_json& j) {
   }
 }
 
+// True and False, Python's or numpy's: never a number here, though both convert to one.
+bool isBool(py::handle value) {
+  static const py::handle numpyBool = py::object(py::module_::import("numpy").attr("bool_")).release();
+  return py::isinstance<py::bool_>(value) || py::isinstance(value, numpyBool);
+}
+// An int, or any whole number that says so (numpy's integers, anything with __index__).
+bool isWhole(py::handle value) {
+  return !isBool(value) && PyIndex_Check(value.ptr());
+}
+py::int_ wholeOf(py::handle value) {
+  PyObject* index = PyNumber_Index(value.ptr());
+  if (!index) throw py::error_already_set();
+  return py::reinterpret_steal<py::int_>(index);
+}
+// A number: a whole one, a float, or anything with __float__ (numpy's floats).
+bool isNumber(py::handle value) {
+  const PyNumberMethods* methods = Py_TYPE(value.ptr())->tp_as_number;
+  return !isBool(value) && (isWhole(value) || (methods && methods->nb_float));
+}
+
 nlohmann::json toJson(py::handle value, const std::string& where) {
   if (value.is_none()) return nullptr;
-  if (py::isinstance<py::bool_>(value)) return value.cast<bool>();
-  if (py::isinstance<py::int_>(value)) return value.cast<long long>();
-  if (py::isinstance<py::float_>(value)) return value.cast<double>();
+  if (isBool(value)) return value.cast<bool>();
+  if (isWhole(value)) {
+    const py::int_ whole = wholeOf(value);
+    int overflow = 0;
+    const long long v = PyLong_AsLongLongAndOverflow(whole.ptr(), &overflow);
+    if (overflow) return whole.cast<double>();  // far out of any range: the key's rule says so
+    return v;
+  }
+  if (isNumber(value)) return value.cast<double>();
   if (py::isinstance<py::str>(value)) return value.cast<std::string>();
   throw py::type_error(where + ": expected a number, a string, True/False or None, not " +
                        py::repr(value).cast<std::string>());
@@ -92,10 +120,8 @@ std::string reprOf(py::handle value) {
 // A number argument: int or float (not bool, not a string).
 double number(const py::dict& o, const char* key) {
   const py::handle v = o[key];
-  if (py::isinstance<py::bool_>(v) ||
-      !(py::isinstance<py::int_>(v) || py::isinstance<py::float_>(v) || py::hasattr(v, "__float__")))
-    throw py::type_error(std::string(key) + " must be a number, not " + reprOf(v));
-  return v.cast<double>();
+  if (!isNumber(v)) throw py::type_error(std::string(key) + " must be a number, not " + reprOf(v));
+  return isWhole(v) ? wholeOf(v).cast<double>() : v.cast<double>();
 }
 std::optional<double> optionalNumber(const py::dict& o, const char* key) {
   if (!o.contains(key) || o[key].is_none()) return std::nullopt;
@@ -103,8 +129,7 @@ std::optional<double> optionalNumber(const py::dict& o, const char* key) {
 }
 bool flag(const py::dict& o, const char* key) {
   const py::handle v = o[key];
-  if (!py::isinstance<py::bool_>(v) && !py::isinstance(v, py::module_::import("numpy").attr("bool_")))
-    throw py::type_error(std::string(key) + " must be True or False, not " + reprOf(v));
+  if (!isBool(v)) throw py::type_error(std::string(key) + " must be True or False, not " + reprOf(v));
   return v.cast<bool>();
 }
 // A name or a path (str or os.PathLike); "" for None.
@@ -231,9 +256,8 @@ Connector connectorOf(py::handle value, const std::string& where) {
 }
 
 int wholeNumber(py::handle value, const std::string& where, double low, double high) {
-  if (py::isinstance<py::bool_>(value) || !py::isinstance<py::int_>(value))
-    throw py::type_error(where + " must be a whole number (int), not " + reprOf(value));
-  const double v = value.cast<double>();
+  if (!isWhole(value)) throw py::type_error(where + " must be a whole number (int), not " + reprOf(value));
+  const double v = wholeOf(value).cast<double>();
   checkNumber(v, NumberRule::wholeBetween(low, high), {}, where);
   return static_cast<int>(v);
 }
@@ -261,7 +285,9 @@ RobotHandlePtr buildRobot(const std::string& name, const py::list& modules, cons
     draft.modules.at(static_cast<size_t>(a)).connections.push_back({ca, b, cb, c[4].cast<int>(), 0});
     draft.modules.at(static_cast<size_t>(b)).connections.push_back({cb, a, ca, std::nullopt, 0});
   }
-  return handleOf(LoadedRobot{RobotDescription::validate(draft), {}});
+  const RobotPtr robot = RobotDescription::validate(draft);
+  requireModulesApart(*robot, cad::defaultModule());
+  return handleOf(LoadedRobot{robot, {}});
 }
 
 py::list moduleRows(const RobotDescription& robot) {
@@ -358,7 +384,8 @@ class PythonController final : public RobotController {
         rate[3 * i + d] = motion.angularRateDegS[d];
       }
     }
-    const py::object result = (*function_)(tick, py::cast(sensors_.get(), py::return_value_policy::reference));
+    // Handed out with its holder: a controller that keeps `sensors` keeps them alive (their last values).
+    const py::object result = (*function_)(tick, py::cast(sensors_));
     const auto targets = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(result);
     if (!targets || targets.ndim() != 1 || static_cast<size_t>(targets.size()) != degrees.size())
       throw py::value_error("controller: expected " + std::to_string(degrees.size()) +
@@ -393,13 +420,13 @@ class PythonProgram final : public ModuleProgram {
     const auto copy = std::make_shared<ModulePorts>(ports);
     self_->attr("communicate")(copy, clock, sensors);
     ports = *copy;
+    step_ = clock.step;
   }
   double control(const ModuleClock& clock, const ModuleSensors& sensors) override {
     py::gil_scoped_acquire acquire;
     const py::object value = self_->attr("joint_target")(clock, sensors);
-    if (py::isinstance<py::bool_>(value) || !py::hasattr(value, "__float__"))
-      throw py::type_error("joint_target() must return degrees (a number), not " + reprOf(value));
-    const double target = value.cast<double>();
+    if (!isNumber(value)) throw py::type_error("joint_target() must return degrees (a number), not " + reprOf(value));
+    const double target = isWhole(value) ? wholeOf(value).cast<double>() : value.cast<double>();
     checkTargets(std::span<const double>(&target, 1), "joint_target()");
     return target;
   }
@@ -416,11 +443,25 @@ class PythonProgram final : public ModuleProgram {
     if (d.contains("configuration") && !d["configuration"].is_none())
       status.configuration = d["configuration"].cast<std::uint64_t>();
     if (d.contains("is_head")) status.isHead = d["is_head"].cast<bool>();
+    // The step the module has held its key (and configuration) from, as `discover` counts it,
+    // unless the program says: simulate and discover report the same discovered_step.
+    if (status.key != heldKey_ || status.configuration != heldConfiguration_) {
+      heldKey_ = status.key;
+      heldConfiguration_ = status.configuration;
+      keyFrom_ = status.key ? std::optional<long>(step_) : std::nullopt;
+    }
+    status.discoveredStep = keyFrom_;
+    if (d.contains("discovered_step") && !d["discovered_step"].is_none())
+      status.discoveredStep = d["discovered_step"].cast<long>();
     return status;
   }
 
  private:
   std::shared_ptr<py::object> self_;
+  long step_ = 0;  // of the last communicate()
+  mutable std::optional<GaitTable::Key> heldKey_;
+  mutable std::optional<std::uint64_t> heldConfiguration_;
+  mutable std::optional<long> keyFrom_;
 };
 
 // program="firmware" (the module firmware's C) or "cpp" (the protocol's own, the default).
@@ -856,6 +897,7 @@ py::dict evolve(const std::string& robotFile, const py::dict& o, const std::func
   result["generations"] = run->generation();
   result["evaluations"] = run->log().back().evaluations;
   result["best_genotype"] = formatGenotype(run->best());
+  result["files"] = run->outputs();  // what the folder holds, as `hormodular evolve` lists it
   py::list log;
   for (const auto& r : run->log()) log.append(generationDict(r));
   result["log"] = log;
@@ -980,8 +1022,29 @@ void bindHormones(py::module_& m) {
       .def_property_readonly("type", [](const Hormone& h) { return typeName(h); })
       .def(py::self == py::self)
       .def("__repr__", &hormoneRepr);
-  py::bind_vector<std::vector<Hormone>>(m, "HormoneList").doc() =
-      "A port's hormones: a list you read, clear() and append() to";
+  // A port's hormones are handed out as copies (h = port.input[0], for h in port.input): a
+  // reference into the list would change or dangle once the list is cleared or grows, and a
+  // program may keep h. py::prepend(): these come before bind_vector's by-reference ones.
+  auto hormoneList = py::bind_vector<std::vector<Hormone>>(m, "HormoneList");
+  hormoneList.doc() = "A port's hormones: a list you read, clear() and append() to (reading gives copies)";
+  hormoneList
+      .def(
+          "__getitem__",
+          [](const std::vector<Hormone>& list, std::ptrdiff_t i) {
+            const auto size = static_cast<std::ptrdiff_t>(list.size());
+            if (i < 0) i += size;
+            if (i < 0 || i >= size) throw py::index_error("HormoneList index out of range");
+            return list[static_cast<size_t>(i)];
+          },
+          py::prepend())
+      .def(
+          "__iter__",
+          [](const std::vector<Hormone>& list) {  // over a snapshot: the loop may clear or append
+            py::list copies;
+            for (const Hormone& h : list) copies.append(py::cast(h));
+            return py::iter(copies);
+          },
+          py::prepend());
   py::class_<Port>(m, "Port", "One connector: hormones received since the last step, and hormones to send")
       .def_property_readonly(
           "input", [](Port& p) -> std::vector<Hormone>& { return p.input; },
@@ -1060,9 +1123,15 @@ PYBIND11_MODULE(_core, m) {
           },
           "folder"_a = "")
       .def("signature", [](const RobotHandle& r) { return treeSignature(r.robot); });
-  m.def("load_robot", [](const std::string& path) { return handleOf(loadRobotFile(path)); });
+  m.def("load_robot", [](const std::string& path) {
+    LoadedRobot loaded = loadRobotFile(path);
+    requireModulesApart(*loaded.robot, cad::defaultModule());
+    return handleOf(std::move(loaded));
+  });
   m.def("parse_robot", [](const std::string& xml, const std::string& name, const std::string& base) {
-    return handleOf(parseRobotXml(xml, name, base));
+    LoadedRobot loaded = parseRobotXml(xml, name, base);
+    requireModulesApart(*loaded.robot, cad::defaultModule());
+    return handleOf(std::move(loaded));
   });
   m.def("build_robot", &buildRobot);
   m.def("snake", [](py::handle n) { return handleOf({snake(wholeNumber(n, "n", 1, 1000)), {}}); });
@@ -1087,9 +1156,10 @@ PYBIND11_MODULE(_core, m) {
       .def("__repr__", [](const ControlTick& t) {
         return "Tick(step=" + std::to_string(t.step) + ", time=" + formatNumber(t.time) + ")";
       });
-  py::class_<ControllerSensors>(m, "Sensors",
-                                "The whole robot's sensors, by module index; the arrays are refreshed in place "
-                                "before every call (copy one to keep it)")
+  py::class_<ControllerSensors, std::shared_ptr<ControllerSensors>>(
+      m, "Sensors",
+      "The whole robot's sensors, by module index; the arrays are refreshed in place "
+      "before every call (copy one to keep it)")
       .def_readonly("joint_angles", &ControllerSensors::jointAngles, "degrees, (modules,)")
       .def_readonly("joint_velocities", &ControllerSensors::jointVelocities, "degrees per second, (modules,)")
       .def_readonly("gravity", &ControllerSensors::gravity, "gravity's direction in each module's frame, (modules, 3)")

@@ -10,6 +10,13 @@ namespace hormodular {
 
 namespace {
 
+// " (line N)" / " at line N" for what a file wrote; nothing for a draft made in code (line 0).
+std::string lineNote(int line, const char* form = " (line %)") {
+  if (line <= 0) return "";
+  std::string text = form;
+  return text.replace(text.find('%'), 1, std::to_string(line));
+}
+
 std::string moduleConnector(int module, Connector c) {
   return "module " + std::to_string(module) + "'s " + std::string(hormodular::name(c));
 }
@@ -61,8 +68,8 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
     }
     auto& slot = byIndex[static_cast<size_t>(m.index)];
     if (slot)
-      throw fail(m.line, "duplicate joint index " + std::to_string(m.index) + " (first used at line " +
-                             std::to_string(slot->line) + ")");
+      throw fail(m.line,
+                 "duplicate joint index " + std::to_string(m.index) + lineNote(slot->line, " (first used at line %)"));
     slot = &m;
   }
 
@@ -81,12 +88,13 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
     auto& module = description->modules_[static_cast<size_t>(i)];
     module.index = i;
     module.line = draftModule.line;
-    std::array<int, kConnectorCount> firstLine{};
+    std::array<const RobotDraft::DraftConnection*, kConnectorCount> first{};
     for (const auto& c : draftModule.connections) {
-      if (firstLine[code(c.local)])
+      if (const auto* earlier = first[code(c.local)])
         throw fail(c.line, "two modules on one connector: " + moduleConnector(i, c.local) +
-                               " connector is already used at line " + std::to_string(firstLine[code(c.local)]));
-      firstLine[code(c.local)] = c.line;
+                               " connector is already used" + lineNote(earlier->line, " at line %") + " (by module " +
+                               std::to_string(earlier->module) + ")");
+      first[code(c.local)] = &c;
       if (c.module < 0 || c.module >= n)
         throw fail(c.line, moduleConnector(i, c.local) + " connector is connected to module " +
                                std::to_string(c.module) + ", which does not exist (modules are 0.." +
@@ -114,13 +122,12 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
       if (back->module != i)
         throw fail(c.line, "two modules on one connector: " + here + " connector and " +
                                moduleConnector(back->module, back->local) + " connector both claim " + there +
-                               " connector (line " + std::to_string(back->line) + ")");
+                               " connector" + lineNote(back->line));
       if (back->remote != c.local)
         throw fail(c.line, here + " connector is bolted to " + there + " connector, but module " +
                                std::to_string(c.module) + " says its " + std::string(hormodular::name(c.remote)) +
                                " connector is bolted to module " + std::to_string(i) + "'s " +
-                               std::string(hormodular::name(back->remote)) + " connector (line " +
-                               std::to_string(back->line) + ")");
+                               std::string(hormodular::name(back->remote)) + " connector" + lineNote(back->line));
       if (i < c.module && !components.unite(static_cast<size_t>(i), static_cast<size_t>(c.module)))
         throw fail(c.line,
                    "the connection " + here + " -> " + there + " closes a loop: robots must be trees of modules");
@@ -138,7 +145,8 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
 
   // Orientations left out: placed breadth-first from the modules that have one (module 0 when none
   // has), through connections whose mating rotation is written on either side.
-  std::vector<int> placedThrough(static_cast<size_t>(n), 0);  // line of the placing connection
+  // The line of the placing connection; none for module 0 placed by default.
+  std::vector<std::optional<int>> placedThrough(static_cast<size_t>(n));
   std::vector<bool> placed(static_cast<size_t>(n), false);
   std::queue<int> toVisit;
   for (int i = 0; i < n; ++i)
@@ -187,8 +195,10 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
   auto orientationText = [&](int module) {
     std::string text = description->modules_[static_cast<size_t>(module)].orientation.toString();
     if (byIndex[static_cast<size_t>(module)]->orientation) return text;
-    if (placedThrough[static_cast<size_t>(module)] == 0) return text + ", by default";
-    return text + ", placed through line " + std::to_string(placedThrough[static_cast<size_t>(module)]);
+    const auto& through = placedThrough[static_cast<size_t>(module)];
+    if (!through) return text + ", by default";
+    if (*through <= 0) return text + ", placed through its connections";
+    return text + ", placed through line " + std::to_string(*through);
   };
 
   // Geometry: the orientations must allow the declared faces to be bolted, with the declared rotation.

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import hormodular
+from skips import NO_OPENGL, skip_or_fail
 
 SOURCE = os.environ.get("HORMODULAR_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
 BINARY = os.environ.get("HORMODULAR_BINARY", os.path.join(SOURCE, "build", "hormodular"))
@@ -66,7 +67,8 @@ def test_robots_built_in_code():
     two.add_module(), two.add_module()
     with pytest.raises(hormodular.Error, match="\"top\" is not a connector"):
         two.connect(0, "top", 1, "back")
-    with pytest.raises(hormodular.Error, match="other: 5 is out of range"):
+    with pytest.raises(hormodular.Error,
+                       match=r"connect: other 5 does not exist: add_module\(\) it first \(the builder has modules 0..1\)"):
         two.connect(0, "front", 5, "back")
     bad = hormodular.RobotBuilder("twice")
     for _ in range(3):
@@ -258,8 +260,10 @@ def test_a_frame_rendered_from_python():
     sim = hormodular.Simulation(hormodular.snake(3))
     try:
         frame = sim.render(64, 48)
-    except hormodular.Error as e:  # a machine without any offscreen OpenGL
-        pytest.skip(str(e))
+    except hormodular.Error as e:
+        if not str(e).startswith(NO_OPENGL):
+            raise  # a real error of the renderer is a failure
+        skip_or_fail(str(e))
     assert frame.shape == (48, 64, 3) and frame.dtype == np.uint8
     assert frame.std() > 5  # a scene, not a blank frame
     # Another size, another renderer, then back: each makes and frees its own OpenGL context in

@@ -12,6 +12,7 @@ evolve gaits (:func:`evolve`). The options and their ranges are the CLI's (``com
 """
 import dataclasses
 import enum
+import operator
 import os
 import warnings
 from dataclasses import dataclass, field
@@ -165,9 +166,24 @@ def _robot(robot):
     raise TypeError(f"robot must be a Robot or a robot file's path, not {robot!r}")
 
 
+def _is_bool(value):
+    return isinstance(value, (bool, np.bool_))
+
+
+def _is_whole(value):
+    """An int, or any whole number that says so (numpy's integers, an object with __index__); not True/False."""
+    return not _is_bool(value) and hasattr(type(value), "__index__")
+
+
+def _is_number(value):
+    """A whole number or a float (numpy's floats, an object with __float__); not True/False."""
+    return _is_whole(value) or (not _is_bool(value) and hasattr(type(value), "__float__"))
+
+
 def _whole(value, name, low, high):
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+    if not _is_whole(value):
         raise TypeError(f"{name} must be a whole number (int), not {value!r}")
+    value = operator.index(value)
     if not low <= value <= high:
         raise Error(f"{name}: {value} is out of range: expected a whole number in [{low}, {high}]")
     return int(value)
@@ -216,10 +232,14 @@ class RobotBuilder:
         """Bolts ``module``'s ``connector`` to ``other``'s ``other_connector`` at ``rotation``
         quarter turns (0..3, seen from ``module``); returns the builder."""
         n = len(self._modules)
-        module = _whole(module, "module", 0, max(n - 1, 0))
-        other = _whole(other, "other", 0, max(n - 1, 0))
-        if n == 0:
-            raise Error("connect: add modules first")
+        module = _whole(module, "module", 0, 10**9)
+        other = _whole(other, "other", 0, 10**9)
+        for name, index in (("module", module), ("other", other)):
+            if index >= n:
+                raise Error(f"connect: {name} {index} does not exist: add_module() it first (the builder has "
+                            + (f"modules 0..{n - 1})" if n else "no modules yet)"))
+        if module == other:
+            raise Error(f"connect: module {module} cannot be bolted to itself")
         self._connections.append((module, _connector(connector, "connector"), other,
                                   _connector(other_connector, "other_connector"),
                                   _whole(rotation, "rotation", 0, 3)))
@@ -280,10 +300,9 @@ class Settings:
             if isinstance(f.default, str):
                 ok, what = isinstance(value, str), "a string"
             elif isinstance(f.default, int):
-                ok, what = isinstance(value, (int, np.integer)) and not isinstance(value, bool), "a whole number"
+                ok, what = _is_whole(value), "a whole number"
             else:
-                ok, what = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool), \
-                    "a number"
+                ok, what = _is_number(value), "a number"
             if not ok:
                 raise TypeError(f"Settings.{f.name} must be {what}, not {value!r}")
         _core.check_settings(_settings_fields(self))
@@ -448,7 +467,11 @@ class ModuleProgram:
       ``ports[c].output`` (or ``ports[c].send(payload, c)``) what to send.
     - ``joint_target(clock, sensors)``: every control period, the joint target in degrees.
     - ``status()``: what the module knows, for reports: a dict with any of ``local_id``, ``role``
-      (``"head"``…), ``key``, ``configuration``, ``is_head``; None while it knows nothing.
+      (``"head"``…), ``key``, ``configuration``, ``is_head``, ``discovered_step`` (by default the
+      communication step it has held its key from); None while it knows nothing.
+
+    What a call is handed (ports, their hormones, clock, sensors) is a copy: kept past the call it
+    stays valid and unchanged.
     """
 
     def communicate(self, ports, clock, sensors):
@@ -684,8 +707,9 @@ def evaluate(robot, genotypes, eval_time=30.0, workers=1, settings=None, terrain
         batch = batch[np.newaxis, :]
     if batch.ndim != 2:
         raise ValueError(f"genotypes: expected an N × D array (D = 3 × modules + 1), got shape {batch.shape}")
-    if isinstance(eval_time, bool) or not isinstance(eval_time, (int, float, np.number)):
+    if not _is_number(eval_time):
         raise TypeError(f"eval_time must be a number, not {eval_time!r}")
+    eval_time = operator.index(eval_time) if _is_whole(eval_time) else eval_time
     return _core.evaluate(robot._handle, batch, float(eval_time), workers, _settings_dict(settings, terrain))
 
 
@@ -717,8 +741,10 @@ def evolve(robot, out, *, algorithm="de", population=40, generations=16, eval_ti
     Ctrl-C stops it within an evaluation (KeyboardInterrupt); the folder resumes from its last
     generation with ``hormodular evolve --resume``. ``terrain``: a spec or a list of them (every
     candidate walks on each; fitness the mean, or ``aggregate="min"``), ``terrain_seeds=K`` draws K
-    grounds of each rough one. Returns the folder, the best speed, the best
-    genotype (a genotype file's text) and the log."""
+    grounds of each rough one. Returns a dict: ``folder``, ``best_speed_cm_s``, ``generations``,
+    ``evaluations``, ``best_genotype`` (a genotype file's text), ``log`` and ``files`` (what the
+    folder holds). The CLI's pictures are not drawn: ``hormodular plot DIR -o DIR`` draws fitness.png,
+    :func:`render` a video of the best genotype."""
     robot = _robot(robot)
     if robot.path is None:
         raise Error("evolve: the run folder names its robot file; write the robot with robot.to_xml() to a file "
