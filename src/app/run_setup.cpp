@@ -15,6 +15,7 @@
 #include "hormodular/numbers.hpp"
 #include "hormodular/sim/scenario_run.hpp"
 #include "hormodular/viz/render.hpp"
+#include "hormones/tree_program.hpp"
 
 namespace hormodular::app {
 
@@ -31,7 +32,9 @@ struct GaitSource {
 std::vector<GaitSource> gaitSources(const RunRequest& args, const RobotDescription& robot) {
   std::vector<GaitSource> sources;
   for (const auto& folder : args.gaits) sources.push_back({folder, frequencyTablesFor(folder, robot)});
-  if (sources.empty() && robot.gaitTableFolder())
+  // A module program of your own takes no gait tables, nor the protocol of the robot file's:
+  // simulate runs it as discover does.
+  if (sources.empty() && robot.gaitTableFolder() && !args.program)
     sources.push_back(
         {*robot.gaitTableFolder(), {robot.frequencyTable().value_or(frequencyTablePath(*robot.gaitTableFolder()))}});
   return sources;
@@ -222,6 +225,11 @@ PreparedRun prepareRun(const RunRequest& args, Diagnostics* notes) {
     ModuleProgramSetup setup{protocol, gaits};
     setup.gaitModel = chooseGaitModel(args.gaitModel, *gaits, style);
     setup.defaultGait = !args.noDefaultGait;
+    // A tree configuration without a table runs the default gait the modules derive: its
+    // frequency is known as well as a table's (a strip shows one period of it).
+    if (run.gaitFrequency == 0 && setup.defaultGait && !args.program && !args.firmware &&
+        protocol == Protocol::tree() && run.outcome->configuration && !gaits->tables.count(*run.outcome->configuration))
+      run.gaitFrequency = kDefaultFrequencyHz;
     setup.program = args.firmware ? firmwareProgramFor(protocol, setup.gaitModel.get(), style) : args.program;
     if (args.program) run.description = "hormone controller with a module program of your own";
     run.moduleProgram = args.firmware ? "firmware" : args.program ? "own" : "cpp";
@@ -284,6 +292,10 @@ bool PreparedRun::configurationHasGait() const {
 
 std::string PreparedRun::unrecognisedMessage() const {
   if (!outcome) return {};
+  if (moduleProgram == "own")  // its joints are its own: no gait table, no head, no holding still
+    return outcome->configuration ? ""
+                                  : "configuration not recognised: no module of your program reported one (a "
+                                    "\"configuration\" in what status() returns)";
   if (outcome->configuration) {
     if (configurationHasGait()) return {};
     return "configuration " + signatureText(*outcome->configuration) + " (" + loaded.robot->name() + ", " +

@@ -88,7 +88,10 @@ RenderResult renderRun(const MujocoModelPtr& model, RobotController& controller,
   if (job.strip < 0 || job.strip > 64) throw Error("a strip takes 1..64 frames");
   std::vector<double> times;
   if (job.strip > 0) {
-    if (!(job.gaitFrequency > 0)) throw Error("a strip needs a gait with a frequency above 0");
+    if (!(job.gaitFrequency > 0))
+      throw Error(
+          "a strip shows the last gait period, but no gait of a known frequency runs here (a controller or module "
+          "program of your own, or modules that hold still): render a video, or give a gait");
     const double period = 1.0 / job.gaitFrequency;
     if (period > run.duration)
       throw Error("the run time must cover at least one gait period (" + std::to_string(period) + " s)");

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import hormodular
+from skips import NO_OPENGL, skip_or_fail
 
 SOURCE = os.environ.get("HORMODULAR_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
 BINARY = os.environ.get("HORMODULAR_BINARY", os.path.join(SOURCE, "build", "hormodular"))
@@ -272,11 +273,14 @@ def test_the_python_guide_runs():
     blocks = re.findall(r"```python\n(.*?)```", guide, re.S)
     assert len(blocks) >= 8, "the guide lost its examples"
     run = subprocess.run([sys.executable, "-c", "\n".join(blocks)], cwd=SOURCE, capture_output=True, text=True)
+    last_line = (run.stderr.strip().splitlines() or [""])[-1]
+    if run.returncode != 0 and re.match(rf"\S*Error: {NO_OPENGL}", last_line):
+        skip_or_fail(last_line)  # the guide renders; this machine cannot
     assert run.returncode == 0, run.stderr
     out = run.stdout
     ids = re.search(r"local IDs found: (\[.*\])\nlocal IDs of the file: (\[.*\])", out)
     assert ids and ids.group(1) == ids.group(2), out  # the Python program discovered the robot
     m = re.search(r"Python controller (\S+) m, open loop (\S+) m", out)
     assert m and m.group(1) == m.group(2), out
-    assert re.search(r"frame \(120, 160, 3\) uint8", out) or "OpenGL" in run.stderr, out
+    assert re.search(r"frame \(120, 160, 3\) uint8", out), out
     assert "time: -1 is out of range" in out and "frcition" in out, out

@@ -6,6 +6,7 @@ import shutil
 import pytest
 
 import hormodular
+from skips import skip_or_fail
 
 SOURCE = os.environ.get("HORMODULAR_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
 TRIPOD = os.path.join(SOURCE, "robots", "multidof-7-tripod.xml")
@@ -24,8 +25,9 @@ def test_a_module_program_name_that_is_not_one_is_refused():
         hormodular.discover(TRIPOD, program="java")
 
 
-@pytest.mark.skipif(shutil.which("avr-gcc") is None, reason="avr-gcc is not installed")
 def test_emulated_modules_walk_the_tripod():
+    if shutil.which("avr-gcc") is None:
+        skip_or_fail("avr-gcc is not installed")
     report = hormodular.simulate(TRIPOD, gaits=TREE, time=5, emulate_modules=True)
     emulated = report.report["emulated"]
     assert emulated["keys_as_cpp"] is True
