@@ -1158,8 +1158,8 @@ PYBIND11_MODULE(_core, m) {
       });
   py::class_<ControllerSensors, std::shared_ptr<ControllerSensors>>(
       m, "Sensors",
-      "The whole robot's sensors, by module index; the arrays are refreshed in place "
-      "before every call (copy one to keep it)")
+      "The whole robot's sensors, by module index: the same object every call, its arrays refreshed in place "
+      "before each (copy one to keep it); kept past the run, it holds the last values")
       .def_readonly("joint_angles", &ControllerSensors::jointAngles, "degrees, (modules,)")
       .def_readonly("joint_velocities", &ControllerSensors::jointVelocities, "degrees per second, (modules,)")
       .def_readonly("gravity", &ControllerSensors::gravity, "gravity's direction in each module's frame, (modules, 3)")

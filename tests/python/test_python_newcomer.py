@@ -270,3 +270,24 @@ def test_the_builders_errors_name_the_modules_and_no_lines():
     lone.add_module()
     with pytest.raises(hormodular.Error, match="^connect: module 0 cannot be bolted to itself"):
         lone.connect(0, "front", 0, "back")
+
+
+def test_every_array_handed_out_owns_its_memory():
+    """No view into C++ memory: each array outlives what made it, and changing one changes nothing."""
+    sim = hormodular.Simulation(hormodular.snake(3))
+    sim.set_targets([10, 20, 30])
+    sim.step(5)
+    state, targets = sim.state, sim.targets
+    lower, upper = hormodular.default_bounds(TRIPOD)
+    run = hormodular.simulate(TRIPOD, TRIPOD_GENOTYPE, time=0.2, sample_period=0.05)
+    speeds = hormodular.evaluate(TRIPOD, np.vstack([upper]), eval_time=0.2)
+    arrays = [state.joint_angles, state.joint_velocities, state.joint_torques, state.module_poses, state.gravity,
+              state.angular_rate, targets, lower, upper, run.time, run.centre, run.joint_angles, speeds]
+    for a in arrays:
+        assert a.base is None and a.flags.owndata, a
+    targets[:] = 0
+    assert list(sim.targets) == [10, 20, 30]
+    del sim
+    import gc
+    gc.collect()
+    assert state.joint_angles.shape == (3,) and np.isfinite(state.module_poses).all()
