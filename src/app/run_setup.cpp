@@ -105,6 +105,7 @@ void refuseOutputOverInput(const PreparedRun& run, const std::string& output) {
 
 PreparedRun prepareRun(const RunRequest& args, Diagnostics* notes) {
   PreparedRun run;
+  run.style = args.style;
   run.inputs = {args.robot, args.params, args.sim.settingsFile};
   for (const auto& folder : args.gaits) addFolderFiles(folder, &run.inputs);
   if (!args.scenario.empty()) run.inputs.push_back(args.scenario);
@@ -296,6 +297,23 @@ std::string PreparedRun::unrecognisedMessage() const {
     return outcome->configuration ? ""
                                   : "configuration not recognised: no module of your program reported one (a "
                                     "\"configuration\" in what status() returns)";
+  if (outcome->configuration && style == OptionStyle::Python) {
+    if (configurationHasGait()) return {};
+    const std::string& file = loaded.robot->sourceFile();
+    const bool fromFile = std::filesystem::is_regular_file(file);
+    return "configuration " + signatureText(*outcome->configuration) + " (" + loaded.robot->name() + ", " +
+           std::to_string(loaded.robot->moduleCount()) + " modules) has no gait table (" +
+           (gaits && !gaitSource.starts_with("no gait folder") ? gaitSource
+                                                               : "no gait folder: gaits= or the robot file's "
+                                                                 "<gaitTableFolder>") +
+           ")" +
+           (defaultGait ? ": the modules ran the default gait (a travelling wave they derive themselves; "
+                          "default_gait=False holds them still)"
+                        : ": the modules held still") +
+           ". Evolve a gait with hormodular.evolve(" + (fromFile ? "\"" + file + "\"" : "FILE") + ", DIR)" +
+           (fromFile ? "" : " (a robot made in code: write robot.to_xml() to FILE first)") +
+           ", then simulate with gaits=DIR.";
+  }
   if (outcome->configuration) {
     if (configurationHasGait()) return {};
     return "configuration " + signatureText(*outcome->configuration) + " (" + loaded.robot->name() + ", " +

@@ -37,6 +37,7 @@ struct PreparedRun {
   std::string description;                        // "hormone controller" / "open-loop gait from FILE"
   bool ownController = false;                     // the request's own controller drives the joints
   std::string moduleProgram = "cpp";              // what the modules run: cpp, firmware, or own
+  OptionStyle style = OptionStyle::Cli;           // how messages name the options
   EmulatedModulesController* emulated = nullptr;  // --emulate-modules: the controller
   ScenarioTarget* scenarioTarget = nullptr;       // what a scenario's events happen to: either of the two
   std::vector<std::filesystem::path> inputs;      // every file read: no output may replace one

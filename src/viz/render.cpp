@@ -3,10 +3,12 @@
 
 #include <mujoco/mujoco.h>
 
+#include <cmath>
 #include <cstring>
 #include <optional>
 
 #include "hormodular/files.hpp"
+#include "hormodular/numbers.hpp"
 #include "viz/gl_context.hpp"
 #include "viz/video.hpp"
 
@@ -94,7 +96,8 @@ RenderResult renderRun(const MujocoModelPtr& model, RobotController& controller,
           "program of your own, or modules that hold still): render a video, or give a gait");
     const double period = 1.0 / job.gaitFrequency;
     if (period > run.duration)
-      throw Error("the run time must cover at least one gait period (" + std::to_string(period) + " s)");
+      throw Error("a strip shows the last gait period (" + formatNumber(std::round(period * 1000) / 1000) +
+                  " s): the run must last at least one gait period, not " + formatNumber(run.duration) + " s");
     for (int k = 0; k < job.strip; ++k) times.push_back(run.duration - period + period * k / job.strip);
   } else {
     checkVideoFps(job.fps);

@@ -291,3 +291,16 @@ def test_every_array_handed_out_owns_its_memory():
     import gc
     gc.collect()
     assert state.joint_angles.shape == (3,) and np.isfinite(state.module_poses).all()
+
+
+def test_advice_for_a_robot_without_gait_tables_is_in_python(tmp_path):
+    curl = curled(4).build()
+    run = hormodular.simulate(curl, time=0.5, sample_period=None)
+    message = run.report["message"]
+    assert "has no gait table" in message and "default_gait=False" in message and "gaits=DIR" in message
+    assert "--" not in message  # no CLI flags for a Python user
+    assert "write robot.to_xml() to FILE first" in message  # a robot made in code has no file to evolve
+    path = tmp_path / "curl.xml"
+    path.write_text(curl.to_xml())
+    message = hormodular.simulate(path, time=0.5, sample_period=None).report["message"]
+    assert f'hormodular.evolve("{path}", DIR)' in message and "to_xml" not in message
