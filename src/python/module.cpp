@@ -16,6 +16,7 @@
 #include <cmath>
 #include <filesystem>
 #include <future>
+#include <limits>
 #include <mutex>
 #include <numbers>
 
@@ -82,32 +83,55 @@ bool isBool(py::handle value) {
   static const py::handle numpyBool = py::object(py::module_::import("numpy").attr("bool_")).release();
   return py::isinstance<py::bool_>(value) || py::isinstance(value, numpyBool);
 }
-// An int, or any whole number that says so (numpy's integers, anything with __index__).
-bool isWhole(py::handle value) {
-  return !isBool(value) && PyIndex_Check(value.ptr());
-}
-py::int_ wholeOf(py::handle value) {
+// An int, or any whole number that says so (numpy's integers, anything with __index__); an
+// array of more than one number is none.
+std::optional<py::int_> asWhole(py::handle value) {
+  if (isBool(value) || !PyIndex_Check(value.ptr())) return std::nullopt;
   PyObject* index = PyNumber_Index(value.ptr());
-  if (!index) throw py::error_already_set();
+  if (!index) {
+    PyErr_Clear();
+    return std::nullopt;
+  }
   return py::reinterpret_steal<py::int_>(index);
 }
-// A number: a whole one, a float, or anything with __float__ (numpy's floats).
-bool isNumber(py::handle value) {
+bool isWhole(py::handle value) {
+  return asWhole(value).has_value();
+}
+// A number: a whole one, a float, or anything with __float__ (numpy's floats); a whole number too
+// large for a double is ±∞ (out of every range).
+std::optional<double> asNumber(py::handle value) {
+  if (const auto whole = asWhole(value)) {
+    const double v = PyLong_AsDouble(whole->ptr());
+    if (v == -1.0 && PyErr_Occurred()) {
+      PyErr_Clear();
+      return PyObject_RichCompareBool(whole->ptr(), py::int_(0).ptr(), Py_LT) == 1
+                 ? -std::numeric_limits<double>::infinity()
+                 : std::numeric_limits<double>::infinity();
+    }
+    return v;
+  }
   const PyNumberMethods* methods = Py_TYPE(value.ptr())->tp_as_number;
-  return !isBool(value) && (isWhole(value) || (methods && methods->nb_float));
+  if (isBool(value) || !methods || !methods->nb_float) return std::nullopt;
+  if (py::isinstance<py::array>(value) && py::reinterpret_borrow<py::array>(value).ndim() > 0)
+    return std::nullopt;  // an array of one number is an array
+  const double v = PyFloat_AsDouble(value.ptr());
+  if (v == -1.0 && PyErr_Occurred()) {
+    PyErr_Clear();
+    return std::nullopt;
+  }
+  return v;
 }
 
 nlohmann::json toJson(py::handle value, const std::string& where) {
   if (value.is_none()) return nullptr;
   if (isBool(value)) return value.cast<bool>();
-  if (isWhole(value)) {
-    const py::int_ whole = wholeOf(value);
+  if (const auto whole = asWhole(value)) {
     int overflow = 0;
-    const long long v = PyLong_AsLongLongAndOverflow(whole.ptr(), &overflow);
-    if (overflow) return whole.cast<double>();  // far out of any range: the key's rule says so
+    const long long v = PyLong_AsLongLongAndOverflow(whole->ptr(), &overflow);
+    if (overflow) return *asNumber(value);  // far out of any range: the key's rule says so
     return v;
   }
-  if (isNumber(value)) return value.cast<double>();
+  if (const auto number = asNumber(value)) return *number;
   if (py::isinstance<py::str>(value)) return value.cast<std::string>();
   throw py::type_error(where + ": expected a number, a string, True/False or None, not " +
                        py::repr(value).cast<std::string>());
@@ -120,8 +144,9 @@ std::string reprOf(py::handle value) {
 // A number argument: int or float (not bool, not a string).
 double number(const py::dict& o, const char* key) {
   const py::handle v = o[key];
-  if (!isNumber(v)) throw py::type_error(std::string(key) + " must be a number, not " + reprOf(v));
-  return isWhole(v) ? wholeOf(v).cast<double>() : v.cast<double>();
+  const auto value = asNumber(v);
+  if (!value) throw py::type_error(std::string(key) + " must be a number, not " + reprOf(v));
+  return *value;
 }
 std::optional<double> optionalNumber(const py::dict& o, const char* key) {
   if (!o.contains(key) || o[key].is_none()) return std::nullopt;
@@ -257,7 +282,7 @@ Connector connectorOf(py::handle value, const std::string& where) {
 
 int wholeNumber(py::handle value, const std::string& where, double low, double high) {
   if (!isWhole(value)) throw py::type_error(where + " must be a whole number (int), not " + reprOf(value));
-  const double v = wholeOf(value).cast<double>();
+  const double v = *asNumber(value);
   checkNumber(v, NumberRule::wholeBetween(low, high), {}, where);
   return static_cast<int>(v);
 }
@@ -425,8 +450,9 @@ class PythonProgram final : public ModuleProgram {
   double control(const ModuleClock& clock, const ModuleSensors& sensors) override {
     py::gil_scoped_acquire acquire;
     const py::object value = self_->attr("joint_target")(clock, sensors);
-    if (!isNumber(value)) throw py::type_error("joint_target() must return degrees (a number), not " + reprOf(value));
-    const double target = isWhole(value) ? wholeOf(value).cast<double>() : value.cast<double>();
+    const auto degrees = asNumber(value);
+    if (!degrees) throw py::type_error("joint_target() must return degrees (a number), not " + reprOf(value));
+    const double target = *degrees;
     checkTargets(std::span<const double>(&target, 1), "joint_target()");
     return target;
   }

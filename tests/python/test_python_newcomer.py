@@ -124,7 +124,7 @@ def test_numpy_numbers_are_taken_where_python_numbers_are():
                           hormodular.evaluate(TRIPOD, batch, eval_time=1, workers=1))
 
 
-@pytest.mark.parametrize("value", [True, np.True_, 3.0, np.float64(3), "3", None, 2.5])
+@pytest.mark.parametrize("value", [True, np.True_, 3.0, np.float64(3), "3", None, 2.5, np.array([3]), 3j])
 def test_what_is_no_whole_number_is_a_type_error(value):
     sim = hormodular.Simulation(hormodular.snake(2))
     with pytest.raises(TypeError, match="n must be a whole number"):
@@ -154,6 +154,15 @@ def test_numpy_values_keep_the_rules_of_their_keys():
         hormodular.Settings(friction=np.float64("nan"))
     with pytest.raises(TypeError, match="eval_time must be a number"):
         hormodular.evaluate(TRIPOD, np.zeros(22), eval_time=np.True_)
+    # An array of numbers is no number, even of one (numpy's own words are not ours).
+    for value in (np.array([0.5]), np.array([1.0, 2.0]), np.array([])):
+        with pytest.raises(TypeError, match=r"^time must be a number, not array\("):
+            hormodular.simulate(TRIPOD, time=value)
+        with pytest.raises(TypeError, match="Settings.friction must be a number"):
+            hormodular.Settings(friction=value)
+    assert hormodular.simulate(TRIPOD, time=np.array(0.1), sample_period=None).sim_time_s == 0.1  # a 0-d array is
+    with pytest.raises(hormodular.Error, match="friction inf is out of range"):  # not pybind11's cast error
+        hormodular.Settings(friction=10**400)
     assert operator.index(Three()) == 3
 
 

@@ -170,20 +170,39 @@ def _is_bool(value):
     return isinstance(value, (bool, np.bool_))
 
 
+def _as_whole(value):
+    """An int, or any whole number that says so (numpy's integers, an object with __index__) as an
+    int; None for anything else (True/False, an array of numbers)."""
+    if _is_bool(value) or not hasattr(type(value), "__index__"):
+        return None
+    try:
+        return operator.index(value)
+    except TypeError:
+        return None
+
+
 def _is_whole(value):
-    """An int, or any whole number that says so (numpy's integers, an object with __index__); not True/False."""
-    return not _is_bool(value) and hasattr(type(value), "__index__")
+    return _as_whole(value) is not None
 
 
 def _is_number(value):
     """A whole number or a float (numpy's floats, an object with __float__); not True/False."""
-    return _is_whole(value) or (not _is_bool(value) and hasattr(type(value), "__float__"))
+    if _is_whole(value):
+        return True
+    if _is_bool(value) or not hasattr(type(value), "__float__") or np.ndim(value) > 0:
+        return False  # an array of one number is an array
+    try:
+        float(value)
+    except (TypeError, ValueError):
+        return False
+    return True
 
 
 def _whole(value, name, low, high):
-    if not _is_whole(value):
+    whole = _as_whole(value)
+    if whole is None:
         raise TypeError(f"{name} must be a whole number (int), not {value!r}")
-    value = operator.index(value)
+    value = whole
     if not low <= value <= high:
         raise Error(f"{name}: {value} is out of range: expected a whole number in [{low}, {high}]")
     return int(value)
@@ -709,7 +728,7 @@ def evaluate(robot, genotypes, eval_time=30.0, workers=1, settings=None, terrain
         raise ValueError(f"genotypes: expected an N × D array (D = 3 × modules + 1), got shape {batch.shape}")
     if not _is_number(eval_time):
         raise TypeError(f"eval_time must be a number, not {eval_time!r}")
-    eval_time = operator.index(eval_time) if _is_whole(eval_time) else eval_time
+    eval_time = _as_whole(eval_time) if _is_whole(eval_time) else eval_time
     return _core.evaluate(robot._handle, batch, float(eval_time), workers, _settings_dict(settings, terrain))
 
 
