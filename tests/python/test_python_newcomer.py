@@ -192,9 +192,13 @@ def test_the_builder_refuses_modules_that_overlap_and_names_them(tmp_path):
     with pytest.raises(hormodular.Error, match="modules 0 and 4 overlap at rest"):
         hormodular.Robot.from_xml(xml)
     binary = os.environ.get("HORMODULAR_BINARY", os.path.join(SOURCE, "build", "hormodular"))
-    for command in (["inspect", str(path)], ["simulate", str(path), "--time", "1"], ["discover", str(path)]):
+    for command in (["inspect", str(path)], ["simulate", str(path), "--time", "1"], ["discover", str(path)],
+                    ["export-mjcf", str(path), "-o", str(tmp_path / "curl.mjcf")],
+                    ["evolve", str(path), "--out", str(tmp_path / "run"), "--population", "6", "--generations", "1"]):
         cli = subprocess.run([binary, *command], capture_output=True, text=True)
-        assert cli.returncode != 0 and "modules 0 and 4 overlap at rest" in cli.stderr, (command, cli.stderr)
+        assert cli.returncode != 0, command
+        assert f"{path}:18: modules 0 and 4 overlap at rest" in cli.stderr, (command, cli.stderr)  # module 4's line
+    assert sorted(os.listdir(tmp_path)) == ["curl.xml"]  # nothing written
 
 
 class Pings(hormodular.ModuleProgram):
