@@ -434,6 +434,20 @@ ModuleRole roleOf(const std::string& text) {
   throw py::value_error("status(): \"" + text + "\" is not a role (unknown, head, shoulder, limb, leg)");
 }
 
+// A whole number in [0, max] that status() gives under `key`; none when it gives none.
+std::optional<std::uint64_t> statusWhole(const py::dict& status, const char* key, std::uint64_t max) {
+  if (!status.contains(key) || status[key].is_none()) return std::nullopt;
+  const py::object value = status[key];
+  const auto whole = asWhole(value);
+  if (!whole)
+    throw py::type_error(std::string("status(): \"") + key + "\" must be a whole number, not " + reprOf(value));
+  if (PyObject_RichCompareBool(whole->ptr(), py::int_(0).ptr(), Py_LT) == 1 ||
+      PyObject_RichCompareBool(whole->ptr(), py::int_(max).ptr(), Py_GT) == 1)
+    throw Error(std::string("status(): \"") + key + "\" is " + reprOf(*whole) + ": expected a whole number in [0, " +
+                std::to_string(max) + "]");
+  return whole->cast<std::uint64_t>();
+}
+
 class PythonProgram final : public ModuleProgram {
  public:
   explicit PythonProgram(std::shared_ptr<py::object> self) : self_(std::move(self)) {}
@@ -461,24 +475,28 @@ class PythonProgram final : public ModuleProgram {
     const py::object s = self_->attr("status")();
     ModuleStatus status;
     if (s.is_none()) return status;
+    if (!py::isinstance<py::dict>(s))
+      throw py::type_error("status() must return a dict (local_id, role, key, configuration, is_head) or None, not " +
+                           reprOf(s));
     const auto d = s.cast<py::dict>();
-    if (d.contains("local_id") && !d["local_id"].is_none())
-      status.localId = LocalId::fromValue(d["local_id"].cast<int>());
+    if (const auto id = statusWhole(d, "local_id", kLocalIdCount - 1))
+      status.localId = LocalId::fromValue(static_cast<std::uint32_t>(*id));
     if (d.contains("role") && !d["role"].is_none()) status.role = roleOf(py::str(d["role"]).cast<std::string>());
-    if (d.contains("key") && !d["key"].is_none()) status.key = d["key"].cast<GaitTable::Key>();
-    if (d.contains("configuration") && !d["configuration"].is_none())
-      status.configuration = d["configuration"].cast<std::uint64_t>();
-    if (d.contains("is_head")) status.isHead = d["is_head"].cast<bool>();
-    // The step the module has held its key (and configuration) from, as `discover` counts it,
-    // unless the program says: simulate and discover report the same discovered_step.
+    status.key = statusWhole(d, "key", std::numeric_limits<GaitTable::Key>::max());
+    status.configuration = statusWhole(d, "configuration", std::numeric_limits<std::uint64_t>::max());
+    if (d.contains("is_head")) {
+      if (!isBool(d["is_head"]))
+        throw py::type_error("status(): \"is_head\" must be True or False, not " + reprOf(d["is_head"]));
+      status.isHead = d["is_head"].cast<bool>();
+    }
+    // The step the module has held its key (and configuration) from, as `discover` counts it:
+    // simulate and discover report the same discovered_step.
     if (status.key != heldKey_ || status.configuration != heldConfiguration_) {
       heldKey_ = status.key;
       heldConfiguration_ = status.configuration;
       keyFrom_ = status.key ? std::optional<long>(step_) : std::nullopt;
     }
     status.discoveredStep = keyFrom_;
-    if (d.contains("discovered_step") && !d["discovered_step"].is_none())
-      status.discoveredStep = d["discovered_step"].cast<long>();
     return status;
   }
 

@@ -317,3 +317,26 @@ def test_advice_for_a_robot_without_gait_tables_is_in_python(tmp_path):
     path.write_text(curl.to_xml())
     message = hormodular.simulate(path, time=0.5, sample_period=None).report["message"]
     assert f'hormodular.evolve("{path}", DIR)' in message and "to_xml" not in message
+
+
+def test_what_status_returns_is_read_with_numpys_numbers_or_refused_in_our_words():
+    class Numpy(hormodular.ModuleProgram):
+        def status(self):
+            return {"local_id": np.int64(5), "key": np.uint64(7), "configuration": np.uint64(9), "is_head": np.True_}
+
+    found = hormodular.discover(hormodular.snake(2), program=Numpy)
+    run = hormodular.simulate(hormodular.snake(2), program=Numpy, time=0.2, sample_period=None)
+    assert [(m.local_id, m.key, m.discovered_step) for m in found.modules] == [(5, 7, 0)] * 2
+    assert [(m.local_id, m.key, m.discovered_step) for m in run.modules] == [(5, 7, 0)] * 2
+    for given, error, message in (([1], TypeError, r"status\(\) must return a dict"),
+                                   ({"local_id": "x"}, TypeError, r"\"local_id\" must be a whole number, not 'x'"),
+                                   ({"key": 2.5}, TypeError, r"\"key\" must be a whole number, not 2.5"),
+                                   ({"key": -1}, hormodular.Error, r"\"key\" is -1: expected a whole number in \[0, "),
+                                   ({"local_id": 83521}, hormodular.Error, r"\"local_id\" is 83521"),
+                                   ({"is_head": 1}, TypeError, r"\"is_head\" must be True or False")):
+        class Bad(hormodular.ModuleProgram):
+            def status(self, given=given):
+                return given
+
+        with pytest.raises(error, match=message):
+            hormodular.discover(hormodular.snake(2), program=Bad)

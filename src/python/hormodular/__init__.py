@@ -486,8 +486,8 @@ class ModuleProgram:
       ``ports[c].output`` (or ``ports[c].send(payload, c)``) what to send.
     - ``joint_target(clock, sensors)``: every control period, the joint target in degrees.
     - ``status()``: what the module knows, for reports: a dict with any of ``local_id``, ``role``
-      (``"head"``…), ``key``, ``configuration``, ``is_head``, ``discovered_step`` (by default the
-      communication step it has held its key from); None while it knows nothing.
+      (``"head"``…), ``key``, ``configuration``, ``is_head``; None while it knows nothing. The
+      reports' ``discovered_step`` is the communication step it has held its key from.
 
     What a call is handed (ports, their hormones, clock, sensors) is a copy: kept past the call it
     stays valid and unchanged.
