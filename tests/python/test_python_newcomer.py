@@ -255,8 +255,9 @@ def test_evolve_says_what_it_left_in_its_folder(tmp_path):
     assert "log.csv" in result["files"] and "best.genotype" in result["files"]
     for name in result["files"]:
         assert (tmp_path / "run" / name).is_file(), name
-    listed = set(result["files"]) | {"run.json", "robot.xml", "settings.json", ".hormodular.lock"}
-    assert set(os.listdir(tmp_path / "run")) == listed
+    # Nothing else is there but what a resume reads (and the folder's lock file, if it stays).
+    unlisted = set(os.listdir(tmp_path / "run")) - set(result["files"]) - {".hormodular.lock"}
+    assert unlisted == {"run.json", "robot.xml", "settings.json"}
 
 
 def test_the_builders_errors_name_the_modules_and_no_lines():
