@@ -15,6 +15,7 @@
 #include "hormodular/numbers.hpp"
 #include "hormodular/sim/scenario_run.hpp"
 #include "hormodular/viz/render.hpp"
+#include "hormones/tree_program.hpp"
 
 namespace hormodular::app {
 
@@ -31,7 +32,9 @@ struct GaitSource {
 std::vector<GaitSource> gaitSources(const RunRequest& args, const RobotDescription& robot) {
   std::vector<GaitSource> sources;
   for (const auto& folder : args.gaits) sources.push_back({folder, frequencyTablesFor(folder, robot)});
-  if (sources.empty() && robot.gaitTableFolder())
+  // A module program of your own takes no gait tables, nor the protocol of the robot file's:
+  // simulate runs it as discover does.
+  if (sources.empty() && robot.gaitTableFolder() && !args.program)
     sources.push_back(
         {*robot.gaitTableFolder(), {robot.frequencyTable().value_or(frequencyTablePath(*robot.gaitTableFolder()))}});
   return sources;
@@ -102,6 +105,7 @@ void refuseOutputOverInput(const PreparedRun& run, const std::string& output) {
 
 PreparedRun prepareRun(const RunRequest& args, Diagnostics* notes) {
   PreparedRun run;
+  run.style = args.style;
   run.inputs = {args.robot, args.params, args.sim.settingsFile};
   for (const auto& folder : args.gaits) addFolderFiles(folder, &run.inputs);
   if (!args.scenario.empty()) run.inputs.push_back(args.scenario);
@@ -222,6 +226,11 @@ PreparedRun prepareRun(const RunRequest& args, Diagnostics* notes) {
     ModuleProgramSetup setup{protocol, gaits};
     setup.gaitModel = chooseGaitModel(args.gaitModel, *gaits, style);
     setup.defaultGait = !args.noDefaultGait;
+    // A tree configuration without a table runs the default gait the modules derive: its
+    // frequency is known as well as a table's (a strip shows one period of it).
+    if (run.gaitFrequency == 0 && setup.defaultGait && !args.program && !args.firmware &&
+        protocol == Protocol::tree() && run.outcome->configuration && !gaits->tables.count(*run.outcome->configuration))
+      run.gaitFrequency = kDefaultFrequencyHz;
     setup.program = args.firmware ? firmwareProgramFor(protocol, setup.gaitModel.get(), style) : args.program;
     if (args.program) run.description = "hormone controller with a module program of your own";
     run.moduleProgram = args.firmware ? "firmware" : args.program ? "own" : "cpp";
@@ -284,6 +293,27 @@ bool PreparedRun::configurationHasGait() const {
 
 std::string PreparedRun::unrecognisedMessage() const {
   if (!outcome) return {};
+  if (moduleProgram == "own")  // its joints are its own: no gait table, no head, no holding still
+    return outcome->configuration ? ""
+                                  : "configuration not recognised: no module of your program reported one (a "
+                                    "\"configuration\" in what status() returns)";
+  if (outcome->configuration && style == OptionStyle::Python) {
+    if (configurationHasGait()) return {};
+    const std::string& file = loaded.robot->sourceFile();
+    const bool fromFile = std::filesystem::is_regular_file(file);
+    return "configuration " + signatureText(*outcome->configuration) + " (" + loaded.robot->name() + ", " +
+           std::to_string(loaded.robot->moduleCount()) + " modules) has no gait table (" +
+           (gaits && !gaitSource.starts_with("no gait folder") ? gaitSource
+                                                               : "no gait folder: gaits= or the robot file's "
+                                                                 "<gaitTableFolder>") +
+           ")" +
+           (defaultGait ? ": the modules ran the default gait (a travelling wave they derive themselves; "
+                          "default_gait=False holds them still)"
+                        : ": the modules held still") +
+           ". Evolve a gait with hormodular.evolve(" + (fromFile ? "\"" + file + "\"" : "FILE") + ", DIR)" +
+           (fromFile ? "" : " (a robot made in code: write robot.to_xml() to FILE first)") +
+           ", then simulate with gaits=DIR.";
+  }
   if (outcome->configuration) {
     if (configurationHasGait()) return {};
     return "configuration " + signatureText(*outcome->configuration) + " (" + loaded.robot->name() + ", " +

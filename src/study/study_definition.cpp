@@ -5,10 +5,12 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/gait/gait_model.hpp"
 #include "hormodular/hormones/protocols.hpp"
 #include "hormodular/numbers.hpp"
 #include "hormodular/sim/terrain.hpp"
+#include "hormodular/topology/module_overlap.hpp"
 #include "hormodular/topology/robot_description.hpp"
 #include "util/json_input.hpp"
 
@@ -255,7 +257,8 @@ StudyDefinition readStudyFile(const fs::path& file) {
     StudyRobot& robot = d.robots[i];
     try {
       robot.xml = readTextFile(robot.file);
-      parseRobotXml(robot.xml, robot.file.string(), robot.file.parent_path());
+      requireModulesApart(*parseRobotXml(robot.xml, robot.file.string(), robot.file.parent_path()).robot,
+                          c.settings.module);
     } catch (const Error& e) {
       throw Error({file.string(), 0}, "\"" + key + "\": " + e.what());
     }
