@@ -96,6 +96,22 @@ def test_stepping_a_simulation_with_the_sinusoid_equals_the_open_loop_run():
     expected = hormodular.simulate(TRIPOD, genes, time=1.0, sample_period=None).distance_m
     assert state.distance == pytest.approx(expected, rel=1e-9)
     assert state.time == pytest.approx(1.0)
+    # Not one scalar: the whole trajectory, sample by sample (every 10 ms), is the open-loop run's.
+    run = hormodular.simulate(TRIPOD, genes, time=1.0, sample_period=0.01)
+    sim.reset()
+    centres, angles = [], []
+    for k in range(steps):
+        if k % 2 == 0:
+            centres.append(np.array(sim.state.centre))
+            angles.append(sim.state.joint_angles.copy())
+        sim.set_targets(targets(k * sim.dt))
+        sim.step()
+    centres.append(np.array(sim.state.centre))
+    angles.append(sim.state.joint_angles.copy())
+    assert run.centre.shape == (len(centres), 3) and run.joint_angles.shape == (len(angles), 7)
+    assert np.allclose(np.array(centres), run.centre, rtol=0, atol=1e-9)
+    assert np.allclose(np.array(angles), run.joint_angles, rtol=0, atol=1e-6)
+    assert np.ptp(run.joint_angles, axis=0).min() > 1  # every joint moved: the comparison means something
     assert state.joint_angles.shape == (7,) and state.module_poses.shape == (7, 7)
     assert state.gravity.shape == (7, 3) and state.angular_rate.shape == (7, 3)
     assert np.allclose(np.linalg.norm(state.gravity, axis=1), 1)
