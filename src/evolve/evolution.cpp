@@ -249,6 +249,18 @@ EvolutionRun EvolutionRun::resume(const fs::path& folder, const pagmo::bfe& eval
         throw Error({robotFile->string(), 0},
                     "this run in " + folder.string() + " was made for another robot (" + original->name() + ")");
     }
+    if (!fs::exists(fs::symlink_status(folder / kCheckpointFile))) {
+      // Stopped before its first generation was evaluated (killed while the first population ran):
+      // run.json holds the whole run, so it starts again from its seed as `create` started it, and
+      // goes on to the uninterrupted run's result bit for bit.
+      const GaitProblem problem = problemInFolder(folder);
+      state->algorithm = makeAlgorithm(state->config, evaluator);
+      state->population =
+          pagmo::population(pagmo::problem(problem), evaluator, state->config.population, state->config.seed);
+      state->generation = 0;
+      state->finishGeneration();
+      return EvolutionRun(std::move(state));
+    }
     Checkpoint checkpoint = readCheckpoint(folder);
     state->generation = checkpoint.generation;
     state->elapsedBefore = checkpoint.elapsed;

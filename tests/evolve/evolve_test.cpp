@@ -313,6 +313,32 @@ TEST(Evolution, CmaesCheckpointsAlwaysReadBack) {
   }
 }
 
+// Killed while its first population was evaluated, a run has run.json, robot.xml and settings.json
+// and no checkpoint: --resume starts it from its seed and it ends as the uninterrupted run, bit for
+// bit (it was refused before: "start again with --force").
+TEST(Evolution, ARunStoppedBeforeItsFirstCheckpointResumesFromItsSeed) {
+  const auto robot = kSource / "robots/multidof-7-tripod.xml";
+  EvolutionConfig c = small();
+  c.generations = 2;
+  const auto whole = scratch("whole");
+  auto reference = EvolutionRun::create(whole, robot, c, false, pagmo::bfe(ThreadEvaluator{2}));
+  reference.run();
+  const auto cut = scratch("cut");
+  EvolutionRun::create(cut, robot, c, false, pagmo::bfe(ThreadEvaluator{1})).run();
+  for (const auto& entry : std::filesystem::directory_iterator(cut)) {
+    const std::string name = entry.path().filename().string();
+    if (name != "run.json" && name != "robot.xml" && name != "settings.json") std::filesystem::remove(entry.path());
+  }
+  auto resumed = EvolutionRun::resume(cut, pagmo::bfe(ThreadEvaluator{1}));
+  EXPECT_EQ(resumed.generation(), 0u);
+  EXPECT_TRUE(std::filesystem::exists(cut / "checkpoint.bin"));
+  resumed.run();
+  expectSameRun(resumed, reference, "resumed without a checkpoint");
+  EXPECT_EQ(readTextFile(cut / "T1.txt"), readTextFile(whole / "T1.txt"));
+  std::filesystem::remove_all(whole);
+  std::filesystem::remove_all(cut);
+}
+
 TEST(Evolution, BadInputIsRefusedAndNothingIsOverwritten) {
   const auto robot = kSource / "robots/multidof-7-tripod.xml";
   const pagmo::bfe one(ThreadEvaluator{1});
