@@ -341,3 +341,14 @@ def test_what_status_returns_is_read_with_numpys_numbers_or_refused_in_our_words
 
         with pytest.raises(error, match=message):
             hormodular.discover(hormodular.snake(2), program=Bad)
+
+
+def test_genes_that_are_not_numbers_are_our_type_error_naming_the_argument(tmp_path):
+    robot = os.path.join(SOURCE, "robots", "kusanagi-2.xml")
+    for call, name in [(lambda: hormodular.evaluate(robot, "abc"), "genotypes"),
+                       (lambda: hormodular.evaluate(robot, [[1, "x", 3]]), "genotypes"),
+                       (lambda: hormodular.simulate(robot, ["a"] * 7, time=0.1), "genotype"),
+                       (lambda: hormodular.save_genotype(tmp_path / "g.genotype", {"a": 1}), "genotype")]:
+        with pytest.raises(TypeError, match=f"^{name} must be numbers") as caught:
+            call()
+        assert "could not convert" not in str(caught.value)

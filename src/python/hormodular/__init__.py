@@ -516,9 +516,19 @@ def local_id_of(ports, orientation):
 
 # ---- Runs.
 
+def _float_array(values, name):
+    """`values` as an array of floats, or our TypeError naming `name` (never numpy's "could not
+    convert string to float")."""
+    try:
+        array = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be numbers (an array or a list of them), not {values!r}") from None
+    return array
+
+
 def _genotype_text(genotype):
     """A genotype file's text from an array of 3 × modules + 1 genes."""
-    genes = np.asarray(genotype, dtype=float)
+    genes = _float_array(genotype, "genotype")
     if genes.ndim != 1:
         raise ValueError(f"genotype: expected one row of 3 × modules + 1 genes, got an array of shape {genes.shape} "
                          "(for a batch use evaluate())")
@@ -721,7 +731,7 @@ def evaluate(robot, genotypes, eval_time=30.0, workers=1, settings=None, terrain
     of workers. The robot's compiled model is kept for the next call with the same settings.
     Ctrl-C stops it between evaluations (KeyboardInterrupt)."""
     robot = _robot(robot)
-    batch = np.asarray(genotypes, dtype=float)
+    batch = _float_array(genotypes, "genotypes")
     if batch.ndim == 1:
         batch = batch[np.newaxis, :]
     if batch.ndim != 2:
@@ -744,7 +754,7 @@ def save_genotype(path, genotype, force=False):
     file is replaced only with ``force=True``."""
     if not isinstance(force, bool):
         raise TypeError(f"force must be True or False, not {force!r}")
-    _core.save_genotype(_path(path, "path"), np.asarray(genotype, dtype=float), force)
+    _core.save_genotype(_path(path, "path"), _float_array(genotype, "genotype"), force)
 
 
 def evolve(robot, out, *, algorithm="de", population=40, generations=16, eval_time=30.0, seed=1, workers=1,
