@@ -250,7 +250,7 @@ def test_the_cpg_gait_model_from_python_equals_the_cli(tmp_path):
     cli = json.loads(subprocess.run([BINARY, "simulate", TRIPOD, "--gaits", TREE_GAITS, "--gait-model", "cpg",
                                      "--drift-ppm", "10000", "--random-phase", "--loss", "0.1", "--time", "20",
                                      "--json"], capture_output=True, text=True, check=True).stdout)
-    assert run.report["speed_cm_s"] == cli["speed_cm_s"]
+    assert without_timings(run.report) == without_timings(cli)  # the whole report, not one number
     assert run.report["gait_model"] == "cpg"
     assert run.report["phase_locking"]["locked_at_s"] is not None
     assert run.report["phase_locking"]["max_error_deg"] <= 10
@@ -264,6 +264,9 @@ def test_the_cpg_gait_model_from_python_equals_the_cli(tmp_path):
                                drift_ppm=5000, random_phase=True)
     assert (out / "gait-model.txt").read_text().split()[-1] == "cpg"
     assert all(len(line.split()) == 4 for line in result["best_genotype"].splitlines()[1:-1])
+    table = out / "multidof-7-tripod.txt"  # the tree protocol's table: ID A O Phi K for every key
+    rows = [line.split() for line in table.read_text().splitlines() if line.strip() and not line.startswith("#")]
+    assert "Columns: ID A O Phi K" in table.read_text() and rows and all(len(row) == 5 for row in rows)
     with pytest.raises(TypeError):
         hormodular.evolve(TRIPOD, tmp_path / "x", population=6, generations=1, random_phase="yes")
 
