@@ -150,27 +150,8 @@ class MjcfWriter {
     return 4 * rows * nv + 4 * nv * nv + 20 * rows + 100000;
   }
 
-  // Breadth-first from module 0, which keeps its place and its file orientation: each module is
-  // placed by mating its connector face with its neighbour's, with the connection's rotation.
   void placeInWorld() {
-    const int n = robot_.moduleCount();
-    world_.assign(static_cast<size_t>(n), Frame{});
-    std::vector<bool> seen(static_cast<size_t>(n), false);
-    world_[0].rotation = robot_.module(0).orientation.rotation();
-    seen[0] = true;
-    std::queue<int> queue;
-    queue.push(0);
-    while (!queue.empty()) {
-      const int i = queue.front();
-      queue.pop();
-      for (const auto& c : robot_.module(i).connections) {
-        if (!c || seen[static_cast<size_t>(c->module)]) continue;
-        seen[static_cast<size_t>(c->module)] = true;
-        world_[static_cast<size_t>(c->module)] =
-            world_[static_cast<size_t>(i)] * matedFrame(module_, c->local, c->remote, c->rotation);
-        queue.push(c->module);
-      }
-    }
+    world_ = restFrames(robot_, module_);
     for (const auto& m : robot_.modules())
       if (world_[static_cast<size_t>(m.index)].rotation != m.orientation.rotation())
         throw Error({robot_.sourceFile(), m.line}, "module " + std::to_string(m.index) +

@@ -2,7 +2,6 @@
 #include "hormodular/topology/module_overlap.hpp"
 
 #include <cmath>
-#include <queue>
 #include <vector>
 
 #include "hormodular/error.hpp"
@@ -11,32 +10,7 @@
 
 namespace hormodular {
 
-namespace {
-
-// Every module's frame at rest, placed from module 0 through the connections.
-std::vector<Frame> restFrames(const RobotDescription& robot, const ModuleShape& module) {
-  const auto n = static_cast<size_t>(robot.moduleCount());
-  std::vector<Frame> frames(n);
-  std::vector<bool> placed(n, false);
-  frames[0].rotation = robot.module(0).orientation.rotation();
-  placed[0] = true;
-  std::queue<int> queue;
-  queue.push(0);
-  while (!queue.empty()) {
-    const int i = queue.front();
-    queue.pop();
-    for (const auto& c : robot.module(i).connections) {
-      if (!c || placed[static_cast<size_t>(c->module)]) continue;
-      placed[static_cast<size_t>(c->module)] = true;
-      frames[static_cast<size_t>(c->module)] =
-          frames[static_cast<size_t>(i)] * matedFrame(module, c->local, c->remote, c->rotation);
-      queue.push(c->module);
-    }
-  }
-  return frames;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::optional<ModuleOverlap> findModuleOverlap(const RobotDescription& robot, const ModuleShape& module) {
   const std::vector<Frame> frames = restFrames(robot, module);

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <queue>
+#include <vector>
 
 #include "hormodular/topology/module_geometry.hpp"
 
@@ -47,6 +49,28 @@ double restOverlapDepth(const ModuleShape& module, const Frame& a, const Frame& 
     depth = std::min(depth, extentA + extentB - std::abs(a.position[axis] - b.position[axis]));
   }
   return depth;
+}
+
+std::vector<Frame> restFrames(const RobotDescription& robot, const ModuleShape& module) {
+  const auto n = static_cast<size_t>(robot.moduleCount());
+  std::vector<Frame> frames(n);
+  std::vector<bool> placed(n, false);
+  frames[0].rotation = robot.module(0).orientation.rotation();
+  placed[0] = true;
+  std::queue<int> queue;
+  queue.push(0);
+  while (!queue.empty()) {
+    const int i = queue.front();
+    queue.pop();
+    for (const auto& c : robot.module(i).connections) {
+      if (!c || placed[static_cast<size_t>(c->module)]) continue;
+      placed[static_cast<size_t>(c->module)] = true;
+      frames[static_cast<size_t>(c->module)] =
+          frames[static_cast<size_t>(i)] * matedFrame(module, c->local, c->remote, c->rotation);
+      queue.push(c->module);
+    }
+  }
+  return frames;
 }
 
 }  // namespace hormodular

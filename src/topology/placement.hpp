@@ -4,10 +4,12 @@
 #pragma once
 
 #include <array>
+#include <vector>
 
 #include "hormodular/topology/connector.hpp"
 #include "hormodular/topology/module_geometry.hpp"
 #include "hormodular/topology/orientation.hpp"
+#include "hormodular/topology/robot_description.hpp"
 
 namespace hormodular {
 
@@ -33,6 +35,10 @@ Frame matedFrame(const ModuleShape& module, Connector parentConnector, Connector
 // where they overlap least; 0 or less when they are apart or touch. The rotations are quarter
 // turns, so both boxes are axis-aligned in the world and these three axes separate any two that
 // are apart (the separating axis test of two aligned boxes).
+// Every module's frame at rest (joints at 0), breadth-first from module 0, which keeps its place and
+// its file orientation: each module placed by mating its connector face with its neighbour's.
+std::vector<Frame> restFrames(const RobotDescription& robot, const ModuleShape& module);
+
 double restOverlapDepth(const ModuleShape& module, const Frame& a, const Frame& b);
 
 }  // namespace hormodular
