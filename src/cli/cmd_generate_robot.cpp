@@ -31,7 +31,7 @@ void registerGenerateRobotCommand(CLI::App& app) {
       ->needs(tree);
   sub->add_option("-o,--output", args->output, "Robot file to write (atomically); stdout when left out");
   sub->callback([args] {
-    if (!args->tree && !args->snake) throw CLI::RequiredError("--tree or --snake");
+    if (!args->tree && !args->snake) throw Error("generate-robot needs --tree N or --snake N (the robot to make)");
     const std::string what =
         args->tree ? "a random tree of " + std::to_string(args->tree) + " modules, seed " + std::to_string(args->seed)
                    : "a snake of " + std::to_string(args->snake) + " modules";

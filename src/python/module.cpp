@@ -30,6 +30,7 @@
 #include "hormodular/evolve/evolution.hpp"
 #include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormodular/numbers.hpp"
+#include "hormodular/sim/mjcf.hpp"
 #include "hormodular/sim/simulation_pool.hpp"
 #include "hormodular/topology/module_overlap.hpp"
 #include "hormodular/topology/random_robot.hpp"
@@ -1178,9 +1179,9 @@ PYBIND11_MODULE(_core, m) {
     return handleOf(std::move(loaded));
   });
   m.def("build_robot", &buildRobot);
-  m.def("snake", [](py::handle n) { return handleOf({snake(wholeNumber(n, "n", 1, 1000)), {}}); });
+  m.def("snake", [](py::handle n) { return handleOf({snake(wholeNumber(n, "n", 1, kMaxSimulatedModules)), {}}); });
   m.def("random_tree", [](py::handle n, py::handle seed) {
-    const int modules = wholeNumber(n, "n", 1, 1000);
+    const int modules = wholeNumber(n, "n", 1, kMaxSimulatedModules);  // as generate-robot: MuJoCo 2.2.2's limit
     return handleOf({randomTree(modules, seedOf(py::dict("seed"_a = seed), "seed"), cad::defaultModule()), {}});
   });
   m.def("default_settings", &settingsDict, "physics"_a = "default");

@@ -953,6 +953,7 @@ TEST(HostileNumbers, ParseErrorsAreInOurWordsNeverCli11s) {
            {"plot /no/such/run -o /no/such/plots", "input: /no/such/run does not exist"},
            {"plot " + kGaits + " -o /no/such/plots --format jpg", "--format: jpg is not one of png, svg"},
            {"simulate " + kTripod + " --physics fast", "--physics: fast is not one of"},
+           {"generate-robot", "generate-robot needs --tree N or --snake N"},
            {"", "no subcommand given"}}) {
     const auto r = run(command);
     EXPECT_EQ(r.exitCode, 1) << command << "\n" << r.out;

@@ -352,3 +352,11 @@ def test_genes_that_are_not_numbers_are_our_type_error_naming_the_argument(tmp_p
         with pytest.raises(TypeError, match=f"^{name} must be numbers") as caught:
             call()
         assert "could not convert" not in str(caught.value)
+
+
+def test_robots_made_in_code_have_the_clis_module_limit():
+    # generate-robot --tree/--snake take 1..250 (MuJoCo 2.2.2's limit); so do snake() and random_tree().
+    assert len(hormodular.snake(250).modules) == 250
+    for make in (hormodular.snake, lambda n: hormodular.random_tree(n, seed=1)):
+        with pytest.raises(hormodular.Error, match=r"^n: 251 is out of range"):
+            make(251)
