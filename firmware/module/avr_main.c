@@ -26,9 +26,8 @@
 #include "module_gaits.h"
 
 #define BAUD_REGISTER 3    /* 16 MHz / (16 * 250000) - 1 */
-#define FRAME_TICKS 40000U /* 20 ms at 0.5 us */
-#define FRAME_SECONDS 0.02f
-#define FRAMES_PER_COMMUNICATION 5
+#define FRAME_TICKS (HM_SERVO_FRAME_MS * 2000U) /* at 0.5 us */
+#define FRAME_SECONDS (HM_SERVO_FRAME_MS / 1000.0f)
 #define RX_QUEUE 64 /* bytes per connector: a step's 51 and some */
 
 typedef struct {
@@ -188,7 +187,7 @@ int main(void) {
     const float now = (float)frame_count * FRAME_SECONDS;
     drain_links(now);
     uint16_t at_frames, at_ticks;
-    if (frame_count % FRAMES_PER_COMMUNICATION == 0) {
+    if (frame_count % HM_FRAMES_PER_COMMUNICATION == 0) {
       mark(&at_frames, &at_ticks);
       hm_module_set_orientation(&module, read_orientation());
       hm_module_communicate(&module, step, now);

@@ -28,6 +28,10 @@ extern "C" {
 #endif
 
 #define HM_CONNECTORS 4
+/* The module's clock: a control step each 20 ms servo frame, a communication step each fifth
+ * (t_comm = 100 ms); the C++ side holds the same (EmulatedModules::kCommunicationPeriod). */
+#define HM_SERVO_FRAME_MS 20
+#define HM_FRAMES_PER_COMMUNICATION 5
 #define HM_INBOX_FRAMES 8 /* frames a connector holds between two communication steps */
 #define HM_OUTBOX_BYTES 64
 #define HM_LINK_TIMEOUT_STEPS 8 /* kLinkTimeoutSteps */

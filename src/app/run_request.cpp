@@ -30,8 +30,9 @@ const NumberOption& time() {
   return o;
 }
 const NumberOption& commPeriod() {
-  static const NumberOption o{"comm-period", NumberRule::positive(3600, " s"),
-                              "t_comm: hormone communication period, s (default 0.1)"};
+  static const NumberOption o{
+      "comm-period", NumberRule::positive(3600, " s"),
+      "t_comm: hormone communication period, s (default " + formatNumber(kDefaultCommunicationPeriod) + ")"};
   return o;
 }
 const NumberOption& controlPeriod() {

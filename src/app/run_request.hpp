@@ -94,7 +94,7 @@ struct RunRequest {
   std::vector<std::string> gaits;   // gait folders, merged (a scenario's robot may need several)
   double time = 30.0;
   std::optional<double> controlPeriod;
-  double commPeriod = 0.1;
+  double commPeriod = kDefaultCommunicationPeriod;
   std::string protocol;   // empty: the one the gait folder was made for
   std::string gaitModel;  // empty: the one the gait folder records (sinusoid without a record)
   bool noDefaultGait = false;

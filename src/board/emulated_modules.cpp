@@ -22,6 +22,10 @@
 
 namespace hormodular {
 
+// The firmware's clock (module.h) and what the host says of it agree.
+static_assert(EmulatedModules::kCommunicationPeriod * 1000 == HM_SERVO_FRAME_MS * HM_FRAMES_PER_COMMUNICATION,
+              "t_comm: firmware/module/module.h and EmulatedModules::kCommunicationPeriod disagree");
+
 namespace {
 
 constexpr avr_cycle_count_t kSliceCycles = 800;    // 50 us: how far apart the MCUs' clocks may be

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "hormodular/files.hpp"
+#include "hormodular/gait/oscillator.hpp"
 #include "hormodular/numbers.hpp"
 
 namespace hormodular {
@@ -75,10 +76,10 @@ Genotype parseGenotype(const std::string& text, const std::string& fileName, int
     if (checkRanges) p.check({fileName, row.line}, "module " + std::to_string(i));
     if (checkRanges) checkExtras(p, extras, {fileName, row.line}, "module " + std::to_string(i));
     if (checkRanges && !p.withinJointRange() && notes)
-      notes->push_back(
-          {Diagnostic::Severity::Warning,
-           {fileName, row.line},
-           "module " + std::to_string(i) + ": |O| + A exceeds 90; the joint will be clamped to +-90 degrees"});
+      notes->push_back({Diagnostic::Severity::Warning,
+                        {fileName, row.line},
+                        "module " + std::to_string(i) + ": |O| + A exceeds " + formatNumber(kJointLimitDeg) +
+                            "; the joint will be clamped to +-" + formatNumber(kJointLimitDeg) + " degrees"});
     genotype.modules.push_back(p);
   }
   if (expectedModules >= 0 && static_cast<int>(genotype.modules.size()) != expectedModules)

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "hormodular/files.hpp"
+#include "hormodular/gait/oscillator.hpp"
 #include "hormodular/numbers.hpp"
 
 namespace hormodular {
@@ -126,8 +127,8 @@ void GenotypeBounds::validate() const {
       throw Error(std::string("bounds: ") + gene + " must stay within [" + formatNumber(lowest) + ", " +
                   formatNumber(highest) + "]");
   };
-  check("A", amplitudeMin, amplitudeMax, 0, 90);
-  check("O", offsetMin, offsetMax, -90, 90);
+  check("A", amplitudeMin, amplitudeMax, 0, kJointLimitDeg);
+  check("O", offsetMin, offsetMax, -kJointLimitDeg, kJointLimitDeg);
   check("PHI", phaseMin, phaseMax, 0, 360);
   check("F", frequencyMin, frequencyMax, 0, 10);
 }

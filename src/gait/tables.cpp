@@ -5,6 +5,7 @@
 
 #include "gait/text_matrix.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/gait/oscillator.hpp"
 #include "hormodular/numbers.hpp"
 #include "hormodular/topology/local_id.hpp"
 
@@ -68,8 +69,9 @@ GaitTable parseGaitTable(const std::string& text, const std::string& fileName, D
       notes->push_back({Diagnostic::Severity::Warning,
                         {fileName, row.line},
                         "ID " + std::to_string(key) +
-                            ": |O| + A = " + formatNumber(std::abs(params.offset) + params.amplitude) +
-                            " exceeds 90; the joint will be clamped to +-90 degrees"});
+                            ": |O| + A = " + formatNumber(std::abs(params.offset) + params.amplitude) + " exceeds " +
+                            formatNumber(kJointLimitDeg) + "; the joint will be clamped to +-" +
+                            formatNumber(kJointLimitDeg) + " degrees"});
     table.set(key, params);
   }
   return table;

@@ -9,6 +9,9 @@
 
 namespace hormodular {
 
+// A hormone's payload fits one frame of the module firmware's links (frame.h), and the other way round.
+static_assert(kMaxPayloadBytes == HM_FRAME_PAYLOAD_MAX, "the payload limit: hormone.hpp and frame.h disagree");
+
 namespace {
 template <class... Ts>
 struct Overloaded : Ts... {

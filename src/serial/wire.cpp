@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "hormodular/error.hpp"
+#include "hormodular/gait/oscillator.hpp"
 #include "protocol.h"
 
 namespace hormodular::wire {
@@ -13,7 +14,7 @@ static_assert(kServosPerBoard == HM_SERVOS);
 static_assert(kBaud == static_cast<long>(HM_BAUD));
 
 std::uint8_t servoAngle(double jointDegrees) {
-  const double servo = std::round(std::clamp(jointDegrees, -90.0, 90.0) + 90.0);
+  const double servo = std::round(std::clamp(jointDegrees, -kJointLimitDeg, kJointLimitDeg) + kJointLimitDeg);
   return static_cast<std::uint8_t>(servo);
 }
 

@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "hormodular/files.hpp"
+#include "hormodular/gait/oscillator.hpp"
 #include "hormodular/numbers.hpp"
 #include "hormodular/sim/mjcf.hpp"
 #include "sim/mujoco_internal.hpp"
@@ -183,7 +184,8 @@ int MujocoSimulation::jointCount() const {
 void MujocoSimulation::setJointTargets(std::span<const double> degrees) {
   if (static_cast<int>(degrees.size()) != jointCount())
     throw Error("expected " + std::to_string(jointCount()) + " joint targets, got " + std::to_string(degrees.size()));
-  for (size_t i = 0; i < degrees.size(); ++i) targets_[i] = std::clamp(degrees[i], -90.0, 90.0) * kDegToRad;
+  for (size_t i = 0; i < degrees.size(); ++i)
+    targets_[i] = std::clamp(degrees[i], -kJointLimitDeg, kJointLimitDeg) * kDegToRad;
 }
 
 // The servo: it runs towards the target at up to its top speed and pushes with up to its stall

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "hormodular/hormones/hormone.hpp"
+#include "hormodular/robot/timing.hpp"
 #include "hormodular/topology/connector.hpp"
 
 namespace hormodular {
@@ -23,7 +24,7 @@ struct TransportSettings {
   // barrier around each communication and each control step, and hormones still go through the
   // controller's ports (the bus). Same results as one thread.
   bool threads = false;
-  double commPeriod = 0.1;  // s, t_comm (the period of a module whose clock is exact)
+  double commPeriod = kDefaultCommunicationPeriod;  // s, t_comm (the period of a module whose clock is exact)
 
   bool concurrent() const {
     return forceConcurrent || loss > 0 || duplicate > 0 || latencyMs > 0 || driftPpm > 0 || randomPhase;

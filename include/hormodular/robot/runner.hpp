@@ -51,9 +51,9 @@ struct RunOptions {
   // s, t_step: oscillators update and targets go to the backend. Unset: the backend's own step
   // (RobotBackend::stepPeriod(): MuJoCo's timestep, the board's update period).
   std::optional<double> controlPeriod;
-  double communicationPeriod = 0.1;  // s, t_comm; a whole multiple of the control period
-  double samplePeriod = 0;           // s, > 0: call `sample` this often (and at the start and end)
-  ImuSettings imu;                   // how the simulated IMUs read at the start
+  double communicationPeriod = kDefaultCommunicationPeriod;  // s, t_comm; a whole multiple of the control period
+  double samplePeriod = 0;  // s, > 0: call `sample` this often (and at the start and end)
+  ImuSettings imu;          // how the simulated IMUs read at the start
   std::function<void(double time, const RobotBackend&)> sample;
   std::function<void(const ControlTick&)> afterControlStep;  // reports that watch the controller
 

@@ -7,5 +7,8 @@
 namespace hormodular {
 
 inline constexpr double kDefaultStepPeriod = 0.005;  // s
+// t_comm: the period at which modules exchange hormones, the thesis' 100 ms (every option, request
+// and setting that has a communication period starts from it).
+inline constexpr double kDefaultCommunicationPeriod = 0.1;  // s
 
 }  // namespace hormodular
