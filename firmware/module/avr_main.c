@@ -25,7 +25,7 @@
 #include "module.h"
 #include "module_gaits.h"
 
-#define BAUD_REGISTER 3    /* 16 MHz / (16 * 250000) - 1 */
+#define BAUD_REGISTER 3                         /* 16 MHz / (16 * 250000) - 1 */
 #define FRAME_TICKS (HM_SERVO_FRAME_MS * 2000U) /* at 0.5 us */
 #define FRAME_SECONDS (HM_SERVO_FRAME_MS / 1000.0f)
 #define RX_QUEUE 64 /* bytes per connector: a step's 51 and some */
