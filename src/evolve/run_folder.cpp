@@ -125,9 +125,10 @@ void checkGaitFilesFree(const KeyedGait& keyed, const fs::path& folder, const st
   // A gait-model record that stays names the model of the tables beside it: one for another model
   // would refuse the new run's tables once the old ones were gone.
   const fs::path record = folder / kGaitModelFile;
-  if (present(record) && gaitFolderModel(folder) != keyed.model->name())
-    throw refuse(record, "it says this folder holds " + gaitFolderModel(folder) + " gait tables, this run writes " +
-                             keyed.model->name() + " ones,");
+  if (present(record))
+    if (const std::string recorded = gaitFolderModel(folder); recorded != keyed.model->name())
+      throw refuse(record, "it says this folder holds " + recorded + " gait tables, this run writes " +
+                               keyed.model->name() + " ones,");
   const fs::path index = folder / kTreeIndexFile;
   if (present(index))
     throw refuse(index, keyed.protocol.usesIndex()

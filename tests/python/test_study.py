@@ -15,16 +15,21 @@ SOURCE = os.environ.get("HORMODULAR_SOURCE_DIR", os.path.join(os.path.dirname(__
 BINARY = os.environ.get("HORMODULAR_BINARY", os.path.join(SOURCE, "build", "hormodular"))
 
 
-@pytest.fixture(scope="module")
-def study_folder(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("study")
-    study = {"name": "py", "robots": [os.path.join(SOURCE, "robots", "multidof-7-tripod.xml")], "seeds": [5, 6],
-             "evolve": {"population": 5, "generations": 2, "eval_time": 1}}
+def run_study(folder, study):
+    """Writes `study` to folder/s.json and runs it with the CLI into folder/out."""
     (folder / "s.json").write_text(json.dumps(study))
     run = subprocess.run([BINARY, "study", str(folder / "s.json"), "-o", str(folder / "out"), "--workers", "1"],
                          capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     return folder / "out"
+
+
+@pytest.fixture(scope="module")
+def study_folder(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("study")
+    study = {"name": "py", "robots": [os.path.join(SOURCE, "robots", "multidof-7-tripod.xml")], "seeds": [5, 6],
+             "evolve": {"population": 5, "generations": 2, "eval_time": 1}}
+    return run_study(folder, study)
 
 
 def test_load_study_gives_every_table_with_the_databases_columns(study_folder):
@@ -85,11 +90,7 @@ def two_cell_study(tmp_path_factory):
     study = {"name": "u", "robots": [os.path.join(SOURCE, "robots", "multidof-7-tripod.xml")],
              "gait_models": ["sinusoid", "cpg"], "seeds": [1],
              "evolve": {"population": 5, "generations": 1, "eval_time": 0.2}}
-    (folder / "s.json").write_text(json.dumps(study))
-    run = subprocess.run([BINARY, "study", str(folder / "s.json"), "-o", str(folder / "out"), "--workers", "1"],
-                         capture_output=True, text=True)
-    assert run.returncode == 0, run.stderr
-    return folder / "out"
+    return run_study(folder, study)
 
 
 def report_comparison(study_folder, tmp_path, a, b):
