@@ -84,10 +84,12 @@ endfunction()
 
 hormodular_package(core
   SOURCES src/error.cpp src/util/files.cpp src/util/numbers.cpp src/util/json_input.cpp src/util/portable_random.cpp
-  PUBLIC nlohmann_json::nlohmann_json
+          src/util/registry.cpp src/util/plugins.cpp
+  PUBLIC nlohmann_json::nlohmann_json PRIVATE ${CMAKE_DL_LIBS}
   OWNS src/error.cpp src/util/files.cpp src/util/numbers.cpp src/util/json_input.cpp src/util/json_input.hpp src/util/portable_random.cpp
+       src/util/registry.cpp src/util/plugins.cpp
        include/hormodular/error.hpp include/hormodular/files.hpp include/hormodular/numbers.hpp
-       include/hormodular/portable_random.hpp)
+       include/hormodular/portable_random.hpp include/hormodular/registry.hpp include/hormodular/plugins.hpp)
 hormodular_package(topology
   SOURCES src/topology/connector.cpp src/topology/orientation.cpp src/topology/local_id.cpp
           src/topology/robot_description.cpp src/topology/robot_file.cpp src/topology/robot_writer.cpp
@@ -184,7 +186,8 @@ foreach(program hormodular hormodular_evolve_program)
   target_include_directories(${program} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(${program} PRIVATE ${HORMODULAR_WARNINGS})
   target_compile_definitions(${program} PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
-  set_target_properties(${program} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  # Plugins (hormodular/plugins.hpp) resolve the library's symbols against the program.
+  set_target_properties(${program} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR} ENABLE_EXPORTS ON)
 endforeach()
 target_link_libraries(hormodular PRIVATE hormodular_cli_common glfw)
 target_link_libraries(hormodular_evolve_program PRIVATE hormodular_cli_common hormodular_evolve hormodular_study)

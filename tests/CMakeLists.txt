@@ -28,6 +28,19 @@ add_dependencies(cli_tests hormodular)
 hormodular_test(hostile_input_tests cli/hostile_input_test.cpp cli/hostile_scenarios_test.cpp
   cli/hostile_limits_test.cpp)
 add_dependencies(hostile_input_tests hormodular)
+# Kinds defined only in test plugins (tests/plugin/): loaded by the CLI, evolve and Python.
+foreach(plugin test_kinds clashing_kinds)
+  add_library(hormodular_${plugin}_plugin MODULE plugin/${plugin}.cpp)
+  target_compile_options(hormodular_${plugin}_plugin PRIVATE ${HORMODULAR_WARNINGS})
+  target_compile_features(hormodular_${plugin}_plugin PRIVATE cxx_std_20)
+  # Headers only: the symbols come from the program that loads it.
+  target_include_directories(hormodular_${plugin}_plugin PRIVATE ${PROJECT_SOURCE_DIR}/include
+    $<TARGET_PROPERTY:nlohmann_json::nlohmann_json,INTERFACE_INCLUDE_DIRECTORIES>)
+endforeach()
+hormodular_test(plugin_tests plugin/plugin_test.cpp)
+target_compile_definitions(plugin_tests PRIVATE HORMODULAR_TEST_PLUGIN="$<TARGET_FILE:hormodular_test_kinds_plugin>"
+  HORMODULAR_CLASHING_PLUGIN="$<TARGET_FILE:hormodular_clashing_kinds_plugin>")
+add_dependencies(plugin_tests hormodular hormodular_test_kinds_plugin hormodular_clashing_kinds_plugin)
 hormodular_test(file_tests util/files_test.cpp)
 hormodular_test(sim_tests sim/simulation_test.cpp sim/random_robot_sim_test.cpp sim/scale_test.cpp sim/module_test.cpp
   sim/scenario_sim_test.cpp sim/terrain_test.cpp)

@@ -65,13 +65,12 @@ ModuleProgramFactory firmwareProgramFor(const Protocol& protocol, const GaitMode
 }
 
 GaitModelPtr chooseGaitModel(const std::string& option, const GaitLibrary& gaits, OptionStyle style) {
-  const GaitModels models;
+  const auto& models = gaitModels();
   const std::string named = spelled("--gait-model", style);
-  if (option.empty()) return models.find(gaits.gaitModel);
-  if (!models.contains(option))
-    throw Error(named + ": \"" + option + "\" is not a gait model (" + models.namesText() + ")");
-  checkGaitModelRuns(gaits, *models.find(option), named + " " + option);
-  return models.find(option);
+  if (option.empty()) return models.get(gaits.gaitModel);
+  auto model = models.get(option, named);
+  checkGaitModelRuns(gaits, *model, named + " " + option);
+  return model;
 }
 
 Protocol chooseProtocol(const std::string& option, const std::optional<std::filesystem::path>& gaitFolder,

@@ -13,6 +13,7 @@
 #include "cli/commands.hpp"
 #include "cli/number_option.hpp"
 #include "cli/run_options.hpp"
+#include "hormodular/plugins.hpp"
 
 namespace hormodular::cli {
 
@@ -69,8 +70,50 @@ int launcherRank() {
 }
 }  // namespace
 
+PluginArguments takePluginArguments(int argc, char** argv) {
+  PluginArguments taken;
+  int i = 0;
+  if (argc > 0) taken.rest.push_back(argv[i++]);
+  const std::string flag = "--plugin";
+  for (; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word == flag) {
+      if (i + 1 >= argc || std::string(argv[i + 1]).empty() || argv[i + 1][0] == '-') {
+        taken.error = flag + ": needs a plugin file after it";
+        break;
+      }
+      taken.plugins.emplace_back(argv[++i]);
+    } else if (word.starts_with(flag + "=")) {
+      taken.plugins.push_back(word.substr(flag.size() + 1));
+      if (taken.plugins.back().empty()) taken.error = flag + ": the value is empty";
+    } else {
+      break;
+    }
+  }
+  for (; i < argc; ++i) taken.rest.push_back(argv[i]);
+  taken.rest.push_back(nullptr);
+  return taken;
+}
+
+bool loadPlugins(const std::vector<std::string>& plugins) {
+  try {
+    loadPluginsFromEnvironment();
+    for (const auto& plugin : plugins) loadPlugin(plugin);
+  } catch (const Error& e) {
+    if (launcherRank() == 0) std::cerr << "error: " << e.what() << "\n";
+    return false;
+  }
+  return true;
+}
+
 void prepareApp(CLI::App& app) {
   app.set_version_flag("--version", std::string("hormodular ") + HORMODULAR_VERSION);
+  // Taken off the command line before parsing (takePluginArguments): listed here for --help.
+  static std::vector<std::string> documented;
+  app.add_option("--plugin", documented,
+                 "A plugin (a shared library of gait models, terrains, fitness measures, algorithms or "
+                 "protocols) to load first; before the subcommand, may be given several times; "
+                 "HORMODULAR_PLUGINS=FILE:FILE too");
   app.require_subcommand(1);
 }
 

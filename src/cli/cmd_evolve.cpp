@@ -137,9 +137,7 @@ EvolutionConfig newRunConfig(const EvolveArgs& args) {
   if (!args.bounds.empty()) c.bounds = GenotypeBounds::parse(args.bounds, c.bounds);
   c.protocol = chooseProtocol(args.protocol, std::nullopt);
   if (!args.gaitModel.empty()) {
-    const GaitModels models;
-    if (!models.contains(args.gaitModel))
-      throw Error("--gait-model: \"" + args.gaitModel + "\" is not a gait model (" + models.namesText() + ")");
+    gaitModels().get(args.gaitModel, "--gait-model");
     c.evaluation.gaitModel = args.gaitModel;
   }
   c.evaluation.transport = args.transport;
@@ -243,9 +241,9 @@ void registerEvolveCommand(CLI::App& app) {
       "Evolve one parameter set per key of this protocol: tree (default) or thesis; the run's gait table is "
       "keyed for it");
   sub->add_option("--gait-model", args->gaitModel,
-                  "Gait model to evolve: sinusoid (default), cpg (its coupling K per key is a gene too, bounds "
-                  "K=min:max within [0, 20]) or cpg-feedback (K, TILT in [-1, 1] and LAG in [0, 10] too); cpg runs "
-                  "are evaluated with the hormone controller");
+                  "Gait model to evolve (default " + std::string(kDefaultGaitModelName) + "): " + gaitModelsHelp() +
+                      ". A model's own columns are genes per key too (bounds NAME=min:max); models other than "
+                      "the sinusoid are evaluated with the hormone controller");
   addTransportOptions(sub, args->transport);
   addNumberOption(sub, "--workers", args->workers, NumberRule::wholeBetween(1, 1024),
                   "Evaluation threads (default: all cores)");

@@ -50,11 +50,11 @@ void registerGenotypeToTableCommand(CLI::App& app) {
     printDiagnostics(loaded.notes);
     Diagnostics notes;
     if (!args->bounds.empty() && !args->normalized) throw Error("--bounds only applies to --normalized genotypes");
-    const GaitModels models;
+    const auto& models = gaitModels();
     if (!args->gaitModel.empty() && !models.contains(args->gaitModel))
       throw Error("--gait-model: \"" + args->gaitModel + "\" is not a gait model (" + models.namesText() + ")");
     const GaitModelPtr model =
-        models.find(args->gaitModel.empty() ? gaitFolderModel(args->output, models) : args->gaitModel);
+        models.get(args->gaitModel.empty() ? gaitFolderModel(args->output, models) : args->gaitModel);
     if (args->normalized && !model->extraColumns().empty())
       throw Error("--normalized reads the seed's vectors of sinusoid genes; give a " + model->name() +
                   " genotype as rows (" + gaitTableColumnsText(*model).substr(3) + ")");

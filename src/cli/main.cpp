@@ -35,8 +35,15 @@ int runEvolve(char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 2 && (std::string_view(argv[1]) == "evolve" || std::string_view(argv[1]) == "study"))
-    return runEvolve(argv);
+  auto taken = hormodular::cli::takePluginArguments(argc, argv);
+  const int rest = static_cast<int>(taken.rest.size()) - 1;
+  if (rest >= 2 && (std::string_view(taken.rest[1]) == "evolve" || std::string_view(taken.rest[1]) == "study"))
+    return runEvolve(argv);  // with its --plugin options: hormodular-evolve loads them
+  if (!taken.error.empty()) {
+    std::cerr << "error: " << taken.error << "\n";
+    return 1;
+  }
+  if (!hormodular::cli::loadPlugins(taken.plugins)) return 1;
   CLI::App app{"hormodular: evolve, discover and drive gaits of modular robots"};
   hormodular::cli::prepareApp(app);
   hormodular::cli::registerIdCommand(app);
@@ -55,5 +62,5 @@ int main(int argc, char** argv) {
   hormodular::cli::registerGenerateRobotCommand(app);
   hormodular::cli::registerModuleCadCommand(app);
   hormodular::cli::registerModuleFirmwareCommand(app);
-  return hormodular::cli::runCommandLine(app, argc, argv);
+  return hormodular::cli::runCommandLine(app, rest, taken.rest.data());
 }

@@ -8,6 +8,7 @@
 
 #include "cli/number_option.hpp"
 #include "hormodular/cad/module_catalogue.hpp"
+#include "hormodular/gait/gait_model.hpp"
 #include "hormodular/numbers.hpp"
 
 namespace hormodular::cli {
@@ -75,9 +76,8 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
   app->add_option("--protocol", protocol,
                   "Hormone protocol: thesis or tree (default: what the gait folder was made for)");
   app->add_option("--gait-model", gaitModel,
-                  "Gait model: sinusoid, cpg (coupled oscillators) or cpg-feedback (with sensory feedback; default: "
-                  "what the gait folder records, else "
-                  "sinusoid)");
+                  "Gait model (default: what the gait folder records, else " + std::string(kDefaultGaitModelName) +
+                      "): " + gaitModelsHelp());
   addProgramOption(app, firmware);
   app->add_flag("--emulate-modules", emulateModules,
                 "Run every module on its own emulated ATmega2560 (simavr, 16 MHz): the module firmware built with "
@@ -100,6 +100,16 @@ void RunCli::addSimulateOptionsTo(CLI::App* app) {
   addTransportOptions(app, transport);
   app->add_flag("--threads", transport.threads,
                 "Run every module program on its own thread (lock-step; the same results as one thread)");
+}
+
+std::string gaitModelsHelp() {
+  std::vector<std::string> described;
+  for (const auto& model : gaitModels().entries()) {
+    std::string text = model->name() + " (" + model->help();
+    for (const auto& column : model->extraColumns()) text += "; " + column.name + ": " + column.rule.describe();
+    described.push_back(text + ")");
+  }
+  return namesInWords(described);
 }
 
 void addProgramOption(CLI::App* app, bool& firmware) {

@@ -30,6 +30,8 @@ struct RunCli : RunRequest {
 };
 
 // --loss, --duplicate, --latency-ms, --drift-ppm, --random-phase (simulate and discover).
+// The registered gait models for --help: "sinusoid (the thesis' …), cpg (…; K in [0, 20])".
+std::string gaitModelsHelp();
 void addProgramOption(CLI::App* app, bool& firmware);  // --program cpp|firmware
 void addTransportOptions(CLI::App* app, TransportSettings& transport);
 

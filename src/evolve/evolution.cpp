@@ -57,10 +57,7 @@ void validateEvolutionConfig(const EvolutionConfig& c) {
   checkNumber(c.generations, generationsRule(), {}, "the number of generations");
   checkNumber(c.evaluationTime, evaluationTimeRule(), {}, "the evaluation time");
   c.bounds.validate();
-  const GaitModels models;
-  if (!models.contains(c.evaluation.gaitModel))
-    throw Error("unknown gait model \"" + c.evaluation.gaitModel + "\" (known: " + models.namesText() + ")");
-  c.bounds.checkFits(*models.find(c.evaluation.gaitModel));
+  c.bounds.checkFits(*gaitModels().get(c.evaluation.gaitModel, "the gait model"));
   c.settings.validate();
 }
 
@@ -179,7 +176,7 @@ EvolutionRun EvolutionRun::create(const fs::path& folder, const fs::path& robotF
   // Everything that can refuse the run is checked before anything is written: a refused run leaves
   // the folder as it found it (the protocol's keys first, before the folder is even made).
   KeyedGait keyed = keyedConfiguration(loaded.robot, config.protocol);
-  keyed.model = GaitModels().find(config.evaluation.gaitModel);
+  keyed.model = gaitModels().get(config.evaluation.gaitModel);
   auto state = std::make_unique<RunState>();
   std::error_code ec;
   if (fs::exists(fs::symlink_status(folder, ec)) && !fs::is_directory(folder, ec))

@@ -65,7 +65,7 @@ GaitProblem::GaitProblem(std::string robotXml, std::string robotFile, Simulation
 
 void GaitProblem::build() {
   robot_ = parseRobotXml(robotXml_, robotFile_, std::filesystem::path(robotFile_).parent_path()).robot;
-  gaitModel_ = GaitModels().find(evaluation_.gaitModel);
+  gaitModel_ = gaitModels().get(evaluation_.gaitModel);
   bounds_.checkFits(*gaitModel_);
   const ProtocolOutcome outcome = runProtocolDry(robot_, ModuleProgramSetup{protocol_, nullptr});
   const KeySets sets = keySets(protocolKeys(outcome, *robot_));

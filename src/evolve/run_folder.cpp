@@ -253,9 +253,9 @@ EvolutionConfig readRunConfig(const fs::path& folder) {
   c.protocol = *parsed;
   if (j.contains("gait_model")) {
     c.evaluation.gaitModel = text("gait_model");
-    if (!GaitModels().contains(c.evaluation.gaitModel))
-      throw Error({file.string(), 0}, what + "unknown \"gait_model\" \"" + c.evaluation.gaitModel + "\" (" +
-                                          GaitModels().namesText() + ")");
+    if (!gaitModels().contains(c.evaluation.gaitModel))
+      throw Error({file.string(), 0}, what + "\"gait_model\": \"" + c.evaluation.gaitModel +
+                                          "\" is not a gait model (known: " + gaitModels().namesText() + ")");
   }
   if (j.contains("terrains")) {
     const auto& terrains = j["terrains"];

@@ -44,33 +44,28 @@ double extraValue(const GaitModel& model, const OscillatorParams& params, size_t
   return model.extraColumns().at(column).defaultValue;
 }
 
-GaitModels::GaitModels() {
-  add(std::make_shared<SinusoidGaitModel>());
-  add(std::make_shared<CpgGaitModel>());
-  add(std::make_shared<CpgFeedbackGaitModel>());
+namespace {
+
+GaitModelRegistry& registry() {
+  static GaitModelRegistry models("gait model");
+  static const bool builtIn = [] {
+    models.add(std::make_shared<SinusoidGaitModel>());
+    models.add(std::make_shared<CpgGaitModel>());
+    models.add(std::make_shared<CpgFeedbackGaitModel>());
+    return true;
+  }();
+  (void)builtIn;
+  return models;
 }
 
-void GaitModels::add(GaitModelPtr model) {
-  if (!model) throw Error("a gait model cannot be null");
-  const std::string name = model->name();
-  models_[name] = std::move(model);
+}  // namespace
+
+const GaitModelRegistry& gaitModels() {
+  return registry();
 }
 
-GaitModelPtr GaitModels::find(const std::string& name) const {
-  if (const auto it = models_.find(name); it != models_.end()) return it->second;
-  throw Error("unknown gait model \"" + name + "\" (known: " + namesText() + ")");
-}
-
-std::string GaitModels::namesText() const {
-  std::string known;
-  for (const auto& [n, m] : models_) known += (known.empty() ? "" : ", ") + n;
-  return known;
-}
-
-std::vector<std::string> GaitModels::names() const {
-  std::vector<std::string> names;
-  for (const auto& [n, m] : models_) names.push_back(n);
-  return names;
+void registerGaitModel(GaitModelPtr model) {
+  registry().add(std::move(model));
 }
 
 GaitModelPtr defaultGaitModel() {

@@ -29,17 +29,17 @@ void setRange(const std::string& text, double& low, double& high) {
 namespace {
 // The genes the gait models add ("K" of cpg), in the models' order.
 bool isGaitModelGene(const std::string& name) {
-  const GaitModels models;
+  const auto& models = gaitModels();
   for (const auto& model : models.names())
-    for (const auto& column : models.find(model)->extraColumns())
+    for (const auto& column : models.get(model)->extraColumns())
       if (column.name == name) return true;
   return false;
 }
 std::string gaitModelGenesText() {
-  const GaitModels models;
+  const auto& models = gaitModels();
   std::string text;
   for (const auto& model : models.names())
-    for (const auto& column : models.find(model)->extraColumns())
+    for (const auto& column : models.get(model)->extraColumns())
       text += (text.empty() ? "" : ", ") + column.name + " of " + model;
   return text;
 }

@@ -267,8 +267,8 @@ GaitLibrary readGaitLibrary(const std::filesystem::path& folder,
     throw Error({folder.string(), 0}, ec && ec != std::errc::no_such_file_or_directory
                                           ? "cannot open the gait table folder: " + ec.message()
                                           : "the gait table folder does not exist");
-  const GaitModels models;
-  const GaitModelPtr model = models.find(gaitFolderModel(folder, models));
+  const auto& models = gaitModels();
+  const GaitModelPtr model = models.get(gaitFolderModel(folder, models));
   GaitLibrary library = gaitFolderProtocol(folder).usesIndex()
                             ? readTreeLibrary(folder, notes, *model)
                             : readThesisLibrary(folder, frequencyTables, notes, *model);
@@ -277,7 +277,7 @@ GaitLibrary readGaitLibrary(const std::filesystem::path& folder,
   return library;
 }
 
-std::string gaitFolderModel(const std::filesystem::path& folder, const GaitModels& models) {
+std::string gaitFolderModel(const std::filesystem::path& folder, const GaitModelRegistry& models) {
   const auto record = folder / kGaitModelFile;
   if (!existsAt(record)) return kDefaultGaitModelName;
   requireRegularFile(record, "a gait folder's gait-model record");
@@ -299,7 +299,8 @@ std::string gaitFolderModel(const std::filesystem::path& folder, const GaitModel
   if (name.empty())
     throw Error({record.string(), 0}, "names no gait model (expected one line: " + models.namesText() + ")");
   if (!models.contains(name))
-    throw Error({record.string(), nameLine}, "unknown gait model \"" + name + "\" (known: " + models.namesText() + ")");
+    throw Error({record.string(), nameLine},
+                "\"" + name + "\" is not a gait model (known: " + models.namesText() + ")");
   return name;
 }
 
@@ -308,7 +309,7 @@ void checkGaitModelRuns(const GaitLibrary& gaits, const GaitModel& model, const 
   const std::string where =
       gaits.gaitModelSource.empty() ? std::string("the gait folder") : gaits.gaitModelSource.string();
   throw Error({where, 0}, "the gait tables are for the " + gaits.gaitModel + " gait model (it has columns " +
-                              gaitTableColumnsText(*GaitModels().find(gaits.gaitModel)) + "); " + who +
+                              gaitTableColumnsText(*gaitModels().get(gaits.gaitModel)) + "); " + who +
                               " cannot run them: leave --gait-model out, or give --gait-model " + gaits.gaitModel);
 }
 
@@ -389,7 +390,7 @@ void checkGaitFileReplaceable(const std::filesystem::path& file, GaitFile kind) 
     throw Error({file.string(), 0}, "is not a regular file" + refusal);
   try {
     Diagnostics ignored;
-    const auto folderModel = [&] { return GaitModels().find(gaitFolderModel(file.parent_path())); };
+    const auto folderModel = [&] { return gaitModels().get(gaitFolderModel(file.parent_path())); };
     switch (kind) {
       case GaitFile::Table:
         readGaitTable(file, &ignored, KeySpace::Thesis, *folderModel());

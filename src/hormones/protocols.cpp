@@ -1,12 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hormodular/hormones/protocols.hpp"
 
-#include <map>
-#include <mutex>
-
 #include "hormodular/error.hpp"
 #include "hormodular/hormones/gait_library.hpp"
 #include "hormodular/hormones/protocol.hpp"
+#include "hormodular/registry.hpp"
 #include "hormones/thesis_program.hpp"
 #include "hormones/tree_program.hpp"
 
@@ -17,6 +15,9 @@ namespace {
 class ThesisDefinition final : public ProtocolDefinition {
  public:
   std::string name() const override { return "thesis"; }
+  std::string help() const override {
+    return "the thesis' leg and head hormones: its three robots, keyed by configuration";
+  }
   std::unique_ptr<ModuleProgram> makeProgram(const ModuleProgramSetup& setup) const override {
     return std::make_unique<ThesisProgram>(setup);
   }
@@ -33,23 +34,21 @@ class ThesisDefinition final : public ProtocolDefinition {
 class TreeDefinition final : public ProtocolDefinition {
  public:
   std::string name() const override { return "tree"; }
+  std::string help() const override { return "any tree of modules, keyed by its signature (the default)"; }
   std::unique_ptr<ModuleProgram> makeProgram(const ModuleProgramSetup& setup) const override {
     return std::make_unique<TreeProgram>(setup);
   }
 };
 
-struct Registry {
-  std::mutex mutex;
-  std::map<std::string, Protocol> protocols;
-  Registry() {
-    protocols.emplace("thesis", Protocol::thesis());
-    protocols.emplace("tree", Protocol::tree());
-  }
-};
-
-Registry& registry() {
-  static Registry instance;
-  return instance;
+Registry<ProtocolDefinition>& registry() {
+  static Registry<ProtocolDefinition> protocols("protocol");
+  static const bool builtIn = [] {
+    protocols.add(Protocol::thesis().shared());
+    protocols.add(Protocol::tree().shared());
+    return true;
+  }();
+  (void)builtIn;
+  return protocols;
 }
 
 }  // namespace
@@ -76,31 +75,24 @@ Protocol Protocol::tree() {
 }
 
 void registerProtocol(const Protocol& protocol) {
-  Registry& r = registry();
-  const std::lock_guard lock(r.mutex);
-  r.protocols.insert_or_assign(protocol.name(), protocol);
+  registry().add(protocol.shared());
 }
 
 std::optional<Protocol> findProtocol(const std::string& name) {
-  Registry& r = registry();
-  const std::lock_guard lock(r.mutex);
-  if (const auto it = r.protocols.find(name); it != r.protocols.end()) return it->second;
+  if (auto definition = registry().find(name)) return Protocol(std::move(definition));
   return std::nullopt;
 }
 
 std::vector<std::string> protocolNames() {
-  Registry& r = registry();
-  const std::lock_guard lock(r.mutex);
-  std::vector<std::string> names;
-  for (const auto& [name, protocol] : r.protocols) names.push_back(name);
-  return names;
+  return registry().names();
 }
 
 std::string protocolNamesText() {
-  const auto names = protocolNames();
-  std::string text;
-  for (size_t i = 0; i < names.size(); ++i) text += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
-  return text;
+  return registry().namesText();
+}
+
+std::string protocolsHelp() {
+  return registry().helpText();
 }
 
 std::string protocolName(const Protocol& protocol) {

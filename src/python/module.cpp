@@ -905,8 +905,7 @@ py::dict evolve(const std::string& robotFile, const py::dict& o, const std::func
   if (const std::string bounds = text(o, "bounds"); !bounds.empty()) c.bounds = GenotypeBounds::parse(bounds, c.bounds);
   c.protocol = app::chooseProtocol(text(o, "protocol"), std::nullopt, OptionStyle::Python);
   const std::string gaitModel = text(o, "gait_model");
-  if (!GaitModels().contains(gaitModel))
-    throw Error("gait_model: \"" + gaitModel + "\" is not a gait model (" + GaitModels().namesText() + ")");
+  gaitModels().get(gaitModel, "gait_model");
   c.evaluation.gaitModel = gaitModel;
   c.evaluation.transport.loss = number(o, "loss");
   c.evaluation.transport.latencyMs = number(o, "latency_ms");

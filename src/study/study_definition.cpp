@@ -201,10 +201,10 @@ StudyDefinition readStudyFile(const fs::path& file) {
   }
 
   d.gaitModels = reader.texts(j, "gait_models", {kDefaultGaitModelName});
-  const GaitModels models;
+  const auto& models = gaitModels();
   for (const auto& model : d.gaitModels)
     if (!models.contains(model))
-      reader.fail("gait_models", "\"" + model + "\" is not a gait model (" + models.namesText() + ")");
+      reader.fail("gait_models", "\"" + model + "\" is not a gait model (known: " + models.namesText() + ")");
   if (j.contains("terrains")) boundedList(reader, j["terrains"], "terrains", kMaxTerrains, "terrains");
   d.terrains = reader.texts(j, "terrains", {"flat"});
 

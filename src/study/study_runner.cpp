@@ -199,7 +199,7 @@ class StudyRunner {
     const StudyRobot& robot = study_.robots[cell.robot];
     KeyedGait keyed = keyedConfiguration(parseRobotXml(robot.xml, robot.file.string(), robot.file.parent_path()).robot,
                                          study_.base.protocol);
-    keyed.model = GaitModels().find(cell.gaitModel);
+    keyed.model = gaitModels().get(cell.gaitModel);
     std::error_code ec;
     if (fs::is_directory(runFolder, ec)) removeStaleTemporaries(runFolder, runFileNames(keyed));
     const double cpuStart = processCpuSeconds();

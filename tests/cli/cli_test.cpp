@@ -346,7 +346,7 @@ TEST(CliHormones, TheCpgReportsPhaseLockingAndItsBadInputsNameTheirPlace) {
   hormodular::testing::writeAll(folder / "gait-model.txt", "# the model\nsquare\n");
   auto r = run("simulate " + tripod + mine);
   EXPECT_EQ(r.exitCode, 1);
-  EXPECT_NE(r.out.find((folder / "gait-model.txt").string() + ":2: unknown gait model \"square\""), std::string::npos)
+  EXPECT_NE(r.out.find((folder / "gait-model.txt").string() + ":2: \"square\" is not a gait model"), std::string::npos)
       << r.out;
   hormodular::testing::writeAll(folder / "gait-model.txt", "cpg\n");  // but the tables have no K column
   r = run("simulate " + tripod + mine);
@@ -377,7 +377,8 @@ TEST(CliHormones, TheCpgReportsPhaseLockingAndItsBadInputsNameTheirPlace) {
   EXPECT_NE(r.out.find("--gait-model sinusoid cannot run them"), std::string::npos) << r.out;
   r = run("simulate " + tripod + tree + " --gait-model square --time 1");
   EXPECT_EQ(r.exitCode, 1);
-  EXPECT_NE(r.out.find("--gait-model: \"square\" is not a gait model (cpg, cpg-feedback, sinusoid)"), std::string::npos)
+  EXPECT_NE(r.out.find("--gait-model: \"square\" is not a gait model (known: cpg, cpg-feedback or sinusoid)"),
+            std::string::npos)
       << r.out;
 }
 

@@ -66,11 +66,11 @@ TEST(Bounds, ParseAndValidate) {
   // A gait model's own genes: named by the model, within the column's documented range.
   const auto k = GenotypeBounds::parse("K=2:12");
   EXPECT_EQ(GenotypeBounds::parse(k.toString()), k);
-  EXPECT_NO_THROW(k.checkFits(*GaitModels().find("cpg")));
-  EXPECT_EQ(k.rangeOf(GaitModels().find("cpg")->extraColumns().at(0)), std::make_pair(2.0, 12.0));
-  EXPECT_THROW(k.checkFits(*GaitModels().find("sinusoid")), Error);
-  EXPECT_THROW(GenotypeBounds::parse("K=0:30").checkFits(*GaitModels().find("cpg")), Error);
-  EXPECT_THROW(GenotypeBounds::parse("K=-1:3").checkFits(*GaitModels().find("cpg")), Error);
+  EXPECT_NO_THROW(k.checkFits(*gaitModels().get("cpg")));
+  EXPECT_EQ(k.rangeOf(gaitModels().get("cpg")->extraColumns().at(0)), std::make_pair(2.0, 12.0));
+  EXPECT_THROW(k.checkFits(*gaitModels().get("sinusoid")), Error);
+  EXPECT_THROW(GenotypeBounds::parse("K=0:30").checkFits(*gaitModels().get("cpg")), Error);
+  EXPECT_THROW(GenotypeBounds::parse("K=-1:3").checkFits(*gaitModels().get("cpg")), Error);
   EXPECT_THROW(GenotypeBounds::parse("K=5:3"), Error);
 }
 
@@ -80,7 +80,7 @@ TEST(Genotype, ACpgGenotypeHasTheCouplingAfterEachPhi) {
   EXPECT_EQ(g.modules[1].extra, std::vector<double>{12});
   EXPECT_EQ(encodeGenotype(g), (pagmo::vector_double{10, 5, 20, 7, 30, -2, 40, 12, 0.5}));
   EXPECT_EQ(genotypeDimension(2, 1), 9u);
-  const auto cpg = GaitModels().find("cpg");
+  const auto cpg = gaitModels().get("cpg");
   const Genotype parsed = parseGenotype(formatGenotype(g), "g", 2, nullptr, true, std::nullopt, *cpg);
   EXPECT_EQ(parsed, g);
   EXPECT_THROW(parseGenotype(formatGenotype(g), "g", 2, nullptr), Error);  // rows of 4 are not a sinusoid's

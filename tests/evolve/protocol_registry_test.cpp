@@ -114,6 +114,7 @@ class CentroidProgram final : public ModuleProgram {
 class CentroidDefinition final : public ProtocolDefinition {
  public:
   std::string name() const override { return "centroid"; }
+  std::string help() const override { return "the module with no branch of half the robot leads (a test's own)"; }
   std::unique_ptr<ModuleProgram> makeProgram(const ModuleProgramSetup& setup) const override {
     return std::make_unique<CentroidProgram>(setup);
   }

@@ -46,10 +46,10 @@ namespace {
 
 // cpg-feedback with both gains at 0 is cpg, bit for bit.
 TEST(CpgFeedback, WithoutGainsItIsTheCpg) {
-  const GaitModels models;
+  const auto& models = gaitModels();
   const OscillatorParams plain{40, 5, 30, {8}}, zero{40, 5, 30, {8, 0, 0}};
-  auto cpg = models.find("cpg")->make(plain, 1.0);
-  auto feedback = models.find("cpg-feedback")->make(zero, 1.0);
+  auto cpg = models.get("cpg")->make(plain, 1.0);
+  auto feedback = models.get("cpg-feedback")->make(zero, 1.0);
   OscillatorSensors tilted;
   tilted.imuLive = true;
   tilted.gravity = {0, 0.5, -0.8660254037844386};
@@ -63,9 +63,9 @@ TEST(CpgFeedback, WithoutGainsItIsTheCpg) {
 // The tilt reflex: a module turned 30° about its hinge leans its offset by TILT · 30° once the
 // low-pass has settled; with no live IMU nothing changes.
 TEST(CpgFeedback, TheTiltReflexShiftsTheOffsetByTheGainTimesTheTilt) {
-  const GaitModels models;
-  auto reflex = models.find("cpg-feedback")->make({0, 5, 0, {0, 0.5, 0}}, 1.0);
-  auto blind = models.find("cpg-feedback")->make({0, 5, 0, {0, 0.5, 0}}, 1.0);
+  const auto& models = gaitModels();
+  auto reflex = models.get("cpg-feedback")->make({0, 5, 0, {0, 0.5, 0}}, 1.0);
+  auto blind = models.get("cpg-feedback")->make({0, 5, 0, {0, 0.5, 0}}, 1.0);
   OscillatorSensors tilted;
   tilted.imuLive = true;
   tilted.gravity = {0, std::sin(30 * std::numbers::pi / 180), -std::cos(30 * std::numbers::pi / 180)};
@@ -85,9 +85,9 @@ TEST(CpgFeedback, TheTiltReflexShiftsTheOffsetByTheGainTimesTheTilt) {
 // The lag feedback: a joint whose servo cannot keep up (60°/s where the gait asks 250°/s) lags
 // behind every swing and slows its oscillator; one that follows exactly leaves it at the free rate.
 TEST(CpgFeedback, AJointThatLagsBehindSlowsItsOscillator) {
-  const GaitModels models;
-  auto slow = models.find("cpg-feedback")->make({40, 0, 0, {0, 0, 5}}, 1.0);
-  auto exact = models.find("cpg-feedback")->make({40, 0, 0, {0, 0, 5}}, 1.0);
+  const auto& models = gaitModels();
+  auto slow = models.get("cpg-feedback")->make({40, 0, 0, {0, 0, 5}}, 1.0);
+  auto exact = models.get("cpg-feedback")->make({40, 0, 0, {0, 0, 5}}, 1.0);
   OscillatorSensors sensors;
   double slowJoint = 0, exactJoint = 0, previousSlow = 0, previousExact = 0;
   int slowCrossings = 0, exactCrossings = 0;
@@ -111,7 +111,7 @@ TEST(CpgFeedback, AJointThatLagsBehindSlowsItsOscillator) {
 }
 
 TEST(CpgFeedback, ItsGainsAreGenesWithDocumentedBounds) {
-  const auto columns = GaitModels().find("cpg-feedback")->extraColumns();
+  const auto columns = gaitModels().get("cpg-feedback")->extraColumns();
   ASSERT_EQ(columns.size(), 3u);
   EXPECT_EQ(columns[0].name, "K");
   EXPECT_EQ(columns[1].name, "TILT");

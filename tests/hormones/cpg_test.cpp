@@ -31,7 +31,7 @@ std::shared_ptr<const GaitLibrary> treeGaits() {
 
 ModuleProgramSetup setupFor(const std::string& model, std::shared_ptr<const GaitLibrary> gaits = treeGaits()) {
   ModuleProgramSetup setup{Protocol::tree(), std::move(gaits)};
-  setup.gaitModel = GaitModels().find(model);
+  setup.gaitModel = gaitModels().get(model);
   return setup;
 }
 

@@ -109,17 +109,17 @@ TEST(FirmwareProgram, ADefaultGaitAndCouplingRunAsInCpp) {
   // walker-6's signature is in the shipped folder; a random tree's is not: the default gait.
   const RobotPtr robot = randomTree(9, 4, cad::defaultModule());
   const auto gaits = shippedTreeGaits();
-  GaitModels models;
-  const auto cpp = runProtocolDry(robot, setupFor(false, gaits, models.find("cpg")));
-  const auto firmware = runProtocolDry(robot, setupFor(true, gaits, models.find("cpg")));
+  const auto& models = gaitModels();
+  const auto cpp = runProtocolDry(robot, setupFor(false, gaits, models.get("cpg")));
+  const auto firmware = runProtocolDry(robot, setupFor(true, gaits, models.get("cpg")));
   ASSERT_EQ(cpp.modules.front().gait, GaitOrigin::Default);
   expectSameOutcome(cpp, firmware, "random tree, default gait, cpg");
   EXPECT_EQ(firmware.modules.front().parameters->extra, std::vector<double>{10.0});  // kDefaultCoupling
 }
 
 TEST(FirmwareProgram, RefusesAGaitModelItDoesNotRun) {
-  GaitModels models;
-  auto setup = setupFor(true, shippedTreeGaits(), models.find("cpg-feedback"));
+  const auto& models = gaitModels();
+  auto setup = setupFor(true, shippedTreeGaits(), models.get("cpg-feedback"));
   EXPECT_THROW(makeModuleProgram(setup), Error);
   EXPECT_TRUE(firmwareRunsGaitModel("cpg"));
   EXPECT_FALSE(firmwareRunsGaitModel("cpg-feedback"));

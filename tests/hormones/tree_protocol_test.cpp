@@ -298,17 +298,42 @@ class TriangleOscillator final : public Oscillator {
 class TriangleGaitModel final : public GaitModel {
  public:
   std::string name() const override { return "triangle"; }
+  std::string help() const override { return "a triangle wave of A O Φ"; }
   std::unique_ptr<Oscillator> make(const OscillatorParams& p, double f, std::optional<double>) const override {
     return std::make_unique<TriangleOscillator>(p, f);
   }
 };
+class NamedGaitModel final : public GaitModel {
+ public:
+  NamedGaitModel(std::string name, std::string help) : name_(std::move(name)), help_(std::move(help)) {}
+  std::string name() const override { return name_; }
+  std::string help() const override { return help_; }
+  std::unique_ptr<Oscillator> make(const OscillatorParams& p, double f, std::optional<double>) const override {
+    return std::make_unique<TriangleOscillator>(p, f);
+  }
+
+ private:
+  std::string name_, help_;
+};
 
 TEST(GaitModels, ANewModelIsOneClassAndOneRegistration) {
-  GaitModels models;
-  models.add(std::make_shared<TriangleGaitModel>());
+  static const bool registered = [] {
+    registerGaitModel(std::make_shared<TriangleGaitModel>());
+    return true;
+  }();
+  ASSERT_TRUE(registered);
+  const auto& models = gaitModels();
   EXPECT_EQ(models.names(), (std::vector<std::string>{"cpg", "cpg-feedback", "sinusoid", "triangle"}));
+  EXPECT_NE(models.helpText().find("triangle: a triangle wave of A O Φ"), std::string::npos);
+  // A name given twice, an empty name, a name no command line can carry, a model without help: refused.
+  EXPECT_THROW(registerGaitModel(std::make_shared<TriangleGaitModel>()), Error);
+  EXPECT_THROW(registerGaitModel(std::make_shared<NamedGaitModel>("", "no name")), Error);
+  EXPECT_THROW(registerGaitModel(std::make_shared<NamedGaitModel>("two words", "spaced")), Error);
+  EXPECT_THROW(registerGaitModel(std::make_shared<NamedGaitModel>("quiet", "")), Error);
+  EXPECT_THROW(registerGaitModel(nullptr), Error);
+  EXPECT_FALSE(models.contains("quiet"));
   const Genotype genotype{{{40, 5, 0}, {20, 0, 90}}, 1.0};
-  OpenLoopController triangle(genotype, models.find("triangle")), sinusoid(genotype, models.find("sinusoid"));
+  OpenLoopController triangle(genotype, models.get("triangle")), sinusoid(genotype, models.get("sinusoid"));
   std::vector<double> a(2), b(2);
   triangle.jointTargets({0, 0.0, 0.005}, {}, a);
   EXPECT_DOUBLE_EQ(a[0], 45.0);  // the triangle's peak at phase 0
@@ -316,12 +341,12 @@ TEST(GaitModels, ANewModelIsOneClassAndOneRegistration) {
   sinusoid.jointTargets({0, 0.25, 0.002}, {}, b);
   EXPECT_DOUBLE_EQ(a[0], 5.0);
   EXPECT_DOUBLE_EQ(b[0], 45.0);
-  EXPECT_THROW(models.find("square"), Error);
+  EXPECT_THROW(models.get("square"), Error);
 
   // The hormone controller's modules run the chosen model too.
   const auto r = robot("multidof-7-tripod.xml");
   const auto gaits = std::make_shared<GaitLibrary>(readGaitLibrary(kSource / "gaits/tree", {}, nullptr));
-  HormoneController withTriangles(r, {Protocol::tree(), gaits, models.find("triangle")});
+  HormoneController withTriangles(r, {Protocol::tree(), gaits, models.get("triangle")});
   for (long k = 0; k < 8; ++k) {
     withTriangles.communicate(k, {}, {});
     withTriangles.deliver(k);

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Gait models: what turns one module's parameters (A, O, Φ, the model's own columns and the
 // robot's frequency) into an oscillator. Controllers hold oscillators only through the Oscillator
-// interface and make them through a GaitModel, so a new gait model is one class plus one line in
-// GaitModels' constructor (or one add() call by a user of the library).
+// interface and make them through a GaitModel, so a new gait model is one class plus one
+// registerGaitModel() (a built-in: one line in gait_model.cpp's registry; a plugin: hormodular/plugins.hpp).
 #pragma once
 
 #include <map>
@@ -14,6 +14,7 @@
 #include "hormodular/files.hpp"
 #include "hormodular/gait/oscillator.hpp"
 #include "hormodular/numbers.hpp"
+#include "hormodular/registry.hpp"
 
 namespace hormodular {
 
@@ -29,6 +30,7 @@ class GaitModel {
  public:
   virtual ~GaitModel() = default;
   virtual std::string name() const = 0;
+  virtual std::string help() const = 0;  // one line, for --help and docstrings
   virtual std::vector<GaitColumn> extraColumns() const { return {}; }
   // `startPhase` (radians): where a stateful oscillator starts (the phase of the one it replaces,
   // or a module's power-on state); nullopt: it follows the module's clock, as the sinusoid does.
@@ -40,6 +42,7 @@ class GaitModel {
 class SinusoidGaitModel final : public GaitModel {
  public:
   std::string name() const override { return "sinusoid"; }
+  std::string help() const override { return "the thesis' A·sin(2πft + Φ) + O, open loop (the default)"; }
   std::unique_ptr<Oscillator> make(const OscillatorParams& params, double frequencyHz,
                                    std::optional<double> startPhase) const override;
 };
@@ -48,6 +51,7 @@ class SinusoidGaitModel final : public GaitModel {
 class CpgGaitModel final : public GaitModel {
  public:
   std::string name() const override { return "cpg"; }
+  std::string help() const override { return "coupled phase oscillators: A O Φ plus a coupling strength K"; }
   std::vector<GaitColumn> extraColumns() const override;
   std::unique_ptr<Oscillator> make(const OscillatorParams& params, double frequencyHz,
                                    std::optional<double> startPhase) const override;
@@ -58,6 +62,7 @@ class CpgGaitModel final : public GaitModel {
 class CpgFeedbackGaitModel final : public GaitModel {
  public:
   std::string name() const override { return "cpg-feedback"; }
+  std::string help() const override { return "cpg with sensory feedback: K plus tilt and lag gains TILT and LAG"; }
   std::vector<GaitColumn> extraColumns() const override;
   std::unique_ptr<Oscillator> make(const OscillatorParams& params, double frequencyHz,
                                    std::optional<double> startPhase) const override;
@@ -65,19 +70,11 @@ class CpgFeedbackGaitModel final : public GaitModel {
 
 using GaitModelPtr = std::shared_ptr<const GaitModel>;
 
-// The gait models a run can choose by name. A value, not a global: each user holds its own.
-class GaitModels {
- public:
-  GaitModels();                                      // the built-in models
-  void add(GaitModelPtr model);                      // replaces a model of the same name
-  GaitModelPtr find(const std::string& name) const;  // throws Error naming the known models
-  bool contains(const std::string& name) const { return models_.count(name) != 0; }
-  std::vector<std::string> names() const;
-  std::string namesText() const;  // "cpg, sinusoid"
-
- private:
-  std::map<std::string, GaitModelPtr> models_;
-};
+// The gait models a run can choose by name (--gait-model, gait-model.txt, run.json, Python's
+// gait_model): the built-in ones and any registered. Registering refuses a name given twice.
+using GaitModelRegistry = Registry<GaitModel>;
+const GaitModelRegistry& gaitModels();
+void registerGaitModel(GaitModelPtr model);
 
 GaitModelPtr defaultGaitModel();  // the sinusoid
 inline constexpr const char* kDefaultGaitModelName = "sinusoid";

@@ -49,7 +49,7 @@ inline constexpr const char* kTreeIndexFile = "index.txt";
 inline constexpr const char* kGaitModelFile = "gait-model.txt";
 // The model a folder records (sinusoid without a record). Throws Error naming file:line for a
 // record that names no model of `models`.
-std::string gaitFolderModel(const std::filesystem::path& folder, const GaitModels& models = GaitModels());
+std::string gaitFolderModel(const std::filesystem::path& folder, const GaitModelRegistry& models = gaitModels());
 // Throws Error when `model` cannot run the library's tables: tables of another model than the
 // sinusoid (whose A O Φ every model reads). `who` names the choice ("--gait-model sinusoid").
 void checkGaitModelRuns(const GaitLibrary& gaits, const GaitModel& model, const std::string& who);

@@ -25,6 +25,7 @@ class ProtocolDefinition {
  public:
   virtual ~ProtocolDefinition() = default;
   virtual std::string name() const = 0;
+  virtual std::string help() const = 0;  // one line, for --help and docstrings
   // The program every module runs (identical in every module; it sees only its ports).
   virtual std::unique_ptr<ModuleProgram> makeProgram(const ModuleProgramSetup& setup) const = 0;
   virtual GaitFolderLayout folderLayout() const { return GaitFolderLayout::Index; }
@@ -48,6 +49,7 @@ class Protocol {
   static Protocol tree();    // any tree of modules
   std::string name() const { return name_; }
   const ProtocolDefinition& definition() const { return *definition_; }
+  const std::shared_ptr<const ProtocolDefinition>& shared() const { return definition_; }
   bool usesIndex() const { return definition_->folderLayout() == GaitFolderLayout::Index; }
   bool operator==(const Protocol& other) const { return name_ == other.name_; }
 
@@ -57,11 +59,12 @@ class Protocol {
 };
 
 // The protocols a name can choose (--protocol, run.json, a gait folder's index): thesis and tree,
-// and any registered. registerProtocol() replaces a protocol of the same name.
+// and any registered (the one registry form, hormodular/registry.hpp: a name given twice is refused).
 void registerProtocol(const Protocol& protocol);
 std::optional<Protocol> findProtocol(const std::string& name);
 std::vector<std::string> protocolNames();
 std::string protocolNamesText();  // "thesis or tree", "my-protocol, thesis or tree"
+std::string protocolsHelp();      // "  thesis: …\n  tree: …\n"
 
 std::string protocolName(const Protocol& protocol);  // protocol.name()
 std::optional<Protocol> parseProtocol(const std::string& name);
