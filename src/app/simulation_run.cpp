@@ -111,6 +111,65 @@ nlohmann::ordered_json emulatedModulesJson(const PreparedRun& run, const Simulat
   return j;
 }
 
+namespace {
+
+// The frames every module's firmware dropped, overflowed or ignored, summed.
+nlohmann::ordered_json firmwareFramesJson(const HormoneController& hormones) {
+  FirmwareFrameCounts total;
+  for (size_t i = 0; i < hormones.moduleCount(); ++i)
+    if (const auto counts = firmwareFrameCounts(hormones.program(i))) {
+      total.dropped += counts->dropped;
+      total.overflow += counts->overflow;
+      total.ignored += counts->ignored;
+    }
+  return {{"dropped", total.dropped}, {"overflow", total.overflow}, {"ignored", total.ignored}};
+}
+
+// Each module's status; the thesis protocols report configuration IDs, the others signatures.
+nlohmann::ordered_json moduleStatusesJson(const HormoneController& hormones, bool thesis) {
+  nlohmann::ordered_json modules = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < hormones.moduleCount(); ++i) {
+    const ModuleStatus m = hormones.status(i);
+    nlohmann::ordered_json module;
+    module["index"] = i;
+    module["local_id"] = m.localId ? nlohmann::json(m.localId->value()) : nlohmann::json();
+    module["role"] = roleName(m.role);
+    if (thesis) module["configuration_id"] = m.configuration ? nlohmann::json(*m.configuration) : nlohmann::json();
+    if (!thesis)
+      module["configuration"] = m.configuration ? nlohmann::json(signatureText(*m.configuration)) : nlohmann::json();
+    module["key"] = m.key ? nlohmann::json(*m.key) : nlohmann::json();
+    module["discovered_step"] = m.discoveredStep ? nlohmann::json(*m.discoveredStep) : nlohmann::json();
+    module["gait"] = gaitOriginName(m.gait);
+    if (!m.orientationTrusted) module["orientation_trusted"] = false;
+    modules.push_back(module);
+  }
+  return modules;
+}
+
+nlohmann::ordered_json scenarioEventsJson(const PreparedRun& run, const ScenarioOutcome& scenario) {
+  nlohmann::ordered_json events = nlohmann::ordered_json::array();
+  for (const EventReport& e : scenario.events) {
+    nlohmann::ordered_json event;
+    event["time"] = e.event.time;
+    event["kind"] = kindName(e.event.kind);
+    event["event"] = e.event.text;
+    event["step"] = e.step;
+    event["noticed_step"] = e.noticedStep ? nlohmann::json(*e.noticedStep) : nlohmann::json();
+    event["rediscovered_step"] = e.rediscoveredStep ? nlohmann::json(*e.rediscoveredStep) : nlohmann::json();
+    event["module"] = e.reportedModule;
+    event["configuration"] = e.configuration ? nlohmann::json(signatureText(*e.configuration)) : nlohmann::json();
+    const auto name = e.configuration ? run.gaits->robotNames.find(*e.configuration) : run.gaits->robotNames.end();
+    event["configuration_name"] = name != run.gaits->robotNames.end() ? nlohmann::json(name->second) : nlohmann::json();
+    event["configuration_has_gait"] = e.configuration ? nlohmann::json(e.configurationHasGait) : nlohmann::json();
+    event["speed_before_cm_s"] = e.speedBeforeCmS;
+    event["speed_after_cm_s"] = e.speedAfterCmS;
+    events.push_back(event);
+  }
+  return events;
+}
+
+}  // namespace
+
 nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOutcome& outcome) {
   const RobotDescription& robot = *run.loaded.robot;
   const HormoneController* hormones = run.hormones;
@@ -131,16 +190,7 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
     const bool thesis = !hormones->protocol().usesIndex();  // configuration IDs, not signatures
     j["protocol"] = protocolName(hormones->protocol());
     j["program"] = run.moduleProgram;
-    if (run.moduleProgram == "firmware") {
-      FirmwareFrameCounts total;
-      for (size_t i = 0; i < hormones->moduleCount(); ++i)
-        if (const auto counts = firmwareFrameCounts(hormones->program(i))) {
-          total.dropped += counts->dropped;
-          total.overflow += counts->overflow;
-          total.ignored += counts->ignored;
-        }
-      j["firmware_frames"] = {{"dropped", total.dropped}, {"overflow", total.overflow}, {"ignored", total.ignored}};
-    }
+    if (run.moduleProgram == "firmware") j["firmware_frames"] = firmwareFramesJson(*hormones);
     j["configuration_recognised"] = recognised;
     j["configuration"] = found ? nlohmann::json(configurationText(hormones->protocol(), *found)) : nlohmann::json();
     if (thesis) j["configuration_id"] = found ? nlohmann::json(*found) : nlohmann::json();
@@ -168,51 +218,14 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
                             {"max_error_deg", locking.maxErrorDeg}};
     }
     j["max_payload_bytes"] = hormones->maxPayloadBytes();
-    nlohmann::ordered_json modules = nlohmann::ordered_json::array();
-    for (size_t i = 0; i < hormones->moduleCount(); ++i) {
-      const ModuleStatus m = hormones->status(i);
-      nlohmann::ordered_json module;
-      module["index"] = i;
-      module["local_id"] = m.localId ? nlohmann::json(m.localId->value()) : nlohmann::json();
-      module["role"] = roleName(m.role);
-      if (thesis) module["configuration_id"] = m.configuration ? nlohmann::json(*m.configuration) : nlohmann::json();
-      if (!thesis)
-        module["configuration"] = m.configuration ? nlohmann::json(signatureText(*m.configuration)) : nlohmann::json();
-      module["key"] = m.key ? nlohmann::json(*m.key) : nlohmann::json();
-      module["discovered_step"] = m.discoveredStep ? nlohmann::json(*m.discoveredStep) : nlohmann::json();
-      module["gait"] = gaitOriginName(m.gait);
-      if (!m.orientationTrusted) module["orientation_trusted"] = false;
-      modules.push_back(module);
-    }
-    j["modules"] = modules;
+    j["modules"] = moduleStatusesJson(*hormones, thesis);
     if (hormones->concurrent()) {
       const TransportSettings& t = hormones->transport();
       j["transport"] = {{"loss", t.loss},          {"duplicate", t.duplicate},      {"latency_ms", t.latencyMs},
                         {"drift_ppm", t.driftPpm}, {"random_phase", t.randomPhase}, {"seed", t.seed}};
     }
   }
-  if (outcome.scenario) {
-    nlohmann::ordered_json events = nlohmann::ordered_json::array();
-    for (const EventReport& e : outcome.scenario->events) {
-      nlohmann::ordered_json event;
-      event["time"] = e.event.time;
-      event["kind"] = kindName(e.event.kind);
-      event["event"] = e.event.text;
-      event["step"] = e.step;
-      event["noticed_step"] = e.noticedStep ? nlohmann::json(*e.noticedStep) : nlohmann::json();
-      event["rediscovered_step"] = e.rediscoveredStep ? nlohmann::json(*e.rediscoveredStep) : nlohmann::json();
-      event["module"] = e.reportedModule;
-      event["configuration"] = e.configuration ? nlohmann::json(signatureText(*e.configuration)) : nlohmann::json();
-      const auto name = e.configuration ? run.gaits->robotNames.find(*e.configuration) : run.gaits->robotNames.end();
-      event["configuration_name"] =
-          name != run.gaits->robotNames.end() ? nlohmann::json(name->second) : nlohmann::json();
-      event["configuration_has_gait"] = e.configuration ? nlohmann::json(e.configurationHasGait) : nlohmann::json();
-      event["speed_before_cm_s"] = e.speedBeforeCmS;
-      event["speed_after_cm_s"] = e.speedAfterCmS;
-      events.push_back(event);
-    }
-    j["events"] = events;
-  }
+  if (outcome.scenario) j["events"] = scenarioEventsJson(run, *outcome.scenario);
   j["terrain"] = terrainSpec(settings.terrain);
   j["distance_m"] = distance;
   j["climb_m"] = outcome.result.climb ? nlohmann::json(*outcome.result.climb) : nlohmann::json();

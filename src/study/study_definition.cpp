@@ -122,19 +122,10 @@ std::string folderNameOf(const std::string& text) {
   return out;
 }
 
-StudyDefinition readStudyFile(const fs::path& file) {
-  const StudyReader reader(file);
-  const json j = parseJson(readTextFile(file), file.string());
-  if (!j.is_object()) throw Error({file.string(), 0}, "a study file is a JSON object (docs/studies.md)");
-  reader.checkKeys(j, kTopKeys, "");
-  StudyDefinition d;
-  d.file = file;
+namespace {
 
-  // First every key, cheaply: no file is read and nothing is expanded until all of them are right.
-  if (!j.contains("name")) reader.fail("name", "missing: a study has a name");
-  d.name = reader.text(j["name"], "name");
-
-  EvolutionConfig& c = d.base;
+// The "evolve" keys into c; returns the study's bounds ("" for the default).
+std::string readEvolveKeys(const StudyReader& reader, const json& j, EvolutionConfig& c) {
   const json evolve = j.value("evolve", json::object());
   if (!evolve.is_object()) reader.fail("evolve", "must be an object");
   reader.checkKeys(evolve, kEvolveKeys, "evolve");
@@ -152,7 +143,11 @@ StudyDefinition readStudyFile(const fs::path& file) {
   } catch (const Error& e) {
     reader.fail("evolve.bounds", e.message());
   }
+  return bounds;
+}
 
+// The "options" keys into c; returns the settings file named ("" for none), read later.
+std::string readOptionKeys(const StudyReader& reader, const json& j, EvolutionConfig& c) {
   const json options = j.value("options", json::object());
   if (!options.is_object()) reader.fail("options", "must be an object");
   reader.checkKeys(options, kOptionKeys, "options");
@@ -172,7 +167,11 @@ StudyDefinition readStudyFile(const fs::path& file) {
   c.settings = *preset;
   const std::string settingsFile =
       options.contains("settings") ? reader.text(options["settings"], "options.settings") : "";
+  return settingsFile;
+}
 
+std::vector<StudyRobot> readRobotKeys(const StudyReader& reader, const json& j, const std::string& bounds) {
+  std::vector<StudyRobot> out;
   if (!j.contains("robots")) reader.fail("robots", "missing: a study needs at least one robot");
   const json& robots = boundedList(reader, j["robots"], "robots", kMaxRobots, "robots");
   if (!robots.is_array() || robots.empty()) reader.fail("robots", "must be a non-empty list of robot files");
@@ -197,9 +196,13 @@ StudyDefinition readStudyFile(const fs::path& file) {
     }
     robot.file = reader.relative(robot.given);
     robot.name = folderNameOf(robot.file.stem().string());
-    d.robots.push_back(std::move(robot));
+    out.push_back(std::move(robot));
   }
+  return out;
+}
 
+// The gait models, terrains and seeds; at most kMaxRuns runs in all.
+void readCellKeys(const StudyReader& reader, const json& j, StudyDefinition& d) {
   d.gaitModels = reader.texts(j, "gait_models", {kDefaultGaitModelName});
   const GaitModels models;
   for (const auto& model : d.gaitModels)
@@ -223,7 +226,10 @@ StudyDefinition readStudyFile(const fs::path& file) {
                              " gait models x " + std::to_string(d.terrains.size()) + " terrains x " +
                              std::to_string(d.seeds.size()) + " seeds make " + std::to_string(runs) +
                              " runs, more than a study runs (at most " + std::to_string(kMaxRuns) + ")");
+}
 
+// One cell per robot, gait model and terrain, each with its own folder name.
+void makeCells(const StudyReader& reader, StudyDefinition& d) {
   for (std::size_t r = 0; r < d.robots.size(); ++r)
     for (std::size_t o = 0; o < r; ++o)
       if (d.robots[o].name == d.robots[r].name)
@@ -245,11 +251,13 @@ StudyDefinition readStudyFile(const fs::path& file) {
         StudyCell cell{d.robots[r].name + "/" + model + "/" + folderNameOf(terrain), r, model, terrain};
         d.cells.push_back(cell);
       }
+}
 
-  // Then the files the keys name, each read once and fingerprinted by its content.
+void readInputFiles(const StudyReader& reader, const fs::path& file, const std::string& settingsFile,
+                    StudyDefinition& d) {
   if (!settingsFile.empty()) {
     const fs::path settings = reader.relative(settingsFile);
-    c.settings = readSettingsFile(settings, c.settings);
+    d.base.settings = readSettingsFile(settings, d.base.settings);
     d.inputs.push_back({"options.settings", settingsFile, settings, fnv1a(readFileBytes(settings))});
   }
   for (std::size_t i = 0; i < d.robots.size(); ++i) {
@@ -258,7 +266,7 @@ StudyDefinition readStudyFile(const fs::path& file) {
     try {
       robot.xml = readTextFile(robot.file);
       requireModulesApart(*parseRobotXml(robot.xml, robot.file.string(), robot.file.parent_path()).robot,
-                          c.settings.module);
+                          d.base.settings.module);
     } catch (const Error& e) {
       throw Error({file.string(), 0}, "\"" + key + "\": " + e.what());
     }
@@ -274,6 +282,9 @@ StudyDefinition readStudyFile(const fs::path& file) {
       throw Error({file.string(), 0}, e.what());
     }
   }
+}
+
+void validateCells(const fs::path& file, const StudyDefinition& d) {
   // A cell's configuration is its robot's and gait model's; the terrain was checked above.
   for (std::size_t c = 0; c < d.cells.size(); c += d.terrains.size()) {
     const StudyCell& cell = d.cells[c];
@@ -283,6 +294,29 @@ StudyDefinition readStudyFile(const fs::path& file) {
       throw Error({file.string(), 0}, "cell " + cell.name + ": " + e.what());
     }
   }
+}
+
+}  // namespace
+
+StudyDefinition readStudyFile(const fs::path& file) {
+  const StudyReader reader(file);
+  const json j = parseJson(readTextFile(file), file.string());
+  if (!j.is_object()) throw Error({file.string(), 0}, "a study file is a JSON object (docs/studies.md)");
+  reader.checkKeys(j, kTopKeys, "");
+  StudyDefinition d;
+  d.file = file;
+
+  // First every key, cheaply: no file is read and nothing is expanded until all of them are right.
+  if (!j.contains("name")) reader.fail("name", "missing: a study has a name");
+  d.name = reader.text(j["name"], "name");
+  const std::string bounds = readEvolveKeys(reader, j, d.base);
+  const std::string settingsFile = readOptionKeys(reader, j, d.base);
+  d.robots = readRobotKeys(reader, j, bounds);
+  readCellKeys(reader, j, d);
+  makeCells(reader, d);
+  // Then the files the keys name, each read once and fingerprinted by its content.
+  readInputFiles(reader, file, settingsFile, d);
+  validateCells(file, d);
   return d;
 }
 

@@ -47,15 +47,26 @@ int ModuleDescription::usedConnectors() const {
       std::count_if(connections.begin(), connections.end(), [](const auto& c) { return c.has_value(); }));
 }
 
-RobotPtr RobotDescription::validate(const RobotDraft& draft) {
-  const std::string& file = draft.sourceFile;
-  auto fail = [&](int line, const std::string& message) -> Error { return Error(SourceLocation{file, line}, message); };
+namespace {
 
-  if (draft.modules.empty()) throw fail(draft.line, "the robot has no <Module>");
+// The error for a line of the robot file (or of the draft made in code).
+class Failure {
+ public:
+  explicit Failure(const std::string& file) : file_(file) {}
+  Error operator()(int line, const std::string& message) const { return Error(SourceLocation{file_, line}, message); }
+
+ private:
+  const std::string& file_;
+};
+
+using DraftModules = std::vector<const RobotDraft::DraftModule*>;  // by joint index
+using DraftConnectionsAt = std::vector<std::array<const RobotDraft::DraftConnection*, kConnectorCount>>;
+using Modules = std::vector<ModuleDescription>;
+
+// Joint indices: unique and exactly 0..n-1.
+DraftModules draftModulesByIndex(const RobotDraft& draft, const Failure& fail) {
   const int n = static_cast<int>(draft.modules.size());
-
-  // Joint indices: unique and exactly 0..n-1.
-  std::vector<const RobotDraft::DraftModule*> byIndex(static_cast<size_t>(n), nullptr);
+  DraftModules byIndex(static_cast<size_t>(n), nullptr);
   for (const auto& m : draft.modules) {
     if (m.index < 0 || m.index >= n) {
       std::vector<bool> present(static_cast<size_t>(n), false);
@@ -72,20 +83,16 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
                  "duplicate joint index " + std::to_string(m.index) + lineNote(slot->line, " (first used at line %)"));
     slot = &m;
   }
+  return byIndex;
+}
 
-  auto description = std::shared_ptr<RobotDescription>(new RobotDescription());
-  description->name_ = draft.name;
-  description->sourceFile_ = draft.sourceFile;
-  description->gaitTableFolder_ = draft.gaitTableFolder;
-  description->frequencyTable_ = draft.frequencyTable;
-  description->serialPort_ = draft.serialPort;
-  description->modules_.resize(static_cast<size_t>(n));
-
-  // Each connector holds at most one connection, to an existing other module.
-  std::vector<std::array<const RobotDraft::DraftConnection*, kConnectorCount>> draftAt(static_cast<size_t>(n));
+// Each connector holds at most one connection, to an existing other module.
+DraftConnectionsAt readConnections(const DraftModules& byIndex, Modules& modules, const Failure& fail) {
+  const int n = static_cast<int>(byIndex.size());
+  DraftConnectionsAt draftAt(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     const auto& draftModule = *byIndex[static_cast<size_t>(i)];
-    auto& module = description->modules_[static_cast<size_t>(i)];
+    auto& module = modules[static_cast<size_t>(i)];
     module.index = i;
     module.line = draftModule.line;
     std::array<const RobotDraft::DraftConnection*, kConnectorCount> first{};
@@ -107,12 +114,16 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
       draftAt[static_cast<size_t>(i)][code(c.local)] = &c;
     }
   }
+  return draftAt;
+}
 
-  // Structure first: every connection reciprocated, no loop, one connected tree.
+// Structure first: every connection reciprocated, no loop, one connected tree.
+void checkTree(const DraftModules& byIndex, const Modules& modules, const Failure& fail) {
+  const int n = static_cast<int>(byIndex.size());
   DisjointSets components(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     for (const auto& c : byIndex[static_cast<size_t>(i)]->connections) {
-      const auto& back = description->modules_[static_cast<size_t>(c.module)].at(c.remote);
+      const auto& back = modules[static_cast<size_t>(c.module)].at(c.remote);
       const std::string here = moduleConnector(i, c.local);
       const std::string there = moduleConnector(c.module, c.remote);
       if (!back)
@@ -139,19 +150,28 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
   if (!unreachable.empty()) {
     std::ostringstream list;
     for (size_t k = 0; k < unreachable.size(); ++k) list << (k ? ", " : "") << unreachable[k];
-    throw fail(description->modules_[static_cast<size_t>(unreachable.front())].line,
+    throw fail(modules[static_cast<size_t>(unreachable.front())].line,
                "the robot is not connected: module(s) " + list.str() + " cannot be reached from module 0");
   }
+}
 
-  // Orientations left out: placed breadth-first from the modules that have one (module 0 when none
-  // has), through connections whose mating rotation is written on either side.
+struct Placement {
+  std::vector<bool> placed;
   // The line of the placing connection; none for module 0 placed by default.
-  std::vector<std::optional<int>> placedThrough(static_cast<size_t>(n));
-  std::vector<bool> placed(static_cast<size_t>(n), false);
+  std::vector<std::optional<int>> placedThrough;
+};
+
+// Orientations left out: placed breadth-first from the modules that have one (module 0 when none
+// has), through connections whose mating rotation is written on either side.
+Placement placeOrientations(const DraftModules& byIndex, const DraftConnectionsAt& draftAt, Modules& modules) {
+  const int n = static_cast<int>(byIndex.size());
+  Placement placement{std::vector<bool>(static_cast<size_t>(n), false),
+                      std::vector<std::optional<int>>(static_cast<size_t>(n))};
+  auto& placed = placement.placed;
   std::queue<int> toVisit;
   for (int i = 0; i < n; ++i)
     if (const auto& given = byIndex[static_cast<size_t>(i)]->orientation) {
-      description->modules_[static_cast<size_t>(i)].orientation = *given;
+      modules[static_cast<size_t>(i)].orientation = *given;
       placed[static_cast<size_t>(i)] = true;
       toVisit.push(i);
     }
@@ -162,7 +182,7 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
   while (!toVisit.empty()) {
     const int i = toVisit.front();
     toVisit.pop();
-    const Rotation world = description->modules_[static_cast<size_t>(i)].orientation.rotation();
+    const Rotation world = modules[static_cast<size_t>(i)].orientation.rotation();
     for (const auto& c : byIndex[static_cast<size_t>(i)]->connections) {
       if (placed[static_cast<size_t>(c.module)]) continue;
       const auto* back = draftAt[static_cast<size_t>(c.module)][code(c.remote)];
@@ -172,17 +192,21 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
       else if (back->declaredRotation)
         remoteWorld = world * matingRotation(c.remote, c.local, *back->declaredRotation).transposed();
       if (!remoteWorld) continue;
-      description->modules_[static_cast<size_t>(c.module)].orientation = orientationOf(*remoteWorld);
-      placedThrough[static_cast<size_t>(c.module)] = c.declaredRotation ? c.line : back->line;
+      modules[static_cast<size_t>(c.module)].orientation = orientationOf(*remoteWorld);
+      placement.placedThrough[static_cast<size_t>(c.module)] = c.declaredRotation ? c.line : back->line;
       placed[static_cast<size_t>(c.module)] = true;
       toVisit.push(c.module);
     }
   }
-  // The robot is a connected tree, so an unplaced module has a connection to a placed one; name the
-  // lowest-numbered such module and the connection that needs an orientation attribute.
-  for (int i = 0; i < n; ++i) {
-    if (placed[static_cast<size_t>(i)]) continue;
-    for (const auto& c : byIndex[static_cast<size_t>(i)]->connections)
+  return placement;
+}
+
+// The robot is a connected tree, so an unplaced module has a connection to a placed one; name the
+// lowest-numbered such module and the connection that needs an orientation attribute.
+void requireAllPlaced(const DraftModules& byIndex, const std::vector<bool>& placed, const Failure& fail) {
+  for (size_t i = 0; i < byIndex.size(); ++i) {
+    if (placed[i]) continue;
+    for (const auto& c : byIndex[i]->connections)
       if (placed[static_cast<size_t>(c.module)])
         throw fail(c.line, "module " + std::to_string(i) + " has no <Orientation> and nothing places it: its " +
                                std::string(hormodular::name(c.local)) + " connection to module " +
@@ -191,21 +215,25 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
                                "orientation=\"0..3\" (the mating rotation) here, or an <Orientation> to module " +
                                std::to_string(i));
   }
+}
+
+// Geometry: the orientations must allow the declared faces to be bolted, with the declared rotation.
+void setConnectionRotations(const DraftModules& byIndex, const Placement& placement, Modules& modules,
+                            const Failure& fail) {
   // How a module's orientation came about, for messages about orientations the user did not write.
   auto orientationText = [&](int module) {
-    std::string text = description->modules_[static_cast<size_t>(module)].orientation.toString();
+    std::string text = modules[static_cast<size_t>(module)].orientation.toString();
     if (byIndex[static_cast<size_t>(module)]->orientation) return text;
-    const auto& through = placedThrough[static_cast<size_t>(module)];
+    const auto& through = placement.placedThrough[static_cast<size_t>(module)];
     if (!through) return text + ", by default";
     if (*through <= 0) return text + ", placed through its connections";
     return text + ", placed through line " + std::to_string(*through);
   };
-
-  // Geometry: the orientations must allow the declared faces to be bolted, with the declared rotation.
+  const int n = static_cast<int>(byIndex.size());
   for (int i = 0; i < n; ++i) {
-    auto& module = description->modules_[static_cast<size_t>(i)];
+    auto& module = modules[static_cast<size_t>(i)];
     for (const auto& c : byIndex[static_cast<size_t>(i)]->connections) {
-      const auto& remote = description->modules_[static_cast<size_t>(c.module)];
+      const auto& remote = modules[static_cast<size_t>(c.module)];
       const std::string here = moduleConnector(i, c.local);
       const std::string there = moduleConnector(c.module, c.remote);
       const auto rotation = relativeRotation(c.local, module.orientation, remote.orientation);
@@ -223,13 +251,39 @@ RobotPtr RobotDescription::validate(const RobotDraft& draft) {
       module.connections[code(c.local)]->rotation = *rotation;
     }
   }
+}
 
-  for (auto& module : description->modules_) {
+void assignLocalIds(Modules& modules) {
+  for (auto& module : modules) {
     ConnectorLinks links;
     for (const auto& c : module.connections)
       if (c) links[code(c->local)] = ConnectorLink{c->remote, c->rotation};
     module.localId = LocalId::fromLinks(links);
   }
+}
+
+}  // namespace
+
+RobotPtr RobotDescription::validate(const RobotDraft& draft) {
+  const Failure fail(draft.sourceFile);
+  if (draft.modules.empty()) throw fail(draft.line, "the robot has no <Module>");
+  const DraftModules byIndex = draftModulesByIndex(draft, fail);
+
+  auto description = std::shared_ptr<RobotDescription>(new RobotDescription());
+  description->name_ = draft.name;
+  description->sourceFile_ = draft.sourceFile;
+  description->gaitTableFolder_ = draft.gaitTableFolder;
+  description->frequencyTable_ = draft.frequencyTable;
+  description->serialPort_ = draft.serialPort;
+  Modules& modules = description->modules_;
+  modules.resize(byIndex.size());
+
+  const DraftConnectionsAt draftAt = readConnections(byIndex, modules, fail);
+  checkTree(byIndex, modules, fail);
+  const Placement placement = placeOrientations(byIndex, draftAt, modules);
+  requireAllPlaced(byIndex, placement.placed, fail);
+  setConnectionRotations(byIndex, placement, modules, fail);
+  assignLocalIds(modules);
   return description;
 }
 
