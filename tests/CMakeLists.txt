@@ -145,6 +145,13 @@ else()
   hormodular_missing_dependency_test(sources_are_formatted "clang-format (clang-format-14) is not installed")
 endif()
 
+# No src/ file over 600 lines, no function over 100 lines outside tests/ (tools/check-code-size.py),
+# and the check itself fails on a file or function one line too long.
+add_test(NAME sources_are_within_size_limits COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check-code-size.py
+                                                     ${PROJECT_SOURCE_DIR})
+add_test(NAME code_size_check_fails_on_a_long_function
+         COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/code_size_test.py ${PROJECT_SOURCE_DIR}/tools/check-code-size.py)
+
 hormodular_test(study_tests study/statistics_test.cpp study/study_test.cpp study/study_kill_test.cpp)
 target_link_libraries(study_tests PRIVATE hormodular_study SQLite::SQLite3)
 add_dependencies(study_tests hormodular_evolve_program)
