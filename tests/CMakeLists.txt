@@ -110,6 +110,13 @@ add_dependencies(cad_tests hormodular)
 add_test(NAME cad_tests COMMAND cad_tests)
 set_tests_properties(cad_tests PROPERTIES TIMEOUT 300)
 
+# The umbrella header compiles alone (built with the tests) and includes every public header.
+add_library(umbrella_header_compiles_alone OBJECT package/umbrella_header.cpp)
+target_compile_options(umbrella_header_compiles_alone PRIVATE ${HORMODULAR_WARNINGS})
+target_link_libraries(umbrella_header_compiles_alone PRIVATE hormodular::hormodular)
+add_test(NAME umbrella_header_includes_every_public_header
+         COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/umbrella_header_test.py ${PROJECT_SOURCE_DIR})
+
 # Installing, then using the installed package from C++ (find_package) and from Python. Not under
 # the sanitizers: the consumer would need their runtime too.
 if(NOT HORMODULAR_SANITIZE)

@@ -10,6 +10,7 @@ cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
 test -x "$work/prefix/bin/hormodular"
 test -f "$work/prefix/share/hormodular/robots/multidof-7-tripod.xml"
 test -f "$work/prefix/share/man/man1/hormodular.1"
+test -f "$work/prefix/include/hormodular/hormodular.hpp"
 cmake -S "$source/tests/package/consumer" -B "$work/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" \
   -DCMAKE_BUILD_TYPE=Release > "$work/configure.log" || { cat "$work/configure.log"; exit 1; }
 cmake --build "$work/consumer" > "$work/build.log" || { cat "$work/build.log"; exit 1; }

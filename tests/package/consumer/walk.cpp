@@ -1,10 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Load a robot, build its simulation, run the hormone controller: the library's main path.
-#include <hormodular/hormones/gait_library.hpp>
-#include <hormodular/hormones/hormone_controller.hpp>
-#include <hormodular/robot/runner.hpp>
-#include <hormodular/sim/mujoco_backend.hpp>
-#include <hormodular/topology/robot_description.hpp>
+#include <hormodular/hormodular.hpp>
 #include <iostream>
 
 int main() {
