@@ -12,10 +12,6 @@
 #define FREE_SLOT 0x46726565536c6f74ULL
 
 #define TURN 6.28318530717958647692f
-#define DEFAULT_AMPLITUDE_DEG 50.0f /* kDefaultAmplitudeDeg */
-#define DEFAULT_FREQUENCY_HZ 1.5f   /* kDefaultFrequencyHz */
-#define DEFAULT_COUPLING 10.0f      /* kDefaultCoupling */
-#define JOINT_LIMIT_DEG 90.0f
 #define BLEND 0.3f
 #define BLEND_WINDOW_RAD (12.0f * TURN / 360.0f)
 /* The default gait's phase steps, 1/65536 turns: ±60° along Front/Back, ±90° to Left/Right. */
@@ -379,7 +375,9 @@ static float wrapped_half(float angle) {
 }
 
 static float clamp_joint(float degrees) {
-  return degrees > JOINT_LIMIT_DEG ? JOINT_LIMIT_DEG : degrees < -JOINT_LIMIT_DEG ? -JOINT_LIMIT_DEG : degrees;
+  return degrees > HM_JOINT_LIMIT_DEG    ? HM_JOINT_LIMIT_DEG
+         : degrees < -HM_JOINT_LIMIT_DEG ? -HM_JOINT_LIMIT_DEG
+                                         : degrees;
 }
 
 uint8_t hm_module_shared_phase(const hm_module* m, float now, float* phase) {
@@ -507,8 +505,8 @@ static void set_parameters(hm_module* m, int32_t step, float now) {
     gait_clear(m);
     return;
   }
-  gait_set(m, DEFAULT_AMPLITUDE_DEG, 0.0f, (float)m->default_phase * (360.0f / 65536.0f), DEFAULT_COUPLING,
-           DEFAULT_FREQUENCY_HZ, HM_ORIGIN_DEFAULT, now);
+  gait_set(m, HM_DEFAULT_AMPLITUDE_DEG, 0.0f, (float)m->default_phase * (360.0f / 65536.0f), HM_DEFAULT_COUPLING,
+           HM_DEFAULT_FREQUENCY_HZ, HM_ORIGIN_DEFAULT, now);
   if (m->discovered_step == HM_NO_STEP) m->discovered_step = step;
 }
 

@@ -35,6 +35,12 @@ extern "C" {
 #define HM_INBOX_FRAMES 8 /* frames a connector holds between two communication steps */
 #define HM_OUTBOX_BYTES 64
 #define HM_LINK_TIMEOUT_STEPS 8 /* kLinkTimeoutSteps */
+/* The joint's limit (±) and the default gait, as the C++ programs have them: kJointLimitDeg,
+ * kDefaultAmplitudeDeg, kDefaultFrequencyHz, kDefaultCoupling (static_asserts in firmware_program.cpp). */
+#define HM_JOINT_LIMIT_DEG 90.0f
+#define HM_DEFAULT_AMPLITUDE_DEG 50.0f
+#define HM_DEFAULT_FREQUENCY_HZ 1.5f
+#define HM_DEFAULT_COUPLING 10.0f
 #define HM_NO_STEP (-1L)
 
 enum { HM_MODEL_SINUSOID = 0, HM_MODEL_CPG = 1 };

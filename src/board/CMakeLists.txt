@@ -26,7 +26,8 @@ find_library(HORMODULAR_UTIL_LIBRARY util)  # openpty(); part of libc since glib
 
 hormodular_package(board
   SOURCES emulated_board.cpp board_host.cpp board_i2c.cpp emulated_modules.cpp
-  DEPENDS core PRIVATE ${HORMODULAR_SIMAVR_TARGET} Threads::Threads hormodular_module_firmware)
+  DEPENDS core PRIVATE ${HORMODULAR_SIMAVR_TARGET} Threads::Threads hormodular_module_firmware
+          hormodular_firmware_protocol)
 if(HORMODULAR_UTIL_LIBRARY)
   target_link_libraries(hormodular_board PRIVATE ${HORMODULAR_UTIL_LIBRARY})
 endif()

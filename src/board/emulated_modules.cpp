@@ -19,6 +19,7 @@
 
 #include "board/simavr_support.hpp"
 #include "module.h"
+#include "protocol.h"
 
 namespace hormodular {
 
@@ -34,7 +35,6 @@ constexpr double kHangSeconds = 1.0;               // no communication step this
 // ATmega2560 data addresses.
 constexpr avr_io_addr_t kDdrb = 0x24, kGpior1 = 0x4A, kGpior2 = 0x4B, kTccr1a = 0x80, kOcr1al = 0x88, kOcr1ah = 0x89;
 constexpr std::uint8_t kCom1a1 = 0x80, kPb5 = 0x20;
-constexpr double kPulseMinUs = 544, kPulseMaxUs = 2400;
 
 avr_cycle_count_t boundSleep(avr_t*, avr_cycle_count_t when, void*) {
   return when + kSliceCycles;
@@ -248,8 +248,10 @@ std::optional<double> EmulatedModules::jointTargetDeg(int module) const {
   const avr_t* avr = impl_->mcus.at(static_cast<size_t>(module)).avr;
   if (!(avr->data[kTccr1a] & kCom1a1) || !(avr->data[kDdrb] & kPb5)) return std::nullopt;  // no pulse on OC1A
   const double pulseUs = (avr->data[kOcr1al] | (avr->data[kOcr1ah] << 8)) / 2.0;
-  if (pulseUs < kPulseMinUs * 0.9 || pulseUs > kPulseMaxUs * 1.1) return std::nullopt;  // no servo pulse
-  return (pulseUs - kPulseMinUs) * 180.0 / (kPulseMaxUs - kPulseMinUs) - 90.0;
+  if (pulseUs < HM_PULSE_MIN_US * 0.9 || pulseUs > HM_PULSE_MAX_US * 1.1) return std::nullopt;  // no servo pulse
+  // The firmware's mapping (avr_main.c's servo_set) read back: the servo's angle, less its centre.
+  return (pulseUs - HM_PULSE_MIN_US) * static_cast<double>(HM_ANGLE_MAX) / (HM_PULSE_MAX_US - HM_PULSE_MIN_US) -
+         HM_ANGLE_START;
 }
 
 EmulatedModuleStatus EmulatedModules::status(int module) const {

@@ -7,10 +7,21 @@
 #include <vector>
 
 #include "hormodular/error.hpp"
+#include "hormodular/gait/cpg.hpp"
+#include "hormodular/gait/oscillator.hpp"
+#include "hormodular/hormones/module_program.hpp"
 #include "hormones/hormone_frames.hpp"
+#include "hormones/tree_program.hpp"
 #include "module.h"
 
 namespace hormodular {
+
+// The module firmware (module.h) and the C++ programs: the same joint limit and default gait.
+static_assert(HM_JOINT_LIMIT_DEG == kJointLimitDeg, "the joint limit: module.h and oscillator.hpp disagree");
+static_assert(HM_DEFAULT_AMPLITUDE_DEG == kDefaultAmplitudeDeg && HM_DEFAULT_FREQUENCY_HZ == kDefaultFrequencyHz,
+              "the default gait: module.h and tree_program.hpp disagree");
+static_assert(HM_DEFAULT_COUPLING == kDefaultCoupling, "the default coupling: module.h and cpg.hpp disagree");
+static_assert(HM_LINK_TIMEOUT_STEPS == kLinkTimeoutSteps, "the link timeout: module.h and module_program.hpp disagree");
 
 namespace {
 

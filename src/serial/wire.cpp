@@ -12,6 +12,9 @@ namespace hormodular::wire {
 
 static_assert(kServosPerBoard == HM_SERVOS);
 static_assert(kBaud == static_cast<long>(HM_BAUD));
+// A servo's 0..HM_ANGLE_MAX is the joint's -kJointLimitDeg..kJointLimitDeg, centred at HM_ANGLE_START.
+static_assert(HM_ANGLE_START == kJointLimitDeg && HM_ANGLE_MAX == 2 * kJointLimitDeg,
+              "the servo's range: protocol.h and oscillator.hpp disagree");
 
 std::uint8_t servoAngle(double jointDegrees) {
   const double servo = std::round(std::clamp(jointDegrees, -kJointLimitDeg, kJointLimitDeg) + kJointLimitDeg);

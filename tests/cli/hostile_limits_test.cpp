@@ -102,6 +102,22 @@ TEST(HostileLimits, ARobotFileBeyondTheLimitIsRefusedByEveryCommand) {
   }
 }
 
+// The guides give the limit the code has: every place they state it names kMaxSimulatedModules'
+// value (a new limit fails here, naming the page to update).
+TEST(HostileLimits, TheGuidesStateTheModuleLimitOfTheCode) {
+  const std::string n = std::to_string(hormodular::kMaxSimulatedModules);
+  for (const auto& [page, statement] : std::vector<std::pair<std::string, std::string>>{
+           {"docs/cli.md", "modules (1.." + n + ";"},
+           {"docs/cli.md", "`--snake N` (1.." + n + ")"},
+           {"docs/cli.md", "**" + n + " modules is the limit"},
+           {"docs/spec.md", "(1.." + n + " modules)"},
+           {"docs/spec.md", "At most " + n + " modules (`kMaxSimulatedModules`"},
+           {"docs/python.md", "(n from 1 to " + n + ","}}) {
+    const std::string text = readAll(kSource + "/" + page);
+    EXPECT_TRUE(contains(text, statement)) << page << " does not say \"" << statement << "\"";
+  }
+}
+
 // ---- Class 7: errors in our words, exit code 1 ------------------------------------------------
 
 TEST(HostileLimits, OptionParserErrorsExitOneWithOurPrefix) {
