@@ -159,6 +159,16 @@ add_test(NAME sources_are_within_size_limits COMMAND ${Python_EXECUTABLE} ${PROJ
 add_test(NAME code_size_check_fails_on_a_long_function
          COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/code_size_test.py ${PROJECT_SOURCE_DIR}/tools/check-code-size.py)
 
+# docs/architecture.md names only paths and symbols that exist (tools/check-architecture-doc.py),
+# its layering table is the build's, and the check itself fails on a missing path, an unknown symbol,
+# a symbol in the wrong file and a stale layering line.
+add_test(NAME architecture_doc_names_what_exists
+         COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check-architecture-doc.py ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_SOURCE_DIR}/docs/architecture.md ${HORMODULAR_LAYERING_TABLE})
+add_test(NAME architecture_doc_check_fails_on_a_missing_path
+         COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/architecture_doc_test.py
+                 ${PROJECT_SOURCE_DIR}/tools/check-architecture-doc.py)
+
 hormodular_test(study_tests study/statistics_test.cpp study/study_test.cpp study/study_kill_test.cpp)
 target_link_libraries(study_tests PRIVATE hormodular_study SQLite::SQLite3)
 add_dependencies(study_tests hormodular_evolve_program)
