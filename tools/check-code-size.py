@@ -5,10 +5,11 @@
 Usage: tools/check-code-size.py [ROOT]   (ROOT: the repository, default this script's parent)
 
 Files: every file under src/ and firmware/ (firmware/module/module.c may be larger: it is split by
-concern inside). Functions: every C and C++ source under src/, include/ and firmware/, measured
-from the first line of the signature to the closing brace. The scan matches braces with comments,
-string and character literals and preprocessor lines taken out; a function is a brace block at
-namespace, class or extern "C" scope whose signature has a parameter list.
+concern inside). Functions: every C and C++ source outside tests/ (src/, include/, firmware/,
+bench/, tools/), measured from the first line of the signature to the closing brace. The scan
+matches braces with comments, string and character literals and preprocessor lines taken out; a
+function is a brace block at namespace, class or extern "C" scope whose signature has a parameter
+list.
 """
 import os
 import re
@@ -17,7 +18,7 @@ import sys
 MAX_FILE_LINES = 600
 MAX_FUNCTION_LINES = 100
 FILE_SIZE_DIRS = ("src", "firmware")
-FUNCTION_DIRS = ("src", "include", "firmware")
+FUNCTION_DIRS = ("src", "include", "firmware", "bench", "tools")
 LARGE_FILES_ALLOWED = {"firmware/module/module.c"}
 SOURCE_SUFFIXES = (".c", ".cpp", ".h", ".hpp")
 
