@@ -43,7 +43,7 @@ target_compile_definitions(plugin_tests PRIVATE HORMODULAR_TEST_PLUGIN="$<TARGET
 add_dependencies(plugin_tests hormodular hormodular_test_kinds_plugin hormodular_clashing_kinds_plugin)
 hormodular_test(file_tests util/files_test.cpp)
 hormodular_test(sim_tests sim/simulation_test.cpp sim/random_robot_sim_test.cpp sim/scale_test.cpp sim/module_test.cpp
-  sim/scenario_sim_test.cpp sim/terrain_test.cpp)
+  sim/scenario_sim_test.cpp sim/terrain_test.cpp sim/contact_parameters_test.cpp)
 target_link_libraries(sim_tests PRIVATE PNG::PNG)
 add_dependencies(sim_tests hormodular)
 hormodular_test(hormone_tests hormones/protocol_test.cpp hormones/isolation_test.cpp hormones/evolved_gaits_test.cpp
@@ -123,6 +123,13 @@ add_dependencies(cad_tests hormodular)
 add_test(NAME cad_tests COMMAND cad_tests)
 set_tests_properties(cad_tests PROPERTIES TIMEOUT 300)
 
+# The umbrella header compiles alone (built with the tests) and includes every public header.
+add_library(umbrella_header_compiles_alone OBJECT package/umbrella_header.cpp)
+target_compile_options(umbrella_header_compiles_alone PRIVATE ${HORMODULAR_WARNINGS})
+target_link_libraries(umbrella_header_compiles_alone PRIVATE hormodular::hormodular)
+add_test(NAME umbrella_header_includes_every_public_header
+         COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/umbrella_header_test.py ${PROJECT_SOURCE_DIR})
+
 # Installing, then using the installed package from C++ (find_package) and from Python. Not under
 # the sanitizers: the consumer would need their runtime too.
 if(NOT HORMODULAR_SANITIZE)
@@ -157,6 +164,23 @@ elseif(CLANG_FORMAT)
 else()
   hormodular_missing_dependency_test(sources_are_formatted "clang-format (clang-format-14) is not installed")
 endif()
+
+# No src/ file over 600 lines, no function over 100 lines outside tests/ (tools/check-code-size.py),
+# and the check itself fails on a file or function one line too long.
+add_test(NAME sources_are_within_size_limits COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check-code-size.py
+                                                     ${PROJECT_SOURCE_DIR})
+add_test(NAME code_size_check_fails_on_a_long_function
+         COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/code_size_test.py ${PROJECT_SOURCE_DIR}/tools/check-code-size.py)
+
+# docs/architecture.md names only paths and symbols that exist (tools/check-architecture-doc.py),
+# its layering table is the build's, and the check itself fails on a missing path, an unknown symbol,
+# a symbol in the wrong file and a stale layering line.
+add_test(NAME architecture_doc_names_what_exists
+         COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check-architecture-doc.py ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_SOURCE_DIR}/docs/architecture.md ${HORMODULAR_LAYERING_TABLE})
+add_test(NAME architecture_doc_check_fails_on_a_missing_path
+         COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/architecture_doc_test.py
+                 ${PROJECT_SOURCE_DIR}/tools/check-architecture-doc.py)
 
 hormodular_test(study_tests study/statistics_test.cpp study/study_test.cpp study/study_kill_test.cpp)
 target_link_libraries(study_tests PRIVATE hormodular_study SQLite::SQLite3)
