@@ -284,7 +284,8 @@ if(pybind11_FOUND)
   target_compile_definitions(hormodular_python PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
   target_link_libraries(hormodular_python PRIVATE hormodular_app hormodular_evolve)
   # The package's Python files beside the module, copied whenever they change.
-  set(HORMODULAR_PYTHON_FILES __init__.py __init__.pyi py.typed)
+  set(HORMODULAR_PYTHON_FILES __init__.py __init__.pyi py.typed _values.py robots.py settings.py reports.py programs.py
+      runs.py simulation.py genotypes.py evolution.py studies.py)
   set(copied)
   foreach(file IN LISTS HORMODULAR_PYTHON_FILES)
     add_custom_command(OUTPUT ${HORMODULAR_PYTHON_DIR}/hormodular/${file}

@@ -289,14 +289,12 @@ def test_a_frame_rendered_from_python():
     assert np.array_equal(hormodular.Simulation(hormodular.snake(3)).render(64, 48), frame)
 
 
-def test_every_public_name_is_documented_and_in_the_stub():
-    stub = open(os.path.join(os.path.dirname(hormodular.__file__), "__init__.pyi"), encoding="utf-8").read()
+def test_every_public_name_is_documented():  # and typed: tests/python/test_stub.py
     for name in hormodular.__all__:
         if name.startswith("__") or name == "HORMONE_DTYPE":
             continue
         thing = getattr(hormodular, name)
         assert (thing.__doc__ or "").strip(), f"{name} has no docstring"
-        assert f"class {name}" in stub or f"def {name}(" in stub, f"{name} is not in __init__.pyi"
 
 
 def test_terrains_are_a_keyword_of_the_runs_and_refused_when_bad(tmp_path):

@@ -1,0 +1,58 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Batches of genotypes for your own optimiser, and evolution (``hormodular evolve``)."""
+import numpy as np
+
+from . import _core
+from ._core import Error
+from ._values import _as_whole, _float_array, _is_number, _is_whole, _path
+from .robots import _robot
+from .settings import _settings_dict, _terrain_list
+
+
+def evaluate(robot, genotypes, eval_time=30.0, workers=1, settings=None, terrain=None):
+    """Speeds in cm/s of a batch of open-loop genotypes (an N × D array, D = 3 × modules + 1),
+    simulated on ``workers`` C++ threads with the GIL released; the same numbers for any number
+    of workers. The robot's compiled model is kept for the next call with the same settings.
+    Ctrl-C stops it between evaluations (KeyboardInterrupt)."""
+    robot = _robot(robot)
+    batch = _float_array(genotypes, "genotypes")
+    if batch.ndim == 1:
+        batch = batch[np.newaxis, :]
+    if batch.ndim != 2:
+        raise ValueError(f"genotypes: expected an N × D array (D = 3 × modules + 1), got shape {batch.shape}")
+    if not _is_number(eval_time):
+        raise TypeError(f"eval_time must be a number, not {eval_time!r}")
+    eval_time = _as_whole(eval_time) if _is_whole(eval_time) else eval_time
+    return _core.evaluate(robot._handle, batch, float(eval_time), workers, _settings_dict(settings, terrain))
+
+
+def evolve(robot, out, *, algorithm="de", population=40, generations=16, eval_time=30.0, seed=1, workers=1,
+           protocol="tree", bounds=None, force=False, progress=None, gait_model="sinusoid", loss=0.0,
+           latency_ms=0.0, drift_ppm=0.0, random_phase=False, settings=None, terrain=None, aggregate="mean",
+           terrain_seeds=None):
+    """Evolves a gait into the run folder ``out`` (as ``hormodular evolve``: log, checkpoint, gait
+    tables keyed for the protocol). ``progress(record)`` is called after every generation with a
+    dict: generation, evaluations, best_cm_s, median_cm_s, mean_cm_s, worst_cm_s, elapsed_s. ``gait_model="cpg"``
+    evolves coupled oscillators (a coupling K per key, bounds ``"K=min:max"``); with it, or with
+    ``loss``, ``latency_ms``, ``drift_ppm`` or ``random_phase``, every candidate runs the hormone
+    controller on that transport. The robot must come from a file (the run folder names it).
+    Ctrl-C stops it within an evaluation (KeyboardInterrupt); the folder resumes from its last
+    generation with ``hormodular evolve --resume``. ``terrain``: a spec or a list of them (every
+    candidate walks on each; fitness the mean, or ``aggregate="min"``), ``terrain_seeds=K`` draws K
+    grounds of each rough one. Returns a dict: ``folder``, ``best_speed_cm_s``, ``generations``,
+    ``evaluations``, ``best_genotype`` (a genotype file's text), ``log`` and ``files`` (what the
+    folder holds). The CLI's pictures are not drawn: ``hormodular plot DIR -o DIR`` draws fitness.png,
+    :func:`render` a video of the best genotype."""
+    robot = _robot(robot)
+    if robot.path is None:
+        raise Error("evolve: the run folder names its robot file; write the robot with robot.to_xml() to a file "
+                    "and use Robot.from_file(path)")
+    if progress is not None and not callable(progress):
+        raise TypeError(f"progress must be a function of one record, not {progress!r}")
+    return _core.evolve(robot.path, dict(out=_path(out, "out"), algorithm=algorithm, population=population,
+                                         generations=generations, eval_time=eval_time, seed=seed, workers=workers,
+                                         protocol=protocol, bounds=bounds, force=force, gait_model=gait_model,
+                                         loss=loss, latency_ms=latency_ms, drift_ppm=drift_ppm,
+                                         random_phase=random_phase, settings=_settings_dict(settings),
+                                         terrains=_terrain_list(terrain), aggregate=aggregate,
+                                         terrain_seeds=terrain_seeds), progress)
