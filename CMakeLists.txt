@@ -281,6 +281,8 @@ if(pybind11_FOUND)
   pybind11_add_module(hormodular_python MODULE NO_EXTRAS src/python/module.cpp)
   set_target_properties(hormodular_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${HORMODULAR_PYTHON_DIR}/hormodular)
   target_compile_options(hormodular_python PRIVATE ${HORMODULAR_WARNINGS})
+  target_sources(hormodular_python PRIVATE src/python/study_bindings.cpp)  # hormodular.study, load_genotype
+  target_link_libraries(hormodular_python PRIVATE hormodular_study)
   target_compile_definitions(hormodular_python PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
   target_link_libraries(hormodular_python PRIVATE hormodular_app hormodular_evolve)
   # The package's Python files beside the module, copied whenever they change.

@@ -36,6 +36,7 @@
 #include "hormodular/topology/random_robot.hpp"
 #include "hormodular/topology/robot_writer.hpp"
 #include "hormodular/viz/render.hpp"
+#include "python/study_bindings.hpp"
 #include "study/study_schema.hpp"
 
 PYBIND11_MAKE_OPAQUE(std::vector<hormodular::Hormone>)
@@ -1240,4 +1241,10 @@ PYBIND11_MODULE(_core, m) {
   });
   m.attr("version") = HORMODULAR_VERSION;
   m.attr("study_schema_version") = study::kSchemaVersion;  // hormodular.load_study reads up to this one
+  bindStudy(m, [](std::atomic<bool>& stop, const std::function<void()>& work) {
+    interruptible(stop, [&] {
+      work();
+      return true;
+    });
+  });
 }

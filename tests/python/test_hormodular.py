@@ -184,9 +184,12 @@ def test_evolve_reports_every_generation_and_writes_a_run_folder(tmp_path):
     assert result["best_speed_cm_s"] == pytest.approx(max(r["best_cm_s"] for r in result["log"]))
     assert (out / "summary.json").exists() and (out / "best.genotype").exists()
     assert result["evaluations"] == seen[-1]["evaluations"] >= 18
-    # The best genotype walks at the reported speed when simulated again.
-    again = hormodular.simulate(TRIPOD, out / "best.genotype", time=1, sample_period=None)
-    assert again.speed == pytest.approx(result["best_speed_cm_s"], rel=1e-12)
+    # The best genotype, an array of the folder's best.genotype, walks at the reported speed again.
+    assert result["best_genotype"].shape == (22,)
+    assert np.array_equal(result["best_genotype"], hormodular.load_genotype(out / "best.genotype"))
+    for genotype in (out / "best.genotype", result["best_genotype"]):
+        again = hormodular.simulate(TRIPOD, genotype, time=1, sample_period=None)
+        assert again.speed == pytest.approx(result["best_speed_cm_s"], rel=1e-12)
     with pytest.raises(hormodular.Error, match="already"):
         hormodular.evolve(TRIPOD, out, population=6, generations=1, eval_time=1)
 
@@ -263,7 +266,8 @@ def test_the_cpg_gait_model_from_python_equals_the_cli(tmp_path):
     result = hormodular.evolve(TRIPOD, out, population=6, generations=1, eval_time=1, seed=2, gait_model="cpg",
                                drift_ppm=5000, random_phase=True)
     assert (out / "gait-model.txt").read_text().split()[-1] == "cpg"
-    assert all(len(line.split()) == 4 for line in result["best_genotype"].splitlines()[1:-1])
+    assert result["best_genotype"].shape == (4 * 7 + 1,)  # A O Phi K per module, then f
+    assert np.array_equal(result["best_genotype"], hormodular.load_genotype(out / "best.genotype", gait_model="cpg"))
     table = out / "multidof-7-tripod.txt"  # the tree protocol's table: ID A O Phi K for every key
     rows = [line.split() for line in table.read_text().splitlines() if line.strip() and not line.startswith("#")]
     assert "Columns: ID A O Phi K" in table.read_text() and rows and all(len(row) == 5 for row in rows)

@@ -1,10 +1,14 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""hormodular.load_study: a study's database as numpy structured arrays."""
+"""hormodular.study and load_study: a study run from Python, its database as numpy structured
+arrays and pandas DataFrames; load_genotype."""
 import csv
 import json
 import os
 import sqlite3
 import subprocess
+import sys
+import textwrap
+import warnings
 
 import numpy as np
 import pytest
@@ -15,8 +19,15 @@ SOURCE = os.environ.get("HORMODULAR_SOURCE_DIR", os.path.join(os.path.dirname(__
 BINARY = os.environ.get("HORMODULAR_BINARY", os.path.join(SOURCE, "build", "hormodular"))
 
 
+TRIPOD = os.path.join(SOURCE, "robots", "multidof-7-tripod.xml")
+SMALL_STUDY = {"name": "py", "robots": [TRIPOD], "seeds": [5, 6], "evolve": {"population": 5, "generations": 2,
+                                                                             "eval_time": 1}}
+TIMES = {"wall_s", "cpu_s", "elapsed_s"}  # what depends on the machine, not on the inputs
+
+
 def run_study(folder, study):
     """Writes `study` to folder/s.json and runs it with the CLI into folder/out."""
+    folder.mkdir(parents=True, exist_ok=True)
     (folder / "s.json").write_text(json.dumps(study))
     run = subprocess.run([BINARY, "study", str(folder / "s.json"), "-o", str(folder / "out"), "--workers", "1"],
                          capture_output=True, text=True)
@@ -26,10 +37,7 @@ def run_study(folder, study):
 
 @pytest.fixture(scope="module")
 def study_folder(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("study")
-    study = {"name": "py", "robots": [os.path.join(SOURCE, "robots", "multidof-7-tripod.xml")], "seeds": [5, 6],
-             "evolve": {"population": 5, "generations": 2, "eval_time": 1}}
-    return run_study(folder, study)
+    return run_study(tmp_path_factory.mktemp("study"), SMALL_STUDY)
 
 
 def test_load_study_gives_every_table_with_the_databases_columns(study_folder):
@@ -66,6 +74,246 @@ def test_load_study_refuses_what_is_not_a_study(tmp_path, study_folder):
         hormodular.load_study(newer)
     with pytest.raises(TypeError):
         hormodular.load_study(3)
+
+
+# ---- hormodular.study: the CLI's study from Python ---------------------------------------------------
+
+def without_times(table):
+    return [tuple(row[name] for name in table.dtype.names if name not in TIMES) for row in table]
+
+
+def assert_same_study(mine, theirs):
+    assert (mine.name, mine.definition) == (theirs.name, theirs.definition)
+    for name in ("cells", "runs", "generations"):
+        assert without_times(getattr(mine, name)) == without_times(getattr(theirs, name)), name
+    assert mine.best_genotypes["run_id"].tolist() == theirs.best_genotypes["run_id"].tolist()
+    for a, b in zip(mine.best_genotypes["genotype"], theirs.best_genotypes["genotype"]):
+        assert np.array_equal(a, b)
+
+
+def write_study(folder, study):
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "s.json").write_text(json.dumps(study))
+    return folder / "s.json"
+
+
+def test_study_from_python_is_the_clis_study_number_for_number(tmp_path, study_folder):
+    records = []
+    tables = hormodular.study(write_study(tmp_path, SMALL_STUDY), tmp_path / "out", workers=1,
+                              progress=records.append)
+    assert_same_study(tables, hormodular.load_study(study_folder))
+    assert_same_study(tables, hormodular.load_study(tmp_path / "out"))
+    for run in tables.runs:  # the same run folders, file for file
+        mine, cli = tmp_path / "out" / run["folder"], study_folder / run["folder"]
+        assert sorted(os.listdir(mine)) == sorted(os.listdir(cli))
+        assert (mine / "best.genotype").read_text() == (cli / "best.genotype").read_text()
+    # Progress: every generation of every run (0 to 2), then its end; the last one says all is done.
+    assert [(r["seed"], r["generation"], r["run_finished"]) for r in records] == [
+        (5, 0, False), (5, 1, False), (5, 2, False), (5, 2, True),
+        (6, 0, False), (6, 1, False), (6, 2, False), (6, 2, True)]
+    assert records[-1]["runs_done"] == records[-1]["runs"] == 2 and records[-1]["cells_done"] == 1
+    assert records[-1]["cell"] == "multidof-7-tripod/sinusoid/flat" and records[-1]["generations"] == 2
+    assert [r["best_cm_s"] for r in records if r["seed"] == 6 and not r["run_finished"]] == \
+        tables.generations[tables.generations["run_id"] == 2]["best_cm_s"].tolist()
+    assert records[0]["eta_s"] is None
+
+
+def test_best_genotypes_are_arrays_of_the_runs_best_genotype_files(study_folder):
+    tables = hormodular.load_study(study_folder)
+    assert tables.best_genotypes.dtype["genotype"] == object
+    for run_id, genes in tables.best_genotypes:
+        run = tables.runs[tables.runs["id"] == run_id][0]
+        assert genes.dtype == np.float64 and genes.shape == (22,)
+        assert np.array_equal(genes, hormodular.load_genotype(study_folder / run["folder"] / "best.genotype"))
+        # and it walks at the speed the study recorded
+        walked = hormodular.simulate(TRIPOD, genes, time=1, sample_period=None)
+        assert walked.speed_cm_s == pytest.approx(run["best_cm_s"], rel=1e-12)
+
+
+def test_study_resumes_and_refuses_what_the_cli_refuses(tmp_path, study_folder):
+    file = write_study(tmp_path, SMALL_STUDY)
+    out = tmp_path / "out"
+    first = hormodular.study(file, out, workers=1)
+    assert_same_study(hormodular.study(file, out, resume=True, workers=1), first)  # nothing left to run
+    with pytest.raises(hormodular.Error, match="already holds a study: continue it with --resume"):
+        hormodular.study(file, out, workers=1)
+    other = tmp_path / "other"
+    other.mkdir()
+    (other / "notes.txt").write_text("mine")
+    with pytest.raises(hormodular.Error, match=r"is not empty and holds no study \(notes.txt\)"):
+        hormodular.study(file, other)
+    assert os.listdir(other) == ["notes.txt"]  # left as it was
+    with pytest.raises(hormodular.Error, match="no study folder to resume"):
+        hormodular.study(file, tmp_path / "never", resume=True)
+    changed = write_study(tmp_path / "changed", dict(SMALL_STUDY, seeds=[5, 7]))
+    with pytest.raises(hormodular.Error, match='holds another study than .*"seeds" differs'):
+        hormodular.study(changed, out, resume=True)
+    with pytest.raises(hormodular.Error, match="missing.json: cannot open"):
+        hormodular.study(tmp_path / "missing.json", tmp_path / "x")
+    for key, value, message in (("evolve", {"population": 1.5}, "evolve.population"),
+                                ("seeds", [], "seeds"), ("gait_models", ["square"], "square")):
+        bad = write_study(tmp_path / key, dict(SMALL_STUDY, **{key: value}))
+        with pytest.raises(hormodular.Error, match=message):
+            hormodular.study(bad, tmp_path / key / "out")
+        assert not (tmp_path / key / "out").exists()  # refused before anything is written
+    with pytest.raises(hormodular.Error, match="out: the study folder is missing"):
+        hormodular.study(file, "")
+
+
+@pytest.mark.parametrize("workers", [float("nan"), 0, 0.5, 1025, np.float64("inf"), 10**400])
+def test_study_refuses_a_bad_number_of_workers_as_the_cli_does(tmp_path, workers):
+    with pytest.raises(hormodular.Error, match="^workers: "):
+        hormodular.study(write_study(tmp_path, SMALL_STUDY), tmp_path / "out", workers=workers)
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("arguments, name", [
+    (dict(file=3), "file"), (dict(out=None), "out"), (dict(resume="yes"), "resume"), (dict(resume=1), "resume"),
+    (dict(workers="2"), "workers"), (dict(workers=True), "workers"), (dict(workers=[1]), "workers"),
+    (dict(progress=5), "progress")])
+def test_study_refuses_a_wrong_type_naming_the_argument(tmp_path, arguments, name):
+    call = dict(dict(file=write_study(tmp_path, SMALL_STUDY), out=tmp_path / "out"), **arguments)
+    with pytest.raises(TypeError, match=f"^{name} must be"):
+        hormodular.study(**call)
+    assert not (tmp_path / "out").exists()
+
+
+def test_an_error_in_progress_stops_the_study_and_it_resumes(tmp_path, study_folder):
+    file = write_study(tmp_path, SMALL_STUDY)
+
+    def fail_in_the_second_run(record):
+        if record["seed"] == 6 and record["generation"] == 1:
+            raise RuntimeError("mine")
+
+    with pytest.raises(RuntimeError, match="mine"):
+        hormodular.study(file, tmp_path / "out", workers=1, progress=fail_in_the_second_run)
+    assert hormodular.load_study(tmp_path / "out").runs["status"].tolist() == ["done", "running"]
+    assert_same_study(hormodular.study(file, tmp_path / "out", resume=True, workers=1),
+                      hormodular.load_study(study_folder))
+
+
+# A study of 40 generations that signals itself after the third generation of its only run.
+INTERRUPTED_STUDY = textwrap.dedent("""
+    import os, signal, sys
+    import hormodular
+
+    def progress(record):
+        if record["generation"] == 3 and not record["run_finished"]:
+            os.kill(os.getpid(), signal.SIGINT)  # Ctrl-C, while the next generation is evaluated
+    try:
+        hormodular.study(sys.argv[1], sys.argv[2], workers=2, progress=progress)
+    except KeyboardInterrupt:
+        print("KeyboardInterrupt", flush=True)
+        sys.exit(3)
+    print("finished", flush=True)
+    """)
+
+
+def test_ctrl_c_stops_a_study_which_then_resumes_to_the_uninterrupted_result(tmp_path):
+    long = dict(SMALL_STUDY, seeds=[3], evolve={"population": 6, "generations": 40, "eval_time": 0.5})
+    file = write_study(tmp_path, long)
+    out = tmp_path / "out"
+    child = subprocess.run([sys.executable, "-c", INTERRUPTED_STUDY, str(file), str(out)], capture_output=True,
+                           text=True, timeout=300)
+    assert child.returncode == 3 and child.stdout.strip() == "KeyboardInterrupt", (child.stdout, child.stderr)
+    stopped = hormodular.load_study(out)
+    assert stopped.runs["status"].tolist() == ["running"]
+    assert 3 <= len(stopped.generations) < 41
+    # The folder is not left locked, and the resumed study is the uninterrupted one.
+    resumed = hormodular.study(file, out, resume=True, workers=1)
+    assert resumed.runs["status"].tolist() == ["done"] and len(resumed.generations) == 41
+    assert_same_study(resumed, hormodular.study(file, tmp_path / "whole", workers=1))
+
+
+# ---- StudyTables.to_pandas ---------------------------------------------------------------------------
+
+def test_to_pandas_gives_every_table_as_a_data_frame_with_its_columns(study_folder):
+    pandas = pytest.importorskip("pandas", reason="python3-pandas is not installed")
+    tables = hormodular.load_study(study_folder)
+    frames = tables.to_pandas()
+    assert list(frames) == ["cells", "runs", "generations", "best_genotypes"]
+    for name, frame in frames.items():
+        table = getattr(tables, name)
+        assert isinstance(frame, pandas.DataFrame)
+        assert list(frame.columns) == list(table.dtype.names) and len(frame) == len(table)
+    assert frames["runs"]["best_cm_s"].tolist() == tables.runs["best_cm_s"].tolist()
+    assert frames["runs"]["seed"].dtype == np.int64 and frames["cells"]["name"].tolist() == tables.cells["name"].tolist()
+    assert all(np.array_equal(a, b) for a, b in zip(frames["best_genotypes"]["genotype"],
+                                                    tables.best_genotypes["genotype"]))
+    # What a user does with it: the median best speed of each cell.
+    runs = frames["runs"].merge(frames["cells"], left_on="cell_id", right_on="id", suffixes=("", "_cell"))
+    assert runs.groupby("name")["best_cm_s"].median().to_dict() == \
+        {"multidof-7-tripod/sinusoid/flat": float(np.median(tables.runs["best_cm_s"]))}
+
+
+def test_without_pandas_hormodular_imports_and_to_pandas_says_what_to_install(study_folder, monkeypatch):
+    code = textwrap.dedent("""
+        import sys
+        sys.modules["pandas"] = None  # as if python3-pandas were not installed
+        import hormodular
+        assert "pandas" not in [m for m in sys.modules if sys.modules[m] is not None]
+        tables = hormodular.load_study(sys.argv[1])
+        try:
+            tables.to_pandas()
+        except ModuleNotFoundError as e:
+            print(e)
+        """)
+    child = subprocess.run([sys.executable, "-c", code, str(study_folder)], capture_output=True, text=True)
+    assert child.returncode == 0, child.stderr
+    assert "to_pandas() needs pandas" in child.stdout and "install python3-pandas" in child.stdout
+    monkeypatch.setitem(sys.modules, "pandas", None)
+    with pytest.raises(ModuleNotFoundError, match="python3-pandas"):
+        hormodular.load_study(study_folder).to_pandas()
+
+
+# ---- hormodular.load_genotype ------------------------------------------------------------------------
+
+def test_load_genotype_reads_what_save_genotype_writes_gene_for_gene(tmp_path):
+    rng = np.random.default_rng(3)
+    lower, upper = hormodular.default_bounds(TRIPOD)
+    genes = rng.uniform(lower, upper)
+    hormodular.save_genotype(tmp_path / "g.genotype", genes)
+    loaded = hormodular.load_genotype(tmp_path / "g.genotype")
+    assert loaded.dtype == np.float64 and np.array_equal(loaded, genes)
+    with pytest.warns(UserWarning, match=r"multidof-7-tripod.genotype:3: module 1: \|O\| \+ A exceeds 90"):
+        shipped = hormodular.load_genotype(os.path.join(SOURCE, "gaits", "thesis", "multidof-7-tripod.genotype"))
+    assert shipped.shape == (22,) and shipped[-1] > 0
+    (tmp_path / "cpg.genotype").write_text("# a cpg genotype\n10 0 0 1.5\n20 5 90 0.5\n% f\n1.25\n")
+    assert hormodular.load_genotype(str(tmp_path / "cpg.genotype"), gait_model="cpg").tolist() == \
+        [10, 0, 0, 1.5, 20, 5, 90, 0.5, 1.25]
+
+
+def test_load_genotype_names_the_file_and_line_of_a_mistake(tmp_path):
+    file = tmp_path / "bad.genotype"
+    for text, message in (("10 0 0\n10 x 0\n1\n", r"bad.genotype:2: \"x\" is not a number"),
+                          ("10 0 0 1\n1\n", r"bad.genotype:1: module 0: expected 3 numbers \(A O Phi: gait model "
+                                             r"sinusoid\), found 4"),
+                          ("10 0 0\n10 0 0\n", r"bad.genotype:2: the last line must hold the frequency f alone"),
+                          ("# nothing\n", "bad.genotype: the genotype is empty"),
+                          ("10 0 0\n-1\n", r"bad.genotype:2: frequency f"),
+                          ("10 0 0\n1\n", None)):
+        file.write_text(text)
+        if message is None:
+            assert hormodular.load_genotype(file).tolist() == [10, 0, 0, 1]
+            continue
+        with pytest.raises(hormodular.Error, match=message):
+            hormodular.load_genotype(file)
+    with pytest.raises(hormodular.Error, match="missing.genotype: cannot open"):
+        hormodular.load_genotype(tmp_path / "missing.genotype")
+    with pytest.raises(hormodular.Error, match="is a folder, not a file"):
+        hormodular.load_genotype(tmp_path)
+    with pytest.raises(hormodular.Error, match='gait_model: "square" is not a gait model'):
+        hormodular.load_genotype(file, gait_model="square")
+    with pytest.raises(TypeError, match="^path must be a path"):
+        hormodular.load_genotype(3)
+    with pytest.raises(TypeError, match="^gait_model must be"):
+        hormodular.load_genotype(file, gait_model=None)
+    file.write_text("80 30 0\n1\n")  # |O| + A beyond the joint's range: a warning, as the CLI's
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        assert hormodular.load_genotype(file).tolist() == [80, 30, 0, 1]
+    assert any("bad.genotype:1: module 0: |O| + A exceeds 90" in str(w.message) for w in caught)
+    assert all(w.filename == __file__ for w in caught)  # the warning points at the caller
 
 
 # ---- The Mann-Whitney U test against scipy ---------------------------------------------------------

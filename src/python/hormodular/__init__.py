@@ -5,10 +5,10 @@ Build or load a robot (:class:`Robot`, :class:`RobotBuilder`, :func:`snake`, :fu
 simulate it with the hormone controller, an open-loop genotype, a controller function of yours
 or a module program of yours (:func:`simulate`), step a simulation yourself
 (:class:`Simulation`), run the hormone protocol alone (:func:`discover`), render
-(:func:`render`), evaluate batches of genotypes for your own optimiser (:func:`evaluate`) and
-evolve gaits (:func:`evolve`). The options and their ranges are the CLI's (``comm_period`` is
-``--comm-period``); a wrong type raises ``TypeError``, a bad value :class:`Error` (a
-``ValueError``) with the CLI's message. The Python guide: docs/python.md.
+(:func:`render`), evaluate batches of genotypes for your own optimiser (:func:`evaluate`),
+evolve gaits (:func:`evolve`) and run studies of many (:func:`study`, :func:`load_study`). The
+options and their ranges are the CLI's (``comm_period`` is ``--comm-period``); a wrong type
+raises ``TypeError``, a bad value :class:`Error` (a ``ValueError``) with the CLI's message. The Python guide: docs/python.md.
 """
 # The package's face: each concern is a module of its own (robots, settings, reports, programs,
 # runs, simulation, genotypes, evolution, studies); __all__ is the public API, typed in __init__.pyi
@@ -18,14 +18,14 @@ from ._core import (Connector, CustomHormone, Error, HeadHormone, Hormone, Hormo
                     ModuleSensors, PhaseHormone, PingHormone, Port, Ports, Sensors, SubtreeHormone, Tick,
                     TreeHeadHormone)
 from .evolution import evaluate, evolve
-from .genotypes import default_bounds, genotype_dimension, save_genotype
+from .genotypes import default_bounds, genotype_dimension, load_genotype, save_genotype
 from .programs import ModuleProgram, local_id_of, read_ping_links
 from .reports import HORMONE_DTYPE, DiscoveryReport, ModuleStatus, RenderReport, Role, SimulationReport
 from .robots import Connection, Module, Robot, RobotBuilder, load_robot, random_tree, snake
 from .runs import discover, render, simulate
 from .settings import Settings
 from .simulation import Simulation, SimulationState
-from .studies import StudyTables, load_study
+from .studies import StudyTables, load_study, study
 
 __all__ = ["Error", "Robot", "RobotBuilder", "Module", "Connection", "snake", "random_tree", "load_robot", "Settings",
            "Role", "ModuleStatus", "SimulationReport", "DiscoveryReport", "RenderReport", "SimulationState",
@@ -33,6 +33,6 @@ __all__ = ["Error", "Robot", "RobotBuilder", "Module", "Connection", "snake", "r
            "save_genotype", "genotype_dimension", "read_ping_links", "local_id_of", "Connector", "Hormone",
            "HormoneList", "Port", "Ports", "ModuleClock", "ModuleSensors", "Tick", "Sensors", "PingHormone",
            "LegHormone", "HeadHormone", "SubtreeHormone", "TreeHeadHormone", "PhaseHormone", "CustomHormone",
-           "HORMONE_DTYPE", "StudyTables", "load_study", "__version__"]
+           "HORMONE_DTYPE", "StudyTables", "load_study", "study", "load_genotype", "__version__"]
 __version__ = _core.version
 

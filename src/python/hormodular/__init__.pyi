@@ -3,10 +3,13 @@
 import enum
 import os
 from dataclasses import dataclass
-from typing import Callable, Iterable, Optional, Sequence, SupportsIndex, Union
+from typing import TYPE_CHECKING, Callable, Iterable, Optional, Sequence, SupportsIndex, Union
 
 import numpy as np
 import numpy.typing as npt
+
+if TYPE_CHECKING:
+    import pandas
 
 __version__: str
 PathLike = Union[str, os.PathLike]
@@ -315,6 +318,7 @@ def evaluate(robot: RobotLike, genotypes: ArrayLike, eval_time: float = 30.0, wo
              settings: Optional[Settings] = None, terrain: Optional[str] = None) -> np.ndarray: ...
 def default_bounds(robot: RobotLike) -> tuple[np.ndarray, np.ndarray]: ...
 def save_genotype(path: PathLike, genotype: ArrayLike, force: bool = False) -> None: ...
+def load_genotype(path: PathLike, gait_model: str = "sinusoid") -> np.ndarray: ...
 def evolve(robot: RobotLike, out: PathLike, *, algorithm: str = "de", population: int = 40, generations: int = 16,
            eval_time: float = 30.0, seed: int = 1, workers: int = 1, protocol: str = "tree",
            bounds: Optional[str] = None, force: bool = False, progress: Optional[Callable[[dict], None]] = None,
@@ -331,5 +335,8 @@ class StudyTables:
     runs: np.ndarray
     generations: np.ndarray
     best_genotypes: np.ndarray
+    def to_pandas(self) -> dict[str, pandas.DataFrame]: ...
 
 def load_study(folder: PathLike) -> StudyTables: ...
+def study(file: PathLike, out: PathLike, resume: bool = False, *, workers: Optional[int] = None,
+          progress: Optional[Callable[[dict], None]] = None) -> StudyTables: ...

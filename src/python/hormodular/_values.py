@@ -22,7 +22,6 @@ def _path(value, name):
     raise TypeError(f"{name} must be a path (str or os.PathLike), not {value!r}")
 
 
-
 def _is_bool(value):
     return isinstance(value, (bool, np.bool_))
 
@@ -55,6 +54,15 @@ def _is_number(value):
     return True
 
 
+def _as_float(value):
+    """A number (see _is_number) as a float; ±∞ for a whole number too large for a double (the C++
+    side's rule), so that its range check names it."""
+    try:
+        return float(value)
+    except OverflowError:
+        return float("inf") if value > 0 else float("-inf")
+
+
 def _whole(value, name, low, high):
     whole = _as_whole(value)
     if whole is None:
@@ -65,7 +73,6 @@ def _whole(value, name, low, high):
     return int(value)
 
 
-
 def _float_array(values, name):
     """`values` as an array of floats, or our TypeError naming `name` (never numpy's "could not
     convert string to float")."""
@@ -74,7 +81,6 @@ def _float_array(values, name):
     except (TypeError, ValueError):
         raise TypeError(f"{name} must be numbers (an array or a list of them), not {values!r}") from None
     return array
-
 
 
 def _known(cls, report, skip=()):

@@ -5,6 +5,7 @@ import numpy as np
 from . import _core
 from ._core import Error
 from ._values import _as_whole, _float_array, _is_number, _is_whole, _path
+from .genotypes import _genes_of_text
 from .robots import _robot
 from .settings import _settings_dict, _terrain_list
 
@@ -40,8 +41,9 @@ def evolve(robot, out, *, algorithm="de", population=40, generations=16, eval_ti
     generation with ``hormodular evolve --resume``. ``terrain``: a spec or a list of them (every
     candidate walks on each; fitness the mean, or ``aggregate="min"``), ``terrain_seeds=K`` draws K
     grounds of each rough one. Returns a dict: ``folder``, ``best_speed_cm_s``, ``generations``,
-    ``evaluations``, ``best_genotype`` (a genotype file's text), ``log`` and ``files`` (what the
-    folder holds). The CLI's pictures are not drawn: ``hormodular plot DIR -o DIR`` draws fitness.png,
+    ``evaluations``, ``best_genotype`` (its genes as an array, the folder's best.genotype: per
+    module A O Φ and the gait model's columns, then f), ``log`` and ``files`` (what the folder
+    holds). The CLI's pictures are not drawn: ``hormodular plot DIR -o DIR`` draws fitness.png,
     :func:`render` a video of the best genotype."""
     robot = _robot(robot)
     if robot.path is None:
@@ -49,10 +51,12 @@ def evolve(robot, out, *, algorithm="de", population=40, generations=16, eval_ti
                     "and use Robot.from_file(path)")
     if progress is not None and not callable(progress):
         raise TypeError(f"progress must be a function of one record, not {progress!r}")
-    return _core.evolve(robot.path, dict(out=_path(out, "out"), algorithm=algorithm, population=population,
-                                         generations=generations, eval_time=eval_time, seed=seed, workers=workers,
-                                         protocol=protocol, bounds=bounds, force=force, gait_model=gait_model,
-                                         loss=loss, latency_ms=latency_ms, drift_ppm=drift_ppm,
-                                         random_phase=random_phase, settings=_settings_dict(settings),
-                                         terrains=_terrain_list(terrain), aggregate=aggregate,
-                                         terrain_seeds=terrain_seeds), progress)
+    result = _core.evolve(robot.path, dict(out=_path(out, "out"), algorithm=algorithm, population=population,
+                                           generations=generations, eval_time=eval_time, seed=seed, workers=workers,
+                                           protocol=protocol, bounds=bounds, force=force, gait_model=gait_model,
+                                           loss=loss, latency_ms=latency_ms, drift_ppm=drift_ppm,
+                                           random_phase=random_phase, settings=_settings_dict(settings),
+                                           terrains=_terrain_list(terrain), aggregate=aggregate,
+                                           terrain_seeds=terrain_seeds), progress)
+    result["best_genotype"] = _genes_of_text(result["best_genotype"])
+    return result

@@ -1,8 +1,10 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """Genotypes: their layout, the genes' default ranges, genotype files written and read."""
+import numpy as np
+
 from . import _core
 from ._core import Error
-from ._values import _float_array, _path
+from ._values import _float_array, _path, _warn
 from .robots import _robot
 
 
@@ -36,3 +38,23 @@ def save_genotype(path, genotype, force=False):
     if not isinstance(force, bool):
         raise TypeError(f"force must be True or False, not {force!r}")
     _core.save_genotype(_path(path, "path"), _float_array(genotype, "genotype"), force)
+
+
+def load_genotype(path, gait_model="sinusoid"):
+    """The genes of a genotype file (docs/spec.md §4.3; what :func:`save_genotype`, ``evolve`` and
+    ``hormodular evolve`` write) as a numpy array: per module A O Φ and the gait model's own
+    columns (``gait_model="cpg"``: A O Φ K), then f. Checked as ``hormodular simulate --params``
+    checks it: a bad file raises :class:`Error` naming the file and the line; a module whose
+    |O| + A exceeds the joint's range is a warning."""
+    if not isinstance(gait_model, str):
+        raise TypeError(f"gait_model must be a gait model's name (str), not {gait_model!r}")
+    genes, notes = _core.load_genotype(_path(path, "path"), gait_model)
+    _warn(notes, stacklevel=3)
+    return genes
+
+
+def _genes_of_text(text):
+    """The genes of a genotype hormodular wrote (formatGenotype's text: comments, then one row per
+    module, then f) in their order; its numbers are written to round-trip exactly."""
+    return np.array([float(token) for line in text.splitlines()
+                     if line.strip() and line.lstrip()[0] not in "#%" for token in line.split()], dtype=float)

@@ -45,7 +45,6 @@ class ModuleStatus:
         return cls(**values)
 
 
-
 @dataclass(frozen=True)
 class SimulationReport:
     """A run's report: the numbers of ``hormodular simulate --json`` (all of them in ``report``),

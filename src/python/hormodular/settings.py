@@ -73,7 +73,6 @@ def _settings_dict(settings, terrain=None):
     return fields
 
 
-
 def _terrain_list(terrain):
     if terrain is None:
         return []
