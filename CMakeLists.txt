@@ -358,5 +358,6 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # Python and numpy for the module.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3 (>= 3.11), python3-numpy, ffmpeg, libegl-mesa0, libgl1-mesa-dri")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox, openmpi-bin, openscad, admesh")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-pandas")  # StudyTables.to_pandas(); import hormodular needs none
 set(CPACK_DEBIAN_COMPRESSION_TYPE gzip)  # xz takes minutes over the static libraries
 include(CPack)

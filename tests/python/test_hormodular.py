@@ -291,3 +291,8 @@ def test_the_python_guide_runs():
     assert m and m.group(1) == m.group(2), out
     assert re.search(r"frame \(120, 160, 3\) uint8", out), out
     assert "time: -1 is out of range" in out and "frcition" in out, out
+    assert 'bad.genotype:2: "x" is not a number' in out, out  # load_genotype names the file and line
+    finished = re.findall(r"^run (\d)/4: multidof-7-tripod/(\S+)/flat seed (\d) \d+\.\d\d cm/s$", out, re.M)
+    assert finished == [("1", "sinusoid", "1"), ("2", "sinusoid", "2"), ("3", "cpg", "1"), ("4", "cpg", "2")], out
+    medians = re.search(r"^gait_model\ncpg +(\d+\.\d+)\nsinusoid +(\d+\.\d+)$", out, re.M)  # to_pandas()
+    assert medians and all(float(m) > 0 for m in medians.groups()), out
