@@ -3,6 +3,7 @@
 arrays and pandas DataFrames; load_genotype."""
 import csv
 import json
+import logging
 import os
 import sqlite3
 import subprocess
@@ -178,7 +179,7 @@ def test_study_refuses_a_wrong_type_naming_the_argument(tmp_path, arguments, nam
     assert not (tmp_path / "out").exists()
 
 
-def test_an_error_in_progress_stops_the_study_and_it_resumes(tmp_path, study_folder):
+def test_an_error_in_progress_stops_the_study_and_it_resumes(tmp_path, study_folder, caplog):
     file = write_study(tmp_path, SMALL_STUDY)
 
     def fail_in_the_second_run(record):
@@ -188,7 +189,17 @@ def test_an_error_in_progress_stops_the_study_and_it_resumes(tmp_path, study_fol
     with pytest.raises(RuntimeError, match="mine"):
         hormodular.study(file, tmp_path / "out", workers=1, progress=fail_in_the_second_run)
     assert hormodular.load_study(tmp_path / "out").runs["status"].tolist() == ["done", "running"]
-    assert_same_study(hormodular.study(file, tmp_path / "out", resume=True, workers=1),
+    with caplog.at_level(logging.INFO, logger="hormodular"):
+        resumed = hormodular.study(file, tmp_path / "out", resume=True, workers=1)
+    assert_same_study(resumed, hormodular.load_study(study_folder))
+    # What the CLI notes on stderr, the hormodular logger says.
+    assert [r.getMessage() for r in caplog.records if r.name == "hormodular"] == \
+        ["resuming multidof-7-tripod/sinusoid/flat seed 6 at generation 1"]
+
+
+def test_a_study_folder_of_any_name_is_run_and_read(tmp_path, study_folder):
+    out = tmp_path / "a?b#c%d e"  # not a URI: SQLite is handed the folder's name quoted
+    assert_same_study(hormodular.study(write_study(tmp_path, SMALL_STUDY), out, workers=1),
                       hormodular.load_study(study_folder))
 
 
