@@ -3,7 +3,7 @@
 import logging
 import os
 from dataclasses import dataclass
-from urllib.request import pathname2url
+from urllib.parse import quote
 
 import numpy as np
 
@@ -66,7 +66,7 @@ def load_study(folder):
     if not os.path.isfile(file):
         raise Error(f"{folder}: holds no study (no study.sqlite)")
     try:
-        connection = sqlite3.connect(f"file:{pathname2url(os.path.abspath(file))}?mode=ro", uri=True)
+        connection = sqlite3.connect(f"file:{quote(os.path.abspath(file))}?mode=ro", uri=True)
         try:
             version = connection.execute("PRAGMA user_version").fetchone()[0]
             if version > _core.study_schema_version:
