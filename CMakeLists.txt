@@ -284,10 +284,13 @@ if(pybind11_FOUND)
   pybind11_add_module(hormodular_python MODULE NO_EXTRAS src/python/module.cpp)
   set_target_properties(hormodular_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${HORMODULAR_PYTHON_DIR}/hormodular)
   target_compile_options(hormodular_python PRIVATE ${HORMODULAR_WARNINGS})
+  target_sources(hormodular_python PRIVATE src/python/study_bindings.cpp)  # hormodular.study, load_genotype
+  target_link_libraries(hormodular_python PRIVATE hormodular_study)
   target_compile_definitions(hormodular_python PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
   target_link_libraries(hormodular_python PRIVATE hormodular_app hormodular_evolve)
   # The package's Python files beside the module, copied whenever they change.
-  set(HORMODULAR_PYTHON_FILES __init__.py __init__.pyi py.typed)
+  set(HORMODULAR_PYTHON_FILES __init__.py __init__.pyi py.typed _values.py robots.py settings.py reports.py programs.py
+      runs.py simulation.py genotypes.py evolution.py studies.py)
   set(copied)
   foreach(file IN LISTS HORMODULAR_PYTHON_FILES)
     add_custom_command(OUTPUT ${HORMODULAR_PYTHON_DIR}/hormodular/${file}
@@ -358,5 +361,6 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # Python and numpy for the module.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3 (>= 3.11), python3-numpy, ffmpeg, libegl-mesa0, libgl1-mesa-dri")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox, openmpi-bin, openscad, admesh")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-pandas")  # StudyTables.to_pandas(); import hormodular needs none
 set(CPACK_DEBIAN_COMPRESSION_TYPE gzip)  # xz takes minutes over the static libraries
 include(CPack)
