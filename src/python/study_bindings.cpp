@@ -23,10 +23,7 @@ namespace hormodular::python {
 namespace {
 
 GaitModelPtr gaitModelNamed(const std::string& name) {
-  const GaitModels models;
-  if (!models.contains(name))
-    throw Error("gait_model: \"" + name + "\" is not a gait model (" + models.namesText() + ")");
-  return models.find(name);
+  return gaitModels().get(name, "gait_model");
 }
 
 // A genotype's genes in a genotype file's order: per module A O Phi and the gait model's columns, then f.
