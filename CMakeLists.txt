@@ -124,7 +124,8 @@ hormodular_package(hormones
   DEPENDS robot PRIVATE hormodular_module_firmware)
 hormodular_package(sim
   SOURCES src/sim/settings.cpp src/sim/mjcf.cpp src/sim/mjcf_sections.cpp src/sim/mujoco_backend.cpp src/sim/simulation_pool.cpp
-          src/sim/scenario_run.cpp src/sim/scenario_recording.cpp src/sim/terrain.cpp
+          src/sim/scenario_run.cpp src/sim/scenario_recording.cpp src/sim/terrain.cpp src/sim/terrain_kinds.cpp
+          src/sim/heightmap_file.cpp
   DEPENDS hormones cad PUBLIC mujoco::mujoco PRIVATE nlohmann_json::nlohmann_json PNG::PNG)
 # The firmware's wire protocol, shared by the AVR firmware, the serial backend and the emulator.
 add_library(hormodular_firmware_protocol INTERFACE)

@@ -40,7 +40,7 @@ void registerExportMjcfCommand(CLI::App& app) {
     // The files beside the model are outputs too: each is checked, against the inputs and the model,
     // before anything is written.
     std::vector<std::filesystem::path> inputs{args->robot, args->sim.settingsFile};
-    if (settings.terrain.kind == TerrainKind::Heightmap) inputs.push_back(settings.terrain.file);
+    if (!settings.terrain.file.empty()) inputs.push_back(settings.terrain.file);
     refuseOutputOverInput(args->output, inputs);
     if (!output.isStream()) inputs.push_back(args->output);
     std::vector<std::pair<OutputFile, const std::string*>> beside;

@@ -178,15 +178,14 @@ class MjcfWriter {
       for (const Vec3& p : moduleCorners(frame)) lowest = std::min(lowest, p[2]);
     height_ = -lowest;
     const Terrain& terrain = settings_.terrain;
-    tilted_ = terrain.kind == TerrainKind::Slope;
-    slope_ = slopeRotation(terrain);
-    if (usesHeightField(terrain)) restOnHeightField(terrain);
-    if (terrain.kind == TerrainKind::Steps) {
-      double reach = 0;
-      for (const auto& frame : world_)
-        for (const Vec3& p : moduleCorners(frame)) reach = std::max({reach, std::abs(p[0]), std::abs(p[1])});
-      stair_ = stairOf(terrain, reach);
-    }
+    const TerrainKind& kind = terrain.definition();
+    slope_ = kind.rotation(terrain);
+    tilted_ = slope_ != decltype(slope_){{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
+    if (auto field = kind.heightField(terrain)) restOnHeightField(*std::move(field));
+    double reach = 0;
+    for (const auto& frame : world_)
+      for (const Vec3& p : moduleCorners(frame)) reach = std::max({reach, std::abs(p[0]), std::abs(p[1])});
+    stair_ = kind.boxes(terrain, reach);
   }
 
   // The eight corners of a module's whole box (both halves) placed at `frame`.
@@ -201,7 +200,7 @@ class MjcfWriter {
   }
 
   // Every module's box over the highest ground under it; the robot as high as its most lifted one.
-  void restOnHeightField(const Terrain& terrain) {
+  void restOnHeightField(HeightField field) {
     std::vector<std::array<double, 4>> footprints;  // x min, x max, y min, y max
     std::vector<double> lowestOf;
     for (const auto& frame : world_) {
@@ -215,7 +214,7 @@ class MjcfWriter {
       footprints.push_back(box);
       lowestOf.push_back(low);
     }
-    field_ = heightFieldOf(terrain);
+    field_ = std::move(field);
     height_ = -std::numeric_limits<double>::infinity();
     for (size_t i = 0; i < footprints.size(); ++i) {
       const auto& b = footprints[i];

@@ -276,7 +276,7 @@ void readInputFiles(const StudyReader& reader, const fs::path& file, const std::
     const std::string key = "terrains[" + std::to_string(i) + "]";
     try {
       const Terrain terrain = parseTerrain(resolveTerrainFile(d.terrains[i], reader), "\"" + key + "\"");
-      if (terrain.kind == TerrainKind::Heightmap)
+      if (!terrain.file.empty())
         d.inputs.push_back({key, d.terrains[i], terrain.file, fnv1a(readFileBytes(terrain.file))});
     } catch (const Error& e) {
       throw Error({file.string(), 0}, e.what());

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <boost/serialization/string.hpp>
 #include <boost/serialization/vector.hpp>
 #include <boost/serialization/version.hpp>
@@ -96,12 +97,9 @@ class GaitProblem {
     const auto count = static_cast<std::uint32_t>(evaluation_.terrains.size());
     ar << count << evaluation_.aggregateMin;
     for (const Terrain& t : evaluation_.terrains) {
-      const int kind = static_cast<int>(t.kind);
       const bool hasFriction = t.friction.has_value();
       const double friction = t.friction.value_or(0);
-      const std::uint64_t seed = t.seed;
-      ar << kind << t.slopeDeg << t.azimuthDeg << t.amplitude << t.wavelength << seed << t.stepHeight << t.stepDepth
-         << t.file << t.sizeX << t.sizeY << t.maxHeight << t.rows << t.columns << t.heights << hasFriction << friction;
+      ar << t.kind << t.numbers << t.file << t.rows << t.columns << t.heights << hasFriction << friction;
     }
   }
   // Version 0 (round 1 checkpoints) had no protocol: one set per module, the thesis protocol.
@@ -140,18 +138,7 @@ class GaitProblem {
       std::uint32_t count = 0;
       ar >> count >> evaluation_.aggregateMin;
       evaluation_.terrains.resize(count);
-      for (Terrain& t : evaluation_.terrains) {
-        int kind = 0;
-        bool hasFriction = false;
-        double friction = 0;
-        std::uint64_t seed = 1;
-        ar >> kind >> t.slopeDeg >> t.azimuthDeg >> t.amplitude >> t.wavelength >> seed >> t.stepHeight >>
-            t.stepDepth >> t.file >> t.sizeX >> t.sizeY >> t.maxHeight >> t.rows >> t.columns >> t.heights >>
-            hasFriction >> friction;
-        t.kind = static_cast<TerrainKind>(std::clamp(kind, 0, static_cast<int>(TerrainKind::Heightmap)));
-        t.seed = seed;
-        if (hasFriction) t.friction = friction;
-      }
+      for (Terrain& t : evaluation_.terrains) loadTerrain(ar, version, t);
     }
     build();
   }
@@ -169,6 +156,32 @@ class GaitProblem {
     ar >> settings_.timestep >> settings_.friction >> settings_.torqueLimit >> settings_.speedLimit >>
         settings_.positionGain >> settings_.velocityGain >> settings_.armature >> settings_.contactTimeConstant >>
         settings_.contactDampingRatio >> settings_.solverIterations;
+  }
+  // From version 6 a terrain is its kind's name and numbers; version 5 had the five kinds' fields.
+  template <class Archive>
+  static void loadTerrain(Archive& ar, unsigned version, Terrain& t) {
+    bool hasFriction = false;
+    double friction = 0;
+    if (version >= 6) {
+      ar >> t.kind >> t.numbers >> t.file >> t.rows >> t.columns >> t.heights >> hasFriction >> friction;
+    } else {
+      int kind = 0;
+      std::uint64_t seed = 1;
+      double slope, azimuth, amplitude, wavelength, stepHeight, stepDepth, sizeX, sizeY, maxHeight;
+      ar >> kind >> slope >> azimuth >> amplitude >> wavelength >> seed >> stepHeight >> stepDepth >> t.file >> sizeX >>
+          sizeY >> maxHeight >> t.rows >> t.columns >> t.heights >> hasFriction >> friction;
+      const std::array<std::pair<const char*, std::vector<double>>, 5> kinds{
+          {{"flat", {}},
+           {"slope", {slope, azimuth}},
+           {"rough", {amplitude, wavelength, static_cast<double>(seed)}},
+           {"steps", {stepHeight, stepDepth}},
+           {"heightmap", {sizeX, sizeY, maxHeight}}}};
+      const auto& [name, numbers] = kinds.at(static_cast<size_t>(std::clamp(kind, 0, 4)));
+      t.kind = name;
+      t.numbers = numbers;
+    }
+    if (hasFriction) t.friction = friction;
+    t.definition();  // a kind this program does not have (a plugin's, not loaded): an error naming it
   }
   void build();
 
@@ -207,7 +220,7 @@ double hormoneSpeed(MujocoSimulation& simulation, const RobotPtr& robot, const K
 
 }  // namespace hormodular
 
-BOOST_CLASS_VERSION(hormodular::GaitProblem, 5)
+BOOST_CLASS_VERSION(hormodular::GaitProblem, 6)
 BOOST_CLASS_VERSION(hormodular::GenotypeBounds, 1)
 
 PAGMO_S11N_PROBLEM_EXPORT_KEY(hormodular::GaitProblem)
