@@ -105,7 +105,7 @@ hormodular_package(gait
           src/gait/genotype.cpp src/gait/genotype_bounds.cpp src/gait/travelling_wave.cpp
   DEPENDS topology)
 hormodular_package(robot
-  SOURCES src/robot/runner.cpp src/robot/imu.cpp src/robot/scenario.cpp
+  SOURCES src/robot/runner.cpp src/robot/imu.cpp src/robot/scenario.cpp src/robot/fitness.cpp
   DEPENDS gait)
 # The module firmware's C sources (firmware/module/) built for the host: `--program firmware` runs
 # them in every simulated module; avr-gcc builds the same files for a module's own MCU.

@@ -10,10 +10,12 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "hormodular/error.hpp"
+#include "hormodular/numbers.hpp"
 
 namespace hormodular {
 
@@ -21,6 +23,23 @@ namespace hormodular {
 std::string namesInWords(const std::vector<std::string>& names);
 // Refuses a name a user could not type as one word of a command line.
 void requireRegistrableName(const std::string& name, const std::string& what);
+
+// A number of a spec such as "slope:DEG[:AZIMUTH_DEG]" or "direction:DEG" (a kind's name, then
+// its numbers after colons).
+struct SpecParameter {
+  std::string name;                    // in errors: "the slope is missing"
+  NumberRule rule;                     // its range
+  std::optional<double> defaultValue;  // nullopt: it must be given
+  bool alwaysWritten = false;          // written in the spec even at its default (a seed)
+};
+// The fields after a spec's name as the parameters' numbers (defaults filled in); throws Error
+// naming `what`: ""slope:x" is not of the form slope:DEG[:AZIMUTH_DEG]", "the slope nan is …".
+std::vector<double> parseSpecNumbers(const std::vector<std::string>& fields, const std::vector<SpecParameter>& parameters,
+                                     const std::string& spec, const std::string& form, const std::string& what);
+// The numbers ":"-joined, trailing defaults left out.
+std::string specNumbersText(const std::vector<double>& numbers, const std::vector<SpecParameter>& parameters);
+// "a:b:c" → {"a", "b", "c"} ("a:" → {"a", ""}).
+std::vector<std::string> splitSpec(const std::string& text, char separator = ':');
 
 // The entries of one kind by name. Entries are shared and immutable; registering is thread-safe and
 // refuses an empty name, a name with blanks or colons, and a name given twice.

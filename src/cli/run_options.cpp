@@ -50,10 +50,8 @@ void addSettingsOptions(CLI::App* app, SettingsRequest& settings, bool manyTerra
   addNumberOption(app, "--solver-iterations", settings.solverIterations, NumberRule::wholeBetween(1, 10000),
                   "MuJoCo solver iterations (default " + std::to_string(d.solverIterations) + ")");
   auto* terrain = app->add_option("--terrain", settings.terrains,
-                                  std::string("The ground (default flat): flat, slope:DEG[:AZIMUTH_DEG], "
-                                              "rough:AMPLITUDE_M:WAVELENGTH_M[:SEED], steps:HEIGHT_M:DEPTH_M, "
-                                              "heightmap:FILE:SIZE_X_M:SIZE_Y_M:MAX_HEIGHT_M (CSV or grey PNG), each "
-                                              "optionally with ,friction=F (docs/terrain.md)") +
+                                  "The ground (default flat): " + terrainFormsText() +
+                                      ", each optionally with ,friction=F (docs/terrain.md)" +
                                       (manyTerrains ? "; give it several times to evolve for all of them" : ""));
   terrain->allow_extra_args(false);
   if (!manyTerrains) terrain->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::Throw);

@@ -88,7 +88,7 @@ struct EvolutionRun::RunState {
     r.worst = 1e300;
     std::vector<double> speeds;
     for (const auto& v : f) {
-      const double speed = -100.0 * v[0];
+      const double speed = displayedScore(config.evaluation.fitness, v[0]);
       r.best = std::max(r.best, speed);
       r.worst = std::min(r.worst, speed);
       sum += speed;
@@ -124,12 +124,13 @@ struct EvolutionRun::RunState {
     summary["evaluations"] = population.get_problem().get_fevals();
     summary["eval_time_s"] = config.evaluationTime;
     summary["bounds"] = config.bounds.toString();
-    summary["best_speed_cm_s"] = -100.0 * population.champion_f()[0];
+    summary["best_speed_cm_s"] = displayedScore(config.evaluation.fitness, population.champion_f()[0]);
     summary["generation0_best_cm_s"] = log.empty() ? 0.0 : log.front().best;
     summary["wall_time_s"] = log.empty() ? 0.0 : log.back().elapsed;
     summary["best_genotype"] = "best.genotype";
     summary["protocol"] = protocolName(config.protocol);
     summary["gait_model"] = config.evaluation.gaitModel;
+    if (!config.evaluation.fitness.isDefault()) summary["fitness"] = fitnessSpec(config.evaluation.fitness);
     summary["evaluation"] = config.evaluation.closedLoop() ? "hormone controller" : "open loop";
     // The protocol keyed this robot and the folder was checked when the run was made: a gait table
     // that cannot be written now (a full disk) is an error, never a note.
@@ -300,7 +301,8 @@ Genotype EvolutionRun::best() const {
   return problem().moduleGenotype(state_->population.champion_x());
 }
 double EvolutionRun::bestSpeed() const {
-  return -state_->population.champion_f()[0];
+  const double objective = state_->population.champion_f()[0];
+  return state_->config.evaluation.fitness.definition().lowerIsBetter() ? objective : -objective;
 }
 const fs::path& EvolutionRun::folder() const {
   return state_->folder;

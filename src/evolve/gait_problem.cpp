@@ -113,11 +113,20 @@ std::pair<pagmo::vector_double, pagmo::vector_double> GaitProblem::get_bounds() 
   return {low, high};
 }
 
-double openLoopSpeed(MujocoSimulation& simulation, const Genotype& genotype, double evaluationTime) {
+RunResult openLoopRun(MujocoSimulation& simulation, const Genotype& genotype, double evaluationTime) {
   OpenLoopController controller(genotype);
   RunOptions options;
   options.duration = evaluationTime;
-  return runController(simulation, controller, options).speed.value_or(0.0);
+  return runController(simulation, controller, options);
+}
+
+double openLoopSpeed(MujocoSimulation& simulation, const Genotype& genotype, double evaluationTime) {
+  return openLoopRun(simulation, genotype, evaluationTime).speed.value_or(0.0);
+}
+
+double displayedScore(const Fitness& fitness, double objective) {
+  const FitnessMeasure& measure = fitness.definition();
+  return measure.displayScale() * (measure.lowerIsBetter() ? objective : -objective);
 }
 
 std::unique_ptr<HormoneController> keyedHormoneController(const RobotPtr& robot, const KeyedGait& gait,
@@ -133,29 +142,38 @@ std::unique_ptr<HormoneController> keyedHormoneController(const RobotPtr& robot,
   return std::make_unique<HormoneController>(robot, setup, transport);
 }
 
-double hormoneSpeed(MujocoSimulation& simulation, const RobotPtr& robot, const KeyedGait& gait,
-                    const GaitModelPtr& model, const TransportSettings& transport, double evaluationTime) {
+RunResult hormoneRun(MujocoSimulation& simulation, const RobotPtr& robot, const KeyedGait& gait,
+                     const GaitModelPtr& model, const TransportSettings& transport, double evaluationTime) {
   const auto controller = keyedHormoneController(robot, gait, model, transport);
   RunOptions options;
   options.duration = evaluationTime;
   options.communicationPeriod = transport.commPeriod;
-  return runController(simulation, *controller, options).speed.value_or(0.0);
+  return runController(simulation, *controller, options);
+}
+
+double hormoneSpeed(MujocoSimulation& simulation, const RobotPtr& robot, const KeyedGait& gait,
+                    const GaitModelPtr& model, const TransportSettings& transport, double evaluationTime) {
+  return hormoneRun(simulation, robot, gait, model, transport, evaluationTime).speed.value_or(0.0);
 }
 
 double GaitProblem::speed(const pagmo::vector_double& x) const {
   if (!model_) throw Error("the gait problem has no robot");
-  double total = 0, least = std::numeric_limits<double>::infinity();
+  // --aggregate min: the worst ground's score (the highest for a lower-is-better fitness).
+  const bool lower = evaluation_.fitness.definition().lowerIsBetter();
+  double total = 0, worst = lower ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
   for (size_t ground = 0; ground < pools_.size(); ++ground) {
     const double v = speedOn(ground, x);
     total += v;
-    least = std::min(least, v);
+    worst = lower ? std::max(worst, v) : std::min(worst, v);
   }
-  return evaluation_.aggregateMin ? least : total / static_cast<double>(pools_.size());
+  return evaluation_.aggregateMin ? worst : total / static_cast<double>(pools_.size());
 }
 
 double GaitProblem::speedOn(size_t ground, const pagmo::vector_double& x) const {
   SimulationPool& pool = *pools_[ground];
-  if (!evaluation_.closedLoop()) return openLoopSpeed(*pool.acquire(), moduleGenotype(x), evaluationTime_);
+  const Fitness& fitness = evaluation_.fitness;
+  if (!evaluation_.closedLoop())
+    return fitness.score(openLoopRun(*pool.acquire(), moduleGenotype(x), evaluationTime_)).value_or(0.0);
   const Genotype sets = decodeGenotype(x, gaitModel_->extraColumns().size());
   KeyedGait gait;
   gait.protocol = protocol_;
@@ -163,11 +181,13 @@ double GaitProblem::speedOn(size_t ground, const pagmo::vector_double& x) const 
   gait.frequency = sets.frequency;
   gait.model = gaitModel_;
   for (size_t set = 0; set < setKeys_.size(); ++set) gait.table.set(setKeys_[set], sets.modules.at(set));
-  return hormoneSpeed(*pool.acquire(), robot_, gait, gaitModel_, evaluation_.transport, evaluationTime_);
+  return fitness.score(hormoneRun(*pool.acquire(), robot_, gait, gaitModel_, evaluation_.transport, evaluationTime_))
+      .value_or(0.0);
 }
 
 pagmo::vector_double GaitProblem::fitness(const pagmo::vector_double& x) const {
-  return {-speed(x)};
+  const double score = speed(x);
+  return {evaluation_.fitness.definition().lowerIsBetter() ? score : -score};
 }
 
 }  // namespace hormodular

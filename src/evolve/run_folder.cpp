@@ -66,6 +66,7 @@ nlohmann::json configToJson(const EvolutionConfig& c, const RobotDescription& ro
                       {"bounds", c.bounds.toString()},      {"protocol", protocolName(c.protocol)}};
   // Written only when they differ from round 2's runs (the sinusoid, open loop), which have none.
   if (c.evaluation.gaitModel != kDefaultGaitModelName) j["gait_model"] = c.evaluation.gaitModel;
+  if (!c.evaluation.fitness.isDefault()) j["fitness"] = fitnessSpec(c.evaluation.fitness);
   if (!c.evaluation.terrains.empty()) {
     nlohmann::ordered_json terrains = nlohmann::ordered_json::array();
     for (const Terrain& t : c.evaluation.terrains) terrains.push_back(terrainSpec(t));
@@ -256,6 +257,13 @@ EvolutionConfig readRunConfig(const fs::path& folder) {
     if (!gaitModels().contains(c.evaluation.gaitModel))
       throw Error({file.string(), 0}, what + "\"gait_model\": \"" + c.evaluation.gaitModel +
                                           "\" is not a gait model (known: " + gaitModels().namesText() + ")");
+  }
+  if (j.contains("fitness")) {
+    try {
+      c.evaluation.fitness = parseFitness(text("fitness"), "\"fitness\"");
+    } catch (const Error& e) {
+      throw Error({file.string(), 0}, what + e.message());
+    }
   }
   if (j.contains("terrains")) {
     const auto& terrains = j["terrains"];

@@ -17,24 +17,11 @@ namespace {
 
 constexpr double kThinRange = 1e-12;  // m: a field flatter than this is a plateau
 
-std::vector<std::string> split(const std::string& text, char separator) {
-  std::vector<std::string> parts;
-  std::string part;
-  std::istringstream in(text);
-  while (std::getline(in, part, separator)) parts.push_back(part);
-  if (!text.empty() && text.back() == separator) parts.emplace_back();
-  return parts;
-}
-
 double number(const std::string& token, const NumberRule& rule, const std::string& what, const std::string& name) {
   if (token.empty()) throw Error(what + ": the " + name + " is missing (expected " + rule.describe() + ")");
   if (const std::string problem = numberProblem(token, rule); !problem.empty())
     throw Error(what + ": the " + name + " " + problem);
   return *parseNumber(token);
-}
-
-std::string numberText(double value, const NumberRule& rule) {
-  return rule.whole ? std::to_string(static_cast<long long>(value)) : formatNumber(value);
 }
 
 TerrainKindRegistry& registry() {
@@ -43,7 +30,7 @@ TerrainKindRegistry& registry() {
     Terrain t;
     try {
       t.kind = kind.name();
-      kind.parse(split(kind.example().substr(std::min(kind.example().size(), kind.name().size() + 1)), ':'),
+      kind.parse(splitSpec(kind.example().substr(std::min(kind.example().size(), kind.name().size() + 1)), ':'),
                  kind.example(), "its example", t);
     } catch (const Error& e) {
       throw Error("registering the terrain kind \"" + kind.name() + "\": its example \"" + kind.example() +
@@ -104,26 +91,11 @@ const TerrainKind& Terrain::definition() const {
 
 void TerrainKind::parse(const std::vector<std::string>& fields, const std::string& spec, const std::string& what,
                         Terrain& t) const {
-  const auto wanted = parameters();
-  const size_t required = static_cast<size_t>(
-      std::count_if(wanted.begin(), wanted.end(), [](const TerrainParameter& p) { return !p.defaultValue; }));
-  if (fields.size() < required || fields.size() > wanted.size())
-    throw Error(what + ": \"" + spec + "\" is not of the form " + form());
-  t.numbers.clear();
-  for (size_t i = 0; i < wanted.size(); ++i)
-    t.numbers.push_back(i < fields.size() ? number(fields[i], wanted[i].rule, what, wanted[i].name)
-                                          : *wanted[i].defaultValue);
+  t.numbers = parseSpecNumbers(fields, parameters(), spec, form(), what);
 }
 
 std::string TerrainKind::fieldsText(const Terrain& t) const {
-  const auto wanted = parameters();
-  size_t written = t.numbers.size();
-  while (written > 0 && wanted.at(written - 1).defaultValue && !wanted[written - 1].alwaysWritten &&
-         t.numbers[written - 1] == *wanted[written - 1].defaultValue)
-    --written;
-  std::string text;
-  for (size_t i = 0; i < written; ++i) text += (i == 0 ? "" : ":") + numberText(t.numbers[i], wanted.at(i).rule);
-  return text;
+  return specNumbersText(t.numbers, parameters());
 }
 
 Terrain parseTerrain(const std::string& spec, const std::string& what) {
@@ -136,7 +108,7 @@ Terrain parseTerrain(const std::string& spec, const std::string& what) {
       throw Error(what + ": \"" + option + "\" after the comma: the only option is friction=F (\"" + spec + "\")");
     t.friction = number(option.substr(9), NumberRule::between(0, 10), what, "ground's friction");
   }
-  auto fields = split(body, ':');
+  auto fields = splitSpec(body, ':');
   if (fields.empty() || fields[0].empty())
     throw Error(what + ": an empty terrain (kinds: " + terrainKinds().namesText() + ")");
   const auto kind = terrainKinds().find(fields[0]);

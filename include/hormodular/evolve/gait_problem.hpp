@@ -34,11 +34,13 @@ struct EvaluationSetup {
   // mean of its speeds, or the least with aggregateMin. Empty: the settings' own ground.
   std::vector<Terrain> terrains;
   bool aggregateMin = false;
+  Fitness fitness;  // what a run is worth (--fitness; speed by default)
   bool closedLoop() const { return gaitModel != kDefaultGaitModelName || transport.concurrent(); }
   bool operator==(const EvaluationSetup& o) const {
     const auto& a = transport;
     const auto& b = o.transport;
-    return gaitModel == o.gaitModel && terrains == o.terrains && aggregateMin == o.aggregateMin && a.loss == b.loss &&
+    return gaitModel == o.gaitModel && terrains == o.terrains && aggregateMin == o.aggregateMin &&
+           fitness == o.fitness && a.loss == b.loss &&
            a.duplicate == b.duplicate && a.latencyMs == b.latencyMs && a.driftPpm == b.driftPpm &&
            a.randomPhase == b.randomPhase && a.commPeriod == b.commPeriod;
   }
@@ -72,7 +74,8 @@ class GaitProblem {
   std::string get_name() const { return "hormodular gait speed"; }
   pagmo::thread_safety get_thread_safety() const { return pagmo::thread_safety::constant; }
 
-  // Speed in m/s of the open-loop gait x over the evaluation time.
+  // The score of x under the evaluation's fitness (m/s for `speed`, the default), aggregated over
+  // its grounds; pagmo's objective is its negative (its value for a lower-is-better fitness).
   double speed(const pagmo::vector_double& x) const;
   // The parameters of x by module index (each module runs its key's set).
   Genotype moduleGenotype(const pagmo::vector_double& x) const;
@@ -101,6 +104,7 @@ class GaitProblem {
       const double friction = t.friction.value_or(0);
       ar << t.kind << t.numbers << t.file << t.rows << t.columns << t.heights << hasFriction << friction;
     }
+    ar << evaluation_.fitness.kind << evaluation_.fitness.numbers;
   }
   // Version 0 (round 1 checkpoints) had no protocol: one set per module, the thesis protocol.
   template <class Archive>
@@ -139,6 +143,11 @@ class GaitProblem {
       ar >> count >> evaluation_.aggregateMin;
       evaluation_.terrains.resize(count);
       for (Terrain& t : evaluation_.terrains) loadTerrain(ar, version, t);
+    }
+    // Before version 6 every run's fitness was its speed.
+    if (version >= 6) {
+      ar >> evaluation_.fitness.kind >> evaluation_.fitness.numbers;
+      evaluation_.fitness.definition();  // a plugin's measure, not loaded: an error naming it
     }
     build();
   }
@@ -208,6 +217,7 @@ class GaitProblem {
 // Speed in m/s of an open-loop genotype (by module index) from the simulation's current state (a
 // fresh or reset simulation: the start pose) over `evaluationTime`.
 double openLoopSpeed(MujocoSimulation& simulation, const Genotype& genotype, double evaluationTime);
+RunResult openLoopRun(MujocoSimulation& simulation, const Genotype& genotype, double evaluationTime);
 
 // The hormone controller of a robot whose modules carry one keyed gait (its only table).
 std::unique_ptr<HormoneController> keyedHormoneController(const RobotPtr& robot, const KeyedGait& gait,
@@ -217,6 +227,10 @@ std::unique_ptr<HormoneController> keyedHormoneController(const RobotPtr& robot,
 // `transport` from the simulation's current state.
 double hormoneSpeed(MujocoSimulation& simulation, const RobotPtr& robot, const KeyedGait& gait,
                     const GaitModelPtr& model, const TransportSettings& transport, double evaluationTime);
+RunResult hormoneRun(MujocoSimulation& simulation, const RobotPtr& robot, const KeyedGait& gait,
+                     const GaitModelPtr& model, const TransportSettings& transport, double evaluationTime);
+// A score of `fitness` as people read it (cm/s for a speed) from pagmo's objective value.
+double displayedScore(const Fitness& fitness, double objective);
 
 }  // namespace hormodular
 

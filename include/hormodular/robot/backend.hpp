@@ -63,6 +63,8 @@ class RobotBackend {
   // Height gained by the robot's centre since the start, in metres (climbing a slope or a stair);
   // nullopt when the backend cannot measure it.
   virtual std::optional<double> heightGained() const { return std::nullopt; }
+  // Where the robot's centre started and where it is (m, world); nullopt when it cannot be measured.
+  virtual std::optional<std::array<std::array<double, 3>, 2>> centreStartAndNow() const { return std::nullopt; }
   // Why distanceTravelled() is nullopt, for people.
   virtual std::string distanceUnavailableReason() const { return {}; }
 };

@@ -11,6 +11,7 @@
 #include "hormodular/gait/gait_model.hpp"
 #include "hormodular/gait/genotype.hpp"
 #include "hormodular/robot/backend.hpp"
+#include "hormodular/robot/fitness.hpp"
 #include "hormodular/robot/sensors.hpp"
 #include "hormodular/robot/timing.hpp"
 
@@ -68,6 +69,7 @@ struct RunResult {
   std::optional<double> distance;  // m
   std::optional<double> speed;     // m/s: distance / simulated time (docs/spec.md §6 fitness)
   std::optional<double> climb;     // m: height gained by the centre
+  std::optional<RunMeasures> measures;  // where the centre started and ended (for a fitness)
 };
 
 // The loop one control step at a time (for viewers); runController() runs it to the end.

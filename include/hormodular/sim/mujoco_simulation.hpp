@@ -57,6 +57,9 @@ class MujocoSimulation final : public RobotBackend {
   void step(long steps);
   long stepCount() const { return steps_; }
   std::array<double, 3> centre() const;      // centre of mass of the whole robot
+  std::optional<std::array<std::array<double, 3>, 2>> centreStartAndNow() const override {
+    return std::array<std::array<double, 3>, 2>{start_, centre()};
+  }
   std::vector<double> jointSpeeds() const;   // rad/s
   std::vector<double> jointTorques() const;  // N·m, what each servo applied in the last step
   const mjData_* data() const { return data_; }

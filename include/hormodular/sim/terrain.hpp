@@ -38,12 +38,7 @@ struct Terrain {
 };
 
 // A number of a terrain's spec: "slope" in "slope:DEG[:AZIMUTH_DEG]".
-struct TerrainParameter {
-  std::string name;                    // in errors: "the slope is missing"
-  NumberRule rule;                     // its range
-  std::optional<double> defaultValue;  // nullopt: it must be given
-  bool alwaysWritten = false;          // written in the spec even at its default (a seed)
-};
+using TerrainParameter = SpecParameter;
 
 // A height field as MuJoCo takes it: samples on a grid centred at (centreX, centreY), rows along y
 // (row 0 at −halfY), columns along x, scaled so that the lowest sample is 0 and the highest 1; the

@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Fitness by name (--fitness, docs/spec.md §6): what one run of a gait is worth. A measure reads
+// what the run measured (its simulated time and where the centre of mass started and ended) and
+// its own numbers ("direction:DEG" → DEG). `speed` — the straight-line distance of the centre over
+// the run's time, the thesis' fitness — is the default and is computed exactly as it always was.
+// A new measure is one class and one registerFitness() (docs/architecture.md "Registries").
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hormodular/registry.hpp"
+
+namespace hormodular {
+
+struct RunResult;
+
+// What a run measured, for a fitness.
+struct RunMeasures {
+  double seconds = 0;                   // simulated
+  std::array<double, 3> start{}, end{};  // the centre of mass at the start and the end, m (world)
+};
+
+class FitnessMeasure {
+ public:
+  virtual ~FitnessMeasure() = default;
+  virtual std::string name() const = 0;
+  virtual std::string help() const = 0;
+  virtual std::string form() const { return name(); }     // "direction:DEG"
+  virtual std::string example() const { return name(); }  // parsed when it is registered
+  virtual std::vector<SpecParameter> parameters() const { return {}; }
+  // How reports show a score: score × displayScale() in unit() ("cm/s" for a speed in m/s).
+  virtual std::string unit() const = 0;
+  virtual double displayScale() const { return 1; }
+  virtual bool lowerIsBetter() const { return false; }
+  // The run's score (SI units) with the spec's numbers.
+  virtual double score(const RunMeasures& run, const std::vector<double>& numbers) const = 0;
+};
+
+using FitnessRegistry = Registry<FitnessMeasure>;
+const FitnessRegistry& fitnessMeasures();
+// Refuses a name given twice and a measure whose example() does not parse.
+void registerFitness(std::shared_ptr<const FitnessMeasure> measure);
+
+inline constexpr const char* kDefaultFitnessName = "speed";
+
+// A fitness: its measure's name and its numbers. A value (checkpointed, compared).
+struct Fitness {
+  std::string kind = kDefaultFitnessName;
+  std::vector<double> numbers;
+
+  bool isDefault() const { return kind == kDefaultFitnessName; }
+  const FitnessMeasure& definition() const;  // throws Error for a measure this program lacks
+  // The run's score; nullopt when the run measured no centre (a real robot) — for `speed` the
+  // run's speed exactly.
+  std::optional<double> score(const RunResult& run) const;
+  bool operator==(const Fitness&) const = default;
+};
+
+// "speed", "direction:90" (docs/spec.md §6); throws Error naming `what`.
+Fitness parseFitness(const std::string& spec, const std::string& what = "--fitness");
+std::string fitnessSpec(const Fitness& fitness);
+// "speed, direction:DEG or …": every measure's form, for --help.
+std::string fitnessFormsText();
+
+}  // namespace hormodular
