@@ -278,7 +278,11 @@ if(HORMODULAR_BUILD_PYTHON AND Python_Development.Module_FOUND)
   find_package(pybind11 2.6 CONFIG)
 endif()
 if(pybind11_FOUND)
-  pybind11_add_module(hormodular_python MODULE NO_EXTRAS src/python/module.cpp)
+  # One file per concern, python/core.hpp what they share; module.cpp binds them.
+  pybind11_add_module(hormodular_python MODULE NO_EXTRAS
+    src/python/module.cpp src/python/values_and_errors.cpp src/python/interrupts.cpp src/python/robots.cpp
+    src/python/settings.cpp src/python/controllers_and_programs.cpp src/python/requests.cpp
+    src/python/simulation.cpp src/python/batches_and_evolution.cpp src/python/hormones.cpp)
   set_target_properties(hormodular_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${HORMODULAR_PYTHON_DIR}/hormodular)
   target_compile_options(hormodular_python PRIVATE ${HORMODULAR_WARNINGS})
   target_compile_definitions(hormodular_python PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
