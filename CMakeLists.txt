@@ -178,6 +178,12 @@ target_include_directories(hormodular_study PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(hormodular_study PRIVATE ${HORMODULAR_WARNINGS})
 target_compile_definitions(hormodular_study PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hormodular_study PUBLIC hormodular_app hormodular_evolve PRIVATE SQLite::SQLite3)
+# What an evolution is asked to do (EvolveRequest → EvolutionConfig), for the CLI's evolve and
+# Python's alike: above the application layer, which must not link evolution.
+add_library(hormodular_evolve_request STATIC src/evolve_request/evolve_request.cpp)
+target_include_directories(hormodular_evolve_request PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(hormodular_evolve_request PRIVATE ${HORMODULAR_WARNINGS})
+target_link_libraries(hormodular_evolve_request PUBLIC hormodular_app hormodular_evolve)
 add_executable(hormodular_evolve_program src/cli/evolve_main.cpp src/cli/cmd_evolve.cpp src/cli/cmd_study.cpp)
 set_target_properties(hormodular_evolve_program PROPERTIES OUTPUT_NAME hormodular-evolve)
 foreach(program hormodular hormodular_evolve_program)
@@ -187,7 +193,7 @@ foreach(program hormodular hormodular_evolve_program)
   set_target_properties(${program} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endforeach()
 target_link_libraries(hormodular PRIVATE hormodular_cli_common glfw)
-target_link_libraries(hormodular_evolve_program PRIVATE hormodular_cli_common hormodular_evolve hormodular_study)
+target_link_libraries(hormodular_evolve_program PRIVATE hormodular_cli_common hormodular_evolve_request hormodular_study)
 add_dependencies(hormodular hormodular_evolve_program)  # `hormodular evolve` needs it beside it
 # The man page, from the program's own --help texts.
 add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/hormodular.1
@@ -250,8 +256,9 @@ string(REPLACE "hormodular_" "" HORMODULAR_APP_PACKAGE_NAMES "${HORMODULAR_APP_P
 list(JOIN HORMODULAR_APP_PACKAGE_NAMES "," app_packages)
 file(APPEND ${HORMODULAR_LAYERING_TABLE} "app owns=src/app/ depends=${app_packages}\n")
 file(APPEND ${HORMODULAR_LAYERING_TABLE} "study owns=src/study/ depends=app,evolve\n")
-file(APPEND ${HORMODULAR_LAYERING_TABLE} "cli owns=src/cli/ depends=app,evolve,study\n")
-file(APPEND ${HORMODULAR_LAYERING_TABLE} "python owns=src/python/ depends=app,evolve,study\n")
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "evolve_request owns=src/evolve_request/ depends=app,evolve\n")
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "cli owns=src/cli/ depends=app,evolve,study,evolve_request\n")
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "python owns=src/python/ depends=app,evolve,study,evolve_request\n")
 # The system's Python (Debian's numpy, pytest and pybind11 are built for it), not one first on PATH.
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)
@@ -286,7 +293,7 @@ if(pybind11_FOUND)
   set_target_properties(hormodular_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${HORMODULAR_PYTHON_DIR}/hormodular)
   target_compile_options(hormodular_python PRIVATE ${HORMODULAR_WARNINGS})
   target_compile_definitions(hormodular_python PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
-  target_link_libraries(hormodular_python PRIVATE hormodular_app hormodular_evolve)
+  target_link_libraries(hormodular_python PRIVATE hormodular_app hormodular_evolve_request)
   # The package's Python files beside the module, copied whenever they change.
   set(HORMODULAR_PYTHON_FILES __init__.py __init__.pyi py.typed)
   set(copied)

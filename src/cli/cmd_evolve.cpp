@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -15,6 +16,7 @@
 #include "cli/number_option.hpp"
 #include "cli/run_options.hpp"
 #include "evolve/mpi.hpp"
+#include "evolve_request/evolve_request.hpp"
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/evolve/evolution.hpp"
 #include "hormodular/files.hpp"
@@ -26,23 +28,12 @@ namespace hormodular::cli {
 
 namespace {
 
+// The run (shared with Python's evolve), and how this process carries it out.
 struct EvolveArgs {
-  std::string robot;
-  std::string out;
-  std::string resume;
-  EvolutionConfig config;
-  std::optional<unsigned> seed;
-  std::string bounds;
-  std::string protocol;
-  std::string gaitModel;
-  TransportSettings transport;
+  EvolveRequest run;
   unsigned workers = std::max(1u, std::thread::hardware_concurrency());
   bool mpi = false;
-  bool force = false;
   bool noVideo = false;
-  SimulationCli sim;
-  std::string aggregate = "mean";
-  std::optional<unsigned> terrainSeeds;
 };
 
 class Progress {
@@ -66,6 +57,18 @@ class Progress {
   unsigned generations_;
   bool tty_;
 };
+
+// Every flag is one of the evolution's options (evolveOptions(), which Python's evolve is checked
+// against too): a flag added here alone fails at start-up, and the options' test with it.
+void requireListedOptions(const CLI::App& sub) {
+  const auto& listed = evolveOptions();
+  for (const CLI::Option* option : sub.get_options()) {
+    const std::string name = option->get_name();
+    if (option->get_positional() || name == "--help") continue;
+    if (std::none_of(listed.begin(), listed.end(), [&name](const EvolveOption& o) { return o.flag() == name; }))
+      throw std::logic_error("evolve: " + name + " is not in evolveOptions() (src/evolve_request/evolve_request.cpp)");
+  }
+}
 
 pagmo::bfe makeEvaluator(const EvolveArgs& args) {
   if (args.mpi) return pagmo::bfe(MpiEvaluator{});
@@ -124,36 +127,10 @@ std::vector<std::string> writePictures(const EvolutionRun& run, bool video) {
   return written;
 }
 
-// A new run's configuration from the flags (the seed is drawn here when not given).
-EvolutionConfig newRunConfig(const EvolveArgs& args) {
-  EvolutionConfig c = args.config;
-  SettingsRequest flat = args.sim;
-  flat.terrains.clear();
-  c.settings = flat.resolve();  // settings.json: the terrains are the evaluation's (run.json)
-  c.evaluation.terrains = args.sim.parsedTerrains();
-  if (args.terrainSeeds)
-    c.evaluation.terrains = drawTerrainSeeds(c.evaluation.terrains, *args.terrainSeeds, "--terrain-seeds");
-  c.evaluation.aggregateMin = parseAggregate(args.aggregate, c.evaluation.terrains.size(), "--aggregate");
-  if (!args.bounds.empty()) c.bounds = GenotypeBounds::parse(args.bounds, c.bounds);
-  c.protocol = chooseProtocol(args.protocol, std::nullopt);
-  if (!args.gaitModel.empty()) {
-    const GaitModels models;
-    if (!models.contains(args.gaitModel))
-      throw Error("--gait-model: \"" + args.gaitModel + "\" is not a gait model (" + models.namesText() + ")");
-    c.evaluation.gaitModel = args.gaitModel;
-  }
-  c.evaluation.transport = args.transport;
-  if (c.evaluation.transport.concurrent() && !c.protocol.definition().supportsConcurrent())
-    throw Error("--loss, --latency-ms, --drift-ppm and --random-phase: the " + c.protocol.name() +
-                " protocol does not run on the concurrent transport (use --protocol tree)");
-  return c;
-}
-
 void evolve(EvolveArgs& args) {
-  const bool resuming = !args.resume.empty();
-  if (!resuming && (args.robot.empty() || args.out.empty()))
-    throw Error("give ROBOT.xml --out DIR for a new run, or --resume DIR");
-  if (resuming && !args.out.empty()) throw Error("--resume DIR continues a run in DIR; drop --out");
+  const EvolveRequest& request = args.run;
+  const bool resuming = !request.resume.empty();
+  checkNewOrResumed(request);
 
   const int rank = startRanks(args.mpi);
   // Checked on every rank alike, so that all ranks agree on a bad argument: rank 0 reports it, every
@@ -162,15 +139,12 @@ void evolve(EvolveArgs& args) {
   GaitProblem problem;
   try {
     if (!resuming) {
-      EvolutionConfig c = newRunConfig(args);
-      c.seed = args.seed.value_or(0);
-      c.evaluation.transport.seed = c.seed;
-      validateEvolutionConfig(c);
+      const EvolutionConfig c = evolutionConfig(request, 0);
       if (args.mpi)
-        problem = GaitProblem(readTextFile(args.robot), args.robot, c.settings, c.bounds, c.evaluationTime, c.protocol,
-                              c.evaluation);
+        problem = GaitProblem(readTextFile(request.robot), request.robot, c.settings, c.bounds, c.evaluationTime,
+                              c.protocol, c.evaluation);
     } else if (args.mpi) {
-      problem = EvolutionRun::problemInFolder(args.resume);
+      problem = EvolutionRun::problemInFolder(request.resume);
     }
   } catch (const std::exception& e) {
     if (!args.mpi) throw;
@@ -185,23 +159,20 @@ void evolve(EvolveArgs& args) {
     const pagmo::bfe evaluator = makeEvaluator(args);
     std::optional<EvolutionRun> run;
     if (resuming) {
-      run.emplace(
-          EvolutionRun::resume(args.resume, evaluator,
-                               args.robot.empty() ? std::nullopt : std::optional<std::filesystem::path>(args.robot)));
-      std::cerr << "resuming " << args.resume << " at generation " << run->generation() << " of "
+      run.emplace(EvolutionRun::resume(
+          request.resume, evaluator,
+          request.robot.empty() ? std::nullopt : std::optional<std::filesystem::path>(request.robot)));
+      std::cerr << "resuming " << request.resume << " at generation " << run->generation() << " of "
                 << run->config().generations << "\n";
     } else {
-      EvolutionConfig c = newRunConfig(args);
-      c.seed = args.seed.value_or(std::random_device{}());
-      c.evaluation.transport.seed = c.seed;
-      validateEvolutionConfig(c);
-      std::cerr << "evolving " << args.robot << " with " << c.algorithm << ", population " << c.population << ", "
+      const EvolutionConfig c = evolutionConfig(request, std::random_device{}());
+      std::cerr << "evolving " << request.robot << " with " << c.algorithm << ", population " << c.population << ", "
                 << c.generations << " generations of " << c.evaluationTime << " s evaluations, "
                 << protocolName(c.protocol) << " protocol, " << c.evaluation.gaitModel << " gait model"
                 << (c.evaluation.closedLoop() ? " (evaluated with the hormone controller)" : "") << ", seed " << c.seed
                 << ", " << (args.mpi ? std::string("MPI ranks") : std::to_string(args.workers) + " worker thread(s)")
                 << "\n";
-      run.emplace(EvolutionRun::create(args.out, args.robot, c, args.force, evaluator));
+      run.emplace(EvolutionRun::create(request.out, request.robot, c, request.force, evaluator));
     }
     Progress progress(run->config().generations);
     if (!resuming) progress(run->log().back());  // generation 0
@@ -225,51 +196,45 @@ void registerEvolveCommand(CLI::App& app) {
       "Cluster:  mpirun -n K hormodular evolve ROBOT.xml --out DIR --mpi   (rank 0 runs the algorithm)\n"
       "The result is the same for a given seed whatever the number of workers or ranks.");
   auto args = std::make_shared<EvolveArgs>();
-  sub->add_option("robot", args->robot, "Robot file (XML)");
-  sub->add_option("--out", args->out, "Run folder to create");
-  sub->add_option("--resume", args->resume, "Continue the run in this folder")->check(existingFolder());
-  sub->add_option("--algorithm", args->config.algorithm,
+  EvolveRequest& run = args->run;
+  sub->add_option("robot", run.robot, "Robot file (XML)");
+  sub->add_option("--out", run.out, "Run folder to create");
+  sub->add_option("--resume", run.resume, "Continue the run in this folder")->check(existingFolder());
+  sub->add_option("--algorithm", run.algorithm,
                   "de (default; rand/1/bin, F=1, CR=0.9), sade, cmaes, pso_gen, bee_colony");
-  addNumberOption(sub, "--population", args->config.population, populationRule(), "Population size (default 40)");
-  addNumberOption(sub, "--generations", args->config.generations, generationsRule(),
+  addNumberOption(sub, "--population", run.population, populationRule(), "Population size (default 40)");
+  addNumberOption(sub, "--generations", run.generations, generationsRule(),
                   "Generations after the initial one (default 16)");
-  addNumberOption(sub, "--eval-time", args->config.evaluationTime, evaluationTimeRule(),
+  addNumberOption(sub, "--eval-time", run.evaluationTime, evaluationTimeRule(),
                   "Simulated seconds per evaluation (default 30)");
-  addNumberOption(sub, "--seed", args->seed, seedRule(), "Random seed (default: drawn and recorded in run.json)");
-  sub->add_option("--bounds", args->bounds,
+  addNumberOption(sub, "--seed", run.seed, seedRule(), "Random seed (default: drawn and recorded in run.json)");
+  sub->add_option("--bounds", run.bounds,
                   "Gene bounds, e.g. A=0:80,O=-45:45,PHI=0:360,F=0:1.5 (defaults A=0:60,O=-15:15)");
   sub->add_option(
-      "--protocol", args->protocol,
+      "--protocol", run.protocol,
       "Evolve one parameter set per key of this protocol: tree (default) or thesis; the run's gait table is "
       "keyed for it");
-  sub->add_option("--gait-model", args->gaitModel,
+  sub->add_option("--gait-model", run.gaitModel,
                   "Gait model to evolve: sinusoid (default), cpg (its coupling K per key is a gene too, bounds "
                   "K=min:max within [0, 20]) or cpg-feedback (K, TILT in [-1, 1] and LAG in [0, 10] too); cpg runs "
                   "are evaluated with the hormone controller");
-  addTransportOptions(sub, args->transport);
+  addTransportOptions(sub, run.transport);
   addNumberOption(sub, "--workers", args->workers, NumberRule::wholeBetween(1, 1024),
                   "Evaluation threads (default: all cores)");
   sub->add_flag("--mpi", args->mpi, "Spread evaluations over MPI ranks (run under mpirun)");
-  sub->add_flag("--force", args->force, "Start over in a folder that already holds a run");
+  sub->add_flag("--force", run.force, "Start over in a folder that already holds a run");
   sub->add_flag("--no-video", args->noVideo, "Do not render best.mp4 at the end (fitness.png is still drawn)");
-  addSettingsOptions(sub, args->sim, true);
-  sub->add_option("--aggregate", args->aggregate,
+  addSettingsOptions(sub, run.sim, true);
+  sub->add_option("--aggregate", run.aggregate,
                   "With several terrains: a candidate's fitness is the mean of its speeds (default) or min");
-  addNumberOption(sub, "--terrain-seeds", args->terrainSeeds, NumberRule::wholeBetween(1, 100),
+  addNumberOption(sub, "--terrain-seeds", run.terrainSeeds, NumberRule::wholeBetween(1, 100),
                   "Draw K grounds of each rough terrain (its seed, seed+1, …; fixed for the run, in run.json)");
+  requireListedOptions(*sub);
   sub->callback([args, sub] {
-    // A resumed run is the run in its folder (run.json, the checkpoint): an option that would
-    // change it is an error, never silently ignored. Only how it runs may change.
-    if (!args->resume.empty())
-      for (const CLI::Option* option : sub->get_options()) {
-        const std::string name = option->get_name();
-        if (option->count() == 0 || option->get_positional() || name == "--resume" || name == "--out" ||
-            name == "--workers" || name == "--mpi" || name == "--no-video")
-          continue;
-        throw Error(option->get_name() + ": the run in " + args->resume +
-                    " keeps what it was started with (run.json); --resume continues it as it is: drop " +
-                    option->get_name() + ", or start a new run with --out");
-      }
+    std::vector<std::string> given;
+    for (const CLI::Option* option : sub->get_options())
+      if (option->count() > 0 && !option->get_positional()) given.push_back(option->get_name().substr(2));
+    refuseChangesOnResume(args->run, given);
     evolve(*args);
   });
 }

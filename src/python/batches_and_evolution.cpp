@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Batches of genotypes evaluated in parallel (evaluate), evolution into a run folder (evolve), and
 // the genotypes' bounds and files.
+#include <algorithm>
 #include <filesystem>
 
-#include "app/run_setup.hpp"
+#include "evolve_request/evolve_request.hpp"
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/evolve/evolution.hpp"
 #include "python/core.hpp"
@@ -47,49 +48,70 @@ py::dict generationDict(const GenerationRecord& r) {
                   "elapsed_s"_a = r.elapsed);
 }
 
-py::dict evolve(const std::string& robotFile, const py::dict& o, const std::function<void(py::dict)>& progress) {
-  EvolutionConfig c;
-  c.algorithm = text(o, "algorithm");
-  const double population = number(o, "population"), generations = number(o, "generations"),
-               evaluationTime = number(o, "eval_time");
-  checkNumber(population, populationRule(), {}, "population");
-  checkNumber(generations, generationsRule(), {}, "generations");
-  checkNumber(evaluationTime, evaluationTimeRule(), {}, "eval_time");
+// A whole number the rule allows, as the CLI's flag takes it (the rule names the keyword).
+unsigned wholeArgument(const py::dict& o, const char* key, const NumberRule& rule) {
+  const double value = number(o, key);
+  checkNumber(value, rule, {}, key);
+  return static_cast<unsigned>(value);
+}
+
+// evolve's keywords as the evolution's request, the CLI's `hormodular evolve` flags' twin.
+app::EvolveRequest evolveRequest(const py::dict& o) {
+  app::EvolveRequest r;
+  r.style = OptionStyle::Python;
+  r.robot = text(o, "robot");
+  r.out = text(o, "out");
+  r.resume = text(o, "resume");
+  r.algorithm = text(o, "algorithm");
+  r.population = wholeArgument(o, "population", populationRule());
+  r.generations = wholeArgument(o, "generations", generationsRule());
+  r.evaluationTime = number(o, "eval_time");
+  r.seed = seedOf(o, "seed");
+  r.bounds = text(o, "bounds");
+  r.protocol = text(o, "protocol");
+  r.gaitModel = text(o, "gait_model");
+  r.transport.loss = number(o, "loss");
+  r.transport.duplicate = number(o, "duplicate");
+  r.transport.latencyMs = number(o, "latency_ms");
+  r.transport.driftPpm = number(o, "drift_ppm");
+  r.transport.randomPhase = flag(o, "random_phase");
+  r.sim.style = OptionStyle::Python;
+  r.sim.given = settingsOf(o["settings"]);
+  r.sim.terrains = o["terrains"].cast<std::vector<std::string>>();
+  r.aggregate = text(o, "aggregate");
+  if (!o["terrain_seeds"].is_none())
+    r.terrainSeeds = static_cast<unsigned>(wholeNumber(o["terrain_seeds"], "terrain_seeds", 1, 100));
+  r.force = flag(o, "force");
+  return r;
+}
+
+// A new run in `out`, or the run in `resume` continued; `given`: the keywords the caller changed
+// from their defaults (a resumed run refuses those that would change it, as the CLI does).
+py::dict evolve(const py::dict& o, const std::vector<std::string>& given,
+                const std::function<void(py::dict)>& progress) {
+  const app::EvolveRequest request = evolveRequest(o);
   const int workers = wholeNumber(o["workers"], "workers", 1, 1024);
-  c.population = static_cast<unsigned>(population);
-  c.generations = static_cast<unsigned>(generations);
-  c.evaluationTime = evaluationTime;
-  c.seed = static_cast<unsigned>(seedOf(o, "seed"));
-  c.settings = settingsOf(o["settings"]);
-  for (const auto& spec : o["terrains"].cast<std::vector<std::string>>())
-    c.evaluation.terrains.push_back(parseTerrain(spec, "terrain"));
-  if (!o["terrain_seeds"].is_none()) {
-    const int seeds = wholeNumber(o["terrain_seeds"], "terrain_seeds", 1, 100);
-    c.evaluation.terrains = drawTerrainSeeds(c.evaluation.terrains, static_cast<unsigned>(seeds), "terrain_seeds");
+  app::checkNewOrResumed(request);
+  std::vector<std::string> givenOptions;
+  for (std::string keyword : given) {
+    std::replace(keyword.begin(), keyword.end(), '_', '-');
+    givenOptions.push_back(keyword == "terrains" ? "terrain" : keyword);
   }
-  c.evaluation.aggregateMin = parseAggregate(text(o, "aggregate"), c.evaluation.terrains.size(), "aggregate");
-  if (const std::string bounds = text(o, "bounds"); !bounds.empty()) c.bounds = GenotypeBounds::parse(bounds, c.bounds);
-  c.protocol = app::chooseProtocol(text(o, "protocol"), std::nullopt, OptionStyle::Python);
-  const std::string gaitModel = text(o, "gait_model");
-  if (!GaitModels().contains(gaitModel))
-    throw Error("gait_model: \"" + gaitModel + "\" is not a gait model (" + GaitModels().namesText() + ")");
-  c.evaluation.gaitModel = gaitModel;
-  c.evaluation.transport.loss = number(o, "loss");
-  c.evaluation.transport.latencyMs = number(o, "latency_ms");
-  c.evaluation.transport.driftPpm = number(o, "drift_ppm");
-  c.evaluation.transport.randomPhase = flag(o, "random_phase");
-  app::options::loss().check(c.evaluation.transport.loss, OptionStyle::Python);
-  app::options::latencyMs().check(c.evaluation.transport.latencyMs, OptionStyle::Python);
-  app::options::driftPpm().check(c.evaluation.transport.driftPpm, OptionStyle::Python);
-  validateEvolutionConfig(c);
-  const bool force = flag(o, "force");
-  const std::string out = text(o, "out");
+  app::refuseChangesOnResume(request, givenOptions);
+  const bool resuming = !request.resume.empty();
+  const std::optional<EvolutionConfig> config =
+      resuming ? std::nullopt : std::optional(app::evolutionConfig(request, 0));
   std::atomic<bool> stop{false};
   ThreadEvaluator evaluator{static_cast<unsigned>(workers), nullptr};
   evaluator.stop = std::shared_ptr<std::atomic<bool>>(&stop, [](std::atomic<bool>*) {});
   std::optional<EvolutionRun> run;
   interruptible(stop, [&] {  // generation 0 is evaluated here
-    run.emplace(EvolutionRun::create(out, robotFile, c, force, pagmo::bfe(evaluator)));
+    if (resuming)
+      run.emplace(EvolutionRun::resume(
+          request.resume, pagmo::bfe(evaluator),
+          request.robot.empty() ? std::nullopt : std::optional<std::filesystem::path>(request.robot)));
+    else
+      run.emplace(EvolutionRun::create(request.out, request.robot, *config, request.force, pagmo::bfe(evaluator)));
     return true;
   });
   auto report = [&](const GenerationRecord& r) {
@@ -97,7 +119,7 @@ py::dict evolve(const std::string& robotFile, const py::dict& o, const std::func
     py::gil_scoped_acquire acquire;
     progress(generationDict(r));
   };
-  report(run->log().back());  // generation 0
+  if (!resuming) report(run->log().back());  // generation 0
   interruptible(stop, [&] {
     run->run(report);
     return true;
@@ -153,6 +175,11 @@ void saveGenotype(const std::string& path, const py::array_t<double, py::array::
 void bindBatchesAndEvolution(py::module_& m) {
   m.def("evaluate", &evaluate);
   m.def("evolve", &evolve);
+  m.def("evolve_options", [] {  // by CLI name: the list both faces are checked against
+    std::vector<std::pair<std::string, bool>> options;
+    for (const auto& o : app::evolveOptions()) options.emplace_back(o.name, o.shapesTheRun);
+    return options;
+  });
   m.def("default_bounds", &defaultBounds);
   m.def("save_genotype", &saveGenotype);
 }

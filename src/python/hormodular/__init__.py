@@ -12,6 +12,7 @@ evolve gaits (:func:`evolve`). The options and their ranges are the CLI's (``com
 """
 import dataclasses
 import enum
+import inspect
 import operator
 import os
 import warnings
@@ -757,36 +758,48 @@ def save_genotype(path, genotype, force=False):
     _core.save_genotype(_path(path, "path"), _float_array(genotype, "genotype"), force)
 
 
-def evolve(robot, out, *, algorithm="de", population=40, generations=16, eval_time=30.0, seed=1, workers=1,
-           protocol="tree", bounds=None, force=False, progress=None, gait_model="sinusoid", loss=0.0,
-           latency_ms=0.0, drift_ppm=0.0, random_phase=False, settings=None, terrain=None, aggregate="mean",
-           terrain_seeds=None):
-    """Evolves a gait into the run folder ``out`` (as ``hormodular evolve``: log, checkpoint, gait
-    tables keyed for the protocol). ``progress(record)`` is called after every generation with a
-    dict: generation, evaluations, best_cm_s, median_cm_s, mean_cm_s, worst_cm_s, elapsed_s. ``gait_model="cpg"``
-    evolves coupled oscillators (a coupling K per key, bounds ``"K=min:max"``); with it, or with
-    ``loss``, ``latency_ms``, ``drift_ppm`` or ``random_phase``, every candidate runs the hormone
-    controller on that transport. The robot must come from a file (the run folder names it).
-    Ctrl-C stops it within an evaluation (KeyboardInterrupt); the folder resumes from its last
-    generation with ``hormodular evolve --resume``. ``terrain``: a spec or a list of them (every
-    candidate walks on each; fitness the mean, or ``aggregate="min"``), ``terrain_seeds=K`` draws K
-    grounds of each rough one. Returns a dict: ``folder``, ``best_speed_cm_s``, ``generations``,
+def evolve(robot=None, out=None, *, resume=None, algorithm="de", population=40, generations=16, eval_time=30.0,
+           seed=1, workers=1, protocol="tree", bounds=None, force=False, progress=None, gait_model="sinusoid",
+           loss=0.0, duplicate=0.0, latency_ms=0.0, drift_ppm=0.0, random_phase=False, settings=None, terrain=None,
+           aggregate="mean", terrain_seeds=None):
+    """Evolves a gait into the run folder ``out`` (as ``hormodular evolve``, whose options these
+    are: log, checkpoint, gait tables keyed for the protocol). ``progress(record)`` is called after
+    every generation with a dict: generation, evaluations, best_cm_s, median_cm_s, mean_cm_s,
+    worst_cm_s, elapsed_s. ``gait_model="cpg"`` evolves coupled oscillators (a coupling K per key,
+    bounds ``"K=min:max"``); with it, or with ``loss``, ``duplicate``, ``latency_ms``, ``drift_ppm``
+    or ``random_phase``, every candidate runs the hormone controller on that transport. The robot
+    must come from a file (the run folder names it). Ctrl-C stops it within an evaluation
+    (KeyboardInterrupt); ``evolve(resume=DIR)`` (or ``hormodular evolve --resume DIR``) continues
+    the run from its last generation, with only ``workers`` and ``progress`` of its own (and
+    ``robot``, where the robot file is now). ``terrain``: a spec or a list of them (every candidate
+    walks on each; fitness the mean, or ``aggregate="min"``), ``terrain_seeds=K`` draws K grounds of
+    each rough one. Returns a dict: ``folder``, ``best_speed_cm_s``, ``generations``,
     ``evaluations``, ``best_genotype`` (a genotype file's text), ``log`` and ``files`` (what the
     folder holds). The CLI's pictures are not drawn: ``hormodular plot DIR -o DIR`` draws fitness.png,
     :func:`render` a video of the best genotype."""
-    robot = _robot(robot)
-    if robot.path is None:
-        raise Error("evolve: the run folder names its robot file; write the robot with robot.to_xml() to a file "
-                    "and use Robot.from_file(path)")
+    if resume is None and (robot is None or out is None):
+        raise TypeError("evolve() needs a robot and out=DIR for a new run, or resume=DIR")
+    robot_file = None
+    if robot is not None:
+        robot = _robot(robot)
+        if robot.path is None:
+            raise Error("evolve: the run folder names its robot file; write the robot with robot.to_xml() to a "
+                        "file and use Robot.from_file(path)")
+        robot_file = robot.path
     if progress is not None and not callable(progress):
         raise TypeError(f"progress must be a function of one record, not {progress!r}")
-    return _core.evolve(robot.path, dict(out=_path(out, "out"), algorithm=algorithm, population=population,
-                                         generations=generations, eval_time=eval_time, seed=seed, workers=workers,
-                                         protocol=protocol, bounds=bounds, force=force, gait_model=gait_model,
-                                         loss=loss, latency_ms=latency_ms, drift_ppm=drift_ppm,
-                                         random_phase=random_phase, settings=_settings_dict(settings),
-                                         terrains=_terrain_list(terrain), aggregate=aggregate,
-                                         terrain_seeds=terrain_seeds), progress)
+    options = dict(algorithm=algorithm, population=population, generations=generations, eval_time=eval_time,
+                   seed=seed, protocol=protocol, bounds=bounds, force=force, gait_model=gait_model, loss=loss,
+                   duplicate=duplicate, latency_ms=latency_ms, drift_ppm=drift_ppm, random_phase=random_phase,
+                   settings=settings, terrain=terrain, aggregate=aggregate, terrain_seeds=terrain_seeds)
+    defaults = inspect.signature(evolve).parameters
+    changed = [name for name, value in options.items() if value is not defaults[name].default
+               and (type(value) is not type(defaults[name].default) or value != defaults[name].default)]
+    options.update(robot=robot_file, out=None if out is None else _path(out, "out"),
+                   resume=None if resume is None else _path(resume, "resume"), workers=workers,
+                   settings=_settings_dict(settings), terrains=_terrain_list(terrain))
+    del options["terrain"]
+    return _core.evolve(options, changed, progress)
 
 
 def _terrain_list(terrain):

@@ -315,13 +315,13 @@ def evaluate(robot: RobotLike, genotypes: ArrayLike, eval_time: float = 30.0, wo
              settings: Optional[Settings] = None, terrain: Optional[str] = None) -> np.ndarray: ...
 def default_bounds(robot: RobotLike) -> tuple[np.ndarray, np.ndarray]: ...
 def save_genotype(path: PathLike, genotype: ArrayLike, force: bool = False) -> None: ...
-def evolve(robot: RobotLike, out: PathLike, *, algorithm: str = "de", population: int = 40, generations: int = 16,
-           eval_time: float = 30.0, seed: int = 1, workers: int = 1, protocol: str = "tree",
-           bounds: Optional[str] = None, force: bool = False, progress: Optional[Callable[[dict], None]] = None,
-           gait_model: str = "sinusoid", loss: float = 0.0, latency_ms: float = 0.0, drift_ppm: float = 0.0,
-           random_phase: bool = False, settings: Optional[Settings] = None,
-           terrain: Union[None, str, Iterable[str]] = None, aggregate: str = "mean",
-           terrain_seeds: Optional[int] = None) -> dict: ...
+def evolve(robot: Optional[RobotLike] = None, out: Optional[PathLike] = None, *, resume: Optional[PathLike] = None,
+           algorithm: str = "de", population: int = 40, generations: int = 16, eval_time: float = 30.0,
+           seed: int = 1, workers: int = 1, protocol: str = "tree", bounds: Optional[str] = None, force: bool = False,
+           progress: Optional[Callable[[dict], None]] = None, gait_model: str = "sinusoid", loss: float = 0.0,
+           duplicate: float = 0.0, latency_ms: float = 0.0, drift_ppm: float = 0.0, random_phase: bool = False,
+           settings: Optional[Settings] = None, terrain: Union[None, str, Iterable[str]] = None,
+           aggregate: str = "mean", terrain_seeds: Optional[int] = None) -> dict: ...
 
 @dataclass(frozen=True)
 class StudyTables:
