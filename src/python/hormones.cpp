@@ -21,9 +21,8 @@ std::string hormoneRepr(const Hormone& h) {
          ")";
 }
 
-}  // namespace
-
-void bindHormones(py::module_& m) {
+// The connector and the payloads a hormone carries.
+void bindPayloads(py::module_& m) {
   py::enum_<Connector>(m, "Connector",
                        "A module's four connectors (docs/spec.md §2); wherever one is taken, \"front\" works too")
       .value("FRONT", Connector::Front)
@@ -82,6 +81,10 @@ void bindHormones(py::module_& m) {
       .def_property_readonly("data", [](const CustomHormone& h) {
         return py::bytes(reinterpret_cast<const char*>(h.bytes.data()), h.size);
       });
+}
+
+// A hormone, a port's lists of them, the ports, and what a module program reads in communicate().
+void bindPorts(py::module_& m) {
   py::class_<Hormone>(m, "Hormone", "A message between bolted connectors: where it left its sender, and what it says")
       .def(py::init([](py::handle source, HormonePayload payload) {
              return Hormone{connectorOf(source, "Hormone source"), std::move(payload), 0.0};
@@ -159,6 +162,13 @@ void bindHormones(py::module_& m) {
   m.def("local_id_of_ports", [](const ModulePorts& ports, std::tuple<int, int, int> own) {
     return localIdOf(readPingLinks(ports, orientationOf(own))).value();
   });
+}
+
+}  // namespace
+
+void bindHormones(py::module_& m) {
+  bindPayloads(m);
+  bindPorts(m);
 }
 
 }  // namespace hormodular::python
