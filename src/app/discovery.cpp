@@ -13,16 +13,18 @@ namespace {
 // The module firmware on one emulated MCU per module, run until every module has held its key for
 // five communication steps (or the dry run's step limit).
 Discovery::Emulated discoverEmulated(const DiscoverRequest& args, const Discovery& d) {
-  const std::string flag = spelled("--emulate-modules", args.style);
+  const auto named = [&args](const std::string& option) { return spelled(option, args.style); };
+  const std::string flag = named("--emulate-modules");
+  requireModuleEmulation(flag);
   checkFirmwareProtocol(flag, d.protocol, args.style);
   if (args.program || args.firmware || args.threads)
-    throw Error(flag + " runs the module firmware on emulated MCUs; it does not take " +
-                spelled("--program", args.style) + " or " + spelled("--threads", args.style));
+    throw Error(flag + " runs the module firmware on emulated MCUs; it does not take " + named("--program") + " or " +
+                named("--threads"));
   const TransportSettings& t = args.transport;
   if (t.loss != 0 || t.duplicate != 0 || t.latencyMs != 0 || t.randomPhase)
-    throw Error(flag +
-                ": the links are the modules' own UART wires, so --loss, --duplicate, --latency-ms and "
-                "--random-phase do not apply (--drift-ppm sets each module's resonator error)");
+    throw Error(flag + ": the links are the modules' own UART wires, so " + named("--loss") + ", " +
+                named("--duplicate") + ", " + named("--latency-ms") + " and " + named("--random-phase") +
+                " do not apply (" + named("--drift-ppm") + " sets each module's resonator error)");
   GaitLibrary empty;
   empty.protocol = Protocol::tree();
   const GaitLibrary& library = d.gaits ? *d.gaits : empty;
@@ -81,7 +83,8 @@ Discovery runDiscovery(const DiscoverRequest& args, Diagnostics* notes) {
       note.where = SourceLocation{robot.sourceFile(), 0};
       note.message = "its <gaitTableFolder> " + folder->string() + " is keyed for the " + protocolName(simulated) +
                      " protocol, which simulate runs; discover runs the " + protocolName(d.protocol) +
-                     " protocol unless given --protocol " + protocolName(simulated) + " or --gaits";
+                     " protocol unless given " + spelledWith("--protocol", protocolName(simulated), args.style) +
+                     " or " + spelled("--gaits", args.style);
       notes->push_back(std::move(note));
     }
   if (!args.gaits.empty()) {
@@ -93,11 +96,13 @@ Discovery runDiscovery(const DiscoverRequest& args, Diagnostics* notes) {
   d.transport = args.transport;
   d.transport.seed = args.seed;
   if (d.transport.concurrent() && !d.protocol.definition().supportsConcurrent())
-    throw Error(
-        "the concurrent transport (--loss, --duplicate, --latency-ms, --drift-ppm, --random-phase) needs the tree "
-        "protocol");
+    throw Error("the concurrent transport (" + spelled("--loss", args.style) + ", " +
+                spelled("--duplicate", args.style) + ", " + spelled("--latency-ms", args.style) + ", " +
+                spelled("--drift-ppm", args.style) + ", " + spelled("--random-phase", args.style) +
+                ") needs the tree protocol");
   if (d.transport.concurrent() && args.threads)
-    throw Error("--threads runs the lock-step protocol on threads: it does not combine with the concurrent transport");
+    throw Error(spelled("--threads", args.style) +
+                " runs the lock-step protocol on threads: it does not combine with the concurrent transport");
   ModuleProgramSetup setup{d.protocol, d.gaits};
   if (args.program && args.firmware)
     throw Error(spelled("--program", args.style) +

@@ -147,6 +147,12 @@ EmulatedModulesSetup emulatedModulesSetup(const RobotDescription& robot, const s
   return setup;
 }
 
+void requireModuleEmulation([[maybe_unused]] const std::string& named) {
+#ifndef HORMODULAR_HAVE_BOARD
+  throw Error(named + ": this build has no simavr (install libsimavr-dev libelf-dev and rebuild)");
+#endif
+}
+
 #ifdef HORMODULAR_HAVE_BOARD
 EmulatedModulesController::EmulatedModulesController(RobotPtr robot, EmulatedModulesSetup setup,
                                                      std::shared_ptr<const ModuleFirmwareBuild> firmware)
@@ -205,7 +211,7 @@ void EmulatedModulesController::fail(int module, FailureMode mode, double angleD
 }
 
 void EmulatedModulesController::setLinkLoss(int, Connector, double) {
-  throw Error("a loss event: with --emulate-modules the links are the modules' own wires (detach cuts them)");
+  throw Error("a loss event: emulated modules' links are their own wires (detach cuts them)");
 }
 
 void EmulatedModulesController::setClockPpm(int module, double ppm, double) {
@@ -251,7 +257,7 @@ void EmulatedModulesController::jointTargets(const ControlTick& tick, const Robo
 EmulatedModulesController::EmulatedModulesController(RobotPtr robot, EmulatedModulesSetup setup,
                                                      std::shared_ptr<const ModuleFirmwareBuild> firmware)
     : robot_(std::move(robot)), setup_(std::move(setup)), firmware_(std::move(firmware)), wiring_(*robot_) {
-  throw Error("--emulate-modules: this build has no simavr (install libsimavr-dev libelf-dev and rebuild)");
+  requireModuleEmulation("emulated modules");
 }
 void EmulatedModulesController::jointTargets(const ControlTick&, const RobotSensors&, std::span<double>) {}
 void EmulatedModulesController::detach(int, Connector) {}

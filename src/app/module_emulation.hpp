@@ -19,6 +19,9 @@
 
 namespace hormodular::app {
 
+// Throws Error(`named`: this build has no simavr …) in a build without the emulated boards.
+void requireModuleEmulation(const std::string& named);
+
 // The emulator's wiring of a robot: its connections as links, its modules' orientations (from the
 // IMU readings when given, else the file's), each module's drift drawn in ±driftPpm from `seed`.
 EmulatedModulesSetup emulatedModulesSetup(const RobotDescription& robot, const std::filesystem::path& firmware,

@@ -2,6 +2,8 @@
 #include "app/run_request.hpp"
 
 #include <algorithm>
+#include <cctype>
+#include <map>
 
 #include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/gait/oscillator.hpp"
@@ -13,11 +15,19 @@ namespace hormodular::app {
 
 std::string spelled(const std::string& flag, OptionStyle style) {
   if (style == OptionStyle::Cli) return flag;
-  if (flag == "--open-loop") return "a genotype";
-  if (flag == "--no-default-gait") return "default_gait=False";
+  static const std::map<std::string, std::string> differently{
+      {"--open-loop", "a genotype"}, {"--params", "genotype"}, {"--no-default-gait", "default_gait=False"}};
+  if (const auto it = differently.find(flag); it != differently.end()) return it->second;
   std::string name = flag.substr(flag.rfind('-', 1) == 1 ? 2 : 0);
   std::replace(name.begin(), name.end(), '-', '_');
   return name;
+}
+
+std::string spelledWith(const std::string& flag, const std::string& value, OptionStyle style) {
+  if (style == OptionStyle::Cli) return flag + " " + value;
+  const bool placeholder =
+      std::all_of(value.begin(), value.end(), [](unsigned char c) { return std::isupper(c) || c == '_'; });
+  return spelled(flag, style) + "=" + (placeholder ? value : "\"" + value + "\"");
 }
 
 void NumberOption::check(double value, OptionStyle style) const {
@@ -122,7 +132,7 @@ SimulationSettings SettingsRequest::resolveFlat() const {
   if (!preset) {
     std::string names;
     for (const auto& n : physicsPresetNames()) names += (names.empty() ? "" : ", ") + n;
-    throw Error("physics: \"" + physics + "\" is not a preset (" + names + ")");
+    throw Error(spelled("--physics", style) + ": \"" + physics + "\" is not a preset (" + names + ")");
   }
   SimulationSettings s = settingsFile.empty() ? *preset : readSettingsFile(settingsFile, *preset);
   if (module) s = withModule(s, *module);

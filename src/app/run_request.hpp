@@ -20,10 +20,16 @@
 
 namespace hormodular::app {
 
-// How an option is named in messages: "--imu-noise" (the CLI) or "imu_noise" (Python).
+// How an option is named in messages: "--imu-noise" (the CLI) or "imu_noise" (Python). Every
+// request carries the style of its caller, and every message of the application layer names an
+// option through spelled() or spelledWith(), never as a literal flag.
 enum class OptionStyle { Cli, Python };
-// "--protocol" as the style spells it ("protocol" for Python; "--open-loop" is "a genotype").
+// "--protocol" as the style spells it: "protocol" for Python, where an option the Python face
+// spells otherwise has its own entry ("--params" is "genotype", "--open-loop" "a genotype").
 std::string spelled(const std::string& flag, OptionStyle style);
+// An option with its value: "--gaits DIR" (the CLI); "gaits=DIR" or "protocol=\"tree\"" (Python:
+// a placeholder in capitals as it is, a word quoted).
+std::string spelledWith(const std::string& flag, const std::string& value, OptionStyle style);
 
 // A numeric option of the one option table: its name as the CLI spells it without "--"
 // ("imu-noise"), what it must be and what it means. The CLI adds it with this rule and help; a

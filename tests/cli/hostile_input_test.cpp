@@ -815,6 +815,36 @@ TEST(HostileNames, TheGaitModelOptionsRefuseEmptyTwiceWrongCommandAndBadCompany)
   }
 }
 
+// The application layer's errors name options as the CLI spells them (Python's twin:
+// tests/python/test_option_names.py, the same errors in Python's keywords).
+TEST(HostileNames, ApplicationLayerErrorsNameTheFlags) {
+  const std::string genotype = kSource + "/gaits/thesis/multidof-7-tripod.genotype";
+  const std::string losesTail = kSource + "/scenarios/tripod-loses-tail.txt";
+  const std::pair<std::string, std::string> cases[] = {
+      {"simulate " + kTripod + " --frequency 1 --time 1",
+       "--frequency applies to a genotype (--open-loop --params GENOTYPE)"},
+      {"simulate " + kTripod + " --open-loop --time 1", "--open-loop needs --params GENOTYPE"},
+      {"simulate " + kTripod + " --params " + genotype + " --time 1", "--params needs --open-loop"},
+      {"simulate " + kTripod + " --gaits " + kSource + "/gaits/thesis --scenario " + losesTail + " --time 12",
+       "--scenario: the thesis protocol does not follow a robot that changes (--protocol tree, or a tree gait "
+       "folder)"},
+      {"simulate " + kTripod + " --protocol thesis --gaits " + kSource + "/gaits/thesis --loss 0.1 --time 1",
+       "the concurrent transport (--loss, --duplicate, --latency-ms, --drift-ppm, --random-phase, clock events): the "
+       "thesis protocol does not run on it (--protocol tree)"},
+      {"discover " + kTripod + " --emulate-modules --loss 0.1 --gaits " + kSource + "/gaits/tree",
+       "--emulate-modules: the links are the modules' own UART wires, so --loss, --duplicate, --latency-ms and "
+       "--random-phase do not apply (--drift-ppm sets each module's resonator error)"},
+      {"discover " + kTripod + " --protocol thesis --loss 0.1",
+       "the concurrent transport (--loss, --duplicate, --latency-ms, --drift-ppm, --random-phase) needs the tree "
+       "protocol"},
+  };
+  for (const auto& [command, expected] : cases) {
+    const auto r = run(command);
+    EXPECT_EQ(r.exitCode, 1) << command << "\n" << r.out;
+    EXPECT_NE(r.out.find(expected), std::string::npos) << command << "\n" << r.out;
+  }
+}
+
 TEST(HostileNumbers, TheTableHoldsEverySubcommand) {
   std::set<std::string> covered;
   for (const auto& sub : everySubcommand()) covered.insert(sub.name());
