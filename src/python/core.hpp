@@ -42,7 +42,8 @@ using app::OptionStyle;
 py::object toPython(const nlohmann::ordered_json& j);
 // True and False, Python's or numpy's: never a number here, though both convert to one.
 bool isBool(py::handle value);
-// An int, or any whole number that says so (numpy's integers, anything with __index__).
+// An int, or any whole number that says so (numpy's integers, anything with __index__); an
+// array of more than one number is none.
 std::optional<py::int_> asWhole(py::handle value);
 bool isWhole(py::handle value);
 // A whole number, a float, or anything with __float__; ±∞ for a whole number too large for a double.
