@@ -15,7 +15,7 @@ RenderOutcome renderToFile(const RenderRequest& request, Diagnostics* notes) {
   options::strip().check(request.strip, style);
   options::cameraDistance().check(request.cameraDistance, style);
   if (request.strip == 0)
-    checkVideoOutput(request.output, request.width, request.height);
+    checkVideoOutput(request.output, request.width, request.height, spelled("--size", style));
   else
     checkStripOutput(request.output);
   PreparedRun prepared = prepareRun(request.run, notes);

@@ -172,6 +172,7 @@ void evolve(EvolveArgs& args) {
                 << (c.evaluation.closedLoop() ? " (evaluated with the hormone controller)" : "") << ", seed " << c.seed
                 << ", " << (args.mpi ? std::string("MPI ranks") : std::to_string(args.workers) + " worker thread(s)")
                 << "\n";
+      checkRunFolderFree(request);
       run.emplace(EvolutionRun::create(request.out, request.robot, c, request.force, evaluator));
     }
     Progress progress(run->config().generations);

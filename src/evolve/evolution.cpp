@@ -168,6 +168,10 @@ EvolutionRun::EvolutionRun(std::unique_ptr<RunState> state) : state_(std::move(s
 EvolutionRun::EvolutionRun(EvolutionRun&&) noexcept = default;
 EvolutionRun::~EvolutionRun() = default;
 
+bool EvolutionRun::holdsRun(const fs::path& folder) {
+  return fs::exists(folder / kRunFile) || fs::exists(folder / kCheckpointFile);
+}
+
 EvolutionRun EvolutionRun::create(const fs::path& folder, const fs::path& robotFile, const EvolutionConfig& given,
                                   bool force, const pagmo::bfe& evaluator) {
   EvolutionConfig config = given;
@@ -191,7 +195,7 @@ EvolutionRun EvolutionRun::create(const fs::path& folder, const fs::path& robotF
   std::optional<GaitProblem> problem;
   try {
     state->lock = std::make_unique<FolderLock>(folder);
-    if (fs::exists(folder / kRunFile) || fs::exists(folder / kCheckpointFile)) {
+    if (holdsRun(folder)) {
       if (!force)
         throw Error({folder.string(), 0}, "this folder already holds an evolution run: continue it with --resume " +
                                               folder.string() + ", or start over with --force");

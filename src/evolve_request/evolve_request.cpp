@@ -2,9 +2,11 @@
 #include "evolve_request/evolve_request.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <sstream>
 
 #include "app/run_setup.hpp"
+#include "hormodular/files.hpp"
 #include "hormodular/numbers.hpp"
 
 namespace hormodular::app {
@@ -46,6 +48,17 @@ void refuseChangesOnResume(const EvolveRequest& r, const std::vector<std::string
                 spelled("--resume", r.style) + " continues it as it is: drop " + named + ", or start a new run with " +
                 spelled("--out", r.style));
   }
+}
+
+void checkRunFolderFree(const EvolveRequest& r) {
+  if (r.force || r.out.empty() || !std::filesystem::is_directory(r.out)) return;
+  FolderLock lock(r.out);  // a folder another process is running in: that first, naming its PID
+  const bool holdsRun = EvolutionRun::holdsRun(r.out);
+  lock.removeIfCreated();
+  if (!holdsRun) return;
+  throw Error({r.out, 0}, "this folder already holds an evolution run: continue it with " +
+                              spelledWith("--resume", r.out, r.style) + ", or start over with " +
+                              (r.style == OptionStyle::Cli ? "--force" : "force=True"));
 }
 
 EvolutionConfig evolutionConfig(const EvolveRequest& r, std::uint64_t drawnSeed) {

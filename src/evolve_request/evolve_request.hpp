@@ -53,6 +53,9 @@ void checkNewOrResumed(const EvolveRequest& request);
 // A resumed run is the run in its folder: an option that would change it is an error, never
 // silently ignored. `given`: the options the caller gave, by CLI name.
 void refuseChangesOnResume(const EvolveRequest& request, const std::vector<std::string>& given);
+// Throws Error unless `out` is free for a new run (or force starts it over), naming the options;
+// EvolutionRun::create() checks again, under the folder's lock.
+void checkRunFolderFree(const EvolveRequest& request);
 // A new run's configuration, checked; `seed` when the request gives none.
 EvolutionConfig evolutionConfig(const EvolveRequest& request, std::uint64_t drawnSeed);
 

@@ -101,6 +101,7 @@ py::dict evolve(const py::dict& o, const std::vector<std::string>& given,
   const bool resuming = !request.resume.empty();
   const std::optional<EvolutionConfig> config =
       resuming ? std::nullopt : std::optional(app::evolutionConfig(request, 0));
+  if (!resuming) app::checkRunFolderFree(request);
   std::atomic<bool> stop{false};
   ThreadEvaluator evaluator{static_cast<unsigned>(workers), nullptr};
   evaluator.stop = std::shared_ptr<std::atomic<bool>>(&stop, [](std::atomic<bool>*) {});

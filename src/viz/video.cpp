@@ -76,7 +76,7 @@ class FfmpegEncoder {
   FILE* pipe_ = nullptr;
 };
 
-std::string checkVideoOutput(const std::string& output, int width, int height) {
+std::string checkVideoOutput(const std::string& output, int width, int height, const std::string& sizeOption) {
   namespace fs = std::filesystem;
   if (output == "-")
     throw Error(
@@ -88,7 +88,7 @@ std::string checkVideoOutput(const std::string& output, int width, int height) {
   if (!ext.empty() && ext != ".mp4" && ext != ".gif")
     throw Error({output, 0}, "a video must end in .mp4 or .gif, or be a folder for PNG frames");
   if (ext == ".mp4" && (width % 2 != 0 || height % 2 != 0))
-    throw Error("--size " + std::to_string(width) + "x" + std::to_string(height) +
+    throw Error(sizeOption + " " + std::to_string(width) + "x" + std::to_string(height) +
                 ": an .mp4 (H.264) needs an even width and height, e.g. " + std::to_string(width + width % 2) + "x" +
                 std::to_string(height + height % 2));
   return ext;

@@ -834,6 +834,8 @@ TEST(HostileNames, ApplicationLayerErrorsNameTheFlags) {
       {"discover " + kTripod + " --emulate-modules --loss 0.1 --gaits " + kSource + "/gaits/tree",
        "--emulate-modules: the links are the modules' own UART wires, so --loss, --duplicate, --latency-ms and "
        "--random-phase do not apply (--drift-ppm sets each module's resonator error)"},
+      {"render " + kTripod + " -o /no/such/folder/walk.mp4 --size 161x120 --time 1",
+       "--size 161x120: an .mp4 (H.264) needs an even width and height, e.g. 162x120"},
       {"discover " + kTripod + " --protocol thesis --loss 0.1",
        "the concurrent transport (--loss, --duplicate, --latency-ms, --drift-ppm, --random-phase) needs the tree "
        "protocol"},

@@ -131,6 +131,14 @@ def test_a_resumed_run_keeps_its_options_on_both_faces(tmp_path):
         hormodular.evolve(TRIPOD, tmp_path / "other", resume=out)
     cli = subprocess.run([BINARY, "evolve", "--resume", str(out), "--duplicate", "0.5"], capture_output=True, text=True)
     assert cli.returncode != 0 and cli.stderr.startswith("error: --duplicate: the run in "), cli.stderr
+    with pytest.raises(hormodular.Error) as taken:  # a new run into it, as each face spells the way out
+        hormodular.evolve(TRIPOD, out, population=6, generations=1, eval_time=0.5)
+    assert str(taken.value) == (f"{out}: this folder already holds an evolution run: continue it with "
+                                f"resume=\"{out}\", or start over with force=True")
+    cli = subprocess.run([BINARY, "evolve", TRIPOD, "--out", str(out), "--population", "6", "--generations", "1"],
+                         capture_output=True, text=True)
+    assert cli.returncode != 0 and (f"{out}: this folder already holds an evolution run: continue it with --resume "
+                                    f"{out}, or start over with --force") in cli.stderr, cli.stderr
     with pytest.raises(TypeError, match="needs a robot and out=DIR for a new run, or resume=DIR"):
         hormodular.evolve(TRIPOD)
 

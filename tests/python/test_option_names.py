@@ -39,6 +39,8 @@ CASES = [
     (lambda: hormodular.discover(TRIPOD, emulate_modules=True, loss=0.1, gaits=TREE),
      "emulate_modules: the links are the modules' own UART wires, so loss, duplicate, latency_ms and random_phase do "
      "not apply (drift_ppm sets each module's resonator error)"),
+    (lambda: hormodular.render(TRIPOD, "/no/such/folder/walk.mp4", size=(161, 120), time=1),
+     "size 161x120: an .mp4 (H.264) needs an even width and height, e.g. 162x120"),
     (lambda: hormodular.discover(TRIPOD, protocol="thesis", loss=0.1),
      "the concurrent transport (loss, duplicate, latency_ms, drift_ppm, random_phase) needs the tree protocol"),
 ]

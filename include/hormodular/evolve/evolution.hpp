@@ -62,6 +62,8 @@ class EvolutionRun {
                              const std::optional<std::filesystem::path>& robotFile = std::nullopt);
   // The problem a run folder describes (for MPI workers).
   static GaitProblem problemInFolder(const std::filesystem::path& folder);
+  // True when `folder` holds a run (its run.json or checkpoint): create() refuses it unless forced.
+  static bool holdsRun(const std::filesystem::path& folder);
 
   EvolutionRun(EvolutionRun&&) noexcept;
   ~EvolutionRun();

@@ -35,7 +35,8 @@ void checkVideoFps(double fps);
 
 // Throws Error before any work when `output` cannot be a video of this size (extension, an .mp4 of
 // odd size); returns the extension ("" for a PNG folder).
-std::string checkVideoOutput(const std::string& output, int width, int height);
+std::string checkVideoOutput(const std::string& output, int width, int height,
+                             const std::string& sizeOption = "--size");
 
 // Throws Error before any work when `output` cannot be a strip: an image named FILE.png, FILE.jpg or
 // FILE.jpeg (ffmpeg picks the format by the extension), never standard output.
