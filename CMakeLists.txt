@@ -297,11 +297,13 @@ if(pybind11_FOUND)
   set_target_properties(hormodular_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${HORMODULAR_PYTHON_DIR}/hormodular)
   target_compile_options(hormodular_python PRIVATE ${HORMODULAR_WARNINGS})
   target_sources(hormodular_python PRIVATE src/python/study_bindings.cpp)  # hormodular.study, load_genotype
+  target_sources(hormodular_python PRIVATE src/python/registry_bindings.cpp)  # names, help, plugins
   target_link_libraries(hormodular_python PRIVATE hormodular_study)
   target_compile_definitions(hormodular_python PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
   target_link_libraries(hormodular_python PRIVATE hormodular_app hormodular_evolve_request)
   # The package's Python files beside the module, copied whenever they change.
   set(HORMODULAR_PYTHON_FILES __init__.py __init__.pyi py.typed _values.py robots.py settings.py reports.py programs.py
+      registries.py
       runs.py simulation.py genotypes.py evolution.py studies.py)
   set(copied)
   foreach(file IN LISTS HORMODULAR_PYTHON_FILES)

@@ -20,7 +20,8 @@ FLAGS=(-std=c++20 -O1 -g -fno-sanitize-recover=all -Iinclude -Isrc -Ifirmware/mo
 SOURCES=(src/error.cpp src/util/files.cpp src/util/numbers.cpp src/util/json_input.cpp src/gait/text_matrix.cpp src/gait/tables.cpp src/gait/genotype.cpp
          src/gait/oscillator.cpp src/gait/gait_model.cpp src/gait/cpg.cpp src/topology/connector.cpp src/topology/local_id.cpp src/topology/orientation.cpp
          src/topology/robot_description.cpp src/topology/robot_file.cpp src/topology/wiring.cpp src/sim/settings.cpp
-         src/sim/terrain.cpp src/util/portable_random.cpp src/hormones/protocol.cpp src/hormones/protocols.cpp src/hormones/gait_library.cpp src/hormones/hormone.cpp
+         src/sim/terrain.cpp src/sim/terrain_kinds.cpp src/sim/heightmap_file.cpp src/util/registry.cpp
+         src/util/portable_random.cpp src/hormones/protocol.cpp src/hormones/protocols.cpp src/hormones/gait_library.cpp src/hormones/hormone.cpp
          src/hormones/module_program.cpp src/hormones/thesis_program.cpp src/hormones/tree_program.cpp src/robot/scenario.cpp
          src/cad/module_catalogue.cpp src/cad/module_cad.cpp src/cad/hardware.cpp
          "${HORMODULAR_GENERATED_DIR:-build/generated}/builtin_hardware.cpp")  # settings name a module

@@ -147,6 +147,7 @@ if(TARGET hormodular_python)
   add_test(NAME python_tests
            COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${HORMODULAR_PYTHON_DIR} HORMODULAR_BINARY=$<TARGET_FILE:hormodular>
                    HORMODULAR_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   HORMODULAR_TEST_PLUGIN=$<TARGET_FILE:hormodular_test_kinds_plugin>
                    ${Python_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_tests PROPERTIES TIMEOUT 900)
 elseif(NOT HORMODULAR_BUILD_PYTHON)

@@ -22,29 +22,6 @@ FUNCTION_DIRS = ("src", "include", "firmware", "bench", "tools")
 LARGE_FILES_ALLOWED = {"firmware/module/module.c"}
 SOURCE_SUFFIXES = (".c", ".cpp", ".h", ".hpp")
 
-# Temporary, while issue 40's other parts land: the Python module (being split by concern) and
-# prepareRun (being split into steps). Only these may be allowed; the allowance goes at the merge.
-TEMPORARY_ALLOWANCES = [
-    ("src/python/", None),
-    ("src/app/run_setup.cpp", "prepareRun"),
-]
-
-
-# Nothing else may join the list: a new long file or function is split, not allowed.
-for allowed_path, allowed_function in TEMPORARY_ALLOWANCES:
-    assert (allowed_path, allowed_function) in {("src/python/", None), ("src/app/run_setup.cpp", "prepareRun")}, \
-        f"{allowed_path} {allowed_function}: only src/python/ and prepareRun may be allowed for now"
-
-
-def allowed(path, function=None):
-    for allowed_path, allowed_function in TEMPORARY_ALLOWANCES:
-        if allowed_function is None and path.startswith(allowed_path):
-            return True
-        if path == allowed_path and function == allowed_function:
-            return True
-    return False
-
-
 def blank_out(text):
     """The text with comments, literals and preprocessor lines replaced by spaces (newlines kept)."""
     out = []
@@ -253,28 +230,20 @@ def sources(root, dirs, suffixes=None):
 
 def main():
     root = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
-    problems, allowances_used = [], []
+    problems = []
     for path, full in sources(root, FILE_SIZE_DIRS):
         with open(full, "rb") as f:
             lines = f.read().count(b"\n")
         if lines > MAX_FILE_LINES and path not in LARGE_FILES_ALLOWED:
-            if allowed(path):
-                allowances_used.append(f"{path}: {lines} lines")
-            else:
-                problems.append(f"{path}: {lines} lines (at most {MAX_FILE_LINES}: split it by concern)")
+            problems.append(f"{path}: {lines} lines (at most {MAX_FILE_LINES}: split it by concern)")
     for path, full in sources(root, FUNCTION_DIRS, SOURCE_SUFFIXES):
         with open(full, encoding="utf-8", errors="replace") as f:
             text = f.read()
         for name, first, last in functions(text):
             length = last - first + 1
             if length > MAX_FUNCTION_LINES:
-                if allowed(path, name):
-                    allowances_used.append(f"{path}:{first}: {name} is {length} lines")
-                else:
-                    problems.append(f"{path}:{first}: function {name} is {length} lines "
-                                    f"(at most {MAX_FUNCTION_LINES}: split it into named steps)")
-    for line in allowances_used:
-        print(f"allowed for now (issue 40): {line}")
+                problems.append(f"{path}:{first}: function {name} is {length} lines "
+                                f"(at most {MAX_FUNCTION_LINES}: split it into named steps)")
     for line in problems:
         print(line, file=sys.stderr)
     print(f"{len(problems)} over the limits")

@@ -109,6 +109,7 @@ struct RunRequest {
   SettingsRequest sim;
   TransportSettings transport;   // loss, latency, … (seed and period filled in by prepareRun)
   std::string scenario;          // a scenario file (simulate)
+  std::string fitness;           // a fitness to report the run's score in (simulate); empty: none
   ModuleProgramFactory program;  // every module runs this program instead of the protocol's
   bool firmware = false;         // --program firmware: every module runs the module firmware (host build)
   bool emulateModules = false;   // --emulate-modules: one emulated MCU per module runs the module firmware

@@ -349,6 +349,7 @@ PreparedRun prepareRun(const RunRequest& args, Diagnostics* notes) {
   run.style = args.style;
   loadRunInputs(args, notes, run);
   checkWhatDrivesTheJoints(args);
+  if (!args.fitness.empty()) run.fitness = parseFitness(args.fitness, spelled("--fitness", args.style));
   if (args.controller) {
     run.description = "a controller of your own";
     run.ownController = true;

@@ -32,6 +32,7 @@ struct PreparedRun {
   std::string gaitSource;                    // where they came from
   RunOptions options;
   GaitModelPtr gaitModel;                         // the hormone controller's
+  std::optional<Fitness> fitness;                 // the run's score is reported in it (--fitness)
   bool defaultGait = true;                        // a configuration without a table runs the default gait
   double gaitFrequency = 0;                       // Hz; 0 when no gait will run
   std::string description;                        // "hormone controller" / "open-loop gait from FILE"

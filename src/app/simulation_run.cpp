@@ -230,6 +230,13 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
   j["distance_m"] = distance;
   j["climb_m"] = outcome.result.climb ? nlohmann::json(*outcome.result.climb) : nlohmann::json();
   j["speed_cm_s"] = speedCm;
+  if (run.fitness) {
+    const FitnessMeasure& measure = run.fitness->definition();
+    const auto score = run.fitness->score(outcome.result);
+    j["fitness"] = {{"name", fitnessSpec(*run.fitness)},
+                    {"score", score ? nlohmann::json(*score * measure.displayScale()) : nlohmann::json()},
+                    {"unit", measure.unit()}};
+  }
   j["sim_time_s"] = outcome.result.simulatedTime;
   j["steps"] = outcome.steps;
   j["dt_s"] = settings.timestep;

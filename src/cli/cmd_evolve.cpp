@@ -17,6 +17,7 @@
 #include "cli/run_options.hpp"
 #include "evolve/mpi.hpp"
 #include "evolve_request/evolve_request.hpp"
+#include "hormodular/evolve/algorithms.hpp"
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/evolve/evolution.hpp"
 #include "hormodular/files.hpp"
@@ -27,6 +28,13 @@
 namespace hormodular::cli {
 
 namespace {
+
+std::string evolutionAlgorithmsHelp() {
+  std::vector<std::string> described;
+  for (const auto& algorithm : evolutionAlgorithms().entries())
+    described.push_back(algorithm->name() + " (" + algorithm->help() + ")");
+  return namesInWords(described);
+}
 
 // The run (shared with Python's evolve), and how this process carries it out.
 struct EvolveArgs {
@@ -201,8 +209,7 @@ void registerEvolveCommand(CLI::App& app) {
   sub->add_option("robot", run.robot, "Robot file (XML)");
   sub->add_option("--out", run.out, "Run folder to create");
   sub->add_option("--resume", run.resume, "Continue the run in this folder")->check(existingFolder());
-  sub->add_option("--algorithm", run.algorithm,
-                  "de (default; rand/1/bin, F=1, CR=0.9), sade, cmaes, pso_gen, bee_colony");
+  sub->add_option("--algorithm", run.algorithm, "The optimiser (default de): " + evolutionAlgorithmsHelp());
   addNumberOption(sub, "--population", run.population, populationRule(), "Population size (default 40)");
   addNumberOption(sub, "--generations", run.generations, generationsRule(),
                   "Generations after the initial one (default 16)");
@@ -219,6 +226,8 @@ void registerEvolveCommand(CLI::App& app) {
                   "Gait model to evolve (default " + std::string(kDefaultGaitModelName) + "): " + gaitModelsHelp() +
                       ". A model's own columns are genes per key too (bounds NAME=min:max); models other than "
                       "the sinusoid are evaluated with the hormone controller");
+  sub->add_option("--fitness", run.fitness,
+                  "What a candidate is worth, the mean over its terrains (default speed): " + fitnessHelp());
   addTransportOptions(sub, run.transport);
   addNumberOption(sub, "--workers", args->workers, NumberRule::wholeBetween(1, 1024),
                   "Evaluation threads (default: all cores)");

@@ -217,8 +217,16 @@ void simulate(const SimulateArgs& args) {
     report << "  terrain      " << terrainSpec(settings.terrain) << "; the centre climbed " << std::setprecision(4)
            << result.climb.value_or(0) << " m\n";
   report << "  distance     " << std::setprecision(4) << distance << " m\n"
-         << "  speed        " << std::setprecision(3) << speedCm << " cm/s\n"
-         << "  simulated    " << std::setprecision(3) << result.simulatedTime << " s in " << outcome.steps
+         << "  speed        " << std::setprecision(3) << speedCm << " cm/s\n";
+  if (prepared.fitness) {
+    const FitnessMeasure& measure = prepared.fitness->definition();
+    report << "  fitness      " << fitnessSpec(*prepared.fitness) << ": ";
+    if (const auto score = prepared.fitness->score(result))
+      report << std::setprecision(3) << *score * measure.displayScale() << " " << measure.unit() << "\n";
+    else
+      report << "not measured\n";
+  }
+  report << "  simulated    " << std::setprecision(3) << result.simulatedTime << " s in " << outcome.steps
          << " steps of " << std::setprecision(2) << settings.timestep * 1000 << " ms\n"
          << "  wall / CPU   " << std::setprecision(3) << wall << " s / " << cpu << " s  (" << std::setprecision(0)
          << (cpu > 0 ? result.simulatedTime / cpu : 0.0) << " simulated s per CPU s)\n";

@@ -10,6 +10,7 @@
 #include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/gait/gait_model.hpp"
 #include "hormodular/numbers.hpp"
+#include "hormodular/robot/fitness.hpp"
 
 namespace hormodular::cli {
 
@@ -92,6 +93,7 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
 }
 
 void RunCli::addSimulateOptionsTo(CLI::App* app) {
+  app->add_option("--fitness", fitness, "Also report the run's score in this fitness: " + fitnessHelp());
   app->add_option("--scenario", scenario,
                   "Timed events (detach, attach, fail, loss, clock; docs/hormones.md); tree protocol")
       ->check(existingFile());
@@ -107,6 +109,14 @@ std::string gaitModelsHelp() {
     for (const auto& column : model->extraColumns()) text += "; " + column.name + ": " + column.rule.describe();
     described.push_back(text + ")");
   }
+  return namesInWords(described);
+}
+
+std::string fitnessHelp() {
+  std::vector<std::string> described;
+  for (const auto& measure : fitnessMeasures().entries())
+    described.push_back(measure->form() + " (" + measure->help() + "; " + measure->unit() +
+                        (measure->lowerIsBetter() ? ", lower is better)" : ")"));
   return namesInWords(described);
 }
 

@@ -32,6 +32,8 @@ struct RunCli : RunRequest {
 // --loss, --duplicate, --latency-ms, --drift-ppm, --random-phase (simulate and discover).
 // The registered gait models for --help: "sinusoid (the thesis' …), cpg (…; K in [0, 20])".
 std::string gaitModelsHelp();
+// The registered fitness measures for --help: "speed (the straight-line …; cm/s)".
+std::string fitnessHelp();
 void addProgramOption(CLI::App* app, bool& firmware);  // --program cpp|firmware
 void addTransportOptions(CLI::App* app, TransportSettings& transport);
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "evolve/algorithms.hpp"
+#include "hormodular/evolve/algorithms.hpp"
 
 #include <pagmo/algorithms/bee_colony.hpp>
 #include <pagmo/algorithms/cmaes.hpp>
@@ -12,47 +12,108 @@ namespace hormodular {
 
 namespace {
 
-struct AlgorithmInfo {
-  const char* name;
-  unsigned minimumPopulation;
-};
-constexpr AlgorithmInfo kAlgorithms[] = {{"de", 5}, {"sade", 7}, {"cmaes", 5}, {"pso_gen", 2}, {"bee_colony", 2}};
-
-}  // namespace
-
-std::vector<std::string> knownAlgorithms() {
-  std::vector<std::string> names;
-  for (const auto& a : kAlgorithms) names.push_back(a.name);
-  return names;
-}
-
-unsigned minimumPopulation(const std::string& algorithm) {
-  for (const auto& a : kAlgorithms)
-    if (algorithm == a.name) return a.minimumPopulation;
-  return 0;
-}
-
-pagmo::algorithm makeAlgorithm(const EvolutionConfig& c, const pagmo::bfe& evaluator) {
-  const unsigned seed = c.seed + 1;  // the population is drawn with `seed`, the algorithm with seed + 1
-  if (c.algorithm == "de") {
+class De final : public EvolutionAlgorithm {
+ public:
+  std::string name() const override { return "de"; }
+  std::string help() const override { return "differential evolution, rand/1/bin, F=1, CR=0.9 (the default)"; }
+  unsigned minimumPopulation() const override { return 5; }
+  pagmo::algorithm make(unsigned seed, const pagmo::bfe& evaluator) const override {
     BatchDe de(1, 1.0, 0.9, seed);
     de.set_bfe(evaluator);
     return pagmo::algorithm(de);
   }
-  if (c.algorithm == "sade") return pagmo::algorithm(pagmo::sade(1, 7, 1, 0, 0, true, seed));
-  if (c.algorithm == "cmaes") return pagmo::algorithm(pagmo::cmaes(1, -1, -1, -1, -1, 0.5, 0, 0, true, true, seed));
-  if (c.algorithm == "pso_gen") {
+  void attachEvaluator(pagmo::algorithm& algorithm, const pagmo::bfe& evaluator) const override {
+    if (auto* de = algorithm.extract<BatchDe>()) de->set_bfe(evaluator);
+  }
+};
+
+class Sade final : public EvolutionAlgorithm {
+ public:
+  std::string name() const override { return "sade"; }
+  std::string help() const override { return "self-adaptive differential evolution (pagmo's sade)"; }
+  unsigned minimumPopulation() const override { return 7; }
+  pagmo::algorithm make(unsigned seed, const pagmo::bfe&) const override {
+    return pagmo::algorithm(pagmo::sade(1, 7, 1, 0, 0, true, seed));
+  }
+};
+
+class Cmaes final : public EvolutionAlgorithm {
+ public:
+  std::string name() const override { return "cmaes"; }
+  std::string help() const override { return "covariance matrix adaptation (pagmo's cmaes, sigma 0.5)"; }
+  unsigned minimumPopulation() const override { return 5; }
+  pagmo::algorithm make(unsigned seed, const pagmo::bfe&) const override {
+    return pagmo::algorithm(pagmo::cmaes(1, -1, -1, -1, -1, 0.5, 0, 0, true, true, seed));
+  }
+};
+
+class PsoGen final : public EvolutionAlgorithm {
+ public:
+  std::string name() const override { return "pso_gen"; }
+  std::string help() const override {
+    return "generational particle swarm (its resumed runs differ: pagmo keeps no velocities)";
+  }
+  unsigned minimumPopulation() const override { return 2; }
+  pagmo::algorithm make(unsigned seed, const pagmo::bfe& evaluator) const override {
     pagmo::pso_gen pso(1, 0.7298, 2.05, 2.05, 0.5, 5, 2, 4, true, seed);
     pso.set_bfe(evaluator);
     return pagmo::algorithm(pso);
   }
-  if (c.algorithm == "bee_colony") return pagmo::algorithm(pagmo::bee_colony(1, 20, seed));
-  throw Error("unknown algorithm \"" + c.algorithm + "\"");
+  void attachEvaluator(pagmo::algorithm& algorithm, const pagmo::bfe& evaluator) const override {
+    if (auto* pso = algorithm.extract<pagmo::pso_gen>()) pso->set_bfe(evaluator);
+  }
+};
+
+class BeeColony final : public EvolutionAlgorithm {
+ public:
+  std::string name() const override { return "bee_colony"; }
+  std::string help() const override { return "artificial bee colony (pagmo's bee_colony, limit 20)"; }
+  unsigned minimumPopulation() const override { return 2; }
+  pagmo::algorithm make(unsigned seed, const pagmo::bfe&) const override {
+    return pagmo::algorithm(pagmo::bee_colony(1, 20, seed));
+  }
+};
+
+EvolutionAlgorithmRegistry& registry() {
+  static EvolutionAlgorithmRegistry algorithms("evolution algorithm");
+  static const bool builtIn = [] {
+    algorithms.add(std::make_shared<De>());
+    algorithms.add(std::make_shared<Sade>());
+    algorithms.add(std::make_shared<Cmaes>());
+    algorithms.add(std::make_shared<PsoGen>());
+    algorithms.add(std::make_shared<BeeColony>());
+    return true;
+  }();
+  (void)builtIn;
+  return algorithms;
 }
 
-void attachEvaluator(pagmo::algorithm& algorithm, const pagmo::bfe& evaluator) {
-  if (auto* de = algorithm.extract<BatchDe>()) de->set_bfe(evaluator);
-  if (auto* pso = algorithm.extract<pagmo::pso_gen>()) pso->set_bfe(evaluator);
+}  // namespace
+
+const EvolutionAlgorithmRegistry& evolutionAlgorithms() {
+  return registry();
+}
+
+void registerEvolutionAlgorithm(std::shared_ptr<const EvolutionAlgorithm> algorithm) {
+  registry().add(std::move(algorithm));
+}
+
+std::vector<std::string> knownAlgorithms() {
+  return evolutionAlgorithms().names();
+}
+
+unsigned minimumPopulation(const std::string& algorithm) {
+  const auto found = evolutionAlgorithms().find(algorithm);
+  return found ? found->minimumPopulation() : 0;
+}
+
+pagmo::algorithm makeAlgorithm(const EvolutionConfig& c, const pagmo::bfe& evaluator) {
+  const unsigned seed = c.seed + 1;  // the population is drawn with `seed`, the algorithm with seed + 1
+  return evolutionAlgorithms().get(c.algorithm, "the algorithm")->make(seed, evaluator);
+}
+
+void attachEvaluator(const EvolutionConfig& c, pagmo::algorithm& algorithm, const pagmo::bfe& evaluator) {
+  evolutionAlgorithms().get(c.algorithm, "the algorithm")->attachEvaluator(algorithm, evaluator);
 }
 
 }  // namespace hormodular

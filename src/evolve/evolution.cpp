@@ -12,8 +12,8 @@
 #include <pagmo/population.hpp>
 #include <sstream>
 
-#include "evolve/algorithms.hpp"
 #include "evolve/run_folder.hpp"
+#include "hormodular/evolve/algorithms.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/keyed_gait.hpp"
 #include "hormodular/numbers.hpp"
@@ -44,12 +44,7 @@ bool parseAggregate(const std::string& text, std::size_t terrains, const std::st
 }
 
 void validateEvolutionConfig(const EvolutionConfig& c) {
-  const unsigned minimum = minimumPopulation(c.algorithm);
-  if (minimum == 0) {
-    std::string list;
-    for (const auto& name : knownAlgorithms()) list += (list.empty() ? "" : ", ") + name;
-    throw Error("unknown algorithm \"" + c.algorithm + "\" (known: " + list + ")");
-  }
+  const unsigned minimum = evolutionAlgorithms().get(c.algorithm)->minimumPopulation();
   if (c.population < minimum)
     throw Error("a population of " + std::to_string(c.population) + " is too small for " + c.algorithm +
                 " (needs at least " + std::to_string(minimum) + ")");
@@ -275,7 +270,7 @@ EvolutionRun EvolutionRun::resume(const fs::path& folder, const pagmo::bfe& eval
     state->lock->removeIfCreated();
     throw;
   }
-  attachEvaluator(state->algorithm, evaluator);
+  attachEvaluator(state->config, state->algorithm, evaluator);
   return EvolutionRun(std::move(state));
 }
 

@@ -9,7 +9,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "evolve/algorithms.hpp"
+#include "hormodular/evolve/algorithms.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/gait_library.hpp"
 #include "hormodular/numbers.hpp"

@@ -20,7 +20,8 @@ const std::vector<EvolveOption>& evolveOptions() {
     };
     add("out resume algorithm population generations eval-time seed bounds protocol gait-model loss duplicate "
         "latency-ms drift-ppm random-phase force physics module settings dt friction torque-limit speed-limit "
-        "position-gain velocity-gain armature contact-time-constant solver-iterations terrain aggregate terrain-seeds",
+        "position-gain velocity-gain armature contact-time-constant solver-iterations terrain aggregate terrain-seeds "
+        "fitness",
         true);
     add("workers mpi no-video", false);
     return all;
@@ -92,6 +93,7 @@ EvolutionConfig evolutionConfig(const EvolveRequest& r, std::uint64_t drawnSeed)
     gaitModels().get(r.gaitModel, named("--gait-model"));
     c.evaluation.gaitModel = r.gaitModel;
   }
+  c.evaluation.fitness = parseFitness(r.fitness, named("--fitness"));
   options::loss().check(r.transport.loss, style);
   options::duplicate().check(r.transport.duplicate, style);
   options::latencyMs().check(r.transport.latencyMs, style);

@@ -35,13 +35,14 @@ struct EvolveRequest {
   std::string algorithm = "de";
   unsigned population = 40;
   unsigned generations = 16;
-  double evaluationTime = 30;         // simulated seconds per evaluation
-  std::optional<std::uint64_t> seed;  // none: drawn (and recorded in run.json)
-  std::string bounds;                 // "A=0:80,O=-45:45,…"; empty: the defaults
-  std::string protocol;               // empty: the tree protocol
-  std::string gaitModel;              // empty: sinusoid
-  TransportSettings transport;        // loss, duplicate, latency, drift, random phase
-  SettingsRequest sim;                // the physics; its terrains are the evaluation's terrain set
+  double evaluationTime = 30;                 // simulated seconds per evaluation
+  std::optional<std::uint64_t> seed;          // none: drawn (and recorded in run.json)
+  std::string bounds;                         // "A=0:80,O=-45:45,…"; empty: the defaults
+  std::string protocol;                       // empty: the tree protocol
+  std::string gaitModel;                      // empty: sinusoid
+  std::string fitness = kDefaultFitnessName;  // "speed", or another registered measure's spec
+  TransportSettings transport;                // loss, duplicate, latency, drift, random phase
+  SettingsRequest sim;                        // the physics; its terrains are the evaluation's terrain set
   std::string aggregate = "mean";
   std::optional<unsigned> terrainSeeds;
   bool force = false;

@@ -70,6 +70,7 @@ app::EvolveRequest evolveRequest(const py::dict& o) {
   r.bounds = text(o, "bounds");
   r.protocol = text(o, "protocol");
   r.gaitModel = text(o, "gait_model");
+  r.fitness = text(o, "fitness");
   r.transport.loss = number(o, "loss");
   r.transport.duplicate = number(o, "duplicate");
   r.transport.latencyMs = number(o, "latency_ms");

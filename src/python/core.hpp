@@ -144,5 +144,6 @@ void bindHormones(py::module_& m);             // hormones.cpp
 void bindRequests(py::module_& m);             // requests.cpp: simulate, discover, render
 void bindSimulation(py::module_& m);           // simulation.cpp: Stepper
 void bindBatchesAndEvolution(py::module_& m);  // batches_and_evolution.cpp
+void bindRegistries(py::module_& m);           // registry_bindings.cpp: names, help, plugins
 
 }  // namespace hormodular::python

@@ -20,6 +20,7 @@ PYBIND11_MODULE(_core, m) {
   bindSimulation(m);
   bindRequests(m);
   bindBatchesAndEvolution(m);
+  bindRegistries(m);
   m.attr("version") = HORMODULAR_VERSION;
   m.attr("study_schema_version") = hormodular::study::kSchemaVersion;  // hormodular.load_study reads up to this one
   bindStudy(m, [](std::atomic<bool>& stop, const std::function<void()>& work) {

@@ -42,6 +42,7 @@ app::RunRequest runRequest(const RobotHandlePtr& robot, const py::dict& o) {
   r.frequency = optionalNumber(o, "frequency");
   r.protocol = text(o, "protocol");
   r.gaitModel = text(o, "gait_model");
+  r.fitness = text(o, "fitness");
   r.noDefaultGait = !flag(o, "default_gait");
   r.transport = transportOf(o);
   r.transport.threads = flag(o, "threads");

@@ -637,7 +637,7 @@ TEST(CliEvolve, BadInputIsAClearError) {
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.out.find("bounds: A min 60 is greater than max 10"), std::string::npos) << r.out;
   r = run("evolve " + robot + " --out " + out + " --algorithm nelder-mead");
-  EXPECT_NE(r.out.find("unknown algorithm"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("is not an evolution algorithm (known: "), std::string::npos) << r.out;
   r = run("evolve " + robot + " --out " + out + " --population 3");
   EXPECT_NE(r.out.find("too small for de"), std::string::npos) << r.out;
   EXPECT_FALSE(std::filesystem::exists(out));

@@ -344,9 +344,10 @@ TEST(Evolution, BadInputIsRefusedAndNothingIsOverwritten) {
   const pagmo::bfe one(ThreadEvaluator{1});
   EvolutionConfig c = small();
   c.algorithm = "simplex";
-  EXPECT_NE(
-      errorOf([&] { EvolutionRun::create(scratch("x"), robot, c, false, one); }).find("unknown algorithm \"simplex\""),
-      std::string::npos);
+  EXPECT_NE(errorOf([&] {
+              EvolutionRun::create(scratch("x"), robot, c, false, one);
+            }).find("\"simplex\" is not an evolution algorithm (known: bee_colony, cmaes, de, pso_gen or sade)"),
+            std::string::npos);
   c = small();
   c.algorithm = "sade";
   c.population = 5;

@@ -52,6 +52,7 @@ OPTIONS = [
     ("--terrain", "terrain"),
     ("--aggregate", "aggregate"),
     ("--terrain-seeds", "terrain_seeds"),
+    ("--fitness", "fitness"),
 ]
 ONE_FACE_ONLY = {
     "--mpi": "MPI ranks are processes mpirun starts, each running the CLI's evolve",

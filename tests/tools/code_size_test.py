@@ -53,11 +53,9 @@ with tempfile.TemporaryDirectory() as root:
     write(root, "src/core/big.txt", "line\n" * 600)
     write(root, "firmware/module/module.c", "\n" * 700 + function("void setup(void)", 10))
     write(root, "tests/core/long_test.cpp", function("void longTest()", 300))
-    write(root, "src/python/module.cpp", function("void bindEverything()", 150) + "\n" * 700)
     clean = check(root)
     assert clean.returncode == 0, clean.stdout + clean.stderr
     assert "0 over the limits" in clean.stdout, clean.stdout
-    assert "allowed for now (issue 40): src/python/module.cpp" in clean.stdout, clean.stdout
 
     # One line more in each: the method, the free function, the C function and the file.
     write(root, "src/core/thing.cpp", tricky.replace("    a_ += 1;\n", "    a_ += 1;\n    a_ += 1;\n", 1)
@@ -72,16 +70,15 @@ with tempfile.TemporaryDirectory() as root:
     assert "src/core/thing.cpp:226: function cFunction is 101 lines" in long.stderr, long.stderr
     assert "4 over the limits" in long.stdout, long.stdout
 
-    # The allowance is for src/python/ and prepareRun only: the same function elsewhere fails.
+    # No file or function is allowed: the Python module and prepareRun, once allowed, are held too.
     os.remove(os.path.join(root, "src/core/big.txt"))
     write(root, "src/core/thing.cpp", "")
-    write(root, "src/app/run_setup.cpp", function("RunSetup prepareRun(const Request& request)", 150)
-                                         + function("RunSetup prepareOther(const Request& request)", 150))
-    write(root, "src/app/python.cpp", function("void bindEverything()", 150))
-    elsewhere = check(root)
-    assert elsewhere.returncode == 1, elsewhere.stdout + elsewhere.stderr
-    assert "allowed for now (issue 40): src/app/run_setup.cpp:1: prepareRun is 152 lines" in elsewhere.stdout, elsewhere.stdout
-    assert "src/app/run_setup.cpp:153: function prepareOther is 152 lines" in elsewhere.stderr, elsewhere.stderr
-    assert "src/app/python.cpp:1: function bindEverything is 152 lines" in elsewhere.stderr, elsewhere.stderr
-    assert "2 over the limits" in elsewhere.stdout, elsewhere.stdout
+    write(root, "src/app/run_setup.cpp", function("RunSetup prepareRun(const Request& request)", 150))
+    write(root, "src/python/module.cpp", function("void bindEverything()", 150) + "\n" * 700)
+    held = check(root)
+    assert held.returncode == 1, held.stdout + held.stderr
+    assert "src/app/run_setup.cpp:1: function prepareRun is 152 lines" in held.stderr, held.stderr
+    assert "src/python/module.cpp:1: function bindEverything is 152 lines" in held.stderr, held.stderr
+    assert "src/python/module.cpp: 852 lines (at most 600" in held.stderr, held.stderr
+    assert "3 over the limits" in held.stdout, held.stdout
 print("ok")

@@ -20,7 +20,7 @@ struct RunResult;
 
 // What a run measured, for a fitness.
 struct RunMeasures {
-  double seconds = 0;                   // simulated
+  double seconds = 0;                    // simulated
   std::array<double, 3> start{}, end{};  // the centre of mass at the start and the end, m (world)
 };
 

@@ -11,7 +11,7 @@ options and their ranges are the CLI's (``comm_period`` is ``--comm-period``); a
 raises ``TypeError``, a bad value :class:`Error` (a ``ValueError``) with the CLI's message. The Python guide: docs/python.md.
 """
 # The package's face: each concern is a module of its own (robots, settings, reports, programs,
-# runs, simulation, genotypes, evolution, studies); __all__ is the public API, typed in __init__.pyi
+# runs, simulation, genotypes, evolution, studies, registries); __all__ is the public API, typed in __init__.pyi
 # (tests/python/test_stub.py keeps the two the same).
 from . import _core
 from ._core import (Connector, CustomHormone, Error, HeadHormone, Hormone, HormoneList, LegHormone, ModuleClock,
@@ -20,6 +20,8 @@ from ._core import (Connector, CustomHormone, Error, HeadHormone, Hormone, Hormo
 from .evolution import evaluate, evolve
 from .genotypes import default_bounds, genotype_dimension, load_genotype, save_genotype
 from .programs import ModuleProgram, local_id_of, read_ping_links
+from .registries import (_load_environment_plugins, fitness_measures, gait_models, load_plugin, loaded_plugins,
+                         protocols, terrain_kinds)
 from .reports import HORMONE_DTYPE, DiscoveryReport, ModuleStatus, RenderReport, Role, SimulationReport
 from .robots import Connection, Module, Robot, RobotBuilder, load_robot, random_tree, snake
 from .runs import discover, render, simulate
@@ -33,6 +35,8 @@ __all__ = ["Error", "Robot", "RobotBuilder", "Module", "Connection", "snake", "r
            "save_genotype", "genotype_dimension", "read_ping_links", "local_id_of", "Connector", "Hormone",
            "HormoneList", "Port", "Ports", "ModuleClock", "ModuleSensors", "Tick", "Sensors", "PingHormone",
            "LegHormone", "HeadHormone", "SubtreeHormone", "TreeHeadHormone", "PhaseHormone", "CustomHormone",
-           "HORMONE_DTYPE", "StudyTables", "load_study", "study", "load_genotype", "__version__"]
+           "HORMONE_DTYPE", "StudyTables", "load_study", "study", "load_genotype", "gait_models", "terrain_kinds",
+           "fitness_measures", "protocols", "load_plugin", "loaded_plugins", "__version__"]
 __version__ = _core.version
+_load_environment_plugins()  # HORMODULAR_PLUGINS, as the CLI reads it
 

@@ -32,7 +32,7 @@ def evaluate(robot, genotypes, eval_time=30.0, workers=1, settings=None, terrain
 def evolve(robot=None, out=None, *, resume=None, algorithm="de", population=40, generations=16, eval_time=30.0,
            seed=1, workers=1, protocol="tree", bounds=None, force=False, progress=None, gait_model="sinusoid",
            loss=0.0, duplicate=0.0, latency_ms=0.0, drift_ppm=0.0, random_phase=False, settings=None, terrain=None,
-           aggregate="mean", terrain_seeds=None):
+           aggregate="mean", terrain_seeds=None, fitness="speed"):
     """Evolves a gait into the run folder ``out`` (as ``hormodular evolve``, whose options these
     are: log, checkpoint, gait tables keyed for the protocol). ``progress(record)`` is called after
     every generation with a dict: generation, evaluations, best_cm_s, median_cm_s, mean_cm_s,
@@ -44,7 +44,8 @@ def evolve(robot=None, out=None, *, resume=None, algorithm="de", population=40, 
     the run from its last generation, with only ``workers`` and ``progress`` of its own (and
     ``robot``, where the robot file is now). ``terrain``: a spec or a list of them (every candidate
     walks on each; fitness the mean, or ``aggregate="min"``), ``terrain_seeds=K`` draws K grounds of
-    each rough one. Returns a dict: ``folder``, ``best_speed_cm_s``, ``generations``,
+    each rough one. ``fitness``: what a candidate is worth, a registered measure's spec
+    (``hormodular.fitness_measures()``; default ``"speed"``). Returns a dict: ``folder``, ``best_speed_cm_s``, ``generations``,
     ``evaluations``, ``best_genotype`` (its genes as an array, the folder's best.genotype: per
     module A O Φ and the gait model's columns, then f), ``log`` and ``files`` (what the folder
     holds). The CLI's pictures are not drawn: ``hormodular plot DIR -o DIR`` draws fitness.png,
@@ -63,7 +64,8 @@ def evolve(robot=None, out=None, *, resume=None, algorithm="de", population=40, 
     options = dict(algorithm=algorithm, population=population, generations=generations, eval_time=eval_time,
                    seed=seed, protocol=protocol, bounds=bounds, force=force, gait_model=gait_model, loss=loss,
                    duplicate=duplicate, latency_ms=latency_ms, drift_ppm=drift_ppm, random_phase=random_phase,
-                   settings=settings, terrain=terrain, aggregate=aggregate, terrain_seeds=terrain_seeds)
+                   settings=settings, terrain=terrain, aggregate=aggregate, terrain_seeds=terrain_seeds,
+                   fitness=fitness)
     defaults = inspect.signature(evolve).parameters
     changed = [name for name, value in options.items() if value is not defaults[name].default
                and (type(value) is not type(defaults[name].default) or value != defaults[name].default)]

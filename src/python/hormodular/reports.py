@@ -71,6 +71,7 @@ class SimulationReport:
     events: tuple = ()
     transport: Optional[dict] = None
     phase_locking: Optional[dict] = None
+    fitness: Optional[dict] = None
     wall_time_s: float = field(default=0.0, repr=False)
     cpu_time_s: float = field(default=0.0, repr=False)
     sim_seconds_per_cpu_second: float = field(default=0.0, repr=False)

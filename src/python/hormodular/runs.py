@@ -30,7 +30,8 @@ def _run_options(robot, genotype, controller, program, settings, terrain, option
 def simulate(robot, genotype=None, *, controller=None, program=None, gaits=None, time=30.0, sample_period=0.01,
              settings=None, comm_period=0.1, control_period=None, protocol=None, gait_model=None, default_gait=True,
              imu_noise=0.0, seed=1, frequency=None, loss=0.0, duplicate=0.0, latency_ms=0.0, drift_ppm=0.0,
-             random_phase=False, threads=False, scenario=None, trace=False, terrain=None, emulate_modules=False):
+             random_phase=False, threads=False, scenario=None, trace=False, terrain=None, emulate_modules=False,
+             fitness=None):
     """Simulates the robot in MuJoCo and returns a :class:`SimulationReport`.
 
     What drives the joints:
@@ -52,7 +53,8 @@ def simulate(robot, genotype=None, *, controller=None, program=None, gaits=None,
     ``seed``, ``frequency`` (Hz, for genotype files without one), the concurrent transport
     (``loss``, ``duplicate``, ``latency_ms``, ``drift_ppm``, ``random_phase``), ``threads``,
     ``scenario`` (a file), ``terrain`` (a spec: "slope:10", "rough:0.02:0.25:7", …;
-    docs/terrain.md). ``sample_period=None`` skips the trajectory; ``trace=True`` keeps every
+    docs/terrain.md), ``fitness`` (a measure's spec: the report's ``fitness`` gives the run's score
+    in it; ``hormodular.fitness_measures()``). ``sample_period=None`` skips the trajectory; ``trace=True`` keeps every
     hormone delivered. Ctrl-C stops it within a second (KeyboardInterrupt).
     """
     robot = _robot(robot)
@@ -60,7 +62,8 @@ def simulate(robot, genotype=None, *, controller=None, program=None, gaits=None,
         gaits=gaits, time=time, sample_period=sample_period, comm_period=comm_period, control_period=control_period,
         protocol=protocol, gait_model=gait_model, default_gait=default_gait, imu_noise=imu_noise, seed=seed,
         frequency=frequency, loss=loss, duplicate=duplicate, latency_ms=latency_ms, drift_ppm=drift_ppm,
-        random_phase=random_phase, threads=threads, scenario=scenario, trace=trace, emulate_modules=emulate_modules))
+        random_phase=random_phase, threads=threads, scenario=scenario, trace=trace, emulate_modules=emulate_modules,
+        fitness=fitness))
     run = _core.simulate(robot._handle, options)
     _warn(run["notes"])
     report = run["report"]
