@@ -34,8 +34,9 @@ struct SpecParameter {
 };
 // The fields after a spec's name as the parameters' numbers (defaults filled in); throws Error
 // naming `what`: ""slope:x" is not of the form slope:DEG[:AZIMUTH_DEG]", "the slope nan is …".
-std::vector<double> parseSpecNumbers(const std::vector<std::string>& fields, const std::vector<SpecParameter>& parameters,
-                                     const std::string& spec, const std::string& form, const std::string& what);
+std::vector<double> parseSpecNumbers(const std::vector<std::string>& fields,
+                                     const std::vector<SpecParameter>& parameters, const std::string& spec,
+                                     const std::string& form, const std::string& what);
 // The numbers ":"-joined, trailing defaults left out.
 std::string specNumbersText(const std::vector<double>& numbers, const std::vector<SpecParameter>& parameters);
 // "a:b:c" → {"a", "b", "c"} ("a:" → {"a", ""}).

@@ -126,6 +126,35 @@ void printEmulatedModules(const PreparedRun& run, const SimulationOutcome& outco
          << " x (simulated seconds per wall second, physics and MCUs)\n";
 }
 
+// The run's numbers after what drove it: ground, distance, speed, fitness, time, outputs.
+void printRunNumbers(const SimulateArgs& args, const PreparedRun& prepared, const SimulationOutcome& outcome,
+                     std::ostream& report) {
+  const SimulationSettings& settings = prepared.settings;
+  const RunResult& result = outcome.result;
+  const double wall = outcome.wallSeconds, cpu = outcome.cpuSeconds;
+  const double distance = result.distance.value_or(0);
+  const double speedCm = 100.0 * result.speed.value_or(0);
+  if (!settings.terrain.flat())
+    report << "  terrain      " << terrainSpec(settings.terrain) << "; the centre climbed " << std::setprecision(4)
+           << result.climb.value_or(0) << " m\n";
+  report << "  distance     " << std::setprecision(4) << distance << " m\n"
+         << "  speed        " << std::setprecision(3) << speedCm << " cm/s\n";
+  if (prepared.fitness) {
+    const FitnessMeasure& measure = prepared.fitness->definition();
+    report << "  fitness      " << fitnessSpec(*prepared.fitness) << ": ";
+    if (const auto score = prepared.fitness->score(result))
+      report << std::setprecision(3) << *score * measure.displayScale() << " " << measure.unit() << "\n";
+    else
+      report << "not measured\n";
+  }
+  report << "  simulated    " << std::setprecision(3) << result.simulatedTime << " s in " << outcome.steps
+         << " steps of " << std::setprecision(2) << settings.timestep * 1000 << " ms\n"
+         << "  wall / CPU   " << std::setprecision(3) << wall << " s / " << cpu << " s  (" << std::setprecision(0)
+         << (cpu > 0 ? result.simulatedTime / cpu : 0.0) << " simulated s per CPU s)\n";
+  if (!args.trajectory.empty()) report << "  trajectory   " << args.trajectory << "\n";
+  if (!args.traceHormones.empty()) report << "  hormones     " << args.traceHormones << "\n";
+}
+
 void simulate(const SimulateArgs& args) {
   // Outputs are checked before the run, written after it.
   std::optional<OutputFile> trajectoryFile, traceFile;
@@ -149,7 +178,6 @@ void simulate(const SimulateArgs& args) {
   refuseOutputOverInput(prepared, args.traceHormones);
   const LoadedRobot& loaded = prepared.loaded;
   const RobotDescription& robot = *loaded.robot;
-  const SimulationSettings& settings = prepared.settings;
   const RunOptions& options = prepared.options;
   HormoneController* hormones = prepared.hormones;
   std::ostringstream trace;
@@ -165,11 +193,6 @@ void simulate(const SimulateArgs& args) {
       runSimulation(prepared, trajectoryFile ? std::optional(args.samplePeriod) : std::nullopt);
   if (trajectoryFile) trajectoryFile->write(trajectoryCsv(*outcome.trajectory));
   if (traceFile) traceFile->write(trace.str());
-  const RunResult& result = outcome.result;
-  const double wall = outcome.wallSeconds, cpu = outcome.cpuSeconds;
-
-  const double distance = result.distance.value_or(0);
-  const double speedCm = 100.0 * result.speed.value_or(0);
   const std::string unrecognised = prepared.unrecognisedMessage();
 
   if (args.json) {
@@ -213,25 +236,7 @@ void simulate(const SimulateArgs& args) {
   } else {
     report << robot.name() << ", " << prepared.description << "\n";
   }
-  if (!settings.terrain.flat())
-    report << "  terrain      " << terrainSpec(settings.terrain) << "; the centre climbed " << std::setprecision(4)
-           << result.climb.value_or(0) << " m\n";
-  report << "  distance     " << std::setprecision(4) << distance << " m\n"
-         << "  speed        " << std::setprecision(3) << speedCm << " cm/s\n";
-  if (prepared.fitness) {
-    const FitnessMeasure& measure = prepared.fitness->definition();
-    report << "  fitness      " << fitnessSpec(*prepared.fitness) << ": ";
-    if (const auto score = prepared.fitness->score(result))
-      report << std::setprecision(3) << *score * measure.displayScale() << " " << measure.unit() << "\n";
-    else
-      report << "not measured\n";
-  }
-  report << "  simulated    " << std::setprecision(3) << result.simulatedTime << " s in " << outcome.steps
-         << " steps of " << std::setprecision(2) << settings.timestep * 1000 << " ms\n"
-         << "  wall / CPU   " << std::setprecision(3) << wall << " s / " << cpu << " s  (" << std::setprecision(0)
-         << (cpu > 0 ? result.simulatedTime / cpu : 0.0) << " simulated s per CPU s)\n";
-  if (trajectoryFile) report << "  trajectory   " << args.trajectory << "\n";
-  if (!args.traceHormones.empty()) report << "  hormones     " << args.traceHormones << "\n";
+  printRunNumbers(args, prepared, outcome, report);
 }
 
 }  // namespace

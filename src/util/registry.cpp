@@ -38,8 +38,9 @@ double specNumber(const std::string& token, const NumberRule& rule, const std::s
 
 }  // namespace
 
-std::vector<double> parseSpecNumbers(const std::vector<std::string>& fields, const std::vector<SpecParameter>& parameters,
-                                     const std::string& spec, const std::string& form, const std::string& what) {
+std::vector<double> parseSpecNumbers(const std::vector<std::string>& fields,
+                                     const std::vector<SpecParameter>& parameters, const std::string& spec,
+                                     const std::string& form, const std::string& what) {
   const auto required = static_cast<size_t>(std::count_if(
       parameters.begin(), parameters.end(), [](const SpecParameter& p) { return !p.defaultValue.has_value(); }));
   if (fields.size() < required || fields.size() > parameters.size())

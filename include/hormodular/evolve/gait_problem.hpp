@@ -40,9 +40,8 @@ struct EvaluationSetup {
     const auto& a = transport;
     const auto& b = o.transport;
     return gaitModel == o.gaitModel && terrains == o.terrains && aggregateMin == o.aggregateMin &&
-           fitness == o.fitness && a.loss == b.loss &&
-           a.duplicate == b.duplicate && a.latencyMs == b.latencyMs && a.driftPpm == b.driftPpm &&
-           a.randomPhase == b.randomPhase && a.commPeriod == b.commPeriod;
+           fitness == o.fitness && a.loss == b.loss && a.duplicate == b.duplicate && a.latencyMs == b.latencyMs &&
+           a.driftPpm == b.driftPpm && a.randomPhase == b.randomPhase && a.commPeriod == b.commPeriod;
   }
   template <class Archive>
   void serialize(Archive& ar, unsigned) {

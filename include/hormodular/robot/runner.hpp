@@ -66,9 +66,9 @@ struct RunResult {
   double simulatedTime = 0;
   long controlSteps = 0;
   long communicationSteps = 0;
-  std::optional<double> distance;  // m
-  std::optional<double> speed;     // m/s: distance / simulated time (docs/spec.md §6 fitness)
-  std::optional<double> climb;     // m: height gained by the centre
+  std::optional<double> distance;       // m
+  std::optional<double> speed;          // m/s: distance / simulated time (docs/spec.md §6 fitness)
+  std::optional<double> climb;          // m: height gained by the centre
   std::optional<RunMeasures> measures;  // where the centre started and ended (for a fitness)
 };
 

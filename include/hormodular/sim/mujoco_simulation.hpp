@@ -56,7 +56,7 @@ class MujocoSimulation final : public RobotBackend {
   // Advances exactly `steps` physics steps.
   void step(long steps);
   long stepCount() const { return steps_; }
-  std::array<double, 3> centre() const;      // centre of mass of the whole robot
+  std::array<double, 3> centre() const;  // centre of mass of the whole robot
   std::optional<std::array<std::array<double, 3>, 2>> centreStartAndNow() const override {
     return std::array<std::array<double, 3>, 2>{start_, centre()};
   }
