@@ -50,7 +50,7 @@ hormodular_test(hormone_tests hormones/protocol_test.cpp hormones/isolation_test
   hormones/tree_protocol_test.cpp hormones/reconfiguration_test.cpp hormones/cpg_test.cpp
   hormones/firmware_program_test.cpp hormones/transport_test.cpp)
 target_link_libraries(hormone_tests PRIVATE hormodular::module_firmware)
-hormodular_test(evolve_tests evolve/evolve_test.cpp evolve/protocol_registry_test.cpp)
+hormodular_test(evolve_tests evolve/evolve_test.cpp evolve/protocol_registry_test.cpp evolve/algorithm_registry_test.cpp)
 hormodular_test(viz_tests viz/render_test.cpp viz/mesh_render_test.cpp)
 
 add_test(NAME layering_check_fails_on_an_upward_include

@@ -21,6 +21,8 @@ namespace hormodular {
 
 // "a, b or c"
 std::string namesInWords(const std::vector<std::string>& names);
+// "a gait model", "an evolution algorithm"
+std::string withArticle(const std::string& what);
 // Refuses a name a user could not type as one word of a command line.
 void requireRegistrableName(const std::string& name, const std::string& what);
 
@@ -54,14 +56,15 @@ class Registry {
       : what_(std::move(what)), check_(std::move(check)) {}
 
   void add(Pointer entry) {
-    if (!entry) throw Error("registering a " + what_ + ": the entry is null");
+    if (!entry) throw Error("registering " + withArticle(what_) + ": the entry is null");
     const std::string name = entry->name();
     requireRegistrableName(name, what_);
     if (entry->help().empty()) throw Error("registering the " + what_ + " \"" + name + "\": it has no help text");
     if (check_) check_(*entry);
     const std::lock_guard lock(mutex_);
     if (entries_.count(name) != 0)
-      throw Error("registering the " + what_ + " \"" + name + "\": a " + what_ + " of that name is registered already");
+      throw Error("registering the " + what_ + " \"" + name + "\": " + withArticle(what_) +
+                  " of that name is registered already");
     entries_.emplace(name, std::move(entry));
   }
   Pointer find(const std::string& name) const {
@@ -72,7 +75,7 @@ class Registry {
   // Throws Error: "`context`: "name" is not a gait model (known: a, b or c)".
   Pointer get(const std::string& name, const std::string& context = {}) const {
     if (auto entry = find(name)) return entry;
-    throw Error((context.empty() ? "" : context + ": ") + "\"" + name + "\" is not a " + what_ +
+    throw Error((context.empty() ? "" : context + ": ") + "\"" + name + "\" is not " + withArticle(what_) +
                 " (known: " + namesText() + ")");
   }
   bool contains(const std::string& name) const { return find(name) != nullptr; }

@@ -12,8 +12,12 @@ std::string namesInWords(const std::vector<std::string>& names) {
   return text;
 }
 
+std::string withArticle(const std::string& what) {
+  return (!what.empty() && std::string("aeiou").find(what[0]) != std::string::npos ? "an " : "a ") + what;
+}
+
 void requireRegistrableName(const std::string& name, const std::string& what) {
-  if (name.empty()) throw Error("registering a " + what + ": its name is empty");
+  if (name.empty()) throw Error("registering " + withArticle(what) + ": its name is empty");
   if (name.find_first_of(" \t\r\n:,=") != std::string::npos)
     throw Error("registering the " + what + " \"" + name + "\": a name is one word without blanks, ':', ',' or '='");
 }

@@ -346,7 +346,7 @@ TEST(Evolution, BadInputIsRefusedAndNothingIsOverwritten) {
   c.algorithm = "simplex";
   EXPECT_NE(errorOf([&] {
               EvolutionRun::create(scratch("x"), robot, c, false, one);
-            }).find("\"simplex\" is not an evolution algorithm (known: bee_colony, cmaes, de, pso_gen or sade)"),
+            }).find("\"simplex\" is not an evolution algorithm (known: bee_colony, cmaes, de"),
             std::string::npos);
   c = small();
   c.algorithm = "sade";

@@ -292,6 +292,8 @@ def test_the_python_guide_runs():
     assert re.search(r"frame \(120, 160, 3\) uint8", out), out
     assert "time: -1 is out of range" in out and "frcition" in out, out
     assert 'bad.genotype:2: "x" is not a number' in out, out  # load_genotype names the file and line
+    assert "gait models: ['cpg', 'cpg-feedback', 'sinusoid']" in out, out  # the registries
+    assert "slope's form: slope:DEG[:AZIMUTH_DEG]" in out and re.search(r"fitness speed: \d+\.\d\d cm/s", out), out
     finished = re.findall(r"^run (\d)/4: multidof-7-tripod/(\S+)/flat seed (\d) \d+\.\d\d cm/s$", out, re.M)
     assert finished == [("1", "sinusoid", "1"), ("2", "sinusoid", "2"), ("3", "cpg", "1"), ("4", "cpg", "2")], out
     medians = re.search(r"^gait_model\ncpg +(\d+\.\d+)\nsinusoid +(\d+\.\d+)$", out, re.M)  # to_pandas()

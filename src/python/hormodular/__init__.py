@@ -14,13 +14,16 @@ raises ``TypeError``, a bad value :class:`Error` (a ``ValueError``) with the CLI
 # runs, simulation, genotypes, evolution, studies, registries); __all__ is the public API, typed in __init__.pyi
 # (tests/python/test_stub.py keeps the two the same).
 from . import _core
+from .registries import _load_environment_plugins
+
+_load_environment_plugins()  # HORMODULAR_PLUGINS, as the CLI reads it, before the docstrings name the kinds
 from ._core import (Connector, CustomHormone, Error, HeadHormone, Hormone, HormoneList, LegHormone, ModuleClock,
                     ModuleSensors, PhaseHormone, PingHormone, Port, Ports, Sensors, SubtreeHormone, Tick,
                     TreeHeadHormone)
 from .evolution import evaluate, evolve
 from .genotypes import default_bounds, genotype_dimension, load_genotype, save_genotype
 from .programs import ModuleProgram, local_id_of, read_ping_links
-from .registries import (_load_environment_plugins, fitness_measures, gait_models, load_plugin, loaded_plugins,
+from .registries import (fitness_measures, gait_models, load_plugin, loaded_plugins,
                          protocols, terrain_kinds)
 from .reports import HORMONE_DTYPE, DiscoveryReport, ModuleStatus, RenderReport, Role, SimulationReport
 from .robots import Connection, Module, Robot, RobotBuilder, load_robot, random_tree, snake
@@ -38,5 +41,4 @@ __all__ = ["Error", "Robot", "RobotBuilder", "Module", "Connection", "snake", "r
            "HORMONE_DTYPE", "StudyTables", "load_study", "study", "load_genotype", "gait_models", "terrain_kinds",
            "fitness_measures", "protocols", "load_plugin", "loaded_plugins", "__version__"]
 __version__ = _core.version
-_load_environment_plugins()  # HORMODULAR_PLUGINS, as the CLI reads it
 

@@ -43,6 +43,19 @@ def loaded_plugins():
     return list(_core.loaded_plugins())
 
 
+def _with_registry_names(function):
+    """Fills a docstring's {gait_models}, {protocols}, {terrain_kinds} and {fitness_measures} with
+    the registries' names at import (``hormodular.gait_models()`` and the others list them later,
+    a plugin's too)."""
+    names = {"gait_models": gait_models(), "protocols": protocols(), "terrain_kinds": terrain_kinds(),
+             "fitness_measures": fitness_measures()}
+    doc = function.__doc__ or ""
+    for key, entries in names.items():
+        doc = doc.replace("{" + key + "}", ", ".join(f'"{name}"' for name in entries))
+    function.__doc__ = doc
+    return function
+
+
 def _load_environment_plugins():
     if os.environ.get("HORMODULAR_PLUGINS"):
         try:

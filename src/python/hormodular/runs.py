@@ -8,6 +8,7 @@ import numpy as np
 from . import _core
 from ._values import _known, _path, _warn
 from .genotypes import _genotype_text
+from .registries import _with_registry_names
 from .reports import HORMONE_DTYPE, DiscoveryReport, ModuleStatus, RenderReport, SimulationReport
 from .robots import _robot
 from .settings import _settings_dict
@@ -27,6 +28,7 @@ def _run_options(robot, genotype, controller, program, settings, terrain, option
     return options
 
 
+@_with_registry_names
 def simulate(robot, genotype=None, *, controller=None, program=None, gaits=None, time=30.0, sample_period=0.01,
              settings=None, comm_period=0.1, control_period=None, protocol=None, gait_model=None, default_gait=True,
              imu_noise=0.0, seed=1, frequency=None, loss=0.0, duplicate=0.0, latency_ms=0.0, drift_ppm=0.0,
@@ -49,12 +51,12 @@ def simulate(robot, genotype=None, *, controller=None, program=None, gaits=None,
       module firmware (``--emulate-modules``; ``report.report["emulated"]`` says what they found).
 
     The others are the CLI's options: ``time`` (s), ``comm_period``, ``control_period``,
-    ``protocol`` ("thesis", "tree"), ``gait_model`` ("sinusoid", "cpg"), ``imu_noise`` (degrees),
+    ``protocol`` ({protocols}), ``gait_model`` ({gait_models}), ``imu_noise`` (degrees),
     ``seed``, ``frequency`` (Hz, for genotype files without one), the concurrent transport
     (``loss``, ``duplicate``, ``latency_ms``, ``drift_ppm``, ``random_phase``), ``threads``,
     ``scenario`` (a file), ``terrain`` (a spec: "slope:10", "rough:0.02:0.25:7", …;
-    docs/terrain.md), ``fitness`` (a measure's spec: the report's ``fitness`` gives the run's score
-    in it; ``hormodular.fitness_measures()``). ``sample_period=None`` skips the trajectory; ``trace=True`` keeps every
+    docs/terrain.md; the kinds: {terrain_kinds}), ``fitness`` (a measure's spec: the report's ``fitness`` gives the run's score
+    in it; one of {fitness_measures}, ``hormodular.fitness_measures()``). ``sample_period=None`` skips the trajectory; ``trace=True`` keeps every
     hormone delivered. Ctrl-C stops it within a second (KeyboardInterrupt).
     """
     robot = _robot(robot)
