@@ -71,11 +71,7 @@ app::EvolveRequest evolveRequest(const py::dict& o) {
   r.protocol = text(o, "protocol");
   r.gaitModel = text(o, "gait_model");
   r.fitness = text(o, "fitness");
-  r.transport.loss = number(o, "loss");
-  r.transport.duplicate = number(o, "duplicate");
-  r.transport.latencyMs = number(o, "latency_ms");
-  r.transport.driftPpm = number(o, "drift_ppm");
-  r.transport.randomPhase = flag(o, "random_phase");
+  r.transport = transportOf(o);
   r.sim.style = OptionStyle::Python;
   r.sim.given = settingsOf(o["settings"]);
   r.sim.terrains = o["terrains"].cast<std::vector<std::string>>();

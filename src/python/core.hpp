@@ -55,6 +55,8 @@ double number(const py::dict& o, const char* key);
 std::optional<double> optionalNumber(const py::dict& o, const char* key);
 bool flag(const py::dict& o, const char* key);
 std::string text(const py::dict& o, const char* key);
+// loss, duplicate, latency_ms, drift_ppm, random_phase (checked by the request's own rules).
+TransportSettings transportOf(const py::dict& o);
 std::uint64_t seedOf(const py::dict& o, const char* key);
 int wholeNumber(py::handle value, const std::string& where, double low, double high);
 std::vector<std::string> notesText(const Diagnostics& notes);

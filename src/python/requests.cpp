@@ -10,16 +10,7 @@
 #include "python/core.hpp"
 
 namespace hormodular::python {
-namespace {
 
-// o["gaits"] as a folder that exists; "" for None.
-std::string gaitFolder(const py::dict& o) {
-  const std::string path = text(o, "gaits");
-  if (!path.empty() && !std::filesystem::is_directory(path)) throw Error({path, 0}, "gaits: no such gait folder");
-  return path;
-}
-
-// loss, duplicate, latency_ms, drift_ppm, random_phase (checked by the request's own rules).
 TransportSettings transportOf(const py::dict& o) {
   TransportSettings t;
   t.loss = number(o, "loss");
@@ -28,6 +19,15 @@ TransportSettings transportOf(const py::dict& o) {
   t.driftPpm = number(o, "drift_ppm");
   t.randomPhase = flag(o, "random_phase");
   return t;
+}
+
+namespace {
+
+// o["gaits"] as a folder that exists; "" for None.
+std::string gaitFolder(const py::dict& o) {
+  const std::string path = text(o, "gaits");
+  if (!path.empty() && !std::filesystem::is_directory(path)) throw Error({path, 0}, "gaits: no such gait folder");
+  return path;
 }
 
 app::RunRequest runRequest(const RobotHandlePtr& robot, const py::dict& o) {
