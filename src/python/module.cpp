@@ -4,6 +4,7 @@
 // Python's names); reports come back as Python objects. Long calls release the GIL and look for
 // Ctrl-C themselves; Python code a run calls (a controller, a module program) takes the GIL back.
 // Each part of the module is bound by the file of its concern (python/core.hpp lists them).
+#include "hormodular/robot/timing.hpp"
 #include "python/core.hpp"
 #include "python/study_bindings.hpp"
 #include "study/study_schema.hpp"
@@ -22,6 +23,7 @@ PYBIND11_MODULE(_core, m) {
   bindBatchesAndEvolution(m);
   bindRegistries(m);
   m.attr("version") = HORMODULAR_VERSION;
+  m.attr("default_comm_period") = hormodular::kDefaultCommunicationPeriod;  // s: robot/timing.hpp's, one place
   m.attr("study_schema_version") = hormodular::study::kSchemaVersion;  // hormodular.load_study reads up to this one
   bindStudy(m, [](std::atomic<bool>& stop, const std::function<void()>& work) {
     interruptible(stop, [&] {

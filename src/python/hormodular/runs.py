@@ -30,10 +30,10 @@ def _run_options(robot, genotype, controller, program, settings, terrain, option
 
 @_with_registry_names
 def simulate(robot, genotype=None, *, controller=None, program=None, gaits=None, time=30.0, sample_period=0.01,
-             settings=None, comm_period=0.1, control_period=None, protocol=None, gait_model=None, default_gait=True,
-             imu_noise=0.0, seed=1, frequency=None, loss=0.0, duplicate=0.0, latency_ms=0.0, drift_ppm=0.0,
-             random_phase=False, threads=False, scenario=None, trace=False, terrain=None, emulate_modules=False,
-             fitness=None):
+             settings=None, comm_period=_core.default_comm_period, control_period=None, protocol=None,
+             gait_model=None, default_gait=True, imu_noise=0.0, seed=1, frequency=None, loss=0.0, duplicate=0.0,
+             latency_ms=0.0, drift_ppm=0.0, random_phase=False, threads=False, scenario=None, trace=False,
+             terrain=None, emulate_modules=False, fitness=None):
     """Simulates the robot in MuJoCo and returns a :class:`SimulationReport`.
 
     What drives the joints:
@@ -104,8 +104,8 @@ def discover(robot, *, protocol=None, gaits=None, program=None, loss=0.0, duplic
 
 
 def render(robot, out, genotype=None, *, controller=None, program=None, gaits=None, time=10.0, size=(640, 480),
-           fps=30.0, strip=0, shadows=False, camera_distance=0.6, settings=None, comm_period=0.1,
-           control_period=None, protocol=None, gait_model=None, default_gait=True, imu_noise=0.0, seed=1,
+           fps=30.0, strip=0, shadows=False, camera_distance=0.6, settings=None,
+           comm_period=_core.default_comm_period, control_period=None, protocol=None, gait_model=None, default_gait=True, imu_noise=0.0, seed=1,
            frequency=None, scenario=None, terrain=None):
     """Renders a run offscreen (``hormodular render``): a video (``out`` FILE.mp4 or FILE.gif), a
     folder of PNG frames, or with ``strip=N`` a PNG of N frames of the last gait period. What
