@@ -125,8 +125,12 @@ TEST(StudyLock, ASecondStudyProcessOnTheSameFolderIsRefusedNamingTheFirstAndChan
   for (int i = 0; i < 6000 && !fs::exists(folder / kDatabaseFile); ++i) ::usleep(10000);
   ASSERT_TRUE(fs::exists(folder / kDatabaseFile));
   std::set<std::string> before;
-  for (const auto& entry : fs::directory_iterator(folder))  // but SQLite's journal, which comes and goes
-    if (!entry.path().filename().string().starts_with("study.sqlite-")) before.insert(entry.path().filename().string());
+  // But what comes and goes while the first study runs: SQLite's journal, and the temporary file an
+  // atomic write renames into place (".study.json.part-PID-N.json").
+  for (const auto& entry : fs::directory_iterator(folder))
+    if (const std::string name = entry.path().filename().string();
+        !name.starts_with("study.sqlite-") && name.find(".part-") == std::string::npos)
+      before.insert(name);
   for (const std::string flags : {"", " --resume"}) {
     const auto second = runShell(kEvolveBinary + " study " + file.string() + " -o " + folder.string() + flags);
     EXPECT_EQ(second.exitCode, 1) << flags << second.out;
