@@ -78,8 +78,12 @@ PluginArguments takePluginArguments(int argc, char** argv) {
   for (; i < argc; ++i) {
     const std::string word = argv[i];
     if (word == flag) {
-      if (i + 1 >= argc || std::string(argv[i + 1]).empty() || argv[i + 1][0] == '-') {
+      if (i + 1 >= argc || argv[i + 1][0] == '-') {
         taken.error = flag + ": needs a plugin file after it";
+        break;
+      }
+      if (argv[i + 1][0] == '\0') {
+        taken.error = flag + ": the value is empty";
         break;
       }
       taken.plugins.emplace_back(argv[++i]);

@@ -963,6 +963,43 @@ TEST(HostileNumbers, AnEmptyPathIsSaidToBeEmptyNotMissing) {
   }
 }
 
+// The options that name a registered thing or a file: --fitness (simulate, evolve) and --plugin
+// (before the subcommand). A number, an empty value, one given twice or on another command is
+// refused in our words, naming the option; nothing is written.
+TEST(HostileNumbers, FitnessAndPluginOptionsRefuseNumbersEmptyTwiceAndTheWrongCommand) {
+  const std::string simulate = "simulate " + kTripod + " --time 0.1";
+  const std::string evolve = "evolve " + kTripod + " --out /tmp/hormodular-hostile-fitness";
+  for (const std::string& command : {simulate, evolve})
+    for (const std::string value : {"nan", "inf", "0", "-1", "1e300"}) {
+      const auto r = run(command + " --fitness " + value);
+      EXPECT_EQ(r.exitCode, 1) << command << " " << value << "\n" << r.out;
+      EXPECT_EQ(r.out.rfind("error: --fitness: \"" + value + "\" is not a fitness measure (known: speed)", 0), 0u)
+          << r.out;
+    }
+  for (const std::string value : {"nan", "inf", "0", "1e300"}) {
+    const auto r = run("--plugin " + value + " " + simulate);
+    EXPECT_EQ(r.exitCode, 1) << value << "\n" << r.out;
+    EXPECT_EQ(r.out, "error: plugin " + value + ": does not exist\n");
+  }
+  const std::vector<std::pair<std::string, std::string>> refused{
+      {"--plugin -1 " + simulate, "error: --plugin: needs a plugin file after it"},
+      {"--plugin '' " + simulate, "error: --plugin: the value is empty"},
+      {"--plugin", "error: --plugin: needs a plugin file after it"},
+      {"--plugin /no/a.so --plugin /no/b.so " + simulate, "error: plugin /no/a.so: does not exist"},
+      {simulate + " --plugin /no/a.so", "error: this command does not take: --plugin /no/a.so"},
+      {simulate + " --fitness speed --fitness speed", "error: --fitness: given 2 times; give it once"},
+      {evolve + " --fitness speed --fitness speed", "error: --fitness: given 2 times; give it once"},
+      {"discover " + kTripod + " --fitness speed", "error: this command does not take: --fitness speed"},
+      {simulate + " --fitness speed:1e300", "error: --fitness: \"speed:1e300\" is not of the form speed"},
+  };
+  for (const auto& [command, expected] : refused) {
+    const auto r = run(command);
+    EXPECT_EQ(r.exitCode, 1) << command << "\n" << r.out;
+    EXPECT_EQ(r.out.rfind(expected, 0), 0u) << command << "\n" << r.out;
+  }
+  EXPECT_FALSE(std::filesystem::exists("/tmp/hormodular-hostile-fitness"));
+}
+
 // CLI11's own phrases never reach the user: a missing argument or value, a path that is not there or
 // of the wrong kind, a word not in a list, no subcommand. Each is said in our words, naming what
 // is wrong, with exit code 1.

@@ -96,6 +96,10 @@ def test_a_bad_plugin_is_an_error_naming_the_file():
         hormodular.load_plugin("/no/such/plugin.so")
     with pytest.raises(TypeError, match="path must be a path"):
         hormodular.load_plugin(3)
+    with pytest.raises(hormodular.Error, match=r"^path: the value is empty$"):
+        hormodular.load_plugin("")
+    with pytest.raises(TypeError, match="path must be a path"):
+        hormodular.load_plugin(float("nan"))
     with pytest.raises(hormodular.Error, match="is not a file"):
         hormodular.load_plugin(SOURCE)
     run = python("", env={"HORMODULAR_PLUGINS": "/no/such.so"})

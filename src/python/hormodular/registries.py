@@ -35,7 +35,10 @@ def load_plugin(path):
     "Registries") and registers what it defines, as ``hormodular --plugin FILE`` does: its gait
     models, terrain kinds, fitness measures or protocols are then names every call takes. Loading
     the same file again does nothing. Raises :class:`Error` naming the file."""
-    _core.load_plugin(str(_path(path, "path")))
+    path = _path(path, "path")
+    if not path:
+        raise Error("path: the value is empty")
+    _core.load_plugin(path)
 
 
 def loaded_plugins():
