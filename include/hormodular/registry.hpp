@@ -54,6 +54,11 @@ class Registry {
   // example parses), run before it is added.
   explicit Registry(std::string what, std::function<void(const Entry&)> check = {})
       : what_(std::move(what)), check_(std::move(check)) {}
+  // With the built-in entries, added (and checked) as any other.
+  Registry(std::string what, const std::vector<Pointer>& builtIn, std::function<void(const Entry&)> check = {})
+      : Registry(std::move(what), std::move(check)) {
+    for (const auto& entry : builtIn) add(entry);
+  }
 
   void add(Pointer entry) {
     if (!entry) throw Error("registering " + withArticle(what_) + ": the entry is null");

@@ -75,16 +75,9 @@ class BeeColony final : public EvolutionAlgorithm {
 };
 
 EvolutionAlgorithmRegistry& registry() {
-  static EvolutionAlgorithmRegistry algorithms("evolution algorithm");
-  static const bool builtIn = [] {
-    algorithms.add(std::make_shared<De>());
-    algorithms.add(std::make_shared<Sade>());
-    algorithms.add(std::make_shared<Cmaes>());
-    algorithms.add(std::make_shared<PsoGen>());
-    algorithms.add(std::make_shared<BeeColony>());
-    return true;
-  }();
-  (void)builtIn;
+  static EvolutionAlgorithmRegistry algorithms(
+      "evolution algorithm", {std::make_shared<De>(), std::make_shared<Sade>(), std::make_shared<Cmaes>(),
+                              std::make_shared<PsoGen>(), std::make_shared<BeeColony>()});
   return algorithms;
 }
 

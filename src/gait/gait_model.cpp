@@ -47,14 +47,9 @@ double extraValue(const GaitModel& model, const OscillatorParams& params, size_t
 namespace {
 
 GaitModelRegistry& registry() {
-  static GaitModelRegistry models("gait model");
-  static const bool builtIn = [] {
-    models.add(std::make_shared<SinusoidGaitModel>());
-    models.add(std::make_shared<CpgGaitModel>());
-    models.add(std::make_shared<CpgFeedbackGaitModel>());
-    return true;
-  }();
-  (void)builtIn;
+  static GaitModelRegistry models("gait model",
+                                  {std::make_shared<SinusoidGaitModel>(), std::make_shared<CpgGaitModel>(),
+                                   std::make_shared<CpgFeedbackGaitModel>()});
   return models;
 }
 

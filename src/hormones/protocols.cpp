@@ -41,13 +41,7 @@ class TreeDefinition final : public ProtocolDefinition {
 };
 
 Registry<ProtocolDefinition>& registry() {
-  static Registry<ProtocolDefinition> protocols("protocol");
-  static const bool builtIn = [] {
-    protocols.add(Protocol::thesis().shared());
-    protocols.add(Protocol::tree().shared());
-    return true;
-  }();
-  (void)builtIn;
+  static Registry<ProtocolDefinition> protocols("protocol", {Protocol::thesis().shared(), Protocol::tree().shared()});
   return protocols;
 }
 

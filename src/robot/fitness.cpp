@@ -25,7 +25,7 @@ class Speed final : public FitnessMeasure {
 };
 
 FitnessRegistry& registry() {
-  static FitnessRegistry measures("fitness measure", [](const FitnessMeasure& measure) {
+  static FitnessRegistry measures("fitness measure", {std::make_shared<Speed>()}, [](const FitnessMeasure& measure) {
     try {
       auto fields = splitSpec(measure.example());
       if (!fields.empty()) fields.erase(fields.begin());
@@ -35,11 +35,6 @@ FitnessRegistry& registry() {
                   "\" does not parse: " + e.what());
     }
   });
-  static const bool builtIn = [] {
-    measures.add(std::make_shared<Speed>());
-    return true;
-  }();
-  (void)builtIn;
   return measures;
 }
 

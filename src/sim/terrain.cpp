@@ -25,7 +25,7 @@ double number(const std::string& token, const NumberRule& rule, const std::strin
 }
 
 TerrainKindRegistry& registry() {
-  static TerrainKindRegistry kinds("terrain kind", [](const TerrainKind& kind) {
+  static TerrainKindRegistry kinds("terrain kind", builtInTerrainKinds(), [](const TerrainKind& kind) {
     if (kind.example().empty()) return;
     Terrain t;
     try {
@@ -37,11 +37,6 @@ TerrainKindRegistry& registry() {
                   "\" does not parse: " + e.what());
     }
   });
-  static const bool builtIn = [] {
-    registerBuiltInTerrainKinds(kinds);
-    return true;
-  }();
-  (void)builtIn;
   return kinds;
 }
 
@@ -139,10 +134,6 @@ std::string terrainSpec(const Terrain& t) {
   if (const std::string fields = t.definition().fieldsText(t); !fields.empty()) spec += ":" + fields;
   if (t.friction) spec += ",friction=" + formatNumber(*t.friction);
   return spec;
-}
-
-bool usesHeightField(const Terrain& t) {
-  return t.definition().heightField(t).has_value();
 }
 
 HeightField heightFieldOf(const Terrain& t) {

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The built-in terrain kinds (docs/terrain.md): each one class, registered in
-// registerBuiltInTerrainKinds.
+// builtInTerrainKinds().
 #include "sim/terrain_kinds.hpp"
 
 #include <algorithm>
@@ -219,12 +219,9 @@ class Heightmap final : public TerrainKind {
 
 }  // namespace
 
-void registerBuiltInTerrainKinds(TerrainKindRegistry& kinds) {
-  kinds.add(std::make_shared<Flat>());
-  kinds.add(std::make_shared<Slope>());
-  kinds.add(std::make_shared<Rough>());
-  kinds.add(std::make_shared<Steps>());
-  kinds.add(std::make_shared<Heightmap>());
+std::vector<std::shared_ptr<const TerrainKind>> builtInTerrainKinds() {
+  return {std::make_shared<Flat>(), std::make_shared<Slope>(), std::make_shared<Rough>(), std::make_shared<Steps>(),
+          std::make_shared<Heightmap>()};
 }
 
 }  // namespace hormodular

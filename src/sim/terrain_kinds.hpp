@@ -8,7 +8,7 @@
 
 namespace hormodular {
 
-void registerBuiltInTerrainKinds(TerrainKindRegistry& kinds);
+std::vector<std::shared_ptr<const TerrainKind>> builtInTerrainKinds();
 // Reads terrain.file (.csv or grey .png) into its rows, columns and heights.
 void readHeightmapFile(Terrain& terrain, const std::string& what);
 

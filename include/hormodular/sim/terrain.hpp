@@ -119,7 +119,6 @@ std::string terrainSpec(const Terrain& terrain);
 
 // The field of a terrain with one (rough, heightmap); throws Error for another.
 HeightField heightFieldOf(const Terrain& terrain);
-bool usesHeightField(const Terrain& terrain);
 // The boxes on the floor of a terrain (a steps terrain's terraces; empty for most kinds).
 std::vector<StepBox> stairOf(const Terrain& terrain, double reach);
 // The plane's rotation (flat → world) as a row-major 3×3 matrix; identity but on a slope.
