@@ -56,6 +56,7 @@
 #include "hormodular/sim/settings.hpp"
 #include "hormodular/sim/simulation_pool.hpp"
 #include "hormodular/sim/terrain.hpp"
+#include "hormodular/topology/body_variation.hpp"
 #include "hormodular/topology/connector.hpp"
 #include "hormodular/topology/local_id.hpp"
 #include "hormodular/topology/module_geometry.hpp"
