@@ -187,7 +187,15 @@ add_library(hormodular_evolve_request STATIC src/evolve_request/evolve_request.c
 target_include_directories(hormodular_evolve_request PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(hormodular_evolve_request PRIVATE ${HORMODULAR_WARNINGS})
 target_link_libraries(hormodular_evolve_request PUBLIC hormodular_app hormodular_evolve)
-add_executable(hormodular_evolve_program src/cli/evolve_main.cpp src/cli/cmd_evolve.cpp src/cli/cmd_study.cpp)
+# Body evolution (src/bodies/): bodies and their gaits together, above evolution, in a database of
+# the study's kind.
+add_library(hormodular_bodies STATIC src/bodies/body_config.cpp src/bodies/body_gait.cpp src/bodies/body_database.cpp
+  src/bodies/body_evolution.cpp src/bodies/body_report.cpp)
+target_include_directories(hormodular_bodies PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(hormodular_bodies PRIVATE ${HORMODULAR_WARNINGS})
+target_link_libraries(hormodular_bodies PUBLIC hormodular_app hormodular_evolve hormodular_study PRIVATE SQLite::SQLite3)
+add_executable(hormodular_evolve_program src/cli/evolve_main.cpp src/cli/cmd_evolve.cpp src/cli/cmd_study.cpp
+  src/cli/cmd_evolve_body.cpp)
 set_target_properties(hormodular_evolve_program PROPERTIES OUTPUT_NAME hormodular-evolve)
 foreach(program hormodular hormodular_evolve_program)
   target_include_directories(${program} PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -197,7 +205,8 @@ foreach(program hormodular hormodular_evolve_program)
   set_target_properties(${program} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR} ENABLE_EXPORTS ON)
 endforeach()
 target_link_libraries(hormodular PRIVATE hormodular_cli_common glfw)
-target_link_libraries(hormodular_evolve_program PRIVATE hormodular_cli_common hormodular_evolve_request hormodular_study)
+target_link_libraries(hormodular_evolve_program PRIVATE hormodular_cli_common hormodular_evolve_request hormodular_study
+  hormodular_bodies)
 add_dependencies(hormodular hormodular_evolve_program)  # `hormodular evolve` needs it beside it
 # The man page, from the program's own --help texts.
 add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/hormodular.1
@@ -297,8 +306,9 @@ if(pybind11_FOUND)
   set_target_properties(hormodular_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${HORMODULAR_PYTHON_DIR}/hormodular)
   target_compile_options(hormodular_python PRIVATE ${HORMODULAR_WARNINGS})
   target_sources(hormodular_python PRIVATE src/python/study_bindings.cpp)  # hormodular.study, load_genotype
+  target_sources(hormodular_python PRIVATE src/python/bodies_bindings.cpp)  # hormodular.evolve_body
   target_sources(hormodular_python PRIVATE src/python/registry_bindings.cpp)  # names, help, plugins
-  target_link_libraries(hormodular_python PRIVATE hormodular_study)
+  target_link_libraries(hormodular_python PRIVATE hormodular_study hormodular_bodies)
   target_compile_definitions(hormodular_python PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
   target_link_libraries(hormodular_python PRIVATE hormodular_app hormodular_evolve_request)
   # The package's Python files beside the module, copied whenever they change.

@@ -25,6 +25,9 @@ inline constexpr const char* kEvolveSummary =
 void registerStudyCommand(CLI::App& app);
 inline constexpr const char* kStudySummary =
     "Run a study (a grid of evolution runs over seeds) into one SQLite database, and report it";
+void registerEvolveBodyCommand(CLI::App& app);
+inline constexpr const char* kEvolveBodySummary =
+    "Evolve bodies and their gaits together (generational or MAP-Elites), and report such a run";
 void registerRenderCommand(CLI::App& app);
 void registerPlotCommand(CLI::App& app);
 void registerViewCommand(CLI::App& app);

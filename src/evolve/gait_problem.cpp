@@ -174,15 +174,22 @@ double GaitProblem::speedOn(size_t ground, const pagmo::vector_double& x) const 
   const Fitness& fitness = evaluation_.fitness;
   if (!evaluation_.closedLoop())
     return fitness.score(openLoopRun(*pool.acquire(), moduleGenotype(x), evaluationTime_)).value_or(0.0);
+  return fitness
+      .score(hormoneRun(*pool.acquire(), robot_, keyedGait(x), gaitModel_, evaluation_.transport, evaluationTime_))
+      .value_or(0.0);
+}
+
+KeyedGait GaitProblem::keyedGait(const pagmo::vector_double& x) const {
+  if (!robot_) throw Error("the gait problem has no robot");
   const Genotype sets = decodeGenotype(x, gaitModel_->extraColumns().size());
   KeyedGait gait;
   gait.protocol = protocol_;
   gait.configuration = configuration_;
+  gait.robotName = robot_->name();
   gait.frequency = sets.frequency;
   gait.model = gaitModel_;
   for (size_t set = 0; set < setKeys_.size(); ++set) gait.table.set(setKeys_[set], sets.modules.at(set));
-  return fitness.score(hormoneRun(*pool.acquire(), robot_, gait, gaitModel_, evaluation_.transport, evaluationTime_))
-      .value_or(0.0);
+  return gait;
 }
 
 pagmo::vector_double GaitProblem::fitness(const pagmo::vector_double& x) const {

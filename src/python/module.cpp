@@ -25,10 +25,12 @@ PYBIND11_MODULE(_core, m) {
   m.attr("version") = HORMODULAR_VERSION;
   m.attr("default_comm_period") = hormodular::kDefaultCommunicationPeriod;  // s: robot/timing.hpp's, one place
   m.attr("study_schema_version") = hormodular::study::kSchemaVersion;  // hormodular.load_study reads up to this one
-  bindStudy(m, [](std::atomic<bool>& stop, const std::function<void()>& work) {
+  const InterruptibleRunner runInterruptibly = [](std::atomic<bool>& stop, const std::function<void()>& work) {
     interruptible(stop, [&] {
       work();
       return true;
     });
-  });
+  };
+  bindStudy(m, runInterruptibly);
+  bindBodies(m, runInterruptibly);
 }

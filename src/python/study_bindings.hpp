@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// hormodular._core's studies and genotype files: run_study (hormodular.study) and load_genotype.
+// hormodular._core's studies and genotype files: run_study (hormodular.study) and load_genotype;
+// body evolution.
 #pragma once
 
 #include <pybind11/pybind11.h>
@@ -15,5 +16,7 @@ namespace hormodular::python {
 using InterruptibleRunner = std::function<void(std::atomic<bool>& stop, const std::function<void()>& work)>;
 
 void bindStudy(pybind11::module_& m, InterruptibleRunner runInterruptibly);
+// run_body_evolution (hormodular.evolve_body) and body_report (src/python/bodies_bindings.cpp).
+void bindBodies(pybind11::module_& m, InterruptibleRunner runInterruptibly);
 
 }  // namespace hormodular::python

@@ -181,4 +181,30 @@ fs::path plotBoxes(const std::vector<BoxSample>& samples, const std::string& tit
   return output;
 }
 
+fs::path plotHeatmap(const std::vector<HeatCell>& cells, std::pair<int, int> xRange, std::pair<int, int> yRange,
+                     const std::string& title, const std::string& xLabel, const std::string& yLabel,
+                     const std::string& valueLabel, const fs::path& output) {
+  std::ostringstream data, labels;
+  for (const HeatCell& c : cells) {
+    data << c.x << " " << c.y << " " << c.value << "\n";
+    std::ostringstream value;
+    value.setf(std::ios::fixed);
+    value.precision(1);
+    value << c.value;
+    labels << "set label '" << value.str() << "' at " << c.x << "," << c.y << " center front font 'sans,9'\n";
+  }
+  std::ostringstream script;
+  script << terminal(PlotFormat::Png) << "set title " << label(title) << "\nset xlabel " << label(xLabel)
+         << "\nset ylabel " << label(yLabel) << "\nset cblabel " << label(valueLabel) << "\n"
+         << "set xrange [" << xRange.first - 0.5 << ":" << xRange.second + 0.5 << "]\n"
+         << "set yrange [" << yRange.first - 0.5 << ":" << yRange.second + 0.5 << "]\n"
+         << "set xtics 1\nset ytics 1\nset palette rgb 33,13,10\nset style fill solid 1.0 noborder\n"
+         << labels.str() << "$cells << EOD\n"
+         << data.str() << "EOD\n"
+         << (cells.empty() ? "plot 1/0 notitle\n"
+                           : "plot $cells using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette notitle\n");
+  gnuplot(script.str(), output);
+  return output;
+}
+
 }  // namespace hormodular

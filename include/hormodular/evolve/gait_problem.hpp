@@ -78,6 +78,11 @@ class GaitProblem {
   double speed(const pagmo::vector_double& x) const;
   // The parameters of x by module index (each module runs its key's set).
   Genotype moduleGenotype(const pagmo::vector_double& x) const;
+  // The gait x is, keyed as the hormone controller runs it (one table, for the protocol's
+  // configuration of the robot): what a gait folder holds.
+  KeyedGait keyedGait(const pagmo::vector_double& x) const;
+  // The key of each parameter set, in the decision vector's order.
+  const std::vector<GaitTable::Key>& keys() const { return setKeys_; }
   Protocol protocol() const { return protocol_; }
   int parameterSets() const { return parameterSets_; }
   const RobotPtr& robot() const { return robot_; }

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace hormodular {
@@ -35,5 +36,16 @@ struct BoxSample {
 };
 std::filesystem::path plotBoxes(const std::vector<BoxSample>& samples, const std::string& title,
                                 const std::string& yLabel, const std::filesystem::path& output);
+
+// A map of whole-numbered cells coloured by value (MAP-Elites' archive): empty cells stay white, each
+// filled one shows its value.
+struct HeatCell {
+  int x = 0, y = 0;
+  double value = 0;
+};
+std::filesystem::path plotHeatmap(const std::vector<HeatCell>& cells, std::pair<int, int> xRange,
+                                  std::pair<int, int> yRange, const std::string& title, const std::string& xLabel,
+                                  const std::string& yLabel, const std::string& valueLabel,
+                                  const std::filesystem::path& output);
 
 }  // namespace hormodular

@@ -1,0 +1,451 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "bodies/body_evolution.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "bodies/body_database.hpp"
+#include "bodies/body_gait.hpp"
+#include "hormodular/files.hpp"
+#include "hormodular/hormones/gait_library.hpp"
+#include "hormodular/portable_random.hpp"
+#include "evolve/run_folder.hpp"
+#include "hormodular/topology/module_overlap.hpp"
+#include "hormodular/topology/robot_writer.hpp"
+
+namespace hormodular::bodies {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kRunJson = "run.json";
+constexpr const char* kBodiesFolder = "bodies";
+constexpr const char* kLogFile = "log.csv";
+
+// Seeds of independent streams: the run's seed mixed with what the stream is for (SplitMix64).
+std::uint64_t mixSeed(std::uint64_t seed, std::uint64_t stream, std::uint64_t purpose) {
+  std::uint64_t z = seed * 0x9E3779B97F4A7C15ull + stream * 0xBF58476D1CE4E5B9ull + purpose * 0x94D049BB133111EBull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+enum Purpose : std::uint64_t { kBatchStream = 1, kInnerSearch = 2, kStartBody = 3 };
+
+double scoreOf(const BodyRecord& b) {
+  return b.ok ? b.score : -std::numeric_limits<double>::infinity();
+}
+
+bool better(const BodyRecord& a, const BodyRecord& b) {
+  if (scoreOf(a) != scoreOf(b)) return scoreOf(a) > scoreOf(b);
+  return a.id < b.id;
+}
+
+RobotPtr robotOf(const BodyRecord& b) {
+  return parseRobotXml(b.robotXml, "B" + std::to_string(b.id) + ".xml", {}).robot;
+}
+
+// Who may be a parent: the survivors (generational) or the archive's elites (MAP-Elites), rebuilt
+// from the bodies alone, so that a resumed run continues exactly where it was.
+class Selection {
+ public:
+  explicit Selection(const BodyEvolutionConfig& config) : config_(config) {
+    for (const auto& name : config.descriptors) axes_.push_back(bodyDescriptors().get(name, "--descriptors"));
+  }
+
+  void addBatch(const std::vector<const BodyRecord*>& batch) {
+    for (const BodyRecord* b : batch) {
+      const auto cell = cellOf(*b);
+      reached_[cell] = true;
+      if (!b->ok) continue;
+      auto [it, inserted] = archive_.try_emplace(cell, b);
+      if (!inserted && better(*b, *it->second)) it->second = b;
+    }
+    if (config_.algorithm == "generational") {
+      population_.insert(population_.end(), batch.begin(), batch.end());
+      std::sort(population_.begin(), population_.end(), [](auto* a, auto* b) { return better(*a, *b); });
+      if (population_.size() > config_.population) population_.resize(config_.population);
+    }
+  }
+
+  std::vector<const BodyRecord*> parents() const {
+    if (config_.algorithm == "generational") return population_;
+    std::vector<const BodyRecord*> elites;
+    for (const auto& [cell, body] : archive_) elites.push_back(body);
+    return elites;
+  }
+
+  const BodyRecord* pick(PortableRandom& random) const {
+    const auto pool = parents();
+    if (pool.empty()) return nullptr;
+    const BodyRecord* first = pool[static_cast<size_t>(random.below(static_cast<int>(pool.size())))];
+    if (config_.algorithm != "generational") return first;
+    const BodyRecord* second = pool[static_cast<size_t>(random.below(static_cast<int>(pool.size())))];
+    return better(*first, *second) ? first : second;  // a tournament of two
+  }
+
+  std::pair<int, int> cellOf(const BodyRecord& b) const {
+    const RobotPtr robot = robotOf(b);
+    const auto place = [&](size_t axis) {
+      const auto [low, high] = axes_[axis]->range(config_.limits);
+      return std::clamp(axes_[axis]->value(*robot), low, high);
+    };
+    return {place(0), place(1)};
+  }
+
+  BatchRecord record(int batch, int bodies) const {
+    BatchRecord r;
+    r.batch = batch;
+    r.bodies = bodies;
+    const auto pool = parents();
+    double total = 0;
+    int counted = 0;
+    r.best = 0;
+    for (const BodyRecord* b : pool)
+      if (b->ok) {
+        r.best = counted == 0 ? b->score : std::max(r.best, b->score);
+        total += b->score;
+        ++counted;
+      }
+    r.mean = counted ? total / counted : 0;
+    r.coverage = static_cast<int>(archive_.size());
+    for (const auto& [cell, body] : archive_) r.qdScore += std::max(0.0, body->score);
+    return r;
+  }
+
+  std::vector<BodyDatabase::Cell> cells() const {
+    std::vector<BodyDatabase::Cell> out;
+    for (const auto& [cell, body] : archive_) out.push_back({cell.first, cell.second, body->id});
+    return out;
+  }
+
+ private:
+  const BodyEvolutionConfig& config_;
+  std::vector<std::shared_ptr<const BodyDescriptor>> axes_;
+  std::map<std::pair<int, int>, const BodyRecord*> archive_;
+  std::map<std::pair<int, int>, bool> reached_;
+  std::vector<const BodyRecord*> population_;
+};
+
+std::string bodyName(int id) {
+  return "B" + std::to_string(id);
+}
+
+// A body to evaluate: its robot and lineage, before its result.
+BodyRecord plannedBody(int id, int batch, const RobotDescription& robot, const std::string& operation,
+                       std::optional<int> parent, std::optional<int> otherParent) {
+  BodyRecord b;
+  b.id = id;
+  b.batch = batch;
+  b.operation = operation;
+  b.parent = parent;
+  b.otherParent = otherParent;
+  RobotDraft draft = draftOf(robot);
+  draft.name = bodyName(id);
+  draft.gaitTableFolder = bodyName(id);
+  draft.frequencyTable.reset();
+  draft.serialPort.reset();
+  const RobotPtr named = RobotDescription::validate(draft);
+  RobotXmlOptions options;
+  options.comment = "Body " + bodyName(id) + " of a body-evolution run (" + operation + "); its gait: " + bodyName(id) +
+                    "/ (docs/bodies.md)";
+  b.robotXml = robotXml(*named, options);
+  b.modules = robot.moduleCount();
+  b.limbs = limbCount(robot);
+  b.depth = bodyDepth(robot);
+  return b;
+}
+
+}  // namespace
+
+fs::path bodyFile(const fs::path& folder, int id) {
+  return folder / kBodiesFolder / (bodyName(id) + ".xml");
+}
+
+fs::path bodyGaitFolder(const fs::path& folder, int id) {
+  return folder / kBodiesFolder / bodyName(id);
+}
+
+struct BodyEvolution::State {
+  fs::path folder;
+  BodyEvolutionConfig config;
+  std::unique_ptr<FolderLock> lock;
+  std::unique_ptr<BodyDatabase> db;
+  std::vector<BodyRecord> bodies;  // by id - 1, the evaluated ones (a resumed run may miss some of its last batch)
+  std::vector<BatchRecord> log;
+
+  std::vector<BodyRecord> planBatch(int batch, int firstId, int count, const Selection& selection) const;
+  void evaluate(std::vector<BodyRecord> planned, unsigned workers, const std::function<void(const BodyRecord&)>& done,
+                const std::atomic<bool>* stop);
+  void writeLog() const;
+};
+
+std::vector<BodyRecord> BodyEvolution::State::planBatch(int batch, int firstId, int count,
+                                                        const Selection& selection) const {
+  const ModuleShape& module = config.settings.module;
+  PortableRandom random(mixSeed(config.seed, static_cast<std::uint64_t>(batch), kBatchStream));
+  std::vector<BodyRecord> planned;
+  std::vector<RobotPtr> given;
+  for (size_t i = 0; i < config.startBodies.size(); ++i)
+    given.push_back(parseRobotXml(config.startBodies[i], config.startFiles.at(i), {}).robot);
+  for (int k = 0; k < count; ++k) {
+    const int id = firstId + k;
+    const std::string name = bodyName(id);
+    if (batch == 0) {
+      if (static_cast<size_t>(k) < given.size()) {
+        planned.push_back(plannedBody(id, batch, *given[static_cast<size_t>(k)], "given", std::nullopt, std::nullopt));
+        continue;
+      }
+      if (!given.empty()) {
+        const size_t from = static_cast<size_t>(k) % given.size();
+        if (auto child = mutateBody(*given[from], random.next(), config.limits, module, name)) {
+          planned.push_back(plannedBody(id, batch, *child->robot, std::string(hormodular::name(child->operation)),
+                                        std::nullopt, std::nullopt));
+          continue;
+        }
+      }
+      const RobotPtr body = randomBody(mixSeed(config.seed, static_cast<std::uint64_t>(id), kStartBody),
+                                       config.limits, module, name);
+      planned.push_back(plannedBody(id, batch, *body, "random", std::nullopt, std::nullopt));
+      continue;
+    }
+    std::optional<BodyChild> child;
+    const BodyRecord* parent = nullptr;
+    const BodyRecord* other = nullptr;
+    for (int attempt = 0; attempt < 20 && !child; ++attempt) {
+      parent = selection.pick(random);
+      if (!parent) break;
+      const bool cross = static_cast<double>(random.next() >> 11) * 0x1.0p-53 < config.crossover;
+      other = cross ? selection.pick(random) : nullptr;
+      if (other && other != parent)
+        child = crossoverBodies(*robotOf(*parent), *robotOf(*other), random.next(), config.limits, module, name);
+      else {
+        other = nullptr;
+        child = mutateBody(*robotOf(*parent), random.next(), config.limits, module, name);
+      }
+    }
+    if (!child) {  // no parent yet (every body failed) or none that varies within the limits
+      const RobotPtr body = randomBody(mixSeed(config.seed, static_cast<std::uint64_t>(id), kStartBody),
+                                       config.limits, module, name);
+      planned.push_back(plannedBody(id, batch, *body, "random", std::nullopt, std::nullopt));
+      continue;
+    }
+    planned.push_back(plannedBody(id, batch, *child->robot, std::string(hormodular::name(child->operation)),
+                                  parent->id, other ? std::optional<int>(other->id) : std::nullopt));
+  }
+  return planned;
+}
+
+void BodyEvolution::State::evaluate(std::vector<BodyRecord> planned, unsigned workers,
+                                    const std::function<void(const BodyRecord&)>& done,
+                                    const std::atomic<bool>* stop) {
+  std::mutex mutex;
+  std::exception_ptr failure;
+  std::atomic<size_t> next{0};
+  std::atomic<bool> failed{false};
+  const auto work = [&] {
+    for (size_t i; (i = next++) < planned.size();) {
+      if (failed || (stop && *stop)) return;
+      BodyRecord& b = planned[i];
+      try {
+        std::optional<nlohmann::json> inherited;
+        if (config.lamarckian && b.parent) {
+          std::lock_guard lock(mutex);
+          const BodyRecord& parent = bodies.at(static_cast<size_t>(*b.parent - 1));
+          if (parent.ok) inherited = parent.gait;
+        }
+        const LearnedGait learned =
+            learnGait(b.robotXml, bodyName(b.id), config, mixSeed(config.seed, static_cast<std::uint64_t>(b.id), kInnerSearch),
+                      inherited ? &*inherited : nullptr);
+        b.ok = learned.ok;
+        b.failure = learned.failure;
+        b.score = learned.ok ? learned.score : std::nan("");
+        b.evaluations = learned.evaluations;
+        b.seconds = learned.seconds;
+        b.buildSeconds = learned.buildSeconds;
+        if (learned.ok) {
+          b.signature = signatureText(learned.gait.configuration);
+          b.gait = gaitJson(learned.gait);
+        } else {
+          b.gait = nlohmann::json::object();
+        }
+        writeFileAtomically(bodyFile(folder, b.id), b.robotXml);
+        if (learned.ok) writeKeyedGait(learned.gait, bodyGaitFolder(folder, b.id));
+        db->add(b);
+        std::lock_guard lock(mutex);
+        done(b);
+      } catch (...) {
+        std::lock_guard lock(mutex);
+        if (!failure) failure = std::current_exception();
+        failed = true;
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (unsigned w = 1; w < std::min<unsigned>(workers, static_cast<unsigned>(planned.size())); ++w)
+    threads.emplace_back(work);
+  work();
+  for (auto& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+void BodyEvolution::State::writeLog() const {
+  std::string csv = "batch,bodies,best_cm_s,mean_cm_s,coverage,qd_score,elapsed_s\n";
+  for (const BatchRecord& r : log)
+    csv += std::to_string(r.batch) + "," + std::to_string(r.bodies) + "," + formatNumber(r.best) + "," +
+           formatNumber(r.mean) + "," + std::to_string(r.coverage) + "," + formatNumber(r.qdScore) + "," +
+           formatNumber(r.elapsed) + "\n";
+  writeFileAtomically(folder / kLogFile, csv);
+}
+
+BodyEvolution::BodyEvolution(std::unique_ptr<State> state) : state_(std::move(state)) {}
+BodyEvolution::BodyEvolution(BodyEvolution&&) noexcept = default;
+BodyEvolution::~BodyEvolution() = default;
+
+BodyEvolution BodyEvolution::create(const fs::path& folder, const BodyEvolutionConfig& config) {
+  config.validate();
+  for (size_t i = 0; i < config.startBodies.size(); ++i) {
+    const RobotPtr body = parseRobotXml(config.startBodies[i], config.startFiles.at(i), {}).robot;
+    if (const auto why = config.limits.violation(*body, "--modules"); !why.empty())
+      throw Error({config.startFiles[i], 0}, why);
+    requireModulesApart(*body, config.settings.module);
+  }
+  const auto made = missingFolders(folder);
+  fs::create_directories(folder);
+  auto state = std::make_unique<State>();
+  state->folder = folder;
+  state->config = config;
+  state->lock = std::make_unique<FolderLock>(folder);
+  for (const auto& entry : fs::directory_iterator(folder))
+    if (entry.path().filename() != FolderLock::kFileName) {
+      state->lock->removeIfCreated();
+      for (const auto& m : made) fs::remove(m);
+      throw Error({folder.string(), 0}, "--out: this folder holds " + entry.path().filename().string() +
+                                            " (and maybe more); a body-evolution run starts in an empty or new "
+                                            "folder, or continues with --resume");
+    }
+  writeFileAtomically(folder / kRunJson, config.toJson().dump(2) + "\n");
+  fs::create_directories(folder / kBodiesFolder);
+  state->db = std::make_unique<BodyDatabase>(folder / kBodiesDatabase, BodyDatabase::Mode::Create);
+  return BodyEvolution(std::move(state));
+}
+
+BodyEvolution BodyEvolution::resume(const fs::path& folder) {
+  if (!fs::is_regular_file(folder / kRunJson))
+    throw Error({folder.string(), 0}, "--resume: not a body-evolution run folder (no run.json)");
+  auto state = std::make_unique<State>();
+  state->folder = folder;
+  state->lock = std::make_unique<FolderLock>(folder);
+  nlohmann::json json;
+  try {
+    json = nlohmann::json::parse(readTextFile(folder / kRunJson));
+  } catch (const nlohmann::json::exception& e) {
+    throw Error({(folder / kRunJson).string(), 0}, std::string("not JSON: ") + e.what());
+  }
+  state->config = BodyEvolutionConfig::fromJson(json, (folder / kRunJson).string());
+  state->db = std::make_unique<BodyDatabase>(folder / kBodiesDatabase, BodyDatabase::Mode::Continue);
+  state->bodies = state->db->bodies();
+  state->log = state->db->batches();
+  return BodyEvolution(std::move(state));
+}
+
+void BodyEvolution::run(unsigned workers, const std::function<void(const Progress&)>& onProgress,
+                        const std::atomic<bool>* stop) {
+  State& s = *state_;
+  const auto start = std::chrono::steady_clock::now();
+  const double before = s.log.empty() ? 0 : s.log.back().elapsed;
+  const auto elapsed = [&] {
+    return before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  std::map<int, BodyRecord> done;
+  for (auto& b : s.bodies) done[b.id] = std::move(b);
+  s.bodies.clear();
+  Selection selection(s.config);
+  std::vector<BodyRecord> all;  // by id - 1, stable once filled
+  all.reserve(s.config.bodies);
+  int startedWith = static_cast<int>(done.size()), evaluatedNow = 0;
+  const int total = static_cast<int>(s.config.bodies);
+  double best = -std::numeric_limits<double>::infinity();
+  for (int batch = 0, firstId = 1; firstId <= total; ++batch) {
+    const int size =
+        std::min<int>(batch == 0 ? static_cast<int>(s.config.population) : static_cast<int>(s.config.batch),
+                      total - firstId + 1);
+    std::vector<BodyRecord> planned = s.planBatch(batch, firstId, size, selection);
+    std::vector<BodyRecord> pending;
+    for (BodyRecord& b : planned) {
+      const auto it = done.find(b.id);
+      if (it == done.end()) {
+        pending.push_back(b);
+        continue;
+      }
+      if (it->second.robotXml != b.robotXml)
+        throw Error({(s.folder / kBodiesDatabase).string(), 0},
+                    "body " + bodyName(b.id) + " in the database is not the body this run makes there: the folder "
+                    "mixes two runs");
+      b = it->second;
+    }
+    // The parents of this batch are in `all` already; evaluate() reads their gaits from s.bodies.
+    s.bodies = all;
+    s.evaluate(pending, workers,
+               [&](const BodyRecord& b) {
+                 done[b.id] = b;
+                 ++evaluatedNow;
+                 if (b.ok) best = std::max(best, b.score);
+                 if (onProgress) {
+                   Progress p;
+                   p.bodiesDone = startedWith + evaluatedNow;
+                   p.bodiesTotal = total;
+                   p.best = std::isfinite(best) ? best : 0;
+                   p.elapsed = elapsed();
+                   p.eta = p.elapsed / evaluatedNow * (total - p.bodiesDone);
+                   onProgress(p);
+                 }
+               },
+               stop);
+    if (stop && *stop) break;
+    for (const BodyRecord& b : planned) {
+      all.push_back(done.at(b.id));
+      if (all.back().ok) best = std::max(best, all.back().score);
+    }
+    std::vector<const BodyRecord*> members;
+    for (size_t i = all.size() - planned.size(); i < all.size(); ++i) members.push_back(&all[i]);
+    selection.addBatch(members);
+    if (static_cast<int>(s.log.size()) <= batch) {
+      BatchRecord r = selection.record(batch, static_cast<int>(all.size()));
+      r.elapsed = elapsed();
+      s.db->addBatch(r);
+      s.db->replaceArchive(selection.cells());
+      s.log.push_back(r);
+      s.writeLog();
+    }
+    firstId += size;
+  }
+  s.bodies = std::move(all);
+}
+
+const BodyEvolutionConfig& BodyEvolution::config() const {
+  return state_->config;
+}
+const fs::path& BodyEvolution::folder() const {
+  return state_->folder;
+}
+std::vector<BodyRecord> BodyEvolution::bodies() const {
+  return state_->db->bodies();
+}
+std::vector<BatchRecord> BodyEvolution::log() const {
+  return state_->log;
+}
+std::optional<BodyRecord> BodyEvolution::best() const {
+  std::optional<BodyRecord> best;
+  for (const BodyRecord& b : bodies())
+    if (b.ok && (!best || better(b, *best))) best = b;
+  return best;
+}
+
+}  // namespace hormodular::bodies

@@ -1,0 +1,23 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `evolve-body report`: what a body-evolution run found (docs/bodies.md).
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+
+namespace hormodular::bodies {
+
+struct BodyReportRequest {
+  std::string folder;
+  bool json = false;
+  std::string out;  // also report.txt, report.json and map.png there
+};
+
+// The report of the run in `folder` as JSON: the run, the best bodies, the archive, the best's lineage.
+nlohmann::json bodyReport(const std::filesystem::path& folder, int bestCount = 6);
+std::string bodyReportText(const nlohmann::json& report);
+void runBodyReport(const BodyReportRequest& request, std::ostream& out);
+
+}  // namespace hormodular::bodies

@@ -1,0 +1,161 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `hormodular evolve-body`: bodies and their gaits evolved together (docs/bodies.md), and
+// `evolve-body report`.
+#include <unistd.h>
+
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "bodies/body_evolution.hpp"
+#include "bodies/body_report.hpp"
+#include "cli/commands.hpp"
+#include "cli/evolve_cli.hpp"
+#include "cli/number_option.hpp"
+#include "hormodular/evolve/algorithms.hpp"
+#include "hormodular/evolve/evolution.hpp"
+#include "hormodular/files.hpp"
+#include "hormodular/viz/plots.hpp"
+
+namespace hormodular::cli {
+
+namespace {
+
+struct EvolveBodyArgs {
+  bodies::BodyEvolutionConfig config;
+  std::string out, resume, modules = "2:12", inheritance = "none", descriptors = "modules,limbs", module;
+  std::vector<std::string> from;
+  unsigned workers = std::max(1u, std::thread::hardware_concurrency());
+  bool noPlot = false;
+};
+
+class BodyProgress {
+ public:
+  BodyProgress() : tty_(::isatty(2)) {}
+  void operator()(const bodies::Progress& p) {
+    std::ostringstream line;
+    const double perHour = p.elapsed > 0 ? 3600.0 * p.bodiesDone / p.elapsed : 0;
+    line << std::fixed << "body " << p.bodiesDone << "/" << p.bodiesTotal << "  best " << std::setprecision(2)
+         << p.best << " cm/s  " << std::setprecision(0) << perHour << " bodies/hour  ETA " << durationText(p.eta);
+    if (tty_)
+      std::cerr << "\r\033[K" << line.str() << (p.bodiesDone == p.bodiesTotal ? "\n" : "") << std::flush;
+    else
+      std::cerr << line.str() << "\n";
+  }
+
+ private:
+  bool tty_;
+};
+
+std::vector<std::string> splitWords(const std::string& text) {
+  std::vector<std::string> words;
+  std::string word;
+  std::istringstream in(text);
+  while (std::getline(in, word, ',')) words.push_back(word);
+  return words;
+}
+
+void runEvolveBody(EvolveBodyArgs& a, CLI::App* sub) {
+  if (a.out.empty() == a.resume.empty()) throw Error("give --out DIR for a new run, or --resume DIR (one of them)");
+  std::unique_ptr<bodies::BodyEvolution> run;
+  if (!a.resume.empty()) {
+    for (const CLI::Option* option : sub->get_options())
+      if (option->count() > 0 && option->get_name() != "--resume" && option->get_name() != "--workers" &&
+          option->get_name() != "--no-plot")
+        throw Error(option->get_name() + ": the run in " + a.resume +
+                    " keeps what it was started with (run.json); --resume continues it as it is: drop " +
+                    option->get_name());
+    run = std::make_unique<bodies::BodyEvolution>(bodies::BodyEvolution::resume(a.resume));
+  } else {
+    auto& c = a.config;
+    parseModuleRange(a.modules, "--modules", c.limits);
+    if (a.inheritance != "none" && a.inheritance != "lamarckian")
+      throw Error("--inheritance: " + a.inheritance + " is not one of none, lamarckian");
+    c.lamarckian = a.inheritance == "lamarckian";
+    c.descriptors = splitWords(a.descriptors);
+    if (!a.module.empty()) c.settings = withModule(c.settings, a.module);
+    for (const auto& file : a.from) {
+      c.startFiles.push_back(file);
+      c.startBodies.push_back(readTextFile(file));
+      loadRobotFile(file);  // an error naming the file and line, before anything is written
+    }
+    run = std::make_unique<bodies::BodyEvolution>(bodies::BodyEvolution::create(a.out, c));
+  }
+  BodyProgress progress;
+  run->run(a.workers, progress);
+  const auto best = run->best();
+  if (!a.noPlot) plotFitness(run->folder(), run->folder(), PlotFormat::Png);
+  if (best)
+    std::cout << "best body: " << bodies::bodyFile(run->folder(), best->id).string() << "  " << std::fixed
+              << std::setprecision(2) << best->score << " cm/s, " << best->modules << " modules\n"
+              << "walk it:   hormodular simulate " << bodies::bodyFile(run->folder(), best->id).string()
+              << " --gaits " << bodies::bodyGaitFolder(run->folder(), best->id).string() << " --gait-model "
+              << run->config().gaitModel << " --duration " << formatNumber(run->config().evaluationTime) << "\n";
+  else
+    std::cout << "no body could be evaluated (see the failures in " << (run->folder() / "bodies.sqlite").string()
+              << ")\n";
+}
+
+}  // namespace
+
+void registerEvolveBodyCommand(CLI::App& app) {
+  auto* sub = app.add_subcommand("evolve-body", kEvolveBodySummary);
+  sub->footer(
+      "New run:   hormodular evolve-body --out DIR [--modules 4:11] [--bodies N] [--algorithm map-elites]\n"
+      "Continue:  hormodular evolve-body --resume DIR   (after an interruption, even kill -9)\n"
+      "Report:    hormodular evolve-body report DIR [--json] [-o REPORT_DIR]\n"
+      "Walk one:  hormodular simulate DIR/bodies/B17.xml --gaits DIR/bodies/B17 --gait-model cpg");
+  auto a = std::make_shared<EvolveBodyArgs>();
+  auto& c = a->config;
+  sub->add_option("--out", a->out, "Run folder (new or empty): run.json, bodies.sqlite, bodies/, log.csv");
+  sub->add_option("--resume", a->resume, "Continue the run in this folder")->check(existingFolder());
+  sub->add_option("--from", a->from, "Start bodies (robot files; the rest of the first population are their mutations)")
+      ->check(existingFile());
+  sub->add_option("--algorithm", c.algorithm, "generational (mu + lambda) or map-elites")
+      ->check(oneOf({"generational", "map-elites"}));
+  addNumberOption(sub, "--bodies", c.bodies, bodies::bodyNumberRule("--bodies"), "Bodies evaluated in all");
+  addNumberOption(sub, "--population", c.population, bodies::bodyNumberRule("--population"),
+                  "Survivors (generational); the first batch of bodies");
+  addNumberOption(sub, "--batch", c.batch, bodies::bodyNumberRule("--batch"), "Bodies made and evaluated together");
+  addNumberOption(sub, "--crossover", c.crossover, bodies::bodyNumberRule("--crossover"), "Share of children made by crossover");
+  sub->add_option("--modules", a->modules, "Modules per body, MIN:MAX (default 2:12, at most 250)");
+  addNumberOption(sub, "--max-depth", c.limits.maxDepth, bodies::bodyNumberRule("--max-depth"),
+                  "Most connections from module 0 to any module");
+  addNumberOption(sub, "--seed", c.seed, seedRule(), "Seed of the whole run");
+  sub->add_option("--descriptors", a->descriptors,
+                  "MAP-Elites' two axes, NAME,NAME (modules, limbs, depth; default modules,limbs)");
+  sub->add_option("--inner-algorithm", c.innerAlgorithm, "The gait search per body: de or cmaes (default de)");
+  addNumberOption(sub, "--inner-budget", c.innerBudget, bodies::bodyNumberRule("--inner-budget"),
+                  "Evaluations of each body's gait search");
+  addNumberOption(sub, "--inner-population", c.innerPopulation, bodies::bodyNumberRule("--inner-population"),
+                  "Population of each body's gait search");
+  addNumberOption(sub, "--eval-time", c.evaluationTime, evaluationTimeRule(),
+                  "Simulated seconds of each gait evaluation");
+  sub->add_option("--gait-model", c.gaitModel, "Gait model evolved for every body (default cpg)");
+  sub->add_option("--inheritance", a->inheritance,
+                  "none, or lamarckian: a child's gait search starts from its parent's gait where their keys agree");
+  sub->add_option("--module", a->module, "Module the bodies are built of (default: the thesis module)");
+  addNumberOption(sub, "--workers", a->workers, NumberRule::wholeBetween(1, 1024),
+                  "Threads, one body each (default: all cores); the result does not depend on it");
+  sub->add_flag("--no-plot", a->noPlot, "Do not draw fitness.png");
+  auto* report = sub->add_subcommand("report", "The best bodies, the MAP-Elites map and the best body's lineage");
+  auto reportArgs = std::make_shared<bodies::BodyReportRequest>();
+  report->add_option("folder", reportArgs->folder, "Run folder (holding bodies.sqlite)")
+      ->required()
+      ->check(existingFolder());
+  report->add_flag("--json", reportArgs->json, "Print the report as JSON instead of text");
+  report->add_option("-o,--out", reportArgs->out, "Also write report.txt, report.json and map.png into this folder");
+  report->callback([reportArgs] { bodies::runBodyReport(*reportArgs, std::cout); });
+  sub->callback([a, sub, report] {
+    if (report->parsed()) {
+      for (const CLI::Option* option : sub->get_options())
+        if (option->count() > 0)
+          throw Error(option->get_name() + ": evolve-body report takes only its folder, --json and -o");
+      return;
+    }
+    runEvolveBody(*a, sub);
+  });
+}
+
+}  // namespace hormodular::cli

@@ -1,0 +1,233 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Body evolution end to end (docs/bodies.md): the CLI run, its folder and database, resuming after
+// kill -9, the same bodies whatever the workers, MAP-Elites and the report, and bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "bodies/body_database.hpp"
+#include "bodies/body_evolution.hpp"
+#include "cli/cli_runner.hpp"
+#include "hormodular/error.hpp"
+
+namespace hormodular::bodies {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::CliResult;
+using testing::quoted;
+using testing::runCli;
+using testing::runShell;
+using testing::TempDir;
+
+// Small enough for a test: bodies of 2 to 4 modules, gait searches of 10 one-second runs.
+const std::string kTinyRun =
+    " --bodies 6 --population 3 --batch 3 --modules 2:4 --inner-budget 10 --inner-population 5 --eval-time 1 "
+    "--seed 3 --no-plot";
+
+BodyEvolutionConfig tinyConfig() {
+  BodyEvolutionConfig c;
+  c.bodies = 6;
+  c.population = 3;
+  c.batch = 3;
+  c.limits.minModules = 2;
+  c.limits.maxModules = 4;
+  c.innerBudget = 10;
+  c.innerPopulation = 5;
+  c.evaluationTime = 1;
+  c.seed = 3;
+  return c;
+}
+
+// What a run found, without its timings: equal for two runs that evolved alike.
+std::vector<std::string> results(const fs::path& folder) {
+  std::vector<std::string> rows;
+  BodyDatabase db(folder / kBodiesDatabase, BodyDatabase::Mode::ReadOnly);
+  for (const BodyRecord& b : db.bodies())
+    rows.push_back(std::to_string(b.id) + " " + std::to_string(b.batch) + " " + b.operation + " " +
+                   std::to_string(b.parent.value_or(0)) + " " + std::to_string(b.otherParent.value_or(0)) + " " +
+                   b.robotXml + " " + (b.ok ? "ok" : b.failure) + " " + std::to_string(b.score) + " " + b.gait.dump());
+  return rows;
+}
+
+TEST(BodyEvolution, EveryBodyLandsAsARobotFileAndGaitFolderAndTheBestWalksAsReported) {
+  TempDir dir;
+  const fs::path out = dir.path() / "run";
+  const CliResult r = runCli("evolve-body --out " + quoted(out.string()) + kTinyRun);
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_NE(r.out.find("best body:"), std::string::npos) << r.out;
+  BodyDatabase db(out / kBodiesDatabase, BodyDatabase::Mode::ReadOnly);
+  const auto bodies = db.bodies();
+  ASSERT_EQ(bodies.size(), 6u);
+  const BodyRecord* best = nullptr;
+  for (const BodyRecord& b : bodies) {
+    EXPECT_EQ(b.evaluations, 10u) << b.id;
+    EXPECT_GE(b.modules, 2);
+    EXPECT_LE(b.modules, 4);
+    ASSERT_TRUE(fs::is_regular_file(bodyFile(out, b.id))) << b.id;
+    const CliResult inspect = runCli("inspect " + quoted(bodyFile(out, b.id).string()));
+    EXPECT_EQ(inspect.exitCode, 0) << inspect.out;
+    ASSERT_TRUE(b.ok) << b.failure;
+    EXPECT_TRUE(fs::is_directory(bodyGaitFolder(out, b.id)));
+    if (!best || b.score > best->score) best = &b;
+  }
+  EXPECT_EQ(bodies[0].operation, "random");
+  EXPECT_TRUE(bodies[4].parent.has_value());  // the second batch is bred from the first
+  const CliResult walk = runCli("simulate " + quoted(bodyFile(out, best->id).string()) + " --gaits " +
+                                quoted(bodyGaitFolder(out, best->id).string()) +
+                                " --gait-model cpg --duration 1 --json");
+  ASSERT_EQ(walk.exitCode, 0) << walk.out;
+  const auto report = nlohmann::json::parse(walk.out.substr(walk.out.find('{')));
+  EXPECT_NEAR(report.at("speed_cm_s").get<double>(), best->score, 1e-6) << walk.out;
+  EXPECT_TRUE(fs::is_regular_file(out / "log.csv"));
+  EXPECT_TRUE(fs::is_regular_file(out / "run.json"));
+}
+
+TEST(BodyEvolution, TheSameBodiesAndGaitsWhateverTheWorkers) {
+  TempDir dir;
+  for (unsigned workers : {1u, 2u}) {
+    auto run = BodyEvolution::create(dir.path() / std::to_string(workers), tinyConfig());
+    run.run(workers);
+  }
+  const auto one = results(dir.path() / "1");
+  EXPECT_EQ(one.size(), 6u);
+  EXPECT_EQ(one, results(dir.path() / "2"));
+}
+
+TEST(BodyEvolution, ResumesAfterKill9ToTheSameResult) {
+  TempDir dir;
+  auto whole = BodyEvolution::create(dir.path() / "whole", tinyConfig());
+  whole.run(2);
+  // Killed at several places: while writing a body's files, inside a body's transaction, between bodies.
+  for (int killAt : {3, 9, 14}) {
+    const fs::path out = dir.path() / ("killed-" + std::to_string(killAt));
+    const CliResult killed = runShell("HORMODULAR_TEST_KILL_AT=" + std::to_string(killAt) + " " +
+                                      quoted(HORMODULAR_BINARY) + " evolve-body --out " + quoted(out.string()) +
+                                      kTinyRun + " --workers 2");
+    ASSERT_NE(killed.exitCode, 0) << "kill point " << killAt << " was not reached: " << killed.out;
+    const CliResult resumed = runCli("evolve-body --resume " + quoted(out.string()) + " --no-plot");
+    ASSERT_EQ(resumed.exitCode, 0) << resumed.out;
+    EXPECT_EQ(results(out), results(dir.path() / "whole")) << "kill point " << killAt;
+  }
+}
+
+TEST(BodyEvolution, MapElitesKeepsTheBestOfEachCellAndTheReportShowsIt) {
+  TempDir dir;
+  BodyEvolutionConfig c = tinyConfig();
+  c.algorithm = "map-elites";
+  c.bodies = 9;
+  auto run = BodyEvolution::create(dir.path() / "run", c);
+  run.run(2);
+  BodyDatabase db(dir.path() / "run" / kBodiesDatabase, BodyDatabase::Mode::ReadOnly);
+  const auto bodies = db.bodies();
+  const auto archive = db.archive();
+  std::map<std::pair<int, int>, double> bestOfCell;
+  for (const BodyRecord& b : bodies) {
+    auto& cell = bestOfCell.try_emplace({b.modules, b.limbs}, -1e300).first->second;
+    cell = std::max(cell, b.score);
+  }
+  ASSERT_EQ(archive.size(), bestOfCell.size());
+  for (const auto& cell : archive) {
+    const BodyRecord& elite = bodies.at(static_cast<size_t>(cell.body - 1));
+    EXPECT_EQ(elite.modules, cell.x);
+    EXPECT_EQ(elite.limbs, cell.y);
+    EXPECT_EQ(elite.score, (bestOfCell[{cell.x, cell.y}]));
+  }
+  const fs::path reportDir = dir.path() / "report";
+  const CliResult report = runCli("evolve-body report " + quoted((dir.path() / "run").string()) + " --json -o " +
+                                  quoted(reportDir.string()));
+  ASSERT_EQ(report.exitCode, 0) << report.out;
+  const auto json = nlohmann::json::parse(report.out);
+  EXPECT_EQ(json.at("archive").at("coverage").get<size_t>(), archive.size());
+  EXPECT_EQ(json.at("best").size(), std::min<size_t>(6, bodies.size()));
+  EXPECT_FALSE(json.at("lineage").empty());
+  for (const char* file : {"report.txt", "report.json", "map.png"})
+    EXPECT_TRUE(fs::is_regular_file(reportDir / file)) << file;
+  const CliResult text = runCli("evolve-body report " + quoted((dir.path() / "run").string()));
+  EXPECT_NE(text.out.find("Best bodies:"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("Lineage of the best body"), std::string::npos) << text.out;
+}
+
+TEST(BodyEvolution, LamarckianChildrenStartFromTheirParentsGait) {
+  TempDir dir;
+  BodyEvolutionConfig c = tinyConfig();
+  c.lamarckian = true;
+  auto lamarckian = BodyEvolution::create(dir.path() / "lamarckian", c);
+  lamarckian.run(2);
+  auto plain = BodyEvolution::create(dir.path() / "none", tinyConfig());
+  plain.run(2);
+  // The first batch has no parents: the same. Children differ (their first individual is inherited).
+  const auto a = results(dir.path() / "lamarckian"), b = results(dir.path() / "none");
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < 3; ++i) EXPECT_EQ(a[i], b[i]);
+  EXPECT_NE(a, b);
+}
+
+class BadBodyEvolution : public ::testing::TestWithParam<std::pair<std::string, std::string>> {};
+
+TEST_P(BadBodyEvolution, IsRefusedNamingTheOptionAndWritesNothing) {
+  TempDir dir;
+  const fs::path out = dir.path() / "run";
+  const auto& [arguments, expected] = GetParam();
+  // The tiny run's options, but the one under test.
+  std::string command = "evolve-body --out " + quoted(out.string()) + " " + arguments;
+  std::istringstream tiny(kTinyRun);
+  for (std::string flag, value; tiny >> flag;) {
+    value.clear();
+    if (flag != "--no-plot") tiny >> value;
+    if (arguments.find(flag + " ") == std::string::npos) command += " " + flag + " " + value;
+  }
+  const CliResult r = runCli(command);
+  EXPECT_NE(r.exitCode, 0) << r.out;
+  EXPECT_NE(r.out.find(expected), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out)) << r.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Options, BadBodyEvolution,
+    ::testing::Values(std::pair{"--modules 3:2", "--modules"}, std::pair{"--modules 0:3", "--modules"},
+                      std::pair{"--modules 1:251", "--modules"}, std::pair{"--modules nan", "--modules"},
+                      std::pair{"--inner-budget 0", "--inner-budget"}, std::pair{"--inner-budget 9", "--inner-budget"},
+                      std::pair{"--descriptors modules,wings", "wings"},
+                      std::pair{"--descriptors modules", "--descriptors"},
+                      std::pair{"--inner-algorithm nope", "--inner-algorithm"},
+                      std::pair{"--algorithm nope", "--algorithm"}, std::pair{"--bodies 0", "--bodies"},
+                      std::pair{"--bodies -1", "--bodies"}, std::pair{"--bodies 1e300", "--bodies"},
+                      std::pair{"--eval-time nan", "--eval-time"}, std::pair{"--eval-time inf", "--eval-time"},
+                      std::pair{"--eval-time 0", "--eval-time"}, std::pair{"--crossover 2", "--crossover"},
+                      std::pair{"--inheritance darwinian", "--inheritance"},
+                      std::pair{"--from /nonexistent.xml", "/nonexistent.xml"},
+                      std::pair{"--from " HORMODULAR_SOURCE_DIR "/robots/multidof-7-tripod.xml", "multidof-7-tripod"},
+                      std::pair{"--gait-model nope", "--gait-model"}));
+
+TEST(BodyEvolution, AFolderHoldingOtherFilesIsRefusedAndKept) {
+  TempDir dir;
+  testing::writeAll(dir.path() / "notes.txt", "mine");
+  const CliResult r = runCli("evolve-body --out " + quoted(dir.path().string()) + kTinyRun);
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.out.find("notes.txt"), std::string::npos) << r.out;
+  EXPECT_EQ(testing::readAll(dir.path() / "notes.txt"), "mine");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator{}), 1);
+}
+
+TEST(BodyEvolution, ResumeKeepsTheOptionsItStartedWith) {
+  TempDir dir;
+  const fs::path out = dir.path() / "run";
+  ASSERT_EQ(runCli("evolve-body --out " + quoted(out.string()) + kTinyRun).exitCode, 0);
+  const auto before = results(out);
+  const CliResult r = runCli("evolve-body --resume " + quoted(out.string()) + " --bodies 9");
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.out.find("--bodies"), std::string::npos) << r.out;
+  EXPECT_EQ(results(out), before);
+  const CliResult none = runCli("evolve-body --resume " + quoted((dir.path() / "nothing").string()));
+  EXPECT_NE(none.exitCode, 0);
+  const CliResult both = runCli("evolve-body --resume " + quoted(out.string()) + " --out " + quoted(out.string()));
+  EXPECT_NE(both.exitCode, 0);
+}
+
+}  // namespace
+}  // namespace hormodular::bodies
