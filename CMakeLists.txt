@@ -94,7 +94,7 @@ hormodular_package(topology
   SOURCES src/topology/connector.cpp src/topology/orientation.cpp src/topology/local_id.cpp
           src/topology/robot_description.cpp src/topology/robot_file.cpp src/topology/robot_writer.cpp
           src/topology/random_robot.cpp src/topology/placement.cpp src/topology/wiring.cpp
-          src/topology/module_overlap.cpp
+          src/topology/module_overlap.cpp src/topology/body_variation.cpp
   DEPENDS core PRIVATE tinyxml2::tinyxml2)
 hormodular_package(cad
   SOURCES src/cad/hardware.cpp src/cad/mesh.cpp src/cad/module_cad.cpp src/cad/module_catalogue.cpp src/cad/openscad.cpp

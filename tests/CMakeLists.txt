@@ -19,7 +19,7 @@ target_link_libraries(missing_dependency PRIVATE GTest::gtest)
 
 hormodular_test(topology_tests topology/local_id_test.cpp topology/orientation_test.cpp topology/robot_file_test.cpp
   topology/optional_orientation_test.cpp topology/robot_writer_test.cpp topology/random_robot_test.cpp
-  topology/module_overlap_test.cpp)
+  topology/module_overlap_test.cpp topology/body_variation_test.cpp)
 hormodular_test(gait_tests gait/oscillator_test.cpp gait/tables_test.cpp gait/cpg_drift_test.cpp)
 add_dependencies(gait_tests hormodular)  # cpg_drift_test runs the CLI
 hormodular_test(cli_tests cli/cli_test.cpp cli/seed_files_test.cpp cli/robot_files_cli_test.cpp cli/readme_test.cpp

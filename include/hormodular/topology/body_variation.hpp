@@ -26,8 +26,8 @@ struct BodyLimits {
   int maxModules = 12;
   int maxDepth = 12;
   // Throws Error naming `context` (the flag or argument, e.g. "--modules") for MIN > MAX, a count
-  // below 1 or above kMaxBodyModules, or a depth below 1 (a body of one module needs depth 0: any
-  // depth is fine) .
+  // below 1 or above kMaxBodyModules, or a depth below 1 or above kMaxBodyModules (a body of one
+  // module has depth 0: any depth is fine for it).
   void validate(const std::string& context) const;
   // Why `robot` is outside the limits ("13 modules, more than the 12 of --modules"), or "" when it is
   // within them.
@@ -60,14 +60,16 @@ struct BodyChild {
 
 // A random body within `limits`: its module count drawn uniformly in [minModules, maxModules], then
 // grown as randomTreeDraft grows one (hormodular/topology/random_robot.hpp) but never deeper than
-// maxDepth. Named `name`.
+// maxDepth. Named `name`. Throws Error when no body of that count fits within the depth (say
+// 12 modules within depth 1).
 RobotPtr randomBody(std::uint64_t seed, const BodyLimits& limits, const ModuleShape& module, const std::string& name);
 
 // A child of `parent` by one of `operators` (drawn uniformly, then the operator's choices drawn;
 // a draw that gives an invalid or out-of-limits body is drawn again, up to a bounded number of
 // attempts over all operators). nullopt when no attempt gives a valid body (e.g. a one-module parent
 // with maxModules 1). The child is named `name`; its modules are numbered breadth first from module
-// 0, children in connector order (front, right, back, left).
+// 0, children in connector order (front, right, back, left). Throws Error for no operators or for
+// Crossover among them (crossoverBodies takes two parents).
 std::optional<BodyChild> mutateBody(const RobotDescription& parent, std::uint64_t seed, const BodyLimits& limits,
                                     const ModuleShape& module, const std::string& name,
                                     const std::vector<BodyOperator>& operators = {kBodyMutations.begin(),
