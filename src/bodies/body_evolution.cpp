@@ -162,6 +162,18 @@ BodyRecord plannedBody(int id, int batch, const RobotDescription& robot, const s
   return b;
 }
 
+// The run's database; a new one is made whole beside its place and renamed into it, so that a run
+// killed while making it leaves none (and --resume makes it), never a half-made one.
+std::unique_ptr<BodyDatabase> openDatabase(const fs::path& folder) {
+  const fs::path file = folder / kBodiesDatabase, fresh = folder / (std::string(kBodiesDatabase) + ".new");
+  fs::remove(fresh);  // a killed run's: the folder is locked, the name is ours
+  if (!fs::exists(file)) {
+    BodyDatabase{fresh, BodyDatabase::Mode::Create};
+    fs::rename(fresh, file);
+  }
+  return std::make_unique<BodyDatabase>(file, BodyDatabase::Mode::Continue);
+}
+
 }  // namespace
 
 fs::path bodyFile(const fs::path& folder, int id) {
@@ -332,7 +344,7 @@ BodyEvolution BodyEvolution::create(const fs::path& folder, const BodyEvolutionC
     }
   writeFileAtomically(folder / kRunJson, config.toJson().dump(2) + "\n");
   fs::create_directories(folder / kBodiesFolder);
-  state->db = std::make_unique<BodyDatabase>(folder / kBodiesDatabase, BodyDatabase::Mode::Create);
+  state->db = openDatabase(folder);
   return BodyEvolution(std::move(state));
 }
 
@@ -349,7 +361,8 @@ BodyEvolution BodyEvolution::resume(const fs::path& folder) {
     throw Error({(folder / kRunJson).string(), 0}, std::string("not JSON: ") + e.what());
   }
   state->config = BodyEvolutionConfig::fromJson(json, (folder / kRunJson).string());
-  state->db = std::make_unique<BodyDatabase>(folder / kBodiesDatabase, BodyDatabase::Mode::Continue);
+  state->db = openDatabase(folder);  // a run killed before it made its database makes it now
+  fs::create_directories(folder / kBodiesFolder);
   state->bodies = state->db->bodies();
   state->log = state->db->batches();
   return BodyEvolution(std::move(state));

@@ -91,7 +91,7 @@ void runEvolveBody(EvolveBodyArgs& a, CLI::App* sub) {
               << std::setprecision(2) << best->score << " cm/s, " << best->modules << " modules\n"
               << "walk it:   hormodular simulate " << bodies::bodyFile(run->folder(), best->id).string()
               << " --gaits " << bodies::bodyGaitFolder(run->folder(), best->id).string() << " --gait-model "
-              << run->config().gaitModel << " --duration " << formatNumber(run->config().evaluationTime) << "\n";
+              << run->config().gaitModel << " --time " << formatNumber(run->config().evaluationTime) << "\n";
   else
     std::cout << "no body could be evaluated (see the failures in " << (run->folder() / "bodies.sqlite").string()
               << ")\n";

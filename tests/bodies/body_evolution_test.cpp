@@ -79,7 +79,7 @@ TEST(BodyEvolution, EveryBodyLandsAsARobotFileAndGaitFolderAndTheBestWalksAsRepo
   EXPECT_TRUE(bodies[4].parent.has_value());  // the second batch is bred from the first
   const CliResult walk = runCli("simulate " + quoted(bodyFile(out, best->id).string()) + " --gaits " +
                                 quoted(bodyGaitFolder(out, best->id).string()) +
-                                " --gait-model cpg --duration 1 --json");
+                                " --gait-model cpg --time 1 --json");
   ASSERT_EQ(walk.exitCode, 0) << walk.out;
   const auto report = nlohmann::json::parse(walk.out.substr(walk.out.find('{')));
   EXPECT_NEAR(report.at("speed_cm_s").get<double>(), best->score, 1e-6) << walk.out;
@@ -102,8 +102,8 @@ TEST(BodyEvolution, ResumesAfterKill9ToTheSameResult) {
   TempDir dir;
   auto whole = BodyEvolution::create(dir.path() / "whole", tinyConfig());
   whole.run(2);
-  // Killed at several places: while writing a body's files, inside a body's transaction, between bodies.
-  for (int killAt : {3, 9, 14}) {
+  // Killed at several places: making the database, writing a body's files, inside its transaction, in the second batch.
+  for (int killAt : {3, 9, 14, 45, 70}) {
     const fs::path out = dir.path() / ("killed-" + std::to_string(killAt));
     const CliResult killed = runShell("HORMODULAR_TEST_KILL_AT=" + std::to_string(killAt) + " " +
                                       quoted(HORMODULAR_BINARY) + " evolve-body --out " + quoted(out.string()) +
