@@ -75,6 +75,30 @@ std::vector<double> evaluateGenotypes(SimulationPool& pool, const std::vector<Ge
   return speeds;
 }
 
+GaitCandidate keyedCandidate(std::shared_ptr<SimulationPool> pool, const RobotPtr& robot, const Genotype& genotype,
+                             const GaitModelPtr& model, Protocol protocol) {
+  KeyedGait keyed = keyGenotype(robot, genotype, protocol);
+  keyed.model = model;
+  return {std::move(pool), genotype, std::move(keyed), robot};
+}
+
+std::vector<double> evaluateCandidates(const std::vector<GaitCandidate>& candidates, double evaluationTime,
+                                       unsigned workers, const std::atomic<bool>* stop) {
+  std::vector<double> speeds(candidates.size());
+  forEachIndex(
+      candidates.size(), workers,
+      [&] {
+        return [&](size_t i) {
+          const GaitCandidate& c = candidates[i];
+          speeds[i] = c.keyed ? hormoneSpeed(*c.pool->acquire(), c.robot, *c.keyed, c.keyed->model, TransportSettings{},
+                                             evaluationTime)
+                              : openLoopSpeed(*c.pool->acquire(), c.genotype, evaluationTime);
+        };
+      },
+      stop);
+  return speeds;
+}
+
 }  // namespace hormodular
 
 PAGMO_S11N_BFE_IMPLEMENT(hormodular::ThreadEvaluator)

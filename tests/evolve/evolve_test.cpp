@@ -139,6 +139,46 @@ TEST(Evolution, ImprovesOnGenerationZeroAndIsReproducibleWhateverTheWorkers) {
   std::filesystem::remove_all(b);
 }
 
+// A batch of several robots (Python's evaluate(pairs=…)): each candidate scores what its robot's
+// problem scores it, open loop or keyed for the hormone controller, whatever the workers.
+TEST(Evaluators, CandidatesOfSeveralRobotsScoreWhatTheirProblemsScore) {
+  EvaluationSetup cpg;
+  cpg.gaitModel = "cpg";
+  const auto problemOf = [](const char* robot, const EvaluationSetup& evaluation) {
+    const auto file = kSource / "robots" / robot;
+    return GaitProblem(readTextFile(file), file.string(), SimulationSettings{}, GenotypeBounds{}, 1.5, Protocol::tree(),
+                       evaluation);
+  };
+  const GaitProblem tripod = problemOf("multidof-7-tripod.xml", cpg), walker = problemOf("walker-6.xml", {});
+  const auto middle = [](const GaitProblem& p, double at) {
+    const auto [low, high] = p.get_bounds();
+    pagmo::vector_double x(low.size());
+    for (size_t i = 0; i < x.size(); ++i) x[i] = low[i] + at * (high[i] - low[i]);
+    return x;
+  };
+  const auto poolOf = [](const GaitProblem& p) {
+    return std::make_shared<SimulationPool>(MujocoModel::build(p.robot(), p.settings()));
+  };
+  const auto tripodPool = poolOf(tripod), walkerPool = poolOf(walker);
+  std::vector<GaitCandidate> batch;
+  std::vector<double> expected;
+  for (double at : {0.3, 0.7}) {
+    const auto x = middle(tripod, at);
+    batch.push_back(
+        keyedCandidate(tripodPool, tripod.robot(), tripod.moduleGenotype(x), tripod.gaitModel(), Protocol::tree()));
+    expected.push_back(tripod.speed(x));
+    const auto y = middle(walker, at);
+    batch.push_back({walkerPool, walker.moduleGenotype(y), std::nullopt, walker.robot()});
+    expected.push_back(walker.speed(y));
+  }
+  for (unsigned workers : {1u, 2u, 3u}) EXPECT_EQ(evaluateCandidates(batch, 1.5, workers), expected) << workers;
+  EXPECT_NE(expected[0], expected[2]);
+  EXPECT_NE(expected[1], expected[3]);
+  // The thesis protocol cannot key Walker-6.
+  EXPECT_THROW(keyedCandidate(walkerPool, walker.robot(), batch[1].genotype, tripod.gaitModel(), Protocol::thesis()),
+               Error);
+}
+
 // Evolved in the tree protocol's key space, the run folder is a tree gait folder, and what the
 // hormone controller runs from it is exactly the best individual, module by module.
 TEST(Evolution, TreeProtocolRunsGiveTheGaitTheHormoneControllerRuns) {

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <pagmo/bfe.hpp>
 #include <pagmo/problem.hpp>
 #include <vector>
@@ -35,6 +36,25 @@ struct ThreadEvaluator {
 // When `stop` becomes true no further evaluation starts: those running finish, then it throws Error.
 std::vector<double> evaluateGenotypes(SimulationPool& pool, const std::vector<Genotype>& genotypes,
                                       double evaluationTime, unsigned workers, const std::atomic<bool>* stop = nullptr);
+
+// One evaluation of a batch that may hold several robots (Python's evaluate(pairs=…)).
+struct GaitCandidate {
+  std::shared_ptr<SimulationPool> pool;  // its robot's simulations: candidates of one robot share them
+  Genotype genotype;                     // by module index; run open loop when `keyed` is empty
+  // Closed loop: the genotype keyed for the hormone controller of `robot`, run with the keyed gait's
+  // model on the ideal transport, as evolve runs a candidate of a closed-loop gait model.
+  std::optional<KeyedGait> keyed;
+  RobotPtr robot;
+};
+// A candidate of a closed-loop `model`: `genotype` (by module index, with the model's columns) keyed
+// by `protocol`'s keys of `robot`. Throws Error when the protocol does not recognise the robot, or
+// when modules that share a key were given different parameters.
+GaitCandidate keyedCandidate(std::shared_ptr<SimulationPool> pool, const RobotPtr& robot, const Genotype& genotype,
+                             const GaitModelPtr& model, Protocol protocol);
+// Speeds in m/s of `candidates` in their order, on `workers` threads; the same numbers for any
+// number of workers. `stop` as for evaluateGenotypes.
+std::vector<double> evaluateCandidates(const std::vector<GaitCandidate>& candidates, double evaluationTime,
+                                       unsigned workers, const std::atomic<bool>* stop = nullptr);
 
 }  // namespace hormodular
 
