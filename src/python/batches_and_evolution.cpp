@@ -7,35 +7,70 @@
 #include "evolve_request/evolve_request.hpp"
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/evolve/evolution.hpp"
+#include "hormodular/gait/gait_model.hpp"
+#include "hormodular/hormones/protocols.hpp"
 #include "python/core.hpp"
 
 namespace hormodular::python {
 namespace {
 
-std::vector<Genotype> genotypeRows(const py::array_t<double, py::array::c_style | py::array::forcecast>& genotypes,
-                                   int modules) {
-  if (genotypes.ndim() != 2) throw py::value_error("genotypes: expected an N × D array (one genotype per row)");
-  const auto rows = static_cast<size_t>(genotypes.shape(0)), columns = static_cast<size_t>(genotypes.shape(1));
-  const auto g = genotypes.unchecked<2>();
+using GenesArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// The genotypes of one robot's group of a batch: the rows of an N × D array, or a 1-D array's one
+// genotype; errors name `where` ("genotypes row 3", "pairs[2]").
+std::vector<Genotype> genotypeRows(const GenesArray& genotypes, int modules, const GaitModel& model,
+                                   const std::string& where) {
+  if (genotypes.ndim() != 1 && genotypes.ndim() != 2)
+    throw py::value_error(where + ": expected an N × D array (one genotype per row)");
+  const bool rows = genotypes.ndim() == 2;
+  const auto count = rows ? static_cast<size_t>(genotypes.shape(0)) : 1;
+  const auto columns = static_cast<size_t>(genotypes.shape(rows ? 1 : 0));
+  const double* data = genotypes.data();
   std::vector<Genotype> batch;
-  for (size_t r = 0; r < rows; ++r) {
-    std::vector<double> genes(columns);
-    for (size_t c = 0; c < columns; ++c) genes[c] = g(static_cast<py::ssize_t>(r), static_cast<py::ssize_t>(c));
-    batch.push_back(genotypeFromGenes(genes, modules, "genotypes row " + std::to_string(r)));
-  }
+  for (size_t r = 0; r < count; ++r)
+    batch.push_back(genotypeFromGenes(std::vector<double>(data + r * columns, data + (r + 1) * columns), modules,
+                                      rows ? where + " row " + std::to_string(r) : where, model));
   return batch;
 }
 
-py::array_t<double> evaluate(const RobotHandlePtr& robot,
-                             const py::array_t<double, py::array::c_style | py::array::forcecast>& genotypes,
-                             double evaluationTime, py::handle workersValue, py::handle settings) {
+Protocol protocolNamed(const std::string& name) {
+  if (const auto protocol = parseProtocol(name)) return *protocol;
+  throw Error("protocol: \"" + name + "\" is not a protocol (" + protocolNamesText() + ")");
+}
+
+// Speeds in cm/s of a batch in groups of one robot each: (robot, genotypes, what errors call them).
+// A closed-loop gait model runs every genotype through the hormone controller, keyed by `protocol`
+// as evolve keys its candidates; the sinusoid runs them open loop.
+py::array_t<double> evaluate(const std::vector<std::tuple<RobotHandlePtr, GenesArray, std::string>>& groups,
+                             double evaluationTime, py::handle workersValue, py::handle settingsValue,
+                             const std::string& gaitModelName, const std::string& protocolName) {
   checkNumber(evaluationTime, evaluationTimeRule(), {}, "eval_time");
   const int workers = wholeNumber(workersValue, "workers", 1, 1024);
-  const std::vector<Genotype> batch = genotypeRows(genotypes, robot->robot->moduleCount());
-  const auto pool = robot->pool(settingsOf(settings));
+  const GaitModelPtr model = gaitModels().get(gaitModelName, "gait_model");
+  const Protocol protocol = protocolNamed(protocolName);
+  EvaluationSetup evaluation;
+  evaluation.gaitModel = gaitModelName;
+  const bool closedLoop = evaluation.closedLoop();  // as evolve decides it on the ideal transport
+  const SimulationSettings settings = settingsOf(settingsValue);
+  std::vector<GaitCandidate> batch;
+  for (const auto& [robot, genotypes, where] : groups) {
+    const std::vector<Genotype> rows = genotypeRows(genotypes, robot->robot->moduleCount(), *model, where);
+    const auto pool = robot->pool(settings);  // built once per robot, kept for its next call
+    for (size_t r = 0; r < rows.size(); ++r) {
+      if (!closedLoop) {
+        batch.push_back({pool, rows[r], std::nullopt, robot->robot});
+        continue;
+      }
+      try {
+        batch.push_back(keyedCandidate(pool, robot->robot, rows[r], model, protocol));
+      } catch (const Error& e) {
+        throw Error((genotypes.ndim() == 2 ? where + " row " + std::to_string(r) : where) + ": " + e.what());
+      }
+    }
+  }
   std::atomic<bool> stop{false};
   const std::vector<double> speeds = interruptible(
-      stop, [&] { return evaluateGenotypes(*pool, batch, evaluationTime, static_cast<unsigned>(workers), &stop); });
+      stop, [&] { return evaluateCandidates(batch, evaluationTime, static_cast<unsigned>(workers), &stop); });
   py::array_t<double> out(static_cast<py::ssize_t>(speeds.size()));
   auto o = out.mutable_unchecked<1>();
   for (size_t i = 0; i < speeds.size(); ++i) o(static_cast<py::ssize_t>(i)) = 100.0 * speeds[i];  // cm/s

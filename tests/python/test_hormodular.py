@@ -291,6 +291,8 @@ def test_the_python_guide_runs():
     assert m and m.group(1) == m.group(2), out
     assert re.search(r"frame \(120, 160, 3\) uint8", out), out
     assert "time: -1 is out of range" in out and "frcition" in out, out
+    assert re.search(r"^two bodies: \[[-\d. ]+\] True$", out, re.M), out  # evaluate(pairs=...): the tripod's as alone
+    assert re.search(r"^evaluated again: -?\d+\.\d\d cm/s, as the run said: True$", out, re.M), out
     assert 'bad.genotype:2: "x" is not a number' in out, out  # load_genotype names the file and line
     assert "gait models: ['cpg', 'cpg-feedback', 'sinusoid']" in out, out  # the registries
     assert "slope's form: slope:DEG[:AZIMUTH_DEG]" in out and re.search(r"fitness speed: \d+\.\d\d cm/s", out), out

@@ -224,7 +224,8 @@ def test_the_checks_catch_a_drifted_stub():
         check_parameters("simulate", stub_parameters(drifted[0]), runtime_parameters(hormodular.simulate))
     with pytest.raises(AssertionError, match="default is 30.0, the stub says 20.0"):
         check_parameters("evaluate", stub_parameters(ast.parse(
-            "def evaluate(robot, genotypes, eval_time=20.0, workers=1, settings=None, terrain=None): ...").body[0]),
+            "def evaluate(robot=None, genotypes=None, eval_time=20.0, workers=1, settings=None, terrain=None, *, "
+            "pairs=None, gait_model='sinusoid', protocol='tree'): ...").body[0]),
             runtime_parameters(hormodular.evaluate))
     with pytest.raises(AssertionError, match="plain class"):
         check_class("Settings", drifted[1], hormodular.Settings)

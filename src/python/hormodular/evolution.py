@@ -1,32 +1,82 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """Batches of genotypes for your own optimiser, and evolution (``hormodular evolve``)."""
 import inspect
+import os
 
 import numpy as np
 
 from . import _core
 from ._core import Error
-from ._values import _as_whole, _float_array, _is_number, _is_whole, _path
+from ._values import _as_float, _float_array, _is_number, _path
 from .genotypes import _genes_of_text
-from .robots import _robot
+from .robots import Robot, _robot
 from .settings import _settings_dict, _terrain_list
 
 
-def evaluate(robot, genotypes, eval_time=30.0, workers=1, settings=None, terrain=None):
-    """Speeds in cm/s of a batch of open-loop genotypes (an N × D array, D = 3 × modules + 1),
-    simulated on ``workers`` C++ threads with the GIL released; the same numbers for any number
-    of workers. The robot's compiled model is kept for the next call with the same settings.
+def evaluate(robot=None, genotypes=None, eval_time=30.0, workers=1, settings=None, terrain=None, *, pairs=None,
+             gait_model="sinusoid", protocol="tree"):
+    """Speeds in cm/s of a batch of genotypes, simulated on ``workers`` C++ threads with the GIL
+    released; the same numbers for any number of workers. ``evaluate(robot, genotypes)``: an N × D
+    array of one robot's genotypes (D = 3 × modules + 1: per module A O Φ, then f).
+    ``evaluate(pairs=[(robot, genotype), …])``: one genotype each for robots of different bodies,
+    the speeds in the order given (an empty list gives an empty array); a robot given twice (the same
+    or an equal robot, or the same path) is compiled once. Each robot's compiled model is kept for
+    the next call with the same settings.
+
+    ``gait_model``: a registered gait model (``hormodular.gait_models()``). The sinusoid (the
+    default) runs open loop; any other runs every genotype through the hormone controller, keyed by
+    ``protocol``'s keys, as ``evolve(..., gait_model=...)`` evaluates its candidates. Its genotype is
+    what evolve's ``best_genotype`` and :func:`load_genotype` give: per module A O Φ and the model's
+    columns (``"cpg"``: A O Φ K), then f; modules that share a key must have the same parameters.
     Ctrl-C stops it between evaluations (KeyboardInterrupt)."""
-    robot = _robot(robot)
-    batch = _float_array(genotypes, "genotypes")
-    if batch.ndim == 1:
-        batch = batch[np.newaxis, :]
-    if batch.ndim != 2:
-        raise ValueError(f"genotypes: expected an N × D array (D = 3 × modules + 1), got shape {batch.shape}")
     if not _is_number(eval_time):
         raise TypeError(f"eval_time must be a number, not {eval_time!r}")
-    eval_time = _as_whole(eval_time) if _is_whole(eval_time) else eval_time
-    return _core.evaluate(robot._handle, batch, float(eval_time), workers, _settings_dict(settings, terrain))
+    for name, value in (("gait_model", gait_model), ("protocol", protocol)):
+        if not isinstance(value, str):
+            raise TypeError(f"{name} must be a registered {name.replace('_', ' ')}'s name (str), not {value!r}")
+        if not value:
+            raise ValueError(f"{name}: the value is empty (give one, or leave it out)")
+    if pairs is None:
+        if isinstance(robot, (list, tuple)):
+            raise TypeError(f"robot must be a Robot or a robot file's path, not {robot!r} (for several robots give "
+                            "pairs=[(robot, genotype), ...])")
+        if robot is None or genotypes is None:
+            raise TypeError("evaluate() needs a robot and its genotypes, or pairs=[(robot, genotype), ...]")
+        robot = _robot(robot)
+        batch = _float_array(genotypes, "genotypes")
+        if batch.ndim == 1:
+            batch = batch[np.newaxis, :]
+        if batch.ndim != 2:
+            raise ValueError(f"genotypes: expected an N × D array (D = 3 × modules + 1), got shape {batch.shape}")
+        groups = [(robot._handle, batch, "genotypes")]
+    else:
+        if robot is not None or genotypes is not None:
+            raise TypeError("evaluate(): give a robot and its genotypes, or pairs=[(robot, genotype), ...], not both")
+        groups = _pair_groups(pairs)
+    return _core.evaluate(groups, _as_float(eval_time), workers, _settings_dict(settings, terrain), gait_model,
+                          protocol)
+
+
+def _pair_groups(pairs):
+    """evaluate's pairs as groups of one genotype each, equal robots sharing one handle (one compiled model)."""
+    if not isinstance(pairs, (list, tuple)):
+        raise TypeError(f"pairs must be a list of (robot, genotype) pairs, not {pairs!r}")
+    by_path, robots, groups = {}, {}, []
+    for i, pair in enumerate(pairs):
+        if not isinstance(pair, (list, tuple)) or len(pair) != 2:
+            raise TypeError(f"pairs[{i}] must be a (robot, genotype) pair, not {pair!r}")
+        robot, genotype = pair
+        if not isinstance(robot, (Robot, str, os.PathLike)):
+            raise TypeError(f"pairs[{i}]: the robot must be a Robot or a robot file's path, not {robot!r}")
+        if not isinstance(robot, Robot):
+            path = os.fspath(robot)
+            robot = by_path[path] = by_path.get(path) or Robot.from_file(path)
+        robot = robots.setdefault(robot, robot)
+        genes = _float_array(genotype, f"pairs[{i}] genotype")
+        if genes.ndim != 1:
+            raise ValueError(f"pairs[{i}]: expected one genotype (a row of genes), got an array of shape {genes.shape}")
+        groups.append((robot._handle, genes, f"pairs[{i}]"))
+    return groups
 
 
 def evolve(robot=None, out=None, *, resume=None, algorithm="de", population=40, generations=16, eval_time=30.0,
