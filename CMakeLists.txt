@@ -314,7 +314,7 @@ if(pybind11_FOUND)
   # The package's Python files beside the module, copied whenever they change.
   set(HORMODULAR_PYTHON_FILES __init__.py __init__.pyi py.typed _values.py robots.py settings.py reports.py programs.py
       registries.py
-      runs.py simulation.py genotypes.py evolution.py studies.py)
+      runs.py simulation.py genotypes.py evolution.py studies.py bodies.py)
   set(copied)
   foreach(file IN LISTS HORMODULAR_PYTHON_FILES)
     add_custom_command(OUTPUT ${HORMODULAR_PYTHON_DIR}/hormodular/${file}

@@ -6,12 +6,13 @@ simulate it with the hormone controller, an open-loop genotype, a controller fun
 or a module program of yours (:func:`simulate`), step a simulation yourself
 (:class:`Simulation`), run the hormone protocol alone (:func:`discover`), render
 (:func:`render`), evaluate batches of genotypes for your own optimiser (:func:`evaluate`),
-evolve gaits (:func:`evolve`) and run studies of many (:func:`study`, :func:`load_study`). The
+evolve gaits (:func:`evolve`), bodies with their gaits (:func:`evolve_body`, :func:`load_bodies`)
+and run studies of many (:func:`study`, :func:`load_study`). The
 options and their ranges are the CLI's (``comm_period`` is ``--comm-period``); a wrong type
 raises ``TypeError``, a bad value :class:`Error` (a ``ValueError``) with the CLI's message. The Python guide: docs/python.md.
 """
 # The package's face: each concern is a module of its own (robots, settings, reports, programs,
-# runs, simulation, genotypes, evolution, studies, registries); __all__ is the public API, typed in __init__.pyi
+# runs, simulation, genotypes, evolution, bodies, studies, registries); __all__ is the public API, typed in __init__.pyi
 # (tests/python/test_stub.py keeps the two the same).
 from . import _core
 from .registries import _load_environment_plugins
@@ -20,6 +21,7 @@ _load_environment_plugins()  # HORMODULAR_PLUGINS, as the CLI reads it, before t
 from ._core import (Connector, CustomHormone, Error, HeadHormone, Hormone, HormoneList, LegHormone, ModuleClock,
                     ModuleSensors, PhaseHormone, PingHormone, Port, Ports, Sensors, SubtreeHormone, Tick,
                     TreeHeadHormone)
+from .bodies import BodyTables, evolve_body, load_bodies
 from .evolution import evaluate, evolve
 from .genotypes import default_bounds, genotype_dimension, load_genotype, save_genotype
 from .programs import ModuleProgram, local_id_of, read_ping_links
@@ -39,6 +41,7 @@ __all__ = ["Error", "Robot", "RobotBuilder", "Module", "Connection", "snake", "r
            "HormoneList", "Port", "Ports", "ModuleClock", "ModuleSensors", "Tick", "Sensors", "PingHormone",
            "LegHormone", "HeadHormone", "SubtreeHormone", "TreeHeadHormone", "PhaseHormone", "CustomHormone",
            "HORMONE_DTYPE", "StudyTables", "load_study", "study", "load_genotype", "gait_models", "terrain_kinds",
-           "fitness_measures", "protocols", "load_plugin", "loaded_plugins", "__version__"]
+           "fitness_measures", "protocols", "load_plugin", "loaded_plugins", "BodyTables", "evolve_body",
+           "load_bodies", "__version__"]
 __version__ = _core.version
 
