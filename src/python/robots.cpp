@@ -1,9 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Robots: loaded from a file or XML text, built in code (RobotBuilder), generated (snake,
-// random_tree); their modules, XML, tree signature and MuJoCo model.
+// random_tree, random_body), varied (mutate_body, crossover_bodies); their modules, XML, tree
+// signature and MuJoCo model.
+#include <algorithm>
+
 #include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormodular/sim/mjcf.hpp"
+#include "hormodular/topology/body_variation.hpp"
 #include "hormodular/topology/module_overlap.hpp"
 #include "hormodular/topology/random_robot.hpp"
 #include "hormodular/topology/robot_writer.hpp"
@@ -91,6 +95,57 @@ std::uint64_t treeSignature(const RobotPtr& robot) {
   return *outcome.configuration;
 }
 
+// limits=(min, max) and max_depth, checked as --modules and --max-depth are.
+BodyLimits bodyLimitsOf(py::handle limits, py::handle maxDepth) {
+  if (!(py::isinstance<py::tuple>(limits) || py::isinstance<py::list>(limits)) || py::len(limits) != 2)
+    throw py::type_error("limits must be (min, max), two whole numbers of modules, not " + reprOf(limits));
+  const auto pair = py::reinterpret_borrow<py::sequence>(limits);
+  BodyLimits bodyLimits;
+  bodyLimits.minModules = wholeNumber(pair[0], "limits[0]", 1, kMaxBodyModules);
+  bodyLimits.maxModules = wholeNumber(pair[1], "limits[1]", 1, kMaxBodyModules);
+  bodyLimits.maxDepth = wholeNumber(maxDepth, "max_depth", 1, kMaxBodyModules);
+  bodyLimits.validate("limits");
+  return bodyLimits;
+}
+
+std::uint64_t bodySeed(py::handle seed) {
+  return seedOf(py::dict("seed"_a = seed), "seed");
+}
+
+// operators=None (every mutation), one name or a list of names.
+std::vector<BodyOperator> bodyOperatorsOf(py::handle operators) {
+  if (operators.is_none()) return {kBodyMutations.begin(), kBodyMutations.end()};
+  if (!py::isinstance<py::iterable>(operators))
+    throw py::type_error(
+        "operators must be None or names of mutations (\"add\", \"remove\", \"turn\", \"move\"), not " +
+        reprOf(operators));
+  std::vector<BodyOperator> chosen;
+  const py::list items = py::isinstance<py::str>(operators) ? py::list(py::make_tuple(operators))
+                                                            : py::list(py::reinterpret_borrow<py::object>(operators));
+  for (const auto& item : items) {
+    if (!py::isinstance<py::str>(item))
+      throw py::type_error("operators must be names of mutations (\"add\", \"remove\", \"turn\", \"move\"), not " +
+                           reprOf(item) + " among them");
+    chosen.push_back(parseBodyOperator(item.cast<std::string>(), "operators"));
+  }
+  if (chosen.empty()) throw Error("operators: the list is empty (expected some of add, remove, turn and move)");
+  if (std::find(chosen.begin(), chosen.end(), BodyOperator::Crossover) != chosen.end())
+    throw Error("operators: \"crossover\" takes two parents, it is not a mutation: use hormodular.crossover(a, b)");
+  return chosen;
+}
+
+std::string limitsText(const BodyLimits& limits) {
+  return "limits (" + std::to_string(limits.minModules) + ", " + std::to_string(limits.maxModules) +
+         ") and max_depth " + std::to_string(limits.maxDepth);
+}
+
+py::tuple childOf(const std::optional<BodyChild>& child, const std::string& what, const BodyLimits& limits) {
+  if (!child)
+    throw Error(what + ": no valid child within " + limitsText(limits) +
+                " (every draw broke a limit or made two modules overlap)");
+  return py::make_tuple(handleOf({child->robot, {}}), std::string(name(child->operation)));
+}
+
 }  // namespace
 
 void bindRobots(py::module_& m) {
@@ -122,6 +177,29 @@ void bindRobots(py::module_& m) {
   m.def("random_tree", [](py::handle n, py::handle seed) {
     const int modules = wholeNumber(n, "n", 1, kMaxSimulatedModules);  // as generate-robot: MuJoCo 2.2.2's limit
     return handleOf({randomTree(modules, seedOf(py::dict("seed"_a = seed), "seed"), cad::defaultModule()), {}});
+  });
+  m.def("random_body", [](py::handle seed, py::handle limits, py::handle maxDepth, const std::string& name) {
+    const BodyLimits bodyLimits = bodyLimitsOf(limits, maxDepth);
+    return handleOf({randomBody(bodySeed(seed), bodyLimits, cad::defaultModule(), name), {}});
+  });
+  m.def("mutate_body", [](const RobotHandlePtr& r, py::handle seed, py::handle limits, py::handle maxDepth,
+                          py::handle operators, const std::string& name) {
+    const BodyLimits bodyLimits = bodyLimitsOf(limits, maxDepth);
+    const auto chosen = bodyOperatorsOf(operators);
+    const std::uint64_t s = bodySeed(seed);
+    return childOf(mutateBody(*r->robot, s, bodyLimits, cad::defaultModule(), name, chosen),
+                   "Robot.mutate of " + r->robot->name(), bodyLimits);
+  });
+  m.def("crossover_bodies", [](const RobotHandlePtr& a, const RobotHandlePtr& b, py::handle seed, py::handle limits,
+                               py::handle maxDepth, const std::string& name) {
+    const BodyLimits bodyLimits = bodyLimitsOf(limits, maxDepth);
+    const std::uint64_t s = bodySeed(seed);
+    for (const auto& [parent, argument] : {std::pair{a, "a"}, {b, "b"}})
+      if (parent->robot->moduleCount() < 2)
+        throw Error("crossover: " + std::string(argument) + " (" + parent->robot->name() +
+                    ") has one module: it has no subtree to give or take");
+    return childOf(crossoverBodies(*a->robot, *b->robot, s, bodyLimits, cad::defaultModule(), name),
+                   "crossover of " + a->robot->name() + " and " + b->robot->name(), bodyLimits);
   });
   m.def("mjcf", [](const RobotHandlePtr& r, py::handle settings) {
     // With the buffers of a written model (export-mjcf's), compiled: one MuJoCo rejects is an error.

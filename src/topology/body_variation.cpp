@@ -438,7 +438,7 @@ std::optional<BodyChild> mutateBody(const RobotDescription& parent, std::uint64_
   limits.validate("the body limits");
   if (operators.empty()) throw Error("mutating a body: no operators given (add, remove, turn or move)");
   if (std::find(operators.begin(), operators.end(), BodyOperator::Crossover) != operators.end())
-    throw Error("mutating a body: crossover takes two parents (crossoverBodies), it is not a mutation");
+    throw Error("mutating a body: crossover takes two parents, it is not a mutation (add, remove, turn or move)");
   const BodyTree tree = treeOf(parent);
   PortableRandom random(seed);
   for (int attempt = 0; attempt < kAttempts; ++attempt) {

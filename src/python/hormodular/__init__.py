@@ -2,6 +2,7 @@
 """Hormodular from Python: modular robots, their hormone controller, and your own controllers.
 
 Build or load a robot (:class:`Robot`, :class:`RobotBuilder`, :func:`snake`, :func:`random_tree`),
+vary bodies (:func:`random_body`, :meth:`Robot.mutate`, :func:`crossover`),
 simulate it with the hormone controller, an open-loop genotype, a controller function of yours
 or a module program of yours (:func:`simulate`), step a simulation yourself
 (:class:`Simulation`), run the hormone protocol alone (:func:`discover`), render
@@ -26,13 +27,14 @@ from .programs import ModuleProgram, local_id_of, read_ping_links
 from .registries import (fitness_measures, gait_models, load_plugin, loaded_plugins,
                          protocols, terrain_kinds)
 from .reports import HORMONE_DTYPE, DiscoveryReport, ModuleStatus, RenderReport, Role, SimulationReport
-from .robots import Connection, Module, Robot, RobotBuilder, load_robot, random_tree, snake
+from .robots import Connection, Module, Robot, RobotBuilder, crossover, load_robot, random_body, random_tree, snake
 from .runs import discover, render, simulate
 from .settings import Settings
 from .simulation import Simulation, SimulationState
 from .studies import StudyTables, load_study, study
 
-__all__ = ["Error", "Robot", "RobotBuilder", "Module", "Connection", "snake", "random_tree", "load_robot", "Settings",
+__all__ = ["Error", "Robot", "RobotBuilder", "Module", "Connection", "snake", "random_tree", "random_body", "crossover",
+           "load_robot", "Settings",
            "Role", "ModuleStatus", "SimulationReport", "DiscoveryReport", "RenderReport", "SimulationState",
            "Simulation", "ModuleProgram", "simulate", "discover", "render", "evaluate", "evolve", "default_bounds",
            "save_genotype", "genotype_dimension", "read_ping_links", "local_id_of", "Connector", "Hormone",

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Robots: loaded from a file or text, built in code, or made (a snake, a random tree)."""
+"""Robots: loaded from a file or text, built in code, made (a snake, a random tree, a random body)
+or varied (:meth:`Robot.mutate`, :func:`crossover`)."""
 import os
 from dataclasses import dataclass
 
@@ -35,15 +36,17 @@ class Module:
 class Robot:
     """A validated robot description: immutable and hashable (equal robots are equal as robot
     files). Make one with :meth:`from_file`, :meth:`from_xml`, :class:`RobotBuilder`,
-    :func:`snake` or :func:`random_tree`; a run never reads its file again."""
+    :func:`snake`, :func:`random_tree`, :func:`random_body`, :meth:`mutate` or :func:`crossover`; a
+    run never reads its file again."""
 
-    __slots__ = ("_handle", "_xml", "_path", "_modules")
+    __slots__ = ("_handle", "_xml", "_path", "_modules", "_operation")
 
-    def __init__(self, handle, path=None):
+    def __init__(self, handle, path=None, operation=None):
         if not isinstance(handle, _core.RobotHandle):
             raise TypeError("use Robot.from_file(path), Robot.from_xml(text), RobotBuilder, snake() or random_tree()")
         self._handle = handle
         self._path = path
+        self._operation = operation
         self._xml = handle.xml("")
         self._modules = tuple(
             Module(index, local_id, tuple(orientation),
@@ -93,6 +96,23 @@ class Robot:
         16 hex digits ``hormodular discover`` prints)."""
         return self._handle.signature()
 
+    @property
+    def operation(self):
+        """How :meth:`mutate` or :func:`crossover` made this robot from its parent(s): "add",
+        "remove", "turn", "move" or "crossover"; None for a robot made any other way. Not part of
+        the robot: equal robots may have been made differently."""
+        return self._operation
+
+    def mutate(self, seed=1, *, limits=(2, 12), max_depth=12, operators=None, name=None):
+        """A child of this robot by one mutation drawn from ``operators`` (None: "add", "remove",
+        "turn" and "move"; or a list of them), within ``limits`` (min, max) modules and ``max_depth``
+        connections from module 0, no two modules overlapping (docs/bodies.md). Its
+        :attr:`operation` says which mutation made it. The same seed gives the same child; raises
+        :class:`Error` when no draw gives a valid child (a one-module robot with limits (1, 1))."""
+        handle, operation = _core.mutate_body(self._handle, seed, limits, max_depth, operators,
+                                              _body_name(name, self.name))
+        return Robot(handle, operation=operation)
+
     def to_xml(self):
         """The robot file's text: every orientation and mating rotation written out."""
         return self._xml
@@ -119,12 +139,20 @@ def load_robot(path):
     return Robot.from_file(path)
 
 
-def _robot(robot):
+def _robot(robot, name="robot"):
     if isinstance(robot, Robot):
         return robot
     if isinstance(robot, (str, os.PathLike)):
         return Robot.from_file(robot)
-    raise TypeError(f"robot must be a Robot or a robot file's path, not {robot!r}")
+    raise TypeError(f"{name} must be a Robot or a robot file's path, not {robot!r}")
+
+
+def _body_name(name, default):
+    if name is None:
+        return default
+    if not isinstance(name, str) or not name:
+        raise TypeError(f"name must be a non-empty string or None, not {name!r}")
+    return name
 
 
 def _connector(value, name):
@@ -199,3 +227,21 @@ def random_tree(n, seed=1):
     same ``seed`` gives the same robot everywhere."""
     return Robot(_core.random_tree(n, seed))
 
+
+
+def random_body(seed=1, *, limits=(2, 12), max_depth=12, name=None):
+    """A random body of modules that could be bolted together: its module count drawn uniformly in
+    ``limits`` (min, max), grown as :func:`random_tree` grows one but never more than ``max_depth``
+    connections from module 0. The same ``seed`` gives the same robot everywhere; raises
+    :class:`Error` when no body of the count drawn fits the depth."""
+    return Robot(_core.random_body(seed, limits, max_depth, _body_name(name, f"random-body-{seed}")))
+
+
+def crossover(a, b, seed=1, *, limits=(2, 12), max_depth=12, name=None):
+    """A child of robots ``a`` and ``b``: ``a`` with one of its subtrees (never module 0) replaced
+    by a subtree of ``b``, bolted where the replaced one was, within ``limits`` and ``max_depth``
+    as :meth:`Robot.mutate` (docs/bodies.md). Raises :class:`Error` when no draw gives a valid child
+    (a parent of one module has no subtree to give or take)."""
+    a, b = _robot(a, "a"), _robot(b, "b")
+    handle, operation = _core.crossover_bodies(a._handle, b._handle, seed, limits, max_depth, _body_name(name, a.name))
+    return Robot(handle, operation=operation)
