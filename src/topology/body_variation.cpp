@@ -130,9 +130,11 @@ void bolt(RobotDraft& draft, int parent, Connector parentConnector, int child, C
   draft.modules[at(child)].connections.push_back({childConnector, parent, parentConnector, std::nullopt, 0});
 }
 
-// The robot of a tree that fits, modules numbered breadth first (children in connector order);
-// nullptr when two modules overlap at rest.
-RobotPtr robotOf(const BodyTree& tree, const std::string& name, const ModuleShape& module) {
+// The robot of a tree that fits, modules numbered breadth first (children in connector order),
+// module 0 lying as `rootOrientation` (a parent's: its child lies on the ground as it does); nullptr
+// when two modules overlap at rest.
+RobotPtr robotOf(const BodyTree& tree, const Orientation& rootOrientation, const std::string& name,
+                 const ModuleShape& module) {
   const TreeShape shape = shapeOf(tree);
   std::vector<int> number(tree.size(), -1);
   for (size_t k = 0; k < shape.order.size(); ++k) number[at(shape.order[k])] = static_cast<int>(k);
@@ -141,6 +143,7 @@ RobotPtr robotOf(const BodyTree& tree, const std::string& name, const ModuleShap
   draft.sourceFile = name;
   draft.modules.resize(tree.size());
   for (size_t k = 0; k < draft.modules.size(); ++k) draft.modules[k].index = static_cast<int>(k);
+  draft.modules[0].orientation = rootOrientation;
   for (int node : shape.order)
     for (int child : shape.children[at(node)]) {
       const BodyNode& link = tree[at(child)];
@@ -425,7 +428,7 @@ RobotPtr randomBody(std::uint64_t seed, const BodyLimits& limits, const ModuleSh
   const int modules = limits.minModules + random.below(limits.maxModules - limits.minModules + 1);
   for (int attempt = 0; attempt < kAttempts; ++attempt)
     if (const auto tree = grownTree(modules, random, limits, module))
-      if (RobotPtr robot = robotOf(*tree, name, module)) return robot;
+      if (RobotPtr robot = robotOf(*tree, Orientation{}, name, module)) return robot;
   throw Error("no body of " + modulesText(modules) + " within a depth of " + std::to_string(limits.maxDepth) +
               " could be grown in " + std::to_string(kAttempts) + " tries (" + module.name + " modules" +
               (module.sideConnectors ? "" : ", which have no side connectors") +
@@ -445,7 +448,7 @@ std::optional<BodyChild> mutateBody(const RobotDescription& parent, std::uint64_
     const BodyOperator op = pick(operators, random);
     const auto child = mutated(tree, op, random, limits, module);
     if (!child || !fits(*child, limits, module)) continue;
-    if (RobotPtr robot = robotOf(*child, name, module)) return BodyChild{robot, op};
+    if (RobotPtr robot = robotOf(*child, parent.module(0).orientation, name, module)) return BodyChild{robot, op};
   }
   return std::nullopt;
 }
@@ -464,7 +467,8 @@ std::optional<BodyChild> crossoverBodies(const RobotDescription& first, const Ro
     const auto [rest, newIndex] = withoutSubtree(a, replaced);
     const BodyTree child = grafted(rest, b, donated, newIndex[at(slot.parent)], slot.parentConnector);
     if (!fits(child, limits, module)) continue;
-    if (RobotPtr robot = robotOf(child, name, module)) return BodyChild{robot, BodyOperator::Crossover};
+    if (RobotPtr robot = robotOf(child, first.module(0).orientation, name, module))
+      return BodyChild{robot, BodyOperator::Crossover};
   }
   return std::nullopt;
 }

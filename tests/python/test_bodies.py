@@ -53,9 +53,10 @@ def test_mutate_gives_a_valid_child_and_says_which_mutation():
     assert parent.mutate(2, operators="remove").operation == "remove"
     turned = parent.mutate(3, operators=("turn",))
     assert len(turned) == len(parent) and turned != parent
-    # A robot from a file varies as well.
+    # A robot from a file varies as well, its child lying as it does (module 0 upside down).
     tripod = hormodular.Robot.from_file(TRIPOD)
-    assert len(tripod.mutate(1, operators=["move"])) == len(tripod)
+    moved = tripod.mutate(1, operators=["move"])
+    assert len(moved) == len(tripod) and moved.modules[0].orientation == tripod.modules[0].orientation == (0, 0, 180)
 
 
 def test_crossover_joins_two_parents():

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <functional>
 #include <map>
 #include <queue>
@@ -271,6 +272,30 @@ TEST(BodyVariation, CrossoverJoinsAPartOfEachParent) {
     EXPECT_TRUE(inSecond);
   }
   EXPECT_EQ(counts, (std::set<int>{2, 3, 4, 5, 6, 7, 8, 9, 10}));
+}
+
+TEST(BodyVariation, AChildLiesAsItsParentDoes) {
+  // The tripod's module 0 is upside down (yaw 180): so is every child's.
+  const RobotPtr tripod = loadRobotFile(HORMODULAR_SOURCE_DIR "/robots/multidof-7-tripod.xml").robot;
+  const Orientation root = tripod->module(0).orientation;
+  ASSERT_NE(root, Orientation{});
+  const BodyLimits limits{2, 12, 12};
+  for (BodyOperator op : kBodyMutations)
+    for (std::uint64_t seed = 0; seed < 10; ++seed) {
+      const auto child = mutateBody(*tripod, seed, limits, thesis(), "child", {op});
+      ASSERT_TRUE(child.has_value()) << name(op);
+      EXPECT_EQ(child->robot->module(0).orientation, root) << name(op);
+      expectSoundBody(child->robot, limits, thesis());
+      if (op == BodyOperator::Add) {  // every module of the parent lies as it did, the new one as it may
+        std::multiset<std::string> before, after;
+        for (const auto& m : tripod->modules()) before.insert(m.orientation.toString());
+        for (const auto& m : child->robot->modules()) after.insert(m.orientation.toString());
+        EXPECT_TRUE(std::includes(after.begin(), after.end(), before.begin(), before.end()));
+      }
+    }
+  const auto mixed = crossoverBodies(*tripod, *snake(4), 1, limits, thesis(), "child");
+  ASSERT_TRUE(mixed.has_value());
+  EXPECT_EQ(mixed->robot->module(0).orientation, root);
 }
 
 TEST(BodyVariation, NoChildWhenNoneCanBe) {

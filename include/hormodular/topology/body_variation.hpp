@@ -68,7 +68,8 @@ RobotPtr randomBody(std::uint64_t seed, const BodyLimits& limits, const ModuleSh
 // a draw that gives an invalid or out-of-limits body is drawn again, up to a bounded number of
 // attempts over all operators). nullopt when no attempt gives a valid body (e.g. a one-module parent
 // with maxModules 1). The child is named `name`; its modules are numbered breadth first from module
-// 0, children in connector order (front, right, back, left). Throws Error for no operators or for
+// 0, children in connector order (front, right, back, left); module 0 keeps the parent's orientation
+// (so the child lies on the ground as the parent does). Throws Error for no operators or for
 // Crossover among them (crossoverBodies takes two parents).
 std::optional<BodyChild> mutateBody(const RobotDescription& parent, std::uint64_t seed, const BodyLimits& limits,
                                     const ModuleShape& module, const std::string& name,
@@ -77,7 +78,8 @@ std::optional<BodyChild> mutateBody(const RobotDescription& parent, std::uint64_
 
 // A child of `first` with one of its subtrees (never module 0 itself) replaced by a subtree of
 // `second` (never its module 0), bolted where the replaced one was, by the connector it hung from in
-// `second` and its mating rotation there. Drawn again when the child overlaps or breaks the limits;
+// `second` and its mating rotation there; module 0 keeps the orientation it has in `first`. Drawn
+// again when the child overlaps or breaks the limits;
 // nullopt when no attempt works (e.g. a parent of one module).
 std::optional<BodyChild> crossoverBodies(const RobotDescription& first, const RobotDescription& second,
                                          std::uint64_t seed, const BodyLimits& limits, const ModuleShape& module,
