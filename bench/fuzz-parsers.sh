@@ -19,7 +19,8 @@ mkdir -p "$OUT/obj"
 FLAGS=(-std=c++20 -O1 -g -fno-sanitize-recover=all -Iinclude -Isrc -Ifirmware/module)
 SOURCES=(src/error.cpp src/util/files.cpp src/util/numbers.cpp src/util/json_input.cpp src/gait/text_matrix.cpp src/gait/tables.cpp src/gait/genotype.cpp
          src/gait/oscillator.cpp src/gait/gait_model.cpp src/gait/cpg.cpp src/topology/connector.cpp src/topology/local_id.cpp src/topology/orientation.cpp
-         src/topology/robot_description.cpp src/topology/robot_file.cpp src/topology/wiring.cpp src/sim/settings.cpp
+         src/topology/robot_description.cpp src/topology/robot_file.cpp src/topology/wiring.cpp src/topology/placement.cpp
+         src/topology/module_overlap.cpp src/topology/body_variation.cpp src/sim/settings.cpp
          src/sim/terrain.cpp src/sim/terrain_kinds.cpp src/sim/heightmap_file.cpp src/util/registry.cpp
          src/util/portable_random.cpp src/hormones/protocol.cpp src/hormones/protocols.cpp src/hormones/gait_library.cpp src/hormones/hormone.cpp
          src/hormones/module_program.cpp src/hormones/thesis_program.cpp src/hormones/tree_program.cpp src/robot/scenario.cpp
