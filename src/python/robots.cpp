@@ -180,7 +180,10 @@ void bindRobots(py::module_& m) {
   });
   m.def("random_body", [](py::handle seed, py::handle limits, py::handle maxDepth, const std::string& name) {
     const BodyLimits bodyLimits = bodyLimitsOf(limits, maxDepth);
-    return handleOf({randomBody(bodySeed(seed), bodyLimits, cad::defaultModule(), name), {}});
+    const std::uint64_t s = bodySeed(seed);
+    return handleOf(
+        {randomBody(s, bodyLimits, cad::defaultModule(), name.empty() ? "random-body-" + std::to_string(s) : name),
+         {}});
   });
   m.def("mutate_body", [](const RobotHandlePtr& r, py::handle seed, py::handle limits, py::handle maxDepth,
                           py::handle operators, const std::string& name) {

@@ -35,6 +35,7 @@ def test_random_bodies_keep_their_limits_and_are_the_same_for_a_seed():
     assert hormodular.random_body(7) == hormodular.random_body(7)
     assert len({hormodular.random_body(seed).to_xml() for seed in range(10)}) > 5
     assert hormodular.random_body(np.int64(3), limits=(np.int32(4), 4), name="four").name == "four"
+    assert hormodular.random_body(np.float64(5)).name == "random-body-5"
 
 
 def test_mutate_gives_a_valid_child_and_says_which_mutation():
@@ -85,6 +86,7 @@ BAD_VALUES = [
     (dict(seed=float("nan")), "seed: nan is not a finite number"),
     (dict(seed=float("inf")), "seed: inf is not a finite number"),
     (dict(seed=2**40), "seed: .* is out of range"),
+    (dict(seed=2.5), "seed: 2.5 is not a whole number"),
     (dict(limits=(3, 2)), "limits: the minimum module count 3 is above the maximum 2"),
     (dict(limits=(0, 5)), "limits\\[0\\]: 0 is out of range \\(expected a whole number in \\[1, 250\\]\\)"),
     (dict(limits=(1, 251)), "limits\\[1\\]: 251 is out of range"),
@@ -96,6 +98,7 @@ BAD_VALUES = [
 BAD_TYPES = [
     (dict(seed="1"), "seed must be a number"),
     (dict(seed=None), "seed must be a number"),
+    (dict(seed=True), "seed must be a number, not True"),
     (dict(limits=5), "limits must be \\(min, max\\)"),
     (dict(limits=(1, 2, 3)), "limits must be \\(min, max\\)"),
     (dict(limits="2:5"), "limits must be \\(min, max\\)"),

@@ -234,7 +234,7 @@ def random_body(seed=1, *, limits=(2, 12), max_depth=12, name=None):
     ``limits`` (min, max), grown as :func:`random_tree` grows one but never more than ``max_depth``
     connections from module 0. The same ``seed`` gives the same robot everywhere; raises
     :class:`Error` when no body of the count drawn fits the depth."""
-    return Robot(_core.random_body(seed, limits, max_depth, _body_name(name, f"random-body-{seed}")))
+    return Robot(_core.random_body(seed, limits, max_depth, _body_name(name, "")))  # "": random-body-SEED
 
 
 def crossover(a, b, seed=1, *, limits=(2, 12), max_depth=12, name=None):
