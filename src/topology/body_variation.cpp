@@ -159,7 +159,7 @@ const T& pick(const std::vector<T>& choices, PortableRandom& random) {
   return choices[at(random.below(static_cast<int>(choices.size())))];
 }
 
-// Whether node `x` is `root` or below it.
+// For every node, whether it is `root` or below it.
 std::vector<bool> subtreeMembers(const TreeShape& shape, int root) {
   std::vector<bool> members(shape.children.size(), false);
   std::vector<int> stack{root};
