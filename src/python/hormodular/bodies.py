@@ -26,8 +26,9 @@ _NUMBERS = ("bodies", "population", "batch", "crossover", "max_depth", "seed", "
 class BodyTables:
     """What a body-evolution run holds (docs/bodies.md): ``run`` (run.json, the options it was
     started with, as a dict) and the tables of its bodies.sqlite, each a numpy structured array with
-    the database's columns: ``bodies`` (every body: its lineage, robot file text, module, limb and
-    depth counts, score in cm/s, its gait as JSON text), ``batches`` (the log) and ``archive``
+    the database's columns: ``bodies`` (every body: its lineage — ``parent`` and ``other_parent``
+    are 0 for none —, robot file text, module, limb and depth counts, score in cm/s (NaN for a
+    failed body), its gait as JSON text), ``batches`` (the log) and ``archive``
     (the MAP-Elites map: x, y, body). :meth:`robot_file` and :meth:`gait_folder` name a body's
     files; :meth:`to_pandas` gives the tables as pandas DataFrames."""
 
@@ -84,7 +85,7 @@ def load_bodies(folder):
         try:
             if connection.execute("PRAGMA user_version").fetchone()[0] != 1:
                 raise Error(f"{file}: not a body-evolution database of this version (schema 1)")
-            tables = {t: _table(connection, t) for t in _TABLES}
+            tables = {t: _table(connection, t, null_integer=0) for t in _TABLES}  # parent 0: none
         finally:
             connection.close()
     except sqlite3.DatabaseError as e:

@@ -47,13 +47,13 @@ class StudyTables:
 _SQL_DTYPES = {"INTEGER": np.int64, "REAL": np.float64, "TEXT": object}
 
 
-def _table(connection, table):
+def _table(connection, table, null_integer=None):
     columns = connection.execute(f"PRAGMA table_info({table})").fetchall()
     dtype = [(name, _SQL_DTYPES[kind.upper()]) for _, name, kind, *_ in columns]
     rows = connection.execute(f"SELECT * FROM {table} ORDER BY rowid").fetchall()
-    # NULL (a speed not known yet) is NaN in a float column.
-    rows = [tuple(np.nan if value is None and dtype[i][1] is np.float64 else value for i, value in enumerate(row))
-            for row in rows]
+    # NULL (a speed not known yet) is NaN in a float column; `null_integer` in an integer column.
+    missing = {np.float64: np.nan, np.int64: null_integer, object: None}
+    rows = [tuple(missing[dtype[i][1]] if value is None else value for i, value in enumerate(row)) for row in rows]
     return np.array(rows, dtype=dtype)
 
 
