@@ -269,9 +269,10 @@ string(REPLACE "hormodular_" "" HORMODULAR_APP_PACKAGE_NAMES "${HORMODULAR_APP_P
 list(JOIN HORMODULAR_APP_PACKAGE_NAMES "," app_packages)
 file(APPEND ${HORMODULAR_LAYERING_TABLE} "app owns=src/app/ depends=${app_packages}\n")
 file(APPEND ${HORMODULAR_LAYERING_TABLE} "study owns=src/study/ depends=app,evolve\n")
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "bodies owns=src/bodies/ depends=app,evolve,study\n")
 file(APPEND ${HORMODULAR_LAYERING_TABLE} "evolve_request owns=src/evolve_request/ depends=app,evolve\n")
-file(APPEND ${HORMODULAR_LAYERING_TABLE} "cli owns=src/cli/ depends=app,evolve,study,evolve_request\n")
-file(APPEND ${HORMODULAR_LAYERING_TABLE} "python owns=src/python/ depends=app,evolve,study,evolve_request\n")
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "cli owns=src/cli/ depends=app,evolve,study,bodies,evolve_request\n")
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "python owns=src/python/ depends=app,evolve,study,bodies,evolve_request\n")
 # The system's Python (Debian's numpy, pytest and pybind11 are built for it), not one first on PATH.
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)

@@ -15,9 +15,10 @@ namespace hormodular::app {
 
 std::string spelled(const std::string& flag, OptionStyle style) {
   if (style == OptionStyle::Cli) return flag;
-  static const std::map<std::string, std::string> differently{
-      {"--open-loop", "a genotype"}, {"--params", "genotype"}, {"--no-default-gait", "default_gait=False"},
-      {"--from", "start"}};
+  static const std::map<std::string, std::string> differently{{"--open-loop", "a genotype"},
+                                                              {"--params", "genotype"},
+                                                              {"--no-default-gait", "default_gait=False"},
+                                                              {"--from", "start"}};
   if (const auto it = differently.find(flag); it != differently.end()) return it->second;
   std::string name = flag.substr(flag.rfind('-', 1) == 1 ? 2 : 0);
   std::replace(name.begin(), name.end(), '-', '_');

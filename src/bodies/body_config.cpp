@@ -20,9 +20,7 @@ class ModuleCount final : public BodyDescriptor {
   std::string name() const override { return "modules"; }
   std::string help() const override { return "the number of modules, one cell per count in --modules"; }
   int value(const RobotDescription& body) const override { return body.moduleCount(); }
-  std::pair<int, int> range(const BodyLimits& limits) const override {
-    return {limits.minModules, limits.maxModules};
-  }
+  std::pair<int, int> range(const BodyLimits& limits) const override { return {limits.minModules, limits.maxModules}; }
 };
 
 class LimbCount final : public BodyDescriptor {
@@ -48,14 +46,13 @@ class Depth final : public BodyDescriptor {
 }  // namespace
 
 const NumberRule& bodyNumberRule(const std::string& flag) {
-  static const std::map<std::string, NumberRule> rules{
-      {"--bodies", NumberRule::wholeBetween(1, 1000000)},
-      {"--population", NumberRule::wholeBetween(1, 100000)},
-      {"--batch", NumberRule::wholeBetween(1, 100000)},
-      {"--crossover", NumberRule::between(0, 1)},
-      {"--max-depth", NumberRule::wholeBetween(1, kMaxBodyModules)},
-      {"--inner-budget", NumberRule::wholeBetween(1, 10000000)},
-      {"--inner-population", NumberRule::wholeBetween(1, 100000)}};
+  static const std::map<std::string, NumberRule> rules{{"--bodies", NumberRule::wholeBetween(1, 1000000)},
+                                                       {"--population", NumberRule::wholeBetween(1, 100000)},
+                                                       {"--batch", NumberRule::wholeBetween(1, 100000)},
+                                                       {"--crossover", NumberRule::between(0, 1)},
+                                                       {"--max-depth", NumberRule::wholeBetween(1, kMaxBodyModules)},
+                                                       {"--inner-budget", NumberRule::wholeBetween(1, 10000000)},
+                                                       {"--inner-population", NumberRule::wholeBetween(1, 100000)}};
   return rules.at(flag);
 }
 
@@ -72,7 +69,8 @@ unsigned BodyEvolutionConfig::innerGenerations() const {
 void BodyEvolutionConfig::validate(app::OptionStyle style) const {
   const auto named = [style](const std::string& flag) { return app::spelled(flag, style); };
   if (algorithm != "generational" && algorithm != "map-elites")
-    throw Error(named("--algorithm") + ": \"" + algorithm + "\" is not a body-evolution algorithm (known: generational or map-elites)");
+    throw Error(named("--algorithm") + ": \"" + algorithm +
+                "\" is not a body-evolution algorithm (known: generational or map-elites)");
   checkNumber(bodies, bodyNumberRule("--bodies"), {}, named("--bodies"));
   checkNumber(population, bodyNumberRule("--population"), {}, named("--population"));
   checkNumber(batch, bodyNumberRule("--batch"), {}, named("--batch"));
@@ -84,8 +82,8 @@ void BodyEvolutionConfig::validate(app::OptionStyle style) const {
     throw Error(named("--from") + ": " + std::to_string(startBodies.size()) + " start bodies, more than the " +
                 std::to_string(population) + " of " + named("--population"));
   if (descriptors.size() != 2 || descriptors[0] == descriptors[1])
-    throw Error(named("--descriptors") + ": give two different descriptors, NAME,NAME (known: " +
-                namesInWords(bodyDescriptors().names()) + ")");
+    throw Error(named("--descriptors") +
+                ": give two different descriptors, NAME,NAME (known: " + namesInWords(bodyDescriptors().names()) + ")");
   for (const auto& d : descriptors) bodyDescriptors().get(d, named("--descriptors"));
   const auto inner = evolutionAlgorithms().get(innerAlgorithm, named("--inner-algorithm"));
   checkNumber(innerPopulation, bodyNumberRule("--inner-population"), {}, named("--inner-population"));
@@ -94,9 +92,9 @@ void BodyEvolutionConfig::validate(app::OptionStyle style) const {
                 std::to_string(inner->minimumPopulation()) + ", not " + std::to_string(innerPopulation));
   checkNumber(innerBudget, bodyNumberRule("--inner-budget"), {}, named("--inner-budget"));
   if (innerBudget < 2 * innerPopulation)
-    throw Error(named("--inner-budget") + ": " + std::to_string(innerBudget) + " evaluations do not make two generations of " +
-                std::to_string(innerPopulation) + " (" + named("--inner-population") + "); give at least " +
-                std::to_string(2 * innerPopulation));
+    throw Error(named("--inner-budget") + ": " + std::to_string(innerBudget) +
+                " evaluations do not make two generations of " + std::to_string(innerPopulation) + " (" +
+                named("--inner-population") + "); give at least " + std::to_string(2 * innerPopulation));
   checkNumber(evaluationTime, evaluationTimeRule(), {}, named("--eval-time"));
   const auto model = gaitModels().get(gaitModel, named("--gait-model"));
   bounds.checkFits(*model);

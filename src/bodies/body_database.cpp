@@ -80,8 +80,8 @@ BodyDatabase::BodyDatabase(const std::filesystem::path& file, Mode mode) : db_(f
   }
   auto version = db_.prepare("PRAGMA user_version");
   if (!version.step() || version.integer(0) != kBodySchemaVersion)
-    throw Error({file.string(), 0}, "not a body-evolution database of this version (schema " +
-                                        std::to_string(kBodySchemaVersion) + ")");
+    throw Error({file.string(), 0},
+                "not a body-evolution database of this version (schema " + std::to_string(kBodySchemaVersion) + ")");
 }
 
 void BodyDatabase::add(const BodyRecord& b) {

@@ -12,10 +12,10 @@
 
 #include "bodies/body_database.hpp"
 #include "bodies/body_gait.hpp"
+#include "evolve/run_folder.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/gait_library.hpp"
 #include "hormodular/portable_random.hpp"
-#include "evolve/run_folder.hpp"
 #include "hormodular/topology/module_overlap.hpp"
 #include "hormodular/topology/robot_writer.hpp"
 
@@ -222,8 +222,8 @@ std::vector<BodyRecord> BodyEvolution::State::planBatch(int batch, int firstId, 
           continue;
         }
       }
-      const RobotPtr body = randomBody(mixSeed(config.seed, static_cast<std::uint64_t>(id), kStartBody),
-                                       config.limits, module, name);
+      const RobotPtr body =
+          randomBody(mixSeed(config.seed, static_cast<std::uint64_t>(id), kStartBody), config.limits, module, name);
       planned.push_back(plannedBody(id, batch, *body, "random", std::nullopt, std::nullopt));
       continue;
     }
@@ -243,20 +243,19 @@ std::vector<BodyRecord> BodyEvolution::State::planBatch(int batch, int firstId, 
       }
     }
     if (!child) {  // no parent yet (every body failed) or none that varies within the limits
-      const RobotPtr body = randomBody(mixSeed(config.seed, static_cast<std::uint64_t>(id), kStartBody),
-                                       config.limits, module, name);
+      const RobotPtr body =
+          randomBody(mixSeed(config.seed, static_cast<std::uint64_t>(id), kStartBody), config.limits, module, name);
       planned.push_back(plannedBody(id, batch, *body, "random", std::nullopt, std::nullopt));
       continue;
     }
-    planned.push_back(plannedBody(id, batch, *child->robot, std::string(hormodular::name(child->operation)),
-                                  parent->id, other ? std::optional<int>(other->id) : std::nullopt));
+    planned.push_back(plannedBody(id, batch, *child->robot, std::string(hormodular::name(child->operation)), parent->id,
+                                  other ? std::optional<int>(other->id) : std::nullopt));
   }
   return planned;
 }
 
 void BodyEvolution::State::evaluate(std::vector<BodyRecord> planned, unsigned workers,
-                                    const std::function<void(const BodyRecord&)>& done,
-                                    const std::atomic<bool>* stop) {
+                                    const std::function<void(const BodyRecord&)>& done, const std::atomic<bool>* stop) {
   std::mutex mutex;
   std::exception_ptr failure;
   std::atomic<size_t> next{0};
@@ -272,9 +271,9 @@ void BodyEvolution::State::evaluate(std::vector<BodyRecord> planned, unsigned wo
           const BodyRecord& parent = bodies.at(static_cast<size_t>(*b.parent - 1));
           if (parent.ok) inherited = parent.gait;
         }
-        const LearnedGait learned =
-            learnGait(b.robotXml, bodyName(b.id), config, mixSeed(config.seed, static_cast<std::uint64_t>(b.id), kInnerSearch),
-                      inherited ? &*inherited : nullptr);
+        const LearnedGait learned = learnGait(b.robotXml, bodyName(b.id), config,
+                                              mixSeed(config.seed, static_cast<std::uint64_t>(b.id), kInnerSearch),
+                                              inherited ? &*inherited : nullptr);
         b.ok = learned.ok;
         b.failure = learned.failure;
         b.score = learned.ok ? learned.score : std::nan("");
@@ -386,9 +385,8 @@ void BodyEvolution::run(unsigned workers, const std::function<void(const Progres
   const int total = static_cast<int>(s.config.bodies);
   double best = -std::numeric_limits<double>::infinity();
   for (int batch = 0, firstId = 1; firstId <= total; ++batch) {
-    const int size =
-        std::min<int>(batch == 0 ? static_cast<int>(s.config.population) : static_cast<int>(s.config.batch),
-                      total - firstId + 1);
+    const int size = std::min<int>(
+        batch == 0 ? static_cast<int>(s.config.population) : static_cast<int>(s.config.batch), total - firstId + 1);
     std::vector<BodyRecord> planned = s.planBatch(batch, firstId, size, selection);
     std::vector<BodyRecord> pending;
     for (BodyRecord& b : planned) {
@@ -399,28 +397,30 @@ void BodyEvolution::run(unsigned workers, const std::function<void(const Progres
       }
       if (it->second.robotXml != b.robotXml)
         throw Error({(s.folder / kBodiesDatabase).string(), 0},
-                    "body " + bodyName(b.id) + " in the database is not the body this run makes there: the folder "
-                    "mixes two runs");
+                    "body " + bodyName(b.id) +
+                        " in the database is not the body this run makes there: the folder "
+                        "mixes two runs");
       b = it->second;
     }
     // The parents of this batch are in `all` already; evaluate() reads their gaits from s.bodies.
     s.bodies = all;
-    s.evaluate(pending, workers,
-               [&](const BodyRecord& b) {
-                 done[b.id] = b;
-                 ++evaluatedNow;
-                 if (b.ok) best = std::max(best, b.score);
-                 if (onProgress) {
-                   Progress p;
-                   p.bodiesDone = startedWith + evaluatedNow;
-                   p.bodiesTotal = total;
-                   p.best = std::isfinite(best) ? best : 0;
-                   p.elapsed = elapsed();
-                   p.eta = p.elapsed / evaluatedNow * (total - p.bodiesDone);
-                   onProgress(p);
-                 }
-               },
-               stop);
+    s.evaluate(
+        pending, workers,
+        [&](const BodyRecord& b) {
+          done[b.id] = b;
+          ++evaluatedNow;
+          if (b.ok) best = std::max(best, b.score);
+          if (onProgress) {
+            Progress p;
+            p.bodiesDone = startedWith + evaluatedNow;
+            p.bodiesTotal = total;
+            p.best = std::isfinite(best) ? best : 0;
+            p.elapsed = elapsed();
+            p.eta = p.elapsed / evaluatedNow * (total - p.bodiesDone);
+            onProgress(p);
+          }
+        },
+        stop);
     if (stop && *stop) break;
     for (const BodyRecord& b : planned) {
       all.push_back(done.at(b.id));

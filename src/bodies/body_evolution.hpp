@@ -73,8 +73,8 @@ struct BodyEvolutionConfig {
 
 // One evaluated body, as the database holds it.
 struct BodyRecord {
-  int id = 0;      // B<id>, from 1
-  int batch = 0;   // 0 for the first bodies
+  int id = 0;             // B<id>, from 1
+  int batch = 0;          // 0 for the first bodies
   std::string operation;  // random | given | add | remove | turn | move | crossover
   std::optional<int> parent, otherParent;
   std::string robotXml;
@@ -83,15 +83,15 @@ struct BodyRecord {
   std::string failure;  // why a body could not be evaluated (empty when ok)
   double score = 0;     // the fitness as displayed (cm/s for speed); NaN when failed
   unsigned long evaluations = 0;
-  std::string signature;  // the tree protocol's signature of the body (hex)
-  nlohmann::json gait;    // {"frequency": F, "sets": [{"key": K, "params": [A, O, Φ, …]}…]}
-  double seconds = 0;     // CPU wall time of its evaluation (not part of the result)
+  std::string signature;    // the tree protocol's signature of the body (hex)
+  nlohmann::json gait;      // {"frequency": F, "sets": [{"key": K, "params": [A, O, Φ, …]}…]}
+  double seconds = 0;       // CPU wall time of its evaluation (not part of the result)
   double buildSeconds = 0;  // of which building its model and discovering it
 };
 
 struct BatchRecord {
   int batch = 0;
-  int bodies = 0;  // evaluated so far
+  int bodies = 0;             // evaluated so far
   double best = 0, mean = 0;  // over the survivors (generational) or the archive (MAP-Elites), cm/s
   int coverage = 0;           // MAP-Elites cells holding a body (generational: distinct cells reached)
   double qdScore = 0;         // sum of the archive's scores (those above 0)

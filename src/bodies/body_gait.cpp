@@ -56,8 +56,8 @@ LearnedGait learnGait(const std::string& robotXml, const std::string& name, cons
     EvaluationSetup evaluation;
     evaluation.gaitModel = config.gaitModel;
     // Built once: every inner evaluation of this body shares its model (the problem's pools).
-    pagmo::problem problem{
-        GaitProblem(robotXml, name, config.settings, config.bounds, config.evaluationTime, Protocol::tree(), evaluation)};
+    pagmo::problem problem{GaitProblem(robotXml, name, config.settings, config.bounds, config.evaluationTime,
+                                       Protocol::tree(), evaluation)};
     learned.buildSeconds = secondsSince(start);
     const GaitProblem& gaits = *problem.extract<GaitProblem>();
     const pagmo::bfe evaluator{ThreadEvaluator(1)};
@@ -68,7 +68,8 @@ LearnedGait learnGait(const std::string& robotXml, const std::string& name, cons
       if (i == 0 && inherited) x = inheritedVector(gaits, *inherited, std::move(x));
       population.push_back(x);
     }
-    pagmo::algorithm search = algorithm->make(static_cast<unsigned>((seed >> 32) ^ (seed & 0xffffffffu)) + 1, evaluator);
+    pagmo::algorithm search =
+        algorithm->make(static_cast<unsigned>((seed >> 32) ^ (seed & 0xffffffffu)) + 1, evaluator);
     for (unsigned g = 0; g < config.innerGenerations(); ++g) population = search.evolve(population);
     learned.gait = gaits.keyedGait(population.champion_x());
     learned.score = displayedScore(evaluation.fitness, population.champion_f()[0]);

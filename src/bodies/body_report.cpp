@@ -73,14 +73,10 @@ nlohmann::json bodyReport(const fs::path& folder, int bestCount) {
       ++failed;
   }
   std::stable_sort(ranked.begin(), ranked.end(), [](auto* a, auto* b) { return a->score > b->score; });
-  nlohmann::json report = {{"folder", folder.string()},
-                           {"algorithm", config.algorithm},
-                           {"bodies", bodies.size()},
-                           {"bodies_planned", config.bodies},
-                           {"failed", failed},
-                           {"cpu_seconds", cpu},
-                           {"build_seconds", build},
-                           {"descriptors", config.descriptors}};
+  nlohmann::json report = {{"folder", folder.string()}, {"algorithm", config.algorithm},
+                           {"bodies", bodies.size()},   {"bodies_planned", config.bodies},
+                           {"failed", failed},          {"cpu_seconds", cpu},
+                           {"build_seconds", build},    {"descriptors", config.descriptors}};
   nlohmann::json best = nlohmann::json::array();
   for (size_t i = 0; i < ranked.size() && static_cast<int>(i) < bestCount; ++i)
     best.push_back(bodyJson(folder, *ranked[i]));
@@ -115,8 +111,8 @@ nlohmann::json bodyReport(const fs::path& folder, int bestCount) {
 
 std::string bodyReportText(const nlohmann::json& r) {
   std::ostringstream out;
-  out << "Body evolution in " << r["folder"].get<std::string>() << " (" << r["algorithm"].get<std::string>() << "): "
-      << r["bodies"] << " of " << r["bodies_planned"] << " bodies evaluated, " << r["failed"] << " failed\n";
+  out << "Body evolution in " << r["folder"].get<std::string>() << " (" << r["algorithm"].get<std::string>()
+      << "): " << r["bodies"] << " of " << r["bodies_planned"] << " bodies evaluated, " << r["failed"] << " failed\n";
   const double cpu = r["cpu_seconds"].get<double>();
   if (cpu > 0)
     out << "CPU time " << fixed(cpu / 60, 1) << " min, of which building and discovering bodies "
@@ -149,8 +145,8 @@ std::string bodyReportText(const nlohmann::json& r) {
   out << "\nLineage of the best body (newest first):\n";
   for (const auto& b : r["lineage"]) {
     out << "  " << std::left << std::setw(6) << b["name"].get<std::string>() << std::right << std::setw(8)
-        << (b["score"].is_null() ? std::string("failed") : fixed(b["score"].get<double>())) << " cm/s  "
-        << std::setw(3) << b["modules"] << " modules  " << b["operation"].get<std::string>();
+        << (b["score"].is_null() ? std::string("failed") : fixed(b["score"].get<double>())) << " cm/s  " << std::setw(3)
+        << b["modules"] << " modules  " << b["operation"].get<std::string>();
     if (!b["other_parent"].is_null()) out << " with B" << b["other_parent"];
     out << "\n";
   }

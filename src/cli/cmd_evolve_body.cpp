@@ -36,8 +36,8 @@ class BodyProgress {
   void operator()(const bodies::Progress& p) {
     std::ostringstream line;
     const double perHour = p.elapsed > 0 ? 3600.0 * p.bodiesDone / p.elapsed : 0;
-    line << std::fixed << "body " << p.bodiesDone << "/" << p.bodiesTotal << "  best " << std::setprecision(2)
-         << p.best << " cm/s  " << std::setprecision(0) << perHour << " bodies/hour  ETA " << durationText(p.eta);
+    line << std::fixed << "body " << p.bodiesDone << "/" << p.bodiesTotal << "  best " << std::setprecision(2) << p.best
+         << " cm/s  " << std::setprecision(0) << perHour << " bodies/hour  ETA " << durationText(p.eta);
     if (tty_)
       std::cerr << "\r\033[K" << line.str() << (p.bodiesDone == p.bodiesTotal ? "\n" : "") << std::flush;
     else
@@ -89,9 +89,9 @@ void runEvolveBody(EvolveBodyArgs& a, CLI::App* sub) {
   if (best)
     std::cout << "best body: " << bodies::bodyFile(run->folder(), best->id).string() << "  " << std::fixed
               << std::setprecision(2) << best->score << " cm/s, " << best->modules << " modules\n"
-              << "walk it:   hormodular simulate " << bodies::bodyFile(run->folder(), best->id).string()
-              << " --gaits " << bodies::bodyGaitFolder(run->folder(), best->id).string() << " --gait-model "
-              << run->config().gaitModel << " --time " << formatNumber(run->config().evaluationTime) << "\n";
+              << "walk it:   hormodular simulate " << bodies::bodyFile(run->folder(), best->id).string() << " --gaits "
+              << bodies::bodyGaitFolder(run->folder(), best->id).string() << " --gait-model " << run->config().gaitModel
+              << " --time " << formatNumber(run->config().evaluationTime) << "\n";
   else
     std::cout << "no body could be evaluated (see the failures in " << (run->folder() / "bodies.sqlite").string()
               << ")\n";
@@ -118,7 +118,8 @@ void registerEvolveBodyCommand(CLI::App& app) {
   addNumberOption(sub, "--population", c.population, bodies::bodyNumberRule("--population"),
                   "Survivors (generational); the first batch of bodies");
   addNumberOption(sub, "--batch", c.batch, bodies::bodyNumberRule("--batch"), "Bodies made and evaluated together");
-  addNumberOption(sub, "--crossover", c.crossover, bodies::bodyNumberRule("--crossover"), "Share of children made by crossover");
+  addNumberOption(sub, "--crossover", c.crossover, bodies::bodyNumberRule("--crossover"),
+                  "Share of children made by crossover");
   sub->add_option("--modules", a->modules, "Modules per body, MIN:MAX (default 2:12, at most 250)");
   addNumberOption(sub, "--max-depth", c.limits.maxDepth, bodies::bodyNumberRule("--max-depth"),
                   "Most connections from module 0 to any module");

@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   auto taken = hormodular::cli::takePluginArguments(argc, argv);
   const int rest = static_cast<int>(taken.rest.size()) - 1;
   if (rest >= 2 && (std::string_view(taken.rest[1]) == "evolve" || std::string_view(taken.rest[1]) == "study" ||
-                     std::string_view(taken.rest[1]) == "evolve-body"))
+                    std::string_view(taken.rest[1]) == "evolve-body"))
     return runEvolve(argv);  // with its --plugin options: hormodular-evolve loads them
   if (!taken.error.empty()) {
     std::cerr << "error: " << taken.error << "\n";
@@ -53,8 +53,8 @@ int main(int argc, char** argv) {
   hormodular::cli::registerDiscoverCommand(app);
   hormodular::cli::registerExportMjcfCommand(app);
   hormodular::cli::registerGenotypeToTableCommand(app);
-  app.add_subcommand("evolve", hormodular::cli::kEvolveSummary);  // listed here, run by hormodular-evolve
-  app.add_subcommand("study", hormodular::cli::kStudySummary);    // likewise
+  app.add_subcommand("evolve", hormodular::cli::kEvolveSummary);           // listed here, run by hormodular-evolve
+  app.add_subcommand("study", hormodular::cli::kStudySummary);             // likewise
   app.add_subcommand("evolve-body", hormodular::cli::kEvolveBodySummary);  // likewise
   hormodular::cli::registerRenderCommand(app);
   hormodular::cli::registerPlotCommand(app);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Body evolution end to end (docs/bodies.md): the CLI run, its folder and database, resuming after
 // kill -9, the same bodies whatever the workers, MAP-Elites and the report, and bad input.
+#include "bodies/body_evolution.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +12,6 @@
 #include <sstream>
 
 #include "bodies/body_database.hpp"
-#include "bodies/body_evolution.hpp"
 #include "cli/cli_runner.hpp"
 #include "hormodular/error.hpp"
 
@@ -78,8 +79,7 @@ TEST(BodyEvolution, EveryBodyLandsAsARobotFileAndGaitFolderAndTheBestWalksAsRepo
   EXPECT_EQ(bodies[0].operation, "random");
   EXPECT_TRUE(bodies[4].parent.has_value());  // the second batch is bred from the first
   const CliResult walk = runCli("simulate " + quoted(bodyFile(out, best->id).string()) + " --gaits " +
-                                quoted(bodyGaitFolder(out, best->id).string()) +
-                                " --gait-model cpg --time 1 --json");
+                                quoted(bodyGaitFolder(out, best->id).string()) + " --gait-model cpg --time 1 --json");
   ASSERT_EQ(walk.exitCode, 0) << walk.out;
   const auto report = nlohmann::json::parse(walk.out.substr(walk.out.find('{')));
   EXPECT_NEAR(report.at("speed_cm_s").get<double>(), best->score, 1e-6) << walk.out;
@@ -105,9 +105,9 @@ TEST(BodyEvolution, ResumesAfterKill9ToTheSameResult) {
   // Killed at several places: making the database, writing a body's files, inside its transaction, in the second batch.
   for (int killAt : {3, 9, 14, 45, 70}) {
     const fs::path out = dir.path() / ("killed-" + std::to_string(killAt));
-    const CliResult killed = runShell("HORMODULAR_TEST_KILL_AT=" + std::to_string(killAt) + " " +
-                                      quoted(HORMODULAR_BINARY) + " evolve-body --out " + quoted(out.string()) +
-                                      kTinyRun + " --workers 2");
+    const CliResult killed =
+        runShell("HORMODULAR_TEST_KILL_AT=" + std::to_string(killAt) + " " + quoted(HORMODULAR_BINARY) +
+                 " evolve-body --out " + quoted(out.string()) + kTinyRun + " --workers 2");
     ASSERT_NE(killed.exitCode, 0) << "kill point " << killAt << " was not reached: " << killed.out;
     const CliResult resumed = runCli("evolve-body --resume " + quoted(out.string()) + " --no-plot");
     ASSERT_EQ(resumed.exitCode, 0) << resumed.out;

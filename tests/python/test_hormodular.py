@@ -210,6 +210,7 @@ def test_the_readme_examples_run(tmp_path):
         printed += run.stdout
     assert re.search(r"MultiDof-7-tripod: \d+\.\d+ cm/s", printed), printed  # the library's example
     assert re.search(r"rough:0\.02:0\.25:7 \d+\.\d+ -?\d", printed), printed  # the terrain's
+    assert re.search(r"B\d+ walks \d+\.\d+ cm/s, as the run scored it", printed), printed  # docs/bodies.md's
 
 
 def test_a_scenario_and_the_concurrent_transport_from_python_equal_the_cli():
