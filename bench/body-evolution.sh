@@ -41,7 +41,7 @@ first=$(echo $seeds | cut -d' ' -f1)
 if [ ! -f "$out/evolved-s$first.wall" ]; then
   rm -rf "$out/evolved-s$first"
   ( while sleep 5; do
-      pid=$(pgrep -f "evolve-body --out $out/evolved-s$first " | head -1 || true)
+      pid=$(pgrep -f "evolve-body --(out|resume) $out/evolved-s$first " | head -1 || true)
       [ -n "$pid" ] || continue
       n=$(ls "$out/evolved-s$first/bodies" 2>/dev/null | grep -c '\.xml$' || true)
       echo "$n $(awk '/VmRSS/ {print $2}' /proc/$pid/status 2>/dev/null)"
@@ -111,7 +111,7 @@ cpu = build = count = 0
 for f in evolved:
     r = json.load(open(f))
     cpu += r["cpu_seconds"]; build += r["build_seconds"]; count += r["bodies"]
-walls = [int(open(f[:-len(".report.json")] + ".wall").read()) for f in evolved]
+walls = [json.load(open(f))["elapsed_seconds"] for f in evolved]
 print(f"   body overhead (model build and dry-run discovery): {100 * build / cpu:.2f} % of the bodies' CPU time (goal: at most 10 %)")
 print(f"   {count / (cpu / 3600):.0f} bodies per CPU-hour; a run of {bodies} bodies took {min(walls) / 60:.1f} to "
       f"{max(walls) / 60:.1f} min of wall time (goal: within 45 min)")
@@ -120,7 +120,29 @@ if memory:
     picks = [memory[int(i * (len(memory) - 1) / 4)] for i in range(5)]
     print("   resident memory of the first run as bodies accumulate: " +
           ", ".join(f"{n} bodies {int(kb) / 1024:.0f} MiB" for n, kb in picks))
-print(f"\n3. MAP-Elites (modules x limbs), {qd_bodies} bodies a run")
+print("\n3. The first run's map: every elite checked, and the five best on emulated MCUs")
+import subprocess
+binary = os.path.join(os.getcwd(), "build", "hormodular")
+first = json.load(open(evolved[0]))
+ok = settled = 0
+for cell in first["archive"]["cells"]:
+    robot = os.path.join(first["folder"], "bodies", f"B{cell['body']}.xml")
+    ok += subprocess.run([binary, "inspect", robot], capture_output=True).returncode == 0
+    found = json.loads(subprocess.run([binary, "discover", robot, "--json"], capture_output=True, text=True).stdout)
+    settled += bool(found.get("settled", True))
+print(f"   {len(first['archive']['cells'])} elites: {ok} pass inspect (which includes the overlap check), {settled} settle "
+      "with the tree protocol")
+def speed(args):
+    text = subprocess.run([binary, "simulate", *args, "--json"], capture_output=True, text=True).stdout
+    return json.loads(text)
+print(f"   {'body':6s} {'score':>7s} {'C++ 10 s':>9s} {'MCUs 10 s':>10s} {'keys':>6s} {'C++ 30 s':>9s}")
+for b in first["best"][:5]:
+    cpp = speed([b["robot"], "--time", "10"])["speed_cm_s"]
+    emulated = speed([b["robot"], "--time", "10", "--emulate-modules"])
+    longer = speed([b["robot"], "--time", "30"])["speed_cm_s"]
+    same = emulated.get("emulated", {}).get("keys_as_cpp")
+    print(f"   {b['name']:6s} {b['score']:7.2f} {cpp:9.2f} {emulated['speed_cm_s']:10.2f} {str(same):>6s} {longer:9.2f}")
+print(f"\n4. MAP-Elites (modules x limbs), {qd_bodies} bodies a run")
 for inheritance in ("none", "lamarckian"):
     reports = sorted(glob.glob(f"{out}/qd-{inheritance}-s*.report.json"), key=seed_of)
     if not reports:
