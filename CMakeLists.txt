@@ -190,10 +190,14 @@ target_link_libraries(hormodular_evolve_request PUBLIC hormodular_app hormodular
 # Body evolution (src/bodies/): bodies and their gaits together, above evolution, in a database of
 # the study's kind.
 add_library(hormodular_bodies STATIC src/bodies/body_config.cpp src/bodies/body_gait.cpp src/bodies/body_database.cpp
-  src/bodies/body_evolution.cpp src/bodies/body_report.cpp)
+  src/bodies/body_evolution.cpp src/bodies/body_report.cpp src/bodies/body_mpi.cpp)
 target_include_directories(hormodular_bodies PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(hormodular_bodies PRIVATE ${HORMODULAR_WARNINGS})
 target_link_libraries(hormodular_bodies PUBLIC hormodular_app hormodular_evolve hormodular_study PRIVATE SQLite::SQLite3)
+if(MPI_CXX_FOUND)
+  target_compile_definitions(hormodular_bodies PRIVATE HORMODULAR_HAVE_MPI)
+  target_link_libraries(hormodular_bodies PRIVATE MPI::MPI_CXX)
+endif()
 add_executable(hormodular_evolve_program src/cli/evolve_main.cpp src/cli/cmd_evolve.cpp src/cli/cmd_study.cpp
   src/cli/cmd_evolve_body.cpp)
 set_target_properties(hormodular_evolve_program PROPERTIES OUTPUT_NAME hormodular-evolve)

@@ -194,7 +194,7 @@ struct BodyEvolution::State {
 
   std::vector<BodyRecord> planBatch(int batch, int firstId, int count, const Selection& selection) const;
   void evaluate(std::vector<BodyRecord> planned, unsigned workers, const std::function<void(const BodyRecord&)>& done,
-                const std::atomic<bool>* stop);
+                const std::atomic<bool>* stop, const RemoteEvaluator& remote);
   void writeLog() const;
 };
 
@@ -255,42 +255,52 @@ std::vector<BodyRecord> BodyEvolution::State::planBatch(int batch, int firstId, 
 }
 
 void BodyEvolution::State::evaluate(std::vector<BodyRecord> planned, unsigned workers,
-                                    const std::function<void(const BodyRecord&)>& done, const std::atomic<bool>* stop) {
+                                    const std::function<void(const BodyRecord&)>& done, const std::atomic<bool>* stop,
+                                    const RemoteEvaluator& remote) {
+  std::vector<nlohmann::json> tasks;
+  for (const BodyRecord& b : planned) {
+    std::optional<nlohmann::json> inherited;
+    if (config.lamarckian && b.parent) {
+      const BodyRecord& parent = bodies.at(static_cast<size_t>(*b.parent - 1));
+      if (parent.ok) inherited = parent.gait;
+    }
+    tasks.push_back(bodyTask(config, b.robotXml, bodyName(b.id),
+                             mixSeed(config.seed, static_cast<std::uint64_t>(b.id), kInnerSearch),
+                             inherited ? &*inherited : nullptr));
+  }
   std::mutex mutex;
+  // A body's result: its files, its row, then the caller hears of it (one at a time).
+  const auto finish = [&](size_t i, const nlohmann::json& result) {
+    std::lock_guard lock(mutex);
+    BodyRecord& b = planned.at(i);
+    b.ok = result.at("ok").get<bool>();
+    b.failure = result.at("failure").get<std::string>();
+    b.score = b.ok ? result.at("score").get<double>() : std::nan("");
+    b.evaluations = result.at("evaluations").get<unsigned long>();
+    b.seconds = result.at("seconds").get<double>();
+    b.buildSeconds = result.at("build_seconds").get<double>();
+    b.gait = result.at("gait");
+    writeFileAtomically(bodyFile(folder, b.id), b.robotXml);
+    if (b.ok) {
+      const KeyedGait gait = keyedGaitOf(b.gait, config.gaitModel, bodyName(b.id));
+      b.signature = signatureText(gait.configuration);
+      writeKeyedGait(gait, bodyGaitFolder(folder, b.id));
+    }
+    db->add(b);
+    done(b);
+  };
+  if (remote) {
+    remote(tasks, finish);
+    return;
+  }
   std::exception_ptr failure;
   std::atomic<size_t> next{0};
   std::atomic<bool> failed{false};
   const auto work = [&] {
-    for (size_t i; (i = next++) < planned.size();) {
+    for (size_t i; (i = next++) < tasks.size();) {
       if (failed || (stop && *stop)) return;
-      BodyRecord& b = planned[i];
       try {
-        std::optional<nlohmann::json> inherited;
-        if (config.lamarckian && b.parent) {
-          std::lock_guard lock(mutex);
-          const BodyRecord& parent = bodies.at(static_cast<size_t>(*b.parent - 1));
-          if (parent.ok) inherited = parent.gait;
-        }
-        const LearnedGait learned = learnGait(b.robotXml, bodyName(b.id), config,
-                                              mixSeed(config.seed, static_cast<std::uint64_t>(b.id), kInnerSearch),
-                                              inherited ? &*inherited : nullptr);
-        b.ok = learned.ok;
-        b.failure = learned.failure;
-        b.score = learned.ok ? learned.score : std::nan("");
-        b.evaluations = learned.evaluations;
-        b.seconds = learned.seconds;
-        b.buildSeconds = learned.buildSeconds;
-        if (learned.ok) {
-          b.signature = signatureText(learned.gait.configuration);
-          b.gait = gaitJson(learned.gait);
-        } else {
-          b.gait = nlohmann::json::object();
-        }
-        writeFileAtomically(bodyFile(folder, b.id), b.robotXml);
-        if (learned.ok) writeKeyedGait(learned.gait, bodyGaitFolder(folder, b.id));
-        db->add(b);
-        std::lock_guard lock(mutex);
-        done(b);
+        finish(i, evaluateBodyTask(tasks[i]));
       } catch (...) {
         std::lock_guard lock(mutex);
         if (!failure) failure = std::current_exception();
@@ -299,7 +309,7 @@ void BodyEvolution::State::evaluate(std::vector<BodyRecord> planned, unsigned wo
     }
   };
   std::vector<std::thread> threads;
-  for (unsigned w = 1; w < std::min<unsigned>(workers, static_cast<unsigned>(planned.size())); ++w)
+  for (unsigned w = 1; w < std::min<unsigned>(workers, static_cast<unsigned>(tasks.size())); ++w)
     threads.emplace_back(work);
   work();
   for (auto& t : threads) t.join();
@@ -368,7 +378,7 @@ BodyEvolution BodyEvolution::resume(const fs::path& folder) {
 }
 
 void BodyEvolution::run(unsigned workers, const std::function<void(const Progress&)>& onProgress,
-                        const std::atomic<bool>* stop) {
+                        const std::atomic<bool>* stop, const RemoteEvaluator& remote) {
   State& s = *state_;
   const auto start = std::chrono::steady_clock::now();
   const double before = s.log.empty() ? 0 : s.log.back().elapsed;
@@ -420,7 +430,7 @@ void BodyEvolution::run(unsigned workers, const std::function<void(const Progres
             onProgress(p);
           }
         },
-        stop);
+        stop, remote);
     if (stop && *stop) break;
     for (const BodyRecord& b : planned) {
       all.push_back(done.at(b.id));

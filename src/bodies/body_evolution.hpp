@@ -105,6 +105,11 @@ struct Progress {
   double elapsed = 0, eta = 0;
 };
 
+// Evaluates bodies elsewhere (MPI ranks): each task (bodyTask() in body_gait.hpp) in, and its result
+// (evaluateBodyTask()'s) handed to `done` with the task's index, in any order, one at a time.
+using RemoteEvaluator = std::function<void(const std::vector<nlohmann::json>& tasks,
+                                           const std::function<void(size_t, const nlohmann::json&)>& done)>;
+
 class BodyEvolution {
  public:
   // A new run in `folder` (refused when it holds anything), or the run there continued.
@@ -116,8 +121,9 @@ class BodyEvolution {
   // Evaluates the remaining bodies on `workers` threads (each body's inner search on one thread, so
   // the result does not depend on the number of workers). `stop`, when it turns true, ends the run
   // after the bodies being evaluated (they are kept).
+  // With `remote`, the bodies are evaluated there instead (workers unused).
   void run(unsigned workers, const std::function<void(const Progress&)>& onProgress = {},
-           const std::atomic<bool>* stop = nullptr);
+           const std::atomic<bool>* stop = nullptr, const RemoteEvaluator& remote = {});
 
   const BodyEvolutionConfig& config() const;
   const std::filesystem::path& folder() const;

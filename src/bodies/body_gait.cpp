@@ -10,6 +10,7 @@
 #include "hormodular/evolve/algorithms.hpp"
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/evolve/gait_problem.hpp"
+#include "hormodular/gait/gait_model.hpp"
 
 namespace hormodular::bodies {
 
@@ -46,6 +47,45 @@ nlohmann::json gaitJson(const KeyedGait& gait) {
     sets.push_back({{"key", key}, {"params", params}});
   }
   return {{"frequency", gait.frequency}, {"configuration", gait.configuration}, {"sets", sets}};
+}
+
+KeyedGait keyedGaitOf(const nlohmann::json& gait, const std::string& gaitModel, const std::string& robotName) {
+  KeyedGait keyed;
+  keyed.protocol = Protocol::tree();
+  keyed.configuration = gait.at("configuration").get<std::uint64_t>();
+  keyed.robotName = robotName;
+  keyed.frequency = gait.at("frequency").get<double>();
+  keyed.model = gaitModels().get(gaitModel);
+  for (const auto& row : gait.at("sets")) {
+    const auto params = row.at("params").get<std::vector<double>>();
+    keyed.table.set(row.at("key").get<GaitTable::Key>(),
+                    OscillatorParams(params.at(0), params.at(1), params.at(2), {params.begin() + 3, params.end()}));
+  }
+  return keyed;
+}
+
+nlohmann::json bodyTask(const BodyEvolutionConfig& config, const std::string& robotXml, const std::string& name,
+                        std::uint64_t seed, const nlohmann::json* inherited) {
+  return {{"config", config.toJson()},
+          {"robot_xml", robotXml},
+          {"name", name},
+          {"seed", seed},
+          {"inherited", inherited ? *inherited : nlohmann::json(nullptr)}};
+}
+
+nlohmann::json evaluateBodyTask(const nlohmann::json& task) {
+  const BodyEvolutionConfig config = BodyEvolutionConfig::fromJson(task.at("config"), "a body's task");
+  const nlohmann::json& inherited = task.at("inherited");
+  const LearnedGait learned =
+      learnGait(task.at("robot_xml").get<std::string>(), task.at("name").get<std::string>(), config,
+                task.at("seed").get<std::uint64_t>(), inherited.is_null() ? nullptr : &inherited);
+  return {{"ok", learned.ok},
+          {"failure", learned.failure},
+          {"score", learned.ok ? nlohmann::json(learned.score) : nlohmann::json(nullptr)},
+          {"evaluations", learned.evaluations},
+          {"seconds", learned.seconds},
+          {"build_seconds", learned.buildSeconds},
+          {"gait", learned.ok ? gaitJson(learned.gait) : nlohmann::json::object()}};
 }
 
 LearnedGait learnGait(const std::string& robotXml, const std::string& name, const BodyEvolutionConfig& config,

@@ -28,7 +28,15 @@ struct LearnedGait {
 LearnedGait learnGait(const std::string& robotXml, const std::string& name, const BodyEvolutionConfig& config,
                       std::uint64_t seed, const nlohmann::json* inherited);
 
-// A keyed gait as the database holds it, and back (for `model`'s columns).
+// A keyed gait as the database holds it, and back (a tree-protocol gait of `gaitModel`, for `robotName`).
 nlohmann::json gaitJson(const KeyedGait& gait);
+KeyedGait keyedGaitOf(const nlohmann::json& gait, const std::string& gaitModel, const std::string& robotName);
+
+// One body's evaluation as a message (for threads and MPI ranks alike): the run's options, the
+// body, its inner search's seed and what it inherits; and its result.
+nlohmann::json bodyTask(const BodyEvolutionConfig& config, const std::string& robotXml, const std::string& name,
+                        std::uint64_t seed, const nlohmann::json* inherited);
+// Runs a task: {"ok", "failure", "score", "evaluations", "seconds", "build_seconds", "gait"}.
+nlohmann::json evaluateBodyTask(const nlohmann::json& task);
 
 }  // namespace hormodular::bodies

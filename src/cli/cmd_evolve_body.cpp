@@ -9,10 +9,12 @@
 #include <thread>
 
 #include "bodies/body_evolution.hpp"
+#include "bodies/body_mpi.hpp"
 #include "bodies/body_report.hpp"
 #include "cli/commands.hpp"
 #include "cli/evolve_cli.hpp"
 #include "cli/number_option.hpp"
+#include "evolve/mpi.hpp"
 #include "hormodular/evolve/algorithms.hpp"
 #include "hormodular/evolve/evolution.hpp"
 #include "hormodular/files.hpp"
@@ -28,6 +30,7 @@ struct EvolveBodyArgs {
   std::vector<std::string> from;
   unsigned workers = std::max(1u, std::thread::hardware_concurrency());
   bool noPlot = false;
+  bool mpi = false;
 };
 
 class BodyProgress {
@@ -56,45 +59,77 @@ std::vector<std::string> splitWords(const std::string& text) {
   return words;
 }
 
-void runEvolveBody(EvolveBodyArgs& a, CLI::App* sub) {
-  if (a.out.empty() == a.resume.empty()) throw Error("give --out DIR for a new run, or --resume DIR (one of them)");
-  std::unique_ptr<bodies::BodyEvolution> run;
-  if (!a.resume.empty()) {
-    for (const CLI::Option* option : sub->get_options())
-      if (option->count() > 0 && option->get_name() != "--resume" && option->get_name() != "--workers" &&
-          option->get_name() != "--no-plot")
-        throw Error(option->get_name() + ": the run in " + a.resume +
-                    " keeps what it was started with (run.json); --resume continues it as it is: drop " +
-                    option->get_name());
-    run = std::make_unique<bodies::BodyEvolution>(bodies::BodyEvolution::resume(a.resume));
-  } else {
-    auto& c = a.config;
-    parseModuleRange(a.modules, "--modules", c.limits);
-    if (a.inheritance != "none" && a.inheritance != "lamarckian")
-      throw Error("--inheritance: " + a.inheritance + " is not one of none, lamarckian");
-    c.lamarckian = a.inheritance == "lamarckian";
-    c.descriptors = splitWords(a.descriptors);
-    if (!a.module.empty()) c.settings = withModule(c.settings, a.module);
-    for (const auto& file : a.from) {
-      c.startFiles.push_back(file);
-      c.startBodies.push_back(readTextFile(file));
-      loadRobotFile(file);  // an error naming the file and line, before anything is written
-    }
-    run = std::make_unique<bodies::BodyEvolution>(bodies::BodyEvolution::create(a.out, c));
+// The run's options from the command line (checked by create()); a new run's only.
+bodies::BodyEvolutionConfig newRunConfig(EvolveBodyArgs& a) {
+  auto c = a.config;
+  parseModuleRange(a.modules, "--modules", c.limits);
+  if (a.inheritance != "none" && a.inheritance != "lamarckian")
+    throw Error("--inheritance: " + a.inheritance + " is not one of none, lamarckian");
+  c.lamarckian = a.inheritance == "lamarckian";
+  c.descriptors = splitWords(a.descriptors);
+  if (!a.module.empty()) c.settings = withModule(c.settings, a.module);
+  for (const auto& file : a.from) {
+    loadRobotFile(file);  // an error naming the file and line, before anything is written
+    c.startFiles.push_back(file);
+    c.startBodies.push_back(readTextFile(file));
   }
-  BodyProgress progress;
-  run->run(a.workers, progress);
-  const auto best = run->best();
-  if (!a.noPlot) plotFitness(run->folder(), run->folder(), PlotFormat::Png);
-  if (best)
-    std::cout << "best body: " << bodies::bodyFile(run->folder(), best->id).string() << "  " << std::fixed
-              << std::setprecision(2) << best->score << " cm/s, " << best->modules << " modules\n"
-              << "walk it:   hormodular simulate " << bodies::bodyFile(run->folder(), best->id).string() << " --gaits "
-              << bodies::bodyGaitFolder(run->folder(), best->id).string() << " --gait-model " << run->config().gaitModel
-              << " --time " << formatNumber(run->config().evaluationTime) << "\n";
-  else
-    std::cout << "no body could be evaluated (see the failures in " << (run->folder() / "bodies.sqlite").string()
+  c.validate();
+  return c;
+}
+
+void refuseOptionsOnResume(const EvolveBodyArgs& a, CLI::App* sub) {
+  for (const CLI::Option* option : sub->get_options())
+    if (option->count() > 0 && option->get_name() != "--resume" && option->get_name() != "--workers" &&
+        option->get_name() != "--no-plot" && option->get_name() != "--mpi")
+      throw Error(option->get_name() + ": the run in " + a.resume +
+                  " keeps what it was started with (run.json); --resume continues it as it is: drop " +
+                  option->get_name());
+}
+
+void reportBest(const bodies::BodyEvolution& run) {
+  const auto best = run.best();
+  if (!best) {
+    std::cout << "no body could be evaluated (see the failures in " << (run.folder() / "bodies.sqlite").string()
               << ")\n";
+    return;
+  }
+  const auto file = bodies::bodyFile(run.folder(), best->id).string();
+  std::cout << "best body: " << file << "  " << std::fixed << std::setprecision(2) << best->score << " cm/s, "
+            << best->modules << " modules\n"
+            << "walk it:   hormodular simulate " << file << " --gaits "
+            << bodies::bodyGaitFolder(run.folder(), best->id).string() << " --gait-model " << run.config().gaitModel
+            << " --time " << formatNumber(run.config().evaluationTime) << "\n";
+}
+
+void runEvolveBody(EvolveBodyArgs& a, CLI::App* sub) {
+  const int rank = startRanks(a.mpi);
+  // Checked on every rank alike, so that all ranks agree on a bad argument: rank 0 reports it.
+  std::optional<bodies::BodyEvolutionConfig> config;
+  try {
+    if (a.out.empty() == a.resume.empty()) throw Error("give --out DIR for a new run, or --resume DIR (one of them)");
+    if (!a.resume.empty())
+      refuseOptionsOnResume(a, sub);
+    else
+      config = newRunConfig(a);
+  } catch (const std::exception& e) {
+    if (!a.mpi) throw;
+    stopRanksAfterReporting(rank, e);
+  }
+  if (rank != 0) {
+    serveAsWorker(rank, [] { bodies::runBodyMpiWorker(); });
+    return;
+  }
+  try {
+    auto run = config ? bodies::BodyEvolution::create(a.out, *config) : bodies::BodyEvolution::resume(a.resume);
+    BodyProgress progress;
+    run.run(a.workers, progress, nullptr, a.mpi ? bodies::mpiBodyEvaluator() : bodies::RemoteEvaluator{});
+    if (!a.noPlot) plotFitness(run.folder(), run.folder(), PlotFormat::Png);
+    reportBest(run);
+  } catch (const std::exception& e) {
+    if (!a.mpi) throw;
+    stopRanksAfterReporting(rank, e);
+  }
+  if (a.mpi) mpiStop();
 }
 
 }  // namespace
@@ -104,6 +139,7 @@ void registerEvolveBodyCommand(CLI::App& app) {
   sub->footer(
       "New run:   hormodular evolve-body --out DIR [--modules 4:11] [--bodies N] [--algorithm map-elites]\n"
       "Continue:  hormodular evolve-body --resume DIR   (after an interruption, even kill -9)\n"
+      "Cluster:   mpirun -n K hormodular evolve-body --out DIR --mpi   (rank 0 runs the loop)\n"
       "Report:    hormodular evolve-body report DIR [--json] [-o REPORT_DIR]\n"
       "Walk one:  hormodular simulate DIR/bodies/B17.xml --gaits DIR/bodies/B17 --gait-model cpg");
   auto a = std::make_shared<EvolveBodyArgs>();
@@ -140,6 +176,7 @@ void registerEvolveBodyCommand(CLI::App& app) {
   addNumberOption(sub, "--workers", a->workers, NumberRule::wholeBetween(1, 1024),
                   "Threads, one body each (default: all cores); the result does not depend on it");
   sub->add_flag("--no-plot", a->noPlot, "Do not draw fitness.png");
+  sub->add_flag("--mpi", a->mpi, "Spread the bodies over MPI ranks (run under mpirun; rank 0 runs the loop)");
   auto* report = sub->add_subcommand("report", "The best bodies, the MAP-Elites map and the best body's lineage");
   auto reportArgs = std::make_shared<bodies::BodyReportRequest>();
   report->add_option("folder", reportArgs->folder, "Run folder (holding bodies.sqlite)")

@@ -14,6 +14,7 @@
 #include "bodies/body_database.hpp"
 #include "cli/cli_runner.hpp"
 #include "hormodular/error.hpp"
+#include "required_tools.hpp"
 
 namespace hormodular::bodies {
 namespace {
@@ -96,6 +97,26 @@ TEST(BodyEvolution, TheSameBodiesAndGaitsWhateverTheWorkers) {
   const auto one = results(dir.path() / "1");
   EXPECT_EQ(one.size(), 6u);
   EXPECT_EQ(one, results(dir.path() / "2"));
+}
+
+TEST(BodyEvolution, BodiesOverMpiRanksAreTheBodiesOfThreads) {
+  if (!hormodular::testing::onPath("mpirun"))
+    SKIP_UNLESS_REQUIRED("mpirun is not installed (./run deps installs openmpi-bin)");
+  TempDir dir;
+  auto threads = BodyEvolution::create(dir.path() / "threads", tinyConfig());
+  threads.run(2);
+  const std::string mpirun =
+      "env ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -x ASAN_OPTIONS -n 3 " +
+      quoted(HORMODULAR_BINARY) + " evolve-body ";
+  const CliResult r = runShell(mpirun + "--out " + quoted((dir.path() / "mpi").string()) + kTinyRun + " --mpi");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_EQ(results(dir.path() / "mpi"), results(dir.path() / "threads"));
+  // A bad option: rank 0 says so once, and nothing is written.
+  const CliResult bad = runShell(mpirun + "--out " + quoted((dir.path() / "bad").string()) + " --modules 3:2 --mpi");
+  EXPECT_NE(bad.exitCode, 0);
+  EXPECT_NE(bad.out.find("error: --modules"), std::string::npos) << bad.out;
+  EXPECT_EQ(bad.out.find("rank 1"), std::string::npos) << bad.out;
+  EXPECT_FALSE(fs::exists(dir.path() / "bad"));
 }
 
 TEST(BodyEvolution, ResumesAfterKill9ToTheSameResult) {
