@@ -1,20 +1,24 @@
 #!/usr/bin/env bash
 # Body evolution (docs/bodies.md), the issue's benchmark:
-#  1. Evolved against drawn: SEEDS runs of `evolve-body --modules 4:11 --bodies BODIES` (the default
-#     inner search: cpg, DE, 60 evaluations of 10 s) against every shipped robot of at most 11
-#     modules given the same inner search with the same seeds (`evolve-body --from ROBOT --bodies 1`).
+#  1. Evolved against drawn: SEEDS runs of `evolve-body --modules 4:11 --bodies BODIES` (the first
+#     seed's run goes on to FIRST_BODIES; the default inner search: cpg, DE, 60 evaluations of
+#     10 s) against every shipped robot of at most 11 modules given the same inner search with the
+#     same seeds (`evolve-body --from ROBOT --bodies 1`). A run's first BODIES bodies do not depend
+#     on how many follow, so every seed is compared at BODIES, and the first also at FIRST_BODIES.
 #     Prints each run's best, the medians and quartiles, the ratio of the evolved median to the best
 #     drawn robot's median, and a Mann-Whitney U test (scipy) of the evolved runs against that robot.
 #  2. The body overhead (model build and dry-run discovery over each body's evaluation CPU), bodies
 #     per CPU-hour, and the resident memory of the first run sampled as its bodies accumulate.
 #  3. MAP-Elites with and without Lamarckian inheritance (QD_SEEDS runs of QD_BODIES bodies): the
 #     coverage (cells at 2 cm/s or more) and QD score, and the best.
-# usage: bench/body-evolution.sh [OUT_DIR]   (BODIES=600 SEEDS="1 2 3 4 5" QD_BODIES=200 QD_SEEDS="1 2 3"
-#        WORKERS=2 from the environment)
+# usage: bench/body-evolution.sh [OUT_DIR]   (BODIES=600 FIRST_BODIES=BODIES SEEDS="1 2 3 4 5"
+#        QD_BODIES=200 QD_SEEDS="1 2 3" WORKERS=2 from the environment; an interrupted benchmark
+#        continues where it stopped, each run resumed)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-build/bench-bodies}
 bodies=${BODIES:-600}
+first_bodies=${FIRST_BODIES:-$bodies}
 seeds=${SEEDS:-1 2 3 4 5}
 qd_bodies=${QD_BODIES:-200}
 qd_seeds=${QD_SEEDS:-1 2 3}
@@ -39,7 +43,6 @@ run() {  # run DIR ARGS…: a run, resumed when a killed one is there, its wall 
 # The first run, its memory sampled every 5 s.
 first=$(echo $seeds | cut -d' ' -f1)
 if [ ! -f "$out/evolved-s$first.wall" ]; then
-  rm -rf "$out/evolved-s$first"
   ( while sleep 5; do
       pid=$(pgrep -f "evolve-body --(out|resume) $out/evolved-s$first " | head -1 || true)
       [ -n "$pid" ] || continue
@@ -47,7 +50,7 @@ if [ ! -f "$out/evolved-s$first.wall" ]; then
       echo "$n $(awk '/VmRSS/ {print $2}' /proc/$pid/status 2>/dev/null)"
     done ) > "$out/memory.txt" &
   sampler=$!
-  run "$out/evolved-s$first" --modules 4:11 --bodies "$bodies" --seed "$first"
+  run "$out/evolved-s$first" --modules 4:11 --bodies "$first_bodies" --seed "$first"
   kill $sampler 2>/dev/null || true
 fi
 for s in $seeds; do run "$out/evolved-s$s" --modules 4:11 --bodies "$bodies" --seed "$s"; done
@@ -73,9 +76,9 @@ done
 for dir in "$out"/drawn-*; do
   [ -d "$dir" ] && "$bin" evolve-body report "$dir" --json > "$dir.report.json"
 done
-/usr/bin/python3 - "$out" "$bodies" "$qd_bodies" "${drawn[@]}" <<'PY'
-import glob, json, os, statistics, sys
-out, bodies, qd_bodies, drawn = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
+/usr/bin/python3 - "$out" "$bodies" "$qd_bodies" "$first_bodies" "${drawn[@]}" <<'PY'
+import glob, json, os, sqlite3, statistics, sys
+out, bodies, qd_bodies, first_bodies, drawn = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4], sys.argv[5:]
 def best(report):
     r = json.load(open(report))
     return r["best"][0]["score"] if r["best"] else 0.0, r
@@ -88,7 +91,11 @@ evolved = sorted(glob.glob(f"{out}/evolved-s*.report.json"), key=seed_of)
 rows = {}
 print(f"\n1. Evolved bodies (4-11 modules, {bodies} bodies a run) against the drawn robots, the same inner search")
 print(f"   (cpg, DE, 60 evaluations of 10 s); best speed of each run, cm/s")
-e = [best(f)[0] for f in evolved]
+def best_within(report, n):  # the best of a run's first n bodies
+    folder = json.load(open(report))["folder"]
+    db = sqlite3.connect(f"file:{folder}/bodies.sqlite?mode=ro", uri=True)
+    return db.execute("SELECT max(score) FROM bodies WHERE id <= ? AND ok = 1", (n,)).fetchone()[0]
+e = [best_within(f, bodies) for f in evolved]
 print(f"   {'evolved':28s} " + " ".join(f"{v:6.2f}" for v in e) + "   median %.2f  quartiles %.2f %.2f" %
       (quartiles(e)[1], quartiles(e)[0], quartiles(e)[2]))
 for robot in drawn:
@@ -97,6 +104,8 @@ for robot in drawn:
     rows[name] = v
     print(f"   {name:28s} " + " ".join(f"{x:6.2f}" for x in v) + "   median %.2f  quartiles %.2f %.2f" %
           (quartiles(v)[1], quartiles(v)[0], quartiles(v)[2]))
+if first_bodies != str(bodies):
+    print(f"   the first seed's run at {first_bodies} bodies: best {best(evolved[0])[0]:.2f} cm/s")
 top = max(rows, key=lambda n: statistics.median(rows[n]))
 ratio = statistics.median(e) / statistics.median(rows[top])
 print(f"   evolved median / best drawn median ({top}): {ratio:.2f} (goal: at least 1.2)")
@@ -113,8 +122,9 @@ for f in evolved:
     cpu += r["cpu_seconds"]; build += r["build_seconds"]; count += r["bodies"]
 walls = [json.load(open(f))["elapsed_seconds"] for f in evolved]
 print(f"   body overhead (model build and dry-run discovery): {100 * build / cpu:.2f} % of the bodies' CPU time (goal: at most 10 %)")
-print(f"   {count / (cpu / 3600):.0f} bodies per CPU-hour; a run of {bodies} bodies took {min(walls) / 60:.1f} to "
-      f"{max(walls) / 60:.1f} min of wall time (goal: within 45 min)")
+print(f"   {count / (cpu / 3600):.0f} bodies per CPU-hour; the first run ({first_bodies} bodies) took {walls[0] / 60:.1f} "
+      f"min of wall time (goal: 600 within 45 min), the others {min(walls[1:] or [0]) / 60:.1f} to "
+      f"{max(walls[1:] or [0]) / 60:.1f} min ({bodies} bodies)")
 memory = [l.split() for l in open(f"{out}/memory.txt") if len(l.split()) == 2]
 if memory:
     picks = [memory[int(i * (len(memory) - 1) / 4)] for i in range(5)]

@@ -11,7 +11,14 @@
 #include "bodies/body_evolution.hpp"
 #include "hormodular/error.hpp"
 #include "hormodular/files.hpp"
+#include "app/run_setup.hpp"
+#include "bodies/body_gait.hpp"
+#include "hormodular/evolve/gait_problem.hpp"
+#include "hormodular/robot/runner.hpp"
+#include "hormodular/sim/mujoco_simulation.hpp"
 #include "hormodular/viz/plots.hpp"
+#include "hormodular/viz/render.hpp"
+#include "viz/video.hpp"
 
 namespace hormodular::bodies {
 
@@ -153,6 +160,35 @@ std::string bodyReportText(const nlohmann::json& r) {
   return out.str();
 }
 
+void writeBestBodiesPicture(const fs::path& folder, const nlohmann::json& report, const fs::path& output) {
+  const BodyEvolutionConfig config =
+      BodyEvolutionConfig::fromJson(nlohmann::json::parse(readTextFile(folder / "run.json")), "run.json");
+  BodyDatabase db(folder / kBodiesDatabase, BodyDatabase::Mode::ReadOnly);
+  std::map<int, BodyRecord> bodies;
+  for (auto& b : db.bodies()) bodies[b.id] = std::move(b);
+  RenderOptions view;
+  view.width = 320;
+  view.height = 240;
+  view.gl = app::glBackendFromEnvironment();
+  std::vector<Image> frames;
+  const GaitModelPtr model = gaitModels().get(config.gaitModel);
+  for (const auto& best : report.at("best")) {
+    const BodyRecord& body = bodies.at(best.at("id").get<int>());
+    const RobotPtr robot = loadRobotFile(bodyFile(folder, body.id)).robot;
+    const MujocoModelPtr physics = MujocoModel::build(robot, config.settings);
+    MujocoSimulation simulation(physics);
+    // Where its evaluation ended: the body as it walks, not as it lay down.
+    const auto controller = keyedHormoneController(
+        robot, keyedGaitOf(body.gait, config.gaitModel, "B" + std::to_string(body.id)), model, TransportSettings{});
+    RunOptions options;
+    options.duration = config.evaluationTime;
+    runController(simulation, *controller, options);
+    OffscreenRenderer renderer(*physics, view);
+    frames.push_back(renderer.render(simulation));
+  }
+  if (!frames.empty()) writeStrip(frames, output.string());
+}
+
 void runBodyReport(const BodyReportRequest& request, std::ostream& out) {
   const nlohmann::json report = bodyReport(request.folder);
   const std::string text = bodyReportText(report);
@@ -168,6 +204,7 @@ void runBodyReport(const BodyReportRequest& request, std::ostream& out) {
     plotHeatmap(cells, {axes[0]["low"].get<int>(), axes[0]["high"].get<int>()},
                 {axes[1]["low"].get<int>(), axes[1]["high"].get<int>()}, "Bodies: the best speed per cell",
                 axes[0]["name"].get<std::string>(), axes[1]["name"].get<std::string>(), "cm/s", folder / "map.png");
+    writeBestBodiesPicture(request.folder, report, folder / "best-bodies.png");
   }
   out << (request.json ? report.dump(2) + "\n" : text);
 }

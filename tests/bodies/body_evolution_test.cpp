@@ -166,7 +166,7 @@ TEST(BodyEvolution, MapElitesKeepsTheBestOfEachCellAndTheReportShowsIt) {
   EXPECT_EQ(json.at("archive").at("coverage").get<size_t>(), archive.size());
   EXPECT_EQ(json.at("best").size(), std::min<size_t>(6, bodies.size()));
   EXPECT_FALSE(json.at("lineage").empty());
-  for (const char* file : {"report.txt", "report.json", "map.png"})
+  for (const char* file : {"report.txt", "report.json", "map.png", "best-bodies.png"})
     EXPECT_TRUE(fs::is_regular_file(reportDir / file)) << file;
   const CliResult text = runCli("evolve-body report " + quoted((dir.path() / "run").string()));
   EXPECT_NE(text.out.find("Best bodies:"), std::string::npos) << text.out;
