@@ -7,13 +7,13 @@
 #include <map>
 #include <sstream>
 
+#include "app/run_setup.hpp"
 #include "bodies/body_database.hpp"
 #include "bodies/body_evolution.hpp"
-#include "hormodular/error.hpp"
-#include "hormodular/files.hpp"
-#include "app/run_setup.hpp"
 #include "bodies/body_gait.hpp"
+#include "hormodular/error.hpp"
 #include "hormodular/evolve/gait_problem.hpp"
+#include "hormodular/files.hpp"
 #include "hormodular/robot/runner.hpp"
 #include "hormodular/sim/mujoco_simulation.hpp"
 #include "hormodular/viz/plots.hpp"
