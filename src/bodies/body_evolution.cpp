@@ -329,8 +329,15 @@ BodyEvolution::BodyEvolution(std::unique_ptr<State> state) : state_(std::move(st
 BodyEvolution::BodyEvolution(BodyEvolution&&) noexcept = default;
 BodyEvolution::~BodyEvolution() = default;
 
-BodyEvolution BodyEvolution::create(const fs::path& folder, const BodyEvolutionConfig& config) {
-  config.validate();
+BodyEvolution BodyEvolution::create(const fs::path& folder, const BodyEvolutionConfig& config, app::OptionStyle style) {
+  config.validate(style);
+  try {  // the largest body the limits allow must exist, or the run would stop when it first draws one
+    BodyLimits largest = config.limits;
+    largest.minModules = largest.maxModules;
+    randomBody(config.seed, largest, config.settings.module, "largest");
+  } catch (const Error& e) {
+    throw Error(app::spelled("--modules", style) + " and " + app::spelled("--max-depth", style) + ": " + e.message());
+  }
   for (size_t i = 0; i < config.startBodies.size(); ++i) {
     const RobotPtr body = parseRobotXml(config.startBodies[i], config.startFiles.at(i), {}).robot;
     if (const auto why = config.limits.violation(*body, "--modules"); !why.empty())

@@ -113,7 +113,8 @@ using RemoteEvaluator = std::function<void(const std::vector<nlohmann::json>& ta
 class BodyEvolution {
  public:
   // A new run in `folder` (refused when it holds anything), or the run there continued.
-  static BodyEvolution create(const std::filesystem::path& folder, const BodyEvolutionConfig& config);
+  static BodyEvolution create(const std::filesystem::path& folder, const BodyEvolutionConfig& config,
+                              app::OptionStyle style = app::OptionStyle::Cli);
   static BodyEvolution resume(const std::filesystem::path& folder);
   BodyEvolution(BodyEvolution&&) noexcept;
   ~BodyEvolution();

@@ -86,7 +86,7 @@ void bindBodies(py::module_& m, InterruptibleRunner runInterruptibly) {
         if (!resume.empty())
           run.emplace(bodies::BodyEvolution::resume(resume));
         else
-          run.emplace(bodies::BodyEvolution::create(out, configOf(options)));
+          run.emplace(bodies::BodyEvolution::create(out, configOf(options), app::OptionStyle::Python));
         std::function<void(const bodies::Progress&)> onProgress;
         if (!progress.is_none())
           onProgress = [&progress](const bodies::Progress& p) {

@@ -223,7 +223,17 @@ INSTANTIATE_TEST_SUITE_P(
                       std::pair{"--inheritance darwinian", "--inheritance"},
                       std::pair{"--from /nonexistent.xml", "/nonexistent.xml"},
                       std::pair{"--from " HORMODULAR_SOURCE_DIR "/robots/multidof-7-tripod.xml", "multidof-7-tripod"},
-                      std::pair{"--gait-model nope", "--gait-model"}));
+                      std::pair{"--gait-model nope", "--gait-model"}, std::pair{"--population 0", "--population"},
+                      std::pair{"--batch 0", "--batch"}, std::pair{"--batch nan", "--batch"},
+                      std::pair{"--crossover nan", "--crossover"}, std::pair{"--crossover -1", "--crossover"},
+                      std::pair{"--max-depth 0", "--max-depth"}, std::pair{"--max-depth 1e300", "--max-depth"},
+                      std::pair{"--seed -1", "--seed"}, std::pair{"--seed 1e300", "--seed"},
+                      std::pair{"--workers 0", "--workers"}, std::pair{"--workers inf", "--workers"},
+                      std::pair{"--inner-population 0", "--inner-population"},
+                      std::pair{"--inner-population 2", "--inner-population"}, std::pair{"--modules ''", "--modules"},
+                      std::pair{"--bodies ''", "--bodies"}, std::pair{"--bodies 3 --bodies 4", "--bodies"},
+                      std::pair{"--eval-time 1e300", "--eval-time"}, std::pair{"--descriptors ''", "--descriptors"},
+                      std::pair{"--modules 12 --max-depth 1", "--modules"}));
 
 TEST(BodyEvolution, AFolderHoldingOtherFilesIsRefusedAndKept) {
   TempDir dir;

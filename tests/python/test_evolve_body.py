@@ -66,7 +66,7 @@ def test_resume_takes_no_option_that_shapes_the_run(tmp_path):
     (dict(inner_algorithm="nope"), "inner_algorithm"), (dict(inheritance="darwinian"), "inheritance"),
     (dict(gait_model="nope"), "gait_model"), (dict(start=["/nonexistent.xml"]), "nonexistent"),
     (dict(start=[os.path.join(SOURCE, "robots", "multidof-7-tripod.xml")]), "multidof-7-tripod"),
-    (dict(max_depth=0), "max_depth"), (dict(seed=-1), "seed")])
+    (dict(max_depth=0), "max_depth"), (dict(seed=-1), "seed"), (dict(modules=(12, 12), max_depth=1), "max_depth")])
 def test_bad_options_are_refused_in_pythons_words_and_write_nothing(tmp_path, options, words):
     with pytest.raises(hormodular.Error, match=words) as caught:
         hormodular.evolve_body(tmp_path / "run", **{**TINY, **options})
