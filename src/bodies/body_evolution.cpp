@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <exception>
 #include <limits>
 #include <map>
@@ -189,7 +190,9 @@ struct BodyEvolution::State {
   BodyEvolutionConfig config;
   std::unique_ptr<FolderLock> lock;
   std::unique_ptr<BodyDatabase> db;
-  std::vector<BodyRecord> bodies;  // by id - 1, the evaluated ones (a resumed run may miss some of its last batch)
+  // The bodies evaluated: a resumed run's from the database (its last batch may miss some); in a run,
+  // by id - 1, every batch before the one being evaluated (the parents), stable in place.
+  std::deque<BodyRecord> bodies;
   std::vector<BatchRecord> log;
 
   std::vector<BodyRecord> planBatch(int batch, int firstId, int count, const Selection& selection) const;
@@ -379,7 +382,7 @@ BodyEvolution BodyEvolution::resume(const fs::path& folder) {
   state->config = BodyEvolutionConfig::fromJson(json, (folder / kRunJson).string());
   state->db = openDatabase(folder);  // a run killed before it made its database makes it now
   fs::create_directories(folder / kBodiesFolder);
-  state->bodies = state->db->bodies();
+  for (auto& b : state->db->bodies()) state->bodies.push_back(std::move(b));
   state->log = state->db->batches();
   return BodyEvolution(std::move(state));
 }
@@ -396,11 +399,12 @@ void BodyEvolution::run(unsigned workers, const std::function<void(const Progres
   for (auto& b : s.bodies) done[b.id] = std::move(b);
   s.bodies.clear();
   Selection selection(s.config);
-  std::vector<BodyRecord> all;  // by id - 1, stable once filled
-  all.reserve(s.config.bodies);
+  std::deque<BodyRecord>& all = s.bodies;  // by id - 1; push_back keeps the selection's pointers valid
   int startedWith = static_cast<int>(done.size()), evaluatedNow = 0;
   const int total = static_cast<int>(s.config.bodies);
   double best = -std::numeric_limits<double>::infinity();
+  for (const auto& [id, b] : done)
+    if (b.ok) best = std::max(best, b.score);
   for (int batch = 0, firstId = 1; firstId <= total; ++batch) {
     const int size = std::min<int>(
         batch == 0 ? static_cast<int>(s.config.population) : static_cast<int>(s.config.batch), total - firstId + 1);
@@ -419,8 +423,7 @@ void BodyEvolution::run(unsigned workers, const std::function<void(const Progres
                         "mixes two runs");
       b = it->second;
     }
-    // The parents of this batch are in `all` already; evaluate() reads their gaits from s.bodies.
-    s.bodies = all;
+    // The parents of this batch are in `all` (s.bodies) already: evaluate() reads their gaits there.
     s.evaluate(
         pending, workers,
         [&](const BodyRecord& b) {
@@ -433,16 +436,13 @@ void BodyEvolution::run(unsigned workers, const std::function<void(const Progres
             p.bodiesTotal = total;
             p.best = std::isfinite(best) ? best : 0;
             p.elapsed = elapsed();
-            p.eta = p.elapsed / evaluatedNow * (total - p.bodiesDone);
+            p.eta = (p.elapsed - before) / evaluatedNow * (total - p.bodiesDone);  // at this session's pace
             onProgress(p);
           }
         },
         stop, remote);
     if (stop && *stop) break;
-    for (const BodyRecord& b : planned) {
-      all.push_back(done.at(b.id));
-      if (all.back().ok) best = std::max(best, all.back().score);
-    }
+    for (const BodyRecord& b : planned) all.push_back(done.at(b.id));
     std::vector<const BodyRecord*> members;
     for (size_t i = all.size() - planned.size(); i < all.size(); ++i) members.push_back(&all[i]);
     selection.addBatch(members);
@@ -456,7 +456,6 @@ void BodyEvolution::run(unsigned workers, const std::function<void(const Progres
     }
     firstId += size;
   }
-  s.bodies = std::move(all);
 }
 
 const BodyEvolutionConfig& BodyEvolution::config() const {

@@ -144,34 +144,38 @@ void registerEvolveBodyCommand(CLI::App& app) {
       "Walk one:  hormodular simulate DIR/bodies/B17.xml --gaits DIR/bodies/B17 --gait-model cpg");
   auto a = std::make_shared<EvolveBodyArgs>();
   auto& c = a->config;
+  const auto byDefault = [](double value) { return " (default " + formatNumber(value) + ")"; };
   sub->add_option("--out", a->out, "Run folder (new or empty): run.json, bodies.sqlite, bodies/, log.csv");
   sub->add_option("--resume", a->resume, "Continue the run in this folder")->check(existingFolder());
   sub->add_option("--from", a->from, "Start bodies (robot files; the rest of the first population are their mutations)")
       ->check(existingFile());
-  sub->add_option("--algorithm", c.algorithm, "generational (mu + lambda) or map-elites")
+  sub->add_option("--algorithm", c.algorithm, "generational (mu + lambda; the default) or map-elites")
       ->check(oneOf({"generational", "map-elites"}));
-  addNumberOption(sub, "--bodies", c.bodies, bodies::bodyNumberRule("--bodies"), "Bodies evaluated in all");
+  addNumberOption(sub, "--bodies", c.bodies, bodies::bodyNumberRule("--bodies"),
+                  "Bodies evaluated in all" + byDefault(c.bodies));
   addNumberOption(sub, "--population", c.population, bodies::bodyNumberRule("--population"),
-                  "Survivors (generational); the first batch of bodies");
-  addNumberOption(sub, "--batch", c.batch, bodies::bodyNumberRule("--batch"), "Bodies made and evaluated together");
+                  "Survivors (generational); the first batch of bodies" + byDefault(c.population));
+  addNumberOption(sub, "--batch", c.batch, bodies::bodyNumberRule("--batch"),
+                  "Bodies made and evaluated together" + byDefault(c.batch));
   addNumberOption(sub, "--crossover", c.crossover, bodies::bodyNumberRule("--crossover"),
-                  "Share of children made by crossover");
+                  "Share of children made by crossover" + byDefault(c.crossover));
   sub->add_option("--modules", a->modules, "Modules per body, MIN:MAX (default 2:12, at most 250)");
   addNumberOption(sub, "--max-depth", c.limits.maxDepth, bodies::bodyNumberRule("--max-depth"),
-                  "Most connections from module 0 to any module");
-  addNumberOption(sub, "--seed", c.seed, seedRule(), "Seed of the whole run");
+                  "Most connections from module 0 to any module" + byDefault(c.limits.maxDepth));
+  addNumberOption(sub, "--seed", c.seed, seedRule(), "Seed of the whole run" + byDefault(c.seed));
   sub->add_option("--descriptors", a->descriptors,
                   "MAP-Elites' two axes, NAME,NAME (modules, limbs, depth; default modules,limbs)");
   sub->add_option("--inner-algorithm", c.innerAlgorithm, "The gait search per body: de or cmaes (default de)");
   addNumberOption(sub, "--inner-budget", c.innerBudget, bodies::bodyNumberRule("--inner-budget"),
-                  "Evaluations of each body's gait search");
+                  "Evaluations of each body's gait search" + byDefault(c.innerBudget));
   addNumberOption(sub, "--inner-population", c.innerPopulation, bodies::bodyNumberRule("--inner-population"),
-                  "Population of each body's gait search");
+                  "Population of each body's gait search" + byDefault(c.innerPopulation));
   addNumberOption(sub, "--eval-time", c.evaluationTime, evaluationTimeRule(),
-                  "Simulated seconds of each gait evaluation");
+                  "Simulated seconds of each gait evaluation" + byDefault(c.evaluationTime));
   sub->add_option("--gait-model", c.gaitModel, "Gait model evolved for every body (default cpg)");
-  sub->add_option("--inheritance", a->inheritance,
-                  "none, or lamarckian: a child's gait search starts from its parent's gait where their keys agree");
+  sub->add_option(
+      "--inheritance", a->inheritance,
+      "none (the default), or lamarckian: a child's gait search starts from its parent's gait where their keys agree");
   sub->add_option("--module", a->module, "Module the bodies are built of (default: the thesis module)");
   addNumberOption(sub, "--workers", a->workers, NumberRule::wholeBetween(1, 1024),
                   "Threads, one body each (default: all cores); the result does not depend on it");

@@ -12,8 +12,11 @@
 #include <sstream>
 
 #include "bodies/body_database.hpp"
+#include "bodies/body_gait.hpp"
 #include "cli/cli_runner.hpp"
 #include "hormodular/error.hpp"
+#include "hormodular/topology/body_variation.hpp"
+#include "hormodular/topology/robot_writer.hpp"
 #include "required_tools.hpp"
 
 namespace hormodular::bodies {
@@ -186,6 +189,26 @@ TEST(BodyEvolution, LamarckianChildrenStartFromTheirParentsGait) {
   ASSERT_EQ(a.size(), b.size());
   for (size_t i = 0; i < 3; ++i) EXPECT_EQ(a[i], b[i]);
   EXPECT_NE(a, b);
+}
+
+TEST(BodyEvolution, ABodyThatCannotBeBuiltIsAFailureWithItsReasonNotAnError) {
+  const nlohmann::json task = bodyTask(tinyConfig(), "<ModularRobot name=\"broken\"><Module>", "B9", 1, nullptr);
+  const nlohmann::json result = evaluateBodyTask(task);
+  EXPECT_FALSE(result.at("ok").get<bool>());
+  EXPECT_NE(result.at("failure").get<std::string>(), "");
+  EXPECT_TRUE(result.at("score").is_null());
+  // A body that can: its score is its best gait's, and the same task gives the same result.
+  const auto body = randomBody(5, tinyConfig().limits, tinyConfig().settings.module, "B1");
+  const nlohmann::json good = bodyTask(tinyConfig(), robotXml(*body), "B1", 7, nullptr);
+  const nlohmann::json first = evaluateBodyTask(good);
+  ASSERT_TRUE(first.at("ok").get<bool>()) << first.dump();
+  EXPECT_EQ(first.at("evaluations").get<int>(), 10);
+  auto withoutTimes = [](nlohmann::json r) {
+    r.erase("seconds");
+    r.erase("build_seconds");
+    return r;
+  };
+  EXPECT_EQ(withoutTimes(evaluateBodyTask(good)), withoutTimes(first));
 }
 
 class BadBodyEvolution : public ::testing::TestWithParam<std::pair<std::string, std::string>> {};
