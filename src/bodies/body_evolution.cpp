@@ -442,7 +442,10 @@ void BodyEvolution::run(unsigned workers, const std::function<void(const Progres
         },
         stop, remote);
     if (stop && *stop) break;
-    for (const BodyRecord& b : planned) all.push_back(done.at(b.id));
+    for (const BodyRecord& b : planned) {  // kept once: in `all` from now on
+      all.push_back(std::move(done.at(b.id)));
+      done.erase(b.id);
+    }
     std::vector<const BodyRecord*> members;
     for (size_t i = all.size() - planned.size(); i < all.size(); ++i) members.push_back(&all[i]);
     selection.addBatch(members);
