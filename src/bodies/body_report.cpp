@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "app/run_setup.hpp"
@@ -189,24 +191,42 @@ void writeBestBodiesPicture(const fs::path& folder, const nlohmann::json& report
   if (!frames.empty()) writeStrip(frames, output.string());
 }
 
+namespace {
+
+bool isBodyReportFile(const std::string& name) {
+  return name == "report.txt" || name == "report.json" || name == "map.png" || name == "best-bodies.png";
+}
+
+}  // namespace
+
 void runBodyReport(const BodyReportRequest& request, std::ostream& out) {
   const nlohmann::json report = bodyReport(request.folder);
+  // The report folder is checked before anything is printed or drawn: new, empty, or an earlier report.
+  std::optional<OutputFolder> folder;
+  if (!request.out.empty()) folder.emplace(request.out, ".hormodular-body-report", isBodyReportFile);
   const std::string text = bodyReportText(report);
-  if (!request.out.empty()) {
-    const fs::path folder = request.out;
-    fs::create_directories(folder);
-    writeFileAtomically(folder / "report.txt", text);
-    writeFileAtomically(folder / "report.json", report.dump(2) + "\n");
+  out << (request.json ? report.dump(2) + "\n" : text);
+  if (!folder) return;
+  const fs::path& temporary = folder->temporaryPath();
+  writeFileAtomically(temporary / "report.txt", text);
+  writeFileAtomically(temporary / "report.json", report.dump(2) + "\n");
+  try {
     std::vector<HeatCell> cells;
     for (const auto& c : report["archive"]["cells"])
       cells.push_back({c["x"].get<int>(), c["y"].get<int>(), c["score"].get<double>()});
     const auto& axes = report["axes"];
     plotHeatmap(cells, {axes[0]["low"].get<int>(), axes[0]["high"].get<int>()},
                 {axes[1]["low"].get<int>(), axes[1]["high"].get<int>()}, "Bodies: the best speed per cell",
-                axes[0]["name"].get<std::string>(), axes[1]["name"].get<std::string>(), "cm/s", folder / "map.png");
-    writeBestBodiesPicture(request.folder, report, folder / "best-bodies.png");
+                axes[0]["name"].get<std::string>(), axes[1]["name"].get<std::string>(), "cm/s", temporary / "map.png");
+  } catch (const Error& e) {
+    std::cerr << "note: no map.png: " << e.what() << "\n";
   }
-  out << (request.json ? report.dump(2) + "\n" : text);
+  try {
+    writeBestBodiesPicture(request.folder, report, temporary / "best-bodies.png");
+  } catch (const Error& e) {
+    std::cerr << "note: no best-bodies.png: " << e.what() << "\n";
+  }
+  folder->commit();
 }
 
 }  // namespace hormodular::bodies

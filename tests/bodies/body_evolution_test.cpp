@@ -171,6 +171,18 @@ TEST(BodyEvolution, MapElitesKeepsTheBestOfEachCellAndTheReportShowsIt) {
   EXPECT_FALSE(json.at("lineage").empty());
   for (const char* file : {"report.txt", "report.json", "map.png", "best-bodies.png"})
     EXPECT_TRUE(fs::is_regular_file(reportDir / file)) << file;
+  // Again into the same folder (an earlier report): replaced; into a folder of someone else's: refused.
+  EXPECT_EQ(runCli("evolve-body report " + quoted((dir.path() / "run").string()) + " -o " + quoted(reportDir.string()))
+                .exitCode,
+            0);
+  fs::create_directories(dir.path() / "mine");
+  testing::writeAll(dir.path() / "mine" / "notes.txt", "mine");
+  const CliResult refused = runCli("evolve-body report " + quoted((dir.path() / "run").string()) + " -o " +
+                                   quoted((dir.path() / "mine").string()));
+  EXPECT_NE(refused.exitCode, 0);
+  EXPECT_NE(refused.out.find("holds files hormodular did not write"), std::string::npos) << refused.out;
+  EXPECT_EQ(testing::readAll(dir.path() / "mine" / "notes.txt"), "mine");
+  EXPECT_FALSE(fs::exists(dir.path() / "mine" / "report.txt"));
   const CliResult text = runCli("evolve-body report " + quoted((dir.path() / "run").string()));
   EXPECT_NE(text.out.find("Best bodies:"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("Lineage of the best body"), std::string::npos) << text.out;

@@ -10,7 +10,7 @@ import numpy as np
 from . import _core
 from ._core import Error
 from ._values import _as_float, _is_bool, _is_number, _path
-from .studies import _table
+from .studies import _table, _to_pandas
 
 _TABLES = ("bodies", "batches", "archive")
 _DEFAULTS = {"algorithm": "generational", "bodies": 100, "population": 10, "batch": 10, "crossover": 0.2,
@@ -56,15 +56,7 @@ class BodyTables:
     def to_pandas(self):
         """The tables as pandas DataFrames, by name (``bodies``, ``batches``, ``archive``). Needs
         pandas (Debian's python3-pandas), which ``import hormodular`` does not."""
-        try:
-            import pandas
-        except ImportError:
-            raise ModuleNotFoundError("BodyTables.to_pandas() needs pandas, which is not installed: install "
-                                      "python3-pandas (apt-get install python3-pandas), or pandas with pip") from None
-        return {name: pandas.DataFrame({column: list(table[column]) if table.dtype[column] == object else table[column]
-                                        for column in table.dtype.names})
-                for name, table in ((name, getattr(self, name)) for name in _TABLES)}
-
+        return _to_pandas(self, _TABLES, "BodyTables.to_pandas()")
 
 def load_bodies(folder):
     """The body-evolution run in ``folder`` (its run.json and bodies.sqlite) as :class:`BodyTables`.

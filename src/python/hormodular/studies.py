@@ -34,14 +34,19 @@ class StudyTables:
         """The tables as pandas DataFrames, by name (``cells``, ``runs``, ``generations``,
         ``best_genotypes``), with the same columns. Needs pandas (Debian's python3-pandas), which
         ``import hormodular`` does not."""
-        try:
-            import pandas
-        except ImportError:
-            raise ModuleNotFoundError("StudyTables.to_pandas() needs pandas, which is not installed: install "
-                                      "python3-pandas (apt-get install python3-pandas), or pandas with pip") from None
-        return {name: pandas.DataFrame({column: list(table[column]) if table.dtype[column] == object else table[column]
-                                        for column in table.dtype.names})
-                for name, table in ((name, getattr(self, name)) for name in _TABLES)}
+        return _to_pandas(self, _TABLES, "StudyTables.to_pandas()")
+
+
+def _to_pandas(tables, names, who):
+    """The structured arrays `names` of `tables` as pandas DataFrames, by name (text columns as lists)."""
+    try:
+        import pandas
+    except ImportError:
+        raise ModuleNotFoundError(f"{who} needs pandas, which is not installed: install python3-pandas (apt-get "
+                                  "install python3-pandas), or pandas with pip") from None
+    return {name: pandas.DataFrame({column: list(table[column]) if table.dtype[column] == object else table[column]
+                                    for column in table.dtype.names})
+            for name, table in ((name, getattr(tables, name)) for name in names)}
 
 
 _SQL_DTYPES = {"INTEGER": np.int64, "REAL": np.float64, "TEXT": object}
