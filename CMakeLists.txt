@@ -173,14 +173,12 @@ add_executable(hormodular
   src/cli/cmd_module_cad.cpp
   src/cli/cmd_module_firmware.cpp
 )
-# Studies: a grid of evolution runs in one SQLite database (src/study/), above the application layer
-# and evolution.
-add_library(hormodular_study STATIC src/study/statistics.cpp src/study/sqlite.cpp src/study/study_definition.cpp
-  src/study/study_database.cpp src/study/study_runner.cpp src/study/study_report.cpp)
-target_include_directories(hormodular_study PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_compile_options(hormodular_study PRIVATE ${HORMODULAR_WARNINGS})
-target_compile_definitions(hormodular_study PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
-target_link_libraries(hormodular_study PUBLIC hormodular_app hormodular_evolve PRIVATE SQLite::SQLite3)
+# The SQLite RAII layer (src/sqlite/): a connection, statements, transactions, for the study's and
+# the body evolution's databases.
+add_library(hormodular_sqlite STATIC src/sqlite/sqlite.cpp)
+target_include_directories(hormodular_sqlite PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(hormodular_sqlite PRIVATE ${HORMODULAR_WARNINGS})
+target_link_libraries(hormodular_sqlite PUBLIC hormodular_core PRIVATE SQLite::SQLite3)
 # What an evolution is asked to do (EvolveRequest → EvolutionConfig), for the CLI's evolve and
 # Python's alike: above the application layer, which must not link evolution.
 add_library(hormodular_evolve_request STATIC src/evolve_request/evolve_request.cpp)
@@ -193,7 +191,15 @@ add_library(hormodular_bodies STATIC src/bodies/body_config.cpp src/bodies/body_
   src/bodies/body_evolution.cpp src/bodies/body_report.cpp)
 target_include_directories(hormodular_bodies PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(hormodular_bodies PRIVATE ${HORMODULAR_WARNINGS})
-target_link_libraries(hormodular_bodies PUBLIC hormodular_app hormodular_evolve hormodular_study PRIVATE SQLite::SQLite3)
+target_link_libraries(hormodular_bodies PUBLIC hormodular_app hormodular_evolve hormodular_sqlite)
+# Studies: a grid of evolution runs in one SQLite database (src/study/), above the application layer,
+# evolution and body evolution (a study's cell may be a body-evolution run).
+add_library(hormodular_study STATIC src/study/statistics.cpp src/study/study_definition.cpp
+  src/study/study_database.cpp src/study/study_runner.cpp src/study/study_report.cpp)
+target_include_directories(hormodular_study PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(hormodular_study PRIVATE ${HORMODULAR_WARNINGS})
+target_compile_definitions(hormodular_study PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
+target_link_libraries(hormodular_study PUBLIC hormodular_app hormodular_evolve hormodular_sqlite hormodular_bodies)
 add_executable(hormodular_evolve_program src/cli/evolve_main.cpp src/cli/cmd_evolve.cpp src/cli/cmd_study.cpp
   src/cli/cmd_evolve_body.cpp)
 set_target_properties(hormodular_evolve_program PROPERTIES OUTPUT_NAME hormodular-evolve)
@@ -268,11 +274,12 @@ target_link_libraries(hormodular_app PUBLIC ${HORMODULAR_APP_PACKAGES} nlohmann_
 string(REPLACE "hormodular_" "" HORMODULAR_APP_PACKAGE_NAMES "${HORMODULAR_APP_PACKAGES}")
 list(JOIN HORMODULAR_APP_PACKAGE_NAMES "," app_packages)
 file(APPEND ${HORMODULAR_LAYERING_TABLE} "app owns=src/app/ depends=${app_packages}\n")
-file(APPEND ${HORMODULAR_LAYERING_TABLE} "study owns=src/study/ depends=app,evolve\n")
-file(APPEND ${HORMODULAR_LAYERING_TABLE} "bodies owns=src/bodies/ depends=app,evolve,study\n")
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "sqlite owns=src/sqlite/ depends=core\n")
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "bodies owns=src/bodies/ depends=app,evolve,sqlite\n")
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "study owns=src/study/ depends=app,evolve,sqlite,bodies\n")
 file(APPEND ${HORMODULAR_LAYERING_TABLE} "evolve_request owns=src/evolve_request/ depends=app,evolve\n")
-file(APPEND ${HORMODULAR_LAYERING_TABLE} "cli owns=src/cli/ depends=app,evolve,study,bodies,evolve_request\n")
-file(APPEND ${HORMODULAR_LAYERING_TABLE} "python owns=src/python/ depends=app,evolve,study,bodies,evolve_request\n")
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "cli owns=src/cli/ depends=app,evolve,sqlite,bodies,study,evolve_request\n")
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "python owns=src/python/ depends=app,evolve,sqlite,bodies,study,evolve_request\n")
 # The system's Python (Debian's numpy, pytest and pybind11 are built for it), not one first on PATH.
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)

@@ -49,19 +49,19 @@ CREATE TABLE archive (
 );
 )";
 
-study::Database::Mode databaseMode(BodyDatabase::Mode mode) {
+sqlite::Database::Mode databaseMode(BodyDatabase::Mode mode) {
   switch (mode) {
     case BodyDatabase::Mode::ReadOnly:
-      return study::Database::Mode::ReadOnly;
+      return sqlite::Database::Mode::ReadOnly;
     case BodyDatabase::Mode::Create:
-      return study::Database::Mode::Create;
+      return sqlite::Database::Mode::Create;
     case BodyDatabase::Mode::Continue:
-      return study::Database::Mode::ReadWrite;
+      return sqlite::Database::Mode::ReadWrite;
   }
-  return study::Database::Mode::ReadOnly;
+  return sqlite::Database::Mode::ReadOnly;
 }
 
-void bindOptional(study::Statement& s, int index, const std::optional<int>& value) {
+void bindOptional(sqlite::Statement& s, int index, const std::optional<int>& value) {
   if (value)
     s.bind(index, static_cast<std::int64_t>(*value));
   else
@@ -72,7 +72,7 @@ void bindOptional(study::Statement& s, int index, const std::optional<int>& valu
 
 BodyDatabase::BodyDatabase(const std::filesystem::path& file, Mode mode) : db_(file, databaseMode(mode)) {
   if (mode == Mode::Create) {
-    study::Transaction transaction(db_);
+    sqlite::Transaction transaction(db_);
     db_.exec(kSchema);
     db_.exec("PRAGMA user_version = " + std::to_string(kBodySchemaVersion));
     transaction.commit();
@@ -86,7 +86,7 @@ BodyDatabase::BodyDatabase(const std::filesystem::path& file, Mode mode) : db_(f
 
 void BodyDatabase::add(const BodyRecord& b) {
   std::lock_guard lock(mutex_);
-  study::Transaction transaction(db_);
+  sqlite::Transaction transaction(db_);
   auto s = db_.prepare(
       "INSERT INTO bodies (id, batch, operation, parent, other_parent, robot_xml, modules, limbs, depth, ok, "
       "failure, score, evaluations, signature, gait, seconds, build_seconds) VALUES "
@@ -109,7 +109,7 @@ void BodyDatabase::add(const BodyRecord& b) {
 
 void BodyDatabase::addBatch(const BatchRecord& r) {
   std::lock_guard lock(mutex_);
-  study::Transaction transaction(db_);
+  sqlite::Transaction transaction(db_);
   db_.prepare("INSERT OR REPLACE INTO batches VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)")
       .bind(1, std::int64_t{r.batch})
       .bind(2, std::int64_t{r.bodies})
@@ -124,7 +124,7 @@ void BodyDatabase::addBatch(const BatchRecord& r) {
 
 void BodyDatabase::replaceArchive(const std::vector<Cell>& cells) {
   std::lock_guard lock(mutex_);
-  study::Transaction transaction(db_);
+  sqlite::Transaction transaction(db_);
   db_.exec("DELETE FROM archive");
   auto s = db_.prepare("INSERT INTO archive VALUES (?1, ?2, ?3)");
   for (const Cell& c : cells) {

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "bodies/body_evolution.hpp"
-#include "study/sqlite.hpp"
+#include "sqlite/sqlite.hpp"
 
 namespace hormodular::bodies {
 
@@ -34,7 +34,7 @@ class BodyDatabase {
 
  private:
   std::mutex mutex_;
-  study::Database db_;
+  sqlite::Database db_;
 };
 
 }  // namespace hormodular::bodies

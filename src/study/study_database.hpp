@@ -10,11 +10,15 @@
 #include <vector>
 
 #include "hormodular/evolve/evolution.hpp"
-#include "study/sqlite.hpp"
+#include "sqlite/sqlite.hpp"
 #include "study/study_definition.hpp"
 #include "study/study_schema.hpp"
 
 namespace hormodular::study {
+
+using sqlite::Database;
+using sqlite::Statement;
+using sqlite::Transaction;
 
 struct RunRow {
   std::int64_t id = 0;

@@ -10,7 +10,7 @@
 #include "cli/cli_runner.hpp"
 #include "hormodular/evolve/evaluators.hpp"
 #include "required_tools.hpp"
-#include "study/sqlite.hpp"
+#include "sqlite/sqlite.hpp"
 #include "study/study_database.hpp"
 #include "study/study_definition.hpp"
 #include "study/study_report.hpp"

@@ -11,7 +11,7 @@
 struct sqlite3;
 struct sqlite3_stmt;
 
-namespace hormodular::study {
+namespace hormodular::sqlite {
 
 class Statement;
 
@@ -75,4 +75,4 @@ class Transaction {
   bool done_ = false;
 };
 
-}  // namespace hormodular::study
+}  // namespace hormodular::sqlite

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "study/sqlite.hpp"
+#include "sqlite/sqlite.hpp"
 
 #include <sqlite3.h>
 
@@ -9,7 +9,7 @@
 #include "hormodular/error.hpp"
 #include "util/kill_point.hpp"
 
-namespace hormodular::study {
+namespace hormodular::sqlite {
 
 Database::Database(const std::filesystem::path& file, Mode mode) : file_(file) {
   const int flags = mode == Mode::ReadOnly    ? SQLITE_OPEN_READONLY
@@ -123,4 +123,4 @@ void Transaction::commit() {
   killPointForTests();
 }
 
-}  // namespace hormodular::study
+}  // namespace hormodular::sqlite
