@@ -67,7 +67,10 @@ unsigned BodyEvolutionConfig::innerGenerations() const {
 }
 
 void BodyEvolutionConfig::validate(app::OptionStyle style) const {
-  const auto named = [style](const std::string& flag) { return app::spelled(flag, style); };
+  validate([style](const std::string& flag) { return app::spelled(flag, style); });
+}
+
+void BodyEvolutionConfig::validate(const std::function<std::string(const std::string& flag)>& named) const {
   if (algorithm != "generational" && algorithm != "map-elites")
     throw Error(named("--algorithm") + ": \"" + algorithm +
                 "\" is not a body-evolution algorithm (known: generational or map-elites)");

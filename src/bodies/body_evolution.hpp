@@ -65,6 +65,9 @@ struct BodyEvolutionConfig {
 
   // Throws Error naming the option (as the caller spells it) for any value out of range or unknown name.
   void validate(app::OptionStyle style = app::OptionStyle::Cli) const;
+  // The same checks, each option named by `named(flag)` (a study file names "--modules"
+  // "\"bodies[0].modules\"").
+  void validate(const std::function<std::string(const std::string& flag)>& named) const;
   // The inner search's generations after its first population: budget / population − 1.
   unsigned innerGenerations() const;
   nlohmann::json toJson() const;

@@ -42,8 +42,12 @@ void showProgress(const study::StudyProgress& p) {
   if (!tty && !p.runFinished) return;
   std::ostringstream line;
   line << std::fixed << std::setprecision(2) << "cells " << p.cellsDone << "/" << p.cells << ", runs " << p.runsDone
-       << "/" << p.runs << " done; " << p.cell << " seed " << p.seed << " generation " << p.generation.generation << "/"
-       << p.generations << " best " << p.generation.best << " cm/s; ETA " << durationText(p.etaSeconds);
+       << "/" << p.runs << " done; " << p.cell << " seed " << p.seed;
+  if (p.bodies > 0)
+    line << " body " << p.bodiesDone << "/" << p.bodies << " batch " << p.generation.generation << "/" << p.generations;
+  else
+    line << " generation " << p.generation.generation << "/" << p.generations;
+  line << " best " << p.generation.best << " cm/s; ETA " << durationText(p.etaSeconds);
   if (tty)
     std::cerr << "\r\033[K" << line.str() << (p.runFinished && p.runsDone == p.runs ? "\n" : "") << std::flush;
   else
@@ -61,6 +65,13 @@ void runStudyCommand(const StudyArgs& args) {
     if (!args.mpi) throw;
     stopRanksAfterReporting(rank, e);
   }
+  // A body cell's runs go to threads: refused before any rank serves or anything is written.
+  if (args.mpi && definition && !definition->bodyCells.empty()) {
+    const Error refusal({args.file, 0},
+                        "--mpi: a study with body cells (\"bodies\") runs on threads; run it "
+                        "without --mpi (--workers N)");
+    stopRanksAfterReporting(rank, refusal);
+  }
   if (rank != 0) {
     serveAsWorker(rank,
                   [&] { runMpiWorker([&](unsigned run) { return pagmo::problem(definition->problemOfRun(run)); }); });
@@ -74,9 +85,13 @@ void runStudyCommand(const StudyArgs& args) {
                 << definition->seeds.size() << " seeds, " << definition->base.algorithm << " population "
                 << definition->base.population << ", " << definition->base.generations << " generations of "
                 << definition->base.evaluationTime << " s, "
+                << (definition->bodyCells.empty()
+                        ? ""
+                        : std::to_string(definition->bodyCells.size()) + " of them body cells, ")
                 << (args.mpi ? std::string("MPI ranks") : std::to_string(args.workers) + " worker thread(s)") << "\n";
     };
     options.resume = args.resume;
+    options.bodyWorkers = args.workers;
     options.progress = showProgress;
     options.note = [](const std::string& note) { std::cerr << (::isatty(2) ? "\r\033[K" : "") << note << "\n"; };
     const pagmo::bfe threads(ThreadEvaluator{args.workers, nullptr});

@@ -44,7 +44,7 @@ py::dict progressDict(const study::StudyProgress& p) {
                   "evaluations"_a = g.evaluations, "best_cm_s"_a = g.best, "median_cm_s"_a = g.median,
                   "mean_cm_s"_a = g.mean, "worst_cm_s"_a = g.worst, "elapsed_s"_a = g.elapsed,
                   "eta_s"_a = p.etaSeconds < 0 ? py::object(py::none()) : py::float_(p.etaSeconds),
-                  "run_finished"_a = p.runFinished);
+                  "run_finished"_a = p.runFinished, "bodies_done"_a = p.bodiesDone, "bodies"_a = p.bodies);
 }
 
 // hormodular study FILE -o OUT [--resume] [--workers N], with the CLI's checks and refusals;
@@ -61,6 +61,8 @@ void runStudy(const std::string& file, const std::string& out, bool resume, std:
   std::atomic<bool> stop{false};
   study::StudyRunOptions options;
   options.resume = resume;
+  options.bodyWorkers = threads;
+  options.stop = &stop;
   if (!progress.is_none())
     options.progress = [&](const study::StudyProgress& p) {
       py::gil_scoped_acquire acquire;

@@ -85,6 +85,12 @@ StudyDatabase StudyDatabase::create(const fs::path& file, const StudyDefinition&
       db->prepare("INSERT INTO cells (name, robot, robot_file, gait_model, terrain, bounds) VALUES (?, ?, ?, ?, ?, ?)");
   Statement run = db->prepare("INSERT INTO runs (cell_id, seed, folder, status) VALUES (?, ?, ?, 'pending')");
   for (const auto& c : study.cells) {
+    if (c.bodies) {  // its robot is the cell's name, its robot file none: its bodies are evolved
+      const StudyBodyCell& bodies = study.bodyCells[*c.bodies];
+      cell.bind(1, c.name).bind(2, bodies.name).bind(3, std::string()).bind(4, c.gaitModel).bind(5, c.terrain);
+      cell.bind(6, bodies.config.bounds.toString()).run();
+      continue;
+    }
     const StudyRobot& robot = study.robots[c.robot];
     cell.bind(1, c.name).bind(2, robot.name).bind(3, robot.given).bind(4, c.gaitModel).bind(5, c.terrain);
     cell.bind(6, study.configFor(c, study.seeds.front()).bounds.toString()).run();

@@ -1,15 +1,18 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "study/study_definition.hpp"
 
+#include <algorithm>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "app/run_request.hpp"
 #include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/gait/gait_model.hpp"
 #include "hormodular/hormones/protocols.hpp"
 #include "hormodular/numbers.hpp"
 #include "hormodular/sim/terrain.hpp"
+#include "hormodular/topology/body_variation.hpp"
 #include "hormodular/topology/module_overlap.hpp"
 #include "hormodular/topology/robot_description.hpp"
 #include "util/json_input.hpp"
@@ -22,10 +25,16 @@ using nlohmann::json;
 namespace {
 
 // What a study file may hold, and where each key belongs.
-const std::set<std::string> kTopKeys = {"name", "robots", "gait_models", "terrains", "seeds", "evolve", "options"};
+const std::set<std::string> kTopKeys = {"name",     "robots", "bodies", "gait_models",
+                                        "terrains", "seeds",  "evolve", "options"};
 const std::set<std::string> kEvolveKeys = {"population", "generations", "eval_time", "algorithm", "bounds"};
 const std::set<std::string> kOptionKeys = {"protocol", "physics", "settings"};
 const std::set<std::string> kRobotKeys = {"file", "bounds"};
+// A body cell's keys: evolve-body's options as Python spells them (--inner-budget: inner_budget).
+const std::set<std::string> kBodyKeys = {
+    "name",        "modules",   "bodies",    "population",      "batch",        "algorithm",        "inheritance",
+    "descriptors", "crossover", "max_depth", "inner_algorithm", "inner_budget", "inner_population", "eval_time",
+    "gait_model"};
 
 class StudyReader {
  public:
@@ -170,10 +179,92 @@ std::string readOptionKeys(const StudyReader& reader, const json& j, EvolutionCo
   return settingsFile;
 }
 
-std::vector<StudyRobot> readRobotKeys(const StudyReader& reader, const json& j, const std::string& bounds) {
+// The "bodies" cells; each checked whole (bodies::BodyEvolutionConfig::validate), no file read.
+std::vector<StudyBodyCell> readBodyKeys(const StudyReader& reader, const json& j) {
+  std::vector<StudyBodyCell> out;
+  if (!j.contains("bodies")) return out;
+  const json& list = boundedList(reader, j["bodies"], "bodies", kMaxBodyCells, "body cells");
+  if (!list.is_array()) reader.fail("bodies", "must be a list of body cells, each an object (docs/studies.md)");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string key = "bodies[" + std::to_string(i) + "]";
+    const auto at = [&key](const std::string& k) { return key + "." + k; };
+    const json& entry = list[i];
+    if (!entry.is_object()) reader.fail(key, "must be an object: a body cell's name and evolve-body options");
+    reader.checkKeys(entry, kBodyKeys, key);
+    StudyBodyCell cell;
+    if (!entry.contains("name")) reader.fail(at("name"), "missing: the cell's name (its runs: runs/bodies/NAME/SEED/)");
+    cell.name = reader.text(entry["name"], at("name"));
+    if (folderNameOf(cell.name) != cell.name)
+      reader.fail(at("name"), "\"" + cell.name +
+                                  "\" is not a folder name: letters, digits, '.', '-' and '_', not beginning with '.'");
+    for (const auto& other : out)
+      if (other.name == cell.name) reader.fail(at("name"), "two body cells are named " + cell.name);
+    bodies::BodyEvolutionConfig& c = cell.config;
+    const auto flagOf = [](std::string k) {
+      std::replace(k.begin(), k.end(), '_', '-');
+      return "--" + k;
+    };
+    for (const auto& [k, value] :
+         std::initializer_list<std::pair<const char*, unsigned*>>{{"bodies", &c.bodies},
+                                                                  {"population", &c.population},
+                                                                  {"batch", &c.batch},
+                                                                  {"inner_budget", &c.innerBudget},
+                                                                  {"inner_population", &c.innerPopulation}})
+      if (entry.contains(k))
+        *value = static_cast<unsigned>(reader.number(entry[k], at(k), bodies::bodyNumberRule(flagOf(k))));
+    if (entry.contains("max_depth"))
+      c.limits.maxDepth =
+          static_cast<int>(reader.number(entry["max_depth"], at("max_depth"), bodies::bodyNumberRule("--max-depth")));
+    if (entry.contains("crossover"))
+      c.crossover = reader.number(entry["crossover"], at("crossover"), bodies::bodyNumberRule("--crossover"));
+    if (entry.contains("eval_time"))
+      c.evaluationTime = reader.number(entry["eval_time"], at("eval_time"), evaluationTimeRule());
+    if (entry.contains("modules")) {
+      if (!entry["modules"].is_string())
+        reader.fail(at("modules"), "must be a string, MIN:MAX or one count (\"4:11\")");
+      try {
+        parseModuleRange(entry["modules"].get<std::string>(), "\"" + at("modules") + "\"", c.limits);
+      } catch (const Error& e) {
+        throw Error({reader.file().string(), 0}, e.message());
+      }
+    }
+    if (entry.contains("algorithm")) c.algorithm = reader.text(entry["algorithm"], at("algorithm"));
+    if (entry.contains("inner_algorithm"))
+      c.innerAlgorithm = reader.text(entry["inner_algorithm"], at("inner_algorithm"));
+    if (entry.contains("gait_model")) c.gaitModel = reader.text(entry["gait_model"], at("gait_model"));
+    if (entry.contains("inheritance")) {
+      const std::string inheritance = reader.text(entry["inheritance"], at("inheritance"));
+      if (inheritance != "none" && inheritance != "lamarckian")
+        reader.fail(at("inheritance"), "\"" + inheritance + "\" is not one of none, lamarckian");
+      c.lamarckian = inheritance == "lamarckian";
+    }
+    if (entry.contains("descriptors")) {
+      const json& names = entry["descriptors"];
+      if (!names.is_array()) reader.fail(at("descriptors"), "must be a list of two descriptor names");
+      c.descriptors.clear();
+      for (std::size_t d = 0; d < names.size(); ++d)
+        c.descriptors.push_back(reader.text(names[d], at("descriptors") + "[" + std::to_string(d) + "]"));
+    }
+    try {
+      c.validate(
+          [&](const std::string& flag) { return "\"" + at(app::spelled(flag, app::OptionStyle::Python)) + "\""; });
+    } catch (const Error& e) {
+      throw Error({reader.file().string(), 0}, e.message());
+    }
+    out.push_back(std::move(cell));
+  }
+  return out;
+}
+
+std::vector<StudyRobot> readRobotKeys(const StudyReader& reader, const json& j, const std::string& bounds,
+                                      bool bodyCells) {
   std::vector<StudyRobot> out;
-  if (!j.contains("robots")) reader.fail("robots", "missing: a study needs at least one robot");
+  if (!j.contains("robots")) {
+    if (bodyCells) return out;
+    reader.fail("robots", "missing: a study needs at least one robot (or body cell, \"bodies\")");
+  }
   const json& robots = boundedList(reader, j["robots"], "robots", kMaxRobots, "robots");
+  if (bodyCells && robots.is_array() && robots.empty()) return out;
   if (!robots.is_array() || robots.empty()) reader.fail("robots", "must be a non-empty list of robot files");
   for (std::size_t i = 0; i < robots.size(); ++i) {
     const std::string key = "robots[" + std::to_string(i) + "]";
@@ -220,12 +311,14 @@ void readCellKeys(const StudyReader& reader, const json& j, StudyDefinition& d) 
     if (!seen.insert(seed).second) reader.fail("seeds", "seed " + std::to_string(seed) + " is listed twice");
     d.seeds.push_back(seed);
   }
-  const std::size_t runs = d.robots.size() * d.gaitModels.size() * d.terrains.size() * d.seeds.size();
+  const std::size_t runs =
+      (d.robots.size() * d.gaitModels.size() * d.terrains.size() + d.bodyCells.size()) * d.seeds.size();
   if (runs > kMaxRuns)
-    reader.fail("seeds", std::to_string(d.robots.size()) + " robots x " + std::to_string(d.gaitModels.size()) +
-                             " gait models x " + std::to_string(d.terrains.size()) + " terrains x " +
-                             std::to_string(d.seeds.size()) + " seeds make " + std::to_string(runs) +
-                             " runs, more than a study runs (at most " + std::to_string(kMaxRuns) + ")");
+    reader.fail("seeds", "(" + std::to_string(d.robots.size()) + " robots x " + std::to_string(d.gaitModels.size()) +
+                             " gait models x " + std::to_string(d.terrains.size()) + " terrains + " +
+                             std::to_string(d.bodyCells.size()) + " body cells) x " + std::to_string(d.seeds.size()) +
+                             " seeds make " + std::to_string(runs) + " runs, more than a study runs (at most " +
+                             std::to_string(kMaxRuns) + ")");
 }
 
 // One cell per robot, gait model and terrain, each with its own folder name.
@@ -236,9 +329,16 @@ void makeCells(const StudyReader& reader, StudyDefinition& d) {
         reader.fail("robots[" + std::to_string(r) + "]", "two robots are named " + d.robots[r].name + " (" +
                                                              d.robots[o].given + " and " + d.robots[r].given +
                                                              "): their cells would share a folder");
+  // A body cell's name is its robot's in the report: it may not be a robot's.
+  for (std::size_t b = 0; b < d.bodyCells.size(); ++b)
+    for (std::size_t r = 0; r < d.robots.size(); ++r)
+      if (d.bodyCells[b].name == d.robots[r].name)
+        reader.fail("bodies[" + std::to_string(b) + "].name",
+                    "\"" + d.robots[r].name + "\" names the cells of robots[" + std::to_string(r) + "] (" +
+                        d.robots[r].given + ") too; give the body cell another name");
   // Robot and gait model names are unique: only two terrains can make one cell name.
   std::map<std::string, std::string> terrainOfName;
-  for (const auto& terrain : d.terrains) {
+  for (const auto& terrain : d.robots.empty() ? std::vector<std::string>{} : d.terrains) {
     const auto [other, inserted] = terrainOfName.emplace(folderNameOf(terrain), terrain);
     if (!inserted)
       reader.fail("terrains", "two terrains make the same cell name " + d.robots.front().name + "/" +
@@ -248,9 +348,27 @@ void makeCells(const StudyReader& reader, StudyDefinition& d) {
   for (std::size_t r = 0; r < d.robots.size(); ++r)
     for (const auto& model : d.gaitModels)
       for (const auto& terrain : d.terrains) {
-        StudyCell cell{d.robots[r].name + "/" + model + "/" + folderNameOf(terrain), r, model, terrain};
+        StudyCell cell{d.robots[r].name + "/" + model + "/" + folderNameOf(terrain), r, model, terrain, std::nullopt};
         d.cells.push_back(cell);
       }
+  for (std::size_t b = 0; b < d.bodyCells.size(); ++b)
+    d.cells.push_back({"bodies/" + d.bodyCells[b].name, 0, d.bodyCells[b].config.gaitModel, "flat", b});
+}
+
+// Body evolution runs on evolve-body's physics and the tree protocol: a study with body cells
+// compares its robots on the same, or is refused.
+void checkBodyCellOptions(const StudyReader& reader, const json& j, const StudyDefinition& d) {
+  if (d.bodyCells.empty()) return;
+  const json options = j.value("options", json::object());
+  const auto refuse = [&](const std::string& key) {
+    reader.fail(key,
+                "a study with body cells (\"bodies\") runs evolve-body's physics and the tree protocol for "
+                "every cell, so that its cells compare; leave " +
+                    key + " out");
+  };
+  if (options.contains("protocol") && options["protocol"] != "tree") refuse("options.protocol");
+  if (options.contains("physics") && options["physics"] != "default") refuse("options.physics");
+  if (options.contains("settings")) refuse("options.settings");
 }
 
 void readInputFiles(const StudyReader& reader, const fs::path& file, const std::string& settingsFile,
@@ -288,6 +406,7 @@ void validateCells(const fs::path& file, const StudyDefinition& d) {
   // A cell's configuration is its robot's and gait model's; the terrain was checked above.
   for (std::size_t c = 0; c < d.cells.size(); c += d.terrains.size()) {
     const StudyCell& cell = d.cells[c];
+    if (cell.bodies) break;  // checked with their keys
     try {
       validateEvolutionConfig(d.configFor(cell, d.seeds.front()));
     } catch (const Error& e) {
@@ -311,7 +430,9 @@ StudyDefinition readStudyFile(const fs::path& file) {
   d.name = reader.text(j["name"], "name");
   const std::string bounds = readEvolveKeys(reader, j, d.base);
   const std::string settingsFile = readOptionKeys(reader, j, d.base);
-  d.robots = readRobotKeys(reader, j, bounds);
+  d.bodyCells = readBodyKeys(reader, j);
+  checkBodyCellOptions(reader, j, d);
+  d.robots = readRobotKeys(reader, j, bounds, !d.bodyCells.empty());
   readCellKeys(reader, j, d);
   makeCells(reader, d);
   // Then the files the keys name, each read once and fingerprinted by its content.
@@ -333,6 +454,13 @@ EvolutionConfig StudyDefinition::configFor(const StudyCell& cell, unsigned seed)
   return c;
 }
 
+bodies::BodyEvolutionConfig StudyDefinition::bodyConfigFor(const StudyCell& cell, unsigned seed) const {
+  if (!cell.bodies) throw Error("cell " + cell.name + " is not a body cell");
+  bodies::BodyEvolutionConfig c = bodyCells.at(*cell.bodies).config;
+  c.seed = seed;
+  return c;
+}
+
 std::vector<StudyDefinition::Run> StudyDefinition::runs() const {
   std::vector<Run> out;
   for (std::size_t c = 0; c < cells.size(); ++c)
@@ -344,6 +472,9 @@ GaitProblem StudyDefinition::problemOfRun(std::size_t index) const {
   if (index >= cells.size() * seeds.size()) throw Error("the study has no run " + std::to_string(index));
   const Run run{index / seeds.size(), seeds[index % seeds.size()]};  // runs()[index], without making them all
   const StudyCell& cell = cells[run.cell];
+  if (cell.bodies)
+    throw Error("the study's run " + std::to_string(index) + " is a body-evolution run (" + cell.name +
+                "), which runs on threads, not MPI ranks");
   const StudyRobot& robot = robots[cell.robot];
   const EvolutionConfig c = configFor(cell, run.seed);
   return GaitProblem(robot.xml, robot.file.string(), c.settings, c.bounds, c.evaluationTime, c.protocol, c.evaluation);
@@ -363,6 +494,12 @@ std::string StudyDefinition::fingerprint() const {
                  {"eval_time", base.evaluationTime},
                  {"bounds", base.bounds.toString()}};
   j["options"] = {{"protocol", protocolName(base.protocol)}, {"settings", settingsObject(base.settings)}};
+  // Only a study with body cells has the key: the fingerprints of the others stay as they were.
+  for (const auto& cell : bodyCells) {
+    nlohmann::json config = cell.config.toJson();
+    config.erase("seed");
+    j["bodies"].push_back({{"name", cell.name}, {"config", config}});
+  }
   // Every file the runs read, by its content (round 3's studies recorded the robots' only).
   for (const auto& input : inputs)
     j["inputs"].push_back({{"key", input.key}, {"file", input.given}, {"content_fnv1a", input.contentHash}});

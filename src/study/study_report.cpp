@@ -55,10 +55,16 @@ StudyReport readStudyReport(const fs::path& studyFolder) {
   report.name = study.name();
   std::map<std::int64_t, std::size_t> cellIndex;
   {
-    Statement s = db.prepare("SELECT id, name, robot, gait_model, terrain FROM cells ORDER BY id");
+    Statement s = db.prepare("SELECT id, name, robot, gait_model, terrain, robot_file FROM cells ORDER BY id");
     while (s.step()) {
       cellIndex[s.integer(0)] = report.cells.size();
-      report.cells.push_back({s.text(1), s.text(2), s.text(3), s.text(4), {}, 0, 0, 0, 0, 0, 0, 0, {}});
+      CellSummary cell;
+      cell.name = s.text(1);
+      cell.robot = s.text(2);
+      cell.gaitModel = s.text(3);
+      cell.terrain = s.text(4);
+      cell.bodies = s.text(5).empty();  // a body cell names no robot file: its bodies are evolved
+      report.cells.push_back(cell);
     }
   }
   // Every run's generations, in order: its best-so-far curve.
@@ -129,7 +135,9 @@ StudyReport readStudyReport(const fs::path& studyFolder) {
   for (std::size_t i = 0; i < report.cells.size(); ++i)
     for (std::size_t j = i + 1; j < report.cells.size(); ++j) {
       const CellSummary &a = report.cells[i], &b = report.cells[j];
-      if (a.robot != b.robot || a.done == 0 || b.done == 0) continue;
+      const bool sameRobot = a.robot == b.robot;
+      const bool bodiesAgainst = (a.bodies || b.bodies) && a.gaitModel == b.gaitModel && a.terrain == b.terrain;
+      if (!(sameRobot || bodiesAgainst) || a.done == 0 || b.done == 0) continue;
       const MannWhitney test = mannWhitney(bestSpeeds(a), bestSpeeds(b));
       report.comparisons.push_back({a.name, b.name, test.u, test.pValue, test.a12, test.exact});
     }
@@ -154,7 +162,11 @@ std::string reportText(const StudyReport& report) {
         << std::setw(16) << (fixed(c.min, 2) + "-" + fixed(c.max, 2)) << std::setw(10)
         << fixed(c.medianEvaluationsTo90, 0) << "\n";
   if (!report.comparisons.empty()) {
-    out << "\ntwo-sided Mann-Whitney U between the cells of each robot; A12 = P(a faster than b)\n";
+    bool bodies = false;
+    for (const auto& c : report.cells) bodies = bodies || c.bodies;
+    out << "\ntwo-sided Mann-Whitney U between the cells of each robot"
+        << (bodies ? ", and between a body cell and each cell of its gait model and terrain" : "")
+        << "; A12 = P(a faster than b)\n";
     for (const auto& c : report.comparisons)
       out << c.a << " vs " << c.b << ": U = " << fixed(c.u, 1) << ", p = " << pText(c.pValue)
           << (c.exact ? " (exact)" : " (normal approximation)") << ", A12 = " << fixed(c.a12, 2) << "\n";
@@ -176,6 +188,7 @@ nlohmann::ordered_json reportJson(const StudyReport& report) {
     cell["robot"] = c.robot;
     cell["gait_model"] = c.gaitModel;
     cell["terrain"] = c.terrain;
+    cell["bodies"] = c.bodies;
     cell["runs"] = nlohmann::ordered_json::array();
     for (const auto& r : c.runs)
       cell["runs"].push_back({{"seed", r.seed},

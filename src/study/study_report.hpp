@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // hormodular study report DIR: per cell the spread of the best speeds over the seeds, between the
-// cells of each robot a Mann–Whitney U test and the Vargha–Delaney A, and the plots.
+// cells of each robot (and between a body cell and every cell of its gait model and terrain) a
+// Mann–Whitney U test and the Vargha–Delaney A, and the plots.
 #pragma once
 
 #include <filesystem>
@@ -28,6 +29,7 @@ struct CurvePoint {  // the best so far at one generation, over the cell's finis
 
 struct CellSummary {
   std::string name, robot, gaitModel, terrain;
+  bool bodies = false;           // a body cell: its robot is the cell's name, its "generations" the runs' batches
   std::vector<RunSummary> runs;  // every run; the statistics are over those done
   std::size_t done = 0;
   double median = 0, q1 = 0, q3 = 0, min = 0, max = 0;  // best speeds, cm/s (NaN with none done)
@@ -36,7 +38,7 @@ struct CellSummary {
 };
 
 struct Comparison {
-  std::string a, b;  // cell names, of one robot
+  std::string a, b;  // cell names: of one robot, or a body cell and a cell of its gait model and terrain
   double u = 0, pValue = 1, a12 = 0.5;
   bool exact = false;
 };

@@ -7,12 +7,15 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "bodies/body_evolution.hpp"
 #include "evolve/run_folder.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/gait/gait_model.hpp"
 #include "hormodular/gait/genotype.hpp"
 #include "hormodular/hormones/keyed_gait.hpp"
+#include "hormodular/numbers.hpp"
 #include "hormodular/topology/robot_description.hpp"
+#include "study/statistics.hpp"
 #include "study/study_database.hpp"
 
 namespace hormodular::study {
@@ -90,6 +93,51 @@ bool isUnmadeDatabase(const fs::path& file) {
   }
 }
 
+// A body run's batch as a generation: its number, the inner evaluations of every body so far, the
+// best, median, mean and worst of the batch's own bodies that could be evaluated (0 when none).
+GenerationRecord batchGeneration(const bodies::BatchRecord& batch, const std::vector<bodies::BodyRecord>& bodies) {
+  GenerationRecord g;
+  g.generation = static_cast<unsigned>(batch.batch);
+  g.elapsed = batch.elapsed;
+  std::vector<double> scores;
+  for (const auto& b : bodies) {
+    if (b.id > batch.bodies) continue;
+    g.evaluations += b.evaluations;
+    if (b.batch == batch.batch && b.ok) scores.push_back(b.score);
+  }
+  if (scores.empty()) return g;
+  std::sort(scores.begin(), scores.end());
+  g.best = scores.back();
+  g.worst = scores.front();
+  double total = 0;
+  for (const double v : scores) total += v;
+  g.mean = total / static_cast<double>(scores.size());
+  g.median = quantile(scores, 0.5);
+  return g;
+}
+
+// A body run's best_genotypes text: the genes of its best body's gait as a genotype file writes
+// them (comments, then rows of numbers: one per hormone key, then the frequency), so that readers of
+// genotypes read it; the comments name the body's robot file and gait folder in the run folder.
+std::string bestBodyText(const std::optional<bodies::BodyRecord>& best) {
+  if (!best) return "# hormodular best body: none, no body of this run could be evaluated\n";
+  const std::string name = "B" + std::to_string(best->id);
+  std::string keys;
+  for (const auto& set : best->gait.at("sets")) keys += " " + set.at("key").dump();
+  std::string out = "# hormodular best body: " + name + " (bodies/" + name +
+                    ".xml of the run folder, its gait folder bodies/" + name + "/), " + std::to_string(best->modules) +
+                    " modules, " + formatNumber(best->score) +
+                    " cm/s\n# its gait: one line per hormone key (A O Phi in degrees, then the gait model's columns), "
+                    "then the frequency f (Hz); the keys:" +
+                    keys + "\n";
+  for (const auto& set : best->gait.at("sets")) {
+    std::string row;
+    for (const auto& v : set.at("params")) row += (row.empty() ? "" : " ") + formatNumber(v.get<double>());
+    out += row + "\n";
+  }
+  return out + formatNumber(best->gait.at("frequency").get<double>()) + "\n";
+}
+
 class StudyRunner {
  public:
   StudyRunner(const StudyDefinition& study, fs::path folder, const std::function<pagmo::bfe(std::size_t)>& evaluatorFor,
@@ -110,7 +158,11 @@ class StudyRunner {
     for (const auto& [cell, left] : runsLeft_) cellsDone_ += left == 0;
     for (std::size_t i = 0; i < runs_.size(); ++i) {
       if (runs_[i].status == "done") continue;
-      runOne(runs_[i], evaluatorFor_(i));
+      current_ = i;
+      if (cellNamed(runs_[i].cell).bodies)
+        runBodies(runs_[i]);
+      else
+        runOne(runs_[i], evaluatorFor_(i));
       ++runsDone_;
       if (--runsLeft_[runs_[i].cell] == 0) ++cellsDone_;
     }
@@ -188,14 +240,72 @@ class StudyRunner {
     throw Error("the study has no cell " + name);
   }
 
-  void runOne(const RunRow& row, const pagmo::bfe& evaluator) {
-    const StudyCell& cell = cellNamed(row.cell);
+  // The run's folder, as the database names it: the study's runs/CELL/SEED, or refused.
+  fs::path runFolderOf(const RunRow& row, const StudyCell& cell) const {
     const std::string expected = "runs/" + cell.name + "/" + std::to_string(row.seed);
     if (row.folder != expected)
       throw Error({(folder_ / kDatabaseFile).string(), 0}, "run " + std::to_string(row.id) + "'s folder is \"" +
                                                                row.folder + "\", not the study's " + expected +
                                                                "; the database was edited");
-    const fs::path runFolder = folder_ / row.folder;
+    return folder_ / row.folder;
+  }
+
+  // A body cell's run: an evolve-body run in its folder, its batches the run's generations.
+  void runBodies(const RunRow& row) {
+    const StudyCell& cell = cellNamed(row.cell);
+    const fs::path runFolder = runFolderOf(row, cell);
+    const double cpuStart = processCpuSeconds();
+    auto cpu = [&] { return row.cpuSeconds + (processCpuSeconds() - cpuStart); };
+    std::optional<bodies::BodyEvolution> run;
+    std::error_code ec;
+    if (fs::is_regular_file(runFolder / "run.json", ec)) {
+      run.emplace(bodies::BodyEvolution::resume(runFolder));
+      if (options_.note)
+        options_.note("resuming " + row.cell + " seed " + std::to_string(row.seed) + " after " +
+                      std::to_string(run->bodies().size()) + " bodies");
+    } else {
+      // Killed before its run.json was in place: nothing of it is kept but what the start writes.
+      if (fs::is_directory(runFolder, ec)) removeStaleTemporaries(runFolder, {"run.json"});
+      run.emplace(bodies::BodyEvolution::create(runFolder, study_.bodyConfigFor(cell, row.seed)));
+    }
+    database_->markRunning(row.id);
+    // Every batch the run holds, again: a kill between a batch and its row loses nothing.
+    std::size_t recorded = 0;
+    const auto recordBatches = [&] {
+      const auto log = run->log();
+      if (log.size() <= recorded) return;
+      const auto evaluated = run->bodies();
+      for (; recorded < log.size(); ++recorded)
+        database_->recordGeneration(row.id, batchGeneration(log[recorded], evaluated), cpu());
+    };
+    recordBatches();
+    const auto& config = run->config();
+    const auto lastGeneration = [&] {
+      return recorded == 0 ? GenerationRecord{} : batchGeneration(run->log().back(), run->bodies());
+    };
+    GenerationRecord last = lastGeneration();
+    reportBodies(row, last, static_cast<int>(run->bodies().size()), static_cast<int>(config.bodies), false);
+    run->run(
+        options_.bodyWorkers,
+        [&](const bodies::Progress& p) {
+          if (run->log().size() > recorded) {
+            recordBatches();
+            last = lastGeneration();
+          }
+          reportBodies(row, last, p.bodiesDone, p.bodiesTotal, false);
+        },
+        options_.stop);
+    recordBatches();
+    if (options_.stop && *options_.stop)
+      throw Error("the study was stopped during " + row.cell + " seed " + std::to_string(row.seed) + "; resume it");
+    const auto best = run->best();
+    database_->finishRun(row.id, bestBodyText(best), best ? best->score : 0, cpu());
+    reportBodies(row, lastGeneration(), static_cast<int>(config.bodies), static_cast<int>(config.bodies), true);
+  }
+
+  void runOne(const RunRow& row, const pagmo::bfe& evaluator) {
+    const StudyCell& cell = cellNamed(row.cell);
+    const fs::path runFolder = runFolderOf(row, cell);
     const StudyRobot& robot = study_.robots[cell.robot];
     KeyedGait keyed = keyedConfiguration(parseRobotXml(robot.xml, robot.file.string(), robot.file.parent_path()).robot,
                                          study_.base.protocol);
@@ -227,28 +337,58 @@ class StudyRunner {
     report(row, run->log().back(), true);
   }
 
+  // The work of a run in simulated seconds, what the ETA is reckoned in: a body run's weighs its
+  // bodies' inner searches, a robot's its generations.
+  double workOf(const RunRow& row) const {
+    const StudyCell& cell = cellNamed(row.cell);
+    if (cell.bodies) {
+      const auto& c = study_.bodyCells[*cell.bodies].config;
+      return static_cast<double>(c.bodies) * c.innerBudget * c.evaluationTime;
+    }
+    return static_cast<double>(study_.base.generations + 1) * study_.base.population * study_.base.evaluationTime;
+  }
+
   void report(const RunRow& row, const GenerationRecord& r, bool finished) {
+    StudyProgress p;
+    p.generation = r;
+    p.generations = study_.base.generations;
+    // Each run has generations + 1 evaluated populations.
+    const double done = finished ? 1 : static_cast<double>(r.generation + 1) / (study_.base.generations + 1);
+    publish(p, row, done, finished ? 0 : workOf(row) / (study_.base.generations + 1), finished);
+  }
+
+  void reportBodies(const RunRow& row, const GenerationRecord& last, int done, int total, bool finished) {
+    const auto& c = study_.bodyCells[*cellNamed(row.cell).bodies].config;
+    StudyProgress p;
+    p.generation = last;
+    const unsigned first = std::min(c.population, c.bodies);
+    p.generations = (c.bodies - first + c.batch - 1) / c.batch;  // the last batch's number
+    p.bodiesDone = done;
+    p.bodies = total;
+    const double step = finished || done == 0 ? 0 : c.innerBudget * c.evaluationTime;
+    publish(p, row, total > 0 ? static_cast<double>(done) / total : 1, step, finished);
+  }
+
+  // `p` with the study's counts and an ETA from this session's rate; `done`: the share of the
+  // current run done, `step`: the work this report stands for.
+  void publish(StudyProgress p, const RunRow& row, double done, double step, bool finished) {
     if (!options_.progress) return;
     const auto now = std::chrono::steady_clock::now();
-    const unsigned generations = study_.base.generations;
-    // Each run has generations + 1 evaluated populations; the rate is this session's.
-    const double doneHere = static_cast<double>(generationsHere_);
-    if (!finished) ++generationsHere_;
-    StudyProgress p;
+    workHere_ += step;
+    if (step > 0) ++reportsHere_;
     p.cells = study_.cells.size();
     p.runs = runs_.size();
     p.runsDone = runsDone_ + (finished ? 1 : 0);
     p.cellsDone = cellsDone(row, finished);
     p.cell = row.cell;
     p.seed = row.seed;
-    p.generation = r;
-    p.generations = generations;
     p.runFinished = finished;
     const double elapsed = std::chrono::duration<double>(now - start_).count();
-    if (doneHere > 1) {
-      const double left = static_cast<double>((runs_.size() - p.runsDone) * (generations + 1)) -
-                          (finished ? 0 : static_cast<double>(r.generation + 1));
-      p.etaSeconds = std::max(0.0, left) * elapsed / doneHere;
+    if (reportsHere_ > 1) {
+      double left = (1 - done) * workOf(row);
+      for (std::size_t j = current_ + 1; j < runs_.size(); ++j)
+        if (runs_[j].status != "done") left += workOf(runs_[j]);
+      p.etaSeconds = std::max(0.0, left) * elapsed / workHere_;
     }
     options_.progress(p);
   }
@@ -268,7 +408,9 @@ class StudyRunner {
   std::size_t runsDone_ = 0;
   std::map<std::string, std::size_t> runsLeft_;  // per cell: the runs not done
   std::size_t cellsDone_ = 0;
-  std::size_t generationsHere_ = 0;
+  std::size_t current_ = 0;      // the run in progress, in runs_
+  double workHere_ = 0;          // simulated seconds run in this session
+  std::size_t reportsHere_ = 0;  // progress reports with work in this session
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
