@@ -183,7 +183,8 @@ add_test(NAME architecture_doc_check_fails_on_a_missing_path
          COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/architecture_doc_test.py
                  ${PROJECT_SOURCE_DIR}/tools/check-architecture-doc.py)
 
-hormodular_test(study_tests study/statistics_test.cpp study/study_test.cpp study/study_kill_test.cpp)
+hormodular_test(study_tests study/statistics_test.cpp study/study_test.cpp study/study_kill_test.cpp
+  study/study_bodies_test.cpp)
 target_link_libraries(study_tests PRIVATE hormodular_study SQLite::SQLite3)
 add_dependencies(study_tests hormodular_evolve_program)
 

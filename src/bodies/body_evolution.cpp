@@ -174,6 +174,25 @@ std::unique_ptr<BodyDatabase> openDatabase(const fs::path& folder) {
   return std::make_unique<BodyDatabase>(file, BodyDatabase::Mode::Continue);
 }
 
+// What a killed run left half written beside the body files and in the gait folders (OutputFile's
+// .NAME.part-PID-N…): those bodies are made again on resume. Only for a folder this process locked.
+void removeHalfWrittenBodies(const fs::path& folder, unsigned bodies) {
+  std::vector<std::string> names;
+  for (unsigned id = 1; id <= bodies; ++id) names.push_back(bodyName(static_cast<int>(id)) + ".xml");
+  removeStaleTemporaries(folder / kBodiesFolder, names);
+  std::error_code ec;
+  std::vector<fs::path> stale;
+  for (const auto& gaits : fs::directory_iterator(folder / kBodiesFolder, ec)) {
+    if (!gaits.is_directory(ec) || gaits.is_symlink(ec)) continue;
+    for (const auto& entry : fs::directory_iterator(gaits.path(), ec)) {
+      const std::string name = entry.path().filename().string();
+      if (entry.is_regular_file(ec) && name.starts_with(".") && name.find(".part-") != std::string::npos)
+        stale.push_back(entry.path());
+    }
+  }
+  for (const auto& file : stale) fs::remove(file, ec);
+}
+
 }  // namespace
 
 fs::path bodyFile(const fs::path& folder, int id) {
@@ -362,6 +381,7 @@ BodyEvolution BodyEvolution::resume(const fs::path& folder) {
   state->config = BodyEvolutionConfig::fromJson(json, (folder / kRunJson).string());
   state->db = openDatabase(folder);  // a run killed before it made its database makes it now
   fs::create_directories(folder / kBodiesFolder);
+  removeHalfWrittenBodies(folder, state->config.bodies);
   state->bodies = state->db->bodies();
   state->log = state->db->batches();
   return BodyEvolution(std::move(state));

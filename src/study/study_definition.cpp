@@ -313,12 +313,15 @@ void readCellKeys(const StudyReader& reader, const json& j, StudyDefinition& d) 
   }
   const std::size_t runs =
       (d.robots.size() * d.gaitModels.size() * d.terrains.size() + d.bodyCells.size()) * d.seeds.size();
-  if (runs > kMaxRuns)
-    reader.fail("seeds", "(" + std::to_string(d.robots.size()) + " robots x " + std::to_string(d.gaitModels.size()) +
-                             " gait models x " + std::to_string(d.terrains.size()) + " terrains + " +
-                             std::to_string(d.bodyCells.size()) + " body cells) x " + std::to_string(d.seeds.size()) +
-                             " seeds make " + std::to_string(runs) + " runs, more than a study runs (at most " +
-                             std::to_string(kMaxRuns) + ")");
+  if (runs > kMaxRuns) {
+    const std::string grid = std::to_string(d.robots.size()) + " robots x " + std::to_string(d.gaitModels.size()) +
+                             " gait models x " + std::to_string(d.terrains.size()) + " terrains";
+    reader.fail(
+        "seeds",
+        (d.bodyCells.empty() ? grid : "(" + grid + " + " + std::to_string(d.bodyCells.size()) + " body cells)") +
+            " x " + std::to_string(d.seeds.size()) + " seeds make " + std::to_string(runs) +
+            " runs, more than a study runs (at most " + std::to_string(kMaxRuns) + ")");
+  }
 }
 
 // One cell per robot, gait model and terrain, each with its own folder name.
