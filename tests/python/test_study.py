@@ -434,3 +434,24 @@ def test_u_test_of_all_equal_runs_is_no_evidence_on_both_sides_of_the_cut_over(t
         mine = report_comparison(two_cell_study, folder, [5.0] * n, [5.0] * 30)
         assert mine["exact"] == (n + 30 <= 60)
         assert mine["p_value"] == 1.0 and mine["u"] == n * 30 / 2
+
+
+BODY_STUDY = {"name": "py-bodies", "seeds": [3], "gait_models": ["cpg"],
+              "bodies": [{"name": "evolved", "modules": "2:4", "bodies": 4, "population": 2, "batch": 2,
+                          "inner_budget": 10, "inner_population": 5, "eval_time": 1}]}
+
+
+def test_load_study_reads_a_study_of_a_body_cell_its_best_gait_as_genes(tmp_path):
+    records = []
+    tables = hormodular.study(write_study(tmp_path, BODY_STUDY), tmp_path / "out", workers=1, progress=records.append)
+    assert_same_study(tables, hormodular.load_study(tmp_path / "out"))
+    assert tables.cells["name"].tolist() == ["bodies/evolved"] and tables.cells["robot_file"].tolist() == [""]
+    assert tables.runs["folder"].tolist() == ["runs/bodies/evolved/3"] and tables.runs["status"].tolist() == ["done"]
+    assert records[-1]["run_finished"] and records[-1]["bodies_done"] == records[-1]["bodies"] == 4
+    # The run is an evolve-body run; the best genotype is its best body's gait, key by key, then f.
+    run = hormodular.load_bodies(tmp_path / "out" / "runs/bodies/evolved/3")
+    best = run.bodies[run.bodies["id"] == run.best()][0]
+    assert tables.runs["best_cm_s"][0] == best["score"]
+    gait = best["gait"] if isinstance(best["gait"], dict) else json.loads(best["gait"])
+    genes = [v for row in gait["sets"] for v in row["params"]] + [gait["frequency"]]
+    assert tables.best_genotypes["genotype"][0].tolist() == genes

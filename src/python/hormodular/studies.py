@@ -98,8 +98,9 @@ def study(file, out, resume=False, *, workers=None, progress=None):
     generation of every run with a dict: ``cell``, ``seed``, ``generation``, ``generations``,
     ``evaluations``, ``best_cm_s``, ``median_cm_s``, ``mean_cm_s``, ``worst_cm_s``, ``elapsed_s``
     (the run's), ``cells_done``, ``cells``, ``runs_done``, ``runs``, ``eta_s`` (None while not
-    known) and ``run_finished``. What the CLI notes ("resuming …") goes to the ``hormodular``
-    logger (INFO). Ctrl-C stops it once the evaluations running finish (KeyboardInterrupt), the
+    known), ``run_finished``, ``bodies_done`` and ``bodies`` (a body cell's run: its bodies
+    evaluated and in all, after every body, its batches the generations; 0 for a robot's run). What
+    the CLI notes ("resuming …") goes to the ``hormodular`` logger (INFO). Ctrl-C stops it once the evaluations running finish (KeyboardInterrupt), the
     folder ready for ``resume=True``."""
     file, out = _path(file, "file"), _path(out, "out")
     if not _is_bool(resume):
