@@ -13,6 +13,7 @@
 #include "cli/cli_runner.hpp"
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/topology/robot_description.hpp"
+#include "required_tools.hpp"
 #include "study/study_database.hpp"
 #include "study/study_definition.hpp"
 #include "study/study_runner.hpp"
@@ -172,6 +173,14 @@ TEST(StudyBodies, ABodyCellIsAnEvolveBodyRunPerSeedComparedWithTheDrawnRobots) {
   EXPECT_TRUE(report["comparisons"][0]["exact"].get<bool>());
   const auto text = testing::runShell(kEvolveBinary + " study report " + out.string());
   EXPECT_NE(text.out.find("multidof-7-tripod/cpg/flat vs bodies/evolved: U = "), std::string::npos) << text.out;
+  if (hormodular::testing::toolForCheck("gnuplot", "the report's plots")) {
+    const fs::path plots = dir.path() / "report";
+    const auto drawn = testing::runShell(kEvolveBinary + " study report " + out.string() + " -o " + plots.string());
+    ASSERT_EQ(drawn.exitCode, 0) << drawn.out;
+    EXPECT_GT(fs::file_size(plots / "fitness-evolved.png"), 1000u);
+    EXPECT_GT(fs::file_size(plots / "fitness-multidof-7-tripod.png"), 1000u);
+    EXPECT_GT(fs::file_size(plots / "speeds.png"), 1000u);
+  }
 }
 
 TEST(StudyBodies, BadBodyCellsAreRefusedNamingTheKeyBeforeAnythingIsWritten) {
@@ -263,6 +272,20 @@ TEST(StudyBodies, AStudyOfBodyCellsAloneNeedsNoRobotsAndGivesTheMixedStudysRuns)
   ASSERT_TRUE(evolved && byHand.best());
   EXPECT_EQ(evolved->score, byHand.best()->score);
   EXPECT_EQ(evolved->robotXml, byHand.best()->robotXml);
+}
+
+// A body run goes to threads: under MPI the study is refused before anything is written.
+TEST(StudyBodies, UnderMpiAStudyWithBodyCellsIsRefused) {
+  if (!hormodular::testing::onPath("mpirun"))
+    SKIP_UNLESS_REQUIRED("mpirun is not installed (./run deps installs openmpi-bin)");
+  TempDir dir("hormodular-study-bodies");
+  const fs::path file = writeStudy(dir, mixedStudy());
+  const auto refused = testing::runShell(
+      "env ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -x ASAN_OPTIONS -n 2 " +
+      kEvolveBinary + " study " + file.string() + " -o " + (dir.path() / "none").string() + " --mpi");
+  EXPECT_NE(refused.exitCode, 0);
+  EXPECT_NE(refused.out.find("--mpi: a study with body cells"), std::string::npos) << refused.out;
+  EXPECT_FALSE(fs::exists(dir.path() / "none"));
 }
 
 // studies/bodies-vs-drawn.json (not run here: over an hour) reads, and asks its question fairly:
