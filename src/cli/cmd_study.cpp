@@ -149,7 +149,8 @@ void registerStudyCommand(CLI::App& app) {
       "Cluster:    mpirun -n K hormodular study STUDY.json -o DIR --mpi\n"
       "Report:     hormodular study report DIR [--json] [-o REPORT_DIR]");
   auto args = std::make_shared<StudyArgs>();
-  sub->add_option("study", args->file, "Study file (JSON): robots, gait models, terrains, seeds, evolve, options, bodies")
+  sub->add_option("study", args->file,
+                  "Study file (JSON): robots, gait models, terrains, seeds, evolve, options, bodies")
       ->check(existingFile());
   sub->add_option("-o,--out", args->out, "Study folder: study.sqlite, study.json and runs/CELL/SEED/");
   sub->add_flag("--resume", args->resume,
