@@ -86,6 +86,8 @@ nlohmann::json bodyReport(const fs::path& folder, int bestCount) {
                            {"bodies", bodies.size()},   {"bodies_planned", config.bodies},
                            {"failed", failed},          {"cpu_seconds", cpu},
                            {"build_seconds", build},    {"descriptors", config.descriptors}};
+  const auto batches = db.batches();
+  report["elapsed_seconds"] = batches.empty() ? 0.0 : batches.back().elapsed;  // wall time, over resumes
   nlohmann::json best = nlohmann::json::array();
   for (size_t i = 0; i < ranked.size() && static_cast<int>(i) < bestCount; ++i)
     best.push_back(bodyJson(folder, *ranked[i]));

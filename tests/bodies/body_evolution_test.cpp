@@ -162,10 +162,15 @@ TEST(BodyEvolution, MapElitesKeepsTheBestOfEachCellAndTheReportShowsIt) {
     EXPECT_EQ(elite.score, (bestOfCell[{cell.x, cell.y}]));
   }
   const fs::path reportDir = dir.path() / "report";
-  const CliResult report = runCli("evolve-body report " + quoted((dir.path() / "run").string()) + " --json -o " +
-                                  quoted(reportDir.string()));
-  ASSERT_EQ(report.exitCode, 0) << report.out;
+  // Standard output alone is the JSON; what it says on the side (a note) is kept apart and shown.
+  const fs::path notes = dir.path() / "notes.txt";
+  const CliResult report =
+      runShell(quoted(HORMODULAR_BINARY) + " evolve-body report " + quoted((dir.path() / "run").string()) +
+               " --json -o " + quoted(reportDir.string()) + " 2>" + quoted(notes.string()));
+  ASSERT_EQ(report.exitCode, 0) << report.out << testing::readAll(notes);
+  EXPECT_EQ(testing::readAll(notes), "");
   const auto json = nlohmann::json::parse(report.out);
+  EXPECT_GT(json.at("elapsed_seconds").get<double>(), 0);  // the last batch's, over resumes
   EXPECT_EQ(json.at("archive").at("coverage").get<size_t>(), archive.size());
   EXPECT_EQ(json.at("best").size(), std::min<size_t>(6, bodies.size()));
   EXPECT_FALSE(json.at("lineage").empty());
