@@ -26,10 +26,12 @@ class ModuleCount final : public BodyDescriptor {
 class LimbCount final : public BodyDescriptor {
  public:
   std::string name() const override { return "limbs"; }
-  std::string help() const override { return "the number of leaf modules (limb ends), 1 to 8 and more"; }
+  std::string help() const override { return "the number of leaf modules (limb ends), 2 to 8 and more"; }
   int value(const RobotDescription& body) const override { return limbCount(body); }
+  // A tree of n >= 2 modules has 2 to n - 1 leaves (2 for n = 2); a lone module none.
   std::pair<int, int> range(const BodyLimits& limits) const override {
-    return {limits.maxModules > 1 ? 1 : 0, std::clamp(limits.maxModules - 1, 1, 8)};
+    if (limits.maxModules < 2) return {0, 0};
+    return {limits.minModules >= 2 ? 2 : 0, std::clamp(limits.maxModules - 1, 2, 8)};
   }
 };
 
