@@ -17,6 +17,7 @@
 #include "study/study_database.hpp"
 #include "study/study_definition.hpp"
 #include "study/study_runner.hpp"
+#include "study/study_files_testing.hpp"
 #include "study/study_testing.hpp"
 
 namespace hormodular::study {
@@ -44,21 +45,6 @@ nlohmann::json mixedStudy() {
           {"seeds", {1, 2}},
           {"evolve", {{"population", 5}, {"generations", 1}, {"eval_time", 1}}},
           {"bodies", {tinyBodyCell()}}};
-}
-
-fs::path writeStudy(const TempDir& dir, const nlohmann::json& study, const std::string& name = "study.json") {
-  const fs::path file = dir.path() / name;
-  writeAll(file, study.dump(2));
-  return file;
-}
-
-std::string errorOf(const fs::path& file) {
-  try {
-    readStudyFile(file);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(StudyBodies, ABodyCellIsAnEvolveBodyRunPerSeedComparedWithTheDrawnRobots) {

@@ -15,6 +15,7 @@
 #include "study/study_definition.hpp"
 #include "study/study_report.hpp"
 #include "study/study_runner.hpp"
+#include "study/study_files_testing.hpp"
 #include "study/study_testing.hpp"
 
 namespace hormodular::study {
@@ -35,21 +36,6 @@ nlohmann::json smallStudy() {
           {"gait_models", {"sinusoid", "cpg"}},
           {"seeds", {3, 4}},
           {"evolve", {{"population", 5}, {"generations", 2}, {"eval_time", 1}}}};
-}
-
-fs::path writeStudy(const TempDir& dir, const nlohmann::json& study, const std::string& name = "study.json") {
-  const fs::path file = dir.path() / name;
-  writeAll(file, study.dump(2));
-  return file;
-}
-
-std::string errorOf(const fs::path& file) {
-  try {
-    readStudyFile(file);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(StudyFile, EveryMistakeNamesTheFileAndTheKey) {
