@@ -16,8 +16,8 @@
 #include "required_tools.hpp"
 #include "study/study_database.hpp"
 #include "study/study_definition.hpp"
-#include "study/study_runner.hpp"
 #include "study/study_files_testing.hpp"
+#include "study/study_runner.hpp"
 #include "study/study_testing.hpp"
 
 namespace hormodular::study {

@@ -13,9 +13,9 @@
 #include "sqlite/sqlite.hpp"
 #include "study/study_database.hpp"
 #include "study/study_definition.hpp"
+#include "study/study_files_testing.hpp"
 #include "study/study_report.hpp"
 #include "study/study_runner.hpp"
-#include "study/study_files_testing.hpp"
 #include "study/study_testing.hpp"
 
 namespace hormodular::study {
