@@ -8,6 +8,7 @@
 #include "hormodular/error.hpp"
 #include "hormodular/evolve/algorithms.hpp"
 #include "hormodular/evolve/evolution.hpp"
+#include "hormodular/files.hpp"
 #include "hormodular/gait/gait_model.hpp"
 #include "hormodular/numbers.hpp"
 
@@ -62,6 +63,18 @@ const BodyDescriptorRegistry& bodyDescriptors() {
   static const BodyDescriptorRegistry registry(
       "body descriptor", {std::make_shared<ModuleCount>(), std::make_shared<LimbCount>(), std::make_shared<Depth>()});
   return registry;
+}
+
+std::optional<bool> parseInheritance(const std::string& word) {
+  if (word == "none") return false;
+  if (word == "lamarckian") return true;
+  return std::nullopt;
+}
+
+void addStartBody(BodyEvolutionConfig& config, const std::string& file) {
+  loadRobotFile(file);  // an error naming the file and line, before anything is written
+  config.startFiles.push_back(file);
+  config.startBodies.push_back(readTextFile(file));
 }
 
 unsigned BodyEvolutionConfig::innerGenerations() const {

@@ -74,6 +74,12 @@ struct BodyEvolutionConfig {
   static BodyEvolutionConfig fromJson(const nlohmann::json& json, const std::string& file);
 };
 
+// --inheritance: "none" is false, "lamarckian" true; nullopt for another word (kInheritanceWords).
+std::optional<bool> parseInheritance(const std::string& word);
+inline constexpr const char* kInheritanceWords = "none, lamarckian";
+// A --from body: its file and text into `config`; an Error naming the file and line when it does not load.
+void addStartBody(BodyEvolutionConfig& config, const std::string& file);
+
 // One evaluated body, as the database holds it.
 struct BodyRecord {
   int id = 0;             // B<id>, from 1

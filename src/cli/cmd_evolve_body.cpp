@@ -18,6 +18,7 @@
 #include "hormodular/evolve/algorithms.hpp"
 #include "hormodular/evolve/evolution.hpp"
 #include "hormodular/files.hpp"
+#include "hormodular/registry.hpp"
 #include "hormodular/viz/plots.hpp"
 
 namespace hormodular::cli {
@@ -51,28 +52,16 @@ class BodyProgress {
   bool tty_;
 };
 
-std::vector<std::string> splitWords(const std::string& text) {
-  std::vector<std::string> words;
-  std::string word;
-  std::istringstream in(text);
-  while (std::getline(in, word, ',')) words.push_back(word);
-  return words;
-}
-
 // The run's options from the command line (checked by create()); a new run's only.
 bodies::BodyEvolutionConfig newRunConfig(EvolveBodyArgs& a) {
   auto c = a.config;
   parseModuleRange(a.modules, "--modules", c.limits);
-  if (a.inheritance != "none" && a.inheritance != "lamarckian")
-    throw Error("--inheritance: " + a.inheritance + " is not one of none, lamarckian");
-  c.lamarckian = a.inheritance == "lamarckian";
-  c.descriptors = splitWords(a.descriptors);
+  const auto lamarckian = bodies::parseInheritance(a.inheritance);
+  if (!lamarckian) throw Error("--inheritance: " + a.inheritance + " is not one of " + bodies::kInheritanceWords);
+  c.lamarckian = *lamarckian;
+  c.descriptors = splitSpec(a.descriptors, ',');
   if (!a.module.empty()) c.settings = withModule(c.settings, a.module);
-  for (const auto& file : a.from) {
-    loadRobotFile(file);  // an error naming the file and line, before anything is written
-    c.startFiles.push_back(file);
-    c.startBodies.push_back(readTextFile(file));
-  }
+  for (const auto& file : a.from) bodies::addStartBody(c, file);
   c.validate();
   return c;
 }

@@ -45,11 +45,7 @@ BodyEvolutionConfig configOf(const py::dict& o) {
   c.limits.maxModules = static_cast<int>(modules.second);
   c.limits.maxDepth = static_cast<int>(wholeOption(o, "max_depth", bodies::bodyNumberRule("--max-depth")));
   c.seed = wholeOption(o, "seed", seedRule());
-  for (const auto& file : o["start"].cast<std::vector<std::string>>()) {
-    loadRobotFile(file);  // an error naming the file and line
-    c.startFiles.push_back(file);
-    c.startBodies.push_back(readTextFile(file));
-  }
+  for (const auto& file : o["start"].cast<std::vector<std::string>>()) bodies::addStartBody(c, file);
   c.descriptors = o["descriptors"].cast<std::vector<std::string>>();
   c.innerAlgorithm = o["inner_algorithm"].cast<std::string>();
   c.innerBudget = wholeOption(o, "inner_budget", bodies::bodyNumberRule("--inner-budget"));
@@ -57,9 +53,9 @@ BodyEvolutionConfig configOf(const py::dict& o) {
   c.evaluationTime = o["eval_time"].cast<double>();
   c.gaitModel = o["gait_model"].cast<std::string>();
   const auto inheritance = o["inheritance"].cast<std::string>();
-  if (inheritance != "none" && inheritance != "lamarckian")
-    throw Error("inheritance: \"" + inheritance + "\" is not one of none, lamarckian");
-  c.lamarckian = inheritance == "lamarckian";
+  const auto lamarckian = bodies::parseInheritance(inheritance);
+  if (!lamarckian) throw Error("inheritance: \"" + inheritance + "\" is not one of " + bodies::kInheritanceWords);
+  c.lamarckian = *lamarckian;
   if (!o["module"].is_none()) c.settings = withModule(c.settings, o["module"].cast<std::string>());
   c.validate(app::OptionStyle::Python);
   return c;

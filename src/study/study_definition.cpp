@@ -234,9 +234,10 @@ std::vector<StudyBodyCell> readBodyKeys(const StudyReader& reader, const json& j
     if (entry.contains("gait_model")) c.gaitModel = reader.text(entry["gait_model"], at("gait_model"));
     if (entry.contains("inheritance")) {
       const std::string inheritance = reader.text(entry["inheritance"], at("inheritance"));
-      if (inheritance != "none" && inheritance != "lamarckian")
-        reader.fail(at("inheritance"), "\"" + inheritance + "\" is not one of none, lamarckian");
-      c.lamarckian = inheritance == "lamarckian";
+      const auto lamarckian = bodies::parseInheritance(inheritance);
+      if (!lamarckian)
+        reader.fail(at("inheritance"), "\"" + inheritance + "\" is not one of " + bodies::kInheritanceWords);
+      c.lamarckian = *lamarckian;
     }
     if (entry.contains("descriptors")) {
       const json& names = entry["descriptors"];

@@ -271,7 +271,8 @@ INSTANTIATE_TEST_SUITE_P(
         std::pair{"--inner-population 2", "--inner-population"}, std::pair{"--modules ''", "--modules"},
         std::pair{"--bodies ''", "--bodies"}, std::pair{"--bodies 3 --bodies 4", "--bodies"},
         std::pair{"--eval-time 1e300", "--eval-time"}, std::pair{"--descriptors ''", "--descriptors"},
-        std::pair{"--modules 12 --max-depth 1", "--modules"}));
+        std::pair{"--modules 12 --max-depth 1", "--modules"},
+        std::pair{"--descriptors modules,limbs,", "--descriptors"}));
 
 TEST(BodyEvolution, AFolderHoldingOtherFilesIsRefusedAndKept) {
   TempDir dir;
