@@ -386,9 +386,10 @@ BodyEvolution BodyEvolution::create(const fs::path& folder, const BodyEvolutionC
   return BodyEvolution(std::move(state));
 }
 
-BodyEvolution BodyEvolution::resume(const fs::path& folder) {
+BodyEvolution BodyEvolution::resume(const fs::path& folder, app::OptionStyle style) {
   if (!fs::is_regular_file(folder / kRunJson))
-    throw Error({folder.string(), 0}, "--resume: not a body-evolution run folder (no run.json)");
+    throw Error({folder.string(), 0},
+                app::spelled("--resume", style) + ": not a body-evolution run folder (no run.json)");
   auto state = std::make_unique<State>();
   state->folder = folder;
   state->lock = std::make_unique<FolderLock>(folder);

@@ -124,7 +124,7 @@ class BodyEvolution {
   // A new run in `folder` (refused when it holds anything), or the run there continued.
   static BodyEvolution create(const std::filesystem::path& folder, const BodyEvolutionConfig& config,
                               app::OptionStyle style = app::OptionStyle::Cli);
-  static BodyEvolution resume(const std::filesystem::path& folder);
+  static BodyEvolution resume(const std::filesystem::path& folder, app::OptionStyle style = app::OptionStyle::Cli);
   BodyEvolution(BodyEvolution&&) noexcept;
   ~BodyEvolution();
 

@@ -80,7 +80,7 @@ void bindBodies(py::module_& m, InterruptibleRunner runInterruptibly) {
         }
         std::optional<bodies::BodyEvolution> run;
         if (!resume.empty())
-          run.emplace(bodies::BodyEvolution::resume(resume));
+          run.emplace(bodies::BodyEvolution::resume(resume, app::OptionStyle::Python));
         else
           run.emplace(bodies::BodyEvolution::create(out, configOf(options), app::OptionStyle::Python));
         std::function<void(const bodies::Progress&)> onProgress;

@@ -54,6 +54,9 @@ def test_resume_takes_no_option_that_shapes_the_run(tmp_path):
         hormodular.evolve_body(tmp_path / "x", resume=tmp_path / "run")
     with pytest.raises(TypeError, match="one of them"):
         hormodular.evolve_body()
+    with pytest.raises(hormodular.Error, match="resume: not a body-evolution run folder") as caught:
+        hormodular.evolve_body(resume=tmp_path / "nothing")
+    assert "--resume" not in str(caught.value)  # Python's name, not the CLI's
 
 
 @pytest.mark.parametrize("options, words", [
