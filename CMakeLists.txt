@@ -44,7 +44,10 @@ file(READ ${PROJECT_SOURCE_DIR}/hardware/boards/skymega.json BOARD_SKYMEGA)
 file(READ ${PROJECT_SOURCE_DIR}/hardware/boards/small.json BOARD_SMALL)
 file(READ ${PROJECT_SOURCE_DIR}/hardware/modules.json HARDWARE_MODULES)
 configure_file(src/cad/builtin_hardware.cpp.in ${PROJECT_BINARY_DIR}/generated/builtin_hardware.cpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+# The default gait's rule (docs/gaits.md "A learned rule"), compiled in.
+file(READ ${PROJECT_SOURCE_DIR}/gaits/default-rule.txt SHIPPED_RULE)
+configure_file(src/gait/shipped_rule.cpp.in ${PROJECT_BINARY_DIR}/generated/shipped_rule.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS gaits/default-rule.txt
   hardware/servos/futaba-s3003.json hardware/servos/towerpro-sg90.json hardware/boards/skymega.json hardware/boards/small.json
   hardware/modules.json)
 
@@ -102,7 +105,8 @@ hormodular_package(cad
   DEPENDS topology PRIVATE nlohmann_json::nlohmann_json)
 hormodular_package(gait
   SOURCES src/gait/oscillator.cpp src/gait/gait_model.cpp src/gait/cpg.cpp src/gait/tables.cpp src/gait/text_matrix.cpp
-          src/gait/genotype.cpp src/gait/genotype_bounds.cpp src/gait/travelling_wave.cpp
+          src/gait/genotype.cpp src/gait/genotype_bounds.cpp src/gait/travelling_wave.cpp src/gait/module_rule.cpp
+          ${PROJECT_BINARY_DIR}/generated/shipped_rule.cpp
   DEPENDS topology)
 hormodular_package(robot
   SOURCES src/robot/runner.cpp src/robot/imu.cpp src/robot/scenario.cpp src/robot/fitness.cpp

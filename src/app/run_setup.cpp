@@ -68,8 +68,8 @@ GaitModelPtr chooseGaitModel(const std::string& option, const GaitLibrary& gaits
   const auto& models = gaitModels();
   const std::string named = spelled("--gait-model", style);
   if (option.empty()) return models.get(gaits.gaitModel);
-  auto model = models.get(option, named);
-  checkGaitModelRuns(gaits, *model, named + " " + option);
+  auto model = gaitModelOf(option, named);
+  if (!ruleOf(*model)) checkGaitModelRuns(gaits, *model, named + " " + option);
   return model;
 }
 
@@ -259,12 +259,18 @@ ModuleProgramSetup hormoneProgram(const RunRequest& args, const Protocol& protoc
                                   const std::shared_ptr<GaitLibrary>& gaits, PreparedRun& run) {
   ModuleProgramSetup setup{protocol, gaits};
   setup.gaitModel = chooseGaitModel(args.gaitModel, *gaits, args.style);
+  if (ruleOf(*setup.gaitModel) && protocol != Protocol::tree())
+    throw Error(spelled("--gait-model", args.style) + " " + args.gaitModel +
+                ": a module rule runs on the tree protocol's places, not the " + protocol.name() + " protocol");
   setup.defaultGait = !args.noDefaultGait;
   // A tree configuration without a table runs the default gait the modules derive: its
   // frequency is known as well as a table's (a strip shows one period of it).
-  if (run.gaitFrequency == 0 && setup.defaultGait && !args.program && !args.firmware && protocol == Protocol::tree() &&
-      run.outcome->configuration && !gaits->tables.count(*run.outcome->configuration))
-    run.gaitFrequency = kDefaultFrequencyHz;
+  if (const ModuleRule* rule = ruleOf(*setup.gaitModel); rule && !args.program)
+    run.gaitFrequency = rule->frequencyHz();
+  else if (run.gaitFrequency == 0 && setup.defaultGait && !args.program && !args.firmware &&
+           protocol == Protocol::tree() && run.outcome->configuration &&
+           !gaits->tables.count(*run.outcome->configuration))
+    run.gaitFrequency = setup.defaultRule->frequencyHz();
   setup.program = args.firmware ? firmwareProgramFor(protocol, setup.gaitModel.get(), args.style) : args.program;
   run.description = "hormone controller";
   if (args.program) run.description = "hormone controller with a module program of your own";
@@ -367,7 +373,8 @@ PreparedRun prepareRun(const RunRequest& args, Diagnostics* notes) {
 }
 
 bool PreparedRun::configurationHasGait() const {
-  return !outcome || (outcome->configuration && gaits && gaits->tables.count(*outcome->configuration));
+  return !outcome || (gaitModel && ruleOf(*gaitModel)) ||
+         (outcome->configuration && gaits && gaits->tables.count(*outcome->configuration));
 }
 
 std::string PreparedRun::unrecognisedMessage() const {
@@ -386,7 +393,7 @@ std::string PreparedRun::unrecognisedMessage() const {
                                                                : "no gait folder: gaits= or the robot file's "
                                                                  "<gaitTableFolder>") +
            ")" +
-           (defaultGait ? ": the modules ran the default gait (a travelling wave they derive themselves; "
+           (defaultGait ? ": the modules ran the default gait (the shipped rule, each module its own parameters; "
                           "default_gait=False holds them still)"
                         : ": the modules held still") +
            ". Evolve a gait with hormodular.evolve(" + (fromFile ? "\"" + file + "\"" : "FILE") + ", DIR)" +
@@ -397,7 +404,7 @@ std::string PreparedRun::unrecognisedMessage() const {
     if (configurationHasGait()) return {};
     return "configuration " + signatureText(*outcome->configuration) + " (" + loaded.robot->name() + ", " +
            std::to_string(loaded.robot->moduleCount()) + " modules) has no gait table (" + gaitSource + ")" +
-           (defaultGait ? ": the modules ran the default gait (a travelling wave they derive themselves; "
+           (defaultGait ? ": the modules ran the default gait (the shipped rule, each module its own parameters; "
                           "--no-default-gait holds them still)"
                         : ": the modules held still") +
            ". Evolve a gait with `hormodular evolve " + loaded.robot->sourceFile() +

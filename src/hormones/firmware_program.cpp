@@ -18,8 +18,6 @@ namespace hormodular {
 
 // The module firmware (module.h) and the C++ programs: the same joint limit and default gait.
 static_assert(HM_JOINT_LIMIT_DEG == kJointLimitDeg, "the joint limit: module.h and oscillator.hpp disagree");
-static_assert(HM_DEFAULT_AMPLITUDE_DEG == kDefaultAmplitudeDeg && HM_DEFAULT_FREQUENCY_HZ == kDefaultFrequencyHz,
-              "the default gait: module.h and tree_program.hpp disagree");
 static_assert(HM_DEFAULT_COUPLING == kDefaultCoupling, "the default coupling: module.h and cpg.hpp disagree");
 static_assert(HM_LINK_TIMEOUT_STEPS == kLinkTimeoutSteps, "the link timeout: module.h and module_program.hpp disagree");
 

@@ -46,6 +46,8 @@ std::string gaitOriginName(GaitOrigin origin) {
       return "table";
     case GaitOrigin::Default:
       return "default";
+    case GaitOrigin::Rule:
+      return "rule";
   }
   return "none";
 }

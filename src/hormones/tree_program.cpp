@@ -51,12 +51,8 @@ GaitTable::Key childKey(GaitTable::Key parent, Connector parentConnector, Connec
   h = combine(h, static_cast<std::uint64_t>(rotation));
   return h >> 16;  // 48 bits: exact in a gait table's numbers
 }
-std::uint16_t childDefaultPhase(std::uint16_t parent, Connector parentConnector) {
-  const double stepDeg = parentConnector == Connector::Front  ? kDefaultWaveDeg
-                         : parentConnector == Connector::Back ? -kDefaultWaveDeg
-                         : parentConnector == Connector::Left ? 90.0
-                                                              : -90.0;
-  const auto step = static_cast<long>(std::lround(stepDeg / 360.0 * 65536.0));
+std::uint16_t childPhase(std::uint16_t parent, double lagDeg) {
+  const auto step = static_cast<long>(std::lround(lagDeg / 360.0 * 65536.0));
   return static_cast<std::uint16_t>((static_cast<long>(parent) + step) & 0xffff);
 }
 }  // namespace tree_protocol
@@ -197,6 +193,12 @@ void TreeProgram::findRoot(ModulePorts& ports) {
   signature_ = signature;
   key_ = tree_protocol::rootKey();
   defaultPhase_ = 0;
+  RulePlace place;
+  place.root = true;
+  place.children = usedCount_;
+  place.subtreeHeight = first;
+  place.orientation = imu_;
+  place_ = place;
   for (Connector c : kAllConnectors)
     if (links_[code(c)]) ports[code(c)].output.push_back({c, TreeHeadHormone{signature, *key_, defaultPhase_}});
 }
@@ -210,7 +212,8 @@ void TreeProgram::followTreeHead(ModulePorts& ports) {
       const Link& parent = *links_[code(in)];
       signature_ = head->signature;
       key_ = tree_protocol::childKey(head->senderKey, parent.remote, in, parent.rotation);
-      defaultPhase_ = tree_protocol::childDefaultPhase(head->defaultPhase, parent.remote);
+      place_ = childPlace(in);
+      defaultPhase_ = tree_protocol::childPhase(head->defaultPhase, rule().evaluate(*place_).lagDeg);
       for (Connector out : kAllConnectors)
         if (out != in && links_[code(out)])
           ports[code(out)].output.push_back({out, TreeHeadHormone{*signature_, *key_, defaultPhase_}});
@@ -219,14 +222,40 @@ void TreeProgram::followTreeHead(ModulePorts& ports) {
   }
 }
 
+// What this module's place is when its parent is across `in` (the connector the TreeHead came through).
+RulePlace TreeProgram::childPlace(Connector in) const {
+  const Link& parent = *links_[code(in)];
+  RulePlace place;
+  place.children = usedCount_ - 1;
+  for (Connector c : kAllConnectors)
+    if (c != in && branches_[code(c)])
+      place.subtreeHeight = std::max(place.subtreeHeight, branches_[code(c)]->height + 1);
+  place.restHeight = branches_[code(in)] ? branches_[code(in)]->height + 1 : 1;
+  place.parentConnector = parent.remote;
+  place.ownConnector = in;
+  place.rotation = parent.rotation;
+  place.orientation = imu_;
+  return place;
+}
+
+const ModuleRule& TreeProgram::rule() const {
+  const ModuleRule* everywhere = ruleOf(*setup_.gaitModel);
+  return everywhere ? *everywhere : *setup_.defaultRule;
+}
+
 void TreeProgram::setParameters(const ModuleClock& clock) {
   if (!signature_ || !key_) return;
   if (!setup_.gaits) return;  // discovery only
-  if (const auto entry = setup_.gaits->find(*signature_, *key_)) {
+  const bool ruleEverywhere = ruleOf(*setup_.gaitModel) != nullptr;
+  const auto entry = ruleEverywhere ? std::nullopt : setup_.gaits->find(*signature_, *key_);
+  if (entry) {
     gait_.set(*setup_.gaitModel, entry->params, entry->frequency, GaitOrigin::Table, clock);
-  } else if (setup_.defaultGait && !setup_.gaits->tables.count(*signature_)) {
-    const OscillatorParams params{kDefaultAmplitudeDeg, 0, phaseFromWire(defaultPhase_) * 180.0 / std::numbers::pi};
-    gait_.set(*setup_.gaitModel, params, kDefaultFrequencyHz, GaitOrigin::Default, clock);
+  } else if (place_ && (ruleEverywhere || (setup_.defaultGait && !setup_.gaits->tables.count(*signature_)))) {
+    const ModuleRule& r = rule();
+    const OscillatorParams params =
+        ruleParams(*setup_.gaitModel, r.evaluate(*place_), phaseFromWire(defaultPhase_) * 180.0 / std::numbers::pi);
+    gait_.set(*setup_.gaitModel, params, r.frequencyHz(), ruleEverywhere ? GaitOrigin::Rule : GaitOrigin::Default,
+              clock);
   } else {
     gait_.clear();  // no gait for this module of the configuration found: hold still
     return;

@@ -22,12 +22,10 @@
 // after `radius` more: 2·radius communication steps after the local IDs (thesis' counting).
 // Payloads: Subtree 10 bytes, TreeHead 16 bytes, Ping 3 bytes (and Phase 2 bytes with cpg).
 //
-// The default gait (a configuration with no table; ModuleProgramSetup::defaultGait): a travelling
-// wave the modules work out from the TreeHead hormones alone. The root's phase is 0; a module's is
-// its parent's plus a step that depends on the parent's connector it hangs from: ±kDefaultWaveDeg
-// along the parent's Front/Back axis (a chain carries one wave from end to end), ±90° to its
-// Left/Right (the limbs of one branch point in antiphase). Every module swings its joint by
-// kDefaultAmplitudeDeg about 0 at kDefaultFrequencyHz, through the run's gait model.
+// The default gait (a configuration with no table; ModuleProgramSetup::defaultGait) and
+// `--gait-model rule:FILE`: a module rule (gait/module_rule.hpp) every module evaluates on its
+// place (RulePlace: what the pings, Subtree and TreeHead hormones told it). The root's phase is 0;
+// a module's is its parent's (carried in the TreeHead) plus its rule's lag, through the run's gait model.
 //
 // Every hormone is sent again every step and every value is the sender's whole current answer, so
 // the protocol needs no sequence numbers: a lost hormone is replaced by the next, a duplicate or a
@@ -62,6 +60,8 @@ class TreeProgram final : public ModuleProgram {
   void findRoot(ModulePorts& ports);
   void followTreeHead(ModulePorts& ports);
   void setParameters(const ModuleClock& clock);
+  RulePlace childPlace(Connector in) const;
+  const ModuleRule& rule() const;  // the run's rule:FILE, else the default gait's
 
   ModuleProgramSetup setup_;
   Orientation imu_;
@@ -74,21 +74,18 @@ class TreeProgram final : public ModuleProgram {
   bool root_ = false;
   std::optional<std::uint64_t> signature_;
   std::optional<GaitTable::Key> key_;
-  std::uint16_t defaultPhase_ = 0;  // 1/65536 turns
+  std::uint16_t defaultPhase_ = 0;  // 1/65536 turns: the rule's phase
+  std::optional<RulePlace> place_;
   std::optional<long> discoveredStep_;
   ModuleGait gait_;
 };
-
-inline constexpr double kDefaultAmplitudeDeg = 50.0;
-inline constexpr double kDefaultWaveDeg = 60.0;
-inline constexpr double kDefaultFrequencyHz = 1.5;
 
 namespace tree_protocol {
 // The root's key, and a module's key from its parent's and the connection it hangs from.
 GaitTable::Key rootKey();
 GaitTable::Key childKey(GaitTable::Key parent, Connector parentConnector, Connector ownConnector, int rotation);
-// The default gait's phase of a module hanging from its parent's `parentConnector`.
-std::uint16_t childDefaultPhase(std::uint16_t parent, Connector parentConnector);
+// A module's phase (1/65536 turns) from its parent's and its rule's lag to it.
+std::uint16_t childPhase(std::uint16_t parent, double lagDeg);
 }  // namespace tree_protocol
 
 }  // namespace hormodular

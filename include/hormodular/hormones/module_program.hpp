@@ -13,6 +13,7 @@
 #include <string>
 
 #include "hormodular/gait/gait_model.hpp"
+#include "hormodular/gait/module_rule.hpp"
 #include "hormodular/hormones/gait_library.hpp"
 #include "hormodular/hormones/hormone.hpp"
 #include "hormodular/topology/local_id.hpp"
@@ -47,8 +48,9 @@ struct ModuleClock {
 };
 
 // Where a module's gait parameters came from.
-enum class GaitOrigin { None, Table, Default };
-std::string gaitOriginName(GaitOrigin origin);  // "none", "table", "default"
+// Default: the default gait's rule (no table matched); Rule: `--gait-model rule:FILE`.
+enum class GaitOrigin { None, Table, Default, Rule };
+std::string gaitOriginName(GaitOrigin origin);  // "none", "table", "default", "rule"
 
 // What a module knows, for reports (discover, simulate --json).
 struct ModuleStatus {
@@ -62,6 +64,7 @@ struct ModuleStatus {
   bool orientationTrusted = true;
   std::optional<int> unrecognisedLegCount;  // thesis: a head that could not name the configuration
   GaitOrigin gait = GaitOrigin::None;       // what it runs
+  std::optional<RulePlace> rulePlace;       // tree protocol: its place, the rule's inputs
 
   bool operator==(const ModuleStatus&) const = default;
 };
@@ -95,6 +98,7 @@ struct ModuleProgramSetup {
   // Tree protocol: a configuration with no table runs the default gait the modules derive
   // themselves (tree_program.hpp); false: it holds still.
   bool defaultGait = true;
+  ModuleRulePtr defaultRule = shippedRule();  // what the default gait runs
   // s: the links' nominal delay, a property of the bus the firmware is built for (the hormone
   // controller sets it from its transport); coupled oscillators allow for it.
   double linkLatency = 0;
