@@ -200,6 +200,11 @@ if(MPI_CXX_FOUND)
   target_compile_definitions(hormodular_bodies PRIVATE HORMODULAR_HAVE_MPI)
   target_link_libraries(hormodular_bodies PRIVATE MPI::MPI_CXX)
 endif()
+# Rule training (src/rules/): one module rule over many bodies, above evolution.
+add_library(hormodular_rules STATIC src/rules/rule_evolution.cpp)
+target_include_directories(hormodular_rules PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(hormodular_rules PRIVATE ${HORMODULAR_WARNINGS})
+target_link_libraries(hormodular_rules PUBLIC hormodular_app hormodular_evolve)
 # Studies: a grid of evolution runs in one SQLite database (src/study/), above the application layer,
 # evolution and body evolution (a study's cell may be a body-evolution run).
 add_library(hormodular_study STATIC src/study/statistics.cpp src/study/study_definition.cpp
@@ -209,7 +214,7 @@ target_compile_options(hormodular_study PRIVATE ${HORMODULAR_WARNINGS})
 target_compile_definitions(hormodular_study PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hormodular_study PUBLIC hormodular_app hormodular_evolve hormodular_sqlite hormodular_bodies)
 add_executable(hormodular_evolve_program src/cli/evolve_main.cpp src/cli/cmd_evolve.cpp src/cli/cmd_study.cpp
-  src/cli/cmd_evolve_body.cpp)
+  src/cli/cmd_evolve_body.cpp src/cli/cmd_evolve_rule.cpp)
 set_target_properties(hormodular_evolve_program PROPERTIES OUTPUT_NAME hormodular-evolve)
 foreach(program hormodular hormodular_evolve_program)
   target_include_directories(${program} PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -220,7 +225,7 @@ foreach(program hormodular hormodular_evolve_program)
 endforeach()
 target_link_libraries(hormodular PRIVATE hormodular_cli_common glfw)
 target_link_libraries(hormodular_evolve_program PRIVATE hormodular_cli_common hormodular_evolve_request hormodular_study
-  hormodular_bodies)
+  hormodular_bodies hormodular_rules)
 add_dependencies(hormodular hormodular_evolve_program)  # `hormodular evolve` needs it beside it
 # The man page, from the program's own --help texts.
 add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/hormodular.1
@@ -284,10 +289,11 @@ list(JOIN HORMODULAR_APP_PACKAGE_NAMES "," app_packages)
 file(APPEND ${HORMODULAR_LAYERING_TABLE} "app owns=src/app/ depends=${app_packages}\n")
 file(APPEND ${HORMODULAR_LAYERING_TABLE} "sqlite owns=src/sqlite/ depends=core\n")
 file(APPEND ${HORMODULAR_LAYERING_TABLE} "bodies owns=src/bodies/ depends=app,evolve,sqlite\n")
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "rules owns=src/rules/ depends=app,evolve\n")
 file(APPEND ${HORMODULAR_LAYERING_TABLE} "study owns=src/study/ depends=app,evolve,sqlite,bodies\n")
 file(APPEND ${HORMODULAR_LAYERING_TABLE} "evolve_request owns=src/evolve_request/ depends=app,evolve\n")
-file(APPEND ${HORMODULAR_LAYERING_TABLE} "cli owns=src/cli/ depends=app,evolve,sqlite,bodies,study,evolve_request\n")
-file(APPEND ${HORMODULAR_LAYERING_TABLE} "python owns=src/python/ depends=app,evolve,sqlite,bodies,study,evolve_request\n")
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "cli owns=src/cli/ depends=app,evolve,sqlite,bodies,rules,study,evolve_request\n")
+file(APPEND ${HORMODULAR_LAYERING_TABLE} "python owns=src/python/ depends=app,evolve,sqlite,bodies,rules,study,evolve_request\n")
 # The system's Python (Debian's numpy, pytest and pybind11 are built for it), not one first on PATH.
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)

@@ -28,6 +28,9 @@ inline constexpr const char* kStudySummary =
 void registerEvolveBodyCommand(CLI::App& app);
 inline constexpr const char* kEvolveBodySummary =
     "Evolve bodies and their gaits together (generational or MAP-Elites), and report such a run";
+void registerEvolveRuleCommand(CLI::App& app);
+inline constexpr const char* kEvolveRuleSummary =
+    "Train one module rule (CMA-ES) that walks many bodies, tested on bodies it never saw";
 void registerRenderCommand(CLI::App& app);
 void registerPlotCommand(CLI::App& app);
 void registerViewCommand(CLI::App& app);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// hormodular-evolve: `hormodular evolve`, `hormodular study` and `hormodular evolve-body`, in a program of its own so
+// hormodular-evolve: `hormodular evolve`, `hormodular study` and `hormodular evolve-body` and `evolve-rule`, in a program of its own so
 // that the other subcommands never load pagmo and MPI (hormodular execs this one with its command line).
 #include <iostream>
 
@@ -18,5 +18,6 @@ int main(int argc, char** argv) {
   hormodular::cli::registerEvolveCommand(app);
   hormodular::cli::registerStudyCommand(app);
   hormodular::cli::registerEvolveBodyCommand(app);
+  hormodular::cli::registerEvolveRuleCommand(app);
   return hormodular::cli::runCommandLine(app, static_cast<int>(taken.rest.size()) - 1, taken.rest.data());
 }

@@ -37,8 +37,9 @@ int runEvolve(char** argv) {
 int main(int argc, char** argv) {
   auto taken = hormodular::cli::takePluginArguments(argc, argv);
   const int rest = static_cast<int>(taken.rest.size()) - 1;
-  if (rest >= 2 && (std::string_view(taken.rest[1]) == "evolve" || std::string_view(taken.rest[1]) == "study" ||
-                    std::string_view(taken.rest[1]) == "evolve-body"))
+  if (rest >= 2 &&
+      (std::string_view(taken.rest[1]) == "evolve" || std::string_view(taken.rest[1]) == "study" ||
+       std::string_view(taken.rest[1]) == "evolve-body" || std::string_view(taken.rest[1]) == "evolve-rule"))
     return runEvolve(argv);  // with its --plugin options: hormodular-evolve loads them
   if (!taken.error.empty()) {
     std::cerr << "error: " << taken.error << "\n";
@@ -56,6 +57,7 @@ int main(int argc, char** argv) {
   app.add_subcommand("evolve", hormodular::cli::kEvolveSummary);           // listed here, run by hormodular-evolve
   app.add_subcommand("study", hormodular::cli::kStudySummary);             // likewise
   app.add_subcommand("evolve-body", hormodular::cli::kEvolveBodySummary);  // likewise
+  app.add_subcommand("evolve-rule", hormodular::cli::kEvolveRuleSummary);  // likewise
   hormodular::cli::registerRenderCommand(app);
   hormodular::cli::registerPlotCommand(app);
   hormodular::cli::registerViewCommand(app);

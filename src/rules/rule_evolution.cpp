@@ -1,0 +1,558 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "rules/rule_evolution.hpp"
+
+#include <algorithm>
+#include <boost/archive/binary_iarchive.hpp>
+#include <boost/archive/binary_oarchive.hpp>
+#include <boost/serialization/vector.hpp>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <pagmo/algorithm.hpp>
+#include <pagmo/algorithms/cmaes.hpp>
+#include <pagmo/population.hpp>
+#include <pagmo/problem.hpp>
+#include <pagmo/s11n.hpp>
+#include <sstream>
+#include <thread>
+
+#include "hormodular/cad/module_catalogue.hpp"
+#include "hormodular/error.hpp"
+#include "hormodular/evolve/evolution.hpp"
+#include "hormodular/files.hpp"
+#include "hormodular/hormones/hormone_controller.hpp"
+#include "hormodular/robot/runner.hpp"
+#include "hormodular/sim/mujoco_backend.hpp"
+#include "hormodular/topology/body_variation.hpp"
+#include "hormodular/topology/module_overlap.hpp"
+#include "hormodular/topology/random_robot.hpp"
+#include "hormodular/topology/robot_writer.hpp"
+#include "util/json_input.hpp"
+
+namespace hormodular {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kRunFile = "run.json";
+constexpr const char* kCheckpointFile = "checkpoint.bin";
+constexpr const char* kCheckpointMagic = "hormodular-rule-checkpoint-1";
+constexpr const char* kRunFormat = "hormodular-rule-evolution-1";
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+NumberRule hiddenRule() {
+  return NumberRule::wholeBetween(0, kMaxRuleHidden);
+}
+NumberRule sigmaRule() {
+  return {0, 1, true, false, ""};
+}
+
+// Runs work(i) for i in [0, count) on up to `workers` threads; rethrows the first failure.
+void forEach(size_t count, unsigned workers, const std::function<void(size_t)>& work, const std::atomic<bool>* stop) {
+  std::atomic<size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failureLock;
+  auto loop = [&] {
+    for (size_t i = next++; i < count && !(stop && *stop); i = next++) {
+      try {
+        work(i);
+      } catch (...) {
+        const std::lock_guard lock(failureLock);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  const unsigned threads = std::max(1u, std::min<unsigned>(workers, static_cast<unsigned>(count)));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(loop);
+  loop();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  if (stop && *stop) throw Error("stopped before every body was walked");
+}
+
+std::shared_ptr<SimulationPool> poolOf(const RobotPtr& robot) {
+  return std::make_shared<SimulationPool>(MujocoModel::build(robot, SimulationSettings{}));
+}
+
+}  // namespace
+
+int RandomBodies::modules(int i) const {
+  if (count <= 1) return minModules;
+  return minModules + static_cast<int>(std::lround(static_cast<double>(i) * (maxModules - minModules) / (count - 1)));
+}
+
+std::string RandomBodies::spec() const {
+  return std::to_string(count) + ":" + std::to_string(minModules) + ":" + std::to_string(maxModules) + ":" +
+         std::to_string(seed);
+}
+
+RandomBodies parseRandomBodies(const std::string& text, const std::string& option) {
+  const auto fields = splitSpec(text);
+  const std::string form = option + ": \"" + text + "\" is not N:MIN:MAX:SEED (N random trees of MIN to MAX modules)";
+  if (fields.size() != 4) throw Error(form);
+  std::array<double, 4> v{};
+  const std::array<std::pair<const char*, NumberRule>, 4> rules{{{"N", NumberRule::wholeBetween(1, 1000)},
+                                                                 {"MIN", NumberRule::wholeBetween(1, kMaxBodyModules)},
+                                                                 {"MAX", NumberRule::wholeBetween(1, kMaxBodyModules)},
+                                                                 {"SEED", NumberRule::wholeBetween(0, 4294967.0)}}};
+  for (size_t i = 0; i < 4; ++i) {
+    const auto value = parseNumber(fields[i]);
+    if (!value) throw Error(form);
+    checkNumber(*value, rules[i].second, {}, option + " " + rules[i].first);
+    v[i] = *value;
+  }
+  RandomBodies bodies{static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2]),
+                      static_cast<unsigned>(v[3])};
+  if (bodies.minModules > bodies.maxModules) throw Error(option + ": MIN " + fields[1] + " is above MAX " + fields[2]);
+  return bodies;
+}
+
+RuleAggregate parseRuleAggregate(const std::string& text, const std::string& option) {
+  if (text == "mean") return RuleAggregate::Mean;
+  if (text == "min") return RuleAggregate::Min;
+  if (text == "median") return RuleAggregate::Median;
+  throw Error(option + ": \"" + text + "\" is not an aggregate (mean, min or median)");
+}
+
+std::string ruleAggregateName(RuleAggregate aggregate) {
+  return aggregate == RuleAggregate::Mean ? "mean" : aggregate == RuleAggregate::Min ? "min" : "median";
+}
+
+void RuleEvolutionConfig::validate(OptionStyle style) const {
+  const auto named = [style](const std::string& flag) { return spelled(flag, style); };
+  if (bodyFiles.empty() && !randomBodies)
+    throw Error("no training bodies: give " + named("--bodies") + " FILE… or " + named("--random-bodies") +
+                " N:MIN:MAX:SEED");
+  checkNumber(hidden, hiddenRule(), {}, named("--hidden"));
+  checkNumber(population, NumberRule::wholeBetween(5, 10000), {}, named("--population"));
+  checkNumber(generations, generationsRule(), {}, named("--generations"));
+  checkNumber(seed, seedRule(), {}, named("--seed"));
+  checkNumber(evaluationTime, evaluationTimeRule(), {}, named("--eval-time"));
+  checkNumber(sigma, sigmaRule(), {}, named("--sigma"));
+}
+
+RuleBody loadRuleBody(const fs::path& file) {
+  const std::string xml = readTextFile(file);
+  RuleBody body{file.stem().string(), xml, parseRobotXml(xml, file.string(), file.parent_path()).robot, nullptr};
+  requireModulesApart(*body.robot, cad::defaultModule());
+  body.pool = poolOf(body.robot);
+  return body;
+}
+
+RuleBody randomRuleBody(const RandomBodies& bodies, int i, const std::string& prefix) {
+  const int modules = bodies.modules(i);
+  const RobotPtr robot = randomTree(modules, bodies.treeSeed(i), cad::defaultModule());
+  char name[64];
+  std::snprintf(name, sizeof name, "%s-%02d-%dm", prefix.c_str(), i + 1, modules);
+  const std::string xml = robotXml(*robot);
+  RuleBody body{name, xml, parseRobotXml(xml, std::string(name) + ".xml", ".").robot, nullptr};
+  body.pool = poolOf(body.robot);
+  return body;
+}
+
+double ruleSpeed(const RuleBody& body, const ModuleRule& rule, double seconds) {
+  auto library = std::make_shared<GaitLibrary>();
+  library->protocol = Protocol::tree();
+  ModuleProgramSetup setup{Protocol::tree(), library};
+  setup.gaitModel = std::make_shared<const RuleGaitModel>(std::make_shared<const ModuleRule>(rule), "(training)");
+  HormoneController controller(body.robot, setup);
+  RunOptions options;
+  options.duration = seconds;
+  auto simulation = body.pool->acquire();
+  return runController(*simulation, controller, options).speed.value_or(0.0);
+}
+
+std::vector<double> ruleSpeeds(const std::vector<RuleBody>& bodies, const ModuleRule& rule, double seconds,
+                               unsigned workers, const std::atomic<bool>* stop) {
+  std::vector<double> speeds(bodies.size());
+  forEach(
+      bodies.size(), workers, [&](size_t i) { speeds[i] = ruleSpeed(bodies[i], rule, seconds); }, stop);
+  return speeds;
+}
+
+double aggregateSpeeds(const std::vector<double>& speeds, RuleAggregate aggregate) {
+  if (speeds.empty()) return 0;
+  std::vector<double> sorted = speeds;
+  std::sort(sorted.begin(), sorted.end());
+  if (aggregate == RuleAggregate::Min) return sorted.front();
+  if (aggregate == RuleAggregate::Median) {
+    const size_t n = sorted.size();
+    return n % 2 ? sorted[n / 2] : (sorted[n / 2 - 1] + sorted[n / 2]) / 2;
+  }
+  double total = 0;
+  for (double s : speeds) total += s;
+  return total / static_cast<double>(speeds.size());
+}
+
+namespace {
+
+// The pagmo problem: minus the aggregate speed of the rule x over the training bodies. Copies share
+// the bodies (pagmo copies its problem into the population).
+struct RuleProblem {
+  std::shared_ptr<const std::vector<RuleBody>> bodies;
+  int hidden = 0;
+  double seconds = 10;
+  RuleAggregate aggregate = RuleAggregate::Mean;
+  unsigned workers = 1;
+  const std::atomic<bool>* stop = nullptr;
+
+  pagmo::vector_double fitness(const pagmo::vector_double& x) const {
+    const ModuleRule rule = ModuleRule::fromParameters(hidden, x);
+    return {-aggregateSpeeds(ruleSpeeds(*bodies, rule, seconds, workers, stop), aggregate)};
+  }
+  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
+    const auto n = static_cast<size_t>(ModuleRule::parameterCount(hidden));
+    return {pagmo::vector_double(n, -kRuleWeightBound), pagmo::vector_double(n, kRuleWeightBound)};
+  }
+  std::string get_name() const { return "hormodular module rule"; }
+};
+
+nlohmann::json bodiesJson(const std::vector<RuleBody>& bodies) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& b : bodies) list.push_back({{"name", b.name}, {"modules", b.robot->moduleCount()}});
+  return list;
+}
+
+nlohmann::json configJson(const RuleEvolutionConfig& c) {
+  const auto paths = [](const std::vector<fs::path>& files) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& f : files) list.push_back(f.string());
+    return list;
+  };
+  nlohmann::json j = {{"format", kRunFormat},
+                      {"bodies", paths(c.bodyFiles)},
+                      {"random_bodies", c.randomBodies ? c.randomBodies->spec() : ""},
+                      {"test_bodies", paths(c.testBodyFiles)},
+                      {"random_test_bodies", c.randomTestBodies ? c.randomTestBodies->spec() : ""},
+                      {"hidden", c.hidden},
+                      {"population", c.population},
+                      {"generations", c.generations},
+                      {"seed", c.seed},
+                      {"eval_time_s", c.evaluationTime},
+                      {"sigma", c.sigma},
+                      {"aggregate", ruleAggregateName(c.aggregate)},
+                      {"from", c.from ? c.from->string() : ""},
+                      {"algorithm", "cmaes"}};
+  return j;
+}
+
+RuleEvolutionConfig configOf(const nlohmann::json& j, const std::string& file) {
+  if (j.value("format", "") != kRunFormat)
+    throw Error({file, 0}, "not a rule-evolution run (format " + std::string(kRunFormat) + ")");
+  RuleEvolutionConfig c;
+  for (const auto& f : j.at("bodies")) c.bodyFiles.push_back(f.get<std::string>());
+  if (const auto s = j.at("random_bodies").get<std::string>(); !s.empty()) c.randomBodies = parseRandomBodies(s, file);
+  for (const auto& f : j.at("test_bodies")) c.testBodyFiles.push_back(f.get<std::string>());
+  if (const auto s = j.at("random_test_bodies").get<std::string>(); !s.empty())
+    c.randomTestBodies = parseRandomBodies(s, file);
+  c.hidden = j.at("hidden").get<int>();
+  c.population = j.at("population").get<unsigned>();
+  c.generations = j.at("generations").get<unsigned>();
+  c.seed = j.at("seed").get<unsigned>();
+  c.evaluationTime = j.at("eval_time_s").get<double>();
+  c.sigma = j.at("sigma").get<double>();
+  c.aggregate = parseRuleAggregate(j.at("aggregate").get<std::string>(), file);
+  if (const auto s = j.at("from").get<std::string>(); !s.empty()) c.from = s;
+  return c;
+}
+
+std::string checksum(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char ch : text) h = (h ^ ch) * 1099511628211ull;
+  return std::to_string(h);
+}
+
+bool ownRunFile(const std::string& name) {
+  return name == kRunFile || name == kCheckpointFile || name == "log.csv" || name == "best.rule" ||
+         name == "fitness.png" || name == "start.rule" || name == "bodies" || name == FolderLock::kFileName;
+}
+
+}  // namespace
+
+struct RuleEvolution::State {
+  fs::path folder;
+  std::unique_ptr<FolderLock> lock;
+  RuleEvolutionConfig config;
+  std::shared_ptr<std::vector<RuleBody>> training;
+  std::vector<RuleBody> test;
+  ModuleRule start;
+  unsigned workers = 1;
+  unsigned generation = 0;
+  double elapsedBefore = 0;
+  unsigned long evaluations = 0;
+  std::vector<RuleGenerationRecord> log;
+  pagmo::algorithm algorithm;
+  std::vector<pagmo::vector_double> xs, fits;  // the population
+  pagmo::vector_double bestX;
+  double bestF = std::numeric_limits<double>::infinity();
+  std::shared_ptr<const std::atomic<bool>*> stop = std::make_shared<const std::atomic<bool>*>(nullptr);
+
+  RuleProblem problem(const std::atomic<bool>* stopFlag) const {
+    return RuleProblem{training, config.hidden, config.evaluationTime, config.aggregate, workers, stopFlag};
+  }
+  void loadBodies(Diagnostics* notes);
+  // The record's test speeds: `rule` on the test bodies (NaN without any).
+  void testSpeeds(const ModuleRule& rule, RuleGenerationRecord& r, const std::atomic<bool>* stopFlag) const {
+    r.testMean = r.testMedian = std::numeric_limits<double>::quiet_NaN();
+    if (test.empty()) return;
+    const auto speeds = ruleSpeeds(test, rule, config.evaluationTime, workers, stopFlag);
+    r.testMean = aggregateSpeeds(speeds, RuleAggregate::Mean) * 100;
+    r.testMedian = aggregateSpeeds(speeds, RuleAggregate::Median) * 100;
+  }
+  void writeCheckpoint() const;
+  void readCheckpoint();
+  void writeOutputs() const;
+};
+
+void RuleEvolution::State::loadBodies(Diagnostics* notes) {
+  training = std::make_shared<std::vector<RuleBody>>();
+  for (const auto& f : config.bodyFiles) training->push_back(loadRuleBody(f));
+  if (config.randomBodies)
+    for (int i = 0; i < config.randomBodies->count; ++i)
+      training->push_back(randomRuleBody(*config.randomBodies, i, "train"));
+  test.clear();
+  for (const auto& f : config.testBodyFiles) test.push_back(loadRuleBody(f));
+  if (config.randomTestBodies)
+    for (int i = 0; i < config.randomTestBodies->count; ++i)
+      test.push_back(randomRuleBody(*config.randomTestBodies, i, "test"));
+  for (const auto& t : test)
+    for (const auto& b : *training)
+      if (t.xml == b.xml && notes) {
+        Diagnostic warning;
+        warning.severity = Diagnostic::Severity::Warning;
+        warning.message = "test body " + t.name + " is also training body " + b.name +
+                          ": its test speed is not a speed on an unseen body";
+        notes->push_back(warning);
+      }
+}
+
+RuleEvolution RuleEvolution::create(const fs::path& folder, const RuleEvolutionConfig& config, bool force,
+                                    unsigned workers, Diagnostics* notes) {
+  config.validate();
+  auto state = std::make_unique<State>();
+  state->config = config;
+  state->workers = std::max(1u, workers);
+  state->start = config.from ? ModuleRule::load(*config.from) : travellingWaveRule();
+  if (state->start.hidden() != config.hidden) {
+    // Widen a smaller start rule with zero weights for the new hidden units: it computes the same.
+    if (state->start.hidden() > config.hidden)
+      throw Error("--from " + config.from->string() + ": a rule with " + std::to_string(state->start.hidden()) +
+                  " hidden units does not fit --hidden " + std::to_string(config.hidden));
+    ModuleRule wide(config.hidden);
+    std::vector<double> p = wide.parameters();
+    const auto& s = state->start.parameters();
+    const int h0 = state->start.hidden(), h1 = config.hidden, unit = kRuleInputCount + 1;
+    p[0] = s[0];
+    for (int u = 0; u < h0; ++u) std::copy_n(s.begin() + 1 + u * unit, unit, p.begin() + 1 + u * unit);
+    for (int o = 0; o < kRuleOutputCount; ++o) {
+      const auto from = s.begin() + 1 + h0 * unit + o * (h0 + unit);
+      const auto to = p.begin() + 1 + h1 * unit + o * (h1 + unit);
+      std::copy_n(from, h0, to);
+      std::copy_n(from + h0, unit, to + h1);
+    }
+    state->start = ModuleRule::fromParameters(h1, p);
+  }
+  state->loadBodies(notes);
+  if (fs::exists(folder)) {
+    if (!fs::is_directory(folder)) throw Error("--out " + folder.string() + " is not a folder");
+    for (const auto& entry : fs::directory_iterator(folder)) {
+      const std::string name = entry.path().filename().string();
+      if (!ownRunFile(name))
+        throw Error("--out " + folder.string() + " holds " + name +
+                    ", which no rule-evolution run wrote: give an empty or new folder");
+      if (name == kRunFile && !force)
+        throw Error("--out " + folder.string() + " holds a run: continue it with --resume " + folder.string() +
+                    " or replace it with --force");
+    }
+  }
+  fs::create_directories(folder);
+  state->folder = folder;
+  state->lock = std::make_unique<FolderLock>(folder);
+  fs::create_directories(folder / "bodies");
+  for (const auto& b : *state->training) writeFileAtomically(folder / "bodies" / (b.name + ".xml"), b.xml);
+  for (const auto& b : state->test) writeFileAtomically(folder / "bodies" / (b.name + ".xml"), b.xml);
+  nlohmann::json run = configJson(config);
+  run["training"] = bodiesJson(*state->training);
+  run["testing"] = bodiesJson(state->test);
+  run["parameters"] = ModuleRule::parameterCount(config.hidden);
+  writeFileAtomically(folder / "start.rule", state->start.text("the rule evolve-rule started from"));
+  // The start rule fills the first population, so CMA-ES' mean starts there.
+  const RuleProblem problem = state->problem(nullptr);
+  const pagmo::vector_double x0 = state->start.parameters();
+  const pagmo::vector_double f0 = problem.fitness(x0);
+  state->xs.assign(config.population, x0);
+  state->fits.assign(config.population, f0);
+  state->bestX = x0;
+  state->bestF = f0[0];
+  state->evaluations = 1;
+  // Generation 0: the start rule, on the training and the test bodies.
+  RuleGenerationRecord start;
+  start.evaluations = 1;
+  start.best = start.mean = start.worst = start.median = -f0[0] * 100;
+  state->testSpeeds(state->start, start, nullptr);
+  state->log.push_back(start);
+  state->algorithm = pagmo::algorithm(pagmo::cmaes(1, -1, -1, -1, -1, config.sigma, 0, 0, true, true, config.seed));
+  writeFileAtomically(folder / kRunFile, run.dump(2) + "\n");
+  state->writeCheckpoint();
+  state->writeOutputs();
+  return RuleEvolution(std::move(state));
+}
+
+void RuleEvolution::State::writeCheckpoint() const {
+  std::ostringstream payload;
+  {
+    boost::archive::binary_oarchive ar(payload);
+    std::vector<double> records;
+    for (const auto& r : log)
+      records.insert(records.end(), {static_cast<double>(r.generation), static_cast<double>(r.evaluations), r.best,
+                                     r.mean, r.worst, r.median, r.testMean, r.testMedian, r.elapsed});
+    ar << generation << evaluations << xs << fits << bestX << bestF << records << algorithm;
+  }
+  const std::string bytes = payload.str();
+  writeFileAtomically(folder / kCheckpointFile, std::string(kCheckpointMagic) + " " + std::to_string(bytes.size()) +
+                                                    " " + checksum(bytes) + "\n" + bytes);
+}
+
+void RuleEvolution::State::readCheckpoint() {
+  const fs::path file = folder / kCheckpointFile;
+  const std::string text = readFileBytes(file);
+  const auto newline = text.find('\n');
+  std::istringstream header(text.substr(0, newline == std::string::npos ? 0 : newline));
+  std::string magic, hash;
+  size_t size = 0;
+  header >> magic >> size >> hash;
+  if (magic != kCheckpointMagic) throw Error({file.string(), 1}, "not a rule-evolution checkpoint");
+  const std::string bytes = text.substr(newline + 1);
+  if (bytes.size() != size || checksum(bytes) != hash)
+    throw Error({file.string(), 0}, "the checkpoint is torn or damaged (its size or checksum does not match)");
+  std::istringstream in(bytes);
+  boost::archive::binary_iarchive ar(in);
+  std::vector<double> records;
+  ar >> generation >> evaluations >> xs >> fits >> bestX >> bestF >> records >> algorithm;
+  log.clear();
+  for (size_t i = 0; i + 9 <= records.size(); i += 9)
+    log.push_back({static_cast<unsigned>(records[i]), static_cast<unsigned long>(records[i + 1]), records[i + 2],
+                   records[i + 3], records[i + 4], records[i + 5], records[i + 6], records[i + 7], records[i + 8]});
+}
+
+void RuleEvolution::State::writeOutputs() const {
+  std::ostringstream csv;
+  csv << "generation,evaluations,best_cm_s,mean_cm_s,worst_cm_s,median_cm_s,test_mean_cm_s,test_median_cm_s,"
+         "elapsed_s\n";
+  for (const auto& r : log)
+    csv << r.generation << ',' << r.evaluations << ',' << formatNumber(r.best) << ',' << formatNumber(r.mean) << ','
+        << formatNumber(r.worst) << ',' << formatNumber(r.median) << ','
+        << (std::isnan(r.testMean) ? "" : formatNumber(r.testMean)) << ','
+        << (std::isnan(r.testMedian) ? "" : formatNumber(r.testMedian)) << ',' << formatNumber(r.elapsed) << "\n";
+  writeFileAtomically(folder / "log.csv", csv.str());
+  std::ostringstream comment;
+  comment << "trained by hormodular evolve-rule (docs/gaits.md): CMA-ES, population " << config.population << ", "
+          << generation << " of " << config.generations << " generations, seed " << config.seed << ", "
+          << formatNumber(config.evaluationTime) << " s a body, " << ruleAggregateName(config.aggregate) << " over "
+          << training->size() << " training bodies";
+  if (config.randomBodies) comment << " (--random-bodies " << config.randomBodies->spec() << ")";
+  comment << "\nfitness " << formatNumber(-bestF * 100) << " cm/s";
+  writeFileAtomically(folder / "best.rule", ModuleRule::fromParameters(config.hidden, bestX).text(comment.str()));
+}
+
+RuleEvolution RuleEvolution::resume(const fs::path& folder, unsigned workers,
+                                    const std::optional<RuleEvolutionConfig>& given, OptionStyle style) {
+  const fs::path runFile = folder / kRunFile;
+  if (!fs::is_regular_file(runFile))
+    throw Error(spelled("--resume", style) + " " + folder.string() + ": no rule-evolution run there (no run.json)");
+  auto state = std::make_unique<State>();
+  state->folder = folder;
+  state->lock = std::make_unique<FolderLock>(folder);
+  state->config = configOf(parseJson(readTextFile(runFile), runFile.string()), runFile.string());
+  if (given) {
+    const nlohmann::json a = configJson(*given), b = configJson(state->config);
+    for (const auto& [key, value] : b.items())
+      if (key != "generations" && a.at(key) != value)
+        throw Error(spelled("--resume", style) + " " + folder.string() + ": the run was made with " + key + " " +
+                    value.dump() + ", not " + a.at(key).dump() + " (a resumed run continues what it was asked)");
+    state->config.generations = std::max(state->config.generations, given->generations);
+  }
+  state->workers = std::max(1u, workers);
+  state->loadBodies(nullptr);
+  state->readCheckpoint();
+  return RuleEvolution(std::move(state));
+}
+
+bool RuleEvolution::holdsRun(const fs::path& folder) {
+  return fs::is_regular_file(folder / kRunFile);
+}
+
+void RuleEvolution::run(const std::function<void(const RuleGenerationRecord&)>& onGeneration,
+                        const std::atomic<bool>* stop) {
+  State& s = *state_;
+  const auto started = std::chrono::steady_clock::now();
+  const double before = s.log.empty() ? 0 : s.log.back().elapsed;
+  while (s.generation < s.config.generations) {
+    if (stop && *stop) throw Error("stopped after generation " + std::to_string(s.generation));
+    pagmo::population pop{pagmo::problem(s.problem(stop)), 0u};
+    for (size_t i = 0; i < s.xs.size(); ++i) pop.push_back(s.xs[i], s.fits[i]);
+    pop = s.algorithm.evolve(pop);
+    s.xs = pop.get_x();
+    s.fits = pop.get_f();
+    s.evaluations += s.xs.size();
+    std::vector<double> speeds;
+    for (const auto& f : s.fits) speeds.push_back(-f[0] * 100);
+    const size_t best = static_cast<size_t>(std::max_element(speeds.begin(), speeds.end()) - speeds.begin());
+    if (s.fits[best][0] < s.bestF) {
+      s.bestF = s.fits[best][0];
+      s.bestX = s.xs[best];
+    }
+    ++s.generation;
+    RuleGenerationRecord r;
+    r.generation = s.generation;
+    r.evaluations = s.evaluations;
+    r.best = speeds[best];
+    r.worst = *std::min_element(speeds.begin(), speeds.end());
+    r.mean = aggregateSpeeds(speeds, RuleAggregate::Mean);
+    r.median = aggregateSpeeds(speeds, RuleAggregate::Median);
+    s.testSpeeds(ModuleRule::fromParameters(s.config.hidden, s.xs[best]), r, stop);
+    r.elapsed = before + secondsSince(started);
+    s.log.push_back(r);
+    s.writeCheckpoint();
+    s.writeOutputs();
+    if (onGeneration) onGeneration(r);
+  }
+}
+
+RuleEvolution::RuleEvolution(std::unique_ptr<State> state) : state_(std::move(state)) {}
+RuleEvolution::RuleEvolution(RuleEvolution&&) noexcept = default;
+RuleEvolution::~RuleEvolution() = default;
+
+const RuleEvolutionConfig& RuleEvolution::config() const {
+  return state_->config;
+}
+const std::vector<RuleGenerationRecord>& RuleEvolution::log() const {
+  return state_->log;
+}
+unsigned RuleEvolution::generation() const {
+  return state_->generation;
+}
+ModuleRule RuleEvolution::best() const {
+  return ModuleRule::fromParameters(state_->config.hidden, state_->bestX);
+}
+double RuleEvolution::bestFitness() const {
+  return -state_->bestF;
+}
+const std::vector<RuleBody>& RuleEvolution::trainingBodies() const {
+  return *state_->training;
+}
+const std::vector<RuleBody>& RuleEvolution::testBodies() const {
+  return state_->test;
+}
+const fs::path& RuleEvolution::folder() const {
+  return state_->folder;
+}
+
+}  // namespace hormodular
