@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// hormodular-evolve: `hormodular evolve`, `hormodular study` and `hormodular evolve-body` and `evolve-rule`, in a program of its own so
-// that the other subcommands never load pagmo and MPI (hormodular execs this one with its command line).
+// hormodular-evolve: `hormodular evolve`, `hormodular study` and `hormodular evolve-body` and `evolve-rule`, in a
+// program of its own so that the other subcommands never load pagmo and MPI (hormodular execs this one with its command
+// line).
 #include <iostream>
 
 #include "cli/cli_main.hpp"
