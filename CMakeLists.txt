@@ -201,10 +201,14 @@ if(MPI_CXX_FOUND)
   target_link_libraries(hormodular_bodies PRIVATE MPI::MPI_CXX)
 endif()
 # Rule training (src/rules/): one module rule over many bodies, above evolution.
-add_library(hormodular_rules STATIC src/rules/rule_evolution.cpp)
+add_library(hormodular_rules STATIC src/rules/rule_evolution.cpp src/rules/rule_mpi.cpp)
 target_include_directories(hormodular_rules PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(hormodular_rules PRIVATE ${HORMODULAR_WARNINGS})
 target_link_libraries(hormodular_rules PUBLIC hormodular_app hormodular_evolve)
+if(MPI_CXX_FOUND)
+  target_compile_definitions(hormodular_rules PRIVATE HORMODULAR_HAVE_MPI)
+  target_link_libraries(hormodular_rules PRIVATE MPI::MPI_CXX)
+endif()
 # Studies: a grid of evolution runs in one SQLite database (src/study/), above the application layer,
 # evolution and body evolution (a study's cell may be a body-evolution run).
 add_library(hormodular_study STATIC src/study/statistics.cpp src/study/study_definition.cpp

@@ -14,6 +14,7 @@
 #include "hormodular/files.hpp"
 #include "hormodular/viz/plots.hpp"
 #include "rules/rule_evolution.hpp"
+#include "rules/rule_mpi.hpp"
 
 namespace hormodular::cli {
 
@@ -24,7 +25,7 @@ struct EvolveRuleArgs {
   std::string out, resume, randomBodies, randomTestBodies, aggregate = "mean", from;
   std::vector<std::string> bodies, testBodies;
   unsigned workers = std::max(1u, std::thread::hardware_concurrency());
-  bool noPlot = false, force = false;
+  bool noPlot = false, force = false, mpi = false;
 };
 
 RuleEvolutionConfig newRunConfig(const EvolveRuleArgs& a) {
@@ -42,7 +43,7 @@ RuleEvolutionConfig newRunConfig(const EvolveRuleArgs& a) {
 void refuseOptionsOnResume(const EvolveRuleArgs& a, CLI::App* sub) {
   for (const CLI::Option* option : sub->get_options())
     if (option->count() > 0 && option->get_name() != "--resume" && option->get_name() != "--workers" &&
-        option->get_name() != "--no-plot" && option->get_name() != "--generations")
+        option->get_name() != "--no-plot" && option->get_name() != "--generations" && option->get_name() != "--mpi")
       throw Error(option->get_name() + ": the run in " + a.resume +
                   " keeps what it was started with (run.json); --resume continues it as it is (more " +
                   "--generations allowed): drop " + option->get_name());
@@ -59,12 +60,39 @@ void printGeneration(const RuleEvolution& run, const RuleGenerationRecord& r, do
   std::cerr << line.str() << "\n";
 }
 
+void trainRule(EvolveRuleArgs& a, CLI::App* sub, const std::optional<RuleEvolutionConfig>& config);
+
 void runEvolveRule(EvolveRuleArgs& a, CLI::App* sub) {
-  if (a.out.empty() == a.resume.empty()) throw Error("give --out DIR for a new run, or --resume DIR (one of them)");
+  const int rank = startRanks(a.mpi);
+  // Checked on every rank alike, so that all ranks agree on a bad argument: rank 0 reports it.
+  std::optional<RuleEvolutionConfig> config;
+  try {
+    if (a.out.empty() == a.resume.empty()) throw Error("give --out DIR for a new run, or --resume DIR (one of them)");
+    if (!a.resume.empty())
+      refuseOptionsOnResume(a, sub);
+    else
+      config = newRunConfig(a);
+  } catch (const std::exception& e) {
+    if (!a.mpi) throw;
+    stopRanksAfterReporting(rank, e);
+  }
+  if (rank != 0) {
+    serveAsWorker(rank, [] { runRuleMpiWorker(); });
+    return;
+  }
+  try {
+    trainRule(a, sub, config);
+  } catch (const std::exception& e) {
+    if (!a.mpi) throw;
+    stopRanksAfterReporting(rank, e);
+  }
+  if (a.mpi) mpiStop();
+}
+
+void trainRule(EvolveRuleArgs& a, CLI::App* sub, const std::optional<RuleEvolutionConfig>& config) {
   Diagnostics notes;
   std::optional<RuleEvolution> run;
-  if (!a.resume.empty()) {
-    refuseOptionsOnResume(a, sub);
+  if (!config) {
     std::optional<RuleEvolutionConfig> more;
     if (sub->get_option("--generations")->count() > 0) {
       run.emplace(RuleEvolution::resume(a.resume, a.workers));
@@ -78,9 +106,11 @@ void runEvolveRule(EvolveRuleArgs& a, CLI::App* sub) {
       more = c;
     }
     run.emplace(RuleEvolution::resume(a.resume, a.workers, more));
+    if (a.mpi) run->walkWith(mpiRuleWalker(run->config(), a.workers));
   } else {
     refuseOutputOverInput(a.out, {});
-    run.emplace(RuleEvolution::create(a.out, newRunConfig(a), a.force, a.workers, &notes));
+    run.emplace(RuleEvolution::create(a.out, *config, a.force, a.workers, &notes,
+                                      a.mpi ? mpiRuleWalker(*config, a.workers) : RuleWalker{}));
   }
   printDiagnostics(notes);
   std::cerr << "training a rule of " << run->config().hidden << " hidden units ("
@@ -111,6 +141,8 @@ void registerEvolveRuleCommand(CLI::App& app) {
   sub->footer(
       "New run:   hormodular evolve-rule --out DIR --random-bodies 12:5:20:1 [--test-bodies ROBOT.xml…]\n"
       "Continue:  hormodular evolve-rule --resume DIR [--generations MORE]   (after an interruption, even kill -9)\n"
+      "Cluster:   mpirun -n K hormodular evolve-rule --out DIR --random-bodies 12:5:20:1 --mpi   (rank 0 runs the "
+      "loop)\n"
       "Walk:      hormodular simulate ROBOT.xml --gait-model rule:DIR/best.rule");
   auto a = std::make_shared<EvolveRuleArgs>();
   auto& c = a->config;
@@ -140,6 +172,9 @@ void registerEvolveRuleCommand(CLI::App& app) {
   addNumberOption(sub, "--workers", a->workers, NumberRule::wholeBetween(1, 1024),
                   "Threads, one body each (default: all cores); the result does not depend on it");
   sub->add_flag("--no-plot", a->noPlot, "Do not draw fitness.png");
+  sub->add_flag("--mpi", a->mpi,
+                "Spread the (rule, body) walks over MPI ranks (run under mpirun; rank 0 runs the loop); the result "
+                "does not depend on it");
   sub->callback([a, sub] { runEvolveRule(*a, sub); });
 }
 

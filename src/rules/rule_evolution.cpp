@@ -9,6 +9,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <pagmo/algorithm.hpp>
 #include <pagmo/algorithms/cmaes.hpp>
@@ -202,9 +203,14 @@ struct RuleProblem {
   RuleAggregate aggregate = RuleAggregate::Mean;
   unsigned workers = 1;
   const std::atomic<bool>* stop = nullptr;
+  RuleWalker walker;                                                     // none: the threads
+  std::shared_ptr<const std::map<pagmo::vector_double, double>> walked;  // fitnesses the walker found ahead
 
   pagmo::vector_double fitness(const pagmo::vector_double& x) const {
+    if (walked)
+      if (const auto found = walked->find(x); found != walked->end()) return {found->second};
     const ModuleRule rule = ModuleRule::fromParameters(hidden, x);
+    if (walker) return {-aggregateSpeeds(walker({rule}, RuleBodySet::Training).at(0), aggregate)};
     return {-aggregateSpeeds(ruleSpeeds(*bodies, rule, seconds, workers, stop), aggregate)};
   }
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
@@ -212,6 +218,21 @@ struct RuleProblem {
     return {pagmo::vector_double(n, -kRuleWeightBound), pagmo::vector_double(n, kRuleWeightBound)};
   }
   std::string get_name() const { return "hormodular module rule"; }
+};
+
+// CMA-ES' candidates without walking them: a copy of the algorithm evolved on this problem asks for
+// the candidates the real one will ask for (it samples the whole generation before it evaluates).
+struct CandidateRecorder {
+  std::shared_ptr<std::vector<pagmo::vector_double>> asked;
+  int hidden = 0;
+  pagmo::vector_double fitness(const pagmo::vector_double& x) const {
+    asked->push_back(x);
+    return {0.0};
+  }
+  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
+    const auto n = static_cast<size_t>(ModuleRule::parameterCount(hidden));
+    return {pagmo::vector_double(n, -kRuleWeightBound), pagmo::vector_double(n, kRuleWeightBound)};
+  }
 };
 
 nlohmann::json bodiesJson(const std::vector<RuleBody>& bodies) {
@@ -276,6 +297,13 @@ bool ownRunFile(const std::string& name) {
 
 }  // namespace
 
+nlohmann::json ruleRunJson(const RuleEvolutionConfig& config) {
+  return configJson(config);
+}
+RuleEvolutionConfig ruleRunConfig(const nlohmann::json& run, const std::string& file) {
+  return configOf(run, file);
+}
+
 struct RuleEvolution::State {
   fs::path folder;
   std::unique_ptr<FolderLock> lock;
@@ -294,15 +322,22 @@ struct RuleEvolution::State {
   double bestF = std::numeric_limits<double>::infinity();
   std::shared_ptr<const std::atomic<bool>*> stop = std::make_shared<const std::atomic<bool>*>(nullptr);
 
+  RuleWalker walker;
+  std::shared_ptr<const std::map<pagmo::vector_double, double>> walked;
+
   RuleProblem problem(const std::atomic<bool>* stopFlag) const {
-    return RuleProblem{training, config.hidden, config.evaluationTime, config.aggregate, workers, stopFlag};
+    return RuleProblem{training, config.hidden, config.evaluationTime, config.aggregate, workers, stopFlag,
+                       walker,   walked};
   }
+  // With a walker: the next generation's candidates walked all at once, into `walked`.
+  void walkAhead();
   void loadBodies(Diagnostics* notes);
   // The record's test speeds: `rule` on the test bodies (NaN without any).
   void testSpeeds(const ModuleRule& rule, RuleGenerationRecord& r, const std::atomic<bool>* stopFlag) const {
     r.testMean = r.testMedian = std::numeric_limits<double>::quiet_NaN();
     if (test.empty()) return;
-    const auto speeds = ruleSpeeds(test, rule, config.evaluationTime, workers, stopFlag);
+    const auto speeds = walker ? walker({rule}, RuleBodySet::Test).at(0)
+                               : ruleSpeeds(test, rule, config.evaluationTime, workers, stopFlag);
     r.testMean = aggregateSpeeds(speeds, RuleAggregate::Mean) * 100;
     r.testMedian = aggregateSpeeds(speeds, RuleAggregate::Median) * 100;
   }
@@ -311,19 +346,19 @@ struct RuleEvolution::State {
   void writeOutputs() const;
 };
 
-void RuleEvolution::State::loadBodies(Diagnostics* notes) {
-  training = std::make_shared<std::vector<RuleBody>>();
-  for (const auto& f : config.bodyFiles) training->push_back(loadRuleBody(f));
+std::pair<std::vector<RuleBody>, std::vector<RuleBody>> loadRuleBodies(const RuleEvolutionConfig& config,
+                                                                       Diagnostics* notes) {
+  std::vector<RuleBody> training, test;
+  for (const auto& f : config.bodyFiles) training.push_back(loadRuleBody(f));
   if (config.randomBodies)
     for (int i = 0; i < config.randomBodies->count; ++i)
-      training->push_back(randomRuleBody(*config.randomBodies, i, "train"));
-  test.clear();
+      training.push_back(randomRuleBody(*config.randomBodies, i, "train"));
   for (const auto& f : config.testBodyFiles) test.push_back(loadRuleBody(f));
   if (config.randomTestBodies)
     for (int i = 0; i < config.randomTestBodies->count; ++i)
       test.push_back(randomRuleBody(*config.randomTestBodies, i, "test"));
   for (const auto& t : test)
-    for (const auto& b : *training)
+    for (const auto& b : training)
       if (t.xml == b.xml && notes) {
         Diagnostic warning;
         warning.severity = Diagnostic::Severity::Warning;
@@ -331,13 +366,42 @@ void RuleEvolution::State::loadBodies(Diagnostics* notes) {
                           ": its test speed is not a speed on an unseen body";
         notes->push_back(warning);
       }
+  return {std::move(training), std::move(test)};
+}
+
+void RuleEvolution::State::loadBodies(Diagnostics* notes) {
+  auto [trainingBodies, testBodies] = loadRuleBodies(config, notes);
+  training = std::make_shared<std::vector<RuleBody>>(std::move(trainingBodies));
+  test = std::move(testBodies);
+}
+
+void RuleEvolution::State::walkAhead() {
+  walked.reset();
+  if (!walker) return;
+  const auto asked = std::make_shared<std::vector<pagmo::vector_double>>();
+  pagmo::population dry{pagmo::problem(CandidateRecorder{asked, config.hidden}), 0u};
+  for (size_t i = 0; i < xs.size(); ++i) dry.push_back(xs[i], fits[i]);
+  pagmo::algorithm copy = algorithm;
+  copy.evolve(dry);
+  std::vector<ModuleRule> rules;
+  for (const auto& x : *asked) rules.push_back(ModuleRule::fromParameters(config.hidden, x));
+  const auto speeds = walker(rules, RuleBodySet::Training);
+  auto fitnesses = std::make_shared<std::map<pagmo::vector_double, double>>();
+  for (size_t r = 0; r < asked->size(); ++r)
+    (*fitnesses)[(*asked)[r]] = -aggregateSpeeds(speeds.at(r), config.aggregate);
+  walked = fitnesses;
+}
+
+void RuleEvolution::walkWith(RuleWalker walker) {
+  state_->walker = std::move(walker);
 }
 
 RuleEvolution RuleEvolution::create(const fs::path& folder, const RuleEvolutionConfig& config, bool force,
-                                    unsigned workers, Diagnostics* notes) {
+                                    unsigned workers, Diagnostics* notes, RuleWalker walker) {
   config.validate();
   auto state = std::make_unique<State>();
   state->config = config;
+  state->walker = std::move(walker);
   state->workers = std::max(1u, workers);
   state->start = config.from ? ModuleRule::load(*config.from) : travellingWaveRule();
   if (state->start.hidden() != config.hidden) {
@@ -496,6 +560,7 @@ void RuleEvolution::run(const std::function<void(const RuleGenerationRecord&)>& 
   const double before = s.log.empty() ? 0 : s.log.back().elapsed;
   while (s.generation < s.config.generations) {
     if (stop && *stop) throw Error("stopped after generation " + std::to_string(s.generation));
+    s.walkAhead();
     pagmo::population pop{pagmo::problem(s.problem(stop)), 0u};
     for (size_t i = 0; i < s.xs.size(); ++i) pop.push_back(s.xs[i], s.fits[i]);
     pop = s.algorithm.evolve(pop);

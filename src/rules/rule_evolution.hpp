@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/run_request.hpp"
@@ -79,6 +80,19 @@ std::vector<double> ruleSpeeds(const std::vector<RuleBody>& bodies, const Module
                                unsigned workers, const std::atomic<bool>* stop = nullptr);
 double aggregateSpeeds(const std::vector<double>& speeds, RuleAggregate aggregate);
 
+// The two sets of bodies a run walks.
+enum class RuleBodySet { Training, Test };
+// Walks every rule of `rules` on every body of `set` somewhere else (over MPI ranks: rules/rule_mpi.hpp):
+// speeds[r][b] (m/s) must be what ruleSpeed() gives for rules[r] on body b, bit for bit.
+using RuleWalker =
+    std::function<std::vector<std::vector<double>>(const std::vector<ModuleRule>& rules, RuleBodySet set)>;
+// The training and test bodies of a run (create() and resume() load them so); warnings in `notes`.
+std::pair<std::vector<RuleBody>, std::vector<RuleBody>> loadRuleBodies(const RuleEvolutionConfig& config,
+                                                                       Diagnostics* notes = nullptr);
+// A run's options as run.json holds them, and back (Error naming `file` for another format).
+nlohmann::json ruleRunJson(const RuleEvolutionConfig& config);
+RuleEvolutionConfig ruleRunConfig(const nlohmann::json& run, const std::string& file);
+
 struct RuleGenerationRecord {
   unsigned generation = 0;
   unsigned long evaluations = 0;                     // rules walked over every training body
@@ -90,8 +104,9 @@ struct RuleGenerationRecord {
 class RuleEvolution {
  public:
   // A new run in `folder` (made; refused when it holds files of anything but an earlier rule run unless `force`).
+  // `walker`, when set, walks the rules instead of the threads (see walkWith).
   static RuleEvolution create(const std::filesystem::path& folder, const RuleEvolutionConfig& config, bool force,
-                              unsigned workers, Diagnostics* notes = nullptr);
+                              unsigned workers, Diagnostics* notes = nullptr, RuleWalker walker = {});
   // Continues the run in `folder`; `given`, when set, must ask what the run was asked (Error naming the option).
   static RuleEvolution resume(const std::filesystem::path& folder, unsigned workers,
                               const std::optional<RuleEvolutionConfig>& given = std::nullopt,
@@ -100,6 +115,9 @@ class RuleEvolution {
   RuleEvolution(RuleEvolution&&) noexcept;
   ~RuleEvolution();
 
+  // From now on every walk goes through `walker` (none: the threads), a whole generation at once: the
+  // candidates CMA-ES will ask for are found first on a copy of it, so the run stays what it is.
+  void walkWith(RuleWalker walker);
   // Runs the remaining generations, checkpointing after each. `stop` ends it after the generation in hand.
   void run(const std::function<void(const RuleGenerationRecord&)>& onGeneration = {},
            const std::atomic<bool>* stop = nullptr);
