@@ -333,6 +333,8 @@ if(pybind11_FOUND)
   target_compile_options(hormodular_python PRIVATE ${HORMODULAR_WARNINGS})
   target_sources(hormodular_python PRIVATE src/python/study_bindings.cpp)  # hormodular.study, load_genotype
   target_sources(hormodular_python PRIVATE src/python/bodies_bindings.cpp)  # hormodular.evolve_body
+  target_sources(hormodular_python PRIVATE src/python/rules_bindings.cpp)  # hormodular.evolve_rule, Rule
+  target_link_libraries(hormodular_python PRIVATE hormodular_rules)
   target_sources(hormodular_python PRIVATE src/python/registry_bindings.cpp)  # names, help, plugins
   target_link_libraries(hormodular_python PRIVATE hormodular_study hormodular_bodies)
   target_compile_definitions(hormodular_python PRIVATE HORMODULAR_VERSION="${PROJECT_VERSION}")
@@ -340,7 +342,7 @@ if(pybind11_FOUND)
   # The package's Python files beside the module, copied whenever they change.
   set(HORMODULAR_PYTHON_FILES __init__.py __init__.pyi py.typed _values.py robots.py settings.py reports.py programs.py
       registries.py
-      runs.py simulation.py genotypes.py evolution.py studies.py bodies.py)
+      runs.py simulation.py genotypes.py evolution.py studies.py bodies.py rules.py)
   set(copied)
   foreach(file IN LISTS HORMODULAR_PYTHON_FILES)
     add_custom_command(OUTPUT ${HORMODULAR_PYTHON_DIR}/hormodular/${file}

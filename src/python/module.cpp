@@ -33,4 +33,5 @@ PYBIND11_MODULE(_core, m) {
   };
   bindStudy(m, runInterruptibly);
   bindBodies(m, runInterruptibly);
+  bindRules(m, runInterruptibly);
 }

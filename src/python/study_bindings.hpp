@@ -18,5 +18,7 @@ using InterruptibleRunner = std::function<void(std::atomic<bool>& stop, const st
 void bindStudy(pybind11::module_& m, InterruptibleRunner runInterruptibly);
 // run_body_evolution (hormodular.evolve_body) and body_report (src/python/bodies_bindings.cpp).
 void bindBodies(pybind11::module_& m, InterruptibleRunner runInterruptibly);
+// run_rule_evolution (hormodular.evolve_rule) and rule files (src/python/rules_bindings.cpp).
+void bindRules(pybind11::module_& m, InterruptibleRunner runInterruptibly);
 
 }  // namespace hormodular::python

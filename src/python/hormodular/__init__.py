@@ -7,13 +7,14 @@ simulate it with the hormone controller, an open-loop genotype, a controller fun
 or a module program of yours (:func:`simulate`), step a simulation yourself
 (:class:`Simulation`), run the hormone protocol alone (:func:`discover`), render
 (:func:`render`), evaluate batches of genotypes for your own optimiser (:func:`evaluate`),
-evolve gaits (:func:`evolve`), bodies with their gaits (:func:`evolve_body`, :func:`load_bodies`)
+evolve gaits (:func:`evolve`), bodies with their gaits (:func:`evolve_body`, :func:`load_bodies`),
+one module rule over many bodies (:func:`evolve_rule`, :class:`Rule`, :func:`load_rule`)
 and run studies of many (:func:`study`, :func:`load_study`). The
 options and their ranges are the CLI's (``comm_period`` is ``--comm-period``); a wrong type
 raises ``TypeError``, a bad value :class:`Error` (a ``ValueError``) with the CLI's message. The Python guide: docs/python.md.
 """
 # The package's face: each concern is a module of its own (robots, settings, reports, programs,
-# runs, simulation, genotypes, evolution, bodies, studies, registries); __all__ is the public API, typed in __init__.pyi
+# runs, simulation, genotypes, evolution, bodies, rules, studies, registries); __all__ is the public API, typed in __init__.pyi
 # (tests/python/test_stub.py keeps the two the same).
 from . import _core
 from .registries import _load_environment_plugins
@@ -29,6 +30,7 @@ from .programs import ModuleProgram, local_id_of, read_ping_links
 from .registries import (fitness_measures, gait_models, load_plugin, loaded_plugins,
                          protocols, terrain_kinds)
 from .reports import HORMONE_DTYPE, DiscoveryReport, ModuleStatus, RenderReport, Role, SimulationReport
+from .rules import Rule, RuleRun, evolve_rule, load_rule, load_rule_run
 from .robots import Connection, Module, Robot, RobotBuilder, crossover, load_robot, random_body, random_tree, snake
 from .runs import discover, render, simulate
 from .settings import Settings
@@ -44,6 +46,6 @@ __all__ = ["Error", "Robot", "RobotBuilder", "Module", "Connection", "snake", "r
            "LegHormone", "HeadHormone", "SubtreeHormone", "TreeHeadHormone", "PhaseHormone", "CustomHormone",
            "HORMONE_DTYPE", "StudyTables", "load_study", "study", "load_genotype", "gait_models", "terrain_kinds",
            "fitness_measures", "protocols", "load_plugin", "loaded_plugins", "BodyTables", "evolve_body",
-           "load_bodies", "__version__"]
+           "load_bodies", "Rule", "RuleRun", "evolve_rule", "load_rule", "load_rule_run", "__version__"]
 __version__ = _core.version
 
