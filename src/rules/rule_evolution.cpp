@@ -399,9 +399,10 @@ RuleEvolution RuleEvolution::create(const fs::path& folder, const RuleEvolutionC
   state->testSpeeds(state->start, start, nullptr);
   state->log.push_back(start);
   state->algorithm = pagmo::algorithm(pagmo::cmaes(1, -1, -1, -1, -1, config.sigma, 0, 0, true, true, config.seed));
-  writeFileAtomically(folder / kRunFile, run.dump(2) + "\n");
+  // run.json last: a folder holds a run once its checkpoint is there (killed before, it is begun again).
   state->writeCheckpoint();
   state->writeOutputs();
+  writeFileAtomically(folder / kRunFile, run.dump(2) + "\n");
   return RuleEvolution(std::move(state));
 }
 
@@ -524,6 +525,7 @@ void RuleEvolution::run(const std::function<void(const RuleGenerationRecord&)>& 
     s.writeOutputs();
     if (onGeneration) onGeneration(r);
   }
+  s.writeOutputs();  // a run killed between its last checkpoint and its outputs
 }
 
 RuleEvolution::RuleEvolution(std::unique_ptr<State> state) : state_(std::move(state)) {}
