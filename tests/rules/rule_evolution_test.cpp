@@ -70,6 +70,16 @@ TEST(RandomBodies, SpreadSizesAndNameTheirTreeSeeds) {
   }
 }
 
+TEST(ShippedRules, TheTravellingWaveFileIsRoundThreesDefaultGait) {
+  const ModuleRule file = ModuleRule::load(fs::path(HORMODULAR_SOURCE_DIR) / "gaits" / "travelling-wave.rule");
+  const ModuleRule wave = travellingWaveRule();
+  ASSERT_EQ(file.hidden(), 0);
+  for (size_t i = 0; i < wave.parameters().size(); ++i)
+    EXPECT_NEAR(file.parameters()[i], wave.parameters()[i], 1e-15) << i;
+  // The shipped default gait's file reads, and is what the program runs.
+  EXPECT_EQ(ModuleRule::load(fs::path(HORMODULAR_SOURCE_DIR) / "gaits" / "default-rule.txt"), *shippedRule());
+}
+
 TEST(RuleEvolution, TheBestRuleWalksAtItsFitnessAndIsTheBestSeen) {
   TempDir dir;
   auto run = RuleEvolution::create(dir.path() / "run", tinyConfig(), false, 2);
