@@ -3,7 +3,7 @@
 # modules (generate-robot --tree N --seed S, seeds 1-20; the shipped rule trained on seeds 1000-1015)
 # and the shipped robots, each walking 30 s from rest with
 #   rule   the rule (default gaits/default-rule.txt, the shipped default gait),
-#   wave   the rule it started from (gaits/travelling-wave.rule, round 3's default gait),
+#   wave   the rule it started from (gaits/travelling-wave-rule.txt, round 3's default gait),
 #   cpg    a cpg table evolved for that body alone (evolve --gait-model cpg, DE, CPG_POPULATION x
 #          CPG_GENERATIONS evaluations of CPG_EVAL s; the thesis' budget is 40 x 16 of 30 s),
 # then the rule for DRIFT_TIME s in lock step and with --drift-ppm 10000 --random-phase --loss 0.1.
@@ -12,7 +12,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export BIN=${HORMODULAR_BINARY:-build/hormodular}
-export RULE=${RULE:-gaits/default-rule.txt} START=${START:-gaits/travelling-wave.rule}
+export RULE=${RULE:-gaits/default-rule.txt} START=${START:-gaits/travelling-wave-rule.txt}
 export CPG_POPULATION=${CPG_POPULATION:-20} CPG_GENERATIONS=${CPG_GENERATIONS:-8} CPG_EVAL=${CPG_EVAL:-10}
 export DRIFT_TIME=${DRIFT_TIME:-300}
 WORK=${1:-runs/bench-rule}

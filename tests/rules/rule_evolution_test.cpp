@@ -71,7 +71,7 @@ TEST(RandomBodies, SpreadSizesAndNameTheirTreeSeeds) {
 }
 
 TEST(ShippedRules, TheTravellingWaveFileIsRoundThreesDefaultGait) {
-  const ModuleRule file = ModuleRule::load(fs::path(HORMODULAR_SOURCE_DIR) / "gaits" / "travelling-wave.rule");
+  const ModuleRule file = ModuleRule::load(fs::path(HORMODULAR_SOURCE_DIR) / "gaits" / "travelling-wave-rule.txt");
   const ModuleRule wave = travellingWaveRule();
   ASSERT_EQ(file.hidden(), 0);
   for (size_t i = 0; i < wave.parameters().size(); ++i)
