@@ -106,6 +106,7 @@ hormodular_package(cad
 hormodular_package(gait
   SOURCES src/gait/oscillator.cpp src/gait/gait_model.cpp src/gait/cpg.cpp src/gait/tables.cpp src/gait/text_matrix.cpp
           src/gait/genotype.cpp src/gait/genotype_bounds.cpp src/gait/travelling_wave.cpp src/gait/module_rule.cpp
+          src/gait/rule_places.cpp
           ${PROJECT_BINARY_DIR}/generated/shipped_rule.cpp
   DEPENDS topology)
 hormodular_package(robot

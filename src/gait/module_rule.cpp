@@ -151,7 +151,9 @@ ModuleRule ModuleRule::parse(const std::string& text, const std::string& fileNam
   std::vector<std::optional<std::vector<double>>> units, outputs(kRuleOutputCount);
   int number = 0;
   const auto fail = [&](int line, const std::string& message) -> Error { return Error({fileName, line}, message); };
-  const auto numbersOf = [&](std::istringstream& words, const std::string& field, size_t count) {
+  // `layout` says what the row's numbers are, for the error of a row of the wrong size.
+  const auto numbersOf = [&](std::istringstream& words, const std::string& field, size_t count,
+                             const std::string& layout) {
     std::vector<double> values;
     for (std::string word; words >> word;) {
       const auto value = parseNumber(word);
@@ -159,10 +161,11 @@ ModuleRule ModuleRule::parse(const std::string& text, const std::string& fileNam
       values.push_back(*value);
     }
     if (values.size() != count)
-      throw fail(number, field + " has " + std::to_string(values.size()) + " numbers; a rule with " +
-                             hiddenWords(hidden.value_or(0)) + " needs " + std::to_string(count));
+      throw fail(number, field + " has " + std::to_string(values.size()) + " number" + (values.size() == 1 ? "" : "s") +
+                             ", not " + std::to_string(count) + " (" + layout + ")");
     return values;
   };
+  const std::string inputsAndBias = std::to_string(kRuleInputCount) + " inputs' weights and a bias";
   for (std::string line; std::getline(lines, line);) {
     ++number;
     if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
@@ -178,8 +181,9 @@ ModuleRule ModuleRule::parse(const std::string& text, const std::string& fileNam
       words >> word;
       const auto value = parseNumber(word);
       if (!value || *value != kRuleVersion || words >> rest)
-        throw fail(number, "this is a rule of version \"" + word + "\"; this hormodular reads version " +
-                               std::to_string(kRuleVersion) + " (the inputs of docs/gaits.md)");
+        throw fail(number, "\"hormodular-rule " + word + (rest.empty() ? "" : " " + rest) +
+                               "\": this hormodular reads rules of version " + std::to_string(kRuleVersion) +
+                               " (docs/spec.md §4.7), not another version");
       version = kRuleVersion;
     } else if (field == "inputs") {
       if (inputsSeen) throw fail(number, "inputs is given twice");
@@ -191,13 +195,14 @@ ModuleRule ModuleRule::parse(const std::string& text, const std::string& fileNam
       words >> word;
       const auto value = parseNumber(word);
       if (!value || *value != std::floor(*value) || *value < 0 || *value > kMaxRuleHidden || words >> rest)
-        throw fail(number, "hidden \"" + word + "\" is not a whole number of hidden units in [0, " +
-                               std::to_string(kMaxRuleHidden) + "]");
+        throw fail(number, "hidden \"" + word + (rest.empty() ? "" : " " + rest) +
+                               "\" is not one whole number of hidden units in [0, " + std::to_string(kMaxRuleHidden) +
+                               "]");
       hidden = static_cast<int>(*value);
       units.assign(*hidden, std::nullopt);
     } else if (field == "frequency") {
       if (frequency) throw fail(number, "frequency is given twice");
-      frequency = numbersOf(words, "frequency", 1)[0];
+      frequency = numbersOf(words, "frequency", 1, "it is one weight")[0];
     } else if (field == "unit") {
       if (!hidden) throw fail(number, "unit before hidden: say how many hidden units the rule has first");
       std::string word;
@@ -208,13 +213,15 @@ ModuleRule ModuleRule::parse(const std::string& text, const std::string& fileNam
                    "unit \"" + word + "\" is not a hidden unit's number in [1, " + std::to_string(*hidden) + "]");
       auto& row = units[static_cast<size_t>(*value) - 1];
       if (row) throw fail(number, "unit " + word + " is given twice");
-      row = numbersOf(words, "unit " + word, kUnitRow);
+      row = numbersOf(words, "unit " + word, kUnitRow, "a hidden unit's row holds its " + inputsAndBias);
     } else if (const auto it = std::find(ruleOutputNames().begin(), ruleOutputNames().end(), field);
                it != ruleOutputNames().end()) {
       if (!hidden) throw fail(number, field + " before hidden: say how many hidden units the rule has first");
       auto& row = outputs[it - ruleOutputNames().begin()];
       if (row) throw fail(number, field + " is given twice");
-      row = numbersOf(words, field, outputRow(*hidden));
+      row = numbersOf(words, field, outputRow(*hidden),
+                      "with " + hiddenWords(*hidden) + " an output's row holds " +
+                          (*hidden ? "the hidden units' weights, the " : "the ") + inputsAndBias);
     } else {
       throw fail(number, "unknown field \"" + field +
                              "\" (known: hormodular-rule, inputs, hidden, frequency, unit, amplitude, offset, lag, "
@@ -286,10 +293,12 @@ std::unique_ptr<Oscillator> RuleGaitModel::make(const OscillatorParams& params, 
 GaitModelPtr gaitModelOf(const std::string& spec, const std::string& context) {
   if (spec.rfind("rule:", 0) == 0) {
     const std::string file = spec.substr(5);
-    const std::string where = context.empty() ? std::string("rule:FILE") : context;
-    if (file.empty()) throw Error(where + ": rule: names no file (rule:FILE, a rule file of docs/gaits.md)");
-    if (!std::filesystem::is_regular_file(file))
-      throw Error(where + ": " + file + " is not a rule file (no such file)");
+    const std::string where = context.empty() ? spec : context + " " + spec;
+    if (file.empty())
+      throw Error((context.empty() ? "" : context + ": ") +
+                  "\"rule:\" names no file (rule:FILE: a rule file of docs/spec.md §4.7)");
+    if (std::filesystem::is_directory(file)) throw Error(where + ": a folder, not a rule file");
+    if (!std::filesystem::exists(file)) throw Error(where + ": no such rule file");
     return std::make_shared<const RuleGaitModel>(std::make_shared<const ModuleRule>(ModuleRule::load(file)), file);
   }
   return gaitModels().get(spec, context);

@@ -75,6 +75,7 @@ ModuleStatus TreeProgram::status() const {
   s.gait = gait_.origin();
   s.isHead = root_;
   s.orientationTrusted = imuTrusted_;
+  s.rulePlace = place_;
   return s;
 }
 
