@@ -23,10 +23,11 @@ hormodular_test(topology_tests topology/local_id_test.cpp topology/orientation_t
 hormodular_test(gait_tests gait/oscillator_test.cpp gait/tables_test.cpp gait/cpg_drift_test.cpp gait/module_rule_test.cpp)
 add_dependencies(gait_tests hormodular)  # cpg_drift_test runs the CLI
 hormodular_test(cli_tests cli/cli_test.cpp cli/seed_files_test.cpp cli/robot_files_cli_test.cpp cli/readme_test.cpp
-  cli/module_firmware_test.cpp cli/shipped_examples_test.cpp cli/missing_tools_test.cpp cli/output_paths_test.cpp)
+  cli/module_firmware_test.cpp cli/shipped_examples_test.cpp cli/missing_tools_test.cpp cli/output_paths_test.cpp
+  cli/rule_gait_model_test.cpp)
 add_dependencies(cli_tests hormodular)
 hormodular_test(hostile_input_tests cli/hostile_input_test.cpp cli/hostile_scenarios_test.cpp
-  cli/hostile_limits_test.cpp)
+  cli/hostile_limits_test.cpp cli/hostile_rule_files_test.cpp)
 add_dependencies(hostile_input_tests hormodular)
 # Kinds defined only in test plugins (tests/plugin/): loaded by the CLI, evolve and Python.
 foreach(plugin test_kinds clashing_kinds)

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "app/robot_json.hpp"
 #include "app/run_setup.hpp"
 #include "hormodular/hormones/protocol_outcome.hpp"
 
@@ -76,7 +77,7 @@ Discovery runDiscovery(const DiscoverRequest& args, Diagnostics* notes) {
   // simulate takes the robot file's gait folder (and its protocol); discover only --gaits: say so
   // where the two would run different protocols.
   if (const auto& folder = robot.gaitTableFolder(); notes && !args.program && args.gaits.empty() &&
-                                                    args.protocol.empty() && folder &&
+                                                    args.protocol.empty() && !isRuleSpec(args.gaitModel) && folder &&
                                                     std::filesystem::is_directory(*folder))
     if (const Protocol simulated = gaitFolderProtocol(*folder); simulated != d.protocol) {
       Diagnostic note;
@@ -104,6 +105,18 @@ Discovery runDiscovery(const DiscoverRequest& args, Diagnostics* notes) {
     throw Error(spelled("--threads", args.style) +
                 " runs the lock-step protocol on threads: it does not combine with the concurrent transport");
   ModuleProgramSetup setup{d.protocol, d.gaits};
+  if (!args.gaitModel.empty()) {
+    // A module rule needs no gait folder: every module works out its parameters from its place.
+    auto gaits = d.gaits ? d.gaits : std::make_shared<GaitLibrary>();
+    if (!d.gaits) gaits->protocol = d.protocol;
+    d.gaitModel = chooseGaitModel(args.gaitModel, *gaits, args.style);
+    if (const ModuleRule* rule = ruleOf(*d.gaitModel)) {
+      checkRuleProtocol(args.gaitModel, d.protocol, args.style);
+      setup.gaits = gaits;
+      d.frequency = rule->frequencyHz();
+    }
+    setup.gaitModel = d.gaitModel;
+  }
   if (args.program && args.firmware)
     throw Error(spelled("--program", args.style) +
                 " firmware runs the module firmware, not a module program of your own");
@@ -113,7 +126,8 @@ Discovery runDiscovery(const DiscoverRequest& args, Diagnostics* notes) {
   if (args.emulateModules) d.emulated = discoverEmulated(args, d);
   if (d.outcome.configuration) d.configuration = configurationText(d.protocol, *d.outcome.configuration);
   d.hasGait = d.gaits && d.outcome.configuration && d.gaits->tables.count(*d.outcome.configuration);
-  if (d.hasGait) d.frequency = d.gaits->frequencies.find(*d.outcome.configuration);
+  if (d.hasGait && !(d.gaitModel && ruleOf(*d.gaitModel)))
+    d.frequency = d.gaits->frequencies.find(*d.outcome.configuration);
   return d;
 }
 
@@ -123,6 +137,7 @@ nlohmann::ordered_json discoveryJson(const Discovery& d) {
   nlohmann::ordered_json j;
   j["robot"] = d.loaded.robot->name();
   j["protocol"] = protocolName(d.protocol);
+  if (d.gaitModel) j["gait_model"] = d.gaitModel->name();
   j["configuration"] = d.configuration ? nlohmann::json(*d.configuration) : nlohmann::json();
   if (d.hasGait && d.protocol.usesIndex()) j["configuration_name"] = d.gaits->robotNames.at(*outcome.configuration);
   j["discovery_steps"] = outcome.discoverySteps ? nlohmann::json(*outcome.discoverySteps) : nlohmann::json();
@@ -149,7 +164,8 @@ nlohmann::ordered_json discoveryJson(const Discovery& d) {
     module["role"] = roleName(m.role);
     module["key"] = m.key ? nlohmann::json(*m.key) : nlohmann::json();
     module["discovered_step"] = outcome.keySteps[i] ? nlohmann::json(*outcome.keySteps[i]) : nlohmann::json();
-    if (d.gaits)
+    if (m.rulePlace) module["rule_place"] = rulePlaceJson(*m.rulePlace);
+    if (d.showsParameters())
       module["parameters"] =
           m.parameters && d.frequency
               ? nlohmann::json({m.parameters->amplitude, m.parameters->offset, m.parameters->phase, *d.frequency})

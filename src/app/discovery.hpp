@@ -9,6 +9,7 @@
 
 #include "app/module_emulation.hpp"
 #include "app/run_request.hpp"
+#include "hormodular/gait/module_rule.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormones/threaded_run.hpp"
@@ -19,6 +20,7 @@ struct Discovery {
   LoadedRobot loaded;
   Protocol protocol = Protocol::tree();
   std::shared_ptr<GaitLibrary> gaits;  // when --gaits was given
+  GaitModelPtr gaitModel;              // when --gait-model was given
   ProtocolOutcome outcome;
   std::optional<std::string> configuration;  // its text, when found
   bool hasGait = false;
@@ -34,6 +36,8 @@ struct Discovery {
     std::size_t flashBytes = 0, ramBytes = 0;
   };
   std::optional<Emulated> emulated;
+  // Each module's parameters are shown: a gait folder was given, or a module rule (rule:FILE).
+  bool showsParameters() const { return gaits || (gaitModel && ruleOf(*gaitModel)); }
 };
 
 // Loads the robot (and the gait folder) and runs the protocol; notes go to `notes`.

@@ -22,4 +22,21 @@ nlohmann::json robotJson(const RobotDescription& robot) {
   return {{"name", robot.name()}, {"modules", modules}};
 }
 
+nlohmann::ordered_json rulePlaceJson(const RulePlace& place) {
+  const auto connector = [](const std::optional<Connector>& c) {
+    return c ? nlohmann::json(std::string(name(*c))) : nlohmann::json();
+  };
+  const Orientation& o = place.orientation;
+  nlohmann::ordered_json j;
+  j["root"] = place.root;
+  j["children"] = place.children;
+  j["subtree_height"] = place.subtreeHeight;
+  j["rest_height"] = place.restHeight;
+  j["parent_connector"] = connector(place.parentConnector);
+  j["own_connector"] = connector(place.ownConnector);
+  j["rotation"] = place.rotation;
+  j["orientation"] = {o.roll, o.pitch, o.yaw};
+  return j;
+}
+
 }  // namespace hormodular::app

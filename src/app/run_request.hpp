@@ -123,6 +123,7 @@ struct DiscoverRequest {
   RobotPtr robotGiven;
   std::string protocol;
   std::string gaits;
+  std::string gaitModel;  // --gait-model: rule:FILE gives every module its parameters from the rule
   TransportSettings transport;
   std::uint64_t seed = 1;
   bool threads = false;

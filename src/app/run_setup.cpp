@@ -34,7 +34,8 @@ std::vector<GaitSource> gaitSources(const RunRequest& args, const RobotDescripti
   for (const auto& folder : args.gaits) sources.push_back({folder, frequencyTablesFor(folder, robot)});
   // A module program of your own takes no gait tables, nor the protocol of the robot file's:
   // simulate runs it as discover does.
-  if (sources.empty() && robot.gaitTableFolder() && !args.program)
+  // Nor does a module rule (rule:FILE), which runs in every module whatever the tables say.
+  if (sources.empty() && robot.gaitTableFolder() && !args.program && !isRuleSpec(args.gaitModel))
     sources.push_back(
         {*robot.gaitTableFolder(), {robot.frequencyTable().value_or(frequencyTablePath(*robot.gaitTableFolder()))}});
   return sources;
@@ -71,6 +72,12 @@ GaitModelPtr chooseGaitModel(const std::string& option, const GaitLibrary& gaits
   auto model = gaitModelOf(option, named);
   if (!ruleOf(*model)) checkGaitModelRuns(gaits, *model, named + " " + option);
   return model;
+}
+
+void checkRuleProtocol(const std::string& gaitModel, const Protocol& protocol, OptionStyle style) {
+  if (protocol != Protocol::tree())
+    throw Error(spelled("--gait-model", style) + " " + gaitModel +
+                ": a module rule runs on the tree protocol's places, not the " + protocol.name() + " protocol");
 }
 
 Protocol chooseProtocol(const std::string& option, const std::optional<std::filesystem::path>& gaitFolder,
@@ -135,6 +142,7 @@ void loadRunInputs(const RunRequest& args, Diagnostics* notes, PreparedRun& run)
   run.inputs = {args.robot, args.params, args.sim.settingsFile};
   for (const auto& folder : args.gaits) addFolderFiles(folder, &run.inputs);
   if (!args.scenario.empty()) run.inputs.push_back(args.scenario);
+  if (isRuleSpec(args.gaitModel)) run.inputs.push_back(args.gaitModel.substr(5));
   checkRequestNumbers(args);
   run.loaded = loadRequestedRobot(args.robot, args.robotGiven);
   notes->insert(notes->end(), run.loaded.notes.begin(), run.loaded.notes.end());
@@ -259,9 +267,6 @@ ModuleProgramSetup hormoneProgram(const RunRequest& args, const Protocol& protoc
                                   const std::shared_ptr<GaitLibrary>& gaits, PreparedRun& run) {
   ModuleProgramSetup setup{protocol, gaits};
   setup.gaitModel = chooseGaitModel(args.gaitModel, *gaits, args.style);
-  if (ruleOf(*setup.gaitModel) && protocol != Protocol::tree())
-    throw Error(spelled("--gait-model", args.style) + " " + args.gaitModel +
-                ": a module rule runs on the tree protocol's places, not the " + protocol.name() + " protocol");
   setup.defaultGait = !args.noDefaultGait;
   // A tree configuration without a table runs the default gait the modules derive: its
   // frequency is known as well as a table's (a strip shows one period of it).
@@ -334,6 +339,7 @@ void useHormoneController(const RunRequest& args, Diagnostics* notes, PreparedRu
   const RobotDescription& robot = *run.loaded.robot;
   const auto sources = gaitSources(args, robot);
   const Protocol protocol = hormoneProtocol(args, sources, run);
+  if (isRuleSpec(args.gaitModel)) checkRuleProtocol(args.gaitModel, protocol, args.style);
   const TransportSettings transport = hormoneTransport(args, protocol, run);
   ModuleProgramSetup drySetup{protocol, nullptr};
   drySetup.program = args.firmware ? firmwareProgramFor(protocol, nullptr, args.style) : args.program;

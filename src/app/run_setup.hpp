@@ -75,6 +75,12 @@ ModuleProgramFactory firmwareProgramFor(const Protocol& protocol, const GaitMode
 // speaks, pointing at the shipped tree-protocol gait folder.
 void checkFirmwareProtocol(const std::string& named, const Protocol& protocol, OptionStyle style);
 
+// Whether a --gait-model names a module rule ("rule:FILE", or "rule:" naming none).
+inline bool isRuleSpec(const std::string& gaitModel) {
+  return gaitModel.rfind("rule:", 0) == 0;
+}
+// A module rule (--gait-model rule:FILE) runs on the places the tree protocol gives: an Error for another protocol.
+void checkRuleProtocol(const std::string& gaitModel, const Protocol& protocol, OptionStyle style);
 GaitModelPtr chooseGaitModel(const std::string& option, const GaitLibrary& gaits, OptionStyle style = OptionStyle::Cli);
 
 // What `--protocol` says, else the protocol `gaitFolder` was made for (the tree protocol without one).

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "app/robot_json.hpp"
 #include "app/stopwatch.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/firmware_program.hpp"
@@ -140,6 +141,7 @@ nlohmann::ordered_json moduleStatusesJson(const HormoneController& hormones, boo
     module["key"] = m.key ? nlohmann::json(*m.key) : nlohmann::json();
     module["discovered_step"] = m.discoveredStep ? nlohmann::json(*m.discoveredStep) : nlohmann::json();
     module["gait"] = gaitOriginName(m.gait);
+    if (m.rulePlace) module["rule_place"] = rulePlaceJson(*m.rulePlace);
     if (!m.orientationTrusted) module["orientation_trusted"] = false;
     modules.push_back(module);
   }

@@ -50,17 +50,18 @@ void discover(const DiscoverArgs& args) {
   std::cout << "\n\n";
   const int keyWidth = protocol.usesIndex() ? 17 : 8;
   std::cout << std::left << std::setw(8) << "module" << std::setw(10) << "local ID" << std::setw(10) << "role"
-            << std::setw(keyWidth) << "key" << std::setw(8) << "step" << (gaits ? "A O Phi f" : "") << "\n";
+            << std::setw(keyWidth) << "key" << std::setw(8) << "step" << (d.showsParameters() ? "A O Phi f" : "")
+            << "\n";
   for (size_t i = 0; i < outcome.modules.size(); ++i) {
     const ModuleStatus& m = outcome.modules[i];
     std::cout << std::left << std::setw(8) << i << std::setw(10)
               << (m.localId ? std::to_string(m.localId->value()) : "-") << std::setw(10) << roleName(m.role)
               << std::setw(keyWidth) << (m.key ? std::to_string(*m.key) : "-") << std::setw(8)
               << formatOptional(outcome.keySteps[i]);
-    if (gaits && m.parameters && frequency)
+    if (d.showsParameters() && m.parameters && frequency)
       std::cout << formatNumber(m.parameters->amplitude) << ' ' << formatNumber(m.parameters->offset) << ' '
                 << formatNumber(m.parameters->phase) << ' ' << formatNumber(f);
-    else if (gaits)
+    else if (d.showsParameters())
       std::cout << "-";
     std::cout << "\n";
   }
@@ -97,7 +98,10 @@ void discover(const DiscoverArgs& args) {
       std::cout << "the modules' keys were still changing in the last quarter of the run";
     std::cout << "; these are not the robot's keys\n";
   }
-  if (gaits && outcome.configuration && !hasGait)
+  if (const ModuleRule* rule = d.gaitModel ? ruleOf(*d.gaitModel) : nullptr)
+    std::cout << "  rule         every module's parameters from " << d.gaitModel->name() << " (" << rule->hidden()
+              << (rule->hidden() == 1 ? " hidden unit)\n" : " hidden units)\n");
+  else if (gaits && outcome.configuration && !hasGait)
     std::cout << "  no gait table for this configuration in " << args.gaits << ": evolve one with `hormodular evolve "
               << args.robot << " --protocol " << protocolName(protocol) << " --out DIR`\n";
   if (outcome.heads.size() > 1) std::cout << "  the modules do not agree: " << severalHeadsText(outcome) << "\n";
@@ -123,6 +127,9 @@ void registerDiscoverCommand(CLI::App& app) {
                 "Also run the module firmware on one emulated ATmega2560 per module (simavr), wired as the robot "
                 "is bolted, and compare what each finds with the protocol above (tree protocol; avr-gcc)");
   sub->add_option("--gaits", args->gaits, "Gait folder: show each module's parameters")->check(existingFolder());
+  sub->add_option("--gait-model", args->gaitModel,
+                  "Gait model (default: what the gait folder records): " + gaitModelsHelp() + "; or " + kRuleSpecHelp +
+                      " (shows each module's parameters, no gait folder needed)");
   addTransportOptions(sub, args->transport);
   addNumberOption(sub, "--seed", args->seed, options::seed().rule,
                   "Seed of the concurrent transport's clocks, losses and delays (default 1)");

@@ -205,8 +205,8 @@ void runLive(GLFWwindow* window, ViewState& s, RobotScene& scene, const MujocoMo
 }
 
 void view(const RunCli& args, const MeshCli& meshes) {
+  PreparedRun prepared = prepareRun(args);  // bad input is said first, with a display or without
   requireDisplay();
-  PreparedRun prepared = prepareRun(args);
   const RobotDescription& robot = *prepared.loaded.robot;
   const auto model = prepared.scenario
                          ? MujocoModel::build(prepared.loaded.robot, prepared.settings, initialContactCapacity(robot),

@@ -9,6 +9,7 @@
 #include "cli/number_option.hpp"
 #include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/gait/gait_model.hpp"
+#include "hormodular/gait/module_rule.hpp"
 #include "hormodular/numbers.hpp"
 #include "hormodular/robot/fitness.hpp"
 
@@ -76,7 +77,7 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
                   "Hormone protocol: thesis or tree (default: what the gait folder was made for)");
   app->add_option("--gait-model", gaitModel,
                   "Gait model (default: what the gait folder records, else " + std::string(kDefaultGaitModelName) +
-                      "): " + gaitModelsHelp());
+                      "): " + gaitModelsHelp() + "; or " + kRuleSpecHelp + " (tree protocol)");
   addProgramOption(app, firmware);
   app->add_flag("--emulate-modules", emulateModules,
                 "Run every module on its own emulated ATmega2560 (simavr, 16 MHz): the module firmware built with "

@@ -46,7 +46,7 @@ py::array_t<double> evaluate(const std::vector<std::tuple<RobotHandlePtr, GenesA
                              const std::string& gaitModelName, const std::string& protocolName) {
   checkNumber(evaluationTime, evaluationTimeRule(), {}, "eval_time");
   const int workers = wholeNumber(workersValue, "workers", 1, 1024);
-  const GaitModelPtr model = gaitModels().get(gaitModelName, "gait_model");
+  const GaitModelPtr model = genotypeGaitModel(gaitModelName);
   const Protocol protocol = protocolNamed(protocolName);
   EvaluationSetup evaluation;
   evaluation.gaitModel = gaitModelName;

@@ -22,6 +22,7 @@
 
 #include "app/run_request.hpp"
 #include "hormodular/error.hpp"
+#include "hormodular/gait/gait_model.hpp"
 #include "hormodular/hormones/hormone.hpp"
 #include "hormodular/sim/simulation_pool.hpp"
 #include "hormodular/topology/robot_description.hpp"
@@ -140,6 +141,10 @@ bool firmwareProgram(const py::object& program);
 // program=SomeClass: a module program made once per module; nullptr for a name or None.
 ModuleProgramFactory programFactory(py::object programClass);
 void bindControllersAndPrograms(py::module_& m);
+
+// gait_model= of a genotype (evaluate, load_genotype): a registered model; a module rule
+// ("rule:FILE") takes no genotype, and the error says where it runs.
+GaitModelPtr genotypeGaitModel(const std::string& name);
 
 // ---- The rest, each binding its own part of the module.
 void bindHormones(py::module_& m);             // hormones.cpp

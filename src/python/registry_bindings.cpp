@@ -24,6 +24,15 @@ py::dict helpByName(const Registry<Entry>& registry) {
 
 }  // namespace
 
+GaitModelPtr genotypeGaitModel(const std::string& name) {
+  if (name.rfind("rule:", 0) == 0)
+    throw Error("gait_model: \"" + name +
+                "\" is a module rule, which every module runs on its own place: it takes no genotype (run it with "
+                "simulate(robot, gait_model=\"" +
+                name + "\"))");
+  return gaitModels().get(name, "gait_model");
+}
+
 void bindRegistries(py::module_& m) {
   m.def("gait_models", [] { return helpByName(gaitModels()); });
   m.def("terrain_kinds", [] {

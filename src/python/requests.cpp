@@ -150,6 +150,7 @@ py::dict discover(const RobotHandlePtr& robot, const py::dict& o) {
   r.robotGiven = robot->robot;
   r.protocol = text(o, "protocol");
   r.gaits = gaitFolder(o);
+  r.gaitModel = text(o, "gait_model");
   r.transport = transportOf(o);
   r.seed = seedOf(o, "seed");
   r.threads = flag(o, "threads");

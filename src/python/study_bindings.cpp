@@ -12,6 +12,7 @@
 #include "hormodular/evolve/evaluators.hpp"
 #include "hormodular/gait/genotype.hpp"
 #include "hormodular/numbers.hpp"
+#include "python/core.hpp"
 #include "study/study_definition.hpp"
 #include "study/study_runner.hpp"
 
@@ -21,10 +22,6 @@ using namespace pybind11::literals;
 namespace hormodular::python {
 
 namespace {
-
-GaitModelPtr gaitModelNamed(const std::string& name) {
-  return gaitModels().get(name, "gait_model");
-}
 
 // A genotype's genes in a genotype file's order: per module A O Phi and the gait model's columns, then f.
 py::array_t<double> genesOf(const Genotype& genotype) {
@@ -94,7 +91,7 @@ void bindStudy(py::module_& m, InterruptibleRunner runInterruptibly) {
       "load_genotype",
       [](const std::string& path, const std::string& gaitModel) {
         Diagnostics notes;
-        const Genotype genotype = readGenotype(path, -1, &notes, true, std::nullopt, *gaitModelNamed(gaitModel));
+        const Genotype genotype = readGenotype(path, -1, &notes, true, std::nullopt, *genotypeGaitModel(gaitModel));
         std::vector<std::string> warnings;
         for (const auto& n : notes) warnings.push_back(n.format());
         return py::make_tuple(genesOf(genotype), warnings);

@@ -790,7 +790,7 @@ TEST(HostileNames, TheGaitModelOptionsRefuseEmptyTwiceWrongCommandAndBadCompany)
       {"evolve " + kTripod + " --out /no/such/folder --gait-model square",
        "--gait-model: \"square\" is not a gait model"},
       {"simulate " + kTripod + " --gait-model cpg --gait-model cpg", "--gait-model: given 2 times; give it once"},
-      {"discover " + kTripod + " --gait-model cpg", "this command does not take: --gait-model cpg"},
+      {"discover " + kTripod + " --no-default-gait", "this command does not take: --no-default-gait"},
       {"inspect " + kTripod + " --no-default-gait", "this command does not take: --no-default-gait"},
       {"simulate " + kTripod + " --open-loop --params " + kSource +
            "/gaits/thesis/multidof-7-tripod.genotype --gait-model cpg",

@@ -122,6 +122,7 @@ class ModuleStatus:
     configuration_id: Optional[int] = None
     gait: Optional[str] = None
     parameters: Optional[tuple[float, ...]] = None
+    rule_place: Optional[dict] = None
 
 @dataclass(frozen=True)
 class SimulationReport:
@@ -281,7 +282,7 @@ def simulate(robot: RobotLike, genotype: Optional[Genotype] = None, *, controlle
              fitness: Optional[str] = None) -> SimulationReport: ...
 
 def discover(robot: RobotLike, *, protocol: Optional[str] = None, gaits: Optional[PathLike] = None,
-             program: Union[None, type[ModuleProgram], str] = None, loss: float = 0.0, duplicate: float = 0.0,
+             gait_model: Optional[str] = None, program: Union[None, type[ModuleProgram], str] = None, loss: float = 0.0, duplicate: float = 0.0,
              latency_ms: float = 0.0, drift_ppm: float = 0.0, random_phase: bool = False, seed: int = 1,
              threads: bool = False, emulate_modules: bool = False) -> DiscoveryReport: ...
 

@@ -24,7 +24,10 @@ class Role(str, enum.Enum):
 @dataclass(frozen=True)
 class ModuleStatus:
     """What one module knows at the end: its local ID, role, gait-table key, the communication
-    step it got its parameters, and which gait it runs (``"table"``, ``"default"``, ``"none"``)."""
+    step it got its parameters, which gait it runs (``"table"``, ``"default"``, ``"rule"``,
+    ``"none"``) and, tree protocol, its place in the tree (``rule_place``: the module rule's inputs,
+    a dict of root, children, subtree_height, rest_height, parent_connector, own_connector,
+    rotation and orientation)."""
 
     index: int
     local_id: Optional[int]
@@ -34,6 +37,7 @@ class ModuleStatus:
     configuration_id: Optional[int] = None
     gait: Optional[str] = None
     parameters: Optional[tuple] = None
+    rule_place: Optional[dict] = None
 
     @classmethod
     def _from(cls, d):

@@ -51,7 +51,8 @@ def simulate(robot, genotype=None, *, controller=None, program=None, gaits=None,
       module firmware (``--emulate-modules``; ``report.report["emulated"]`` says what they found).
 
     The others are the CLI's options: ``time`` (s), ``comm_period``, ``control_period``,
-    ``protocol`` ({protocols}), ``gait_model`` ({gait_models}), ``imu_noise`` (degrees),
+    ``protocol`` ({protocols}), ``gait_model`` ({gait_models}; or ``"rule:FILE"``, a module rule
+    every module runs, docs/gaits.md), ``imu_noise`` (degrees),
     ``seed``, ``frequency`` (Hz, for genotype files without one), the concurrent transport
     (``loss``, ``duplicate``, ``latency_ms``, ``drift_ppm``, ``random_phase``), ``threads``,
     ``scenario`` (a file), ``terrain`` (a spec: "slope:10", "rough:0.02:0.25:7", …;
@@ -80,10 +81,11 @@ def simulate(robot, genotype=None, *, controller=None, program=None, gaits=None,
     return SimulationReport(report=report, **values)
 
 
-def discover(robot, *, protocol=None, gaits=None, program=None, loss=0.0, duplicate=0.0, latency_ms=0.0,
-             drift_ppm=0.0, random_phase=False, seed=1, threads=False, emulate_modules=False):
+def discover(robot, *, protocol=None, gaits=None, gait_model=None, program=None, loss=0.0, duplicate=0.0,
+             latency_ms=0.0, drift_ppm=0.0, random_phase=False, seed=1, threads=False, emulate_modules=False):
     """Runs the hormone protocol alone, without physics (``hormodular discover``): what every
-    module finds out. ``program``: your :class:`ModuleProgram` subclass instead of the protocol's,
+    module finds out. ``gait_model="rule:FILE"``: every module's parameters from a module rule
+    (no gait folder needed). ``program``: your :class:`ModuleProgram` subclass instead of the protocol's,
     or ``"firmware"`` (the module firmware's C); ``emulate_modules=True`` also runs the firmware on
     one emulated ATmega2560 per module (``report.report["emulated"]``).
     The transport options are :func:`simulate`'s. Returns a :class:`DiscoveryReport`."""
@@ -92,7 +94,8 @@ def discover(robot, *, protocol=None, gaits=None, program=None, loss=0.0, duplic
         raise TypeError(f"program must be a ModuleProgram class (made once per module) or \"firmware\", not {program!r}")
     if isinstance(gaits, os.PathLike):
         gaits = os.fspath(gaits)
-    run = _core.discover(robot._handle, dict(protocol=protocol, gaits=gaits, program=program, loss=loss,
+    run = _core.discover(robot._handle, dict(protocol=protocol, gaits=gaits, gait_model=gait_model, program=program,
+                                             loss=loss,
                                              duplicate=duplicate, latency_ms=latency_ms, drift_ppm=drift_ppm,
                                              random_phase=random_phase, seed=seed, threads=threads,
                                              emulate_modules=emulate_modules))
