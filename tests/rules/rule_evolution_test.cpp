@@ -177,7 +177,7 @@ TEST(RuleEvolution, BadInputIsRefusedBeforeAnythingIsWritten) {
        "--aggregate: \"mode\" is not an aggregate (mean, min or median)"},
       {"evolve-rule" + out + " --bodies " + quoted(robot.string()) + " --from " +
            quoted((dir.path() / "bad.rule").string()),
-       "bad.rule:1: this is a rule of version \"2\""},
+       "bad.rule:1: \"hormodular-rule 2\": this hormodular reads rules of version 1"},
       {"evolve-rule --bodies " + quoted(robot.string()), "give --out DIR for a new run, or --resume DIR"},
       {"evolve-rule --resume " + quoted(dir.path().string()), "no rule-evolution run there"},
   };
