@@ -12,7 +12,8 @@
  *    simulated IMU reads, also when a scenario bolts the module's part on another way);
  *    EEPROM byte 3 bit 0 set: a configuration without a table holds still (no default gait).
  *  - What the module knows is in `status` (hm_status), whose address is in GPIOR1 and GPIOR2.
- *  - The gait tables are in flash (module_gaits.c, written by `hormodular module-firmware`).
+ *  - The gait tables and the module rule are in flash (module_gaits.c, written by `hormodular
+ *    module-firmware`).
  * Received bytes are queued by the RX interrupts with their frame tick and handed to the module
  * program in the main loop, which sleeps while there is nothing to do. */
 #include <avr/eeprom.h>
@@ -37,7 +38,7 @@ typedef struct {
 
 static rx_queue rx[HM_CONNECTORS];
 static volatile uint8_t rx_lost;
-static volatile uint16_t frames; /* 20 ms frames since power-on (wraps after 21 min; time is kept below) */
+static volatile uint32_t frames; /* 20 ms frames since power-on */
 static uint8_t tx_length[HM_CONNECTORS], tx_next[HM_CONNECTORS];
 static uint8_t tx[HM_CONNECTORS][HM_OUTBOX_BYTES];
 static hm_module module;
@@ -131,26 +132,28 @@ static void drain_links(float now) {
   }
 }
 
-/* CPU cycles since `start_frames`/`start_ticks` (Timer1 counts 0.5 us, 8 cycles). */
-static uint32_t cycles_since(uint16_t start_frames, uint16_t start_ticks) {
-  uint16_t now_frames, now_ticks;
+/* CPU cycles since power-on, modulo 2^32 (Timer1 counts 0.5 us, 8 cycles): differences are exact. */
+static uint32_t cycle_count(void) {
+  uint32_t at_frames;
+  uint16_t ticks;
   ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
-    now_ticks = TCNT1;
-    now_frames = frames;
+    ticks = TCNT1;
+    at_frames = frames;
+    if (TIFR1 & _BV(TOV1)) { /* it wrapped and its interrupt is still waiting */
+      ticks = TCNT1;
+      ++at_frames;
+    }
   }
-  return ((uint32_t)(uint16_t)(now_frames - start_frames) * FRAME_TICKS + now_ticks - start_ticks) * 8u;
-}
-
-static void mark(uint16_t* at_frames, uint16_t* at_ticks) {
-  ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
-    *at_ticks = TCNT1;
-    *at_frames = frames;
-  }
+  return (at_frames * FRAME_TICKS + ticks) * 8u;
 }
 
 int main(void) {
   const uint8_t no_default_gait = eeprom_read_byte((const uint8_t*)3) & 1;
-  hm_module_init(&module, &hm_module_gaits, hm_module_gait_model, (uint8_t)!no_default_gait, 0.0f);
+  /* A neighbour's phase, sent in its communication step at its frame's time, is drained and stamped
+   * at the start of the next frame here: one frame after the time it holds. */
+  hm_module_init(&module, &hm_module_gaits, &hm_module_rule, hm_module_gait_model, (uint8_t)!no_default_gait,
+                 FRAME_SECONDS);
+  module.cycles = cycle_count;
   hm_module_status(&module, &status);
   status.step = -1;
   GPIOR1 = (uint8_t)(uintptr_t)&status;
@@ -170,11 +173,11 @@ int main(void) {
   set_sleep_mode(SLEEP_MODE_IDLE);
   sei();
 
-  uint16_t done = 0;
+  uint32_t done = 0;
   uint32_t frame_count = 0;
   int32_t step = 0;
   for (;;) {
-    uint16_t now_frames;
+    uint32_t now_frames;
     ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
       now_frames = frames;
     }
@@ -186,22 +189,22 @@ int main(void) {
     ++frame_count;
     const float now = (float)frame_count * FRAME_SECONDS;
     drain_links(now);
-    uint16_t at_frames, at_ticks;
+    uint32_t start;
     if (frame_count % HM_FRAMES_PER_COMMUNICATION == 0) {
-      mark(&at_frames, &at_ticks);
+      start = cycle_count();
       hm_module_set_orientation(&module, read_orientation());
       hm_module_communicate(&module, step, now);
       send_outboxes();
       const uint32_t busiest = status.busiest_communication_cycles, control = status.busiest_control_cycles;
       hm_module_status(&module, &status);
-      const uint32_t took = cycles_since(at_frames, at_ticks);
+      const uint32_t took = cycle_count() - start;
       status.busiest_communication_cycles = took > busiest ? took : busiest;
       status.busiest_control_cycles = control;
       status.step = step++;
     }
-    mark(&at_frames, &at_ticks);
+    start = cycle_count();
     servo_set(hm_module_control(&module, now));
-    const uint32_t took = cycles_since(at_frames, at_ticks);
+    const uint32_t took = cycle_count() - start;
     if (took > status.busiest_control_cycles) status.busiest_control_cycles = took;
   }
 }

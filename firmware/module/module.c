@@ -14,9 +14,6 @@
 #define TURN 6.28318530717958647692f
 #define BLEND 0.3f
 #define BLEND_WINDOW_RAD (12.0f * TURN / 360.0f)
-/* The default gait's phase steps, 1/65536 turns: ±60° along Front/Back, ±90° to Left/Right. */
-#define WAVE_STEP 10923
-#define LIMB_STEP 16384
 
 /* ---- hashing: splitmix64's finaliser, as tree_program.cpp ---- */
 
@@ -118,6 +115,66 @@ int8_t hm_relative_rotation(uint8_t local, hm_orientation own, hm_orientation re
   return -1;
 }
 
+/* ---- the module rule (module_rule.cpp, in float) ---- */
+
+#define RULE_UNIT_ROW (HM_RULE_INPUTS + 1)
+#define RULE_HEIGHT_SCALE 8.0f
+#define RULE_CHILDREN_SCALE 3.0f
+
+static float sigmoid(float y) {
+  return 1.0f / (1.0f + expf(-y));
+}
+
+void hm_rule_inputs(const hm_rule_place* place, float x[HM_RULE_INPUTS]) {
+  for (uint8_t i = 0; i < HM_RULE_INPUTS; ++i) x[i] = 0.0f;
+  x[0] = place->root ? 1.0f : 0.0f;
+  x[1] = place->children == 0 ? 1.0f : 0.0f;
+  x[2] = (float)place->children / RULE_CHILDREN_SCALE;
+  x[3] = (float)place->subtree_height / RULE_HEIGHT_SCALE;
+  x[4] = (float)place->rest_height / RULE_HEIGHT_SCALE;
+  if (place->parent_connector < HM_CONNECTORS) x[5 + place->parent_connector] = 1.0f;
+  if (place->own_connector < HM_CONNECTORS) x[9 + place->own_connector] = 1.0f;
+  if (!place->root) {
+    x[13] = kCos[place->rotation & 3];
+    x[14] = kSin[place->rotation & 3];
+  }
+  /* The world's vertical in the module's frame: the bottom row of module -> world. */
+  const rotation r = rotation_of(place->orientation);
+  for (uint8_t i = 0; i < 3; ++i) x[15 + i] = r.m[2][i];
+}
+
+/* Inputs that are 0 are skipped: most are (one-hot connectors), and a finite weight times 0 adds nothing. */
+hm_rule_outputs hm_rule_evaluate(const hm_rule* rule, const float x[HM_RULE_INPUTS]) {
+  const uint8_t hidden = rule->hidden > HM_RULE_MAX_HIDDEN ? HM_RULE_MAX_HIDDEN : rule->hidden;
+  const uint8_t output_row = (uint8_t)(hidden + HM_RULE_INPUTS + 1);
+  float h[HM_RULE_MAX_HIDDEN];
+  const HM_FLASH float* p = rule->parameters + 1;
+  for (uint8_t u = 0; u < hidden; ++u, p += RULE_UNIT_ROW) {
+    float sum = p[HM_RULE_INPUTS];
+    for (uint8_t i = 0; i < HM_RULE_INPUTS; ++i)
+      if (x[i] != 0.0f) sum += p[i] * x[i];
+    h[u] = tanhf(sum);
+  }
+  float y[HM_RULE_OUTPUTS];
+  for (uint8_t o = 0; o < HM_RULE_OUTPUTS; ++o, p += output_row) {
+    float sum = p[output_row - 1];
+    for (uint8_t u = 0; u < hidden; ++u) sum += p[u] * h[u];
+    for (uint8_t i = 0; i < HM_RULE_INPUTS; ++i)
+      if (x[i] != 0.0f) sum += p[hidden + i] * x[i];
+    y[o] = sum;
+  }
+  hm_rule_outputs out;
+  out.amplitude_deg = 90.0f * sigmoid(y[0]);
+  out.offset_deg = 60.0f * tanhf(y[1]);
+  out.lag_deg = 180.0f * tanhf(y[2]);
+  out.coupling = 20.0f * sigmoid(y[3]);
+  return out;
+}
+
+float hm_rule_frequency(const hm_rule* rule) {
+  return 0.25f + 1.75f * sigmoid(rule->parameters[0]);
+}
+
 /* ---- bytes ---- */
 
 static uint64_t read_le(const uint8_t* p, uint8_t n) {
@@ -174,10 +231,12 @@ static uint8_t expected_length(uint8_t type) {
 
 /* ---- the module ---- */
 
-void hm_module_init(hm_module* m, const hm_gait_folder* gaits, uint8_t model, uint8_t default_gait,
+void hm_module_init(hm_module* m, const hm_gait_folder* gaits, const hm_rule* rule, uint8_t model, uint8_t default_gait,
                     float link_latency) {
   memset(m, 0, sizeof *m);
   m->gaits = gaits;
+  m->rule = rule;
+  if (rule) m->rule_frequency_hz = hm_rule_frequency(rule);
   m->model = model;
   m->default_gait = default_gait;
   m->link_latency = link_latency;
@@ -199,6 +258,8 @@ void hm_module_status(const hm_module* m, hm_status* s) {
   s->frames_dropped = m->frames_dropped;
   s->frames_overflow = m->frames_overflow;
   s->frames_ignored = m->frames_ignored;
+  s->busiest_rule_cycles = m->busiest_rule_cycles;
+  s->rule_evaluations = m->rule_evaluations;
   s->amplitude = m->amplitude;
   s->offset = m->offset;
   s->phase_deg = m->phase_deg;
@@ -295,6 +356,40 @@ static uint8_t tuple_less(const uint64_t* a, const uint64_t* b, uint8_t n) {
   return 0;
 }
 
+/* The module's place; the rule is evaluated again only when it changes. */
+static void set_place(hm_module* m, const hm_rule_place* place) {
+  if (m->has_place && memcmp(&m->place, place, sizeof *place) == 0) return;
+  m->has_place = 1;
+  m->place = *place;
+  if (!m->rule) return;
+  const uint32_t start = m->cycles ? m->cycles() : 0;
+  float inputs[HM_RULE_INPUTS];
+  hm_rule_inputs(place, inputs);
+  m->rule_outputs = hm_rule_evaluate(m->rule, inputs);
+  ++m->rule_evaluations;
+  if (m->cycles) {
+    const uint32_t took = m->cycles() - start;
+    if (took > m->busiest_rule_cycles) m->busiest_rule_cycles = took;
+  }
+}
+
+/* This module's place when its parent is across `in` (TreeProgram::childPlace). */
+static hm_rule_place child_place(const hm_module* m, uint8_t in) {
+  const hm_port* parent = &m->ports[in];
+  hm_rule_place place;
+  memset(&place, 0, sizeof place); /* every byte, padding too: places are compared with memcmp */
+  place.children = (uint8_t)(m->used_count - 1);
+  for (uint8_t c = 0; c < HM_CONNECTORS; ++c)
+    if (c != in && m->ports[c].has_branch && m->ports[c].branch_height + 1 > place.subtree_height)
+      place.subtree_height = (uint16_t)(m->ports[c].branch_height + 1);
+  place.rest_height = parent->has_branch ? (uint16_t)(parent->branch_height + 1) : 1;
+  place.parent_connector = parent->remote;
+  place.own_connector = in;
+  place.rotation = parent->rotation;
+  place.orientation = m->imu;
+  return place;
+}
+
 static void find_root(hm_module* m) {
   m->root = 0;
   for (uint8_t c = 0; c < HM_CONNECTORS; ++c)
@@ -335,6 +430,14 @@ static void find_root(hm_module* m) {
   m->signature = signature;
   m->key = hm_root_key();
   m->default_phase = 0;
+  hm_rule_place place;
+  memset(&place, 0, sizeof place);
+  place.root = 1;
+  place.children = m->used_count;
+  place.subtree_height = first;
+  place.parent_connector = place.own_connector = HM_NO_CONNECTOR;
+  place.orientation = m->imu;
+  set_place(m, &place);
   for (uint8_t c = 0; c < HM_CONNECTORS; ++c)
     if (m->ports[c].linked) send_tree_head(m, c);
 }
@@ -350,10 +453,10 @@ static void follow_tree_head(hm_module* m) {
       m->signature = read_le(f->payload, 8);
       m->key = hm_child_key(read_le(f->payload + 8, 6), parent->remote, in, parent->rotation);
       const uint16_t phase = (uint16_t)read_le(f->payload + 14, 2);
-      const int16_t step = parent->remote == 0   ? WAVE_STEP
-                           : parent->remote == 2 ? -WAVE_STEP
-                           : parent->remote == 3 ? LIMB_STEP
-                                                 : -LIMB_STEP;
+      const hm_rule_place place = child_place(m, in);
+      set_place(m, &place);
+      /* tree_protocol::childPhase: the parent's phase and the lag, in 1/65536 turns */
+      const long step = m->rule ? lroundf(m->rule_outputs.lag_deg / 360.0f * 65536.0f) : 0;
       m->default_phase = (uint16_t)(phase + (uint16_t)step);
       for (uint8_t out = 0; out < HM_CONNECTORS; ++out)
         if (out != in && m->ports[out].linked) send_tree_head(m, out);
@@ -381,7 +484,7 @@ static float clamp_joint(float degrees) {
 }
 
 uint8_t hm_module_shared_phase(const hm_module* m, float now, float* phase) {
-  if (!m->running || m->model != HM_MODEL_CPG || !m->started) return 0;
+  if (!m->running || m->model == HM_MODEL_SINUSOID || !m->started) return 0;
   *phase = wrapped(m->psi + TURN * m->frequency_hz * (now - m->psi_time));
   return 1;
 }
@@ -409,7 +512,7 @@ static void gait_communicate(hm_module* m, int32_t step, float now) {
     for (uint8_t i = 0; i < port->inbox_count; ++i) {
       const hm_frame* f = &port->inbox[i];
       if (f->type != HM_FRAME_PHASE) continue;
-      if (m->model == HM_MODEL_CPG)
+      if (m->model != HM_MODEL_SINUSOID)
         hear(port, omega, (float)read_le(f->payload, 2) * (TURN / 65536.0f), f->arrived - m->link_latency);
       port->last_heard = step;
     }
@@ -484,8 +587,23 @@ float hm_module_control(hm_module* m, float now) {
 
 /* ---- the gait tables ---- */
 
+/* The rule's parameters at the module's place (TreeProgram::setParameters). */
+static void rule_gait(hm_module* m, uint8_t origin, int32_t step, float now) {
+  const hm_rule_outputs* r = &m->rule_outputs;
+  gait_set(m, r->amplitude_deg, r->offset_deg, (float)m->default_phase * (360.0f / 65536.0f), r->coupling,
+           m->rule_frequency_hz, origin, now);
+  if (m->discovered_step == HM_NO_STEP) m->discovered_step = step;
+}
+
 static void set_parameters(hm_module* m, int32_t step, float now) {
   if (!m->has_signature || !m->has_key || !m->gaits) return;
+  if (m->model == HM_MODEL_RULE) {
+    if (m->has_place && m->rule)
+      rule_gait(m, HM_ORIGIN_RULE, step, now);
+    else
+      gait_clear(m);
+    return;
+  }
   const hm_gait_folder* folder = m->gaits;
   for (uint16_t i = 0; i < folder->configuration_count; ++i) {
     const hm_gait_configuration configuration = folder->configurations[i];
@@ -501,13 +619,11 @@ static void set_parameters(hm_module* m, int32_t step, float now) {
     gait_clear(m); /* the configuration has a table without this module: hold still */
     return;
   }
-  if (!m->default_gait) {
+  if (!m->default_gait || !m->has_place || !m->rule) {
     gait_clear(m);
     return;
   }
-  gait_set(m, HM_DEFAULT_AMPLITUDE_DEG, 0.0f, (float)m->default_phase * (360.0f / 65536.0f), HM_DEFAULT_COUPLING,
-           HM_DEFAULT_FREQUENCY_HZ, HM_ORIGIN_DEFAULT, now);
-  if (m->discovered_step == HM_NO_STEP) m->discovered_step = step;
+  rule_gait(m, HM_ORIGIN_DEFAULT, step, now);
 }
 
 void hm_module_communicate(hm_module* m, int32_t step, float now) {

@@ -3,8 +3,10 @@
  *
  * The tree protocol (src/hormones/tree_program.hpp explains it; this is the same protocol, step
  * for step and hash for hash), the lookup of the module's own gait parameters in the gait tables
- * compiled into its flash, and the `sinusoid` and `cpg` gait models. Hormones come in and go out
- * as frames (frame.h), one byte at a time, on one link per connector.
+ * compiled into its flash, the module rule (include/hormodular/gait/module_rule.hpp: the default
+ * gait, and every module's gait under `--gait-model rule:FILE`) and the `sinusoid` and `cpg` gait
+ * models. Hormones come in and go out as frames (frame.h), one byte at a time, on one link per
+ * connector.
  *
  * One source for both builds: avr-gcc builds it for the module's ATmega2560 (firmware/module/
  * avr_main.c drives the UARTs, the timer and the servo pulse), the host compiler for the simulator,
@@ -35,16 +37,14 @@ extern "C" {
 #define HM_INBOX_FRAMES 8 /* frames a connector holds between two communication steps */
 #define HM_OUTBOX_BYTES 64
 #define HM_LINK_TIMEOUT_STEPS 8 /* kLinkTimeoutSteps */
-/* The joint's limit (±) and the default gait, as the C++ programs have them: kJointLimitDeg,
- * kDefaultAmplitudeDeg, kDefaultFrequencyHz, kDefaultCoupling (static_asserts in firmware_program.cpp). */
+/* The joint's limit (±), as the C++ programs have it: kJointLimitDeg (static_assert in firmware_program.cpp). */
 #define HM_JOINT_LIMIT_DEG 90.0f
-#define HM_DEFAULT_AMPLITUDE_DEG 50.0f
-#define HM_DEFAULT_FREQUENCY_HZ 1.5f
-#define HM_DEFAULT_COUPLING 10.0f
 #define HM_NO_STEP (-1L)
 
-enum { HM_MODEL_SINUSOID = 0, HM_MODEL_CPG = 1 };
-enum { HM_ORIGIN_NONE = 0, HM_ORIGIN_TABLE = 1, HM_ORIGIN_DEFAULT = 2 };
+/* HM_MODEL_RULE: every module runs the rule, whatever the tables say, on the cpg oscillator
+ * (`--gait-model rule:FILE`). */
+enum { HM_MODEL_SINUSOID = 0, HM_MODEL_CPG = 1, HM_MODEL_RULE = 2 };
+enum { HM_ORIGIN_NONE = 0, HM_ORIGIN_TABLE = 1, HM_ORIGIN_DEFAULT = 2, HM_ORIGIN_RULE = 3 };
 
 /* An IMU reading rounded to quarter turns: roll, pitch, yaw, each 0..3
  * (the module frame in the world is Rx(yaw) Ry(pitch) Rz(roll)). */
@@ -69,6 +69,38 @@ typedef struct {
   const HM_FLASH hm_gait_entry* entries;
 } hm_gait_folder;
 
+/* The module rule (version 1 of module_rule.hpp; static_asserts in firmware_program.cpp): its
+ * parameters as ModuleRule::parameters() orders them: the frequency's weight, each hidden unit's row (the
+ * inputs' weights, then its bias), each output's row (the hidden units' weights, the inputs', the
+ * bias). On the AVR they are in flash, written by `hormodular module-firmware`. */
+#define HM_RULE_INPUTS 18
+#define HM_RULE_OUTPUTS 4
+#define HM_RULE_MAX_HIDDEN 32
+typedef struct {
+  uint8_t hidden; /* 0..HM_RULE_MAX_HIDDEN */
+  const HM_FLASH float* parameters;
+} hm_rule;
+
+/* What a module knows of its place once the tree protocol has settled (RulePlace). */
+#define HM_NO_CONNECTOR 4
+typedef struct {
+  uint8_t root;
+  uint8_t children;                        /* used connectors other than the parent's */
+  uint16_t subtree_height;                 /* edges to the farthest module below */
+  uint16_t rest_height;                    /* edges to the farthest module through the parent (root: 0) */
+  uint8_t parent_connector, own_connector; /* 0..3; HM_NO_CONNECTOR at the root */
+  uint8_t rotation;                        /* the mating rotation, quarter turns */
+  hm_orientation orientation;              /* the IMU's */
+} hm_rule_place;
+
+typedef struct {
+  float amplitude_deg, offset_deg, lag_deg, coupling;
+} hm_rule_outputs;
+
+void hm_rule_inputs(const hm_rule_place* place, float inputs[HM_RULE_INPUTS]);
+hm_rule_outputs hm_rule_evaluate(const hm_rule* rule, const float inputs[HM_RULE_INPUTS]);
+float hm_rule_frequency(const hm_rule* rule);
+
 typedef struct {
   /* what the pings said */
   uint8_t linked, remote, rotation;
@@ -90,11 +122,16 @@ typedef struct {
   uint8_t outbox[HM_OUTBOX_BYTES];
 } hm_port;
 
+/* A free-running count of CPU cycles (it may wrap), where the platform has one. */
+typedef uint32_t (*hm_cycle_counter)(void);
+
 typedef struct {
   const hm_gait_folder* gaits; /* NULL: discovery only */
+  const hm_rule* rule;         /* the default gait's, or every module's under HM_MODEL_RULE */
   uint8_t model;
   uint8_t default_gait;
-  float link_latency; /* s */
+  float link_latency;      /* s */
+  hm_cycle_counter cycles; /* NULL: the rule's cost is not counted */
 
   hm_orientation imu;
   hm_port ports[HM_CONNECTORS];
@@ -106,6 +143,13 @@ typedef struct {
   uint64_t signature, key;
   uint16_t default_phase; /* 1/65536 turns */
   int32_t discovered_step;
+
+  /* the rule: evaluated when the module's place changes */
+  uint8_t has_place;
+  hm_rule_place place;
+  hm_rule_outputs rule_outputs;
+  float rule_frequency_hz;
+  uint32_t rule_evaluations, busiest_rule_cycles;
 
   /* the gait */
   uint8_t origin;
@@ -140,13 +184,17 @@ typedef struct __attribute__((packed)) {
   int32_t discovered_step;
   int32_t step;
   uint32_t frames_dropped, frames_overflow, frames_ignored;
-  uint32_t busiest_communication_cycles;            /* the longest communication step so far, CPU cycles */
-  uint32_t busiest_control_cycles;                  /* the longest control step so far */
+  uint32_t busiest_communication_cycles; /* the longest communication step so far, CPU cycles */
+  uint32_t busiest_control_cycles;       /* the longest control step so far */
+  uint32_t busiest_rule_cycles;          /* the longest evaluation of the rule so far */
+  uint32_t rule_evaluations;
   float amplitude, offset, phase_deg, frequency_hz; /* what it runs (HM_STATUS_RUNNING) */
 } hm_status;
 void hm_module_status(const hm_module* m, hm_status* status);
 
-void hm_module_init(hm_module* m, const hm_gait_folder* gaits, uint8_t model, uint8_t default_gait, float link_latency);
+/* `rule` may be NULL only without gaits (discovery only). */
+void hm_module_init(hm_module* m, const hm_gait_folder* gaits, const hm_rule* rule, uint8_t model, uint8_t default_gait,
+                    float link_latency);
 /* Where a free-running oscillator starts (radians; its power-on state under --random-phase). */
 void hm_module_set_start_phase(hm_module* m, float radians);
 void hm_module_set_orientation(hm_module* m, hm_orientation imu);

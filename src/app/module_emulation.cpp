@@ -80,12 +80,17 @@ ModuleFirmwareBuild buildModuleFirmware(const std::filesystem::path& gaits, cons
 
 ModuleFirmwareBuild buildModuleFirmware(const GaitLibrary& library, const GaitModel& model,
                                         const std::filesystem::path& gaits, const std::filesystem::path& hex,
-                                        const std::filesystem::path& elf) {
-  const std::string source = firmwareGaitSource(library, model, gaits.string());
+                                        const std::filesystem::path& elf, const ModuleRule& defaultRule) {
+  const std::string source = firmwareGaitSource(library, model, gaits.string(), defaultRule);
   ModuleFirmwareBuild build;
-  build.configurations = library.tables.size();
-  for (const auto& [signature, table] : library.tables) build.entries += table.rows().size();
+  if (!ruleOf(model)) {  // a rule everywhere consults no table: the firmware carries none
+    build.configurations = library.tables.size();
+    for (const auto& [signature, table] : library.tables) build.entries += table.rows().size();
+  }
   build.tableBytes = build.configurations * kFirmwareConfigurationBytes + build.entries * kFirmwareEntryBytes;
+  const ModuleRule& rule = ruleOf(model) ? *ruleOf(model) : defaultRule;
+  build.ruleHidden = rule.hidden();
+  build.ruleBytes = firmwareRuleBytes(rule);
   for (const char* tool : {"avr-gcc", "avr-objcopy", "avr-size"})
     if (!onPath(tool))
       throw Error(std::string(tool) +
@@ -233,7 +238,10 @@ std::vector<ModuleStatus> EmulatedModulesController::statuses() const {
     s.key = e.key;
     s.discoveredStep = e.discoveredStep;
     s.isHead = e.root;
-    s.gait = e.origin == 1 ? GaitOrigin::Table : e.origin == 2 ? GaitOrigin::Default : GaitOrigin::None;
+    s.gait = e.origin == EmulatedModuleStatus::kOriginTable     ? GaitOrigin::Table
+             : e.origin == EmulatedModuleStatus::kOriginDefault ? GaitOrigin::Default
+             : e.origin == EmulatedModuleStatus::kOriginRule    ? GaitOrigin::Rule
+                                                                : GaitOrigin::None;
     if (e.running) s.parameters = OscillatorParams{e.amplitude, e.offset, e.phaseDeg};
     out.push_back(s);
   }

@@ -33,13 +33,17 @@ struct ModuleFirmwareBuild {
   std::shared_ptr<const TemporaryFolder> folder;  // where hex and elf are, when the build made it
   std::filesystem::path hex, elf;
   std::size_t flashBytes = 0, ramBytes = 0, tableBytes = 0, configurations = 0, entries = 0;
+  std::size_t ruleBytes = 0;  // the rule's weights in flash
+  int ruleHidden = 0;
 };
 ModuleFirmwareBuild buildModuleFirmware(const std::filesystem::path& gaits, const std::string& gaitModel,
                                         const std::filesystem::path& hex, const std::filesystem::path& elf);
-// The same from gait tables already read (`gaits` names where they came from in messages).
+// The same from gait tables already read (`gaits` names where they came from in messages), with
+// `defaultRule` for the default gait (a `rule:FILE` model carries its own).
 ModuleFirmwareBuild buildModuleFirmware(const GaitLibrary& library, const GaitModel& model,
                                         const std::filesystem::path& gaits, const std::filesystem::path& hex,
-                                        const std::filesystem::path& elf);
+                                        const std::filesystem::path& elf,
+                                        const ModuleRule& defaultRule = *shippedRule());
 inline constexpr std::size_t kModuleFlashBytes = 262144;  // ATmega2560
 inline constexpr std::size_t kModuleRamBytes = 8192;
 

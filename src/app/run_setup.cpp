@@ -318,7 +318,7 @@ void useEmulatedModules(const RunRequest& args, const ModuleProgramSetup& setup,
   auto folder = std::make_shared<const TemporaryFolder>("hormodular-emulated");
   auto build = std::make_shared<ModuleFirmwareBuild>(
       buildModuleFirmware(*setup.gaits, *setup.gaitModel, run.gaitSource.empty() ? "(no gait folder)" : run.gaitSource,
-                          folder->path() / "module.hex", folder->path() / "module.elf"));
+                          folder->path() / "module.hex", folder->path() / "module.elf", *setup.defaultRule));
   build->folder = folder;
   const RobotDescription& robot = *run.loaded.robot;
   const auto emulated = emulatedModulesSetup(robot, build->elf, args.transport.driftPpm, args.seed, setup.defaultGait);

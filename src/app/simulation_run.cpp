@@ -74,11 +74,13 @@ std::vector<int> emulatedKeysDifferingFromCpp(const PreparedRun& run, const Simu
 nlohmann::ordered_json emulatedModulesJson(const PreparedRun& run, const SimulationOutcome& outcome,
                                            const std::vector<EmulatedModuleStatus>& statuses) {
   const EmulatedModules& e = run.emulated->emulator();
-  std::uint32_t dropped = 0, control = 0, communication = 0;
+  std::uint32_t dropped = 0, control = 0, communication = 0, rule = 0, evaluations = 0;
   for (const auto& s : statuses) {
     dropped += s.framesDropped + s.framesOverflow;
     control = std::max(control, s.busiestControlCycles);
     communication = std::max(communication, s.busiestCommunicationCycles);
+    rule = std::max(rule, s.busiestRuleCycles);
+    evaluations += s.ruleEvaluations;
   }
   nlohmann::ordered_json j;
   j["mcu"] = "ATmega2560";
@@ -86,9 +88,12 @@ nlohmann::ordered_json emulatedModulesJson(const PreparedRun& run, const Simulat
   if (const auto* build = run.emulated->firmware()) {
     j["flash_bytes"] = build->flashBytes;
     j["ram_bytes"] = build->ramBytes;
+    j["rule_hidden_units"] = build->ruleHidden;
   }
   j["cycles_per_control_step"] = control;              // the busiest, of 320 000 in its 20 ms
   j["cycles_per_communication_step"] = communication;  // of 1 600 000 in its 100 ms
+  j["cycles_per_rule_evaluation"] = rule;              // the busiest, once per change of a module's place
+  j["rule_evaluations"] = evaluations;                 // over every module
   j["frames_dropped"] = dropped;
   j["bytes_sent"] = e.bytesSent();
   j["realtime_factor"] = outcome.wallSeconds > 0 ? outcome.result.simulatedTime / outcome.wallSeconds : 0.0;
@@ -102,9 +107,7 @@ nlohmann::ordered_json emulatedModulesJson(const PreparedRun& run, const Simulat
                        {"signature", s.signature ? nlohmann::json(signatureText(*s.signature)) : nlohmann::json()},
                        {"key", s.key ? nlohmann::json(*s.key) : nlohmann::json()},
                        {"discovered_step", s.discoveredStep ? nlohmann::json(*s.discoveredStep) : nlohmann::json()},
-                       {"gait", s.origin == 1   ? "table"
-                                : s.origin == 2 ? "default"
-                                                : "none"},
+                       {"gait", s.gaitName()},
                        {"cycles", e.cycles(static_cast<int>(i))}});
   }
   j["modules"] = modules;

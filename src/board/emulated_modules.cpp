@@ -27,6 +27,12 @@ namespace hormodular {
 static_assert(EmulatedModules::kCommunicationPeriod * 1000 == HM_SERVO_FRAME_MS * HM_FRAMES_PER_COMMUNICATION,
               "t_comm: firmware/module/module.h and EmulatedModules::kCommunicationPeriod disagree");
 
+static_assert(EmulatedModuleStatus::kOriginNone == HM_ORIGIN_NONE &&
+                  EmulatedModuleStatus::kOriginTable == HM_ORIGIN_TABLE &&
+                  EmulatedModuleStatus::kOriginDefault == HM_ORIGIN_DEFAULT &&
+                  EmulatedModuleStatus::kOriginRule == HM_ORIGIN_RULE,
+              "the gait origins: firmware/module/module.h and EmulatedModuleStatus disagree");
+
 namespace {
 
 constexpr avr_cycle_count_t kSliceCycles = 800;    // 50 us: how far apart the MCUs' clocks may be
@@ -275,6 +281,8 @@ EmulatedModuleStatus EmulatedModules::status(int module) const {
   out.framesIgnored = s.frames_ignored;
   out.busiestCommunicationCycles = s.busiest_communication_cycles;
   out.busiestControlCycles = s.busiest_control_cycles;
+  out.busiestRuleCycles = s.busiest_rule_cycles;
+  out.ruleEvaluations = s.rule_evaluations;
   return out;
 }
 

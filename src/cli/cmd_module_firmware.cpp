@@ -72,7 +72,8 @@ void moduleFirmware(const Args& args) {
             << "  flash  " << thousandsText(build.flashBytes) << " of " << thousandsText(kModuleFlashBytes)
             << " bytes (" << percent(build.flashBytes, kModuleFlashBytes) << "), of which gait tables "
             << thousandsText(build.tableBytes) << " (" << build.configurations << " configurations, " << build.entries
-            << " modules)\n"
+            << " modules), the rule " << thousandsText(build.ruleBytes) << " (" << build.ruleHidden << " hidden unit"
+            << (build.ruleHidden == 1 ? "" : "s") << ")\n"
             << "  RAM    " << thousandsText(build.ramBytes) << " of " << thousandsText(kModuleRamBytes) << " bytes ("
             << percent(build.ramBytes, kModuleRamBytes) << ") before the stack\n"
             << "  flash it: avrdude -p m2560 -c wiring -P /dev/ttyACM0 -b 115200 -D -U flash:w:" << args.output
@@ -94,7 +95,8 @@ void registerModuleFirmwareCommand(CLI::App& app) {
                   "tables as C")
       ->required();
   sub->add_option("--elf", args->elf, "Also write the firmware's ELF (for simavr or a debugger)");
-  sub->add_option("--gait-model", args->gaitModel, "sinusoid or cpg (default: what the gait folder records)");
+  sub->add_option("--gait-model", args->gaitModel,
+                  "sinusoid, cpg or rule:FILE (every module runs that rule; default: what the gait folder records)");
   sub->callback([args] { moduleFirmware(*args); });
 }
 

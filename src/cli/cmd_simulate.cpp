@@ -100,11 +100,8 @@ void printEmulatedModules(const PreparedRun& run, const SimulationOutcome& outco
            << "  " << std::left << std::setw(8) << role << "  " << std::setw(15)
            << (s.key ? std::to_string(*s.key) : "-") << std::right << "  " << std::setw(10)
            << (s.discoveredStep ? "step " + std::to_string(*s.discoveredStep) : "-") << "  " << std::left
-           << std::setw(7)
-           << (s.origin == 1   ? "table"
-               : s.origin == 2 ? "default"
-                               : "none")
-           << std::right << "  " << run.emulated->emulator().cycles(static_cast<int>(i)) << "\n";
+           << std::setw(7) << s.gaitName() << std::right << "  " << run.emulated->emulator().cycles(static_cast<int>(i))
+           << "\n";
   }
   const auto differing = emulatedKeysDifferingFromCpp(run, outcome);
   if (outcome.scenario) printEvents(*outcome.scenario, *run.gaits, report);
@@ -120,6 +117,9 @@ void printEmulatedModules(const PreparedRun& run, const SimulationOutcome& outco
   report << "\n  busiest      control step " << json["cycles_per_control_step"].get<std::uint32_t>()
          << " cycles of 320000 (20 ms); communication step "
          << json["cycles_per_communication_step"].get<std::uint32_t>() << " of 1600000 (100 ms)\n"
+         << "  rule         its longest evaluation " << json["cycles_per_rule_evaluation"].get<std::uint32_t>()
+         << " cycles of 320000 (20 ms), " << json["rule_evaluations"].get<std::uint32_t>()
+         << " evaluations in all (one per change of a module's place)\n"
          << "  links        " << json["bytes_sent"].get<std::uint64_t>() << " bytes over the UARTs, "
          << json["frames_dropped"].get<std::uint32_t>() << " frames dropped\n"
          << "  real time    " << std::setprecision(2) << json["realtime_factor"].get<double>()

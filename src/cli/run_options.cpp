@@ -124,7 +124,7 @@ void addProgramOption(CLI::App* app, bool& firmware) {
   app->add_option_function<std::string>(
          "--program", [&firmware](const std::string& program) { firmware = program == "firmware"; },
          "What every module runs: cpp (the C++ module program, default) or firmware (the module firmware's C, "
-         "firmware/module/, built for this computer: tree protocol, sinusoid or cpg)")
+         "firmware/module/, built for this computer: tree protocol, sinusoid, cpg or rule:FILE)")
       ->check([](const std::string& program) {
         return program.empty() || program == "cpp" || program == "firmware"
                    ? std::string()  // empty: applyOptionRules() says so

@@ -16,10 +16,12 @@
 
 namespace hormodular {
 
-// The module firmware (module.h) and the C++ programs: the same joint limit and default gait.
+// The module firmware (module.h) and the C++ programs: the same joint limit, link timeout and rule.
 static_assert(HM_JOINT_LIMIT_DEG == kJointLimitDeg, "the joint limit: module.h and oscillator.hpp disagree");
-static_assert(HM_DEFAULT_COUPLING == kDefaultCoupling, "the default coupling: module.h and cpg.hpp disagree");
 static_assert(HM_LINK_TIMEOUT_STEPS == kLinkTimeoutSteps, "the link timeout: module.h and module_program.hpp disagree");
+static_assert(HM_RULE_INPUTS == kRuleInputCount && HM_RULE_OUTPUTS == kRuleOutputCount &&
+                  HM_RULE_MAX_HIDDEN == kMaxRuleHidden,
+              "the rule's size: module.h and module_rule.hpp disagree");
 
 namespace {
 
@@ -30,10 +32,13 @@ struct FirmwareGaits {
   hm_gait_folder folder{};
 };
 
+// A rule everywhere consults no table: its firmware carries none.
 std::shared_ptr<const FirmwareGaits> firmwareGaits(const GaitLibrary& library, const GaitModel& model) {
   auto gaits = std::make_shared<FirmwareGaits>();
   const bool coupled = model.name() == "cpg";
+  const bool tables = ruleOf(model) == nullptr;
   for (const auto& [signature, table] : library.tables) {
+    if (!tables) break;
     const auto frequency = library.frequencies.find(signature);
     if (!frequency) continue;  // GaitLibrary::find finds nothing there either
     hm_gait_configuration configuration{};
@@ -58,6 +63,30 @@ std::shared_ptr<const FirmwareGaits> firmwareGaits(const GaitLibrary& library, c
   return gaits;
 }
 
+// The rule as the firmware holds it: its parameters as floats.
+struct FirmwareRule {
+  std::vector<float> parameters;
+  hm_rule rule{};
+};
+
+std::shared_ptr<const FirmwareRule> firmwareRule(const ModuleRule& rule) {
+  auto r = std::make_shared<FirmwareRule>();
+  for (double p : rule.parameters()) r->parameters.push_back(static_cast<float>(p));
+  r->rule.hidden = static_cast<std::uint8_t>(rule.hidden());
+  r->rule.parameters = r->parameters.data();
+  return r;
+}
+
+// The rule every module of the run evaluates: the run's under `rule:FILE`, else the default gait's.
+const ModuleRule& runsRule(const ModuleProgramSetup& setup) {
+  const ModuleRule* everywhere = ruleOf(*setup.gaitModel);
+  return everywhere ? *everywhere : *setup.defaultRule;
+}
+
+std::uint8_t firmwareModel(const GaitModel& model) {
+  return ruleOf(model) ? HM_MODEL_RULE : model.name() == "cpg" ? HM_MODEL_CPG : HM_MODEL_SINUSOID;
+}
+
 std::string floatLiteral(float value) {
   char text[32];
   std::snprintf(text, sizeof text, "%.9gf", static_cast<double>(value));  // 9 digits: the float exactly
@@ -68,9 +97,12 @@ std::string floatLiteral(float value) {
 
 class FirmwareProgram final : public ModuleProgram {
  public:
-  FirmwareProgram(const ModuleProgramSetup& setup, std::shared_ptr<const FirmwareGaits> gaits)
-      : gaits_(std::move(gaits)), coupled_(setup.gaitModel->name() == "cpg") {
-    hm_module_init(&module_, gaits_ ? &gaits_->folder : nullptr, coupled_ ? HM_MODEL_CPG : HM_MODEL_SINUSOID,
+  FirmwareProgram(const ModuleProgramSetup& setup, std::shared_ptr<const FirmwareGaits> gaits,
+                  std::shared_ptr<const FirmwareRule> rule)
+      : gaits_(std::move(gaits)),
+        rule_(std::move(rule)),
+        coupled_(firmwareModel(*setup.gaitModel) != HM_MODEL_SINUSOID) {
+    hm_module_init(&module_, gaits_ ? &gaits_->folder : nullptr, &rule_->rule, firmwareModel(*setup.gaitModel),
                    setup.defaultGait ? 1 : 0, static_cast<float>(setup.linkLatency));
   }
 
@@ -121,6 +153,7 @@ class FirmwareProgram final : public ModuleProgram {
     }
     s.gait = m.origin == HM_ORIGIN_TABLE     ? GaitOrigin::Table
              : m.origin == HM_ORIGIN_DEFAULT ? GaitOrigin::Default
+             : m.origin == HM_ORIGIN_RULE    ? GaitOrigin::Rule
                                              : GaitOrigin::None;
     s.isHead = m.root != 0;
     s.orientationTrusted = orientationTrusted_;
@@ -139,6 +172,7 @@ class FirmwareProgram final : public ModuleProgram {
 
  private:
   std::shared_ptr<const FirmwareGaits> gaits_;
+  std::shared_ptr<const FirmwareRule> rule_;
   bool coupled_;
   bool orientationTrusted_ = true;
   hm_module module_{};
@@ -147,7 +181,7 @@ class FirmwareProgram final : public ModuleProgram {
 }  // namespace
 
 bool firmwareRunsGaitModel(const std::string& model) {
-  return model == "sinusoid" || model == "cpg";
+  return model == "sinusoid" || model == "cpg" || model.rfind("rule:", 0) == 0;
 }
 
 ModuleProgramFactory firmwareModuleProgram() {
@@ -156,6 +190,9 @@ ModuleProgramFactory firmwareModuleProgram() {
     std::shared_ptr<const GaitLibrary> library;
     GaitModelPtr model;
     std::shared_ptr<const FirmwareGaits> gaits;
+    GaitModelPtr ruleModel;
+    ModuleRulePtr defaultRule;
+    std::shared_ptr<const FirmwareRule> rule;
     std::mutex mutex;  // modules may be made on several threads (--threads)
   };
   auto cache = std::make_shared<Cache>();
@@ -169,11 +206,17 @@ ModuleProgramFactory firmwareModuleProgram() {
       cache->model = setup.gaitModel;
       cache->gaits = firmwareGaits(*setup.gaits, *setup.gaitModel);
     }
-    return std::make_unique<FirmwareProgram>(setup, setup.gaits ? cache->gaits : nullptr);
+    if (!cache->rule || cache->ruleModel != setup.gaitModel || cache->defaultRule != setup.defaultRule) {
+      cache->ruleModel = setup.gaitModel;
+      cache->defaultRule = setup.defaultRule;
+      cache->rule = firmwareRule(runsRule(setup));
+    }
+    return std::make_unique<FirmwareProgram>(setup, setup.gaits ? cache->gaits : nullptr, cache->rule);
   };
 }
 
-std::string firmwareGaitSource(const GaitLibrary& library, const GaitModel& model, const std::string& folder) {
+std::string firmwareGaitSource(const GaitLibrary& library, const GaitModel& model, const std::string& folder,
+                               const ModuleRule& defaultRule) {
   if (!library.protocol.usesIndex())
     throw Error({folder, 0}, "the module firmware speaks the tree protocol; this folder is keyed for the " +
                                  library.protocol.name() + " protocol");
@@ -181,18 +224,22 @@ std::string firmwareGaitSource(const GaitLibrary& library, const GaitModel& mode
     throw Error({folder, 0}, "its tables are for the " + model.name() + " gait model; the module firmware runs " +
                                  kFirmwareGaitModelsText);
   const auto gaits = firmwareGaits(library, model);
+  const ModuleRule& rule = ruleOf(model) ? *ruleOf(model) : defaultRule;
   const std::size_t bytes =
       gaits->entries.size() * kFirmwareEntryBytes + gaits->configurations.size() * kFirmwareConfigurationBytes;
-  if (bytes > kFirmwareTableLimitBytes)
+  const std::size_t ruleBytes = firmwareRuleBytes(rule);
+  if (bytes + ruleBytes > kFirmwareTableLimitBytes)
     throw Error({folder, 0}, "its gait tables take " + std::to_string(bytes) + " bytes of flash (" +
                                  std::to_string(gaits->configurations.size()) + " configurations, " +
-                                 std::to_string(gaits->entries.size()) +
-                                 " modules); the module firmware holds at most " +
-                                 std::to_string(kFirmwareTableLimitBytes) + " bytes of tables");
+                                 std::to_string(gaits->entries.size()) + " modules) and the rule " +
+                                 std::to_string(ruleBytes) + "; the module firmware holds at most " +
+                                 std::to_string(kFirmwareTableLimitBytes) + " bytes of tables and rule");
+  const std::string ruleName = ruleOf(model) ? model.name() : "the default gait";
   std::string c = "/* Written by hormodular module-firmware from " + folder + ": " +
                   std::to_string(gaits->configurations.size()) + " configurations, " +
                   std::to_string(gaits->entries.size()) + " modules, " + std::to_string(bytes) +
-                  " bytes of tables. */\n#include \"module_gaits.h\"\n\n";
+                  " bytes of tables; the rule of " + ruleName + ", " + std::to_string(rule.hidden()) +
+                  " hidden units, " + std::to_string(ruleBytes) + " bytes. */\n#include \"module_gaits.h\"\n\n";
   c += "static const HM_FLASH hm_gait_configuration configurations[] = {\n";
   for (const auto& k : gaits->configurations)
     c += "    {0x" + signatureText(k.signature) + "ULL, " + floatLiteral(k.frequency_hz) + ", " +
@@ -203,10 +250,22 @@ std::string firmwareGaitSource(const GaitLibrary& library, const GaitModel& mode
     c += "    {" + std::to_string(e.key) + "ULL, " + floatLiteral(e.amplitude) + ", " + floatLiteral(e.offset) + ", " +
          floatLiteral(e.phase_deg) + ", " + floatLiteral(e.coupling) + "},\n";
   if (gaits->entries.empty()) c += "    {0, 0.0f, 0.0f, 0.0f, 0.0f},\n";
-  c += "};\nconst hm_gait_folder hm_module_gaits = {configurations, " + std::to_string(gaits->configurations.size()) +
+  c += "};\nstatic const HM_FLASH float rule_parameters[] = {";
+  const auto floats = firmwareRule(rule);
+  for (size_t i = 0; i < floats->parameters.size(); ++i)
+    c += std::string(i % 6 == 0 ? "\n   " : "") + " " + floatLiteral(floats->parameters[i]) + ",";
+  const std::uint8_t hm = firmwareModel(model);
+  c += "\n};\nconst hm_gait_folder hm_module_gaits = {configurations, " + std::to_string(gaits->configurations.size()) +
        ", entries};\nconst uint8_t hm_module_gait_model = " +
-       std::string(model.name() == "cpg" ? "HM_MODEL_CPG" : "HM_MODEL_SINUSOID") + ";\n";
+       std::string(hm == HM_MODEL_RULE  ? "HM_MODEL_RULE"
+                   : hm == HM_MODEL_CPG ? "HM_MODEL_CPG"
+                                        : "HM_MODEL_SINUSOID") +
+       ";\nconst hm_rule hm_module_rule = {" + std::to_string(rule.hidden()) + ", rule_parameters};\n";
   return c;
+}
+
+std::size_t firmwareRuleBytes(const ModuleRule& rule) {
+  return sizeof(float) * rule.parameters().size();
 }
 
 std::optional<FirmwareFrameCounts> firmwareFrameCounts(const ModuleProgram& program) {

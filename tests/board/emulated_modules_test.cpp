@@ -17,6 +17,7 @@
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormodular/topology/random_robot.hpp"
+#include "hormones/random_rule_testing.hpp"
 
 namespace hormodular {
 namespace {
@@ -131,14 +132,16 @@ TEST(EmulatedShippedRobots, AreTheRobotsFolder) {
 // frame's pulse, read at the frame's last control step (15 ms in), is compared with the C++ target
 // at the frame's own time. The pulse has 0.5 µs steps over the 1856 µs of 180°, 0.0485° a step: a
 // rounded pulse is within half a step (0.0243°) of its angle, and the firmware's float arithmetic
-// adds about 1e-4°.
-void expectCppJointTargets(const RobotPtr& robot, double seconds, const std::string& what) {
+// adds about 1e-4°. The statuses agree on where each module's gait came from.
+constexpr double kPulsePrecisionDeg = 0.5 * 0.5 * 180.0 / (2400 - 544) + 1e-3;
+
+void expectCppJointTargets(const RobotPtr& robot, const ModuleProgramSetup& setup, const std::filesystem::path& elf,
+                           double seconds, double toleranceDeg, const std::string& what) {
   SCOPED_TRACE(what);
-  constexpr double kPulsePrecisionDeg = 0.5 * 0.5 * 180.0 / (2400 - 544) + 1e-3;
   constexpr double kDt = 0.005;
   constexpr long kStepsPerFrame = 4, kStepsPerCommunication = 20;
-  HormoneController cpp(robot, ModuleProgramSetup{Protocol::tree(), shippedTreeGaits()});
-  app::EmulatedModulesController emulated(robot, app::emulatedModulesSetup(*robot, kElf, 0, 1, true));
+  HormoneController cpp(robot, setup);
+  app::EmulatedModulesController emulated(robot, app::emulatedModulesSetup(*robot, elf, 0, 1, setup.defaultGait));
   const auto n = static_cast<size_t>(robot->moduleCount());
   std::vector<double> cppTargets(n), cppAtFrame(n), emulatedTargets(n);
   std::vector<int> compared(n, 0);
@@ -157,22 +160,102 @@ void expectCppJointTargets(const RobotPtr& robot, double seconds, const std::str
       // The firmware has its parameters one communication step after the C++ module (its first
       // step ends at 100 ms, the C++ one at 0): compare where both drive their joints.
       if (!statuses[i].parameters || !cpp.status(i).parameters) continue;
-      EXPECT_NEAR(emulatedTargets[i], cppAtFrame[i], kPulsePrecisionDeg)
+      EXPECT_NEAR(emulatedTargets[i], cppAtFrame[i], toleranceDeg)
           << "module " << i << ", the frame at " << tick.time - (kStepsPerFrame - 1) * kDt << " s";
       largest = std::max(largest, std::abs(emulatedTargets[i] - cppAtFrame[i]));
       ++compared[i];
     }
   }
   const int frames = static_cast<int>(steps / kStepsPerFrame);
-  for (size_t i = 0; i < n; ++i) EXPECT_GT(compared[i], frames - 50) << "module " << i << " ran no gait";
+  const auto statuses = emulated.statuses();
+  for (size_t i = 0; i < n; ++i) {
+    EXPECT_GT(compared[i], frames - 50) << "module " << i << " ran no gait";
+    EXPECT_EQ(statuses[i].gait, cpp.status(i).gait) << "module " << i;
+  }
   ::testing::Test::RecordProperty("largest_difference_deg", std::to_string(largest));
+}
+
+ModuleProgramSetup shippedSetup() {
+  return ModuleProgramSetup{Protocol::tree(), shippedTreeGaits()};
 }
 
 TEST(EmulatedModules, JointTargetsAreTheCppProgramsFrameByFrame) {
   const RobotPtr tripod = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
-  expectCppJointTargets(tripod, 3.0, "tripod, its table");
-  // A shape without a table: the default gait, its phases derived from the tree by every module.
-  expectCppJointTargets(randomTree(9, 4, cad::defaultModule()), 3.0, "random tree of 9, the default gait");
+  expectCppJointTargets(tripod, shippedSetup(), kElf, 3.0, kPulsePrecisionDeg, "tripod, its table");
+  // A shape without a table: the default gait, the shipped rule every module evaluates at its place.
+  expectCppJointTargets(randomTree(9, 4, cad::defaultModule()), shippedSetup(), kElf, 3.0, kPulsePrecisionDeg,
+                        "random tree of 9, the default gait");
+}
+
+// The firmware as --emulate-modules builds it for a run: its tables, its gait model, its rule.
+struct RunFirmware {
+  testing::TempDir dir{"hormodular-emulated-rule"};
+  app::ModuleFirmwareBuild build;
+  explicit RunFirmware(const ModuleProgramSetup& setup)
+      : build(app::buildModuleFirmware(*setup.gaits, *setup.gaitModel, "(test)", dir.path() / "module.hex",
+                                       dir.path() / "module.elf", *setup.defaultRule)) {}
+};
+
+std::shared_ptr<const GaitLibrary> noTables() {
+  auto library = std::make_shared<GaitLibrary>();
+  library->protocol = Protocol::tree();
+  return library;
+}
+
+// The rule's joint targets within 0.1° of the C++ program's: the rule in float, and a lag that
+// rounds the other way to 1/65536 turn moves a phase by 0.0055°.
+constexpr double kRuleToleranceDeg = 0.1;
+
+TEST(EmulatedModules, ADefaultRuleWithHiddenUnitsGivesTheCppJointTargets) {
+  ModuleProgramSetup setup{Protocol::tree(), noTables()};
+  setup.gaitModel = gaitModels().get("cpg");
+  setup.defaultRule = std::make_shared<const ModuleRule>(testing::randomRule(8, 11));
+  const RunFirmware firmware(setup);
+  expectCppJointTargets(loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot, setup, firmware.build.elf, 3.0,
+                        kRuleToleranceDeg, "tripod, no table");
+  expectCppJointTargets(randomTree(9, 4, cad::defaultModule()), setup, firmware.build.elf, 3.0, kRuleToleranceDeg,
+                        "random tree of 9");
+}
+
+// `--gait-model rule:FILE`: every module runs the rule, tables or not (status gait "rule").
+TEST(EmulatedModules, ARuleEverywhereGivesTheCppJointTargets) {
+  ModuleProgramSetup setup = shippedSetup();
+  setup.gaitModel = std::make_shared<const RuleGaitModel>(
+      std::make_shared<const ModuleRule>(testing::randomRule(8, 31)), "random.txt");
+  const RunFirmware firmware(setup);
+  EXPECT_EQ(firmware.build.configurations, 0u);  // it consults no table
+  for (const auto& [name, robot] :
+       {std::pair{std::string("tripod"), loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot},
+        std::pair{std::string("random tree of 9"), randomTree(9, 4, cad::defaultModule())}}) {
+    expectCppJointTargets(robot, setup, firmware.build.elf, 3.0, kRuleToleranceDeg, name);
+    app::EmulatedModulesController emulated(robot, app::emulatedModulesSetup(*robot, firmware.build.elf, 0, 1, true));
+    std::vector<double> targets(static_cast<size_t>(robot->moduleCount()));
+    emulated.jointTargets(ControlTick{30, 1.5, 0.005}, RobotSensors{}, targets);
+    for (const ModuleStatus& s : emulated.statuses()) EXPECT_EQ(s.gait, GaitOrigin::Rule) << name;
+  }
+}
+
+// A rule of 8 hidden units (261 weights) in the ATmega2560's flash, evaluated once per change of a
+// module's place; its cost is counted on the MCU (bench/module-emulation.sh prints it).
+TEST(EmulatedModules, ARuleOfEightHiddenUnitsFitsTheAtmega2560) {
+  ModuleProgramSetup setup = shippedSetup();
+  setup.gaitModel = std::make_shared<const RuleGaitModel>(
+      std::make_shared<const ModuleRule>(testing::randomRule(8, 31)), "random.txt");
+  const RunFirmware firmware(setup);
+  EXPECT_EQ(firmware.build.ruleHidden, 8);
+  EXPECT_EQ(firmware.build.ruleBytes, 4u * static_cast<size_t>(ModuleRule::parameterCount(8)));
+  EXPECT_LT(firmware.build.flashBytes, app::kModuleFlashBytes);
+  EXPECT_LT(firmware.build.ramBytes, app::kModuleRamBytes / 2);  // the rest is the stack's
+  const RobotPtr tripod = loadRobotFile(kSource / "robots/multidof-7-tripod.xml").robot;
+  EmulatedModules emulated(app::emulatedModulesSetup(*tripod, firmware.build.elf, 0, 1, true));
+  emulated.advanceTo(2.0);
+  for (int i = 0; i < tripod->moduleCount(); ++i) {
+    const auto s = emulated.status(i);
+    EXPECT_EQ(s.origin, EmulatedModuleStatus::kOriginRule) << i;
+    EXPECT_GE(s.ruleEvaluations, 1u) << i;
+    EXPECT_LE(s.ruleEvaluations, 3u) << i;  // once per change of place, not every step
+    EXPECT_GT(s.busiestRuleCycles, 0u) << i;
+  }
 }
 
 TEST(EmulatedModules, TheTripodsModulesRunTheirTablesGait) {
@@ -302,20 +385,57 @@ TEST(EmulatedModulesCli, ScenariosCutAndWireTheLinksAsTheCppControllerSeesThem) 
   }
 }
 
+// `--gait-model rule:FILE` in the module firmware: the host build (--program firmware) and the
+// emulated MCUs run the rule in every module, as the C++ program does (gait "rule").
+TEST(EmulatedModulesCli, ARuleFileRunsInTheFirmwareAndOnEmulatedMcus) {
+  testing::TempDir dir("hormodular-emulated-rule-cli");
+  const auto rule = testing::writeRule(testing::randomRule(8, 5), dir.path() / "rule.txt");
+  const std::string run = "simulate " + (kSource / "robots/multidof-7-tripod.xml").string() + " --gaits " +
+                          (kSource / "gaits/tree").string() + " --time 3 --json --gait-model rule:" + rule.string();
+  const auto cpp = testing::runCli(run);
+  const auto firmware = testing::runCli(run + " --program firmware");
+  const auto emulated = testing::runCli(run + " --emulate-modules");
+  ASSERT_EQ(cpp.exitCode, 0) << cpp.out;
+  ASSERT_EQ(firmware.exitCode, 0) << firmware.out;
+  ASSERT_EQ(emulated.exitCode, 0) << emulated.out;
+  const auto c = nlohmann::json::parse(cpp.out), f = nlohmann::json::parse(firmware.out),
+             e = nlohmann::json::parse(emulated.out);
+  ASSERT_EQ(c["modules"].size(), 7u);
+  ASSERT_EQ(f["modules"].size(), 7u);
+  ASSERT_EQ(e["emulated"]["modules"].size(), 7u);
+  for (size_t i = 0; i < 7; ++i) {
+    EXPECT_EQ(c["modules"][i]["gait"], "rule") << i;
+    EXPECT_EQ(f["modules"][i]["gait"], "rule") << i;
+    EXPECT_EQ(e["emulated"]["modules"][i]["gait"], "rule") << i;
+    EXPECT_EQ(f["modules"][i]["key"], c["modules"][i]["key"]) << i;
+  }
+  EXPECT_EQ(e["emulated"]["keys_as_cpp"], true);
+  EXPECT_EQ(e["emulated"]["rule_hidden_units"], 8);
+  EXPECT_GT(e["emulated"]["cycles_per_rule_evaluation"].get<int>(), 0);
+  EXPECT_GE(e["emulated"]["rule_evaluations"].get<int>(), 7);
+}
+
 TEST(EmulatedModulesCli, RefusesWhatTheModulesCannotDo) {
   testing::TempDir dir("hormodular-emulated-scenario");
   const auto lossy = dir.path() / "lossy.txt";
   std::ofstream(lossy) << "1 loss 0 back 0.5\n";
+  const auto badRule = dir.path() / "bad-rule.txt";
+  std::ofstream(badRule) << "hormodular-rule 2\n";
   const std::string tripod = (kSource / "robots/multidof-7-tripod.xml").string();
   const std::string tree = " --gaits " + (kSource / "gaits/tree").string();
   const std::pair<std::string, std::string> cases[] = {
       {"simulate " + tripod + " --emulate-modules --gaits " + (kSource / "gaits/thesis").string(),
        "--emulate-modules: the module firmware speaks the tree protocol, not the thesis protocol"},
       {"simulate " + tripod + tree + " --emulate-modules --gait-model cpg-feedback",
-       "--emulate-modules: the module firmware runs the sinusoid or cpg gait model, not cpg-feedback"},
+       "--emulate-modules: the module firmware runs the sinusoid, cpg or rule:FILE gait model, not cpg-feedback"},
       {"simulate " + tripod + tree + " --emulate-modules --loss 0.1",
        "--emulate-modules: the links are the modules' own UART wires"},
       {"simulate " + tripod + tree + " --emulate-modules --program firmware", "it does not take --program"},
+      // A rule file that is not one is refused as it is without the firmware, naming it and its line.
+      {"simulate " + tripod + tree + " --emulate-modules --gait-model rule:" + badRule.string(),
+       badRule.string() + ":1: this is a rule of version \"2\""},
+      {"simulate " + tripod + tree + " --program firmware --gait-model rule:" + badRule.string(),
+       badRule.string() + ":1: this is a rule of version \"2\""},
       {"simulate " + tripod + tree + " --emulate-modules --imu-noise 5", "--imu-noise does not apply"},
       {"simulate " + tripod + tree + " --emulate-modules --time 3 --scenario " + lossy.string(),
        "lossy.txt:1: a loss event: with --emulate-modules the links are the modules' own wires"},

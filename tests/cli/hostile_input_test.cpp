@@ -810,7 +810,7 @@ TEST(HostileNames, TheGaitModelOptionsRefuseEmptyTwiceWrongCommandAndBadCompany)
        "--program firmware: the module firmware speaks the tree protocol, not the thesis protocol (give --gaits a "
        "tree-protocol gait folder, such as gaits/tree)"},
       {"simulate " + kTripod + " --program firmware --gaits " + kSource + "/gaits/tree --gait-model cpg-feedback",
-       "--program firmware: the module firmware runs the sinusoid or cpg gait model, not cpg-feedback"},
+       "--program firmware: the module firmware runs the sinusoid, cpg or rule:FILE gait model, not cpg-feedback"},
       {"simulate " + kTripod + " --open-loop --params " + kSource +
            "/gaits/thesis/multidof-7-tripod.genotype --program firmware",
        "a module program runs in the hormone controller, not with --open-loop"},

@@ -65,9 +65,11 @@ TEST(ModuleFirmware, RefusesTablesTooLargeForTheFlashNamingSizeAndLimit) {
   const auto out = dir.path() / "module_gaits.c";
   const auto r = runCli("module-firmware --gaits " + gaits.string() + " -o " + out.string());
   EXPECT_EQ(r.exitCode, 1);
-  EXPECT_NE(r.out.find("its gait tables take 67216 bytes of flash (1 configurations, 2800 modules); the module "
-                       "firmware holds at most 64512 bytes of tables"),
-            std::string::npos)
+  EXPECT_NE(
+      r.out.find(
+          "its gait tables take 67216 bytes of flash (1 configurations, 2800 modules) and the rule 308; the module "
+          "firmware holds at most 64512 bytes of tables and rule"),
+      std::string::npos)
       << r.out;
   EXPECT_FALSE(std::filesystem::exists(out));
 }
@@ -87,7 +89,7 @@ TEST(ModuleFirmware, RefusesWhatItCannotBuild) {
            "/./a.hex",
        "/./a.hex: --elf names the firmware file -o " + (dir.path() / "a.hex").string() + " itself"},
       {"module-firmware" + tree + " -o " + (dir.path() / "a.c").string() + " --gait-model cpg-feedback",
-       "the module firmware runs sinusoid or cpg"},
+       "the module firmware runs sinusoid, cpg or rule:FILE"},
       {"module-firmware" + tree + " -o " + (dir.path() / "no/such/a.c").string(), "a.c"},
       {"module-firmware" + tree, "--output is missing: the command needs it"},
       {"module-firmware --gaits /no/such/folder -o " + (dir.path() / "a.c").string(), "--gaits"},

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "frame.h"
@@ -13,6 +15,7 @@
 #include "hormodular/hormones/protocol_outcome.hpp"
 #include "hormodular/topology/random_robot.hpp"
 #include "hormones/hormone_frames.hpp"
+#include "hormones/random_rule_testing.hpp"
 #include "hormones/tree_program.hpp"
 #include "module.h"
 
@@ -122,7 +125,221 @@ TEST(FirmwareProgram, RefusesAGaitModelItDoesNotRun) {
   auto setup = setupFor(true, shippedTreeGaits(), models.get("cpg-feedback"));
   EXPECT_THROW(makeModuleProgram(setup), Error);
   EXPECT_TRUE(firmwareRunsGaitModel("cpg"));
+  EXPECT_TRUE(firmwareRunsGaitModel("rule:my-rule.txt"));
   EXPECT_FALSE(firmwareRunsGaitModel("cpg-feedback"));
+}
+
+// ---- the module rule in the firmware ----
+
+hm_rule_place firmwarePlace(const RulePlace& p) {
+  hm_rule_place f{};
+  f.root = p.root ? 1 : 0;
+  f.children = static_cast<std::uint8_t>(p.children);
+  f.subtree_height = static_cast<std::uint16_t>(p.subtreeHeight);
+  f.rest_height = static_cast<std::uint16_t>(p.restHeight);
+  f.parent_connector = static_cast<std::uint8_t>(p.parentConnector ? code(*p.parentConnector) : HM_NO_CONNECTOR);
+  f.own_connector = static_cast<std::uint8_t>(p.ownConnector ? code(*p.ownConnector) : HM_NO_CONNECTOR);
+  f.rotation = static_cast<std::uint8_t>(p.rotation);
+  const Orientation& o = p.orientation;
+  f.orientation = {quarterTurnCode(o.roll), quarterTurnCode(o.pitch), quarterTurnCode(o.yaw)};
+  return f;
+}
+
+// Places of every kind: the root and children, every orientation, connector pair and rotation,
+// 0..4 children, heights up to 12.
+std::vector<RulePlace> everyKindOfPlace() {
+  std::vector<RulePlace> places;
+  const int angles[] = {0, 90, 180, -90};
+  int n = 0;
+  for (int roll : angles)
+    for (int pitch : angles)
+      for (int yaw : angles) {
+        RulePlace root;
+        root.root = true;
+        root.children = n % 5;
+        root.subtreeHeight = root.children == 0 ? 0 : 1 + n % 12;
+        root.orientation = Orientation{roll, pitch, yaw};
+        places.push_back(root);
+        for (int parent = 0; parent < 4; ++parent)
+          for (int own = 0; own < 4; ++own, ++n) {
+            RulePlace p;
+            p.children = n % 4;
+            p.subtreeHeight = p.children == 0 ? 0 : 1 + n % 12;
+            p.restHeight = 1 + n % 9;
+            p.parentConnector = connectorFromCode(parent);
+            p.ownConnector = connectorFromCode(own);
+            p.rotation = n % 4;
+            p.orientation = Orientation{roll, pitch, yaw};
+            places.push_back(p);
+          }
+      }
+  return places;
+}
+
+struct FloatRule {
+  std::vector<float> parameters;
+  hm_rule rule{};
+  explicit FloatRule(const ModuleRule& r) {
+    for (double p : r.parameters()) parameters.push_back(static_cast<float>(p));
+    rule.hidden = static_cast<std::uint8_t>(r.hidden());
+    rule.parameters = parameters.data();
+  }
+};
+
+TEST(FirmwareRule, InputsAreTheCppRuleInputsAtEveryKindOfPlace) {
+  const auto places = everyKindOfPlace();
+  ASSERT_EQ(places.size(), 64u * 17u);
+  for (const RulePlace& place : places) {
+    const RuleInputs cpp = ruleInputs(place);
+    const hm_rule_place f = firmwarePlace(place);
+    float firmware[HM_RULE_INPUTS];
+    hm_rule_inputs(&f, firmware);
+    for (int i = 0; i < kRuleInputCount; ++i)
+      ASSERT_NEAR(firmware[i], cpp[static_cast<size_t>(i)], 1e-6) << ruleInputNames()[static_cast<size_t>(i)];
+  }
+}
+
+// The network in float against the C++ one in double: outputs within 1e-3 degrees (float's 24 bits
+// over sums of up to 51 terms), on linear rules and rules of 1, 8 and 32 hidden units.
+TEST(FirmwareRule, OutputsAreTheCppRulesInFloat) {
+  std::vector<ModuleRule> rules{*shippedRule(), travellingWaveRule()};
+  for (int hidden : {0, 1, 8, 32})
+    for (std::uint64_t seed : {1, 2}) rules.push_back(testing::randomRule(hidden, seed * 100 + hidden, 1.5));
+  const auto places = everyKindOfPlace();
+  for (const ModuleRule& rule : rules) {
+    SCOPED_TRACE(std::to_string(rule.hidden()) + " hidden units");
+    const FloatRule f(rule);
+    EXPECT_NEAR(hm_rule_frequency(&f.rule), rule.frequencyHz(), 1e-6);
+    double largest = 0;
+    for (const RulePlace& place : places) {
+      const RuleOutputs cpp = rule.evaluate(place);
+      const hm_rule_place p = firmwarePlace(place);
+      float inputs[HM_RULE_INPUTS];
+      hm_rule_inputs(&p, inputs);
+      const hm_rule_outputs firmware = hm_rule_evaluate(&f.rule, inputs);
+      ASSERT_NEAR(firmware.amplitude_deg, cpp.amplitudeDeg, 1e-3);
+      ASSERT_NEAR(firmware.offset_deg, cpp.offsetDeg, 1e-3);
+      ASSERT_NEAR(firmware.lag_deg, cpp.lagDeg, 1e-3);
+      ASSERT_NEAR(firmware.coupling, cpp.coupling, 1e-4);
+      largest = std::max(largest, std::abs(firmware.lag_deg - cpp.lagDeg));
+    }
+    ::testing::Test::RecordProperty("largest_lag_difference_deg", std::to_string(largest));
+  }
+}
+
+// The firmware's joint targets against the C++ program's, control step by control step in lock
+// step (5 ms control steps, a communication step every 100 ms), within 0.1°: the rule in float with
+// the phase carried as 1/65536 turns (0.0055°) from module to module. The statuses agree on where
+// every module's gait came from.
+void expectCppJointTargets(const RobotPtr& robot, ModuleProgramSetup setup, GaitOrigin expected, double seconds,
+                           const std::string& what) {
+  SCOPED_TRACE(what);
+  constexpr double kDt = 0.005;
+  constexpr long kStepsPerCommunication = 20;
+  HormoneController cpp(robot, setup);
+  setup.program = firmwareModuleProgram();
+  HormoneController firmware(robot, setup);
+  const auto n = static_cast<size_t>(robot->moduleCount());
+  std::vector<double> cppTargets(n), firmwareTargets(n), low(n, 1e9), high(n, -1e9);
+  double largest = 0;
+  const long steps = std::lround(seconds / kDt);
+  for (long k = 0; k < steps; ++k) {
+    const ControlTick tick{k, static_cast<double>(k) * kDt, kDt};
+    const bool communication = k % kStepsPerCommunication == 0;
+    if (communication) {
+      cpp.communicate(k / kStepsPerCommunication, tick, RobotSensors{});
+      firmware.communicate(k / kStepsPerCommunication, tick, RobotSensors{});
+    }
+    cpp.jointTargets(tick, RobotSensors{}, cppTargets);
+    firmware.jointTargets(tick, RobotSensors{}, firmwareTargets);
+    if (communication) {
+      cpp.deliver(k / kStepsPerCommunication);
+      firmware.deliver(k / kStepsPerCommunication);
+    }
+    for (size_t i = 0; i < n; ++i) {
+      ASSERT_NEAR(firmwareTargets[i], cppTargets[i], 0.1) << "module " << i << " at " << tick.time << " s";
+      largest = std::max(largest, std::abs(firmwareTargets[i] - cppTargets[i]));
+      low[i] = std::min(low[i], cppTargets[i]);
+      high[i] = std::max(high[i], cppTargets[i]);
+    }
+  }
+  for (size_t i = 0; i < n; ++i) {
+    SCOPED_TRACE("module " + std::to_string(i));
+    const ModuleStatus a = cpp.status(i), b = firmware.status(i);
+    EXPECT_EQ(a.gait, expected);
+    EXPECT_EQ(b.gait, a.gait);
+    EXPECT_EQ(b.key, a.key);
+    ASSERT_TRUE(a.parameters && b.parameters);
+    EXPECT_NEAR(b.parameters->amplitude, a.parameters->amplitude, 1e-3);
+    EXPECT_NEAR(b.parameters->offset, a.parameters->offset, 1e-3);
+    EXPECT_NEAR(b.parameters->phase, a.parameters->phase, 0.05);
+    ASSERT_EQ(b.parameters->extra.size(), a.parameters->extra.size());
+    for (size_t e = 0; e < a.parameters->extra.size(); ++e)
+      EXPECT_NEAR(b.parameters->extra[e], a.parameters->extra[e], 1e-4);
+    if (a.parameters->amplitude > 1) {
+      EXPECT_GT(high[i] - low[i], 1.0);  // it runs its gait
+    }
+  }
+  ::testing::Test::RecordProperty("largest_difference_deg", std::to_string(largest));
+}
+
+std::vector<std::pair<std::string, RobotPtr>> shippedRobotsAndRandomTrees() {
+  std::vector<std::pair<std::string, RobotPtr>> robots;
+  for (const auto& entry : std::filesystem::directory_iterator(kSource / "robots"))
+    if (entry.path().extension() == ".xml")
+      robots.push_back({entry.path().filename(), loadRobotFile(entry.path()).robot});
+  std::sort(robots.begin(), robots.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  robots.push_back({"random tree of 9", randomTree(9, 4, cad::defaultModule())});
+  robots.push_back({"random tree of 16", randomTree(16, 37, cad::defaultModule())});
+  return robots;
+}
+
+std::shared_ptr<const GaitLibrary> noTables() {
+  auto library = std::make_shared<GaitLibrary>();
+  library->protocol = Protocol::tree();
+  return library;
+}
+
+TEST(FirmwareProgram, TheShippedDefaultRuleGivesTheCppJointTargets) {
+  const auto& models = gaitModels();
+  for (const auto& [name, robot] : shippedRobotsAndRandomTrees()) {
+    expectCppJointTargets(robot, setupFor(false, noTables()), GaitOrigin::Default, 3.0, name + ", sinusoid");
+    expectCppJointTargets(robot, setupFor(false, noTables(), models.get("cpg")), GaitOrigin::Default, 3.0,
+                          name + ", cpg");
+  }
+}
+
+TEST(FirmwareProgram, ADefaultRuleWithHiddenUnitsGivesTheCppJointTargets) {
+  const auto& models = gaitModels();
+  for (const auto& [name, robot] : shippedRobotsAndRandomTrees()) {
+    auto setup = setupFor(false, noTables(), models.get("cpg"));
+    setup.defaultRule = std::make_shared<const ModuleRule>(testing::randomRule(8, 11));
+    expectCppJointTargets(robot, setup, GaitOrigin::Default, 3.0, name);
+  }
+}
+
+// `--gait-model rule:FILE`: every module runs the rule on the cpg oscillator, tables or not.
+TEST(FirmwareProgram, ARuleEverywhereGivesTheCppJointTargets) {
+  for (const auto& [name, robot] : shippedRobotsAndRandomTrees())
+    for (int hidden : {0, 8}) {
+      const auto model = std::make_shared<const RuleGaitModel>(
+          std::make_shared<const ModuleRule>(testing::randomRule(hidden, 23 + static_cast<std::uint64_t>(hidden))),
+          "random.txt");
+      expectCppJointTargets(robot, setupFor(false, shippedTreeGaits(), model), GaitOrigin::Rule, 3.0,
+                            name + ", " + std::to_string(hidden) + " hidden units");
+    }
+}
+
+// --no-default-gait: a configuration without a table holds still, under any default rule.
+TEST(FirmwareProgram, WithoutTheDefaultGaitAShapeWithoutATableHoldsStill) {
+  const RobotPtr robot = randomTree(9, 4, cad::defaultModule());
+  auto setup = setupFor(true, noTables());
+  setup.defaultGait = false;
+  const auto outcome = runProtocolDry(robot, setup);
+  for (const ModuleStatus& m : outcome.modules) {
+    EXPECT_EQ(m.gait, GaitOrigin::None);
+    EXPECT_FALSE(m.parameters);
+  }
 }
 
 TEST(HormoneFrames, EveryTreeHormoneGoesThroughAFrameUnchanged) {
@@ -165,7 +382,7 @@ TEST(HormoneFrames, ABadFrameIsDroppedCountedAndNeverActedOn) {
   };
   for (size_t corrupt = 1; corrupt < ping.size(); ++corrupt) {  // every byte after the sync
     hm_module m;
-    hm_module_init(&m, nullptr, HM_MODEL_SINUSOID, 1, 0);
+    hm_module_init(&m, nullptr, nullptr, HM_MODEL_SINUSOID, 1, 0);
     auto bad = ping;
     bad[corrupt] ^= 0x10;
     feed(m, bad);
@@ -174,7 +391,7 @@ TEST(HormoneFrames, ABadFrameIsDroppedCountedAndNeverActedOn) {
     EXPECT_EQ(m.frames_dropped + m.frames_ignored, 1u) << "byte " << corrupt;
   }
   hm_module m;
-  hm_module_init(&m, nullptr, HM_MODEL_SINUSOID, 1, 0);
+  hm_module_init(&m, nullptr, nullptr, HM_MODEL_SINUSOID, 1, 0);
   feed(m, {ping.begin(), ping.end() - 2});  // cut off
   hm_module_link_quiet(&m, 0);
   EXPECT_EQ(m.frames_dropped, 1u);
@@ -191,7 +408,7 @@ TEST(HormoneFrames, ABadFrameIsDroppedCountedAndNeverActedOn) {
 
 TEST(HormoneFrames, AnInboxThatOverflowsCountsWhatItCouldNotHold) {
   hm_module m;
-  hm_module_init(&m, nullptr, HM_MODEL_SINUSOID, 1, 0);
+  hm_module_init(&m, nullptr, nullptr, HM_MODEL_SINUSOID, 1, 0);
   const auto ping = encodeHormoneFrame({Connector::Back, PingHormone{}});
   for (int i = 0; i < HM_INBOX_FRAMES + 3; ++i)
     for (std::uint8_t b : ping) hm_module_receive(&m, 2, b, 0);

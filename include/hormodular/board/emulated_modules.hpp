@@ -42,10 +42,21 @@ struct EmulatedModuleStatus {
   bool running = false;  // it runs a gait: these parameters
   double amplitude = 0, offset = 0, phaseDeg = 0, frequencyHz = 0;
   long step = -1;  // the last communication step it finished
-  int origin = 0;  // 0 none, 1 table, 2 default gait
+  // Where its gait came from (module.h's HM_ORIGIN_*).
+  static constexpr int kOriginNone = 0, kOriginTable = 1, kOriginDefault = 2, kOriginRule = 3;
+  int origin = kOriginNone;
+  // "none", "table", "default", "rule": as gaitOriginName() spells them
+  const char* gaitName() const {
+    return origin == kOriginTable     ? "table"
+           : origin == kOriginDefault ? "default"
+           : origin == kOriginRule    ? "rule"
+                                      : "none";
+  }
   int usedConnectors = 0;
   std::uint32_t framesDropped = 0, framesOverflow = 0, framesIgnored = 0;
   std::uint32_t busiestCommunicationCycles = 0, busiestControlCycles = 0;
+  std::uint32_t busiestRuleCycles = 0;  // the longest evaluation of the rule (once per change of place)
+  std::uint32_t ruleEvaluations = 0;
 };
 
 class EmulatedModules {
