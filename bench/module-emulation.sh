@@ -5,7 +5,9 @@
 #  3. speed: the tripod's shipped gait, C++ module program against --emulate-modules (30 s), and
 #     cpg with --drift-ppm 5000 against the lock-step cpg run (120 s);
 #  4. cost: the busiest control and communication step in MCU cycles, and the real-time factor of
-#     simulate --emulate-modules (physics and every MCU, wall clock) for 7, 11 and 30 modules.
+#     simulate --emulate-modules (physics and every MCU, wall clock) for 7, 11 and 30 modules;
+#  5. the module rule: flash, RAM and one evaluation's cycles (the MCU's Timer1) with rules of 0, 4, 8
+#     and 16 hidden units, as a share of a 20 ms servo frame (320 000 cycles at 16 MHz).
 # usage: bench/module-emulation.sh [SECONDS]   (the real-time runs' simulated time, default 20)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -44,4 +46,28 @@ for robot in robots/multidof-7-tripod.xml robots/multidof-11-2.xml "$work/tree-3
 import json, sys
 d = json.load(sys.stdin); e = d['emulated']
 print(f\"  {len(e['modules']):2d} modules  real-time factor {e['realtime_factor']:.2f}  busiest control step {e['cycles_per_control_step']} cycles (of 320000)  communication step {e['cycles_per_communication_step']} (of 1600000)\")"
+done
+
+# A rule file of `hidden` hidden units, random weights (the firmware's cost, not a gait).
+write_rule() {
+  $py -c "
+import random, sys
+names = ('root leaf children subtree_height rest_height from_front from_right from_back from_left by_front '
+         'by_right by_back by_left rotation_cos rotation_sin up_x up_y up_z').split()
+hidden = int(sys.argv[2])
+rng = random.Random(8)
+w = lambda n: ' '.join(repr(rng.uniform(-1, 1)) for _ in range(n))
+lines = ['hormodular-rule 1', 'inputs ' + ' '.join(names), f'hidden {hidden}', f'frequency {rng.uniform(-1, 1)!r}']
+lines += [f'unit {u + 1} {w(len(names) + 1)}' for u in range(hidden)]
+lines += [f'{o} {w(hidden + len(names) + 1)}' for o in ('amplitude', 'offset', 'lag', 'coupling')]
+open(sys.argv[1], 'w').write('\n'.join(lines) + '\n')" "$1" "$2"
+}
+
+echo "== the module rule: --gait-model rule:FILE on the emulated MCUs of a 12-module tree (evaluated once per change of place)"
+for hidden in 0 4 8 16; do
+  write_rule "$work/rule-$hidden.txt" "$hidden"
+  "$bin" simulate "$work/tree-12.xml" --gait-model "rule:$work/rule-$hidden.txt" --time 3 --json --emulate-modules | $py -c "
+import json, sys
+e = json.load(sys.stdin)['emulated']; rule = e['cycles_per_rule_evaluation']
+print(f\"  {e['rule_hidden_units']:2d} hidden units  flash {e['flash_bytes']} bytes, RAM {e['ram_bytes']}  one evaluation {rule} cycles: {100 * rule / 320000:.1f} % of a 20 ms frame ({e['rule_evaluations']} evaluations in 3 s; busiest communication step {e['cycles_per_communication_step']})\")"
 done

@@ -143,25 +143,45 @@ void hm_rule_inputs(const hm_rule_place* place, float x[HM_RULE_INPUTS]) {
   for (uint8_t i = 0; i < 3; ++i) x[15 + i] = r.m[2][i];
 }
 
-/* Inputs that are 0 are skipped: most are (one-hot connectors), and a finite weight times 0 adds nothing. */
+/* The inputs that count: most are 0 (one-hot connectors), and most others are ±1, whose weight is
+ * added or taken away (the same float sum as weight × input, as the C++ rule sums it, in order). */
+typedef struct {
+  uint8_t count;
+  uint8_t index[HM_RULE_INPUTS];
+  int8_t sign[HM_RULE_INPUTS]; /* +1, -1, or 0: multiply */
+} used_inputs;
+
+static float add_inputs(float sum, const HM_FLASH float* w, const used_inputs* used, const float x[HM_RULE_INPUTS]) {
+  for (uint8_t k = 0; k < used->count; ++k) {
+    const uint8_t i = used->index[k];
+    if (used->sign[k] > 0)
+      sum += w[i];
+    else if (used->sign[k] < 0)
+      sum -= w[i];
+    else
+      sum += w[i] * x[i];
+  }
+  return sum;
+}
+
 hm_rule_outputs hm_rule_evaluate(const hm_rule* rule, const float x[HM_RULE_INPUTS]) {
+  used_inputs used;
+  used.count = 0;
+  for (uint8_t i = 0; i < HM_RULE_INPUTS; ++i) {
+    if (x[i] == 0.0f) continue;
+    used.index[used.count] = i;
+    used.sign[used.count++] = x[i] == 1.0f ? 1 : x[i] == -1.0f ? -1 : 0;
+  }
   const uint8_t hidden = rule->hidden > HM_RULE_MAX_HIDDEN ? HM_RULE_MAX_HIDDEN : rule->hidden;
   const uint8_t output_row = (uint8_t)(hidden + HM_RULE_INPUTS + 1);
   float h[HM_RULE_MAX_HIDDEN];
   const HM_FLASH float* p = rule->parameters + 1;
-  for (uint8_t u = 0; u < hidden; ++u, p += RULE_UNIT_ROW) {
-    float sum = p[HM_RULE_INPUTS];
-    for (uint8_t i = 0; i < HM_RULE_INPUTS; ++i)
-      if (x[i] != 0.0f) sum += p[i] * x[i];
-    h[u] = tanhf(sum);
-  }
+  for (uint8_t u = 0; u < hidden; ++u, p += RULE_UNIT_ROW) h[u] = tanhf(add_inputs(p[HM_RULE_INPUTS], p, &used, x));
   float y[HM_RULE_OUTPUTS];
   for (uint8_t o = 0; o < HM_RULE_OUTPUTS; ++o, p += output_row) {
     float sum = p[output_row - 1];
     for (uint8_t u = 0; u < hidden; ++u) sum += p[u] * h[u];
-    for (uint8_t i = 0; i < HM_RULE_INPUTS; ++i)
-      if (x[i] != 0.0f) sum += p[hidden + i] * x[i];
-    y[o] = sum;
+    y[o] = add_inputs(sum, p + hidden, &used, x);
   }
   hm_rule_outputs out;
   out.amplitude_deg = 90.0f * sigmoid(y[0]);

@@ -333,7 +333,7 @@ TEST(EmulatedModules, RefusesWhatIsNotTheModuleFirmware) {
 
 // `simulate --emulate-modules`: the tripod's seven MCUs find the C++ keys through their UARTs and
 // walk it within 1 % of the C++ module program's speed over the 30 s of docs/hardware.md's table
-// (measured: 12.287 against 12.367 cm/s, -0.6 %).
+// (measured: 12.395 against 12.367 cm/s, +0.2 %).
 TEST(EmulatedModulesCli, SimulateWalksTheTripodAsTheCppProgramDoes) {
   const std::string tripod = (kSource / "robots/multidof-7-tripod.xml").string() + " --gaits " +
                              (kSource / "gaits/tree").string() + " --time 30 --json";

@@ -35,3 +35,12 @@ def test_emulated_modules_walk_the_tripod():
     assert report.speed_cm_s > 5
     found = hormodular.discover(TRIPOD, gaits=TREE, emulate_modules=True)
     assert found.report["emulated"]["keys_as_cpp"] is True
+
+
+def test_the_firmware_program_runs_a_rule_file_in_every_module(tmp_path):
+    rule = tmp_path / "rule.txt"
+    shutil.copy(os.path.join(SOURCE, "gaits", "default-rule.txt"), rule)
+    cpp = hormodular.simulate(TRIPOD, gaits=TREE, time=2, gait_model=f"rule:{rule}")
+    firmware = hormodular.simulate(TRIPOD, gaits=TREE, time=2, gait_model=f"rule:{rule}", program="firmware")
+    assert [m["gait"] for m in firmware.report["modules"]] == ["rule"] * 7
+    assert [m["key"] for m in firmware.report["modules"]] == [m["key"] for m in cpp.report["modules"]]
