@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 BIN=${HORMODULAR_BINARY:-build/hormodular}
 RUN=${1:-runs/default-rule}
 OPTIONS=(--random-bodies 20:5:20:1 --random-test-bodies 8:5:20:2 --hidden 0 --population 16 --generations "${GENERATIONS:-150}"
-  --eval-time 10 --sigma 0.03 --aggregate median --seed 1)
+  --eval-time 20 --sigma 0.03 --aggregate median --seed 1)
 GENERATIONS=${GENERATIONS:-150}  # the first K generations do not depend on how many follow
 if [[ -f "$RUN/run.json" ]]; then
   "$BIN" evolve-rule --resume "$RUN" --generations "$GENERATIONS"
