@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Fuzzes every file parser with libFuzzer (clang, AddressSanitizer + UndefinedBehaviorSanitizer):
 # robot XML, gait and frequency tables, genotypes, settings JSON, tree gait folders' index.txt,
-# normalised gene vectors, scenario files, terrain heightmaps (CSV or PNG). 10^6 inputs per target by
+# normalised gene vectors, scenario files, terrain heightmaps (CSV or PNG), module rule files. 10^6 inputs per target by
 # default.
 # Usage: bench/fuzz-parsers.sh [runs-per-target] [target...]
 # Targets live in tests/fuzz/ (the firmware's parser has its own: bench/fuzz-firmware.sh). The
@@ -11,21 +11,22 @@ cd "$(dirname "$0")/.."
 RUNS=${1:-1000000}
 shift || true
 TARGETS=("$@")
-[ ${#TARGETS[@]} -gt 0 ] || TARGETS=(robot_xml gait_table genotype settings_json tree_index gene_vector scenario heightmap)
+[ ${#TARGETS[@]} -gt 0 ] || TARGETS=(robot_xml gait_table genotype settings_json tree_index gene_vector scenario heightmap rule_file)
 CXX=$(command -v clang++-14 || command -v clang++ || true)
 [ -n "$CXX" ] || { echo "error: clang++ is not installed (./run deps installs clang-14 and libclang-rt-14-dev)" >&2; exit 1; }
 OUT=${HORMODULAR_FUZZ_DIR:-build/fuzz}
 mkdir -p "$OUT/obj"
 FLAGS=(-std=c++20 -O1 -g -fno-sanitize-recover=all -Iinclude -Isrc -Ifirmware/module)
 SOURCES=(src/error.cpp src/util/files.cpp src/util/numbers.cpp src/util/json_input.cpp src/gait/text_matrix.cpp src/gait/tables.cpp src/gait/genotype.cpp
-         src/gait/oscillator.cpp src/gait/gait_model.cpp src/gait/cpg.cpp src/topology/connector.cpp src/topology/local_id.cpp src/topology/orientation.cpp
+         src/gait/oscillator.cpp src/gait/gait_model.cpp src/gait/cpg.cpp src/gait/module_rule.cpp src/topology/connector.cpp src/topology/local_id.cpp src/topology/orientation.cpp
          src/topology/robot_description.cpp src/topology/robot_file.cpp src/topology/wiring.cpp src/topology/placement.cpp
          src/topology/module_overlap.cpp src/topology/body_variation.cpp src/sim/settings.cpp
          src/sim/terrain.cpp src/sim/terrain_kinds.cpp src/sim/heightmap_file.cpp src/util/registry.cpp
          src/util/portable_random.cpp src/hormones/protocol.cpp src/hormones/protocols.cpp src/hormones/gait_library.cpp src/hormones/hormone.cpp
          src/hormones/module_program.cpp src/hormones/thesis_program.cpp src/hormones/tree_program.cpp src/robot/scenario.cpp
          src/cad/module_catalogue.cpp src/cad/module_cad.cpp src/cad/hardware.cpp
-         "${HORMODULAR_GENERATED_DIR:-build/generated}/builtin_hardware.cpp")  # settings name a module
+         "${HORMODULAR_GENERATED_DIR:-build/generated}/builtin_hardware.cpp"  # settings name a module
+         "${HORMODULAR_GENERATED_DIR:-build/generated}/shipped_rule.cpp")     # the default gait's rule
 [ -f "${SOURCES[-1]}" ] || { echo "error: ${SOURCES[-1]} is missing: build first (./run build), or set HORMODULAR_GENERATED_DIR" >&2; exit 1; }
 newer() {  # newer TARGET FILE...: TARGET is missing or older than a FILE or a header
   local target=$1; shift
@@ -63,6 +64,7 @@ printf '\006v = [ 0.434181, 0.845216, -0.5, 0.25, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 
 printf '\0010.1 0.2 0.3\n0.4\n' > "$CORPUS/gene_vector/one"
 printf '\0010.1; 0.2, 0.3\n# f\n0.4\n' > "$CORPUS/gene_vector/separators"
 for f in scenarios/*.txt; do seed scenario "$(basename "$f")" "" "$f"; done
+for f in gaits/*rule*.txt; do seed rule_file "$(basename "$f")" "" "$f"; done
 printf '1 fail 2 limp\n2 loss 0 back 0.5\n3 clock 1 -200\n0.5 detach 0 back\n' > "$CORPUS/scenario/events"
 mkdir -p "$CORPUS/heightmap"  # the first byte: even a CSV, odd a PNG
 printf '\0000,0.5,1\n0.25, 0.75 ,0\n' > "$CORPUS/heightmap/csv"
