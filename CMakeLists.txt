@@ -202,7 +202,7 @@ if(MPI_CXX_FOUND)
   target_link_libraries(hormodular_bodies PRIVATE MPI::MPI_CXX)
 endif()
 # Rule training (src/rules/): one module rule over many bodies, above evolution.
-add_library(hormodular_rules STATIC src/rules/rule_evolution.cpp src/rules/rule_mpi.cpp)
+add_library(hormodular_rules STATIC src/rules/rule_config.cpp src/rules/rule_evolution.cpp src/rules/rule_mpi.cpp)
 target_include_directories(hormodular_rules PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(hormodular_rules PRIVATE ${HORMODULAR_WARNINGS})
 target_link_libraries(hormodular_rules PUBLIC hormodular_app hormodular_evolve)

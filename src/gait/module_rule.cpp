@@ -22,6 +22,8 @@ constexpr int outputRow(int hidden) {
 }
 constexpr double kHeightScale = 8;  // heights are divided by this (a tree of 250 modules is rarely deeper)
 constexpr double kChildrenScale = 3;
+constexpr const char* kRuleFields =
+    "hormodular-rule, inputs, hidden, frequency, unit, amplitude, offset, lag, coupling";
 
 double sigmoid(double y) {
   return 1 / (1 + std::exp(-y));
@@ -223,9 +225,7 @@ ModuleRule ModuleRule::parse(const std::string& text, const std::string& fileNam
                       "with " + hiddenWords(*hidden) + " an output's row holds " +
                           (*hidden ? "the hidden units' weights, the " : "the ") + inputsAndBias);
     } else {
-      throw fail(number, "unknown field \"" + field +
-                             "\" (known: hormodular-rule, inputs, hidden, frequency, unit, amplitude, offset, lag, "
-                             "coupling)");
+      throw fail(number, "unknown field \"" + field + "\" (known: " + kRuleFields + ")");
     }
   }
   if (!version) throw fail(0, "not a rule file: it has no \"hormodular-rule 1\" line");

@@ -41,20 +41,11 @@ namespace {
 constexpr const char* kRunFile = "run.json";
 constexpr const char* kCheckpointFile = "checkpoint.bin";
 constexpr const char* kCheckpointMagic = "hormodular-rule-checkpoint-1";
-constexpr const char* kRunFormat = "hormodular-rule-evolution-1";
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-NumberRule hiddenRule() {
-  return NumberRule::wholeBetween(0, kMaxRuleHidden);
-}
-NumberRule sigmaRule() {
-  return {0, 1, true, false, ""};
-}
-
-// Runs work(i) for i in [0, count) on up to `workers` threads; rethrows the first failure.
 void forEach(size_t count, unsigned workers, const std::function<void(size_t)>& work, const std::atomic<bool>* stop) {
   std::atomic<size_t> next{0};
   std::exception_ptr failure;
@@ -83,61 +74,6 @@ std::shared_ptr<SimulationPool> poolOf(const RobotPtr& robot) {
 }
 
 }  // namespace
-
-int RandomBodies::modules(int i) const {
-  if (count <= 1) return minModules;
-  return minModules + static_cast<int>(std::lround(static_cast<double>(i) * (maxModules - minModules) / (count - 1)));
-}
-
-std::string RandomBodies::spec() const {
-  return std::to_string(count) + ":" + std::to_string(minModules) + ":" + std::to_string(maxModules) + ":" +
-         std::to_string(seed);
-}
-
-RandomBodies parseRandomBodies(const std::string& text, const std::string& option) {
-  const auto fields = splitSpec(text);
-  const std::string form = option + ": \"" + text + "\" is not N:MIN:MAX:SEED (N random trees of MIN to MAX modules)";
-  if (fields.size() != 4) throw Error(form);
-  std::array<double, 4> v{};
-  const std::array<std::pair<const char*, NumberRule>, 4> rules{{{"N", NumberRule::wholeBetween(1, 1000)},
-                                                                 {"MIN", NumberRule::wholeBetween(1, kMaxBodyModules)},
-                                                                 {"MAX", NumberRule::wholeBetween(1, kMaxBodyModules)},
-                                                                 {"SEED", NumberRule::wholeBetween(0, 4294967.0)}}};
-  for (size_t i = 0; i < 4; ++i) {
-    const auto value = parseNumber(fields[i]);
-    if (!value) throw Error(form);
-    checkNumber(*value, rules[i].second, {}, option + " " + rules[i].first);
-    v[i] = *value;
-  }
-  RandomBodies bodies{static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2]),
-                      static_cast<unsigned>(v[3])};
-  if (bodies.minModules > bodies.maxModules) throw Error(option + ": MIN " + fields[1] + " is above MAX " + fields[2]);
-  return bodies;
-}
-
-RuleAggregate parseRuleAggregate(const std::string& text, const std::string& option) {
-  if (text == "mean") return RuleAggregate::Mean;
-  if (text == "min") return RuleAggregate::Min;
-  if (text == "median") return RuleAggregate::Median;
-  throw Error(option + ": \"" + text + "\" is not an aggregate (mean, min or median)");
-}
-
-std::string ruleAggregateName(RuleAggregate aggregate) {
-  return aggregate == RuleAggregate::Mean ? "mean" : aggregate == RuleAggregate::Min ? "min" : "median";
-}
-
-void RuleEvolutionConfig::validate(OptionStyle style) const {
-  const auto named = [style](const std::string& flag) { return spelled(flag, style); };
-  if (bodyFiles.empty() && !randomBodies)
-    throw Error("no training bodies: give " + named("--bodies") + " FILE… or " + named("--random-bodies") +
-                " N:MIN:MAX:SEED");
-  checkNumber(hidden, hiddenRule(), {}, named("--hidden"));
-  checkNumber(population, NumberRule::wholeBetween(5, 10000), {}, named("--population"));
-  checkNumber(generations, generationsRule(), {}, named("--generations"));
-  checkNumber(seed, seedRule(), {}, named("--seed"));
-  checkNumber(evaluationTime, evaluationTimeRule(), {}, named("--eval-time"));
-  checkNumber(sigma, sigmaRule(), {}, named("--sigma"));
-}
 
 RuleBody loadRuleBody(const fs::path& file) {
   const std::string xml = readTextFile(file);
@@ -241,49 +177,6 @@ nlohmann::json bodiesJson(const std::vector<RuleBody>& bodies) {
   return list;
 }
 
-nlohmann::json configJson(const RuleEvolutionConfig& c) {
-  const auto paths = [](const std::vector<fs::path>& files) {
-    nlohmann::json list = nlohmann::json::array();
-    for (const auto& f : files) list.push_back(f.string());
-    return list;
-  };
-  nlohmann::json j = {{"format", kRunFormat},
-                      {"bodies", paths(c.bodyFiles)},
-                      {"random_bodies", c.randomBodies ? c.randomBodies->spec() : ""},
-                      {"test_bodies", paths(c.testBodyFiles)},
-                      {"random_test_bodies", c.randomTestBodies ? c.randomTestBodies->spec() : ""},
-                      {"hidden", c.hidden},
-                      {"population", c.population},
-                      {"generations", c.generations},
-                      {"seed", c.seed},
-                      {"eval_time_s", c.evaluationTime},
-                      {"sigma", c.sigma},
-                      {"aggregate", ruleAggregateName(c.aggregate)},
-                      {"from", c.from ? c.from->string() : ""},
-                      {"algorithm", "cmaes"}};
-  return j;
-}
-
-RuleEvolutionConfig configOf(const nlohmann::json& j, const std::string& file) {
-  if (j.value("format", "") != kRunFormat)
-    throw Error({file, 0}, "not a rule-evolution run (format " + std::string(kRunFormat) + ")");
-  RuleEvolutionConfig c;
-  for (const auto& f : j.at("bodies")) c.bodyFiles.push_back(f.get<std::string>());
-  if (const auto s = j.at("random_bodies").get<std::string>(); !s.empty()) c.randomBodies = parseRandomBodies(s, file);
-  for (const auto& f : j.at("test_bodies")) c.testBodyFiles.push_back(f.get<std::string>());
-  if (const auto s = j.at("random_test_bodies").get<std::string>(); !s.empty())
-    c.randomTestBodies = parseRandomBodies(s, file);
-  c.hidden = j.at("hidden").get<int>();
-  c.population = j.at("population").get<unsigned>();
-  c.generations = j.at("generations").get<unsigned>();
-  c.seed = j.at("seed").get<unsigned>();
-  c.evaluationTime = j.at("eval_time_s").get<double>();
-  c.sigma = j.at("sigma").get<double>();
-  c.aggregate = parseRuleAggregate(j.at("aggregate").get<std::string>(), file);
-  if (const auto s = j.at("from").get<std::string>(); !s.empty()) c.from = s;
-  return c;
-}
-
 std::string checksum(const std::string& text) {
   std::uint64_t h = 1469598103934665603ull;
   for (unsigned char ch : text) h = (h ^ ch) * 1099511628211ull;
@@ -296,13 +189,6 @@ bool ownRunFile(const std::string& name) {
 }
 
 }  // namespace
-
-nlohmann::json ruleRunJson(const RuleEvolutionConfig& config) {
-  return configJson(config);
-}
-RuleEvolutionConfig ruleRunConfig(const nlohmann::json& run, const std::string& file) {
-  return configOf(run, file);
-}
 
 struct RuleEvolution::State {
   fs::path folder;
@@ -442,7 +328,7 @@ RuleEvolution RuleEvolution::create(const fs::path& folder, const RuleEvolutionC
   fs::create_directories(folder / "bodies");
   for (const auto& b : *state->training) writeFileAtomically(folder / "bodies" / (b.name + ".xml"), b.xml);
   for (const auto& b : state->test) writeFileAtomically(folder / "bodies" / (b.name + ".xml"), b.xml);
-  nlohmann::json run = configJson(config);
+  nlohmann::json run = ruleRunJson(config);
   run["training"] = bodiesJson(*state->training);
   run["testing"] = bodiesJson(state->test);
   run["parameters"] = ModuleRule::parameterCount(config.hidden);
@@ -535,9 +421,9 @@ RuleEvolution RuleEvolution::resume(const fs::path& folder, unsigned workers,
   auto state = std::make_unique<State>();
   state->folder = folder;
   state->lock = std::make_unique<FolderLock>(folder);
-  state->config = configOf(parseJson(readTextFile(runFile), runFile.string()), runFile.string());
+  state->config = ruleRunConfig(parseJson(readTextFile(runFile), runFile.string()), runFile.string());
   if (given) {
-    const nlohmann::json a = configJson(*given), b = configJson(state->config);
+    const nlohmann::json a = ruleRunJson(*given), b = ruleRunJson(state->config);
     for (const auto& [key, value] : b.items())
       if (key != "generations" && a.at(key) != value)
         throw Error(spelled("--resume", style) + " " + folder.string() + ": the run was made with " + key + " " +

@@ -433,9 +433,9 @@ TEST(EmulatedModulesCli, RefusesWhatTheModulesCannotDo) {
       {"simulate " + tripod + tree + " --emulate-modules --program firmware", "it does not take --program"},
       // A rule file that is not one is refused as it is without the firmware, naming it and its line.
       {"simulate " + tripod + tree + " --emulate-modules --gait-model rule:" + badRule.string(),
-       badRule.string() + ":1: this is a rule of version \"2\""},
+       badRule.string() + ":1: \"hormodular-rule 2\": this hormodular reads rules of version 1"},
       {"simulate " + tripod + tree + " --program firmware --gait-model rule:" + badRule.string(),
-       badRule.string() + ":1: this is a rule of version \"2\""},
+       badRule.string() + ":1: \"hormodular-rule 2\": this hormodular reads rules of version 1"},
       {"simulate " + tripod + tree + " --emulate-modules --imu-noise 5", "--imu-noise does not apply"},
       {"simulate " + tripod + tree + " --emulate-modules --time 3 --scenario " + lossy.string(),
        "lossy.txt:1: a loss event: with --emulate-modules the links are the modules' own wires"},
