@@ -120,6 +120,72 @@ void runMpiWorker(const std::function<pagmo::problem(unsigned id)>& problemFor) 
   MPI_Finalize();
 }
 
+namespace {
+
+void sendText(const std::string& text, int to, int tag) {
+  MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, to, tag, MPI_COMM_WORLD);
+}
+
+std::string receiveText(int from, int tag, MPI_Status& status) {
+  MPI_Probe(from, tag, MPI_COMM_WORLD, &status);
+  int count = 0;
+  MPI_Get_count(&status, MPI_CHAR, &count);
+  std::string text(static_cast<size_t>(std::max(count, 0)), '\0');
+  MPI_Recv(text.data(), count, MPI_CHAR, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return text;
+}
+
+}  // namespace
+
+int mpiRankCount() {
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  return size;
+}
+
+void mpiJsonTasks(const std::vector<nlohmann::json>& tasks,
+                  const std::function<void(size_t, const nlohmann::json&)>& done) {
+  const int size = mpiRankCount();
+  if (size < 2) throw Error("no MPI worker ranks to send the tasks to");
+  size_t sent = 0, received = 0;
+  const auto sendTo = [&](int worker) {
+    sendText(nlohmann::json{{"index", sent}, {"task", tasks[sent]}}.dump(), worker, kWorkTag);
+    ++sent;
+  };
+  for (int w = 1; w < size && sent < tasks.size(); ++w) sendTo(w);
+  while (received < tasks.size()) {
+    int ready = 0;
+    MPI_Status status;
+    while (!ready) {  // polled, so that rank 0 does not eat a core
+      MPI_Iprobe(MPI_ANY_SOURCE, kResultTag, MPI_COMM_WORLD, &ready, &status);
+      if (!ready) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    const auto message = nlohmann::json::parse(receiveText(status.MPI_SOURCE, kResultTag, status));
+    ++received;
+    if (sent < tasks.size()) sendTo(status.MPI_SOURCE);
+    if (message.contains("error"))
+      throw Error("MPI rank " + std::to_string(status.MPI_SOURCE) + ": " + message["error"].get<std::string>());
+    done(message.at("index").get<size_t>(), message.at("result"));
+  }
+}
+
+void runMpiJsonWorker(const std::function<nlohmann::json(const nlohmann::json&)>& work) {
+  for (;;) {
+    MPI_Status status;
+    const std::string text = receiveText(0, MPI_ANY_TAG, status);
+    if (status.MPI_TAG == kStopTag) break;
+    nlohmann::json reply;
+    try {
+      const auto message = nlohmann::json::parse(text);
+      reply = {{"index", message.at("index")}, {"result", work(message.at("task"))}};
+    } catch (const std::exception& e) {
+      reply = {{"index", nullptr}, {"error", e.what()}};
+    }
+    sendText(reply.dump(), 0, kResultTag);
+  }
+  MPI_Finalize();
+}
+
 #else
 
 bool mpiAvailable() {
@@ -138,6 +204,15 @@ void runMpiWorker(const pagmo::problem&) {
 }
 void runMpiWorker(const std::function<pagmo::problem(unsigned)>&) {
   throw Error("this build has no MPI");
+}
+int mpiRankCount() {
+  return 1;
+}
+void mpiJsonTasks(const std::vector<nlohmann::json>&, const std::function<void(size_t, const nlohmann::json&)>&) {
+  throw Error("this build has no MPI (install libopenmpi-dev)");
+}
+void runMpiJsonWorker(const std::function<nlohmann::json(const nlohmann::json&)>&) {
+  throw Error("this build has no MPI (install libopenmpi-dev)");
 }
 
 #endif

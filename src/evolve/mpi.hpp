@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <pagmo/bfe.hpp>
 #include <pagmo/problem.hpp>
 #include <utility>
@@ -32,6 +33,18 @@ void mpiAbort(int exitCode);
 // the problem a message names (made when first named, kept for the next).
 void runMpiWorker(const pagmo::problem& problem);
 void runMpiWorker(const std::function<pagmo::problem(unsigned id)>& problemFor);
+
+// The number of ranks (1 without worker ranks); MPI must be started.
+int mpiRankCount();
+// JSON tasks over the worker ranks (evolve-body's bodies, evolve-rule's (rule, body) pairs): rank 0
+// sends each task to the next free rank (dynamic scheduling, in the tasks' order) and hands every
+// result to done(index, result) as it comes back; a worker's failure is an Error naming its rank.
+// Needs worker ranks running runMpiJsonWorker().
+void mpiJsonTasks(const std::vector<nlohmann::json>& tasks,
+                  const std::function<void(size_t index, const nlohmann::json& result)>& done);
+// The loop of ranks 1..K-1 for mpiJsonTasks: each task's result is work(task) (its exception goes
+// back as the error), until rank 0's mpiStop(); then it finalises MPI.
+void runMpiJsonWorker(const std::function<nlohmann::json(const nlohmann::json& task)>& work);
 
 }  // namespace hormodular
 

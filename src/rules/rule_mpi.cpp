@@ -10,11 +10,8 @@
 #include <string>
 #include <thread>
 
+#include "evolve/mpi.hpp"
 #include "hormodular/error.hpp"
-
-#ifdef HORMODULAR_HAVE_MPI
-#include <mpi.h>
-#endif
 
 namespace hormodular {
 
@@ -67,22 +64,6 @@ double walkTask(const nlohmann::json& task, BodyCache& cache, std::string& ruleT
   return ruleSpeed(bodies[body], *rule, cache.seconds());
 }
 
-// The tags of evolve/mpi.cpp: its mpiStop() ends this worker loop too.
-constexpr int kWorkTag = 1, kResultTag = 2, kStopTag = 3;
-
-void sendText(const std::string& text, int to, int tag) {
-  MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, to, tag, MPI_COMM_WORLD);
-}
-
-std::string receiveText(int from, int tag, MPI_Status& status) {
-  MPI_Probe(from, tag, MPI_COMM_WORLD, &status);
-  int count = 0;
-  MPI_Get_count(&status, MPI_CHAR, &count);
-  std::string text(static_cast<size_t>(std::max(count, 0)), '\0');
-  MPI_Recv(text.data(), count, MPI_CHAR, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-  return text;
-}
-
 }  // namespace
 
 RuleWalker mpiRuleWalker(const RuleEvolutionConfig& config, unsigned workers) {
@@ -92,9 +73,7 @@ RuleWalker mpiRuleWalker(const RuleEvolutionConfig& config, unsigned workers) {
   return [runText, local, workers](const std::vector<ModuleRule>& rules, RuleBodySet set) {
     const auto& bodies = local->bodies(runText, set);
     std::vector<std::vector<double>> speeds(rules.size(), std::vector<double>(bodies.size()));
-    int size = 1;
-    MPI_Comm_size(MPI_COMM_WORLD, &size);
-    if (size < 2) {
+    if (mpiRankCount() < 2) {
       for (size_t r = 0; r < rules.size(); ++r) speeds[r] = ruleSpeeds(bodies, rules[r], local->seconds(), workers);
       return speeds;
     }
@@ -107,33 +86,17 @@ RuleWalker mpiRuleWalker(const RuleEvolutionConfig& config, unsigned workers) {
     std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
       return bodies[a].robot->moduleCount() > bodies[b].robot->moduleCount();
     });
-    const size_t tasks = rules.size() * bodies.size();
-    size_t sent = 0, received = 0;
-    const auto sendTo = [&](int worker) {
-      const size_t r = sent / bodies.size(), b = order[sent % bodies.size()];
-      const nlohmann::json task = {
-          {"index", sent}, {"run", runText}, {"set", setName(set)}, {"body", b}, {"rule", ruleTexts[r]}};
-      sendText(task.dump(), worker, kWorkTag);
-      ++sent;
-    };
-    for (int w = 1; w < size && sent < tasks; ++w) sendTo(w);
-    while (received < tasks) {
-      int ready = 0;
-      MPI_Status status;
-      while (!ready) {  // polled, so that rank 0 does not eat a core
-        MPI_Iprobe(MPI_ANY_SOURCE, kResultTag, MPI_COMM_WORLD, &ready, &status);
-        if (!ready) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-      }
-      const auto message = nlohmann::json::parse(receiveText(status.MPI_SOURCE, kResultTag, status));
-      ++received;
-      if (sent < tasks) sendTo(status.MPI_SOURCE);
-      if (message.contains("error"))
-        throw Error("MPI rank " + std::to_string(status.MPI_SOURCE) + ": " + message["error"].get<std::string>());
-      const auto index = message.at("index").get<size_t>();
-      const auto& speed = message.at("speed");  // JSON's numbers read back to the same bits; NaN is null
+    std::vector<nlohmann::json> tasks;
+    for (size_t t = 0; t < rules.size() * bodies.size(); ++t)
+      tasks.push_back({{"run", runText},
+                       {"set", setName(set)},
+                       {"body", order[t % bodies.size()]},
+                       {"rule", ruleTexts[t / bodies.size()]}});
+    mpiJsonTasks(tasks, [&](size_t index, const nlohmann::json& speed) {
+      // JSON's numbers read back to the same bits; NaN is null
       speeds.at(index / bodies.size()).at(order.at(index % bodies.size())) =
           speed.is_null() ? std::numeric_limits<double>::quiet_NaN() : speed.get<double>();
-    }
+    });
     return speeds;
   };
 }
@@ -142,20 +105,7 @@ void runRuleMpiWorker() {
   BodyCache cache;
   std::string ruleText;
   std::optional<ModuleRule> rule;
-  for (;;) {
-    MPI_Status status;
-    const std::string text = receiveText(0, MPI_ANY_TAG, status);
-    if (status.MPI_TAG == kStopTag) break;
-    nlohmann::json reply;
-    try {
-      const auto task = nlohmann::json::parse(text);
-      reply = {{"index", task.at("index")}, {"speed", walkTask(task, cache, ruleText, rule)}};
-    } catch (const std::exception& e) {
-      reply = {{"index", nullptr}, {"error", e.what()}};
-    }
-    sendText(reply.dump(), 0, kResultTag);
-  }
-  MPI_Finalize();
+  runMpiJsonWorker([&](const nlohmann::json& task) -> nlohmann::json { return walkTask(task, cache, ruleText, rule); });
 }
 
 #else
