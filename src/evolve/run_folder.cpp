@@ -348,9 +348,27 @@ void writeCheckpoint(const fs::path& folder, const Checkpoint& c) {
                                r.worst, r.elapsed, r.median});
     archive << c.generation << c.elapsed << rows << c.algorithm << c.population;
   }
-  const std::string body = payload.str();
-  writeFileAtomically(folder / kCheckpointFile, std::string(kCheckpointMagic) + " " + std::to_string(body.size()) +
-                                                    " " + fnv1a(body) + "\n" + body);
+  writeFramedFile(folder / kCheckpointFile, kCheckpointMagic, payload.str());
+}
+
+void writeFramedFile(const fs::path& file, const std::string& magic, const std::string& payload) {
+  writeFileAtomically(file, magic + " " + std::to_string(payload.size()) + " " + fnv1a(payload) + "\n" + payload);
+}
+
+std::string readFramedFile(const fs::path& file, const std::vector<std::string>& magics, const std::string& what,
+                           std::string* magic) {
+  const std::string text = readFileBytes(file);
+  const size_t newline = text.find('\n');
+  std::istringstream header(text.substr(0, newline == std::string::npos ? 0 : newline));
+  std::string found, hash;
+  size_t size = 0;
+  header >> found >> size >> hash;
+  const std::string body = newline == std::string::npos ? "" : text.substr(newline + 1);
+  if (std::find(magics.begin(), magics.end(), found) == magics.end()) throw Error({file.string(), 1}, "not " + what);
+  if (body.size() != size || fnv1a(body) != hash)
+    throw Error({file.string(), 0}, "the checkpoint is torn or corrupt (size or checksum does not match)");
+  if (magic) *magic = found;
+  return body;
 }
 
 Checkpoint readCheckpoint(const fs::path& folder) {
@@ -359,18 +377,10 @@ Checkpoint readCheckpoint(const fs::path& folder) {
     throw Error({file.string(), 0},
                 "no checkpoint: the run stopped before its first generation was evaluated "
                 "(start again with --force)");
-  const std::string text = readFileBytes(file);
-  const size_t newline = text.find('\n');
-  std::istringstream header(text.substr(0, newline == std::string::npos ? 0 : newline));
-  std::string magic, hash;
-  size_t size = 0;
-  header >> magic >> size >> hash;
-  const std::string body = newline == std::string::npos ? "" : text.substr(newline + 1);
-  if (magic != kCheckpointMagic && magic != kCheckpointMagicWithoutMedians)
-    throw Error({file.string(), 1}, "not a hormodular checkpoint");
+  std::string magic;
+  const std::string body =
+      readFramedFile(file, {kCheckpointMagic, kCheckpointMagicWithoutMedians}, "a hormodular checkpoint", &magic);
   const std::size_t columns = magic == kCheckpointMagic ? 7 : 6;
-  if (body.size() != size || fnv1a(body) != hash)
-    throw Error({file.string(), 0}, "the checkpoint is torn or corrupt (size or checksum does not match)");
   Checkpoint c;
   try {
     std::istringstream in(body, std::ios::binary);

@@ -55,6 +55,13 @@ struct Checkpoint {
   pagmo::population population;
 };
 void writeCheckpoint(const std::filesystem::path& folder, const Checkpoint& checkpoint);
+// A checkpoint file's frame (evolve's and evolve-rule's): a text line "MAGIC SIZE CHECKSUM" (FNV-1a
+// of the payload), then the payload; written atomically.
+void writeFramedFile(const std::filesystem::path& file, const std::string& magic, const std::string& payload);
+// The payload of a framed file and, in *magic, which of `magics` it has; an Error naming the file
+// for another magic ("not `what`") or a torn or corrupt payload.
+std::string readFramedFile(const std::filesystem::path& file, const std::vector<std::string>& magics,
+                           const std::string& what, std::string* magic = nullptr);
 // An Error naming the file for a missing, torn, corrupt or foreign checkpoint.
 Checkpoint readCheckpoint(const std::filesystem::path& folder);
 // run.json, robot.xml, settings.json and the checkpoint must describe the same run: an edited or

@@ -19,6 +19,7 @@
 #include <sstream>
 #include <thread>
 
+#include "evolve/run_folder.hpp"
 #include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/error.hpp"
 #include "hormodular/evolve/evolution.hpp"
@@ -38,8 +39,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kRunFile = "run.json";
-constexpr const char* kCheckpointFile = "checkpoint.bin";
 constexpr const char* kCheckpointMagic = "hormodular-rule-checkpoint-1";
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
@@ -175,12 +174,6 @@ nlohmann::json bodiesJson(const std::vector<RuleBody>& bodies) {
   nlohmann::json list = nlohmann::json::array();
   for (const auto& b : bodies) list.push_back({{"name", b.name}, {"modules", b.robot->moduleCount()}});
   return list;
-}
-
-std::string checksum(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char ch : text) h = (h ^ ch) * 1099511628211ull;
-  return std::to_string(h);
 }
 
 bool ownRunFile(const std::string& name) {
@@ -366,23 +359,12 @@ void RuleEvolution::State::writeCheckpoint() const {
                                      r.mean, r.worst, r.median, r.testMean, r.testMedian, r.elapsed});
     ar << generation << evaluations << xs << fits << bestX << bestF << records << algorithm;
   }
-  const std::string bytes = payload.str();
-  writeFileAtomically(folder / kCheckpointFile, std::string(kCheckpointMagic) + " " + std::to_string(bytes.size()) +
-                                                    " " + checksum(bytes) + "\n" + bytes);
+  writeFramedFile(folder / kCheckpointFile, kCheckpointMagic, payload.str());
 }
 
 void RuleEvolution::State::readCheckpoint() {
   const fs::path file = folder / kCheckpointFile;
-  const std::string text = readFileBytes(file);
-  const auto newline = text.find('\n');
-  std::istringstream header(text.substr(0, newline == std::string::npos ? 0 : newline));
-  std::string magic, hash;
-  size_t size = 0;
-  header >> magic >> size >> hash;
-  if (magic != kCheckpointMagic) throw Error({file.string(), 1}, "not a rule-evolution checkpoint");
-  const std::string bytes = text.substr(newline + 1);
-  if (bytes.size() != size || checksum(bytes) != hash)
-    throw Error({file.string(), 0}, "the checkpoint is torn or damaged (its size or checksum does not match)");
+  const std::string bytes = readFramedFile(file, {kCheckpointMagic}, "a rule-evolution checkpoint");
   std::istringstream in(bytes);
   boost::archive::binary_iarchive ar(in);
   std::vector<double> records;
