@@ -19,6 +19,7 @@
 #include <sstream>
 #include <thread>
 
+#include "evolve/for_each_index.hpp"
 #include "evolve/run_folder.hpp"
 #include "hormodular/cad/module_catalogue.hpp"
 #include "hormodular/error.hpp"
@@ -43,29 +44,6 @@ constexpr const char* kCheckpointMagic = "hormodular-rule-checkpoint-1";
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-void forEach(size_t count, unsigned workers, const std::function<void(size_t)>& work, const std::atomic<bool>* stop) {
-  std::atomic<size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failureLock;
-  auto loop = [&] {
-    for (size_t i = next++; i < count && !(stop && *stop); i = next++) {
-      try {
-        work(i);
-      } catch (...) {
-        const std::lock_guard lock(failureLock);
-        if (!failure) failure = std::current_exception();
-      }
-    }
-  };
-  const unsigned threads = std::max(1u, std::min<unsigned>(workers, static_cast<unsigned>(count)));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(loop);
-  loop();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
-  if (stop && *stop) throw Error("stopped before every body was walked");
 }
 
 std::shared_ptr<SimulationPool> poolOf(const RobotPtr& robot) {
@@ -108,8 +86,8 @@ double ruleSpeed(const RuleBody& body, const ModuleRule& rule, double seconds) {
 std::vector<double> ruleSpeeds(const std::vector<RuleBody>& bodies, const ModuleRule& rule, double seconds,
                                unsigned workers, const std::atomic<bool>* stop) {
   std::vector<double> speeds(bodies.size());
-  forEach(
-      bodies.size(), workers, [&](size_t i) { speeds[i] = ruleSpeed(bodies[i], rule, seconds); }, stop);
+  forEachIndex(
+      bodies.size(), workers, [&] { return [&](size_t i) { speeds[i] = ruleSpeed(bodies[i], rule, seconds); }; }, stop);
   return speeds;
 }
 
