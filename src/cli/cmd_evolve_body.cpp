@@ -66,15 +66,6 @@ bodies::BodyEvolutionConfig newRunConfig(EvolveBodyArgs& a) {
   return c;
 }
 
-void refuseOptionsOnResume(const EvolveBodyArgs& a, CLI::App* sub) {
-  for (const CLI::Option* option : sub->get_options())
-    if (option->count() > 0 && option->get_name() != "--resume" && option->get_name() != "--workers" &&
-        option->get_name() != "--no-plot" && option->get_name() != "--mpi")
-      throw Error(option->get_name() + ": the run in " + a.resume +
-                  " keeps what it was started with (run.json); --resume continues it as it is: drop " +
-                  option->get_name());
-}
-
 void reportBest(const bodies::BodyEvolution& run) {
   const auto best = run.best();
   if (!best) {
@@ -97,7 +88,7 @@ void runEvolveBody(EvolveBodyArgs& a, CLI::App* sub) {
   try {
     if (a.out.empty() == a.resume.empty()) throw Error("give --out DIR for a new run, or --resume DIR (one of them)");
     if (!a.resume.empty())
-      refuseOptionsOnResume(a, sub);
+      refuseOptionsOnResume(sub, a.resume, {"--workers", "--no-plot", "--mpi"});
     else
       config = newRunConfig(a);
   } catch (const std::exception& e) {

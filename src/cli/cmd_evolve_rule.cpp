@@ -40,15 +40,6 @@ RuleEvolutionConfig newRunConfig(const EvolveRuleArgs& a) {
   return c;
 }
 
-void refuseOptionsOnResume(const EvolveRuleArgs& a, CLI::App* sub) {
-  for (const CLI::Option* option : sub->get_options())
-    if (option->count() > 0 && option->get_name() != "--resume" && option->get_name() != "--workers" &&
-        option->get_name() != "--no-plot" && option->get_name() != "--generations" && option->get_name() != "--mpi")
-      throw Error(option->get_name() + ": the run in " + a.resume +
-                  " keeps what it was started with (run.json); --resume continues it as it is (more " +
-                  "--generations allowed): drop " + option->get_name());
-}
-
 void printGeneration(const RuleEvolution& run, const RuleGenerationRecord& r, double runStart) {
   const unsigned total = run.config().generations;
   const double perGeneration = (r.elapsed - runStart) / std::max(1u, r.generation - (run.generation() - r.generation));
@@ -69,7 +60,8 @@ void runEvolveRule(EvolveRuleArgs& a, CLI::App* sub) {
   try {
     if (a.out.empty() == a.resume.empty()) throw Error("give --out DIR for a new run, or --resume DIR (one of them)");
     if (!a.resume.empty())
-      refuseOptionsOnResume(a, sub);
+      refuseOptionsOnResume(sub, a.resume, {"--workers", "--no-plot", "--generations", "--mpi"},
+                            " (more --generations allowed)");
     else
       config = newRunConfig(a);
   } catch (const std::exception& e) {

@@ -4,12 +4,14 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <functional>
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "cli/cli_main.hpp"
 #include "evolve/mpi.hpp"
@@ -18,6 +20,20 @@
 namespace hormodular::cli {
 
 // "1h02m03s", "4m05s", "6s"; "?" for a time not known.
+// A resumed run keeps what run.json says: any option given but `allowed` (and --resume) is an Error
+// naming it; `allowedText` says what a resume may still change (" (more --generations allowed)").
+inline void refuseOptionsOnResume(CLI::App* sub, const std::string& folder, const std::vector<std::string>& allowed,
+                                  const std::string& allowedText = "") {
+  for (const CLI::Option* option : sub->get_options()) {
+    const std::string& name = option->get_name();
+    if (option->count() == 0 || name == "--resume" || std::find(allowed.begin(), allowed.end(), name) != allowed.end())
+      continue;
+    throw Error(name + ": the run in " + folder +
+                " keeps what it was started with (run.json); --resume continues it as it is" + allowedText + ": drop " +
+                name);
+  }
+}
+
 inline std::string durationText(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "?";
   const long s = std::lround(seconds);
