@@ -44,7 +44,8 @@ target_compile_definitions(plugin_tests PRIVATE HORMODULAR_TEST_PLUGIN="$<TARGET
 add_dependencies(plugin_tests hormodular hormodular_test_kinds_plugin hormodular_clashing_kinds_plugin)
 hormodular_test(file_tests util/files_test.cpp)
 hormodular_test(sim_tests sim/simulation_test.cpp sim/random_robot_sim_test.cpp sim/scale_test.cpp sim/module_test.cpp
-  sim/scenario_sim_test.cpp sim/terrain_test.cpp sim/contact_parameters_test.cpp)
+  sim/scenario_sim_test.cpp sim/terrain_test.cpp sim/contact_parameters_test.cpp
+  sim/task_measures_test.cpp)
 target_link_libraries(sim_tests PRIVATE PNG::PNG)
 add_dependencies(sim_tests hormodular)
 hormodular_test(hormone_tests hormones/protocol_test.cpp hormones/isolation_test.cpp hormones/evolved_gaits_test.cpp

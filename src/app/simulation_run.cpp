@@ -235,6 +235,15 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
   j["distance_m"] = distance;
   j["climb_m"] = outcome.result.climb ? nlohmann::json(*outcome.result.climb) : nlohmann::json();
   j["speed_cm_s"] = speedCm;
+  if (outcome.result.measures) {
+    const RunTaskMeasures m = taskMeasures(*outcome.result.measures);
+    const auto orNull = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); };
+    j["displacement_m"] = m.displacement;
+    j["heading_deg"] = m.headingDeg;
+    j["yaw_rate_deg_s"] = orNull(m.yawRateDegS);
+    j["energy_j"] = orNull(m.energy);
+    j["cost_of_transport"] = orNull(m.costOfTransport);
+  }
   if (run.fitness) {
     const FitnessMeasure& measure = run.fitness->definition();
     const auto score = run.fitness->score(outcome.result);

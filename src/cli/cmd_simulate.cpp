@@ -139,11 +139,27 @@ void printRunNumbers(const SimulateArgs& args, const PreparedRun& prepared, cons
            << result.climb.value_or(0) << " m\n";
   report << "  distance     " << std::setprecision(4) << distance << " m\n"
          << "  speed        " << std::setprecision(3) << speedCm << " cm/s\n";
+  if (result.measures) {
+    const RunTaskMeasures m = taskMeasures(*result.measures);
+    // Rounded to what is shown, so that a still robot turns 0.00°/s, not -0.00.
+    const auto shown = [](double value, int decimals) {
+      const double scale = std::pow(10.0, decimals);
+      const double rounded = std::round(value * scale) / scale;
+      return rounded == 0 ? 0.0 : rounded;
+    };
+    report << "  heading      " << std::setprecision(1) << shown(m.headingDeg, 1) << "° (the way the centre went)";
+    if (m.yawRateDegS) report << "; turned " << std::setprecision(2) << shown(*m.yawRateDegS, 2) << "°/s";
+    report << "\n";
+    if (m.energy)
+      report << "  energy       " << std::setprecision(2) << *m.energy << " J of servo work; cost of transport "
+             << std::setprecision(2) << *m.costOfTransport << "\n";
+  }
   if (prepared.fitness) {
     const FitnessMeasure& measure = prepared.fitness->definition();
     report << "  fitness      " << fitnessSpec(*prepared.fitness) << ": ";
     if (const auto score = prepared.fitness->score(result))
-      report << std::setprecision(3) << *score * measure.displayScale() << " " << measure.unit() << "\n";
+      report << std::setprecision(3) << *score * measure.displayScale()
+             << (measure.unit().empty() ? "" : " " + measure.unit()) << "\n";
     else
       report << "not measured\n";
   }

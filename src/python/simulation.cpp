@@ -92,6 +92,10 @@ class Stepper {
     out["angular_rate"] = rate;
     out["centre"] = py::make_tuple(centre[0], centre[1], centre[2]);
     out["distance"] = simulation_->distanceTravelled().value_or(0.0);
+    const RobotWork work = simulation_->work().value();
+    out["energy_j"] = work.energy;
+    out["mass_kg"] = work.mass;
+    out["turned_deg"] = work.yaw * 180.0 / std::numbers::pi;
     return out;
   }
 

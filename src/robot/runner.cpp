@@ -98,7 +98,7 @@ RunResult ControlLoop::result() const {
   result.climb = robot_.heightGained();
   if (result.distance && result.simulatedTime > 0) result.speed = *result.distance / result.simulatedTime;
   if (const auto centre = robot_.centreStartAndNow(); centre && result.simulatedTime > 0)
-    result.measures = RunMeasures{result.simulatedTime, (*centre)[0], (*centre)[1]};
+    result.measures = RunMeasures{result.simulatedTime, (*centre)[0], (*centre)[1], robot_.work()};
   return result;
 }
 

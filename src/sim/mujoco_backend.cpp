@@ -175,6 +175,39 @@ void MujocoSimulation::reset() {
   steps_ = 0;
   const auto c = centre();
   start_ = c;
+  energy_ = 0;
+  yaw_ = 0;
+  mass_ = 0;  // every body of a free part (the robot's, also those a scenario unbolts); not the ground's
+  const mjModel* m = current();
+  for (int body = 1; body < m->nbody; ++body) {
+    int part = body;
+    while (m->body_parentid[part] != 0) part = m->body_parentid[part];
+    if (m->body_dofnum[part] == 6) mass_ += m->body_mass[body];
+  }
+  // The axis whose heading is followed is the one farther from vertical, so that it stays defined
+  // while the root tilts as it walks.
+  const mjtNum* r = data_->xmat + 9 * model_->rootBody();  // world from body, row-major: column k is axis k
+  headingAxis_ = std::abs(r[6]) <= std::abs(r[7]) ? 0 : 1;
+  lastHeading_ = rootHeading();
+}
+
+double MujocoSimulation::rootHeading() const {
+  const mjtNum* r = data_->xmat + 9 * model_->rootBody();
+  return std::atan2(r[3 + headingAxis_], r[headingAxis_]);
+}
+
+void MujocoSimulation::measureStep() {
+  const auto& joints = model_->joints();
+  double power = 0;
+  for (size_t i = 0; i < joints.size(); ++i) power += std::abs(servoTorques_[i] * data_->qvel[joints[i].dof]);
+  energy_ += power * model_->settings().timestep;
+  const double heading = rootHeading();
+  yaw_ += std::remainder(heading - lastHeading_, 2 * std::numbers::pi);
+  lastHeading_ = heading;
+}
+
+std::optional<RobotWork> MujocoSimulation::work() const {
+  return RobotWork{energy_, mass_, yaw_};
 }
 
 int MujocoSimulation::jointCount() const {
@@ -220,6 +253,7 @@ void MujocoSimulation::step(long steps) {
       restore(beforeStep_);
       mj_step(m, data_);
     }
+    measureStep();
   }
   steps_ += steps;
   checkWarnings();

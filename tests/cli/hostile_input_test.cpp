@@ -993,8 +993,25 @@ TEST(HostileNumbers, FitnessAndPluginOptionsRefuseNumbersEmptyTwiceAndTheWrongCo
     for (const std::string value : {"nan", "inf", "0", "-1", "1e300"}) {
       const auto r = run(command + " --fitness " + value);
       EXPECT_EQ(r.exitCode, 1) << command << " " << value << "\n" << r.out;
-      EXPECT_EQ(r.out.rfind("error: --fitness: \"" + value + "\" is not a fitness measure (known: speed)", 0), 0u)
+      EXPECT_EQ(
+          r.out.rfind("error: --fitness: \"" + value +
+                          "\" is not a fitness measure (known: cost-of-transport, direction, speed, target or turn)",
+                      0),
+          0u)
           << r.out;
+      // The measures' numbers: the heading, the target's y, the turn's direction.
+      for (const auto& [spec, number] : std::vector<std::pair<std::string, std::string>>{
+               {"direction:", "the heading"}, {"target:1:", "the y"}, {"turn:", "the direction"}}) {
+        if (value == "0" || value == "-1") {  // in range for each (turn: either way, clockwise)
+          if (command != simulate) continue;  // a whole evolution run
+          const auto valid = run(command + " --fitness " + spec + value);
+          EXPECT_EQ(valid.exitCode, 0) << command << " " << spec << value << "\n" << valid.out;
+          continue;
+        }
+        const auto numbered = run(command + " --fitness " + spec + value);
+        EXPECT_EQ(numbered.exitCode, 1) << command << " " << spec << value << "\n" << numbered.out;
+        EXPECT_EQ(numbered.out.rfind("error: --fitness: " + number + " " + value, 0), 0u) << numbered.out;
+      }
     }
   for (const std::string value : {"nan", "inf", "0", "1e300"}) {
     const auto r = run("--plugin " + value + " " + simulate);

@@ -92,7 +92,9 @@ TEST(Plugin, ItsTerrainAndFitnessAreInTheHelpAndTheReport) {
 TEST(Plugin, BadFitnessAndTerrainSpecsAreRefusedNamingTheOption) {
   const std::string run = "simulate " + kTripod + " --time 1 ";
   const std::vector<std::pair<std::string, std::string>> cases{
-      {"--fitness walk", "--fitness: \"walk\" is not a fitness measure (known: heading or speed)"},
+      {"--fitness walk",
+       "--fitness: \"walk\" is not a fitness measure (known: cost-of-transport, direction, heading, speed, target or "
+       "turn)"},
       {"--fitness ''", "--fitness: the value is empty"},
       {"--fitness heading:nan", "--fitness: the heading nan is not a finite number"},
       {"--fitness heading:1e300", "--fitness: the heading 1e300 is out of range"},
@@ -111,7 +113,10 @@ TEST(Plugin, BadFitnessAndTerrainSpecsAreRefusedNamingTheOption) {
   }
   const auto r = runCli("evolve " + kTripod + " --out /tmp/never --fitness heading:90");
   EXPECT_EQ(r.exitCode, 1) << r.out;
-  EXPECT_NE(r.out.find("--fitness: \"heading\" is not a fitness measure (known: speed)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--fitness: \"heading\" is not a fitness measure (known: cost-of-transport, direction, "
+                       "speed, target or turn)"),
+            std::string::npos)
+      << r.out;
   EXPECT_FALSE(std::filesystem::exists("/tmp/never"));
 }
 

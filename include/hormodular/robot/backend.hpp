@@ -28,6 +28,15 @@ struct ModuleMotion {
   std::array<double, 3> angularRateDegS{0, 0, 0};
 };
 
+// What the robot spent and how it turned since the start (docs/tasks.md): the servos' mechanical
+// work Σ|τ·ω|·dt over every physics step (J), the robot's mass (kg), and the net turn of the root
+// module about the vertical, counterclockwise seen from above and unwrapped (rad: two turns are 4π).
+struct RobotWork {
+  double energy = 0;
+  double mass = 0;
+  double yaw = 0;
+};
+
 class RobotBackend {
  public:
   virtual ~RobotBackend() = default;
@@ -65,6 +74,8 @@ class RobotBackend {
   virtual std::optional<double> heightGained() const { return std::nullopt; }
   // Where the robot's centre started and where it is (m, world); nullopt when it cannot be measured.
   virtual std::optional<std::array<std::array<double, 3>, 2>> centreStartAndNow() const { return std::nullopt; }
+  // Energy, mass and turn since the start; nullopt when the backend cannot measure them.
+  virtual std::optional<RobotWork> work() const { return std::nullopt; }
   // Why distanceTravelled() is nullopt, for people.
   virtual std::string distanceUnavailableReason() const { return {}; }
 };

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "hormodular/registry.hpp"
+#include "hormodular/robot/backend.hpp"
 
 namespace hormodular {
 
@@ -22,7 +23,24 @@ struct RunResult;
 struct RunMeasures {
   double seconds = 0;                    // simulated
   std::array<double, 3> start{}, end{};  // the centre of mass at the start and the end, m (world)
+  std::optional<RobotWork> work;         // energy, mass, turn; nullopt where the backend cannot measure them
 };
+
+inline constexpr double kStandardGravity = 9.81;  // m/s², MuJoCo's default and the model's
+// Below this the cost of transport takes this distance: a robot that went nowhere has a large,
+// finite cost, so that optimisers can rank it.
+inline constexpr double kLeastTransportDistance = 0.001;  // m
+
+// Every measure of a run, whatever the fitness (simulate's report and --json, Python's results).
+struct RunTaskMeasures {
+  double headingDeg = 0;                  // the direction the centre went, from +x towards +y, (−180, 180]
+  std::array<double, 2> displacement{};   // m, the centre's end minus its start
+  std::optional<double> energy;           // J
+  std::optional<double> costOfTransport;  // energy / (m·g·distance)
+  std::optional<double> yawRateDegS;      // the root's net turn over the run, counterclockwise
+};
+RunTaskMeasures taskMeasures(const RunMeasures& run);
+double costOfTransport(const RunMeasures& run);  // NaN without the work
 
 class FitnessMeasure {
  public:
@@ -36,7 +54,8 @@ class FitnessMeasure {
   virtual std::string unit() const = 0;
   virtual double displayScale() const { return 1; }
   virtual bool lowerIsBetter() const { return false; }
-  // The run's score (SI units) with the spec's numbers.
+  // The run's score (SI units) with the spec's numbers; NaN when the run lacks what it needs (a
+  // cost of transport without the energy), which Fitness::score reports as not measured.
   virtual double score(const RunMeasures& run, const std::vector<double>& numbers) const = 0;
 };
 

@@ -60,6 +60,7 @@ class MujocoSimulation final : public RobotBackend {
   std::optional<std::array<std::array<double, 3>, 2>> centreStartAndNow() const override {
     return std::array<std::array<double, 3>, 2>{start_, centre()};
   }
+  std::optional<RobotWork> work() const override;
   std::vector<double> jointSpeeds() const;   // rad/s
   std::vector<double> jointTorques() const;  // N·m, what each servo applied in the last step
   const mjData_* data() const { return data_; }
@@ -79,6 +80,8 @@ class MujocoSimulation final : public RobotBackend {
 
  private:
   void applyServos();
+  void measureStep();          // adds one physics step's servo work and turn
+  double rootHeading() const;  // rad: where the root module's tracked axis points, seen from above
   void checkWarnings();
   bool ranOutOfRoom() const;
   void growCapacity();  // a model with 1.5 times the contacts; the state carries over
@@ -103,6 +106,11 @@ class MujocoSimulation final : public RobotBackend {
   SavedState beforeStep_;
   std::array<double, 3> start_{};
   long steps_ = 0;
+  double energy_ = 0;       // J since the start
+  double mass_ = 0;         // kg
+  double yaw_ = 0;          // rad since the start, unwrapped
+  double lastHeading_ = 0;  // rad, rootHeading() after the last step
+  int headingAxis_ = 0;     // the root body's axis (x or y) that lay flattest at the start
 };
 
 }  // namespace hormodular

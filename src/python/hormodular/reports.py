@@ -51,7 +51,9 @@ class ModuleStatus:
 
 @dataclass(frozen=True)
 class SimulationReport:
-    """A run's report: the numbers of ``hormodular simulate --json`` (all of them in ``report``),
+    """A run's report: the numbers of ``hormodular simulate --json`` (all of them in ``report``;
+    the task measures ``heading_deg``, ``yaw_rate_deg_s``, ``energy_j`` and ``cost_of_transport``
+    whatever the fitness, docs/tasks.md),
     the modules, and, when sampled, the trajectory (``time`` (N,), ``centre`` (N, 3) in m,
     ``joint_angles`` (N, modules) in degrees) and, with ``trace=True``, every hormone delivered
     (``hormones``, a structured array of :data:`HORMONE_DTYPE`)."""
@@ -76,6 +78,11 @@ class SimulationReport:
     transport: Optional[dict] = None
     phase_locking: Optional[dict] = None
     fitness: Optional[dict] = None
+    heading_deg: Optional[float] = None
+    yaw_rate_deg_s: Optional[float] = None
+    energy_j: Optional[float] = None
+    cost_of_transport: Optional[float] = None
+    displacement_m: Optional[tuple] = None
     wall_time_s: float = field(default=0.0, repr=False)
     cpu_time_s: float = field(default=0.0, repr=False)
     sim_seconds_per_cpu_second: float = field(default=0.0, repr=False)

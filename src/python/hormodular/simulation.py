@@ -14,7 +14,9 @@ class SimulationState:
     """A moment of a :class:`Simulation`, by module index: joint angles (degrees), velocities
     (deg/s) and torques (N·m), module poses ``(n, 7)`` (x y z in m, quaternion w x y z), the IMU's
     gravity direction ``(n, 3)`` and angular rate ``(n, 3)`` (deg/s) in each module's frame, the
-    robot's centre of mass (m) and its horizontal distance from the start (m)."""
+    robot's centre of mass (m) and its horizontal distance from the start (m), and since the
+    start the servos' mechanical work ``energy_j`` (the sum of |τ·ω|·dt over every step), the
+    robot's mass (kg) and the root module's net turn about the vertical (degrees, counterclockwise)."""
 
     time: float
     joint_angles: np.ndarray = field(repr=False)
@@ -25,6 +27,9 @@ class SimulationState:
     angular_rate: np.ndarray = field(repr=False)
     centre: tuple = ()
     distance: float = 0.0
+    energy_j: float = 0.0
+    mass_kg: float = 0.0
+    turned_deg: float = 0.0
 
 
 class Simulation:

@@ -1,0 +1,74 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Tasks from Python (issue 38): every run's measures whatever the fitness, the fitness measures by
+name, and the energy checked against an independent sum over Simulation.state."""
+import math
+import os
+
+import numpy as np
+import pytest
+
+import hormodular
+
+SOURCE = os.environ.get("HORMODULAR_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+TRIPOD = os.path.join(SOURCE, "robots", "multidof-7-tripod.xml")
+
+
+def test_the_energy_is_the_sum_of_torque_times_speed_over_the_state_within_one_percent():
+    sim = hormodular.Simulation(TRIPOD)
+    n = sim.modules
+    energy = 0.0
+    for k in range(int(round(3.0 / sim.dt))):
+        t = k * sim.dt
+        sim.set_targets([40 * math.sin(2 * math.pi * t + i * math.pi / 2) for i in range(n)])
+        sim.step(1)
+        state = sim.state
+        energy += float(np.sum(np.abs(state.joint_torques * np.radians(state.joint_velocities)))) * sim.dt
+    assert energy > 1.0
+    assert state.energy_j == pytest.approx(energy, rel=0.01)
+    assert 0.1 < state.mass_kg < 2.0
+
+
+def test_a_still_robot_spends_almost_no_energy():
+    sim = hormodular.Simulation(TRIPOD)
+    sim.set_targets([0] * sim.modules)
+    sim.step(int(round(5.0 / sim.dt)))
+    assert sim.state.energy_j < 0.01
+    assert abs(sim.state.turned_deg) < 0.1
+
+
+def test_every_run_reports_its_measures_whatever_the_fitness():
+    plain = hormodular.simulate(TRIPOD, time=4, sample_period=None)
+    assert plain.fitness is None
+    dx, dy = plain.displacement_m
+    assert math.hypot(dx, dy) == pytest.approx(plain.distance_m, rel=1e-9)
+    assert plain.heading_deg == pytest.approx(math.degrees(math.atan2(dy, dx)), abs=1e-9)
+    assert plain.energy_j > 0
+    assert plain.cost_of_transport > 0
+    assert plain.yaw_rate_deg_s is not None
+    cot = hormodular.simulate(TRIPOD, time=4, sample_period=None, fitness="cost-of-transport")
+    assert cot.fitness["score"] == pytest.approx(plain.cost_of_transport, rel=1e-12)
+    assert cot.fitness["unit"] == ""
+    along = hormodular.simulate(TRIPOD, time=4, sample_period=None, fitness=f"direction:{plain.heading_deg}")
+    assert along.fitness["score"] == pytest.approx(plain.speed_cm_s, rel=1e-9)
+    assert along.speed_cm_s == plain.speed_cm_s  # the fitness changes nothing of the run
+
+
+def test_the_registry_lists_the_measures_with_their_units():
+    measures = hormodular.fitness_measures()
+    assert set(measures) >= {"speed", "direction", "target", "turn", "cost-of-transport"}
+    form, help_text, unit, lower = measures["cost-of-transport"]
+    assert form == "cost-of-transport" and unit == "" and lower is True
+    assert measures["target"][0] == "target:X:Y"
+    assert measures["turn"][2] == "°/s"
+
+
+@pytest.mark.parametrize("spec, message", [
+    ("direction:nan", "the heading nan is not a finite number"),
+    ("target:1", "is not of the form target:X:Y"),
+    ("turn:2", "out of range"),
+    ("walk", "is not a fitness measure"),
+])
+def test_bad_fitness_names_are_errors_naming_the_argument(spec, message):
+    with pytest.raises(ValueError, match="fitness") as caught:
+        hormodular.simulate(TRIPOD, time=1, sample_period=None, fitness=spec)
+    assert message in str(caught.value)
