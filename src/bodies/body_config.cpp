@@ -116,29 +116,35 @@ void BodyEvolutionConfig::validate(const std::function<std::string(const std::st
   checkNumber(evaluationTime, evaluationTimeRule(), {}, named("--eval-time"));
   const auto model = gaitModels().get(gaitModel, named("--gait-model"));
   bounds.checkFits(*model);
+  if (fitness.definition().lowerIsBetter())
+    throw Error(named("--fitness") + ": " + fitnessSpec(fitness) +
+                " is lower-is-better, and body evolution keeps the bodies that score highest (give it to evolve, "
+                "or as one of evolve --objectives)");
 }
 
 nlohmann::json BodyEvolutionConfig::toJson() const {
-  return {{"format", "hormodular body evolution 1"},
-          {"algorithm", algorithm},
-          {"bodies", bodies},
-          {"population", population},
-          {"batch", batch},
-          {"crossover", crossover},
-          {"modules", {limits.minModules, limits.maxModules}},
-          {"max_depth", limits.maxDepth},
-          {"seed", seed},
-          {"from", startFiles},
-          {"from_xml", startBodies},
-          {"descriptors", descriptors},
-          {"inner_algorithm", innerAlgorithm},
-          {"inner_budget", innerBudget},
-          {"inner_population", innerPopulation},
-          {"eval_time", evaluationTime},
-          {"gait_model", gaitModel},
-          {"inheritance", lamarckian ? "lamarckian" : "none"},
-          {"bounds", bounds.toString()},
-          {"module", settings.module.name}};
+  nlohmann::json j = {{"format", "hormodular body evolution 1"},
+                      {"algorithm", algorithm},
+                      {"bodies", bodies},
+                      {"population", population},
+                      {"batch", batch},
+                      {"crossover", crossover},
+                      {"modules", {limits.minModules, limits.maxModules}},
+                      {"max_depth", limits.maxDepth},
+                      {"seed", seed},
+                      {"from", startFiles},
+                      {"from_xml", startBodies},
+                      {"descriptors", descriptors},
+                      {"inner_algorithm", innerAlgorithm},
+                      {"inner_budget", innerBudget},
+                      {"inner_population", innerPopulation},
+                      {"eval_time", evaluationTime},
+                      {"gait_model", gaitModel},
+                      {"inheritance", lamarckian ? "lamarckian" : "none"},
+                      {"bounds", bounds.toString()},
+                      {"module", settings.module.name}};
+  if (!fitness.isDefault()) j["fitness"] = fitnessSpec(fitness);  // run.json of a speed run as before issue 38
+  return j;
 }
 
 BodyEvolutionConfig BodyEvolutionConfig::fromJson(const nlohmann::json& j, const std::string& file) {
@@ -163,6 +169,8 @@ BodyEvolutionConfig BodyEvolutionConfig::fromJson(const nlohmann::json& j, const
     c.innerPopulation = j.at("inner_population").get<unsigned>();
     c.evaluationTime = j.at("eval_time").get<double>();
     c.gaitModel = j.at("gait_model").get<std::string>();
+    // Before issue 38 every body scored its speed.
+    if (j.contains("fitness")) c.fitness = parseFitness(j.at("fitness").get<std::string>(), "\"fitness\"");
     c.lamarckian = j.at("inheritance").get<std::string>() == "lamarckian";
     c.bounds = GenotypeBounds::parse(j.at("bounds").get<std::string>());
     c.settings = withModule(SimulationSettings{}, j.at("module").get<std::string>());

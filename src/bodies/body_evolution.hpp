@@ -19,6 +19,7 @@
 #include "hormodular/gait/genotype_bounds.hpp"
 #include "hormodular/numbers.hpp"
 #include "hormodular/registry.hpp"
+#include "hormodular/robot/fitness.hpp"
 #include "hormodular/sim/settings.hpp"
 #include "hormodular/topology/body_variation.hpp"
 
@@ -59,6 +60,7 @@ struct BodyEvolutionConfig {
   unsigned innerPopulation = 10;
   double evaluationTime = 10;
   std::string gaitModel = "cpg";
+  Fitness fitness;          // what a body's best gait scores (--fitness; higher is better)
   bool lamarckian = false;  // a child starts its inner search from its parent's gait where keys are shared
   GenotypeBounds bounds;
   SimulationSettings settings;

@@ -95,6 +95,7 @@ LearnedGait learnGait(const std::string& robotXml, const std::string& name, cons
   try {
     EvaluationSetup evaluation;
     evaluation.gaitModel = config.gaitModel;
+    evaluation.fitness = config.fitness;
     // Built once: every inner evaluation of this body shares its model (the problem's pools).
     pagmo::problem problem{GaitProblem(robotXml, name, config.settings, config.bounds, config.evaluationTime,
                                        Protocol::tree(), evaluation)};

@@ -86,6 +86,8 @@ nlohmann::json bodyReport(const fs::path& folder, int bestCount) {
                            {"bodies", bodies.size()},   {"bodies_planned", config.bodies},
                            {"failed", failed},          {"cpu_seconds", cpu},
                            {"build_seconds", build},    {"descriptors", config.descriptors}};
+  report["fitness"] = fitnessSpec(config.fitness);
+  report["unit"] = config.fitness.definition().unit();
   const auto batches = db.batches();
   report["elapsed_seconds"] = batches.empty() ? 0.0 : batches.back().elapsed;  // wall time, over resumes
   nlohmann::json best = nlohmann::json::array();
@@ -122,6 +124,7 @@ nlohmann::json bodyReport(const fs::path& folder, int bestCount) {
 
 std::string bodyReportText(const nlohmann::json& r) {
   std::ostringstream out;
+  const std::string unit = r.value("unit", "cm/s");
   out << "Body evolution in " << r["folder"].get<std::string>() << " (" << r["algorithm"].get<std::string>()
       << "): " << r["bodies"] << " of " << r["bodies_planned"] << " bodies evaluated, " << r["failed"] << " failed\n";
   const double cpu = r["cpu_seconds"].get<double>();
@@ -131,13 +134,13 @@ std::string bodyReportText(const nlohmann::json& r) {
   out << "\nBest bodies:\n";
   for (const auto& b : r["best"])
     out << "  " << std::left << std::setw(6) << b["name"].get<std::string>() << std::right << std::setw(8)
-        << fixed(b["score"].get<double>()) << " cm/s  " << std::setw(3) << b["modules"] << " modules  " << std::setw(2)
-        << b["limbs"] << " limbs  " << b["robot"].get<std::string>() << "  --gaits " << b["gaits"].get<std::string>()
-        << "\n";
+        << fixed(b["score"].get<double>()) << " " << unit << "  " << std::setw(3) << b["modules"] << " modules  "
+        << std::setw(2) << b["limbs"] << " limbs  " << b["robot"].get<std::string>() << "  --gaits "
+        << b["gaits"].get<std::string>() << "\n";
   const auto& archive = r["archive"];
   out << "\nMap (" << r["axes"][0]["name"].get<std::string>() << " x " << r["axes"][1]["name"].get<std::string>()
-      << "): " << archive["coverage"] << " cells filled, " << archive["cells_at_least_2_cm_s"]
-      << " at 2 cm/s or more, QD score " << fixed(archive["qd_score"].get<double>()) << "\n";
+      << "): " << archive["coverage"] << " cells filled, " << archive["cells_at_least_2_cm_s"] << " at 2 " << unit
+      << " or more, QD score " << fixed(archive["qd_score"].get<double>()) << "\n";
   std::map<std::pair<int, int>, double> cells;
   for (const auto& c : archive["cells"]) cells[{c["x"].get<int>(), c["y"].get<int>()}] = c["score"].get<double>();
   const int x0 = r["axes"][0]["low"], x1 = r["axes"][0]["high"], y0 = r["axes"][1]["low"], y1 = r["axes"][1]["high"];
@@ -156,8 +159,8 @@ std::string bodyReportText(const nlohmann::json& r) {
   out << "\nLineage of the best body (newest first):\n";
   for (const auto& b : r["lineage"]) {
     out << "  " << std::left << std::setw(6) << b["name"].get<std::string>() << std::right << std::setw(8)
-        << (b["score"].is_null() ? std::string("failed") : fixed(b["score"].get<double>())) << " cm/s  " << std::setw(3)
-        << b["modules"] << " modules  " << b["operation"].get<std::string>();
+        << (b["score"].is_null() ? std::string("failed") : fixed(b["score"].get<double>())) << " " << unit << "  "
+        << std::setw(3) << b["modules"] << " modules  " << b["operation"].get<std::string>();
     if (!b["other_parent"].is_null()) out << " with B" << b["other_parent"];
     out << "\n";
   }
@@ -218,8 +221,10 @@ void runBodyReport(const BodyReportRequest& request, std::ostream& out) {
       cells.push_back({c["x"].get<int>(), c["y"].get<int>(), c["score"].get<double>()});
     const auto& axes = report["axes"];
     plotHeatmap(cells, {axes[0]["low"].get<int>(), axes[0]["high"].get<int>()},
-                {axes[1]["low"].get<int>(), axes[1]["high"].get<int>()}, "Bodies: the best speed per cell",
-                axes[0]["name"].get<std::string>(), axes[1]["name"].get<std::string>(), "cm/s", temporary / "map.png");
+                {axes[1]["low"].get<int>(), axes[1]["high"].get<int>()},
+                "Bodies: the best " + report["fitness"].get<std::string>() + " per cell",
+                axes[0]["name"].get<std::string>(), axes[1]["name"].get<std::string>(),
+                report["unit"].get<std::string>(), temporary / "map.png");
   } catch (const Error& e) {
     std::cerr << "note: no map.png: " << e.what() << "\n";
   }

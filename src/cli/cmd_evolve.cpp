@@ -46,14 +46,15 @@ struct EvolveArgs {
 
 class Progress {
  public:
-  explicit Progress(unsigned generations) : generations_(generations), tty_(::isatty(2)) {}
+  Progress(unsigned generations, std::string unit)
+      : generations_(generations), unit_(unit.empty() ? "" : " " + unit), tty_(::isatty(2)) {}
   void operator()(const GenerationRecord& r) {
     const double rate = r.elapsed > 0 ? static_cast<double>(r.evaluations) / r.elapsed : 0;
     const double perGeneration = r.generation > 0 ? r.elapsed / r.generation : r.elapsed;
     std::ostringstream line;
     line << std::fixed << "generation " << r.generation << "/" << generations_ << "  best " << std::setprecision(2)
-         << r.best << " cm/s  mean " << r.mean << " cm/s  " << std::setprecision(1) << rate << " evaluations/s  ETA "
-         << durationText(perGeneration * (generations_ - r.generation));
+         << r.best << unit_ << "  mean " << r.mean << unit_ << "  " << std::setprecision(1) << rate
+         << " evaluations/s  ETA " << durationText(perGeneration * (generations_ - r.generation));
     if (tty_)
       std::cerr << "\r\033[K" << line.str() << std::flush;
     else
@@ -63,6 +64,7 @@ class Progress {
 
  private:
   unsigned generations_;
+  std::string unit_;  // " cm/s"
   bool tty_;
 };
 
@@ -87,9 +89,13 @@ pagmo::bfe makeEvaluator(const EvolveArgs& args) {
 // Names only the files really written.
 void report(const EvolutionRun& run, const std::vector<std::string>& pictures) {
   const auto& log = run.log();
-  std::cout << std::fixed << std::setprecision(2) << "\nbest speed " << 100 * run.bestSpeed() << " cm/s after "
-            << run.generation() << " generations (generation 0 best: " << log.front().best << " cm/s), "
-            << log.back().evaluations << " evaluations, wall time " << durationText(log.back().elapsed) << "\n"
+  const Fitness& fitness = run.config().evaluation.fitness;
+  const FitnessMeasure& measure = fitness.definition();
+  const std::string unit = measure.unit().empty() ? "" : " " + measure.unit();
+  std::cout << std::fixed << std::setprecision(2) << "\nbest " << (fitness.isDefault() ? "speed" : fitnessSpec(fitness))
+            << " " << measure.displayScale() * run.bestSpeed() << unit << " after " << run.generation()
+            << " generations (generation 0 best: " << log.front().best << unit << "), " << log.back().evaluations
+            << " evaluations, wall time " << durationText(log.back().elapsed) << "\n"
             << "run folder " << run.folder().string() << ":";
   std::string separator = " ";
   for (const auto& file : run.outputs()) {
@@ -183,7 +189,7 @@ void evolve(EvolveArgs& args) {
       checkRunFolderFree(request);
       run.emplace(EvolutionRun::create(request.out, request.robot, c, request.force, evaluator));
     }
-    Progress progress(run->config().generations);
+    Progress progress(run->config().generations, run->config().evaluation.fitness.definition().unit());
     if (!resuming) progress(run->log().back());  // generation 0
     run->run([&](const GenerationRecord& r) { progress(r); });
     const auto pictures = writePictures(*run, !args.noVideo);

@@ -14,6 +14,7 @@
 #include "cli/commands.hpp"
 #include "cli/evolve_cli.hpp"
 #include "cli/number_option.hpp"
+#include "cli/run_options.hpp"
 #include "evolve/mpi.hpp"
 #include "hormodular/evolve/algorithms.hpp"
 #include "hormodular/evolve/evolution.hpp"
@@ -27,7 +28,7 @@ namespace {
 
 struct EvolveBodyArgs {
   bodies::BodyEvolutionConfig config;
-  std::string out, resume, modules = "2:12", inheritance = "none", descriptors = "modules,limbs", module;
+  std::string out, resume, modules = "2:12", inheritance = "none", descriptors = "modules,limbs", module, fitness;
   std::vector<std::string> from;
   unsigned workers = std::max(1u, std::thread::hardware_concurrency());
   bool noPlot = false;
@@ -60,6 +61,7 @@ bodies::BodyEvolutionConfig newRunConfig(EvolveBodyArgs& a) {
   if (!lamarckian) throw Error("--inheritance: " + a.inheritance + " is not one of " + bodies::kInheritanceWords);
   c.lamarckian = *lamarckian;
   c.descriptors = splitSpec(a.descriptors, ',');
+  if (!a.fitness.empty()) c.fitness = parseFitness(a.fitness, "--fitness");
   if (!a.module.empty()) c.settings = withModule(c.settings, a.module);
   for (const auto& file : a.from) bodies::addStartBody(c, file);
   c.validate();
@@ -74,11 +76,15 @@ void reportBest(const bodies::BodyEvolution& run) {
     return;
   }
   const auto file = bodies::bodyFile(run.folder(), best->id).string();
-  std::cout << "best body: " << file << "  " << std::fixed << std::setprecision(2) << best->score << " cm/s, "
+  const FitnessMeasure& measure = run.config().fitness.definition();
+  std::cout << "best body: " << file << "  " << std::fixed << std::setprecision(2) << best->score << " "
+            << measure.unit()
+            << (run.config().fitness.isDefault() ? "" : " (" + fitnessSpec(run.config().fitness) + ")") << ", "
             << best->modules << " modules\n"
             << "walk it:   hormodular simulate " << file << " --gaits "
             << bodies::bodyGaitFolder(run.folder(), best->id).string() << " --gait-model " << run.config().gaitModel
-            << " --time " << formatNumber(run.config().evaluationTime) << "\n";
+            << " --time " << formatNumber(run.config().evaluationTime)
+            << (run.config().fitness.isDefault() ? "" : " --fitness " + fitnessSpec(run.config().fitness)) << "\n";
 }
 
 void runEvolveBody(EvolveBodyArgs& a, CLI::App* sub) {
@@ -153,6 +159,8 @@ void registerEvolveBodyCommand(CLI::App& app) {
   addNumberOption(sub, "--eval-time", c.evaluationTime, evaluationTimeRule(),
                   "Simulated seconds of each gait evaluation" + byDefault(c.evaluationTime));
   sub->add_option("--gait-model", c.gaitModel, "Gait model evolved for every body (default cpg)");
+  sub->add_option("--fitness", a->fitness,
+                  "What a body's gait scores, higher is better (default speed): " + fitnessHelp());
   sub->add_option(
       "--inheritance", a->inheritance,
       "none (the default), or lamarckian: a child's gait search starts from its parent's gait where their keys agree");

@@ -3,6 +3,8 @@
 
 #include <pagmo/algorithms/bee_colony.hpp>
 #include <pagmo/algorithms/cmaes.hpp>
+#include <pagmo/algorithms/moead.hpp>
+#include <pagmo/algorithms/nsga2.hpp>
 #include <pagmo/algorithms/pso_gen.hpp>
 #include <pagmo/algorithms/sade.hpp>
 
@@ -74,10 +76,48 @@ class BeeColony final : public EvolutionAlgorithm {
   }
 };
 
+// Several objectives (evolve --objectives): the non-dominated sorting genetic algorithm.
+class Nsga2 final : public EvolutionAlgorithm {
+ public:
+  std::string name() const override { return "nsga2"; }
+  std::string help() const override {
+    return "NSGA-II for several objectives (pagmo's nsga2, crossover 0.95, mutation 0.01; the default of "
+           "--objectives)";
+  }
+  unsigned minimumPopulation() const override { return 8; }
+  bool multiObjective() const override { return true; }
+  std::string populationProblem(unsigned population) const override {
+    return population % 4 == 0 ? "" : "nsga2 needs a population that is a multiple of 4";
+  }
+  pagmo::algorithm make(unsigned seed, const pagmo::bfe& evaluator) const override {
+    pagmo::nsga2 nsga2(1, 0.95, 10., 0.01, 50., seed);
+    nsga2.set_bfe(evaluator);
+    return pagmo::algorithm(nsga2);
+  }
+  void attachEvaluator(pagmo::algorithm& algorithm, const pagmo::bfe& evaluator) const override {
+    if (auto* nsga2 = algorithm.extract<pagmo::nsga2>()) nsga2->set_bfe(evaluator);
+  }
+};
+
+// Several objectives by decomposition (pagmo's moead: grid weights, Tchebycheff, 8 neighbours).
+class Moead final : public EvolutionAlgorithm {
+ public:
+  std::string name() const override { return "moead"; }
+  std::string help() const override {
+    return "MOEA/D for several objectives (pagmo's moead: grid weights, Tchebycheff, 8 neighbours)";
+  }
+  unsigned minimumPopulation() const override { return 9; }
+  bool multiObjective() const override { return true; }
+  pagmo::algorithm make(unsigned seed, const pagmo::bfe&) const override {
+    return pagmo::algorithm(pagmo::moead(1, "grid", "tchebycheff", 8, 1., 0.5, 20., 0.9, 2, true, seed));
+  }
+};
+
 EvolutionAlgorithmRegistry& registry() {
   static EvolutionAlgorithmRegistry algorithms(
-      "evolution algorithm", {std::make_shared<De>(), std::make_shared<Sade>(), std::make_shared<Cmaes>(),
-                              std::make_shared<PsoGen>(), std::make_shared<BeeColony>()});
+      "evolution algorithm",
+      {std::make_shared<De>(), std::make_shared<Sade>(), std::make_shared<Cmaes>(), std::make_shared<PsoGen>(),
+       std::make_shared<BeeColony>(), std::make_shared<Nsga2>(), std::make_shared<Moead>()});
   return algorithms;
 }
 

@@ -44,16 +44,54 @@ bool parseAggregate(const std::string& text, std::size_t terrains, const std::st
 }
 
 void validateEvolutionConfig(const EvolutionConfig& c) {
-  const unsigned minimum = evolutionAlgorithms().get(c.algorithm)->minimumPopulation();
+  const auto algorithm = evolutionAlgorithms().get(c.algorithm);
+  const unsigned minimum = algorithm->minimumPopulation();
   if (c.population < minimum)
     throw Error("a population of " + std::to_string(c.population) + " is too small for " + c.algorithm +
                 " (needs at least " + std::to_string(minimum) + ")");
+  if (const std::string problem = algorithm->populationProblem(c.population); !problem.empty())
+    throw Error("a population of " + std::to_string(c.population) + ": " + problem);
+  validateObjectives(c.evaluation.objectives);
+  if (algorithm->multiObjective() && c.evaluation.objectives.empty())
+    throw Error(c.algorithm + " is an algorithm of several objectives: give them with --objectives");
+  if (!algorithm->multiObjective() && !c.evaluation.objectives.empty())
+    throw Error(c.algorithm + " optimises one objective: give --objectives an algorithm of several (" +
+                namesInWords(multiObjectiveAlgorithms()) + ")");
   checkNumber(c.population, populationRule(), {}, "the population");
   checkNumber(c.generations, generationsRule(), {}, "the number of generations");
   checkNumber(c.evaluationTime, evaluationTimeRule(), {}, "the evaluation time");
   c.bounds.validate();
   c.bounds.checkFits(*gaitModels().get(c.evaluation.gaitModel, "the gait model"));
   c.settings.validate();
+}
+
+void validateObjectives(const std::vector<Fitness>& objectives, const std::string& option) {
+  if (objectives.empty()) return;
+  if (objectives.size() < 2)
+    throw Error(option + ": one objective is a --fitness; give two or more, e.g. speed,cost-of-transport");
+  for (size_t i = 0; i < objectives.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (objectives[i] == objectives[j]) throw Error(option + ": " + fitnessSpec(objectives[i]) + " is given twice");
+}
+
+std::vector<Fitness> parseObjectives(const std::string& text, const std::string& option) {
+  std::vector<Fitness> objectives;
+  for (const std::string& spec : splitSpec(text, ',')) objectives.push_back(parseFitness(spec, option));
+  validateObjectives(objectives, option);
+  return objectives;
+}
+
+std::string objectivesSpec(const std::vector<Fitness>& objectives) {
+  std::string text;
+  for (const Fitness& f : objectives) text += (text.empty() ? "" : ",") + fitnessSpec(f);
+  return text;
+}
+
+std::vector<std::string> multiObjectiveAlgorithms() {
+  std::vector<std::string> names;
+  for (const auto& a : evolutionAlgorithms().entries())
+    if (a->multiObjective()) names.push_back(a->name());
+  return names;
 }
 
 struct EvolutionRun::RunState {
@@ -79,16 +117,17 @@ struct EvolutionRun::RunState {
     r.evaluations = population.get_problem().get_fevals();
     const auto f = population.get_f();
     double sum = 0;
-    r.best = -1e300;
-    r.worst = 1e300;
     std::vector<double> speeds;
     for (const auto& v : f) {
       const double speed = displayedScore(config.evaluation.fitness, v[0]);
-      r.best = std::max(r.best, speed);
-      r.worst = std::min(r.worst, speed);
       sum += speed;
       speeds.push_back(speed);
     }
+    // The best is the lowest score of a lower-is-better fitness (a cost of transport).
+    const auto [least, most] = std::minmax_element(speeds.begin(), speeds.end());
+    const bool lower = config.evaluation.fitness.definition().lowerIsBetter();
+    r.best = lower ? *least : *most;
+    r.worst = lower ? *most : *least;
     r.mean = sum / static_cast<double>(f.size());
     std::sort(speeds.begin(), speeds.end());
     const std::size_t half = speeds.size() / 2;

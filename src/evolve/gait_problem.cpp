@@ -169,14 +169,14 @@ double GaitProblem::speed(const pagmo::vector_double& x) const {
   return evaluation_.aggregateMin ? worst : total / static_cast<double>(pools_.size());
 }
 
-double GaitProblem::speedOn(size_t ground, const pagmo::vector_double& x) const {
+RunResult GaitProblem::runOn(size_t ground, const pagmo::vector_double& x) const {
   SimulationPool& pool = *pools_[ground];
-  const Fitness& fitness = evaluation_.fitness;
-  if (!evaluation_.closedLoop())
-    return fitness.score(openLoopRun(*pool.acquire(), moduleGenotype(x), evaluationTime_)).value_or(0.0);
-  return fitness
-      .score(hormoneRun(*pool.acquire(), robot_, keyedGait(x), gaitModel_, evaluation_.transport, evaluationTime_))
-      .value_or(0.0);
+  if (!evaluation_.closedLoop()) return openLoopRun(*pool.acquire(), moduleGenotype(x), evaluationTime_);
+  return hormoneRun(*pool.acquire(), robot_, keyedGait(x), gaitModel_, evaluation_.transport, evaluationTime_);
+}
+
+double GaitProblem::speedOn(size_t ground, const pagmo::vector_double& x) const {
+  return evaluation_.fitness.score(runOn(ground, x)).value_or(0.0);
 }
 
 KeyedGait GaitProblem::keyedGait(const pagmo::vector_double& x) const {
@@ -193,8 +193,29 @@ KeyedGait GaitProblem::keyedGait(const pagmo::vector_double& x) const {
 }
 
 pagmo::vector_double GaitProblem::fitness(const pagmo::vector_double& x) const {
-  const double score = speed(x);
-  return {evaluation_.fitness.definition().lowerIsBetter() ? score : -score};
+  if (evaluation_.objectives.empty()) {
+    const double score = speed(x);
+    return {evaluation_.fitness.definition().lowerIsBetter() ? score : -score};
+  }
+  if (!model_) throw Error("the gait problem has no robot");
+  // One run per ground scores every objective; each is aggregated over the grounds as `speed` is.
+  const auto& objectives = evaluation_.objectives;
+  std::vector<double> total(objectives.size(), 0.0), worst(objectives.size());
+  for (size_t ground = 0; ground < pools_.size(); ++ground) {
+    const RunResult run = runOn(ground, x);
+    for (size_t k = 0; k < objectives.size(); ++k) {
+      const bool lower = objectives[k].definition().lowerIsBetter();
+      const double v = objectives[k].score(run).value_or(0.0);
+      total[k] += v;
+      worst[k] = ground == 0 ? v : (lower ? std::max(worst[k], v) : std::min(worst[k], v));
+    }
+  }
+  pagmo::vector_double f;
+  for (size_t k = 0; k < objectives.size(); ++k) {
+    const double score = evaluation_.aggregateMin ? worst[k] : total[k] / static_cast<double>(pools_.size());
+    f.push_back(objectives[k].definition().lowerIsBetter() ? score : -score);
+  }
+  return f;
 }
 
 }  // namespace hormodular

@@ -57,6 +57,7 @@ BodyEvolutionConfig configOf(const py::dict& o) {
   if (!lamarckian) throw Error("inheritance: \"" + inheritance + "\" is not one of " + bodies::kInheritanceWords);
   c.lamarckian = *lamarckian;
   if (!o["module"].is_none()) c.settings = withModule(c.settings, o["module"].cast<std::string>());
+  c.fitness = parseFitness(o["fitness"].cast<std::string>(), "fitness");
   c.validate(app::OptionStyle::Python);
   return c;
 }

@@ -27,14 +27,14 @@ namespace {
 // What a study file may hold, and where each key belongs.
 const std::set<std::string> kTopKeys = {"name",     "robots", "bodies", "gait_models",
                                         "terrains", "seeds",  "evolve", "options"};
-const std::set<std::string> kEvolveKeys = {"population", "generations", "eval_time", "algorithm", "bounds"};
+const std::set<std::string> kEvolveKeys = {"population", "generations", "eval_time", "algorithm", "bounds", "fitness"};
 const std::set<std::string> kOptionKeys = {"protocol", "physics", "settings"};
 const std::set<std::string> kRobotKeys = {"file", "bounds"};
 // A body cell's keys: evolve-body's options as Python spells them (--inner-budget: inner_budget).
 const std::set<std::string> kBodyKeys = {
     "name",        "modules",   "bodies",    "population",      "batch",        "algorithm",        "inheritance",
     "descriptors", "crossover", "max_depth", "inner_algorithm", "inner_budget", "inner_population", "eval_time",
-    "gait_model"};
+    "gait_model",  "fitness"};
 
 class StudyReader {
  public:
@@ -133,6 +133,20 @@ std::string folderNameOf(const std::string& text) {
 
 namespace {
 
+// A study compares cells on a score where higher is better: a cost of transport is an objective
+// of `evolve --objectives`, not a study's fitness.
+Fitness studyFitness(const StudyReader& reader, const std::string& spec, const std::string& key) {
+  Fitness fitness;
+  try {
+    fitness = parseFitness(spec, "\"" + key + "\"");
+  } catch (const Error& e) {
+    throw Error({reader.file().string(), 0}, e.message());
+  }
+  if (fitness.definition().lowerIsBetter())
+    reader.fail(key, spec + " is lower-is-better; a study compares cells on a score where higher is better");
+  return fitness;
+}
+
 // The "evolve" keys into c; returns the study's bounds ("" for the default).
 std::string readEvolveKeys(const StudyReader& reader, const json& j, EvolutionConfig& c) {
   const json evolve = j.value("evolve", json::object());
@@ -146,6 +160,8 @@ std::string readEvolveKeys(const StudyReader& reader, const json& j, EvolutionCo
   if (evolve.contains("eval_time"))
     c.evaluationTime = reader.number(evolve["eval_time"], "evolve.eval_time", evaluationTimeRule());
   if (evolve.contains("algorithm")) c.algorithm = reader.text(evolve["algorithm"], "evolve.algorithm");
+  if (evolve.contains("fitness"))
+    c.evaluation.fitness = studyFitness(reader, reader.text(evolve["fitness"], "evolve.fitness"), "evolve.fitness");
   const std::string bounds = evolve.contains("bounds") ? reader.text(evolve["bounds"], "evolve.bounds") : "";
   try {
     if (!bounds.empty()) GenotypeBounds::parse(bounds);
@@ -232,6 +248,8 @@ std::vector<StudyBodyCell> readBodyKeys(const StudyReader& reader, const json& j
     if (entry.contains("inner_algorithm"))
       c.innerAlgorithm = reader.text(entry["inner_algorithm"], at("inner_algorithm"));
     if (entry.contains("gait_model")) c.gaitModel = reader.text(entry["gait_model"], at("gait_model"));
+    if (entry.contains("fitness"))
+      c.fitness = studyFitness(reader, reader.text(entry["fitness"], at("fitness")), at("fitness"));
     if (entry.contains("inheritance")) {
       const std::string inheritance = reader.text(entry["inheritance"], at("inheritance"));
       const auto lamarckian = bodies::parseInheritance(inheritance);
@@ -497,6 +515,7 @@ std::string StudyDefinition::fingerprint() const {
                  {"generations", base.generations},
                  {"eval_time", base.evaluationTime},
                  {"bounds", base.bounds.toString()}};
+  if (!base.evaluation.fitness.isDefault()) j["evolve"]["fitness"] = fitnessSpec(base.evaluation.fitness);
   j["options"] = {{"protocol", protocolName(base.protocol)}, {"settings", settingsObject(base.settings)}};
   // Only a study with body cells has the key: the fingerprints of the others stay as they were.
   for (const auto& cell : bodyCells) {

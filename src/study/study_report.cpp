@@ -40,8 +40,22 @@ std::string pText(double p) {
   return out.str();
 }
 
+// "speed (cm/s)", "turn (°/s)"
+std::string scoreLabel(const StudyReport& report) {
+  return report.fitness + (report.unit.empty() ? "" : " (" + report.unit + ")");
+}
+
 nlohmann::ordered_json number(double value) {
   return std::isnan(value) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(value);
+}
+
+// What the runs' bests are, from the study's fingerprint: a fitness (speed when it names none).
+void readScoreKind(const std::string& fingerprint, StudyReport& report) {
+  const auto evolve = nlohmann::json::parse(fingerprint).value("evolve", nlohmann::json::object());
+  if (!evolve.contains("fitness")) return;
+  report.fitness = evolve["fitness"].get<std::string>();
+  const auto measure = fitnessMeasures().find(splitSpec(report.fitness).front());
+  report.unit = measure ? measure->unit() : "";  // a plugin's measure, not loaded
 }
 
 }  // namespace
@@ -53,6 +67,7 @@ StudyReport readStudyReport(const fs::path& studyFolder) {
   Database& db = study.database();
   StudyReport report;
   report.name = study.name();
+  readScoreKind(study.fingerprint(), report);
   std::map<std::int64_t, std::size_t> cellIndex;
   {
     Statement s = db.prepare("SELECT id, name, robot, gait_model, terrain, robot_file FROM cells ORDER BY id");
@@ -148,7 +163,9 @@ std::string reportText(const StudyReport& report) {
   std::ostringstream out;
   out << "study " << report.name << ": " << report.runsDone << " of " << report.runs << " runs done in "
       << fixed(report.wallSeconds, 0) << " s of wall time (" << fixed(report.cpuSeconds, 0) << " CPU-s)\n"
-      << "best speed over the seeds, cm/s (median [quartiles] min-max); evaluations to 90 % of a run's best\n";
+      << "best " << (report.fitness == kDefaultFitnessName ? "speed" : report.fitness) << " over the seeds"
+      << (report.unit.empty() ? "" : ", " + report.unit)
+      << " (median [quartiles] min-max); evaluations to 90 % of a run's best\n";
   std::size_t width = 4;
   for (const auto& c : report.cells) width = std::max(width, c.name.size());
   out << std::left << std::setw(static_cast<int>(width)) << "cell" << std::right << std::setw(6) << "runs"
@@ -177,6 +194,7 @@ std::string reportText(const StudyReport& report) {
 nlohmann::ordered_json reportJson(const StudyReport& report) {
   nlohmann::ordered_json j;
   j["study"] = report.name;
+  if (report.fitness != kDefaultFitnessName) j["fitness"] = report.fitness;  // a speed study's JSON as before
   j["runs"] = report.runs;
   j["runs_done"] = report.runsDone;
   j["wall_s"] = report.wallSeconds;
@@ -235,7 +253,7 @@ std::vector<fs::path> writeReportPlots(const StudyReport& report, const fs::path
     }
     if (curves.empty()) continue;
     written.push_back(plotBands(curves, report.name + ": " + robot + ", best so far (median, quartiles)", "evaluations",
-                                "speed (cm/s)", folder / ("fitness-" + robot + ".png")));
+                                scoreLabel(report), folder / ("fitness-" + robot + ".png")));
   }
   std::vector<BoxSample> boxes;
   for (const auto& c : report.cells) {
@@ -243,7 +261,8 @@ std::vector<fs::path> writeReportPlots(const StudyReport& report, const fs::path
     if (!speeds.empty()) boxes.push_back({c.name, speeds, c.min, c.q1, c.median, c.q3, c.max});
   }
   if (!boxes.empty())
-    written.push_back(plotBoxes(boxes, report.name + ": best speed per run", "speed (cm/s)", folder / "speeds.png"));
+    written.push_back(plotBoxes(boxes, report.name + ": best " + report.fitness + " per run", scoreLabel(report),
+                                folder / "speeds.png"));
   return written;
 }
 

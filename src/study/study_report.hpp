@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "hormodular/robot/fitness.hpp"
+
 namespace hormodular::study {
 
 struct RunSummary {
@@ -45,6 +47,7 @@ struct Comparison {
 
 struct StudyReport {
   std::string name;
+  std::string fitness = kDefaultFitnessName, unit = "cm/s";  // what the runs' bests are (evolve.fitness)
   std::size_t runs = 0, runsDone = 0;
   double wallSeconds = 0, cpuSeconds = 0;
   std::vector<CellSummary> cells;

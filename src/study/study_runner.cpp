@@ -333,7 +333,8 @@ class StudyRunner {
       database_->recordGeneration(row.id, r, cpu());
       report(row, r, false);
     });
-    database_->finishRun(row.id, formatGenotype(run->best()), 100 * run->bestSpeed(), cpu());
+    database_->finishRun(row.id, formatGenotype(run->best()),
+                         run->config().evaluation.fitness.definition().displayScale() * run->bestSpeed(), cpu());
     report(row, run->log().back(), true);
   }
 

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -272,7 +273,36 @@ INSTANTIATE_TEST_SUITE_P(
         std::pair{"--bodies ''", "--bodies"}, std::pair{"--bodies 3 --bodies 4", "--bodies"},
         std::pair{"--eval-time 1e300", "--eval-time"}, std::pair{"--descriptors ''", "--descriptors"},
         std::pair{"--modules 12 --max-depth 1", "--modules"},
-        std::pair{"--descriptors modules,limbs,", "--descriptors"}));
+        std::pair{"--descriptors modules,limbs,", "--descriptors"}, std::pair{"--fitness walk", "--fitness"},
+        std::pair{"--fitness direction:nan", "--fitness: the heading nan"},
+        std::pair{"--fitness cost-of-transport", "--fitness: cost-of-transport is lower-is-better"},
+        std::pair{"--fitness ''", "--fitness"}));
+
+TEST(BodyEvolution, AFitnessScoresEveryBodyAndTheBestWalksToItsScore) {
+  TempDir dir;
+  const fs::path out = dir.path() / "run";
+  const CliResult r = runCli("evolve-body --out " + quoted(out.string()) + kTinyRun + " --fitness direction:90");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_NE(r.out.find("(direction:90)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--fitness direction:90"), std::string::npos) << r.out;
+  EXPECT_EQ(
+      BodyEvolutionConfig::fromJson(nlohmann::json::parse(testing::readAll(out / "run.json")), "run.json").fitness,
+      parseFitness("direction:90"));
+  BodyDatabase db(out / kBodiesDatabase, BodyDatabase::Mode::ReadOnly);
+  const auto bodies = db.bodies();
+  const auto best = std::max_element(bodies.begin(), bodies.end(),
+                                     [](const BodyRecord& a, const BodyRecord& b) { return a.score < b.score; });
+  const CliResult walk = runCli("simulate " + quoted(bodyFile(out, best->id).string()) + " --gaits " +
+                                quoted(bodyGaitFolder(out, best->id).string()) +
+                                " --gait-model cpg --time 1 --fitness direction:90 --json");
+  ASSERT_EQ(walk.exitCode, 0) << walk.out;
+  const auto report = nlohmann::json::parse(walk.out.substr(walk.out.find('{')));
+  EXPECT_NEAR(report.at("fitness").at("score").get<double>(), best->score, 1e-6) << walk.out;
+  // Along +y, not the straight-line speed: the two differ for a body that walks any other way.
+  EXPECT_LE(report.at("fitness").at("score").get<double>(), report.at("speed_cm_s").get<double>() + 1e-9);
+  // A speed run's run.json is as it was before fitness measures: no key.
+  EXPECT_FALSE(tinyConfig().toJson().contains("fitness"));
+}
 
 TEST(BodyEvolution, AFolderHoldingOtherFilesIsRefusedAndKept) {
   TempDir dir;

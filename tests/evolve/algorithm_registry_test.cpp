@@ -52,7 +52,7 @@ std::filesystem::path scratch(const std::string& name) {
 
 TEST(AlgorithmRegistry, ANewAlgorithmIsFoundByNameAndRefusedTwice) {
   registerGenetic();
-  EXPECT_EQ(evolutionAlgorithms().namesText(), "bee_colony, cmaes, de, genetic, pso_gen or sade");
+  EXPECT_EQ(evolutionAlgorithms().namesText(), "bee_colony, cmaes, de, genetic, moead, nsga2, pso_gen or sade");
   EXPECT_EQ(minimumPopulation("genetic"), 4u);
   EXPECT_EQ(minimumPopulation("no-such"), 0u);
   EXPECT_THROW(registerEvolutionAlgorithm(std::make_shared<Genetic>()), Error);

@@ -72,3 +72,24 @@ def test_bad_fitness_names_are_errors_naming_the_argument(spec, message):
     with pytest.raises(ValueError, match="fitness") as caught:
         hormodular.simulate(TRIPOD, time=1, sample_period=None, fitness=spec)
     assert message in str(caught.value)
+
+
+def test_evolve_body_scores_bodies_by_the_fitness_and_refuses_a_lower_is_better_one(tmp_path):
+    tables = hormodular.evolve_body(tmp_path / "run", bodies=4, population=2, batch=2, modules=(2, 3),
+                                    inner_budget=10, inner_population=5, eval_time=1, seed=2, workers=1,
+                                    fitness="turn:0")
+    assert len(tables.bodies) == 4
+    assert '"fitness": "turn:0"' in (tmp_path / "run" / "run.json").read_text()
+    with pytest.raises(hormodular.Error, match="fitness: cost-of-transport is lower-is-better"):
+        hormodular.evolve_body(tmp_path / "other", bodies=4, fitness="cost-of-transport")
+    assert not (tmp_path / "other").exists()
+
+
+def test_evolve_minimises_a_cost_of_transport(tmp_path):
+    hormodular.evolve(TRIPOD, tmp_path / "cot", population=8, generations=2, eval_time=2, seed=4,
+                      fitness="cost-of-transport", workers=1)
+    log = (tmp_path / "cot" / "log.csv").read_text().splitlines()[1:]
+    bests = [float(line.split(",")[2]) for line in log]
+    means = [float(line.split(",")[3]) for line in log]
+    assert bests == sorted(bests, reverse=True)  # the best so far only falls
+    assert all(b <= m for b, m in zip(bests, means))

@@ -81,6 +81,11 @@ TEST(StudyFile, EveryMistakeNamesTheFileAndTheKey) {
        "\"options.protocol\": \"gossip\" is not a protocol"},
       {[](nlohmann::json& j) { j["options"]["physics"] = "moon"; }, "\"options.physics\""},
       {[](nlohmann::json& j) { j.erase("name"); }, "\"name\": missing"},
+      {[](nlohmann::json& j) { j["evolve"]["fitness"] = "walk"; }, "\"evolve.fitness\": \"walk\" is not a fitness"},
+      {[](nlohmann::json& j) { j["evolve"]["fitness"] = "direction:nan"; }, "\"evolve.fitness\": the heading nan"},
+      {[](nlohmann::json& j) { j["evolve"]["fitness"] = 3; }, "\"evolve.fitness\": must be a non-empty string"},
+      {[](nlohmann::json& j) { j["evolve"]["fitness"] = "cost-of-transport"; },
+       "\"evolve.fitness\": cost-of-transport is lower-is-better"},
   };
   for (const auto& c : cases) {
     nlohmann::json j = smallStudy();
@@ -93,6 +98,20 @@ TEST(StudyFile, EveryMistakeNamesTheFileAndTheKey) {
   writeAll(dir.path() / "broken.json", "{\"name\": \"x\",\n \"seeds\": [1,}");
   EXPECT_NE(errorOf(dir.path() / "broken.json").find("broken.json:2"), std::string::npos)
       << errorOf(dir.path() / "broken.json");
+}
+
+TEST(StudyFile, AFitnessReachesEveryRunAndTheFingerprintOnlyWhenItIsNotSpeed) {
+  TempDir dir("hormodular-study");
+  nlohmann::json j = smallStudy();
+  const StudyDefinition plain = readStudyFile(writeStudy(dir, j));
+  EXPECT_EQ(plain.configFor(plain.cells.at(0), 3).evaluation.fitness, Fitness{});
+  EXPECT_EQ(plain.fingerprint().find("fitness"), std::string::npos);  // round 3's fingerprints stay
+  j["evolve"]["fitness"] = "target:1:2";
+  const StudyDefinition aimed = readStudyFile(writeStudy(dir, j, "aimed.json"));
+  for (const auto& cell : aimed.cells)
+    EXPECT_EQ(aimed.configFor(cell, 4).evaluation.fitness, parseFitness("target:1:2")) << cell.name;
+  EXPECT_NE(aimed.fingerprint().find("\"fitness\": \"target:1:2\""), std::string::npos) << aimed.fingerprint();
+  EXPECT_EQ(aimed.problemOfRun(0).evaluation().fitness, parseFitness("target:1:2"));
 }
 
 TEST(StudyFile, CellsArePathsRelativeToTheStudyFileAndNamedForTheirFolders) {

@@ -21,6 +21,13 @@ class EvolutionAlgorithm {
   virtual std::string name() const = 0;
   virtual std::string help() const = 0;
   virtual unsigned minimumPopulation() const = 0;
+  // True for an algorithm of several objectives (evolve --objectives), false for one of one.
+  virtual bool multiObjective() const { return false; }
+  // Why the algorithm cannot run `population` beyond its minimum ("" when it can).
+  virtual std::string populationProblem(unsigned population) const {
+    (void)population;
+    return {};
+  }
   // One generation of the algorithm, seeded with `seed`; a batch algorithm evaluates through `evaluator`.
   virtual pagmo::algorithm make(unsigned seed, const pagmo::bfe& evaluator) const = 0;
   // Gives a resumed algorithm its evaluator again (a checkpoint holds none that works).

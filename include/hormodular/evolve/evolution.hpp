@@ -47,6 +47,13 @@ NumberRule populationRule();      // whole, [2, 100000] (and the algorithm's own
 NumberRule generationsRule();     // whole, [1, 1000000]
 NumberRule seedRule();            // whole, [0, 2^32 - 1]
 
+// evolve --objectives "speed,cost-of-transport": two or more fitness measures, none twice; throws
+// Error naming `option`.
+std::vector<Fitness> parseObjectives(const std::string& text, const std::string& option = "--objectives");
+void validateObjectives(const std::vector<Fitness>& objectives, const std::string& option = "--objectives");
+std::string objectivesSpec(const std::vector<Fitness>& objectives);  // "speed,cost-of-transport"
+std::vector<std::string> multiObjectiveAlgorithms();                 // nsga2, moead and a plugin's
+
 // Throws Error for an unknown algorithm, a population too small for it, numbers out of range.
 void validateEvolutionConfig(const EvolutionConfig& config);
 std::vector<std::string> knownAlgorithms();

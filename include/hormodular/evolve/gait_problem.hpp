@@ -35,13 +35,18 @@ struct EvaluationSetup {
   std::vector<Terrain> terrains;
   bool aggregateMin = false;
   Fitness fitness;  // what a run is worth (--fitness; speed by default)
+  // evolve --objectives: two or more measures, each scored from the same run (empty: one, `fitness`).
+  std::vector<Fitness> objectives;
+  // The measures a candidate is scored on: the objectives, or the fitness alone.
+  std::vector<Fitness> scored() const { return objectives.empty() ? std::vector<Fitness>{fitness} : objectives; }
   bool closedLoop() const { return gaitModel != kDefaultGaitModelName || transport.concurrent(); }
   bool operator==(const EvaluationSetup& o) const {
     const auto& a = transport;
     const auto& b = o.transport;
     return gaitModel == o.gaitModel && terrains == o.terrains && aggregateMin == o.aggregateMin &&
-           fitness == o.fitness && a.loss == b.loss && a.duplicate == b.duplicate && a.latencyMs == b.latencyMs &&
-           a.driftPpm == b.driftPpm && a.randomPhase == b.randomPhase && a.commPeriod == b.commPeriod;
+           fitness == o.fitness && objectives == o.objectives && a.loss == b.loss && a.duplicate == b.duplicate &&
+           a.latencyMs == b.latencyMs && a.driftPpm == b.driftPpm && a.randomPhase == b.randomPhase &&
+           a.commPeriod == b.commPeriod;
   }
   template <class Archive>
   void serialize(Archive& ar, unsigned) {
@@ -68,7 +73,9 @@ class GaitProblem {
   GaitProblem(std::string robotXml, std::string robotFile, SimulationSettings settings, GenotypeBounds bounds,
               double evaluationTime, Protocol protocol, EvaluationSetup evaluation = {});
 
+  // pagmo's objectives, each to be minimised: minus a higher-is-better score, a lower-is-better one as it is.
   pagmo::vector_double fitness(const pagmo::vector_double& x) const;
+  pagmo::vector_double::size_type get_nobj() const { return std::max<std::size_t>(1, evaluation_.objectives.size()); }
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const;
   std::string get_name() const { return "hormodular gait speed"; }
   pagmo::thread_safety get_thread_safety() const { return pagmo::thread_safety::constant; }
@@ -109,6 +116,9 @@ class GaitProblem {
       ar << t.kind << t.numbers << t.file << t.rows << t.columns << t.heights << hasFriction << friction;
     }
     ar << evaluation_.fitness.kind << evaluation_.fitness.numbers;
+    const auto objectives = static_cast<std::uint32_t>(evaluation_.objectives.size());
+    ar << objectives;
+    for (const Fitness& f : evaluation_.objectives) ar << f.kind << f.numbers;
   }
   // Version 0 (round 1 checkpoints) had no protocol: one set per module, the thesis protocol.
   template <class Archive>
@@ -152,6 +162,16 @@ class GaitProblem {
     if (version >= 6) {
       ar >> evaluation_.fitness.kind >> evaluation_.fitness.numbers;
       evaluation_.fitness.definition();  // a plugin's measure, not loaded: an error naming it
+    }
+    // Before version 7 every run had one objective.
+    if (version >= 7) {
+      std::uint32_t objectives = 0;
+      ar >> objectives;
+      evaluation_.objectives.resize(objectives);
+      for (Fitness& f : evaluation_.objectives) {
+        ar >> f.kind >> f.numbers;
+        f.definition();
+      }
     }
     build();
   }
@@ -213,6 +233,7 @@ class GaitProblem {
   RobotPtr robot_;
   // Speed of x on ground k (its pool).
   double speedOn(size_t ground, const pagmo::vector_double& x) const;
+  RunResult runOn(size_t ground, const pagmo::vector_double& x) const;
 
   MujocoModelPtr model_;                                // immutable, shared by copies and threads (the first ground's)
   std::vector<std::shared_ptr<SimulationPool>> pools_;  // per ground, shared by the problem's copies
@@ -238,7 +259,7 @@ double displayedScore(const Fitness& fitness, double objective);
 
 }  // namespace hormodular
 
-BOOST_CLASS_VERSION(hormodular::GaitProblem, 6)
+BOOST_CLASS_VERSION(hormodular::GaitProblem, 7)
 BOOST_CLASS_VERSION(hormodular::GenotypeBounds, 1)
 
 PAGMO_S11N_PROBLEM_EXPORT_KEY(hormodular::GaitProblem)

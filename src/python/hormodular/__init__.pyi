@@ -146,6 +146,11 @@ class SimulationReport:
     transport: Optional[dict] = None
     phase_locking: Optional[dict] = None
     fitness: Optional[dict] = None
+    heading_deg: Optional[float] = None
+    yaw_rate_deg_s: Optional[float] = None
+    energy_j: Optional[float] = None
+    cost_of_transport: Optional[float] = None
+    displacement_m: Optional[tuple] = None
     wall_time_s: float = 0.0
     cpu_time_s: float = 0.0
     sim_seconds_per_cpu_second: float = 0.0
@@ -306,6 +311,9 @@ class SimulationState:
     angular_rate: np.ndarray
     centre: tuple[float, float, float] = ...
     distance: float = 0.0
+    energy_j: float = 0.0
+    mass_kg: float = 0.0
+    turned_deg: float = 0.0
 
 class Simulation:
     robot: Robot
@@ -376,7 +384,7 @@ def evolve_body(out: Optional[PathLike] = None, *, resume: Optional[PathLike] = 
                 start: Union[PathLike, Sequence[PathLike]] = (), descriptors: tuple[str, str] = ("modules", "limbs"),
                 inner_algorithm: str = "de", inner_budget: int = 60, inner_population: int = 10,
                 eval_time: float = 10.0, gait_model: str = "cpg", inheritance: str = "none",
-                module: Optional[str] = None) -> BodyTables: ...
+                module: Optional[str] = None, fitness: str = "speed") -> BodyTables: ...
 
 class Rule:
     def __init__(self, hidden: int, parameters: ArrayLike) -> None: ...

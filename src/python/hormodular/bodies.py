@@ -16,8 +16,8 @@ _TABLES = ("bodies", "batches", "archive")
 _DEFAULTS = {"algorithm": "generational", "bodies": 100, "population": 10, "batch": 10, "crossover": 0.2,
              "modules": (2, 12), "max_depth": 12, "seed": 1, "start": (), "descriptors": ("modules", "limbs"),
              "inner_algorithm": "de", "inner_budget": 60, "inner_population": 10, "eval_time": 10.0,
-             "gait_model": "cpg", "inheritance": "none", "module": None}
-_WORDS = ("algorithm", "inner_algorithm", "gait_model", "inheritance")
+             "gait_model": "cpg", "inheritance": "none", "module": None, "fitness": "speed"}
+_WORDS = ("algorithm", "inner_algorithm", "gait_model", "inheritance", "fitness")
 _NUMBERS = ("bodies", "population", "batch", "crossover", "max_depth", "seed", "inner_budget", "inner_population",
             "eval_time")
 
@@ -124,15 +124,15 @@ def _options(given):
 def evolve_body(out=None, *, resume=None, workers=None, progress=None, algorithm="generational", bodies=100,
                 population=10, batch=10, crossover=0.2, modules=(2, 12), max_depth=12, seed=1, start=(),
                 descriptors=("modules", "limbs"), inner_algorithm="de", inner_budget=60, inner_population=10,
-                eval_time=10.0, gait_model="cpg", inheritance="none", module=None):
+                eval_time=10.0, gait_model="cpg", inheritance="none", module=None, fitness="speed"):
     """Evolves bodies and their gaits together into the run folder ``out``, as ``hormodular
     evolve-body --out OUT`` does (docs/bodies.md), and returns its :class:`BodyTables`. The
     options are the CLI's, in Python's spelling, with its defaults and checks: ``algorithm``
     (``"generational"`` or ``"map-elites"``), ``bodies``, ``population``, ``batch``, ``crossover``,
     ``modules=(MIN, MAX)``, ``max_depth``, ``seed``, ``start`` (robot files: ``--from``),
     ``descriptors=(A, B)``, ``inner_algorithm``, ``inner_budget``, ``inner_population``,
-    ``eval_time``, ``gait_model``, ``inheritance`` (``"none"`` or ``"lamarckian"``) and ``module``.
-    ``resume=DIR`` continues a stopped run instead (no other option then). ``workers``: threads,
+    ``eval_time``, ``gait_model``, ``inheritance`` (``"none"`` or ``"lamarckian"``), ``module`` and
+    ``fitness`` (a higher-is-better measure of :func:`fitness_measures`). ``resume=DIR`` continues a stopped run instead (no other option then). ``workers``: threads,
     one body each (None: every core); the result does not depend on it. ``progress(record)`` is
     called after every body with a dict: ``bodies_done``, ``bodies``, ``best_cm_s``, ``elapsed_s``,
     ``eta_s``. Ctrl-C stops it once the bodies being evaluated finish (KeyboardInterrupt), the
@@ -140,7 +140,8 @@ def evolve_body(out=None, *, resume=None, workers=None, progress=None, algorithm
     given = dict(algorithm=algorithm, bodies=bodies, population=population, batch=batch, crossover=crossover,
                  modules=modules, max_depth=max_depth, seed=seed, start=start, descriptors=descriptors,
                  inner_algorithm=inner_algorithm, inner_budget=inner_budget, inner_population=inner_population,
-                 eval_time=eval_time, gait_model=gait_model, inheritance=inheritance, module=module)
+                 eval_time=eval_time, gait_model=gait_model, inheritance=inheritance, module=module,
+                 fitness=fitness)
     if (out is None) == (resume is None):
         raise TypeError("give out=DIR for a new run, or resume=DIR (one of them)")
     changed = [name for name, value in given.items() if not _same(value, _DEFAULTS[name])]
