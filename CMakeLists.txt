@@ -144,7 +144,7 @@ hormodular_package(serial
   DEPENDS robot PRIVATE hormodular_firmware_protocol)
 hormodular_package(evolve
   SOURCES src/evolve/gait_problem.cpp src/evolve/batch_de.cpp src/evolve/evaluators.cpp src/evolve/mpi.cpp src/evolve/algorithms.cpp
-          src/evolve/run_folder.cpp src/evolve/evolution.cpp
+          src/evolve/run_folder.cpp src/evolve/evolution.cpp src/evolve/pareto_front.cpp
   DEPENDS hormones sim PUBLIC Pagmo::pagmo Boost::serialization PRIVATE nlohmann_json::nlohmann_json)
 if(MPI_CXX_FOUND)
   target_compile_definitions(hormodular_evolve PRIVATE HORMODULAR_HAVE_MPI)

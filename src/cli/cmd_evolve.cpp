@@ -16,6 +16,7 @@
 #include "cli/number_option.hpp"
 #include "cli/run_options.hpp"
 #include "evolve/mpi.hpp"
+#include "evolve/pareto_front.hpp"
 #include "evolve_request/evolve_request.hpp"
 #include "hormodular/evolve/algorithms.hpp"
 #include "hormodular/evolve/evaluators.hpp"
@@ -92,6 +93,25 @@ void report(const EvolutionRun& run, const std::vector<std::string>& pictures) {
   const Fitness& fitness = run.config().evaluation.fitness;
   const FitnessMeasure& measure = fitness.definition();
   const std::string unit = measure.unit().empty() ? "" : " " + measure.unit();
+  const auto& objectives = run.config().evaluation.objectives;
+  if (!objectives.empty()) {
+    const GenerationRecord& last = log.back();
+    std::cout << std::fixed << std::setprecision(2) << "\nPareto front of " << objectivesSpec(objectives) << ": "
+              << last.frontSize << " members, hypervolume " << std::setprecision(1) << last.hypervolume << " after "
+              << run.generation() << " generations, " << last.evaluations << " evaluations, wall time "
+              << durationText(last.elapsed) << "\n"
+              << "each member: " << run.folder().string() << "/front/K (" << kFrontFile
+              << " gives its scores); walk one with --gaits " << run.folder().string() << "/front/1"
+              << (run.config().evaluation.closedLoop() ? ""
+                                                       : ", or as evaluated with --open-loop --params " +
+                                                             run.folder().string() + "/front/1/gait.genotype")
+              << "\n"
+              << "run folder " << run.folder().string() << ":";
+    for (const auto& file : run.outputs()) std::cout << " " << file;
+    for (const auto& picture : pictures) std::cout << " " << picture;
+    std::cout << "\n";
+    return;
+  }
   std::cout << std::fixed << std::setprecision(2) << "\nbest " << (fitness.isDefault() ? "speed" : fitnessSpec(fitness))
             << " " << measure.displayScale() * run.bestSpeed() << unit << " after " << run.generation()
             << " generations (generation 0 best: " << log.front().best << unit << "), " << log.back().evaluations
@@ -116,6 +136,21 @@ std::vector<std::string> writePictures(const EvolutionRun& run, bool video) {
   } catch (const Error& e) {
     std::cerr << "note: no fitness.png: " << e.what() << "\n";
   }
+  if (const auto& objectives = run.config().evaluation.objectives; !objectives.empty()) try {
+      const auto scores = run.populationScores();
+      std::vector<FrontPoint> front, population;
+      for (const auto i : run.front()) front.push_back({scores[i][0], scores[i][1]});
+      for (const auto& s : scores) population.push_back({s[0], s[1]});
+      const auto axis = [](const Fitness& f) {
+        const std::string unit = f.definition().unit();
+        return fitnessSpec(f) + (unit.empty() ? "" : " (" + unit + ")");
+      };
+      plotFront(front, population, "Pareto front after generation " + std::to_string(run.generation()),
+                axis(objectives[0]), axis(objectives[1]), run.folder() / "front.png");
+      written.push_back("front.png");
+    } catch (const Error& e) {
+      std::cerr << "note: no front.png: " << e.what() << "\n";
+    }
   if (!video) return written;
   try {
     const GaitProblem& problem = run.problem();
@@ -215,7 +250,8 @@ void registerEvolveCommand(CLI::App& app) {
   sub->add_option("robot", run.robot, "Robot file (XML)");
   sub->add_option("--out", run.out, "Run folder to create");
   sub->add_option("--resume", run.resume, "Continue the run in this folder")->check(existingFolder());
-  sub->add_option("--algorithm", run.algorithm, "The optimiser (default de): " + evolutionAlgorithmsHelp());
+  sub->add_option("--algorithm", run.algorithm,
+                  "The optimiser (default de; nsga2 with --objectives): " + evolutionAlgorithmsHelp());
   addNumberOption(sub, "--population", run.population, populationRule(), "Population size (default 40)");
   addNumberOption(sub, "--generations", run.generations, generationsRule(),
                   "Generations after the initial one (default 16)");
@@ -234,6 +270,9 @@ void registerEvolveCommand(CLI::App& app) {
                       "the sinusoid are evaluated with the hormone controller");
   sub->add_option("--fitness", run.fitness,
                   "What a candidate is worth, the mean over its terrains (default speed): " + fitnessHelp());
+  sub->add_option("--objectives", run.objectives,
+                  "Several fitness measures at once, comma-separated (e.g. speed,cost-of-transport): the run "
+                  "evolves their Pareto front (front.csv, front/), with nsga2 or moead");
   addTransportOptions(sub, run.transport);
   addNumberOption(sub, "--workers", args->workers, NumberRule::wholeBetween(1, 1024),
                   "Evaluation threads (default: all cores)");

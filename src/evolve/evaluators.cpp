@@ -15,8 +15,9 @@ namespace hormodular {
 
 pagmo::vector_double ThreadEvaluator::operator()(const pagmo::problem& problem, const pagmo::vector_double& dvs) const {
   const auto nx = problem.get_nx();
+  const auto nobj = problem.get_nf();  // several with --objectives
   const size_t count = dvs.size() / nx;
-  pagmo::vector_double fitness(count);
+  pagmo::vector_double fitness(count * nobj);
   forEachIndex(
       count, workers,
       [&] {
@@ -24,7 +25,8 @@ pagmo::vector_double ThreadEvaluator::operator()(const pagmo::problem& problem, 
         return [&, local = problem](size_t i) {
           const pagmo::vector_double x(dvs.begin() + static_cast<long>(i * nx),
                                        dvs.begin() + static_cast<long>((i + 1) * nx));
-          fitness[i] = local.fitness(x)[0];
+          const auto f = local.fitness(x);
+          std::copy(f.begin(), f.end(), fitness.begin() + static_cast<long>(i * nobj));
         };
       },
       stop.get());

@@ -12,6 +12,7 @@
 #include <pagmo/population.hpp>
 #include <sstream>
 
+#include "evolve/pareto_front.hpp"
 #include "evolve/run_folder.hpp"
 #include "hormodular/evolve/algorithms.hpp"
 #include "hormodular/files.hpp"
@@ -75,6 +76,8 @@ void validateObjectives(const std::vector<Fitness>& objectives, const std::strin
 }
 
 std::vector<Fitness> parseObjectives(const std::string& text, const std::string& option) {
+  if (text.empty())
+    throw Error(option + ": the list is empty; give two or more measures, e.g. speed,cost-of-transport");
   std::vector<Fitness> objectives;
   for (const std::string& spec : splitSpec(text, ',')) objectives.push_back(parseFitness(spec, option));
   validateObjectives(objectives, option);
@@ -111,6 +114,26 @@ struct EvolutionRun::RunState {
 
   const GaitProblem& problem() const { return *population.get_problem().extract<GaitProblem>(); }
 
+  bool severalObjectives() const { return !config.evaluation.objectives.empty(); }
+  // The measure log.csv's best … median and best.genotype are of: the fitness, or the first objective.
+  const Fitness& primary() const {
+    return severalObjectives() ? config.evaluation.objectives.front() : config.evaluation.fitness;
+  }
+  // One objective: pagmo's champion (the best ever seen). Several: the front's best in the first.
+  std::size_t bestMember() const {
+    const auto& f = population.get_f();
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < f.size(); ++i)
+      if (f[i] < f[best]) best = i;
+    return best;
+  }
+  pagmo::vector_double bestX() const {
+    return severalObjectives() ? population.get_x()[bestMember()] : population.champion_x();
+  }
+  double bestObjective() const {
+    return severalObjectives() ? population.get_f()[bestMember()][0] : population.champion_f()[0];
+  }
+
   GenerationRecord record() const {
     GenerationRecord r;
     r.generation = generation;
@@ -119,13 +142,13 @@ struct EvolutionRun::RunState {
     double sum = 0;
     std::vector<double> speeds;
     for (const auto& v : f) {
-      const double speed = displayedScore(config.evaluation.fitness, v[0]);
+      const double speed = displayedScore(primary(), v[0]);
       sum += speed;
       speeds.push_back(speed);
     }
     // The best is the lowest score of a lower-is-better fitness (a cost of transport).
     const auto [least, most] = std::minmax_element(speeds.begin(), speeds.end());
-    const bool lower = config.evaluation.fitness.definition().lowerIsBetter();
+    const bool lower = primary().definition().lowerIsBetter();
     r.best = lower ? *least : *most;
     r.worst = lower ? *most : *least;
     r.mean = sum / static_cast<double>(f.size());
@@ -133,20 +156,31 @@ struct EvolutionRun::RunState {
     const std::size_t half = speeds.size() / 2;
     r.median = speeds.size() % 2 ? speeds[half] : (speeds[half - 1] + speeds[half]) / 2;
     r.elapsed = elapsed();
+    if (severalObjectives()) {
+      std::vector<pagmo::vector_double> front;
+      for (const std::size_t i : frontMembers(population)) front.push_back(f[i]);
+      r.frontSize = static_cast<unsigned>(front.size());
+      r.hypervolume = frontHypervolume(front, config.evaluation.objectives);
+    }
     return r;
   }
 
   void writeOutputs() const {
     std::ostringstream csv;
     // The median after the worst, so that readers of round 3's columns by position still work.
-    csv << "generation,evaluations,best_cm_s,mean_cm_s,worst_cm_s,median_cm_s,elapsed_s\n";
-    for (const auto& r : log)
+    // Several objectives: the front's size and hypervolume after the first objective's columns.
+    csv << "generation,evaluations,best_cm_s,mean_cm_s,worst_cm_s,median_cm_s,elapsed_s"
+        << (severalObjectives() ? ",front_size,hypervolume\n" : "\n");
+    for (const auto& r : log) {
       csv << r.generation << ',' << r.evaluations << ',' << formatNumber(r.best) << ',' << formatNumber(r.mean) << ','
           << formatNumber(r.worst) << ',' << (std::isnan(r.median) ? "" : formatNumber(r.median)) << ','
-          << formatNumber(r.elapsed) << "\n";
+          << formatNumber(r.elapsed);
+      if (severalObjectives()) csv << ',' << r.frontSize << ',' << formatNumber(r.hypervolume);
+      csv << "\n";
+    }
     writeFileAtomically(folder / "log.csv", csv.str());
 
-    const Genotype best = problem().moduleGenotype(population.champion_x());
+    const Genotype best = problem().moduleGenotype(bestX());
     writeGenotype(best, folder / "best.genotype");
     nlohmann::ordered_json summary;
     summary["robot"] = problem().robot()->name();
@@ -158,13 +192,20 @@ struct EvolutionRun::RunState {
     summary["evaluations"] = population.get_problem().get_fevals();
     summary["eval_time_s"] = config.evaluationTime;
     summary["bounds"] = config.bounds.toString();
-    summary["best_speed_cm_s"] = displayedScore(config.evaluation.fitness, population.champion_f()[0]);
+    summary["best_speed_cm_s"] = displayedScore(primary(), bestObjective());
     summary["generation0_best_cm_s"] = log.empty() ? 0.0 : log.front().best;
     summary["wall_time_s"] = log.empty() ? 0.0 : log.back().elapsed;
     summary["best_genotype"] = "best.genotype";
     summary["protocol"] = protocolName(config.protocol);
     summary["gait_model"] = config.evaluation.gaitModel;
     if (!config.evaluation.fitness.isDefault()) summary["fitness"] = fitnessSpec(config.evaluation.fitness);
+    if (severalObjectives()) {
+      summary["objectives"] = objectivesSpec(config.evaluation.objectives);
+      summary["front"] = kFrontFile;
+      summary["front_size"] = log.back().frontSize;
+      summary["hypervolume"] = log.back().hypervolume;
+      writeFront(folder, problem(), population);
+    }
     summary["evaluation"] = config.evaluation.closedLoop() ? "hormone controller" : "open loop";
     // The protocol keyed this robot and the folder was checked when the run was made: a gait table
     // that cannot be written now (a full disk) is an error, never a note.
@@ -248,6 +289,8 @@ EvolutionRun EvolutionRun::create(const fs::path& folder, const fs::path& robotF
     throw;
   }
   for (const auto& file : earlier) fs::remove(file);
+  // An earlier run's front: its member folders are that run's gait folders, made by it.
+  if (!earlier.empty()) fs::remove_all(folder / kFrontFolder, ec);
   writeFileAtomically(folder / "robot.xml", robotXml);
   writeFileAtomically(folder / "settings.json", settingsToJson(config.settings));
   writeFileAtomically(folder / kRunFile, configToJson(config, *loaded.robot).dump(2) + "\n");
@@ -336,11 +379,21 @@ const GaitProblem& EvolutionRun::problem() const {
   return state_->problem();
 }
 Genotype EvolutionRun::best() const {
-  return problem().moduleGenotype(state_->population.champion_x());
+  return problem().moduleGenotype(state_->bestX());
 }
 double EvolutionRun::bestSpeed() const {
-  const double objective = state_->population.champion_f()[0];
-  return state_->config.evaluation.fitness.definition().lowerIsBetter() ? objective : -objective;
+  const double objective = state_->bestObjective();
+  return state_->primary().definition().lowerIsBetter() ? objective : -objective;
+}
+std::vector<std::vector<double>> EvolutionRun::populationScores() const {
+  std::vector<std::vector<double>> scores;
+  for (const auto& f : state_->population.get_f())
+    scores.push_back(shownScores(f, state_->severalObjectives() ? state_->config.evaluation.objectives
+                                                                : std::vector<Fitness>{state_->primary()}));
+  return scores;
+}
+std::vector<std::size_t> EvolutionRun::front() const {
+  return state_->severalObjectives() ? frontMembers(state_->population) : std::vector<std::size_t>{};
 }
 const fs::path& EvolutionRun::folder() const {
   return state_->folder;
@@ -349,6 +402,7 @@ std::vector<std::string> EvolutionRun::outputs() const {
   std::vector<std::string> files{"log.csv", "best.genotype"};
   for (const auto& file : state_->gaitOutputs()) files.push_back(file.filename().string());
   files.insert(files.end(), {"summary.json", kCheckpointFile});
+  if (state_->severalObjectives()) files.insert(files.end(), {kFrontFile, std::string(kFrontFolder) + "/"});
   return files;
 }
 

@@ -64,9 +64,10 @@ pagmo::vector_double MpiEvaluator::operator()(const pagmo::problem& problem, con
   int size = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   const auto nx = problem.get_nx();
+  const auto nobj = problem.get_nf();
   const size_t count = dvs.size() / nx;
   if (size < 2) return ThreadEvaluator{1, nullptr}(problem, dvs);  // no worker ranks: evaluate here
-  pagmo::vector_double fitness(count);
+  pagmo::vector_double fitness(count * nobj);
   // [index, problem, x…]
   std::vector<double> message(nx + 2);
   message[1] = static_cast<double>(this->problem);
@@ -86,9 +87,12 @@ pagmo::vector_double MpiEvaluator::operator()(const pagmo::problem& problem, con
       MPI_Iprobe(MPI_ANY_SOURCE, kResultTag, MPI_COMM_WORLD, &ready, &status);
       if (!ready) std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
-    double result[2];
-    MPI_Recv(result, 2, MPI_DOUBLE, status.MPI_SOURCE, kResultTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-    fitness[static_cast<size_t>(result[0])] = result[1];
+    // [index, f…]
+    std::vector<double> result(nobj + 1);
+    MPI_Recv(result.data(), static_cast<int>(nobj + 1), MPI_DOUBLE, status.MPI_SOURCE, kResultTag, MPI_COMM_WORLD,
+             MPI_STATUS_IGNORE);
+    std::copy(result.begin() + 1, result.end(),
+              fitness.begin() + static_cast<long>(result[0]) * static_cast<long>(nobj));
     ++received;
     if (sent < count) sendTo(status.MPI_SOURCE);
   }
@@ -114,8 +118,10 @@ void runMpiWorker(const std::function<pagmo::problem(unsigned id)>& problemFor) 
     auto found = problems.find(id);
     if (found == problems.end()) found = problems.emplace(id, problemFor(id)).first;
     const pagmo::vector_double x(message.begin() + 2, message.begin() + count);
-    const double result[2] = {message[0], found->second.fitness(x)[0]};
-    MPI_Send(result, 2, MPI_DOUBLE, 0, kResultTag, MPI_COMM_WORLD);
+    std::vector<double> result{message[0]};
+    const auto f = found->second.fitness(x);
+    result.insert(result.end(), f.begin(), f.end());
+    MPI_Send(result.data(), static_cast<int>(result.size()), MPI_DOUBLE, 0, kResultTag, MPI_COMM_WORLD);
   }
   MPI_Finalize();
 }

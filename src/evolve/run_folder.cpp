@@ -23,8 +23,10 @@ namespace {
 
 // A text header (magic, payload size, checksum) and a Boost binary archive: binary because some
 // algorithms' state (pagmo's cmaes) holds values, NaN among them, that a text archive cannot read back.
-// 3: a generation's row holds the median too; 2 (round 3) is read with the medians unknown.
-constexpr const char* kCheckpointMagic = "hormodular-checkpoint-3";
+// 4: a generation's row holds the front's size and hypervolume too (several objectives); 3 the
+// median; 2 (round 3) is read with the medians unknown.
+constexpr const char* kCheckpointMagic = "hormodular-checkpoint-4";
+constexpr const char* kCheckpointMagicWithoutFronts = "hormodular-checkpoint-3";
 constexpr const char* kCheckpointMagicWithoutMedians = "hormodular-checkpoint-2";
 
 std::string fnv1a(const std::string& text) {
@@ -36,8 +38,9 @@ std::string fnv1a(const std::string& text) {
 }
 
 // The files every run writes into its folder, whatever its protocol.
-constexpr const char* kRunFiles[] = {kRunFile,    kCheckpointFile, "log.csv",     "best.genotype", "summary.json",
-                                     "robot.xml", "settings.json", "fitness.png", "best.mp4"};
+constexpr const char* kRunFiles[] = {kRunFile,       kCheckpointFile, "log.csv",       "best.genotype",
+                                     "summary.json", "robot.xml",     "settings.json", "fitness.png",
+                                     "best.mp4",     "front.csv",     "front.png"};
 
 // The gait files a run keyed like `keyed` wrote into `folder`: thesis T<id>.txt and
 // frequencies.txt; tree index.txt and the table the index names for the signature, only when that
@@ -67,6 +70,7 @@ nlohmann::json configToJson(const EvolutionConfig& c, const RobotDescription& ro
   // Written only when they differ from round 2's runs (the sinusoid, open loop), which have none.
   if (c.evaluation.gaitModel != kDefaultGaitModelName) j["gait_model"] = c.evaluation.gaitModel;
   if (!c.evaluation.fitness.isDefault()) j["fitness"] = fitnessSpec(c.evaluation.fitness);
+  if (!c.evaluation.objectives.empty()) j["objectives"] = objectivesSpec(c.evaluation.objectives);
   if (!c.evaluation.terrains.empty()) {
     nlohmann::ordered_json terrains = nlohmann::ordered_json::array();
     for (const Terrain& t : c.evaluation.terrains) terrains.push_back(terrainSpec(t));
@@ -265,6 +269,13 @@ EvolutionConfig readRunConfig(const fs::path& folder) {
       throw Error({file.string(), 0}, what + e.message());
     }
   }
+  if (j.contains("objectives")) {
+    try {
+      c.evaluation.objectives = parseObjectives(text("objectives"), "\"objectives\"");
+    } catch (const Error& e) {
+      throw Error({file.string(), 0}, what + e.message());
+    }
+  }
   if (j.contains("terrains")) {
     const auto& terrains = j["terrains"];
     if (!terrains.is_array() || terrains.empty())
@@ -345,7 +356,7 @@ void writeCheckpoint(const fs::path& folder, const Checkpoint& c) {
     std::vector<double> rows;
     for (const auto& r : c.log)
       rows.insert(rows.end(), {static_cast<double>(r.generation), static_cast<double>(r.evaluations), r.best, r.mean,
-                               r.worst, r.elapsed, r.median});
+                               r.worst, r.elapsed, r.median, static_cast<double>(r.frontSize), r.hypervolume});
     archive << c.generation << c.elapsed << rows << c.algorithm << c.population;
   }
   writeFramedFile(folder / kCheckpointFile, kCheckpointMagic, payload.str());
@@ -379,17 +390,29 @@ Checkpoint readCheckpoint(const fs::path& folder) {
                 "(start again with --force)");
   std::string magic;
   const std::string body =
-      readFramedFile(file, {kCheckpointMagic, kCheckpointMagicWithoutMedians}, "a hormodular checkpoint", &magic);
-  const std::size_t columns = magic == kCheckpointMagic ? 7 : 6;
+      readFramedFile(file, {kCheckpointMagic, kCheckpointMagicWithoutFronts, kCheckpointMagicWithoutMedians},
+                     "a hormodular checkpoint", &magic);
+  const std::size_t columns = magic == kCheckpointMagic ? 9 : magic == kCheckpointMagicWithoutFronts ? 7 : 6;
   Checkpoint c;
   try {
     std::istringstream in(body, std::ios::binary);
     boost::archive::binary_iarchive archive(in);
     std::vector<double> rows;
     archive >> c.generation >> c.elapsed >> rows >> c.algorithm >> c.population;
-    for (size_t i = 0; i + columns <= rows.size(); i += columns)
-      c.log.push_back({static_cast<unsigned>(rows[i]), static_cast<unsigned long>(rows[i + 1]), rows[i + 2],
-                       rows[i + 3], rows[i + 4], columns == 7 ? rows[i + 6] : std::nan(""), rows[i + 5]});
+    for (size_t i = 0; i + columns <= rows.size(); i += columns) {
+      GenerationRecord r{static_cast<unsigned>(rows[i]),
+                         static_cast<unsigned long>(rows[i + 1]),
+                         rows[i + 2],
+                         rows[i + 3],
+                         rows[i + 4],
+                         columns >= 7 ? rows[i + 6] : std::nan(""),
+                         rows[i + 5]};
+      if (columns == 9) {
+        r.frontSize = static_cast<unsigned>(rows[i + 7]);
+        r.hypervolume = rows[i + 8];
+      }
+      c.log.push_back(r);
+    }
   } catch (const std::exception& e) {
     throw Error({file.string(), 0}, std::string("cannot read the checkpoint: ") + e.what());
   }

@@ -21,7 +21,7 @@ const std::vector<EvolveOption>& evolveOptions() {
     add("out resume algorithm population generations eval-time seed bounds protocol gait-model loss duplicate "
         "latency-ms drift-ppm random-phase force physics module settings dt friction torque-limit speed-limit "
         "position-gain velocity-gain armature contact-time-constant solver-iterations terrain aggregate terrain-seeds "
-        "fitness",
+        "fitness objectives",
         true);
     add("workers mpi no-video", false);
     return all;
@@ -66,7 +66,13 @@ EvolutionConfig evolutionConfig(const EvolveRequest& r, std::uint64_t drawnSeed)
   const OptionStyle style = r.style;
   const auto named = [style](const std::string& flag) { return spelled(flag, style); };
   EvolutionConfig c;
-  c.algorithm = r.algorithm;
+  if (!r.objectives.empty()) {
+    if (r.fitness != kDefaultFitnessName)
+      throw Error(named("--objectives") + " and " + named("--fitness") + ": give one (" + named("--objectives") +
+                  " names every measure a candidate is scored on)");
+    c.evaluation.objectives = parseObjectives(r.objectives, named("--objectives"));
+  }
+  c.algorithm = !r.algorithm.empty() ? r.algorithm : r.objectives.empty() ? "de" : "nsga2";
   checkNumber(r.population, populationRule(), {}, named("--population"));
   checkNumber(r.generations, generationsRule(), {}, named("--generations"));
   c.population = r.population;

@@ -29,10 +29,10 @@ struct EvolveOption {
 const std::vector<EvolveOption>& evolveOptions();
 
 struct EvolveRequest {
-  std::string robot;   // the robot file (a new run; with resume, optional: where the file is now)
-  std::string out;     // the run folder to create
-  std::string resume;  // or the run folder to continue
-  std::string algorithm = "de";
+  std::string robot;      // the robot file (a new run; with resume, optional: where the file is now)
+  std::string out;        // the run folder to create
+  std::string resume;     // or the run folder to continue
+  std::string algorithm;  // empty: de, or nsga2 with objectives
   unsigned population = 40;
   unsigned generations = 16;
   double evaluationTime = 30;                 // simulated seconds per evaluation
@@ -41,6 +41,7 @@ struct EvolveRequest {
   std::string protocol;                       // empty: the tree protocol
   std::string gaitModel;                      // empty: sinusoid
   std::string fitness = kDefaultFitnessName;  // "speed", or another registered measure's spec
+  std::string objectives;                     // "speed,cost-of-transport": several; empty: one, the fitness
   TransportSettings transport;                // loss, duplicate, latency, drift, random phase
   SettingsRequest sim;                        // the physics; its terrains are the evaluation's terrain set
   std::string aggregate = "mean";

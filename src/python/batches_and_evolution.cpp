@@ -106,6 +106,7 @@ app::EvolveRequest evolveRequest(const py::dict& o) {
   r.protocol = text(o, "protocol");
   r.gaitModel = text(o, "gait_model");
   r.fitness = text(o, "fitness");
+  r.objectives = text(o, "objectives");
   r.transport = transportOf(o);
   r.sim.style = OptionStyle::Python;
   r.sim.given = settingsOf(o["settings"]);

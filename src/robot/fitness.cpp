@@ -102,6 +102,8 @@ class CostOfTransport final : public FitnessMeasure {
   }
   std::string unit() const override { return ""; }
   bool lowerIsBetter() const override { return true; }
+  // Walking robots and animals spend 0.1 to 10; a gait that needs 50 counts nothing in a front.
+  double frontReference() const override { return 50; }
   double score(const RunMeasures& run, const std::vector<double>&) const override { return costOfTransport(run); }
 };
 

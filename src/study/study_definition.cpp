@@ -27,7 +27,8 @@ namespace {
 // What a study file may hold, and where each key belongs.
 const std::set<std::string> kTopKeys = {"name",     "robots", "bodies", "gait_models",
                                         "terrains", "seeds",  "evolve", "options"};
-const std::set<std::string> kEvolveKeys = {"population", "generations", "eval_time", "algorithm", "bounds", "fitness"};
+const std::set<std::string> kEvolveKeys = {"population", "generations", "eval_time", "algorithm",
+                                           "bounds",     "fitness",     "objectives"};
 const std::set<std::string> kOptionKeys = {"protocol", "physics", "settings"};
 const std::set<std::string> kRobotKeys = {"file", "bounds"};
 // A body cell's keys: evolve-body's options as Python spells them (--inner-budget: inner_budget).
@@ -162,6 +163,25 @@ std::string readEvolveKeys(const StudyReader& reader, const json& j, EvolutionCo
   if (evolve.contains("algorithm")) c.algorithm = reader.text(evolve["algorithm"], "evolve.algorithm");
   if (evolve.contains("fitness"))
     c.evaluation.fitness = studyFitness(reader, reader.text(evolve["fitness"], "evolve.fitness"), "evolve.fitness");
+  if (evolve.contains("objectives")) {
+    if (evolve.contains("fitness"))
+      reader.fail("evolve.objectives", "give it or \"evolve.fitness\", not both (the objectives name every measure)");
+    const json& list = evolve["objectives"];
+    std::string text;
+    if (list.is_string()) {
+      text = list.get<std::string>();
+    } else if (list.is_array() && std::all_of(list.begin(), list.end(), [](const json& o) { return o.is_string(); })) {
+      for (const auto& o : list) text += (text.empty() ? "" : ",") + o.get<std::string>();
+    } else {
+      reader.fail("evolve.objectives", "must be a list of fitness specs, e.g. [\"speed\", \"cost-of-transport\"]");
+    }
+    try {
+      c.evaluation.objectives = parseObjectives(text, "\"evolve.objectives\"");
+    } catch (const Error& e) {
+      throw Error({reader.file().string(), 0}, e.message());
+    }
+    if (!evolve.contains("algorithm")) c.algorithm = "nsga2";
+  }
   const std::string bounds = evolve.contains("bounds") ? reader.text(evolve["bounds"], "evolve.bounds") : "";
   try {
     if (!bounds.empty()) GenotypeBounds::parse(bounds);
@@ -453,6 +473,10 @@ StudyDefinition readStudyFile(const fs::path& file) {
   const std::string bounds = readEvolveKeys(reader, j, d.base);
   const std::string settingsFile = readOptionKeys(reader, j, d.base);
   d.bodyCells = readBodyKeys(reader, j);
+  if (!d.bodyCells.empty() && !d.base.evaluation.objectives.empty())
+    reader.fail("evolve.objectives",
+                "a study of several objectives compares its cells' fronts by hypervolume, and a "
+                "body cell has one score: give body cells a study of their own");
   checkBodyCellOptions(reader, j, d);
   d.robots = readRobotKeys(reader, j, bounds, !d.bodyCells.empty());
   readCellKeys(reader, j, d);
@@ -516,6 +540,7 @@ std::string StudyDefinition::fingerprint() const {
                  {"eval_time", base.evaluationTime},
                  {"bounds", base.bounds.toString()}};
   if (!base.evaluation.fitness.isDefault()) j["evolve"]["fitness"] = fitnessSpec(base.evaluation.fitness);
+  if (!base.evaluation.objectives.empty()) j["evolve"]["objectives"] = objectivesSpec(base.evaluation.objectives);
   j["options"] = {{"protocol", protocolName(base.protocol)}, {"settings", settingsObject(base.settings)}};
   // Only a study with body cells has the key: the fingerprints of the others stay as they were.
   for (const auto& cell : bodyCells) {

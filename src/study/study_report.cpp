@@ -49,9 +49,15 @@ nlohmann::ordered_json number(double value) {
   return std::isnan(value) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(value);
 }
 
-// What the runs' bests are, from the study's fingerprint: a fitness (speed when it names none).
+// What the runs' bests are, from the study's fingerprint: a fitness (speed when it names none), or
+// the hypervolume of the objectives' front.
 void readScoreKind(const std::string& fingerprint, StudyReport& report) {
   const auto evolve = nlohmann::json::parse(fingerprint).value("evolve", nlohmann::json::object());
+  if (evolve.contains("objectives")) {  // each run's score is its front's hypervolume
+    report.fitness = "hypervolume of " + evolve["objectives"].get<std::string>();
+    report.unit = "";
+    return;
+  }
   if (!evolve.contains("fitness")) return;
   report.fitness = evolve["fitness"].get<std::string>();
   const auto measure = fitnessMeasures().find(splitSpec(report.fitness).front());

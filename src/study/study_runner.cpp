@@ -327,15 +327,26 @@ class StudyRunner {
     }
     database_->markRunning(row.id);
     // Every generation the run holds, again: a kill between a checkpoint and its row loses nothing.
-    for (const auto& r : run->log()) database_->recordGeneration(row.id, r, cpu());
-    report(row, run->log().back(), false);
+    for (const auto& r : run->log()) database_->recordGeneration(row.id, scored(r), cpu());
+    report(row, scored(run->log().back()), false);
     run->run([&](const GenerationRecord& r) {
-      database_->recordGeneration(row.id, r, cpu());
-      report(row, r, false);
+      database_->recordGeneration(row.id, scored(r), cpu());
+      report(row, scored(r), false);
     });
-    database_->finishRun(row.id, formatGenotype(run->best()),
-                         run->config().evaluation.fitness.definition().displayScale() * run->bestSpeed(), cpu());
-    report(row, run->log().back(), true);
+    const double score = study_.base.evaluation.objectives.empty()
+                             ? run->config().evaluation.fitness.definition().displayScale() * run->bestSpeed()
+                             : run->log().back().hypervolume;
+    database_->finishRun(row.id, formatGenotype(run->best()), score, cpu());
+    report(row, scored(run->log().back()), true);
+  }
+
+  // A generation as the study compares it: a study of several objectives scores each generation by
+  // its front's hypervolume (in the columns a speed study keeps the speeds in).
+  GenerationRecord scored(const GenerationRecord& r) const {
+    if (study_.base.evaluation.objectives.empty()) return r;
+    GenerationRecord h = r;
+    h.best = h.mean = h.worst = h.median = r.hypervolume;
+    return h;
   }
 
   // The work of a run in simulated seconds, what the ETA is reckoned in: a body run's weighs its

@@ -181,6 +181,27 @@ fs::path plotBoxes(const std::vector<BoxSample>& samples, const std::string& tit
   return output;
 }
 
+fs::path plotFront(const std::vector<FrontPoint>& front, const std::vector<FrontPoint>& population,
+                   const std::string& title, const std::string& xLabel, const std::string& yLabel,
+                   const fs::path& output) {
+  std::ostringstream members, everyone, labels;
+  members.precision(10);
+  everyone.precision(10);
+  for (std::size_t k = 0; k < front.size(); ++k) {
+    members << front[k].x << ' ' << front[k].y << '\n';
+    labels << "set label '" << k + 1 << "' at " << front[k].x << "," << front[k].y
+           << " offset 0.6,0.6 front font 'sans,9'\n";
+  }
+  for (const FrontPoint& p : population) everyone << p.x << ' ' << p.y << '\n';
+  gnuplot(terminal(PlotFormat::Png) + datablock("FRONT", members) + datablock("ALL", everyone) + labels.str() +
+              "set grid\nset title " + label(title) + "\nset xlabel " + label(xLabel) + "\nset ylabel " +
+              label(yLabel) +
+              "\nplot $ALL using 1:2 with points pt 6 ps 0.8 lc rgb '#999999' title 'last population', "
+              "$FRONT using 1:2 with linespoints pt 7 ps 1.2 lw 2 lc 1 title 'Pareto front'\n",
+          output);
+  return output;
+}
+
 fs::path plotHeatmap(const std::vector<HeatCell>& cells, std::pair<int, int> xRange, std::pair<int, int> yRange,
                      const std::string& title, const std::string& xLabel, const std::string& yLabel,
                      const std::string& valueLabel, const fs::path& output) {

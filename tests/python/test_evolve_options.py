@@ -53,6 +53,7 @@ OPTIONS = [
     ("--aggregate", "aggregate"),
     ("--terrain-seeds", "terrain_seeds"),
     ("--fitness", "fitness"),
+    ("--objectives", "objectives"),
 ]
 ONE_FACE_ONLY = {
     "--mpi": "MPI ranks are processes mpirun starts, each running the CLI's evolve",

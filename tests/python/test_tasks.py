@@ -93,3 +93,33 @@ def test_evolve_minimises_a_cost_of_transport(tmp_path):
     means = [float(line.split(",")[3]) for line in log]
     assert bests == sorted(bests, reverse=True)  # the best so far only falls
     assert all(b <= m for b, m in zip(bests, means))
+
+
+def test_evolve_with_objectives_writes_a_front_that_simulate_reproduces(tmp_path):
+    result = hormodular.evolve(TRIPOD, tmp_path / "front", objectives=["speed", "cost-of-transport"], population=8,
+                               generations=2, eval_time=2, seed=3, workers=1)
+    lines = (tmp_path / "front" / "front.csv").read_text().splitlines()
+    assert lines[0] == "member,speed,cost-of-transport,gaits"
+    member, speed, cost, gaits = lines[1].split(",")
+    assert gaits == "front/1" and "front.csv" in result["files"]
+    # Sinusoid runs are scored open loop: the member's genotype, walked open loop, scores its row.
+    walked = hormodular.simulate(TRIPOD, str(tmp_path / "front" / gaits / "gait.genotype"), time=2,
+                                 sample_period=None)
+    assert walked.speed_cm_s == pytest.approx(float(speed), rel=1e-9)
+    assert walked.cost_of_transport == pytest.approx(float(cost), rel=1e-9)
+    same = hormodular.evolve(TRIPOD, tmp_path / "again", objectives="speed,cost-of-transport", population=8,
+                             generations=2, eval_time=2, seed=3, workers=2)
+    assert (tmp_path / "again" / "front.csv").read_text() == (tmp_path / "front" / "front.csv").read_text()
+    assert same["best_speed_cm_s"] == result["best_speed_cm_s"]
+
+
+@pytest.mark.parametrize("objectives, error, message", [
+    ("speed", hormodular.Error, "objectives: one objective is a --fitness"),
+    (["speed", 3], TypeError, "objectives must be fitness specs"),
+    (5, TypeError, "objectives must be a string of specs or a list"),
+    ("speed,speed", hormodular.Error, "objectives: speed is given twice"),
+])
+def test_bad_objectives_are_errors_naming_the_keyword(tmp_path, objectives, error, message):
+    with pytest.raises(error, match=message):
+        hormodular.evolve(TRIPOD, tmp_path / "bad", objectives=objectives, population=8, generations=1, eval_time=1)
+    assert not (tmp_path / "bad").exists()

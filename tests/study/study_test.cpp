@@ -329,6 +329,57 @@ StudyResult resultOf(const fs::path& folder) {
   return r;
 }
 
+// A study of several objectives scores each run by its front's hypervolume and compares cells on it.
+TEST(Study, AStudyOfObjectivesComparesItsCellsByHypervolume) {
+  TempDir dir("hormodular-study");
+  nlohmann::json j = smallStudy();
+  j["evolve"] = {
+      {"population", 8}, {"generations", 2}, {"eval_time", 1}, {"objectives", {"speed", "cost-of-transport"}}};
+  const StudyDefinition d = readStudyFile(writeStudy(dir, j));
+  EXPECT_EQ(d.base.algorithm, "nsga2");
+  EXPECT_NE(d.fingerprint().find("\"objectives\": \"speed,cost-of-transport\""), std::string::npos);
+  runStudy(d, dir.path() / "out", pagmo::bfe(ThreadEvaluator{2, nullptr}), StudyRunOptions{});
+  const StudyResult result = resultOf(dir.path() / "out");
+  ASSERT_EQ(result.runs.size(), 4u);
+  const StudyReport report = readStudyReport(dir.path() / "out");
+  EXPECT_EQ(report.fitness, "hypervolume of speed,cost-of-transport");
+  EXPECT_NE(reportText(report).find("best hypervolume of speed,cost-of-transport over the seeds"), std::string::npos)
+      << reportText(report);
+  // Each run's score is the hypervolume its folder's summary reports.
+  for (const auto& cell : d.cells)
+    for (const unsigned seed : d.seeds) {
+      const auto summary =
+          nlohmann::json::parse(readAll(dir.path() / "out/runs" / cell.name / std::to_string(seed) / "summary.json"));
+      const double hypervolume = summary.at("hypervolume").get<double>();
+      EXPECT_GT(hypervolume, 0);
+      bool found = false;
+      for (const auto& run : report.cells.at(&cell - d.cells.data()).runs) found = found || run.bestCmS == hypervolume;
+      EXPECT_TRUE(found) << cell.name << " " << seed;
+    }
+  EXPECT_EQ(report.comparisons.size(), 1u);
+  // Objectives with a fitness, a bad list, or body cells beside them are refused naming the key.
+  const std::pair<std::function<void(nlohmann::json&)>, std::string> refused[] = {
+      {[](nlohmann::json& k) { k["evolve"]["fitness"] = "turn"; }, "\"evolve.objectives\": give it or"},
+      {[](nlohmann::json& k) { k["evolve"]["objectives"] = {"speed"}; }, "one objective is a --fitness"},
+      {[](nlohmann::json& k) {
+         k["evolve"]["objectives"] = {"speed", "speed"};
+       },
+       "speed is given twice"},
+      {[](nlohmann::json& k) { k["evolve"]["objectives"] = 3; }, "\"evolve.objectives\": must be a list"},
+      {[](nlohmann::json& k) { k["evolve"]["algorithm"] = "de"; }, "de optimises one objective"},
+      {[](nlohmann::json& k) {
+         k["bodies"] = {{{"name", "b"}}};
+       },
+       "a body cell has one score"},
+  };
+  for (const auto& [edit, message] : refused) {
+    nlohmann::json k = j;
+    edit(k);
+    const std::string error = errorOf(writeStudy(dir, k, "refused.json"));
+    EXPECT_NE(error.find(message), std::string::npos) << k.dump() << "\n" << error;
+  }
+}
+
 TEST(Study, EveryRunIsTheEvolveRunOfItsCellAndSeedAndTheDatabaseHoldsItAll) {
   TempDir dir("hormodular-study");
   const StudyDefinition d = readStudyFile(writeStudy(dir, smallStudy()));

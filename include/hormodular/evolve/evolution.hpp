@@ -2,6 +2,7 @@
 // An evolution run in a folder: configuration, log, checkpoints after every generation, results.
 #pragma once
 
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -39,6 +40,9 @@ struct GenerationRecord {
   double best = 0, mean = 0, worst = 0;  // speeds, cm/s
   double median = 0;                     // cm/s; NaN in a log resumed from a round 3 checkpoint
   double elapsed = 0;                    // s of wall time since the run started (over resumes)
+  // Several objectives: best … median are the first objective's; the front's size and hypervolume.
+  unsigned frontSize = 0;
+  double hypervolume = std::nan("");
 };
 
 // The documented ranges of a run's numbers, for the options and run.json alike.
@@ -84,6 +88,10 @@ class EvolutionRun {
   Genotype best() const;
   const GaitProblem& problem() const;
   double bestSpeed() const;  // m/s
+  // Several objectives: every member's scores as shown (one per objective), and the members on the
+  // front in front.csv's order.
+  std::vector<std::vector<double>> populationScores() const;
+  std::vector<std::size_t> front() const;
   const std::filesystem::path& folder() const;
   // The files the run has written into its folder (log.csv, best.genotype, its gait tables by
   // name, summary.json, checkpoint.bin); pictures are the CLI's.

@@ -54,6 +54,8 @@ class FitnessMeasure {
   virtual std::string unit() const = 0;
   virtual double displayScale() const { return 1; }
   virtual bool lowerIsBetter() const { return false; }
+  // The worst score, as shown, that still counts in a front's hypervolume (evolve --objectives).
+  virtual double frontReference() const { return 0; }
   // The run's score (SI units) with the spec's numbers; NaN when the run lacks what it needs (a
   // cost of transport without the energy), which Fitness::score reports as not measured.
   virtual double score(const RunMeasures& run, const std::vector<double>& numbers) const = 0;

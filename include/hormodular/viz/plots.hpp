@@ -48,4 +48,13 @@ std::filesystem::path plotHeatmap(const std::vector<HeatCell>& cells, std::pair<
                                   const std::string& yLabel, const std::string& valueLabel,
                                   const std::filesystem::path& output);
 
+// A Pareto front of two objectives (evolve --objectives): the front's members joined and numbered
+// as front.csv numbers them, over the last population's points.
+struct FrontPoint {
+  double x = 0, y = 0;
+};
+std::filesystem::path plotFront(const std::vector<FrontPoint>& front, const std::vector<FrontPoint>& population,
+                                const std::string& title, const std::string& xLabel, const std::string& yLabel,
+                                const std::filesystem::path& output);
+
 }  // namespace hormodular

@@ -79,10 +79,10 @@ def _pair_groups(pairs):
     return groups
 
 
-def evolve(robot=None, out=None, *, resume=None, algorithm="de", population=40, generations=16, eval_time=30.0,
+def evolve(robot=None, out=None, *, resume=None, algorithm=None, population=40, generations=16, eval_time=30.0,
            seed=1, workers=1, protocol="tree", bounds=None, force=False, progress=None, gait_model="sinusoid",
            loss=0.0, duplicate=0.0, latency_ms=0.0, drift_ppm=0.0, random_phase=False, settings=None, terrain=None,
-           aggregate="mean", terrain_seeds=None, fitness="speed"):
+           aggregate="mean", terrain_seeds=None, fitness="speed", objectives=None):
     """Evolves a gait into the run folder ``out`` (as ``hormodular evolve``, whose options these
     are: log, checkpoint, gait tables keyed for the protocol). ``progress(record)`` is called after
     every generation with a dict: generation, evaluations, best_cm_s, median_cm_s, mean_cm_s,
@@ -95,7 +95,9 @@ def evolve(robot=None, out=None, *, resume=None, algorithm="de", population=40, 
     ``robot``, where the robot file is now). ``terrain``: a spec or a list of them (every candidate
     walks on each; fitness the mean, or ``aggregate="min"``), ``terrain_seeds=K`` draws K grounds of
     each rough one. ``fitness``: what a candidate is worth, a registered measure's spec
-    (``hormodular.fitness_measures()``; default ``"speed"``). Returns a dict: ``folder``, ``best_speed_cm_s``, ``generations``,
+    (``hormodular.fitness_measures()``; default ``"speed"``). ``objectives``: several measures at
+    once (``"speed,cost-of-transport"`` or a list of specs): the run evolves their Pareto front
+    (``front.csv``, ``front/``; ``algorithm`` then defaults to ``"nsga2"``, else ``"de"``). Returns a dict: ``folder``, ``best_speed_cm_s``, ``generations``,
     ``evaluations``, ``best_genotype`` (its genes as an array, the folder's best.genotype: per
     module A O Φ and the gait model's columns, then f), ``log`` and ``files`` (what the folder
     holds). The CLI's pictures are not drawn: ``hormodular plot DIR -o DIR`` draws fitness.png,
@@ -115,7 +117,7 @@ def evolve(robot=None, out=None, *, resume=None, algorithm="de", population=40, 
                    seed=seed, protocol=protocol, bounds=bounds, force=force, gait_model=gait_model, loss=loss,
                    duplicate=duplicate, latency_ms=latency_ms, drift_ppm=drift_ppm, random_phase=random_phase,
                    settings=settings, terrain=terrain, aggregate=aggregate, terrain_seeds=terrain_seeds,
-                   fitness=fitness)
+                   fitness=fitness, objectives=objectives)
     defaults = inspect.signature(evolve).parameters
     changed = [name for name, value in options.items() if value is not defaults[name].default
                and (type(value) is not type(defaults[name].default) or value != defaults[name].default)]
@@ -123,6 +125,12 @@ def evolve(robot=None, out=None, *, resume=None, algorithm="de", population=40, 
                    resume=None if resume is None else _path(resume, "resume"), workers=workers,
                    settings=_settings_dict(settings), terrains=_terrain_list(terrain))
     del options["terrain"]
+    if isinstance(objectives, (list, tuple)):
+        if not all(isinstance(o, str) for o in objectives):
+            raise TypeError(f"objectives must be fitness specs (str), not {objectives!r}")
+        options["objectives"] = ",".join(objectives)
+    elif objectives is not None and not isinstance(objectives, str):
+        raise TypeError(f"objectives must be a string of specs or a list of them, not {objectives!r}")
     result = _core.evolve(options, changed, progress)
     result["best_genotype"] = _genes_of_text(result["best_genotype"])
     return result
