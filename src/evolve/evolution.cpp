@@ -281,6 +281,7 @@ EvolutionRun EvolutionRun::create(const fs::path& folder, const fs::path& robotF
                                                 "); a new run needs a new or empty folder");
     }
     checkGaitFilesFree(keyed, folder, earlier);
+    if (!earlier.empty()) removeFront(folder);  // an earlier run's member folders; refused if not only those
     problem.emplace(robotXml, (folder / "robot.xml").string(), config.settings, config.bounds, config.evaluationTime,
                     config.protocol, config.evaluation);
   } catch (...) {
@@ -289,8 +290,6 @@ EvolutionRun EvolutionRun::create(const fs::path& folder, const fs::path& robotF
     throw;
   }
   for (const auto& file : earlier) fs::remove(file);
-  // An earlier run's front: its member folders are that run's gait folders, made by it.
-  if (!earlier.empty()) fs::remove_all(folder / kFrontFolder, ec);
   writeFileAtomically(folder / "robot.xml", robotXml);
   writeFileAtomically(folder / "settings.json", settingsToJson(config.settings));
   writeFileAtomically(folder / kRunFile, configToJson(config, *loaded.robot).dump(2) + "\n");

@@ -55,11 +55,49 @@ double frontHypervolume(const std::vector<pagmo::vector_double>& front, const st
   return pagmo::hypervolume(points, true).compute(reference);
 }
 
+namespace {
+
+// A front folder as writeFront() leaves it: member folders 1, 2, … of gait files (.txt) and a
+// .genotype each. Anything else is someone's, and is never removed.
+void requireOnlyAFront(const fs::path& front) {
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(front, ec))) return;
+  const auto foreign = [&](const fs::path& what) {
+    return Error({what.string(), 0}, "is not a file the run's front holds: a run rewrites " + front.string() +
+                                         " after every generation; move it elsewhere");
+  };
+  if (!fs::is_directory(fs::symlink_status(front, ec))) throw foreign(front);
+  for (const auto& member : fs::directory_iterator(front)) {
+    const std::string name = member.path().filename().string();
+    if (!member.is_directory(ec) || member.is_symlink(ec) || name.empty() ||
+        !std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      throw foreign(member.path());
+    for (const auto& file : fs::directory_iterator(member.path())) {
+      const std::string extension = file.path().extension().string();
+      if (!file.is_regular_file(ec) || file.is_symlink(ec) || (extension != ".txt" && extension != ".genotype"))
+        throw foreign(file.path());
+    }
+  }
+}
+
+}  // namespace
+
+void removeFront(const fs::path& folder) {
+  const std::string front = kFrontFolder;
+  const fs::path folders[] = {folder / front, folder / (front + ".new"), folder / (front + ".old")};
+  for (const fs::path& f : folders) requireOnlyAFront(f);
+  std::error_code ec;
+  for (const fs::path& f : folders) fs::remove_all(f, ec);
+}
+
 void writeFront(const fs::path& folder, const GaitProblem& problem, const pagmo::population& population) {
   const auto& objectives = problem.evaluation().objectives;
   const fs::path fresh = folder / (std::string(kFrontFolder) + ".new"),
                  old = folder / (std::string(kFrontFolder) + ".old");
   std::error_code ec;
+  requireOnlyAFront(folder / kFrontFolder);
+  requireOnlyAFront(old);
+  requireOnlyAFront(fresh);
   fs::remove_all(fresh, ec);  // a killed write's: the run's own
   std::ostringstream csv;
   csv << "member";

@@ -24,6 +24,11 @@ std::vector<double> shownScores(const pagmo::vector_double& f, const std::vector
 // FitnessMeasure::frontReference(); members no better than a reference count nothing.
 double frontHypervolume(const std::vector<pagmo::vector_double>& front, const std::vector<Fitness>& objectives);
 // front.csv and one gait folder per member in `folder`/front (written aside, then swapped in).
+// Throws Error, and removes nothing, when front/ holds a file no front writes.
 void writeFront(const std::filesystem::path& folder, const GaitProblem& problem, const pagmo::population& population);
+
+// Removes an earlier run's front/ (evolve --force); throws Error, removing nothing, when it holds
+// a file no front writes.
+void removeFront(const std::filesystem::path& folder);
 
 }  // namespace hormodular

@@ -112,6 +112,21 @@ TEST(ObjectivesCli, AKilledRunResumesToTheSameFrontAndRefusesChangedObjectives) 
   }
 }
 
+TEST(ObjectivesCli, AFileOfSomeoneElseInTheFrontIsNeverRemoved) {
+  TempDir dir;
+  const fs::path out = dir.path() / "run";
+  const std::string start = "evolve " + kTripod + " --out " + quoted(out.string()) + kFrontRun;
+  ASSERT_EQ(runCli(start).exitCode, 0);
+  hormodular::testing::writeAll(out / "front/1/notes.md", "mine");
+  const CliResult forced = runCli(start + " --force");
+  EXPECT_EQ(forced.exitCode, 1) << forced.out;
+  EXPECT_NE(forced.out.find("notes.md: is not a file the run's front holds"), std::string::npos) << forced.out;
+  EXPECT_EQ(readAll(out / "front/1/notes.md"), "mine");
+  fs::remove(out / "front/1/notes.md");
+  EXPECT_EQ(runCli(start + " --force").exitCode, 0);  // the run's own front is started over
+  EXPECT_TRUE(fs::is_regular_file(out / "front/1/gait.genotype"));
+}
+
 TEST(ObjectivesCli, MpiRanksGiveTheFrontOfThreads) {
   if (!hormodular::testing::onPath("mpirun"))
     SKIP_UNLESS_REQUIRED("mpirun is not installed (./run deps installs openmpi-bin)");
