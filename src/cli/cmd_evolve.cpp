@@ -113,7 +113,7 @@ void report(const EvolutionRun& run, const std::vector<std::string>& pictures) {
     return;
   }
   std::cout << std::fixed << std::setprecision(2) << "\nbest " << (fitness.isDefault() ? "speed" : fitnessSpec(fitness))
-            << " " << measure.displayScale() * run.bestSpeed() << unit << " after " << run.generation()
+            << " " << run.bestShownScore() << unit << " after " << run.generation()
             << " generations (generation 0 best: " << log.front().best << unit << "), " << log.back().evaluations
             << " evaluations, wall time " << durationText(log.back().elapsed) << "\n"
             << "run folder " << run.folder().string() << ":";

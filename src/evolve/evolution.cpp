@@ -384,6 +384,9 @@ double EvolutionRun::bestSpeed() const {
   const double objective = state_->bestObjective();
   return state_->primary().definition().lowerIsBetter() ? objective : -objective;
 }
+double EvolutionRun::bestShownScore() const {
+  return displayedScore(state_->primary(), state_->bestObjective());
+}
 std::vector<std::vector<double>> EvolutionRun::populationScores() const {
   std::vector<std::vector<double>> scores;
   for (const auto& f : state_->population.get_f())

@@ -83,6 +83,23 @@ py::dict generationDict(const GenerationRecord& r) {
                   "elapsed_s"_a = r.elapsed);
 }
 
+// Several objectives: front.csv's members as dicts (member, each objective's score, gaits: the folder).
+py::list frontOf(const EvolutionRun& run) {
+  py::list front;
+  const auto& objectives = run.config().evaluation.objectives;
+  const auto scores = run.populationScores();
+  const auto members = run.front();
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    py::dict member;
+    member["member"] = k + 1;
+    for (std::size_t o = 0; o < objectives.size(); ++o)
+      member[py::str(fitnessSpec(objectives[o]))] = scores[members[k]][o];
+    member["gaits"] = (run.folder() / "front" / std::to_string(k + 1)).string();
+    front.append(member);
+  }
+  return front;
+}
+
 // A whole number the rule allows, as the CLI's flag takes it (the rule names the keyword).
 unsigned wholeArgument(const py::dict& o, const char* key, const NumberRule& rule) {
   const double value = number(o, key);
@@ -160,7 +177,7 @@ py::dict evolve(const py::dict& o, const std::vector<std::string>& given,
   });
   py::dict result;
   result["folder"] = run->folder().string();
-  result["best_speed_cm_s"] = 100.0 * run->bestSpeed();
+  result["best_speed_cm_s"] = run->bestShownScore();  // the fitness's (first objective's) score as shown
   result["generations"] = run->generation();
   result["evaluations"] = run->log().back().evaluations;
   result["best_genotype"] = formatGenotype(run->best());
@@ -168,6 +185,10 @@ py::dict evolve(const py::dict& o, const std::vector<std::string>& given,
   py::list log;
   for (const auto& r : run->log()) log.append(generationDict(r));
   result["log"] = log;
+  if (!run->config().evaluation.objectives.empty()) {
+    result["front"] = frontOf(*run);
+    result["hypervolume"] = run->log().back().hypervolume;
+  }
   return result;
 }
 

@@ -333,9 +333,8 @@ class StudyRunner {
       database_->recordGeneration(row.id, scored(r), cpu());
       report(row, scored(r), false);
     });
-    const double score = study_.base.evaluation.objectives.empty()
-                             ? run->config().evaluation.fitness.definition().displayScale() * run->bestSpeed()
-                             : run->log().back().hypervolume;
+    const double score =
+        study_.base.evaluation.objectives.empty() ? run->bestShownScore() : run->log().back().hypervolume;
     database_->finishRun(row.id, formatGenotype(run->best()), score, cpu());
     report(row, scored(run->log().back()), true);
   }

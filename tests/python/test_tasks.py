@@ -86,10 +86,11 @@ def test_evolve_body_scores_bodies_by_the_fitness_and_refuses_a_lower_is_better_
 
 
 def test_evolve_minimises_a_cost_of_transport(tmp_path):
-    hormodular.evolve(TRIPOD, tmp_path / "cot", population=8, generations=2, eval_time=2, seed=4,
-                      fitness="cost-of-transport", workers=1)
+    run = hormodular.evolve(TRIPOD, tmp_path / "cot", population=8, generations=2, eval_time=2, seed=4,
+                            fitness="cost-of-transport", workers=1)
     log = (tmp_path / "cot" / "log.csv").read_text().splitlines()[1:]
     bests = [float(line.split(",")[2]) for line in log]
+    assert run["best_speed_cm_s"] == pytest.approx(bests[-1])  # the cost, not 100 times it
     means = [float(line.split(",")[3]) for line in log]
     assert bests == sorted(bests, reverse=True)  # the best so far only falls
     assert all(b <= m for b, m in zip(bests, means))
@@ -111,6 +112,10 @@ def test_evolve_with_objectives_writes_a_front_that_simulate_reproduces(tmp_path
                              generations=2, eval_time=2, seed=3, workers=2)
     assert (tmp_path / "again" / "front.csv").read_text() == (tmp_path / "front" / "front.csv").read_text()
     assert same["best_speed_cm_s"] == result["best_speed_cm_s"]
+    assert result["front"][0]["member"] == 1 and result["front"][0]["speed"] == pytest.approx(float(speed))
+    assert result["front"][0]["cost-of-transport"] == pytest.approx(float(cost))
+    assert result["front"][0]["gaits"].endswith("front/1") and result["hypervolume"] > 0
+    assert result["best_speed_cm_s"] == pytest.approx(float(speed))
 
 
 @pytest.mark.parametrize("objectives, error, message", [

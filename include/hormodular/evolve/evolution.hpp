@@ -87,7 +87,8 @@ class EvolutionRun {
   unsigned generation() const;
   Genotype best() const;
   const GaitProblem& problem() const;
-  double bestSpeed() const;  // m/s
+  double bestSpeed() const;       // the best score in SI units (m/s for speed): the fitness's, or the first objective's
+  double bestShownScore() const;  // the same as reports show it (cm/s for speed)
   // Several objectives: every member's scores as shown (one per objective), and the members on the
   // front in front.csv's order.
   std::vector<std::vector<double>> populationScores() const;

@@ -97,10 +97,12 @@ def evolve(robot=None, out=None, *, resume=None, algorithm=None, population=40, 
     each rough one. ``fitness``: what a candidate is worth, a registered measure's spec
     (``hormodular.fitness_measures()``; default ``"speed"``). ``objectives``: several measures at
     once (``"speed,cost-of-transport"`` or a list of specs): the run evolves their Pareto front
-    (``front.csv``, ``front/``; ``algorithm`` then defaults to ``"nsga2"``, else ``"de"``). Returns a dict: ``folder``, ``best_speed_cm_s``, ``generations``,
+    (``front.csv``, ``front/``; ``algorithm`` then defaults to ``"nsga2"``, else ``"de"``). Returns a dict: ``folder``, ``best_speed_cm_s`` (the best score in
+    the fitness's unit, the first objective's with several), ``generations``,
     ``evaluations``, ``best_genotype`` (its genes as an array, the folder's best.genotype: per
     module A O Φ and the gait model's columns, then f), ``log`` and ``files`` (what the folder
-    holds). The CLI's pictures are not drawn: ``hormodular plot DIR -o DIR`` draws fitness.png,
+    holds); with ``objectives`` also ``front`` (front.csv's members: ``member``, each objective's
+    score by its spec, ``gaits``) and ``hypervolume``. The CLI's pictures are not drawn: ``hormodular plot DIR -o DIR`` draws fitness.png,
     :func:`render` a video of the best genotype."""
     if resume is None and (robot is None or out is None):
         raise TypeError("evolve() needs a robot and out=DIR for a new run, or resume=DIR")
