@@ -280,7 +280,7 @@ set(HORMODULAR_APP_PACKAGES ${HORMODULAR_PACKAGES})
 list(REMOVE_ITEM HORMODULAR_APP_PACKAGES hormodular_evolve)
 add_library(hormodular_app STATIC
   src/app/run_request.cpp src/app/stopwatch.cpp src/app/run_setup.cpp src/app/simulation_run.cpp src/app/discovery.cpp src/app/robot_json.cpp
-  src/app/render_run.cpp src/app/module_emulation.cpp)
+  src/app/render_run.cpp src/app/module_emulation.cpp src/app/waypoints.cpp)
 target_include_directories(hormodular_app PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(hormodular_app PRIVATE HORMODULAR_FIRMWARE_SOURCE_DIR="${PROJECT_SOURCE_DIR}/firmware"
   $<$<TARGET_EXISTS:hormodular_board>:HORMODULAR_HAVE_BOARD>)

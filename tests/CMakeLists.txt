@@ -22,7 +22,7 @@ hormodular_test(topology_tests topology/local_id_test.cpp topology/orientation_t
   topology/module_overlap_test.cpp topology/body_variation_test.cpp)
 hormodular_test(gait_tests gait/oscillator_test.cpp gait/tables_test.cpp gait/cpg_drift_test.cpp gait/module_rule_test.cpp)
 add_dependencies(gait_tests hormodular)  # cpg_drift_test runs the CLI
-hormodular_test(cli_tests cli/cli_test.cpp cli/objectives_cli_test.cpp cli/seed_files_test.cpp cli/robot_files_cli_test.cpp cli/readme_test.cpp
+hormodular_test(cli_tests cli/cli_test.cpp cli/objectives_cli_test.cpp cli/waypoints_cli_test.cpp cli/seed_files_test.cpp cli/robot_files_cli_test.cpp cli/readme_test.cpp
   cli/module_firmware_test.cpp cli/shipped_examples_test.cpp cli/missing_tools_test.cpp cli/output_paths_test.cpp
   cli/rule_gait_model_test.cpp)
 add_dependencies(cli_tests hormodular)

@@ -89,6 +89,11 @@ const NumberOption& driftPpm() {
                               "Concurrent mode: every module's clock runs fast or slow by up to this, ppm (default 0)"};
   return o;
 }
+const NumberOption& waypointRadius() {
+  static const NumberOption o{"waypoint-radius", NumberRule::positive(100, " m"),
+                              "How near the centre must come to a waypoint to reach it, m (default 0.15)"};
+  return o;
+}
 const NumberOption& samplePeriod() {
   static const NumberOption o{"sample-period", NumberRule::positive(3600, " s"),
                               "How often the trajectory is sampled, s"};

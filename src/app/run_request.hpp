@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "app/waypoints.hpp"
 #include "hormodular/files.hpp"
 #include "hormodular/hormones/hormone_controller.hpp"
 #include "hormodular/numbers.hpp"
@@ -51,6 +52,7 @@ const NumberOption& time();  // --time: (0, 1e6] s (simulate, render, view, driv
 const NumberOption& commPeriod();
 const NumberOption& controlPeriod();
 const NumberOption& imuNoise();
+const NumberOption& waypointRadius();  // --waypoint-radius: (0, 100] m
 const NumberOption& seed();
 const NumberOption& frequency();
 const NumberOption& loss();
@@ -107,10 +109,13 @@ struct RunRequest {
   double imuNoise = 0;  // degrees
   std::uint64_t seed = 1;
   SettingsRequest sim;
-  TransportSettings transport;   // loss, latency, … (seed and period filled in by prepareRun)
-  std::string scenario;          // a scenario file (simulate)
-  std::string fitness;           // a fitness to report the run's score in (simulate); empty: none
-  ModuleProgramFactory program;  // every module runs this program instead of the protocol's
+  TransportSettings transport;                     // loss, latency, … (seed and period filled in by prepareRun)
+  std::string scenario;                            // a scenario file (simulate)
+  std::string fitness;                             // a fitness to report the run's score in (simulate); empty: none
+  std::string waypoints;                           // a route file (simulate --waypoints): when the centre reached each
+  std::vector<Waypoint> route;                     // or the route itself (Python's list of (x, y))
+  double waypointRadius = kDefaultWaypointRadius;  // m
+  ModuleProgramFactory program;                    // every module runs this program instead of the protocol's
   bool firmware = false;         // --program firmware: every module runs the module firmware (host build)
   bool emulateModules = false;   // --emulate-modules: one emulated MCU per module runs the module firmware
   ControllerFactory controller;  // the robot runs this controller instead of the hormones

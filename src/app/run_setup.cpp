@@ -362,6 +362,11 @@ PreparedRun prepareRun(const RunRequest& args, Diagnostics* notes) {
   loadRunInputs(args, notes, run);
   checkWhatDrivesTheJoints(args);
   if (!args.fitness.empty()) run.fitness = parseFitness(args.fitness, spelled("--fitness", args.style));
+  options::waypointRadius().check(args.waypointRadius, args.style);
+  run.waypointRadius = args.waypointRadius;
+  run.waypoints = args.waypoints.empty() ? args.route : readWaypoints(args.waypoints);
+  if (!args.waypoints.empty() && !args.route.empty())
+    throw Error(spelled("--waypoints", args.style) + ": give a route file or a list, not both");
   if (args.controller) {
     run.description = "a controller of your own";
     run.ownController = true;

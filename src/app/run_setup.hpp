@@ -31,8 +31,10 @@ struct PreparedRun {
   std::shared_ptr<const GaitLibrary> gaits;  // the hormone controller's gait tables
   std::string gaitSource;                    // where they came from
   RunOptions options;
-  GaitModelPtr gaitModel;                         // the hormone controller's
-  std::optional<Fitness> fitness;                 // the run's score is reported in it (--fitness)
+  GaitModelPtr gaitModel;           // the hormone controller's
+  std::optional<Fitness> fitness;   // the run's score is reported in it (--fitness)
+  std::vector<Waypoint> waypoints;  // the route the report follows (--waypoints)
+  double waypointRadius = kDefaultWaypointRadius;
   bool defaultGait = true;                        // a configuration without a table runs the default gait
   double gaitFrequency = 0;                       // Hz; 0 when no gait will run
   std::string description;                        // "hormone controller" / "open-loop gait from FILE"

@@ -40,6 +40,13 @@ SimulationOutcome runSimulation(PreparedRun& run, std::optional<double> samplePe
       if (tick.step % every == 0) outcome.phaseLocking.sample(tick.time, run.hormones->phaseErrorDeg(tick.time));
     };
   }
+  if (!run.waypoints.empty()) {
+    outcome.waypoints.emplace(run.waypoints, run.waypointRadius);
+    options.afterControlStep = [&outcome, &simulation, before = options.afterControlStep](const ControlTick& tick) {
+      if (before) before(tick);
+      outcome.waypoints->observe(tick.time, simulation.centre());
+    };
+  }
   const Stopwatch clock;
   if (run.scenario) {
     outcome.scenario = runScenario(simulation, *run.scenarioTarget, *run.scenario, options, run.gaits.get());
@@ -243,6 +250,17 @@ nlohmann::ordered_json simulationJson(const PreparedRun& run, const SimulationOu
     j["yaw_rate_deg_s"] = orNull(m.yawRateDegS);
     j["energy_j"] = orNull(m.energy);
     j["cost_of_transport"] = orNull(m.costOfTransport);
+  }
+  if (outcome.waypoints) {
+    nlohmann::ordered_json route = nlohmann::ordered_json::array();
+    for (const WaypointVisit& v : outcome.waypoints->visits())
+      route.push_back({{"x", v.at.x},
+                       {"y", v.at.y},
+                       {"reached_s", v.reachedAt ? nlohmann::json(*v.reachedAt) : nlohmann::json()},
+                       {"closest_m", std::isfinite(v.closest) ? nlohmann::json(v.closest) : nlohmann::json()},
+                       {"closest_s", std::isfinite(v.closest) ? nlohmann::json(v.closestAt) : nlohmann::json()}});
+    j["waypoints"] = {
+        {"radius_m", outcome.waypoints->radius()}, {"reached", outcome.waypoints->reached()}, {"route", route}};
   }
   if (run.fitness) {
     const FitnessMeasure& measure = run.fitness->definition();

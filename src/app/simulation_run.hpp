@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/run_setup.hpp"
+#include "app/waypoints.hpp"
 #include "hormodular/sim/mujoco_backend.hpp"
 #include "hormodular/sim/scenario_run.hpp"
 
@@ -25,8 +26,9 @@ struct SimulationOutcome {
   long steps = 0;
   double wallSeconds = 0, cpuSeconds = 0;
   std::optional<Trajectory> trajectory;
-  std::optional<ScenarioOutcome> scenario;  // when the run had a scenario: what each event did
-  PhaseLocking phaseLocking;                // coupled oscillators: sampled every communication period
+  std::optional<ScenarioOutcome> scenario;   // when the run had a scenario: what each event did
+  PhaseLocking phaseLocking;                 // coupled oscillators: sampled every communication period
+  std::optional<WaypointTracker> waypoints;  // --waypoints: when the centre reached each
 };
 
 // Runs the prepared controller (and its scenario) in MuJoCo; samples the trajectory every

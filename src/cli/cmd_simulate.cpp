@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -126,6 +127,25 @@ void printEmulatedModules(const PreparedRun& run, const SimulationOutcome& outco
          << " x (simulated seconds per wall second, physics and MCUs)\n";
 }
 
+// --waypoints: each waypoint in order, when the centre reached it or how near it came.
+void printWaypoints(const WaypointTracker& tracker, std::ostream& report) {
+  const auto& visits = tracker.visits();
+  report << "  waypoints    " << tracker.reached() << " of " << visits.size() << " reached within "
+         << std::setprecision(2) << tracker.radius() << " m\n";
+  for (std::size_t k = 0; k < visits.size(); ++k) {
+    const WaypointVisit& v = visits[k];
+    std::ostringstream at;
+    at << std::fixed << std::setprecision(2) << "(" << v.at.x << ", " << v.at.y << ")";
+    report << "    " << std::left << std::setw(4) << k + 1 << std::setw(16) << at.str() << std::right;
+    if (v.reachedAt)
+      report << "reached at " << std::setprecision(2) << *v.reachedAt << " s\n";
+    else if (std::isfinite(v.closest))
+      report << "not reached: closest " << std::setprecision(2) << v.closest << " m at " << v.closestAt << " s\n";
+    else
+      report << "not tried (waypoint " << tracker.reached() + 1 << " was not reached)\n";
+  }
+}
+
 // The run's numbers after what drove it: ground, distance, speed, fitness, time, outputs.
 void printRunNumbers(const SimulateArgs& args, const PreparedRun& prepared, const SimulationOutcome& outcome,
                      std::ostream& report) {
@@ -163,6 +183,7 @@ void printRunNumbers(const SimulateArgs& args, const PreparedRun& prepared, cons
     else
       report << "not measured\n";
   }
+  if (outcome.waypoints) printWaypoints(*outcome.waypoints, report);
   report << "  simulated    " << std::setprecision(3) << result.simulatedTime << " s in " << outcome.steps
          << " steps of " << std::setprecision(2) << settings.timestep * 1000 << " ms\n"
          << "  wall / CPU   " << std::setprecision(3) << wall << " s / " << cpu << " s  (" << std::setprecision(0)

@@ -95,6 +95,10 @@ void RunCli::addTo(CLI::App* app, double defaultTime, bool robotRequired) {
 
 void RunCli::addSimulateOptionsTo(CLI::App* app) {
   app->add_option("--fitness", fitness, "Also report the run's score in this fitness: " + fitnessHelp());
+  app->add_option("--waypoints", waypoints,
+                  "A route, one \"x y\" (metres) per line: the report says when the centre reached each, in order")
+      ->check(existingFile());
+  addNumberOption(app, options::waypointRadius(), waypointRadius);
   app->add_option("--scenario", scenario,
                   "Timed events (detach, attach, fail, loss, clock; docs/hormones.md); tree protocol")
       ->check(existingFile());

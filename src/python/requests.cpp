@@ -30,6 +30,32 @@ std::string gaitFolder(const py::dict& o) {
   return path;
 }
 
+// waypoints=: a route file, or a list of (x, y) in metres; waypoint_radius= m.
+void waypointsOf(const py::dict& o, app::RunRequest& r) {
+  if (o.contains("waypoint_radius")) r.waypointRadius = number(o, "waypoint_radius");
+  if (!o.contains("waypoints") || o["waypoints"].is_none()) return;
+  const py::object w = o["waypoints"];
+  if (py::isinstance<py::str>(w)) {
+    r.waypoints = w.cast<std::string>();
+    if (!std::filesystem::is_regular_file(r.waypoints)) throw Error({r.waypoints, 0}, "waypoints: no such file");
+    return;
+  }
+  const NumberRule metres = NumberRule::between(-1e4, 1e4, " m");
+  std::size_t k = 0;
+  for (const py::handle point : w) {
+    const auto xy = point.cast<std::vector<double>>();
+    const std::string where = "waypoints[" + std::to_string(k++) + "]";
+    if (xy.size() != 2)
+      throw Error(where + ": a waypoint is (x, y) in metres, got " + std::to_string(xy.size()) + " numbers");
+    checkNumber(xy[0], metres, {}, where + " x");
+    checkNumber(xy[1], metres, {}, where + " y");
+    r.route.push_back({xy[0], xy[1]});
+  }
+  if (r.route.empty()) throw Error("waypoints: an empty route");
+  if (r.route.size() > app::kMostWaypoints)
+    throw Error("waypoints: more than " + std::to_string(app::kMostWaypoints) + " waypoints");
+}
+
 app::RunRequest runRequest(const RobotHandlePtr& robot, const py::dict& o) {
   app::RunRequest r;
   r.style = OptionStyle::Python;
@@ -43,6 +69,7 @@ app::RunRequest runRequest(const RobotHandlePtr& robot, const py::dict& o) {
   r.protocol = text(o, "protocol");
   r.gaitModel = text(o, "gait_model");
   r.fitness = text(o, "fitness");
+  waypointsOf(o, r);
   r.noDefaultGait = !flag(o, "default_gait");
   r.transport = transportOf(o);
   r.transport.threads = flag(o, "threads");

@@ -128,3 +128,33 @@ def test_bad_objectives_are_errors_naming_the_keyword(tmp_path, objectives, erro
     with pytest.raises(error, match=message):
         hormodular.evolve(TRIPOD, tmp_path / "bad", objectives=objectives, population=8, generations=1, eval_time=1)
     assert not (tmp_path / "bad").exists()
+
+
+def test_simulate_follows_a_route_of_waypoints_given_as_a_list_or_a_file(tmp_path):
+    genotype = os.path.join(SOURCE, "gaits", "evolved", "multidof-7-tripod.genotype")
+    listed = hormodular.simulate(TRIPOD, genotype, time=4, sample_period=None, waypoints=[(0.2, -0.1), (5, 5)])
+    route = tmp_path / "route.txt"
+    route.write_text("0.2 -0.1\n5 5\n")
+    filed = hormodular.simulate(TRIPOD, genotype, time=4, sample_period=None, waypoints=route)
+    assert listed.waypoints == filed.waypoints
+    assert listed.waypoints["reached"] == 1 and listed.waypoints["radius_m"] == 0.15
+    first, far = listed.waypoints["route"]
+    assert 0 < first["reached_s"] < 4 and far["reached_s"] is None
+    wide = hormodular.simulate(TRIPOD, genotype, time=4, sample_period=None, waypoints=[(0.2, -0.1)],
+                               waypoint_radius=0.3)
+    assert wide.waypoints["route"][0]["reached_s"] < first["reached_s"]
+    assert hormodular.simulate(TRIPOD, genotype, time=1, sample_period=None).waypoints is None
+
+
+@pytest.mark.parametrize("waypoints, radius, error, message", [
+    ([(0, 0, 0)], 0.15, hormodular.Error, r"waypoints\[0\]: a waypoint is \(x, y\)"),
+    ([(float("nan"), 0)], 0.15, hormodular.Error, r"waypoints\[0\] x: nan is not a finite number"),
+    ([], 0.15, hormodular.Error, "waypoints: an empty route"),
+    ("/no/such/route.txt", 0.15, hormodular.Error, "no such file"),
+    (5, 0.15, TypeError, "waypoints must be a route file or a list"),
+    ([(0, 0)], 0, hormodular.Error, "waypoint_radius: 0 is out of range"),
+    ([(0, 0)], float("nan"), hormodular.Error, "waypoint_radius: nan is not a finite number"),
+])
+def test_bad_waypoints_are_errors_naming_the_keyword(waypoints, radius, error, message):
+    with pytest.raises(error, match=message):
+        hormodular.simulate(TRIPOD, time=1, sample_period=None, waypoints=waypoints, waypoint_radius=radius)

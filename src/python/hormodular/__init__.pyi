@@ -146,6 +146,7 @@ class SimulationReport:
     transport: Optional[dict] = None
     phase_locking: Optional[dict] = None
     fitness: Optional[dict] = None
+    waypoints: Optional[dict] = None
     heading_deg: Optional[float] = None
     yaw_rate_deg_s: Optional[float] = None
     energy_j: Optional[float] = None
@@ -284,7 +285,8 @@ def simulate(robot: RobotLike, genotype: Optional[Genotype] = None, *, controlle
              drift_ppm: float = 0.0, random_phase: bool = False, threads: bool = False,
              scenario: Optional[PathLike] = None, trace: bool = False,
              terrain: Optional[str] = None, emulate_modules: bool = False,
-             fitness: Optional[str] = None) -> SimulationReport: ...
+             fitness: Optional[str] = None, waypoints: Union[None, PathLike, Sequence[tuple[float, float]]] = None,
+             waypoint_radius: float = 0.15) -> SimulationReport: ...
 
 def discover(robot: RobotLike, *, protocol: Optional[str] = None, gaits: Optional[PathLike] = None,
              gait_model: Optional[str] = None, program: Union[None, type[ModuleProgram], str] = None, loss: float = 0.0, duplicate: float = 0.0,

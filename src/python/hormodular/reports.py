@@ -78,6 +78,7 @@ class SimulationReport:
     transport: Optional[dict] = None
     phase_locking: Optional[dict] = None
     fitness: Optional[dict] = None
+    waypoints: Optional[dict] = None
     heading_deg: Optional[float] = None
     yaw_rate_deg_s: Optional[float] = None
     energy_j: Optional[float] = None

@@ -29,11 +29,22 @@ def _run_options(robot, genotype, controller, program, settings, terrain, option
 
 
 @_with_registry_names
+def _waypoints(waypoints):
+    if waypoints is None or isinstance(waypoints, str):
+        return waypoints
+    if isinstance(waypoints, os.PathLike):
+        return os.fspath(waypoints)
+    try:
+        return [tuple(float(c) for c in point) for point in waypoints]
+    except (TypeError, ValueError):
+        raise TypeError(f"waypoints must be a route file or a list of (x, y) in metres, not {waypoints!r}") from None
+
+
 def simulate(robot, genotype=None, *, controller=None, program=None, gaits=None, time=30.0, sample_period=0.01,
              settings=None, comm_period=_core.default_comm_period, control_period=None, protocol=None,
              gait_model=None, default_gait=True, imu_noise=0.0, seed=1, frequency=None, loss=0.0, duplicate=0.0,
              latency_ms=0.0, drift_ppm=0.0, random_phase=False, threads=False, scenario=None, trace=False,
-             terrain=None, emulate_modules=False, fitness=None):
+             terrain=None, emulate_modules=False, fitness=None, waypoints=None, waypoint_radius=0.15):
     """Simulates the robot in MuJoCo and returns a :class:`SimulationReport`.
 
     What drives the joints:
@@ -57,7 +68,9 @@ def simulate(robot, genotype=None, *, controller=None, program=None, gaits=None,
     (``loss``, ``duplicate``, ``latency_ms``, ``drift_ppm``, ``random_phase``), ``threads``,
     ``scenario`` (a file), ``terrain`` (a spec: "slope:10", "rough:0.02:0.25:7", …;
     docs/terrain.md; the kinds: {terrain_kinds}), ``fitness`` (a measure's spec: the report's ``fitness`` gives the run's score
-    in it; one of {fitness_measures}, ``hormodular.fitness_measures()``). ``sample_period=None`` skips the trajectory; ``trace=True`` keeps every
+    in it; one of {fitness_measures}, ``hormodular.fitness_measures()``), ``waypoints`` (a route
+    file or a list of (x, y) in metres: ``report.waypoints`` says when the centre came within
+    ``waypoint_radius`` m of each, in order; docs/tasks.md). ``sample_period=None`` skips the trajectory; ``trace=True`` keeps every
     hormone delivered. Ctrl-C stops it within a second (KeyboardInterrupt).
     """
     robot = _robot(robot)
@@ -66,7 +79,7 @@ def simulate(robot, genotype=None, *, controller=None, program=None, gaits=None,
         protocol=protocol, gait_model=gait_model, default_gait=default_gait, imu_noise=imu_noise, seed=seed,
         frequency=frequency, loss=loss, duplicate=duplicate, latency_ms=latency_ms, drift_ppm=drift_ppm,
         random_phase=random_phase, threads=threads, scenario=scenario, trace=trace, emulate_modules=emulate_modules,
-        fitness=fitness))
+        fitness=fitness, waypoints=_waypoints(waypoints), waypoint_radius=waypoint_radius))
     run = _core.simulate(robot._handle, options)
     _warn(run["notes"])
     report = run["report"]
