@@ -730,7 +730,8 @@ std::vector<Subcommand> everySubcommand() {
   const std::string missing = "/no/such/robot.xml";
   return {
       {"simulate " + missing, join(join(join(runOptions(), simulationOptions()), transportOptions()),
-                                   {{"--sample-period", {{"-1", R}, {"0", R}}}})},
+                                   {{"--sample-period", {{"-1", R}, {"0", R}}},
+                                    {"--waypoint-radius", {{"-1", R}, {"0", R}, {"101", R}, {"0.3", A}}}})},
       {"discover " + missing, join(transportOptions(), {{"--seed", {{"-1", R}, {"0", A}}}})},
       {"render " + missing + " -o /tmp/x.mp4",
        join(join(runOptions(), simulationOptions()),
