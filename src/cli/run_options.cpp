@@ -120,8 +120,9 @@ std::string gaitModelsHelp() {
 std::string fitnessHelp() {
   std::vector<std::string> described;
   for (const auto& measure : fitnessMeasures().entries())
-    described.push_back(measure->form() + " (" + measure->help() + "; " + measure->unit() +
-                        (measure->lowerIsBetter() ? ", lower is better)" : ")"));
+    described.push_back(measure->form() + " (" + measure->help() +
+                        (measure->unit().empty() ? "" : "; " + measure->unit()) +
+                        (measure->lowerIsBetter() ? "; lower is better)" : ")"));
   return namesInWords(described);
 }
 
