@@ -64,9 +64,25 @@ std::vector<std::string> csvHeader(const fs::path& csv) {
   return columns;
 }
 
+// A gnuplot string literal: gnuplot's enhanced text treats _ ^ @ & { } as markup, so they are escaped.
+std::string label(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '_' || c == '^' || c == '@' || c == '&' || c == '{' || c == '}') out += "\\\\";
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string datablock(const std::string& name, const std::ostringstream& rows) {
+  return "$" + name + " << EOD\n" + rows.str() + "EOD\n";
+}
+
 }  // namespace
 
-std::vector<fs::path> plotTrajectory(const fs::path& csv, const fs::path& outDir, PlotFormat format) {
+std::vector<fs::path> plotTrajectory(const fs::path& csv, const fs::path& outDir, PlotFormat format,
+                                     const std::vector<RoutePoint>& route, double radius) {
   const auto columns = csvHeader(csv);
   if (columns.size() < 5 || columns[0] != "time_s" || columns[1] != "x_m" || columns[2] != "y_m")
     throw Error({csv.string(), 1},
@@ -77,13 +93,25 @@ std::vector<fs::path> plotTrajectory(const fs::path& csv, const fs::path& outDir
   for (const auto& plot : {path, jointsFile}) refuseOutputOverInput(plot, {csv});
   makeOutputFolder(outDir);
   const std::string common = terminal(format) + "set datafile separator ','\nset key autotitle columnhead\nset grid\n";
-  gnuplot(common +
+  std::ostringstream waypoints, labels;
+  waypoints.precision(10);
+  waypoints << "x,y,radius\n";  // a header: "autotitle columnhead" reads the first row as one
+  for (std::size_t k = 0; k < route.size(); ++k) {
+    waypoints << route[k].x << ',' << route[k].y << ',' << radius << '\n';  // the CSV's separator
+    labels << "set label '" << k + 1 << "' at " << route[k].x << "," << route[k].y << " center front font 'sans,9'\n";
+  }
+  const std::string routePlot =
+      route.empty() ? ""
+                    : ", $ROUTE using 1:2:3 with circles lc rgb '#d62728' lw 1.5, $ROUTE using 1:2 with lines dt 2 "
+                      "lc rgb '#d62728'";
+  gnuplot(common + (route.empty() ? "" : datablock("ROUTE", waypoints) + labels.str()) +
               "set title 'Path of the robot''s centre on the floor'\nset xlabel 'x (m)'\nset ylabel 'y (m)'\n"
               "set size ratio -1\nunset key\n"
               "plot " +
               quoted(csv) +
               " using 2:3 with lines lw 2 lc rgb '#1f77b4', '' every ::1::1 using 2:3 with points pt 7 ps 1.5 lc rgb "
-              "'#2ca02c'\n",
+              "'#2ca02c'" +
+              routePlot + "\n",
           path);
   std::ostringstream joints;
   joints << common
@@ -114,25 +142,6 @@ fs::path plotFitness(const fs::path& runFolder, const fs::path& outDir, PlotForm
       out);
   return out;
 }
-
-namespace {
-
-// A gnuplot string literal: gnuplot's enhanced text treats _ ^ @ & { } as markup, so they are escaped.
-std::string label(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '_' || c == '^' || c == '@' || c == '&' || c == '{' || c == '}') out += "\\\\";
-    out += c;
-  }
-  return out + "\"";
-}
-
-std::string datablock(const std::string& name, const std::ostringstream& rows) {
-  return "$" + name + " << EOD\n" + rows.str() + "EOD\n";
-}
-
-}  // namespace
 
 fs::path plotBands(const std::vector<BandCurve>& curves, const std::string& title, const std::string& xLabel,
                    const std::string& yLabel, const fs::path& output) {

@@ -781,7 +781,8 @@ std::vector<Subcommand> everySubcommand() {
        {{"--infill", {{"-1", R}, {"0", R}, {"0.3", A}, {"1", A}, {"1.5", R}}}}},
       {"inspect " + missing, {}},
       {"genotype-to-table " + kSource + "/gaits/kusanagi-2.genotype " + kKusanagi + " -o /no/such/folder", {}},
-      {"plot " + kSource + "/README.md -o /no/such/folder", {}},
+      {"plot " + kSource + "/README.md -o /no/such/folder",
+       {{"--waypoint-radius", {{"-1", R}, {"0", R}, {"101", R}, {"0.3", A}}}}},
       {"module-firmware --gaits " + kSource + "/gaits/tree -o /no/such/folder/module.c", {}},
   };
 }

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "cli/cli_runner.hpp"
+#include "required_tools.hpp"
 
 namespace {
 
@@ -68,6 +69,29 @@ TEST(Waypoints, EachIsReachedWhenTheTrajectoryFirstComesWithinTheRadiusAfterTheO
   const CliResult wide = runCli(kWalk + " --waypoints " + quoted(route.string()) + " --waypoint-radius 0.3 --json");
   const auto wider = nlohmann::json::parse(wide.out.substr(wide.out.find('{')))["waypoints"];
   EXPECT_LT(wider["route"][0]["reached_s"].get<double>(), reached[0]);
+}
+
+TEST(Waypoints, PlotDrawsTheRouteOnThePathAndRefusesABadRouteWritingNothing) {
+  if (!hormodular::testing::onPath("gnuplot"))
+    SKIP_UNLESS_REQUIRED("gnuplot is not installed (./run deps installs gnuplot-nox): no plots to check");
+  TempDir dir;
+  const fs::path route = dir.path() / "route.txt", trajectory = dir.path() / "t.csv";
+  writeAll(route, "0.2 -0.1\n0.5 -0.3\n1 1\n");
+  ASSERT_EQ(runCli(kWalk + " --trajectory " + quoted(trajectory.string())).exitCode, 0);
+  const CliResult plain = runCli("plot " + quoted(trajectory.string()) + " -o " + quoted((dir.path() / "a").string()));
+  ASSERT_EQ(plain.exitCode, 0) << plain.out;
+  const CliResult drawn = runCli("plot " + quoted(trajectory.string()) + " -o " + quoted((dir.path() / "b").string()) +
+                                 " --waypoints " + quoted(route.string()) + " --waypoint-radius 0.2");
+  ASSERT_EQ(drawn.exitCode, 0) << drawn.out;
+  EXPECT_EQ(drawn.out.find("warning"), std::string::npos) << drawn.out;  // gnuplot read every waypoint
+  EXPECT_NE(readAll(dir.path() / "a/path.png"), readAll(dir.path() / "b/path.png"));
+  EXPECT_EQ(readAll(dir.path() / "a/joints.png"), readAll(dir.path() / "b/joints.png"));
+  writeAll(route, "0.2\n");
+  const CliResult bad = runCli("plot " + quoted(trajectory.string()) + " -o " + quoted((dir.path() / "c").string()) +
+                               " --waypoints " + quoted(route.string()));
+  EXPECT_EQ(bad.exitCode, 1) << bad.out;
+  EXPECT_NE(bad.out.find("route.txt:1: expected two numbers"), std::string::npos) << bad.out;
+  EXPECT_FALSE(fs::exists(dir.path() / "c"));
 }
 
 TEST(Waypoints, ABadRouteFileIsRefusedNamingItsLine) {

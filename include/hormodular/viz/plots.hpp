@@ -12,9 +12,15 @@ namespace hormodular {
 
 enum class PlotFormat { Png, Svg };
 
-// From a trajectory CSV (`simulate --trajectory`): path.<ext> and joints.<ext>. Returns the files.
+// A route's waypoint on a path plot (m, world) and the radius it is reached within.
+struct RoutePoint {
+  double x = 0, y = 0;
+};
+// From a trajectory CSV (`simulate --trajectory`): path.<ext> and joints.<ext>, the path with the
+// route's waypoints (numbered, each in a circle of `radius` m) when given. Returns the files.
 std::vector<std::filesystem::path> plotTrajectory(const std::filesystem::path& csv, const std::filesystem::path& outDir,
-                                                  PlotFormat format);
+                                                  PlotFormat format, const std::vector<RoutePoint>& route = {},
+                                                  double radius = 0.15);
 // From an evolution run folder (its log.csv): fitness.<ext>.
 std::filesystem::path plotFitness(const std::filesystem::path& runFolder, const std::filesystem::path& outDir,
                                   PlotFormat format);
