@@ -113,7 +113,7 @@ struct RunRequest {
   std::string scenario;                            // a scenario file (simulate)
   std::string fitness;                             // a fitness to report the run's score in (simulate); empty: none
   std::string waypoints;                           // a route file (simulate --waypoints): when the centre reached each
-  std::vector<Waypoint> route;                     // or the route itself (Python's list of (x, y))
+  std::optional<std::vector<Waypoint>> route;      // or the route itself (Python's list of (x, y))
   double waypointRadius = kDefaultWaypointRadius;  // m
   ModuleProgramFactory program;                    // every module runs this program instead of the protocol's
   bool firmware = false;         // --program firmware: every module runs the module firmware (host build)

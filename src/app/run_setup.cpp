@@ -364,9 +364,12 @@ PreparedRun prepareRun(const RunRequest& args, Diagnostics* notes) {
   if (!args.fitness.empty()) run.fitness = parseFitness(args.fitness, spelled("--fitness", args.style));
   options::waypointRadius().check(args.waypointRadius, args.style);
   run.waypointRadius = args.waypointRadius;
-  run.waypoints = args.waypoints.empty() ? args.route : readWaypoints(args.waypoints);
-  if (!args.waypoints.empty() && !args.route.empty())
+  if (!args.waypoints.empty() && args.route)
     throw Error(spelled("--waypoints", args.style) + ": give a route file or a list, not both");
+  if (args.route) checkRoute(*args.route, spelled("--waypoints", args.style));
+  run.waypoints = args.route               ? *args.route
+                  : args.waypoints.empty() ? std::vector<Waypoint>{}
+                                           : readWaypoints(args.waypoints);
   if (args.controller) {
     run.description = "a controller of your own";
     run.ownController = true;

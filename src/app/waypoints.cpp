@@ -12,11 +12,25 @@
 
 namespace hormodular::app {
 
+namespace {
+// A waypoint's coordinate, m: the floor of any terrain is far smaller.
+const NumberRule kCoordinate = NumberRule::between(-1e4, 1e4, " m");
+}  // namespace
+
+void checkRoute(const std::vector<Waypoint>& route, const std::string& what) {
+  if (route.empty()) throw Error(what + ": an empty route");
+  if (route.size() > kMostWaypoints) throw Error(what + ": more than " + std::to_string(kMostWaypoints) + " waypoints");
+  for (std::size_t k = 0; k < route.size(); ++k) {
+    const std::string where = what + "[" + std::to_string(k) + "]";
+    checkNumber(route[k].x, kCoordinate, {}, where + " x");
+    checkNumber(route[k].y, kCoordinate, {}, where + " y");
+  }
+}
+
 std::vector<Waypoint> readWaypoints(const std::filesystem::path& file) {
   std::istringstream text(readTextFile(file));
   std::vector<Waypoint> route;
   int lineNumber = 0;
-  const NumberRule metres = NumberRule::between(-1e4, 1e4, " m");
   for (std::string line; std::getline(text, line);) {
     ++lineNumber;
     const SourceLocation where{file.string(), lineNumber};
@@ -32,7 +46,7 @@ std::vector<Waypoint> readWaypoints(const std::filesystem::path& file) {
       throw Error(where, "expected two numbers, x y (metres), got " + std::to_string(numbers.size()));
     if (route.size() == kMostWaypoints)
       throw Error(where, "more than " + std::to_string(kMostWaypoints) + " waypoints");
-    route.push_back({readNumber(numbers[0], metres, where, "x"), readNumber(numbers[1], metres, where, "y")});
+    route.push_back({readNumber(numbers[0], kCoordinate, where, "x"), readNumber(numbers[1], kCoordinate, where, "y")});
   }
   if (route.empty()) throw Error({file.string(), 0}, "holds no waypoint (one \"x y\" in metres per line)");
   return route;

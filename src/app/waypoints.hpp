@@ -6,6 +6,7 @@
 #include <array>
 #include <filesystem>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace hormodular::app {
@@ -17,6 +18,10 @@ struct Waypoint {
   double x = 0, y = 0;  // m, world
   bool operator==(const Waypoint&) const = default;
 };
+
+// Throws Error naming `what` ("--waypoints", "waypoints") for an empty route, one of more than
+// kMostWaypoints, or a coordinate that is not finite or beyond ±10 km ("waypoints[2] x: …").
+void checkRoute(const std::vector<Waypoint>& route, const std::string& what);
 
 // One "x y" per line (metres; "#" starts a comment); throws Error naming the file and line for a
 // blank line, a number that is not finite or beyond ±10 km, a line that is not two numbers, no

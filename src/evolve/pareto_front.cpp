@@ -43,10 +43,9 @@ double frontHypervolume(const std::vector<pagmo::vector_double>& front, const st
   }
   std::vector<pagmo::vector_double> points;
   for (const auto& f : front) {
-    const auto shown = shownScores(f, objectives);
-    pagmo::vector_double p;
+    pagmo::vector_double p;  // pagmo's objective, minimised, in the shown unit
     for (std::size_t k = 0; k < objectives.size(); ++k)
-      p.push_back(objectives[k].definition().lowerIsBetter() ? shown[k] : -shown[k]);
+      p.push_back(f.at(k) * objectives[k].definition().displayScale());
     bool counts = true;
     for (std::size_t k = 0; k < p.size(); ++k) counts = counts && p[k] < reference[k];
     if (counts) points.push_back(p);

@@ -40,20 +40,17 @@ void waypointsOf(const py::dict& o, app::RunRequest& r) {
     if (!std::filesystem::is_regular_file(r.waypoints)) throw Error({r.waypoints, 0}, "waypoints: no such file");
     return;
   }
-  const NumberRule metres = NumberRule::between(-1e4, 1e4, " m");
+  // Checked, as a file's route is, by prepareRun (app::checkRoute).
+  r.route.emplace();
   std::size_t k = 0;
   for (const py::handle point : w) {
     const auto xy = point.cast<std::vector<double>>();
-    const std::string where = "waypoints[" + std::to_string(k++) + "]";
     if (xy.size() != 2)
-      throw Error(where + ": a waypoint is (x, y) in metres, got " + std::to_string(xy.size()) + " numbers");
-    checkNumber(xy[0], metres, {}, where + " x");
-    checkNumber(xy[1], metres, {}, where + " y");
-    r.route.push_back({xy[0], xy[1]});
+      throw Error("waypoints[" + std::to_string(k) + "]: a waypoint is (x, y) in metres, got " +
+                  std::to_string(xy.size()) + " numbers");
+    r.route->push_back({xy[0], xy[1]});
+    ++k;
   }
-  if (r.route.empty()) throw Error("waypoints: an empty route");
-  if (r.route.size() > app::kMostWaypoints)
-    throw Error("waypoints: more than " + std::to_string(app::kMostWaypoints) + " waypoints");
 }
 
 app::RunRequest runRequest(const RobotHandlePtr& robot, const py::dict& o) {
